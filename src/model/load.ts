@@ -1,0 +1,131 @@
+// Validates an app model (public/muscles.json): the valibot schema, then the cross-references the schema
+// cannot see. Errors name the field path and the muscle/body/joint by name.
+import * as v from 'valibot';
+import { type Model, ModelSchema, type OsimFunction } from './schema.ts';
+
+/** An invalid model; the message lists up to MAX_LISTED issues as "path (name).field: problem". */
+export class ModelError extends Error {
+  override name = 'ModelError';
+  constructor(readonly issues: readonly string[]) {
+    const shown = issues.slice(0, MAX_LISTED).join('\n  ');
+    const more = issues.length > MAX_LISTED ? `\n  ... and ${issues.length - MAX_LISTED} more` : '';
+    super(`invalid model: ${shown}${more}`);
+  }
+}
+
+const MAX_LISTED = 5;
+
+export function parseModel(json: unknown): Model {
+  const result = v.safeParse(ModelSchema, json);
+  if (!result.success) throw new ModelError(result.issues.map(describeIssue));
+  const issues = crossReferenceIssues(result.output);
+  if (issues.length > 0) throw new ModelError(issues);
+  return result.output;
+}
+
+/** "muscles[10] (sar_r).optimalFiberLength: Invalid value: ..." from a valibot issue. */
+function describeIssue(issue: v.BaseIssue<unknown>): string {
+  let where = '';
+  for (const item of issue.path ?? []) {
+    const key = item.key;
+    where += typeof key === 'number' ? `[${key}]` : `${where === '' ? '' : '.'}${String(key)}`;
+    const value = item.value as { name?: unknown } | null | undefined;
+    if (typeof value === 'object' && value !== null && typeof value.name === 'string')
+      where += ` (${value.name})`;
+  }
+  return `${where || '(root)'}: ${issue.message}`;
+}
+
+function crossReferenceIssues(model: Model): string[] {
+  const issues: string[] = [];
+  const at = (path: string, problem: string) => issues.push(`${path}: ${problem}`);
+  const bodies = new Set(model.bodies.map((b) => b.name));
+  const coordinates = new Set(model.coordinates.map((c) => c.name));
+  const joints = new Set(model.joints.map((j) => j.name));
+  const frames = new Set([...bodies, 'ground']);
+
+  uniqueNames('bodies', model.bodies, at);
+  uniqueNames('joints', model.joints, at);
+  uniqueNames('coordinates', model.coordinates, at);
+  uniqueNames('muscles', model.muscles, at);
+  if (bodies.has('ground')) at('bodies', 'ground is not a body of the model');
+
+  const parentOf = new Map<string, string>();
+  model.joints.forEach((j, ji) => {
+    const jp = `joints[${ji}] (${j.name})`;
+    if (!frames.has(j.parent)) at(`${jp}.parent`, `unknown body "${j.parent}"`);
+    if (!bodies.has(j.child)) at(`${jp}.child`, `unknown body "${j.child}"`);
+    else if (parentOf.has(j.child))
+      at(`${jp}.child`, `body "${j.child}" is already the child of another joint`);
+    else parentOf.set(j.child, j.parent);
+    j.spatialTransform.forEach((a, ai) => {
+      const ap = `${jp}.spatialTransform[${ai}] (${a.name})`;
+      a.coordinates.forEach((c, ci) => {
+        if (!coordinates.has(c)) at(`${ap}.coordinates[${ci}]`, `unknown coordinate "${c}"`);
+      });
+      if (a.function.type !== 'constant' && a.coordinates.length !== 1) {
+        at(
+          `${ap}.coordinates`,
+          `a ${a.function.type} axis needs exactly one coordinate, has ${a.coordinates.length}`,
+        );
+      }
+      splineLengths(`${ap}.function`, a.function, at);
+    });
+  });
+  for (const [bi, b] of model.bodies.entries()) {
+    if (!parentOf.has(b.name)) at(`bodies[${bi}] (${b.name})`, 'no joint has this body as its child');
+    else if (!reachesGround(b.name, parentOf))
+      at(`bodies[${bi}] (${b.name})`, 'its joint chain does not reach ground');
+  }
+
+  model.coordinates.forEach((c, ci) => {
+    if (!joints.has(c.joint)) at(`coordinates[${ci}] (${c.name}).joint`, `unknown joint "${c.joint}"`);
+  });
+
+  model.muscles.forEach((m, mi) => {
+    m.path.forEach((p, pi) => {
+      const pp = `muscles[${mi}] (${m.name}).path[${pi}] (${p.name})`;
+      if (!frames.has(p.body)) at(`${pp}.body`, `unknown body "${p.body}"`);
+      if (p.type === 'conditional' && !coordinates.has(p.coordinate)) {
+        at(`${pp}.coordinate`, `unknown coordinate "${p.coordinate}"`);
+      }
+      if (p.type === 'moving') {
+        for (const k of ['x', 'y', 'z'] as const) {
+          if (!coordinates.has(p[k].coordinate))
+            at(`${pp}.${k}.coordinate`, `unknown coordinate "${p[k].coordinate}"`);
+          splineLengths(`${pp}.${k}.function`, p[k].function, at);
+        }
+      }
+    });
+  });
+  return issues;
+}
+
+function uniqueNames(
+  list: string,
+  items: readonly { name: string }[],
+  at: (p: string, m: string) => void,
+): void {
+  const seen = new Set<string>();
+  items.forEach((it, i) => {
+    if (seen.has(it.name)) at(`${list}[${i}] (${it.name}).name`, `duplicate name "${it.name}"`);
+    seen.add(it.name);
+  });
+}
+
+function splineLengths(path: string, f: OsimFunction, at: (p: string, m: string) => void): void {
+  if (f.type === 'simmSpline' && f.x.length !== f.y.length) {
+    at(`${path}.y`, `spline has ${f.x.length} x values but ${f.y.length} y values`);
+  }
+}
+
+/** Walks parent links from `body`; false on a cycle (the walk is bounded by the number of links). */
+function reachesGround(body: string, parentOf: ReadonlyMap<string, string>): boolean {
+  let at: string | undefined = body;
+  for (let steps = 0; steps <= parentOf.size; steps++) {
+    if (at === 'ground') return true;
+    at = at === undefined ? undefined : parentOf.get(at);
+    if (at === undefined) return false;
+  }
+  return false;
+}
