@@ -1,0 +1,97 @@
+"""Shared helpers for the OpenSim 4.6 reference scripts (run with .venv-osim/bin/python).
+
+The scripts read the gait2392 model from outside the repository (../shared/opensim relative to the repo root
+by default) and write JSON fixtures into tests/fixtures/opensim/. Tests never run OpenSim; they read the JSON.
+"""
+
+import json
+import os
+import sys
+
+import opensim as osim
+
+REPO_ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+DEFAULT_MODEL = os.path.abspath(
+    os.path.join(REPO_ROOT, "..", "shared", "opensim", "gait2392_thelen2003muscle.osim")
+)
+FIXTURE_DIR = os.path.join(REPO_ROOT, "tests", "fixtures", "opensim")
+
+SIDES = ("r", "l")
+# The leg coordinates of one side, suffixed _r or _l (gait2392 .osim CoordinateSet).
+LEG_COORDINATES = (
+    "hip_flexion",
+    "hip_adduction",
+    "hip_rotation",
+    "knee_angle",
+    "ankle_angle",
+    "subtalar_angle",
+    "mtp_angle",
+)
+LUMBAR_COORDINATES = ("lumbar_extension", "lumbar_bending", "lumbar_rotation")
+# The 6 trunk muscles of gait2392 (pelvis to torso); every other muscle is a leg muscle of its suffix's side.
+TRUNK_MUSCLE_PREFIXES = ("ercspn", "intobl", "extobl")
+
+
+def log(*args):
+    print(*args, file=sys.stderr, flush=True)
+
+
+def model_path_from_argv():
+    return os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else DEFAULT_MODEL
+
+
+def load_model(path):
+    """Load the model quietly (it warns about every missing .vtp mesh) and build its system."""
+    osim.Logger.setLevelString("error")
+    model = osim.Model(path)
+    state = model.initSystem()
+    return model, state
+
+
+def leg_coordinate_names(side):
+    return [f"{c}_{side}" for c in LEG_COORDINATES]
+
+
+def is_trunk_muscle(name):
+    return name.split("_")[0] in TRUNK_MUSCLE_PREFIXES
+
+
+def muscle_coordinates(name):
+    """The coordinates whose moment arms the fixtures record for a muscle: its own leg's, or the lumbar ones."""
+    if is_trunk_muscle(name):
+        return list(LUMBAR_COORDINATES)
+    side = name.rsplit("_", 1)[1]
+    assert side in SIDES, name
+    return leg_coordinate_names(side)
+
+
+def coordinate_ranges(model):
+    cs = model.getCoordinateSet()
+    return {
+        cs.get(i).getName(): (cs.get(i).getRangeMin(), cs.get(i).getRangeMax()) for i in range(cs.getSize())
+    }
+
+
+def default_pose(model):
+    cs = model.getCoordinateSet()
+    return {cs.get(i).getName(): cs.get(i).getDefaultValue() for i in range(cs.getSize())}
+
+
+def set_pose(model, state, pose):
+    """Set every coordinate value (no constraint enforcement: gait2392 has no kinematic constraints), zero speeds."""
+    cs = model.getCoordinateSet()
+    for name, value in pose.items():
+        cs.get(name).setValue(state, value, False)
+    for i in range(cs.getSize()):
+        cs.get(i).setSpeedValue(state, 0.0)
+
+
+def write_fixture(filename, data):
+    os.makedirs(FIXTURE_DIR, exist_ok=True)
+    path = os.path.join(FIXTURE_DIR, filename)
+    with open(path, "w") as f:
+        # Compact separators keep the files small; repr of floats keeps full double precision.
+        json.dump(data, f, separators=(",", ":"), allow_nan=False)
+        f.write("\n")
+    log(f"wrote {path} ({os.path.getsize(path) / 1e6:.2f} MB)")
+    return path
