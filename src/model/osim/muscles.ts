@@ -77,7 +77,8 @@ function readPathPoint(p: XmlNode): PathPoint {
       };
     }
     case 'MovingPathPoint':
-      // Its <location> property, when present, is not used by OpenSim 4.x: the x/y/z functions give the point.
+      // OpenSim 4.6's MovingPathPoint has no <location> property (an old file's is ignored; checked by adding one to
+      // gait2392's vas_int_r-P4: same current path); only the x/y/z functions place the point.
       return {
         type: 'moving',
         name,

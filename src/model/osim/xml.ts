@@ -1,7 +1,7 @@
 // A small element tree over fast-xml-parser's order-preserving output, with the typed readers the .osim
 // parser needs. Order matters: a muscle's path points (PathPoint, ConditionalPathPoint, MovingPathPoint)
 // are interleaved, so grouping children by tag name would lose the path order.
-import { XMLParser } from 'fast-xml-parser';
+import { XMLParser, XMLValidator } from 'fast-xml-parser';
 
 export interface XmlNode {
   tag: string;
@@ -30,6 +30,13 @@ const parser = new XMLParser({
 });
 
 export function readXml(xml: string): XmlNode {
+  // The parser itself tolerates mismatched tags; the validator does not.
+  const valid = XMLValidator.validate(xml);
+  if (valid !== true) {
+    throw new OsimError(
+      `not well-formed XML: ${valid.err.msg} (line ${valid.err.line}, column ${valid.err.col})`,
+    );
+  }
   const top = parser.parse(xml) as Ordered[];
   const roots = top.map((o) => toNode(o, '')).filter((n): n is XmlNode => n !== null && n.tag !== '?xml');
   const root = roots[0];
