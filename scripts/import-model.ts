@@ -1,7 +1,6 @@
 // Converts an OpenSim .osim model into the app's JSON model.
 // Usage: npm run model:import -- <path-to.osim> [--out public/muscles.json]
 import { readFileSync, writeFileSync } from 'node:fs';
-import { parseModel } from '../src/model/load.ts';
 import { parseOsim } from '../src/model/osim/parse.ts';
 
 function main(argv: string[]): void {
@@ -18,8 +17,8 @@ function main(argv: string[]): void {
   if (!input || args.length !== 1) {
     throw new Error('usage: npm run model:import -- <path-to.osim> [--out public/muscles.json]');
   }
-  // parseModel re-validates what the converter made, so the file written is one the app accepts.
-  const model = parseModel(parseOsim(readFileSync(input, 'utf8'), input));
+  // parseOsim validates its result with parseModel, so the file written is one the app accepts.
+  const model = parseOsim(readFileSync(input, 'utf8'), input);
   writeFileSync(out, `${pretty(model, '')}\n`);
   const points = model.muscles.flatMap((m) => m.path);
   const count = (t: string) => points.filter((p) => p.type === t).length;

@@ -1,4 +1,5 @@
 // OpenSim 4 .osim (XML) -> the project's Model. Pure TypeScript: runs in Node and in the browser.
+import { parseModel } from '../load.ts';
 import type { Body, Coordinate, Frame, Joint, Model, MuscleGroup, TransformAxis } from '../schema.ts';
 import { readFunctionIn } from './functions.ts';
 import { groupOfObjectGroup } from './labels.ts';
@@ -31,7 +32,10 @@ const AXIS_NAMES = [
   'translation3',
 ] as const;
 
-/** Parses an OpenSim 4 model file; `sourceFile` (a path or file name) is recorded by its base name. */
+/**
+ * Parses an OpenSim 4 model file; `sourceFile` (a path or file name) is recorded by its base name.
+ * Throws OsimError for what it cannot read, ModelError (from parseModel, which checks the result) for bad values.
+ */
 export function parseOsim(xml: string, sourceFile: string): Model {
   const doc = readXml(xml);
   if (doc.tag !== 'OpenSimDocument')
@@ -40,7 +44,7 @@ export function parseOsim(xml: string, sourceFile: string): Model {
   const credits = text(model, 'credits');
   const jointSet = path(model, 'JointSet', 'objects');
   const forceSet = child(model, 'ForceSet');
-  return {
+  return parseModel({
     format: 'musclepose-model',
     version: 1,
     source: { file: baseName(sourceFile), modelName: nameOf(model) },
@@ -52,7 +56,7 @@ export function parseOsim(xml: string, sourceFile: string): Model {
     joints: jointSet.children.map(readJoint),
     coordinates: jointSet.children.flatMap(readCoordinates),
     muscles: readMuscles(forceSet, readGroups(forceSet)),
-  };
+  });
 }
 
 function baseName(file: string): string {

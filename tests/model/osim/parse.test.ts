@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { parseModel } from '../../../src/model/load.ts';
+import { ModelError, parseModel } from '../../../src/model/load.ts';
 import { OsimError, parseOsim } from '../../../src/model/osim/parse.ts';
 
 // A tiny OpenSim 4 model in gait2392's layout: ground -> pelvis -> tibia_r, one muscle with a fixed, a
@@ -360,6 +360,22 @@ describe('parseOsim', () => {
 
   it('makes a model that parseModel accepts unchanged', () => {
     expect(parseModel(JSON.parse(JSON.stringify(model)))).toEqual(model);
+  });
+
+  it('validates what it read: a bad value in the file is a ModelError naming the muscle', () => {
+    const xml = OSIM.replace(
+      '<optimal_fiber_length>0.52000000000000002</optimal_fiber_length>',
+      '<optimal_fiber_length>-0.5</optimal_fiber_length>',
+    );
+    expect(() => parseOsim(xml, 'x.osim')).toThrow(ModelError);
+    expect(() => parseOsim(xml, 'x.osim')).toThrow(
+      'muscles[0] (sar_r).optimalFiberLength: Invalid value: Expected >0',
+    );
+    const unknownBody = OSIM.replace(
+      '<socket_parent_frame>/bodyset/pelvis</socket_parent_frame>',
+      '<socket_parent_frame>/bodyset/femur_r</socket_parent_frame>',
+    );
+    expect(() => parseOsim(unknownBody, 'x.osim')).toThrow('(sar_r-P1).body: unknown body "femur_r"');
   });
 
   it('names the element when the file lacks something or has what it does not support', () => {
