@@ -1,0 +1,59 @@
+// 3x3 rotation matrices, row-major in a 9-tuple: m[3 * row + col].
+import type { Vec3 } from './vec3.ts';
+import { normalize } from './vec3.ts';
+
+export type Mat3 = readonly [number, number, number, number, number, number, number, number, number];
+
+export const IDENTITY: Mat3 = [1, 0, 0, 0, 1, 0, 0, 0, 1];
+
+export function multiply(a: Mat3, b: Mat3): Mat3 {
+  const out = new Array<number>(9);
+  for (let r = 0; r < 3; r++) {
+    for (let c = 0; c < 3; c++) {
+      out[3 * r + c] = a[3 * r]! * b[c]! + a[3 * r + 1]! * b[3 + c]! + a[3 * r + 2]! * b[6 + c]!;
+    }
+  }
+  return out as unknown as Mat3;
+}
+
+export function transpose(m: Mat3): Mat3 {
+  return [m[0], m[3], m[6], m[1], m[4], m[7], m[2], m[5], m[8]];
+}
+
+export function apply(m: Mat3, v: Vec3): Vec3 {
+  return {
+    x: m[0] * v.x + m[1] * v.y + m[2] * v.z,
+    y: m[3] * v.x + m[4] * v.y + m[5] * v.z,
+    z: m[6] * v.x + m[7] * v.y + m[8] * v.z,
+  };
+}
+
+/** Rotation by `angle` (right hand) about `axis`, which is normalised first (Rodrigues' formula). */
+export function fromAxisAngle(axis: Vec3, angle: number): Mat3 {
+  const { x, y, z } = normalize(axis);
+  const c = Math.cos(angle);
+  const s = Math.sin(angle);
+  const t = 1 - c;
+  return [
+    t * x * x + c,
+    t * x * y - s * z,
+    t * x * z + s * y,
+    t * x * y + s * z,
+    t * y * y + c,
+    t * y * z - s * x,
+    t * x * z - s * y,
+    t * y * z + s * x,
+    t * z * z + c,
+  ];
+}
+
+/**
+ * A body-fixed X-Y-Z sequence: rotate about x by a, then about the new y by b, then the new z by c, so
+ * R = Rx(a) * Ry(b) * Rz(c). This is how OpenSim reads a PhysicalOffsetFrame's `orientation`.
+ */
+export function fromBodyFixedXYZ(a: number, b: number, c: number): Mat3 {
+  return multiply(
+    multiply(fromAxisAngle({ x: 1, y: 0, z: 0 }, a), fromAxisAngle({ x: 0, y: 1, z: 0 }, b)),
+    fromAxisAngle({ x: 0, y: 0, z: 1 }, c),
+  );
+}

@@ -1,0 +1,104 @@
+// Unit quaternions {x, y, z, w} (w the scalar part), the orientation form Rapier and three.js use.
+import type { Mat3 } from './mat3.ts';
+import type { Vec3 } from './vec3.ts';
+
+export interface Quat {
+  readonly x: number;
+  readonly y: number;
+  readonly z: number;
+  readonly w: number;
+}
+
+export const IDENTITY_QUAT: Quat = { x: 0, y: 0, z: 0, w: 1 };
+
+export function fromAxisAngle(axis: Vec3, angle: number): Quat {
+  const n = Math.hypot(axis.x, axis.y, axis.z);
+  if (!(n > 0)) throw new Error('rotation axis has zero length');
+  const s = Math.sin(angle / 2) / n;
+  return { x: axis.x * s, y: axis.y * s, z: axis.z * s, w: Math.cos(angle / 2) };
+}
+
+/** a * b: rotate by b, then by a. */
+export function multiply(a: Quat, b: Quat): Quat {
+  return {
+    x: a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+    y: a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
+    z: a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w,
+    w: a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
+  };
+}
+
+export function conjugate(q: Quat): Quat {
+  return { x: -q.x, y: -q.y, z: -q.z, w: q.w };
+}
+
+export function rotate(q: Quat, v: Vec3): Vec3 {
+  const out = new Float64Array(3);
+  rotateInto(q.x, q.y, q.z, q.w, v.x, v.y, v.z, out, 0);
+  return { x: out[0]!, y: out[1]!, z: out[2]! };
+}
+
+/**
+ * Writes q * v * conj(q) into out[o..o+2], for a unit q. Allocation-free: the path code calls it for every
+ * path point every physics step. Uses v' = v + w t + u x t with t = 2 u x v (u = the vector part).
+ */
+export function rotateInto(
+  qx: number,
+  qy: number,
+  qz: number,
+  qw: number,
+  vx: number,
+  vy: number,
+  vz: number,
+  out: Float64Array,
+  o: number,
+): void {
+  const tx = 2 * (qy * vz - qz * vy);
+  const ty = 2 * (qz * vx - qx * vz);
+  const tz = 2 * (qx * vy - qy * vx);
+  out[o] = vx + qw * tx + (qy * tz - qz * ty);
+  out[o + 1] = vy + qw * ty + (qz * tx - qx * tz);
+  out[o + 2] = vz + qw * tz + (qx * ty - qy * tx);
+}
+
+export function toMat3(q: Quat): Mat3 {
+  const { x, y, z, w } = q;
+  return [
+    1 - 2 * (y * y + z * z),
+    2 * (x * y - z * w),
+    2 * (x * z + y * w),
+    2 * (x * y + z * w),
+    1 - 2 * (x * x + z * z),
+    2 * (y * z - x * w),
+    2 * (x * z - y * w),
+    2 * (y * z + x * w),
+    1 - 2 * (x * x + y * y),
+  ];
+}
+
+/** The unit quaternion of a rotation matrix (Shepperd's method: branch on the largest diagonal term). */
+export function fromMat3(m: Mat3): Quat {
+  const [m00, m01, m02, m10, m11, m12, m20, m21, m22] = m;
+  const trace = m00 + m11 + m22;
+  let q: Quat;
+  if (trace > 0) {
+    const s = 2 * Math.sqrt(1 + trace);
+    q = { w: s / 4, x: (m21 - m12) / s, y: (m02 - m20) / s, z: (m10 - m01) / s };
+  } else if (m00 > m11 && m00 > m22) {
+    const s = 2 * Math.sqrt(1 + m00 - m11 - m22);
+    q = { w: (m21 - m12) / s, x: s / 4, y: (m01 + m10) / s, z: (m02 + m20) / s };
+  } else if (m11 > m22) {
+    const s = 2 * Math.sqrt(1 + m11 - m00 - m22);
+    q = { w: (m02 - m20) / s, x: (m01 + m10) / s, y: s / 4, z: (m12 + m21) / s };
+  } else {
+    const s = 2 * Math.sqrt(1 + m22 - m00 - m11);
+    q = { w: (m10 - m01) / s, x: (m02 + m20) / s, y: (m12 + m21) / s, z: s / 4 };
+  }
+  return normalize(q);
+}
+
+export function normalize(q: Quat): Quat {
+  const n = Math.hypot(q.x, q.y, q.z, q.w);
+  if (!(n > 0)) throw new Error('cannot normalize a zero quaternion');
+  return { x: q.x / n, y: q.y / n, z: q.z / n, w: q.w / n };
+}

@@ -1,0 +1,143 @@
+// A muscle's path in ground, its MTU length, moment arms and lengthening speed, for given coordinates: the
+// readable API the tests, tools and CLI use (the physics step uses compilePaths instead).
+import { type BodyPoses, solveTree, type TreePoses } from '../kinematics/forward.ts';
+import { coordinateMotions, pointRate } from '../kinematics/jacobian.ts';
+import { coordinateVector, kinematicTree } from '../kinematics/tree.ts';
+import { type Transform, transformPoint, transformVector } from '../math/transform.ts';
+import type { Vec3 } from '../math/vec3.ts';
+import { add, vec3 } from '../math/vec3.ts';
+import type { Model, Muscle } from '../schema.ts';
+import { coordinatesCrossing } from './crossing.ts';
+import { type MusclePoints, musclePoints } from './musclePoints.ts';
+import { polylineLength } from './segments.ts';
+
+export type Coordinates = Readonly<Record<string, number>>;
+
+export interface PointInGround {
+  readonly name: string;
+  readonly body: string;
+  readonly location: Vec3;
+}
+
+/** The active points in ground, in path order, with every active point's tree body index. */
+interface ActivePath {
+  readonly indices: number[];
+  readonly locations: Float64Array;
+}
+
+function activePath(mp: MusclePoints, poseOf: (point: number) => Transform, q: Float64Array): ActivePath {
+  const indices: number[] = [];
+  mp.points.forEach((p, i) => {
+    if (p.isActive(q)) indices.push(i);
+  });
+  const locations = new Float64Array(3 * indices.length);
+  const local = new Float64Array(3);
+  indices.forEach((i, k) => {
+    mp.points[i]!.local(q, local, 0);
+    const g = transformPoint(poseOf(i), vec3(local[0]!, local[1]!, local[2]!));
+    locations.set([g.x, g.y, g.z], 3 * k);
+  });
+  return { indices, locations };
+}
+
+function treeActivePath(mp: MusclePoints, poses: TreePoses, q: Float64Array): ActivePath {
+  return activePath(mp, (i) => poses.bodies[mp.bodies[i]!]!, q);
+}
+
+/** The muscle's active path points in ground, given every body's pose (e.g. from forwardKinematics). */
+export function musclePath(
+  model: Model,
+  muscle: string | Muscle,
+  poses: BodyPoses,
+  q: Coordinates,
+): PointInGround[] {
+  const tree = kinematicTree(model);
+  const mp = musclePoints(model, muscle);
+  const path = activePath(
+    mp,
+    (i) => {
+      const pose = poses[mp.points[i]!.body];
+      if (!pose) throw new Error(`no pose for body ${mp.points[i]!.body}`);
+      return pose;
+    },
+    coordinateVector(tree, q),
+  );
+  return path.indices.map((i, k) => ({
+    name: mp.points[i]!.name,
+    body: mp.points[i]!.body,
+    location: vec3(path.locations[3 * k]!, path.locations[3 * k + 1]!, path.locations[3 * k + 2]!),
+  }));
+}
+
+/** Musculotendon length: the length of the active path (m). */
+export function mtuLength(model: Model, muscle: string | Muscle, q: Coordinates): number {
+  const tree = kinematicTree(model);
+  const qv = coordinateVector(tree, q);
+  const path = treeActivePath(musclePoints(model, muscle), solveTree(tree, qv), qv);
+  return polylineLength(path.locations, 0, path.indices.length);
+}
+
+/**
+ * dL/dq for each named coordinate, analytically: the sum over segments of the segment's unit vector dotted
+ * with the difference of its end points' velocities per unit coordinate rate (joint motion plus, for moving
+ * points, the spline derivative). Conditional points only switch, so they add no term.
+ */
+export function lengthGradient(
+  model: Model,
+  muscle: string | Muscle,
+  q: Coordinates,
+  coordinates: readonly string[],
+): Record<string, number> {
+  const tree = kinematicTree(model);
+  const qv = coordinateVector(tree, q);
+  const poses = solveTree(tree, qv);
+  const mp = musclePoints(model, muscle);
+  const path = treeActivePath(mp, poses, qv);
+  const n = path.indices.length;
+  const p = path.locations;
+  const local = new Float64Array(3);
+  const out: Record<string, number> = {};
+  for (const name of coordinates) {
+    const c = tree.coordinateIndex.get(name);
+    if (c === undefined) throw new Error(`unknown coordinate ${name}`);
+    const motions = coordinateMotions(tree, poses, qv, c);
+    const rates = path.indices.map((i, k) => {
+      const body = mp.bodies[i]!;
+      const at = vec3(p[3 * k]!, p[3 * k + 1]!, p[3 * k + 2]!);
+      mp.points[i]!.localRate(qv, c, local, 0);
+      const own = transformVector(poses.bodies[body]!, vec3(local[0]!, local[1]!, local[2]!));
+      return add(pointRate(tree, motions, body, at), own);
+    });
+    let dL = 0;
+    for (let k = 0; k + 1 < n; k++) {
+      const dx = p[3 * k + 3]! - p[3 * k]!;
+      const dy = p[3 * k + 4]! - p[3 * k + 1]!;
+      const dz = p[3 * k + 5]! - p[3 * k + 2]!;
+      const len = Math.sqrt(dx * dx + dy * dy + dz * dz);
+      if (!(len > 0)) continue;
+      const a = rates[k]!;
+      const b = rates[k + 1]!;
+      dL += (dx * (b.x - a.x) + dy * (b.y - a.y) + dz * (b.z - a.z)) / len;
+    }
+    out[name] = dL;
+  }
+  return out;
+}
+
+/** Moment arm r = -dL/dq (m) about every coordinate crossing the muscle. */
+export function momentArms(model: Model, muscle: string | Muscle, q: Coordinates): Record<string, number> {
+  const gradient = lengthGradient(model, muscle, q, coordinatesCrossing(model, muscle));
+  return Object.fromEntries(Object.entries(gradient).map(([c, g]) => [c, -g]));
+}
+
+/** Lengthening speed dL/dt = sum_j dL/dq_j * qdot_j (m/s); missing speeds are zero. */
+export function lengtheningSpeed(
+  model: Model,
+  muscle: string | Muscle,
+  q: Coordinates,
+  qdot: Coordinates,
+): number {
+  const moving = Object.keys(qdot).filter((c) => qdot[c] !== 0);
+  const gradient = lengthGradient(model, muscle, q, moving);
+  return moving.reduce((sum, c) => sum + gradient[c]! * qdot[c]!, 0);
+}

@@ -1,0 +1,93 @@
+// A path point's location in its body's frame and whether it is part of the path, shared by the readable
+// API (musclePath, mtuLength, momentArms) and the compiled per-step path update.
+import { compileFunction } from '../function/compile.ts';
+import type { ScalarFunction } from '../function/scalarFunction.ts';
+import type { PathPoint } from '../schema.ts';
+
+// ConditionalPathPoint::isActive in OpenSim 4.6 widens the range by 1e-5 on both sides (inclusive ends).
+const CONDITIONAL_RANGE_TOLERANCE = 1e-5; // OpenSim 4.6 ConditionalPathPoint.cpp
+
+const FIXED = 0;
+const CONDITIONAL = 1;
+const MOVING = 2;
+
+/** A path point ready to evaluate; coordinate indices refer to the coordinate order it was compiled for. */
+export class CompiledPoint {
+  readonly kind: typeof FIXED | typeof CONDITIONAL | typeof MOVING;
+  // Location in the body (fixed and conditional points).
+  readonly lx: number;
+  readonly ly: number;
+  readonly lz: number;
+  /** Conditional: the coordinate and its inclusive, widened range. */
+  readonly coordinate: number;
+  readonly lo: number;
+  readonly hi: number;
+  /** Moving: one function of one coordinate per component. */
+  readonly fx: ScalarFunction | null;
+  readonly fy: ScalarFunction | null;
+  readonly fz: ScalarFunction | null;
+  readonly cx: number;
+  readonly cy: number;
+  readonly cz: number;
+
+  constructor(
+    readonly name: string,
+    readonly body: string,
+    point: PathPoint,
+    coordinateIndex: (name: string) => number,
+  ) {
+    this.kind = point.type === 'fixed' ? FIXED : point.type === 'conditional' ? CONDITIONAL : MOVING;
+    const location = point.type === 'moving' ? [0, 0, 0] : point.location;
+    this.lx = location[0]!;
+    this.ly = location[1]!;
+    this.lz = location[2]!;
+    this.coordinate = point.type === 'conditional' ? coordinateIndex(point.coordinate) : -1;
+    this.lo = point.type === 'conditional' ? point.range[0] - CONDITIONAL_RANGE_TOLERANCE : 0;
+    this.hi = point.type === 'conditional' ? point.range[1] + CONDITIONAL_RANGE_TOLERANCE : 0;
+    const moving = point.type === 'moving' ? point : null;
+    this.fx = moving ? compileFunction(moving.x.function) : null;
+    this.fy = moving ? compileFunction(moving.y.function) : null;
+    this.fz = moving ? compileFunction(moving.z.function) : null;
+    this.cx = moving ? coordinateIndex(moving.x.coordinate) : -1;
+    this.cy = moving ? coordinateIndex(moving.y.coordinate) : -1;
+    this.cz = moving ? coordinateIndex(moving.z.coordinate) : -1;
+  }
+
+  static of(point: PathPoint, coordinateIndex: (name: string) => number): CompiledPoint {
+    return new CompiledPoint(point.name, point.body, point, coordinateIndex);
+  }
+
+  /** Whether the point is part of the path now (conditional points only inside their range). */
+  isActive(q: ArrayLike<number>): boolean {
+    if (this.kind !== CONDITIONAL) return true;
+    const v = q[this.coordinate]!;
+    return v >= this.lo && v <= this.hi;
+  }
+
+  /** Writes the location in the body frame into out[o..o+2]. */
+  local(q: ArrayLike<number>, out: Float64Array, o: number): void {
+    if (this.kind === MOVING) {
+      out[o] = this.fx!.value(q[this.cx]!);
+      out[o + 1] = this.fy!.value(q[this.cy]!);
+      out[o + 2] = this.fz!.value(q[this.cz]!);
+    } else {
+      out[o] = this.lx;
+      out[o + 1] = this.ly;
+      out[o + 2] = this.lz;
+    }
+  }
+
+  /** Writes d(location in the body frame)/d q_c into out[o..o+2]: zero except for moving points. */
+  localRate(q: ArrayLike<number>, c: number, out: Float64Array, o: number): void {
+    out[o] = this.kind === MOVING && this.cx === c ? this.fx!.derivative(q[c]!) : 0;
+    out[o + 1] = this.kind === MOVING && this.cy === c ? this.fy!.derivative(q[c]!) : 0;
+    out[o + 2] = this.kind === MOVING && this.cz === c ? this.fz!.derivative(q[c]!) : 0;
+  }
+
+  /** Coordinates the point's own location or presence depends on (beyond its body's motion). */
+  ownCoordinates(): number[] {
+    if (this.kind === CONDITIONAL) return [this.coordinate];
+    if (this.kind === MOVING) return [...new Set([this.cx, this.cy, this.cz])];
+    return [];
+  }
+}

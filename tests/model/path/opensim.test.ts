@@ -1,0 +1,95 @@
+// MTU lengths, moment arms and path points of all 86 leg muscles against OpenSim 4.6
+// (tests/fixtures/opensim/geometry.json, written by scripts/reference/geometry.py).
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { describe, expect, it } from 'vitest';
+import { forwardKinematics } from '../../../src/model/kinematics/forward.ts';
+import { momentArms, mtuLength, musclePath } from '../../../src/model/path/geometry.ts';
+import { loadRepoModel } from '../../helpers/model.ts';
+
+interface FixtureMuscle {
+  length: number;
+  moment_arms: Record<string, number>;
+  points: [number, number, number][];
+}
+interface Fixture {
+  poses: { label: string; coordinates: Record<string, number>; muscles: Record<string, FixtureMuscle> }[];
+}
+
+const fixture = JSON.parse(
+  readFileSync(fileURLToPath(new URL('../../fixtures/opensim/geometry.json', import.meta.url)), 'utf8'),
+) as Fixture;
+const model = loadRepoModel();
+const TRUNK = /^(ercspn|intobl|extobl)_/;
+const legMuscles = model.muscles.filter((m) => !TRUNK.test(m.name));
+const NAMED = ['hip_flexion', 'hip_adduction', 'hip_rotation', 'knee_angle', 'ankle_angle'];
+
+const LENGTH_TOLERANCE = 0.5e-3; // issue: max |length error| <= 0.5 mm
+const MOMENT_ARM_TOLERANCE = 1e-3; // issue: max |moment-arm error| <= 1 mm
+
+interface Worst {
+  error: number;
+  where: string;
+}
+
+function compare(): { length: Worst; momentArm: Worst; point: Worst; count: number } {
+  const worst = {
+    length: { error: 0, where: '' },
+    momentArm: { error: 0, where: '' },
+    point: { error: 0, where: '' },
+    count: 0,
+  };
+  for (const pose of fixture.poses) {
+    const poses = forwardKinematics(model, pose.coordinates);
+    for (const m of legMuscles) {
+      const ref = pose.muscles[m.name];
+      if (!ref) throw new Error(`fixture pose ${pose.label} lacks ${m.name}`);
+      const e = Math.abs(mtuLength(model, m, pose.coordinates) - ref.length);
+      if (e > worst.length.error) worst.length = { error: e, where: `${m.name} at ${pose.label}` };
+      const arms = momentArms(model, m, pose.coordinates);
+      for (const base of NAMED) {
+        const c = `${base}_${m.side}`;
+        const expected = ref.moment_arms[c];
+        if (expected === undefined) throw new Error(`fixture lacks ${m.name} ${c}`);
+        const ea = Math.abs((arms[c] ?? 0) - expected);
+        worst.count++;
+        if (ea > worst.momentArm.error)
+          worst.momentArm = { error: ea, where: `${m.name} ${c} at ${pose.label}` };
+      }
+      const path = musclePath(model, m, poses, pose.coordinates);
+      if (path.length !== ref.points.length) {
+        worst.point = { error: Number.POSITIVE_INFINITY, where: `${m.name} point count at ${pose.label}` };
+        continue;
+      }
+      path.forEach((p, i) => {
+        const [x, y, z] = ref.points[i]!;
+        const ep = Math.hypot(p.location.x - x, p.location.y - y, p.location.z - z);
+        if (ep > worst.point.error)
+          worst.point = { error: ep, where: `${m.name} point ${i} at ${pose.label}` };
+      });
+    }
+  }
+  return worst;
+}
+
+const worst = compare();
+const mm = (x: number) => `${(x * 1e3).toPrecision(3)} mm`;
+
+describe(`gait2392 paths vs OpenSim 4.6: ${legMuscles.length} leg muscles x ${fixture.poses.length} poses`, () => {
+  it('covers the 86 leg muscles at >= 30 poses', () => {
+    expect(legMuscles).toHaveLength(86);
+    expect(fixture.poses.length).toBeGreaterThanOrEqual(30);
+  });
+
+  it(`MTU length: worst ${mm(worst.length.error)} (${worst.length.where}) <= 0.5 mm`, () => {
+    expect(worst.length.error, worst.length.where).toBeLessThanOrEqual(LENGTH_TOLERANCE);
+  });
+
+  it(`moment arms (${worst.count} values, 5 coordinates per muscle): worst ${mm(worst.momentArm.error)} (${worst.momentArm.where}) <= 1 mm`, () => {
+    expect(worst.momentArm.error, worst.momentArm.where).toBeLessThanOrEqual(MOMENT_ARM_TOLERANCE);
+  });
+
+  it(`active path points in ground: same count, worst ${mm(worst.point.error)} (${worst.point.where})`, () => {
+    expect(worst.point.error, worst.point.where).toBeLessThanOrEqual(LENGTH_TOLERANCE);
+  });
+});
