@@ -62,18 +62,26 @@ export function rotateInto(
 }
 
 export function toMat3(q: Quat): Mat3 {
-  const { x, y, z, w } = q;
-  return [
-    1 - 2 * (y * y + z * z),
-    2 * (x * y - z * w),
-    2 * (x * z + y * w),
-    2 * (x * y + z * w),
-    1 - 2 * (x * x + z * z),
-    2 * (y * z - x * w),
-    2 * (x * z - y * w),
-    2 * (y * z + x * w),
-    1 - 2 * (x * x + y * y),
-  ];
+  const out = new Float64Array(9);
+  quatToMatrix(Float64Array.of(q.x, q.y, q.z, q.w), 0, out, 0);
+  return Array.from(out) as unknown as Mat3;
+}
+
+/** Writes the row-major rotation matrix of the unit quaternion q[o..o+3] (x, y, z, w) into out[r..r+8]. */
+export function quatToMatrix(q: Float64Array, o: number, out: Float64Array, r: number): void {
+  const x = q[o]!;
+  const y = q[o + 1]!;
+  const z = q[o + 2]!;
+  const w = q[o + 3]!;
+  out[r] = 1 - 2 * (y * y + z * z);
+  out[r + 1] = 2 * (x * y - z * w);
+  out[r + 2] = 2 * (x * z + y * w);
+  out[r + 3] = 2 * (x * y + z * w);
+  out[r + 4] = 1 - 2 * (x * x + z * z);
+  out[r + 5] = 2 * (y * z - x * w);
+  out[r + 6] = 2 * (x * z - y * w);
+  out[r + 7] = 2 * (y * z + x * w);
+  out[r + 8] = 1 - 2 * (x * x + y * y);
 }
 
 /** The unit quaternion of a rotation matrix (Shepperd's method: branch on the largest diagonal term). */

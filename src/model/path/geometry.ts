@@ -9,7 +9,7 @@ import { add, vec3 } from '../math/vec3.ts';
 import type { Model, Muscle } from '../schema.ts';
 import { coordinatesCrossing } from './crossing.ts';
 import { type MusclePoints, musclePoints } from './musclePoints.ts';
-import { polylineLength } from './segments.ts';
+import { polyline } from './segments.ts';
 
 export type Coordinates = Readonly<Record<string, number>>;
 
@@ -74,7 +74,7 @@ export function mtuLength(model: Model, muscle: string | Muscle, q: Coordinates)
   const tree = kinematicTree(model);
   const qv = coordinateVector(tree, q);
   const path = treeActivePath(musclePoints(model, muscle), solveTree(tree, qv), qv);
-  return polylineLength(path.locations, 0, path.indices.length);
+  return polyline(path.locations, 0, path.indices.length, null);
 }
 
 /**

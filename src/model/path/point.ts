@@ -84,6 +84,24 @@ export class CompiledPoint {
     out[o + 2] = this.kind === MOVING && this.cz === c ? this.fz!.derivative(q[c]!) : 0;
   }
 
+  /** Writes the velocity of the point in its body frame for coordinate speeds qdot (moving points only). */
+  localVelocity(q: ArrayLike<number>, qdot: ArrayLike<number>, out: Float64Array, o: number): void {
+    if (this.kind === MOVING) {
+      out[o] = this.fx!.derivative(q[this.cx]!) * qdot[this.cx]!;
+      out[o + 1] = this.fy!.derivative(q[this.cy]!) * qdot[this.cy]!;
+      out[o + 2] = this.fz!.derivative(q[this.cz]!) * qdot[this.cz]!;
+    } else {
+      out[o] = 0;
+      out[o + 1] = 0;
+      out[o + 2] = 0;
+    }
+  }
+
+  /** Whether the point moves in its body (a moving point). */
+  get moves(): boolean {
+    return this.kind === MOVING;
+  }
+
   /** Coordinates the point's own location or presence depends on (beyond its body's motion). */
   ownCoordinates(): number[] {
     if (this.kind === CONDITIONAL) return [this.coordinate];

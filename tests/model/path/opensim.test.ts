@@ -4,6 +4,7 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { forwardKinematics } from '../../../src/model/kinematics/forward.ts';
+import { coordinatesCrossing } from '../../../src/model/path/crossing.ts';
 import { momentArms, mtuLength, musclePath } from '../../../src/model/path/geometry.ts';
 import { loadRepoModel } from '../../helpers/model.ts';
 
@@ -72,7 +73,24 @@ function compare(): { length: Worst; momentArm: Worst; point: Worst; count: numb
   return worst;
 }
 
+/** Every muscle (trunk ones too) at every coordinate the fixture records for it (7 leg or 3 lumbar ones). */
+function compareAllRecorded(): Worst {
+  let worst: Worst = { error: 0, where: '' };
+  for (const pose of fixture.poses) {
+    for (const m of model.muscles) {
+      const ref = pose.muscles[m.name]!;
+      const arms = momentArms(model, m, pose.coordinates);
+      for (const [c, expected] of Object.entries(ref.moment_arms)) {
+        const e = Math.abs((arms[c] ?? 0) - expected);
+        if (e > worst.error) worst = { error: e, where: `${m.name} ${c} at ${pose.label}` };
+      }
+    }
+  }
+  return worst;
+}
+
 const worst = compare();
+const worstAll = compareAllRecorded();
 const mm = (x: number) => `${(x * 1e3).toPrecision(3)} mm`;
 
 describe(`gait2392 paths vs OpenSim 4.6: ${legMuscles.length} leg muscles x ${fixture.poses.length} poses`, () => {
@@ -91,5 +109,20 @@ describe(`gait2392 paths vs OpenSim 4.6: ${legMuscles.length} leg muscles x ${fi
 
   it(`active path points in ground: same count, worst ${mm(worst.point.error)} (${worst.point.where})`, () => {
     expect(worst.point.error, worst.point.where).toBeLessThanOrEqual(LENGTH_TOLERANCE);
+  });
+
+  it(`all 92 muscles at every recorded coordinate (subtalar, mtp, lumbar too): worst ${mm(worstAll.error)} (${worstAll.where})`, () => {
+    expect(worstAll.error, worstAll.where).toBeLessThanOrEqual(MOMENT_ARM_TOLERANCE);
+  });
+
+  it('crossing coordinates are exactly the recorded ones with a nonzero moment arm at some pose', () => {
+    for (const m of model.muscles) {
+      const recorded = Object.keys(fixture.poses[0]!.muscles[m.name]!.moment_arms);
+      const nonzero = recorded.filter((c) =>
+        fixture.poses.some((p) => Math.abs(p.muscles[m.name]!.moment_arms[c]!) > 1e-9),
+      );
+      const crossing = coordinatesCrossing(model, m).filter((c) => recorded.includes(c));
+      expect(crossing, m.name).toEqual(nonzero);
+    }
   });
 });

@@ -1,0 +1,8 @@
+// Flat per-body array layouts shared with the physics engine (all quantities in ground).
+
+/** Floats per body in a pose array: position px, py, pz, then the unit quaternion qx, qy, qz, qw. */
+export const POSE_STRIDE = 7;
+/** Floats per body in a velocity array: velocity of the body frame's origin vx, vy, vz, then ω. */
+export const VELOCITY_STRIDE = 6;
+/** Floats per body in a wrench array: force fx, fy, fz, then the torque about the body frame's origin. */
+export const WRENCH_STRIDE = 6;
