@@ -69,65 +69,100 @@ export function musclePath(
   }));
 }
 
-/** Musculotendon length: the length of the active path (m). */
-export function mtuLength(model: Model, muscle: string | Muscle, q: Coordinates): number {
-  const tree = kinematicTree(model);
-  const qv = coordinateVector(tree, q);
-  const path = treeActivePath(musclePoints(model, muscle), solveTree(tree, qv), qv);
-  return polyline(path.locations, 0, path.indices.length, null);
+/**
+ * The path geometry of every muscle at one set of coordinates: forward kinematics is solved once and shared
+ * by every query (the CLI asks for all 92 muscles per pose).
+ */
+export interface PoseGeometry {
+  /** Musculotendon length: the length of the active path (m). */
+  length(muscle: string | Muscle): number;
+  /**
+   * dL/dq for each named coordinate, analytically: the sum over segments of the segment's unit vector dotted
+   * with the difference of its end points' velocities per unit coordinate rate (joint motion plus, for
+   * moving points, the spline derivative). Conditional points only switch, so they add no term.
+   */
+  lengthGradient(muscle: string | Muscle, coordinates: readonly string[]): Record<string, number>;
+  /** Moment arm r = -dL/dq (m) about every coordinate crossing the muscle, in model coordinate order. */
+  momentArms(muscle: string | Muscle): Record<string, number>;
+  /** dL/dt = sum_j dL/dq_j * qdot_j (m/s); missing speeds are zero. */
+  lengtheningSpeed(muscle: string | Muscle, qdot: Coordinates): number;
 }
 
-/**
- * dL/dq for each named coordinate, analytically: the sum over segments of the segment's unit vector dotted
- * with the difference of its end points' velocities per unit coordinate rate (joint motion plus, for moving
- * points, the spline derivative). Conditional points only switch, so they add no term.
- */
+export function geometryAt(model: Model, q: Coordinates): PoseGeometry {
+  const tree = kinematicTree(model);
+  const qv = coordinateVector(tree, q);
+  const poses = solveTree(tree, qv);
+  const local = new Float64Array(3);
+
+  function lengthGradient(muscle: string | Muscle, coordinates: readonly string[]): Record<string, number> {
+    const mp = musclePoints(model, muscle);
+    const path = treeActivePath(mp, poses, qv);
+    const n = path.indices.length;
+    const p = path.locations;
+    const out: Record<string, number> = {};
+    for (const name of coordinates) {
+      const c = tree.coordinateIndex.get(name);
+      if (c === undefined) throw new Error(`unknown coordinate ${name}`);
+      const motions = coordinateMotions(tree, poses, qv, c);
+      const rates = path.indices.map((i, k) => {
+        const body = mp.bodies[i]!;
+        const at = vec3(p[3 * k]!, p[3 * k + 1]!, p[3 * k + 2]!);
+        mp.points[i]!.localRate(qv, c, local, 0);
+        const own = transformVector(poses.bodies[body]!, vec3(local[0]!, local[1]!, local[2]!));
+        return add(pointRate(tree, motions, body, at), own);
+      });
+      let dL = 0;
+      for (let k = 0; k + 1 < n; k++) {
+        const dx = p[3 * k + 3]! - p[3 * k]!;
+        const dy = p[3 * k + 4]! - p[3 * k + 1]!;
+        const dz = p[3 * k + 5]! - p[3 * k + 2]!;
+        const len = Math.sqrt(dx * dx + dy * dy + dz * dz);
+        if (!(len > 0)) continue;
+        const a = rates[k]!;
+        const b = rates[k + 1]!;
+        dL += (dx * (b.x - a.x) + dy * (b.y - a.y) + dz * (b.z - a.z)) / len;
+      }
+      out[name] = dL;
+    }
+    return out;
+  }
+
+  return {
+    length(muscle) {
+      const path = treeActivePath(musclePoints(model, muscle), poses, qv);
+      return polyline(path.locations, 0, path.indices.length, null);
+    },
+    lengthGradient,
+    momentArms(muscle) {
+      const gradient = lengthGradient(muscle, coordinatesCrossing(model, muscle));
+      return Object.fromEntries(Object.entries(gradient).map(([c, g]) => [c, -g]));
+    },
+    lengtheningSpeed(muscle, qdot) {
+      const moving = Object.keys(qdot).filter((c) => qdot[c] !== 0);
+      const gradient = lengthGradient(muscle, moving);
+      return moving.reduce((sum, c) => sum + gradient[c]! * qdot[c]!, 0);
+    },
+  };
+}
+
+/** Musculotendon length: the length of the active path (m). */
+export function mtuLength(model: Model, muscle: string | Muscle, q: Coordinates): number {
+  return geometryAt(model, q).length(muscle);
+}
+
+/** dL/dq for each named coordinate (see PoseGeometry.lengthGradient). */
 export function lengthGradient(
   model: Model,
   muscle: string | Muscle,
   q: Coordinates,
   coordinates: readonly string[],
 ): Record<string, number> {
-  const tree = kinematicTree(model);
-  const qv = coordinateVector(tree, q);
-  const poses = solveTree(tree, qv);
-  const mp = musclePoints(model, muscle);
-  const path = treeActivePath(mp, poses, qv);
-  const n = path.indices.length;
-  const p = path.locations;
-  const local = new Float64Array(3);
-  const out: Record<string, number> = {};
-  for (const name of coordinates) {
-    const c = tree.coordinateIndex.get(name);
-    if (c === undefined) throw new Error(`unknown coordinate ${name}`);
-    const motions = coordinateMotions(tree, poses, qv, c);
-    const rates = path.indices.map((i, k) => {
-      const body = mp.bodies[i]!;
-      const at = vec3(p[3 * k]!, p[3 * k + 1]!, p[3 * k + 2]!);
-      mp.points[i]!.localRate(qv, c, local, 0);
-      const own = transformVector(poses.bodies[body]!, vec3(local[0]!, local[1]!, local[2]!));
-      return add(pointRate(tree, motions, body, at), own);
-    });
-    let dL = 0;
-    for (let k = 0; k + 1 < n; k++) {
-      const dx = p[3 * k + 3]! - p[3 * k]!;
-      const dy = p[3 * k + 4]! - p[3 * k + 1]!;
-      const dz = p[3 * k + 5]! - p[3 * k + 2]!;
-      const len = Math.sqrt(dx * dx + dy * dy + dz * dz);
-      if (!(len > 0)) continue;
-      const a = rates[k]!;
-      const b = rates[k + 1]!;
-      dL += (dx * (b.x - a.x) + dy * (b.y - a.y) + dz * (b.z - a.z)) / len;
-    }
-    out[name] = dL;
-  }
-  return out;
+  return geometryAt(model, q).lengthGradient(muscle, coordinates);
 }
 
 /** Moment arm r = -dL/dq (m) about every coordinate crossing the muscle. */
 export function momentArms(model: Model, muscle: string | Muscle, q: Coordinates): Record<string, number> {
-  const gradient = lengthGradient(model, muscle, q, coordinatesCrossing(model, muscle));
-  return Object.fromEntries(Object.entries(gradient).map(([c, g]) => [c, -g]));
+  return geometryAt(model, q).momentArms(muscle);
 }
 
 /** Lengthening speed dL/dt = sum_j dL/dq_j * qdot_j (m/s); missing speeds are zero. */
@@ -137,7 +172,5 @@ export function lengtheningSpeed(
   q: Coordinates,
   qdot: Coordinates,
 ): number {
-  const moving = Object.keys(qdot).filter((c) => qdot[c] !== 0);
-  const gradient = lengthGradient(model, muscle, q, moving);
-  return moving.reduce((sum, c) => sum + gradient[c]! * qdot[c]!, 0);
+  return geometryAt(model, q).lengtheningSpeed(muscle, qdot);
 }

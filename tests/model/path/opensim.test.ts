@@ -5,7 +5,8 @@ import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { forwardKinematics } from '../../../src/model/kinematics/forward.ts';
 import { coordinatesCrossing } from '../../../src/model/path/crossing.ts';
-import { momentArms, mtuLength, musclePath } from '../../../src/model/path/geometry.ts';
+import { musclePath } from '../../../src/model/path/geometry.ts';
+import { poseReport } from '../../../src/model/path/report.ts';
 import { loadRepoModel } from '../../helpers/model.ts';
 
 interface FixtureMuscle {
@@ -42,12 +43,14 @@ function compare(): { length: Worst; momentArm: Worst; point: Worst; count: numb
   };
   for (const pose of fixture.poses) {
     const poses = forwardKinematics(model, pose.coordinates);
+    // What the `geometry` CLI prints for this pose.
+    const report = poseReport(model, pose.coordinates);
     for (const m of legMuscles) {
       const ref = pose.muscles[m.name];
       if (!ref) throw new Error(`fixture pose ${pose.label} lacks ${m.name}`);
-      const e = Math.abs(mtuLength(model, m, pose.coordinates) - ref.length);
+      const e = Math.abs(report.muscles[m.name]!.length - ref.length);
       if (e > worst.length.error) worst.length = { error: e, where: `${m.name} at ${pose.label}` };
-      const arms = momentArms(model, m, pose.coordinates);
+      const arms = report.muscles[m.name]!.moment_arms;
       for (const base of NAMED) {
         const c = `${base}_${m.side}`;
         const expected = ref.moment_arms[c];
@@ -77,9 +80,10 @@ function compare(): { length: Worst; momentArm: Worst; point: Worst; count: numb
 function compareAllRecorded(): Worst {
   let worst: Worst = { error: 0, where: '' };
   for (const pose of fixture.poses) {
+    const report = poseReport(model, pose.coordinates);
     for (const m of model.muscles) {
       const ref = pose.muscles[m.name]!;
-      const arms = momentArms(model, m, pose.coordinates);
+      const arms = report.muscles[m.name]!.moment_arms;
       for (const [c, expected] of Object.entries(ref.moment_arms)) {
         const e = Math.abs((arms[c] ?? 0) - expected);
         if (e > worst.error) worst = { error: e, where: `${m.name} ${c} at ${pose.label}` };
