@@ -1,0 +1,29 @@
+// The CLI as a function, so tests can run it in-process: JSON result to `out`, a one-line reason to `err`.
+import { commands } from './commands.ts';
+import { CliError } from './io.ts';
+
+export interface Streams {
+  out: (text: string) => void;
+  err: (text: string) => void;
+}
+
+/** Runs one command; resolves to the exit status (0 ok, 2 bad input, 1 failure). */
+export async function runCli(argv: readonly string[], streams: Streams): Promise<number> {
+  const [name, ...rest] = argv;
+  const names = Object.keys(commands).join('|');
+  try {
+    if (name === undefined || name === '--help' || name === '-h') {
+      streams.err(`usage: npm run -s sim -- <${names}> [flags]\n`);
+      return name === undefined ? 2 : 0;
+    }
+    const load = commands[name];
+    if (!load) throw new CliError(`unknown command '${name}' (expected ${names})`);
+    const result = await (await load()).run(rest);
+    streams.out(`${JSON.stringify(result)}\n`);
+    return 0;
+  } catch (error) {
+    const message = error instanceof Error ? error.message : String(error);
+    streams.err(`error: ${message.split('\n')[0]}\n`);
+    return error instanceof CliError ? 2 : 1;
+  }
+}

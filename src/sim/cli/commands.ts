@@ -1,0 +1,6 @@
+// The CLI's commands by name. Each module exports `run(argv): Promise<unknown>` whose result is printed as JSON.
+export type Command = (argv: readonly string[]) => Promise<unknown>;
+
+export const commands: Readonly<Record<string, () => Promise<{ run: Command }>>> = {
+  geometry: () => import('./geometry.ts'),
+};

@@ -1,0 +1,81 @@
+// Command-line plumbing shared by the CLI commands: flags, JSON inputs, the model file, one-line errors.
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { parseModel } from '../../model/load.ts';
+import type { Model } from '../../model/schema.ts';
+
+/** Bad input from the user: the CLI prints its message on one line and exits with status 2. */
+export class CliError extends Error {
+  override name = 'CliError';
+}
+
+export type FlagSpec = Readonly<Record<string, { readonly required?: boolean; readonly default?: string }>>;
+
+/** Parses `--name value` pairs; unknown flags, missing values and missing required flags are CliErrors. */
+export function parseFlags<S extends FlagSpec>(argv: readonly string[], spec: S): Record<keyof S, string> {
+  const out: Record<string, string> = {};
+  for (let i = 0; i < argv.length; i++) {
+    const arg = argv[i]!;
+    if (!arg.startsWith('--')) throw new CliError(`unexpected argument '${arg}'`);
+    const [key, inline] = arg.slice(2).split(/=(.*)/s, 2) as [string, string | undefined];
+    if (!(key in spec)) throw new CliError(`unknown flag --${key} (expected ${flagList(spec)})`);
+    const value = inline ?? argv[++i];
+    if (value === undefined || (inline === undefined && value.startsWith('--'))) {
+      throw new CliError(`flag --${key} needs a value`);
+    }
+    out[key] = value;
+  }
+  for (const [key, s] of Object.entries(spec)) {
+    if (out[key] === undefined && s.default !== undefined) out[key] = s.default;
+    if (out[key] === undefined && s.required) throw new CliError(`missing required flag --${key}`);
+  }
+  return out as Record<keyof S, string>;
+}
+
+function flagList(spec: FlagSpec): string {
+  return Object.keys(spec)
+    .map((k) => `--${k}`)
+    .join(', ');
+}
+
+/** A flag whose value must be one of `choices`. */
+export function choice<T extends string>(flag: string, value: string, choices: readonly T[]): T {
+  if ((choices as readonly string[]).includes(value)) return value as T;
+  throw new CliError(`--${flag} must be one of ${choices.join('|')}, got '${value}'`);
+}
+
+/** A flag whose value must be a finite number greater than zero. */
+export function positiveNumber(flag: string, value: string): number {
+  const n = Number(value);
+  if (!Number.isFinite(n) || n <= 0)
+    throw new CliError(`--${flag} must be a positive number, got '${value}'`);
+  return n;
+}
+
+/** Reads a JSON value given inline (starting with `{` or `[`) or as a file path. */
+export function readJsonArg(flag: string, value: string): unknown {
+  const trimmed = value.trimStart();
+  const inline = trimmed.startsWith('{') || trimmed.startsWith('[');
+  let text: string;
+  if (inline) {
+    text = value;
+  } else {
+    try {
+      text = readFileSync(value, 'utf8');
+    } catch (e) {
+      throw new CliError(`--${flag}: cannot read '${value}': ${(e as NodeJS.ErrnoException).code ?? e}`);
+    }
+  }
+  try {
+    return JSON.parse(text);
+  } catch (e) {
+    throw new CliError(`--${flag}: invalid JSON${inline ? '' : ` in '${value}'`}: ${(e as Error).message}`);
+  }
+}
+
+const defaultModelPath = fileURLToPath(new URL('../../../public/muscles.json', import.meta.url));
+
+/** Loads and validates the project's model (public/muscles.json). */
+export function loadModel(path: string = defaultModelPath): Model {
+  return parseModel(JSON.parse(readFileSync(path, 'utf8')));
+}

@@ -1,0 +1,16 @@
+import { runCli } from '../../src/sim/cli/cli.ts';
+
+/** Runs the CLI in-process as `npm run -s sim -- ...args` would, collecting both streams. */
+export async function cli(...args: string[]): Promise<{ code: number; stdout: string; stderr: string }> {
+  let stdout = '';
+  let stderr = '';
+  const code = await runCli(args, {
+    out: (t) => {
+      stdout += t;
+    },
+    err: (t) => {
+      stderr += t;
+    },
+  });
+  return { code, stdout, stderr };
+}
