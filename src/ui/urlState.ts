@@ -1,0 +1,222 @@
+// The pose URL: everything that decides the motion lives in the hash, so the same link replays the same motion
+// from t = 0. `#a=sar_r:0.8,grac_r:0.6&pelvis=fixed&preset=seed` plus optional keys (see Keys). Decoding never
+// throws: whatever is wrong is dropped or clamped and named in `warnings` (plain text, shown via textContent).
+
+export const PELVIS_MODES = ['fixed', 'free'] as const;
+export type PelvisMode = (typeof PELVIS_MODES)[number];
+export const PRESETS = ['seed', 'opensim'] as const;
+export type Preset = (typeof PRESETS)[number];
+
+/** Camera position and orbit target in ground (m). */
+export interface CameraState {
+  readonly position: readonly [number, number, number];
+  readonly target: readonly [number, number, number];
+}
+
+export interface PoseState {
+  /** Muscle id -> excitation in (0, 1]; muscles not listed are at 0. */
+  readonly excitations: Readonly<Record<string, number>>;
+  readonly pelvis: PelvisMode;
+  readonly preset: Preset;
+  readonly activationDynamics: boolean;
+  /** Run exactly this many physics steps from t = 0, then pause (null: run on). */
+  readonly steps: number | null;
+  readonly camera: CameraState | null;
+}
+
+export const DEFAULT_STATE: PoseState = Object.freeze({
+  excitations: Object.freeze({}),
+  pelvis: 'fixed',
+  preset: 'seed',
+  activationDynamics: true,
+  steps: null,
+  camera: null,
+});
+
+export interface Decoded {
+  readonly state: PoseState;
+  /** One line per thing ignored or changed, for the page's warning. */
+  readonly warnings: readonly string[];
+}
+
+/** The hash's keys, in the order encodeHash writes them. */
+const KEYS = ['a', 'pelvis', 'preset', 'dynamics', 'steps', 'cam'] as const;
+type Key = (typeof KEYS)[number];
+
+/** Longest hash read; the rest is dropped with a warning (a URL is no place for megabytes). */
+export const MAX_HASH_LENGTH = 8000;
+/** Most steps=N a URL may ask for (an hour at 1 kHz). */
+export const MAX_STEPS = 3_600_000;
+/** Camera coordinates beyond this (m) are not a view of the body. */
+const MAX_CAMERA = 100;
+/** Longest piece of the input quoted back in a warning. */
+const QUOTE_LENGTH = 40;
+
+/** Strict decimal number: what String(number) writes for finite values, and ordinary hand-typed forms. */
+const NUMBER = /^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$/;
+
+function quote(text: string): string {
+  const short = text.length > QUOTE_LENGTH ? `${text.slice(0, QUOTE_LENGTH)}…` : text;
+  return JSON.stringify(short);
+}
+
+function parseNumber(text: string): number | null {
+  if (!NUMBER.test(text)) return null;
+  const n = Number(text);
+  return Number.isFinite(n) ? n : null;
+}
+
+function decodePart(part: string, warnings: string[]): string | null {
+  try {
+    return decodeURIComponent(part);
+  } catch {
+    warnings.push(`malformed escape in ${quote(part)}, ignored`);
+    return null;
+  }
+}
+
+/** Reads a location.hash (with or without its leading '#') against the model's muscle ids. */
+export function decodeHash(hash: string, muscles: readonly string[]): Decoded {
+  const warnings: string[] = [];
+  let text = hash.startsWith('#') ? hash.slice(1) : hash;
+  if (text.length > MAX_HASH_LENGTH) {
+    warnings.push(`link longer than ${MAX_HASH_LENGTH} characters, the rest ignored`);
+    text = text.slice(0, MAX_HASH_LENGTH);
+  }
+  const known = new Set(muscles);
+  const seen = new Set<Key>();
+  let excitations: Record<string, number> = {};
+  let pelvis: PelvisMode = DEFAULT_STATE.pelvis;
+  let preset: Preset = DEFAULT_STATE.preset;
+  let activationDynamics = DEFAULT_STATE.activationDynamics;
+  let steps: number | null = null;
+  let camera: CameraState | null = null;
+
+  for (const raw of text.split('&')) {
+    if (raw === '') continue;
+    const eq = raw.indexOf('=');
+    const rawKey = eq < 0 ? raw : raw.slice(0, eq);
+    const key = decodePart(rawKey, warnings);
+    const value = decodePart(eq < 0 ? '' : raw.slice(eq + 1), warnings);
+    if (key === null || value === null) continue;
+    if (!(KEYS as readonly string[]).includes(key)) {
+      warnings.push(`unknown key ${quote(key)} ignored`);
+      continue;
+    }
+    const k = key as Key;
+    if (seen.has(k)) warnings.push(`key ${quote(k)} given twice, the last one kept`);
+    seen.add(k);
+    switch (k) {
+      case 'a':
+        excitations = decodeExcitations(value, known, warnings);
+        break;
+      case 'pelvis':
+        pelvis = pick(k, value, PELVIS_MODES, DEFAULT_STATE.pelvis, warnings);
+        break;
+      case 'preset':
+        preset = pick(k, value, PRESETS, DEFAULT_STATE.preset, warnings);
+        break;
+      case 'dynamics':
+        activationDynamics = pick(k, value, ['on', 'off'] as const, 'on', warnings) === 'on';
+        break;
+      case 'steps':
+        steps = decodeSteps(value, warnings);
+        break;
+      case 'cam':
+        camera = decodeCamera(value, warnings);
+        break;
+      default: {
+        const unreachable: never = k;
+        throw new Error(`unhandled key ${unreachable}`);
+      }
+    }
+  }
+  return { state: { excitations, pelvis, preset, activationDynamics, steps, camera }, warnings };
+}
+
+function pick<T extends string>(
+  key: string,
+  value: string,
+  choices: readonly T[],
+  fallback: T,
+  warnings: string[],
+): T {
+  if ((choices as readonly string[]).includes(value)) return value as T;
+  warnings.push(`${key}: ${quote(value)} is not ${choices.join(' or ')}, using ${fallback}`);
+  return fallback;
+}
+
+function decodeExcitations(
+  value: string,
+  known: ReadonlySet<string>,
+  warnings: string[],
+): Record<string, number> {
+  const out: Record<string, number> = {};
+  for (const item of value.split(',')) {
+    if (item === '') continue;
+    const colon = item.indexOf(':');
+    const name = colon < 0 ? item : item.slice(0, colon);
+    const text = colon < 0 ? '' : item.slice(colon + 1);
+    if (!known.has(name)) {
+      warnings.push(`unknown muscle ${quote(name)} ignored`);
+      continue;
+    }
+    const n = parseNumber(text);
+    if (n === null) {
+      warnings.push(`${name}: ${quote(text)} is not a number, ignored`);
+      continue;
+    }
+    let e = n;
+    if (e < 0 || e > 1) {
+      e = Math.min(1, Math.max(0, e));
+      warnings.push(`${name}: ${text} is outside 0..1, clamped to ${e}`);
+    }
+    if (Object.hasOwn(out, name)) warnings.push(`${name} given twice, the last one kept`);
+    if (e === 0) delete out[name];
+    else out[name] = e;
+  }
+  return out;
+}
+
+function decodeSteps(value: string, warnings: string[]): number | null {
+  const n = parseNumber(value);
+  if (n === null || !Number.isInteger(n) || n < 0 || n > MAX_STEPS) {
+    warnings.push(`steps: ${quote(value)} is not a whole number of steps in 0..${MAX_STEPS}, ignored`);
+    return null;
+  }
+  return n;
+}
+
+function decodeCamera(value: string, warnings: string[]): CameraState | null {
+  const parts = value.split(',');
+  const numbers = parts.map(parseNumber);
+  if (parts.length !== 6 || numbers.some((n) => n === null || Math.abs(n) > MAX_CAMERA)) {
+    warnings.push(`cam: ${quote(value)} is not six numbers within ±${MAX_CAMERA} m, ignored`);
+    return null;
+  }
+  const [px, py, pz, tx, ty, tz] = numbers as number[];
+  return { position: [px!, py!, pz!], target: [tx!, ty!, tz!] };
+}
+
+/** Camera coordinates are written to the millimetre. */
+const round3 = (v: number) => Math.round(v * 1000) / 1000 + 0;
+
+/**
+ * The hash for a state (with its '#'). Excitations in `order` (the model's muscle order), only non-zero ones,
+ * each written exactly (String(number) reads back to the same double).
+ */
+export function encodeHash(state: PoseState, order: readonly string[]): string {
+  const parts: string[] = [];
+  const a = order
+    .filter((name) => Object.hasOwn(state.excitations, name) && state.excitations[name]! > 0)
+    .map((name) => `${name}:${String(state.excitations[name])}`);
+  if (a.length > 0) parts.push(`a=${a.join(',')}`);
+  parts.push(`pelvis=${state.pelvis}`, `preset=${state.preset}`);
+  if (!state.activationDynamics) parts.push('dynamics=off');
+  if (state.steps !== null) parts.push(`steps=${state.steps}`);
+  if (state.camera !== null) {
+    const c = [...state.camera.position, ...state.camera.target].map(round3);
+    parts.push(`cam=${c.join(',')}`);
+  }
+  return `#${parts.join('&')}`;
+}

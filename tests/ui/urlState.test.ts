@@ -1,0 +1,145 @@
+import fc from 'fast-check';
+import { describe, expect, it } from 'vitest';
+import {
+  DEFAULT_STATE,
+  decodeHash,
+  encodeHash,
+  MAX_HASH_LENGTH,
+  PELVIS_MODES,
+  type PoseState,
+  PRESETS,
+} from '../../src/ui/urlState.ts';
+import { loadRepoModel } from '../helpers/model.ts';
+
+const muscles = loadRepoModel().muscles.map((m) => m.name);
+
+const mm = fc.integer({ min: -100_000, max: 100_000 }).map((v) => v / 1000 + 0);
+const stateArb: fc.Arbitrary<PoseState> = fc.record({
+  excitations: fc
+    .uniqueArray(fc.constantFrom(...muscles), { maxLength: 20 })
+    .chain((names) =>
+      fc
+        .tuple(...names.map(() => fc.double({ min: Number.MIN_VALUE, max: 1, noNaN: true })))
+        .map((values) => Object.fromEntries(names.map((n, i) => [n, values[i]!]))),
+    ),
+  pelvis: fc.constantFrom(...PELVIS_MODES),
+  preset: fc.constantFrom(...PRESETS),
+  activationDynamics: fc.boolean(),
+  steps: fc.option(fc.integer({ min: 0, max: 1_000_000 }), { nil: null }),
+  camera: fc.option(fc.record({ position: fc.tuple(mm, mm, mm), target: fc.tuple(mm, mm, mm) }), {
+    nil: null,
+  }),
+});
+
+describe('pose URL', () => {
+  it('reads the issue example', () => {
+    const { state, warnings } = decodeHash('#a=sar_r:0.8,grac_r:0.6&pelvis=fixed&preset=seed', muscles);
+    expect(warnings).toEqual([]);
+    expect(state).toEqual({ ...DEFAULT_STATE, excitations: { sar_r: 0.8, grac_r: 0.6 } });
+    // The model lists sar_r before grac_r: excitations are written in model order.
+    expect(encodeHash(state, muscles)).toBe('#a=sar_r:0.8,grac_r:0.6&pelvis=fixed&preset=seed');
+  });
+
+  it('round-trips every state exactly, without warnings', () => {
+    fc.assert(
+      fc.property(stateArb, (state) => {
+        const hash = encodeHash(state, muscles);
+        const back = decodeHash(hash, muscles);
+        expect(back.warnings).toEqual([]);
+        expect(back.state).toEqual(state);
+        expect(encodeHash(back.state, muscles)).toBe(hash);
+      }),
+    );
+  });
+
+  it('an empty hash is the default state', () => {
+    expect(decodeHash('', muscles)).toEqual({ state: DEFAULT_STATE, warnings: [] });
+    expect(decodeHash('#', muscles)).toEqual({ state: DEFAULT_STATE, warnings: [] });
+  });
+
+  it('drops or clamps bad input and names each problem', () => {
+    const { state, warnings } = decodeHash(
+      '#a=sar_r:1.5,nope_r:0.3,grac_r:abc,vas_int_r:-2,semimem_r:0x1,semiten_r:,bifemsh_r:0.25&pelvis=flying&preset=x&foo=1&steps=1.5&cam=1,2',
+      muscles,
+    );
+    expect(state.excitations).toEqual({ sar_r: 1, bifemsh_r: 0.25 });
+    expect(state.pelvis).toBe('fixed');
+    expect(state.preset).toBe('seed');
+    expect(state.steps).toBeNull();
+    expect(state.camera).toBeNull();
+    const text = warnings.join('\n');
+    for (const fragment of [
+      'sar_r',
+      'nope_r',
+      'grac_r',
+      'vas_int_r',
+      'semimem_r',
+      'semiten_r',
+      'flying',
+      '"x"',
+      'foo',
+      'steps',
+      'cam',
+    ]) {
+      expect(text).toContain(fragment);
+    }
+    expect(warnings).toHaveLength(11);
+  });
+
+  it('quotes markup as text and never keeps it', () => {
+    const { state, warnings } = decodeHash(
+      `#a=${encodeURIComponent('<img src=x onerror=alert(1)>')}:1&${encodeURIComponent('<b>')}=1`,
+      muscles,
+    );
+    expect(state).toEqual(DEFAULT_STATE);
+    expect(warnings.join('\n')).toContain('"<img src=x onerror=alert(1)>"');
+  });
+
+  it('survives malformed escapes and over-long links', () => {
+    const bad = decodeHash('#a=sar_r:%E0%A4%A&pelvis=free', muscles);
+    expect(bad.state.pelvis).toBe('free');
+    expect(bad.warnings).toHaveLength(1);
+    const long = decodeHash(`#pelvis=free&${'x'.repeat(MAX_HASH_LENGTH)}`, muscles);
+    expect(long.state.pelvis).toBe('free');
+    expect(long.warnings[0]).toContain(String(MAX_HASH_LENGTH));
+  });
+
+  it('never throws, and whatever it keeps is valid', () => {
+    const pieces = fc.oneof(
+      fc.string(),
+      fc.constantFrom(
+        'a=',
+        'sar_r:',
+        ':',
+        ',',
+        '&',
+        '=',
+        '%',
+        '%3C',
+        'pelvis=',
+        'steps=',
+        'cam=',
+        '0.5',
+        '1e3',
+        '-1',
+      ),
+      fc.constantFrom(...muscles),
+    );
+    fc.assert(
+      fc.property(fc.array(pieces, { maxLength: 30 }), (parts) => {
+        const { state, warnings } = decodeHash(parts.join(''), muscles);
+        for (const [name, e] of Object.entries(state.excitations)) {
+          expect(muscles).toContain(name);
+          expect(e).toBeGreaterThan(0);
+          expect(e).toBeLessThanOrEqual(1);
+        }
+        expect(PELVIS_MODES).toContain(state.pelvis);
+        expect(PRESETS).toContain(state.preset);
+        for (const w of warnings) expect(typeof w).toBe('string');
+        // Re-encoding what was kept reads back to the same state with nothing to warn about.
+        const again = decodeHash(encodeHash(state, muscles), muscles);
+        expect(again.warnings).toEqual([]);
+      }),
+    );
+  });
+});
