@@ -1,0 +1,133 @@
+// Moving body state between Rapier and flat arrays with as few JS-to-WASM calls as possible: four reads per
+// body (through Rapier's raw body set and one scratch buffer, no objects created), and one linear plus one
+// angular impulse per body to apply everything the muscles and joint torques did in a step.
+import type RAPIER from '@dimforge/rapier3d-compat';
+import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
+
+interface RawBodies {
+  rbTranslation(handle: number, out: Float32Array): void;
+  rbRotation(handle: number, out: Float32Array): void;
+  rbLinvel(handle: number, out: Float32Array): void;
+  rbAngvel(handle: number, out: Float32Array): void;
+}
+
+export class BodyIO {
+  /** Body frame poses in ground: px, py, pz, qx, qy, qz, qw (POSE_STRIDE). */
+  readonly poses: Float64Array;
+  /** Velocity of each body frame's origin and angular velocity, in ground (VELOCITY_STRIDE). */
+  readonly velocities: Float64Array;
+  /** Centre of mass of each body in ground (3 a body). */
+  readonly coms: Float64Array;
+  private readonly raw: RawBodies;
+  // Rapier handles are f64 bit patterns (index and generation), not small integers: keep them as doubles.
+  private readonly handles: Float64Array;
+  /** Local centres of mass (3 a body). */
+  private readonly localComs: Float64Array;
+  private readonly dynamic: Uint8Array;
+  private readonly buffer = new Float32Array(4);
+  private readonly vector = { x: 0, y: 0, z: 0 };
+
+  constructor(
+    world: RAPIER.World,
+    private readonly bodies: readonly RAPIER.RigidBody[],
+    localComs: readonly { x: number; y: number; z: number }[],
+  ) {
+    // Rapier's public getters allocate a Vector per call; the raw set writes into a buffer we own.
+    this.raw = (world.bodies as unknown as { raw: RawBodies }).raw;
+    this.handles = Float64Array.from(bodies, (b) => b.handle);
+    this.dynamic = Uint8Array.from(bodies, (b) => (b.isDynamic() ? 1 : 0));
+    this.localComs = Float64Array.from(localComs.flatMap((c) => [c.x, c.y, c.z]));
+    this.poses = new Float64Array(POSE_STRIDE * bodies.length);
+    this.velocities = new Float64Array(VELOCITY_STRIDE * bodies.length);
+    this.coms = new Float64Array(3 * bodies.length);
+  }
+
+  /** Reads every body's pose and velocity. Rapier's linvel is the centre of mass's; we store the origin's. */
+  read(): void {
+    const b = this.buffer;
+    const raw = this.raw;
+    for (let i = 0; i < this.handles.length; i++) {
+      const h = this.handles[i]!;
+      const p = POSE_STRIDE * i;
+      const v = VELOCITY_STRIDE * i;
+      raw.rbTranslation(h, b);
+      const ox = b[0]!;
+      const oy = b[1]!;
+      const oz = b[2]!;
+      raw.rbRotation(h, b);
+      const qx = b[0]!;
+      const qy = b[1]!;
+      const qz = b[2]!;
+      const qw = b[3]!;
+      this.poses[p] = ox;
+      this.poses[p + 1] = oy;
+      this.poses[p + 2] = oz;
+      this.poses[p + 3] = qx;
+      this.poses[p + 4] = qy;
+      this.poses[p + 5] = qz;
+      this.poses[p + 6] = qw;
+      // r = R * localCom: the centre of mass relative to the origin, in ground.
+      const lx = this.localComs[3 * i]!;
+      const ly = this.localComs[3 * i + 1]!;
+      const lz = this.localComs[3 * i + 2]!;
+      const tx = 2 * (qy * lz - qz * ly);
+      const ty = 2 * (qz * lx - qx * lz);
+      const tz = 2 * (qx * ly - qy * lx);
+      const rx = lx + qw * tx + (qy * tz - qz * ty);
+      const ry = ly + qw * ty + (qz * tx - qx * tz);
+      const rz = lz + qw * tz + (qx * ty - qy * tx);
+      this.coms[3 * i] = ox + rx;
+      this.coms[3 * i + 1] = oy + ry;
+      this.coms[3 * i + 2] = oz + rz;
+      raw.rbAngvel(h, b);
+      const wx = b[0]!;
+      const wy = b[1]!;
+      const wz = b[2]!;
+      raw.rbLinvel(h, b);
+      // v_origin = v_com + w x (origin - com) = v_com - w x r
+      this.velocities[v] = b[0]! - (wy * rz - wz * ry);
+      this.velocities[v + 1] = b[1]! - (wz * rx - wx * rz);
+      this.velocities[v + 2] = b[2]! - (wx * ry - wy * rx);
+      this.velocities[v + 3] = wx;
+      this.velocities[v + 4] = wy;
+      this.velocities[v + 5] = wz;
+    }
+  }
+
+  /**
+   * Applies wrenches (force, torque about the body frame's origin, in ground; WRENCH_STRIDE) for one step of
+   * dt as impulses on the dynamic bodies. An impulse F dt at the centre of mass plus (tau - r x F) dt is the
+   * same velocity change as the wrench held over the step, in two calls instead of four (reset + add for the
+   * persistent force and torque).
+   */
+  applyWrenches(wrenches: Float64Array, dt: number): void {
+    const v = this.vector;
+    for (let i = 0; i < this.bodies.length; i++) {
+      if (!this.dynamic[i]) continue;
+      const w = WRENCH_STRIDE * i;
+      const fx = wrenches[w]!;
+      const fy = wrenches[w + 1]!;
+      const fz = wrenches[w + 2]!;
+      const p = POSE_STRIDE * i;
+      const rx = this.coms[3 * i]! - this.poses[p]!;
+      const ry = this.coms[3 * i + 1]! - this.poses[p + 1]!;
+      const rz = this.coms[3 * i + 2]! - this.poses[p + 2]!;
+      const body = this.bodies[i]!;
+      if (fx !== 0 || fy !== 0 || fz !== 0) {
+        v.x = fx * dt;
+        v.y = fy * dt;
+        v.z = fz * dt;
+        body.applyImpulse(v, false);
+      }
+      const tx = wrenches[w + 3]! - (ry * fz - rz * fy);
+      const ty = wrenches[w + 4]! - (rz * fx - rx * fz);
+      const tz = wrenches[w + 5]! - (rx * fy - ry * fx);
+      if (tx !== 0 || ty !== 0 || tz !== 0) {
+        v.x = tx * dt;
+        v.y = ty * dt;
+        v.z = tz * dt;
+        body.applyTorqueImpulse(v, false);
+      }
+    }
+  }
+}

@@ -1,0 +1,25 @@
+// The two presets: the seed report's (Table 1: an 86 kg ragdoll, g = 9.81, its muscle constants) and the
+// model's own (gait2392's 75.16 kg and 9.80665, every muscle as in the .osim).
+import type { Model } from '../model/schema.ts';
+
+/** The same names as the model core's muscle presets (src/model/muscle/params.ts). */
+export type Preset = 'seed' | 'opensim';
+export const PRESETS: readonly Preset[] = ['seed', 'opensim'];
+
+/** Seed report Table 1: "Ragdoll weight 86 kg". */
+const SEED_TOTAL_MASS = 86;
+/** Seed report Table 1: "Gravity 9.81 m/s^2". */
+const SEED_GRAVITY = 9.81;
+
+export interface PresetValues {
+  /** Total ragdoll mass, kg (masses and inertias scale uniformly to it). */
+  readonly totalMass: number;
+  /** Gravity magnitude, m/s^2, pointing along the model's gravity direction (-y). */
+  readonly gravity: number;
+}
+
+export function presetValues(model: Model, preset: Preset): PresetValues {
+  if (preset === 'seed') return { totalMass: SEED_TOTAL_MASS, gravity: SEED_GRAVITY };
+  const [gx, gy, gz] = model.gravity;
+  return { totalMass: model.bodies.reduce((s, b) => s + b.mass, 0), gravity: Math.hypot(gx, gy, gz) };
+}

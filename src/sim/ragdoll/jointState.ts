@@ -1,0 +1,326 @@
+// Coordinates read back from body poses, and joint torques written as body torques, allocation-free (the
+// physics step calls both every step).
+// A ball joint's relative rotation R_FM = R(a1, q1) R(a2, q2) R(a3, q3) (OpenSim CustomJoint: body-fixed
+// sequence about the joint's axes, here signed unit axes such as hip_l's z, -x, -y). With B = [a1 a2 a3] a
+// proper signed permutation, B^T R_FM B = Rx(q1) Ry(q2) Rz(q3), decomposed as a standard X-Y-Z sequence.
+// A hinge's angle is the relative rotation's angle about its axis. Joint frames F and M are parallel to their
+// bodies (checked in world.ts), so R_FM = R_parent^T R_child.
+
+import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../../model/kinematics/layout.ts';
+import type { Vec3 } from '../../model/math/vec3.ts';
+import type { RagdollJointSpec, RagdollSpec } from './spec.ts';
+
+/** Below this |cos q2| a ball joint is near gimbal lock: rates and torques use the clamped value. */
+const MIN_COS = 0.05;
+
+interface BallLayout {
+  /** Per axis: which body axis (0 x, 1 y, 2 z) and its sign. */
+  readonly perm: Int32Array;
+  readonly sign: Float64Array;
+  /** The third axis was negated to make B proper; its coordinate flips sign too. */
+  readonly flip3: number;
+}
+
+function ballLayout(j: RagdollJointSpec): BallLayout {
+  const perm = new Int32Array(3);
+  const sign = new Float64Array(3);
+  j.axes.forEach((a: Vec3, i) => {
+    const c = [a.x, a.y, a.z];
+    const k = c.findIndex((v) => Math.abs(Math.abs(v) - 1) < 1e-9);
+    if (k < 0 || c.some((v, m) => m !== k && Math.abs(v) > 1e-9)) {
+      throw new Error(`ragdoll: joint ${j.name} axis ${i} is not a coordinate axis`);
+    }
+    perm[i] = k;
+    sign[i] = Math.sign(c[k]!);
+  });
+  if (new Set(perm).size !== 3) throw new Error(`ragdoll: joint ${j.name} axes are not orthogonal`);
+  // det(B) = sign(permutation) * s1 s2 s3
+  const even = (perm[1]! - perm[0]! + 3) % 3 === 1;
+  const det = (even ? 1 : -1) * sign[0]! * sign[1]! * sign[2]!;
+  let flip3 = 1;
+  if (det < 0) {
+    sign[2] = -sign[2]!;
+    flip3 = -1;
+  }
+  return { perm, sign, flip3 };
+}
+
+export class JointState {
+  readonly coordinates: readonly string[];
+  /** Coordinate values and rates, in `coordinates` order (the pelvis's six first). */
+  readonly q: Float64Array;
+  readonly qdot: Float64Array;
+  private readonly joints: readonly RagdollJointSpec[];
+  private readonly offsets: Int32Array;
+  private readonly layouts: readonly (BallLayout | null)[];
+  /** Per joint: sin/cos of q1, q2 (ball), for the torque mapping. */
+  private readonly trig: Float64Array;
+  /** Per hinge joint: axis in F. */
+  private readonly axis: Float64Array;
+
+  constructor(spec: RagdollSpec, pelvisCoordinates: readonly string[]) {
+    this.joints = spec.joints;
+    const names = [...pelvisCoordinates];
+    const offsets = new Int32Array(spec.joints.length);
+    spec.joints.forEach((j, i) => {
+      offsets[i] = names.length;
+      names.push(...j.coordinates);
+    });
+    this.coordinates = names;
+    this.offsets = offsets;
+    this.q = new Float64Array(names.length);
+    this.qdot = new Float64Array(names.length);
+    this.layouts = spec.joints.map((j) => (j.kind === 'ball' ? ballLayout(j) : null));
+    this.trig = new Float64Array(4 * spec.joints.length);
+    this.axis = new Float64Array(3 * spec.joints.length);
+    spec.joints.forEach((j, i) => {
+      if (j.kind !== 'hinge') return;
+      const a = j.axes[0]!;
+      const n = Math.hypot(a.x, a.y, a.z);
+      this.axis[3 * i] = a.x / n;
+      this.axis[3 * i + 1] = a.y / n;
+      this.axis[3 * i + 2] = a.z / n;
+    });
+  }
+
+  /** Index of joint j's first coordinate in q. */
+  offset(j: number): number {
+    return this.offsets[j]!;
+  }
+
+  /** Reads every coordinate and rate from ragdoll body poses and velocities (POSE/VELOCITY_STRIDE layouts). */
+  update(poses: Float64Array, velocities: Float64Array): void {
+    this.readPelvis(poses, velocities);
+    for (let j = 0; j < this.joints.length; j++) {
+      const spec = this.joints[j]!;
+      const p = POSE_STRIDE * spec.parent;
+      const c = POSE_STRIDE * spec.child;
+      // q_rel = conj(q_parent) * q_child
+      const ax = -poses[p + 3]!;
+      const ay = -poses[p + 4]!;
+      const az = -poses[p + 5]!;
+      const aw = poses[p + 6]!;
+      const bx = poses[c + 3]!;
+      const by = poses[c + 4]!;
+      const bz = poses[c + 5]!;
+      const bw = poses[c + 6]!;
+      let rx = aw * bx + ax * bw + ay * bz - az * by;
+      let ry = aw * by - ax * bz + ay * bw + az * bx;
+      let rz = aw * bz + ax * by - ay * bx + az * bw;
+      let rw = aw * bw - ax * bx - ay * by - az * bz;
+      if (rw < 0) {
+        rx = -rx;
+        ry = -ry;
+        rz = -rz;
+        rw = -rw;
+      }
+      // Relative angular velocity in F (the parent frame): R_parent^T (w_child - w_parent), rotating by the
+      // conjugate (ax, ay, az, aw) of the parent's orientation.
+      const vp = VELOCITY_STRIDE * spec.parent;
+      const vc = VELOCITY_STRIDE * spec.child;
+      const wx = velocities[vc + 3]! - velocities[vp + 3]!;
+      const wy = velocities[vc + 4]! - velocities[vp + 4]!;
+      const wz = velocities[vc + 5]! - velocities[vp + 5]!;
+      rotateInto4(ax, ay, az, aw, wx, wy, wz, scratch);
+      const o = this.offsets[j]!;
+      const layout = this.layouts[j];
+      if (layout) {
+        this.readBall(j, layout, rx, ry, rz, rw, scratch[0]!, scratch[1]!, scratch[2]!, o);
+      } else {
+        const ux = this.axis[3 * j]!;
+        const uy = this.axis[3 * j + 1]!;
+        const uz = this.axis[3 * j + 2]!;
+        this.q[o] = 2 * Math.atan2(rx * ux + ry * uy + rz * uz, rw);
+        this.qdot[o] = scratch[0]! * ux + scratch[1]! * uy + scratch[2]! * uz;
+      }
+    }
+  }
+
+  /** ground_pelvis: rotations about z, x, y (tilt, list, rotation), then translations x, y, z. */
+  private readPelvis(poses: Float64Array, velocities: Float64Array): void {
+    const qx = poses[3]!;
+    const qy = poses[4]!;
+    const qz = poses[5]!;
+    const qw = poses[6]!;
+    // Pelvis rotation = Rz(tilt) Rx(list) Ry(rotation): in the basis (z, x, y) it is X-Y-Z.
+    rotationMatrix(qx, qy, qz, qw, mat);
+    decomposeXYZ(permuted(mat, PELVIS_PERM, PELVIS_SIGN), angles);
+    this.q[0] = angles[0]!;
+    this.q[1] = angles[1]!;
+    this.q[2] = angles[2]!;
+    this.q[3] = poses[0]!;
+    this.q[4] = poses[1]!;
+    this.q[5] = poses[2]!;
+    const wx = velocities[3]!;
+    const wy = velocities[4]!;
+    const wz = velocities[5]!;
+    // w in ground = w in F (ground): rates of the X-Y-Z sequence in the permuted basis.
+    ratesXYZ(angles, wz, wx, wy, rates);
+    this.qdot[0] = rates[0]!;
+    this.qdot[1] = rates[1]!;
+    this.qdot[2] = rates[2]!;
+    this.qdot[3] = velocities[0]!;
+    this.qdot[4] = velocities[1]!;
+    this.qdot[5] = velocities[2]!;
+  }
+
+  private readBall(
+    j: number,
+    layout: BallLayout,
+    rx: number,
+    ry: number,
+    rz: number,
+    rw: number,
+    wx: number,
+    wy: number,
+    wz: number,
+    o: number,
+  ): void {
+    rotationMatrix(rx, ry, rz, rw, mat);
+    decomposeXYZ(permuted(mat, layout.perm, layout.sign), angles);
+    omegaF[0] = wx;
+    omegaF[1] = wy;
+    omegaF[2] = wz;
+    const s = layout.sign;
+    const pm = layout.perm;
+    ratesXYZ(angles, s[0]! * omegaF[pm[0]!]!, s[1]! * omegaF[pm[1]!]!, s[2]! * omegaF[pm[2]!]!, rates);
+    this.q[o] = angles[0]!;
+    this.q[o + 1] = angles[1]!;
+    this.q[o + 2] = layout.flip3 * angles[2]!;
+    this.qdot[o] = rates[0]!;
+    this.qdot[o + 1] = rates[1]!;
+    this.qdot[o + 2] = layout.flip3 * rates[2]!;
+    const t = 4 * j;
+    this.trig[t] = Math.sin(angles[0]!);
+    this.trig[t + 1] = Math.cos(angles[0]!);
+    this.trig[t + 2] = Math.sin(angles[1]!);
+    this.trig[t + 3] = Math.cos(angles[1]!);
+  }
+
+  /**
+   * Adds joint j's generalized torques (tau[k] on its k-th coordinate, N m) to the wrench array as a couple:
+   * +T on the child, -T on the parent, with T chosen so its power is sum(tau_k qdot_k). Uses the rotation
+   * state of the last update(); `poses` must be that update's.
+   */
+  addJointTorque(
+    j: number,
+    tau0: number,
+    tau1: number,
+    tau2: number,
+    poses: Float64Array,
+    wrenches: Float64Array,
+  ): void {
+    const spec = this.joints[j]!;
+    const layout = this.layouts[j];
+    let tx: number;
+    let ty: number;
+    let tz: number;
+    if (layout) {
+      const t = 4 * j;
+      const sa = this.trig[t]!;
+      const ca = this.trig[t + 1]!;
+      const sb = this.trig[t + 2]!;
+      let cb = this.trig[t + 3]!;
+      if (Math.abs(cb) < MIN_COS) cb = cb < 0 ? -MIN_COS : MIN_COS;
+      const t3 = layout.flip3 * tau2;
+      // T' = U^{-T} tau for u1 = e_x, u2 = Rx(a) e_y, u3 = Rx(a) Ry(b) e_z (the X-Y-Z sequence's axes).
+      const p0 = tau0;
+      const p1 = ((sb * sa) / cb) * tau0 + ca * tau1 - (sa / cb) * t3;
+      const p2 = ((-sb * ca) / cb) * tau0 + sa * tau1 + (ca / cb) * t3;
+      torqueF[layout.perm[0]!] = layout.sign[0]! * p0;
+      torqueF[layout.perm[1]!] = layout.sign[1]! * p1;
+      torqueF[layout.perm[2]!] = layout.sign[2]! * p2;
+      tx = torqueF[0]!;
+      ty = torqueF[1]!;
+      tz = torqueF[2]!;
+    } else {
+      tx = tau0 * this.axis[3 * j]!;
+      ty = tau0 * this.axis[3 * j + 1]!;
+      tz = tau0 * this.axis[3 * j + 2]!;
+    }
+    // From F (the parent frame) to ground.
+    const p = POSE_STRIDE * spec.parent;
+    rotateInto4(poses[p + 3]!, poses[p + 4]!, poses[p + 5]!, poses[p + 6]!, tx, ty, tz, scratch);
+    const c = WRENCH_STRIDE * spec.child + 3;
+    const pa = WRENCH_STRIDE * spec.parent + 3;
+    for (let k = 0; k < 3; k++) {
+      wrenches[c + k] = wrenches[c + k]! + scratch[k]!;
+      wrenches[pa + k] = wrenches[pa + k]! - scratch[k]!;
+    }
+  }
+}
+
+// ground_pelvis axes z, x, y.
+const PELVIS_PERM = Int32Array.of(2, 0, 1);
+const PELVIS_SIGN = Float64Array.of(1, 1, 1);
+
+const scratch = new Float64Array(3);
+const torqueF = new Float64Array(3);
+const omegaF = new Float64Array(3);
+const mat = new Float64Array(9);
+const permutedMat = new Float64Array(9);
+const angles = new Float64Array(3);
+const rates = new Float64Array(3);
+
+/** Row-major rotation matrix of a unit quaternion. */
+function rotationMatrix(x: number, y: number, z: number, w: number, out: Float64Array): void {
+  out[0] = 1 - 2 * (y * y + z * z);
+  out[1] = 2 * (x * y - z * w);
+  out[2] = 2 * (x * z + y * w);
+  out[3] = 2 * (x * y + z * w);
+  out[4] = 1 - 2 * (x * x + z * z);
+  out[5] = 2 * (y * z - x * w);
+  out[6] = 2 * (x * z - y * w);
+  out[7] = 2 * (y * z + x * w);
+  out[8] = 1 - 2 * (x * x + y * y);
+}
+
+/** B^T R B for B's columns s_i e_{perm_i}. */
+function permuted(r: Float64Array, perm: Int32Array, sign: Float64Array): Float64Array {
+  for (let i = 0; i < 3; i++) {
+    for (let k = 0; k < 3; k++) {
+      permutedMat[3 * i + k] = sign[i]! * sign[k]! * r[3 * perm[i]! + perm[k]!]!;
+    }
+  }
+  return permutedMat;
+}
+
+/** R = Rx(a) Ry(b) Rz(c). */
+function decomposeXYZ(r: Float64Array, out: Float64Array): void {
+  const s = Math.max(-1, Math.min(1, r[2]!));
+  out[1] = Math.asin(s);
+  out[0] = Math.atan2(-r[5]!, r[8]!);
+  out[2] = Math.atan2(-r[1]!, r[0]!);
+}
+
+/** Rates of an X-Y-Z sequence from the angular velocity (wx, wy, wz) in its parent frame. */
+function ratesXYZ(ang: Float64Array, wx: number, wy: number, wz: number, out: Float64Array): void {
+  const sa = Math.sin(ang[0]!);
+  const ca = Math.cos(ang[0]!);
+  const sb = Math.sin(ang[1]!);
+  let cb = Math.cos(ang[1]!);
+  if (Math.abs(cb) < MIN_COS) cb = cb < 0 ? -MIN_COS : MIN_COS;
+  const c = (wz * ca - wy * sa) / cb;
+  out[2] = c;
+  out[1] = wy * ca + wz * sa;
+  out[0] = wx - c * sb;
+}
+
+/** q v conj(q) for a unit quaternion q = (x, y, z, w). */
+function rotateInto4(
+  qx: number,
+  qy: number,
+  qz: number,
+  qw: number,
+  vx: number,
+  vy: number,
+  vz: number,
+  out: Float64Array,
+): void {
+  const tx = 2 * (qy * vz - qz * vy);
+  const ty = 2 * (qz * vx - qx * vz);
+  const tz = 2 * (qx * vy - qy * vx);
+  out[0] = vx + qw * tx + (qy * tz - qz * ty);
+  out[1] = vy + qw * ty + (qz * tx - qx * tz);
+  out[2] = vz + qw * tz + (qx * ty - qy * tx);
+}

@@ -1,0 +1,344 @@
+// The ragdoll (seed section 2.1: 13 rigid bodies, 12 joints) described from the Model, without Rapier: body
+// frames, mass properties, initial poses, joints with their frames, axes, coordinates and limits.
+// Model bodies keep their OpenSim frames (pelvis, femur, tibia, torso; the foot is the talus frame holding
+// talus + calcaneus + toes, subtalar and mtp at 0). Head and arms are split off the torso (upperBody.ts); their
+// frames are parallel to the torso's at the default pose, with origins at their proximal joint centres.
+import { forwardKinematics } from '../../model/kinematics/forward.ts';
+import { type CompiledJoint, compileJoint } from '../../model/kinematics/joint.ts';
+import * as m3 from '../../model/math/mat3.ts';
+import {
+  compose,
+  IDENTITY_TRANSFORM,
+  inverse,
+  type Transform,
+  transformPoint,
+} from '../../model/math/transform.ts';
+import type { Vec3 } from '../../model/math/vec3.ts';
+import { distance, scale, sub, vec3 } from '../../model/math/vec3.ts';
+import type { Model } from '../../model/schema.ts';
+import type { LimitParams } from './limits.ts';
+import { combine, expressIn, fromModelBody, type MassProps, scaleMass } from './massProps.ts';
+import { ELBOW, LUMBAR, NECK, type Range, SHOULDER } from './ranges.ts';
+import { splitUpperBody } from './upperBody.ts';
+
+export type Side = 'r' | 'l';
+
+export interface RagdollBodySpec {
+  readonly name: string;
+  /** Index of the parent body (-1 for the pelvis, the root). */
+  readonly parent: number;
+  /** Mass, centre of mass and inertia in the body frame. */
+  readonly mass: MassProps;
+  /** Pose of the body frame in ground at the default pose. */
+  readonly pose: Transform;
+  /** Model bodies carried rigidly by this body: X_thisBody_modelBody. */
+  readonly modelBodies: readonly { readonly name: string; readonly offset: Transform }[];
+}
+
+/** 'ball': three rotations about signed unit axes (body-fixed sequence); 'hinge': one rotation. */
+export type JointKind = 'ball' | 'hinge';
+
+export interface PassiveSpec {
+  /** N m / rad, toward 0 on every coordinate of the joint. */
+  readonly stiffness: number;
+  /** N m s / rad. */
+  readonly damping: number;
+}
+
+export interface RagdollJointSpec {
+  readonly name: string;
+  readonly kind: JointKind;
+  readonly parent: number;
+  readonly child: number;
+  /** The joint frame F in the parent body and M in the child body (they coincide at q = 0). */
+  readonly parentFrame: Transform;
+  readonly childFrame: Transform;
+  /** Rotation axes in F (ball: 3, body-fixed sequence; hinge: 1). */
+  readonly axes: readonly Vec3[];
+  /** OpenSim coordinate names, one per axis. */
+  readonly coordinates: readonly string[];
+  readonly ranges: readonly Range[];
+  /** Crossed by no muscle: passive stiffness and damping keep it from flailing. */
+  readonly passive: PassiveSpec | null;
+  /** Ball joints: the limit torque past the ranges (hinges use Rapier's own limits). */
+  readonly limit: LimitParams | null;
+  /** Knee: the model's joint, whose translation functions place M in F as the angle changes (knee.ts). */
+  readonly translating: CompiledJoint | null;
+}
+
+export interface RagdollSpec {
+  readonly bodies: readonly RagdollBodySpec[];
+  readonly joints: readonly RagdollJointSpec[];
+  /** Total mass (kg) after the preset's scaling. */
+  readonly totalMass: number;
+  /** The upper body split's length scale (model legs / de Leva's). */
+  readonly lengthScale: number;
+}
+
+export interface SpecOptions {
+  /** Total mass the bodies are scaled to (masses and inertias alike); the model's own if omitted. */
+  readonly totalMass?: number;
+}
+
+/** Body order of the ragdoll; index = position in RagdollSpec.bodies and in every per-body array. */
+export const RAGDOLL_BODIES = [
+  'pelvis',
+  'femur_r',
+  'tibia_r',
+  'foot_r',
+  'femur_l',
+  'tibia_l',
+  'foot_l',
+  'torso',
+  'head',
+  'humerus_r',
+  'forearm_r',
+  'humerus_l',
+  'forearm_l',
+] as const;
+export type RagdollBodyName = (typeof RAGDOLL_BODIES)[number];
+
+const bodyIndex = (name: RagdollBodyName) => RAGDOLL_BODIES.indexOf(name);
+
+// Passive joints (no muscle crosses them). The head is an inverted pendulum (about 6 kg, centre of mass
+// 0.12 m above the neck: m g h = 7 N m/rad), so the neck needs more than that to stay up; the arms hang and
+// only need enough to settle in about a second. Chosen values, not literature: the seed's arms were passive.
+const NECK_PASSIVE: PassiveSpec = { stiffness: 30, damping: 2 };
+const SHOULDER_PASSIVE: PassiveSpec = { stiffness: 10, damping: 2 };
+const ELBOW_PASSIVE: PassiveSpec = { stiffness: 3, damping: 0.5 };
+
+// Limit torques of the ball joints (CoordinateLimitForce-like, limits.ts). Stiff enough that the strongest
+// muscle torques (a few hundred N m at the hip and lumbar) overshoot by a few degrees at most, soft enough to
+// stay stable with explicit forces at the physics step (checked by the robustness property test).
+const DEG = Math.PI / 180;
+const TRUNK_LIMIT: LimitParams = { stiffness: 5000, damping: 100, transition: 2 * DEG };
+const LIGHT_LIMIT: LimitParams = { stiffness: 500, damping: 10, transition: 2 * DEG };
+
+const X = vec3(1, 0, 0);
+const Y = vec3(0, 1, 0);
+const Z = vec3(0, 0, 1);
+const neg = (v: Vec3) => scale(v, -1);
+
+export function buildRagdollSpec(model: Model, options: SpecOptions = {}): RagdollSpec {
+  const byName = new Map(model.bodies.map((b) => [b.name, b]));
+  const modelBody = (name: string) => {
+    const b = byName.get(name);
+    if (!b) throw new Error(`ragdoll: the model has no body ${name}`);
+    return b;
+  };
+  const modelMass = model.bodies.reduce((s, b) => s + b.mass, 0);
+  const massScale = (options.totalMass ?? modelMass) / modelMass;
+  const poses = forwardKinematics(model, {});
+  const poseOf = (name: string) => {
+    const p = poses[name];
+    if (!p) throw new Error(`ragdoll: no pose for ${name}`);
+    return p;
+  };
+  const jointByChild = new Map(model.joints.map((j) => [j.child, j]));
+  const coordinateIndex = new Map(model.coordinates.map((c, i) => [c.name, i]));
+  const coordinate = (name: string) => {
+    const c = model.coordinates[coordinateIndex.get(name) ?? -1];
+    if (!c) throw new Error(`ragdoll: the model has no coordinate ${name}`);
+    return c;
+  };
+  const compiled = (child: string) => {
+    const j = jointByChild.get(child);
+    if (!j) throw new Error(`ragdoll: no joint carries ${child}`);
+    return compileJoint(j, (c) => coordinateIndex.get(c) ?? -1);
+  };
+  /** X_a_b from the default-pose ground poses. */
+  const relative = (a: string, b: string) => compose(inverse(poseOf(a)), poseOf(b));
+  const scaled = (m: MassProps) => scaleMass(m, massScale);
+
+  // Upper body split, in the torso frame.
+  const torsoPose = poseOf('torso');
+  const inTorso = (ground: Vec3) => transformPoint(inverse(torsoPose), ground);
+  const hipR = transformPoint(compose(poseOf('pelvis'), compiled('femur_r').parentOffset), vec3(0, 0, 0));
+  const hipL = transformPoint(compose(poseOf('pelvis'), compiled('femur_l').parentOffset), vec3(0, 0, 0));
+  const midHip = inTorso(scale({ x: hipR.x + hipL.x, y: hipR.y + hipL.y, z: hipR.z + hipL.z }, 0.5));
+  const knee = poseOf('tibia_r').translation;
+  const ankle = poseOf('talus_r').translation;
+  const legLength = distance(hipR, knee) + distance(knee, ankle);
+  const split = splitUpperBody(fromModelBody(modelBody('torso')), midHip, legLength);
+  /** A new body whose frame is the torso's translated to `origin` (torso frame). */
+  const offsetFromTorso = (origin: Vec3): Transform => ({ rotation: m3.IDENTITY, translation: origin });
+  const moveCom = (m: MassProps, origin: Vec3): MassProps => ({ ...m, com: sub(m.com, origin) });
+
+  const bodies: RagdollBodySpec[] = [];
+  const addModelBody = (name: RagdollBodyName, parent: number, parts: readonly string[]) => {
+    const root = parts[0]!;
+    const modelBodies = parts.map((p) => ({ name: p, offset: relative(root, p) }));
+    const mass = combine(modelBodies.map((mb) => expressIn(mb.offset, fromModelBody(modelBody(mb.name)))));
+    bodies.push({ name, parent, mass: scaled(mass), pose: poseOf(root), modelBodies });
+  };
+  addModelBody('pelvis', -1, ['pelvis']);
+  for (const side of ['r', 'l'] as const) {
+    addModelBody(`femur_${side}`, bodyIndex('pelvis'), [`femur_${side}`]);
+    addModelBody(`tibia_${side}`, bodyIndex(`femur_${side}`), [`tibia_${side}`]);
+    addModelBody(`foot_${side}`, bodyIndex(`tibia_${side}`), [
+      `talus_${side}`,
+      `calcn_${side}`,
+      `toes_${side}`,
+    ]);
+  }
+  bodies.push({
+    name: 'torso',
+    parent: bodyIndex('pelvis'),
+    mass: scaled(split.trunk),
+    pose: torsoPose,
+    modelBodies: [{ name: 'torso', offset: IDENTITY_TRANSFORM }],
+  });
+  const addPart = (name: RagdollBodyName, parent: RagdollBodyName, origin: Vec3, mass: MassProps) => {
+    bodies.push({
+      name,
+      parent: bodyIndex(parent),
+      mass: scaled(moveCom(mass, origin)),
+      pose: compose(torsoPose, offsetFromTorso(origin)),
+      modelBodies: [],
+    });
+  };
+  addPart('head', 'torso', split.neck, split.head);
+  for (const side of ['r', 'l'] as const) {
+    addPart(`humerus_${side}`, 'torso', split.shoulder[side], split.upperArm[side]);
+    addPart(`forearm_${side}`, `humerus_${side}`, split.elbow[side], split.forearm[side]);
+  }
+  bodies.forEach((b, i) => {
+    if (b.name !== RAGDOLL_BODIES[i]) throw new Error(`ragdoll: body order broken at ${b.name}`);
+  });
+
+  const joints: RagdollJointSpec[] = [];
+  /** A model joint: frames, axes and coordinates from its CompiledJoint (driven rotation axes only). */
+  const addModelJoint = (
+    name: string,
+    kind: JointKind,
+    child: RagdollBodyName,
+    modelChild: string,
+    ranges?: Readonly<Record<string, Range>>,
+  ) => {
+    const j = compiled(modelChild);
+    const axes: Vec3[] = [];
+    const coordinates: string[] = [];
+    for (let i = 0; i < 3; i++) {
+      const c = j.coordinates[i]!;
+      if (c < 0) continue;
+      axes.push(j.axes[i]!);
+      coordinates.push(model.coordinates[c]!.name);
+    }
+    const translating = [3, 4, 5].some((i) => j.coordinates[i]! >= 0) ? j : null;
+    joints.push({
+      name,
+      kind,
+      parent: bodies[bodyIndex(child)]!.parent,
+      child: bodyIndex(child),
+      parentFrame: j.parentOffset,
+      childFrame: j.childOffset,
+      axes,
+      coordinates,
+      ranges: coordinates.map((c) => ranges?.[c] ?? (coordinate(c).range as Range)),
+      passive: null,
+      limit: kind === 'ball' ? TRUNK_LIMIT : null,
+      translating,
+    });
+  };
+  const addNewJoint = (
+    name: string,
+    kind: JointKind,
+    child: RagdollBodyName,
+    parentFrame: Transform,
+    axes: readonly Vec3[],
+    coordinates: readonly string[],
+    ranges: readonly Range[],
+    passive: PassiveSpec,
+  ) => {
+    joints.push({
+      name,
+      kind,
+      parent: bodies[bodyIndex(child)]!.parent,
+      child: bodyIndex(child),
+      parentFrame,
+      childFrame: IDENTITY_TRANSFORM,
+      axes,
+      coordinates,
+      ranges,
+      passive,
+      limit: kind === 'ball' ? LIGHT_LIMIT : null,
+      translating: null,
+    });
+  };
+
+  for (const side of ['r', 'l'] as const) {
+    addModelJoint(`hip_${side}`, 'ball', `femur_${side}`, `femur_${side}`);
+    addModelJoint(`knee_${side}`, 'hinge', `tibia_${side}`, `tibia_${side}`);
+    addModelJoint(`ankle_${side}`, 'hinge', `foot_${side}`, `talus_${side}`);
+  }
+  addModelJoint('back', 'ball', 'torso', 'torso', LUMBAR);
+  addNewJoint(
+    'neck',
+    'ball',
+    'head',
+    offsetFromTorso(split.neck),
+    [Z, X, Y],
+    Object.keys(NECK),
+    Object.values(NECK),
+    NECK_PASSIVE,
+  );
+  for (const side of ['r', 'l'] as const) {
+    // Mirrored like gait2392's hip_l: the left side's adduction and rotation axes point the other way.
+    const mirror = side === 'l' ? neg : (v: Vec3) => v;
+    addNewJoint(
+      `shoulder_${side}`,
+      'ball',
+      `humerus_${side}`,
+      offsetFromTorso(split.shoulder[side]),
+      [Z, mirror(X), mirror(Y)],
+      [`arm_flex_${side}`, `arm_add_${side}`, `arm_rot_${side}`],
+      [SHOULDER.flex, SHOULDER.add, SHOULDER.rot],
+      SHOULDER_PASSIVE,
+    );
+    addNewJoint(
+      `elbow_${side}`,
+      'hinge',
+      `forearm_${side}`,
+      { rotation: m3.IDENTITY, translation: sub(split.elbow[side], split.shoulder[side]) },
+      [Z],
+      [`elbow_flex_${side}`],
+      [ELBOW],
+      ELBOW_PASSIVE,
+    );
+  }
+
+  return {
+    bodies,
+    joints,
+    totalMass: bodies.reduce((s, b) => s + b.mass.mass, 0),
+    lengthScale: split.lengthScale,
+  };
+}
+
+/**
+ * Body frame poses in ground for model coordinate values `q` (others at their defaults; coordinates the
+ * ragdoll does not have, subtalar and mtp, stay at their defaults). Head and arms keep their place on the torso.
+ */
+export function posesAt(model: Model, spec: RagdollSpec, q: Readonly<Record<string, number>>): Transform[] {
+  const free = new Set([...ragdollCoordinates(model, spec)]);
+  const held: Record<string, number> = {};
+  for (const c of model.coordinates)
+    held[c.name] = free.has(c.name) ? (q[c.name] ?? c.defaultValue) : c.defaultValue;
+  const poses = forwardKinematics(model, held);
+  const torso = spec.bodies.find((b) => b.name === 'torso')!;
+  const torsoNow = poses.torso!;
+  return spec.bodies.map((b) => {
+    const root = b.modelBodies[0];
+    if (root) return poses[root.name]!;
+    // X_ground_b = X_ground_torso(now) * X_torso_b(default)
+    return compose(torsoNow, compose(inverse(torso.pose), b.pose));
+  });
+}
+
+/** Every coordinate the ragdoll reports, in order: the pelvis's six, then each joint's. */
+export function ragdollCoordinates(model: Model, spec: RagdollSpec): string[] {
+  const pelvis = model.joints.find((j) => j.child === 'pelvis');
+  if (!pelvis) throw new Error('ragdoll: no joint carries the pelvis');
+  const pelvisCoordinates = pelvis.spatialTransform.flatMap((a) => a.coordinates);
+  return [...pelvisCoordinates, ...spec.joints.flatMap((j) => j.coordinates)];
+}

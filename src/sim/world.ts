@@ -1,0 +1,215 @@
+// The ragdoll as a Rapier world: one dynamic body per ragdoll body (the pelvis fixed in the 'fixed' mode),
+// impulse joints (spherical for the ball joints, revolute with Rapier's own limits for the hinges, a fixed
+// joint for a locked lumbar), contact shapes, and a ground plane in the 'free' mode.
+import type RAPIER from '@dimforge/rapier3d-compat';
+import * as m3 from '../model/math/mat3.ts';
+import { fromMat3, type Quat } from '../model/math/quat.ts';
+import type { Transform } from '../model/math/transform.ts';
+import type { Vec3 } from '../model/math/vec3.ts';
+import { add, norm, scale, sub } from '../model/math/vec3.ts';
+import {
+  type BodyColliders,
+  type ColliderShape,
+  type ContactGroup,
+  ragdollColliders,
+} from './ragdoll/colliders.ts';
+import { checkKneeJoint, kneeAnchors } from './ragdoll/knee.ts';
+import { principal } from './ragdoll/massProps.ts';
+import type { RagdollJointSpec, RagdollSpec } from './ragdoll/spec.ts';
+
+type Rapier = typeof RAPIER;
+
+export type PelvisMode = 'fixed' | 'free';
+
+export interface WorldOptions {
+  readonly mode: PelvisMode;
+  /** Magnitude of gravity (m/s^2), pointing down -y as in the model. */
+  readonly gravity: number;
+  readonly dt: number;
+  /** Hold the lumbar joint at 0 with a fixed joint (as the OpenSim reference runs lock it). */
+  readonly lockLumbar: boolean;
+  /** Rapier solver iterations (substeps) per step. */
+  readonly solverIterations: number;
+  /** Initial body poses (spec order); the spec's default pose if omitted. */
+  readonly poses?: readonly Transform[];
+}
+
+/** Contact filter bits (Rapier InteractionGroups: membership << 16 | filter). */
+const GROUND_BIT = 1;
+const LEG_R_BIT = 2;
+const LEG_L_BIT = 4;
+const UPPER_BIT = 8;
+const groups = (member: number, filter: number) => (member << 16) | filter;
+const GROUP_OF: Record<ContactGroup, number> = {
+  // Legs touch the ground and each other; neighbouring bodies of one leg never touch (same group, not in filter).
+  leg_r: groups(LEG_R_BIT, GROUND_BIT | LEG_L_BIT),
+  leg_l: groups(LEG_L_BIT, GROUND_BIT | LEG_R_BIT),
+  upper: groups(UPPER_BIT, GROUND_BIT),
+};
+const GROUND_GROUPS = groups(GROUND_BIT, LEG_R_BIT | LEG_L_BIT | UPPER_BIT);
+/** Shoe sole on a floor (no literature: a grippy contact, so standing is up to the muscles, not sliding). */
+const FOOT_FRICTION = 1.0;
+const GROUND_HALF = 0.5;
+const GROUND_EXTENT = 100;
+
+export interface RagdollWorld {
+  readonly world: RAPIER.World;
+  readonly bodies: readonly RAPIER.RigidBody[];
+  readonly joints: readonly RAPIER.ImpulseJoint[];
+  /** Height of the ground plane (free mode), NaN in the fixed mode. */
+  readonly groundY: number;
+}
+
+export function buildWorld(R: Rapier, spec: RagdollSpec, options: WorldOptions): RagdollWorld {
+  const world = new R.World({ x: 0, y: -options.gravity, z: 0 });
+  world.timestep = options.dt;
+  world.numSolverIterations = options.solverIterations;
+
+  const bodies = spec.bodies.map((b, i) => {
+    const fixed = i === 0 && options.mode === 'fixed';
+    const pose = options.poses?.[i] ?? b.pose;
+    const q = fromMat3(pose.rotation);
+    const desc = (fixed ? R.RigidBodyDesc.fixed() : R.RigidBodyDesc.dynamic())
+      .setTranslation(pose.translation.x, pose.translation.y, pose.translation.z)
+      .setRotation(q)
+      // Muscle-driven bodies must never sleep: a sleeping body ignores the forces applied to it.
+      .setCanSleep(false);
+    if (!fixed) {
+      const p = principal(b.mass.inertia);
+      desc.setAdditionalMassProperties(b.mass.mass, b.mass.com, p.moments, p.frame);
+    }
+    return world.createRigidBody(desc);
+  });
+
+  const colliders = ragdollColliders(spec);
+  for (const c of colliders) {
+    if (options.mode === 'fixed' && c.group === 'upper') continue;
+    addColliders(R, world, bodies[c.body]!, c);
+  }
+  let groundY = Number.NaN;
+  if (options.mode === 'free') {
+    groundY = lowestPoint(spec, colliders);
+    // A thick slab whose top face is the floor (this Rapier build has no half-space descriptor).
+    const ground = world.createRigidBody(R.RigidBodyDesc.fixed().setTranslation(0, groundY - GROUND_HALF, 0));
+    world.createCollider(
+      R.ColliderDesc.cuboid(GROUND_EXTENT, GROUND_HALF, GROUND_EXTENT)
+        .setCollisionGroups(GROUND_GROUPS)
+        .setSolverGroups(GROUND_GROUPS)
+        .setFriction(FOOT_FRICTION),
+      ground,
+    );
+  }
+
+  const joints = spec.joints.map((j) => {
+    const locked = options.lockLumbar && j.name === 'back';
+    const data = jointData(R, j, locked);
+    const joint = world.createImpulseJoint(data, bodies[j.parent]!, bodies[j.child]!, true);
+    // JointData's limit fields only reach prismatic joints in this build: revolute limits go on the joint.
+    if (!locked && j.kind === 'hinge') {
+      (joint as RAPIER.RevoluteImpulseJoint).setLimits(j.ranges[0]![0], j.ranges[0]![1]);
+    }
+    return joint;
+  });
+  return { world, bodies, joints, groundY };
+}
+
+function isIdentity(r: m3.Mat3): boolean {
+  return r.every((v, i) => Math.abs(v - m3.IDENTITY[i]!) < 1e-12);
+}
+
+function jointData(R: Rapier, j: RagdollJointSpec, lock: boolean): RAPIER.JointData {
+  // Rapier's revolute limits measure the angle from the pose where the two anchor frames coincide; the ragdoll
+  // keeps that pose at q = 0 by taking F and M parallel to their bodies (true for gait2392 and the new joints).
+  if (!isIdentity(j.parentFrame.rotation) || !isIdentity(j.childFrame.rotation)) {
+    throw new Error(
+      `ragdoll: joint ${j.name} has rotated joint frames, which the Rapier joints do not support`,
+    );
+  }
+  let a1 = j.parentFrame.translation;
+  let a2 = j.childFrame.translation;
+  if (j.translating) {
+    checkKneeJoint(j);
+    const anchors = new Float64Array(6);
+    kneeAnchors(j, 0, anchors);
+    a1 = { x: anchors[0]!, y: anchors[1]!, z: anchors[2]! };
+    a2 = { x: anchors[3]!, y: anchors[4]!, z: anchors[5]! };
+  }
+  const identity: Quat = { x: 0, y: 0, z: 0, w: 1 };
+  if (lock) return R.JointData.fixed(a1, identity, a2, identity);
+  if (j.kind === 'ball') return R.JointData.spherical(a1, a2);
+  return R.JointData.revolute(a1, a2, j.axes[0]!);
+}
+
+const IDENTITY_Q: Quat = { x: 0, y: 0, z: 0, w: 1 };
+
+/** The rotation taking +y onto `dir` (unit), for Rapier capsules (which lie along y). */
+function yTo(dir: Vec3): Quat {
+  const d = scale(dir, 1 / norm(dir));
+  const dot = d.y;
+  if (dot > 1 - 1e-12) return IDENTITY_Q;
+  if (dot < -1 + 1e-12) return { x: 1, y: 0, z: 0, w: 0 };
+  // axis = y x d
+  const ax = { x: d.z, y: 0, z: -d.x };
+  const n = norm(ax);
+  const angle = Math.acos(dot);
+  const s = Math.sin(angle / 2) / n;
+  return { x: ax.x * s, y: ax.y * s, z: ax.z * s, w: Math.cos(angle / 2) };
+}
+
+function shapeDesc(R: Rapier, s: ColliderShape): RAPIER.ColliderDesc {
+  switch (s.kind) {
+    case 'ball':
+      return R.ColliderDesc.ball(s.radius).setTranslation(s.center.x, s.center.y, s.center.z);
+    case 'box':
+      return R.ColliderDesc.cuboid(s.halfExtents.x, s.halfExtents.y, s.halfExtents.z).setTranslation(
+        s.center.x,
+        s.center.y,
+        s.center.z,
+      );
+    case 'capsule': {
+      const d = sub(s.to, s.from);
+      const mid = scale(add(s.from, s.to), 0.5);
+      return R.ColliderDesc.capsule(norm(d) / 2, s.radius)
+        .setTranslation(mid.x, mid.y, mid.z)
+        .setRotation(yTo(d));
+    }
+  }
+}
+
+function addColliders(R: Rapier, world: RAPIER.World, body: RAPIER.RigidBody, c: BodyColliders): void {
+  for (const s of c.shapes) {
+    const desc = shapeDesc(R, s)
+      // Massless: the body's mass properties are the model's (setAdditionalMassProperties).
+      .setDensity(0)
+      .setCollisionGroups(GROUP_OF[c.group])
+      .setSolverGroups(GROUP_OF[c.group])
+      .setFriction(FOOT_FRICTION);
+    world.createCollider(desc, body);
+  }
+}
+
+/** The lowest point of the feet at the default pose: the ground plane goes there, so the body starts standing. */
+function lowestPoint(spec: RagdollSpec, colliders: readonly BodyColliders[]): number {
+  let lowest = Number.POSITIVE_INFINITY;
+  for (const c of colliders) {
+    if (c.group === 'upper') continue;
+    const pose = spec.bodies[c.body]!.pose;
+    for (const s of c.shapes) {
+      if (s.kind !== 'box') continue;
+      for (const sx of [-1, 1]) {
+        for (const sy of [-1, 1]) {
+          for (const sz of [-1, 1]) {
+            const p = {
+              x: s.center.x + sx * s.halfExtents.x,
+              y: s.center.y + sy * s.halfExtents.y,
+              z: s.center.z + sz * s.halfExtents.z,
+            };
+            const g = m3.apply(pose.rotation, p).y + pose.translation.y;
+            lowest = Math.min(lowest, g);
+          }
+        }
+      }
+    }
+  }
+  return lowest;
+}
