@@ -3,4 +3,5 @@ export type Command = (argv: readonly string[]) => Promise<unknown>;
 
 export const commands: Readonly<Record<string, () => Promise<{ run: Command }>>> = {
   geometry: () => import('./geometry.ts'),
+  muscle: () => import('./muscle.ts'),
 };

@@ -1,0 +1,85 @@
+// `muscle --states FILE|JSON --params seed|opensim [--rules simulation|opensim]`: the Thelen muscle's fiber
+// velocity and forces at given states, with OpenSim's meanings (fiber forces along the fiber, tendon force
+// along the tendon; SI units).
+import {
+  computeMuscleState,
+  createMuscleOutput,
+  type MuscleParams,
+  MusclePresets,
+  muscleParams,
+  OPENSIM_RULES,
+  SIMULATION_RULES,
+} from '../../model/muscle/index.ts';
+import { CliError, choice, loadModel, parseFlags, readJsonArg } from './io.ts';
+
+export interface MuscleStateInput {
+  muscle: string;
+  activation: number;
+  fiber_length: number;
+  mtu_length: number;
+}
+
+export interface MuscleStateOutput {
+  fiber_velocity: number;
+  tendon_force: number;
+  active_fiber_force: number;
+  passive_fiber_force: number;
+  pennation_angle: number;
+}
+
+/** `simulation`: the seed's section 4.1 rules on, as the app runs; `opensim`: plain Thelen2003Muscle. */
+const RULES = { simulation: SIMULATION_RULES, opensim: OPENSIM_RULES } as const;
+
+export async function run(argv: readonly string[]): Promise<unknown> {
+  const flags = parseFlags(argv, {
+    states: { required: true },
+    params: { required: true },
+    rules: { default: 'simulation' },
+  });
+  const preset = choice('params', flags.params, MusclePresets);
+  const rules = RULES[choice('rules', flags.rules, ['simulation', 'opensim'] as const)];
+  const model = loadModel();
+  const params = new Map<string, MuscleParams>(model.muscles.map((m) => [m.name, muscleParams(m, preset)]));
+  const out = createMuscleOutput();
+  return readStates(readJsonArg('states', flags.states), params).map((s): MuscleStateOutput => {
+    computeMuscleState(params.get(s.muscle)!, s.activation, s.fiber_length, s.mtu_length, out, rules);
+    return {
+      fiber_velocity: out.fiberVelocity,
+      tendon_force: out.tendonForce,
+      active_fiber_force: out.activeFiberForce,
+      passive_fiber_force: out.passiveFiberForce,
+      pennation_angle: out.pennationAngle,
+    };
+  });
+}
+
+function readStates(input: unknown, muscles: ReadonlyMap<string, unknown>): MuscleStateInput[] {
+  if (!Array.isArray(input)) {
+    throw new CliError('--states must be a JSON array of {muscle, activation, fiber_length, mtu_length}');
+  }
+  return input.map((s, i) => {
+    const at = `--states[${i}]`;
+    if (s === null || typeof s !== 'object' || Array.isArray(s))
+      throw new CliError(`${at} must be an object`);
+    const state = s as Record<string, unknown>;
+    for (const key of Object.keys(state)) {
+      if (!['muscle', 'activation', 'fiber_length', 'mtu_length'].includes(key)) {
+        throw new CliError(`${at}: unknown field '${key}'`);
+      }
+    }
+    if (typeof state.muscle !== 'string' || !muscles.has(state.muscle)) {
+      throw new CliError(`${at}.muscle: unknown muscle ${JSON.stringify(state.muscle)}`);
+    }
+    const activation = state.activation;
+    if (typeof activation !== 'number' || !(activation >= 0 && activation <= 1)) {
+      throw new CliError(`${at}.activation must be a number in [0, 1]`);
+    }
+    for (const key of ['fiber_length', 'mtu_length'] as const) {
+      const value = state[key];
+      if (typeof value !== 'number' || !Number.isFinite(value) || value <= 0) {
+        throw new CliError(`${at}.${key} must be a positive number of metres`);
+      }
+    }
+    return state as unknown as MuscleStateInput;
+  });
+}

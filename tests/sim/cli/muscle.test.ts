@@ -1,0 +1,120 @@
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { cli } from '../../helpers/cli.ts';
+import { loadRepoModel } from '../../helpers/model.ts';
+
+interface Fixture {
+  states: { muscle: string; activation: number; fiber_length: number; mtu_length: number }[];
+  results: { fiber_velocity: number; tendon_force: number; pennation_angle: number }[];
+}
+const fixture = JSON.parse(
+  readFileSync(new URL('../../fixtures/opensim/thelen.json', import.meta.url), 'utf8'),
+) as Fixture;
+
+describe('sim CLI: muscle', () => {
+  it('reproduces OpenSim 4.6 at every fixture state through the command line (opensim preset, plain rules)', async () => {
+    const states = fixture.states.map(({ muscle, activation, fiber_length, mtu_length }) => ({
+      muscle,
+      activation,
+      fiber_length,
+      mtu_length,
+    }));
+    const r = await cli(
+      'muscle',
+      '--states',
+      JSON.stringify(states),
+      '--params',
+      'opensim',
+      '--rules',
+      'opensim',
+    );
+    expect(r.code, r.stderr).toBe(0);
+    const out = JSON.parse(r.stdout) as Fixture['results'];
+    const model = loadRepoModel();
+    const byName = new Map(model.muscles.map((m) => [m.name, m]));
+    let worstV = 0;
+    let worstF = 0;
+    out.forEach((got, i) => {
+      const want = fixture.results[i]!;
+      const m = byName.get(states[i]!.muscle)!;
+      const vScale = Math.max(m.maxContractionVelocity * m.optimalFiberLength, Math.abs(want.fiber_velocity));
+      worstV = Math.max(worstV, Math.abs(got.fiber_velocity - want.fiber_velocity) / vScale);
+      worstF = Math.max(worstF, Math.abs(got.tendon_force - want.tendon_force) / m.maxIsometricForce);
+      expect(got.pennation_angle).toBeCloseTo(want.pennation_angle, 9);
+    });
+    expect(out).toHaveLength(fixture.states.length);
+    expect(worstV, 'fiber velocity error / max(v_max L_opt, |v_OpenSim|)').toBeLessThan(0.01);
+    expect(worstF, 'tendon force error / F_max').toBeLessThan(0.005);
+  });
+
+  it('prints the five OpenSim quantities per state in SI units', async () => {
+    const r = await cli(
+      'muscle',
+      '--states',
+      '[{"muscle": "soleus_r", "activation": 0.5, "fiber_length": 0.05, "mtu_length": 0.31}]',
+      '--params',
+      'seed',
+    );
+    expect(r.code, r.stderr).toBe(0);
+    const [s] = JSON.parse(r.stdout) as Record<string, number>[];
+    expect(Object.keys(s!).sort()).toEqual([
+      'active_fiber_force',
+      'fiber_velocity',
+      'passive_fiber_force',
+      'pennation_angle',
+      'tendon_force',
+    ]);
+    expect(s!.pennation_angle).toBe(0); // the seed preset has no pennation
+    expect(s!.tendon_force).toBeGreaterThan(0);
+  });
+
+  it.each([
+    [['--params', 'seed'], 'missing required flag --states'],
+    [['--states', '[]', '--params', 'bogus'], '--params must be one of seed|opensim'],
+    [
+      [
+        '--states',
+        '[{"muscle": "nope", "activation": 0.5, "fiber_length": 0.1, "mtu_length": 0.3}]',
+        '--params',
+        'seed',
+      ],
+      'unknown muscle',
+    ],
+    [
+      [
+        '--states',
+        '[{"muscle": "sar_r", "activation": 2, "fiber_length": 0.1, "mtu_length": 0.3}]',
+        '--params',
+        'seed',
+      ],
+      'activation must be',
+    ],
+    [
+      [
+        '--states',
+        '[{"muscle": "sar_r", "activation": 1, "fiber_length": -1, "mtu_length": 0.3}]',
+        '--params',
+        'seed',
+      ],
+      'fiber_length must be',
+    ],
+    [
+      ['--states', '[{"muscle": "sar_r", "activation": 1, "fiber_length": 0.1}]', '--params', 'seed'],
+      'mtu_length must be',
+    ],
+    [
+      [
+        '--states',
+        '[{"muscle": "sar_r", "activation": 1, "fiber_length": 0.1, "mtu_length": 0.5, "x": 1}]',
+        '--params',
+        'seed',
+      ],
+      "unknown field 'x'",
+    ],
+  ])('rejects %j with a one-line reason', async (args, reason) => {
+    const r = await cli('muscle', ...args);
+    expect(r.code).toBe(2);
+    expect(r.stdout).toBe('');
+    expect(r.stderr).toContain(reason);
+  });
+});
