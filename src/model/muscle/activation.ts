@@ -19,18 +19,39 @@ export function activationTimeConstantAt(p: MuscleParams, a: number, u: number):
   return u > a ? p.activationTimeConstant * (0.5 + 1.5 * a) : p.deactivationTimeConstant / (0.5 + 1.5 * a);
 }
 
+/** Below this gap between activation and excitation the activation has arrived. */
+const ARRIVED = 1e-12;
+
 /**
- * Advances activation by dt. Exact exponential decay towards the excitation with the time constant taken at
- * the step's predicted midpoint: second order, never overshoots the excitation, stable for any dt. The
- * excitation is clamped to [minimum activation, 1] so the state stays in the range OpenSim clamps it to when
- * used (OpenSim lets the state itself sink below the minimum while the excitation is lower; the activation it
- * uses is the same).
+ * Advances activation by dt at a constant excitation, exactly: the law integrates in closed form.
+ * - Falling (u < a): da/dt = -(a - u)(0.5 + 1.5a)/tau_d, so ln((0.5 + 1.5a)/(a - u)) grows linearly,
+ *   at (0.5 + 1.5u)/tau_d.
+ * - Rising (u > a): with x = u - a, (0.5 + 1.5u) ln(x0/x) + 1.5 (x - x0) = t / tau_a, solved for x by
+ *   Newton's method in ln x, which converges monotonically from the fast-time-constant guess.
+ * Never overshoots the excitation, exact for any dt. The excitation is clamped to [minimum activation, 1] so
+ * the state stays in the range OpenSim clamps it to when used (OpenSim lets the state itself sink below the
+ * minimum while the excitation is lower; the activation it uses is the same).
  */
 export function stepActivation(p: MuscleParams, activation: number, excitation: number, dt: number): number {
   const a = clampActivation(p, activation);
   const u = clampActivation(p, excitation);
-  if (u === a || dt <= 0) return a;
-  const d = a - u;
-  const half = u + d * Math.exp((-0.5 * dt) / activationTimeConstantAt(p, a, u));
-  return u + d * Math.exp(-dt / activationTimeConstantAt(p, half, u));
+  if (dt <= 0) return a;
+  if (Math.abs(u - a) <= ARRIVED) return u;
+  const cu = 0.5 + 1.5 * u;
+  if (u < a) {
+    const r = ((0.5 + 1.5 * a) / (a - u)) * Math.exp((cu * dt) / p.deactivationTimeConstant);
+    return (0.5 + r * u) / (r - 1.5);
+  }
+  const x0 = u - a;
+  const k = 1.5 / cu;
+  const c = Math.log(x0) - k * x0 - dt / (p.activationTimeConstant * cu);
+  // G(y) = y - k e^y - c is increasing and concave for k e^y < 1 (always: x <= u - a_min and k x < 1).
+  let y = Math.log(x0) - dt / (p.activationTimeConstant * (0.5 + 1.5 * a));
+  for (let i = 0; i < 20; i++) {
+    const ey = Math.exp(y);
+    const step = (y - k * ey - c) / (1 - k * ey);
+    y -= step;
+    if (Math.abs(step) < 1e-13) break;
+  }
+  return Math.min(u, u - Math.exp(y));
 }
