@@ -30,6 +30,8 @@ export interface WorldOptions {
   readonly lockLumbar: boolean;
   /** Rapier solver iterations (substeps) per step. */
   readonly solverIterations: number;
+  /** Rapier PGS iterations inside each solver iteration. */
+  readonly pgsIterations: number;
   /** Initial body poses (spec order); the spec's default pose if omitted. */
   readonly poses?: readonly Transform[];
 }
@@ -64,6 +66,7 @@ export function buildWorld(R: Rapier, spec: RagdollSpec, options: WorldOptions):
   const world = new R.World({ x: 0, y: -options.gravity, z: 0 });
   world.timestep = options.dt;
   world.numSolverIterations = options.solverIterations;
+  world.numInternalPgsIterations = options.pgsIterations;
 
   const bodies = spec.bodies.map((b, i) => {
     const fixed = i === 0 && options.mode === 'fixed';

@@ -107,12 +107,12 @@ const NECK_PASSIVE: PassiveSpec = { stiffness: 30, damping: 2 };
 const SHOULDER_PASSIVE: PassiveSpec = { stiffness: 10, damping: 2 };
 const ELBOW_PASSIVE: PassiveSpec = { stiffness: 3, damping: 0.5 };
 
-// Limit torques of the ball joints (CoordinateLimitForce-like, limits.ts). Stiff enough that the strongest
-// muscle torques (a few hundred N m at the hip and lumbar) overshoot by a few degrees at most, soft enough to
-// stay stable with explicit forces at the physics step (checked by the robustness property test).
+// Limit torques of the ball joints (CoordinateLimitForce-like, limits.ts; implicit, so stiffness costs no
+// stability). Stiff enough that the strongest muscle torques (a few hundred N m at the hips and lumbar) overshoot
+// by about a degree; the neck and shoulders carry no muscles, only the body's own motion.
 const DEG = Math.PI / 180;
-const TRUNK_LIMIT: LimitParams = { stiffness: 5000, damping: 100, transition: 2 * DEG };
-const LIGHT_LIMIT: LimitParams = { stiffness: 500, damping: 10, transition: 2 * DEG };
+const TRUNK_LIMIT: LimitParams = { stiffness: 20000, damping: 200, transition: 2 * DEG };
+const LIGHT_LIMIT: LimitParams = { stiffness: 2000, damping: 20, transition: 2 * DEG };
 
 const X = vec3(1, 0, 0);
 const Y = vec3(0, 1, 0);
@@ -313,6 +313,33 @@ export function buildRagdollSpec(model: Model, options: SpecOptions = {}): Ragdo
     totalMass: bodies.reduce((s, b) => s + b.mass.mass, 0),
     lengthScale: split.lengthScale,
   };
+}
+
+/**
+ * Per coordinate of joint j (in its axis order): the inertia the joint's torque about that axis drives, at
+ * the default pose: the child's moment of inertia about the axis through the joint centre, reduced with the
+ * parent's (I_p I_c / (I_p + I_c)) unless the parent is held fixed. Single bodies, not the subtrees beyond
+ * them: a lower bound, which keeps the implicit joint torques stable whatever else is attached.
+ */
+export function jointAxisInertias(spec: RagdollSpec, j: number, parentFixed: boolean): number[] {
+  const joint = spec.joints[j]!;
+  const about = (body: number, centre: Vec3, axis: Vec3) => {
+    const m = spec.bodies[body]!.mass;
+    const n = Math.hypot(axis.x, axis.y, axis.z);
+    const a = [axis.x / n, axis.y / n, axis.z / n];
+    let iaa = 0;
+    for (let r = 0; r < 3; r++) for (let k = 0; k < 3; k++) iaa += a[r]! * m.inertia[3 * r + k]! * a[k]!;
+    const d = [m.com.x - centre.x, m.com.y - centre.y, m.com.z - centre.z];
+    const along = d[0]! * a[0]! + d[1]! * a[1]! + d[2]! * a[2]!;
+    const perp2 = d[0]! ** 2 + d[1]! ** 2 + d[2]! ** 2 - along * along;
+    return iaa + m.mass * perp2;
+  };
+  return joint.axes.map((axis) => {
+    const ic = about(joint.child, joint.childFrame.translation, axis);
+    if (parentFixed) return ic;
+    const ip = about(joint.parent, joint.parentFrame.translation, axis);
+    return (ip * ic) / (ip + ic);
+  });
 }
 
 /**

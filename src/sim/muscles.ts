@@ -1,0 +1,292 @@
+// Every muscle of the model in the physics loop: paths in ground from the bodies' poses, activation and
+// fiber advanced by the model core's implicit step, tension applied at every path point. Each path segment
+// pulls its two ends toward each other with the same tension, so the forces on the bodies add up to zero
+// force and zero torque: the muscles move the body's parts, never its momentum.
+import { POSE_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
+import { tendonForceLength } from '../model/muscle/curves.ts';
+import { type MuscleParams, type MusclePreset, muscleParams } from '../model/muscle/params.ts';
+import { cosPennation } from '../model/muscle/pennation.ts';
+import type { MuscleRules } from '../model/muscle/rules.ts';
+import { createMuscleState, type MuscleState, type StepOptions, stepMuscle } from '../model/muscle/step.ts';
+import { createMuscleOutput, isForceless, type MuscleOutput } from '../model/muscle/thelen.ts';
+import { type CompiledPaths, compilePaths } from '../model/path/compiled.ts';
+import { CompiledPoint } from '../model/path/point.ts';
+import type { Model } from '../model/schema.ts';
+
+export interface MuscleSetOptions {
+  readonly preset: MusclePreset;
+  readonly rules: MuscleRules;
+  readonly activationDynamics: boolean;
+  /** Implicit fiber sub-steps per fiber step. */
+  readonly substeps: number;
+  /**
+   * Physics steps per fiber (and activation) step, >= 1. The muscles take turns: each physics step advances
+   * the fibers of about 1/fiberInterval of them by fiberInterval steps' time; in between, every muscle's
+   * tension follows its MTU length through the tendon with the fiber held (the tendon is the stiff element that
+   * couples the muscle to the bodies, so it is updated every step; the fiber's implicit step is stable at any
+   * step length and costs several times the tendon's).
+   */
+  readonly fiberInterval: number;
+}
+
+export class MuscleSet {
+  readonly names: readonly string[];
+  readonly paths: CompiledPaths;
+  readonly params: readonly MuscleParams[];
+  readonly excitations: Float64Array;
+  readonly activations: Float64Array;
+  readonly fiberLengths: Float64Array;
+  readonly tensions: Float64Array;
+  /** d(tension)/d(MTU length) of the last step, N/m (the fiber's implicit response included). */
+  readonly stiffness: Float64Array;
+  /** Per model body (in the model's body order): force and torque about its origin, in ground. */
+  readonly wrenches: Float64Array;
+  /**
+   * Per model coordinate: the generalized force of moving path points sliding in their bodies (N m). OpenSim
+   * adds it too (GeometryPath::addInEquivalentForces: (dP/dq in ground) . force, as a mobility force on the
+   * point's coordinate); without it the quadriceps lose their moment arm from the moving insertion.
+   */
+  readonly generalizedForces: Float64Array;
+  /** Per muscle, per path point index: the compiled point if it is a moving point. */
+  private readonly moving: readonly (readonly (CompiledPoint | null)[] | null)[];
+  private readonly rate = new Float64Array(3);
+  private readonly states: MuscleState[];
+  /** Per muscle: the physics step its fiber was last advanced to, and cos(pennation) there. */
+  private readonly advancedAt: Int32Array;
+  private readonly cosPennation: Float64Array;
+  private stepIndex = 0;
+  private readonly output: MuscleOutput = createMuscleOutput();
+  private readonly stepOptions: StepOptions;
+
+  constructor(
+    model: Model,
+    readonly modelBodies: readonly string[],
+    readonly modelCoordinates: readonly string[],
+    private readonly options: MuscleSetOptions,
+  ) {
+    this.names = model.muscles.map((m) => m.name);
+    this.paths = compilePaths(model, modelBodies, modelCoordinates);
+    this.params = model.muscles.map((m) => muscleParams(m, options.preset));
+    const n = this.names.length;
+    this.excitations = new Float64Array(n);
+    this.activations = new Float64Array(n);
+    this.fiberLengths = new Float64Array(n);
+    this.tensions = new Float64Array(n);
+    this.stiffness = new Float64Array(n);
+    this.wrenches = new Float64Array(WRENCH_STRIDE * modelBodies.length);
+    this.generalizedForces = new Float64Array(modelCoordinates.length);
+    const coordinateIndex = (c: string) => {
+      const i = modelCoordinates.indexOf(c);
+      if (i < 0) throw new Error(`muscles: unknown coordinate ${c}`);
+      return i;
+    };
+    this.moving = model.muscles.map((m) =>
+      m.path.some((p) => p.type === 'moving')
+        ? m.path.map((p) => (p.type === 'moving' ? CompiledPoint.of(p, coordinateIndex) : null))
+        : null,
+    );
+    this.states = [];
+    this.advancedAt = new Int32Array(n);
+    this.cosPennation = new Float64Array(n);
+    this.stepOptions = {
+      rules: options.rules,
+      activationDynamics: options.activationDynamics,
+      substeps: options.substeps,
+    };
+  }
+
+  /**
+   * Fibers at static equilibrium for the current pose and activations equal to the excitations (as OpenSim's
+   * equilibrateMuscles after setting the activations), tensions at that state.
+   */
+  equilibrate(modelPoses: Float64Array, q: Float64Array): void {
+    this.paths.update(modelPoses, q);
+    this.states.length = 0;
+    this.stepIndex = 0;
+    this.advancedAt.fill(0);
+    for (let m = 0; m < this.names.length; m++) {
+      const p = this.params[m]!;
+      const s = createMuscleState(
+        p,
+        this.excitations[m]!,
+        this.paths.lengths[m]!,
+        'equilibrium',
+        this.options.rules,
+      );
+      this.states.push(s);
+      // A zero-length step evaluates the state without moving it.
+      stepMuscle(p, s, this.excitations[m]!, this.paths.lengths[m]!, 0, this.stepOptions, this.output);
+      this.record(m, s);
+    }
+  }
+
+  private record(m: number, s: MuscleState): void {
+    this.activations[m] = s.activation;
+    this.fiberLengths[m] = s.fiberLength;
+    this.tensions[m] = this.output.tendonForce;
+    this.stiffness[m] = this.output.stepStiffness;
+    this.cosPennation[m] = cosPennation(this.params[m]!, s.fiberLength);
+  }
+
+  /**
+   * Advances every muscle over dt at the MTU lengths of the given pose, then sums the tensions into one wrench
+   * per model body (this.wrenches).
+   */
+  step(modelPoses: Float64Array, q: Float64Array, dt: number): void {
+    const paths = this.paths;
+    paths.update(modelPoses, q);
+    const out = this.output;
+    const k = this.options.fiberInterval;
+    const now = ++this.stepIndex;
+    const rules = this.options.rules;
+    for (let m = 0; m < this.states.length; m++) {
+      const p = this.params[m]!;
+      const length = paths.lengths[m]!;
+      if ((now + m) % k === 0) {
+        const s = this.states[m]!;
+        stepMuscle(
+          p,
+          s,
+          this.excitations[m]!,
+          length,
+          (now - this.advancedAt[m]!) * dt,
+          this.stepOptions,
+          out,
+        );
+        this.advancedAt[m] = now;
+        this.record(m, s);
+      } else {
+        // The fiber held: the tendon takes the MTU's length change.
+        const tlN = (length - this.fiberLengths[m]! * this.cosPennation[m]!) / p.tendonSlackLength;
+        this.tensions[m] = isForceless(p, length, rules)
+          ? 0
+          : p.maxIsometricForce * tendonForceLength(p, tlN);
+      }
+    }
+    paths.accumulateWrenches(this.tensions, this.wrenches);
+    this.accumulateMovingPoints(modelPoses, q);
+  }
+
+  private accumulateMovingPoints(modelPoses: Float64Array, q: Float64Array): void {
+    const g = this.generalizedForces;
+    g.fill(0);
+    const paths = this.paths;
+    const r = this.rate;
+    for (let m = 0; m < this.moving.length; m++) {
+      const points = this.moving[m];
+      const t = this.tensions[m]!;
+      if (!points || t === 0) continue;
+      for (let slot = paths.first[m]!, end = slot + paths.count[m]!; slot < end; slot++) {
+        const point = points[paths.pointIndex[slot]!];
+        const b = paths.pointBody[slot]!;
+        if (!point || b < 0) continue;
+        const k = POSE_STRIDE * b;
+        const o = 3 * slot;
+        for (const c of point.ownCoordinates()) {
+          point.localRate(q, c, r, 0);
+          // dP/dq in ground = R_body * d(local)/dq, dotted with the force on the point.
+          const qx = modelPoses[k + 3]!;
+          const qy = modelPoses[k + 4]!;
+          const qz = modelPoses[k + 5]!;
+          const qw = modelPoses[k + 6]!;
+          const vx = r[0]!;
+          const vy = r[1]!;
+          const vz = r[2]!;
+          const tx = 2 * (qy * vz - qz * vy);
+          const ty = 2 * (qz * vx - qx * vz);
+          const tz = 2 * (qx * vy - qy * vx);
+          const gx = vx + qw * tx + (qy * tz - qz * ty);
+          const gy = vy + qw * ty + (qz * tx - qx * tz);
+          const gz = vz + qw * tz + (qx * ty - qy * tx);
+          const d = paths.directions;
+          g[c] = g[c]! + t * (gx * d[o]! + gy * d[o + 1]! + gz * d[o + 2]!);
+        }
+      }
+    }
+  }
+
+  /** State for hashing: activation and fiber length of every muscle. */
+  stateValues(): Float64Array {
+    const out = new Float64Array(2 * this.states.length);
+    this.states.forEach((s, m) => {
+      out[2 * m] = s.activation;
+      out[2 * m + 1] = s.fiberLength;
+    });
+    return out;
+  }
+}
+
+/** Where each model body sits on the ragdoll: its ragdoll body index and X_ragdollBody_modelBody. */
+export interface ModelBodyMount {
+  readonly body: number;
+  /** Offset translation (x, y, z) and rotation (qx, qy, qz, qw) in the ragdoll body's frame. */
+  readonly offset: Float64Array;
+}
+
+/** Poses (POSE_STRIDE) of the model bodies from the ragdoll bodies' poses. */
+export function mountPoses(
+  mounts: readonly ModelBodyMount[],
+  ragdoll: Float64Array,
+  out: Float64Array,
+): void {
+  for (let i = 0; i < mounts.length; i++) {
+    const mt = mounts[i]!;
+    const r = POSE_STRIDE * mt.body;
+    const o = POSE_STRIDE * i;
+    const px = ragdoll[r]!;
+    const py = ragdoll[r + 1]!;
+    const pz = ragdoll[r + 2]!;
+    const qx = ragdoll[r + 3]!;
+    const qy = ragdoll[r + 4]!;
+    const qz = ragdoll[r + 5]!;
+    const qw = ragdoll[r + 6]!;
+    const f = mt.offset;
+    const vx = f[0]!;
+    const vy = f[1]!;
+    const vz = f[2]!;
+    const tx = 2 * (qy * vz - qz * vy);
+    const ty = 2 * (qz * vx - qx * vz);
+    const tz = 2 * (qx * vy - qy * vx);
+    out[o] = px + vx + qw * tx + (qy * tz - qz * ty);
+    out[o + 1] = py + vy + qw * ty + (qz * tx - qx * tz);
+    out[o + 2] = pz + vz + qw * tz + (qx * ty - qy * tx);
+    const bx = f[3]!;
+    const by = f[4]!;
+    const bz = f[5]!;
+    const bw = f[6]!;
+    out[o + 3] = qw * bx + qx * bw + qy * bz - qz * by;
+    out[o + 4] = qw * by - qx * bz + qy * bw + qz * bx;
+    out[o + 5] = qw * bz + qx * by - qy * bx + qz * bw;
+    out[o + 6] = qw * bw - qx * bx - qy * by - qz * bz;
+  }
+}
+
+/**
+ * Adds model-body wrenches (force, torque about the model body's origin) to the ragdoll bodies' wrenches
+ * (torque about the ragdoll body's origin): tau += (o_model - o_ragdoll) x F.
+ */
+export function addMountedWrenches(
+  mounts: readonly ModelBodyMount[],
+  modelPoses: Float64Array,
+  modelWrenches: Float64Array,
+  ragdollPoses: Float64Array,
+  out: Float64Array,
+): void {
+  for (let i = 0; i < mounts.length; i++) {
+    const b = mounts[i]!.body;
+    const w = WRENCH_STRIDE * i;
+    const fx = modelWrenches[w]!;
+    const fy = modelWrenches[w + 1]!;
+    const fz = modelWrenches[w + 2]!;
+    const dx = modelPoses[POSE_STRIDE * i]! - ragdollPoses[POSE_STRIDE * b]!;
+    const dy = modelPoses[POSE_STRIDE * i + 1]! - ragdollPoses[POSE_STRIDE * b + 1]!;
+    const dz = modelPoses[POSE_STRIDE * i + 2]! - ragdollPoses[POSE_STRIDE * b + 2]!;
+    const o = WRENCH_STRIDE * b;
+    out[o] = out[o]! + fx;
+    out[o + 1] = out[o + 1]! + fy;
+    out[o + 2] = out[o + 2]! + fz;
+    out[o + 3] = out[o + 3]! + modelWrenches[w + 3]! + (dy * fz - dz * fy);
+    out[o + 4] = out[o + 4]! + modelWrenches[w + 4]! + (dz * fx - dx * fz);
+    out[o + 5] = out[o + 5]! + modelWrenches[w + 5]! + (dx * fy - dy * fx);
+  }
+}

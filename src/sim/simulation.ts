@@ -1,0 +1,518 @@
+// The muscle-driven ragdoll: one object that Node (tests, CLI, benchmarks) and the browser's Web Worker both
+// drive. No DOM, no three.js, no wall clock in the physics (timings are measured around it, for the bench).
+
+import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
+import { kinematicTree } from '../model/kinematics/tree.ts';
+import { fromMat3 } from '../model/math/quat.ts';
+import { type MuscleRules, SIMULATION_RULES } from '../model/muscle/rules.ts';
+import type { Model } from '../model/schema.ts';
+import { BodyIO } from './bodyIO.ts';
+import { stateHash } from './hash.ts';
+import { addMountedWrenches, type ModelBodyMount, MuscleSet, mountPoses } from './muscles.ts';
+import { type Preset, presetValues } from './presets.ts';
+import { JointState } from './ragdoll/jointState.ts';
+import { kneeAnchors, splineChildOrigin } from './ragdoll/knee.ts';
+import { implicitSpringTorque, limitTorque } from './ragdoll/limits.ts';
+import {
+  buildRagdollSpec,
+  jointAxisInertias,
+  posesAt,
+  type RagdollSpec,
+  ragdollCoordinates,
+} from './ragdoll/spec.ts';
+import { loadRapier, type Rapier } from './rapier.ts';
+import { buildWorld, type PelvisMode, type RagdollWorld } from './world.ts';
+
+/**
+ * Physics time step, s. Chosen from measurements (scripts/bench-timestep.ts): see DEVELOPERS notes in the
+ * report; the muscles are stepped once per physics step with the model core's implicit fiber update.
+ */
+export const DEFAULT_DT = 0.002;
+/** Implicit fiber sub-steps per fiber step. */
+export const DEFAULT_MUSCLE_SUBSTEPS = 1;
+/** Physics steps per fiber step (muscles.ts: the fibers take turns, the tendons follow every step). */
+export const DEFAULT_FIBER_INTERVAL = 1;
+/** Rapier solver iterations (substeps) per step, and PGS iterations in each. */
+export const DEFAULT_SOLVER_ITERATIONS = 1;
+export const DEFAULT_PGS_ITERATIONS = 4;
+
+export interface SimulationOptions {
+  /** 'seed' (86 kg, g 9.81, Table 1 muscles; the default) or 'opensim' (the model's own values). */
+  readonly preset?: Preset;
+  /** 'fixed': pelvis held in the air (default); 'free': on a ground plane. */
+  readonly pelvis?: PelvisMode;
+  /** Hold the lumbar joint at 0 (the OpenSim reference runs lock it). Default false. */
+  readonly lockLumbar?: boolean;
+  /** Initial values of model coordinates by name (rad, m); the model's defaults for the rest. */
+  readonly initialPose?: Readonly<Record<string, number>>;
+  /** Apply muscle forces to the bodies (default true; false leaves a passive ragdoll, for diagnostics). */
+  readonly muscleForces?: boolean;
+  /** Initial excitations by muscle name (others 0); activations start equal to them, fibers at equilibrium. */
+  readonly excitations?: Readonly<Record<string, number>>;
+  readonly dt?: number;
+  readonly muscleSubsteps?: number;
+  readonly fiberInterval?: number;
+  readonly solverIterations?: number;
+  readonly pgsIterations?: number;
+  /** The seed's section 4.1 rules (default: all on). */
+  readonly rules?: MuscleRules;
+  /** First-order activation dynamics (default true); false makes activation follow excitation at once. */
+  readonly activationDynamics?: boolean;
+}
+
+/** Wall time spent in the two halves of the step since the last resetTimings(), for the bench. */
+export interface StepTimings {
+  steps: number;
+  physicsSeconds: number;
+  muscleSeconds: number;
+}
+
+const PELVIS_COORDINATE_COUNT = 6;
+
+export class Simulation {
+  readonly muscleNames: readonly string[];
+  readonly coordinateNames: readonly string[];
+  readonly bodyNames: readonly string[];
+  readonly dt: number;
+  readonly spec: RagdollSpec;
+  readonly timings: StepTimings = { steps: 0, physicsSeconds: 0, muscleSeconds: 0 };
+  private rw: RagdollWorld;
+  private io: BodyIO;
+  private readonly joints: JointState;
+  private readonly muscles: MuscleSet;
+  private readonly mounts: readonly ModelBodyMount[];
+  private readonly modelPoses: Float64Array;
+  private readonly modelQ: Float64Array;
+  /** For each model coordinate: its index in the ragdoll's coordinates, or -1 (held at 0: subtalar, mtp). */
+  private readonly modelQSource: Int32Array;
+  private readonly wrenches: Float64Array;
+  private readonly coordinateJoint: Int32Array;
+  /** Per joint, per axis: the inertia its limit and passive torques act on (implicit form). */
+  private readonly axisInertias: readonly (readonly number[])[];
+  private readonly movingCoordinates: readonly number[];
+  private readonly muscleIndex: ReadonlyMap<string, number>;
+  private readonly anchors = new Float64Array(6);
+  private readonly anchorVector = { x: 0, y: 0, z: 0 };
+  private stepCount = 0;
+  private initialExcitations: Float64Array;
+
+  static async create(model: Model, options: SimulationOptions = {}): Promise<Simulation> {
+    return new Simulation(await loadRapier(), model, options);
+  }
+
+  private constructor(
+    private readonly R: Rapier,
+    private readonly model: Model,
+    private readonly options: SimulationOptions,
+  ) {
+    const preset = options.preset ?? 'seed';
+    const values = presetValues(model, preset);
+    this.dt = options.dt ?? DEFAULT_DT;
+    this.spec = buildRagdollSpec(model, { totalMass: values.totalMass });
+    this.bodyNames = this.spec.bodies.map((b) => b.name);
+    const coordinates = ragdollCoordinates(model, this.spec);
+    this.joints = new JointState(this.spec, coordinates.slice(0, PELVIS_COORDINATE_COUNT));
+    this.coordinateNames = this.joints.coordinates;
+
+    const tree = kinematicTree(model);
+    const modelBodies = tree.bodies.slice(1);
+    this.mounts = modelBodies.map((name) => {
+      const body = this.spec.bodies.findIndex((b) => b.modelBodies.some((m) => m.name === name));
+      if (body < 0) throw new Error(`ragdoll: model body ${name} is on no ragdoll body`);
+      const offset = this.spec.bodies[body]!.modelBodies.find((m) => m.name === name)!.offset;
+      const q = fromMat3(offset.rotation);
+      return {
+        body,
+        offset: Float64Array.of(
+          offset.translation.x,
+          offset.translation.y,
+          offset.translation.z,
+          q.x,
+          q.y,
+          q.z,
+          q.w,
+        ),
+      };
+    });
+    this.modelPoses = new Float64Array(POSE_STRIDE * modelBodies.length);
+    this.modelQ = new Float64Array(tree.coordinates.length);
+    this.modelQSource = Int32Array.from(tree.coordinates, (c) => this.coordinateNames.indexOf(c));
+    this.wrenches = new Float64Array(WRENCH_STRIDE * this.spec.bodies.length);
+    const pelvisFixed = (options.pelvis ?? 'fixed') === 'fixed';
+    this.axisInertias = this.spec.joints.map((j, k) =>
+      jointAxisInertias(this.spec, k, pelvisFixed && j.parent === 0),
+    );
+    // Per model coordinate: (joint index << 2) | axis of the ragdoll joint that carries it, or -1.
+    this.coordinateJoint = Int32Array.from(tree.coordinates, (c) => {
+      const j = this.spec.joints.findIndex((s) => s.coordinates.includes(c));
+      return j < 0 ? -1 : (j << 2) | this.spec.joints[j]!.coordinates.indexOf(c);
+    });
+    this.movingCoordinates = [
+      ...new Set(
+        model.muscles.flatMap((m) =>
+          m.path.flatMap((p) =>
+            p.type === 'moving' ? [p.x.coordinate, p.y.coordinate, p.z.coordinate] : [],
+          ),
+        ),
+      ),
+    ].map((c) => {
+      const i = tree.coordinates.indexOf(c);
+      if (this.coordinateJoint[i]! < 0) throw new Error(`ragdoll: moving points follow ${c}, which it lacks`);
+      return i;
+    });
+
+    this.muscles = new MuscleSet(model, modelBodies, tree.coordinates, {
+      preset,
+      rules: options.rules ?? SIMULATION_RULES,
+      activationDynamics: options.activationDynamics ?? true,
+      substeps: options.muscleSubsteps ?? DEFAULT_MUSCLE_SUBSTEPS,
+      fiberInterval: Math.max(1, Math.floor(options.fiberInterval ?? DEFAULT_FIBER_INTERVAL)),
+    });
+    this.muscleNames = this.muscles.names;
+    this.muscleIndex = new Map(this.muscleNames.map((n, i) => [n, i]));
+    this.initialExcitations = new Float64Array(this.muscleNames.length);
+    for (const [name, u] of Object.entries(options.excitations ?? {})) {
+      this.initialExcitations[this.indexOfMuscle(name)] = clampExcitation(u);
+    }
+
+    const built = this.build(values.gravity);
+    this.rw = built.rw;
+    this.io = built.io;
+  }
+
+  private build(gravity: number): { rw: RagdollWorld; io: BodyIO } {
+    const rw = buildWorld(this.R, this.spec, {
+      mode: this.options.pelvis ?? 'fixed',
+      gravity,
+      dt: this.dt,
+      lockLumbar: this.options.lockLumbar ?? false,
+      solverIterations: this.options.solverIterations ?? DEFAULT_SOLVER_ITERATIONS,
+      pgsIterations: this.options.pgsIterations ?? DEFAULT_PGS_ITERATIONS,
+      poses: posesAt(this.model, this.spec, this.options.initialPose ?? {}),
+    });
+    const io = new BodyIO(
+      rw.world,
+      rw.bodies,
+      this.spec.bodies.map((b) => b.mass.com),
+    );
+    io.read();
+    this.joints.update(io.poses, io.velocities);
+    this.muscles.excitations.set(this.initialExcitations);
+    this.updateModelState(io);
+    this.muscles.equilibrate(this.modelPoses, this.modelQ);
+    return { rw, io };
+  }
+
+  private indexOfMuscle(name: string): number {
+    const i = this.muscleIndex.get(name);
+    if (i === undefined) throw new Error(`unknown muscle ${name}`);
+    return i;
+  }
+
+  /** Simulated time, s. */
+  get time(): number {
+    return this.stepCount * this.dt;
+  }
+
+  get steps(): number {
+    return this.stepCount;
+  }
+
+  /** Ground plane height in the free mode (NaN when the pelvis is fixed). */
+  get groundHeight(): number {
+    return this.rw.groundY;
+  }
+
+  setExcitation(name: string, value: number): void {
+    this.muscles.excitations[this.indexOfMuscle(name)] = clampExcitation(value);
+  }
+
+  /** Sets the named muscles' excitations; with `others`, every unnamed muscle gets that value. */
+  setExcitations(values: Readonly<Record<string, number>>, others?: number): void {
+    if (others !== undefined) this.muscles.excitations.fill(clampExcitation(others));
+    for (const [name, u] of Object.entries(values)) this.setExcitation(name, u);
+  }
+
+  /** Excitations in muscleNames order (a live view; do not write). */
+  get excitations(): Float64Array {
+    return this.muscles.excitations;
+  }
+
+  step(n = 1): void {
+    for (let i = 0; i < n; i++) this.stepOnce();
+  }
+
+  private stepOnce(): void {
+    const t0 = performance.now();
+    const io = this.io;
+    io.read();
+    const joints = this.joints;
+    joints.update(io.poses, io.velocities);
+    const t1 = performance.now();
+    this.updateModelState(io);
+    this.muscles.step(this.modelPoses, this.modelQ, this.dt);
+    const w = this.wrenches;
+    w.fill(0);
+    if (this.options.muscleForces ?? true) {
+      addMountedWrenches(this.mounts, this.modelPoses, this.muscles.wrenches, io.poses, w);
+      this.addMovingPointTorques();
+    }
+    const t2 = performance.now();
+    this.addJointTorques();
+    this.moveKneeAnchors();
+    io.applyWrenches(w, this.dt);
+    this.rw.world.step();
+    this.stepCount++;
+    const t3 = performance.now();
+    this.timings.steps++;
+    this.timings.muscleSeconds += (t2 - t1) / 1000;
+    this.timings.physicsSeconds += (t1 - t0 + (t3 - t2)) / 1000;
+  }
+
+  private updateModelState(io: BodyIO): void {
+    mountPoses(this.mounts, io.poses, this.modelPoses);
+    const q = this.joints.q;
+    for (let i = 0; i < this.modelQ.length; i++) {
+      const s = this.modelQSource[i]!;
+      this.modelQ[i] = s < 0 ? 0 : q[s]!;
+    }
+  }
+
+  /** Moving path points' generalized forces, on the joints that carry their coordinates. */
+  private addMovingPointTorques(): void {
+    const g = this.muscles.generalizedForces;
+    for (const c of this.movingCoordinates) {
+      const tau = g[c]!;
+      if (tau === 0) continue;
+      const at = this.coordinateJoint[c]!;
+      const j = at >> 2;
+      const axis = at & 3;
+      this.joints.addJointTorque(
+        j,
+        axis === 0 ? tau : 0,
+        axis === 1 ? tau : 0,
+        axis === 2 ? tau : 0,
+        this.io.poses,
+        this.wrenches,
+      );
+    }
+  }
+
+  /** Limits of the ball joints and the passive joints' stiffness and damping, as body torques. */
+  private addJointTorques(): void {
+    const joints = this.joints;
+    const q = joints.q;
+    const qd = joints.qdot;
+    const specs = this.spec.joints;
+    const locked = this.options.lockLumbar ?? false;
+    for (let j = 0; j < specs.length; j++) {
+      const s = specs[j]!;
+      if (locked && s.name === 'back') continue;
+      const o = joints.offset(j);
+      let t0 = 0;
+      let t1 = 0;
+      let t2 = 0;
+      const inertia = this.axisInertias[j]!;
+      const h = this.dt;
+      if (s.kind === 'ball' && s.limit) {
+        const l = s.limit;
+        t0 = limitTorque(q[o]!, qd[o]!, s.ranges[0]![0], s.ranges[0]![1], l, inertia[0]!, h);
+        t1 = limitTorque(q[o + 1]!, qd[o + 1]!, s.ranges[1]![0], s.ranges[1]![1], l, inertia[1]!, h);
+        t2 = limitTorque(q[o + 2]!, qd[o + 2]!, s.ranges[2]![0], s.ranges[2]![1], l, inertia[2]!, h);
+      }
+      const p = s.passive;
+      if (p) {
+        t0 += implicitSpringTorque(q[o]!, qd[o]!, p.stiffness, p.damping, inertia[0]!, h);
+        if (s.kind === 'ball') {
+          t1 += implicitSpringTorque(q[o + 1]!, qd[o + 1]!, p.stiffness, p.damping, inertia[1]!, h);
+          t2 += implicitSpringTorque(q[o + 2]!, qd[o + 2]!, p.stiffness, p.damping, inertia[2]!, h);
+        }
+      }
+      if (t0 !== 0 || t1 !== 0 || t2 !== 0)
+        joints.addJointTorque(j, t0, t1, t2, this.io.poses, this.wrenches);
+    }
+  }
+
+  /** The knees' anchors go to the instantaneous centre of gait2392's knee motion at the current angle. */
+  private moveKneeAnchors(): void {
+    const specs = this.spec.joints;
+    const a = this.anchors;
+    for (let j = 0; j < specs.length; j++) {
+      const s = specs[j]!;
+      if (!s.translating) continue;
+      kneeAnchors(s, this.joints.q[this.joints.offset(j)]!, a);
+      const joint = this.rw.joints[j]!;
+      const v = this.anchorVector;
+      v.x = a[0]!;
+      v.y = a[1]!;
+      v.z = a[2]!;
+      joint.setAnchor1(v);
+      v.x = a[3]!;
+      v.y = a[4]!;
+      v.z = a[5]!;
+      joint.setAnchor2(v);
+    }
+  }
+
+  /**
+   * Per joint (spec order): the distance (m) between its two anchor points in ground, i.e. how far Rapier's
+   * joint has come apart. The knees' anchors are the instantaneous-centre ones of the current angle.
+   */
+  jointSeparations(out = new Float64Array(this.spec.joints.length)): Float64Array {
+    this.io.read();
+    this.joints.update(this.io.poses, this.io.velocities);
+    const poses = this.io.poses;
+    const specs = this.spec.joints;
+    const a = this.anchors;
+    for (let j = 0; j < specs.length; j++) {
+      const s = specs[j]!;
+      if (s.translating) {
+        kneeAnchors(s, this.joints.q[this.joints.offset(j)]!, a);
+      } else {
+        const f = s.parentFrame.translation;
+        const m = s.childFrame.translation;
+        a.set([f.x, f.y, f.z, m.x, m.y, m.z]);
+      }
+      const p1 = pointInGround(poses, s.parent, a[0]!, a[1]!, a[2]!);
+      const p2 = pointInGround(poses, s.child, a[3]!, a[4]!, a[5]!);
+      out[j] = Math.hypot(p1[0] - p2[0], p1[1] - p2[1], p1[2] - p2[2]);
+    }
+    return out;
+  }
+
+  /** Per knee (in spec joint order, knees only): distance (m) of the tibia origin from gait2392's splines. */
+  kneeSplineErrors(): number[] {
+    this.io.read();
+    this.joints.update(this.io.poses, this.io.velocities);
+    const out: number[] = [];
+    this.spec.joints.forEach((s, j) => {
+      if (!s.translating) return;
+      const p = splineChildOrigin(s, this.joints.q[this.joints.offset(j)]!);
+      const want = pointInGround(this.io.poses, s.parent, p.x, p.y, p.z);
+      const c = POSE_STRIDE * s.child;
+      out.push(
+        Math.hypot(
+          this.io.poses[c]! - want[0],
+          this.io.poses[c + 1]! - want[1],
+          this.io.poses[c + 2]! - want[2],
+        ),
+      );
+    });
+    return out;
+  }
+
+  /** Coordinates (rad, m for pelvis translations) in coordinateNames order, at the current state. */
+  coordinates<T extends Float64Array | Float32Array = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(this.coordinateNames.length) as T);
+    this.io.read();
+    this.joints.update(this.io.poses, this.io.velocities);
+    target.set(this.joints.q);
+    return target;
+  }
+
+  coordinate(name: string): number {
+    const i = this.coordinateNames.indexOf(name);
+    if (i < 0) throw new Error(`unknown coordinate ${name}`);
+    return this.coordinates()[i]!;
+  }
+
+  /** Body frame poses, 7 floats a body (px, py, pz, qx, qy, qz, qw), in bodyNames order. */
+  bodyTransforms(out = new Float32Array(POSE_STRIDE * this.bodyNames.length)): Float32Array {
+    this.io.read();
+    for (let i = 0; i < out.length; i++) out[i] = this.io.poses[i]!;
+    return out;
+  }
+
+  /** Activation per muscle (muscleNames order), after the last step. */
+  activations(out = new Float32Array(this.muscleNames.length)): Float32Array {
+    return copyInto(this.muscles.activations, out);
+  }
+
+  /** Tendon force per muscle, N, after the last step. */
+  forces(out = new Float32Array(this.muscleNames.length)): Float32Array {
+    return copyInto(this.muscles.tensions, out);
+  }
+
+  /** Fiber length per muscle, m, after the last step. */
+  fiberLengths(out = new Float32Array(this.muscleNames.length)): Float32Array {
+    return copyInto(this.muscles.fiberLengths, out);
+  }
+
+  /**
+   * World path points of every muscle at the last step's pose: muscle m's active points are points
+   * 3 * first[m] .. 3 * (first[m] + count[m]) - 1 (x, y, z each).
+   */
+  pathPoints(out?: Float32Array): { points: Float32Array; first: Int32Array; count: Int32Array } {
+    const paths = this.muscles.paths;
+    const points = out ?? new Float32Array(paths.points.length);
+    copyInto(paths.points, points);
+    return { points, first: paths.first, count: paths.count };
+  }
+
+  /** Back to the initial pose, at rest, fibers at equilibrium for the excitations set now; time 0. */
+  reset(): void {
+    this.rw.world.free();
+    this.initialExcitations = Float64Array.from(this.muscles.excitations);
+    const built = this.build(presetValues(this.model, this.options.preset ?? 'seed').gravity);
+    this.rw = built.rw;
+    this.io = built.io;
+    this.stepCount = 0;
+  }
+
+  /** Hex digest of the full state: body poses and velocities, muscle activations and fiber lengths. */
+  stateHash(): string {
+    this.io.read();
+    return stateHash([this.io.poses, this.io.velocities, this.muscles.stateValues()]);
+  }
+
+  resetTimings(): void {
+    this.timings.steps = 0;
+    this.timings.physicsSeconds = 0;
+    this.timings.muscleSeconds = 0;
+  }
+
+  /** Releases the Rapier world (WASM memory). The simulation cannot be used afterwards. */
+  free(): void {
+    this.rw.world.free();
+  }
+
+  /** Velocities of the body frame origins and angular velocities (VELOCITY_STRIDE), for tests. */
+  bodyVelocities(out = new Float64Array(VELOCITY_STRIDE * this.bodyNames.length)): Float64Array {
+    this.io.read();
+    out.set(this.io.velocities);
+    return out;
+  }
+}
+
+/** A point given in body b's frame, in ground. */
+function pointInGround(
+  poses: Float64Array,
+  b: number,
+  x: number,
+  y: number,
+  z: number,
+): [number, number, number] {
+  const k = POSE_STRIDE * b;
+  const qx = poses[k + 3]!;
+  const qy = poses[k + 4]!;
+  const qz = poses[k + 5]!;
+  const qw = poses[k + 6]!;
+  const tx = 2 * (qy * z - qz * y);
+  const ty = 2 * (qz * x - qx * z);
+  const tz = 2 * (qx * y - qy * x);
+  return [
+    poses[k]! + x + qw * tx + (qy * tz - qz * ty),
+    poses[k + 1]! + y + qw * ty + (qz * tx - qx * tz),
+    poses[k + 2]! + z + qw * tz + (qx * ty - qy * tx),
+  ];
+}
+
+function clampExcitation(u: number): number {
+  if (!Number.isFinite(u)) throw new Error(`excitation must be a finite number, got ${u}`);
+  return Math.min(1, Math.max(0, u));
+}
+
+function copyInto(src: Float64Array, out: Float32Array): Float32Array {
+  for (let i = 0; i < src.length; i++) out[i] = src[i]!;
+  return out;
+}
