@@ -19,7 +19,8 @@ export async function runCli(argv: readonly string[], streams: Streams): Promise
     const load = commands[name];
     if (!load) throw new CliError(`unknown command '${name}' (expected ${names})`);
     const result = await (await load()).run(rest);
-    streams.out(`${JSON.stringify(result)}\n`);
+    // A command that returns text (bench) prints it as is; everything else prints as JSON.
+    streams.out(typeof result === 'string' ? result : `${JSON.stringify(result)}\n`);
     return 0;
   } catch (error) {
     const message = error instanceof Error ? error.message : String(error);

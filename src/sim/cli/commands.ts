@@ -4,4 +4,6 @@ export type Command = (argv: readonly string[]) => Promise<unknown>;
 export const commands: Readonly<Record<string, () => Promise<{ run: Command }>>> = {
   geometry: () => import('./geometry.ts'),
   muscle: () => import('./muscle.ts'),
+  run: () => import('./run.ts'),
+  bench: () => import('./bench.ts'),
 };

@@ -1,0 +1,78 @@
+// The `run` and `bench` commands of `npm run -s sim --`.
+import { describe, expect, it } from 'vitest';
+import { cli } from '../helpers/cli.ts';
+
+describe('sim CLI: run', () => {
+  it('prints every ragdoll coordinate by OpenSim name, sampled every sample-dt', async () => {
+    const r = await cli(
+      'run',
+      '--activations',
+      '{"semimem_r": 0.5, "semiten_r": 0.5, "bifemlh_r": 0.5, "bifemsh_r": 0.5}',
+      '--duration',
+      '0.4',
+      '--preset',
+      'opensim',
+      '--pelvis',
+      'fixed',
+      '--sample-dt',
+      '0.1',
+    );
+    expect(r.stderr).toBe('');
+    expect(r.code).toBe(0);
+    const out = JSON.parse(r.stdout) as {
+      columns: string[];
+      rows: number[][];
+      steps: number;
+      wall_s: number;
+      real_time_factor: number;
+    };
+    expect(out.columns[0]).toBe('time');
+    for (const c of [
+      'pelvis_ty',
+      'hip_flexion_r',
+      'knee_angle_r',
+      'ankle_angle_l',
+      'lumbar_extension',
+      'elbow_flex_l',
+    ]) {
+      expect(out.columns).toContain(c);
+    }
+    expect(out.rows.map((row) => Number(row[0]!.toFixed(6)))).toEqual([0, 0.1, 0.2, 0.3, 0.4]);
+    for (const row of out.rows) expect(row).toHaveLength(out.columns.length);
+    expect(out.steps).toBe(200);
+    expect(out.real_time_factor).toBeCloseTo(0.4 / out.wall_s, 6);
+    // The hamstrings flex the right knee (negative), the left stays near straight.
+    const knee = out.columns.indexOf('knee_angle_r');
+    const kneeL = out.columns.indexOf('knee_angle_l');
+    expect(out.rows.at(-1)![knee]!).toBeLessThan(-0.5);
+    expect(Math.abs(out.rows.at(-1)![kneeL]!)).toBeLessThan(0.1);
+  });
+
+  it.each([
+    [['--activations', '{"no_such_muscle": 1}'], "error: --activations: unknown muscle 'no_such_muscle'\n"],
+    [['--activations', '{"sar_r": 2}'], 'error: --activations.sar_r must be a number in [0, 1]\n'],
+    [['--pelvis', 'floating'], "error: --pelvis must be one of fixed|free, got 'floating'\n"],
+    [
+      ['--sample-dt', '0.003'],
+      'error: --sample-dt must be a whole multiple of the physics step 0.002 s, got 0.003\n',
+    ],
+  ])('exits 2 with a one-line reason on bad input %j', async (args, message) => {
+    const r = await cli('run', '--duration', '0.01', ...args);
+    expect(r.code).toBe(2);
+    expect(r.stdout).toBe('');
+    expect(r.stderr).toBe(message);
+  });
+});
+
+describe('sim CLI: bench', () => {
+  it('prints steps per second, the physics/muscle split, and rtf= last', async () => {
+    const r = await cli('bench', '--seconds', '0.2');
+    expect(r.code).toBe(0);
+    const lines = r.stdout.trim().split('\n');
+    expect(lines.some((l) => /^steps_per_s=\d+$/.test(l))).toBe(true);
+    expect(
+      lines.some((l) => /^us_per_step=[\d.]+ physics=[\d.]+ muscles=[\d.]+ muscle_share=[\d.]+%$/.test(l)),
+    ).toBe(true);
+    expect(lines.at(-1)).toMatch(/^rtf=[\d.]+$/);
+  });
+});
