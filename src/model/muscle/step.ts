@@ -1,9 +1,11 @@
-// Advancing one muscle by a time step: activation by its first-order law, then the fiber length by eq. 9
-// made implicit. Eq. 9 as printed (forward Euler) is unstable at game time steps: d v_CE / d L_CE reaches
-// -1e3 /s at equilibrium and -1e5 /s off it (stiff tendon, OpenSim's linear f-v extrapolation), so explicit
-// Euler would need steps of microseconds. Backward Euler, L1 = L0 + h v_CE(L1), is stable for any h; on this
-// scalar equation it also never overshoots: L1 lies between L0 and the equilibrium the fiber is heading to.
-// Each step solves that equation by Newton's method inside a bracket that always holds a root.
+// Advancing one muscle by a time step: activation by its first-order law (exactly), then the fiber length by
+// eq. 9 made implicit. Eq. 9 as printed (forward Euler) is unstable at game time steps: over activations
+// 0.01..1 and MTU lengths 0.5..1.5 of rest, d v_CE / d L_CE reaches -9e4 /s at equilibrium and -5.6e6 /s off it
+// (stiff tendon, OpenSim's steep linear f-v extrapolation at low a f_L; measured on gait2392), so explicit
+// Euler would need sub-microsecond steps. Backward Euler, L1 = L0 + h v_CE(L1), is stable for any h, and on
+// this scalar equation it never reverses: L1 lies on the side of L0 that v_CE(L0) points to, and the iteration
+// settles on an equilibrium without overshoot. Each step solves that equation by Newton's method inside a
+// bracket that always holds a root (v_CE < 0 once the tendon is slack; v_CE >= 0 at the lower bound).
 import { clampActivation, stepActivation } from './activation.ts';
 import { staticEquilibriumFiberLength } from './equilibrium.ts';
 import type { MuscleParams } from './params.ts';

@@ -52,7 +52,8 @@ export interface MuscleOutput {
   tendonStiffness: number;
   /**
    * d(tendon force) / d(MTU length), N/m. From computeMuscleState: the fiber held (= tendon stiffness); from
-   * stepMuscle: the step's own, with the fiber's implicit response, for coupling the step to the bodies.
+   * stepMuscle: the step's own, with the fiber's implicit response, for coupling the step to the bodies (with
+   * sub-steps, the last sub-step's).
    */
   stepStiffness: number;
   /** The fiber sits at its minimum length and would shorten: its velocity is held at 0 (OpenSim). */
