@@ -12,14 +12,8 @@ import { addMountedWrenches, type ModelBodyMount, MuscleSet, mountPoses } from '
 import { type Preset, presetValues } from './presets.ts';
 import { JointState } from './ragdoll/jointState.ts';
 import { kneeAnchors, splineChildOrigin } from './ragdoll/knee.ts';
-import { implicitSpringTorque, limitTorque } from './ragdoll/limits.ts';
-import {
-  buildRagdollSpec,
-  jointAxisInertias,
-  posesAt,
-  type RagdollSpec,
-  ragdollCoordinates,
-} from './ragdoll/spec.ts';
+import { gimbalWeight, implicitTorques, limitDamping, overshoot, smoothStep } from './ragdoll/limits.ts';
+import { buildRagdollSpec, posesAt, type RagdollSpec, ragdollCoordinates } from './ragdoll/spec.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
 import { buildWorld, type PelvisMode, type RagdollWorld } from './world.ts';
 
@@ -87,11 +81,16 @@ export class Simulation {
   private readonly modelQSource: Int32Array;
   private readonly wrenches: Float64Array;
   private readonly coordinateJoint: Int32Array;
-  /** Per joint, per axis: the inertia its limit and passive torques act on (implicit form). */
-  private readonly axisInertias: readonly (readonly number[])[];
   private readonly movingCoordinates: readonly number[];
   private readonly muscleIndex: ReadonlyMap<string, number>;
   private readonly anchors = new Float64Array(6);
+  private readonly torqueScratch = {
+    k: new Float64Array(3),
+    c: new Float64Array(3),
+    f: new Float64Array(3),
+    past: new Float64Array(3),
+    tau: new Float64Array(3),
+  };
   private readonly anchorVector = { x: 0, y: 0, z: 0 };
   private stepCount = 0;
   private initialExcitations: Float64Array;
@@ -111,7 +110,12 @@ export class Simulation {
     this.spec = buildRagdollSpec(model, { totalMass: values.totalMass });
     this.bodyNames = this.spec.bodies.map((b) => b.name);
     const coordinates = ragdollCoordinates(model, this.spec);
-    this.joints = new JointState(this.spec, coordinates.slice(0, PELVIS_COORDINATE_COUNT));
+    const pelvisFixed = (options.pelvis ?? 'fixed') === 'fixed';
+    this.joints = new JointState(
+      this.spec,
+      coordinates.slice(0, PELVIS_COORDINATE_COUNT),
+      (j) => pelvisFixed && this.spec.joints[j]!.parent === 0,
+    );
     this.coordinateNames = this.joints.coordinates;
 
     const tree = kinematicTree(model);
@@ -138,10 +142,6 @@ export class Simulation {
     this.modelQ = new Float64Array(tree.coordinates.length);
     this.modelQSource = Int32Array.from(tree.coordinates, (c) => this.coordinateNames.indexOf(c));
     this.wrenches = new Float64Array(WRENCH_STRIDE * this.spec.bodies.length);
-    const pelvisFixed = (options.pelvis ?? 'fixed') === 'fixed';
-    this.axisInertias = this.spec.joints.map((j, k) =>
-      jointAxisInertias(this.spec, k, pelvisFixed && j.parent === 0),
-    );
     // Per model coordinate: (joint index << 2) | axis of the ragdoll joint that carries it, or -1.
     this.coordinateJoint = Int32Array.from(tree.coordinates, (c) => {
       const j = this.spec.joints.findIndex((s) => s.coordinates.includes(c));
@@ -298,38 +298,72 @@ export class Simulation {
     }
   }
 
-  /** Limits of the ball joints and the passive joints' stiffness and damping, as body torques. */
+  /**
+   * Limits of the ball joints and the passive joints' stiffness and damping, as body torques, solved
+   * implicitly per joint (limits.ts) with the joint's current mobility.
+   */
   private addJointTorques(): void {
     const joints = this.joints;
     const q = joints.q;
-    const qd = joints.qdot;
+    const v = joints.qdot;
+    const g = joints.mobility;
     const specs = this.spec.joints;
     const locked = this.options.lockLumbar ?? false;
+    const { k, c, f, past, tau } = this.torqueScratch;
     for (let j = 0; j < specs.length; j++) {
       const s = specs[j]!;
       if (locked && s.name === 'back') continue;
+      if (!s.limit && !s.passive) continue;
       const o = joints.offset(j);
-      let t0 = 0;
-      let t1 = 0;
-      let t2 = 0;
-      const inertia = this.axisInertias[j]!;
-      const h = this.dt;
-      if (s.kind === 'ball' && s.limit) {
+      const n = s.kind === 'ball' ? 3 : 1;
+      let active = false;
+      for (let a = 0; a < n; a++) {
+        const qa = q[o + a]!;
+        const va = v[o + a]!;
+        let ka = 0;
+        let ca = 0;
+        let fa = 0;
+        past[a] = 0;
         const l = s.limit;
-        t0 = limitTorque(q[o]!, qd[o]!, s.ranges[0]![0], s.ranges[0]![1], l, inertia[0]!, h);
-        t1 = limitTorque(q[o + 1]!, qd[o + 1]!, s.ranges[1]![0], s.ranges[1]![1], l, inertia[1]!, h);
-        t2 = limitTorque(q[o + 2]!, qd[o + 2]!, s.ranges[2]![0], s.ranges[2]![1], l, inertia[2]!, h);
+        if (l) {
+          const r = s.ranges[a]!;
+          const x = overshoot(qa, r[0], r[1]);
+          past[a] = x;
+          if (x !== 0) {
+            const ramp = smoothStep(Math.abs(x) / l.transition);
+            ka += ramp * l.stiffness;
+            // Damping against motion further out only, critical for the axis's own inertia 1 / G_aa.
+            if (x * va > 0) ca += ramp * limitDamping(l, 1 / g[9 * j + 4 * a]!);
+            fa += ramp * l.stiffness * x;
+          }
+        }
+        const p = s.passive;
+        if (p) {
+          ka += p.stiffness;
+          ca += p.damping;
+          fa += p.stiffness * qa;
+        }
+        k[a] = ka;
+        c[a] = ca;
+        f[a] = fa;
+        if (ka !== 0 || ca !== 0) active = true;
       }
-      const p = s.passive;
-      if (p) {
-        t0 += implicitSpringTorque(q[o]!, qd[o]!, p.stiffness, p.damping, inertia[0]!, h);
-        if (s.kind === 'ball') {
-          t1 += implicitSpringTorque(q[o + 1]!, qd[o + 1]!, p.stiffness, p.damping, inertia[1]!, h);
-          t2 += implicitSpringTorque(q[o + 2]!, qd[o + 2]!, p.stiffness, p.damping, inertia[2]!, h);
+      if (!active) continue;
+      implicitTorques(n, k, c, f, v, o, g, 9 * j, this.dt, tau);
+      // A limit alone never pulls a joint further out (its damper may not hold a joint leaving the limit).
+      if (!s.passive) {
+        for (let a = 0; a < n; a++) {
+          if (past[a]! > 0) tau[a] = Math.min(tau[a]!, 0);
+          else if (past[a]! < 0) tau[a] = Math.max(tau[a]!, 0);
         }
       }
-      if (t0 !== 0 || t1 !== 0 || t2 !== 0)
-        joints.addJointTorque(j, t0, t1, t2, this.io.poses, this.wrenches);
+      if (n === 3) {
+        // Near gimbal lock the first and third coordinates are ill-defined: no torque on them there.
+        const w = gimbalWeight(joints.cosSecond(j));
+        joints.addJointTorque(j, w * tau[0]!, tau[1]!, w * tau[2]!, this.io.poses, this.wrenches);
+      } else {
+        joints.addJointTorque(j, tau[0]!, 0, 0, this.io.poses, this.wrenches);
+      }
     }
   }
 

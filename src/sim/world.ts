@@ -89,6 +89,8 @@ export function buildWorld(R: Rapier, spec: RagdollSpec, options: WorldOptions):
     if (options.mode === 'fixed' && c.group === 'upper') continue;
     addColliders(R, world, bodies[c.body]!, c);
   }
+  // Rapier derives mass properties lazily at the first step; do it now so the first step's impulses count.
+  for (const b of bodies) b.recomputeMassPropertiesFromColliders();
   let groundY = Number.NaN;
   if (options.mode === 'free') {
     groundY = lowestPoint(spec, colliders);

@@ -8,7 +8,7 @@
 
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../../model/kinematics/layout.ts';
 import type { Vec3 } from '../../model/math/vec3.ts';
-import type { RagdollJointSpec, RagdollSpec } from './spec.ts';
+import { jointTensors, type RagdollJointSpec, type RagdollSpec } from './spec.ts';
 
 /** Below this |cos q2| a ball joint is near gimbal lock: rates and torques use the clamped value. */
 const MIN_COS = 0.05;
@@ -50,6 +50,20 @@ export class JointState {
   /** Coordinate values and rates, in `coordinates` order (the pelvis's six first). */
   readonly q: Float64Array;
   readonly qdot: Float64Array;
+  /**
+   * Per joint (9 numbers, row-major): G = J W J^T, how generalized torques on the joint's coordinates
+   * (addJointTorque) change their rates (qdot = J w_F), with W the two bodies' inverse inertia tensors about
+   * the joint centre (the parent's left out when it is held fixed). It treats the two bodies as if pinned only
+   * to each other: more mobile than they are in the ragdoll, so implicit joint torques built on it stay stable.
+   * It follows the pose, which matters where an axis turns onto a body's long axis (a raised arm's flexion)
+   * and where a ball joint's axes stop being orthogonal. Hinges use G[0].
+   */
+  readonly mobility: Float64Array;
+  /** Per ball joint: J (row-major 3x3), qdot = J w_F, at the last update. */
+  private readonly jacobians: Float64Array;
+  /** Per joint: inverse tensors of parent and child about the joint centre, in their own frames. */
+  private readonly inverseTensors: Float64Array;
+  private readonly parentFixed: Uint8Array;
   private readonly joints: readonly RagdollJointSpec[];
   private readonly offsets: Int32Array;
   private readonly layouts: readonly (BallLayout | null)[];
@@ -58,7 +72,11 @@ export class JointState {
   /** Per hinge joint: axis in F. */
   private readonly axis: Float64Array;
 
-  constructor(spec: RagdollSpec, pelvisCoordinates: readonly string[]) {
+  constructor(
+    spec: RagdollSpec,
+    pelvisCoordinates: readonly string[],
+    parentFixed: (joint: number) => boolean = () => false,
+  ) {
     this.joints = spec.joints;
     const names = [...pelvisCoordinates];
     const offsets = new Int32Array(spec.joints.length);
@@ -70,6 +88,15 @@ export class JointState {
     this.offsets = offsets;
     this.q = new Float64Array(names.length);
     this.qdot = new Float64Array(names.length);
+    this.mobility = new Float64Array(9 * spec.joints.length);
+    this.jacobians = new Float64Array(9 * spec.joints.length);
+    this.inverseTensors = new Float64Array(18 * spec.joints.length);
+    this.parentFixed = Uint8Array.from(spec.joints, (_, j) => (parentFixed(j) ? 1 : 0));
+    spec.joints.forEach((_, j) => {
+      const t = jointTensors(spec, j);
+      this.inverseTensors.set(invert3(t.parent), 18 * j);
+      this.inverseTensors.set(invert3(t.child), 18 * j + 9);
+    });
     this.layouts = spec.joints.map((j) => (j.kind === 'ball' ? ballLayout(j) : null));
     this.trig = new Float64Array(4 * spec.joints.length);
     this.axis = new Float64Array(3 * spec.joints.length);
@@ -81,6 +108,11 @@ export class JointState {
       this.axis[3 * i + 1] = a.y / n;
       this.axis[3 * i + 2] = a.z / n;
     });
+  }
+
+  /** cos of ball joint j's second coordinate at the last update() (1 for hinges). */
+  cosSecond(j: number): number {
+    return this.layouts[j] ? this.trig[4 * j + 3]! : 1;
   }
 
   /** Index of joint j's first coordinate in q. */
@@ -132,6 +164,9 @@ export class JointState {
         const uz = this.axis[3 * j + 2]!;
         this.q[o] = 2 * Math.atan2(rx * ux + ry * uy + rz * uz, rw);
         this.qdot[o] = scratch[0]! * ux + scratch[1]! * uy + scratch[2]! * uz;
+        rotationMatrix(rx, ry, rz, rw, mat);
+        this.inverseInertiaInF(j, mat);
+        this.mobility[9 * j] = quadratic(wF, 0, ux, uy, uz);
       }
     }
   }
@@ -183,7 +218,10 @@ export class JointState {
     omegaF[2] = wz;
     const s = layout.sign;
     const pm = layout.perm;
-    ratesXYZ(angles, s[0]! * omegaF[pm[0]!]!, s[1]! * omegaF[pm[1]!]!, s[2]! * omegaF[pm[2]!]!, rates);
+    const w0 = s[0]! * omegaF[pm[0]!]!;
+    const w1 = s[1]! * omegaF[pm[1]!]!;
+    const w2 = s[2]! * omegaF[pm[2]!]!;
+    ratesXYZ(angles, w0, w1, w2, rates);
     this.q[o] = angles[0]!;
     this.q[o + 1] = angles[1]!;
     this.q[o + 2] = layout.flip3 * angles[2]!;
@@ -191,10 +229,64 @@ export class JointState {
     this.qdot[o + 1] = rates[1]!;
     this.qdot[o + 2] = layout.flip3 * rates[2]!;
     const t = 4 * j;
-    this.trig[t] = Math.sin(angles[0]!);
-    this.trig[t + 1] = Math.cos(angles[0]!);
-    this.trig[t + 2] = Math.sin(angles[1]!);
-    this.trig[t + 3] = Math.cos(angles[1]!);
+    const sa = Math.sin(angles[0]!);
+    const ca = Math.cos(angles[0]!);
+    const sb = Math.sin(angles[1]!);
+    const cb = Math.cos(angles[1]!);
+    this.trig[t] = sa;
+    this.trig[t + 1] = ca;
+    this.trig[t + 2] = sb;
+    this.trig[t + 3] = cb;
+    // J: qdot = J w_F, i.e. U'^-1 B^T with U'^-1 the X-Y-Z sequence's rate matrix (ratesXYZ) and the third
+    // row flipped with its coordinate. G = J W J^T is then the mobility in coordinate space.
+    let cbs = cb;
+    if (Math.abs(cbs) < MIN_COS) cbs = cbs < 0 ? -MIN_COS : MIN_COS;
+    const inv = rateRows;
+    inv[0] = 1;
+    inv[1] = (sb * sa) / cbs;
+    inv[2] = (-sb * ca) / cbs;
+    inv[3] = 0;
+    inv[4] = ca;
+    inv[5] = sa;
+    inv[6] = 0;
+    inv[7] = -sa / cbs;
+    inv[8] = ca / cbs;
+    for (let i = 0; i < 3; i++) {
+      const f = i === 2 ? layout.flip3 : 1;
+      for (let m = 0; m < 3; m++) jac[3 * i + pm[m]!] = f * inv[3 * i + m]! * s[m]!;
+    }
+    const jo = 9 * j;
+    this.jacobians.set(jac, jo);
+    // mat still holds R_FM (rotationMatrix above; permuted() wrote elsewhere).
+    this.inverseInertiaInF(j, mat);
+    const g = this.mobility;
+    for (let a = 0; a < 3; a++) {
+      for (let b = 0; b < 3; b++) {
+        let sum = 0;
+        for (let r = 0; r < 3; r++) {
+          let wj = 0;
+          for (let c = 0; c < 3; c++) wj += wF[3 * r + c]! * jac[3 * b + c]!;
+          sum += jac[3 * a + r]! * wj;
+        }
+        g[jo + 3 * a + b] = sum;
+      }
+    }
+  }
+
+  /** W = Tp^-1 + R Tc^-1 R^T into wF, with R = R_FM (the parent's part left out when it is fixed). */
+  private inverseInertiaInF(j: number, r: Float64Array): void {
+    const t = this.inverseTensors;
+    const o = 18 * j;
+    const fixed = this.parentFixed[j] === 1;
+    for (let a = 0; a < 3; a++) {
+      for (let b = 0; b < 3; b++) {
+        let sum = fixed ? 0 : t[o + 3 * a + b]!;
+        for (let m = 0; m < 3; m++) {
+          for (let n = 0; n < 3; n++) sum += r[3 * a + m]! * t[o + 9 + 3 * m + n]! * r[3 * b + n]!;
+        }
+        wF[3 * a + b] = sum;
+      }
+    }
   }
 
   /**
@@ -210,35 +302,35 @@ export class JointState {
     poses: Float64Array,
     wrenches: Float64Array,
   ): void {
-    const spec = this.joints[j]!;
     const layout = this.layouts[j];
     let tx: number;
     let ty: number;
     let tz: number;
     if (layout) {
-      const t = 4 * j;
-      const sa = this.trig[t]!;
-      const ca = this.trig[t + 1]!;
-      const sb = this.trig[t + 2]!;
-      let cb = this.trig[t + 3]!;
-      if (Math.abs(cb) < MIN_COS) cb = cb < 0 ? -MIN_COS : MIN_COS;
-      const t3 = layout.flip3 * tau2;
-      // T' = U^{-T} tau for u1 = e_x, u2 = Rx(a) e_y, u3 = Rx(a) Ry(b) e_z (the X-Y-Z sequence's axes).
-      const p0 = tau0;
-      const p1 = ((sb * sa) / cb) * tau0 + ca * tau1 - (sa / cb) * t3;
-      const p2 = ((-sb * ca) / cb) * tau0 + sa * tau1 + (ca / cb) * t3;
-      torqueF[layout.perm[0]!] = layout.sign[0]! * p0;
-      torqueF[layout.perm[1]!] = layout.sign[1]! * p1;
-      torqueF[layout.perm[2]!] = layout.sign[2]! * p2;
-      tx = torqueF[0]!;
-      ty = torqueF[1]!;
-      tz = torqueF[2]!;
+      // T_F = J^T tau: the couple whose power is sum tau_k qdot_k (J at the last update).
+      const jo = 9 * j;
+      const jm = this.jacobians;
+      tx = jm[jo]! * tau0 + jm[jo + 3]! * tau1 + jm[jo + 6]! * tau2;
+      ty = jm[jo + 1]! * tau0 + jm[jo + 4]! * tau1 + jm[jo + 7]! * tau2;
+      tz = jm[jo + 2]! * tau0 + jm[jo + 5]! * tau1 + jm[jo + 8]! * tau2;
     } else {
       tx = tau0 * this.axis[3 * j]!;
       ty = tau0 * this.axis[3 * j + 1]!;
       tz = tau0 * this.axis[3 * j + 2]!;
     }
-    // From F (the parent frame) to ground.
+    this.addCouple(j, tx, ty, tz, poses, wrenches);
+  }
+
+  /** A torque given in F (the parent's frame) as +T on joint j's child and -T on its parent, in ground. */
+  private addCouple(
+    j: number,
+    tx: number,
+    ty: number,
+    tz: number,
+    poses: Float64Array,
+    wrenches: Float64Array,
+  ): void {
+    const spec = this.joints[j]!;
     const p = POSE_STRIDE * spec.parent;
     rotateInto4(poses[p + 3]!, poses[p + 4]!, poses[p + 5]!, poses[p + 6]!, tx, ty, tz, scratch);
     const c = WRENCH_STRIDE * spec.child + 3;
@@ -255,7 +347,39 @@ const PELVIS_PERM = Int32Array.of(2, 0, 1);
 const PELVIS_SIGN = Float64Array.of(1, 1, 1);
 
 const scratch = new Float64Array(3);
-const torqueF = new Float64Array(3);
+const rateRows = new Float64Array(9);
+const jac = new Float64Array(9);
+const wF = new Float64Array(9);
+
+/** Inverse of a symmetric positive definite 3x3 (row-major), by cofactors. */
+function invert3(m: Float64Array): Float64Array {
+  const [a, b, c, d, e, f, g, h, i] = m as unknown as number[];
+  const A = e! * i! - f! * h!;
+  const B = -(d! * i! - f! * g!);
+  const C = d! * h! - e! * g!;
+  const det = a! * A + b! * B + c! * C;
+  if (!(det > 0)) throw new Error('ragdoll: a joint body has a singular inertia about the joint');
+  return Float64Array.of(
+    A / det,
+    -(b! * i! - c! * h!) / det,
+    (b! * f! - c! * e!) / det,
+    B / det,
+    (a! * i! - c! * g!) / det,
+    -(a! * f! - c! * d!) / det,
+    C / det,
+    -(a! * h! - b! * g!) / det,
+    (a! * e! - b! * d!) / det,
+  );
+}
+
+/** u^T T u for the 3x3 row-major tensor at t[o..o+8]. */
+function quadratic(t: Float64Array, o: number, x: number, y: number, z: number): number {
+  return (
+    x * (t[o]! * x + t[o + 1]! * y + t[o + 2]! * z) +
+    y * (t[o + 3]! * x + t[o + 4]! * y + t[o + 5]! * z) +
+    z * (t[o + 6]! * x + t[o + 7]! * y + t[o + 8]! * z)
+  );
+}
 const omegaF = new Float64Array(3);
 const mat = new Float64Array(9);
 const permutedMat = new Float64Array(9);

@@ -108,11 +108,19 @@ const SHOULDER_PASSIVE: PassiveSpec = { stiffness: 10, damping: 2 };
 const ELBOW_PASSIVE: PassiveSpec = { stiffness: 3, damping: 0.5 };
 
 // Limit torques of the ball joints (CoordinateLimitForce-like, limits.ts; implicit, so stiffness costs no
-// stability). Stiff enough that the strongest muscle torques (a few hundred N m at the hips and lumbar) overshoot
-// by about a degree; the neck and shoulders carry no muscles, only the body's own motion.
+// stability), critically damped for each coordinate's inertia. Stiff enough that the strongest muscle torques
+// (a few hundred N m at the hips and lumbar) overshoot by about a degree.
 const DEG = Math.PI / 180;
-const TRUNK_LIMIT: LimitParams = { stiffness: 20000, damping: 200, transition: 2 * DEG };
-const LIGHT_LIMIT: LimitParams = { stiffness: 2000, damping: 20, transition: 2 * DEG };
+const BALL_LIMIT: LimitParams = { stiffness: 20000, dampingRatio: 1, transition: 2 * DEG };
+/**
+ * A ball joint's three coordinates are a body-fixed sequence, which locks at +-90 deg of the second one (the
+ * first and third axes line up and their angles lose meaning). The ragdoll limits the second coordinate to
+ * +-78 deg so its limits stay meaningful: gait2392's hip adduction range (+-120 deg) is cut to that (anatomical
+ * hip abduction is 45 deg, AAOS), and so is shoulder abduction (arm_add), 180 deg in AAOS.
+ */
+const MAX_SECOND_ANGLE = 78 * DEG;
+const clipSecond = (ranges: Range[]): Range[] =>
+  ranges.map((r, i) => (i === 1 ? [Math.max(r[0], -MAX_SECOND_ANGLE), Math.min(r[1], MAX_SECOND_ANGLE)] : r));
 
 const X = vec3(1, 0, 0);
 const Y = vec3(0, 1, 0);
@@ -234,9 +242,11 @@ export function buildRagdollSpec(model: Model, options: SpecOptions = {}): Ragdo
       childFrame: j.childOffset,
       axes,
       coordinates,
-      ranges: coordinates.map((c) => ranges?.[c] ?? (coordinate(c).range as Range)),
+      ranges: (kind === 'ball' ? clipSecond : (r: Range[]) => r)(
+        coordinates.map((c) => ranges?.[c] ?? (coordinate(c).range as Range)),
+      ),
       passive: null,
-      limit: kind === 'ball' ? TRUNK_LIMIT : null,
+      limit: kind === 'ball' ? BALL_LIMIT : null,
       translating,
     });
   };
@@ -259,9 +269,9 @@ export function buildRagdollSpec(model: Model, options: SpecOptions = {}): Ragdo
       childFrame: IDENTITY_TRANSFORM,
       axes,
       coordinates,
-      ranges,
+      ranges: kind === 'ball' ? clipSecond([...ranges]) : ranges,
       passive,
-      limit: kind === 'ball' ? LIGHT_LIMIT : null,
+      limit: kind === 'ball' ? BALL_LIMIT : null,
       translating: null,
     });
   };
@@ -316,30 +326,27 @@ export function buildRagdollSpec(model: Model, options: SpecOptions = {}): Ragdo
 }
 
 /**
- * Per coordinate of joint j (in its axis order): the inertia the joint's torque about that axis drives, at
- * the default pose: the child's moment of inertia about the axis through the joint centre, reduced with the
- * parent's (I_p I_c / (I_p + I_c)) unless the parent is held fixed. Single bodies, not the subtrees beyond
- * them: a lower bound, which keeps the implicit joint torques stable whatever else is attached.
+ * Inertia tensors of joint j's parent and child bodies about the joint centre, each in its own body frame
+ * (row-major 3x3): I_com + m (|d|^2 E - d d^T), d from the joint centre to the centre of mass. The joint
+ * torques' implicit form uses them, projected on the joint's current axes every step (jointState.ts).
  */
-export function jointAxisInertias(spec: RagdollSpec, j: number, parentFixed: boolean): number[] {
+export function jointTensors(spec: RagdollSpec, j: number): { parent: Float64Array; child: Float64Array } {
   const joint = spec.joints[j]!;
-  const about = (body: number, centre: Vec3, axis: Vec3) => {
+  const about = (body: number, centre: Vec3) => {
     const m = spec.bodies[body]!.mass;
-    const n = Math.hypot(axis.x, axis.y, axis.z);
-    const a = [axis.x / n, axis.y / n, axis.z / n];
-    let iaa = 0;
-    for (let r = 0; r < 3; r++) for (let k = 0; k < 3; k++) iaa += a[r]! * m.inertia[3 * r + k]! * a[k]!;
     const d = [m.com.x - centre.x, m.com.y - centre.y, m.com.z - centre.z];
-    const along = d[0]! * a[0]! + d[1]! * a[1]! + d[2]! * a[2]!;
-    const perp2 = d[0]! ** 2 + d[1]! ** 2 + d[2]! ** 2 - along * along;
-    return iaa + m.mass * perp2;
+    const d2 = d[0]! ** 2 + d[1]! ** 2 + d[2]! ** 2;
+    const t = new Float64Array(9);
+    for (let r = 0; r < 3; r++) {
+      for (let k = 0; k < 3; k++)
+        t[3 * r + k] = m.inertia[3 * r + k]! + m.mass * ((r === k ? d2 : 0) - d[r]! * d[k]!);
+    }
+    return t;
   };
-  return joint.axes.map((axis) => {
-    const ic = about(joint.child, joint.childFrame.translation, axis);
-    if (parentFixed) return ic;
-    const ip = about(joint.parent, joint.parentFrame.translation, axis);
-    return (ip * ic) / (ip + ic);
-  });
+  return {
+    parent: about(joint.parent, joint.parentFrame.translation),
+    child: about(joint.child, joint.childFrame.translation),
+  };
 }
 
 /**
