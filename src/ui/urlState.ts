@@ -2,10 +2,7 @@
 // from t = 0. `#a=sar_r:0.8,grac_r:0.6&pelvis=fixed&preset=seed` plus optional keys (see Keys). Decoding never
 // throws: whatever is wrong is dropped or clamped and named in `warnings` (plain text, shown via textContent).
 
-export const PELVIS_MODES = ['fixed', 'free'] as const;
-export type PelvisMode = (typeof PELVIS_MODES)[number];
-export const PRESETS = ['seed', 'opensim'] as const;
-export type Preset = (typeof PRESETS)[number];
+import { PELVIS_MODES, type PelvisMode, PRESET_NAMES, type PresetName } from '../sim/protocol.ts';
 
 /** Camera position and orbit target in ground (m). */
 export interface CameraState {
@@ -17,7 +14,7 @@ export interface PoseState {
   /** Muscle id -> excitation in (0, 1]; muscles not listed are at 0. */
   readonly excitations: Readonly<Record<string, number>>;
   readonly pelvis: PelvisMode;
-  readonly preset: Preset;
+  readonly preset: PresetName;
   readonly activationDynamics: boolean;
   /** Run exactly this many physics steps from t = 0, then pause (null: run on). */
   readonly steps: number | null;
@@ -87,7 +84,7 @@ export function decodeHash(hash: string, muscles: readonly string[]): Decoded {
   const seen = new Set<Key>();
   let excitations: Record<string, number> = {};
   let pelvis: PelvisMode = DEFAULT_STATE.pelvis;
-  let preset: Preset = DEFAULT_STATE.preset;
+  let preset: PresetName = DEFAULT_STATE.preset;
   let activationDynamics = DEFAULT_STATE.activationDynamics;
   let steps: number | null = null;
   let camera: CameraState | null = null;
@@ -114,7 +111,7 @@ export function decodeHash(hash: string, muscles: readonly string[]): Decoded {
         pelvis = pick(k, value, PELVIS_MODES, DEFAULT_STATE.pelvis, warnings);
         break;
       case 'preset':
-        preset = pick(k, value, PRESETS, DEFAULT_STATE.preset, warnings);
+        preset = pick(k, value, PRESET_NAMES, DEFAULT_STATE.preset, warnings);
         break;
       case 'dynamics':
         activationDynamics = pick(k, value, ['on', 'off'] as const, 'on', warnings) === 'on';

@@ -1,13 +1,12 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
+import { PELVIS_MODES, PRESET_NAMES as PRESETS } from '../../src/sim/protocol.ts';
 import {
   DEFAULT_STATE,
   decodeHash,
   encodeHash,
   MAX_HASH_LENGTH,
-  PELVIS_MODES,
   type PoseState,
-  PRESETS,
 } from '../../src/ui/urlState.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 

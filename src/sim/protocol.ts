@@ -1,0 +1,174 @@
+// Messages between the page and the simulation worker: one discriminated union per direction, typed post
+// functions on both ends, and the frame buffers that travel back and forth as transferables (the worker only
+// sends a frame when the page has given a buffer set back: that is the back-pressure).
+import type { Model } from '../model/schema.ts';
+import type { Preset } from './presets.ts';
+import type { PelvisMode } from './world.ts';
+
+// Type-only imports: the page bundle gets the names, never the simulation's code.
+export type { PelvisMode };
+export type PresetName = Preset;
+export const PELVIS_MODES: readonly PelvisMode[] = ['fixed', 'free'];
+export const PRESET_NAMES: readonly PresetName[] = ['seed', 'opensim'];
+
+/** What decides the motion besides the excitations (changing it rebuilds the simulation at t = 0). */
+export interface SimConfig {
+  readonly pelvis: PelvisMode;
+  readonly preset: PresetName;
+  readonly activationDynamics: boolean;
+}
+
+/** Everything a run needs: config, excitations at t = 0, and where to stop (null: run on). */
+export interface RunSpec {
+  readonly config: SimConfig;
+  /** Muscle name -> excitation 0..1; muscles not named are at 0. */
+  readonly excitations: Readonly<Record<string, number>>;
+  /** Pause once this many steps have run from t = 0 (null: never). */
+  readonly stopAt: number | null;
+}
+
+/** A contact/visual shape in its body's frame (m). */
+export type SegmentShape =
+  | {
+      readonly kind: 'capsule';
+      readonly from: readonly [number, number, number];
+      readonly to: readonly [number, number, number];
+      readonly radius: number;
+    }
+  | {
+      readonly kind: 'box';
+      readonly center: readonly [number, number, number];
+      readonly halfExtents: readonly [number, number, number];
+    }
+  | { readonly kind: 'ball'; readonly center: readonly [number, number, number]; readonly radius: number };
+
+/** Sizes and names of everything in a frame; sent once per (re)build. */
+export interface SimLayout {
+  /** Physics step, s. */
+  readonly dt: number;
+  readonly config: SimConfig;
+  /** Bodies in frame order, with the shapes that draw them. */
+  readonly bodies: readonly { readonly name: string; readonly shapes: readonly SegmentShape[] }[];
+  /** Muscles in frame order (the model's). */
+  readonly muscles: readonly string[];
+  /** Muscle m's path points occupy point slots first[m] .. first[m] + capacity[m] - 1. */
+  readonly pointFirst: readonly number[];
+  readonly pointCapacity: readonly number[];
+  /** Coordinates in frame order (OpenSim names). */
+  readonly coordinates: readonly string[];
+  /** Ground plane height (m) in the free mode; null when the pelvis is fixed. */
+  readonly groundHeight: number | null;
+}
+
+/** Floats per body in FrameBuffers.bodies: px, py, pz, qx, qy, qz, qw. */
+export const BODY_STRIDE = 7;
+/** Floats per muscle in FrameBuffers.muscles, at these offsets. */
+export const MUSCLE_STRIDE = 5;
+export const M_EXCITATION = 0;
+export const M_ACTIVATION = 1;
+/** Tendon force, N. */
+export const M_FORCE = 2;
+/** Fiber length, m. */
+export const M_FIBER_LENGTH = 3;
+/** Active path points this frame (a small whole number). */
+export const M_POINT_COUNT = 4;
+
+export interface FrameBuffers {
+  readonly bodies: Float32Array<ArrayBuffer>;
+  /** xyz per point slot, in ground (m). */
+  readonly points: Float32Array<ArrayBuffer>;
+  readonly muscles: Float32Array<ArrayBuffer>;
+  /** Coordinates in layout order (rad, m): doubles, so readouts carry the simulation's exact values. */
+  readonly coordinates: Float64Array<ArrayBuffer>;
+}
+
+export function allocateFrame(layout: SimLayout): FrameBuffers {
+  const slots = layout.pointCapacity.reduce((s, c) => s + c, 0);
+  return {
+    bodies: new Float32Array(BODY_STRIDE * layout.bodies.length),
+    points: new Float32Array(3 * slots),
+    muscles: new Float32Array(MUSCLE_STRIDE * layout.muscles.length),
+    coordinates: new Float64Array(layout.coordinates.length),
+  };
+}
+
+/** Whether a buffer set returned by the page still fits the layout (a rebuild may have changed it). */
+export function fitsLayout(frame: FrameBuffers, layout: SimLayout): boolean {
+  const fresh = allocateFrame(layout);
+  return (
+    frame.bodies.length === fresh.bodies.length &&
+    frame.points.length === fresh.points.length &&
+    frame.muscles.length === fresh.muscles.length &&
+    frame.coordinates.length === fresh.coordinates.length
+  );
+}
+
+export function frameTransferables(frame: FrameBuffers): ArrayBuffer[] {
+  return [
+    frame.bodies.buffer,
+    frame.points.buffer,
+    frame.muscles.buffer,
+    frame.coordinates.buffer,
+  ] as ArrayBuffer[];
+}
+
+/** Page -> worker. */
+export type ToWorker =
+  /** Build the simulation; the worker answers `ready` then frames. */
+  | {
+      readonly type: 'init';
+      readonly model: Model;
+      readonly run: RunSpec;
+      readonly paused: boolean;
+      readonly speed: number;
+    }
+  /** Every muscle's excitation (unnamed ones 0), applied at the next step boundary. */
+  | { readonly type: 'setExcitations'; readonly excitations: Readonly<Record<string, number>> }
+  /** Rebuild from t = 0 with this run (new config, excitations and stop step). */
+  | { readonly type: 'restart'; readonly run: RunSpec }
+  /** Pause, or run on (which also drops the run's stop step). */
+  | { readonly type: 'pause'; readonly paused: boolean }
+  /** Pause, then run exactly `count` steps and send the frame. */
+  | { readonly type: 'step'; readonly count: number }
+  /** Simulated seconds per wall second. */
+  | { readonly type: 'speed'; readonly speed: number }
+  /** A frame's buffers, given back for reuse. */
+  | { readonly type: 'release'; readonly frame: FrameBuffers };
+
+/** Worker -> page. */
+export type FromWorker =
+  | { readonly type: 'ready'; readonly layout: SimLayout }
+  | {
+      readonly type: 'frame';
+      /** Steps since t = 0. */
+      readonly step: number;
+      /** Simulated time, s. */
+      readonly time: number;
+      readonly paused: boolean;
+      readonly frame: FrameBuffers;
+    }
+  | { readonly type: 'error'; readonly message: string; readonly stack: string };
+
+/** What an end must be able to do to send: a Worker on the page, the worker's global scope inside. */
+export interface MessageTarget {
+  postMessage(message: unknown, transfer: Transferable[]): void;
+}
+
+/** Transferables of a message: the frame's buffers, nothing else. */
+export function transferablesOf(message: ToWorker | FromWorker): ArrayBuffer[] {
+  if (message.type === 'frame' || message.type === 'release') return frameTransferables(message.frame);
+  return [];
+}
+
+export function postToWorker(worker: MessageTarget, message: ToWorker): void {
+  worker.postMessage(message, transferablesOf(message));
+}
+
+export function postToPage(scope: MessageTarget, message: FromWorker): void {
+  scope.postMessage(message, transferablesOf(message));
+}
+
+/** For the `never` check at the end of each dispatch. */
+export function unhandled(message: never): never {
+  throw new Error(`unhandled message ${JSON.stringify(message)}`);
+}

@@ -1,0 +1,275 @@
+// What the simulation worker does, apart from being a worker: owns the Simulation, handles the page's messages
+// one at a time (a rebuild finishes before the next message is read), steps against wall time on ticks, and
+// sends frames whenever the page has a buffer set to spare. worker.ts binds it to the worker's global scope;
+// tests drive it directly in Node.
+import type { Model } from '../model/schema.ts';
+import { StepClock } from './clock.ts';
+import {
+  allocateFrame,
+  type FrameBuffers,
+  type FromWorker,
+  fitsLayout,
+  M_ACTIVATION,
+  M_EXCITATION,
+  M_FIBER_LENGTH,
+  M_FORCE,
+  M_POINT_COUNT,
+  MUSCLE_STRIDE,
+  type RunSpec,
+  type SegmentShape,
+  type SimLayout,
+  type ToWorker,
+  unhandled,
+} from './protocol.ts';
+import { ragdollColliders } from './ragdoll/colliders.ts';
+import type { Simulation, SimulationOptions } from './simulation.ts';
+
+/** Most simulated time one tick may catch up (s): beyond it the simulation falls behind wall time. */
+export const MAX_CATCH_UP = 0.1;
+/** Buffer sets in circulation: one on screen, one in flight, one being filled. */
+export const FRAME_POOL = 3;
+/**
+ * Shortest wall time between two frames while running (s): a display shows ~60 a second, more would only
+ * cost messages. Paused frames (after a step, a stop or an excitation change) go out at once.
+ */
+export const MIN_FRAME_INTERVAL = 0.012;
+/** Fastest and slowest speed factors accepted. */
+export const SPEED_RANGE: readonly [number, number] = [0.01, 4];
+
+export interface HostEnv {
+  post(message: FromWorker): void;
+  /** Wall time, s (monotonic). Decides how many steps run, never what they compute. */
+  now(): number;
+  createSimulation(model: Model, options: SimulationOptions): Promise<Simulation>;
+}
+
+export class SimHost {
+  private model: Model | null = null;
+  private sim: Simulation | null = null;
+  private layout: SimLayout | null = null;
+  private clock: StepClock | null = null;
+  private run: RunSpec | null = null;
+  private paused = false;
+  private speed = 1;
+  private free: FrameBuffers[] = [];
+  /** The state changed since the last frame sent. */
+  private dirty = false;
+  private lastSent = Number.NEGATIVE_INFINITY;
+  private failed = false;
+  private queue: Promise<void> = Promise.resolve();
+  private busy = 0;
+  private scratch: {
+    activations: Float32Array<ArrayBuffer>;
+    forces: Float32Array<ArrayBuffer>;
+    fibers: Float32Array<ArrayBuffer>;
+  } | null = null;
+
+  constructor(private readonly env: HostEnv) {}
+
+  /** Queues a message; messages are handled in order, each after the previous one (rebuilds included). */
+  receive(message: ToWorker): Promise<void> {
+    this.busy++;
+    this.queue = this.queue
+      .then(() => (this.failed ? undefined : this.handle(message)))
+      .catch((e: unknown) => this.fail(e))
+      .finally(() => {
+        this.busy--;
+      });
+    return this.queue;
+  }
+
+  /** Runs the steps due now and sends a frame if one is wanted and a buffer set is free. */
+  tick(): void {
+    if (this.failed || this.busy > 0 || !this.sim || !this.clock || !this.run) return;
+    try {
+      const due = this.clock.due(this.env.now(), this.speed);
+      if (!this.paused) {
+        const stopAt = this.run.stopAt;
+        const n = stopAt === null ? due : Math.min(due, Math.max(0, stopAt - this.sim.steps));
+        if (n > 0) {
+          this.sim.step(n);
+          this.dirty = true;
+        }
+        if (stopAt !== null && this.sim.steps >= stopAt) this.setPaused(true);
+      }
+      this.flush();
+    } catch (e) {
+      this.fail(e);
+    }
+  }
+
+  get running(): boolean {
+    return this.sim !== null && !this.paused && !this.failed;
+  }
+
+  private async handle(message: ToWorker): Promise<void> {
+    switch (message.type) {
+      case 'init':
+        this.model = message.model;
+        this.speed = clampSpeed(message.speed);
+        this.paused = message.paused;
+        await this.rebuild(message.run);
+        return;
+      case 'restart':
+        await this.rebuild(message.run);
+        return;
+      case 'setExcitations': {
+        const sim = this.need();
+        sim.setExcitations(message.excitations, 0);
+        this.dirty = true;
+        this.flush();
+        return;
+      }
+      case 'pause':
+        if (!message.paused && this.run) this.run = { ...this.run, stopAt: null };
+        this.setPaused(message.paused);
+        this.flush();
+        return;
+      case 'step': {
+        const sim = this.need();
+        this.setPaused(true);
+        if (!Number.isInteger(message.count) || message.count < 0)
+          throw new Error(`bad step count ${message.count}`);
+        sim.step(message.count);
+        this.dirty = true;
+        this.flush();
+        return;
+      }
+      case 'speed':
+        this.speed = clampSpeed(message.speed);
+        return;
+      case 'release':
+        if (this.layout && fitsLayout(message.frame, this.layout) && this.free.length < FRAME_POOL) {
+          this.free.push(message.frame);
+        }
+        this.flush();
+        return;
+      default:
+        unhandled(message);
+    }
+  }
+
+  private need(): Simulation {
+    if (!this.sim) throw new Error('the simulation is not built yet (no init message)');
+    return this.sim;
+  }
+
+  private setPaused(paused: boolean): void {
+    if (paused !== this.paused) this.dirty = true;
+    this.paused = paused;
+    // Time spent paused is not owed when running again.
+    this.clock?.hold();
+  }
+
+  private async rebuild(run: RunSpec): Promise<void> {
+    const model = this.model;
+    if (!model) throw new Error('restart before init');
+    this.sim?.free();
+    this.sim = null;
+    const sim = await this.env.createSimulation(model, {
+      preset: run.config.preset,
+      pelvis: run.config.pelvis,
+      activationDynamics: run.config.activationDynamics,
+      excitations: run.excitations,
+    });
+    this.sim = sim;
+    this.run = run;
+    const previous = this.layout;
+    this.layout = layoutOf(sim, run);
+    if (!previous || !sameSizes(previous, this.layout)) {
+      this.free = Array.from({ length: FRAME_POOL }, () => allocateFrame(this.layout!));
+    }
+    const n = sim.muscleNames.length;
+    this.scratch = {
+      activations: new Float32Array(n),
+      forces: new Float32Array(n),
+      fibers: new Float32Array(n),
+    };
+    this.clock = new StepClock(sim.dt, Math.max(sim.dt, MAX_CATCH_UP));
+    if (run.stopAt !== null && run.stopAt <= 0) this.paused = true;
+    this.env.post({ type: 'ready', layout: this.layout });
+    this.dirty = true;
+    this.flush();
+  }
+
+  private flush(): void {
+    if (!this.dirty || !this.sim || this.free.length === 0) return;
+    const now = this.env.now();
+    if (!this.paused && now - this.lastSent < MIN_FRAME_INTERVAL) return;
+    this.lastSent = now;
+    const frame = this.free.pop()!;
+    this.fill(this.sim, frame);
+    this.dirty = false;
+    this.env.post({ type: 'frame', step: this.sim.steps, time: this.sim.time, paused: this.paused, frame });
+  }
+
+  private fill(sim: Simulation, frame: FrameBuffers): void {
+    const s = this.scratch!;
+    sim.bodyTransforms(frame.bodies);
+    sim.coordinates(frame.coordinates);
+    sim.activations(s.activations);
+    sim.forces(s.forces);
+    sim.fiberLengths(s.fibers);
+    const paths = sim.pathPoints(frame.points);
+    const excitations = sim.excitations;
+    const m = frame.muscles;
+    for (let i = 0; i < s.activations.length; i++) {
+      const o = MUSCLE_STRIDE * i;
+      m[o + M_EXCITATION] = excitations[i]!;
+      m[o + M_ACTIVATION] = s.activations[i]!;
+      m[o + M_FORCE] = s.forces[i]!;
+      m[o + M_FIBER_LENGTH] = s.fibers[i]!;
+      m[o + M_POINT_COUNT] = paths.count[i]!;
+    }
+  }
+
+  private fail(e: unknown): void {
+    this.failed = true;
+    const error = e instanceof Error ? e : new Error(String(e));
+    this.env.post({ type: 'error', message: error.message, stack: error.stack ?? '' });
+  }
+}
+
+function clampSpeed(speed: number): number {
+  if (!Number.isFinite(speed)) return 1;
+  return Math.min(SPEED_RANGE[1], Math.max(SPEED_RANGE[0], speed));
+}
+
+function sameSizes(a: SimLayout, b: SimLayout): boolean {
+  return fitsLayout(allocateFrame(a), b);
+}
+
+const tuple = (v: { x: number; y: number; z: number }): [number, number, number] => [v.x, v.y, v.z];
+
+/** The layout of a simulation's frames, with the ragdoll's contact shapes as the bodies' visuals. */
+export function layoutOf(sim: Simulation, run: RunSpec): SimLayout {
+  const shapes: SegmentShape[][] = sim.bodyNames.map(() => []);
+  for (const c of ragdollColliders(sim.spec)) {
+    for (const s of c.shapes) {
+      shapes[c.body]!.push(
+        s.kind === 'capsule'
+          ? { kind: 'capsule', from: tuple(s.from), to: tuple(s.to), radius: s.radius }
+          : s.kind === 'box'
+            ? { kind: 'box', center: tuple(s.center), halfExtents: tuple(s.halfExtents) }
+            : { kind: 'ball', center: tuple(s.center), radius: s.radius },
+      );
+    }
+  }
+  const paths = sim.pathPoints();
+  const ground = sim.groundHeight;
+  return {
+    dt: sim.dt,
+    config: run.config,
+    bodies: sim.bodyNames.map((name, i) => ({ name, shapes: shapes[i]! })),
+    muscles: sim.muscleNames,
+    pointFirst: Array.from(paths.first),
+    pointCapacity: capacities(paths.first, paths.points.length / 3),
+    coordinates: sim.coordinateNames,
+    groundHeight: Number.isNaN(ground) ? null : ground,
+  };
+}
+
+/** Slots per muscle from the first-slot table (slots are contiguous in muscle order). */
+function capacities(first: Int32Array, slots: number): number[] {
+  return Array.from(first, (f, m) => (m + 1 < first.length ? first[m + 1]! : slots) - f);
+}

@@ -1,0 +1,355 @@
+// The app: the pose state (what the URL holds), the worker, the scene, the panel, readouts and plots, wired
+// together. One animation-frame loop draws the newest frame and hands its buffers back to the worker.
+// lil-gui's package exports no CSS entry; the panel is built with injectStyles: false, so its sheet comes from here.
+import '../../node_modules/lil-gui/dist/lil-gui.css';
+import './style.css';
+import { muscleParams } from '../model/muscle/params.ts';
+import type { Model } from '../model/schema.ts';
+import {
+  M_ACTIVATION,
+  M_FIBER_LENGTH,
+  M_FORCE,
+  MUSCLE_STRIDE,
+  type RunSpec,
+  type SimConfig,
+  type SimLayout,
+} from '../sim/protocol.ts';
+import { Panel } from './panel.ts';
+import { Plots } from './plots.ts';
+import { Readouts } from './readouts.ts';
+import { SceneView } from './scene/view.ts';
+import { SimClient } from './simClient.ts';
+import { decodeHash, encodeHash, type PoseState } from './urlState.ts';
+
+/** Most URL warnings listed; the rest are counted. */
+const MAX_WARNINGS_SHOWN = 12;
+/** The URL is rewritten at most this often while the user drags (ms). */
+const URL_THROTTLE_MS = 250;
+/** Plots redraw at most this often (ms). */
+const PLOT_INTERVAL_MS = 66;
+
+export interface AppElements {
+  readonly viewport: HTMLElement;
+  readonly panel: HTMLElement;
+  readonly side: HTMLElement;
+  readonly tooltip: HTMLElement;
+  readonly warnings: HTMLElement;
+  readonly failure: HTMLElement;
+}
+
+export class App {
+  private state: PoseState;
+  private client: SimClient;
+  private readonly view: SceneView;
+  private readonly panel: Panel;
+  private readonly readouts: Readouts;
+  private readonly plots: Plots;
+  private readonly names: readonly string[];
+  private readonly labels: ReadonlyMap<string, string>;
+  private layout: SimLayout | null = null;
+  private selected = -1;
+  private hovered = { muscle: -1, x: 0, y: 0 };
+  /** The last drawn frame's per-muscle floats (the buffers themselves go back to the worker). */
+  private muscleValues = new Float32Array(0);
+  private speed = 1;
+  private raf = 0;
+  private urlTimer: ReturnType<typeof setTimeout> | null = null;
+  private lastPlot = 0;
+  private rate = { wall: 0, frames: 0, step: -1 };
+  private firstFrameMarked = false;
+  private readonly disposers: (() => void)[] = [];
+
+  constructor(
+    private readonly doc: Document,
+    private readonly model: Model,
+    private readonly el: AppElements,
+    client: SimClient,
+  ) {
+    this.names = model.muscles.map((m) => m.name);
+    this.labels = new Map(model.muscles.map((m) => [m.name, m.label]));
+    const decoded = decodeHash(doc.location.hash, this.names);
+    this.state = decoded.state;
+    this.showWarnings(decoded.warnings);
+    // The worker builds the simulation while the page builds the scene.
+    this.client = this.startWorker(client);
+
+    this.readouts = new Readouts(doc);
+    this.plots = new Plots(doc);
+    el.side.append(this.readouts.element, this.plots.element);
+    this.plots.selectMuscle(null, null);
+
+    this.view = new SceneView(
+      el.viewport,
+      {
+        hover: (muscle, x, y) => {
+          this.hovered = { muscle, x, y };
+          this.showTooltip();
+        },
+        pick: (muscle) => this.select(muscle),
+        camera: (camera) => {
+          this.state = { ...this.state, camera };
+          this.writeUrl();
+        },
+      },
+      this.state.camera,
+    );
+
+    this.panel = new Panel(el.panel, model, this.config(), this.speed, {
+      excitations: (values) => {
+        const next = { ...this.state.excitations };
+        for (const [name, v] of Object.entries(values)) {
+          if (v > 0) next[name] = v;
+          else delete next[name];
+        }
+        this.state = { ...this.state, excitations: next };
+        this.client.send({ type: 'setExcitations', excitations: next });
+        this.writeUrl();
+      },
+      select: (name) => this.select(this.names.indexOf(name)),
+      resetAll: () => this.setAllExcitations({}),
+      preset: (p) => {
+        this.setAllExcitations(p.excitations);
+        this.panel.setNote(p.note);
+      },
+      pause: (paused) => {
+        if (!paused && this.state.steps !== null) {
+          // Running on past the link's stop step: the link no longer describes the motion's end.
+          this.state = { ...this.state, steps: null };
+          this.writeUrl();
+        }
+        this.client.send({ type: 'pause', paused });
+      },
+      step: () => this.client.send({ type: 'step', count: 1 }),
+      restart: () => this.client.send({ type: 'restart', run: this.run() }),
+      speed: (speed) => {
+        this.speed = speed;
+        this.client.send({ type: 'speed', speed });
+      },
+      config: (config) => {
+        this.state = { ...this.state, ...config };
+        this.writeUrl();
+        this.client.send({ type: 'restart', run: this.run() });
+      },
+      copyLink: () => this.copyLink(),
+    });
+    this.panel.setExcitations(this.state.excitations);
+
+    const onHash = () => this.openHash();
+    doc.defaultView?.addEventListener('hashchange', onHash);
+    this.disposers.push(() => doc.defaultView?.removeEventListener('hashchange', onHash));
+
+    const restart = el.failure.querySelector('button');
+    const onRestart = () => this.restartWorker();
+    restart?.addEventListener('click', onRestart);
+    this.disposers.push(() => restart?.removeEventListener('click', onRestart));
+    const dismiss = el.warnings.querySelector('button');
+    const onDismiss = () => {
+      el.warnings.hidden = true;
+    };
+    dismiss?.addEventListener('click', onDismiss);
+    this.disposers.push(() => dismiss?.removeEventListener('click', onDismiss));
+
+    this.view.warmUp();
+    this.writeUrlNow();
+    const loop = (now: number) => {
+      this.raf = requestAnimationFrame(loop);
+      this.draw(now);
+    };
+    this.raf = requestAnimationFrame(loop);
+  }
+
+  private config(): SimConfig {
+    return {
+      pelvis: this.state.pelvis,
+      preset: this.state.preset,
+      activationDynamics: this.state.activationDynamics,
+    };
+  }
+
+  private run(): RunSpec {
+    return { config: this.config(), excitations: this.state.excitations, stopAt: this.state.steps };
+  }
+
+  private startWorker(client: SimClient): SimClient {
+    client.listen({
+      ready: (layout) => this.onReady(layout),
+      error: (message, stack) => this.showFailure(message, stack),
+    });
+    client.send({ type: 'init', model: this.model, run: this.run(), paused: false, speed: this.speed });
+    return client;
+  }
+
+  private restartWorker(): void {
+    this.client.terminate();
+    this.el.failure.hidden = true;
+    this.client = this.startWorker(new SimClient());
+  }
+
+  /** A new hash typed or pasted into the address bar: open it like a fresh link. */
+  private openHash(): void {
+    const decoded = decodeHash(this.doc.location.hash, this.names);
+    this.state = decoded.state;
+    this.showWarnings(decoded.warnings);
+    this.panel.setExcitations(this.state.excitations);
+    this.panel.setConfig(this.config());
+    this.client.send({ type: 'restart', run: this.run() });
+    this.writeUrlNow();
+  }
+
+  private setAllExcitations(excitations: Readonly<Record<string, number>>): void {
+    this.state = { ...this.state, excitations: { ...excitations } };
+    this.panel.setExcitations(this.state.excitations);
+    this.client.send({ type: 'setExcitations', excitations: this.state.excitations });
+    this.writeUrl();
+  }
+
+  private onReady(layout: SimLayout): void {
+    performance.mark('musclepose:ready');
+    const sameMuscles = layout.muscles.length === this.names.length;
+    if (!sameMuscles) throw new Error('the worker and the page disagree on the muscles');
+    this.layout = layout;
+    this.view.setLayout(layout);
+    this.plots.setCoordinates(layout.coordinates);
+    this.muscleValues = new Float32Array(MUSCLE_STRIDE * layout.muscles.length);
+    this.view.setSelected(this.selected);
+    this.select(this.selected);
+  }
+
+  private select(muscle: number): void {
+    this.selected = muscle;
+    this.view.setSelected(muscle);
+    const name = muscle >= 0 ? this.names[muscle]! : null;
+    this.panel.setSelected(name);
+    const m = name ? this.model.muscles[muscle]! : null;
+    this.plots.selectMuscle(
+      m ? `${m.label} · ${m.name}` : null,
+      m ? muscleParams(m, this.state.preset) : null,
+    );
+  }
+
+  private draw(now: number): void {
+    const f = this.client.take();
+    if (f && this.layout) {
+      this.view.update(f.frame);
+      this.muscleValues.set(f.frame.muscles);
+      this.readouts.update(this.layout.coordinates, f.frame.coordinates, f.time, f.step);
+      this.panel.setPaused(f.paused);
+      const m = this.selected;
+      this.plots.push(
+        f.time,
+        f.frame.coordinates,
+        m >= 0
+          ? {
+              activation: f.frame.muscles[MUSCLE_STRIDE * m + M_ACTIVATION]!,
+              force: f.frame.muscles[MUSCLE_STRIDE * m + M_FORCE]!,
+              fiberLength: f.frame.muscles[MUSCLE_STRIDE * m + M_FIBER_LENGTH]!,
+            }
+          : null,
+      );
+      this.rateStep(now, f.step);
+      this.client.release(f.frame);
+      this.showTooltip();
+    }
+    const drew = this.view.render();
+    if (drew) this.rate.frames++;
+    if (f && !this.firstFrameMarked) {
+      // For the benchmark: navigation start to the first simulation frame on screen.
+      performance.mark('musclepose:first-frame');
+      this.firstFrameMarked = true;
+      this.doc.body.dataset.firstFrame = 'true';
+    }
+    if (now - this.lastPlot >= PLOT_INTERVAL_MS) {
+      this.plots.draw();
+      this.lastPlot = now;
+    }
+  }
+
+  /** fps and steps/s over about a second of wall time. */
+  private rateStep(now: number, step: number): void {
+    const r = this.rate;
+    if (r.step < 0 || step < r.step) {
+      this.rate = { wall: now, frames: 0, step };
+      return;
+    }
+    const dt = (now - r.wall) / 1000;
+    if (dt >= 1) {
+      this.readouts.rates((step - r.step) / dt, r.frames / dt);
+      this.rate = { wall: now, frames: 0, step };
+    }
+  }
+
+  private showTooltip(): void {
+    const t = this.el.tooltip;
+    const m = this.hovered.muscle;
+    if (m < 0 || !this.layout) {
+      t.hidden = true;
+      return;
+    }
+    const name = this.names[m]!;
+    const force = this.muscleValues[MUSCLE_STRIDE * m + M_FORCE] ?? 0;
+    t.textContent = `${this.labels.get(name) ?? name} (${name}): ${force.toFixed(0)} N`;
+    t.style.left = `${this.hovered.x + 14}px`;
+    t.style.top = `${this.hovered.y + 14}px`;
+    t.hidden = false;
+  }
+
+  private showWarnings(warnings: readonly string[]): void {
+    const box = this.el.warnings;
+    const list = box.querySelector('ul');
+    if (!list) return;
+    list.replaceChildren();
+    for (const w of warnings.slice(0, MAX_WARNINGS_SHOWN)) {
+      const li = this.doc.createElement('li');
+      li.textContent = w;
+      list.append(li);
+    }
+    if (warnings.length > MAX_WARNINGS_SHOWN) {
+      const li = this.doc.createElement('li');
+      li.textContent = `… and ${warnings.length - MAX_WARNINGS_SHOWN} more`;
+      list.append(li);
+    }
+    box.hidden = warnings.length === 0;
+  }
+
+  private showFailure(message: string, stack: string): void {
+    const box = this.el.failure;
+    const text = box.querySelector('[data-role="message"]');
+    const detail = box.querySelector('pre');
+    if (text) text.textContent = message;
+    if (detail) detail.textContent = stack;
+    box.hidden = false;
+  }
+
+  private writeUrl(): void {
+    if (this.urlTimer !== null) return;
+    this.urlTimer = setTimeout(() => {
+      this.urlTimer = null;
+      this.writeUrlNow();
+    }, URL_THROTTLE_MS);
+  }
+
+  private writeUrlNow(): void {
+    const hash = encodeHash(this.state, this.names);
+    if (this.doc.location.hash !== hash) this.doc.defaultView?.history.replaceState(null, '', hash);
+  }
+
+  private copyLink(): void {
+    this.writeUrlNow();
+    const href = this.doc.location.href;
+    void navigator.clipboard?.writeText(href).then(
+      () => this.panel.setNote('Link copied.'),
+      () => this.panel.setNote(`Copy this link: ${href}`),
+    );
+  }
+
+  dispose(): void {
+    cancelAnimationFrame(this.raf);
+    if (this.urlTimer !== null) clearTimeout(this.urlTimer);
+    for (const d of this.disposers) d();
+    this.client.terminate();
+    this.view.dispose();
+    this.panel.dispose();
+    this.plots.dispose();
+    this.readouts.element.remove();
+  }
+}

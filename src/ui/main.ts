@@ -1,0 +1,47 @@
+// Page entry, kept small so the worker (Rapier's WASM inside) starts loading at once: the worker, the model
+// fetch and the app's code (three.js, lil-gui, uPlot) then load side by side. A failure to load shows in the page.
+import { parseModel } from '../model/load.ts';
+import type { AppElements } from './app.ts';
+import { SimClient } from './simClient.ts';
+
+function element(id: string): HTMLElement {
+  const e = document.getElementById(id);
+  if (!e) throw new Error(`index.html has no #${id}`);
+  return e;
+}
+
+async function loadModel() {
+  const response = await fetch(new URL('muscles.json', document.baseURI));
+  if (!response.ok) throw new Error(`muscles.json: HTTP ${response.status}`);
+  const json: unknown = await response.json();
+  performance.mark('musclepose:fetched');
+  return parseModel(json);
+}
+
+async function main(): Promise<void> {
+  const client = new SimClient();
+  const elements: AppElements = {
+    viewport: element('viewport'),
+    panel: element('panel'),
+    side: element('side'),
+    tooltip: element('tooltip'),
+    warnings: element('warnings'),
+    failure: element('failure'),
+  };
+  try {
+    const [model, { App }] = await Promise.all([loadModel(), import('./app.ts')]);
+    performance.mark('musclepose:model');
+    new App(document, model, elements, client);
+    performance.mark('musclepose:app');
+  } catch (e) {
+    client.terminate();
+    const failure = elements.failure;
+    const message = failure.querySelector('[data-role="message"]');
+    if (message)
+      message.textContent = `The app could not start: ${e instanceof Error ? e.message : String(e)}`;
+    failure.querySelector('button')?.remove();
+    failure.hidden = false;
+  }
+}
+
+void main();

@@ -1,0 +1,220 @@
+// The lil-gui panel: link and reset, presets, simulation controls, a filter box, mirror left/right, and one
+// 0..1 slider with its number box per muscle, filed in folders by side and function. It only reports what
+// the user did (PanelActions); the app decides what follows.
+import GUI, { type Controller } from 'lil-gui';
+import type { Model } from '../model/schema.ts';
+import { PELVIS_MODES, PRESET_NAMES, type SimConfig } from '../sim/protocol.ts';
+import { folderPlan, mirrorOf } from './folders.ts';
+import { EXCITATION_PRESETS, type ExcitationPreset } from './presets.ts';
+
+/** Excitations are kept to three decimals: what a slider or a typed number can mean. */
+export const EXCITATION_STEP = 0.001;
+/** The slider's own granularity. */
+const SLIDER_STEP = 0.01;
+
+export const quantise = (v: number): number =>
+  Math.round(Math.min(1, Math.max(0, v)) / EXCITATION_STEP) * EXCITATION_STEP;
+
+export interface PanelActions {
+  /** The user set muscle excitations (one, or two with mirroring). */
+  excitations(values: Readonly<Record<string, number>>): void;
+  select(name: string): void;
+  resetAll(): void;
+  preset(preset: ExcitationPreset): void;
+  pause(paused: boolean): void;
+  step(): void;
+  restart(): void;
+  speed(speed: number): void;
+  config(config: SimConfig): void;
+  copyLink(): void;
+}
+
+export class Panel {
+  private readonly gui: GUI;
+  private readonly values: Record<string, number> = {};
+  private readonly controllers = new Map<string, Controller>();
+  private readonly folders: { gui: GUI; muscles: string[] }[] = [];
+  private readonly regions: GUI[] = [];
+  private readonly known: ReadonlySet<string>;
+  private readonly sim: { speed: number; pelvis: string; preset: string; activationDynamics: boolean };
+  private readonly simControllers: Controller[] = [];
+  private readonly playButton: Controller;
+  private readonly note: HTMLElement;
+  private readonly options = { filter: '', mirror: false };
+  private paused = false;
+  private selected: string | null = null;
+
+  constructor(
+    container: HTMLElement,
+    model: Model,
+    config: SimConfig,
+    speed: number,
+    private readonly actions: PanelActions,
+  ) {
+    this.gui = new GUI({ container, title: 'musclepose', width: 340, injectStyles: false });
+    this.known = new Set(model.muscles.map((m) => m.name));
+    const labels = new Map(model.muscles.map((m) => [m.name, m.label]));
+
+    const top = {
+      copyLink: () => actions.copyLink(),
+      resetAll: () => actions.resetAll(),
+    };
+    this.gui.add(top, 'copyLink').name('Copy link');
+    this.gui.add(top, 'resetAll').name('Reset all');
+
+    const presets = this.gui.addFolder('Presets');
+    for (const p of EXCITATION_PRESETS) {
+      presets
+        .add({ run: () => actions.preset(p) }, 'run')
+        .name(p.label)
+        .domElement.setAttribute('data-preset', p.id);
+    }
+    this.note = container.ownerDocument.createElement('p');
+    this.note.className = 'preset-note';
+    presets.$children.append(this.note);
+
+    const sim = this.gui.addFolder('Simulation');
+    this.sim = { speed, ...config };
+    const controls = {
+      play: () => actions.pause(!this.paused),
+      step: () => actions.step(),
+      restart: () => actions.restart(),
+    };
+    this.playButton = sim.add(controls, 'play').name('Pause');
+    sim.add(controls, 'step').name('Single step');
+    sim.add(controls, 'restart').name('Restart (t = 0)');
+    sim
+      .add(this.sim, 'speed', 0.05, 2, 0.05)
+      .name('Speed')
+      .onChange((v: number) => actions.speed(v));
+    const emitConfig = () =>
+      actions.config({
+        pelvis: this.sim.pelvis as SimConfig['pelvis'],
+        preset: this.sim.preset as SimConfig['preset'],
+        activationDynamics: this.sim.activationDynamics,
+      });
+    this.simControllers.push(
+      sim
+        .add(this.sim, 'pelvis', [...PELVIS_MODES])
+        .name('Pelvis')
+        .onChange(emitConfig),
+      sim
+        .add(this.sim, 'preset', [...PRESET_NAMES])
+        .name('Constants')
+        .onChange(emitConfig),
+      sim.add(this.sim, 'activationDynamics').name('Activation dynamics').onChange(emitConfig),
+    );
+
+    const muscles = this.gui.addFolder('Muscles');
+    muscles
+      .add(this.options, 'filter')
+      .name('Filter')
+      .onChange(() => this.applyFilter());
+    muscles.add(this.options, 'mirror').name('Mirror left/right');
+    const regionFolders = new Map<string, GUI>();
+    for (const plan of folderPlan(model)) {
+      let region = regionFolders.get(plan.region);
+      if (!region) {
+        region = plan.region === plan.title ? muscles : muscles.addFolder(plan.region);
+        if (region !== muscles) {
+          region.close();
+          this.regions.push(region);
+        }
+        regionFolders.set(plan.region, region);
+      }
+      const folder = region.addFolder(plan.title);
+      folder.close();
+      this.folders.push({ gui: folder, muscles: [...plan.muscles] });
+      for (const name of plan.muscles) {
+        this.values[name] = 0;
+        const c = folder
+          .add(this.values, name, 0, 1, SLIDER_STEP)
+          .name(labels.get(name) ?? name)
+          .onChange((v: number) => this.changed(name, v));
+        const id = container.ownerDocument.createElement('span');
+        id.className = 'muscle-id';
+        id.textContent = name;
+        c.$name.append(id);
+        c.domElement.dataset.muscle = name;
+        c.$name.addEventListener('click', () => actions.select(name));
+        this.controllers.set(name, c);
+      }
+    }
+  }
+
+  private changed(name: string, raw: number): void {
+    const v = quantise(raw);
+    const out: Record<string, number> = { [name]: v };
+    const other = this.options.mirror ? mirrorOf(name, this.known) : null;
+    if (other) {
+      out[other] = v;
+      this.values[other] = v;
+      this.controllers.get(other)?.updateDisplay();
+    }
+    this.actions.excitations(out);
+    this.actions.select(name);
+  }
+
+  /** Shows these excitations (muscles not named at 0) without reporting a change. */
+  setExcitations(excitations: Readonly<Record<string, number>>): void {
+    for (const [name, c] of this.controllers) {
+      const v = excitations[name] ?? 0;
+      if (this.values[name] !== v) {
+        this.values[name] = v;
+        c.updateDisplay();
+      }
+    }
+  }
+
+  setPaused(paused: boolean): void {
+    if (paused === this.paused) return;
+    this.paused = paused;
+    this.playButton.name(paused ? 'Play' : 'Pause');
+  }
+
+  setConfig(config: SimConfig): void {
+    Object.assign(this.sim, config);
+    for (const c of this.simControllers) c.updateDisplay();
+  }
+
+  setNote(text: string): void {
+    this.note.textContent = text;
+  }
+
+  /** Marks the selected muscle's row, opening its folders and scrolling it into view. */
+  setSelected(name: string | null): void {
+    if (this.selected) this.controllers.get(this.selected)?.domElement.classList.remove('selected');
+    this.selected = name;
+    if (!name) return;
+    const c = this.controllers.get(name);
+    if (!c) return;
+    c.domElement.classList.add('selected');
+    for (let g: GUI | undefined = c.parent; g; g = g.parent) g.open();
+    c.domElement.scrollIntoView({ block: 'nearest' });
+  }
+
+  private applyFilter(): void {
+    const text = this.options.filter.trim().toLowerCase();
+    for (const f of this.folders) {
+      let any = false;
+      for (const name of f.muscles) {
+        const c = this.controllers.get(name)!;
+        const match =
+          text === '' || name.toLowerCase().includes(text) || c._name.toLowerCase().includes(text);
+        c.show(match);
+        any ||= match;
+      }
+      f.gui.show(any);
+      if (text !== '' && any) f.gui.open();
+    }
+    for (const r of this.regions) {
+      const visible = r.folders.some((f) => !f._hidden);
+      r.show(visible);
+      if (text !== '' && visible) r.open();
+    }
+  }
+
+  dispose(): void {
+    this.gui.destroy();
+  }
+}

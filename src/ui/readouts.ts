@@ -1,0 +1,85 @@
+// Joint angles of both legs in degrees (OpenSim signs), the simulated time, steps/s and fps. Each value cell
+// carries data-coordinate and a data-value with the full-precision number, for tests and scripts.
+
+/** The leg coordinates shown, by row: [label, right, left]. */
+export const READOUT_ROWS: readonly (readonly [string, string, string])[] = [
+  ['Hip flexion', 'hip_flexion_r', 'hip_flexion_l'],
+  ['Hip adduction', 'hip_adduction_r', 'hip_adduction_l'],
+  ['Hip rotation', 'hip_rotation_r', 'hip_rotation_l'],
+  ['Knee', 'knee_angle_r', 'knee_angle_l'],
+  ['Ankle', 'ankle_angle_r', 'ankle_angle_l'],
+];
+
+export const DEG_PER_RAD = 180 / Math.PI;
+
+/** Degrees for display and data-value: the conversion happens here, at the UI edge, and nowhere else. */
+export function toDegrees(rad: number): number {
+  return rad * DEG_PER_RAD;
+}
+
+export class Readouts {
+  readonly element: HTMLElement;
+  private readonly cells = new Map<string, HTMLTableCellElement>();
+  private readonly time: HTMLElement;
+  private readonly stepsPerSecond: HTMLElement;
+  private readonly fps: HTMLElement;
+  private readonly step: HTMLElement;
+
+  constructor(doc: Document) {
+    const el = (tag: string, text = '') => {
+      const e = doc.createElement(tag);
+      e.textContent = text;
+      return e;
+    };
+    this.element = el('section');
+    this.element.className = 'readouts';
+    const table = el('table') as HTMLTableElement;
+    const head = table.createTHead().insertRow();
+    for (const t of ['deg', 'R', 'L']) head.append(el('th', t));
+    const body = table.createTBody();
+    for (const [label, right, left] of READOUT_ROWS) {
+      const row = body.insertRow();
+      row.append(el('th', label));
+      for (const name of [right, left]) {
+        const cell = row.insertCell();
+        cell.dataset.coordinate = name;
+        cell.textContent = '–';
+        this.cells.set(name, cell);
+      }
+    }
+    const stats = el('dl');
+    const stat = (label: string, testid: string) => {
+      const dd = el('dd', '–');
+      dd.dataset.testid = testid;
+      stats.append(el('dt', label), dd);
+      return dd;
+    };
+    this.time = stat('t (s)', 'sim-time');
+    this.step = stat('step', 'sim-step');
+    this.stepsPerSecond = stat('steps/s', 'steps-per-second');
+    this.fps = stat('fps', 'fps');
+    this.element.append(table, stats);
+  }
+
+  /** Coordinates (rad) in `names` order. */
+  update(names: readonly string[], coordinates: Float64Array, time: number, step: number): void {
+    for (let i = 0; i < names.length; i++) {
+      const cell = this.cells.get(names[i]!);
+      if (!cell) continue;
+      const deg = toDegrees(coordinates[i]!);
+      cell.dataset.value = String(deg);
+      cell.textContent = deg.toFixed(1);
+    }
+    this.time.dataset.value = String(time);
+    this.time.textContent = time.toFixed(3);
+    this.step.dataset.value = String(step);
+    this.step.textContent = String(step);
+  }
+
+  rates(stepsPerSecond: number, fps: number): void {
+    this.stepsPerSecond.dataset.value = String(stepsPerSecond);
+    this.stepsPerSecond.textContent = stepsPerSecond.toFixed(0);
+    this.fps.dataset.value = String(fps);
+    this.fps.textContent = fps.toFixed(0);
+  }
+}

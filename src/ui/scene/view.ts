@@ -1,0 +1,373 @@
+// The three.js view: Y up, an orbit camera framing the body, a key light with shadows, a ground grid, the
+// bench the pelvis hangs on in the fixed mode, the bones and the muscle lines. Pointer picking of muscles in
+// screen space. Every listener and observer it adds is removed by dispose().
+import * as THREE from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { type FrameBuffers, M_POINT_COUNT, MUSCLE_STRIDE, type SimLayout } from '../../sim/protocol.ts';
+import type { CameraState } from '../urlState.ts';
+import { BodyMeshes } from './bodies.ts';
+import { MuscleLines } from './muscleLines.ts';
+import { nearestMuscle } from './picking.ts';
+import { type Quality, qualityFor, rendererName } from './quality.ts';
+
+/** Pixels from a muscle line within which the pointer picks it. */
+const PICK_DISTANCE = 8;
+const BACKGROUND = 0x20242b;
+const BENCH_COLOUR = 0x5b6472;
+/** Where the grid goes in the fixed mode: this far below the lowest point of the body at the start (m). */
+const FLOOR_GAP = 0.15;
+/** Camera distance / the distance at which the body's bounding sphere just fills the view's height. */
+const FRAME_MARGIN = 0.8;
+
+export interface ViewEvents {
+  /** Pointer over a muscle (index) or off all of them (-1); client coordinates for the tooltip. */
+  hover(muscle: number, clientX: number, clientY: number): void;
+  /** A click on a muscle, or on nothing (-1). */
+  pick(muscle: number): void;
+  /** The user moved the camera (fires when a drag or zoom ends). */
+  camera(state: CameraState): void;
+}
+
+export class SceneView {
+  readonly renderer: THREE.WebGLRenderer;
+  readonly camera = new THREE.PerspectiveCamera(35, 1, 0.05, 100);
+  private readonly scene = new THREE.Scene();
+  private readonly controls: OrbitControls;
+  private readonly resize: ResizeObserver;
+  private readonly ground = new THREE.Group();
+  /** A post behind the pelvis up to a seat: what holds the body up in the fixed mode. */
+  private readonly bench = new THREE.Group();
+  private readonly floor: { grid: THREE.GridHelper; shadow: THREE.Mesh; post: THREE.Mesh; seat: THREE.Mesh };
+  /** Placeholder objects that compiled the shaders before the first frame; dropped after the first draw. */
+  private warm: { bodies: BodyMeshes; muscles: MuscleLines } | null = null;
+  private bodies: BodyMeshes | null = null;
+  private muscles: MuscleLines | null = null;
+  private layout: SimLayout | null = null;
+  /** Copies of the last frame's points and muscle floats: its buffers go back to the worker after drawing. */
+  private points = new Float32Array(0);
+  private muscleFloats = new Float32Array(0);
+  private counts = new Float32Array(0);
+  private screen = new Float32Array(0);
+  private floorPlaced = false;
+  private selected = -1;
+  private hovered = -1;
+  private framed = false;
+  private readonly disposers: (() => void)[] = [];
+  private readonly tmp = new THREE.Vector3();
+  readonly quality: Quality;
+  /** Something on screen changed since the last render. */
+  private needsRender = true;
+
+  constructor(
+    private readonly container: HTMLElement,
+    private readonly events: ViewEvents,
+    initialCamera: CameraState | null,
+  ) {
+    this.quality = qualityFor(rendererName(container.ownerDocument));
+    this.renderer = new THREE.WebGLRenderer({ antialias: this.quality.antialias });
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+    this.renderer.shadowMap.enabled = true;
+    this.renderer.shadowMap.type = this.quality.softShadows ? THREE.PCFSoftShadowMap : THREE.PCFShadowMap;
+    // The shadows change only when the body moves: redrawn on new frames, not on every camera move.
+    this.renderer.shadowMap.autoUpdate = false;
+    this.renderer.domElement.dataset.testid = 'scene';
+    container.append(this.renderer.domElement);
+
+    this.scene.background = new THREE.Color(BACKGROUND);
+    this.scene.add(new THREE.HemisphereLight(0xdfe8ff, 0x3a3228, 1.2));
+    const key = new THREE.DirectionalLight(0xffffff, 2.2);
+    key.position.set(2.5, 4, 2);
+    key.castShadow = true;
+    key.shadow.mapSize.set(this.quality.shadowMapSize, this.quality.shadowMapSize);
+    const s = key.shadow.camera;
+    s.left = -1.2;
+    s.right = 1.2;
+    s.top = 2;
+    s.bottom = -0.5;
+    s.near = 0.5;
+    s.far = 10;
+    this.scene.add(key, key.target);
+    this.floor = this.buildFloor();
+    this.scene.add(this.ground, this.bench);
+
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.enableDamping = false;
+    if (initialCamera) {
+      this.camera.position.set(...initialCamera.position);
+      this.controls.target.set(...initialCamera.target);
+      this.framed = true;
+    } else {
+      // OpenSim's x is forward and z to the right: look from the front right.
+      this.camera.position.set(2.6, 1.3, 2.4);
+      this.controls.target.set(0, 0.55, 0);
+    }
+    this.controls.update();
+    const onEnd = () => this.events.camera(this.cameraState());
+    const onChange = () => {
+      this.needsRender = true;
+    };
+    this.controls.addEventListener('end', onEnd);
+    this.controls.addEventListener('change', onChange);
+    this.disposers.push(() => {
+      this.controls.removeEventListener('end', onEnd);
+      this.controls.removeEventListener('change', onChange);
+    });
+
+    this.resize = new ResizeObserver(() => this.fit());
+    this.resize.observe(container);
+    this.fit();
+
+    const canvas = this.renderer.domElement;
+    let down: { x: number; y: number } | null = null;
+    const onMove = (e: PointerEvent) => {
+      const m = this.pickAt(e.clientX, e.clientY);
+      if (m !== this.hovered) {
+        this.hovered = m;
+        this.highlight();
+      }
+      this.events.hover(m, e.clientX, e.clientY);
+    };
+    const onLeave = () => {
+      this.hovered = -1;
+      this.highlight();
+      this.events.hover(-1, 0, 0);
+    };
+    const onDown = (e: PointerEvent) => {
+      down = { x: e.clientX, y: e.clientY };
+    };
+    const onUp = (e: PointerEvent) => {
+      // A click, not the end of an orbit drag.
+      if (down && Math.hypot(e.clientX - down.x, e.clientY - down.y) < 4) {
+        this.events.pick(this.pickAt(e.clientX, e.clientY));
+      }
+      down = null;
+    };
+    canvas.addEventListener('pointermove', onMove);
+    canvas.addEventListener('pointerleave', onLeave);
+    canvas.addEventListener('pointerdown', onDown);
+    canvas.addEventListener('pointerup', onUp);
+    this.disposers.push(() => {
+      canvas.removeEventListener('pointermove', onMove);
+      canvas.removeEventListener('pointerleave', onLeave);
+      canvas.removeEventListener('pointerdown', onDown);
+      canvas.removeEventListener('pointerup', onUp);
+    });
+  }
+
+  private buildFloor() {
+    const grid = new THREE.GridHelper(6, 30, 0x8a93a3, 0x4a515d);
+    const shadow = new THREE.Mesh(
+      new THREE.PlaneGeometry(this.quality.shadowFloor, this.quality.shadowFloor).rotateX(-Math.PI / 2),
+      new THREE.ShadowMaterial({ opacity: 0.35 }),
+    );
+    shadow.receiveShadow = true;
+    this.ground.add(grid, shadow);
+    const material = this.quality.software
+      ? new THREE.MeshLambertMaterial({ color: BENCH_COLOUR })
+      : new THREE.MeshStandardMaterial({ color: BENCH_COLOUR, roughness: 0.9 });
+    const post = new THREE.Mesh(new THREE.BoxGeometry(0.06, 1, 0.06), material);
+    const seat = new THREE.Mesh(new THREE.BoxGeometry(0.2, 0.04, 0.3), material);
+    for (const m of [post, seat]) {
+      m.castShadow = true;
+      m.receiveShadow = true;
+    }
+    this.bench.add(post, seat);
+    return { grid, shadow, post, seat };
+  }
+
+  /**
+   * Compiles every shader the scene uses, and draws the shadow map once, by rendering placeholder bones and a
+   * muscle into a single pixel: in a software rasteriser that takes a few hundred ms, spent while the worker
+   * is still loading instead of before the first frame.
+   */
+  warmUp(): void {
+    const layout: SimLayout = {
+      dt: 1,
+      config: { pelvis: 'fixed', preset: 'seed', activationDynamics: true },
+      bodies: [
+        {
+          name: 'warm-up',
+          shapes: [
+            { kind: 'capsule', from: [0, 0, 0], to: [0, 0.3, 0], radius: 0.05 },
+            { kind: 'box', center: [0, 0, 0], halfExtents: [0.1, 0.02, 0.05] },
+            { kind: 'ball', center: [0, 0, 0], radius: 0.05 },
+          ],
+        },
+      ],
+      muscles: ['warm-up'],
+      pointFirst: [0],
+      pointCapacity: [2],
+      coordinates: [],
+      groundHeight: 0,
+    };
+    const bodies = new BodyMeshes(layout, this.quality.software);
+    const muscles = new MuscleLines(layout, this.renderer.getPixelRatio());
+    muscles.setHighlights(0, -1);
+    muscles.update(Float32Array.of(0, 0, 0, 0, 0.3, 0), Float32Array.of(0, 0, 0, 0, 2));
+    this.scene.add(bodies.root, muscles.root);
+    const r = this.renderer;
+    r.setScissorTest(true);
+    r.setScissor(0, 0, 1, 1);
+    r.shadowMap.needsUpdate = true;
+    r.render(this.scene, this.camera);
+    r.setScissorTest(false);
+    bodies.root.visible = false;
+    muscles.root.visible = false;
+    this.warm = { bodies, muscles };
+    this.needsRender = true;
+  }
+
+  cameraState(): CameraState {
+    const p = this.camera.position;
+    const t = this.controls.target;
+    return { position: [p.x, p.y, p.z], target: [t.x, t.y, t.z] };
+  }
+
+  setLayout(layout: SimLayout): void {
+    this.bodies?.dispose();
+    this.muscles?.dispose();
+    this.layout = layout;
+    this.bodies = new BodyMeshes(layout, this.quality.software);
+    this.muscles = new MuscleLines(layout, this.renderer.getPixelRatio());
+    this.scene.add(this.bodies.root, this.muscles.root);
+    const slots = layout.pointCapacity.reduce((s, c) => s + c, 0);
+    this.points = new Float32Array(3 * slots);
+    this.screen = new Float32Array(2 * slots);
+    this.counts = new Float32Array(layout.muscles.length);
+    this.muscleFloats = new Float32Array(MUSCLE_STRIDE * layout.muscles.length);
+    this.floorPlaced = false;
+    this.highlight();
+  }
+
+  /** Shows a frame; its buffers are not kept (the page hands them back to the worker after rendering). */
+  update(frame: FrameBuffers): void {
+    if (!this.bodies || !this.muscles || !this.layout) return;
+    this.bodies.update(frame.bodies);
+    this.points.set(frame.points);
+    this.muscleFloats.set(frame.muscles);
+    this.muscles.update(this.points, this.muscleFloats);
+    for (let m = 0; m < this.counts.length; m++)
+      this.counts[m] = frame.muscles[MUSCLE_STRIDE * m + M_POINT_COUNT]!;
+    if (!this.floorPlaced) {
+      this.placeFloor(this.layout);
+      this.floorPlaced = true;
+    }
+  }
+
+  /** Draws if anything changed since the last draw; true if it drew. */
+  render(): boolean {
+    if (!this.needsRender) return false;
+    this.needsRender = false;
+    this.renderer.render(this.scene, this.camera);
+    if (this.warm && this.bodies) {
+      // The real objects now hold the compiled programs; the placeholders can go.
+      this.warm.bodies.dispose();
+      this.warm.muscles.dispose();
+      this.warm = null;
+    }
+    return true;
+  }
+
+  setSelected(muscle: number): void {
+    this.selected = muscle;
+    this.highlight();
+  }
+
+  private highlight(): void {
+    if (this.muscles) {
+      this.muscles.setHighlights(this.selected, this.hovered);
+      this.muscles.update(this.points, this.muscleFloats);
+    }
+    this.needsRender = true;
+  }
+
+  private fit(): void {
+    const w = Math.max(1, this.container.clientWidth);
+    const h = Math.max(1, this.container.clientHeight);
+    this.renderer.setSize(w, h, false);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+    this.needsRender = true;
+  }
+
+  /** Floor under the feet (the worker's ground in the free mode), the bench behind the pelvis when fixed. */
+  private placeFloor(layout: SimLayout): void {
+    const box = this.bodies!.bounds();
+    const floor = layout.groundHeight ?? box.min.y - FLOOR_GAP;
+    const centre = box.getCenter(new THREE.Vector3());
+    this.floor.grid.position.y = floor;
+    this.floor.shadow.position.set(centre.x, floor + 0.001, centre.z);
+    const pelvis = new THREE.Vector3();
+    this.bodies!.root.children[0]?.getWorldPosition(pelvis);
+    const height = Math.max(0.01, pelvis.y - floor);
+    this.floor.post.scale.y = height;
+    this.floor.post.position.set(pelvis.x - 0.22, floor + height / 2, pelvis.z);
+    this.floor.seat.position.set(pelvis.x - 0.14, pelvis.y, pelvis.z);
+    this.bench.visible = layout.config.pelvis === 'fixed';
+    if (!this.framed) {
+      this.controls.target.copy(centre);
+      const size = box.getSize(new THREE.Vector3()).length();
+      const dir = this.camera.position.clone().sub(centre).normalize();
+      const distance = size / 2 / Math.tan(THREE.MathUtils.degToRad(this.camera.fov / 2));
+      this.camera.position.copy(centre).addScaledVector(dir, distance * FRAME_MARGIN);
+      this.controls.update();
+      this.framed = true;
+    }
+  }
+
+  /** Screen positions (CSS px, relative to the canvas) of every point slot of the last frame. */
+  private project(): void {
+    const p = this.points;
+    const v = this.tmp;
+    const w = this.container.clientWidth;
+    const h = this.container.clientHeight;
+    this.camera.updateMatrixWorld();
+    for (let s = 0; 3 * s + 2 < p.length; s++) {
+      v.set(p[3 * s]!, p[3 * s + 1]!, p[3 * s + 2]!).project(this.camera);
+      const visible = v.z > -1 && v.z < 1;
+      this.screen[2 * s] = visible ? ((v.x + 1) / 2) * w : Number.NaN;
+      this.screen[2 * s + 1] = visible ? ((1 - v.y) / 2) * h : Number.NaN;
+    }
+  }
+
+  private pickAt(clientX: number, clientY: number): number {
+    if (!this.layout) return -1;
+    this.project();
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    return nearestMuscle(
+      this.screen,
+      this.layout.pointFirst,
+      this.counts,
+      clientX - rect.left,
+      clientY - rect.top,
+      PICK_DISTANCE,
+    );
+  }
+
+  dispose(): void {
+    for (const d of this.disposers) d();
+    this.resize.disconnect();
+    this.controls.dispose();
+    this.bodies?.dispose();
+    this.muscles?.dispose();
+    this.warm?.bodies.dispose();
+    this.warm?.muscles.dispose();
+    disposeChildren(this.ground);
+    disposeChildren(this.bench);
+    this.renderer.dispose();
+    this.renderer.domElement.remove();
+  }
+}
+
+function disposeChildren(group: THREE.Group): void {
+  for (const child of [...group.children]) {
+    child.traverse((o) => {
+      const mesh = o as THREE.Mesh;
+      mesh.geometry?.dispose();
+      const material = mesh.material as THREE.Material | THREE.Material[] | undefined;
+      if (Array.isArray(material)) for (const m of material) m.dispose();
+      else material?.dispose();
+    });
+    group.remove(child);
+  }
+}

@@ -1,0 +1,103 @@
+// The page's end of the worker: starts the module worker, posts typed messages, and hands frames to the app
+// keeping at most one unrendered frame (an older one goes straight back to the worker for reuse).
+import {
+  type FrameBuffers,
+  type FromWorker,
+  postToWorker,
+  type SimLayout,
+  type ToWorker,
+  unhandled,
+} from '../sim/protocol.ts';
+
+export interface FrameInfo {
+  readonly step: number;
+  readonly time: number;
+  readonly paused: boolean;
+  readonly frame: FrameBuffers;
+}
+
+export interface ClientEvents {
+  ready(layout: SimLayout): void;
+  /** The worker failed (a thrown error, or the worker script itself). */
+  error(message: string, stack: string): void;
+}
+
+export class SimClient {
+  private readonly worker: Worker;
+  private pending: FrameInfo | null = null;
+  private dead = false;
+  private events: ClientEvents | null = null;
+  /** A failure before anyone listened (the worker script failing while the model loads). */
+  private early: { message: string; stack: string } | null = null;
+
+  /** Starts the worker at once (it loads while the page fetches the model); listen() before init. */
+  constructor() {
+    this.worker = new Worker(new URL('../sim/worker.ts', import.meta.url), { type: 'module' });
+    this.worker.addEventListener('message', this.onMessage);
+    this.worker.addEventListener('error', this.onError);
+    this.worker.addEventListener('messageerror', this.onMessageError);
+  }
+
+  listen(events: ClientEvents): void {
+    this.events = events;
+    if (this.early) events.error(this.early.message, this.early.stack);
+  }
+
+  private failed(message: string, stack: string): void {
+    this.dead = true;
+    if (this.events) this.events.error(message, stack);
+    else this.early = { message, stack };
+  }
+
+  send(message: ToWorker): void {
+    if (!this.dead) postToWorker(this.worker, message);
+  }
+
+  /** The newest frame not yet taken, or null. The caller gives it back with release() once drawn. */
+  take(): FrameInfo | null {
+    const f = this.pending;
+    this.pending = null;
+    return f;
+  }
+
+  release(frame: FrameBuffers): void {
+    this.send({ type: 'release', frame });
+  }
+
+  private readonly onMessage = (event: MessageEvent<FromWorker>) => {
+    const m = event.data;
+    switch (m.type) {
+      case 'ready':
+        if (this.pending) this.release(this.pending.frame);
+        this.pending = null;
+        this.events?.ready(m.layout);
+        return;
+      case 'frame':
+        if (this.pending) this.release(this.pending.frame);
+        this.pending = { step: m.step, time: m.time, paused: m.paused, frame: m.frame };
+        return;
+      case 'error':
+        this.failed(m.message, m.stack);
+        return;
+      default:
+        unhandled(m);
+    }
+  };
+
+  private readonly onError = (event: ErrorEvent) => {
+    event.preventDefault();
+    this.failed(event.message || 'the simulation worker failed to start', '');
+  };
+
+  private readonly onMessageError = () => {
+    this.failed('a message from the simulation worker could not be read', '');
+  };
+
+  terminate(): void {
+    this.dead = true;
+    this.worker.removeEventListener('message', this.onMessage);
+    this.worker.removeEventListener('error', this.onError);
+    this.worker.removeEventListener('messageerror', this.onMessageError);
+    this.worker.terminate();
+  }
+}
