@@ -49,6 +49,8 @@ export class MuscleSet {
   readonly generalizedForces: Float64Array;
   /** Per muscle, per path point index: the compiled point if it is a moving point. */
   private readonly moving: readonly (readonly (CompiledPoint | null)[] | null)[];
+  /** Per muscle, per path point index: the coordinates a moving point follows. */
+  private readonly movingCoordinates: readonly (readonly (readonly number[])[] | null)[];
   private readonly rate = new Float64Array(3);
   private readonly states: MuscleState[];
   /** Per muscle: the physics step its fiber was last advanced to, and cos(pennation) there. */
@@ -84,6 +86,9 @@ export class MuscleSet {
       m.path.some((p) => p.type === 'moving')
         ? m.path.map((p) => (p.type === 'moving' ? CompiledPoint.of(p, coordinateIndex) : null))
         : null,
+    );
+    this.movingCoordinates = this.moving.map(
+      (points) => points?.map((p) => p?.ownCoordinates() ?? []) ?? null,
     );
     this.states = [];
     this.advancedAt = new Int32Array(n);
@@ -174,15 +179,17 @@ export class MuscleSet {
     const r = this.rate;
     for (let m = 0; m < this.moving.length; m++) {
       const points = this.moving[m];
+      const coordinates = this.movingCoordinates[m];
       const t = this.tensions[m]!;
-      if (!points || t === 0) continue;
+      if (!points || !coordinates || t === 0) continue;
       for (let slot = paths.first[m]!, end = slot + paths.count[m]!; slot < end; slot++) {
-        const point = points[paths.pointIndex[slot]!];
+        const index = paths.pointIndex[slot]!;
+        const point = points[index];
         const b = paths.pointBody[slot]!;
         if (!point || b < 0) continue;
         const k = POSE_STRIDE * b;
         const o = 3 * slot;
-        for (const c of point.ownCoordinates()) {
+        for (const c of coordinates[index]!) {
           point.localRate(q, c, r, 0);
           // dP/dq in ground = R_body * d(local)/dq, dotted with the force on the point.
           const qx = modelPoses[k + 3]!;

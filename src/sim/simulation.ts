@@ -25,10 +25,10 @@ export const DEFAULT_DT = 0.002;
 /** Implicit fiber sub-steps per fiber step. */
 export const DEFAULT_MUSCLE_SUBSTEPS = 1;
 /** Physics steps per fiber step (muscles.ts: the fibers take turns, the tendons follow every step). */
-export const DEFAULT_FIBER_INTERVAL = 1;
+export const DEFAULT_FIBER_INTERVAL = 2;
 /** Rapier solver iterations (substeps) per step, and PGS iterations in each. */
 export const DEFAULT_SOLVER_ITERATIONS = 1;
-export const DEFAULT_PGS_ITERATIONS = 4;
+export const DEFAULT_PGS_ITERATIONS = 8;
 
 export interface SimulationOptions {
   /** 'seed' (86 kg, g 9.81, Table 1 muscles; the default) or 'opensim' (the model's own values). */
@@ -62,6 +62,8 @@ export interface StepTimings {
 }
 
 const PELVIS_COORDINATE_COUNT = 6;
+/** m: knee anchor moves smaller than this are not sent to Rapier. */
+const ANCHOR_TOLERANCE = 1e-5;
 
 export class Simulation {
   readonly muscleNames: readonly string[];
@@ -81,9 +83,14 @@ export class Simulation {
   private readonly modelQSource: Int32Array;
   private readonly wrenches: Float64Array;
   private readonly coordinateJoint: Int32Array;
+  /** Per model coordinate: the range the paths see it in (a hinge's limits; unbounded otherwise). */
+  private readonly pathClampLo: Float64Array;
+  private readonly pathClampHi: Float64Array;
   private readonly movingCoordinates: readonly number[];
   private readonly muscleIndex: ReadonlyMap<string, number>;
   private readonly anchors = new Float64Array(6);
+  /** Per joint: the knee anchors last given to Rapier (NaN: never). */
+  private lastAnchors = new Float64Array(0);
   private readonly torqueScratch = {
     k: new Float64Array(3),
     c: new Float64Array(3),
@@ -147,6 +154,16 @@ export class Simulation {
       const j = this.spec.joints.findIndex((s) => s.coordinates.includes(c));
       return j < 0 ? -1 : (j << 2) | this.spec.joints[j]!.coordinates.indexOf(c);
     });
+    this.pathClampLo = new Float64Array(tree.coordinates.length).fill(Number.NEGATIVE_INFINITY);
+    this.pathClampHi = new Float64Array(tree.coordinates.length).fill(Number.POSITIVE_INFINITY);
+    tree.coordinates.forEach((c, i) => {
+      const at = this.coordinateJoint[i]!;
+      if (at < 0) return;
+      const joint = this.spec.joints[at >> 2]!;
+      if (joint.kind !== 'hinge') return;
+      this.pathClampLo[i] = joint.ranges[at & 3]![0];
+      this.pathClampHi[i] = joint.ranges[at & 3]![1];
+    });
     this.movingCoordinates = [
       ...new Set(
         model.muscles.flatMap((m) =>
@@ -190,6 +207,7 @@ export class Simulation {
       pgsIterations: this.options.pgsIterations ?? DEFAULT_PGS_ITERATIONS,
       poses: posesAt(this.model, this.spec, this.options.initialPose ?? {}),
     });
+    this.lastAnchors = new Float64Array(6 * this.spec.joints.length).fill(Number.NaN);
     const io = new BodyIO(
       rw.world,
       rw.bodies,
@@ -269,12 +287,20 @@ export class Simulation {
     this.timings.physicsSeconds += (t1 - t0 + (t3 - t2)) / 1000;
   }
 
+  /**
+   * Model body poses and model coordinates for the muscle paths. Hinge angles are clamped to their ranges:
+   * Rapier's hard limits let an angle pass its bound by thousandths of a degree, and a conditional path point
+   * whose range ends at that bound (gait2392's gastrocnemii at the knee's 10 deg) would flicker on and off,
+   * its muscle's length jumping by millimetres from one step to the next.
+   */
   private updateModelState(io: BodyIO): void {
     mountPoses(this.mounts, io.poses, this.modelPoses);
     const q = this.joints.q;
+    const lo = this.pathClampLo;
+    const hi = this.pathClampHi;
     for (let i = 0; i < this.modelQ.length; i++) {
       const s = this.modelQSource[i]!;
-      this.modelQ[i] = s < 0 ? 0 : q[s]!;
+      this.modelQ[i] = s < 0 ? 0 : Math.min(hi[i]!, Math.max(lo[i]!, q[s]!));
     }
   }
 
@@ -333,7 +359,10 @@ export class Simulation {
             const ramp = smoothStep(Math.abs(x) / l.transition);
             ka += ramp * l.stiffness;
             // Damping against motion further out only, critical for the axis's own inertia 1 / G_aa.
-            if (x * va > 0) ca += ramp * limitDamping(l, 1 / g[9 * j + 4 * a]!);
+            if (x * va > 0) {
+              joints.updateMobility(j);
+              ca += ramp * limitDamping(l, 1 / g[9 * j + 4 * a]!);
+            }
             fa += ramp * l.stiffness * x;
           }
         }
@@ -349,6 +378,7 @@ export class Simulation {
         if (ka !== 0 || ca !== 0) active = true;
       }
       if (!active) continue;
+      joints.updateMobility(j);
       implicitTorques(n, k, c, f, v, o, g, 9 * j, this.dt, tau);
       // A limit alone never pulls a joint further out (its damper may not hold a joint leaving the limit).
       if (!s.passive) {
@@ -375,6 +405,12 @@ export class Simulation {
       const s = specs[j]!;
       if (!s.translating) continue;
       kneeAnchors(s, this.joints.q[this.joints.offset(j)]!, a);
+      // Each anchor update is a few WASM calls: skip moves below 10 micrometres (the knee barely turned).
+      const last = this.lastAnchors;
+      let moved = 0;
+      for (let i = 0; i < 6; i++) moved = Math.max(moved, Math.abs(a[i]! - last[6 * j + i]!));
+      if (moved < ANCHOR_TOLERANCE) continue;
+      last.set(a, 6 * j);
       const joint = this.rw.joints[j]!;
       const v = this.anchorVector;
       v.x = a[0]!;

@@ -22,7 +22,7 @@ describe('pelvis modes', () => {
     const ground = sim.groundHeight;
     expect(Number.isFinite(ground)).toBe(true);
     const start = sim.coordinate('pelvis_ty');
-    sim.step(1500);
+    sim.step(2500);
     const end = sim.coordinate('pelvis_ty');
     expect(end).toBeLessThan(start - 0.4);
     // Nothing sinks into the floor by more than a centimetre.

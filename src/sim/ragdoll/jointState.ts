@@ -56,9 +56,11 @@ export class JointState {
    * the joint centre (the parent's left out when it is held fixed). It treats the two bodies as if pinned only
    * to each other: more mobile than they are in the ragdoll, so implicit joint torques built on it stay stable.
    * It follows the pose, which matters where an axis turns onto a body's long axis (a raised arm's flexion)
-   * and where a ball joint's axes stop being orthogonal. Hinges use G[0].
+   * and where a ball joint's axes stop being orthogonal. Hinges use G[0]. Filled by updateMobility(j).
    */
   readonly mobility: Float64Array;
+  /** Per joint: the relative rotation q_rel (x, y, z, w) of the last update. */
+  private readonly relative: Float64Array;
   /** Per ball joint: J (row-major 3x3), qdot = J w_F, at the last update. */
   private readonly jacobians: Float64Array;
   /** Per joint: inverse tensors of parent and child about the joint centre, in their own frames. */
@@ -90,6 +92,7 @@ export class JointState {
     this.qdot = new Float64Array(names.length);
     this.mobility = new Float64Array(9 * spec.joints.length);
     this.jacobians = new Float64Array(9 * spec.joints.length);
+    this.relative = new Float64Array(4 * spec.joints.length);
     this.inverseTensors = new Float64Array(18 * spec.joints.length);
     this.parentFixed = Uint8Array.from(spec.joints, (_, j) => (parentFixed(j) ? 1 : 0));
     spec.joints.forEach((_, j) => {
@@ -164,9 +167,7 @@ export class JointState {
         const uz = this.axis[3 * j + 2]!;
         this.q[o] = 2 * Math.atan2(rx * ux + ry * uy + rz * uz, rw);
         this.qdot[o] = scratch[0]! * ux + scratch[1]! * uy + scratch[2]! * uz;
-        rotationMatrix(rx, ry, rz, rw, mat);
-        this.inverseInertiaInF(j, mat);
-        this.mobility[9 * j] = quadratic(wF, 0, ux, uy, uz);
+        this.relative.set([rx, ry, rz, rw], 4 * j);
       }
     }
   }
@@ -257,16 +258,34 @@ export class JointState {
     }
     const jo = 9 * j;
     this.jacobians.set(jac, jo);
-    // mat still holds R_FM (rotationMatrix above; permuted() wrote elsewhere).
+    this.relative[4 * j] = rx;
+    this.relative[4 * j + 1] = ry;
+    this.relative[4 * j + 2] = rz;
+    this.relative[4 * j + 3] = rw;
+  }
+
+  /**
+   * Computes joint j's mobility G (this.mobility[9 j ..]) for the state of the last update(); only the joints
+   * whose limit or spring is acting need it.
+   */
+  updateMobility(j: number): void {
+    const r = this.relative;
+    rotationMatrix(r[4 * j]!, r[4 * j + 1]!, r[4 * j + 2]!, r[4 * j + 3]!, mat);
     this.inverseInertiaInF(j, mat);
     const g = this.mobility;
+    const jo = 9 * j;
+    if (!this.layouts[j]) {
+      g[jo] = quadratic(wF, 0, this.axis[3 * j]!, this.axis[3 * j + 1]!, this.axis[3 * j + 2]!);
+      return;
+    }
+    const jm = this.jacobians;
     for (let a = 0; a < 3; a++) {
       for (let b = 0; b < 3; b++) {
         let sum = 0;
-        for (let r = 0; r < 3; r++) {
+        for (let i = 0; i < 3; i++) {
           let wj = 0;
-          for (let c = 0; c < 3; c++) wj += wF[3 * r + c]! * jac[3 * b + c]!;
-          sum += jac[3 * a + r]! * wj;
+          for (let c = 0; c < 3; c++) wj += wF[3 * i + c]! * jm[jo + 3 * b + c]!;
+          sum += jm[jo + 3 * a + i]! * wj;
         }
         g[jo + 3 * a + b] = sum;
       }

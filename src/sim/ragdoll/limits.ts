@@ -77,25 +77,26 @@ export function implicitTorques(
     return;
   }
   // a = E + h D G, b = -(f + D v); Cramer's rule on the 3x3.
-  for (let r = 0; r < 3; r++) {
-    const d = c[r]! + h * k[r]!;
-    for (let s = 0; s < 3; s++) a[3 * r + s] = (r === s ? 1 : 0) + h * d * g[go + 3 * r + s]!;
-    b[r] = -(f[r]! + d * v[vo + r]!);
-  }
-  const det =
-    a[0]! * (a[4]! * a[8]! - a[5]! * a[7]!) -
-    a[1]! * (a[3]! * a[8]! - a[5]! * a[6]!) +
-    a[2]! * (a[3]! * a[7]! - a[4]! * a[6]!);
-  for (let col = 0; col < 3; col++) {
-    // Replace column `col` by b.
-    const m = (r: number, s: number) => (s === col ? b[r]! : a[3 * r + s]!);
-    out[col] =
-      (m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
-        m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
-        m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0))) /
-      det;
-  }
+  const d0 = h * (c[0]! + h * k[0]!);
+  const d1 = h * (c[1]! + h * k[1]!);
+  const d2 = h * (c[2]! + h * k[2]!);
+  const a00 = 1 + d0 * g[go]!;
+  const a01 = d0 * g[go + 1]!;
+  const a02 = d0 * g[go + 2]!;
+  const a10 = d1 * g[go + 3]!;
+  const a11 = 1 + d1 * g[go + 4]!;
+  const a12 = d1 * g[go + 5]!;
+  const a20 = d2 * g[go + 6]!;
+  const a21 = d2 * g[go + 7]!;
+  const a22 = 1 + d2 * g[go + 8]!;
+  const b0 = -(f[0]! + (d0 / h) * v[vo]!);
+  const b1 = -(f[1]! + (d1 / h) * v[vo + 1]!);
+  const b2 = -(f[2]! + (d2 / h) * v[vo + 2]!);
+  const c00 = a11 * a22 - a12 * a21;
+  const c01 = a12 * a20 - a10 * a22;
+  const c02 = a10 * a21 - a11 * a20;
+  const det = a00 * c00 + a01 * c01 + a02 * c02;
+  out[0] = (b0 * c00 + a01 * (a12 * b2 - b1 * a22) + a02 * (b1 * a21 - a11 * b2)) / det;
+  out[1] = (a00 * (b1 * a22 - a12 * b2) + b0 * c01 + a02 * (a10 * b2 - b1 * a20)) / det;
+  out[2] = (a00 * (a11 * b2 - b1 * a21) + a01 * (b1 * a20 - a10 * b2) + b0 * c02) / det;
 }
-
-const a = new Float64Array(9);
-const b = new Float64Array(3);
