@@ -27,8 +27,8 @@ export const DEFAULT_MUSCLE_SUBSTEPS = 1;
 /** Physics steps per fiber step (muscles.ts: the fibers take turns, the tendons follow every step). */
 export const DEFAULT_FIBER_INTERVAL = 2;
 /** Rapier solver iterations (substeps) per step, and PGS iterations in each. */
-export const DEFAULT_SOLVER_ITERATIONS = 1;
-export const DEFAULT_PGS_ITERATIONS = 8;
+export const DEFAULT_SOLVER_ITERATIONS = 2;
+export const DEFAULT_PGS_ITERATIONS = 4;
 
 export interface SimulationOptions {
   /** 'seed' (86 kg, g 9.81, Table 1 muscles; the default) or 'opensim' (the model's own values). */
@@ -100,6 +100,8 @@ export class Simulation {
   };
   private readonly anchorVector = { x: 0, y: 0, z: 0 };
   private stepCount = 0;
+  /** io and joints hold the current state (no world step since the last read). */
+  private fresh = false;
   private initialExcitations: Float64Array;
 
   static async create(model: Model, options: SimulationOptions = {}): Promise<Simulation> {
@@ -156,7 +158,7 @@ export class Simulation {
     });
     this.pathClampLo = new Float64Array(tree.coordinates.length).fill(Number.NEGATIVE_INFINITY);
     this.pathClampHi = new Float64Array(tree.coordinates.length).fill(Number.POSITIVE_INFINITY);
-    tree.coordinates.forEach((c, i) => {
+    tree.coordinates.forEach((_, i) => {
       const at = this.coordinateJoint[i]!;
       if (at < 0) return;
       const joint = this.spec.joints[at >> 2]!;
@@ -195,6 +197,7 @@ export class Simulation {
     const built = this.build(values.gravity);
     this.rw = built.rw;
     this.io = built.io;
+    this.fresh = true;
   }
 
   private build(gravity: number): { rw: RagdollWorld; io: BodyIO } {
@@ -225,6 +228,14 @@ export class Simulation {
     const i = this.muscleIndex.get(name);
     if (i === undefined) throw new Error(`unknown muscle ${name}`);
     return i;
+  }
+
+  /** Reads the bodies and coordinates from Rapier once per step, however many getters ask. */
+  private readState(): void {
+    if (this.fresh) return;
+    this.io.read();
+    this.joints.update(this.io.poses, this.io.velocities);
+    this.fresh = true;
   }
 
   /** Simulated time, s. */
@@ -263,9 +274,7 @@ export class Simulation {
   private stepOnce(): void {
     const t0 = performance.now();
     const io = this.io;
-    io.read();
-    const joints = this.joints;
-    joints.update(io.poses, io.velocities);
+    this.readState();
     const t1 = performance.now();
     this.updateModelState(io);
     this.muscles.step(this.modelPoses, this.modelQ, this.dt);
@@ -280,6 +289,7 @@ export class Simulation {
     this.moveKneeAnchors();
     io.applyWrenches(w, this.dt);
     this.rw.world.step();
+    this.fresh = false;
     this.stepCount++;
     const t3 = performance.now();
     this.timings.steps++;
@@ -429,8 +439,7 @@ export class Simulation {
    * joint has come apart. The knees' anchors are the instantaneous-centre ones of the current angle.
    */
   jointSeparations(out = new Float64Array(this.spec.joints.length)): Float64Array {
-    this.io.read();
-    this.joints.update(this.io.poses, this.io.velocities);
+    this.readState();
     const poses = this.io.poses;
     const specs = this.spec.joints;
     const a = this.anchors;
@@ -452,8 +461,7 @@ export class Simulation {
 
   /** Per knee (in spec joint order, knees only): distance (m) of the tibia origin from gait2392's splines. */
   kneeSplineErrors(): number[] {
-    this.io.read();
-    this.joints.update(this.io.poses, this.io.velocities);
+    this.readState();
     const out: number[] = [];
     this.spec.joints.forEach((s, j) => {
       if (!s.translating) return;
@@ -474,8 +482,7 @@ export class Simulation {
   /** Coordinates (rad, m for pelvis translations) in coordinateNames order, at the current state. */
   coordinates<T extends Float64Array | Float32Array = Float64Array>(out?: T): T {
     const target = out ?? (new Float64Array(this.coordinateNames.length) as T);
-    this.io.read();
-    this.joints.update(this.io.poses, this.io.velocities);
+    this.readState();
     target.set(this.joints.q);
     return target;
   }
@@ -488,7 +495,7 @@ export class Simulation {
 
   /** Body frame poses, 7 floats a body (px, py, pz, qx, qy, qz, qw), in bodyNames order. */
   bodyTransforms(out = new Float32Array(POSE_STRIDE * this.bodyNames.length)): Float32Array {
-    this.io.read();
+    this.readState();
     for (let i = 0; i < out.length; i++) out[i] = this.io.poses[i]!;
     return out;
   }
@@ -526,12 +533,13 @@ export class Simulation {
     const built = this.build(presetValues(this.model, this.options.preset ?? 'seed').gravity);
     this.rw = built.rw;
     this.io = built.io;
+    this.fresh = true;
     this.stepCount = 0;
   }
 
   /** Hex digest of the full state: body poses and velocities, muscle activations and fiber lengths. */
   stateHash(): string {
-    this.io.read();
+    this.readState();
     return stateHash([this.io.poses, this.io.velocities, this.muscles.stateValues()]);
   }
 
@@ -548,7 +556,7 @@ export class Simulation {
 
   /** Velocities of the body frame origins and angular velocities (VELOCITY_STRIDE), for tests. */
   bodyVelocities(out = new Float64Array(VELOCITY_STRIDE * this.bodyNames.length)): Float64Array {
-    this.io.read();
+    this.readState();
     out.set(this.io.velocities);
     return out;
   }

@@ -23,12 +23,14 @@ export const NECK: Readonly<Record<string, Range>> = {
 
 /**
  * Shoulder (AAOS): flexion 180, extension 60, abduction 180, internal rotation 70, external rotation 90 deg.
- * AAOS gives no adduction past the anatomical position for the hanging arm, so arm_add stops at 0. Flexion
- * stops at 170 deg: the read-back angle wraps at 180 (abduction is cut further, spec.ts MAX_SECOND_ANGLE).
+ * AAOS measures no adduction past the anatomical position; the ragdoll lets the arm cross 20 deg in front of
+ * the trunk (a chosen value: the trunk does not collide with the arms, and a body lying on its arm presses
+ * it there). Flexion stops at 170 deg: the read-back angle wraps at 180 (abduction is cut further, spec.ts
+ * MAX_SECOND_ANGLE).
  */
 export const SHOULDER: Readonly<Record<'flex' | 'add' | 'rot', Range>> = {
   flex: [-60 * deg, 170 * deg],
-  add: [-180 * deg, 0],
+  add: [-180 * deg, 20 * deg],
   rot: [-90 * deg, 70 * deg],
 };
 

@@ -113,6 +113,12 @@ const ELBOW_PASSIVE: PassiveSpec = { stiffness: 3, damping: 0.5 };
 const DEG = Math.PI / 180;
 const BALL_LIMIT: LimitParams = { stiffness: 20000, dampingRatio: 1, transition: 2 * DEG };
 /**
+ * Shoulders: no muscle, only the body's own weight pushes them to their limits. Ten times softer, so a limit
+ * does not fight the ground when the body lies on an arm (a light arm squeezed between a stiff limit and a
+ * contact made Rapier's solve blow up); a 100 N m push still stays within 3 deg of the limit.
+ */
+const LIGHT_LIMIT: LimitParams = { stiffness: 2000, dampingRatio: 1, transition: 2 * DEG };
+/**
  * A ball joint's three coordinates are a body-fixed sequence, which locks at +-90 deg of the second one (the
  * first and third axes line up and their angles lose meaning). The ragdoll limits the second coordinate to
  * +-78 deg so its limits stay meaningful: gait2392's hip adduction range (+-120 deg) is cut to that (anatomical
@@ -252,6 +258,7 @@ export function buildRagdollSpec(model: Model, options: SpecOptions = {}): Ragdo
   };
   const addNewJoint = (
     name: string,
+    limit: LimitParams | null,
     kind: JointKind,
     child: RagdollBodyName,
     parentFrame: Transform,
@@ -271,7 +278,7 @@ export function buildRagdollSpec(model: Model, options: SpecOptions = {}): Ragdo
       coordinates,
       ranges: kind === 'ball' ? clipSecond([...ranges]) : ranges,
       passive,
-      limit: kind === 'ball' ? BALL_LIMIT : null,
+      limit,
       translating: null,
     });
   };
@@ -284,6 +291,7 @@ export function buildRagdollSpec(model: Model, options: SpecOptions = {}): Ragdo
   addModelJoint('back', 'ball', 'torso', 'torso', LUMBAR);
   addNewJoint(
     'neck',
+    BALL_LIMIT,
     'ball',
     'head',
     offsetFromTorso(split.neck),
@@ -297,6 +305,7 @@ export function buildRagdollSpec(model: Model, options: SpecOptions = {}): Ragdo
     const mirror = side === 'l' ? neg : (v: Vec3) => v;
     addNewJoint(
       `shoulder_${side}`,
+      LIGHT_LIMIT,
       'ball',
       `humerus_${side}`,
       offsetFromTorso(split.shoulder[side]),
@@ -307,6 +316,7 @@ export function buildRagdollSpec(model: Model, options: SpecOptions = {}): Ragdo
     );
     addNewJoint(
       `elbow_${side}`,
+      null,
       'hinge',
       `forearm_${side}`,
       { rotation: m3.IDENTITY, translation: sub(split.elbow[side], split.shoulder[side]) },
