@@ -1,0 +1,290 @@
+// A small bounded least-squares solver for static optimisation:
+//
+//   minimise  1/2 sum_i w_i x_i^2 + 1/2 sum_j rho_j ((A x)_j - b_j)^2   subject to  lo_i <= x_i <= hi_i
+//
+// with A m x n (m << n: 13 coordinates, 92 muscles). It is strictly convex, so it has one minimiser, found by
+// the primal active-set method for bounds (Nocedal & Wright, Numerical Optimization, 2nd ed., Algorithm 16.3):
+// every unknown is either held at one of its bounds or free; the free ones' minimiser with the others held
+// (one m x m solve, below) is stepped to until a free unknown hits a bound, which then joins the held set;
+// at a face's minimiser, the held unknown whose multiplier has the wrong sign is released; when none has, the
+// point is optimal. The objective falls at every step that moves, so away from degenerate ties no face comes
+// back and it ends in finitely many steps (an iteration cap guards the ties). The held set is kept between solves: the
+// control loop's next problem is close to its last one, so a warm solve takes a few iterations.
+//
+// The face minimiser: with F the free unknowns and r = b - A_held x_held, minimising
+// 1/2 x_F^T W_F x_F + 1/2 (A_F x_F - r)^T D (A_F x_F - r), D = diag(rho), gives x_F = W_F^-1 A_F^T y with
+// (D^-1 + A_F W_F^-1 A_F^T) y = r (y = D (r - A_F x_F), the equality rows' multipliers): an m x m symmetric
+// positive definite system, solved by Cholesky. The penalty rho turns the issue's equality sum r F(a) = tau
+// into a least-squares fit that stays solvable when the muscles cannot reach tau; with a large rho and a
+// reachable tau the residual is y / rho, i.e. negligible.
+//
+// Written here rather than taken from npm: the problem has this one small form, it runs every control tick and
+// must not allocate, and a hundred lines with property tests against brute-force enumeration (tests/control)
+// are easier to trust than a general-purpose QP package's dense n x n path and its pinned dependency tree.
+
+export interface BoxQPProblem {
+  /** Unknowns. */
+  readonly n: number;
+  /** Rows of A. */
+  readonly m: number;
+  /** A stored by columns: unknown i's coefficient in row j at A[i * m + j] (each unknown's m entries together). */
+  readonly A: Float64Array;
+  readonly b: Float64Array;
+  readonly lower: Float64Array;
+  readonly upper: Float64Array;
+  /** Cost weight of each unknown (> 0). */
+  readonly weights: Float64Array;
+  /** Penalty of each row's residual (> 0). */
+  readonly rho: Float64Array;
+}
+
+export interface BoxQPResult {
+  iterations: number;
+  converged: boolean;
+  /** Unknowns free (strictly between their bounds or released) at the end. */
+  free: number;
+}
+
+export interface BoxQPOptions {
+  /** Default 20 n + 50. */
+  readonly maxIterations?: number;
+}
+
+/** Relative size below which a held unknown's multiplier counts as zero (round-off of the face solve). */
+const MULTIPLIER_TOLERANCE = 1e-10;
+
+/** Held at the lower bound, free, held at the upper bound. */
+const LOWER = -1;
+const FREE = 0;
+const UPPER = 1;
+
+export class BoxQPSolver {
+  /** The last face solve's row multipliers y = rho (b - A x) (m). */
+  readonly multipliers: Float64Array;
+  /** Per unknown: -1 held at its lower bound, 0 free, +1 held at its upper bound; kept as the next warm start. */
+  readonly held: Int8Array;
+  private readonly x: Float64Array;
+  private readonly target: Float64Array;
+  private readonly rhs: Float64Array;
+  private readonly h: Float64Array;
+  private readonly hBase: Float64Array;
+  /** Held unknowns not to release again until the point moves (see solve). */
+  private readonly settled: Uint8Array;
+  private warmN = -1;
+
+  constructor(
+    readonly maxN: number,
+    readonly maxM: number,
+  ) {
+    this.multipliers = new Float64Array(maxM);
+    this.held = new Int8Array(maxN);
+    this.x = new Float64Array(maxN);
+    this.target = new Float64Array(maxN);
+    this.rhs = new Float64Array(maxM);
+    this.h = new Float64Array(maxM * maxM);
+    this.hBase = new Float64Array(maxM * maxM);
+    this.settled = new Uint8Array(maxN);
+  }
+
+  /** Forgets the warm start: the next solve starts with every unknown held at its lower bound. */
+  reset(): void {
+    this.warmN = -1;
+  }
+
+  /** Solves the problem into out (length >= n), starting from the previous solve's held set and point. */
+  solve(p: BoxQPProblem, out: Float64Array, options: BoxQPOptions = {}): BoxQPResult {
+    const { n, m } = p;
+    if (n > this.maxN || m > this.maxM) {
+      throw new Error(`BoxQPSolver: problem ${m}x${n} exceeds ${this.maxM}x${this.maxN}`);
+    }
+    for (let i = 0; i < n; i++) {
+      if (!(p.lower[i]! <= p.upper[i]!)) throw new Error(`BoxQPSolver: bounds of unknown ${i} are empty`);
+      if (!(p.weights[i]! > 0)) throw new Error(`BoxQPSolver: weight of unknown ${i} must be positive`);
+    }
+    for (let j = 0; j < m; j++) {
+      if (!(p.rho[j]! > 0)) throw new Error(`BoxQPSolver: rho of row ${j} must be positive`);
+    }
+    const x = this.x;
+    const held = this.held;
+    if (this.warmN !== n) {
+      held.fill(LOWER, 0, n);
+      this.warmN = n;
+    }
+    // A feasible start consistent with the held set (the bounds may have moved since the last solve).
+    for (let i = 0; i < n; i++) {
+      const lo = p.lower[i]!;
+      const hi = p.upper[i]!;
+      if (lo === hi) held[i] = LOWER;
+      x[i] = held[i] === LOWER ? lo : held[i] === UPPER ? hi : Math.min(hi, Math.max(lo, x[i]!));
+    }
+    const maxIterations = options.maxIterations ?? 20 * n + 50;
+    let iterations = 0;
+    let converged = false;
+    let released = -1;
+    this.settled.fill(0, 0, n);
+    this.buildNormalMatrix(p);
+    while (iterations < maxIterations) {
+      iterations++;
+      this.faceMinimiser(p);
+      // Step toward the face minimiser until a free unknown meets a bound.
+      let alpha = 1;
+      let block = -1;
+      let side = FREE;
+      for (let i = 0; i < n; i++) {
+        if (held[i] !== FREE) continue;
+        const t = this.target[i]!;
+        if (t < p.lower[i]!) {
+          const a = (x[i]! - p.lower[i]!) / (x[i]! - t);
+          if (a < alpha) {
+            alpha = a;
+            block = i;
+            side = LOWER;
+          }
+        } else if (t > p.upper[i]!) {
+          const a = (p.upper[i]! - x[i]!) / (t - x[i]!);
+          if (a < alpha) {
+            alpha = a;
+            block = i;
+            side = UPPER;
+          }
+        }
+      }
+      for (let i = 0; i < n; i++) if (held[i] === FREE) x[i] = x[i]! + alpha * (this.target[i]! - x[i]!);
+      if (block >= 0) {
+        held[block] = side;
+        this.rankOne(p, block, -1);
+        x[block] = side === LOWER ? p.lower[block]! : p.upper[block]!;
+        // Released and blocked at once, without moving: its multiplier was zero within the face solve's
+        // accuracy (an ill-conditioned face), so it stays held until something else moves (no 2-cycles).
+        if (block === released && alpha === 0) this.settled[block] = 1;
+        else if (alpha > 0) this.settled.fill(0, 0, n);
+        continue;
+      }
+      // At the face's minimiser: release the held unknown whose multiplier most wants it inside. The gradient
+      // there is w x - A^T y with the face solve's y (not rho (A x - b): the residual is tiny and cancels).
+      const y = this.multipliers;
+      let worst = 0;
+      let release = -1;
+      for (let i = 0; i < n; i++) {
+        const h = held[i]!;
+        if (h === FREE || p.lower[i] === p.upper[i] || this.settled[i] === 1) continue;
+        let g = p.weights[i]! * x[i]!;
+        let size = Math.abs(g);
+        for (let j = 0; j < m; j++) {
+          const t = p.A[i * m + j]! * y[j]!;
+          g -= t;
+          size += Math.abs(t);
+        }
+        // Held at lower: optimal while the gradient points outward (g >= 0); at upper while g <= 0.
+        const violation = (h === LOWER ? -g : g) - MULTIPLIER_TOLERANCE * size;
+        if (violation > worst) {
+          worst = violation;
+          release = i;
+        }
+      }
+      if (release < 0) {
+        converged = true;
+        break;
+      }
+      held[release] = FREE;
+      this.rankOne(p, release, 1);
+      released = release;
+    }
+    let free = 0;
+    for (let i = 0; i < n; i++) {
+      out[i] = x[i]!;
+      if (held[i] === FREE) free++;
+    }
+    if (!converged) this.faceMinimiser(p);
+    return { iterations, converged, free };
+  }
+
+  /** hBase = diag(1/rho) + sum over free i of a_i a_i^T / w_i (lower triangle), from scratch. */
+  private buildNormalMatrix(p: BoxQPProblem): void {
+    const { n, m } = p;
+    const hb = this.hBase;
+    hb.fill(0, 0, m * m);
+    for (let j = 0; j < m; j++) hb[j * m + j] = 1 / p.rho[j]!;
+    for (let i = 0; i < n; i++) if (this.held[i] === FREE) this.rankOne(p, i, 1);
+  }
+
+  /** hBase += sign a_i a_i^T / w_i: unknown i joins (+1) or leaves (-1) the free set. */
+  private rankOne(p: BoxQPProblem, i: number, sign: number): void {
+    const { m, A } = p;
+    const hb = this.hBase;
+    const s = sign / p.weights[i]!;
+    for (let a = 0; a < m; a++) {
+      const va = A[i * m + a]!;
+      if (va === 0) continue;
+      const f = s * va;
+      for (let c = 0; c <= a; c++) hb[a * m + c] = hb[a * m + c]! + f * A[i * m + c]!;
+    }
+  }
+
+  /** The free unknowns' minimiser with the held ones at their bounds, into this.target (see the header). */
+  private faceMinimiser(p: BoxQPProblem): void {
+    const { n, m, A } = p;
+    const held = this.held;
+    const r = this.rhs;
+    for (let j = 0; j < m; j++) r[j] = p.b[j]!;
+    for (let i = 0; i < n; i++) {
+      if (held[i] === FREE) continue;
+      const xi = this.x[i]!;
+      const col = i * m;
+      for (let j = 0; j < m; j++) r[j] = r[j]! - A[col + j]! * xi;
+    }
+    this.h.set(this.hBase.subarray(0, m * m));
+    const y = this.multipliers;
+    choleskySolve(this.h, m, r, y);
+    for (let i = 0; i < n; i++) {
+      if (held[i] !== FREE) {
+        this.target[i] = this.x[i]!;
+        continue;
+      }
+      let s = 0;
+      for (let j = 0; j < m; j++) s += A[i * m + j]! * y[j]!;
+      this.target[i] = s / p.weights[i]!;
+    }
+  }
+}
+
+/**
+ * Solves H d = g for a symmetric positive definite m x m H whose lower triangle is in h (row-major, stride m);
+ * overwrites that lower triangle with the Cholesky factor.
+ */
+export function choleskySolve(h: Float64Array, m: number, g: Float64Array, d: Float64Array): void {
+  for (let j = 0; j < m; j++) {
+    let s = h[j * m + j]!;
+    for (let k = 0; k < j; k++) s -= h[j * m + k]! * h[j * m + k]!;
+    // Positive definite by construction (>= 1/rho on the diagonal); guard round-off all the same.
+    const l = Math.sqrt(Math.max(s, Number.MIN_VALUE));
+    h[j * m + j] = l;
+    for (let i = j + 1; i < m; i++) {
+      let t = h[i * m + j]!;
+      for (let k = 0; k < j; k++) t -= h[i * m + k]! * h[j * m + k]!;
+      h[i * m + j] = t / l;
+    }
+  }
+  for (let i = 0; i < m; i++) {
+    let s = g[i]!;
+    for (let k = 0; k < i; k++) s -= h[i * m + k]! * d[k]!;
+    d[i] = s / h[i * m + i]!;
+  }
+  for (let i = m - 1; i >= 0; i--) {
+    let s = d[i]!;
+    for (let k = i + 1; k < m; k++) s -= h[k * m + i]! * d[k]!;
+    d[i] = s / h[i * m + i]!;
+  }
+}
+
+/** The primal objective 1/2 sum w x^2 + 1/2 sum rho (A x - b)^2 (for tests and reports). */
+export function boxQPObjective(p: BoxQPProblem, x: ArrayLike<number>): number {
+  let f = 0;
+  for (let i = 0; i < p.n; i++) f += 0.5 * p.weights[i]! * x[i]! * x[i]!;
+  for (let j = 0; j < p.m; j++) {
+    let r = -p.b[j]!;
+    for (let i = 0; i < p.n; i++) r += p.A[i * p.m + j]! * x[i]!;
+    f += 0.5 * p.rho[j]! * r * r;
+  }
+  return f;
+}

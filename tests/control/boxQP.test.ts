@@ -1,0 +1,240 @@
+// The bounded least-squares solver against brute force: on small problems every unknown is at its lower bound,
+// at its upper bound or free (3^n faces); on each face the free unknowns' unconstrained minimiser is a linear
+// solve, and the best feasible one is the global minimum (the problem is strictly convex). Larger problems
+// are checked by the KKT conditions.
+import fc from 'fast-check';
+import { describe, expect, it } from 'vitest';
+import { type BoxQPProblem, BoxQPSolver, boxQPObjective } from '../../src/control/boxQP.ts';
+
+/** Gaussian elimination with partial pivoting (test-only reference). */
+function solveDense(a: number[][], y: number[]): number[] {
+  const n = y.length;
+  const m = a.map((row, i) => [...row, y[i]!]);
+  for (let c = 0; c < n; c++) {
+    let p = c;
+    for (let r = c + 1; r < n; r++) if (Math.abs(m[r]![c]!) > Math.abs(m[p]![c]!)) p = r;
+    [m[c], m[p]] = [m[p]!, m[c]!];
+    for (let r = c + 1; r < n; r++) {
+      const f = m[r]![c]! / m[c]![c]!;
+      for (let k = c; k <= n; k++) m[r]![k]! -= f * m[c]![k]!;
+    }
+  }
+  const x = new Array<number>(n).fill(0);
+  for (let r = n - 1; r >= 0; r--) {
+    let s = m[r]![n]!;
+    for (let k = r + 1; k < n; k++) s -= m[r]![k]! * x[k]!;
+    x[r] = s / m[r]![r]!;
+  }
+  return x;
+}
+
+function bruteForce(p: BoxQPProblem): { x: number[]; f: number } {
+  const { n, m, A } = p;
+  let best: { x: number[]; f: number } = { x: [], f: Number.POSITIVE_INFINITY };
+  const faces = 3 ** n;
+  for (let code = 0; code < faces; code++) {
+    const state: number[] = [];
+    for (let i = 0, c = code; i < n; i++, c = Math.floor(c / 3)) state.push(c % 3); // 0 lo, 1 hi, 2 free
+    const x = state.map((s, i) => (s === 0 ? p.lower[i]! : s === 1 ? p.upper[i]! : 0));
+    const free = state.flatMap((s, i) => (s === 2 ? [i] : []));
+    if (free.length > 0) {
+      // (W_F + A_F^T D A_F) x_F = A_F^T D (b - A_B x_B)
+      const rhsRow = Array.from({ length: m }, (_, j) => {
+        let r = p.b[j]!;
+        for (let i = 0; i < n; i++) if (state[i] !== 2) r -= A[i * m + j]! * x[i]!;
+        return r;
+      });
+      const h = free.map((i) =>
+        free.map((k) => {
+          let s = i === k ? p.weights[i]! : 0;
+          for (let j = 0; j < m; j++) s += A[i * m + j]! * p.rho[j]! * A[k * m + j]!;
+          return s;
+        }),
+      );
+      const y = free.map((i) => {
+        let s = 0;
+        for (let j = 0; j < m; j++) s += A[i * m + j]! * p.rho[j]! * rhsRow[j]!;
+        return s;
+      });
+      const xf = solveDense(h, y);
+      free.forEach((i, k) => {
+        x[i] = xf[k]!;
+      });
+      if (free.some((i) => x[i]! < p.lower[i]! - 1e-12 || x[i]! > p.upper[i]! + 1e-12)) continue;
+    }
+    const f = boxQPObjective(p, x);
+    if (f < best.f) best = { x, f };
+  }
+  return best;
+}
+
+const small = fc
+  .record({ n: fc.integer({ min: 1, max: 5 }), m: fc.integer({ min: 1, max: 3 }) })
+  .chain(({ n, m }) => {
+    const real = (lo: number, hi: number) => fc.double({ min: lo, max: hi, noNaN: true });
+    return fc.record({
+      n: fc.constant(n),
+      m: fc.constant(m),
+      A: fc.array(real(-50, 50), { minLength: m * n, maxLength: m * n }),
+      b: fc.array(real(-100, 100), { minLength: m, maxLength: m }),
+      lo: fc.array(real(-1, 0.5), { minLength: n, maxLength: n }),
+      width: fc.array(real(0, 1.5), { minLength: n, maxLength: n }),
+      weights: fc.array(real(0.1, 10), { minLength: n, maxLength: n }),
+      rho: fc.array(real(1e-3, 1e3), { minLength: m, maxLength: m }),
+    });
+  })
+  .map(
+    (r): BoxQPProblem => ({
+      n: r.n,
+      m: r.m,
+      A: Float64Array.from(r.A),
+      b: Float64Array.from(r.b),
+      lower: Float64Array.from(r.lo),
+      upper: Float64Array.from(r.lo, (l, i) => l + r.width[i]!),
+      weights: Float64Array.from(r.weights),
+      rho: Float64Array.from(r.rho),
+    }),
+  );
+
+describe('BoxQPSolver', () => {
+  it('finds the brute-force minimum of small problems (objective and minimiser)', () => {
+    const solver = new BoxQPSolver(5, 3);
+    const x = new Float64Array(5);
+    fc.assert(
+      fc.property(small, (p) => {
+        solver.reset();
+        const result = solver.solve(p, x);
+        expect(result.converged).toBe(true);
+        const ref = bruteForce(p);
+        const f = boxQPObjective(p, x);
+        expect(Math.abs(f - ref.f)).toBeLessThanOrEqual(1e-9 * (1 + Math.abs(ref.f)));
+        for (let i = 0; i < p.n; i++) {
+          expect(x[i]!).toBeGreaterThanOrEqual(p.lower[i]!);
+          expect(x[i]!).toBeLessThanOrEqual(p.upper[i]!);
+          expect(Math.abs(x[i]! - ref.x[i]!)).toBeLessThan(1e-6);
+        }
+      }),
+      { numRuns: 400, seed: 5 },
+    );
+  });
+
+  it("gives the same answer from any warm start (the previous problem's held set)", () => {
+    const solver = new BoxQPSolver(5, 3);
+    const x = new Float64Array(5);
+    const y = new Float64Array(5);
+    fc.assert(
+      fc.property(small, small, (p, q) => {
+        solver.reset();
+        solver.solve(p, x);
+        solver.reset();
+        solver.solve(q, x);
+        solver.reset();
+        solver.solve(p, y);
+        solver.solve(q, y); // warm-started from p's held set when the sizes agree
+        for (let i = 0; i < q.n; i++) expect(Math.abs(x[i]! - y[i]!)).toBeLessThan(1e-7);
+      }),
+      { numRuns: 200, seed: 7 },
+    );
+  });
+
+  it('meets the KKT conditions on static-optimisation-sized problems (92 x 13)', () => {
+    const n = 92;
+    const m = 13;
+    const solver = new BoxQPSolver(n, m);
+    const x = new Float64Array(n);
+    const problems = fc.record({
+      A: fc.array(fc.double({ min: -60, max: 60, noNaN: true }), { minLength: m * n, maxLength: m * n }),
+      b: fc.array(fc.double({ min: -300, max: 300, noNaN: true }), { minLength: m, maxLength: m }),
+      sparse: fc.array(fc.boolean(), { minLength: m * n, maxLength: m * n }),
+    });
+    fc.assert(
+      fc.property(problems, (r) => {
+        // Each muscle crosses only a few coordinates, as in the model.
+        const A = Float64Array.from(r.A, (a, k) => (r.sparse[k] ? a : 0));
+        const p: BoxQPProblem = {
+          n,
+          m,
+          A,
+          b: Float64Array.from(r.b),
+          lower: new Float64Array(n).fill(0.01),
+          upper: new Float64Array(n).fill(1),
+          weights: new Float64Array(n).fill(1),
+          rho: new Float64Array(m).fill(1e4),
+        };
+        const result = solver.solve(p, x);
+        expect(result.converged).toBe(true);
+        expect(result.iterations).toBeLessThan(300);
+        // The multipliers y are the rows' rho (b - A x): check that, then the gradient of the primal objective,
+        // w x - A^T y, is zero where free and points outward at a bound (computing it as A^T rho (A x - b)
+        // instead would lose the tiny residual to cancellation).
+        const y = solver.multipliers;
+        for (let j = 0; j < m; j++) {
+          let r = -p.b[j]!;
+          let size = Math.abs(p.b[j]!);
+          for (let i = 0; i < n; i++) {
+            r += A[i * m + j]! * x[i]!;
+            size += Math.abs(A[i * m + j]! * x[i]!);
+          }
+          expect(Math.abs(r + y[j]! / p.rho[j]!)).toBeLessThan(1e-7 * size);
+        }
+        for (let i = 0; i < n; i++) {
+          let g = x[i]!;
+          let size = Math.abs(x[i]!);
+          for (let j = 0; j < m; j++) {
+            g -= A[i * m + j]! * y[j]!;
+            size += Math.abs(A[i * m + j]! * y[j]!);
+          }
+          const scale = 1e-9 * (1 + size);
+          if (x[i]! > 0.01 && x[i]! < 1) expect(Math.abs(g)).toBeLessThan(scale);
+          else if (x[i] === 0.01) expect(g).toBeGreaterThan(-scale);
+          else expect(g).toBeLessThan(scale);
+        }
+      }),
+      { numRuns: 30, seed: 11, endOnFailure: true },
+    );
+  });
+
+  it('meets a reachable equality almost exactly with a large rho', () => {
+    // Two unknowns, one row: x0 + 2 x1 = 1, minimum-norm solution (0.2, 0.4), residual lambda / rho.
+    const solver = new BoxQPSolver(2, 1);
+    const x = new Float64Array(2);
+    const p: BoxQPProblem = {
+      n: 2,
+      m: 1,
+      A: Float64Array.of(1, 2),
+      b: Float64Array.of(1),
+      lower: Float64Array.of(0, 0),
+      upper: Float64Array.of(1, 1),
+      weights: Float64Array.of(1, 1),
+      rho: Float64Array.of(1e8),
+    };
+    expect(solver.solve(p, x).converged).toBe(true);
+    expect(x[0]).toBeCloseTo(0.2, 7);
+    expect(x[1]).toBeCloseTo(0.4, 7);
+    // With x1 capped at 0.3, x0 takes the rest: 1 - 0.6 = 0.4.
+    const capped = { ...p, upper: Float64Array.of(1, 0.3) };
+    solver.reset();
+    solver.solve(capped, x);
+    expect(x[0]).toBeCloseTo(0.4, 7);
+    expect(x[1]).toBeCloseTo(0.3, 12);
+  });
+
+  it('rejects empty bounds and non-positive weights', () => {
+    const solver = new BoxQPSolver(1, 1);
+    const base: BoxQPProblem = {
+      n: 1,
+      m: 1,
+      A: Float64Array.of(1),
+      b: Float64Array.of(1),
+      lower: Float64Array.of(0),
+      upper: Float64Array.of(1),
+      weights: Float64Array.of(1),
+      rho: Float64Array.of(1),
+    };
+    const x = new Float64Array(1);
+    expect(() => solver.solve({ ...base, lower: Float64Array.of(2) }, x)).toThrow(/empty/);
+    expect(() => solver.solve({ ...base, weights: Float64Array.of(0) }, x)).toThrow(/weight/);
+    expect(() => solver.solve({ ...base, rho: Float64Array.of(-1) }, x)).toThrow(/rho/);
+    expect(() => new BoxQPSolver(1, 1).solve({ ...base, n: 2 }, x)).toThrow(/exceeds/);
+  });
+});
