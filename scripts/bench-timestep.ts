@@ -2,7 +2,8 @@
 // (worst last-0.5 s error over the six reference patterns, deg), steadiness (the fastest body in the last
 // 0.2 s of 2 s with every muscle at 1.0, pelvis fixed: a settled body should be still), the worst joint
 // separation in a free fall with every muscle at 1.0, and CPU time per simulated second.
-// Run: npx tsx scripts/bench-timestep.ts [dt_ms,...]   (a benchmark for choosing defaults, not a test)
+// Run: npx tsx scripts/bench-timestep.ts [dt_ms,...] [fiber_intervals,...] [substeps x pgs,...]
+// e.g. `npx tsx scripts/bench-timestep.ts 2,3 2,4 1x8,2x4` (a benchmark for choosing defaults, not a test)
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { parseModel } from '../src/model/load.ts';

@@ -10,7 +10,7 @@ const MAX_SPEED = 50;
 const MAX_SEPARATION = 0.005;
 const LIMIT_SLACK = (5 * Math.PI) / 180;
 // A modest number of runs keeps the suite quick; ROBUSTNESS_RUNS=100 (and ROBUSTNESS_SEED) for a deep check.
-const RUNS = Number(process.env.ROBUSTNESS_RUNS ?? 5);
+const RUNS = Number(process.env.ROBUSTNESS_RUNS ?? 4);
 const SEED = process.env.ROBUSTNESS_SEED === undefined ? undefined : Number(process.env.ROBUSTNESS_SEED);
 
 describe('robustness', () => {

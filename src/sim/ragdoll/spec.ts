@@ -111,7 +111,7 @@ const ELBOW_PASSIVE: PassiveSpec = { stiffness: 3, damping: 0.5 };
 // stability), critically damped for each coordinate's inertia. Stiff enough that the strongest muscle torques
 // (a few hundred N m at the hips and lumbar) overshoot by about a degree.
 const DEG = Math.PI / 180;
-const BALL_LIMIT: LimitParams = { stiffness: 20000, dampingRatio: 1, transition: 2 * DEG };
+const BALL_LIMIT: LimitParams = { stiffness: 100000, dampingRatio: 1, transition: 2 * DEG };
 /**
  * Shoulders: no muscle, only the body's own weight pushes them to their limits. Ten times softer, so a limit
  * does not fight the ground when the body lies on an arm (a light arm squeezed between a stiff limit and a
