@@ -2,7 +2,8 @@
 // is left running) in Debian's chromium; WebGL2 renders through SwiftShader.
 import { defineConfig } from '@playwright/test';
 
-const PORT = 4173;
+// Not vite.config's 4173, so a preview the developer left open does not collide; --bypass-lock lets both run.
+const PORT = 4183;
 
 export default defineConfig({
   testDir: 'e2e',
@@ -17,6 +18,8 @@ export default defineConfig({
   use: {
     baseURL: `http://127.0.0.1:${PORT}/`,
     viewport: { width: 1280, height: 800 },
+    // One screenshot per test, kept as an artifact under test-results/e2e/<test>/.
+    screenshot: 'on',
     launchOptions: {
       executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium',
       args: [
@@ -31,7 +34,7 @@ export default defineConfig({
     },
   },
   webServer: {
-    command: `npm run build && npx vite preview --port ${PORT}`,
+    command: `npm run build && npx vite preview --port ${PORT} --bypass-lock`,
     url: `http://127.0.0.1:${PORT}/`,
     reuseExistingServer: false,
     timeout: 120_000,

@@ -43,7 +43,7 @@ async function firstFrame(page: Page): Promise<number> {
 }
 
 async function main(): Promise<void> {
-  const server: ChildProcess = spawn('npx', ['vite', 'preview', '--port', String(PORT)], {
+  const server: ChildProcess = spawn('npx', ['vite', 'preview', '--port', String(PORT), '--bypass-lock'], {
     stdio: 'ignore',
     detached: true,
   });

@@ -210,6 +210,7 @@ export class App {
     this.layout = layout;
     this.view.setLayout(layout);
     this.plots.setCoordinates(layout.coordinates);
+    this.readouts.setStep(layout.dt);
     this.muscleValues = new Float32Array(MUSCLE_STRIDE * layout.muscles.length);
     this.view.setSelected(this.selected);
     this.select(this.selected);

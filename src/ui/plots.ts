@@ -3,7 +3,14 @@
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import type { MuscleParams } from '../model/muscle/params.ts';
-import { lengthCurves, type OperatingPoint, operatingPoint, velocityCurve } from './curves.ts';
+import {
+  LENGTH_RANGE,
+  lengthCurves,
+  type OperatingPoint,
+  operatingPoint,
+  VELOCITY_RANGE,
+  velocityCurve,
+} from './curves.ts';
 import { toDegrees } from './readouts.ts';
 
 /** Simulated seconds a strip chart shows. */
@@ -122,7 +129,7 @@ export class Plots {
       {
         ...size,
         title: 'Force-length (F/Fmax vs L/Lopt)',
-        scales: { x: { time: false }, y: { range: [0, 1.6] } },
+        scales: { x: { time: false, range: [...LENGTH_RANGE] }, y: { range: [0, 1.6] } },
         axes: [{ ...AXIS }, { ...AXIS }],
         series: [
           {},
@@ -140,7 +147,7 @@ export class Plots {
       {
         ...size,
         title: 'Force-velocity (fV vs v/vmax)',
-        scales: { x: { time: false }, y: { range: [0, 1.8] } },
+        scales: { x: { time: false, range: [...VELOCITY_RANGE] }, y: { range: [0, 1.8] } },
         axes: [{ ...AXIS }, { ...AXIS }],
         series: [
           {},
@@ -213,11 +220,8 @@ export class Plots {
     }
     const lc = this.lengthCurve!;
     const vc = this.velocityCurve!;
-    this.length.setData(
-      withPoint(lc.lceN, [lc.active, lc.passive, lc.total], op.lceN, op.lengthForce),
-      false,
-    );
-    this.velocity.setData(withPoint(vc.vN, [vc.fv], op.vN, op.fv), false);
+    this.length.setData(withPoint(lc.lceN, [lc.active, lc.passive, lc.total], op.lceN, op.lengthForce));
+    this.velocity.setData(withPoint(vc.vN, [vc.fv], op.vN, op.fv));
   }
 
   dispose(): void {

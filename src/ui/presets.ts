@@ -28,7 +28,8 @@ export const EXCITATION_PRESETS: readonly ExcitationPreset[] = [
     label: 'Seed experiment',
     note:
       'The seed report (Fig. 6) flexes the knee with sartorius, gracilis and vastus intermedius. Vastus ' +
-      'intermedius is a knee extensor: in OpenSim (gait2392, 0.3 each) the knee does not flex, it extends.',
+      'intermedius is a knee extensor: in OpenSim (gait2392, 0.3 each) the knee does not flex, it extends, ' +
+      'and here it stays straight.',
     excitations: { sar_r: 0.3, grac_r: 0.3, vas_int_r: 0.3 },
   },
   {
@@ -40,7 +41,7 @@ export const EXCITATION_PRESETS: readonly ExcitationPreset[] = [
   {
     id: 'plantarflexion',
     label: 'Plantarflexion',
-    note: 'Right soleus and gastrocnemii: the foot points down.',
+    note: 'Right soleus and gastrocnemii: the foot points down (a hanging foot already rests plantarflexed).',
     excitations: { soleus_r: 0.5, med_gas_r: 0.3, lat_gas_r: 0.3 },
   },
   {

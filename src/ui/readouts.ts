@@ -61,6 +61,11 @@ export class Readouts {
     this.element.append(table, stats);
   }
 
+  /** The physics step (s), shown on the time readout as data-dt. */
+  setStep(dt: number): void {
+    this.time.dataset.dt = String(dt);
+  }
+
   /** Coordinates (rad) in `names` order. */
   update(names: readonly string[], coordinates: Float64Array, time: number, step: number): void {
     for (let i = 0; i < names.length; i++) {

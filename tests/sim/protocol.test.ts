@@ -117,26 +117,27 @@ describe('SimHost', () => {
   it('steps against the wall clock up to the catch-up limit', async () => {
     const h = harness();
     await h.host.receive(init({ config, excitations: {}, stopAt: null }));
+    const dt = h.layout().dt;
     h.host.tick();
-    h.clock.now = 0.02;
+    h.clock.now = 10 * dt;
     h.host.tick();
     expect(h.frames().at(-1)!.step).toBe(10);
     h.clock.now = 10;
     h.host.tick();
-    expect(h.frames().at(-1)!.step).toBe(10 + Math.round(MAX_CATCH_UP / 0.002));
+    expect(h.frames().at(-1)!.step).toBe(10 + Math.floor(MAX_CATCH_UP / dt + 1e-9));
   });
 
   it('sends nothing while the page holds every buffer set (back-pressure), then resumes', async () => {
     const h = harness();
     await h.host.receive(init({ config, excitations: {}, stopAt: null }));
+    const dt = h.layout().dt;
     h.host.tick();
     for (let k = 1; k <= 5; k++) {
-      h.clock.now = 0.02 * k;
+      h.clock.now = 10 * dt * k;
       h.host.tick();
     }
     expect(h.frames()).toHaveLength(FRAME_POOL);
     const held = h.frames()[0]!;
-    h.clock.now = 0.11;
     await h.host.receive({ type: 'release', frame: held.frame });
     expect(h.frames()).toHaveLength(FRAME_POOL + 1);
     // The new frame is the latest state, not a stale one.

@@ -9,7 +9,7 @@ import { muscleColour, srgbToLinear } from '../colour.ts';
 
 /** Line width in CSS pixels. */
 export const MUSCLE_WIDTH = 4;
-const HALO_WIDTH = 10;
+const HALO_WIDTH = 9;
 const SELECTED_HALO = 0xffffff;
 const HOVER_HALO = 0xffd54a;
 
@@ -67,12 +67,21 @@ export class MuscleLines {
     this.main = new Segments(capacity, this.material, true);
     const longest = Math.max(...layout.pointCapacity) - 1;
     this.halos = [SELECTED_HALO, HOVER_HALO].map((colour) => {
-      const material = new LineMaterial({ linewidth: HALO_WIDTH * pixelRatio, color: colour });
+      // Drawn after the bones and before the muscles (renderOrder), writing no depth: the muscle's own colour
+      // shows inside its halo. Not depth-tested: the halo of a muscle behind a bone still shows where it is.
+      const material = new LineMaterial({
+        linewidth: HALO_WIDTH * pixelRatio,
+        color: colour,
+        depthWrite: false,
+        depthTest: false,
+      });
       const segments = new Segments(longest, material, false);
-      segments.line.renderOrder = -1;
+      segments.line.renderOrder = 1;
       return { segments, material, muscle: -1 };
     });
     for (const h of this.halos) this.root.add(h.segments.line);
+    // After the bones (0) and the halos (1): depth-tested against the bones, drawn over the halos.
+    this.main.line.renderOrder = 2;
     this.root.add(this.main.line);
   }
 

@@ -1,8 +1,12 @@
-// Which muscle is under the pointer: the nearest path segment on screen, within a few pixels. Pure, on screen
-// coordinates the caller projected (NaN for points behind the camera).
+// Which muscle is under the pointer: among path segments passing within a few pixels on screen, the nearest
+// to the pointer, and among those about as near, the one in front (what the user sees is what they pick).
+// Pure, on screen coordinates the caller projected (NaN for points behind the camera).
+
+/** Segments whose screen distances differ by less than this (px) count as equally near: depth decides. */
+export const SAME_DISTANCE = 3;
 
 /**
- * @param screen x, y in pixels per point slot
+ * @param screen x, y (pixels) and depth (NDC z, smaller is nearer) per point slot
  * @param first, count each muscle's first slot and active point count
  * @returns the muscle index, or -1 when no segment passes within maxDistance pixels of (x, y)
  */
@@ -15,30 +19,35 @@ export function nearestMuscle(
   maxDistance: number,
 ): number {
   let best = -1;
-  let bestD2 = maxDistance * maxDistance;
+  let bestD = Number.POSITIVE_INFINITY;
+  let bestZ = Number.POSITIVE_INFINITY;
   for (let m = 0; m < first.length; m++) {
     const start = first[m]!;
     const end = start + count[m]!;
     for (let s = start; s + 1 < end; s++) {
-      const d2 = segmentDistance2(
-        screen[2 * s]!,
-        screen[2 * s + 1]!,
-        screen[2 * s + 2]!,
-        screen[2 * s + 3]!,
-        x,
-        y,
-      );
-      if (d2 <= bestD2) {
-        bestD2 = d2;
+      const a = 3 * s;
+      const b = a + 3;
+      const t = closestParameter(screen[a]!, screen[a + 1]!, screen[b]!, screen[b + 1]!, x, y);
+      if (Number.isNaN(t)) continue;
+      const px = screen[a]! + t * (screen[b]! - screen[a]!) - x;
+      const py = screen[a + 1]! + t * (screen[b + 1]! - screen[a + 1]!) - y;
+      const d = Math.sqrt(px * px + py * py);
+      if (d > maxDistance) continue;
+      const z = screen[a + 2]! + t * (screen[b + 2]! - screen[a + 2]!);
+      const nearer = d < bestD - SAME_DISTANCE;
+      const asNear = Math.abs(d - bestD) <= SAME_DISTANCE;
+      if (nearer || (asNear && z < bestZ) || (asNear && z === bestZ && d < bestD)) {
         best = m;
+        bestD = d;
+        bestZ = z;
       }
     }
   }
   return best;
 }
 
-/** Squared distance from (x, y) to the segment a-b; Infinity if either end is not on screen. */
-export function segmentDistance2(
+/** Parameter in [0, 1] of the point of segment a-b closest to (x, y); NaN if either end is off screen. */
+export function closestParameter(
   ax: number,
   ay: number,
   bx: number,
@@ -46,13 +55,9 @@ export function segmentDistance2(
   x: number,
   y: number,
 ): number {
-  if (Number.isNaN(ax) || Number.isNaN(ay) || Number.isNaN(bx) || Number.isNaN(by))
-    return Number.POSITIVE_INFINITY;
+  if (Number.isNaN(ax) || Number.isNaN(ay) || Number.isNaN(bx) || Number.isNaN(by)) return Number.NaN;
   const dx = bx - ax;
   const dy = by - ay;
   const len2 = dx * dx + dy * dy;
-  const t = len2 > 0 ? Math.min(1, Math.max(0, ((x - ax) * dx + (y - ay) * dy) / len2)) : 0;
-  const px = ax + t * dx - x;
-  const py = ay + t * dy - y;
-  return px * px + py * py;
+  return len2 > 0 ? Math.min(1, Math.max(0, ((x - ax) * dx + (y - ay) * dy) / len2)) : 0;
 }

@@ -16,8 +16,8 @@ const BACKGROUND = 0x20242b;
 const BENCH_COLOUR = 0x5b6472;
 /** Where the grid goes in the fixed mode: this far below the lowest point of the body at the start (m). */
 const FLOOR_GAP = 0.15;
-/** Camera distance / the distance at which the body's bounding sphere just fills the view's height. */
-const FRAME_MARGIN = 0.8;
+/** View height / body height when the camera frames the body. */
+const FRAME_MARGIN = 1.15;
 
 export interface ViewEvents {
   /** Pointer over a muscle (index) or off all of them (-1); client coordinates for the tooltip. */
@@ -232,7 +232,7 @@ export class SceneView {
     this.scene.add(this.bodies.root, this.muscles.root);
     const slots = layout.pointCapacity.reduce((s, c) => s + c, 0);
     this.points = new Float32Array(3 * slots);
-    this.screen = new Float32Array(2 * slots);
+    this.screen = new Float32Array(3 * slots);
     this.counts = new Float32Array(layout.muscles.length);
     this.muscleFloats = new Float32Array(MUSCLE_STRIDE * layout.muscles.length);
     this.floorPlaced = false;
@@ -252,6 +252,8 @@ export class SceneView {
       this.placeFloor(this.layout);
       this.floorPlaced = true;
     }
+    this.renderer.shadowMap.needsUpdate = true;
+    this.needsRender = true;
   }
 
   /** Draws if anything changed since the last draw; true if it drew. */
@@ -305,17 +307,19 @@ export class SceneView {
     this.floor.seat.position.set(pelvis.x - 0.14, pelvis.y, pelvis.z);
     this.bench.visible = layout.config.pelvis === 'fixed';
     if (!this.framed) {
+      // Fit the body's height in the view from the current direction, with a margin.
       this.controls.target.copy(centre);
-      const size = box.getSize(new THREE.Vector3()).length();
+      const size = box.getSize(new THREE.Vector3());
       const dir = this.camera.position.clone().sub(centre).normalize();
-      const distance = size / 2 / Math.tan(THREE.MathUtils.degToRad(this.camera.fov / 2));
-      this.camera.position.copy(centre).addScaledVector(dir, distance * FRAME_MARGIN);
+      const half = THREE.MathUtils.degToRad(this.camera.fov / 2);
+      const distance = (FRAME_MARGIN * size.y) / 2 / Math.tan(half) + Math.max(size.x, size.z) / 2;
+      this.camera.position.copy(centre).addScaledVector(dir, distance);
       this.controls.update();
       this.framed = true;
     }
   }
 
-  /** Screen positions (CSS px, relative to the canvas) of every point slot of the last frame. */
+  /** Screen positions (CSS px, relative to the canvas) and depth of every point slot of the last frame. */
   private project(): void {
     const p = this.points;
     const v = this.tmp;
@@ -325,8 +329,9 @@ export class SceneView {
     for (let s = 0; 3 * s + 2 < p.length; s++) {
       v.set(p[3 * s]!, p[3 * s + 1]!, p[3 * s + 2]!).project(this.camera);
       const visible = v.z > -1 && v.z < 1;
-      this.screen[2 * s] = visible ? ((v.x + 1) / 2) * w : Number.NaN;
-      this.screen[2 * s + 1] = visible ? ((1 - v.y) / 2) * h : Number.NaN;
+      this.screen[3 * s] = visible ? ((v.x + 1) / 2) * w : Number.NaN;
+      this.screen[3 * s + 1] = visible ? ((1 - v.y) / 2) * h : Number.NaN;
+      this.screen[3 * s + 2] = v.z;
     }
   }
 

@@ -1,0 +1,170 @@
+import { execFileSync } from 'node:child_process';
+import { expect, test } from '@playwright/test';
+import { EXCITATION_PRESETS } from '../src/ui/presets.ts';
+import { DEFAULT_STATE, encodeHash } from '../src/ui/urlState.ts';
+import {
+  canvasPixels,
+  coordinate,
+  MUSCLES,
+  open,
+  physicsStep,
+  presetHash,
+  simStep,
+  simTime,
+  track,
+} from './helpers.ts';
+
+const KNEES = ['knee_angle_r', 'knee_angle_l'];
+
+test('the knee-flexion link flexes the right knee past 30 deg within 2 s, the left stays within 5 deg', async ({
+  page,
+}) => {
+  await open(page, presetHash('knee-flexion'));
+  const k = await track(page, KNEES, 2);
+  // OpenSim's sign: flexion is negative.
+  expect(k.knee_angle_r!.min).toBeLessThan(-30);
+  expect(Math.max(Math.abs(k.knee_angle_l!.min), Math.abs(k.knee_angle_l!.max))).toBeLessThan(5);
+});
+
+test('with no activation both knees stay within 5 deg', async ({ page }) => {
+  await open(page, encodeHash(DEFAULT_STATE, MUSCLES));
+  const k = await track(page, KNEES, 2);
+  for (const name of KNEES) {
+    expect(Math.abs(k[name]!.min)).toBeLessThan(5);
+    expect(Math.abs(k[name]!.max)).toBeLessThan(5);
+  }
+});
+
+test('the seed-experiment link does what OpenSim shows: the knee does not flex', async ({ page }) => {
+  await open(page, presetHash('seed-experiment'));
+  const k = await track(page, KNEES, 2);
+  // OpenSim 4.6 (tests/fixtures/opensim/forward.json, seed_experiment): knee_angle_r never below 0, +21 deg at 2 s.
+  expect(k.knee_angle_r!.min).toBeGreaterThan(-5);
+  expect(k.knee_angle_r!.last).toBeGreaterThanOrEqual(0);
+});
+
+test('dragging a slider updates the URL and turns that muscle from red to green', async ({ page }) => {
+  await open(page, encodeHash(DEFAULT_STATE, MUSCLES));
+  const before = await canvasPixels(page);
+  expect(before.red).toBeGreaterThan(500);
+  expect(before.green).toBe(0);
+
+  // Rectus femoris runs down the front of the thigh, in view of the default camera.
+  await page.locator('.lil-controller.lil-string input').fill('rect_fem');
+  const row = page.locator('[data-muscle="rect_fem_r"]');
+  await expect(row).toBeVisible();
+  const slider = row.locator('.lil-slider');
+  const box = (await slider.boundingBox())!;
+  await page.mouse.move(box.x + 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2, { steps: 5 });
+  await page.mouse.move(box.x + box.width + 20, box.y + box.height / 2, { steps: 5 });
+  await page.mouse.up();
+  await expect(page).toHaveURL(/#a=rect_fem_r:1&/);
+
+  // Activation rises within a few tenths of a second (Thelen's time constants); the line turns green.
+  await expect.poll(async () => (await canvasPixels(page)).green, { timeout: 10_000 }).toBeGreaterThan(30);
+  const after = await canvasPixels(page);
+  // Pointing at the green pixels names the muscle that was dragged.
+  const canvas = (await page.getByTestId('scene').boundingBox())!;
+  await page.mouse.move(canvas.x + after.greenAt!.x, canvas.y + after.greenAt!.y);
+  await expect(page.locator('#tooltip')).toBeVisible();
+  await expect(page.locator('#tooltip')).toContainText('rect_fem_r');
+  await expect(page.locator('#tooltip')).toContainText(/\d+ N/);
+});
+
+test('reset all sets every muscle back to 0 and the link to no activation', async ({ page }) => {
+  await open(page, encodeHash({ ...DEFAULT_STATE, excitations: { rect_fem_r: 1, tib_ant_r: 1 } }, MUSCLES));
+  await expect.poll(async () => (await canvasPixels(page)).green, { timeout: 10_000 }).toBeGreaterThan(30);
+  await page.getByText('Reset all').click();
+  await expect(page).toHaveURL(/#pelvis=fixed&preset=seed$/);
+  await page.locator('.lil-controller.lil-string input').fill('_r');
+  for (const name of ['rect_fem_r', 'tib_ant_r']) {
+    await expect(page.locator(`[data-muscle="${name}"]`)).toBeVisible();
+    await expect(page.locator(`[data-muscle="${name}"] input`)).toHaveValue('0');
+  }
+  await expect.poll(async () => (await canvasPixels(page)).green, { timeout: 10_000 }).toBe(0);
+});
+
+test('a bad link warns, lists what it ignored, shows no markup, and runs', async ({ page }) => {
+  let dialogs = 0;
+  page.on('dialog', (d) => {
+    dialogs++;
+    void d.dismiss();
+  });
+  await open(
+    page,
+    '#a=sar_r:2,nope_r:0.5,grac_r:abc,%3Cimg%20src%3Dx%20onerror%3Dalert(1)%3E:1&pelvis=%3Cb%3Ebold%3C%2Fb%3E&zoom=9',
+  );
+  const warnings = page.getByTestId('url-warnings');
+  await expect(warnings).toBeVisible();
+  for (const text of ['sar_r', 'nope_r', 'grac_r', '<img src=x onerror=alert(1)>', '<b>bold</b>', 'zoom']) {
+    await expect(warnings).toContainText(text);
+  }
+  expect(await page.locator('img, b').count()).toBe(0);
+  // What was kept: sar_r clamped to 1, the default pelvis; the link is rewritten to that.
+  await expect(page).toHaveURL(/#a=sar_r:1&pelvis=fixed&preset=seed$/);
+  const t0 = await simTime(page);
+  await expect.poll(() => simTime(page)).toBeGreaterThan(t0 + 0.2);
+  expect(dialogs).toBe(0);
+});
+
+test('the canvas is not blank: body, grid and red muscle lines are drawn', async ({ page }) => {
+  await open(page, encodeHash({ ...DEFAULT_STATE, steps: 0 }, MUSCLES));
+  const px = await canvasPixels(page);
+  expect(px.drawn / (px.width * px.height)).toBeGreaterThan(0.05);
+  expect(px.colours).toBeGreaterThan(20);
+  expect(px.red).toBeGreaterThan(500);
+});
+
+test('determinism: the knee after N steps in the browser equals the Node CLI exactly', async ({ page }) => {
+  const steps = 300;
+  const preset = EXCITATION_PRESETS.find((p) => p.id === 'knee-flexion')!;
+  await open(page, presetHash('knee-flexion', steps));
+  await expect.poll(() => simStep(page)).toBe(steps);
+  // The CLI runs the same number of steps of the same physics step.
+  const duration = steps * (await physicsStep(page));
+  const out = execFileSync(
+    'npm',
+    [
+      'run',
+      '-s',
+      'sim',
+      '--',
+      'run',
+      '--activations',
+      JSON.stringify(preset.excitations),
+      '--duration',
+      String(duration),
+      '--preset',
+      'seed',
+      '--pelvis',
+      'fixed',
+      '--sample-dt',
+      String(duration),
+    ],
+    { encoding: 'utf8' },
+  );
+  const cli = JSON.parse(out) as { columns: string[]; rows: number[][] };
+  const last = cli.rows[cli.rows.length - 1]!;
+  expect(last[0]).toBeCloseTo(duration, 12);
+  // The knee: exactly the same double.
+  expect(await coordinate(page, 'knee_angle_r')).toBe(
+    last[cli.columns.indexOf('knee_angle_r')]! * (180 / Math.PI),
+  );
+  // The other readouts: the same state, but Chromium's and Node 20's Math.atan2/asin may round an angle's
+  // last bit differently (measured: ~1 in 5 values differ by 1 ulp), so within a few ulps.
+  for (const name of [
+    'knee_angle_l',
+    'hip_flexion_r',
+    'hip_adduction_r',
+    'hip_rotation_r',
+    'ankle_angle_r',
+  ]) {
+    const want = last[cli.columns.indexOf(name)]! * (180 / Math.PI);
+    expect(Math.abs((await coordinate(page, name)) - want), name).toBeLessThanOrEqual(
+      4 * Number.EPSILON * Math.abs(want),
+    );
+  }
+  expect(await coordinate(page, 'knee_angle_r')).toBeLessThan(-10);
+});

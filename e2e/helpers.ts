@@ -1,0 +1,158 @@
+// Shared steps of the e2e specs: open a pose URL, read the readouts, run to a step, count canvas pixels.
+import { expect, type Page } from '@playwright/test';
+import { EXCITATION_PRESETS } from '../src/ui/presets.ts';
+import { DEFAULT_STATE, encodeHash } from '../src/ui/urlState.ts';
+import { loadRepoModel } from '../tests/helpers/model.ts';
+
+export const MUSCLES = loadRepoModel().muscles.map((m) => m.name);
+
+/** The app's own URL for a panel preset, pelvis fixed, seed constants, optionally stopping at a step. */
+export function presetHash(id: string, steps: number | null = null): string {
+  const p = EXCITATION_PRESETS.find((x) => x.id === id);
+  if (!p) throw new Error(`no preset ${id}`);
+  return encodeHash({ ...DEFAULT_STATE, excitations: p.excitations, steps }, MUSCLES);
+}
+
+/** Opens a URL and waits until the first simulation frame is on screen. */
+export async function open(page: Page, hash: string): Promise<void> {
+  await page.goto(`/${hash}`);
+  await expect(page.locator('body[data-first-frame="true"]')).toBeAttached();
+}
+
+export async function value(page: Page, selector: string): Promise<number> {
+  const v = await page.locator(selector).getAttribute('data-value');
+  if (v === null) throw new Error(`${selector} has no data-value`);
+  return Number(v);
+}
+
+export const coordinate = (page: Page, name: string) => value(page, `[data-coordinate="${name}"]`);
+export const simTime = (page: Page) => value(page, '[data-testid="sim-time"]');
+export const simStep = (page: Page) => value(page, '[data-testid="sim-step"]');
+
+/** The app's physics step (s), from the time readout. */
+export async function physicsStep(page: Page): Promise<number> {
+  const v = await page.getByTestId('sim-time').getAttribute('data-dt');
+  if (v === null) throw new Error('the time readout has no data-dt');
+  return Number(v);
+}
+
+/**
+ * Watches coordinates (deg) on every animation frame until the simulated time reaches `seconds`; returns each
+ * coordinate's extremes over the run and its value then.
+ */
+export async function track(
+  page: Page,
+  names: readonly string[],
+  seconds: number,
+  timeoutMs = 45_000,
+): Promise<Record<string, { min: number; max: number; last: number }>> {
+  return page.evaluate(
+    ([names, seconds, timeoutMs]) =>
+      new Promise((resolve, reject) => {
+        const out: Record<string, { min: number; max: number; last: number }> = {};
+        for (const n of names)
+          out[n] = { min: Number.POSITIVE_INFINITY, max: Number.NEGATIVE_INFINITY, last: Number.NaN };
+        const start = performance.now();
+        const sample = () => {
+          const t = Number(document.querySelector('[data-testid="sim-time"]')?.getAttribute('data-value'));
+          // Values of frames past the end do not count: "within 2 s" means up to t = 2 s.
+          if (t <= seconds + 1e-9) {
+            for (const n of names) {
+              const v = Number(
+                document.querySelector(`[data-coordinate="${n}"]`)?.getAttribute('data-value'),
+              );
+              if (Number.isFinite(v)) {
+                const o = out[n]!;
+                o.min = Math.min(o.min, v);
+                o.max = Math.max(o.max, v);
+                o.last = v;
+              }
+            }
+          }
+          if (t >= seconds - 1e-9) resolve(out);
+          else if (performance.now() - start > timeoutMs)
+            reject(new Error(`t = ${t} s of ${seconds} s after ${timeoutMs} ms`));
+          else requestAnimationFrame(sample);
+        };
+        sample();
+      }),
+    [names, seconds, timeoutMs] as const,
+  );
+}
+
+/** Pixels of the 3D canvas, sorted into the two muscle colours of seed eq. 10 and everything else. */
+export interface PixelCounts {
+  readonly width: number;
+  readonly height: number;
+  /** Red-dominated pixels (C_MI and near it). */
+  readonly red: number;
+  /** Green-dominated pixels (toward C_MA). */
+  readonly green: number;
+  /** Distinct colours (quantised to 4 bits a channel). */
+  readonly colours: number;
+  /** Pixels that differ from the background colour. */
+  readonly drawn: number;
+  /** The green pixel with the most green pixels around it (canvas px): a spot on a visible green line. */
+  readonly greenAt: { readonly x: number; readonly y: number } | null;
+}
+
+export async function canvasPixels(page: Page): Promise<PixelCounts> {
+  const canvas = page.getByTestId('scene');
+  const png = (await canvas.screenshot()).toString('base64');
+  return page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width;
+    c.height = img.height;
+    const ctx = c.getContext('2d')!;
+    ctx.drawImage(img, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    const bg = [d[0]!, d[1]!, d[2]!];
+    let red = 0;
+    let drawn = 0;
+    const greens: number[] = [];
+    const isGreen = new Uint8Array(c.width * c.height);
+    const colours = new Set<number>();
+    for (let i = 0; i < d.length; i += 4) {
+      const r = d[i]!;
+      const g = d[i + 1]!;
+      const b = d[i + 2]!;
+      colours.add(((r >> 4) << 8) | ((g >> 4) << 4) | (b >> 4));
+      if (Math.abs(r - bg[0]!) + Math.abs(g - bg[1]!) + Math.abs(b - bg[2]!) > 12) drawn++;
+      if (r > 150 && g < 90 && b < 90) red++;
+      if (g > 120 && r < 110 && b < 90 && g > r + 40) {
+        greens.push(i / 4);
+        isGreen[i / 4] = 1;
+      }
+    }
+    let greenAt: { x: number; y: number } | null = null;
+    let most = -1;
+    for (const p of greens) {
+      const x = p % c.width;
+      const y = Math.floor(p / c.width);
+      let n = 0;
+      for (let dy = -3; dy <= 3; dy++) {
+        for (let dx = -3; dx <= 3; dx++) {
+          const xx = x + dx;
+          const yy = y + dy;
+          if (xx >= 0 && yy >= 0 && xx < c.width && yy < c.height) n += isGreen[yy * c.width + xx]!;
+        }
+      }
+      if (n > most) {
+        most = n;
+        greenAt = { x: x + 0.5, y: y + 0.5 };
+      }
+    }
+    return {
+      width: c.width,
+      height: c.height,
+      red,
+      green: greens.length,
+      colours: colours.size,
+      drawn,
+      greenAt,
+    };
+  }, png);
+}
