@@ -17,10 +17,22 @@ import { buildRagdollSpec, posesAt, type RagdollSpec, ragdollCoordinates } from 
 import { loadRapier, type Rapier } from './rapier.ts';
 import { buildWorld, type PelvisMode, type RagdollWorld } from './world.ts';
 
-/**
- * Physics time step, s. Chosen from measurements (scripts/bench-timestep.ts): see DEVELOPERS notes in the
- * report; the muscles are stepped once per physics step with the model core's implicit fiber update.
- */
+// Step settings, chosen from measurements (scripts/bench-timestep.ts: worst last-0.5 s error against the six
+// OpenSim patterns, fastest body in a settled all-muscles-on run, worst joint separation falling freely with
+// every muscle on, CPU time; and the fast-check robustness runs of tests/sim, 40 a mode with a fixed seed):
+// - The OpenSim error hardly depends on the step: 2.6-2.8 deg worst (the seed experiment's hip, where our knee
+//   sits on its +10 deg limit and OpenSim's does not) for 1, 2 and 3 ms, 3.5-3.9 deg at 4 ms.
+// - The muscles couple to the bodies explicitly through their tendons (the stiff element): a settled body stays
+//   still (< 0.03 m/s with 8 PGS iterations) up to 3 ms. 2 ms leaves that margin and keeps the step a whole
+//   fraction of the 0.01 s the OpenSim reference and the CLI sample at.
+// - Rapier's joints under kilonewton muscle forces, with a light arm or foot hitting the ground: one solver
+//   substep (any number of PGS iterations) blew a joint apart (30 mm to 1.5 m) in about 1 free-fall run in 20;
+//   two substeps of 4 PGS iterations did not in 90 runs (worst separation 1.6 mm), for 15-20% more Rapier time.
+// - The fibers (the costliest muscle work) take turns: each advances every DEFAULT_FIBER_INTERVAL steps with
+//   the model core's implicit step, which is stable at any length; the tendons follow the MTU every step. The
+//   OpenSim error is the same at 1, 2 and 4 (2.8, 2.7, 2.6 deg).
+
+/** Physics time step, s. */
 export const DEFAULT_DT = 0.002;
 /** Implicit fiber sub-steps per fiber step. */
 export const DEFAULT_MUSCLE_SUBSTEPS = 1;
