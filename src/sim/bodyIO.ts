@@ -14,7 +14,7 @@ interface RawBodies {
 export class BodyIO {
   /** Body frame poses in ground: px, py, pz, qx, qy, qz, qw (POSE_STRIDE). */
   readonly poses: Float64Array;
-  /** Velocity of each body frame's origin and angular velocity, in ground (VELOCITY_STRIDE). */
+  /** Velocity of each body frame's origin (after readLinear) and angular velocity, in ground (VELOCITY_STRIDE). */
   readonly velocities: Float64Array;
   /** Centre of mass of each body in ground (3 a body). */
   readonly coms: Float64Array;
@@ -24,6 +24,7 @@ export class BodyIO {
   /** Local centres of mass (3 a body). */
   private readonly localComs: Float64Array;
   private readonly dynamic: Uint8Array;
+  private readonly readOnce: Uint8Array;
   private readonly buffer = new Float32Array(4);
   private readonly vector = { x: 0, y: 0, z: 0 };
 
@@ -36,17 +37,23 @@ export class BodyIO {
     this.raw = (world.bodies as unknown as { raw: RawBodies }).raw;
     this.handles = Float64Array.from(bodies, (b) => b.handle);
     this.dynamic = Uint8Array.from(bodies, (b) => (b.isDynamic() ? 1 : 0));
+    this.readOnce = new Uint8Array(bodies.length);
     this.localComs = Float64Array.from(localComs.flatMap((c) => [c.x, c.y, c.z]));
     this.poses = new Float64Array(POSE_STRIDE * bodies.length);
     this.velocities = new Float64Array(VELOCITY_STRIDE * bodies.length);
     this.coms = new Float64Array(3 * bodies.length);
   }
 
-  /** Reads every body's pose and velocity. Rapier's linvel is the centre of mass's; we store the origin's. */
-  read(): void {
+  /**
+   * Reads every body's pose and angular velocity (what the joints and muscles need each step); linear
+   * velocities only with `linear` (readLinear). A fixed body is read once: it never moves.
+   */
+  read(linear = false): void {
     const b = this.buffer;
     const raw = this.raw;
     for (let i = 0; i < this.handles.length; i++) {
+      if (!this.dynamic[i] && this.readOnce[i]) continue;
+      this.readOnce[i] = 1;
       const h = this.handles[i]!;
       const p = POSE_STRIDE * i;
       const v = VELOCITY_STRIDE * i;
@@ -80,17 +87,29 @@ export class BodyIO {
       this.coms[3 * i + 1] = oy + ry;
       this.coms[3 * i + 2] = oz + rz;
       raw.rbAngvel(h, b);
-      const wx = b[0]!;
-      const wy = b[1]!;
-      const wz = b[2]!;
-      raw.rbLinvel(h, b);
-      // v_origin = v_com + w x (origin - com) = v_com - w x r
+      this.velocities[v + 3] = b[0]!;
+      this.velocities[v + 4] = b[1]!;
+      this.velocities[v + 5] = b[2]!;
+    }
+    if (linear) this.readLinear();
+  }
+
+  /** Linear velocities of the body origins, after read(): v_origin = v_com + w x (origin - com). */
+  readLinear(): void {
+    const b = this.buffer;
+    for (let i = 0; i < this.handles.length; i++) {
+      const v = VELOCITY_STRIDE * i;
+      const p = POSE_STRIDE * i;
+      this.raw.rbLinvel(this.handles[i]!, b);
+      const rx = this.coms[3 * i]! - this.poses[p]!;
+      const ry = this.coms[3 * i + 1]! - this.poses[p + 1]!;
+      const rz = this.coms[3 * i + 2]! - this.poses[p + 2]!;
+      const wx = this.velocities[v + 3]!;
+      const wy = this.velocities[v + 4]!;
+      const wz = this.velocities[v + 5]!;
       this.velocities[v] = b[0]! - (wy * rz - wz * ry);
       this.velocities[v + 1] = b[1]! - (wz * rx - wx * rz);
       this.velocities[v + 2] = b[2]! - (wx * ry - wy * rx);
-      this.velocities[v + 3] = wx;
-      this.velocities[v + 4] = wy;
-      this.velocities[v + 5] = wz;
     }
   }
 

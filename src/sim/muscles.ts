@@ -49,6 +49,8 @@ export class MuscleSet {
   readonly generalizedForces: Float64Array;
   /** Per muscle, per path point index: the compiled point if it is a moving point. */
   private readonly moving: readonly (readonly (CompiledPoint | null)[] | null)[];
+  /** The muscles that have moving points (the quadriceps). */
+  private readonly movingMuscles: Int32Array;
   /** Per muscle, per path point index: the coordinates a moving point follows. */
   private readonly movingCoordinates: readonly (readonly (readonly number[])[] | null)[];
   private readonly rate = new Float64Array(3);
@@ -87,6 +89,7 @@ export class MuscleSet {
         ? m.path.map((p) => (p.type === 'moving' ? CompiledPoint.of(p, coordinateIndex) : null))
         : null,
     );
+    this.movingMuscles = Int32Array.from(this.moving.flatMap((points, m) => (points ? [m] : [])));
     this.movingCoordinates = this.moving.map(
       (points) => points?.map((p) => p?.ownCoordinates() ?? []) ?? null,
     );
@@ -177,7 +180,7 @@ export class MuscleSet {
     g.fill(0);
     const paths = this.paths;
     const r = this.rate;
-    for (let m = 0; m < this.moving.length; m++) {
+    for (const m of this.movingMuscles) {
       const points = this.moving[m];
       const coordinates = this.movingCoordinates[m];
       const t = this.tensions[m]!;

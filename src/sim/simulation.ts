@@ -37,7 +37,7 @@ export const DEFAULT_DT = 0.002;
 /** Implicit fiber sub-steps per fiber step. */
 export const DEFAULT_MUSCLE_SUBSTEPS = 1;
 /** Physics steps per fiber step (muscles.ts: the fibers take turns, the tendons follow every step). */
-export const DEFAULT_FIBER_INTERVAL = 2;
+export const DEFAULT_FIBER_INTERVAL = 4;
 /** Rapier solver iterations (substeps) per step, and PGS iterations in each. */
 export const DEFAULT_SOLVER_ITERATIONS = 2;
 export const DEFAULT_PGS_ITERATIONS = 4;
@@ -552,6 +552,7 @@ export class Simulation {
   /** Hex digest of the full state: body poses and velocities, muscle activations and fiber lengths. */
   stateHash(): string {
     this.readState();
+    this.io.readLinear();
     return stateHash([this.io.poses, this.io.velocities, this.muscles.stateValues()]);
   }
 
@@ -569,6 +570,7 @@ export class Simulation {
   /** Velocities of the body frame origins and angular velocities (VELOCITY_STRIDE), for tests. */
   bodyVelocities(out = new Float64Array(VELOCITY_STRIDE * this.bodyNames.length)): Float64Array {
     this.readState();
+    this.io.readLinear();
     out.set(this.io.velocities);
     return out;
   }
