@@ -1,9 +1,24 @@
 // Playwright runs the built app (vite build, then vite preview, both owned by Playwright's webServer so nothing
 // is left running) in Debian's chromium; WebGL2 renders through SwiftShader.
+import { createServer } from 'node:net';
 import { defineConfig } from '@playwright/test';
 
-// Not vite.config's 4173, so a preview the developer left open does not collide; --bypass-lock lets both run.
-const PORT = 4183;
+/** A port nothing listens on now, so two suites (or a preview left open) never collide. */
+function freePort(): Promise<number> {
+  return new Promise((resolve, reject) => {
+    const server = createServer();
+    server.once('error', reject);
+    server.listen(0, '127.0.0.1', () => {
+      const address = server.address();
+      const port = typeof address === 'object' && address ? address.port : 0;
+      server.close(() => resolve(port));
+    });
+  });
+}
+
+// Chosen once by the runner; its worker processes inherit the environment and load this file with the same port.
+process.env.E2E_PORT ||= String(await freePort());
+const PORT = Number(process.env.E2E_PORT);
 
 export default defineConfig({
   testDir: 'e2e',
@@ -34,6 +49,7 @@ export default defineConfig({
     },
   },
   webServer: {
+    // --bypass-lock: Vite 8 refuses a second preview of the same project otherwise.
     command: `npm run build && npx vite preview --port ${PORT} --bypass-lock`,
     url: `http://127.0.0.1:${PORT}/`,
     reuseExistingServer: false,

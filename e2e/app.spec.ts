@@ -71,6 +71,13 @@ test('dragging a slider updates the URL and turns that muscle from red to green'
   await expect(page.locator('#tooltip')).toBeVisible();
   await expect(page.locator('#tooltip')).toContainText('rect_fem_r');
   await expect(page.locator('#tooltip')).toContainText(/\d+ N/);
+
+  // Clicking empty space clears the selection; clicking the line selects the muscle in the panel and plots.
+  await page.mouse.click(canvas.x + 20, canvas.y + 20);
+  await expect(row).not.toHaveClass(/selected/);
+  await page.mouse.click(canvas.x + after.greenAt!.x, canvas.y + after.greenAt!.y);
+  await expect(row).toHaveClass(/selected/);
+  await expect(page.locator('.plots')).toContainText('Rectus femoris (R)');
 });
 
 test('reset all sets every muscle back to 0 and the link to no activation', async ({ page }) => {
@@ -167,4 +174,36 @@ test('determinism: the knee after N steps in the browser equals the Node CLI exa
     );
   }
   expect(await coordinate(page, 'knee_angle_r')).toBeLessThan(-10);
+});
+
+test('a worker that fails shows what happened and a restart button that brings it back', async ({ page }) => {
+  // The worker script fails to load once; the restart loads it again.
+  let failed = false;
+  await page.route(/\/assets\/worker-[^/]*\.js$/, async (route) => {
+    if (failed) return route.continue();
+    failed = true;
+    return route.fulfill({ status: 500, body: 'broken' });
+  });
+  await page.goto(`/${encodeHash(DEFAULT_STATE, MUSCLES)}`);
+  const failure = page.getByTestId('failure');
+  await expect(failure).toBeVisible();
+  await expect(failure.locator('[data-role="message"]')).not.toBeEmpty();
+  await failure.getByRole('button', { name: /restart/i }).click();
+  await expect(failure).toBeHidden();
+  await expect(page.locator('body[data-first-frame="true"]')).toBeAttached();
+  const t0 = await simTime(page);
+  await expect.poll(() => simTime(page)).toBeGreaterThan(t0 + 0.1);
+});
+
+test('a new hash typed into the address bar restarts from t = 0 with its excitations', async ({ page }) => {
+  await open(page, encodeHash(DEFAULT_STATE, MUSCLES));
+  await expect.poll(() => simTime(page)).toBeGreaterThan(0.5);
+  await page.evaluate(() => {
+    window.location.hash = '#a=tib_ant_r:1&pelvis=fixed&preset=seed';
+  });
+  await expect.poll(() => simTime(page)).toBeLessThan(0.5);
+  await page.locator('.lil-controller.lil-string input').fill('tib_ant');
+  await expect(page.locator('[data-muscle="tib_ant_r"] input')).toHaveValue('1');
+  // Tibialis anterior dorsiflexes the ankle (positive in OpenSim).
+  await expect.poll(() => coordinate(page, 'ankle_angle_r')).toBeGreaterThan(10);
 });

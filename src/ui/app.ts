@@ -56,6 +56,7 @@ export class App {
   private urlTimer: ReturnType<typeof setTimeout> | null = null;
   private lastPlot = 0;
   private rate = { wall: 0, frames: 0, step: -1 };
+  private lastStep = -1;
   private firstFrameMarked = false;
   private readonly disposers: (() => void)[] = [];
 
@@ -247,12 +248,13 @@ export class App {
             }
           : null,
       );
-      this.rateStep(now, f.step);
+      this.lastStep = f.step;
       this.client.release(f.frame);
       this.showTooltip();
     }
     const drew = this.view.render();
     if (drew) this.rate.frames++;
+    this.rateStep(now, this.lastStep);
     if (f && !this.firstFrameMarked) {
       // For the benchmark: navigation start to the first simulation frame on screen.
       performance.mark('musclepose:first-frame');
@@ -265,9 +267,10 @@ export class App {
     }
   }
 
-  /** fps and steps/s over about a second of wall time. */
+  /** fps (frames drawn) and steps/s over about a second of wall time. */
   private rateStep(now: number, step: number): void {
     const r = this.rate;
+    if (step < 0) return;
     if (r.step < 0 || step < r.step) {
       this.rate = { wall: now, frames: 0, step };
       return;

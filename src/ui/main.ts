@@ -31,8 +31,10 @@ async function main(): Promise<void> {
   try {
     const [model, { App }] = await Promise.all([loadModel(), import('./app.ts')]);
     performance.mark('musclepose:model');
-    new App(document, model, elements, client);
+    const app = new App(document, model, elements, client);
     performance.mark('musclepose:app');
+    // In development, a hot update re-runs this module: the old app lets go of its worker and listeners first.
+    import.meta.hot?.dispose(() => app.dispose());
   } catch (e) {
     client.terminate();
     const failure = elements.failure;
