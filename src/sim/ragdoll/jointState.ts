@@ -111,6 +111,16 @@ export class JointState {
       this.axis[3 * i + 1] = a.y / n;
       this.axis[3 * i + 2] = a.z / n;
     });
+    // Hinges: G = a^T (Tp^-1 + Tc^-1) a whatever the angle (updateMobility).
+    spec.joints.forEach((joint, j) => {
+      if (joint.kind !== 'hinge') return;
+      const ax = this.axis[3 * j]!;
+      const ay = this.axis[3 * j + 1]!;
+      const az = this.axis[3 * j + 2]!;
+      const child = quadratic(this.inverseTensors, 18 * j + 9, ax, ay, az);
+      const parent = this.parentFixed[j] ? 0 : quadratic(this.inverseTensors, 18 * j, ax, ay, az);
+      this.mobility[9 * j] = parent + child;
+    });
   }
 
   /** cos of ball joint j's second coordinate at the last update() (1 for hinges). */
@@ -167,7 +177,6 @@ export class JointState {
         const uz = this.axis[3 * j + 2]!;
         this.q[o] = 2 * Math.atan2(rx * ux + ry * uy + rz * uz, rw);
         this.qdot[o] = scratch[0]! * ux + scratch[1]! * uy + scratch[2]! * uz;
-        this.relative.set([rx, ry, rz, rw], 4 * j);
       }
     }
   }
@@ -269,15 +278,13 @@ export class JointState {
    * whose limit or spring is acting need it.
    */
   updateMobility(j: number): void {
+    // A hinge's rotation leaves its axis fixed, so a^T R Tc^-1 R^T a = a^T Tc^-1 a: constant, set at build.
+    if (!this.layouts[j]) return;
     const r = this.relative;
     rotationMatrix(r[4 * j]!, r[4 * j + 1]!, r[4 * j + 2]!, r[4 * j + 3]!, mat);
     this.inverseInertiaInF(j, mat);
     const g = this.mobility;
     const jo = 9 * j;
-    if (!this.layouts[j]) {
-      g[jo] = quadratic(wF, 0, this.axis[3 * j]!, this.axis[3 * j + 1]!, this.axis[3 * j + 2]!);
-      return;
-    }
     const jm = this.jacobians;
     for (let a = 0; a < 3; a++) {
       for (let b = 0; b < 3; b++) {
