@@ -11,8 +11,8 @@ import { stateHash } from './hash.ts';
 import { addMountedWrenches, type ModelBodyMount, MuscleSet, mountPoses } from './muscles.ts';
 import { type Preset, presetValues } from './presets.ts';
 import { JointState } from './ragdoll/jointState.ts';
+import { JointTorques } from './ragdoll/jointTorques.ts';
 import { kneeAnchors, splineChildOrigin } from './ragdoll/knee.ts';
-import { gimbalWeight, implicitTorques, limitDamping, overshoot, smoothStep } from './ragdoll/limits.ts';
 import { buildRagdollSpec, posesAt, type RagdollSpec, ragdollCoordinates } from './ragdoll/spec.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
 import { buildWorld, type PelvisMode, type RagdollWorld } from './world.ts';
@@ -103,13 +103,7 @@ export class Simulation {
   private readonly anchors = new Float64Array(6);
   /** Per joint: the knee anchors last given to Rapier (NaN: never). */
   private lastAnchors = new Float64Array(0);
-  private readonly torqueScratch = {
-    k: new Float64Array(3),
-    c: new Float64Array(3),
-    f: new Float64Array(3),
-    past: new Float64Array(3),
-    tau: new Float64Array(3),
-  };
+  private readonly jointTorques: JointTorques;
   private readonly anchorVector = { x: 0, y: 0, z: 0 };
   private stepCount = 0;
   /** io and joints hold the current state (no world step since the last read). */
@@ -192,6 +186,7 @@ export class Simulation {
       return i;
     });
 
+    this.jointTorques = new JointTorques(this.spec, this.dt, options.lockLumbar ?? false);
     this.muscles = new MuscleSet(model, modelBodies, tree.coordinates, {
       preset,
       rules: options.rules ?? SIMULATION_RULES,
@@ -297,7 +292,7 @@ export class Simulation {
       this.addMovingPointTorques();
     }
     const t2 = performance.now();
-    this.addJointTorques();
+    this.jointTorques.add(this.joints, this.io.poses, this.wrenches);
     this.moveKneeAnchors();
     io.applyWrenches(w, this.dt);
     this.rw.world.step();
@@ -343,79 +338,6 @@ export class Simulation {
         this.io.poses,
         this.wrenches,
       );
-    }
-  }
-
-  /**
-   * Limits of the ball joints and the passive joints' stiffness and damping, as body torques, solved
-   * implicitly per joint (limits.ts) with the joint's current mobility.
-   */
-  private addJointTorques(): void {
-    const joints = this.joints;
-    const q = joints.q;
-    const v = joints.qdot;
-    const g = joints.mobility;
-    const specs = this.spec.joints;
-    const locked = this.options.lockLumbar ?? false;
-    const { k, c, f, past, tau } = this.torqueScratch;
-    for (let j = 0; j < specs.length; j++) {
-      const s = specs[j]!;
-      if (locked && s.name === 'back') continue;
-      if (!s.limit && !s.passive) continue;
-      const o = joints.offset(j);
-      const n = s.kind === 'ball' ? 3 : 1;
-      let active = false;
-      for (let a = 0; a < n; a++) {
-        const qa = q[o + a]!;
-        const va = v[o + a]!;
-        let ka = 0;
-        let ca = 0;
-        let fa = 0;
-        past[a] = 0;
-        const l = s.limit;
-        if (l) {
-          const r = s.ranges[a]!;
-          const x = overshoot(qa, r[0], r[1]);
-          past[a] = x;
-          if (x !== 0) {
-            const ramp = smoothStep(Math.abs(x) / l.transition);
-            ka += ramp * l.stiffness;
-            // Damping against motion further out only, critical for the axis's own inertia 1 / G_aa.
-            if (x * va > 0) {
-              joints.updateMobility(j);
-              ca += ramp * limitDamping(l, 1 / g[9 * j + 4 * a]!);
-            }
-            fa += ramp * l.stiffness * x;
-          }
-        }
-        const p = s.passive;
-        if (p) {
-          ka += p.stiffness;
-          ca += p.damping;
-          fa += p.stiffness * qa;
-        }
-        k[a] = ka;
-        c[a] = ca;
-        f[a] = fa;
-        if (ka !== 0 || ca !== 0) active = true;
-      }
-      if (!active) continue;
-      joints.updateMobility(j);
-      implicitTorques(n, k, c, f, v, o, g, 9 * j, this.dt, tau);
-      // A limit alone never pulls a joint further out (its damper may not hold a joint leaving the limit).
-      if (!s.passive) {
-        for (let a = 0; a < n; a++) {
-          if (past[a]! > 0) tau[a] = Math.min(tau[a]!, 0);
-          else if (past[a]! < 0) tau[a] = Math.max(tau[a]!, 0);
-        }
-      }
-      if (n === 3) {
-        // Near gimbal lock the first and third coordinates are ill-defined: no torque on them there.
-        const w = gimbalWeight(joints.cosSecond(j));
-        joints.addJointTorque(j, w * tau[0]!, tau[1]!, w * tau[2]!, this.io.poses, this.wrenches);
-      } else {
-        joints.addJointTorque(j, tau[0]!, 0, 0, this.io.poses, this.wrenches);
-      }
     }
   }
 
