@@ -2,6 +2,7 @@
 // 2 s settling run, timed over S simulated seconds (default 20). Prints steps per second, microseconds per
 // step split into physics (Rapier, body I/O, joint torques) and muscles (paths, fibers, forces), and a last
 // line rtf=<real-time factor>. A benchmark, not a test: wall-clock numbers depend on the machine's load.
+import { loadavg } from 'node:os';
 import { Simulation } from '../simulation.ts';
 import { loadModel, parseFlags, positiveNumber } from './io.ts';
 
@@ -30,7 +31,8 @@ export async function run(argv: readonly string[]): Promise<string> {
       `simulation: seed preset, pelvis fixed, ${model.muscles.length} muscles at ${EXCITATION}, dt ${sim.dt} s, ${steps} steps (${seconds} s simulated)`,
       `steps_per_s=${(steps / wall).toFixed(0)}`,
       `us_per_step=${perStep(wall).toFixed(1)} physics=${physics.toFixed(1)} muscles=${muscles.toFixed(1)} muscle_share=${((100 * muscles) / (physics + muscles)).toFixed(1)}%`,
-      `cpu_s=${((cpu.user + cpu.system) / 1e6).toFixed(2)} wall_s=${wall.toFixed(2)}`,
+      // Other processes slow a 2-core machine down: the load average and this process's CPU time tell how much.
+      `cpu_s=${((cpu.user + cpu.system) / 1e6).toFixed(2)} wall_s=${wall.toFixed(2)} load_avg_1m=${loadavg()[0]!.toFixed(2)}`,
       `rtf=${(seconds / wall).toFixed(2)}`,
     ];
     return `${lines.join('\n')}\n`;
