@@ -4,6 +4,7 @@
 // Usage: npm run build && npx tsx scripts/bench-app.ts [--seconds 10] [--loads 5]
 // It starts `vite preview` itself and stops that process (by its own pid) when done.
 import { type ChildProcess, spawn } from 'node:child_process';
+import { cpus, loadavg } from 'node:os';
 import { chromium, type Page } from '@playwright/test';
 
 const PORT = 4174;
@@ -34,12 +35,21 @@ async function waitForServer(url: string, ms: number): Promise<void> {
   throw new Error(`no server at ${url}`);
 }
 
-async function firstFrame(page: Page): Promise<number> {
+/** The app's performance marks (ms since navigation start) of one load. */
+const MARKS = ['fetched', 'model', 'app', 'ready', 'first-frame'] as const;
+
+async function firstFrame(page: Page): Promise<Record<(typeof MARKS)[number], number>> {
   // A different page first: a hash-only change would not navigate.
   await page.goto('about:blank');
   await page.goto(`${BASE}${HASH}`);
   await page.locator('body[data-first-frame="true"]').waitFor({ state: 'attached', timeout: 30_000 });
-  return page.evaluate(() => performance.getEntriesByName('musclepose:first-frame')[0]!.startTime);
+  return page.evaluate(
+    (marks) =>
+      Object.fromEntries(
+        marks.map((m) => [m, performance.getEntriesByName(`musclepose:${m}`)[0]?.startTime ?? Number.NaN]),
+      ),
+    [...MARKS],
+  ) as Promise<Record<(typeof MARKS)[number], number>>;
 }
 
 async function main(): Promise<void> {
@@ -62,12 +72,20 @@ async function main(): Promise<void> {
       ],
     });
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-    const loads: number[] = [];
-    for (let i = 0; i < LOADS; i++) loads.push(await firstFrame(page));
-    loads.sort((a, b) => a - b);
     print(
-      `navigation -> first frame: median ${loads[loads.length >> 1]!.toFixed(0)} ms (${loads.map((v) => v.toFixed(0)).join(', ')})`,
+      `machine: ${cpus().length} cores, load average ${loadavg()
+        .map((v) => v.toFixed(2))
+        .join(' ')}`,
     );
+    const loads: Record<(typeof MARKS)[number], number>[] = [];
+    for (let i = 0; i < LOADS; i++) loads.push(await firstFrame(page));
+    loads.sort((a, b) => a['first-frame'] - b['first-frame']);
+    const median = loads[loads.length >> 1]!;
+    print(
+      `navigation -> first frame: median ${median['first-frame'].toFixed(0)} ms ` +
+        `(${loads.map((l) => l['first-frame'].toFixed(0)).join(', ')})`,
+    );
+    print(`  median load's marks (ms): ${MARKS.map((m) => `${m} ${median[m].toFixed(0)}`).join(', ')}`);
 
     // Let the JIT and the simulation settle, then count animation frames and simulated time together.
     await page.waitForTimeout(2000);
@@ -87,6 +105,11 @@ async function main(): Promise<void> {
     })()`)) as { fps: number; ratio: number; wall: number };
     print(`sustained: ${result.fps.toFixed(1)} fps over ${result.wall.toFixed(1)} s, all muscles drawn`);
     print(`simulated / wall time: ${result.ratio.toFixed(3)}`);
+    print(
+      `machine after: load average ${loadavg()
+        .map((v) => v.toFixed(2))
+        .join(' ')}`,
+    );
     await browser.close();
   } finally {
     if (server.pid !== undefined) process.kill(-server.pid, 'SIGTERM');

@@ -9,6 +9,10 @@ import { muscleColour, srgbToLinear } from '../colour.ts';
 
 /** Line width in CSS pixels. */
 export const MUSCLE_WIDTH = 4;
+/** Narrowest line in drawing-buffer pixels: thinner fat lines break up into dots without antialiasing. */
+const MIN_DEVICE_WIDTH = 3;
+const deviceWidth = (css: number, pixelRatio: number) =>
+  Math.max(MIN_DEVICE_WIDTH, Math.round(css * pixelRatio));
 const HALO_WIDTH = 9;
 const SELECTED_HALO = 0xffffff;
 const HOVER_HALO = 0xffd54a;
@@ -63,14 +67,17 @@ export class MuscleLines {
     pixelRatio: number,
   ) {
     const capacity = layout.pointCapacity.reduce((s, c) => s + Math.max(0, c - 1), 0);
-    this.material = new LineMaterial({ linewidth: MUSCLE_WIDTH * pixelRatio, vertexColors: true });
+    this.material = new LineMaterial({
+      linewidth: deviceWidth(MUSCLE_WIDTH, pixelRatio),
+      vertexColors: true,
+    });
     this.main = new Segments(capacity, this.material, true);
     const longest = Math.max(...layout.pointCapacity) - 1;
     this.halos = [SELECTED_HALO, HOVER_HALO].map((colour) => {
       // Drawn after the bones and before the muscles (renderOrder), writing no depth: the muscle's own colour
       // shows inside its halo. Not depth-tested: the halo of a muscle behind a bone still shows where it is.
       const material = new LineMaterial({
-        linewidth: HALO_WIDTH * pixelRatio,
+        linewidth: deviceWidth(HALO_WIDTH, pixelRatio),
         color: colour,
         depthWrite: false,
         depthTest: false,
@@ -83,11 +90,6 @@ export class MuscleLines {
     // After the bones (0) and the halos (1): depth-tested against the bones, drawn over the halos.
     this.main.line.renderOrder = 2;
     this.root.add(this.main.line);
-  }
-
-  setPixelRatio(pixelRatio: number): void {
-    this.material.linewidth = MUSCLE_WIDTH * pixelRatio;
-    for (const h of this.halos) h.material.linewidth = HALO_WIDTH * pixelRatio;
   }
 
   /** Halo muscle indices (-1: none). */

@@ -1,10 +1,14 @@
-// Rendering quality by what draws the pixels: a GPU gets antialiasing and soft shadows; a software
-// rasteriser (SwiftShader, llvmpipe: headless Chromium, machines without a GPU) gets no multisampling,
-// hard-edged shadows from a small map and Lambert shading, which keeps it near the frame rate.
+// Rendering quality by what draws the pixels: a GPU gets antialiasing, soft shadows and the display's pixel
+// ratio; a software rasteriser (SwiftShader, llvmpipe: headless Chromium, machines without a GPU) is bound by
+// the pixels it fills: no multisampling, hard-edged shadows from a small map, a small shadowed floor patch and
+// Lambert shading. Its drawing buffer stays at one pixel per CSS pixel: half resolution measured about twice
+// the frame rate in headless Chromium, but broke the unantialiased muscle lines into dots.
 
 export interface Quality {
   readonly software: boolean;
   readonly antialias: boolean;
+  /** Drawing-buffer pixels per CSS pixel. */
+  readonly pixelRatio: number;
   readonly shadowMapSize: number;
   readonly softShadows: boolean;
   /** Side of the shadow-receiving floor patch, m (every shadowed pixel costs shadow-map lookups). */
@@ -26,9 +30,26 @@ export function rendererName(doc: Document): string {
   return name;
 }
 
-export function qualityFor(renderer: string): Quality {
+/** Drawing-buffer pixels per CSS pixel for software rendering (see above). */
+export const SOFTWARE_PIXEL_RATIO = 1;
+
+export function qualityFor(renderer: string, devicePixelRatio: number): Quality {
   const software = SOFTWARE.test(renderer);
   return software
-    ? { software, antialias: false, shadowMapSize: 512, softShadows: false, shadowFloor: 1.6 }
-    : { software, antialias: true, shadowMapSize: 1024, softShadows: true, shadowFloor: 6 };
+    ? {
+        software,
+        antialias: false,
+        pixelRatio: SOFTWARE_PIXEL_RATIO,
+        shadowMapSize: 512,
+        softShadows: false,
+        shadowFloor: 1.6,
+      }
+    : {
+        software,
+        antialias: true,
+        pixelRatio: Math.min(devicePixelRatio, 2),
+        shadowMapSize: 1024,
+        softShadows: true,
+        shadowFloor: 6,
+      };
 }

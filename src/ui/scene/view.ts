@@ -63,9 +63,9 @@ export class SceneView {
     private readonly events: ViewEvents,
     initialCamera: CameraState | null,
   ) {
-    this.quality = qualityFor(rendererName(container.ownerDocument));
+    this.quality = qualityFor(rendererName(container.ownerDocument), window.devicePixelRatio);
     this.renderer = new THREE.WebGLRenderer({ antialias: this.quality.antialias });
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+    this.renderer.setPixelRatio(this.quality.pixelRatio);
     this.renderer.shadowMap.enabled = true;
     this.renderer.shadowMap.type = this.quality.softShadows ? THREE.PCFSoftShadowMap : THREE.PCFShadowMap;
     // The shadows change only when the body moves: redrawn on new frames, not on every camera move.
