@@ -72,7 +72,10 @@ export function combine(parts: readonly MassProps[]): MassProps {
   return { mass, com, inertia: inertia as unknown as Mat3 };
 }
 
-/** Removes `part` from `whole` (both in one frame): what is left keeps whole's mass and centre of mass. */
+/**
+ * The centre of mass of what is left of `whole` without `parts` (all in one frame), so the parts and that
+ * rest together keep the whole's mass and centre of mass.
+ */
 export function remainderCom(whole: MassProps, parts: readonly MassProps[]): Vec3 {
   let moment = scale(whole.com, whole.mass);
   let mass = whole.mass;
