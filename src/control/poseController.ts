@@ -1,0 +1,227 @@
+// The pose controller: target joint angles in, muscle excitations out, every control tick. It owns nothing of
+// the simulation; it reads its state and sets its excitations, so only the muscles move the body.
+//
+// Per tick: the ragdoll's statics at the current state (ragdollStatics.ts: coordinates, speeds, gravity hold
+// torques, inertias, moment arms, MTU lengths and speeds); the demanded generalized force on every
+// muscle-driven coordinate (jointFeedback.ts); each muscle's force as a linear function of its activation at
+// its current fiber length and MTU speed (muscleForce.ts heldFiberForce); and the static optimisation
+// (staticOptimization.ts) for the least sum of squared activations giving those forces. The activations are
+// sent as the excitations. Coordinates without a target are held where they were at the first tick.
+import { type MuscleParams, muscleParams } from '../model/muscle/params.ts';
+import { type MuscleRules, SIMULATION_RULES } from '../model/muscle/rules.ts';
+import { coordinatesCrossing } from '../model/path/crossing.ts';
+import type { Model } from '../model/schema.ts';
+import type { Preset } from '../sim/presets.ts';
+import type { Simulation } from '../sim/simulation.ts';
+import { DEFAULT_GAINS, type FeedbackGains, JointFeedback } from './jointFeedback.ts';
+import { createLinearForces, heldFiberForce, type LinearForces } from './muscleForce.ts';
+import { RagdollStatics } from './ragdollStatics.ts';
+import { DEFAULT_RHO, type StaticOptimizationResult, StaticOptimizer } from './staticOptimization.ts';
+
+/** Physics steps per control tick in step(): 4 ms at the default 2 ms step (measured as good as every step). */
+export const DEFAULT_CONTROL_INTERVAL = 2;
+
+export interface PoseControllerOptions {
+  /** The preset the Simulation was created with (masses, gravity and muscles differ). Default 'seed'. */
+  readonly preset?: Preset;
+  /** The muscle rules the Simulation runs (default: all of section 4.1, as the Simulation's default). */
+  readonly rules?: MuscleRules;
+  /** Feedback gains (any subset; the rest from DEFAULT_GAINS). */
+  readonly gains?: Partial<FeedbackGains>;
+  /** Muscle force at the MTU's current speed (force-velocity, default) or isometric. */
+  readonly forceVelocity?: boolean;
+  /** Physics steps per tick in step() (default DEFAULT_CONTROL_INTERVAL). */
+  readonly interval?: number;
+}
+
+/** What the last tick did, for readouts and tests. */
+export interface TickReport {
+  /** Simulated time of the tick, s. */
+  readonly time: number;
+  /** Static optimisation: iterations, convergence, sum of squared activations, largest torque residual. */
+  readonly optimisation: StaticOptimizationResult;
+}
+
+export class PoseController {
+  /** The controlled coordinates (every coordinate of the ragdoll a muscle crosses, pelvis excluded), in order. */
+  readonly coordinates: readonly string[];
+  /** The excitations of the last tick, in the Simulation's muscleNames order (reused by the next tick). */
+  readonly excitations: Float64Array;
+  readonly statics: RagdollStatics;
+  readonly feedback: JointFeedback;
+  readonly interval: number;
+  private readonly targetValues: Float64Array;
+  /** Whether each coordinate's target was set; unset ones are held where they were at the first tick. */
+  private readonly targetSet: Uint8Array;
+  private readonly gainInertias: Float64Array;
+  private readonly params: readonly MuscleParams[];
+  private readonly rules: MuscleRules;
+  private readonly forces: LinearForces;
+  private readonly optimizer: StaticOptimizer;
+  private readonly fiberLengths: Float32Array<ArrayBuffer>;
+  private readonly activations: Float32Array<ArrayBuffer>;
+  private readonly useVelocity: boolean;
+  private readonly ranges: readonly (readonly [number, number])[];
+  private lastTime = Number.NaN;
+  private started = false;
+  private report: TickReport | null = null;
+
+  constructor(
+    model: Model,
+    private readonly sim: Simulation,
+    options: PoseControllerOptions = {},
+  ) {
+    const preset = options.preset ?? 'seed';
+    this.rules = options.rules ?? SIMULATION_RULES;
+    if (sim.muscleNames.some((name, i) => model.muscles[i]?.name !== name)) {
+      throw new Error('controller: the simulation and the model list different muscles');
+    }
+    const crossed = new Set(model.muscles.flatMap((m) => coordinatesCrossing(model, m)));
+    const pelvis = new Set(sim.coordinateNames.slice(0, 6));
+    this.coordinates = sim.coordinateNames.filter((c) => crossed.has(c) && !pelvis.has(c));
+    this.statics = new RagdollStatics(model, sim, preset, this.coordinates);
+    const n = model.muscles.length;
+    const m = this.coordinates.length;
+    this.feedback = new JointFeedback(m, { ...DEFAULT_GAINS, ...options.gains });
+    this.interval = Math.max(1, Math.round(options.interval ?? DEFAULT_CONTROL_INTERVAL));
+    this.params = model.muscles.map((mu) => muscleParams(mu, preset));
+    this.forces = createLinearForces(n);
+    this.optimizer = new StaticOptimizer(n, m);
+    // The muscle clamps its activation to its minimum, so the optimisation may not go below it either.
+    this.params.forEach((p, i) => {
+      this.optimizer.lower[i] = p.minimumActivation;
+    });
+    this.excitations = new Float64Array(n);
+    this.fiberLengths = new Float32Array(n);
+    this.activations = new Float32Array(n);
+    this.useVelocity = options.forceVelocity ?? true;
+    this.targetValues = new Float64Array(m);
+    this.targetSet = new Uint8Array(m);
+    this.gainInertias = new Float64Array(m);
+    this.ranges = this.coordinates.map((c) => {
+      const j = sim.spec.joints.find((s) => s.coordinates.includes(c))!;
+      return j.ranges[j.coordinates.indexOf(c)]!;
+    });
+  }
+
+  /**
+   * Sets the targets of the named coordinates (rad, OpenSim names and signs), clamped to the ragdoll's ranges;
+   * the others keep theirs. Throws on a name that is not a controlled coordinate or a non-finite value.
+   */
+  setTargets(targets: Readonly<Record<string, number>>): void {
+    for (const [name, value] of Object.entries(targets)) {
+      const k = this.coordinates.indexOf(name);
+      if (k < 0) {
+        throw new Error(
+          `controller: ${name} is not a muscle-driven coordinate (${this.coordinates.join(', ')})`,
+        );
+      }
+      if (!Number.isFinite(value))
+        throw new Error(`controller: the target of ${name} must be a finite number`);
+      const [lo, hi] = this.ranges[k]!;
+      this.targetValues[k] = Math.min(hi, Math.max(lo, value));
+      this.targetSet[k] = 1;
+    }
+  }
+
+  /** Every target to the current pose, the reference there at rest (e.g. to let go of the set targets). */
+  holdCurrentPose(): void {
+    this.statics.update();
+    this.targetValues.set(this.statics.q);
+    this.targetSet.fill(1);
+    this.feedback.start(this.statics.q);
+  }
+
+  /**
+   * After Simulation.reset(): the next tick starts again from the body's pose (the reference there, the
+   * integral cleared); the targets that were set stay, the others are held at the pose the next tick finds.
+   */
+  reset(): void {
+    for (let k = 0; k < this.coordinates.length; k++) if (this.targetSet[k] !== 1) this.targetValues[k] = 0;
+    this.started = false;
+    this.lastTime = Number.NaN;
+    this.optimizer.reset();
+    this.report = null;
+  }
+
+  /** The targets by coordinate name (rad): the ones set, and after the first tick the held ones too. */
+  get targets(): Record<string, number> {
+    const out: Record<string, number> = {};
+    this.coordinates.forEach((c, k) => {
+      if (this.targetSet[k] === 1 || this.started) out[c] = this.targetValues[k]!;
+    });
+    return out;
+  }
+
+  /** The last tick's report (null before the first). */
+  get lastTick(): TickReport | null {
+    return this.report;
+  }
+
+  /** Advances the simulation n physics steps, ticking before every `interval`-th step (counted by sim.steps). */
+  step(n = 1): void {
+    for (let i = 0; i < n; i++) {
+      if (this.sim.steps % this.interval === 0 || !this.started) this.tick();
+      this.sim.step(1);
+    }
+  }
+
+  /**
+   * One control tick at the simulation's current state: computes the excitations, sets them on the
+   * simulation and returns them (muscleNames order; the array is reused by the next tick).
+   */
+  tick(): Float64Array {
+    const sim = this.sim;
+    const st = this.statics;
+    st.update();
+    const m = this.coordinates.length;
+    if (!this.started) {
+      for (let k = 0; k < m; k++) if (this.targetSet[k] !== 1) this.targetValues[k] = st.q[k]!;
+      this.feedback.start(st.q);
+      this.started = true;
+    }
+    const now = sim.time;
+    const dt = Number.isFinite(this.lastTime) ? Math.max(0, now - this.lastTime) : 0;
+    this.lastTime = now;
+    const opt = this.optimizer;
+    this.feedback.update(
+      dt,
+      this.targetValues,
+      st.q,
+      st.qdot,
+      st.inertias,
+      st.holdTorques,
+      opt.torques,
+      this.gainInertias,
+    );
+    // When the muscles cannot give every torque, the shortfall is shared as accelerations, not as N m: a newton
+    // metre missing at the hip rotation (0.06 kg m^2) would spin it, at the hip flexion (3 kg m^2) not.
+    for (let k = 0; k < m; k++) opt.rho[k] = DEFAULT_RHO / this.gainInertias[k]!;
+    sim.fiberLengths(this.fiberLengths);
+    sim.activations(this.activations);
+    const n = this.params.length;
+    for (let i = 0; i < n; i++) {
+      const p = this.params[i]!;
+      const speed = this.useVelocity ? st.mtuSpeeds[i]! : 0;
+      const fiber = this.fiberLengths[i]!;
+      heldFiberForce(
+        p,
+        fiber,
+        st.mtuLengths[i]!,
+        speed,
+        this.activations[i]!,
+        this.rules,
+        p.minimumActivation,
+        this.forces,
+        i,
+      );
+      opt.upper[i] = Math.max(opt.lower[i]!, this.forces.maxActivation[i]!);
+    }
+    opt.momentArms.set(st.momentArms);
+    const result = opt.solve(this.forces, this.excitations);
+    const names = sim.muscleNames;
+    for (let i = 0; i < n; i++) sim.setExcitation(names[i]!, this.excitations[i]!);
+    this.report = { time: now, optimisation: result };
+    return this.excitations;
+  }
+}
