@@ -207,3 +207,19 @@ test('a new hash typed into the address bar restarts from t = 0 with its excitat
   // Tibialis anterior dorsiflexes the ankle (positive in OpenSim).
   await expect.poll(() => coordinate(page, 'ankle_angle_r')).toBeGreaterThan(10);
 });
+
+test('pause holds the simulation, single step advances it by exactly one step, play runs on', async ({
+  page,
+}) => {
+  await open(page, encodeHash(DEFAULT_STATE, MUSCLES));
+  await expect.poll(() => simStep(page)).toBeGreaterThan(10);
+  await page.getByText('Pause', { exact: true }).click();
+  await expect(page.getByText('Play', { exact: true })).toBeVisible();
+  const held = await simStep(page);
+  await page.waitForTimeout(300);
+  expect(await simStep(page)).toBe(held);
+  await page.getByText('Single step').click();
+  await expect.poll(() => simStep(page)).toBe(held + 1);
+  await page.getByText('Play', { exact: true }).click();
+  await expect.poll(() => simStep(page)).toBeGreaterThan(held + 20);
+});
