@@ -6,6 +6,7 @@ import type { Model } from '../model/schema.ts';
 import { PELVIS_MODES, PRESET_NAMES, type SimConfig } from '../sim/protocol.ts';
 import { folderPlan, mirrorOf } from './folders.ts';
 import { EXCITATION_PRESETS, type ExcitationPreset } from './presets.ts';
+import { quantiseExcitation } from './urlState.ts';
 
 /** Excitations are kept to three decimals: what a slider or a typed number can mean. */
 export const EXCITATION_STEP = 0.001;
@@ -143,7 +144,11 @@ export class Panel {
   }
 
   private changed(name: string, raw: number): void {
-    const v = quantise(raw);
+    const v = quantiseExcitation(raw);
+    if (this.values[name] !== v) {
+      this.values[name] = v;
+      this.controllers.get(name)?.updateDisplay();
+    }
     const out: Record<string, number> = { [name]: v };
     const other = this.options.mirror ? mirrorOf(name, this.known) : null;
     if (other) {

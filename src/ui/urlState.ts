@@ -195,6 +195,15 @@ function decodeCamera(value: string, warnings: string[]): CameraState | null {
   return { position: [px!, py!, pz!], target: [tx!, ty!, tz!] };
 }
 
+/**
+ * An excitation as the panel keeps it: clamped to 0..1, three decimals (what a slider or a typed number can
+ * mean), and the double nearest that decimal, so the URL shows "0.35", never "0.35000000000000003".
+ */
+export function quantiseExcitation(v: number): number {
+  if (!Number.isFinite(v)) return 0;
+  return Math.round(Math.min(1, Math.max(0, v)) * 1000) / 1000;
+}
+
 /** Camera coordinates are written to the millimetre. */
 const round3 = (v: number) => Math.round(v * 1000) / 1000 + 0;
 

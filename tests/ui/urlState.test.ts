@@ -7,6 +7,7 @@ import {
   encodeHash,
   MAX_HASH_LENGTH,
   type PoseState,
+  quantiseExcitation,
 } from '../../src/ui/urlState.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
@@ -138,6 +139,22 @@ describe('pose URL', () => {
         // Re-encoding what was kept reads back to the same state with nothing to warn about.
         const again = decodeHash(encodeHash(state, muscles), muscles);
         expect(again.warnings).toEqual([]);
+      }),
+    );
+  });
+
+  it('quantises panel excitations to short, exact decimals', () => {
+    expect(quantiseExcitation(0.35000000000000003)).toBe(0.35);
+    expect(quantiseExcitation(-1)).toBe(0);
+    expect(quantiseExcitation(7)).toBe(1);
+    expect(quantiseExcitation(Number.NaN)).toBe(0);
+    fc.assert(
+      fc.property(fc.double({ min: -1, max: 2, noNaN: true }), (v) => {
+        const q = quantiseExcitation(v);
+        expect(q).toBeGreaterThanOrEqual(0);
+        expect(q).toBeLessThanOrEqual(1);
+        expect(Math.abs(q - Math.min(1, Math.max(0, v)))).toBeLessThanOrEqual(0.0005 + 1e-12);
+        expect(String(q)).toMatch(/^(0|1|0\.\d{1,3})$/);
       }),
     );
   });
