@@ -1,0 +1,114 @@
+// The controller's view of the running ragdoll against the model core: moment arms against the analytic
+// ones of src/model/path/geometry.ts, gravity torques against the model's (scaled by the preset's mass and
+// gravity), speeds against finite differences of the coordinates.
+import { describe, expect, it } from 'vitest';
+import { holdTorques } from '../../src/control/modelStatics.ts';
+import { RagdollStatics } from '../../src/control/ragdollStatics.ts';
+import { geometryAt } from '../../src/model/path/geometry.ts';
+import { presetValues } from '../../src/sim/presets.ts';
+import { Simulation } from '../../src/sim/simulation.ts';
+import { loadRepoModel } from '../helpers/model.ts';
+
+const CONTROLLED = [
+  ...['r', 'l'].flatMap((s) =>
+    ['hip_flexion', 'hip_adduction', 'hip_rotation', 'knee_angle', 'ankle_angle'].map((c) => `${c}_${s}`),
+  ),
+  'lumbar_extension',
+  'lumbar_bending',
+  'lumbar_rotation',
+];
+const POSE = {
+  hip_flexion_r: 0.5,
+  hip_adduction_r: 0.1,
+  hip_rotation_r: -0.2,
+  knee_angle_r: -1.0,
+  ankle_angle_r: 0.2,
+  hip_flexion_l: -0.1,
+  hip_rotation_l: 0.3,
+  knee_angle_l: -0.3,
+  ankle_angle_l: -0.3,
+  lumbar_extension: -0.1,
+  lumbar_bending: 0.05,
+  lumbar_rotation: 0.1,
+};
+
+describe('RagdollStatics', () => {
+  const model = loadRepoModel();
+
+  for (const preset of ['seed', 'opensim'] as const) {
+    it(`${preset}: moment arms and gravity torques of the model at the ragdoll's pose`, async () => {
+      const sim = await Simulation.create(model, { preset, initialPose: POSE });
+      try {
+        const st = new RagdollStatics(model, sim, preset, CONTROLLED);
+        st.update();
+        const q = Object.fromEntries(CONTROLLED.map((c, k) => [c, st.q[k]!]));
+        CONTROLLED.forEach((c, k) => {
+          expect(Math.abs(st.q[k]! - ((POSE as Record<string, number>)[c] ?? 0))).toBeLessThan(1e-5);
+        });
+        const geometry = geometryAt(model, q);
+        const m = CONTROLLED.length;
+        model.muscles.forEach((muscle, i) => {
+          const arms = geometry.momentArms(muscle);
+          expect(Math.abs(st.mtuLengths[i]! - geometry.length(muscle))).toBeLessThan(1e-5);
+          CONTROLLED.forEach((c, k) => {
+            expect(Math.abs(st.momentArms[i * m + k]! - (arms[c] ?? 0))).toBeLessThan(1e-5);
+          });
+        });
+        // The ragdoll's masses are the model's scaled uniformly to the preset's total, under its gravity.
+        const values = presetValues(model, preset);
+        const modelMass = model.bodies.reduce((s, b) => s + b.mass, 0);
+        const scale = (values.totalMass / modelMass) * (values.gravity / Math.hypot(...model.gravity));
+        const hold = holdTorques(model, q, CONTROLLED);
+        CONTROLLED.forEach((_, k) => {
+          expect(Math.abs(st.holdTorques[k]! - scale * hold[k]!)).toBeLessThan(
+            1e-3 * (1 + Math.abs(hold[k]!)),
+          );
+        });
+        for (const inertia of st.inertias) expect(inertia).toBeGreaterThan(0);
+      } finally {
+        sim.free();
+      }
+    });
+  }
+
+  it('reads the speeds of the coordinates (central differences over a free fall)', async () => {
+    const sim = await Simulation.create(model, { preset: 'seed', initialPose: POSE });
+    try {
+      const st = new RagdollStatics(model, sim, 'seed', CONTROLLED);
+      sim.step(50);
+      st.update();
+      const before = Float64Array.from(st.q);
+      sim.step(1);
+      st.update();
+      const speeds = Float64Array.from(st.qdot);
+      const lengths = Float64Array.from(st.mtuLengths);
+      const mtuSpeeds = Float64Array.from(st.mtuSpeeds);
+      sim.step(1);
+      st.update();
+      let largest = 0;
+      CONTROLLED.forEach((_, k) => {
+        const fd = (st.q[k]! - before[k]!) / (2 * sim.dt);
+        largest = Math.max(largest, Math.abs(fd));
+        expect(Math.abs(speeds[k]! - fd)).toBeLessThan(0.02 + 0.02 * Math.abs(fd));
+      });
+      expect(largest).toBeGreaterThan(0.3); // the limbs are really moving
+      model.muscles.forEach((_, i) => {
+        const fd = (st.mtuLengths[i]! - lengths[i]!) / sim.dt;
+        expect(Math.abs(mtuSpeeds[i]! - fd)).toBeLessThan(2e-3 + 0.05 * Math.abs(fd));
+      });
+    } finally {
+      sim.free();
+    }
+  });
+
+  it('rejects a ball joint controlled in part, and a preset that is not the simulation one', async () => {
+    const sim = await Simulation.create(model, { preset: 'seed' });
+    try {
+      expect(() => new RagdollStatics(model, sim, 'seed', ['hip_adduction_r'])).toThrow(/controlled whole/);
+      expect(() => new RagdollStatics(model, sim, 'opensim', CONTROLLED)).toThrow(/does not match/);
+      expect(() => new RagdollStatics(model, sim, 'seed', ['pelvis_tilt'])).toThrow(/no coordinate/);
+    } finally {
+      sim.free();
+    }
+  });
+});
