@@ -36,7 +36,7 @@ async function waitForServer(url: string, ms: number): Promise<void> {
 }
 
 /** The app's performance marks (ms since navigation start) of one load. */
-const MARKS = ['fetched', 'model', 'app', 'ready', 'first-frame'] as const;
+const MARKS = ['fetched', 'model', 'code', 'app', 'ready', 'first-frame'] as const;
 
 async function firstFrame(page: Page): Promise<Record<(typeof MARKS)[number], number>> {
   // A different page first: a hash-only change would not navigate.

@@ -18,8 +18,8 @@ import { Panel } from './panel.ts';
 import { Plots } from './plots.ts';
 import { Readouts } from './readouts.ts';
 import { SceneView } from './scene/view.ts';
-import { SimClient } from './simClient.ts';
-import { decodeHash, encodeHash, type PoseState } from './urlState.ts';
+import { DEFAULT_SPEED, SimClient } from './simClient.ts';
+import { configOf, type Decoded, decodeHash, encodeHash, type PoseState, runOf } from './urlState.ts';
 
 /** Most URL warnings listed; the rest are counted. */
 const MAX_WARNINGS_SHOWN = 12;
@@ -51,7 +51,7 @@ export class App {
   private hovered = { muscle: -1, x: 0, y: 0 };
   /** The last drawn frame's per-muscle floats (the buffers themselves go back to the worker). */
   private muscleValues = new Float32Array(0);
-  private speed = 1;
+  private speed = DEFAULT_SPEED;
   private raf = 0;
   private urlTimer: ReturnType<typeof setTimeout> | null = null;
   private lastPlot = 0;
@@ -64,15 +64,15 @@ export class App {
     private readonly doc: Document,
     private readonly model: Model,
     private readonly el: AppElements,
+    /** A worker already sent `init` for `opened` (main.ts does, before this module has loaded). */
     client: SimClient,
+    /** The page's hash as decoded when it was opened. */
+    opened: Decoded,
   ) {
     this.names = model.muscles.map((m) => m.name);
     this.labels = new Map(model.muscles.map((m) => [m.name, m.label]));
-    const decoded = decodeHash(doc.location.hash, this.names);
-    this.state = decoded.state;
-    this.showWarnings(decoded.warnings);
-    // The worker builds the simulation while the page builds the scene.
-    this.client = this.startWorker(client);
+    this.state = opened.state;
+    this.showWarnings(opened.warnings);
 
     this.readouts = new Readouts(doc);
     this.plots = new Plots(doc);
@@ -151,6 +151,8 @@ export class App {
     this.disposers.push(() => dismiss?.removeEventListener('click', onDismiss));
 
     this.view.warmUp();
+    // Last: a layout that arrived while this code loaded is handed over at once, to a complete app.
+    this.client = this.attach(client);
     this.writeUrlNow();
     const loop = (now: number) => {
       this.raf = requestAnimationFrame(loop);
@@ -160,30 +162,27 @@ export class App {
   }
 
   private config(): SimConfig {
-    return {
-      pelvis: this.state.pelvis,
-      preset: this.state.preset,
-      activationDynamics: this.state.activationDynamics,
-    };
+    return configOf(this.state);
   }
 
   private run(): RunSpec {
-    return { config: this.config(), excitations: this.state.excitations, stopAt: this.state.steps };
+    return runOf(this.state);
   }
 
-  private startWorker(client: SimClient): SimClient {
+  private attach(client: SimClient): SimClient {
     client.listen({
       ready: (layout) => this.onReady(layout),
       error: (message, stack) => this.showFailure(message, stack),
     });
-    client.send({ type: 'init', model: this.model, run: this.run(), paused: false, speed: this.speed });
     return client;
   }
 
   private restartWorker(): void {
     this.client.terminate();
     this.el.failure.hidden = true;
-    this.client = this.startWorker(new SimClient());
+    const client = new SimClient();
+    client.send({ type: 'init', model: this.model, run: this.run(), paused: false, speed: this.speed });
+    this.client = this.attach(client);
   }
 
   /** A new hash typed or pasted into the address bar: open it like a fresh link. */

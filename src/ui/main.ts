@@ -2,7 +2,8 @@
 // fetch and the app's code (three.js, lil-gui, uPlot) then load side by side. A failure to load shows in the page.
 import { parseModel } from '../model/load.ts';
 import type { AppElements } from './app.ts';
-import { SimClient } from './simClient.ts';
+import { DEFAULT_SPEED, SimClient } from './simClient.ts';
+import { decodeHash, runOf } from './urlState.ts';
 
 function element(id: string): HTMLElement {
   const e = document.getElementById(id);
@@ -29,9 +30,18 @@ async function main(): Promise<void> {
     failure: element('failure'),
   };
   try {
-    const [model, { App }] = await Promise.all([loadModel(), import('./app.ts')]);
+    const code = import('./app.ts');
+    const model = await loadModel();
     performance.mark('musclepose:model');
-    const app = new App(document, model, elements, client);
+    // The worker can build the simulation while the app's code (three.js, lil-gui, uPlot) still loads.
+    const opened = decodeHash(
+      location.hash,
+      model.muscles.map((m) => m.name),
+    );
+    client.send({ type: 'init', model, run: runOf(opened.state), paused: false, speed: DEFAULT_SPEED });
+    const { App } = await code;
+    performance.mark('musclepose:code');
+    const app = new App(document, model, elements, client, opened);
     performance.mark('musclepose:app');
     // In development, a hot update re-runs this module: the old app lets go of its worker and listeners first.
     import.meta.hot?.dispose(() => app.dispose());

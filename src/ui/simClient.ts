@@ -9,6 +9,9 @@ import {
   unhandled,
 } from '../sim/protocol.ts';
 
+/** Simulated seconds per wall second at start. */
+export const DEFAULT_SPEED = 1;
+
 export interface FrameInfo {
   readonly step: number;
   readonly time: number;
@@ -27,7 +30,8 @@ export class SimClient {
   private pending: FrameInfo | null = null;
   private dead = false;
   private events: ClientEvents | null = null;
-  /** A failure before anyone listened (the worker script failing while the model loads). */
+  /** What arrived before anyone listened (the app's code still loading): the latest layout, a failure. */
+  private earlyLayout: SimLayout | null = null;
   private early: { message: string; stack: string } | null = null;
 
   /** Starts the worker at once (it loads while the page fetches the model); listen() before init. */
@@ -40,6 +44,8 @@ export class SimClient {
 
   listen(events: ClientEvents): void {
     this.events = events;
+    if (this.earlyLayout) events.ready(this.earlyLayout);
+    this.earlyLayout = null;
     if (this.early) events.error(this.early.message, this.early.stack);
   }
 
@@ -70,7 +76,8 @@ export class SimClient {
       case 'ready':
         if (this.pending) this.release(this.pending.frame);
         this.pending = null;
-        this.events?.ready(m.layout);
+        if (this.events) this.events.ready(m.layout);
+        else this.earlyLayout = m.layout;
         return;
       case 'frame':
         if (this.pending) this.release(this.pending.frame);

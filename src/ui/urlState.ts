@@ -2,7 +2,14 @@
 // from t = 0. `#a=sar_r:0.8,grac_r:0.6&pelvis=fixed&preset=seed` plus optional keys (see Keys). Decoding never
 // throws: whatever is wrong is dropped or clamped and named in `warnings` (plain text, shown via textContent).
 
-import { PELVIS_MODES, type PelvisMode, PRESET_NAMES, type PresetName } from '../sim/protocol.ts';
+import {
+  PELVIS_MODES,
+  type PelvisMode,
+  PRESET_NAMES,
+  type PresetName,
+  type RunSpec,
+  type SimConfig,
+} from '../sim/protocol.ts';
 
 /** Camera position and orbit target in ground (m). */
 export interface CameraState {
@@ -193,6 +200,15 @@ function decodeCamera(value: string, warnings: string[]): CameraState | null {
   }
   const [px, py, pz, tx, ty, tz] = numbers as number[];
   return { position: [px!, py!, pz!], target: [tx!, ty!, tz!] };
+}
+
+export function configOf(state: PoseState): SimConfig {
+  return { pelvis: state.pelvis, preset: state.preset, activationDynamics: state.activationDynamics };
+}
+
+/** The run a state describes: its config and excitations from t = 0, stopping at its step if it has one. */
+export function runOf(state: PoseState): RunSpec {
+  return { config: configOf(state), excitations: state.excitations, stopAt: state.steps };
 }
 
 /**
