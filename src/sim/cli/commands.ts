@@ -6,4 +6,5 @@ export const commands: Readonly<Record<string, () => Promise<{ run: Command }>>>
   muscle: () => import('./muscle.ts'),
   run: () => import('./run.ts'),
   bench: () => import('./bench.ts'),
+  reach: () => import('./reach.ts'),
 };

@@ -1,0 +1,88 @@
+// `reach --target FILE|JSON --duration S --preset seed|opensim --pelvis fixed|free --sample-dt S`: the pose
+// controller (src/control) takes the ragdoll to target joint angles {coordinate: rad} with its muscles alone;
+// prints the same JSON as `run` (every coordinate by OpenSim name, sampled every sample-dt) plus the targets
+// it held (the set ones and every other muscle-driven coordinate at its start) and the final excitations.
+// The controller is built and checked for the fixed pelvis; with a free pelvis it ignores the ground contact.
+import { DEFAULT_CONTROL_INTERVAL, PoseController } from '../../control/poseController.ts';
+import { PRESETS } from '../presets.ts';
+import { Simulation } from '../simulation.ts';
+import { CliError, choice, loadModel, parseFlags, positiveNumber, readJsonArg } from './io.ts';
+import type { RunResult } from './run.ts';
+
+export interface ReachResult extends RunResult {
+  /** Every controlled coordinate's target, rad. */
+  targets: Record<string, number>;
+  /** Excitation per muscle after the last step. */
+  final_excitations: Record<string, number>;
+}
+
+export async function run(argv: readonly string[]): Promise<ReachResult> {
+  const flags = parseFlags(argv, {
+    target: { required: true },
+    duration: { default: '3' },
+    preset: { default: 'seed' },
+    pelvis: { default: 'fixed' },
+    'sample-dt': { default: '0.01' },
+  });
+  const model = loadModel();
+  const targets = readTargets(readJsonArg('target', flags.target));
+  const duration = positiveNumber('duration', flags.duration);
+  const sampleDt = positiveNumber('sample-dt', flags['sample-dt']);
+  const preset = choice('preset', flags.preset, PRESETS);
+  const sim = await Simulation.create(model, {
+    preset,
+    pelvis: choice('pelvis', flags.pelvis, ['fixed', 'free'] as const),
+  });
+  try {
+    const controller = new PoseController(model, sim, { preset, interval: DEFAULT_CONTROL_INTERVAL });
+    for (const name of Object.keys(targets)) {
+      if (!controller.coordinates.includes(name)) {
+        throw new CliError(
+          `--target: '${name}' is not a muscle-driven coordinate (expected one of ${controller.coordinates.join(', ')})`,
+        );
+      }
+    }
+    controller.setTargets(targets);
+    const every = Math.round(sampleDt / sim.dt);
+    if (every < 1 || Math.abs(every * sim.dt - sampleDt) > 1e-9 * sampleDt) {
+      throw new CliError(
+        `--sample-dt must be a whole multiple of the physics step ${sim.dt} s, got ${sampleDt}`,
+      );
+    }
+    const steps = Math.round(duration / sim.dt);
+    const rows: number[][] = [];
+    const q = new Float64Array(sim.coordinateNames.length);
+    const sample = () => rows.push([sim.time, ...sim.coordinates(q)]);
+    const t0 = performance.now();
+    sample();
+    for (let s = 1; s <= steps; s++) {
+      controller.step(1);
+      if (s % every === 0) sample();
+    }
+    const wall = (performance.now() - t0) / 1000;
+    return {
+      columns: ['time', ...sim.coordinateNames],
+      rows,
+      steps,
+      wall_s: wall,
+      real_time_factor: (steps * sim.dt) / wall,
+      targets: controller.targets,
+      final_excitations: Object.fromEntries(sim.muscleNames.map((name, i) => [name, sim.excitations[i]!])),
+    };
+  } finally {
+    sim.free();
+  }
+}
+
+/** {coordinate: finite number (rad)} ({} holds the start pose); anything else is a CliError. */
+export function readTargets(input: unknown): Record<string, number> {
+  if (input === null || typeof input !== 'object' || Array.isArray(input)) {
+    throw new CliError('--target must be a JSON object mapping coordinate names to angles in radians');
+  }
+  for (const [name, value] of Object.entries(input)) {
+    if (typeof value !== 'number' || !Number.isFinite(value)) {
+      throw new CliError(`--target.${name} must be a finite number (radians)`);
+    }
+  }
+  return input as Record<string, number>;
+}

@@ -1,0 +1,134 @@
+// The pose controller's API: targets, what it does to the simulation (excitations only), reset, determinism.
+import { describe, expect, it } from 'vitest';
+import { PoseController } from '../../src/control/poseController.ts';
+import { Simulation } from '../../src/sim/simulation.ts';
+import { loadRepoModel } from '../helpers/model.ts';
+
+const model = loadRepoModel();
+
+/** The simulation behind a proxy that records every method called on it. */
+function recorded(sim: Simulation): { sim: Simulation; calls: Set<string> } {
+  const calls = new Set<string>();
+  const proxy = new Proxy(sim, {
+    get(target, key, receiver) {
+      const value = Reflect.get(target, key, receiver);
+      if (typeof value !== 'function') return value;
+      return (...args: unknown[]) => {
+        calls.add(String(key));
+        return (value as (...a: unknown[]) => unknown).apply(target, args);
+      };
+    },
+  });
+  return { sim: proxy, calls };
+}
+
+describe('PoseController', () => {
+  it('controls every muscle-driven coordinate of the ragdoll: hips, knees, ankles, lumbar', async () => {
+    const sim = await Simulation.create(model);
+    try {
+      const c = new PoseController(model, sim);
+      expect(c.coordinates).toEqual([
+        ...['r', 'l'].flatMap((s) =>
+          ['hip_flexion', 'hip_adduction', 'hip_rotation', 'knee_angle', 'ankle_angle'].map(
+            (n) => `${n}_${s}`,
+          ),
+        ),
+        'lumbar_extension',
+        'lumbar_bending',
+        'lumbar_rotation',
+      ]);
+    } finally {
+      sim.free();
+    }
+  });
+
+  it('acts on the simulation only by setting excitations, and they are the ones it returns', async () => {
+    const real = await Simulation.create(model);
+    try {
+      const { sim, calls } = recorded(real);
+      const c = new PoseController(model, sim);
+      c.setTargets({ knee_angle_r: -1 });
+      const seen = new Set<string>();
+      for (let i = 0; i < 20; i++) {
+        calls.clear();
+        const u = c.tick();
+        for (const k of calls) seen.add(k);
+        expect(Array.from(real.excitations)).toEqual(Array.from(u));
+        real.step(2);
+      }
+      const reads = ['coordinates', 'bodyTransforms', 'bodyVelocities', 'fiberLengths', 'activations'];
+      expect([...seen].sort()).toEqual([...reads, 'setExcitation'].sort());
+      for (const u of c.excitations) {
+        expect(u).toBeGreaterThanOrEqual(0.01);
+        expect(u).toBeLessThanOrEqual(1);
+      }
+    } finally {
+      real.free();
+    }
+  });
+
+  it('merges targets, clamps them to the ranges, holds the rest where the first tick found them', async () => {
+    const sim = await Simulation.create(model, { initialPose: { hip_flexion_l: 0.3 } });
+    try {
+      const c = new PoseController(model, sim);
+      c.setTargets({ knee_angle_r: -1 });
+      c.setTargets({ ankle_angle_r: 0.1, knee_angle_l: 5 });
+      expect(c.targets).toEqual({ knee_angle_r: -1, ankle_angle_r: 0.1, knee_angle_l: expect.any(Number) });
+      // gait2392's knee range ends at 10 deg.
+      expect(c.targets.knee_angle_l).toBeCloseTo(0.174533, 5);
+      c.tick();
+      expect(Object.keys(c.targets)).toHaveLength(13);
+      expect(c.targets.hip_flexion_l).toBeCloseTo(0.3, 5);
+      expect(c.targets.lumbar_extension).toBeCloseTo(0, 5);
+      expect(() => c.setTargets({ elbow_flex_r: 1 })).toThrow(/not a muscle-driven coordinate/);
+      expect(() => c.setTargets({ pelvis_tilt: 0 })).toThrow(/not a muscle-driven coordinate/);
+      expect(() => c.setTargets({ knee_angle_r: Number.NaN })).toThrow(/finite/);
+    } finally {
+      sim.free();
+    }
+  });
+
+  it('starts again after Simulation.reset(), holding the new start', async () => {
+    const sim = await Simulation.create(model, { initialPose: { knee_angle_r: -0.5 } });
+    try {
+      const c = new PoseController(model, sim);
+      c.setTargets({ hip_flexion_r: 0.4 });
+      c.step(500);
+      sim.reset();
+      c.reset();
+      c.step(500);
+      expect(sim.coordinate('hip_flexion_r')).toBeCloseTo(0.4, 1);
+      expect(sim.coordinate('knee_angle_r')).toBeCloseTo(-0.5, 1);
+      c.holdCurrentPose();
+      const held = c.targets;
+      expect(held.hip_flexion_r).toBeCloseTo(sim.coordinate('hip_flexion_r'), 9);
+    } finally {
+      sim.free();
+    }
+  });
+
+  it('is deterministic: the same targets give the same state, bit for bit', async () => {
+    const hashes: string[] = [];
+    for (let run = 0; run < 2; run++) {
+      const sim = await Simulation.create(model, { preset: 'opensim' });
+      try {
+        const c = new PoseController(model, sim, { preset: 'opensim' });
+        c.setTargets({ knee_angle_l: -0.8, ankle_angle_r: -0.2 });
+        c.step(300);
+        hashes.push(sim.stateHash());
+      } finally {
+        sim.free();
+      }
+    }
+    expect(hashes[0]).toBe(hashes[1]);
+  });
+
+  it('refuses a simulation of another preset', async () => {
+    const sim = await Simulation.create(model, { preset: 'opensim' });
+    try {
+      expect(() => new PoseController(model, sim, { preset: 'seed' })).toThrow(/does not match/);
+    } finally {
+      sim.free();
+    }
+  });
+});

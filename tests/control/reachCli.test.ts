@@ -1,0 +1,66 @@
+// `npm run -s sim -- reach`: the pose controller from the command line.
+import { writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { cli } from '../helpers/cli.ts';
+
+describe('sim CLI: reach', () => {
+  it("prints run's JSON plus the held targets and the final excitations", async () => {
+    const file = join(tmpdir(), `reach-target-${process.pid}.json`);
+    writeFileSync(file, JSON.stringify({ knee_angle_r: -1.05 }));
+    const r = await cli(
+      'reach',
+      '--target',
+      file,
+      '--duration',
+      '1.5',
+      '--preset',
+      'seed',
+      '--pelvis',
+      'fixed',
+      '--sample-dt',
+      '0.5',
+    );
+    expect(r.stderr).toBe('');
+    expect(r.code).toBe(0);
+    const out = JSON.parse(r.stdout) as {
+      columns: string[];
+      rows: number[][];
+      steps: number;
+      targets: Record<string, number>;
+      final_excitations: Record<string, number>;
+    };
+    expect(out.rows.map((row) => Number(row[0]!.toFixed(6)))).toEqual([0, 0.5, 1, 1.5]);
+    expect(out.steps).toBe(750);
+    expect(Object.keys(out.targets)).toHaveLength(13);
+    expect(out.targets.knee_angle_r).toBe(-1.05);
+    expect(out.targets.hip_flexion_r).toBeCloseTo(0, 6);
+    expect(Object.keys(out.final_excitations)).toHaveLength(92);
+    // The hamstrings hold the flexed knee.
+    expect(out.final_excitations.bifemsh_r!).toBeGreaterThan(0.05);
+    const knee = out.columns.indexOf('knee_angle_r');
+    expect(Math.abs(out.rows.at(-1)![knee]! - -1.05)).toBeLessThan((3 * Math.PI) / 180);
+  });
+
+  it.each([
+    [
+      ['--target', '{"elbow_flex_r": 1}'],
+      "error: --target: 'elbow_flex_r' is not a muscle-driven coordinate",
+    ],
+    [
+      ['--target', '{"knee_angle_r": "bent"}'],
+      'error: --target.knee_angle_r must be a finite number (radians)\n',
+    ],
+    [
+      ['--target', '[1]'],
+      'error: --target must be a JSON object mapping coordinate names to angles in radians\n',
+    ],
+    [[], 'error: missing required flag --target\n'],
+  ])('exits 2 with a one-line reason on bad input %j', async (args, message) => {
+    const r = await cli('reach', '--duration', '0.01', ...args);
+    expect(r.code).toBe(2);
+    expect(r.stderr.startsWith(message)).toBe(true);
+    expect(r.stderr.split('\n')).toHaveLength(2);
+  });
+});
