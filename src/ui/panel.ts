@@ -52,7 +52,7 @@ export class Panel {
     speed: number,
     private readonly actions: PanelActions,
   ) {
-    this.gui = new GUI({ container, title: 'musclepose', width: 340, injectStyles: false });
+    this.gui = new GUI({ container, title: 'musclepose', injectStyles: false });
     this.known = new Set(model.muscles.map((m) => m.name));
     const labels = new Map(model.muscles.map((m) => [m.name, m.label]));
 
