@@ -19,7 +19,7 @@
 // reachable tau the residual is y / rho, i.e. negligible.
 //
 // Written here rather than taken from npm: the problem has this one small form, it runs every control tick and
-// must not allocate, and a hundred lines with property tests against brute-force enumeration (tests/control)
+// must not allocate arrays, and a few hundred lines with property tests against brute-force enumeration (tests/control)
 // are easier to trust than a general-purpose QP package's dense n x n path and its pinned dependency tree.
 
 export interface BoxQPProblem {

@@ -5,14 +5,14 @@
 //
 // with moment arms r_ij (m per rad) and the linear force model F_i(a) = passive_i + a gain_i (muscleForce.ts).
 // The equality becomes a stiff penalty rho (boxQP.ts): exact to ~y / rho when reachable, the least-squares best
-// when not. Allocation-free after construction; warm-started from the previous solve.
+// when not. No array is allocated per solve; each solve starts from the previous one's active set.
 import { type BoxQPProblem, type BoxQPResult, BoxQPSolver } from './boxQP.ts';
 import type { LinearForces } from './muscleForce.ts';
 
 /**
- * Penalty on the generalized-force residual, per (N m)^2 (an activation squared costs 1). With A's entries
- * of order 10-100 N m per unit activation the multipliers are of order 1e-3, so a reachable torque is met to
- * about 1e-9 N m; an unreachable one costs far more than any activation pattern, so the fit comes first.
+ * Penalty on the generalized-force residual, per (N m)^2 (an activation squared costs 1): a reachable torque
+ * is met to within 3e-8 N m at the OpenSim fixture's poses (tests/control/opensim.test.ts), and an
+ * unreachable one costs far more than any activation pattern, so the fit comes first.
  */
 export const DEFAULT_RHO = 1e6;
 

@@ -61,46 +61,49 @@ const RUNS: readonly { name: string; targets: Record<string, number> }[] = [
 describe.each(['seed', 'opensim'] as const)('pose controller, %s preset, pelvis fixed', (preset) => {
   const model = loadRepoModel();
 
-  it.each(RUNS)('$name: there within 1.5 s, last-second mean within 3 deg', async ({ targets }) => {
-    const sim = await Simulation.create(model, { preset, pelvis: 'fixed' });
-    try {
-      const controller = new PoseController(model, sim, { preset });
-      controller.setTargets(targets);
-      const names = controller.coordinates;
-      const index = names.map((c) => sim.coordinateNames.indexOf(c));
-      const q = new Float64Array(sim.coordinateNames.length);
-      const sums = new Float64Array(names.length);
-      const worstAfter = new Float64Array(names.length);
-      let samples = 0;
-      const steps = Math.round(DURATION / sim.dt);
-      let goal: Record<string, number> = {};
-      for (let s = 1; s <= steps; s++) {
-        controller.step(1);
-        if (s === 1) goal = controller.targets;
-        sim.coordinates(q);
-        const t = s * sim.dt;
-        names.forEach((c, k) => {
-          const value = q[index[k]!]!;
-          if (t >= THERE_BY - 1e-9) worstAfter[k] = Math.max(worstAfter[k]!, Math.abs(value - goal[c]!));
-          if (t > DURATION - 1 + 1e-9) sums[k]! += value;
-        });
-        if (t > DURATION - 1 + 1e-9) samples++;
+  it.each(RUNS.map((r) => [r.name, r.targets] as const))(
+    '%s: there within 1.5 s, last-second mean within 3 deg',
+    async (_, targets) => {
+      const sim = await Simulation.create(model, { preset, pelvis: 'fixed' });
+      try {
+        const controller = new PoseController(model, sim, { preset });
+        controller.setTargets(targets);
+        const names = controller.coordinates;
+        const index = names.map((c) => sim.coordinateNames.indexOf(c));
+        const q = new Float64Array(sim.coordinateNames.length);
+        const sums = new Float64Array(names.length);
+        const worstAfter = new Float64Array(names.length);
+        let samples = 0;
+        const steps = Math.round(DURATION / sim.dt);
+        let goal: Record<string, number> = {};
+        for (let s = 1; s <= steps; s++) {
+          controller.step(1);
+          if (s === 1) goal = controller.targets;
+          sim.coordinates(q);
+          const t = s * sim.dt;
+          names.forEach((c, k) => {
+            const value = q[index[k]!]!;
+            if (t >= THERE_BY - 1e-9) worstAfter[k] = Math.max(worstAfter[k]!, Math.abs(value - goal[c]!));
+            if (t > DURATION - 1 + 1e-9) sums[k]! += value;
+          });
+          if (t > DURATION - 1 + 1e-9) samples++;
+        }
+        // The set targets are what was asked; every other controlled coordinate is held at its start (0).
+        for (const c of names) expect(goal[c]).toBeCloseTo(targets[c] ?? 0, 9);
+        const report = names.map((c, k) => ({
+          coordinate: c,
+          meanErrorDeg: (sums[k]! / samples - goal[c]!) / DEG,
+          worstAfterDeg: worstAfter[k]! / DEG,
+        }));
+        for (const r of report) {
+          expect(Math.abs(r.meanErrorDeg), `${r.coordinate} last-second mean error`).toBeLessThan(
+            TOLERANCE / DEG,
+          );
+          expect(r.worstAfterDeg, `${r.coordinate} error after ${THERE_BY} s`).toBeLessThan(TOLERANCE / DEG);
+        }
+      } finally {
+        sim.free();
       }
-      // The set targets are what was asked; every other controlled coordinate is held at its start (0).
-      for (const c of names) expect(goal[c]).toBeCloseTo(targets[c] ?? 0, 9);
-      const report = names.map((c, k) => ({
-        coordinate: c,
-        meanErrorDeg: (sums[k]! / samples - goal[c]!) / DEG,
-        worstAfterDeg: worstAfter[k]! / DEG,
-      }));
-      for (const r of report) {
-        expect(Math.abs(r.meanErrorDeg), `${r.coordinate} last-second mean error`).toBeLessThan(
-          TOLERANCE / DEG,
-        );
-        expect(r.worstAfterDeg, `${r.coordinate} error after ${THERE_BY} s`).toBeLessThan(TOLERANCE / DEG);
-      }
-    } finally {
-      sim.free();
-    }
-  });
+    },
+  );
 });
