@@ -9,12 +9,12 @@
 // sent as the excitations. Coordinates without a target are held where they were at the first tick.
 import { type MuscleParams, muscleParams } from '../model/muscle/params.ts';
 import { type MuscleRules, SIMULATION_RULES } from '../model/muscle/rules.ts';
-import { coordinatesCrossing } from '../model/path/crossing.ts';
 import type { Model } from '../model/schema.ts';
 import type { Preset } from '../sim/presets.ts';
 import type { Simulation } from '../sim/simulation.ts';
 import { DEFAULT_GAINS, type FeedbackGains, JointFeedback } from './jointFeedback.ts';
 import { createLinearForces, heldFiberForce, type LinearForces } from './muscleForce.ts';
+import { poseCoordinates } from './poseCoordinates.ts';
 import { RagdollStatics } from './ragdollStatics.ts';
 import { DEFAULT_RHO, type StaticOptimizationResult, StaticOptimizer } from './staticOptimization.ts';
 
@@ -43,7 +43,7 @@ export interface TickReport {
 }
 
 export class PoseController {
-  /** The controlled coordinates (every coordinate of the ragdoll a muscle crosses, pelvis excluded), in order. */
+  /** The controlled coordinates (poseCoordinates.ts: hips, knees, ankles, lumbar), in the ragdoll's order. */
   readonly coordinates: readonly string[];
   /** The excitations of the last tick, in the Simulation's muscleNames order (reused by the next tick). */
   readonly excitations: Float64Array;
@@ -76,9 +76,8 @@ export class PoseController {
     if (sim.muscleNames.some((name, i) => model.muscles[i]?.name !== name)) {
       throw new Error('controller: the simulation and the model list different muscles');
     }
-    const crossed = new Set(model.muscles.flatMap((m) => coordinatesCrossing(model, m)));
-    const pelvis = new Set(sim.coordinateNames.slice(0, 6));
-    this.coordinates = sim.coordinateNames.filter((c) => crossed.has(c) && !pelvis.has(c));
+    const driven = poseCoordinates(model, sim.spec);
+    this.coordinates = driven.map((c) => c.name);
     this.statics = new RagdollStatics(model, sim, preset, this.coordinates);
     const n = model.muscles.length;
     const m = this.coordinates.length;
@@ -98,10 +97,7 @@ export class PoseController {
     this.targetValues = new Float64Array(m);
     this.targetSet = new Uint8Array(m);
     this.gainInertias = new Float64Array(m);
-    this.ranges = this.coordinates.map((c) => {
-      const j = sim.spec.joints.find((s) => s.coordinates.includes(c))!;
-      return j.ranges[j.coordinates.indexOf(c)]!;
-    });
+    this.ranges = driven.map((c) => c.range);
   }
 
   /**

@@ -1,6 +1,7 @@
 // The pose controller's API: targets, what it does to the simulation (excitations only), reset, determinism.
 import { describe, expect, it } from 'vitest';
 import { PoseController } from '../../src/control/poseController.ts';
+import { poseCoordinates } from '../../src/control/poseCoordinates.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
@@ -37,6 +38,21 @@ describe('PoseController', () => {
         'lumbar_bending',
         'lumbar_rotation',
       ]);
+    } finally {
+      sim.free();
+    }
+  });
+
+  it('tells the page the same coordinates without a simulation, with the ragdoll ranges', async () => {
+    const sim = await Simulation.create(model);
+    try {
+      const list = poseCoordinates(model);
+      expect(list.map((c) => c.name)).toEqual(new PoseController(model, sim).coordinates);
+      const range = (name: string) => list.find((c) => c.name === name)!.range;
+      const knee = model.coordinates.find((c) => c.name === 'knee_angle_r')!.range;
+      expect(range('knee_angle_r')).toEqual(knee);
+      // Hip adduction is cut to +-78 deg by the ragdoll (gait2392 allows +-120).
+      expect(range('hip_adduction_l')[1]).toBeCloseTo((78 * Math.PI) / 180, 12);
     } finally {
       sim.free();
     }

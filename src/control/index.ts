@@ -1,0 +1,11 @@
+// Public API of the pose controller (issue #5): the controller the worker owns, the coordinates and ranges
+// the page's target sliders use, and the static optimisation with OpenSim's assumptions.
+export { DEFAULT_GAINS, type FeedbackGains } from './jointFeedback.ts';
+export { holdTorques, type ModelStaticOptimization, modelStaticOptimization } from './modelStatics.ts';
+export {
+  DEFAULT_CONTROL_INTERVAL,
+  PoseController,
+  type PoseControllerOptions,
+  type TickReport,
+} from './poseController.ts';
+export { type PoseCoordinate, poseCoordinates } from './poseCoordinates.ts';
