@@ -7,6 +7,7 @@
 // bodies (checked in world.ts), so R_FM = R_parent^T R_child.
 
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../../model/kinematics/layout.ts';
+import { rotateInto } from '../../model/math/quat.ts';
 import type { Vec3 } from '../../model/math/vec3.ts';
 import { jointTensors, type RagdollJointSpec, type RagdollSpec } from './spec.ts';
 
@@ -166,7 +167,7 @@ export class JointState {
       const wx = velocities[vc + 3]! - velocities[vp + 3]!;
       const wy = velocities[vc + 4]! - velocities[vp + 4]!;
       const wz = velocities[vc + 5]! - velocities[vp + 5]!;
-      rotateInto4(ax, ay, az, aw, wx, wy, wz, scratch);
+      rotateInto(ax, ay, az, aw, wx, wy, wz, scratch, 0);
       const o = this.offsets[j]!;
       const layout = this.layouts[j];
       if (layout) {
@@ -358,7 +359,7 @@ export class JointState {
   ): void {
     const spec = this.joints[j]!;
     const p = POSE_STRIDE * spec.parent;
-    rotateInto4(poses[p + 3]!, poses[p + 4]!, poses[p + 5]!, poses[p + 6]!, tx, ty, tz, scratch);
+    rotateInto(poses[p + 3]!, poses[p + 4]!, poses[p + 5]!, poses[p + 6]!, tx, ty, tz, scratch, 0);
     const c = WRENCH_STRIDE * spec.child + 3;
     const pa = WRENCH_STRIDE * spec.parent + 3;
     for (let k = 0; k < 3; k++) {
@@ -454,23 +455,4 @@ function ratesXYZ(ang: Float64Array, wx: number, wy: number, wz: number, out: Fl
   out[2] = c;
   out[1] = wy * ca + wz * sa;
   out[0] = wx - c * sb;
-}
-
-/** q v conj(q) for a unit quaternion q = (x, y, z, w). */
-function rotateInto4(
-  qx: number,
-  qy: number,
-  qz: number,
-  qw: number,
-  vx: number,
-  vy: number,
-  vz: number,
-  out: Float64Array,
-): void {
-  const tx = 2 * (qy * vz - qz * vy);
-  const ty = 2 * (qz * vx - qx * vz);
-  const tz = 2 * (qx * vy - qy * vx);
-  out[0] = vx + qw * tx + (qy * tz - qz * ty);
-  out[1] = vy + qw * ty + (qz * tx - qx * tz);
-  out[2] = vz + qw * tz + (qx * ty - qy * tx);
 }
