@@ -8,8 +8,9 @@
 // (one m x m solve, below) is stepped to until a free unknown hits a bound, which then joins the held set;
 // at a face's minimiser, the held unknown whose multiplier has the wrong sign is released; when none has, the
 // point is optimal. The objective falls at every step that moves, so away from degenerate ties no face comes
-// back and it ends in finitely many steps (an iteration cap guards the ties). The held set is kept between solves: the
-// control loop's next problem is close to its last one, so a warm solve takes a few iterations.
+// back and it ends in finitely many steps (an unknown released and blocked at once is not released again
+// until the point moves, and an iteration cap guards the rest). The held set is kept between solves: the
+// control loop's next problem is close to its last one, so a warm solve takes one or two iterations.
 //
 // The face minimiser: with F the free unknowns and r = b - A_held x_held, minimising
 // 1/2 x_F^T W_F x_F + 1/2 (A_F x_F - r)^T D (A_F x_F - r), D = diag(rho), gives x_F = W_F^-1 A_F^T y with
@@ -18,9 +19,10 @@
 // into a least-squares fit that stays solvable when the muscles cannot reach tau; with a large rho and a
 // reachable tau the residual is y / rho, i.e. negligible.
 //
-// Written here rather than taken from npm: the problem has this one small form, it runs every control tick and
-// must not allocate arrays, and a few hundred lines with property tests against brute-force enumeration (tests/control)
-// are easier to trust than a general-purpose QP package's dense n x n path and its pinned dependency tree.
+// Written here rather than taken from npm: the problem has this one small form, it runs every control tick
+// and must not allocate arrays, and a few hundred lines with property tests against brute-force enumeration
+// (tests/control/boxQP.test.ts) are easier to trust than a general-purpose QP package's dense n x n path and
+// its pinned dependency tree.
 
 export interface BoxQPProblem {
   /** Unknowns. */
