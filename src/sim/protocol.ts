@@ -25,6 +25,12 @@ export interface RunSpec {
   readonly excitations: Readonly<Record<string, number>>;
   /** Pause once this many steps have run from t = 0 (null: never). */
   readonly stopAt: number | null;
+  /**
+   * Pose control (issue #5): when not null (and the pelvis is fixed) the pose controller sets the excitations,
+   * towards these targets (coordinate -> rad, OpenSim names and signs; the rest held where they start).
+   * Absent or null: the excitations above drive the muscles.
+   */
+  readonly targets?: Readonly<Record<string, number>> | null;
 }
 
 /** A contact/visual shape in its body's frame (m). */
@@ -124,6 +130,10 @@ export type ToWorker =
     }
   /** Every muscle's excitation (unnamed ones 0), applied at the next step boundary. */
   | { readonly type: 'setExcitations'; readonly excitations: Readonly<Record<string, number>> }
+  /** Pose control targets (coordinate -> rad), merged into the ones set; turns pose control on. */
+  | { readonly type: 'setTargets'; readonly targets: Readonly<Record<string, number>> }
+  /** Pose control on (targets kept, or none: hold the pose) or off (the excitations stay where it left them). */
+  | { readonly type: 'poseControl'; readonly enabled: boolean }
   /** Rebuild from t = 0 with this run (new config, excitations and stop step). */
   | { readonly type: 'restart'; readonly run: RunSpec }
   /** Pause, or run on (which also drops the run's stop step). */

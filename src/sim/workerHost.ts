@@ -2,6 +2,7 @@
 // one at a time (a rebuild finishes before the next message is read), steps against wall time on ticks, and
 // sends frames whenever the page has a buffer set to spare. worker.ts binds it to the worker's global scope;
 // tests drive it directly in Node.
+import { PoseController } from '../control/index.ts';
 import type { Model } from '../model/schema.ts';
 import { StepClock } from './clock.ts';
 import {
@@ -46,6 +47,8 @@ export interface HostEnv {
 export class SimHost {
   private model: Model | null = null;
   private sim: Simulation | null = null;
+  /** The pose controller while pose control is on (run.targets not null, pelvis fixed), else null. */
+  private controller: PoseController | null = null;
   private layout: SimLayout | null = null;
   private clock: StepClock | null = null;
   private run: RunSpec | null = null;
@@ -87,7 +90,7 @@ export class SimHost {
         const stopAt = this.run.stopAt;
         const n = stopAt === null ? due : Math.min(due, Math.max(0, stopAt - this.sim.steps));
         if (n > 0) {
-          this.sim.step(n);
+          this.advance(n);
           this.dirty = true;
         }
         if (stopAt !== null && this.sim.steps >= stopAt) this.setPaused(true);
@@ -120,17 +123,32 @@ export class SimHost {
         this.flush();
         return;
       }
+      case 'setTargets': {
+        const run = this.needRun();
+        this.run = { ...run, targets: { ...(run.targets ?? {}), ...message.targets } };
+        this.controller?.setTargets(message.targets);
+        this.updateController();
+        return;
+      }
+      case 'poseControl': {
+        const run = this.needRun();
+        if (message.enabled !== (run.targets != null)) {
+          this.run = { ...run, targets: message.enabled ? {} : null };
+        }
+        this.updateController();
+        return;
+      }
       case 'pause':
         if (!message.paused && this.run) this.run = { ...this.run, stopAt: null };
         this.setPaused(message.paused);
         this.flush();
         return;
       case 'step': {
-        const sim = this.need();
+        this.need();
         this.setPaused(true);
         if (!Number.isInteger(message.count) || message.count < 0)
           throw new Error(`bad step count ${message.count}`);
-        sim.step(message.count);
+        this.advance(message.count);
         this.dirty = true;
         this.flush();
         return;
@@ -147,6 +165,45 @@ export class SimHost {
       default:
         unhandled(message);
     }
+  }
+
+  private needRun(): RunSpec {
+    if (!this.run) throw new Error('the simulation is not built yet (no init message)');
+    return this.run;
+  }
+
+  /** Whether the run asks for pose control: targets given and the pelvis fixed (the controller's premise). */
+  private static wantsControl(run: RunSpec): boolean {
+    return run.targets != null && run.config.pelvis === 'fixed';
+  }
+
+  /**
+   * Makes the controller match the run: created (with the run's targets) when pose control is asked for and
+   * there is none, dropped when it is not. A new controller starts from the body's current pose.
+   */
+  private updateController(): void {
+    const run = this.run;
+    const sim = this.sim;
+    if (!run || !sim || !this.model || !SimHost.wantsControl(run)) {
+      this.controller = null;
+      return;
+    }
+    if (this.controller) return;
+    // The preset must be the Simulation's: masses, gravity and muscles differ (the constructor checks).
+    const controller = new PoseController(this.model, sim, { preset: run.config.preset });
+    controller.setTargets(run.targets ?? {});
+    this.controller = controller;
+  }
+
+  /** n physics steps, through the pose controller when it is on (it sets the excitations before them). */
+  private advance(n: number): void {
+    if (this.controller) this.controller.step(n);
+    else this.sim?.step(n);
+  }
+
+  /** Whether the pose controller drives the excitations now. */
+  get poseControlled(): boolean {
+    return this.controller !== null;
   }
 
   private need(): Simulation {
@@ -166,6 +223,7 @@ export class SimHost {
     if (!model) throw new Error('restart before init');
     this.sim?.free();
     this.sim = null;
+    this.controller = null;
     const sim = await this.env.createSimulation(model, {
       preset: run.config.preset,
       pelvis: run.config.pelvis,
@@ -174,6 +232,7 @@ export class SimHost {
     });
     this.sim = sim;
     this.run = run;
+    this.updateController();
     const previous = this.layout;
     this.layout = layoutOf(sim, run);
     if (!previous || !sameSizes(previous, this.layout)) {

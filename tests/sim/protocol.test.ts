@@ -220,4 +220,53 @@ describe('SimHost', () => {
       expect.objectContaining({ type: 'error', message: expect.stringContaining('bogus') }),
     ]);
   });
+
+  it('drives the excitations by the pose controller towards the targets, and lets go when it is off', async () => {
+    const h = harness();
+    // Knee 60 deg (one of the page's pose presets): 1.5 s at the 2 ms step.
+    await h.host.receive(init({ config, excitations: {}, stopAt: null, targets: {} }, true));
+    expect(h.host.poseControlled).toBe(true);
+    await h.host.receive({ type: 'setTargets', targets: { knee_angle_r: -1.0472 } });
+    const knee = h.layout().coordinates.indexOf('knee_angle_r');
+    const steps = Math.round(1.5 / h.layout().dt);
+    await h.host.receive({ type: 'release', frame: h.frames()[0]!.frame });
+    await h.host.receive({ type: 'step', count: steps });
+    const reached = h.frames().at(-1)!;
+    expect(reached.step).toBe(steps);
+    expect(Math.abs(reached.frame.coordinates[knee]! * (180 / Math.PI) + 60)).toBeLessThan(3);
+    // The controller's excitations travel in the frame: some knee flexor is on, most muscles near their minimum.
+    const muscles = h.layout().muscles;
+    const excitation = (name: string) =>
+      reached.frame.muscles[MUSCLE_STRIDE * muscles.indexOf(name) + M_EXCITATION]!;
+    expect(
+      Math.max(...['semimem_r', 'semiten_r', 'bifemlh_r', 'bifemsh_r', 'med_gas_r'].map(excitation)),
+    ).toBeGreaterThan(0.02);
+    await h.host.receive({ type: 'release', frame: reached.frame });
+    await h.host.receive({ type: 'poseControl', enabled: false });
+    expect(h.host.poseControlled).toBe(false);
+    await h.host.receive({ type: 'setExcitations', excitations: { tib_ant_r: 0.4 } });
+    await h.host.receive({ type: 'step', count: 10 });
+    const after = h.frames().at(-1)!;
+    expect(after.frame.muscles[MUSCLE_STRIDE * muscles.indexOf('tib_ant_r') + M_EXCITATION]).toBeCloseTo(
+      0.4,
+      6,
+    );
+    expect(after.frame.muscles[MUSCLE_STRIDE * muscles.indexOf('semimem_r') + M_EXCITATION]).toBe(0);
+  });
+
+  it('keeps pose control off with the free pelvis, and through a restart keeps the run it is given', async () => {
+    const h = harness();
+    await h.host.receive(
+      init({ config: { ...config, pelvis: 'free' }, excitations: {}, stopAt: null, targets: {} }, true),
+    );
+    expect(h.host.poseControlled).toBe(false);
+    await h.host.receive({
+      type: 'restart',
+      run: { config, excitations: {}, stopAt: null, targets: { hip_flexion_r: 0.5 } },
+    });
+    expect(h.host.poseControlled).toBe(true);
+    await h.host.receive({ type: 'restart', run: { config, excitations: {}, stopAt: null } });
+    expect(h.host.poseControlled).toBe(false);
+    expect(h.sent.some((m) => m.type === 'error')).toBe(false);
+  });
 });
