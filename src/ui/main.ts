@@ -1,5 +1,6 @@
 // Page entry, kept small so the worker (Rapier's WASM inside) starts loading at once: the worker, the model
 // fetch and the app's code (three.js, lil-gui, uPlot) then load side by side. A failure to load shows in the page.
+import { poseCoordinates } from '../control/poseCoordinates.ts';
 import { parseModel } from '../model/load.ts';
 import type { AppElements } from './app.ts';
 import { DEFAULT_SPEED, SimClient } from './simClient.ts';
@@ -37,6 +38,7 @@ async function main(): Promise<void> {
     const opened = decodeHash(
       location.hash,
       model.muscles.map((m) => m.name),
+      poseCoordinates(model),
     );
     client.send({ type: 'init', model, run: runOf(opened.state), paused: false, speed: DEFAULT_SPEED });
     const { App } = await code;

@@ -1,7 +1,9 @@
 // The pose URL: everything that decides the motion lives in the hash, so the same link replays the same motion
-// from t = 0. `#a=sar_r:0.8,grac_r:0.6&pelvis=fixed&preset=seed` plus optional keys (see Keys). Decoding never
+// from t = 0. `#a=sar_r:0.8,grac_r:0.6&pelvis=fixed&preset=seed` plus optional keys (see Keys); pose control
+// is `target=knee_angle_r:-1.05,...` (rad; `target=` alone: on, every coordinate held where it starts). Decoding never
 // throws: whatever is wrong is dropped or clamped and named in `warnings` (plain text, shown via textContent).
 
+import type { PoseCoordinate } from '../control/poseCoordinates.ts';
 import {
   PELVIS_MODES,
   type PelvisMode,
@@ -26,6 +28,11 @@ export interface PoseState {
   /** Run exactly this many physics steps from t = 0, then pause (null: run on). */
   readonly steps: number | null;
   readonly camera: CameraState | null;
+  /**
+   * Pose control targets (coordinate -> rad, OpenSim names and signs), or null when pose control is off.
+   * Only with the fixed pelvis (the controller's premise).
+   */
+  readonly targets: Readonly<Record<string, number>> | null;
 }
 
 export const DEFAULT_STATE: PoseState = Object.freeze({
@@ -35,6 +42,7 @@ export const DEFAULT_STATE: PoseState = Object.freeze({
   activationDynamics: true,
   steps: null,
   camera: null,
+  targets: null,
 });
 
 export interface Decoded {
@@ -44,7 +52,7 @@ export interface Decoded {
 }
 
 /** The hash's keys, in the order encodeHash writes them. */
-const KEYS = ['a', 'pelvis', 'preset', 'dynamics', 'steps', 'cam'] as const;
+const KEYS = ['a', 'target', 'pelvis', 'preset', 'dynamics', 'steps', 'cam'] as const;
 type Key = (typeof KEYS)[number];
 
 /** Longest hash read; the rest is dropped with a warning (a URL is no place for megabytes). */
@@ -79,8 +87,15 @@ function decodePart(part: string, warnings: string[]): string | null {
   }
 }
 
-/** Reads a location.hash (with or without its leading '#') against the model's muscle ids. */
-export function decodeHash(hash: string, muscles: readonly string[]): Decoded {
+/**
+ * Reads a location.hash (with or without its leading '#') against the model's muscle ids and the pose
+ * controller's coordinates (poseCoordinates: names and ranges; without them every target is unknown).
+ */
+export function decodeHash(
+  hash: string,
+  muscles: readonly string[],
+  coordinates: readonly PoseCoordinate[] = [],
+): Decoded {
   const warnings: string[] = [];
   let text = hash.startsWith('#') ? hash.slice(1) : hash;
   if (text.length > MAX_HASH_LENGTH) {
@@ -95,6 +110,7 @@ export function decodeHash(hash: string, muscles: readonly string[]): Decoded {
   let activationDynamics = DEFAULT_STATE.activationDynamics;
   let steps: number | null = null;
   let camera: CameraState | null = null;
+  let targets: Record<string, number> | null = null;
 
   for (const raw of text.split('&')) {
     if (raw === '') continue;
@@ -113,6 +129,9 @@ export function decodeHash(hash: string, muscles: readonly string[]): Decoded {
     switch (k) {
       case 'a':
         excitations = decodeExcitations(value, known, warnings);
+        break;
+      case 'target':
+        targets = decodeTargets(value, coordinates, warnings);
         break;
       case 'pelvis':
         pelvis = pick(k, value, PELVIS_MODES, DEFAULT_STATE.pelvis, warnings);
@@ -135,7 +154,14 @@ export function decodeHash(hash: string, muscles: readonly string[]): Decoded {
       }
     }
   }
-  return { state: { excitations, pelvis, preset, activationDynamics, steps, camera }, warnings };
+  if (targets !== null && pelvis !== 'fixed') {
+    warnings.push('target: pose control needs the fixed pelvis, ignored');
+    targets = null;
+  }
+  return {
+    state: { excitations, pelvis, preset, activationDynamics, steps, camera, targets },
+    warnings,
+  };
 }
 
 function pick<T extends string>(
@@ -182,6 +208,39 @@ function decodeExcitations(
   return out;
 }
 
+function decodeTargets(
+  value: string,
+  coordinates: readonly PoseCoordinate[],
+  warnings: string[],
+): Record<string, number> {
+  const ranges = new Map(coordinates.map((c) => [c.name, c.range]));
+  const out: Record<string, number> = {};
+  for (const item of value.split(',')) {
+    if (item === '') continue;
+    const colon = item.indexOf(':');
+    const name = colon < 0 ? item : item.slice(0, colon);
+    const text = colon < 0 ? '' : item.slice(colon + 1);
+    const range = ranges.get(name);
+    if (!range) {
+      warnings.push(`unknown pose coordinate ${quote(name)} ignored`);
+      continue;
+    }
+    const n = parseNumber(text);
+    if (n === null) {
+      warnings.push(`${name}: ${quote(text)} is not a number, ignored`);
+      continue;
+    }
+    let q = n;
+    if (q < range[0] || q > range[1]) {
+      q = Math.min(range[1], Math.max(range[0], q));
+      warnings.push(`${name}: ${text} rad is outside ${range[0]}..${range[1]}, clamped to ${q}`);
+    }
+    if (Object.hasOwn(out, name)) warnings.push(`${name} given twice, the last one kept`);
+    out[name] = q;
+  }
+  return out;
+}
+
 function decodeSteps(value: string, warnings: string[]): number | null {
   const n = parseNumber(value);
   if (n === null || !Number.isInteger(n) || n < 0 || n > MAX_STEPS) {
@@ -208,7 +267,12 @@ export function configOf(state: PoseState): SimConfig {
 
 /** The run a state describes: its config and excitations from t = 0, stopping at its step if it has one. */
 export function runOf(state: PoseState): RunSpec {
-  return { config: configOf(state), excitations: state.excitations, stopAt: state.steps };
+  return {
+    config: configOf(state),
+    excitations: state.excitations,
+    stopAt: state.steps,
+    targets: state.pelvis === 'fixed' ? state.targets : null,
+  };
 }
 
 /**
@@ -218,6 +282,11 @@ export function runOf(state: PoseState): RunSpec {
 export function quantiseExcitation(v: number): number {
   if (!Number.isFinite(v)) return 0;
   return Math.round(Math.min(1, Math.max(0, v)) * 1000) / 1000;
+}
+
+/** Targets are kept to 1e-4 rad (0.006 deg): finer than a slider can set, short in the link. */
+export function quantiseTarget(q: number): number {
+  return Math.round(q * 10_000) / 10_000 + 0;
 }
 
 /** Camera coordinates are written to the millimetre. */
@@ -233,6 +302,13 @@ export function encodeHash(state: PoseState, order: readonly string[]): string {
     .filter((name) => Object.hasOwn(state.excitations, name) && state.excitations[name]! > 0)
     .map((name) => `${name}:${String(state.excitations[name])}`);
   if (a.length > 0) parts.push(`a=${a.join(',')}`);
+  if (state.targets !== null) {
+    // Sorted by name, so the same targets always make the same link; each value written exactly.
+    const t = Object.keys(state.targets)
+      .sort()
+      .map((name) => `${name}:${String(state.targets![name])}`);
+    parts.push(`target=${t.join(',')}`);
+  }
   parts.push(`pelvis=${state.pelvis}`, `preset=${state.preset}`);
   if (!state.activationDynamics) parts.push('dynamics=off');
   if (state.steps !== null) parts.push(`steps=${state.steps}`);

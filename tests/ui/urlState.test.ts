@@ -1,5 +1,6 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
+import { poseCoordinates } from '../../src/control/poseCoordinates.ts';
 import { PELVIS_MODES, PRESET_NAMES as PRESETS } from '../../src/sim/protocol.ts';
 import {
   DEFAULT_STATE,
@@ -8,13 +9,25 @@ import {
   MAX_HASH_LENGTH,
   type PoseState,
   quantiseExcitation,
+  quantiseTarget,
 } from '../../src/ui/urlState.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
-const muscles = loadRepoModel().muscles.map((m) => m.name);
+const model = loadRepoModel();
+const muscles = model.muscles.map((m) => m.name);
+const coordinates = poseCoordinates(model);
+
+/** Any subset of the pose coordinates, each at any double in its range. */
+const targetsArb = fc
+  .subarray(coordinates)
+  .chain((cs) =>
+    fc
+      .tuple(...cs.map((c) => fc.double({ min: c.range[0], max: c.range[1], noNaN: true })))
+      .map((values) => Object.fromEntries(cs.map((c, i) => [c.name, values[i]! + 0]))),
+  );
 
 const mm = fc.integer({ min: -100_000, max: 100_000 }).map((v) => v / 1000 + 0);
-const stateArb: fc.Arbitrary<PoseState> = fc.record({
+const baseArb = fc.record({
   excitations: fc
     .uniqueArray(fc.constantFrom(...muscles), { maxLength: 20 })
     .chain((names) =>
@@ -30,6 +43,12 @@ const stateArb: fc.Arbitrary<PoseState> = fc.record({
     nil: null,
   }),
 });
+// Targets only with the fixed pelvis: the free one drops them (with a warning).
+const stateArb: fc.Arbitrary<PoseState> = baseArb.chain((base) =>
+  (base.pelvis === 'fixed' ? fc.option(targetsArb, { nil: null }) : fc.constant(null)).map(
+    (targets): PoseState => ({ ...base, targets }),
+  ),
+);
 
 describe('pose URL', () => {
   it('reads the issue example', () => {
@@ -44,7 +63,7 @@ describe('pose URL', () => {
     fc.assert(
       fc.property(stateArb, (state) => {
         const hash = encodeHash(state, muscles);
-        const back = decodeHash(hash, muscles);
+        const back = decodeHash(hash, muscles, coordinates);
         expect(back.warnings).toEqual([]);
         expect(back.state).toEqual(state);
         expect(encodeHash(back.state, muscles)).toBe(hash);
@@ -86,6 +105,43 @@ describe('pose URL', () => {
     expect(warnings).toHaveLength(11);
   });
 
+  it('reads pose targets, clamps or drops bad ones, and needs the fixed pelvis', () => {
+    const knee = coordinates.find((c) => c.name === 'knee_angle_r')!;
+    const ok = decodeHash('#target=knee_angle_r:-1.05,hip_flexion_r:0.5&pelvis=fixed', muscles, coordinates);
+    expect(ok.warnings).toEqual([]);
+    expect(ok.state.targets).toEqual({ knee_angle_r: -1.05, hip_flexion_r: 0.5 });
+    expect(encodeHash(ok.state, muscles)).toBe(
+      '#target=hip_flexion_r:0.5,knee_angle_r:-1.05&pelvis=fixed&preset=seed',
+    );
+    // `target=` alone: pose control on, nothing set (every coordinate held where it starts).
+    expect(decodeHash('#target=', muscles, coordinates).state.targets).toEqual({});
+    const bad = decodeHash(
+      '#target=knee_angle_r:-9,pelvis_tilt:0.1,ankle_angle_r:x,hip_flexion_l:0.2,hip_flexion_l:0.3',
+      muscles,
+      coordinates,
+    );
+    expect(bad.state.targets).toEqual({ knee_angle_r: knee.range[0], hip_flexion_l: 0.3 });
+    const text = bad.warnings.join('\n');
+    for (const fragment of ['knee_angle_r', 'clamped', 'pelvis_tilt', 'ankle_angle_r', 'hip_flexion_l']) {
+      expect(text).toContain(fragment);
+    }
+    expect(bad.warnings).toHaveLength(4);
+    const free = decodeHash('#target=knee_angle_r:-1&pelvis=free', muscles, coordinates);
+    expect(free.state.targets).toBeNull();
+    expect(free.warnings.join('\n')).toContain('fixed pelvis');
+    // Without the coordinates every target is unknown, never kept.
+    expect(decodeHash('#target=knee_angle_r:-1', muscles).state.targets).toEqual({});
+    const html = decodeHash(`#target=${encodeURIComponent('<b>x</b>')}:1`, muscles, coordinates);
+    expect(html.state.targets).toEqual({});
+    expect(html.warnings.join('\n')).toContain('"<b>x</b>"');
+  });
+
+  it('quantises pose targets to 1e-4 rad', () => {
+    expect(quantiseTarget((-60 * Math.PI) / 180)).toBe(-1.0472);
+    expect(quantiseTarget(-0)).toBe(0);
+    expect(Object.is(quantiseTarget(-0.00001), 0)).toBe(true);
+  });
+
   it('quotes markup as text and never keeps it', () => {
     const { state, warnings } = decodeHash(
       `#a=${encodeURIComponent('<img src=x onerror=alert(1)>')}:1&${encodeURIComponent('<b>')}=1`,
@@ -119,6 +175,9 @@ describe('pose URL', () => {
         'pelvis=',
         'steps=',
         'cam=',
+        'target=',
+        'knee_angle_r:',
+        'pelvis=free',
         '0.5',
         '1e3',
         '-1',
@@ -127,7 +186,7 @@ describe('pose URL', () => {
     );
     fc.assert(
       fc.property(fc.array(pieces, { maxLength: 30 }), (parts) => {
-        const { state, warnings } = decodeHash(parts.join(''), muscles);
+        const { state, warnings } = decodeHash(parts.join(''), muscles, coordinates);
         for (const [name, e] of Object.entries(state.excitations)) {
           expect(muscles).toContain(name);
           expect(e).toBeGreaterThan(0);
@@ -137,7 +196,13 @@ describe('pose URL', () => {
         expect(PRESETS).toContain(state.preset);
         for (const w of warnings) expect(typeof w).toBe('string');
         // Re-encoding what was kept reads back to the same state with nothing to warn about.
-        const again = decodeHash(encodeHash(state, muscles), muscles);
+        for (const [name, q] of Object.entries(state.targets ?? {})) {
+          const c = coordinates.find((x) => x.name === name)!;
+          expect(q).toBeGreaterThanOrEqual(c.range[0]);
+          expect(q).toBeLessThanOrEqual(c.range[1]);
+        }
+        if (state.targets !== null) expect(state.pelvis).toBe('fixed');
+        const again = decodeHash(encodeHash(state, muscles), muscles, coordinates);
         expect(again.warnings).toEqual([]);
       }),
     );
