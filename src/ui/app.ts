@@ -3,10 +3,12 @@
 // lil-gui's package exports no CSS entry; the panel is built with injectStyles: false, so its sheet comes from here.
 import '../../node_modules/lil-gui/dist/lil-gui.css';
 import './style.css';
+import { type PoseCoordinate, poseCoordinates } from '../control/poseCoordinates.ts';
 import { muscleParams } from '../model/muscle/params.ts';
 import type { Model } from '../model/schema.ts';
 import {
   M_ACTIVATION,
+  M_EXCITATION,
   M_FIBER_LENGTH,
   M_FORCE,
   MUSCLE_STRIDE,
@@ -19,7 +21,15 @@ import { Plots } from './plots.ts';
 import { Readouts } from './readouts.ts';
 import { SceneView } from './scene/view.ts';
 import { DEFAULT_SPEED, SimClient } from './simClient.ts';
-import { configOf, type Decoded, decodeHash, encodeHash, type PoseState, runOf } from './urlState.ts';
+import {
+  configOf,
+  type Decoded,
+  decodeHash,
+  encodeHash,
+  type PoseState,
+  quantiseExcitation,
+  runOf,
+} from './urlState.ts';
 
 /** Most URL warnings listed; the rest are counted. */
 const MAX_WARNINGS_SHOWN = 12;
@@ -46,6 +56,9 @@ export class App {
   private readonly plots: Plots;
   private readonly names: readonly string[];
   private readonly labels: ReadonlyMap<string, string>;
+  /** The pose controller's coordinates and ranges (the same list the worker's controller drives). */
+  private readonly poseCoordinates: readonly PoseCoordinate[];
+  private lastFollow = 0;
   private layout: SimLayout | null = null;
   private selected = -1;
   private hovered = { muscle: -1, x: 0, y: 0 };
@@ -71,6 +84,7 @@ export class App {
   ) {
     this.names = model.muscles.map((m) => m.name);
     this.labels = new Map(model.muscles.map((m) => [m.name, m.label]));
+    this.poseCoordinates = poseCoordinates(model);
     this.state = opened.state;
     this.showWarnings(opened.warnings);
 
@@ -95,45 +109,90 @@ export class App {
       this.state.camera,
     );
 
-    this.panel = new Panel(el.panel, model, this.config(), this.speed, {
-      excitations: (values) => {
-        const next = { ...this.state.excitations };
-        for (const [name, v] of Object.entries(values)) {
-          if (v > 0) next[name] = v;
-          else delete next[name];
-        }
-        this.state = { ...this.state, excitations: next };
-        this.client.send({ type: 'setExcitations', excitations: next });
-        this.writeUrl();
-      },
-      select: (name) => this.select(this.names.indexOf(name)),
-      resetAll: () => this.setAllExcitations({}),
-      preset: (p) => {
-        this.setAllExcitations(p.excitations);
-        this.panel.setNote(p.note);
-      },
-      pause: (paused) => {
-        if (!paused && this.state.steps !== null) {
-          // Running on past the link's stop step: the link no longer describes the motion's end.
-          this.state = { ...this.state, steps: null };
+    this.panel = new Panel(
+      el.panel,
+      model,
+      this.config(),
+      this.speed,
+      {
+        excitations: (values) => {
+          // Dragging a muscle while the controller drives them takes over from it, from its excitations.
+          const next = this.state.targets !== null ? this.stopPoseControl() : { ...this.state.excitations };
+          for (const [name, v] of Object.entries(values)) {
+            if (v > 0) next[name] = v;
+            else delete next[name];
+          }
+          this.state = { ...this.state, excitations: next };
+          this.client.send({ type: 'setExcitations', excitations: next });
           this.writeUrl();
-        }
-        this.client.send({ type: 'pause', paused });
+        },
+        select: (name) => this.select(this.names.indexOf(name)),
+        resetAll: () => {
+          if (this.state.targets !== null) this.stopPoseControl();
+          this.setAllExcitations({});
+        },
+        preset: (p) => {
+          if (this.state.targets !== null) this.stopPoseControl();
+          this.setAllExcitations(p.excitations);
+          this.panel.setNote(p.note);
+        },
+        pause: (paused) => {
+          if (!paused && this.state.steps !== null) {
+            // Running on past the link's stop step: the link no longer describes the motion's end.
+            this.state = { ...this.state, steps: null };
+            this.writeUrl();
+          }
+          this.client.send({ type: 'pause', paused });
+        },
+        step: () => this.client.send({ type: 'step', count: 1 }),
+        restart: () => this.client.send({ type: 'restart', run: this.run() }),
+        speed: (speed) => {
+          this.speed = speed;
+          this.client.send({ type: 'speed', speed });
+        },
+        config: (config) => {
+          // Pose control only with the fixed pelvis (the controller's premise).
+          const targets = config.pelvis === 'fixed' ? this.state.targets : null;
+          this.state = { ...this.state, ...config, targets };
+          this.panel.setPose(targets, config.pelvis);
+          this.writeUrl();
+          this.client.send({ type: 'restart', run: this.run() });
+        },
+        copyLink: () => this.copyLink(),
+        poseControl: (enabled) => {
+          if (enabled) {
+            // The controller owns the excitations from now on; the link holds the targets instead.
+            this.state = { ...this.state, targets: {}, excitations: {} };
+            this.client.send({ type: 'poseControl', enabled: true });
+            this.panel.setPose(this.state.targets, this.state.pelvis);
+            this.writeUrl();
+          } else {
+            this.stopPoseControl();
+            this.client.send({ type: 'setExcitations', excitations: this.state.excitations });
+          }
+        },
+        target: (name, value) => {
+          const targets = { ...(this.state.targets ?? {}), [name]: value };
+          const excitations = this.state.targets === null ? {} : this.state.excitations;
+          this.state = { ...this.state, targets, excitations };
+          this.client.send({ type: 'setTargets', targets: { [name]: value } });
+          this.panel.setPose(targets, this.state.pelvis);
+          this.writeUrl();
+        },
+        posePreset: (p) => {
+          // A pose preset replays from t = 0, as measured (reach from the start pose) and as its link replays.
+          this.state = { ...this.state, targets: { ...p.targets }, excitations: {}, steps: null };
+          this.panel.setPose(this.state.targets, this.state.pelvis);
+          this.panel.setExcitations({});
+          this.panel.setNote(p.note);
+          this.client.send({ type: 'restart', run: this.run() });
+          this.writeUrl();
+        },
       },
-      step: () => this.client.send({ type: 'step', count: 1 }),
-      restart: () => this.client.send({ type: 'restart', run: this.run() }),
-      speed: (speed) => {
-        this.speed = speed;
-        this.client.send({ type: 'speed', speed });
-      },
-      config: (config) => {
-        this.state = { ...this.state, ...config };
-        this.writeUrl();
-        this.client.send({ type: 'restart', run: this.run() });
-      },
-      copyLink: () => this.copyLink(),
-    });
+      this.poseCoordinates,
+    );
     this.panel.setExcitations(this.state.excitations);
+    this.panel.setPose(this.state.targets, this.state.pelvis);
 
     const onHash = () => this.openHash();
     doc.defaultView?.addEventListener('hashchange', onHash);
@@ -187,13 +246,39 @@ export class App {
 
   /** A new hash typed or pasted into the address bar: open it like a fresh link. */
   private openHash(): void {
-    const decoded = decodeHash(this.doc.location.hash, this.names);
+    const decoded = decodeHash(this.doc.location.hash, this.names, this.poseCoordinates);
     this.state = decoded.state;
     this.showWarnings(decoded.warnings);
     this.panel.setExcitations(this.state.excitations);
     this.panel.setConfig(this.config());
+    this.panel.setPose(this.state.targets, this.state.pelvis);
     this.client.send({ type: 'restart', run: this.run() });
     this.writeUrlNow();
+  }
+
+  /**
+   * Pose control off (in the state, on the panel and in the worker), the excitations kept where the controller
+   * left them (the last frame's, quantised as the panel keeps them); returns those excitations.
+   */
+  private stopPoseControl(): Record<string, number> {
+    const live = this.liveExcitations();
+    this.state = { ...this.state, targets: null, excitations: live };
+    this.client.send({ type: 'poseControl', enabled: false });
+    this.panel.setPose(null, this.state.pelvis);
+    this.panel.setExcitations(live);
+    this.writeUrl();
+    return { ...live };
+  }
+
+  /** The last drawn frame's excitations, quantised as the panel keeps them, zeros left out. */
+  private liveExcitations(): Record<string, number> {
+    const out: Record<string, number> = {};
+    if (this.muscleValues.length !== MUSCLE_STRIDE * this.names.length) return out;
+    this.names.forEach((name, i) => {
+      const e = quantiseExcitation(this.muscleValues[MUSCLE_STRIDE * i + M_EXCITATION]!);
+      if (e > 0) out[name] = e;
+    });
+    return out;
   }
 
   private setAllExcitations(excitations: Readonly<Record<string, number>>): void {
@@ -248,6 +333,12 @@ export class App {
           : null,
       );
       this.lastStep = f.step;
+      if (now - this.lastFollow >= PLOT_INTERVAL_MS) {
+        // The controller's excitations on the muscle sliders, the body's pose on the free target sliders.
+        if (this.state.targets !== null) this.panel.setExcitations(this.liveExcitations());
+        this.panel.followCoordinates(this.layout.coordinates, f.frame.coordinates);
+        this.lastFollow = now;
+      }
       this.client.release(f.frame);
       this.showTooltip();
     }

@@ -1,17 +1,22 @@
-// The lil-gui panel: link and reset, presets, simulation controls, a filter box, mirror left/right, and one
+// The lil-gui panel: link and reset, presets, simulation controls, the Pose folder (pose control on/off, pose
+// presets, a target slider per controlled coordinate in degrees), a filter box, mirror left/right, and one
 // 0..1 slider with its number box per muscle, filed in folders by side and function. It only reports what
 // the user did (PanelActions); the app decides what follows.
 import GUI, { type Controller } from 'lil-gui';
+import type { PoseCoordinate } from '../control/poseCoordinates.ts';
 import type { Model } from '../model/schema.ts';
 import { PELVIS_MODES, PRESET_NAMES, type SimConfig } from '../sim/protocol.ts';
 import { folderPlan, mirrorOf } from './folders.ts';
-import { EXCITATION_PRESETS, type ExcitationPreset } from './presets.ts';
-import { quantiseExcitation } from './urlState.ts';
+import { EXCITATION_PRESETS, type ExcitationPreset, POSE_PRESETS, type PosePreset } from './presets.ts';
+import { quantiseExcitation, quantiseTarget } from './urlState.ts';
 
 /** Excitations are kept to three decimals: what a slider or a typed number can mean. */
 export const EXCITATION_STEP = 0.001;
 /** The slider's own granularity. */
 const SLIDER_STEP = 0.01;
+/** Target sliders' granularity, deg. */
+const TARGET_STEP_DEG = 0.5;
+const DEG = 180 / Math.PI;
 
 export const quantise = (v: number): number =>
   Math.round(Math.min(1, Math.max(0, v)) / EXCITATION_STEP) * EXCITATION_STEP;
@@ -28,6 +33,11 @@ export interface PanelActions {
   speed(speed: number): void;
   config(config: SimConfig): void;
   copyLink(): void;
+  /** Pose control switched on or off. */
+  poseControl(enabled: boolean): void;
+  /** The user set one coordinate's target (rad, quantised). */
+  target(name: string, value: number): void;
+  posePreset(preset: PosePreset): void;
 }
 
 export class Panel {
@@ -44,6 +54,14 @@ export class Panel {
   private readonly options = { filter: '', mirror: false };
   private paused = false;
   private selected: string | null = null;
+  private readonly pose = { enabled: false };
+  private readonly poseToggle: Controller;
+  /** Target slider values, deg, by coordinate. */
+  private readonly targetValues: Record<string, number> = {};
+  private readonly targetControllers = new Map<string, Controller>();
+  private readonly posePresetControllers: Controller[] = [];
+  /** Coordinates with a target set: the other sliders follow the body. */
+  private targetsSet: ReadonlySet<string> = new Set();
 
   constructor(
     container: HTMLElement,
@@ -51,6 +69,7 @@ export class Panel {
     config: SimConfig,
     speed: number,
     private readonly actions: PanelActions,
+    poseCoordinates: readonly PoseCoordinate[] = [],
   ) {
     this.gui = new GUI({ container, title: 'musclepose', injectStyles: false });
     this.known = new Set(model.muscles.map((m) => m.name));
@@ -105,6 +124,28 @@ export class Panel {
         .onChange(emitConfig),
       sim.add(this.sim, 'activationDynamics').name('Activation dynamics').onChange(emitConfig),
     );
+
+    const pose = this.gui.addFolder('Pose');
+    this.poseToggle = pose
+      .add(this.pose, 'enabled')
+      .name('Pose control')
+      .onChange((on: boolean) => actions.poseControl(on));
+    this.poseToggle.domElement.dataset.role = 'pose-control';
+    for (const p of POSE_PRESETS) {
+      const c = pose.add({ run: () => actions.posePreset(p) }, 'run').name(p.label);
+      c.domElement.dataset.posePreset = p.id;
+      this.posePresetControllers.push(c);
+    }
+    for (const c of poseCoordinates) {
+      this.targetValues[c.name] = 0;
+      const slider = pose
+        .add(this.targetValues, c.name, c.range[0] * DEG, c.range[1] * DEG, TARGET_STEP_DEG)
+        .name(`${c.name} (deg)`)
+        .onChange((deg: number) => actions.target(c.name, quantiseTarget(deg / DEG)));
+      slider.domElement.dataset.target = c.name;
+      this.targetControllers.set(c.name, slider);
+    }
+    pose.close();
 
     const muscles = this.gui.addFolder('Muscles');
     muscles
@@ -180,6 +221,38 @@ export class Panel {
   setConfig(config: SimConfig): void {
     Object.assign(this.sim, config);
     for (const c of this.simControllers) c.updateDisplay();
+  }
+
+  /**
+   * Shows the pose state: on/off, the set targets (rad) on their sliders; off with the free pelvis, where the
+   * controller does not run (its premise is the fixed pelvis).
+   */
+  setPose(targets: Readonly<Record<string, number>> | null, pelvis: SimConfig['pelvis']): void {
+    const available = pelvis === 'fixed';
+    this.pose.enabled = targets !== null;
+    this.poseToggle.updateDisplay();
+    this.poseToggle.enable(available);
+    for (const c of this.posePresetControllers) c.enable(available);
+    this.targetsSet = new Set(Object.keys(targets ?? {}));
+    for (const [name, c] of this.targetControllers) {
+      c.enable(available);
+      const q = targets?.[name];
+      if (q !== undefined) this.showTarget(name, q);
+    }
+  }
+
+  /** Sliders of coordinates without a target follow the body (layout order names, values in rad). */
+  followCoordinates(names: readonly string[], values: ArrayLike<number>): void {
+    names.forEach((name, i) => {
+      if (this.targetControllers.has(name) && !this.targetsSet.has(name)) this.showTarget(name, values[i]!);
+    });
+  }
+
+  private showTarget(name: string, q: number): void {
+    const deg = Math.round((q * DEG) / TARGET_STEP_DEG) * TARGET_STEP_DEG + 0;
+    if (this.targetValues[name] === deg) return;
+    this.targetValues[name] = deg;
+    this.targetControllers.get(name)?.updateDisplay();
   }
 
   setNote(text: string): void {

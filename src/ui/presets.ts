@@ -64,3 +64,39 @@ export const EXCITATION_PRESETS: readonly ExcitationPreset[] = [
     },
   },
 ];
+
+/** A pose for the pose controller: targets in rad (OpenSim names and signs); the rest held where they start. */
+export interface PosePreset {
+  readonly id: string;
+  readonly label: string;
+  readonly note: string;
+  readonly targets: Readonly<Record<string, number>>;
+}
+
+// Targets from issue #5's pose list, checked with `npm run -s sim -- reach` (both presets, fixed pelvis).
+export const POSE_PRESETS: readonly PosePreset[] = [
+  {
+    id: 'stand-straight',
+    label: 'Stand straight',
+    note: 'No target: the muscles hold every coordinate where it starts (the straight standing pose).',
+    targets: {},
+  },
+  {
+    id: 'knee-60',
+    label: 'Knee 60 deg',
+    note: 'The right knee bent to 60 deg; the rest held straight.',
+    targets: { knee_angle_r: -1.0472 },
+  },
+  {
+    id: 'sitting',
+    label: 'Sitting',
+    note: 'Both hips flexed 70 deg and both knees 90 deg.',
+    targets: { hip_flexion_r: 1.2217, knee_angle_r: -1.5708, hip_flexion_l: 1.2217, knee_angle_l: -1.5708 },
+  },
+  {
+    id: 'kick',
+    label: 'Kick',
+    note: 'The right hip flexed 45 deg with the knee nearly straight (10 deg).',
+    targets: { hip_flexion_r: 0.7854, knee_angle_r: -0.1745 },
+  },
+];
