@@ -126,6 +126,7 @@ export class Panel {
     );
 
     const pose = this.gui.addFolder('Pose');
+    pose.domElement.dataset.folder = 'pose';
     this.poseToggle = pose
       .add(this.pose, 'enabled')
       .name('Pose control')
