@@ -16,9 +16,11 @@ import {
   type SimConfig,
   type SimLayout,
 } from '../sim/protocol.ts';
+import { buildRagdollSpec, type RagdollSpec } from '../sim/ragdoll/spec.ts';
 import { Panel } from './panel.ts';
 import { Plots } from './plots.ts';
 import { Readouts } from './readouts.ts';
+import { ghostPoses } from './scene/ghostPose.ts';
 import { SceneView } from './scene/view.ts';
 import { DEFAULT_SPEED, SimClient } from './simClient.ts';
 import {
@@ -59,6 +61,10 @@ export class App {
   /** The pose controller's coordinates and ranges (the same list the worker's controller drives). */
   private readonly poseCoordinates: readonly PoseCoordinate[];
   private lastFollow = 0;
+  /** The ragdoll's bodies, for the ghost's forward kinematics (no Rapier: the spec is plain data). */
+  private readonly spec: RagdollSpec;
+  /** The coordinates of the run's first frame: the ghost's pose where no target is set. */
+  private startPose: Record<string, number> | null = null;
   private layout: SimLayout | null = null;
   private selected = -1;
   private hovered = { muscle: -1, x: 0, y: 0 };
@@ -85,6 +91,7 @@ export class App {
     this.names = model.muscles.map((m) => m.name);
     this.labels = new Map(model.muscles.map((m) => [m.name, m.label]));
     this.poseCoordinates = poseCoordinates(model);
+    this.spec = buildRagdollSpec(model);
     this.state = opened.state;
     this.showWarnings(opened.warnings);
 
@@ -154,7 +161,7 @@ export class App {
           // Pose control only with the fixed pelvis (the controller's premise).
           const targets = config.pelvis === 'fixed' ? this.state.targets : null;
           this.state = { ...this.state, ...config, targets };
-          this.panel.setPose(targets, config.pelvis);
+          this.showPose();
           this.writeUrl();
           this.client.send({ type: 'restart', run: this.run() });
         },
@@ -164,7 +171,7 @@ export class App {
             // The controller owns the excitations from now on; the link holds the targets instead.
             this.state = { ...this.state, targets: {}, excitations: {} };
             this.client.send({ type: 'poseControl', enabled: true });
-            this.panel.setPose(this.state.targets, this.state.pelvis);
+            this.showPose();
             this.writeUrl();
           } else {
             this.stopPoseControl();
@@ -176,13 +183,13 @@ export class App {
           const excitations = this.state.targets === null ? {} : this.state.excitations;
           this.state = { ...this.state, targets, excitations };
           this.client.send({ type: 'setTargets', targets: { [name]: value } });
-          this.panel.setPose(targets, this.state.pelvis);
+          this.showPose();
           this.writeUrl();
         },
         posePreset: (p) => {
           // A pose preset replays from t = 0, as measured (reach from the start pose) and as its link replays.
           this.state = { ...this.state, targets: { ...p.targets }, excitations: {}, steps: null };
-          this.panel.setPose(this.state.targets, this.state.pelvis);
+          this.showPose();
           this.panel.setExcitations({});
           this.panel.setNote(p.note);
           this.client.send({ type: 'restart', run: this.run() });
@@ -192,7 +199,7 @@ export class App {
       this.poseCoordinates,
     );
     this.panel.setExcitations(this.state.excitations);
-    this.panel.setPose(this.state.targets, this.state.pelvis);
+    this.showPose();
 
     const onHash = () => this.openHash();
     doc.defaultView?.addEventListener('hashchange', onHash);
@@ -251,9 +258,20 @@ export class App {
     this.showWarnings(decoded.warnings);
     this.panel.setExcitations(this.state.excitations);
     this.panel.setConfig(this.config());
-    this.panel.setPose(this.state.targets, this.state.pelvis);
+    this.showPose();
     this.client.send({ type: 'restart', run: this.run() });
     this.writeUrlNow();
+  }
+
+  /** The pose state on the panel and, as the ghost, in the scene. */
+  private showPose(): void {
+    this.panel.setPose(this.state.targets, this.state.pelvis);
+    const targets = this.state.pelvis === 'fixed' ? this.state.targets : null;
+    this.view.setGhost(
+      targets !== null && this.startPose !== null
+        ? ghostPoses(this.model, this.spec, this.startPose, targets)
+        : null,
+    );
   }
 
   /**
@@ -264,7 +282,7 @@ export class App {
     const live = this.liveExcitations();
     this.state = { ...this.state, targets: null, excitations: live };
     this.client.send({ type: 'poseControl', enabled: false });
-    this.panel.setPose(null, this.state.pelvis);
+    this.showPose();
     this.panel.setExcitations(live);
     this.writeUrl();
     return { ...live };
@@ -294,6 +312,7 @@ export class App {
     if (!sameMuscles) throw new Error('the worker and the page disagree on the muscles');
     this.layout = layout;
     this.view.setLayout(layout);
+    this.startPose = null;
     this.plots.setCoordinates(layout.coordinates);
     this.readouts.setStep(layout.dt);
     this.muscleValues = new Float32Array(MUSCLE_STRIDE * layout.muscles.length);
@@ -333,6 +352,12 @@ export class App {
           : null,
       );
       this.lastStep = f.step;
+      if (this.startPose === null) {
+        // The first frame after a (re)build is the run's start (step 0).
+        const q = f.frame.coordinates;
+        this.startPose = Object.fromEntries(this.layout.coordinates.map((c, i) => [c, q[i]!]));
+        this.showPose();
+      }
       if (now - this.lastFollow >= PLOT_INTERVAL_MS) {
         // The controller's excitations on the muscle sliders, the body's pose on the free target sliders.
         if (this.state.targets !== null) this.panel.setExcitations(this.liveExcitations());

@@ -8,6 +8,9 @@ const BONE_SCALE = 0.45;
 /** Drawn box half-extents / contact half-extents, for the feet. */
 const FOOT_SCALE = 0.7;
 const BONE_COLOUR = 0xe6dccb;
+/** The target pose's ghost: a pale blue, see-through, so the body shows inside it. */
+const GHOST_COLOUR = 0x7fb2ff;
+const GHOST_OPACITY = 0.28;
 
 const Y = new THREE.Vector3(0, 1, 0);
 
@@ -17,11 +20,25 @@ export class BodyMeshes {
   private readonly material: THREE.Material;
   private readonly geometries: THREE.BufferGeometry[] = [];
 
-  /** @param cheap software rendering: Lambert shading instead of physically based. */
-  constructor(layout: SimLayout, cheap: boolean) {
-    this.material = cheap
-      ? new THREE.MeshLambertMaterial({ color: BONE_COLOUR })
-      : new THREE.MeshStandardMaterial({ color: BONE_COLOUR, roughness: 0.75, metalness: 0 });
+  /**
+   * @param cheap software rendering: Lambert shading instead of physically based.
+   * @param ghost a translucent, unshadowed copy (the pose controller's target pose).
+   */
+  constructor(
+    layout: SimLayout,
+    cheap: boolean,
+    private readonly ghost = false,
+  ) {
+    this.material = ghost
+      ? new THREE.MeshBasicMaterial({
+          color: GHOST_COLOUR,
+          transparent: true,
+          opacity: GHOST_OPACITY,
+          depthWrite: false,
+        })
+      : cheap
+        ? new THREE.MeshLambertMaterial({ color: BONE_COLOUR })
+        : new THREE.MeshStandardMaterial({ color: BONE_COLOUR, roughness: 0.75, metalness: 0 });
     for (const body of layout.bodies) {
       const group = new THREE.Group();
       group.name = body.name;
@@ -61,8 +78,8 @@ export class BodyMeshes {
     const mesh = new THREE.Mesh(geometry, this.material);
     mesh.position.copy(object.position);
     mesh.quaternion.copy(object.quaternion);
-    mesh.castShadow = true;
-    mesh.receiveShadow = true;
+    mesh.castShadow = !this.ghost;
+    mesh.receiveShadow = !this.ghost;
     return mesh;
   }
 

@@ -41,6 +41,8 @@ export class SceneView {
   /** Placeholder objects that compiled the shaders before the first frame; dropped after the first draw. */
   private warm: { bodies: BodyMeshes; muscles: MuscleLines } | null = null;
   private bodies: BodyMeshes | null = null;
+  /** The pose controller's target pose, drawn translucent (hidden while pose control is off). */
+  private ghost: BodyMeshes | null = null;
   private muscles: MuscleLines | null = null;
   private layout: SimLayout | null = null;
   /** Copies of the last frame's points and muscle floats: its buffers go back to the worker after drawing. */
@@ -226,8 +228,12 @@ export class SceneView {
   setLayout(layout: SimLayout): void {
     this.bodies?.dispose();
     this.muscles?.dispose();
+    this.ghost?.dispose();
     this.layout = layout;
     this.bodies = new BodyMeshes(layout, this.quality.software);
+    this.ghost = new BodyMeshes(layout, this.quality.software, true);
+    this.ghost.root.visible = false;
+    this.scene.add(this.ghost.root);
     this.muscles = new MuscleLines(layout, this.renderer.getPixelRatio());
     this.scene.add(this.bodies.root, this.muscles.root);
     const slots = layout.pointCapacity.reduce((s, c) => s + c, 0);
@@ -253,6 +259,14 @@ export class SceneView {
       this.floorPlaced = true;
     }
     this.renderer.shadowMap.needsUpdate = true;
+    this.needsRender = true;
+  }
+
+  /** The target pose's body frames (a frame's bodies layout), or null to hide the ghost. */
+  setGhost(bodies: Float32Array | null): void {
+    if (!this.ghost) return;
+    this.ghost.root.visible = bodies !== null;
+    if (bodies) this.ghost.update(bodies);
     this.needsRender = true;
   }
 
@@ -354,6 +368,7 @@ export class SceneView {
     this.resize.disconnect();
     this.controls.dispose();
     this.bodies?.dispose();
+    this.ghost?.dispose();
     this.muscles?.dispose();
     this.warm?.bodies.dispose();
     this.warm?.muscles.dispose();
