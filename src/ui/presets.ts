@@ -73,7 +73,9 @@ export interface PosePreset {
   readonly targets: Readonly<Record<string, number>>;
 }
 
-// Targets from issue #5's pose list, checked with `npm run -s sim -- reach` (both presets, fixed pelvis).
+// Targets from issue #5's pose list. Measured with `npm run -s sim -- reach --target JSON --duration 3
+// --pelvis fixed --sample-dt 0.1`, seed and opensim constants: the last second's mean is within 0.04 deg of
+// every target, the untargeted leg coordinates within 0.35 deg of their start (kick, opensim; else <= 0.21).
 export const POSE_PRESETS: readonly PosePreset[] = [
   {
     id: 'stand-straight',
