@@ -27,3 +27,26 @@ test('choosing "Knee 60 deg" bends the right knee to within 3 deg of -60 and the
     .evaluateAll((inputs) => inputs.filter((i) => Number((i as HTMLInputElement).value) > 0).length);
   expect(slidersOn).toBeGreaterThan(0);
 });
+
+test('a target link bends the knee; dragging a muscle slider takes over from the controller', async ({
+  page,
+}) => {
+  await open(page, '#target=knee_angle_r:-1.0472&pelvis=fixed&preset=seed');
+  await expect(page.locator('[data-role="pose-control"] input')).toBeChecked();
+  await expect.poll(() => coordinate(page, 'knee_angle_r'), { timeout: 30_000 }).toBeLessThan(-45);
+  await page.locator('.lil-controller.lil-string input').fill('tib_ant');
+  const row = page.locator('[data-muscle="tib_ant_r"]');
+  await expect(row).toBeVisible();
+  const slider = row.locator('.lil-slider');
+  const box = (await slider.boundingBox())!;
+  await page.mouse.move(box.x + 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width + 20, box.y + box.height / 2, { steps: 5 });
+  await page.mouse.up();
+  // Pose control off; the link keeps the controller's excitations (so more than the dragged muscle) instead.
+  await expect(page.locator('[data-role="pose-control"] input')).not.toBeChecked();
+  await expect(page).not.toHaveURL(/target=/);
+  await expect(page).toHaveURL(/#a=.*tib_ant_r:1[,&]/);
+  const a = /#a=([^&]*)/.exec(page.url())![1]!.split(',');
+  expect(a.length).toBeGreaterThan(1);
+});
