@@ -7,7 +7,7 @@ import { DEFAULT_CONTROL_INTERVAL, PoseController } from '../../control/poseCont
 import { PRESETS } from '../presets.ts';
 import { Simulation } from '../simulation.ts';
 import { CliError, choice, loadModel, parseFlags, positiveNumber, readJsonArg } from './io.ts';
-import type { RunResult } from './run.ts';
+import { type RunResult, sampleRun } from './run.ts';
 
 export interface ReachResult extends RunResult {
   /** Every controlled coordinate's target, rad. */
@@ -43,29 +43,8 @@ export async function run(argv: readonly string[]): Promise<ReachResult> {
       }
     }
     controller.setTargets(targets);
-    const every = Math.round(sampleDt / sim.dt);
-    if (every < 1 || Math.abs(every * sim.dt - sampleDt) > 1e-9 * sampleDt) {
-      throw new CliError(
-        `--sample-dt must be a whole multiple of the physics step ${sim.dt} s, got ${sampleDt}`,
-      );
-    }
-    const steps = Math.round(duration / sim.dt);
-    const rows: number[][] = [];
-    const q = new Float64Array(sim.coordinateNames.length);
-    const sample = () => rows.push([sim.time, ...sim.coordinates(q)]);
-    const t0 = performance.now();
-    sample();
-    for (let s = 1; s <= steps; s++) {
-      controller.step(1);
-      if (s % every === 0) sample();
-    }
-    const wall = (performance.now() - t0) / 1000;
     return {
-      columns: ['time', ...sim.coordinateNames],
-      rows,
-      steps,
-      wall_s: wall,
-      real_time_factor: (steps * sim.dt) / wall,
+      ...sampleRun(sim, duration, sampleDt, (n) => controller.step(n)),
       targets: controller.targets,
       final_excitations: Object.fromEntries(sim.muscleNames.map((name, i) => [name, sim.excitations[i]!])),
     };

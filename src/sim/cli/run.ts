@@ -34,33 +34,46 @@ export async function run(argv: readonly string[]): Promise<RunResult> {
     excitations,
   });
   try {
-    const every = Math.round(sampleDt / sim.dt);
-    if (every < 1 || Math.abs(every * sim.dt - sampleDt) > 1e-9 * sampleDt) {
-      throw new CliError(
-        `--sample-dt must be a whole multiple of the physics step ${sim.dt} s, got ${sampleDt}`,
-      );
-    }
-    const steps = Math.round(duration / sim.dt);
-    const rows: number[][] = [];
-    const q = new Float64Array(sim.coordinateNames.length);
-    const sample = () => rows.push([sim.time, ...sim.coordinates(q)]);
-    const t0 = performance.now();
-    sample();
-    for (let s = 1; s <= steps; s++) {
-      sim.step(1);
-      if (s % every === 0) sample();
-    }
-    const wall = (performance.now() - t0) / 1000;
-    return {
-      columns: ['time', ...sim.coordinateNames],
-      rows,
-      steps,
-      wall_s: wall,
-      real_time_factor: (steps * sim.dt) / wall,
-    };
+    return sampleRun(sim, duration, sampleDt, (n) => sim.step(n));
   } finally {
     sim.free();
   }
+}
+
+/**
+ * Advances `sim` for `duration` s through `advance` (one step per call), sampling every coordinate at t = 0 and
+ * every `sampleDt` s (a whole multiple of the physics step), and times the loop.
+ */
+export function sampleRun(
+  sim: Simulation,
+  duration: number,
+  sampleDt: number,
+  advance: (steps: number) => void,
+): RunResult {
+  const every = Math.round(sampleDt / sim.dt);
+  if (every < 1 || Math.abs(every * sim.dt - sampleDt) > 1e-9 * sampleDt) {
+    throw new CliError(
+      `--sample-dt must be a whole multiple of the physics step ${sim.dt} s, got ${sampleDt}`,
+    );
+  }
+  const steps = Math.round(duration / sim.dt);
+  const rows: number[][] = [];
+  const q = new Float64Array(sim.coordinateNames.length);
+  const sample = () => rows.push([sim.time, ...sim.coordinates(q)]);
+  const t0 = performance.now();
+  sample();
+  for (let s = 1; s <= steps; s++) {
+    advance(1);
+    if (s % every === 0) sample();
+  }
+  const wall = (performance.now() - t0) / 1000;
+  return {
+    columns: ['time', ...sim.coordinateNames],
+    rows,
+    steps,
+    wall_s: wall,
+    real_time_factor: (steps * sim.dt) / wall,
+  };
 }
 
 /** {muscle name: excitation in [0, 1]}; unknown names and values outside [0, 1] are CliErrors. */
