@@ -1,7 +1,9 @@
 // Playwright runs the built app (vite build, then vite preview, both owned by Playwright's webServer so nothing
 // is left running) in Debian's chromium; WebGL2 renders through SwiftShader.
+
 import { createServer } from 'node:net';
 import { defineConfig } from '@playwright/test';
+import { chromiumLaunchOptions } from './e2e/chromium.ts';
 
 /** A port nothing listens on now, so two suites (or a preview left open) never collide. */
 function freePort(): Promise<number> {
@@ -35,18 +37,7 @@ export default defineConfig({
     viewport: { width: 1280, height: 800 },
     // One screenshot per test, kept as an artifact under test-results/e2e/<test>/.
     screenshot: 'on',
-    launchOptions: {
-      executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium',
-      args: [
-        '--no-sandbox',
-        '--disable-gpu',
-        '--disable-quic',
-        '--no-first-run',
-        '--disable-background-networking',
-        '--disable-component-update',
-        '--disable-sync',
-      ],
-    },
+    launchOptions: chromiumLaunchOptions,
   },
   webServer: {
     // --bypass-lock: Vite 8 refuses a second preview of the same project otherwise.

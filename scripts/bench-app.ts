@@ -3,9 +3,11 @@
 //   sustained frames per second with all 92 muscles drawn, and simulated time / wall time.
 // Usage: npm run build && npx tsx scripts/bench-app.ts [--seconds 10] [--loads 5]
 // It starts `vite preview` itself and stops that process (by its own pid) when done.
+
 import { type ChildProcess, spawn } from 'node:child_process';
 import { cpus, loadavg } from 'node:os';
 import { chromium, type Page } from '@playwright/test';
+import { chromiumLaunchOptions } from '../e2e/chromium.ts';
 
 const PORT = 4174;
 const BASE = `http://127.0.0.1:${PORT}/`;
@@ -59,18 +61,7 @@ async function main(): Promise<void> {
   });
   try {
     await waitForServer(BASE, 30_000);
-    const browser = await chromium.launch({
-      executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium',
-      args: [
-        '--no-sandbox',
-        '--disable-gpu',
-        '--disable-quic',
-        '--no-first-run',
-        '--disable-background-networking',
-        '--disable-component-update',
-        '--disable-sync',
-      ],
-    });
+    const browser = await chromium.launch(chromiumLaunchOptions);
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     print(
       `machine: ${cpus().length} cores, load average ${loadavg()
