@@ -10,11 +10,11 @@
 //   forces its tensions actually exert.
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
 import { kinematicTree } from '../model/kinematics/tree.ts';
-import { fromMat3, quatToMatrix } from '../model/math/quat.ts';
+import { quatToMatrix, rotateInto } from '../model/math/quat.ts';
 import { type CompiledPaths, compilePaths } from '../model/path/compiled.ts';
 import { CompiledPoint } from '../model/path/point.ts';
 import type { Model } from '../model/schema.ts';
-import { type ModelBodyMount, mountPoses } from '../sim/muscles.ts';
+import { type ModelBodyMount, modelBodyMounts, mountPoses } from '../sim/muscles.ts';
 import { type Preset, presetValues } from '../sim/presets.ts';
 import { kneeAnchors } from '../sim/ragdoll/knee.ts';
 import type { Simulation } from '../sim/simulation.ts';
@@ -135,24 +135,7 @@ export class RagdollStatics {
     // The model bodies on the ragdoll, as the Simulation mounts them.
     const tree = kinematicTree(model);
     const modelBodies = tree.bodies.slice(1);
-    this.mounts = modelBodies.map((name) => {
-      const body = spec.bodies.findIndex((b) => b.modelBodies.some((mb) => mb.name === name));
-      if (body < 0) throw new Error(`controller: model body ${name} is on no ragdoll body`);
-      const offset = spec.bodies[body]!.modelBodies.find((mb) => mb.name === name)!.offset;
-      const r = fromMat3(offset.rotation);
-      return {
-        body,
-        offset: Float64Array.of(
-          offset.translation.x,
-          offset.translation.y,
-          offset.translation.z,
-          r.x,
-          r.y,
-          r.z,
-          r.w,
-        ),
-      };
-    });
+    this.mounts = modelBodyMounts(model, spec);
     this.paths = compilePaths(model, modelBodies, tree.coordinates);
     this.modelPoses = new Float64Array(POSE_STRIDE * modelBodies.length);
     this.modelQ = new Float64Array(tree.coordinates.length);
@@ -406,7 +389,8 @@ export class RagdollStatics {
           mover.point.localRate(this.modelQ, this.modelCoordinate[k]!, this.rate, 0);
           const q = POSE_STRIDE * mb;
           const mp = this.modelPoses;
-          const g = rotateByQuat(
+          const g = quatScratch;
+          rotateInto(
             mp[q + 3]!,
             mp[q + 4]!,
             mp[q + 5]!,
@@ -414,8 +398,10 @@ export class RagdollStatics {
             this.rate[0]!,
             this.rate[1]!,
             this.rate[2]!,
+            g,
+            0,
           );
-          arms[i * m + k] = arms[i * m + k]! + g[0] * dx + g[1] * dy + g[2] * dz;
+          arms[i * m + k] = arms[i * m + k]! + g[0]! * dx + g[1]! * dy + g[2]! * dz;
         }
       }
     }
@@ -447,26 +433,7 @@ function rotateAbout(
   return turnedScratch;
 }
 
-const quatScratch: [number, number, number] = [0, 0, 0];
-
-/** q v conj(q); returns a shared scratch triple. */
-function rotateByQuat(
-  qx: number,
-  qy: number,
-  qz: number,
-  qw: number,
-  vx: number,
-  vy: number,
-  vz: number,
-): [number, number, number] {
-  const tx = 2 * (qy * vz - qz * vy);
-  const ty = 2 * (qz * vx - qx * vz);
-  const tz = 2 * (qx * vy - qy * vx);
-  quatScratch[0] = vx + qw * tx + (qy * tz - qz * ty);
-  quatScratch[1] = vy + qw * ty + (qz * tx - qx * tz);
-  quatScratch[2] = vz + qw * tz + (qx * ty - qy * tx);
-  return quatScratch;
-}
+const quatScratch = new Float64Array(3);
 
 /** det [a b c] for the 3-vectors at u[a..a+2], u[b..], u[c..] (columns). */
 function det3(u: Float64Array, a: number, b: number, c: number): number {

@@ -3,6 +3,8 @@
 // pulls its two ends toward each other with the same tension, so the forces on the bodies add up to zero
 // force and zero torque: the muscles move the body's parts, never its momentum.
 import { POSE_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
+import { kinematicTree } from '../model/kinematics/tree.ts';
+import { fromMat3 } from '../model/math/quat.ts';
 import { tendonForceLength } from '../model/muscle/curves.ts';
 import { type MuscleParams, type MusclePreset, muscleParams } from '../model/muscle/params.ts';
 import { cosPennation } from '../model/muscle/pennation.ts';
@@ -12,6 +14,7 @@ import { createMuscleOutput, isForceless, type MuscleOutput } from '../model/mus
 import { type CompiledPaths, compilePaths } from '../model/path/compiled.ts';
 import { CompiledPoint } from '../model/path/point.ts';
 import type { Model } from '../model/schema.ts';
+import type { RagdollSpec } from './ragdoll/spec.ts';
 
 export interface MuscleSetOptions {
   readonly preset: MusclePreset;
@@ -231,6 +234,30 @@ export interface ModelBodyMount {
   readonly body: number;
   /** Offset translation (x, y, z) and rotation (qx, qy, qz, qw) in the ragdoll body's frame. */
   readonly offset: Float64Array;
+}
+
+/** Every model body (in kinematic-tree order, ground excluded) with the ragdoll body it is mounted on. */
+export function modelBodyMounts(model: Model, spec: RagdollSpec): ModelBodyMount[] {
+  return kinematicTree(model)
+    .bodies.slice(1)
+    .map((name) => {
+      const body = spec.bodies.findIndex((b) => b.modelBodies.some((m) => m.name === name));
+      if (body < 0) throw new Error(`ragdoll: model body ${name} is on no ragdoll body`);
+      const offset = spec.bodies[body]!.modelBodies.find((m) => m.name === name)!.offset;
+      const q = fromMat3(offset.rotation);
+      return {
+        body,
+        offset: Float64Array.of(
+          offset.translation.x,
+          offset.translation.y,
+          offset.translation.z,
+          q.x,
+          q.y,
+          q.z,
+          q.w,
+        ),
+      };
+    });
 }
 
 /** Poses (POSE_STRIDE) of the model bodies from the ragdoll bodies' poses. */

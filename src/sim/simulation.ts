@@ -3,12 +3,17 @@
 
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import { kinematicTree } from '../model/kinematics/tree.ts';
-import { fromMat3 } from '../model/math/quat.ts';
 import { type MuscleRules, SIMULATION_RULES } from '../model/muscle/rules.ts';
 import type { Model } from '../model/schema.ts';
 import { BodyIO } from './bodyIO.ts';
 import { stateHash } from './hash.ts';
-import { addMountedWrenches, type ModelBodyMount, MuscleSet, mountPoses } from './muscles.ts';
+import {
+  addMountedWrenches,
+  type ModelBodyMount,
+  MuscleSet,
+  modelBodyMounts,
+  mountPoses,
+} from './muscles.ts';
 import { type Preset, presetValues } from './presets.ts';
 import { JointState } from './ragdoll/jointState.ts';
 import { JointTorques } from './ragdoll/jointTorques.ts';
@@ -135,24 +140,7 @@ export class Simulation {
 
     const tree = kinematicTree(model);
     const modelBodies = tree.bodies.slice(1);
-    this.mounts = modelBodies.map((name) => {
-      const body = this.spec.bodies.findIndex((b) => b.modelBodies.some((m) => m.name === name));
-      if (body < 0) throw new Error(`ragdoll: model body ${name} is on no ragdoll body`);
-      const offset = this.spec.bodies[body]!.modelBodies.find((m) => m.name === name)!.offset;
-      const q = fromMat3(offset.rotation);
-      return {
-        body,
-        offset: Float64Array.of(
-          offset.translation.x,
-          offset.translation.y,
-          offset.translation.z,
-          q.x,
-          q.y,
-          q.z,
-          q.w,
-        ),
-      };
-    });
+    this.mounts = modelBodyMounts(model, this.spec);
     this.modelPoses = new Float64Array(POSE_STRIDE * modelBodies.length);
     this.modelQ = new Float64Array(tree.coordinates.length);
     this.modelQSource = Int32Array.from(tree.coordinates, (c) => this.coordinateNames.indexOf(c));
