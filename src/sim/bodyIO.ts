@@ -1,15 +1,13 @@
 // Moving body state between Rapier and flat arrays with as few JS-to-WASM calls as possible: four reads per
 // body (through Rapier's raw body set and one scratch buffer, no objects created), and one linear plus one
-// angular impulse per body to apply everything the muscles and joint torques did in a step.
+// angular impulse per body to apply everything the muscles and joint torques did in a step (through the raw
+// set too, with one WASM vector reused: the public applyImpulse allocates, registers and frees one per call,
+// which cost ~12 us a step for 24 impulses, profiled in the bench setup).
 import type RAPIER from '@dimforge/rapier3d-compat';
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
+import type { RawVector } from './world.ts';
 
-interface RawBodies {
-  rbTranslation(handle: number, out: Float32Array): void;
-  rbRotation(handle: number, out: Float32Array): void;
-  rbLinvel(handle: number, out: Float32Array): void;
-  rbAngvel(handle: number, out: Float32Array): void;
-}
+type RawBodies = RAPIER.World['bodies']['raw'];
 
 export class BodyIO {
   /** Body frame poses in ground: px, py, pz, qx, qy, qz, qw (POSE_STRIDE). */
@@ -26,15 +24,16 @@ export class BodyIO {
   private readonly dynamic: Uint8Array;
   private readonly readOnce: Uint8Array;
   private readonly buffer = new Float32Array(4);
-  private readonly vector = { x: 0, y: 0, z: 0 };
 
   constructor(
     world: RAPIER.World,
-    private readonly bodies: readonly RAPIER.RigidBody[],
+    bodies: readonly RAPIER.RigidBody[],
     localComs: readonly { x: number; y: number; z: number }[],
+    /** A WASM vector the impulses are written into (the world's scratch vector). */
+    private readonly vector: RawVector,
   ) {
     // Rapier's public getters allocate a Vector per call; the raw set writes into a buffer we own.
-    this.raw = (world.bodies as unknown as { raw: RawBodies }).raw;
+    this.raw = world.bodies.raw;
     this.handles = Float64Array.from(bodies, (b) => b.handle);
     this.dynamic = Uint8Array.from(bodies, (b) => (b.isDynamic() ? 1 : 0));
     this.readOnce = new Uint8Array(bodies.length);
@@ -121,7 +120,8 @@ export class BodyIO {
    */
   applyWrenches(wrenches: Float64Array, dt: number): void {
     const v = this.vector;
-    for (let i = 0; i < this.bodies.length; i++) {
+    const raw = this.raw;
+    for (let i = 0; i < this.handles.length; i++) {
       if (!this.dynamic[i]) continue;
       const w = WRENCH_STRIDE * i;
       const fx = wrenches[w]!;
@@ -131,12 +131,12 @@ export class BodyIO {
       const rx = this.coms[3 * i]! - this.poses[p]!;
       const ry = this.coms[3 * i + 1]! - this.poses[p + 1]!;
       const rz = this.coms[3 * i + 2]! - this.poses[p + 2]!;
-      const body = this.bodies[i]!;
+      const h = this.handles[i]!;
       if (fx !== 0 || fy !== 0 || fz !== 0) {
         v.x = fx * dt;
         v.y = fy * dt;
         v.z = fz * dt;
-        body.applyImpulse(v, false);
+        raw.rbApplyImpulse(h, v, false);
       }
       const tx = wrenches[w + 3]! - (ry * fz - rz * fy);
       const ty = wrenches[w + 4]! - (rz * fx - rx * fz);
@@ -145,7 +145,7 @@ export class BodyIO {
         v.x = tx * dt;
         v.y = ty * dt;
         v.z = tz * dt;
-        body.applyTorqueImpulse(v, false);
+        raw.rbApplyTorqueImpulse(h, v, false);
       }
     }
   }

@@ -109,7 +109,6 @@ export class Simulation {
   /** Per joint: the knee anchors last given to Rapier (NaN: never). */
   private lastAnchors = new Float64Array(0);
   private readonly jointTorques: JointTorques;
-  private readonly anchorVector = { x: 0, y: 0, z: 0 };
   private stepCount = 0;
   /** io and joints hold the current state (no world step since the last read). */
   private fresh = false;
@@ -210,6 +209,7 @@ export class Simulation {
       rw.world,
       rw.bodies,
       this.spec.bodies.map((b) => b.mass.com),
+      rw.scratch,
     );
     io.read();
     this.joints.update(io.poses, io.velocities);
@@ -283,7 +283,7 @@ export class Simulation {
     this.jointTorques.add(this.joints, this.io.poses, this.wrenches);
     this.moveKneeAnchors();
     io.applyWrenches(w, this.dt);
-    this.rw.world.step();
+    this.rw.step();
     this.fresh = false;
     this.stepCount++;
     const t3 = performance.now();
@@ -343,16 +343,18 @@ export class Simulation {
       for (let i = 0; i < 6; i++) moved = Math.max(moved, Math.abs(a[i]! - last[6 * j + i]!));
       if (moved < ANCHOR_TOLERANCE) continue;
       last.set(a, 6 * j);
-      const joint = this.rw.joints[j]!;
-      const v = this.anchorVector;
+      // Through the raw joint set and the world's scratch WASM vector: the public setters allocate one a call.
+      const h = this.rw.joints[j]!.handle;
+      const raw = this.rw.world.impulseJoints.raw;
+      const v = this.rw.scratch;
       v.x = a[0]!;
       v.y = a[1]!;
       v.z = a[2]!;
-      joint.setAnchor1(v);
+      raw.jointSetAnchor1(h, v);
       v.x = a[3]!;
       v.y = a[4]!;
       v.z = a[5]!;
-      joint.setAnchor2(v);
+      raw.jointSetAnchor2(h, v);
     }
   }
 
@@ -450,7 +452,7 @@ export class Simulation {
 
   /** Back to the initial pose, at rest, fibers at equilibrium for the excitations set now; time 0. */
   reset(): void {
-    this.rw.world.free();
+    this.rw.free();
     this.initialExcitations = Float64Array.from(this.muscles.excitations);
     const built = this.build(presetValues(this.model, this.options.preset ?? 'seed').gravity);
     this.rw = built.rw;
@@ -474,7 +476,7 @@ export class Simulation {
 
   /** Releases the Rapier world (WASM memory). The simulation cannot be used afterwards. */
   free(): void {
-    this.rw.world.free();
+    this.rw.free();
   }
 
   /** Velocities of the body frame origins and angular velocities (VELOCITY_STRIDE), for tests. */

@@ -18,6 +18,8 @@ import { principal } from './ragdoll/massProps.ts';
 import type { RagdollJointSpec, RagdollSpec } from './ragdoll/spec.ts';
 
 type Rapier = typeof RAPIER;
+/** A vector in WASM memory, as Rapier's raw API takes it. */
+export type RawVector = ReturnType<Rapier['VectorOps']['intoRaw']>;
 
 export type PelvisMode = 'fixed' | 'free';
 
@@ -60,6 +62,15 @@ export interface RagdollWorld {
   readonly joints: readonly RAPIER.ImpulseJoint[];
   /** Height of the ground plane (free mode), NaN in the fixed mode. */
   readonly groundY: number;
+  /** Advances the world by one time step (what world.step() does, without its per-step overhead: stepper). */
+  readonly step: () => void;
+  /**
+   * A WASM vector this world owns, for callers of Rapier's raw API to write into (set x, y, z) instead of
+   * allocating one per call as the public setters do. Valid until free().
+   */
+  readonly scratch: RawVector;
+  /** Releases the world and the WASM vectors it owns. */
+  readonly free: () => void;
 }
 
 export function buildWorld(R: Rapier, spec: RagdollSpec, options: WorldOptions): RagdollWorld {
@@ -115,7 +126,51 @@ export function buildWorld(R: Rapier, spec: RagdollSpec, options: WorldOptions):
     }
     return joint;
   });
-  return { world, bodies, joints, groundY };
+  const step = stepper(R, world);
+  const scratch = R.VectorOps.intoRaw({ x: 0, y: 0, z: 0 });
+  const free = () => {
+    step.gravity.free();
+    scratch.free();
+    world.free();
+  };
+  return { world, bodies, joints, groundY, step, scratch, free };
+}
+
+/**
+ * Rapier's physics pipeline step, called the way World.step() calls it, minus two costs World.step() adds
+ * around it every step (profiled, bench setup: ~8 us, 4% of the step): a WASM vector allocated and freed for
+ * the gravity, and the walk over every body, collider and joint handle (through JS callbacks) that wraps what
+ * the engine created or removed on its own (soft-body tears). The ragdoll creates and removes nothing after
+ * it is built, and its gravity never changes, so the step is the same, bit for bit (tests/sim/world.test.ts).
+ */
+function stepper(R: Rapier, world: RAPIER.World): (() => void) & { gravity: RawVector } {
+  const gravity = R.VectorOps.intoRaw(world.gravity);
+  const pipeline = world.physicsPipeline.raw;
+  const params = world.integrationParameters.raw;
+  const islands = world.islands.raw;
+  const broadPhase = world.broadPhase.raw;
+  const narrowPhase = world.narrowPhase.raw;
+  const bodies = world.bodies.raw;
+  const colliders = world.colliders.raw;
+  const softBodies = world.softBodies.raw;
+  const impulseJoints = world.impulseJoints.raw;
+  const multibodyJoints = world.multibodyJoints.raw;
+  const ccd = world.ccdSolver.raw;
+  const step = () =>
+    pipeline.step(
+      gravity,
+      params,
+      islands,
+      broadPhase,
+      narrowPhase,
+      bodies,
+      colliders,
+      softBodies,
+      impulseJoints,
+      multibodyJoints,
+      ccd,
+    );
+  return Object.assign(step, { gravity });
 }
 
 function isIdentity(r: m3.Mat3): boolean {
