@@ -1,7 +1,12 @@
 // Public API of the pose controller (issue #5): the controller the worker owns, the coordinates and ranges
 // the page's target sliders use, and the static optimisation with OpenSim's assumptions.
 export { DEFAULT_GAINS, type FeedbackGains } from './jointFeedback.ts';
-export { holdTorques, type ModelStaticOptimization, modelStaticOptimization } from './modelStatics.ts';
+export {
+  holdTorques,
+  type ModelStaticOptimization,
+  type MuscleOverrides,
+  modelStaticOptimization,
+} from './modelStatics.ts';
 export {
   DEFAULT_CONTROL_INTERVAL,
   PoseController,

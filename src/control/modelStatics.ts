@@ -2,7 +2,8 @@
 // OpenSim 4.6 StaticOptimization's assumptions, for the comparison with its fixture: gravity is the only load,
 // speeds are zero, the muscles are the rigid-tendon, no-passive-force ones of muscleForce.ts, each bounded by
 // its minimum activation and 1 (OpenSim's bounds are each actuator's min and max control: 0.01 and 1 for every
-// gait2392 muscle, recorded in the fixture).
+// gait2392 muscle, recorded in the fixture). Optionally with the fixture's like-for-like additions (passive
+// forces, tendon lengths: MuscleOverrides), to check that OpenSim's optimisation with them is what we expect.
 import { solveTree } from '../model/kinematics/forward.ts';
 import { coordinateMotions, pointRate } from '../model/kinematics/jacobian.ts';
 import { coordinateVector, kinematicTree } from '../model/kinematics/tree.ts';
@@ -53,12 +54,23 @@ export interface ModelStaticOptimization {
   readonly converged: boolean;
 }
 
+/**
+ * What scripts/reference/static_optimization.py adds to OpenSim's StaticOptimization for its like-for-like
+ * variants, per muscle in model order: a constant passive force along the tendon (N; a PathSpring on the
+ * muscle's path there) and the length of the rigid tendon (m; its tendon slack length there).
+ */
+export interface MuscleOverrides {
+  readonly passiveForces?: ArrayLike<number>;
+  readonly tendonLengths?: ArrayLike<number>;
+}
+
 /** OpenSim 4.6 StaticOptimization at a held pose, by this project's model pieces (see the file header). */
 export function modelStaticOptimization(
   model: Model,
   q: Readonly<Record<string, number>>,
   coordinates: readonly string[],
   preset: MusclePreset = 'opensim',
+  overrides: MuscleOverrides = {},
 ): ModelStaticOptimization {
   const n = model.muscles.length;
   const m = coordinates.length;
@@ -67,7 +79,8 @@ export function modelStaticOptimization(
   const so = new StaticOptimizer(n, m);
   model.muscles.forEach((muscle, i) => {
     const p = muscleParams(muscle, preset);
-    rigidTendonForce(p, geometry.length(muscle), forces, i);
+    rigidTendonForce(p, geometry.length(muscle), forces, i, overrides.tendonLengths?.[i]);
+    forces.passive[i] = overrides.passiveForces?.[i] ?? 0;
     so.lower[i] = p.minimumActivation;
     const arms = geometry.momentArms(muscle);
     coordinates.forEach((c, j) => {

@@ -34,9 +34,19 @@ export function createLinearForces(n: number): LinearForces {
   };
 }
 
-/** OpenSim 4.6 StaticOptimization's muscle i at an MTU length (m): rigid tendon, isometric, no passive force. */
-export function rigidTendonForce(p: MuscleParams, mtuLength: number, out: LinearForces, i: number): void {
-  const fiber = fiberLengthFromTendon(p, mtuLength, p.tendonSlackLength);
+/**
+ * OpenSim 4.6 StaticOptimization's muscle i at an MTU length (m): rigid tendon, isometric, no passive force. The
+ * tendon is at its slack length unless `tendonLength` (m) says otherwise (the like-for-like comparison puts it
+ * where the compliant tendon sits at equilibrium: scripts/reference/static_optimization.py).
+ */
+export function rigidTendonForce(
+  p: MuscleParams,
+  mtuLength: number,
+  out: LinearForces,
+  i: number,
+  tendonLength = p.tendonSlackLength,
+): void {
+  const fiber = fiberLengthFromTendon(p, mtuLength, tendonLength);
   out.passive[i] = 0;
   out.gain[i] =
     p.maxIsometricForce * activeForceLength(p, fiber / p.optimalFiberLength) * cosPennation(p, fiber);
