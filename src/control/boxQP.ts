@@ -68,6 +68,8 @@ export class BoxQPSolver {
   private readonly x: Float64Array;
   private readonly target: Float64Array;
   private readonly rhs: Float64Array;
+  /** b - sum over held i of A_i x_i, kept up to date as unknowns are held and released (O(m) each). */
+  private readonly heldRhs: Float64Array;
   private readonly h: Float64Array;
   private readonly hBase: Float64Array;
   /** Held unknowns not to release again until the point moves (see solve). */
@@ -83,6 +85,7 @@ export class BoxQPSolver {
     this.x = new Float64Array(maxN);
     this.target = new Float64Array(maxN);
     this.rhs = new Float64Array(maxM);
+    this.heldRhs = new Float64Array(maxM);
     this.h = new Float64Array(maxM * maxM);
     this.hBase = new Float64Array(maxM * maxM);
     this.settled = new Uint8Array(maxN);
@@ -125,6 +128,9 @@ export class BoxQPSolver {
     let released = -1;
     this.settled.fill(0, 0, n);
     this.buildNormalMatrix(p);
+    const hr = this.heldRhs;
+    for (let j = 0; j < m; j++) hr[j] = p.b[j]!;
+    for (let i = 0; i < n; i++) if (held[i] !== FREE) this.moveHeld(p, i, -x[i]!);
     while (iterations < maxIterations) {
       iterations++;
       this.faceMinimiser(p);
@@ -156,6 +162,7 @@ export class BoxQPSolver {
         held[block] = side;
         this.rankOne(p, block, -1);
         x[block] = side === LOWER ? p.lower[block]! : p.upper[block]!;
+        this.moveHeld(p, block, -x[block]!);
         // Released and blocked at once, without moving: its multiplier was zero within the face solve's
         // accuracy (an ill-conditioned face), so it stays held until something else moves (no 2-cycles).
         if (block === released && alpha === 0) this.settled[block] = 1;
@@ -190,6 +197,7 @@ export class BoxQPSolver {
       }
       held[release] = FREE;
       this.rankOne(p, release, 1);
+      this.moveHeld(p, release, x[release]!);
       released = release;
     }
     let free = 0;
@@ -210,6 +218,13 @@ export class BoxQPSolver {
     for (let i = 0; i < n; i++) if (this.held[i] === FREE) this.rankOne(p, i, 1);
   }
 
+  /** heldRhs += s A_i: unknown i held at x_i joins (s = -x_i) or leaves (s = +x_i) the held sum. */
+  private moveHeld(p: BoxQPProblem, i: number, s: number): void {
+    const { m, A } = p;
+    const hr = this.heldRhs;
+    for (let j = 0; j < m; j++) hr[j] = hr[j]! + s * A[i * m + j]!;
+  }
+
   /** hBase += sign a_i a_i^T / w_i: unknown i joins (+1) or leaves (-1) the free set. */
   private rankOne(p: BoxQPProblem, i: number, sign: number): void {
     const { m, A } = p;
@@ -228,13 +243,7 @@ export class BoxQPSolver {
     const { n, m, A } = p;
     const held = this.held;
     const r = this.rhs;
-    for (let j = 0; j < m; j++) r[j] = p.b[j]!;
-    for (let i = 0; i < n; i++) {
-      if (held[i] === FREE) continue;
-      const xi = this.x[i]!;
-      const col = i * m;
-      for (let j = 0; j < m; j++) r[j] = r[j]! - A[col + j]! * xi;
-    }
+    r.set(this.heldRhs.subarray(0, m));
     this.h.set(this.hBase.subarray(0, m * m));
     const y = this.multipliers;
     choleskySolve(this.h, m, r, y);

@@ -9,6 +9,7 @@ export {
 } from './modelStatics.ts';
 export {
   DEFAULT_CONTROL_INTERVAL,
+  DEFAULT_TICK_ITERATIONS,
   PoseController,
   type PoseControllerOptions,
   type TickReport,

@@ -53,38 +53,51 @@ export function rigidTendonForce(
 }
 
 /**
- * The simulation's muscle i at its fiber length (m), at an MTU length (m) lengthening at mtuSpeed (m/s): its
- * force with the fiber moving as a rigid tendon would make it (dL_CE/dt = cos(phi) dL_MTU/dt, f_V at the
- * current activation; 0 m/s gives the isometric force the fiber settles to), with the rules the simulation
- * runs under. A muscle that cannot reach even its force at `minimumActivation` becomes a constant force (gain
- * 0) equal to its cap.
+ * The simulation's muscles as heldFiberForces reads them, per muscle: fiber length (m), MTU length (m), MTU
+ * lengthening speed (m/s; null: 0, the isometric force the fiber settles to), activation, and the least
+ * activation the force is evaluated at.
  */
-export function heldFiberForce(
+export interface HeldMuscleStates {
+  readonly fiberLengths: ArrayLike<number>;
+  readonly mtuLengths: ArrayLike<number>;
+  readonly mtuSpeeds: ArrayLike<number> | null;
+  readonly activations: ArrayLike<number>;
+  readonly minimumActivations: ArrayLike<number>;
+}
+
+/**
+ * The simulation's muscle k at its state (`states`, index k), into `out` at index i: its force with the fiber
+ * moving as a rigid tendon would make it (dL_CE/dt = cos(phi) dL_MTU/dt, f_V at the current activation), with
+ * the rules the simulation runs under. A muscle that cannot reach even its force at its minimum activation
+ * becomes a constant force (gain 0) equal to its cap. Every number comes from an array: V8 boxes each double
+ * passed to a call it does not inline (measured 6 KB of garbage a control tick when they were arguments).
+ */
+export function heldFiberForceAt(
   p: MuscleParams,
-  fiberLength: number,
-  mtuLength: number,
-  mtuSpeed: number,
-  activation: number,
+  states: HeldMuscleStates,
+  k: number,
   rules: MuscleRules,
-  minimumActivation: number,
   out: LinearForces,
   i: number,
 ): void {
   out.maxActivation[i] = 1;
+  const mtuLength = states.mtuLengths[k]!;
   if (isForceless(p, mtuLength, rules)) {
     out.passive[i] = 0;
     out.gain[i] = 0;
     return;
   }
+  const minimumActivation = states.minimumActivations[k]!;
+  const mtuSpeed = states.mtuSpeeds === null ? 0 : states.mtuSpeeds[k]!;
   const lmin = minimumFiberLength(p, rules);
-  const fiber = Math.max(fiberLength, lmin);
+  const fiber = Math.max(states.fiberLengths[k]!, lmin);
   const lceN = fiber / p.optimalFiberLength;
   let fl = activeForceLength(p, lceN);
   if (rules.activeForceLengthFloor && fl < ACTIVE_FORCE_LENGTH_FLOOR) fl = ACTIVE_FORCE_LENGTH_FLOOR;
   const cos = cosPennation(p, fiber);
   const along = p.maxIsometricForce * cos;
   const passive = along * passiveForceLength(p, lceN);
-  const a = Math.max(activation, minimumActivation);
+  const a = Math.max(states.activations[k]!, minimumActivation);
   const gain = along * fl * forceVelocityMultiplier(p, a, fl, (mtuSpeed * cos) / p.maxFiberVelocity);
   const cap =
     p.maxIsometricForce *
@@ -97,4 +110,36 @@ export function heldFiberForce(
   out.passive[i] = passive;
   out.gain[i] = gain;
   if (passive + gain > cap) out.maxActivation[i] = (cap - passive) / gain;
+}
+
+const one = {
+  fiberLengths: new Float64Array(1),
+  mtuLengths: new Float64Array(1),
+  mtuSpeeds: new Float64Array(1),
+  activations: new Float64Array(1),
+  minimumActivations: new Float64Array(1),
+};
+
+/**
+ * heldFiberForceAt for one muscle given by numbers: at its fiber length (m), at an MTU length (m) lengthening
+ * at mtuSpeed (m/s; 0 gives the isometric force the fiber settles to), evaluated at no less than
+ * `minimumActivation`.
+ */
+export function heldFiberForce(
+  p: MuscleParams,
+  fiberLength: number,
+  mtuLength: number,
+  mtuSpeed: number,
+  activation: number,
+  rules: MuscleRules,
+  minimumActivation: number,
+  out: LinearForces,
+  i: number,
+): void {
+  one.fiberLengths[0] = fiberLength;
+  one.mtuLengths[0] = mtuLength;
+  one.mtuSpeeds[0] = mtuSpeed;
+  one.activations[0] = activation;
+  one.minimumActivations[0] = minimumActivation;
+  heldFiberForceAt(p, one, 0, rules, out, i);
 }

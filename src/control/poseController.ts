@@ -4,7 +4,7 @@
 // Per tick: the ragdoll's statics at the current state (ragdollStatics.ts: coordinates, speeds, gravity hold
 // torques, inertias, moment arms, MTU lengths and speeds); the demanded generalized force on every
 // muscle-driven coordinate (jointFeedback.ts); each muscle's force as a linear function of its activation at
-// its current fiber length and MTU speed (muscleForce.ts heldFiberForce); and the static optimisation
+// its current fiber length and MTU speed (muscleForce.ts heldFiberForceAt); and the static optimisation
 // (staticOptimization.ts) for the least sum of squared activations giving those forces. The activations are
 // sent as the excitations. Coordinates without a target are held where they were at the first tick.
 import { type MuscleParams, muscleParams } from '../model/muscle/params.ts';
@@ -13,13 +13,26 @@ import type { Model } from '../model/schema.ts';
 import type { Preset } from '../sim/presets.ts';
 import type { Simulation } from '../sim/simulation.ts';
 import { DEFAULT_GAINS, type FeedbackGains, JointFeedback } from './jointFeedback.ts';
-import { createLinearForces, heldFiberForce, type LinearForces } from './muscleForce.ts';
+import {
+  createLinearForces,
+  type HeldMuscleStates,
+  heldFiberForceAt,
+  type LinearForces,
+} from './muscleForce.ts';
 import { poseCoordinates } from './poseCoordinates.ts';
 import { RagdollStatics } from './ragdollStatics.ts';
 import { DEFAULT_RHO, type StaticOptimizationResult, StaticOptimizer } from './staticOptimization.ts';
 
 /** Physics steps per control tick in step(): 4 ms at the default 2 ms step (measured as good as every step). */
 export const DEFAULT_CONTROL_INTERVAL = 2;
+
+/**
+ * Active-set iterations one tick may spend (scripts/bench-control.ts: a warm tick takes 1-2, p99 12-20, a
+ * working-set change up to ~50 at 10-35 us each). A tick that runs out sends its last iterate (within the
+ * bounds, better than the last tick's) and the next tick goes on from it, so no tick's optimiser costs more
+ * than ~0.5 ms.
+ */
+export const DEFAULT_TICK_ITERATIONS = 16;
 
 export interface PoseControllerOptions {
   /** The preset the Simulation was created with (masses, gravity and muscles differ). Default 'seed'. */
@@ -32,9 +45,11 @@ export interface PoseControllerOptions {
   readonly forceVelocity?: boolean;
   /** Physics steps per tick in step() (default DEFAULT_CONTROL_INTERVAL). */
   readonly interval?: number;
+  /** Active-set iterations per tick (default DEFAULT_TICK_ITERATIONS; Infinity: until converged). */
+  readonly tickIterations?: number;
 }
 
-/** What the last tick did, for readouts and tests. */
+/** What the last tick did, for readouts and tests (one object per controller, updated by every tick). */
 export interface TickReport {
   /** Simulated time of the tick, s. */
   readonly time: number;
@@ -50,6 +65,7 @@ export class PoseController {
   readonly statics: RagdollStatics;
   readonly feedback: JointFeedback;
   readonly interval: number;
+  private readonly solveOptions: { readonly maxIterations?: number };
   private readonly targetValues: Float64Array;
   /** Whether each coordinate's target was set; unset ones are held where they were at the first tick. */
   private readonly targetSet: Uint8Array;
@@ -60,11 +76,11 @@ export class PoseController {
   private readonly optimizer: StaticOptimizer;
   private readonly fiberLengths: Float32Array<ArrayBuffer>;
   private readonly activations: Float32Array<ArrayBuffer>;
-  private readonly useVelocity: boolean;
+  private readonly muscleStates: HeldMuscleStates;
   private readonly ranges: readonly (readonly [number, number])[];
   private lastTime = Number.NaN;
   private started = false;
-  private report: TickReport | null = null;
+  private report: { time: number; optimisation: StaticOptimizationResult } | null = null;
 
   constructor(
     model: Model,
@@ -83,6 +99,10 @@ export class PoseController {
     const m = this.coordinates.length;
     this.feedback = new JointFeedback(m, { ...DEFAULT_GAINS, ...options.gains });
     this.interval = Math.max(1, Math.round(options.interval ?? DEFAULT_CONTROL_INTERVAL));
+    const iterations = options.tickIterations ?? DEFAULT_TICK_ITERATIONS;
+    this.solveOptions = Number.isFinite(iterations)
+      ? { maxIterations: Math.max(1, Math.round(iterations)) }
+      : {};
     this.params = model.muscles.map((mu) => muscleParams(mu, preset));
     this.forces = createLinearForces(n);
     this.optimizer = new StaticOptimizer(n, m);
@@ -93,7 +113,13 @@ export class PoseController {
     this.excitations = new Float64Array(n);
     this.fiberLengths = new Float32Array(n);
     this.activations = new Float32Array(n);
-    this.useVelocity = options.forceVelocity ?? true;
+    this.muscleStates = {
+      fiberLengths: this.fiberLengths,
+      mtuLengths: this.statics.mtuLengths,
+      mtuSpeeds: (options.forceVelocity ?? true) ? this.statics.mtuSpeeds : null,
+      activations: this.activations,
+      minimumActivations: Float64Array.from(this.params, (p) => p.minimumActivation),
+    };
     this.targetValues = new Float64Array(m);
     this.targetSet = new Uint8Array(m);
     this.gainInertias = new Float64Array(m);
@@ -197,27 +223,15 @@ export class PoseController {
     sim.activations(this.activations);
     const n = this.params.length;
     for (let i = 0; i < n; i++) {
-      const p = this.params[i]!;
-      const speed = this.useVelocity ? st.mtuSpeeds[i]! : 0;
-      const fiber = this.fiberLengths[i]!;
-      heldFiberForce(
-        p,
-        fiber,
-        st.mtuLengths[i]!,
-        speed,
-        this.activations[i]!,
-        this.rules,
-        p.minimumActivation,
-        this.forces,
-        i,
-      );
+      heldFiberForceAt(this.params[i]!, this.muscleStates, i, this.rules, this.forces, i);
       opt.upper[i] = Math.max(opt.lower[i]!, this.forces.maxActivation[i]!);
     }
     opt.momentArms.set(st.momentArms);
-    const result = opt.solve(this.forces, this.excitations);
+    const result = opt.solve(this.forces, this.excitations, this.solveOptions);
     const names = sim.muscleNames;
     for (let i = 0; i < n; i++) sim.setExcitation(names[i]!, this.excitations[i]!);
-    this.report = { time: now, optimisation: result };
+    if (this.report === null) this.report = { time: now, optimisation: result };
+    else this.report.time = now;
     return this.excitations;
   }
 }

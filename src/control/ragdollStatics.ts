@@ -11,6 +11,7 @@
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
 import { kinematicTree } from '../model/kinematics/tree.ts';
 import { quatToMatrix, rotateInto } from '../model/math/quat.ts';
+import type { Vec3 } from '../model/math/vec3.ts';
 import { type CompiledPaths, compilePaths } from '../model/path/compiled.ts';
 import { CompiledPoint } from '../model/path/point.ts';
 import type { Model } from '../model/schema.ts';
@@ -77,6 +78,7 @@ export class RagdollStatics {
   private readonly coms: Float64Array;
   private readonly anchors = new Float64Array(6);
   private readonly rate = new Float64Array(3);
+  private readonly turned = new Float64Array(3);
 
   constructor(
     model: Model,
@@ -264,17 +266,16 @@ export class RagdollStatics {
       this.centreGround[3 * k + 2] = poses[o + 2]! + R[r + 6]! * cx + R[r + 7]! * cy + R[r + 8]! * cz;
       // The axis in F (parallel to the parent body), carried by the rotations before it in the sequence.
       const first = simIndex - axis;
-      let ax = j.axes[axis]!.x;
-      let ay = j.axes[axis]!.y;
-      let az = j.axes[axis]!.z;
-      for (let before = axis - 1; before >= 0; before--) {
-        const b = j.axes[before]!;
-        const turned = rotateAbout(b.x, b.y, b.z, this.simQ[first + before]!, ax, ay, az);
-        ax = turned[0];
-        ay = turned[1];
-        az = turned[2];
-      }
-      const n = Math.hypot(ax, ay, az);
+      const t = this.turned;
+      t[0] = j.axes[axis]!.x;
+      t[1] = j.axes[axis]!.y;
+      t[2] = j.axes[axis]!.z;
+      for (let before = axis - 1; before >= 0; before--)
+        rotateAbout(j.axes[before]!, this.simQ, first + before, t);
+      const ax = t[0]!;
+      const ay = t[1]!;
+      const az = t[2]!;
+      const n = Math.sqrt(ax * ax + ay * ay + az * az);
       this.axisGround[3 * k] = (R[r]! * ax + R[r + 1]! * ay + R[r + 2]! * az) / n;
       this.axisGround[3 * k + 1] = (R[r + 3]! * ax + R[r + 4]! * ay + R[r + 5]! * az) / n;
       this.axisGround[3 * k + 2] = (R[r + 6]! * ax + R[r + 7]! * ay + R[r + 8]! * az) / n;
@@ -408,29 +409,25 @@ export class RagdollStatics {
   }
 }
 
-const turnedScratch: [number, number, number] = [0, 0, 0];
-
-/** v rotated by angle about the unit axis (ax, ay, az) (Rodrigues); returns a shared scratch triple. */
-function rotateAbout(
-  ax: number,
-  ay: number,
-  az: number,
-  angle: number,
-  vx: number,
-  vy: number,
-  vz: number,
-): [number, number, number] {
-  const n = Math.hypot(ax, ay, az);
-  const kx = ax / n;
-  const ky = ay / n;
-  const kz = az / n;
+/**
+ * v (3, in place) rotated about the axis a (normalised here) by angles[at] (Rodrigues). Numbers travel in
+ * arrays, not arguments: V8 boxes each double passed to a call it does not inline.
+ */
+function rotateAbout(a: Vec3, angles: Float64Array, at: number, v: Float64Array): void {
+  const n = Math.sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
+  const kx = a.x / n;
+  const ky = a.y / n;
+  const kz = a.z / n;
+  const angle = angles[at]!;
   const c = Math.cos(angle);
   const s = Math.sin(angle);
+  const vx = v[0]!;
+  const vy = v[1]!;
+  const vz = v[2]!;
   const dot = kx * vx + ky * vy + kz * vz;
-  turnedScratch[0] = vx * c + (ky * vz - kz * vy) * s + kx * dot * (1 - c);
-  turnedScratch[1] = vy * c + (kz * vx - kx * vz) * s + ky * dot * (1 - c);
-  turnedScratch[2] = vz * c + (kx * vy - ky * vx) * s + kz * dot * (1 - c);
-  return turnedScratch;
+  v[0] = vx * c + (ky * vz - kz * vy) * s + kx * dot * (1 - c);
+  v[1] = vy * c + (kz * vx - kx * vz) * s + ky * dot * (1 - c);
+  v[2] = vz * c + (kx * vy - ky * vx) * s + kz * dot * (1 - c);
 }
 
 const quatScratch = new Float64Array(3);

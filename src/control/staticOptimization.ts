@@ -6,7 +6,7 @@
 // with moment arms r_ij (m per rad) and the linear force model F_i(a) = passive_i + a gain_i (muscleForce.ts).
 // The equality becomes a stiff penalty rho (boxQP.ts): exact to ~y / rho when reachable, the least-squares best
 // when not. No array is allocated per solve; each solve starts from the previous one's active set.
-import { type BoxQPProblem, type BoxQPResult, BoxQPSolver } from './boxQP.ts';
+import { type BoxQPOptions, type BoxQPProblem, type BoxQPResult, BoxQPSolver } from './boxQP.ts';
 import type { LinearForces } from './muscleForce.ts';
 
 /**
@@ -37,6 +37,13 @@ export class StaticOptimizer {
   readonly achieved: Float64Array;
   private readonly problem: BoxQPProblem;
   private readonly solver: BoxQPSolver;
+  private readonly result: StaticOptimizationResult = {
+    iterations: 0,
+    converged: false,
+    free: 0,
+    maxResidual: 0,
+    sumSquares: 0,
+  };
 
   constructor(
     readonly muscles: number,
@@ -68,8 +75,17 @@ export class StaticOptimizer {
     this.solver.reset();
   }
 
-  /** Activations into `activations` (length >= muscles) for the forces' current state. */
-  solve(forces: LinearForces, activations: Float64Array): StaticOptimizationResult {
+  /**
+   * Activations into `activations` (length >= muscles) for the forces' current state. With a
+   * `maxIterations` bound the solver may stop short (converged false): the activations are then its last
+   * iterate, within the bounds and better than the warm start, and the next solve goes on from there.
+   * The returned object is this optimizer's, overwritten by the next solve (no garbage per control tick).
+   */
+  solve(
+    forces: LinearForces,
+    activations: Float64Array,
+    options: BoxQPOptions = {},
+  ): StaticOptimizationResult {
     const n = this.muscles;
     const m = this.coordinates;
     const r = this.momentArms;
@@ -86,7 +102,7 @@ export class StaticOptimizer {
         b[j] = b[j]! - arm * p;
       }
     }
-    const result = this.solver.solve(this.problem, activations);
+    const solved = this.solver.solve(this.problem, activations, options);
     let maxResidual = 0;
     let sumSquares = 0;
     for (let i = 0; i < n; i++) sumSquares += activations[i]! * activations[i]!;
@@ -98,6 +114,12 @@ export class StaticOptimizer {
       this.achieved[j] = t;
       maxResidual = Math.max(maxResidual, Math.abs(t - this.torques[j]!));
     }
-    return { ...result, maxResidual, sumSquares };
+    const result = this.result;
+    result.iterations = solved.iterations;
+    result.converged = solved.converged;
+    result.free = solved.free;
+    result.maxResidual = maxResidual;
+    result.sumSquares = sumSquares;
+    return result;
   }
 }

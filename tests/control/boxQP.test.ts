@@ -194,6 +194,52 @@ describe('BoxQPSolver', () => {
     );
   });
 
+  it('stopped by maxIterations: a feasible point, each stop lower, and solves resumed from it end at the optimum', () => {
+    // The pose controller bounds each tick's iterations; the next tick resumes from the last held set.
+    const n = 92;
+    const m = 13;
+    let seed = 7;
+    const random = () => {
+      seed = (seed * 16807) % 2147483647;
+      return seed / 2147483647;
+    };
+    const A = Float64Array.from({ length: n * m }, () => (random() < 0.3 ? (random() - 0.5) * 120 : 0));
+    const p: BoxQPProblem = {
+      n,
+      m,
+      A,
+      b: Float64Array.from({ length: m }, () => (random() - 0.5) * 400),
+      lower: new Float64Array(n).fill(0.01),
+      upper: new Float64Array(n).fill(1),
+      weights: new Float64Array(n).fill(1),
+      rho: new Float64Array(m).fill(1e4),
+    };
+    const reference = new Float64Array(n);
+    const full = new BoxQPSolver(n, m).solve(p, reference);
+    expect(full.converged).toBe(true);
+    expect(full.iterations).toBeGreaterThan(20);
+    const bounded = new BoxQPSolver(n, m);
+    const x = new Float64Array(n);
+    let previous = boxQPObjective(p, x.fill(0.01));
+    let stops = 0;
+    for (;;) {
+      const r = bounded.solve(p, x, { maxIterations: 5 });
+      for (let i = 0; i < n; i++) {
+        expect(x[i]).toBeGreaterThanOrEqual(0.01);
+        expect(x[i]).toBeLessThanOrEqual(1);
+      }
+      const f = boxQPObjective(p, x);
+      expect(f).toBeLessThanOrEqual(previous * (1 + 1e-12));
+      previous = f;
+      if (r.converged) break;
+      expect(r.iterations).toBe(5);
+      stops++;
+      expect(stops).toBeLessThan(100);
+    }
+    expect(stops).toBeGreaterThan(2);
+    for (let i = 0; i < n; i++) expect(Math.abs(x[i]! - reference[i]!)).toBeLessThan(1e-9);
+  });
+
   it('meets a reachable equality almost exactly with a large rho', () => {
     // Two unknowns, one row: x0 + 2 x1 = 1, minimum-norm solution (0.2, 0.4), residual lambda / rho.
     const solver = new BoxQPSolver(2, 1);
