@@ -5,9 +5,13 @@ import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../kinematics/layou
 import { quatToMatrix, rotateInto } from '../math/quat.ts';
 import type { Model } from '../schema.ts';
 import { CompiledPoint } from './point.ts';
-import { polyline } from './segments.ts';
 
 export { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE };
+
+// Point kinds in the per-step loop.
+const FIXED = 0;
+const CONDITIONAL = 1;
+const MOVING = 2;
 
 export interface CompiledPaths {
   /** Muscle names, in the model's order: index m of every per-muscle array. */
@@ -86,9 +90,17 @@ export function compilePaths(
   });
   const nSlots = compiled.length;
   const sourceBody = Int32Array.from(compiledBody);
-  // Per source point: whether update must ask it (conditional: isActive; moving: local), and the body-frame
-  // location of the points that do not move in their body, evaluated once by the same CompiledPoint.local.
-  const asksActive = Uint8Array.from(compiled, (p) => (p.ownCoordinates().length > 0 && !p.moves ? 1 : 0));
+  // Per source point, flat for the per-step loop: its kind, a conditional point's coordinate and widened range
+  // (as CompiledPoint.isActive reads them), and the body-frame location of the points that do not move in
+  // their body, evaluated once by the same CompiledPoint.local.
+  const kind = Uint8Array.from(compiled, (p) =>
+    p.moves ? MOVING : p.ownCoordinates().length > 0 ? CONDITIONAL : FIXED,
+  );
+  const conditionCoordinate = Int32Array.from(compiled, (p) =>
+    p.moves ? -1 : (p.ownCoordinates()[0] ?? -1),
+  );
+  const conditionLo = Float64Array.from(compiled, (p) => p.lo);
+  const conditionHi = Float64Array.from(compiled, (p) => p.hi);
   const fixedLocal = new Float64Array(3 * nSlots);
   const noCoordinates = new Float64Array(coordinateOrder.length);
   compiled.forEach((p, s) => {
@@ -111,6 +123,13 @@ export function compilePaths(
   const local = new Float64Array(3);
   const moved = new Float64Array(3);
 
+  /**
+   * The hot loop of the physics step's muscle half (322 points for gait2392), written flat and load-lean:
+   * points, counts, and the polyline's length and directions in one pass, the current body's transform and
+   * the previous point and segment held in locals, each direction written once. The arithmetic and its order
+   * are segments.ts's polyline's (so the readable API and this agree bit for bit): a point's direction is
+   * (0 - unit of the segment before) + unit of the segment after, a zero-length segment adding nothing.
+   */
   function update(bodyPoses: Float64Array, q: Float64Array): void {
     if (bodyPoses.length < lastPoses.length || q.length < lastQ.length) {
       throw new Error(
@@ -119,49 +138,123 @@ export function compilePaths(
     }
     for (let b = 0, nb = bodyOrder.length; b < nb; b++)
       quatToMatrix(bodyPoses, POSE_STRIDE * b + 3, rotations, 9 * b);
+    // The body whose transform the locals hold (-1: ground, the identity; -2: none yet).
+    let body = -2;
+    let r0 = 1;
+    let r1 = 0;
+    let r2 = 0;
+    let r3 = 0;
+    let r4 = 1;
+    let r5 = 0;
+    let r6 = 0;
+    let r7 = 0;
+    let r8 = 1;
+    let ox = 0;
+    let oy = 0;
+    let oz = 0;
     for (let m = 0; m < nMuscles; m++) {
       const start = first[m]!;
       let slot = start;
+      let length = 0;
+      // The previous point, and the unit vector of the segment ending there (0 if none or zero-length).
+      let qx = 0;
+      let qy = 0;
+      let qz = 0;
+      let ux = 0;
+      let uy = 0;
+      let uz = 0;
       for (let s = start, end = start + capacity[m]!; s < end; s++) {
         let x: number;
         let y: number;
         let z: number;
-        const p = compiled[s]!;
-        if (p.moves) {
-          p.local(q, local, 0);
+        const k = kind[s]!;
+        if (k === MOVING) {
+          compiled[s]!.local(q, local, 0);
           x = local[0]!;
           y = local[1]!;
           z = local[2]!;
         } else {
-          if (asksActive[s] === 1 && !p.isActive(q)) continue;
+          if (k === CONDITIONAL) {
+            const v = q[conditionCoordinate[s]!]!;
+            if (!(v >= conditionLo[s]! && v <= conditionHi[s]!)) continue;
+          }
           x = fixedLocal[3 * s]!;
           y = fixedLocal[3 * s + 1]!;
           z = fixedLocal[3 * s + 2]!;
         }
         const b = sourceBody[s]!;
-        const o = 3 * slot;
-        if (b < 0) {
-          points[o] = x;
-          points[o + 1] = y;
-          points[o + 2] = z;
-        } else {
-          const r = 9 * b;
-          const k = POSE_STRIDE * b;
-          points[o] = rotations[r]! * x + rotations[r + 1]! * y + rotations[r + 2]! * z + bodyPoses[k]!;
-          points[o + 1] =
-            rotations[r + 3]! * x + rotations[r + 4]! * y + rotations[r + 5]! * z + bodyPoses[k + 1]!;
-          points[o + 2] =
-            rotations[r + 6]! * x + rotations[r + 7]! * y + rotations[r + 8]! * z + bodyPoses[k + 2]!;
+        let px = x;
+        let py = y;
+        let pz = z;
+        if (b >= 0) {
+          if (b !== body) {
+            body = b;
+            const r = 9 * b;
+            r0 = rotations[r]!;
+            r1 = rotations[r + 1]!;
+            r2 = rotations[r + 2]!;
+            r3 = rotations[r + 3]!;
+            r4 = rotations[r + 4]!;
+            r5 = rotations[r + 5]!;
+            r6 = rotations[r + 6]!;
+            r7 = rotations[r + 7]!;
+            r8 = rotations[r + 8]!;
+            const t = POSE_STRIDE * b;
+            ox = bodyPoses[t]!;
+            oy = bodyPoses[t + 1]!;
+            oz = bodyPoses[t + 2]!;
+          }
+          px = r0 * x + r1 * y + r2 * z + ox;
+          py = r3 * x + r4 * y + r5 * z + oy;
+          pz = r6 * x + r7 * y + r8 * z + oz;
         }
+        const o = 3 * slot;
+        points[o] = px;
+        points[o + 1] = py;
+        points[o + 2] = pz;
+        if (slot > start) {
+          // The segment from the previous point: each end pulled toward the other.
+          const dx = px - qx;
+          const dy = py - qy;
+          const dz = pz - qz;
+          const len = Math.sqrt(dx * dx + dy * dy + dz * dz);
+          length += len;
+          let vx = 0;
+          let vy = 0;
+          let vz = 0;
+          if (len > 0) {
+            const inv = 1 / len;
+            vx = dx * inv;
+            vy = dy * inv;
+            vz = dz * inv;
+          }
+          // The previous point is complete: pulled back along the segment before, on along this one.
+          directions[o - 3] = 0 - ux + vx;
+          directions[o - 2] = 0 - uy + vy;
+          directions[o - 1] = 0 - uz + vz;
+          ux = vx;
+          uy = vy;
+          uz = vz;
+        }
+        qx = px;
+        qy = py;
+        qz = pz;
         pointBody[slot] = b;
         pointIndex[slot] = s - start;
         slot++;
       }
+      if (slot > start) {
+        const o = 3 * (slot - 1);
+        directions[o] = 0 - ux;
+        directions[o + 1] = 0 - uy;
+        directions[o + 2] = 0 - uz;
+      }
       count[m] = slot - start;
-      lengths[m] = polyline(points, start, slot - start, directions);
+      lengths[m] = length;
     }
-    lastPoses.set(bodyPoses.subarray(0, lastPoses.length));
-    lastQ.set(q.subarray(0, lastQ.length));
+    // Plain loops: subarray() would allocate a view every step.
+    for (let i = 0; i < lastPoses.length; i++) lastPoses[i] = bodyPoses[i]!;
+    for (let i = 0; i < lastQ.length; i++) lastQ[i] = q[i]!;
     updated = true;
   }
 
