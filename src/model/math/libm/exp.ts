@@ -10,7 +10,7 @@
 // is preserved.
 // ====================================================
 
-import { fromWords, highWord, lowWord } from './bits.ts';
+import { fromWords } from './bits.ts';
 
 const O_THRESHOLD = 709.782712893384; // above: overflow, 0x40862E42 FEFA39EF
 const U_THRESHOLD = -745.1332191019411; // below: underflow to 0, 0xC0874910 D52D3051
@@ -19,25 +19,34 @@ const LN2_LO = 1.9082149292705877e-10; // ln2 - LN2_HI, 0x3DEA39EF 35793C76
 const INVLN2 = Math.LOG2E; // 1/ln2, 0x3FF71547 652B82FE
 const P1 = 0.16666666666666602; // 0x3FC55555 5555553E
 const P2 = -0.0027777777777015593; // 0xBF66C16C 16BEBD93
-const P3 = 6.613756321437934e-5; // 0x3F11566A AF25DE2C
-const P4 = -1.6533902205465252e-6; // 0xBEBBBD41 C5D26BF1
+const P3 = 0.00006613756321437934; // 0x3F11566A AF25DE2C
+const P4 = -0.0000016533902205465252; // 0xBEBBBD41 C5D26BF1
 const P5 = 4.1381367970572385e-8; // 0x3E663769 72BEA4D0
 const E = Math.E; // e rounded, 0x4005BF0A 8B145769 (V8's exp(1) special case)
-const TWOM1000 = 9.332636185032189e-302; // 2^-1000, 0x01700000 00000000
-const TWO1023 = 8.98846567431158e307; // 2^1023, 0x7FE00000 00000000
+const TWOM1000 = fromWords(0x01700000, 0); // 2^-1000
+const TWO1023 = fromWords(0x7fe00000, 0); // 2^1023
+
+// fdlibm branches on hx, the high word of |x|, against constants C. For |x| not NaN, hx >= C exactly when
+// |x| >= the double with high word C and low word 0, so the same tests run as double comparisons: word
+// access through typed arrays costs several ns a call in Chromium (sandboxed backing stores).
+const AX_709 = fromWords(0x40862e42, 0); // hx >= 0x40862E42: |x| >= 709.78...
+const AX_HALF_LN2 = fromWords(0x3fd62e43, 0); // hx > 0x3FD62E42: |x| > ln2/2
+const AX_1P5_LN2 = fromWords(0x3ff0a2b2, 0); // hx < 0x3FF0A2B2: |x| < 1.5 ln2
+const AX_2M28 = fromWords(0x3e300000, 0); // hx < 0x3E300000: |x| < 2^-28
+
+// 2^e for e in [-1021, 1023]: 2^k, and 2^(k + 1000) for the subnormal results (fdlibm builds them with
+// INSERT_WORDS).
+const POW2_MIN = -1021;
+const POW2: number[] = [];
+for (let e = POW2_MIN; e <= 1023; e++) POW2.push(fromWords((0x3ff + e) << 20, 0));
 
 /** Deterministic e^x: bit-identical on every engine (fdlibm; < 1 ulp). exp(+-0) = 1, exp(-Inf) = +0. */
 export function exp(x: number): number {
-  let hx = highWord(x);
-  const xsb = (hx >>> 31) & 1; // sign bit
-  hx &= 0x7fffffff; // high word of |x|
-
-  if (hx >= 0x40862e42) {
-    // |x| >= 709.78...
-    if (hx >= 0x7ff00000) {
-      if (((hx & 0xfffff) | lowWord(x)) !== 0) return x + x; // NaN
-      return xsb === 0 ? x : 0; // exp(+-Inf) = {Inf, 0}
-    }
+  const ax = Math.abs(x);
+  if (!(ax < AX_709)) {
+    // |x| >= 709.78..., Inf or NaN
+    if (Number.isNaN(x)) return x + x;
+    if (ax === Number.POSITIVE_INFINITY) return x > 0 ? Number.POSITIVE_INFINITY : 0; // exp(+-Inf) = {Inf, 0}
     if (x > O_THRESHOLD) return Number.POSITIVE_INFINITY; // overflow
     if (x < U_THRESHOLD) return 0; // underflow
   }
@@ -47,22 +56,21 @@ export function exp(x: number): number {
   let lo = 0;
   let k = 0;
   let r = x;
-  if (hx > 0x3fd62e42) {
-    // |x| > ln2/2
-    if (hx < 0x3ff0a2b2) {
-      // and |x| < 1.5 ln2: k = +-1
+  if (ax >= AX_HALF_LN2) {
+    const neg = x < 0; // fdlibm's sign bit xsb (x is not -0 here)
+    if (ax < AX_1P5_LN2) {
+      // k = +-1
       if (x === 1) return E;
-      hi = xsb === 0 ? x - LN2_HI : x + LN2_HI;
-      lo = xsb === 0 ? LN2_LO : -LN2_LO;
-      k = 1 - xsb - xsb;
+      hi = neg ? x + LN2_HI : x - LN2_HI;
+      lo = neg ? -LN2_LO : LN2_LO;
+      k = neg ? -1 : 1;
     } else {
-      k = (INVLN2 * x + (xsb === 0 ? 0.5 : -0.5)) | 0; // C (int) cast truncates
+      k = (INVLN2 * x + (neg ? -0.5 : 0.5)) | 0; // C (int) cast truncates
       hi = x - k * LN2_HI; // exact: k has at most 11 bits
       lo = k * LN2_LO;
     }
     r = hi - lo;
-  } else if (hx < 0x3e300000) {
-    // |x| < 2^-28
+  } else if (ax < AX_2M28) {
     return 1 + x;
   }
 
@@ -72,7 +80,7 @@ export function exp(x: number): number {
   const y = 1 - (lo - (r * c) / (2 - c) - hi);
   if (k >= -1021) {
     if (k === 1024) return y * 2 * TWO1023;
-    return y * fromWords((0x3ff00000 + (k << 20)) | 0, 0); // y * 2^k
+    return y * POW2[k - POW2_MIN]!; // y * 2^k
   }
-  return y * fromWords((0x3ff00000 + ((k + 1000) << 20)) | 0, 0) * TWOM1000; // subnormal result
+  return y * POW2[k + 1000 - POW2_MIN]! * TWOM1000; // subnormal result: k >= -1075 here
 }
