@@ -10,6 +10,7 @@
 //   forces its tensions actually exert.
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
 import { kinematicTree } from '../model/kinematics/tree.ts';
+import { cos, sin } from '../model/math/libm.ts';
 import { quatToMatrix, rotateInto } from '../model/math/quat.ts';
 import type { Vec3 } from '../model/math/vec3.ts';
 import { type CompiledPaths, compilePaths } from '../model/path/compiled.ts';
@@ -419,8 +420,8 @@ function rotateAbout(a: Vec3, angles: Float64Array, at: number, v: Float64Array)
   const ky = a.y / n;
   const kz = a.z / n;
   const angle = angles[at]!;
-  const c = Math.cos(angle);
-  const s = Math.sin(angle);
+  const c = cos(angle);
+  const s = sin(angle);
   const vx = v[0]!;
   const vy = v[1]!;
   const vz = v[2]!;
