@@ -7,6 +7,8 @@ export {
   DEFAULT_DT,
   DEFAULT_FIBER_INTERVAL,
   DEFAULT_PGS_ITERATIONS,
+  DEFAULT_SOLVER_ITERATIONS,
+  FREE_SOLVER_ITERATIONS,
   Simulation,
   type SimulationOptions,
   type StepTimings,

@@ -32,7 +32,13 @@ import { buildWorld, type PelvisMode, type RagdollWorld } from './world.ts';
 //   fraction of the 0.01 s the OpenSim reference and the CLI sample at.
 // - Rapier's joints under kilonewton muscle forces, with a light arm or foot hitting the ground: one solver
 //   substep (any number of PGS iterations) blew a joint apart (30 mm to 1.5 m) in about 1 free-fall run in 20;
-//   two substeps of 4 PGS iterations did not in 90 runs (worst separation 1.6 mm), for 15-20% more Rapier time.
+//   two substeps of 4 PGS iterations did not in 90 runs (worst separation 1.6 mm).
+// - Free mode, deep robustness runs (random excitations, 100 runs a seed): with two substeps the body landing
+//   on a light arm or leg still came apart now and then (elbow 24 mm with the forearm at 164 m/s, knee 15 mm,
+//   shoulder 5-8 mm: 2-3 runs in 100, whatever the limit stiffness); a third substep held every run (600 runs:
+//   worst separation 3.2 mm), 2 x 8 PGS iterations did not quite (1 in 100). The fixed mode has no landings
+//   and passed its deep runs with two, so it keeps them: a substep costs about a third of the step (bench
+//   setup, interleaved A/B: 1 x 4 PGS 64 us of physics, 2 x 4 98 us).
 // - The fibers (the costliest muscle work) take turns: each advances every DEFAULT_FIBER_INTERVAL steps with
 //   the model core's implicit step, which is stable at any length; the tendons follow the MTU every step. The
 //   OpenSim error is the same at 1, 2 and 4 (2.8, 2.7, 2.6 deg).
@@ -43,9 +49,11 @@ export const DEFAULT_DT = 0.002;
 export const DEFAULT_MUSCLE_SUBSTEPS = 1;
 /** Physics steps per fiber step (muscles.ts: the fibers take turns, the tendons follow every step). */
 export const DEFAULT_FIBER_INTERVAL = 4;
-/** Rapier solver iterations (substeps) per step, and PGS iterations in each. */
+/** Rapier solver iterations (substeps) per step with the pelvis fixed, and PGS iterations in each. */
 export const DEFAULT_SOLVER_ITERATIONS = 2;
 export const DEFAULT_PGS_ITERATIONS = 4;
+/** Rapier solver iterations (substeps) per step in the free mode, where bodies land on the ground. */
+export const FREE_SOLVER_ITERATIONS = 3;
 
 export interface SimulationOptions {
   /** 'seed' (86 kg, g 9.81, Table 1 muscles; the default) or 'opensim' (the model's own values). */
@@ -63,6 +71,7 @@ export interface SimulationOptions {
   readonly dt?: number;
   readonly muscleSubsteps?: number;
   readonly fiberInterval?: number;
+  /** Default: DEFAULT_SOLVER_ITERATIONS (fixed), FREE_SOLVER_ITERATIONS (free). */
   readonly solverIterations?: number;
   readonly pgsIterations?: number;
   /** The seed's section 4.1 rules (default: all on). */
@@ -200,7 +209,9 @@ export class Simulation {
       gravity,
       dt: this.dt,
       lockLumbar: this.options.lockLumbar ?? false,
-      solverIterations: this.options.solverIterations ?? DEFAULT_SOLVER_ITERATIONS,
+      solverIterations:
+        this.options.solverIterations ??
+        ((this.options.pelvis ?? 'fixed') === 'free' ? FREE_SOLVER_ITERATIONS : DEFAULT_SOLVER_ITERATIONS),
       pgsIterations: this.options.pgsIterations ?? DEFAULT_PGS_ITERATIONS,
       poses: posesAt(this.model, this.spec, this.options.initialPose ?? {}),
     });

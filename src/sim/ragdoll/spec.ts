@@ -108,16 +108,20 @@ const SHOULDER_PASSIVE: PassiveSpec = { stiffness: 10, damping: 2 };
 const ELBOW_PASSIVE: PassiveSpec = { stiffness: 3, damping: 0.5 };
 
 // Limit torques of the ball joints (CoordinateLimitForce-like, limits.ts; implicit, so stiffness costs no
-// stability), critically damped for each coordinate's inertia. Stiff enough that the strongest muscle torques
-// (a few hundred N m at the hips and lumbar) overshoot by about a degree.
+// stability), critically damped for each coordinate's inertia. The implicit torque is about (k x + c v) /
+// (1 + h (c + h k) G) with G the two bodies' mobility, which caps the effective stiffness near 1 / (h^2 G) and
+// already halves it at 1e5. Chosen from deep robustness runs (tests/sim/robustness.test.ts, 100 runs a seed,
+// free mode): at 1e5 a falling body drove the hip 5.2-5.7 deg past its range (2 runs in 300); at 1e6 the worst
+// was 4.4 deg in 600 runs, and the strongest muscle torques overshoot by about a degree.
 const DEG = Math.PI / 180;
-const BALL_LIMIT: LimitParams = { stiffness: 100000, dampingRatio: 1, transition: 2 * DEG };
+const BALL_LIMIT: LimitParams = { stiffness: 1e6, dampingRatio: 1, transition: 2 * DEG };
 /**
- * Shoulders: no muscle, only the body's own weight pushes them to their limits. Ten times softer, so a limit
- * does not fight the ground when the body lies on an arm (a light arm squeezed between a stiff limit and a
- * contact made Rapier's solve blow up); a 100 N m push still stays within 3 deg of the limit.
+ * Shoulders: no muscle, only the body's weight pushes them to their limits, but that weight is the torso's when
+ * the body lands on an arm. 2000 N m/rad let it through by 5.5-8 deg (deep runs, free mode); with the free mode's
+ * third solver substep (simulation.ts) 5e4 held it within 4.5 deg in 600 runs without the light arm squeezed
+ * between the limit and the ground blowing Rapier's solve up (what the softer value had been chosen against).
  */
-const LIGHT_LIMIT: LimitParams = { stiffness: 2000, dampingRatio: 1, transition: 2 * DEG };
+const LIGHT_LIMIT: LimitParams = { stiffness: 5e4, dampingRatio: 1, transition: 2 * DEG };
 /**
  * A ball joint's three coordinates are a body-fixed sequence, which locks at +-90 deg of the second one (the
  * first and third axes line up and their angles lose meaning). The ragdoll limits the second coordinate to
