@@ -10,13 +10,14 @@ describe('rendering quality', () => {
       const q = qualityFor(name, 2);
       expect(q.software).toBe(true);
       expect(q.antialias).toBe(false);
+      expect(q.colourManaged).toBe(false);
       expect(q.pixelRatio).toBe(SOFTWARE_PIXEL_RATIO);
     }
   });
 
-  it('gives a GPU antialiasing, soft shadows and the display pixel ratio (at most 2)', () => {
+  it('gives a GPU antialiasing, colour management and the display pixel ratio (at most 2)', () => {
     const q = qualityFor('ANGLE (NVIDIA, NVIDIA GeForce RTX 3060 Direct3D11 vs_5_0 ps_5_0)', 3);
-    expect(q).toMatchObject({ software: false, antialias: true, softShadows: true, pixelRatio: 2 });
+    expect(q).toMatchObject({ software: false, antialias: true, colourManaged: true, pixelRatio: 2 });
     expect(qualityFor('', 1).pixelRatio).toBe(1);
   });
 });

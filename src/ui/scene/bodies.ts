@@ -1,7 +1,11 @@
-// The ragdoll's bodies as shaded bones: one group per body holding its shapes (from the worker's layout),
-// thinner than the contact shapes so the muscles running along them stay visible.
+// The ragdoll's bodies as shaded bones (from the worker's layout), thinner than the contact shapes so the muscles
+// running along them stay visible. All bones are one mesh, one draw call: each frame the bodies' transforms move
+// the vertices here, on the CPU (a few thousand vertices, well under a millisecond). A mesh per shape cost about
+// half a millisecond a draw call, twice over with the shadow pass, in SwiftShader (scripts/bench-app.ts --pieces).
 import * as THREE from 'three';
 import { BODY_STRIDE, type SegmentShape, type SimLayout } from '../../sim/protocol.ts';
+import type { PlanarShadow } from './planarShadow.ts';
+import { type SceneLights, vertexLitMaterial } from './vertexLit.ts';
 
 /** Drawn radius / contact radius for capsules and balls (a bone inside its contact envelope). */
 const BONE_SCALE = 0.45;
@@ -11,24 +15,150 @@ const BONE_COLOUR = 0xe6dccb;
 /** The target pose's ghost: a pale blue, see-through, so the body shows inside it. */
 const GHOST_COLOUR = 0x7fb2ff;
 const GHOST_OPACITY = 0.28;
+/** Tessellation: capsule cap rings and sides, sphere sides and rings (smooth enough under per-pixel shading). */
+const CAPSULE_CAP_SEGMENTS = 2;
+const CAPSULE_RADIAL_SEGMENTS = 8;
+const SPHERE_WIDTH_SEGMENTS = 10;
+const SPHERE_HEIGHT_SEGMENTS = 6;
 
 const Y = new THREE.Vector3(0, 1, 0);
 
+/** A shape's geometry in its body's frame. */
+function shapeGeometry(shape: SegmentShape): THREE.BufferGeometry {
+  switch (shape.kind) {
+    case 'capsule': {
+      const from = new THREE.Vector3(...shape.from);
+      const to = new THREE.Vector3(...shape.to);
+      const axis = to.clone().sub(from);
+      // The bone runs the contact capsule's whole axis, with caps of its own (thinner) radius.
+      const g = new THREE.CapsuleGeometry(
+        shape.radius * BONE_SCALE,
+        axis.length(),
+        CAPSULE_CAP_SEGMENTS,
+        CAPSULE_RADIAL_SEGMENTS,
+      );
+      const q = new THREE.Quaternion();
+      if (axis.lengthSq() > 0) q.setFromUnitVectors(Y, axis.normalize());
+      const centre = from.add(to).multiplyScalar(0.5);
+      return g.applyMatrix4(new THREE.Matrix4().compose(centre, q, new THREE.Vector3(1, 1, 1)));
+    }
+    case 'box': {
+      const [x, y, z] = shape.halfExtents;
+      const g = new THREE.BoxGeometry(2 * x * FOOT_SCALE, 2 * y * FOOT_SCALE, 2 * z * FOOT_SCALE);
+      return g.translate(...shape.center);
+    }
+    case 'ball':
+      return new THREE.SphereGeometry(
+        shape.radius * BONE_SCALE,
+        SPHERE_WIDTH_SEGMENTS,
+        SPHERE_HEIGHT_SEGMENTS,
+      ).translate(...shape.center);
+  }
+}
+
+/** Every body's shapes in one vertex list: body-frame positions and normals, and each body's vertex range. */
+export interface BoneGeometry {
+  readonly positions: Float32Array;
+  readonly normals: Float32Array;
+  readonly index: Uint32Array;
+  /** Body b's vertices are first[b] .. first[b + 1] - 1. */
+  readonly first: Uint32Array;
+}
+
+export function boneGeometry(layout: SimLayout): BoneGeometry {
+  const parts: { body: number; geometry: THREE.BufferGeometry }[] = [];
+  layout.bodies.forEach((body, b) => {
+    for (const shape of body.shapes) parts.push({ body: b, geometry: shapeGeometry(shape) });
+  });
+  const vertices = parts.reduce((n, p) => n + p.geometry.getAttribute('position').count, 0);
+  const indices = parts.reduce((n, p) => n + (p.geometry.getIndex()?.count ?? 0), 0);
+  const positions = new Float32Array(3 * vertices);
+  const normals = new Float32Array(3 * vertices);
+  const index = new Uint32Array(indices);
+  const first = new Uint32Array(layout.bodies.length + 1);
+  let v = 0;
+  let i = 0;
+  for (let b = 0; b < layout.bodies.length; b++) {
+    first[b] = v;
+    for (const p of parts) {
+      if (p.body !== b) continue;
+      const pos = p.geometry.getAttribute('position');
+      positions.set(pos.array as Float32Array, 3 * v);
+      normals.set(p.geometry.getAttribute('normal').array as Float32Array, 3 * v);
+      const idx = p.geometry.getIndex()!;
+      for (let k = 0; k < idx.count; k++) index[i++] = v + idx.getX(k);
+      v += pos.count;
+      p.geometry.dispose();
+    }
+  }
+  first[layout.bodies.length] = v;
+  return { positions, normals, index, first };
+}
+
+/**
+ * World positions and normals of the bones for a frame's bodies (BODY_STRIDE floats a body: position, then
+ * the unit quaternion x, y, z, w).
+ */
+export function poseBones(
+  bones: BoneGeometry,
+  bodies: ArrayLike<number>,
+  positions: Float32Array,
+  normals: Float32Array,
+): void {
+  const lp = bones.positions;
+  const ln = bones.normals;
+  for (let b = 0; b + 1 < bones.first.length; b++) {
+    const o = BODY_STRIDE * b;
+    const tx = bodies[o]!;
+    const ty = bodies[o + 1]!;
+    const tz = bodies[o + 2]!;
+    const x = bodies[o + 3]!;
+    const y = bodies[o + 4]!;
+    const z = bodies[o + 5]!;
+    const w = bodies[o + 6]!;
+    // The quaternion's rotation matrix, row by row.
+    const m00 = 1 - 2 * (y * y + z * z);
+    const m01 = 2 * (x * y - z * w);
+    const m02 = 2 * (x * z + y * w);
+    const m10 = 2 * (x * y + z * w);
+    const m11 = 1 - 2 * (x * x + z * z);
+    const m12 = 2 * (y * z - x * w);
+    const m20 = 2 * (x * z - y * w);
+    const m21 = 2 * (y * z + x * w);
+    const m22 = 1 - 2 * (x * x + y * y);
+    for (let k = 3 * bones.first[b]!; k < 3 * bones.first[b + 1]!; k += 3) {
+      const px = lp[k]!;
+      const py = lp[k + 1]!;
+      const pz = lp[k + 2]!;
+      positions[k] = m00 * px + m01 * py + m02 * pz + tx;
+      positions[k + 1] = m10 * px + m11 * py + m12 * pz + ty;
+      positions[k + 2] = m20 * px + m21 * py + m22 * pz + tz;
+      const nx = ln[k]!;
+      const ny = ln[k + 1]!;
+      const nz = ln[k + 2]!;
+      normals[k] = m00 * nx + m01 * ny + m02 * nz;
+      normals[k + 1] = m10 * nx + m11 * ny + m12 * nz;
+      normals[k + 2] = m20 * nx + m21 * ny + m22 * nz;
+    }
+  }
+}
+
 export class BodyMeshes {
   readonly root = new THREE.Group();
-  private readonly groups: THREE.Group[] = [];
+  readonly mesh: THREE.Mesh;
+  private readonly bones: BoneGeometry;
+  private readonly position: THREE.BufferAttribute;
+  private readonly normal: THREE.BufferAttribute;
   private readonly material: THREE.Material;
-  private readonly geometries: THREE.BufferGeometry[] = [];
+  /** The last update's body transforms. */
+  private readonly bodies: Float32Array;
 
   /**
-   * @param cheap software rendering: Lambert shading instead of physically based.
-   * @param ghost a translucent, unshadowed copy (the pose controller's target pose).
+   * @param lights software rendering: diffuse shading per vertex under these lights; null: physically based.
+   * @param shadow casts its shadow on the floor with this (none for the ghost).
+   * @param ghost a translucent copy (the pose controller's target pose).
    */
-  constructor(
-    layout: SimLayout,
-    cheap: boolean,
-    private readonly ghost = false,
-  ) {
+  constructor(layout: SimLayout, lights: SceneLights | null, shadow: PlanarShadow | null, ghost = false) {
     this.material = ghost
       ? new THREE.MeshBasicMaterial({
           color: GHOST_COLOUR,
@@ -36,70 +166,50 @@ export class BodyMeshes {
           opacity: GHOST_OPACITY,
           depthWrite: false,
         })
-      : cheap
-        ? new THREE.MeshLambertMaterial({ color: BONE_COLOUR })
+      : lights
+        ? vertexLitMaterial(BONE_COLOUR, lights)
         : new THREE.MeshStandardMaterial({ color: BONE_COLOUR, roughness: 0.75, metalness: 0 });
-    for (const body of layout.bodies) {
-      const group = new THREE.Group();
-      group.name = body.name;
-      for (const shape of body.shapes) group.add(this.mesh(shape));
-      this.root.add(group);
-      this.groups.push(group);
-    }
-  }
-
-  private mesh(shape: SegmentShape): THREE.Mesh {
-    let geometry: THREE.BufferGeometry;
-    const object = new THREE.Object3D();
-    switch (shape.kind) {
-      case 'capsule': {
-        const from = new THREE.Vector3(...shape.from);
-        const to = new THREE.Vector3(...shape.to);
-        const axis = to.clone().sub(from);
-        const r = shape.radius * BONE_SCALE;
-        // The bone runs the contact capsule's whole axis, with caps of its own (thinner) radius.
-        geometry = new THREE.CapsuleGeometry(r, axis.length(), 6, 16);
-        object.position.copy(from).add(to).multiplyScalar(0.5);
-        if (axis.lengthSq() > 0) object.quaternion.setFromUnitVectors(Y, axis.normalize());
-        break;
-      }
-      case 'box': {
-        const [x, y, z] = shape.halfExtents;
-        geometry = new THREE.BoxGeometry(2 * x * FOOT_SCALE, 2 * y * FOOT_SCALE, 2 * z * FOOT_SCALE);
-        object.position.set(...shape.center);
-        break;
-      }
-      case 'ball':
-        geometry = new THREE.SphereGeometry(shape.radius * BONE_SCALE, 20, 14);
-        object.position.set(...shape.center);
-        break;
-    }
-    this.geometries.push(geometry);
-    const mesh = new THREE.Mesh(geometry, this.material);
-    mesh.position.copy(object.position);
-    mesh.quaternion.copy(object.quaternion);
-    mesh.castShadow = !this.ghost;
-    mesh.receiveShadow = !this.ghost;
-    return mesh;
+    this.bones = boneGeometry(layout);
+    const geometry = new THREE.BufferGeometry();
+    this.position = new THREE.BufferAttribute(new Float32Array(this.bones.positions), 3);
+    this.normal = new THREE.BufferAttribute(new Float32Array(this.bones.normals), 3);
+    this.position.setUsage(THREE.DynamicDrawUsage);
+    this.normal.setUsage(THREE.DynamicDrawUsage);
+    geometry.setAttribute('position', this.position);
+    geometry.setAttribute('normal', this.normal);
+    geometry.setIndex(new THREE.BufferAttribute(this.bones.index, 1));
+    this.mesh = new THREE.Mesh(geometry, this.material);
+    this.mesh.name = 'bones';
+    // The vertices move every frame: bounds computed once would cull the body wrongly.
+    this.mesh.frustumCulled = false;
+    this.root.add(this.mesh);
+    // The shadow shares the bones' vertices: posing them moves it too.
+    if (shadow) this.root.add(shadow.caster(geometry));
+    this.bodies = new Float32Array(BODY_STRIDE * layout.bodies.length);
+    // Identity poses until the first frame: every body at the origin.
+    for (let b = 0; b < layout.bodies.length; b++) this.bodies[BODY_STRIDE * b + 6] = 1;
   }
 
   update(bodies: Float32Array): void {
-    for (let i = 0; i < this.groups.length; i++) {
-      const o = BODY_STRIDE * i;
-      const g = this.groups[i]!;
-      g.position.set(bodies[o]!, bodies[o + 1]!, bodies[o + 2]!);
-      g.quaternion.set(bodies[o + 3]!, bodies[o + 4]!, bodies[o + 5]!, bodies[o + 6]!);
-    }
+    this.bodies.set(bodies.subarray(0, this.bodies.length));
+    poseBones(this.bones, bodies, this.position.array as Float32Array, this.normal.array as Float32Array);
+    this.position.needsUpdate = true;
+    this.normal.needsUpdate = true;
   }
 
-  /** World-space bounding box of what is drawn. */
-  bounds(): THREE.Box3 {
-    this.root.updateMatrixWorld(true);
-    return new THREE.Box3().setFromObject(this.root);
+  /** Body i's origin (world) at the last update. */
+  origin(i: number, out = new THREE.Vector3()): THREE.Vector3 {
+    const o = BODY_STRIDE * i;
+    return out.set(this.bodies[o]!, this.bodies[o + 1]!, this.bodies[o + 2]!);
+  }
+
+  /** World-space bounding box of what is drawn (at the last update). */
+  bounds(out = new THREE.Box3()): THREE.Box3 {
+    return out.setFromBufferAttribute(this.position);
   }
 
   dispose(): void {
-    for (const g of this.geometries) g.dispose();
+    this.mesh.geometry.dispose();
     this.material.dispose();
     this.root.removeFromParent();
   }

@@ -1,18 +1,20 @@
-// Rendering quality by what draws the pixels: a GPU gets antialiasing, soft shadows and the display's pixel
-// ratio; a software rasteriser (SwiftShader, llvmpipe: headless Chromium, machines without a GPU) is bound by
-// the pixels it fills: no multisampling, hard-edged shadows from a small map, a small shadowed floor patch and
-// Lambert shading. Its drawing buffer stays at one pixel per CSS pixel: half resolution measured about twice
-// the frame rate in headless Chromium, but broke the unantialiased muscle lines into dots.
+// Rendering quality by what draws the pixels: a GPU gets antialiasing, physically based shading, colour
+// management and the display's pixel ratio; a software rasteriser (SwiftShader, llvmpipe: headless Chromium,
+// machines without a GPU) is bound by the pixels it fills: no multisampling, Lambert shading and no per-pixel
+// sRGB encoding. Its drawing buffer stays at one pixel per CSS pixel: half resolution measured
+// about twice the frame rate in headless Chromium, but broke the unantialiased muscle lines into dots.
 
 export interface Quality {
   readonly software: boolean;
   readonly antialias: boolean;
   /** Drawing-buffer pixels per CSS pixel. */
   readonly pixelRatio: number;
-  readonly shadowMapSize: number;
-  readonly softShadows: boolean;
-  /** Side of the shadow-receiving floor patch, m (every shadowed pixel costs shadow-map lookups). */
-  readonly shadowFloor: number;
+  /**
+   * Colour management: shading in linear light with the sRGB encoding applied to every pixel drawn. Without it
+   * colours go to the screen as given (display values) and light is added on those: the encoding's pow() made
+   * a pixel about 3.5 times as dear as a flat colour in SwiftShader.
+   */
+  readonly colourManaged: boolean;
 }
 
 const SOFTWARE = /swiftshader|llvmpipe|softpipe|software/i;
@@ -40,16 +42,12 @@ export function qualityFor(renderer: string, devicePixelRatio: number): Quality 
         software,
         antialias: false,
         pixelRatio: SOFTWARE_PIXEL_RATIO,
-        shadowMapSize: 512,
-        softShadows: false,
-        shadowFloor: 1.6,
+        colourManaged: false,
       }
     : {
         software,
         antialias: true,
         pixelRatio: Math.min(devicePixelRatio, 2),
-        shadowMapSize: 1024,
-        softShadows: true,
-        shadowFloor: 6,
+        colourManaged: true,
       };
 }

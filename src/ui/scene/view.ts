@@ -1,23 +1,44 @@
-// The three.js view: Y up, an orbit camera framing the body, a key light with shadows, a ground grid, the
+// The three.js view: Y up, an orbit camera framing the body, a key light with (planar) shadows, a ground grid, the
 // bench the pelvis hangs on in the fixed mode, the bones and the muscle lines. Pointer picking of muscles in
 // screen space. Every listener and observer it adds is removed by dispose().
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { mergeGeometries } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
 import { type FrameBuffers, M_POINT_COUNT, MUSCLE_STRIDE, type SimLayout } from '../../sim/protocol.ts';
 import type { CameraState } from '../urlState.ts';
 import { BodyMeshes } from './bodies.ts';
+import { FatSegments } from './fatSegments.ts';
 import { MuscleLines } from './muscleLines.ts';
 import { nearestMuscle } from './picking.ts';
+import { PlanarShadow } from './planarShadow.ts';
 import { type Quality, qualityFor, rendererName } from './quality.ts';
+import { type SceneLights, vertexLitMaterial } from './vertexLit.ts';
 
 /** Pixels from a muscle line within which the pointer picks it. */
 const PICK_DISTANCE = 8;
 const BACKGROUND = 0x20242b;
 const BENCH_COLOUR = 0x5b6472;
+/** Sky and ground colours of the hemisphere light, its intensity; the key light's position and intensity. */
+const SKY = 0xdfe8ff;
+const GROUND = 0x3a3228;
+const HEMISPHERE_INTENSITY = 1.2;
+const KEY_POSITION = [2.5, 4, 2] as const;
+const KEY_INTENSITY = 2.2;
+/** Bench (m): the post's side, the seat's size, how far behind the pelvis each stands. */
+const POST_SIDE = 0.06;
+const SEAT_SIZE = [0.2, 0.04, 0.3] as const;
+const POST_BEHIND = 0.22;
+const SEAT_BEHIND = 0.14;
 /** Where the grid goes in the fixed mode: this far below the lowest point of the body at the start (m). */
 const FLOOR_GAP = 0.15;
 /** View height / body height when the camera frames the body. */
 const FRAME_MARGIN = 1.15;
+/** Ground grid: side (m), cells a side, line width (drawing-buffer px), centre-line and line colours. */
+const GRID_SIZE = 6;
+const GRID_CELLS = 30;
+const GRID_WIDTH = 1.5;
+const GRID_CENTRE = 0x8a93a3;
+const GRID_LINE = 0x4a515d;
 
 export interface ViewEvents {
   /** Pointer over a muscle (index) or off all of them (-1); client coordinates for the tooltip. */
@@ -37,7 +58,11 @@ export class SceneView {
   private readonly ground = new THREE.Group();
   /** A post behind the pelvis up to a seat: what holds the body up in the fixed mode. */
   private readonly bench = new THREE.Group();
-  private readonly floor: { grid: THREE.GridHelper; shadow: THREE.Mesh; post: THREE.Mesh; seat: THREE.Mesh };
+  private readonly floor: { grid: FatSegments; bench: THREE.Mesh; benchShadow: THREE.Mesh };
+  /** The shadows of the bones and the bench on the floor. */
+  private readonly shadow: PlanarShadow;
+  /** The scene's lights for per-vertex shading (software rendering), or null (three.js's materials). */
+  private readonly lights: SceneLights | null;
   /** Placeholder objects that compiled the shaders before the first frame; dropped after the first draw. */
   private warm: { bodies: BodyMeshes; muscles: MuscleLines } | null = null;
   private bodies: BodyMeshes | null = null;
@@ -66,29 +91,35 @@ export class SceneView {
     initialCamera: CameraState | null,
   ) {
     this.quality = qualityFor(rendererName(container.ownerDocument), window.devicePixelRatio);
-    this.renderer = new THREE.WebGLRenderer({ antialias: this.quality.antialias });
+    // Before any colour is made: without colour management three.js takes colours as display values.
+    THREE.ColorManagement.enabled = this.quality.colourManaged;
+    // The stencil buffer keeps the planar shadow from darkening a floor pixel twice.
+    this.renderer = new THREE.WebGLRenderer({ antialias: this.quality.antialias, stencil: true });
+    this.renderer.outputColorSpace = this.quality.colourManaged
+      ? THREE.SRGBColorSpace
+      : THREE.LinearSRGBColorSpace;
     this.renderer.setPixelRatio(this.quality.pixelRatio);
-    this.renderer.shadowMap.enabled = true;
-    this.renderer.shadowMap.type = this.quality.softShadows ? THREE.PCFSoftShadowMap : THREE.PCFShadowMap;
-    // The shadows change only when the body moves: redrawn on new frames, not on every camera move.
-    this.renderer.shadowMap.autoUpdate = false;
     this.renderer.domElement.dataset.testid = 'scene';
     container.append(this.renderer.domElement);
 
     this.scene.background = new THREE.Color(BACKGROUND);
-    this.scene.add(new THREE.HemisphereLight(0xdfe8ff, 0x3a3228, 1.2));
-    const key = new THREE.DirectionalLight(0xffffff, 2.2);
-    key.position.set(2.5, 4, 2);
-    key.castShadow = true;
-    key.shadow.mapSize.set(this.quality.shadowMapSize, this.quality.shadowMapSize);
-    const s = key.shadow.camera;
-    s.left = -1.2;
-    s.right = 1.2;
-    s.top = 2;
-    s.bottom = -0.5;
-    s.near = 0.5;
-    s.far = 10;
-    this.scene.add(key, key.target);
+    const hemisphere = new THREE.HemisphereLight(SKY, GROUND, HEMISPHERE_INTENSITY);
+    const key = new THREE.DirectionalLight(0xffffff, KEY_INTENSITY);
+    key.position.set(...KEY_POSITION);
+    this.scene.add(hemisphere, key, key.target);
+    const toKey = key.position.clone().sub(key.target.position);
+    // Software rendering lights the bones and the bench per vertex with the same lights (vertexLit.ts).
+    this.lights = this.quality.software
+      ? {
+          sky: hemisphere.color,
+          ground: hemisphere.groundColor,
+          hemisphereIntensity: HEMISPHERE_INTENSITY,
+          toKey,
+          keyColour: key.color,
+          keyIntensity: KEY_INTENSITY,
+        }
+      : null;
+    this.shadow = new PlanarShadow(toKey);
     this.floor = this.buildFloor();
     this.scene.add(this.ground, this.bench);
 
@@ -157,28 +188,22 @@ export class SceneView {
   }
 
   private buildFloor() {
-    const grid = new THREE.GridHelper(6, 30, 0x8a93a3, 0x4a515d);
-    const shadow = new THREE.Mesh(
-      new THREE.PlaneGeometry(this.quality.shadowFloor, this.quality.shadowFloor).rotateX(-Math.PI / 2),
-      new THREE.ShadowMaterial({ opacity: 0.35 }),
-    );
-    shadow.receiveShadow = true;
-    this.ground.add(grid, shadow);
-    const material = this.quality.software
-      ? new THREE.MeshLambertMaterial({ color: BENCH_COLOUR })
+    const grid = gridLines();
+    // First of all (renderOrder): the shadows darken the grid lines under them too.
+    grid.mesh.renderOrder = -2;
+    this.ground.add(grid.mesh);
+    const material = this.lights
+      ? vertexLitMaterial(BENCH_COLOUR, this.lights)
       : new THREE.MeshStandardMaterial({ color: BENCH_COLOUR, roughness: 0.9 });
-    const post = new THREE.Mesh(new THREE.BoxGeometry(0.06, 1, 0.06), material);
-    const seat = new THREE.Mesh(new THREE.BoxGeometry(0.2, 0.04, 0.3), material);
-    for (const m of [post, seat]) {
-      m.castShadow = true;
-      m.receiveShadow = true;
-    }
-    this.bench.add(post, seat);
-    return { grid, shadow, post, seat };
+    // Post and seat in one mesh (one draw call), built where the pelvis is (placeFloor).
+    const bench = new THREE.Mesh(new THREE.BufferGeometry(), material);
+    const benchShadow = this.shadow.caster(bench.geometry);
+    this.bench.add(bench, benchShadow);
+    return { grid, bench, benchShadow };
   }
 
   /**
-   * Compiles every shader the scene uses, and draws the shadow map once, by rendering placeholder bones and a
+   * Compiles every shader the scene uses by rendering placeholder bones (and their shadow) and a
    * muscle into a single pixel: in a software rasteriser that takes a few hundred ms, spent while the worker
    * is still loading instead of before the first frame.
    */
@@ -202,15 +227,14 @@ export class SceneView {
       coordinates: [],
       groundHeight: 0,
     };
-    const bodies = new BodyMeshes(layout, this.quality.software);
-    const muscles = new MuscleLines(layout, this.renderer.getPixelRatio());
+    const bodies = new BodyMeshes(layout, this.lights, this.shadow);
+    const muscles = new MuscleLines(layout, this.renderer.getPixelRatio(), this.quality.colourManaged);
     muscles.setHighlights(0, -1);
     muscles.update(Float32Array.of(0, 0, 0, 0, 0.3, 0), Float32Array.of(0, 0, 0, 0, 2));
     this.scene.add(bodies.root, muscles.root);
     const r = this.renderer;
     r.setScissorTest(true);
     r.setScissor(0, 0, 1, 1);
-    r.shadowMap.needsUpdate = true;
     r.render(this.scene, this.camera);
     r.setScissorTest(false);
     bodies.root.visible = false;
@@ -230,11 +254,11 @@ export class SceneView {
     this.muscles?.dispose();
     this.ghost?.dispose();
     this.layout = layout;
-    this.bodies = new BodyMeshes(layout, this.quality.software);
-    this.ghost = new BodyMeshes(layout, this.quality.software, true);
+    this.bodies = new BodyMeshes(layout, this.lights, this.shadow);
+    this.ghost = new BodyMeshes(layout, this.lights, null, true);
     this.ghost.root.visible = false;
     this.scene.add(this.ghost.root);
-    this.muscles = new MuscleLines(layout, this.renderer.getPixelRatio());
+    this.muscles = new MuscleLines(layout, this.renderer.getPixelRatio(), this.quality.colourManaged);
     this.scene.add(this.bodies.root, this.muscles.root);
     const slots = layout.pointCapacity.reduce((s, c) => s + c, 0);
     this.points = new Float32Array(3 * slots);
@@ -258,7 +282,6 @@ export class SceneView {
       this.placeFloor(this.layout);
       this.floorPlaced = true;
     }
-    this.renderer.shadowMap.needsUpdate = true;
     this.needsRender = true;
   }
 
@@ -311,14 +334,22 @@ export class SceneView {
     const box = this.bodies!.bounds();
     const floor = layout.groundHeight ?? box.min.y - FLOOR_GAP;
     const centre = box.getCenter(new THREE.Vector3());
-    this.floor.grid.position.y = floor;
-    this.floor.shadow.position.set(centre.x, floor + 0.001, centre.z);
+    this.floor.grid.mesh.position.y = floor;
     const pelvis = new THREE.Vector3();
-    this.bodies!.root.children[0]?.getWorldPosition(pelvis);
+    this.bodies!.origin(0, pelvis);
     const height = Math.max(0.01, pelvis.y - floor);
-    this.floor.post.scale.y = height;
-    this.floor.post.position.set(pelvis.x - 0.22, floor + height / 2, pelvis.z);
-    this.floor.seat.position.set(pelvis.x - 0.14, pelvis.y, pelvis.z);
+    const post = new THREE.BoxGeometry(POST_SIDE, height, POST_SIDE).translate(
+      pelvis.x - POST_BEHIND,
+      floor + height / 2,
+      pelvis.z,
+    );
+    const seat = new THREE.BoxGeometry(...SEAT_SIZE).translate(pelvis.x - SEAT_BEHIND, pelvis.y, pelvis.z);
+    this.floor.bench.geometry.dispose();
+    this.floor.bench.geometry = mergeGeometries([post, seat]);
+    this.floor.benchShadow.geometry = this.floor.bench.geometry;
+    this.shadow.floorY = floor;
+    post.dispose();
+    seat.dispose();
     this.bench.visible = layout.config.pelvis === 'fixed';
     if (!this.framed) {
       // Fit the body's height in the view from the current direction, with a margin.
@@ -373,10 +404,37 @@ export class SceneView {
     this.warm?.bodies.dispose();
     this.warm?.muscles.dispose();
     disposeChildren(this.ground);
+    this.floor.benchShadow.removeFromParent();
     disposeChildren(this.bench);
+    this.shadow.dispose();
     this.renderer.dispose();
     this.renderer.domElement.remove();
   }
+}
+
+/**
+ * The ground grid (three.js's GridHelper's lines and colours) as wide segments: one draw of triangles, which
+ * SwiftShader fills faster than the same lines drawn as line primitives.
+ */
+function gridLines(): FatSegments {
+  const lines = GRID_CELLS + 1;
+  const grid = new FatSegments(2 * lines, { width: GRID_WIDTH });
+  const half = GRID_SIZE / 2;
+  const centre = new THREE.Color(GRID_CENTRE);
+  const line = new THREE.Color(GRID_LINE);
+  const ends = new Float32Array(6);
+  for (let i = 0; i < lines; i++) {
+    const u = -half + (i * GRID_SIZE) / GRID_CELLS;
+    const c = i === GRID_CELLS / 2 ? centre : line;
+    ends.set([u, 0, -half, u, 0, half]);
+    grid.set(2 * i, ends, 0, 3);
+    ends.set([-half, 0, u, half, 0, u]);
+    grid.set(2 * i + 1, ends, 0, 3);
+    grid.setColour(2 * i, c.r, c.g, c.b);
+    grid.setColour(2 * i + 1, c.r, c.g, c.b);
+  }
+  grid.commit(2 * lines);
+  return grid;
 }
 
 function disposeChildren(group: THREE.Group): void {
