@@ -1,4 +1,5 @@
 // 3x3 rotation matrices, row-major in a 9-tuple: m[3 * row + col].
+import { cos, sin } from './libm.ts';
 import type { Vec3 } from './vec3.ts';
 import { normalize } from './vec3.ts';
 
@@ -31,8 +32,8 @@ export function apply(m: Mat3, v: Vec3): Vec3 {
 /** Rotation by `angle` (right hand) about `axis`, which is normalised first (Rodrigues' formula). */
 export function fromAxisAngle(axis: Vec3, angle: number): Mat3 {
   const { x, y, z } = normalize(axis);
-  const c = Math.cos(angle);
-  const s = Math.sin(angle);
+  const c = cos(angle);
+  const s = sin(angle);
   const t = 1 - c;
   return [
     t * x * x + c,

@@ -1,4 +1,5 @@
 // Unit quaternions {x, y, z, w} (w the scalar part), the orientation form Rapier and three.js use.
+import { cos, hypot3, hypot4, sin } from './libm.ts';
 import type { Mat3 } from './mat3.ts';
 import type { Vec3 } from './vec3.ts';
 
@@ -12,10 +13,10 @@ export interface Quat {
 export const IDENTITY_QUAT: Quat = { x: 0, y: 0, z: 0, w: 1 };
 
 export function fromAxisAngle(axis: Vec3, angle: number): Quat {
-  const n = Math.hypot(axis.x, axis.y, axis.z);
+  const n = hypot3(axis.x, axis.y, axis.z);
   if (!(n > 0)) throw new Error('rotation axis has zero length');
-  const s = Math.sin(angle / 2) / n;
-  return { x: axis.x * s, y: axis.y * s, z: axis.z * s, w: Math.cos(angle / 2) };
+  const s = sin(angle / 2) / n;
+  return { x: axis.x * s, y: axis.y * s, z: axis.z * s, w: cos(angle / 2) };
 }
 
 /** a * b: rotate by b, then by a. */
@@ -106,7 +107,7 @@ export function fromMat3(m: Mat3): Quat {
 }
 
 export function normalize(q: Quat): Quat {
-  const n = Math.hypot(q.x, q.y, q.z, q.w);
+  const n = hypot4(q.x, q.y, q.z, q.w);
   if (!(n > 0)) throw new Error('cannot normalize a zero quaternion');
   return { x: q.x / n, y: q.y / n, z: q.z / n, w: q.w / n };
 }

@@ -1,6 +1,7 @@
 // Activation dynamics: OpenSim 4.6's MuscleFirstOrderActivationDynamicModel, which Thelen2003Muscle uses,
 // with the muscle's activation/deactivation time constants and minimum activation (0.01 in gait2392):
 //   da/dt = (u - a) / tau,  tau = tau_act (0.5 + 1.5 a) if u > a, else tau_deact / (0.5 + 1.5 a).
+import { exp, log } from '../math/libm.ts';
 import type { MuscleParams } from './params.ts';
 
 /** Activation as OpenSim uses it: clamped to [minimum activation, 1] (clampActivation). */
@@ -39,19 +40,19 @@ export function stepActivation(p: MuscleParams, activation: number, excitation: 
   if (Math.abs(u - a) <= ARRIVED) return u;
   const cu = 0.5 + 1.5 * u;
   if (u < a) {
-    const r = ((0.5 + 1.5 * a) / (a - u)) * Math.exp((cu * dt) / p.deactivationTimeConstant);
+    const r = ((0.5 + 1.5 * a) / (a - u)) * exp((cu * dt) / p.deactivationTimeConstant);
     return (0.5 + r * u) / (r - 1.5);
   }
   const x0 = u - a;
   const k = 1.5 / cu;
-  const c = Math.log(x0) - k * x0 - dt / (p.activationTimeConstant * cu);
+  const c = log(x0) - k * x0 - dt / (p.activationTimeConstant * cu);
   // G(y) = y - k e^y - c is increasing and concave for k e^y < 1 (always: x <= u - a_min and k x < 1).
-  let y = Math.log(x0) - dt / (p.activationTimeConstant * (0.5 + 1.5 * a));
+  let y = log(x0) - dt / (p.activationTimeConstant * (0.5 + 1.5 * a));
   for (let i = 0; i < 20; i++) {
-    const ey = Math.exp(y);
+    const ey = exp(y);
     const step = (y - k * ey - c) / (1 - k * ey);
     y -= step;
     if (Math.abs(step) < 1e-13) break;
   }
-  return Math.min(u, u - Math.exp(y));
+  return Math.min(u, u - exp(y));
 }

@@ -1,18 +1,19 @@
 // The Thelen 2003 length curves, normalised (force / F_max, fiber length / L_opt, tendon length / L_slack),
 // each with its slope. Same expressions as OpenSim 4.6 Thelen2003Muscle.cpp (calcfal, calcfpe, calcfse and
 // their derivatives); the seed report's eqs. 2, 3, 5.
+import { exp } from '../math/libm.ts';
 import { type MuscleParams, TENDON_F_TOE, TENDON_K_TOE } from './params.ts';
 
 /** f_L, eq. 5: exp(-(lceN - 1)^2 / gamma). */
 export function activeForceLength(p: MuscleParams, lceN: number): number {
   const x = lceN - 1;
-  return Math.exp((-x * x) / p.kShapeActive);
+  return exp((-x * x) / p.kShapeActive);
 }
 
 /** d f_L / d lceN. */
 export function activeForceLengthSlope(p: MuscleParams, lceN: number): number {
   const x = lceN - 1;
-  return ((-2 * x) / p.kShapeActive) * Math.exp((-x * x) / p.kShapeActive);
+  return ((-2 * x) / p.kShapeActive) * exp((-x * x) / p.kShapeActive);
 }
 
 /**
@@ -21,21 +22,21 @@ export function activeForceLengthSlope(p: MuscleParams, lceN: number): number {
  */
 export function passiveForceLength(p: MuscleParams, lceN: number): number {
   if (lceN <= 1) return 0;
-  return (Math.exp((p.kShapePassive * (lceN - 1)) / p.fmaxMuscleStrain) - 1) * p.passiveScale;
+  return (exp((p.kShapePassive * (lceN - 1)) / p.fmaxMuscleStrain) - 1) * p.passiveScale;
 }
 
 /** d f_PE / d lceN. */
 export function passiveForceLengthSlope(p: MuscleParams, lceN: number): number {
   if (lceN <= 1) return 0;
   const k = p.kShapePassive / p.fmaxMuscleStrain;
-  return k * Math.exp(k * (lceN - 1)) * p.passiveScale;
+  return k * exp(k * (lceN - 1)) * p.passiveScale;
 }
 
 /** f_SE, eq. 3: exponential toe up to eps_toe (0.33 F_max there), then linear; 0 while slack. */
 export function tendonForceLength(p: MuscleParams, tlN: number): number {
   const x = tlN - 1;
   if (x > p.eToe) return p.kLin * (x - p.eToe) + TENDON_F_TOE;
-  if (x > 0) return p.toeScale * (Math.exp((TENDON_K_TOE * x) / p.eToe) - 1);
+  if (x > 0) return p.toeScale * (exp((TENDON_K_TOE * x) / p.eToe) - 1);
   return 0;
 }
 
@@ -43,6 +44,6 @@ export function tendonForceLength(p: MuscleParams, tlN: number): number {
 export function tendonForceLengthSlope(p: MuscleParams, tlN: number): number {
   const x = tlN - 1;
   if (x > p.eToe) return p.kLin;
-  if (x > 0) return p.toeScale * (TENDON_K_TOE / p.eToe) * Math.exp((TENDON_K_TOE * x) / p.eToe);
+  if (x > 0) return p.toeScale * (TENDON_K_TOE / p.eToe) * exp((TENDON_K_TOE * x) / p.eToe);
   return 0;
 }

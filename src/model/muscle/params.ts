@@ -3,6 +3,7 @@
 // - 'seed':    the 2014 report's Table 1 for every muscle, zero pennation.
 // In both, F_max, L_opt and L_slack come from the model, and derived constants are precomputed here so the
 // hot path does no work that depends only on the muscle.
+import { acos, exp, sin } from '../math/libm.ts';
 import type { Muscle } from '../schema.ts';
 
 export type MusclePreset = 'seed' | 'opensim';
@@ -42,7 +43,7 @@ export const OPENSIM_DEFAULTS = {
   /** minimum_activation (OpenSim 4.6 Thelen2003Muscle.cpp). */
   minimumActivation: 0.01,
   /** maximum_pennation_angle = acos(0.1) (OpenSim 4.6 Thelen2003Muscle.cpp). */
-  maximumPennationAngle: Math.acos(0.1),
+  maximumPennationAngle: acos(0.1),
 } as const;
 
 /** Everything the muscle equations need, SI units, plus constants derived from them. Treat as read-only. */
@@ -99,7 +100,7 @@ export interface MuscleParams {
 
 /** OpenSim's exact toe strain: eps_toe = 99 eps0 e^3 / (166 e^3 - 67) (OpenSim 4.6 Thelen2003Muscle.cpp calcfse). */
 export function openSimToeStrain(eps0: number): number {
-  const e3 = Math.exp(3);
+  const e3 = exp(3);
   return (99 * eps0 * e3) / (166 * e3 - 67);
 }
 
@@ -176,8 +177,8 @@ export function muscleParams(muscle: Muscle, preset: MusclePreset): MuscleParams
     throw new Error(`${muscle.name}: pennation angle at optimal must lie in [0, pi/2)`);
   }
   const ofl = muscle.optimalFiberLength;
-  const height = ofl * Math.sin(s.pennationAngleAtOptimal);
-  const maxSin = Math.sin(s.maximumPennationAngle);
+  const height = ofl * sin(s.pennationAngleAtOptimal);
+  const maxSin = sin(s.maximumPennationAngle);
   // MuscleFixedWidthPennationModel::extendFinalizeFromProperties (OpenSim 4.6).
   const minimumFiberLength = s.maximumPennationAngle > 1e-14 ? height / maxSin : 0.01 * ofl;
   return {
@@ -207,7 +208,7 @@ export function muscleParams(muscle: Muscle, preset: MusclePreset): MuscleParams
     minimumFiberLength,
     restMtuLength: ofl + muscle.tendonSlackLength,
     maxFiberVelocity: s.maxContractionVelocity * ofl,
-    passiveScale: 1 / (Math.exp(s.kShapePassive) - 1),
-    toeScale: TENDON_F_TOE / (Math.exp(TENDON_K_TOE) - 1),
+    passiveScale: 1 / (exp(s.kShapePassive) - 1),
+    toeScale: TENDON_F_TOE / (exp(TENDON_K_TOE) - 1),
   };
 }

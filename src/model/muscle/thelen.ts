@@ -5,6 +5,7 @@
 //
 // Equilibrium (eq. 1 with pennation): F_T = (F_CE + F_PE) cos(phi), so the active fiber force is
 // F_CE = F_T / cos(phi) - F_PE and eqs. 7-8 (with OpenSim's extrapolation) turn it into v_CE.
+import { exp } from '../math/libm.ts';
 import { clampActivation } from './activation.ts';
 import { type ForceVelocityPartials, normFiberVelocity, normFiberVelocityPartials } from './forceVelocity.ts';
 import { type MuscleParams, TENDON_F_TOE, TENDON_K_TOE } from './params.ts';
@@ -168,12 +169,12 @@ export function evaluateFiber(
     fse = p.kLin * (strain - p.eToe) + TENDON_F_TOE;
     dfse = p.kLin;
   } else if (strain > 0) {
-    const x = Math.exp((TENDON_K_TOE * strain) / p.eToe);
+    const x = exp((TENDON_K_TOE * strain) / p.eToe);
     fse = p.toeScale * (x - 1);
     dfse = p.toeScale * (TENDON_K_TOE / p.eToe) * x;
   }
   const dl = lceN - 1;
-  let fal = Math.exp((-dl * dl) / p.kShapeActive);
+  let fal = exp((-dl * dl) / p.kShapeActive);
   let dfal = ((-2 * dl) / p.kShapeActive) * fal;
   if (rules.activeForceLengthFloor && fal < ACTIVE_FORCE_LENGTH_FLOOR) {
     fal = ACTIVE_FORCE_LENGTH_FLOOR;
@@ -183,7 +184,7 @@ export function evaluateFiber(
   let dfpe = 0;
   if (lceN > 1) {
     const k = p.kShapePassive / p.fmaxMuscleStrain;
-    const x = Math.exp(k * dl);
+    const x = exp(k * dl);
     fpe = (x - 1) * p.passiveScale;
     dfpe = k * x * p.passiveScale;
   }
