@@ -1,15 +1,19 @@
 // Browser benchmarks of the built app in headless Chromium (prints figures; asserts nothing):
 //   navigation start -> first simulation frame on screen (median of several loads),
 //   sustained frames per second with all 92 muscles drawn, and simulated time / wall time.
-// Usage: npm run build && npx tsx scripts/bench-app.ts [--seconds 10] [--loads 5]
-// It starts `vite preview` itself and stops that process (by its own pid) when done.
+// Usage: npx tsx scripts/bench-app.ts [--seconds 10] [--loads 5]
+// It builds the app into a folder of its own (never dist/, which the e2e suite rebuilds at the same time), starts
+// `vite preview` on it and stops that process (by its own pid) when done.
 
-import { type ChildProcess, spawn } from 'node:child_process';
+import { type ChildProcess, spawn, spawnSync } from 'node:child_process';
+import { readdirSync, readFileSync } from 'node:fs';
 import { cpus, loadavg } from 'node:os';
 import { chromium, type Page } from '@playwright/test';
 import { chromiumLaunchOptions } from '../e2e/chromium.ts';
 
 const PORT = 4174;
+/** The benchmark's own build. */
+const OUT_DIR = 'node_modules/.cache/bench-app/dist';
 const BASE = `http://127.0.0.1:${PORT}/`;
 const args = process.argv.slice(2);
 const flag = (name: string, fallback: number) => {
@@ -23,6 +27,48 @@ const HASH =
   '#a=semimem_r:0.3,semiten_r:0.3,bifemlh_r:0.3,bifemsh_r:0.3,sar_r:0.5,grac_r:0.5&pelvis=fixed&preset=seed';
 
 const print = (line: string) => process.stdout.write(`${line}\n`);
+
+/**
+ * CPU time (ms) used so far by the Chromium this benchmark started (the processes descending from this one), from
+ * /proc (Linux): the GPU process (SwiftShader, the display compositor), the renderers (the page and its worker),
+ * all of them. Less sensitive to other load on the machine than frame rates are.
+ */
+function chromiumCpu(): { gpu: number; renderer: number; all: number } {
+  const out = { gpu: 0, renderer: 0, all: 0 };
+  const parent = new Map<number, number>();
+  const commands = new Map<number, string>();
+  for (const d of readdirSync('/proc')) {
+    if (!/^\d+$/.test(d)) continue;
+    try {
+      const stat = readFileSync(`/proc/${d}/stat`, 'utf8');
+      // The parent pid is the second field after the parenthesised command name.
+      parent.set(Number(d), Number(stat.slice(stat.lastIndexOf(')') + 2).split(' ')[1]));
+      commands.set(Number(d), readFileSync(`/proc/${d}/cmdline`, 'utf8'));
+    } catch {
+      // gone meanwhile
+    }
+  }
+  const ours = (pid: number): boolean => {
+    for (let p = parent.get(pid); p !== undefined && p > 1; p = parent.get(p))
+      if (p === process.pid) return true;
+    return false;
+  };
+  for (const [pid, cmd] of commands) {
+    if (!cmd.includes('chromium') || !ours(pid)) continue;
+    let ns = 0;
+    try {
+      for (const t of readdirSync(`/proc/${pid}/task`))
+        ns += Number(readFileSync(`/proc/${pid}/task/${t}/schedstat`, 'utf8').split(' ')[0]);
+    } catch {
+      continue;
+    }
+    const ms = ns / 1e6;
+    out.all += ms;
+    if (cmd.includes('--type=gpu-process')) out.gpu += ms;
+    if (cmd.includes('--type=renderer')) out.renderer += ms;
+  }
+  return out;
+}
 
 async function waitForServer(url: string, ms: number): Promise<void> {
   const end = Date.now() + ms;
@@ -55,10 +101,15 @@ async function firstFrame(page: Page): Promise<Record<(typeof MARKS)[number], nu
 }
 
 async function main(): Promise<void> {
-  const server: ChildProcess = spawn('npx', ['vite', 'preview', '--port', String(PORT), '--bypass-lock'], {
+  const build = spawnSync('npx', ['vite', 'build', '--outDir', OUT_DIR, '--emptyOutDir'], {
     stdio: 'ignore',
-    detached: true,
   });
+  if (build.status !== 0) throw new Error(`vite build failed (status ${build.status})`);
+  const server: ChildProcess = spawn(
+    'npx',
+    ['vite', 'preview', '--outDir', OUT_DIR, '--port', String(PORT), '--bypass-lock'],
+    { stdio: 'ignore', detached: true },
+  );
   try {
     await waitForServer(BASE, 30_000);
     const browser = await chromium.launch(chromiumLaunchOptions);
@@ -78,24 +129,52 @@ async function main(): Promise<void> {
     );
     print(`  median load's marks (ms): ${MARKS.map((m) => `${m} ${median[m].toFixed(0)}`).join(', ')}`);
 
-    // Let the JIT and the simulation settle, then count animation frames and simulated time together.
+    // Let the JIT and the simulation settle, then count frames and simulated time together. A frame counts when
+    // the app drew a new simulation frame (the fps readout's data-frames), not every animation-frame callback.
     await page.waitForTimeout(2000);
+    const canvas = (await page.evaluate(`(() => {
+      const c = document.querySelector('[data-testid="scene"]');
+      return { width: c.width, height: c.height, cssWidth: c.clientWidth, cssHeight: c.clientHeight,
+        devicePixelRatio: window.devicePixelRatio };
+    })()`)) as {
+      width: number;
+      height: number;
+      cssWidth: number;
+      cssHeight: number;
+      devicePixelRatio: number;
+    };
+    print(
+      `canvas: ${canvas.width} x ${canvas.height} drawing-buffer px for ${canvas.cssWidth} x ${canvas.cssHeight} CSS px ` +
+        `(pixel ratio ${(canvas.width / canvas.cssWidth).toFixed(2)}, devicePixelRatio ${canvas.devicePixelRatio})`,
+    );
+    const cpu0 = chromiumCpu();
     // A string, not a function: tsx's helpers (__name) do not exist in the page.
     const result = (await page.evaluate(`(async () => {
       const simTime = () => Number(document.querySelector('[data-testid="sim-time"]').getAttribute('data-value'));
-      let frames = 0;
+      const shown = () => Number(document.querySelector('[data-testid="fps"]').dataset.frames);
+      let callbacks = 0;
       let running = true;
-      const count = () => { frames++; if (running) requestAnimationFrame(count); };
+      const count = () => { callbacks++; if (running) requestAnimationFrame(count); };
       requestAnimationFrame(count);
       const t0 = performance.now();
       const s0 = simTime();
+      const f0 = shown();
       await new Promise((r) => setTimeout(r, ${SECONDS * 1000}));
       running = false;
       const wall = (performance.now() - t0) / 1000;
-      return { fps: frames / wall, ratio: (simTime() - s0) / wall, wall };
-    })()`)) as { fps: number; ratio: number; wall: number };
-    print(`sustained: ${result.fps.toFixed(1)} fps over ${result.wall.toFixed(1)} s, all muscles drawn`);
+      return { fps: (shown() - f0) / wall, callbacks: callbacks / wall, ratio: (simTime() - s0) / wall, wall };
+    })()`)) as { fps: number; callbacks: number; ratio: number; wall: number };
+    const cpu = chromiumCpu();
+    print(
+      `sustained: ${result.fps.toFixed(1)} fps (frames drawn with a new simulation frame) over ` +
+        `${result.wall.toFixed(1)} s, all muscles drawn; ${result.callbacks.toFixed(1)} animation-frame callbacks/s`,
+    );
     print(`simulated / wall time: ${result.ratio.toFixed(3)}`);
+    const perSecond = (k: keyof typeof cpu) => ((cpu[k] - cpu0[k]) / result.wall).toFixed(0);
+    print(
+      `chromium CPU ms per wall s: GPU process ${perSecond('gpu')}, renderer (page, worker) ${perSecond('renderer')}, ` +
+        `all ${perSecond('all')}`,
+    );
     print(
       `machine after: load average ${loadavg()
         .map((v) => v.toFixed(2))

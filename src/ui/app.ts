@@ -37,8 +37,15 @@ import {
 const MAX_WARNINGS_SHOWN = 12;
 /** The URL is rewritten at most this often while the user drags (ms). */
 const URL_THROTTLE_MS = 250;
-/** Plots redraw at most this often (ms). */
-const PLOT_INTERVAL_MS = 66;
+/**
+ * Each plot redraws at most this often (ms); the four take turns, one a frame at most. A chart's redraw cost
+ * about 15 ms of the browser's raster threads in software rendering (scripts/bench-app.ts measured).
+ */
+const PLOT_INTERVAL_MS = 200;
+/** The readouts' text changes at most this often (ms); their data-value attributes follow every frame. */
+const READOUT_TEXT_MS = 100;
+/** The panel follows the live values (pose sliders, the controller's excitations) at most this often (ms). */
+const FOLLOW_INTERVAL_MS = 100;
 
 export interface AppElements {
   readonly viewport: HTMLElement;
@@ -74,6 +81,9 @@ export class App {
   private raf = 0;
   private urlTimer: ReturnType<typeof setTimeout> | null = null;
   private lastPlot = 0;
+  private lastText = 0;
+  /** Frames drawn that showed a new simulation frame, since the page opened (the fps readout counts these). */
+  private framesShown = 0;
   private rate = { wall: 0, frames: 0, step: -1 };
   private lastStep = -1;
   private firstFrameMarked = false;
@@ -337,7 +347,9 @@ export class App {
     if (f && this.layout) {
       this.view.update(f.frame);
       this.muscleValues.set(f.frame.muscles);
-      this.readouts.update(this.layout.coordinates, f.frame.coordinates, f.time, f.step);
+      const text = f.paused || now - this.lastText >= READOUT_TEXT_MS;
+      if (text) this.lastText = now;
+      this.readouts.update(this.layout.coordinates, f.frame.coordinates, f.time, f.step, text);
       this.panel.setPaused(f.paused);
       const m = this.selected;
       this.plots.push(
@@ -358,7 +370,7 @@ export class App {
         this.startPose = Object.fromEntries(this.layout.coordinates.map((c, i) => [c, q[i]!]));
         this.showPose();
       }
-      if (now - this.lastFollow >= PLOT_INTERVAL_MS) {
+      if (now - this.lastFollow >= FOLLOW_INTERVAL_MS) {
         // The controller's excitations on the muscle sliders, the body's pose on the free target sliders.
         if (this.state.targets !== null) this.panel.setExcitations(this.liveExcitations());
         this.panel.followCoordinates(this.layout.coordinates, f.frame.coordinates);
@@ -368,7 +380,11 @@ export class App {
       this.showTooltip();
     }
     const drew = this.view.render();
-    if (drew) this.rate.frames++;
+    if (drew && f) {
+      this.framesShown++;
+      this.rate.frames++;
+      this.readouts.frames(this.framesShown);
+    }
     this.rateStep(now, this.lastStep);
     if (f && !this.firstFrameMarked) {
       // For the benchmark: navigation start to the first simulation frame on screen.
@@ -376,13 +392,13 @@ export class App {
       this.firstFrameMarked = true;
       this.doc.body.dataset.firstFrame = 'true';
     }
-    if (now - this.lastPlot >= PLOT_INTERVAL_MS) {
-      this.plots.draw();
+    if (now - this.lastPlot >= PLOT_INTERVAL_MS / 4) {
+      this.plots.drawNext();
       this.lastPlot = now;
     }
   }
 
-  /** fps (frames drawn) and steps/s over about a second of wall time. */
+  /** fps (frames drawn with a new simulation frame) and steps/s over about a second of wall time. */
   private rateStep(now: number, step: number): void {
     const r = this.rate;
     if (step < 0) return;

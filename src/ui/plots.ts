@@ -17,6 +17,8 @@ import { toDegrees } from './readouts.ts';
 export const STRIP_SECONDS = 8;
 /** Strip charts keep at most this many samples (one per plotted frame). */
 const MAX_SAMPLES = 1200;
+/** Shortest simulated time between two strip samples (s): 30 a second, 240 over the strip. */
+const SAMPLE_SPACING = 1 / 30;
 
 const ANGLE_SERIES: readonly (readonly [string, string, string])[] = [
   ['hip_flexion_r', 'Hip flex R', '#e8a33d'],
@@ -32,6 +34,9 @@ const PLOT_WIDTH = 350;
 const PLOT_HEIGHT = 125;
 /** Strip charts' x range: the data's, but never narrower than a second. */
 const stripRange = (_u: uPlot, min: number, max: number): [number, number] => [min, Math.max(max, min + 1)];
+
+/** Charts, in drawNext's order: joint angles, selected muscle, force-length, force-velocity. */
+const CHARTS = 4;
 
 const AXIS = { stroke: '#c8ccd4', grid: { stroke: '#3a404a', width: 1 }, ticks: { stroke: '#3a404a' } };
 
@@ -50,7 +55,8 @@ class Strip {
   push(t: number, values: readonly number[]): void {
     const last = this.time[this.time.length - 1];
     if (last !== undefined && t < last) this.clear();
-    if (last !== undefined && t === last) return;
+    // At most one sample a SAMPLE_SPACING of simulated time: the chart's polylines cost their vertices to raster.
+    else if (last !== undefined && t - last < SAMPLE_SPACING) return;
     this.time.push(t);
     for (let i = 0; i < values.length; i++) this.series[i]!.push(values[i]!);
     while (this.time.length > MAX_SAMPLES || t - this.time[0]! > STRIP_SECONDS) {
@@ -84,6 +90,8 @@ export class Plots {
   private operatingActivation = 0;
   private lengthCurve: ReturnType<typeof lengthCurves> | null = null;
   private velocityCurve: ReturnType<typeof velocityCurve> | null = null;
+  /** The chart drawNext redraws. */
+  private next = 0;
 
   constructor(doc: Document) {
     this.element = doc.createElement('section');
@@ -206,9 +214,28 @@ export class Plots {
 
   /** Redraws every chart from what was pushed. */
   draw(): void {
-    this.angles.setData(this.angleStrip.data());
+    for (let i = 0; i < CHARTS; i++) this.drawChart(i);
+  }
+
+  /**
+   * Redraws the next chart in turn (one a call, so that a frame redraws at most one chart): called every
+   * interval / 4, each chart is redrawn every interval.
+   */
+  drawNext(): void {
+    this.drawChart(this.next);
+    this.next = (this.next + 1) % CHARTS;
+  }
+
+  private drawChart(i: number): void {
+    if (i === 0) {
+      this.angles.setData(this.angleStrip.data());
+      return;
+    }
     if (!this.params) return;
-    this.muscle.setData(this.muscleStrip.data());
+    if (i === 1) {
+      this.muscle.setData(this.muscleStrip.data());
+      return;
+    }
     const op = this.operating;
     if (!op) return;
     // The curves depend on activation: resample only when it moved visibly.
@@ -218,10 +245,13 @@ export class Plots {
       this.lengthCurve = lengthCurves(this.params, a);
       this.velocityCurve = velocityCurve(this.params, a);
     }
-    const lc = this.lengthCurve!;
-    const vc = this.velocityCurve!;
-    this.length.setData(withPoint(lc.lceN, [lc.active, lc.passive, lc.total], op.lceN, op.lengthForce));
-    this.velocity.setData(withPoint(vc.vN, [vc.fv], op.vN, op.fv));
+    if (i === 2) {
+      const lc = this.lengthCurve!;
+      this.length.setData(withPoint(lc.lceN, [lc.active, lc.passive, lc.total], op.lceN, op.lengthForce));
+    } else {
+      const vc = this.velocityCurve!;
+      this.velocity.setData(withPoint(vc.vN, [vc.fv], op.vN, op.fv));
+    }
   }
 
   dispose(): void {

@@ -66,19 +66,29 @@ export class Readouts {
     this.time.dataset.dt = String(dt);
   }
 
-  /** Coordinates (rad) in `names` order. */
-  update(names: readonly string[], coordinates: Float64Array, time: number, step: number): void {
+  /**
+   * Coordinates (rad) in `names` order. The data-value attributes follow every frame (no repaint); the text
+   * only when `text` is set (the app does that about ten times a second and on a paused frame): text that
+   * changes makes the browser repaint it, and that cost frames in a software-rendered page.
+   */
+  update(names: readonly string[], coordinates: Float64Array, time: number, step: number, text = true): void {
     for (let i = 0; i < names.length; i++) {
       const cell = this.cells.get(names[i]!);
       if (!cell) continue;
       const deg = toDegrees(coordinates[i]!);
       cell.dataset.value = String(deg);
-      cell.textContent = deg.toFixed(1);
+      if (text) cell.textContent = deg.toFixed(1);
     }
     this.time.dataset.value = String(time);
-    this.time.textContent = time.toFixed(3);
     this.step.dataset.value = String(step);
+    if (!text) return;
+    this.time.textContent = time.toFixed(3);
     this.step.textContent = String(step);
+  }
+
+  /** Frames shown with new simulation content since the page opened, as data-frames on the fps readout. */
+  frames(count: number): void {
+    this.fps.dataset.frames = String(count);
   }
 
   rates(stepsPerSecond: number, fps: number): void {
