@@ -2,6 +2,7 @@
 // impulse joints (spherical for the ball joints, revolute with Rapier's own limits for the hinges, a fixed
 // joint for a locked lumbar), contact shapes, and a ground plane in the 'free' mode.
 import type RAPIER from '@dimforge/rapier3d-compat';
+import { acos, cos, sin } from '../model/math/libm.ts';
 import * as m3 from '../model/math/mat3.ts';
 import { fromMat3, type Quat } from '../model/math/quat.ts';
 import type { Transform } from '../model/math/transform.ts';
@@ -211,9 +212,9 @@ function yTo(dir: Vec3): Quat {
   // axis = y x d
   const ax = { x: d.z, y: 0, z: -d.x };
   const n = norm(ax);
-  const angle = Math.acos(dot);
-  const s = Math.sin(angle / 2) / n;
-  return { x: ax.x * s, y: ax.y * s, z: ax.z * s, w: Math.cos(angle / 2) };
+  const angle = acos(dot);
+  const s = sin(angle / 2) / n;
+  return { x: ax.x * s, y: ax.y * s, z: ax.z * s, w: cos(angle / 2) };
 }
 
 function shapeDesc(R: Rapier, s: ColliderShape): RAPIER.ColliderDesc {

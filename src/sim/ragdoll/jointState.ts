@@ -7,6 +7,7 @@
 // bodies (checked in world.ts), so R_FM = R_parent^T R_child.
 
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../../model/kinematics/layout.ts';
+import { asin, atan2, cos, hypot3, sin } from '../../model/math/libm.ts';
 import { rotateInto } from '../../model/math/quat.ts';
 import type { Vec3 } from '../../model/math/vec3.ts';
 import { jointTensors, type RagdollJointSpec, type RagdollSpec } from './spec.ts';
@@ -107,7 +108,7 @@ export class JointState {
     spec.joints.forEach((j, i) => {
       if (j.kind !== 'hinge') return;
       const a = j.axes[0]!;
-      const n = Math.hypot(a.x, a.y, a.z);
+      const n = hypot3(a.x, a.y, a.z);
       this.axis[3 * i] = a.x / n;
       this.axis[3 * i + 1] = a.y / n;
       this.axis[3 * i + 2] = a.z / n;
@@ -176,7 +177,7 @@ export class JointState {
         const ux = this.axis[3 * j]!;
         const uy = this.axis[3 * j + 1]!;
         const uz = this.axis[3 * j + 2]!;
-        this.q[o] = 2 * Math.atan2(rx * ux + ry * uy + rz * uz, rw);
+        this.q[o] = 2 * atan2(rx * ux + ry * uy + rz * uz, rw);
         this.qdot[o] = scratch[0]! * ux + scratch[1]! * uy + scratch[2]! * uz;
       }
     }
@@ -240,10 +241,10 @@ export class JointState {
     this.qdot[o + 1] = rates[1]!;
     this.qdot[o + 2] = layout.flip3 * rates[2]!;
     const t = 4 * j;
-    const sa = Math.sin(angles[0]!);
-    const ca = Math.cos(angles[0]!);
-    const sb = Math.sin(angles[1]!);
-    const cb = Math.cos(angles[1]!);
+    const sa = sin(angles[0]!);
+    const ca = cos(angles[0]!);
+    const sb = sin(angles[1]!);
+    const cb = cos(angles[1]!);
     this.trig[t] = sa;
     this.trig[t + 1] = ca;
     this.trig[t + 2] = sb;
@@ -439,17 +440,17 @@ function permuted(r: Float64Array, perm: Int32Array, sign: Float64Array): Float6
 /** R = Rx(a) Ry(b) Rz(c). */
 function decomposeXYZ(r: Float64Array, out: Float64Array): void {
   const s = Math.max(-1, Math.min(1, r[2]!));
-  out[1] = Math.asin(s);
-  out[0] = Math.atan2(-r[5]!, r[8]!);
-  out[2] = Math.atan2(-r[1]!, r[0]!);
+  out[1] = asin(s);
+  out[0] = atan2(-r[5]!, r[8]!);
+  out[2] = atan2(-r[1]!, r[0]!);
 }
 
 /** Rates of an X-Y-Z sequence from the angular velocity (wx, wy, wz) in its parent frame. */
 function ratesXYZ(ang: Float64Array, wx: number, wy: number, wz: number, out: Float64Array): void {
-  const sa = Math.sin(ang[0]!);
-  const ca = Math.cos(ang[0]!);
-  const sb = Math.sin(ang[1]!);
-  let cb = Math.cos(ang[1]!);
+  const sa = sin(ang[0]!);
+  const ca = cos(ang[0]!);
+  const sb = sin(ang[1]!);
+  let cb = cos(ang[1]!);
   if (Math.abs(cb) < MIN_COS) cb = cb < 0 ? -MIN_COS : MIN_COS;
   const c = (wz * ca - wy * sa) / cb;
   out[2] = c;

@@ -7,6 +7,8 @@
 // (A hinge at the tibia origin p(q) instead lets the reaction work along f' and biased the knee by 3-13 deg
 // against OpenSim; one fixed hinge fitted to the splines misses their slope.) Positions between steps drift
 // by O(f'' dq^2), which Rapier's joint correction removes as the anchors are re-placed on the splines.
+
+import { cos, sin } from '../../model/math/libm.ts';
 import type { RagdollJointSpec } from './spec.ts';
 
 /**
@@ -29,8 +31,8 @@ export function kneeAnchors(j: RagdollJointSpec, q: number, out: Float64Array): 
   out[1] = f.y + py + ry;
   out[2] = f.z;
   // The same point in M: Rz(q)^T r.
-  const c = Math.cos(q);
-  const s = Math.sin(q);
+  const c = cos(q);
+  const s = sin(q);
   out[3] = m.x + c * rx + s * ry;
   out[4] = m.y - s * rx + c * ry;
   out[5] = m.z;

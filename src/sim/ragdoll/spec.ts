@@ -349,7 +349,7 @@ export function jointTensors(spec: RagdollSpec, j: number): { parent: Float64Arr
   const about = (body: number, centre: Vec3) => {
     const m = spec.bodies[body]!.mass;
     const d = [m.com.x - centre.x, m.com.y - centre.y, m.com.z - centre.z];
-    const d2 = d[0]! ** 2 + d[1]! ** 2 + d[2]! ** 2;
+    const d2 = d[0]! * d[0]! + d[1]! * d[1]! + d[2]! * d[2]!;
     const t = new Float64Array(9);
     for (let r = 0; r < 3; r++) {
       for (let k = 0; k < 3; k++)
