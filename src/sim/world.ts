@@ -54,8 +54,6 @@ const GROUP_OF: Record<ContactGroup, number> = {
 const GROUND_GROUPS = groups(GROUND_BIT, LEG_R_BIT | LEG_L_BIT | UPPER_BIT);
 /** Shoe sole on a floor (no literature: a grippy contact, so standing is up to the muscles, not sliding). */
 const FOOT_FRICTION = 1.0;
-const GROUND_HALF = 0.5;
-const GROUND_EXTENT = 100;
 
 export interface RagdollWorld {
   readonly world: RAPIER.World;
@@ -106,10 +104,13 @@ export function buildWorld(R: Rapier, spec: RagdollSpec, options: WorldOptions):
   let groundY = Number.NaN;
   if (options.mode === 'free') {
     groundY = lowestPoint(spec, colliders);
-    // A thick slab whose top face is the floor (this Rapier build has no half-space descriptor).
-    const ground = world.createRigidBody(R.RigidBodyDesc.fixed().setTranslation(0, groundY - GROUND_HALF, 0));
+    // A half-space, not a big box: parry's capsule-vs-cuboid manifold (the polygon clipping of a capsule lying
+    // almost flat on a 200 m face, in f32) once put a contact point 99 m away on the box's edge with 5 mm of
+    // made-up penetration, and its impulse spun an upper arm at 1200 rad/s (deep robustness run, free mode,
+    // seed 92 run 41). Against a half-space the manifold is the shape's feature below the plane: no clipping.
+    const ground = world.createRigidBody(R.RigidBodyDesc.fixed().setTranslation(0, groundY, 0));
     world.createCollider(
-      R.ColliderDesc.cuboid(GROUND_EXTENT, GROUND_HALF, GROUND_EXTENT)
+      new R.ColliderDesc(new R.HalfSpace({ x: 0, y: 1, z: 0 }))
         .setCollisionGroups(GROUND_GROUPS)
         .setSolverGroups(GROUND_GROUPS)
         .setFriction(FOOT_FRICTION),
