@@ -8,7 +8,7 @@
 // (staticOptimization.ts) for the least sum of squared activations giving those forces. The activations are
 // sent as the excitations. Coordinates without a target are held where they were at the first tick.
 import { type MuscleParams, muscleParams } from '../model/muscle/params.ts';
-import { type MuscleRules, SIMULATION_RULES } from '../model/muscle/rules.ts';
+import type { MuscleRules } from '../model/muscle/rules.ts';
 import type { Model } from '../model/schema.ts';
 import type { Preset } from '../sim/presets.ts';
 import type { Simulation } from '../sim/simulation.ts';
@@ -37,7 +37,7 @@ export const DEFAULT_TICK_ITERATIONS = 16;
 export interface PoseControllerOptions {
   /** The preset the Simulation was created with (masses, gravity and muscles differ). Default 'seed'. */
   readonly preset?: Preset;
-  /** The muscle rules the Simulation runs (default: all of section 4.1, as the Simulation's default). */
+  /** The muscle rules the Simulation runs (default: the simulation's own, sim.rules). */
   readonly rules?: MuscleRules;
   /** Feedback gains (any subset; the rest from DEFAULT_GAINS). */
   readonly gains?: Partial<FeedbackGains>;
@@ -88,7 +88,7 @@ export class PoseController {
     options: PoseControllerOptions = {},
   ) {
     const preset = options.preset ?? 'seed';
-    this.rules = options.rules ?? SIMULATION_RULES;
+    this.rules = options.rules ?? sim.rules;
     if (sim.muscleNames.some((name, i) => model.muscles[i]?.name !== name)) {
       throw new Error('controller: the simulation and the model list different muscles');
     }

@@ -1,6 +1,6 @@
 // The physics of musclepose: the 13-body ragdoll in Rapier driven by gait2392's muscles. Usable in Node and in
 // a Web Worker (no DOM, no three.js).
-export { PRESETS, type Preset } from './presets.ts';
+export { PRESETS, type Preset, presetRules } from './presets.ts';
 export type { RagdollBodyName } from './ragdoll/spec.ts';
 export { RAGDOLL_BODIES } from './ragdoll/spec.ts';
 export {

@@ -3,7 +3,8 @@
 
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import { kinematicTree } from '../model/kinematics/tree.ts';
-import { type MuscleRules, SIMULATION_RULES } from '../model/muscle/rules.ts';
+import { hypot3 } from '../model/math/libm.ts';
+import type { MuscleRules } from '../model/muscle/rules.ts';
 import type { Model } from '../model/schema.ts';
 import { BodyIO } from './bodyIO.ts';
 import { stateHash } from './hash.ts';
@@ -14,7 +15,7 @@ import {
   modelBodyMounts,
   mountPoses,
 } from './muscles.ts';
-import { type Preset, presetValues } from './presets.ts';
+import { type Preset, presetRules, presetValues } from './presets.ts';
 import { JointState } from './ragdoll/jointState.ts';
 import { JointTorques } from './ragdoll/jointTorques.ts';
 import { kneeAnchors, splineChildOrigin } from './ragdoll/knee.ts';
@@ -56,7 +57,10 @@ export const DEFAULT_PGS_ITERATIONS = 4;
 export const FREE_SOLVER_ITERATIONS = 3;
 
 export interface SimulationOptions {
-  /** 'seed' (86 kg, g 9.81, Table 1 muscles; the default) or 'opensim' (the model's own values). */
+  /**
+   * 'seed' (86 kg, g 9.81, Table 1 muscles, section 4.1 rules; the default) or 'opensim' (the model's own
+   * values, OpenSim's muscle rules).
+   */
   readonly preset?: Preset;
   /** 'fixed': pelvis held in the air (default); 'free': on a ground plane. */
   readonly pelvis?: PelvisMode;
@@ -74,7 +78,10 @@ export interface SimulationOptions {
   /** Default: DEFAULT_SOLVER_ITERATIONS (fixed), FREE_SOLVER_ITERATIONS (free). */
   readonly solverIterations?: number;
   readonly pgsIterations?: number;
-  /** The seed's section 4.1 rules (default: all on). */
+  /**
+   * Muscle rules (default: the preset's, presets.ts presetRules: the seed report's section 4.1 rules for 'seed',
+   * none of them for 'opensim', i.e. OpenSim's Thelen2003Muscle as OpenSim runs it).
+   */
   readonly rules?: MuscleRules;
   /** First-order activation dynamics (default true); false makes activation follow excitation at once. */
   readonly activationDynamics?: boolean;
@@ -96,6 +103,8 @@ export class Simulation {
   readonly coordinateNames: readonly string[];
   readonly bodyNames: readonly string[];
   readonly dt: number;
+  /** The muscle rules this simulation runs (options.rules, or its preset's). */
+  readonly rules: MuscleRules;
   readonly spec: RagdollSpec;
   readonly timings: StepTimings = { steps: 0, physicsSeconds: 0, muscleSeconds: 0 };
   private rw: RagdollWorld;
@@ -135,6 +144,7 @@ export class Simulation {
     const preset = options.preset ?? 'seed';
     const values = presetValues(model, preset);
     this.dt = options.dt ?? DEFAULT_DT;
+    this.rules = options.rules ?? presetRules(preset);
     this.spec = buildRagdollSpec(model, { totalMass: values.totalMass });
     this.bodyNames = this.spec.bodies.map((b) => b.name);
     const coordinates = ragdollCoordinates(model, this.spec);
@@ -185,7 +195,7 @@ export class Simulation {
     this.jointTorques = new JointTorques(this.spec, this.dt, options.lockLumbar ?? false);
     this.muscles = new MuscleSet(model, modelBodies, tree.coordinates, {
       preset,
-      rules: options.rules ?? SIMULATION_RULES,
+      rules: this.rules,
       activationDynamics: options.activationDynamics ?? true,
       substeps: options.muscleSubsteps ?? DEFAULT_MUSCLE_SUBSTEPS,
       fiberInterval: Math.max(1, Math.floor(options.fiberInterval ?? DEFAULT_FIBER_INTERVAL)),
@@ -389,7 +399,7 @@ export class Simulation {
       }
       const p1 = pointInGround(poses, s.parent, a[0]!, a[1]!, a[2]!);
       const p2 = pointInGround(poses, s.child, a[3]!, a[4]!, a[5]!);
-      out[j] = Math.hypot(p1[0] - p2[0], p1[1] - p2[1], p1[2] - p2[2]);
+      out[j] = hypot3(p1[0] - p2[0], p1[1] - p2[1], p1[2] - p2[2]);
     }
     return out;
   }
@@ -404,11 +414,7 @@ export class Simulation {
       const want = pointInGround(this.io.poses, s.parent, p.x, p.y, p.z);
       const c = POSE_STRIDE * s.child;
       out.push(
-        Math.hypot(
-          this.io.poses[c]! - want[0],
-          this.io.poses[c + 1]! - want[1],
-          this.io.poses[c + 2]! - want[2],
-        ),
+        hypot3(this.io.poses[c]! - want[0], this.io.poses[c + 1]! - want[1], this.io.poses[c + 2]! - want[2]),
       );
     });
     return out;
