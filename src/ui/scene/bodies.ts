@@ -1,7 +1,7 @@
 // The ragdoll's bodies as shaded bones (from the worker's layout), thinner than the contact shapes so the muscles
 // running along them stay visible. All bones are one mesh, one draw call: each frame the bodies' transforms move
-// the vertices here, on the CPU (a few thousand vertices, well under a millisecond). A mesh per shape cost about
-// half a millisecond a draw call, twice over with the shadow pass, in SwiftShader (scripts/bench-app.ts --pieces).
+// the vertices here, on the CPU (under a thousand vertices, a small fraction of a millisecond). In SwiftShader a
+// mesh per shape (13 draws) measured about 8 ms a synchronised frame, one mesh with the same shapes about 4.
 import * as THREE from 'three';
 import { BODY_STRIDE, type SegmentShape, type SimLayout } from '../../sim/protocol.ts';
 import type { PlanarShadow } from './planarShadow.ts';
@@ -147,9 +147,10 @@ export class BodyMeshes {
   readonly root = new THREE.Group();
   readonly mesh: THREE.Mesh;
   private readonly bones: BoneGeometry;
-  private readonly position: THREE.BufferAttribute;
-  private readonly normal: THREE.BufferAttribute;
+  private position!: THREE.BufferAttribute;
+  private normal!: THREE.BufferAttribute;
   private readonly material: THREE.Material;
+  private readonly shadow: THREE.Mesh | null;
   /** The last update's body transforms. */
   private readonly bodies: Float32Array;
 
@@ -167,34 +168,83 @@ export class BodyMeshes {
           depthWrite: false,
         })
       : lights
-        ? vertexLitMaterial(BONE_COLOUR, lights)
-        : new THREE.MeshStandardMaterial({ color: BONE_COLOUR, roughness: 0.75, metalness: 0 });
+        ? vertexLitMaterial(lights)
+        : new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.75, metalness: 0 });
     this.bones = boneGeometry(layout);
-    const geometry = new THREE.BufferGeometry();
-    this.position = new THREE.BufferAttribute(new Float32Array(this.bones.positions), 3);
-    this.normal = new THREE.BufferAttribute(new Float32Array(this.bones.normals), 3);
-    this.position.setUsage(THREE.DynamicDrawUsage);
-    this.normal.setUsage(THREE.DynamicDrawUsage);
-    geometry.setAttribute('position', this.position);
-    geometry.setAttribute('normal', this.normal);
-    geometry.setIndex(new THREE.BufferAttribute(this.bones.index, 1));
-    this.mesh = new THREE.Mesh(geometry, this.material);
+    this.mesh = new THREE.Mesh(this.geometry(null, 0), this.material);
     this.mesh.name = 'bones';
     // The vertices move every frame: bounds computed once would cull the body wrongly.
     this.mesh.frustumCulled = false;
     this.root.add(this.mesh);
     // The shadow shares the bones' vertices: posing them moves it too.
-    if (shadow) this.root.add(shadow.caster(geometry));
+    this.shadow = shadow ? shadow.caster(this.mesh.geometry) : null;
+    if (this.shadow) this.root.add(this.shadow);
     this.bodies = new Float32Array(BODY_STRIDE * layout.bodies.length);
     // Identity poses until the first frame: every body at the origin.
     for (let b = 0; b < layout.bodies.length; b++) this.bodies[BODY_STRIDE * b + 6] = 1;
   }
 
+  /** The bones' vertices (posed later) and after them a fixture's (world space, drawn as they are). */
+  private geometry(
+    fixture: THREE.BufferGeometry | null,
+    colour: THREE.ColorRepresentation,
+  ): THREE.BufferGeometry {
+    const n = this.bones.positions.length / 3;
+    const m = fixture ? fixture.getAttribute('position').count : 0;
+    const positions = new Float32Array(3 * (n + m));
+    const normals = new Float32Array(3 * (n + m));
+    const colours = new Float32Array(3 * (n + m));
+    positions.set(this.bones.positions);
+    normals.set(this.bones.normals);
+    const bone = new THREE.Color(BONE_COLOUR);
+    const other = new THREE.Color(colour);
+    for (let v = 0; v < n + m; v++) (v < n ? bone : other).toArray(colours, 3 * v);
+    let index: Uint32Array = this.bones.index;
+    if (fixture) {
+      positions.set(fixture.getAttribute('position').array as Float32Array, 3 * n);
+      normals.set(fixture.getAttribute('normal').array as Float32Array, 3 * n);
+      const fi = fixture.getIndex()!;
+      index = new Uint32Array(this.bones.index.length + fi.count);
+      index.set(this.bones.index);
+      for (let k = 0; k < fi.count; k++) index[this.bones.index.length + k] = n + fi.getX(k);
+    }
+    const geometry = new THREE.BufferGeometry();
+    this.position = new THREE.BufferAttribute(positions, 3).setUsage(THREE.DynamicDrawUsage);
+    this.normal = new THREE.BufferAttribute(normals, 3).setUsage(THREE.DynamicDrawUsage);
+    geometry.setAttribute('position', this.position);
+    geometry.setAttribute('normal', this.normal);
+    geometry.setAttribute('color', new THREE.BufferAttribute(colours, 3));
+    geometry.setIndex(new THREE.BufferAttribute(index, 1));
+    return geometry;
+  }
+
+  /**
+   * A still fixture (the bench, world space) drawn in the same mesh as the bones, in its own colour, with its
+   * shadow: one draw call for both (each draw call of its own measured about a millisecond in SwiftShader).
+   * null removes it.
+   */
+  setFixture(fixture: THREE.BufferGeometry | null, colour: THREE.ColorRepresentation = 0): void {
+    const old = this.mesh.geometry;
+    const posed = this.position.array as Float32Array;
+    const posedNormals = this.normal.array as Float32Array;
+    this.mesh.geometry = this.geometry(fixture, colour);
+    if (this.shadow) this.shadow.geometry = this.mesh.geometry;
+    // Keep the bones where the last update put them.
+    const n = this.bones.positions.length;
+    (this.position.array as Float32Array).set(posed.subarray(0, n));
+    (this.normal.array as Float32Array).set(posedNormals.subarray(0, n));
+    old.dispose();
+  }
+
   update(bodies: Float32Array): void {
     this.bodies.set(bodies.subarray(0, this.bodies.length));
     poseBones(this.bones, bodies, this.position.array as Float32Array, this.normal.array as Float32Array);
-    this.position.needsUpdate = true;
-    this.normal.needsUpdate = true;
+    const n = this.bones.positions.length;
+    for (const a of [this.position, this.normal]) {
+      a.clearUpdateRanges();
+      a.addUpdateRange(0, n);
+      a.needsUpdate = true;
+    }
   }
 
   /** Body i's origin (world) at the last update. */
@@ -203,9 +253,13 @@ export class BodyMeshes {
     return out.set(this.bodies[o]!, this.bodies[o + 1]!, this.bodies[o + 2]!);
   }
 
-  /** World-space bounding box of what is drawn (at the last update). */
+  /** World-space bounding box of the bones (at the last update), without the fixture. */
   bounds(out = new THREE.Box3()): THREE.Box3 {
-    return out.setFromBufferAttribute(this.position);
+    out.makeEmpty();
+    const p = this.position.array as Float32Array;
+    const v = new THREE.Vector3();
+    for (let k = 0; k < this.bones.positions.length; k += 3) out.expandByPoint(v.fromArray(p, k));
+    return out;
   }
 
   dispose(): void {

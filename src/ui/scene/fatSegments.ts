@@ -2,7 +2,7 @@
 // vertex shader spreads to a fixed width in drawing-buffer pixels, perpendicular to the segment on screen, and
 // by half that width past each end (square caps, so the joints of a polyline close). three.js's LineSegments2
 // draws one instance per segment; SwiftShader runs each instance of a draw as a draw of its own, and that cost
-// about 8 ms a frame for the 92 muscles in headless Chromium (scripts/bench-app.ts --pieces), this about 1 ms.
+// about 8 ms a frame for the 92 muscles in headless Chromium, this about 1 ms (wall time of a synchronised draw).
 import * as THREE from 'three';
 
 const VERTEX = /* glsl */ `

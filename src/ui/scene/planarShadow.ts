@@ -1,8 +1,9 @@
 // The body's shadow on the floor, drawn as the bones themselves flattened onto the floor plane along the key
 // light's direction (a planar projected shadow): exact for a directional light and a flat floor, one draw of
 // the bones' triangles and only the shadow's own pixels. A shadow map cost a depth pass of the body plus a
-// lookup in every pixel of the bones and of the floor under them: about 8 ms of SwiftShader's CPU a frame
-// (scripts/bench-app.ts --pieces), this under one. The stencil keeps overlapping triangles from darkening twice.
+// lookup in every pixel of the bones and of the floor patch under them: in SwiftShader about 8 ms of CPU a
+// frame with three.js's PCF filter, 5 with one lookup a pixel; this about 2. The stencil keeps overlapping
+// triangles from darkening a pixel twice. It casts no shadow on the bones themselves.
 import * as THREE from 'three';
 
 const VERTEX = /* glsl */ `

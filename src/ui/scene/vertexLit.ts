@@ -16,7 +16,6 @@ export interface SceneLights {
 }
 
 const VERTEX = /* glsl */ `
-uniform vec3 albedo;
 uniform vec3 sky;
 uniform vec3 ground;
 uniform vec3 toKey;
@@ -26,7 +25,7 @@ void main() {
   vec3 n = normalize(mat3(modelMatrix) * normal);
   // three.js's HemisphereLight irradiance and a directional light's, times the Lambert BRDF (albedo / pi).
   vec3 irradiance = mix(ground, sky, 0.5 * n.y + 0.5) + key * max(dot(n, toKey), 0.0);
-  vColour = albedo * irradiance / 3.141592653589793;
+  vColour = color * irradiance / 3.141592653589793;
   gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);
 }`;
 
@@ -39,15 +38,13 @@ void main() {
   #include <colorspace_fragment>
 }`;
 
-export function vertexLitMaterial(
-  colour: THREE.ColorRepresentation,
-  lights: SceneLights,
-): THREE.ShaderMaterial {
+/** The albedo is the geometry's `color` attribute (one colour a vertex). */
+export function vertexLitMaterial(lights: SceneLights): THREE.ShaderMaterial {
   return new THREE.ShaderMaterial({
     vertexShader: VERTEX,
     fragmentShader: FRAGMENT,
+    vertexColors: true,
     uniforms: {
-      albedo: { value: new THREE.Color(colour) },
       sky: { value: lights.sky.clone().multiplyScalar(lights.hemisphereIntensity) },
       ground: { value: lights.ground.clone().multiplyScalar(lights.hemisphereIntensity) },
       toKey: { value: lights.toKey.clone().normalize() },

@@ -7,12 +7,11 @@ import { mergeGeometries } from 'three/examples/jsm/utils/BufferGeometryUtils.js
 import { type FrameBuffers, M_POINT_COUNT, MUSCLE_STRIDE, type SimLayout } from '../../sim/protocol.ts';
 import type { CameraState } from '../urlState.ts';
 import { BodyMeshes } from './bodies.ts';
-import { FatSegments } from './fatSegments.ts';
 import { MuscleLines } from './muscleLines.ts';
 import { nearestMuscle } from './picking.ts';
 import { PlanarShadow } from './planarShadow.ts';
 import { type Quality, qualityFor, rendererName } from './quality.ts';
-import { type SceneLights, vertexLitMaterial } from './vertexLit.ts';
+import type { SceneLights } from './vertexLit.ts';
 
 /** Pixels from a muscle line within which the pointer picks it. */
 const PICK_DISTANCE = 8;
@@ -24,7 +23,7 @@ const GROUND = 0x3a3228;
 const HEMISPHERE_INTENSITY = 1.2;
 const KEY_POSITION = [2.5, 4, 2] as const;
 const KEY_INTENSITY = 2.2;
-/** Bench (m): the post's side, the seat's size, how far behind the pelvis each stands. */
+/** Bench (m): the post's side, the seat's size, how far behind the pelvis each stands. Drawn with the bones. */
 const POST_SIDE = 0.06;
 const SEAT_SIZE = [0.2, 0.04, 0.3] as const;
 const POST_BEHIND = 0.22;
@@ -33,10 +32,9 @@ const SEAT_BEHIND = 0.14;
 const FLOOR_GAP = 0.15;
 /** View height / body height when the camera frames the body. */
 const FRAME_MARGIN = 1.15;
-/** Ground grid: side (m), cells a side, line width (drawing-buffer px), centre-line and line colours. */
+/** Ground grid: side (m), cells a side, centre-line and line colours. */
 const GRID_SIZE = 6;
 const GRID_CELLS = 30;
-const GRID_WIDTH = 1.5;
 const GRID_CENTRE = 0x8a93a3;
 const GRID_LINE = 0x4a515d;
 
@@ -56,9 +54,7 @@ export class SceneView {
   private readonly controls: OrbitControls;
   private readonly resize: ResizeObserver;
   private readonly ground = new THREE.Group();
-  /** A post behind the pelvis up to a seat: what holds the body up in the fixed mode. */
-  private readonly bench = new THREE.Group();
-  private readonly floor: { grid: FatSegments; bench: THREE.Mesh; benchShadow: THREE.Mesh };
+  private readonly grid: THREE.GridHelper;
   /** The shadows of the bones and the bench on the floor. */
   private readonly shadow: PlanarShadow;
   /** The scene's lights for per-vertex shading (software rendering), or null (three.js's materials). */
@@ -120,8 +116,12 @@ export class SceneView {
         }
       : null;
     this.shadow = new PlanarShadow(toKey);
-    this.floor = this.buildFloor();
-    this.scene.add(this.ground, this.bench);
+    // One-pixel line primitives: in SwiftShader cheaper than the same lines drawn as thin triangles.
+    this.grid = new THREE.GridHelper(GRID_SIZE, GRID_CELLS, GRID_CENTRE, GRID_LINE);
+    // First of all (renderOrder): the shadows darken the grid lines under them too.
+    this.grid.renderOrder = -2;
+    this.ground.add(this.grid);
+    this.scene.add(this.ground);
 
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.enableDamping = false;
@@ -185,21 +185,6 @@ export class SceneView {
       canvas.removeEventListener('pointerdown', onDown);
       canvas.removeEventListener('pointerup', onUp);
     });
-  }
-
-  private buildFloor() {
-    const grid = gridLines();
-    // First of all (renderOrder): the shadows darken the grid lines under them too.
-    grid.mesh.renderOrder = -2;
-    this.ground.add(grid.mesh);
-    const material = this.lights
-      ? vertexLitMaterial(BENCH_COLOUR, this.lights)
-      : new THREE.MeshStandardMaterial({ color: BENCH_COLOUR, roughness: 0.9 });
-    // Post and seat in one mesh (one draw call), built where the pelvis is (placeFloor).
-    const bench = new THREE.Mesh(new THREE.BufferGeometry(), material);
-    const benchShadow = this.shadow.caster(bench.geometry);
-    this.bench.add(bench, benchShadow);
-    return { grid, bench, benchShadow };
   }
 
   /**
@@ -334,7 +319,7 @@ export class SceneView {
     const box = this.bodies!.bounds();
     const floor = layout.groundHeight ?? box.min.y - FLOOR_GAP;
     const centre = box.getCenter(new THREE.Vector3());
-    this.floor.grid.mesh.position.y = floor;
+    this.grid.position.y = floor;
     const pelvis = new THREE.Vector3();
     this.bodies!.origin(0, pelvis);
     const height = Math.max(0.01, pelvis.y - floor);
@@ -344,13 +329,11 @@ export class SceneView {
       pelvis.z,
     );
     const seat = new THREE.BoxGeometry(...SEAT_SIZE).translate(pelvis.x - SEAT_BEHIND, pelvis.y, pelvis.z);
-    this.floor.bench.geometry.dispose();
-    this.floor.bench.geometry = mergeGeometries([post, seat]);
-    this.floor.benchShadow.geometry = this.floor.bench.geometry;
+    // The bench (post and seat) only holds the pelvis in the fixed mode; it is drawn with the bones.
+    const bench = mergeGeometries([post, seat]);
+    this.bodies!.setFixture(layout.config.pelvis === 'fixed' ? bench : null, BENCH_COLOUR);
+    for (const g of [post, seat, bench]) g.dispose();
     this.shadow.floorY = floor;
-    post.dispose();
-    seat.dispose();
-    this.bench.visible = layout.config.pelvis === 'fixed';
     if (!this.framed) {
       // Fit the body's height in the view from the current direction, with a margin.
       this.controls.target.copy(centre);
@@ -404,37 +387,10 @@ export class SceneView {
     this.warm?.bodies.dispose();
     this.warm?.muscles.dispose();
     disposeChildren(this.ground);
-    this.floor.benchShadow.removeFromParent();
-    disposeChildren(this.bench);
     this.shadow.dispose();
     this.renderer.dispose();
     this.renderer.domElement.remove();
   }
-}
-
-/**
- * The ground grid (three.js's GridHelper's lines and colours) as wide segments: one draw of triangles, which
- * SwiftShader fills faster than the same lines drawn as line primitives.
- */
-function gridLines(): FatSegments {
-  const lines = GRID_CELLS + 1;
-  const grid = new FatSegments(2 * lines, { width: GRID_WIDTH });
-  const half = GRID_SIZE / 2;
-  const centre = new THREE.Color(GRID_CENTRE);
-  const line = new THREE.Color(GRID_LINE);
-  const ends = new Float32Array(6);
-  for (let i = 0; i < lines; i++) {
-    const u = -half + (i * GRID_SIZE) / GRID_CELLS;
-    const c = i === GRID_CELLS / 2 ? centre : line;
-    ends.set([u, 0, -half, u, 0, half]);
-    grid.set(2 * i, ends, 0, 3);
-    ends.set([-half, 0, u, half, 0, u]);
-    grid.set(2 * i + 1, ends, 0, 3);
-    grid.setColour(2 * i, c.r, c.g, c.b);
-    grid.setColour(2 * i + 1, c.r, c.g, c.b);
-  }
-  grid.commit(2 * lines);
-  return grid;
 }
 
 function disposeChildren(group: THREE.Group): void {
