@@ -12,7 +12,6 @@ import type { MuscleRules } from '../model/muscle/rules.ts';
 import { createMuscleState, type MuscleState, type StepOptions, stepMuscle } from '../model/muscle/step.ts';
 import { createMuscleOutput, isForceless, type MuscleOutput } from '../model/muscle/thelen.ts';
 import { type CompiledPaths, compilePaths } from '../model/path/compiled.ts';
-import { CompiledPoint } from '../model/path/point.ts';
 import type { Model } from '../model/schema.ts';
 import type { RagdollSpec } from './ragdoll/spec.ts';
 
@@ -50,13 +49,6 @@ export class MuscleSet {
    * point's coordinate); without it the quadriceps lose their moment arm from the moving insertion.
    */
   readonly generalizedForces: Float64Array;
-  /** Per muscle, per path point index: the compiled point if it is a moving point. */
-  private readonly moving: readonly (readonly (CompiledPoint | null)[] | null)[];
-  /** The muscles that have moving points (the quadriceps). */
-  private readonly movingMuscles: Int32Array;
-  /** Per muscle, per path point index: the coordinates a moving point follows. */
-  private readonly movingCoordinates: readonly (readonly (readonly number[])[] | null)[];
-  private readonly rate = new Float64Array(3);
   private readonly states: MuscleState[];
   /** Per muscle: the physics step its fiber was last advanced to, and cos(pennation) there. */
   private readonly advancedAt: Int32Array;
@@ -82,20 +74,6 @@ export class MuscleSet {
     this.stiffness = new Float64Array(n);
     this.wrenches = new Float64Array(WRENCH_STRIDE * modelBodies.length);
     this.generalizedForces = new Float64Array(modelCoordinates.length);
-    const coordinateIndex = (c: string) => {
-      const i = modelCoordinates.indexOf(c);
-      if (i < 0) throw new Error(`muscles: unknown coordinate ${c}`);
-      return i;
-    };
-    this.moving = model.muscles.map((m) =>
-      m.path.some((p) => p.type === 'moving')
-        ? m.path.map((p) => (p.type === 'moving' ? CompiledPoint.of(p, coordinateIndex) : null))
-        : null,
-    );
-    this.movingMuscles = Int32Array.from(this.moving.flatMap((points, m) => (points ? [m] : [])));
-    this.movingCoordinates = this.moving.map(
-      (points) => points?.map((p) => p?.ownCoordinates() ?? []) ?? null,
-    );
     this.states = [];
     this.advancedAt = new Int32Array(n);
     this.cosPennation = new Float64Array(n);
@@ -111,7 +89,7 @@ export class MuscleSet {
    * equilibrateMuscles after setting the activations), tensions at that state.
    */
   equilibrate(modelPoses: Float64Array, q: Float64Array): void {
-    this.paths.update(modelPoses, q);
+    this.paths.updateLengths(modelPoses, q);
     this.states.length = 0;
     this.stepIndex = 0;
     this.advancedAt.fill(0);
@@ -145,7 +123,7 @@ export class MuscleSet {
    */
   step(modelPoses: Float64Array, q: Float64Array, dt: number): void {
     const paths = this.paths;
-    paths.update(modelPoses, q);
+    paths.updateLengths(modelPoses, q);
     const out = this.output;
     const k = this.options.fiberInterval;
     const now = ++this.stepIndex;
@@ -175,47 +153,7 @@ export class MuscleSet {
       }
     }
     paths.accumulateWrenches(this.tensions, this.wrenches);
-    this.accumulateMovingPoints(modelPoses, q);
-  }
-
-  private accumulateMovingPoints(modelPoses: Float64Array, q: Float64Array): void {
-    const g = this.generalizedForces;
-    g.fill(0);
-    const paths = this.paths;
-    const r = this.rate;
-    for (const m of this.movingMuscles) {
-      const points = this.moving[m];
-      const coordinates = this.movingCoordinates[m];
-      const t = this.tensions[m]!;
-      if (!points || !coordinates || t === 0) continue;
-      for (let slot = paths.first[m]!, end = slot + paths.count[m]!; slot < end; slot++) {
-        const index = paths.pointIndex[slot]!;
-        const point = points[index];
-        const b = paths.pointBody[slot]!;
-        if (!point || b < 0) continue;
-        const k = POSE_STRIDE * b;
-        const o = 3 * slot;
-        for (const c of coordinates[index]!) {
-          point.localRate(q, c, r, 0);
-          // dP/dq in ground = R_body * d(local)/dq, dotted with the force on the point.
-          const qx = modelPoses[k + 3]!;
-          const qy = modelPoses[k + 4]!;
-          const qz = modelPoses[k + 5]!;
-          const qw = modelPoses[k + 6]!;
-          const vx = r[0]!;
-          const vy = r[1]!;
-          const vz = r[2]!;
-          const tx = 2 * (qy * vz - qz * vy);
-          const ty = 2 * (qz * vx - qx * vz);
-          const tz = 2 * (qx * vy - qy * vx);
-          const gx = vx + qw * tx + (qy * tz - qz * ty);
-          const gy = vy + qw * ty + (qz * tx - qx * tz);
-          const gz = vz + qw * tz + (qx * ty - qy * tx);
-          const d = paths.directions;
-          g[c] = g[c]! + t * (gx * d[o]! + gy * d[o + 1]! + gz * d[o + 2]!);
-        }
-      }
-    }
+    paths.accumulateGeneralizedForces(this.tensions, this.generalizedForces);
   }
 
   /** State for hashing: activation and fiber length of every muscle. */

@@ -40,6 +40,12 @@ export interface CompiledPaths {
   /** Recomputes points, bodies, counts, directions and lengths. */
   update(bodyPoses: Float64Array, q: Float64Array): void;
   /**
+   * The physics step's update: lengths, and what accumulateWrenches and accumulateGeneralizedForces need, at
+   * less cost (segments within one body are not placed in ground). Lengths agree with update()'s to rounding;
+   * count, points, pointBody, pointIndex and directions are computed on first read afterwards.
+   */
+  updateLengths(bodyPoses: Float64Array, q: Float64Array): void;
+  /**
    * Lengthening speeds at the last update()'s configuration from body velocities and coordinate speeds
    * (these only matter for moving points): dL/dt = -sum over points of direction . velocity.
    */
@@ -49,6 +55,11 @@ export interface CompiledPaths {
    * frame's origin, from the last update's poses) per body, all in ground; overwrites `out`.
    */
   accumulateWrenches(tensions: Float64Array, out: Float64Array): void;
+  /**
+   * Per coordinate (N m): the generalized force of the moving points sliding in their bodies under
+   * tension[m] (dP/dq in ground . force on P); overwrites `out`.
+   */
+  accumulateGeneralizedForces(tensions: Float64Array, out: Float64Array): void;
 }
 
 /**
@@ -107,6 +118,24 @@ export function compilePaths(
     if (!p.moves) p.local(noCoordinates, fixedLocal, 3 * s);
   });
 
+  // Per slot: the length of the segment from the source point before it, when both sit still in one body
+  // (fixed or conditional points): a constant (NaN otherwise).
+  const restLength = new Float64Array(nSlots).fill(Number.NaN);
+  for (let m = 0; m < nMuscles; m++) {
+    for (let s = first[m]! + 1; s < first[m]! + capacity[m]!; s++) {
+      if (kind[s] === MOVING || kind[s - 1] === MOVING || sourceBody[s] !== sourceBody[s - 1]) continue;
+      restLength[s] = localDistance(s - 1, s);
+    }
+  }
+  // Per source point: the coordinates a moving point follows (-1 padded), for its generalized forces.
+  const movingCoordinates = new Int32Array(3 * nSlots).fill(-1);
+  compiled.forEach((p, s) => {
+    if (!p.moves) return;
+    p.ownCoordinates().forEach((c, i) => {
+      movingCoordinates[3 * s + i] = c;
+    });
+  });
+
   const count = new Int32Array(nMuscles);
   const points = new Float64Array(3 * nSlots);
   const pointBody = new Int32Array(nSlots);
@@ -114,30 +143,83 @@ export function compilePaths(
   const directions = new Float64Array(3 * nSlots);
   const lengths = new Float64Array(nMuscles);
   const speeds = new Float64Array(nMuscles);
-  // Copies of the last update's inputs, for updateSpeeds and accumulateWrenches.
+  // Copies of the last update's inputs, for updateSpeeds, accumulateWrenches and the per-point arrays.
   const lastPoses = new Float64Array(POSE_STRIDE * bodyOrder.length);
   const lastQ = new Float64Array(coordinateOrder.length);
   let updated = false;
+  /** Whether count, points, pointBody, pointIndex and directions are those of the last update's inputs. */
+  let pointsFresh = false;
+  // The segments between two different bodies (crossings), in muscle order: muscle, the bodies of the two
+  // ends (A, B), each end's offset from its body's origin in ground (R * local), and the unit vector from A's
+  // end to B's. Only they move the bodies: the two ends of a segment within one body pull on that body
+  // equally and oppositely along one line, so their forces and torques cancel exactly.
+  const crossMuscle = new Int32Array(nSlots);
+  const crossA = new Int32Array(nSlots);
+  const crossB = new Int32Array(nSlots);
+  const crossOffsetA = new Float64Array(3 * nSlots);
+  const crossOffsetB = new Float64Array(3 * nSlots);
+  const crossUnit = new Float64Array(3 * nSlots);
+  let crossings = 0;
+  // The active moving points, in muscle order: source index, muscle, body and direction (as `directions`).
+  const movingSource = new Int32Array(nSlots);
+  const movingMuscle = new Int32Array(nSlots);
+  const movingBody = new Int32Array(nSlots);
+  const movingDirection = new Float64Array(3 * nSlots);
+  let movingCount = 0;
   // Each body's rotation matrix (row-major), from its quaternion once per update.
   const rotations = new Float64Array(9 * bodyOrder.length);
   const local = new Float64Array(3);
+  const rate = new Float64Array(3);
   const moved = new Float64Array(3);
 
-  /**
-   * The hot loop of the physics step's muscle half (322 points for gait2392), written flat and load-lean:
-   * points, counts, and the polyline's length and directions in one pass, the current body's transform and
-   * the previous point and segment held in locals, each direction written once. The arithmetic and its order
-   * are segments.ts's polyline's (so the readable API and this agree bit for bit): a point's direction is
-   * (0 - unit of the segment before) + unit of the segment after, a zero-length segment adding nothing.
-   */
-  function update(bodyPoses: Float64Array, q: Float64Array): void {
+  function localDistance(a: number, b: number): number {
+    const dx = fixedLocal[3 * b]! - fixedLocal[3 * a]!;
+    const dy = fixedLocal[3 * b + 1]! - fixedLocal[3 * a + 1]!;
+    const dz = fixedLocal[3 * b + 2]! - fixedLocal[3 * a + 2]!;
+    return Math.sqrt(dx * dx + dy * dy + dz * dz);
+  }
+
+  /** Copies the inputs and makes the rotation matrices. */
+  function takeInputs(bodyPoses: Float64Array, q: Float64Array): void {
     if (bodyPoses.length < lastPoses.length || q.length < lastQ.length) {
       throw new Error(
         `compilePaths: update needs ${lastPoses.length} pose and ${lastQ.length} coordinate values`,
       );
     }
+    // Plain loops: subarray() would allocate a view every step.
+    for (let i = 0; i < lastPoses.length; i++) lastPoses[i] = bodyPoses[i]!;
+    for (let i = 0; i < lastQ.length; i++) lastQ[i] = q[i]!;
     for (let b = 0, nb = bodyOrder.length; b < nb; b++)
-      quatToMatrix(bodyPoses, POSE_STRIDE * b + 3, rotations, 9 * b);
+      quatToMatrix(lastPoses, POSE_STRIDE * b + 3, rotations, 9 * b);
+    updated = true;
+  }
+
+  function update(bodyPoses: Float64Array, q: Float64Array): void {
+    takeInputs(bodyPoses, q);
+    updatePoints(true);
+  }
+
+  function updateLengths(bodyPoses: Float64Array, q: Float64Array): void {
+    takeInputs(bodyPoses, q);
+    pointsFresh = false;
+    leanPass();
+  }
+
+  function freshPoints(): void {
+    if (!pointsFresh && updated) updatePoints(false);
+  }
+
+  /**
+   * Every active point in ground, with counts, bodies, directions, crossings and moving points (and, with
+   * writeLengths, the lengths), in one flat load-lean pass: the current body's transform and the previous point
+   * and segment held in locals, each direction written once. The arithmetic and its order are segments.ts's
+   * polyline's (so the readable API and this agree bit for bit): a point's direction is (0 - unit of the
+   * segment before) + unit of the segment after, a zero-length segment adding nothing. Crossings and moving
+   * points come out with the same bits as leanPass's.
+   */
+  function updatePoints(writeLengths: boolean): void {
+    const q = lastQ;
+    const poses = lastPoses;
     // The body whose transform the locals hold (-1: ground, the identity; -2: none yet).
     let body = -2;
     let r0 = 1;
@@ -152,14 +234,21 @@ export function compilePaths(
     let ox = 0;
     let oy = 0;
     let oz = 0;
+    let nc = 0;
+    let nm = 0;
     for (let m = 0; m < nMuscles; m++) {
       const start = first[m]!;
       let slot = start;
       let length = 0;
-      // The previous point, and the unit vector of the segment ending there (0 if none or zero-length).
+      // The previous point (in ground, and from its body's origin), its body and kind, and the unit vector of
+      // the segment ending there (0 if none or zero-length).
       let qx = 0;
       let qy = 0;
       let qz = 0;
+      let sx = 0;
+      let sy = 0;
+      let sz = 0;
+      let qb = -2;
       let ux = 0;
       let uy = 0;
       let uz = 0;
@@ -183,6 +272,9 @@ export function compilePaths(
           z = fixedLocal[3 * s + 2]!;
         }
         const b = sourceBody[s]!;
+        let rx = x;
+        let ry = y;
+        let rz = z;
         let px = x;
         let py = y;
         let pz = z;
@@ -200,18 +292,24 @@ export function compilePaths(
             r7 = rotations[r + 7]!;
             r8 = rotations[r + 8]!;
             const t = POSE_STRIDE * b;
-            ox = bodyPoses[t]!;
-            oy = bodyPoses[t + 1]!;
-            oz = bodyPoses[t + 2]!;
+            ox = poses[t]!;
+            oy = poses[t + 1]!;
+            oz = poses[t + 2]!;
           }
-          px = r0 * x + r1 * y + r2 * z + ox;
-          py = r3 * x + r4 * y + r5 * z + oy;
-          pz = r6 * x + r7 * y + r8 * z + oz;
+          rx = r0 * x + r1 * y + r2 * z;
+          ry = r3 * x + r4 * y + r5 * z;
+          rz = r6 * x + r7 * y + r8 * z;
+          px = rx + ox;
+          py = ry + oy;
+          pz = rz + oz;
         }
         const o = 3 * slot;
         points[o] = px;
         points[o + 1] = py;
         points[o + 2] = pz;
+        let vx = 0;
+        let vy = 0;
+        let vz = 0;
         if (slot > start) {
           // The segment from the previous point: each end pulled toward the other.
           const dx = px - qx;
@@ -219,9 +317,6 @@ export function compilePaths(
           const dz = pz - qz;
           const len = Math.sqrt(dx * dx + dy * dy + dz * dz);
           length += len;
-          let vx = 0;
-          let vy = 0;
-          let vz = 0;
           if (len > 0) {
             const inv = 1 / len;
             vx = dx * inv;
@@ -229,16 +324,41 @@ export function compilePaths(
             vz = dz * inv;
           }
           // The previous point is complete: pulled back along the segment before, on along this one.
-          directions[o - 3] = 0 - ux + vx;
-          directions[o - 2] = 0 - uy + vy;
-          directions[o - 1] = 0 - uz + vz;
-          ux = vx;
-          uy = vy;
-          uz = vz;
+          const dpx = 0 - ux + vx;
+          const dpy = 0 - uy + vy;
+          const dpz = 0 - uz + vz;
+          directions[o - 3] = dpx;
+          directions[o - 2] = dpy;
+          directions[o - 1] = dpz;
+          if (b !== qb) {
+            crossMuscle[nc] = m;
+            crossA[nc] = qb;
+            crossB[nc] = b;
+            setTriple(crossOffsetA, nc, sx, sy, sz);
+            setTriple(crossOffsetB, nc, rx, ry, rz);
+            setTriple(crossUnit, nc, vx, vy, vz);
+            nc++;
+          }
+          if (nm > 0 && movingSource[nm - 1] === start + pointIndex[slot - 1]!) {
+            setTriple(movingDirection, nm - 1, dpx, dpy, dpz);
+          }
         }
+        if (k === MOVING) {
+          movingSource[nm] = s;
+          movingMuscle[nm] = m;
+          movingBody[nm] = b;
+          nm++;
+        }
+        ux = vx;
+        uy = vy;
+        uz = vz;
         qx = px;
         qy = py;
         qz = pz;
+        sx = rx;
+        sy = ry;
+        sz = rz;
+        qb = b;
         pointBody[slot] = b;
         pointIndex[slot] = s - start;
         slot++;
@@ -248,18 +368,180 @@ export function compilePaths(
         directions[o] = 0 - ux;
         directions[o + 1] = 0 - uy;
         directions[o + 2] = 0 - uz;
+        if (nm > 0 && movingSource[nm - 1] === start + pointIndex[slot - 1]!) {
+          setTriple(movingDirection, nm - 1, 0 - ux, 0 - uy, 0 - uz);
+        }
       }
       count[m] = slot - start;
+      if (writeLengths) lengths[m] = length;
+    }
+    crossings = nc;
+    movingCount = nm;
+    pointsFresh = true;
+  }
+
+  /**
+   * The physics step's pass (updateLengths): only what the MTU lengths, the body wrenches and the moving
+   * points' generalized forces need. A segment between two points that sit still in one body has a constant
+   * length (restLength), so its ends are not even placed in ground; only the ends of the other segments
+   * (crossings, and those with a moving point) are, with the same arithmetic as updatePoints.
+   */
+  function leanPass(): void {
+    const q = lastQ;
+    const poses = lastPoses;
+    let nc = 0;
+    let nm = 0;
+    for (let m = 0; m < nMuscles; m++) {
+      const start = first[m]!;
+      let length = 0;
+      // The previous active point: source index (-1: none yet), kind, body, local location; its offset from
+      // the body origin and its location in ground once placed (placed: whether they are).
+      let ps = -1;
+      let pk = FIXED;
+      let pb = -2;
+      let lx = 0;
+      let ly = 0;
+      let lz = 0;
+      let placed = false;
+      let sx = 0;
+      let sy = 0;
+      let sz = 0;
+      let qx = 0;
+      let qy = 0;
+      let qz = 0;
+      // The unit vector of the segment ending at the previous point when that one is placed (0 if none).
+      let ux = 0;
+      let uy = 0;
+      let uz = 0;
+      for (let s = start, end = start + capacity[m]!; s < end; s++) {
+        let x: number;
+        let y: number;
+        let z: number;
+        const k = kind[s]!;
+        if (k === MOVING) {
+          compiled[s]!.local(q, local, 0);
+          x = local[0]!;
+          y = local[1]!;
+          z = local[2]!;
+        } else {
+          if (k === CONDITIONAL) {
+            const v = q[conditionCoordinate[s]!]!;
+            if (!(v >= conditionLo[s]! && v <= conditionHi[s]!)) continue;
+          }
+          x = fixedLocal[3 * s]!;
+          y = fixedLocal[3 * s + 1]!;
+          z = fixedLocal[3 * s + 2]!;
+        }
+        const b = sourceBody[s]!;
+        if (ps >= 0 && b === pb && k !== MOVING && pk !== MOVING) {
+          // Both ends still in one body: a constant length.
+          length += ps === s - 1 ? restLength[s]! : localDistance(ps, s);
+          ps = s;
+          pk = k;
+          lx = x;
+          ly = y;
+          lz = z;
+          placed = false;
+          continue;
+        }
+        // This point in ground (and the previous one, if it was not placed yet).
+        let rx = x;
+        let ry = y;
+        let rz = z;
+        let px = x;
+        let py = y;
+        let pz = z;
+        if (b >= 0) {
+          const r = 9 * b;
+          const t = POSE_STRIDE * b;
+          rx = rotations[r]! * x + rotations[r + 1]! * y + rotations[r + 2]! * z;
+          ry = rotations[r + 3]! * x + rotations[r + 4]! * y + rotations[r + 5]! * z;
+          rz = rotations[r + 6]! * x + rotations[r + 7]! * y + rotations[r + 8]! * z;
+          px = rx + poses[t]!;
+          py = ry + poses[t + 1]!;
+          pz = rz + poses[t + 2]!;
+        }
+        let vx = 0;
+        let vy = 0;
+        let vz = 0;
+        if (ps >= 0) {
+          if (!placed) {
+            sx = lx;
+            sy = ly;
+            sz = lz;
+            qx = lx;
+            qy = ly;
+            qz = lz;
+            if (pb >= 0) {
+              const r = 9 * pb;
+              const t = POSE_STRIDE * pb;
+              sx = rotations[r]! * lx + rotations[r + 1]! * ly + rotations[r + 2]! * lz;
+              sy = rotations[r + 3]! * lx + rotations[r + 4]! * ly + rotations[r + 5]! * lz;
+              sz = rotations[r + 6]! * lx + rotations[r + 7]! * ly + rotations[r + 8]! * lz;
+              qx = sx + poses[t]!;
+              qy = sy + poses[t + 1]!;
+              qz = sz + poses[t + 2]!;
+            }
+            // The segment before it is within one body: its unit is not needed (no moving point there).
+            ux = 0;
+            uy = 0;
+            uz = 0;
+          }
+          const dx = px - qx;
+          const dy = py - qy;
+          const dz = pz - qz;
+          const len = Math.sqrt(dx * dx + dy * dy + dz * dz);
+          length += len;
+          if (len > 0) {
+            const inv = 1 / len;
+            vx = dx * inv;
+            vy = dy * inv;
+            vz = dz * inv;
+          }
+          if (b !== pb) {
+            crossMuscle[nc] = m;
+            crossA[nc] = pb;
+            crossB[nc] = b;
+            setTriple(crossOffsetA, nc, sx, sy, sz);
+            setTriple(crossOffsetB, nc, rx, ry, rz);
+            setTriple(crossUnit, nc, vx, vy, vz);
+            nc++;
+          }
+          if (pk === MOVING) setTriple(movingDirection, nm - 1, 0 - ux + vx, 0 - uy + vy, 0 - uz + vz);
+        }
+        if (k === MOVING) {
+          movingSource[nm] = s;
+          movingMuscle[nm] = m;
+          movingBody[nm] = b;
+          nm++;
+        }
+        ps = s;
+        pk = k;
+        pb = b;
+        lx = x;
+        ly = y;
+        lz = z;
+        placed = true;
+        sx = rx;
+        sy = ry;
+        sz = rz;
+        qx = px;
+        qy = py;
+        qz = pz;
+        ux = vx;
+        uy = vy;
+        uz = vz;
+      }
+      if (pk === MOVING && ps >= 0) setTriple(movingDirection, nm - 1, 0 - ux, 0 - uy, 0 - uz);
       lengths[m] = length;
     }
-    // Plain loops: subarray() would allocate a view every step.
-    for (let i = 0; i < lastPoses.length; i++) lastPoses[i] = bodyPoses[i]!;
-    for (let i = 0; i < lastQ.length; i++) lastQ[i] = q[i]!;
-    updated = true;
+    crossings = nc;
+    movingCount = nm;
   }
 
   function updateSpeeds(bodyVelocities: Float64Array, qdot: Float64Array): void {
     if (!updated) throw new Error('compilePaths: updateSpeeds before update');
+    freshPoints();
     const poses = lastPoses;
     const q = lastQ;
     for (let m = 0; m < nMuscles; m++) {
@@ -305,32 +587,91 @@ export function compilePaths(
     }
   }
 
+  /** Over the crossings only: the segment from A's end to B's, unit u, pulls A by +t u and B by -t u. */
   function accumulateWrenches(tensions: Float64Array, out: Float64Array): void {
     if (!updated) throw new Error('compilePaths: accumulateWrenches before update');
-    const poses = lastPoses;
     out.fill(0);
-    for (let m = 0; m < nMuscles; m++) {
-      const t = tensions[m]!;
+    for (let i = 0; i < crossings; i++) {
+      const t = tensions[crossMuscle[i]!]!;
       if (t === 0) continue;
-      const start = first[m]!;
-      for (let slot = start, end = start + count[m]!; slot < end; slot++) {
-        const b = pointBody[slot]!;
-        if (b < 0) continue;
-        const o = 3 * slot;
-        const k = POSE_STRIDE * b;
-        const f = WRENCH_STRIDE * b;
-        const fx = t * directions[o]!;
-        const fy = t * directions[o + 1]!;
-        const fz = t * directions[o + 2]!;
-        const rx = points[o]! - poses[k]!;
-        const ry = points[o + 1]! - poses[k + 1]!;
-        const rz = points[o + 2]! - poses[k + 2]!;
+      const o = 3 * i;
+      const fx = t * crossUnit[o]!;
+      const fy = t * crossUnit[o + 1]!;
+      const fz = t * crossUnit[o + 2]!;
+      const a = crossA[i]!;
+      if (a >= 0) {
+        const f = WRENCH_STRIDE * a;
+        const rx = crossOffsetA[o]!;
+        const ry = crossOffsetA[o + 1]!;
+        const rz = crossOffsetA[o + 2]!;
         out[f] = out[f]! + fx;
         out[f + 1] = out[f + 1]! + fy;
         out[f + 2] = out[f + 2]! + fz;
-        out[f + 3] = out[f + 3]! + ry * fz - rz * fy;
-        out[f + 4] = out[f + 4]! + rz * fx - rx * fz;
-        out[f + 5] = out[f + 5]! + rx * fy - ry * fx;
+        out[f + 3] = out[f + 3]! + (ry * fz - rz * fy);
+        out[f + 4] = out[f + 4]! + (rz * fx - rx * fz);
+        out[f + 5] = out[f + 5]! + (rx * fy - ry * fx);
+      }
+      const b = crossB[i]!;
+      if (b >= 0) {
+        const f = WRENCH_STRIDE * b;
+        const rx = crossOffsetB[o]!;
+        const ry = crossOffsetB[o + 1]!;
+        const rz = crossOffsetB[o + 2]!;
+        out[f] = out[f]! - fx;
+        out[f + 1] = out[f + 1]! - fy;
+        out[f + 2] = out[f + 2]! - fz;
+        out[f + 3] = out[f + 3]! - (ry * fz - rz * fy);
+        out[f + 4] = out[f + 4]! - (rz * fx - rx * fz);
+        out[f + 5] = out[f + 5]! - (rx * fy - ry * fx);
+      }
+    }
+  }
+
+  /**
+   * Moving points slide in their bodies as their coordinates change: (dP/dq in ground) . (force on P) on each
+   * such coordinate, as OpenSim's GeometryPath::addInEquivalentForces adds it (without it the quadriceps lose
+   * the moment arm of their moving insertion).
+   */
+  function accumulateGeneralizedForces(tensions: Float64Array, out: Float64Array): void {
+    if (!updated) throw new Error('compilePaths: accumulateGeneralizedForces before update');
+    out.fill(0);
+    const q = lastQ;
+    for (let i = 0; i < movingCount; i++) {
+      const t = tensions[movingMuscle[i]!]!;
+      if (t === 0) continue;
+      const s = movingSource[i]!;
+      const p = compiled[s]!;
+      const b = movingBody[i]!;
+      const o = 3 * i;
+      const dx = movingDirection[o]!;
+      const dy = movingDirection[o + 1]!;
+      const dz = movingDirection[o + 2]!;
+      for (let j = 3 * s; j < 3 * s + 3; j++) {
+        const c = movingCoordinates[j]!;
+        if (c < 0) break;
+        p.localRate(q, c, rate, 0);
+        let gx = rate[0]!;
+        let gy = rate[1]!;
+        let gz = rate[2]!;
+        if (b >= 0) {
+          // dP/dq in ground = R_body * d(local)/dq, by the body's quaternion.
+          const k = POSE_STRIDE * b;
+          rotateInto(
+            lastPoses[k + 3]!,
+            lastPoses[k + 4]!,
+            lastPoses[k + 5]!,
+            lastPoses[k + 6]!,
+            gx,
+            gy,
+            gz,
+            moved,
+            0,
+          );
+          gx = moved[0]!;
+          gy = moved[1]!;
+          gz = moved[2]!;
+        }
+        out[c] = out[c]! + t * (gx * dx + gy * dy + gz * dz);
       }
     }
   }
@@ -341,15 +682,38 @@ export function compilePaths(
     coordinateOrder: [...coordinateOrder],
     first,
     capacity,
-    count,
-    points,
-    pointBody,
-    pointIndex,
-    directions,
+    get count() {
+      freshPoints();
+      return count;
+    },
+    get points() {
+      freshPoints();
+      return points;
+    },
+    get pointBody() {
+      freshPoints();
+      return pointBody;
+    },
+    get pointIndex() {
+      freshPoints();
+      return pointIndex;
+    },
+    get directions() {
+      freshPoints();
+      return directions;
+    },
     lengths,
     speeds,
     update,
+    updateLengths,
     updateSpeeds,
     accumulateWrenches,
+    accumulateGeneralizedForces,
   };
+}
+
+function setTriple(a: Float64Array, i: number, x: number, y: number, z: number): void {
+  a[3 * i] = x;
+  a[3 * i + 1] = y;
+  a[3 * i + 2] = z;
 }

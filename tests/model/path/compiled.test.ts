@@ -164,6 +164,27 @@ describe('compiled speeds and wrenches', () => {
     expect(Math.abs(fx)).toBeLessThan(1e-9);
   });
 
+  it('with moving points: wrenches plus generalized forces do power -T dL/dt', () => {
+    const tensions = Float64Array.from(model.muscles, (_, k) => 10 + k);
+    const wrenches = new Float64Array(6 * bodies.length);
+    const generalized = new Float64Array(coordinates.length);
+    paths.accumulateWrenches(tensions, wrenches);
+    paths.accumulateGeneralizedForces(tensions, generalized);
+    let power = 0;
+    for (let i = 0; i < wrenches.length; i++) power += wrenches[i]! * velocities[i]!;
+    let slidingPower = 0;
+    coordinates.forEach((c, i) => {
+      slidingPower += generalized[i]! * (speeds[c] ?? 0);
+    });
+    let expectedPower = 0;
+    model.muscles.forEach((_, k) => {
+      expectedPower -= tensions[k]! * paths.speeds[k]!;
+    });
+    // The quadriceps' moving insertions do work as the knees turn.
+    expect(Math.abs(slidingPower)).toBeGreaterThan(1);
+    expect(power + slidingPower).toBeCloseTo(expectedPower, 5);
+  });
+
   it('refuses bodies or coordinates it was not told about, and updates before speeds', () => {
     expect(() => compilePaths(model, bodies.slice(1), coordinates)).toThrow(/not in bodyOrder/);
     expect(() => compilePaths(model, bodies, ['hip_flexion_r'])).toThrow(/not in coordinateOrder/);
@@ -172,5 +193,44 @@ describe('compiled speeds and wrenches', () => {
       /before update/,
     );
     expect(() => fresh.update(new Float64Array(3), new Float64Array(coordinates.length))).toThrow(/needs/);
+  });
+});
+
+describe('updateLengths (the physics step)', () => {
+  const full = compilePaths(model, bodies, coordinates);
+  const lean = compilePaths(model, bodies, coordinates);
+  const tensions = Float64Array.from(model.muscles, (_, k) => 10 + k);
+
+  it('gives the lengths, wrenches and generalized forces of update(), and its points when read', () => {
+    fc.assert(
+      fc.property(posesArb, coordinatesArb, (poses, q) => {
+        const bodyPoses = packBodyPoses(poses, bodies);
+        const qv = packCoordinates(model, q, coordinates);
+        full.update(bodyPoses, qv);
+        lean.updateLengths(bodyPoses, qv);
+        model.muscles.forEach((m, k) => {
+          // Segments within one body from their body-frame ends: the same length up to rounding.
+          expect(lean.lengths[k]!, m.name).toBeCloseTo(full.lengths[k]!, 13);
+        });
+        const wf = new Float64Array(6 * bodies.length);
+        const wl = new Float64Array(6 * bodies.length);
+        full.accumulateWrenches(tensions, wf);
+        lean.accumulateWrenches(tensions, wl);
+        expect(Array.from(wl)).toEqual(Array.from(wf));
+        const gf = new Float64Array(coordinates.length);
+        const gl = new Float64Array(coordinates.length);
+        full.accumulateGeneralizedForces(tensions, gf);
+        lean.accumulateGeneralizedForces(tensions, gl);
+        expect(Array.from(gl)).toEqual(Array.from(gf));
+        expect(Array.from(lean.points)).toEqual(Array.from(full.points));
+        expect(Array.from(lean.directions)).toEqual(Array.from(full.directions));
+        expect(Array.from(lean.count)).toEqual(Array.from(full.count));
+        // Reading the points leaves the lean lengths alone.
+        model.muscles.forEach((_, k) => {
+          expect(lean.lengths[k]!).toBeCloseTo(full.lengths[k]!, 13);
+        });
+      }),
+      { seed: 92, numRuns: 30 },
+    );
   });
 });
