@@ -33,13 +33,14 @@ import { buildWorld, type PelvisMode, type RagdollWorld } from './world.ts';
 //   fraction of the 0.01 s the OpenSim reference and the CLI sample at.
 // - Rapier's joints under kilonewton muscle forces, with a light arm or foot hitting the ground: one solver
 //   substep (any number of PGS iterations) blew a joint apart (30 mm to 1.5 m) in about 1 free-fall run in 20;
-//   two substeps of 4 PGS iterations did not in 90 runs (worst separation 1.6 mm).
-// - Free mode, deep robustness runs (random excitations, 100 runs a seed): with two substeps the body landing
-//   on a light arm or leg still came apart now and then (elbow 24 mm with the forearm at 164 m/s, knee 15 mm,
-//   shoulder 5-8 mm: 2-3 runs in 100, whatever the limit stiffness); a third substep held every run (600 runs:
-//   worst separation 3.2 mm), 2 x 8 PGS iterations did not quite (1 in 100). The fixed mode has no landings
-//   and passed its deep runs with two, so it keeps them: a substep costs about a third of the step (bench
-//   setup, interleaved A/B: 1 x 4 PGS 64 us of physics, 2 x 4 98 us).
+//   two substeps of 4 PGS iterations did not in 90 runs (worst separation 1.6 mm). (Measured on the old box
+//   ground, whose contact manifolds were part of that: world.ts.)
+// - Free mode, deep robustness runs (ROBUSTNESS_RUNS=100 with fc.sample's seeds 92, 7, 2024, 11, 12345): on the
+//   half-space ground two substeps still let the torso landing on an arm lying flat (elbow on its 0 deg limit)
+//   pull the shoulder 5.6 and 6.4 mm apart (2 runs in 500); three held all 500 (worst 3.2 mm separation,
+//   2.9 deg past a limit, 7.2 m/s). The fixed mode has no landings and passed its deep runs with two (300 runs,
+//   seeds 2392, 7, 2024: 0.18 mm, 1.0 deg, 3.7 m/s), so it keeps them. Cost (bench setup, CPU time per step,
+//   interleaved in one process, load 8): fixed 2 x 4 174 us, free 2 x 4 215 us, free 3 x 4 246 us.
 // - The fibers (the costliest muscle work) take turns: each advances every DEFAULT_FIBER_INTERVAL steps with
 //   the model core's implicit step, which is stable at any length; the tendons follow the MTU every step. The
 //   OpenSim error is the same at 1, 2 and 4 (2.8, 2.7, 2.6 deg).

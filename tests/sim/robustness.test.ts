@@ -2,7 +2,8 @@
 // times, in both modes. Every step: nothing NaN or infinite, no body faster than 50 m/s, no joint apart by
 // 5 mm or more, every joint coordinate within its limits + 5 deg.
 // The suite runs a few cases a mode; ROBUSTNESS_RUNS=100 (and ROBUSTNESS_SEED) runs the same property deeper
-// and prints the worst of each quantity over all runs.
+// and prints the worst of each quantity over all runs. Last measured (100 runs a seed, 0 failures): fixed,
+// seeds 2392, 7, 2024: 0.18 mm, 1.0 deg, 3.7 m/s; free, seeds 92, 7, 2024, 11, 12345: 3.2 mm, 2.9 deg, 7.2 m/s.
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { loadRepoModel } from '../helpers/model.ts';

@@ -112,7 +112,8 @@ const ELBOW_PASSIVE: PassiveSpec = { stiffness: 3, damping: 0.5 };
 // (1 + h (c + h k) G) with G the two bodies' mobility, which caps the effective stiffness near 1 / (h^2 G) and
 // already halves it at 1e5. Chosen from deep robustness runs (tests/sim/robustness.test.ts, 100 runs a seed,
 // free mode): at 1e5 a falling body drove the hip 5.2-5.7 deg past its range (2 runs in 300); at 1e6 the worst
-// was 4.4 deg in 600 runs, and the strongest muscle torques overshoot by about a degree.
+// was 4.4 deg in 600 runs, and the strongest muscle torques overshoot by about a degree. (Both on the old box
+// ground, world.ts; on the half-space the worst in 500 free runs was 2.9 deg.)
 const DEG = Math.PI / 180;
 const BALL_LIMIT: LimitParams = { stiffness: 1e6, dampingRatio: 1, transition: 2 * DEG };
 /**
@@ -120,6 +121,7 @@ const BALL_LIMIT: LimitParams = { stiffness: 1e6, dampingRatio: 1, transition: 2
  * the body lands on an arm. 2000 N m/rad let it through by 5.5-8 deg (deep runs, free mode); with the free mode's
  * third solver substep (simulation.ts) 5e4 held it within 4.5 deg in 600 runs without the light arm squeezed
  * between the limit and the ground blowing Rapier's solve up (what the softer value had been chosen against).
+ * (Measured on the old box ground, whose contact manifolds were behind some of those blow-ups: world.ts.)
  */
 const LIGHT_LIMIT: LimitParams = { stiffness: 5e4, dampingRatio: 1, transition: 2 * DEG };
 /**
