@@ -5,12 +5,12 @@
 import { POSE_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import { kinematicTree } from '../model/kinematics/tree.ts';
 import { fromMat3 } from '../model/math/quat.ts';
-import { tendonForceLength } from '../model/muscle/curves.ts';
 import { type MuscleParams, type MusclePreset, muscleParams } from '../model/muscle/params.ts';
 import { cosPennation } from '../model/muscle/pennation.ts';
 import type { MuscleRules } from '../model/muscle/rules.ts';
 import { createMuscleState, type MuscleState, type StepOptions, stepMuscle } from '../model/muscle/step.ts';
-import { createMuscleOutput, isForceless, type MuscleOutput } from '../model/muscle/thelen.ts';
+import { TendonTable } from '../model/muscle/tendonTable.ts';
+import { createMuscleOutput, type MuscleOutput } from '../model/muscle/thelen.ts';
 import { type CompiledPaths, compilePaths } from '../model/path/compiled.ts';
 import type { Model } from '../model/schema.ts';
 import type { RagdollSpec } from './ragdoll/spec.ts';
@@ -50,9 +50,10 @@ export class MuscleSet {
    */
   readonly generalizedForces: Float64Array;
   private readonly states: MuscleState[];
-  /** Per muscle: the physics step its fiber was last advanced to, and cos(pennation) there. */
+  /** Per muscle: the physics step its fiber was last advanced to, and L_CE cos(pennation) there. */
   private readonly advancedAt: Int32Array;
-  private readonly cosPennation: Float64Array;
+  private readonly alongTendon: Float64Array;
+  private readonly tendons: TendonTable;
   private stepIndex = 0;
   private readonly output: MuscleOutput = createMuscleOutput();
   private readonly stepOptions: StepOptions;
@@ -76,7 +77,8 @@ export class MuscleSet {
     this.generalizedForces = new Float64Array(modelCoordinates.length);
     this.states = [];
     this.advancedAt = new Int32Array(n);
-    this.cosPennation = new Float64Array(n);
+    this.alongTendon = new Float64Array(n);
+    this.tendons = new TendonTable(this.params, options.rules);
     this.stepOptions = {
       rules: options.rules,
       activationDynamics: options.activationDynamics,
@@ -114,7 +116,7 @@ export class MuscleSet {
     this.fiberLengths[m] = s.fiberLength;
     this.tensions[m] = this.output.tendonForce;
     this.stiffness[m] = this.output.stepStiffness;
-    this.cosPennation[m] = cosPennation(this.params[m]!, s.fiberLength);
+    this.alongTendon[m] = s.fiberLength * cosPennation(this.params[m]!, s.fiberLength);
   }
 
   /**
@@ -124,34 +126,28 @@ export class MuscleSet {
   step(modelPoses: Float64Array, q: Float64Array, dt: number): void {
     const paths = this.paths;
     paths.updateLengths(modelPoses, q);
+    const lengths = paths.lengths;
     const out = this.output;
     const k = this.options.fiberInterval;
     const now = ++this.stepIndex;
-    const rules = this.options.rules;
-    for (let m = 0; m < this.states.length; m++) {
-      const p = this.params[m]!;
-      const length = paths.lengths[m]!;
-      if ((now + m) % k === 0) {
-        const s = this.states[m]!;
-        stepMuscle(
-          p,
-          s,
-          this.excitations[m]!,
-          length,
-          (now - this.advancedAt[m]!) * dt,
-          this.stepOptions,
-          out,
-        );
-        this.advancedAt[m] = now;
-        this.record(m, s);
-      } else {
-        // The fiber held: the tendon takes the MTU's length change.
-        const tlN = (length - this.fiberLengths[m]! * this.cosPennation[m]!) / p.tendonSlackLength;
-        this.tensions[m] = isForceless(p, length, rules)
-          ? 0
-          : p.maxIsometricForce * tendonForceLength(p, tlN);
-      }
+    // The fibers whose turn it is: (now + m) a multiple of k.
+    const first = (k - (now % k)) % k;
+    for (let m = first; m < this.states.length; m += k) {
+      const s = this.states[m]!;
+      stepMuscle(
+        this.params[m]!,
+        s,
+        this.excitations[m]!,
+        lengths[m]!,
+        (now - this.advancedAt[m]!) * dt,
+        this.stepOptions,
+        out,
+      );
+      this.advancedAt[m] = now;
+      this.record(m, s);
     }
+    // The others' fibers held: their tendons take the MTU's length change.
+    this.tendons.held(lengths, this.alongTendon, this.tensions, first, k);
     paths.accumulateWrenches(this.tensions, this.wrenches);
     paths.accumulateGeneralizedForces(this.tensions, this.generalizedForces);
   }
