@@ -27,7 +27,10 @@ export interface MuscleStateOutput {
   pennation_angle: number;
 }
 
-/** `simulation`: the seed's section 4.1 rules on, as the app runs; `opensim`: plain Thelen2003Muscle. */
+/**
+ * `simulation` (default): the seed's section 4.1 rules on, as the Simulation runs its 'seed' preset; `opensim`:
+ * plain Thelen2003Muscle, as it runs 'opensim' (presets.ts presetRules).
+ */
 const RULES = { simulation: SIMULATION_RULES, opensim: OPENSIM_RULES } as const;
 
 export async function run(argv: readonly string[]): Promise<unknown> {
