@@ -1,8 +1,8 @@
 // Wide line segments in one ordinary (not instanced) draw call: each segment is a quad of four vertices that the
 // vertex shader spreads to a fixed width in drawing-buffer pixels, perpendicular to the segment on screen, and
 // by half that width past each end (square caps, so the joints of a polyline close). three.js's LineSegments2
-// draws one instance per segment; SwiftShader runs each instance of a draw as a draw of its own, and that cost
-// about 8 ms a frame for the 92 muscles in headless Chromium, this about 1 ms (wall time of a synchronised draw).
+// draws one instance per segment; in SwiftShader (headless Chromium) the same 426 muscle segments cost about
+// 12 ms of the GPU process's CPU a frame that way, about 3 this way (both measured in one page, load average 6).
 import * as THREE from 'three';
 
 const VERTEX = /* glsl */ `
