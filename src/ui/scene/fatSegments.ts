@@ -67,7 +67,6 @@ export class FatSegments {
   private readonly other: THREE.BufferAttribute;
   private readonly colour: THREE.BufferAttribute;
   private readonly viewport = new THREE.Vector4();
-  private count = 0;
 
   constructor(
     readonly capacity: number,
@@ -146,7 +145,6 @@ export class FatSegments {
 
   /** Draws segments 0 .. count - 1 (uploading only those). */
   commit(count: number): void {
-    this.count = count;
     this.mesh.geometry.setDrawRange(0, 6 * count);
     this.mesh.visible = count > 0;
     for (const attribute of [this.position, this.other, this.colour]) {
@@ -154,10 +152,6 @@ export class FatSegments {
       attribute.addUpdateRange(0, 12 * Math.max(1, count));
       attribute.needsUpdate = true;
     }
-  }
-
-  get drawn(): number {
-    return this.count;
   }
 
   dispose(): void {
