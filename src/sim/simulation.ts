@@ -39,8 +39,9 @@ import { buildWorld, type PelvisMode, type RagdollWorld } from './world.ts';
 //   half-space ground two substeps still let the torso landing on an arm lying flat (elbow on its 0 deg limit)
 //   pull the shoulder 5.6 and 6.4 mm apart (2 runs in 500); three held all 500 (worst 3.2 mm separation,
 //   2.9 deg past a limit, 7.2 m/s). The fixed mode has no landings and passed its deep runs with two (300 runs,
-//   seeds 2392, 7, 2024: 0.18 mm, 1.0 deg, 3.7 m/s), so it keeps them. Cost (bench setup, CPU time per step,
-//   interleaved in one process, load 8): fixed 2 x 4 174 us, free 2 x 4 215 us, free 3 x 4 246 us.
+//   seeds 2392, 7, 2024: 0.18 mm, 1.0 deg, 3.7 m/s), so it keeps them. Cost (bench setup, median CPU time per step,
+//   interleaved in one process, three runs at load 5-8): fixed 2 x 4 144-174 us, free 2 x 4 159-215 us, free
+//   3 x 4 190-246 us (Rapier's part: 94-129, 115-154, 160-193 us).
 // - The fibers (the costliest muscle work) take turns: each advances every DEFAULT_FIBER_INTERVAL steps with
 //   the model core's implicit step, which is stable at any length; the tendons follow the MTU every step. The
 //   OpenSim error is the same at 1, 2 and 4 (2.8, 2.7, 2.6 deg).
