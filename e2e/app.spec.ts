@@ -124,57 +124,77 @@ test('the canvas is not blank: body, grid and red muscle lines are drawn', async
   expect(px.red).toBeGreaterThan(500);
 });
 
-test('determinism: the knee after N steps in the browser equals the Node CLI exactly', async ({ page }) => {
-  const steps = 300;
-  const preset = EXCITATION_PRESETS.find((p) => p.id === 'knee-flexion')!;
-  await open(page, presetHash('knee-flexion', steps));
-  await expect.poll(() => simStep(page)).toBe(steps);
-  // The CLI runs the same number of steps of the same physics step.
-  const duration = steps * (await physicsStep(page));
-  const out = execFileSync(
-    'npm',
-    [
-      'run',
-      '-s',
-      'sim',
-      '--',
-      'run',
-      '--activations',
-      JSON.stringify(preset.excitations),
-      '--duration',
-      String(duration),
-      '--preset',
-      'seed',
-      '--pelvis',
-      'fixed',
-      '--sample-dt',
-      String(duration),
-    ],
-    { encoding: 'utf8' },
-  );
-  const cli = JSON.parse(out) as { columns: string[]; rows: number[][] };
-  const last = cli.rows[cli.rows.length - 1]!;
-  expect(last[0]).toBeCloseTo(duration, 12);
-  // The knee: exactly the same double.
-  expect(await coordinate(page, 'knee_angle_r')).toBe(
-    last[cli.columns.indexOf('knee_angle_r')]! * (180 / Math.PI),
-  );
-  // The other readouts: the same state, but Chromium's and Node 20's Math.atan2/asin may round an angle's
-  // last bit differently (measured: ~1 in 5 values differ by 1 ulp), so within a few ulps.
-  for (const name of [
-    'knee_angle_l',
-    'hip_flexion_r',
-    'hip_adduction_r',
-    'hip_rotation_r',
-    'ankle_angle_r',
-  ]) {
-    const want = last[cli.columns.indexOf(name)]! * (180 / Math.PI);
-    expect(Math.abs((await coordinate(page, name)) - want), name).toBeLessThanOrEqual(
-      4 * Number.EPSILON * Math.abs(want),
+// Every physics function is IEEE-exact arithmetic or src/model/math/libm.ts (fdlibm ports), so Chromium's worker
+// and Node's CLI compute the same doubles: every readout equals the CLI's value exactly, however long the run.
+const DETERMINISM_RUNS = [
+  {
+    name: 'knee flexion, seed preset, pelvis fixed, 1500 steps',
+    excitations: EXCITATION_PRESETS.find((p) => p.id === 'knee-flexion')!.excitations,
+    pelvis: 'fixed',
+    preset: 'seed',
+    steps: 1500,
+  },
+  {
+    name: 'hips, knees and ankles at work, opensim preset, pelvis free (a fall), 1000 steps',
+    excitations: {
+      psoas_r: 0.9,
+      iliacus_r: 0.7,
+      semimem_r: 0.6,
+      soleus_l: 1,
+      tib_ant_r: 0.4,
+      glut_med1_l: 0.8,
+    },
+    pelvis: 'free',
+    preset: 'opensim',
+    steps: 1000,
+  },
+] as const;
+
+for (const run of DETERMINISM_RUNS) {
+  test(`determinism: every readout after N steps in the browser equals the Node CLI exactly (${run.name})`, async ({
+    page,
+  }) => {
+    const { excitations, pelvis, preset, steps } = run;
+    await open(page, encodeHash({ ...DEFAULT_STATE, excitations, pelvis, preset, steps }, MUSCLES));
+    await expect.poll(() => simStep(page), { timeout: 30_000 }).toBe(steps);
+    // The CLI runs the same number of steps of the same physics step.
+    const duration = steps * (await physicsStep(page));
+    const out = execFileSync(
+      'npm',
+      [
+        'run',
+        '-s',
+        'sim',
+        '--',
+        'run',
+        '--activations',
+        JSON.stringify(excitations),
+        '--duration',
+        String(duration),
+        '--preset',
+        preset,
+        '--pelvis',
+        pelvis,
+        '--sample-dt',
+        String(duration),
+      ],
+      { encoding: 'utf8' },
     );
-  }
-  expect(await coordinate(page, 'knee_angle_r')).toBeLessThan(-10);
-});
+    const cli = JSON.parse(out) as { columns: string[]; rows: number[][] };
+    const last = cli.rows[cli.rows.length - 1]!;
+    expect(last[0]).toBeCloseTo(duration, 12);
+    const names = await page
+      .locator('[data-coordinate]')
+      .evaluateAll((els) => els.map((e) => e.getAttribute('data-coordinate')!));
+    expect(names.length).toBeGreaterThanOrEqual(10);
+    for (const name of names) {
+      const column = cli.columns.indexOf(name);
+      expect(column, name).toBeGreaterThan(0);
+      // The same double: the page shows rad * (180 / pi), computed the same way here.
+      expect(await coordinate(page, name), name).toBe(last[column]! * (180 / Math.PI));
+    }
+  });
+}
 
 test('a worker that fails shows what happened and a restart button that brings it back', async ({ page }) => {
   // The worker script fails to load once; the restart loads it again.
