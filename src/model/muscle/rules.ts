@@ -1,5 +1,6 @@
-// The seed report's section 4.1 assumptions, as switches. The simulation runs with all of them on (both
-// presets); OpenSim has none of them, so a comparison with OpenSim turns off the ones its states would trip.
+// The seed report's section 4.1 assumptions, as switches. The 'seed' preset runs with all of them on; OpenSim has
+// none of them, so the 'opensim' preset (src/sim/presets.ts presetRules) and every comparison with OpenSim run
+// OPENSIM_RULES.
 
 export interface MuscleRules {
   /** No force while the MTU is shorter than 50% or longer than 150% of its rest length L_opt + L_slack. */
@@ -18,7 +19,7 @@ export const MIN_NORM_FIBER_LENGTH = 0.5;
 /** Section 4.1: f_L "is no smaller than 0.01". */
 export const ACTIVE_FORCE_LENGTH_FLOOR = 0.01;
 
-/** The simulation's rules: every section 4.1 assumption on. */
+/** The 'seed' preset's rules: every section 4.1 assumption on. */
 export const SIMULATION_RULES: MuscleRules = Object.freeze({
   mtuRange: true,
   minFiberLength: true,
