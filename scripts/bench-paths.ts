@@ -1,4 +1,4 @@
-// Times compilePaths(...).update for every muscle of public/muscles.json, as the physics step calls it.
+// Times compilePaths(...).update and updateLengths (the physics step's) for every muscle of public/muscles.json.
 // Run: npx tsx scripts/bench-paths.ts   (prints microseconds per update; not a test)
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
@@ -31,6 +31,7 @@ const velocities = new Float64Array(6 * bodies.length).map((_, i) => Math.sin(i)
 const qdot = new Float64Array(coordinates.length).fill(1);
 const tensions = new Float64Array(model.muscles.length).fill(100);
 const wrenches = new Float64Array(6 * bodies.length);
+const generalized = new Float64Array(coordinates.length);
 
 // The machine may be shared, so report the best and the median of several batches.
 function time(label: string, run: (i: number) => void): void {
@@ -51,5 +52,11 @@ time(`update (${model.muscles.length} muscles)`, (i) => {
   const p = poses[i & 3]!;
   paths.update(p.bodyPoses, p.q);
 });
+time(`updateLengths (the physics step's)`, (i) => {
+  const p = poses[i & 3]!;
+  paths.updateLengths(p.bodyPoses, p.q);
+});
+time('accumulateGeneralizedForces', () => paths.accumulateGeneralizedForces(tensions, generalized));
+paths.update(poses[0]!.bodyPoses, poses[0]!.q);
 time('updateSpeeds', () => paths.updateSpeeds(velocities, qdot));
 time('accumulateWrenches', () => paths.accumulateWrenches(tensions, wrenches));
