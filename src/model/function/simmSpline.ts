@@ -13,9 +13,10 @@ export class SimmSpline implements ScalarFunction {
   readonly x: Float64Array;
   readonly y: Float64Array;
   // On [x[k], x[k+1]]: y[k] + dx (b[k] + dx (c[k] + dx d[k])), dx = x - x[k].
-  private readonly b: Float64Array;
-  private readonly c: Float64Array;
-  private readonly d: Float64Array;
+  /** Cubic coefficients per knot (read by FunctionBank). */
+  readonly b: Float64Array;
+  readonly c: Float64Array;
+  readonly d: Float64Array;
 
   constructor(x: readonly number[], y: readonly number[]) {
     const n = x.length;

@@ -1,6 +1,8 @@
 // Every muscle's path compiled for the physics step: allocation-free updates from body poses that come from
 // the physics engine (not from forward kinematics). Uses the same point evaluation (CompiledPoint) and
 // polyline code as the readable API in geometry.ts.
+
+import { FunctionBank } from '../function/functionBank.ts';
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../kinematics/layout.ts';
 import { quatToMatrix, rotateInto } from '../math/quat.ts';
 import type { Model } from '../schema.ts';
@@ -127,6 +129,22 @@ export function compilePaths(
       restLength[s] = localDistance(s - 1, s);
     }
   }
+  // The moving points' functions, all evaluated in one FunctionBank call a pass: per moving point j (source
+  // point movingPoints[j]), functions 3j..3j+2 give x, y, z in its body, of coordinates movingArgument[3j..].
+  const movingPoints = compiled.flatMap((p, s) => (p.moves ? [s] : []));
+  const movingIndex = new Int32Array(nSlots).fill(-1);
+  movingPoints.forEach((s, j) => {
+    movingIndex[s] = j;
+  });
+  const movingArgument = Int32Array.from(
+    movingPoints.flatMap((s) => [compiled[s]!.cx, compiled[s]!.cy, compiled[s]!.cz]),
+  );
+  const movingFunctions = new FunctionBank(
+    movingPoints.flatMap((s) => [compiled[s]!.fx!, compiled[s]!.fy!, compiled[s]!.fz!]),
+    Array.from(movingArgument),
+  );
+  const movingLocal = new Float64Array(3 * movingPoints.length);
+  const movingRate = new Float64Array(3 * movingPoints.length);
   // Per source point: the coordinates a moving point follows (-1 padded), for its generalized forces.
   const movingCoordinates = new Int32Array(3 * nSlots).fill(-1);
   compiled.forEach((p, s) => {
@@ -169,7 +187,6 @@ export function compilePaths(
   // Each body's rotation matrix (row-major), from its quaternion once per update.
   const rotations = new Float64Array(9 * bodyOrder.length);
   const local = new Float64Array(3);
-  const rate = new Float64Array(3);
   const moved = new Float64Array(3);
 
   function localDistance(a: number, b: number): number {
@@ -220,6 +237,7 @@ export function compilePaths(
   function updatePoints(writeLengths: boolean): void {
     const q = lastQ;
     const poses = lastPoses;
+    movingFunctions.values(q, movingLocal);
     // The body whose transform the locals hold (-1: ground, the identity; -2: none yet).
     let body = -2;
     let r0 = 1;
@@ -258,10 +276,10 @@ export function compilePaths(
         let z: number;
         const k = kind[s]!;
         if (k === MOVING) {
-          compiled[s]!.local(q, local, 0);
-          x = local[0]!;
-          y = local[1]!;
-          z = local[2]!;
+          const j = 3 * movingIndex[s]!;
+          x = movingLocal[j]!;
+          y = movingLocal[j + 1]!;
+          z = movingLocal[j + 2]!;
         } else {
           if (k === CONDITIONAL) {
             const v = q[conditionCoordinate[s]!]!;
@@ -409,10 +427,11 @@ export function compilePaths(
     const lengths_ = lengths;
     const first_ = first;
     const capacity_ = capacity;
-    const compiled_ = compiled;
-    const local_ = local;
+    const movingIndex_ = movingIndex;
+    const movingLocal_ = movingLocal;
     const q = lastQ;
     const poses = lastPoses;
+    movingFunctions.values(q, movingLocal);
     let nc = 0;
     let nm = 0;
     for (let m = 0; m < nMuscles; m++) {
@@ -443,10 +462,10 @@ export function compilePaths(
         let z: number;
         const k = kind_[s]!;
         if (k === MOVING) {
-          compiled_[s]!.local(q, local, 0);
-          x = local_[0]!;
-          y = local_[1]!;
-          z = local_[2]!;
+          const j = 3 * movingIndex_[s]!;
+          x = movingLocal_[j]!;
+          y = movingLocal_[j + 1]!;
+          z = movingLocal_[j + 2]!;
         } else {
           if (k === CONDITIONAL) {
             const v = q[conditionCoordinate_[s]!]!;
@@ -659,12 +678,12 @@ export function compilePaths(
   function accumulateGeneralizedForces(tensions: Float64Array, out: Float64Array): void {
     if (!updated) throw new Error('compilePaths: accumulateGeneralizedForces before update');
     out.fill(0);
-    const q = lastQ;
+    movingFunctions.derivatives(lastQ, movingRate);
     for (let i = 0; i < movingCount; i++) {
       const t = tensions[movingMuscle[i]!]!;
       if (t === 0) continue;
       const s = movingSource[i]!;
-      const p = compiled[s]!;
+      const mi = 3 * movingIndex[s]!;
       const b = movingBody[i]!;
       const o = 3 * i;
       const dx = movingDirection[o]!;
@@ -673,10 +692,10 @@ export function compilePaths(
       for (let j = 3 * s; j < 3 * s + 3; j++) {
         const c = movingCoordinates[j]!;
         if (c < 0) break;
-        p.localRate(q, c, rate, 0);
-        let gx = rate[0]!;
-        let gy = rate[1]!;
-        let gz = rate[2]!;
+        // d(location in the body)/dq_c: each component's slope if it follows c (CompiledPoint.localRate).
+        let gx = movingArgument[mi] === c ? movingRate[mi]! : 0;
+        let gy = movingArgument[mi + 1] === c ? movingRate[mi + 1]! : 0;
+        let gz = movingArgument[mi + 2] === c ? movingRate[mi + 2]! : 0;
         if (b >= 0) {
           // dP/dq in ground = R_body * d(local)/dq, by the body's quaternion.
           const k = POSE_STRIDE * b;

@@ -1,0 +1,116 @@
+// Many one-argument functions, each of its own coordinate, evaluated together in one flat loop: the physics
+// step's moving path points (gait2392: 8 points, 24 SimmSplines of the knee angles). One call per pass instead
+// of one per function: V8 does not inline SimmSpline.value there, so each call boxed its argument and result
+// (about 11 bytes of garbage each). SimmSplines are flattened with SimmSpline.value's and .derivative's own
+// arithmetic (the same bits); any other function is called.
+import type { ScalarFunction } from './scalarFunction.ts';
+import { SimmSpline } from './simmSpline.ts';
+
+const ROUNDOFF_ERROR = 2e-13; // OpenSim 4.6 SimmMacros.h (as simmSpline.ts)
+
+export class FunctionBank {
+  readonly size: number;
+  /** Per function: its argument's index in the coordinate array. */
+  private readonly argument: Int32Array;
+  /** Per function: its knots' range in the flat arrays (first, count); count 0 for a non-spline. */
+  private readonly first: Int32Array;
+  private readonly count: Int32Array;
+  private readonly x: Float64Array;
+  private readonly y: Float64Array;
+  private readonly b: Float64Array;
+  private readonly c: Float64Array;
+  private readonly d: Float64Array;
+  private readonly others: readonly (ScalarFunction | null)[];
+
+  constructor(functions: readonly ScalarFunction[], argument: readonly number[]) {
+    if (argument.length !== functions.length) throw new Error('FunctionBank: one argument per function');
+    this.size = functions.length;
+    this.argument = Int32Array.from(argument);
+    this.first = new Int32Array(this.size);
+    this.count = new Int32Array(this.size);
+    const splines = functions.map((f) => (f instanceof SimmSpline ? f : null));
+    const knots = splines.reduce((n, s) => n + (s ? s.x.length : 0), 0);
+    this.x = new Float64Array(knots);
+    this.y = new Float64Array(knots);
+    this.b = new Float64Array(knots);
+    this.c = new Float64Array(knots);
+    this.d = new Float64Array(knots);
+    let at = 0;
+    splines.forEach((s, i) => {
+      if (!s) return;
+      this.first[i] = at;
+      this.count[i] = s.x.length;
+      this.x.set(s.x, at);
+      this.y.set(s.y, at);
+      this.b.set(s.b, at);
+      this.c.set(s.c, at);
+      this.d.set(s.d, at);
+      at += s.x.length;
+    });
+    this.others = functions.map((f) => (f instanceof SimmSpline ? null : f));
+  }
+
+  /** out[i] = function i at q[its argument]. */
+  values(q: Float64Array, out: Float64Array): void {
+    const { x, y, b, c, d } = this;
+    for (let i = 0; i < this.size; i++) {
+      const xv = q[this.argument[i]!]!;
+      const n = this.count[i]!;
+      if (n === 0) {
+        out[i] = this.others[i]!.value(xv);
+        continue;
+      }
+      const f = this.first[i]!;
+      const last = f + n - 1;
+      let v: number;
+      if (Number.isNaN(xv)) v = Number.NaN;
+      else if (xv < x[f]!) v = y[f]! + (xv - x[f]!) * b[f]!;
+      else if (xv > x[last]!) v = y[last]! + (xv - x[last]!) * b[last]!;
+      else if (Math.abs(xv - x[f]!) <= ROUNDOFF_ERROR) v = y[f]!;
+      else if (Math.abs(xv - x[last]!) <= ROUNDOFF_ERROR) v = y[last]!;
+      else {
+        const k = f + interval(x, f, n, xv);
+        const dx = xv - x[k]!;
+        v = y[k]! + dx * (b[k]! + dx * (c[k]! + dx * d[k]!));
+      }
+      out[i] = v;
+    }
+  }
+
+  /** out[i] = d(function i)/d(its argument) at q[its argument]. */
+  derivatives(q: Float64Array, out: Float64Array): void {
+    const { x, b, c, d } = this;
+    for (let i = 0; i < this.size; i++) {
+      const xv = q[this.argument[i]!]!;
+      const n = this.count[i]!;
+      if (n === 0) {
+        out[i] = this.others[i]!.derivative(xv);
+        continue;
+      }
+      const f = this.first[i]!;
+      const last = f + n - 1;
+      let v: number;
+      if (Number.isNaN(xv)) v = Number.NaN;
+      else if (xv < x[f]! || Math.abs(xv - x[f]!) <= ROUNDOFF_ERROR) v = b[f]!;
+      else if (xv > x[last]! || Math.abs(xv - x[last]!) <= ROUNDOFF_ERROR) v = b[last]!;
+      else {
+        const k = f + interval(x, f, n, xv);
+        const dx = xv - x[k]!;
+        v = b[k]! + dx * (2 * c[k]! + 3 * dx * d[k]!);
+      }
+      out[i] = v;
+    }
+  }
+}
+
+/** SimmSpline's bisection on the n knots from `first`: k with x[first + k] <= xv < x[first + k + 1]. */
+function interval(x: Float64Array, first: number, n: number, xv: number): number {
+  let lo = 0;
+  let hi = n - 1;
+  while (hi - lo > 1) {
+    const mid = (lo + hi) >> 1;
+    if (xv < x[first + mid]!) hi = mid;
+    else lo = mid;
+  }
+  return lo;
+}
