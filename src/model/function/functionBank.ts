@@ -50,55 +50,45 @@ export class FunctionBank {
     this.others = functions.map((f) => (f instanceof SimmSpline ? null : f));
   }
 
-  /** out[i] = function i at q[its argument]. */
-  values(q: Float64Array, out: Float64Array): void {
+  /** values[i] and slopes[i]: function i and its derivative at q[its argument], with one interval search. */
+  evaluate(q: Float64Array, values: Float64Array, slopes: Float64Array): void {
     const { x, y, b, c, d } = this;
     for (let i = 0; i < this.size; i++) {
       const xv = q[this.argument[i]!]!;
       const n = this.count[i]!;
       if (n === 0) {
-        out[i] = this.others[i]!.value(xv);
+        values[i] = this.others[i]!.value(xv);
+        slopes[i] = this.others[i]!.derivative(xv);
         continue;
       }
       const f = this.first[i]!;
       const last = f + n - 1;
+      // SimmSpline.value's and .derivative's cases, in their order.
       let v: number;
-      if (Number.isNaN(xv)) v = Number.NaN;
-      else if (xv < x[f]!) v = y[f]! + (xv - x[f]!) * b[f]!;
-      else if (xv > x[last]!) v = y[last]! + (xv - x[last]!) * b[last]!;
-      else if (Math.abs(xv - x[f]!) <= ROUNDOFF_ERROR) v = y[f]!;
-      else if (Math.abs(xv - x[last]!) <= ROUNDOFF_ERROR) v = y[last]!;
-      else {
+      let s: number;
+      if (Number.isNaN(xv)) {
+        v = Number.NaN;
+        s = Number.NaN;
+      } else if (xv < x[f]!) {
+        v = y[f]! + (xv - x[f]!) * b[f]!;
+        s = b[f]!;
+      } else if (xv > x[last]!) {
+        v = y[last]! + (xv - x[last]!) * b[last]!;
+        s = b[last]!;
+      } else if (Math.abs(xv - x[f]!) <= ROUNDOFF_ERROR) {
+        v = y[f]!;
+        s = b[f]!;
+      } else if (Math.abs(xv - x[last]!) <= ROUNDOFF_ERROR) {
+        v = y[last]!;
+        s = b[last]!;
+      } else {
         const k = f + interval(x, f, n, xv);
         const dx = xv - x[k]!;
         v = y[k]! + dx * (b[k]! + dx * (c[k]! + dx * d[k]!));
+        s = b[k]! + dx * (2 * c[k]! + 3 * dx * d[k]!);
       }
-      out[i] = v;
-    }
-  }
-
-  /** out[i] = d(function i)/d(its argument) at q[its argument]. */
-  derivatives(q: Float64Array, out: Float64Array): void {
-    const { x, b, c, d } = this;
-    for (let i = 0; i < this.size; i++) {
-      const xv = q[this.argument[i]!]!;
-      const n = this.count[i]!;
-      if (n === 0) {
-        out[i] = this.others[i]!.derivative(xv);
-        continue;
-      }
-      const f = this.first[i]!;
-      const last = f + n - 1;
-      let v: number;
-      if (Number.isNaN(xv)) v = Number.NaN;
-      else if (xv < x[f]! || Math.abs(xv - x[f]!) <= ROUNDOFF_ERROR) v = b[f]!;
-      else if (xv > x[last]! || Math.abs(xv - x[last]!) <= ROUNDOFF_ERROR) v = b[last]!;
-      else {
-        const k = f + interval(x, f, n, xv);
-        const dx = xv - x[k]!;
-        v = b[k]! + dx * (2 * c[k]! + 3 * dx * d[k]!);
-      }
-      out[i] = v;
+      values[i] = v;
+      slopes[i] = s;
     }
   }
 }

@@ -143,6 +143,7 @@ export function compilePaths(
     movingPoints.flatMap((s) => [compiled[s]!.fx!, compiled[s]!.fy!, compiled[s]!.fz!]),
     Array.from(movingArgument),
   );
+  // Their locations in the body and slopes d(location)/d(coordinate), from the last pass.
   const movingLocal = new Float64Array(3 * movingPoints.length);
   const movingRate = new Float64Array(3 * movingPoints.length);
   // Per source point: the coordinates a moving point follows (-1 padded), for its generalized forces.
@@ -237,7 +238,7 @@ export function compilePaths(
   function updatePoints(writeLengths: boolean): void {
     const q = lastQ;
     const poses = lastPoses;
-    movingFunctions.values(q, movingLocal);
+    movingFunctions.evaluate(q, movingLocal, movingRate);
     // The body whose transform the locals hold (-1: ground, the identity; -2: none yet).
     let body = -2;
     let r0 = 1;
@@ -431,7 +432,7 @@ export function compilePaths(
     const movingLocal_ = movingLocal;
     const q = lastQ;
     const poses = lastPoses;
-    movingFunctions.values(q, movingLocal);
+    movingFunctions.evaluate(q, movingLocal, movingRate);
     let nc = 0;
     let nm = 0;
     for (let m = 0; m < nMuscles; m++) {
@@ -678,7 +679,6 @@ export function compilePaths(
   function accumulateGeneralizedForces(tensions: Float64Array, out: Float64Array): void {
     if (!updated) throw new Error('compilePaths: accumulateGeneralizedForces before update');
     out.fill(0);
-    movingFunctions.derivatives(lastQ, movingRate);
     for (let i = 0; i < movingCount; i++) {
       const t = tensions[movingMuscle[i]!]!;
       if (t === 0) continue;

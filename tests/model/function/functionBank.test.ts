@@ -22,8 +22,7 @@ describe('FunctionBank', () => {
     const xs = [-3, -2.0944, -1.7, -1.5, -1 + 1e-14, -0.3, 0, 0.1, 0.17, 0.5, 1, 1.5, 2, 2.5, Number.NaN];
     for (const x of xs) {
       q.fill(x);
-      bank.values(q, values);
-      bank.derivatives(q, slopes);
+      bank.evaluate(q, values, slopes);
       functions.forEach((f, i) => {
         expect(Object.is(values[i], f.value(x)), `value ${i} at ${x}`).toBe(true);
         expect(Object.is(slopes[i], f.derivative(x)), `slope ${i} at ${x}`).toBe(true);
@@ -34,7 +33,7 @@ describe('FunctionBank', () => {
   it('reads the coordinate each function was given', () => {
     const q = Float64Array.of(0.5, 1, 7, -0.5, 3);
     const values = new Float64Array(functions.length);
-    bank.values(q, values);
+    bank.evaluate(q, values, new Float64Array(functions.length));
     expect(values[0]).toBe(functions[0]!.value(-0.5));
     expect(values[1]).toBe(functions[1]!.value(0.5));
     expect(values[4]).toBe(5);
