@@ -54,7 +54,9 @@ export interface CompiledPaths {
   updateSpeeds(bodyVelocities: Float64Array, qdot: Float64Array): void;
   /**
    * Sums tension[m] * directions over every active point into one force and one torque (about the body
-   * frame's origin, from the last update's poses) per body, all in ground; overwrites `out`.
+   * frame's origin, from the last update's poses) per body, all in ground; overwrites `out`. Computed from the
+   * segments between two bodies only (within one body a segment's two pulls cancel), after update() or
+   * updateLengths() alike.
    */
   accumulateWrenches(tensions: Float64Array, out: Float64Array): void;
   /**
