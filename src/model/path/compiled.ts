@@ -1,6 +1,7 @@
-// Every muscle's path compiled for the physics step: allocation-free updates from body poses that come from
-// the physics engine (not from forward kinematics). Uses the same point evaluation (CompiledPoint) and
-// polyline code as the readable API in geometry.ts.
+// Every muscle's path compiled for the physics step: updates from body poses that come from the physics
+// engine (not from forward kinematics) into preallocated flat arrays. update() uses the same point evaluation
+// (CompiledPoint) and polyline arithmetic as the readable API in geometry.ts; updateLengths() is the physics
+// step's cheaper pass.
 
 import { FunctionBank } from '../function/functionBank.ts';
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../kinematics/layout.ts';
