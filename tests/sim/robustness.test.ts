@@ -1,9 +1,10 @@
 // Robustness: random excitations for all 92 muscles (all at 1 and all at 0 among them), switched at random
 // times, in both modes. Every step: nothing NaN or infinite, no body faster than 50 m/s, no joint apart by
 // 5 mm or more, every joint coordinate within its limits + 5 deg.
-// The suite runs a few cases a mode; ROBUSTNESS_RUNS=100 (and ROBUSTNESS_SEED) runs the same property deeper
-// and prints the worst of each quantity over all runs. Last measured (100 runs a seed, 0 failures): fixed,
-// seeds 2392, 7, 2024: 0.18 mm, 1.0 deg, 3.7 m/s; free, seeds 92, 7, 2024, 11, 12345: 3.2 mm, 2.9 deg, 7.2 m/s.
+// The suite runs 16 cases a mode; ROBUSTNESS_RUNS=100 (and ROBUSTNESS_SEED) runs the same property deeper
+// and prints the worst of each quantity over all runs. Last measured on main (0 failures in 800 runs a mode:
+// 100 each for the default seed and 7, 300 each for 2024 and 11): fixed 0.30 mm, 1.03 deg, 3.7 m/s; free 2.56 mm,
+// 4.42 deg (arm_add_l), 9.1 m/s.
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { loadRepoModel } from '../helpers/model.ts';
@@ -12,7 +13,8 @@ import { emptyWorst, mergeWorst, runSchedule, scheduleArbitrary } from './robust
 const MAX_SPEED = 50;
 const MAX_SEPARATION = 0.005;
 const LIMIT_SLACK = (5 * Math.PI) / 180;
-const DEFAULT_RUNS = 4;
+// 16 a mode: about 2 s each on this machine (100 runs take about 10 s).
+const DEFAULT_RUNS = 16;
 const RUNS = Number(process.env.ROBUSTNESS_RUNS ?? DEFAULT_RUNS);
 const SEED = process.env.ROBUSTNESS_SEED === undefined ? undefined : Number(process.env.ROBUSTNESS_SEED);
 const DEG = 180 / Math.PI;
