@@ -122,8 +122,11 @@ const BALL_LIMIT: LimitParams = { stiffness: 1e6, dampingRatio: 1, transition: 2
  * third solver substep (simulation.ts) 5e4 held it within 4.5 deg in 600 runs without the light arm squeezed
  * between the limit and the ground blowing Rapier's solve up (what the softer value had been chosen against).
  * (Measured on the old box ground, whose contact manifolds were behind some of those blow-ups: world.ts.)
+ * On the half-space ground, the torso landing on a pinned arm still pushed 5e4 through by 4.42-4.66 deg (300 runs
+ * each on seeds 2024 and 7); 1e6, as the other ball joints, gives 3.22-3.32 deg with no new failure in 900 runs
+ * (worst separation 2.9 mm, 9.1 m/s) and leaves the fixed mode unchanged.
  */
-const LIGHT_LIMIT: LimitParams = { stiffness: 5e4, dampingRatio: 1, transition: 2 * DEG };
+const LIGHT_LIMIT: LimitParams = { stiffness: 1e6, dampingRatio: 1, transition: 2 * DEG };
 /**
  * A ball joint's three coordinates are a body-fixed sequence, which locks at +-90 deg of the second one (the
  * first and third axes line up and their angles lose meaning). The ragdoll limits the second coordinate to
