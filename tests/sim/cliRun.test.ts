@@ -66,7 +66,7 @@ describe('sim CLI: run', () => {
 
 describe('sim CLI: bench', () => {
   it('prints steps per second, the physics/muscle split, and rtf= last', async () => {
-    const r = await cli('bench', '--seconds', '0.2');
+    const r = await cli('bench', '--seconds', '0.2', '--warmup', '0.1');
     expect(r.code).toBe(0);
     const lines = r.stdout.trim().split('\n');
     expect(lines.some((l) => /^steps_per_s=\d+$/.test(l))).toBe(true);

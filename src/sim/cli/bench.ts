@@ -1,22 +1,25 @@
-// `bench [--seconds S]`: the default simulation (seed preset, pelvis fixed, all 92 muscles at 0.3) after a
-// 2 s settling run, timed over S simulated seconds (default 20). Prints steps per second, microseconds per
+// `bench [--seconds S] [--warmup S]`: the default simulation (seed preset, pelvis fixed, all 92 muscles at 0.3)
+// after an untimed warm-up (default 20 simulated seconds), timed over S simulated seconds (default 20). Prints steps per second, microseconds per
 // step split into physics (Rapier, body I/O, joint torques) and muscles (paths, fibers, forces), and a last
 // line rtf=<real-time factor>. A benchmark, not a test: wall-clock numbers depend on the machine's load.
 import { loadavg } from 'node:os';
 import { Simulation } from '../simulation.ts';
 import { loadModel, parseFlags, positiveNumber } from './io.ts';
 
-const SETTLE_S = 2;
+// Untimed: the body settles (under 2 s) and V8 finishes tiering Rapier's WASM and the step's JS up in the
+// background. Measured idle: timed 20 s after only 2 s of warm-up read rtf 9.9-10.3 while 60 s read 11.2-11.4.
+const WARMUP_S = 20;
 const EXCITATION = 0.3;
 
 export async function run(argv: readonly string[]): Promise<string> {
-  const flags = parseFlags(argv, { seconds: { default: '20' } });
+  const flags = parseFlags(argv, { seconds: { default: '20' }, warmup: { default: String(WARMUP_S) } });
   const seconds = positiveNumber('seconds', flags.seconds);
+  const warmup = positiveNumber('warmup', flags.warmup);
   const model = loadModel();
   const excitations = Object.fromEntries(model.muscles.map((m) => [m.name, EXCITATION]));
   const sim = await Simulation.create(model, { preset: 'seed', pelvis: 'fixed', excitations });
   try {
-    sim.step(Math.round(SETTLE_S / sim.dt));
+    sim.step(Math.round(warmup / sim.dt));
     sim.resetTimings();
     const steps = Math.round(seconds / sim.dt);
     const cpu0 = process.cpuUsage();
@@ -28,7 +31,7 @@ export async function run(argv: readonly string[]): Promise<string> {
     const physics = perStep(sim.timings.physicsSeconds);
     const muscles = perStep(sim.timings.muscleSeconds);
     const lines = [
-      `simulation: seed preset, pelvis fixed, ${model.muscles.length} muscles at ${EXCITATION}, dt ${sim.dt} s, ${steps} steps (${seconds} s simulated)`,
+      `simulation: seed preset, pelvis fixed, ${model.muscles.length} muscles at ${EXCITATION}, dt ${sim.dt} s, ${steps} steps (${seconds} s simulated) after ${warmup} s of warm-up`,
       `steps_per_s=${(steps / wall).toFixed(0)}`,
       `us_per_step=${perStep(wall).toFixed(1)} physics=${physics.toFixed(1)} muscles=${muscles.toFixed(1)} muscle_share=${((100 * muscles) / (physics + muscles)).toFixed(1)}%`,
       // Other processes slow a 2-core machine down: the load average and this process's CPU time tell how much.
