@@ -10,6 +10,7 @@ import {
   OPENSIM_RULES,
   SIMULATION_RULES,
 } from '../../model/muscle/index.ts';
+import { presetRules } from '../presets.ts';
 import { CliError, choice, loadModel, parseFlags, readJsonArg } from './io.ts';
 
 export interface MuscleStateInput {
@@ -28,8 +29,8 @@ export interface MuscleStateOutput {
 }
 
 /**
- * `simulation` (default): the seed's section 4.1 rules on, as the Simulation runs its 'seed' preset; `opensim`:
- * plain Thelen2003Muscle, as it runs 'opensim' (presets.ts presetRules).
+ * `simulation`: the seed's section 4.1 rules on; `opensim`: plain Thelen2003Muscle. Without --rules, the rules
+ * the Simulation runs with the same preset (presets.ts presetRules): seed -> simulation, opensim -> opensim.
  */
 const RULES = { simulation: SIMULATION_RULES, opensim: OPENSIM_RULES } as const;
 
@@ -37,10 +38,13 @@ export async function run(argv: readonly string[]): Promise<unknown> {
   const flags = parseFlags(argv, {
     states: { required: true },
     params: { required: true },
-    rules: { default: 'simulation' },
+    rules: { default: '' },
   });
   const preset = choice('params', flags.params, MusclePresets);
-  const rules = RULES[choice('rules', flags.rules, ['simulation', 'opensim'] as const)];
+  const rules =
+    flags.rules === ''
+      ? presetRules(preset)
+      : RULES[choice('rules', flags.rules, ['simulation', 'opensim'] as const)];
   const model = loadModel();
   const params = new Map<string, MuscleParams>(model.muscles.map((m) => [m.name, muscleParams(m, preset)]));
   const out = createMuscleOutput();

@@ -47,6 +47,21 @@ describe('sim CLI: muscle', () => {
     expect(worstF, 'tendon force error / F_max').toBeLessThan(0.005);
   });
 
+  it('without --rules, applies the rules the Simulation runs with the same preset', async () => {
+    // An MTU beyond 150% of its rest length: section 4.1 says no force, plain Thelen2003Muscle pulls.
+    const states = '[{"muscle": "soleus_r", "activation": 0.5, "fiber_length": 0.05, "mtu_length": 0.5}]';
+    const force = async (...flags: string[]) => {
+      const r = await cli('muscle', '--states', states, ...flags);
+      expect(r.code, r.stderr).toBe(0);
+      return (JSON.parse(r.stdout) as { tendon_force: number }[])[0]!.tendon_force;
+    };
+    expect(await force('--params', 'seed')).toBe(await force('--params', 'seed', '--rules', 'simulation'));
+    expect(await force('--params', 'seed')).toBe(0);
+    const opensim = await force('--params', 'opensim');
+    expect(opensim).toBe(await force('--params', 'opensim', '--rules', 'opensim'));
+    expect(opensim).toBeGreaterThan(0);
+  });
+
   it('prints the five OpenSim quantities per state in SI units', async () => {
     const r = await cli(
       'muscle',
