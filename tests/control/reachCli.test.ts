@@ -3,13 +3,14 @@ import { writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { cli } from '../helpers/cli.ts';
+import type { ReachResult } from '../../src/sim/cli/reach.ts';
+import { cli, cliJson } from '../helpers/cli.ts';
 
 describe('sim CLI: reach', () => {
   it("prints run's JSON plus the held targets and the final excitations", async () => {
     const file = join(tmpdir(), `reach-target-${process.pid}.json`);
     writeFileSync(file, JSON.stringify({ knee_angle_r: -1.05 }));
-    const r = await cli(
+    const out = await cliJson<ReachResult>(
       'reach',
       '--target',
       file,
@@ -22,15 +23,6 @@ describe('sim CLI: reach', () => {
       '--sample-dt',
       '0.5',
     );
-    expect(r.stderr).toBe('');
-    expect(r.code).toBe(0);
-    const out = JSON.parse(r.stdout) as {
-      columns: string[];
-      rows: number[][];
-      steps: number;
-      targets: Record<string, number>;
-      final_excitations: Record<string, number>;
-    };
     expect(out.rows.map((row) => Number(row[0]!.toFixed(6)))).toEqual([0, 0.5, 1, 1.5]);
     expect(out.steps).toBe(750);
     expect(Object.keys(out.targets)).toHaveLength(13);

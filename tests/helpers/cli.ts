@@ -1,3 +1,4 @@
+import { expect } from 'vitest';
 import { runCli } from '../../src/sim/cli/cli.ts';
 
 /** Runs the CLI in-process as `npm run -s sim -- ...args` would, collecting both streams. */
@@ -13,4 +14,12 @@ export async function cli(...args: string[]): Promise<{ code: number; stdout: st
     },
   });
   return { code, stdout, stderr };
+}
+
+/** Runs the CLI in-process, expects success with nothing on stderr, and parses its JSON output. */
+export async function cliJson<T>(...args: string[]): Promise<T> {
+  const r = await cli(...args);
+  expect(r.stderr).toBe('');
+  expect(r.code).toBe(0);
+  return JSON.parse(r.stdout) as T;
 }

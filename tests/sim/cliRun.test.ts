@@ -1,10 +1,11 @@
 // The `run` and `bench` commands of `npm run -s sim --`.
 import { describe, expect, it } from 'vitest';
-import { cli } from '../helpers/cli.ts';
+import type { RunResult } from '../../src/sim/cli/run.ts';
+import { cli, cliJson } from '../helpers/cli.ts';
 
 describe('sim CLI: run', () => {
   it('prints every ragdoll coordinate by OpenSim name, sampled every sample-dt', async () => {
-    const r = await cli(
+    const out = await cliJson<RunResult>(
       'run',
       '--activations',
       '{"semimem_r": 0.5, "semiten_r": 0.5, "bifemlh_r": 0.5, "bifemsh_r": 0.5}',
@@ -17,15 +18,6 @@ describe('sim CLI: run', () => {
       '--sample-dt',
       '0.1',
     );
-    expect(r.stderr).toBe('');
-    expect(r.code).toBe(0);
-    const out = JSON.parse(r.stdout) as {
-      columns: string[];
-      rows: number[][];
-      steps: number;
-      wall_s: number;
-      real_time_factor: number;
-    };
     expect(out.columns[0]).toBe('time');
     for (const c of [
       'pelvis_ty',
