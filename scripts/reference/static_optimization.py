@@ -269,12 +269,7 @@ def hold_torques(model_path, values):
     model = locked_model(model_path)
     for i in range(model.getMuscles().getSize()):
         model.getMuscles().get(i).set_appliesForce(False)
-    state = model.initSystem()
-    cs = model.getCoordinateSet()
-    for name, v in values.items():
-        cs.get(name).setValue(state, v, False)
-    for i in range(cs.getSize()):
-        cs.get(i).setSpeedValue(state, 0.0)
+    state = posed_state(model, values)
     model.realizeVelocity(state)
     tau = osim.InverseDynamicsSolver(model).solve(state, osim.Vector(state.getNU(), 0.0))
     return {name: tau.get(speed_index(model, state, name)) for name in FREE}
