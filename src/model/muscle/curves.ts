@@ -34,9 +34,13 @@ export function passiveForceLengthSlope(p: MuscleParams, lceN: number): number {
 
 /** f_SE, eq. 3: exponential toe up to eps_toe (0.33 F_max there), then linear; 0 while slack. */
 export function tendonForceLength(p: MuscleParams, tlN: number): number {
-  const x = tlN - 1;
-  if (x > p.eToe) return p.kLin * (x - p.eToe) + TENDON_F_TOE;
-  if (x > 0) return p.toeScale * (exp((TENDON_K_TOE * x) / p.eToe) - 1);
+  return tendonStrainForce(p.eToe, p.kLin, p.toeScale, tlN - 1);
+}
+
+/** f_SE at tendon strain x from the curve's three constants (for callers that keep them in flat arrays). */
+export function tendonStrainForce(eToe: number, kLin: number, toeScale: number, x: number): number {
+  if (x > eToe) return kLin * (x - eToe) + TENDON_F_TOE;
+  if (x > 0) return toeScale * (exp((TENDON_K_TOE * x) / eToe) - 1);
   return 0;
 }
 

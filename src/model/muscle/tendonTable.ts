@@ -1,8 +1,8 @@
 // The tendon force of every muscle with its fiber held, for the physics steps between a muscle's fiber steps:
-// its constants in flat arrays (no per-muscle object loads in the per-step loop), the arithmetic exactly that
-// of curves.ts tendonForceLength and thelen.ts isForceless, so the same bits.
-import { exp } from '../math/libm.ts';
-import { type MuscleParams, TENDON_F_TOE, TENDON_K_TOE } from './params.ts';
+// its constants in flat arrays (no per-muscle object loads in the per-step loop), the tendon curve is curves.ts's
+// tendonStrainForce and the MTU-range test thelen.ts isForceless's, so the same bits.
+import { tendonStrainForce } from './curves.ts';
+import type { MuscleParams } from './params.ts';
 import { MTU_MAX_RATIO, MTU_MIN_RATIO, type MuscleRules } from './rules.ts';
 
 export class TendonTable {
@@ -52,11 +52,7 @@ export class TendonTable {
         continue;
       }
       const x = (length - along[m]!) / this.slack[m]! - 1;
-      const eToe = this.eToe[m]!;
-      let f = 0;
-      if (x > eToe) f = this.kLin[m]! * (x - eToe) + TENDON_F_TOE;
-      else if (x > 0) f = this.toeScale[m]! * (exp((TENDON_K_TOE * x) / eToe) - 1);
-      tensions[m] = this.maxForce[m]! * f;
+      tensions[m] = this.maxForce[m]! * tendonStrainForce(this.eToe[m]!, this.kLin[m]!, this.toeScale[m]!, x);
     }
   }
 }
