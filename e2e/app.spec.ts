@@ -64,7 +64,14 @@ test('dragging a slider updates the URL and turns that muscle from red to green'
 
   // Activation rises within a few tenths of a second (Thelen's time constants); the line turns green.
   await expect.poll(async () => (await canvasPixels(page)).green, { timeout: 10_000 }).toBeGreaterThan(30);
+  // The thigh swings as the muscle pulls: pause so the pixels found are where the line still is when pointed at.
+  await page.getByText('Pause', { exact: true }).click();
+  await expect(page.getByText('Play', { exact: true })).toBeVisible();
+  const held = await simStep(page);
+  await page.waitForTimeout(200);
+  expect(await simStep(page)).toBe(held);
   const after = await canvasPixels(page);
+  expect(after.green).toBeGreaterThan(30);
   // Pointing at the green pixels names the muscle that was dragged.
   const canvas = (await page.getByTestId('scene').boundingBox())!;
   await page.mouse.move(canvas.x + after.greenAt!.x, canvas.y + after.greenAt!.y);
