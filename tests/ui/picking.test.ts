@@ -27,6 +27,22 @@ describe('muscle picking', () => {
     expect(nearestMuscle(screen, first, count, 50 + SAME_DISTANCE + 4, 10, 8)).toBe(0);
   });
 
+  it('on the drawn pixels of a line, picks the line shown there, not a nearer-to-camera one beside it', () => {
+    // Muscle 0 at y = 10 (depth 0.5), muscle 1 in front at y = 12.5 (depth 0.2); lines 4 px wide.
+    const side = slots([0, 10, 0.5], [100, 10, 0.5], [0, 12.5, 0.2], [100, 12.5, 0.2]);
+    const half = 2;
+    // At y = 10 the pixel shows muscle 0 (muscle 1's pixels end at y = 10.5): muscle 0, though 1 is as near.
+    expect(nearestMuscle(side, [0, 2], [2, 2], 50, 10, 8, half)).toBe(0);
+    expect(nearestMuscle(side, [0, 2], [2, 2], 50, 10, 8)).toBe(1);
+    // Where both lines are drawn (y = 11), the front one shows and is picked.
+    expect(nearestMuscle(side, [0, 2], [2, 2], 50, 11, 8, half)).toBe(1);
+    // Off both lines the nearest is picked (y = 16), or where they are about as near, the front one (y = 7).
+    expect(nearestMuscle(side, [0, 2], [2, 2], 50, 16, 8, half)).toBe(1);
+    expect(nearestMuscle(side, [0, 2], [2, 2], 50, 7, 8, half)).toBe(1);
+    // At the edge of muscle 0's pixels (y = 8) it is shown, and picked.
+    expect(nearestMuscle(side, [0, 2], [2, 2], 50, 8, 8, half)).toBe(0);
+  });
+
   it("uses only each muscle's active points and skips points off screen", () => {
     expect(nearestMuscle(screen, first, [1, 2], 20, 10, 8)).toBe(-1);
     const behind = slots([Number.NaN, Number.NaN, 0], [100, 10, 0.5]);

@@ -1,5 +1,6 @@
-// Which muscle is under the pointer: among path segments passing within a few pixels on screen, the nearest
-// to the pointer, and among those about as near, the one in front (what the user sees is what they pick).
+// Which muscle is under the pointer. What the user sees is what they pick: where the pointer is on the drawn
+// pixels of one or more lines, the one in front (the one the depth test shows there); elsewhere, among path
+// segments passing within a few pixels, the nearest, and among those about as near, the one in front.
 // Pure, on screen coordinates the caller projected (NaN for points behind the camera).
 
 /** Segments whose screen distances differ by less than this (px) count as equally near: depth decides. */
@@ -8,6 +9,8 @@ export const SAME_DISTANCE = 3;
 /**
  * @param screen x, y (pixels) and depth (NDC z, smaller is nearer) per point slot
  * @param first, count each muscle's first slot and active point count
+ * @param covered half the drawn line width (px): a segment this near covers the pointer's pixel (negative: by
+ *   distance and depth alone)
  * @returns the muscle index, or -1 when no segment passes within maxDistance pixels of (x, y)
  */
 export function nearestMuscle(
@@ -17,10 +20,14 @@ export function nearestMuscle(
   x: number,
   y: number,
   maxDistance: number,
+  covered = -1,
 ): number {
   let best = -1;
   let bestD = Number.POSITIVE_INFINITY;
   let bestZ = Number.POSITIVE_INFINITY;
+  // The frontmost segment whose drawn pixels the pointer is on.
+  let under = -1;
+  let underZ = Number.POSITIVE_INFINITY;
   for (let m = 0; m < first.length; m++) {
     const start = first[m]!;
     const end = start + count[m]!;
@@ -34,6 +41,10 @@ export function nearestMuscle(
       const d = Math.sqrt(px * px + py * py);
       if (d > maxDistance) continue;
       const z = screen[a + 2]! + t * (screen[b + 2]! - screen[a + 2]!);
+      if (d <= covered && z < underZ) {
+        under = m;
+        underZ = z;
+      }
       const nearer = d < bestD - SAME_DISTANCE;
       const asNear = Math.abs(d - bestD) <= SAME_DISTANCE;
       if (nearer || (asNear && z < bestZ) || (asNear && z === bestZ && d < bestD)) {
@@ -43,7 +54,7 @@ export function nearestMuscle(
       }
     }
   }
-  return best;
+  return under >= 0 ? under : best;
 }
 
 /** Parameter in [0, 1] of the point of segment a-b closest to (x, y); NaN if either end is off screen. */

@@ -7,7 +7,7 @@ import { mergeGeometries } from 'three/examples/jsm/utils/BufferGeometryUtils.js
 import { type FrameBuffers, M_POINT_COUNT, MUSCLE_STRIDE, type SimLayout } from '../../sim/protocol.ts';
 import type { CameraState } from '../urlState.ts';
 import { BodyMeshes } from './bodies.ts';
-import { MuscleLines } from './muscleLines.ts';
+import { MUSCLE_WIDTH, MuscleLines } from './muscleLines.ts';
 import { nearestMuscle } from './picking.ts';
 import { PlanarShadow } from './planarShadow.ts';
 import { type Quality, qualityFor, rendererName } from './quality.ts';
@@ -374,6 +374,7 @@ export class SceneView {
       clientX - rect.left,
       clientY - rect.top,
       PICK_DISTANCE,
+      MUSCLE_WIDTH / 2,
     );
   }
 
