@@ -49,6 +49,10 @@ describe('sim CLI: reach', () => {
       'error: --target must be a JSON object mapping coordinate names to angles in radians\n',
     ],
     [[], 'error: missing required flag --target\n'],
+    [
+      ['--target', '{"knee_angle_r": -1}', '--pelvis', 'free'],
+      "error: --pelvis must be fixed: the pose controller holds poses on the fixed pelvis, got 'free'\n",
+    ],
   ])('exits 2 with a one-line reason on bad input %j', async (args, message) => {
     const r = await cli('reach', '--duration', '0.01', ...args);
     expect(r.code).toBe(2);

@@ -1,8 +1,9 @@
-// `reach --target FILE|JSON --duration S --preset seed|opensim --pelvis fixed|free --sample-dt S`: the pose
+// `reach --target FILE|JSON --duration S --preset seed|opensim --pelvis fixed --sample-dt S`: the pose
 // controller (src/control) takes the ragdoll to target joint angles {coordinate: rad} with its muscles alone;
 // prints the same JSON as `run` (every coordinate by OpenSim name, sampled every sample-dt) plus the targets
 // it held (the set ones and every other muscle-driven coordinate at its start) and the final excitations.
-// The controller is built and checked for the fixed pelvis; with a free pelvis it ignores the ground contact.
+// The controller is built and checked for the fixed pelvis only (its statics have no ground contact), so
+// `--pelvis free` is refused, as a link with a target and a free pelvis is in the app.
 import { DEFAULT_CONTROL_INTERVAL, PoseController } from '../../control/poseController.ts';
 import { PRESETS } from '../presets.ts';
 import { Simulation } from '../simulation.ts';
@@ -29,9 +30,14 @@ export async function run(argv: readonly string[]): Promise<ReachResult> {
   const duration = positiveNumber('duration', flags.duration);
   const sampleDt = positiveNumber('sample-dt', flags['sample-dt']);
   const preset = choice('preset', flags.preset, PRESETS);
+  if (flags.pelvis !== 'fixed') {
+    throw new CliError(
+      `--pelvis must be fixed: the pose controller holds poses on the fixed pelvis, got '${flags.pelvis}'`,
+    );
+  }
   const sim = await Simulation.create(model, {
     preset,
-    pelvis: choice('pelvis', flags.pelvis, ['fixed', 'free'] as const),
+    pelvis: 'fixed',
   });
   try {
     const controller = new PoseController(model, sim, { preset, interval: DEFAULT_CONTROL_INTERVAL });
