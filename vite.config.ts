@@ -1,6 +1,7 @@
 import { defineConfig } from 'vite';
 
-// Cross-origin isolation lets the worker share a SharedArrayBuffer with the page.
+// Cross-origin isolation (both servers): SharedArrayBuffer is available and performance.now() is not coarsened.
+// The frames themselves travel as transferable buffers (src/sim/protocol.ts).
 const isolation = {
   'Cross-Origin-Opener-Policy': 'same-origin',
   'Cross-Origin-Embedder-Policy': 'require-corp',

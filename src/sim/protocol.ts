@@ -5,7 +5,7 @@ import type { Model } from '../model/schema.ts';
 import type { Preset } from './presets.ts';
 import type { PelvisMode } from './world.ts';
 
-// Type-only imports: the page bundle gets the names, never the simulation's code.
+// Type-only imports: importing the protocol pulls none of the simulation's code into the page.
 export type { PelvisMode };
 export type PresetName = Preset;
 export const PELVIS_MODES: readonly PelvisMode[] = ['fixed', 'free'];
