@@ -8,7 +8,6 @@ const nonNegative = v.pipe(v.number(), v.finite(), v.minValue(0));
 const name = v.pipe(v.string(), v.minLength(1));
 
 export const Vec3Schema = v.tuple([finite, finite, finite]);
-export type Vec3Tuple = v.InferOutput<typeof Vec3Schema>;
 
 /** [min, max] with min <= max. */
 export const RangeSchema = v.pipe(

@@ -10,16 +10,11 @@ import { folderPlan, mirrorOf } from './folders.ts';
 import { EXCITATION_PRESETS, type ExcitationPreset, POSE_PRESETS, type PosePreset } from './presets.ts';
 import { quantiseExcitation, quantiseTarget } from './urlState.ts';
 
-/** Excitations are kept to three decimals: what a slider or a typed number can mean. */
-export const EXCITATION_STEP = 0.001;
 /** The slider's own granularity. */
 const SLIDER_STEP = 0.01;
 /** Target sliders' granularity, deg. */
 const TARGET_STEP_DEG = 0.5;
 const DEG = 180 / Math.PI;
-
-export const quantise = (v: number): number =>
-  Math.round(Math.min(1, Math.max(0, v)) / EXCITATION_STEP) * EXCITATION_STEP;
 
 export interface PanelActions {
   /** The user set muscle excitations (one, or two with mirroring). */

@@ -10,8 +10,6 @@ export interface Quat {
   readonly w: number;
 }
 
-export const IDENTITY_QUAT: Quat = { x: 0, y: 0, z: 0, w: 1 };
-
 export function fromAxisAngle(axis: Vec3, angle: number): Quat {
   const n = hypot3(axis.x, axis.y, axis.z);
   if (!(n > 0)) throw new Error('rotation axis has zero length');

@@ -16,10 +16,6 @@ export function fromTuple(t: readonly [number, number, number]): Vec3 {
   return { x: t[0], y: t[1], z: t[2] };
 }
 
-export function toTuple(v: Vec3): [number, number, number] {
-  return [v.x, v.y, v.z];
-}
-
 export function add(a: Vec3, b: Vec3): Vec3 {
   return { x: a.x + b.x, y: a.y + b.y, z: a.z + b.z };
 }
