@@ -1,4 +1,5 @@
 // Thelen2003Muscle elements and their GeometryPath points.
+import { OPENSIM_DEFAULTS } from '../muscle/params.ts';
 import type { Muscle, MuscleGroup, OsimFunction, PathPoint } from '../schema.ts';
 import { readFunctionIn } from './functions.ts';
 import { groupsOf, labelOf, splitName } from './labels.ts';
@@ -16,11 +17,10 @@ import {
   type XmlNode,
 } from './xml.ts';
 
-// Properties gait2392 leaves out, so OpenSim uses its defaults (read from OpenSim 4.6 itself:
-// Thelen2003Muscle().get_fv_linear_extrap_threshold(), get_maximum_pennation_angle(), get_minimum_activation()).
-const FV_LINEAR_EXTRAP_THRESHOLD = 0.95; // OpenSim 4.6 Thelen2003Muscle default
-const MAXIMUM_PENNATION_ANGLE = 1.4706289056333368; // OpenSim 4.6 Thelen2003Muscle default (acos(0.1) rad)
-const MINIMUM_ACTIVATION = 0.01; // OpenSim 4.6 Thelen2003Muscle default
+// Properties gait2392 leaves out take OpenSim's defaults (OPENSIM_DEFAULTS; the same values OpenSim 4.6 itself
+// reports: Thelen2003Muscle().get_fv_linear_extrap_threshold(), get_maximum_pennation_angle(),
+// get_minimum_activation()).
+const { fvLinearExtrapThreshold, maximumPennationAngle, minimumActivation } = OPENSIM_DEFAULTS;
 
 /** Every Thelen2003Muscle in the ForceSet, in file order; `groups` maps muscle name -> model groups. */
 export function readMuscles(forceSet: XmlNode, groups: Map<string, MuscleGroup[]>): Muscle[] {
@@ -50,9 +50,9 @@ function readMuscle(m: XmlNode, modelGroups: MuscleGroup[]): Muscle {
     kShapePassive: number(m, 'KshapePassive'),
     af: number(m, 'Af'),
     flen: number(m, 'Flen'),
-    fvLinearExtrapThreshold: optNumber(m, 'fv_linear_extrap_threshold') ?? FV_LINEAR_EXTRAP_THRESHOLD,
-    maximumPennationAngle: optNumber(m, 'maximum_pennation_angle') ?? MAXIMUM_PENNATION_ANGLE,
-    minimumActivation: optNumber(m, 'minimum_activation') ?? MINIMUM_ACTIVATION,
+    fvLinearExtrapThreshold: optNumber(m, 'fv_linear_extrap_threshold') ?? fvLinearExtrapThreshold,
+    maximumPennationAngle: optNumber(m, 'maximum_pennation_angle') ?? maximumPennationAngle,
+    minimumActivation: optNumber(m, 'minimum_activation') ?? minimumActivation,
     activationTimeConstant: number(m, 'activation_time_constant'),
     deactivationTimeConstant: number(m, 'deactivation_time_constant'),
     path: path(m, 'GeometryPath', 'PathPointSet', 'objects').children.map(readPathPoint),
