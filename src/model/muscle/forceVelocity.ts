@@ -6,6 +6,12 @@
 // thr = fv_linear_extrap_threshold. Velocities are in L_opt / s divided by v_max (so -1 is v_max shortening).
 import type { MuscleParams } from './params.ts';
 
+/**
+ * The activation scaling of the maximum shortening velocity, 0.25 + 0.75 a (seed report eq. 7, after Thelen 2003;
+ * OpenSim 4.6 Thelen2003Muscle::calcdlceN): a fully active fiber shortens at up to v_max, a barely active one v_max / 4.
+ */
+export const velocityScale = (a: number): number => 0.25 + 0.75 * a;
+
 /** Partial derivatives of the normalised fiber velocity, filled by normFiberVelocityPartials. */
 export interface ForceVelocityPartials {
   /** d dlceN / d F (F normalised by F_max). */
@@ -21,7 +27,7 @@ export interface ForceVelocityPartials {
 export function normFiberVelocity(p: MuscleParams, a: number, afl: number, force: number): number {
   const af = p.af;
   const flen = p.flen;
-  const c = 0.25 + 0.75 * a;
+  const c = velocityScale(a);
   const thr = p.fvLinearExtrapThreshold;
   const asyE = afl * flen;
   if (force > 0 && force < asyE * thr) {
@@ -57,7 +63,7 @@ export function normFiberVelocityPartials(
 ): number {
   const af = p.af;
   const flen = p.flen;
-  const c = 0.25 + 0.75 * a;
+  const c = velocityScale(a);
   const thr = p.fvLinearExtrapThreshold;
   const k = (2 + 2 / af) / (flen - 1);
   if (force > 0 && force < afl * flen * thr) {
@@ -98,7 +104,7 @@ export function forceVelocityMultiplier(p: MuscleParams, a: number, fal: number,
   const af = p.af;
   const flen = p.flen;
   const thr = p.fvLinearExtrapThreshold;
-  const c = 0.25 + 0.75 * a;
+  const c = velocityScale(a);
   const k = (2 + 2 / af) / (flen - 1);
   const afl = a * fal;
   const q = 1 - thr;
