@@ -1,5 +1,5 @@
 // The muscle-driven ragdoll: one object that Node (tests, CLI, benchmarks) and the browser's Web Worker both
-// drive. No DOM, no three.js, no wall clock in the physics (timings are measured around it, for the bench).
+// drive. No DOM, no three.js, no wall clock: only a clock the caller passes (the bench) times the step.
 
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import { kinematicTree } from '../model/kinematics/tree.ts';
@@ -87,9 +87,14 @@ export interface SimulationOptions {
   readonly rules?: MuscleRules;
   /** First-order activation dynamics (default true); false makes activation follow excitation at once. */
   readonly activationDynamics?: boolean;
+  /**
+   * A clock (ms) to time the step's two halves with, into `timings` (the bench passes performance.now). None by
+   * default: this code then reads no clock (Rapier's WASM reads one for its profiling counters only).
+   */
+  readonly clock?: () => number;
 }
 
-/** Wall time spent in the two halves of the step since the last resetTimings(), for the bench. */
+/** Time spent in the two halves of the step since the last resetTimings(), by options.clock (the bench). */
 export interface StepTimings {
   steps: number;
   physicsSeconds: number;
@@ -290,10 +295,11 @@ export class Simulation {
   }
 
   private stepOnce(): void {
-    const t0 = performance.now();
+    const clock = this.options.clock;
+    const t0 = clock ? clock() : 0;
     const io = this.io;
     this.readState();
-    const t1 = performance.now();
+    const t1 = clock ? clock() : 0;
     this.updateModelState(io);
     this.muscles.step(this.modelPoses, this.modelQ, this.dt);
     const w = this.wrenches;
@@ -302,14 +308,14 @@ export class Simulation {
       addMountedWrenches(this.mounts, this.modelPoses, this.muscles.wrenches, io.poses, w);
       this.addMovingPointTorques();
     }
-    const t2 = performance.now();
+    const t2 = clock ? clock() : 0;
     this.jointTorques.add(this.joints, this.io.poses, this.wrenches);
     this.moveKneeAnchors();
     io.applyWrenches(w, this.dt);
     this.rw.step();
     this.fresh = false;
     this.stepCount++;
-    const t3 = performance.now();
+    const t3 = clock ? clock() : 0;
     this.timings.steps++;
     this.timings.muscleSeconds += (t2 - t1) / 1000;
     this.timings.physicsSeconds += (t1 - t0 + (t3 - t2)) / 1000;

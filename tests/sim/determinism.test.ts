@@ -1,6 +1,6 @@
 // Same model, options and excitation schedule: bit-identical state after N steps (the Node side of the
 // Node/Chromium determinism requirement; the browser side is checked by a later issue).
-import { describe, expect, it } from 'vitest';
+import { describe, expect, it, vi } from 'vitest';
 import { Simulation, type SimulationOptions } from '../../src/sim/simulation.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
@@ -44,5 +44,39 @@ describe('determinism', () => {
     sim.step(200);
     expect(sim.stateHash()).toBe(first);
     sim.free();
+  });
+
+  it('reads no clock unless given one; a given clock times the two halves of each step', async () => {
+    const model = loadRepoModel();
+    // Rapier's WASM reads performance.now for its own profiling counters (36 reads a step here; they do not feed
+    // its state). Ours would add 4 a step: the count without a clock equals the count with a clock of our own.
+    const now = vi.spyOn(performance, 'now');
+    const date = vi.spyOn(Date, 'now');
+    try {
+      const plain = await Simulation.create(model, { excitations: { sar_r: 0.5 } });
+      now.mockClear();
+      plain.step(20);
+      const rapierReads = now.mock.calls.length;
+      expect(date).not.toHaveBeenCalled();
+      expect(plain.timings).toEqual({ steps: 20, physicsSeconds: 0, muscleSeconds: 0 });
+      const hash = plain.stateHash();
+      plain.free();
+      // A clock that advances 1 ms a read: 4 reads a step, the muscles' half between the 2nd and 3rd.
+      let ms = 0;
+      const timed = await Simulation.create(model, { excitations: { sar_r: 0.5 }, clock: () => ms++ });
+      now.mockClear();
+      timed.step(20);
+      expect(now.mock.calls.length).toBe(rapierReads);
+      expect(ms).toBe(80);
+      expect(timed.timings.steps).toBe(20);
+      expect(timed.timings.muscleSeconds).toBeCloseTo(0.02, 12);
+      expect(timed.timings.physicsSeconds).toBeCloseTo(0.04, 12);
+      // Timing does not touch the state.
+      expect(timed.stateHash()).toBe(hash);
+      timed.free();
+    } finally {
+      now.mockRestore();
+      date.mockRestore();
+    }
   });
 });

@@ -17,7 +17,12 @@ export async function run(argv: readonly string[]): Promise<string> {
   const warmup = positiveNumber('warmup', flags.warmup);
   const model = loadModel();
   const excitations = Object.fromEntries(model.muscles.map((m) => [m.name, EXCITATION]));
-  const sim = await Simulation.create(model, { preset: 'seed', pelvis: 'fixed', excitations });
+  const sim = await Simulation.create(model, {
+    preset: 'seed',
+    pelvis: 'fixed',
+    excitations,
+    clock: () => performance.now(),
+  });
   try {
     sim.step(Math.round(warmup / sim.dt));
     sim.resetTimings();
