@@ -1,7 +1,7 @@
-// Robustness: random excitations for all 92 muscles (all at 1 and all at 0 among them), switched at random
-// times, in both modes. Every step: nothing NaN or infinite, no body faster than 50 m/s, no joint apart by
+// Robustness: random excitations for all 92 muscles (all at 1 and all at 0 among them, and each held for 2 s),
+// switched at random times, in both modes. Every step: nothing NaN or infinite, no body faster than 50 m/s, no joint apart by
 // 5 mm or more, every joint coordinate within its limits + 5 deg.
-// The suite runs 16 cases a mode; ROBUSTNESS_RUNS=100 (and ROBUSTNESS_SEED) runs the same property deeper
+// The suite runs 16 cases a mode (the 4 held examples first); ROBUSTNESS_RUNS=100 (and ROBUSTNESS_SEED) runs the same property deeper
 // and prints the worst of each quantity over all runs. Last measured on main (0 failures in 1200 runs a mode:
 // 300 each for the default seed, 7, 11 and 2024): fixed 0.31 mm, 1.03 deg, 3.9 m/s; free 3.09 mm, 3.82 deg
 // (lumbar_extension), 9.8 m/s.
@@ -18,6 +18,8 @@ const DEFAULT_RUNS = 16;
 const RUNS = Number(process.env.ROBUSTNESS_RUNS ?? DEFAULT_RUNS);
 const SEED = process.env.ROBUSTNESS_SEED === undefined ? undefined : Number(process.env.ROBUSTNESS_SEED);
 const DEG = 180 / Math.PI;
+/** Steps of the held examples: 2 s, long enough to sit at the joint limits under full co-contraction. */
+const HELD_STEPS = 1000;
 
 describe('robustness', () => {
   const model = loadRepoModel();
@@ -25,6 +27,22 @@ describe('robustness', () => {
   for (const pelvis of ['fixed', 'free'] as const) {
     it(`stays finite, slow, jointed and within limits under random excitations (${pelvis})`, async () => {
       const overall = emptyWorst();
+      const n = model.muscles.length;
+      const all = (u: number) => new Array<number>(n).fill(u);
+      // Besides the random schedules: every muscle at 1 held for 2 s (each preset), at 0 for 2 s, and 1 s of
+      // full co-contraction released at once.
+      const examples: [{ steps: number; u: number[] }[], 'seed' | 'opensim'][] = [
+        [[{ steps: HELD_STEPS, u: all(1) }], 'seed'],
+        [[{ steps: HELD_STEPS, u: all(1) }], 'opensim'],
+        [[{ steps: HELD_STEPS, u: all(0) }], 'seed'],
+        [
+          [
+            { steps: HELD_STEPS / 2, u: all(1) },
+            { steps: HELD_STEPS / 2, u: all(0) },
+          ],
+          'opensim',
+        ],
+      ];
       await fc.assert(
         fc.asyncProperty(
           scheduleArbitrary(model.muscles.length),
@@ -40,7 +58,7 @@ describe('robustness', () => {
             expect(w.limitExcess, `${w.limitCoordinate} at step ${w.steps.limit}`).toBeLessThan(LIMIT_SLACK);
           },
         ),
-        { numRuns: RUNS, seed: SEED ?? (pelvis === 'fixed' ? 2392 : 92), endOnFailure: true },
+        { numRuns: RUNS, seed: SEED ?? (pelvis === 'fixed' ? 2392 : 92), endOnFailure: true, examples },
       );
       if (RUNS > DEFAULT_RUNS) {
         process.stdout.write(
