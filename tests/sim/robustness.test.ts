@@ -1,10 +1,10 @@
-// Robustness: random excitations for all 92 muscles (all at 1 and all at 0 among them, and each held for 2 s),
-// switched at random times, in both modes. Every step: nothing NaN or infinite, no body faster than 50 m/s, no joint apart by
-// 5 mm or more, every joint coordinate within its limits + 5 deg.
-// The suite runs 16 cases a mode (the 4 held examples first); ROBUSTNESS_RUNS=100 (and ROBUSTNESS_SEED) runs the same property deeper
-// and prints the worst of each quantity over all runs. Last measured on main (0 failures in 1200 runs a mode:
-// 300 each for the default seed, 7, 11 and 2024): fixed 0.31 mm, 1.03 deg, 3.9 m/s; free 3.09 mm, 3.82 deg
-// (lumbar_extension), 9.8 m/s.
+// Robustness: random excitations for all 92 muscles (all at 1 and all at 0 among them, and each held for
+// 2 s), switched at random times, in both modes. Every step: nothing NaN or infinite, no body faster than
+// 50 m/s, no joint apart by 5 mm or more, every joint coordinate within its limits + 5 deg.
+// The suite runs 16 cases a mode (the 4 held examples first); ROBUSTNESS_RUNS=100 (and ROBUSTNESS_SEED) runs
+// the same property deeper and prints the worst of each quantity over all runs. Last measured on main (0
+// failures in 1200 runs a mode: 300 each for the default seed, 7, 11 and 2024): fixed 0.31 mm, 1.03 deg,
+// 3.9 m/s; free 3.09 mm, 3.82 deg (lumbar_extension), 9.8 m/s.
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { loadRepoModel } from '../helpers/model.ts';
