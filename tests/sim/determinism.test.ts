@@ -4,11 +4,16 @@ import { describe, expect, it, vi } from 'vitest';
 import { Simulation, type SimulationOptions } from '../../src/sim/simulation.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
-async function runSchedule(options: SimulationOptions): Promise<{ hash: string; q: Float64Array }> {
+const FIRST = { semimem_r: 0.6, semiten_r: 0.6, bifemlh_r: 0.6, rect_fem_l: 0.8, glut_max1_r: 1 };
+
+async function runSchedule(
+  options: SimulationOptions,
+  first: Record<string, number> = FIRST,
+): Promise<{ hash: string; q: Float64Array }> {
   const model = loadRepoModel();
   const sim = await Simulation.create(model, options);
   // A schedule that switches excitations at fixed step counts.
-  sim.setExcitations({ semimem_r: 0.6, semiten_r: 0.6, bifemlh_r: 0.6, rect_fem_l: 0.8, glut_max1_r: 1 });
+  sim.setExcitations(first);
   sim.step(150);
   sim.setExcitations({ vas_int_r: 0.9, tib_ant_l: 1, soleus_r: 0.4, ercspn_r: 0.7 }, 0.05);
   sim.step(150);
@@ -24,9 +29,10 @@ describe('determinism', () => {
       const b = await runSchedule({ pelvis });
       expect(a.hash).toBe(b.hash);
       expect(Array.from(a.q)).toEqual(Array.from(b.q));
-      // The hash sees the state: the excitations moved the body.
-      const c = await runSchedule({ pelvis, preset: 'opensim' });
+      // The hash sees the state: one excitation changed by 0.001 for the first 150 steps, another hash.
+      const c = await runSchedule({ pelvis }, { ...FIRST, semimem_r: 0.601 });
       expect(c.hash).not.toBe(a.hash);
+      expect(Array.from(c.q)).not.toEqual(Array.from(a.q));
     });
   }
 
