@@ -208,6 +208,41 @@ describe('pose URL', () => {
     );
   });
 
+  it('names every excitation it drops or clamps, and keeps every good one as given', () => {
+    const known = fc.constantFrom(...muscles);
+    const unknown = fc.stringMatching(/^[a-z_]{1,8}$/).filter((n) => !muscles.includes(n));
+    const value = fc.oneof(
+      fc.integer({ min: 1, max: 1000 }).map((k) => ({ kind: 'good' as const, text: String(k / 1000) })),
+      fc.integer({ min: 1001, max: 100_000 }).map((k) => ({ kind: 'high' as const, text: String(k / 1000) })),
+      fc.integer({ min: 1, max: 1000 }).map((k) => ({ kind: 'negative' as const, text: String(-k / 1000) })),
+      fc.constantFrom('', 'abc', '0x1', '1..2', 'NaN').map((text) => ({ kind: 'nan' as const, text })),
+    );
+    const entry = fc.record({ name: fc.oneof(known, unknown), value });
+    fc.assert(
+      fc.property(fc.uniqueArray(entry, { selector: (e) => e.name, maxLength: 12 }), (entries) => {
+        const hash = `#a=${entries.map((e) => `${e.name}:${e.value.text}`).join(',')}`;
+        const { state, warnings } = decodeHash(hash, muscles, coordinates);
+        const about = (name: string) => warnings.some((w) => w.startsWith(`${name}: `));
+        const kept: Record<string, number> = {};
+        for (const { name, value: v } of entries) {
+          if (!muscles.includes(name)) {
+            expect(warnings).toContain(`unknown muscle "${name}" ignored`);
+          } else if (v.kind === 'good') {
+            kept[name] = Number(v.text);
+            expect(about(name)).toBe(false);
+          } else {
+            if (v.kind === 'high') kept[name] = 1;
+            expect(about(name), `${name}:${v.text}`).toBe(true);
+          }
+        }
+        expect(state.excitations).toEqual(kept);
+        expect(warnings.length).toBe(
+          entries.filter((e) => !muscles.includes(e.name) || e.value.kind !== 'good').length,
+        );
+      }),
+    );
+  });
+
   it('quantises panel excitations to short, exact decimals', () => {
     expect(quantiseExcitation(0.35000000000000003)).toBe(0.35);
     expect(quantiseExcitation(-1)).toBe(0);
