@@ -102,7 +102,12 @@ export function decodeHash(
     warnings.push(`link longer than ${MAX_HASH_LENGTH} characters, the rest ignored`);
     text = text.slice(0, MAX_HASH_LENGTH);
   }
-  const known = new Set(muscles);
+  const excitationList: NamedValues = {
+    noun: 'muscle',
+    unit: '',
+    ranges: new Map(muscles.map((m) => [m, [0, 1] as const])),
+    dropZero: true,
+  };
   const seen = new Set<Key>();
   let excitations: Record<string, number> = {};
   let pelvis: PelvisMode = DEFAULT_STATE.pelvis;
@@ -128,10 +133,19 @@ export function decodeHash(
     seen.add(k);
     switch (k) {
       case 'a':
-        excitations = decodeExcitations(value, known, warnings);
+        excitations = decodeNamedValues(value, excitationList, warnings);
         break;
       case 'target':
-        targets = decodeTargets(value, coordinates, warnings);
+        targets = decodeNamedValues(
+          value,
+          {
+            noun: 'pose coordinate',
+            unit: ' rad',
+            ranges: new Map(coordinates.map((c) => [c.name, c.range])),
+            dropZero: false,
+          },
+          warnings,
+        );
         break;
       case 'pelvis':
         pelvis = pick(k, value, PELVIS_MODES, DEFAULT_STATE.pelvis, warnings);
@@ -176,53 +190,26 @@ function pick<T extends string>(
   return fallback;
 }
 
-function decodeExcitations(
-  value: string,
-  known: ReadonlySet<string>,
-  warnings: string[],
-): Record<string, number> {
-  const out: Record<string, number> = {};
-  for (const item of value.split(',')) {
-    if (item === '') continue;
-    const colon = item.indexOf(':');
-    const name = colon < 0 ? item : item.slice(0, colon);
-    const text = colon < 0 ? '' : item.slice(colon + 1);
-    if (!known.has(name)) {
-      warnings.push(`unknown muscle ${quote(name)} ignored`);
-      continue;
-    }
-    const n = parseNumber(text);
-    if (n === null) {
-      warnings.push(`${name}: ${quote(text)} is not a number, ignored`);
-      continue;
-    }
-    let e = n;
-    if (e < 0 || e > 1) {
-      e = Math.min(1, Math.max(0, e));
-      warnings.push(`${name}: ${text} is outside 0..1, clamped to ${e}`);
-    }
-    if (Object.hasOwn(out, name)) warnings.push(`${name} given twice, the last one kept`);
-    if (e === 0) delete out[name];
-    else out[name] = e;
-  }
-  return out;
+/** What a `name:number,...` list holds: its names with their ranges, for the warnings a noun and a unit. */
+interface NamedValues {
+  readonly noun: string;
+  readonly unit: string;
+  readonly ranges: ReadonlyMap<string, readonly [number, number]>;
+  /** A value of 0 means the name is left out (excitations: only non-zero ones are kept). */
+  readonly dropZero: boolean;
 }
 
-function decodeTargets(
-  value: string,
-  coordinates: readonly PoseCoordinate[],
-  warnings: string[],
-): Record<string, number> {
-  const ranges = new Map(coordinates.map((c) => [c.name, c.range]));
+/** Decodes `name:number,...`: unknown names and non-numbers dropped, values clamped to their range, each named. */
+function decodeNamedValues(value: string, kind: NamedValues, warnings: string[]): Record<string, number> {
   const out: Record<string, number> = {};
   for (const item of value.split(',')) {
     if (item === '') continue;
     const colon = item.indexOf(':');
     const name = colon < 0 ? item : item.slice(0, colon);
     const text = colon < 0 ? '' : item.slice(colon + 1);
-    const range = ranges.get(name);
+    const range = kind.ranges.get(name);
     if (!range) {
-      warnings.push(`unknown pose coordinate ${quote(name)} ignored`);
+      warnings.push(`unknown ${kind.noun} ${quote(name)} ignored`);
       continue;
     }
     const n = parseNumber(text);
@@ -230,13 +217,14 @@ function decodeTargets(
       warnings.push(`${name}: ${quote(text)} is not a number, ignored`);
       continue;
     }
-    let q = n;
-    if (q < range[0] || q > range[1]) {
-      q = Math.min(range[1], Math.max(range[0], q));
-      warnings.push(`${name}: ${text} rad is outside ${range[0]}..${range[1]}, clamped to ${q}`);
+    let x = n;
+    if (x < range[0] || x > range[1]) {
+      x = Math.min(range[1], Math.max(range[0], x));
+      warnings.push(`${name}: ${text}${kind.unit} is outside ${range[0]}..${range[1]}, clamped to ${x}`);
     }
     if (Object.hasOwn(out, name)) warnings.push(`${name} given twice, the last one kept`);
-    out[name] = q;
+    if (kind.dropZero && x === 0) delete out[name];
+    else out[name] = x;
   }
   return out;
 }
