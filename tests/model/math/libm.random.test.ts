@@ -20,30 +20,27 @@ interface Sweep {
 }
 
 const angle = (g: Doubles) => g.uniform(-2 * Math.PI, 2 * Math.PI);
+/** sin and cos: joint angles, large arguments, tiny to huge magnitudes, and any bit pattern (Payne-Hanek). */
+const trigRanges: Sweep['ranges'] = {
+  'joint angles [-2pi, 2pi]': angle,
+  '[-1e5, 1e5]': (g) => g.uniform(-1e5, 1e5),
+  '|x| log-uniform 1e-10..1e300': (g) => g.logUniform(-10, 300),
+  'any finite bits': (g) => g.finiteBits(),
+};
 const sweeps: Sweep[] = [
   {
     name: 'sin',
     mine: libm.sin,
     ref: Math.sin,
     args: 1,
-    ranges: {
-      'joint angles [-2pi, 2pi]': angle,
-      '[-1e5, 1e5]': (g) => g.uniform(-1e5, 1e5),
-      '|x| log-uniform 1e-10..1e300': (g) => g.logUniform(-10, 300),
-      'any finite bits': (g) => g.finiteBits(),
-    },
+    ranges: trigRanges,
   },
   {
     name: 'cos',
     mine: libm.cos,
     ref: Math.cos,
     args: 1,
-    ranges: {
-      'joint angles [-2pi, 2pi]': angle,
-      '[-1e5, 1e5]': (g) => g.uniform(-1e5, 1e5),
-      '|x| log-uniform 1e-10..1e300': (g) => g.logUniform(-10, 300),
-      'any finite bits': (g) => g.finiteBits(),
-    },
+    ranges: trigRanges,
   },
   {
     name: 'exp',
