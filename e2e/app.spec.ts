@@ -5,6 +5,7 @@ import { DEFAULT_STATE, encodeHash } from '../src/ui/urlState.ts';
 import {
   canvasPixels,
   coordinate,
+  dragSliderToFull,
   MUSCLES,
   open,
   physicsStep,
@@ -50,16 +51,7 @@ test('dragging a slider updates the URL and turns that muscle from red to green'
   expect(before.green).toBe(0);
 
   // Rectus femoris runs down the front of the thigh, in view of the default camera.
-  await page.locator('.lil-controller.lil-string input').fill('rect_fem');
-  const row = page.locator('[data-muscle="rect_fem_r"]');
-  await expect(row).toBeVisible();
-  const slider = row.locator('.lil-slider');
-  const box = (await slider.boundingBox())!;
-  await page.mouse.move(box.x + 2, box.y + box.height / 2);
-  await page.mouse.down();
-  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2, { steps: 5 });
-  await page.mouse.move(box.x + box.width + 20, box.y + box.height / 2, { steps: 5 });
-  await page.mouse.up();
+  const row = await dragSliderToFull(page, 'rect_fem_r');
   await expect(page).toHaveURL(/#a=rect_fem_r:1&/);
 
   // Activation rises within a few tenths of a second (Thelen's time constants); the line turns green.

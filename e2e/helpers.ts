@@ -1,5 +1,5 @@
 // Shared steps of the e2e specs: open a pose URL, read the readouts, run to a step, count canvas pixels.
-import { expect, type Page } from '@playwright/test';
+import { expect, type Locator, type Page } from '@playwright/test';
 import { EXCITATION_PRESETS } from '../src/ui/presets.ts';
 import { DEFAULT_STATE, encodeHash } from '../src/ui/urlState.ts';
 import { loadRepoModel } from '../tests/helpers/model.ts';
@@ -34,6 +34,24 @@ export async function physicsStep(page: Page): Promise<number> {
   const v = await page.getByTestId('sim-time').getAttribute('data-dt');
   if (v === null) throw new Error('the time readout has no data-dt');
   return Number(v);
+}
+
+/**
+ * Filters the panel to one muscle and drags its slider from the left end past the right one, as a user would
+ * (through the middle): its excitation goes to 1. Returns the muscle's panel row.
+ */
+export async function dragSliderToFull(page: Page, muscle: string): Promise<Locator> {
+  await page.locator('.lil-controller.lil-string input').fill(muscle);
+  const row = page.locator(`[data-muscle="${muscle}"]`);
+  await expect(row).toBeVisible();
+  const box = (await row.locator('.lil-slider').boundingBox())!;
+  const y = box.y + box.height / 2;
+  await page.mouse.move(box.x + 2, y);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2, y, { steps: 5 });
+  await page.mouse.move(box.x + box.width + 20, y, { steps: 5 });
+  await page.mouse.up();
+  return row;
 }
 
 /**

@@ -2,7 +2,7 @@
 // the knee there; the link then holds the target.
 import { expect, type Page, test } from '@playwright/test';
 import { POSE_PRESETS } from '../src/ui/presets.ts';
-import { coordinate, open, simTime, track } from './helpers.ts';
+import { coordinate, dragSliderToFull, open, simTime, track } from './helpers.ts';
 
 test('choosing "Knee 60 deg" settles the right knee within 3 deg of -60 (t = 2-3 s), the sliders follow the controller, the link holds the target', async ({
   page,
@@ -54,15 +54,7 @@ test('a target link bends the knee; dragging a muscle slider takes over from the
   await open(page, '#target=knee_angle_r:-1.0472&pelvis=fixed&preset=seed');
   await expect(page.locator('[data-role="pose-control"] input')).toBeChecked();
   await expect.poll(() => coordinate(page, 'knee_angle_r'), { timeout: 30_000 }).toBeLessThan(-45);
-  await page.locator('.lil-controller.lil-string input').fill('tib_ant');
-  const row = page.locator('[data-muscle="tib_ant_r"]');
-  await expect(row).toBeVisible();
-  const slider = row.locator('.lil-slider');
-  const box = (await slider.boundingBox())!;
-  await page.mouse.move(box.x + 2, box.y + box.height / 2);
-  await page.mouse.down();
-  await page.mouse.move(box.x + box.width + 20, box.y + box.height / 2, { steps: 5 });
-  await page.mouse.up();
+  await dragSliderToFull(page, 'tib_ant_r');
   // Pose control off; the link keeps the controller's excitations (so more than the dragged muscle) instead.
   await expect(page.locator('[data-role="pose-control"] input')).not.toBeChecked();
   await expect(page).not.toHaveURL(/target=/);
