@@ -100,8 +100,8 @@ export class App {
   ) {
     this.names = model.muscles.map((m) => m.name);
     this.labels = new Map(model.muscles.map((m) => [m.name, m.label]));
-    this.poseCoordinates = poseCoordinates(model);
     this.spec = buildRagdollSpec(model);
+    this.poseCoordinates = poseCoordinates(model, this.spec);
     this.state = opened.state;
     this.showWarnings(opened.warnings);
 

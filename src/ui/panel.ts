@@ -8,13 +8,13 @@ import type { Model } from '../model/schema.ts';
 import { PELVIS_MODES, PRESET_NAMES, type SimConfig } from '../sim/protocol.ts';
 import { folderPlan, mirrorOf } from './folders.ts';
 import { EXCITATION_PRESETS, type ExcitationPreset, POSE_PRESETS, type PosePreset } from './presets.ts';
+import { DEG_PER_RAD, toDegrees } from './readouts.ts';
 import { quantiseExcitation, quantiseTarget } from './urlState.ts';
 
 /** The slider's own granularity. */
 const SLIDER_STEP = 0.01;
 /** Target sliders' granularity, deg. */
 const TARGET_STEP_DEG = 0.5;
-const DEG = 180 / Math.PI;
 
 export interface PanelActions {
   /** The user set muscle excitations (one, or two with mirroring). */
@@ -135,9 +135,9 @@ export class Panel {
     for (const c of poseCoordinates) {
       this.targetValues[c.name] = 0;
       const slider = pose
-        .add(this.targetValues, c.name, c.range[0] * DEG, c.range[1] * DEG, TARGET_STEP_DEG)
+        .add(this.targetValues, c.name, toDegrees(c.range[0]), toDegrees(c.range[1]), TARGET_STEP_DEG)
         .name(`${c.name} (deg)`)
-        .onChange((deg: number) => actions.target(c.name, quantiseTarget(deg / DEG)));
+        .onChange((deg: number) => actions.target(c.name, quantiseTarget(deg / DEG_PER_RAD)));
       slider.domElement.dataset.target = c.name;
       this.targetControllers.set(c.name, slider);
     }
@@ -245,7 +245,7 @@ export class Panel {
   }
 
   private showTarget(name: string, q: number): void {
-    const deg = Math.round((q * DEG) / TARGET_STEP_DEG) * TARGET_STEP_DEG + 0;
+    const deg = Math.round(toDegrees(q) / TARGET_STEP_DEG) * TARGET_STEP_DEG + 0;
     if (this.targetValues[name] === deg) return;
     this.targetValues[name] = deg;
     this.targetControllers.get(name)?.updateDisplay();

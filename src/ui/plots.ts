@@ -212,11 +212,6 @@ export class Plots {
     this.operatingActivation = muscle.activation;
   }
 
-  /** Redraws every chart from what was pushed. */
-  draw(): void {
-    for (let i = 0; i < CHARTS; i++) this.drawChart(i);
-  }
-
   /**
    * Redraws the next chart in turn (one a call, so that a frame redraws at most one chart): called every
    * interval / 4, each chart is redrawn every interval.

@@ -151,8 +151,8 @@ export class BodyMeshes {
   private normal!: THREE.BufferAttribute;
   private readonly material: THREE.Material;
   private readonly shadow: THREE.Mesh | null;
-  /** The last update's body transforms. */
-  private readonly bodies: Float32Array;
+  /** position and normal, the attributes each update rewrites. */
+  private posed!: readonly THREE.BufferAttribute[];
 
   /**
    * @param lights software rendering: diffuse shading per vertex under these lights; null: physically based.
@@ -179,9 +179,6 @@ export class BodyMeshes {
     // The shadow shares the bones' vertices: posing them moves it too.
     this.shadow = shadow ? shadow.caster(this.mesh.geometry) : null;
     if (this.shadow) this.root.add(this.shadow);
-    this.bodies = new Float32Array(BODY_STRIDE * layout.bodies.length);
-    // Identity poses until the first frame: every body at the origin.
-    for (let b = 0; b < layout.bodies.length; b++) this.bodies[BODY_STRIDE * b + 6] = 1;
   }
 
   /** The bones' vertices (posed later) and after them a fixture's (world space, drawn as they are). */
@@ -211,6 +208,7 @@ export class BodyMeshes {
     const geometry = new THREE.BufferGeometry();
     this.position = new THREE.BufferAttribute(positions, 3).setUsage(THREE.DynamicDrawUsage);
     this.normal = new THREE.BufferAttribute(normals, 3).setUsage(THREE.DynamicDrawUsage);
+    this.posed = [this.position, this.normal];
     geometry.setAttribute('position', this.position);
     geometry.setAttribute('normal', this.normal);
     geometry.setAttribute('color', new THREE.BufferAttribute(colours, 3));
@@ -237,20 +235,13 @@ export class BodyMeshes {
   }
 
   update(bodies: Float32Array): void {
-    this.bodies.set(bodies.subarray(0, this.bodies.length));
     poseBones(this.bones, bodies, this.position.array as Float32Array, this.normal.array as Float32Array);
     const n = this.bones.positions.length;
-    for (const a of [this.position, this.normal]) {
+    for (const a of this.posed) {
       a.clearUpdateRanges();
       a.addUpdateRange(0, n);
       a.needsUpdate = true;
     }
-  }
-
-  /** Body i's origin (world) at the last update. */
-  origin(i: number, out = new THREE.Vector3()): THREE.Vector3 {
-    const o = BODY_STRIDE * i;
-    return out.set(this.bodies[o]!, this.bodies[o + 1]!, this.bodies[o + 2]!);
   }
 
   /** World-space bounding box of the bones (at the last update), without the fixture. */

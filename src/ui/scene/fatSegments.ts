@@ -66,6 +66,8 @@ export class FatSegments {
   private readonly position: THREE.BufferAttribute;
   private readonly other: THREE.BufferAttribute;
   private readonly colour: THREE.BufferAttribute;
+  /** What commit uploads: the ends, and the per-segment colours unless the colour is uniform. */
+  private readonly uploaded: readonly THREE.BufferAttribute[];
   private readonly viewport = new THREE.Vector4();
 
   constructor(
@@ -79,6 +81,8 @@ export class FatSegments {
     this.colour = new THREE.BufferAttribute(new Float32Array(12 * n).fill(1), 3).setUsage(
       THREE.DynamicDrawUsage,
     );
+    this.uploaded =
+      options.colour === undefined ? [this.position, this.other, this.colour] : [this.position, this.other];
     const corner = new Float32Array(8 * n);
     const index = new Uint32Array(6 * n);
     for (let s = 0; s < n; s++) {
@@ -147,7 +151,7 @@ export class FatSegments {
   commit(count: number): void {
     this.mesh.geometry.setDrawRange(0, 6 * count);
     this.mesh.visible = count > 0;
-    for (const attribute of [this.position, this.other, this.colour]) {
+    for (const attribute of this.uploaded) {
       attribute.clearUpdateRanges();
       attribute.addUpdateRange(0, 12 * Math.max(1, count));
       attribute.needsUpdate = true;

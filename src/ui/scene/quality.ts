@@ -1,6 +1,6 @@
 // Rendering quality by what draws the pixels: a GPU gets antialiasing, physically based shading, colour
 // management and the display's pixel ratio; a software rasteriser (SwiftShader, llvmpipe: headless Chromium,
-// machines without a GPU) is bound by the pixels it fills: no multisampling, Lambert shading and no per-pixel
+// machines without a GPU) is bound by the pixels it fills: no multisampling, Lambert shading per vertex (vertexLit.ts) and no per-pixel
 // sRGB encoding. Its drawing buffer stays at one pixel per CSS pixel: with the cheap scene, 0.75 measured no
 // faster in scripts/bench-app.ts (42.7 fps against 45.0, load average 4-5), most of a frame's cost being the
 // browser's compositing of the page, which does not shrink with the canvas's resolution.

@@ -30,10 +30,9 @@ void main() {
 }`;
 
 const FRAGMENT = /* glsl */ `
-uniform float opacity;
 varying vec3 vColour;
 void main() {
-  gl_FragColor = vec4(vColour, opacity);
+  gl_FragColor = vec4(vColour, 1.0);
   #include <tonemapping_fragment>
   #include <colorspace_fragment>
 }`;
@@ -49,7 +48,6 @@ export function vertexLitMaterial(lights: SceneLights): THREE.ShaderMaterial {
       ground: { value: lights.ground.clone().multiplyScalar(lights.hemisphereIntensity) },
       toKey: { value: lights.toKey.clone().normalize() },
       key: { value: lights.keyColour.clone().multiplyScalar(lights.keyIntensity) },
-      opacity: { value: 1 },
     },
   });
 }

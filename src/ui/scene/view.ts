@@ -264,7 +264,7 @@ export class SceneView {
     for (let m = 0; m < this.counts.length; m++)
       this.counts[m] = frame.muscles[MUSCLE_STRIDE * m + M_POINT_COUNT]!;
     if (!this.floorPlaced) {
-      this.placeFloor(this.layout);
+      this.placeFloor(this.layout, frame.bodies);
       this.floorPlaced = true;
     }
     this.needsRender = true;
@@ -314,14 +314,16 @@ export class SceneView {
     this.needsRender = true;
   }
 
-  /** Floor under the feet (the worker's ground in the free mode), the bench behind the pelvis when fixed. */
-  private placeFloor(layout: SimLayout): void {
+  /**
+   * Floor under the feet (the worker's ground in the free mode), the bench behind the pelvis when fixed.
+   * `bodies`: the frame's body transforms (the pelvis, body 0, first).
+   */
+  private placeFloor(layout: SimLayout, bodies: Float32Array): void {
     const box = this.bodies!.bounds();
     const floor = layout.groundHeight ?? box.min.y - FLOOR_GAP;
     const centre = box.getCenter(new THREE.Vector3());
     this.grid.position.y = floor;
-    const pelvis = new THREE.Vector3();
-    this.bodies!.origin(0, pelvis);
+    const pelvis = new THREE.Vector3(bodies[0], bodies[1], bodies[2]);
     const height = Math.max(0.01, pelvis.y - floor);
     const post = new THREE.BoxGeometry(POST_SIDE, height, POST_SIDE).translate(
       pelvis.x - POST_BEHIND,
