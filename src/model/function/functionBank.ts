@@ -4,9 +4,7 @@
 // (about 11 bytes of garbage each). SimmSplines are flattened with SimmSpline.value's and .derivative's own
 // arithmetic (the same bits); any other function is called.
 import type { ScalarFunction } from './scalarFunction.ts';
-import { SimmSpline } from './simmSpline.ts';
-
-const ROUNDOFF_ERROR = 2e-13; // OpenSim 4.6 SimmMacros.h (as simmSpline.ts)
+import { knotInterval, ROUNDOFF_ERROR, SimmSpline } from './simmSpline.ts';
 
 export class FunctionBank {
   readonly size: number;
@@ -82,7 +80,7 @@ export class FunctionBank {
         v = y[last]!;
         s = b[last]!;
       } else {
-        const k = f + interval(x, f, n, xv);
+        const k = f + knotInterval(x, f, n, xv);
         const dx = xv - x[k]!;
         v = y[k]! + dx * (b[k]! + dx * (c[k]! + dx * d[k]!));
         s = b[k]! + dx * (2 * c[k]! + 3 * dx * d[k]!);
@@ -91,16 +89,4 @@ export class FunctionBank {
       slopes[i] = s;
     }
   }
-}
-
-/** SimmSpline's bisection on the n knots from `first`: k with x[first + k] <= xv < x[first + k + 1]. */
-function interval(x: Float64Array, first: number, n: number, xv: number): number {
-  let lo = 0;
-  let hi = n - 1;
-  while (hi - lo > 1) {
-    const mid = (lo + hi) >> 1;
-    if (xv < x[first + mid]!) hi = mid;
-    else lo = mid;
-  }
-  return lo;
 }

@@ -7,7 +7,7 @@ import type { ScalarFunction } from './scalarFunction.ts';
 
 // SimmMacros.h in OpenSim 4.6: TINY_NUMBER floors knot spacings, ROUNDOFF_ERROR snaps x onto an end knot.
 const TINY_NUMBER = 1e-7; // OpenSim 4.6 SimmMacros.h
-const ROUNDOFF_ERROR = 2e-13; // OpenSim 4.6 SimmMacros.h
+export const ROUNDOFF_ERROR = 2e-13; // OpenSim 4.6 SimmMacros.h
 
 export class SimmSpline implements ScalarFunction {
   readonly x: Float64Array;
@@ -35,15 +35,7 @@ export class SimmSpline implements ScalarFunction {
 
   /** Index k of the interval [x[k], x[k+1]] holding xv, for x[0] < xv < x[n-1] (bisection). */
   private interval(xv: number): number {
-    const x = this.x;
-    let lo = 0;
-    let hi = x.length - 1;
-    while (hi - lo > 1) {
-      const mid = (lo + hi) >> 1;
-      if (xv < x[mid]!) hi = mid;
-      else lo = mid;
-    }
-    return lo;
+    return knotInterval(this.x, 0, this.x.length, xv);
   }
 
   value(xv: number): number {
@@ -128,4 +120,19 @@ function fitCoefficients(
   }
   c[last] = 3 * c[last]!;
   d[last] = d[last - 1]!;
+}
+
+/**
+ * Bisection on the n knots of x from `first` (OpenSim's SimmSpline search): k with x[first + k] <= xv <
+ * x[first + k + 1], for x[first] < xv < x[first + n - 1]. Shared with FunctionBank's flat knot arrays.
+ */
+export function knotInterval(x: Float64Array, first: number, n: number, xv: number): number {
+  let lo = 0;
+  let hi = n - 1;
+  while (hi - lo > 1) {
+    const mid = (lo + hi) >> 1;
+    if (xv < x[first + mid]!) hi = mid;
+    else lo = mid;
+  }
+  return lo;
 }

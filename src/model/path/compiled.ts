@@ -7,14 +7,9 @@ import { FunctionBank } from '../function/functionBank.ts';
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../kinematics/layout.ts';
 import { quatToMatrix, rotateInto } from '../math/quat.ts';
 import type { Model } from '../schema.ts';
-import { CompiledPoint } from './point.ts';
+import { CONDITIONAL, CompiledPoint, FIXED, MOVING } from './point.ts';
 
 export { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE };
-
-// Point kinds in the per-step loop.
-const FIXED = 0;
-const CONDITIONAL = 1;
-const MOVING = 2;
 
 export interface CompiledPaths {
   /** Muscle names, in the model's order: index m of every per-muscle array. */
@@ -109,12 +104,8 @@ export function compilePaths(
   // Per source point, flat for the per-step loop: its kind, a conditional point's coordinate and widened range
   // (as CompiledPoint.isActive reads them), and the body-frame location of the points that do not move in
   // their body, evaluated once by the same CompiledPoint.local.
-  const kind = Uint8Array.from(compiled, (p) =>
-    p.moves ? MOVING : p.ownCoordinates().length > 0 ? CONDITIONAL : FIXED,
-  );
-  const conditionCoordinate = Int32Array.from(compiled, (p) =>
-    p.moves ? -1 : (p.ownCoordinates()[0] ?? -1),
-  );
+  const kind = Uint8Array.from(compiled, (p) => p.kind);
+  const conditionCoordinate = Int32Array.from(compiled, (p) => p.coordinate);
   const conditionLo = Float64Array.from(compiled, (p) => p.lo);
   const conditionHi = Float64Array.from(compiled, (p) => p.hi);
   const fixedLocal = new Float64Array(3 * nSlots);

@@ -7,9 +7,10 @@ import type { PathPoint } from '../schema.ts';
 // ConditionalPathPoint::isActive in OpenSim 4.6 widens the range by 1e-5 on both sides (inclusive ends).
 const CONDITIONAL_RANGE_TOLERANCE = 1e-5; // OpenSim 4.6 ConditionalPathPoint.cpp
 
-const FIXED = 0;
-const CONDITIONAL = 1;
-const MOVING = 2;
+/** Point kinds (CompiledPoint.kind, and the compiled paths' flat per-point kinds). */
+export const FIXED = 0;
+export const CONDITIONAL = 1;
+export const MOVING = 2;
 
 /** A path point ready to evaluate; coordinate indices refer to the coordinate order it was compiled for. */
 export class CompiledPoint {
