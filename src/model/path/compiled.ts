@@ -181,7 +181,6 @@ export function compilePaths(
   let movingCount = 0;
   // Each body's rotation matrix (row-major), from its quaternion once per update.
   const rotations = new Float64Array(9 * bodyOrder.length);
-  const local = new Float64Array(3);
   const moved = new Float64Array(3);
 
   function localDistance(a: number, b: number): number {
@@ -232,7 +231,8 @@ export function compilePaths(
   function updatePoints(writeLengths: boolean): void {
     const q = lastQ;
     const poses = lastPoses;
-    movingFunctions.evaluate(q, movingLocal, movingRate);
+    // Without writeLengths this runs from freshPoints, after a leanPass that evaluated them at these q.
+    if (writeLengths) movingFunctions.evaluate(q, movingLocal, movingRate);
     // The body whose transform the locals hold (-1: ground, the identity; -2: none yet).
     let body = -2;
     let r0 = 1;
@@ -581,7 +581,6 @@ export function compilePaths(
     if (!updated) throw new Error('compilePaths: updateSpeeds before update');
     freshPoints();
     const poses = lastPoses;
-    const q = lastQ;
     for (let m = 0; m < nMuscles; m++) {
       const start = first[m]!;
       let speed = 0;
@@ -601,17 +600,19 @@ export function compilePaths(
         let vx = bodyVelocities[w]! + wy * rz - wz * ry;
         let vy = bodyVelocities[w + 1]! + wz * rx - wx * rz;
         let vz = bodyVelocities[w + 2]! + wx * ry - wy * rx;
-        const p = compiled[start + pointIndex[slot]!]!;
-        if (p.moves) {
-          p.localVelocity(q, qdot, local, 0);
+        const s = start + pointIndex[slot]!;
+        if (kind[s] === MOVING) {
+          // d(location)/dt in the body: the slopes the last pass evaluated at these coordinates, times qdot
+          // (CompiledPoint.localVelocity's product, with the same bits).
+          const j = 3 * movingIndex[s]!;
           rotateInto(
             poses[k + 3]!,
             poses[k + 4]!,
             poses[k + 5]!,
             poses[k + 6]!,
-            local[0]!,
-            local[1]!,
-            local[2]!,
+            movingRate[j]! * qdot[movingArgument[j]!]!,
+            movingRate[j + 1]! * qdot[movingArgument[j + 1]!]!,
+            movingRate[j + 2]! * qdot[movingArgument[j + 2]!]!,
             moved,
             0,
           );
