@@ -59,7 +59,6 @@ export class RagdollStatics {
   private readonly modelQ: Float64Array;
   private readonly modelQdot: Float64Array;
   private readonly modelVelocities: Float64Array;
-  private readonly modelQSource: Int32Array;
   /** Per ragdoll body: 1 where it lies beyond joint j (row j). */
   private readonly beyond: Uint8Array;
   /** Per ragdoll body: the controlled coordinates whose joint moves it. */
@@ -142,9 +141,11 @@ export class RagdollStatics {
     this.paths = compilePaths(model, modelBodies, tree.coordinates);
     this.modelPoses = new Float64Array(POSE_STRIDE * modelBodies.length);
     this.modelQ = new Float64Array(tree.coordinates.length);
+    if (sim.modelCoordinates().length !== tree.coordinates.length) {
+      throw new Error('controller: the simulation and the model have different coordinates');
+    }
     this.modelQdot = new Float64Array(tree.coordinates.length);
     this.modelVelocities = new Float64Array(VELOCITY_STRIDE * modelBodies.length);
-    this.modelQSource = Int32Array.from(tree.coordinates, (c) => sim.coordinateNames.indexOf(c));
     this.modelCoordinate = Int32Array.from(coordinates, (c) => tree.coordinateIndex.get(c) ?? -1);
     const coordinateIndex = (c: string) => tree.coordinateIndex.get(c)!;
     this.moving = model.muscles.map((mu) =>
@@ -195,12 +196,10 @@ export class RagdollStatics {
     }
     this.updateAxes();
     this.updateDynamics();
-    // Muscle paths on the model bodies mounted on the ragdoll's, as the Simulation's muscle step sees them.
+    // Muscle paths on the model bodies mounted on the ragdoll's, at the model coordinates the Simulation's muscle
+    // step gives them (hinge angles clamped to their ranges), so these are the lengths and arms the muscles have.
     mountPoses(this.mounts, poses, this.modelPoses);
-    for (let i = 0; i < this.modelQ.length; i++) {
-      const s = this.modelQSource[i]!;
-      this.modelQ[i] = s < 0 ? 0 : this.simQ[s]!;
-    }
+    sim.modelCoordinates(this.modelQ);
     this.paths.update(this.modelPoses, this.modelQ);
     this.mtuLengths.set(this.paths.lengths);
     // Speeds: each model body moves with its ragdoll body (the path points' own motion needs the controlled

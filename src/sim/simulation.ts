@@ -329,12 +329,17 @@ export class Simulation {
    */
   private updateModelState(io: BodyIO): void {
     mountPoses(this.mounts, io.poses, this.modelPoses);
+    this.fillModelCoordinates(this.modelQ);
+  }
+
+  /** Model coordinates from the ragdoll's, hinge angles clamped to their ranges (updateModelState says why). */
+  private fillModelCoordinates(out: Float64Array): void {
     const q = this.joints.q;
     const lo = this.pathClampLo;
     const hi = this.pathClampHi;
     for (let i = 0; i < this.modelQ.length; i++) {
       const s = this.modelQSource[i]!;
-      this.modelQ[i] = s < 0 ? 0 : Math.min(hi[i]!, Math.max(lo[i]!, q[s]!));
+      out[i] = s < 0 ? 0 : Math.min(hi[i]!, Math.max(lo[i]!, q[s]!));
     }
   }
 
@@ -434,6 +439,16 @@ export class Simulation {
     this.readState();
     target.set(this.joints.q);
     return target;
+  }
+
+  /**
+   * The model's coordinates (kinematicTree order) at the current state as the muscle step gives them to the
+   * paths: the ragdoll's values, hinge angles clamped to their ranges, 0 for those it lacks (subtalar, mtp).
+   */
+  modelCoordinates(out: Float64Array = new Float64Array(this.modelQ.length)): Float64Array {
+    this.readState();
+    this.fillModelCoordinates(out);
+    return out;
   }
 
   coordinate(name: string): number {

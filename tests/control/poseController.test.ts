@@ -72,7 +72,14 @@ describe('PoseController', () => {
         expect(Array.from(real.excitations)).toEqual(Array.from(u));
         real.step(2);
       }
-      const reads = ['coordinates', 'bodyTransforms', 'bodyVelocities', 'fiberLengths', 'activations'];
+      const reads = [
+        'coordinates',
+        'modelCoordinates',
+        'bodyTransforms',
+        'bodyVelocities',
+        'fiberLengths',
+        'activations',
+      ];
       expect([...seen].sort()).toEqual([...reads, 'setExcitation'].sort());
       for (const u of c.excitations) {
         expect(u).toBeGreaterThanOrEqual(0.01);
