@@ -128,10 +128,12 @@ export function buildWorld(R: Rapier, spec: RagdollSpec, options: WorldOptions):
     }
     return joint;
   });
-  const step = stepper(R, world);
+  // WASM vectors this world owns: the step's gravity, and the scratch vector callers write into.
+  const gravity = R.VectorOps.intoRaw(world.gravity);
+  const step = stepper(world, gravity);
   const scratch = R.VectorOps.intoRaw({ x: 0, y: 0, z: 0 });
   const free = () => {
-    step.gravity.free();
+    gravity.free();
     scratch.free();
     world.free();
   };
@@ -145,8 +147,7 @@ export function buildWorld(R: Rapier, spec: RagdollSpec, options: WorldOptions):
  * the engine created or removed on its own (soft-body tears). The ragdoll creates and removes nothing after
  * it is built, and its gravity never changes, so the step is the same, bit for bit (tests/sim/world.test.ts).
  */
-function stepper(R: Rapier, world: RAPIER.World): (() => void) & { gravity: RawVector } {
-  const gravity = R.VectorOps.intoRaw(world.gravity);
+function stepper(world: RAPIER.World, gravity: RawVector): () => void {
   const pipeline = world.physicsPipeline.raw;
   const params = world.integrationParameters.raw;
   const islands = world.islands.raw;
@@ -172,7 +173,7 @@ function stepper(R: Rapier, world: RAPIER.World): (() => void) & { gravity: RawV
       multibodyJoints,
       ccd,
     );
-  return Object.assign(step, { gravity });
+  return step;
 }
 
 function isIdentity(r: m3.Mat3): boolean {
