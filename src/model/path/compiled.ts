@@ -1,7 +1,8 @@
 // Every muscle's path compiled for the physics step: updates from body poses that come from the physics
-// engine (not from forward kinematics) into preallocated flat arrays. update() uses the same point evaluation
-// (CompiledPoint) and polyline arithmetic as the readable API in geometry.ts; updateLengths() is the physics
-// step's cheaper pass.
+// engine (not from forward kinematics) into preallocated flat arrays. update() gives the readable API's
+// (geometry.ts) points, lengths and directions, with segments.ts's polyline arithmetic inlined in its order and
+// the moving points' splines evaluated by one FunctionBank pass; updateLengths() is the physics step's cheaper
+// pass (no points placed inside one body).
 
 import { FunctionBank } from '../function/functionBank.ts';
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../kinematics/layout.ts';

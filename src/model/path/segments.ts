@@ -1,4 +1,6 @@
-// Length and force directions of a polyline of path points (xyz triples), shared by both path APIs.
+// Length and force directions of a polyline of path points (xyz triples), for the readable path API
+// (geometry.ts); compiled.ts's passes inline the same arithmetic in the same order
+// (tests/model/path/compiled.test.ts holds them equal to 1e-12).
 
 /**
  * Length of the `count` points starting at point `first` of `p` (the sum of its segment lengths). When
