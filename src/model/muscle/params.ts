@@ -3,7 +3,7 @@
 // - 'seed':    the 2014 report's Table 1 for every muscle, zero pennation.
 // In both, F_max, L_opt and L_slack come from the model, and derived constants are precomputed here so the
 // hot path does no work that depends only on the muscle.
-import { acos, exp, sin } from '../math/libm.ts';
+import { acos, cos, exp, sin } from '../math/libm.ts';
 import type { Muscle } from '../schema.ts';
 
 export type MusclePreset = 'seed' | 'opensim';
@@ -86,6 +86,8 @@ export interface MuscleParams {
   /** L_opt sin(pennation at optimal): the constant height of the fixed-width parallelogram, m. */
   readonly parallelogramHeight: number;
   readonly maximumSinPennation: number;
+  /** cos(max pennation): cos(phi) of a fiber at its minimum length. */
+  readonly maximumCosPennation: number;
   /** OpenSim's minimum fiber length (height / sin(max pennation); 0 for an unpennated muscle), m. */
   readonly minimumFiberLength: number;
   /** Section 4.1 eq. 10: rest MTU length L_opt + L_slack, m. */
@@ -205,6 +207,7 @@ export function muscleParams(muscle: Muscle, preset: MusclePreset): MuscleParams
     deactivationTimeConstant: muscle.deactivationTimeConstant,
     parallelogramHeight: height,
     maximumSinPennation: maxSin,
+    maximumCosPennation: cos(s.maximumPennationAngle),
     minimumFiberLength,
     restMtuLength: ofl + muscle.tendonSlackLength,
     maxFiberVelocity: s.maxContractionVelocity * ofl,

@@ -1,7 +1,7 @@
 // OpenSim's fixed-width pennation model (MuscleFixedWidthPennationModel, OpenSim 4.6): the fiber spans a
 // parallelogram of constant height h = L_opt sin(pennation at optimal), so sin(phi) = h / L_CE, capped at the
 // maximum pennation angle; the tendon takes the rest of the MTU along its line: L_T = L_MTU - L_CE cos(phi).
-import { asin, cos } from '../math/libm.ts';
+import { asin } from '../math/libm.ts';
 import type { MuscleParams } from './params.ts';
 
 /** OpenSim only computes pennation when the optimal angle exceeds SimTK::Eps. */
@@ -28,7 +28,7 @@ export function cosPennation(p: MuscleParams, fiberLength: number): number {
     const s = p.parallelogramHeight / fiberLength;
     if (s < p.maximumSinPennation) return Math.sqrt(1 - s * s);
   }
-  return cos(p.maximumPennationAngle);
+  return p.maximumCosPennation;
 }
 
 /** L_T = L_MTU - L_CE cos(phi) (calcTendonLength). */
@@ -39,7 +39,7 @@ export function tendonLength(p: MuscleParams, fiberLength: number, mtuLength: nu
 /** Fiber length for a given MTU and tendon length (calcFiberLength), at least the minimum fiber length. */
 export function fiberLengthFromTendon(p: MuscleParams, mtuLength: number, tendonLen: number): number {
   const along = mtuLength - tendonLen;
-  const minAlong = p.minimumFiberLength * cos(p.maximumPennationAngle);
+  const minAlong = p.minimumFiberLength * p.maximumCosPennation;
   if (along >= minAlong) {
     const h = p.parallelogramHeight;
     return Math.sqrt(h * h + along * along);
