@@ -1,8 +1,9 @@
 // What the controller needs from the running ragdoll at its current state, read through the Simulation's
 // public API and computed with the model core's pieces (the Simulation keeps these internal):
-// - per controlled coordinate: value, speed, the joint axis and centre in ground, the generalized force that
-//   holds the bodies beyond it against gravity, and the diagonal of the mass matrix (the subtree's inertia
-//   about the axis), all from the ragdoll's own bodies (its masses, its knee at the instantaneous centre);
+// - per controlled coordinate: value and speed (the Simulation's own), the joint axis and centre in ground, the
+//   generalized force that holds the bodies beyond it against gravity, and the diagonal of the mass matrix (the
+//   subtree's inertia about the axis), all from the ragdoll's own bodies (its masses, its knee at the
+//   instantaneous centre);
 // - per muscle: MTU length, and the moment arm about every controlled coordinate as the ragdoll applies it:
 //   r = -dL/dq = sum over path points of (force direction per newton) . dP/dq, with dP/dq = u x (P - c) for
 //   points beyond the joint plus the point's own motion in its body for moving points. The same compiled paths
@@ -47,6 +48,7 @@ export class RagdollStatics {
   readonly mtuSpeeds: Float64Array;
   /** Ragdoll coordinates, all of them, from the last update (Simulation coordinateNames order). */
   readonly simQ: Float64Array;
+  private readonly simQdot: Float64Array;
 
   private readonly axes: readonly ControlledAxis[];
   private readonly gravity: number;
@@ -110,6 +112,7 @@ export class RagdollStatics {
     this.mtuLengths = new Float64Array(this.muscleCount);
     this.mtuSpeeds = new Float64Array(this.muscleCount);
     this.simQ = new Float64Array(sim.coordinateNames.length);
+    this.simQdot = new Float64Array(sim.coordinateNames.length);
     this.axisGround = new Float64Array(3 * m);
     this.centreGround = new Float64Array(3 * m);
     this.rotations = new Float64Array(9 * nb);
@@ -161,17 +164,6 @@ export class RagdollStatics {
           })
         : null,
     );
-    // Cramer's rule for a ball joint's speeds needs its three coordinates together, in axis order.
-    this.axes.forEach((a, k) => {
-      if (spec.joints[a.joint]!.kind !== 'ball') return;
-      const base = this.axes[k - a.axis];
-      const ok = [0, 1, 2].every((t) => {
-        const b = this.axes[k - a.axis + t];
-        return b !== undefined && b.joint === a.joint && b.axis === t;
-      });
-      if (!base || !ok)
-        throw new Error(`controller: ${coordinates[k]}'s joint must be controlled whole, in order`);
-    });
   }
 
   /** Reads the simulation's current state and recomputes everything. */
@@ -179,6 +171,7 @@ export class RagdollStatics {
     const sim = this.sim;
     const spec = sim.spec;
     sim.coordinates(this.simQ);
+    sim.coordinateSpeeds(this.simQdot);
     sim.bodyTransforms(this.poses);
     sim.bodyVelocities(this.velocities);
     const poses = this.poses64;
@@ -244,7 +237,6 @@ export class RagdollStatics {
     const spec = this.sim.spec;
     const R = this.rotations;
     const poses = this.poses64;
-    const v = this.velocities;
     for (let k = 0; k < this.axes.length; k++) {
       const { joint, axis, simIndex } = this.axes[k]!;
       const j = spec.joints[joint]!;
@@ -280,27 +272,7 @@ export class RagdollStatics {
       this.axisGround[3 * k + 1] = (R[r + 3]! * ax + R[r + 4]! * ay + R[r + 5]! * az) / n;
       this.axisGround[3 * k + 2] = (R[r + 6]! * ax + R[r + 7]! * ay + R[r + 8]! * az) / n;
       this.q[k] = this.simQ[simIndex]!;
-    }
-    // Speeds: the relative angular velocity is sum over the joint's axes of u_k qdot_k.
-    for (let k = 0; k < this.axes.length; k++) {
-      const { joint, axis } = this.axes[k]!;
-      const j = spec.joints[joint]!;
-      const wc = VELOCITY_STRIDE * j.child + 3;
-      const wp = VELOCITY_STRIDE * j.parent + 3;
-      const wx = v[wc]! - v[wp]!;
-      const wy = v[wc + 1]! - v[wp + 1]!;
-      const wz = v[wc + 2]! - v[wp + 2]!;
-      if (j.kind === 'hinge') {
-        this.qdot[k] =
-          wx * this.axisGround[3 * k]! + wy * this.axisGround[3 * k + 1]! + wz * this.axisGround[3 * k + 2]!;
-        continue;
-      }
-      // Cramer's rule on [u1 u2 u3] x = w, with this coordinate's column replaced by w. The three axes of a
-      // ball joint are controlled together (all or none), at k - axis .. k - axis + 2.
-      const base = k - axis;
-      const u = this.axisGround;
-      const det = det3(u, 3 * base, 3 * base + 3, 3 * base + 6);
-      this.qdot[k] = detReplaced(u, base, axis, wx, wy, wz) / det;
+      this.qdot[k] = this.simQdot[simIndex]!;
     }
   }
 
@@ -431,30 +403,3 @@ function rotateAbout(a: Vec3, angles: Float64Array, at: number, v: Float64Array)
 }
 
 const quatScratch = new Float64Array(3);
-
-/** det [a b c] for the 3-vectors at u[a..a+2], u[b..], u[c..] (columns). */
-function det3(u: Float64Array, a: number, b: number, c: number): number {
-  return (
-    u[a]! * (u[b + 1]! * u[c + 2]! - u[b + 2]! * u[c + 1]!) -
-    u[b]! * (u[a + 1]! * u[c + 2]! - u[a + 2]! * u[c + 1]!) +
-    u[c]! * (u[a + 1]! * u[b + 2]! - u[a + 2]! * u[b + 1]!)
-  );
-}
-
-const replaced = new Float64Array(9);
-
-/** det of the three axes at coordinates base..base+2 with column `col` replaced by w. */
-function detReplaced(u: Float64Array, base: number, col: number, wx: number, wy: number, wz: number): number {
-  for (let k = 0; k < 3; k++) {
-    if (k === col) {
-      replaced[3 * k] = wx;
-      replaced[3 * k + 1] = wy;
-      replaced[3 * k + 2] = wz;
-    } else {
-      replaced[3 * k] = u[3 * (base + k)]!;
-      replaced[3 * k + 1] = u[3 * (base + k) + 1]!;
-      replaced[3 * k + 2] = u[3 * (base + k) + 2]!;
-    }
-  }
-  return det3(replaced, 0, 3, 6);
-}

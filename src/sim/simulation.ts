@@ -451,6 +451,21 @@ export class Simulation {
     return out;
   }
 
+  /**
+   * Coordinate rates (rad/s, m/s for pelvis translations) in coordinateNames order, at the current state: the
+   * ones the step's joint torques use (a ball joint's from its X-Y-Z sequence, cos q2 kept >= 0.05).
+   */
+  coordinateSpeeds(out: Float64Array = new Float64Array(this.coordinateNames.length)): Float64Array {
+    this.readState();
+    out.set(this.joints.qdot);
+    // The pelvis translations' rates are its origin's velocity, which readState leaves to readLinear.
+    this.io.readLinear();
+    out[3] = this.io.velocities[0]!;
+    out[4] = this.io.velocities[1]!;
+    out[5] = this.io.velocities[2]!;
+    return out;
+  }
+
   coordinate(name: string): number {
     const i = this.coordinateNames.indexOf(name);
     if (i < 0) throw new Error(`unknown coordinate ${name}`);

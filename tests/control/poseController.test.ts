@@ -74,6 +74,7 @@ describe('PoseController', () => {
       }
       const reads = [
         'coordinates',
+        'coordinateSpeeds',
         'modelCoordinates',
         'bodyTransforms',
         'bodyVelocities',

@@ -101,10 +101,16 @@ describe('RagdollStatics', () => {
     }
   });
 
-  it('rejects a ball joint controlled in part, and a preset that is not the simulation one', async () => {
-    const sim = await Simulation.create(model, { preset: 'seed' });
+  it('takes a ball joint controlled in part (speeds are the simulation own), rejects a preset that is not the simulation one', async () => {
+    const sim = await Simulation.create(model, { preset: 'seed', initialPose: { hip_adduction_r: 0.2 } });
     try {
-      expect(() => new RagdollStatics(model, sim, 'seed', ['hip_adduction_r'])).toThrow(/controlled whole/);
+      const part = new RagdollStatics(model, sim, 'seed', ['hip_adduction_r']);
+      sim.step(20);
+      part.update();
+      const at = sim.coordinateNames.indexOf('hip_adduction_r');
+      expect(part.q[0]).toBe(sim.coordinates()[at]);
+      expect(part.qdot[0]).toBe(sim.coordinateSpeeds()[at]);
+      expect(part.qdot[0]).not.toBe(0);
       expect(() => new RagdollStatics(model, sim, 'opensim', CONTROLLED)).toThrow(/does not match/);
       expect(() => new RagdollStatics(model, sim, 'seed', ['pelvis_tilt'])).toThrow(/no coordinate/);
     } finally {
