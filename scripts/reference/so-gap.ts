@@ -116,7 +116,7 @@ for (const pose of fixture.poses) {
   };
   const held = (f: LinearForces, o: StaticOptimizer, i: number) => {
     const p = params[i]!;
-    heldFiberForce(p, fibers[i]!, L[i]!, 0, act[i]!, RULES, p.minimumActivation, f, i);
+    heldFiberForce(p, fibers[i]!, L[i]!, 0, act[i]!, RULES, f, i);
     o.upper[i] = Math.max(o.lower[i]!, f.maxActivation[i]!);
   };
   /** Sequential QP on the equilibrium force model (total derivative dF/da by a forward difference). */

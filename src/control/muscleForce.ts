@@ -53,22 +53,21 @@ export function rigidTendonForce(
 }
 
 /**
- * The simulation's muscles as heldFiberForces reads them, per muscle: fiber length (m), MTU length (m), MTU
- * lengthening speed (m/s; null: 0, the isometric force the fiber settles to), activation, and the least
- * activation the force is evaluated at.
+ * The simulation's muscles as heldFiberForceAt reads them, per muscle: fiber length (m), MTU length (m), MTU
+ * lengthening speed (m/s; null: 0, the isometric force the fiber settles to) and activation.
  */
 export interface HeldMuscleStates {
   readonly fiberLengths: ArrayLike<number>;
   readonly mtuLengths: ArrayLike<number>;
   readonly mtuSpeeds: ArrayLike<number> | null;
   readonly activations: ArrayLike<number>;
-  readonly minimumActivations: ArrayLike<number>;
 }
 
 /**
  * The simulation's muscle k at its state (`states`, index k), into `out` at index i: its force with the fiber
  * moving as a rigid tendon would make it (dL_CE/dt = cos(phi) dL_MTU/dt, f_V at the current activation), with
- * the rules the simulation runs under. A muscle that cannot reach even its force at its minimum activation
+ * the rules the simulation runs under, at no less than the muscle's minimum activation (p.minimumActivation, the
+ * floor the muscle clamps its activation to). A muscle that cannot reach even its force at that activation
  * becomes a constant force (gain 0) equal to its cap. Every number comes from an array: V8 boxes each double
  * passed to a call it does not inline (measured 6 KB of garbage a control tick when they were arguments).
  */
@@ -87,7 +86,7 @@ export function heldFiberForceAt(
     out.gain[i] = 0;
     return;
   }
-  const minimumActivation = states.minimumActivations[k]!;
+  const minimumActivation = p.minimumActivation;
   const mtuSpeed = states.mtuSpeeds === null ? 0 : states.mtuSpeeds[k]!;
   const lmin = minimumFiberLength(p, rules);
   const fiber = Math.max(states.fiberLengths[k]!, lmin);
@@ -117,13 +116,11 @@ const one = {
   mtuLengths: new Float64Array(1),
   mtuSpeeds: new Float64Array(1),
   activations: new Float64Array(1),
-  minimumActivations: new Float64Array(1),
 };
 
 /**
  * heldFiberForceAt for one muscle given by numbers: at its fiber length (m), at an MTU length (m) lengthening
- * at mtuSpeed (m/s; 0 gives the isometric force the fiber settles to), evaluated at no less than
- * `minimumActivation`.
+ * at mtuSpeed (m/s; 0 gives the isometric force the fiber settles to).
  */
 export function heldFiberForce(
   p: MuscleParams,
@@ -132,7 +129,6 @@ export function heldFiberForce(
   mtuSpeed: number,
   activation: number,
   rules: MuscleRules,
-  minimumActivation: number,
   out: LinearForces,
   i: number,
 ): void {
@@ -140,6 +136,5 @@ export function heldFiberForce(
   one.mtuLengths[0] = mtuLength;
   one.mtuSpeeds[0] = mtuSpeed;
   one.activations[0] = activation;
-  one.minimumActivations[0] = minimumActivation;
   heldFiberForceAt(p, one, 0, rules, out, i);
 }

@@ -118,7 +118,6 @@ export class PoseController {
       mtuLengths: this.statics.mtuLengths,
       mtuSpeeds: (options.forceVelocity ?? true) ? this.statics.mtuSpeeds : null,
       activations: this.activations,
-      minimumActivations: Float64Array.from(this.params, (p) => p.minimumActivation),
     };
     this.targetValues = new Float64Array(m);
     this.targetSet = new Uint8Array(m);

@@ -23,7 +23,7 @@ describe('heldFiberForce', () => {
         ] as const) {
           const mtu = p.restMtuLength * stretch;
           const fiber = staticEquilibriumFiberLength(p, a, mtu, SIMULATION_RULES);
-          heldFiberForce(p, fiber, mtu, 0, a, SIMULATION_RULES, p.minimumActivation, f, 0);
+          heldFiberForce(p, fiber, mtu, 0, a, SIMULATION_RULES, f, 0);
           computeMuscleState(p, a, fiber, mtu, out, SIMULATION_RULES);
           const predicted = Math.min(
             f.passive[0]! + a * f.gain[0]!,
@@ -40,7 +40,7 @@ describe('heldFiberForce', () => {
     const mtu = p.restMtuLength;
     const fiber = staticEquilibriumFiberLength(p, 0.2, mtu, SIMULATION_RULES);
     const gain = (speed: number) => {
-      heldFiberForce(p, fiber, mtu, speed, 0.2, SIMULATION_RULES, p.minimumActivation, f, 0);
+      heldFiberForce(p, fiber, mtu, speed, 0.2, SIMULATION_RULES, f, 0);
       return f.gain[0]!;
     };
     expect(gain(0.05)).toBeGreaterThan(gain(0));
@@ -51,12 +51,12 @@ describe('heldFiberForce', () => {
     const p = muscleParams(model.muscles.find((m) => m.name === 'semimem_r')!, 'seed');
     // The MTU so short that even a fiber at 0.5 L_opt (section 4.1) leaves the tendon slack: no force at all.
     const slack = p.tendonSlackLength + 0.45 * p.optimalFiberLength;
-    heldFiberForce(p, 0.5 * p.optimalFiberLength, slack, 0, 0.5, SIMULATION_RULES, p.minimumActivation, f, 0);
+    heldFiberForce(p, 0.5 * p.optimalFiberLength, slack, 0, 0.5, SIMULATION_RULES, f, 0);
     expect(f.gain[0]).toBe(0);
     expect(f.passive[0]).toBe(0);
     // A little longer: some force, but activation beyond the cap adds none.
     const mtu = p.tendonSlackLength * 1.01 + 0.5 * p.optimalFiberLength;
-    heldFiberForce(p, 0.55 * p.optimalFiberLength, mtu, 0, 0.5, SIMULATION_RULES, p.minimumActivation, f, 0);
+    heldFiberForce(p, 0.55 * p.optimalFiberLength, mtu, 0, 0.5, SIMULATION_RULES, f, 0);
     expect(f.maxActivation[0]).toBeGreaterThan(p.minimumActivation);
     expect(f.maxActivation[0]).toBeLessThan(1);
   });
@@ -64,9 +64,9 @@ describe('heldFiberForce', () => {
   it('gives no force outside the section 4.1 MTU range, and some there without the rule', () => {
     const p = muscleParams(model.muscles[0]!, 'seed');
     const mtu = p.restMtuLength * (MTU_MAX_RATIO + 0.01);
-    heldFiberForce(p, p.optimalFiberLength, mtu, 0, 0.5, SIMULATION_RULES, 0.01, f, 0);
+    heldFiberForce(p, p.optimalFiberLength, mtu, 0, 0.5, SIMULATION_RULES, f, 0);
     expect([f.passive[0], f.gain[0]]).toEqual([0, 0]);
-    heldFiberForce(p, p.optimalFiberLength, mtu, 0, 0.5, OPENSIM_RULES, 0.01, f, 0);
+    heldFiberForce(p, p.optimalFiberLength, mtu, 0, 0.5, OPENSIM_RULES, f, 0);
     expect(f.gain[0]).toBeGreaterThan(0);
   });
 });
