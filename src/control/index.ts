@@ -12,6 +12,7 @@ export {
   DEFAULT_TICK_ITERATIONS,
   PoseController,
   type PoseControllerOptions,
+  TargetError,
   type TickReport,
 } from './poseController.ts';
 export { type PoseCoordinate, poseCoordinates } from './poseCoordinates.ts';

@@ -57,6 +57,18 @@ export interface TickReport {
   readonly optimisation: StaticOptimizationResult;
 }
 
+/** A target setTargets refused: its coordinate is not controlled ('unknown'), or its value not a finite number. */
+export class TargetError extends Error {
+  constructor(
+    readonly coordinate: string,
+    readonly reason: 'unknown' | 'not-finite',
+    message: string,
+  ) {
+    super(message);
+    this.name = 'TargetError';
+  }
+}
+
 export class PoseController {
   /** The controlled coordinates (poseCoordinates.ts: hips, knees, ankles, lumbar), in the ragdoll's order. */
   readonly coordinates: readonly string[];
@@ -127,18 +139,25 @@ export class PoseController {
 
   /**
    * Sets the targets of the named coordinates (rad, OpenSim names and signs), clamped to the ragdoll's ranges;
-   * the others keep theirs. Throws on a name that is not a controlled coordinate or a non-finite value.
+   * the others keep theirs. Throws a TargetError on a name that is not a controlled coordinate or a value that
+   * is not a finite number (the one check of targets: the CLI words its own message from it).
    */
-  setTargets(targets: Readonly<Record<string, number>>): void {
+  setTargets(targets: Readonly<Record<string, unknown>>): void {
     for (const [name, value] of Object.entries(targets)) {
       const k = this.coordinates.indexOf(name);
       if (k < 0) {
-        throw new Error(
+        throw new TargetError(
+          name,
+          'unknown',
           `controller: ${name} is not a muscle-driven coordinate (${this.coordinates.join(', ')})`,
         );
       }
-      if (!Number.isFinite(value))
-        throw new Error(`controller: the target of ${name} must be a finite number`);
+      if (typeof value !== 'number' || !Number.isFinite(value))
+        throw new TargetError(
+          name,
+          'not-finite',
+          `controller: the target of ${name} must be a finite number`,
+        );
       const [lo, hi] = this.ranges[k]!;
       this.targetValues[k] = Math.min(hi, Math.max(lo, value));
       this.targetSet[k] = 1;

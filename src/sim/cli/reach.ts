@@ -4,7 +4,7 @@
 // it held (the set ones and every other muscle-driven coordinate at its start) and the final excitations.
 // The controller is built and checked for the fixed pelvis only (its statics have no ground contact), so
 // `--pelvis free` is refused, as a link with a target and a free pelvis is in the app.
-import { DEFAULT_CONTROL_INTERVAL, PoseController } from '../../control/poseController.ts';
+import { DEFAULT_CONTROL_INTERVAL, PoseController, TargetError } from '../../control/poseController.ts';
 import { PRESETS } from '../presets.ts';
 import { Simulation } from '../simulation.ts';
 import { CliError, choice, loadModel, parseFlags, positiveNumber, readJsonArg } from './io.ts';
@@ -41,14 +41,7 @@ export async function run(argv: readonly string[]): Promise<ReachResult> {
   });
   try {
     const controller = new PoseController(model, sim, { preset, interval: DEFAULT_CONTROL_INTERVAL });
-    for (const name of Object.keys(targets)) {
-      if (!controller.coordinates.includes(name)) {
-        throw new CliError(
-          `--target: '${name}' is not a muscle-driven coordinate (expected one of ${controller.coordinates.join(', ')})`,
-        );
-      }
-    }
-    controller.setTargets(targets);
+    setTargets(controller, targets);
     return {
       ...sampleRun(sim, duration, sampleDt, (n) => controller.step(n)),
       targets: controller.targets,
@@ -59,15 +52,28 @@ export async function run(argv: readonly string[]): Promise<ReachResult> {
   }
 }
 
-/** {coordinate: finite number (rad)} ({} holds the start pose); anything else is a CliError. */
-export function readTargets(input: unknown): Record<string, number> {
+/**
+ * A JSON object {coordinate: value} ({} holds the start pose), else a CliError. Its names and values are checked
+ * where they are used, by the controller (setTargets below).
+ */
+export function readTargets(input: unknown): Record<string, unknown> {
   if (input === null || typeof input !== 'object' || Array.isArray(input)) {
     throw new CliError('--target must be a JSON object mapping coordinate names to angles in radians');
   }
-  for (const [name, value] of Object.entries(input)) {
-    if (typeof value !== 'number' || !Number.isFinite(value)) {
-      throw new CliError(`--target.${name} must be a finite number (radians)`);
+  return input as Record<string, unknown>;
+}
+
+/** controller.setTargets, its refusals worded as the CLI's errors. */
+function setTargets(controller: PoseController, targets: Record<string, unknown>): void {
+  try {
+    controller.setTargets(targets);
+  } catch (e) {
+    if (!(e instanceof TargetError)) throw e;
+    if (e.reason === 'unknown') {
+      throw new CliError(
+        `--target: '${e.coordinate}' is not a muscle-driven coordinate (expected one of ${controller.coordinates.join(', ')})`,
+      );
     }
+    throw new CliError(`--target.${e.coordinate} must be a finite number (radians)`);
   }
-  return input as Record<string, number>;
 }
