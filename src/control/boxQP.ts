@@ -74,6 +74,7 @@ export class BoxQPSolver {
   private readonly hBase: Float64Array;
   /** Held unknowns not to release again until the point moves (see solve). */
   private readonly settled: Uint8Array;
+  private readonly result: BoxQPResult = { iterations: 0, converged: false, free: 0 };
   private warmN = -1;
 
   constructor(
@@ -96,7 +97,10 @@ export class BoxQPSolver {
     this.warmN = -1;
   }
 
-  /** Solves the problem into out (length >= n), starting from the previous solve's held set and point. */
+  /**
+   * Solves the problem into out (length >= n), starting from the previous solve's held set and point. The
+   * returned object is this solver's, overwritten by the next solve (no garbage per control tick).
+   */
   solve(p: BoxQPProblem, out: Float64Array, options: BoxQPOptions = {}): BoxQPResult {
     const { n, m } = p;
     if (n > this.maxN || m > this.maxM) {
@@ -206,7 +210,11 @@ export class BoxQPSolver {
       if (held[i] === FREE) free++;
     }
     if (!converged) this.faceMinimiser(p);
-    return { iterations, converged, free };
+    const result = this.result;
+    result.iterations = iterations;
+    result.converged = converged;
+    result.free = free;
+    return result;
   }
 
   /** hBase = diag(1/rho) + sum over free i of a_i a_i^T / w_i (lower triangle), from scratch. */

@@ -246,8 +246,7 @@ export class PoseController {
     }
     opt.momentArms.set(st.momentArms);
     const result = opt.solve(this.forces, this.excitations, this.solveOptions);
-    const names = sim.muscleNames;
-    for (let i = 0; i < n; i++) sim.setExcitation(names[i]!, this.excitations[i]!);
+    sim.setExcitationValues(this.excitations);
     if (this.report === null) this.report = { time: now, optimisation: result };
     else this.report.time = now;
     return this.excitations;

@@ -54,7 +54,6 @@ export class RagdollStatics {
   private readonly gravity: number;
   private readonly mounts: readonly ModelBodyMount[];
   private readonly paths: CompiledPaths;
-  private readonly poses: Float32Array<ArrayBuffer>;
   private readonly poses64: Float64Array;
   private readonly velocities: Float64Array<ArrayBuffer>;
   private readonly modelPoses: Float64Array;
@@ -117,7 +116,6 @@ export class RagdollStatics {
     this.centreGround = new Float64Array(3 * m);
     this.rotations = new Float64Array(9 * nb);
     this.coms = new Float64Array(3 * nb);
-    this.poses = new Float32Array(POSE_STRIDE * nb);
     this.poses64 = new Float64Array(POSE_STRIDE * nb);
     this.velocities = new Float64Array(VELOCITY_STRIDE * nb);
 
@@ -172,10 +170,8 @@ export class RagdollStatics {
     const spec = sim.spec;
     sim.coordinates(this.simQ);
     sim.coordinateSpeeds(this.simQdot);
-    sim.bodyTransforms(this.poses);
+    const poses = sim.bodyPoses(this.poses64);
     sim.bodyVelocities(this.velocities);
-    const poses = this.poses64;
-    for (let i = 0; i < poses.length; i++) poses[i] = this.poses[i]!;
     const nb = spec.bodies.length;
     for (let b = 0; b < nb; b++) {
       quatToMatrix(poses, POSE_STRIDE * b + 3, this.rotations, 9 * b);

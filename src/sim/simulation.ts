@@ -137,6 +137,8 @@ export class Simulation {
   private stepCount = 0;
   /** io and joints hold the current state (no world step since the last read). */
   private fresh = false;
+  /** io's linear velocities are those of the current state too (readLinear since the last read). */
+  private linearFresh = false;
   private initialExcitations: Float64Array;
 
   static async create(model: Model, options: SimulationOptions = {}): Promise<Simulation> {
@@ -240,6 +242,7 @@ export class Simulation {
       rw.scratch,
     );
     io.read();
+    this.linearFresh = false;
     this.joints.update(io.poses, io.velocities);
     this.muscles.excitations.set(this.initialExcitations);
     this.updateModelState(io);
@@ -257,8 +260,17 @@ export class Simulation {
   private readState(): void {
     if (this.fresh) return;
     this.io.read();
+    this.linearFresh = false;
     this.joints.update(this.io.poses, this.io.velocities);
     this.fresh = true;
+  }
+
+  /** readState and the linear velocities, read once per state however many getters ask. */
+  private readLinearState(): void {
+    this.readState();
+    if (this.linearFresh) return;
+    this.io.readLinear();
+    this.linearFresh = true;
   }
 
   /** Simulated time, s. */
@@ -277,6 +289,18 @@ export class Simulation {
 
   setExcitation(name: string, value: number): void {
     this.muscles.excitations[this.indexOfMuscle(name)] = clampExcitation(value);
+  }
+
+  /**
+   * Every muscle's excitation, in muscleNames order, clamped as setExcitation clamps them (the controller's
+   * per-tick write: no name lookups).
+   */
+  setExcitationValues(values: ArrayLike<number>): void {
+    const e = this.muscles.excitations;
+    if (values.length !== e.length) {
+      throw new Error(`setExcitationValues: ${values.length} values for ${e.length} muscles`);
+    }
+    for (let i = 0; i < e.length; i++) e[i] = clampExcitation(values[i]!);
   }
 
   /** Sets the named muscles' excitations; with `others`, every unnamed muscle gets that value. */
@@ -456,10 +480,9 @@ export class Simulation {
    * ones the step's joint torques use (a ball joint's from its X-Y-Z sequence, cos q2 kept >= 0.05).
    */
   coordinateSpeeds(out: Float64Array = new Float64Array(this.coordinateNames.length)): Float64Array {
-    this.readState();
+    this.readLinearState();
     out.set(this.joints.qdot);
     // The pelvis translations' rates are its origin's velocity, which readState leaves to readLinear.
-    this.io.readLinear();
     out[3] = this.io.velocities[0]!;
     out[4] = this.io.velocities[1]!;
     out[5] = this.io.velocities[2]!;
@@ -476,6 +499,13 @@ export class Simulation {
   bodyTransforms(out = new Float32Array(POSE_STRIDE * this.bodyNames.length)): Float32Array {
     this.readState();
     for (let i = 0; i < out.length; i++) out[i] = this.io.poses[i]!;
+    return out;
+  }
+
+  /** bodyTransforms at full (Float64) precision, for readers that compute with them (the controller). */
+  bodyPoses(out: Float64Array = new Float64Array(POSE_STRIDE * this.bodyNames.length)): Float64Array {
+    this.readState();
+    out.set(this.io.poses);
     return out;
   }
 
@@ -536,8 +566,7 @@ export class Simulation {
 
   /** Velocities of the body frame origins and angular velocities (VELOCITY_STRIDE), for tests. */
   bodyVelocities(out = new Float64Array(VELOCITY_STRIDE * this.bodyNames.length)): Float64Array {
-    this.readState();
-    this.io.readLinear();
+    this.readLinearState();
     out.set(this.io.velocities);
     return out;
   }

@@ -76,12 +76,12 @@ describe('PoseController', () => {
         'coordinates',
         'coordinateSpeeds',
         'modelCoordinates',
-        'bodyTransforms',
+        'bodyPoses',
         'bodyVelocities',
         'fiberLengths',
         'activations',
       ];
-      expect([...seen].sort()).toEqual([...reads, 'setExcitation'].sort());
+      expect([...seen].sort()).toEqual([...reads, 'setExcitationValues'].sort());
       for (const u of c.excitations) {
         expect(u).toBeGreaterThanOrEqual(0.01);
         expect(u).toBeLessThanOrEqual(1);
