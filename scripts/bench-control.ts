@@ -16,7 +16,7 @@ import { PerformanceObserver } from 'node:perf_hooks';
 import { fileURLToPath } from 'node:url';
 import { DEFAULT_TICK_ITERATIONS, PoseController } from '../src/control/poseController.ts';
 import { parseModel } from '../src/model/load.ts';
-import { PRESETS } from '../src/sim/presets.ts';
+import { PRESETS } from '../src/model/preset.ts';
 import { Simulation } from '../src/sim/simulation.ts';
 
 const model = parseModel(

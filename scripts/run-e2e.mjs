@@ -2,7 +2,7 @@
 import { spawnSync } from 'node:child_process';
 import { readdirSync } from 'node:fs';
 
-const specs = readdirSync(new URL('../e2e/', import.meta.url)).filter((f) => f.endsWith('.spec.ts'));
+const specs = readdirSync(new URL('../e2e', import.meta.url)).filter((f) => f.endsWith('.spec.ts'));
 if (specs.length === 0) {
   console.error('e2e: no Playwright specs in e2e/');
   process.exit(1);

@@ -1,5 +1,7 @@
 // Public API of the pose controller (issue #5): the controller the worker owns, the coordinates and ranges
 // the page's target sliders use, and the static optimisation with OpenSim's assumptions.
+
+export { type PoseCoordinate, poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
 export { DEFAULT_GAINS, type FeedbackGains } from './jointFeedback.ts';
 export {
   holdTorques,
@@ -15,4 +17,3 @@ export {
   TargetError,
   type TickReport,
 } from './poseController.ts';
-export { type PoseCoordinate, poseCoordinates } from './poseCoordinates.ts';

@@ -9,8 +9,9 @@
 // sent as the excitations. Coordinates without a target are held where they were at the first tick.
 import { type MuscleParams, muscleParams } from '../model/muscle/params.ts';
 import type { MuscleRules } from '../model/muscle/rules.ts';
+import type { Preset } from '../model/preset.ts';
+import { poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
 import type { Model } from '../model/schema.ts';
-import type { Preset } from '../sim/presets.ts';
 import type { Simulation } from '../sim/simulation.ts';
 import { DEFAULT_GAINS, type FeedbackGains, JointFeedback } from './jointFeedback.ts';
 import {
@@ -19,7 +20,6 @@ import {
   heldFiberForceAt,
   type LinearForces,
 } from './muscleForce.ts';
-import { poseCoordinates } from './poseCoordinates.ts';
 import { RagdollStatics } from './ragdollStatics.ts';
 import { DEFAULT_RHO, type StaticOptimizationResult, StaticOptimizer } from './staticOptimization.ts';
 

@@ -16,10 +16,10 @@ import { quatToMatrix, rotateInto } from '../model/math/quat.ts';
 import type { Vec3 } from '../model/math/vec3.ts';
 import { type CompiledPaths, compilePaths } from '../model/path/compiled.ts';
 import { CompiledPoint } from '../model/path/point.ts';
+import { type Preset, presetValues } from '../model/preset.ts';
+import { kneeAnchors } from '../model/ragdoll/knee.ts';
+import { type ModelBodyMount, modelBodyMounts, mountPoses } from '../model/ragdoll/mount.ts';
 import type { Model } from '../model/schema.ts';
-import { type ModelBodyMount, modelBodyMounts, mountPoses } from '../sim/muscles.ts';
-import { type Preset, presetValues } from '../sim/presets.ts';
-import { kneeAnchors } from '../sim/ragdoll/knee.ts';
 import type { Simulation } from '../sim/simulation.ts';
 
 /** One controlled coordinate: which ragdoll joint and axis carries it. */

@@ -1,8 +1,8 @@
 // The physics of musclepose: the 13-body ragdoll in Rapier driven by gait2392's muscles. Usable in Node and in
 // a Web Worker (no DOM, no three.js).
-export { PRESETS, type Preset, presetRules } from './presets.ts';
-export type { RagdollBodyName } from './ragdoll/spec.ts';
-export { RAGDOLL_BODIES } from './ragdoll/spec.ts';
+export { PRESETS, type Preset, presetRules } from '../model/preset.ts';
+export type { RagdollBodyName } from '../model/ragdoll/spec.ts';
+export { RAGDOLL_BODIES } from '../model/ragdoll/spec.ts';
 export {
   DEFAULT_DT,
   DEFAULT_FIBER_INTERVAL,

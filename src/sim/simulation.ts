@@ -4,22 +4,22 @@
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import { kinematicTree } from '../model/kinematics/tree.ts';
 import { hypot3 } from '../model/math/libm.ts';
+import { MuscleSet } from '../model/muscle/muscleSet.ts';
 import type { MuscleRules } from '../model/muscle/rules.ts';
-import type { Model } from '../model/schema.ts';
-import { BodyIO } from './bodyIO.ts';
-import { stateHash } from './hash.ts';
+import { type Preset, presetRules, presetValues } from '../model/preset.ts';
+import { JointState } from '../model/ragdoll/jointState.ts';
+import { JointTorques } from '../model/ragdoll/jointTorques.ts';
+import { kneeAnchors, splineChildOrigin } from '../model/ragdoll/knee.ts';
 import {
   addMountedWrenches,
   type ModelBodyMount,
-  MuscleSet,
   modelBodyMounts,
   mountPoses,
-} from './muscles.ts';
-import { type Preset, presetRules, presetValues } from './presets.ts';
-import { JointState } from './ragdoll/jointState.ts';
-import { JointTorques } from './ragdoll/jointTorques.ts';
-import { kneeAnchors, splineChildOrigin } from './ragdoll/knee.ts';
-import { buildRagdollSpec, posesAt, type RagdollSpec, ragdollCoordinates } from './ragdoll/spec.ts';
+} from '../model/ragdoll/mount.ts';
+import { buildRagdollSpec, posesAt, type RagdollSpec, ragdollCoordinates } from '../model/ragdoll/spec.ts';
+import type { Model } from '../model/schema.ts';
+import { BodyIO } from './bodyIO.ts';
+import { stateHash } from './hash.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
 import { buildWorld, type PelvisMode, type RagdollWorld } from './world.ts';
 

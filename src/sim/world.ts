@@ -13,10 +13,10 @@ import {
   type ColliderShape,
   type ContactGroup,
   ragdollColliders,
-} from './ragdoll/colliders.ts';
-import { checkKneeJoint, kneeAnchors } from './ragdoll/knee.ts';
-import { principal } from './ragdoll/massProps.ts';
-import type { RagdollJointSpec, RagdollSpec } from './ragdoll/spec.ts';
+} from '../model/ragdoll/colliders.ts';
+import { checkKneeJoint, kneeAnchors } from '../model/ragdoll/knee.ts';
+import { principal } from '../model/ragdoll/massProps.ts';
+import type { RagdollJointSpec, RagdollSpec } from '../model/ragdoll/spec.ts';
 
 type Rapier = typeof RAPIER;
 /** A vector in WASM memory, as Rapier's raw API takes it. */

@@ -3,9 +3,6 @@
 // lil-gui's package exports no CSS entry; the panel is built with injectStyles: false, so its sheet comes from here.
 import '../../node_modules/lil-gui/dist/lil-gui.css';
 import './style.css';
-import { type PoseCoordinate, poseCoordinates } from '../control/poseCoordinates.ts';
-import { muscleParams } from '../model/muscle/params.ts';
-import type { Model } from '../model/schema.ts';
 import {
   M_ACTIVATION,
   M_EXCITATION,
@@ -15,8 +12,11 @@ import {
   type RunSpec,
   type SimConfig,
   type SimLayout,
-} from '../sim/protocol.ts';
-import { buildRagdollSpec, type RagdollSpec } from '../sim/ragdoll/spec.ts';
+} from '../host/protocol.ts';
+import { muscleParams } from '../model/muscle/params.ts';
+import { type PoseCoordinate, poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
+import { buildRagdollSpec, type RagdollSpec } from '../model/ragdoll/spec.ts';
+import type { Model } from '../model/schema.ts';
 import { Panel } from './panel.ts';
 import { Plots } from './plots.ts';
 import { Readouts } from './readouts.ts';

@@ -1,7 +1,8 @@
 // Page entry, kept small so the worker (Rapier's WASM inside) starts loading at once: the worker, the model
 // fetch and the app's code (three.js, lil-gui, uPlot) then load side by side. A failure to load shows in the page.
-import { poseCoordinates } from '../control/poseCoordinates.ts';
+
 import { parseModel } from '../model/load.ts';
+import { poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
 import type { AppElements } from './app.ts';
 import { DEFAULT_SPEED, SimClient } from './simClient.ts';
 import { decodeHash, runOf } from './urlState.ts';

@@ -3,9 +3,9 @@
 // 0..1 slider with its number box per muscle, filed in folders by side and function. It only reports what
 // the user did (PanelActions); the app decides what follows.
 import GUI, { type Controller } from 'lil-gui';
-import type { PoseCoordinate } from '../control/poseCoordinates.ts';
+import { PELVIS_MODES, PRESET_NAMES, type SimConfig } from '../host/protocol.ts';
+import type { PoseCoordinate } from '../model/ragdoll/poseCoordinates.ts';
 import type { Model } from '../model/schema.ts';
-import { PELVIS_MODES, PRESET_NAMES, type SimConfig } from '../sim/protocol.ts';
 import { folderPlan, mirrorOf } from './folders.ts';
 import { EXCITATION_PRESETS, type ExcitationPreset, POSE_PRESETS, type PosePreset } from './presets.ts';
 import { DEG_PER_RAD, toDegrees } from './readouts.ts';

@@ -7,7 +7,7 @@ import {
   type SimLayout,
   type ToWorker,
   unhandled,
-} from '../sim/protocol.ts';
+} from '../host/protocol.ts';
 
 /** Simulated seconds per wall second at start. */
 export const DEFAULT_SPEED = 1;
@@ -36,7 +36,7 @@ export class SimClient {
 
   /** Starts the worker at once (it loads while the page fetches the model); listen() before init. */
   constructor() {
-    this.worker = new Worker(new URL('../sim/worker.ts', import.meta.url), { type: 'module' });
+    this.worker = new Worker(new URL('../host/worker.ts', import.meta.url), { type: 'module' });
     this.worker.addEventListener('message', this.onMessage);
     this.worker.addEventListener('error', this.onError);
     this.worker.addEventListener('messageerror', this.onMessageError);

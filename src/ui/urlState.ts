@@ -3,7 +3,6 @@
 // is `target=knee_angle_r:-1.05,...` (rad; `target=` alone: on, every coordinate held where it starts). Decoding never
 // throws: whatever is wrong is dropped or clamped and named in `warnings` (plain text, shown via textContent).
 
-import type { PoseCoordinate } from '../control/poseCoordinates.ts';
 import {
   PELVIS_MODES,
   type PelvisMode,
@@ -11,7 +10,8 @@ import {
   type PresetName,
   type RunSpec,
   type SimConfig,
-} from '../sim/protocol.ts';
+} from '../host/protocol.ts';
+import type { PoseCoordinate } from '../model/ragdoll/poseCoordinates.ts';
 
 /** Camera position and orbit target in ground (m). */
 export interface CameraState {

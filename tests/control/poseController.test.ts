@@ -1,7 +1,7 @@
 // The pose controller's API: targets, what it does to the simulation (excitations only), reset, determinism.
 import { describe, expect, it } from 'vitest';
 import { PoseController } from '../../src/control/poseController.ts';
-import { poseCoordinates } from '../../src/control/poseCoordinates.ts';
+import { poseCoordinates } from '../../src/model/ragdoll/poseCoordinates.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 

@@ -5,7 +5,7 @@ import { describe, expect, it } from 'vitest';
 import { holdTorques } from '../../src/control/modelStatics.ts';
 import { RagdollStatics } from '../../src/control/ragdollStatics.ts';
 import { geometryAt } from '../../src/model/path/geometry.ts';
-import { presetValues } from '../../src/sim/presets.ts';
+import { presetValues } from '../../src/model/preset.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 

@@ -3,7 +3,7 @@ import { writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import type { ReachResult } from '../../src/sim/cli/reach.ts';
+import type { ReachResult } from '../../src/host/cli/reach.ts';
 import { cli, cliJson } from '../helpers/cli.ts';
 
 describe('sim CLI: reach', () => {

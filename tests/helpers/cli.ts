@@ -1,5 +1,5 @@
 import { expect } from 'vitest';
-import { runCli } from '../../src/sim/cli/cli.ts';
+import { runCli } from '../../src/host/cli/cli.ts';
 
 /** Runs the CLI in-process as `npm run -s sim -- ...args` would, collecting both streams. */
 export async function cli(...args: string[]): Promise<{ code: number; stdout: string; stderr: string }> {

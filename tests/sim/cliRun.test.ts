@@ -1,6 +1,6 @@
 // The `run` and `bench` commands of `npm run -s sim --`.
 import { describe, expect, it } from 'vitest';
-import type { RunResult } from '../../src/sim/cli/run.ts';
+import type { RunResult } from '../../src/host/cli/run.ts';
 import { cli, cliJson } from '../helpers/cli.ts';
 
 describe('sim CLI: run', () => {

@@ -1,6 +1,6 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { StepClock } from '../../src/sim/clock.ts';
+import { StepClock } from '../../src/host/clock.ts';
 
 describe('StepClock', () => {
   it('runs one step per dt of wall time at speed 1', () => {

@@ -3,8 +3,8 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { fromMat3 } from '../../src/model/math/quat.ts';
-import { JointState } from '../../src/sim/ragdoll/jointState.ts';
-import { buildRagdollSpec, posesAt, ragdollCoordinates } from '../../src/sim/ragdoll/spec.ts';
+import { JointState } from '../../src/model/ragdoll/jointState.ts';
+import { buildRagdollSpec, posesAt, ragdollCoordinates } from '../../src/model/ragdoll/spec.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
 describe('coordinate read-back', () => {

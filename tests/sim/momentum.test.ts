@@ -5,7 +5,7 @@ import { describe, expect, it } from 'vitest';
 import { forwardKinematics } from '../../src/model/kinematics/forward.ts';
 import { packBodyPoses, packCoordinates } from '../../src/model/kinematics/packed.ts';
 import { SIMULATION_RULES } from '../../src/model/muscle/rules.ts';
-import { MuscleSet } from '../../src/sim/muscles.ts';
+import { MuscleSet } from '../../src/model/muscle/muscleSet.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
 describe('muscle forces', () => {

@@ -3,7 +3,7 @@
 import { describe, expect, it } from 'vitest';
 import { PoseController } from '../../src/control/poseController.ts';
 import { OPENSIM_RULES, SIMULATION_RULES } from '../../src/model/muscle/rules.ts';
-import { presetRules } from '../../src/sim/presets.ts';
+import { presetRules } from '../../src/model/preset.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 

@@ -14,9 +14,9 @@ import {
   type SimLayout,
   type ToWorker,
   transferablesOf,
-} from '../../src/sim/protocol.ts';
+} from '../../src/host/protocol.ts';
+import { FRAME_POOL, MAX_CATCH_UP, SimHost } from '../../src/host/workerHost.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
-import { FRAME_POOL, MAX_CATCH_UP, SimHost } from '../../src/sim/workerHost.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
 const model = loadRepoModel();

@@ -1,7 +1,7 @@
 // The ragdoll world's own step (world.ts stepper) is Rapier's World.step() without its per-step bookkeeping:
 // the same bodies after the same impulses, bit for bit, through contacts and joint limits.
 import { describe, expect, it } from 'vitest';
-import { buildRagdollSpec } from '../../src/sim/ragdoll/spec.ts';
+import { buildRagdollSpec } from '../../src/model/ragdoll/spec.ts';
 import { loadRapier } from '../../src/sim/rapier.ts';
 import { buildWorld, type RagdollWorld } from '../../src/sim/world.ts';
 import { loadRepoModel } from '../helpers/model.ts';

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { BODY_STRIDE } from '../../src/sim/protocol.ts';
-import { buildRagdollSpec } from '../../src/sim/ragdoll/spec.ts';
+import { BODY_STRIDE } from '../../src/host/protocol.ts';
+import { buildRagdollSpec } from '../../src/model/ragdoll/spec.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
 import { ghostPoses } from '../../src/ui/scene/ghostPose.ts';
 import { loadRepoModel } from '../helpers/model.ts';

@@ -1,7 +1,7 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { poseCoordinates } from '../../src/control/poseCoordinates.ts';
-import { PELVIS_MODES, PRESET_NAMES as PRESETS } from '../../src/sim/protocol.ts';
+import { PELVIS_MODES, PRESET_NAMES as PRESETS } from '../../src/host/protocol.ts';
+import { poseCoordinates } from '../../src/model/ragdoll/poseCoordinates.ts';
 import {
   DEFAULT_STATE,
   decodeHash,

@@ -3,7 +3,7 @@
 // the vertices here, on the CPU (under a thousand vertices, a small fraction of a millisecond). In SwiftShader a
 // mesh per shape (13 draws) measured about 8 ms a synchronised frame, one mesh with the same shapes about 4.
 import * as THREE from 'three';
-import { BODY_STRIDE, type SegmentShape, type SimLayout } from '../../sim/protocol.ts';
+import { BODY_STRIDE, type SegmentShape, type SimLayout } from '../../host/protocol.ts';
 import type { PlanarShadow } from './planarShadow.ts';
 import { type SceneLights, vertexLitMaterial } from './vertexLit.ts';
 

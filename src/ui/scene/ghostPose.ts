@@ -1,9 +1,10 @@
 // The target pose's body frames for the scene's ghost: the ragdoll's body frames (posesAt, forward kinematics
 // of the model) at the pose controller's targets over the pose the body started in, packed as a frame's bodies.
+
+import { BODY_STRIDE } from '../../host/protocol.ts';
 import { fromMat3 } from '../../model/math/quat.ts';
+import { posesAt, type RagdollSpec } from '../../model/ragdoll/spec.ts';
 import type { Model } from '../../model/schema.ts';
-import { BODY_STRIDE } from '../../sim/protocol.ts';
-import { posesAt, type RagdollSpec } from '../../sim/ragdoll/spec.ts';
 
 /**
  * Body poses (px, py, pz, qx, qy, qz, qw per body, in the ragdoll's body order, which is the frame's) of

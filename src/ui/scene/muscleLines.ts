@@ -1,7 +1,7 @@
 // All muscles as one set of fat line segments through their active path points, coloured by activation
 // (seed eq. 10), plus a halo drawn under the selected and the hovered muscle.
 import * as THREE from 'three';
-import { M_ACTIVATION, M_POINT_COUNT, MUSCLE_STRIDE, type SimLayout } from '../../sim/protocol.ts';
+import { M_ACTIVATION, M_POINT_COUNT, MUSCLE_STRIDE, type SimLayout } from '../../host/protocol.ts';
 import { muscleColour, srgbToLinear } from '../colour.ts';
 import { FatSegments } from './fatSegments.ts';
 

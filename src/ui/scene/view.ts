@@ -4,7 +4,7 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { mergeGeometries } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
-import { type FrameBuffers, M_POINT_COUNT, MUSCLE_STRIDE, type SimLayout } from '../../sim/protocol.ts';
+import { type FrameBuffers, M_POINT_COUNT, MUSCLE_STRIDE, type SimLayout } from '../../host/protocol.ts';
 import type { CameraState } from '../urlState.ts';
 import { BodyMeshes } from './bodies.ts';
 import { MUSCLE_WIDTH, MuscleLines } from './muscleLines.ts';

@@ -4,7 +4,7 @@ import { promisify } from 'node:util';
 import { describe, expect, it } from 'vitest';
 import { cli } from '../../helpers/cli.ts';
 
-const root = fileURLToPath(new URL('../../../', import.meta.url));
+const root = fileURLToPath(new URL('../../..', import.meta.url));
 
 describe('sim CLI', () => {
   it('as a process, prints geometry JSON on stdout only and exits 0', async () => {

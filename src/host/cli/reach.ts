@@ -5,8 +5,8 @@
 // The controller is built and checked for the fixed pelvis only (its statics have no ground contact), so
 // `--pelvis free` is refused, as a link with a target and a free pelvis is in the app.
 import { DEFAULT_CONTROL_INTERVAL, PoseController, TargetError } from '../../control/poseController.ts';
-import { PRESETS } from '../presets.ts';
-import { Simulation } from '../simulation.ts';
+import { PRESETS } from '../../model/preset.ts';
+import { Simulation } from '../../sim/simulation.ts';
 import { CliError, choice, loadModel, parseFlags, positiveNumber, readJsonArg } from './io.ts';
 import { type RunResult, sampleRun } from './run.ts';
 

@@ -3,19 +3,13 @@
 // Model bodies keep their OpenSim frames (pelvis, femur, tibia, torso; the foot is the talus frame holding
 // talus + calcaneus + toes, subtalar and mtp at 0). Head and arms are split off the torso (upperBody.ts); their
 // frames are parallel to the torso's at the default pose, with origins at their proximal joint centres.
-import { forwardKinematics } from '../../model/kinematics/forward.ts';
-import { type CompiledJoint, compileJoint } from '../../model/kinematics/joint.ts';
-import * as m3 from '../../model/math/mat3.ts';
-import {
-  compose,
-  IDENTITY_TRANSFORM,
-  inverse,
-  type Transform,
-  transformPoint,
-} from '../../model/math/transform.ts';
-import type { Vec3 } from '../../model/math/vec3.ts';
-import { distance, scale, sub, vec3 } from '../../model/math/vec3.ts';
-import type { Model } from '../../model/schema.ts';
+import { forwardKinematics } from '../kinematics/forward.ts';
+import { type CompiledJoint, compileJoint } from '../kinematics/joint.ts';
+import * as m3 from '../math/mat3.ts';
+import { compose, IDENTITY_TRANSFORM, inverse, type Transform, transformPoint } from '../math/transform.ts';
+import type { Vec3 } from '../math/vec3.ts';
+import { distance, scale, sub, vec3 } from '../math/vec3.ts';
+import type { Model } from '../schema.ts';
 import type { LimitParams } from './limits.ts';
 import { combine, expressIn, fromModelBody, type MassProps, scaleMass } from './massProps.ts';
 import { ELBOW, LUMBAR, NECK, type Range, SHOULDER } from './ranges.ts';

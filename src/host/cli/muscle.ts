@@ -10,7 +10,7 @@ import {
   OPENSIM_RULES,
   SIMULATION_RULES,
 } from '../../model/muscle/index.ts';
-import { presetRules } from '../presets.ts';
+import { presetRules } from '../../model/preset.ts';
 import { CliError, choice, loadModel, parseFlags, readJsonArg } from './io.ts';
 
 export interface MuscleStateInput {

@@ -3,8 +3,8 @@
 // lengths scaled to the model's legs, arms hanging at the sides. The trunk takes the rest of the mass, placed so
 // the six parts keep the HAT's total mass and centre of mass exactly; its inertia is de Leva's trunk's (the
 // HAT's own inertia is not kept: the arms now swing on their own).
-import type { Vec3 } from '../../model/math/vec3.ts';
-import { vec3 } from '../../model/math/vec3.ts';
+import type { Vec3 } from '../math/vec3.ts';
+import { vec3 } from '../math/vec3.ts';
 import {
   FOREARM,
   HAND,

@@ -3,7 +3,9 @@
 // sends frames whenever the page has a buffer set to spare. worker.ts binds it to the worker's global scope;
 // tests drive it directly in Node.
 import { PoseController } from '../control/index.ts';
+import { ragdollColliders } from '../model/ragdoll/colliders.ts';
 import type { Model } from '../model/schema.ts';
+import type { Simulation, SimulationOptions } from '../sim/simulation.ts';
 import { StepClock } from './clock.ts';
 import {
   allocateFrame,
@@ -22,8 +24,6 @@ import {
   type ToWorker,
   unhandled,
 } from './protocol.ts';
-import { ragdollColliders } from './ragdoll/colliders.ts';
-import type { Simulation, SimulationOptions } from './simulation.ts';
 
 /** Most simulated time one tick may catch up (s): beyond it the simulation falls behind wall time. */
 export const MAX_CATCH_UP = 0.1;

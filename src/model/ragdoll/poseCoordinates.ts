@@ -2,9 +2,9 @@
 // Rapier), so the page can build its target sliders with the names and limits the worker's controller uses:
 // every ragdoll coordinate a muscle crosses, the pelvis's excepted (hips, knees, ankles, lumbar). Ranges are
 // the ragdoll's joint ranges (gait2392's, hip adduction cut to +-78 deg: src/sim/ragdoll/spec.ts).
-import { coordinatesCrossing } from '../model/path/crossing.ts';
-import type { Model } from '../model/schema.ts';
-import { buildRagdollSpec, type RagdollSpec } from '../sim/ragdoll/spec.ts';
+import { coordinatesCrossing } from '../path/crossing.ts';
+import type { Model } from '../schema.ts';
+import { buildRagdollSpec, type RagdollSpec } from './spec.ts';
 
 export interface PoseCoordinate {
   readonly name: string;

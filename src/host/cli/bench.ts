@@ -3,7 +3,7 @@
 // step split into physics (Rapier, body I/O, joint torques) and muscles (paths, fibers, forces), and a last
 // line rtf=<real-time factor>. A benchmark, not a test: wall-clock numbers depend on the machine's load.
 import { loadavg } from 'node:os';
-import { Simulation } from '../simulation.ts';
+import { Simulation } from '../../sim/simulation.ts';
 import { loadModel, parseFlags, positiveNumber } from './io.ts';
 
 // Untimed: the body settles (under 2 s) and V8 finishes tiering Rapier's WASM and the step's JS up in the

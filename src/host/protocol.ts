@@ -1,9 +1,10 @@
 // Messages between the page and the simulation worker: one discriminated union per direction, typed post
 // functions on both ends, and the frame buffers that travel back and forth as transferables (the worker only
 // sends a frame when the page has given a buffer set back: that is the back-pressure).
+
+import type { Preset } from '../model/preset.ts';
 import type { Model } from '../model/schema.ts';
-import type { Preset } from './presets.ts';
-import type { PelvisMode } from './world.ts';
+import type { PelvisMode } from '../sim/world.ts';
 
 // Type-only imports: importing the protocol pulls none of the simulation's code into the page.
 export type { PelvisMode };

@@ -1,9 +1,10 @@
 // The simulation's module Web Worker: binds SimHost to the worker's global scope and ticks it. Anything that
 // throws is reported to the page as an `error` message (the page offers a restart).
 /// <reference lib="webworker" />
+
+import { loadRapier } from '../sim/rapier.ts';
+import { Simulation } from '../sim/simulation.ts';
 import { type FromWorker, postToPage, type ToWorker } from './protocol.ts';
-import { loadRapier } from './rapier.ts';
-import { Simulation } from './simulation.ts';
 import { SimHost } from './workerHost.ts';
 
 declare const self: DedicatedWorkerGlobalScope;

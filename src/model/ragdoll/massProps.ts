@@ -1,14 +1,14 @@
 // Rigid-body mass properties: combining bodies (parallel-axis theorem), moving them between frames, scaling
 // them, and the principal axes Rapier wants (setAdditionalMassProperties takes principal moments + a frame).
 
-import type { Mat3 } from '../../model/math/mat3.ts';
-import * as m3 from '../../model/math/mat3.ts';
-import { fromMat3, type Quat } from '../../model/math/quat.ts';
-import type { Transform } from '../../model/math/transform.ts';
-import { transformPoint } from '../../model/math/transform.ts';
-import type { Vec3 } from '../../model/math/vec3.ts';
-import { addScaled, scale, sub, ZERO } from '../../model/math/vec3.ts';
-import type { Body } from '../../model/schema.ts';
+import type { Mat3 } from '../math/mat3.ts';
+import * as m3 from '../math/mat3.ts';
+import { fromMat3, type Quat } from '../math/quat.ts';
+import type { Transform } from '../math/transform.ts';
+import { transformPoint } from '../math/transform.ts';
+import type { Vec3 } from '../math/vec3.ts';
+import { addScaled, scale, sub, ZERO } from '../math/vec3.ts';
+import type { Body } from '../schema.ts';
 
 export interface MassProps {
   readonly mass: number;

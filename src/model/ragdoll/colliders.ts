@@ -3,8 +3,8 @@
 // body landing on the ground in the free mode. Sizes are rough envelopes of the gait2392 bone geometry,
 // chosen here (no literature): thigh and shank capsules, a foot box whose sole lies at the calcaneus origin,
 // capsules for the trunk and arms, a ball for the head and one for the pelvis.
-import type { Vec3 } from '../../model/math/vec3.ts';
-import { add, scale, sub, vec3 } from '../../model/math/vec3.ts';
+import type { Vec3 } from '../math/vec3.ts';
+import { add, scale, sub, vec3 } from '../math/vec3.ts';
 import type { RagdollSpec } from './spec.ts';
 
 export type ColliderShape =

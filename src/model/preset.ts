@@ -2,9 +2,9 @@
 // 4.1 muscle rules) and the model's own (gait2392's 75.16 kg and 9.80665, every muscle as in the .osim and as
 // OpenSim 4.6's Thelen2003Muscle runs it: none of the section 4.1 rules).
 
-import { hypot3 } from '../model/math/libm.ts';
-import { type MuscleRules, OPENSIM_RULES, SIMULATION_RULES } from '../model/muscle/rules.ts';
-import type { Model } from '../model/schema.ts';
+import { hypot3 } from './math/libm.ts';
+import { type MuscleRules, OPENSIM_RULES, SIMULATION_RULES } from './muscle/rules.ts';
+import type { Model } from './schema.ts';
 
 /** The same names as the model core's muscle presets (src/model/muscle/params.ts). */
 export type Preset = 'seed' | 'opensim';

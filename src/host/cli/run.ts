@@ -1,9 +1,10 @@
 // `run --activations FILE|JSON --duration S --preset seed|opensim --pelvis fixed|free --sample-dt S
 //  [--lock-lumbar true|false]`: the ragdoll under constant excitations by muscle name (others 0), every
 // coordinate by its OpenSim name in radians (pelvis translations in metres), sampled every sample-dt.
+
+import { PRESETS } from '../../model/preset.ts';
 import type { Model } from '../../model/schema.ts';
-import { PRESETS } from '../presets.ts';
-import { Simulation } from '../simulation.ts';
+import { Simulation } from '../../sim/simulation.ts';
 import { CliError, choice, loadModel, parseFlags, positiveNumber, readJsonArg } from './io.ts';
 
 export interface RunResult {

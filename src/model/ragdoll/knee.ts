@@ -8,7 +8,7 @@
 // against OpenSim; one fixed hinge fitted to the splines misses their slope.) Positions between steps drift
 // by O(f'' dq^2), which Rapier's joint correction removes as the anchors are re-placed on the splines.
 
-import { cos, sin } from '../../model/math/libm.ts';
+import { cos, sin } from '../math/libm.ts';
 import type { RagdollJointSpec } from './spec.ts';
 
 /**

@@ -6,10 +6,10 @@
 // A hinge's angle is the relative rotation's angle about its axis. Joint frames F and M are parallel to their
 // bodies (checked in world.ts), so R_FM = R_parent^T R_child.
 
-import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../../model/kinematics/layout.ts';
-import { asin, atan2, cos, hypot3, sin } from '../../model/math/libm.ts';
-import { rotateInto } from '../../model/math/quat.ts';
-import type { Vec3 } from '../../model/math/vec3.ts';
+import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../kinematics/layout.ts';
+import { asin, atan2, cos, hypot3, sin } from '../math/libm.ts';
+import { rotateInto } from '../math/quat.ts';
+import type { Vec3 } from '../math/vec3.ts';
 import { jointTensors, type RagdollJointSpec, type RagdollSpec } from './spec.ts';
 
 /** Below this |cos q2| a ball joint is near gimbal lock: rates and torques use the clamped value. */
