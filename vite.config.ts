@@ -1,7 +1,7 @@
 import { defineConfig } from 'vite';
 
 // Cross-origin isolation (both servers): SharedArrayBuffer is available and performance.now() is not coarsened.
-// The frames themselves travel as transferable buffers (src/sim/protocol.ts).
+// The frames themselves travel as transferable buffers (src/host/protocol.ts).
 const isolation = {
   'Cross-Origin-Opener-Policy': 'same-origin',
   'Cross-Origin-Embedder-Policy': 'require-corp',

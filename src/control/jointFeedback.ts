@@ -26,7 +26,7 @@ export interface FeedbackGains {
   readonly minimumInertia: number;
 }
 
-// Chosen by the runs of tests/control/reach.test.ts (both presets within 1 deg of the targets 1.5 s after
+// Chosen by the runs of tests/system/reach.test.ts (both presets within 1 deg of the targets 1.5 s after
 // they are set, at a 4 ms control interval), not from literature. J_min: the foot's 0.015 kg m^2 about the
 // ankle would otherwise get gains below the few-percent errors of the muscle model in the ankle's large
 // opposing muscle torques.

@@ -7,7 +7,7 @@
 // - per muscle: MTU length, and the moment arm about every controlled coordinate as the ragdoll applies it:
 //   r = -dL/dq = sum over path points of (force direction per newton) . dP/dq, with dP/dq = u x (P - c) for
 //   points beyond the joint plus the point's own motion in its body for moving points. The same compiled paths
-//   and model-body mounting as the Simulation's muscles (src/sim/muscles.ts), so these are the generalized
+//   and model-body mounting as the Simulation's muscles (src/model/muscle/muscleSet.ts), so these are the generalized
 //   forces its tensions actually exert.
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
 import { kinematicTree } from '../model/kinematics/tree.ts';

@@ -11,7 +11,7 @@ import type { LinearForces } from './muscleForce.ts';
 
 /**
  * Penalty on the generalized-force residual, per (N m)^2 (an activation squared costs 1): a reachable torque
- * is met to within 3e-8 N m at the OpenSim fixture's poses (tests/control/opensim.test.ts), and an
+ * is met to within 3e-8 N m at the OpenSim fixture's poses (tests/opensim/staticOptimization.test.ts), and an
  * unreachable one costs far more than any activation pattern, so the fit comes first.
  */
 export const DEFAULT_RHO = 1e6;

@@ -25,7 +25,7 @@ import { buildWorld, type PelvisMode, type RagdollWorld } from './world.ts';
 
 // Step settings, chosen from measurements (scripts/bench-timestep.ts: worst last-0.5 s error against the six
 // OpenSim patterns, fastest body in a settled all-muscles-on run, worst joint separation falling freely with
-// every muscle on, CPU time; and the fast-check robustness runs of tests/sim, 40 a mode with a fixed seed):
+// every muscle on, CPU time; and the fast-check robustness runs of tests/system, 40 a mode with a fixed seed):
 // - The OpenSim error hardly depends on the step: 2.6-2.8 deg worst (the seed experiment's hip, where our knee
 //   sits on its +10 deg limit and OpenSim's does not) for 1, 2 and 3 ms, 3.5-3.9 deg at 4 ms.
 // - The muscles couple to the bodies explicitly through their tendons (the stiff element): a settled body stays

@@ -1,5 +1,5 @@
 // The seed report's section 4.1 assumptions, as switches. The 'seed' preset runs with all of them on; OpenSim has
-// none of them, so the 'opensim' preset (src/sim/presets.ts presetRules) and every comparison with OpenSim run
+// none of them, so the 'opensim' preset (src/model/preset.ts presetRules) and every comparison with OpenSim run
 // OPENSIM_RULES.
 
 export interface MuscleRules {

@@ -1,7 +1,7 @@
 // The coordinates the pose controller drives, with their ranges, from the model alone (no Simulation, no
 // Rapier), so the page can build its target sliders with the names and limits the worker's controller uses:
 // every ragdoll coordinate a muscle crosses, the pelvis's excepted (hips, knees, ankles, lumbar). Ranges are
-// the ragdoll's joint ranges (gait2392's, hip adduction cut to +-78 deg: src/sim/ragdoll/spec.ts).
+// the ragdoll's joint ranges (gait2392's, hip adduction cut to +-78 deg: src/model/ragdoll/spec.ts).
 import { coordinatesCrossing } from '../path/crossing.ts';
 import type { Model } from '../schema.ts';
 import { buildRagdollSpec, type RagdollSpec } from './spec.ts';

@@ -104,7 +104,7 @@ const ELBOW_PASSIVE: PassiveSpec = { stiffness: 3, damping: 0.5 };
 // Limit torques of the ball joints (CoordinateLimitForce-like, limits.ts; implicit, so stiffness costs no
 // stability), critically damped for each coordinate's inertia. The implicit torque is about (k x + c v) /
 // (1 + h (c + h k) G) with G the two bodies' mobility, which caps the effective stiffness near 1 / (h^2 G) and
-// already halves it at 1e5. Chosen from deep robustness runs (tests/sim/robustness.test.ts, 100 runs a seed,
+// already halves it at 1e5. Chosen from deep robustness runs (tests/system/robustness.test.ts, 100 runs a seed,
 // free mode): at 1e5 a falling body drove the hip 5.2-5.7 deg past its range (2 runs in 300); at 1e6 the worst
 // was 4.4 deg in 600 runs, and the strongest muscle torques overshoot by about a degree. (Both on the old box
 // ground, world.ts; on the half-space the worst in 500 free runs was 2.9 deg.)

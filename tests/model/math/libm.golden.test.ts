@@ -5,7 +5,7 @@
 // this port; any edit that changes a bit fails here, on every engine.
 import { describe, expect, it } from 'vitest';
 import * as libm from '../../../src/model/math/libm.ts';
-import { bitsHex, fromHex } from './libmSupport.ts';
+import { bitsHex, fromHex } from './support/libm.ts';
 
 type Name = 'sin' | 'cos' | 'exp' | 'log' | 'atan' | 'atan2' | 'asin' | 'acos';
 

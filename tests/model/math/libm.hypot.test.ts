@@ -4,7 +4,7 @@
 // Math.hypot is no reference here: V8's scaled, compensated version was measured up to ~1.8 ulp off.
 import { describe, expect, it } from 'vitest';
 import { hypot2, hypot3, hypot4 } from '../../../src/model/math/libm.ts';
-import { Doubles, sqrtSumSquaresErrorUlps } from './libmSupport.ts';
+import { Doubles, sqrtSumSquaresErrorUlps } from './support/libm.ts';
 
 const N = 100_000;
 

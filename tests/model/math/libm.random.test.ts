@@ -3,7 +3,7 @@
 // every sweep below, including random bit patterns that reach the Payne-Hanek path).
 import { describe, expect, it } from 'vitest';
 import * as libm from '../../../src/model/math/libm.ts';
-import { Doubles, sameValue, ulpDistance } from './libmSupport.ts';
+import { Doubles, sameValue, ulpDistance } from './support/libm.ts';
 
 const N = 100_000;
 

@@ -3,7 +3,7 @@
 import { describe, expect, it } from 'vitest';
 import { fromWords, highWord, lowWord, scalbn, withLowWord } from '../../../src/model/math/libm/bits.ts';
 import { acos, asin, atan, atan2, cos, exp, log, sin } from '../../../src/model/math/libm.ts';
-import { nudge, sqrtSumSquaresErrorUlps, ulpDistance } from './libmSupport.ts';
+import { nudge, sqrtSumSquaresErrorUlps, ulpDistance } from './support/libm.ts';
 
 const INF = Number.POSITIVE_INFINITY;
 const NAN = Number.NaN;

@@ -16,7 +16,7 @@ import {
   stepMuscle,
 } from '../../../src/model/muscle/index.ts';
 import { loadRepoModel } from '../../helpers/model.ts';
-import { distinctMuscles } from './sweep.ts';
+import { distinctMuscles } from './support/sweep.ts';
 
 const model = loadRepoModel();
 const muscles = distinctMuscles(model.muscles);

@@ -1,7 +1,7 @@
 import * as THREE from 'three';
 import { describe, expect, it } from 'vitest';
-import { BODY_STRIDE, type SimLayout } from '../../src/host/protocol.ts';
-import { boneGeometry, poseBones } from '../../src/ui/scene/bodies.ts';
+import { BODY_STRIDE, type SimLayout } from '../../../src/host/protocol.ts';
+import { boneGeometry, poseBones } from '../../../src/ui/scene/bodies.ts';
 
 const layout: SimLayout = {
   dt: 0.002,

@@ -1,8 +1,8 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import * as m3 from '../../src/model/math/mat3.ts';
-import { toMat3 } from '../../src/model/math/quat.ts';
-import { combine, fromGyration, principal } from '../../src/model/ragdoll/massProps.ts';
+import * as m3 from '../../../src/model/math/mat3.ts';
+import { toMat3 } from '../../../src/model/math/quat.ts';
+import { combine, fromGyration, principal } from '../../../src/model/ragdoll/massProps.ts';
 
 describe('mass properties', () => {
   it('principal axes rebuild the inertia (R diag(I) R^T)', () => {

@@ -4,7 +4,7 @@
 import { describe, expect, it } from 'vitest';
 import { OPENSIM_RULES, SIMULATION_RULES } from '../../../src/model/muscle/index.ts';
 import { loadRepoModel } from '../../helpers/model.ts';
-import { distinctMuscles, sweep } from './sweep.ts';
+import { distinctMuscles, sweep } from './support/sweep.ts';
 
 const model = loadRepoModel();
 

@@ -3,8 +3,8 @@ import { writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import type { ReachResult } from '../../src/host/cli/reach.ts';
-import { cli, cliJson } from '../helpers/cli.ts';
+import type { ReachResult } from '../../../src/host/cli/reach.ts';
+import { cli, cliJson } from '../../helpers/cli.ts';
 
 describe('sim CLI: reach', () => {
   it("prints run's JSON plus the held targets and the final excitations", async () => {

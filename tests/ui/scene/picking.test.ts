@@ -1,6 +1,6 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { closestParameter, nearestMuscle, SAME_DISTANCE } from '../../src/ui/scene/picking.ts';
+import { closestParameter, nearestMuscle, SAME_DISTANCE } from '../../../src/ui/scene/picking.ts';
 
 /** Screen slots from [x, y, z] triples. */
 const slots = (...p: [number, number, number][]) => Float32Array.from(p.flat());

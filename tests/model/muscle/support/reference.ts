@@ -2,10 +2,10 @@
 // Dormand-Prince 5(4) with error control (absolute 1e-10 L_opt on the fiber, 1e-10 on activation), which
 // shrinks its steps to microseconds where the fiber equation is stiff instead of going unstable as a fixed-step
 // RK4 does there (measured: RK4 at 2 us diverges on add_brev_r at a = 0.01, |dv/dL| reaches ~1e6 /s).
-import { activationDerivative, clampActivation } from '../../../src/model/muscle/activation.ts';
-import type { MuscleParams } from '../../../src/model/muscle/params.ts';
-import type { MuscleRules } from '../../../src/model/muscle/rules.ts';
-import { evaluateFiber, FiberEval, minimumFiberLength } from '../../../src/model/muscle/thelen.ts';
+import { activationDerivative, clampActivation } from '../../../../src/model/muscle/activation.ts';
+import type { MuscleParams } from '../../../../src/model/muscle/params.ts';
+import type { MuscleRules } from '../../../../src/model/muscle/rules.ts';
+import { evaluateFiber, FiberEval, minimumFiberLength } from '../../../../src/model/muscle/thelen.ts';
 
 export interface ReferenceCase {
   p: MuscleParams;

@@ -2,11 +2,11 @@
 // bodies, their forces and torques vanish, so they add nothing to the body's momentum.
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { forwardKinematics } from '../../src/model/kinematics/forward.ts';
-import { packBodyPoses, packCoordinates } from '../../src/model/kinematics/packed.ts';
-import { SIMULATION_RULES } from '../../src/model/muscle/rules.ts';
-import { MuscleSet } from '../../src/model/muscle/muscleSet.ts';
-import { loadRepoModel } from '../helpers/model.ts';
+import { forwardKinematics } from '../../../src/model/kinematics/forward.ts';
+import { packBodyPoses, packCoordinates } from '../../../src/model/kinematics/packed.ts';
+import { MuscleSet } from '../../../src/model/muscle/muscleSet.ts';
+import { SIMULATION_RULES } from '../../../src/model/muscle/rules.ts';
+import { loadRepoModel } from '../../helpers/model.ts';
 
 describe('muscle forces', () => {
   const model = loadRepoModel();

@@ -1,9 +1,9 @@
 import { describe, expect, it } from 'vitest';
-import { BODY_STRIDE } from '../../src/host/protocol.ts';
-import { buildRagdollSpec } from '../../src/model/ragdoll/spec.ts';
-import { Simulation } from '../../src/sim/simulation.ts';
-import { ghostPoses } from '../../src/ui/scene/ghostPose.ts';
-import { loadRepoModel } from '../helpers/model.ts';
+import { BODY_STRIDE } from '../../../src/host/protocol.ts';
+import { buildRagdollSpec } from '../../../src/model/ragdoll/spec.ts';
+import { Simulation } from '../../../src/sim/simulation.ts';
+import { ghostPoses } from '../../../src/ui/scene/ghostPose.ts';
+import { loadRepoModel } from '../../helpers/model.ts';
 
 const model = loadRepoModel();
 

@@ -1,7 +1,7 @@
 // The `run` and `bench` commands of `npm run -s sim --`.
 import { describe, expect, it } from 'vitest';
-import type { RunResult } from '../../src/host/cli/run.ts';
-import { cli, cliJson } from '../helpers/cli.ts';
+import type { RunResult } from '../../../src/host/cli/run.ts';
+import { cli, cliJson } from '../../helpers/cli.ts';
 
 describe('sim CLI: run', () => {
   it('prints every ragdoll coordinate by OpenSim name, sampled every sample-dt', async () => {

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { qualityFor, SOFTWARE_PIXEL_RATIO } from '../../src/ui/scene/quality.ts';
+import { qualityFor, SOFTWARE_PIXEL_RATIO } from '../../../src/ui/scene/quality.ts';
 
 describe('rendering quality', () => {
   it('treats SwiftShader and llvmpipe as software rasterisers', () => {

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { FatSegments } from '../../src/ui/scene/fatSegments.ts';
+import { FatSegments } from '../../../src/ui/scene/fatSegments.ts';
 
 describe('wide segments', () => {
   const segments = new FatSegments(3, { width: 4 });

@@ -1,9 +1,9 @@
-// The robustness property's pieces, shared by tests/sim/robustness.test.ts (the suite's depth) and deeper,
+// The robustness property's pieces, shared by tests/system/robustness.test.ts (the suite's depth) and deeper,
 // env-gated runs of the same property: random excitation schedules for all 92 muscles, and one run of a
 // schedule that records the worst of every checked quantity, so a deep run can report its margins.
 import fc from 'fast-check';
-import type { Model } from '../../src/model/schema.ts';
-import { Simulation, type SimulationOptions } from '../../src/sim/simulation.ts';
+import type { Model } from '../../../src/model/schema.ts';
+import { Simulation, type SimulationOptions } from '../../../src/sim/simulation.ts';
 
 export interface Segment {
   readonly steps: number;

@@ -11,7 +11,7 @@ import {
   stepMuscle,
 } from '../../../src/model/muscle/index.ts';
 import { loadRepoModel } from '../../helpers/model.ts';
-import { type ReferenceResult, referenceSolution } from './reference.ts';
+import { type ReferenceResult, referenceSolution } from './support/reference.ts';
 
 const model = loadRepoModel();
 const rules = SIMULATION_RULES;

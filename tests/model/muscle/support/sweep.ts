@@ -12,8 +12,8 @@ import {
   muscleParams,
   staticEquilibriumFiberLength,
   stepMuscle,
-} from '../../../src/model/muscle/index.ts';
-import type { Muscle } from '../../../src/model/schema.ts';
+} from '../../../../src/model/muscle/index.ts';
+import type { Muscle } from '../../../../src/model/schema.ts';
 
 export const SWEEP_ACTIVATIONS = [0.01, 0.1, 0.5, 1];
 export const SWEEP_MTU_RATIOS = [0.5, 0.6, 0.7, 0.8, 0.9, 1, 1.1, 1.2, 1.3, 1.4, 1.5];

@@ -8,7 +8,7 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { loadRepoModel } from '../helpers/model.ts';
-import { emptyWorst, mergeWorst, runSchedule, scheduleArbitrary } from './robustnessRun.ts';
+import { emptyWorst, mergeWorst, runSchedule, scheduleArbitrary } from './support/robustnessRun.ts';
 
 const MAX_SPEED = 50;
 const MAX_SEPARATION = 0.005;

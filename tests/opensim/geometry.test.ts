@@ -3,11 +3,11 @@
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
-import { forwardKinematics } from '../../../src/model/kinematics/forward.ts';
-import { coordinatesCrossing } from '../../../src/model/path/crossing.ts';
-import { musclePath } from '../../../src/model/path/geometry.ts';
-import { poseReport } from '../../../src/model/path/report.ts';
-import { loadRepoModel } from '../../helpers/model.ts';
+import { forwardKinematics } from '../../src/model/kinematics/forward.ts';
+import { coordinatesCrossing } from '../../src/model/path/crossing.ts';
+import { musclePath } from '../../src/model/path/geometry.ts';
+import { poseReport } from '../../src/model/path/report.ts';
+import { loadRepoModel } from '../helpers/model.ts';
 
 interface FixtureMuscle {
   length: number;
@@ -19,7 +19,7 @@ interface Fixture {
 }
 
 const fixture = JSON.parse(
-  readFileSync(fileURLToPath(new URL('../../fixtures/opensim/geometry.json', import.meta.url)), 'utf8'),
+  readFileSync(fileURLToPath(new URL('../fixtures/opensim/geometry.json', import.meta.url)), 'utf8'),
 ) as Fixture;
 const model = loadRepoModel();
 const TRUNK = /^(ercspn|intobl|extobl)_/;

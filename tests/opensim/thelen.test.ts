@@ -16,8 +16,8 @@ import {
   muscleParams,
   OPENSIM_RULES,
   SIMULATION_RULES,
-} from '../../../src/model/muscle/index.ts';
-import { loadRepoModel } from '../../helpers/model.ts';
+} from '../../src/model/muscle/index.ts';
+import { loadRepoModel } from '../helpers/model.ts';
 
 interface State {
   muscle: string;
@@ -54,7 +54,7 @@ interface Fixture {
 }
 
 const fixture = JSON.parse(
-  readFileSync(fileURLToPath(new URL('../../fixtures/opensim/thelen.json', import.meta.url)), 'utf8'),
+  readFileSync(fileURLToPath(new URL('../fixtures/opensim/thelen.json', import.meta.url)), 'utf8'),
 ) as Fixture;
 const model = loadRepoModel();
 const params = new Map(model.muscles.map((m) => [m.name, muscleParams(m, 'opensim')]));

@@ -1,8 +1,8 @@
 // The head-arms-trunk split keeps gait2392's torso mass and centre of mass; the split parts are placed where
 // de Leva's ratios put them.
 import { describe, expect, it } from 'vitest';
-import { buildRagdollSpec } from '../../src/model/ragdoll/spec.ts';
-import { loadRepoModel } from '../helpers/model.ts';
+import { buildRagdollSpec } from '../../../src/model/ragdoll/spec.ts';
+import { loadRepoModel } from '../../helpers/model.ts';
 
 const UPPER = ['torso', 'head', 'humerus_r', 'forearm_r', 'humerus_l', 'forearm_l'];
 

@@ -10,7 +10,7 @@ describe('sim CLI', () => {
   it('as a process, prints geometry JSON on stdout only and exits 0', async () => {
     const { stdout, stderr } = await promisify(execFile)(
       'npx',
-      ['tsx', 'src/sim/cli/main.ts', 'geometry', '--poses', '[{"knee_angle_r": -1.0}]'],
+      ['tsx', 'src/host/cli/main.ts', 'geometry', '--poses', '[{"knee_angle_r": -1.0}]'],
       { cwd: root },
     );
     expect(stderr).toBe('');
@@ -20,7 +20,7 @@ describe('sim CLI', () => {
   });
 
   it('as a process, exits 2 with a one-line reason on bad input', async () => {
-    const run = promisify(execFile)('npx', ['tsx', 'src/sim/cli/main.ts', 'geometry'], { cwd: root });
+    const run = promisify(execFile)('npx', ['tsx', 'src/host/cli/main.ts', 'geometry'], { cwd: root });
     await expect(run).rejects.toMatchObject({
       code: 2,
       stdout: '',

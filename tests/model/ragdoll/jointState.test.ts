@@ -2,10 +2,10 @@
 // follows OpenSim's CustomJoint convention (body-fixed sequence of the model's axes, left side mirrored).
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { fromMat3 } from '../../src/model/math/quat.ts';
-import { JointState } from '../../src/model/ragdoll/jointState.ts';
-import { buildRagdollSpec, posesAt, ragdollCoordinates } from '../../src/model/ragdoll/spec.ts';
-import { loadRepoModel } from '../helpers/model.ts';
+import { fromMat3 } from '../../../src/model/math/quat.ts';
+import { JointState } from '../../../src/model/ragdoll/jointState.ts';
+import { buildRagdollSpec, posesAt, ragdollCoordinates } from '../../../src/model/ragdoll/spec.ts';
+import { loadRepoModel } from '../../helpers/model.ts';
 
 describe('coordinate read-back', () => {
   const model = loadRepoModel();
