@@ -1,6 +1,6 @@
 import { execFileSync } from 'node:child_process';
 import { expect, test } from '@playwright/test';
-import { EXCITATION_PRESETS } from '../src/ui/presets.ts';
+import { EXCITATION_PATTERNS } from '../src/ui/patterns.ts';
 import { DEFAULT_STATE, encodeHash } from '../src/ui/urlState.ts';
 import {
   canvasPixels,
@@ -128,7 +128,7 @@ test('the canvas is not blank: body, grid and red muscle lines are drawn', async
 const DETERMINISM_RUNS = [
   {
     name: 'knee flexion, seed preset, pelvis fixed, 1500 steps',
-    excitations: EXCITATION_PRESETS.find((p) => p.id === 'knee-flexion')!.excitations,
+    excitations: EXCITATION_PATTERNS.find((p) => p.id === 'knee-flexion')!.excitations,
     pelvis: 'fixed',
     preset: 'seed',
     steps: 1500,

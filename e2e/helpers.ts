@@ -1,6 +1,6 @@
 // Shared steps of the e2e specs: open a pose URL, read the readouts, run to a step, count canvas pixels.
 import { expect, type Locator, type Page } from '@playwright/test';
-import { EXCITATION_PRESETS } from '../src/ui/presets.ts';
+import { EXCITATION_PATTERNS } from '../src/ui/patterns.ts';
 import { DEFAULT_STATE, encodeHash } from '../src/ui/urlState.ts';
 import { loadRepoModel } from '../tests/helpers/model.ts';
 
@@ -8,7 +8,7 @@ export const MUSCLES = loadRepoModel().muscles.map((m) => m.name);
 
 /** The app's own URL for a panel preset, pelvis fixed, seed constants, optionally stopping at a step. */
 export function presetHash(id: string, steps: number | null = null): string {
-  const p = EXCITATION_PRESETS.find((x) => x.id === id);
+  const p = EXCITATION_PATTERNS.find((x) => x.id === id);
   if (!p) throw new Error(`no preset ${id}`);
   return encodeHash({ ...DEFAULT_STATE, excitations: p.excitations, steps }, MUSCLES);
 }

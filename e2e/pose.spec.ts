@@ -1,20 +1,20 @@
 // The pose controller in the browser (issue #5): a pose preset chosen in the panel, and the muscles alone take
 // the knee there; the link then holds the target.
 import { expect, type Page, test } from '@playwright/test';
-import { POSE_PRESETS } from '../src/ui/presets.ts';
+import { NAMED_POSES } from '../src/ui/poses.ts';
 import { coordinate, dragSliderToFull, open, simTime, track } from './helpers.ts';
 
 test('choosing "Knee 60 deg" settles the right knee within 3 deg of -60 (t = 2-3 s), the sliders follow the controller, the link holds the target', async ({
   page,
 }) => {
-  const preset = POSE_PRESETS.find((p) => p.id === 'knee-60')!;
+  const preset = NAMED_POSES.find((p) => p.id === 'knee-60')!;
   await open(page, '#pelvis=fixed&preset=seed');
   // Let the run get past t = 3 s first, so the restart the preset makes is seen as a drop in time (the restarted
   // run takes 3 s of wall time to get back there).
   await expect.poll(() => simTime(page), { timeout: 30_000 }).toBeGreaterThan(3);
   const before = await simTime(page);
   await page.locator('[data-folder="pose"] > .lil-title').click();
-  await page.locator(`[data-pose-preset="${preset.id}"] button`).click();
+  await page.locator(`[data-pose="${preset.id}"] button`).click();
   await expect.poll(() => simTime(page), { intervals: [20] }).toBeLessThan(Math.min(before, 3) - 0.5);
   // The controller's excitations on the sliders while the knee moves (and later once it holds).
   const moving = await sliderValues(page);

@@ -1,6 +1,7 @@
 // Times stepMuscle for every muscle of public/muscles.json, as the physics step calls it: the MTU lengths of
 // the default pose (from the path code), moved by a small sinusoid so each step solves a fresh fiber equation.
 // Run: npx tsx scripts/bench-muscle.ts [dt=1/240] [substeps=1]   (prints ns per muscle-step; not a test)
+
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { forwardKinematics } from '../src/model/kinematics/forward.ts';
@@ -9,13 +10,13 @@ import { parseModel } from '../src/model/load.ts';
 import {
   createMuscleOutput,
   createMuscleState,
-  type MusclePreset,
   muscleParams,
   SIMULATION_RULES,
   type StepOptions,
   stepMuscle,
 } from '../src/model/muscle/index.ts';
 import { compilePaths } from '../src/model/path/compiled.ts';
+import type { Preset } from '../src/model/preset.ts';
 
 const model = parseModel(
   JSON.parse(readFileSync(fileURLToPath(new URL('../public/muscles.json', import.meta.url)), 'utf8')),
@@ -31,7 +32,7 @@ paths.update(packBodyPoses(forwardKinematics(model, q0), bodies), packCoordinate
 const rest = Float64Array.from(paths.lengths);
 const n = model.muscles.length;
 
-function run(preset: MusclePreset, label: string, excitation: (m: number, step: number) => number): void {
+function run(preset: Preset, label: string, excitation: (m: number, step: number) => number): void {
   const params = model.muscles.map((m) => muscleParams(m, preset));
   const states = params.map((p, m) => createMuscleState(p, excitation(m, 0), rest[m]!, 'equilibrium'));
   const outs = params.map(() => createMuscleOutput());

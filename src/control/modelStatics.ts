@@ -4,13 +4,15 @@
 // its minimum activation and 1 (OpenSim's bounds are each actuator's min and max control: 0.01 and 1 for every
 // gait2392 muscle, recorded in the fixture). Optionally with the fixture's like-for-like additions (passive
 // forces, tendon lengths: MuscleOverrides), to check that OpenSim's optimisation with them is what we expect.
+
 import { solveTree } from '../model/kinematics/forward.ts';
 import { coordinateMotions, pointRate } from '../model/kinematics/jacobian.ts';
 import { coordinateVector, kinematicTree } from '../model/kinematics/tree.ts';
 import { transformPoint } from '../model/math/transform.ts';
 import { dot, fromTuple } from '../model/math/vec3.ts';
-import { type MusclePreset, muscleParams } from '../model/muscle/params.ts';
+import { muscleParams } from '../model/muscle/params.ts';
 import { geometryAt } from '../model/path/geometry.ts';
+import type { Preset } from '../model/preset.ts';
 import type { Model } from '../model/schema.ts';
 import { createLinearForces, rigidTendonForce } from './muscleForce.ts';
 import { DEFAULT_RHO, StaticOptimizer } from './staticOptimization.ts';
@@ -69,7 +71,7 @@ export function modelStaticOptimization(
   model: Model,
   q: Readonly<Record<string, number>>,
   coordinates: readonly string[],
-  preset: MusclePreset = 'opensim',
+  preset: Preset = 'opensim',
   overrides: MuscleOverrides = {},
 ): ModelStaticOptimization {
   const n = model.muscles.length;

@@ -2,20 +2,21 @@
 // functions on both ends, and the frame buffers that travel back and forth as transferables (the worker only
 // sends a frame when the page has given a buffer set back: that is the back-pressure).
 
-import type { Preset } from '../model/preset.ts';
 import type { Model } from '../model/schema.ts';
 import type { PelvisMode } from '../sim/world.ts';
 
 // Type-only imports: importing the protocol pulls none of the simulation's code into the page.
 export type { PelvisMode };
-export type PresetName = Preset;
+
+import type { Preset } from '../model/preset.ts';
+
+export { PRESETS, type Preset } from '../model/preset.ts';
 export const PELVIS_MODES: readonly PelvisMode[] = ['fixed', 'free'];
-export const PRESET_NAMES: readonly PresetName[] = ['seed', 'opensim'];
 
 /** What decides the motion besides the excitations (changing it rebuilds the simulation at t = 0). */
 export interface SimConfig {
   readonly pelvis: PelvisMode;
-  readonly preset: PresetName;
+  readonly preset: Preset;
   readonly activationDynamics: boolean;
 }
 

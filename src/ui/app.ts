@@ -28,9 +28,9 @@ import {
   type Decoded,
   decodeHash,
   encodeHash,
-  type PoseState,
   quantiseExcitation,
   runOf,
+  type UrlState,
 } from './urlState.ts';
 
 /** Most URL warnings listed; the rest are counted. */
@@ -57,7 +57,7 @@ export interface AppElements {
 }
 
 export class App {
-  private state: PoseState;
+  private state: UrlState;
   private client: SimClient;
   private readonly view: SceneView;
   private readonly panel: Panel;
@@ -148,7 +148,7 @@ export class App {
           if (this.state.targets !== null) this.stopPoseControl();
           this.setAllExcitations({});
         },
-        preset: (p) => {
+        pattern: (p) => {
           if (this.state.targets !== null) this.stopPoseControl();
           this.setAllExcitations(p.excitations);
           this.panel.setNote(p.note);
@@ -196,7 +196,7 @@ export class App {
           this.showPose();
           this.writeUrl();
         },
-        posePreset: (p) => {
+        pose: (p) => {
           // A pose preset replays from t = 0, as measured (reach from the start pose) and as its link replays.
           this.state = { ...this.state, targets: { ...p.targets }, excitations: {}, steps: null };
           this.showPose();

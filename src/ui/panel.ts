@@ -3,11 +3,12 @@
 // 0..1 slider with its number box per muscle, filed in folders by side and function. It only reports what
 // the user did (PanelActions); the app decides what follows.
 import GUI, { type Controller } from 'lil-gui';
-import { PELVIS_MODES, PRESET_NAMES, type SimConfig } from '../host/protocol.ts';
+import { PELVIS_MODES, PRESETS, type SimConfig } from '../host/protocol.ts';
 import type { PoseCoordinate } from '../model/ragdoll/poseCoordinates.ts';
 import type { Model } from '../model/schema.ts';
 import { folderPlan, mirrorOf } from './folders.ts';
-import { EXCITATION_PRESETS, type ExcitationPreset, POSE_PRESETS, type PosePreset } from './presets.ts';
+import { EXCITATION_PATTERNS, type ExcitationPattern } from './patterns.ts';
+import { NAMED_POSES, type NamedPose } from './poses.ts';
 import { DEG_PER_RAD, toDegrees } from './readouts.ts';
 import { quantiseExcitation, quantiseTarget } from './urlState.ts';
 
@@ -21,7 +22,7 @@ export interface PanelActions {
   excitations(values: Readonly<Record<string, number>>): void;
   select(name: string): void;
   resetAll(): void;
-  preset(preset: ExcitationPreset): void;
+  pattern(pattern: ExcitationPattern): void;
   pause(paused: boolean): void;
   step(): void;
   restart(): void;
@@ -32,7 +33,7 @@ export interface PanelActions {
   poseControl(enabled: boolean): void;
   /** The user set one coordinate's target (rad, quantised). */
   target(name: string, value: number): void;
-  posePreset(preset: PosePreset): void;
+  pose(preset: NamedPose): void;
 }
 
 export class Panel {
@@ -54,7 +55,7 @@ export class Panel {
   /** Target slider values, deg, by coordinate. */
   private readonly targetValues: Record<string, number> = {};
   private readonly targetControllers = new Map<string, Controller>();
-  private readonly posePresetControllers: Controller[] = [];
+  private readonly poseControllers: Controller[] = [];
   /** Coordinates with a target set: the other sliders follow the body. */
   private targetsSet: ReadonlySet<string> = new Set();
 
@@ -77,16 +78,16 @@ export class Panel {
     this.gui.add(top, 'copyLink').name('Copy link');
     this.gui.add(top, 'resetAll').name('Reset all');
 
-    const presets = this.gui.addFolder('Presets');
-    for (const p of EXCITATION_PRESETS) {
-      presets
-        .add({ run: () => actions.preset(p) }, 'run')
+    const patterns = this.gui.addFolder('Patterns');
+    for (const p of EXCITATION_PATTERNS) {
+      patterns
+        .add({ run: () => actions.pattern(p) }, 'run')
         .name(p.label)
-        .domElement.setAttribute('data-preset', p.id);
+        .domElement.setAttribute('data-pattern', p.id);
     }
     this.note = container.ownerDocument.createElement('p');
-    this.note.className = 'preset-note';
-    presets.$children.append(this.note);
+    this.note.className = 'pattern-note';
+    patterns.$children.append(this.note);
 
     const sim = this.gui.addFolder('Simulation');
     this.sim = { speed, ...config };
@@ -114,7 +115,7 @@ export class Panel {
         .name('Pelvis')
         .onChange(emitConfig),
       sim
-        .add(this.sim, 'preset', [...PRESET_NAMES])
+        .add(this.sim, 'preset', [...PRESETS])
         .name('Constants')
         .onChange(emitConfig),
       sim.add(this.sim, 'activationDynamics').name('Activation dynamics').onChange(emitConfig),
@@ -127,10 +128,10 @@ export class Panel {
       .name('Pose control')
       .onChange((on: boolean) => actions.poseControl(on));
     this.poseToggle.domElement.dataset.role = 'pose-control';
-    for (const p of POSE_PRESETS) {
-      const c = pose.add({ run: () => actions.posePreset(p) }, 'run').name(p.label);
-      c.domElement.dataset.posePreset = p.id;
-      this.posePresetControllers.push(c);
+    for (const p of NAMED_POSES) {
+      const c = pose.add({ run: () => actions.pose(p) }, 'run').name(p.label);
+      c.domElement.dataset.pose = p.id;
+      this.poseControllers.push(c);
     }
     for (const c of poseCoordinates) {
       this.targetValues[c.name] = 0;
@@ -228,7 +229,7 @@ export class Panel {
     this.pose.enabled = targets !== null;
     this.poseToggle.updateDisplay();
     this.poseToggle.enable(available);
-    for (const c of this.posePresetControllers) c.enable(available);
+    for (const c of this.poseControllers) c.enable(available);
     this.targetsSet = new Set(Object.keys(targets ?? {}));
     for (const [name, c] of this.targetControllers) {
       c.enable(available);

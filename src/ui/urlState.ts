@@ -6,8 +6,8 @@
 import {
   PELVIS_MODES,
   type PelvisMode,
-  PRESET_NAMES,
-  type PresetName,
+  PRESETS,
+  type Preset,
   type RunSpec,
   type SimConfig,
 } from '../host/protocol.ts';
@@ -19,11 +19,11 @@ export interface CameraState {
   readonly target: readonly [number, number, number];
 }
 
-export interface PoseState {
+export interface UrlState {
   /** Muscle id -> excitation in (0, 1]; muscles not listed are at 0. */
   readonly excitations: Readonly<Record<string, number>>;
   readonly pelvis: PelvisMode;
-  readonly preset: PresetName;
+  readonly preset: Preset;
   readonly activationDynamics: boolean;
   /** Run exactly this many physics steps from t = 0, then pause (null: run on). */
   readonly steps: number | null;
@@ -35,7 +35,7 @@ export interface PoseState {
   readonly targets: Readonly<Record<string, number>> | null;
 }
 
-export const DEFAULT_STATE: PoseState = Object.freeze({
+export const DEFAULT_STATE: UrlState = Object.freeze({
   excitations: Object.freeze({}),
   pelvis: 'fixed',
   preset: 'seed',
@@ -46,7 +46,7 @@ export const DEFAULT_STATE: PoseState = Object.freeze({
 });
 
 export interface Decoded {
-  readonly state: PoseState;
+  readonly state: UrlState;
   /** One line per thing ignored or changed, for the page's warning. */
   readonly warnings: readonly string[];
 }
@@ -111,7 +111,7 @@ export function decodeHash(
   const seen = new Set<Key>();
   let excitations: Record<string, number> = {};
   let pelvis: PelvisMode = DEFAULT_STATE.pelvis;
-  let preset: PresetName = DEFAULT_STATE.preset;
+  let preset: Preset = DEFAULT_STATE.preset;
   let activationDynamics = DEFAULT_STATE.activationDynamics;
   let steps: number | null = null;
   let camera: CameraState | null = null;
@@ -151,7 +151,7 @@ export function decodeHash(
         pelvis = pick(k, value, PELVIS_MODES, DEFAULT_STATE.pelvis, warnings);
         break;
       case 'preset':
-        preset = pick(k, value, PRESET_NAMES, DEFAULT_STATE.preset, warnings);
+        preset = pick(k, value, PRESETS, DEFAULT_STATE.preset, warnings);
         break;
       case 'dynamics':
         activationDynamics = pick(k, value, ['on', 'off'] as const, 'on', warnings) === 'on';
@@ -249,12 +249,12 @@ function decodeCamera(value: string, warnings: string[]): CameraState | null {
   return { position: [px!, py!, pz!], target: [tx!, ty!, tz!] };
 }
 
-export function configOf(state: PoseState): SimConfig {
+export function configOf(state: UrlState): SimConfig {
   return { pelvis: state.pelvis, preset: state.preset, activationDynamics: state.activationDynamics };
 }
 
 /** The run a state describes: its config and excitations from t = 0, stopping at its step if it has one. */
-export function runOf(state: PoseState): RunSpec {
+export function runOf(state: UrlState): RunSpec {
   return {
     config: configOf(state),
     excitations: state.excitations,
@@ -284,7 +284,7 @@ const round3 = (v: number) => Math.round(v * 1000) / 1000 + 0;
  * The hash for a state (with its '#'). Excitations in `order` (the model's muscle order), only non-zero ones,
  * each written exactly (String(number) reads back to the same double).
  */
-export function encodeHash(state: PoseState, order: readonly string[]): string {
+export function encodeHash(state: UrlState, order: readonly string[]): string {
   const parts: string[] = [];
   const a = order
     .filter((name) => Object.hasOwn(state.excitations, name) && state.excitations[name]! > 0)

@@ -1,15 +1,15 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { PELVIS_MODES, PRESET_NAMES as PRESETS } from '../../src/host/protocol.ts';
+import { PELVIS_MODES, PRESETS } from '../../src/host/protocol.ts';
 import { poseCoordinates } from '../../src/model/ragdoll/poseCoordinates.ts';
 import {
   DEFAULT_STATE,
   decodeHash,
   encodeHash,
   MAX_HASH_LENGTH,
-  type PoseState,
   quantiseExcitation,
   quantiseTarget,
+  type UrlState,
 } from '../../src/ui/urlState.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
@@ -44,9 +44,9 @@ const baseArb = fc.record({
   }),
 });
 // Targets only with the fixed pelvis: the free one drops them (with a warning).
-const stateArb: fc.Arbitrary<PoseState> = baseArb.chain((base) =>
+const stateArb: fc.Arbitrary<UrlState> = baseArb.chain((base) =>
   (base.pelvis === 'fixed' ? fc.option(targetsArb, { nil: null }) : fc.constant(null)).map(
-    (targets): PoseState => ({ ...base, targets }),
+    (targets): UrlState => ({ ...base, targets }),
   ),
 );
 

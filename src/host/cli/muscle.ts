@@ -1,16 +1,16 @@
 // `muscle --states FILE|JSON --params seed|opensim [--rules simulation|opensim]`: the Thelen muscle's fiber
 // velocity and forces at given states, with OpenSim's meanings (fiber forces along the fiber, tendon force
 // along the tendon; SI units).
+
 import {
   computeMuscleState,
   createMuscleOutput,
   type MuscleParams,
-  MusclePresets,
   muscleParams,
   OPENSIM_RULES,
   SIMULATION_RULES,
 } from '../../model/muscle/index.ts';
-import { presetRules } from '../../model/preset.ts';
+import { PRESETS, presetRules } from '../../model/preset.ts';
 import { CliError, choice, loadModel, parseFlags, readJsonArg } from './io.ts';
 
 export interface MuscleStateInput {
@@ -40,7 +40,7 @@ export async function run(argv: readonly string[]): Promise<unknown> {
     params: { required: true },
     rules: { default: '' },
   });
-  const preset = choice('params', flags.params, MusclePresets);
+  const preset = choice('params', flags.params, PRESETS);
   const rules =
     flags.rules === ''
       ? presetRules(preset)

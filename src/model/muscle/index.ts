@@ -22,8 +22,6 @@ export {
 } from './forceVelocity.ts';
 export {
   type MuscleParams,
-  type MusclePreset,
-  MusclePresets,
   muscleParams,
   OPENSIM_DEFAULTS,
   openSimLinearStiffness,

@@ -2,10 +2,12 @@
 // fiber advanced by the model core's implicit step, tension applied at every path point. Each path segment
 // pulls its two ends toward each other with the same tension, so the forces on the bodies add up to zero
 // force and zero torque: the muscles move the body's parts, never its momentum.
+
 import { WRENCH_STRIDE } from '../kinematics/layout.ts';
 import { type CompiledPaths, compilePaths } from '../path/compiled.ts';
+import type { Preset } from '../preset.ts';
 import type { Model } from '../schema.ts';
-import { type MuscleParams, type MusclePreset, muscleParams } from './params.ts';
+import { type MuscleParams, muscleParams } from './params.ts';
 import { cosPennation } from './pennation.ts';
 import type { MuscleRules } from './rules.ts';
 import { createMuscleState, type MuscleState, type StepOptions, stepMuscle } from './step.ts';
@@ -13,7 +15,7 @@ import { TendonTable } from './tendonTable.ts';
 import { createMuscleOutput, type MuscleOutput } from './thelen.ts';
 
 export interface MuscleSetOptions {
-  readonly preset: MusclePreset;
+  readonly preset: Preset;
   readonly rules: MuscleRules;
   readonly activationDynamics: boolean;
   /** Implicit fiber sub-steps per fiber step. */

@@ -4,10 +4,8 @@
 // In both, F_max, L_opt and L_slack come from the model, and derived constants are precomputed here so the
 // hot path does no work that depends only on the muscle.
 import { acos, cos, exp, sin } from '../math/libm.ts';
+import type { Preset } from '../preset.ts';
 import type { Muscle } from '../schema.ts';
-
-export type MusclePreset = 'seed' | 'opensim';
-export const MusclePresets: readonly MusclePreset[] = ['seed', 'opensim'];
 
 /** Thelen's tendon toe: F_toe = 0.33 F_max at the toe strain (Thelen 2003 eq. 3; seed Table 1). */
 export const TENDON_F_TOE = 0.33;
@@ -49,7 +47,7 @@ export const OPENSIM_DEFAULTS = {
 /** Everything the muscle equations need, SI units, plus constants derived from them. Treat as read-only. */
 export interface MuscleParams {
   readonly name: string;
-  readonly preset: MusclePreset;
+  readonly preset: Preset;
   /** F_max, N. */
   readonly maxIsometricForce: number;
   /** L_opt, m. */
@@ -166,7 +164,7 @@ function openSimShape(m: Muscle): Shape {
 }
 
 /** The parameters of one muscle in a preset. Throws on values OpenSim would reject. */
-export function muscleParams(muscle: Muscle, preset: MusclePreset): MuscleParams {
+export function muscleParams(muscle: Muscle, preset: Preset): MuscleParams {
   const s = preset === 'seed' ? seedShape() : openSimShape(muscle);
   if (!(s.flen > 1)) throw new Error(`${muscle.name}: Flen must exceed 1`);
   if (!(s.fvLinearExtrapThreshold > 1 / s.flen)) {

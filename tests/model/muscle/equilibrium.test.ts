@@ -1,23 +1,24 @@
 // staticEquilibriumFiberLength: v_CE = 0 there (the seed check), (a f_L + f_PE) cos(phi) = f_SE, or the fiber
 // sits at its lower bound and would shorten; for every muscle, both presets, with and without the rules.
+
 import { describe, expect, it } from 'vitest';
 import {
   computeMuscleState,
   createMuscleOutput,
-  type MusclePreset,
   minimumFiberLength,
   muscleParams,
   OPENSIM_RULES,
   SIMULATION_RULES,
   staticEquilibriumFiberLength,
 } from '../../../src/model/muscle/index.ts';
+import type { Preset } from '../../../src/model/preset.ts';
 import { loadRepoModel } from '../../helpers/model.ts';
 
 const model = loadRepoModel();
 const ratios = [0.5, 0.6, 0.7, 0.8, 0.9, 1, 1.1, 1.2, 1.3, 1.4, 1.5];
 
 describe('staticEquilibriumFiberLength', () => {
-  for (const preset of ['seed', 'opensim'] as MusclePreset[]) {
+  for (const preset of ['seed', 'opensim'] as Preset[]) {
     for (const [label, rules] of [
       ['simulation rules', SIMULATION_RULES],
       ['OpenSim rules', OPENSIM_RULES],

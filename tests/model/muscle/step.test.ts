@@ -1,12 +1,12 @@
 // stepMuscle beyond the constant-length sweep: a moving MTU with switching excitations for every muscle,
 // the step stiffness, the section 4.1 rules in the step, initial states and a zero-length step.
+
 import { describe, expect, it } from 'vitest';
 import {
   createMuscleOutput,
   createMuscleState,
   DEFAULT_STEP_OPTIONS,
   fiberLengthFromTendon,
-  type MusclePreset,
   minimumFiberLength,
   muscleParams,
   OPENSIM_RULES,
@@ -15,6 +15,7 @@ import {
   staticEquilibriumFiberLength,
   stepMuscle,
 } from '../../../src/model/muscle/index.ts';
+import type { Preset } from '../../../src/model/preset.ts';
 import { loadRepoModel } from '../../helpers/model.ts';
 import { distinctMuscles } from './support/sweep.ts';
 
@@ -26,7 +27,7 @@ describe('stepMuscle', () => {
     const out = createMuscleOutput();
     const problems: string[] = [];
     let steps = 0;
-    for (const preset of ['seed', 'opensim'] as MusclePreset[]) {
+    for (const preset of ['seed', 'opensim'] as Preset[]) {
       for (const m of muscles) {
         const p = muscleParams(m, preset);
         for (const dt of [1 / 120, 1 / 240]) {

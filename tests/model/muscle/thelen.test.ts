@@ -1,21 +1,22 @@
 // computeMuscleState: the seed report's isometric check, eq. 1 with pennation, the fixed-width pennation
 // model, OpenSim's clamped fiber, and the section 4.1 rules.
+
 import { describe, expect, it } from 'vitest';
 import {
   computeMuscleState,
   createMuscleOutput,
   type MuscleParams,
-  type MusclePreset,
   muscleParams,
   OPENSIM_RULES,
   SIMULATION_RULES,
   TENDON_F_TOE,
   TENDON_K_TOE,
 } from '../../../src/model/muscle/index.ts';
+import type { Preset } from '../../../src/model/preset.ts';
 import { loadRepoModel } from '../../helpers/model.ts';
 
 const model = loadRepoModel();
-const presets: MusclePreset[] = ['seed', 'opensim'];
+const presets: Preset[] = ['seed', 'opensim'];
 
 /** Tendon strain at which f_SE = f (inverse of eq. 3). */
 function strainFor(p: MuscleParams, f: number): number {

@@ -1,18 +1,19 @@
 // The stability sweep shared by the stability-*.test.ts files: every distinct muscle parameter set x
 // activations {0.01, 0.1, 0.5, 1} x MTU lengths 0.5..1.5 of rest x starts {0.5 L_opt, 1.5 L_opt, static
 // equilibrium} x dt {1/120, 1/240}, each held for 1 s at constant activation and MTU length.
+
 import {
   computeMuscleState,
   createMuscleOutput,
   fiberLengthFromTendon,
   type MuscleParams,
-  type MusclePreset,
   type MuscleRules,
   minimumFiberLength,
   muscleParams,
   staticEquilibriumFiberLength,
   stepMuscle,
 } from '../../../../src/model/muscle/index.ts';
+import type { Preset } from '../../../../src/model/preset.ts';
 import type { Muscle } from '../../../../src/model/schema.ts';
 
 export const SWEEP_ACTIVATIONS = [0.01, 0.1, 0.5, 1];
@@ -45,7 +46,7 @@ export function distinctMuscles(muscles: readonly Muscle[]): Muscle[] {
   return [...seen.values()];
 }
 
-export function sweep(muscles: readonly Muscle[], preset: MusclePreset, rules: MuscleRules): SweepSummary {
+export function sweep(muscles: readonly Muscle[], preset: Preset, rules: MuscleRules): SweepSummary {
   const out = createMuscleOutput();
   const eq = createMuscleOutput();
   const summary: SweepSummary = {

@@ -1,15 +1,15 @@
-// Excitation presets for the panel. Values are the OpenSim reference runs' where one exists
+// Excitation patterns for the panel. Values are the OpenSim reference runs' where one exists
 // (scripts/reference/forward.py, tests/fixtures/opensim/forward.json), so the app can be compared with it.
 
-export interface ExcitationPreset {
+export interface ExcitationPattern {
   readonly id: string;
   readonly label: string;
-  /** What the preset does and, where it matters, what it does not. */
+  /** What the pattern does and, where it matters, what it does not. */
   readonly note: string;
   readonly excitations: Readonly<Record<string, number>>;
 }
 
-export const EXCITATION_PRESETS: readonly ExcitationPreset[] = [
+export const EXCITATION_PATTERNS: readonly ExcitationPattern[] = [
   {
     id: 'knee-flexion',
     label: 'Knee flexion',
@@ -62,43 +62,5 @@ export const EXCITATION_PRESETS: readonly ExcitationPreset[] = [
       glut_min2_r: 0.5,
       glut_min3_r: 0.5,
     },
-  },
-];
-
-/** A pose for the pose controller: targets in rad (OpenSim names and signs); the rest held where they start. */
-export interface PosePreset {
-  readonly id: string;
-  readonly label: string;
-  readonly note: string;
-  readonly targets: Readonly<Record<string, number>>;
-}
-
-// Targets from issue #5's pose list. Measured with `npm run -s sim -- reach --target JSON --duration 3
-// --pelvis fixed --sample-dt 0.1`, seed and opensim constants: the last second's mean is within 0.04 deg of
-// every target, the untargeted leg coordinates within 0.35 deg of their start (kick, opensim; else <= 0.21).
-export const POSE_PRESETS: readonly PosePreset[] = [
-  {
-    id: 'stand-straight',
-    label: 'Stand straight',
-    note: 'No target: the muscles hold every coordinate where it starts (the straight standing pose).',
-    targets: {},
-  },
-  {
-    id: 'knee-60',
-    label: 'Knee 60 deg',
-    note: 'The right knee bent to 60 deg; the rest held straight.',
-    targets: { knee_angle_r: -1.0472 },
-  },
-  {
-    id: 'sitting',
-    label: 'Sitting',
-    note: 'Both hips flexed 70 deg and both knees 90 deg.',
-    targets: { hip_flexion_r: 1.2217, knee_angle_r: -1.5708, hip_flexion_l: 1.2217, knee_angle_l: -1.5708 },
-  },
-  {
-    id: 'kick',
-    label: 'Kick',
-    note: 'The right hip flexed 45 deg with the knee nearly straight (10 deg).',
-    targets: { hip_flexion_r: 0.7854, knee_angle_r: -0.1745 },
   },
 ];
