@@ -47,7 +47,7 @@ function stats(values: readonly number[]): string {
 
 async function warmUp(preset: (typeof PRESETS)[number]): Promise<void> {
   const sim = await Simulation.create(model, { preset, pelvis: 'fixed' });
-  const controller = new PoseController(model, sim, { preset });
+  const controller = new PoseController(model, sim);
   controller.setTargets({ knee_angle_l: -45 * DEG, hip_flexion_r: 20 * DEG });
   controller.step(Math.round(1 / sim.dt));
   sim.free();
@@ -77,7 +77,7 @@ for (let round = 1; round <= ROUNDS; round++) {
     await warmUp(preset);
     for (const variant of VARIANTS) {
       const sim = await Simulation.create(model, { preset, pelvis: 'fixed' });
-      const controller = new PoseController(model, sim, { preset, tickIterations: variant.tickIterations });
+      const controller = new PoseController(model, sim, { tickIterations: variant.tickIterations });
       controller.setTargets({ knee_angle_r: -60 * DEG, hip_flexion_l: 30 * DEG });
       const wall: number[] = [];
       const cpu: number[] = [];

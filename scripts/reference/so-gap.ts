@@ -66,7 +66,7 @@ for (const pose of fixture.poses) {
     initialPose: pose.coordinates,
     rules: RULES,
   });
-  const controller = new PoseController(model, sim, { preset: 'opensim', rules: RULES });
+  const controller = new PoseController(model, sim, { rules: RULES });
   controller.setTargets(Object.fromEntries(FREE.map((k) => [k, pose.coordinates[k]!])));
   controller.step(Math.round(HOLD_S / sim.dt));
   const st = controller.statics;

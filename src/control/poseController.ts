@@ -7,12 +7,10 @@
 // its current fiber length and MTU speed (muscleForce.ts heldFiberForceAt); and the static optimisation
 // (staticOptimization.ts) for the least sum of squared activations giving those forces. The activations are
 // sent as the excitations. Coordinates without a target are held where they were at the first tick.
-import { type MuscleParams, muscleParams } from '../model/muscle/params.ts';
+import type { MuscleParams } from '../model/muscle/params.ts';
 import type { MuscleRules } from '../model/muscle/rules.ts';
-import type { Preset } from '../model/preset.ts';
 import { poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
 import type { Model } from '../model/schema.ts';
-import type { Simulation } from '../sim/simulation.ts';
 import { DEFAULT_GAINS, type FeedbackGains, JointFeedback } from './jointFeedback.ts';
 import {
   createLinearForces,
@@ -20,6 +18,7 @@ import {
   heldFiberForceAt,
   type LinearForces,
 } from './muscleForce.ts';
+import type { Plant } from './plant.ts';
 import { RagdollStatics } from './ragdollStatics.ts';
 import { DEFAULT_RHO, type StaticOptimizationResult, StaticOptimizer } from './staticOptimization.ts';
 
@@ -35,9 +34,7 @@ export const DEFAULT_CONTROL_INTERVAL = 2;
 export const DEFAULT_TICK_ITERATIONS = 16;
 
 export interface PoseControllerOptions {
-  /** The preset the Simulation was created with (masses, gravity and muscles differ). Default 'seed'. */
-  readonly preset?: Preset;
-  /** The muscle rules the Simulation runs (default: the simulation's own, sim.rules). */
+  /** The muscle rules the controller assumes (default: the plant's own, plant.rules). */
   readonly rules?: MuscleRules;
   /** Feedback gains (any subset; the rest from DEFAULT_GAINS). */
   readonly gains?: Partial<FeedbackGains>;
@@ -72,7 +69,7 @@ export class TargetError extends Error {
 export class PoseController {
   /** The controlled coordinates (poseCoordinates.ts: hips, knees, ankles, lumbar), in the ragdoll's order. */
   readonly coordinates: readonly string[];
-  /** The excitations of the last tick, in the Simulation's muscleNames order (reused by the next tick). */
+  /** The excitations of the last tick, in the plant's muscleNames order (reused by the next tick). */
   readonly excitations: Float64Array;
   readonly statics: RagdollStatics;
   readonly feedback: JointFeedback;
@@ -96,17 +93,16 @@ export class PoseController {
 
   constructor(
     model: Model,
-    private readonly sim: Simulation,
+    private readonly sim: Plant,
     options: PoseControllerOptions = {},
   ) {
-    const preset = options.preset ?? 'seed';
     this.rules = options.rules ?? sim.rules;
     if (sim.muscleNames.some((name, i) => model.muscles[i]?.name !== name)) {
-      throw new Error('controller: the simulation and the model list different muscles');
+      throw new Error('controller: the plant and the model list different muscles');
     }
     const driven = poseCoordinates(model, sim.spec);
     this.coordinates = driven.map((c) => c.name);
-    this.statics = new RagdollStatics(model, sim, preset, this.coordinates);
+    this.statics = new RagdollStatics(sim, this.coordinates);
     const n = model.muscles.length;
     const m = this.coordinates.length;
     this.feedback = new JointFeedback(m, { ...DEFAULT_GAINS, ...options.gains });
@@ -115,7 +111,7 @@ export class PoseController {
     this.solveOptions = Number.isFinite(iterations)
       ? { maxIterations: Math.max(1, Math.round(iterations)) }
       : {};
-    this.params = model.muscles.map((mu) => muscleParams(mu, preset));
+    this.params = sim.muscleParams;
     this.forces = createLinearForces(n);
     this.optimizer = new StaticOptimizer(n, m);
     // The muscle clamps its activation to its minimum, so the optimisation may not go below it either.

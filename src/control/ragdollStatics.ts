@@ -1,32 +1,27 @@
-// What the controller needs from the running ragdoll at its current state, read through the Simulation's
-// public API and computed with the model core's pieces (the Simulation keeps these internal):
+// What the controller needs from the running ragdoll at its current state, read through the plant
+// (plant.ts) and computed with the model core's pieces:
 // - per controlled coordinate: value and speed (the Simulation's own), the joint axis and centre in ground, the
 //   generalized force that holds the bodies beyond it against gravity, and the diagonal of the mass matrix (the
 //   subtree's inertia about the axis), all from the ragdoll's own bodies (its masses, its knee at the
 //   instantaneous centre);
 // - per muscle: MTU length, and the moment arm about every controlled coordinate as the ragdoll applies it:
 //   r = -dL/dq = sum over path points of (force direction per newton) . dP/dq, with dP/dq = u x (P - c) for
-//   points beyond the joint plus the point's own motion in its body for moving points. The same compiled paths
-//   and model-body mounting as the Simulation's muscles (src/model/muscle/muscleSet.ts), so these are the generalized
-//   forces its tensions actually exert.
+//   points beyond the joint plus the point's own motion in its body for moving points, from the plant's own
+//   muscle geometry (src/model/ragdoll/muscleGeometry.ts), so these are the generalized forces its tensions
+//   actually exert.
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
-import { kinematicTree } from '../model/kinematics/tree.ts';
 import { cos, sin } from '../model/math/libm.ts';
-import { quatToMatrix, rotateInto } from '../model/math/quat.ts';
+import { quatToMatrix } from '../model/math/quat.ts';
 import type { Vec3 } from '../model/math/vec3.ts';
-import { type CompiledPaths, compilePaths } from '../model/path/compiled.ts';
-import { CompiledPoint } from '../model/path/point.ts';
-import { type Preset, presetValues } from '../model/preset.ts';
 import { kneeAnchors } from '../model/ragdoll/knee.ts';
-import { type ModelBodyMount, modelBodyMounts, mountPoses } from '../model/ragdoll/mount.ts';
-import type { Model } from '../model/schema.ts';
-import type { Simulation } from '../sim/simulation.ts';
+import type { CoordinateAxes } from '../model/ragdoll/muscleGeometry.ts';
+import type { Plant } from './plant.ts';
 
 /** One controlled coordinate: which ragdoll joint and axis carries it. */
 interface ControlledAxis {
   readonly joint: number;
   readonly axis: number;
-  /** Index in the Simulation's coordinateNames. */
+  /** Index in the plant's coordinateNames. */
   readonly simIndex: number;
 }
 
@@ -43,66 +38,44 @@ export class RagdollStatics {
   readonly inertias: Float64Array;
   /** Muscle i's moment arm about coordinate k at momentArms[i * m + k], m. */
   readonly momentArms: Float64Array;
-  /** MTU length per muscle (Simulation muscle order), m, and lengthening speed, m/s. */
+  /** MTU length per muscle (the plant's muscle order), m, and lengthening speed, m/s. */
   readonly mtuLengths: Float64Array;
   readonly mtuSpeeds: Float64Array;
-  /** Ragdoll coordinates, all of them, from the last update (Simulation coordinateNames order). */
+  /** Ragdoll coordinates, all of them, from the last update (the plant's coordinateNames order). */
   readonly simQ: Float64Array;
   private readonly simQdot: Float64Array;
 
   private readonly axes: readonly ControlledAxis[];
   private readonly gravity: number;
-  private readonly mounts: readonly ModelBodyMount[];
-  private readonly paths: CompiledPaths;
   private readonly poses64: Float64Array;
-  private readonly velocities: Float64Array<ArrayBuffer>;
-  private readonly modelPoses: Float64Array;
-  private readonly modelQ: Float64Array;
-  private readonly modelQdot: Float64Array;
-  private readonly modelVelocities: Float64Array;
-  /** Per ragdoll body: 1 where it lies beyond joint j (row j). */
+  /** Per ragdoll body: 1 where controlled coordinate k's joint turns it (row k). */
   private readonly beyond: Uint8Array;
-  /** Per ragdoll body: the controlled coordinates whose joint moves it. */
-  private readonly movedBy: readonly Int32Array[];
-  /** Per controlled coordinate: its model coordinate index (for moving path points). */
-  private readonly modelCoordinate: Int32Array;
-  /** Per muscle, per path point: the compiled point and the controlled coordinates it moves with, if it moves. */
-  private readonly moving: readonly (
-    | readonly ({ point: CompiledPoint; along: Int32Array } | null)[]
-    | null
-  )[];
-  /** Per controlled coordinate: axis (3) and centre (3) in ground. */
+  /** Per controlled coordinate: axis and centre in ground, for the plant's moment arms. */
+  private readonly frames: CoordinateAxes;
   private readonly axisGround: Float64Array;
   private readonly centreGround: Float64Array;
   /** Per ragdoll body: rotation matrix (9) and centre of mass in ground (3). */
   private readonly rotations: Float64Array;
   private readonly coms: Float64Array;
   private readonly anchors = new Float64Array(6);
-  private readonly rate = new Float64Array(3);
   private readonly turned = new Float64Array(3);
 
   constructor(
-    model: Model,
-    private readonly sim: Simulation,
-    preset: Preset,
+    private readonly plant: Plant,
     coordinates: readonly string[],
   ) {
-    const spec = sim.spec;
-    const values = presetValues(model, preset);
-    if (Math.abs(values.totalMass - spec.totalMass) > 1e-6 * values.totalMass) {
-      throw new Error(`controller: preset '${preset}' does not match the simulation's ${spec.totalMass} kg`);
-    }
-    this.gravity = values.gravity;
+    const spec = plant.spec;
+    this.gravity = plant.gravity;
     this.coordinates = [...coordinates];
     this.axes = coordinates.map((name) => {
       const joint = spec.joints.findIndex((j) => j.coordinates.includes(name));
-      const simIndex = sim.coordinateNames.indexOf(name);
+      const simIndex = plant.coordinateNames.indexOf(name);
       if (joint < 0 || simIndex < 0) throw new Error(`controller: the ragdoll has no coordinate ${name}`);
       return { joint, axis: spec.joints[joint]!.coordinates.indexOf(name), simIndex };
     });
     const m = coordinates.length;
     const nb = spec.bodies.length;
-    this.muscleCount = model.muscles.length;
+    this.muscleCount = plant.muscleNames.length;
     this.q = new Float64Array(m);
     this.qdot = new Float64Array(m);
     this.holdTorques = new Float64Array(m);
@@ -110,68 +83,32 @@ export class RagdollStatics {
     this.momentArms = new Float64Array(this.muscleCount * m);
     this.mtuLengths = new Float64Array(this.muscleCount);
     this.mtuSpeeds = new Float64Array(this.muscleCount);
-    this.simQ = new Float64Array(sim.coordinateNames.length);
-    this.simQdot = new Float64Array(sim.coordinateNames.length);
-    this.axisGround = new Float64Array(3 * m);
-    this.centreGround = new Float64Array(3 * m);
+    this.simQ = new Float64Array(plant.coordinateNames.length);
+    this.simQdot = new Float64Array(plant.coordinateNames.length);
     this.rotations = new Float64Array(9 * nb);
     this.coms = new Float64Array(3 * nb);
     this.poses64 = new Float64Array(POSE_STRIDE * nb);
-    this.velocities = new Float64Array(VELOCITY_STRIDE * nb);
+    this.frames = plant.muscleGeometry().axes(
+      coordinates,
+      this.axes.map((a) => a.joint),
+    );
+    this.axisGround = this.frames.axis;
+    this.centreGround = this.frames.centre;
 
-    // Subtrees: body b lies beyond joint j if the chain of parents from b reaches j's child.
-    this.beyond = new Uint8Array(spec.joints.length * nb);
-    spec.joints.forEach((j, k) => {
-      for (let b = 0; b < nb; b++) {
-        for (let c = b; c >= 0; c = spec.bodies[c]!.parent) {
-          if (c === j.child) {
-            this.beyond[k * nb + b] = 1;
-            break;
-          }
-        }
-      }
+    // The bodies each controlled coordinate turns: the subtrees the moment arms use too.
+    this.beyond = new Uint8Array(m * nb);
+    this.frames.movedBy.forEach((list, b) => {
+      for (const k of list) this.beyond[k * nb + b] = 1;
     });
-    this.movedBy = spec.bodies.map((_, b) =>
-      Int32Array.from(this.axes.flatMap((a, k) => (this.beyond[a.joint * nb + b] === 1 ? [k] : []))),
-    );
-
-    // The model bodies on the ragdoll, as the Simulation mounts them.
-    const tree = kinematicTree(model);
-    const modelBodies = tree.bodies.slice(1);
-    this.mounts = modelBodyMounts(model, spec);
-    this.paths = compilePaths(model, modelBodies, tree.coordinates);
-    this.modelPoses = new Float64Array(POSE_STRIDE * modelBodies.length);
-    this.modelQ = new Float64Array(tree.coordinates.length);
-    if (sim.modelCoordinates().length !== tree.coordinates.length) {
-      throw new Error('controller: the simulation and the model have different coordinates');
-    }
-    this.modelQdot = new Float64Array(tree.coordinates.length);
-    this.modelVelocities = new Float64Array(VELOCITY_STRIDE * modelBodies.length);
-    this.modelCoordinate = Int32Array.from(coordinates, (c) => tree.coordinateIndex.get(c) ?? -1);
-    const coordinateIndex = (c: string) => tree.coordinateIndex.get(c)!;
-    this.moving = model.muscles.map((mu) =>
-      mu.path.some((p) => p.type === 'moving')
-        ? mu.path.map((p) => {
-            if (p.type !== 'moving') return null;
-            const point = CompiledPoint.of(p, coordinateIndex);
-            const own = point.ownCoordinates();
-            const along = Int32Array.from(
-              coordinates.flatMap((_, k) => (own.includes(this.modelCoordinate[k]!) ? [k] : [])),
-            );
-            return { point, along };
-          })
-        : null,
-    );
   }
 
-  /** Reads the simulation's current state and recomputes everything. */
+  /** Reads the plant's current state and recomputes everything. */
   update(): void {
-    const sim = this.sim;
-    const spec = sim.spec;
-    sim.coordinates(this.simQ);
-    sim.coordinateSpeeds(this.simQdot);
-    const poses = sim.bodyPoses(this.poses64);
-    sim.bodyVelocities(this.velocities);
+    const plant = this.plant;
+    const spec = plant.spec;
+    plant.coordinates(this.simQ);
+    plant.coordinateSpeeds(this.simQdot);
+    const poses = plant.bodyTransforms(this.poses64);
     const nb = spec.bodies.length;
     for (let b = 0; b < nb; b++) {
       quatToMatrix(poses, POSE_STRIDE * b + 3, this.rotations, 9 * b);
@@ -185,52 +122,16 @@ export class RagdollStatics {
     }
     this.updateAxes();
     this.updateDynamics();
-    // Muscle paths on the model bodies mounted on the ragdoll's, at the model coordinates the Simulation's muscle
-    // step gives them (hinge angles clamped to their ranges), so these are the lengths and arms the muscles have.
-    mountPoses(this.mounts, poses, this.modelPoses);
-    sim.modelCoordinates(this.modelQ);
-    this.paths.update(this.modelPoses, this.modelQ);
-    this.mtuLengths.set(this.paths.lengths);
-    // Speeds: each model body moves with its ragdoll body (the path points' own motion needs the controlled
-    // coordinates' rates only: every moving point of gait2392 follows a knee).
-    this.mountVelocities();
-    for (let k = 0; k < this.axes.length; k++) {
-      const mc = this.modelCoordinate[k]!;
-      if (mc >= 0) this.modelQdot[mc] = this.qdot[k]!;
-    }
-    this.paths.updateSpeeds(this.modelVelocities, this.modelQdot);
-    this.mtuSpeeds.set(this.paths.speeds);
-    this.updateMomentArms();
-  }
-
-  /** Velocity of each model body's origin and its angular velocity, from its ragdoll body's. */
-  private mountVelocities(): void {
-    const v = this.velocities;
-    for (let i = 0; i < this.mounts.length; i++) {
-      const b = this.mounts[i]!.body;
-      const w = VELOCITY_STRIDE * b;
-      const o = POSE_STRIDE * i;
-      const k = POSE_STRIDE * b;
-      const wx = v[w + 3]!;
-      const wy = v[w + 4]!;
-      const wz = v[w + 5]!;
-      // v_origin(model) = v_origin(ragdoll) + w x (o_model - o_ragdoll)
-      const dx = this.modelPoses[o]! - this.poses64[k]!;
-      const dy = this.modelPoses[o + 1]! - this.poses64[k + 1]!;
-      const dz = this.modelPoses[o + 2]! - this.poses64[k + 2]!;
-      const out = VELOCITY_STRIDE * i;
-      this.modelVelocities[out] = v[w]! + wy * dz - wz * dy;
-      this.modelVelocities[out + 1] = v[w + 1]! + wz * dx - wx * dz;
-      this.modelVelocities[out + 2] = v[w + 2]! + wx * dy - wy * dx;
-      this.modelVelocities[out + 3] = wx;
-      this.modelVelocities[out + 4] = wy;
-      this.modelVelocities[out + 5] = wz;
-    }
+    // The plant's muscle geometry at this state: the lengths, speeds and arms its muscles have.
+    const geometry = plant.muscleGeometry();
+    this.mtuLengths.set(geometry.lengths);
+    this.mtuSpeeds.set(geometry.speeds);
+    geometry.momentArms(this.frames, this.momentArms);
   }
 
   /** Axis, centre, value and speed of every controlled coordinate. */
   private updateAxes(): void {
-    const spec = this.sim.spec;
+    const spec = this.plant.spec;
     const R = this.rotations;
     const poses = this.poses64;
     for (let k = 0; k < this.axes.length; k++) {
@@ -274,11 +175,10 @@ export class RagdollStatics {
 
   /** Hold torques and mass-matrix diagonal from the bodies beyond each controlled coordinate's joint. */
   private updateDynamics(): void {
-    const spec = this.sim.spec;
+    const spec = this.plant.spec;
     const nb = spec.bodies.length;
     const R = this.rotations;
     for (let k = 0; k < this.axes.length; k++) {
-      const j = this.axes[k]!.joint;
       const ux = this.axisGround[3 * k]!;
       const uy = this.axisGround[3 * k + 1]!;
       const uz = this.axisGround[3 * k + 2]!;
@@ -288,7 +188,7 @@ export class RagdollStatics {
       let hold = 0;
       let inertia = 0;
       for (let b = 0; b < nb; b++) {
-        if (this.beyond[j * nb + b] !== 1) continue;
+        if (this.beyond[k * nb + b] !== 1) continue;
         const mass = spec.bodies[b]!.mass;
         const dx = this.coms[3 * b]! - px;
         const dy = this.coms[3 * b + 1]! - py;
@@ -316,65 +216,6 @@ export class RagdollStatics {
       this.inertias[k] = inertia;
     }
   }
-
-  /** r_ik = sum over muscle i's active points of d . dP/dq_k (see the file header). */
-  private updateMomentArms(): void {
-    const paths = this.paths;
-    const m = this.axes.length;
-    const arms = this.momentArms;
-    arms.fill(0);
-    const P = paths.points;
-    const D = paths.directions;
-    const u = this.axisGround;
-    const c = this.centreGround;
-    for (let i = 0; i < this.muscleCount; i++) {
-      const moving = this.moving[i];
-      for (let s = paths.first[i]!, end = s + paths.count[i]!; s < end; s++) {
-        const mb = paths.pointBody[s]!;
-        if (mb < 0) continue;
-        const body = this.mounts[mb]!.body;
-        const o = 3 * s;
-        const dx = D[o]!;
-        const dy = D[o + 1]!;
-        const dz = D[o + 2]!;
-        const list = this.movedBy[body]!;
-        for (let t = 0; t < list.length; t++) {
-          const k = list[t]!;
-          // d . (u x (P - c)) = u . ((P - c) x d)
-          const rx = P[o]! - c[3 * k]!;
-          const ry = P[o + 1]! - c[3 * k + 1]!;
-          const rz = P[o + 2]! - c[3 * k + 2]!;
-          arms[i * m + k] =
-            arms[i * m + k]! +
-            u[3 * k]! * (ry * dz - rz * dy) +
-            u[3 * k + 1]! * (rz * dx - rx * dz) +
-            u[3 * k + 2]! * (rx * dy - ry * dx);
-        }
-        const mover = moving?.[paths.pointIndex[s]!];
-        if (!mover) continue;
-        // A moving point slides in its body with its coordinate: d . (R_body d(local)/dq).
-        for (let t = 0; t < mover.along.length; t++) {
-          const k = mover.along[t]!;
-          mover.point.localRate(this.modelQ, this.modelCoordinate[k]!, this.rate, 0);
-          const q = POSE_STRIDE * mb;
-          const mp = this.modelPoses;
-          const g = quatScratch;
-          rotateInto(
-            mp[q + 3]!,
-            mp[q + 4]!,
-            mp[q + 5]!,
-            mp[q + 6]!,
-            this.rate[0]!,
-            this.rate[1]!,
-            this.rate[2]!,
-            g,
-            0,
-          );
-          arms[i * m + k] = arms[i * m + k]! + g[0]! * dx + g[1]! * dy + g[2]! * dz;
-        }
-      }
-    }
-  }
 }
 
 /**
@@ -397,5 +238,3 @@ function rotateAbout(a: Vec3, angles: Float64Array, at: number, v: Float64Array)
   v[1] = vy * c + (kz * vx - kx * vz) * s + ky * dot * (1 - c);
   v[2] = vz * c + (kx * vy - ky * vx) * s + kz * dot * (1 - c);
 }
-
-const quatScratch = new Float64Array(3);

@@ -189,8 +189,8 @@ export class SimHost {
       return;
     }
     if (this.controller) return;
-    // The preset must be the Simulation's: masses, gravity and muscles differ (the constructor checks).
-    const controller = new PoseController(this.model, sim, { preset: run.config.preset });
+    // The controller takes masses, gravity and muscle parameters from the simulation it drives.
+    const controller = new PoseController(this.model, sim);
     controller.setTargets(run.targets ?? {});
     this.controller = controller;
   }

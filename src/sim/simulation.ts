@@ -4,18 +4,16 @@
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import { kinematicTree } from '../model/kinematics/tree.ts';
 import { hypot3 } from '../model/math/libm.ts';
+import { rotateInto } from '../model/math/quat.ts';
 import { MuscleSet } from '../model/muscle/muscleSet.ts';
+import type { MuscleParams } from '../model/muscle/params.ts';
 import type { MuscleRules } from '../model/muscle/rules.ts';
 import { type Preset, presetRules, presetValues } from '../model/preset.ts';
+import type { ContactSet } from '../model/ragdoll/contacts.ts';
 import { JointState } from '../model/ragdoll/jointState.ts';
 import { JointTorques } from '../model/ragdoll/jointTorques.ts';
 import { kneeAnchors, splineChildOrigin } from '../model/ragdoll/knee.ts';
-import {
-  addMountedWrenches,
-  type ModelBodyMount,
-  modelBodyMounts,
-  mountPoses,
-} from '../model/ragdoll/mount.ts';
+import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import { buildRagdollSpec, posesAt, type RagdollSpec, ragdollCoordinates } from '../model/ragdoll/spec.ts';
 import type { Model } from '../model/schema.ts';
 import { BodyIO } from './bodyIO.ts';
@@ -113,14 +111,24 @@ export class Simulation {
   /** The muscle rules this simulation runs (options.rules, or its preset's). */
   readonly rules: MuscleRules;
   readonly spec: RagdollSpec;
+  /** The preset this simulation was created with. */
+  readonly preset: Preset;
+  /** Gravity's magnitude, m/s^2 (along the model's -y). */
+  readonly gravity: number;
+  /** Every muscle's parameters in the preset (muscleNames order), as the muscle step uses them. */
+  readonly muscleParams: readonly MuscleParams[];
   readonly timings: StepTimings = { steps: 0, physicsSeconds: 0, muscleSeconds: 0 };
   private rw: RagdollWorld;
   private io: BodyIO;
   private readonly joints: JointState;
   private readonly muscles: MuscleSet;
-  private readonly mounts: readonly ModelBodyMount[];
-  private readonly modelPoses: Float64Array;
+  /** The muscles' paths on the ragdoll: the step's lengths and wrenches, the readers' geometry. */
+  private readonly geometry: MuscleGeometry;
   private readonly modelQ: Float64Array;
+  /** Model coordinate rates for the paths' lengthening speeds (muscleGeometry). */
+  private readonly modelRates: Float64Array;
+  /** Per model coordinate: the generalized force of moving path points sliding in their bodies (N m). */
+  private readonly generalizedForces: Float64Array;
   /** For each model coordinate: its index in the ragdoll's coordinates, or -1 (held at 0: subtalar, mtp). */
   private readonly modelQSource: Int32Array;
   private readonly wrenches: Float64Array;
@@ -152,6 +160,8 @@ export class Simulation {
   ) {
     const preset = options.preset ?? 'seed';
     const values = presetValues(model, preset);
+    this.preset = preset;
+    this.gravity = values.gravity;
     this.dt = options.dt ?? DEFAULT_DT;
     this.rules = options.rules ?? presetRules(preset);
     this.spec = buildRagdollSpec(model, { totalMass: values.totalMass });
@@ -166,10 +176,13 @@ export class Simulation {
     this.coordinateNames = this.joints.coordinates;
 
     const tree = kinematicTree(model);
-    const modelBodies = tree.bodies.slice(1);
-    this.mounts = modelBodyMounts(model, this.spec);
-    this.modelPoses = new Float64Array(POSE_STRIDE * modelBodies.length);
+    this.geometry = new MuscleGeometry(model, this.spec);
     this.modelQ = new Float64Array(tree.coordinates.length);
+    this.modelRates = new Float64Array(tree.coordinates.length);
+    // OpenSim adds the moving points' generalized force too (GeometryPath::addInEquivalentForces: (dP/dq in
+    // ground) . force, as a mobility force on the point's coordinate); without it the quadriceps lose their
+    // moment arm from the moving insertion.
+    this.generalizedForces = new Float64Array(tree.coordinates.length);
     this.modelQSource = Int32Array.from(tree.coordinates, (c) => this.coordinateNames.indexOf(c));
     this.wrenches = new Float64Array(WRENCH_STRIDE * this.spec.bodies.length);
     // Per model coordinate: (joint index << 2) | axis of the ragdoll joint that carries it, or -1.
@@ -202,7 +215,7 @@ export class Simulation {
     });
 
     this.jointTorques = new JointTorques(this.spec, this.dt, options.lockLumbar ?? false);
-    this.muscles = new MuscleSet(model, modelBodies, tree.coordinates, {
+    this.muscles = new MuscleSet(model, {
       preset,
       rules: this.rules,
       activationDynamics: options.activationDynamics ?? true,
@@ -210,6 +223,7 @@ export class Simulation {
       fiberInterval: Math.max(1, Math.floor(options.fiberInterval ?? DEFAULT_FIBER_INTERVAL)),
     });
     this.muscleNames = this.muscles.names;
+    this.muscleParams = this.muscles.params;
     this.muscleIndex = new Map(this.muscleNames.map((n, i) => [n, i]));
     this.initialExcitations = new Float64Array(this.muscleNames.length);
     for (const [name, u] of Object.entries(options.excitations ?? {})) {
@@ -245,8 +259,9 @@ export class Simulation {
     this.linearFresh = false;
     this.joints.update(io.poses, io.velocities);
     this.muscles.excitations.set(this.initialExcitations);
-    this.updateModelState(io);
-    this.muscles.equilibrate(this.modelPoses, this.modelQ);
+    this.fillModelCoordinates(this.modelQ);
+    this.geometry.updateLengths(io.poses, this.modelQ);
+    this.muscles.equilibrate(this.geometry.lengths);
     return { rw, io };
   }
 
@@ -324,12 +339,13 @@ export class Simulation {
     const io = this.io;
     this.readState();
     const t1 = clock ? clock() : 0;
-    this.updateModelState(io);
-    this.muscles.step(this.modelPoses, this.modelQ, this.dt);
+    this.fillModelCoordinates(this.modelQ);
+    this.geometry.updateLengths(io.poses, this.modelQ);
+    this.muscles.step(this.geometry.lengths, this.dt);
     const w = this.wrenches;
     w.fill(0);
     if (this.options.muscleForces ?? true) {
-      addMountedWrenches(this.mounts, this.modelPoses, this.muscles.wrenches, io.poses, w);
+      this.geometry.applyTensions(this.muscles.tensions, io.poses, w, this.generalizedForces);
       this.addMovingPointTorques();
     }
     const t2 = clock ? clock() : 0;
@@ -346,17 +362,11 @@ export class Simulation {
   }
 
   /**
-   * Model body poses and model coordinates for the muscle paths. Hinge angles are clamped to their ranges:
-   * Rapier's hard limits let an angle pass its bound by thousandths of a degree, and a conditional path point
-   * whose range ends at that bound (gait2392's gastrocnemii at the knee's 10 deg) would flicker on and off,
-   * its muscle's length jumping by millimetres from one step to the next.
+   * Model coordinates for the muscle paths from the ragdoll's, 0 for those it lacks (subtalar, mtp). Hinge
+   * angles are clamped to their ranges: Rapier's hard limits let an angle pass its bound by thousandths of a
+   * degree, and a conditional path point whose range ends at that bound (gait2392's gastrocnemii at the knee's
+   * 10 deg) would flicker on and off, its muscle's length jumping by millimetres from one step to the next.
    */
-  private updateModelState(io: BodyIO): void {
-    mountPoses(this.mounts, io.poses, this.modelPoses);
-    this.fillModelCoordinates(this.modelQ);
-  }
-
-  /** Model coordinates from the ragdoll's, hinge angles clamped to their ranges (updateModelState says why). */
   private fillModelCoordinates(out: Float64Array): void {
     const q = this.joints.q;
     const lo = this.pathClampLo;
@@ -369,7 +379,7 @@ export class Simulation {
 
   /** Moving path points' generalized forces, on the joints that carry their coordinates. */
   private addMovingPointTorques(): void {
-    const g = this.muscles.generalizedForces;
+    const g = this.generalizedForces;
     for (const c of this.movingCoordinates) {
       const tau = g[c]!;
       if (tau === 0) continue;
@@ -420,7 +430,8 @@ export class Simulation {
    * Per joint (spec order): the distance (m) between its two anchor points in ground, i.e. how far Rapier's
    * joint has come apart. The knees' anchors are the instantaneous-centre ones of the current angle.
    */
-  jointSeparations(out = new Float64Array(this.spec.joints.length)): Float64Array {
+  jointSeparations<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(this.spec.joints.length) as T);
     this.readState();
     const poses = this.io.poses;
     const specs = this.spec.joints;
@@ -436,9 +447,9 @@ export class Simulation {
       }
       const p1 = pointInGround(poses, s.parent, a[0]!, a[1]!, a[2]!);
       const p2 = pointInGround(poses, s.child, a[3]!, a[4]!, a[5]!);
-      out[j] = hypot3(p1[0] - p2[0], p1[1] - p2[1], p1[2] - p2[2]);
+      target[j] = hypot3(p1[0] - p2[0], p1[1] - p2[1], p1[2] - p2[2]);
     }
-    return out;
+    return target;
   }
 
   /** Per knee (in spec joint order, knees only): distance (m) of the tibia origin from gait2392's splines. */
@@ -458,7 +469,7 @@ export class Simulation {
   }
 
   /** Coordinates (rad, m for pelvis translations) in coordinateNames order, at the current state. */
-  coordinates<T extends Float64Array | Float32Array = Float64Array>(out?: T): T {
+  coordinates<T extends Readout = Float64Array>(out?: T): T {
     const target = out ?? (new Float64Array(this.coordinateNames.length) as T);
     this.readState();
     target.set(this.joints.q);
@@ -466,27 +477,18 @@ export class Simulation {
   }
 
   /**
-   * The model's coordinates (kinematicTree order) at the current state as the muscle step gives them to the
-   * paths: the ragdoll's values, hinge angles clamped to their ranges, 0 for those it lacks (subtalar, mtp).
-   */
-  modelCoordinates(out: Float64Array = new Float64Array(this.modelQ.length)): Float64Array {
-    this.readState();
-    this.fillModelCoordinates(out);
-    return out;
-  }
-
-  /**
    * Coordinate rates (rad/s, m/s for pelvis translations) in coordinateNames order, at the current state: the
    * ones the step's joint torques use (a ball joint's from its X-Y-Z sequence, cos q2 kept >= 0.05).
    */
-  coordinateSpeeds(out: Float64Array = new Float64Array(this.coordinateNames.length)): Float64Array {
+  coordinateSpeeds<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(this.coordinateNames.length) as T);
     this.readLinearState();
-    out.set(this.joints.qdot);
+    target.set(this.joints.qdot);
     // The pelvis translations' rates are its origin's velocity, which readState leaves to readLinear.
-    out[3] = this.io.velocities[0]!;
-    out[4] = this.io.velocities[1]!;
-    out[5] = this.io.velocities[2]!;
-    return out;
+    target[3] = this.io.velocities[0]!;
+    target[4] = this.io.velocities[1]!;
+    target[5] = this.io.velocities[2]!;
+    return target;
   }
 
   coordinate(name: string): number {
@@ -495,44 +497,110 @@ export class Simulation {
     return this.coordinates()[i]!;
   }
 
-  /** Body frame poses, 7 floats a body (px, py, pz, qx, qy, qz, qw), in bodyNames order. */
-  bodyTransforms(out = new Float32Array(POSE_STRIDE * this.bodyNames.length)): Float32Array {
+  /** Body frame poses, POSE_STRIDE a body (px, py, pz, qx, qy, qz, qw), in bodyNames order, at the current state. */
+  bodyTransforms<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(POSE_STRIDE * this.bodyNames.length) as T);
     this.readState();
-    for (let i = 0; i < out.length; i++) out[i] = this.io.poses[i]!;
-    return out;
+    target.set(this.io.poses);
+    return target;
   }
 
-  /** bodyTransforms at full (Float64) precision, for readers that compute with them (the controller). */
-  bodyPoses(out: Float64Array = new Float64Array(POSE_STRIDE * this.bodyNames.length)): Float64Array {
-    this.readState();
-    out.set(this.io.poses);
-    return out;
+  /**
+   * Velocities of the body frame origins and angular velocities (VELOCITY_STRIDE a body, in ground), in
+   * bodyNames order, at the current state.
+   */
+  bodyVelocities<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(VELOCITY_STRIDE * this.bodyNames.length) as T);
+    this.readLinearState();
+    target.set(this.io.velocities);
+    return target;
   }
 
   /** Activation per muscle (muscleNames order), after the last step. */
-  activations(out = new Float32Array(this.muscleNames.length)): Float32Array {
+  activations<T extends Readout = Float64Array>(out?: T): T {
     return copyInto(this.muscles.activations, out);
   }
 
   /** Tendon force per muscle, N, after the last step. */
-  forces(out = new Float32Array(this.muscleNames.length)): Float32Array {
+  forces<T extends Readout = Float64Array>(out?: T): T {
     return copyInto(this.muscles.tensions, out);
   }
 
   /** Fiber length per muscle, m, after the last step. */
-  fiberLengths(out = new Float32Array(this.muscleNames.length)): Float32Array {
+  fiberLengths<T extends Readout = Float64Array>(out?: T): T {
     return copyInto(this.muscles.fiberLengths, out);
+  }
+
+  /**
+   * The muscles' shared geometry brought to the current state: every path point placed, MTU lengths, lengthening
+   * speeds and what moment arms need (src/model/ragdoll/muscleGeometry.ts), at the model coordinates the muscle
+   * step gives the paths (hinge angles clamped to their ranges). The same object the step takes its lengths
+   * from: read it before the next step.
+   */
+  muscleGeometry(): MuscleGeometry {
+    this.readLinearState();
+    this.fillModelCoordinates(this.modelQ);
+    this.geometry.update(this.io.poses, this.modelQ);
+    const rates = this.modelRates;
+    const qdot = this.joints.qdot;
+    for (let i = 0; i < rates.length; i++) {
+      const s = this.modelQSource[i]!;
+      rates[i] = s < 0 ? 0 : qdot[s]!;
+    }
+    this.geometry.updateSpeeds(this.io.poses, this.io.velocities, rates);
+    return this.geometry;
   }
 
   /**
    * World path points of every muscle at the last step's pose: muscle m's active points are points
    * 3 * first[m] .. 3 * (first[m] + count[m]) - 1 (x, y, z each).
    */
-  pathPoints(out?: Float32Array): { points: Float32Array; first: Int32Array; count: Int32Array } {
-    const paths = this.muscles.paths;
-    const points = out ?? new Float32Array(paths.points.length);
-    copyInto(paths.points, points);
+  pathPoints<T extends Readout = Float32Array>(out?: T): { points: T; first: Int32Array; count: Int32Array } {
+    const paths = this.geometry.paths;
+    const points = copyInto(paths.points, out ?? (new Float32Array(paths.points.length) as T));
     return { points, first: paths.first, count: paths.count };
+  }
+
+  /**
+   * The ragdoll's contacts with the ground at the current state (after the last step: Rapier's solver contacts
+   * and their normal impulses over dt) into `out`, up to its capacity; returns how many there are in all (more
+   * than out.count when it was too small). None with the pelvis fixed (no ground).
+   */
+  contacts(out: ContactSet): number {
+    out.count = 0;
+    const ground = this.rw.ground;
+    if (ground === null) return 0;
+    let total = 0;
+    const inv = 1 / this.dt;
+    const g = ground.translation();
+    const r = ground.rotation();
+    for (const { collider, body } of this.rw.colliders) {
+      this.rw.world.contactPair(ground, collider, (manifold, flipped) => {
+        // The manifold's normal points from its first collider into its second; the ground is the first unless
+        // flipped. Points that neither touch nor bear a force are the narrow phase's look-ahead: left out.
+        const n = manifold.normal();
+        const sign = flipped ? -1 : 1;
+        for (let i = 0; i < manifold.numContacts(); i++) {
+          const impulse = manifold.contactImpulse(i);
+          if (impulse <= 0 && manifold.contactDist(i) > 0) continue;
+          total++;
+          if (out.count >= out.capacity) continue;
+          const p = flipped ? manifold.localContactPoint2(i) : manifold.localContactPoint1(i);
+          if (p === null) continue;
+          const k = out.count++;
+          rotateInto(r.x, r.y, r.z, r.w, p.x, p.y, p.z, out.point, 3 * k);
+          out.body[k] = body;
+          out.point[3 * k] = out.point[3 * k]! + g.x;
+          out.point[3 * k + 1] = out.point[3 * k + 1]! + g.y;
+          out.point[3 * k + 2] = out.point[3 * k + 2]! + g.z;
+          out.normal[3 * k] = sign * n.x;
+          out.normal[3 * k + 1] = sign * n.y;
+          out.normal[3 * k + 2] = sign * n.z;
+          out.normalForce[k] = impulse * inv;
+        }
+      });
+    }
+    return total;
   }
 
   /** Back to the initial pose, at rest, fibers at equilibrium for the excitations set now; time 0. */
@@ -562,13 +630,6 @@ export class Simulation {
   /** Releases the Rapier world (WASM memory). The simulation cannot be used afterwards. */
   free(): void {
     this.rw.free();
-  }
-
-  /** Velocities of the body frame origins and angular velocities (VELOCITY_STRIDE), for tests. */
-  bodyVelocities(out = new Float64Array(VELOCITY_STRIDE * this.bodyNames.length)): Float64Array {
-    this.readLinearState();
-    out.set(this.io.velocities);
-    return out;
   }
 }
 
@@ -600,7 +661,11 @@ function clampExcitation(u: number): number {
   return Math.min(1, Math.max(0, u));
 }
 
-function copyInto(src: Float64Array, out: Float32Array): Float32Array {
-  for (let i = 0; i < src.length; i++) out[i] = src[i]!;
-  return out;
+/** What the array readers fill: the caller chooses the precision (Float32 rounds each value to nearest). */
+export type Readout = Float64Array | Float32Array;
+
+function copyInto<T extends Readout>(src: Float64Array, out?: T): T {
+  const target = out ?? (new Float64Array(src.length) as T);
+  target.set(src);
+  return target;
 }

@@ -61,6 +61,10 @@ export interface RagdollWorld {
   readonly joints: readonly RAPIER.ImpulseJoint[];
   /** Height of the ground plane (free mode), NaN in the fixed mode. */
   readonly groundY: number;
+  /** The ground plane's collider (free mode), null in the fixed mode. */
+  readonly ground: RAPIER.Collider | null;
+  /** Every collider of the ragdoll with its body's index (spec order). */
+  readonly colliders: readonly { readonly collider: RAPIER.Collider; readonly body: number }[];
   /** Advances the world by one time step (what world.step() does, without its per-step overhead: stepper). */
   readonly step: () => void;
   /**
@@ -95,13 +99,16 @@ export function buildWorld(R: Rapier, spec: RagdollSpec, options: WorldOptions):
   });
 
   const colliders = ragdollColliders(spec);
+  const created: { collider: RAPIER.Collider; body: number }[] = [];
   for (const c of colliders) {
     if (options.mode === 'fixed' && c.group === 'upper') continue;
-    addColliders(R, world, bodies[c.body]!, c);
+    for (const collider of addColliders(R, world, bodies[c.body]!, c))
+      created.push({ collider, body: c.body });
   }
   // Rapier derives mass properties lazily at the first step; do it now so the first step's impulses count.
   for (const b of bodies) b.recomputeMassPropertiesFromColliders();
   let groundY = Number.NaN;
+  let groundCollider: RAPIER.Collider | null = null;
   if (options.mode === 'free') {
     groundY = lowestPoint(spec, colliders);
     // A half-space, not a big box: parry's capsule-vs-cuboid manifold (the polygon clipping of a capsule lying
@@ -109,7 +116,7 @@ export function buildWorld(R: Rapier, spec: RagdollSpec, options: WorldOptions):
     // made-up penetration, and its impulse spun an upper arm at 1200 rad/s (deep robustness run, free mode,
     // seed 92 run 41). Against a half-space the manifold is the shape's feature below the plane: no clipping.
     const ground = world.createRigidBody(R.RigidBodyDesc.fixed().setTranslation(0, groundY, 0));
-    world.createCollider(
+    groundCollider = world.createCollider(
       new R.ColliderDesc(new R.HalfSpace({ x: 0, y: 1, z: 0 }))
         .setCollisionGroups(GROUND_GROUPS)
         .setSolverGroups(GROUND_GROUPS)
@@ -137,7 +144,7 @@ export function buildWorld(R: Rapier, spec: RagdollSpec, options: WorldOptions):
     scratch.free();
     world.free();
   };
-  return { world, bodies, joints, groundY, step, scratch, free };
+  return { world, bodies, joints, groundY, ground: groundCollider, colliders: created, step, scratch, free };
 }
 
 /**
@@ -239,16 +246,21 @@ function shapeDesc(R: Rapier, s: ColliderShape): RAPIER.ColliderDesc {
   }
 }
 
-function addColliders(R: Rapier, world: RAPIER.World, body: RAPIER.RigidBody, c: BodyColliders): void {
-  for (const s of c.shapes) {
+function addColliders(
+  R: Rapier,
+  world: RAPIER.World,
+  body: RAPIER.RigidBody,
+  c: BodyColliders,
+): RAPIER.Collider[] {
+  return c.shapes.map((s) => {
     const desc = shapeDesc(R, s)
       // Massless: the body's mass properties are the model's (setAdditionalMassProperties).
       .setDensity(0)
       .setCollisionGroups(GROUP_OF[c.group])
       .setSolverGroups(GROUP_OF[c.group])
       .setFriction(FOOT_FRICTION);
-    world.createCollider(desc, body);
-  }
+    return world.createCollider(desc, body);
+  });
 }
 
 /** The lowest point of the feet at the default pose: the ground plane goes there, so the body starts standing. */

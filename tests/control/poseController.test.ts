@@ -1,5 +1,6 @@
 // The pose controller's API: targets, what it does to the simulation (excitations only), reset, determinism.
 import { describe, expect, it } from 'vitest';
+import type { Plant } from '../../src/control/plant.ts';
 import { PoseController } from '../../src/control/poseController.ts';
 import { poseCoordinates } from '../../src/model/ragdoll/poseCoordinates.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
@@ -7,10 +8,12 @@ import { loadRepoModel } from '../helpers/model.ts';
 
 const model = loadRepoModel();
 
-/** The simulation behind a proxy that records every method called on it. */
-function recorded(sim: Simulation): { sim: Simulation; calls: Set<string> } {
+/** The simulation, as the controller's Plant, behind a proxy that records every method called on it. */
+function recorded(sim: Simulation): { sim: Plant; calls: Set<string> } {
   const calls = new Set<string>();
-  const proxy = new Proxy(sim, {
+  // The Simulation satisfies the controller's Plant interface (checked here by the compiler).
+  const plant: Plant = sim;
+  const proxy = new Proxy(plant, {
     get(target, key, receiver) {
       const value = Reflect.get(target, key, receiver);
       if (typeof value !== 'function') return value;
@@ -58,7 +61,7 @@ describe('PoseController', () => {
     }
   });
 
-  it('acts on the simulation only by setting excitations, and they are the ones it returns', async () => {
+  it('acts on the plant only by setting excitations, and they are the ones it returns', async () => {
     const real = await Simulation.create(model);
     try {
       const { sim, calls } = recorded(real);
@@ -75,9 +78,8 @@ describe('PoseController', () => {
       const reads = [
         'coordinates',
         'coordinateSpeeds',
-        'modelCoordinates',
-        'bodyPoses',
-        'bodyVelocities',
+        'bodyTransforms',
+        'muscleGeometry',
         'fiberLengths',
         'activations',
       ];
@@ -136,7 +138,7 @@ describe('PoseController', () => {
     for (let run = 0; run < 2; run++) {
       const sim = await Simulation.create(model, { preset: 'opensim' });
       try {
-        const c = new PoseController(model, sim, { preset: 'opensim' });
+        const c = new PoseController(model, sim);
         c.setTargets({ knee_angle_l: -0.8, ankle_angle_r: -0.2 });
         c.step(300);
         hashes.push(sim.stateHash());
@@ -145,14 +147,5 @@ describe('PoseController', () => {
       }
     }
     expect(hashes[0]).toBe(hashes[1]);
-  });
-
-  it('refuses a simulation of another preset', async () => {
-    const sim = await Simulation.create(model, { preset: 'opensim' });
-    try {
-      expect(() => new PoseController(model, sim, { preset: 'seed' })).toThrow(/does not match/);
-    } finally {
-      sim.free();
-    }
   });
 });

@@ -39,7 +39,7 @@ describe('RagdollStatics', () => {
     it(`${preset}: moment arms and gravity torques of the model at the ragdoll's pose`, async () => {
       const sim = await Simulation.create(model, { preset, initialPose: POSE });
       try {
-        const st = new RagdollStatics(model, sim, preset, CONTROLLED);
+        const st = new RagdollStatics(sim, CONTROLLED);
         st.update();
         const q = Object.fromEntries(CONTROLLED.map((c, k) => [c, st.q[k]!]));
         CONTROLLED.forEach((c, k) => {
@@ -74,7 +74,7 @@ describe('RagdollStatics', () => {
   it('reads the speeds of the coordinates (central differences over a free fall)', async () => {
     const sim = await Simulation.create(model, { preset: 'seed', initialPose: POSE });
     try {
-      const st = new RagdollStatics(model, sim, 'seed', CONTROLLED);
+      const st = new RagdollStatics(sim, CONTROLLED);
       sim.step(50);
       st.update();
       const before = Float64Array.from(st.q);
@@ -101,18 +101,17 @@ describe('RagdollStatics', () => {
     }
   });
 
-  it('takes a ball joint controlled in part (speeds are the simulation own), rejects a preset that is not the simulation one', async () => {
+  it("takes a ball joint controlled in part (speeds are the simulation's own), refuses a coordinate the ragdoll lacks", async () => {
     const sim = await Simulation.create(model, { preset: 'seed', initialPose: { hip_adduction_r: 0.2 } });
     try {
-      const part = new RagdollStatics(model, sim, 'seed', ['hip_adduction_r']);
+      const part = new RagdollStatics(sim, ['hip_adduction_r']);
       sim.step(20);
       part.update();
       const at = sim.coordinateNames.indexOf('hip_adduction_r');
       expect(part.q[0]).toBe(sim.coordinates()[at]);
       expect(part.qdot[0]).toBe(sim.coordinateSpeeds()[at]);
       expect(part.qdot[0]).not.toBe(0);
-      expect(() => new RagdollStatics(model, sim, 'opensim', CONTROLLED)).toThrow(/does not match/);
-      expect(() => new RagdollStatics(model, sim, 'seed', ['pelvis_tilt'])).toThrow(/no coordinate/);
+      expect(() => new RagdollStatics(sim, ['pelvis_tilt'])).toThrow(/no coordinate/);
     } finally {
       sim.free();
     }

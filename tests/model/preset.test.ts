@@ -42,7 +42,7 @@ describe('presets', () => {
 
   it("the pose controller defaults to the simulation's rules", async () => {
     const sim = await Simulation.create(model, { preset: 'opensim' });
-    const c = new PoseController(model, sim, { preset: 'opensim' });
+    const c = new PoseController(model, sim);
     // The rules are private to the controller: read them the way a test may.
     expect((c as unknown as { rules: unknown }).rules).toBe(OPENSIM_RULES);
     sim.free();

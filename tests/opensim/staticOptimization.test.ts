@@ -147,7 +147,7 @@ describe('static optimisation against OpenSim 4.6', () => {
           rules,
         });
         try {
-          const controller = new PoseController(model, sim, { preset: 'opensim', rules });
+          const controller = new PoseController(model, sim, { rules });
           controller.setTargets(Object.fromEntries(FREE.map((c) => [c, pose.coordinates[c]!])));
           const sumSquares = () => sim.activations().reduce((s, a) => s + a * a, 0);
           controller.step(Math.round((HOLD - STEADY) / sim.dt));

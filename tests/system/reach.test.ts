@@ -66,7 +66,7 @@ describe.each(['seed', 'opensim'] as const)('pose controller, %s preset, pelvis 
     async (_, targets) => {
       const sim = await Simulation.create(model, { preset, pelvis: 'fixed' });
       try {
-        const controller = new PoseController(model, sim, { preset });
+        const controller = new PoseController(model, sim);
         controller.setTargets(targets);
         const names = controller.coordinates;
         const index = names.map((c) => sim.coordinateNames.indexOf(c));

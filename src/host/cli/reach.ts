@@ -40,7 +40,7 @@ export async function run(argv: readonly string[]): Promise<ReachResult> {
     pelvis: 'fixed',
   });
   try {
-    const controller = new PoseController(model, sim, { preset, interval: DEFAULT_CONTROL_INTERVAL });
+    const controller = new PoseController(model, sim, { interval: DEFAULT_CONTROL_INTERVAL });
     setTargets(controller, targets);
     return {
       ...sampleRun(sim, duration, sampleDt, (n) => controller.step(n)),

@@ -1,10 +1,7 @@
-// Every muscle of the model in the physics loop: paths in ground from the bodies' poses, activation and
-// fiber advanced by the model core's implicit step, tension applied at every path point. Each path segment
-// pulls its two ends toward each other with the same tension, so the forces on the bodies add up to zero
-// force and zero torque: the muscles move the body's parts, never its momentum.
+// Every muscle of the model in the physics loop: activation and fiber advanced by the model core's implicit
+// step at the MTU lengths the paths give (src/model/ragdoll/muscleGeometry.ts), and the tendon tension that
+// the paths put back on the bodies.
 
-import { WRENCH_STRIDE } from '../kinematics/layout.ts';
-import { type CompiledPaths, compilePaths } from '../path/compiled.ts';
 import type { Preset } from '../preset.ts';
 import type { Model } from '../schema.ts';
 import { type MuscleParams, muscleParams } from './params.ts';
@@ -32,7 +29,6 @@ export interface MuscleSetOptions {
 
 export class MuscleSet {
   readonly names: readonly string[];
-  readonly paths: CompiledPaths;
   readonly params: readonly MuscleParams[];
   readonly excitations: Float64Array;
   readonly activations: Float64Array;
@@ -40,14 +36,6 @@ export class MuscleSet {
   readonly tensions: Float64Array;
   /** d(tension)/d(MTU length) of the last step, N/m (the fiber's implicit response included). */
   readonly stiffness: Float64Array;
-  /** Per model body (in the model's body order): force and torque about its origin, in ground. */
-  readonly wrenches: Float64Array;
-  /**
-   * Per model coordinate: the generalized force of moving path points sliding in their bodies (N m). OpenSim
-   * adds it too (GeometryPath::addInEquivalentForces: (dP/dq in ground) . force, as a mobility force on the
-   * point's coordinate); without it the quadriceps lose their moment arm from the moving insertion.
-   */
-  readonly generalizedForces: Float64Array;
   private readonly states: MuscleState[];
   /** Per muscle: the physics step its fiber was last advanced to, and L_CE cos(pennation) there. */
   private readonly advancedAt: Int32Array;
@@ -59,12 +47,9 @@ export class MuscleSet {
 
   constructor(
     model: Model,
-    readonly modelBodies: readonly string[],
-    readonly modelCoordinates: readonly string[],
     private readonly options: MuscleSetOptions,
   ) {
     this.names = model.muscles.map((m) => m.name);
-    this.paths = compilePaths(model, modelBodies, modelCoordinates);
     this.params = model.muscles.map((m) => muscleParams(m, options.preset));
     const n = this.names.length;
     this.excitations = new Float64Array(n);
@@ -72,8 +57,6 @@ export class MuscleSet {
     this.fiberLengths = new Float64Array(n);
     this.tensions = new Float64Array(n);
     this.stiffness = new Float64Array(n);
-    this.wrenches = new Float64Array(WRENCH_STRIDE * modelBodies.length);
-    this.generalizedForces = new Float64Array(modelCoordinates.length);
     this.states = [];
     this.advancedAt = new Int32Array(n);
     this.alongTendon = new Float64Array(n);
@@ -86,26 +69,19 @@ export class MuscleSet {
   }
 
   /**
-   * Fibers at static equilibrium for the current pose and activations equal to the excitations (as OpenSim's
-   * equilibrateMuscles after setting the activations), tensions at that state.
+   * Fibers at static equilibrium at the MTU lengths (m, per muscle) and activations equal to the excitations
+   * (as OpenSim's equilibrateMuscles after setting the activations), tensions at that state.
    */
-  equilibrate(modelPoses: Float64Array, q: Float64Array): void {
-    this.paths.updateLengths(modelPoses, q);
+  equilibrate(lengths: Float64Array): void {
     this.states.length = 0;
     this.stepIndex = 0;
     this.advancedAt.fill(0);
     for (let m = 0; m < this.names.length; m++) {
       const p = this.params[m]!;
-      const s = createMuscleState(
-        p,
-        this.excitations[m]!,
-        this.paths.lengths[m]!,
-        'equilibrium',
-        this.options.rules,
-      );
+      const s = createMuscleState(p, this.excitations[m]!, lengths[m]!, 'equilibrium', this.options.rules);
       this.states.push(s);
       // A zero-length step evaluates the state without moving it.
-      stepMuscle(p, s, this.excitations[m]!, this.paths.lengths[m]!, 0, this.stepOptions, this.output);
+      stepMuscle(p, s, this.excitations[m]!, lengths[m]!, 0, this.stepOptions, this.output);
       this.record(m, s);
     }
   }
@@ -119,13 +95,10 @@ export class MuscleSet {
   }
 
   /**
-   * Advances every muscle over dt at the MTU lengths of the given pose, then sums the tensions into one wrench
-   * per model body (this.wrenches).
+   * Advances every muscle over dt at the MTU lengths (m, per muscle): the fibers whose turn it is by their
+   * implicit step, the others' tendons with the fiber held.
    */
-  step(modelPoses: Float64Array, q: Float64Array, dt: number): void {
-    const paths = this.paths;
-    paths.updateLengths(modelPoses, q);
-    const lengths = paths.lengths;
+  step(lengths: Float64Array, dt: number): void {
     const out = this.output;
     const k = this.options.fiberInterval;
     const now = ++this.stepIndex;
@@ -147,8 +120,6 @@ export class MuscleSet {
     }
     // The others' fibers held: their tendons take the MTU's length change.
     this.tendons.held(lengths, this.alongTendon, this.tensions, first, k);
-    paths.accumulateWrenches(this.tensions, this.wrenches);
-    paths.accumulateGeneralizedForces(this.tensions, this.generalizedForces);
   }
 
   /** State for hashing: activation and fiber length of every muscle. */

@@ -6,6 +6,7 @@ import { forwardKinematics } from '../../../src/model/kinematics/forward.ts';
 import { packBodyPoses, packCoordinates } from '../../../src/model/kinematics/packed.ts';
 import { MuscleSet } from '../../../src/model/muscle/muscleSet.ts';
 import { SIMULATION_RULES } from '../../../src/model/muscle/rules.ts';
+import { compilePaths } from '../../../src/model/path/compiled.ts';
 import { loadRepoModel } from '../../helpers/model.ts';
 
 describe('muscle forces', () => {
@@ -30,7 +31,8 @@ describe('muscle forces', () => {
           );
           const poses = packBodyPoses(forwardKinematics(model, q), bodies);
           const qv = packCoordinates(model, q, coordinates);
-          const muscles = new MuscleSet(model, bodies, coordinates, {
+          const paths = compilePaths(model, bodies, coordinates);
+          const muscles = new MuscleSet(model, {
             preset: 'seed',
             rules: SIMULATION_RULES,
             activationDynamics: true,
@@ -38,9 +40,11 @@ describe('muscle forces', () => {
             fiberInterval: 1,
           });
           muscles.excitations.fill(u);
-          muscles.equilibrate(poses, qv);
-          muscles.step(poses, qv, 0.002);
-          const w = muscles.wrenches;
+          paths.updateLengths(poses, qv);
+          muscles.equilibrate(paths.lengths);
+          muscles.step(paths.lengths, 0.002);
+          const w = new Float64Array(6 * bodies.length);
+          paths.accumulateWrenches(muscles.tensions, w);
           const total = [0, 0, 0, 0, 0, 0];
           let scale = 0;
           bodies.forEach((_, b) => {
