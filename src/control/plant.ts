@@ -2,15 +2,13 @@
 // this interface and the Simulation (src/sim/simulation.ts) satisfies it, so control depends on no engine:
 // a test plant, a recorded one or another engine can stand in. Every array reader fills the caller's `out`
 // (Float64Array for computing, Float32Array for display) and allocates nothing then.
+import type { Readout } from '../model/kinematics/layout.ts';
 import type { MuscleParams } from '../model/muscle/params.ts';
 import type { MuscleRules } from '../model/muscle/rules.ts';
 import type { Preset } from '../model/preset.ts';
 import type { ContactSet } from '../model/ragdoll/contacts.ts';
 import type { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import type { RagdollSpec } from '../model/ragdoll/spec.ts';
-
-/** The precisions an array reader fills. */
-export type Readout = Float64Array | Float32Array;
 
 export interface Plant {
   /** The ragdoll's bodies, joints and masses (its preset's). */

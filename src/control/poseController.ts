@@ -83,8 +83,8 @@ export class PoseController {
   private readonly rules: MuscleRules;
   private readonly forces: LinearForces;
   private readonly optimizer: StaticOptimizer;
-  private readonly fiberLengths: Float32Array<ArrayBuffer>;
-  private readonly activations: Float32Array<ArrayBuffer>;
+  private readonly fiberLengths: Float64Array;
+  private readonly activations: Float64Array;
   private readonly muscleStates: HeldMuscleStates;
   private readonly ranges: readonly (readonly [number, number])[];
   private lastTime = Number.NaN;
@@ -119,8 +119,8 @@ export class PoseController {
       this.optimizer.lower[i] = p.minimumActivation;
     });
     this.excitations = new Float64Array(n);
-    this.fiberLengths = new Float32Array(n);
-    this.activations = new Float32Array(n);
+    this.fiberLengths = new Float64Array(n);
+    this.activations = new Float64Array(n);
     this.muscleStates = {
       fiberLengths: this.fiberLengths,
       mtuLengths: this.statics.mtuLengths,

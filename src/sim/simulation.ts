@@ -1,7 +1,7 @@
 // The muscle-driven ragdoll: one object that Node (tests, CLI, benchmarks) and the browser's Web Worker both
 // drive. No DOM, no three.js, no wall clock: only a clock the caller passes (the bench) times the step.
 
-import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
+import { POSE_STRIDE, type Readout, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import { kinematicTree } from '../model/kinematics/tree.ts';
 import { hypot3 } from '../model/math/libm.ts';
 import { rotateInto } from '../model/math/quat.ts';
@@ -660,9 +660,6 @@ function clampExcitation(u: number): number {
   if (!Number.isFinite(u)) throw new Error(`excitation must be a finite number, got ${u}`);
   return Math.min(1, Math.max(0, u));
 }
-
-/** What the array readers fill: the caller chooses the precision (Float32 rounds each value to nearest). */
-export type Readout = Float64Array | Float32Array;
 
 function copyInto<T extends Readout>(src: Float64Array, out?: T): T {
   const target = out ?? (new Float64Array(src.length) as T);

@@ -6,3 +6,6 @@ export const POSE_STRIDE = 7;
 export const VELOCITY_STRIDE = 6;
 /** Floats per body in a wrench array: force fx, fy, fz, then the torque about the body frame's origin. */
 export const WRENCH_STRIDE = 6;
+
+/** The precisions a flat-array reader fills: the caller chooses (Float32 rounds each value to nearest). */
+export type Readout = Float64Array | Float32Array;
