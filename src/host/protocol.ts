@@ -1,6 +1,8 @@
 // Messages between the page and the simulation worker: one discriminated union per direction, typed post
 // functions on both ends, and the frame buffers that travel back and forth as transferables (the worker only
-// sends a frame when the page has given a buffer set back: that is the back-pressure).
+// sends a frame when the page has given a buffer set back: that is the back-pressure). The worker trusts no
+// page message: it checks every field (src/host/messageCheck.ts) before acting, and answers a bad one with a
+// non-fatal `error` naming the message type and the field, its state as it was.
 
 import type { Model } from '../model/schema.ts';
 import type { PelvisMode } from '../sim/world.ts';
@@ -28,9 +30,9 @@ export interface RunSpec {
   /** Pause once this many steps have run from t = 0 (null: never). */
   readonly stopAt: number | null;
   /**
-   * Pose control (issue #5): when not null (and the pelvis is fixed) the pose controller sets the excitations,
-   * towards these targets (coordinate -> rad, OpenSim names and signs; the rest held where they start).
-   * Absent or null: the excitations above drive the muscles.
+   * Pose control: when not null (and the pelvis is fixed) the pose controller sets the excitations, towards
+   * these targets (coordinate -> rad within its range, OpenSim names and signs; the rest held where they
+   * start). Absent or null: the excitations above drive the muscles.
    */
   readonly targets?: Readonly<Record<string, number>> | null;
 }
@@ -120,7 +122,7 @@ export function frameTransferables(frame: FrameBuffers): ArrayBuffer[] {
   ] as ArrayBuffer[];
 }
 
-/** Page -> worker. */
+/** Page -> worker. Each message is checked whole before it acts: a refused one changes nothing. */
 export type ToWorker =
   /** Build the simulation; the worker answers `ready` then frames. */
   | {
@@ -140,9 +142,9 @@ export type ToWorker =
   | { readonly type: 'restart'; readonly run: RunSpec }
   /** Pause, or run on (which also drops the run's stop step). */
   | { readonly type: 'pause'; readonly paused: boolean }
-  /** Pause, then run exactly `count` steps and send the frame. */
+  /** Pause, then run exactly `count` steps (a whole number up to messageCheck.ts's MAX_STEP_COUNT) and send the frame. */
   | { readonly type: 'step'; readonly count: number }
-  /** Simulated seconds per wall second. */
+  /** Simulated seconds per wall second (within messageCheck.ts's SPEED_RANGE). */
   | { readonly type: 'speed'; readonly speed: number }
   /** A frame's buffers, given back for reuse. */
   | { readonly type: 'release'; readonly frame: FrameBuffers };
@@ -159,7 +161,22 @@ export type FromWorker =
       readonly paused: boolean;
       readonly frame: FrameBuffers;
     }
-  | { readonly type: 'error'; readonly message: string; readonly stack: string };
+  /** The worker stopped for good (the build failed, a step threw): nothing more comes from it. */
+  | { readonly type: 'error'; readonly fatal: true; readonly message: string; readonly stack: string }
+  /**
+   * One page message refused before anything was done with it (a field of the wrong type, out of its range,
+   * naming no muscle or coordinate, or a message that needs `init` first): the worker runs on, its state as
+   * it was. `message` reads "<request>.<field>: <what was wrong>".
+   */
+  | {
+      readonly type: 'error';
+      readonly fatal: false;
+      readonly message: string;
+      /** The refused message's type; null when it had none (not an object, no string `type`, unreadable). */
+      readonly request: string | null;
+      /** Path of the bad field in the message, e.g. 'targets.knee_angle_r' ('' for the message as a whole). */
+      readonly field: string;
+    };
 
 /** What an end must be able to do to send: a Worker on the page, the worker's global scope inside. */
 export interface MessageTarget {

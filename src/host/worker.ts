@@ -1,10 +1,11 @@
-// The simulation's module Web Worker: binds SimHost to the worker's global scope and ticks it. Anything that
-// throws is reported to the page as an `error` message (the page offers a restart).
+// The simulation's module Web Worker: binds SimHost to the worker's global scope and ticks it. A bad page
+// message is answered with a non-fatal `error` and the worker runs on; a simulation that throws is reported
+// as a fatal `error` (the page offers a restart).
 /// <reference lib="webworker" />
 
 import { loadRapier } from '../sim/rapier.ts';
 import { Simulation } from '../sim/simulation.ts';
-import { type FromWorker, postToPage, type ToWorker } from './protocol.ts';
+import { type FromWorker, postToPage } from './protocol.ts';
 import { SimHost } from './workerHost.ts';
 
 declare const self: DedicatedWorkerGlobalScope;
@@ -21,9 +22,11 @@ const host = new SimHost({
   createSimulation: (model, options) => Simulation.create(model, options),
 });
 
-self.addEventListener('message', (event: MessageEvent<ToWorker>) => {
+// The data is whatever the page sent: SimHost checks it before acting on it.
+self.addEventListener('message', (event: MessageEvent<unknown>) => {
   void host.receive(event.data);
 });
+self.addEventListener('messageerror', () => host.unreadable());
 
 function loop(): void {
   host.tick();

@@ -1,12 +1,15 @@
 // What the simulation worker does, apart from being a worker: owns the Simulation, handles the page's messages
 // one at a time (a rebuild finishes before the next message is read), steps against wall time on ticks, and
-// sends frames whenever the page has a buffer set to spare. worker.ts binds it to the worker's global scope;
-// tests drive it directly in Node.
+// sends frames whenever the page has a buffer set to spare. Each message is checked whole first
+// (messageCheck.ts): a bad one is answered with a non-fatal error and changes nothing; only a failure of the
+// simulation itself (a build or a step that throws) stops the worker. worker.ts binds it to the worker's
+// global scope; tests drive it directly in Node.
 import { PoseController } from '../control/index.ts';
 import { ragdollColliders } from '../model/ragdoll/colliders.ts';
 import type { Model } from '../model/schema.ts';
 import type { Simulation, SimulationOptions } from '../sim/simulation.ts';
 import { StepClock } from './clock.ts';
+import { checkMessage, type Known, Rejection } from './messageCheck.ts';
 import {
   allocateFrame,
   type FrameBuffers,
@@ -34,8 +37,7 @@ export const FRAME_POOL = 3;
  * cost messages. Paused frames (after a step, a stop or an excitation change) go out at once.
  */
 export const MIN_FRAME_INTERVAL = 0.012;
-/** Fastest and slowest speed factors accepted. */
-export const SPEED_RANGE: readonly [number, number] = [0.01, 4];
+export { MAX_STEP_COUNT, SPEED_RANGE } from './messageCheck.ts';
 
 export interface HostEnv {
   post(message: FromWorker): void;
@@ -46,6 +48,8 @@ export interface HostEnv {
 
 export class SimHost {
   private model: Model | null = null;
+  /** The names messages may use (the model's muscles, the pose coordinates); null until init. */
+  private known: Known | null = null;
   private sim: Simulation | null = null;
   /** The pose controller while pose control is on (run.targets not null, pelvis fixed), else null. */
   private controller: PoseController | null = null;
@@ -69,16 +73,48 @@ export class SimHost {
 
   constructor(private readonly env: HostEnv) {}
 
-  /** Queues a message; messages are handled in order, each after the previous one (rebuilds included). */
-  receive(message: ToWorker): Promise<void> {
+  /**
+   * Queues a page message (anything: it is checked when its turn comes, against the state the messages
+   * before it left); messages are handled in order, each after the previous one (rebuilds included).
+   */
+  receive(message: unknown): Promise<void> {
     this.busy++;
     this.queue = this.queue
-      .then(() => (this.failed ? undefined : this.handle(message)))
+      .then(() => (this.failed ? undefined : this.accept(message)))
       .catch((e: unknown) => this.fail(e))
       .finally(() => {
         this.busy--;
       });
     return this.queue;
+  }
+
+  /** A page message that could not even be read (the worker's `messageerror`): refused like a bad one. */
+  unreadable(): void {
+    if (this.failed) return;
+    this.reject(
+      new Rejection(null, '', 'a page message could not be read (it did not survive structured cloning)'),
+    );
+  }
+
+  /** Digest of the simulation's whole state (Simulation.stateHash), null before init: for determinism checks. */
+  stateHash(): string | null {
+    return this.sim?.stateHash() ?? null;
+  }
+
+  private accept(raw: unknown): Promise<void> | undefined {
+    let checked: ReturnType<typeof checkMessage>;
+    try {
+      checked = checkMessage(raw, this.known);
+    } catch (e) {
+      if (!(e instanceof Rejection)) throw e;
+      this.reject(e);
+      return undefined;
+    }
+    return this.handle(checked.message, checked.known);
+  }
+
+  private reject(r: Rejection): void {
+    this.env.post({ type: 'error', fatal: false, message: r.message, request: r.request, field: r.field });
   }
 
   /** Runs the steps due now and sends a frame if one is wanted and a buffer set is free. */
@@ -105,11 +141,13 @@ export class SimHost {
     return this.sim !== null && !this.paused && !this.failed;
   }
 
-  private async handle(message: ToWorker): Promise<void> {
+  /** A checked message (messageCheck.ts); `known` is what an init's model brings. */
+  private async handle(message: ToWorker, known: Known | null): Promise<void> {
     switch (message.type) {
       case 'init':
         this.model = message.model;
-        this.speed = clampSpeed(message.speed);
+        this.known = known;
+        this.speed = message.speed;
         this.paused = message.paused;
         await this.rebuild(message.run);
         return;
@@ -146,18 +184,22 @@ export class SimHost {
       case 'step': {
         this.need();
         this.setPaused(true);
-        if (!Number.isInteger(message.count) || message.count < 0)
-          throw new Error(`bad step count ${message.count}`);
         this.advance(message.count);
         this.dirty = true;
         this.flush();
         return;
       }
       case 'speed':
-        this.speed = clampSpeed(message.speed);
+        this.speed = message.speed;
         return;
       case 'release':
-        if (this.layout && fitsLayout(message.frame, this.layout) && this.free.length < FRAME_POOL) {
+        // A set that no longer fits (a rebuild changed the layout) is dropped; so is one already in the pool.
+        if (
+          this.layout &&
+          fitsLayout(message.frame, this.layout) &&
+          this.free.length < FRAME_POOL &&
+          !this.free.includes(message.frame)
+        ) {
           this.free.push(message.frame);
         }
         this.flush();
@@ -285,13 +327,8 @@ export class SimHost {
   private fail(e: unknown): void {
     this.failed = true;
     const error = e instanceof Error ? e : new Error(String(e));
-    this.env.post({ type: 'error', message: error.message, stack: error.stack ?? '' });
+    this.env.post({ type: 'error', fatal: true, message: error.message, stack: error.stack ?? '' });
   }
-}
-
-function clampSpeed(speed: number): number {
-  if (!Number.isFinite(speed)) return 1;
-  return Math.min(SPEED_RANGE[1], Math.max(SPEED_RANGE[0], speed));
 }
 
 function sameSizes(a: SimLayout, b: SimLayout): boolean {

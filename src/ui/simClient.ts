@@ -1,5 +1,6 @@
 // The page's end of the worker: starts the module worker, posts typed messages, and hands frames to the app
-// keeping at most one unrendered frame (an older one goes straight back to the worker for reuse).
+// keeping at most one unrendered frame (an older one goes straight back to the worker for reuse). A fatal error
+// ends the client; a refused message (the worker runs on, unchanged) is only shown.
 import {
   type FrameBuffers,
   type FromWorker,
@@ -23,16 +24,25 @@ export interface ClientEvents {
   ready(layout: SimLayout): void;
   /** The worker failed (a thrown error, or the worker script itself). */
   error(message: string, stack: string): void;
+  /**
+   * The worker refused one message (a bug of the page's: a field it checks was wrong) and runs on, its state
+   * as it was. Without this listener the refusal goes to error() with an empty stack, the client alive.
+   */
+  rejected?(message: string): void;
 }
+
+/** Refusals kept while nobody listens yet (a page that sends junk in a loop would otherwise pile them up). */
+const MAX_EARLY_REJECTIONS = 10;
 
 export class SimClient {
   private readonly worker: Worker;
   private pending: FrameInfo | null = null;
   private dead = false;
   private events: ClientEvents | null = null;
-  /** What arrived before anyone listened (the app's code still loading): the latest layout, a failure. */
+  /** What arrived before anyone listened (the app's code still loading): the latest layout, refusals, a failure. */
   private earlyLayout: SimLayout | null = null;
   private early: { message: string; stack: string } | null = null;
+  private earlyRejections: string[] = [];
 
   /** Starts the worker at once (it loads while the page fetches the model); listen() before init. */
   constructor() {
@@ -46,7 +56,16 @@ export class SimClient {
     this.events = events;
     if (this.earlyLayout) events.ready(this.earlyLayout);
     this.earlyLayout = null;
+    for (const message of this.earlyRejections) showRefusal(events, message);
+    this.earlyRejections = [];
     if (this.early) events.error(this.early.message, this.early.stack);
+  }
+
+  private refused(message: string): void {
+    // Also in the console: a refusal is a page bug, and the console keeps every one with its time.
+    console.warn(`simulation worker refused a message: ${message}`);
+    if (this.events) showRefusal(this.events, message);
+    else if (this.earlyRejections.length < MAX_EARLY_REJECTIONS) this.earlyRejections.push(message);
   }
 
   private failed(message: string, stack: string): void {
@@ -84,7 +103,8 @@ export class SimClient {
         this.pending = { step: m.step, time: m.time, paused: m.paused, frame: m.frame };
         return;
       case 'error':
-        this.failed(m.message, m.stack);
+        if (m.fatal) this.failed(m.message, m.stack);
+        else this.refused(m.message);
         return;
       default:
         unhandled(m);
@@ -107,4 +127,9 @@ export class SimClient {
     this.worker.removeEventListener('messageerror', this.onMessageError);
     this.worker.terminate();
   }
+}
+
+function showRefusal(events: ClientEvents, message: string): void {
+  if (events.rejected) events.rejected(message);
+  else events.error(`The simulation refused a message from the page and runs on: ${message}`, '');
 }

@@ -1,4 +1,6 @@
+import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
+import { knownOf, MAX_STEP_COUNT, SPEED_RANGE, TARGET_RANGE_SLACK } from '../../src/host/messageCheck.ts';
 import {
   allocateFrame,
   BODY_STRIDE,
@@ -199,26 +201,21 @@ describe('SimHost', () => {
     expect(h.frames().at(-1)!.step).toBe(0);
   });
 
-  it('reports a failure once, as an error message, and stops', async () => {
-    const h = harness();
-    await h.host.receive(init({ config, excitations: {}, stopAt: null }));
-    await h.host.receive({ type: 'setExcitations', excitations: { no_such_muscle: 1 } });
-    const errors = h.sent.filter((m) => m.type === 'error');
-    expect(errors).toHaveLength(1);
-    expect((errors[0] as Extract<FromWorker, { type: 'error' }>).message).toContain('no_such_muscle');
-    const count = h.sent.length;
-    await h.host.receive({ type: 'step', count: 1 });
-    h.clock.now = 1;
-    h.host.tick();
-    expect(h.sent.length).toBe(count);
-  });
-
-  it('rejects a message it does not know (the never check)', async () => {
-    const h = harness();
-    await h.host.receive({ type: 'bogus' } as unknown as ToWorker);
-    expect(h.sent).toEqual([
-      expect.objectContaining({ type: 'error', message: expect.stringContaining('bogus') }),
+  it('reports a failed build once, as a fatal error, and stops', async () => {
+    const sent: FromWorker[] = [];
+    const host = new SimHost({
+      post: (m) => sent.push(m),
+      now: () => 0,
+      createSimulation: () => Promise.reject(new Error('out of WASM memory')),
+    });
+    await host.receive(init({ config, excitations: {}, stopAt: null }));
+    expect(sent).toEqual([
+      expect.objectContaining({ type: 'error', fatal: true, message: 'out of WASM memory' }),
     ]);
+    await host.receive({ type: 'step', count: 1 });
+    await host.receive({ type: 'bogus' });
+    host.tick();
+    expect(sent).toHaveLength(1);
   });
 
   it('drives the excitations by the pose controller towards the targets, and lets go when it is off', async () => {
@@ -268,5 +265,380 @@ describe('SimHost', () => {
     await h.host.receive({ type: 'restart', run: { config, excitations: {}, stopAt: null } });
     expect(h.host.poseControlled).toBe(false);
     expect(h.sent.some((m) => m.type === 'error')).toBe(false);
+  });
+});
+
+type Rejected = Extract<FromWorker, { type: 'error'; fatal: false }>;
+const isRejection = (m: FromWorker): m is Rejected => m.type === 'error' && !m.fatal;
+const isFatal = (m: FromWorker) => m.type === 'error' && m.fatal;
+
+describe('SimHost at its boundary', () => {
+  const knee = "knee_angle_r's range -2.0944..0.1745 rad (-120..10 deg)";
+  const good = { config, excitations: {}, stopAt: null };
+  it.each<[string, unknown, string]>([
+    ['not an object', null, 'message: a page message must be an object with a string type, got null'],
+    ['an array', [1, 2], 'message: a page message must be an object with a string type, got an array'],
+    [
+      'an unknown type',
+      { type: 'bogus' },
+      'message.type: unknown message type "bogus" (expected one of init, setExcitations, setTargets, poseControl, restart, pause, step, speed, release)',
+    ],
+    [
+      'an unknown target',
+      { type: 'setTargets', targets: { knee_angl: 1 } },
+      'setTargets.targets.knee_angl: "knee_angl" is not a muscle-driven coordinate (expected one of hip_flexion_r, hip_adduction_r, hip_rotation_r, knee_angle_r, ankle_angle_r, hip_flexion_l, hip_adduction_l, hip_rotation_l, knee_angle_l, ankle_angle_l, lumbar_extension, lumbar_bending, lumbar_rotation)',
+    ],
+    [
+      'a target out of range',
+      { type: 'setTargets', targets: { knee_angle_r: -5 } },
+      `setTargets.targets.knee_angle_r: -5 rad is outside ${knee}`,
+    ],
+    [
+      'a target that is not finite',
+      { type: 'setTargets', targets: { knee_angle_r: Number.NaN } },
+      'setTargets.targets.knee_angle_r: NaN is not a finite angle in radians',
+    ],
+    [
+      'targets that are not a map',
+      { type: 'setTargets', targets: 'knee' },
+      'setTargets.targets: must be an object mapping coordinate names to angles in radians, got "knee"',
+    ],
+    [
+      'an unknown muscle',
+      { type: 'setExcitations', excitations: { no_such_muscle: 1 } },
+      'setExcitations.excitations.no_such_muscle: no muscle of the model is called "no_such_muscle"',
+    ],
+    [
+      'an excitation above 1',
+      { type: 'setExcitations', excitations: { sar_r: 1.5 } },
+      'setExcitations.excitations.sar_r: 1.5 is not an excitation in 0..1',
+    ],
+    [
+      'an excitation that is a string',
+      { type: 'setExcitations', excitations: { sar_r: '0.5' } },
+      'setExcitations.excitations.sar_r: "0.5" is not an excitation in 0..1',
+    ],
+    [
+      'a muscle name that is not an identifier',
+      { type: 'setExcitations', excitations: { 'a.b': 0.5 } },
+      'setExcitations.excitations["a.b"]: no muscle of the model is called "a.b"',
+    ],
+    [
+      'a step count that is not whole',
+      { type: 'step', count: 2.5 },
+      'step.count: 2.5 is not a whole number of steps in 0..10000',
+    ],
+    [
+      'a step count too large',
+      { type: 'step', count: 1e9 },
+      'step.count: 1000000000 is not a whole number of steps in 0..10000',
+    ],
+    ['a missing field', { type: 'step' }, 'step.count: missing'],
+    ['an unknown field', { type: 'step', count: 1, cuont: 1 }, 'step.cuont: unknown field (expected count)'],
+    [
+      'a speed that is not finite',
+      { type: 'speed', speed: Number.POSITIVE_INFINITY },
+      'speed.speed: Infinity is not a speed factor in 0.01..4',
+    ],
+    ['a speed of 0', { type: 'speed', speed: 0 }, 'speed.speed: 0 is not a speed factor in 0.01..4'],
+    [
+      'a pause that is not a boolean',
+      { type: 'pause', paused: 'yes' },
+      'pause.paused: must be true or false, got "yes"',
+    ],
+    [
+      'pose control that is not a boolean',
+      { type: 'poseControl', enabled: 1 },
+      'poseControl.enabled: must be true or false, got 1',
+    ],
+    [
+      'an unknown pelvis',
+      { type: 'restart', run: { ...good, config: { ...config, pelvis: 'floating' } } },
+      'restart.run.config.pelvis: "floating" is not one of fixed|free',
+    ],
+    [
+      'an unknown preset',
+      { type: 'restart', run: { ...good, config: { ...config, preset: 'gait2354' } } },
+      'restart.run.config.preset: "gait2354" is not one of seed|opensim',
+    ],
+    [
+      'a negative stop step',
+      { type: 'restart', run: { ...good, stopAt: -1 } },
+      'restart.run.stopAt: -1 is not a whole number of steps in 0..9007199254740991',
+    ],
+    [
+      'a run target out of range',
+      { type: 'restart', run: { ...good, targets: { knee_angle_r: 1 } } },
+      `restart.run.targets.knee_angle_r: 1 rad is outside ${knee}`,
+    ],
+    [
+      'a run with an unknown muscle',
+      { type: 'restart', run: { ...good, excitations: { sar: 0.5 } } },
+      'restart.run.excitations.sar: no muscle of the model is called "sar"',
+    ],
+    [
+      'an init with a speed out of range',
+      { type: 'init', model, run: good, paused: false, speed: 10 },
+      'init.speed: 10 is not a speed factor in 0.01..4',
+    ],
+    [
+      'an init without a model',
+      { type: 'init', model: null, run: good, paused: false, speed: 1 },
+      'init.model: invalid model: (root): Invalid type: Expected Object but received null',
+    ],
+    [
+      'a release of something else',
+      { type: 'release', frame: { bodies: [], points: [], muscles: [], coordinates: [] } },
+      'release.frame.bodies: must be a Float32Array on an ArrayBuffer, got an array',
+    ],
+    [
+      'a release with a wrong array',
+      {
+        type: 'release',
+        frame: {
+          bodies: new Float32Array(1),
+          points: new Float32Array(1),
+          muscles: new Float32Array(1),
+          coordinates: new Float32Array(1),
+        },
+      },
+      'release.frame.coordinates: must be a Float64Array on an ArrayBuffer, got a Float32Array',
+    ],
+  ])(
+    'refuses %s with an error naming the message and the field, and runs on unchanged',
+    async (_, bad, text) => {
+      const h = harness();
+      await h.host.receive(
+        init({ config, excitations: { semimem_r: 0.6 }, stopAt: null, targets: {} }, true),
+      );
+      await h.host.receive({ type: 'release', frame: h.frames()[0]!.frame });
+      await h.host.receive({ type: 'step', count: 5 });
+      const hash = h.host.stateHash();
+      const count = h.sent.length;
+      await h.host.receive(bad);
+      expect(h.sent.slice(count)).toEqual([
+        expect.objectContaining({ type: 'error', fatal: false, message: text }),
+      ]);
+      expect(h.host.stateHash()).toBe(hash);
+      expect(h.host.poseControlled).toBe(true);
+      // Still answering: the next good message steps on.
+      await h.host.receive({ type: 'release', frame: h.frames().at(-1)!.frame });
+      await h.host.receive({ type: 'step', count: 1 });
+      expect(h.frames().at(-1)!.step).toBe(6);
+      expect(h.sent.some(isFatal)).toBe(false);
+    },
+  );
+
+  it('names the message type and the field apart, for the page to use', async () => {
+    const h = harness();
+    await h.host.receive(init({ config, excitations: {}, stopAt: null }, true));
+    await h.host.receive({ type: 'setTargets', targets: { knee_angle_r: -5 } });
+    await h.host.receive(42);
+    expect(h.sent.filter(isRejection).map((r) => [r.request, r.field])).toEqual([
+      ['setTargets', 'targets.knee_angle_r'],
+      [null, ''],
+    ]);
+  });
+
+  it('refuses what needs a simulation before init, then takes init', async () => {
+    const h = harness();
+    await h.host.receive({ type: 'setTargets', targets: {} });
+    await h.host.receive({ type: 'step', count: 1 });
+    await h.host.receive({ type: 'restart', run: { config, excitations: {}, stopAt: null } });
+    expect(h.sent.map((m) => m.type === 'error' && m.message)).toEqual([
+      'setTargets: the simulation is not built yet (send init first)',
+      'step: the simulation is not built yet (send init first)',
+      'restart: the simulation is not built yet (send init first)',
+    ]);
+    await h.host.receive(init({ config, excitations: {}, stopAt: null }));
+    expect(h.sent.at(-2)!.type).toBe('ready');
+  });
+
+  it('takes a target just past its range end (the page slider quantises to 1e-4 rad)', async () => {
+    const h = harness();
+    await h.host.receive(init({ config, excitations: {}, stopAt: null, targets: {} }, true));
+    const hi = (10 * Math.PI) / 180;
+    await h.host.receive({ type: 'setTargets', targets: { knee_angle_r: hi + 5e-5 } });
+    expect(h.sent.some((m) => m.type === 'error')).toBe(false);
+  });
+
+  it('answers a message that could not be read (messageerror) and runs on', async () => {
+    const h = harness();
+    await h.host.receive(init({ config, excitations: {}, stopAt: null }, true));
+    h.host.unreadable();
+    expect(h.sent.at(-1)).toEqual({
+      type: 'error',
+      fatal: false,
+      message: 'message: a page message could not be read (it did not survive structured cloning)',
+      request: null,
+      field: '',
+    });
+    await h.host.receive({ type: 'release', frame: h.frames()[0]!.frame });
+    await h.host.receive({ type: 'step', count: 2 });
+    expect(h.frames().at(-1)!.step).toBe(2);
+  });
+});
+
+describe('SimHost under junk (property)', () => {
+  const muscles = new Set(model.muscles.map((m) => m.name));
+  const ranges = knownOf(model).coordinates;
+  const kneeRange = ranges.get('knee_angle_r')!;
+  /** A fixed schedule of good messages touching every message type and pose control on and off. */
+  const schedule: ToWorker[] = [
+    init({ config, excitations: { semimem_r: 0.4 }, stopAt: null }, true),
+    { type: 'setExcitations', excitations: { semimem_r: 0.8, tib_ant_r: 0.3 } },
+    { type: 'step', count: 12 },
+    { type: 'speed', speed: 2 },
+    { type: 'setTargets', targets: { knee_angle_r: -0.8 } },
+    { type: 'step', count: 12 },
+    { type: 'pause', paused: false },
+    { type: 'pause', paused: true },
+    { type: 'poseControl', enabled: false },
+    { type: 'setExcitations', excitations: { sar_r: 0.5 } },
+    { type: 'step', count: 8 },
+  ];
+
+  const notBoolean = fc.anything().filter((x) => typeof x !== 'boolean');
+  const notRecord = fc.oneof(
+    fc.double(),
+    fc.string(),
+    fc.boolean(),
+    fc.constant(null),
+    fc.array(fc.anything()),
+  );
+  // Values just past each limit as well as random ones (fc.double favours the extremes).
+  const badExcitation = fc.oneof(
+    fc.constantFrom(-1e-9, -0.5, 1 + 1e-9, 1.5, Number.NaN),
+    fc.double().filter((x) => !(x >= 0 && x <= 1)),
+    fc.string(),
+    fc.constant(null),
+    fc.boolean(),
+  );
+  const badAngle = fc.oneof(
+    fc.constantFrom(
+      kneeRange[0] - 2 * TARGET_RANGE_SLACK,
+      kneeRange[1] + 2 * TARGET_RANGE_SLACK,
+      -5,
+      Number.NaN,
+    ),
+    fc
+      .double()
+      .filter(
+        (x) =>
+          !Number.isFinite(x) ||
+          x < kneeRange[0] - TARGET_RANGE_SLACK ||
+          x > kneeRange[1] + TARGET_RANGE_SLACK,
+      ),
+    fc.string(),
+    fc.constant(null),
+  );
+  const badExcitations = fc.oneof(
+    notRecord,
+    fc.string().map((name) => (muscles.has(name) ? { [`${name}_x`]: 0.5 } : { [name]: 0.5 })),
+    badExcitation.map((u) => ({ sar_r: u })),
+  );
+  const badTargets = fc.oneof(
+    notRecord,
+    fc.string().map((name) => (ranges.has(name) ? { [`${name}_x`]: 0 } : { [name]: 0 })),
+    badAngle.map((q) => ({ knee_angle_r: q })),
+  );
+  const badCount = fc.oneof(
+    fc.constantFrom(-1, 0.5, MAX_STEP_COUNT + 1, 1e9, Number.NaN),
+    fc.double().filter((x) => !(Number.isInteger(x) && x >= 0 && x <= MAX_STEP_COUNT)),
+    fc.string(),
+    fc.constant(null),
+  );
+  const badSpeed = fc.oneof(
+    fc.constantFrom(0, SPEED_RANGE[0] / 2, SPEED_RANGE[1] * 1.01, -1, Number.NaN),
+    fc.double().filter((x) => !(x >= SPEED_RANGE[0] && x <= SPEED_RANGE[1])),
+    fc.string(),
+    fc.constant(undefined),
+  );
+  const badRun = fc.oneof(
+    fc.string().map((p) => ({ ...goodRun(), config: { ...config, pelvis: `${p}!` } })),
+    notBoolean.map((a) => ({ ...goodRun(), config: { ...config, activationDynamics: a } })),
+    badCount.map((s) => ({ ...goodRun(), stopAt: s === null ? -1 : s })),
+    badExcitations.map((e) => ({ ...goodRun(), excitations: e })),
+    badTargets.map((t) => ({ ...goodRun(), targets: t })),
+    notRecord,
+  );
+  function goodRun(): RunSpec {
+    return { config, excitations: {}, stopAt: null, targets: {} };
+  }
+  /** Good messages of every type, each with one field made bad. */
+  const badField = fc.oneof(
+    badExcitations.map((excitations) => ({ type: 'setExcitations', excitations })),
+    badTargets.map((targets) => ({ type: 'setTargets', targets })),
+    notBoolean.map((enabled) => ({ type: 'poseControl', enabled })),
+    badRun.map((run) => ({ type: 'restart', run })),
+    badRun.map((run) => ({ type: 'init', model, run, paused: true, speed: 1 })),
+    notRecord.map((m) => ({ type: 'init', model: m, run: goodRun(), paused: true, speed: 1 })),
+    badSpeed.map((speed) => ({ type: 'init', model, run: goodRun(), paused: true, speed })),
+    notBoolean.map((paused) => ({ type: 'pause', paused })),
+    badCount.map((count) => ({ type: 'step', count })),
+    badSpeed.map((speed) => ({ type: 'speed', speed })),
+    fc.anything().map((frame) => ({ type: 'release', frame })),
+  );
+  /** A good message with a key it does not have, or without one it needs. */
+  const badShape = fc.oneof(
+    fc.tuple(fc.constantFrom(...schedule), fc.string(), fc.anything()).map(([m, key, value]) => {
+      const o: Record<string, unknown> = { ...m };
+      const k = Object.hasOwn(o, key) ? `${key}_x` : key;
+      Object.defineProperty(o, k, { value, enumerable: true, writable: true, configurable: true });
+      return o;
+    }),
+    fc.tuple(fc.constantFrom(...schedule), fc.nat()).map(([m, i]) => {
+      const o: Record<string, unknown> = { ...m };
+      delete o[Object.keys(o)[i % Object.keys(o).length]!];
+      return o;
+    }),
+  );
+  const types = new Set(schedule.map((m) => m.type).concat(['restart', 'release']));
+  const junk = fc.oneof(
+    fc
+      .anything()
+      .filter((x) => !(typeof x === 'object' && x !== null && types.has((x as { type?: never }).type!))),
+    badField,
+    badShape,
+  );
+
+  /** Runs the schedule with junk before the good messages at the given positions; releases every frame. */
+  async function play(insertions: readonly (readonly [number, unknown])[]) {
+    const h = harness();
+    const answers: number[] = [];
+    for (let i = 0; i < schedule.length; i++) {
+      for (const [at, bad] of insertions) {
+        if (at % schedule.length !== i) continue;
+        const before = h.sent.length;
+        await h.host.receive(bad);
+        answers.push(h.sent.length - before);
+        expect(isRejection(h.sent.at(-1)!), JSON.stringify(h.sent.at(-1))).toBe(true);
+      }
+      await h.host.receive(schedule[i]!);
+      for (const f of h.frames().splice(0)) await h.host.receive({ type: 'release', frame: f.frame });
+    }
+    const frames = h.sent
+      .filter((m): m is Extract<FromWorker, { type: 'frame' }> => m.type === 'frame')
+      .map((f) => [f.step, f.paused, Array.from(f.frame.coordinates)]);
+    return { hash: h.host.stateHash(), frames, answers, fatal: h.sent.some(isFatal), h };
+  }
+
+  it('answers every junk message with one refusal and ends in the state the good messages alone give', async () => {
+    const clean = await play([]);
+    expect(clean.fatal).toBe(false);
+    expect(clean.frames.at(-1)![0]).toBe(32);
+    await fc.assert(
+      fc.asyncProperty(
+        fc.array(fc.tuple(fc.nat(), junk), { minLength: 1, maxLength: 10 }),
+        async (insertions) => {
+          const dirty = await play(insertions);
+          expect(dirty.answers).toEqual(insertions.map(() => 1));
+          expect(dirty.fatal).toBe(false);
+          expect(dirty.frames).toEqual(clean.frames);
+          expect(dirty.hash).toBe(clean.hash);
+        },
+      ),
+      { numRuns: 25, seed: 20240611 },
+    );
   });
 });

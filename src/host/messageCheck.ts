@@ -1,0 +1,333 @@
+// The worker's boundary: every page message is checked field by field (types, finiteness, ranges, known muscle
+// and coordinate names, whether it needs `init` first) before the host acts on it. A bad message is refused
+// whole with a Rejection naming its type and field, so the host's state stays as it was.
+import { ModelError, parseModel } from '../model/load.ts';
+import { poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
+import type { Model } from '../model/schema.ts';
+import {
+  type FrameBuffers,
+  PELVIS_MODES,
+  PRESETS,
+  type RunSpec,
+  type SimConfig,
+  type ToWorker,
+  unhandled,
+} from './protocol.ts';
+
+/** Slowest and fastest speed factors accepted (the page's slider spans 0.05..2). */
+export const SPEED_RANGE: readonly [number, number] = [0.01, 4];
+/** Most steps one `step` message runs; the worker does nothing else meanwhile (20 s simulated at 2 ms). */
+export const MAX_STEP_COUNT = 10_000;
+/**
+ * How far past its range a target is still taken (then clamped to the range, as the controller clamps): the
+ * page's sliders quantise to 1e-4 rad, which can step past a range's end by 5e-5 rad.
+ */
+export const TARGET_RANGE_SLACK = 1e-3;
+
+const TYPES = {
+  init: true,
+  setExcitations: true,
+  setTargets: true,
+  poseControl: true,
+  restart: true,
+  pause: true,
+  step: true,
+  speed: true,
+  release: true,
+} as const satisfies Record<ToWorker['type'], true>;
+type MessageType = keyof typeof TYPES;
+const TYPE_LIST = Object.keys(TYPES).join(', ');
+
+/** A refused page message: its type (null when it had none), the path of the bad field, and what was wrong. */
+export class Rejection extends Error {
+  override name = 'Rejection';
+  constructor(
+    readonly request: string | null,
+    readonly field: string,
+    readonly problem: string,
+  ) {
+    super(`${request ?? 'message'}${field === '' ? '' : `.${field}`}: ${problem}`);
+  }
+}
+
+/** The names a message may use, from the model the simulation is built from. */
+export interface Known {
+  readonly muscles: ReadonlySet<string>;
+  /** Pose-controlled coordinates and their ranges (rad), as the controller and the page's sliders have them. */
+  readonly coordinates: ReadonlyMap<string, readonly [number, number]>;
+}
+
+export function knownOf(model: Model): Known {
+  return {
+    muscles: new Set(model.muscles.map((m) => m.name)),
+    coordinates: new Map(poseCoordinates(model).map((c) => [c.name, c.range])),
+  };
+}
+
+export interface Checked {
+  readonly message: ToWorker;
+  /** For `init`: the names its model brings (the host keeps them for the messages that follow). */
+  readonly known: Known | null;
+}
+
+/**
+ * The message as the host may act on it, or a Rejection. `known` is null before a simulation is built (then
+ * only init, pause, speed and release are taken).
+ */
+export function checkMessage(raw: unknown, known: Known | null): Checked {
+  if (!isPlainObject(raw)) {
+    throw new Rejection(null, '', `a page message must be an object with a string type, got ${show(raw)}`);
+  }
+  const type = own(raw, 'type');
+  if (typeof type !== 'string' || !Object.hasOwn(TYPES, type)) {
+    throw new Rejection(null, 'type', `unknown message type ${show(type)} (expected one of ${TYPE_LIST})`);
+  }
+  const c = new Reader(type as MessageType);
+  return c.message(raw, known);
+}
+
+class Reader {
+  constructor(private readonly request: MessageType) {}
+
+  private fail(field: string, problem: string): never {
+    throw new Rejection(this.request, field, problem);
+  }
+
+  message(raw: Readonly<Record<string, unknown>>, known: Known | null): Checked {
+    const type = this.request;
+    const built = (): Known => {
+      if (!known) this.fail('', 'the simulation is not built yet (send init first)');
+      return known;
+    };
+    const plain = (message: ToWorker): Checked => ({ message, known: null });
+    switch (type) {
+      case 'init': {
+        const o = this.fields('', raw, ['type', 'model', 'run', 'paused', 'speed']);
+        const paused = this.boolean('paused', own(o, 'paused'));
+        const speed = this.speed('speed', own(o, 'speed'));
+        const model = this.model('model', own(o, 'model'));
+        const names = knownOf(model);
+        return {
+          message: { type, model, run: this.run('run', own(o, 'run'), names), paused, speed },
+          known: names,
+        };
+      }
+      case 'restart': {
+        const o = this.fields('', raw, ['type', 'run']);
+        return plain({ type, run: this.run('run', own(o, 'run'), built()) });
+      }
+      case 'setExcitations': {
+        const o = this.fields('', raw, ['type', 'excitations']);
+        return plain({ type, excitations: this.excitations('excitations', own(o, 'excitations'), built()) });
+      }
+      case 'setTargets': {
+        const o = this.fields('', raw, ['type', 'targets']);
+        return plain({ type, targets: this.targets('targets', own(o, 'targets'), built()) });
+      }
+      case 'poseControl': {
+        const o = this.fields('', raw, ['type', 'enabled']);
+        const enabled = this.boolean('enabled', own(o, 'enabled'));
+        built();
+        return plain({ type, enabled });
+      }
+      case 'pause': {
+        const o = this.fields('', raw, ['type', 'paused']);
+        return plain({ type, paused: this.boolean('paused', own(o, 'paused')) });
+      }
+      case 'step': {
+        const o = this.fields('', raw, ['type', 'count']);
+        const count = this.whole('count', own(o, 'count'), MAX_STEP_COUNT, 'steps');
+        built();
+        return plain({ type, count });
+      }
+      case 'speed': {
+        const o = this.fields('', raw, ['type', 'speed']);
+        return plain({ type, speed: this.speed('speed', own(o, 'speed')) });
+      }
+      case 'release': {
+        const o = this.fields('', raw, ['type', 'frame']);
+        return plain({ type, frame: this.frame('frame', own(o, 'frame')) });
+      }
+      default:
+        return unhandled(type);
+    }
+  }
+
+  /** A plain object with exactly the `required` keys, plus any of `optional`. */
+  private fields(
+    at: string,
+    value: unknown,
+    required: readonly string[],
+    optional: readonly string[] = [],
+  ): Readonly<Record<string, unknown>> {
+    if (!isPlainObject(value)) this.fail(at, `must be an object, got ${show(value)}`);
+    for (const key of Object.keys(value)) {
+      if (!required.includes(key) && !optional.includes(key)) {
+        const expected = [...required, ...optional].filter((k) => k !== 'type').join(', ');
+        this.fail(join(at, key), `unknown field (expected ${expected})`);
+      }
+    }
+    for (const key of required) if (!Object.hasOwn(value, key)) this.fail(join(at, key), 'missing');
+    return value;
+  }
+
+  /** A plain object used as a name -> value map (its entries are checked by the caller). */
+  private record(at: string, value: unknown, what: string): Readonly<Record<string, unknown>> {
+    if (!isPlainObject(value)) this.fail(at, `must be an object mapping ${what}, got ${show(value)}`);
+    return value;
+  }
+
+  private boolean(at: string, value: unknown): boolean {
+    if (typeof value !== 'boolean') this.fail(at, `must be true or false, got ${show(value)}`);
+    return value;
+  }
+
+  private whole(at: string, value: unknown, max: number, unit: string): number {
+    if (typeof value !== 'number' || !Number.isInteger(value) || value < 0 || value > max) {
+      this.fail(at, `${show(value)} is not a whole number of ${unit} in 0..${max}`);
+    }
+    return value;
+  }
+
+  private speed(at: string, value: unknown): number {
+    const [lo, hi] = SPEED_RANGE;
+    if (typeof value !== 'number' || !(value >= lo && value <= hi)) {
+      this.fail(at, `${show(value)} is not a speed factor in ${lo}..${hi}`);
+    }
+    return value;
+  }
+
+  private choice<T extends string>(at: string, value: unknown, choices: readonly T[]): T {
+    if (typeof value !== 'string' || !(choices as readonly string[]).includes(value)) {
+      this.fail(at, `${show(value)} is not one of ${choices.join('|')}`);
+    }
+    return value as T;
+  }
+
+  private model(at: string, value: unknown): Model {
+    try {
+      return parseModel(value);
+    } catch (e) {
+      if (e instanceof ModelError) this.fail(at, `invalid model: ${e.issues.slice(0, 3).join('; ')}`);
+      this.fail(at, `invalid model: ${e instanceof Error ? e.message : 'unreadable'}`);
+    }
+  }
+
+  private config(at: string, value: unknown): SimConfig {
+    const o = this.fields(at, value, ['pelvis', 'preset', 'activationDynamics']);
+    return {
+      pelvis: this.choice(join(at, 'pelvis'), own(o, 'pelvis'), PELVIS_MODES),
+      preset: this.choice(join(at, 'preset'), own(o, 'preset'), PRESETS),
+      activationDynamics: this.boolean(join(at, 'activationDynamics'), own(o, 'activationDynamics')),
+    };
+  }
+
+  private run(at: string, value: unknown, known: Known): RunSpec {
+    const o = this.fields(at, value, ['config', 'excitations', 'stopAt'], ['targets']);
+    const config = this.config(join(at, 'config'), own(o, 'config'));
+    const excitations = this.excitations(join(at, 'excitations'), own(o, 'excitations'), known);
+    const rawStop = own(o, 'stopAt');
+    const stopAt =
+      rawStop === null ? null : this.whole(join(at, 'stopAt'), rawStop, Number.MAX_SAFE_INTEGER, 'steps');
+    const rawTargets = own(o, 'targets');
+    if (rawTargets === undefined) return { config, excitations, stopAt };
+    const targets = rawTargets === null ? null : this.targets(join(at, 'targets'), rawTargets, known);
+    return { config, excitations, stopAt, targets };
+  }
+
+  private excitations(at: string, value: unknown, known: Known): Record<string, number> {
+    const o = this.record(at, value, 'muscle names to excitations in 0..1');
+    for (const [name, u] of Object.entries(o)) {
+      const f = join(at, name);
+      if (!known.muscles.has(name)) this.fail(f, `no muscle of the model is called ${show(name)}`);
+      if (typeof u !== 'number' || !(u >= 0 && u <= 1))
+        this.fail(f, `${show(u)} is not an excitation in 0..1`);
+    }
+    return o as Record<string, number>;
+  }
+
+  private targets(at: string, value: unknown, known: Known): Record<string, number> {
+    const o = this.record(at, value, 'coordinate names to angles in radians');
+    for (const [name, q] of Object.entries(o)) {
+      const f = join(at, name);
+      const range = known.coordinates.get(name);
+      if (!range) {
+        this.fail(
+          f,
+          `${show(name)} is not a muscle-driven coordinate (expected one of ${[...known.coordinates.keys()].join(', ')})`,
+        );
+      }
+      if (typeof q !== 'number' || !Number.isFinite(q))
+        this.fail(f, `${show(q)} is not a finite angle in radians`);
+      const [lo, hi] = range;
+      if (q < lo - TARGET_RANGE_SLACK || q > hi + TARGET_RANGE_SLACK) {
+        this.fail(
+          f,
+          `${q} rad is outside ${name}'s range ${rad(lo)}..${rad(hi)} rad (${deg(lo)}..${deg(hi)} deg)`,
+        );
+      }
+    }
+    return o as Record<string, number>;
+  }
+
+  /** Four typed arrays on four distinct, transferable (not shared) buffers; whether they fit is the host's call. */
+  private frame(at: string, value: unknown): FrameBuffers {
+    const o = this.fields(at, value, ['bodies', 'points', 'muscles', 'coordinates']);
+    const buffers = new Set<ArrayBuffer>();
+    for (const [key, type] of [
+      ['bodies', Float32Array],
+      ['points', Float32Array],
+      ['muscles', Float32Array],
+      ['coordinates', Float64Array],
+    ] as const) {
+      const a = own(o, key);
+      if (!(a instanceof type) || !(a.buffer instanceof ArrayBuffer)) {
+        this.fail(join(at, key), `must be a ${type.name} on an ArrayBuffer, got ${show(a)}`);
+      }
+      if (buffers.has(a.buffer))
+        this.fail(join(at, key), 'shares its buffer with another array of the frame');
+      buffers.add(a.buffer);
+    }
+    return o as unknown as FrameBuffers;
+  }
+}
+
+/** An object as structured cloning delivers one: not null, not an array, not a typed array or other class. */
+function isPlainObject(value: unknown): value is Readonly<Record<string, unknown>> {
+  if (typeof value !== 'object' || value === null || Array.isArray(value)) return false;
+  const proto: unknown = Object.getPrototypeOf(value);
+  return proto === Object.prototype || proto === null;
+}
+
+/** An own property (never one inherited from Object.prototype, e.g. `constructor`). */
+function own(o: Readonly<Record<string, unknown>>, key: string): unknown {
+  return Object.hasOwn(o, key) ? o[key] : undefined;
+}
+
+/** `at.key`, the key quoted when it is not a plain identifier (and cut when long: junk can be any size). */
+function join(at: string, key: string): string {
+  const k = /^[A-Za-z_$][\w$]*$/.test(key) ? key : JSON.stringify(cut(key));
+  if (at === '') return k;
+  return k.startsWith('"') ? `${at}[${k}]` : `${at}.${k}`;
+}
+
+function cut(text: string): string {
+  return text.length > 40 ? `${text.slice(0, 40)}...` : text;
+}
+
+/** A value as a reason shows it: numbers and short strings as they are, anything else by its kind. */
+function show(value: unknown): string {
+  if (typeof value === 'number') return Object.is(value, -0) ? '-0' : String(value);
+  if (typeof value === 'string') return JSON.stringify(cut(value));
+  if (typeof value === 'boolean' || value === null || value === undefined) return String(value);
+  if (typeof value === 'bigint') return `${value}n`;
+  if (Array.isArray(value)) return 'an array';
+  if (typeof value === 'object') {
+    const kind = Object.prototype.toString.call(value).slice(8, -1);
+    return kind === 'Object' ? 'an object' : `a ${kind}`;
+  }
+  return `a ${typeof value}`;
+}
+
+const rad = (x: number) => String(Number(x.toFixed(4)));
+const deg = (x: number) => String(Number(((x * 180) / Math.PI).toFixed(1)));
