@@ -5,6 +5,7 @@ by default) and write JSON fixtures into tests/fixtures/opensim/. Tests never ru
 """
 
 import json
+import math
 import os
 import sys
 
@@ -95,3 +96,34 @@ def write_fixture(filename, data):
         f.write("\n")
     log(f"wrote {path} ({os.path.getsize(path) / 1e6:.2f} MB)")
     return path
+
+
+def random_pose(rng, ranges, default):
+    """Leg and lumbar coordinates uniform in their ranges, the pelvis at its default."""
+    pose = dict(default)
+    for c in [c for s in SIDES for c in leg_coordinate_names(s)] + list(LUMBAR_COORDINATES):
+        pose[c] = rng.uniform(*ranges[c])
+    return pose
+
+
+def bisect_increasing(f, target, lo, hi, iterations=200):
+    """x in [lo, hi] with f(x) = target for an increasing f (the tendon curves, to pick a state by its force)."""
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        if f(mid) < target:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def fiber_for_along_tendon(along, height):
+    """Fixed-width pennation: the fiber whose projection on the tendon is `along` (None if not positive)."""
+    if along <= 0:
+        return None
+    return math.sqrt(along * along + height * height)
+
+
+def finite_or_none(x):
+    """JSON has no infinity: OpenSim's unbounded controls become null."""
+    return x if math.isfinite(x) else None

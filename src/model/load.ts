@@ -1,7 +1,7 @@
 // Validates an app model (public/muscles.json): the valibot schema, then the cross-references the schema
 // cannot see. Errors name the field path and the muscle/body/joint by name.
 import * as v from 'valibot';
-import { type Model, ModelSchema, type OsimFunction } from './schema.ts';
+import { type AnyModel, AnyModelSchema, type Model, ModelSchema, type OsimFunction } from './schema.ts';
 
 /** An invalid model; the message lists up to MAX_LISTED issues as "path (name).field: problem". */
 export class ModelError extends Error {
@@ -23,6 +23,15 @@ export function parseModel(json: unknown): Model {
   return result.output;
 }
 
+/** A model whose muscles may be of any class the reader knows (Thelen, Millard, De Groote): same checks. */
+export function parseAnyModel(json: unknown): AnyModel {
+  const result = v.safeParse(AnyModelSchema, json);
+  if (!result.success) throw new ModelError(result.issues.map(describeIssue));
+  const issues = crossReferenceIssues(result.output);
+  if (issues.length > 0) throw new ModelError(issues);
+  return result.output;
+}
+
 /** "muscles[10] (sar_r).optimalFiberLength: Invalid value: ..." from a valibot issue. */
 function describeIssue(issue: v.BaseIssue<unknown>): string {
   let where = '';
@@ -36,7 +45,7 @@ function describeIssue(issue: v.BaseIssue<unknown>): string {
   return `${where || '(root)'}: ${issue.message}`;
 }
 
-function crossReferenceIssues(model: Model): string[] {
+function crossReferenceIssues(model: AnyModel): string[] {
   const issues: string[] = [];
   const at = (path: string, problem: string) => issues.push(`${path}: ${problem}`);
   const bodies = new Set(model.bodies.map((b) => b.name));

@@ -162,6 +162,116 @@ export const MuscleSchema = v.object({
 });
 export type Muscle = v.InferOutput<typeof MuscleSchema>;
 
+/** Properties every muscle class shares (OpenSim's Muscle): SI units, OpenSim's meanings. */
+const muscleCommon = {
+  name,
+  label: name,
+  side: v.picklist(Sides),
+  groups: v.pipe(v.array(v.picklist(MuscleGroups)), v.minLength(1)),
+  maxIsometricForce: positive,
+  optimalFiberLength: positive,
+  tendonSlackLength: positive,
+  pennationAngleAtOptimal: v.pipe(finite, v.minValue(0), v.maxValue(Math.PI / 2)),
+  /** In optimal fiber lengths per second (OpenSim's max_contraction_velocity). */
+  maxContractionVelocity: positive,
+};
+const unitInterval = v.pipe(finite, v.minValue(0), v.maxValue(1));
+
+/** A Thelen2003Muscle in a model of any muscle class: the muscle above, its class implied (no `model` key). */
+export const ThelenMuscleSchema = v.object({
+  ...MuscleSchema.entries,
+  model: v.optional(v.literal('Thelen2003Muscle')),
+});
+export type ThelenMuscle = v.InferOutput<typeof ThelenMuscleSchema>;
+
+/**
+ * A Millard2012EquilibriumMuscle with every property as in the .osim and OpenSim 4.6's defaults where the file is
+ * silent (the curves' optional stiffness/curviness properties stay absent when the file leaves them out: OpenSim
+ * then fits them, see src/model/muscle/millard/curves.ts).
+ */
+export const MillardMuscleSchema = v.object({
+  model: v.literal('Millard2012EquilibriumMuscle'),
+  ...muscleCommon,
+  activationTimeConstant: positive,
+  deactivationTimeConstant: positive,
+  minimumActivation: unitInterval,
+  maximumPennationAngle: v.pipe(finite, v.minValue(0), v.maxValue(Math.PI / 2)),
+  fiberDamping: nonNegative,
+  defaultActivation: finite,
+  ignoreTendonCompliance: v.boolean(),
+  ignoreActivationDynamics: v.boolean(),
+  activeForceLengthCurve: v.object({
+    minNormActiveFiberLength: nonNegative,
+    transitionNormFiberLength: positive,
+    maxNormActiveFiberLength: positive,
+    shallowAscendingSlope: nonNegative,
+    minimumValue: nonNegative,
+  }),
+  forceVelocityCurve: v.object({
+    concentricSlopeAtVmax: nonNegative,
+    concentricSlopeNearVmax: positive,
+    isometricSlope: positive,
+    eccentricSlopeAtVmax: nonNegative,
+    eccentricSlopeNearVmax: positive,
+    maxEccentricVelocityForceMultiplier: positive,
+    concentricCurviness: unitInterval,
+    eccentricCurviness: unitInterval,
+  }),
+  fiberForceLengthCurve: v.object({
+    strainAtZeroForce: finite,
+    strainAtOneNormForce: finite,
+    stiffnessAtLowForce: v.optional(positive),
+    stiffnessAtOneNormForce: v.optional(positive),
+    curviness: v.optional(unitInterval),
+  }),
+  tendonForceLengthCurve: v.object({
+    strainAtOneNormForce: positive,
+    stiffnessAtOneNormForce: v.optional(positive),
+    normForceAtToeEnd: v.optional(positive),
+    curviness: v.optional(unitInterval),
+  }),
+  path: v.pipe(v.array(PathPointSchema), v.minLength(2)),
+});
+export type MillardMuscle = v.InferOutput<typeof MillardMuscleSchema>;
+
+/** A DeGrooteFregly2016Muscle, every property as in the .osim and OpenSim 4.6's defaults where the file is silent. */
+export const DeGrooteMuscleSchema = v.object({
+  model: v.literal('DeGrooteFregly2016Muscle'),
+  ...muscleCommon,
+  activationTimeConstant: positive,
+  deactivationTimeConstant: positive,
+  defaultActivation: positive,
+  defaultNormalizedTendonForce: v.pipe(finite, v.minValue(0), v.maxValue(5)),
+  activeForceWidthScale: v.pipe(finite, v.minValue(1)),
+  fiberDamping: nonNegative,
+  ignorePassiveFiberForce: v.boolean(),
+  passiveFiberStrainAtOneNormForce: positive,
+  tendonStrainAtOneNormForce: positive,
+  tendonComplianceDynamicsMode: v.picklist(['explicit', 'implicit']),
+  activationDynamicsSmoothing: positive,
+  ignoreTendonCompliance: v.boolean(),
+  ignoreActivationDynamics: v.boolean(),
+  /** The excitation bounds (Actuator min_control/max_control); absent means unbounded (OpenSim's -inf/inf). */
+  minControl: v.optional(finite),
+  maxControl: v.optional(finite),
+  path: v.pipe(v.array(PathPointSchema), v.minLength(2)),
+});
+export type DeGrooteMuscle = v.InferOutput<typeof DeGrooteMuscleSchema>;
+
+/** A muscle of any class the reader knows, told apart by `model` (absent: Thelen2003Muscle). */
+export const AnyMuscleSchema = v.variant('model', [
+  ThelenMuscleSchema,
+  MillardMuscleSchema,
+  DeGrooteMuscleSchema,
+]);
+export type AnyMuscle = v.InferOutput<typeof AnyMuscleSchema>;
+export type MuscleClass = 'Thelen2003Muscle' | 'Millard2012EquilibriumMuscle' | 'DeGrooteFregly2016Muscle';
+
+/** The OpenSim class of a muscle. */
+export function muscleClassOf(m: AnyMuscle): MuscleClass {
+  return m.model ?? 'Thelen2003Muscle';
+}
+
 export const ModelSchema = v.object({
   format: v.literal('musclepose-model'),
   version: v.literal(1),
@@ -176,3 +286,15 @@ export const ModelSchema = v.object({
   muscles: v.pipe(v.array(MuscleSchema), v.minLength(1)),
 });
 export type Model = v.InferOutput<typeof ModelSchema>;
+
+/** A model whose muscles may be of any class (ModelSchema is the all-Thelen model the app loads today). */
+export const AnyModelSchema = v.object({
+  ...ModelSchema.entries,
+  muscles: v.pipe(v.array(AnyMuscleSchema), v.minLength(1)),
+});
+export type AnyModel = v.InferOutput<typeof AnyModelSchema>;
+
+/** Whether every muscle is a Thelen2003Muscle: the model is then a Model as the app loads it. */
+export function isThelenModel(m: AnyModel): m is Model {
+  return m.muscles.every((x) => muscleClassOf(x) === 'Thelen2003Muscle');
+}

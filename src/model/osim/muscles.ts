@@ -1,14 +1,33 @@
-// Thelen2003Muscle elements and their GeometryPath points.
+// Muscle elements (Thelen2003Muscle, Millard2012EquilibriumMuscle, DeGrooteFregly2016Muscle) and their
+// GeometryPath points.
+import { DEGROOTE_DEFAULTS } from '../muscle/degroote/params.ts';
+import {
+  ACTIVE_FORCE_LENGTH_DEFAULTS,
+  FIBER_FORCE_LENGTH_DEFAULTS,
+  FORCE_VELOCITY_DEFAULTS,
+  TENDON_FORCE_LENGTH_DEFAULTS,
+} from '../muscle/millard/curves.ts';
+import { MILLARD_DEFAULTS, MUSCLE_DEFAULTS } from '../muscle/millard/params.ts';
 import { OPENSIM_DEFAULTS } from '../muscle/params.ts';
-import type { Muscle, MuscleGroup, OsimFunction, PathPoint } from '../schema.ts';
+import type {
+  AnyMuscle,
+  DeGrooteMuscle,
+  MillardMuscle,
+  Muscle,
+  MuscleGroup,
+  OsimFunction,
+  PathPoint,
+} from '../schema.ts';
 import { readFunctionIn } from './functions.ts';
 import { groupsOf, labelOf, splitName } from './labels.ts';
 import {
+  bool,
   child,
   lastSegment,
   nameOf,
   number,
   OsimError,
+  optChild,
   optNumber,
   pair,
   path,
@@ -22,14 +41,23 @@ import {
 // get_minimum_activation()).
 const { fvLinearExtrapThreshold, maximumPennationAngle, minimumActivation } = OPENSIM_DEFAULTS;
 
-/** Every Thelen2003Muscle in the ForceSet, in file order; `groups` maps muscle name -> model groups. */
-export function readMuscles(forceSet: XmlNode, groups: Map<string, MuscleGroup[]>): Muscle[] {
+const READERS: Record<string, (m: XmlNode, groups: MuscleGroup[]) => AnyMuscle> = {
+  Thelen2003Muscle: readMuscle,
+  Millard2012EquilibriumMuscle: readMillard,
+  DeGrooteFregly2016Muscle: readDeGroote,
+};
+
+/**
+ * Every muscle in the ForceSet, in file order; `groups` maps muscle name -> model groups. Any other force is an
+ * error naming it.
+ */
+export function readMuscles(forceSet: XmlNode, groups: Map<string, MuscleGroup[]>): AnyMuscle[] {
   const objects = child(forceSet, 'objects');
   for (const other of objects.children) {
-    if (other.tag !== 'Thelen2003Muscle')
+    if (!Object.hasOwn(READERS, other.tag))
       throw new OsimError(`${other.where}: unsupported force <${other.tag}>`);
   }
-  return objects.children.map((m) => readMuscle(m, groups.get(nameOf(m)) ?? []));
+  return objects.children.map((m) => READERS[m.tag]!(m, groups.get(nameOf(m)) ?? []));
 }
 
 function readMuscle(m: XmlNode, modelGroups: MuscleGroup[]): Muscle {
@@ -57,6 +85,172 @@ function readMuscle(m: XmlNode, modelGroups: MuscleGroup[]): Muscle {
     deactivationTimeConstant: number(m, 'deactivation_time_constant'),
     path: path(m, 'GeometryPath', 'PathPointSet', 'objects').children.map(readPathPoint),
   };
+}
+
+/** The properties every muscle class shares; the three that set the muscle's size are required. */
+function readCommon(m: XmlNode, modelGroups: MuscleGroup[]) {
+  const name = nameOf(m);
+  return {
+    name,
+    label: labelOf(name),
+    side: splitName(name).side,
+    groups: groupsOf(name, modelGroups),
+    maxIsometricForce: number(m, 'max_isometric_force'),
+    optimalFiberLength: number(m, 'optimal_fiber_length'),
+    tendonSlackLength: number(m, 'tendon_slack_length'),
+    pennationAngleAtOptimal:
+      optNumber(m, 'pennation_angle_at_optimal') ?? MUSCLE_DEFAULTS.pennationAngleAtOptimal,
+    maxContractionVelocity:
+      optNumber(m, 'max_contraction_velocity') ?? MUSCLE_DEFAULTS.maxContractionVelocity,
+  };
+}
+
+function optBool(node: XmlNode, tag: string): boolean | undefined {
+  return optChild(node, tag) ? bool(node, tag) : undefined;
+}
+
+/** A curve's property: the file's, else the default (the curve element itself may be absent). */
+function curveNumber(curve: XmlNode | undefined, tag: string, fallback: number): number {
+  return (curve && optNumber(curve, tag)) ?? fallback;
+}
+
+function curveOptional(curve: XmlNode | undefined, tag: string): number | undefined {
+  return curve ? optNumber(curve, tag) : undefined;
+}
+
+/** Millard2012EquilibriumMuscle: OpenSim 4.6 defaults (Millard2012EquilibriumMuscle.cpp and the curves') for the rest. */
+function readMillard(m: XmlNode, modelGroups: MuscleGroup[]): MillardMuscle {
+  const d = MILLARD_DEFAULTS;
+  const fal = optChild(m, 'ActiveForceLengthCurve');
+  const fv = optChild(m, 'ForceVelocityCurve');
+  const fpe = optChild(m, 'FiberForceLengthCurve');
+  const fse = optChild(m, 'TendonForceLengthCurve');
+  const a = ACTIVE_FORCE_LENGTH_DEFAULTS;
+  const v = FORCE_VELOCITY_DEFAULTS;
+  const fpeOptional = {
+    stiffnessAtLowForce: curveOptional(fpe, 'stiffness_at_low_force'),
+    stiffnessAtOneNormForce: curveOptional(fpe, 'stiffness_at_one_norm_force'),
+    curviness: curveOptional(fpe, 'curviness'),
+  };
+  const fseOptional = {
+    stiffnessAtOneNormForce: curveOptional(fse, 'stiffness_at_one_norm_force'),
+    normForceAtToeEnd: curveOptional(fse, 'norm_force_at_toe_end'),
+    curviness: curveOptional(fse, 'curviness'),
+  };
+  return {
+    model: 'Millard2012EquilibriumMuscle',
+    ...readCommon(m, modelGroups),
+    activationTimeConstant: optNumber(m, 'activation_time_constant') ?? d.activationTimeConstant,
+    deactivationTimeConstant: optNumber(m, 'deactivation_time_constant') ?? d.deactivationTimeConstant,
+    minimumActivation: optNumber(m, 'minimum_activation') ?? d.minimumActivation,
+    maximumPennationAngle: optNumber(m, 'maximum_pennation_angle') ?? d.maximumPennationAngle,
+    fiberDamping: optNumber(m, 'fiber_damping') ?? d.fiberDamping,
+    defaultActivation: optNumber(m, 'default_activation') ?? d.defaultActivation,
+    ignoreTendonCompliance: optBool(m, 'ignore_tendon_compliance') ?? MUSCLE_DEFAULTS.ignoreTendonCompliance,
+    ignoreActivationDynamics:
+      optBool(m, 'ignore_activation_dynamics') ?? MUSCLE_DEFAULTS.ignoreActivationDynamics,
+    activeForceLengthCurve: {
+      minNormActiveFiberLength: curveNumber(fal, 'min_norm_active_fiber_length', a.minNormActiveFiberLength),
+      transitionNormFiberLength: curveNumber(
+        fal,
+        'transition_norm_fiber_length',
+        a.transitionNormFiberLength,
+      ),
+      maxNormActiveFiberLength: curveNumber(fal, 'max_norm_active_fiber_length', a.maxNormActiveFiberLength),
+      shallowAscendingSlope: curveNumber(fal, 'shallow_ascending_slope', a.shallowAscendingSlope),
+      minimumValue: curveNumber(fal, 'minimum_value', a.minimumValue),
+    },
+    forceVelocityCurve: {
+      concentricSlopeAtVmax: curveNumber(fv, 'concentric_slope_at_vmax', v.concentricSlopeAtVmax),
+      concentricSlopeNearVmax: curveNumber(fv, 'concentric_slope_near_vmax', v.concentricSlopeNearVmax),
+      isometricSlope: curveNumber(fv, 'isometric_slope', v.isometricSlope),
+      eccentricSlopeAtVmax: curveNumber(fv, 'eccentric_slope_at_vmax', v.eccentricSlopeAtVmax),
+      eccentricSlopeNearVmax: curveNumber(fv, 'eccentric_slope_near_vmax', v.eccentricSlopeNearVmax),
+      maxEccentricVelocityForceMultiplier: curveNumber(
+        fv,
+        'max_eccentric_velocity_force_multiplier',
+        v.maxEccentricVelocityForceMultiplier,
+      ),
+      concentricCurviness: curveNumber(fv, 'concentric_curviness', v.concentricCurviness),
+      eccentricCurviness: curveNumber(fv, 'eccentric_curviness', v.eccentricCurviness),
+    },
+    fiberForceLengthCurve: {
+      strainAtZeroForce: curveNumber(
+        fpe,
+        'strain_at_zero_force',
+        FIBER_FORCE_LENGTH_DEFAULTS.strainAtZeroForce,
+      ),
+      strainAtOneNormForce: curveNumber(
+        fpe,
+        'strain_at_one_norm_force',
+        FIBER_FORCE_LENGTH_DEFAULTS.strainAtOneNormForce,
+      ),
+      ...definedOnly(fpeOptional),
+    },
+    tendonForceLengthCurve: {
+      strainAtOneNormForce: curveNumber(
+        fse,
+        'strain_at_one_norm_force',
+        TENDON_FORCE_LENGTH_DEFAULTS.strainAtOneNormForce,
+      ),
+      ...definedOnly(fseOptional),
+    },
+    path: readPath(m),
+  };
+}
+
+/** DeGrooteFregly2016Muscle: OpenSim 4.6 defaults (DeGrooteFregly2016Muscle.cpp constructProperties) for the rest. */
+function readDeGroote(m: XmlNode, modelGroups: MuscleGroup[]): DeGrooteMuscle {
+  const d = DEGROOTE_DEFAULTS;
+  const mode = optChild(m, 'tendon_compliance_dynamics_mode')?.text ?? d.tendonComplianceDynamicsMode;
+  if (mode !== 'explicit' && mode !== 'implicit') {
+    throw new OsimError(`${m.where}/tendon_compliance_dynamics_mode: "${mode}" is not explicit/implicit`);
+  }
+  const minControl = optControl(m, 'min_control');
+  const maxControl = optControl(m, 'max_control');
+  return {
+    model: 'DeGrooteFregly2016Muscle',
+    ...readCommon(m, modelGroups),
+    activationTimeConstant: optNumber(m, 'activation_time_constant') ?? d.activationTimeConstant,
+    deactivationTimeConstant: optNumber(m, 'deactivation_time_constant') ?? d.deactivationTimeConstant,
+    defaultActivation: optNumber(m, 'default_activation') ?? d.defaultActivation,
+    defaultNormalizedTendonForce:
+      optNumber(m, 'default_normalized_tendon_force') ?? d.defaultNormalizedTendonForce,
+    activeForceWidthScale: optNumber(m, 'active_force_width_scale') ?? d.activeForceWidthScale,
+    fiberDamping: optNumber(m, 'fiber_damping') ?? d.fiberDamping,
+    ignorePassiveFiberForce: optBool(m, 'ignore_passive_fiber_force') ?? d.ignorePassiveFiberForce,
+    passiveFiberStrainAtOneNormForce:
+      optNumber(m, 'passive_fiber_strain_at_one_norm_force') ?? d.passiveFiberStrainAtOneNormForce,
+    tendonStrainAtOneNormForce:
+      optNumber(m, 'tendon_strain_at_one_norm_force') ?? d.tendonStrainAtOneNormForce,
+    tendonComplianceDynamicsMode: mode,
+    activationDynamicsSmoothing:
+      optNumber(m, 'activation_dynamics_smoothing') ?? d.activationDynamicsSmoothing,
+    ignoreTendonCompliance: optBool(m, 'ignore_tendon_compliance') ?? MUSCLE_DEFAULTS.ignoreTendonCompliance,
+    ignoreActivationDynamics:
+      optBool(m, 'ignore_activation_dynamics') ?? MUSCLE_DEFAULTS.ignoreActivationDynamics,
+    ...definedOnly({ minControl, maxControl }),
+    path: readPath(m),
+  };
+}
+
+/** An Actuator control bound; OpenSim's infinite defaults ("-Inf", "inf", ...) become undefined. */
+function optControl(m: XmlNode, tag: string): number | undefined {
+  const c = optChild(m, tag);
+  if (!c) return undefined;
+  if (/^[+-]?inf(inity)?$/i.test(c.text)) return undefined;
+  return number(m, tag);
+}
+
+/** The object without its undefined entries (so the JSON carries only what is set). */
+function definedOnly<T extends Record<string, number | undefined>>(o: T): { [K in keyof T]?: number } {
+  const out: { [K in keyof T]?: number } = {};
+  for (const k of Object.keys(o) as (keyof T)[]) if (o[k] !== undefined) out[k] = o[k];
+  return out;
+}
+
+function readPath(m: XmlNode): PathPoint[] {
+  return path(m, 'GeometryPath', 'PathPointSet', 'objects').children.map(readPathPoint);
 }
 
 function readPathPoint(p: XmlNode): PathPoint {

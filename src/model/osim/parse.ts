@@ -1,6 +1,6 @@
 // OpenSim 4 .osim (XML) -> the project's Model. Pure TypeScript: runs in Node and in the browser.
-import { parseModel } from '../load.ts';
-import type { Body, Coordinate, Frame, Joint, Model, MuscleGroup, TransformAxis } from '../schema.ts';
+import { parseAnyModel } from '../load.ts';
+import type { AnyModel, Body, Coordinate, Frame, Joint, MuscleGroup, TransformAxis } from '../schema.ts';
 import { readFunctionIn } from './functions.ts';
 import { groupOfObjectGroup } from './labels.ts';
 import { readMuscles } from './muscles.ts';
@@ -34,9 +34,11 @@ const AXIS_NAMES = [
 
 /**
  * Parses an OpenSim 4 model file; `sourceFile` (a path or file name) is recorded by its base name.
- * Throws OsimError for what it cannot read, ModelError (from parseModel, which checks the result) for bad values.
+ * Reads Thelen2003Muscle, Millard2012EquilibriumMuscle and DeGrooteFregly2016Muscle (a model of Thelen muscles
+ * only is a Model, as the app loads it: isThelenModel). Throws OsimError for what it cannot read, ModelError (from
+ * parseAnyModel, which checks the result) for bad values.
  */
-export function parseOsim(xml: string, sourceFile: string): Model {
+export function parseOsim(xml: string, sourceFile: string): AnyModel {
   const doc = readXml(xml);
   if (doc.tag !== 'OpenSimDocument')
     throw new OsimError(`root element is <${doc.tag}>, not <OpenSimDocument>`);
@@ -44,7 +46,7 @@ export function parseOsim(xml: string, sourceFile: string): Model {
   const credits = text(model, 'credits');
   const jointSet = path(model, 'JointSet', 'objects');
   const forceSet = child(model, 'ForceSet');
-  return parseModel({
+  return parseAnyModel({
     format: 'musclepose-model',
     version: 1,
     source: { file: baseName(sourceFile), modelName: nameOf(model) },
