@@ -1,4 +1,4 @@
-// The pose controller in the browser (issue #5): a pose preset chosen in the panel, and the muscles alone take
+// The pose controller in the browser: a named pose chosen in the panel, and the muscles alone take
 // the knee there; the link then holds the target.
 import { expect, type Page, test } from '@playwright/test';
 import { NAMED_POSES } from '../src/ui/poses.ts';

@@ -1,7 +1,6 @@
-// Public API of the pose controller (issue #5): the controller the worker owns, the coordinates and ranges
-// the page's target sliders use, and the static optimisation with OpenSim's assumptions.
+// Public API of the controllers: the pose controller the worker owns, the Plant it drives, and the static
+// optimisation with OpenSim's assumptions.
 
-export { type PoseCoordinate, poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
 export { DEFAULT_GAINS, type FeedbackGains } from './jointFeedback.ts';
 export {
   holdTorques,
@@ -9,6 +8,7 @@ export {
   type MuscleOverrides,
   modelStaticOptimization,
 } from './modelStatics.ts';
+export type { Plant } from './plant.ts';
 export {
   DEFAULT_CONTROL_INTERVAL,
   DEFAULT_TICK_ITERATIONS,

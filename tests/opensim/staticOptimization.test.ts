@@ -9,7 +9,7 @@
 //   length taken from OpenSim's Thelen2003Muscle at static equilibrium with the activations OpenSim's
 //   optimisation returns (a fixed point), so OpenSim optimises the same compliant-tendon muscle state the
 //   simulation's muscles hold.
-// The criterion of issue 5: the pose controller held at each pose has a sum of squared activations within 10%
+// The pose controller's criterion: the pose controller held at each pose has a sum of squared activations within 10%
 // of the like-for-like value. It runs the simulation with OpenSim's muscle (OPENSIM_RULES): the seed's section
 // 4.1 minimum fiber length (0.5 L_opt) is not in gait2392 and binds at knee 60 deg (semimembranosus sits at
 // 0.31 L_opt in OpenSim's equilibrium), see the criterion test.
@@ -130,7 +130,7 @@ describe('static optimisation against OpenSim 4.6', () => {
     });
   }
 
-  describe('issue 5 criterion: the controller held at each pose, like for like with OpenSim', () => {
+  describe('criterion: the controller held at each pose, like for like with OpenSim', () => {
     // The controller from the pose itself (so the hold is the steady state, not the tail of a reach), held for
     // HOLD s (it settles by ~2 s: activation dynamics, the integral term). Steady: over the last STEADY s the
     // sum of squares moves by under 1% and every coordinate stays within 0.1 deg of the pose (the ankles keep
