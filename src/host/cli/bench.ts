@@ -3,18 +3,28 @@
 // step split into physics (Rapier, body I/O, joint torques) and muscles (paths, fibers, forces), and a last
 // line rtf=<real-time factor>. A benchmark, not a test: wall-clock numbers depend on the machine's load.
 import { loadavg } from 'node:os';
-import { Simulation } from '../../sim/simulation.ts';
-import { loadModel, parseFlags, positiveNumber } from './io.ts';
+import { DEFAULT_DT, Simulation } from '../../sim/simulation.ts';
+import { loadModel, parseFlags, positiveNumber, type Warn, wholeSteps } from './io.ts';
+import { checkSteps } from './limits.ts';
 
 // Untimed: the body settles (under 2 s) and V8 finishes tiering Rapier's WASM and the step's JS up in the
 // background. Measured idle: timed 20 s after only 2 s of warm-up read rtf 9.9-10.3 while 60 s read 11.2-11.4.
 const WARMUP_S = 20;
 const EXCITATION = 0.3;
 
-export async function run(argv: readonly string[]): Promise<string> {
+export async function run(argv: readonly string[], warn: Warn = () => {}): Promise<string> {
   const flags = parseFlags(argv, { seconds: { default: '20' }, warmup: { default: String(WARMUP_S) } });
   const seconds = positiveNumber('seconds', flags.seconds);
   const warmup = positiveNumber('warmup', flags.warmup);
+  // The Simulation's step, known before building one: refused flags cost no Rapier world.
+  const timed = wholeSteps('seconds', seconds, DEFAULT_DT, flags.seconds);
+  const warm = wholeSteps('warmup', warmup, DEFAULT_DT, flags.warmup);
+  checkSteps(
+    `--warmup ${flags.warmup} s + --seconds ${flags.seconds} s`,
+    warm.steps + timed.steps,
+    DEFAULT_DT,
+  );
+  for (const note of [warm.note, timed.note]) if (note !== null) warn(note);
   const model = loadModel();
   const excitations = Object.fromEntries(model.muscles.map((m) => [m.name, EXCITATION]));
   const sim = await Simulation.create(model, {
@@ -24,9 +34,12 @@ export async function run(argv: readonly string[]): Promise<string> {
     clock: () => performance.now(),
   });
   try {
-    sim.step(Math.round(warmup / sim.dt));
+    sim.step(warm.steps);
     sim.resetTimings();
-    const steps = Math.round(seconds / sim.dt);
+    const steps = timed.steps;
+    // What ran, which the rounding to whole steps may have moved from the flags (then warned about).
+    const simulated = Number((steps * sim.dt).toPrecision(12));
+    const warmed = Number((warm.steps * sim.dt).toPrecision(12));
     const cpu0 = process.cpuUsage();
     const t0 = performance.now();
     sim.step(steps);
@@ -36,12 +49,12 @@ export async function run(argv: readonly string[]): Promise<string> {
     const physics = perStep(sim.timings.physicsSeconds);
     const muscles = perStep(sim.timings.muscleSeconds);
     const lines = [
-      `simulation: seed preset, pelvis fixed, ${model.muscles.length} muscles at ${EXCITATION}, dt ${sim.dt} s, ${steps} steps (${seconds} s simulated) after ${warmup} s of warm-up`,
+      `simulation: seed preset, pelvis fixed, ${model.muscles.length} muscles at ${EXCITATION}, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up`,
       `steps_per_s=${(steps / wall).toFixed(0)}`,
       `us_per_step=${perStep(wall).toFixed(1)} physics=${physics.toFixed(1)} muscles=${muscles.toFixed(1)} muscle_share=${((100 * muscles) / (physics + muscles)).toFixed(1)}%`,
       // Other processes slow a 2-core machine down: the load average and this process's CPU time tell how much.
       `cpu_s=${((cpu.user + cpu.system) / 1e6).toFixed(2)} wall_s=${wall.toFixed(2)} load_avg_1m=${loadavg()[0]!.toFixed(2)}`,
-      `rtf=${(seconds / wall).toFixed(2)}`,
+      `rtf=${(simulated / wall).toFixed(2)}`,
     ];
     return `${lines.join('\n')}\n`;
   } finally {

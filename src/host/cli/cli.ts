@@ -1,6 +1,10 @@
-// The CLI as a function, so tests can run it in-process: JSON result to `out`, a one-line reason to `err`.
+// The CLI as a function, so tests can run it in-process: JSON result to `out`; a one-line reason to `err` on
+// bad input, and before the result one `warning:` line per input taken other than as given.
 import { commands } from './commands.ts';
 import { CliError } from './io.ts';
+
+/** Warning lines printed per command; the rest are counted in one last line (a 1e5-state input could clamp all). */
+export const MAX_WARNINGS = 20;
 
 export interface Streams {
   out: (text: string) => void;
@@ -18,7 +22,14 @@ export async function runCli(argv: readonly string[], streams: Streams): Promise
     }
     const load = commands[name];
     if (!load) throw new CliError(`unknown command '${name}' (expected ${names})`);
-    const result = await (await load()).run(rest);
+    let warnings = 0;
+    const warn = (line: string) => {
+      warnings++;
+      if (warnings <= MAX_WARNINGS) streams.err(`warning: ${line}\n`);
+    };
+    const result = await (await load()).run(rest, warn);
+    if (warnings > MAX_WARNINGS)
+      streams.err(`warning: ... and ${warnings - MAX_WARNINGS} more (${warnings} in all)\n`);
     // A command that returns text (bench) prints it as is; everything else prints as JSON.
     streams.out(typeof result === 'string' ? result : `${JSON.stringify(result)}\n`);
     return 0;

@@ -2,6 +2,7 @@
 import { geometryReport } from '../../model/path/report.ts';
 import type { Model } from '../../model/schema.ts';
 import { CliError, loadModel, parseFlags, readJsonArg } from './io.ts';
+import { checkPoses } from './limits.ts';
 
 export async function run(argv: readonly string[]): Promise<unknown> {
   const flags = parseFlags(argv, { poses: { required: true } });
@@ -13,6 +14,7 @@ export async function run(argv: readonly string[]): Promise<unknown> {
 export function readPoses(model: Model, input: unknown): Record<string, number>[] {
   if (!Array.isArray(input))
     throw new CliError('--poses must be a JSON array of {coordinate: radians} objects');
+  checkPoses(input.length);
   const known = new Set(model.coordinates.map((c) => c.name));
   return input.map((pose, i) => {
     if (pose === null || typeof pose !== 'object' || Array.isArray(pose)) {

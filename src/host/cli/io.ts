@@ -9,6 +9,13 @@ export class CliError extends Error {
   override name = 'CliError';
 }
 
+/**
+ * Tells the user, on stderr, that an input was taken other than as given (clamped, rounded): one line each,
+ * with what was asked and what was used. Commands warn only once every input has passed its checks, so a
+ * refused command prints its one-line reason alone.
+ */
+export type Warn = (line: string) => void;
+
 export type FlagSpec = Readonly<Record<string, { readonly required?: boolean; readonly default?: string }>>;
 
 /** Parses `--name value` pairs; unknown flags, missing values and missing required flags are CliErrors. */
@@ -44,12 +51,36 @@ export function choice<T extends string>(flag: string, value: string, choices: r
   throw new CliError(`--${flag} must be one of ${choices.join('|')}, got '${value}'`);
 }
 
-/** A flag whose value must be a finite number greater than zero. */
+/** A decimal number as a user types one (Number() would also take '', ' ', '0x1f' and 'Infinity'). */
+const DECIMAL = /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i;
+
+/** A flag whose value must be a finite decimal number greater than zero. */
 export function positiveNumber(flag: string, value: string): number {
-  const n = Number(value);
+  const n = DECIMAL.test(value) ? Number(value) : Number.NaN;
   if (!Number.isFinite(n) || n <= 0)
-    throw new CliError(`--${flag} must be a positive number, got '${value}'`);
+    throw new CliError(`--${flag} must be a finite positive number, got '${value}'`);
   return n;
+}
+
+/**
+ * `seconds` as whole physics steps of `dt`: at least one (else a CliError), and a note when rounding changed
+ * the time (null when it is a whole number of steps, to a relative 1e-9). `text` is the flag as typed.
+ */
+export function wholeSteps(
+  flag: string,
+  seconds: number,
+  dt: number,
+  text = String(seconds),
+): { readonly steps: number; readonly note: string | null } {
+  const steps = Math.round(seconds / dt);
+  if (steps < 1) throw new CliError(`--${flag} ${text} s is shorter than one physics step (${dt} s)`);
+  const ran = steps * dt;
+  if (Math.abs(ran - seconds) <= 1e-9 * seconds) return { steps, note: null };
+  const counted = steps === 1 ? '1 step' : `${steps} steps`;
+  return {
+    steps,
+    note: `--${flag} ${text} s is not a whole number of ${dt} s physics steps: ran ${counted} (${Number(ran.toPrecision(12))} s)`,
+  };
 }
 
 /** Reads a JSON value given inline (starting with `{` or `[`) or as a file path. */

@@ -1,17 +1,22 @@
 // `muscle --states FILE|JSON --params seed|opensim [--rules simulation|opensim]`: the Thelen muscle's fiber
 // velocity and forces at given states, with OpenSim's meanings (fiber forces along the fiber, tendon force
-// along the tendon; SI units).
+// along the tendon; SI units). Like OpenSim's Thelen2003Muscle, the muscle computes at its activation clamped
+// to [minimum activation, 1] and its fiber no shorter than its minimum; a state beyond either is computed at
+// the bound, and a warning on stderr says so.
 
 import {
+  clampActivation,
   computeMuscleState,
   createMuscleOutput,
   type MuscleParams,
+  minimumFiberLength,
   muscleParams,
   OPENSIM_RULES,
   SIMULATION_RULES,
 } from '../../model/muscle/index.ts';
 import { PRESETS, presetRules } from '../../model/preset.ts';
-import { CliError, choice, loadModel, parseFlags, readJsonArg } from './io.ts';
+import { CliError, choice, loadModel, parseFlags, readJsonArg, type Warn } from './io.ts';
+import { checkStates } from './limits.ts';
 
 export interface MuscleStateInput {
   muscle: string;
@@ -34,7 +39,7 @@ export interface MuscleStateOutput {
  */
 const RULES = { simulation: SIMULATION_RULES, opensim: OPENSIM_RULES } as const;
 
-export async function run(argv: readonly string[]): Promise<unknown> {
+export async function run(argv: readonly string[], warn: Warn = () => {}): Promise<unknown> {
   const flags = parseFlags(argv, {
     states: { required: true },
     params: { required: true },
@@ -48,7 +53,24 @@ export async function run(argv: readonly string[]): Promise<unknown> {
   const model = loadModel();
   const params = new Map<string, MuscleParams>(model.muscles.map((m) => [m.name, muscleParams(m, preset)]));
   const out = createMuscleOutput();
-  return readStates(readJsonArg('states', flags.states), params).map((s): MuscleStateOutput => {
+  const states = readStates(readJsonArg('states', flags.states), params);
+  const rulesName = rules === SIMULATION_RULES ? 'simulation' : 'opensim';
+  states.forEach((s, i) => {
+    const p = params.get(s.muscle)!;
+    const a = clampActivation(p, s.activation);
+    if (a !== s.activation) {
+      warn(
+        `--states[${i}].activation ${s.activation} is below ${s.muscle}'s minimum activation ${a}: computed at ${a}`,
+      );
+    }
+    const lmin = minimumFiberLength(p, rules);
+    if (s.fiber_length < lmin) {
+      warn(
+        `--states[${i}].fiber_length ${s.fiber_length} m is below ${s.muscle}'s minimum fiber length ${lmin} m (${rulesName} rules): computed at ${lmin} m`,
+      );
+    }
+  });
+  return states.map((s): MuscleStateOutput => {
     computeMuscleState(params.get(s.muscle)!, s.activation, s.fiber_length, s.mtu_length, out, rules);
     return {
       fiber_velocity: out.fiberVelocity,
@@ -64,6 +86,7 @@ function readStates(input: unknown, muscles: ReadonlyMap<string, unknown>): Musc
   if (!Array.isArray(input)) {
     throw new CliError('--states must be a JSON array of {muscle, activation, fiber_length, mtu_length}');
   }
+  checkStates(input.length);
   return input.map((s, i) => {
     const at = `--states[${i}]`;
     if (s === null || typeof s !== 'object' || Array.isArray(s))

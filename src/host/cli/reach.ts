@@ -3,12 +3,14 @@
 // prints the same JSON as `run` (every coordinate by OpenSim name, sampled every sample-dt) plus the targets
 // it held (the set ones and every other muscle-driven coordinate at its start) and the final excitations.
 // The controller is built and checked for the fixed pelvis only (its statics have no ground contact), so
-// `--pelvis free` is refused, as a link with a target and a free pelvis is in the app.
+// `--pelvis free` is refused, as a link with a target and a free pelvis is in the app. A target outside its
+// coordinate's range is held at the range's end (the controller clamps), and a warning on stderr says so.
 import { DEFAULT_CONTROL_INTERVAL, PoseController, TargetError } from '../../control/poseController.ts';
 import { PRESETS } from '../../model/preset.ts';
+import { poseCoordinates } from '../../model/ragdoll/poseCoordinates.ts';
 import { Simulation } from '../../sim/simulation.ts';
-import { CliError, choice, loadModel, parseFlags, positiveNumber, readJsonArg } from './io.ts';
-import { type RunResult, sampleRun } from './run.ts';
+import { CliError, choice, loadModel, parseFlags, positiveNumber, readJsonArg, type Warn } from './io.ts';
+import { planRun, type RunResult, sampleRun } from './run.ts';
 
 export interface ReachResult extends RunResult {
   /** Every controlled coordinate's target, rad. */
@@ -17,7 +19,7 @@ export interface ReachResult extends RunResult {
   final_excitations: Record<string, number>;
 }
 
-export async function run(argv: readonly string[]): Promise<ReachResult> {
+export async function run(argv: readonly string[], warn: Warn = () => {}): Promise<ReachResult> {
   const flags = parseFlags(argv, {
     target: { required: true },
     duration: { default: '3' },
@@ -40,10 +42,18 @@ export async function run(argv: readonly string[]): Promise<ReachResult> {
     pelvis: 'fixed',
   });
   try {
+    const plan = planRun(sim, duration, sampleDt, { duration: flags.duration, sampleDt: flags['sample-dt'] });
     const controller = new PoseController(model, sim, { interval: DEFAULT_CONTROL_INTERVAL });
     setTargets(controller, targets);
+    for (const note of plan.notes) warn(note);
+    const ranges = new Map(poseCoordinates(model, sim.spec).map((c) => [c.name, c.range]));
+    const held = controller.targets;
+    for (const [name, asked] of Object.entries(targets)) {
+      const range = ranges.get(name);
+      if (held[name] !== asked && range) warn(clampNote(name, asked as number, held[name]!, range));
+    }
     return {
-      ...sampleRun(sim, duration, sampleDt, (n) => controller.step(n)),
+      ...sampleRun(sim, plan, (n) => controller.step(n)),
       targets: controller.targets,
       final_excitations: Object.fromEntries(sim.muscleNames.map((name, i) => [name, sim.excitations[i]!])),
     };
@@ -77,3 +87,13 @@ function setTargets(controller: PoseController, targets: Record<string, unknown>
     throw new CliError(`--target.${e.coordinate} must be a finite number (radians)`);
   }
 }
+
+/** "--target.knee_angle_r -5 rad (-286.5 deg) is outside its range ...; held at -2.0944 rad (-120 deg)". */
+function clampNote(name: string, asked: number, held: number, range: readonly [number, number]): string {
+  const [lo, hi] = range;
+  return `--target.${name} ${asked} rad (${deg(asked)} deg) is outside its range ${rad(lo)}..${rad(hi)} rad (${deg(lo)}..${deg(hi)} deg); held at ${rad(held)} rad (${deg(held)} deg)`;
+}
+
+/** Radians to 4 decimals and degrees to 1, the message edge's precision (trailing zeros dropped). */
+const rad = (q: number) => String(Number(q.toFixed(4)));
+const deg = (q: number) => String(Number(((q * 180) / Math.PI).toFixed(1)));

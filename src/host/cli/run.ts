@@ -1,11 +1,22 @@
 // `run --activations FILE|JSON --duration S --preset seed|opensim --pelvis fixed|free --sample-dt S
 //  [--lock-lumbar true|false]`: the ragdoll under constant excitations by muscle name (others 0), every
-// coordinate by its OpenSim name in radians (pelvis translations in metres), sampled every sample-dt.
+// coordinate by its OpenSim name in radians (pelvis translations in metres), sampled every sample-dt. Runs
+// whose rows or steps would not fit (limits.ts) are refused before they start.
 
 import { PRESETS } from '../../model/preset.ts';
 import type { Model } from '../../model/schema.ts';
 import { Simulation } from '../../sim/simulation.ts';
-import { CliError, choice, loadModel, parseFlags, positiveNumber, readJsonArg } from './io.ts';
+import {
+  CliError,
+  choice,
+  loadModel,
+  parseFlags,
+  positiveNumber,
+  readJsonArg,
+  type Warn,
+  wholeSteps,
+} from './io.ts';
+import { checkRows, checkSteps } from './limits.ts';
 
 export interface RunResult {
   columns: string[];
@@ -15,7 +26,7 @@ export interface RunResult {
   real_time_factor: number;
 }
 
-export async function run(argv: readonly string[]): Promise<RunResult> {
+export async function run(argv: readonly string[], warn: Warn = () => {}): Promise<RunResult> {
   const flags = parseFlags(argv, {
     activations: { default: '{}' },
     duration: { default: '2' },
@@ -35,29 +46,54 @@ export async function run(argv: readonly string[]): Promise<RunResult> {
     excitations,
   });
   try {
-    return sampleRun(sim, duration, sampleDt, (n) => sim.step(n));
+    const plan = planRun(sim, duration, sampleDt, { duration: flags.duration, sampleDt: flags['sample-dt'] });
+    for (const note of plan.notes) warn(note);
+    return sampleRun(sim, plan, (n) => sim.step(n));
   } finally {
     sim.free();
   }
 }
 
+/** How a sampled run goes: its steps, a row every `every` steps, and what the rounding changed (warnings). */
+export interface RunPlan {
+  readonly steps: number;
+  readonly every: number;
+  readonly notes: readonly string[];
+}
+
 /**
- * Advances `sim` for `duration` s through `advance` (one step per call), sampling every coordinate at t = 0 and
- * every `sampleDt` s (a whole multiple of the physics step), and times the loop.
+ * Checks `duration` and `sampleDt` against `sim`'s physics step and the limits: sampleDt a whole multiple of
+ * the step, duration at least one step (rounded to whole steps, noted when that changes it), rows and steps
+ * within limits.ts. CliErrors otherwise; nothing has run yet.
  */
-export function sampleRun(
+export function planRun(
   sim: Simulation,
   duration: number,
   sampleDt: number,
-  advance: (steps: number) => void,
-): RunResult {
+  /** The flags as typed, for the reasons. */
+  text: { readonly duration: string; readonly sampleDt: string } = {
+    duration: String(duration),
+    sampleDt: String(sampleDt),
+  },
+): RunPlan {
   const every = Math.round(sampleDt / sim.dt);
   if (every < 1 || Math.abs(every * sim.dt - sampleDt) > 1e-9 * sampleDt) {
     throw new CliError(
       `--sample-dt must be a whole multiple of the physics step ${sim.dt} s, got ${sampleDt}`,
     );
   }
-  const steps = Math.round(duration / sim.dt);
+  const { steps, note } = wholeSteps('duration', duration, sim.dt, text.duration);
+  checkRows(text.duration, text.sampleDt, Math.floor(steps / every) + 1, 1 + sim.coordinateNames.length);
+  checkSteps(`--duration ${text.duration} s`, steps, sim.dt);
+  return { steps, every, notes: note === null ? [] : [note] };
+}
+
+/**
+ * Advances `sim` by the plan's steps through `advance` (one step per call), sampling every coordinate at t = 0
+ * and every `plan.every` steps, and times the loop.
+ */
+export function sampleRun(sim: Simulation, plan: RunPlan, advance: (steps: number) => void): RunResult {
+  const { steps, every } = plan;
   const rows: number[][] = [];
   const q = new Float64Array(sim.coordinateNames.length);
   const sample = () => rows.push([sim.time, ...sim.coordinates(q)]);

@@ -46,6 +46,10 @@ describe('sim CLI', () => {
     [['geometry', '--pose', '[]'], 'unknown flag --pose'],
     [['geometry', '--poses'], 'needs a value'],
     [['nonsense'], "unknown command 'nonsense'"],
+    [
+      ['geometry', '--poses', `[${'{},'.repeat(20_000)}{}]`],
+      'error: --poses has 20001 poses; the limit is 20000 poses (about 320 MB of JSON)\n',
+    ],
   ])('rejects bad input %j with a one-line reason', async (args, reason) => {
     const r = await cli(...args);
     expect(r.code).toBe(2);

@@ -126,10 +126,60 @@ describe('sim CLI: muscle', () => {
       ],
       "unknown field 'x'",
     ],
+    [
+      ['--states', `[${'0,'.repeat(1_000_000)}0]`, '--params', 'seed'],
+      'error: --states has 1000001 states; the limit is 1000000 states (about 160 MB of JSON)',
+    ],
   ])('rejects %j with a one-line reason', async (args, reason) => {
     const r = await cli('muscle', ...args);
     expect(r.code).toBe(2);
     expect(r.stdout).toBe('');
     expect(r.stderr).toContain(reason);
+    expect(r.stderr.trim().split('\n')).toHaveLength(1);
+  });
+
+  it('says on stderr which states it computed at the minimum activation or fiber length, stdout clean', async () => {
+    const states = [
+      { muscle: 'soleus_r', activation: 0, fiber_length: 0.05, mtu_length: 0.31 },
+      { muscle: 'soleus_r', activation: 0.5, fiber_length: 0.01, mtu_length: 0.31 },
+      { muscle: 'soleus_r', activation: 0.5, fiber_length: 0.05, mtu_length: 0.31 },
+    ];
+    const r = await cli('muscle', '--states', JSON.stringify(states), '--params', 'seed');
+    expect(r.code).toBe(0);
+    expect(r.stderr).toBe(
+      [
+        "warning: --states[0].activation 0 is below soleus_r's minimum activation 0.01: computed at 0.01",
+        "warning: --states[1].fiber_length 0.01 m is below soleus_r's minimum fiber length 0.025 m (simulation rules): computed at 0.025 m",
+        '',
+      ].join('\n'),
+    );
+    const out = JSON.parse(r.stdout) as { tendon_force: number }[];
+    expect(out).toHaveLength(3);
+    // Computed at the bound: the same as asking for the bound.
+    const atBound = await cli(
+      'muscle',
+      '--states',
+      JSON.stringify([{ ...states[0], activation: 0.01 }]),
+      '--params',
+      'seed',
+    );
+    expect(atBound.stderr).toBe('');
+    expect(JSON.parse(atBound.stdout)).toEqual([out[0]]);
+  });
+
+  it('lists the first 20 warnings and counts the rest on one line', async () => {
+    const states = Array.from({ length: 25 }, () => ({
+      muscle: 'sar_r',
+      activation: 0,
+      fiber_length: 0.5,
+      mtu_length: 0.6,
+    }));
+    const r = await cli('muscle', '--states', JSON.stringify(states), '--params', 'seed');
+    expect(r.code).toBe(0);
+    const lines = r.stderr.trim().split('\n');
+    expect(lines).toHaveLength(21);
+    expect(lines[19]).toMatch(/^warning: --states\[19\]\.activation 0 is below sar_r's minimum activation/);
+    expect(lines[20]).toBe('warning: ... and 5 more (25 in all)');
+    expect(JSON.parse(r.stdout)).toHaveLength(25);
   });
 });

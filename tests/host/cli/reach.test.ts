@@ -4,7 +4,9 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import type { ReachResult } from '../../../src/host/cli/reach.ts';
+import { poseCoordinates } from '../../../src/model/ragdoll/poseCoordinates.ts';
 import { cli, cliJson } from '../../helpers/cli.ts';
+import { loadRepoModel } from '../../helpers/model.ts';
 
 describe('sim CLI: reach', () => {
   it("prints run's JSON plus the held targets and the final excitations", async () => {
@@ -53,10 +55,51 @@ describe('sim CLI: reach', () => {
       ['--target', '{"knee_angle_r": -1}', '--pelvis', 'free'],
       "error: --pelvis must be fixed: the pose controller holds poses on the fixed pelvis, got 'free'\n",
     ],
+    [
+      ['--target', '{"knee_angle_r": -1}', '--duration', '7200', '--sample-dt', '10'],
+      'error: --duration 7200 s at the 0.002 s physics step would be 3600000 steps; the limit is 1800000 steps (1 h simulated)\n',
+    ],
+    [
+      ['--target', '{"knee_angle_r": -1}', '--duration', '1e9'],
+      'error: --duration 1e9 s at --sample-dt 0.01 s would be 1e11 rows; the limit is 500000 rows (about 310 MB of JSON)\n',
+    ],
+    [
+      ['--target', '{"knee_angle_r": -1}', '--duration', '-3'],
+      "error: --duration must be a finite positive number, got '-3'\n",
+    ],
+    [
+      ['--target', '{"knee_angle_r": -1}', '--sample-dt', 'NaN'],
+      "error: --sample-dt must be a finite positive number, got 'NaN'\n",
+    ],
   ])('exits 2 with a one-line reason on bad input %j', async (args, message) => {
     const r = await cli('reach', '--duration', '0.01', ...args);
     expect(r.code).toBe(2);
     expect(r.stderr.startsWith(message)).toBe(true);
     expect(r.stderr.split('\n')).toHaveLength(2);
+    expect(r.stdout).toBe('');
+  });
+
+  it('says on stderr which targets it clamped to their range (rad and deg), stdout staying clean JSON', async () => {
+    const r = await cli(
+      'reach',
+      '--target',
+      '{"knee_angle_r": -5, "hip_flexion_r": 3, "ankle_angle_r": 0.1}',
+      '--duration',
+      '0.02',
+    );
+    expect(r.code).toBe(0);
+    expect(r.stderr).toBe(
+      [
+        'warning: --target.knee_angle_r -5 rad (-286.5 deg) is outside its range -2.0944..0.1745 rad (-120..10 deg); held at -2.0944 rad (-120 deg)',
+        'warning: --target.hip_flexion_r 3 rad (171.9 deg) is outside its range -2.0944..2.0944 rad (-120..120 deg); held at 2.0944 rad (120 deg)',
+        '',
+      ].join('\n'),
+    );
+    const out = JSON.parse(r.stdout) as ReachResult;
+    // Held at the very ends of the ranges the page's sliders have.
+    const ranges = new Map(poseCoordinates(loadRepoModel()).map((c) => [c.name, c.range]));
+    expect(out.targets.knee_angle_r).toBe(ranges.get('knee_angle_r')![0]);
+    expect(out.targets.hip_flexion_r).toBe(ranges.get('hip_flexion_r')![1]);
+    expect(out.targets.ankle_angle_r).toBe(0.1);
   });
 });

@@ -48,11 +48,44 @@ describe('sim CLI: run', () => {
       ['--sample-dt', '0.003'],
       'error: --sample-dt must be a whole multiple of the physics step 0.002 s, got 0.003\n',
     ],
+    [['--activations', '{"sar_r": -0.1}'], 'error: --activations.sar_r must be a number in [0, 1]\n'],
+    [
+      ['--duration', '1e9'],
+      'error: --duration 1e9 s at --sample-dt 0.01 s would be 1e11 rows; the limit is 500000 rows (about 310 MB of JSON)\n',
+    ],
+    [
+      ['--duration', '1e300', '--sample-dt', '0.1'],
+      'error: --duration 1e300 s at --sample-dt 0.1 s would be 1e301 rows; the limit is 500000 rows (about 310 MB of JSON)\n',
+    ],
+    [
+      ['--duration', '5000', '--sample-dt', '1'],
+      'error: --duration 5000 s at the 0.002 s physics step would be 2500000 steps; the limit is 1800000 steps (1 h simulated)\n',
+    ],
+    [['--duration', '0.0009'], 'error: --duration 0.0009 s is shorter than one physics step (0.002 s)\n'],
+    ...['0', '-1', 'NaN', 'Infinity', '1e999', '0x10', '', ' ', '2s'].map((v): [string[], string] => [
+      ['--duration', v],
+      `error: --duration must be a finite positive number, got '${v}'\n`,
+    ]),
+    ...['0', '-0.01', 'NaN', '-Infinity'].map((v): [string[], string] => [
+      ['--sample-dt', v],
+      `error: --sample-dt must be a finite positive number, got '${v}'\n`,
+    ]),
   ])('exits 2 with a one-line reason on bad input %j', async (args, message) => {
     const r = await cli('run', '--duration', '0.01', ...args);
     expect(r.code).toBe(2);
     expect(r.stdout).toBe('');
     expect(r.stderr).toBe(message);
+  });
+
+  it('says on stderr when it rounds the duration to whole steps, stdout staying clean JSON', async () => {
+    const r = await cli('run', '--duration', '0.003', '--sample-dt', '0.002');
+    expect(r.code).toBe(0);
+    expect(r.stderr).toBe(
+      'warning: --duration 0.003 s is not a whole number of 0.002 s physics steps: ran 2 steps (0.004 s)\n',
+    );
+    const out = JSON.parse(r.stdout) as RunResult;
+    expect(out.steps).toBe(2);
+    expect(out.rows).toHaveLength(3);
   });
 });
 
@@ -66,5 +99,26 @@ describe('sim CLI: bench', () => {
       lines.some((l) => /^us_per_step=[\d.]+ physics=[\d.]+ muscles=[\d.]+ muscle_share=[\d.]+%$/.test(l)),
     ).toBe(true);
     expect(lines.at(-1)).toMatch(/^rtf=[\d.]+$/);
+  });
+
+  it.each([
+    [['--seconds', '0'], "error: --seconds must be a finite positive number, got '0'\n"],
+    [['--seconds', 'Infinity'], "error: --seconds must be a finite positive number, got 'Infinity'\n"],
+    [['--warmup', '0'], "error: --warmup must be a finite positive number, got '0'\n"],
+    [['--warmup', '-5'], "error: --warmup must be a finite positive number, got '-5'\n"],
+    [['--seconds', '0.0005'], 'error: --seconds 0.0005 s is shorter than one physics step (0.002 s)\n'],
+    [
+      ['--seconds', '3000', '--warmup', '1000'],
+      'error: --warmup 1000 s + --seconds 3000 s at the 0.002 s physics step would be 2000000 steps; the limit is 1800000 steps (1 h simulated)\n',
+    ],
+    [
+      ['--seconds', '1e12'],
+      'error: --warmup 20 s + --seconds 1e12 s at the 0.002 s physics step would be 5e14 steps; the limit is 1800000 steps (1 h simulated)\n',
+    ],
+  ])('refuses %j before running, with a one-line reason', async (args, message) => {
+    const r = await cli('bench', ...args);
+    expect(r.code).toBe(2);
+    expect(r.stdout).toBe('');
+    expect(r.stderr).toBe(message);
   });
 });
