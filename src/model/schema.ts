@@ -251,7 +251,7 @@ export const DeGrooteMuscleSchema = v.object({
   activationDynamicsSmoothing: positive,
   ignoreTendonCompliance: v.boolean(),
   ignoreActivationDynamics: v.boolean(),
-  /** The excitation bounds (Actuator min_control/max_control); absent means unbounded (OpenSim's -inf/inf). */
+  /** The excitation bounds (min_control/max_control, Muscle's defaults 0 and 1); absent means unbounded (inf in the file). */
   minControl: v.optional(finite),
   maxControl: v.optional(finite),
   path: v.pipe(v.array(PathPointSchema), v.minLength(2)),

@@ -7,13 +7,12 @@
 // De Groote (its OpenSim state, `normalized_tendon_force`). The Thelen adapter at the end of this file wraps the
 // existing Thelen functions (thelen.ts, equilibrium.ts, step.ts) unchanged.
 import type { AnyMuscle, MuscleClass } from '../schema.ts';
-import { stepActivation } from './activation.ts';
 import { DeGrooteModel } from './degroote/model.ts';
 import { staticEquilibriumFiberLength } from './equilibrium.ts';
 import { MillardModel } from './millard/model.ts';
 import { type MuscleParams, muscleParams } from './params.ts';
 import { OPENSIM_RULES } from './rules.ts';
-import { implicitFiberStep } from './step.ts';
+import { type MuscleState, type StepOptions, stepMuscle } from './step.ts';
 import { computeMuscleState, createMuscleOutput, type MuscleOutput } from './thelen.ts';
 
 /** What evaluate() reports: OpenSim's getters for the same state, SI units. */
@@ -47,8 +46,9 @@ export interface MuscleModelOutput {
   /** d(tendon force)/d(tendon length), N/m. */
   tendonStiffness: number;
   /**
-   * d(tendon force)/d(MTU length) with the fiber state held (evaluate) or through the step's implicit response
-   * (step), N/m: for coupling the muscle to the bodies.
+   * d(tendon force)/d(MTU length), N/m, for coupling the muscle to the bodies: from evaluate() with the fiber's
+   * length along the tendon held (= tendonStiffness; De Groote's tendon-force state held would give 0), from
+   * step() through the step's implicit response.
    */
   stepStiffness: number;
   /** Time derivative of the fiber state variable (m/s, or 1/s of normalized tendon force for De Groote). */
@@ -147,6 +147,7 @@ export class ThelenModel implements MuscleModel {
   readonly name: string;
   readonly maxIsometricForce: number;
   private readonly thelen: MuscleOutput = createMuscleOutput();
+  private readonly scratch: MuscleState = { activation: 0, fiberLength: 0, mtuLength: 0 };
 
   constructor(readonly params: MuscleParams) {
     this.name = params.name;
@@ -186,13 +187,15 @@ export class ThelenModel implements MuscleModel {
     dt: number,
     out: MuscleModelOutput,
   ): void {
-    const p = this.params;
-    const a = stepActivation(p, state.activation, excitation, dt);
-    const l = implicitFiberStep(p, a, state.fiber, mtuLength, dt, OPENSIM_RULES);
-    state.activation = a;
-    state.fiber = l;
+    const t = this.scratch;
+    t.activation = state.activation;
+    t.fiberLength = state.fiber;
+    t.mtuLength = state.mtuLength;
+    stepMuscle(this.params, t, excitation, mtuLength, dt, THELEN_STEP, this.thelen);
+    state.activation = t.activation;
+    state.fiber = t.fiberLength;
     state.mtuLength = mtuLength;
-    this.evaluate(a, l, mtuLength, 0, out);
+    copyThelen(this.thelen, out);
   }
 
   createState(activation: number, mtuLength: number): MuscleModelState {
@@ -200,6 +203,13 @@ export class ThelenModel implements MuscleModel {
     return { activation: a, fiber: this.equilibrium(a, mtuLength), mtuLength };
   }
 }
+
+/** Plain OpenSim Thelen2003Muscle: no section 4.1 rule, activation dynamics on, one implicit step. */
+const THELEN_STEP: StepOptions = Object.freeze({
+  rules: OPENSIM_RULES,
+  activationDynamics: true,
+  substeps: 1,
+});
 
 function copyThelen(t: MuscleOutput, out: MuscleModelOutput): void {
   out.fiberVelocity = t.fiberVelocity;

@@ -206,8 +206,8 @@ function readDeGroote(m: XmlNode, modelGroups: MuscleGroup[]): DeGrooteMuscle {
   if (mode !== 'explicit' && mode !== 'implicit') {
     throw new OsimError(`${m.where}/tendon_compliance_dynamics_mode: "${mode}" is not explicit/implicit`);
   }
-  const minControl = optControl(m, 'min_control');
-  const maxControl = optControl(m, 'max_control');
+  const minControl = optControl(m, 'min_control', MUSCLE_DEFAULTS.minControl);
+  const maxControl = optControl(m, 'max_control', MUSCLE_DEFAULTS.maxControl);
   return {
     model: 'DeGrooteFregly2016Muscle',
     ...readCommon(m, modelGroups),
@@ -234,10 +234,10 @@ function readDeGroote(m: XmlNode, modelGroups: MuscleGroup[]): DeGrooteMuscle {
   };
 }
 
-/** An Actuator control bound; OpenSim's infinite defaults ("-Inf", "inf", ...) become undefined. */
-function optControl(m: XmlNode, tag: string): number | undefined {
+/** An Actuator control bound, `fallback` when absent; an infinite one ("-Inf", "inf", ...) becomes undefined. */
+function optControl(m: XmlNode, tag: string, fallback: number): number | undefined {
   const c = optChild(m, tag);
-  if (!c) return undefined;
+  if (!c) return fallback;
   if (/^[+-]?inf(inity)?$/i.test(c.text)) return undefined;
   return number(m, tag);
 }

@@ -7,6 +7,7 @@
 // the path. Everything else keeps DeGrooteFregly2016Muscle's defaults (explicit tendon dynamics, smoothing 0.1,
 // active force width scale 1, default normalized tendon force 0.5).
 import { type AnyModel, type DeGrooteMuscle, type Model, type Muscle, muscleClassOf } from '../../schema.ts';
+import { MUSCLE_DEFAULTS } from '../millard/params.ts';
 import { DEGROOTE_DEFAULTS } from './params.ts';
 
 /**
@@ -43,8 +44,9 @@ export function deGrooteFromThelen(m: Muscle): DeGrooteMuscle {
     // Thelen2003Muscle has no ignore flags in this schema: OpenSim's defaults (false) are what gait2392 uses.
     ignoreTendonCompliance: false,
     ignoreActivationDynamics: false,
-    // Thelen2003Muscle sets min_control to its minimum activation; max_control stays unbounded.
+    // Thelen2003Muscle sets min_control to its minimum activation; max_control is Muscle's default, 1.
     minControl: m.minimumActivation,
+    maxControl: MUSCLE_DEFAULTS.maxControl,
     path: m.path,
   };
 }

@@ -198,13 +198,19 @@ export function implicitTendonForceStep(
     if (g === 0) break;
     if (g < 0) lo = x;
     else hi = x;
-    let next = x - g / (1 - h * e.dFdfT);
+    // g' = 1 - h F' >= 1 where the fiber is stable; far from equilibrium F overflows, so bisect there.
+    const slope = 1 - h * e.dFdfT;
+    let next = Number.isFinite(g) && slope > 0 && Number.isFinite(slope) ? x - g / slope : Number.NaN;
+    if (Math.abs(next - x) <= tol) {
+      x = next;
+      evaluateDeGroote(p, activation, x, mtuLength, 0, 0, true, e);
+      break;
+    }
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const moved = Math.abs(next - x);
     x = next;
     evaluateDeGroote(p, activation, x, mtuLength, 0, 0, true, e);
     g = x - fT0 - h * e.dfT;
-    if (moved <= tol || hi - lo <= tol) break;
+    if (hi - lo <= tol) break;
   }
   return x;
 }

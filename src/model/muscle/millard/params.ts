@@ -24,6 +24,9 @@ export const MUSCLE_DEFAULTS = Object.freeze({
   ignoreTendonCompliance: false,
   /** ignore_activation_dynamics (Muscle.cpp). */
   ignoreActivationDynamics: false,
+  /** min_control and max_control: Muscle::constructProperties sets 0 and 1 (Actuator's are unbounded). */
+  minControl: 0,
+  maxControl: 1,
 });
 
 /** OpenSim 4.6 Millard2012EquilibriumMuscle::constructProperties defaults. */

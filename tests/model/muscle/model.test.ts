@@ -1,0 +1,67 @@
+// The common muscle interface: each class behind it, the Thelen adapter equal to the existing Thelen functions.
+import { describe, expect, it } from 'vitest';
+import { replaceMusclesWithDeGroote } from '../../../src/model/muscle/degroote/convert.ts';
+import {
+  computeMuscleState,
+  createMuscleOutput,
+  muscleParams,
+  OPENSIM_RULES,
+} from '../../../src/model/muscle/index.ts';
+import { createMuscleModel, createMuscleModelOutput } from '../../../src/model/muscle/model.ts';
+import { loadRepoModel } from '../../helpers/model.ts';
+import { millardMuscleOf } from '../../opensim/millardFixture.ts';
+
+const thelen = loadRepoModel();
+
+describe('createMuscleModel', () => {
+  it('builds each class behind one interface', () => {
+    expect(createMuscleModel(thelen.muscles[0]!).muscleClass).toBe('Thelen2003Muscle');
+    expect(createMuscleModel(millardMuscleOf('sar_r')).muscleClass).toBe('Millard2012EquilibriumMuscle');
+    const dg = createMuscleModel(replaceMusclesWithDeGroote(thelen).muscles[0]!);
+    expect([dg.muscleClass, dg.fiberState]).toEqual(['DeGrooteFregly2016Muscle', 'normalizedTendonForce']);
+  });
+
+  it('the Thelen adapter reports computeMuscleState with plain OpenSim rules, field for field', () => {
+    const m = thelen.muscles.find((x) => x.name === 'vas_int_r')!;
+    const model = createMuscleModel(m);
+    const out = createMuscleModelOutput();
+    const ref = createMuscleOutput();
+    const p = muscleParams(m, 'opensim');
+    for (const lf of [0.6, 1, 1.3]) {
+      const l = lf * p.optimalFiberLength;
+      model.evaluate(0.4, l, p.restMtuLength, 0, out);
+      computeMuscleState(p, 0.4, l, p.restMtuLength, ref, OPENSIM_RULES);
+      expect([
+        out.fiberVelocity,
+        out.tendonForce,
+        out.activeFiberForce,
+        out.passiveFiberForce,
+        out.pennationAngle,
+      ]).toEqual([
+        ref.fiberVelocity,
+        ref.tendonForce,
+        ref.activeFiberForce,
+        ref.passiveFiberForce,
+        ref.pennationAngle,
+      ]);
+    }
+  });
+
+  it('every class holds a muscle at static equilibrium still: the step from equilibrium does not move it', () => {
+    const out = createMuscleModelOutput();
+    const muscles = [
+      thelen.muscles[3]!,
+      millardMuscleOf(thelen.muscles[3]!.name),
+      replaceMusclesWithDeGroote(thelen).muscles[3]!,
+    ];
+    for (const m of muscles) {
+      const model = createMuscleModel(m);
+      const mtu = m.optimalFiberLength + m.tendonSlackLength * 1.02;
+      const state = model.createState(0.3, mtu);
+      const start = state.fiber;
+      model.step(state, 0.3, mtu, 0.008, out);
+      expect(Math.abs(state.fiber - start) / Math.max(1, start), model.muscleClass).toBeLessThan(1e-8);
+      expect(Math.abs(out.fiberStateDerivative), model.muscleClass).toBeLessThan(1e-5);
+    }
+  });
+});
