@@ -2,15 +2,18 @@
 // and SmoothSegmentedFunction.cpp): a curve is a chain of C-shaped "corner" sections, each a quintic Bezier in a
 // parameter u in [0, 1] for x and for y, extrapolated linearly outside [x0, x1]. Evaluating y at x needs u(x):
 // OpenSim starts Newton's method from a cubic spline fit of u(x) (100 samples per section) and stops once
-// |x(u) - x| <= 100 eps; here the start comes from a table of exact roots at evenly spaced x and Newton runs inside
-// that table cell's bracket to the last bits, so both land on the same root (they differ by < 1e-14 in u).
+// |x(u) - x| <= 100 eps; here the start is a cubic Hermite interpolation of exact roots tabulated at evenly spaced
+// x (with du/dx = 1 / (dx/du) there), good to ~1e-12, and Newton polishes it inside that cell's bracket, so both
+// land on the same root (they differ by < 1e-14 in u) and one Newton step usually suffices.
 
 /** SimTK::Eps. */
 const EPS = 2.220446049250313e-16;
 /** sqrt(SimTK::Eps), the parallel-lines threshold of calcQuinticBezierCornerControlPoints. */
 const ROOT_EPS = Math.sqrt(EPS);
-/** Intervals of the u(x) start table per section (any count gives the same roots; 32 keeps Newton at 1-2 steps). */
-const TABLE_INTERVALS = 32;
+/** Intervals of the u(x) start table per section (any count gives the same roots; 256 keeps Newton at one step). */
+const TABLE_INTERVALS = 256;
+/** A Newton step this small leaves an error of order its square: done. */
+const DONE_STEP = 1e-8;
 const MAX_NEWTON = 40;
 
 /** Six x and six y control points of one corner section. */
@@ -141,6 +144,8 @@ export class SmoothSegmentedCurve {
   private readonly start: Float64Array;
   private readonly step: Float64Array;
   private readonly table: Float64Array;
+  /** du/dx at each table point. */
+  private readonly tableSlope: Float64Array;
 
   constructor(
     corners: readonly CornerControlPoints[],
@@ -168,6 +173,7 @@ export class SmoothSegmentedCurve {
     this.start = new Float64Array(n);
     this.step = new Float64Array(n);
     this.table = new Float64Array(n * (TABLE_INTERVALS + 1));
+    this.tableSlope = new Float64Array(n * (TABLE_INTERVALS + 1));
     for (let s = 0; s < n; s++) {
       const a = this.px[6 * s]!;
       const b = this.px[6 * s + 5]!;
@@ -177,6 +183,10 @@ export class SmoothSegmentedCurve {
       this.table[t] = 0;
       this.table[t + TABLE_INTERVALS] = 1;
       for (let k = 1; k < TABLE_INTERVALS; k++) this.table[t + k] = this.bisectU(s, a + k * this.step[s]!);
+      for (let k = 0; k <= TABLE_INTERVALS; k++) {
+        const d = 1 / bezierSlope(this.table[t + k]!, this.px, 6 * s);
+        this.tableSlope[t + k] = Number.isFinite(d) ? d : Number.NaN;
+      }
     }
   }
 
@@ -239,21 +249,28 @@ export class SmoothSegmentedCurve {
     const t = s * (TABLE_INTERVALS + 1) + k;
     let lo = this.table[t]!;
     let hi = this.table[t + 1]!;
-    const xlo = this.start[s]! + k * h;
-    let u = h > 0 ? lo + ((hi - lo) * (x - xlo)) / h : 0.5;
-    if (!(u >= lo && u <= hi)) u = 0.5 * (lo + hi);
+    let u: number;
+    if (h > 0) {
+      const r = (x - (this.start[s]! + k * h)) / h;
+      const sa = this.tableSlope[t]! * h;
+      const sb = this.tableSlope[t + 1]! * h;
+      const q = 1 - r;
+      u =
+        Number.isFinite(sa) && Number.isFinite(sb)
+          ? (1 + 2 * r) * q * q * lo + r * q * q * sa + r * r * (3 - 2 * r) * hi + r * r * (r - 1) * sb
+          : lo + (hi - lo) * r;
+      if (!(u >= lo && u <= hi)) u = lo + (hi - lo) * r;
+    } else u = 0.5 * (lo + hi);
     for (let i = 0; i < MAX_NEWTON; i++) {
       const f = bezierValue(u, px, o) - x;
       if (f === 0) return u;
       if (f < 0) lo = u;
       else hi = u;
-      const df = bezierSlope(u, px, o);
-      let next = u - f / df;
-      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-      if (next === u || hi - lo <= EPS) return next;
+      let next = u - f / bezierSlope(u, px, o);
+      if (!(next >= lo && next <= hi)) next = 0.5 * (lo + hi);
       const du = Math.abs(next - u);
       u = next;
-      if (du <= 4 * EPS) return u;
+      if (du <= DONE_STEP || hi - lo <= EPS) return u;
     }
     return u;
   }

@@ -58,6 +58,8 @@ const DAMPED_MAX_ITER = 20;
 /**
  * Evaluates the muscle at activation, fiber length (m; ignored with a rigid tendon), MTU length (m) and MTU
  * lengthening speed (m/s; used by the rigid tendon only) into `e`. With `partials`, also d v / d lce and d v / d MTU.
+ * `start`, when given, is where the damped Newton iteration starts (a nearby solution, e.g. the previous iterate of
+ * a time step: one or two iterations instead of OpenSim's start from the inverse curve; same tolerance).
  */
 export function evaluateMillard(
   p: MillardParams,
@@ -67,6 +69,7 @@ export function evaluateMillard(
   mtuSpeed: number,
   partials: boolean,
   e: MillardEval,
+  start = Number.NaN,
 ): MillardEval {
   const ofl = p.optimalFiberLength;
   const tsl = p.tendonSlackLength;
@@ -131,9 +134,12 @@ export function evaluateMillard(
     const fvC = p.forceVelocity;
     // OpenSim's start: the undamped solution, guarded, from the inverse curve, within [-1, 1].
     const fv0 = (fse / Math.max(cosPhi, 0.01) - fpe) / (Math.max(a, 0.01) * Math.max(fal, 0.01));
-    let v = p.forceVelocityInverse.value(fv0);
-    if (v > 1) v = 1;
-    if (v < -1) v = -1;
+    let v = start;
+    if (!Number.isFinite(v)) {
+      v = p.forceVelocityInverse.value(fv0);
+      if (v > 1) v = 1;
+      if (v < -1) v = -1;
+    }
     let err = 1e10;
     fv = 0;
     for (let iter = 0; Math.abs(err) > tol && iter < DAMPED_MAX_ITER; iter++) {

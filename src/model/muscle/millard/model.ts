@@ -15,8 +15,8 @@ import { evaluateMillard, MillardEval } from './millard.ts';
 import { fiberLengthFromTendon, type MillardParams, millardParams, pennationAngleOf } from './params.ts';
 
 const MAX_ITERATIONS = 60;
-/** Newton convergence in fiber length, relative to L_opt. */
-const TOLERANCE = 1e-11;
+/** Newton convergence in fiber length, relative to L_opt (the last step's size; the error is about its square). */
+const TOLERANCE = 1e-9;
 
 export class MillardModel implements MuscleModel {
   readonly muscleClass = 'Millard2012EquilibriumMuscle' as const;
@@ -25,6 +25,8 @@ export class MillardModel implements MuscleModel {
   readonly maxIsometricForce: number;
   readonly params: MillardParams;
   private readonly e = new MillardEval();
+  /** The last step's normalised fiber velocity: where the next step's damped Newton iterations start. */
+  private lastNormVelocity = Number.NaN;
   /** The activation law's constants in the shape stepActivation takes (the same first-order law as Thelen's). */
   private readonly activationLaw: Pick<
     MuscleParams,
@@ -87,7 +89,8 @@ export class MillardModel implements MuscleModel {
       evaluateMillard(p, a, 0, mtuLength, speed, false, e);
       l = e.lce;
     } else {
-      l = implicitFiberStep(p, a, state.fiber, mtuLength, dt, e);
+      l = implicitFiberStep(p, a, state.fiber, mtuLength, dt, e, this.lastNormVelocity);
+      this.lastNormVelocity = e.clamped ? Number.NaN : e.dlceN;
     }
     state.activation = a;
     state.fiber = l;
@@ -141,10 +144,11 @@ export function implicitFiberStep(
   mtuLength: number,
   h: number,
   e: MillardEval,
+  start = Number.NaN,
 ): number {
   const lmin = p.minimumFiberLength;
   const l0 = Math.max(fiberLength, lmin);
-  evaluateMillard(p, activation, l0, mtuLength, 0, true, e);
+  evaluateMillard(p, activation, l0, mtuLength, 0, true, e, start);
   if (e.velocity === 0 || h <= 0) return l0;
   const tol = TOLERANCE * p.optimalFiberLength;
   let lo: number;
@@ -162,14 +166,11 @@ export function implicitFiberStep(
   let g = -h * e.velocity;
   for (let i = 0; i < MAX_ITERATIONS; i++) {
     let next = x - g / (1 - h * e.dvdL);
+    // Newton's step this small: x (evaluated last) is within about its square of the root.
+    if (Math.abs(next - x) <= tol) break;
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    if (Math.abs(next - x) <= tol) {
-      x = next;
-      evaluateMillard(p, activation, x, mtuLength, 0, true, e);
-      break;
-    }
     x = next;
-    evaluateMillard(p, activation, x, mtuLength, 0, true, e);
+    evaluateMillard(p, activation, x, mtuLength, 0, true, e, e.clamped ? Number.NaN : e.dlceN);
     g = x - l0 - h * e.velocity;
     if (g === 0) break;
     if (g < 0) lo = x;
