@@ -24,6 +24,8 @@ export interface Plant {
   /** The ragdoll's coordinates (OpenSim names): the order of coordinates() and coordinateSpeeds(). */
   readonly coordinateNames: readonly string[];
   readonly bodyNames: readonly string[];
+  /** 'fixed': the pelvis held in the air; 'free': the body on the ground. */
+  readonly pelvis: 'fixed' | 'free';
   /** Simulated time, s, and physics steps taken. */
   readonly time: number;
   readonly steps: number;
@@ -45,9 +47,16 @@ export interface Plant {
    * whose lengths and wrenches the plant's muscles act through.
    */
   muscleGeometry(): MuscleGeometry;
+  /** The whole body's centre of mass (3, m) and its velocity (3, m/s) in ground, at the current state. */
+  centreOfMass<T extends Readout>(out: T): T;
   /** Ground contacts at the current state into `out`; returns how many there are in all. */
   contacts(out: ContactSet): number;
 
+  /**
+   * The fibers to static equilibrium at the current state with activations equal to the excitations: how a
+   * controller that takes over at t = 0 starts the run from its own activations.
+   */
+  equilibrateMuscles(): void;
   /** Every muscle's excitation (muscleNames order), clamped to [0, 1]: the controller's only action. */
   setExcitationValues(values: ArrayLike<number>): void;
   /** Advances n physics steps. */

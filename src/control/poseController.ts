@@ -20,6 +20,7 @@ import {
 } from './muscleForce.ts';
 import type { Plant } from './plant.ts';
 import { RagdollStatics } from './ragdollStatics.ts';
+import { Stance } from './stance.ts';
 import { DEFAULT_RHO, type StaticOptimizationResult, StaticOptimizer } from './staticOptimization.ts';
 
 /** Physics steps per control tick in step(): 4 ms at the default 2 ms step (measured as good as every step). */
@@ -32,6 +33,9 @@ export const DEFAULT_CONTROL_INTERVAL = 2;
  * than ~0.5 ms.
  */
 export const DEFAULT_TICK_ITERATIONS = 16;
+
+/** Ticks at t = 0 with the fibers re-equilibrated after each (the excitations settle in 3: measured). */
+const START_ITERATIONS = 4;
 
 export interface PoseControllerOptions {
   /** The muscle rules the controller assumes (default: the plant's own, plant.rules). */
@@ -72,6 +76,9 @@ export class PoseController {
   /** The excitations of the last tick, in the plant's muscleNames order (reused by the next tick). */
   readonly excitations: Float64Array;
   readonly statics: RagdollStatics;
+  /** With the pelvis free: the ground forces that hold and steer the body (null with the pelvis fixed). */
+  readonly stance: Stance | null;
+  private readonly hold: Float64Array;
   readonly feedback: JointFeedback;
   readonly interval: number;
   private readonly solveOptions: { readonly maxIterations?: number };
@@ -103,6 +110,8 @@ export class PoseController {
     const driven = poseCoordinates(model, sim.spec);
     this.coordinates = driven.map((c) => c.name);
     this.statics = new RagdollStatics(sim, this.coordinates);
+    this.stance = sim.pelvis === 'free' ? new Stance(sim, this.statics) : null;
+    this.hold = new Float64Array(this.coordinates.length);
     const n = model.muscles.length;
     const m = this.coordinates.length;
     this.feedback = new JointFeedback(m, { ...DEFAULT_GAINS, ...options.gains });
@@ -194,9 +203,19 @@ export class PoseController {
     return this.report;
   }
 
-  /** Advances the simulation n physics steps, ticking before every `interval`-th step (counted by sim.steps). */
+  /**
+   * Advances the simulation n physics steps, ticking before every `interval`-th step (counted by sim.steps). With
+   * the pelvis free, a run the controller starts at t = 0 starts from the controller's activations, the fibers at
+   * equilibrium (the first tick, repeated as the fibers settle), so the body does not sag while they activate.
+   */
   step(n = 1): void {
     for (let i = 0; i < n; i++) {
+      if (this.stance && !this.started && this.sim.steps === 0) {
+        for (let k = 0; k < START_ITERATIONS; k++) {
+          this.tick();
+          this.sim.equilibrateMuscles();
+        }
+      }
       if (this.sim.steps % this.interval === 0 || !this.started) this.tick();
       this.sim.step(1);
     }
@@ -214,19 +233,25 @@ export class PoseController {
     if (!this.started) {
       for (let k = 0; k < m; k++) if (this.targetSet[k] !== 1) this.targetValues[k] = st.q[k]!;
       this.feedback.start(st.q);
+      this.stance?.start();
       this.started = true;
     }
     const now = sim.time;
     const dt = Number.isFinite(this.lastTime) ? Math.max(0, now - this.lastTime) : 0;
     this.lastTime = now;
     const opt = this.optimizer;
+    let hold = st.holdTorques;
+    if (this.stance) {
+      this.stance.update(this.hold);
+      hold = this.hold;
+    }
     this.feedback.update(
       dt,
       this.targetValues,
       st.q,
       st.qdot,
       st.inertias,
-      st.holdTorques,
+      hold,
       opt.torques,
       this.gainInertias,
     );

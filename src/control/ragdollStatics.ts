@@ -41,22 +41,24 @@ export class RagdollStatics {
   /** MTU length per muscle (the plant's muscle order), m, and lengthening speed, m/s. */
   readonly mtuLengths: Float64Array;
   readonly mtuSpeeds: Float64Array;
-  /** Ragdoll coordinates, all of them, from the last update (the plant's coordinateNames order). */
+  /** Ragdoll coordinates and their rates, all of them, from the last update (the plant's coordinateNames order). */
   readonly simQ: Float64Array;
-  private readonly simQdot: Float64Array;
+  readonly simQdot: Float64Array;
+  /** Ragdoll body poses (POSE_STRIDE) from the last update. */
+  readonly bodyPoses: Float64Array;
 
   private readonly axes: readonly ControlledAxis[];
   private readonly gravity: number;
-  private readonly poses64: Float64Array;
   /** Per ragdoll body: 1 where controlled coordinate k's joint turns it (row k). */
   private readonly beyond: Uint8Array;
   /** Per controlled coordinate: axis and centre in ground, for the plant's moment arms. */
-  private readonly frames: CoordinateAxes;
+  /** Per controlled coordinate: its axis and centre in ground at the last update, and the bodies it turns. */
+  readonly frames: CoordinateAxes;
   private readonly axisGround: Float64Array;
   private readonly centreGround: Float64Array;
   /** Per ragdoll body: rotation matrix (9) and centre of mass in ground (3). */
-  private readonly rotations: Float64Array;
-  private readonly coms: Float64Array;
+  readonly rotations: Float64Array;
+  readonly coms: Float64Array;
   private readonly anchors = new Float64Array(6);
   private readonly turned = new Float64Array(3);
 
@@ -87,7 +89,7 @@ export class RagdollStatics {
     this.simQdot = new Float64Array(plant.coordinateNames.length);
     this.rotations = new Float64Array(9 * nb);
     this.coms = new Float64Array(3 * nb);
-    this.poses64 = new Float64Array(POSE_STRIDE * nb);
+    this.bodyPoses = new Float64Array(POSE_STRIDE * nb);
     this.frames = plant.muscleGeometry().axes(
       coordinates,
       this.axes.map((a) => a.joint),
@@ -108,7 +110,7 @@ export class RagdollStatics {
     const spec = plant.spec;
     plant.coordinates(this.simQ);
     plant.coordinateSpeeds(this.simQdot);
-    const poses = plant.bodyTransforms(this.poses64);
+    const poses = plant.bodyTransforms(this.bodyPoses);
     const nb = spec.bodies.length;
     for (let b = 0; b < nb; b++) {
       quatToMatrix(poses, POSE_STRIDE * b + 3, this.rotations, 9 * b);
@@ -133,7 +135,7 @@ export class RagdollStatics {
   private updateAxes(): void {
     const spec = this.plant.spec;
     const R = this.rotations;
-    const poses = this.poses64;
+    const poses = this.bodyPoses;
     for (let k = 0; k < this.axes.length; k++) {
       const { joint, axis, simIndex } = this.axes[k]!;
       const j = spec.joints[joint]!;

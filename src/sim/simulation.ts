@@ -15,6 +15,7 @@ import { JointTorques } from '../model/ragdoll/jointTorques.ts';
 import { kneeAnchors, splineChildOrigin } from '../model/ragdoll/knee.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import { buildRagdollSpec, posesAt, type RagdollSpec, ragdollCoordinates } from '../model/ragdoll/spec.ts';
+import { standingPose } from '../model/ragdoll/standing.ts';
 import type { Model } from '../model/schema.ts';
 import { BodyIO } from './bodyIO.ts';
 import { stateHash } from './hash.ts';
@@ -66,7 +67,11 @@ export interface SimulationOptions {
   readonly pelvis?: PelvisMode;
   /** Hold the lumbar joint at 0 (the OpenSim reference runs lock it). Default false. */
   readonly lockLumbar?: boolean;
-  /** Initial values of model coordinates by name (rad, m); the model's defaults for the rest. */
+  /**
+   * Initial values of model coordinates by name (rad, m); the model's defaults for the rest, except that with
+   * the pelvis free the body starts standing (src/model/ragdoll/standing.ts: leaned over its feet) unless the
+   * pose sets pelvis_tilt or an ankle.
+   */
   readonly initialPose?: Readonly<Record<string, number>>;
   /** Apply muscle forces to the bodies (default true; false leaves a passive ragdoll, for diagnostics). */
   readonly muscleForces?: boolean;
@@ -117,6 +122,8 @@ export class Simulation {
   readonly gravity: number;
   /** Every muscle's parameters in the preset (muscleNames order), as the muscle step uses them. */
   readonly muscleParams: readonly MuscleParams[];
+  /** How the pelvis is held: 'fixed' in the air, or 'free' on the ground. */
+  readonly pelvis: PelvisMode;
   readonly timings: StepTimings = { steps: 0, physicsSeconds: 0, muscleSeconds: 0 };
   private rw: RagdollWorld;
   private io: BodyIO;
@@ -148,6 +155,10 @@ export class Simulation {
   /** io's linear velocities are those of the current state too (readLinear since the last read). */
   private linearFresh = false;
   private initialExcitations: Float64Array;
+  /** The initial pose: options.initialPose, standing on the feet in the free mode. */
+  private readonly initialPose: Readonly<Record<string, number>>;
+  /** External pushes in progress: body index, force (N, ground), physics steps still to go. */
+  private readonly pushes: { body: number; fx: number; fy: number; fz: number; steps: number }[] = [];
 
   static async create(model: Model, options: SimulationOptions = {}): Promise<Simulation> {
     return new Simulation(await loadRapier(), model, options);
@@ -162,9 +173,14 @@ export class Simulation {
     const values = presetValues(model, preset);
     this.preset = preset;
     this.gravity = values.gravity;
+    this.pelvis = options.pelvis ?? 'fixed';
     this.dt = options.dt ?? DEFAULT_DT;
     this.rules = options.rules ?? presetRules(preset);
     this.spec = buildRagdollSpec(model, { totalMass: values.totalMass });
+    const given = options.initialPose ?? {};
+    const leaned = ['pelvis_tilt', 'ankle_angle_r', 'ankle_angle_l'].some((c) => c in given);
+    this.initialPose =
+      this.pelvis === 'free' && !leaned ? standingPose(model, this.spec, undefined, given) : given;
     this.bodyNames = this.spec.bodies.map((b) => b.name);
     const coordinates = ragdollCoordinates(model, this.spec);
     const pelvisFixed = (options.pelvis ?? 'fixed') === 'fixed';
@@ -246,7 +262,7 @@ export class Simulation {
         this.options.solverIterations ??
         ((this.options.pelvis ?? 'fixed') === 'free' ? FREE_SOLVER_ITERATIONS : DEFAULT_SOLVER_ITERATIONS),
       pgsIterations: this.options.pgsIterations ?? DEFAULT_PGS_ITERATIONS,
-      poses: posesAt(this.model, this.spec, this.options.initialPose ?? {}),
+      poses: posesAt(this.model, this.spec, this.initialPose),
     });
     this.lastAnchors = new Float64Array(6 * this.spec.joints.length).fill(Number.NaN);
     const io = new BodyIO(
@@ -350,6 +366,7 @@ export class Simulation {
     }
     const t2 = clock ? clock() : 0;
     this.jointTorques.add(this.joints, this.io.poses, this.wrenches);
+    if (this.pushes.length > 0) this.addPushes();
     this.moveKneeAnchors();
     io.applyWrenches(w, this.dt);
     this.rw.step();
@@ -375,6 +392,90 @@ export class Simulation {
       const s = this.modelQSource[i]!;
       out[i] = s < 0 ? 0 : Math.min(hi[i]!, Math.max(lo[i]!, q[s]!));
     }
+  }
+
+  /** The pushes in progress, at their bodies' centres of mass; a push ends after its last step. */
+  private addPushes(): void {
+    const w = this.wrenches;
+    const poses = this.io.poses;
+    for (let i = this.pushes.length - 1; i >= 0; i--) {
+      const p = this.pushes[i]!;
+      const o = WRENCH_STRIDE * p.body;
+      const k = POSE_STRIDE * p.body;
+      // Torque about the body's origin of a force at its centre of mass: (com - origin) x F.
+      const rx = this.io.coms[3 * p.body]! - poses[k]!;
+      const ry = this.io.coms[3 * p.body + 1]! - poses[k + 1]!;
+      const rz = this.io.coms[3 * p.body + 2]! - poses[k + 2]!;
+      w[o] = w[o]! + p.fx;
+      w[o + 1] = w[o + 1]! + p.fy;
+      w[o + 2] = w[o + 2]! + p.fz;
+      w[o + 3] = w[o + 3]! + (ry * p.fz - rz * p.fy);
+      w[o + 4] = w[o + 4]! + (rz * p.fx - rx * p.fz);
+      w[o + 5] = w[o + 5]! + (rx * p.fy - ry * p.fx);
+      if (--p.steps <= 0) this.pushes.splice(i, 1);
+    }
+  }
+
+  /**
+   * Pushes a body: the force (N, in ground: x forward, y up, z to the body's right) acts at its centre of mass
+   * from the next step on, for `duration` s (rounded to whole steps, at least one).
+   */
+  push(body: string, force: readonly [number, number, number], duration: number): void {
+    const b = this.bodyNames.indexOf(body);
+    if (b < 0) throw new Error(`push: unknown body ${body} (${this.bodyNames.join(', ')})`);
+    if (!force.every(Number.isFinite) || force.length !== 3) {
+      throw new Error(`push: the force must be three finite numbers (N), got ${JSON.stringify(force)}`);
+    }
+    if (!Number.isFinite(duration) || duration <= 0) {
+      throw new Error(`push: the duration must be a positive number of seconds, got ${duration}`);
+    }
+    if (this.pelvis === 'fixed' && b === 0) {
+      throw new Error('push: the pelvis is fixed');
+    }
+    const steps = Math.max(1, Math.round(duration / this.dt));
+    this.pushes.push({ body: b, fx: force[0], fy: force[1], fz: force[2], steps });
+  }
+
+  /**
+   * The whole body's centre of mass (x, y, z; m) and its velocity (vx, vy, vz; m/s) in ground, at the current
+   * state (6 values).
+   */
+  centreOfMass<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(6) as T);
+    this.readLinearState();
+    const poses = this.io.poses;
+    const v = this.io.velocities;
+    const coms = this.io.coms;
+    let m = 0;
+    let x = 0;
+    let y = 0;
+    let z = 0;
+    let vx = 0;
+    let vy = 0;
+    let vz = 0;
+    for (let b = 0; b < this.spec.bodies.length; b++) {
+      const mb = this.spec.bodies[b]!.mass.mass;
+      const k = POSE_STRIDE * b;
+      const w = VELOCITY_STRIDE * b;
+      const rx = coms[3 * b]! - poses[k]!;
+      const ry = coms[3 * b + 1]! - poses[k + 1]!;
+      const rz = coms[3 * b + 2]! - poses[k + 2]!;
+      m += mb;
+      x += mb * coms[3 * b]!;
+      y += mb * coms[3 * b + 1]!;
+      z += mb * coms[3 * b + 2]!;
+      // v_com = v_origin + w x (com - origin)
+      vx += mb * (v[w]! + v[w + 4]! * rz - v[w + 5]! * ry);
+      vy += mb * (v[w + 1]! + v[w + 5]! * rx - v[w + 3]! * rz);
+      vz += mb * (v[w + 2]! + v[w + 3]! * ry - v[w + 4]! * rx);
+    }
+    target[0] = x / m;
+    target[1] = y / m;
+    target[2] = z / m;
+    target[3] = vx / m;
+    target[4] = vy / m;
+    target[5] = vz / m;
+    return target;
   }
 
   /** Moving path points' generalized forces, on the joints that carry their coordinates. */
@@ -603,9 +704,22 @@ export class Simulation {
     return total;
   }
 
+  /**
+   * The fibers to static equilibrium at the current state, activations equal to the excitations set now (as at
+   * the start of a run): a controller that takes over at t = 0 starts from its own activations, not from a
+   * body that first sags while its muscles activate.
+   */
+  equilibrateMuscles(): void {
+    this.readState();
+    this.fillModelCoordinates(this.modelQ);
+    this.geometry.updateLengths(this.io.poses, this.modelQ);
+    this.muscles.equilibrate(this.geometry.lengths);
+  }
+
   /** Back to the initial pose, at rest, fibers at equilibrium for the excitations set now; time 0. */
   reset(): void {
     this.rw.free();
+    this.pushes.length = 0;
     this.initialExcitations = Float64Array.from(this.muscles.excitations);
     const built = this.build(presetValues(this.model, this.options.preset ?? 'seed').gravity);
     this.rw = built.rw;

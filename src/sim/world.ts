@@ -110,7 +110,7 @@ export function buildWorld(R: Rapier, spec: RagdollSpec, options: WorldOptions):
   let groundY = Number.NaN;
   let groundCollider: RAPIER.Collider | null = null;
   if (options.mode === 'free') {
-    groundY = lowestPoint(spec, colliders);
+    groundY = lowestPoint(spec, colliders, options.poses);
     // A half-space, not a big box: parry's capsule-vs-cuboid manifold (the polygon clipping of a capsule lying
     // almost flat on a 200 m face, in f32) once put a contact point 99 m away on the box's edge with 5 mm of
     // made-up penetration, and its impulse spun an upper arm at 1200 rad/s (deep robustness run, free mode,
@@ -263,12 +263,16 @@ function addColliders(
   });
 }
 
-/** The lowest point of the feet at the default pose: the ground plane goes there, so the body starts standing. */
-function lowestPoint(spec: RagdollSpec, colliders: readonly BodyColliders[]): number {
+/** The lowest point of the feet at the initial pose: the ground plane goes there, so the body starts standing. */
+function lowestPoint(
+  spec: RagdollSpec,
+  colliders: readonly BodyColliders[],
+  poses: readonly Transform[] | undefined,
+): number {
   let lowest = Number.POSITIVE_INFINITY;
   for (const c of colliders) {
     if (c.group === 'upper') continue;
-    const pose = spec.bodies[c.body]!.pose;
+    const pose = poses?.[c.body] ?? spec.bodies[c.body]!.pose;
     for (const s of c.shapes) {
       if (s.kind !== 'box') continue;
       for (const sx of [-1, 1]) {

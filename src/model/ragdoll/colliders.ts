@@ -23,6 +23,8 @@ export interface BodyColliders {
 
 const THIGH_RADIUS = 0.06;
 const SHANK_RADIUS = 0.045;
+/** m: the shank capsule's end stops this far above the ankle (its radius plus a margin over the foot box). */
+const ANKLE_CLEARANCE = 0.08;
 const FOOT_HALF_WIDTH = 0.045;
 const FOOT_HALF_HEIGHT = 0.025;
 /** From the calcaneus origin (heel) to the toe tip along the foot: mtp 0.179 m ahead plus the toes. */
@@ -58,10 +60,21 @@ export function ragdollColliders(spec: RagdollSpec): BodyColliders[] {
       group,
       shapes: [{ kind: 'capsule', from: vec3(0, 0, 0), to: originIn(femur, tibia), radius: THIGH_RADIUS }],
     });
+    // The shank's capsule stops short of the ankle, so that standing rests on the soles, not on the round end
+    // of the shank (which reached the ground beside the foot and carried most of the weight).
+    const ankle = originIn(tibia, foot);
+    const shankLength = Math.sqrt(ankle.x * ankle.x + ankle.y * ankle.y + ankle.z * ankle.z);
     out.push({
       body: tibia,
       group,
-      shapes: [{ kind: 'capsule', from: vec3(0, 0, 0), to: originIn(tibia, foot), radius: SHANK_RADIUS }],
+      shapes: [
+        {
+          kind: 'capsule',
+          from: vec3(0, 0, 0),
+          to: scale(ankle, 1 - ANKLE_CLEARANCE / shankLength),
+          radius: SHANK_RADIUS,
+        },
+      ],
     });
     const calcn = spec.bodies[foot]!.modelBodies.find((m) => m.name === `calcn_${side}`);
     if (!calcn) throw new Error(`ragdoll: foot_${side} holds no calcaneus`);

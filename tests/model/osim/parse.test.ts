@@ -325,7 +325,7 @@ describe('parseOsim', () => {
       activationTimeConstant: 0.01,
       deactivationTimeConstant: 0.04,
     });
-    expect(Math.cos(props.maximumPennationAngle)).toBeCloseTo(0.1, 15);
+    expect(Math.cos((props as { maximumPennationAngle: number }).maximumPennationAngle)).toBeCloseTo(0.1, 15);
   });
 
   it('reads fixed, conditional and moving path points in path order', () => {

@@ -1,0 +1,314 @@
+// Standing on the ground with the pelvis free: what the feet must push and where, and the generalized forces
+// that follow from it. The muscles cannot touch the pelvis, so the ground reaction is what holds and steers the
+// body; this computes it quasi-statically (each tick, as if the body were at rest under the wanted accelerations)
+// and adds the torques it asks of every joint between the feet and the pelvis to the gravity hold torques.
+//
+// Centre of mass (COM) c, its velocity v, height h above the soles, total mass M, gravity g:
+//   a = w_c^2 (c_ref - c) - 2 zeta_c w_c v           horizontal COM acceleration wanted
+//   F = M (a_x, g, a_z)                                the total ground force
+//   p = c - a h / g  (x, z), clamped to the support    its centre of pressure: the linear inverted pendulum's
+//                                                      zero-moment point (Kajita et al. 2003)
+// shared between the feet by where p lies between their sole centres (weight share s_f, per-foot centre of
+// pressure p_f clamped to its sole). Every controlled coordinate k whose joint turns foot f then holds
+//   tau_k = hold_k - u_k . ((p_f - c_k) x s_f F)       (u_k, c_k: the joint axis and centre in ground)
+// Pelvis orientation: tau_p = J (w_p^2 e - 2 zeta_p w_p omega) about the COM (e: the pelvis's rotation error as
+// a small-angle vector, J the body's inertia about its COM), put on the pelvis by the stance hips:
+//   tau_k -= s_f u_k . tau_p                            (the hip's reaction on the pelvis is -tau_k u_k).
+import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
+import { ragdollColliders } from '../model/ragdoll/colliders.ts';
+import type { Plant } from './plant.ts';
+import type { RagdollStatics } from './ragdollStatics.ts';
+
+export interface StanceGains {
+  /** COM feedback natural frequency w_c, rad/s, and damping ratio zeta_c. */
+  readonly comFrequency: number;
+  readonly comDamping: number;
+  /** Pelvis orientation feedback natural frequency w_p, rad/s, and damping ratio zeta_p. */
+  readonly pelvisFrequency: number;
+  readonly pelvisDamping: number;
+  /** The centre of pressure is kept this far inside each sole's edge, m. */
+  readonly copMargin: number;
+  /** Where the COM is held over the feet: this fraction of the sole from heel to toe. */
+  readonly comAlongFoot: number;
+}
+
+// Chosen by standing runs (scripts/bench-stance.ts), not from literature: w_c near the inverted pendulum's own
+// sqrt(g / h) ~ 3.3 rad/s.
+export const DEFAULT_STANCE_GAINS: StanceGains = Object.freeze({
+  comFrequency: 4,
+  comDamping: 1,
+  pelvisFrequency: 4,
+  pelvisDamping: 1,
+  copMargin: 0.01,
+  // Quiet standing puts the COM a few centimetres ahead of the ankles (Winter 1995, Gait Posture 3:193).
+  comAlongFoot: 0.4,
+});
+
+/** One foot: its ragdoll body and its sole, a rectangle in the body's frame. */
+interface Foot {
+  readonly body: number;
+  /** Sole in the body frame: heel-to-toe x range, y of the sole, z half-width around zc. */
+  readonly x0: number;
+  readonly x1: number;
+  readonly y: number;
+  readonly zc: number;
+  readonly halfWidth: number;
+  /** Controlled coordinates (statics order) whose joint turns this foot. */
+  readonly coordinates: Int32Array;
+  /** The hip coordinates of this foot's leg (statics order). */
+  readonly hips: Int32Array;
+}
+
+export class Stance {
+  /** COM position (3) and velocity (3), m and m/s, at the last update. */
+  readonly com = new Float64Array(6);
+  /** COM reference (x, z), m: where the last start() found it. */
+  readonly comReference = new Float64Array(2);
+  /** The total ground force wanted (3, N) and its centre of pressure (3, m). */
+  readonly force = new Float64Array(3);
+  readonly centreOfPressure = new Float64Array(3);
+  /** Per foot (right, left): weight share, force (3) and centre of pressure (3). */
+  readonly shares = new Float64Array(2);
+  readonly footForces = new Float64Array(6);
+  readonly footCops = new Float64Array(6);
+  /** Per foot: the sole's corners in ground (4 x 3), heel-right, toe-right, toe-left, heel-left of the sole. */
+  readonly soles = new Float64Array(24);
+  /** The pelvis torque wanted (3, N m, about the COM). */
+  readonly pelvisTorque = new Float64Array(3);
+  private readonly feet: readonly Foot[];
+  private readonly velocities: Float64Array;
+  private readonly pelvisReference = new Float64Array(3);
+  private readonly centres = new Float64Array(6);
+
+  constructor(
+    private readonly plant: Plant,
+    private readonly statics: RagdollStatics,
+    readonly gains: StanceGains = DEFAULT_STANCE_GAINS,
+  ) {
+    const spec = plant.spec;
+    const colliders = ragdollColliders(spec);
+    this.feet = ['r', 'l'].map((side) => {
+      const body = spec.bodies.findIndex((b) => b.name === `foot_${side}`);
+      const box = colliders.find((c) => c.body === body)?.shapes.find((s) => s.kind === 'box');
+      if (body < 0 || !box || box.kind !== 'box')
+        throw new Error(`stance: the ragdoll has no foot_${side} sole`);
+      const moves = statics.frames.movedBy[body]!;
+      const hips = Int32Array.from(
+        statics.coordinates.flatMap((c, k) => (c.startsWith('hip_') && c.endsWith(`_${side}`) ? [k] : [])),
+      );
+      return {
+        body,
+        x0: box.center.x - box.halfExtents.x,
+        x1: box.center.x + box.halfExtents.x,
+        y: box.center.y - box.halfExtents.y,
+        zc: box.center.z,
+        halfWidth: box.halfExtents.z,
+        coordinates: moves,
+        hips,
+      };
+    });
+    this.velocities = new Float64Array(VELOCITY_STRIDE * spec.bodies.length);
+  }
+
+  /**
+   * The references from the current state (statics updated): the COM over the feet (between them, comAlongFoot
+   * from the heels), the pelvis as it is.
+   */
+  start(): void {
+    this.plant.centreOfMass(this.com);
+    this.placeSoles();
+    const a = this.gains.comAlongFoot;
+    let x = 0;
+    let z = 0;
+    for (let f = 0; f < 2; f++) {
+      const o = 12 * f;
+      const heelX = 0.5 * (this.soles[o]! + this.soles[o + 9]!);
+      const toeX = 0.5 * (this.soles[o + 3]! + this.soles[o + 6]!);
+      x += 0.5 * (heelX + a * (toeX - heelX));
+      z += 0.5 * this.centres[3 * f + 2]!;
+    }
+    this.comReference[0] = x;
+    this.comReference[1] = z;
+    for (let i = 0; i < 3; i++) this.pelvisReference[i] = this.statics.simQ[i]!;
+  }
+
+  /**
+   * Reads the COM and the pelvis (statics updated at this state), chooses the ground forces and writes into
+   * `hold` the statics' gravity hold torques plus what the ground forces ask of each controlled coordinate.
+   */
+  update(hold: Float64Array): void {
+    const plant = this.plant;
+    const st = this.statics;
+    const g = this.gains;
+    plant.centreOfMass(this.com);
+    plant.bodyVelocities(this.velocities);
+    this.placeSoles();
+    const c = this.com;
+    const gravity = plant.gravity;
+    const mass = plant.spec.totalMass;
+    const wc = g.comFrequency;
+    const ax = wc * wc * (this.comReference[0]! - c[0]!) - 2 * g.comDamping * wc * c[3]!;
+    const az = wc * wc * (this.comReference[1]! - c[2]!) - 2 * g.comDamping * wc * c[5]!;
+    const soleY = 0.5 * (this.soles[1]! + this.soles[13]!);
+    const h = Math.max(0.1, c[1]! - soleY);
+    // The zero-moment point of the wanted acceleration, moved so that the ground force's moment about the COM
+    // is the wanted pelvis torque (pitch about z, roll about x; yaw is left to the hip rotators), shared between
+    // the feet along the line of their centres and clamped into their soles.
+    this.pelvisFeedback();
+    const weight = mass * gravity;
+    const sx = this.pelvisTorque[2]! / weight;
+    const sz = -this.pelvisTorque[0]! / weight;
+    const px = c[0]! - (ax * h) / gravity + sx;
+    const pz = c[2]! - (az * h) / gravity + sz;
+    const cr = this.centres;
+    const dx = cr[0]! - cr[3]!;
+    const dz = cr[2]! - cr[5]!;
+    const len2 = dx * dx + dz * dz;
+    let t = len2 > 0 ? ((px - cr[3]!) * dx + (pz - cr[5]!) * dz) / len2 : 0.5;
+    t = Math.min(1, Math.max(0, t));
+    this.shares[0] = t;
+    this.shares[1] = 1 - t;
+    const mx = cr[3]! + t * dx;
+    const mz = cr[5]! + t * dz;
+    const p = this.footCops;
+    let copX = 0;
+    let copY = 0;
+    let copZ = 0;
+    for (let f = 0; f < 2; f++) {
+      const s = this.shares[f]!;
+      this.clampToSole(f, cr[3 * f]! + (px - mx), cr[3 * f + 2]! + (pz - mz));
+      copX += s * p[3 * f]!;
+      copY += s * p[3 * f + 1]!;
+      copZ += s * p[3 * f + 2]!;
+    }
+    this.centreOfPressure[0] = copX;
+    this.centreOfPressure[1] = copY;
+    this.centreOfPressure[2] = copZ;
+    // The horizontal force the pressure centre that can be had gives (the pendulum's, less the pelvis shift):
+    // a wanted acceleration beyond the support is not asked of the joints.
+    this.force[0] = (weight * (c[0]! - copX + sx)) / h;
+    this.force[1] = weight;
+    this.force[2] = (weight * (c[2]! - copZ + sz)) / h;
+    hold.set(st.holdTorques);
+    const u = st.frames.axis;
+    for (let f = 0; f < 2; f++) {
+      const s = this.shares[f]!;
+      const fx = s * this.force[0]!;
+      const fy = s * this.force[1]!;
+      const fz = s * this.force[2]!;
+      this.footForces[3 * f] = fx;
+      this.footForces[3 * f + 1] = fy;
+      this.footForces[3 * f + 2] = fz;
+      if (s === 0) continue;
+      const list = this.feet[f]!.coordinates;
+      for (let i = 0; i < list.length; i++) {
+        const k = list[i]!;
+        const rx = p[3 * f]! - st.frames.centre[3 * k]!;
+        const ry = p[3 * f + 1]! - st.frames.centre[3 * k + 1]!;
+        const rz = p[3 * f + 2]! - st.frames.centre[3 * k + 2]!;
+        hold[k] =
+          hold[k]! -
+          (u[3 * k]! * (ry * fz - rz * fy) +
+            u[3 * k + 1]! * (rz * fx - rx * fz) +
+            u[3 * k + 2]! * (rx * fy - ry * fx));
+      }
+    }
+  }
+
+  /** The pelvis orientation feedback torque (about the COM), into pelvisTorque. */
+  private pelvisFeedback(): void {
+    const st = this.statics;
+    const g = this.gains;
+    const w = g.pelvisFrequency;
+    const q = st.simQ;
+    // Small-angle rotation vector of the pelvis error: list about x, rotation about y, tilt about z (gait2392's
+    // pelvis: tilt, list, rotation about ground z, x, y).
+    const ex = this.pelvisReference[1]! - q[1]!;
+    const ey = this.pelvisReference[2]! - q[2]!;
+    const ez = this.pelvisReference[0]! - q[0]!;
+    const v = this.velocities;
+    const inertia = this.inertiaAboutCom();
+    const tp = this.pelvisTorque;
+    tp[0] = inertia[0]! * (w * w * ex - 2 * g.pelvisDamping * w * v[3]!);
+    tp[1] = inertia[1]! * (w * w * ey - 2 * g.pelvisDamping * w * v[4]!);
+    tp[2] = inertia[2]! * (w * w * ez - 2 * g.pelvisDamping * w * v[5]!);
+  }
+
+  private readonly inertia = new Float64Array(3);
+
+  /** The body's moments of inertia about the world axes through its COM (point masses at the bodies' COMs). */
+  private inertiaAboutCom(): Float64Array {
+    const coms = this.statics.coms;
+    const spec = this.plant.spec;
+    let ix = 0;
+    let iy = 0;
+    let iz = 0;
+    for (let b = 0; b < spec.bodies.length; b++) {
+      const m = spec.bodies[b]!.mass.mass;
+      const dx = coms[3 * b]! - this.com[0]!;
+      const dy = coms[3 * b + 1]! - this.com[1]!;
+      const dz = coms[3 * b + 2]! - this.com[2]!;
+      ix += m * (dy * dy + dz * dz);
+      iy += m * (dx * dx + dz * dz);
+      iz += m * (dx * dx + dy * dy);
+    }
+    this.inertia[0] = ix;
+    this.inertia[1] = iy;
+    this.inertia[2] = iz;
+    return this.inertia;
+  }
+
+  /** The soles' corners and centres in ground from the feet's poses. */
+  private placeSoles(): void {
+    const poses = this.statics.bodyPoses;
+    const R = this.statics.rotations;
+    for (let f = 0; f < 2; f++) {
+      const foot = this.feet[f]!;
+      const k = POSE_STRIDE * foot.body;
+      const r = 9 * foot.body;
+      const corners = [
+        [foot.x0, foot.zc + foot.halfWidth],
+        [foot.x1, foot.zc + foot.halfWidth],
+        [foot.x1, foot.zc - foot.halfWidth],
+        [foot.x0, foot.zc - foot.halfWidth],
+      ] as const;
+      for (let i = 0; i < 4; i++) {
+        const [x, z] = corners[i]!;
+        const o = 12 * f + 3 * i;
+        this.soles[o] = poses[k]! + R[r]! * x + R[r + 1]! * foot.y + R[r + 2]! * z;
+        this.soles[o + 1] = poses[k + 1]! + R[r + 3]! * x + R[r + 4]! * foot.y + R[r + 5]! * z;
+        this.soles[o + 2] = poses[k + 2]! + R[r + 6]! * x + R[r + 7]! * foot.y + R[r + 8]! * z;
+      }
+      for (let a = 0; a < 3; a++) {
+        this.centres[3 * f + a] =
+          0.25 *
+          (this.soles[12 * f + a]! +
+            this.soles[12 * f + 3 + a]! +
+            this.soles[12 * f + 6 + a]! +
+            this.soles[12 * f + 9 + a]!);
+      }
+    }
+  }
+
+  /** Foot f's centre of pressure: (x, z) in ground clamped into its sole (less the margin), on the sole. */
+  private clampToSole(f: number, x: number, z: number): void {
+    const foot = this.feet[f]!;
+    const poses = this.statics.bodyPoses;
+    const R = this.statics.rotations;
+    const k = POSE_STRIDE * foot.body;
+    const r = 9 * foot.body;
+    // Into the foot frame (horizontal only: the sole is flat on the ground while standing).
+    const dx = x - poses[k]!;
+    const dz = z - poses[k + 2]!;
+    const dy = this.centres[3 * f + 1]! - poses[k + 1]!;
+    let lx = R[r]! * dx + R[r + 3]! * dy + R[r + 6]! * dz;
+    let lz = R[r + 2]! * dx + R[r + 5]! * dy + R[r + 8]! * dz;
+    const m = this.gains.copMargin;
+    lx = Math.min(foot.x1 - m, Math.max(foot.x0 + m, lx));
+    lz = Math.min(foot.zc + foot.halfWidth - m, Math.max(foot.zc - foot.halfWidth + m, lz));
+    const ly = foot.y;
+    this.footCops[3 * f] = poses[k]! + R[r]! * lx + R[r + 1]! * ly + R[r + 2]! * lz;
+    this.footCops[3 * f + 1] = poses[k + 1]! + R[r + 3]! * lx + R[r + 4]! * ly + R[r + 5]! * lz;
+    this.footCops[3 * f + 2] = poses[k + 2]! + R[r + 6]! * lx + R[r + 7]! * ly + R[r + 8]! * lz;
+  }
+}
