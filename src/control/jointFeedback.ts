@@ -7,7 +7,9 @@
 // hold balances gravity at the current pose, I is the mass-matrix diagonal (the inertia beyond the joint about
 // its axis) and J = max(I, J_min) scales the gains. The integral z takes out what the steady-state muscle model
 // misses (the muscles are compliant-tendon Thelen muscles with activation dynamics); it only runs near the
-// reference and is clamped (anti-windup).
+// reference and is clamped (anti-windup). A coordinate marked free (the standing controller's balance
+// coordinates, which the ground forces position) gets its hold and damping only, tau = hold - J 2 zeta w qdot,
+// its reference following it.
 
 export interface FeedbackGains {
   /** Feedback natural frequency w, rad/s. */
@@ -46,6 +48,8 @@ export class JointFeedback {
   readonly referenceRate: Float64Array;
   /** Integral of the error per coordinate, rad s. */
   readonly integral: Float64Array;
+  /** 1 where a coordinate is free: hold and damping only (see the file header). */
+  readonly free: Uint8Array;
 
   constructor(
     readonly size: number,
@@ -54,6 +58,7 @@ export class JointFeedback {
     this.reference = new Float64Array(size);
     this.referenceRate = new Float64Array(size);
     this.integral = new Float64Array(size);
+    this.free = new Uint8Array(size);
   }
 
   /** Puts the reference at q, at rest, and clears the integral. */
@@ -85,6 +90,15 @@ export class JointFeedback {
     const integrating = Number.isFinite(g.integralTime);
     const zLimit = g.integralLimit * g.integralTime;
     for (let k = 0; k < this.size; k++) {
+      if (this.free[k] === 1) {
+        const J = Math.max(inertias[k]!, g.minimumInertia);
+        gainInertias[k] = J;
+        this.reference[k] = q[k]!;
+        this.referenceRate[k] = qdot[k]!;
+        this.integral[k] = 0;
+        torques[k] = holdTorques[k]! - J * c * qdot[k]!;
+        continue;
+      }
       // The reference, one semi-implicit Euler step (stable while w_r dt < 2).
       const accel = wr2 * (targets[k]! - this.reference[k]!) - cr * this.referenceRate[k]!;
       this.referenceRate[k] = this.referenceRate[k]! + accel * dt;

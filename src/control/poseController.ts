@@ -79,6 +79,10 @@ export class PoseController {
   /** With the pelvis free: the ground forces that hold and steer the body (null with the pelvis fixed). */
   readonly stance: Stance | null;
   private readonly hold: Float64Array;
+  /** The targets the joints follow this tick (the stance may hold a lifted leg's back). */
+  private readonly effectiveTargets: Float64Array;
+  /** The stance must plan its support again (the targets changed). */
+  private planned = false;
   readonly feedback: JointFeedback;
   readonly interval: number;
   private readonly solveOptions: { readonly maxIterations?: number };
@@ -110,7 +114,8 @@ export class PoseController {
     const driven = poseCoordinates(model, sim.spec);
     this.coordinates = driven.map((c) => c.name);
     this.statics = new RagdollStatics(sim, this.coordinates);
-    this.stance = sim.pelvis === 'free' ? new Stance(sim, this.statics) : null;
+    this.stance = sim.pelvis === 'free' ? new Stance(model, sim, this.statics) : null;
+    this.effectiveTargets = new Float64Array(this.coordinates.length);
     this.hold = new Float64Array(this.coordinates.length);
     const n = model.muscles.length;
     const m = this.coordinates.length;
@@ -166,6 +171,7 @@ export class PoseController {
       const [lo, hi] = this.ranges[k]!;
       this.targetValues[k] = Math.min(hi, Math.max(lo, value));
       this.targetSet[k] = 1;
+      this.planned = false;
     }
   }
 
@@ -184,6 +190,7 @@ export class PoseController {
   reset(): void {
     for (let k = 0; k < this.coordinates.length; k++) if (this.targetSet[k] !== 1) this.targetValues[k] = 0;
     this.started = false;
+    this.planned = false;
     this.lastTime = Number.NaN;
     this.optimizer.reset();
     this.report = null;
@@ -241,20 +248,16 @@ export class PoseController {
     this.lastTime = now;
     const opt = this.optimizer;
     let hold = st.holdTorques;
+    let targets: Float64Array = this.targetValues;
     if (this.stance) {
+      if (!this.planned) this.stance.plan(this.targetValues, this.targetSet);
+      this.planned = true;
       this.stance.update(this.hold);
+      this.stance.effectiveTargets(this.targetValues, this.effectiveTargets, this.feedback.free);
       hold = this.hold;
+      targets = this.effectiveTargets;
     }
-    this.feedback.update(
-      dt,
-      this.targetValues,
-      st.q,
-      st.qdot,
-      st.inertias,
-      hold,
-      opt.torques,
-      this.gainInertias,
-    );
+    this.feedback.update(dt, targets, st.q, st.qdot, st.inertias, hold, opt.torques, this.gainInertias);
     // When the muscles cannot give every torque, the shortfall is shared as accelerations, not as N m: a newton
     // metre missing at the hip rotation (0.06 kg m^2) would spin it, at the hip flexion (3 kg m^2) not.
     for (let k = 0; k < m; k++) opt.rho[k] = DEFAULT_RHO / this.gainInertias[k]!;

@@ -16,6 +16,8 @@
 //   tau_k -= s_f u_k . tau_p                            (the hip's reaction on the pelvis is -tau_k u_k).
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
 import { ragdollColliders } from '../model/ragdoll/colliders.ts';
+import { posesAt } from '../model/ragdoll/spec.ts';
+import type { Model } from '../model/schema.ts';
 import type { Plant } from './plant.ts';
 import type { RagdollStatics } from './ragdollStatics.ts';
 
@@ -55,9 +57,21 @@ interface Foot {
   readonly halfWidth: number;
   /** Controlled coordinates (statics order) whose joint turns this foot. */
   readonly coordinates: Int32Array;
-  /** The hip coordinates of this foot's leg (statics order). */
-  readonly hips: Int32Array;
+  /** The hip, knee and ankle coordinates of this foot's leg (statics order), and its ankle's. */
+  readonly leg: Int32Array;
+  readonly ankle: number;
 }
+
+/** Which feet bear the body: both, or one while the other is lifted. */
+export type Support = 'both' | 'right' | 'left';
+
+/** m: a target pose whose soles differ in height by more than this lifts the higher foot. */
+const LIFT_HEIGHT = 0.02;
+/** m and m/s: the COM is over the support foot (a lift may start) within these of its reference. */
+const OVER_SUPPORT = 0.015;
+const OVER_SUPPORT_SPEED = 0.05;
+/** s: a shift of the COM over one foot that has not arrived in this long is reported as not feasible. */
+const SHIFT_TIMEOUT = 3;
 
 export class Stance {
   /** COM position (3) and velocity (3), m and m/s, at the last update. */
@@ -76,11 +90,18 @@ export class Stance {
   /** The pelvis torque wanted (3, N m, about the COM). */
   readonly pelvisTorque = new Float64Array(3);
   private readonly feet: readonly Foot[];
+  /** The support the targets ask for, and whether the COM is over it yet (a lifted foot's targets wait). */
+  support: Support = 'both';
+  overSupport = true;
+  /** Why the targets are not all being followed, or null: a lift that waits for a shift of the COM that fails. */
+  problem: string | null = null;
+  private shiftStarted = Number.NaN;
   private readonly velocities: Float64Array;
   private readonly pelvisReference = new Float64Array(3);
   private readonly centres = new Float64Array(6);
 
   constructor(
+    private readonly model: Model,
     private readonly plant: Plant,
     private readonly statics: RagdollStatics,
     readonly gains: StanceGains = DEFAULT_STANCE_GAINS,
@@ -93,9 +114,10 @@ export class Stance {
       if (body < 0 || !box || box.kind !== 'box')
         throw new Error(`stance: the ragdoll has no foot_${side} sole`);
       const moves = statics.frames.movedBy[body]!;
-      const hips = Int32Array.from(
-        statics.coordinates.flatMap((c, k) => (c.startsWith('hip_') && c.endsWith(`_${side}`) ? [k] : [])),
+      const leg = Int32Array.from(
+        statics.coordinates.flatMap((c, k) => (!c.startsWith('lumbar') && c.endsWith(`_${side}`) ? [k] : [])),
       );
+      const ankle = statics.coordinates.indexOf(`ankle_angle_${side}`);
       return {
         body,
         x0: box.center.x - box.halfExtents.x,
@@ -104,7 +126,8 @@ export class Stance {
         zc: box.center.z,
         halfWidth: box.halfExtents.z,
         coordinates: moves,
-        hips,
+        leg,
+        ankle,
       };
     });
     this.velocities = new Float64Array(VELOCITY_STRIDE * spec.bodies.length);
@@ -117,19 +140,82 @@ export class Stance {
   start(): void {
     this.plant.centreOfMass(this.com);
     this.placeSoles();
+    this.overSupport = this.support === 'both';
+    this.shiftStarted = this.plant.time;
+    this.problem = null;
+    this.placeReference();
+    for (let i = 0; i < 3; i++) this.pelvisReference[i] = this.statics.simQ[i]!;
+  }
+
+  /** The COM reference over the support: comAlongFoot of the soles from the heels, between the feet or on one. */
+  private placeReference(): void {
     const a = this.gains.comAlongFoot;
     let x = 0;
     let z = 0;
     for (let f = 0; f < 2; f++) {
+      const share = this.support === 'both' ? 0.5 : (this.support === 'right') === (f === 0) ? 1 : 0;
       const o = 12 * f;
       const heelX = 0.5 * (this.soles[o]! + this.soles[o + 9]!);
       const toeX = 0.5 * (this.soles[o + 3]! + this.soles[o + 6]!);
-      x += 0.5 * (heelX + a * (toeX - heelX));
-      z += 0.5 * this.centres[3 * f + 2]!;
+      x += share * (heelX + a * (toeX - heelX));
+      z += share * this.centres[3 * f + 2]!;
     }
     this.comReference[0] = x;
     this.comReference[1] = z;
-    for (let i = 0; i < 3; i++) this.pelvisReference[i] = this.statics.simQ[i]!;
+  }
+
+  /**
+   * Which feet the targets stand on (statics updated): the body posed at the targets (the rest where it is, the
+   * pelvis level) lifts a foot whose sole ends more than LIFT_HEIGHT above the other's; the other is the support.
+   * A change of support moves the COM reference over it; a lifted foot's targets wait until the COM is there.
+   */
+  plan(targets: ArrayLike<number>, targetSet: ArrayLike<number>): void {
+    const st = this.statics;
+    const q: Record<string, number> = {};
+    this.plant.coordinateNames.forEach((c, i) => {
+      q[c] = i < 6 ? 0 : st.simQ[i]!;
+    });
+    st.coordinates.forEach((c, k) => {
+      if (targetSet[k] === 1) q[c] = targets[k]!;
+    });
+    const poses = posesAt(this.model, this.plant.spec, q);
+    const low = this.feet.map((foot) => {
+      const t = poses[foot.body]!;
+      let y = Number.POSITIVE_INFINITY;
+      for (const x of [foot.x0, foot.x1]) {
+        for (const z of [foot.zc - foot.halfWidth, foot.zc + foot.halfWidth]) {
+          const r = t.rotation;
+          y = Math.min(y, t.translation.y + r[3] * x + r[4] * foot.y + r[5] * z);
+        }
+      }
+      return y;
+    });
+    const support: Support =
+      low[0]! - low[1]! > LIFT_HEIGHT ? 'left' : low[1]! - low[0]! > LIFT_HEIGHT ? 'right' : 'both';
+    if (support !== this.support) {
+      this.support = support;
+      this.overSupport = support === 'both';
+      this.shiftStarted = this.plant.time;
+      this.problem = null;
+      this.placeSoles();
+      this.placeReference();
+    }
+  }
+
+  /**
+   * The targets the joints follow now (into out): a lifted leg's wait at its current angles until the COM is
+   * over the support foot. Marks in `free` the coordinates the ground forces position: the supporting ankles.
+   */
+  effectiveTargets(targets: ArrayLike<number>, out: Float64Array, free: Uint8Array): void {
+    for (let k = 0; k < out.length; k++) out[k] = targets[k]!;
+    for (let f = 0; f < 2; f++) {
+      const foot = this.feet[f]!;
+      const lifted = this.support !== 'both' && (this.support === 'right') !== (f === 0);
+      if (foot.ankle >= 0) free[foot.ankle] = lifted ? 0 : 1;
+      if (lifted && !this.overSupport) {
+        for (const k of foot.leg) out[k] = this.statics.q[k]!;
+      }
+    }
   }
 
   /**
@@ -144,6 +230,20 @@ export class Stance {
     plant.bodyVelocities(this.velocities);
     this.placeSoles();
     const c = this.com;
+    if (!this.overSupport) {
+      const ex = c[0]! - this.comReference[0]!;
+      const ez = c[2]! - this.comReference[1]!;
+      this.overSupport = Math.hypot(ex, ez) < OVER_SUPPORT && Math.hypot(c[3]!, c[5]!) < OVER_SUPPORT_SPEED;
+      if (!this.overSupport && this.problem === null && plant.time - this.shiftStarted > SHIFT_TIMEOUT) {
+        // The ragdoll's feet cannot roll (its subtalar joints are held), so with both soles flat its legs
+        // cannot lean sideways far enough to bring the COM over one foot.
+        this.problem = `cannot bring the centre of mass over the ${this.support} foot to lift the other (${(
+          100 * Math.hypot(ex, ez)
+        ).toFixed(
+          1,
+        )} cm away after ${SHIFT_TIMEOUT} s): the ragdoll's feet cannot roll sideways (subtalar joints held), so the lifted leg's targets wait`;
+      }
+    }
     const gravity = plant.gravity;
     const mass = plant.spec.totalMass;
     const wc = g.comFrequency;
@@ -166,6 +266,7 @@ export class Stance {
     const len2 = dx * dx + dz * dz;
     let t = len2 > 0 ? ((px - cr[3]!) * dx + (pz - cr[5]!) * dz) / len2 : 0.5;
     t = Math.min(1, Math.max(0, t));
+    if (this.support !== 'both' && this.overSupport) t = this.support === 'right' ? 1 : 0;
     this.shares[0] = t;
     this.shares[1] = 1 - t;
     const mx = cr[3]! + t * dx;
@@ -231,7 +332,9 @@ export class Stance {
     const tp = this.pelvisTorque;
     tp[0] = inertia[0]! * (w * w * ex - 2 * g.pelvisDamping * w * v[3]!);
     tp[1] = inertia[1]! * (w * w * ey - 2 * g.pelvisDamping * w * v[4]!);
-    tp[2] = inertia[2]! * (w * w * ez - 2 * g.pelvisDamping * w * v[5]!);
+    // Pitch is left to the COM: with the legs' joints held (or targeted), the pelvis pitches with the ankles,
+    // which the COM task positions, and a second pitch task through the same pressure centre fights it.
+    tp[2] = 0 * ez;
   }
 
   private readonly inertia = new Float64Array(3);

@@ -1,10 +1,12 @@
-// `reach --target FILE|JSON --duration S --preset seed|opensim --pelvis fixed --sample-dt S`: the pose
-// controller (src/control) takes the ragdoll to target joint angles {coordinate: rad} with its muscles alone;
-// prints the same JSON as `run` (every coordinate by OpenSim name, sampled every sample-dt) plus the targets
-// it held (the set ones and every other muscle-driven coordinate at its start) and the final excitations.
-// The controller is built and checked for the fixed pelvis only (its statics have no ground contact), so
-// `--pelvis free` is refused, as a link with a target and a free pelvis is in the app. A target outside its
-// coordinate's range is held at the range's end (the controller clamps), and a warning on stderr says so.
+// `reach --target FILE|JSON --duration S --preset seed|opensim --pelvis fixed|free --sample-dt S
+// [--push FILE|JSON]`: the pose controller (src/control) takes the ragdoll to target joint angles
+// {coordinate: rad} with its muscles alone, on the fixed pelvis or standing on its feet (`--target '{}'`:
+// stand); prints the same JSON as `run` (every coordinate by OpenSim name, sampled every sample-dt) plus the
+// whole-body centre of mass (com_x, com_y, com_z, m), the targets it held (the set ones and every other
+// muscle-driven coordinate at its start) and the final excitations. Pushes: [{"t": s, "duration": s, "body":
+// "pelvis", "force": [fx, fy, fz]}], newtons in ground (x forward, y up, z to the body's right at t = 0). A
+// target outside its coordinate's range is held at the range's end (the controller clamps), and a warning on
+// stderr says so.
 import { DEFAULT_CONTROL_INTERVAL, PoseController, TargetError } from '../../control/poseController.ts';
 import { PRESETS } from '../../model/preset.ts';
 import { poseCoordinates } from '../../model/ragdoll/poseCoordinates.ts';
@@ -26,21 +28,19 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     preset: { default: 'seed' },
     pelvis: { default: 'fixed' },
     'sample-dt': { default: '0.01' },
+    push: { default: '[]' },
   });
   const model = loadModel();
   const targets = readTargets(readJsonArg('target', flags.target));
   const duration = positiveNumber('duration', flags.duration);
   const sampleDt = positiveNumber('sample-dt', flags['sample-dt']);
   const preset = choice('preset', flags.preset, PRESETS);
-  if (flags.pelvis !== 'fixed') {
-    throw new CliError(
-      `--pelvis must be fixed: the pose controller holds poses on the fixed pelvis, got '${flags.pelvis}'`,
-    );
+  const pelvis = choice('pelvis', flags.pelvis, ['fixed', 'free'] as const);
+  const pushes = readPushes(readJsonArg('push', flags.push), duration);
+  if (pelvis === 'fixed' && pushes.some((p) => p.body === 'pelvis')) {
+    throw new CliError('--push: the pelvis is fixed (push it with --pelvis free)');
   }
-  const sim = await Simulation.create(model, {
-    preset,
-    pelvis: 'fixed',
-  });
+  const sim = await Simulation.create(model, { preset, pelvis });
   try {
     const plan = planRun(sim, duration, sampleDt, { duration: flags.duration, sampleDt: flags['sample-dt'] });
     const controller = new PoseController(model, sim, { interval: DEFAULT_CONTROL_INTERVAL });
@@ -52,8 +52,27 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
       const range = ranges.get(name);
       if (held[name] !== asked && range) warn(clampNote(name, asked as number, held[name]!, range));
     }
+    for (const p of pushes) {
+      if (!sim.bodyNames.includes(p.body)) {
+        throw new CliError(`--push: unknown body '${p.body}' (expected one of ${sim.bodyNames.join(', ')})`);
+      }
+    }
+    const starts = pushes.map((p) => Math.round(p.t / sim.dt));
+    const advance = (n: number) => {
+      for (let i = 0; i < n; i++) {
+        pushes.forEach((p, k) => {
+          if (starts[k] === sim.steps) sim.push(p.body, p.force, p.duration);
+        });
+        controller.step(1);
+      }
+    };
+    const com = new Float64Array(6);
+    const columns = {
+      columns: ['com_x', 'com_y', 'com_z'],
+      read: (s: Simulation) => Array.from(s.centreOfMass(com).subarray(0, 3)),
+    };
     return {
-      ...sampleRun(sim, plan, (n) => controller.step(n)),
+      ...sampleRun(sim, plan, advance, columns),
       targets: controller.targets,
       final_excitations: Object.fromEntries(sim.muscleNames.map((name, i) => [name, sim.excitations[i]!])),
     };
@@ -71,6 +90,48 @@ export function readTargets(input: unknown): Record<string, unknown> {
     throw new CliError('--target must be a JSON object mapping coordinate names to angles in radians');
   }
   return input as Record<string, unknown>;
+}
+
+export interface Push {
+  readonly t: number;
+  readonly duration: number;
+  readonly body: string;
+  readonly force: readonly [number, number, number];
+}
+
+/** The --push list, each field checked (the body's name against the ragdoll's later), else a CliError. */
+export function readPushes(input: unknown, runDuration: number): Push[] {
+  if (!Array.isArray(input)) {
+    throw new CliError('--push must be a JSON array of {"t", "duration", "body", "force": [fx, fy, fz]}');
+  }
+  return input.map((p, i) => {
+    const at = `--push[${i}]`;
+    if (p === null || typeof p !== 'object' || Array.isArray(p))
+      throw new CliError(`${at} must be an object`);
+    const { t, duration, body, force, ...rest } = p as Record<string, unknown>;
+    const extra = Object.keys(rest);
+    if (extra.length > 0)
+      throw new CliError(`${at}: unknown field '${extra[0]}' (expected t, duration, body, force)`);
+    if (typeof t !== 'number' || !Number.isFinite(t) || t < 0 || t > runDuration) {
+      throw new CliError(
+        `${at}.t must be a time in seconds within the run (0..${runDuration}), got ${JSON.stringify(t)}`,
+      );
+    }
+    if (typeof duration !== 'number' || !Number.isFinite(duration) || duration <= 0 || duration > 10) {
+      throw new CliError(
+        `${at}.duration must be a positive number of seconds up to 10, got ${JSON.stringify(duration)}`,
+      );
+    }
+    if (typeof body !== 'string') throw new CliError(`${at}.body must be a body name, e.g. "pelvis"`);
+    if (
+      !Array.isArray(force) ||
+      force.length !== 3 ||
+      !force.every((f) => typeof f === 'number' && Number.isFinite(f) && Math.abs(f) <= 1e5)
+    ) {
+      throw new CliError(`${at}.force must be [fx, fy, fz] in newtons, each finite and at most 1e5 in size`);
+    }
+    return { t, duration, body, force: [force[0], force[1], force[2]] as const };
+  });
 }
 
 /** controller.setTargets, its refusals worded as the CLI's errors. */

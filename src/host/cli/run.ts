@@ -88,15 +88,26 @@ export function planRun(
   return { steps, every, notes: note === null ? [] : [note] };
 }
 
+/** More columns for sampleRun: their names and what they read at each sample. */
+export interface ExtraColumns {
+  readonly columns: readonly string[];
+  read(sim: Simulation): readonly number[];
+}
+
 /**
- * Advances `sim` by the plan's steps through `advance` (one step per call), sampling every coordinate at t = 0
- * and every `plan.every` steps, and times the loop.
+ * Advances `sim` by the plan's steps through `advance` (one step per call), sampling every coordinate (and the
+ * extra columns) at t = 0 and every `plan.every` steps, and times the loop.
  */
-export function sampleRun(sim: Simulation, plan: RunPlan, advance: (steps: number) => void): RunResult {
+export function sampleRun(
+  sim: Simulation,
+  plan: RunPlan,
+  advance: (steps: number) => void,
+  extra?: ExtraColumns,
+): RunResult {
   const { steps, every } = plan;
   const rows: number[][] = [];
   const q = new Float64Array(sim.coordinateNames.length);
-  const sample = () => rows.push([sim.time, ...sim.coordinates(q)]);
+  const sample = () => rows.push([sim.time, ...sim.coordinates(q), ...(extra?.read(sim) ?? [])]);
   const t0 = performance.now();
   sample();
   for (let s = 1; s <= steps; s++) {
@@ -105,7 +116,7 @@ export function sampleRun(sim: Simulation, plan: RunPlan, advance: (steps: numbe
   }
   const wall = (performance.now() - t0) / 1000;
   return {
-    columns: ['time', ...sim.coordinateNames],
+    columns: ['time', ...sim.coordinateNames, ...(extra?.columns ?? [])],
     rows,
     steps,
     wall_s: wall,

@@ -37,6 +37,31 @@ describe('sim CLI: reach', () => {
     expect(Math.abs(out.rows.at(-1)![knee]! - -1.05)).toBeLessThan((3 * Math.PI) / 180);
   });
 
+  it('stands on its feet with the pelvis free, a push at the pelvis survived, the COM in three columns', async () => {
+    const out = await cliJson<ReachResult>(
+      'reach',
+      '--target',
+      '{}',
+      '--pelvis',
+      'free',
+      '--duration',
+      '2',
+      '--sample-dt',
+      '0.1',
+      '--push',
+      '[{"t": 0.5, "duration": 0.1, "body": "pelvis", "force": [150, 0, 0]}]',
+    );
+    expect(out.columns.slice(-3)).toEqual(['com_x', 'com_y', 'com_z']);
+    const y = out.columns.indexOf('com_y');
+    const x = out.columns.indexOf('com_x');
+    const first = out.rows[0]!;
+    for (const row of out.rows) expect(row[y]!).toBeGreaterThan(0.98 * first[y]!);
+    // The 15 N s push moved the COM forward, and the body brought it back.
+    const peak = Math.max(...out.rows.map((r) => r[x]! - first[x]!));
+    expect(peak).toBeGreaterThan(0.005);
+    expect(Math.abs(out.rows.at(-1)![x]! - first[x]!)).toBeLessThan(0.01);
+  });
+
   it.each([
     [
       ['--target', '{"elbow_flex_r": 1}'],
@@ -52,8 +77,32 @@ describe('sim CLI: reach', () => {
     ],
     [[], 'error: missing required flag --target\n'],
     [
-      ['--target', '{"knee_angle_r": -1}', '--pelvis', 'free'],
-      "error: --pelvis must be fixed: the pose controller holds poses on the fixed pelvis, got 'free'\n",
+      ['--target', '{}', '--pelvis', 'floating'],
+      "error: --pelvis must be one of fixed|free, got 'floating'\n",
+    ],
+    [
+      ['--target', '{}', '--push', '[{"t": 0, "duration": 0.1, "body": "pelvis", "force": [1, 0, 0]}]'],
+      'error: --push: the pelvis is fixed (push it with --pelvis free)\n',
+    ],
+    [
+      ['--target', '{}', '--pelvis', 'free', '--push', '[{"t": 0, "duration": 0.1, "body": "hand", "force": [1, 0, 0]}]'],
+      "error: --push: unknown body 'hand' (expected one of pelvis,",
+    ],
+    [
+      ['--target', '{}', '--push', '[{"t": 0, "duration": 0, "body": "torso", "force": [1, 0, 0]}]'],
+      'error: --push[0].duration must be a positive number of seconds up to 10, got 0\n',
+    ],
+    [
+      ['--target', '{}', '--push', '[{"t": 5, "duration": 0.1, "body": "torso", "force": [1, 0, 0]}]'],
+      'error: --push[0].t must be a time in seconds within the run (0..0.01), got 5\n',
+    ],
+    [
+      ['--target', '{}', '--push', '[{"t": 0, "duration": 0.1, "body": "torso", "force": [1, 0]}]'],
+      'error: --push[0].force must be [fx, fy, fz] in newtons, each finite and at most 1e5 in size\n',
+    ],
+    [
+      ['--target', '{}', '--push', '{"t": 0}'],
+      'error: --push must be a JSON array of {"t", "duration", "body", "force": [fx, fy, fz]}\n',
     ],
     [
       ['--target', '{"knee_angle_r": -1}', '--duration', '7200', '--sample-dt', '10'],

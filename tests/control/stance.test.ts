@@ -1,0 +1,115 @@
+// Standing with the pelvis free, muscles only: the pose controller's stance keeps the body on its feet, takes
+// a squat, survives pushes at the pelvis, and says when a lift cannot be had.
+import { describe, expect, it } from 'vitest';
+import { PoseController } from '../../src/control/poseController.ts';
+import { Simulation } from '../../src/sim/simulation.ts';
+import { loadRepoModel } from '../helpers/model.ts';
+
+const model = loadRepoModel();
+const DEG = Math.PI / 180;
+
+interface Trace {
+  readonly start: Float64Array;
+  /** Lowest COM height over the run as a fraction of the start's, largest horizontal COM distance from the start. */
+  lowest: number;
+  farthest: number;
+  /** Horizontal COM distance from the start at the end. */
+  final: number;
+}
+
+async function stand(
+  preset: 'seed' | 'opensim',
+  seconds: number,
+  setup: (c: PoseController, sim: Simulation) => void,
+  each?: (c: PoseController, sim: Simulation) => void,
+): Promise<Trace> {
+  const sim = await Simulation.create(model, { preset, pelvis: 'free' });
+  try {
+    const c = new PoseController(model, sim);
+    setup(c, sim);
+    const com = new Float64Array(6);
+    const start = Float64Array.from(sim.centreOfMass(com));
+    const trace: Trace = { start, lowest: 1, farthest: 0, final: 0 };
+    for (let i = 0; i < Math.round(seconds / sim.dt); i++) {
+      c.step(1);
+      each?.(c, sim);
+      sim.centreOfMass(com);
+      trace.lowest = Math.min(trace.lowest, com[1]! / start[1]!);
+      trace.final = Math.hypot(com[0]! - start[0]!, com[2]! - start[2]!);
+      trace.farthest = Math.max(trace.farthest, trace.final);
+    }
+    return trace;
+  } finally {
+    sim.free();
+  }
+}
+
+describe('PoseController standing (pelvis free)', () => {
+  it('stands 10 s in place from the standing start: the COM within 1.5 cm, hardly lower', async () => {
+    const t = await stand('seed', 10, () => {});
+    // Measured: 0.76 cm farthest, 0.3% lower.
+    expect(t.farthest).toBeLessThan(0.015);
+    expect(t.lowest).toBeGreaterThan(0.99);
+  });
+
+  it('squats (hips 45 deg, knees -60 deg) in the opensim preset: the targets within 2 deg over the last second', async () => {
+    const targets = {
+      hip_flexion_r: 45 * DEG,
+      hip_flexion_l: 45 * DEG,
+      knee_angle_r: -60 * DEG,
+      knee_angle_l: -60 * DEG,
+    };
+    let worst = 0;
+    const t = await stand(
+      'opensim',
+      4,
+      (c) => c.setTargets(targets),
+      (_, sim) => {
+        if (sim.time < 3) return;
+        for (const [name, want] of Object.entries(targets))
+          worst = Math.max(worst, Math.abs(sim.coordinate(name) - want));
+      },
+    );
+    expect(worst).toBeLessThan(2 * DEG);
+    // A squat lowers the COM (by about 9 cm: measured) but it stays over the feet.
+    expect(t.lowest).toBeGreaterThan(0.8);
+    expect(t.final).toBeLessThan(0.03);
+  });
+
+  for (const [name, force] of [
+    ['backward', [-150, 0, 0]],
+    ['to the left', [0, 0, -150]],
+  ] as const) {
+    it(`survives a 150 N x 0.1 s push ${name} at the pelvis, the COM back within 2 cm 3 s later`, async () => {
+      const t = await stand(
+        'seed',
+        3.5,
+        () => {},
+        (_, sim) => {
+          if (sim.steps === 250) sim.push('pelvis', force, 0.1);
+        },
+      );
+      expect(t.lowest).toBeGreaterThan(0.95);
+      // The push moved the COM (measured 1.8-2.4 cm) and the controller brought it back.
+      expect(t.farthest).toBeGreaterThan(0.008);
+      expect(t.final).toBeLessThan(0.02);
+    });
+  }
+
+  it('plans a lift: the right leg waits while the COM goes over the left foot, and says so when it cannot', async () => {
+    let waited = true;
+    let problem: string | null = null;
+    await stand(
+      'seed',
+      3.2,
+      (c) => c.setTargets({ hip_flexion_r: 45 * DEG, knee_angle_r: -60 * DEG }),
+      (c, sim) => {
+        expect(c.stance!.support).toBe('left');
+        if (!c.stance!.overSupport && sim.coordinate('hip_flexion_r') > 10 * DEG) waited = false;
+        problem = c.stance!.problem;
+      },
+    );
+    expect(waited).toBe(true);
+    expect(problem).toMatch(/cannot bring the centre of mass over the left foot/);
+  });
+});
