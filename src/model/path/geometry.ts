@@ -2,14 +2,17 @@
 // readable API the tests, tools and CLI use (the physics step uses compilePaths instead).
 import { type BodyPoses, solveTree, type TreePoses } from '../kinematics/forward.ts';
 import { coordinateMotions, pointRate } from '../kinematics/jacobian.ts';
+import { POSE_STRIDE } from '../kinematics/layout.ts';
 import { coordinateVector, kinematicTree } from '../kinematics/tree.ts';
-import { type Transform, transformPoint, transformVector } from '../math/transform.ts';
+import { type Transform, transformVector } from '../math/transform.ts';
 import type { Vec3 } from '../math/vec3.ts';
 import { add, vec3 } from '../math/vec3.ts';
 import type { Model, Muscle } from '../schema.ts';
 import { coordinatesCrossing } from './crossing.ts';
 import { type MusclePoints, musclePoints } from './musclePoints.ts';
-import { polyline } from './segments.ts';
+import { place } from './placement.ts';
+import { polyline } from './polyline.ts';
+import { segment } from './segment.ts';
 
 export type Coordinates = Readonly<Record<string, number>>;
 
@@ -32,10 +35,20 @@ function activePath(mp: MusclePoints, poseOf: (point: number) => Transform, q: F
   });
   const locations = new Float64Array(3 * indices.length);
   const local = new Float64Array(3);
+  // One body's pose in place()'s layout: its rotation matrix, and its origin where a pose array has it.
+  const rotation = new Float64Array(9);
+  const pose = new Float64Array(POSE_STRIDE);
   indices.forEach((i, k) => {
     mp.points[i]!.local(q, local, 0);
-    const g = transformPoint(poseOf(i), vec3(local[0]!, local[1]!, local[2]!));
-    locations.set([g.x, g.y, g.z], 3 * k);
+    const { rotation: r, translation: t } = poseOf(i);
+    rotation.set(r);
+    pose[0] = t.x;
+    pose[1] = t.y;
+    pose[2] = t.z;
+    const p = place(rotation, pose, 0, local[0]!, local[1]!, local[2]!);
+    locations[3 * k] = p.px;
+    locations[3 * k + 1] = p.py;
+    locations[3 * k + 2] = p.pz;
   });
   return { indices, locations };
 }
@@ -113,11 +126,13 @@ export function geometryAt(model: Model, q: Coordinates): PoseGeometry {
       });
       let dL = 0;
       for (let k = 0; k + 1 < n; k++) {
-        const dx = p[3 * k + 3]! - p[3 * k]!;
-        const dy = p[3 * k + 4]! - p[3 * k + 1]!;
-        const dz = p[3 * k + 5]! - p[3 * k + 2]!;
-        const len = Math.sqrt(dx * dx + dy * dy + dz * dz);
+        const o = 3 * k;
+        const len = segment(p[o]!, p[o + 1]!, p[o + 2]!, p[o + 3]!, p[o + 4]!, p[o + 5]!).length;
         if (!(len > 0)) continue;
+        // d|b - a|/dq = (b - a) . (rate of b - rate of a) / |b - a|
+        const dx = p[o + 3]! - p[o]!;
+        const dy = p[o + 4]! - p[o + 1]!;
+        const dz = p[o + 5]! - p[o + 2]!;
         const a = rates[k]!;
         const b = rates[k + 1]!;
         dL += (dx * (b.x - a.x) + dy * (b.y - a.y) + dz * (b.z - a.z)) / len;
