@@ -1,6 +1,7 @@
 // Same model, options and excitation schedule: bit-identical state after N steps (the Node side of the
 // Node/Chromium determinism requirement; the browser side is checked by a later issue).
 import { describe, expect, it, vi } from 'vitest';
+import { PoseController } from '../../src/control/poseController.ts';
 import { Simulation, type SimulationOptions } from '../../src/sim/simulation.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
@@ -84,5 +85,26 @@ describe('determinism', () => {
       now.mockRestore();
       date.mockRestore();
     }
+  });
+
+  it('a standing run with a push (pose controller, pelvis free) gives bit-identical states; the push shows in them', async () => {
+    const model = loadRepoModel();
+    const standing = async (force: readonly [number, number, number]) => {
+      const sim = await Simulation.create(model, { pelvis: 'free', preset: 'opensim' });
+      const c = new PoseController(model, sim);
+      c.setTargets({ knee_angle_r: -0.3 });
+      c.step(100);
+      sim.push('pelvis', force, 0.1);
+      c.step(200);
+      const out = { hash: sim.stateHash(), q: sim.coordinates() };
+      sim.free();
+      return out;
+    };
+    const a = await standing([150, 0, 0]);
+    const b = await standing([150, 0, 0]);
+    expect(a.hash).toBe(b.hash);
+    expect(Array.from(a.q)).toEqual(Array.from(b.q));
+    const c = await standing([150, 0, 1e-3]);
+    expect(c.hash).not.toBe(a.hash);
   });
 });

@@ -1,0 +1,145 @@
+// The standing controller's figures (pelvis free, muscles only), printed, never asserted:
+// - quiet standing per preset: fall or not, COM drift (horizontal distance from the start at the end) and sway
+//   (RMS of the horizontal COM about its mean after the first 10 s);
+// - squat (hips 45 deg, knees -60 deg) and single-leg stance (right hip 45, right knee -60): the worst target
+//   error over the last second, and the controller's report;
+// - pushes at the pelvis for 0.1 s from quiet standing, per direction: the largest impulse survived in 2.5 N s
+//   steps (no fall, i.e. COM height above 0.8 of the start's, and the COM back within 5 cm 5 s later);
+// - cost: the control tick (median, p99, in Node) and the whole loop's real-time factor.
+// Run: npx tsx scripts/bench-stance.ts [--seconds 60] [--presets seed,opensim] [--pushes true]
+import { readFileSync } from 'node:fs';
+import { loadavg } from 'node:os';
+import { fileURLToPath } from 'node:url';
+import { PoseController } from '../src/control/poseController.ts';
+import { parseModel } from '../src/model/load.ts';
+import type { Preset } from '../src/model/preset.ts';
+import { Simulation } from '../src/sim/simulation.ts';
+
+const model = parseModel(
+  JSON.parse(readFileSync(fileURLToPath(new URL('../public/muscles.json', import.meta.url)), 'utf8')),
+);
+const args = process.argv.slice(2);
+const flag = (name: string, fallback: string) => {
+  const i = args.indexOf(`--${name}`);
+  return i >= 0 ? args[i + 1]! : fallback;
+};
+const SECONDS = Number(flag('seconds', '60'));
+const PRESETS = flag('presets', 'seed,opensim').split(',') as Preset[];
+const PUSHES = flag('pushes', 'true') === 'true';
+const DEG = Math.PI / 180;
+
+interface Outcome {
+  fell: number | null;
+  drift: number;
+  sway: number;
+  worst: number;
+  problem: string | null;
+  tickMedianUs: number;
+  tickP99Us: number;
+  rtf: number;
+}
+
+async function run(
+  preset: Preset,
+  seconds: number,
+  targets: Record<string, number>,
+  push?: { at: number; force: [number, number, number] },
+  timeTicks = false,
+): Promise<Outcome> {
+  const sim = await Simulation.create(model, { preset, pelvis: 'free' });
+  const c = new PoseController(model, sim);
+  c.setTargets(targets);
+  const com = new Float64Array(6);
+  const start = Float64Array.from(sim.centreOfMass(com));
+  const ticks: number[] = [];
+  const xs: number[] = [];
+  const zs: number[] = [];
+  let fell: number | null = null;
+  let worst = 0;
+  const t0 = performance.now();
+  const steps = Math.round(seconds / sim.dt);
+  for (let i = 0; i < steps; i++) {
+    if (push && sim.steps === Math.round(push.at / sim.dt)) sim.push('pelvis', push.force, 0.1);
+    if (timeTicks && sim.steps % c.interval === 0 && sim.steps > 0) {
+      const a = performance.now();
+      c.tick();
+      ticks.push(performance.now() - a);
+      sim.step(1);
+    } else {
+      c.step(1);
+    }
+    sim.centreOfMass(com);
+    if (fell === null && com[1]! < 0.8 * start[1]!) {
+      fell = sim.time;
+      break;
+    }
+    if (sim.time > 10 && i % 5 === 0) {
+      xs.push(com[0]!);
+      zs.push(com[2]!);
+    }
+    if (sim.time > seconds - 1) {
+      for (const [name, want] of Object.entries(targets))
+        worst = Math.max(worst, Math.abs(sim.coordinate(name) - want));
+    }
+  }
+  const wall = (performance.now() - t0) / 1000;
+  const mean = (v: number[]) => v.reduce((s, x) => s + x, 0) / Math.max(1, v.length);
+  const mx = mean(xs);
+  const mz = mean(zs);
+  const sway = Math.sqrt(mean(xs.map((x, i) => (x - mx) ** 2 + (zs[i]! - mz) ** 2)));
+  ticks.sort((a, b) => a - b);
+  const out: Outcome = {
+    fell,
+    drift: Math.hypot(com[0]! - start[0]!, com[2]! - start[2]!),
+    sway,
+    worst: worst / DEG,
+    problem: c.stance?.problem ?? null,
+    tickMedianUs: 1000 * (ticks[Math.floor(ticks.length / 2)] ?? Number.NaN),
+    tickP99Us: 1000 * (ticks[Math.floor(ticks.length * 0.99)] ?? Number.NaN),
+    rtf: (sim.steps * sim.dt) / wall,
+  };
+  sim.free();
+  return out;
+}
+
+const cm = (m: number) => (100 * m).toFixed(2);
+console.log(`load_avg_1m=${loadavg()[0]!.toFixed(2)}`);
+for (const preset of PRESETS) {
+  const quiet = await run(preset, SECONDS, {}, undefined, true);
+  console.log(
+    `${preset} quiet ${SECONDS} s: fell=${quiet.fell ?? 'no'} drift=${cm(quiet.drift)} cm sway_rms=${cm(quiet.sway)} cm tick_median=${quiet.tickMedianUs.toFixed(0)} us tick_p99=${quiet.tickP99Us.toFixed(0)} us rtf(with tick timing)=${quiet.rtf.toFixed(2)}`,
+  );
+  const free = await run(preset, 20, {});
+  console.log(`${preset} quiet 20 s, loop untimed: rtf=${free.rtf.toFixed(2)}`);
+  const squat = await run(preset, 10, {
+    hip_flexion_r: 45 * DEG,
+    hip_flexion_l: 45 * DEG,
+    knee_angle_r: -60 * DEG,
+    knee_angle_l: -60 * DEG,
+  });
+  console.log(
+    `${preset} squat 10 s: fell=${squat.fell ?? 'no'} worst_last_1s=${squat.worst.toFixed(2)} deg drift=${cm(squat.drift)} cm`,
+  );
+  const one = await run(preset, 10, { hip_flexion_r: 45 * DEG, knee_angle_r: -60 * DEG });
+  console.log(
+    `${preset} single leg 10 s: fell=${one.fell ?? 'no'} worst_last_1s=${one.worst.toFixed(2)} deg problem=${one.problem ?? 'none'}`,
+  );
+  if (!PUSHES) continue;
+  for (const [name, dir] of [
+    ['forward', [1, 0, 0]],
+    ['backward', [-1, 0, 0]],
+    ['left', [0, 0, -1]],
+    ['right', [0, 0, 1]],
+  ] as const) {
+    let survived = 0;
+    for (let impulse = 2.5; impulse <= 60; impulse += 2.5) {
+      const f = impulse / 0.1;
+      const o = await run(preset, 6.5, {}, { at: 1.5, force: [dir[0] * f, dir[1] * f, dir[2] * f] });
+      if (o.fell !== null || o.drift > 0.05) break;
+      survived = impulse;
+    }
+    console.log(
+      `${preset} push ${name}: largest survived ${survived} N s (0.1 s at ${(survived * 10).toFixed(0)} N)`,
+    );
+  }
+}
