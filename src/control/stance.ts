@@ -5,15 +5,17 @@
 //
 // Centre of mass (COM) c, its velocity v, height h above the soles, total mass M, gravity g:
 //   a = w_c^2 (c_ref - c) - 2 zeta_c w_c v           horizontal COM acceleration wanted
-//   F = M (a_x, g, a_z)                                the total ground force
-//   p = c - a h / g  (x, z), clamped to the support    its centre of pressure: the linear inverted pendulum's
-//                                                      zero-moment point (Kajita et al. 2003)
+//   p = c - a h / g + s  (x, z)                        the ground force's centre of pressure: the linear inverted
+//                                                      pendulum's zero-moment point (Kajita et al. 2003), moved by
+//                                                      s for the pelvis's roll (below)
 // shared between the feet by where p lies between their sole centres (weight share s_f, per-foot centre of
-// pressure p_f clamped to its sole). Every controlled coordinate k whose joint turns foot f then holds
+// pressure p_f clamped to its sole, p' their weighted mean), and the force that pressure centre can give:
+//   F = (M g (c - p' + s) / h, M g, ...z alike)        (an acceleration beyond the support is not asked for)
+// Every controlled coordinate k whose joint turns foot f then holds
 //   tau_k = hold_k - u_k . ((p_f - c_k) x s_f F)       (u_k, c_k: the joint axis and centre in ground)
-// Pelvis orientation: tau_p = J (w_p^2 e - 2 zeta_p w_p omega) about the COM (e: the pelvis's rotation error as
-// a small-angle vector, J the body's inertia about its COM), put on the pelvis by the stance hips:
-//   tau_k -= s_f u_k . tau_p                            (the hip's reaction on the pelvis is -tau_k u_k).
+// Pelvis roll: tau_p = J (w_p^2 e - 2 zeta_p w_p omega) about the COM (e: the pelvis's list error, J the body's
+// inertia about its COM about ground x), given by moving p by tau_p / (M g) sideways, so that the ground force's
+// moment about the COM is tau_p.
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
 import { ragdollColliders } from '../model/ragdoll/colliders.ts';
 import { posesAt } from '../model/ragdoll/spec.ts';
@@ -25,7 +27,7 @@ export interface StanceGains {
   /** COM feedback natural frequency w_c, rad/s, and damping ratio zeta_c. */
   readonly comFrequency: number;
   readonly comDamping: number;
-  /** Pelvis orientation feedback natural frequency w_p, rad/s, and damping ratio zeta_p. */
+  /** Pelvis roll feedback natural frequency w_p, rad/s, and damping ratio zeta_p. */
   readonly pelvisFrequency: number;
   readonly pelvisDamping: number;
   /** The centre of pressure is kept this far inside each sole's edge, m. */
@@ -99,6 +101,7 @@ export class Stance {
   private readonly velocities: Float64Array;
   private readonly pelvisReference = new Float64Array(3);
   private readonly centres = new Float64Array(6);
+  private readonly inertia = new Float64Array(3);
 
   constructor(
     private readonly model: Model,
@@ -316,28 +319,23 @@ export class Stance {
     }
   }
 
-  /** The pelvis orientation feedback torque (about the COM), into pelvisTorque. */
+  /**
+   * The pelvis orientation feedback torque (about the COM), into pelvisTorque: roll only. Pitch is left to the
+   * COM: with the legs' joints held (or targeted) the pelvis pitches with the ankles, which the COM task
+   * positions, and a second pitch task through the same pressure centre fights it. Yaw is the hip rotators'
+   * (the ground force's moment about the vertical needs a free moment the pressure centre cannot give).
+   */
   private pelvisFeedback(): void {
-    const st = this.statics;
     const g = this.gains;
     const w = g.pelvisFrequency;
-    const q = st.simQ;
-    // Small-angle rotation vector of the pelvis error: list about x, rotation about y, tilt about z (gait2392's
-    // pelvis: tilt, list, rotation about ground z, x, y).
-    const ex = this.pelvisReference[1]! - q[1]!;
-    const ey = this.pelvisReference[2]! - q[2]!;
-    const ez = this.pelvisReference[0]! - q[0]!;
-    const v = this.velocities;
+    // The list error (gait2392's pelvis: tilt, list, rotation about ground z, x, y; small angles).
+    const ex = this.pelvisReference[1]! - this.statics.simQ[1]!;
     const inertia = this.inertiaAboutCom();
     const tp = this.pelvisTorque;
-    tp[0] = inertia[0]! * (w * w * ex - 2 * g.pelvisDamping * w * v[3]!);
-    tp[1] = inertia[1]! * (w * w * ey - 2 * g.pelvisDamping * w * v[4]!);
-    // Pitch is left to the COM: with the legs' joints held (or targeted), the pelvis pitches with the ankles,
-    // which the COM task positions, and a second pitch task through the same pressure centre fights it.
-    tp[2] = 0 * ez;
+    tp[0] = inertia[0]! * (w * w * ex - 2 * g.pelvisDamping * w * this.velocities[3]!);
+    tp[1] = 0;
+    tp[2] = 0;
   }
-
-  private readonly inertia = new Float64Array(3);
 
   /** The body's moments of inertia about the world axes through its COM (point masses at the bodies' COMs). */
   private inertiaAboutCom(): Float64Array {
@@ -369,14 +367,10 @@ export class Stance {
       const foot = this.feet[f]!;
       const k = POSE_STRIDE * foot.body;
       const r = 9 * foot.body;
-      const corners = [
-        [foot.x0, foot.zc + foot.halfWidth],
-        [foot.x1, foot.zc + foot.halfWidth],
-        [foot.x1, foot.zc - foot.halfWidth],
-        [foot.x0, foot.zc - foot.halfWidth],
-      ] as const;
       for (let i = 0; i < 4; i++) {
-        const [x, z] = corners[i]!;
+        // Heel-right, toe-right, toe-left, heel-left.
+        const x = i === 0 || i === 3 ? foot.x0 : foot.x1;
+        const z = i < 2 ? foot.zc + foot.halfWidth : foot.zc - foot.halfWidth;
         const o = 12 * f + 3 * i;
         this.soles[o] = poses[k]! + R[r]! * x + R[r + 1]! * foot.y + R[r + 2]! * z;
         this.soles[o + 1] = poses[k + 1]! + R[r + 3]! * x + R[r + 4]! * foot.y + R[r + 5]! * z;
