@@ -91,6 +91,12 @@ export interface SimulationOptions {
   /** First-order activation dynamics (default true); false makes activation follow excitation at once. */
   readonly activationDynamics?: boolean;
   /**
+   * The muscles to run, by class and properties, in model.muscles' order: the muscle model (Thelen, Millard or
+   * De Groote; src/model/muscle/choice.ts musclesFor). Default: model.muscles, Thelen2003Muscle under the preset
+   * and `rules`; Millard and De Groote muscles run as OpenSim 4.6 runs them whatever the preset.
+   */
+  readonly muscles?: readonly import('../model/schema.ts').AnyMuscle[];
+  /**
    * A clock (ms) to time the step's two halves with, into `timings` (the bench passes performance.now). None by
    * default: this code then reads no clock (Rapier's WASM reads one for its profiling counters only).
    */
@@ -237,6 +243,7 @@ export class Simulation {
       activationDynamics: options.activationDynamics ?? true,
       substeps: options.muscleSubsteps ?? DEFAULT_MUSCLE_SUBSTEPS,
       fiberInterval: Math.max(1, Math.floor(options.fiberInterval ?? DEFAULT_FIBER_INTERVAL)),
+      muscles: options.muscles,
     });
     this.muscleNames = this.muscles.names;
     this.muscleParams = this.muscles.params;

@@ -1,15 +1,24 @@
-// The repository's public/muscles.json, validated once and shared by every test that needs the real model.
+// The repository's model files, validated once and shared by every test that needs them: public/muscles.json (the
+// Thelen gait2392 the app loads) and public/muscles-millard.json (OpenSim's own Millard gait2392).
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
-import { parseModel } from '../../src/model/load.ts';
-import type { Model } from '../../src/model/schema.ts';
+import { parseAnyModel, parseModel } from '../../src/model/load.ts';
+import type { AnyModel, Model } from '../../src/model/schema.ts';
 
 const MODEL_FILE = fileURLToPath(new URL('../../public/muscles.json', import.meta.url));
+const MILLARD_FILE = fileURLToPath(new URL('../../public/muscles-millard.json', import.meta.url));
 
 let cached: Model | undefined;
+let cachedMillard: AnyModel | undefined;
 
 /** public/muscles.json through parseModel (throws ModelError if it is invalid); the same object on every call. */
 export function loadRepoModel(): Model {
   cached ??= parseModel(JSON.parse(readFileSync(MODEL_FILE, 'utf8')));
   return cached;
+}
+
+/** public/muscles-millard.json through parseAnyModel; the same object on every call. */
+export function loadRepoMillardModel(): AnyModel {
+  cachedMillard ??= parseAnyModel(JSON.parse(readFileSync(MILLARD_FILE, 'utf8')));
+  return cachedMillard;
 }

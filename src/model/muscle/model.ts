@@ -7,6 +7,7 @@
 // De Groote (its OpenSim state, `normalized_tendon_force`). The Thelen adapter at the end of this file wraps the
 // existing Thelen functions (thelen.ts, equilibrium.ts, step.ts) unchanged.
 import type { AnyMuscle, MuscleClass } from '../schema.ts';
+import { tendonStrainForce } from './curves.ts';
 import { DeGrooteModel } from './degroote/model.ts';
 import { staticEquilibriumFiberLength } from './equilibrium.ts';
 import { MillardModel } from './millard/model.ts';
@@ -123,6 +124,26 @@ export interface MuscleModel {
   ): void;
   /** A new state at the given activation, the fiber at static equilibrium (allocates; once per muscle). */
   createState(activation: number, mtuLength: number): MuscleModelState;
+  /**
+   * The excitation's bounds (min_control, max_control): Thelen's minimum activation and 1, Muscle's 0 and 1 for
+   * Millard, the file's for De Groote (replaceMuscles gives Thelen's minimum activation, 0.01, and 1).
+   */
+  readonly minControl: number;
+  readonly maxControl: number;
+  /** The tendon is rigid (ignore_tendon_compliance): its force follows the fiber, not the MTU length. */
+  readonly rigidTendon: boolean;
+  /**
+   * The tendon force (N) at MTU length `mtuLength` (m) with the fiber's length along the tendon held at
+   * `fiberAlongTendon` (m; L_CE cos(phi), i.e. MTU length - tendon length at the last step): the tendon takes the
+   * whole change of MTU length, as between two fiber steps of the simulation. Compliant tendons only.
+   */
+  heldTendonForce(mtuLength: number, fiberAlongTendon: number): number;
+  /**
+   * The fiber state variable for a fiber length (m) at an MTU length (m): the length itself (Thelen, Millard),
+   * or De Groote's normalized tendon force with the tendon that fills the rest of the MTU (NaN when the fiber is
+   * narrower than its fixed width, i.e. no such pennated fiber).
+   */
+  fiberStateOf(fiberLength: number, mtuLength: number): number;
 }
 
 /**
@@ -144,14 +165,19 @@ export function createMuscleModel(m: AnyMuscle): MuscleModel {
 export class ThelenModel implements MuscleModel {
   readonly muscleClass = 'Thelen2003Muscle' as const;
   readonly fiberState = 'fiberLength' as const;
+  readonly rigidTendon = false;
   readonly name: string;
   readonly maxIsometricForce: number;
+  readonly minControl: number;
+  readonly maxControl = 1;
   private readonly thelen: MuscleOutput = createMuscleOutput();
   private readonly scratch: MuscleState = { activation: 0, fiberLength: 0, mtuLength: 0 };
 
   constructor(readonly params: MuscleParams) {
     this.name = params.name;
     this.maxIsometricForce = params.maxIsometricForce;
+    // Thelen2003Muscle sets min_control to its minimum activation.
+    this.minControl = params.minimumActivation;
   }
 
   evaluate(
@@ -201,6 +227,16 @@ export class ThelenModel implements MuscleModel {
   createState(activation: number, mtuLength: number): MuscleModelState {
     const a = Math.min(Math.max(activation, this.params.minimumActivation), 1);
     return { activation: a, fiber: this.equilibrium(a, mtuLength), mtuLength };
+  }
+
+  fiberStateOf(fiberLength: number): number {
+    return fiberLength;
+  }
+
+  heldTendonForce(mtuLength: number, fiberAlongTendon: number): number {
+    const p = this.params;
+    const strain = (mtuLength - fiberAlongTendon) / p.tendonSlackLength - 1;
+    return p.maxIsometricForce * tendonStrainForce(p.eToe, p.kLin, p.toeScale, strain);
   }
 }
 

@@ -1,9 +1,19 @@
 // Every muscle of the model in the physics loop: activation and fiber advanced by the model core's implicit
 // step at the MTU lengths the paths give (src/model/ragdoll/muscleGeometry.ts), and the tendon tension that
-// the paths put back on the bodies.
+// the paths put back on the bodies. Thelen2003Muscles (the model's own) run the Thelen step under the preset's
+// constants and rules; Millard2012EquilibriumMuscles or DeGrooteFregly2016Muscles (options.muscles) run their
+// own MuscleModel (model.ts), as OpenSim 4.6 runs them, whatever the preset.
 
 import type { Preset } from '../preset.ts';
-import type { Model } from '../schema.ts';
+import { type AnyMuscle, type Model, type MuscleClass, muscleClassOf } from '../schema.ts';
+import { type MuscleModelName, muscleModelOf } from './choice.ts';
+import {
+  createMuscleModel,
+  createMuscleModelOutput,
+  type MuscleModel,
+  type MuscleModelOutput,
+  type MuscleModelState,
+} from './model.ts';
 import { type MuscleParams, muscleParams } from './params.ts';
 import { cosPennation } from './pennation.ts';
 import type { MuscleRules } from './rules.ts';
@@ -25,10 +35,22 @@ export interface MuscleSetOptions {
    * step length and costs several times the tendon's).
    */
   readonly fiberInterval: number;
+  /**
+   * The muscles to run, by class and properties, in model.muscles' order (same names): e.g. the Millard model
+   * file's, or replaceMusclesWithDeGroote's (choice.ts musclesFor). Default: model.muscles. All of one class;
+   * Thelen2003Muscles run under the preset and `rules`, the others ignore both.
+   */
+  readonly muscles?: readonly AnyMuscle[];
 }
 
 export class MuscleSet {
   readonly names: readonly string[];
+  /** The muscle model that runs (the class of every muscle). */
+  readonly muscleModel: MuscleModelName;
+  /**
+   * Thelen2003Muscle parameters of model.muscles under the preset: what the Thelen step runs (and, whatever the
+   * muscle model, what the pose controller's statics assume today).
+   */
   readonly params: readonly MuscleParams[];
   readonly excitations: Float64Array;
   readonly activations: Float64Array;
@@ -44,13 +66,26 @@ export class MuscleSet {
   private stepIndex = 0;
   private readonly output: MuscleOutput = createMuscleOutput();
   private readonly stepOptions: StepOptions;
+  /** Millard or De Groote: one model per muscle and their states (null: the Thelen step above runs). */
+  private readonly models: readonly MuscleModel[] | null;
+  private readonly modelStates: MuscleModelState[] = [];
+  private readonly modelOutput: MuscleModelOutput = createMuscleModelOutput();
 
   constructor(
     model: Model,
     private readonly options: MuscleSetOptions,
   ) {
     this.names = model.muscles.map((m) => m.name);
-    this.params = model.muscles.map((m) => muscleParams(m, options.preset));
+    const given = options.muscles ?? model.muscles;
+    const muscleClass = classOfAll(given, this.names);
+    this.muscleModel = muscleModelOf(muscleClass);
+    this.models = muscleClass === 'Thelen2003Muscle' ? null : given.map((m) => createMuscleModel(m));
+    this.params = model.muscles.map((m, i) =>
+      muscleParams(
+        muscleClass === 'Thelen2003Muscle' ? (given[i] as Model['muscles'][number]) : m,
+        options.preset,
+      ),
+    );
     const n = this.names.length;
     this.excitations = new Float64Array(n);
     this.activations = new Float64Array(n);
@@ -73,6 +108,10 @@ export class MuscleSet {
    * (as OpenSim's equilibrateMuscles after setting the activations), tensions at that state.
    */
   equilibrate(lengths: Float64Array): void {
+    if (this.models) {
+      this.equilibrateModels(this.models, lengths);
+      return;
+    }
     this.states.length = 0;
     this.stepIndex = 0;
     this.advancedAt.fill(0);
@@ -99,6 +138,10 @@ export class MuscleSet {
    * implicit step, the others' tendons with the fiber held.
    */
   step(lengths: Float64Array, dt: number): void {
+    if (this.models) {
+      this.stepModels(this.models, lengths, dt);
+      return;
+    }
     const out = this.output;
     const k = this.options.fiberInterval;
     const now = ++this.stepIndex;
@@ -122,8 +165,16 @@ export class MuscleSet {
     this.tendons.held(lengths, this.alongTendon, this.tensions, first, k);
   }
 
-  /** State for hashing: activation and fiber length of every muscle. */
+  /** State for hashing: activation and fiber state (length, or De Groote's tendon force) of every muscle. */
   stateValues(): Float64Array {
+    if (this.models) {
+      const out = new Float64Array(2 * this.modelStates.length);
+      this.modelStates.forEach((s, m) => {
+        out[2 * m] = s.activation;
+        out[2 * m + 1] = s.fiber;
+      });
+      return out;
+    }
     const out = new Float64Array(2 * this.states.length);
     this.states.forEach((s, m) => {
       out[2 * m] = s.activation;
@@ -131,4 +182,75 @@ export class MuscleSet {
     });
     return out;
   }
+
+  private equilibrateModels(models: readonly MuscleModel[], lengths: Float64Array): void {
+    this.modelStates.length = 0;
+    this.stepIndex = 0;
+    this.advancedAt.fill(0);
+    for (let m = 0; m < models.length; m++) {
+      const model = models[m]!;
+      const e = this.excitations[m]!;
+      const u = Math.min(Math.max(e, model.minControl), model.maxControl);
+      const s = model.createState(u, lengths[m]!);
+      this.modelStates.push(s);
+      // A zero-length step evaluates the state without moving it.
+      model.step(s, u, lengths[m]!, 0, this.modelOutput);
+      this.recordModel(m, lengths[m]!);
+    }
+  }
+
+  private recordModel(m: number, length: number): void {
+    const out = this.modelOutput;
+    this.activations[m] = out.activation;
+    this.fiberLengths[m] = out.fiberLength;
+    this.tensions[m] = out.tendonForce;
+    this.stiffness[m] = out.stepStiffness;
+    this.alongTendon[m] = length - out.tendonLength;
+  }
+
+  /** step() for Millard and De Groote muscles: the same turns, each model's own step and tendon. */
+  private stepModels(models: readonly MuscleModel[], lengths: Float64Array, dt: number): void {
+    const k = this.options.fiberInterval;
+    const now = ++this.stepIndex;
+    const first = (k - (now % k)) % k;
+    const dynamics = this.options.activationDynamics;
+    const n = models.length;
+    let phase = (((0 - first) % k) + k) % k;
+    for (let m = 0; m < n; m++) {
+      const turn = phase === 0;
+      phase = phase + 1 === k ? 0 : phase + 1;
+      const model = models[m]!;
+      const length = lengths[m]!;
+      if (turn) {
+        const s = this.modelStates[m]!;
+        // Within the muscle's control bounds: De Groote has no minimum activation, and at activation 0 its
+        // fiber velocity is infinite (OpenSim 4.6's own integrator then fails at t = 0).
+        const e = this.excitations[m]!;
+        const u = Math.min(Math.max(e, model.minControl), model.maxControl);
+        // Without activation dynamics the activation is the excitation (the step's law then leaves it there).
+        if (!dynamics) s.activation = u;
+        model.step(s, u, length, (now - this.advancedAt[m]!) * dt, this.modelOutput);
+        this.advancedAt[m] = now;
+        this.recordModel(m, length);
+      } else if (!model.rigidTendon) {
+        // The fiber held: its tendon takes the MTU's length change (a rigid tendon's force stays).
+        this.tensions[m] = model.heldTendonForce(length, this.alongTendon[m]!);
+      }
+    }
+  }
+}
+
+/** The one class of every muscle; throws naming the first muscle that is out of place or of another class. */
+function classOfAll(muscles: readonly AnyMuscle[], names: readonly string[]): MuscleClass {
+  if (muscles.length !== names.length) {
+    throw new Error(`muscles: ${muscles.length} given for the model's ${names.length}`);
+  }
+  const c = muscleClassOf(muscles[0]!);
+  muscles.forEach((m, i) => {
+    if (m.name !== names[i]) throw new Error(`muscles[${i}] (${m.name}): expected ${names[i]} in this place`);
+    if (muscleClassOf(m) !== c) {
+      throw new Error(`muscles[${i}] (${m.name}): a ${muscleClassOf(m)} among ${c}s (one class at a time)`);
+    }
+  });
+  return c;
 }

@@ -65,3 +65,42 @@ describe('createMuscleModel', () => {
     }
   });
 });
+
+describe('the tendon with the fiber held, and the fiber state of a length', () => {
+  const classes = [
+    thelen.muscles.find((m) => m.name === 'vas_int_r')!,
+    millardMuscleOf('vas_int_r'),
+    replaceMusclesWithDeGroote(thelen).muscles.find((m) => m.name === 'vas_int_r')!,
+  ];
+  for (const spec of classes) {
+    const model = createMuscleModel(spec);
+    it(`${model.muscleClass}: heldTendonForce at the state's own fiber is its tendon force`, () => {
+      const out = createMuscleModelOutput();
+      const rest = spec.optimalFiberLength + spec.tendonSlackLength;
+      for (const [a, stretch] of [
+        [0.05, 1],
+        [0.5, 1.05],
+        [1, 1.1],
+      ] as const) {
+        const mtu = rest * stretch;
+        const s = model.createState(a, mtu);
+        model.evaluate(s.activation, s.fiber, mtu, 0, out);
+        const along = mtu - out.tendonLength;
+        expect(model.heldTendonForce(mtu, along)).toBeCloseTo(out.tendonForce, 6);
+        // The MTU lengthened by 1 mm with the fiber held: the tendon takes it all, its force grows.
+        expect(model.heldTendonForce(mtu + 1e-3, along)).toBeGreaterThan(out.tendonForce);
+        // fiberStateOf inverts the state's fiber length.
+        expect(model.fiberStateOf(out.fiberLength, mtu)).toBeCloseTo(s.fiber, 9);
+      }
+      expect(model.rigidTendon).toBe(false);
+      expect(model.maxControl).toBe(1);
+    });
+  }
+  it('De Groote: no pennated fiber narrower than its width; control bounds from the conversion', () => {
+    const spec = replaceMusclesWithDeGroote(thelen).muscles.find((m) => m.name === 'soleus_r')!;
+    const model = createMuscleModel(spec);
+    const width = spec.optimalFiberLength * Math.sin(spec.pennationAngleAtOptimal);
+    expect(model.fiberStateOf(0.5 * width, 0.3)).toBeNaN();
+    expect(model.minControl).toBe(0.01);
+  });
+});

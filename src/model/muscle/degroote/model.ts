@@ -25,10 +25,16 @@ export class DeGrooteModel implements MuscleModel {
   readonly name: string;
   readonly maxIsometricForce: number;
   readonly params: DeGrooteParams;
+  readonly rigidTendon: boolean;
+  readonly minControl: number;
+  readonly maxControl: number;
   private readonly e = new DeGrooteEval();
 
   constructor(m: DeGrooteMuscle) {
     this.params = deGrooteParams(m);
+    this.rigidTendon = this.params.ignoreTendonCompliance;
+    this.minControl = this.params.minControl;
+    this.maxControl = this.params.maxControl;
     this.name = m.name;
     this.maxIsometricForce = m.maxIsometricForce;
   }
@@ -147,6 +153,20 @@ export class DeGrooteModel implements MuscleModel {
 
   createState(activation: number, mtuLength: number): MuscleModelState {
     return { activation, fiber: this.equilibrium(activation, mtuLength), mtuLength };
+  }
+
+  fiberStateOf(fiberLength: number, mtuLength: number): number {
+    const p = this.params;
+    const along2 = fiberLength * fiberLength - p.squareFiberWidth;
+    if (!(along2 >= 0)) return Number.NaN;
+    return tendonForce((mtuLength - Math.sqrt(along2)) / p.tendonSlackLength, p.tendonStiffness);
+  }
+
+  heldTendonForce(mtuLength: number, fiberAlongTendon: number): number {
+    const p = this.params;
+    // The tendon-force state's bounds [0, 5], as the step keeps it (the curve itself goes to -0.2 when slack).
+    const f = tendonForce((mtuLength - fiberAlongTendon) / p.tendonSlackLength, p.tendonStiffness);
+    return p.maxIsometricForce * Math.min(Math.max(f, MIN_NORM_TENDON_FORCE), MAX_NORM_TENDON_FORCE);
   }
 }
 

@@ -12,7 +12,13 @@ import type { MuscleModel, MuscleModelOutput, MuscleModelState } from '../model.
 import type { MuscleParams } from '../params.ts';
 import { millardEquilibriumFiberLength } from './equilibrium.ts';
 import { evaluateMillard, MillardEval } from './millard.ts';
-import { fiberLengthFromTendon, type MillardParams, millardParams, pennationAngleOf } from './params.ts';
+import {
+  fiberLengthFromTendon,
+  type MillardParams,
+  MUSCLE_DEFAULTS,
+  millardParams,
+  pennationAngleOf,
+} from './params.ts';
 
 const MAX_ITERATIONS = 60;
 /** Newton convergence in fiber length, relative to L_opt (the last step's size; the error is about its square). */
@@ -24,6 +30,9 @@ export class MillardModel implements MuscleModel {
   readonly name: string;
   readonly maxIsometricForce: number;
   readonly params: MillardParams;
+  readonly rigidTendon: boolean;
+  readonly minControl = MUSCLE_DEFAULTS.minControl;
+  readonly maxControl = MUSCLE_DEFAULTS.maxControl;
   private readonly e = new MillardEval();
   /** The last step's normalised fiber velocity: where the next step's damped Newton iterations start. */
   private lastNormVelocity = Number.NaN;
@@ -35,6 +44,7 @@ export class MillardModel implements MuscleModel {
 
   constructor(m: MillardMuscle) {
     this.params = millardParams(m);
+    this.rigidTendon = this.params.ignoreTendonCompliance;
     this.name = m.name;
     this.maxIsometricForce = m.maxIsometricForce;
     this.activationLaw = {
@@ -109,6 +119,18 @@ export class MillardModel implements MuscleModel {
     const p = this.params;
     const a = Math.min(Math.max(activation, p.minimumActivation), 1);
     return { activation: a, fiber: this.equilibrium(a, mtuLength), mtuLength };
+  }
+
+  fiberStateOf(fiberLength: number): number {
+    return fiberLength;
+  }
+
+  heldTendonForce(mtuLength: number, fiberAlongTendon: number): number {
+    const p = this.params;
+    // calcMuscleDynamicsInfo: F_max f_SE(tendon length / L_slack); f_SE is 0 below slack.
+    return (
+      p.maxIsometricForce * p.tendonForceLength.value((mtuLength - fiberAlongTendon) / p.tendonSlackLength)
+    );
   }
 }
 
