@@ -1,10 +1,10 @@
-// `bench [--seconds S] [--warmup S]`: the default simulation (seed preset, pelvis fixed, all 92 muscles at 0.3)
-// after an untimed warm-up (default 20 simulated seconds), timed over S simulated seconds (default 20). Prints steps per second, microseconds per
+// `bench [--seconds S] [--warmup S] [--muscle-model thelen|millard|degroote]`: the default simulation (seed preset,
+// pelvis fixed, all 92 muscles at 0.3, Thelen muscles unless asked otherwise) after an untimed warm-up (default 20 simulated seconds), timed over S simulated seconds (default 20). Prints steps per second, microseconds per
 // step split into physics (Rapier, body I/O, joint torques) and muscles (paths, fibers, forces), and a last
 // line rtf=<real-time factor>. A benchmark, not a test: wall-clock numbers depend on the machine's load.
 import { loadavg } from 'node:os';
 import { DEFAULT_DT, Simulation } from '../../sim/simulation.ts';
-import { loadModel, parseFlags, positiveNumber, type Warn, wholeSteps } from './io.ts';
+import { loadModel, muscleModelFlag, parseFlags, positiveNumber, type Warn, wholeSteps } from './io.ts';
 import { checkSteps } from './limits.ts';
 
 // Untimed: the body settles (under 2 s) and V8 finishes tiering Rapier's WASM and the step's JS up in the
@@ -13,7 +13,11 @@ const WARMUP_S = 20;
 const EXCITATION = 0.3;
 
 export async function run(argv: readonly string[], warn: Warn = () => {}): Promise<string> {
-  const flags = parseFlags(argv, { seconds: { default: '20' }, warmup: { default: String(WARMUP_S) } });
+  const flags = parseFlags(argv, {
+    seconds: { default: '20' },
+    warmup: { default: String(WARMUP_S) },
+    'muscle-model': { default: 'thelen' },
+  });
   const seconds = positiveNumber('seconds', flags.seconds);
   const warmup = positiveNumber('warmup', flags.warmup);
   // The Simulation's step, known before building one: refused flags cost no Rapier world.
@@ -26,11 +30,13 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
   );
   for (const note of [warm.note, timed.note]) if (note !== null) warn(note);
   const model = loadModel();
+  const muscleModel = muscleModelFlag(flags['muscle-model'], model);
   const excitations = Object.fromEntries(model.muscles.map((m) => [m.name, EXCITATION]));
   const sim = await Simulation.create(model, {
     preset: 'seed',
     pelvis: 'fixed',
     excitations,
+    muscles: muscleModel.muscles,
     clock: () => performance.now(),
   });
   try {
@@ -49,7 +55,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     const physics = perStep(sim.timings.physicsSeconds);
     const muscles = perStep(sim.timings.muscleSeconds);
     const lines = [
-      `simulation: seed preset, pelvis fixed, ${model.muscles.length} muscles at ${EXCITATION}, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up`,
+      `simulation: seed preset, pelvis fixed, ${model.muscles.length} ${muscleModel.name} muscles at ${EXCITATION}, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up`,
       `steps_per_s=${(steps / wall).toFixed(0)}`,
       `us_per_step=${perStep(wall).toFixed(1)} physics=${physics.toFixed(1)} muscles=${muscles.toFixed(1)} muscle_share=${((100 * muscles) / (physics + muscles)).toFixed(1)}%`,
       // Other processes slow a 2-core machine down: the load average and this process's CPU time tell how much.

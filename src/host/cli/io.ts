@@ -1,8 +1,9 @@
 // Command-line plumbing shared by the CLI commands: flags, JSON inputs, the model file, one-line errors.
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
-import { parseModel } from '../../model/load.ts';
-import type { Model } from '../../model/schema.ts';
+import { parseAnyModel, parseModel } from '../../model/load.ts';
+import { MUSCLE_MODELS, type MuscleModelName, musclesFor } from '../../model/muscle/choice.ts';
+import type { AnyModel, AnyMuscle, Model } from '../../model/schema.ts';
 
 /** Bad input from the user: the CLI prints its message on one line and exits with status 2. */
 export class CliError extends Error {
@@ -109,4 +110,23 @@ const defaultModelPath = fileURLToPath(new URL('../../../public/muscles.json', i
 /** Loads and validates the project's model (public/muscles.json). */
 export function loadModel(path: string = defaultModelPath): Model {
   return parseModel(JSON.parse(readFileSync(path, 'utf8')));
+}
+
+const millardModelPath = fileURLToPath(new URL('../../../public/muscles-millard.json', import.meta.url));
+
+/** gait2392 with OpenSim's own Millard2012EquilibriumMuscles (public/muscles-millard.json), validated. */
+export function loadMillardModel(path: string = millardModelPath): AnyModel {
+  return parseAnyModel(JSON.parse(readFileSync(path, 'utf8')));
+}
+
+/**
+ * `--muscle-model thelen|millard|degroote`: the muscle model's name and the muscles the simulation runs with it
+ * (model.muscles; public/muscles-millard.json's; model.muscles converted by replaceMuscles).
+ */
+export function muscleModelFlag(
+  value: string,
+  model: Model,
+): { readonly name: MuscleModelName; readonly muscles: readonly AnyMuscle[] } {
+  const name = choice('muscle-model', value, MUSCLE_MODELS);
+  return { name, muscles: musclesFor(name, model, name === 'millard' ? loadMillardModel() : null) };
 }

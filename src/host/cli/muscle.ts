@@ -3,7 +3,13 @@
 // along the tendon; SI units). Like OpenSim's Thelen2003Muscle, the muscle computes at its activation clamped
 // to [minimum activation, 1] and its fiber no shorter than its minimum; a state beyond either is computed at
 // the bound, and a warning on stderr says so.
+// `muscle --model PATH.osim|PATH.json --states FILE|JSON`: the same outputs with the class and properties that
+// model file gives each muscle (Thelen2003Muscle, Millard2012EquilibriumMuscle, DeGrooteFregly2016Muscle), as
+// OpenSim 4.6 computes them (no section 4.1 rule; MTU speed 0). De Groote's state is its normalized tendon
+// force: the tendon beside the given fiber gives it (a slack tendon is computed at f_T = 0, its bound, and said).
 
+import { readFileSync } from 'node:fs';
+import { ModelError, parseAnyModel } from '../../model/load.ts';
 import {
   clampActivation,
   computeMuscleState,
@@ -14,7 +20,10 @@ import {
   OPENSIM_RULES,
   SIMULATION_RULES,
 } from '../../model/muscle/index.ts';
+import { createMuscleModel, createMuscleModelOutput, type MuscleModel } from '../../model/muscle/model.ts';
+import { parseOsim } from '../../model/osim/parse.ts';
 import { PRESETS, presetRules } from '../../model/preset.ts';
+import type { AnyModel } from '../../model/schema.ts';
 import { CliError, choice, loadModel, parseFlags, readJsonArg, type Warn } from './io.ts';
 import { checkStates } from './limits.ts';
 
@@ -42,9 +51,19 @@ const RULES = { simulation: SIMULATION_RULES, opensim: OPENSIM_RULES } as const;
 export async function run(argv: readonly string[], warn: Warn = () => {}): Promise<unknown> {
   const flags = parseFlags(argv, {
     states: { required: true },
-    params: { required: true },
+    params: { default: '' },
     rules: { default: '' },
+    model: { default: '' },
   });
+  if (flags.model !== '') {
+    if (flags.params !== '' || flags.rules !== '') {
+      throw new CliError(
+        `--${flags.params !== '' ? 'params' : 'rules'} is for the project's Thelen model; --model computes every muscle as its file gives it`,
+      );
+    }
+    return runModelFile(flags.model, flags.states, warn);
+  }
+  if (flags.params === '') throw new CliError('missing required flag --params (or --model PATH.osim)');
   const preset = choice('params', flags.params, PRESETS);
   const rules =
     flags.rules === ''
@@ -82,7 +101,83 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
   });
 }
 
-function readStates(input: unknown, muscles: ReadonlyMap<string, unknown>): MuscleStateInput[] {
+/** `--model PATH`: every state computed by the muscle model of its muscle's class in that file. */
+function runModelFile(path: string, statesFlag: string, warn: Warn): MuscleStateOutput[] {
+  const file = readModelFile(path);
+  const models = new Map<string, MuscleModel>();
+  const muscle = (name: string): MuscleModel => {
+    let m = models.get(name);
+    if (!m) {
+      const spec = file.muscles.find((x) => x.name === name)!;
+      try {
+        m = createMuscleModel(spec);
+      } catch (e) {
+        throw new CliError(`--model ${path}: ${e instanceof Error ? e.message : String(e)}`);
+      }
+      models.set(name, m);
+    }
+    return m;
+  };
+  const states = readStates(readJsonArg('states', statesFlag), new Set(file.muscles.map((m) => m.name)));
+  const fibers = states.map((s, i) => {
+    const m = muscle(s.muscle);
+    const fiber = m.fiberStateOf(s.fiber_length, s.mtu_length);
+    if (Number.isNaN(fiber)) {
+      throw new CliError(
+        `--states[${i}].fiber_length ${s.fiber_length} m is shorter than ${s.muscle}'s fixed fiber width (L_opt sin(pennation at optimal))`,
+      );
+    }
+    return fiber;
+  });
+  const out = createMuscleModelOutput();
+  return states.map((s, i): MuscleStateOutput => {
+    const m = muscle(s.muscle);
+    let fiber = fibers[i]!;
+    if (m.fiberState === 'normalizedTendonForce' && fiber < 0) {
+      warn(
+        `--states[${i}]: ${s.muscle}'s tendon is slack at fiber_length ${s.fiber_length} m (normalized tendon force ${fiber}): computed at 0, its bound`,
+      );
+      fiber = 0;
+    }
+    m.evaluate(s.activation, fiber, s.mtu_length, 0, out);
+    if (out.activation !== s.activation) {
+      warn(
+        `--states[${i}].activation ${s.activation} is outside ${s.muscle}'s activation range: computed at ${out.activation}`,
+      );
+    }
+    if (m.fiberState === 'fiberLength' && out.fiberLength !== s.fiber_length) {
+      warn(
+        `--states[${i}].fiber_length ${s.fiber_length} m is below ${s.muscle}'s minimum fiber length ${out.fiberLength} m: computed at ${out.fiberLength} m`,
+      );
+    }
+    return {
+      fiber_velocity: out.fiberVelocity,
+      tendon_force: out.tendonForce,
+      active_fiber_force: out.activeFiberForce,
+      passive_fiber_force: out.passiveFiberForce,
+      pennation_angle: out.pennationAngle,
+    };
+  });
+}
+
+/** An .osim (OpenSim's XML, read as OpenSim 4.6 reads it) or a model JSON; bad files as one-line CliErrors. */
+function readModelFile(path: string): AnyModel {
+  let text: string;
+  try {
+    text = readFileSync(path, 'utf8');
+  } catch (e) {
+    throw new CliError(`--model: cannot read '${path}': ${(e as NodeJS.ErrnoException).code ?? e}`);
+  }
+  try {
+    if (path.toLowerCase().endsWith('.json')) return parseAnyModel(JSON.parse(text));
+    return parseOsim(text, path);
+  } catch (e) {
+    const reason = e instanceof ModelError ? e.issues[0]! : e instanceof Error ? e.message : String(e);
+    throw new CliError(`--model ${path}: ${reason.split('\n')[0]}`);
+  }
+}
+
+function readStates(input: unknown, muscles: { has(name: string): boolean }): MuscleStateInput[] {
   if (!Array.isArray(input)) {
     throw new CliError('--states must be a JSON array of {muscle, activation, fiber_length, mtu_length}');
   }

@@ -1,5 +1,6 @@
 // `reach --target FILE|JSON --duration S --preset seed|opensim --pelvis fixed|free --sample-dt S
-// [--push FILE|JSON]`: the pose controller (src/control) takes the ragdoll to target joint angles
+// [--push FILE|JSON] [--muscle-model thelen|millard|degroote]`: the pose controller (src/control) takes the
+// ragdoll to target joint angles
 // {coordinate: rad} with its muscles alone, on the fixed pelvis or standing on its feet (`--target '{}'`:
 // stand); prints the same JSON as `run` (every coordinate by OpenSim name, sampled every sample-dt) plus the
 // whole-body centre of mass (com_x, com_y, com_z, m), the targets it held (the set ones and every other
@@ -11,7 +12,16 @@ import { DEFAULT_CONTROL_INTERVAL, PoseController, TargetError } from '../../con
 import { PRESETS } from '../../model/preset.ts';
 import { poseCoordinates } from '../../model/ragdoll/poseCoordinates.ts';
 import { Simulation } from '../../sim/simulation.ts';
-import { CliError, choice, loadModel, parseFlags, positiveNumber, readJsonArg, type Warn } from './io.ts';
+import {
+  CliError,
+  choice,
+  loadModel,
+  muscleModelFlag,
+  parseFlags,
+  positiveNumber,
+  readJsonArg,
+  type Warn,
+} from './io.ts';
 import { planRun, type RunResult, sampleRun } from './run.ts';
 
 export interface ReachResult extends RunResult {
@@ -29,8 +39,10 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     pelvis: { default: 'fixed' },
     'sample-dt': { default: '0.01' },
     push: { default: '[]' },
+    'muscle-model': { default: 'thelen' },
   });
   const model = loadModel();
+  const { muscles } = muscleModelFlag(flags['muscle-model'], model);
   const targets = readTargets(readJsonArg('target', flags.target));
   const duration = positiveNumber('duration', flags.duration);
   const sampleDt = positiveNumber('sample-dt', flags['sample-dt']);
@@ -40,7 +52,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
   if (pelvis === 'fixed' && pushes.some((p) => p.body === 'pelvis')) {
     throw new CliError('--push: the pelvis is fixed (push it with --pelvis free)');
   }
-  const sim = await Simulation.create(model, { preset, pelvis });
+  const sim = await Simulation.create(model, { preset, pelvis, muscles });
   try {
     const plan = planRun(sim, duration, sampleDt, { duration: flags.duration, sampleDt: flags['sample-dt'] });
     const controller = new PoseController(model, sim, { interval: DEFAULT_CONTROL_INTERVAL });

@@ -1,5 +1,5 @@
 // `run --activations FILE|JSON --duration S --preset seed|opensim --pelvis fixed|free --sample-dt S
-//  [--lock-lumbar true|false]`: the ragdoll under constant excitations by muscle name (others 0), every
+//  [--lock-lumbar true|false] [--muscle-model thelen|millard|degroote]`: the ragdoll under constant excitations by muscle name (others 0), every
 // coordinate by its OpenSim name in radians (pelvis translations in metres), sampled every sample-dt. Runs
 // whose rows or steps would not fit (limits.ts) are refused before they start.
 
@@ -10,6 +10,7 @@ import {
   CliError,
   choice,
   loadModel,
+  muscleModelFlag,
   parseFlags,
   positiveNumber,
   readJsonArg,
@@ -34,8 +35,10 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     pelvis: { default: 'fixed' },
     'sample-dt': { default: '0.01' },
     'lock-lumbar': { default: 'false' },
+    'muscle-model': { default: 'thelen' },
   });
   const model = loadModel();
+  const { muscles } = muscleModelFlag(flags['muscle-model'], model);
   const excitations = readExcitations(model, readJsonArg('activations', flags.activations));
   const duration = positiveNumber('duration', flags.duration);
   const sampleDt = positiveNumber('sample-dt', flags['sample-dt']);
@@ -44,6 +47,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     pelvis: choice('pelvis', flags.pelvis, ['fixed', 'free'] as const),
     lockLumbar: choice('lock-lumbar', flags['lock-lumbar'], ['true', 'false'] as const) === 'true',
     excitations,
+    muscles,
   });
   try {
     const plan = planRun(sim, duration, sampleDt, { duration: flags.duration, sampleDt: flags['sample-dt'] });

@@ -89,6 +89,42 @@ describe('sim CLI: run', () => {
   });
 });
 
+describe('sim CLI: --muscle-model', () => {
+  const args = ['--activations', '{"sar_r": 0.5, "grac_r": 0.5}', '--duration', '0.3', '--sample-dt', '0.3'];
+  it('run: each muscle model moves the body its own way, the same way every time', async () => {
+    const knee = async (model: string) => {
+      const out = await cliJson<RunResult>('run', ...args, '--muscle-model', model);
+      return out.rows.at(-1)![out.columns.indexOf('knee_angle_r')]!;
+    };
+    const thelen = await knee('thelen');
+    const base = await cliJson<RunResult>('run', ...args);
+    expect(base.rows.at(-1)![base.columns.indexOf('knee_angle_r')]).toBe(thelen);
+    const millard = await knee('millard');
+    const degroote = await knee('degroote');
+    expect(new Set([thelen, millard, degroote]).size).toBe(3);
+    expect(await knee('millard')).toBe(millard);
+    expect(await knee('degroote')).toBe(degroote);
+  });
+
+  it.each(['run', 'reach', 'bench'])('%s refuses an unknown muscle model in one line', async (command) => {
+    const r = await cli(
+      command,
+      ...(command === 'reach' ? ['--target', '{}'] : []),
+      '--muscle-model',
+      'hill',
+    );
+    expect(r.code).toBe(2);
+    expect(r.stdout).toBe('');
+    expect(r.stderr).toBe("error: --muscle-model must be one of thelen|millard|degroote, got 'hill'\n");
+  });
+
+  it('bench names the muscle model it ran', async () => {
+    const r = await cli('bench', '--seconds', '0.1', '--warmup', '0.1', '--muscle-model', 'degroote');
+    expect(r.code).toBe(0);
+    expect(r.stdout).toContain('92 degroote muscles at 0.3');
+  });
+});
+
 describe('sim CLI: bench', () => {
   it('prints steps per second, the physics/muscle split, and rtf= last', async () => {
     const r = await cli('bench', '--seconds', '0.2', '--warmup', '0.1');
