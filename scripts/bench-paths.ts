@@ -1,6 +1,10 @@
-// Times compilePaths(...).update and updateLengths (the physics step's) for every muscle of public/muscles.json.
+// Times compilePaths(...).update and updateLengths (the physics step's) for every muscle of public/muscles.json,
+// and counts the garbage collections during the physics step's calls: the passes are written to allocate
+// nothing (their placement and segment results live in registers once V8 inlines them, see
+// src/model/path/segment.ts), so any collection there means a call V8 no longer inlines.
 // Run: npx tsx scripts/bench-paths.ts   (prints microseconds per update; not a test)
 import { readFileSync } from 'node:fs';
+import { PerformanceObserver } from 'node:perf_hooks';
 import { fileURLToPath } from 'node:url';
 import { forwardKinematics } from '../src/model/kinematics/forward.ts';
 import { packBodyPoses, packCoordinates } from '../src/model/kinematics/packed.ts';
@@ -60,3 +64,23 @@ time('accumulateGeneralizedForces', () => paths.accumulateGeneralizedForces(tens
 paths.update(poses[0]!.bodyPoses, poses[0]!.q);
 time('updateSpeeds', () => paths.updateSpeeds(velocities, qdot));
 time('accumulateWrenches', () => paths.accumulateWrenches(tensions, wrenches));
+
+// A collection per few MB allocated: 300,000 steps that allocated even 16 bytes each would show dozens.
+const steps = 300_000;
+let collections = 0;
+const observer = new PerformanceObserver((list) => {
+  collections += list.getEntries().length;
+});
+observer.observe({ entryTypes: ['gc'] });
+await new Promise((resolve) => setTimeout(resolve, 50));
+collections = 0;
+for (let i = 0; i < steps; i++) {
+  const p = poses[i & 3]!;
+  paths.updateLengths(p.bodyPoses, p.q);
+  paths.accumulateWrenches(tensions, wrenches);
+  paths.accumulateGeneralizedForces(tensions, generalized);
+}
+// The observer reports asynchronously.
+await new Promise((resolve) => setTimeout(resolve, 50));
+observer.disconnect();
+process.stdout.write(`garbage collections during ${steps} physics-step calls: ${collections}\n`);
