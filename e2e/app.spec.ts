@@ -147,6 +147,22 @@ const DETERMINISM_RUNS = [
     preset: 'opensim',
     steps: 1000,
   },
+  {
+    name: 'knee flexion, Millard muscles, seed preset, pelvis fixed, 750 steps',
+    excitations: EXCITATION_PATTERNS.find((p) => p.id === 'knee-flexion')!.excitations,
+    pelvis: 'fixed',
+    preset: 'seed',
+    steps: 750,
+    muscleModel: 'millard',
+  },
+  {
+    name: 'knee flexion, De Groote muscles, opensim preset, pelvis fixed, 750 steps',
+    excitations: EXCITATION_PATTERNS.find((p) => p.id === 'knee-flexion')!.excitations,
+    pelvis: 'fixed',
+    preset: 'opensim',
+    steps: 750,
+    muscleModel: 'degroote',
+  },
 ] as const;
 
 for (const run of DETERMINISM_RUNS) {
@@ -154,7 +170,11 @@ for (const run of DETERMINISM_RUNS) {
     page,
   }) => {
     const { excitations, pelvis, preset, steps } = run;
-    await open(page, encodeHash({ ...DEFAULT_STATE, excitations, pelvis, preset, steps }, MUSCLES));
+    const muscleModel = 'muscleModel' in run ? run.muscleModel : 'thelen';
+    await open(
+      page,
+      encodeHash({ ...DEFAULT_STATE, excitations, pelvis, preset, steps, muscleModel }, MUSCLES),
+    );
     await expect.poll(() => simStep(page), { timeout: 30_000 }).toBe(steps);
     // The CLI runs the same number of steps of the same physics step.
     const duration = steps * (await physicsStep(page));
@@ -174,6 +194,8 @@ for (const run of DETERMINISM_RUNS) {
         preset,
         '--pelvis',
         pelvis,
+        '--muscle-model',
+        muscleModel,
         '--sample-dt',
         String(duration),
       ],
@@ -194,6 +216,67 @@ for (const run of DETERMINISM_RUNS) {
     }
   });
 }
+
+test("switching the muscle model changes the selected muscle's force and keeps the link", async ({
+  page,
+}) => {
+  const hash = encodeHash({ ...DEFAULT_STATE, excitations: { vas_int_r: 0.5 }, steps: 250 }, MUSCLES);
+  await open(page, hash);
+  // Select the muscle from its panel row: its plots follow it.
+  await page.locator('.lil-controller.lil-string input').fill('vas_int_r');
+  await page.locator('[data-muscle="vas_int_r"] .lil-name').click();
+  const chart = page.locator('.plots [data-muscle-model]');
+  await expect(page.locator('.plots')).toContainText('Vastus intermedius (R)');
+  const note = page.locator('[data-role="preset-note"]');
+  await expect(note).toContainText('apply to Thelen only');
+  /** The selected muscle's force once the run has paused at its 250th step, under `model`. */
+  const forceAt250 = async (model: string) => {
+    await expect(chart).toHaveAttribute('data-muscle-model', model);
+    // Step and force read together, from the same drawn frame: the force attribute is gone until the new run's
+    // first frame, so an old run's step 250 never pairs with a force.
+    const read = () =>
+      chart.evaluate((el) => {
+        const step = document.querySelector('[data-testid="sim-step"]')?.getAttribute('data-value');
+        return { step: Number(step), force: (el as HTMLElement).dataset.force ?? null };
+      });
+    await expect
+      .poll(async () => (await read()).step === 250 && (await read()).force !== null, {
+        timeout: 30_000,
+      })
+      .toBe(true);
+    const { step, force } = await read();
+    expect(step).toBe(250);
+    return Number(force);
+  };
+  // The plots take the muscle's values from the frames that follow: replay the link's 250 steps.
+  await page.getByText('Restart (t = 0)', { exact: true }).click();
+  const thelen = await forceAt250('thelen');
+  expect(thelen).toBeGreaterThan(10);
+  const forces: Record<string, number> = { thelen };
+  for (const model of ['millard', 'degroote'] as const) {
+    await page.locator('[data-role="muscle-model"] select').selectOption(model);
+    // The link keeps everything and holds the muscle model; the run restarts from t = 0 to the same stop step.
+    await expect(page).toHaveURL(
+      new RegExp(`#a=vas_int_r:0\\.5&pelvis=fixed&preset=seed&muscle=${model}&steps=250$`),
+    );
+    forces[model] = await forceAt250(model);
+    await expect(note).toContainText('apply to Thelen only');
+  }
+  expect(new Set(Object.values(forces)).size).toBe(3);
+  // The link replays: opened afresh, it runs the De Groote muscles to the same force.
+  await page.reload();
+  await expect(page.locator('body[data-first-frame="true"]')).toBeAttached();
+  await expect(page.locator('[data-role="muscle-model"] select')).toHaveValue('degroote');
+  await page.locator('.lil-controller.lil-string input').fill('vas_int_r');
+  await page.locator('[data-muscle="vas_int_r"] .lil-name').click();
+  await page.getByText('Restart (t = 0)', { exact: true }).click();
+  expect(await forceAt250('degroote')).toBe(forces.degroote);
+  // A bad value is dropped with a visible warning, Thelen runs.
+  await open(page, `${hash}&muscle=hill`);
+  await expect(page.getByTestId('url-warnings')).toContainText(
+    'muscle: "hill" is not thelen or millard or degroote',
+  );
+});
 
 test('a worker that fails shows what happened and a restart button that brings it back', async ({ page }) => {
   // The worker script fails to load once; the restart loads it again.

@@ -1,11 +1,13 @@
 // The worker's boundary: every page message is checked field by field (types, finiteness, ranges, known muscle
 // and coordinate names, whether it needs `init` first) before the host acts on it. A bad message is refused
 // whole with a Rejection naming its type and field, so the host's state stays as it was.
-import { ModelError, parseModel } from '../model/load.ts';
+import { ModelError, parseAnyModel, parseModel } from '../model/load.ts';
+import { checkMuscleModel, MuscleModelError } from '../model/muscle/choice.ts';
 import { poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
-import type { Model } from '../model/schema.ts';
+import type { AnyModel, Model } from '../model/schema.ts';
 import {
   type FrameBuffers,
+  MUSCLE_MODELS,
   PELVIS_MODES,
   PRESETS,
   type RunSpec,
@@ -53,13 +55,16 @@ export class Rejection extends Error {
 /** The names a message may use, from the model the simulation is built from. */
 export interface Known {
   readonly muscles: ReadonlySet<string>;
+  /** Whether init brought the Millard model (runs with the 'millard' muscle model need it). */
+  readonly millard: boolean;
   /** Pose-controlled coordinates and their ranges (rad), as the controller and the page's sliders have them. */
   readonly coordinates: ReadonlyMap<string, readonly [number, number]>;
 }
 
-export function knownOf(model: Model): Known {
+export function knownOf(model: Model, millard = false): Known {
   return {
     muscles: new Set(model.muscles.map((m) => m.name)),
+    millard,
     coordinates: new Map(poseCoordinates(model).map((c) => [c.name, c.range])),
   };
 }
@@ -102,13 +107,18 @@ class Reader {
     const plain = (message: ToWorker): Checked => ({ message, known: null });
     switch (type) {
       case 'init': {
-        const o = this.fields('', raw, ['type', 'model', 'run', 'paused', 'speed']);
+        const o = this.fields('', raw, ['type', 'model', 'run', 'paused', 'speed'], ['millardModel']);
         const paused = this.boolean('paused', own(o, 'paused'));
         const speed = this.speed('speed', own(o, 'speed'));
         const model = this.model('model', own(o, 'model'));
-        const names = knownOf(model);
+        const rawMillard = own(o, 'millardModel');
+        const millardModel =
+          rawMillard === undefined || rawMillard === null
+            ? null
+            : this.millardModel('millardModel', rawMillard, model);
+        const names = knownOf(model, millardModel !== null);
         return {
-          message: { type, model, run: this.run('run', own(o, 'run'), names), paused, speed },
+          message: { type, model, millardModel, run: this.run('run', own(o, 'run'), names), paused, speed },
           known: names,
         };
       }
@@ -213,18 +223,41 @@ class Reader {
     }
   }
 
-  private config(at: string, value: unknown): SimConfig {
-    const o = this.fields(at, value, ['pelvis', 'preset', 'activationDynamics']);
+  /** The Millard model file: valid, and the Thelen model's muscles and paths as Millard2012EquilibriumMuscles. */
+  private millardModel(at: string, value: unknown, model: Model): AnyModel {
+    let millard: AnyModel;
+    try {
+      millard = parseAnyModel(value);
+    } catch (e) {
+      if (e instanceof ModelError) this.fail(at, `invalid model: ${e.issues.slice(0, 3).join('; ')}`);
+      this.fail(at, `invalid model: ${e instanceof Error ? e.message : 'unreadable'}`);
+    }
+    try {
+      checkMuscleModel(millard, model, 'Millard2012EquilibriumMuscle');
+    } catch (e) {
+      if (e instanceof MuscleModelError) this.fail(at, e.message);
+      throw e;
+    }
+    return millard;
+  }
+
+  private config(at: string, value: unknown, known: Known): SimConfig {
+    const o = this.fields(at, value, ['pelvis', 'preset', 'activationDynamics', 'muscleModel']);
+    const muscleModel = this.choice(join(at, 'muscleModel'), own(o, 'muscleModel'), MUSCLE_MODELS);
+    if (muscleModel === 'millard' && !known.millard) {
+      this.fail(join(at, 'muscleModel'), '"millard" needs the Millard model, which init did not bring');
+    }
     return {
       pelvis: this.choice(join(at, 'pelvis'), own(o, 'pelvis'), PELVIS_MODES),
       preset: this.choice(join(at, 'preset'), own(o, 'preset'), PRESETS),
       activationDynamics: this.boolean(join(at, 'activationDynamics'), own(o, 'activationDynamics')),
+      muscleModel,
     };
   }
 
   private run(at: string, value: unknown, known: Known): RunSpec {
     const o = this.fields(at, value, ['config', 'excitations', 'stopAt'], ['targets']);
-    const config = this.config(join(at, 'config'), own(o, 'config'));
+    const config = this.config(join(at, 'config'), own(o, 'config'), known);
     const excitations = this.excitations(join(at, 'excitations'), own(o, 'excitations'), known);
     const rawStop = own(o, 'stopAt');
     const stopAt =

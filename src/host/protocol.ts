@@ -4,7 +4,8 @@
 // page message: it checks every field (src/host/messageCheck.ts) before acting, and answers a bad one with a
 // non-fatal `error` naming the message type and the field, its state as it was.
 
-import type { Model } from '../model/schema.ts';
+import type { MuscleModelName } from '../model/muscle/choice.ts';
+import type { AnyModel, Model } from '../model/schema.ts';
 import type { PelvisMode } from '../sim/world.ts';
 
 // Type-only imports: importing the protocol pulls none of the simulation's code into the page.
@@ -12,6 +13,7 @@ export type { PelvisMode };
 
 import type { Preset } from '../model/preset.ts';
 
+export { MUSCLE_MODELS, type MuscleModelName } from '../model/muscle/choice.ts';
 export { PRESETS, type Preset } from '../model/preset.ts';
 export const PELVIS_MODES: readonly PelvisMode[] = ['fixed', 'free'];
 
@@ -20,6 +22,11 @@ export interface SimConfig {
   readonly pelvis: PelvisMode;
   readonly preset: Preset;
   readonly activationDynamics: boolean;
+  /**
+   * The muscles' model: 'thelen' (the model's own), 'millard' (init.millardModel's muscles) or 'degroote' (the
+   * Thelen muscles converted as OpenSim's replaceMuscles converts them).
+   */
+  readonly muscleModel: MuscleModelName;
 }
 
 /** Everything a run needs: config, excitations at t = 0, and where to stop (null: run on). */
@@ -128,6 +135,11 @@ export type ToWorker =
   | {
       readonly type: 'init';
       readonly model: Model;
+      /**
+       * gait2392 with Millard2012EquilibriumMuscles (public/muscles-millard.json): the same bodies and paths as
+       * `model`; needed by runs with the 'millard' muscle model. Absent or null: those runs are refused.
+       */
+      readonly millardModel?: AnyModel | null;
       readonly run: RunSpec;
       readonly paused: boolean;
       readonly speed: number;
@@ -138,7 +150,10 @@ export type ToWorker =
   | { readonly type: 'setTargets'; readonly targets: Readonly<Record<string, number>> }
   /** Pose control on (targets kept, or none: hold the pose) or off (the excitations stay where it left them). */
   | { readonly type: 'poseControl'; readonly enabled: boolean }
-  /** Rebuild from t = 0 with this run (new config, excitations and stop step). */
+  /**
+   * Rebuild from t = 0 with this run (new config, excitations and stop step). A run with a stop step runs to it
+   * (as a link with `steps=` does), whether paused before or not; without one, paused stays as it was.
+   */
   | { readonly type: 'restart'; readonly run: RunSpec }
   /** Pause, or run on (which also drops the run's stop step). */
   | { readonly type: 'pause'; readonly paused: boolean }

@@ -5,8 +5,9 @@
 // simulation itself (a build or a step that throws) stops the worker. worker.ts binds it to the worker's
 // global scope; tests drive it directly in Node.
 import { PoseController } from '../control/index.ts';
+import { musclesFor } from '../model/muscle/choice.ts';
 import { ragdollColliders } from '../model/ragdoll/colliders.ts';
-import type { Model } from '../model/schema.ts';
+import type { AnyModel, Model } from '../model/schema.ts';
 import type { Simulation, SimulationOptions } from '../sim/simulation.ts';
 import { StepClock } from './clock.ts';
 import { checkMessage, type Known, Rejection } from './messageCheck.ts';
@@ -48,6 +49,8 @@ export interface HostEnv {
 
 export class SimHost {
   private model: Model | null = null;
+  /** init's Millard model (null: none came; messageCheck then refuses runs that need it). */
+  private millardModel: AnyModel | null = null;
   /** The names messages may use (the model's muscles, the pose coordinates); null until init. */
   private known: Known | null = null;
   private sim: Simulation | null = null;
@@ -146,12 +149,15 @@ export class SimHost {
     switch (message.type) {
       case 'init':
         this.model = message.model;
+        this.millardModel = message.millardModel ?? null;
         this.known = known;
         this.speed = message.speed;
         this.paused = message.paused;
         await this.rebuild(message.run);
         return;
       case 'restart':
+        // A run with a stop step replays to it from t = 0, paused or not before (a link's `steps=`).
+        if (message.run.stopAt !== null) this.setPaused(message.run.stopAt <= 0);
         await this.rebuild(message.run);
         return;
       case 'setExcitations': {
@@ -271,6 +277,7 @@ export class SimHost {
       pelvis: run.config.pelvis,
       activationDynamics: run.config.activationDynamics,
       excitations: run.excitations,
+      muscles: musclesFor(run.config.muscleModel, model, this.millardModel),
     });
     this.sim = sim;
     this.run = run;

@@ -13,10 +13,12 @@ import {
   type SimConfig,
   type SimLayout,
 } from '../host/protocol.ts';
+import { replaceMusclesWithDeGroote } from '../model/muscle/degroote/convert.ts';
 import { muscleParams } from '../model/muscle/params.ts';
 import { type PoseCoordinate, poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
 import { buildRagdollSpec, type RagdollSpec } from '../model/ragdoll/spec.ts';
-import type { Model } from '../model/schema.ts';
+import type { AnyModel, DeGrooteMuscle, MillardMuscle, Model } from '../model/schema.ts';
+import { muscleCurves } from './curves.ts';
 import { Panel } from './panel.ts';
 import { Plots } from './plots.ts';
 import { Readouts } from './readouts.ts';
@@ -88,10 +90,14 @@ export class App {
   private lastStep = -1;
   private firstFrameMarked = false;
   private readonly disposers: (() => void)[] = [];
+  /** The model's muscles as replaceMuscles converts them (the 'degroote' muscle model), for the plots. */
+  private readonly deGrooteMuscles: readonly DeGrooteMuscle[];
 
   constructor(
     private readonly doc: Document,
     private readonly model: Model,
+    /** gait2392 with Millard2012EquilibriumMuscles (public/muscles-millard.json), for the 'millard' muscle model. */
+    private readonly millardModel: AnyModel,
     private readonly el: AppElements,
     /** A worker already sent `init` for `opened` (main.ts does, before this module has loaded). */
     client: SimClient,
@@ -99,6 +105,7 @@ export class App {
     opened: Decoded,
   ) {
     this.names = model.muscles.map((m) => m.name);
+    this.deGrooteMuscles = replaceMusclesWithDeGroote(model).muscles as DeGrooteMuscle[];
     this.labels = new Map(model.muscles.map((m) => [m.name, m.label]));
     this.spec = buildRagdollSpec(model);
     this.poseCoordinates = poseCoordinates(model, this.spec);
@@ -257,7 +264,14 @@ export class App {
     this.client.terminate();
     this.el.failure.hidden = true;
     const client = new SimClient();
-    client.send({ type: 'init', model: this.model, run: this.run(), paused: false, speed: this.speed });
+    client.send({
+      type: 'init',
+      model: this.model,
+      millardModel: this.millardModel,
+      run: this.run(),
+      paused: false,
+      speed: this.speed,
+    });
     this.client = this.attach(client);
   }
 
@@ -338,7 +352,14 @@ export class App {
     const m = name ? this.model.muscles[muscle]! : null;
     this.plots.selectMuscle(
       m ? `${m.label} · ${m.name}` : null,
-      m ? muscleParams(m, this.state.preset) : null,
+      m
+        ? muscleCurves(
+            this.state.muscleModel,
+            muscleParams(m, this.state.preset),
+            (this.millardModel.muscles[muscle] as MillardMuscle | undefined) ?? null,
+            this.deGrooteMuscles[muscle]!,
+          )
+        : null,
     );
   }
 

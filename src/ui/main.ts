@@ -1,7 +1,7 @@
 // Page entry, kept small so the worker (Rapier's WASM inside) starts loading at once: the worker, the model
 // fetch and the app's code (three.js, lil-gui, uPlot) then load side by side. A failure to load shows in the page.
 
-import { parseModel } from '../model/load.ts';
+import { parseAnyModel, parseModel } from '../model/load.ts';
 import { poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
 import type { AppElements } from './app.ts';
 import { DEFAULT_SPEED, SimClient } from './simClient.ts';
@@ -13,12 +13,17 @@ function element(id: string): HTMLElement {
   return e;
 }
 
-async function loadModel() {
-  const response = await fetch(new URL('muscles.json', document.baseURI));
-  if (!response.ok) throw new Error(`muscles.json: HTTP ${response.status}`);
-  const json: unknown = await response.json();
+async function fetchJson(file: string): Promise<unknown> {
+  const response = await fetch(new URL(file, document.baseURI));
+  if (!response.ok) throw new Error(`${file}: HTTP ${response.status}`);
+  return response.json();
+}
+
+/** The Thelen model the body is built from, and OpenSim's Millard version of it (the 'millard' muscle model). */
+async function loadModels() {
+  const [thelen, millard] = await Promise.all([fetchJson('muscles.json'), fetchJson('muscles-millard.json')]);
   performance.mark('musclepose:fetched');
-  return parseModel(json);
+  return { model: parseModel(thelen), millardModel: parseAnyModel(millard) };
 }
 
 async function main(): Promise<void> {
@@ -33,7 +38,7 @@ async function main(): Promise<void> {
   };
   try {
     const code = import('./app.ts');
-    const model = await loadModel();
+    const { model, millardModel } = await loadModels();
     performance.mark('musclepose:model');
     // The worker can build the simulation while the app's code (three.js, lil-gui, uPlot) still loads.
     const opened = decodeHash(
@@ -41,10 +46,17 @@ async function main(): Promise<void> {
       model.muscles.map((m) => m.name),
       poseCoordinates(model),
     );
-    client.send({ type: 'init', model, run: runOf(opened.state), paused: false, speed: DEFAULT_SPEED });
+    client.send({
+      type: 'init',
+      model,
+      millardModel,
+      run: runOf(opened.state),
+      paused: false,
+      speed: DEFAULT_SPEED,
+    });
     const { App } = await code;
     performance.mark('musclepose:code');
-    const app = new App(document, model, elements, client, opened);
+    const app = new App(document, model, millardModel, elements, client, opened);
     performance.mark('musclepose:app');
     // In development, a hot update re-runs this module: the old app lets go of its worker and listeners first.
     import.meta.hot?.dispose(() => app.dispose());

@@ -3,7 +3,7 @@
 // 0..1 slider with its number box per muscle, filed in folders by side and function. It only reports what
 // the user did (PanelActions); the app decides what follows.
 import GUI, { type Controller } from 'lil-gui';
-import { PELVIS_MODES, PRESETS, type SimConfig } from '../host/protocol.ts';
+import { MUSCLE_MODELS, PELVIS_MODES, PRESETS, type SimConfig } from '../host/protocol.ts';
 import type { PoseCoordinate } from '../model/ragdoll/poseCoordinates.ts';
 import type { Model } from '../model/schema.ts';
 import { folderPlan, mirrorOf } from './folders.ts';
@@ -43,7 +43,14 @@ export class Panel {
   private readonly folders: { gui: GUI; muscles: string[] }[] = [];
   private readonly regions: GUI[] = [];
   private readonly known: ReadonlySet<string>;
-  private readonly sim: { speed: number; pelvis: string; preset: string; activationDynamics: boolean };
+  private readonly sim: {
+    speed: number;
+    pelvis: string;
+    preset: string;
+    activationDynamics: boolean;
+    muscleModel: string;
+  };
+  private readonly presetNote: HTMLElement;
   private readonly simControllers: Controller[] = [];
   private readonly playButton: Controller;
   private readonly note: HTMLElement;
@@ -103,12 +110,15 @@ export class Panel {
       .add(this.sim, 'speed', 0.05, 2, 0.05)
       .name('Speed')
       .onChange((v: number) => actions.speed(v));
-    const emitConfig = () =>
+    const emitConfig = () => {
+      this.showPresetNote();
       actions.config({
         pelvis: this.sim.pelvis as SimConfig['pelvis'],
         preset: this.sim.preset as SimConfig['preset'],
         activationDynamics: this.sim.activationDynamics,
+        muscleModel: this.sim.muscleModel as SimConfig['muscleModel'],
       });
+    };
     this.simControllers.push(
       sim
         .add(this.sim, 'pelvis', [...PELVIS_MODES])
@@ -119,7 +129,18 @@ export class Panel {
         .name('Constants')
         .onChange(emitConfig),
       sim.add(this.sim, 'activationDynamics').name('Activation dynamics').onChange(emitConfig),
+      sim
+        .add(this.sim, 'muscleModel', [...MUSCLE_MODELS])
+        .name('Muscle model')
+        .onChange(emitConfig),
     );
+    this.simControllers.at(-1)!.domElement.dataset.role = 'muscle-model';
+    // The seed preset's Table 1 constants and section 4.1 rules are Thelen's: say what they reach.
+    this.presetNote = container.ownerDocument.createElement('p');
+    this.presetNote.className = 'pattern-note';
+    this.presetNote.dataset.role = 'preset-note';
+    sim.$children.append(this.presetNote);
+    this.showPresetNote();
 
     const pose = this.gui.addFolder('Pose');
     pose.domElement.dataset.folder = 'pose';
@@ -215,9 +236,17 @@ export class Panel {
     this.playButton.name(paused ? 'Play' : 'Pause');
   }
 
+  private showPresetNote(): void {
+    this.presetNote.textContent = presetNote(
+      this.sim.preset as SimConfig['preset'],
+      this.sim.muscleModel as SimConfig['muscleModel'],
+    );
+  }
+
   setConfig(config: SimConfig): void {
     Object.assign(this.sim, config);
     for (const c of this.simControllers) c.updateDisplay();
+    this.showPresetNote();
   }
 
   /**
@@ -292,4 +321,24 @@ export class Panel {
   dispose(): void {
     this.gui.destroy();
   }
+}
+
+const MUSCLE_MODEL_LABELS: Readonly<Record<SimConfig['muscleModel'], string>> = {
+  thelen: 'Thelen 2003',
+  millard: 'Millard 2012',
+  degroote: 'De Groote 2016',
+};
+
+/**
+ * What the preset sets under a muscle model: the body's mass and gravity for every model; the seed's Table 1
+ * muscle constants and section 4.1 rules for Thelen only.
+ */
+export function presetNote(preset: SimConfig['preset'], muscleModel: SimConfig['muscleModel']): string {
+  const label = MUSCLE_MODEL_LABELS[muscleModel];
+  if (preset === 'opensim') {
+    return `OpenSim preset: gait2392's 75.16 kg, g 9.80665; ${label} muscles as OpenSim 4.6 runs them. (The seed preset's section 4.1 rules apply to Thelen only.)`;
+  }
+  return muscleModel === 'thelen'
+    ? "Seed preset: 86 kg, g 9.81, the report's Table 1 muscle constants and section 4.1 rules (these apply to Thelen only)."
+    : `Seed preset: 86 kg, g 9.81. Its Table 1 constants and section 4.1 rules apply to Thelen only: ${label} muscles run as OpenSim 4.6 runs them.`;
 }

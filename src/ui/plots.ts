@@ -1,15 +1,16 @@
-// uPlot charts: strip charts of the joint angles and of the selected muscle (activation, force, fiber length),
-// and the selected muscle's force-length and force-velocity curves with its live operating point.
+// uPlot charts: strip charts of the joint angles and of the selected muscle (activation, force, fiber length,
+// under the muscle model that runs), and the selected muscle's active force-length and force-velocity curves in
+// all three muscle models with its live operating point under the running one.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
-import type { MuscleParams } from '../model/muscle/params.ts';
 import {
   LENGTH_RANGE,
   lengthCurves,
+  type MuscleCurves,
   type OperatingPoint,
   operatingPoint,
   VELOCITY_RANGE,
-  velocityCurve,
+  velocityCurves,
 } from './curves.ts';
 import { toDegrees } from './readouts.ts';
 
@@ -37,6 +38,14 @@ const stripRange = (_u: uPlot, min: number, max: number): [number, number] => [m
 
 /** Charts, in drawNext's order: joint angles, selected muscle, force-length, force-velocity. */
 const CHARTS = 4;
+
+/** The three muscle models' curves: label and colour, in MuscleCurves order. */
+const MODEL_SERIES = [
+  ['thelen', 'Thelen', '#6fd06f'],
+  ['millard', 'Millard', '#e8a33d'],
+  ['degroote', 'De Groote', '#c678dd'],
+] as const;
+const MODEL_LABEL = { thelen: 'Thelen 2003', millard: 'Millard 2012', degroote: 'De Groote 2016' } as const;
 
 const AXIS = { stroke: '#c8ccd4', grid: { stroke: '#3a404a', width: 1 }, ticks: { stroke: '#3a404a' } };
 
@@ -82,14 +91,14 @@ export class Plots {
   private readonly angleStrip = new Strip(ANGLE_SERIES.length);
   private readonly muscleStrip = new Strip(3);
   private angleIndex: number[] = [];
-  private params: MuscleParams | null = null;
+  private params: MuscleCurves | null = null;
   private curveActivation = Number.NaN;
   private lastFiber: { time: number; length: number } | null = null;
   private fiberVelocity = 0;
   private operating: OperatingPoint | null = null;
   private operatingActivation = 0;
   private lengthCurve: ReturnType<typeof lengthCurves> | null = null;
-  private velocityCurve: ReturnType<typeof velocityCurve> | null = null;
+  private velocityCurve: ReturnType<typeof velocityCurves> | null = null;
   /** The chart drawNext redraws. */
   private next = 0;
 
@@ -141,14 +150,19 @@ export class Plots {
         axes: [{ ...AXIS }, { ...AXIS }],
         series: [
           {},
-          { label: 'a fL', stroke: '#6fd06f', width: 1.5, spanGaps: true },
-          { label: 'fPE', stroke: '#4fb3e8', width: 1.5, spanGaps: true },
+          ...MODEL_SERIES.map(([, label, stroke]) => ({
+            label: `a fL ${label}`,
+            stroke,
+            width: 1.5,
+            spanGaps: true,
+          })),
+          { label: 'fPE', stroke: '#4fb3e8', width: 1, spanGaps: true },
           { label: 'total', stroke: '#c8ccd4', width: 1, dash: [4, 3], spanGaps: true },
           { label: 'now', ...point },
         ],
-        legend: { show: false },
+        legend: { show: true, live: false },
       },
-      [[], [], [], [], []],
+      [[], [], [], [], [], [], []],
       box(),
     );
     this.velocity = new uPlot(
@@ -159,12 +173,17 @@ export class Plots {
         axes: [{ ...AXIS }, { ...AXIS }],
         series: [
           {},
-          { label: 'fV', stroke: '#e06c75', width: 1.5, spanGaps: true },
+          ...MODEL_SERIES.map(([, label, stroke]) => ({
+            label: `fV ${label}`,
+            stroke,
+            width: 1.5,
+            spanGaps: true,
+          })),
           { label: 'now', ...point },
         ],
-        legend: { show: false },
+        legend: { show: true, live: false },
       },
-      [[], [], []],
+      [[], [], [], [], []],
       box(),
     );
   }
@@ -174,18 +193,22 @@ export class Plots {
     this.angleStrip.clear();
   }
 
-  /** The muscle whose strip and curves are shown (null: none). */
-  selectMuscle(label: string | null, params: MuscleParams | null): void {
+  /** The muscle whose strip and curves are shown (null: none), in the three models and which one runs. */
+  selectMuscle(label: string | null, params: MuscleCurves | null): void {
     this.params = params;
     this.curveActivation = Number.NaN;
     this.lastFiber = null;
     this.fiberVelocity = 0;
     this.muscleStrip.clear();
     const title = this.muscle.root.querySelector('.u-title');
-    if (title) title.textContent = label ?? 'Selected muscle (click one)';
+    if (title)
+      title.textContent =
+        label && params ? `${label} · ${MODEL_LABEL[params.current]}` : 'Selected muscle (click one)';
+    this.muscle.root.dataset.muscleModel = params?.current ?? '';
+    delete this.muscle.root.dataset.force;
     if (!params) {
-      this.length.setData([[], [], [], [], []]);
-      this.velocity.setData([[], [], []]);
+      this.length.setData([[], [], [], [], [], [], []]);
+      this.velocity.setData([[], [], [], [], []]);
     }
   }
 
@@ -203,9 +226,11 @@ export class Plots {
       this.fiberVelocity = 0;
     }
     this.lastFiber = { time, length: muscle.fiberLength };
+    // The selected muscle's force now (N), for tests: the strip's last value.
+    this.muscle.root.dataset.force = String(muscle.force);
     this.muscleStrip.push(time, [
       muscle.activation,
-      muscle.fiberLength / this.params.optimalFiberLength,
+      muscle.fiberLength / this.params.thelen.optimalFiberLength,
       muscle.force,
     ]);
     this.operating = operatingPoint(this.params, muscle.activation, muscle.fiberLength, this.fiberVelocity);
@@ -238,14 +263,21 @@ export class Plots {
     if (!(Math.abs(a - this.curveActivation) < 0.005)) {
       this.curveActivation = a;
       this.lengthCurve = lengthCurves(this.params, a);
-      this.velocityCurve = velocityCurve(this.params, a);
+      this.velocityCurve = velocityCurves(this.params, a);
     }
     if (i === 2) {
       const lc = this.lengthCurve!;
-      this.length.setData(withPoint(lc.lceN, [lc.active, lc.passive, lc.total], op.lceN, op.lengthForce));
+      this.length.setData(
+        withPoint(
+          lc.lceN,
+          [lc.thelen, lc.millard, lc.degroote, lc.passive, lc.total],
+          op.lceN,
+          op.lengthForce,
+        ),
+      );
     } else {
       const vc = this.velocityCurve!;
-      this.velocity.setData(withPoint(vc.vN, [vc.fv], op.vN, op.fv));
+      this.velocity.setData(withPoint(vc.vN, [vc.thelen, vc.millard, vc.degroote], op.vN, op.fv));
     }
   }
 

@@ -1,9 +1,12 @@
 // The pose URL: everything that decides the motion lives in the hash, so the same link replays the same motion
-// from t = 0. `#a=sar_r:0.8,grac_r:0.6&pelvis=fixed&preset=seed` plus optional keys (see Keys); pose control
+// from t = 0. `#a=sar_r:0.8,grac_r:0.6&pelvis=fixed&preset=seed` plus optional keys (see KEYS: `muscle=millard`,
+// `dynamics=off`, ...); pose control
 // is `target=knee_angle_r:-1.05,...` (rad; `target=` alone: on, every coordinate held where it starts). Decoding never
 // throws: whatever is wrong is dropped or clamped and named in `warnings` (plain text, shown via textContent).
 
 import {
+  MUSCLE_MODELS,
+  type MuscleModelName,
   PELVIS_MODES,
   type PelvisMode,
   PRESETS,
@@ -25,6 +28,8 @@ export interface UrlState {
   readonly pelvis: PelvisMode;
   readonly preset: Preset;
   readonly activationDynamics: boolean;
+  /** The muscles' model (`muscle=`; thelen, the default, is not written). */
+  readonly muscleModel: MuscleModelName;
   /** Run exactly this many physics steps from t = 0, then pause (null: run on). */
   readonly steps: number | null;
   readonly camera: CameraState | null;
@@ -40,6 +45,7 @@ export const DEFAULT_STATE: UrlState = Object.freeze({
   pelvis: 'fixed',
   preset: 'seed',
   activationDynamics: true,
+  muscleModel: 'thelen',
   steps: null,
   camera: null,
   targets: null,
@@ -52,7 +58,7 @@ export interface Decoded {
 }
 
 /** The hash's keys, in the order encodeHash writes them. */
-const KEYS = ['a', 'target', 'pelvis', 'preset', 'dynamics', 'steps', 'cam'] as const;
+const KEYS = ['a', 'target', 'pelvis', 'preset', 'muscle', 'dynamics', 'steps', 'cam'] as const;
 type Key = (typeof KEYS)[number];
 
 /** Longest hash read; the rest is dropped with a warning (a URL is no place for megabytes). */
@@ -113,6 +119,7 @@ export function decodeHash(
   let pelvis: PelvisMode = DEFAULT_STATE.pelvis;
   let preset: Preset = DEFAULT_STATE.preset;
   let activationDynamics = DEFAULT_STATE.activationDynamics;
+  let muscleModel: MuscleModelName = DEFAULT_STATE.muscleModel;
   let steps: number | null = null;
   let camera: CameraState | null = null;
   let targets: Record<string, number> | null = null;
@@ -153,6 +160,9 @@ export function decodeHash(
       case 'preset':
         preset = pick(k, value, PRESETS, DEFAULT_STATE.preset, warnings);
         break;
+      case 'muscle':
+        muscleModel = pick(k, value, MUSCLE_MODELS, DEFAULT_STATE.muscleModel, warnings);
+        break;
       case 'dynamics':
         activationDynamics = pick(k, value, ['on', 'off'] as const, 'on', warnings) === 'on';
         break;
@@ -173,7 +183,7 @@ export function decodeHash(
     targets = null;
   }
   return {
-    state: { excitations, pelvis, preset, activationDynamics, steps, camera, targets },
+    state: { excitations, pelvis, preset, activationDynamics, muscleModel, steps, camera, targets },
     warnings,
   };
 }
@@ -250,7 +260,12 @@ function decodeCamera(value: string, warnings: string[]): CameraState | null {
 }
 
 export function configOf(state: UrlState): SimConfig {
-  return { pelvis: state.pelvis, preset: state.preset, activationDynamics: state.activationDynamics };
+  return {
+    pelvis: state.pelvis,
+    preset: state.preset,
+    activationDynamics: state.activationDynamics,
+    muscleModel: state.muscleModel,
+  };
 }
 
 /** The run a state describes: its config and excitations from t = 0, stopping at its step if it has one. */
@@ -298,6 +313,7 @@ export function encodeHash(state: UrlState, order: readonly string[]): string {
     parts.push(`target=${t.join(',')}`);
   }
   parts.push(`pelvis=${state.pelvis}`, `preset=${state.preset}`);
+  if (state.muscleModel !== DEFAULT_STATE.muscleModel) parts.push(`muscle=${state.muscleModel}`);
   if (!state.activationDynamics) parts.push('dynamics=off');
   if (state.steps !== null) parts.push(`steps=${state.steps}`);
   if (state.camera !== null) {

@@ -8,6 +8,7 @@ import {
   fitsLayout,
   M_ACTIVATION,
   M_EXCITATION,
+  M_FORCE,
   M_POINT_COUNT,
   MUSCLE_STRIDE,
   postToPage,
@@ -19,10 +20,11 @@ import {
 } from '../../src/host/protocol.ts';
 import { FRAME_POOL, MAX_CATCH_UP, SimHost } from '../../src/host/workerHost.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
-import { loadRepoModel } from '../helpers/model.ts';
+import { loadRepoMillardModel, loadRepoModel } from '../helpers/model.ts';
 
 const model = loadRepoModel();
-const config = { pelvis: 'fixed', preset: 'seed', activationDynamics: true } as const;
+const millard = loadRepoMillardModel();
+const config = { pelvis: 'fixed', preset: 'seed', activationDynamics: true, muscleModel: 'thelen' } as const;
 
 /** A host with a hand-driven wall clock and every message it posted. */
 function harness() {
@@ -116,6 +118,33 @@ describe('SimHost', () => {
     }
   });
 
+  it('runs the muscle model the run asks for: each its own forces, the Millard one from init.millardModel', async () => {
+    const forces = async (muscleModel: 'thelen' | 'millard' | 'degroote') => {
+      const h = harness();
+      const run: RunSpec = {
+        config: { ...config, muscleModel },
+        excitations: { vas_int_r: 0.5 },
+        stopAt: null,
+      };
+      await h.host.receive({ type: 'init', model, millardModel: millard, run, paused: true, speed: 1 });
+      await h.host.receive({ type: 'release', frame: h.frames()[0]!.frame });
+      await h.host.receive({ type: 'step', count: 50 });
+      expect(h.sent.some((m) => m.type === 'error')).toBe(false);
+      expect(h.layout().config.muscleModel).toBe(muscleModel);
+      const m = h.layout().muscles.indexOf('vas_int_r');
+      return {
+        force: h.frames().at(-1)!.frame.muscles[MUSCLE_STRIDE * m + M_FORCE]!,
+        hash: h.host.stateHash(),
+      };
+    };
+    const t = await forces('thelen');
+    const m = await forces('millard');
+    const d = await forces('degroote');
+    expect(new Set([t.force, m.force, d.force]).size).toBe(3);
+    expect(new Set([t.hash, m.hash, d.hash]).size).toBe(3);
+    expect(await forces('millard')).toEqual(m);
+  });
+
   it('steps against the wall clock up to the catch-up limit', async () => {
     const h = harness();
     await h.host.receive(init({ config, excitations: {}, stopAt: null }));
@@ -144,6 +173,18 @@ describe('SimHost', () => {
     expect(h.frames()).toHaveLength(FRAME_POOL + 1);
     // The new frame is the latest state, not a stale one.
     expect(h.frames().at(-1)!.step).toBe(50);
+  });
+
+  it('a restart with a stop step replays to it, even from paused', async () => {
+    const h = harness();
+    await h.host.receive(init({ config, excitations: { sar_r: 1 }, stopAt: 20 }, true));
+    await h.host.receive({ type: 'restart', run: { config, excitations: { sar_r: 1 }, stopAt: 20 } });
+    for (const f of h.frames()) await h.host.receive({ type: 'release', frame: f.frame });
+    h.host.tick();
+    h.clock.now = 0.05;
+    h.host.tick();
+    expect(h.frames().at(-1)!.step).toBe(20);
+    expect(h.frames().at(-1)!.paused).toBe(true);
   });
 
   it('runs exactly stopAt steps, then pauses', async () => {
@@ -360,6 +401,41 @@ describe('SimHost at its boundary', () => {
       'an unknown preset',
       { type: 'restart', run: { ...good, config: { ...config, preset: 'gait2354' } } },
       'restart.run.config.preset: "gait2354" is not one of seed|opensim',
+    ],
+    [
+      'an unknown muscle model',
+      { type: 'restart', run: { ...good, config: { ...config, muscleModel: 'hill' } } },
+      'restart.run.config.muscleModel: "hill" is not one of thelen|millard|degroote',
+    ],
+    [
+      'the Millard muscle model when init brought no Millard model',
+      { type: 'restart', run: { ...good, config: { ...config, muscleModel: 'millard' } } },
+      'restart.run.config.muscleModel: "millard" needs the Millard model, which init did not bring',
+    ],
+    [
+      'a config without a muscle model',
+      {
+        type: 'restart',
+        run: { ...good, config: { pelvis: 'fixed', preset: 'seed', activationDynamics: true } },
+      },
+      'restart.run.config.muscleModel: missing',
+    ],
+    [
+      'an init whose Millard model has other muscles',
+      {
+        type: 'init',
+        model,
+        millardModel: { ...millard, muscles: millard.muscles.slice(1) },
+        run: good,
+        paused: false,
+        speed: 1,
+      },
+      'init.millardModel: gait2392_millard2012muscle.osim: 91 muscles, the model has 92',
+    ],
+    [
+      'an init whose Millard model is the Thelen one',
+      { type: 'init', model, millardModel: model, run: good, paused: false, speed: 1 },
+      `init.millardModel: gait2392_thelen2003muscle.osim: muscles[0] (${model.muscles[0]!.name}): is a Thelen2003Muscle, expected Millard2012EquilibriumMuscle`,
     ],
     [
       'a negative stop step',

@@ -1,8 +1,9 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { PELVIS_MODES, PRESETS } from '../../src/host/protocol.ts';
+import { MUSCLE_MODELS, PELVIS_MODES, PRESETS } from '../../src/host/protocol.ts';
 import { poseCoordinates } from '../../src/model/ragdoll/poseCoordinates.ts';
 import {
+  configOf,
   DEFAULT_STATE,
   decodeHash,
   encodeHash,
@@ -38,6 +39,7 @@ const baseArb = fc.record({
   pelvis: fc.constantFrom(...PELVIS_MODES),
   preset: fc.constantFrom(...PRESETS),
   activationDynamics: fc.boolean(),
+  muscleModel: fc.constantFrom(...MUSCLE_MODELS),
   steps: fc.option(fc.integer({ min: 0, max: 1_000_000 }), { nil: null }),
   camera: fc.option(fc.record({ position: fc.tuple(mm, mm, mm), target: fc.tuple(mm, mm, mm) }), {
     nil: null,
@@ -74,6 +76,19 @@ describe('pose URL', () => {
   it('an empty hash is the default state', () => {
     expect(decodeHash('', muscles)).toEqual({ state: DEFAULT_STATE, warnings: [] });
     expect(decodeHash('#', muscles)).toEqual({ state: DEFAULT_STATE, warnings: [] });
+  });
+
+  it('reads the muscle model, writes it only when not Thelen, drops a bad one with a warning', () => {
+    const millard = decodeHash('#a=sar_r:0.5&pelvis=fixed&preset=seed&muscle=millard', muscles);
+    expect(millard.warnings).toEqual([]);
+    expect(millard.state.muscleModel).toBe('millard');
+    expect(encodeHash(millard.state, muscles)).toBe('#a=sar_r:0.5&pelvis=fixed&preset=seed&muscle=millard');
+    expect(configOf(millard.state).muscleModel).toBe('millard');
+    const thelen = decodeHash('#pelvis=fixed&preset=seed&muscle=thelen', muscles).state;
+    expect(encodeHash(thelen, muscles)).toBe('#pelvis=fixed&preset=seed');
+    const bad = decodeHash('#muscle=hill', muscles);
+    expect(bad.state.muscleModel).toBe('thelen');
+    expect(bad.warnings).toEqual(['muscle: "hill" is not thelen or millard or degroote, using thelen']);
   });
 
   it('drops or clamps bad input and names each problem', () => {
@@ -194,6 +209,7 @@ describe('pose URL', () => {
         }
         expect(PELVIS_MODES).toContain(state.pelvis);
         expect(PRESETS).toContain(state.preset);
+        expect(MUSCLE_MODELS).toContain(state.muscleModel);
         for (const w of warnings) expect(typeof w).toBe('string');
         // Re-encoding what was kept reads back to the same state with nothing to warn about.
         for (const [name, q] of Object.entries(state.targets ?? {})) {

@@ -195,7 +195,7 @@ export class SceneView {
   warmUp(): void {
     const layout: SimLayout = {
       dt: 1,
-      config: { pelvis: 'fixed', preset: 'seed', activationDynamics: true },
+      config: { pelvis: 'fixed', preset: 'seed', activationDynamics: true, muscleModel: 'thelen' },
       bodies: [
         {
           name: 'warm-up',

@@ -5,7 +5,7 @@ import { boneGeometry, poseBones } from '../../../src/ui/scene/bodies.ts';
 
 const layout: SimLayout = {
   dt: 0.002,
-  config: { pelvis: 'fixed', preset: 'seed', activationDynamics: true },
+  config: { pelvis: 'fixed', preset: 'seed', activationDynamics: true, muscleModel: 'thelen' },
   bodies: [
     { name: 'a', shapes: [{ kind: 'capsule', from: [0, 0, 0], to: [0, -0.4, 0.1], radius: 0.05 }] },
     {
