@@ -82,8 +82,8 @@ export function compilePaths(
 ): CompiledPaths {
   const tables = pathTables(model, bodyOrder, coordinateOrder);
   const state = pathState(tables);
-  // Each pass a closure over the arrays it reads, made once here: V8 then treats them as constants when
-  // compilePaths runs once in a process (the physics step's case).
+  // Each pass is a closure over the tables and state, made once here as the passes were closures before: with
+  // one compiled path set in a process (the simulation's), V8 compiles each pass for these very arrays.
   const full = fullPass(tables, state);
   const lean = leanPass(tables, state);
   const speeds = speedsPass(tables, state);

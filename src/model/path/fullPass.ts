@@ -9,11 +9,12 @@ import { addCrossing, addMoving, type PathState } from './state.ts';
 import type { PathTables } from './tables.ts';
 
 /**
- * The pass as a closure over the tables and state (see compiled.ts), after placement.ts's evaluateLocals at the
- * state's inputs. With `fromInputs` it also writes the lengths; without, it completes a lean pass at the same
- * inputs, whose lengths stay. A point's direction is (0 - the unit
- * where the segment before reaches it) + the unit where the segment after leaves it, written once both are
- * known. Crossings and moving points come out with the same bits as the lean pass's.
+ * The pass as a closure over the tables and state (see compiled.ts), after placement.ts's evaluateLocals at
+ * the state's inputs. With `fromInputs` it also writes the lengths; without, it completes a lean pass at the
+ * same inputs, whose lengths stay. A point's direction is (0 - the unit where the segment before reaches it)
+ * + the unit where the segment after leaves it, written once both are known. Each segment is one segment()
+ * call, where a wrapped segment would come in. Crossings and moving points come out with the same bits as
+ * the lean pass's.
  */
 export function fullPass(tables: PathTables, state: PathState): (fromInputs: boolean) => void {
   return function full(fromInputs: boolean): void {

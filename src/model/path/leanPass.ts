@@ -13,7 +13,9 @@ import type { PathTables } from './tables.ts';
 /**
  * The pass as a closure over the tables and state (see compiled.ts), after placement.ts's evaluateLocals at
  * the state's inputs; the points stay stale. It places only the tables' placeable points, every one that can
- * end a segment that is not rigid, as soon as it meets them.
+ * end a segment that is not rigid, as soon as it meets them (one place() call: see segment.ts on why few).
+ * Both come from the tables (a segment is rigid when they hold its rest length): a segment a wrap object may
+ * bend is to have none there, and then is one segment() call here like any other.
  */
 export function leanPass(tables: PathTables, state: PathState): () => void {
   return function lean(): void {
@@ -63,9 +65,10 @@ export function leanPass(tables: PathTables, state: PathState): () => void {
         let vx = 0;
         let vy = 0;
         let vz = 0;
-        if (ps >= 0 && b === pb && k !== MOVING && pk !== MOVING) {
-          // Both ends still in one body: a constant length.
-          length += restLength[restFirst[s]! + s - 1 - ps]!;
+        // A rigid segment (both ends still in one body) has its constant length in the tables, the others NaN.
+        const rest = ps >= 0 ? restLength[restFirst[s]! + s - 1 - ps]! : Number.NaN;
+        if (!Number.isNaN(rest)) {
+          length += rest;
         } else if (ps >= 0) {
           const g = segment(qx, qy, qz, px, py, pz);
           length += g.length;

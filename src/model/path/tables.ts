@@ -34,8 +34,8 @@ export interface PathTables {
   /**
    * Rest lengths: the segment from an earlier source point p of the same muscle to source point s, when both
    * sit still in one body (fixed or conditional points), has a constant length,
-   * restLength[restFirst[s] + (s - 1 - p)]; NaN when they do not. (p need not be s - 1: the conditional
-   * points between them may be out of the path.)
+   * restLength[restFirst[s] + (s - 1 - p)]; NaN when they do not, and the lean pass measures the segment.
+   * (p need not be s - 1: the conditional points between them may be out of the path.)
    */
   readonly restFirst: Int32Array;
   readonly restLength: Float64Array;
