@@ -77,6 +77,29 @@ export function activeForceLengthSlope(lceN: number, scale: number): number {
   );
 }
 
+/**
+ * activeForceLength and activeForceLengthSlope together, with the same doubles as each: a term's slope is its
+ * value times d (b3 + b2 b4) / w^3 (the exponent (-0.5 d^2) / w^2 equals -d^2 / (2 w^2) bit for bit: the halving is
+ * exact), so three exps serve both. The slope goes to `slope.value`.
+ */
+export function activeForceLengthWithSlope(lceN: number, scale: number, slope: { value: number }): number {
+  const x = (lceN - 1) / scale + 1;
+  const g1 = B11 * exp((-0.5 * (x - B21) * (x - B21)) / ((B31 + B41 * x) * (B31 + B41 * x)));
+  const g2 = B12 * exp((-0.5 * (x - B22) * (x - B22)) / ((B32 + B42 * x) * (B32 + B42 * x)));
+  const g3 = B13 * exp((-0.5 * (x - B23) * (x - B23)) / ((B33 + B43 * x) * (B33 + B43 * x)));
+  slope.value =
+    (1 / scale) *
+    (termSlope(g1, x, B21, B31, B41) + termSlope(g2, x, B22, B32, B42) + termSlope(g3, x, B23, B33, B43));
+  return g1 + g2 + g3;
+}
+
+/** gaussianSlope from the term's value g = b1 exp(...). */
+function termSlope(g: number, x: number, b2: number, b3: number, b4: number): number {
+  const d = b2 - x;
+  const w = b3 + b4 * x;
+  return (g * d * (b3 + b2 * b4)) / (w * w * w);
+}
+
 /** calcForceVelocityMultiplier: d1 log(t + sqrt(t^2 + 1)) + d4, t = d2 v + d3. */
 export function forceVelocity(normFiberVelocity: number): number {
   const t = D2 * normFiberVelocity + D3;

@@ -6,8 +6,7 @@
 // fiber velocity along the tendon taken as v / cos(phi).
 import { exp } from '../../math/libm.ts';
 import {
-  activeForceLength,
-  activeForceLengthSlope,
+  activeForceLengthWithSlope,
   C1,
   C2,
   C3,
@@ -20,6 +19,9 @@ import {
   tendonLengthOfForce,
 } from './curves.ts';
 import type { DeGrooteParams } from './params.ts';
+
+/** activeForceLengthWithSlope's slope, reused (no allocation per evaluation). */
+const SLOPE = { value: 0 };
 
 /** Smallest a f_L used as a divisor: keeps a zero activation finite, as no OpenSim state reaches it. */
 const MIN_ACTIVE = 1e-300;
@@ -95,8 +97,8 @@ export function evaluateDeGroote(
     fpe = (x - p.passiveOffset) / p.passiveDenominator;
     dfpe = (KPE * x) / (e0 * p.passiveDenominator);
   }
-  const fal = activeForceLength(lceN, p.activeForceWidthScale);
-  const dfal = activeForceLengthSlope(lceN, p.activeForceWidthScale);
+  const fal = activeForceLengthWithSlope(lceN, p.activeForceWidthScale, SLOPE);
+  const dfal = SLOPE.value;
   let afl = a * fal;
   if (!(Math.abs(afl) >= MIN_ACTIVE)) afl = MIN_ACTIVE;
   let fv: number;
