@@ -17,6 +17,7 @@
 // inertia about its COM about ground x), given by moving p by tau_p / (M g) sideways, so that the ground force's
 // moment about the COM is tau_p.
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
+import { hypot2 } from '../model/math/libm.ts';
 import { ragdollColliders } from '../model/ragdoll/colliders.ts';
 import { posesAt } from '../model/ragdoll/spec.ts';
 import type { Model } from '../model/schema.ts';
@@ -236,12 +237,12 @@ export class Stance {
     if (!this.overSupport) {
       const ex = c[0]! - this.comReference[0]!;
       const ez = c[2]! - this.comReference[1]!;
-      this.overSupport = Math.hypot(ex, ez) < OVER_SUPPORT && Math.hypot(c[3]!, c[5]!) < OVER_SUPPORT_SPEED;
+      this.overSupport = hypot2(ex, ez) < OVER_SUPPORT && hypot2(c[3]!, c[5]!) < OVER_SUPPORT_SPEED;
       if (!this.overSupport && this.problem === null && plant.time - this.shiftStarted > SHIFT_TIMEOUT) {
         // The ragdoll's feet cannot roll (its subtalar joints are held), so with both soles flat its legs
         // cannot lean sideways far enough to bring the COM over one foot.
         this.problem = `cannot bring the centre of mass over the ${this.support} foot to lift the other (${(
-          100 * Math.hypot(ex, ez)
+          100 * hypot2(ex, ez)
         ).toFixed(
           1,
         )} cm away after ${SHIFT_TIMEOUT} s): the ragdoll's feet cannot roll sideways (subtalar joints held), so the lifted leg's targets wait`;
