@@ -12,8 +12,10 @@
 //   The last one caps the force: a fiber at its minimum length leaves the tendon at most
 //   L_MTU - L_min cos(phi), so no activation can pull harder than the tendon force there (a hamstring of a
 //   flexed knee can be slack at any activation). The cap becomes an upper bound on the activation.
+import { cos } from '../model/math/libm.ts';
 import { activeForceLength, passiveForceLength, tendonForceLength } from '../model/muscle/curves.ts';
 import { forceVelocityMultiplier } from '../model/muscle/forceVelocity.ts';
+import type { MuscleModel, MuscleModelOutput } from '../model/muscle/model.ts';
 import type { MuscleParams } from '../model/muscle/params.ts';
 import { cosPennation, fiberLengthFromTendon } from '../model/muscle/pennation.ts';
 import { ACTIVE_FORCE_LENGTH_FLOOR, type MuscleRules } from '../model/muscle/rules.ts';
@@ -109,6 +111,41 @@ export function heldFiberForceAt(
   out.passive[i] = passive;
   out.gain[i] = gain;
   if (passive + gain > cap) out.maxActivation[i] = (cap - passive) / gain;
+}
+
+/**
+ * Muscle k of another muscle model (Millard, De Groote) at its state, into `out` at index i: its force along the
+ * tendon linear in activation about the current state, F(a) = cos(phi) (a F_max f_L f_V + F_passive), with the
+ * force-velocity multiplier and pennation of the state as the model evaluates it (f_V held: the linearisation
+ * the Thelen version makes at the rigid-tendon speed), passive fiber force elastic and damping.
+ */
+export function modelForceAt(
+  model: MuscleModel,
+  states: HeldMuscleStates,
+  k: number,
+  out: LinearForces,
+  i: number,
+  scratch: MuscleModelOutput,
+): void {
+  const mtuLength = states.mtuLengths[k]!;
+  const mtuSpeed = states.mtuSpeeds === null ? 0 : states.mtuSpeeds[k]!;
+  const a = Math.max(states.activations[k]!, model.minControl);
+  const e = model.evaluate(
+    a,
+    model.fiberStateOf(states.fiberLengths[k]!, mtuLength),
+    mtuLength,
+    mtuSpeed,
+    scratch,
+  );
+  const along = cos(e.pennationAngle);
+  out.maxActivation[i] = 1;
+  if (!Number.isFinite(e.activeForceLength) || !Number.isFinite(along)) {
+    out.passive[i] = 0;
+    out.gain[i] = 0;
+    return;
+  }
+  out.passive[i] = along * e.passiveFiberForce;
+  out.gain[i] = along * model.maxIsometricForce * e.activeForceLength * e.forceVelocity;
 }
 
 const one = {

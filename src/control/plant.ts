@@ -3,6 +3,7 @@
 // a test plant, a recorded one or another engine can stand in. Every array reader fills the caller's `out`
 // (Float64Array for computing, Float32Array for display) and allocates nothing then.
 import type { Readout } from '../model/kinematics/layout.ts';
+import type { MuscleModel } from '../model/muscle/model.ts';
 import type { MuscleParams } from '../model/muscle/params.ts';
 import type { MuscleRules } from '../model/muscle/rules.ts';
 import type { Preset } from '../model/preset.ts';
@@ -19,8 +20,10 @@ export interface Plant {
   /** The muscle rules the plant's muscles run by. */
   readonly rules: MuscleRules;
   readonly muscleNames: readonly string[];
-  /** Every muscle's parameters, as the plant's muscle step uses them (muscleNames order). */
+  /** Every muscle's Thelen parameters, as the plant's Thelen muscle step uses them (muscleNames order). */
   readonly muscleParams: readonly MuscleParams[];
+  /** The Millard or De Groote muscles that run instead, or null (Thelen's, by muscleParams). */
+  readonly muscleModels: readonly MuscleModel[] | null;
   /** The ragdoll's coordinates (OpenSim names): the order of coordinates() and coordinateSpeeds(). */
   readonly coordinateNames: readonly string[];
   readonly bodyNames: readonly string[];

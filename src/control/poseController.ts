@@ -7,6 +7,8 @@
 // its current fiber length and MTU speed (muscleForce.ts heldFiberForceAt); and the static optimisation
 // (staticOptimization.ts) for the least sum of squared activations giving those forces. The activations are
 // sent as the excitations. Coordinates without a target are held where they were at the first tick.
+
+import { createMuscleModelOutput } from '../model/muscle/model.ts';
 import type { MuscleParams } from '../model/muscle/params.ts';
 import type { MuscleRules } from '../model/muscle/rules.ts';
 import { poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
@@ -17,6 +19,7 @@ import {
   type HeldMuscleStates,
   heldFiberForceAt,
   type LinearForces,
+  modelForceAt,
 } from './muscleForce.ts';
 import type { Plant } from './plant.ts';
 import { RagdollStatics } from './ragdollStatics.ts';
@@ -97,6 +100,7 @@ export class PoseController {
   private readonly fiberLengths: Float64Array;
   private readonly activations: Float64Array;
   private readonly muscleStates: HeldMuscleStates;
+  private readonly modelOutput = createMuscleModelOutput();
   private readonly ranges: readonly (readonly [number, number])[];
   private lastTime = Number.NaN;
   private started = false;
@@ -128,9 +132,10 @@ export class PoseController {
     this.params = sim.muscleParams;
     this.forces = createLinearForces(n);
     this.optimizer = new StaticOptimizer(n, m);
-    // The muscle clamps its activation to its minimum, so the optimisation may not go below it either.
+    // The muscle clamps its activation to its minimum (its control bounds), so the optimisation may not go
+    // beyond them either.
     this.params.forEach((p, i) => {
-      this.optimizer.lower[i] = p.minimumActivation;
+      this.optimizer.lower[i] = sim.muscleModels?.[i]?.minControl ?? p.minimumActivation;
     });
     this.excitations = new Float64Array(n);
     this.fiberLengths = new Float64Array(n);
@@ -264,8 +269,10 @@ export class PoseController {
     sim.fiberLengths(this.fiberLengths);
     sim.activations(this.activations);
     const n = this.params.length;
+    const models = this.sim.muscleModels;
     for (let i = 0; i < n; i++) {
-      heldFiberForceAt(this.params[i]!, this.muscleStates, i, this.rules, this.forces, i);
+      if (models) modelForceAt(models[i]!, this.muscleStates, i, this.forces, i, this.modelOutput);
+      else heldFiberForceAt(this.params[i]!, this.muscleStates, i, this.rules, this.forces, i);
       opt.upper[i] = Math.max(opt.lower[i]!, this.forces.maxActivation[i]!);
     }
     opt.momentArms.set(st.momentArms);

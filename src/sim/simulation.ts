@@ -5,6 +5,7 @@ import { POSE_STRIDE, type Readout, VELOCITY_STRIDE, WRENCH_STRIDE } from '../mo
 import { kinematicTree } from '../model/kinematics/tree.ts';
 import { hypot3 } from '../model/math/libm.ts';
 import { rotateInto } from '../model/math/quat.ts';
+import type { MuscleModel } from '../model/muscle/model.ts';
 import { MuscleSet } from '../model/muscle/muscleSet.ts';
 import type { MuscleParams } from '../model/muscle/params.ts';
 import type { MuscleRules } from '../model/muscle/rules.ts';
@@ -126,8 +127,10 @@ export class Simulation {
   readonly preset: Preset;
   /** Gravity's magnitude, m/s^2 (along the model's -y). */
   readonly gravity: number;
-  /** Every muscle's parameters in the preset (muscleNames order), as the muscle step uses them. */
+  /** Every muscle's parameters in the preset (muscleNames order), as the Thelen muscle step uses them. */
   readonly muscleParams: readonly MuscleParams[];
+  /** The Millard or De Groote muscles that run instead (muscleNames order), or null for Thelen's. */
+  readonly muscleModels: readonly MuscleModel[] | null;
   /** How the pelvis is held: 'fixed' in the air, or 'free' on the ground. */
   readonly pelvis: PelvisMode;
   readonly timings: StepTimings = { steps: 0, physicsSeconds: 0, muscleSeconds: 0 };
@@ -247,6 +250,7 @@ export class Simulation {
     });
     this.muscleNames = this.muscles.names;
     this.muscleParams = this.muscles.params;
+    this.muscleModels = this.muscles.models;
     this.muscleIndex = new Map(this.muscleNames.map((n, i) => [n, i]));
     this.initialExcitations = new Float64Array(this.muscleNames.length);
     for (const [name, u] of Object.entries(options.excitations ?? {})) {

@@ -1,11 +1,14 @@
 // The linear muscle-force models of static optimisation against the muscle core they summarise.
+
 import { describe, expect, it } from 'vitest';
-import { createLinearForces, heldFiberForce, rigidTendonForce } from '../../src/control/muscleForce.ts';
+import { createLinearForces, heldFiberForce, modelForceAt, rigidTendonForce } from '../../src/control/muscleForce.ts';
+import { musclesFor } from '../../src/model/muscle/choice.ts';
 import { staticEquilibriumFiberLength } from '../../src/model/muscle/equilibrium.ts';
+import { createMuscleModel, createMuscleModelOutput } from '../../src/model/muscle/model.ts';
 import { muscleParams } from '../../src/model/muscle/params.ts';
 import { MTU_MAX_RATIO, OPENSIM_RULES, SIMULATION_RULES } from '../../src/model/muscle/rules.ts';
 import { computeMuscleState, createMuscleOutput } from '../../src/model/muscle/thelen.ts';
-import { loadRepoModel } from '../helpers/model.ts';
+import { loadRepoMillardModel, loadRepoModel } from '../helpers/model.ts';
 
 const model = loadRepoModel();
 const f = createLinearForces(1);
@@ -83,4 +86,41 @@ describe('rigidTendonForce (OpenSim StaticOptimization)', () => {
     expect(f.passive[0]).toBe(0);
     expect(f.gain[0]).toBeCloseTo(p.maxIsometricForce * fl * (along / fiber), 9);
   });
+});
+
+describe('modelForceAt (Millard and De Groote muscles)', () => {
+  const model = loadRepoModel();
+  const millard = loadRepoMillardModel();
+  for (const name of ['millard', 'degroote'] as const) {
+    it(`${name}: at the static equilibrium of every muscle, passive + a gain is the tendon force`, () => {
+      const muscles = musclesFor(name, model, millard);
+      const out = createLinearForces(1);
+      const scratch = createMuscleModelOutput();
+      let worst = 0;
+      let loaded = 0;
+      muscles.forEach((m, i) => {
+        const mm = createMuscleModel(m);
+        const base = model.muscles[i]!;
+        const mtu = base.optimalFiberLength + base.tendonSlackLength * 1.02;
+        const a = 0.5;
+        const state = mm.createState(a, mtu);
+        const e = mm.evaluate(a, state.fiber, mtu, 0, scratch);
+        const fiberLengths = Float64Array.of(e.fiberLength);
+        const tendon = e.tendonForce;
+        modelForceAt(
+          mm,
+          { fiberLengths, mtuLengths: Float64Array.of(mtu), mtuSpeeds: null, activations: Float64Array.of(a) },
+          0,
+          out,
+          0,
+          scratch,
+        );
+        if (tendon > 0.05 * mm.maxIsometricForce) loaded++;
+        worst = Math.max(worst, Math.abs(out.passive[0]! + a * out.gain[0]! - tendon) / mm.maxIsometricForce);
+      });
+      expect(loaded).toBeGreaterThan(50);
+      // Measured: the equilibrium's own tolerance.
+      expect(worst).toBeLessThan(1e-6);
+    });
+  }
 });

@@ -2,9 +2,10 @@
 import { describe, expect, it } from 'vitest';
 import type { Plant } from '../../src/control/plant.ts';
 import { PoseController } from '../../src/control/poseController.ts';
+import { musclesFor } from '../../src/model/muscle/choice.ts';
 import { poseCoordinates } from '../../src/model/ragdoll/poseCoordinates.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
-import { loadRepoModel } from '../helpers/model.ts';
+import { loadRepoMillardModel, loadRepoModel } from '../helpers/model.ts';
 
 const model = loadRepoModel();
 
@@ -148,4 +149,20 @@ describe('PoseController', () => {
     }
     expect(hashes[0]).toBe(hashes[1]);
   });
+
+  for (const name of ['millard', 'degroote'] as const) {
+    it(`drives ${name} muscles as well: the right knee to -60 deg in 3 s (fixed pelvis)`, async () => {
+      const muscles = musclesFor(name, model, loadRepoMillardModel());
+      const sim = await Simulation.create(model, { preset: 'opensim', muscles });
+      try {
+        const c = new PoseController(model, sim);
+        c.setTargets({ knee_angle_r: -Math.PI / 3 });
+        c.step(1500);
+        // Measured: within 0.01 deg of the target for both.
+        expect(Math.abs(sim.coordinate('knee_angle_r') + Math.PI / 3)).toBeLessThan(0.5 * (Math.PI / 180));
+      } finally {
+        sim.free();
+      }
+    });
+  }
 });

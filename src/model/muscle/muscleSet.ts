@@ -66,8 +66,8 @@ export class MuscleSet {
   private stepIndex = 0;
   private readonly output: MuscleOutput = createMuscleOutput();
   private readonly stepOptions: StepOptions;
-  /** Millard or De Groote: one model per muscle and their states (null: the Thelen step above runs). */
-  private readonly models: readonly MuscleModel[] | null;
+  /** Millard or De Groote: one model per muscle (null: the Thelen step above runs, with `params`). */
+  readonly models: readonly MuscleModel[] | null;
   private readonly modelStates: MuscleModelState[] = [];
   private readonly modelOutput: MuscleModelOutput = createMuscleModelOutput();
 
