@@ -130,6 +130,12 @@ export interface MuscleModel {
    */
   readonly minControl: number;
   readonly maxControl: number;
+  /**
+   * The activation the model never goes below, whatever the excitation: Thelen's and Millard's minimum_activation
+   * (0.01 in gait2392; evaluate and step clamp to it), 0 for De Groote (none; its floor is minControl). An
+   * optimiser's lower bound is max(minControl, minimumActivation).
+   */
+  readonly minimumActivation: number;
   /** The tendon is rigid (ignore_tendon_compliance): its force follows the fiber, not the MTU length. */
   readonly rigidTendon: boolean;
   /**
@@ -170,6 +176,7 @@ export class ThelenModel implements MuscleModel {
   readonly maxIsometricForce: number;
   readonly minControl: number;
   readonly maxControl = 1;
+  readonly minimumActivation: number;
   private readonly thelen: MuscleOutput = createMuscleOutput();
   private readonly scratch: MuscleState = { activation: 0, fiberLength: 0, mtuLength: 0 };
 
@@ -178,6 +185,7 @@ export class ThelenModel implements MuscleModel {
     this.maxIsometricForce = params.maxIsometricForce;
     // Thelen2003Muscle sets min_control to its minimum activation.
     this.minControl = params.minimumActivation;
+    this.minimumActivation = params.minimumActivation;
   }
 
   evaluate(

@@ -94,6 +94,8 @@ describe('the tendon with the fiber held, and the fiber state of a length', () =
       }
       expect(model.rigidTendon).toBe(false);
       expect(model.maxControl).toBe(1);
+      // The optimiser's floor: Thelen's and Millard's minimum activation, De Groote's min_control.
+      expect(Math.max(model.minControl, model.minimumActivation)).toBe(0.01);
     });
   }
   it('De Groote: no pennated fiber narrower than its width; control bounds from the conversion', () => {

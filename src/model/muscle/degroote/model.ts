@@ -28,6 +28,7 @@ export class DeGrooteModel implements MuscleModel {
   readonly rigidTendon: boolean;
   readonly minControl: number;
   readonly maxControl: number;
+  readonly minimumActivation = 0;
   private readonly e = new DeGrooteEval();
 
   constructor(m: DeGrooteMuscle) {

@@ -33,6 +33,7 @@ export class MillardModel implements MuscleModel {
   readonly rigidTendon: boolean;
   readonly minControl = MUSCLE_DEFAULTS.minControl;
   readonly maxControl = MUSCLE_DEFAULTS.maxControl;
+  readonly minimumActivation: number;
   private readonly e = new MillardEval();
   /** The last step's normalised fiber velocity: where the next step's damped Newton iterations start. */
   private lastNormVelocity = Number.NaN;
@@ -45,6 +46,7 @@ export class MillardModel implements MuscleModel {
   constructor(m: MillardMuscle) {
     this.params = millardParams(m);
     this.rigidTendon = this.params.ignoreTendonCompliance;
+    this.minimumActivation = this.params.minimumActivation;
     this.name = m.name;
     this.maxIsometricForce = m.maxIsometricForce;
     this.activationLaw = {
