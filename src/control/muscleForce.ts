@@ -129,7 +129,7 @@ export function modelForceAt(
 ): void {
   const mtuLength = states.mtuLengths[k]!;
   const mtuSpeed = states.mtuSpeeds === null ? 0 : states.mtuSpeeds[k]!;
-  const a = Math.max(states.activations[k]!, model.minControl);
+  const a = Math.max(states.activations[k]!, model.minControl, model.minimumActivation);
   const e = model.evaluate(
     a,
     model.fiberStateOf(states.fiberLengths[k]!, mtuLength),

@@ -135,7 +135,8 @@ export class PoseController {
     // The muscle clamps its activation to its minimum (its control bounds), so the optimisation may not go
     // beyond them either.
     this.params.forEach((p, i) => {
-      this.optimizer.lower[i] = sim.muscleModels?.[i]?.minControl ?? p.minimumActivation;
+      const mm = sim.muscleModels?.[i];
+      this.optimizer.lower[i] = mm ? Math.max(mm.minControl, mm.minimumActivation) : p.minimumActivation;
     });
     this.excitations = new Float64Array(n);
     this.fiberLengths = new Float64Array(n);
