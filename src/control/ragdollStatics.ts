@@ -9,7 +9,7 @@
 //   points beyond the joint plus the point's own motion in its body for moving points, from the plant's own
 //   muscle geometry (src/model/ragdoll/muscleGeometry.ts), so these are the generalized forces its tensions
 //   actually exert.
-import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
+import { POSE_STRIDE } from '../model/kinematics/layout.ts';
 import { cos, sin } from '../model/math/libm.ts';
 import { quatToMatrix } from '../model/math/quat.ts';
 import type { Vec3 } from '../model/math/vec3.ts';
