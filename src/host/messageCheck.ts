@@ -4,6 +4,7 @@
 import { ModelError, parseAnyModel, parseModel } from '../model/load.ts';
 import { checkMuscleModel, MuscleModelError } from '../model/muscle/choice.ts';
 import { poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
+import { RAGDOLL_BODIES } from '../model/ragdoll/spec.ts';
 import type { AnyModel, Model } from '../model/schema.ts';
 import {
   type FrameBuffers,
@@ -26,6 +27,11 @@ export const MAX_STEP_COUNT = 10_000;
  */
 export const TARGET_RANGE_SLACK = 1e-3;
 
+/** A push's largest force component (N; 100 times the body's weight) and duration (s), and pushes a run holds. */
+const MAX_PUSH_FORCE = 1e5;
+const MAX_PUSH_DURATION = 10;
+const MAX_PUSHES = 1000;
+
 const TYPES = {
   init: true,
   setExcitations: true,
@@ -36,6 +42,7 @@ const TYPES = {
   step: true,
   speed: true,
   release: true,
+  push: true,
 } as const satisfies Record<ToWorker['type'], true>;
 type MessageType = keyof typeof TYPES;
 const TYPE_LIST = Object.keys(TYPES).join(', ');
@@ -59,6 +66,8 @@ export interface Known {
   readonly millard: boolean;
   /** Pose-controlled coordinates and their ranges (rad), as the controller and the page's sliders have them. */
   readonly coordinates: ReadonlyMap<string, readonly [number, number]>;
+  /** The ragdoll's bodies (what a push may push). */
+  readonly bodies: readonly string[];
 }
 
 export function knownOf(model: Model, millard = false): Known {
@@ -66,6 +75,7 @@ export function knownOf(model: Model, millard = false): Known {
     muscles: new Set(model.muscles.map((m) => m.name)),
     millard,
     coordinates: new Map(poseCoordinates(model).map((c) => [c.name, c.range])),
+    bodies: [...RAGDOLL_BODIES],
   };
 }
 
@@ -157,6 +167,11 @@ class Reader {
       case 'release': {
         const o = this.fields('', raw, ['type', 'frame']);
         return plain({ type, frame: this.frame('frame', own(o, 'frame')) });
+      }
+      case 'push': {
+        const o = this.fields('', raw, ['type', 'body', 'force', 'duration']);
+        const { body, force, duration } = this.push('', o, built());
+        return plain({ type, body, force, duration });
       }
       default:
         return unhandled(type);
@@ -256,16 +271,69 @@ class Reader {
   }
 
   private run(at: string, value: unknown, known: Known): RunSpec {
-    const o = this.fields(at, value, ['config', 'excitations', 'stopAt'], ['targets']);
+    const o = this.fields(at, value, ['config', 'excitations', 'stopAt'], ['targets', 'pushes']);
     const config = this.config(join(at, 'config'), own(o, 'config'), known);
     const excitations = this.excitations(join(at, 'excitations'), own(o, 'excitations'), known);
     const rawStop = own(o, 'stopAt');
     const stopAt =
       rawStop === null ? null : this.whole(join(at, 'stopAt'), rawStop, Number.MAX_SAFE_INTEGER, 'steps');
     const rawTargets = own(o, 'targets');
-    if (rawTargets === undefined) return { config, excitations, stopAt };
-    const targets = rawTargets === null ? null : this.targets(join(at, 'targets'), rawTargets, known);
-    return { config, excitations, stopAt, targets };
+    const targets =
+      rawTargets === undefined || rawTargets === null
+        ? rawTargets
+        : this.targets(join(at, 'targets'), rawTargets, known);
+    const rawPushes = own(o, 'pushes');
+    const run: RunSpec =
+      targets === undefined ? { config, excitations, stopAt } : { config, excitations, stopAt, targets };
+    if (rawPushes === undefined) return run;
+    const pushesAt = join(at, 'pushes');
+    if (!Array.isArray(rawPushes) || rawPushes.length > MAX_PUSHES) {
+      this.fail(pushesAt, `must be a list of at most ${MAX_PUSHES} pushes, got ${show(rawPushes)}`);
+    }
+    const pushes = rawPushes.map((p, i) => {
+      const f = join(pushesAt, String(i));
+      const o = this.fields(f, p, ['step', 'body', 'force', 'duration']);
+      const step = this.whole(join(f, 'step'), own(o, 'step'), Number.MAX_SAFE_INTEGER, 'steps');
+      return { step, ...this.push(f, o, known) };
+    });
+    if (pushes.some((p) => p.body === 'pelvis') && config.pelvis === 'fixed') {
+      this.fail(pushesAt, 'the pelvis is fixed: only a free pelvis can be pushed');
+    }
+    return { ...run, pushes };
+  }
+
+  /** A push's body, force and duration (fields of `o`, at `at`). */
+  private push(
+    at: string,
+    o: Readonly<Record<string, unknown>>,
+    known: Known,
+  ): { body: string; force: [number, number, number]; duration: number } {
+    const body = own(o, 'body');
+    if (typeof body !== 'string' || !known.bodies.includes(body)) {
+      this.fail(
+        join(at, 'body'),
+        `${show(body)} is not a body of the ragdoll (expected one of ${known.bodies.join(', ')})`,
+      );
+    }
+    const force = own(o, 'force');
+    if (
+      !Array.isArray(force) ||
+      force.length !== 3 ||
+      !force.every((f) => typeof f === 'number' && Number.isFinite(f) && Math.abs(f) <= MAX_PUSH_FORCE)
+    ) {
+      this.fail(
+        join(at, 'force'),
+        `must be [fx, fy, fz] in newtons, each within ±${MAX_PUSH_FORCE}, got ${show(force)}`,
+      );
+    }
+    const duration = own(o, 'duration');
+    if (typeof duration !== 'number' || !(duration > 0 && duration <= MAX_PUSH_DURATION)) {
+      this.fail(
+        join(at, 'duration'),
+        `${show(duration)} is not a duration in seconds in (0, ${MAX_PUSH_DURATION}]`,
+      );
+    }
+    return { body, force: [force[0], force[1], force[2]], duration };
   }
 
   private excitations(at: string, value: unknown, known: Known): Record<string, number> {
@@ -305,13 +373,14 @@ class Reader {
 
   /** Four typed arrays on four distinct, transferable (not shared) buffers; whether they fit is the host's call. */
   private frame(at: string, value: unknown): FrameBuffers {
-    const o = this.fields(at, value, ['bodies', 'points', 'muscles', 'coordinates']);
+    const o = this.fields(at, value, ['bodies', 'points', 'muscles', 'coordinates', 'balance']);
     const buffers = new Set<ArrayBuffer>();
     for (const [key, type] of [
       ['bodies', Float32Array],
       ['points', Float32Array],
       ['muscles', Float32Array],
       ['coordinates', Float64Array],
+      ['balance', Float32Array],
     ] as const) {
       const a = own(o, key);
       if (!(a instanceof type) || !(a.buffer instanceof ArrayBuffer)) {

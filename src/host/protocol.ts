@@ -42,6 +42,19 @@ export interface RunSpec {
    * start). Absent or null: the excitations above drive the muscles.
    */
   readonly targets?: Readonly<Record<string, number>> | null;
+  /** Pushes, each applied when the run reaches its step (a link replays the pushes it was given). */
+  readonly pushes?: readonly Push[];
+}
+
+/** A push on a body: a force (N, in ground: x forward, y up, z to the body's right at t = 0) for a while. */
+export interface Push {
+  /** The step (since t = 0) before which the push starts. */
+  readonly step: number;
+  /** A ragdoll body (e.g. 'pelvis'). */
+  readonly body: string;
+  readonly force: readonly [number, number, number];
+  /** s. */
+  readonly duration: number;
 }
 
 /** A contact/visual shape in its body's frame (m). */
@@ -97,7 +110,20 @@ export interface FrameBuffers {
   readonly muscles: Float32Array<ArrayBuffer>;
   /** Coordinates in layout order (rad, m): doubles, so readouts carry the simulation's exact values. */
   readonly coordinates: Float64Array<ArrayBuffer>;
+  /**
+   * What balancing stands on (BALANCE_STRIDE, in ground, m): the whole-body centre of mass, the centre of pressure
+   * the standing controller asks for, its soles' corners and their shares of the weight (0 for a foot off the
+   * support; all 0 and the centre of pressure NaN when no standing controller runs).
+   */
+  readonly balance: Float32Array<ArrayBuffer>;
 }
+
+/** Floats in FrameBuffers.balance, at these offsets: COM (3), centre of pressure (3), soles (2 x 4 x 3), shares (2). */
+export const BALANCE_STRIDE = 32;
+export const B_COM = 0;
+export const B_COP = 3;
+export const B_SOLES = 6;
+export const B_SHARES = 30;
 
 export function allocateFrame(layout: SimLayout): FrameBuffers {
   const slots = layout.pointCapacity.reduce((s, c) => s + c, 0);
@@ -106,6 +132,7 @@ export function allocateFrame(layout: SimLayout): FrameBuffers {
     points: new Float32Array(3 * slots),
     muscles: new Float32Array(MUSCLE_STRIDE * layout.muscles.length),
     coordinates: new Float64Array(layout.coordinates.length),
+    balance: new Float32Array(BALANCE_STRIDE),
   };
 }
 
@@ -116,7 +143,8 @@ export function fitsLayout(frame: FrameBuffers, layout: SimLayout): boolean {
     frame.bodies.length === fresh.bodies.length &&
     frame.points.length === fresh.points.length &&
     frame.muscles.length === fresh.muscles.length &&
-    frame.coordinates.length === fresh.coordinates.length
+    frame.coordinates.length === fresh.coordinates.length &&
+    frame.balance.length === fresh.balance.length
   );
 }
 
@@ -126,6 +154,7 @@ export function frameTransferables(frame: FrameBuffers): ArrayBuffer[] {
     frame.points.buffer,
     frame.muscles.buffer,
     frame.coordinates.buffer,
+    frame.balance.buffer,
   ] as ArrayBuffer[];
 }
 
@@ -155,6 +184,16 @@ export type ToWorker =
    * (as a link with `steps=` does), whether paused before or not; without one, paused stays as it was.
    */
   | { readonly type: 'restart'; readonly run: RunSpec }
+  /**
+   * Push a body from the next step on (the pelvis only when it is free); the worker answers `pushed` with the
+   * step, so a link can hold the push.
+   */
+  | {
+      readonly type: 'push';
+      readonly body: string;
+      readonly force: readonly [number, number, number];
+      readonly duration: number;
+    }
   /** Pause, or run on (which also drops the run's stop step). */
   | { readonly type: 'pause'; readonly paused: boolean }
   /** Pause, then run exactly `count` steps (a whole number up to messageCheck.ts's MAX_STEP_COUNT) and send the frame. */
@@ -167,6 +206,10 @@ export type ToWorker =
 /** Worker -> page. */
 export type FromWorker =
   | { readonly type: 'ready'; readonly layout: SimLayout }
+  /** A push message was applied: from this step on (the run's pushes now hold it). */
+  | { readonly type: 'pushed'; readonly push: Push }
+  /** The controller cannot do what the targets ask (e.g. a lift it cannot balance), or can again (null). */
+  | { readonly type: 'notice'; readonly message: string | null }
   | {
       readonly type: 'frame';
       /** Steps since t = 0. */

@@ -13,6 +13,10 @@ import { StepClock } from './clock.ts';
 import { checkMessage, type Known, Rejection } from './messageCheck.ts';
 import {
   allocateFrame,
+  B_COM,
+  B_COP,
+  B_SHARES,
+  B_SOLES,
   type FrameBuffers,
   type FromWorker,
   fitsLayout,
@@ -65,6 +69,11 @@ export class SimHost {
   /** The state changed since the last frame sent. */
   private dirty = false;
   private lastSent = Number.NEGATIVE_INFINITY;
+  /** The next of the run's pushes to apply (they are in step order). */
+  private nextPush = 0;
+  /** The problem the page was last told of. */
+  private problem: string | null = null;
+  private readonly com = new Float64Array(6);
   private failed = false;
   private queue: Promise<void> = Promise.resolve();
   private busy = 0;
@@ -198,6 +207,25 @@ export class SimHost {
       case 'speed':
         this.speed = message.speed;
         return;
+      case 'push': {
+        const sim = this.need();
+        const run = this.needRun();
+        if (message.body === 'pelvis' && run.config.pelvis === 'fixed') {
+          this.reject(new Rejection('push', 'body', 'the pelvis is fixed: only a free pelvis can be pushed'));
+          return;
+        }
+        const push = {
+          step: sim.steps,
+          body: message.body,
+          force: message.force,
+          duration: message.duration,
+        };
+        this.run = { ...run, pushes: [...(run.pushes ?? []), push] };
+        this.nextPush = this.run.pushes!.length;
+        sim.push(push.body, push.force, push.duration);
+        this.env.post({ type: 'pushed', push });
+        return;
+      }
       case 'release':
         // A set that no longer fits (a rebuild changed the layout) is dropped; so is one already in the pool.
         if (
@@ -220,9 +248,9 @@ export class SimHost {
     return this.run;
   }
 
-  /** Whether the run asks for pose control: targets given and the pelvis fixed (the controller's premise). */
+  /** Whether the run asks for pose control: targets given (on the bench, or standing with the pelvis free). */
   private static wantsControl(run: RunSpec): boolean {
-    return run.targets != null && run.config.pelvis === 'fixed';
+    return run.targets != null;
   }
 
   /**
@@ -243,10 +271,37 @@ export class SimHost {
     this.controller = controller;
   }
 
-  /** n physics steps, through the pose controller when it is on (it sets the excitations before them). */
+  /**
+   * n physics steps, through the pose controller when it is on (it sets the excitations before them), each of
+   * the run's pushes starting before its step.
+   */
   private advance(n: number): void {
-    if (this.controller) this.controller.step(n);
-    else this.sim?.step(n);
+    const sim = this.sim;
+    if (!sim) return;
+    const pushes = this.run?.pushes ?? [];
+    let left = n;
+    while (left > 0) {
+      while (this.nextPush < pushes.length && pushes[this.nextPush]!.step < sim.steps) this.nextPush++;
+      const next = pushes[this.nextPush];
+      if (next && next.step === sim.steps) {
+        sim.push(next.body, next.force, next.duration);
+        this.nextPush++;
+        continue;
+      }
+      const run = next ? Math.min(left, next.step - sim.steps) : left;
+      if (this.controller) this.controller.step(run);
+      else sim.step(run);
+      left -= run;
+    }
+    this.notice();
+  }
+
+  /** Tells the page when the controller's stance starts or stops reporting a problem. */
+  private notice(): void {
+    const problem = this.controller?.stance?.problem ?? null;
+    if (problem === this.problem) return;
+    this.problem = problem;
+    this.env.post({ type: 'notice', message: problem });
   }
 
   /** Whether the pose controller drives the excitations now. */
@@ -281,6 +336,8 @@ export class SimHost {
     });
     this.sim = sim;
     this.run = run;
+    this.nextPush = 0;
+    this.problem = null;
     this.updateController();
     const previous = this.layout;
     this.layout = layoutOf(sim, run);
@@ -329,6 +386,23 @@ export class SimHost {
       m[o + M_FIBER_LENGTH] = s.fibers[i]!;
       m[o + M_POINT_COUNT] = paths.count[i]!;
     }
+    this.fillBalance(sim, frame.balance);
+  }
+
+  /** The COM, and with a standing controller the centre of pressure it asks for and its soles and shares. */
+  private fillBalance(sim: Simulation, b: Float32Array): void {
+    const stance = this.controller?.stance ?? null;
+    b.fill(0);
+    if (stance) {
+      b.set(stance.com.subarray(0, 3), B_COM);
+      b.set(stance.centreOfPressure, B_COP);
+      b.set(stance.soles, B_SOLES);
+      b.set(stance.shares, B_SHARES);
+      return;
+    }
+    sim.centreOfMass(this.com);
+    b.set(this.com.subarray(0, 3), B_COM);
+    b.fill(Number.NaN, B_COP, B_COP + 3);
   }
 
   private fail(e: unknown): void {

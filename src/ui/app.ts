@@ -19,7 +19,7 @@ import { type PoseCoordinate, poseCoordinates } from '../model/ragdoll/poseCoord
 import { buildRagdollSpec, type RagdollSpec } from '../model/ragdoll/spec.ts';
 import type { AnyModel, DeGrooteMuscle, MillardMuscle, Model } from '../model/schema.ts';
 import { muscleCurves } from './curves.ts';
-import { Panel } from './panel.ts';
+import { Panel, PUSH_DURATION } from './panel.ts';
 import { Plots } from './plots.ts';
 import { Readouts } from './readouts.ts';
 import { ghostPoses } from './scene/ghostPose.ts';
@@ -175,9 +175,8 @@ export class App {
           this.client.send({ type: 'speed', speed });
         },
         config: (config) => {
-          // Pose control only with the fixed pelvis (the controller's premise).
-          const targets = config.pelvis === 'fixed' ? this.state.targets : null;
-          this.state = { ...this.state, ...config, targets };
+          // A new run: its pushes were the old run's (and the pelvis may be fixed now).
+          this.state = { ...this.state, ...config, pushes: [] };
           this.showPose();
           this.writeUrl();
           this.client.send({ type: 'restart', run: this.run() });
@@ -203,9 +202,18 @@ export class App {
           this.showPose();
           this.writeUrl();
         },
+        push: (impulse, direction) => {
+          const f = impulse / PUSH_DURATION;
+          this.client.send({
+            type: 'push',
+            body: 'pelvis',
+            force: [f * direction[0], f * direction[1], f * direction[2]],
+            duration: PUSH_DURATION,
+          });
+        },
         pose: (p) => {
-          // A pose preset replays from t = 0, as measured (reach from the start pose) and as its link replays.
-          this.state = { ...this.state, targets: { ...p.targets }, excitations: {}, steps: null };
+          // A named pose replays from t = 0, as measured (reach from the start pose) and as its link replays.
+          this.state = { ...this.state, targets: { ...p.targets }, excitations: {}, steps: null, pushes: [] };
           this.showPose();
           this.panel.setExcitations({});
           this.panel.setNote(p.note);
@@ -256,6 +264,13 @@ export class App {
     client.listen({
       ready: (layout) => this.onReady(layout),
       error: (message, stack) => this.showFailure(message, stack),
+      rejected: (message) => this.showWarnings([`The simulation refused a message and runs on: ${message}`]),
+      pushed: (push) => {
+        // The link replays the push at its step.
+        this.state = { ...this.state, pushes: [...this.state.pushes, push] };
+        this.writeUrl();
+      },
+      notice: (message) => this.panel.setNote(message ?? ''),
     });
     return client;
   }
@@ -290,10 +305,10 @@ export class App {
   /** The pose state on the panel and, as the ghost, in the scene. */
   private showPose(): void {
     this.panel.setPose(this.state.targets, this.state.pelvis);
-    const targets = this.state.pelvis === 'fixed' ? this.state.targets : null;
+    const targets = this.state.targets;
     this.view.setGhost(
       targets !== null && this.startPose !== null
-        ? ghostPoses(this.model, this.spec, this.startPose, targets)
+        ? ghostPoses(this.model, this.spec, this.startPose, targets, undefined, this.state.pelvis === 'free')
         : null,
     );
   }

@@ -17,6 +17,17 @@ const SLIDER_STEP = 0.01;
 /** Target sliders' granularity, deg. */
 const TARGET_STEP_DEG = 0.5;
 
+/** The push size at start (N s: SCONE's standing-balance example, 150 N x 0.1 s) and each push's duration (s). */
+const DEFAULT_PUSH_IMPULSE = 15;
+export const PUSH_DURATION = 0.1;
+/** Label, data-push id and ground direction of each push button (x forward, y up, z to the body's right). */
+const PUSH_DIRECTIONS = [
+  ['Push forward', 'forward', [1, 0, 0]],
+  ['Push backward', 'backward', [-1, 0, 0]],
+  ['Push left', 'left', [0, 0, -1]],
+  ['Push right', 'right', [0, 0, 1]],
+] as const;
+
 export interface PanelActions {
   /** The user set muscle excitations (one, or two with mirroring). */
   excitations(values: Readonly<Record<string, number>>): void;
@@ -34,6 +45,8 @@ export interface PanelActions {
   /** The user set one coordinate's target (rad, quantised). */
   target(name: string, value: number): void;
   pose(preset: NamedPose): void;
+  /** Push the pelvis: an impulse (N s) over PUSH_DURATION along a ground direction (x forward, z right). */
+  push(impulse: number, direction: readonly [number, number, number]): void;
 }
 
 export class Panel {
@@ -58,6 +71,8 @@ export class Panel {
   private paused = false;
   private selected: string | null = null;
   private readonly pose = { enabled: false };
+  private readonly pushSize = { impulse: DEFAULT_PUSH_IMPULSE };
+  private readonly pushControllers: Controller[] = [];
   private readonly poseToggle: Controller;
   /** Target slider values, deg, by coordinate. */
   private readonly targetValues: Record<string, number> = {};
@@ -165,6 +180,17 @@ export class Panel {
     }
     pose.close();
 
+    // Pushes at the pelvis (free pelvis only): SCONE's standing-balance perturbation is 15 N s (150 N x 0.1 s).
+    const push = this.gui.addFolder('Push');
+    push.domElement.dataset.folder = 'push';
+    this.pushControllers.push(push.add(this.pushSize, 'impulse', 2.5, 60, 2.5).name('Size (N s)'));
+    for (const [label, id, direction] of PUSH_DIRECTIONS) {
+      const c = push.add({ run: () => actions.push(this.pushSize.impulse, direction) }, 'run').name(label);
+      c.domElement.dataset.push = id;
+      this.pushControllers.push(c);
+    }
+    push.close();
+
     const muscles = this.gui.addFolder('Muscles');
     muscles
       .add(this.options, 'filter')
@@ -250,11 +276,12 @@ export class Panel {
   }
 
   /**
-   * Shows the pose state: on/off, the set targets (rad) on their sliders; off with the free pelvis, where the
-   * controller does not run (its premise is the fixed pelvis).
+   * Shows the pose state: on/off and the set targets (rad) on their sliders, on either pelvis; the pushes only
+   * with the pelvis free.
    */
   setPose(targets: Readonly<Record<string, number>> | null, pelvis: SimConfig['pelvis']): void {
-    const available = pelvis === 'fixed';
+    const available = true;
+    for (const c of this.pushControllers) c.enable(pelvis === 'free');
     this.pose.enabled = targets !== null;
     this.poseToggle.updateDisplay();
     this.poseToggle.enable(available);

@@ -31,6 +31,18 @@ export const NAMED_POSES: readonly NamedPose[] = [
     targets: { hip_flexion_r: 1.2217, knee_angle_r: -1.5708, hip_flexion_l: 1.2217, knee_angle_l: -1.5708 },
   },
   {
+    id: 'squat',
+    label: 'Squat',
+    note: 'Both hips flexed 45 deg, both knees 60 deg; standing (pelvis free), the ankles keep the COM over the feet.',
+    targets: { hip_flexion_r: 0.7854, knee_angle_r: -1.0472, hip_flexion_l: 0.7854, knee_angle_l: -1.0472 },
+  },
+  {
+    id: 'one-leg',
+    label: 'One leg (right up)',
+    note: 'The right hip flexed 45 deg and the knee 60 deg. Standing, the left foot must carry the body first; the ragdoll cannot roll its feet (no subtalar joint), so it says so and the right leg waits.',
+    targets: { hip_flexion_r: 0.7854, knee_angle_r: -1.0472 },
+  },
+  {
     id: 'kick',
     label: 'Kick',
     note: 'The right hip flexed 45 deg with the knee nearly straight (10 deg).',

@@ -4,6 +4,7 @@
 import {
   type FrameBuffers,
   type FromWorker,
+  type Push,
   postToWorker,
   type SimLayout,
   type ToWorker,
@@ -29,6 +30,10 @@ export interface ClientEvents {
    * as it was. Without this listener the refusal goes to error() with an empty stack, the client alive.
    */
   rejected?(message: string): void;
+  /** A push the page asked for was applied, from this step on (a link can hold it). */
+  pushed?(push: Push): void;
+  /** The controller cannot do what its targets ask (its reason), or can again (null). */
+  notice?(message: string | null): void;
 }
 
 /** Refusals kept while nobody listens yet (a page that sends junk in a loop would otherwise pile them up). */
@@ -105,6 +110,12 @@ export class SimClient {
       case 'error':
         if (m.fatal) this.failed(m.message, m.stack);
         else this.refused(m.message);
+        return;
+      case 'pushed':
+        this.events?.pushed?.(m.push);
+        return;
+      case 'notice':
+        this.events?.notice?.(m.message);
         return;
       default:
         unhandled(m);

@@ -11,10 +11,12 @@ import {
   type PelvisMode,
   PRESETS,
   type Preset,
+  type Push,
   type RunSpec,
   type SimConfig,
 } from '../host/protocol.ts';
 import type { PoseCoordinate } from '../model/ragdoll/poseCoordinates.ts';
+import { RAGDOLL_BODIES } from '../model/ragdoll/spec.ts';
 
 /** Camera position and orbit target in ground (m). */
 export interface CameraState {
@@ -34,10 +36,12 @@ export interface UrlState {
   readonly steps: number | null;
   readonly camera: CameraState | null;
   /**
-   * Pose control targets (coordinate -> rad, OpenSim names and signs), or null when pose control is off.
-   * Only with the fixed pelvis (the controller's premise).
+   * Pose control targets (coordinate -> rad, OpenSim names and signs), or null when pose control is off: on
+   * the bench (pelvis fixed) or standing (pelvis free).
    */
   readonly targets: Readonly<Record<string, number>> | null;
+  /** Pushes from t = 0 (`push=step:body:fx:fy:fz:duration,...`, in step order), replayed by the link. */
+  readonly pushes: readonly Push[];
 }
 
 export const DEFAULT_STATE: UrlState = Object.freeze({
@@ -49,6 +53,7 @@ export const DEFAULT_STATE: UrlState = Object.freeze({
   steps: null,
   camera: null,
   targets: null,
+  pushes: Object.freeze([]) as readonly Push[],
 });
 
 export interface Decoded {
@@ -58,7 +63,7 @@ export interface Decoded {
 }
 
 /** The hash's keys, in the order encodeHash writes them. */
-const KEYS = ['a', 'target', 'pelvis', 'preset', 'muscle', 'dynamics', 'steps', 'cam'] as const;
+const KEYS = ['a', 'target', 'pelvis', 'preset', 'muscle', 'dynamics', 'steps', 'push', 'cam'] as const;
 type Key = (typeof KEYS)[number];
 
 /** Longest hash read; the rest is dropped with a warning (a URL is no place for megabytes). */
@@ -123,6 +128,7 @@ export function decodeHash(
   let steps: number | null = null;
   let camera: CameraState | null = null;
   let targets: Record<string, number> | null = null;
+  let pushes: Push[] = [];
 
   for (const raw of text.split('&')) {
     if (raw === '') continue;
@@ -172,18 +178,21 @@ export function decodeHash(
       case 'cam':
         camera = decodeCamera(value, warnings);
         break;
+      case 'push':
+        pushes = decodePushes(value, warnings);
+        break;
       default: {
         const unreachable: never = k;
         throw new Error(`unhandled key ${unreachable}`);
       }
     }
   }
-  if (targets !== null && pelvis !== 'fixed') {
-    warnings.push('target: pose control needs the fixed pelvis, ignored');
-    targets = null;
+  if (pelvis === 'fixed' && pushes.some((p) => p.body === 'pelvis')) {
+    warnings.push('push: the pelvis is fixed, its pushes ignored');
+    pushes = pushes.filter((p) => p.body !== 'pelvis');
   }
   return {
-    state: { excitations, pelvis, preset, activationDynamics, muscleModel, steps, camera, targets },
+    state: { excitations, pelvis, preset, activationDynamics, muscleModel, steps, camera, targets, pushes },
     warnings,
   };
 }
@@ -274,8 +283,47 @@ export function runOf(state: UrlState): RunSpec {
     config: configOf(state),
     excitations: state.excitations,
     stopAt: state.steps,
-    targets: state.pelvis === 'fixed' ? state.targets : null,
+    targets: state.targets,
+    pushes: state.pushes,
   };
+}
+
+/** A push's largest force component (N) and duration (s) in a link, and the pushes one link holds. */
+const MAX_PUSH_FORCE = 1e5;
+const MAX_PUSH_DURATION = 10;
+const MAX_PUSHES = 1000;
+
+/** `step:body:fx:fy:fz:duration` items, comma-separated; bad ones dropped with a warning; sorted by step. */
+function decodePushes(value: string, warnings: string[]): Push[] {
+  const out: Push[] = [];
+  for (const item of value.split(',')) {
+    if (item === '') continue;
+    const parts = item.split(':');
+    const numbers = [parts[0], parts[2], parts[3], parts[4], parts[5]].map((p) =>
+      p !== undefined && /^-?\d+(\.\d+)?(e-?\d+)?$/i.test(p) ? Number(p) : Number.NaN,
+    );
+    const [step, fx, fy, fz, duration] = numbers as [number, number, number, number, number];
+    const body = parts[1] ?? '';
+    if (
+      parts.length !== 6 ||
+      !Number.isSafeInteger(step) ||
+      step < 0 ||
+      !(RAGDOLL_BODIES as readonly string[]).includes(body) ||
+      ![fx, fy, fz].every((f) => Number.isFinite(f) && Math.abs(f) <= MAX_PUSH_FORCE) ||
+      !(duration > 0 && duration <= MAX_PUSH_DURATION)
+    ) {
+      warnings.push(
+        `push: ${quote(item)} is not step:body:fx:fy:fz:duration (a whole step, a body of the ragdoll, newtons within ±${MAX_PUSH_FORCE}, seconds in (0, ${MAX_PUSH_DURATION}]), ignored`,
+      );
+      continue;
+    }
+    if (out.length >= MAX_PUSHES) {
+      warnings.push(`push: more than ${MAX_PUSHES} pushes, the rest ignored`);
+      break;
+    }
+    out.push({ step, body, force: [fx, fy, fz], duration });
+  }
+  return out.sort((a, b) => a.step - b.step);
 }
 
 /**
@@ -316,6 +364,10 @@ export function encodeHash(state: UrlState, order: readonly string[]): string {
   if (state.muscleModel !== DEFAULT_STATE.muscleModel) parts.push(`muscle=${state.muscleModel}`);
   if (!state.activationDynamics) parts.push('dynamics=off');
   if (state.steps !== null) parts.push(`steps=${state.steps}`);
+  if (state.pushes.length > 0) {
+    const p = state.pushes.map((x) => [x.step, x.body, ...x.force, x.duration].map(String).join(':'));
+    parts.push(`push=${p.join(',')}`);
+  }
   if (state.camera !== null) {
     const c = [...state.camera.position, ...state.camera.target].map(round3);
     parts.push(`cam=${c.join(',')}`);

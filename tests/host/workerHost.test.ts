@@ -3,6 +3,9 @@ import { describe, expect, it } from 'vitest';
 import { knownOf, MAX_STEP_COUNT, SPEED_RANGE, TARGET_RANGE_SLACK } from '../../src/host/messageCheck.ts';
 import {
   allocateFrame,
+  B_COM,
+  B_COP,
+  B_SHARES,
   BODY_STRIDE,
   type FromWorker,
   fitsLayout,
@@ -75,7 +78,7 @@ describe('frame buffers', () => {
     f.points[4] = 1.5;
     f.coordinates[0] = Math.PI;
     const message: FromWorker = { type: 'frame', step: 3, time: 0.006, paused: false, frame: f };
-    expect(transferablesOf(message)).toHaveLength(4);
+    expect(transferablesOf(message)).toHaveLength(5);
     expect(transferablesOf({ type: 'pause', paused: true })).toEqual([]);
     let received: unknown;
     postToPage({ postMessage: (m, transfer) => (received = structuredClone(m, { transfer })) }, message);
@@ -292,12 +295,12 @@ describe('SimHost', () => {
     expect(after.frame.muscles[MUSCLE_STRIDE * muscles.indexOf('semimem_r') + M_EXCITATION]).toBe(0);
   });
 
-  it('keeps pose control off with the free pelvis, and through a restart keeps the run it is given', async () => {
+  it('controls a standing body with the pelvis free, and through a restart keeps the run it is given', async () => {
     const h = harness();
     await h.host.receive(
       init({ config: { ...config, pelvis: 'free' }, excitations: {}, stopAt: null, targets: {} }, true),
     );
-    expect(h.host.poseControlled).toBe(false);
+    expect(h.host.poseControlled).toBe(true);
     await h.host.receive({
       type: 'restart',
       run: { config, excitations: {}, stopAt: null, targets: { hip_flexion_r: 0.5 } },
@@ -306,6 +309,54 @@ describe('SimHost', () => {
     await h.host.receive({ type: 'restart', run: { config, excitations: {}, stopAt: null } });
     expect(h.host.poseControlled).toBe(false);
     expect(h.sent.some((m) => m.type === 'error')).toBe(false);
+  });
+});
+
+describe('SimHost pushes', () => {
+  const free = { config: { ...config, pelvis: 'free' as const }, excitations: {}, stopAt: null, targets: {} };
+
+  it('applies a push from the page at the current step, says so, and a link holding it replays it bit for bit', async () => {
+    const live = harness();
+    await live.host.receive(init(free, true));
+    await live.host.receive({ type: 'step', count: 100 });
+    await live.host.receive({ type: 'push', body: 'pelvis', force: [150, 0, 0], duration: 0.1 });
+    const pushed = live.sent.find((m) => m.type === 'pushed');
+    expect(pushed).toEqual({
+      type: 'pushed',
+      push: { step: 100, body: 'pelvis', force: [150, 0, 0], duration: 0.1 },
+    });
+    await live.host.receive({ type: 'step', count: 200 });
+    const replay = harness();
+    await replay.host.receive(
+      init({ ...free, pushes: [{ step: 100, body: 'pelvis', force: [150, 0, 0], duration: 0.1 }] }, true),
+    );
+    await replay.host.receive({ type: 'step', count: 300 });
+    expect(replay.host.stateHash()).toBe(live.host.stateHash());
+    const still = harness();
+    await still.host.receive(init(free, true));
+    await still.host.receive({ type: 'step', count: 300 });
+    expect(still.host.stateHash()).not.toBe(live.host.stateHash());
+    // The frames carry the COM and the standing controller's centre of pressure and soles.
+    const b = live.frames().at(-1)!.frame.balance;
+    expect(b[B_COM + 1]).toBeGreaterThan(0.8);
+    expect(Number.isFinite(b[B_COP]!)).toBe(true);
+    expect(b[B_SHARES]! + b[B_SHARES + 1]!).toBeCloseTo(1, 6);
+  });
+
+  it('refuses a push of the fixed pelvis or of no body, and runs on unchanged', async () => {
+    const h = harness();
+    await h.host.receive(init({ config, excitations: {}, stopAt: null }, true));
+    const before = h.host.stateHash();
+    await h.host.receive({ type: 'push', body: 'pelvis', force: [150, 0, 0], duration: 0.1 });
+    await h.host.receive({ type: 'push', body: 'hand', force: [150, 0, 0], duration: 0.1 });
+    await h.host.receive({ type: 'push', body: 'torso', force: [150, 0, Number.NaN], duration: 0.1 });
+    const refused = h.sent.filter((m) => m.type === 'error').map((m) => m.message);
+    expect(refused).toEqual([
+      'push.body: the pelvis is fixed: only a free pelvis can be pushed',
+      expect.stringContaining('push.body: "hand" is not a body of the ragdoll'),
+      expect.stringContaining('push.force: must be [fx, fy, fz] in newtons'),
+    ]);
+    expect(h.host.stateHash()).toBe(before);
   });
 });
 
@@ -322,7 +373,7 @@ describe('SimHost at its boundary', () => {
     [
       'an unknown type',
       { type: 'bogus' },
-      'message.type: unknown message type "bogus" (expected one of init, setExcitations, setTargets, poseControl, restart, pause, step, speed, release)',
+      'message.type: unknown message type "bogus" (expected one of init, setExcitations, setTargets, poseControl, restart, pause, step, speed, release, push)',
     ],
     [
       'an unknown target',
@@ -464,7 +515,7 @@ describe('SimHost at its boundary', () => {
     ],
     [
       'a release of something else',
-      { type: 'release', frame: { bodies: [], points: [], muscles: [], coordinates: [] } },
+      { type: 'release', frame: { bodies: [], points: [], muscles: [], coordinates: [], balance: [] } },
       'release.frame.bodies: must be a Float32Array on an ArrayBuffer, got an array',
     ],
     [
@@ -476,6 +527,7 @@ describe('SimHost at its boundary', () => {
           points: new Float32Array(1),
           muscles: new Float32Array(1),
           coordinates: new Float32Array(1),
+          balance: new Float32Array(1),
         },
       },
       'release.frame.coordinates: must be a Float64Array on an ArrayBuffer, got a Float32Array',

@@ -2,6 +2,7 @@ import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { MUSCLE_MODELS, PELVIS_MODES, PRESETS } from '../../src/host/protocol.ts';
 import { poseCoordinates } from '../../src/model/ragdoll/poseCoordinates.ts';
+import { RAGDOLL_BODIES } from '../../src/model/ragdoll/spec.ts';
 import {
   configOf,
   DEFAULT_STATE,
@@ -45,11 +46,23 @@ const baseArb = fc.record({
     nil: null,
   }),
 });
-// Targets only with the fixed pelvis: the free one drops them (with a warning).
+/** Pushes in step order (ties kept in order), any body but the pelvis when it is fixed. */
+const pushesArb = (pelvis: string) =>
+  fc
+    .array(
+      fc.record({
+        step: fc.integer({ min: 0, max: 1_000_000 }),
+        body: fc.constantFrom(...RAGDOLL_BODIES.filter((b) => pelvis === 'free' || b !== 'pelvis')),
+        force: fc.tuple(mm, mm, mm),
+        duration: fc.integer({ min: 1, max: 1000 }).map((ms) => ms / 1000),
+      }),
+      { maxLength: 4 },
+    )
+    .map((p) => p.sort((a, b) => a.step - b.step));
 const stateArb: fc.Arbitrary<UrlState> = baseArb.chain((base) =>
-  (base.pelvis === 'fixed' ? fc.option(targetsArb, { nil: null }) : fc.constant(null)).map(
-    (targets): UrlState => ({ ...base, targets }),
-  ),
+  fc
+    .tuple(fc.option(targetsArb, { nil: null }), pushesArb(base.pelvis))
+    .map(([targets, pushes]): UrlState => ({ ...base, targets, pushes })),
 );
 
 describe('pose URL', () => {
@@ -120,7 +133,7 @@ describe('pose URL', () => {
     expect(warnings).toHaveLength(11);
   });
 
-  it('reads pose targets, clamps or drops bad ones, and needs the fixed pelvis', () => {
+  it('reads pose targets, clamps or drops bad ones, on either pelvis', () => {
     const knee = coordinates.find((c) => c.name === 'knee_angle_r')!;
     const ok = decodeHash('#target=knee_angle_r:-1.05,hip_flexion_r:0.5&pelvis=fixed', muscles, coordinates);
     expect(ok.warnings).toEqual([]);
@@ -142,13 +155,34 @@ describe('pose URL', () => {
     }
     expect(bad.warnings).toHaveLength(4);
     const free = decodeHash('#target=knee_angle_r:-1&pelvis=free', muscles, coordinates);
-    expect(free.state.targets).toBeNull();
-    expect(free.warnings.join('\n')).toContain('fixed pelvis');
+    expect(free.state.targets).toEqual({ knee_angle_r: -1 });
+    expect(free.warnings).toEqual([]);
     // Without the coordinates every target is unknown, never kept.
     expect(decodeHash('#target=knee_angle_r:-1', muscles).state.targets).toEqual({});
     const html = decodeHash(`#target=${encodeURIComponent('<b>x</b>')}:1`, muscles, coordinates);
     expect(html.state.targets).toEqual({});
     expect(html.warnings.join('\n')).toContain('"<b>x</b>"');
+  });
+
+  it('reads pushes, drops bad ones with a warning, and the pelvis only when it is free', () => {
+    const ok = decodeHash('#pelvis=free&push=900:torso:0:0:-150:0.1,500:pelvis:150:0:0:0.1', muscles);
+    expect(ok.warnings).toEqual([]);
+    expect(ok.state.pushes).toEqual([
+      { step: 500, body: 'pelvis', force: [150, 0, 0], duration: 0.1 },
+      { step: 900, body: 'torso', force: [0, 0, -150], duration: 0.1 },
+    ]);
+    expect(encodeHash(ok.state, muscles)).toBe(
+      '#pelvis=free&preset=seed&push=500:pelvis:150:0:0:0.1,900:torso:0:0:-150:0.1',
+    );
+    const bad = decodeHash(
+      '#pelvis=free&push=1.5:pelvis:1:0:0:0.1,5:hand:1:0:0:0.1,5:torso:1:0:0,5:torso:1e9:0:0:0.1,5:torso:1:0:0:0,5:torso:1:0:0:0.2',
+      muscles,
+    );
+    expect(bad.state.pushes).toEqual([{ step: 5, body: 'torso', force: [1, 0, 0], duration: 0.2 }]);
+    expect(bad.warnings).toHaveLength(5);
+    const fixed = decodeHash('#pelvis=fixed&push=5:pelvis:1:0:0:0.1', muscles);
+    expect(fixed.state.pushes).toEqual([]);
+    expect(fixed.warnings.join('\n')).toContain('pelvis is fixed');
   });
 
   it('quantises pose targets to 1e-4 rad', () => {

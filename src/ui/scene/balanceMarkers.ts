@@ -3,14 +3,7 @@
 // it, and the centre of pressure of the ground force the controller asks for. Lines and points only (cheap in
 // software rendering); the colours differ in hue and brightness, so they read without colour vision too.
 import * as THREE from 'three';
-
-/** Floats in a frame's balance record: COM (3), centre of pressure (3), soles' corners (2 x 4 x 3), shares (2). */
-export const BALANCE_STRIDE = 3 + 3 + 24 + 2;
-/** Offsets into the record. */
-export const B_COM = 0;
-export const B_COP = 3;
-export const B_SOLES = 6;
-export const B_SHARES = 30;
+import { B_COM, B_COP, B_SHARES, B_SOLES } from '../../host/protocol.ts';
 
 /** Light sky blue (COM), orange (centre of pressure), pale grey (support). */
 const COM_COLOUR = 0x7fd3ff;
@@ -41,8 +34,9 @@ export class BalanceMarkers {
     this.root.visible = false;
   }
 
-  /** Draws a frame's balance record (BALANCE_STRIDE floats at `at`) on the floor at height floorY. */
-  update(record: Float32Array, at: number, floorY: number): void {
+  /** Draws a frame's balance record (FrameBuffers.balance) on the floor at height floorY. */
+  update(record: Float32Array, floorY: number): void {
+    const at = 0;
     this.root.visible = true;
     const y = floorY + LIFT;
     // The soles in contact (share > 0), each as its four edges, and the hull around the supporting corners.
@@ -69,6 +63,9 @@ export class BalanceMarkers {
     this.support.geometry.setDrawRange(0, n / 3);
     this.support.geometry.attributes.position!.needsUpdate = true;
     // The COM: a cross on the floor under it and the plumb line up to it.
+    // No standing controller: the COM alone.
+    const cop = Number.isFinite(record[at + B_COP]!);
+    this.cop.visible = cop;
     const cx = record[at + B_COM]!;
     const cy = record[at + B_COM + 1]!;
     const cz = record[at + B_COM + 2]!;

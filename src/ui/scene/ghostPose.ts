@@ -8,7 +8,8 @@ import type { Model } from '../../model/schema.ts';
 
 /**
  * Body poses (px, py, pz, qx, qy, qz, qw per body, in the ragdoll's body order, which is the frame's) of
- * `start` with `targets` over it (coordinate -> rad or m, OpenSim names). Head and arms ride on the torso.
+ * `start` with `targets` over it (coordinate -> rad or m, OpenSim names). Head and arms ride on the torso. With
+ * `planted` (the body standing on its feet), the pose is moved so that its feet stand where the start's stood.
  */
 export function ghostPoses(
   model: Model,
@@ -16,11 +17,25 @@ export function ghostPoses(
   start: Readonly<Record<string, number>>,
   targets: Readonly<Record<string, number>>,
   out = new Float32Array(BODY_STRIDE * spec.bodies.length),
+  planted = false,
 ): Float32Array {
-  posesAt(model, spec, { ...start, ...targets }).forEach((pose, i) => {
+  const poses = posesAt(model, spec, { ...start, ...targets });
+  let dx = 0;
+  let dy = 0;
+  let dz = 0;
+  if (planted) {
+    const before = posesAt(model, spec, start);
+    const feet = spec.bodies.flatMap((b, i) => (b.name.startsWith('foot_') ? [i] : []));
+    for (const f of feet) {
+      dx += (before[f]!.translation.x - poses[f]!.translation.x) / feet.length;
+      dy += (before[f]!.translation.y - poses[f]!.translation.y) / feet.length;
+      dz += (before[f]!.translation.z - poses[f]!.translation.z) / feet.length;
+    }
+  }
+  poses.forEach((pose, i) => {
     const q = fromMat3(pose.rotation);
     const t = pose.translation;
-    out.set([t.x, t.y, t.z, q.x, q.y, q.z, q.w], BODY_STRIDE * i);
+    out.set([t.x + dx, t.y + dy, t.z + dz, q.x, q.y, q.z, q.w], BODY_STRIDE * i);
   });
   return out;
 }

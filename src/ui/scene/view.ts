@@ -6,6 +6,7 @@ import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { mergeGeometries } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
 import { type FrameBuffers, M_POINT_COUNT, MUSCLE_STRIDE, type SimLayout } from '../../host/protocol.ts';
 import type { CameraState } from '../urlState.ts';
+import { BalanceMarkers } from './balanceMarkers.ts';
 import { BodyMeshes } from './bodies.ts';
 import { MUSCLE_WIDTH, MuscleLines } from './muscleLines.ts';
 import { nearestMuscle } from './picking.ts';
@@ -72,6 +73,8 @@ export class SceneView {
   private counts = new Float32Array(0);
   private screen = new Float32Array(0);
   private floorPlaced = false;
+  /** The support, COM and centre of pressure on the floor (the free pelvis only). */
+  private readonly balance = new BalanceMarkers();
   private selected = -1;
   private hovered = -1;
   private framed = false;
@@ -122,6 +125,7 @@ export class SceneView {
     this.grid.renderOrder = -2;
     this.ground.add(this.grid);
     this.scene.add(this.ground);
+    this.scene.add(this.balance.root);
 
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.enableDamping = false;
@@ -267,6 +271,8 @@ export class SceneView {
       this.placeFloor(this.layout, frame.bodies);
       this.floorPlaced = true;
     }
+    if (this.layout.groundHeight !== null) this.balance.update(frame.balance, this.shadow.floorY);
+    else this.balance.hide();
     this.needsRender = true;
   }
 
@@ -390,6 +396,7 @@ export class SceneView {
     this.warm?.bodies.dispose();
     this.warm?.muscles.dispose();
     disposeChildren(this.ground);
+    this.balance.dispose();
     this.shadow.dispose();
     this.renderer.dispose();
     this.renderer.domElement.remove();
