@@ -85,7 +85,14 @@ describe('sim CLI: reach', () => {
       'error: --push: the pelvis is fixed (push it with --pelvis free)\n',
     ],
     [
-      ['--target', '{}', '--pelvis', 'free', '--push', '[{"t": 0, "duration": 0.1, "body": "hand", "force": [1, 0, 0]}]'],
+      [
+        '--target',
+        '{}',
+        '--pelvis',
+        'free',
+        '--push',
+        '[{"t": 0, "duration": 0.1, "body": "hand", "force": [1, 0, 0]}]',
+      ],
       "error: --push: unknown body 'hand' (expected one of pelvis,",
     ],
     [
