@@ -1,7 +1,7 @@
 // Browser benchmarks of the built app in headless Chromium (prints figures; asserts nothing):
 //   navigation start -> first simulation frame on screen (median of several loads),
 //   sustained frames per second with all 92 muscles drawn, and simulated time / wall time.
-// Usage: npx tsx scripts/bench-app.ts [--seconds 10] [--loads 5]
+// Usage: npx tsx scripts/bench-app.ts [--seconds 10] [--loads 5] [--hash '#target=&pelvis=free&preset=seed']
 // It builds the app into a folder of its own (never dist/, which the e2e suite rebuilds at the same time), starts
 // `vite preview` on it and stops that process (by its own pid) when done.
 
@@ -22,9 +22,13 @@ const flag = (name: string, fallback: number) => {
 };
 const SECONDS = flag('seconds', 10);
 const LOADS = flag('loads', 5);
-/** A moving body: the knee-flexion preset's right hamstrings, sartorius and gracilis. */
-const HASH =
-  '#a=semimem_r:0.3,semiten_r:0.3,bifemlh_r:0.3,bifemsh_r:0.3,sar_r:0.5,grac_r:0.5&pelvis=fixed&preset=seed';
+/**
+ * The scene: a moving body (the knee-flexion pattern's right hamstrings, sartorius and gracilis), or `--hash` (e.g.
+ * '#target=&pelvis=free&preset=seed': standing under the pose controller).
+ */
+const HASH = args.includes('--hash')
+  ? args[args.indexOf('--hash') + 1]!
+  : '#a=semimem_r:0.3,semiten_r:0.3,bifemlh_r:0.3,bifemsh_r:0.3,sar_r:0.5,grac_r:0.5&pelvis=fixed&preset=seed';
 
 const print = (line: string) => process.stdout.write(`${line}\n`);
 

@@ -4,6 +4,7 @@
 import '../../node_modules/lil-gui/dist/lil-gui.css';
 import './style.css';
 import {
+  B_COM,
   M_ACTIVATION,
   M_EXCITATION,
   M_FIBER_LENGTH,
@@ -385,7 +386,9 @@ export class App {
       this.muscleValues.set(f.frame.muscles);
       const text = f.paused || now - this.lastText >= READOUT_TEXT_MS;
       if (text) this.lastText = now;
-      this.readouts.update(this.layout.coordinates, f.frame.coordinates, f.time, f.step, text);
+      const floor = this.layout.groundHeight;
+      const com = floor === null ? Number.NaN : f.frame.balance[B_COM + 1]! - floor;
+      this.readouts.update(this.layout.coordinates, f.frame.coordinates, f.time, f.step, text, com);
       this.panel.setPaused(f.paused);
       const m = this.selected;
       this.plots.push(

@@ -24,6 +24,7 @@ export class Readouts {
   private readonly stepsPerSecond: HTMLElement;
   private readonly fps: HTMLElement;
   private readonly step: HTMLElement;
+  private readonly com: HTMLElement;
 
   constructor(doc: Document) {
     const el = (tag: string, text = '') => {
@@ -56,6 +57,7 @@ export class Readouts {
     };
     this.time = stat('t (s)', 'sim-time');
     this.step = stat('step', 'sim-step');
+    this.com = stat('COM height (m)', 'com-height');
     this.stepsPerSecond = stat('steps/s', 'steps-per-second');
     this.fps = stat('fps', 'fps');
     this.element.append(table, stats);
@@ -71,7 +73,16 @@ export class Readouts {
    * only when `text` is set (the app does that about ten times a second and on a paused frame): text that
    * changes makes the browser repaint it, and that cost frames in a software-rendered page.
    */
-  update(names: readonly string[], coordinates: Float64Array, time: number, step: number, text = true): void {
+  update(
+    names: readonly string[],
+    coordinates: Float64Array,
+    time: number,
+    step: number,
+    text = true,
+    /** The whole body's centre of mass height above the floor, m (NaN: no floor). */
+    comHeight = Number.NaN,
+  ): void {
+    this.com.dataset.value = String(comHeight);
     for (let i = 0; i < names.length; i++) {
       const cell = this.cells.get(names[i]!);
       if (!cell) continue;
@@ -83,6 +94,7 @@ export class Readouts {
     this.step.dataset.value = String(step);
     if (!text) return;
     this.time.textContent = time.toFixed(3);
+    this.com.textContent = Number.isFinite(comHeight) ? comHeight.toFixed(3) : '–';
     this.step.textContent = String(step);
   }
 

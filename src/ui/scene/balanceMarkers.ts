@@ -1,6 +1,6 @@
 // What the standing controller balances, drawn on the floor: the soles in contact (the support polygon: their
-// outlines and the convex hull around them), the centre of mass projected on the floor with a plumb line up to
-// it, and the centre of pressure of the ground force the controller asks for. Lines and points only (cheap in
+// outlines and the convex hull around them), the centre of mass (a cross on the floor under it and one at it),
+// and the centre of pressure of the ground force the controller asks for. Lines and points only (cheap in
 // software rendering); the colours differ in hue and brightness, so they read without colour vision too.
 import * as THREE from 'three';
 import { B_COM, B_COP, B_SHARES, B_SOLES } from '../../host/protocol.ts';
@@ -22,7 +22,7 @@ export class BalanceMarkers {
   private readonly com: THREE.LineSegments;
   private readonly cop: THREE.LineSegments;
   private readonly supportPositions = new Float32Array(3 * 2 * (8 + 8));
-  private readonly comPositions = new Float32Array(3 * 2 * 3);
+  private readonly comPositions = new Float32Array(3 * 2 * 4);
   private readonly copPositions = new Float32Array(3 * 2 * 2);
   private readonly hull: number[] = [];
 
@@ -62,32 +62,17 @@ export class BalanceMarkers {
     }
     this.support.geometry.setDrawRange(0, n / 3);
     this.support.geometry.attributes.position!.needsUpdate = true;
-    // The COM: a cross on the floor under it and the plumb line up to it.
-    // No standing controller: the COM alone.
-    const cop = Number.isFinite(record[at + B_COP]!);
-    this.cop.visible = cop;
+    // The COM: a cross on the floor under it and a small upright cross at it. (A plumb line from the floor up to
+    // it cost SwiftShader about a second a frame: measured with scripts/bench-app.ts, 0.8 fps against 58.)
     const cx = record[at + B_COM]!;
     const cy = record[at + B_COM + 1]!;
     const cz = record[at + B_COM + 2]!;
+    // biome-ignore format: one segment a line
     this.comPositions.set([
-      cx - CROSS,
-      y,
-      cz,
-      cx + CROSS,
-      y,
-      cz,
-      cx,
-      y,
-      cz - CROSS,
-      cx,
-      y,
-      cz + CROSS,
-      cx,
-      y,
-      cz,
-      cx,
-      cy,
-      cz,
+      cx - CROSS, y, cz, cx + CROSS, y, cz,
+      cx, y, cz - CROSS, cx, y, cz + CROSS,
+      cx - CROSS, cy, cz, cx + CROSS, cy, cz,
+      cx, cy - CROSS, cz, cx, cy + CROSS, cz,
     ]);
     this.com.geometry.attributes.position!.needsUpdate = true;
     // The centre of pressure: a diagonal cross.

@@ -1,0 +1,51 @@
+// Standing with the pelvis free in the browser: the muscles alone hold the body up, a push from the panel is
+// survived, a named pose is taken standing, and the link holds the push.
+import { expect, type Page, test } from '@playwright/test';
+import { NAMED_POSES } from '../src/ui/poses.ts';
+import { open, simTime, track, value } from './helpers.ts';
+
+const comHeight = (page: Page) => value(page, '[data-testid="com-height"]');
+
+test('a standing link stays up; a 15 N s push forward from the panel is survived, still standing 3 s later; the link holds the push', async ({
+  page,
+}) => {
+  await open(page, '#target=&pelvis=free&preset=seed');
+  await expect(page.locator('[data-role="pose-control"] input')).toBeChecked();
+  await expect.poll(() => simTime(page), { timeout: 30_000 }).toBeGreaterThan(1);
+  const standing = await comHeight(page);
+  expect(standing).toBeGreaterThan(0.8);
+  await page.locator('[data-folder="push"] > .lil-title').click();
+  await page.locator('[data-push="forward"] button').click();
+  await expect(page).toHaveURL(/push=\d+:pelvis:150:0:0:0\.1/);
+  const pushedAt = await simTime(page);
+  // Three simulated seconds later (the push lasts 0.1 s) the COM has never dropped below 0.8 of its height.
+  let lowest = Number.POSITIVE_INFINITY;
+  await expect
+    .poll(
+      async () => {
+        lowest = Math.min(lowest, await comHeight(page));
+        return simTime(page);
+      },
+      { timeout: 60_000, intervals: [50] },
+    )
+    .toBeGreaterThan(pushedAt + 3);
+  expect(lowest).toBeGreaterThan(0.8 * standing);
+  expect(await comHeight(page)).toBeGreaterThan(0.97 * standing);
+});
+
+test('choosing "Squat" standing settles both knees within 5 deg of -60 (t = 2-3 s), the body on its feet', async ({
+  page,
+}) => {
+  const squat = NAMED_POSES.find((p) => p.id === 'squat')!;
+  await open(page, '#pelvis=free&preset=seed');
+  await page.locator('[data-folder="pose"] > .lil-title').click();
+  await page.locator(`[data-pose="${squat.id}"] button`).click();
+  await expect(page).toHaveURL(/target=.*knee_angle_r:-1\.0472.*&pelvis=free/);
+  await track(page, ['knee_angle_r'], 2, 50_000);
+  const k = await track(page, ['knee_angle_r', 'knee_angle_l'], 3, 50_000);
+  for (const name of ['knee_angle_r', 'knee_angle_l']) {
+    expect(k[name]!.min).toBeGreaterThan(-65);
+    expect(k[name]!.max).toBeLessThan(-55);
+  }
+  expect(await comHeight(page)).toBeGreaterThan(0.6);
+});
