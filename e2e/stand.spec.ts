@@ -1,8 +1,10 @@
 // Standing with the pelvis free in the browser: the muscles alone hold the body up, a push from the panel is
 // survived, a named pose is taken standing, and the link holds the push.
+
+import { execFileSync } from 'node:child_process';
 import { expect, type Page, test } from '@playwright/test';
 import { NAMED_POSES } from '../src/ui/poses.ts';
-import { open, simTime, track, value } from './helpers.ts';
+import { coordinate, open, physicsStep, simStep, simTime, track, value } from './helpers.ts';
 
 const comHeight = (page: Page) => value(page, '[data-testid="com-height"]');
 
@@ -48,4 +50,51 @@ test('choosing "Squat" standing settles both knees within 5 deg of -60 (t = 2-3 
     expect(k[name]!.max).toBeLessThan(-55);
   }
   expect(await comHeight(page)).toBeGreaterThan(0.6);
+});
+
+test('determinism: a standing run with a push, in the browser and in the Node CLI, gives the same doubles', async ({
+  page,
+}) => {
+  const steps = 1000;
+  await open(page, `#target=&pelvis=free&preset=opensim&steps=${steps}&push=250:pelvis:150:0:0:0.1`);
+  await expect.poll(() => simStep(page), { timeout: 40_000 }).toBe(steps);
+  const duration = steps * (await physicsStep(page));
+  const out = execFileSync(
+    'npm',
+    [
+      'run',
+      '-s',
+      'sim',
+      '--',
+      'reach',
+      '--target',
+      '{}',
+      '--pelvis',
+      'free',
+      '--preset',
+      'opensim',
+      '--duration',
+      String(duration),
+      '--sample-dt',
+      String(duration),
+      '--push',
+      JSON.stringify([
+        { t: 250 * (await physicsStep(page)), duration: 0.1, body: 'pelvis', force: [150, 0, 0] },
+      ]),
+    ],
+    { encoding: 'utf8' },
+  );
+  const cli = JSON.parse(out) as { columns: string[]; rows: number[][] };
+  const last = cli.rows[cli.rows.length - 1]!;
+  const names = await page
+    .locator('[data-coordinate]')
+    .evaluateAll((els) => els.map((e) => e.getAttribute('data-coordinate')!));
+  expect(names.length).toBeGreaterThanOrEqual(10);
+  for (const name of names) {
+    const column = cli.columns.indexOf(name);
+    expect(column, name).toBeGreaterThan(0);
+    expect(await coordinate(page, name), name).toBe(last[column]! * (180 / Math.PI));
+  }
+  // Standing all along: the CLI's COM height at the end.
+  expect(last[cli.columns.indexOf('com_y')]!).toBeGreaterThan(0.8);
 });
