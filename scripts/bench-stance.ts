@@ -27,6 +27,7 @@ const SECONDS = Number(flag('seconds', '60'));
 const PRESETS = flag('presets', 'seed,opensim').split(',') as Preset[];
 const PUSHES = flag('pushes', 'true') === 'true';
 const DEG = Math.PI / 180;
+const print = (line: string) => process.stdout.write(`${line}\n`);
 
 interface Outcome {
   fell: number | null;
@@ -103,25 +104,25 @@ async function run(
 }
 
 const cm = (m: number) => (100 * m).toFixed(2);
-console.log(`load_avg_1m=${loadavg()[0]!.toFixed(2)}`);
+print(`load_avg_1m=${loadavg()[0]!.toFixed(2)}`);
 for (const preset of PRESETS) {
   const quiet = await run(preset, SECONDS, {}, undefined, true);
-  console.log(
+  print(
     `${preset} quiet ${SECONDS} s: fell=${quiet.fell ?? 'no'} drift=${cm(quiet.drift)} cm sway_rms=${cm(quiet.sway)} cm tick_median=${quiet.tickMedianUs.toFixed(0)} us tick_p99=${quiet.tickP99Us.toFixed(0)} us rtf(with tick timing)=${quiet.rtf.toFixed(2)}`,
   );
   const free = await run(preset, 20, {});
-  console.log(`${preset} quiet 20 s, loop untimed: rtf=${free.rtf.toFixed(2)}`);
+  print(`${preset} quiet 20 s, loop untimed: rtf=${free.rtf.toFixed(2)}`);
   const squat = await run(preset, 10, {
     hip_flexion_r: 45 * DEG,
     hip_flexion_l: 45 * DEG,
     knee_angle_r: -60 * DEG,
     knee_angle_l: -60 * DEG,
   });
-  console.log(
+  print(
     `${preset} squat 10 s: fell=${squat.fell ?? 'no'} worst_last_1s=${squat.worst.toFixed(2)} deg drift=${cm(squat.drift)} cm`,
   );
   const one = await run(preset, 10, { hip_flexion_r: 45 * DEG, knee_angle_r: -60 * DEG });
-  console.log(
+  print(
     `${preset} single leg 10 s: fell=${one.fell ?? 'no'} worst_last_1s=${one.worst.toFixed(2)} deg problem=${one.problem ?? 'none'}`,
   );
   if (!PUSHES) continue;
@@ -138,7 +139,7 @@ for (const preset of PRESETS) {
       if (o.fell !== null || o.drift > 0.05) break;
       survived = impulse;
     }
-    console.log(
+    print(
       `${preset} push ${name}: largest survived ${survived} N s (0.1 s at ${(survived * 10).toFixed(0)} N)`,
     );
   }

@@ -1,7 +1,12 @@
 // The linear muscle-force models of static optimisation against the muscle core they summarise.
 
 import { describe, expect, it } from 'vitest';
-import { createLinearForces, heldFiberForce, modelForceAt, rigidTendonForce } from '../../src/control/muscleForce.ts';
+import {
+  createLinearForces,
+  heldFiberForce,
+  modelForceAt,
+  rigidTendonForce,
+} from '../../src/control/muscleForce.ts';
 import { musclesFor } from '../../src/model/muscle/choice.ts';
 import { staticEquilibriumFiberLength } from '../../src/model/muscle/equilibrium.ts';
 import { createMuscleModel, createMuscleModelOutput } from '../../src/model/muscle/model.ts';
@@ -109,7 +114,12 @@ describe('modelForceAt (Millard and De Groote muscles)', () => {
         const tendon = e.tendonForce;
         modelForceAt(
           mm,
-          { fiberLengths, mtuLengths: Float64Array.of(mtu), mtuSpeeds: null, activations: Float64Array.of(a) },
+          {
+            fiberLengths,
+            mtuLengths: Float64Array.of(mtu),
+            mtuSpeeds: null,
+            activations: Float64Array.of(a),
+          },
           0,
           out,
           0,
