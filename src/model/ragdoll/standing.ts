@@ -1,6 +1,7 @@
-// The standing pose: the body upright on flat feet, leaned about the ankles so that its centre of mass lies over
-// the feet rather than behind the ankles (where gait2392's default pose puts it). The pelvis tilts forward by the
-// lean and both ankles dorsiflex by it, so the soles stay flat; nothing else moves.
+// The standing pose: the body on flat feet, leaned about the ankles so that its centre of mass lies over the feet
+// rather than behind the ankles (where gait2392's default pose puts it). The pelvis tilts forward by the lean and
+// each ankle takes what keeps its sole flat (gait2392's pelvis tilt, hip flexion, knee and ankle angles turn about
+// nearly parallel axes: the sole's pitch is their sum); nothing else moves.
 import type { Model } from '../schema.ts';
 import { ragdollColliders } from './colliders.ts';
 import { posesAt, type RagdollSpec } from './spec.ts';
@@ -9,8 +10,9 @@ import { posesAt, type RagdollSpec } from './spec.ts';
 export const STANDING_COM_ALONG_FOOT = 0.4;
 
 /**
- * The standing pose's coordinates (rad): pelvis_tilt = -lean, ankle_angle_r = ankle_angle_l = lean, with the
- * lean that puts the COM over `along` of the soles from heel to toe (0 heel, 1 toe), the others at `base`.
+ * The standing pose's coordinates (rad): pelvis_tilt = -lean and ankle_angle_s = lean - hip_flexion_s -
+ * knee_angle_s (flat soles), with the lean that puts the COM over `along` of the soles from heel to toe (0 heel,
+ * 1 toe), the others at `base` (a squat's hips and knees, say).
  */
 export function standingPose(
   model: Model,
@@ -32,7 +34,14 @@ export function standingPose(
       z: box.center.z,
     };
   });
-  const pose = (lean: number) => ({ ...base, pelvis_tilt: -lean, ankle_angle_r: lean, ankle_angle_l: lean });
+  const flat = (side: string, lean: number) =>
+    lean - (base[`hip_flexion_${side}`] ?? 0) - (base[`knee_angle_${side}`] ?? 0);
+  const pose = (lean: number) => ({
+    ...base,
+    pelvis_tilt: -lean,
+    ankle_angle_r: flat('r', lean),
+    ankle_angle_l: flat('l', lean),
+  });
   // x of the COM less x of the wanted point over the feet, at a lean: the lean's root by the secant method.
   const offset = (lean: number): number => {
     const poses = posesAt(model, spec, pose(lean));

@@ -4,6 +4,7 @@
 import { BODY_STRIDE } from '../../host/protocol.ts';
 import { fromMat3 } from '../../model/math/quat.ts';
 import { posesAt, type RagdollSpec } from '../../model/ragdoll/spec.ts';
+import { standingPose } from '../../model/ragdoll/standing.ts';
 import type { Model } from '../../model/schema.ts';
 
 /**
@@ -19,7 +20,10 @@ export function ghostPoses(
   out = new Float32Array(BODY_STRIDE * spec.bodies.length),
   planted = false,
 ): Float32Array {
-  const poses = posesAt(model, spec, { ...start, ...targets });
+  // Standing, the ankles and the pelvis's pitch are the balance's: the ghost leans as the controller will, its
+  // soles flat and its COM over the feet.
+  const posed = { ...start, ...targets };
+  const poses = posesAt(model, spec, planted ? standingPose(model, spec, undefined, posed) : posed);
   let dx = 0;
   let dy = 0;
   let dz = 0;
