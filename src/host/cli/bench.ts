@@ -1,10 +1,22 @@
-// `bench [--seconds S] [--warmup S] [--muscle-model thelen|millard|degroote]`: the default simulation (seed preset,
-// pelvis fixed, all 92 muscles at 0.3, Thelen muscles unless asked otherwise) after an untimed warm-up (default 20 simulated seconds), timed over S simulated seconds (default 20). Prints steps per second, microseconds per
+// `bench [--seconds S] [--warmup S] [--muscle-model thelen|millard|degroote] [--stand true|false]`: the default
+// simulation (seed preset, pelvis fixed, all 92 muscles at 0.3, Thelen muscles unless asked otherwise), or with
+// `--stand true` the body standing on its feet under the pose controller (pelvis free, the controller's ticks
+// timed in the loop), after an untimed warm-up (default 20 simulated seconds), timed over S simulated seconds
+// (default 20). Prints steps per second, microseconds per
 // step split into physics (Rapier, body I/O, joint torques) and muscles (paths, fibers, forces), and a last
 // line rtf=<real-time factor>. A benchmark, not a test: wall-clock numbers depend on the machine's load.
 import { loadavg } from 'node:os';
+import { PoseController } from '../../control/poseController.ts';
 import { DEFAULT_DT, Simulation } from '../../sim/simulation.ts';
-import { loadModel, muscleModelFlag, parseFlags, positiveNumber, type Warn, wholeSteps } from './io.ts';
+import {
+  choice,
+  loadModel,
+  muscleModelFlag,
+  parseFlags,
+  positiveNumber,
+  type Warn,
+  wholeSteps,
+} from './io.ts';
 import { checkSteps } from './limits.ts';
 
 // Untimed: the body settles (under 2 s) and V8 finishes tiering Rapier's WASM and the step's JS up in the
@@ -17,7 +29,9 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     seconds: { default: '20' },
     warmup: { default: String(WARMUP_S) },
     'muscle-model': { default: 'thelen' },
+    stand: { default: 'false' },
   });
+  const stand = choice('stand', flags.stand, ['true', 'false'] as const) === 'true';
   const seconds = positiveNumber('seconds', flags.seconds);
   const warmup = positiveNumber('warmup', flags.warmup);
   // The Simulation's step, known before building one: refused flags cost no Rapier world.
@@ -34,13 +48,16 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
   const excitations = Object.fromEntries(model.muscles.map((m) => [m.name, EXCITATION]));
   const sim = await Simulation.create(model, {
     preset: 'seed',
-    pelvis: 'fixed',
-    excitations,
+    pelvis: stand ? 'free' : 'fixed',
+    excitations: stand ? {} : excitations,
     muscles: muscleModel.muscles,
     clock: () => performance.now(),
   });
   try {
-    sim.step(warm.steps);
+    const controller = stand ? new PoseController(model, sim) : null;
+    controller?.setTargets({});
+    const advance = (n: number) => (controller ? controller.step(n) : sim.step(n));
+    advance(warm.steps);
     sim.resetTimings();
     const steps = timed.steps;
     // What ran, which the rounding to whole steps may have moved from the flags (then warned about).
@@ -48,14 +65,16 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     const warmed = Number((warm.steps * sim.dt).toPrecision(12));
     const cpu0 = process.cpuUsage();
     const t0 = performance.now();
-    sim.step(steps);
+    advance(steps);
     const wall = (performance.now() - t0) / 1000;
     const cpu = process.cpuUsage(cpu0);
     const perStep = (s: number) => (s / steps) * 1e6;
     const physics = perStep(sim.timings.physicsSeconds);
     const muscles = perStep(sim.timings.muscleSeconds);
     const lines = [
-      `simulation: seed preset, pelvis fixed, ${model.muscles.length} ${muscleModel.name} muscles at ${EXCITATION}, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up`,
+      stand
+        ? `simulation: seed preset, standing (pelvis free) under the pose controller, ${model.muscles.length} ${muscleModel.name} muscles, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up; the controller's ticks are in us_per_step, not in physics or muscles`
+        : `simulation: seed preset, pelvis fixed, ${model.muscles.length} ${muscleModel.name} muscles at ${EXCITATION}, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up`,
       `steps_per_s=${(steps / wall).toFixed(0)}`,
       `us_per_step=${perStep(wall).toFixed(1)} physics=${physics.toFixed(1)} muscles=${muscles.toFixed(1)} muscle_share=${((100 * muscles) / (physics + muscles)).toFixed(1)}%`,
       // Other processes slow a 2-core machine down: the load average and this process's CPU time tell how much.

@@ -126,6 +126,16 @@ describe('sim CLI: --muscle-model', () => {
 });
 
 describe('sim CLI: bench', () => {
+  it('--stand true times the standing controller with the pelvis free; another value is refused', async () => {
+    const r = await cli('bench', '--seconds', '0.1', '--warmup', '0.1', '--stand', 'true');
+    expect(r.code).toBe(0);
+    expect(r.stdout).toContain('standing (pelvis free) under the pose controller');
+    expect(r.stdout.trim().split('\n').at(-1)).toMatch(/^rtf=[\d.]+$/);
+    const bad = await cli('bench', '--stand', 'yes');
+    expect(bad.code).toBe(2);
+    expect(bad.stderr).toBe("error: --stand must be one of true|false, got 'yes'\n");
+  });
+
   it('prints steps per second, the physics/muscle split, and rtf= last', async () => {
     const r = await cli('bench', '--seconds', '0.2', '--warmup', '0.1');
     expect(r.code).toBe(0);
