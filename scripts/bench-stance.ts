@@ -106,6 +106,8 @@ async function run(
 const cm = (m: number) => (100 * m).toFixed(2);
 print(`load_avg_1m=${loadavg()[0]!.toFixed(2)}`);
 for (const preset of PRESETS) {
+  // Untimed: V8 tiers the controller's and Rapier's code up first (a cold start puts JIT pauses in the p99).
+  await run(preset, 5, {});
   const quiet = await run(preset, SECONDS, {}, undefined, true);
   print(
     `${preset} quiet ${SECONDS} s: fell=${quiet.fell ?? 'no'} drift=${cm(quiet.drift)} cm sway_rms=${cm(quiet.sway)} cm tick_median=${quiet.tickMedianUs.toFixed(0)} us tick_p99=${quiet.tickP99Us.toFixed(0)} us rtf(with tick timing)=${quiet.rtf.toFixed(2)}`,
