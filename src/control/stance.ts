@@ -18,7 +18,7 @@
 // moment about the COM is tau_p.
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
 import { hypot2 } from '../model/math/libm.ts';
-import { ragdollColliders } from '../model/ragdoll/colliders.ts';
+import { soleOf } from '../model/ragdoll/colliders.ts';
 import { posesAt } from '../model/ragdoll/spec.ts';
 import type { Model } from '../model/schema.ts';
 import type { Plant } from './plant.ts';
@@ -111,12 +111,9 @@ export class Stance {
     readonly gains: StanceGains = DEFAULT_STANCE_GAINS,
   ) {
     const spec = plant.spec;
-    const colliders = ragdollColliders(spec);
-    this.feet = ['r', 'l'].map((side) => {
-      const body = spec.bodies.findIndex((b) => b.name === `foot_${side}`);
-      const box = colliders.find((c) => c.body === body)?.shapes.find((s) => s.kind === 'box');
-      if (body < 0 || !box || box.kind !== 'box')
-        throw new Error(`stance: the ragdoll has no foot_${side} sole`);
+    this.feet = (['r', 'l'] as const).map((side) => {
+      const sole = soleOf(spec, side);
+      const body = sole.body;
       const moves = statics.frames.movedBy[body]!;
       const leg = Int32Array.from(
         statics.coordinates.flatMap((c, k) => (!c.startsWith('lumbar') && c.endsWith(`_${side}`) ? [k] : [])),
@@ -124,11 +121,11 @@ export class Stance {
       const ankle = statics.coordinates.indexOf(`ankle_angle_${side}`);
       return {
         body,
-        x0: box.center.x - box.halfExtents.x,
-        x1: box.center.x + box.halfExtents.x,
-        y: box.center.y - box.halfExtents.y,
-        zc: box.center.z,
-        halfWidth: box.halfExtents.z,
+        x0: sole.heel,
+        x1: sole.toe,
+        y: sole.y,
+        zc: sole.z,
+        halfWidth: sole.halfWidth,
         coordinates: moves,
         leg,
         ankle,

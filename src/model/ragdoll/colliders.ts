@@ -136,3 +136,32 @@ export function ragdollColliders(spec: RagdollSpec): BodyColliders[] {
   }
   return out;
 }
+
+/** A foot's sole: the bottom face of its box, a rectangle in the foot body's frame (m). */
+export interface Sole {
+  /** The foot's ragdoll body (spec order). */
+  readonly body: number;
+  /** Heel and toe x, the sole's y, its centre line's z and half width. */
+  readonly heel: number;
+  readonly toe: number;
+  readonly y: number;
+  readonly z: number;
+  readonly halfWidth: number;
+}
+
+/** The sole of foot_r or foot_l (throws if the ragdoll has no such foot box). */
+export function soleOf(spec: RagdollSpec, side: 'r' | 'l'): Sole {
+  const body = spec.bodies.findIndex((b) => b.name === `foot_${side}`);
+  const box = ragdollColliders(spec)
+    .find((c) => c.body === body)
+    ?.shapes.find((s) => s.kind === 'box');
+  if (body < 0 || !box || box.kind !== 'box') throw new Error(`ragdoll: no foot_${side} sole`);
+  return {
+    body,
+    heel: box.center.x - box.halfExtents.x,
+    toe: box.center.x + box.halfExtents.x,
+    y: box.center.y - box.halfExtents.y,
+    z: box.center.z,
+    halfWidth: box.halfExtents.z,
+  };
+}

@@ -3,7 +3,7 @@
 // each ankle takes what keeps its sole flat (gait2392's pelvis tilt, hip flexion, knee and ankle angles turn about
 // nearly parallel axes: the sole's pitch is their sum); nothing else moves.
 import type { Model } from '../schema.ts';
-import { ragdollColliders } from './colliders.ts';
+import { soleOf } from './colliders.ts';
 import { posesAt, type RagdollSpec } from './spec.ts';
 
 /** Quiet standing puts the COM a few centimetres ahead of the ankles (Winter 1995, Gait Posture 3:193). */
@@ -20,20 +20,7 @@ export function standingPose(
   along = STANDING_COM_ALONG_FOOT,
   base: Readonly<Record<string, number>> = {},
 ): Record<string, number> {
-  const colliders = ragdollColliders(spec);
-  const soles = ['r', 'l'].map((side) => {
-    const body = spec.bodies.findIndex((b) => b.name === `foot_${side}`);
-    const box = colliders.find((c) => c.body === body)?.shapes.find((s) => s.kind === 'box');
-    if (body < 0 || !box || box.kind !== 'box')
-      throw new Error(`standing: the ragdoll has no foot_${side} sole`);
-    return {
-      body,
-      heel: box.center.x - box.halfExtents.x,
-      toe: box.center.x + box.halfExtents.x,
-      y: box.center.y - box.halfExtents.y,
-      z: box.center.z,
-    };
-  });
+  const soles = (['r', 'l'] as const).map((side) => soleOf(spec, side));
   const flat = (side: string, lean: number) =>
     lean - (base[`hip_flexion_${side}`] ?? 0) - (base[`knee_angle_${side}`] ?? 0);
   const pose = (lean: number) => ({
