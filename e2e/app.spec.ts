@@ -6,6 +6,7 @@ import {
   canvasPixels,
   coordinate,
   dragSliderToFull,
+  expectReadoutsEqual,
   MUSCLES,
   open,
   physicsStep,
@@ -204,16 +205,7 @@ for (const run of DETERMINISM_RUNS) {
     const cli = JSON.parse(out) as { columns: string[]; rows: number[][] };
     const last = cli.rows[cli.rows.length - 1]!;
     expect(last[0]).toBeCloseTo(duration, 12);
-    const names = await page
-      .locator('[data-coordinate]')
-      .evaluateAll((els) => els.map((e) => e.getAttribute('data-coordinate')!));
-    expect(names.length).toBeGreaterThanOrEqual(10);
-    for (const name of names) {
-      const column = cli.columns.indexOf(name);
-      expect(column, name).toBeGreaterThan(0);
-      // The same double: the page shows rad * (180 / pi), computed the same way here.
-      expect(await coordinate(page, name), name).toBe(last[column]! * (180 / Math.PI));
-    }
+    await expectReadoutsEqual(page, cli);
   });
 }
 

@@ -174,3 +174,23 @@ export async function canvasPixels(page: Page): Promise<PixelCounts> {
     };
   }, png);
 }
+
+/**
+ * Every coordinate readout on the page equals the CLI's last row exactly: the same double (the page shows
+ * rad * (180 / pi), computed the same way here).
+ */
+export async function expectReadoutsEqual(
+  page: Page,
+  cli: { columns: string[]; rows: number[][] },
+): Promise<void> {
+  const last = cli.rows[cli.rows.length - 1]!;
+  const names = await page
+    .locator('[data-coordinate]')
+    .evaluateAll((els) => els.map((e) => e.getAttribute('data-coordinate')!));
+  expect(names.length).toBeGreaterThanOrEqual(10);
+  for (const name of names) {
+    const column = cli.columns.indexOf(name);
+    expect(column, name).toBeGreaterThan(0);
+    expect(await coordinate(page, name), name).toBe(last[column]! * (180 / Math.PI));
+  }
+}

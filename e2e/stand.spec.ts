@@ -4,7 +4,7 @@
 import { execFileSync } from 'node:child_process';
 import { expect, type Page, test } from '@playwright/test';
 import { NAMED_POSES } from '../src/ui/poses.ts';
-import { coordinate, open, physicsStep, simStep, simTime, track, value } from './helpers.ts';
+import { expectReadoutsEqual, open, physicsStep, simStep, simTime, track, value } from './helpers.ts';
 
 const comHeight = (page: Page) => value(page, '[data-testid="com-height"]');
 
@@ -86,15 +86,7 @@ test('determinism: a standing run with a push, in the browser and in the Node CL
   );
   const cli = JSON.parse(out) as { columns: string[]; rows: number[][] };
   const last = cli.rows[cli.rows.length - 1]!;
-  const names = await page
-    .locator('[data-coordinate]')
-    .evaluateAll((els) => els.map((e) => e.getAttribute('data-coordinate')!));
-  expect(names.length).toBeGreaterThanOrEqual(10);
-  for (const name of names) {
-    const column = cli.columns.indexOf(name);
-    expect(column, name).toBeGreaterThan(0);
-    expect(await coordinate(page, name), name).toBe(last[column]! * (180 / Math.PI));
-  }
+  await expectReadoutsEqual(page, cli);
   // Standing all along: the CLI's COM height at the end.
   expect(last[cli.columns.indexOf('com_y')]!).toBeGreaterThan(0.8);
 });
