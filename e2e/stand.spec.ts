@@ -35,6 +35,28 @@ test('a standing link stays up; a 15 N s push forward from the panel is survived
   expect(await comHeight(page)).toBeGreaterThan(0.97 * standing);
 });
 
+test('shift-dragging a body pushes it (the link holds the push); the body stands 3 s later', async ({
+  page,
+}) => {
+  await open(page, '#target=&pelvis=free&preset=seed');
+  await expect.poll(() => simTime(page), { timeout: 30_000 }).toBeGreaterThan(1);
+  const standing = await comHeight(page);
+  const canvas = (await page.getByTestId('scene').boundingBox())!;
+  // The camera frames the body: its middle is near the canvas's centre, 150 px of drag are 15 N s.
+  const x = canvas.x + canvas.width / 2;
+  const y = canvas.y + canvas.height / 2;
+  await page.keyboard.down('Shift');
+  await page.mouse.move(x, y);
+  await page.mouse.down();
+  await page.mouse.move(x + 150, y, { steps: 5 });
+  await page.mouse.up();
+  await page.keyboard.up('Shift');
+  await expect(page).toHaveURL(/push=\d+:[a-z_]+:[-\d.e]+:0:[-\d.e]+:0\.1/);
+  const pushedAt = await simTime(page);
+  await expect.poll(() => simTime(page), { timeout: 60_000 }).toBeGreaterThan(pushedAt + 3);
+  expect(await comHeight(page)).toBeGreaterThan(0.95 * standing);
+});
+
 test('choosing "Squat" standing settles both knees within 5 deg of -60 (t = 2-3 s), the body on its feet', async ({
   page,
 }) => {

@@ -130,6 +130,7 @@ export class App {
           this.state = { ...this.state, camera };
           this.writeUrl();
         },
+        push: (body, direction, impulse) => this.push(body, direction, impulse),
       },
       this.state.camera,
     );
@@ -203,15 +204,7 @@ export class App {
           this.showPose();
           this.writeUrl();
         },
-        push: (impulse, direction) => {
-          const f = impulse / PUSH_DURATION;
-          this.client.send({
-            type: 'push',
-            body: 'pelvis',
-            force: [f * direction[0], f * direction[1], f * direction[2]],
-            duration: PUSH_DURATION,
-          });
-        },
+        push: (impulse, direction) => this.push(0, direction, impulse),
         pose: (p) => {
           // A named pose replays from t = 0, as measured (reach from the start pose) and as its link replays.
           this.state = { ...this.state, targets: { ...p.targets }, excitations: {}, steps: null, pushes: [] };
@@ -251,6 +244,19 @@ export class App {
       this.draw(now);
     };
     this.raf = requestAnimationFrame(loop);
+  }
+
+  /** Pushes body `body` (layout order) along a ground direction with an impulse (N s) over PUSH_DURATION. */
+  private push(body: number, direction: readonly [number, number, number], impulse: number): void {
+    const name = this.layout?.bodies[body]?.name;
+    if (name === undefined) return;
+    const f = impulse / PUSH_DURATION;
+    this.client.send({
+      type: 'push',
+      body: name,
+      force: [f * direction[0], f * direction[1], f * direction[2]],
+      duration: PUSH_DURATION,
+    });
   }
 
   private config(): SimConfig {

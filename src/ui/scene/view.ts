@@ -4,7 +4,13 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { mergeGeometries } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
-import { type FrameBuffers, M_POINT_COUNT, MUSCLE_STRIDE, type SimLayout } from '../../host/protocol.ts';
+import {
+  BODY_STRIDE,
+  type FrameBuffers,
+  M_POINT_COUNT,
+  MUSCLE_STRIDE,
+  type SimLayout,
+} from '../../host/protocol.ts';
 import type { CameraState } from '../urlState.ts';
 import { BalanceMarkers } from './balanceMarkers.ts';
 import { BodyMeshes } from './bodies.ts';
@@ -46,7 +52,18 @@ export interface ViewEvents {
   pick(muscle: number): void;
   /** The user moved the camera (fires when a drag or zoom ends). */
   camera(state: CameraState): void;
+  /**
+   * A shift-drag on a body (the pelvis free): push it along the drag's direction on the floor (x, 0, z, a unit
+   * vector in ground) with an impulse (N s) that grows with the drag's length.
+   */
+  push?(body: number, direction: readonly [number, number, number], impulse: number): void;
 }
+
+/** A shift-drag starts on the body whose frame origin is within this many pixels of the pointer (the nearest). */
+const PUSH_PICK_DISTANCE = 60;
+/** N s of push per pixel of drag, and the most one drag gives (SCONE's standing-balance push is 15 N s). */
+const PUSH_PER_PIXEL = 0.1;
+const MAX_PUSH = 60;
 
 export class SceneView {
   readonly renderer: THREE.WebGLRenderer;
@@ -73,6 +90,8 @@ export class SceneView {
   private counts = new Float32Array(0);
   private screen = new Float32Array(0);
   private floorPlaced = false;
+  /** The last frame's body poses (BODY_STRIDE), for picking the body a shift-drag pushes. */
+  private lastBodies = new Float32Array(0);
   /** The support, COM and centre of pressure on the floor (the free pelvis only). */
   private readonly balance = new BalanceMarkers();
   private selected = -1;
@@ -156,6 +175,41 @@ export class SceneView {
 
     const canvas = this.renderer.domElement;
     let down: { x: number; y: number } | null = null;
+    // Shift-drag pushes (MuJoCo's viewer perturbs a body so): taken before the orbit controls, which would pan.
+    let pushing: { body: number; x: number; y: number } | null = null;
+    const onPushDown = (e: PointerEvent) => {
+      if (!e.shiftKey || !this.layout || this.layout.groundHeight === null || !this.events.push) return;
+      const body = this.bodyAt(e.clientX, e.clientY);
+      if (body < 0) return;
+      pushing = { body, x: e.clientX, y: e.clientY };
+      this.controls.enabled = false;
+      e.stopImmediatePropagation();
+      e.preventDefault();
+    };
+    const onPushUp = (e: PointerEvent) => {
+      if (!pushing) return;
+      const dx = e.clientX - pushing.x;
+      const dy = e.clientY - pushing.y;
+      const length = Math.hypot(dx, dy);
+      if (length > 4) {
+        // The drag on the screen as a direction on the floor: the camera's right and its forward, level.
+        const right = new THREE.Vector3().setFromMatrixColumn(this.camera.matrixWorld, 0).setY(0).normalize();
+        const forward = new THREE.Vector3()
+          .setFromMatrixColumn(this.camera.matrixWorld, 2)
+          .setY(0)
+          .normalize();
+        const d = right.multiplyScalar(dx).addScaledVector(forward, dy).normalize();
+        this.events.push?.(pushing.body, [d.x, 0, d.z], Math.min(MAX_PUSH, PUSH_PER_PIXEL * length));
+      }
+      pushing = null;
+      this.controls.enabled = true;
+    };
+    canvas.addEventListener('pointerdown', onPushDown, { capture: true });
+    window.addEventListener('pointerup', onPushUp);
+    this.disposers.push(() => {
+      canvas.removeEventListener('pointerdown', onPushDown, { capture: true });
+      window.removeEventListener('pointerup', onPushUp);
+    });
     const onMove = (e: PointerEvent) => {
       const m = this.pickAt(e.clientX, e.clientY);
       if (m !== this.hovered) {
@@ -258,10 +312,33 @@ export class SceneView {
     this.highlight();
   }
 
+  /** The body whose frame origin is nearest the pointer on the screen, within PUSH_PICK_DISTANCE, or -1. */
+  private bodyAt(clientX: number, clientY: number): number {
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const p = new THREE.Vector3();
+    let best = -1;
+    let nearest = PUSH_PICK_DISTANCE;
+    for (let b = 0; b * BODY_STRIDE < this.lastBodies.length; b++) {
+      const o = BODY_STRIDE * b;
+      p.set(this.lastBodies[o]!, this.lastBodies[o + 1]!, this.lastBodies[o + 2]!).project(this.camera);
+      const x = rect.left + ((p.x + 1) / 2) * rect.width;
+      const y = rect.top + ((1 - p.y) / 2) * rect.height;
+      const d = Math.hypot(x - clientX, y - clientY);
+      if (d < nearest) {
+        nearest = d;
+        best = b;
+      }
+    }
+    return best;
+  }
+
   /** Shows a frame; its buffers are not kept (the page hands them back to the worker after rendering). */
   update(frame: FrameBuffers): void {
     if (!this.bodies || !this.muscles || !this.layout) return;
     this.bodies.update(frame.bodies);
+    if (this.lastBodies.length !== frame.bodies.length)
+      this.lastBodies = new Float32Array(frame.bodies.length);
+    this.lastBodies.set(frame.bodies);
     this.points.set(frame.points);
     this.muscleFloats.set(frame.muscles);
     this.muscles.update(this.points, this.muscleFloats);
