@@ -8,6 +8,9 @@ import { RAGDOLL_BODIES } from '../model/ragdoll/spec.ts';
 import type { AnyModel, Model } from '../model/schema.ts';
 import {
   type FrameBuffers,
+  MAX_PUSH_DURATION,
+  MAX_PUSH_FORCE,
+  MAX_PUSHES,
   MUSCLE_MODELS,
   PELVIS_MODES,
   PRESETS,
@@ -26,11 +29,6 @@ export const MAX_STEP_COUNT = 10_000;
  * page's sliders quantise to 1e-4 rad, which can step past a range's end by 5e-5 rad.
  */
 export const TARGET_RANGE_SLACK = 1e-3;
-
-/** A push's largest force component (N; 100 times the body's weight) and duration (s), and pushes a run holds. */
-const MAX_PUSH_FORCE = 1e5;
-const MAX_PUSH_DURATION = 10;
-const MAX_PUSHES = 1000;
 
 const TYPES = {
   init: true,

@@ -46,6 +46,14 @@ export interface RunSpec {
   readonly pushes?: readonly Push[];
 }
 
+/**
+ * What one push may be, wherever it comes from (page, link, CLI): its largest force component (N, about 100 times
+ * the body's weight), its longest duration (s), and how many pushes one run holds.
+ */
+export const MAX_PUSH_FORCE = 1e5;
+export const MAX_PUSH_DURATION = 10;
+export const MAX_PUSHES = 1000;
+
 /** A push on a body: a force (N, in ground: x forward, y up, z to the body's right at t = 0) for a while. */
 export interface Push {
   /** The step (since t = 0) before which the push starts. */

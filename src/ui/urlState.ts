@@ -5,6 +5,9 @@
 // throws: whatever is wrong is dropped or clamped and named in `warnings` (plain text, shown via textContent).
 
 import {
+  MAX_PUSH_DURATION,
+  MAX_PUSH_FORCE,
+  MAX_PUSHES,
   MUSCLE_MODELS,
   type MuscleModelName,
   PELVIS_MODES,
@@ -287,11 +290,6 @@ export function runOf(state: UrlState): RunSpec {
     pushes: state.pushes,
   };
 }
-
-/** A push's largest force component (N) and duration (s) in a link, and the pushes one link holds. */
-const MAX_PUSH_FORCE = 1e5;
-const MAX_PUSH_DURATION = 10;
-const MAX_PUSHES = 1000;
 
 /** `step:body:fx:fy:fz:duration` items, comma-separated; bad ones dropped with a warning; sorted by step. */
 function decodePushes(value: string, warnings: string[]): Push[] {

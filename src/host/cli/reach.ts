@@ -12,6 +12,7 @@ import { DEFAULT_CONTROL_INTERVAL, PoseController, TargetError } from '../../con
 import { PRESETS } from '../../model/preset.ts';
 import { poseCoordinates } from '../../model/ragdoll/poseCoordinates.ts';
 import { Simulation } from '../../sim/simulation.ts';
+import { MAX_PUSH_DURATION, MAX_PUSH_FORCE, MAX_PUSHES } from '../protocol.ts';
 import {
   CliError,
   choice,
@@ -116,6 +117,8 @@ export function readPushes(input: unknown, runDuration: number): Push[] {
   if (!Array.isArray(input)) {
     throw new CliError('--push must be a JSON array of {"t", "duration", "body", "force": [fx, fy, fz]}');
   }
+  if (input.length > MAX_PUSHES)
+    throw new CliError(`--push: ${input.length} pushes; the limit is ${MAX_PUSHES}`);
   return input.map((p, i) => {
     const at = `--push[${i}]`;
     if (p === null || typeof p !== 'object' || Array.isArray(p))
@@ -129,18 +132,25 @@ export function readPushes(input: unknown, runDuration: number): Push[] {
         `${at}.t must be a time in seconds within the run (0..${runDuration}), got ${JSON.stringify(t)}`,
       );
     }
-    if (typeof duration !== 'number' || !Number.isFinite(duration) || duration <= 0 || duration > 10) {
+    if (
+      typeof duration !== 'number' ||
+      !Number.isFinite(duration) ||
+      duration <= 0 ||
+      duration > MAX_PUSH_DURATION
+    ) {
       throw new CliError(
-        `${at}.duration must be a positive number of seconds up to 10, got ${JSON.stringify(duration)}`,
+        `${at}.duration must be a positive number of seconds up to ${MAX_PUSH_DURATION}, got ${JSON.stringify(duration)}`,
       );
     }
     if (typeof body !== 'string') throw new CliError(`${at}.body must be a body name, e.g. "pelvis"`);
     if (
       !Array.isArray(force) ||
       force.length !== 3 ||
-      !force.every((f) => typeof f === 'number' && Number.isFinite(f) && Math.abs(f) <= 1e5)
+      !force.every((f) => typeof f === 'number' && Number.isFinite(f) && Math.abs(f) <= MAX_PUSH_FORCE)
     ) {
-      throw new CliError(`${at}.force must be [fx, fy, fz] in newtons, each finite and at most 1e5 in size`);
+      throw new CliError(
+        `${at}.force must be [fx, fy, fz] in newtons, each finite and at most ${MAX_PUSH_FORCE} in size`,
+      );
     }
     return { t, duration, body, force: [force[0], force[1], force[2]] as const };
   });

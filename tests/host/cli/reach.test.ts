@@ -105,7 +105,7 @@ describe('sim CLI: reach', () => {
     ],
     [
       ['--target', '{}', '--push', '[{"t": 0, "duration": 0.1, "body": "torso", "force": [1, 0]}]'],
-      'error: --push[0].force must be [fx, fy, fz] in newtons, each finite and at most 1e5 in size\n',
+      'error: --push[0].force must be [fx, fy, fz] in newtons, each finite and at most 100000 in size\n',
     ],
     [
       ['--target', '{}', '--push', '{"t": 0}'],
