@@ -393,16 +393,15 @@ export class SimHost {
   private fillBalance(sim: Simulation, b: Float32Array): void {
     const stance = this.controller?.stance ?? null;
     b.fill(0);
-    if (stance) {
-      b.set(stance.com.subarray(0, 3), B_COM);
-      b.set(stance.centreOfPressure, B_COP);
-      b.set(stance.soles, B_SOLES);
-      b.set(stance.shares, B_SHARES);
+    const com = stance ? stance.com : sim.centreOfMass(this.com);
+    for (let i = 0; i < 3; i++) b[B_COM + i] = com[i]!;
+    if (!stance) {
+      b.fill(Number.NaN, B_COP, B_COP + 3);
       return;
     }
-    sim.centreOfMass(this.com);
-    b.set(this.com.subarray(0, 3), B_COM);
-    b.fill(Number.NaN, B_COP, B_COP + 3);
+    b.set(stance.centreOfPressure, B_COP);
+    b.set(stance.soles, B_SOLES);
+    b.set(stance.shares, B_SHARES);
   }
 
   private fail(e: unknown): void {

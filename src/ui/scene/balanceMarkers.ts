@@ -13,6 +13,8 @@ const SUPPORT_COLOUR = 0xc8ccd4;
 const LIFT = 0.002;
 /** m: the half size of the cross at the centre of pressure and of the COM's floor mark. */
 const CROSS = 0.025;
+/** m: a sphere round the scene, the lines' bounds for three.js's sorting. */
+const BOUNDS = 100;
 /** Drawn after the shadow and the grid, before the bones. */
 const ORDER = -0.5;
 
@@ -24,7 +26,11 @@ export class BalanceMarkers {
   private readonly supportPositions = new Float32Array(3 * 2 * (8 + 8));
   private readonly comPositions = new Float32Array(3 * 2 * 4);
   private readonly copPositions = new Float32Array(3 * 2 * 2);
-  private readonly hull: number[] = [];
+  /** The supporting soles' corners on the floor (x, z), and scratch for their hull: nothing allocated a frame. */
+  private readonly xs = new Float64Array(8);
+  private readonly zs = new Float64Array(8);
+  private readonly order = new Int32Array(8);
+  private readonly hull = new Int32Array(16);
 
   constructor() {
     this.support = lines(this.supportPositions, SUPPORT_COLOUR);
@@ -42,23 +48,25 @@ export class BalanceMarkers {
     // The soles in contact (share > 0), each as its four edges, and the hull around the supporting corners.
     const s = this.supportPositions;
     let n = 0;
-    const corners: [number, number][] = [];
+    let corners = 0;
     for (let f = 0; f < 2; f++) {
       if (record[at + B_SHARES + f]! <= 0) continue;
       for (let i = 0; i < 4; i++) {
         const a = at + B_SOLES + 12 * f + 3 * i;
         const b = at + B_SOLES + 12 * f + 3 * ((i + 1) % 4);
-        s.set([record[a]!, y, record[a + 2]!, record[b]!, y, record[b + 2]!], n);
-        n += 6;
-        corners.push([record[a]!, record[a + 2]!]);
+        n = segment(s, n, record[a]!, y, record[a + 2]!, record[b]!, y, record[b + 2]!);
+        this.xs[corners] = record[a]!;
+        this.zs[corners] = record[a + 2]!;
+        corners++;
       }
     }
-    const hull = convexHull(corners, this.hull);
-    for (let i = 0; i < hull.length && corners.length > 4; i++) {
-      const p = corners[hull[i]!]!;
-      const q = corners[hull[(i + 1) % hull.length]!]!;
-      s.set([p[0], y, p[1], q[0], y, q[1]], n);
-      n += 6;
+    if (corners > 4) {
+      const count = convexHull(this.xs, this.zs, corners, this.order, this.hull);
+      for (let i = 0; i < count; i++) {
+        const p = this.hull[i]!;
+        const q = this.hull[(i + 1) % count]!;
+        n = segment(s, n, this.xs[p]!, y, this.zs[p]!, this.xs[q]!, y, this.zs[q]!);
+      }
     }
     this.support.geometry.setDrawRange(0, n / 3);
     this.support.geometry.attributes.position!.needsUpdate = true;
@@ -67,31 +75,20 @@ export class BalanceMarkers {
     const cx = record[at + B_COM]!;
     const cy = record[at + B_COM + 1]!;
     const cz = record[at + B_COM + 2]!;
-    // biome-ignore format: one segment a line
-    this.comPositions.set([
-      cx - CROSS, y, cz, cx + CROSS, y, cz,
-      cx, y, cz - CROSS, cx, y, cz + CROSS,
-      cx - CROSS, cy, cz, cx + CROSS, cy, cz,
-      cx, cy - CROSS, cz, cx, cy + CROSS, cz,
-    ]);
+    const c = this.comPositions;
+    let k = segment(c, 0, cx - CROSS, y, cz, cx + CROSS, y, cz);
+    k = segment(c, k, cx, y, cz - CROSS, cx, y, cz + CROSS);
+    k = segment(c, k, cx - CROSS, cy, cz, cx + CROSS, cy, cz);
+    segment(c, k, cx, cy - CROSS, cz, cx, cy + CROSS, cz);
     this.com.geometry.attributes.position!.needsUpdate = true;
-    // The centre of pressure: a diagonal cross.
+    // The centre of pressure: a diagonal cross (none without a standing controller: NaN in the frame, never
+    // written into the geometry, where three.js's bounds would turn NaN).
     const px = record[at + B_COP]!;
     const pz = record[at + B_COP + 2]!;
-    this.copPositions.set([
-      px - CROSS,
-      y,
-      pz - CROSS,
-      px + CROSS,
-      y,
-      pz + CROSS,
-      px - CROSS,
-      y,
-      pz + CROSS,
-      px + CROSS,
-      y,
-      pz - CROSS,
-    ]);
+    this.cop.visible = Number.isFinite(px) && Number.isFinite(pz);
+    if (!this.cop.visible) return;
+    k = segment(this.copPositions, 0, px - CROSS, y, pz - CROSS, px + CROSS, y, pz + CROSS);
+    segment(this.copPositions, k, px - CROSS, y, pz + CROSS, px + CROSS, y, pz - CROSS);
     this.cop.geometry.attributes.position!.needsUpdate = true;
   }
 
@@ -111,6 +108,8 @@ export class BalanceMarkers {
 function lines(positions: Float32Array, colour: number): THREE.LineSegments {
   const geometry = new THREE.BufferGeometry();
   geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
+  // Positions change every frame: bounds given once (the floor's extent), never computed from them.
+  geometry.boundingSphere = new THREE.Sphere(new THREE.Vector3(), BOUNDS);
   const material = new THREE.LineBasicMaterial({ color: colour, depthTest: false, transparent: true });
   const l = new THREE.LineSegments(geometry, material);
   l.renderOrder = ORDER;
@@ -118,35 +117,65 @@ function lines(positions: Float32Array, colour: number): THREE.LineSegments {
   return l;
 }
 
-/** Indices of the convex hull of the points, counter-clockwise (Andrew's monotone chain), into `out`. */
-export function convexHull(points: readonly (readonly [number, number])[], out: number[]): number[] {
-  out.length = 0;
-  const order = points
-    .map((_, i) => i)
-    .sort((a, b) => points[a]![0] - points[b]![0] || points[a]![1] - points[b]![1]);
-  if (order.length < 3) {
-    out.push(...order);
-    return out;
+/** Writes the segment (x0, y0, z0)-(x1, y1, z1) at `at` in `out`; returns the offset after it. */
+function segment(
+  out: Float32Array,
+  at: number,
+  x0: number,
+  y0: number,
+  z0: number,
+  x1: number,
+  y1: number,
+  z1: number,
+): number {
+  out[at] = x0;
+  out[at + 1] = y0;
+  out[at + 2] = z0;
+  out[at + 3] = x1;
+  out[at + 4] = y1;
+  out[at + 5] = z1;
+  return at + 6;
+}
+
+/**
+ * The convex hull of the first n points (xs[i], zs[i]), counter-clockwise (Andrew's monotone chain): its point
+ * indices into `out` (room for 2n), their count returned. `order` (room for n) is scratch; nothing is allocated.
+ */
+export function convexHull(
+  xs: ArrayLike<number>,
+  zs: ArrayLike<number>,
+  n: number,
+  order: Int32Array,
+  out: Int32Array,
+): number {
+  for (let i = 0; i < n; i++) order[i] = i;
+  // Insertion sort by x, then z: a handful of points.
+  for (let i = 1; i < n; i++) {
+    const v = order[i]!;
+    let j = i - 1;
+    while (j >= 0 && (xs[order[j]!]! > xs[v]! || (xs[order[j]!]! === xs[v]! && zs[order[j]!]! > zs[v]!))) {
+      order[j + 1] = order[j]!;
+      j--;
+    }
+    order[j + 1] = v;
   }
-  const cross = (o: number, a: number, b: number) => {
-    const [ox, oz] = points[o]!;
-    const [ax, az] = points[a]!;
-    const [bx, bz] = points[b]!;
-    return (ax - ox) * (bz - oz) - (az - oz) * (bx - ox);
-  };
-  const lower: number[] = [];
-  for (const i of order) {
-    while (lower.length >= 2 && cross(lower[lower.length - 2]!, lower[lower.length - 1]!, i) <= 0)
-      lower.pop();
-    lower.push(i);
+  if (n < 3) {
+    for (let i = 0; i < n; i++) out[i] = order[i]!;
+    return n;
   }
-  const upper: number[] = [];
-  for (let k = order.length - 1; k >= 0; k--) {
-    const i = order[k]!;
-    while (upper.length >= 2 && cross(upper[upper.length - 2]!, upper[upper.length - 1]!, i) <= 0)
-      upper.pop();
-    upper.push(i);
+  const cross = (o: number, a: number, b: number) =>
+    (xs[a]! - xs[o]!) * (zs[b]! - zs[o]!) - (zs[a]! - zs[o]!) * (xs[b]! - xs[o]!);
+  let k = 0;
+  for (let i = 0; i < n; i++) {
+    const p = order[i]!;
+    while (k >= 2 && cross(out[k - 2]!, out[k - 1]!, p) <= 0) k--;
+    out[k++] = p;
   }
-  out.push(...lower.slice(0, -1), ...upper.slice(0, -1));
-  return out;
+  for (let i = n - 2, lower = k + 1; i >= 0; i--) {
+    const p = order[i]!;
+    while (k >= lower && cross(out[k - 2]!, out[k - 1]!, p) <= 0) k--;
+    out[k++] = p;
+  }
+  // The chain ends where it started.
+  return k - 1;
 }

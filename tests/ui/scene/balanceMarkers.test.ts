@@ -3,6 +3,19 @@ import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { convexHull } from '../../../src/ui/scene/balanceMarkers.ts';
 
+/** The hull's point indices for points given as [x, z] pairs, through the allocation-free API. */
+function hullOf(points: readonly (readonly [number, number])[]): number[] {
+  const out = new Int32Array(2 * points.length);
+  const count = convexHull(
+    points.map((p) => p[0]),
+    points.map((p) => p[1]),
+    points.length,
+    new Int32Array(points.length),
+    out,
+  );
+  return Array.from(out.subarray(0, count));
+}
+
 describe('convexHull', () => {
   it('keeps the outer corners of two feet side by side, counter-clockwise, and drops the inner ones', () => {
     // Right sole (z > 0) and left sole (z < 0), heel at x = 0, toe at x = 0.24.
@@ -16,7 +29,7 @@ describe('convexHull', () => {
       [0.24, -0.13],
       [0, -0.13],
     ];
-    const hull = convexHull(points, []);
+    const hull = hullOf(points);
     expect(hull.map((i) => points[i]).sort()).toEqual(
       [
         [0, -0.13],
@@ -38,7 +51,7 @@ describe('convexHull', () => {
           },
         ),
         (points) => {
-          const hull = convexHull(points, []);
+          const hull = hullOf(points);
           for (let i = 0; i < hull.length; i++) {
             const [ax, az] = points[hull[i]!]!;
             const [bx, bz] = points[hull[(i + 1) % hull.length]!]!;
