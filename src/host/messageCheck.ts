@@ -41,6 +41,7 @@ const TYPES = {
   speed: true,
   release: true,
   push: true,
+  recording: true,
 } as const satisfies Record<ToWorker['type'], true>;
 type MessageType = keyof typeof TYPES;
 const TYPE_LIST = Object.keys(TYPES).join(', ');
@@ -170,6 +171,18 @@ class Reader {
         const o = this.fields('', raw, ['type', 'body', 'force', 'duration']);
         const { body, force, duration } = this.push('', o, built());
         return plain({ type, body, force, duration });
+      }
+      case 'recording': {
+        const o = this.fields('', raw, ['type', 'id']);
+        const id = own(o, 'id');
+        if (typeof id !== 'number' || !Number.isSafeInteger(id) || id < 0) {
+          this.fail(
+            'id',
+            `${show(id)} is not a request id (a whole number in 0..${Number.MAX_SAFE_INTEGER})`,
+          );
+        }
+        built();
+        return plain({ type, id });
       }
       default:
         return unhandled(type);

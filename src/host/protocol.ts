@@ -4,6 +4,7 @@
 // page message: it checks every field (src/host/messageCheck.ts) before acting, and answers a bad one with a
 // non-fatal `error` naming the message type and the field, its state as it was.
 
+import type { MotionSamples } from '../model/motion/samples.ts';
 import type { MuscleModelName } from '../model/muscle/choice.ts';
 import type { AnyModel, Model } from '../model/schema.ts';
 import type { PelvisMode } from '../sim/world.ts';
@@ -166,6 +167,43 @@ export function frameTransferables(frame: FrameBuffers): ArrayBuffer[] {
   ] as ArrayBuffer[];
 }
 
+/** Simulated seconds between two samples of the worker's recording of the run (the CLI's default --sample-dt). */
+export const RECORDING_INTERVAL = 0.01;
+/**
+ * Most samples the recording keeps; past it the oldest go first. 5 minutes simulated at RECORDING_INTERVAL:
+ * 337 doubles a sample for the ragdoll (30 coordinates, 92 muscles), so about 81 MB at the most.
+ */
+export const MAX_RECORDING_SAMPLES = 30_000;
+
+/**
+ * The run so far as the worker sampled it (src/host/recorder.ts): from t = 0 (or, past MAX_RECORDING_SAMPLES,
+ * from the oldest sample kept) every RECORDING_INTERVAL of simulated time, and last the state when it was asked.
+ */
+export interface Recording extends MotionSamples {
+  readonly config: SimConfig;
+  /** s between samples (the last one may be closer). */
+  readonly interval: number;
+  /** Samples dropped from the start to stay within MAX_RECORDING_SAMPLES (0: the recording starts at t = 0). */
+  readonly dropped: number;
+  readonly time: Float64Array<ArrayBuffer>;
+  readonly values: Float64Array<ArrayBuffer>;
+  readonly speeds: Float64Array<ArrayBuffer>;
+  readonly activations: Float64Array<ArrayBuffer>;
+  readonly fiberLengths: Float64Array<ArrayBuffer>;
+  readonly forces: Float64Array<ArrayBuffer>;
+}
+
+export function recordingTransferables(r: Recording): ArrayBuffer[] {
+  return [
+    r.time.buffer,
+    r.values.buffer,
+    r.speeds.buffer,
+    r.activations.buffer,
+    r.fiberLengths.buffer,
+    r.forces.buffer,
+  ];
+}
+
 /** Page -> worker. Each message is checked whole before it acts: a refused one changes nothing. */
 export type ToWorker =
   /** Build the simulation; the worker answers `ready` then frames. */
@@ -209,7 +247,9 @@ export type ToWorker =
   /** Simulated seconds per wall second (within messageCheck.ts's SPEED_RANGE). */
   | { readonly type: 'speed'; readonly speed: number }
   /** A frame's buffers, given back for reuse. */
-  | { readonly type: 'release'; readonly frame: FrameBuffers };
+  | { readonly type: 'release'; readonly frame: FrameBuffers }
+  /** Send the run so far (the worker answers `recording` with the same id). */
+  | { readonly type: 'recording'; readonly id: number };
 
 /** Worker -> page. */
 export type FromWorker =
@@ -218,6 +258,8 @@ export type FromWorker =
   | { readonly type: 'pushed'; readonly push: Push }
   /** The controller cannot do what the targets ask (e.g. a lift it cannot balance), or can again (null). */
   | { readonly type: 'notice'; readonly message: string | null }
+  /** The answer to a `recording` request (its id): the run so far. */
+  | { readonly type: 'recording'; readonly id: number; readonly recording: Recording }
   | {
       readonly type: 'frame';
       /** Steps since t = 0. */
@@ -249,9 +291,11 @@ export interface MessageTarget {
   postMessage(message: unknown, transfer: Transferable[]): void;
 }
 
-/** Transferables of a message: the frame's buffers, nothing else. */
+/** Transferables of a message: a frame's buffers, a recording's arrays, nothing else. */
 export function transferablesOf(message: ToWorker | FromWorker): ArrayBuffer[] {
   if (message.type === 'frame' || message.type === 'release') return frameTransferables(message.frame);
+  if (message.type === 'recording' && 'recording' in message)
+    return recordingTransferables(message.recording);
   return [];
 }
 

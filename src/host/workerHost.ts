@@ -25,13 +25,16 @@ import {
   M_FIBER_LENGTH,
   M_FORCE,
   M_POINT_COUNT,
+  MAX_RECORDING_SAMPLES,
   MUSCLE_STRIDE,
+  RECORDING_INTERVAL,
   type RunSpec,
   type SegmentShape,
   type SimLayout,
   type ToWorker,
   unhandled,
 } from './protocol.ts';
+import { Recorder } from './recorder.ts';
 
 /** Most simulated time one tick may catch up (s): beyond it the simulation falls behind wall time. */
 export const MAX_CATCH_UP = 0.1;
@@ -74,6 +77,9 @@ export class SimHost {
   /** The problem the page was last told of. */
   private problem: string | null = null;
   private readonly com = new Float64Array(6);
+  /** The run so far, sampled every `recordEvery` steps from t = 0 (a `recording` request sends it). */
+  private recorder: Recorder | null = null;
+  private recordEvery = 1;
   private failed = false;
   private queue: Promise<void> = Promise.resolve();
   private busy = 0;
@@ -226,6 +232,12 @@ export class SimHost {
         this.env.post({ type: 'pushed', push });
         return;
       }
+      case 'recording': {
+        const sim = this.need();
+        const recording = this.recorder!.snapshot(this.needRun().config, this.recordEvery * sim.dt, sim);
+        this.env.post({ type: 'recording', id: message.id, recording });
+        return;
+      }
       case 'release':
         // A set that no longer fits (a rebuild changed the layout) is dropped; so is one already in the pool.
         if (
@@ -273,7 +285,7 @@ export class SimHost {
 
   /**
    * n physics steps, through the pose controller when it is on (it sets the excitations before them), each of
-   * the run's pushes starting before its step.
+   * the run's pushes starting before its step, the recording sampled after every recordEvery-th step.
    */
   private advance(n: number): void {
     const sim = this.sim;
@@ -288,10 +300,12 @@ export class SimHost {
         this.nextPush++;
         continue;
       }
-      const run = next ? Math.min(left, next.step - sim.steps) : left;
+      const toSample = this.recordEvery - (sim.steps % this.recordEvery);
+      const run = Math.min(next ? Math.min(left, next.step - sim.steps) : left, toSample);
       if (this.controller) this.controller.step(run);
       else sim.step(run);
       left -= run;
+      if (sim.steps % this.recordEvery === 0) this.recorder?.sample(sim);
     }
     this.notice();
   }
@@ -337,6 +351,9 @@ export class SimHost {
     this.sim = sim;
     this.run = run;
     this.nextPush = 0;
+    this.recordEvery = Math.max(1, Math.round(RECORDING_INTERVAL / sim.dt));
+    this.recorder = new Recorder(sim, MAX_RECORDING_SAMPLES);
+    this.recorder.sample(sim);
     this.problem = null;
     this.updateController();
     const previous = this.layout;

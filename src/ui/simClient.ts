@@ -6,6 +6,7 @@ import {
   type FromWorker,
   type Push,
   postToWorker,
+  type Recording,
   type SimLayout,
   type ToWorker,
   unhandled,
@@ -48,6 +49,9 @@ export class SimClient {
   private earlyLayout: SimLayout | null = null;
   private early: { message: string; stack: string } | null = null;
   private earlyRejections: string[] = [];
+  /** Recording requests waiting for their answer, by id. */
+  private readonly recordings = new Map<number, (recording: Recording) => void>();
+  private nextRecording = 0;
 
   /** Starts the worker at once (it loads while the page fetches the model); listen() before init. */
   constructor() {
@@ -90,6 +94,18 @@ export class SimClient {
     return f;
   }
 
+  /**
+   * The run so far, as the worker recorded it (src/host/recorder.ts). Never settles if the worker dies first;
+   * the page's error handler says so.
+   */
+  recording(): Promise<Recording> {
+    const id = this.nextRecording++;
+    return new Promise((resolve) => {
+      this.recordings.set(id, resolve);
+      this.send({ type: 'recording', id });
+    });
+  }
+
   release(frame: FrameBuffers): void {
     this.send({ type: 'release', frame });
   }
@@ -116,6 +132,10 @@ export class SimClient {
         return;
       case 'notice':
         this.events?.notice?.(m.message);
+        return;
+      case 'recording':
+        this.recordings.get(m.id)?.(m.recording);
+        this.recordings.delete(m.id);
         return;
       default:
         unhandled(m);
