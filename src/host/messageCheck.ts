@@ -8,6 +8,7 @@ import { RAGDOLL_BODIES } from '../model/ragdoll/spec.ts';
 import type { AnyModel, Model } from '../model/schema.ts';
 import {
   type FrameBuffers,
+  MAX_MOTION_CHARS,
   MAX_PUSH_DURATION,
   MAX_PUSH_FORCE,
   MAX_PUSHES,
@@ -29,6 +30,8 @@ export const MAX_STEP_COUNT = 10_000;
  * page's sliders quantise to 1e-4 rad, which can step past a range's end by 5e-5 rad.
  */
 export const TARGET_RANGE_SLACK = 1e-3;
+/** Longest file name a `motion` message may give. */
+export const MAX_NAME_LENGTH = 1000;
 
 const TYPES = {
   init: true,
@@ -42,6 +45,9 @@ const TYPES = {
   release: true,
   push: true,
   recording: true,
+  motion: true,
+  playback: true,
+  closeMotion: true,
 } as const satisfies Record<ToWorker['type'], true>;
 type MessageType = keyof typeof TYPES;
 const TYPE_LIST = Object.keys(TYPES).join(', ');
@@ -183,6 +189,51 @@ class Reader {
         }
         built();
         return plain({ type, id });
+      }
+      case 'motion': {
+        const o = this.fields('', raw, ['type', 'text', 'name']);
+        const text = own(o, 'text');
+        if (typeof text !== 'string' || text.length > MAX_MOTION_CHARS) {
+          this.fail(
+            'text',
+            `must be a motion file's text of at most ${MAX_MOTION_CHARS} characters, got ${show(text)}`,
+          );
+        }
+        const name = own(o, 'name');
+        if (typeof name !== 'string' || name.length > MAX_NAME_LENGTH) {
+          this.fail(
+            'name',
+            `must be a file name of at most ${MAX_NAME_LENGTH} characters, got ${show(name)}`,
+          );
+        }
+        built();
+        return plain({ type, text, name });
+      }
+      case 'playback': {
+        const o = this.fields('', raw, ['type'], ['playing', 'time', 'speed', 'loop']);
+        const out: {
+          -readonly [K in keyof Extract<ToWorker, { type: 'playback' }>]: Extract<
+            ToWorker,
+            { type: 'playback' }
+          >[K];
+        } = { type };
+        if (own(o, 'playing') !== undefined) out.playing = this.boolean('playing', own(o, 'playing'));
+        if (own(o, 'loop') !== undefined) out.loop = this.boolean('loop', own(o, 'loop'));
+        if (own(o, 'speed') !== undefined) out.speed = this.speed('speed', own(o, 'speed'));
+        const time = own(o, 'time');
+        if (time !== undefined) {
+          if (typeof time !== 'number' || !Number.isFinite(time)) {
+            this.fail('time', `${show(time)} is not a finite time in seconds`);
+          }
+          out.time = time;
+        }
+        built();
+        return plain(out);
+      }
+      case 'closeMotion': {
+        this.fields('', raw, ['type']);
+        built();
+        return plain({ type });
       }
       default:
         return unhandled(type);

@@ -249,7 +249,23 @@ export type ToWorker =
   /** A frame's buffers, given back for reuse. */
   | { readonly type: 'release'; readonly frame: FrameBuffers }
   /** Send the run so far (the worker answers `recording` with the same id). */
-  | { readonly type: 'recording'; readonly id: number };
+  | { readonly type: 'recording'; readonly id: number }
+  /**
+   * Open a motion: an OpenSim .mot or .sto file's text (at most MAX_MOTION_CHARS) and its file name (its
+   * extension decides an old header's unit). The worker answers `motion` and plays it from its start, the
+   * simulation held where it is; a file it cannot read is refused (`error`, request 'motion') and nothing changes.
+   */
+  | { readonly type: 'motion'; readonly text: string; readonly name: string }
+  /** Playback of the open motion: play or pause, seek to a time of the file (s), speed (SPEED_RANGE), loop. */
+  | {
+      readonly type: 'playback';
+      readonly playing?: boolean;
+      readonly time?: number;
+      readonly speed?: number;
+      readonly loop?: boolean;
+    }
+  /** Close the motion: the simulation runs on from where it was held. */
+  | { readonly type: 'closeMotion' };
 
 /** Worker -> page. */
 export type FromWorker =
@@ -268,7 +284,11 @@ export type FromWorker =
       readonly time: number;
       readonly paused: boolean;
       readonly frame: FrameBuffers;
+      /** While a motion is open: the frame shows it at this time of the file (s), playing or paused. */
+      readonly playback?: { readonly time: number; readonly playing: boolean } | null;
     }
+  /** A motion was opened (the answer to `motion`): what is played from it and how. */
+  | { readonly type: 'motion'; readonly motion: MotionInfo }
   /** The worker stopped for good (the build failed, a step threw): nothing more comes from it. */
   | { readonly type: 'error'; readonly fatal: true; readonly message: string; readonly stack: string }
   /**
@@ -285,6 +305,35 @@ export type FromWorker =
       /** Path of the bad field in the message, e.g. 'targets.knee_angle_r' ('' for the message as a whole). */
       readonly field: string;
     };
+
+/** Longest motion file text a `motion` message may carry (characters; the walking trial is 1 MB). */
+export const MAX_MOTION_CHARS = 32_000_000;
+
+/** An opened motion as the page shows it. */
+export interface MotionInfo {
+  /** The file's name, as the page gave it. */
+  readonly name: string;
+  /** First and last time of the file, s. */
+  readonly start: number;
+  readonly end: number;
+  readonly rows: number;
+  /** Rotations in degrees, and whether the header said so or the file's kind did (an old .mot: degrees). */
+  readonly inDegrees: boolean;
+  readonly degreesFrom: 'header' | 'default';
+  /** Coordinates played (the ragdoll's, OpenSim names). */
+  readonly played: readonly string[];
+  /** The file's model coordinates the ragdoll does not have: not played. */
+  readonly lacking: readonly string[];
+  /** The ragdoll's model coordinates the file lacks: held at their defaults. */
+  readonly missing: readonly string[];
+  /** Columns that drive nothing (speeds, markers, forces, ...): how many, and the first few. */
+  readonly unused: number;
+  readonly unusedSample: readonly string[];
+  /** 'file': the muscles take the file's activations (the rest the excitations); 'excitations': the excitations. */
+  readonly activations: 'file' | 'excitations';
+  /** Things taken other than as written, one line each. */
+  readonly warnings: readonly string[];
+}
 
 /** What an end must be able to do to send: a Worker on the page, the worker's global scope inside. */
 export interface MessageTarget {

@@ -5,7 +5,11 @@
 // simulation itself (a build or a step that throws) stops the worker. worker.ts binds it to the worker's
 // global scope; tests drive it directly in Node.
 import { PoseController } from '../control/index.ts';
+import { mapMotion } from '../model/motion/mapping.ts';
+import { MotionPlayer } from '../model/motion/player.ts';
+import { MotionError, readMotion } from '../model/motion/read.ts';
 import { musclesFor } from '../model/muscle/choice.ts';
+import { MuscleSet } from '../model/muscle/muscleSet.ts';
 import { ragdollColliders } from '../model/ragdoll/colliders.ts';
 import type { AnyModel, Model } from '../model/schema.ts';
 import type { Simulation, SimulationOptions } from '../sim/simulation.ts';
@@ -26,6 +30,7 @@ import {
   M_FORCE,
   M_POINT_COUNT,
   MAX_RECORDING_SAMPLES,
+  type MotionInfo,
   MUSCLE_STRIDE,
   RECORDING_INTERVAL,
   type RunSpec,
@@ -71,6 +76,8 @@ export class SimHost {
   private free: FrameBuffers[] = [];
   /** The state changed since the last frame sent. */
   private dirty = false;
+  /** The next frame answers a page message and goes out at once (playback). */
+  private urgent = false;
   private lastSent = Number.NEGATIVE_INFINITY;
   /** The next of the run's pushes to apply (they are in step order). */
   private nextPush = 0;
@@ -83,6 +90,19 @@ export class SimHost {
   private failed = false;
   private queue: Promise<void> = Promise.resolve();
   private busy = 0;
+  /**
+   * The open motion (null: none): its player, built for the run's muscles, and the playback state. While one
+   * is open the simulation is held (not stepped) and the frames show the motion.
+   */
+  private playback: {
+    player: MotionPlayer;
+    name: string;
+    playing: boolean;
+    speed: number;
+    loop: boolean;
+    /** Wall time of the last advance (s), null after a pause or a rebuild. */
+    wall: number | null;
+  } | null = null;
   private scratch: {
     activations: Float32Array<ArrayBuffer>;
     forces: Float32Array<ArrayBuffer>;
@@ -139,6 +159,11 @@ export class SimHost {
   tick(): void {
     if (this.failed || this.busy > 0 || !this.sim || !this.clock || !this.run) return;
     try {
+      if (this.playback) {
+        this.advancePlayback();
+        this.flush();
+        return;
+      }
       const due = this.clock.due(this.env.now(), this.speed);
       if (!this.paused) {
         const stopAt = this.run.stopAt;
@@ -178,6 +203,12 @@ export class SimHost {
       case 'setExcitations': {
         const sim = this.need();
         sim.setExcitations(message.excitations, 0);
+        // A motion's muscles without the file's activations take the excitations: show them at once.
+        if (this.playback) {
+          this.playback.player.seek(this.playback.player.time, sim.excitations);
+          this.showNow();
+          return;
+        }
         this.dirty = true;
         this.flush();
         return;
@@ -238,6 +269,19 @@ export class SimHost {
         this.env.post({ type: 'recording', id: message.id, recording });
         return;
       }
+      case 'motion':
+        this.openMotion(message.text, message.name);
+        return;
+      case 'playback':
+        this.controlPlayback(message);
+        return;
+      case 'closeMotion':
+        this.need();
+        this.playback = null;
+        // The simulation was held, not paused: the time the motion played is not owed.
+        this.clock?.hold();
+        this.showNow();
+        return;
       case 'release':
         // A set that no longer fits (a rebuild changed the layout) is dropped; so is one already in the pool.
         if (
@@ -369,7 +413,22 @@ export class SimHost {
     };
     this.clock = new StepClock(sim.dt, Math.max(sim.dt, MAX_CATCH_UP));
     if (run.stopAt !== null && run.stopAt <= 0) this.paused = true;
+    if (this.playback) {
+      // The open motion plays on, its muscles now the new run's.
+      const old = this.playback.player;
+      const player = new MotionPlayer(model, sim.spec, old.motion, old.mapping, this.motionMuscles(sim, run));
+      player.seek(old.time, sim.excitations);
+      this.playback = { ...this.playback, player, wall: this.env.now() };
+      this.urgent = true;
+    }
     this.env.post({ type: 'ready', layout: this.layout });
+    this.dirty = true;
+    this.flush();
+  }
+
+  /** A frame for what the page just asked of the playback, without waiting out the running frame interval. */
+  private showNow(): void {
+    this.urgent = true;
     this.dirty = true;
     this.flush();
   }
@@ -377,12 +436,22 @@ export class SimHost {
   private flush(): void {
     if (!this.dirty || !this.sim || this.free.length === 0) return;
     const now = this.env.now();
-    if (!this.paused && now - this.lastSent < MIN_FRAME_INTERVAL) return;
+    if (!this.paused && !this.urgent && now - this.lastSent < MIN_FRAME_INTERVAL) return;
+    this.urgent = false;
     this.lastSent = now;
     const frame = this.free.pop()!;
-    this.fill(this.sim, frame);
+    const playback = this.playback;
+    if (playback) this.fillPlayback(this.sim, playback.player, frame);
+    else this.fill(this.sim, frame);
     this.dirty = false;
-    this.env.post({ type: 'frame', step: this.sim.steps, time: this.sim.time, paused: this.paused, frame });
+    this.env.post({
+      type: 'frame',
+      step: this.sim.steps,
+      time: this.sim.time,
+      paused: this.paused,
+      frame,
+      playback: playback ? { time: playback.player.time, playing: playback.playing } : null,
+    });
   }
 
   private fill(sim: Simulation, frame: FrameBuffers): void {
@@ -419,6 +488,126 @@ export class SimHost {
     b.set(stance.centreOfPressure, B_COP);
     b.set(stance.soles, B_SOLES);
     b.set(stance.shares, B_SHARES);
+  }
+
+  /** The muscles a motion is equilibrated with: the run's class and properties, under its preset and rules. */
+  private motionMuscles(sim: Simulation, run: RunSpec): MuscleSet {
+    return new MuscleSet(this.model!, {
+      preset: run.config.preset,
+      rules: sim.rules,
+      activationDynamics: run.config.activationDynamics,
+      substeps: 1,
+      fiberInterval: 1,
+      muscles: musclesFor(run.config.muscleModel, this.model!, this.millardModel),
+    });
+  }
+
+  /** Reads and opens a motion, playing from its start; a file that cannot be read is refused, nothing changed. */
+  private openMotion(text: string, name: string): void {
+    const sim = this.need();
+    const run = this.needRun();
+    let player: MotionPlayer;
+    try {
+      const motion = readMotion(text, { fileName: name });
+      const mapping = mapMotion(motion, this.model!, sim.spec);
+      player = new MotionPlayer(this.model!, sim.spec, motion, mapping, this.motionMuscles(sim, run));
+    } catch (e) {
+      if (!(e instanceof MotionError)) throw e;
+      this.reject(new Rejection('motion', 'text', `${name === '' ? 'the file' : name}: ${e.message}`));
+      return;
+    }
+    player.seek(player.start, sim.excitations);
+    const keep = this.playback;
+    this.playback = {
+      player,
+      name,
+      playing: true,
+      speed: keep?.speed ?? 1,
+      loop: keep?.loop ?? true,
+      wall: this.env.now(),
+    };
+    this.env.post({ type: 'motion', motion: motionInfo(player, name) });
+    this.showNow();
+  }
+
+  private controlPlayback(message: Extract<ToWorker, { type: 'playback' }>): void {
+    this.need();
+    const p = this.playback;
+    if (!p) {
+      this.reject(new Rejection('playback', '', 'no motion is open (send motion first)'));
+      return;
+    }
+    if (message.speed !== undefined) p.speed = message.speed;
+    if (message.loop !== undefined) p.loop = message.loop;
+    if (message.time !== undefined) p.player.seek(message.time, this.sim!.excitations);
+    if (message.playing !== undefined) {
+      // Play at the end (not looping) starts again from the start, as a player's play button does.
+      if (message.playing && !p.playing && message.time === undefined && p.player.time >= p.player.end) {
+        p.player.seek(p.player.start, this.sim!.excitations);
+      }
+      if (message.playing && !p.playing) p.wall = this.env.now();
+      p.playing = message.playing;
+    }
+    this.showNow();
+  }
+
+  /** Moves the playing motion on by the wall time since the last tick times its speed (looping or stopping). */
+  private advancePlayback(): void {
+    const p = this.playback!;
+    const now = this.env.now();
+    if (!p.playing) {
+      p.wall = null;
+      return;
+    }
+    if (p.wall === null || now < p.wall) {
+      p.wall = now;
+      return;
+    }
+    // Like the simulation's catch-up limit: a long stall does not jump the motion ahead.
+    const dt = Math.min(now - p.wall, MAX_CATCH_UP) * p.speed;
+    p.wall = now;
+    if (dt <= 0) return;
+    const player = p.player;
+    let t = player.time + dt;
+    if (t >= player.end) {
+      const span = player.end - player.start;
+      if (p.loop && span > 0) t = player.start + ((t - player.start) % span);
+      else {
+        t = player.end;
+        p.playing = false;
+      }
+    }
+    player.seek(t, this.sim!.excitations);
+    this.dirty = true;
+  }
+
+  /** A frame of the motion: the posed bodies, their muscles at equilibrium and the coordinates read back. */
+  private fillPlayback(sim: Simulation, player: MotionPlayer, frame: FrameBuffers): void {
+    frame.bodies.set(player.poses);
+    frame.coordinates.set(player.coordinates);
+    const paths = player.geometry.paths;
+    frame.points.set(paths.points);
+    const muscles = player.muscles;
+    const excitations = sim.excitations;
+    const m = frame.muscles;
+    for (let i = 0; i < muscles.names.length; i++) {
+      const o = MUSCLE_STRIDE * i;
+      m[o + M_EXCITATION] = excitations[i]!;
+      m[o + M_ACTIVATION] = muscles.activations[i]!;
+      m[o + M_FORCE] = muscles.tensions[i]!;
+      m[o + M_FIBER_LENGTH] = muscles.fiberLengths[i]!;
+      m[o + M_POINT_COUNT] = paths.count[i]!;
+    }
+    const b = frame.balance;
+    b.fill(0);
+    player.centreOfMass(this.com);
+    for (let i = 0; i < 3; i++) b[B_COM + i] = this.com[i]!;
+    b.fill(Number.NaN, B_COP, B_COP + 3);
+  }
+
+  /** Whether a motion is open (the frames show it, the simulation is held). */
+  get playingMotion(): boolean {
+    return this.playback !== null;
   }
 
   private fail(e: unknown): void {
@@ -465,4 +654,26 @@ export function layoutOf(sim: Simulation, run: RunSpec): SimLayout {
 /** Slots per muscle from the first-slot table (slots are contiguous in muscle order). */
 function capacities(first: Int32Array, slots: number): number[] {
   return Array.from(first, (f, m) => (m + 1 < first.length ? first[m + 1]! : slots) - f);
+}
+
+/** How many unused column labels a MotionInfo lists. */
+const UNUSED_SAMPLE = 8;
+
+function motionInfo(player: MotionPlayer, name: string): MotionInfo {
+  const { motion, mapping } = player;
+  return {
+    name,
+    start: player.start,
+    end: player.end,
+    rows: motion.time.length,
+    inDegrees: motion.inDegrees,
+    degreesFrom: motion.degreesFrom,
+    played: mapping.played,
+    lacking: mapping.lacking,
+    missing: mapping.missing,
+    unused: mapping.unused.length,
+    unusedSample: mapping.unused.slice(0, UNUSED_SAMPLE),
+    activations: mapping.hasActivations ? 'file' : 'excitations',
+    warnings: [...motion.warnings, ...mapping.warnings],
+  };
 }

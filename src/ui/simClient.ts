@@ -4,6 +4,7 @@
 import {
   type FrameBuffers,
   type FromWorker,
+  type MotionInfo,
   type Push,
   postToWorker,
   type Recording,
@@ -20,6 +21,8 @@ export interface FrameInfo {
   readonly time: number;
   readonly paused: boolean;
   readonly frame: FrameBuffers;
+  /** While a motion is open: the time of the file it shows (s) and whether it plays. */
+  readonly playback: { readonly time: number; readonly playing: boolean } | null;
 }
 
 export interface ClientEvents {
@@ -35,6 +38,10 @@ export interface ClientEvents {
   pushed?(push: Push): void;
   /** The controller cannot do what its targets ask (its reason), or can again (null). */
   notice?(message: string | null): void;
+  /** A motion was opened and plays. */
+  motion?(motion: MotionInfo): void;
+  /** A motion or playback message was refused (a file the worker cannot read): its reason. */
+  motionRefused?(message: string): void;
 }
 
 /** Refusals kept while nobody listens yet (a page that sends junk in a loop would otherwise pile them up). */
@@ -121,11 +128,19 @@ export class SimClient {
         return;
       case 'frame':
         if (this.pending) this.release(this.pending.frame);
-        this.pending = { step: m.step, time: m.time, paused: m.paused, frame: m.frame };
+        this.pending = {
+          step: m.step,
+          time: m.time,
+          paused: m.paused,
+          frame: m.frame,
+          playback: m.playback ?? null,
+        };
         return;
       case 'error':
         if (m.fatal) this.failed(m.message, m.stack);
-        else this.refused(m.message);
+        else if ((m.request === 'motion' || m.request === 'playback') && this.events?.motionRefused) {
+          this.events.motionRefused(m.message);
+        } else this.refused(m.message);
         return;
       case 'pushed':
         this.events?.pushed?.(m.push);
@@ -136,6 +151,9 @@ export class SimClient {
       case 'recording':
         this.recordings.get(m.id)?.(m.recording);
         this.recordings.delete(m.id);
+        return;
+      case 'motion':
+        this.events?.motion?.(m.motion);
         return;
       default:
         unhandled(m);
