@@ -1,0 +1,404 @@
+// WrapCylinder::wrapLine of OpenSim 4.6 (opensim-core OpenSim/Simulation/Wrap/WrapCylinder.cpp): one path
+// segment p1-p2 over a cylinder of radius r along z, centred on the origin of its frame, length `length`.
+// Ported operation by operation, own code: the tangent point candidates, the quadrant's choice of side, the
+// apex plane that slides the tangent points along the axis, and _make_spiral_path (the helix between them,
+// whose tangent points are refined to within 0.1 degree only when the path has more than one wrap or
+// OpenSim draws it; headless OpenSim with one wrap keeps the first estimate, and so does this).
+import { acos, atan2, cos, sin } from '../../math/libm.ts';
+import {
+  INSIDE_RADIUS,
+  MANDATORY_WRAP,
+  NO_WRAP,
+  WRAPPED,
+  type WrapAction,
+  type WrapResult,
+} from './result.ts';
+import { add, copy, cross, distSqr, dot, norm, set, sub, type V3, v3 } from './vec.ts';
+import {
+  closestPointOnLine,
+  distanceSquaredPointToLine,
+  dsign,
+  intersectLineSegPlane,
+  intersectLines,
+  lines,
+  normalizeOrZero,
+} from './wrapMath.ts';
+
+/** WrapCylinder.cpp MAX_ITERATIONS of the tangency refinement. */
+const MAX_ITERATIONS = 100;
+/** WrapCylinder.cpp TANGENCY_THRESHOLD: 0.1 degree (its comment says 1). */
+const TANGENCY_THRESHOLD = 0.1 * (Math.PI / 180);
+/** WrapCylinder.cpp: surface points every 0.002 m. */
+const SURFACE_STEP = 0.002;
+
+const P0 = new Float64Array([0, 0, -1]);
+const DN = new Float64Array([0, 0, 1]);
+
+const pp = v3();
+const vv = v3();
+const uu = v3();
+const r1a = v3();
+const r1b = v3();
+const r2a = v3();
+const r2b = v3();
+const apex = v3();
+const sumMusc = v3();
+const sumR = v3();
+const r1am = v3();
+const r1bm = v3();
+const r2am = v3();
+const r2bm = v3();
+const p11 = v3();
+const p22 = v3();
+const r1p = v3();
+const r2p = v3();
+const axispt = v3();
+const near12 = v3();
+const near00 = v3();
+const vert1 = v3();
+const vert2 = v3();
+const mpt = v3();
+const apex1 = v3();
+const apex2 = v3();
+const l1 = v3();
+const l2 = v3();
+const planeNormal = v3();
+const cylStart = v3();
+const cylEnd = v3();
+
+/** The cylinder's parameters as wrapLine reads them. */
+export interface CylinderShape {
+  radius: number;
+  length: number;
+  /** Quadrant axis 0..2 and sign (+1, -1; 0: unconstrained). */
+  wrapAxis: number;
+  wrapSign: number;
+}
+
+/**
+ * Wraps the segment p1-p2 (in the cylinder's frame) over it. Writes r1, r2, the surface length and points
+ * into `result`; returns the WrapAction. `fine`: refine the tangent points (the path has several wraps, or
+ * the cylinder is the torus's, which OpenSim builds without a model).
+ */
+export function wrapCylinder(
+  shape: CylinderShape,
+  p1: V3,
+  p2: V3,
+  result: WrapResult,
+  fine: boolean,
+): { action: WrapAction; flag: boolean } {
+  const radius = shape.radius;
+  const rSquared = radius * radius;
+  const wrapAxis = shape.wrapAxis;
+  const wrapSign = shape.wrapSign;
+  const constrained = wrapSign !== 0;
+  let returnCode: WrapAction = WRAPPED;
+  let farSideWrap = false;
+  let longWrap = false;
+  out.flag = false;
+  result.wrapPathLength = 0.0;
+  result.clearSurface();
+
+  if (
+    distanceSquaredPointToLine(p1, P0, DN) < rSquared ||
+    distanceSquaredPointToLine(p2, P0, DN) < rSquared
+  ) {
+    out.action = INSIDE_RADIUS;
+    return out;
+  }
+
+  set(cylStart, 0, 0, -0.5 * shape.length);
+  set(cylEnd, 0, 0, 0.5 * shape.length);
+  intersectLines(p1, p2, cylStart, cylEnd, near12, near00);
+  const t12 = lines.s;
+
+  if (!constrained) {
+    if (distSqr(near12, near00) < rSquared && t12 > 0.0 && t12 < 1.0) returnCode = MANDATORY_WRAP;
+    else {
+      out.action = NO_WRAP;
+      return out;
+    }
+  }
+
+  closestPointOnLine(p1, P0, DN, p11);
+  closestPointOnLine(p2, P0, DN, p22);
+
+  // tangent point candidates r1a, r1b from p1
+  sub(vv, p1, p11);
+  const p11Dist = normalizeOrZero(vv, vv);
+  tangentCandidates(radius, rSquared, p11, p11Dist, r1a, r1b);
+  sub(vv, p2, p22);
+  const p22Dist = normalizeOrZero(vv, vv);
+  tangentCandidates(radius, rSquared, p22, p22Dist, r2a, r2b);
+
+  const r1 = result.r1;
+  const r2 = result.r2;
+  if (constrained) {
+    const s1 = dsign(p1[wrapAxis]!);
+    const s2 = dsign(p2[wrapAxis]!);
+    if (s1 === wrapSign || s2 === wrapSign) {
+      if (distSqr(near12, near00) < rSquared && t12 > 0.0 && t12 < 1.0) returnCode = MANDATORY_WRAP;
+      else if (s1 !== s2 && dsign(near12[wrapAxis]!) !== wrapSign) returnCode = WRAPPED;
+      else {
+        out.action = NO_WRAP;
+        return out;
+      }
+    }
+    sub(r1am, r1a, p11);
+    sub(r1bm, r1b, p11);
+    sub(r2am, r2a, p22);
+    sub(r2bm, r2b, p22);
+    const alpha = acos(dot(r1am, r2bm) / (norm(r1am) * norm(r2bm)));
+    const beta = acos(dot(r1bm, r2am) / (norm(r1bm) * norm(r2am)));
+    const a1On = dsign(r1a[wrapAxis]!) === wrapSign;
+    const b1On = dsign(r1b[wrapAxis]!) === wrapSign;
+    const a2On = dsign(r2a[wrapAxis]!) === wrapSign;
+    const b2On = dsign(r2b[wrapAxis]!) === wrapSign;
+    // 'ab': r1 = r1a, r2 = r2b; 'ba': r1 = r1b, r2 = r2a (WrapCylinder.cpp's four cases)
+    let ab: boolean;
+    if (a1On && b1On) {
+      ab = !a2On;
+      farSideWrap = ab ? alpha > beta : !(alpha > beta);
+    } else if (a1On && !b1On) {
+      ab = true;
+      farSideWrap = alpha > beta;
+    } else if (!a1On && b1On) {
+      ab = false;
+      farSideWrap = !(alpha > beta);
+    } else if (a2On) {
+      ab = false;
+      farSideWrap = !(alpha > beta);
+    } else if (b2On) {
+      ab = true;
+      farSideWrap = alpha > beta;
+    } else {
+      ab = alpha > beta;
+      farSideWrap = true;
+    }
+    copy(r1, ab ? r1a : r1b);
+    copy(r2, ab ? r2b : r2a);
+    for (let i = 0; i < 3; i++) {
+      sumMusc[i] = r1[i]! - p1[i]! + (r2[i]! - p2[i]!);
+      sumR[i] = r1[i]! - p11[i]! + (r2[i]! - p22[i]!);
+    }
+    if (dot(sumR, sumMusc) < 0.0) longWrap = true;
+  } else {
+    sub(r1am, r1a, p11);
+    sub(r1bm, r1b, p11);
+    sub(r2am, r2a, p22);
+    sub(r2bm, r2b, p22);
+    normalizeOrZero(r1am, r1am);
+    normalizeOrZero(r1bm, r1bm);
+    normalizeOrZero(r2am, r2am);
+    normalizeOrZero(r2bm, r2bm);
+    const dot1 = dot(r1am, r2am);
+    const dot2 = dot(r1am, r2bm);
+    const dot3 = dot(r1bm, r2am);
+    const dot4 = dot(r1bm, r2bm);
+    if (dot1 > dot2 && dot1 > dot3 && dot1 > dot4) {
+      copy(r1, r1a);
+      copy(r2, r2a);
+    } else if (dot2 > dot3 && dot2 > dot4) {
+      copy(r1, r1a);
+      copy(r2, r2b);
+    } else if (dot3 > dot4) {
+      copy(r1, r1b);
+      copy(r2, r2a);
+    } else {
+      copy(r1, r1b);
+      copy(r2, r2b);
+    }
+  }
+
+  // bisect the angle between r1 and r2 for the apex edge of the cylinder
+  sub(uu, r1, p11);
+  sub(vv, r2, p22);
+  add(vv, uu, vv);
+  normalizeOrZero(vv, vv);
+
+  // the apex point, by the ratio of the p1-p11 and p2-p22 distances
+  const t = p11Dist / (p11Dist + p22Dist);
+  for (let i = 0; i < 3; i++) mpt[i] = p1[i]! + t * (p2[i]! - p1[i]!);
+  closestPointOnLine(mpt, P0, DN, axispt);
+
+  // normal of the plane through p1, p2, axispt
+  sub(l1, p1, axispt);
+  sub(l2, p2, axispt);
+  normalizeOrZero(l1, l1);
+  normalizeOrZero(l2, l2);
+  unit(cross(planeNormal, l1, l2));
+  normalizeOrZero(planeNormal, planeNormal);
+
+  cross(vert1, DN, planeNormal);
+  normalizeOrZero(vert1, vert1);
+  cross(vert2, planeNormal, DN);
+  normalizeOrZero(vert2, vert2);
+  for (let i = 0; i < 3; i++) {
+    apex1[i] = axispt[i]! + radius * vert1[i]!;
+    apex2[i] = axispt[i]! + radius * vert2[i]!;
+  }
+  const dist1 = distSqr(mpt, apex1);
+  const dist2 = distSqr(mpt, apex2);
+  if (farSideWrap) copy(apex, dist1 < dist2 ? apex2 : apex1);
+  else copy(apex, dist1 < dist2 ? apex1 : apex2);
+
+  // slide r1, r2 along their lines of tangency to the plane through p1, p2 and the apex
+  sub(uu, p1, apex);
+  sub(vv, p2, apex);
+  normalizeOrZero(uu, uu);
+  normalizeOrZero(vv, vv);
+  unit(cross(planeNormal, uu, vv));
+  const d = -p1[0]! * planeNormal[0]! - p1[1]! * planeNormal[1]! - p1[2]! * planeNormal[2]!;
+  for (let i = 0; i < 3; i++) {
+    r1a[i] = r1[i]! - 10.0 * DN[i]!;
+    r2a[i] = r2[i]! - 10.0 * DN[i]!;
+    r1b[i] = r1[i]! + 10.0 * DN[i]!;
+    r2b[i] = r2[i]! + 10.0 * DN[i]!;
+  }
+  const r1Inter = intersectLineSegPlane(r1a, r1b, planeNormal, d, r1p);
+  const r2Inter = intersectLineSegPlane(r2a, r2b, planeNormal, d, r2p);
+  if (r1Inter) {
+    // OpenSim passes p22 as the line's direction here; kept, it is the axis (or zero) either way.
+    closestPointOnLine(r1p, p11, p22, r1a);
+    if (distSqr(r1a, p22) < distSqr(p11, p22)) copy(r1, r1p);
+  }
+  if (r2Inter) {
+    closestPointOnLine(r2p, p11, p22, r2a);
+    if (distSqr(r2a, p11) < distSqr(p22, p11)) copy(r2, r2p);
+  }
+
+  // no wrap if both tangent points lie beyond the cylinder's ends
+  const halfL = shape.length / 2.0;
+  if ((r1[2]! < -halfL || r1[2]! > halfL) && (r2[2]! < -halfL || r2[2]! > halfL)) {
+    out.action = NO_WRAP;
+    return out;
+  }
+
+  makeSpiralPath(radius, p1, p2, longWrap, result, fine);
+  out.flag = true;
+  out.action = returnCode;
+  return out;
+}
+
+const out: { action: WrapAction; flag: boolean } = { action: NO_WRAP, flag: false };
+
+/** UnitVec3's constructor: divides by the norm. */
+function unit(a: V3): V3 {
+  const n = norm(a);
+  a[0] = a[0]! / n;
+  a[1] = a[1]! / n;
+  a[2] = a[2]! / n;
+  return a;
+}
+
+/** The two preliminary tangent points from a point at distance pDist from its axis point, direction vv. */
+function tangentCandidates(radius: number, rSquared: number, pAxis: V3, pDist: number, ra: V3, rb: V3): void {
+  const sinTheta = radius / pDist;
+  let dist = radius * sinTheta;
+  for (let i = 0; i < 3; i++) pp[i] = pAxis[i]! + dist * vv[i]!;
+  dist = Math.sqrt(rSquared - dist * dist);
+  cross(uu, DN, vv);
+  for (let i = 0; i < 3; i++) {
+    ra[i] = pp[i]! + dist * uu[i]!;
+    rb[i] = pp[i]! - dist * uu[i]!;
+  }
+}
+
+const s1a = v3();
+const s2a = v3();
+const su = v3();
+const sv = v3();
+const sc = v3();
+const wrapPt = v3();
+const tempPt = v3();
+
+/** CalcSpiralWrapPoint: r1 turned about the axis by sense t theta, moved t axialDist along it. */
+function spiralPoint(r1: V3, sense: number, theta: number, axialDist: number, t: number, outPt: V3): void {
+  const a = sense * t * theta;
+  const c = cos(a);
+  const s = sin(a);
+  outPt[0] = c * r1[0]! - s * r1[1]!;
+  outPt[1] = s * r1[0]! + c * r1[1]!;
+  outPt[2] = r1[2]! + t * axialDist;
+}
+
+/** WrapCylinder::_make_spiral_path. */
+function makeSpiralPath(
+  radius: number,
+  p1: V3,
+  p2: V3,
+  farSideWrap: boolean,
+  result: WrapResult,
+  fine: boolean,
+): void {
+  const sense = farSideWrap ? -1.0 : 1.0;
+  let iterations = 0;
+  const r1 = result.r1;
+  const r2 = result.r2;
+  for (;;) {
+    result.clearSurface();
+    closestPointOnLine(r1, P0, DN, s1a);
+    closestPointOnLine(r2, P0, DN, s2a);
+    const axialDist = dot(sub(sc, s2a, s1a), DN);
+    sub(su, r1, s1a);
+    sub(sv, r2, s2a);
+    let theta = atan2(dot(cross(sc, su, sv), DN), dot(su, sv));
+    if (farSideWrap) theta = 2.0 * Math.PI - theta;
+    const x = radius * theta;
+    const y = axialDist;
+    result.wrapPathLength = Math.sqrt(x * x + y * y);
+
+    if (!fine) {
+      // one chord from r1 to the helix's end (headless OpenSim with a single wrap)
+      spiralPoint(r1, sense, theta, axialDist, 0, wrapPt);
+      result.appendSurface(wrapPt[0]!, wrapPt[1]!, wrapPt[2]!);
+      spiralPoint(r1, sense, theta, axialDist, 1, wrapPt);
+      result.appendSurface(wrapPt[0]!, wrapPt[1]!, wrapPt[2]!);
+      return;
+    }
+    let numWrapSegments = Math.trunc(result.wrapPathLength / SURFACE_STEP);
+    if (numWrapSegments < 1) numWrapSegments = 1;
+    let restart = false;
+    for (let i = 0; i < numWrapSegments; i++) {
+      const t = i / numWrapSegments;
+      spiralPoint(r1, sense, theta, axialDist, t, wrapPt);
+      if (i === 1 && iterations < MAX_ITERATIONS && !result.singleWrap) {
+        const adjusted1 = adjustTangentPoint(p1, r1, wrapPt);
+        spiralPoint(r1, sense, theta, axialDist, 1.0 - t, tempPt);
+        const adjusted2 = adjustTangentPoint(p2, r2, tempPt);
+        if (adjusted1 || adjusted2) {
+          iterations++;
+          restart = true;
+          break;
+        }
+      }
+      result.appendSurface(wrapPt[0]!, wrapPt[1]!, wrapPt[2]!);
+    }
+    if (!restart) return;
+  }
+}
+
+const prVec = v3();
+const rwVec = v3();
+const p1a = v3();
+const w1a = v3();
+const p1w1Int = v3();
+const p1aw1aInt = v3();
+
+/** WrapCylinder::_adjust_tangent_point: slides r1 along the axis until p1-r1 is tangent to within 0.1 deg. */
+function adjustTangentPoint(pt1: V3, r1: V3, w1: V3): boolean {
+  sub(prVec, r1, pt1);
+  sub(rwVec, w1, r1);
+  normalizeOrZero(prVec, prVec);
+  normalizeOrZero(rwVec, rwVec);
+  const alpha = acos(dot(prVec, DN));
+  const omega = acos(dot(rwVec, DN));
+  if (Math.abs(alpha - omega) > TANGENCY_THRESHOLD) {
+    closestPointOnLine(pt1, r1, DN, p1a);
+    closestPointOnLine(w1, r1, DN, w1a);
+    intersectLines(pt1, w1, p1a, w1a, p1w1Int, p1aw1aInt);
+    for (let i = 0; i < 3; i++) r1[i] = r1[i]! + 1.5 * (p1aw1aInt[i]! - r1[i]!);
+    return true;
+  }
+  return false;
+}

@@ -1,0 +1,87 @@
+// What one wrap of a path segment over a wrap object produced (OpenSim 4.6 WrapResult.h): the tangent points
+// r1 (nearest the segment's first point) and r2, the length over the surface between them and the surface
+// points, all in the wrap object's frame. Preallocated: a path's wrapping reuses its results every step.
+import { type V3, v3 } from './vec.ts';
+
+/** WrapObject::WrapAction. */
+export const NO_WRAP = 0;
+export const INSIDE_RADIUS = 1;
+export const WRAPPED = 2;
+export const MANDATORY_WRAP = 3;
+export type WrapAction = typeof NO_WRAP | typeof INSIDE_RADIUS | typeof WRAPPED | typeof MANDATORY_WRAP;
+
+/** Surface points kept per result (the ellipsoid's are at most 500, OpenSim's own bound; more are counted only). */
+export const MAX_SURFACE_POINTS = 512;
+
+export class WrapResult {
+  /** Indices into the current path of the segment's two points. */
+  startPoint = -1;
+  endPoint = -1;
+  readonly r1: V3 = v3();
+  readonly r2: V3 = v3();
+  /** Intermediate points of the ellipsoid's wrapping plane. */
+  readonly c1: V3 = v3();
+  readonly sv: V3 = v3();
+  /** The ellipsoid's normalising factor (NaN until an ellipsoid sets it, as in OpenSim). */
+  factor = Number.NaN;
+  wrapPathLength = 0;
+  /** Whether the path has this one wrap only (the cylinder then skips its tangency refinement). */
+  singleWrap = false;
+  /** Surface points, x y z each; `surfaceCount` of them (only the first MAX_SURFACE_POINTS stored). */
+  readonly surface = new Float64Array(MAX_SURFACE_POINTS * 3);
+  surfaceCount = 0;
+
+  clearSurface(): void {
+    this.surfaceCount = 0;
+  }
+
+  appendSurface(x: number, y: number, z: number): void {
+    const k = this.surfaceCount++;
+    if (k >= MAX_SURFACE_POINTS) return;
+    this.surface[3 * k] = x;
+    this.surface[3 * k + 1] = y;
+    this.surface[3 * k + 2] = z;
+  }
+
+  /** A default-constructed WrapResult: every vector and the length NaN, no surface points. */
+  fresh(): void {
+    this.startPoint = -1;
+    this.endPoint = -1;
+    this.r1.fill(Number.NaN);
+    this.r2.fill(Number.NaN);
+    this.c1.fill(Number.NaN);
+    this.sv.fill(Number.NaN);
+    this.factor = Number.NaN;
+    this.wrapPathLength = Number.NaN;
+    this.surfaceCount = 0;
+  }
+
+  /**
+   * OpenSim's WrapResult assignment, which sets `factor` to NaN: so a wrap object's previous result, which
+   * its wrapLine scales by that factor, never carries over into the next wrap (r1 * NaN).
+   */
+  copyFrom(o: WrapResult): void {
+    this.factor = Number.NaN;
+    this.singleWrap = o.singleWrap;
+    this.startPoint = o.startPoint;
+    this.endPoint = o.endPoint;
+    this.r1.set(o.r1);
+    this.r2.set(o.r2);
+    this.c1.set(o.c1);
+    this.sv.set(o.sv);
+    this.wrapPathLength = o.wrapPathLength;
+    this.surfaceCount = o.surfaceCount;
+    this.surface.set(o.surface.subarray(0, 3 * Math.min(o.surfaceCount, MAX_SURFACE_POINTS)));
+  }
+
+  /** PathWrap::resetPreviousWrap. */
+  reset(): void {
+    this.startPoint = -1;
+    this.endPoint = -1;
+    this.surfaceCount = 0;
+    this.wrapPathLength = 0;
+    this.r1.fill(Number.NEGATIVE_INFINITY);
+    this.r2.fill(Number.NEGATIVE_INFINITY);
+    this.sv.fill(Number.NEGATIVE_INFINITY);
+  }
+}

@@ -1,0 +1,504 @@
+// A muscle path wrapped over its wrap objects as OpenSim 4.6 wraps it (opensim-core
+// OpenSim/Simulation/Model/GeometryPath.cpp applyWrapObjects, calcPathLengthChange,
+// calcLengthAfterPathComputation, produceForces; OpenSim/Simulation/Wrap/WrapObject.cpp wrapPathSegment).
+// Own code after OpenSim's steps:
+// - the path's wraps are tried in their order; each removes its own tangent points from the current path,
+//   then tries every segment of its range (1-based point indices, -1 = first / last; inactive conditional
+//   points skipped): the first segment the wrap must take (mandatory) wins, otherwise the one whose length
+//   grows least; its two tangent points enter the path after the segment's first point;
+// - with two or more wraps the whole pass repeats, up to 8 times, until the length changes by less than
+//   0.5 mm (so the length is that of the last pass, not of a converged path), and when the first wrap did
+//   not wrap and the second had a point inside, the first two swap once;
+// - the length sums the straight segments and, between a wrap's two tangent points, its surface length;
+// - with one tension, each point (tangent points too, on the wrap object's body) takes the unit vectors
+//   of its segments to points on other bodies, as produceForces applies them.
+// Points arrive in ground; each wrap object's frame is its body's pose times its own translation and
+// body-fixed XYZ rotation. Nothing is allocated per call.
+import { fromBodyFixedXYZ } from '../../math/mat3.ts';
+import { wrapCylinder } from './cylinder.ts';
+import { AXIAL, HYBRID, MIDPOINT, wrapEllipsoid } from './ellipsoid.ts';
+import { INSIDE_RADIUS, MANDATORY_WRAP, NO_WRAP, WRAPPED, type WrapAction, WrapResult } from './result.ts';
+import { wrapSphere } from './sphere.ts';
+import { wrapTorus } from './torus.ts';
+import { type PathWrap, quadrantAxis, type WrapObject } from './types.ts';
+import { type V3, v3 } from './vec.ts';
+
+/** One wrap of a path: the PathWrap entry, its wrap object and the index of that object's body. */
+export interface WrapEntry {
+  pathWrap: PathWrap;
+  object: WrapObject;
+  body: number;
+}
+
+/** SimTK::SignificantReal (Eps^(7/8)), produceForces' test for coincident points. */
+const SIGNIFICANT_REAL = 2.009718347115232e-14;
+/** GeometryPath::applyWrapObjects: at most 8 passes with two or more wraps, until the length moves < 0.5 mm. */
+const MAX_PASSES = 8;
+const PASS_TOLERANCE = 0.0005;
+
+const KIND_CYLINDER = 0;
+const KIND_SPHERE = 1;
+const KIND_ELLIPSOID = 2;
+const KIND_TORUS = 3;
+
+class CompiledWrap {
+  readonly kind: number;
+  readonly active: boolean;
+  readonly body: number;
+  /** Index among the path's distinct wrap objects (two entries may share one). */
+  readonly objectId: number;
+  readonly method: number;
+  readonly rangeStart: number;
+  readonly rangeEnd: number;
+  readonly radius: number;
+  readonly length: number;
+  readonly innerRadius: number;
+  readonly outerRadius: number;
+  readonly dimensions: V3 = v3();
+  readonly wrapAxis: number;
+  readonly wrapSign: number;
+  /** The wrap frame in its body: rotation (row-major) and origin. */
+  readonly rbw = new Float64Array(9);
+  readonly tbw = v3();
+  /** The wrap frame in ground this step. */
+  readonly rgw = new Float64Array(9);
+  readonly pgw = v3();
+  /** The best wrap this pass and the previous one OpenSim keeps (its c1, sv carry over; see WrapResult). */
+  readonly best = new WrapResult();
+  readonly previous = new WrapResult();
+  /** Whether its tangent points are in the current path; where they are in ground and the surface length. */
+  inPath = false;
+  readonly r1g = v3();
+  readonly r2g = v3();
+  wrapLength = 0;
+  /**
+   * The tangent points' ground positions as OpenSim's Point::getLocationInGround returns them: cached the first
+   * time they are asked for at a pose (Stage::Position) and not refreshed when a later pass moves the points.
+   */
+  readonly r1c = v3();
+  readonly r2c = v3();
+  r1Cached = false;
+  r2Cached = false;
+
+  constructor(entry: WrapEntry, objectId: number) {
+    const o = entry.object;
+    this.kind =
+      o.kind === 'cylinder'
+        ? KIND_CYLINDER
+        : o.kind === 'sphere'
+          ? KIND_SPHERE
+          : o.kind === 'ellipsoid'
+            ? KIND_ELLIPSOID
+            : KIND_TORUS;
+    this.active = o.active;
+    this.body = entry.body;
+    this.objectId = objectId;
+    const method = entry.pathWrap.method;
+    this.method = method === 'hybrid' ? HYBRID : method === 'midpoint' ? MIDPOINT : AXIAL;
+    this.rangeStart = entry.pathWrap.range[0];
+    this.rangeEnd = entry.pathWrap.range[1];
+    this.radius = o.kind === 'cylinder' || o.kind === 'sphere' ? o.radius : 0;
+    this.length = o.kind === 'cylinder' ? o.length : 0;
+    this.innerRadius = o.kind === 'torus' ? o.innerRadius : 0;
+    this.outerRadius = o.kind === 'torus' ? o.outerRadius : 0;
+    if (o.kind === 'ellipsoid') this.dimensions.set(o.dimensions);
+    const q = quadrantAxis(o.quadrant);
+    // OpenSim leaves _wrapAxis at 0 for "all" (its sign 0 marks it unconstrained)
+    this.wrapAxis = Math.max(q.axis, 0);
+    this.wrapSign = q.sign;
+    this.rbw.set(fromBodyFixedXYZ(o.xyzBodyRotation[0], o.xyzBodyRotation[1], o.xyzBodyRotation[2]));
+    this.tbw.set(o.translation);
+    this.previous.reset();
+  }
+
+  /** The wrap frame in ground from its body's pose (rotation row-major at pose[o..o+8], origin at o+9..o+11). */
+  place(pose: ArrayLike<number>, o: number): void {
+    const r = this.rgw;
+    const b = this.rbw;
+    for (let i = 0; i < 3; i++)
+      for (let j = 0; j < 3; j++)
+        r[3 * i + j] =
+          pose[o + 3 * i]! * b[j]! + pose[o + 3 * i + 1]! * b[3 + j]! + pose[o + 3 * i + 2]! * b[6 + j]!;
+    const t = this.tbw;
+    for (let i = 0; i < 3; i++)
+      this.pgw[i] =
+        pose[o + 9 + i]! +
+        pose[o + 3 * i]! * t[0]! +
+        pose[o + 3 * i + 1]! * t[1]! +
+        pose[o + 3 * i + 2]! * t[2]!;
+  }
+
+  /** Ground point g into the wrap frame. */
+  toLocal(g: V3, out: V3): void {
+    const x = g[0]! - this.pgw[0]!;
+    const y = g[1]! - this.pgw[1]!;
+    const z = g[2]! - this.pgw[2]!;
+    const r = this.rgw;
+    out[0] = r[0]! * x + r[3]! * y + r[6]! * z;
+    out[1] = r[1]! * x + r[4]! * y + r[7]! * z;
+    out[2] = r[2]! * x + r[5]! * y + r[8]! * z;
+  }
+
+  /** A wrap-frame point into ground. */
+  toGround(l: V3, out: V3): void {
+    const r = this.rgw;
+    const x = l[0]!;
+    const y = l[1]!;
+    const z = l[2]!;
+    out[0] = this.pgw[0]! + r[0]! * x + r[1]! * y + r[2]! * z;
+    out[1] = this.pgw[1]! + r[3]! * x + r[4]! * y + r[5]! * z;
+    out[2] = this.pgw[2]! + r[6]! * x + r[7]! * y + r[8]! * z;
+  }
+}
+
+const pa = v3();
+const pb = v3();
+const la = v3();
+const lb = v3();
+const ga = v3();
+const gb = v3();
+
+export class WrappedPath {
+  readonly wraps: readonly CompiledWrap[];
+  readonly pointCount: number;
+  private readonly pointBodies: Int32Array;
+  /** The current path: point indices (>= 0) and tangent points (-(2w + 1): wrap w's first, -(2w + 2) its second). */
+  readonly current: Int32Array;
+  currentLength = 0;
+  /** The path's length after the last compute. */
+  length = 0;
+  private readonly order: Int32Array;
+  private readonly results: Int32Array;
+  private readonly wr = new WrapResult();
+  private points: Float64Array = new Float64Array(0);
+  /** Unit-tension forces from `forces()`: their count, entries of `current`, bodies, points and vectors in ground. */
+  forceCount = 0;
+  readonly forceEntry: Int32Array;
+  readonly forceBody: Int32Array;
+  readonly forcePoint: Float64Array;
+  readonly forceVector: Float64Array;
+
+  constructor(entries: readonly WrapEntry[], pointBodies: readonly number[]) {
+    const names: string[] = [];
+    this.wraps = entries.map((e) => {
+      let id = names.indexOf(e.object.name);
+      if (id < 0) id = names.push(e.object.name) - 1;
+      return new CompiledWrap(e, id);
+    });
+    this.pointCount = pointBodies.length;
+    this.pointBodies = Int32Array.from(pointBodies);
+    const capacity = this.pointCount + 2 * this.wraps.length;
+    this.current = new Int32Array(capacity);
+    this.order = new Int32Array(this.wraps.length);
+    this.results = new Int32Array(this.wraps.length);
+    this.forceEntry = new Int32Array(capacity);
+    this.forceBody = new Int32Array(capacity);
+    this.forcePoint = new Float64Array(3 * capacity);
+    this.forceVector = new Float64Array(3 * capacity);
+  }
+
+  /**
+   * Wraps the path. `points`: every path point in ground (3 per point, inactive ones too); `active`: which
+   * points are in the path (null: all); `bodyPoses`: 12 numbers per body index (rotation row-major, origin),
+   * read for the wrap objects' bodies. Returns the length (m).
+   */
+  compute(points: Float64Array, active: ArrayLike<boolean> | null, bodyPoses: ArrayLike<number>): number {
+    this.points = points;
+    let n = 0;
+    for (let i = 0; i < this.pointCount; i++) if (this.isActive(active, i)) this.current[n++] = i;
+    this.currentLength = n;
+    for (const w of this.wraps) {
+      w.inPath = false;
+      w.r1Cached = false;
+      w.r2Cached = false;
+      w.place(bodyPoses, 12 * w.body);
+    }
+    if (this.wraps.length > 0 && n > 0) this.applyWrapObjects(active);
+    this.length = n > 0 ? this.calcLength() : 0;
+    return this.length;
+  }
+
+  /** Where an entry of `current` is in ground (a tangent point: where the last pass put it). */
+  entryLocation(e: number, out: V3): V3 {
+    if (e >= 0) {
+      out[0] = this.points[3 * e]!;
+      out[1] = this.points[3 * e + 1]!;
+      out[2] = this.points[3 * e + 2]!;
+    } else {
+      const k = -e - 1;
+      out.set((k & 1) === 0 ? this.wraps[k >> 1]!.r1g : this.wraps[k >> 1]!.r2g);
+    }
+    return out;
+  }
+
+  /**
+   * An entry's ground position as OpenSim's lengths, length changes and force directions read it
+   * (Point::getLocationInGround): a tangent point's is cached the first time it is read at this pose, so
+   * after a later pass moves the point it is still where it was then.
+   */
+  entryPosition(e: number, out: V3): V3 {
+    if (e >= 0) return this.entryLocation(e, out);
+    const k = -e - 1;
+    const w = this.wraps[k >> 1]!;
+    if ((k & 1) === 0) {
+      if (!w.r1Cached) {
+        w.r1c.set(w.r1g);
+        w.r1Cached = true;
+      }
+      out.set(w.r1c);
+    } else {
+      if (!w.r2Cached) {
+        w.r2c.set(w.r2g);
+        w.r2Cached = true;
+      }
+      out.set(w.r2c);
+    }
+    return out;
+  }
+
+  /** The body an entry of `current` moves with (a tangent point: its wrap object's body). */
+  entryBody(e: number): number {
+    return e >= 0 ? this.pointBodies[e]! : this.wraps[(-e - 1) >> 1]!.body;
+  }
+
+  private entryObject(e: number): number {
+    return e >= 0 ? -1 : this.wraps[(-e - 1) >> 1]!.objectId;
+  }
+
+  private isActive(active: ArrayLike<boolean> | null, i: number): boolean {
+    return active === null || active[i] === true;
+  }
+
+  private removeWrapPoints(w: number): void {
+    const first = -(2 * w + 1);
+    const c = this.current;
+    for (let j = 0; j < this.currentLength; j++)
+      if (c[j] === first) {
+        for (let k = j; k + 2 < this.currentLength; k++) c[k] = c[k + 2]!;
+        this.currentLength -= 2;
+        this.wraps[w]!.inPath = false;
+        return;
+      }
+  }
+
+  private insertWrapPoints(w: number, at: number): void {
+    const c = this.current;
+    for (let k = this.currentLength - 1; k >= at; k--) c[k + 2] = c[k]!;
+    c[at] = -(2 * w + 1);
+    c[at + 1] = -(2 * w + 2);
+    this.currentLength += 2;
+  }
+
+  private applyWrapObjects(active: ArrayLike<boolean> | null): void {
+    const count = this.wraps.length;
+    const order = this.order;
+    const results = this.results;
+    for (let i = 0; i < count; i++) order[i] = i;
+    const maxPasses = count < 2 ? 1 : MAX_PASSES;
+    let lastLength = Number.POSITIVE_INFINITY;
+    const wr = this.wr;
+    for (let kk = 0; kk < maxPasses; kk++) {
+      for (let i = 0; i < count; i++) {
+        results[i] = NO_WRAP;
+        const wi = order[i]!;
+        const ws = this.wraps[wi]!;
+        const best = ws.best;
+        best.clearSurface();
+        let minLengthChange = Number.POSITIVE_INFINITY;
+        this.removeWrapPoints(wi);
+        if (!ws.active) continue;
+
+        const last = this.pointCount - 1;
+        const wrapStart = ws.rangeStart < 1 ? 0 : ws.rangeStart - 1;
+        const wrapEnd = ws.rangeEnd < 1 ? last : ws.rangeEnd - 1;
+        let jfwd = wrapStart;
+        for (; jfwd <= wrapEnd; jfwd++) if (this.isActive(active, jfwd)) break;
+        if (jfwd > wrapEnd) return;
+        let jrev = wrapEnd;
+        for (; jrev >= wrapStart; jrev--) if (this.isActive(active, jrev)) break;
+        if (jrev < wrapStart) return;
+        let start = -1;
+        let end = -1;
+        for (let j = 0; j < this.currentLength; j++) {
+          if (this.current[j] === jfwd) start = j;
+          if (this.current[j] === jrev) end = j;
+        }
+        if (start === -1 || end === -1) return;
+
+        for (let pt1 = start; pt1 < end; pt1++) {
+          const pt2 = pt1 + 1;
+          const o1 = this.entryObject(this.current[pt1]!);
+          const o2 = this.entryObject(this.current[pt2]!);
+          if (o1 >= 0 && o2 >= 0 && o1 === o2) continue;
+          wr.fresh();
+          wr.startPoint = pt1;
+          wr.endPoint = pt2;
+          wr.singleWrap = count === 1;
+          const code = this.wrapPathSegment(ws, pt1, pt2, wr);
+          results[i] = code;
+          if (code === MANDATORY_WRAP) {
+            best.copyFrom(wr);
+            ws.previous.copyFrom(wr);
+            break;
+          }
+          if (code === WRAPPED) {
+            const change = this.pathLengthChange(ws, wr);
+            if (change < minLengthChange) {
+              best.copyFrom(wr);
+              ws.previous.copyFrom(wr);
+              minLengthChange = change;
+            }
+          }
+        }
+
+        if (best.surfaceCount === 0) ws.previous.reset();
+        else {
+          ws.wrapLength = best.wrapPathLength;
+          ws.toGround(best.r1, ws.r1g);
+          ws.toGround(best.r2, ws.r2g);
+          this.insertWrapPoints(wi, best.endPoint);
+          ws.inPath = true;
+        }
+      }
+
+      const length = this.calcLength();
+      if (Math.abs(length - lastLength) < PASS_TOLERANCE) break;
+      lastLength = length;
+
+      if (kk === 0 && count > 1 && results[0] === NO_WRAP && results[1] === INSIDE_RADIUS) {
+        order[0] = 1;
+        order[1] = 0;
+        this.removeWrapPoints(0);
+      }
+    }
+  }
+
+  /** WrapObject::wrapPathSegment: the segment's ends into the wrap frame, wrapLine, tangent points back. */
+  private wrapPathSegment(ws: CompiledWrap, pt1: number, pt2: number, wr: WrapResult): WrapAction {
+    // the segment's ends where they are now (PathPoint::getLocation in its frame), not the cached positions
+    this.entryLocation(this.current[pt1]!, ga);
+    this.entryLocation(this.current[pt2]!, gb);
+    ws.toLocal(ga, la);
+    ws.toLocal(gb, lb);
+    switch (ws.kind) {
+      case KIND_CYLINDER:
+        // headless OpenSim draws no path, so a single wrap's helix is one chord, unrefined
+        return wrapCylinder(ws, la, lb, wr, !wr.singleWrap).action;
+      case KIND_SPHERE:
+        return wrapSphere(ws, la, lb, wr);
+      case KIND_ELLIPSOID:
+        return wrapEllipsoid(ws, ws.method, la, lb, ws.previous, wr).action;
+      default:
+        return wrapTorus(ws, la, lb, wr);
+    }
+  }
+
+  /** GeometryPath::calcPathLengthChange: the wrapped segment's length less the straight one's. */
+  private pathLengthChange(ws: CompiledWrap, wr: WrapResult): number {
+    this.entryPosition(this.current[wr.startPoint]!, pa);
+    this.entryPosition(this.current[wr.endPoint]!, pb);
+    ws.toGround(wr.r1, ga);
+    ws.toGround(wr.r2, gb);
+    const straight = distance(pa, pb);
+    let wrapped = distance(pa, ga);
+    wrapped += wr.wrapPathLength;
+    wrapped += distance(pb, gb);
+    return wrapped - straight;
+  }
+
+  /** GeometryPath::calcLengthAfterPathComputation. */
+  private calcLength(): number {
+    let length = 0.0;
+    const c = this.current;
+    this.entryPosition(c[0]!, pa);
+    for (let i = 1; i < this.currentLength; i++) {
+      const e1 = c[i - 1]!;
+      const e2 = c[i]!;
+      this.entryPosition(e2, pb);
+      const o1 = this.entryObject(e1);
+      const o2 = this.entryObject(e2);
+      if (o1 >= 0 && o2 >= 0 && o1 === o2) {
+        const k = -e2 - 1;
+        if ((k & 1) === 1) length += this.wraps[k >> 1]!.wrapLength;
+      } else length += distance(pa, pb);
+      pa.set(pb);
+    }
+    return length;
+  }
+
+  /**
+   * GeometryPath::produceForces with a tension of 1: the point forces (ground) on the bodies, one per point
+   * of `current` that has a segment to another body. A MovingPathPoint's own motion in its body adds a
+   * generalized force (its dP/dq along its force), which the caller adds: `forceEntry` names the point.
+   */
+  forces(): number {
+    let n = 0;
+    let previousBody = -1;
+    let pdx = 0;
+    let pdy = 0;
+    let pdz = 0;
+    const c = this.current;
+    for (let i = 0; i < this.currentLength; i++) {
+      const e = c[i]!;
+      const body = this.entryBody(e);
+      let fx = 0;
+      let fy = 0;
+      let fz = 0;
+      if (previousBody >= 0 && body !== previousBody) {
+        fx -= pdx;
+        fy -= pdy;
+        fz -= pdz;
+      }
+      const next = i < this.currentLength - 1 ? c[i + 1]! : null;
+      if (next !== null && this.entryBody(next) !== body) {
+        this.entryPosition(e, pa);
+        this.entryPosition(next, pb);
+        let dx = pb[0]! - pa[0]!;
+        let dy = pb[1]! - pa[1]!;
+        let dz = pb[2]! - pa[2]!;
+        const d = Math.sqrt(dx * dx + dy * dy + dz * dz);
+        if (d < SIGNIFICANT_REAL) {
+          dx = Number.NaN;
+          dy = Number.NaN;
+          dz = Number.NaN;
+        } else {
+          dx /= d;
+          dy /= d;
+          dz /= d;
+        }
+        fx += dx;
+        fy += dy;
+        fz += dz;
+        previousBody = body;
+        pdx = dx;
+        pdy = dy;
+        pdz = dz;
+      } else {
+        previousBody = -1;
+        pdx = 0;
+        pdy = 0;
+        pdz = 0;
+      }
+      if (fx !== 0 || fy !== 0 || fz !== 0) {
+        // applied where the point is now (its location on its frame); the directions came from the cache
+        this.entryLocation(e, pa);
+        this.forceEntry[n] = e;
+        this.forceBody[n] = body;
+        this.forcePoint.set(pa, 3 * n);
+        this.forceVector[3 * n] = fx;
+        this.forceVector[3 * n + 1] = fy;
+        this.forceVector[3 * n + 2] = fz;
+        n++;
+      }
+    }
+    this.forceCount = n;
+    return n;
+  }
+}
+
+function distance(a: V3, b: V3): number {
+  const x = a[0]! - b[0]!;
+  const y = a[1]! - b[1]!;
+  const z = a[2]! - b[2]!;
+  return Math.sqrt(x * x + y * y + z * z);
+}

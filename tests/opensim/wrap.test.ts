@@ -1,0 +1,66 @@
+// Wrapping against OpenSim 4.6 (tests/fixtures/opensim/wrap.json, scripts/reference/wrap.py): small models with
+// one cylinder, sphere, ellipsoid or torus (quadrants, methods, ranges, two wraps) and arm26's six muscles at
+// 40 random poses. The length, OpenSim's computeMomentArm (= the generalized force of its unit-tension point
+// forces) and the tangent points agree to rounding.
+import { describe, expect, it } from 'vitest';
+import { FixturePath, loadWrapFixture, type WrapCase } from './wrapFixture.ts';
+
+const fixture = loadWrapFixture();
+const groups: WrapCase[] = [...fixture.cases, fixture.arm26];
+
+function worst(c: WrapCase, name: string) {
+  const fp = new FixturePath(c, name);
+  let length = 0;
+  let momentArm = 0;
+  let gap = 0;
+  let tangent = 0;
+  let wrapped = 0;
+  for (const s of c.samples) {
+    const ref = s.paths[name]!;
+    length = Math.max(length, Math.abs(fp.compute(s) - ref.length));
+    const tp = ref.tangentPoints;
+    const entries = Array.from(fp.path.current.subarray(0, fp.path.currentLength)).filter((e) => e < 0);
+    expect(entries.length).toBe(tp.length);
+    if (tp.length > 0) wrapped++;
+    const at = new Float64Array(3);
+    entries.forEach((e, k) => {
+      fp.path.entryPosition(e, at);
+      for (let i = 0; i < 3; i++) tangent = Math.max(tangent, Math.abs(at[i]! - (tp[k]![i + 1] as number)));
+    });
+    for (const q of c.coordinates) {
+      const g = fp.generalizedForce(s, q);
+      momentArm = Math.max(momentArm, Math.abs(g - ref.momentArm[q]!));
+      gap = Math.max(gap, Math.abs(g + ref.dLdq[q]!));
+    }
+  }
+  return { length, momentArm, gap, tangent, wrapped };
+}
+
+describe('wrapping as OpenSim 4.6 computes it', () => {
+  for (const c of groups)
+    for (const name of Object.keys(c.paths))
+      it(`${c.name}: ${name}`, () => {
+        const w = worst(c, name);
+        // measured worst: length 1.2e-15 m, moment arm 2.1e-15 m, tangent points 3.6e-15 m
+        expect(w.length).toBeLessThan(1e-13);
+        expect(w.momentArm).toBeLessThan(1e-13);
+        expect(w.tangent).toBeLessThan(1e-13);
+        if (name !== 'BICshort') expect(w.wrapped).toBeGreaterThan(0);
+      });
+
+  it('where OpenSim wraps exactly (sphere, torus, no wrap) the generalized force is -dL/dq', () => {
+    // the central difference of OpenSim's length (step 1e-6): 1.6e-10 m at worst (BICshort)
+    const exact = [...fixture.cases.filter((c) => /^(sphere|torus)/.test(c.name)), fixture.arm26];
+    for (const c of exact) {
+      const name = c.name === 'arm26' ? 'BICshort' : 'path';
+      expect(worst(c, name).gap).toBeLessThan(1e-9);
+    }
+  });
+
+  it("elsewhere OpenSim's moment arm is not -dL/dq, and the generalized force is OpenSim's", () => {
+    // measured gaps (m): TRIlong 1.34e-2, BIClong 1.27e-2, ellipsoid +x 3.8e-2, cylinder slider 8.9e-3
+    const arm = fixture.arm26;
+    expect(worst(arm, 'TRIlong').gap).toBeGreaterThan(0.01);
+    expect(worst(arm, 'BIClong').gap).toBeGreaterThan(0.01);
+  });
+});
