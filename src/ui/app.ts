@@ -19,10 +19,12 @@ import { muscleParams } from '../model/muscle/params.ts';
 import { type PoseCoordinate, poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
 import { buildRagdollSpec, type RagdollSpec } from '../model/ragdoll/spec.ts';
 import type { AnyModel, DeGrooteMuscle, MillardMuscle, Model } from '../model/schema.ts';
+import { ABOUT } from './about.ts';
 import { muscleCurves } from './curves.ts';
 import { Panel, PUSH_DURATION } from './panel.ts';
 import { Plots } from './plots.ts';
 import { Readouts } from './readouts.ts';
+import { loadBones } from './scene/bones.ts';
 import { ghostPoses } from './scene/ghostPose.ts';
 import { SceneView } from './scene/view.ts';
 import { DEFAULT_SPEED, SimClient } from './simClient.ts';
@@ -219,6 +221,16 @@ export class App {
     );
     this.panel.setExcitations(this.state.excitations);
     this.showPose();
+    this.view.setSimple(this.state.view === 'simple');
+    this.panel.addView(this.state.view === 'simple', {
+      simple: (on) => {
+        this.state = { ...this.state, view: on ? 'simple' : 'bones' };
+        this.view.setSimple(on);
+        this.writeUrl();
+      },
+      resetView: () => this.view.resetView(),
+    });
+    this.panel.addAbout(ABOUT);
 
     const onHash = () => this.openHash();
     doc.defaultView?.addEventListener('hashchange', onHash);
@@ -305,6 +317,8 @@ export class App {
     this.panel.setExcitations(this.state.excitations);
     this.panel.setConfig(this.config());
     this.showPose();
+    this.view.setSimple(this.state.view === 'simple');
+    this.panel.setSimple(this.state.view === 'simple');
     this.client.send({ type: 'restart', run: this.run() });
     this.writeUrlNow();
   }
@@ -436,11 +450,33 @@ export class App {
       performance.mark('musclepose:first-frame');
       this.firstFrameMarked = true;
       this.doc.body.dataset.firstFrame = 'true';
+      this.loadBones();
     }
     if (now - this.lastPlot >= PLOT_INTERVAL_MS / 4) {
       this.plots.drawNext();
       this.lastPlot = now;
     }
+  }
+
+  /**
+   * The bone meshes, fetched only once the first frame is on screen (the capsules stand in until they come).
+   * body[data-bones] says how it went: loading, loaded or failed (the panel's note says why; capsules stay).
+   */
+  private loadBones(): void {
+    const body = this.doc.body;
+    body.dataset.bones = 'loading';
+    loadBones(this.doc.baseURI).then(
+      (asset) => {
+        this.view.setBones(asset);
+        body.dataset.bones = 'loaded';
+      },
+      (e: unknown) => {
+        body.dataset.bones = 'failed';
+        this.panel.setNote(
+          `The bones could not load (${e instanceof Error ? e.message : String(e)}): capsules shown.`,
+        );
+      },
+    );
   }
 
   /** fps (frames drawn with a new simulation frame) and steps/s over about a second of wall time. */

@@ -80,6 +80,8 @@ export class Panel {
   private readonly poseControllers: Controller[] = [];
   /** Coordinates with a target set: the other sliders follow the body. */
   private targetsSet: ReadonlySet<string> = new Set();
+  private readonly viewState = { simple: false };
+  private simpleToggle: Controller | null = null;
 
   constructor(
     container: HTMLElement,
@@ -343,6 +345,52 @@ export class Panel {
       r.show(visible);
       if (text !== '' && visible) r.open();
     }
+  }
+
+  /**
+   * The View folder, first after the top buttons: the simple view (the capsules instead of the bones) and a
+   * reset of the camera.
+   */
+  addView(simple: boolean, actions: { simple(on: boolean): void; resetView(): void }): void {
+    const view = this.gui.addFolder('View');
+    view.domElement.dataset.folder = 'view';
+    this.viewState.simple = simple;
+    this.simpleToggle = view
+      .add(this.viewState, 'simple')
+      .name('Simple (capsules)')
+      .onChange((on: boolean) => actions.simple(on));
+    this.simpleToggle.domElement.dataset.role = 'simple-view';
+    view.add({ reset: () => actions.resetView() }, 'reset').name('Reset view').domElement.dataset.role =
+      'reset-view';
+    const first = this.gui.folders[0];
+    if (first && first !== view) this.gui.$children.insertBefore(view.domElement, first.domElement);
+  }
+
+  /** The About folder, last and closed: one paragraph an entry, with its link. */
+  addAbout(entries: readonly { readonly text: string; readonly link?: string }[]): void {
+    const about = this.gui.addFolder('About');
+    about.domElement.dataset.folder = 'about';
+    const doc = about.domElement.ownerDocument;
+    for (const e of entries) {
+      const p = doc.createElement('p');
+      p.className = 'pattern-note';
+      p.textContent = `${e.text} `;
+      if (e.link) {
+        const a = doc.createElement('a');
+        a.href = e.link;
+        a.textContent = e.link;
+        a.target = '_blank';
+        a.rel = 'noopener';
+        p.append(a);
+      }
+      about.$children.append(p);
+    }
+    about.close();
+  }
+
+  setSimple(simple: boolean): void {
+    this.viewState.simple = simple;
+    this.simpleToggle?.updateDisplay();
   }
 
   dispose(): void {

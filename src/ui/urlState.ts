@@ -27,6 +27,9 @@ export interface CameraState {
   readonly target: readonly [number, number, number];
 }
 
+export const BODY_VIEWS = ['bones', 'simple'] as const;
+export type BodyView = (typeof BODY_VIEWS)[number];
+
 export interface UrlState {
   /** Muscle id -> excitation in (0, 1]; muscles not listed are at 0. */
   readonly excitations: Readonly<Record<string, number>>;
@@ -38,6 +41,8 @@ export interface UrlState {
   /** Run exactly this many physics steps from t = 0, then pause (null: run on). */
   readonly steps: number | null;
   readonly camera: CameraState | null;
+  /** What the bodies are drawn as: the bone meshes, or the capsules (`view=simple`; bones, the default, is not written). */
+  readonly view: BodyView;
   /**
    * Pose control targets (coordinate -> rad, OpenSim names and signs), or null when pose control is off: on
    * the bench (pelvis fixed) or standing (pelvis free).
@@ -55,6 +60,7 @@ export const DEFAULT_STATE: UrlState = Object.freeze({
   muscleModel: 'thelen',
   steps: null,
   camera: null,
+  view: 'bones',
   targets: null,
   pushes: Object.freeze([]) as readonly Push[],
 });
@@ -66,7 +72,18 @@ export interface Decoded {
 }
 
 /** The hash's keys, in the order encodeHash writes them. */
-const KEYS = ['a', 'target', 'pelvis', 'preset', 'muscle', 'dynamics', 'steps', 'push', 'cam'] as const;
+const KEYS = [
+  'a',
+  'target',
+  'pelvis',
+  'preset',
+  'muscle',
+  'dynamics',
+  'steps',
+  'push',
+  'cam',
+  'view',
+] as const;
 type Key = (typeof KEYS)[number];
 
 /** Longest hash read; the rest is dropped with a warning (a URL is no place for megabytes). */
@@ -130,6 +147,7 @@ export function decodeHash(
   let muscleModel: MuscleModelName = DEFAULT_STATE.muscleModel;
   let steps: number | null = null;
   let camera: CameraState | null = null;
+  let view: BodyView = DEFAULT_STATE.view;
   let targets: Record<string, number> | null = null;
   let pushes: Push[] = [];
 
@@ -184,6 +202,9 @@ export function decodeHash(
       case 'push':
         pushes = decodePushes(value, warnings);
         break;
+      case 'view':
+        view = pick(k, value, BODY_VIEWS, DEFAULT_STATE.view, warnings);
+        break;
       default: {
         const unreachable: never = k;
         throw new Error(`unhandled key ${unreachable}`);
@@ -195,7 +216,18 @@ export function decodeHash(
     pushes = pushes.filter((p) => p.body !== 'pelvis');
   }
   return {
-    state: { excitations, pelvis, preset, activationDynamics, muscleModel, steps, camera, targets, pushes },
+    state: {
+      excitations,
+      pelvis,
+      preset,
+      activationDynamics,
+      muscleModel,
+      steps,
+      camera,
+      view,
+      targets,
+      pushes,
+    },
     warnings,
   };
 }
@@ -370,5 +402,6 @@ export function encodeHash(state: UrlState, order: readonly string[]): string {
     const c = [...state.camera.position, ...state.camera.target].map(round3);
     parts.push(`cam=${c.join(',')}`);
   }
+  if (state.view !== DEFAULT_STATE.view) parts.push(`view=${state.view}`);
   return `#${parts.join('&')}`;
 }

@@ -4,6 +4,7 @@ import { MUSCLE_MODELS, PELVIS_MODES, PRESETS } from '../../src/host/protocol.ts
 import { poseCoordinates } from '../../src/model/ragdoll/poseCoordinates.ts';
 import { RAGDOLL_BODIES } from '../../src/model/ragdoll/spec.ts';
 import {
+  BODY_VIEWS,
   configOf,
   DEFAULT_STATE,
   decodeHash,
@@ -45,6 +46,7 @@ const baseArb = fc.record({
   camera: fc.option(fc.record({ position: fc.tuple(mm, mm, mm), target: fc.tuple(mm, mm, mm) }), {
     nil: null,
   }),
+  view: fc.constantFrom(...BODY_VIEWS),
 });
 /** Pushes in step order (ties kept in order), any body but the pelvis when it is fixed. */
 const pushesArb = (pelvis: string) =>

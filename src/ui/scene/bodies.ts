@@ -158,8 +158,15 @@ export class BodyMeshes {
    * @param lights software rendering: diffuse shading per vertex under these lights; null: physically based.
    * @param shadow casts its shadow on the floor with this (none for the ghost).
    * @param ghost a translucent copy (the pose controller's target pose).
+   * @param geometry what is drawn on the bodies: the capsules of the layout's shapes unless given (bones.ts).
    */
-  constructor(layout: SimLayout, lights: SceneLights | null, shadow: PlanarShadow | null, ghost = false) {
+  constructor(
+    layout: SimLayout,
+    lights: SceneLights | null,
+    shadow: PlanarShadow | null,
+    ghost = false,
+    geometry: BoneGeometry | null = null,
+  ) {
     this.material = ghost
       ? new THREE.MeshBasicMaterial({
           color: GHOST_COLOUR,
@@ -170,7 +177,7 @@ export class BodyMeshes {
       : lights
         ? vertexLitMaterial(lights)
         : new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.75, metalness: 0 });
-    this.bones = boneGeometry(layout);
+    this.bones = geometry ?? boneGeometry(layout);
     this.mesh = new THREE.Mesh(this.geometry(null, 0), this.material);
     this.mesh.name = 'bones';
     // The vertices move every frame: bounds computed once would cull the body wrongly.

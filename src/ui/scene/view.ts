@@ -11,9 +11,11 @@ import {
   MUSCLE_STRIDE,
   type SimLayout,
 } from '../../host/protocol.ts';
+import type { BoneAsset } from '../../model/mesh/boneAsset.ts';
 import type { CameraState } from '../urlState.ts';
 import { BalanceMarkers } from './balanceMarkers.ts';
 import { BodyMeshes } from './bodies.ts';
+import { boneGeometryOf } from './bones.ts';
 import { MUSCLE_WIDTH, MuscleLines } from './muscleLines.ts';
 import { nearestMuscle } from './picking.ts';
 import { PlanarShadow } from './planarShadow.ts';
@@ -37,8 +39,16 @@ const POST_BEHIND = 0.22;
 const SEAT_BEHIND = 0.14;
 /** Where the grid goes in the fixed mode: this far below the lowest point of the body at the start (m). */
 const FLOOR_GAP = 0.15;
-/** View height / body height when the camera frames the body. */
+/** View height (or width) / the body's when the camera frames the body. */
 const FRAME_MARGIN = 1.15;
+/**
+ * The bone meshes' depth is pushed back by this (glPolygonOffset factor and units) so a muscle line lying on a
+ * bone's surface is drawn over it rather than half inside it.
+ */
+const BONE_DEPTH_OFFSET = 4;
+/** The camera's start: from the front right, a little above (OpenSim's x is forward, z to the right). */
+const START_POSITION = [2.6, 1.3, 2.4] as const;
+const START_TARGET = [0, 0.55, 0] as const;
 /** Ground grid: side (m), cells a side, centre-line and line colours. */
 const GRID_SIZE = 6;
 const GRID_CELLS = 30;
@@ -97,6 +107,13 @@ export class SceneView {
   private selected = -1;
   private hovered = -1;
   private framed = false;
+  /** The bone meshes once loaded (drawn unless the view is simple), and whether the capsules are drawn instead. */
+  private boneAsset: BoneAsset | null = null;
+  private simple = false;
+  /** The bench drawn with the bodies in the fixed mode (world space), kept for a rebuild of the bodies. */
+  private bench: THREE.BufferGeometry | null = null;
+  /** The pelvis's last ground position (x, z) the camera followed (the free pelvis), or null before a frame. */
+  private followed: { x: number; z: number } | null = null;
   private readonly disposers: (() => void)[] = [];
   private readonly tmp = new THREE.Vector3();
   readonly quality: Quality;
@@ -153,9 +170,8 @@ export class SceneView {
       this.controls.target.set(...initialCamera.target);
       this.framed = true;
     } else {
-      // OpenSim's x is forward and z to the right: look from the front right.
-      this.camera.position.set(2.6, 1.3, 2.4);
-      this.controls.target.set(0, 0.55, 0);
+      this.camera.position.set(...START_POSITION);
+      this.controls.target.set(...START_TARGET);
     }
     this.controls.update();
     const onEnd = () => this.events.camera(this.cameraState());
@@ -167,6 +183,22 @@ export class SceneView {
     this.disposers.push(() => {
       this.controls.removeEventListener('end', onEnd);
       this.controls.removeEventListener('change', onChange);
+    });
+
+    // On the view itself, so it is at hand on a phone with the panel closed.
+    const reset = container.ownerDocument.createElement('button');
+    reset.type = 'button';
+    reset.textContent = 'Reset view';
+    reset.title = 'Frame the whole body from the front right';
+    reset.dataset.testid = 'reset-view';
+    reset.className = 'view-reset';
+    Object.assign(reset.style, { position: 'absolute', top: '8px', right: '8px', zIndex: '1' });
+    const onReset = () => this.resetView();
+    reset.addEventListener('click', onReset);
+    container.append(reset);
+    this.disposers.push(() => {
+      reset.removeEventListener('click', onReset);
+      reset.remove();
     });
 
     this.resize = new ResizeObserver(() => this.fit());
@@ -297,7 +329,11 @@ export class SceneView {
     this.muscles?.dispose();
     this.ghost?.dispose();
     this.layout = layout;
-    this.bodies = new BodyMeshes(layout, this.lights, this.shadow);
+    // The bench is placed again with the new layout's first frame (its pelvis mode may differ).
+    this.bench?.dispose();
+    this.bench = null;
+    this.followed = null;
+    this.bodies = this.bodyMeshes(layout);
     this.ghost = new BodyMeshes(layout, this.lights, null, true);
     this.ghost.root.visible = false;
     this.scene.add(this.ghost.root);
@@ -310,6 +346,46 @@ export class SceneView {
     this.muscleFloats = new Float32Array(MUSCLE_STRIDE * layout.muscles.length);
     this.floorPlaced = false;
     this.highlight();
+  }
+
+  /** The bodies as drawn: bone meshes when loaded and wanted, else the capsules. */
+  private bodyMeshes(layout: SimLayout): BodyMeshes {
+    const bones = this.boneAsset && !this.simple ? boneGeometryOf(this.boneAsset, layout) : null;
+    const bodies = new BodyMeshes(layout, this.lights, this.shadow, false, bones);
+    if (bones) {
+      const material = bodies.mesh.material as THREE.Material;
+      material.polygonOffset = true;
+      material.polygonOffsetFactor = BONE_DEPTH_OFFSET;
+      material.polygonOffsetUnits = BONE_DEPTH_OFFSET;
+    }
+    const canvas = this.renderer.domElement;
+    canvas.dataset.view = bones ? 'bones' : 'simple';
+    canvas.dataset.boneTriangles = String(bones ? bones.index.length / 3 : 0);
+    return bodies;
+  }
+
+  /** The bone meshes to draw on the bodies (null: none, the capsules). */
+  setBones(asset: BoneAsset | null): void {
+    this.boneAsset = asset;
+    this.rebuildBodies();
+  }
+
+  /** The simple view: the capsules even when the bones are loaded. */
+  setSimple(simple: boolean): void {
+    if (simple === this.simple) return;
+    this.simple = simple;
+    this.rebuildBodies();
+  }
+
+  /** New drawn bodies for the same layout, where the last frame put them, with the bench. */
+  private rebuildBodies(): void {
+    if (!this.layout || !this.bodies) return;
+    this.bodies.dispose();
+    this.bodies = this.bodyMeshes(this.layout);
+    this.scene.add(this.bodies.root);
+    if (this.bench) this.bodies.setFixture(this.bench, BENCH_COLOUR);
+    if (this.lastBodies.length > 0) this.bodies.update(this.lastBodies);
+    this.needsRender = true;
   }
 
   /** The body whose frame origin is nearest the pointer on the screen, within PUSH_PICK_DISTANCE, or -1. */
@@ -348,9 +424,34 @@ export class SceneView {
       this.placeFloor(this.layout, frame.bodies);
       this.floorPlaced = true;
     }
-    if (this.layout.groundHeight !== null) this.balance.update(frame.balance, this.shadow.floorY);
-    else this.balance.hide();
+    if (this.layout.groundHeight !== null) {
+      this.balance.update(frame.balance, this.shadow.floorY);
+      this.follow(frame.bodies);
+    } else this.balance.hide();
     this.needsRender = true;
+  }
+
+  /**
+   * The free pelvis walks off: camera and target move with its ground position (x, z), so the view keeps its
+   * angle and distance and the body stays where it was on the screen; height is left alone (a fall stays a fall).
+   */
+  private follow(bodies: Float32Array): void {
+    const x = bodies[0]!;
+    const z = bodies[2]!;
+    if (this.followed) {
+      const dx = x - this.followed.x;
+      const dz = z - this.followed.z;
+      if (dx !== 0 || dz !== 0) {
+        this.camera.position.x += dx;
+        this.camera.position.z += dz;
+        this.controls.target.x += dx;
+        this.controls.target.z += dz;
+        this.controls.update();
+        const t = this.controls.target;
+        this.renderer.domElement.dataset.cameraTarget = [t.x, t.y, t.z].map((v) => v.toFixed(3)).join(',');
+      }
+    }
+    this.followed = { x, z };
   }
 
   /** The target pose's body frames (a frame's bodies layout), or null to hide the ghost. */
@@ -404,7 +505,6 @@ export class SceneView {
   private placeFloor(layout: SimLayout, bodies: Float32Array): void {
     const box = this.bodies!.bounds();
     const floor = layout.groundHeight ?? box.min.y - FLOOR_GAP;
-    const centre = box.getCenter(new THREE.Vector3());
     this.grid.position.y = floor;
     const pelvis = new THREE.Vector3(bodies[0], bodies[1], bodies[2]);
     const height = Math.max(0.01, pelvis.y - floor);
@@ -416,20 +516,57 @@ export class SceneView {
     const seat = new THREE.BoxGeometry(...SEAT_SIZE).translate(pelvis.x - SEAT_BEHIND, pelvis.y, pelvis.z);
     // The bench (post and seat) only holds the pelvis in the fixed mode; it is drawn with the bones.
     const bench = mergeGeometries([post, seat]);
-    this.bodies!.setFixture(layout.config.pelvis === 'fixed' ? bench : null, BENCH_COLOUR);
-    for (const g of [post, seat, bench]) g.dispose();
+    this.bench?.dispose();
+    this.bench = layout.config.pelvis === 'fixed' ? bench : null;
+    this.bodies!.setFixture(this.bench, BENCH_COLOUR);
+    for (const g of [post, seat]) g.dispose();
+    if (!this.bench) bench.dispose();
     this.shadow.floorY = floor;
     if (!this.framed) {
-      // Fit the body's height in the view from the current direction, with a margin.
-      this.controls.target.copy(centre);
-      const size = box.getSize(new THREE.Vector3());
-      const dir = this.camera.position.clone().sub(centre).normalize();
-      const half = THREE.MathUtils.degToRad(this.camera.fov / 2);
-      const distance = (FRAME_MARGIN * size.y) / 2 / Math.tan(half) + Math.max(size.x, size.z) / 2;
-      this.camera.position.copy(centre).addScaledVector(dir, distance);
-      this.controls.update();
+      this.frameBody(this.camera.position.clone().sub(this.controls.target));
       this.framed = true;
     }
+  }
+
+  /**
+   * Looks at the body's bounding box centre from `direction` (towards the camera), just far enough that the
+   * whole box fits the view with FRAME_MARGIN to spare in both height and width, whatever the aspect.
+   */
+  private frameBody(direction: THREE.Vector3): void {
+    if (!this.bodies) return;
+    const box = this.bodies.bounds();
+    if (box.isEmpty()) return;
+    const centre = box.getCenter(new THREE.Vector3());
+    const back = direction.clone().normalize();
+    const right = new THREE.Vector3().crossVectors(this.camera.up, back).normalize();
+    const up = new THREE.Vector3().crossVectors(back, right);
+    const tanY = Math.tan(THREE.MathUtils.degToRad(this.camera.fov / 2)) / FRAME_MARGIN;
+    const tanX = tanY * this.camera.aspect;
+    // A corner at (x, y) across and z towards the camera from the centre is in view from distance d when
+    // |x| <= tanX (d - z) and |y| <= tanY (d - z).
+    let distance = this.camera.near;
+    const corner = new THREE.Vector3();
+    for (let k = 0; k < 8; k++) {
+      corner.set(k & 1 ? box.max.x : box.min.x, k & 2 ? box.max.y : box.min.y, k & 4 ? box.max.z : box.min.z);
+      corner.sub(centre);
+      const z = corner.dot(back);
+      distance = Math.max(
+        distance,
+        z + Math.abs(corner.dot(right)) / tanX,
+        z + Math.abs(corner.dot(up)) / tanY,
+      );
+    }
+    this.controls.target.copy(centre);
+    this.camera.position.copy(centre).addScaledVector(back, distance);
+    this.controls.update();
+    this.needsRender = true;
+  }
+
+  /** The start view again: the body framed from the front right; the link takes the new camera. */
+  resetView(): void {
+    const start = new THREE.Vector3(...START_POSITION).sub(new THREE.Vector3(...START_TARGET));
+    this.frameBody(start);
+    this.events.camera(this.cameraState());
   }
 
   /** Screen positions (CSS px, relative to the canvas) and depth of every point slot of the last frame. */
@@ -472,6 +609,7 @@ export class SceneView {
     this.muscles?.dispose();
     this.warm?.bodies.dispose();
     this.warm?.muscles.dispose();
+    this.bench?.dispose();
     disposeChildren(this.ground);
     this.balance.dispose();
     this.shadow.dispose();

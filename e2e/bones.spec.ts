@@ -1,0 +1,223 @@
+// The bones and the view in the browser: the bone meshes load after the first frame and are drawn (as many
+// triangles as the file holds for the ragdoll's bodies), the simple view brings the capsules back (panel and
+// link), the camera frames the whole body, follows the free pelvis, orbits and zooms by touch, and resets.
+import { execFileSync } from 'node:child_process';
+import { readFileSync } from 'node:fs';
+import { type CDPSession, expect, type Page, test } from '@playwright/test';
+import { decodeBoneAsset } from '../src/model/mesh/boneAsset.ts';
+import { RAGDOLL_BODIES } from '../src/model/ragdoll/spec.ts';
+import { open, physicsStep, simStep } from './helpers.ts';
+
+const asset = decodeBoneAsset(new Uint8Array(readFileSync('public/bones.bin')));
+const BONE_TRIANGLES = asset.meshes
+  .filter((m) => (RAGDOLL_BODIES as readonly string[]).includes(m.body))
+  .reduce((s, m) => s + m.triangles.length / 3, 0);
+
+const scene = (page: Page) => page.getByTestId('scene');
+
+/** Rows of the canvas holding bone-coloured pixels (beige: red >= green >= blue, not the blue-grey grid). */
+async function boneRows(
+  page: Page,
+): Promise<{ top: number; bottom: number; height: number; pixels: number }> {
+  const png = (await scene(page).screenshot()).toString('base64');
+  return page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width;
+    c.height = img.height;
+    const ctx = c.getContext('2d')!;
+    ctx.drawImage(img, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    let top = c.height;
+    let bottom = -1;
+    let pixels = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      const r = d[i]!;
+      const g = d[i + 1]!;
+      const b = d[i + 2]!;
+      if (r > 90 && g > 80 && r >= g && g >= b && r - b > 10 && r - g < 40) {
+        const y = Math.floor(i / 4 / c.width);
+        top = Math.min(top, y);
+        bottom = Math.max(bottom, y);
+        pixels++;
+      }
+    }
+    return { top, bottom, height: c.height, pixels };
+  }, png);
+}
+
+test('the bones load after the first frame and are drawn, filling the view', async ({ page }) => {
+  await open(page, '#pelvis=fixed&preset=seed&steps=1');
+  await expect(page.locator('body[data-bones="loaded"]')).toBeAttached();
+  await expect(scene(page)).toHaveAttribute('data-view', 'bones');
+  await expect(scene(page)).toHaveAttribute('data-bone-triangles', String(BONE_TRIANGLES));
+  expect(BONE_TRIANGLES).toBeGreaterThan(20_000);
+  const rows = await boneRows(page);
+  // The whole body, at least half the view's height, none of it cut off at the top or bottom.
+  expect((rows.bottom - rows.top) / rows.height).toBeGreaterThan(0.5);
+  expect(rows.top).toBeGreaterThan(0);
+  expect(rows.bottom).toBeLessThan(rows.height - 1);
+  // The About folder gives the meshes' credit.
+  await expect(page.locator('[data-folder="about"]')).toContainText('Bone geometry from the OpenSim models');
+});
+
+test('the first frame does not wait for the bones', async ({ page }) => {
+  let release: () => void = () => {};
+  const held = new Promise<void>((resolve) => {
+    release = resolve;
+  });
+  let requested = false;
+  await page.route('**/bones.bin', async (route) => {
+    requested = true;
+    await held;
+    await route.continue();
+  });
+  await open(page, '#pelvis=fixed&preset=seed');
+  // The first frame is on screen with the capsules while the bones are still on their way.
+  await expect(page.locator('body[data-bones="loading"]')).toBeAttached();
+  await expect(scene(page)).toHaveAttribute('data-view', 'simple');
+  const order = await page.evaluate(() => {
+    const first = performance.getEntriesByName('musclepose:first-frame')[0]!.startTime;
+    const bones = performance.getEntriesByType('resource').filter((e) => e.name.endsWith('/bones.bin'));
+    return { first, bonesStart: bones[0]?.startTime ?? null };
+  });
+  expect(requested).toBe(true);
+  // Not asked for before the first frame (a finished request would be listed with its start).
+  if (order.bonesStart !== null) expect(order.bonesStart).toBeGreaterThanOrEqual(order.first);
+  release();
+  await expect(page.locator('body[data-bones="loaded"]')).toBeAttached();
+  await expect(scene(page)).toHaveAttribute('data-view', 'bones');
+  const timing = await page.evaluate(() => {
+    const first = performance.getEntriesByName('musclepose:first-frame')[0]!.startTime;
+    const bones = performance.getEntriesByType('resource').find((e) => e.name.endsWith('/bones.bin'));
+    return { first, bonesStart: bones!.startTime };
+  });
+  expect(timing.bonesStart).toBeGreaterThanOrEqual(timing.first);
+});
+
+test('the simple view: capsules from the panel and from the link', async ({ page }) => {
+  await open(page, '#pelvis=fixed&preset=seed&steps=1');
+  await expect(scene(page)).toHaveAttribute('data-view', 'bones');
+  await page.locator('[data-role="simple-view"] input').check();
+  await expect(scene(page)).toHaveAttribute('data-view', 'simple');
+  await expect(scene(page)).toHaveAttribute('data-bone-triangles', '0');
+  await expect(page).toHaveURL(/&view=simple/);
+
+  await page.goto('about:blank');
+  await open(page, '#pelvis=fixed&preset=seed&steps=1&view=simple');
+  await expect(page.locator('body[data-bones="loaded"]')).toBeAttached();
+  await expect(scene(page)).toHaveAttribute('data-view', 'simple');
+  await expect(page.locator('[data-role="simple-view"] input')).toBeChecked();
+  await page.locator('[data-role="simple-view"] input').uncheck();
+  await expect(scene(page)).toHaveAttribute('data-bone-triangles', String(BONE_TRIANGLES));
+  await expect(page).not.toHaveURL(/view=/);
+});
+
+test('a wrong view in the link is named and the bones are drawn', async ({ page }) => {
+  await open(page, '#pelvis=fixed&preset=seed&view=xray');
+  await expect(page.getByTestId('url-warnings')).toContainText('view: "xray" is not bones or simple');
+  await expect(scene(page)).toHaveAttribute('data-view', 'bones');
+});
+
+/** The camera the link holds (cam=px,py,pz,tx,ty,tz), or null. */
+async function cameraInUrl(page: Page): Promise<number[] | null> {
+  const m = /cam=([-\d.,e]+)/.exec(page.url());
+  return m ? m[1]!.split(',').map(Number) : null;
+}
+
+async function touch(
+  cdp: CDPSession,
+  type: 'touchStart' | 'touchMove' | 'touchEnd',
+  points: { x: number; y: number }[],
+): Promise<void> {
+  await cdp.send('Input.dispatchTouchEvent', {
+    type,
+    touchPoints: points.map((p, id) => ({ x: p.x, y: p.y, id })),
+  });
+}
+
+test('orbit and zoom by touch, orbit by mouse, and the reset view frames the body again', async ({
+  page,
+}) => {
+  await page.setViewportSize({ width: 900, height: 1100 });
+  await open(page, '#pelvis=fixed&preset=seed&steps=1');
+  await expect(page.locator('body[data-bones="loaded"]')).toBeAttached();
+  await page.getByTestId('reset-view').click();
+  await expect(page).toHaveURL(/cam=/);
+  const framed = (await cameraInUrl(page))!;
+  const box = (await scene(page).boundingBox())!;
+  const cx = box.x + box.width / 2;
+  const cy = box.y + box.height / 2;
+
+  // One finger orbits.
+  const cdp = await page.context().newCDPSession(page);
+  await touch(cdp, 'touchStart', [{ x: cx, y: cy }]);
+  for (let k = 1; k <= 8; k++) await touch(cdp, 'touchMove', [{ x: cx + 15 * k, y: cy }]);
+  await touch(cdp, 'touchEnd', []);
+  await expect.poll(async () => (await cameraInUrl(page))![0]).not.toBeCloseTo(framed[0]!, 2);
+  const orbited = (await cameraInUrl(page))!;
+  const distance = (c: number[]) => Math.hypot(c[0]! - c[3]!, c[1]! - c[4]!, c[2]! - c[5]!);
+  // Orbiting keeps the distance to the target (to the link's millimetres).
+  expect(Math.abs(distance(orbited) - distance(framed))).toBeLessThan(0.005);
+
+  // Two fingers apart zoom in.
+  await touch(cdp, 'touchStart', [
+    { x: cx - 20, y: cy },
+    { x: cx + 20, y: cy },
+  ]);
+  for (let k = 1; k <= 8; k++)
+    await touch(cdp, 'touchMove', [
+      { x: cx - 20 - 15 * k, y: cy },
+      { x: cx + 20 + 15 * k, y: cy },
+    ]);
+  await touch(cdp, 'touchEnd', []);
+  await expect.poll(async () => distance((await cameraInUrl(page))!)).toBeLessThan(distance(orbited) - 0.1);
+
+  // A mouse drag orbits too.
+  const beforeMouse = (await cameraInUrl(page))!;
+  await page.mouse.move(cx, cy);
+  await page.mouse.down();
+  await page.mouse.move(cx - 120, cy + 40, { steps: 6 });
+  await page.mouse.up();
+  await expect.poll(async () => (await cameraInUrl(page))!.join()).not.toBe(beforeMouse.join());
+
+  // Reset: the framing from the start again, the whole body in view.
+  await page.getByTestId('reset-view').click();
+  await expect.poll(async () => (await cameraInUrl(page))!.join()).toBe(framed.join());
+  const rows = await boneRows(page);
+  expect((rows.bottom - rows.top) / rows.height).toBeGreaterThan(0.5);
+});
+
+test('the camera follows the free pelvis over the ground', async ({ page }) => {
+  // Pushed hard forward (60 N s) while standing: the body falls forward, off where it stood.
+  const steps = 1000;
+  const cam = [2, 1.5, 2, 0.1, 0.6, -0.05];
+  await open(
+    page,
+    `#target=&pelvis=free&preset=seed&steps=${steps}&push=0:pelvis:600:0:0:0.1&cam=${cam.join(',')}`,
+  );
+  await expect.poll(() => simStep(page), { timeout: 40_000 }).toBe(steps);
+  const dt = await physicsStep(page);
+  const out = execFileSync(
+    'npm',
+    [
+      ...['run', '-s', 'sim', '--', 'reach', '--target', '{}', '--pelvis', 'free', '--preset', 'seed'],
+      ...['--duration', String(steps * dt), '--sample-dt', String(steps * dt)],
+      ...['--push', JSON.stringify([{ t: 0, duration: 0.1, body: 'pelvis', force: [600, 0, 0] }])],
+    ],
+    { encoding: 'utf8' },
+  );
+  const cli = JSON.parse(out) as { columns: string[]; rows: number[][] };
+  const at = (row: number, name: string) => cli.rows[row]![cli.columns.indexOf(name)]!;
+  const last = cli.rows.length - 1;
+  const dx = at(last, 'pelvis_tx') - at(0, 'pelvis_tx');
+  const dz = at(last, 'pelvis_tz') - at(0, 'pelvis_tz');
+  expect(Math.hypot(dx, dz)).toBeGreaterThan(0.1);
+  // The target moved with the pelvis over the ground (to the attribute's millimetres), not up or down.
+  const target = (await scene(page).getAttribute('data-camera-target'))!.split(',').map(Number);
+  expect(Math.abs(target[0]! - (cam[3]! + dx))).toBeLessThan(0.0011);
+  expect(Math.abs(target[1]! - cam[4]!)).toBeLessThan(0.0011);
+  expect(Math.abs(target[2]! - (cam[5]! + dz))).toBeLessThan(0.0011);
+});

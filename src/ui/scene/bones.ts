@@ -1,0 +1,40 @@
+// The bone meshes (public/bones.bin, scripts/convert-bones.ts) as the bodies' drawn geometry: every mesh in its
+// ragdoll body's frame, grouped by body in the layout's order, with normals computed here (the file holds none).
+// Fetched after the first frame is on screen; until then, and in the "simple" view, the capsules stand in.
+import type { SimLayout } from '../../host/protocol.ts';
+import { type BoneAsset, decodeBoneAsset } from '../../model/mesh/boneAsset.ts';
+import { vertexNormals } from '../../model/mesh/ops.ts';
+import type { BoneGeometry } from './bodies.ts';
+
+/** The bones file, relative to the page. */
+export const BONES_FILE = 'bones.bin';
+
+export async function loadBones(base: string): Promise<BoneAsset> {
+  const response = await fetch(new URL(BONES_FILE, base));
+  if (!response.ok) throw new Error(`${BONES_FILE}: HTTP ${response.status}`);
+  return decodeBoneAsset(new Uint8Array(await response.arrayBuffer()));
+}
+
+/** The meshes on the layout's bodies as one vertex list (bodies the layout lacks are left out). */
+export function boneGeometryOf(asset: BoneAsset, layout: SimLayout): BoneGeometry {
+  const byBody = layout.bodies.map((b) => asset.meshes.filter((m) => m.body === b.name));
+  const vertices = byBody.flat().reduce((s, m) => s + m.positions.length / 3, 0);
+  const indices = byBody.flat().reduce((s, m) => s + m.triangles.length, 0);
+  const positions = new Float32Array(3 * vertices);
+  const normals = new Float32Array(3 * vertices);
+  const index = new Uint32Array(indices);
+  const first = new Uint32Array(layout.bodies.length + 1);
+  let v = 0;
+  let i = 0;
+  byBody.forEach((meshes, b) => {
+    first[b] = v;
+    for (const m of meshes) {
+      positions.set(m.positions, 3 * v);
+      vertexNormals(m.positions, m.triangles, normals.subarray(3 * v, 3 * v + m.positions.length));
+      for (let k = 0; k < m.triangles.length; k++) index[i++] = v + m.triangles[k]!;
+      v += m.positions.length / 3;
+    }
+  });
+  first[layout.bodies.length] = v;
+  return { positions, normals, index, first };
+}
