@@ -1,7 +1,7 @@
 // Converts OpenSim's bone meshes (.vtp) into the app's compact bones file, placed on the ragdoll's bodies:
 // gait2392's legs, pelvis, spine, ribs, skull and jaw on their bodies, arm26's right arm fitted to both of the
 // ragdoll's arms (mirrored for the left). Each placed mesh is simplified by vertex clustering (--cell, metres).
-// Usage: npx tsx scripts/convert-bones.ts [--opensim ../shared/opensim] [--cell 0.0025] [--out public/bones.bin]
+// Usage: npx tsx scripts/convert-bones.ts [--opensim ../shared/opensim] [--cell 0.004] [--out public/bones.bin]
 import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { inflateSync } from 'node:zlib';
@@ -48,7 +48,7 @@ async function sources(osimPath: string, geometry: string, bodies: ReadonlySet<s
 async function main(argv: string[]): Promise<void> {
   const opensim = flag(argv, '--opensim', '../shared/opensim');
   const out = flag(argv, '--out', 'public/bones.bin');
-  const cell = Number(flag(argv, '--cell', '0.0025'));
+  const cell = Number(flag(argv, '--cell', '0.004'));
   if (!(cell > 0)) throw new Error(`--cell ${cell}: a positive size in metres`);
   const geometry = join(opensim, 'Geometry');
   const model = parseModel(JSON.parse(readFileSync('public/muscles.json', 'utf8')));

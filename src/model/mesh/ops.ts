@@ -80,13 +80,13 @@ export function clusterVertices(mesh: TriMesh, cell: number): TriMesh {
   if (!(cell > 0)) throw new Error(`clusterVertices: cell ${cell} m is not a positive size`);
   const p = mesh.positions;
   const n = p.length / 3;
-  const { min } = bounds(p);
   const cluster = new Int32Array(n);
   const cells = new Map<string, number>();
   const sums: number[] = [];
   const counts: number[] = [];
   for (let v = 0; v < n; v++) {
-    const key = `${Math.floor((p[3 * v]! - min[0]) / cell)},${Math.floor((p[3 * v + 1]! - min[1]) / cell)},${Math.floor((p[3 * v + 2]! - min[2]) / cell)}`;
+    // Cubes on a grid through the frame's origin: a mesh and its mirror image cluster alike.
+    const key = `${Math.floor(p[3 * v]! / cell)},${Math.floor(p[3 * v + 1]! / cell)},${Math.floor(p[3 * v + 2]! / cell)}`;
     let c = cells.get(key);
     if (c === undefined) {
       c = counts.length;
