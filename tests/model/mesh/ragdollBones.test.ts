@@ -111,10 +111,11 @@ describe('ragdollBones', () => {
     expect(w.y).toBeCloseTo(-FOREARM.length * spec.lengthScale, 14);
     expect(w.z).toBeCloseTo(0, 14);
     // Left = right with z negated, wound the other way.
-    for (const [r, l] of [
+    const pairs: [TriMesh, TriMesh][] = [
       [hr!, hl!],
       [fr!, fl!],
-    ]) {
+    ];
+    for (const [r, l] of pairs) {
       for (let k = 0; k < 9; k++)
         expect(l.positions[k]! + 0).toBe((k % 3 === 2 ? -r.positions[k]! : r.positions[k]!) + 0);
       expect([...l.triangles]).toEqual([0, 2, 1]);
