@@ -12,7 +12,7 @@ Two parts:
 Each sample holds every body's pose in ground and its twist per unit speed of each coordinate (angular velocity,
 velocity of the body origin: the Jacobian of any station on it), and per path: OpenSim's length
 (GeometryPath.getLength), computeMomentArm about each coordinate, the central difference of getLength
-(-dL/dq, step FD_STEP) and the tangent points of the current path (PathWrapPoints, in ground). The models'
+(-dL/dq, step FD_STEP), getLengtheningSpeed at unit speed of each coordinate (the others 0) and the tangent points of the current path (PathWrapPoints, in ground). The models'
 wrap objects and path points are written in the project's own wrap types, so the tests need no .osim.
 Headless (no visualizer), as the API runs by default: a path with one wrap then keeps the cylinder's first
 tangent estimate (WrapCylinder.cpp _make_spiral_path).
@@ -107,6 +107,7 @@ def sample(model, state, paths, coords, pose):
         cs.get(i).setSpeedValue(state, 0.0)
     model.realizeVelocity(state)
     bodies = {}
+    speeds = {}
     for b in body_names(model):
         x = frame_of(model, b).getTransformInGround(state)
         r = x.R().asMat33()
@@ -118,6 +119,8 @@ def sample(model, state, paths, coords, pose):
         for b in body_names(model):
             v = frame_of(model, b).getVelocityInGround(state)
             bodies[b]["twist"][c] = vec(v.get(0)) + vec(v.get(1))
+        for n, p in paths.items():
+            speeds.setdefault(n, {})[c] = p.getLengtheningSpeed(state)
     for i in range(cs.getSize()):
         cs.get(i).setSpeedValue(state, 0.0)
     model.realizePosition(state)
@@ -134,6 +137,7 @@ def sample(model, state, paths, coords, pose):
         rec["tangentPoints"] = tangents
         rec["momentArm"] = {c: path.computeMomentArm(state, cs.get(c)) for c in coords}
         rec["dLdq"] = {}
+        rec["speed"] = speeds[name]
         out["paths"][name] = rec
     for c in coords:
         q = pose[c]

@@ -1,7 +1,7 @@
 // Wrapping against OpenSim 4.6 (tests/fixtures/opensim/wrap.json, scripts/reference/wrap.py): small models with
 // one cylinder, sphere, ellipsoid or torus (quadrants, methods, ranges, two wraps) and arm26's six muscles at
 // 40 random poses. The length, OpenSim's computeMomentArm (= the generalized force of its unit-tension point
-// forces) and the tangent points agree to rounding.
+// forces), getLengtheningSpeed and the tangent points agree to rounding.
 import { describe, expect, it } from 'vitest';
 import { FixturePath, loadWrapFixture, type WrapCase } from './wrapFixture.ts';
 
@@ -13,6 +13,8 @@ function worst(c: WrapCase, name: string) {
   let length = 0;
   let momentArm = 0;
   let gap = 0;
+  let speed = 0;
+  let speedVsMomentArm = 0;
   let tangent = 0;
   let wrapped = 0;
   for (const s of c.samples) {
@@ -31,9 +33,12 @@ function worst(c: WrapCase, name: string) {
       const g = fp.generalizedForce(s, q);
       momentArm = Math.max(momentArm, Math.abs(g - ref.momentArm[q]!));
       gap = Math.max(gap, Math.abs(g + ref.dLdq[q]!));
+      const v = fp.lengtheningSpeed(s, q);
+      speed = Math.max(speed, Math.abs(v - ref.speed[q]!));
+      speedVsMomentArm = Math.max(speedVsMomentArm, Math.abs(v + g));
     }
   }
-  return { length, momentArm, gap, tangent, wrapped };
+  return { length, momentArm, gap, speed, speedVsMomentArm, tangent, wrapped };
 }
 
 describe('wrapping as OpenSim 4.6 computes it', () => {
@@ -41,10 +46,15 @@ describe('wrapping as OpenSim 4.6 computes it', () => {
     for (const name of Object.keys(c.paths))
       it(`${c.name}: ${name}`, () => {
         const w = worst(c, name);
-        // measured worst: length 1.2e-15 m, moment arm 2.1e-15 m, tangent points 3.6e-15 m
+        // measured worst: length 1.2e-15 m, moment arm 2.1e-15 m, speed 1.5e-15 m/s, tangent points 3.6e-15 m
         expect(w.length).toBeLessThan(1e-13);
         expect(w.momentArm).toBeLessThan(1e-13);
         expect(w.tangent).toBeLessThan(1e-13);
+        expect(w.speed).toBeLessThan(1e-13);
+        // with one wrap the lengthening speed is the power of the unit-tension forces (OpenSim's too); with
+        // several, OpenSim's cached tangent positions turn its same-body segments and the two part (7 mm/rad on
+        // TRIlong)
+        if (c.paths[name]!.wraps.length <= 1) expect(w.speedVsMomentArm).toBeLessThan(1e-13);
         if (name !== 'BICshort') expect(w.wrapped).toBeGreaterThan(0);
       });
 

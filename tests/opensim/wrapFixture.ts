@@ -16,6 +16,8 @@ interface PathSample {
   length: number;
   momentArm: Record<string, number>;
   dLdq: Record<string, number>;
+  /** getLengtheningSpeed with the coordinate's speed 1, the others 0. */
+  speed: Record<string, number>;
   /** OpenSim's PathWrapPoints of the current path: name, then x y z in ground. */
   tangentPoints: (string | number)[][];
 }
@@ -53,6 +55,8 @@ export class FixturePath {
   readonly path: WrappedPath;
   readonly points: Float64Array;
   readonly poses: Float64Array;
+  private readonly velocities: Float64Array;
+  private readonly twists: Float64Array;
 
   constructor(
     readonly fixture: WrapCase,
@@ -77,6 +81,26 @@ export class FixturePath {
     );
     this.points = new Float64Array(3 * p.points.length);
     this.poses = new Float64Array(12 * this.bodies.length);
+    this.velocities = new Float64Array(3 * p.points.length);
+    this.twists = new Float64Array(6 * this.bodies.length);
+  }
+
+  /** The lengthening speed at unit speed of a coordinate (after compute at that sample). */
+  lengtheningSpeed(s: WrapSample, coordinate: string): number {
+    this.bodies.forEach((b, i) => {
+      this.twists.set(s.bodies[b]!.twist[coordinate]!, 6 * i);
+    });
+    this.fixture.paths[this.name]!.points.forEach((pt, i) => {
+      const body = s.bodies[pt.body]!;
+      const t = body.twist[coordinate]!;
+      const rx = this.points[3 * i]! - body.origin[0]!;
+      const ry = this.points[3 * i + 1]! - body.origin[1]!;
+      const rz = this.points[3 * i + 2]! - body.origin[2]!;
+      this.velocities[3 * i] = t[3]! + (t[1]! * rz - t[2]! * ry);
+      this.velocities[3 * i + 1] = t[4]! + (t[2]! * rx - t[0]! * rz);
+      this.velocities[3 * i + 2] = t[5]! + (t[0]! * ry - t[1]! * rx);
+    });
+    return this.path.lengtheningSpeed(this.velocities, this.twists);
   }
 
   /** Places the points and body poses of a sample and wraps the path; returns its length. */

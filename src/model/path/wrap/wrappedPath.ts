@@ -30,6 +30,8 @@ export interface WrapEntry {
   body: number;
 }
 
+/** SimTK::Eps: calcSpeedBetween's test for coincident points. */
+const EPS = 2.220446049250313e-16;
 /** SimTK::SignificantReal (Eps^(7/8)), produceForces' test for coincident points. */
 const SIGNIFICANT_REAL = 2.009718347115232e-14;
 /** GeometryPath::applyWrapObjects: at most 8 passes with two or more wraps, until the length moves < 0.5 mm. */
@@ -171,6 +173,7 @@ export class WrappedPath {
   private readonly results: Int32Array;
   private readonly wr = new WrapResult();
   private points: Float64Array = new Float64Array(0);
+  private bodyPoses: ArrayLike<number> = new Float64Array(0);
   /** Unit-tension forces from `forces()`: their count, entries of `current`, bodies, points and vectors in ground. */
   forceCount = 0;
   readonly forceEntry: Int32Array;
@@ -204,6 +207,7 @@ export class WrappedPath {
    */
   compute(points: Float64Array, active: ArrayLike<boolean> | null, bodyPoses: ArrayLike<number>): number {
     this.points = points;
+    this.bodyPoses = bodyPoses;
     let n = 0;
     for (let i = 0; i < this.pointCount; i++) if (this.isActive(active, i)) this.current[n++] = i;
     this.currentLength = n;
@@ -427,6 +431,64 @@ export class WrappedPath {
   }
 
   /**
+   * GeometryPath::computeLengtheningSpeed after the last compute: the sum over the path's segments of the
+   * ends' relative velocity along the segment (Point::calcSpeedBetween, which reads the cached positions).
+   * `pointVelocities`: every path point's velocity in ground (3 per point, a MovingPathPoint's own motion
+   * included); `bodyTwists`: per body index its angular velocity and its origin's velocity in ground (6), read
+   * for the wrap objects' bodies, whose tangent points move with them.
+   */
+  lengtheningSpeed(pointVelocities: ArrayLike<number>, bodyTwists: ArrayLike<number>): number {
+    let speed = 0.0;
+    const c = this.current;
+    for (let i = 0; i + 1 < this.currentLength; i++) {
+      const e1 = c[i]!;
+      const e2 = c[i + 1]!;
+      this.entryPosition(e1, pa);
+      this.entryPosition(e2, pb);
+      const rx = pa[0]! - pb[0]!;
+      const ry = pa[1]! - pb[1]!;
+      const rz = pa[2]! - pb[2]!;
+      const d = Math.sqrt(rx * rx + ry * ry + rz * rz);
+      this.entryVelocity(e1, pointVelocities, bodyTwists, va);
+      this.entryVelocity(e2, pointVelocities, bodyTwists, vb);
+      const vx = va[0]! - vb[0]!;
+      const vy = va[1]! - vb[1]!;
+      const vz = va[2]! - vb[2]!;
+      if (d < EPS) speed += Math.sqrt(vx * vx + vy * vy + vz * vz);
+      else speed += vx * (rx / d) + vy * (ry / d) + vz * (rz / d);
+    }
+    return speed;
+  }
+
+  /** An entry's velocity in ground (a tangent point: fixed on its wrap object's body, where it is now). */
+  private entryVelocity(
+    e: number,
+    pointVelocities: ArrayLike<number>,
+    bodyTwists: ArrayLike<number>,
+    out: V3,
+  ): void {
+    if (e >= 0) {
+      out[0] = pointVelocities[3 * e]!;
+      out[1] = pointVelocities[3 * e + 1]!;
+      out[2] = pointVelocities[3 * e + 2]!;
+      return;
+    }
+    const body = this.entryBody(e);
+    this.entryLocation(e, ga);
+    const o = 12 * body + 9;
+    const rx = ga[0]! - this.bodyPoses[o]!;
+    const ry = ga[1]! - this.bodyPoses[o + 1]!;
+    const rz = ga[2]! - this.bodyPoses[o + 2]!;
+    const t = 6 * body;
+    const wx = bodyTwists[t]!;
+    const wy = bodyTwists[t + 1]!;
+    const wz = bodyTwists[t + 2]!;
+    out[0] = bodyTwists[t + 3]! + (wy * rz - wz * ry);
+    out[1] = bodyTwists[t + 4]! + (wz * rx - wx * rz);
+    out[2] = bodyTwists[t + 5]! + (wx * ry - wy * rx);
+  }
+
+  /**
    * GeometryPath::produceForces with a tension of 1: the point forces (ground) on the bodies, one per point
    * of `current` that has a segment to another body. A MovingPathPoint's own motion in its body adds a
    * generalized force (its dP/dq along its force), which the caller adds: `forceEntry` names the point.
@@ -495,6 +557,9 @@ export class WrappedPath {
     return n;
   }
 }
+
+const va = v3();
+const vb = v3();
 
 function distance(a: V3, b: V3): number {
   const x = a[0]! - b[0]!;

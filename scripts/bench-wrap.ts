@@ -1,0 +1,39 @@
+// Microseconds per wrapped-path update (WrappedPath.compute + forces) for each path of the OpenSim wrap fixture
+// (tests/fixtures/opensim/wrap.json): the small models' single wraps by kind and arm26's six muscles, cycling
+// through the fixture's poses. Prints, never asserts. Usage: npx tsx scripts/bench-wrap.ts [--rounds N]
+import { loadavg } from 'node:os';
+import { FixturePath, loadWrapFixture } from '../tests/opensim/wrapFixture.ts';
+
+const rounds = Number(process.argv[process.argv.indexOf('--rounds') + 1]) || 5;
+const fixture = loadWrapFixture();
+const paths = [
+  ...fixture.cases.map((c) => new FixturePath(c, 'path')),
+  ...Object.keys(fixture.arm26.paths).map((m) => new FixturePath(fixture.arm26, m)),
+];
+
+function time(fp: FixturePath, repeats: number): number {
+  const samples = fp.fixture.samples;
+  const t0 = performance.now();
+  for (let r = 0; r < repeats; r++)
+    for (const s of samples) {
+      fp.compute(s);
+      fp.path.forces();
+    }
+  return ((performance.now() - t0) * 1000) / (repeats * samples.length);
+}
+
+for (const fp of paths) time(fp, 20); // warm-up
+console.log(
+  `load average ${loadavg()
+    .map((x) => x.toFixed(2))
+    .join(' ')}`,
+);
+for (const fp of paths) {
+  const us: number[] = [];
+  for (let r = 0; r < rounds; r++) us.push(time(fp, 10));
+  us.sort((a, b) => a - b);
+  const label = fp.fixture.name === 'arm26' ? `arm26 ${fp.name}` : fp.fixture.name;
+  console.log(
+    `${label.padEnd(32)} min ${us[0]!.toFixed(1).padStart(8)} us  median ${us[rounds >> 1]!.toFixed(1).padStart(8)} us`,
+  );
+}
