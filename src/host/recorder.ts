@@ -3,7 +3,10 @@
 // run costs little) up to a cap, past which the oldest chunk goes. The worker samples every
 // RECORDING_INTERVAL of simulated time; the CLI at its --sample-dt.
 import type { Simulation } from '../sim/simulation.ts';
-import type { Recording, SimConfig } from './protocol.ts';
+import type { Recording } from './protocol.ts';
+
+/** What a recorder holds: a Recording without the run's config and interval, which the host knows. */
+export type Recorded = Omit<Recording, 'config' | 'interval'>;
 
 /** Samples per chunk (about 1.3 MB for the ragdoll). */
 export const CHUNK = 500;
@@ -84,7 +87,7 @@ export class Recorder {
    * Every sample held in fresh arrays (the caller may transfer them), and last `sim`'s current state when given
    * and later than the newest sample (the run so far ends now, not at the last sample).
    */
-  snapshot(config: SimConfig, interval: number, sim?: Simulation): Recording {
+  snapshot(sim?: Simulation): Recorded {
     const nq = this.coordinates.length;
     const nm = this.muscles.length;
     const now = sim !== undefined && sim.time > this.lastTime;
@@ -110,8 +113,6 @@ export class Recorder {
     }
     if (now) write(out, out.used, sim, this.scratch);
     return {
-      config,
-      interval,
       dropped: this.droppedSamples,
       coordinates: this.coordinates,
       muscles: this.muscles,

@@ -265,7 +265,11 @@ export class SimHost {
       }
       case 'recording': {
         const sim = this.need();
-        const recording = this.recorder!.snapshot(this.needRun().config, this.recordEvery * sim.dt, sim);
+        const recording = {
+          ...this.recorder!.snapshot(sim),
+          config: this.needRun().config,
+          interval: this.recordEvery * sim.dt,
+        };
         this.env.post({ type: 'recording', id: message.id, recording });
         return;
       }

@@ -5,7 +5,6 @@ import { Simulation } from '../../src/sim/simulation.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
 const model = loadRepoModel();
-const config = { pelvis: 'fixed', preset: 'seed', activationDynamics: true, muscleModel: 'thelen' } as const;
 
 describe('Recorder', () => {
   it('keeps the newest samples past its capacity, in whole chunks, and says how many went', async () => {
@@ -18,13 +17,13 @@ describe('Recorder', () => {
     // Two full chunks and a third begun: the first chunk went.
     expect(rec.count).toBe(CHUNK + 3);
     expect(rec.dropped).toBe(CHUNK);
-    const r = rec.snapshot(config, sim.dt);
+    const r = rec.snapshot();
     expect(r.count).toBe(CHUNK + 3);
     expect(r.dropped).toBe(CHUNK);
     expect(r.time[0]).toBeCloseTo(CHUNK * sim.dt, 12);
     expect(r.time[r.count - 1]).toBeCloseTo((2 * CHUNK + 2) * sim.dt, 12);
     // With the simulation: its state now, one step after the last sample.
-    const now = rec.snapshot(config, sim.dt, sim);
+    const now = rec.snapshot(sim);
     expect(now.count).toBe(CHUNK + 4);
     expect(now.time[now.count - 1]).toBe(sim.time);
     const nq = sim.coordinateNames.length;
@@ -33,7 +32,7 @@ describe('Recorder', () => {
     rec.clear();
     expect(rec.count).toBe(0);
     expect(r.count).toBe(CHUNK + 3);
-    expect(rec.snapshot(config, sim.dt).count).toBe(0);
+    expect(rec.snapshot().count).toBe(0);
     sim.free();
   });
 

@@ -26,6 +26,27 @@ export function checkRows(duration: string, sampleDt: string, rows: number, colu
   );
 }
 
+/** Numbers a row of run's JSON holds (time and 30 coordinates): MAX_ROWS of them make its ~310 MB. */
+const JSON_ROW_NUMBERS = 31;
+
+/**
+ * Refuses a run written as a file (`--format mot|sto|csv`) of more numbers than MAX_ROWS rows of JSON hold, so
+ * every format fits the same ~310 MB: `numbers` a row (sto: 231, csv: 307 for gait2392's ragdoll).
+ */
+export function checkFileRows(
+  duration: string,
+  sampleDt: string,
+  rows: number,
+  numbers: number,
+  format: string,
+): void {
+  const limit = Math.floor((MAX_ROWS * JSON_ROW_NUMBERS) / numbers);
+  if (rows <= limit) return;
+  throw new CliError(
+    `--duration ${duration} s at --sample-dt ${sampleDt} s would be ${count(rows)} rows; the limit for --format ${format} is ${limit} rows of ${numbers} numbers (about ${megabytes(MAX_ROWS * JSON_ROW_NUMBERS * CHARS_PER_NUMBER)} MB)`,
+  );
+}
+
 /** Refuses more than MAX_STEPS physics steps; `asked` says what asked for them (e.g. "--duration 7200 s"). */
 export function checkSteps(asked: string, steps: number, dt: number): void {
   if (steps <= MAX_STEPS) return;

@@ -1,11 +1,17 @@
 // `run --activations FILE|JSON --duration S --preset seed|opensim --pelvis fixed|free --sample-dt S
-//  [--lock-lumbar true|false] [--muscle-model thelen|millard|degroote]`: the ragdoll under constant excitations by muscle name (others 0), every
-// coordinate by its OpenSim name in radians (pelvis translations in metres), sampled every sample-dt. Runs
-// whose rows or steps would not fit (limits.ts) are refused before they start.
+//  [--lock-lumbar true|false] [--muscle-model thelen|millard|degroote] [--format json|mot|sto|csv]`: the ragdoll
+// under constant excitations by muscle name (others 0), every coordinate by its OpenSim name in radians (pelvis
+// translations in metres), sampled every sample-dt; as JSON, or as an OpenSim coordinates file (.mot, degrees),
+// states file (.sto) or CSV, written by src/model/motion/. Runs whose rows or steps would not fit (limits.ts)
+// are refused before they start.
 
+import { samplesCsv } from '../../model/motion/csv.ts';
+import { motColumns, writeMot } from '../../model/motion/mot.ts';
+import { fiberStateName, stateNames, writeSto } from '../../model/motion/sto.ts';
 import { PRESETS } from '../../model/preset.ts';
 import type { Model } from '../../model/schema.ts';
 import { Simulation } from '../../sim/simulation.ts';
+import { Recorder } from '../recorder.ts';
 import {
   CliError,
   choice,
@@ -17,7 +23,7 @@ import {
   type Warn,
   wholeSteps,
 } from './io.ts';
-import { checkRows, checkSteps } from './limits.ts';
+import { checkFileRows, checkRows, checkSteps } from './limits.ts';
 
 export interface RunResult {
   columns: string[];
@@ -27,7 +33,11 @@ export interface RunResult {
   real_time_factor: number;
 }
 
-export async function run(argv: readonly string[], warn: Warn = () => {}): Promise<RunResult> {
+/** What `run --format` prints: JSON (RunResult), or the text of an OpenSim .mot or .sto, or CSV. */
+export const RUN_FORMATS = ['json', 'mot', 'sto', 'csv'] as const;
+export type RunFormat = (typeof RUN_FORMATS)[number];
+
+export async function run(argv: readonly string[], warn: Warn = () => {}): Promise<RunResult | string> {
   const flags = parseFlags(argv, {
     activations: { default: '{}' },
     duration: { default: '2' },
@@ -36,9 +46,11 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     'sample-dt': { default: '0.01' },
     'lock-lumbar': { default: 'false' },
     'muscle-model': { default: 'thelen' },
+    format: { default: 'json' },
   });
+  const format = choice('format', flags.format, RUN_FORMATS);
   const model = loadModel();
-  const { muscles } = muscleModelFlag(flags['muscle-model'], model);
+  const { name: muscleModel, muscles } = muscleModelFlag(flags['muscle-model'], model);
   const excitations = readExcitations(model, readJsonArg('activations', flags.activations));
   const duration = positiveNumber('duration', flags.duration);
   const sampleDt = positiveNumber('sample-dt', flags['sample-dt']);
@@ -50,9 +62,28 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     muscles,
   });
   try {
-    const plan = planRun(sim, duration, sampleDt, { duration: flags.duration, sampleDt: flags['sample-dt'] });
+    const text = { duration: flags.duration, sampleDt: flags['sample-dt'] };
+    const plan = planRun(sim, duration, sampleDt, text);
+    if (format === 'json') {
+      for (const note of plan.notes) warn(note);
+      return sampleRun(sim, plan, (n) => sim.step(n));
+    }
+    const fiberState = fiberStateName(muscleModel);
+    const states = { coordinates: model.coordinates, muscles };
+    const numbers = {
+      mot: 1 + sim.coordinateNames.length,
+      sto: 1 + stateNames(states, fiberState).length,
+      csv: 1 + sim.coordinateNames.length + 3 * sim.muscleNames.length,
+    }[format];
+    checkFileRows(text.duration, text.sampleDt, plan.rows, numbers, format);
     for (const note of plan.notes) warn(note);
-    return sampleRun(sim, plan, (n) => sim.step(n));
+    const recorder = new Recorder(sim, plan.rows);
+    sampleRun(sim, plan, (n) => sim.step(n), undefined, recorder);
+    const samples = recorder.snapshot();
+    if (format === 'mot')
+      return writeMot('musclepose run', samples, motColumns(samples.coordinates, model.coordinates));
+    if (format === 'sto') return writeSto('musclepose states', states, samples, fiberState);
+    return samplesCsv(samples);
   } finally {
     sim.free();
   }
@@ -62,6 +93,8 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
 export interface RunPlan {
   readonly steps: number;
   readonly every: number;
+  /** Samples: t = 0 and every `every` steps. */
+  readonly rows: number;
   readonly notes: readonly string[];
 }
 
@@ -87,9 +120,10 @@ export function planRun(
     );
   }
   const { steps, note } = wholeSteps('duration', duration, sim.dt, text.duration);
-  checkRows(text.duration, text.sampleDt, Math.floor(steps / every) + 1, 1 + sim.coordinateNames.length);
+  const rows = Math.floor(steps / every) + 1;
+  checkRows(text.duration, text.sampleDt, rows, 1 + sim.coordinateNames.length);
   checkSteps(`--duration ${text.duration} s`, steps, sim.dt);
-  return { steps, every, notes: note === null ? [] : [note] };
+  return { steps, every, rows, notes: note === null ? [] : [note] };
 }
 
 /** More columns for sampleRun: their names and what they read at each sample. */
@@ -100,18 +134,22 @@ export interface ExtraColumns {
 
 /**
  * Advances `sim` by the plan's steps through `advance` (one step per call), sampling every coordinate (and the
- * extra columns) at t = 0 and every `plan.every` steps, and times the loop.
+ * extra columns) at t = 0 and every `plan.every` steps, also into `recorder` when given, and times the loop.
  */
 export function sampleRun(
   sim: Simulation,
   plan: RunPlan,
   advance: (steps: number) => void,
   extra?: ExtraColumns,
+  recorder?: Recorder,
 ): RunResult {
   const { steps, every } = plan;
   const rows: number[][] = [];
   const q = new Float64Array(sim.coordinateNames.length);
-  const sample = () => rows.push([sim.time, ...sim.coordinates(q), ...(extra?.read(sim) ?? [])]);
+  const sample = () => {
+    rows.push([sim.time, ...sim.coordinates(q), ...(extra?.read(sim) ?? [])]);
+    recorder?.sample(sim);
+  };
   const t0 = performance.now();
   sample();
   for (let s = 1; s <= steps; s++) {
