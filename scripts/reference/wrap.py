@@ -79,8 +79,9 @@ def path_record(path, state):
     points = []
     for i in range(pps.getSize()):
         p = pps.get(i)
-        if p.getConcreteClassName() != "PathPoint":
+        if p.getConcreteClassName() not in ("PathPoint", "ConditionalPathPoint"):
             raise ValueError(f"{p.getName()}: {p.getConcreteClassName()} not recorded by this script")
+        # a ConditionalPathPoint's activity is recorded per sample ("active")
         points.append({"name": p.getName(), "body": p.getParentFrame().getName(), "location": vec(p.getLocation(state))})
     wraps = []
     ws = path.getWrapSet()
@@ -127,7 +128,8 @@ def sample(model, state, paths, coords, pose):
     out = {"pose": dict(pose), "bodies": bodies, "paths": {}}
     for name, path in paths.items():
         model.realizePosition(state)
-        rec = {"length": path.getLength(state)}
+        pps = path.getPathPointSet()
+        rec = {"length": path.getLength(state), "active": [bool(pps.get(k).isActive(state)) for k in range(pps.getSize())]}
         cur = path.getCurrentPath(state)
         tangents = []
         for k in range(cur.getSize()):
@@ -205,8 +207,20 @@ def build_case(case):
         objects[spec["name"]] = wo
     spring = osim.PathSpring("path", 0.1, 1.0, 0.0)
     gp = spring.updGeometryPath()
-    for i, (body, loc) in enumerate(case["points"]):
-        gp.appendNewPathPoint(f"p{i + 1}", frames[body], osim.Vec3(*loc))
+    for i, point in enumerate(case["points"]):
+        body, loc = point[0], point[1]
+        if len(point) == 2:
+            gp.appendNewPathPoint(f"p{i + 1}", frames[body], osim.Vec3(*loc))
+        else:
+            # a ConditionalPathPoint, in the path while q lies in the range given
+            cp = osim.ConditionalPathPoint()
+            cp.setName(f"p{i + 1}")
+            cp.setParentFrame(frames[body])
+            cp.set_location(osim.Vec3(*loc))
+            cp.setCoordinate(coord)
+            cp.set_range(0, point[2][0])
+            cp.set_range(1, point[2][1])
+            gp.updPathPointSet().adoptAndAppend(cp)
     for w in case["wraps"]:
         gp.addPathWrap(objects[w["object"]])
         pw = gp.getWrapSet().get(gp.getWrapSet().getSize() - 1)
@@ -287,6 +301,17 @@ CASES += [
                            translation=(0.05, 0.0, 0.0))],
          points=[("ground", (0.0, 0.2, 0.02)), ("arm", (0.15, 0.0, -0.03))],
          wraps=[dict(object="c"), dict(object="e")]),
+    # a conditional point on the arm, in the path for q in [-1.6, -0.9]; the wrap may use segment 1-2 only (1-based
+    # indices count the point whether or not it is active), so without it nothing wraps
+    dict(name="cylinder conditional point", **PIN, wrapObjects=[cyl("c", "ground")],
+         points=[("ground", A), ("arm", B, (-1.6, -0.9)), ("arm", (0.25, 0.02, 0.0))],
+         wraps=[dict(object="c", range=(1, 2))]),
+    # the first wrap never touches the path and a path point lies inside the second's radius, so OpenSim swaps
+    # their order after the first pass; nothing wraps
+    dict(name="swapped wraps", **PIN,
+         wrapObjects=[dict(kind="sphere", name="far", body="ground", radius=0.01, translation=(0.0, -0.5, 0.0)),
+                      cyl("c", "arm", "all", 0.03, 0.2, (0.15, 0.0, 0.0))],
+         points=[("ground", A), ("arm", B)], wraps=[dict(object="far"), dict(object="c")]),
     dict(name="two cylinders", **PIN,
          wrapObjects=[cyl("c1", "ground", "x", 0.02, 0.2, (0.0, 0.06, 0.0)),
                       cyl("c2", "arm", "all", 0.02, 0.2, (0.06, 0.0, 0.0))],

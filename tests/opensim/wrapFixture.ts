@@ -14,6 +14,8 @@ interface BodySample {
 }
 interface PathSample {
   length: number;
+  /** Whether each path point is in the path (a ConditionalPathPoint's range). */
+  active: boolean[];
   momentArm: Record<string, number>;
   dLdq: Record<string, number>;
   /** getLengtheningSpeed with the coordinate's speed 1, the others 0. */
@@ -117,7 +119,7 @@ export class FixturePath {
         this.points[3 * i + k] =
           body.origin[k]! + r[3 * k]! * l[0] + r[3 * k + 1]! * l[1] + r[3 * k + 2]! * l[2];
     });
-    return this.path.compute(this.points, null, this.poses);
+    return this.path.compute(this.points, s.paths[this.name]!.active, this.poses);
   }
 
   /** The generalized force per unit tension about a coordinate: the path's point forces times their Jacobians. */
