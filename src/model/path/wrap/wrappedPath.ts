@@ -38,6 +38,9 @@ const SIGNIFICANT_REAL = 2.009718347115232e-14;
 const MAX_PASSES = 8;
 const PASS_TOLERANCE = 0.0005;
 
+/** Wrap results remembered per wrap object within one compute (the passes often repeat a segment exactly). */
+const MEMO = 4;
+
 const KIND_CYLINDER = 0;
 const KIND_SPHERE = 1;
 const KIND_ELLIPSOID = 2;
@@ -81,6 +84,19 @@ class CompiledWrap {
   readonly r2c = v3();
   r1Cached = false;
   r2Cached = false;
+  /**
+   * This compute's last wrapLine calls: their segment ends in the wrap frame, the previous result's version
+   * they saw (the ellipsoid reads its c1 and sv), the action and the result. wrapLine is a function of these,
+   * so an exact repeat takes the remembered answer, the same doubles.
+   */
+  readonly memoIn = new Float64Array(6 * MEMO);
+  readonly memoVersion = new Int32Array(MEMO);
+  readonly memoAction = new Int32Array(MEMO);
+  readonly memoOut: readonly WrapResult[] = Array.from({ length: MEMO }, () => new WrapResult());
+  memoCount = 0;
+  memoNext = 0;
+  /** Counts changes of `previous`. */
+  previousVersion = 0;
 
   constructor(entry: WrapEntry, objectId: number) {
     const o = entry.object;
@@ -111,6 +127,48 @@ class CompiledWrap {
     this.rbw.set(fromBodyFixedXYZ(o.xyzBodyRotation[0], o.xyzBodyRotation[1], o.xyzBodyRotation[2]));
     this.tbw.set(o.translation);
     this.previous.reset();
+  }
+
+  setPrevious(wr: WrapResult | null): void {
+    if (wr === null) this.previous.reset();
+    else this.previous.copyFrom(wr);
+    this.previousVersion++;
+  }
+
+  /** The remembered result of wrapLine for these segment ends, copied into `wr`; -1 if none. */
+  recall(la: V3, lb: V3, wr: WrapResult): number {
+    const m = this.memoIn;
+    for (let k = 0; k < this.memoCount; k++) {
+      const o = 6 * k;
+      if (
+        m[o] === la[0] &&
+        m[o + 1] === la[1] &&
+        m[o + 2] === la[2] &&
+        m[o + 3] === lb[0] &&
+        m[o + 4] === lb[1] &&
+        m[o + 5] === lb[2] &&
+        this.memoVersion[k] === this.previousVersion
+      ) {
+        const start = wr.startPoint;
+        const end = wr.endPoint;
+        wr.copyFrom(this.memoOut[k]!);
+        wr.startPoint = start;
+        wr.endPoint = end;
+        return this.memoAction[k]!;
+      }
+    }
+    return -1;
+  }
+
+  remember(la: V3, lb: V3, action: WrapAction, wr: WrapResult): void {
+    const k = this.memoNext;
+    this.memoNext = (k + 1) % MEMO;
+    if (this.memoCount < MEMO) this.memoCount++;
+    this.memoIn.set(la, 6 * k);
+    this.memoIn.set(lb, 6 * k + 3);
+    this.memoVersion[k] = this.previousVersion;
+    this.memoAction[k] = action;
+    this.memoOut[k]!.copyFrom(wr);
   }
 
   /** The wrap frame in ground from its body's pose (rotation row-major at pose[o..o+8], origin at o+9..o+11). */
@@ -215,6 +273,7 @@ export class WrappedPath {
       w.inPath = false;
       w.r1Cached = false;
       w.r2Cached = false;
+      w.memoCount = 0;
       w.place(bodyPoses, 12 * w.body);
     }
     if (this.wraps.length > 0 && n > 0) this.applyWrapObjects(active);
@@ -342,20 +401,20 @@ export class WrappedPath {
           results[i] = code;
           if (code === MANDATORY_WRAP) {
             best.copyFrom(wr);
-            ws.previous.copyFrom(wr);
+            ws.setPrevious(wr);
             break;
           }
           if (code === WRAPPED) {
             const change = this.pathLengthChange(ws, wr);
             if (change < minLengthChange) {
               best.copyFrom(wr);
-              ws.previous.copyFrom(wr);
+              ws.setPrevious(wr);
               minLengthChange = change;
             }
           }
         }
 
-        if (best.surfaceCount === 0) ws.previous.reset();
+        if (best.surfaceCount === 0) ws.setPrevious(null);
         else {
           ws.wrapLength = best.wrapPathLength;
           ws.toGround(best.r1, ws.r1g);
@@ -384,17 +443,25 @@ export class WrappedPath {
     this.entryLocation(this.current[pt2]!, gb);
     ws.toLocal(ga, la);
     ws.toLocal(gb, lb);
+    const recalled = ws.recall(la, lb, wr);
+    if (recalled >= 0) return recalled as WrapAction;
+    let action: WrapAction;
     switch (ws.kind) {
       case KIND_CYLINDER:
         // headless OpenSim draws no path, so a single wrap's helix is one chord, unrefined
-        return wrapCylinder(ws, la, lb, wr, !wr.singleWrap).action;
+        action = wrapCylinder(ws, la, lb, wr, !wr.singleWrap).action;
+        break;
       case KIND_SPHERE:
-        return wrapSphere(ws, la, lb, wr);
+        action = wrapSphere(ws, la, lb, wr);
+        break;
       case KIND_ELLIPSOID:
-        return wrapEllipsoid(ws, ws.method, la, lb, ws.previous, wr).action;
+        action = wrapEllipsoid(ws, ws.method, la, lb, ws.previous, wr).action;
+        break;
       default:
-        return wrapTorus(ws, la, lb, wr);
+        action = wrapTorus(ws, la, lb, wr);
     }
+    ws.remember(la, lb, action, wr);
+    return action;
   }
 
   /** GeometryPath::calcPathLengthChange: the wrapped segment's length less the straight one's. */
