@@ -71,7 +71,8 @@ export class WrapResult {
     this.sv.set(o.sv);
     this.wrapPathLength = o.wrapPathLength;
     this.surfaceCount = o.surfaceCount;
-    this.surface.set(o.surface.subarray(0, 3 * Math.min(o.surfaceCount, MAX_SURFACE_POINTS)));
+    const n = 3 * Math.min(o.surfaceCount, MAX_SURFACE_POINTS);
+    for (let i = 0; i < n; i++) this.surface[i] = o.surface[i]!;
   }
 
   /** PathWrap::resetPreviousWrap. */
