@@ -20,12 +20,15 @@ import { type PoseCoordinate, poseCoordinates } from '../model/ragdoll/poseCoord
 import { buildRagdollSpec, type RagdollSpec } from '../model/ragdoll/spec.ts';
 import type { AnyModel, DeGrooteMuscle, MillardMuscle, Model } from '../model/schema.ts';
 import { ABOUT } from './about.ts';
+import type { ColourScale } from './colour.ts';
 import { muscleCurves } from './curves.ts';
+import { DRAWER_QUERY, Drawer } from './layout.ts';
 import { Panel, PUSH_DURATION } from './panel.ts';
 import { Plots } from './plots.ts';
 import { Readouts } from './readouts.ts';
 import { loadBones } from './scene/bones.ts';
 import { ghostPoses } from './scene/ghostPose.ts';
+import { MuscleLines } from './scene/muscleLines.ts';
 import { SceneView } from './scene/view.ts';
 import { DEFAULT_SPEED, SimClient } from './simClient.ts';
 import {
@@ -56,6 +59,10 @@ export interface AppElements {
   readonly viewport: HTMLElement;
   readonly panel: HTMLElement;
   readonly side: HTMLElement;
+  /** The layout's grid (#app): it carries the drawer's state, `data-panel`. */
+  readonly root: HTMLElement;
+  /** The drawer's open / close button (shown where the panel is a drawer or a bottom sheet). */
+  readonly panelToggle: HTMLButtonElement;
   readonly tooltip: HTMLElement;
   readonly warnings: HTMLElement;
   readonly failure: HTMLElement;
@@ -68,6 +75,7 @@ export class App {
   private readonly panel: Panel;
   private readonly readouts: Readouts;
   private readonly plots: Plots;
+  private readonly drawer: Drawer;
   private readonly names: readonly string[];
   private readonly labels: ReadonlyMap<string, string>;
   /** The pose controller's coordinates and ranges (the same list the worker's controller drives). */
@@ -116,7 +124,10 @@ export class App {
     this.showWarnings(opened.warnings);
 
     this.readouts = new Readouts(doc);
-    this.plots = new Plots(doc);
+    // Where the panel is a drawer (narrow and touch screens) it starts closed and the plots folded: the body first.
+    const drawerLayout = (doc.defaultView ?? window).matchMedia(DRAWER_QUERY);
+    this.drawer = new Drawer(el.root, el.panelToggle, drawerLayout);
+    this.plots = new Plots(doc, !drawerLayout.matches);
     el.side.append(this.readouts.element, this.plots.element);
     this.plots.selectMuscle(null, null);
 
@@ -216,10 +227,16 @@ export class App {
           this.client.send({ type: 'restart', run: this.run() });
           this.writeUrl();
         },
+        colourScale: (scale) => {
+          this.state = { ...this.state, colourScale: scale };
+          this.showColourScale();
+          this.writeUrl();
+        },
       },
       this.poseCoordinates,
     );
     this.panel.setExcitations(this.state.excitations);
+    this.showColourScale();
     this.showPose();
     this.view.setSimple(this.state.view === 'simple');
     this.panel.addView(this.state.view === 'simple', {
@@ -319,8 +336,19 @@ export class App {
     this.showPose();
     this.view.setSimple(this.state.view === 'simple');
     this.panel.setSimple(this.state.view === 'simple');
+    this.showColourScale();
     this.client.send({ type: 'restart', run: this.run() });
     this.writeUrlNow();
+  }
+
+  /** The state's colour scale on the muscle lines (redrawn now, paused or not), the panel and the page. */
+  private showColourScale(): void {
+    const scale: ColourScale = this.state.colourScale;
+    MuscleLines.scale = scale;
+    this.panel.setColourScale(scale);
+    this.el.viewport.dataset.colourScale = scale;
+    // setSelected recolours the lines from the last frame and asks for a redraw.
+    this.view.setSelected(this.selected);
   }
 
   /** The pose state on the panel and, as the ghost, in the scene. */
@@ -565,6 +593,7 @@ export class App {
     this.client.terminate();
     this.view.dispose();
     this.panel.dispose();
+    this.drawer.dispose();
     this.plots.dispose();
     this.readouts.element.remove();
   }

@@ -32,6 +32,8 @@ async function main(): Promise<void> {
     viewport: element('viewport'),
     panel: element('panel'),
     side: element('side'),
+    root: element('app'),
+    panelToggle: element('panel-toggle') as HTMLButtonElement,
     tooltip: element('tooltip'),
     warnings: element('warnings'),
     failure: element('failure'),

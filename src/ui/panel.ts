@@ -1,4 +1,4 @@
-// The lil-gui panel: link and reset, presets, simulation controls, the Pose folder (pose control on/off, pose
+// The lil-gui panel: link and reset, the muscles' colour scale (with its key), presets, simulation controls, the Pose folder (pose control on/off, pose
 // presets, a target slider per controlled coordinate in degrees), a filter box, mirror left/right, and one
 // 0..1 slider with its number box per muscle, filed in folders by side and function. It only reports what
 // the user did (PanelActions); the app decides what follows.
@@ -6,6 +6,7 @@ import GUI, { type Controller } from 'lil-gui';
 import { MUSCLE_MODELS, PELVIS_MODES, PRESETS, type SimConfig } from '../host/protocol.ts';
 import type { PoseCoordinate } from '../model/ragdoll/poseCoordinates.ts';
 import type { Model } from '../model/schema.ts';
+import { type ColourScale, scaleGradient } from './colour.ts';
 import { folderPlan, mirrorOf } from './folders.ts';
 import { EXCITATION_PATTERNS, type ExcitationPattern } from './patterns.ts';
 import { NAMED_POSES, type NamedPose } from './poses.ts';
@@ -47,6 +48,8 @@ export interface PanelActions {
   pose(preset: NamedPose): void;
   /** Push the pelvis: an impulse (N s) over PUSH_DURATION along a ground direction (x forward, z right). */
   push(impulse: number, direction: readonly [number, number, number]): void;
+  /** The muscles' colour scale was switched. */
+  colourScale(scale: ColourScale): void;
 }
 
 export class Panel {
@@ -82,6 +85,10 @@ export class Panel {
   private targetsSet: ReadonlySet<string> = new Set();
   private readonly viewState = { simple: false };
   private simpleToggle: Controller | null = null;
+  private readonly colour = { colourBlind: false };
+  private readonly colourToggle: Controller;
+  /** The scale's key: a gradient from rest to full activation. */
+  private readonly colourKey: HTMLElement;
 
   constructor(
     container: HTMLElement,
@@ -101,6 +108,28 @@ export class Panel {
     };
     this.gui.add(top, 'copyLink').name('Copy link');
     this.gui.add(top, 'resetAll').name('Reset all');
+    // One click from the seed's red-to-green to a scale red-green colour-blind users can read.
+    this.colourToggle = this.gui
+      .add(this.colour, 'colourBlind')
+      .name('Colour-blind safe colours')
+      .onChange((on: boolean) => {
+        this.showColourKey();
+        actions.colourScale(on ? 'cb' : 'seed');
+      });
+    this.colourToggle.domElement.dataset.role = 'colour-scale';
+    this.colourKey = container.ownerDocument.createElement('div');
+    this.colourKey.className = 'colour-key';
+    this.colourKey.dataset.testid = 'colour-key';
+    const keyBar = container.ownerDocument.createElement('span');
+    keyBar.className = 'colour-key-bar';
+    const keyText = (text: string) => {
+      const t = container.ownerDocument.createElement('span');
+      t.textContent = text;
+      return t;
+    };
+    this.colourKey.append(keyText('activation 0'), keyBar, keyText('1'));
+    this.colourToggle.domElement.after(this.colourKey);
+    this.showColourKey();
 
     const patterns = this.gui.addFolder('Patterns');
     for (const p of EXCITATION_PATTERNS) {
@@ -308,6 +337,20 @@ export class Panel {
     if (this.targetValues[name] === deg) return;
     this.targetValues[name] = deg;
     this.targetControllers.get(name)?.updateDisplay();
+  }
+
+  /** Shows this colour scale without reporting a change. */
+  setColourScale(scale: ColourScale): void {
+    this.colour.colourBlind = scale === 'cb';
+    this.colourToggle.updateDisplay();
+    this.showColourKey();
+  }
+
+  private showColourKey(): void {
+    const scale: ColourScale = this.colour.colourBlind ? 'cb' : 'seed';
+    this.colourKey.dataset.scale = scale;
+    const bar = this.colourKey.querySelector<HTMLElement>('.colour-key-bar');
+    if (bar) bar.style.background = scaleGradient(scale);
   }
 
   setNote(text: string): void {

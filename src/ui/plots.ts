@@ -1,6 +1,7 @@
 // uPlot charts: strip charts of the joint angles and of the selected muscle (activation, force, fiber length,
 // under the muscle model that runs), and the selected muscle's active force-length and force-velocity curves in
-// all three muscle models with its live operating point under the running one.
+// all three muscle models with its live operating point under the running one. Each has a legend with units
+// that shows the values under the pointer (the two strips share the pointer's time), and the charts fold away.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import {
@@ -21,18 +22,36 @@ const MAX_SAMPLES = 1200;
 /** Shortest simulated time between two strip samples (s): 30 a second, 240 over the strip. */
 const SAMPLE_SPACING = 1 / 30;
 
-const ANGLE_SERIES: readonly (readonly [string, string, string])[] = [
-  ['hip_flexion_r', 'Hip flex R', '#e8a33d'],
-  ['hip_flexion_l', 'Hip flex L', '#8f6a2f'],
-  ['knee_angle_r', 'Knee R', '#4fb3e8'],
-  ['knee_angle_l', 'Knee L', '#2f6f8f'],
-  ['ankle_angle_r', 'Ankle R', '#c678dd'],
-  ['ankle_angle_l', 'Ankle L', '#7d4a8c'],
+/**
+ * Okabe M., Ito K. (2008), Color Universal Design, https://jfly.uni-koeln.de/color/: the colours stay apart for
+ * protanopes, deuteranopes and tritanopes (their black is left out: the charts are dark).
+ */
+export const OKABE_ITO = {
+  orange: '#e69f00',
+  skyBlue: '#56b4e9',
+  bluishGreen: '#009e73',
+  yellow: '#f0e442',
+  blue: '#0072b2',
+  vermillion: '#d55e00',
+  reddishPurple: '#cc79a7',
+} as const;
+
+/** Dashed lines (the left legs, the fiber length) tell series apart without telling colours apart. */
+const DASH = [5, 3];
+
+/** Coordinate, label, colour (one a joint), dash (left side). */
+const ANGLE_SERIES: readonly (readonly [string, string, string, number[] | undefined])[] = [
+  ['hip_flexion_r', 'Hip flex R', OKABE_ITO.orange, undefined],
+  ['hip_flexion_l', 'Hip flex L', OKABE_ITO.orange, DASH],
+  ['knee_angle_r', 'Knee R', OKABE_ITO.skyBlue, undefined],
+  ['knee_angle_l', 'Knee L', OKABE_ITO.skyBlue, DASH],
+  ['ankle_angle_r', 'Ankle R', OKABE_ITO.reddishPurple, undefined],
+  ['ankle_angle_l', 'Ankle L', OKABE_ITO.reddishPurple, DASH],
 ];
 
-/** Chart size, CSS px (two columns of two under the view). */
-const PLOT_WIDTH = 350;
-const PLOT_HEIGHT = 125;
+/** Chart size, CSS px (two columns of two under the view; narrower on a narrow screen). */
+export const PLOT_WIDTH = 350;
+const PLOT_HEIGHT = 115;
 /** Strip charts' x range: the data's, but never narrower than a second. */
 const stripRange = (_u: uPlot, min: number, max: number): [number, number] => [min, Math.max(max, min + 1)];
 
@@ -41,13 +60,40 @@ const CHARTS = 4;
 
 /** The three muscle models' curves: label and colour, in MuscleCurves order. */
 const MODEL_SERIES = [
-  ['thelen', 'Thelen', '#6fd06f'],
-  ['millard', 'Millard', '#e8a33d'],
-  ['degroote', 'De Groote', '#c678dd'],
+  ['thelen', 'Thelen', OKABE_ITO.orange],
+  ['millard', 'Millard', OKABE_ITO.skyBlue],
+  ['degroote', 'De Groote', OKABE_ITO.reddishPurple],
 ] as const;
 const MODEL_LABEL = { thelen: 'Thelen 2003', millard: 'Millard 2012', degroote: 'De Groote 2016' } as const;
 
-const AXIS = { stroke: '#c8ccd4', grid: { stroke: '#3a404a', width: 1 }, ticks: { stroke: '#3a404a' } };
+const AXIS = {
+  stroke: '#c8ccd4',
+  grid: { stroke: '#3a404a', width: 1 },
+  ticks: { stroke: '#3a404a' },
+  font: '10px system-ui, sans-serif',
+  labelFont: '11px system-ui, sans-serif',
+  labelSize: 14,
+  labelGap: 0,
+};
+
+/** A legend value: the number to `digits` decimals with its unit, a dash where there is none. */
+export function formatValue(v: number | null | undefined, digits: number, unit: string): string {
+  if (v === null || v === undefined || !Number.isFinite(v)) return '–';
+  const fixed = v.toFixed(digits);
+  // No "-0.0": a value that rounds to zero shows as zero.
+  const text = /^-0\.?0*$/.test(fixed) ? fixed.slice(1) : fixed;
+  return unit === '' ? text : `${text} ${unit}`;
+}
+const valueIn =
+  (digits: number, unit: string) =>
+  (_u: uPlot, v: number | null): string =>
+    formatValue(v, digits, unit);
+
+/** Strip lines without a dot at each sample (uPlot draws them where samples are sparse): less to raster. */
+const LINE = { width: 1.5, points: { show: false } };
+
+/** The two strip charts show the same time: the pointer over one shows its time on both. */
+const STRIP_CURSOR = { sync: { key: 'musclepose-strips' } };
 
 export interface MuscleSample {
   readonly activation: number;
@@ -83,7 +129,11 @@ class Strip {
 }
 
 export class Plots {
-  readonly element: HTMLElement;
+  /** The fold (a details element: its summary opens and closes the charts). */
+  readonly element: HTMLDetailsElement;
+  /** The charts' grid inside the fold. */
+  private readonly grid: HTMLElement;
+  private readonly resize: ResizeObserver;
   private readonly angles: uPlot;
   private readonly muscle: uPlot;
   private readonly length: uPlot;
@@ -102,24 +152,45 @@ export class Plots {
   /** The chart drawNext redraws. */
   private next = 0;
 
-  constructor(doc: Document) {
-    this.element = doc.createElement('section');
-    this.element.className = 'plots';
+  /** @param open the charts start unfolded (a narrow screen starts with them folded). */
+  constructor(doc: Document, open = true) {
+    this.element = doc.createElement('details');
+    this.element.className = 'plots-fold';
+    this.element.open = open;
+    const summary = doc.createElement('summary');
+    summary.textContent = 'Plots';
+    summary.dataset.testid = 'plots-toggle';
+    this.grid = doc.createElement('section');
+    this.grid.className = 'plots';
+    this.element.append(summary, this.grid);
     const box = () => {
       const d = doc.createElement('div');
       d.className = 'plot';
-      this.element.append(d);
+      this.grid.append(d);
       return d;
     };
     const size = { width: PLOT_WIDTH, height: PLOT_HEIGHT };
     this.angles = new uPlot(
       {
         ...size,
-        title: 'Joint angles (deg)',
+        title: 'Joint angles',
         scales: { x: { time: false, range: stripRange } },
-        axes: [{ ...AXIS }, { ...AXIS }],
-        series: [{ label: 't' }, ...ANGLE_SERIES.map(([, label, stroke]) => ({ label, stroke, width: 1.5 }))],
-        legend: { show: false },
+        axes: [
+          { ...AXIS, label: 't (s)' },
+          { ...AXIS, label: 'angle (deg)' },
+        ],
+        series: [
+          { label: 't', value: valueIn(2, 's') },
+          ...ANGLE_SERIES.map(([, label, stroke, dash]) => ({
+            label,
+            stroke,
+            ...LINE,
+            ...(dash ? { dash } : {}),
+            value: valueIn(1, 'deg'),
+          })),
+        ],
+        cursor: STRIP_CURSOR,
+        legend: { show: true, live: true },
       },
       this.angleStrip.data(),
       box(),
@@ -129,38 +200,71 @@ export class Plots {
         ...size,
         title: 'Selected muscle',
         scales: { x: { time: false, range: stripRange }, u: { range: [0, 1.6] }, N: {} },
-        axes: [{ ...AXIS }, { ...AXIS, scale: 'u' }, { ...AXIS, scale: 'N', side: 1, grid: { show: false } }],
-        series: [
-          { label: 't' },
-          { label: 'activation', stroke: '#6fd06f', scale: 'u', width: 1.5 },
-          { label: 'L/Lopt', stroke: '#4fb3e8', scale: 'u', width: 1.5 },
-          { label: 'force (N)', stroke: '#e06c75', scale: 'N', width: 1.5 },
+        axes: [
+          { ...AXIS, label: 't (s)' },
+          { ...AXIS, scale: 'u', label: 'a, L/Lopt (1)' },
+          { ...AXIS, scale: 'N', side: 1, grid: { show: false }, label: 'force (N)' },
         ],
-        legend: { show: false },
+        series: [
+          { label: 't', value: valueIn(2, 's') },
+          {
+            label: 'activation',
+            stroke: OKABE_ITO.bluishGreen,
+            scale: 'u',
+            ...LINE,
+            value: valueIn(3, ''),
+          },
+          {
+            label: 'fiber L/Lopt',
+            stroke: OKABE_ITO.skyBlue,
+            scale: 'u',
+            ...LINE,
+            dash: DASH,
+            value: valueIn(3, ''),
+          },
+          { label: 'force', stroke: OKABE_ITO.vermillion, scale: 'N', ...LINE, value: valueIn(0, 'N') },
+        ],
+        cursor: STRIP_CURSOR,
+        legend: { show: true, live: true },
       },
       this.muscleStrip.data(),
       box(),
     );
-    const point = { stroke: '#ffd54a', width: 0, points: { show: true, size: 9, fill: '#ffd54a' } };
+    const point = {
+      stroke: OKABE_ITO.yellow,
+      width: 0,
+      points: { show: true, size: 9, fill: OKABE_ITO.yellow },
+    };
     this.length = new uPlot(
       {
         ...size,
-        title: 'Force-length (F/Fmax vs L/Lopt)',
+        title: 'Force-length',
         scales: { x: { time: false, range: [...LENGTH_RANGE] }, y: { range: [0, 1.6] } },
-        axes: [{ ...AXIS }, { ...AXIS }],
+        axes: [
+          { ...AXIS, label: 'fiber length L/Lopt (1)' },
+          { ...AXIS, label: 'force F/Fmax (1)' },
+        ],
         series: [
-          {},
+          { label: 'L/Lopt', value: valueIn(3, '') },
           ...MODEL_SERIES.map(([, label, stroke]) => ({
             label: `a fL ${label}`,
             stroke,
             width: 1.5,
             spanGaps: true,
+            value: valueIn(3, ''),
           })),
-          { label: 'fPE', stroke: '#4fb3e8', width: 1, spanGaps: true },
-          { label: 'total', stroke: '#c8ccd4', width: 1, dash: [4, 3], spanGaps: true },
-          { label: 'now', ...point },
+          { label: 'fPE', stroke: OKABE_ITO.bluishGreen, width: 1, spanGaps: true, value: valueIn(3, '') },
+          {
+            label: 'total',
+            stroke: '#c8ccd4',
+            width: 1,
+            dash: [4, 3],
+            spanGaps: true,
+            value: valueIn(3, ''),
+          },
+          { label: 'now', ...point, value: valueIn(3, '') },
         ],
-        legend: { show: true, live: false },
+        legend: { show: true, live: true },
       },
       [[], [], [], [], [], [], []],
       box(),
@@ -168,24 +272,44 @@ export class Plots {
     this.velocity = new uPlot(
       {
         ...size,
-        title: 'Force-velocity (fV vs v/vmax)',
+        title: 'Force-velocity',
         scales: { x: { time: false, range: [...VELOCITY_RANGE] }, y: { range: [0, 1.8] } },
-        axes: [{ ...AXIS }, { ...AXIS }],
+        axes: [
+          { ...AXIS, label: 'fiber velocity v/(vmax Lopt) (1)' },
+          { ...AXIS, label: 'fV (1)' },
+        ],
         series: [
-          {},
+          { label: 'v/vmax', value: valueIn(3, '') },
           ...MODEL_SERIES.map(([, label, stroke]) => ({
             label: `fV ${label}`,
             stroke,
             width: 1.5,
             spanGaps: true,
+            value: valueIn(3, ''),
           })),
-          { label: 'now', ...point },
+          { label: 'now', ...point, value: valueIn(3, '') },
         ],
-        legend: { show: true, live: false },
+        legend: { show: true, live: true },
       },
       [[], [], [], [], []],
       box(),
     );
+    // Charts as wide as their cell where the layout gives them less than PLOT_WIDTH (a phone's single column).
+    this.resize = new ResizeObserver(() => this.fit());
+    this.resize.observe(this.grid);
+  }
+
+  private fit(): void {
+    for (const chart of this.charts()) {
+      const cell = chart.root.parentElement;
+      if (!cell || cell.clientWidth === 0) continue;
+      const width = Math.min(PLOT_WIDTH, Math.floor(cell.clientWidth));
+      if (width !== chart.width) chart.setSize({ width, height: PLOT_HEIGHT });
+    }
+  }
+
+  private charts(): uPlot[] {
+    return [this.angles, this.muscle, this.length, this.velocity];
   }
 
   setCoordinates(names: readonly string[]): void {
@@ -242,6 +366,8 @@ export class Plots {
    * interval / 4, each chart is redrawn every interval.
    */
   drawNext(): void {
+    // Folded charts are not drawn; unfolded, each is redrawn within a PLOT_INTERVAL.
+    if (!this.element.open) return;
     this.drawChart(this.next);
     this.next = (this.next + 1) % CHARTS;
   }
@@ -282,7 +408,8 @@ export class Plots {
   }
 
   dispose(): void {
-    for (const p of [this.angles, this.muscle, this.length, this.velocity]) p.destroy();
+    this.resize.disconnect();
+    for (const p of this.charts()) p.destroy();
     this.element.remove();
   }
 }

@@ -1,6 +1,6 @@
 // The pose URL: everything that decides the motion lives in the hash, so the same link replays the same motion
-// from t = 0. `#a=sar_r:0.8,grac_r:0.6&pelvis=fixed&preset=seed` plus optional keys (see KEYS: `muscle=millard`,
-// `dynamics=off`, ...); pose control
+// from t = 0 (and how it is shown: `cam`, `view`, `colour`). `#a=sar_r:0.8,grac_r:0.6&pelvis=fixed&preset=seed` plus
+// optional keys (see KEYS: `muscle=millard`, `dynamics=off`, `colour=cb`, ...); pose control
 // is `target=knee_angle_r:-1.05,...` (rad; `target=` alone: on, every coordinate held where it starts). Decoding never
 // throws: whatever is wrong is dropped or clamped and named in `warnings` (plain text, shown via textContent).
 
@@ -20,6 +20,7 @@ import {
 } from '../host/protocol.ts';
 import type { PoseCoordinate } from '../model/ragdoll/poseCoordinates.ts';
 import { RAGDOLL_BODIES } from '../model/ragdoll/spec.ts';
+import { COLOUR_SCALES, type ColourScale } from './colour.ts';
 
 /** Camera position and orbit target in ground (m). */
 export interface CameraState {
@@ -50,6 +51,8 @@ export interface UrlState {
   readonly targets: Readonly<Record<string, number>> | null;
   /** Pushes from t = 0 (`push=step:body:fx:fy:fz:duration,...`, in step order), replayed by the link. */
   readonly pushes: readonly Push[];
+  /** The muscles' colour scale (`colour=cb`; seed, the default, is not written). Display only: not the motion. */
+  readonly colourScale: ColourScale;
 }
 
 export const DEFAULT_STATE: UrlState = Object.freeze({
@@ -63,6 +66,7 @@ export const DEFAULT_STATE: UrlState = Object.freeze({
   view: 'bones',
   targets: null,
   pushes: Object.freeze([]) as readonly Push[],
+  colourScale: 'seed',
 });
 
 export interface Decoded {
@@ -81,6 +85,7 @@ const KEYS = [
   'dynamics',
   'steps',
   'push',
+  'colour',
   'cam',
   'view',
 ] as const;
@@ -150,6 +155,7 @@ export function decodeHash(
   let view: BodyView = DEFAULT_STATE.view;
   let targets: Record<string, number> | null = null;
   let pushes: Push[] = [];
+  let colourScale: ColourScale = DEFAULT_STATE.colourScale;
 
   for (const raw of text.split('&')) {
     if (raw === '') continue;
@@ -205,6 +211,9 @@ export function decodeHash(
       case 'view':
         view = pick(k, value, BODY_VIEWS, DEFAULT_STATE.view, warnings);
         break;
+      case 'colour':
+        colourScale = pick(k, value, COLOUR_SCALES, DEFAULT_STATE.colourScale, warnings);
+        break;
       default: {
         const unreachable: never = k;
         throw new Error(`unhandled key ${unreachable}`);
@@ -227,6 +236,7 @@ export function decodeHash(
       view,
       targets,
       pushes,
+      colourScale,
     },
     warnings,
   };
@@ -398,6 +408,7 @@ export function encodeHash(state: UrlState, order: readonly string[]): string {
     const p = state.pushes.map((x) => [x.step, x.body, ...x.force, x.duration].map(String).join(':'));
     parts.push(`push=${p.join(',')}`);
   }
+  if (state.colourScale !== DEFAULT_STATE.colourScale) parts.push(`colour=${state.colourScale}`);
   if (state.camera !== null) {
     const c = [...state.camera.position, ...state.camera.target].map(round3);
     parts.push(`cam=${c.join(',')}`);

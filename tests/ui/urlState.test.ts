@@ -3,6 +3,7 @@ import { describe, expect, it } from 'vitest';
 import { MUSCLE_MODELS, PELVIS_MODES, PRESETS } from '../../src/host/protocol.ts';
 import { poseCoordinates } from '../../src/model/ragdoll/poseCoordinates.ts';
 import { RAGDOLL_BODIES } from '../../src/model/ragdoll/spec.ts';
+import { COLOUR_SCALES } from '../../src/ui/colour.ts';
 import {
   BODY_VIEWS,
   configOf,
@@ -12,6 +13,7 @@ import {
   MAX_HASH_LENGTH,
   quantiseExcitation,
   quantiseTarget,
+  runOf,
   type UrlState,
 } from '../../src/ui/urlState.ts';
 import { loadRepoModel } from '../helpers/model.ts';
@@ -42,6 +44,7 @@ const baseArb = fc.record({
   preset: fc.constantFrom(...PRESETS),
   activationDynamics: fc.boolean(),
   muscleModel: fc.constantFrom(...MUSCLE_MODELS),
+  colourScale: fc.constantFrom(...COLOUR_SCALES),
   steps: fc.option(fc.integer({ min: 0, max: 1_000_000 }), { nil: null }),
   camera: fc.option(fc.record({ position: fc.tuple(mm, mm, mm), target: fc.tuple(mm, mm, mm) }), {
     nil: null,
@@ -91,6 +94,21 @@ describe('pose URL', () => {
   it('an empty hash is the default state', () => {
     expect(decodeHash('', muscles)).toEqual({ state: DEFAULT_STATE, warnings: [] });
     expect(decodeHash('#', muscles)).toEqual({ state: DEFAULT_STATE, warnings: [] });
+  });
+
+  it('reads the colour scale, writes it only when not the seed scale, drops a bad one with a warning', () => {
+    const cb = decodeHash('#a=sar_r:0.5&pelvis=fixed&preset=seed&colour=cb', muscles);
+    expect(cb.warnings).toEqual([]);
+    expect(cb.state.colourScale).toBe('cb');
+    expect(encodeHash(cb.state, muscles)).toBe('#a=sar_r:0.5&pelvis=fixed&preset=seed&colour=cb');
+    const seed = decodeHash('#pelvis=fixed&preset=seed&colour=seed', muscles);
+    expect(seed.warnings).toEqual([]);
+    expect(encodeHash(seed.state, muscles)).toBe('#pelvis=fixed&preset=seed');
+    const bad = decodeHash('#colour=<i>viridis</i>', muscles);
+    expect(bad.state.colourScale).toBe('seed');
+    expect(bad.warnings).toEqual(['colour: "<i>viridis</i>" is not seed or cb, using seed']);
+    // The colour is not the motion: the run a link describes is the same under either scale.
+    expect(runOf(cb.state)).toEqual(runOf({ ...cb.state, colourScale: 'seed' }));
   });
 
   it('reads the muscle model, writes it only when not Thelen, drops a bad one with a warning', () => {

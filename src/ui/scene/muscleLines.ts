@@ -1,8 +1,8 @@
 // All muscles as one set of fat line segments through their active path points, coloured by activation
-// (seed eq. 10), plus a halo drawn under the selected and the hovered muscle.
+// (seed eq. 10, or the colour-blind-safe scale), plus a halo drawn under the selected and the hovered muscle.
 import * as THREE from 'three';
 import { M_ACTIVATION, M_POINT_COUNT, MUSCLE_STRIDE, type SimLayout } from '../../host/protocol.ts';
-import { muscleColour, srgbToLinear } from '../colour.ts';
+import { type ColourScale, scaleColour, srgbToLinear } from '../colour.ts';
 import { FatSegments } from './fatSegments.ts';
 
 /** Line width in CSS pixels. */
@@ -16,6 +16,11 @@ const SELECTED_HALO = 0xffffff;
 const HOVER_HALO = 0xffd54a;
 
 export class MuscleLines {
+  /**
+   * The page's colour scale, shared by every MuscleLines (the view makes them; the app sets this and asks the
+   * view to redraw, e.g. through setSelected). Read at each update.
+   */
+  static scale: ColourScale = 'seed';
   readonly root = new THREE.Group();
   private readonly main: FatSegments;
   private readonly halos: { segments: FatSegments; muscle: number }[];
@@ -60,10 +65,11 @@ export class MuscleLines {
   /** Redraws from a frame's point slots and per-muscle floats (FrameBuffers layout). */
   update(points: Float32Array, muscles: Float32Array): void {
     const c = this.colour;
+    const scale = MuscleLines.scale;
     let n = 0;
     for (let m = 0; m < this.layout.muscles.length; m++) {
       const count = muscles[MUSCLE_STRIDE * m + M_POINT_COUNT]!;
-      muscleColour(muscles[MUSCLE_STRIDE * m + M_ACTIVATION]!, c);
+      scaleColour(scale, muscles[MUSCLE_STRIDE * m + M_ACTIVATION]!, c);
       // Linear vertex colours: the renderer's sRGB output brings back the seed's display values.
       const r = this.linear ? srgbToLinear(c[0]!) : c[0]!;
       const g = this.linear ? srgbToLinear(c[1]!) : c[1]!;
