@@ -44,6 +44,8 @@ export async function dragSliderToFull(page: Page, muscle: string): Promise<Loca
   await page.locator('.lil-controller.lil-string input').fill(muscle);
   const row = page.locator(`[data-muscle="${muscle}"]`);
   await expect(row).toBeVisible();
+  // The panel's list may hold the row below its fold.
+  await row.scrollIntoViewIfNeeded();
   const box = (await row.locator('.lil-slider').boundingBox())!;
   const y = box.y + box.height / 2;
   await page.mouse.move(box.x + 2, y);
