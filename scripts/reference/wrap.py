@@ -274,12 +274,25 @@ CASES = [
                            translation=(0.01, 0.005, 0.0))],
          points=[("ground", A), ("arm", B)], wraps=[dict(object="s")]),
 ]
+# both points below a +y quadrant while the segment crosses under the centre: the path goes over the top, the
+# long way (OpenSim's sphere then counts its arc as -(2 pi - angle) r)
+for kind, shape, d in (("sphere", dict(radius=0.03), 0.0226), ("ellipsoid", dict(dimensions=(0.035, 0.03, 0.025)), 0.028)):
+    CASES.append(dict(name=f"{kind} +y the long way", joint="slider", range=(-0.05, 0.05),
+                      wrapObjects=[dict(kind=kind, name="s", body="ground", quadrant="+y", **shape)],
+                      points=[("ground", (-0.1, -0.01, 0.0)), ("arm", (0.1, -0.012, 0.005))],
+                      wraps=[dict(object="s")]))
+    # close under it, so the path over the top turns more than half round: OpenSim's far-side wrap (for the
+    # sphere a negative arc length, OpenSim's own)
+    CASES.append(dict(name=f"{kind} +y far side", joint="slider", range=(-0.004, 0.004),
+                      wrapObjects=[dict(kind=kind, name="s", body="ground", quadrant="+y", **shape)],
+                      points=[("ground", (-d, -d, 0.0)), ("arm", (d, -d, 0.001))],
+                      wraps=[dict(object="s")]))
 for method in ("hybrid", "midpoint", "axial"):
     CASES.append(dict(name=f"ellipsoid {method}", **PIN,
                       wrapObjects=[dict(kind="ellipsoid", name="e", body="ground", dimensions=(0.04, 0.025, 0.03),
                                         rotation=(0.2, 0.1, -0.3))],
                       points=[("ground", A), ("arm", B)], wraps=[dict(object="e", method=method)]))
-for quadrant in ("+x", "-y", "z"):
+for quadrant in ("+x", "-y", "z", "-x"):
     CASES.append(dict(name=f"ellipsoid hybrid {quadrant}", **PIN,
                       wrapObjects=[dict(kind="ellipsoid", name="e", body="ground", dimensions=(0.035, 0.02, 0.025),
                                         quadrant=quadrant, rotation=(0.1, -0.2, 0.4))],

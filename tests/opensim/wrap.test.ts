@@ -61,7 +61,12 @@ describe('wrapping as OpenSim 4.6 computes it', () => {
 
   it('where OpenSim wraps exactly (sphere, torus, no wrap) the generalized force is -dL/dq', () => {
     // the central difference of OpenSim's length (step 1e-6): 1.6e-10 m at worst (BICshort)
-    const exact = [...fixture.cases.filter((c) => /^(sphere|torus)/.test(c.name)), fixture.arm26];
+    // (not the sphere's far side, whose arc OpenSim counts negative: there the forces pull against a length
+    // that shrinks as the arc grows)
+    const exact = [
+      ...fixture.cases.filter((c) => /^(sphere|torus)/.test(c.name) && !/far side/.test(c.name)),
+      fixture.arm26,
+    ];
     for (const c of exact) {
       const name = c.name === 'arm26' ? 'BICshort' : 'path';
       expect(worst(c, name).gap).toBeLessThan(1e-9);
