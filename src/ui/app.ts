@@ -22,6 +22,7 @@ import type { AnyModel, DeGrooteMuscle, MillardMuscle, Model } from '../model/sc
 import { ABOUT } from './about.ts';
 import type { ColourScale } from './colour.ts';
 import { muscleCurves } from './curves.ts';
+import { Exporter } from './export.ts';
 import { DRAWER_QUERY, Drawer } from './layout.ts';
 import { Panel, PUSH_DURATION } from './panel.ts';
 import { Plots } from './plots.ts';
@@ -247,6 +248,22 @@ export class App {
       },
       resetView: () => this.view.resetView(),
     });
+    const exporter = new Exporter(this.panel.addFolder('Export', 'export'), {
+      recording: () => this.client.recording(),
+      coordinates: model.coordinates,
+      statesModel: (config) => ({
+        coordinates: model.coordinates,
+        muscles:
+          config.muscleModel === 'millard'
+            ? millardModel.muscles
+            : config.muscleModel === 'degroote'
+              ? this.deGrooteMuscles
+              : model.muscles,
+      }),
+      canvas: this.view.renderer.domElement,
+      drawNow: () => this.view.drawNow(),
+    });
+    this.disposers.push(() => exporter.dispose());
     this.panel.addAbout(ABOUT);
 
     const onHash = () => this.openHash();

@@ -409,6 +409,14 @@ export class Panel {
     if (first && first !== view) this.gui.$children.insertBefore(view.domElement, first.domElement);
   }
 
+  /** A closed folder of the panel for another part of the page to fill (export.ts), marked data-folder=`key`. */
+  addFolder(title: string, key: string): GUI {
+    const folder = this.gui.addFolder(title);
+    folder.domElement.dataset.folder = key;
+    folder.close();
+    return folder;
+  }
+
   /** The About folder, last and closed: one paragraph an entry, with its link. */
   addAbout(entries: readonly { readonly text: string; readonly link?: string }[]): void {
     const about = this.gui.addFolder('About');

@@ -81,7 +81,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     sampleRun(sim, plan, (n) => sim.step(n), undefined, recorder);
     const samples = recorder.snapshot();
     if (format === 'mot')
-      return writeMot('musclepose run', samples, motColumns(samples.coordinates, model.coordinates));
+      return writeMot('musclepose coordinates', samples, motColumns(samples.coordinates, model.coordinates));
     if (format === 'sto') return writeSto('musclepose states', states, samples, fiberState);
     return samplesCsv(samples);
   } finally {

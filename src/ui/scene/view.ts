@@ -462,6 +462,12 @@ export class SceneView {
     this.needsRender = true;
   }
 
+  /** Draws now, changed or not: a screenshot reads the canvas in the same task, before the page composites it. */
+  drawNow(): void {
+    this.needsRender = true;
+    this.render();
+  }
+
   /** Draws if anything changed since the last draw; true if it drew. */
   render(): boolean {
     if (!this.needsRender) return false;
