@@ -348,8 +348,12 @@ function makeSpiralPath(
     const y = axialDist;
     result.wrapPathLength = Math.sqrt(x * x + y * y);
 
+    result.helixTurn = Number.NaN;
+    result.helixRise = Number.NaN;
     if (!fine) {
-      // one chord from r1 to the helix's end (headless OpenSim with a single wrap)
+      // one chord from r1 to the helix's end (headless OpenSim with a single wrap); the helix kept for drawing
+      result.helixTurn = sense * theta;
+      result.helixRise = axialDist;
       spiralPoint(r1, sense, theta, axialDist, 0, wrapPt);
       result.appendSurface(wrapPt[0]!, wrapPt[1]!, wrapPt[2]!);
       spiralPoint(r1, sense, theta, axialDist, 1, wrapPt);

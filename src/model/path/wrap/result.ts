@@ -30,6 +30,13 @@ export class WrapResult {
   /** Surface points, x y z each; `surfaceCount` of them (only the first MAX_SURFACE_POINTS stored). */
   readonly surface = new Float64Array(MAX_SURFACE_POINTS * 3);
   surfaceCount = 0;
+  /**
+   * A cylinder wrapped headless keeps only the chord from r1 to the helix's end (OpenSim's two surface points);
+   * the helix it measured, for drawing: its turn about the axis (rad, signed) and rise along it (m). NaN
+   * otherwise.
+   */
+  helixTurn = Number.NaN;
+  helixRise = Number.NaN;
 
   clearSurface(): void {
     this.surfaceCount = 0;
@@ -54,6 +61,8 @@ export class WrapResult {
     this.factor = Number.NaN;
     this.wrapPathLength = Number.NaN;
     this.surfaceCount = 0;
+    this.helixTurn = Number.NaN;
+    this.helixRise = Number.NaN;
   }
 
   /**
@@ -70,6 +79,8 @@ export class WrapResult {
     this.c1.set(o.c1);
     this.sv.set(o.sv);
     this.wrapPathLength = o.wrapPathLength;
+    this.helixTurn = o.helixTurn;
+    this.helixRise = o.helixRise;
     this.surfaceCount = o.surfaceCount;
     const n = 3 * Math.min(o.surfaceCount, MAX_SURFACE_POINTS);
     for (let i = 0; i < n; i++) this.surface[i] = o.surface[i]!;

@@ -14,10 +14,19 @@
 //   of its segments to points on other bodies, as produceForces applies them.
 // Points arrive in ground; each wrap object's frame is its body's pose times its own translation and
 // body-fixed XYZ rotation. Nothing is allocated per call.
+import { cos, sin } from '../../math/libm.ts';
 import { fromBodyFixedXYZ } from '../../math/mat3.ts';
 import { wrapCylinder } from './cylinder.ts';
 import { AXIAL, HYBRID, MIDPOINT, wrapEllipsoid } from './ellipsoid.ts';
-import { INSIDE_RADIUS, MANDATORY_WRAP, NO_WRAP, WRAPPED, type WrapAction, WrapResult } from './result.ts';
+import {
+  INSIDE_RADIUS,
+  MANDATORY_WRAP,
+  MAX_SURFACE_POINTS,
+  NO_WRAP,
+  WRAPPED,
+  type WrapAction,
+  WrapResult,
+} from './result.ts';
 import { wrapSphere } from './sphere.ts';
 import { wrapTorus } from './torus.ts';
 import { type PathWrap, quadrantAxis, type WrapObject } from './types.ts';
@@ -38,6 +47,8 @@ const SIGNIFICANT_REAL = 2.009718347115232e-14;
 const MAX_PASSES = 8;
 const PASS_TOLERANCE = 0.0005;
 
+/** Spacing of the drawn helix of a cylinder wrapped headless (OpenSim's own surface points are 2 mm apart). */
+const HELIX_STEP = 0.002;
 /** Wrap results remembered per wrap object within one compute (the passes often repeat a segment exactly). */
 const MEMO = 4;
 
@@ -317,6 +328,49 @@ export class WrappedPath {
       out.set(w.r2c);
     }
     return out;
+  }
+
+  /**
+   * Wrap w's path over its surface, for drawing: points in ground into out (3 each, at most out.length / 3),
+   * from r1 to r2; their count (0 when w does not wrap now). OpenSim's surface points, but for a cylinder
+   * wrapped headless, whose two points are a chord, the helix it measured, a point every 2 mm.
+   */
+  surfacePoints(w: number, out: Float64Array): number {
+    const ws = this.wraps[w]!;
+    if (!ws.inPath) return 0;
+    const best = ws.best;
+    const max = Math.floor(out.length / 3);
+    if (Number.isFinite(best.helixTurn)) {
+      let n = Math.ceil(best.wrapPathLength / HELIX_STEP) + 1;
+      if (n < 2) n = 2;
+      if (n > max) n = max;
+      const x = best.r1[0]!;
+      const y = best.r1[1]!;
+      for (let k = 0; k < n; k++) {
+        const t = k / (n - 1);
+        const c = cos(t * best.helixTurn);
+        const s = sin(t * best.helixTurn);
+        la[0] = c * x - s * y;
+        la[1] = s * x + c * y;
+        la[2] = best.r1[2]! + t * best.helixRise;
+        ws.toGround(la, ga);
+        out[3 * k] = ga[0]!;
+        out[3 * k + 1] = ga[1]!;
+        out[3 * k + 2] = ga[2]!;
+      }
+      return n;
+    }
+    const n = Math.min(best.surfaceCount, MAX_SURFACE_POINTS, max);
+    for (let k = 0; k < n; k++) {
+      la[0] = best.surface[3 * k]!;
+      la[1] = best.surface[3 * k + 1]!;
+      la[2] = best.surface[3 * k + 2]!;
+      ws.toGround(la, ga);
+      out[3 * k] = ga[0]!;
+      out[3 * k + 1] = ga[1]!;
+      out[3 * k + 2] = ga[2]!;
+    }
+    return n;
   }
 
   /** The body an entry of `current` moves with (a tangent point: its wrap object's body). */

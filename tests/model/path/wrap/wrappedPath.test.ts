@@ -123,4 +123,38 @@ describe('WrappedPath', () => {
     for (let i = 0; i < 3; i++) net += Math.abs(f[i]! + f[3 + i]! + f[6 + i]! + f[9 + i]!);
     expect(net).toBeLessThan(1e-15);
   });
+
+  it('draws a headless cylinder wrap along the helix it measured, from r1 to r2 on the surface', () => {
+    const lifted = new Float64Array([P1[0], P1[1], -0.02, P2[0], P2[1], 0.03]);
+    const wp = new WrappedPath([{ pathWrap: wrapOf('c'), object: cylinder(), body: 0 }], [0, 1]);
+    wp.compute(lifted, null, IDENTITY_POSES);
+    const out = new Float64Array(3 * 100);
+    const n = wp.surfacePoints(0, out);
+    const r1 = wp.entryLocation(-1, new Float64Array(3));
+    const r2 = wp.entryLocation(-2, new Float64Array(3));
+    let polyline = 0;
+    for (let k = 0; k < n; k++) {
+      expect(Math.hypot(out[3 * k]!, out[3 * k + 1]!)).toBeCloseTo(R, 15);
+      if (k > 0)
+        polyline += Math.hypot(
+          out[3 * k]! - out[3 * k - 3]!,
+          out[3 * k + 1]! - out[3 * k - 2]!,
+          out[3 * k + 2]! - out[3 * k - 1]!,
+        );
+    }
+    for (let i = 0; i < 3; i++) {
+      expect(out[i]).toBe(r1[i]);
+      expect(out[3 * (n - 1) + i]).toBeCloseTo(r2[i]!, 15);
+    }
+    // chords of a helix turning dphi each fall short of it by at most dphi^2 / 24 of its length (dphi <= arc / R)
+    const helix =
+      wp.length -
+      Math.hypot(r1[0]! - P1[0], r1[1]! - P1[1], r1[2]! + 0.02) -
+      Math.hypot(r2[0]! - P2[0], r2[1]! - P2[1], r2[2]! - 0.03);
+    expect(n).toBe(Math.ceil(helix / 0.002) + 1);
+    expect(polyline).toBeLessThan(helix);
+    const dphi = helix / R / (n - 1);
+    expect(polyline).toBeGreaterThan(helix * (1 - (dphi * dphi) / 24));
+    expect(wp.surfacePoints(0, new Float64Array(6))).toBe(2);
+  });
 });
