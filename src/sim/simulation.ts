@@ -21,7 +21,7 @@ import type { Model } from '../model/schema.ts';
 import { BodyIO } from './bodyIO.ts';
 import { stateHash } from './hash.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
-import { buildWorld, type PelvisMode, type RagdollWorld } from './world.ts';
+import { buildWorld, type PelvisMode, type RagdollWorld, setJointAnchors } from './world.ts';
 
 // Step settings, chosen from measurements (scripts/bench-timestep.ts: worst last-0.5 s error against the six
 // OpenSim patterns, fastest body in a settled all-muscles-on run, worst joint separation falling freely with
@@ -523,18 +523,7 @@ export class Simulation {
       for (let i = 0; i < 6; i++) moved = Math.max(moved, Math.abs(a[i]! - last[6 * j + i]!));
       if (moved < ANCHOR_TOLERANCE) continue;
       last.set(a, 6 * j);
-      // Through the raw joint set and the world's scratch WASM vector: the public setters allocate one a call.
-      const h = this.rw.joints[j]!.handle;
-      const raw = this.rw.world.impulseJoints.raw;
-      const v = this.rw.scratch;
-      v.x = a[0]!;
-      v.y = a[1]!;
-      v.z = a[2]!;
-      raw.jointSetAnchor1(h, v);
-      v.x = a[3]!;
-      v.y = a[4]!;
-      v.z = a[5]!;
-      raw.jointSetAnchor2(h, v);
+      setJointAnchors(this.rw.world, this.rw.scratch, this.rw.joints[j]!.handle, a);
     }
   }
 

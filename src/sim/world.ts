@@ -154,7 +154,7 @@ export function buildWorld(R: Rapier, spec: RagdollSpec, options: WorldOptions):
  * the engine created or removed on its own (soft-body tears). The ragdoll creates and removes nothing after
  * it is built, and its gravity never changes, so the step is the same, bit for bit (tests/sim/world.test.ts).
  */
-function stepper(world: RAPIER.World, gravity: RawVector): () => void {
+export function stepper(world: RAPIER.World, gravity: RawVector): () => void {
   const pipeline = world.physicsPipeline.raw;
   const params = world.integrationParameters.raw;
   const islands = world.islands.raw;
@@ -181,6 +181,27 @@ function stepper(world: RAPIER.World, gravity: RawVector): () => void {
       ccd,
     );
   return step;
+}
+
+/**
+ * Moves an impulse joint's anchors to a[0..2] (in its first body) and a[3..5] (in its second), through the raw
+ * joint set and the world's scratch WASM vector: the public setters allocate one a call.
+ */
+export function setJointAnchors(
+  world: RAPIER.World,
+  scratch: RawVector,
+  handle: number,
+  a: ArrayLike<number>,
+): void {
+  const raw = world.impulseJoints.raw;
+  scratch.x = a[0]!;
+  scratch.y = a[1]!;
+  scratch.z = a[2]!;
+  raw.jointSetAnchor1(handle, scratch);
+  scratch.x = a[3]!;
+  scratch.y = a[4]!;
+  scratch.z = a[5]!;
+  raw.jointSetAnchor2(handle, scratch);
 }
 
 function isIdentity(r: m3.Mat3): boolean {

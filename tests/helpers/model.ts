@@ -22,3 +22,16 @@ export function loadRepoMillardModel(): AnyModel {
   cachedMillard ??= parseAnyModel(JSON.parse(readFileSync(MILLARD_FILE, 'utf8')));
   return cachedMillard;
 }
+
+const fixtureModels = new Map<string, Model>();
+
+/** A model of tests/fixtures/opensim/models/ (converted by npm run model:import) through parseModel; cached. */
+export function loadFixtureModel(name: string): Model {
+  let m = fixtureModels.get(name);
+  if (!m) {
+    const file = fileURLToPath(new URL(`../fixtures/opensim/models/${name}.json`, import.meta.url));
+    m = parseModel(JSON.parse(readFileSync(file, 'utf8')));
+    fixtureModels.set(name, m);
+  }
+  return m;
+}

@@ -161,7 +161,7 @@ function runModelFile(path: string, statesFlag: string, warn: Warn): MuscleState
 }
 
 /** An .osim (OpenSim's XML, read as OpenSim 4.6 reads it) or a model JSON; bad files as one-line CliErrors. */
-function readModelFile(path: string): AnyModel {
+export function readModelFile(path: string): AnyModel {
   let text: string;
   try {
     text = readFileSync(path, 'utf8');

@@ -4,12 +4,17 @@
 // translations in metres), sampled every sample-dt; as JSON, or as an OpenSim coordinates file (.mot, degrees),
 // states file (.sto) or CSV, written by src/model/motion/. Runs whose rows or steps would not fit (limits.ts)
 // are refused before they start.
+// `run --model PATH.osim [--pelvis fixed]`: that model simulated body for body (src/sim/modelSimulation.ts),
+// its own locked coordinates held and, with --pelvis fixed, its root joint's; every model coordinate a column
+// (JSON only).
 
 import { samplesCsv } from '../../model/motion/csv.ts';
 import { motColumns, writeMot } from '../../model/motion/mot.ts';
 import { fiberStateName, stateNames, writeSto } from '../../model/motion/sto.ts';
 import { PRESETS } from '../../model/preset.ts';
 import type { Model } from '../../model/schema.ts';
+import { isThelenModel } from '../../model/schema.ts';
+import { ModelSimulation } from '../../sim/modelSimulation.ts';
 import { Simulation } from '../../sim/simulation.ts';
 import { Recorder } from '../recorder.ts';
 import {
@@ -24,6 +29,7 @@ import {
   wholeSteps,
 } from './io.ts';
 import { checkFileRows, checkRows, checkSteps } from './limits.ts';
+import { readModelFile } from './muscle.ts';
 
 export interface RunResult {
   columns: string[];
@@ -47,8 +53,13 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     'lock-lumbar': { default: 'false' },
     'muscle-model': { default: 'thelen' },
     format: { default: 'json' },
+    model: { default: '' },
   });
   const format = choice('format', flags.format, RUN_FORMATS);
+  if (flags.model !== '') {
+    if (format !== 'json') throw new CliError(`--format ${format}: run --model prints JSON only for now`);
+    return runModel(argv, flags, warn);
+  }
   const model = loadModel();
   const { name: muscleModel, muscles } = muscleModelFlag(flags['muscle-model'], model);
   const excitations = readExcitations(model, readJsonArg('activations', flags.activations));
@@ -89,6 +100,63 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
   }
 }
 
+/** `run --model PATH`: the model file's own body, joints and muscles (ModelSimulation). */
+async function runModel(
+  argv: readonly string[],
+  flags: Readonly<Record<string, string>>,
+  warn: Warn,
+): Promise<RunResult> {
+  for (const flag of ['preset', 'lock-lumbar', 'muscle-model']) {
+    if (argv.includes(`--${flag}`)) {
+      throw new CliError(`--${flag} is for the project's gait2392 ragdoll; --model runs the file as it is`);
+    }
+  }
+  const file = readModelFile(flags.model!);
+  if (!isThelenModel(file)) {
+    throw new CliError(`--model ${flags.model}: run --model simulates Thelen2003Muscle models only for now`);
+  }
+  const excitations = readExcitations(file, readJsonArg('activations', flags.activations!));
+  const duration = positiveNumber('duration', flags.duration!);
+  const sampleDt = positiveNumber('sample-dt', flags['sample-dt']!);
+  let hold: string[] = [];
+  if (argv.includes('--pelvis')) {
+    const pelvis = choice('pelvis', flags.pelvis!, ['fixed', 'free'] as const);
+    if (pelvis === 'free') {
+      throw new CliError(
+        '--pelvis free: a model run with --model has no ground contact yet (use --pelvis fixed)',
+      );
+    }
+    hold = rootCoordinates(file);
+    if (hold.length === 0)
+      throw new CliError(`--pelvis fixed: ${flags.model}'s root joints have no coordinate`);
+  }
+  let sim: ModelSimulation;
+  try {
+    sim = await ModelSimulation.create(file, { hold, excitations });
+  } catch (e) {
+    throw new CliError(`--model ${flags.model}: ${e instanceof Error ? e.message : String(e)}`);
+  }
+  try {
+    const plan = planRun(sim, duration, sampleDt, {
+      duration: flags.duration!,
+      sampleDt: flags['sample-dt']!,
+    });
+    for (const note of plan.notes) warn(note);
+    return sampleRun(sim, plan, (n) => sim.step(n));
+  } finally {
+    sim.free();
+  }
+}
+
+/** The coordinates of the joints that hang from ground (the root's: a pelvis, arm26's base weld has none). */
+function rootCoordinates(model: Model): string[] {
+  const roots = new Set(model.joints.filter((j) => j.parent === 'ground').map((j) => j.name));
+  return model.coordinates.filter((c) => roots.has(c.joint)).map((c) => c.name);
+}
+
+/** What planRun and sampleRun read of a simulation (the ragdoll's Simulation and ModelSimulation both). */
+export type Sampled = Pick<Simulation, 'dt' | 'coordinateNames' | 'time' | 'coordinates'>;
+
 /** How a sampled run goes: its steps, a row every `every` steps, and what the rounding changed (warnings). */
 export interface RunPlan {
   readonly steps: number;
@@ -104,7 +172,7 @@ export interface RunPlan {
  * within limits.ts. CliErrors otherwise; nothing has run yet.
  */
 export function planRun(
-  sim: Simulation,
+  sim: Sampled,
   duration: number,
   sampleDt: number,
   /** The flags as typed, for the reasons. */
@@ -127,21 +195,21 @@ export function planRun(
 }
 
 /** More columns for sampleRun: their names and what they read at each sample. */
-export interface ExtraColumns {
+export interface ExtraColumns<S = Simulation> {
   readonly columns: readonly string[];
-  read(sim: Simulation): readonly number[];
+  read(sim: S): readonly number[];
 }
 
 /**
  * Advances `sim` by the plan's steps through `advance` (one step per call), sampling every coordinate (and the
  * extra columns) at t = 0 and every `plan.every` steps, also into `recorder` when given, and times the loop.
  */
-export function sampleRun(
-  sim: Simulation,
+export function sampleRun<S extends Sampled>(
+  sim: S,
   plan: RunPlan,
   advance: (steps: number) => void,
-  extra?: ExtraColumns,
-  recorder?: Recorder,
+  extra?: ExtraColumns<S>,
+  recorder?: { sample(sim: S): void },
 ): RunResult {
   const { steps, every } = plan;
   const rows: number[][] = [];

@@ -3,8 +3,21 @@
 import { POSE_STRIDE, WRENCH_STRIDE } from '../kinematics/layout.ts';
 import { kinematicTree } from '../kinematics/tree.ts';
 import { fromMat3 } from '../math/quat.ts';
+import type { Transform } from '../math/transform.ts';
 import type { Model } from '../schema.ts';
-import type { RagdollSpec } from './spec.ts';
+
+/**
+ * What mounting needs of a set of engine bodies: per body its parent (-1: none) and the model bodies it carries
+ * (X_thisBody_modelBody); per joint its child body. The ragdoll's RagdollSpec is one; a model simulated body for
+ * body (src/model/multibody) is another, each model body on its own with the identity offset.
+ */
+export interface MountedBodies {
+  readonly bodies: readonly {
+    readonly parent: number;
+    readonly modelBodies: readonly { readonly name: string; readonly offset: Transform }[];
+  }[];
+  readonly joints: readonly { readonly child: number }[];
+}
 
 /** Where each model body sits on the ragdoll: its ragdoll body index and X_ragdollBody_modelBody. */
 export interface ModelBodyMount {
@@ -14,7 +27,7 @@ export interface ModelBodyMount {
 }
 
 /** Every model body (in kinematic-tree order, ground excluded) with the ragdoll body it is mounted on. */
-export function modelBodyMounts(model: Model, spec: RagdollSpec): ModelBodyMount[] {
+export function modelBodyMounts(model: Model, spec: MountedBodies): ModelBodyMount[] {
   return kinematicTree(model)
     .bodies.slice(1)
     .map((name) => {

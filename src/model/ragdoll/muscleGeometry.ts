@@ -16,8 +16,13 @@ import { rotateInto } from '../math/quat.ts';
 import { type CompiledPaths, compilePaths } from '../path/compiled.ts';
 import { CompiledPoint } from '../path/point.ts';
 import type { Model } from '../schema.ts';
-import { addMountedWrenches, type ModelBodyMount, modelBodyMounts, mountPoses } from './mount.ts';
-import type { RagdollSpec } from './spec.ts';
+import {
+  addMountedWrenches,
+  type ModelBodyMount,
+  type MountedBodies,
+  modelBodyMounts,
+  mountPoses,
+} from './mount.ts';
 
 /**
  * The coordinates a reader wants moment arms about, with their axes and centres in ground, which the reader
@@ -55,7 +60,7 @@ export class MuscleGeometry {
 
   constructor(
     private readonly model: Model,
-    private readonly spec: RagdollSpec,
+    private readonly spec: MountedBodies,
   ) {
     const tree = kinematicTree(model);
     const modelBodies = tree.bodies.slice(1);

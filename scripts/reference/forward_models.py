@@ -1,0 +1,151 @@
+"""Forward simulations of other OpenSim models under constant excitations -> tests/fixtures/opensim/forward_models.json.
+
+Usage: .venv-osim/bin/python scripts/reference/forward_models.py [model-dir] [case ...]
+       (model-dir: ../shared/opensim by default; cases by name, all by default; minutes for gait2354)
+
+Each case: a fresh model, the file's own locked coordinates plus the case's `locked` (gait2354: its pelvis, the
+root, and as forward.py for gait2392 its lumbar, subtalar and mtp joints), a PrescribedController giving every muscle a Constant excitation (named muscles their value, others 0),
+default pose, zero speeds, each muscle's activation set to its excitation, fibers equilibrated by
+Model.equilibrateMuscles, then Manager.integrate to 2 s (OpenSim's default integrator and accuracy). Every
+coordinate is recorded every 0.01 s, with the mean of the last 0.5 s. Existing cases in the file are kept, so
+one case can be regenerated alone.
+"""
+
+import json
+import os
+import sys
+import time
+
+import opensim as osim
+from osim_common import FIXTURE_DIR, REPO_ROOT, log, write_fixture
+
+DURATION = 2.0
+REPORT_DT = 0.01
+MEAN_WINDOW = 0.5
+WALL_LIMIT_S = 20 * 60
+FIXTURE = "forward_models.json"
+DEFAULT_DIR = os.path.abspath(os.path.join(REPO_ROOT, "..", "shared", "opensim"))
+PELVIS = ["pelvis_tilt", "pelvis_list", "pelvis_rotation", "pelvis_tx", "pelvis_ty", "pelvis_tz"]
+# As forward.py locks gait2392: the root, and the joints no muscle holds up (the torso would fall over, the toes
+# swing without end), so that the steady state is the legs' under their muscles.
+GAIT2354_LOCKED = PELVIS + ["lumbar_extension", "lumbar_bending", "lumbar_rotation"] + [
+    f"{c}_{s}" for c in ("subtalar_angle", "mtp_angle") for s in ("r", "l")
+]
+
+CASES = [
+    # The block on its slider: one muscle stronger than the other pulls it toward its side.
+    {"name": "tug_of_war_muscle1", "model": "Tug_of_War.osim", "locked": [],
+     "excitations": {"muscle1": 0.6, "muscle2": 0.1}},
+    {"name": "tug_of_war_muscle2", "model": "Tug_of_War.osim", "locked": [],
+     "excitations": {"muscle1": 0.05, "muscle2": 0.3}},
+    {"name": "gait2354_hamstrings", "model": "gait2354_simbody.osim", "locked": GAIT2354_LOCKED,
+     "excitations": {"bifemlh_r": 0.4, "bifemsh_r": 0.4}},
+    {"name": "gait2354_iliopsoas_soleus", "model": "gait2354_simbody.osim", "locked": GAIT2354_LOCKED,
+     "excitations": {"iliacus_r": 0.5, "psoas_r": 0.5, "soleus_l": 0.5}},
+    {"name": "arm26_biceps", "model": "arm26.osim", "locked": [],
+     "excitations": {"BIClong": 0.5, "BICshort": 0.5, "BRA": 0.3}},
+    {"name": "arm26_triceps", "model": "arm26.osim", "locked": [],
+     "excitations": {"TRIlong": 0.4, "TRIlat": 0.4, "TRImed": 0.4}},
+]
+
+
+def build(path, case):
+    osim.Logger.setLevelString("error")
+    model = osim.Model(path)
+    known = {model.getMuscles().get(i).getName() for i in range(model.getMuscles().getSize())}
+    unknown = sorted(set(case["excitations"]) - known)
+    assert not unknown, f"{case['name']}: no muscles {unknown} in {case['model']}"
+    cs = model.getCoordinateSet()
+    for name in case["locked"]:
+        cs.get(name).set_locked(True)
+    muscles = model.getMuscles()
+    controller = osim.PrescribedController()
+    controller.setName("constant_excitations")
+    for i in range(muscles.getSize()):
+        m = muscles.get(i)
+        controller.addActuator(m)
+        controller.prescribeControlForActuator(m.getName(), osim.Constant(case["excitations"].get(m.getName(), 0.0)))
+    model.addController(controller)
+    state = model.initSystem()
+    for i in range(cs.getSize()):
+        c = cs.get(i)
+        c.setValue(state, c.getDefaultValue(), False)
+        c.setSpeedValue(state, 0.0)
+    model.assemble(state)
+    for i in range(muscles.getSize()):
+        m = muscles.get(i)
+        m.setActivation(state, case["excitations"].get(m.getName(), 0.0))
+    model.equilibrateMuscles(state)
+    return model, state
+
+
+def run_case(directory, case):
+    model, state = build(os.path.join(directory, case["model"]), case)
+    cs = model.getCoordinateSet()
+    names = [cs.get(i).getName() for i in range(cs.getSize())]
+    file_locked = [n for n in names if cs.get(n).get_locked() and n not in case["locked"]]
+    manager = osim.Manager(model)
+    state.setTime(0.0)
+    manager.initialize(state)
+    rows = [[0.0] + [cs.get(c).getValue(state) for c in names]]
+    t0 = time.perf_counter()
+    aborted = False
+    for k in range(1, round(DURATION / REPORT_DT) + 1):
+        state = manager.integrate(k * REPORT_DT)
+        rows.append([state.getTime()] + [cs.get(c).getValue(state) for c in names])
+        if k % 20 == 0:
+            log(f"  {case['name']}: t={state.getTime():.2f} s, wall {time.perf_counter() - t0:.1f} s")
+        if time.perf_counter() - t0 > WALL_LIMIT_S:
+            aborted = True
+            break
+    window = [r for r in rows if r[0] >= rows[-1][0] - MEAN_WINDOW - 1e-9]
+    mean = {c: sum(r[1 + j] for r in window) / len(window) for j, c in enumerate(names)}
+    motion = {c: cs.get(c).getMotionType() for c in names}
+    return {
+        "name": case["name"],
+        "model": case["model"],
+        "locked": case["locked"],
+        "file_locked": file_locked,
+        "excitations": case["excitations"],
+        "columns": ["time", *names],
+        "translational": [c for c in names if motion[c] == 2],
+        "rows": rows,
+        "last_half_second_mean": mean,
+        "wall_s": time.perf_counter() - t0,
+        "aborted": aborted,
+    }
+
+
+def main():
+    args = sys.argv[1:]
+    directory = os.path.abspath(args[0]) if args and os.path.isdir(args[0]) else DEFAULT_DIR
+    wanted = [a for a in args if not os.path.isdir(a)] or [c["name"] for c in CASES]
+    path = os.path.join(FIXTURE_DIR, FIXTURE)
+    old = json.load(open(path)) if os.path.exists(path) else {"cases": []}
+    kept = {c["name"]: c for c in old["cases"]}
+    out = {
+        "opensim_version": osim.GetVersion(),
+        "generator": "scripts/reference/forward_models.py",
+        "settings": {
+            "duration_s": DURATION,
+            "report_interval_s": REPORT_DT,
+            "initial_pose": "model defaults, zero speeds (Model.assemble)",
+            "initial_activation": "set to the excitation (0 for unnamed muscles), as clamped by OpenSim",
+            "initial_fibers": "Model.equilibrateMuscles",
+            "controller": "PrescribedController, Constant excitation for every muscle (0 unless named)",
+            "integrator": "OpenSim 4.6 Manager default (RungeKuttaMerson, accuracy 1e-3)",
+        },
+        "cases": [],
+    }
+    for case in CASES:
+        if case["name"] in wanted:
+            log(f"case {case['name']}: {case['excitations']}")
+            kept[case["name"]] = run_case(directory, case)
+            log(f"case {case['name']}: wall {kept[case['name']]['wall_s']:.1f} s")
+        if case["name"] in kept:
+            out["cases"].append(kept[case["name"]])
+        write_fixture(FIXTURE, out)
+
+
+if __name__ == "__main__":
+    main()

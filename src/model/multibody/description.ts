@@ -1,0 +1,358 @@
+// Any model's bodies and joints as rigid bodies and engine joints, without the engine: one body per model body
+// with its own mass properties, and one joint per model joint, chosen from what the joint lets move once its
+// held coordinates (locked ones, and any the caller holds) are fixed at their initial values:
+// - nothing: the child is welded ('fixed'), or fixed in the world when its parent is ground or fixed itself;
+// - one rotation axis driven by one coordinate: 'revolute' about that axis (a PinJoint, a CustomJoint hinge);
+//   when translations follow the same coordinate (gait2392's and gait2354's knees), its anchors move to the
+//   motion's instantaneous centre every step (ragdoll/knee.ts explains why; `movingAnchors` generalises it to
+//   any axis and function);
+// - one translation axis driven by one coordinate: 'prismatic' (a SliderJoint);
+// - three rotation axes driven by three coordinates, no translation: 'spherical' (BallJoint, a CustomJoint hip);
+// - a root whose six axes are driven by six coordinates (FreeJoint, a pelvis CustomJoint): no joint at all.
+// Each engine joint has a frame on either body whose x axis is the joint's free axis and which coincide at the
+// joint's zero angle, so the engine's angle about x (its limits too) is theta = f(q) of the model's function.
+// Coordinates are read back from the body poses (coordinates.ts), never from the engine's joints.
+
+import { solveTree } from '../kinematics/forward.ts';
+import type { CompiledJoint } from '../kinematics/joint.ts';
+import { jointTransform } from '../kinematics/joint.ts';
+import { type KinematicTree, kinematicTree } from '../kinematics/tree.ts';
+import type { Mat3 } from '../math/mat3.ts';
+import * as m3 from '../math/mat3.ts';
+import { compose, type Transform } from '../math/transform.ts';
+import type { Vec3 } from '../math/vec3.ts';
+import { cross, normalize, scale, vec3 } from '../math/vec3.ts';
+import { fromModelBody, type MassProps } from '../ragdoll/massProps.ts';
+import type { Model } from '../schema.ts';
+
+export type MultibodyJointKind = 'fixed' | 'revolute' | 'prismatic' | 'spherical';
+
+export interface MultibodyBody {
+  readonly name: string;
+  /** Index of the parent body in `bodies` (-1: ground). */
+  readonly parent: number;
+  readonly mass: MassProps;
+  /** Pose of the body frame in ground at the initial coordinates. */
+  readonly pose: Transform;
+  /** Welded to ground (directly or through other fixed bodies): not simulated. */
+  readonly fixed: boolean;
+}
+
+export interface MultibodyJoint {
+  readonly name: string;
+  readonly kind: MultibodyJointKind;
+  /** Body indices (-1: ground). */
+  readonly parent: number;
+  readonly child: number;
+  /** The joint frames in the parent and the child body; they coincide at theta = 0 (x: the free axis). */
+  readonly frame1: Transform;
+  readonly frame2: Transform;
+  /** Revolute and prismatic: the coordinate (tree index) and the axis index (0..5) it drives. */
+  readonly coordinate: number;
+  readonly axis: number;
+  /** Revolute and prismatic: theta's range when the coordinate is clamped ([f(lo), f(hi)] in order), or null. */
+  readonly limits: readonly [number, number] | null;
+  /** Revolute whose translations follow its coordinate: anchors move with it (movingAnchors). */
+  readonly moving: boolean;
+  /** The model joint (tree.joints[treeJoint]). */
+  readonly treeJoint: number;
+}
+
+export interface MultibodyDescription {
+  readonly tree: KinematicTree;
+  /** Model bodies in tree order (tree.bodies without ground). */
+  readonly bodies: readonly MultibodyBody[];
+  /** Engine joints (joints to fixed bodies and free roots have none). */
+  readonly joints: readonly MultibodyJoint[];
+  /** Initial coordinates (tree order): defaults, overridden by options.initial. */
+  readonly initial: Float64Array;
+  /** Per coordinate: held at its initial value (locked in the file, or by options.hold). */
+  readonly held: Uint8Array;
+  /** Per tree joint: the engine joint made for it (index into joints), or -1. */
+  readonly engineJoint: Int32Array;
+}
+
+export interface DescriptionOptions {
+  /** Coordinates to hold at their initial values besides those the file locks. */
+  readonly hold?: readonly string[];
+  /** Initial coordinate values by name (defaults for the rest). */
+  readonly initial?: Readonly<Record<string, number>>;
+}
+
+/** The joint kinds the construction makes, for messages. */
+const SUPPORTED =
+  'supported: no free coordinate (weld), one rotation axis (pin, hinge), one translation axis (slider), three ' +
+  'rotation axes of three coordinates (ball), six axes of six coordinates at the root (free)';
+
+export function describeMultibody(model: Model, options: DescriptionOptions = {}): MultibodyDescription {
+  const tree = kinematicTree(model);
+  const nc = tree.coordinates.length;
+  const held = new Uint8Array(nc);
+  model.coordinates.forEach((c, i) => {
+    if (c.locked) held[i] = 1;
+  });
+  for (const name of options.hold ?? []) {
+    const i = tree.coordinateIndex.get(name);
+    if (i === undefined) throw new Error(`hold: unknown coordinate ${name}`);
+    held[i] = 1;
+  }
+  const initial = Float64Array.from(tree.defaults);
+  for (const [name, value] of Object.entries(options.initial ?? {})) {
+    const i = tree.coordinateIndex.get(name);
+    if (i === undefined) throw new Error(`initial pose: unknown coordinate ${name}`);
+    initial[i] = value;
+  }
+  const poses = solveTree(tree, initial).bodies;
+  const byName = new Map(model.bodies.map((b) => [b.name, b]));
+  const fixed = new Uint8Array(tree.bodies.length);
+  fixed[0] = 1;
+  const bodies: MultibodyBody[] = [];
+  const joints: MultibodyJoint[] = [];
+  const engineJoint = new Int32Array(tree.joints.length).fill(-1);
+  // Bodies in tree order (index b + 1 in the tree); their joints come parent first, so walk the joints.
+  const pending: (MultibodyBody | undefined)[] = new Array(tree.bodies.length - 1);
+  tree.joints.forEach((j, k) => {
+    const child = tree.bodyIndex.get(j.child)!;
+    const parent = tree.bodyIndex.get(j.parent)!;
+    const free = freeAxes(j, held);
+    const body = byName.get(j.child)!;
+    const isFixed = free.coordinates.length === 0 && fixed[parent] === 1;
+    if (isFixed) fixed[child] = 1;
+    if (!isFixed && body.mass <= 0) {
+      throw new Error(`body ${j.child} has no mass and moves (joint ${j.name}): a moving body needs a mass`);
+    }
+    pending[child - 1] = {
+      name: j.child,
+      parent: parent - 1,
+      mass: fromModelBody(body),
+      pose: poses[child]!,
+      fixed: isFixed,
+    };
+    if (isFixed) return;
+    const made = engineJointFor(j, k, parent - 1, child - 1, free, held, initial, model);
+    if (made === null) return;
+    engineJoint[k] = joints.length;
+    joints.push(made);
+  });
+  for (const b of pending) bodies.push(b!);
+  return { tree, bodies, joints, initial, held, engineJoint };
+}
+
+interface FreeAxes {
+  /** The joint's free coordinates (tree indices), in axis order of first use. */
+  readonly coordinates: readonly number[];
+  /** Axis indices 0..5 driven by a free coordinate. */
+  readonly rotations: readonly number[];
+  readonly translations: readonly number[];
+}
+
+function freeAxes(j: CompiledJoint, held: Uint8Array): FreeAxes {
+  const coordinates: number[] = [];
+  const rotations: number[] = [];
+  const translations: number[] = [];
+  j.coordinates.forEach((c, i) => {
+    if (c < 0 || held[c]) return;
+    if (!coordinates.includes(c)) coordinates.push(c);
+    (i < 3 ? rotations : translations).push(i);
+  });
+  return { coordinates, rotations, translations };
+}
+
+/** The value of axis i at q (0 for a constant axis of nothing). */
+function axisValue(j: CompiledJoint, i: number, q: ArrayLike<number>): number {
+  const c = j.coordinates[i]!;
+  return j.functions[i]!.value(c < 0 ? 0 : q[c]!);
+}
+
+/** The product of the rotations of axes from..to-1 at q. */
+function rotations(j: CompiledJoint, from: number, to: number, q: ArrayLike<number>): Mat3 {
+  let r: Mat3 = m3.IDENTITY;
+  for (let i = from; i < to; i++) r = m3.multiply(r, m3.fromAxisAngle(j.axes[i]!, axisValue(j, i, q)));
+  return r;
+}
+
+/** A rotation whose first column is the unit vector u (so it takes x onto u). */
+export function alignX(u: Vec3): Mat3 {
+  const x = normalize(u);
+  // The coordinate axis least aligned with u completes the basis.
+  const ax = Math.abs(x.x);
+  const ay = Math.abs(x.y);
+  const az = Math.abs(x.z);
+  const pick = ax <= ay && ax <= az ? vec3(1, 0, 0) : ay <= az ? vec3(0, 1, 0) : vec3(0, 0, 1);
+  const y = normalize(cross(pick, x));
+  const z = cross(x, y);
+  return [x.x, y.x, z.x, x.y, y.y, z.y, x.z, y.z, z.z];
+}
+
+function engineJointFor(
+  j: CompiledJoint,
+  k: number,
+  parent: number,
+  child: number,
+  free: FreeAxes,
+  held: Uint8Array,
+  q: Float64Array,
+  model: Model,
+): MultibodyJoint | null {
+  const nFree = free.coordinates.length;
+  const base = { name: j.name, parent, child, treeJoint: k };
+  const translation = (qq: ArrayLike<number>): Vec3 => {
+    let p = vec3(0, 0, 0);
+    for (let i = 3; i < 6; i++) {
+      const v = axisValue(j, i, qq);
+      p = vec3(p.x + v * j.axes[i]!.x, p.y + v * j.axes[i]!.y, p.z + v * j.axes[i]!.z);
+    }
+    return p;
+  };
+  if (nFree === 0) {
+    return {
+      ...base,
+      kind: 'fixed',
+      frame1: compose(j.parentOffset, jointTransform(j, q)),
+      frame2: j.childOffset,
+      coordinate: -1,
+      axis: -1,
+      limits: null,
+      moving: false,
+    };
+  }
+  if (parent < 0 && nFree === 6 && free.rotations.length === 3 && free.translations.length === 3) return null;
+  const limitsOf = (c: number, axis: number): readonly [number, number] | null => {
+    const coordinate = model.coordinates[c]!;
+    if (!coordinate.clamped) return null;
+    const f = j.functions[axis]!;
+    const a = f.value(coordinate.range[0]);
+    const b = f.value(coordinate.range[1]);
+    return [Math.min(a, b), Math.max(a, b)];
+  };
+  if (nFree === 1 && free.rotations.length === 1) {
+    const axis = free.rotations[0]!;
+    const c = free.coordinates[0]!;
+    const before = rotations(j, 0, axis, q);
+    const after = rotations(j, axis + 1, 3, q);
+    const align = alignX(j.axes[axis]!);
+    const moving = free.translations.length > 0;
+    const frame1 = compose(j.parentOffset, {
+      rotation: m3.multiply(before, align),
+      translation: translation(q),
+    });
+    const frame2 = compose(j.childOffset, {
+      rotation: m3.multiply(m3.transpose(after), align),
+      translation: vec3(0, 0, 0),
+    });
+    return {
+      ...base,
+      kind: 'revolute',
+      frame1,
+      frame2,
+      coordinate: c,
+      axis,
+      limits: limitsOf(c, axis),
+      moving,
+    };
+  }
+  if (nFree === 1 && free.rotations.length === 0 && free.translations.length === 1) {
+    const axis = free.translations[0]!;
+    const c = free.coordinates[0]!;
+    // The translation at theta = 0: the free axis's value taken out.
+    const p = translation(q);
+    const v = axisValue(j, axis, q);
+    const p0 = vec3(p.x - v * j.axes[axis]!.x, p.y - v * j.axes[axis]!.y, p.z - v * j.axes[axis]!.z);
+    const rc = rotations(j, 0, 3, q);
+    const align = alignX(j.axes[axis]!);
+    const frame1 = compose(j.parentOffset, { rotation: align, translation: p0 });
+    const frame2 = compose(j.childOffset, {
+      rotation: m3.multiply(m3.transpose(rc), align),
+      translation: vec3(0, 0, 0),
+    });
+    return {
+      ...base,
+      kind: 'prismatic',
+      frame1,
+      frame2,
+      coordinate: c,
+      axis,
+      limits: limitsOf(c, axis),
+      moving: false,
+    };
+  }
+  if (nFree === 3 && free.rotations.length === 3 && free.translations.length === 0) {
+    return {
+      ...base,
+      kind: 'spherical',
+      frame1: compose(j.parentOffset, { rotation: m3.IDENTITY, translation: translation(q) }),
+      frame2: j.childOffset,
+      coordinate: -1,
+      axis: -1,
+      limits: null,
+      moving: false,
+    };
+  }
+  const names = free.coordinates.map((c) => model.coordinates[c]!.name).join(', ');
+  throw new Error(
+    `joint ${j.name}: its free coordinates (${names}) move ${free.rotations.length} rotation and ` +
+      `${free.translations.length} translation axes, which the Rapier construction cannot join (${SUPPORTED}); ` +
+      `held: ${[...held].filter((h) => h).length} coordinates`,
+  );
+}
+
+/**
+ * A moving revolute's anchors at coordinate value q (tree order, the joint's own coordinate at q[c]): the
+ * instantaneous centre of the joint's motion, r = (w x p'(q)) / theta'(q) from M's origin (w the rotation
+ * axis in F, p the translation), as a point in the parent body (out[0..2]) and in the child body (out[3..5]).
+ */
+export function movingAnchors(
+  tree: KinematicTree,
+  joint: MultibodyJoint,
+  q: ArrayLike<number>,
+  out: Float64Array,
+): void {
+  const j = tree.joints[joint.treeJoint]!;
+  const c = joint.coordinate;
+  const axis = joint.axis;
+  const before = rotations(j, 0, axis, q);
+  const w = m3.apply(before, j.axes[axis]!);
+  let px = 0;
+  let py = 0;
+  let pz = 0;
+  let dx = 0;
+  let dy = 0;
+  let dz = 0;
+  for (let i = 3; i < 6; i++) {
+    const f = j.functions[i]!;
+    const a = j.axes[i]!;
+    const x = j.coordinates[i]! < 0 ? 0 : q[j.coordinates[i]!]!;
+    const v = f.value(x);
+    px += v * a.x;
+    py += v * a.y;
+    pz += v * a.z;
+    if (j.coordinates[i] === c) {
+      const d = f.derivative(x);
+      dx += d * a.x;
+      dy += d * a.y;
+      dz += d * a.z;
+    }
+  }
+  const rate = j.functions[axis]!.derivative(q[c]!);
+  const r = scale(cross(w, vec3(dx, dy, dz)), 1 / rate);
+  const centre = vec3(px + r.x, py + r.y, pz + r.z);
+  const inParent = transformPoint3(j.parentOffset, centre);
+  // The same point in M: X_FM^-1 (p + r) = B^T R(u, -theta) A^T r.
+  const theta = j.functions[axis]!.value(q[c]!);
+  const after = rotations(j, axis + 1, 3, q);
+  const local = m3.apply(m3.transpose(before), r);
+  const unturned = m3.apply(m3.fromAxisAngle(j.axes[axis]!, -theta), local);
+  const inM = m3.apply(m3.transpose(after), unturned);
+  const inChild = transformPoint3(j.childOffset, inM);
+  out[0] = inParent.x;
+  out[1] = inParent.y;
+  out[2] = inParent.z;
+  out[3] = inChild.x;
+  out[4] = inChild.y;
+  out[5] = inChild.z;
+}
+
+function transformPoint3(t: Transform, p: Vec3): Vec3 {
+  const r = m3.apply(t.rotation, p);
+  return vec3(r.x + t.translation.x, r.y + t.translation.y, r.z + t.translation.z);
+}

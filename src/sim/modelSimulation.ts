@@ -1,0 +1,333 @@
+// Any OpenSim model simulated body for body (beside the gait2392 ragdoll of simulation.ts): every model body a
+// Rapier body with the model's own mass properties, every joint as src/model/multibody/description.ts makes
+// it, the muscles of the model (the same MuscleSet and MuscleGeometry as the ragdoll's, each model body mounted
+// on its own engine body), the model's gravity, OpenSim's muscle rules (the opensim preset's). Coordinates
+// are read back from the body poses every step (multibody/coordinates.ts). No ground contact yet: a model
+// simulated here has its root held (its locked coordinates, or `hold`) or floats.
+import { jointRates } from '../model/kinematics/joint.ts';
+import { POSE_STRIDE, type Readout, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
+import * as m3 from '../model/math/mat3.ts';
+import { compose, IDENTITY_TRANSFORM } from '../model/math/transform.ts';
+import { MultibodyCoordinates, poseOf } from '../model/multibody/coordinates.ts';
+import {
+  describeMultibody,
+  type MultibodyDescription,
+  movingAnchors,
+} from '../model/multibody/description.ts';
+import { MuscleSet } from '../model/muscle/muscleSet.ts';
+import { presetRules } from '../model/preset.ts';
+import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
+import type { AnyMuscle, Model } from '../model/schema.ts';
+import { BodyIO } from './bodyIO.ts';
+import { buildMultibodyWorld, type MultibodyWorld } from './multibodyWorld.ts';
+import { loadRapier, type Rapier } from './rapier.ts';
+import { DEFAULT_DT, DEFAULT_PGS_ITERATIONS } from './simulation.ts';
+import { setJointAnchors } from './world.ts';
+
+// Step settings measured against OpenSim's fixtures (tests/opensim/forwardModels.test.ts, gait2354 pelvis
+// locked: worst last-0.5 s error of the hamstrings and iliopsoas-soleus cases): fibers every step and 4 solver
+// substeps 1.31 and 0.85 deg; fibers every 2nd step 2.95 deg, every 4th (the ragdoll's DEFAULT_FIBER_INTERVAL)
+// 7.31 deg (the hamstrings' slow hip rotation swing goes out of phase); 2 substeps 4.82 deg, 8 no better than 4
+// with the fibers every 4th step (5.30 against 7.31).
+/** Solver substeps per step. */
+export const MODEL_SOLVER_ITERATIONS = 4;
+/** Physics steps per fiber step. */
+export const MODEL_FIBER_INTERVAL = 1;
+/** m: moving-anchor changes smaller than this are not sent to Rapier (as the ragdoll's knees). */
+const ANCHOR_TOLERANCE = 1e-6;
+
+export interface ModelSimulationOptions {
+  /** Coordinates held at their initial values besides those the file locks (e.g. the root's). */
+  readonly hold?: readonly string[];
+  /** Initial coordinate values by name (rad, m); the model's defaults for the rest. */
+  readonly initialPose?: Readonly<Record<string, number>>;
+  /** Initial excitations by muscle name (others 0); activations start equal to them, fibers at equilibrium. */
+  readonly excitations?: Readonly<Record<string, number>>;
+  /** The muscles to run (musclesFor): default the model's Thelen muscles. */
+  readonly muscles?: readonly AnyMuscle[];
+  readonly dt?: number;
+  readonly solverIterations?: number;
+  readonly pgsIterations?: number;
+  readonly fiberInterval?: number;
+}
+
+export class ModelSimulation {
+  readonly muscleNames: readonly string[];
+  /** Every model coordinate, in the model's order. */
+  readonly coordinateNames: readonly string[];
+  readonly bodyNames: readonly string[];
+  readonly dt: number;
+  readonly description: MultibodyDescription;
+  private readonly rw: MultibodyWorld;
+  private readonly io: BodyIO;
+  private readonly reader: MultibodyCoordinates;
+  /** The muscles (null for a model without any: MuscleSet needs one). */
+  private readonly muscles: MuscleSet | null;
+  private readonly geometry: MuscleGeometry;
+  private readonly pathQ: Float64Array;
+  private readonly clampLo: Float64Array;
+  private readonly clampHi: Float64Array;
+  private readonly wrenches: Float64Array;
+  private readonly generalizedForces: Float64Array;
+  /** Coordinates moving path points follow (tree indices), with the tree joint that carries each. */
+  private readonly moving: readonly { readonly coordinate: number; readonly joint: number }[];
+  private readonly movingJoints: readonly number[];
+  private readonly lastAnchors: Float64Array;
+  private readonly anchors = new Float64Array(6);
+  private readonly muscleIndex: ReadonlyMap<string, number>;
+  private stepCount = 0;
+  private fresh = false;
+
+  static async create(model: Model, options: ModelSimulationOptions = {}): Promise<ModelSimulation> {
+    return new ModelSimulation(await loadRapier(), model, options);
+  }
+
+  private constructor(R: Rapier, model: Model, options: ModelSimulationOptions) {
+    this.dt = options.dt ?? DEFAULT_DT;
+    const description = describeMultibody(model, { hold: options.hold, initial: options.initialPose });
+    this.description = description;
+    const tree = description.tree;
+    this.coordinateNames = tree.coordinates;
+    this.bodyNames = description.bodies.map((b) => b.name);
+    this.rw = buildMultibodyWorld(R, description, model.gravity, {
+      dt: this.dt,
+      solverIterations: options.solverIterations ?? MODEL_SOLVER_ITERATIONS,
+      pgsIterations: options.pgsIterations ?? DEFAULT_PGS_ITERATIONS,
+    });
+    this.io = new BodyIO(
+      this.rw.world,
+      this.rw.bodies,
+      description.bodies.map((b) => b.mass.com),
+      this.rw.scratch,
+    );
+    this.reader = new MultibodyCoordinates(description);
+    const mounted = {
+      bodies: description.bodies.map((b) => ({
+        parent: b.parent,
+        modelBodies: [{ name: b.name, offset: IDENTITY_TRANSFORM }],
+      })),
+      joints: tree.joints.map((j) => ({ child: tree.bodyIndex.get(j.child)! - 1 })),
+    };
+    this.geometry = new MuscleGeometry(model, mounted);
+    const nc = tree.coordinates.length;
+    this.pathQ = new Float64Array(nc);
+    // The paths see a clamped coordinate within its range (Rapier's limits let it pass by a hair; a
+    // conditional point whose range ends there would flicker: simulation.ts fillModelCoordinates).
+    this.clampLo = Float64Array.from(model.coordinates, (c) =>
+      c.clamped ? c.range[0] : Number.NEGATIVE_INFINITY,
+    );
+    this.clampHi = Float64Array.from(model.coordinates, (c) =>
+      c.clamped ? c.range[1] : Number.POSITIVE_INFINITY,
+    );
+    this.wrenches = new Float64Array(WRENCH_STRIDE * description.bodies.length);
+    this.generalizedForces = new Float64Array(nc);
+    this.moving = [
+      ...new Set(
+        model.muscles.flatMap((m) =>
+          m.path.flatMap((p) =>
+            p.type === 'moving' ? [p.x.coordinate, p.y.coordinate, p.z.coordinate] : [],
+          ),
+        ),
+      ),
+    ].map((name) => {
+      const coordinate = tree.coordinateIndex.get(name)!;
+      return { coordinate, joint: tree.joints.findIndex((j) => j.coordinates.includes(coordinate)) };
+    });
+    this.movingJoints = description.joints.flatMap((j, i) => (j.moving ? [i] : []));
+    this.lastAnchors = new Float64Array(6 * description.joints.length).fill(Number.NaN);
+
+    this.muscles =
+      model.muscles.length === 0
+        ? null
+        : new MuscleSet(model, {
+            preset: 'opensim',
+            rules: presetRules('opensim'),
+            activationDynamics: true,
+            substeps: 1,
+            fiberInterval: Math.max(1, Math.floor(options.fiberInterval ?? MODEL_FIBER_INTERVAL)),
+            muscles: options.muscles,
+          });
+    this.muscleNames = this.muscles?.names ?? [];
+    this.muscleIndex = new Map(this.muscleNames.map((n, i) => [n, i]));
+    for (const [name, u] of Object.entries(options.excitations ?? {})) this.setExcitation(name, u);
+    this.readState();
+    this.moveAnchors();
+    this.fillPathCoordinates();
+    this.geometry.updateLengths(this.io.poses, this.pathQ);
+    this.muscles?.equilibrate(this.geometry.lengths);
+  }
+
+  get time(): number {
+    return this.stepCount * this.dt;
+  }
+
+  get steps(): number {
+    return this.stepCount;
+  }
+
+  setExcitation(name: string, value: number): void {
+    const i = this.muscleIndex.get(name);
+    if (i === undefined) throw new Error(`unknown muscle ${name}`);
+    if (!Number.isFinite(value)) throw new Error(`excitation must be a finite number, got ${value}`);
+    this.muscles!.excitations[i] = Math.min(1, Math.max(0, value));
+  }
+
+  step(n = 1): void {
+    for (let i = 0; i < n; i++) this.stepOnce();
+  }
+
+  private readState(): void {
+    if (this.fresh) return;
+    this.io.read();
+    this.reader.update(this.io.poses);
+    this.fresh = true;
+  }
+
+  private fillPathCoordinates(): void {
+    const q = this.reader.q;
+    for (let i = 0; i < q.length; i++) {
+      this.pathQ[i] = Math.min(this.clampHi[i]!, Math.max(this.clampLo[i]!, q[i]!));
+    }
+  }
+
+  private stepOnce(): void {
+    this.readState();
+    this.fillPathCoordinates();
+    const io = this.io;
+    const w = this.wrenches;
+    w.fill(0);
+    if (this.muscles !== null) {
+      this.geometry.updateLengths(io.poses, this.pathQ);
+      this.muscles.step(this.geometry.lengths, this.dt);
+      this.geometry.applyTensions(this.muscles.tensions, io.poses, w, this.generalizedForces);
+      for (const m of this.moving) {
+        const tau = this.generalizedForces[m.coordinate]!;
+        if (tau !== 0) this.addGeneralizedForce(m.joint, m.coordinate, tau);
+      }
+    }
+    this.moveAnchors();
+    io.applyWrenches(w, this.dt);
+    this.rw.step();
+    this.fresh = false;
+    this.stepCount++;
+  }
+
+  /**
+   * A generalized force tau on coordinate c of tree joint k, as a body wrench pair with the same virtual work
+   * along the joint's motion per unit rate (w, v in F): a torque tau w / |w|^2 on the child and its opposite on
+   * the parent when the coordinate turns the joint, a force tau v / |v|^2 at M's origin otherwise.
+   */
+  private addGeneralizedForce(k: number, c: number, tau: number): void {
+    const { tree } = this.description;
+    const j = tree.joints[k]!;
+    const parent = tree.bodyIndex.get(j.parent)! - 1;
+    const child = tree.bodyIndex.get(j.child)! - 1;
+    const poses = this.io.poses;
+    const frameF = compose(parent < 0 ? IDENTITY_TRANSFORM : poseOf(poses, parent), j.parentOffset);
+    const { angular, linear } = jointRates(j, this.reader.q, c);
+    const w = m3.apply(frameF.rotation, angular);
+    const ww = w.x * w.x + w.y * w.y + w.z * w.z;
+    const out = this.wrenches;
+    if (ww > 1e-12) {
+      const s = tau / ww;
+      addWrench(out, child, 0, 0, 0, s * w.x, s * w.y, s * w.z);
+      if (parent >= 0) addWrench(out, parent, 0, 0, 0, -s * w.x, -s * w.y, -s * w.z);
+      return;
+    }
+    const v = m3.apply(frameF.rotation, linear);
+    const vv = v.x * v.x + v.y * v.y + v.z * v.z;
+    if (vv <= 1e-12) return;
+    const s = tau / vv;
+    const fx = s * v.x;
+    const fy = s * v.y;
+    const fz = s * v.z;
+    // The force acts at M's origin; torques about each body's origin.
+    const at = compose(poseOf(poses, child), j.childOffset).translation;
+    const torque = (b: number, sign: number) => {
+      const o = POSE_STRIDE * b;
+      const rx = at.x - poses[o]!;
+      const ry = at.y - poses[o + 1]!;
+      const rz = at.z - poses[o + 2]!;
+      addWrench(
+        out,
+        b,
+        sign * fx,
+        sign * fy,
+        sign * fz,
+        sign * (ry * fz - rz * fy),
+        sign * (rz * fx - rx * fz),
+        sign * (rx * fy - ry * fx),
+      );
+    };
+    torque(child, 1);
+    if (parent >= 0) torque(parent, -1);
+  }
+
+  /** Moving revolutes' anchors to their instantaneous centre at the current angle. */
+  private moveAnchors(): void {
+    const a = this.anchors;
+    for (const i of this.movingJoints) {
+      movingAnchors(this.description.tree, this.description.joints[i]!, this.reader.q, a);
+      // NaN (never set) compares false: the first call always sets them.
+      let moved = 0;
+      for (let k = 0; k < 6; k++) moved = Math.max(moved, Math.abs(a[k]! - this.lastAnchors[6 * i + k]!));
+      if (moved < ANCHOR_TOLERANCE) continue;
+      this.lastAnchors.set(a, 6 * i);
+      setJointAnchors(this.rw.world, this.rw.scratch, this.rw.joints[i]!.handle, a);
+    }
+  }
+
+  /** Every coordinate (rad, m) in coordinateNames order, at the current state. */
+  coordinates<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(this.coordinateNames.length) as T);
+    this.readState();
+    target.set(this.reader.q);
+    return target;
+  }
+
+  /** Body frame poses (POSE_STRIDE a body, bodyNames order) at the current state. */
+  bodyTransforms<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(POSE_STRIDE * this.bodyNames.length) as T);
+    this.readState();
+    target.set(this.io.poses);
+    return target;
+  }
+
+  /** Activation per muscle (muscleNames order), after the last step. */
+  activations<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(this.muscleNames.length) as T);
+    if (this.muscles !== null) target.set(this.muscles.activations);
+    return target;
+  }
+
+  /** Tendon force per muscle, N, after the last step. */
+  forces<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(this.muscleNames.length) as T);
+    if (this.muscles !== null) target.set(this.muscles.tensions);
+    return target;
+  }
+
+  /** Releases the Rapier world. */
+  free(): void {
+    this.rw.free();
+  }
+}
+
+function addWrench(
+  out: Float64Array,
+  b: number,
+  fx: number,
+  fy: number,
+  fz: number,
+  tx: number,
+  ty: number,
+  tz: number,
+): void {
+  const o = WRENCH_STRIDE * b;
+  out[o] = out[o]! + fx;
+  out[o + 1] = out[o + 1]! + fy;
+  out[o + 2] = out[o + 2]! + fz;
+  out[o + 3] = out[o + 3]! + tx;
+  out[o + 4] = out[o + 4]! + ty;
+  out[o + 5] = out[o + 5]! + tz;
+}

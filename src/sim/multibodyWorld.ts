@@ -1,0 +1,110 @@
+// Any model's bodies and joints (src/model/multibody/description.ts) as a Rapier world: one rigid body per model
+// body with its mass properties (fixed bodies: Rapier fixed bodies), and one impulse joint per engine joint,
+// its two local frames those of the description (x the free axis), its limits the clamped range. Impulse joints
+// rather than Rapier's multibody (reduced-coordinate) joints: this build's multibody joint set can neither set
+// limits nor move anchors after creation (RawMultibodyJointSet has only getters), so it can hold neither a
+// clamped range nor the knees' instantaneous centre; the impulse joint set has both (jointSetLimits,
+// jointSetLocalFrame1/2, jointSetAnchor1/2).
+import type RAPIER from '@dimforge/rapier3d-compat';
+import { fromMat3 } from '../model/math/quat.ts';
+import type { Transform } from '../model/math/transform.ts';
+import type { MultibodyDescription } from '../model/multibody/description.ts';
+import { principal } from '../model/ragdoll/massProps.ts';
+import type { Rapier } from './rapier.ts';
+import { type RawVector, stepper } from './world.ts';
+
+export interface MultibodyWorldOptions {
+  readonly dt: number;
+  readonly solverIterations: number;
+  readonly pgsIterations: number;
+}
+
+export interface MultibodyWorld {
+  readonly world: RAPIER.World;
+  /** One per description body, in its order. */
+  readonly bodies: readonly RAPIER.RigidBody[];
+  /** One per description joint, in its order. */
+  readonly joints: readonly RAPIER.ImpulseJoint[];
+  readonly step: () => void;
+  /** A WASM vector this world owns, for raw calls. Valid until free(). */
+  readonly scratch: RawVector;
+  readonly free: () => void;
+}
+
+export function buildMultibodyWorld(
+  R: Rapier,
+  description: MultibodyDescription,
+  gravity: readonly [number, number, number],
+  options: MultibodyWorldOptions,
+): MultibodyWorld {
+  const world = new R.World({ x: gravity[0], y: gravity[1], z: gravity[2] });
+  world.timestep = options.dt;
+  world.numSolverIterations = options.solverIterations;
+  world.numInternalPgsIterations = options.pgsIterations;
+  const bodies = description.bodies.map((b) => {
+    const t = b.pose.translation;
+    const desc = (b.fixed ? R.RigidBodyDesc.fixed() : R.RigidBodyDesc.dynamic())
+      .setTranslation(t.x, t.y, t.z)
+      .setRotation(fromMat3(b.pose.rotation))
+      // Muscle-driven bodies must never sleep: a sleeping body ignores the forces applied to it.
+      .setCanSleep(false);
+    if (!b.fixed) {
+      const p = principal(b.mass.inertia);
+      desc.setAdditionalMassProperties(b.mass.mass, b.mass.com, p.moments, p.frame);
+    }
+    return world.createRigidBody(desc);
+  });
+  for (const b of bodies) b.recomputeMassPropertiesFromColliders();
+  // Ground, for joints whose parent is ground: a fixed body at the origin.
+  const ground = description.joints.some((j) => j.parent < 0)
+    ? world.createRigidBody(R.RigidBodyDesc.fixed())
+    : null;
+  const raw = world.impulseJoints.raw;
+  const joints = description.joints.map((j) => {
+    const x = { x: 1, y: 0, z: 0 };
+    const a1 = j.frame1.translation;
+    const a2 = j.frame2.translation;
+    const data =
+      j.kind === 'fixed'
+        ? R.JointData.fixed(a1, fromMat3(j.frame1.rotation), a2, fromMat3(j.frame2.rotation))
+        : j.kind === 'spherical'
+          ? R.JointData.spherical(a1, a2)
+          : j.kind === 'revolute'
+            ? R.JointData.revolute(a1, a2, x)
+            : R.JointData.prismatic(a1, a2, x);
+    const parent = j.parent < 0 ? ground! : bodies[j.parent]!;
+    const joint = world.createImpulseJoint(data, parent, bodies[j.child]!, true);
+    if (j.kind === 'revolute' || j.kind === 'prismatic') {
+      setFrame(R, raw, joint.handle, 1, j.frame1);
+      setFrame(R, raw, joint.handle, 2, j.frame2);
+      if (j.limits !== null) {
+        (joint as RAPIER.RevoluteImpulseJoint).setLimits(j.limits[0], j.limits[1]);
+      }
+    }
+    return joint;
+  });
+  const g = R.VectorOps.intoRaw(world.gravity);
+  const step = stepper(world, g);
+  const scratch = R.VectorOps.intoRaw({ x: 0, y: 0, z: 0 });
+  const free = () => {
+    g.free();
+    scratch.free();
+    world.free();
+  };
+  return { world, bodies, joints, step, scratch, free };
+}
+
+function setFrame(
+  R: Rapier,
+  raw: RAPIER.World['impulseJoints']['raw'],
+  handle: number,
+  which: 1 | 2,
+  frame: Transform,
+): void {
+  const anchor = R.VectorOps.intoRaw(frame.translation);
+  const rotation = R.RotationOps.intoRaw(fromMat3(frame.rotation));
+  if (which === 1) raw.jointSetLocalFrame1(handle, anchor, rotation);
+  else raw.jointSetLocalFrame2(handle, anchor, rotation);
+  anchor.free();
+  rotation.free();
+}

@@ -1,0 +1,79 @@
+// Coordinates read back from body poses: every free coordinate of gait2354 recovered from the poses its own
+// forward kinematics gives, from the previous values (the physics step's case) and from far off.
+import { describe, expect, it } from 'vitest';
+import { solveTree } from '../../../src/model/kinematics/forward.ts';
+import { POSE_STRIDE } from '../../../src/model/kinematics/layout.ts';
+import * as m3 from '../../../src/model/math/mat3.ts';
+import { fromMat3 } from '../../../src/model/math/quat.ts';
+import { vec3 } from '../../../src/model/math/vec3.ts';
+import { MultibodyCoordinates, rotationVector } from '../../../src/model/multibody/coordinates.ts';
+import { describeMultibody } from '../../../src/model/multibody/description.ts';
+import { loadFixtureModel } from '../../helpers/model.ts';
+
+function posesAt(d: ReturnType<typeof describeMultibody>, q: Float64Array): Float64Array {
+  const poses = solveTree(d.tree, q).bodies.slice(1);
+  const out = new Float64Array(POSE_STRIDE * poses.length);
+  poses.forEach((p, i) => {
+    const r = fromMat3(p.rotation);
+    out.set([p.translation.x, p.translation.y, p.translation.z, r.x, r.y, r.z, r.w], POSE_STRIDE * i);
+  });
+  return out;
+}
+
+/** A seeded generator (mulberry32), so the poses are the same every run. */
+function random(seed: number): () => number {
+  let a = seed;
+  return () => {
+    a = (a + 0x6d2b79f5) | 0;
+    let t = Math.imul(a ^ (a >>> 15), 1 | a);
+    t = (t + Math.imul(t ^ (t >>> 7), 61 | t)) ^ t;
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
+
+describe('multibody coordinates', () => {
+  const model = loadFixtureModel('gait2354_simbody');
+
+  it('recovers every coordinate of a floating gait2354 within 1e-12 from poses near the last ones', () => {
+    const d = describeMultibody(model);
+    const reader = new MultibodyCoordinates(d);
+    const next = random(2354);
+    let worst = 0;
+    const q = Float64Array.from(d.initial);
+    for (let k = 0; k < 40; k++) {
+      // A physics step's worth of motion and more: up to 0.05 rad (m) per coordinate.
+      for (let i = 0; i < q.length; i++) q[i] = q[i]! + 0.1 * (next() - 0.5);
+      reader.update(posesAt(d, q));
+      for (let i = 0; i < q.length; i++) worst = Math.max(worst, Math.abs(reader.q[i]! - q[i]!));
+    }
+    expect(worst).toBeLessThan(1e-12);
+  });
+
+  it('recovers poses 0.8 rad from the start, and leaves held coordinates at their values', () => {
+    const d = describeMultibody(model, {
+      hold: ['pelvis_tx', 'pelvis_ty', 'pelvis_tz', 'pelvis_tilt', 'pelvis_list', 'pelvis_rotation'],
+    });
+    const next = random(7);
+    let worst = 0;
+    for (let k = 0; k < 20; k++) {
+      const reader = new MultibodyCoordinates(d);
+      const q = Float64Array.from(d.initial);
+      for (let i = 6; i < q.length; i++) q[i] = q[i]! + 1.6 * (next() - 0.5);
+      reader.update(posesAt(d, q));
+      for (let i = 0; i < q.length; i++) worst = Math.max(worst, Math.abs(reader.q[i]! - q[i]!));
+      for (let i = 0; i < 6; i++) expect(reader.q[i]).toBe(d.initial[i]);
+    }
+    expect(worst).toBeLessThan(1e-10);
+  });
+
+  it('takes the rotation vector of a rotation, through small angles and near a half turn', () => {
+    const out = new Float64Array(3);
+    for (const angle of [0, 1e-9, 0.3, 2, 3.1]) {
+      const axis = vec3(0.48, -0.6, 0.64);
+      rotationVector(m3.fromAxisAngle(axis, angle), out);
+      expect(Math.abs(out[0]! - 0.48 * angle)).toBeLessThan(1e-14);
+      expect(Math.abs(out[1]! + 0.6 * angle)).toBeLessThan(1e-14);
+      expect(Math.abs(out[2]! - 0.64 * angle)).toBeLessThan(1e-14);
+    }
+  });
+});

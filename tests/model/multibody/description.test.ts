@@ -1,0 +1,114 @@
+// The general construction's joints: each engine joint's two frames coincide at the initial pose (so the
+// engine's angle is theta = f(q) from there), moving anchors are one point with no velocity along the
+// motion, and what the construction cannot join is refused by name.
+import { describe, expect, it } from 'vitest';
+import { solveTree } from '../../../src/model/kinematics/forward.ts';
+import * as m3 from '../../../src/model/math/mat3.ts';
+import { compose, type Transform, transformPoint } from '../../../src/model/math/transform.ts';
+import { vec3 } from '../../../src/model/math/vec3.ts';
+import { describeMultibody, movingAnchors } from '../../../src/model/multibody/description.ts';
+import type { Model } from '../../../src/model/schema.ts';
+import { loadFixtureModel } from '../../helpers/model.ts';
+
+const PELVIS = ['pelvis_tilt', 'pelvis_list', 'pelvis_rotation', 'pelvis_tx', 'pelvis_ty', 'pelvis_tz'];
+
+function poseIn(poses: readonly Transform[], b: number): Transform {
+  return poses[b + 1]!;
+}
+
+describe('multibody description', () => {
+  const model = loadFixtureModel('gait2354_simbody');
+
+  it('makes gait2354 of spherical hips and back, moving-anchor knees and revolute ankles, subtalars and mtps', () => {
+    const d = describeMultibody(model, { hold: PELVIS });
+    expect(d.joints.map((j) => `${j.name}:${j.kind}${j.moving ? '*' : ''}`)).toEqual([
+      'hip_r:spherical',
+      'knee_r:revolute*',
+      'ankle_r:revolute',
+      'subtalar_r:revolute',
+      'mtp_r:revolute',
+      'hip_l:spherical',
+      'knee_l:revolute*',
+      'ankle_l:revolute',
+      'subtalar_l:revolute',
+      'mtp_l:revolute',
+      'back:spherical',
+    ]);
+    expect(d.bodies.filter((b) => b.fixed).map((b) => b.name)).toEqual(['pelvis']);
+    // Held root: no engine joint for it; free root: none either (the pelvis floats).
+    const free = describeMultibody(model);
+    expect(free.bodies.some((b) => b.fixed)).toBe(false);
+    expect(free.joints.map((j) => j.name)).not.toContain('ground_pelvis');
+  });
+
+  it("puts each joint's two frames on one another at the initial pose, turned or not", () => {
+    const initial = { hip_flexion_r: 0.4, knee_angle_r: -0.9, ankle_angle_l: 0.3, lumbar_bending: 0.2 };
+    const d = describeMultibody(model, { hold: [...PELVIS, 'subtalar_angle_r'], initial });
+    const poses = solveTree(d.tree, d.initial).bodies;
+    let worst = 0;
+    for (const j of d.joints) {
+      const a = compose(poseIn(poses, j.parent), j.frame1);
+      const b = compose(poseIn(poses, j.child), j.frame2);
+      worst = Math.max(
+        worst,
+        Math.hypot(
+          a.translation.x - b.translation.x,
+          a.translation.y - b.translation.y,
+          a.translation.z - b.translation.z,
+        ),
+      );
+      if (j.kind === 'spherical') continue;
+      // theta = f(q): the frames differ by a turn of theta about x (revolute), nothing otherwise.
+      const rel = m3.multiply(m3.transpose(a.rotation), b.rotation);
+      const theta =
+        j.kind === 'revolute'
+          ? d.tree.joints[j.treeJoint]!.functions[j.axis]!.value(d.initial[j.coordinate]!)
+          : 0;
+      const want = m3.fromAxisAngle(vec3(1, 0, 0), theta);
+      for (let i = 0; i < 9; i++) worst = Math.max(worst, Math.abs(rel[i]! - want[i]!));
+    }
+    expect(worst).toBeLessThan(1e-14);
+  });
+
+  it("keeps a moving knee's two anchors one point, at rest along the motion (the instantaneous centre)", () => {
+    const d = describeMultibody(model, { hold: PELVIS });
+    const knee = d.joints.find((j) => j.name === 'knee_r')!;
+    const a = new Float64Array(6);
+    const at = (knee_angle_r: number) => {
+      const q = Float64Array.from(d.initial);
+      q[knee.coordinate] = knee_angle_r;
+      const poses = solveTree(d.tree, q).bodies;
+      movingAnchors(d.tree, knee, q, a);
+      return {
+        p1: transformPoint(poseIn(poses, knee.parent), vec3(a[0]!, a[1]!, a[2]!)),
+        p2: transformPoint(poseIn(poses, knee.child), vec3(a[3]!, a[4]!, a[5]!)),
+        poses,
+        local: vec3(a[3]!, a[4]!, a[5]!),
+      };
+    };
+    for (const q of [-1.9, -1.2, -0.5, -0.1, 0.1]) {
+      const { p1, p2, local } = at(q);
+      expect(Math.hypot(p1.x - p2.x, p1.y - p2.y, p1.z - p2.z)).toBeLessThan(1e-14);
+      // The child's point at the centre does not move (to first order) as the knee turns.
+      const h = 1e-6;
+      const ahead = transformPoint(poseIn(at(q + h).poses, knee.child), local);
+      const behind = transformPoint(poseIn(at(q - h).poses, knee.child), local);
+      const speed = Math.hypot(ahead.x - behind.x, ahead.y - behind.y, ahead.z - behind.z) / (2 * h);
+      expect(speed).toBeLessThan(1e-7);
+    }
+  });
+
+  it('refuses a joint it cannot join, naming it, and a massless moving body', () => {
+    expect(() => describeMultibody(model, { hold: [...PELVIS, 'hip_rotation_r'] })).toThrow(
+      /joint hip_r: its free coordinates \(hip_flexion_r, hip_adduction_r\) move 2 rotation and 0 translation axes/,
+    );
+    const light: Model = {
+      ...model,
+      bodies: model.bodies.map((b) => (b.name === 'toes_r' ? { ...b, mass: 0 } : b)),
+    };
+    expect(() => describeMultibody(light, { hold: PELVIS })).toThrow(
+      /body toes_r has no mass and moves \(joint mtp_r\)/,
+    );
+    expect(() => describeMultibody(model, { hold: ['nope'] })).toThrow(/hold: unknown coordinate nope/);
+  });
+});

@@ -1,0 +1,215 @@
+// A model simulated body for body in Rapier agrees with its own equations of motion in joint space: a
+// pendulum on a CustomJoint hinge with turned joint frames and a function theta = 2 q, against RK4 on
+// M(q) q'' = tau_gravity(q) from the model's own kinematics; a block on a clamped CustomJoint slider down a
+// slope, against s = g sin(slope) t^2 / 2 until it stops at its range.
+import { describe, expect, it } from 'vitest';
+import { solveTree } from '../../src/model/kinematics/forward.ts';
+import { kinematicTree } from '../../src/model/kinematics/tree.ts';
+import { transformPoint, transformVector } from '../../src/model/math/transform.ts';
+import { vec3 } from '../../src/model/math/vec3.ts';
+import type { Joint, Model, OsimFunction } from '../../src/model/schema.ts';
+import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+import { loadFixtureModel } from '../helpers/model.ts';
+
+const G = 9.80665;
+const constant = (value: number): OsimFunction => ({ type: 'constant', value });
+
+function oneJointModel(
+  joint: Joint,
+  coordinate: Model['coordinates'][number],
+  body: Model['bodies'][number],
+): Model {
+  return {
+    format: 'musclepose-model',
+    version: 1,
+    source: { file: 'synthetic.osim', modelName: 'synthetic' },
+    credits: 'test',
+    publications: '',
+    license: 'test',
+    gravity: [0, -G, 0],
+    bodies: [body],
+    joints: [joint],
+    coordinates: [coordinate],
+    muscles: [],
+  };
+}
+
+function axes(driven: number, axis: [number, number, number], f: OsimFunction): Joint['spatialTransform'] {
+  const names = [
+    'rotation1',
+    'rotation2',
+    'rotation3',
+    'translation1',
+    'translation2',
+    'translation3',
+  ] as const;
+  const unit: [number, number, number][] = [
+    [1, 0, 0],
+    [0, 1, 0],
+    [0, 0, 1],
+    [1, 0, 0],
+    [0, 1, 0],
+    [0, 0, 1],
+  ];
+  return names.map((name, i) =>
+    i === driven
+      ? { name, axis, coordinates: ['q'], function: f }
+      : { name, axis: unit[i]!, coordinates: [], function: constant(0) },
+  );
+}
+
+describe('model simulation', () => {
+  it('swings a pendulum on a turned, geared CustomJoint hinge as its equations of motion do', async () => {
+    const model = oneJointModel(
+      {
+        name: 'hinge',
+        type: 'CustomJoint',
+        parent: 'ground',
+        child: 'rod',
+        parentFrame: { translation: [0.1, 1, -0.2], orientation: [0.3, -0.2, 0.5] },
+        childFrame: { translation: [0, 0.05, 0.02], orientation: [0.1, 0.4, -0.3] },
+        spatialTransform: axes(1, [0.2, 0.9, 0.3], { type: 'linear', coefficients: [2, 0.1] }),
+      },
+      {
+        name: 'q',
+        joint: 'hinge',
+        motionType: 'rotational',
+        defaultValue: 0.4,
+        range: [-3, 3],
+        clamped: false,
+        locked: false,
+      },
+      {
+        name: 'rod',
+        mass: 2,
+        massCenter: [0.05, -0.4, 0.03],
+        inertia: [0.03, 0.01, 0.025, 0.002, -0.001, 0.003],
+      },
+    );
+    const sims = await Promise.all([0.002, 0.0005].map((dt) => ModelSimulation.create(model, { dt })));
+    expect(sims[0]!.description.joints.map((j) => j.kind)).toEqual(['revolute']);
+    // Reference: M(q) q'' = -dV/dq with M and V from the model's forward kinematics (central differences).
+    const tree = kinematicTree(model);
+    const body = model.bodies[0]!;
+    const com = (q: number) => transformPoint(solveTree(tree, [q]).bodies[1]!, vec3(...body.massCenter));
+    const h = 1e-6;
+    const mass = (q: number) => {
+      const a = solveTree(tree, [q + h]).bodies[1]!;
+      const b = solveTree(tree, [q - h]).bodies[1]!;
+      const dc = vec3(
+        (com(q + h).x - com(q - h).x) / (2 * h),
+        (com(q + h).y - com(q - h).y) / (2 * h),
+        (com(q + h).z - com(q - h).z) / (2 * h),
+      );
+      // Angular velocity per unit rate, in the body frame: from R(q+h) R(q-h)^T.
+      const r = solveTree(tree, [q]).bodies[1]!.rotation;
+      const d = a.rotation.map((v, i) => (v - b.rotation[i]!) / (2 * h));
+      // W = dR R^T (skew), w = (W32, W13, W21) in ground, then into the body frame.
+      const W = (i: number, k: number) =>
+        d[3 * i]! * r[3 * k]! + d[3 * i + 1]! * r[3 * k + 1]! + d[3 * i + 2]! * r[3 * k + 2]!;
+      const wg = vec3(W(2, 1), W(0, 2), W(1, 0));
+      const w = transformVector(
+        {
+          rotation: [r[0]!, r[3]!, r[6]!, r[1]!, r[4]!, r[7]!, r[2]!, r[5]!, r[8]!],
+          translation: vec3(0, 0, 0),
+        },
+        wg,
+      );
+      const [xx, yy, zz, xy, xz, yz] = body.inertia;
+      const Iw = vec3(
+        xx * w.x + xy * w.y + xz * w.z,
+        xy * w.x + yy * w.y + yz * w.z,
+        xz * w.x + yz * w.y + zz * w.z,
+      );
+      return body.mass * (dc.x * dc.x + dc.y * dc.y + dc.z * dc.z) + w.x * Iw.x + w.y * Iw.y + w.z * Iw.z;
+    };
+    const tau = (q: number) => (-body.mass * G * (com(q + h).y - com(q - h).y)) / (2 * h);
+    const accel = (q: number) => tau(q) / mass(q);
+    let q = 0.4;
+    let v = 0;
+    const dt = 1e-3;
+    const reference: number[] = [];
+    for (let s = 1; s <= 1000; s++) {
+      const k1q = v;
+      const k1v = accel(q);
+      const k2q = v + (dt / 2) * k1v;
+      const k2v = accel(q + (dt / 2) * k1q);
+      const k3q = v + (dt / 2) * k2v;
+      const k3v = accel(q + (dt / 2) * k2q);
+      const k4q = v + dt * k3v;
+      const k4v = accel(q + dt * k3q);
+      q += (dt / 6) * (k1q + 2 * k2q + 2 * k3q + k4q);
+      v += (dt / 6) * (k1v + 2 * k2v + 2 * k3v + k4v);
+      if (s % 20 === 0) reference.push(q);
+    }
+    const worst = sims.map((sim) => {
+      let w = 0;
+      for (const want of reference) {
+        sim.step(Math.round(0.02 / sim.dt));
+        w = Math.max(w, Math.abs(sim.coordinates()[0]! - want));
+      }
+      sim.free();
+      return w;
+    });
+    expect(Math.max(...reference) - Math.min(...reference)).toBeGreaterThan(0.6);
+    // Rapier's first-order step: measured 5.7e-3 rad worst over 1 s at 2 ms, 1.4e-3 at 0.5 ms (dt / 4, error / 4).
+    expect(worst[0]).toBeLessThan(6.5e-3);
+    expect(worst[1]).toBeLessThan(1.6e-3);
+  });
+
+  it('slides a block down a CustomJoint slider on a slope until its clamped range stops it', async () => {
+    const slope = 0.5;
+    const model = oneJointModel(
+      {
+        name: 'slider',
+        type: 'CustomJoint',
+        parent: 'ground',
+        child: 'block',
+        parentFrame: { translation: [0, 0.5, 0], orientation: [0, 0, slope] },
+        childFrame: { translation: [0, -0.05, 0], orientation: [0, 1.5708, 0] },
+        spatialTransform: axes(3, [1, 0, 0], { type: 'linear', coefficients: [1, 0] }),
+      },
+      {
+        name: 'q',
+        joint: 'slider',
+        motionType: 'translational',
+        defaultValue: 0,
+        range: [-0.2, 0.1],
+        clamped: true,
+        locked: false,
+      },
+      { name: 'block', mass: 3, massCenter: [0, 0, 0], inertia: [0.1, 0.1, 0.1, 0, 0, 0] },
+    );
+    const sim = await ModelSimulation.create(model);
+    expect(sim.description.joints.map((j) => j.kind)).toEqual(['prismatic']);
+    let worst = 0;
+    for (let s = 1; s <= 100; s++) {
+      sim.step(1);
+      // Down the slope (x of F points up it): Rapier's substeps (4 a step) of symplectic Euler put the block at
+      // exactly s = -g sin(slope) t (t + dt / 4) / 2.
+      const want = -0.5 * G * Math.sin(slope) * sim.time * (sim.time + sim.dt / 4);
+      worst = Math.max(worst, Math.abs(sim.coordinates()[0]! - want));
+    }
+    // Rapier keeps body poses in f32: a few 1e-8 m at 0.5 m, summed over the steps.
+    expect(worst).toBeLessThan(3e-6);
+    sim.step(400);
+    expect(Math.abs(sim.coordinates()[0]! + 0.2)).toBeLessThan(2e-4);
+    sim.free();
+  });
+
+  it("holds gait2354's locked coordinates and its root when asked, starting where the file says", async () => {
+    const model = loadFixtureModel('gait2354_simbody');
+    const root = ['pelvis_tilt', 'pelvis_list', 'pelvis_rotation', 'pelvis_tx', 'pelvis_ty', 'pelvis_tz'];
+    const sim = await ModelSimulation.create(model, { hold: root, excitations: { soleus_r: 0.5 } });
+    expect(sim.coordinateNames).toEqual(model.coordinates.map((c) => c.name));
+    const q0 = sim.coordinates();
+    expect([...q0]).toEqual(model.coordinates.map((c) => c.defaultValue));
+    sim.step(100);
+    const q = sim.coordinates();
+    for (let i = 0; i < 6; i++) expect(q[i]).toBe(q0[i]);
+    // The soleus plantarflexes the right ankle (negative in OpenSim's sign).
+    expect(q[sim.coordinateNames.indexOf('ankle_angle_r')]!).toBeLessThan(-0.05);
+    expect(() => sim.setExcitation('nope', 1)).toThrow(/unknown muscle nope/);
+    sim.free();
+  });
+});
