@@ -7,7 +7,9 @@ allowExtraColumns=False, assemble=False), and also through the file path (TimeSe
 For every state it records the time; for a few states every coordinate's value and speed and a few muscles'
 activation, fiber length and tendon force, as the model reads them from the state (tendon force at
 realizeDynamics). It checks that what OpenSim read equals the numbers in the file, and records
-model.getStateVariableNames(), which the file's columns must be.
+model.getStateVariableNames(), which the file's columns must be. It also reads the same run's `--format mot`
+with Storage (inDegrees) and SimbodyEngine.convertDegreesToRadians, and compares its gait2392 coordinates with
+the .sto's values.
 
     .venv-osim/bin/python scripts/reference/sto_roundtrip.py [path/to/gait2392_thelen2003muscle.osim]   # ~30 s
 """
@@ -53,6 +55,10 @@ def file_table(path):
     return labels, rows
 
 
+def column_of(labels, label):
+    return labels.index(label)
+
+
 def main():
     model_path = model_path_from_argv()
     model, _ = load_model(model_path)
@@ -62,6 +68,10 @@ def main():
     log("running the CLI:", " ".join(CLI_ARGS))
     sto_text = subprocess.run(
         ["npm", "run", "-s", "sim", "--", *CLI_ARGS], cwd=REPO_ROOT, check=True, capture_output=True, text=True
+    ).stdout
+    mot_args = [a if a != "sto" else "mot" for a in CLI_ARGS]
+    mot_text = subprocess.run(
+        ["npm", "run", "-s", "sim", "--", *mot_args], cwd=REPO_ROOT, check=True, capture_output=True, text=True
     ).stdout
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "states.sto")
@@ -73,6 +83,28 @@ def main():
         # The path overload reads through TimeSeriesTable (STOFileAdapter): it must agree.
         traj_table = osim.StatesTrajectory.createFromStatesStorage(model, path)
         assert traj.getSize() == traj_table.getSize() == len(rows), (traj.getSize(), traj_table.getSize(), len(rows))
+        # The same run's .mot: Storage reads it in degrees, and the model's SimbodyEngine converts it to radians
+        # as OpenSim's tools do; every coordinate of gait2392 in it must then equal the .sto's value.
+        mot_path = os.path.join(tmp, "coordinates.mot")
+        with open(mot_path, "w") as f:
+            f.write(mot_text)
+        mot = osim.Storage(mot_path)
+        mot_in_degrees = mot.isInDegrees()
+        model.getSimbodyEngine().convertDegreesToRadians(mot)
+        mot_labels = [mot.getColumnLabels().get(i) for i in range(mot.getColumnLabels().getSize())]
+        mot_worst = 0.0
+        mot_compared = 0
+        coordinate_set = model.getCoordinateSet()
+        for k in range(mot.getSize()):
+            data = mot.getStateVector(k).getData()
+            for j, name in enumerate(mot_labels[1:]):
+                if not coordinate_set.contains(name):
+                    continue
+                joint = coordinate_set.get(name).getJoint().getName()
+                sto_value = rows[k][column_of(labels, f"/jointset/{joint}/{name}/value")]
+                mot_worst = max(mot_worst, abs(data.get(j) - sto_value))
+                mot_compared += 1
+        log(".mot: in degrees", mot_in_degrees, "rows", mot.getSize(), "worst |mot rad - sto|", mot_worst)
 
     # Every state variable, as the model reads it back, against the number the file holds.
     worst = 0.0
@@ -118,6 +150,13 @@ def main():
             "n_states": traj.getSize(),
             "times": [traj.get(k).getTime() for k in range(traj.getSize())],
             "worst_read_minus_file": worst,
+            "mot": {
+                "cli_args": mot_args,
+                "in_degrees": mot_in_degrees,
+                "rows": mot.getSize(),
+                "values_compared": mot_compared,
+                "worst_radians_minus_sto": mot_worst,
+            },
             "samples": samples,
         },
     )

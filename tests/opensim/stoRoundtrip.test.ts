@@ -15,6 +15,7 @@ interface Fixture {
   n_states: number;
   times: number[];
   worst_read_minus_file: number;
+  mot: { in_degrees: boolean; rows: number; values_compared: number; worst_radians_minus_sto: number };
   samples: {
     index: number;
     time: number;
@@ -84,5 +85,15 @@ describe('our .sto read back by OpenSim 4.6 into a StatesTrajectory', () => {
       // Measured: at most 7.2e-5 of the force (sar_r at 1.5 N; vas_int_l 2.2e-5 at 413 N): the same fiber length on our path lengths and OpenSim's.
       expect(Math.abs(ours - m.tendon_force), name).toBeLessThan(1e-4 * m.tendon_force);
     }
+  });
+
+  it("reads the same run's .mot in degrees: converted to radians, gait2392's coordinates equal the .sto's", () => {
+    // Storage(file).isInDegrees() and SimbodyEngine.convertDegreesToRadians, as OpenSim's tools read a motion.
+    expect(fixture.mot.in_degrees).toBe(true);
+    expect(fixture.mot.rows).toBe(fixture.n_states);
+    // 19 of gait2392's 23 coordinates are the ragdoll's (no subtalar or mtp joints), at every row.
+    expect(fixture.mot.values_compared).toBe(19 * fixture.n_states);
+    // Measured: 1.1e-16 rad (degrees and back).
+    expect(fixture.mot.worst_radians_minus_sto).toBeLessThan(1e-15);
   });
 });
