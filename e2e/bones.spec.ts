@@ -8,7 +8,8 @@ import { decodeBoneAsset } from '../src/model/mesh/boneAsset.ts';
 import { RAGDOLL_BODIES } from '../src/model/ragdoll/spec.ts';
 import { open, physicsStep, simStep } from './helpers.ts';
 
-const asset = decodeBoneAsset(new Uint8Array(readFileSync('public/bones.bin')));
+// Chromium here renders with SwiftShader: the app takes the bones simplified for software rendering.
+const asset = decodeBoneAsset(new Uint8Array(readFileSync('public/bones-software.bin')));
 const BONE_TRIANGLES = asset.meshes
   .filter((m) => (RAGDOLL_BODIES as readonly string[]).includes(m.body))
   .reduce((s, m) => s + m.triangles.length / 3, 0);
@@ -53,7 +54,7 @@ test('the bones load after the first frame and are drawn, filling the view', asy
   await expect(page.locator('body[data-bones="loaded"]')).toBeAttached();
   await expect(scene(page)).toHaveAttribute('data-view', 'bones');
   await expect(scene(page)).toHaveAttribute('data-bone-triangles', String(BONE_TRIANGLES));
-  expect(BONE_TRIANGLES).toBeGreaterThan(20_000);
+  expect(BONE_TRIANGLES).toBeGreaterThan(10_000);
   const rows = await boneRows(page);
   // The whole body, at least half the view's height, none of it cut off at the top or bottom.
   expect((rows.bottom - rows.top) / rows.height).toBeGreaterThan(0.5);
@@ -69,7 +70,7 @@ test('the first frame does not wait for the bones', async ({ page }) => {
     release = resolve;
   });
   let requested = false;
-  await page.route('**/bones.bin', async (route) => {
+  await page.route('**/bones-software.bin', async (route) => {
     requested = true;
     await held;
     await route.continue();
@@ -80,7 +81,7 @@ test('the first frame does not wait for the bones', async ({ page }) => {
   await expect(scene(page)).toHaveAttribute('data-view', 'simple');
   const order = await page.evaluate(() => {
     const first = performance.getEntriesByName('musclepose:first-frame')[0]!.startTime;
-    const bones = performance.getEntriesByType('resource').filter((e) => e.name.endsWith('/bones.bin'));
+    const bones = performance.getEntriesByType('resource').filter((e) => e.name.endsWith('/bones-software.bin'));
     return { first, bonesStart: bones[0]?.startTime ?? null };
   });
   expect(requested).toBe(true);
@@ -91,7 +92,7 @@ test('the first frame does not wait for the bones', async ({ page }) => {
   await expect(scene(page)).toHaveAttribute('data-view', 'bones');
   const timing = await page.evaluate(() => {
     const first = performance.getEntriesByName('musclepose:first-frame')[0]!.startTime;
-    const bones = performance.getEntriesByType('resource').find((e) => e.name.endsWith('/bones.bin'));
+    const bones = performance.getEntriesByType('resource').find((e) => e.name.endsWith('/bones-software.bin'));
     return { first, bonesStart: bones!.startTime };
   });
   expect(timing.bonesStart).toBeGreaterThanOrEqual(timing.first);

@@ -135,18 +135,25 @@ async function main(): Promise<void> {
 
     // Let the JIT and the simulation settle, then count frames and simulated time together. A frame counts when
     // the app drew a new simulation frame (the fps readout's data-frames), not every animation-frame callback.
+    // The bone meshes come after the first frame: counted only once they are drawn (or have failed).
+    await page.locator('body[data-bones="loaded"], body[data-bones="failed"]').waitFor({ state: 'attached' });
     await page.waitForTimeout(2000);
     const canvas = (await page.evaluate(`(() => {
       const c = document.querySelector('[data-testid="scene"]');
       return { width: c.width, height: c.height, cssWidth: c.clientWidth, cssHeight: c.clientHeight,
-        devicePixelRatio: window.devicePixelRatio };
+        devicePixelRatio: window.devicePixelRatio, view: c.dataset.view, triangles: c.dataset.boneTriangles,
+        bones: document.body.dataset.bones };
     })()`)) as {
       width: number;
       height: number;
       cssWidth: number;
       cssHeight: number;
       devicePixelRatio: number;
+      view: string;
+      triangles: string;
+      bones: string;
     };
+    print(`bodies drawn as: ${canvas.view} (bones ${canvas.bones}, ${canvas.triangles} bone triangles)`);
     print(
       `canvas: ${canvas.width} x ${canvas.height} drawing-buffer px for ${canvas.cssWidth} x ${canvas.cssHeight} CSS px ` +
         `(pixel ratio ${(canvas.width / canvas.cssWidth).toFixed(2)}, devicePixelRatio ${canvas.devicePixelRatio})`,

@@ -1,7 +1,10 @@
 // Converts OpenSim's bone meshes (.vtp) into the app's compact bones file, placed on the ragdoll's bodies:
 // gait2392's legs, pelvis, spine, ribs, skull and jaw on their bodies, arm26's right arm fitted to both of the
-// ragdoll's arms (mirrored for the left). Each placed mesh is simplified by vertex clustering (--cell, metres).
-// Usage: npx tsx scripts/convert-bones.ts [--opensim ../shared/opensim] [--cell 0.004] [--out public/bones.bin]
+// ragdoll's arms (mirrored for the left). Each placed mesh is simplified by vertex clustering on a grid of
+// --cell metres into public/bones.bin (drawn where a GPU draws), and of --software-cell metres into
+// public/bones-software.bin (drawn by a software rasteriser, SwiftShader, whose cost grows with the triangles).
+// Usage: npx tsx scripts/convert-bones.ts [--opensim ../shared/opensim] [--cell 0.004] [--software-cell 0.012]
+//   [--out public]
 import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { inflateSync } from 'node:zlib';
@@ -47,9 +50,13 @@ async function sources(osimPath: string, geometry: string, bodies: ReadonlySet<s
 
 async function main(argv: string[]): Promise<void> {
   const opensim = flag(argv, '--opensim', '../shared/opensim');
-  const out = flag(argv, '--out', 'public/bones.bin');
-  const cell = Number(flag(argv, '--cell', '0.004'));
-  if (!(cell > 0)) throw new Error(`--cell ${cell}: a positive size in metres`);
+  const out = flag(argv, '--out', 'public');
+  const cells = {
+    'bones.bin': Number(flag(argv, '--cell', '0.004')),
+    'bones-software.bin': Number(flag(argv, '--software-cell', '0.012')),
+  };
+  for (const [file, cell] of Object.entries(cells))
+    if (!(cell > 0)) throw new Error(`the cell for ${file}, ${cell}: not a positive size in metres`);
   const geometry = join(opensim, 'Geometry');
   const model = parseModel(JSON.parse(readFileSync('public/muscles.json', 'utf8')));
   const spec = buildRagdollSpec(model);
@@ -70,25 +77,28 @@ async function main(argv: string[]): Promise<void> {
     elbow: elbow.offset.translation,
     wrist: vec3(w[0], w[1], w[2]),
   });
-  const meshes: BoneMesh[] = [];
-  const perBody = new Map<string, { before: number; after: number }>();
-  for (const m of placed) {
-    const simple = clusterVertices(m, cell);
-    const row = perBody.get(m.body) ?? { before: 0, after: 0 };
-    row.before += m.triangles.length / 3;
-    row.after += simple.triangles.length / 3;
-    perBody.set(m.body, row);
-    if (simple.triangles.length > 0) meshes.push({ name: m.name, body: m.body, ...simple });
+  for (const [file, cell] of Object.entries(cells)) {
+    const meshes: BoneMesh[] = [];
+    const perBody = new Map<string, { before: number; after: number }>();
+    for (const m of placed) {
+      const simple = clusterVertices(m, cell);
+      const row = perBody.get(m.body) ?? { before: 0, after: 0 };
+      row.before += m.triangles.length / 3;
+      row.after += simple.triangles.length / 3;
+      perBody.set(m.body, row);
+      if (simple.triangles.length > 0) meshes.push({ name: m.name, body: m.body, ...simple });
+    }
+    const bytes = encodeBoneAsset({ credit: BONES_CREDIT, license: LICENSE, meshes });
+    const path = join(out, file);
+    writeFileSync(path, bytes);
+    const rows = [...perBody].map(([body, row]) => `${body} ${row.before} -> ${row.after}`);
+    console.error(`triangles: ${rows.join(', ')}`);
+    const total = meshes.reduce((s, m) => s + m.triangles.length / 3, 0);
+    const vertices = meshes.reduce((s, m) => s + m.positions.length / 3, 0);
+    console.error(
+      `${path}: ${meshes.length} meshes, ${vertices} vertices, ${total} triangles, ${bytes.length} bytes (cell ${cell} m)`,
+    );
   }
-  const bytes = encodeBoneAsset({ credit: BONES_CREDIT, license: LICENSE, meshes });
-  writeFileSync(out, bytes);
-  for (const [body, row] of perBody)
-    console.error(`${body.padEnd(10)} ${row.before} -> ${row.after} triangles`);
-  const total = meshes.reduce((s, m) => s + m.triangles.length / 3, 0);
-  const vertices = meshes.reduce((s, m) => s + m.positions.length / 3, 0);
-  console.error(
-    `${out}: ${meshes.length} meshes, ${vertices} vertices, ${total} triangles, ${bytes.length} bytes (cell ${cell} m)`,
-  );
 }
 
 main(process.argv.slice(2)).catch((e: unknown) => {

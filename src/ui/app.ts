@@ -510,7 +510,7 @@ export class App {
   private loadBones(): void {
     const body = this.doc.body;
     body.dataset.bones = 'loading';
-    loadBones(this.doc.baseURI).then(
+    loadBones(this.doc.baseURI, this.view.quality.software).then(
       (asset) => {
         this.view.setBones(asset);
         body.dataset.bones = 'loaded';

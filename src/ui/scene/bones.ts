@@ -6,12 +6,18 @@ import { type BoneAsset, decodeBoneAsset } from '../../model/mesh/boneAsset.ts';
 import { vertexNormals } from '../../model/mesh/ops.ts';
 import type { BoneGeometry } from './bodies.ts';
 
-/** The bones file, relative to the page. */
+/**
+ * The bones files, relative to the page: simplified on a 4 mm grid where a GPU draws, on a 12 mm grid for a
+ * software rasteriser (SwiftShader's cost grows with the triangles; at the default view a 12 mm cell is about
+ * 3 pixels).
+ */
 export const BONES_FILE = 'bones.bin';
+export const BONES_SOFTWARE_FILE = 'bones-software.bin';
 
-export async function loadBones(base: string): Promise<BoneAsset> {
-  const response = await fetch(new URL(BONES_FILE, base));
-  if (!response.ok) throw new Error(`${BONES_FILE}: HTTP ${response.status}`);
+export async function loadBones(base: string, software: boolean): Promise<BoneAsset> {
+  const file = software ? BONES_SOFTWARE_FILE : BONES_FILE;
+  const response = await fetch(new URL(file, base));
+  if (!response.ok) throw new Error(`${file}: HTTP ${response.status}`);
   return decodeBoneAsset(new Uint8Array(await response.arrayBuffer()));
 }
 

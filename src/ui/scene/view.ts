@@ -90,6 +90,11 @@ export class SceneView {
   /** Placeholder objects that compiled the shaders before the first frame; dropped after the first draw. */
   private warm: { bodies: BodyMeshes; muscles: MuscleLines } | null = null;
   private bodies: BodyMeshes | null = null;
+  /**
+   * Under the bones, the capsules cast the shadow (their own mesh hidden): the bones' tens of thousands of
+   * triangles drawn a second time, flattened, cost as much again in SwiftShader, for a shadow that looks the same.
+   */
+  private caster: BodyMeshes | null = null;
   /** The pose controller's target pose, drawn translucent (hidden while pose control is off). */
   private ghost: BodyMeshes | null = null;
   private muscles: MuscleLines | null = null;
@@ -339,6 +344,7 @@ export class SceneView {
     this.scene.add(this.ghost.root);
     this.muscles = new MuscleLines(layout, this.renderer.getPixelRatio(), this.quality.colourManaged);
     this.scene.add(this.bodies.root, this.muscles.root);
+    if (this.caster) this.scene.add(this.caster.root);
     const slots = layout.pointCapacity.reduce((s, c) => s + c, 0);
     this.points = new Float32Array(3 * slots);
     this.screen = new Float32Array(3 * slots);
@@ -351,8 +357,12 @@ export class SceneView {
   /** The bodies as drawn: bone meshes when loaded and wanted, else the capsules. */
   private bodyMeshes(layout: SimLayout): BodyMeshes {
     const bones = this.boneAsset && !this.simple ? boneGeometryOf(this.boneAsset, layout) : null;
-    const bodies = new BodyMeshes(layout, this.lights, this.shadow, false, bones);
+    const bodies = new BodyMeshes(layout, this.lights, bones ? null : this.shadow, false, bones);
+    this.caster?.dispose();
+    this.caster = null;
     if (bones) {
+      this.caster = new BodyMeshes(layout, this.lights, this.shadow);
+      this.caster.mesh.visible = false;
       const material = bodies.mesh.material as THREE.Material;
       material.polygonOffset = true;
       material.polygonOffsetFactor = BONE_DEPTH_OFFSET;
@@ -383,8 +393,12 @@ export class SceneView {
     this.bodies.dispose();
     this.bodies = this.bodyMeshes(this.layout);
     this.scene.add(this.bodies.root);
-    if (this.bench) this.bodies.setFixture(this.bench, BENCH_COLOUR);
-    if (this.lastBodies.length > 0) this.bodies.update(this.lastBodies);
+    if (this.caster) this.scene.add(this.caster.root);
+    for (const b of [this.bodies, this.caster]) {
+      if (!b) continue;
+      if (this.bench) b.setFixture(this.bench, BENCH_COLOUR);
+      if (this.lastBodies.length > 0) b.update(this.lastBodies);
+    }
     this.needsRender = true;
   }
 
@@ -412,6 +426,7 @@ export class SceneView {
   update(frame: FrameBuffers): void {
     if (!this.bodies || !this.muscles || !this.layout) return;
     this.bodies.update(frame.bodies);
+    this.caster?.update(frame.bodies);
     if (this.lastBodies.length !== frame.bodies.length)
       this.lastBodies = new Float32Array(frame.bodies.length);
     this.lastBodies.set(frame.bodies);
@@ -525,6 +540,7 @@ export class SceneView {
     this.bench?.dispose();
     this.bench = layout.config.pelvis === 'fixed' ? bench : null;
     this.bodies!.setFixture(this.bench, BENCH_COLOUR);
+    this.caster?.setFixture(this.bench, BENCH_COLOUR);
     for (const g of [post, seat]) g.dispose();
     if (!this.bench) bench.dispose();
     this.shadow.floorY = floor;
@@ -611,6 +627,7 @@ export class SceneView {
     this.resize.disconnect();
     this.controls.dispose();
     this.bodies?.dispose();
+    this.caster?.dispose();
     this.ghost?.dispose();
     this.muscles?.dispose();
     this.warm?.bodies.dispose();

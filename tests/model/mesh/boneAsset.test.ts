@@ -83,8 +83,8 @@ describe('encodeBoneAsset / decodeBoneAsset', () => {
   });
 });
 
-describe('public/bones.bin', () => {
-  const asset = decodeBoneAsset(new Uint8Array(readFileSync(join(ROOT, 'public', 'bones.bin'))));
+describe.each(['bones.bin', 'bones-software.bin'])('public/%s', (file) => {
+  const asset = decodeBoneAsset(new Uint8Array(readFileSync(join(ROOT, 'public', file))));
   const spec = buildRagdollSpec(loadRepoModel());
   const on = (body: string) => asset.meshes.filter((m) => m.body === body);
   const box = (body: string) => bounds(Float64Array.from(on(body).flatMap((m) => [...m.positions])));
