@@ -81,7 +81,9 @@ test('the first frame does not wait for the bones', async ({ page }) => {
   await expect(scene(page)).toHaveAttribute('data-view', 'simple');
   const order = await page.evaluate(() => {
     const first = performance.getEntriesByName('musclepose:first-frame')[0]!.startTime;
-    const bones = performance.getEntriesByType('resource').filter((e) => e.name.endsWith('/bones-software.bin'));
+    const bones = performance
+      .getEntriesByType('resource')
+      .filter((e) => e.name.endsWith('/bones-software.bin'));
     return { first, bonesStart: bones[0]?.startTime ?? null };
   });
   expect(requested).toBe(true);
@@ -92,7 +94,9 @@ test('the first frame does not wait for the bones', async ({ page }) => {
   await expect(scene(page)).toHaveAttribute('data-view', 'bones');
   const timing = await page.evaluate(() => {
     const first = performance.getEntriesByName('musclepose:first-frame')[0]!.startTime;
-    const bones = performance.getEntriesByType('resource').find((e) => e.name.endsWith('/bones-software.bin'));
+    const bones = performance
+      .getEntriesByType('resource')
+      .find((e) => e.name.endsWith('/bones-software.bin'));
     return { first, bonesStart: bones!.startTime };
   });
   expect(timing.bonesStart).toBeGreaterThanOrEqual(timing.first);
@@ -221,4 +225,27 @@ test('the camera follows the free pelvis over the ground', async ({ page }) => {
   expect(Math.abs(target[0]! - (cam[3]! + dx))).toBeLessThan(0.0011);
   expect(Math.abs(target[1]! - cam[4]!)).toBeLessThan(0.0011);
   expect(Math.abs(target[2]! - (cam[5]! + dz))).toBeLessThan(0.0011);
+});
+
+test.describe('on a portrait phone (390 x 844, touch)', () => {
+  test.use({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true });
+
+  test('the whole body fills at least half the view height', async ({ page }) => {
+    await open(page, '#pelvis=fixed&preset=seed&steps=1');
+    await expect(page.locator('body[data-bones="loaded"]')).toBeAttached();
+    const rows = await boneRows(page);
+    expect((rows.bottom - rows.top) / rows.height).toBeGreaterThan(0.5);
+    expect(rows.top).toBeGreaterThan(0);
+    expect(rows.bottom).toBeLessThan(rows.height - 1);
+  });
+});
+
+test('in a wide, low window the whole body is framed by its height', async ({ page }) => {
+  await page.setViewportSize({ width: 1600, height: 560 });
+  await open(page, '#pelvis=free&preset=seed&target=&steps=1');
+  await expect(page.locator('body[data-bones="loaded"]')).toBeAttached();
+  const rows = await boneRows(page);
+  expect((rows.bottom - rows.top) / rows.height).toBeGreaterThan(0.5);
+  expect(rows.top).toBeGreaterThan(0);
+  expect(rows.bottom).toBeLessThan(rows.height - 1);
 });
