@@ -171,7 +171,8 @@ export function frameTransferables(frame: FrameBuffers): ArrayBuffer[] {
 export const RECORDING_INTERVAL = 0.01;
 /**
  * Most samples the recording keeps; past it the oldest go first. 5 minutes simulated at RECORDING_INTERVAL:
- * 337 doubles a sample for the ragdoll (30 coordinates, 92 muscles), so about 81 MB at the most.
+ * 337 doubles a sample for the ragdoll (30 coordinates, 92 muscles), so about 81 MB at the most, and as much
+ * again for a moment while a `recording` answer is copied out (measured: 162 MB of array buffers, the copy 0.3 s).
  */
 export const MAX_RECORDING_SAMPLES = 30_000;
 

@@ -2,6 +2,7 @@
 // number read back as the double written.
 import { describe, expect, it } from 'vitest';
 import { checkName, motColumns, writeMot } from '../../../src/model/motion/mot.ts';
+import { readMotion } from '../../../src/model/motion/read.ts';
 import type { MotionSamples } from '../../../src/model/motion/samples.ts';
 import { loadRepoModel } from '../../helpers/model.ts';
 
@@ -70,5 +71,24 @@ describe('writeMot', () => {
   it('marks only the translations as not rotational', () => {
     const cols = motColumns(['pelvis_tx', 'pelvis_tilt', 'neck_bending', 'pelvis_tz'], model.coordinates);
     expect(cols.map((c) => c.rotational)).toEqual([false, true, true, false]);
+  });
+
+  it("reads back through the project's motion reader: in degrees, every value as written", () => {
+    const s = samples();
+    const m = readMotion(
+      writeMot('musclepose coordinates', s, motColumns(s.coordinates, model.coordinates)),
+      {
+        fileName: 'run.mot',
+      },
+    );
+    expect(m.name).toBe('musclepose coordinates');
+    expect(m.version).toBe(1);
+    expect(m.inDegrees).toBe(true);
+    expect(m.degreesFrom).toBe('header');
+    expect(m.labels).toEqual(s.coordinates);
+    expect(m.warnings).toEqual([]);
+    expect(Array.from(m.time)).toEqual([0, 0.01]);
+    expect(m.values[3]).toBe(0.9500000001);
+    expect((m.values[4]! * Math.PI) / 180).toBeCloseTo(-1.0471975511965976, 15);
   });
 });
