@@ -16,13 +16,15 @@ import type { KinematicTree } from '../kinematics/tree.ts';
 import { atan2 } from '../math/libm.ts';
 import type { Mat3 } from '../math/mat3.ts';
 import * as m3 from '../math/mat3.ts';
-import { toMat3 } from '../math/quat.ts';
+import { fromMat3, rotateInto, toMat3 } from '../math/quat.ts';
 import { compose, IDENTITY_TRANSFORM, inverse, type Transform } from '../math/transform.ts';
 import type { MultibodyDescription, MultibodyJoint } from './description.ts';
 
 const MAX_ITERATIONS = 8;
 /** rad or m: a Gauss-Newton step below this ends the solve (double precision's reach on these sizes). */
 const TOLERANCE = 1e-13;
+/** rad or m: a Gauss-Newton step this small is the last one needed (its square is below TOLERANCE). */
+const CONVERGED = 1e-7;
 
 interface JointFit {
   readonly joint: number;
@@ -34,6 +36,45 @@ interface JointFit {
   readonly childBody: number;
   /** The engine joint holding it to one axis (revolute, prismatic), read directly; null: fitted. */
   readonly axial: MultibodyJoint | null;
+  /** The axial joint's frames in their bodies: translation and quaternion (POSE_STRIDE each). */
+  readonly frame1: Float64Array;
+  readonly frame2: Float64Array;
+}
+
+/** frame (translation, quaternion) of body b (-1: ground) in ground, into out[o..o+6]. */
+function frameInGround(
+  poses: Float64Array,
+  b: number,
+  frame: Float64Array,
+  out: Float64Array,
+  o: number,
+): void {
+  const fx = frame[3]!;
+  const fy = frame[4]!;
+  const fz = frame[5]!;
+  const fw = frame[6]!;
+  if (b < 0) {
+    out.set(frame, o);
+    return;
+  }
+  const k = POSE_STRIDE * b;
+  const px = poses[k + 3]!;
+  const py = poses[k + 4]!;
+  const pz = poses[k + 5]!;
+  const pw = poses[k + 6]!;
+  rotateInto(px, py, pz, pw, frame[0]!, frame[1]!, frame[2]!, out, o);
+  out[o] = out[o]! + poses[k]!;
+  out[o + 1] = out[o + 1]! + poses[k + 1]!;
+  out[o + 2] = out[o + 2]! + poses[k + 2]!;
+  out[o + 3] = pw * fx + px * fw + py * fz - pz * fy;
+  out[o + 4] = pw * fy - px * fz + py * fw + pz * fx;
+  out[o + 5] = pw * fz + px * fy - py * fx + pz * fw;
+  out[o + 6] = pw * fw - px * fx - py * fy - pz * fz;
+}
+
+function packFrame(t: Transform): Float64Array {
+  const r = fromMat3(t.rotation);
+  return Float64Array.of(t.translation.x, t.translation.y, t.translation.z, r.x, r.y, r.z, r.w);
 }
 
 const TWO_PI = 2 * Math.PI;
@@ -42,6 +83,7 @@ export class MultibodyCoordinates {
   /** Coordinate values, tree order. */
   readonly q: Float64Array;
   private readonly fits: readonly JointFit[];
+  private readonly scratch = new Float64Array(17);
 
   constructor(private readonly description: MultibodyDescription) {
     const { tree, held } = description;
@@ -53,6 +95,7 @@ export class MultibodyCoordinates {
       const translation = j.coordinates.slice(3).some((c) => c >= 0 && !held[c] && !turning.has(c));
       const engine = description.engineJoint[k]!;
       const made = engine < 0 ? null : description.joints[engine]!;
+      const axial = made !== null && (made.kind === 'revolute' || made.kind === 'prismatic') ? made : null;
       return [
         {
           joint: k,
@@ -60,7 +103,9 @@ export class MultibodyCoordinates {
           translation: translation || turning.size === 0,
           parentBody: tree.bodyIndex.get(j.parent)! - 1,
           childBody: tree.bodyIndex.get(j.child)! - 1,
-          axial: made !== null && (made.kind === 'revolute' || made.kind === 'prismatic') ? made : null,
+          axial,
+          frame1: packFrame(axial?.frame1 ?? IDENTITY_TRANSFORM),
+          frame2: packFrame(axial?.frame2 ?? IDENTITY_TRANSFORM),
         },
       ];
     });
@@ -80,25 +125,32 @@ export class MultibodyCoordinates {
 
   private readAxial(fit: JointFit, made: MultibodyJoint, poses: Float64Array): void {
     const j = this.description.tree.joints[fit.joint]!;
-    const parent = fit.parentBody < 0 ? IDENTITY_TRANSFORM : poseOf(poses, fit.parentBody);
-    const a = compose(parent, made.frame1);
-    const b = compose(poseOf(poses, fit.childBody), made.frame2);
+    const t = this.scratch;
+    // The engine frames in ground: A = X_G,parent frame1, B = X_G,child frame2 (quaternions, allocation-free).
+    frameInGround(poses, fit.parentBody, fit.frame1, t, 0);
+    frameInGround(poses, fit.childBody, fit.frame2, t, 7);
+    const ax = t[3]!;
+    const ay = t[4]!;
+    const az = t[5]!;
+    const aw = t[6]!;
     const f = j.functions[made.axis]!;
     const c = made.coordinate;
     let theta: number;
     if (made.kind === 'revolute') {
-      const r = m3.multiply(m3.transpose(a.rotation), b.rotation);
-      theta = atan2(r[7] - r[5], r[4] + r[8]);
+      const bx = t[10]!;
+      const by = t[11]!;
+      const bz = t[12]!;
+      const bw = t[13]!;
+      // conj(A) B: a turn about x by theta (its x and w parts; y and z are the engine's joint error).
+      const rx = aw * bx - ax * bw - ay * bz + az * by;
+      const rw = aw * bw + ax * bx + ay * by + az * bz;
+      theta = 2 * atan2(rx, rw);
       // The engine's angle is taken within a turn of the last theta (an angle may go past half a turn).
       const last = f.value(this.q[c]!);
       theta += TWO_PI * Math.round((last - theta) / TWO_PI);
     } else {
-      const d = m3.apply(m3.transpose(a.rotation), {
-        x: b.translation.x - a.translation.x,
-        y: b.translation.y - a.translation.y,
-        z: b.translation.z - a.translation.z,
-      });
-      theta = d.x;
+      rotateInto(-ax, -ay, -az, aw, t[7]! - t[0]!, t[8]! - t[1]!, t[9]! - t[2]!, t, 14);
+      theta = t[14]!;
     }
     let q = this.q[c]!;
     for (let it = 0; it < MAX_ITERATIONS; it++) {
@@ -144,7 +196,10 @@ export class MultibodyCoordinates {
         q[c] = q[c]! + step[col]!;
         largest = Math.max(largest, Math.abs(step[col]!));
       });
-      if (largest < TOLERANCE) break;
+      // The fit has no residual at the solution (the joint's own motion reproduces the pose it is fitted to,
+      // rotation alone where the translation is the engine's), so Gauss-Newton converges quadratically: a step
+      // below CONVERGED leaves an error of its square's order, far below TOLERANCE.
+      if (largest < CONVERGED) break;
     }
   }
 }
