@@ -1,7 +1,14 @@
 // Validates an app model (public/muscles.json): the valibot schema, then the cross-references the schema
 // cannot see. Errors name the field path and the muscle/body/joint by name.
 import * as v from 'valibot';
-import { type AnyModel, AnyModelSchema, type Model, ModelSchema, type OsimFunction } from './schema.ts';
+import {
+  type AnyModel,
+  AnyModelSchema,
+  isCustomJoint,
+  type Model,
+  ModelSchema,
+  type OsimFunction,
+} from './schema.ts';
 
 /** An invalid model; the message lists up to MAX_LISTED issues as "path (name).field: problem". */
 export class ModelError extends Error {
@@ -67,6 +74,12 @@ function crossReferenceIssues(model: AnyModel): string[] {
     else if (parentOf.has(j.child))
       at(`${jp}.child`, `body "${j.child}" is already the child of another joint`);
     else parentOf.set(j.child, j.parent);
+    if (!isCustomJoint(j)) {
+      j.coordinates.forEach((c, ci) => {
+        if (!coordinates.has(c)) at(`${jp}.coordinates[${ci}]`, `unknown coordinate "${c}"`);
+      });
+      return;
+    }
     j.spatialTransform.forEach((a, ai) => {
       const ap = `${jp}.spatialTransform[${ai}] (${a.name})`;
       a.coordinates.forEach((c, ci) => {
@@ -91,7 +104,33 @@ function crossReferenceIssues(model: AnyModel): string[] {
     if (!joints.has(c.joint)) at(`coordinates[${ci}] (${c.name}).joint`, `unknown joint "${c.joint}"`);
   });
 
+  const wrapObjects = new Set((model.wrapObjects ?? []).map((w) => w.name));
+  uniqueNames('wrapObjects', model.wrapObjects ?? [], at);
+  (model.wrapObjects ?? []).forEach((w, wi) => {
+    if (!frames.has(w.body)) at(`wrapObjects[${wi}] (${w.name}).body`, `unknown body "${w.body}"`);
+  });
+  const dependents = new Set<string>();
+  (model.constraints ?? []).forEach((c, ci) => {
+    const cp = `constraints[${ci}] (${c.name})`;
+    for (const k of ['independent', 'dependent'] as const) {
+      if (!coordinates.has(c[k])) at(`${cp}.${k}`, `unknown coordinate "${c[k]}"`);
+    }
+    if (c.independent === c.dependent) at(`${cp}.dependent`, 'a coordinate coupled to itself');
+    if (dependents.has(c.dependent)) at(`${cp}.dependent`, `"${c.dependent}" is already coupled`);
+    dependents.add(c.dependent);
+    splineLengths(`${cp}.function`, c.function, at);
+  });
+  uniqueNames('actuators', model.actuators ?? [], at);
+  (model.actuators ?? []).forEach((a, ai) => {
+    if (!coordinates.has(a.coordinate))
+      at(`actuators[${ai}] (${a.name}).coordinate`, `unknown coordinate "${a.coordinate}"`);
+  });
+
   model.muscles.forEach((m, mi) => {
+    (m.wraps ?? []).forEach((w, wi) => {
+      if (!wrapObjects.has(w.wrapObject))
+        at(`muscles[${mi}] (${m.name}).wraps[${wi}].wrapObject`, `unknown wrap object "${w.wrapObject}"`);
+    });
     m.path.forEach((p, pi) => {
       const pp = `muscles[${mi}] (${m.name}).path[${pi}] (${p.name})`;
       if (!frames.has(p.body)) at(`${pp}.body`, `unknown body "${p.body}"`);
@@ -126,6 +165,7 @@ function splineLengths(path: string, f: OsimFunction, at: (p: string, m: string)
   if (f.type === 'simmSpline' && f.x.length !== f.y.length) {
     at(`${path}.y`, `spline has ${f.x.length} x values but ${f.y.length} y values`);
   }
+  if (f.type === 'multiplier') splineLengths(`${path}.function`, f.function, at);
 }
 
 /** Walks parent links from `body`; false on a cycle (the walk is bounded by the number of links). */

@@ -15,8 +15,8 @@ export const RangeSchema = v.pipe(
   v.check(([lo, hi]) => lo <= hi, 'range minimum exceeds its maximum'),
 );
 
-/** OpenSim Function subclasses used by gait2392. */
-export const FunctionSchema = v.variant('type', [
+/** OpenSim Function subclasses the reader knows (gait2392 uses the first three). */
+export const FunctionSchema: v.GenericSchema<OsimFunction> = v.variant('type', [
   v.object({ type: v.literal('constant'), value: finite }),
   /** OpenSim LinearFunction: f(x) = coefficients[0] * x + coefficients[1]. */
   v.object({ type: v.literal('linear'), coefficients: v.tuple([finite, finite]) }),
@@ -30,12 +30,26 @@ export const FunctionSchema = v.variant('type', [
     ),
     y: v.pipe(v.array(finite), v.minLength(2)),
   }),
+  /** OpenSim PolynomialFunction: coefficients from the highest power down (c[0] x^n + ... + c[n]). */
+  v.object({ type: v.literal('polynomial'), coefficients: v.pipe(v.array(finite), v.minLength(1)) }),
+  /** OpenSim MultiplierFunction: scale times another function. */
+  v.object({
+    type: v.literal('multiplier'),
+    scale: finite,
+    function: v.lazy(() => FunctionSchema),
+  }),
 ]);
-export type OsimFunction = v.InferOutput<typeof FunctionSchema>;
+export type OsimFunction =
+  | { type: 'constant'; value: number }
+  | { type: 'linear'; coefficients: [number, number] }
+  | { type: 'simmSpline'; x: number[]; y: number[] }
+  | { type: 'polynomial'; coefficients: number[] }
+  | { type: 'multiplier'; scale: number; function: OsimFunction };
 
 export const BodySchema = v.object({
   name,
-  mass: positive,
+  /** Zero for a massless body (arm26's base, welded to ground). */
+  mass: nonNegative,
   /** Centre of mass in the body frame. */
   massCenter: Vec3Schema,
   /** [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] about the centre of mass, in the body frame (OpenSim's order). */
@@ -72,6 +86,126 @@ export const JointSchema = v.object({
   spatialTransform: v.pipe(v.array(TransformAxisSchema), v.length(6)),
 });
 export type Joint = v.InferOutput<typeof JointSchema>;
+
+/**
+ * The joints OpenSim builds on one Simbody mobilizer (PinJoint: MobilizedBody::Pin, ...), their coordinates in
+ * the mobilizer's order. How each moves is src/model/kinematics/joint.ts's.
+ */
+export const MobilizerJointTypes = [
+  'WeldJoint',
+  'PinJoint',
+  'SliderJoint',
+  'UniversalJoint',
+  'GimbalJoint',
+  'BallJoint',
+  'PlanarJoint',
+  'FreeJoint',
+] as const;
+export type MobilizerJointType = (typeof MobilizerJointTypes)[number];
+
+/** How many coordinates each mobilizer joint has (Simbody's mobilities). */
+export const MOBILITIES: Readonly<Record<MobilizerJointType, number>> = {
+  WeldJoint: 0,
+  PinJoint: 1,
+  SliderJoint: 1,
+  UniversalJoint: 2,
+  GimbalJoint: 3,
+  BallJoint: 3,
+  PlanarJoint: 3,
+  FreeJoint: 6,
+};
+
+export const MobilizerJointSchema = v.pipe(
+  v.object({
+    name,
+    type: v.picklist(MobilizerJointTypes),
+    parent: name,
+    child: name,
+    parentFrame: FrameSchema,
+    childFrame: FrameSchema,
+    /** The joint's coordinates, in the mobilizer's order (BallJoint: rotations about x, y, z). */
+    coordinates: v.array(name),
+  }),
+  v.check(
+    (j) => j.coordinates.length === MOBILITIES[j.type],
+    (issue) => `a ${issue.input.type} has ${MOBILITIES[issue.input.type]} coordinates`,
+  ),
+);
+export type MobilizerJoint = v.InferOutput<typeof MobilizerJointSchema>;
+
+/** Any joint the reader knows: a CustomJoint, or one of the mobilizer joints. */
+export const AnyJointSchema = v.union([JointSchema, MobilizerJointSchema]);
+export type AnyJoint = Joint | MobilizerJoint;
+
+export function isCustomJoint(j: AnyJoint): j is Joint {
+  return j.type === 'CustomJoint';
+}
+
+/** The coordinates a joint's motion takes (a CustomJoint's: those its axes name, in the model's order given). */
+export function jointCoordinateNames(j: AnyJoint): string[] {
+  if (!isCustomJoint(j)) return [...j.coordinates];
+  return [...new Set(j.spatialTransform.flatMap((a) => a.coordinates))];
+}
+
+/**
+ * OpenSim's CoordinateCouplerConstraint: the dependent coordinate is scaleFactor * f(independent) (the
+ * function of one independent coordinate; OpenSim 4.6 CoordinateCouplerConstraint.cpp).
+ */
+export const CouplerSchema = v.object({
+  name,
+  independent: name,
+  dependent: name,
+  function: FunctionSchema,
+  scaleFactor: finite,
+});
+export type Coupler = v.InferOutput<typeof CouplerSchema>;
+
+/** OpenSim's CoordinateActuator: a generalized force optimalForce * control on its coordinate (N m or N). */
+export const CoordinateActuatorSchema = v.object({
+  name,
+  coordinate: name,
+  optimalForce: positive,
+  /** Control bounds (absent: unbounded, inf in the file). */
+  minControl: v.optional(finite),
+  maxControl: v.optional(finite),
+});
+export type CoordinateActuator = v.InferOutput<typeof CoordinateActuatorSchema>;
+
+/** A WrapObject's quadrant: all, or one half-space of its frame (OpenSim's "x", "+x", "-y", ...). */
+export const QuadrantSchema = v.picklist(['all', '+x', '-x', '+y', '-y', '+z', '-z']);
+export type Quadrant = v.InferOutput<typeof QuadrantSchema>;
+
+const wrapCommon = {
+  name,
+  /** The body (or ground) the object is fixed on. */
+  body: name,
+  /** The object's frame in its body: translation and body-fixed X-Y-Z rotation (xyz_body_rotation). */
+  translation: Vec3Schema,
+  rotation: Vec3Schema,
+  quadrant: QuadrantSchema,
+  active: v.boolean(),
+};
+
+/** WrapCylinder, WrapSphere, WrapEllipsoid and WrapTorus, with OpenSim's properties in SI units. */
+export const WrapObjectSchema = v.variant('type', [
+  v.object({ type: v.literal('WrapCylinder'), ...wrapCommon, radius: positive, length: positive }),
+  v.object({ type: v.literal('WrapSphere'), ...wrapCommon, radius: positive }),
+  v.object({
+    type: v.literal('WrapEllipsoid'),
+    ...wrapCommon,
+    dimensions: v.tuple([positive, positive, positive]),
+  }),
+  v.object({ type: v.literal('WrapTorus'), ...wrapCommon, innerRadius: positive, outerRadius: positive }),
+]);
+export type WrapObject = v.InferOutput<typeof WrapObjectSchema>;
+
+/** One entry of a path's PathWrapSet: the object, OpenSim's method and the path-point range (1-based, -1 = all). */
+export const PathWrapSchema = v.object({
+  wrapObject: name,
+  method: v.picklist(['hybrid', 'midpoint', 'axial']),
+  range: v.tuple([v.pipe(v.number(), v.integer()), v.pipe(v.number(), v.integer())]),
+});
+export type PathWrap = v.InferOutput<typeof PathWrapSchema>;
 
 export const CoordinateSchema = v.object({
   name,
@@ -166,8 +300,10 @@ export type Muscle = v.InferOutput<typeof MuscleSchema>;
 const muscleCommon = {
   name,
   label: name,
-  side: v.picklist(Sides),
-  groups: v.pipe(v.array(v.picklist(MuscleGroups)), v.minLength(1)),
+  /** Absent for a muscle of a model whose names carry no side (gait2392's all end in _r or _l). */
+  side: v.optional(v.picklist(Sides)),
+  /** gait2392's functional groups the model lists the muscle in (none for other models' muscles). */
+  groups: v.array(v.picklist(MuscleGroups)),
   maxIsometricForce: positive,
   optimalFiberLength: positive,
   tendonSlackLength: positive,
@@ -180,7 +316,10 @@ const unitInterval = v.pipe(finite, v.minValue(0), v.maxValue(1));
 /** A Thelen2003Muscle in a model of any muscle class: the muscle above, its class implied (no `model` key). */
 export const ThelenMuscleSchema = v.object({
   ...MuscleSchema.entries,
+  side: muscleCommon.side,
+  groups: muscleCommon.groups,
   model: v.optional(v.literal('Thelen2003Muscle')),
+  wraps: v.optional(v.array(PathWrapSchema)),
 });
 export type ThelenMuscle = v.InferOutput<typeof ThelenMuscleSchema>;
 
@@ -231,6 +370,7 @@ export const MillardMuscleSchema = v.object({
     curviness: v.optional(unitInterval),
   }),
   path: v.pipe(v.array(PathPointSchema), v.minLength(2)),
+  wraps: v.optional(v.array(PathWrapSchema)),
 });
 export type MillardMuscle = v.InferOutput<typeof MillardMuscleSchema>;
 
@@ -255,6 +395,7 @@ export const DeGrooteMuscleSchema = v.object({
   minControl: v.optional(finite),
   maxControl: v.optional(finite),
   path: v.pipe(v.array(PathPointSchema), v.minLength(2)),
+  wraps: v.optional(v.array(PathWrapSchema)),
 });
 export type DeGrooteMuscle = v.InferOutput<typeof DeGrooteMuscleSchema>;
 
@@ -287,14 +428,38 @@ export const ModelSchema = v.object({
 });
 export type Model = v.InferOutput<typeof ModelSchema>;
 
-/** A model whose muscles may be of any class (ModelSchema is the all-Thelen model the app loads today). */
+/**
+ * Any OpenSim 4 model the reader knows: muscles of any class, every joint type, couplers, coordinate actuators
+ * and wrap objects (ModelSchema is gait2392's kind, the model the app loads today: CustomJoints, Thelen muscles).
+ */
 export const AnyModelSchema = v.object({
   ...ModelSchema.entries,
-  muscles: v.pipe(v.array(AnyMuscleSchema), v.minLength(1)),
+  joints: v.pipe(v.array(AnyJointSchema), v.minLength(1)),
+  /** A model of CoordinateActuators alone has no muscle. */
+  muscles: v.array(AnyMuscleSchema),
+  constraints: v.optional(v.array(CouplerSchema)),
+  actuators: v.optional(v.array(CoordinateActuatorSchema)),
+  wrapObjects: v.optional(v.array(WrapObjectSchema)),
 });
 export type AnyModel = v.InferOutput<typeof AnyModelSchema>;
 
-/** Whether every muscle is a Thelen2003Muscle: the model is then a Model as the app loads it. */
+/**
+ * Whether the model is a Model as the app loads it: every muscle a Thelen2003Muscle without wraps, every joint a
+ * CustomJoint, no coupler, actuator or wrap object.
+ */
 export function isThelenModel(m: AnyModel): m is Model {
-  return m.muscles.every((x) => muscleClassOf(x) === 'Thelen2003Muscle');
+  return (
+    m.muscles.length > 0 &&
+    m.muscles.every(
+      (x) =>
+        muscleClassOf(x) === 'Thelen2003Muscle' &&
+        !(x.wraps && x.wraps.length > 0) &&
+        x.side !== undefined &&
+        x.groups.length > 0,
+    ) &&
+    m.joints.every(isCustomJoint) &&
+    !m.constraints?.length &&
+    !m.actuators?.length &&
+    !m.wrapObjects?.length
+  );
 }

@@ -1,8 +1,9 @@
 // Command-line plumbing shared by the CLI commands: flags, JSON inputs, the model file, one-line errors.
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
-import { parseAnyModel, parseModel } from '../../model/load.ts';
+import { ModelError, parseAnyModel, parseModel } from '../../model/load.ts';
 import { MUSCLE_MODELS, type MuscleModelName, musclesFor } from '../../model/muscle/choice.ts';
+import { parseOsim } from '../../model/osim/parse.ts';
 import type { AnyModel, AnyMuscle, Model } from '../../model/schema.ts';
 
 /** Bad input from the user: the CLI prints its message on one line and exits with status 2. */
@@ -129,4 +130,21 @@ export function muscleModelFlag(
 ): { readonly name: MuscleModelName; readonly muscles: readonly AnyMuscle[] } {
   const name = choice('muscle-model', value, MUSCLE_MODELS);
   return { name, muscles: musclesFor(name, model, name === 'millard' ? loadMillardModel() : null) };
+}
+
+/** An .osim (OpenSim's XML, read as OpenSim 4.6 reads it) or a model JSON; bad files as one-line CliErrors. */
+export function readModelFile(path: string): AnyModel {
+  let text: string;
+  try {
+    text = readFileSync(path, 'utf8');
+  } catch (e) {
+    throw new CliError(`--model: cannot read '${path}': ${(e as NodeJS.ErrnoException).code ?? e}`);
+  }
+  try {
+    if (path.toLowerCase().endsWith('.json')) return parseAnyModel(JSON.parse(text));
+    return parseOsim(text, path);
+  } catch (e) {
+    const reason = e instanceof ModelError ? e.issues[0]! : e instanceof Error ? e.message : String(e);
+    throw new CliError(`--model ${path}: ${reason.split('\n')[0]}`);
+  }
 }

@@ -8,8 +8,6 @@
 // OpenSim 4.6 computes them (no section 4.1 rule; MTU speed 0). De Groote's state is its normalized tendon
 // force: the tendon beside the given fiber gives it (a slack tendon is computed at f_T = 0, its bound, and said).
 
-import { readFileSync } from 'node:fs';
-import { ModelError, parseAnyModel } from '../../model/load.ts';
 import {
   clampActivation,
   computeMuscleState,
@@ -21,10 +19,8 @@ import {
   SIMULATION_RULES,
 } from '../../model/muscle/index.ts';
 import { createMuscleModel, createMuscleModelOutput, type MuscleModel } from '../../model/muscle/model.ts';
-import { parseOsim } from '../../model/osim/parse.ts';
 import { PRESETS, presetRules } from '../../model/preset.ts';
-import type { AnyModel } from '../../model/schema.ts';
-import { CliError, choice, loadModel, parseFlags, readJsonArg, type Warn } from './io.ts';
+import { CliError, choice, loadModel, parseFlags, readJsonArg, readModelFile, type Warn } from './io.ts';
 import { checkStates } from './limits.ts';
 
 export interface MuscleStateInput {
@@ -158,23 +154,6 @@ function runModelFile(path: string, statesFlag: string, warn: Warn): MuscleState
       pennation_angle: out.pennationAngle,
     };
   });
-}
-
-/** An .osim (OpenSim's XML, read as OpenSim 4.6 reads it) or a model JSON; bad files as one-line CliErrors. */
-export function readModelFile(path: string): AnyModel {
-  let text: string;
-  try {
-    text = readFileSync(path, 'utf8');
-  } catch (e) {
-    throw new CliError(`--model: cannot read '${path}': ${(e as NodeJS.ErrnoException).code ?? e}`);
-  }
-  try {
-    if (path.toLowerCase().endsWith('.json')) return parseAnyModel(JSON.parse(text));
-    return parseOsim(text, path);
-  } catch (e) {
-    const reason = e instanceof ModelError ? e.issues[0]! : e instanceof Error ? e.message : String(e);
-    throw new CliError(`--model ${path}: ${reason.split('\n')[0]}`);
-  }
 }
 
 function readStates(input: unknown, muscles: { has(name: string): boolean }): MuscleStateInput[] {

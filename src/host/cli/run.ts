@@ -25,11 +25,11 @@ import {
   parseFlags,
   positiveNumber,
   readJsonArg,
+  readModelFile,
   type Warn,
   wholeSteps,
 } from './io.ts';
 import { checkFileRows, checkRows, checkSteps } from './limits.ts';
-import { readModelFile } from './muscle.ts';
 
 export interface RunResult {
   columns: string[];

@@ -2,6 +2,8 @@
 import type { OsimFunction } from '../schema.ts';
 import { Constant } from './constant.ts';
 import { LinearFunction } from './linear.ts';
+import { MultiplierFunction } from './multiplier.ts';
+import { PolynomialFunction } from './polynomial.ts';
 import type { ScalarFunction } from './scalarFunction.ts';
 import { SimmSpline } from './simmSpline.ts';
 
@@ -13,5 +15,9 @@ export function compileFunction(f: OsimFunction): ScalarFunction {
       return new LinearFunction(f.coefficients[0], f.coefficients[1]);
     case 'simmSpline':
       return new SimmSpline(f.x, f.y);
+    case 'polynomial':
+      return new PolynomialFunction(f.coefficients);
+    case 'multiplier':
+      return new MultiplierFunction(f.scale, compileFunction(f.function));
   }
 }

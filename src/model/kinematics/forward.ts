@@ -1,7 +1,7 @@
 // Forward kinematics: every body's pose in ground from the coordinates, as OpenSim composes it:
 // X_G,child = X_G,parent * X_parent,F * X_FM(q) * inverse(X_child,M).
 import { compose, IDENTITY_TRANSFORM, inverse, type Transform } from '../math/transform.ts';
-import type { Model } from '../schema.ts';
+import type { AnyModel } from '../schema.ts';
 import { jointTransform } from './joint.ts';
 import { coordinateVector, type KinematicTree, kinematicTree } from './tree.ts';
 
@@ -32,7 +32,7 @@ export function solveTree(tree: KinematicTree, q: ArrayLike<number>): TreePoses 
 }
 
 /** Every body's pose in ground (ground included); coordinates missing from `q` take their default. */
-export function forwardKinematics(model: Model, q: Readonly<Record<string, number>>): BodyPoses {
+export function forwardKinematics(model: AnyModel, q: Readonly<Record<string, number>>): BodyPoses {
   const tree = kinematicTree(model);
   const { bodies } = solveTree(tree, coordinateVector(tree, q));
   return Object.fromEntries(tree.bodies.map((name, i) => [name, bodies[i]!]));

@@ -3,7 +3,7 @@ import { transformPoint, transformVector } from '../math/transform.ts';
 import type { Vec3 } from '../math/vec3.ts';
 import { add, cross, sub, ZERO } from '../math/vec3.ts';
 import type { TreePoses } from './forward.ts';
-import { jointRates, jointTransform, jointUses } from './joint.ts';
+import { jointRates, jointSpeedRates, jointTransform, jointUses } from './joint.ts';
 import { isInSubtree, type KinematicTree } from './tree.ts';
 
 /** One joint's share of a coordinate's motion, in ground: everything beyond `child` turns and slides. */
@@ -16,18 +16,22 @@ export interface CoordinateMotion {
   readonly linear: Vec3;
 }
 
-/** The motion of the tree per unit rate of coordinate c, at coordinates q (tree order) and their poses. */
+/**
+ * The motion of the tree per unit rate of coordinate c, at coordinates q (tree order) and their poses; with
+ * `perSpeed`, per unit generalized speed instead (differs for Ball and Free rotations: see jointSpeedRates).
+ */
 export function coordinateMotions(
   tree: KinematicTree,
   poses: TreePoses,
   q: ArrayLike<number>,
   c: number,
+  perSpeed = false,
 ): CoordinateMotion[] {
   const motions: CoordinateMotion[] = [];
   tree.joints.forEach((j, k) => {
     if (!jointUses(j, c)) return;
     const frame = poses.jointFrames[k]!;
-    const rates = jointRates(j, q, c);
+    const rates = perSpeed ? jointSpeedRates(j, q, c) : jointRates(j, q, c);
     motions.push({
       child: tree.bodyIndex.get(j.child)!,
       angular: transformVector(frame, rates.angular),

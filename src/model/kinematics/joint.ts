@@ -6,14 +6,24 @@
 // Simbody normalises every axis. OpenSim only re-derives (orthogonalises) axes of old files that give fewer
 // than three; gait2392 gives all six, and its unused ones carry Constant 0, so they never move anything.
 // Checked against OpenSim 4.6 in tests/model/kinematics.
+//
+// The other joints are Simbody mobilizers (OpenSim 4.6 PinJoint.cpp etc. createMobilizedBody<MobilizedBody::X>),
+// and each is that same composition with fixed axes, the coordinates in the mobilizer's order (Simbody's
+// MobilizedBody_*.h): Pin rotates about z; Slider translates along x; Universal rotates about x, then the new y;
+// Gimbal and Ball rotate about x, y, z body-fixed (OpenSim's Model::initSystem sets Simbody's Euler-angle option,
+// so a Ball's q are those angles, not a quaternion); Planar rotates about z and translates along x and y of F;
+// Free is Ball's rotation and a translation along F's x, y, z; Weld does not move.
+// Ball's and Free's rotational generalized speeds u are not the angles' rates: they are the angular velocity
+// w_FM in F (Simbody MobilizedBody_Ball.h, _Free.h), and OpenSim's moment arm is a generalized force per unit
+// tension along u; `jointSpeedRates` gives that motion.
 import { compileFunction } from '../function/compile.ts';
 import type { ScalarFunction } from '../function/scalarFunction.ts';
 import type { Mat3 } from '../math/mat3.ts';
 import * as m3 from '../math/mat3.ts';
 import { fromFrame, type Transform } from '../math/transform.ts';
 import type { Vec3 } from '../math/vec3.ts';
-import { addScaled, fromTuple, normalize, ZERO } from '../math/vec3.ts';
-import type { Joint } from '../schema.ts';
+import { addScaled, fromTuple, normalize, vec3, ZERO } from '../math/vec3.ts';
+import { type AnyJoint, isCustomJoint, type Joint, type MobilizerJoint } from '../schema.ts';
 
 export interface CompiledJoint {
   readonly name: string;
@@ -28,9 +38,126 @@ export interface CompiledJoint {
   readonly functions: readonly ScalarFunction[];
   /** Index (into the model's coordinates) each axis function takes, or -1 for a constant axis. */
   readonly coordinates: readonly number[];
+  /** Ball and Free: the rotation coordinates' speeds are w_FM in F, not the angles' rates. */
+  readonly angularVelocitySpeeds: boolean;
 }
 
-export function compileJoint(joint: Joint, coordinateIndex: (name: string) => number): CompiledJoint {
+export function compileJoint(joint: AnyJoint, coordinateIndex: (name: string) => number): CompiledJoint {
+  return isCustomJoint(joint)
+    ? compileCustomJoint(joint, coordinateIndex)
+    : compileCustomJoint(
+        asSpatialTransform(joint),
+        coordinateIndex,
+        joint.type === 'BallJoint' || joint.type === 'FreeJoint',
+      );
+}
+
+const X: [number, number, number] = [1, 0, 0];
+const Y: [number, number, number] = [0, 1, 0];
+const Z: [number, number, number] = [0, 0, 1];
+
+/**
+ * The mobilizer joint as a SpatialTransform: per axis (rotation1..3, translation1..3) its direction and the index
+ * of the joint's coordinate it takes (identity function), or none (constant 0).
+ */
+const MOBILIZER_AXES: Readonly<Record<MobilizerJoint['type'], readonly [Vec3Tuple, number][]>> = {
+  WeldJoint: [
+    [X, -1],
+    [Y, -1],
+    [Z, -1],
+    [X, -1],
+    [Y, -1],
+    [Z, -1],
+  ],
+  PinJoint: [
+    [Z, 0],
+    [X, -1],
+    [Y, -1],
+    [X, -1],
+    [Y, -1],
+    [Z, -1],
+  ],
+  SliderJoint: [
+    [X, -1],
+    [Y, -1],
+    [Z, -1],
+    [X, 0],
+    [Y, -1],
+    [Z, -1],
+  ],
+  UniversalJoint: [
+    [X, 0],
+    [Y, 1],
+    [Z, -1],
+    [X, -1],
+    [Y, -1],
+    [Z, -1],
+  ],
+  GimbalJoint: [
+    [X, 0],
+    [Y, 1],
+    [Z, 2],
+    [X, -1],
+    [Y, -1],
+    [Z, -1],
+  ],
+  BallJoint: [
+    [X, 0],
+    [Y, 1],
+    [Z, 2],
+    [X, -1],
+    [Y, -1],
+    [Z, -1],
+  ],
+  PlanarJoint: [
+    [Z, 0],
+    [X, -1],
+    [Y, -1],
+    [X, 1],
+    [Y, 2],
+    [Z, -1],
+  ],
+  FreeJoint: [
+    [X, 0],
+    [Y, 1],
+    [Z, 2],
+    [X, 3],
+    [Y, 4],
+    [Z, 5],
+  ],
+};
+type Vec3Tuple = [number, number, number];
+const AXIS_NAMES = [
+  'rotation1',
+  'rotation2',
+  'rotation3',
+  'translation1',
+  'translation2',
+  'translation3',
+] as const;
+
+function asSpatialTransform(joint: MobilizerJoint): Joint {
+  return {
+    name: joint.name,
+    type: 'CustomJoint',
+    parent: joint.parent,
+    child: joint.child,
+    parentFrame: joint.parentFrame,
+    childFrame: joint.childFrame,
+    spatialTransform: MOBILIZER_AXES[joint.type].map(([axis, k], i) => ({
+      name: AXIS_NAMES[i]!,
+      axis,
+      coordinates: k < 0 ? [] : [joint.coordinates[k]!],
+      function: k < 0 ? { type: 'constant', value: 0 } : { type: 'linear', coefficients: [1, 0] },
+    })),
+  };
+}
+
+function compileCustomJoint(
+  joint: Joint,
+  coordinateIndex: (name: string) => number,
+  angularVelocitySpeeds = false,
+): CompiledJoint {
   const axes = joint.spatialTransform.map((a) => normalize(fromTuple(a.axis)));
   const functions = joint.spatialTransform.map((a) => compileFunction(a.function));
   const coordinates = joint.spatialTransform.map((a) => {
@@ -54,6 +181,7 @@ export function compileJoint(joint: Joint, coordinateIndex: (name: string) => nu
     axes,
     functions,
     coordinates,
+    angularVelocitySpeeds,
   };
 }
 
@@ -97,6 +225,22 @@ export function jointRates(
   let linear: Vec3 = ZERO;
   for (let i = 3; i < 6; i++) linear = addScaled(linear, j.axes[i]!, axisRate(j, i, q, c));
   return { angular, linear };
+}
+
+/**
+ * M's motion in F per unit generalized speed of coordinate c (OpenSim's Coordinate speed): jointRates, except
+ * for a Ball's or Free's rotation coordinates, whose speed is w_FM along F's axis (M's origin stays put).
+ */
+export function jointSpeedRates(
+  j: CompiledJoint,
+  q: ArrayLike<number>,
+  c: number,
+): { angular: Vec3; linear: Vec3 } {
+  if (j.angularVelocitySpeeds) {
+    for (let i = 0; i < 3; i++)
+      if (j.coordinates[i] === c) return { angular: j.axes[i]!, linear: vec3(0, 0, 0) };
+  }
+  return jointRates(j, q, c);
 }
 
 /** Whether coordinate c drives any axis of the joint. */

@@ -1,6 +1,9 @@
 // The model's kinematic tree compiled once per Model: joints in parent-before-child order, coordinate
-// indices, and which bodies lie beyond each joint.
-import type { Model } from '../schema.ts';
+// indices, which bodies lie beyond each joint, and the coordinate couplers (CoordinateCouplerConstraint: a
+// dependent coordinate is scaleFactor * f(independent); OpenSim 4.6 CoordinateCouplerConstraint.cpp).
+import { compileFunction } from '../function/compile.ts';
+import type { ScalarFunction } from '../function/scalarFunction.ts';
+import type { AnyModel } from '../schema.ts';
 import { type CompiledJoint, compileJoint } from './joint.ts';
 
 export const GROUND = 'ground';
@@ -19,11 +22,24 @@ export interface KinematicTree {
   readonly jointOfBody: Int32Array;
   /** Per body: index of its parent body (-1 for ground). */
   readonly parentOfBody: Int32Array;
+  /** The couplers, each after any that sets its independent coordinate. */
+  readonly couplers: readonly CompiledCoupler[];
+  /** Per coordinate: whether a coupler sets it. */
+  readonly dependent: Uint8Array;
 }
 
-const cache = new WeakMap<Model, KinematicTree>();
+/** q[dependent] = scale * f(q[independent]). */
+export interface CompiledCoupler {
+  readonly name: string;
+  readonly independent: number;
+  readonly dependent: number;
+  readonly scale: number;
+  readonly function: ScalarFunction;
+}
 
-export function kinematicTree(model: Model): KinematicTree {
+const cache = new WeakMap<AnyModel, KinematicTree>();
+
+export function kinematicTree(model: AnyModel): KinematicTree {
   let tree = cache.get(model);
   if (!tree) {
     tree = buildTree(model);
@@ -32,7 +48,7 @@ export function kinematicTree(model: Model): KinematicTree {
   return tree;
 }
 
-function buildTree(model: Model): KinematicTree {
+function buildTree(model: AnyModel): KinematicTree {
   const bodies = [GROUND, ...model.bodies.map((b) => b.name)];
   const bodyIndex = new Map(bodies.map((b, i) => [b, i]));
   if (bodyIndex.size !== bodies.length) throw new Error('duplicate body names (or a body named ground)');
@@ -66,25 +82,78 @@ function buildTree(model: Model): KinematicTree {
   const loose = bodies.filter((b) => !placed.has(b));
   if (loose.length > 0) throw new Error(`bodies without a joint: ${loose.join(', ')}`);
 
+  const couplers = orderCouplers(
+    (model.constraints ?? []).map((c) => ({
+      name: c.name,
+      independent: indexOf(c.independent),
+      dependent: indexOf(c.dependent),
+      scale: c.scaleFactor,
+      function: compileFunction(c.function),
+    })),
+  );
+  const dependent = new Uint8Array(coordinates.length);
+  for (const c of couplers) dependent[c.dependent] = 1;
+  const defaults = Float64Array.from(model.coordinates, (c) => c.defaultValue);
+  applyCouplers(couplers, defaults);
+
   return {
     bodies,
     bodyIndex,
     coordinates,
     coordinateIndex,
-    defaults: Float64Array.from(model.coordinates, (c) => c.defaultValue),
+    defaults,
     joints,
     jointOfBody,
     parentOfBody,
+    couplers,
+    dependent,
   };
 }
 
-/** Coordinate values in tree order from a name -> value record; missing names take their default. */
+/** The couplers ordered so that one whose independent coordinate another sets comes after it. */
+function orderCouplers(pending: CompiledCoupler[]): CompiledCoupler[] {
+  const out: CompiledCoupler[] = [];
+  const waiting = [...pending];
+  while (waiting.length > 0) {
+    const next = waiting.findIndex((c) => !waiting.some((o) => o !== c && o.dependent === c.independent));
+    if (next < 0) throw new Error(`couplers ${waiting.map((c) => c.name).join(', ')} form a loop`);
+    out.push(...waiting.splice(next, 1));
+  }
+  return out;
+}
+
+/** Sets every dependent coordinate from its independent one, in coupler order. */
+export function applyCouplers(couplers: readonly CompiledCoupler[], q: Float64Array): void {
+  for (const c of couplers) q[c.dependent] = c.scale * c.function.value(q[c.independent]!);
+}
+
+/**
+ * Coordinate values in tree order from a name -> value record; missing names take their default, and
+ * dependent coordinates follow their couplers (a value given for one is replaced).
+ */
 export function coordinateVector(tree: KinematicTree, q: Readonly<Record<string, number>>): Float64Array {
   const out = Float64Array.from(tree.defaults);
   for (const [name, value] of Object.entries(q)) {
     const i = tree.coordinateIndex.get(name);
     if (i === undefined) throw new Error(`unknown coordinate ${name}`);
     out[i] = value;
+  }
+  applyCouplers(tree.couplers, out);
+  return out;
+}
+
+/**
+ * How every coordinate's speed follows a unit speed of coordinate c under the couplers (OpenSim's
+ * MomentArmSolver::computeCouplingVector: the speeds that satisfy the constraints, over c's): 1 at c, the
+ * chain rule's product at the coordinates coupled to it, 0 elsewhere.
+ */
+export function couplingVector(tree: KinematicTree, q: ArrayLike<number>, c: number): Float64Array {
+  const out = new Float64Array(tree.coordinates.length);
+  out[c] = 1;
+  for (const k of tree.couplers) {
+    const rate = out[k.independent]!;
+    if (rate !== 0)
+      out[k.dependent] = out[k.dependent]! + k.scale * k.function.derivative(q[k.independent]!) * rate;
   }
   return out;
 }

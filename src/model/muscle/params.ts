@@ -5,7 +5,7 @@
 // hot path does no work that depends only on the muscle.
 import { acos, cos, exp, sin } from '../math/libm.ts';
 import type { Preset } from '../preset.ts';
-import type { Muscle } from '../schema.ts';
+import type { ThelenMuscle } from '../schema.ts';
 
 /** Thelen's tendon toe: F_toe = 0.33 F_max at the toe strain (Thelen 2003 eq. 3; seed Table 1). */
 export const TENDON_F_TOE = 0.33;
@@ -145,7 +145,7 @@ function seedShape(): Shape {
   };
 }
 
-function openSimShape(m: Muscle): Shape {
+function openSimShape(m: ThelenMuscle): Shape {
   return {
     maxContractionVelocity: m.maxContractionVelocity,
     kShapeActive: m.kShapeActive,
@@ -164,7 +164,7 @@ function openSimShape(m: Muscle): Shape {
 }
 
 /** The parameters of one muscle in a preset. Throws on values OpenSim would reject. */
-export function muscleParams(muscle: Muscle, preset: Preset): MuscleParams {
+export function muscleParams(muscle: ThelenMuscle, preset: Preset): MuscleParams {
   const s = preset === 'seed' ? seedShape() : openSimShape(muscle);
   if (!(s.flen > 1)) throw new Error(`${muscle.name}: Flen must exceed 1`);
   if (!(s.fvLinearExtrapThreshold > 1 / s.flen)) {

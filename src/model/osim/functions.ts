@@ -1,15 +1,24 @@
-// OpenSim Function elements gait2392 uses: Constant, LinearFunction, SimmSpline.
+// OpenSim Function elements of one argument: Constant, LinearFunction, SimmSpline (gait2392's), PolynomialFunction
+// and MultiplierFunction.
 import type { OsimFunction } from '../schema.ts';
-import { number, numbers, OsimError, type XmlNode } from './xml.ts';
+import { child, number, numbers, OsimError, type XmlNode } from './xml.ts';
 
-const FUNCTION_TAGS = ['Constant', 'LinearFunction', 'SimmSpline'];
+const FUNCTION_TAGS = [
+  'Constant',
+  'LinearFunction',
+  'SimmSpline',
+  'PolynomialFunction',
+  'MultiplierFunction',
+];
 
 /** Reads the one Function element among `owner`'s children (a TransformAxis, an x_location, ...). */
 export function readFunctionIn(owner: XmlNode): OsimFunction {
   const fn = owner.children.find((c) => FUNCTION_TAGS.includes(c.tag));
   if (!fn) {
+    const other = owner.children.find((c) => /Function$|Spline$/.test(c.tag));
+    if (other) throw new OsimError(`${other.where}: function <${other.tag}> is not supported`);
     const tags = owner.children.map((c) => `<${c.tag}>`).join(', ') || 'nothing';
-    throw new OsimError(`${owner.where}: expected a Constant, LinearFunction or SimmSpline, found ${tags}`);
+    throw new OsimError(`${owner.where}: expected a function (${FUNCTION_TAGS.join(', ')}), found ${tags}`);
   }
   return readFunction(fn);
 }
@@ -27,7 +36,18 @@ export function readFunction(fn: XmlNode): OsimFunction {
     case 'SimmSpline':
       // Lengths are checked by parseModel, which names the owner.
       return { type: 'simmSpline', x: numbers(fn, 'x'), y: numbers(fn, 'y') };
+    case 'PolynomialFunction': {
+      const c = numbers(fn, 'coefficients');
+      if (c.length === 0) throw new OsimError(`${fn.where}/coefficients: no coefficient`);
+      return { type: 'polynomial', coefficients: c };
+    }
+    case 'MultiplierFunction':
+      return {
+        type: 'multiplier',
+        scale: number(fn, 'scale'),
+        function: readFunctionIn(child(fn, 'function')),
+      };
     default:
-      throw new OsimError(`${fn.where}: unsupported function <${fn.tag}>`);
+      throw new OsimError(`${fn.where}: function <${fn.tag}> is not supported`);
   }
 }

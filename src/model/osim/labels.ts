@@ -1,4 +1,4 @@
-// Readable names, sides and functional groups of gait2392's muscles.
+// Readable names, sides and functional groups of gait2392's muscles (other models' muscles keep their own names).
 import type { MuscleGroup, Side } from '../schema.ts';
 import { OsimError } from './xml.ts';
 
@@ -125,4 +125,20 @@ export function labelOf(muscle: string): string {
 export function groupsOf(muscle: string, modelGroups: readonly MuscleGroup[]): MuscleGroup[] {
   const { primary } = baseInfo(muscle);
   return [...new Set([primary, ...modelGroups])];
+}
+
+/**
+ * A muscle's label, side and groups: gait2392's readable ones for its names ("sar_r" -> "Sartorius (R)"); for
+ * any other name the name itself, the side its _r/_l suffix gives (none without one) and the model's groups.
+ */
+export function describeMuscle(
+  muscle: string,
+  modelGroups: readonly MuscleGroup[],
+): { label: string; side?: Side; groups: MuscleGroup[] } {
+  const m = /^(.+)_([rl])$/.exec(muscle);
+  if (m && Object.hasOwn(BASES, m[1]!)) {
+    return { label: labelOf(muscle), side: m[2] as Side, groups: groupsOf(muscle, modelGroups) };
+  }
+  const side = m ? { side: m[2] as Side } : {};
+  return { label: muscle, ...side, groups: [...new Set(modelGroups)] };
 }

@@ -1,5 +1,6 @@
-// Muscle elements (Thelen2003Muscle, Millard2012EquilibriumMuscle, DeGrooteFregly2016Muscle) and their
-// GeometryPath points.
+// The ForceSet: muscle elements (Thelen2003Muscle, Millard2012EquilibriumMuscle, DeGrooteFregly2016Muscle) with
+// their GeometryPath points and wraps, and CoordinateActuators. Any other force changes the dynamics and is
+// refused by name, unless its appliesForce is false.
 import { DEGROOTE_DEFAULTS } from '../muscle/degroote/params.ts';
 import {
   ACTIVE_FORCE_LENGTH_DEFAULTS,
@@ -11,15 +12,18 @@ import { MILLARD_DEFAULTS, MUSCLE_DEFAULTS } from '../muscle/millard/params.ts';
 import { OPENSIM_DEFAULTS } from '../muscle/params.ts';
 import type {
   AnyMuscle,
+  CoordinateActuator,
   DeGrooteMuscle,
   MillardMuscle,
-  Muscle,
   MuscleGroup,
   OsimFunction,
   PathPoint,
+  PathWrap,
+  ThelenMuscle,
 } from '../schema.ts';
 import { readFunctionIn } from './functions.ts';
-import { groupsOf, labelOf, splitName } from './labels.ts';
+import { describeMuscle } from './labels.ts';
+import { readPathWraps } from './wrap.ts';
 import {
   bool,
   child,
@@ -41,6 +45,25 @@ import {
 // get_minimum_activation()).
 const { fvLinearExtrapThreshold, maximumPennationAngle, minimumActivation } = OPENSIM_DEFAULTS;
 
+/**
+ * Thelen2003Muscle's other defaults, for files that leave them out (gait2392 sets them all): OpenSim 4.6's
+ * Thelen2003Muscle() reports these (get_FmaxTendonStrain() etc., read with its Python package).
+ */
+const THELEN_DEFAULTS = {
+  FmaxTendonStrain: 0.04,
+  FmaxMuscleStrain: 0.6,
+  KshapeActive: 0.45,
+  KshapePassive: 5,
+  Af: 0.25,
+  Flen: 1.4,
+  activation_time_constant: 0.015,
+  deactivation_time_constant: 0.05,
+} as const;
+
+function thelen(m: XmlNode, tag: keyof typeof THELEN_DEFAULTS): number {
+  return optNumber(m, tag) ?? THELEN_DEFAULTS[tag];
+}
+
 const READERS: Record<string, (m: XmlNode, groups: MuscleGroup[]) => AnyMuscle> = {
   Thelen2003Muscle: readMuscle,
   Millard2012EquilibriumMuscle: readMillard,
@@ -48,42 +71,65 @@ const READERS: Record<string, (m: XmlNode, groups: MuscleGroup[]) => AnyMuscle> 
 };
 
 /**
- * Every muscle in the ForceSet, in file order; `groups` maps muscle name -> model groups. Any other force is an
- * error naming it.
+ * Every muscle and CoordinateActuator in the ForceSet, in file order; `groups` maps muscle name -> model groups.
+ * Any other force is an error naming it (one whose appliesForce is false is read past).
  */
-export function readMuscles(forceSet: XmlNode, groups: Map<string, MuscleGroup[]>): AnyMuscle[] {
-  const objects = child(forceSet, 'objects');
-  for (const other of objects.children) {
-    if (!Object.hasOwn(READERS, other.tag))
-      throw new OsimError(`${other.where}: unsupported force <${other.tag}>`);
+export function readForces(
+  forceSet: XmlNode,
+  groups: Map<string, MuscleGroup[]>,
+): { muscles: AnyMuscle[]; actuators: CoordinateActuator[] } {
+  const objects = optChild(forceSet, 'objects')?.children ?? [];
+  const muscles: AnyMuscle[] = [];
+  const actuators: CoordinateActuator[] = [];
+  for (const f of objects) {
+    if (Object.hasOwn(READERS, f.tag)) muscles.push(READERS[f.tag]!(f, groups.get(nameOf(f)) ?? []));
+    else if (f.tag === 'CoordinateActuator') actuators.push(readCoordinateActuator(f));
+    else if (!(optChild(f, 'appliesForce') && !bool(f, 'appliesForce')))
+      throw new OsimError(`${f.where}: ${f.tag} '${f.attrs.name ?? ''}' is not supported`);
   }
-  return objects.children.map((m) => READERS[m.tag]!(m, groups.get(nameOf(m)) ?? []));
+  return { muscles, actuators };
 }
 
-function readMuscle(m: XmlNode, modelGroups: MuscleGroup[]): Muscle {
+/** CoordinateActuator: optimal_force (OpenSim 4.6 default 1) and its coordinate; its control bounds. */
+function readCoordinateActuator(a: XmlNode): CoordinateActuator {
+  const coordinate = optChild(a, 'coordinate')?.text ?? '';
+  if (coordinate === '') throw new OsimError(`${a.where}: missing <coordinate>`);
+  // Actuator's control bounds are unbounded by default (absent here, like an infinite one in the file).
+  const minControl = optChild(a, 'min_control') ? optControl(a, 'min_control', 0) : undefined;
+  const maxControl = optChild(a, 'max_control') ? optControl(a, 'max_control', 0) : undefined;
+  return {
+    name: nameOf(a),
+    coordinate: lastSegment(coordinate),
+    optimalForce: optNumber(a, 'optimal_force') ?? 1,
+    ...definedOnly({ minControl, maxControl }),
+  };
+}
+
+function readMuscle(m: XmlNode, modelGroups: MuscleGroup[]): ThelenMuscle {
   const name = nameOf(m);
   return {
     name,
-    label: labelOf(name),
-    side: splitName(name).side,
-    groups: groupsOf(name, modelGroups),
+    ...describeMuscle(name, modelGroups),
     maxIsometricForce: number(m, 'max_isometric_force'),
     optimalFiberLength: number(m, 'optimal_fiber_length'),
     tendonSlackLength: number(m, 'tendon_slack_length'),
-    pennationAngleAtOptimal: number(m, 'pennation_angle_at_optimal'),
-    maxContractionVelocity: number(m, 'max_contraction_velocity'),
-    fmaxTendonStrain: number(m, 'FmaxTendonStrain'),
-    fmaxMuscleStrain: number(m, 'FmaxMuscleStrain'),
-    kShapeActive: number(m, 'KshapeActive'),
-    kShapePassive: number(m, 'KshapePassive'),
-    af: number(m, 'Af'),
-    flen: number(m, 'Flen'),
+    pennationAngleAtOptimal:
+      optNumber(m, 'pennation_angle_at_optimal') ?? MUSCLE_DEFAULTS.pennationAngleAtOptimal,
+    maxContractionVelocity:
+      optNumber(m, 'max_contraction_velocity') ?? MUSCLE_DEFAULTS.maxContractionVelocity,
+    fmaxTendonStrain: thelen(m, 'FmaxTendonStrain'),
+    fmaxMuscleStrain: thelen(m, 'FmaxMuscleStrain'),
+    kShapeActive: thelen(m, 'KshapeActive'),
+    kShapePassive: thelen(m, 'KshapePassive'),
+    af: thelen(m, 'Af'),
+    flen: thelen(m, 'Flen'),
     fvLinearExtrapThreshold: optNumber(m, 'fv_linear_extrap_threshold') ?? fvLinearExtrapThreshold,
     maximumPennationAngle: optNumber(m, 'maximum_pennation_angle') ?? maximumPennationAngle,
     minimumActivation: optNumber(m, 'minimum_activation') ?? minimumActivation,
-    activationTimeConstant: number(m, 'activation_time_constant'),
-    deactivationTimeConstant: number(m, 'deactivation_time_constant'),
-    path: path(m, 'GeometryPath', 'PathPointSet', 'objects').children.map(readPathPoint),
+    activationTimeConstant: thelen(m, 'activation_time_constant'),
+    deactivationTimeConstant: thelen(m, 'deactivation_time_constant'),
+    path: readPath(m),
+    ...wrapsOf(m),
   };
 }
 
@@ -92,9 +138,7 @@ function readCommon(m: XmlNode, modelGroups: MuscleGroup[]) {
   const name = nameOf(m);
   return {
     name,
-    label: labelOf(name),
-    side: splitName(name).side,
-    groups: groupsOf(name, modelGroups),
+    ...describeMuscle(name, modelGroups),
     maxIsometricForce: number(m, 'max_isometric_force'),
     optimalFiberLength: number(m, 'optimal_fiber_length'),
     tendonSlackLength: number(m, 'tendon_slack_length'),
@@ -114,8 +158,10 @@ function curveNumber(curve: XmlNode | undefined, tag: string, fallback: number):
   return (curve && optNumber(curve, tag)) ?? fallback;
 }
 
+/** An optional curve property; an empty element (OpenSim writes `<x></x>` for an unset one) is absent. */
 function curveOptional(curve: XmlNode | undefined, tag: string): number | undefined {
-  return curve ? optNumber(curve, tag) : undefined;
+  if (!curve || optChild(curve, tag)?.text === '') return undefined;
+  return optNumber(curve, tag);
 }
 
 /** Millard2012EquilibriumMuscle: OpenSim 4.6 defaults (Millard2012EquilibriumMuscle.cpp and the curves') for the rest. */
@@ -196,6 +242,7 @@ function readMillard(m: XmlNode, modelGroups: MuscleGroup[]): MillardMuscle {
       ...definedOnly(fseOptional),
     },
     path: readPath(m),
+    ...wrapsOf(m),
   };
 }
 
@@ -231,6 +278,7 @@ function readDeGroote(m: XmlNode, modelGroups: MuscleGroup[]): DeGrooteMuscle {
       optBool(m, 'ignore_activation_dynamics') ?? MUSCLE_DEFAULTS.ignoreActivationDynamics,
     ...definedOnly({ minControl, maxControl }),
     path: readPath(m),
+    ...wrapsOf(m),
   };
 }
 
@@ -247,6 +295,12 @@ function definedOnly<T extends Record<string, number | undefined>>(o: T): { [K i
   const out: { [K in keyof T]?: number } = {};
   for (const k of Object.keys(o) as (keyof T)[]) if (o[k] !== undefined) out[k] = o[k];
   return out;
+}
+
+/** The path's wraps, as a `wraps` entry only when it has some (gait2392's JSON stays as it was). */
+function wrapsOf(m: XmlNode): { wraps?: PathWrap[] } {
+  const wraps = readPathWraps(child(m, 'GeometryPath'));
+  return wraps.length > 0 ? { wraps } : {};
 }
 
 function readPath(m: XmlNode): PathPoint[] {
@@ -282,7 +336,7 @@ function readPathPoint(p: XmlNode): PathPoint {
         z: movingAxis(p, 'z'),
       };
     default:
-      throw new OsimError(`${p.where}: unsupported path point <${p.tag}>`);
+      throw new OsimError(`${p.where}: path point ${p.tag} '${p.attrs.name ?? ''}' is not supported`);
   }
 }
 

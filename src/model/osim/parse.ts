@@ -1,9 +1,22 @@
-// OpenSim 4 .osim (XML) -> the project's Model. Pure TypeScript: runs in Node and in the browser.
+// OpenSim 4 .osim (XML) -> the project's model. Pure TypeScript: runs in Node and in the browser.
 import { parseAnyModel } from '../load.ts';
-import type { AnyModel, Body, Coordinate, Frame, Joint, MuscleGroup, TransformAxis } from '../schema.ts';
+import {
+  type AnyJoint,
+  type AnyModel,
+  type Body,
+  type Coordinate,
+  type Frame,
+  MOBILITIES,
+  type MobilizerJointType,
+  MobilizerJointTypes,
+  type MuscleGroup,
+  type TransformAxis,
+} from '../schema.ts';
+import { readConstraints } from './constraints.ts';
 import { readFunctionIn } from './functions.ts';
 import { groupOfObjectGroup } from './labels.ts';
-import { readMuscles } from './muscles.ts';
+import { readForces } from './muscles.ts';
+import { readWrapObjects } from './wrap.ts';
 import {
   bool,
   child,
@@ -34,30 +47,54 @@ const AXIS_NAMES = [
 
 /**
  * Parses an OpenSim 4 model file; `sourceFile` (a path or file name) is recorded by its base name.
- * Reads Thelen2003Muscle, Millard2012EquilibriumMuscle and DeGrooteFregly2016Muscle (a model of Thelen muscles
- * only is a Model, as the app loads it: isThelenModel). Throws OsimError for what it cannot read, ModelError (from
- * parseAnyModel, which checks the result) for bad values.
+ * Reads every Body; CustomJoint, PinJoint, SliderJoint, UniversalJoint, GimbalJoint, BallJoint, PlanarJoint,
+ * FreeJoint and WeldJoint with their offset frames; CoordinateCouplerConstraints; Thelen2003Muscle,
+ * Millard2012EquilibriumMuscle and DeGrooteFregly2016Muscle with their paths and path wraps; CoordinateActuators;
+ * WrapCylinder, WrapSphere, WrapEllipsoid and WrapTorus (a model of Thelen muscles on CustomJoints only is a
+ * Model, as the app loads it: isThelenModel). Throws OsimError for what it cannot read or does not support
+ * (naming the element), ModelError (from parseAnyModel, which checks the result) for bad values.
+ * Read past, as they do not change the dynamics computed here: markers, display geometry and appearance,
+ * ContactGeometrySet (no force uses it: contact forces are refused), probes (measurements) and controllers (the
+ * app and the CLI give the excitations).
  */
 export function parseOsim(xml: string, sourceFile: string): AnyModel {
   const doc = readXml(xml);
   if (doc.tag !== 'OpenSimDocument')
     throw new OsimError(`root element is <${doc.tag}>, not <OpenSimDocument>`);
   const model = child(doc, 'Model');
-  const credits = text(model, 'credits');
+  const credits = optChild(model, 'credits')?.text ?? '';
+  const bodySet = path(model, 'BodySet', 'objects');
+  for (const b of bodySet.children) {
+    if (optChild(b, 'Joint'))
+      throw new OsimError(
+        `${b.where}: an OpenSim 3 model (joints inside bodies) is not supported; open and save it in OpenSim 4 first`,
+      );
+  }
   const jointSet = path(model, 'JointSet', 'objects');
-  const forceSet = child(model, 'ForceSet');
+  const forceSet = optChild(model, 'ForceSet');
+  const frames = modelFrames(model);
+  const forces = forceSet ? readForces(forceSet, readGroups(forceSet)) : { muscles: [], actuators: [] };
+  const ground = optChild(model, 'Ground');
+  const constraints = readConstraints(optChild(model, 'ConstraintSet'));
+  const wrapObjects = [
+    ...(ground ? readWrapObjects(ground, 'ground') : []),
+    ...bodySet.children.flatMap((b) => readWrapObjects(b, nameOf(b))),
+  ];
   return parseAnyModel({
     format: 'musclepose-model',
     version: 1,
     source: { file: baseName(sourceFile), modelName: nameOf(model) },
-    credits,
+    credits: credits === '' ? 'not stated in the model' : credits,
     publications: optChild(model, 'publications')?.text ?? '',
     license: licenseOf(credits),
-    gravity: vec3(model, 'gravity'),
-    bodies: path(model, 'BodySet', 'objects').children.map(readBody),
-    joints: jointSet.children.map(readJoint),
+    gravity: optChild(model, 'gravity') ? vec3(model, 'gravity') : [0, -9.80665, 0],
+    bodies: bodySet.children.map(readBody),
+    joints: jointSet.children.map((j) => readJoint(j, frames)),
     coordinates: jointSet.children.flatMap(readCoordinates),
-    muscles: readMuscles(forceSet, readGroups(forceSet)),
+    muscles: forces.muscles,
+    ...(constraints.length > 0 ? { constraints } : {}),
+    ...(forces.actuators.length > 0 ? { actuators: forces.actuators } : {}),
+    ...(wrapObjects.length > 0 ? { wrapObjects } : {}),
   });
 }
 
@@ -74,7 +111,8 @@ function licenseOf(credits: string): string {
 }
 
 function readBody(b: XmlNode): Body {
-  if (b.tag !== 'Body') throw new OsimError(`${b.where}: unsupported body <${b.tag}>`);
+  if (b.tag !== 'Body')
+    throw new OsimError(`${b.where}: <${b.tag}> '${b.attrs.name ?? ''}' is not supported`);
   const i = numbers(b, 'inertia');
   if (i.length !== 6) throw new OsimError(`${b.where}/inertia: expected 6 numbers, found ${i.length}`);
   return {
@@ -85,18 +123,52 @@ function readBody(b: XmlNode): Body {
   };
 }
 
-function readJoint(j: XmlNode): Joint {
-  if (j.tag !== 'CustomJoint') throw new OsimError(`${j.where}: unsupported joint <${j.tag}>`);
-  const parent = socketFrame(j, 'socket_parent_frame');
-  const child_ = socketFrame(j, 'socket_child_frame');
-  const axes = child(j, 'SpatialTransform').children;
-  return {
+/** The PhysicalOffsetFrames outside joints, by name: those in bodies' <components> and the model's ComponentSet. */
+function modelFrames(model: XmlNode): Map<string, XmlNode> {
+  const out = new Map<string, XmlNode>();
+  const add = (list: XmlNode | undefined) => {
+    for (const c of list?.children ?? []) if (c.tag === 'PhysicalOffsetFrame') out.set(nameOf(c), c);
+  };
+  for (const b of path(model, 'BodySet', 'objects').children) add(optChild(b, 'components'));
+  add(optChild(model, 'components'));
+  const set = optChild(model, 'ComponentSet');
+  if (set) {
+    const objects = optChild(set, 'objects');
+    for (const c of objects?.children ?? []) {
+      if (c.tag !== 'PhysicalOffsetFrame' && c.tag !== 'Marker' && c.tag !== 'Station')
+        throw new OsimError(`${c.where}: <${c.tag}> '${c.attrs.name ?? ''}' is not supported`);
+    }
+    add(objects);
+  }
+  return out;
+}
+
+function readJoint(j: XmlNode, modelFrames: ReadonlyMap<string, XmlNode>): AnyJoint {
+  const parent = socketFrame(j, 'socket_parent_frame', modelFrames);
+  const child_ = socketFrame(j, 'socket_child_frame', modelFrames);
+  const common = {
     name: nameOf(j),
-    type: 'CustomJoint',
     parent: parent.body,
     child: child_.body,
     parentFrame: parent.frame,
     childFrame: child_.frame,
+  };
+  if ((MobilizerJointTypes as readonly string[]).includes(j.tag)) {
+    const type = j.tag as MobilizerJointType;
+    const coordinates = (optChild(j, 'coordinates')?.children ?? []).map(nameOf);
+    if (coordinates.length !== MOBILITIES[type]) {
+      throw new OsimError(
+        `${j.where}: a ${type} has ${MOBILITIES[type]} coordinates, the file lists ${coordinates.length}`,
+      );
+    }
+    return { ...common, type, coordinates };
+  }
+  if (j.tag !== 'CustomJoint')
+    throw new OsimError(`${j.where}: ${j.tag} '${j.attrs.name ?? ''}' is not supported`);
+  const axes = child(j, 'SpatialTransform').children;
+  return {
+    ...common,
+    type: 'CustomJoint',
     spatialTransform: AXIS_NAMES.map((axisName) => {
       const axis = axes.find((a) => a.tag === 'TransformAxis' && a.attrs.name === axisName);
       if (!axis) throw new OsimError(`${j.where}/SpatialTransform: missing TransformAxis ${axisName}`);
@@ -107,16 +179,30 @@ function readJoint(j: XmlNode): Joint {
 
 /**
  * Resolves a joint's socket frame: a PhysicalOffsetFrame in the joint's <frames> (named by the socket's last
- * segment), whose socket_parent names the body; or, if no such frame, the body itself with an identity offset.
+ * segment) or elsewhere in the model, whose socket_parent names the body; or, if no such frame, the body itself
+ * with an identity offset.
  */
-function socketFrame(j: XmlNode, socket: string): { body: string; frame: Frame } {
+function socketFrame(
+  j: XmlNode,
+  socket: string,
+  modelFrames: ReadonlyMap<string, XmlNode>,
+): { body: string; frame: Frame } {
   const target = lastSegment(text(j, socket));
-  const frames = optChild(j, 'frames')?.children ?? [];
-  const f = frames.find((fr) => fr.tag === 'PhysicalOffsetFrame' && fr.attrs.name === target);
+  const own = (optChild(j, 'frames')?.children ?? []).filter((fr) => fr.tag === 'PhysicalOffsetFrame');
+  const f = own.find((fr) => fr.attrs.name === target) ?? modelFrames.get(target);
   if (!f) return { body: target, frame: { translation: [0, 0, 0], orientation: [0, 0, 0] } };
+  const body = lastSegment(text(f, 'socket_parent'));
+  if (own.some((fr) => fr.attrs.name === body) || modelFrames.has(body)) {
+    throw new OsimError(
+      `${f.where}: a PhysicalOffsetFrame on another offset frame ('${body}') is not supported`,
+    );
+  }
   return {
-    body: lastSegment(text(f, 'socket_parent')),
-    frame: { translation: vec3(f, 'translation'), orientation: vec3(f, 'orientation') },
+    body,
+    frame: {
+      translation: optChild(f, 'translation') ? vec3(f, 'translation') : [0, 0, 0],
+      orientation: optChild(f, 'orientation') ? vec3(f, 'orientation') : [0, 0, 0],
+    },
   };
 }
 
@@ -132,18 +218,16 @@ function readAxis(a: XmlNode, name: TransformAxis['name']): TransformAxis {
 
 function readCoordinates(j: XmlNode): Coordinate[] {
   const joint = nameOf(j);
-  const axes = child(j, 'SpatialTransform').children;
-  const usedBy = (c: string, kind: string) =>
-    axes.some(
-      (a) =>
-        a.attrs.name?.startsWith(kind) && (optChild(a, 'coordinates')?.text ?? '').split(/\s+/).includes(c),
-    );
-  return (optChild(j, 'coordinates')?.children ?? []).map((c) => {
+  const list = optChild(j, 'coordinates')?.children ?? [];
+  return list.map((c, index) => {
     const name = nameOf(c);
+    const prescribed = optChild(c, 'prescribed');
+    if (prescribed && bool(c, 'prescribed'))
+      throw new OsimError(`${c.where}: a prescribed Coordinate '${name}' is not supported`);
     return {
       name,
       joint,
-      motionType: motionType(c, usedBy(name, 'rotation'), usedBy(name, 'translation')),
+      motionType: motionType(j, c, index),
       defaultValue: number(c, 'default_value'),
       range: pair(c, 'range'),
       clamped: bool(c, 'clamped'),
@@ -153,25 +237,38 @@ function readCoordinates(j: XmlNode): Coordinate[] {
 }
 
 /**
- * `<motion_type>` when the file has it (OpenSim 3); otherwise as OpenSim 4's CustomJoint infers it: rotational if
- * any rotation axis uses the coordinate, translational if only translation axes do.
+ * `<motion_type>` when the file has it (OpenSim 3); a mobilizer joint's from its kind (Slider's, Planar's last
+ * two and Free's last three translate); a CustomJoint's as OpenSim 4 infers it: rotational if any rotation axis
+ * uses the coordinate, translational if only translation axes do.
  */
-function motionType(c: XmlNode, rotates: boolean, translates: boolean): Coordinate['motionType'] {
+function motionType(j: XmlNode, c: XmlNode, index: number): Coordinate['motionType'] {
   const stated = optChild(c, 'motion_type')?.text.toLowerCase();
   if (stated === 'rotational' || stated === 'translational') return stated;
   if (stated !== undefined) throw new OsimError(`${c.where}/motion_type: unsupported "${stated}"`);
-  if (rotates) return 'rotational';
-  if (translates) return 'translational';
+  if (j.tag === 'SliderJoint') return 'translational';
+  if (j.tag === 'PlanarJoint') return index === 0 ? 'rotational' : 'translational';
+  if (j.tag === 'FreeJoint') return index < 3 ? 'rotational' : 'translational';
+  if (j.tag !== 'CustomJoint') return 'rotational';
+  const name = nameOf(c);
+  const axes = child(j, 'SpatialTransform').children;
+  const usedBy = (kind: string) =>
+    axes.some(
+      (a) =>
+        a.attrs.name?.startsWith(kind) &&
+        (optChild(a, 'coordinates')?.text ?? '').split(/\s+/).includes(name),
+    );
+  if (usedBy('rotation')) return 'rotational';
+  if (usedBy('translation')) return 'translational';
   throw new OsimError(`${c.where}: no transform axis of its joint uses this coordinate`);
 }
 
-/** The ForceSet's ObjectGroups as muscle name -> groups, in the file's group order. */
+/** The ForceSet's ObjectGroups as muscle name -> groups, in the file's group order (other groups skipped). */
 function readGroups(forceSet: XmlNode): Map<string, MuscleGroup[]> {
   const out = new Map<string, MuscleGroup[]>();
   for (const g of optChild(forceSet, 'groups')?.children ?? []) {
     if (g.tag !== 'ObjectGroup') continue;
     const group = groupOfObjectGroup(nameOf(g));
-    if (!group) throw new OsimError(`${g.where}: unknown ObjectGroup name (add it to labels.ts)`);
+    if (!group) continue;
     const members = optChild(g, 'members')?.text ?? '';
     for (const m of members === '' ? [] : members.split(/\s+/)) out.set(m, [...(out.get(m) ?? []), group]);
   }

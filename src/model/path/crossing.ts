@@ -2,11 +2,11 @@
 // A joint does that when the bodies beyond it hold some, but not all, of the muscle's points; a moving or
 // conditional point's own coordinate does it too.
 import { isInSubtree, kinematicTree } from '../kinematics/tree.ts';
-import type { Model, Muscle } from '../schema.ts';
+import type { AnyModel, AnyMuscle } from '../schema.ts';
 import { musclePoints } from './musclePoints.ts';
 
 /** Names of the coordinates crossing the muscle, in the model's coordinate order. */
-export function coordinatesCrossing(model: Model, muscle: string | Muscle): string[] {
+export function coordinatesCrossing(model: AnyModel, muscle: string | AnyMuscle): string[] {
   const tree = kinematicTree(model);
   const { points, bodies } = musclePoints(model, muscle);
   const crossing = new Set<number>();
@@ -22,8 +22,23 @@ export function coordinatesCrossing(model: Model, muscle: string | Muscle): stri
 }
 
 /** Names of the muscles the coordinate crosses, in the model's muscle order. */
-export function musclesCrossing(model: Model, coordinate: string): string[] {
+export function musclesCrossing(model: AnyModel, coordinate: string): string[] {
   if (!model.coordinates.some((c) => c.name === coordinate))
     throw new Error(`unknown coordinate ${coordinate}`);
   return model.muscles.filter((m) => coordinatesCrossing(model, m).includes(coordinate)).map((m) => m.name);
+}
+
+/**
+ * The coordinates the muscle has a moment arm about: the independent ones among those crossing it, and the
+ * independent coordinate of every coupler whose dependent one crosses it (in the model's coordinate order).
+ */
+export function momentArmCoordinates(model: AnyModel, muscle: string | AnyMuscle): string[] {
+  const tree = kinematicTree(model);
+  const out = new Set(coordinatesCrossing(model, muscle).map((c) => tree.coordinateIndex.get(c)!));
+  // Couplers are ordered independent first, so walking them backwards carries a chain to its root.
+  for (let k = tree.couplers.length - 1; k >= 0; k--) {
+    const c = tree.couplers[k]!;
+    if (out.has(c.dependent)) out.add(c.independent);
+  }
+  return tree.coordinates.filter((_, i) => out.has(i) && tree.dependent[i] === 0);
 }

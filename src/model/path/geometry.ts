@@ -3,12 +3,12 @@
 import { type BodyPoses, solveTree, type TreePoses } from '../kinematics/forward.ts';
 import { coordinateMotions, pointRate } from '../kinematics/jacobian.ts';
 import { POSE_STRIDE } from '../kinematics/layout.ts';
-import { coordinateVector, kinematicTree } from '../kinematics/tree.ts';
+import { coordinateVector, couplingVector, kinematicTree } from '../kinematics/tree.ts';
 import { type Transform, transformVector } from '../math/transform.ts';
 import type { Vec3 } from '../math/vec3.ts';
 import { add, vec3 } from '../math/vec3.ts';
-import type { Model, Muscle } from '../schema.ts';
-import { coordinatesCrossing } from './crossing.ts';
+import type { AnyModel, AnyMuscle } from '../schema.ts';
+import { coordinatesCrossing, momentArmCoordinates } from './crossing.ts';
 import { type MusclePoints, musclePoints } from './musclePoints.ts';
 import { place } from './placement.ts';
 import { polyline } from './polyline.ts';
@@ -59,8 +59,8 @@ function treeActivePath(mp: MusclePoints, poses: TreePoses, q: Float64Array): Ac
 
 /** The muscle's active path points in ground, given every body's pose (e.g. from forwardKinematics). */
 export function musclePath(
-  model: Model,
-  muscle: string | Muscle,
+  model: AnyModel,
+  muscle: string | AnyMuscle,
   poses: BodyPoses,
   q: Coordinates,
 ): PointInGround[] {
@@ -88,35 +88,38 @@ export function musclePath(
  */
 export interface PoseGeometry {
   /** Musculotendon length: the length of the active path (m). */
-  length(muscle: string | Muscle): number;
+  length(muscle: string | AnyMuscle): number;
   /**
    * dL/dq for each named coordinate, analytically: the sum over segments of the segment's unit vector dotted
    * with the difference of its end points' velocities per unit coordinate rate (joint motion plus, for
    * moving points, the spline derivative). Conditional points only switch, so they add no term.
    */
-  lengthGradient(muscle: string | Muscle, coordinates: readonly string[]): Record<string, number>;
-  /** Moment arm r = -dL/dq (m) about every coordinate crossing the muscle, in model coordinate order. */
-  momentArms(muscle: string | Muscle): Record<string, number>;
+  lengthGradient(muscle: string | AnyMuscle, coordinates: readonly string[]): Record<string, number>;
+  /**
+   * Moment arms (m) as OpenSim's GeometryPath::computeMomentArm gives them (MomentArmSolver: the generalized
+   * force of a unit tension along the coordinate's speed and the speeds the couplers tie to it): -dL/dq about
+   * every independent coordinate crossing the muscle (or coupled to one that does), in model coordinate order,
+   * a coupled coordinate's share included; about a Ball's or Free's rotation, per unit angular velocity.
+   */
+  momentArms(muscle: string | AnyMuscle): Record<string, number>;
   /** dL/dt = sum_j dL/dq_j * qdot_j (m/s); missing speeds are zero. */
-  lengtheningSpeed(muscle: string | Muscle, qdot: Coordinates): number;
+  lengtheningSpeed(muscle: string | AnyMuscle, qdot: Coordinates): number;
 }
 
-export function geometryAt(model: Model, q: Coordinates): PoseGeometry {
+export function geometryAt(model: AnyModel, q: Coordinates): PoseGeometry {
   const tree = kinematicTree(model);
   const qv = coordinateVector(tree, q);
   const poses = solveTree(tree, qv);
   const local = new Float64Array(3);
 
-  function lengthGradient(muscle: string | Muscle, coordinates: readonly string[]): Record<string, number> {
+  /** dL/dq_c (or per unit speed of c) for each coordinate index. */
+  function gradient(muscle: string | AnyMuscle, cs: readonly number[], perSpeed: boolean): number[] {
     const mp = musclePoints(model, muscle);
     const path = treeActivePath(mp, poses, qv);
     const n = path.indices.length;
     const p = path.locations;
-    const out: Record<string, number> = {};
-    for (const name of coordinates) {
-      const c = tree.coordinateIndex.get(name);
-      if (c === undefined) throw new Error(`unknown coordinate ${name}`);
-      const motions = coordinateMotions(tree, poses, qv, c);
+    return cs.map((c) => {
+      const motions = coordinateMotions(tree, poses, qv, c, perSpeed);
       const rates = path.indices.map((i, k) => {
         const body = mp.bodies[i]!;
         const at = vec3(p[3 * k]!, p[3 * k + 1]!, p[3 * k + 2]!);
@@ -137,9 +140,22 @@ export function geometryAt(model: Model, q: Coordinates): PoseGeometry {
         const b = rates[k + 1]!;
         dL += (dx * (b.x - a.x) + dy * (b.y - a.y) + dz * (b.z - a.z)) / len;
       }
-      out[name] = dL;
-    }
-    return out;
+      return dL;
+    });
+  }
+
+  function indexOf(name: string): number {
+    const c = tree.coordinateIndex.get(name);
+    if (c === undefined) throw new Error(`unknown coordinate ${name}`);
+    return c;
+  }
+
+  function lengthGradient(
+    muscle: string | AnyMuscle,
+    coordinates: readonly string[],
+  ): Record<string, number> {
+    const g = gradient(muscle, coordinates.map(indexOf), false);
+    return Object.fromEntries(coordinates.map((name, i) => [name, g[i]!]));
   }
 
   return {
@@ -149,8 +165,19 @@ export function geometryAt(model: Model, q: Coordinates): PoseGeometry {
     },
     lengthGradient,
     momentArms(muscle) {
-      const gradient = lengthGradient(muscle, coordinatesCrossing(model, muscle));
-      return Object.fromEntries(Object.entries(gradient).map(([c, g]) => [c, -g]));
+      const crossing = coordinatesCrossing(model, muscle).map(indexOf);
+      const g = gradient(muscle, crossing, true);
+      const at = new Map(crossing.map((c, i) => [c, g[i]!]));
+      return Object.fromEntries(
+        momentArmCoordinates(model, muscle).map((name) => {
+          const coupling = couplingVector(tree, qv, indexOf(name));
+          let r = 0;
+          coupling.forEach((k, c) => {
+            if (k !== 0) r -= k * (at.get(c) ?? 0);
+          });
+          return [name, r];
+        }),
+      );
     },
     lengtheningSpeed(muscle, qdot) {
       const moving = Object.keys(qdot).filter((c) => qdot[c] !== 0);
@@ -161,14 +188,14 @@ export function geometryAt(model: Model, q: Coordinates): PoseGeometry {
 }
 
 /** Musculotendon length: the length of the active path (m). */
-export function mtuLength(model: Model, muscle: string | Muscle, q: Coordinates): number {
+export function mtuLength(model: AnyModel, muscle: string | AnyMuscle, q: Coordinates): number {
   return geometryAt(model, q).length(muscle);
 }
 
 /** dL/dq for each named coordinate (see PoseGeometry.lengthGradient). */
 export function lengthGradient(
-  model: Model,
-  muscle: string | Muscle,
+  model: AnyModel,
+  muscle: string | AnyMuscle,
   q: Coordinates,
   coordinates: readonly string[],
 ): Record<string, number> {
@@ -176,14 +203,18 @@ export function lengthGradient(
 }
 
 /** Moment arm r = -dL/dq (m) about every coordinate crossing the muscle. */
-export function momentArms(model: Model, muscle: string | Muscle, q: Coordinates): Record<string, number> {
+export function momentArms(
+  model: AnyModel,
+  muscle: string | AnyMuscle,
+  q: Coordinates,
+): Record<string, number> {
   return geometryAt(model, q).momentArms(muscle);
 }
 
 /** Lengthening speed dL/dt = sum_j dL/dq_j * qdot_j (m/s); missing speeds are zero. */
 export function lengtheningSpeed(
-  model: Model,
-  muscle: string | Muscle,
+  model: AnyModel,
+  muscle: string | AnyMuscle,
   q: Coordinates,
   qdot: Coordinates,
 ): number {

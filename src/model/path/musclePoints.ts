@@ -1,19 +1,19 @@
 // A muscle's path points compiled against the model's own coordinate order, cached per Model; the
 // readable path API below builds on it.
 import { bodyIndexOf, type KinematicTree, kinematicTree } from '../kinematics/tree.ts';
-import type { Model, Muscle } from '../schema.ts';
+import type { AnyModel, AnyMuscle } from '../schema.ts';
 import { CompiledPoint } from './point.ts';
 
 export interface MusclePoints {
-  readonly muscle: Muscle;
+  readonly muscle: AnyMuscle;
   readonly points: readonly CompiledPoint[];
   /** Tree body index of each point. */
   readonly bodies: Int32Array;
 }
 
-const cache = new WeakMap<Model, Map<string, MusclePoints>>();
+const cache = new WeakMap<AnyModel, Map<string, MusclePoints>>();
 
-export function musclePoints(model: Model, muscle: string | Muscle): MusclePoints {
+export function musclePoints(model: AnyModel, muscle: string | AnyMuscle): MusclePoints {
   const name = typeof muscle === 'string' ? muscle : muscle.name;
   let byName = cache.get(model);
   if (!byName) {
@@ -30,7 +30,7 @@ export function musclePoints(model: Model, muscle: string | Muscle): MusclePoint
   return compiled;
 }
 
-function compileMuscle(tree: KinematicTree, muscle: Muscle): MusclePoints {
+function compileMuscle(tree: KinematicTree, muscle: AnyMuscle): MusclePoints {
   const indexOf = (c: string) => {
     const i = tree.coordinateIndex.get(c);
     if (i === undefined) throw new Error(`muscle ${muscle.name}: unknown coordinate ${c}`);

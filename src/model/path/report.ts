@@ -1,12 +1,12 @@
 // The `geometry --poses FILE` CLI output: per pose, every muscle's MTU length and its moment arm about every
 // coordinate that crosses it.
-import type { Model } from '../schema.ts';
+import type { AnyModel } from '../schema.ts';
 import { type Coordinates, geometryAt } from './geometry.ts';
 
 export interface MuscleGeometry {
   /** MTU length (m). */
   length: number;
-  /** Moment arm (m) about each coordinate crossing the muscle, r = -dL/dq. */
+  /** Moment arm (m) about each independent coordinate crossing the muscle, as OpenSim's computeMomentArm. */
   moment_arms: Record<string, number>;
 }
 
@@ -15,7 +15,7 @@ export interface PoseReport {
 }
 
 /** One entry of the CLI's output array; coordinates missing from q take the model default. */
-export function poseReport(model: Model, q: Coordinates): PoseReport {
+export function poseReport(model: AnyModel, q: Coordinates): PoseReport {
   const geometry = geometryAt(model, q);
   const muscles: Record<string, MuscleGeometry> = {};
   for (const m of model.muscles)
@@ -24,6 +24,6 @@ export function poseReport(model: Model, q: Coordinates): PoseReport {
 }
 
 /** The CLI's whole output for an array of poses. */
-export function geometryReport(model: Model, poses: readonly Coordinates[]): PoseReport[] {
+export function geometryReport(model: AnyModel, poses: readonly Coordinates[]): PoseReport[] {
   return poses.map((q) => poseReport(model, q));
 }

@@ -152,7 +152,7 @@ describe('sim CLI: muscle --model', () => {
     [
       'an unknown muscle class',
       `<Schutte1993Muscle_Deprecated name="vas_r">${path}</Schutte1993Muscle_Deprecated>`,
-      /^error: --model .*bad\.osim: .*Schutte1993Muscle_Deprecated\[vas_r\]: unsupported force <Schutte1993Muscle_Deprecated>\n$/,
+      /^error: --model .*bad\.osim: .*Schutte1993Muscle_Deprecated\[vas_r\]: Schutte1993Muscle_Deprecated 'vas_r' is not supported\n$/,
     ],
     [
       'a missing property',

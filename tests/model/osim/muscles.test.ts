@@ -85,7 +85,7 @@ describe('reading Millard2012EquilibriumMuscle and DeGrooteFregly2016Muscle', ()
 
   it('names the muscle for an unknown class and for a missing required property', () => {
     expect(() => parseOsim(model('<Schutte1993Muscle_Deprecated name="vas_r"/>'), 'x.osim')).toThrow(
-      /Schutte1993Muscle_Deprecated\[vas_r\]: unsupported force/,
+      /Schutte1993Muscle_Deprecated\[vas_r\]: Schutte1993Muscle_Deprecated 'vas_r' is not supported/,
     );
     const missing = MILLARD.replace('<tendon_slack_length>0.1</tendon_slack_length>', '');
     expect(() => parseOsim(model(missing), 'x.osim')).toThrow(OsimError);

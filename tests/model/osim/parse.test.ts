@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { ModelError, parseModel } from '../../../src/model/load.ts';
 import { OsimError, parseOsim } from '../../../src/model/osim/parse.ts';
+import { isCustomJoint } from '../../../src/model/schema.ts';
 
 // A tiny OpenSim 4 model in gait2392's layout: ground -> pelvis -> tibia_r, one muscle with a fixed, a
 // conditional and a moving point, one ObjectGroup. Comments and geometry as OpenSim writes them, to be skipped.
@@ -179,6 +180,11 @@ const OSIM = `<?xml version="1.0" encoding="UTF-8" ?>
 
 describe('parseOsim', () => {
   const model = parseOsim(OSIM, '/some/dir/tiny.osim');
+  const customJoint = (i: number) => {
+    const j = model.joints[i]!;
+    if (!isCustomJoint(j)) throw new Error(`joint ${j.name} is a ${j.type}`);
+    return j;
+  };
 
   it('reads the header: source, credits, publications, license, gravity', () => {
     expect(model.format).toBe('musclepose-model');
@@ -225,7 +231,7 @@ describe('parseOsim', () => {
   });
 
   it('reads all six transform axes with their functions', () => {
-    const knee = model.joints[1]!;
+    const knee = customJoint(1);
     expect(knee.spatialTransform.map((a) => a.name)).toEqual([
       'rotation1',
       'rotation2',
@@ -257,7 +263,7 @@ describe('parseOsim', () => {
       },
     });
     expect(knee.spatialTransform[4]!.function).toEqual({ type: 'constant', value: -0.4 });
-    expect(model.joints[0]!.spatialTransform[5]!.function).toEqual({ type: 'constant', value: 0.25 });
+    expect(customJoint(0).spatialTransform[5]!.function).toEqual({ type: 'constant', value: 0.25 });
   });
 
   it('reads coordinates and infers the motion type from the axes that use them', () => {
@@ -353,6 +359,20 @@ describe('parseOsim', () => {
     ]);
   });
 
+  it('reads past ObjectGroups that are not gait2392 muscle groups', () => {
+    const xml = OSIM.replace('R_knee_bend', 'R_knee_wobble');
+    expect(parseOsim(xml, 'x.osim').muscles[0]!.groups).toEqual(['hip_flexor']);
+  });
+
+  it('keeps the name of a muscle gait2392 does not have as its label, its side from an _r/_l suffix', () => {
+    const m = parseOsim(
+      OSIM.replace('<Thelen2003Muscle name="sar_r">', '<Thelen2003Muscle name="BIClong">'),
+      'x.osim',
+    );
+    expect(m.muscles[0]).toMatchObject({ name: 'BIClong', label: 'BIClong', groups: [] });
+    expect(m.muscles[0]!.side).toBeUndefined();
+  });
+
   it('gives a muscle in no ObjectGroup its primary group only', () => {
     const xml = OSIM.replace('<members> sar_r</members>', '<members></members>');
     expect(parseOsim(xml, 'x.osim').muscles[0]!.groups).toEqual(['hip_flexor']);
@@ -385,17 +405,21 @@ describe('parseOsim', () => {
         '',
         /Thelen2003Muscle\[sar_r\]: missing <max_isometric_force>/,
       ],
-      ['R_knee_bend', 'R_knee_wobble', /ObjectGroup\[R_knee_wobble\]: unknown ObjectGroup/],
       [
         '<Constant><value>0.0018</value></Constant>',
         '<StepFunction/>',
-        /MovingPathPoint\[sar_r-P3\]\/z_location: expected a Constant/,
+        /MovingPathPoint\[sar_r-P3\]\/z_location\/StepFunction: function <StepFunction> is not supported/,
+      ],
+      [
+        '<Constant><value>0.0018</value></Constant>',
+        '<Bogus/>',
+        /MovingPathPoint\[sar_r-P3\]\/z_location: expected a function \(Constant, LinearFunction, SimmSpline, PolynomialFunction, MultiplierFunction\)/,
       ],
       ['<mass>3.7075</mass>', '<mass>heavy</mass>', /Body\[tibia_r\]\/mass: "heavy" is not a number/],
       [
-        '<Thelen2003Muscle name="sar_r">',
-        '<Thelen2003Muscle name="sartorius">',
-        /sartorius: name does not end in _r or _l/,
+        '</objects>\n      <groups>',
+        '<ExpressionBasedCoordinateForce name="x"/></objects>\n      <groups>',
+        /ExpressionBasedCoordinateForce 'x' is not supported/,
       ],
     ];
     for (const [from, to, message] of cases) {
@@ -406,12 +430,25 @@ describe('parseOsim', () => {
     }
   });
 
-  it('refuses joints other than CustomJoint, and malformed XML, with an OsimError', () => {
-    const pin = OSIM.replace('<CustomJoint name="knee_r">', '<PinJoint name="knee_r">').replace(
-      '</CustomJoint>\n      </objects>',
-      '</PinJoint>\n      </objects>',
+  it('reads a PinJoint with its coordinate; refuses unknown joints, and malformed XML, with an OsimError', () => {
+    const as = (tag: string) =>
+      OSIM.replace('<CustomJoint name="knee_r">', `<${tag} name="knee_r">`).replace(
+        '</CustomJoint>\n      </objects>',
+        `</${tag}>\n      </objects>`,
+      );
+    const pin = parseOsim(as('PinJoint'), 'x.osim').joints[1]!;
+    expect(pin).toMatchObject({
+      type: 'PinJoint',
+      parent: 'pelvis',
+      child: 'tibia_r',
+      coordinates: ['knee_angle_r'],
+    });
+    expect(() => parseOsim(as('EllipsoidJoint'), 'x.osim')).toThrow(
+      /EllipsoidJoint\[knee_r\]: EllipsoidJoint 'knee_r' is not supported/,
     );
-    expect(() => parseOsim(pin, 'x.osim')).toThrow(/PinJoint\[knee_r\]: unsupported joint <PinJoint>/);
+    expect(() => parseOsim(as('BallJoint'), 'x.osim')).toThrow(
+      /a BallJoint has 3 coordinates, the file lists 1/,
+    );
     expect(() => parseOsim(OSIM.replace('</BodySet>', '</BodySett>'), 'x.osim')).toThrow(OsimError);
   });
 });
