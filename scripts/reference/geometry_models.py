@@ -6,7 +6,8 @@ Usage: .venv-osim/bin/python scripts/reference/geometry_models.py [models-dir]  
 Models: arm26, gait2354_simbody, Tug_of_War, Tug_of_War_Millard, gait2392_millard2012muscle (each licensed CC BY
 3.0 in its own <credits>), and geometry_synthetic.osim, written here: every joint type these files lack (Pin,
 Slider, Universal, Gimbal, Ball, Planar, Free, Weld, a CustomJoint of Polynomial and Multiplier functions), two
-CoordinateCouplerConstraints (one chained on the other), ConditionalPathPoints and MovingPathPoints.
+CoordinateCouplerConstraints (one chained on the other), ConditionalPathPoints, MovingPathPoints, and a cylinder,
+a sphere and an ellipsoid wrapped over on those joints.
 For every model, at its default pose and at seeded random poses (every unlocked independent coordinate uniform in
 its range; each dependent coordinate set to its coupler's scale_factor * f(independent)): every coordinate's value,
 every body's origin and rotation in ground, and per muscle the MTU length (GeometryPath.getLength) and the moment
@@ -70,13 +71,35 @@ def joint(kind, name, parent, child, coords, parent_offset, child_offset, extra=
         </{kind}>"""
 
 
-def body(name, mass, com, inertia):
+def body(name, mass, com, inertia, wraps=""):
     return f"""
         <Body name="{name}">
           <mass>{mass}</mass>
           <mass_center>{com}</mass_center>
           <inertia>{inertia}</inertia>
+          <WrapObjectSet name="wrapobjectset"><objects>{wraps}</objects></WrapObjectSet>
         </Body>"""
+
+
+def wrap_object(kind, name, translation, rotation, quadrant, size):
+    return f"""
+            <{kind} name="{name}">
+              <active>true</active>
+              <xyz_body_rotation>{rotation}</xyz_body_rotation>
+              <translation>{translation}</translation>
+              <quadrant>{quadrant}</quadrant>{size}
+            </{kind}>"""
+
+
+def path_wraps(*wraps):
+    entries = "".join(
+        f"""
+              <PathWrap name="{muscle_name}-{obj}"><wrap_object>{obj}</wrap_object><method>{method}</method><range>-1 -1</range></PathWrap>"""
+        for muscle_name, obj, method in wraps
+    )
+    return f"""
+            <PathWrapSet><objects>{entries}
+            </objects></PathWrapSet>"""
 
 
 def axis(name, coords, direction, function):
@@ -143,14 +166,14 @@ def moving_point(name, body_name, coord_path):
                 </MovingPathPoint>"""
 
 
-def muscle(name, points):
+def muscle(name, points, wraps=""):
     return f"""
         <Thelen2003Muscle name="{name}">
           <GeometryPath name="path">
             <PathPointSet>
               <objects>{"".join(points)}
               </objects>
-            </PathPointSet>
+            </PathPointSet>{wraps}
           </GeometryPath>
           <max_isometric_force>500</max_isometric_force>
           <optimal_fiber_length>0.1</optimal_fiber_length>
@@ -163,12 +186,32 @@ def synthetic_model():
     j = "/jointset"
     bodies = [
         body("base", 5, "0 0.05 0", "0.1 0.1 0.1 0 0 0"),
-        body("b_pin", 1, "0 -0.1 0", "0.01 0.01 0.01 0 0 0"),
+        body(
+            "b_pin",
+            1,
+            "0 -0.1 0",
+            "0.01 0.01 0.01 0 0 0",
+            wrap_object("WrapCylinder", "pin_cyl", "0.0 -0.08 0.0", "0.3 0.2 0", "+x", "<radius>0.025</radius><length>0.1</length>"),
+        ),
         body("b_univ", 1, "0 -0.1 0", "0.01 0.01 0.01 0 0 0"),
-        body("b_ball", 1, "0.02 -0.1 0", "0.01 0.01 0.01 0 0 0"),
+        body(
+            "b_ball",
+            1,
+            "0.02 -0.1 0",
+            "0.01 0.01 0.01 0 0 0",
+            wrap_object("WrapSphere", "ball_sphere", "0.0 -0.12 0.0", "0 0 0", "all", "<radius>0.02</radius>"),
+        ),
         body("b_slide", 1, "0 -0.05 0", "0.01 0.01 0.01 0 0 0"),
         body("b_weld", 1, "0 0 0", "0.01 0.01 0.01 0 0 0"),
-        body("b_custom", 1, "0 -0.1 0", "0.01 0.01 0.01 0 0 0"),
+        body(
+            "b_custom",
+            1,
+            "0 -0.1 0",
+            "0.01 0.01 0.01 0 0 0",
+            wrap_object(
+                "WrapEllipsoid", "custom_ell", "0.0 -0.05 0.0", "0.1 0.4 -0.2", "all", "<dimensions>0.03 0.02 0.025</dimensions>"
+            ),
+        ),
         body("b_gimbal", 1, "0 -0.1 0", "0.01 0.01 0.01 0 0 0"),
         body("b_planar", 1, "0 -0.1 0", "0.01 0.01 0.01 0 0 0"),
     ]
@@ -294,6 +337,7 @@ def synthetic_model():
                 moving_point("b2", "b_ball", f"{j}/slide/q_s"),
                 path_point("b3", "b_slide", "0.02 -0.03 0.01"),
             ],
+            path_wraps(("m_ball_slide", "ball_sphere", "hybrid")),
         ),
         # The coupled CustomJoint and the Gimbal: moment arms about q_pin come through the couplers alone.
         muscle(
@@ -313,6 +357,7 @@ def synthetic_model():
                 path_point("d1", "b_pin", "0.02 -0.1 0.0"),
                 path_point("d2", "b_custom", "0.01 -0.05 -0.02"),
             ],
+            path_wraps(("m_pin_custom", "pin_cyl", "hybrid"), ("m_pin_custom", "custom_ell", "midpoint")),
         ),
         muscle(
             "m_ground_planar",

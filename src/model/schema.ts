@@ -1,6 +1,7 @@
 // The schema of public/muscles.json: what the converter writes from the .osim and what the app loads.
 // Everything is SI (m, kg, N, s, rad) and uses OpenSim's names.
 import * as v from 'valibot';
+import { PathWrapSchema, WrapObjectSchema } from './path/wrap/types.ts';
 
 const finite = v.pipe(v.number(), v.finite());
 const positive = v.pipe(v.number(), v.finite(), v.gtValue(0));
@@ -171,41 +172,8 @@ export const CoordinateActuatorSchema = v.object({
 });
 export type CoordinateActuator = v.InferOutput<typeof CoordinateActuatorSchema>;
 
-/** A WrapObject's quadrant: all, or one half-space of its frame (OpenSim's "x", "+x", "-y", ...). */
-export const QuadrantSchema = v.picklist(['all', '+x', '-x', '+y', '-y', '+z', '-z']);
-export type Quadrant = v.InferOutput<typeof QuadrantSchema>;
-
-const wrapCommon = {
-  name,
-  /** The body (or ground) the object is fixed on. */
-  body: name,
-  /** The object's frame in its body: translation and body-fixed X-Y-Z rotation (xyz_body_rotation). */
-  translation: Vec3Schema,
-  rotation: Vec3Schema,
-  quadrant: QuadrantSchema,
-  active: v.boolean(),
-};
-
-/** WrapCylinder, WrapSphere, WrapEllipsoid and WrapTorus, with OpenSim's properties in SI units. */
-export const WrapObjectSchema = v.variant('type', [
-  v.object({ type: v.literal('WrapCylinder'), ...wrapCommon, radius: positive, length: positive }),
-  v.object({ type: v.literal('WrapSphere'), ...wrapCommon, radius: positive }),
-  v.object({
-    type: v.literal('WrapEllipsoid'),
-    ...wrapCommon,
-    dimensions: v.tuple([positive, positive, positive]),
-  }),
-  v.object({ type: v.literal('WrapTorus'), ...wrapCommon, innerRadius: positive, outerRadius: positive }),
-]);
-export type WrapObject = v.InferOutput<typeof WrapObjectSchema>;
-
-/** One entry of a path's PathWrapSet: the object, OpenSim's method and the path-point range (1-based, -1 = all). */
-export const PathWrapSchema = v.object({
-  wrapObject: name,
-  method: v.picklist(['hybrid', 'midpoint', 'axial']),
-  range: v.tuple([v.pipe(v.number(), v.integer()), v.pipe(v.number(), v.integer())]),
-});
-export type PathWrap = v.InferOutput<typeof PathWrapSchema>;
+/** Wrap objects and path wraps: the wrapping's own types (src/model/path/wrap/types.ts). */
+export { type PathWrap, PathWrapSchema, type WrapObject, WrapObjectSchema } from './path/wrap/types.ts';
 
 export const CoordinateSchema = v.object({
   name,

@@ -59,11 +59,25 @@ function track(w: Worst, error: number, where: string): void {
   }
 }
 
-/** The worst errors of one model over its poses (wrapped muscles against OpenSim's path with its wraps off). */
+/** The model with every wrap object inactive, as the fixture's `no_wrap` entries were measured. */
+function withoutWraps(model: AnyModel): AnyModel {
+  return { ...model, wrapObjects: (model.wrapObjects ?? []).map((w) => ({ ...w, active: false })) };
+}
+
+/** The worst errors of one model over its poses, in the fixture's order (a wrap keeps what its last pose found). */
 function compare(fm: FixtureModel) {
   const model = load(fm.model);
+  const bare = withoutWraps(model);
   const tree = kinematicTree(model);
-  const worst = { coordinate: none(), origin: none(), rotation: none(), length: none(), momentArm: none() };
+  const worst = {
+    coordinate: none(),
+    origin: none(),
+    rotation: none(),
+    length: none(),
+    momentArm: none(),
+    bareLength: none(),
+    bareMomentArm: none(),
+  };
   let arms = 0;
   for (const pose of fm.poses) {
     const given = Object.fromEntries(fm.independent.map((c) => [c, pose.coordinates[c]!]));
@@ -85,14 +99,24 @@ function compare(fm: FixtureModel) {
       });
     }
     const report = poseReport(model, given);
+    const bareReport = fm.wrapped.length > 0 ? poseReport(bare, given) : null;
     for (const m of model.muscles) {
-      const ref = fm.wrapped.includes(m.name) ? pose.no_wrap![m.name]! : pose.muscles[m.name]!;
+      const ref = pose.muscles[m.name]!;
       const ours = report.muscles[m.name]!;
       track(worst.length, Math.abs(ours.length - ref.length), `${m.name} at ${pose.label}`);
       for (const c of fm.independent) {
         arms++;
         const e = Math.abs((ours.moment_arms[c] ?? 0) - (ref.moment_arms[c] ?? 0));
         track(worst.momentArm, e, `${m.name} about ${c} at ${pose.label}`);
+      }
+      if (bareReport && fm.wrapped.includes(m.name)) {
+        const plain = pose.no_wrap![m.name]!;
+        const b = bareReport.muscles[m.name]!;
+        track(worst.bareLength, Math.abs(b.length - plain.length), `${m.name} at ${pose.label}`);
+        for (const c of fm.independent) {
+          const e = Math.abs((b.moment_arms[c] ?? 0) - (plain.moment_arms[c] ?? 0));
+          track(worst.bareMomentArm, e, `${m.name} about ${c} at ${pose.label}`);
+        }
       }
       for (const c of Object.keys(ours.moment_arms)) {
         if (!fm.independent.includes(c))
@@ -105,7 +129,7 @@ function compare(fm: FixtureModel) {
 
 const mm = (x: number) => `${(x * 1e3).toPrecision(2)} mm`;
 
-// The precision reached on every model (worst: lengths 1.1e-15 m, body origins 1e-15 m, rotations 1.4e-15, moment
+// The precision reached on every model (worst: lengths 1.7e-15 m, body origins 1e-15 m, rotations 1.4e-15, moment
 // arms 4e-14 m, the synthetic model's coupled CustomJoint), with a margin of about 10 (the issue asks for 0.5 mm
 // on length and 1 mm on moment arms).
 const TOLERANCE = { length: 1e-14, momentArm: 5e-13, frame: 1e-14 };
@@ -140,6 +164,12 @@ describe('geometry of OpenSim models vs OpenSim 4.6', () => {
       it(`moment arms (${arms} values): worst ${mm(worst.momentArm.error)} (${worst.momentArm.where})`, () => {
         expect(worst.momentArm.error, worst.momentArm.where).toBeLessThanOrEqual(tol.momentArm);
       });
+      if (fm.wrapped.length > 0) {
+        it(`wrapped muscles with their wrap objects inactive: length worst ${mm(worst.bareLength.error)}, moment arm worst ${mm(worst.bareMomentArm.error)}`, () => {
+          expect(worst.bareLength.error, worst.bareLength.where).toBeLessThanOrEqual(tol.length);
+          expect(worst.bareMomentArm.error, worst.bareMomentArm.where).toBeLessThanOrEqual(tol.momentArm);
+        });
+      }
     });
   }
 });

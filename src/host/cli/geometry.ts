@@ -1,24 +1,17 @@
 // `geometry [--model PATH.osim|PATH.json] --poses FILE|JSON`: every muscle's MTU length and moment arms at each
 // pose. Without --model, the project's gait2392 (public/muscles.json). Poses give independent coordinates; the
-// dependent ones follow their couplers, and a pose naming one is refused.
+// dependent ones follow their couplers, and a pose naming one is refused. Wrapped paths are wrapped, the poses in
+// their order (a wrap keeps what it found at the pose before, as OpenSim's do).
 import { kinematicTree } from '../../model/kinematics/tree.ts';
 import { geometryReport } from '../../model/path/report.ts';
 import type { AnyModel } from '../../model/schema.ts';
-import { CliError, loadModel, parseFlags, readJsonArg, readModelFile, type Warn } from './io.ts';
+import { CliError, loadModel, parseFlags, readJsonArg, readModelFile } from './io.ts';
 import { checkPoses } from './limits.ts';
 
-export async function run(argv: readonly string[], warn: Warn): Promise<unknown> {
+export async function run(argv: readonly string[]): Promise<unknown> {
   const flags = parseFlags(argv, { poses: { required: true }, model: {} });
   const model: AnyModel = flags.model === undefined ? loadModel() : readModelFile(flags.model);
-  const poses = readPoses(model, readJsonArg('poses', flags.poses));
-  for (const m of model.muscles) {
-    if (m.wraps && m.wraps.length > 0) {
-      warn(
-        `muscle ${m.name} wraps over ${m.wraps.map((w) => w.wrapObject).join(', ')}: wrapping is not computed yet, its length and moment arms are its path points' alone`,
-      );
-    }
-  }
-  return geometryReport(model, poses);
+  return geometryReport(model, readPoses(model, readJsonArg('poses', flags.poses)));
 }
 
 /**

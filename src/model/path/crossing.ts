@@ -1,6 +1,6 @@
 // Which coordinates a muscle crosses: those whose change moves one of its path points relative to another.
-// A joint does that when the bodies beyond it hold some, but not all, of the muscle's points; a moving or
-// conditional point's own coordinate does it too.
+// A joint does that when the bodies beyond it hold some, but not all, of the muscle's points and wrap objects; a
+// moving or conditional point's own coordinate does it too.
 import { isInSubtree, kinematicTree } from '../kinematics/tree.ts';
 import type { AnyModel, AnyMuscle } from '../schema.ts';
 import { musclePoints } from './musclePoints.ts';
@@ -8,11 +8,12 @@ import { musclePoints } from './musclePoints.ts';
 /** Names of the coordinates crossing the muscle, in the model's coordinate order. */
 export function coordinatesCrossing(model: AnyModel, muscle: string | AnyMuscle): string[] {
   const tree = kinematicTree(model);
-  const { points, bodies } = musclePoints(model, muscle);
+  const { points, bodies, wrapBodies } = musclePoints(model, muscle);
   const crossing = new Set<number>();
+  const moving = [...bodies, ...wrapBodies];
   for (const j of tree.joints) {
     const child = tree.bodyIndex.get(j.child)!;
-    const beyond = Array.from(bodies, (b) => isInSubtree(tree, child, b));
+    const beyond = moving.map((b) => isInSubtree(tree, child, b));
     if (beyond.some(Boolean) && !beyond.every(Boolean)) {
       for (const c of j.coordinates) if (c >= 0) crossing.add(c);
     }

@@ -1,5 +1,8 @@
 // A muscle's path in ground, its MTU length, moment arms and lengthening speed, for given coordinates: the
-// readable API the tests, tools and CLI use (the physics step uses compilePaths instead).
+// readable API the tests, tools and CLI use (the physics step uses compilePaths instead). A path with wraps is
+// wrapped by src/model/path/wrap/'s WrappedPath: its length is the wrapped length, and its moment arms the
+// generalized forces of its unit-tension point forces (tangent points included), as OpenSim's MomentArmSolver
+// takes them.
 import { type BodyPoses, solveTree, type TreePoses } from '../kinematics/forward.ts';
 import { coordinateMotions, pointRate } from '../kinematics/jacobian.ts';
 import { POSE_STRIDE } from '../kinematics/layout.ts';
@@ -13,6 +16,7 @@ import { type MusclePoints, musclePoints } from './musclePoints.ts';
 import { place } from './placement.ts';
 import { polyline } from './polyline.ts';
 import { segment } from './segment.ts';
+import type { WrappedPath } from './wrap/wrappedPath.ts';
 
 export type Coordinates = Readonly<Record<string, number>>;
 
@@ -28,10 +32,16 @@ interface ActivePath {
   readonly locations: Float64Array;
 }
 
-function activePath(mp: MusclePoints, poseOf: (point: number) => Transform, q: Float64Array): ActivePath {
+/** The active points in ground (with `all`, every point, active or not, as WrappedPath takes them). */
+function activePath(
+  mp: MusclePoints,
+  poseOf: (point: number) => Transform,
+  q: Float64Array,
+  all = false,
+): ActivePath {
   const indices: number[] = [];
   mp.points.forEach((p, i) => {
-    if (p.isActive(q)) indices.push(i);
+    if (all || p.isActive(q)) indices.push(i);
   });
   const locations = new Float64Array(3 * indices.length);
   const local = new Float64Array(3);
@@ -111,10 +121,66 @@ export function geometryAt(model: AnyModel, q: Coordinates): PoseGeometry {
   const qv = coordinateVector(tree, q);
   const poses = solveTree(tree, qv);
   const local = new Float64Array(3);
+  /** Every body's pose as WrappedPath reads it (12 per tree body: rotation row-major, origin), made on first use. */
+  let wrapPoses: Float64Array | null = null;
+  /** Per wrapped muscle, wrapped once at this pose: OpenSim wraps a path once per realized position. */
+  const wrappedAt = new Map<string, WrappedPath>();
+
+  function wrap(mp: MusclePoints): WrappedPath | null {
+    const wp = mp.wrapped;
+    if (!wp) return null;
+    if (wrappedAt.get(mp.muscle.name) === wp) return wp;
+    if (!wrapPoses) {
+      wrapPoses = new Float64Array(12 * tree.bodies.length);
+      poses.bodies.forEach((b, i) => {
+        wrapPoses!.set(b.rotation, 12 * i);
+        wrapPoses![12 * i + 9] = b.translation.x;
+        wrapPoses![12 * i + 10] = b.translation.y;
+        wrapPoses![12 * i + 11] = b.translation.z;
+      });
+    }
+    const all = activePath(mp, (i) => poses.bodies[mp.bodies[i]!]!, qv, true);
+    wp.compute(
+      all.locations,
+      mp.points.map((p) => p.isActive(qv)),
+      wrapPoses,
+    );
+    wp.forces();
+    wrappedAt.set(mp.muscle.name, wp);
+    return wp;
+  }
+
+  /** dL/du_c of a wrapped path: minus the generalized force of its unit-tension point forces. */
+  function wrappedGradient(
+    mp: MusclePoints,
+    wp: WrappedPath,
+    cs: readonly number[],
+    perSpeed: boolean,
+  ): number[] {
+    return cs.map((c) => {
+      const motions = coordinateMotions(tree, poses, qv, c, perSpeed);
+      let g = 0;
+      for (let k = 0; k < wp.forceCount; k++) {
+        const body = wp.forceBody[k]!;
+        const at = vec3(wp.forcePoint[3 * k]!, wp.forcePoint[3 * k + 1]!, wp.forcePoint[3 * k + 2]!);
+        let v = pointRate(tree, motions, body, at);
+        const e = wp.forceEntry[k]!;
+        if (e >= 0 && mp.points[e]!.moves) {
+          mp.points[e]!.localRate(qv, c, local, 0);
+          v = add(v, transformVector(poses.bodies[body]!, vec3(local[0]!, local[1]!, local[2]!)));
+        }
+        g +=
+          v.x * wp.forceVector[3 * k]! + v.y * wp.forceVector[3 * k + 1]! + v.z * wp.forceVector[3 * k + 2]!;
+      }
+      return -g;
+    });
+  }
 
   /** dL/dq_c (or per unit speed of c) for each coordinate index. */
   function gradient(muscle: string | AnyMuscle, cs: readonly number[], perSpeed: boolean): number[] {
     const mp = musclePoints(model, muscle);
+    const wp = wrap(mp);
+    if (wp) return wrappedGradient(mp, wp, cs, perSpeed);
     const path = treeActivePath(mp, poses, qv);
     const n = path.indices.length;
     const p = path.locations;
@@ -160,7 +226,10 @@ export function geometryAt(model: AnyModel, q: Coordinates): PoseGeometry {
 
   return {
     length(muscle) {
-      const path = treeActivePath(musclePoints(model, muscle), poses, qv);
+      const mp = musclePoints(model, muscle);
+      const wp = wrap(mp);
+      if (wp) return wp.length;
+      const path = treeActivePath(mp, poses, qv);
       return polyline(path.locations, 0, path.indices.length, null);
     },
     lengthGradient,

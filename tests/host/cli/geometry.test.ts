@@ -1,11 +1,13 @@
 // `geometry [--model PATH] --poses FILE|JSON`: the project's gait2392 by default, any .osim with --model; dependent
-// coordinates follow their couplers and are refused in a pose; bad input in one line.
+// coordinates follow their couplers and are refused in a pose; wrapped paths wrap; bad input in one line.
+import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { cli, cliJson } from '../../helpers/cli.ts';
 
 const SYNTHETIC = fileURLToPath(new URL('../../fixtures/opensim/geometry_synthetic.osim', import.meta.url));
 const ARM26 = fileURLToPath(new URL('../../fixtures/opensim/models/arm26.json', import.meta.url));
+const FIXTURE = fileURLToPath(new URL('../../fixtures/opensim/geometry_models.json', import.meta.url));
 
 type Report = { muscles: Record<string, { length: number; moment_arms: Record<string, number> }> }[];
 
@@ -28,11 +30,15 @@ describe('geometry CLI', () => {
     );
   });
 
-  it('says on stderr which muscles wrap, as their wrapping is not computed yet', async () => {
-    const r = await cli('geometry', '--model', ARM26, '--poses', '[{}]');
-    expect(r.code).toBe(0);
-    expect(r.stderr).toContain('warning: muscle TRIlong wraps over TRI, TRIlonghh, TRIlongglen');
-    expect(Object.keys(JSON.parse(r.stdout)[0].muscles)).toHaveLength(6);
+  it("wraps arm26's muscles as OpenSim does (BIClong and BRA wrap at the default pose)", async () => {
+    const out = await cliJson<Report>('geometry', '--model', ARM26, '--poses', '[{}]');
+    const fixture = JSON.parse(readFileSync(FIXTURE, 'utf8')) as {
+      models: { model: string; poses: { muscles: Record<string, { length: number }> }[] }[];
+    };
+    const opensim = fixture.models.find((m) => m.model === 'arm26.osim')!.poses[0]!.muscles;
+    for (const name of ['BIClong', 'BRA', 'TRIlong']) {
+      expect(Math.abs(out[0]!.muscles[name]!.length - opensim[name]!.length), name).toBeLessThan(1e-14);
+    }
   });
 
   it('refuses an unreadable model file and unknown coordinates in one line', async () => {

@@ -17,25 +17,25 @@ describe('readWrapObjects', () => {
   it('reads every wrap object of the body with its frame, quadrant (x is +x), active flag and size', () => {
     const [e, c, s, t] = readWrapObjects(BODY, 'r_humerus');
     expect(e).toEqual({
-      type: 'WrapEllipsoid',
+      kind: 'ellipsoid',
       name: 'TRIlonghh',
       body: 'r_humerus',
       translation: [-0.0078, -0.0041, -0.0014],
-      rotation: [3.00162, -0.853466, 2.57419],
+      xyzBodyRotation: [3.00162, -0.853466, 2.57419],
       quadrant: '+z',
       active: true,
       dimensions: [0.035, 0.02, 0.02],
     });
     expect(c).toMatchObject({
-      type: 'WrapCylinder',
+      kind: 'cylinder',
       active: false,
       quadrant: 'all',
       radius: 0.016,
       length: 0.05,
     });
-    expect(c).toMatchObject({ translation: [0, 0, 0], rotation: [0, 0, 0] });
-    expect(s).toMatchObject({ type: 'WrapSphere', quadrant: '-y', radius: 0.01, active: true });
-    expect(t).toMatchObject({ type: 'WrapTorus', quadrant: 'all', innerRadius: 0.01, outerRadius: 0.05 });
+    expect(c).toMatchObject({ translation: [0, 0, 0], xyzBodyRotation: [0, 0, 0] });
+    expect(s).toMatchObject({ kind: 'sphere', quadrant: '-y', radius: 0.01, active: true });
+    expect(t).toMatchObject({ kind: 'torus', quadrant: 'all', innerRadius: 0.01, outerRadius: 0.05 });
   });
 
   it('gives none for a body without a WrapObjectSet, and refuses an unknown object or quadrant', () => {
@@ -50,7 +50,7 @@ describe('readWrapObjects', () => {
         set('<WrapSphere name="s"><quadrant>xy</quadrant><radius>1</radius></WrapSphere>'),
         'b',
       ),
-    ).toThrow('quadrant: "xy" is not all');
+    ).toThrow("quadrant: quadrant 'xy' is not one of x, -x, y, -y, z, -z, all");
   });
 });
 
