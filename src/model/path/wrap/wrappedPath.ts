@@ -30,7 +30,7 @@ import {
 import { wrapSphere } from './sphere.ts';
 import { wrapTorus } from './torus.ts';
 import { type PathWrap, quadrantAxis, type WrapObject } from './types.ts';
-import { type V3, v3 } from './vec.ts';
+import { cross, type V3, v3 } from './vec.ts';
 
 /** One wrap of a path: the PathWrap entry, its wrap object and the index of that object's body. */
 export interface WrapEntry {
@@ -333,7 +333,8 @@ export class WrappedPath {
   /**
    * Wrap w's path over its surface, for drawing: points in ground into out (3 each, at most out.length / 3),
    * from r1 to r2; their count (0 when w does not wrap now). OpenSim's surface points, but for a cylinder
-   * wrapped headless, whose two points are a chord, the helix it measured, a point every 2 mm.
+   * wrapped headless, whose two points are a chord, the helix it measured, and for a sphere, whose interior
+   * points OpenSim turns by the angle taken as degrees, the arc it measured: a point every 2 mm.
    */
   surfacePoints(w: number, out: Float64Array): number {
     const ws = this.wraps[w]!;
@@ -360,11 +361,46 @@ export class WrappedPath {
       }
       return n;
     }
+    if (ws.kind === KIND_SPHERE) return this.sphereArc(ws, out, max);
     const n = Math.min(best.surfaceCount, MAX_SURFACE_POINTS, max);
     for (let k = 0; k < n; k++) {
       la[0] = best.surface[3 * k]!;
       la[1] = best.surface[3 * k + 1]!;
       la[2] = best.surface[3 * k + 2]!;
+      ws.toGround(la, ga);
+      out[3 * k] = ga[0]!;
+      out[3 * k + 1] = ga[1]!;
+      out[3 * k + 2] = ga[2]!;
+    }
+    return n;
+  }
+
+  /** The great-circle arc of a sphere's wrap, r1 turned about r1 x r2 by the arc's signed angle (length / r). */
+  private sphereArc(ws: CompiledWrap, out: Float64Array, max: number): number {
+    const best = ws.best;
+    const angle = best.wrapPathLength / ws.radius;
+    cross(axis, best.r1, best.r2);
+    const an = Math.sqrt(axis[0]! * axis[0]! + axis[1]! * axis[1]! + axis[2]! * axis[2]!);
+    let n = Math.ceil(Math.abs(best.wrapPathLength) / HELIX_STEP) + 1;
+    if (n < 2 || !(an > 0)) n = 2;
+    if (n > max) n = max;
+    const kx = axis[0]! / an;
+    const ky = axis[1]! / an;
+    const kz = axis[2]! / an;
+    const x = best.r1[0]!;
+    const y = best.r1[1]!;
+    const z = best.r1[2]!;
+    const kdot = kx * x + ky * y + kz * z;
+    for (let k = 0; k < n; k++) {
+      if (k === n - 1 || !(an > 0)) la.set(k === 0 ? best.r1 : best.r2);
+      else {
+        const a = (angle * k) / (n - 1);
+        const c = cos(a);
+        const sn = sin(a);
+        la[0] = x * c + (ky * z - kz * y) * sn + kx * kdot * (1 - c);
+        la[1] = y * c + (kz * x - kx * z) * sn + ky * kdot * (1 - c);
+        la[2] = z * c + (kx * y - ky * x) * sn + kz * kdot * (1 - c);
+      }
       ws.toGround(la, ga);
       out[3 * k] = ga[0]!;
       out[3 * k + 1] = ga[1]!;
@@ -680,6 +716,7 @@ export class WrappedPath {
 }
 
 const va = v3();
+const axis = v3();
 const vb = v3();
 
 function distance(a: V3, b: V3): number {

@@ -157,4 +157,40 @@ describe('WrappedPath', () => {
     expect(polyline).toBeGreaterThan(helix * (1 - (dphi * dphi) / 24));
     expect(wp.surfacePoints(0, new Float64Array(6))).toBe(2);
   });
+
+  it("draws a sphere's far side the long way round, as OpenSim measures it (a negative arc length)", () => {
+    const sphere: WrapObject = {
+      kind: 'sphere',
+      name: 's',
+      ...frame,
+      translation: [0, 0, 0],
+      xyzBodyRotation: [0, 0, 0],
+      quadrant: '+y',
+      radius: R,
+    };
+    const d = 0.0226;
+    const wp = new WrappedPath([{ pathWrap: wrapOf('s'), object: sphere, body: 0 }], [0, 1]);
+    wp.compute(new Float64Array([-d, -d, 0, d, -d, 0.001]), null, IDENTITY_POSES);
+    const arc = wp.wraps[0]!.wrapLength;
+    expect(arc).toBeLessThan(-R * Math.PI);
+    const out = new Float64Array(3 * 200);
+    const n = wp.surfacePoints(0, out);
+    expect(n).toBe(Math.ceil(-arc / 0.002) + 1);
+    let polyline = 0;
+    let over = 0;
+    for (let k = 0; k < n; k++) {
+      expect(Math.hypot(out[3 * k]!, out[3 * k + 1]!, out[3 * k + 2]!)).toBeCloseTo(R, 15);
+      if (out[3 * k + 1]! > 0) over++;
+      if (k > 0)
+        polyline += Math.hypot(
+          out[3 * k]! - out[3 * k - 3]!,
+          out[3 * k + 1]! - out[3 * k - 2]!,
+          out[3 * k + 2]! - out[3 * k - 1]!,
+        );
+    }
+    expect(over / n).toBeGreaterThan(0.5);
+    const dphi = -arc / R / (n - 1);
+    expect(polyline).toBeLessThan(-arc);
+    expect(polyline).toBeGreaterThan(-arc * (1 - (dphi * dphi) / 24));
+  });
 });
