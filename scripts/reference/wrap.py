@@ -178,6 +178,7 @@ def make_wrap(spec):
     wo.set_translation(osim.Vec3(*spec.get("translation", (0, 0, 0))))
     wo.set_xyz_body_rotation(osim.Vec3(*spec.get("rotation", (0, 0, 0))))
     wo.set_quadrant(spec.get("quadrant", "all"))
+    wo.set_active(spec.get("active", True))
     return wo
 
 
@@ -325,6 +326,13 @@ CASES += [
          wrapObjects=[dict(kind="sphere", name="far", body="ground", radius=0.01, translation=(0.0, -0.5, 0.0)),
                       cyl("c", "arm", "all", 0.03, 0.2, (0.15, 0.0, 0.0))],
          points=[("ground", A), ("arm", B)], wraps=[dict(object="far"), dict(object="c")]),
+    # one cylinder in two path wraps with ranges 1-2 and 2-3 (OpenSim compares wrap objects, not path wraps,
+    # when it skips segments and sums lengths), and an inactive wrap object
+    dict(name="one cylinder twice", **PIN, wrapObjects=[cyl("c", "ground")],
+         points=[("ground", A), ("arm", B), ("arm", (0.25, 0.02, 0.0))],
+         wraps=[dict(object="c", range=(1, 2)), dict(object="c", range=(2, 3))]),
+    dict(name="cylinder inactive", **PIN, wrapObjects=[dict(cyl("c", "ground"), active=False)],
+         points=[("ground", A), ("arm", B)], wraps=[dict(object="c")]),
     dict(name="two cylinders", **PIN,
          wrapObjects=[cyl("c1", "ground", "x", 0.02, 0.2, (0.0, 0.06, 0.0)),
                       cyl("c2", "arm", "all", 0.02, 0.2, (0.06, 0.0, 0.0))],

@@ -55,8 +55,9 @@ describe('wrapping as OpenSim 4.6 computes it', () => {
         // several, OpenSim's cached tangent positions turn its same-body segments and the two part (7 mm/rad on
         // TRIlong)
         if (c.paths[name]!.wraps.length <= 1) expect(w.speedVsMomentArm).toBeLessThan(1e-13);
-        // BICshort has no wraps; the swapped wraps never touch their path (the order swap is what they test)
-        if (name !== 'BICshort' && c.name !== 'swapped wraps') expect(w.wrapped).toBeGreaterThan(0);
+        // BICshort has no wraps, the inactive cylinder is skipped, the swapped wraps never touch their path
+        if (!['BICshort', 'swapped wraps', 'cylinder inactive'].includes(c.name === 'arm26' ? name : c.name))
+          expect(w.wrapped).toBeGreaterThan(0);
       });
 
   it('where OpenSim wraps exactly (sphere, torus, no wrap) the generalized force is -dL/dq', () => {
