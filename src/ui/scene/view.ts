@@ -16,6 +16,7 @@ import type { CameraState } from '../urlState.ts';
 import { BalanceMarkers } from './balanceMarkers.ts';
 import { BodyMeshes } from './bodies.ts';
 import { boneGeometryOf } from './bones.ts';
+import { framingDistance } from './framing.ts';
 import { MUSCLE_WIDTH, MuscleLines } from './muscleLines.ts';
 import { nearestMuscle } from './picking.ts';
 import { PlanarShadow } from './planarShadow.ts';
@@ -560,24 +561,8 @@ export class SceneView {
     if (box.isEmpty()) return;
     const centre = box.getCenter(new THREE.Vector3());
     const back = direction.clone().normalize();
-    const right = new THREE.Vector3().crossVectors(this.camera.up, back).normalize();
-    const up = new THREE.Vector3().crossVectors(back, right);
-    const tanY = Math.tan(THREE.MathUtils.degToRad(this.camera.fov / 2)) / FRAME_MARGIN;
-    const tanX = tanY * this.camera.aspect;
-    // A corner at (x, y) across and z towards the camera from the centre is in view from distance d when
-    // |x| <= tanX (d - z) and |y| <= tanY (d - z).
-    let distance = this.camera.near;
-    const corner = new THREE.Vector3();
-    for (let k = 0; k < 8; k++) {
-      corner.set(k & 1 ? box.max.x : box.min.x, k & 2 ? box.max.y : box.min.y, k & 4 ? box.max.z : box.min.z);
-      corner.sub(centre);
-      const z = corner.dot(back);
-      distance = Math.max(
-        distance,
-        z + Math.abs(corner.dot(right)) / tanX,
-        z + Math.abs(corner.dot(up)) / tanY,
-      );
-    }
+    const c = this.camera;
+    const distance = framingDistance(box, back, c.up, c.fov, c.aspect, FRAME_MARGIN, c.near);
     this.controls.target.copy(centre);
     this.camera.position.copy(centre).addScaledVector(back, distance);
     this.controls.update();

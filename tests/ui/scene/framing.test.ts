@@ -1,0 +1,75 @@
+// The framing distance: the whole box in view, with the margin, and no farther than needed, at any aspect.
+import fc from 'fast-check';
+import * as THREE from 'three';
+import { describe, expect, it } from 'vitest';
+import { framingDistance } from '../../../src/ui/scene/framing.ts';
+
+const MARGIN = 1.15;
+
+/** The box's corners in normalised device coordinates from a camera placed as the framing places it. */
+function cornersOnScreen(box: THREE.Box3, back: THREE.Vector3, fov: number, aspect: number): THREE.Vector3[] {
+  const camera = new THREE.PerspectiveCamera(fov, aspect, 0.05, 100);
+  const centre = box.getCenter(new THREE.Vector3());
+  const d = framingDistance(box, back, camera.up, fov, aspect, MARGIN, camera.near);
+  camera.position.copy(centre).addScaledVector(back, d);
+  camera.lookAt(centre);
+  camera.updateMatrixWorld();
+  const out: THREE.Vector3[] = [];
+  for (let k = 0; k < 8; k++) {
+    out.push(
+      new THREE.Vector3(
+        k & 1 ? box.max.x : box.min.x,
+        k & 2 ? box.max.y : box.min.y,
+        k & 4 ? box.max.z : box.min.z,
+      ).project(camera),
+    );
+  }
+  return out;
+}
+
+describe('framingDistance', () => {
+  it('a standing body (0.6 x 1.8 x 0.5 m) seen from the front right, on a desktop and a portrait phone', () => {
+    const box = new THREE.Box3(new THREE.Vector3(-0.3, 0, -0.25), new THREE.Vector3(0.3, 1.8, 0.25));
+    const back = new THREE.Vector3(2.6, 0.75, 2.4).normalize();
+    for (const aspect of [940 / 412, 390 / 560]) {
+      const ndc = cornersOnScreen(box, back, 35, aspect);
+      const top = Math.max(...ndc.map((p) => p.y));
+      const bottom = Math.min(...ndc.map((p) => p.y));
+      // Inside the view with the margin; the box's height fills at least half of it.
+      for (const p of ndc) {
+        expect(Math.abs(p.x)).toBeLessThanOrEqual(1 / MARGIN + 1e-9);
+        expect(Math.abs(p.y)).toBeLessThanOrEqual(1 / MARGIN + 1e-9);
+      }
+      expect((top - bottom) / 2).toBeGreaterThan(0.5);
+    }
+  });
+
+  it('any box from any direction at any aspect: all corners in view, one on the margin', () => {
+    const v = fc.double({ min: -1, max: 1, noNaN: true });
+    fc.assert(
+      fc.property(
+        fc.tuple(v, v, v),
+        fc.tuple(
+          fc.double({ min: 0.05, max: 2, noNaN: true }),
+          fc.double({ min: 0.05, max: 2, noNaN: true }),
+          fc.double({ min: 0.05, max: 2, noNaN: true }),
+        ),
+        fc.tuple(v, fc.double({ min: -0.9, max: 0.9, noNaN: true }), v),
+        fc.double({ min: 0.3, max: 4, noNaN: true }),
+        (min, size, dir, aspect) => {
+          const back = new THREE.Vector3(dir[0], dir[1], dir[2]);
+          fc.pre(Math.hypot(back.x, back.z) > 0.2);
+          back.normalize();
+          const box = new THREE.Box3(
+            new THREE.Vector3(...min),
+            new THREE.Vector3(min[0] + size[0], min[1] + size[1], min[2] + size[2]),
+          );
+          const ndc = cornersOnScreen(box, back, 35, aspect);
+          const edge = Math.max(...ndc.map((p) => Math.max(Math.abs(p.x), Math.abs(p.y))));
+          expect(edge).toBeLessThanOrEqual(1 / MARGIN + 1e-9);
+          expect(edge).toBeGreaterThan(1 / MARGIN - 1e-9);
+        },
+      ),
+    );
+  });
+});
