@@ -11,7 +11,7 @@ model.getStateVariableNames(), which the file's columns must be. It also reads t
 with Storage (inDegrees) and SimbodyEngine.convertDegreesToRadians, and compares its gait2392 coordinates with
 the .sto's values.
 
-    .venv-osim/bin/python scripts/reference/sto_roundtrip.py [path/to/gait2392_thelen2003muscle.osim]   # ~30 s
+    .venv-osim/bin/python scripts/reference/sto_roundtrip.py [path/to/gait2392_thelen2003muscle.osim]   # ~40 s
 """
 
 import math
@@ -53,6 +53,45 @@ def file_table(path):
     labels = lines[end + 1].split("\t")
     rows = [[float(x) for x in line.split("\t")] for line in lines[end + 2 :] if line]
     return labels, rows
+
+
+def analyze_mot(model_path, mot_path, tmp, sto_labels, sto_rows):
+    """Runs OpenSim's AnalyzeTool over the .mot (setStatesFromMotion, in degrees) with a Kinematics analysis, as
+    the GUI's Analyze tool does, and compares the coordinates it reports (radians) with the .sto's values."""
+    model = osim.Model(model_path)
+    state = model.initSystem()
+    tool = osim.AnalyzeTool(model)
+    tool.setName("roundtrip")
+    tool.setCoordinatesFileName(mot_path)
+    tool.setLowpassCutoffFrequency(-1)
+    motion = osim.Storage(mot_path)
+    tool.setInitialTime(motion.getFirstTime())
+    tool.setFinalTime(motion.getLastTime())
+    kinematics = osim.Kinematics()
+    kinematics.setInDegrees(False)
+    tool.getAnalysisSet().cloneAndAppend(kinematics)
+    tool.setResultsDir(tmp)
+    tool.setModel(model)
+    tool.setStatesFromMotion(state, motion, True)
+    ran = bool(tool.run())
+    q = osim.Storage(os.path.join(tmp, "roundtrip_Kinematics_q.sto"))
+    labels = [q.getColumnLabels().get(i) for i in range(q.getColumnLabels().getSize())]
+    coordinates = model.getCoordinateSet()
+    worst = 0.0
+    compared = 0
+    for k in range(q.getSize()):
+        data = q.getStateVector(k).getData()
+        for j, name in enumerate(labels[1:]):
+            if not coordinates.contains(name):
+                continue
+            joint = coordinates.get(name).getJoint().getName()
+            label = f"/jointset/{joint}/{name}/value"
+            if label not in sto_labels:
+                continue
+            worst = max(worst, abs(data.get(j) - sto_rows[k][column_of(sto_labels, label)]))
+            compared += 1
+    log("AnalyzeTool over the .mot: ran", ran, "rows", q.getSize(), "worst |Kinematics q - sto|", worst)
+    return {"ran": ran, "rows": q.getSize(), "values_compared": compared, "worst_kinematics_minus_sto": worst}
 
 
 def column_of(labels, label):
@@ -105,6 +144,7 @@ def main():
                 mot_worst = max(mot_worst, abs(data.get(j) - sto_value))
                 mot_compared += 1
         log(".mot: in degrees", mot_in_degrees, "rows", mot.getSize(), "worst |mot rad - sto|", mot_worst)
+        analyze = analyze_mot(model_path, mot_path, tmp, labels, rows)
 
     # Every state variable, as the model reads it back, against the number the file holds.
     worst = 0.0
@@ -156,6 +196,7 @@ def main():
                 "rows": mot.getSize(),
                 "values_compared": mot_compared,
                 "worst_radians_minus_sto": mot_worst,
+                "analyze_tool": analyze,
             },
             "samples": samples,
         },

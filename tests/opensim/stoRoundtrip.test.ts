@@ -15,7 +15,13 @@ interface Fixture {
   n_states: number;
   times: number[];
   worst_read_minus_file: number;
-  mot: { in_degrees: boolean; rows: number; values_compared: number; worst_radians_minus_sto: number };
+  mot: {
+    in_degrees: boolean;
+    rows: number;
+    values_compared: number;
+    worst_radians_minus_sto: number;
+    analyze_tool: { ran: boolean; rows: number; values_compared: number; worst_kinematics_minus_sto: number };
+  };
   samples: {
     index: number;
     time: number;
@@ -95,5 +101,16 @@ describe('our .sto read back by OpenSim 4.6 into a StatesTrajectory', () => {
     expect(fixture.mot.values_compared).toBe(19 * fixture.n_states);
     // Measured: 1.1e-16 rad (degrees and back).
     expect(fixture.mot.worst_radians_minus_sto).toBeLessThan(1e-15);
+  });
+
+  it("runs through OpenSim's AnalyzeTool: a Kinematics analysis over the .mot reports the .sto's coordinates", () => {
+    // setStatesFromMotion(state, Storage(.mot), inDegrees = true), as the GUI's Analyze tool: the ragdoll's neck and
+    // arm columns are not gait2392's and go unused; its subtalar and mtp, not in the file, stay at 0 as in the .sto.
+    const a = fixture.mot.analyze_tool;
+    expect(a.ran).toBe(true);
+    expect(a.rows).toBe(fixture.n_states);
+    expect(a.values_compared).toBe(23 * fixture.n_states);
+    // Measured: 5.0e-9 rad, the analysis's 8 printed decimals.
+    expect(a.worst_kinematics_minus_sto).toBeLessThan(6e-9);
   });
 });
