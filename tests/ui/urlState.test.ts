@@ -71,6 +71,17 @@ const stateArb: fc.Arbitrary<UrlState> = baseArb.chain((base) =>
 );
 
 describe('pose URL', () => {
+  it('view=simple draws the capsules; bones, the default, is not written; anything else is named', () => {
+    const simple = decodeHash('#pelvis=fixed&preset=seed&view=simple', muscles);
+    expect(simple.warnings).toEqual([]);
+    expect(simple.state.view).toBe('simple');
+    expect(encodeHash(simple.state, muscles)).toBe('#pelvis=fixed&preset=seed&view=simple');
+    expect(encodeHash({ ...simple.state, view: 'bones' }, muscles)).toBe('#pelvis=fixed&preset=seed');
+    const bad = decodeHash('#pelvis=fixed&view=xray', muscles);
+    expect(bad.state.view).toBe('bones');
+    expect(bad.warnings).toEqual(['view: "xray" is not bones or simple, using bones']);
+  });
+
   it('reads the issue example', () => {
     const { state, warnings } = decodeHash('#a=sar_r:0.8,grac_r:0.6&pelvis=fixed&preset=seed', muscles);
     expect(warnings).toEqual([]);
