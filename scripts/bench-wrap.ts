@@ -23,17 +23,17 @@ function time(fp: FixturePath, repeats: number): number {
 }
 
 for (const fp of paths) time(fp, 20); // warm-up
-console.log(
+process.stdout.write(
   `load average ${loadavg()
     .map((x) => x.toFixed(2))
-    .join(' ')}`,
+    .join(' ')}\n`,
 );
 for (const fp of paths) {
   const us: number[] = [];
   for (let r = 0; r < rounds; r++) us.push(time(fp, 10));
   us.sort((a, b) => a - b);
   const label = fp.fixture.name === 'arm26' ? `arm26 ${fp.name}` : fp.fixture.name;
-  console.log(
-    `${label.padEnd(32)} min ${us[0]!.toFixed(1).padStart(8)} us  median ${us[rounds >> 1]!.toFixed(1).padStart(8)} us`,
+  process.stdout.write(
+    `${label.padEnd(32)} min ${us[0]!.toFixed(1).padStart(8)} us  median ${us[rounds >> 1]!.toFixed(1).padStart(8)} us\n`,
   );
 }
