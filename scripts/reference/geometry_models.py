@@ -5,7 +5,7 @@ Usage: .venv-osim/bin/python scripts/reference/geometry_models.py [models-dir]  
 
 Models: arm26, gait2354_simbody, Tug_of_War, Tug_of_War_Millard, gait2392_millard2012muscle (each licensed CC BY
 3.0 in its own <credits>), and geometry_synthetic.osim, written here: every joint type these files lack (Pin,
-Slider, Universal, Gimbal, Ball, Planar, Free, Weld, a CustomJoint of Polynomial and Multiplier functions), two
+Slider, Universal, Gimbal, Ball, Planar, Free, Weld, a CustomJoint of Polynomial, Multiplier and PiecewiseLinear functions), two
 CoordinateCouplerConstraints (one chained on the other), ConditionalPathPoints, MovingPathPoints, and a cylinder,
 a sphere and an ellipsoid wrapped over on those joints.
 For every model, at its default pose and at seeded random poses (every unlocked independent coordinate uniform in
@@ -117,7 +117,7 @@ LINEAR = '<LinearFunction name="function"><coefficients>1 0</coefficients></Line
 
 def custom_transform():
     """rotation1 = q_c1 (linear), rotation2 = polynomial of q_c2, rotation3 = 0; translation1 = multiplier of a
-    polynomial of q_c1, translation2 = multiplier of a SimmSpline of q_c2, translation3 = constant."""
+    polynomial of q_c1, translation2 = multiplier of a SimmSpline of q_c2, translation3 = piecewise linear of q_c1."""
     poly = '<PolynomialFunction name="function"><coefficients>0.3 -0.2 0.9 0.05</coefficients></PolynomialFunction>'
     mult_poly = (
         '<MultiplierFunction name="function"><function><PolynomialFunction name="function">'
@@ -129,8 +129,12 @@ def custom_transform():
         "<x>-1.5 -0.5 0 0.7 1.5</x><y>-0.02 0.005 0.01 0.004 0.03</y></SimmSpline></function>"
         "<scale>-0.8</scale></MultiplierFunction>"
     )
+    piecewise = (
+        '<PiecewiseLinearFunction name="function"><x>-1.5 -0.3 0.4 1.5</x>'
+        "<y>0.01 0.02 0.012 0.03</y></PiecewiseLinearFunction>"
+    )
     return f"""
-          <SpatialTransform>{axis("rotation1", "q_c1", "0.2 0.1 0.97", LINEAR)}{axis("rotation2", "q_c2", "1 0 0", poly)}{axis("rotation3", "", "0 1 0", CONST0)}{axis("translation1", "q_c1", "1 0 0", mult_poly)}{axis("translation2", "q_c2", "0 1 0", mult_spline)}{axis("translation3", "", "0 0 1", '<Constant name="function"><value>0.015</value></Constant>')}
+          <SpatialTransform>{axis("rotation1", "q_c1", "0.2 0.1 0.97", LINEAR)}{axis("rotation2", "q_c2", "1 0 0", poly)}{axis("rotation3", "", "0 1 0", CONST0)}{axis("translation1", "q_c1", "1 0 0", mult_poly)}{axis("translation2", "q_c2", "0 1 0", mult_spline)}{axis("translation3", "q_c1", "0 0 1", piecewise)}
           </SpatialTransform>"""
 
 

@@ -162,7 +162,7 @@ function uniqueNames(
 }
 
 function splineLengths(path: string, f: OsimFunction, at: (p: string, m: string) => void): void {
-  if (f.type === 'simmSpline' && f.x.length !== f.y.length) {
+  if ((f.type === 'simmSpline' || f.type === 'piecewiseLinear') && f.x.length !== f.y.length) {
     at(`${path}.y`, `spline has ${f.x.length} x values but ${f.y.length} y values`);
   }
   if (f.type === 'multiplier') splineLengths(`${path}.function`, f.function, at);

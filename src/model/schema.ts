@@ -31,6 +31,16 @@ export const FunctionSchema: v.GenericSchema<OsimFunction> = v.variant('type', [
     ),
     y: v.pipe(v.array(finite), v.minLength(2)),
   }),
+  /** OpenSim PiecewiseLinearFunction: straight lines through (x, y), x strictly increasing. */
+  v.object({
+    type: v.literal('piecewiseLinear'),
+    x: v.pipe(
+      v.array(finite),
+      v.minLength(1),
+      v.check((xs) => xs.every((x, i) => i === 0 || x > xs[i - 1]!), 'x must increase strictly'),
+    ),
+    y: v.pipe(v.array(finite), v.minLength(1)),
+  }),
   /** OpenSim PolynomialFunction: coefficients from the highest power down (c[0] x^n + ... + c[n]). */
   v.object({ type: v.literal('polynomial'), coefficients: v.pipe(v.array(finite), v.minLength(1)) }),
   /** OpenSim MultiplierFunction: scale times another function. */
@@ -44,6 +54,7 @@ export type OsimFunction =
   | { type: 'constant'; value: number }
   | { type: 'linear'; coefficients: [number, number] }
   | { type: 'simmSpline'; x: number[]; y: number[] }
+  | { type: 'piecewiseLinear'; x: number[]; y: number[] }
   | { type: 'polynomial'; coefficients: number[] }
   | { type: 'multiplier'; scale: number; function: OsimFunction };
 

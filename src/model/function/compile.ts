@@ -3,6 +3,7 @@ import type { OsimFunction } from '../schema.ts';
 import { Constant } from './constant.ts';
 import { LinearFunction } from './linear.ts';
 import { MultiplierFunction } from './multiplier.ts';
+import { PiecewiseLinearFunction } from './piecewiseLinear.ts';
 import { PolynomialFunction } from './polynomial.ts';
 import type { ScalarFunction } from './scalarFunction.ts';
 import { SimmSpline } from './simmSpline.ts';
@@ -15,6 +16,8 @@ export function compileFunction(f: OsimFunction): ScalarFunction {
       return new LinearFunction(f.coefficients[0], f.coefficients[1]);
     case 'simmSpline':
       return new SimmSpline(f.x, f.y);
+    case 'piecewiseLinear':
+      return new PiecewiseLinearFunction(f.x, f.y);
     case 'polynomial':
       return new PolynomialFunction(f.coefficients);
     case 'multiplier':

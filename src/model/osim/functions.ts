@@ -1,5 +1,5 @@
-// OpenSim Function elements of one argument: Constant, LinearFunction, SimmSpline (gait2392's), PolynomialFunction
-// and MultiplierFunction.
+// OpenSim Function elements of one argument: Constant, LinearFunction, SimmSpline (gait2392's),
+// PiecewiseLinearFunction, PolynomialFunction and MultiplierFunction.
 import type { OsimFunction } from '../schema.ts';
 import { child, number, numbers, OsimError, type XmlNode } from './xml.ts';
 
@@ -7,6 +7,7 @@ const FUNCTION_TAGS = [
   'Constant',
   'LinearFunction',
   'SimmSpline',
+  'PiecewiseLinearFunction',
   'PolynomialFunction',
   'MultiplierFunction',
 ];
@@ -36,6 +37,8 @@ export function readFunction(fn: XmlNode): OsimFunction {
     case 'SimmSpline':
       // Lengths are checked by parseModel, which names the owner.
       return { type: 'simmSpline', x: numbers(fn, 'x'), y: numbers(fn, 'y') };
+    case 'PiecewiseLinearFunction':
+      return { type: 'piecewiseLinear', x: numbers(fn, 'x'), y: numbers(fn, 'y') };
     case 'PolynomialFunction': {
       const c = numbers(fn, 'coefficients');
       if (c.length === 0) throw new OsimError(`${fn.where}/coefficients: no coefficient`);

@@ -102,7 +102,8 @@ export interface PoseGeometry {
   /**
    * dL/dq for each named coordinate, analytically: the sum over segments of the segment's unit vector dotted
    * with the difference of its end points' velocities per unit coordinate rate (joint motion plus, for
-   * moving points, the spline derivative). Conditional points only switch, so they add no term.
+   * moving points, the spline derivative). Conditional points only switch, so they add no term. For a wrapped
+   * path: minus the generalized force of its unit-tension point forces, as OpenSim's moment arm takes it.
    */
   lengthGradient(muscle: string | AnyMuscle, coordinates: readonly string[]): Record<string, number>;
   /**
@@ -112,7 +113,10 @@ export interface PoseGeometry {
    * a coupled coordinate's share included; about a Ball's or Free's rotation, per unit angular velocity.
    */
   momentArms(muscle: string | AnyMuscle): Record<string, number>;
-  /** dL/dt = sum_j dL/dq_j * qdot_j (m/s); missing speeds are zero. */
+  /**
+   * dL/dt = sum_j dL/dq_j * qdot_j (m/s); missing speeds are zero. For a wrapped path dL/dq_j is minus its
+   * generalized force per unit tension (see momentArms), which is not always the derivative of its length.
+   */
   lengtheningSpeed(muscle: string | AnyMuscle, qdot: Coordinates): number;
 }
 

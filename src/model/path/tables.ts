@@ -85,6 +85,12 @@ export function pathTables(
   const compiled: CompiledPoint[] = [];
   const bodies: number[] = [];
   model.muscles.forEach((m, k) => {
+    // A Model's muscles have no wraps (isThelenModel); one that came with some would be measured straight here.
+    const wraps = (m as { wraps?: readonly unknown[] }).wraps;
+    if (wraps && wraps.length > 0)
+      throw new Error(
+        `compilePaths: muscle ${m.name} wraps, and the compiled paths do not wrap (geometry.ts does)`,
+      );
     first[k] = compiled.length;
     capacity[k] = m.path.length;
     for (const p of m.path) {

@@ -413,7 +413,7 @@ describe('parseOsim', () => {
       [
         '<Constant><value>0.0018</value></Constant>',
         '<Bogus/>',
-        /MovingPathPoint\[sar_r-P3\]\/z_location: expected a function \(Constant, LinearFunction, SimmSpline, PolynomialFunction, MultiplierFunction\)/,
+        /MovingPathPoint\[sar_r-P3\]\/z_location: expected a function \(Constant, LinearFunction, SimmSpline, PiecewiseLinearFunction, PolynomialFunction, MultiplierFunction\)/,
       ],
       ['<mass>3.7075</mass>', '<mass>heavy</mass>', /Body\[tibia_r\]\/mass: "heavy" is not a number/],
       [
