@@ -240,8 +240,8 @@ test.describe('desktop 1280 x 800', () => {
     const view = (await page.getByTestId('scene').boundingBox())!;
     expect(view.x).toBe(0);
     expect(view.width).toBe(940);
-    // Measured: 438 px (the plots' legends included; before them 412).
-    expect(view.height).toBeGreaterThanOrEqual(420);
+    // Measured: 406.6 px with the plots' live legends (412 before them, with two static legends).
+    expect(view.height).toBeGreaterThanOrEqual(400);
     await expect(page.locator('.plots')).toBeVisible();
     await noSidewaysScroll(page);
   });

@@ -8,6 +8,9 @@ export const DRAWER_QUERY = '(max-width: 820px), (pointer: coarse) and (max-widt
 /** Phones: the drawer is a bottom sheet. */
 export const SHEET_QUERY = '(max-width: 600px)';
 
+/** A phone on its side (within the drawer layouts): the readouts go beside the view. */
+export const SHORT_QUERY = '(max-height: 500px) and (min-width: 601px)';
+
 export type PanelState = 'open' | 'closed';
 
 /** The panel at start: closed where it is a drawer (the body first), open beside the view on a desktop. */

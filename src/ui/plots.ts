@@ -1,7 +1,7 @@
 // uPlot charts: strip charts of the joint angles and of the selected muscle (activation, force, fiber length,
 // under the muscle model that runs), and the selected muscle's active force-length and force-velocity curves in
 // all three muscle models with its live operating point under the running one. Each has a legend with units
-// that shows the values under the pointer (the two strips share the pointer's time), and the charts fold away.
+// that shows the values under the pointer, and the charts fold away.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import {
@@ -41,8 +41,8 @@ const DASH = [5, 3];
 
 /** Coordinate, label, colour (one a joint), dash (left side). */
 const ANGLE_SERIES: readonly (readonly [string, string, string, number[] | undefined])[] = [
-  ['hip_flexion_r', 'Hip flex R', OKABE_ITO.orange, undefined],
-  ['hip_flexion_l', 'Hip flex L', OKABE_ITO.orange, DASH],
+  ['hip_flexion_r', 'Hip R', OKABE_ITO.orange, undefined],
+  ['hip_flexion_l', 'Hip L', OKABE_ITO.orange, DASH],
   ['knee_angle_r', 'Knee R', OKABE_ITO.skyBlue, undefined],
   ['knee_angle_l', 'Knee L', OKABE_ITO.skyBlue, DASH],
   ['ankle_angle_r', 'Ankle R', OKABE_ITO.reddishPurple, undefined],
@@ -51,7 +51,7 @@ const ANGLE_SERIES: readonly (readonly [string, string, string, number[] | undef
 
 /** Chart size, CSS px (two columns of two under the view; narrower on a narrow screen). */
 export const PLOT_WIDTH = 350;
-const PLOT_HEIGHT = 115;
+const PLOT_HEIGHT = 120;
 /** Strip charts' x range: the data's, but never narrower than a second. */
 const stripRange = (_u: uPlot, min: number, max: number): [number, number] => [min, Math.max(max, min + 1)];
 
@@ -75,14 +75,19 @@ const AXIS = {
   labelSize: 14,
   labelGap: 0,
 };
+/** The x axes: tick values in 28 px (uPlot's default is 50) and the label under them. */
+const X_AXIS = { ...AXIS, size: 28 };
 
-/** A legend value: the number to `digits` decimals with its unit, a dash where there is none. */
+/**
+ * A legend value: the number to `digits` decimals with its unit (a degree sign sits on the number), a dash where
+ * there is none.
+ */
 export function formatValue(v: number | null | undefined, digits: number, unit: string): string {
   if (v === null || v === undefined || !Number.isFinite(v)) return '–';
   const fixed = v.toFixed(digits);
   // No "-0.0": a value that rounds to zero shows as zero.
   const text = /^-0\.?0*$/.test(fixed) ? fixed.slice(1) : fixed;
-  return unit === '' ? text : `${text} ${unit}`;
+  return unit === '' ? text : unit === '°' ? `${text}°` : `${text} ${unit}`;
 }
 const valueIn =
   (digits: number, unit: string) =>
@@ -92,8 +97,8 @@ const valueIn =
 /** Strip lines without a dot at each sample (uPlot draws them where samples are sparse): less to raster. */
 const LINE = { width: 1.5, points: { show: false } };
 
-/** The two strip charts show the same time: the pointer over one shows its time on both. */
-const STRIP_CURSOR = { sync: { key: 'musclepose-strips' } };
+/** The pointer: a vertical hair only (the legend gives the values). */
+const CURSOR = { y: false };
 
 export interface MuscleSample {
   readonly activation: number;
@@ -173,10 +178,10 @@ export class Plots {
     this.angles = new uPlot(
       {
         ...size,
-        title: 'Joint angles',
+        title: 'Joint angles: hip flexion, knee, ankle',
         scales: { x: { time: false, range: stripRange } },
         axes: [
-          { ...AXIS, label: 't (s)' },
+          { ...X_AXIS, label: 't (s)' },
           { ...AXIS, label: 'angle (deg)' },
         ],
         series: [
@@ -186,10 +191,10 @@ export class Plots {
             stroke,
             ...LINE,
             ...(dash ? { dash } : {}),
-            value: valueIn(1, 'deg'),
+            value: valueIn(1, '°'),
           })),
         ],
-        cursor: STRIP_CURSOR,
+        cursor: CURSOR,
         legend: { show: true, live: true },
       },
       this.angleStrip.data(),
@@ -201,7 +206,7 @@ export class Plots {
         title: 'Selected muscle',
         scales: { x: { time: false, range: stripRange }, u: { range: [0, 1.6] }, N: {} },
         axes: [
-          { ...AXIS, label: 't (s)' },
+          { ...X_AXIS, label: 't (s)' },
           { ...AXIS, scale: 'u', label: 'a, L/Lopt (1)' },
           { ...AXIS, scale: 'N', side: 1, grid: { show: false }, label: 'force (N)' },
         ],
@@ -215,7 +220,7 @@ export class Plots {
             value: valueIn(3, ''),
           },
           {
-            label: 'fiber L/Lopt',
+            label: 'L/Lopt',
             stroke: OKABE_ITO.skyBlue,
             scale: 'u',
             ...LINE,
@@ -224,7 +229,7 @@ export class Plots {
           },
           { label: 'force', stroke: OKABE_ITO.vermillion, scale: 'N', ...LINE, value: valueIn(0, 'N') },
         ],
-        cursor: STRIP_CURSOR,
+        cursor: CURSOR,
         legend: { show: true, live: true },
       },
       this.muscleStrip.data(),
@@ -238,16 +243,16 @@ export class Plots {
     this.length = new uPlot(
       {
         ...size,
-        title: 'Force-length',
+        title: 'Active force-length a fL (and passive, total)',
         scales: { x: { time: false, range: [...LENGTH_RANGE] }, y: { range: [0, 1.6] } },
         axes: [
-          { ...AXIS, label: 'fiber length L/Lopt (1)' },
+          { ...X_AXIS, label: 'fiber length L/Lopt (1)' },
           { ...AXIS, label: 'force F/Fmax (1)' },
         ],
         series: [
-          { label: 'L/Lopt', value: valueIn(3, '') },
+          { label: 'L/Lopt', value: valueIn(2, '') },
           ...MODEL_SERIES.map(([, label, stroke]) => ({
-            label: `a fL ${label}`,
+            label: label,
             stroke,
             width: 1.5,
             spanGaps: true,
@@ -264,6 +269,7 @@ export class Plots {
           },
           { label: 'now', ...point, value: valueIn(3, '') },
         ],
+        cursor: CURSOR,
         legend: { show: true, live: true },
       },
       [[], [], [], [], [], [], []],
@@ -272,16 +278,16 @@ export class Plots {
     this.velocity = new uPlot(
       {
         ...size,
-        title: 'Force-velocity',
+        title: 'Force-velocity fV',
         scales: { x: { time: false, range: [...VELOCITY_RANGE] }, y: { range: [0, 1.8] } },
         axes: [
-          { ...AXIS, label: 'fiber velocity v/(vmax Lopt) (1)' },
+          { ...X_AXIS, label: 'fiber velocity v/(vmax Lopt) (1)' },
           { ...AXIS, label: 'fV (1)' },
         ],
         series: [
-          { label: 'v/vmax', value: valueIn(3, '') },
+          { label: 'v/vmax', value: valueIn(2, '') },
           ...MODEL_SERIES.map(([, label, stroke]) => ({
-            label: `fV ${label}`,
+            label: label,
             stroke,
             width: 1.5,
             spanGaps: true,
@@ -289,6 +295,7 @@ export class Plots {
           })),
           { label: 'now', ...point, value: valueIn(3, '') },
         ],
+        cursor: CURSOR,
         legend: { show: true, live: true },
       },
       [[], [], [], [], []],

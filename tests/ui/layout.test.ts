@@ -1,7 +1,14 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { DRAWER_QUERY, Drawer, initialPanelState, SHEET_QUERY, toggleLabel } from '../../src/ui/layout.ts';
+import {
+  DRAWER_QUERY,
+  Drawer,
+  initialPanelState,
+  SHEET_QUERY,
+  SHORT_QUERY,
+  toggleLabel,
+} from '../../src/ui/layout.ts';
 
 const CSS = readFileSync(join(import.meta.dirname, '..', '..', 'src', 'ui', 'style.css'), 'utf8');
 
@@ -34,6 +41,7 @@ describe('layout', () => {
   it('style.css lays out by the same media queries', () => {
     expect(CSS).toContain(`@media ${DRAWER_QUERY} {`);
     expect(CSS).toContain(`@media ${SHEET_QUERY} {`);
+    expect(CSS).toContain(`@media ${DRAWER_QUERY} {\n  @media ${SHORT_QUERY} {`);
   });
 
   it('the panel starts closed where it is a drawer, open beside the view on a desktop', () => {

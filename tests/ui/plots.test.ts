@@ -4,6 +4,7 @@ import { formatValue, OKABE_ITO } from '../../src/ui/plots.ts';
 describe('plots', () => {
   it('legend values carry their unit, a dash where there is no value', () => {
     expect(formatValue(-12.345, 1, 'deg')).toBe('-12.3 deg');
+    expect(formatValue(-12.345, 1, '°')).toBe('-12.3°');
     expect(formatValue(1.5, 2, 's')).toBe('1.50 s');
     expect(formatValue(0.25, 3, '')).toBe('0.250');
     expect(formatValue(-0.0001, 1, 'N')).toBe('0.0 N');
