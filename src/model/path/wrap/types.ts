@@ -5,6 +5,7 @@ import * as v from 'valibot';
 
 const finite = v.pipe(v.number(), v.finite());
 const positive = v.pipe(v.number(), v.finite(), v.gtValue(0));
+const nonNegative = v.pipe(v.number(), v.finite(), v.minValue(0));
 const name = v.pipe(v.string(), v.minLength(1));
 const vec3 = v.tuple([finite, finite, finite]);
 
@@ -30,13 +31,19 @@ const common = {
 };
 
 export const WrapObjectSchema = v.variant('kind', [
-  /** WrapCylinder: axis along the frame's z, centred on its origin. */
-  v.object({ kind: v.literal('cylinder'), ...common, radius: positive, length: positive }),
-  v.object({ kind: v.literal('sphere'), ...common, radius: positive }),
-  /** WrapEllipsoid: its three semi-axes along the frame's x, y, z. */
+  /** WrapCylinder: axis along the frame's z, centred on its origin (OpenSim refuses a negative radius or length). */
+  v.object({ kind: v.literal('cylinder'), ...common, radius: nonNegative, length: nonNegative }),
+  v.object({ kind: v.literal('sphere'), ...common, radius: nonNegative }),
+  /** WrapEllipsoid: its three semi-axes along the frame's x, y, z (OpenSim checks none; a zero one divides by 0). */
   v.object({ kind: v.literal('ellipsoid'), ...common, dimensions: v.tuple([positive, positive, positive]) }),
-  /** WrapTorus: about the frame's z; inner_radius is the tube's, outer_radius the ring's (WrapTorus.h). */
-  v.object({ kind: v.literal('torus'), ...common, innerRadius: positive, outerRadius: positive }),
+  /**
+   * WrapTorus: about the frame's z; inner_radius is the tube's, outer_radius the ring's (WrapTorus.h), both
+   * above zero and the ring's the larger, as WrapTorus::extendFinalizeFromProperties demands.
+   */
+  v.pipe(
+    v.object({ kind: v.literal('torus'), ...common, innerRadius: positive, outerRadius: positive }),
+    v.check((t) => t.outerRadius > t.innerRadius, 'a torus needs outer_radius above inner_radius'),
+  ),
 ]);
 export type WrapObject = v.InferOutput<typeof WrapObjectSchema>;
 export type WrapKind = WrapObject['kind'];

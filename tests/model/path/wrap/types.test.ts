@@ -44,6 +44,12 @@ describe('wrap types', () => {
     };
     expect(v.safeParse(WrapObjectSchema, cylinder).success).toBe(true);
     expect(v.safeParse(WrapObjectSchema, { ...cylinder, radius: -1 }).success).toBe(false);
+    expect(v.safeParse(WrapObjectSchema, { ...cylinder, radius: 0 }).success).toBe(true);
+    const torus = { ...cylinder, kind: 'torus', radius: undefined, length: undefined, innerRadius: 0.01 };
+    expect(v.safeParse(WrapObjectSchema, { ...torus, outerRadius: 0.05 }).success).toBe(true);
+    const thin = v.safeParse(WrapObjectSchema, { ...torus, outerRadius: 0.01 });
+    expect(thin.success).toBe(false);
+    expect(thin.issues?.[0]?.message).toBe('a torus needs outer_radius above inner_radius');
     expect(v.safeParse(WrapObjectSchema, { ...cylinder, kind: 'cone' }).success).toBe(false);
     expect(v.safeParse(PathWrapSchema, { wrapObject: 'TRI', method: 'hybrid', range: [2, 3] }).success).toBe(
       true,
