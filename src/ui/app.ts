@@ -9,6 +9,7 @@ import {
   M_EXCITATION,
   M_FIBER_LENGTH,
   M_FORCE,
+  MAX_MOTION_CHARS,
   MUSCLE_STRIDE,
   type RunSpec,
   type SimConfig,
@@ -32,6 +33,7 @@ import { ghostPoses } from './scene/ghostPose.ts';
 import { MuscleLines } from './scene/muscleLines.ts';
 import { SceneView } from './scene/view.ts';
 import { DEFAULT_SPEED, SimClient } from './simClient.ts';
+import { SAMPLE_MOTION, Timeline } from './timeline.ts';
 import {
   configOf,
   type Decoded,
@@ -77,6 +79,8 @@ export class App {
   private readonly readouts: Readouts;
   private readonly plots: Plots;
   private readonly drawer: Drawer;
+  /** The motion bar: open, play, scrub a motion (the worker plays it). */
+  private readonly timeline: Timeline;
   private readonly names: readonly string[];
   private readonly labels: ReadonlyMap<string, string>;
   /** The pose controller's coordinates and ranges (the same list the worker's controller drives). */
@@ -266,6 +270,38 @@ export class App {
     this.disposers.push(() => exporter.dispose());
     this.panel.addAbout(ABOUT);
 
+    this.timeline = new Timeline(doc, {
+      open: (file) => this.openMotionFile(file),
+      sample: () => this.openMotionUrl(SAMPLE_MOTION),
+      play: (playing) => this.client.send({ type: 'playback', playing }),
+      seek: (time) => this.client.send({ type: 'playback', time }),
+      speed: (speed) => this.client.send({ type: 'playback', speed }),
+      loop: (loop) => this.client.send({ type: 'playback', loop }),
+      close: () => {
+        this.client.send({ type: 'closeMotion' });
+        this.timeline.closed();
+        this.state = { ...this.state, motion: null };
+        this.writeUrl();
+      },
+    });
+    el.viewport.append(this.timeline.element);
+    // A motion file dropped anywhere on the page opens like the file button's.
+    const onDragOver = (e: DragEvent) => {
+      if (e.dataTransfer?.types.includes('Files')) e.preventDefault();
+    };
+    const onDrop = (e: DragEvent) => {
+      const file = e.dataTransfer?.files[0];
+      if (!file) return;
+      e.preventDefault();
+      this.openMotionFile(file);
+    };
+    doc.addEventListener('dragover', onDragOver);
+    doc.addEventListener('drop', onDrop);
+    this.disposers.push(() => {
+      doc.removeEventListener('dragover', onDragOver);
+      doc.removeEventListener('drop', onDrop);
+    });
+
     const onHash = () => this.openHash();
     doc.defaultView?.addEventListener('hashchange', onHash);
     this.disposers.push(() => doc.defaultView?.removeEventListener('hashchange', onHash));
@@ -285,6 +321,7 @@ export class App {
     // Last: a layout that arrived while this code loaded is handed over at once, to a complete app.
     this.client = this.attach(client);
     this.writeUrlNow();
+    if (this.state.motion !== null) this.openMotionUrl(this.state.motion);
     const loop = (now: number) => {
       this.raf = requestAnimationFrame(loop);
       this.draw(now);
@@ -324,13 +361,78 @@ export class App {
         this.writeUrl();
       },
       notice: (message) => this.panel.setNote(message ?? ''),
+      motion: (info) => this.timeline.setMotion(info),
+      motionRefused: (message) =>
+        this.timeline.setError(`The motion was not opened (the simulation runs on): ${message}`),
     });
     return client;
+  }
+
+  /** A motion file from the file button or a drop: read here, read and played by the worker. */
+  private openMotionFile(file: File): void {
+    // The link cannot hold a local file: it no longer names the motion on screen.
+    this.state = { ...this.state, motion: null };
+    this.writeUrl();
+    if (file.size > MAX_MOTION_CHARS) {
+      this.timeline.setError(
+        `${file.name}: ${file.size} bytes is more than a motion file may be (${MAX_MOTION_CHARS}); not opened`,
+      );
+      return;
+    }
+    this.timeline.setNote(`Reading ${file.name}…`);
+    file.text().then(
+      (text) => this.client.send({ type: 'motion', text, name: file.name }),
+      (e: unknown) =>
+        this.timeline.setError(
+          `${file.name} could not be read: ${e instanceof Error ? e.message : String(e)}`,
+        ),
+    );
+  }
+
+  /** A motion by URL (the link's `motion=`, or the sample): fetched here (same origin, or CORS). */
+  private openMotionUrl(url: string): void {
+    this.state = { ...this.state, motion: url };
+    this.writeUrl();
+    this.timeline.setNote(`Fetching ${url}…`);
+    const name = url.split(/[?#]/)[0]!.split('/').pop() || url;
+    let href: URL;
+    try {
+      href = new URL(url, this.doc.baseURI);
+    } catch {
+      this.timeline.setError(`motion=${url} is not a URL; nothing opened`);
+      return;
+    }
+    fetch(href)
+      .then(async (response) => {
+        if (!response.ok) throw new Error(`HTTP ${response.status} ${response.statusText}`.trim());
+        // A server that answers every path with its web page (a missing file on a single-page host).
+        const type = response.headers.get('content-type') ?? '';
+        if (/text\/html/i.test(type))
+          throw new Error(`the server sent a web page (${type}), not a motion file`);
+        const text = await response.text();
+        if (text.length > MAX_MOTION_CHARS) {
+          throw new Error(
+            `${text.length} characters is more than a motion file may be (${MAX_MOTION_CHARS})`,
+          );
+        }
+        this.client.send({ type: 'motion', text, name });
+      })
+      .catch((e: unknown) => {
+        const why =
+          e instanceof TypeError
+            ? 'it could not be fetched (no such server, a network error, or a server that does not allow cross-origin requests)'
+            : e instanceof Error
+              ? e.message
+              : String(e);
+        this.timeline.setError(`The motion ${url} was not opened (the simulation runs on): ${why}`);
+      });
   }
 
   private restartWorker(): void {
     this.client.terminate();
     this.el.failure.hidden = true;
+    // The new worker starts without the motion.
+    this.timeline.closed();
     const client = new SimClient();
     client.send({
       type: 'init',
@@ -356,6 +458,7 @@ export class App {
     this.showColourScale();
     this.client.send({ type: 'restart', run: this.run() });
     this.writeUrlNow();
+    if (this.state.motion !== null) this.openMotionUrl(this.state.motion);
   }
 
   /** The state's colour scale on the muscle lines (redrawn now, paused or not), the panel and the page. */
@@ -455,9 +558,11 @@ export class App {
       const com = floor === null ? Number.NaN : f.frame.balance[B_COM + 1]! - floor;
       this.readouts.update(this.layout.coordinates, f.frame.coordinates, f.time, f.step, text, com);
       this.panel.setPaused(f.paused);
+      if (f.playback) this.timeline.update(f.playback, now);
       const m = this.selected;
       this.plots.push(
-        f.time,
+        // Along a motion the plots follow the motion's time.
+        f.playback ? f.playback.time : f.time,
         f.frame.coordinates,
         m >= 0
           ? {
@@ -612,6 +717,7 @@ export class App {
     this.panel.dispose();
     this.drawer.dispose();
     this.plots.dispose();
+    this.timeline.dispose();
     this.readouts.element.remove();
   }
 }

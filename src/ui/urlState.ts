@@ -53,6 +53,8 @@ export interface UrlState {
   readonly pushes: readonly Push[];
   /** The muscles' colour scale (`colour=cb`; seed, the default, is not written). Display only: not the motion. */
   readonly colourScale: ColourScale;
+  /** A motion to open and play (`motion=<url>`: same origin, or a server that allows CORS), or null. */
+  readonly motion: string | null;
 }
 
 export const DEFAULT_STATE: UrlState = Object.freeze({
@@ -67,6 +69,7 @@ export const DEFAULT_STATE: UrlState = Object.freeze({
   targets: null,
   pushes: Object.freeze([]) as readonly Push[],
   colourScale: 'seed',
+  motion: null,
 });
 
 export interface Decoded {
@@ -88,6 +91,7 @@ const KEYS = [
   'colour',
   'cam',
   'view',
+  'motion',
 ] as const;
 type Key = (typeof KEYS)[number];
 
@@ -95,6 +99,8 @@ type Key = (typeof KEYS)[number];
 export const MAX_HASH_LENGTH = 8000;
 /** Most steps=N a URL may ask for (an hour at 1 kHz). */
 export const MAX_STEPS = 3_600_000;
+/** Longest motion URL taken. */
+export const MAX_MOTION_URL = 2000;
 /** Camera coordinates beyond this (m) are not a view of the body. */
 const MAX_CAMERA = 100;
 /** Longest piece of the input quoted back in a warning. */
@@ -156,6 +162,7 @@ export function decodeHash(
   let targets: Record<string, number> | null = null;
   let pushes: Push[] = [];
   let colourScale: ColourScale = DEFAULT_STATE.colourScale;
+  let motion: string | null = null;
 
   for (const raw of text.split('&')) {
     if (raw === '') continue;
@@ -214,6 +221,9 @@ export function decodeHash(
       case 'colour':
         colourScale = pick(k, value, COLOUR_SCALES, DEFAULT_STATE.colourScale, warnings);
         break;
+      case 'motion':
+        motion = decodeMotionUrl(value, warnings);
+        break;
       default: {
         const unreachable: never = k;
         throw new Error(`unhandled key ${unreachable}`);
@@ -237,6 +247,7 @@ export function decodeHash(
       targets,
       pushes,
       colourScale,
+      motion,
     },
     warnings,
   };
@@ -311,6 +322,23 @@ function decodeCamera(value: string, warnings: string[]): CameraState | null {
   }
   const [px, py, pz, tx, ty, tz] = numbers as number[];
   return { position: [px!, py!, pz!], target: [tx!, ty!, tz!] };
+}
+
+/**
+ * A motion URL: relative (to the page) or http(s), at most MAX_MOTION_URL characters. Whether it can be fetched
+ * is the page's to find out (and to say).
+ */
+function decodeMotionUrl(value: string, warnings: string[]): string | null {
+  if (value === '' || value.length > MAX_MOTION_URL) {
+    warnings.push(`motion: a URL of 1..${MAX_MOTION_URL} characters is needed, ignored`);
+    return null;
+  }
+  const scheme = /^([a-z][a-z0-9+.-]*):/i.exec(value)?.[1]?.toLowerCase();
+  if (scheme !== undefined && scheme !== 'http' && scheme !== 'https') {
+    warnings.push(`motion: ${quote(value)} is not an http(s) or relative URL, ignored`);
+    return null;
+  }
+  return value;
 }
 
 export function configOf(state: UrlState): SimConfig {
@@ -414,5 +442,6 @@ export function encodeHash(state: UrlState, order: readonly string[]): string {
     parts.push(`cam=${c.join(',')}`);
   }
   if (state.view !== DEFAULT_STATE.view) parts.push(`view=${state.view}`);
+  if (state.motion !== null) parts.push(`motion=${encodeURIComponent(state.motion)}`);
   return `#${parts.join('&')}`;
 }

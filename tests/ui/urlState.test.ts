@@ -50,6 +50,16 @@ const baseArb = fc.record({
     nil: null,
   }),
   view: fc.constantFrom(...BODY_VIEWS),
+  // Relative paths and http(s) URLs, with the characters a link must escape (&, =, #, %, spaces).
+  motion: fc.option(
+    fc
+      .tuple(
+        fc.constantFrom('', 'https://example.org/', 'http://127.0.0.1:8000/a b/'),
+        fc.string({ minLength: 1, maxLength: 30 }),
+      )
+      .map(([base, path]) => `${base}${path.replace(/^[a-z][a-z0-9+.-]*:/i, 'x')}`),
+    { nil: null },
+  ),
 });
 /** Pushes in step order (ties kept in order), any body but the pelvis when it is fixed. */
 const pushesArb = (pelvis: string) =>
@@ -214,6 +224,23 @@ describe('pose URL', () => {
     const fixed = decodeHash('#pelvis=fixed&push=5:pelvis:1:0:0:0.1', muscles);
     expect(fixed.state.pushes).toEqual([]);
     expect(fixed.warnings.join('\n')).toContain('pelvis is fixed');
+  });
+
+  it('reads a motion URL, relative or http(s), escaped in the link; drops other schemes with a warning', () => {
+    const state = { ...DEFAULT_STATE, motion: 'motion/walk trial.mot?a=1&b=2#x' };
+    const hash = encodeHash(state, muscles);
+    expect(hash).toBe('#pelvis=fixed&preset=seed&motion=motion%2Fwalk%20trial.mot%3Fa%3D1%26b%3D2%23x');
+    expect(decodeHash(hash, muscles)).toEqual({ state, warnings: [] });
+    expect(decodeHash('#motion=https%3A%2F%2Fexample.org%2Fw.mot', muscles).state.motion).toBe(
+      'https://example.org/w.mot',
+    );
+    expect(decodeHash('#motion=javascript:alert(1)', muscles)).toEqual({
+      state: DEFAULT_STATE,
+      warnings: ['motion: "javascript:alert(1)" is not an http(s) or relative URL, ignored'],
+    });
+    expect(decodeHash('#motion=', muscles).warnings).toEqual([
+      'motion: a URL of 1..2000 characters is needed, ignored',
+    ]);
   });
 
   it('quantises pose targets to 1e-4 rad', () => {
