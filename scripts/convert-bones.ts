@@ -25,6 +25,7 @@ export const BONES_CREDIT =
 const LICENSE = 'Creative Commons Attribution 3.0, http://creativecommons.org/licenses/by/3.0/';
 /** The wrist's centre, which arm26 lacks: the middle of the proximal carpal row that the radius carries. */
 const WRIST_BONES = ['arm_r_lunate.vtp', 'arm_r_scaphoid.vtp'];
+const GIRDLE_BONES = ['ground_r_clavicle.vtp', 'ground_r_scapula.vtp'];
 
 function flag(args: string[], name: string, fallback: string): string {
   const at = args.indexOf(name);
@@ -63,9 +64,16 @@ async function main(argv: string[]): Promise<void> {
 
   const gait = await sources(join(opensim, 'gait2392_thelen2003muscle.osim'), geometry, null);
   const armPath = join(opensim, 'arm26.osim');
-  const armMeshes = await sources(armPath, geometry, new Set(['r_humerus', 'r_ulna_radius_hand']));
+  const armMeshes = await sources(armPath, geometry, new Set(['base', 'r_humerus', 'r_ulna_radius_hand']));
   const elbow = jointParentFrame(readFileSync(armPath, 'utf8'), 'r_elbow');
   if (elbow.body !== 'r_humerus') throw new Error(`arm26's r_elbow hangs on ${elbow.body}, not r_humerus`);
+  const shoulder = jointParentFrame(readFileSync(armPath, 'utf8'), 'r_shoulder');
+  if (shoulder.body !== 'base') throw new Error(`arm26's r_shoulder hangs on ${shoulder.body}, not base`);
+  // Of the thorax (base) only the shoulder girdle: gait2392 has its own ribs, spine and skull.
+  const girdle = armMeshes.filter(
+    (s) => s.attached.body === 'base' && GIRDLE_BONES.includes(s.attached.file),
+  );
+  if (girdle.length !== GIRDLE_BONES.length) throw new Error(`arm26 lacks ${GIRDLE_BONES.join(' or ')}`);
   const forearm = armMeshes.filter((s) => s.attached.body === 'r_ulna_radius_hand');
   const carpals = forearm.filter((s) => WRIST_BONES.includes(s.attached.file));
   if (carpals.length !== WRIST_BONES.length) throw new Error(`arm26 lacks ${WRIST_BONES.join(' or ')}`);
@@ -76,6 +84,8 @@ async function main(argv: string[]): Promise<void> {
     forearm,
     elbow: elbow.offset.translation,
     wrist: vec3(w[0], w[1], w[2]),
+    girdle,
+    shoulder: shoulder.offset.translation,
   });
   for (const [file, cell] of Object.entries(cells)) {
     const meshes: BoneMesh[] = [];

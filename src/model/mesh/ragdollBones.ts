@@ -2,7 +2,9 @@
 // (RagdollBodySpec.modelBodies: X_ragdollBody_modelBody); the torso's meshes whose centre lies above the neck
 // (skull, jaw) go to the head, which the ragdoll splits off the torso. gait2392 has no arms: arm26's right
 // humerus and forearm-with-hand meshes are fitted to the ragdoll's upper arm and forearm (turned so arm26's
-// shoulder-elbow and elbow-wrist lines lie on the ragdoll's, scaled to its lengths) and mirrored for the left.
+// shoulder-elbow and elbow-wrist lines lie on the ragdoll's, scaled to its lengths) and mirrored for the left;
+// arm26's clavicle and scapula go on the torso, moved so arm26's shoulder centre is the ragdoll's (scaled with
+// the upper arm about it).
 import { atan2 } from '../math/libm.ts';
 import * as m3 from '../math/mat3.ts';
 import { compose, IDENTITY_TRANSFORM, inverse, type Transform, transformPoint } from '../math/transform.ts';
@@ -28,6 +30,10 @@ export interface ArmSource {
   readonly elbow: Vec3;
   /** The wrist's centre in r_ulna_radius_hand (arm26 has no wrist joint: estimated by the caller). */
   readonly wrist: Vec3;
+  /** On arm26's base (the thorax): the right clavicle and scapula. */
+  readonly girdle: readonly SourceMesh[];
+  /** The shoulder's centre in base (the r_shoulder joint's parent frame). */
+  readonly shoulder: Vec3;
 }
 
 /** The rotation taking unit direction a onto unit direction b (about a x b, the shortest way). */
@@ -81,7 +87,8 @@ export function ragdollBones(
   if (arm) {
     for (const side of ['r', 'l'] as const) {
       const elbowJoint = spec.joints.find((j) => j.name === `elbow_${side}`);
-      if (!elbowJoint) continue;
+      const shoulderJoint = spec.joints.find((j) => j.name === `shoulder_${side}`);
+      if (!elbowJoint || !shoulderJoint) continue;
       const upper = fitSegment(arm.elbow, elbowJoint.parentFrame.translation);
       const lower = fitSegment(arm.wrist, vec3(0, -FOREARM.length * spec.lengthScale, 0));
       const parts = [
@@ -98,6 +105,19 @@ export function ragdollBones(
           const placed = side === 'r' ? right : placeMesh(right, [1, 1, 1], IDENTITY_TRANSFORM, true);
           out.push({ name: attached.file, body, ...placed });
         }
+      }
+      // The girdle on the torso: arm26's shoulder centre onto the right shoulder's, then mirrored for the left.
+      const s = upper.scale;
+      const at = spec.joints.find((j) => j.name === 'shoulder_r')?.parentFrame.translation;
+      if (!at) continue;
+      const x: Transform = {
+        rotation: m3.IDENTITY,
+        translation: vec3(at.x - s * arm.shoulder.x, at.y - s * arm.shoulder.y, at.z - s * arm.shoulder.z),
+      };
+      for (const { attached, mesh } of arm.girdle) {
+        const right = placeMesh(placeMesh(mesh, attached.scale, attached.offset), [s, s, s], x);
+        const placed = side === 'r' ? right : placeMesh(right, [1, 1, 1], IDENTITY_TRANSFORM, true);
+        out.push({ name: attached.file, body: 'torso', ...placed });
       }
     }
   }

@@ -106,7 +106,10 @@ describe.each(['bones.bin', 'bones-software.bin'])('public/%s', (file) => {
       on('torso')
         .map((m) => m.name)
         .sort(),
-    ).toEqual(['hat_ribs.vtp', 'hat_spine.vtp']);
+    ).toEqual([
+      ...['ground_r_clavicle.vtp', 'ground_r_clavicle.vtp', 'ground_r_scapula.vtp', 'ground_r_scapula.vtp'],
+      ...['hat_ribs.vtp', 'hat_spine.vtp'],
+    ]);
     expect(
       on('foot_r')
         .map((m) => m.name)

@@ -98,10 +98,15 @@ describe('ragdollBones', () => {
       forearm: [{ attached: on('r_ulna_radius_hand', 'f'), mesh: segment(wrist) }],
       elbow,
       wrist,
+      girdle: [{ attached: on('base', 'g'), mesh: segment(vec3(0.05, 0, 0.1)) }],
+      shoulder: vec3(0.06, 0.01, 0.15),
     });
-    expect(meshes.map((m) => m.body)).toEqual(['humerus_r', 'forearm_r', 'humerus_l', 'forearm_l']);
+    expect(meshes.map((m) => m.body)).toEqual([
+      ...['humerus_r', 'forearm_r', 'torso'],
+      ...['humerus_l', 'forearm_l', 'torso'],
+    ]);
     const ragdollElbow = spec.joints.find((j) => j.name === 'elbow_r')!.parentFrame.translation;
-    const [hr, fr, hl, fl] = meshes;
+    const [hr, fr, gr, hl, fl, gl] = meshes;
     const e = point(hr!, 1);
     expect(e.x).toBeCloseTo(ragdollElbow.x, 14);
     expect(e.y).toBeCloseTo(ragdollElbow.y, 14);
@@ -111,9 +116,17 @@ describe('ragdollBones', () => {
     expect(w.y).toBeCloseTo(-FOREARM.length * spec.lengthScale, 14);
     expect(w.z).toBeCloseTo(0, 14);
     // Left = right with z negated, wound the other way.
+    // The girdle on the torso: arm26's shoulder centre (scaled with the upper arm about it) on the ragdoll's.
+    const shoulder = spec.joints.find((j) => j.name === 'shoulder_r')!.parentFrame.translation;
+    const scale = norm(ragdollElbow) / norm(elbow);
+    const g = point(gr!, 1);
+    expect(g.x).toBeCloseTo(shoulder.x + scale * (0.05 - 0.06), 14);
+    expect(g.y).toBeCloseTo(shoulder.y + scale * (0 - 0.01), 14);
+    expect(g.z).toBeCloseTo(shoulder.z + scale * (0.1 - 0.15), 14);
     const pairs: [TriMesh, TriMesh][] = [
       [hr!, hl!],
       [fr!, fl!],
+      [gr!, gl!],
     ];
     for (const [r, l] of pairs) {
       for (let k = 0; k < 9; k++)
