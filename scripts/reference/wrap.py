@@ -1,6 +1,6 @@
 """Muscle wrapping as OpenSim 4.6 computes it -> tests/fixtures/opensim/wrap.json.
 
-Usage: .venv-osim/bin/python scripts/reference/wrap.py [arm26.osim]
+Usage: .venv-osim/bin/python scripts/reference/wrap.py arm26.osim model_Rajagopal2015_posed.osim
 
 Two parts:
 - `cases`: small models built here, one body on a PinJoint or SliderJoint to ground, a PathSpring whose 2-4
@@ -9,6 +9,8 @@ Two parts:
   over its range.
 - `arm26`: the six muscles of arm26.osim (TRIlong over three wraps, TRIlat, TRImed, BIClong, BRA over one,
   BICshort over none) at seeded random shoulder and elbow angles.
+- `rajagopal`: the right leg's wrapped muscles of Rajagopal et al. (2016)'s model (opensim-core 4.6
+  Applications/opensense/test/model_Rajagopal2015_posed.osim) at seeded random hip, knee and ankle angles.
 Each sample holds every body's pose in ground and its twist per unit speed of each coordinate (angular velocity,
 velocity of the body origin: the Jacobian of any station on it), and per path: OpenSim's length
 (GeometryPath.getLength), computeMomentArm about each coordinate, the central difference of getLength
@@ -99,8 +101,9 @@ def frame_of(model, name):
     return model.getGround() if name == "ground" else model.getBodySet().get(name)
 
 
-def sample(model, state, paths, coords, pose):
-    """One pose: body poses and twists, and per path length, moment arms, -dL/dq and tangent points."""
+def sample(model, state, paths, coords, pose, only_bodies=None):
+    """One pose: body poses and twists (of `only_bodies` if given), and per path length, moment arms, dL/dq,
+    lengthening speeds and tangent points."""
     cs = model.getCoordinateSet()
     for name, value in pose.items():
         cs.get(name).setValue(state, value, False)
@@ -109,7 +112,8 @@ def sample(model, state, paths, coords, pose):
     model.realizeVelocity(state)
     bodies = {}
     speeds = {}
-    for b in body_names(model):
+    names = [b for b in body_names(model) if only_bodies is None or b in only_bodies]
+    for b in names:
         x = frame_of(model, b).getTransformInGround(state)
         r = x.R().asMat33()
         bodies[b] = {"rotation": [r.get(i, j) for i in range(3) for j in range(3)], "origin": vec(x.p()), "twist": {}}
@@ -117,7 +121,7 @@ def sample(model, state, paths, coords, pose):
         for i in range(cs.getSize()):
             cs.get(i).setSpeedValue(state, 1.0 if cs.get(i).getName() == c else 0.0)
         model.realizeVelocity(state)
-        for b in body_names(model):
+        for b in names:
             v = frame_of(model, b).getVelocityInGround(state)
             bodies[b]["twist"][c] = vec(v.get(0)) + vec(v.get(1))
         for n, p in paths.items():
@@ -383,10 +387,55 @@ def run_arm26(path):
     }
 
 
+# Rajagopal et al. (2016)'s full-body model as opensim-core 4.6 ships it for its tests
+# (Applications/opensense/test/model_Rajagopal2015_posed.osim: 80 Millard muscles, 40 WrapCylinders, 46
+# PathWraps): the right leg's wrapped muscles at seeded random hip, knee and ankle angles.
+RAJAGOPAL_COORDINATES = ("hip_flexion_r", "hip_adduction_r", "hip_rotation_r", "knee_angle_r", "ankle_angle_r")
+N_RAJAGOPAL = 8
+
+
+def run_rajagopal(path):
+    model = osim.Model(path)
+    state = model.initSystem()
+    cs = model.getCoordinateSet()
+    muscles = model.getMuscles()
+    paths = {}
+    for i in range(muscles.getSize()):
+        m = muscles.get(i)
+        if m.getName().endswith("_r") and m.getGeometryPath().getWrapSet().getSize() > 0:
+            paths[m.getName()] = m.getGeometryPath()
+    used_objects = {p.getWrapSet().get(k).get_wrap_object() for p in paths.values() for k in range(p.getWrapSet().getSize())}
+    objects = [o for o in all_wrap_objects(model) if o["name"] in used_objects]
+    bodies = {o["body"] for o in objects}
+    for p in paths.values():
+        pps = p.getPathPointSet()
+        bodies |= {pps.get(k).getParentFrame().getName() for k in range(pps.getSize())}
+    rng = random.Random(SEED + 2016)
+    samples = []
+    for _ in range(N_RAJAGOPAL):
+        pose = {c: rng.uniform(cs.get(c).getRangeMin(), cs.get(c).getRangeMax()) for c in RAJAGOPAL_COORDINATES}
+        samples.append(sample(model, state, paths, list(RAJAGOPAL_COORDINATES), pose, bodies))
+    wrapped = {m: sum(1 for s in samples if s["paths"][m]["tangentPoints"]) for m in paths}
+    log(f"rajagopal: {len(paths)} wrapped muscles, {sum(1 for w in wrapped.values() if w)} wrap at some pose")
+    return {
+        "name": "rajagopal",
+        "coordinates": list(RAJAGOPAL_COORDINATES),
+        "wrapObjects": objects,
+        "paths": {m: path_record(p, state) for m, p in paths.items()},
+        "samples": samples,
+    }
+
+
 def main():
     import sys
 
     arm26 = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else DEFAULT_ARM26
+    if len(sys.argv) < 3:
+        sys.exit(
+            "usage: wrap.py ARM26.osim RAJAGOPAL.osim (the second: opensim-core 4.6's "
+            "Applications/opensense/test/model_Rajagopal2015_posed.osim)"
+        )
+    rajagopal = os.path.abspath(sys.argv[2])
     osim.Logger.setLevelString("error")
     cases = [run_case(c) for c in CASES]
     write_fixture(
@@ -397,6 +446,7 @@ def main():
             "fd_step": FD_STEP,
             "cases": cases,
             "arm26": run_arm26(arm26),
+            "rajagopal": run_rajagopal(rajagopal),
         },
     )
 

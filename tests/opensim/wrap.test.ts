@@ -1,12 +1,12 @@
 // Wrapping against OpenSim 4.6 (tests/fixtures/opensim/wrap.json, scripts/reference/wrap.py): small models with
-// one cylinder, sphere, ellipsoid or torus (quadrants, methods, ranges, two wraps) and arm26's six muscles at
-// 40 random poses. The length, OpenSim's computeMomentArm (= the generalized force of its unit-tension point
+// one cylinder, sphere, ellipsoid or torus (quadrants, methods, ranges, two wraps), arm26's six muscles at 40
+// random poses and Rajagopal 2016's 21 wrapped right-leg muscles at 8. The length, OpenSim's computeMomentArm (= the generalized force of its unit-tension point
 // forces), getLengtheningSpeed and the tangent points agree to rounding.
 import { describe, expect, it } from 'vitest';
 import { FixturePath, loadWrapFixture, type WrapCase } from './wrapFixture.ts';
 
 const fixture = loadWrapFixture();
-const groups: WrapCase[] = [...fixture.cases, fixture.arm26];
+const groups: WrapCase[] = [...fixture.cases, fixture.arm26, fixture.rajagopal];
 
 function worst(c: WrapCase, name: string) {
   const fp = new FixturePath(c, name);

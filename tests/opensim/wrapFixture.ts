@@ -44,6 +44,7 @@ export interface WrapFixture {
   fd_step: number;
   cases: WrapCase[];
   arm26: WrapCase;
+  rajagopal: WrapCase;
 }
 
 export function loadWrapFixture(): WrapFixture {
