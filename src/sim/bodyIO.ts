@@ -113,6 +113,41 @@ export class BodyIO {
   }
 
   /**
+   * Holds wrenches (force, torque about the body frame's origin, in ground; WRENCH_STRIDE) on the dynamic bodies
+   * through the next step as persistent forces at the centres of mass: Rapier applies them in every solver
+   * substep beside gravity, where an impulse (applyWrenches) lands whole in the first substep. With several
+   * substeps that impulse moves a body a little ahead of the force over each step (a block held on a slope by
+   * a force equal to its weight's share creeps 0.375 a dt^2 a step at 4 substeps); held forces do not. Four
+   * calls a body instead of two.
+   */
+  holdWrenches(wrenches: Float64Array): void {
+    const v = this.vector;
+    const raw = this.raw;
+    for (let i = 0; i < this.handles.length; i++) {
+      if (!this.dynamic[i]) continue;
+      const w = WRENCH_STRIDE * i;
+      const fx = wrenches[w]!;
+      const fy = wrenches[w + 1]!;
+      const fz = wrenches[w + 2]!;
+      const p = POSE_STRIDE * i;
+      const rx = this.coms[3 * i]! - this.poses[p]!;
+      const ry = this.coms[3 * i + 1]! - this.poses[p + 1]!;
+      const rz = this.coms[3 * i + 2]! - this.poses[p + 2]!;
+      const h = this.handles[i]!;
+      raw.rbResetForces(h, false);
+      raw.rbResetTorques(h, false);
+      v.x = fx;
+      v.y = fy;
+      v.z = fz;
+      raw.rbAddForce(h, v, false);
+      v.x = wrenches[w + 3]! - (ry * fz - rz * fy);
+      v.y = wrenches[w + 4]! - (rz * fx - rx * fz);
+      v.z = wrenches[w + 5]! - (rx * fy - ry * fx);
+      raw.rbAddTorque(h, v, false);
+    }
+  }
+
+  /**
    * Applies wrenches (force, torque about the body frame's origin, in ground; WRENCH_STRIDE) for one step of
    * dt as impulses on the dynamic bodies. An impulse F dt at the centre of mass plus (tau - r x F) dt is the
    * same velocity change as the wrench held over the step, in two calls instead of four (reset + add for the

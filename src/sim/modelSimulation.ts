@@ -4,7 +4,15 @@
 // on its own engine body), the model's gravity, OpenSim's muscle rules (the opensim preset's). Coordinates
 // are read back from the body poses every step (multibody/coordinates.ts). No ground contact yet: a model
 // simulated here has its root held (its locked coordinates, or `hold`) or floats.
-import { jointRates } from '../model/kinematics/joint.ts';
+// A muscle that wraps (PathWrapSet) takes its length and moment arms from the wrapping geometry
+// (src/model/path/geometry.ts: OpenSim's wrapped length, and moment arms that are the generalized forces of its
+// unit-tension point forces, tangent points included, as OpenSim's MomentArmSolver takes them), and its tension
+// acts as those generalized forces on its coordinates: the moment arm the body feels is OpenSim's
+// computeMomentArm (not -dL/dq, where the two differ across an engaged wrap).
+// A CoordinateActuator adds optimalForce * control as a generalized force on its coordinate (along its speed,
+// as OpenSim applies it: CoordinateActuator::computeForce -> applyGeneralizedForce); its control is set by name
+// like a muscle's excitation, held within its control bounds.
+import { jointRates, jointSpeedRates } from '../model/kinematics/joint.ts';
 import { POSE_STRIDE, type Readout, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import * as m3 from '../model/math/mat3.ts';
 import { compose, IDENTITY_TRANSFORM } from '../model/math/transform.ts';
@@ -15,20 +23,23 @@ import {
   movingAnchors,
 } from '../model/multibody/description.ts';
 import { MuscleSet } from '../model/muscle/muscleSet.ts';
+import { geometryAt } from '../model/path/geometry.ts';
 import { presetRules } from '../model/preset.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
-import type { AnyMuscle, Model } from '../model/schema.ts';
+import { type AnyModel, type AnyMuscle, type Model, muscleClassOf } from '../model/schema.ts';
 import { BodyIO } from './bodyIO.ts';
 import { buildMultibodyWorld, type MultibodyWorld } from './multibodyWorld.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
 import { DEFAULT_DT, DEFAULT_PGS_ITERATIONS } from './simulation.ts';
 import { setJointAnchors } from './world.ts';
 
-// Step settings measured against OpenSim's fixtures (tests/opensim/forwardModels.test.ts, gait2354 pelvis
-// locked: worst last-0.5 s error of the hamstrings and iliopsoas-soleus cases): fibers every step and 4 solver
-// substeps 1.31 and 0.85 deg; fibers every 2nd step 2.95 deg, every 4th (the ragdoll's DEFAULT_FIBER_INTERVAL)
-// 7.31 deg (the hamstrings' slow hip rotation swing goes out of phase); 2 substeps 4.82 deg, 8 no better than 4
-// with the fibers every 4th step (5.30 against 7.31).
+// Step settings measured against OpenSim's fixtures (tests/opensim/forwardModels.test.ts: worst last-0.5 s
+// error of gait2354's hamstrings and iliopsoas-soleus cases, pelvis locked), with the muscles' wrenches held
+// through the step as forces (bodyIO.ts holdWrenches): fibers every step and 4 solver substeps 3.50 and 0.85
+// deg (hip rotation R, a slow swing OpenSim's hip makes too; 8 substeps 3.54 and 0.86, 2 substeps 1.63 and
+// 0.83 but 2.5 times the worst trajectory error). With impulses instead of held forces the 2 s trajectories
+// were twice as far from OpenSim's (worst 15.6 against 7.6 deg); fibers every 4th step (the ragdoll's
+// DEFAULT_FIBER_INTERVAL) put the hamstrings case 7.31 deg off, every 2nd 2.95 (both with impulses).
 /** Solver substeps per step. */
 export const MODEL_SOLVER_ITERATIONS = 4;
 /** Physics steps per fiber step. */
@@ -41,7 +52,10 @@ export interface ModelSimulationOptions {
   readonly hold?: readonly string[];
   /** Initial coordinate values by name (rad, m); the model's defaults for the rest. */
   readonly initialPose?: Readonly<Record<string, number>>;
-  /** Initial excitations by muscle name (others 0); activations start equal to them, fibers at equilibrium. */
+  /**
+   * Initial excitations by muscle name (others 0; activations start equal to them, fibers at equilibrium) and
+   * controls by CoordinateActuator name (others 0).
+   */
   readonly excitations?: Readonly<Record<string, number>>;
   /** The muscles to run (musclesFor): default the model's Thelen muscles. */
   readonly muscles?: readonly AnyMuscle[];
@@ -53,6 +67,8 @@ export interface ModelSimulationOptions {
 
 export class ModelSimulation {
   readonly muscleNames: readonly string[];
+  /** The model's CoordinateActuators, in its order. */
+  readonly actuatorNames: readonly string[];
   /** Every model coordinate, in the model's order. */
   readonly coordinateNames: readonly string[];
   readonly bodyNames: readonly string[];
@@ -70,19 +86,43 @@ export class ModelSimulation {
   private readonly wrenches: Float64Array;
   private readonly generalizedForces: Float64Array;
   /** Coordinates moving path points follow (tree indices), with the tree joint that carries each. */
-  private readonly moving: readonly { readonly coordinate: number; readonly joint: number }[];
+  private readonly moving: readonly { readonly coordinate: number }[];
+  /** Per coordinate: the tree joint whose axes it drives. */
+  private readonly jointOf: Int32Array;
   private readonly movingJoints: readonly number[];
   private readonly lastAnchors: Float64Array;
   private readonly anchors = new Float64Array(6);
   private readonly muscleIndex: ReadonlyMap<string, number>;
+  /** Muscles that wrap (indices): their lengths and forces come from the wrapping geometry. */
+  private readonly wrapped: readonly number[];
+  /** Per wrapped muscle (wrapped order): its moment arms at the last length pass, by coordinate index. */
+  private wrappedArms: { readonly coordinate: number; readonly arm: number }[][] = [];
+  /** MTU lengths the muscles step with: the compiled paths', the wrapped muscles' replaced. */
+  private readonly lengths: Float64Array;
+  /** Tensions for the compiled (unwrapped) paths' point forces: the wrapped muscles' zeroed. */
+  private readonly straightTensions: Float64Array;
+  /** Per actuator: its coordinate (tree index), optimal force and control bounds. */
+  private readonly actuators: readonly {
+    readonly coordinate: number;
+    readonly optimalForce: number;
+    readonly lo: number;
+    readonly hi: number;
+  }[];
+  /** Per actuator: its control now. */
+  readonly controls: Float64Array;
   private stepCount = 0;
   private fresh = false;
 
-  static async create(model: Model, options: ModelSimulationOptions = {}): Promise<ModelSimulation> {
+  static async create(model: AnyModel, options: ModelSimulationOptions = {}): Promise<ModelSimulation> {
     return new ModelSimulation(await loadRapier(), model, options);
   }
 
-  private constructor(R: Rapier, model: Model, options: ModelSimulationOptions) {
+  private constructor(
+    R: Rapier,
+    private readonly model: AnyModel,
+    options: ModelSimulationOptions,
+  ) {
+    const thelen = model as Model;
     this.dt = options.dt ?? DEFAULT_DT;
     const description = describeMultibody(model, { hold: options.hold, initial: options.initialPose });
     this.description = description;
@@ -108,7 +148,7 @@ export class ModelSimulation {
       })),
       joints: tree.joints.map((j) => ({ child: tree.bodyIndex.get(j.child)! - 1 })),
     };
-    this.geometry = new MuscleGeometry(model, mounted);
+    this.geometry = new MuscleGeometry(thelen, mounted);
     const nc = tree.coordinates.length;
     this.pathQ = new Float64Array(nc);
     // The paths see a clamped coordinate within its range (Rapier's limits let it pass by a hair; a
@@ -129,32 +169,71 @@ export class ModelSimulation {
           ),
         ),
       ),
-    ].map((name) => {
-      const coordinate = tree.coordinateIndex.get(name)!;
-      return { coordinate, joint: tree.joints.findIndex((j) => j.coordinates.includes(coordinate)) };
-    });
+    ].map((name) => ({ coordinate: tree.coordinateIndex.get(name)! }));
+    this.jointOf = Int32Array.from(tree.coordinates, (_, c) =>
+      tree.joints.findIndex((j) => j.coordinates.includes(c)),
+    );
     this.movingJoints = description.joints.flatMap((j, i) => (j.moving ? [i] : []));
     this.lastAnchors = new Float64Array(6 * description.joints.length).fill(Number.NaN);
 
     this.muscles =
       model.muscles.length === 0
         ? null
-        : new MuscleSet(model, {
+        : new MuscleSet(thelen, {
             preset: 'opensim',
             rules: presetRules('opensim'),
             activationDynamics: true,
             substeps: 1,
             fiberInterval: Math.max(1, Math.floor(options.fiberInterval ?? MODEL_FIBER_INTERVAL)),
-            muscles: options.muscles,
+            muscles:
+              options.muscles ??
+              (model.muscles.some((m) => muscleClassOf(m) !== 'Thelen2003Muscle')
+                ? model.muscles
+                : undefined),
           });
     this.muscleNames = this.muscles?.names ?? [];
+    this.wrapped = model.muscles.flatMap((m, i) => ((m.wraps?.length ?? 0) > 0 ? [i] : []));
+    this.lengths = new Float64Array(this.muscleNames.length);
+    this.straightTensions = new Float64Array(this.muscleNames.length);
     this.muscleIndex = new Map(this.muscleNames.map((n, i) => [n, i]));
+    const actuators = model.actuators ?? [];
+    this.actuatorNames = actuators.map((a) => a.name);
+    this.actuators = actuators.map((a) => {
+      const coordinate = tree.coordinateIndex.get(a.coordinate);
+      if (coordinate === undefined) {
+        throw new Error(`CoordinateActuator ${a.name}: unknown coordinate ${a.coordinate}`);
+      }
+      return {
+        coordinate,
+        optimalForce: a.optimalForce,
+        lo: a.minControl ?? Number.NEGATIVE_INFINITY,
+        hi: a.maxControl ?? Number.POSITIVE_INFINITY,
+      };
+    });
+    this.controls = new Float64Array(actuators.length);
     for (const [name, u] of Object.entries(options.excitations ?? {})) this.setExcitation(name, u);
     this.readState();
     this.moveAnchors();
     this.fillPathCoordinates();
+    this.updateLengths();
+    this.muscles?.equilibrate(this.lengths);
+  }
+
+  /** MTU lengths at the current state: the compiled paths', and the wrapping geometry's for wrapping muscles. */
+  private updateLengths(): void {
     this.geometry.updateLengths(this.io.poses, this.pathQ);
-    this.muscles?.equilibrate(this.geometry.lengths);
+    this.lengths.set(this.geometry.lengths);
+    if (this.wrapped.length === 0) return;
+    const names = this.coordinateNames;
+    const q: Record<string, number> = {};
+    for (let i = 0; i < names.length; i++) q[names[i]!] = this.pathQ[i]!;
+    const at = geometryAt(this.model, q);
+    const index = this.description.tree.coordinateIndex;
+    this.wrappedArms = this.wrapped.map((m) => {
+      const muscle = this.model.muscles[m]!;
+      this.lengths[m] = at.length(muscle);
+      return Object.entries(at.momentArms(muscle)).map(([c, arm]) => ({ coordinate: index.get(c)!, arm }));
+    });
   }
 
   get time(): number {
@@ -165,11 +244,18 @@ export class ModelSimulation {
     return this.stepCount;
   }
 
+  /** A muscle's excitation (held in [0, 1]) or a CoordinateActuator's control (held in its bounds), by name. */
   setExcitation(name: string, value: number): void {
-    const i = this.muscleIndex.get(name);
-    if (i === undefined) throw new Error(`unknown muscle ${name}`);
     if (!Number.isFinite(value)) throw new Error(`excitation must be a finite number, got ${value}`);
-    this.muscles!.excitations[i] = Math.min(1, Math.max(0, value));
+    const i = this.muscleIndex.get(name);
+    if (i !== undefined) {
+      this.muscles!.excitations[i] = Math.min(1, Math.max(0, value));
+      return;
+    }
+    const a = this.actuatorNames.indexOf(name);
+    if (a < 0) throw new Error(`unknown muscle or actuator ${name}`);
+    const { lo, hi } = this.actuators[a]!;
+    this.controls[a] = Math.min(hi, Math.max(lo, value));
   }
 
   step(n = 1): void {
@@ -197,16 +283,30 @@ export class ModelSimulation {
     const w = this.wrenches;
     w.fill(0);
     if (this.muscles !== null) {
-      this.geometry.updateLengths(io.poses, this.pathQ);
-      this.muscles.step(this.geometry.lengths, this.dt);
-      this.geometry.applyTensions(this.muscles.tensions, io.poses, w, this.generalizedForces);
+      this.updateLengths();
+      this.muscles.step(this.lengths, this.dt);
+      const tensions = this.straightTensions;
+      tensions.set(this.muscles.tensions);
+      for (const m of this.wrapped) tensions[m] = 0;
+      this.geometry.applyTensions(tensions, io.poses, w, this.generalizedForces);
       for (const m of this.moving) {
         const tau = this.generalizedForces[m.coordinate]!;
-        if (tau !== 0) this.addGeneralizedForce(m.joint, m.coordinate, tau);
+        if (tau !== 0) this.addGeneralizedForce(this.jointOf[m.coordinate]!, m.coordinate, tau, false);
       }
+      this.wrapped.forEach((m, k) => {
+        const t = this.muscles!.tensions[m]!;
+        if (t === 0) return;
+        for (const { coordinate, arm } of this.wrappedArms[k]!) {
+          this.addGeneralizedForce(this.jointOf[coordinate]!, coordinate, t * arm, true);
+        }
+      });
     }
+    this.actuators.forEach((a, k) => {
+      const tau = a.optimalForce * this.controls[k]!;
+      if (tau !== 0) this.addGeneralizedForce(this.jointOf[a.coordinate]!, a.coordinate, tau, true);
+    });
     this.moveAnchors();
-    io.applyWrenches(w, this.dt);
+    io.holdWrenches(w);
     this.rw.step();
     this.fresh = false;
     this.stepCount++;
@@ -217,14 +317,15 @@ export class ModelSimulation {
    * along the joint's motion per unit rate (w, v in F): a torque tau w / |w|^2 on the child and its opposite on
    * the parent when the coordinate turns the joint, a force tau v / |v|^2 at M's origin otherwise.
    */
-  private addGeneralizedForce(k: number, c: number, tau: number): void {
+  private addGeneralizedForce(k: number, c: number, tau: number, alongSpeed: boolean): void {
     const { tree } = this.description;
     const j = tree.joints[k]!;
     const parent = tree.bodyIndex.get(j.parent)! - 1;
     const child = tree.bodyIndex.get(j.child)! - 1;
     const poses = this.io.poses;
     const frameF = compose(parent < 0 ? IDENTITY_TRANSFORM : poseOf(poses, parent), j.parentOffset);
-    const { angular, linear } = jointRates(j, this.reader.q, c);
+    // Along the coordinate's speed (a moment arm's; a Ball's or Free's rotation speed is w_FM) or its rate.
+    const { angular, linear } = (alongSpeed ? jointSpeedRates : jointRates)(j, this.reader.q, c);
     const w = m3.apply(frameF.rotation, angular);
     const ww = w.x * w.x + w.y * w.y + w.z * w.z;
     const out = this.wrenches;

@@ -23,14 +23,14 @@ export function loadRepoMillardModel(): AnyModel {
   return cachedMillard;
 }
 
-const fixtureModels = new Map<string, Model>();
+const fixtureModels = new Map<string, AnyModel>();
 
-/** A model of tests/fixtures/opensim/models/ (converted by npm run model:import) through parseModel; cached. */
-export function loadFixtureModel(name: string): Model {
+/** A model of tests/fixtures/opensim/models/ (converted by npm run model:import) through parseAnyModel; cached. */
+export function loadFixtureModel(name: string): AnyModel {
   let m = fixtureModels.get(name);
   if (!m) {
     const file = fileURLToPath(new URL(`../fixtures/opensim/models/${name}.json`, import.meta.url));
-    m = parseModel(JSON.parse(readFileSync(file, 'utf8')));
+    m = parseAnyModel(JSON.parse(readFileSync(file, 'utf8')));
     fixtureModels.set(name, m);
   }
   return m;

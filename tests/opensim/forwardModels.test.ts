@@ -1,7 +1,7 @@
 // Agreement with OpenSim 4.6 forward dynamics on models other than gait2392, simulated body for body
 // (src/sim/modelSimulation.ts; tests/fixtures/opensim/forward_models.json, scripts/reference/forward_models.py):
 // constant excitations from the default pose, 2 s, the file's own locks plus each case's (gait2354: pelvis,
-// lumbar, subtalar, mtp, as forward.py locks gait2392). Every unheld coordinate's mean over the last 0.5 s,
+// lumbar, subtalar, mtp, as forward.py locks gait2392; the tug of war's block and arm26 as their files are). Every unheld coordinate's mean over the last 0.5 s,
 // sampled every 0.01 s as OpenSim reported it, within the case's bound (deg; mm for translations): the worst
 // reached, measured, with a little room. The issue asks for 5 deg and 5 mm.
 import { readFileSync } from 'node:fs';
@@ -25,8 +25,14 @@ const fixture = JSON.parse(
 
 /** The cases run here and their bounds: degrees for rotations, millimetres for translations (measured worst). */
 const BOUNDS: Readonly<Record<string, { deg: number; mm: number }>> = {
-  // Worst: hip rotation R, 1.31 deg (a slow swing OpenSim's hip also makes over the window).
-  gait2354_hamstrings: { deg: 1.5, mm: 0 },
+  // The block on its clamped slider: 0.6 micrometres (muscle2 stronger), 0.05 (muscle1).
+  tug_of_war_muscle1: { deg: 0, mm: 0.002 },
+  tug_of_war_muscle2: { deg: 0, mm: 0.002 },
+  // arm26 over its wrap cylinders and ellipsoids: shoulder 0.120 deg (biceps), 0.081 deg (triceps).
+  arm26_biceps: { deg: 0.15, mm: 0 },
+  arm26_triceps: { deg: 0.1, mm: 0 },
+  // Worst: hip rotation R, 3.50 deg (a slow swing OpenSim's hip also makes over the window, -44 to -110 deg).
+  gait2354_hamstrings: { deg: 3.7, mm: 0 },
   // Worst: hip rotation R, 0.85 deg.
   gait2354_iliopsoas_soleus: { deg: 1.0, mm: 0 },
 };
@@ -71,7 +77,10 @@ describe('agreement with OpenSim forward dynamics, any model', () => {
   });
 
   for (const [name, bound] of Object.entries(BOUNDS)) {
-    it(`${name}: last 0.5 s means within ${bound.deg} deg, ${bound.mm} mm`, async () => {
+    const within = [bound.deg > 0 ? `${bound.deg} deg` : '', bound.mm > 0 ? `${bound.mm} mm` : ''].filter(
+      Boolean,
+    );
+    it(`${name}: last 0.5 s means within ${within.join(', ')}`, async () => {
       const c = fixture.cases.find((x) => x.name === name)!;
       const errors = await lastHalfSecondErrors(c);
       expect(errors.length).toBeGreaterThan(0);

@@ -7,7 +7,7 @@ import { solveTree } from '../../src/model/kinematics/forward.ts';
 import { kinematicTree } from '../../src/model/kinematics/tree.ts';
 import { transformPoint, transformVector } from '../../src/model/math/transform.ts';
 import { vec3 } from '../../src/model/math/vec3.ts';
-import type { Joint, Model, OsimFunction } from '../../src/model/schema.ts';
+import type { AnyModel, Joint, Model, OsimFunction } from '../../src/model/schema.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
 import { loadFixtureModel } from '../helpers/model.ts';
 
@@ -197,6 +197,57 @@ describe('model simulation', () => {
     sim.free();
   });
 
+  it("holds the block on its slope with a CoordinateActuator's generalized force, and half of it half-slides", async () => {
+    const slope = 0.3;
+    const mass = 3;
+    const base = oneJointModel(
+      {
+        name: 'slider',
+        type: 'CustomJoint',
+        parent: 'ground',
+        child: 'block',
+        parentFrame: { translation: [0, 0.5, 0], orientation: [0, 0, slope] },
+        childFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+        spatialTransform: axes(3, [1, 0, 0], { type: 'linear', coefficients: [1, 0] }),
+      },
+      {
+        name: 'q',
+        joint: 'slider',
+        motionType: 'translational',
+        defaultValue: 0,
+        range: [-1, 1],
+        clamped: false,
+        locked: false,
+      },
+      { name: 'block', mass, massCenter: [0, 0, 0], inertia: [0.1, 0.1, 0.1, 0, 0, 0] },
+    );
+    const model: AnyModel = {
+      ...base,
+      actuators: [
+        {
+          name: 'push',
+          coordinate: 'q',
+          optimalForce: mass * G * Math.sin(slope),
+          minControl: 0,
+          maxControl: 1,
+        },
+      ],
+    };
+    const held = await ModelSimulation.create(model, { excitations: { push: 1 } });
+    expect(held.actuatorNames).toEqual(['push']);
+    held.step(500);
+    // The actuator's force and gravity along the slope cancel in every substep (held forces, bodyIO.ts).
+    expect(Math.abs(held.coordinates()[0]!)).toBeLessThan(1e-9);
+    held.setExcitation('push', 7);
+    expect(held.controls[0]).toBe(1);
+    held.free();
+    const half = await ModelSimulation.create(model, { excitations: { push: 0.5 } });
+    half.step(100);
+    const want = -0.25 * G * Math.sin(slope) * half.time * (half.time + half.dt / 4);
+    expect(Math.abs(half.coordinates()[0]! - want)).toBeLessThan(3e-6);
+    half.free();
+  });
+
   it("holds gait2354's locked coordinates and its root when asked, starting where the file says", async () => {
     const model = loadFixtureModel('gait2354_simbody');
     const root = ['pelvis_tilt', 'pelvis_list', 'pelvis_rotation', 'pelvis_tx', 'pelvis_ty', 'pelvis_tz'];
@@ -209,7 +260,7 @@ describe('model simulation', () => {
     for (let i = 0; i < 6; i++) expect(q[i]).toBe(q0[i]);
     // The soleus plantarflexes the right ankle (negative in OpenSim's sign).
     expect(q[sim.coordinateNames.indexOf('ankle_angle_r')]!).toBeLessThan(-0.05);
-    expect(() => sim.setExcitation('nope', 1)).toThrow(/unknown muscle nope/);
+    expect(() => sim.setExcitation('nope', 1)).toThrow(/unknown muscle or actuator nope/);
     sim.free();
   });
 });

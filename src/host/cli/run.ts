@@ -12,8 +12,7 @@ import { samplesCsv } from '../../model/motion/csv.ts';
 import { motColumns, writeMot } from '../../model/motion/mot.ts';
 import { fiberStateName, stateNames, writeSto } from '../../model/motion/sto.ts';
 import { PRESETS } from '../../model/preset.ts';
-import type { Model } from '../../model/schema.ts';
-import { isThelenModel } from '../../model/schema.ts';
+import type { AnyModel } from '../../model/schema.ts';
 import { ModelSimulation } from '../../sim/modelSimulation.ts';
 import { Simulation } from '../../sim/simulation.ts';
 import { Recorder } from '../recorder.ts';
@@ -112,9 +111,6 @@ async function runModel(
     }
   }
   const file = readModelFile(flags.model!);
-  if (!isThelenModel(file)) {
-    throw new CliError(`--model ${flags.model}: run --model simulates Thelen2003Muscle models only for now`);
-  }
   const excitations = readExcitations(file, readJsonArg('activations', flags.activations!));
   const duration = positiveNumber('duration', flags.duration!);
   const sampleDt = positiveNumber('sample-dt', flags['sample-dt']!);
@@ -149,7 +145,7 @@ async function runModel(
 }
 
 /** The coordinates of the joints that hang from ground (the root's: a pelvis, arm26's base weld has none). */
-function rootCoordinates(model: Model): string[] {
+function rootCoordinates(model: AnyModel): string[] {
   const roots = new Set(model.joints.filter((j) => j.parent === 'ground').map((j) => j.name));
   return model.coordinates.filter((c) => roots.has(c.joint)).map((c) => c.name);
 }
@@ -234,14 +230,36 @@ export function sampleRun<S extends Sampled>(
   };
 }
 
-/** {muscle name: excitation in [0, 1]}; unknown names and values outside [0, 1] are CliErrors. */
-export function readExcitations(model: Model, input: unknown): Record<string, number> {
+/**
+ * {muscle name: excitation in [0, 1], CoordinateActuator name: control within its bounds}; unknown names and
+ * values out of range are CliErrors.
+ */
+export function readExcitations(
+  model: Pick<AnyModel, 'muscles' | 'actuators'>,
+  input: unknown,
+): Record<string, number> {
   if (input === null || typeof input !== 'object' || Array.isArray(input)) {
     throw new CliError('--activations must be a JSON object mapping muscle names to excitations in [0, 1]');
   }
   const known = new Set(model.muscles.map((m) => m.name));
+  const actuators = new Map((model.actuators ?? []).map((a) => [a.name, a]));
   for (const [name, value] of Object.entries(input)) {
-    if (!known.has(name)) throw new CliError(`--activations: unknown muscle '${name}'`);
+    const actuator = actuators.get(name);
+    if (actuator !== undefined) {
+      const lo = actuator.minControl ?? Number.NEGATIVE_INFINITY;
+      const hi = actuator.maxControl ?? Number.POSITIVE_INFINITY;
+      if (typeof value !== 'number' || !Number.isFinite(value) || value < lo || value > hi) {
+        throw new CliError(
+          `--activations.${name} must be a number in [${lo}, ${hi}] (the CoordinateActuator's control bounds)`,
+        );
+      }
+      continue;
+    }
+    if (!known.has(name)) {
+      throw new CliError(
+        `--activations: unknown muscle '${name}'${actuators.size > 0 ? ' (nor CoordinateActuator)' : ''}`,
+      );
+    }
     if (typeof value !== 'number' || !Number.isFinite(value) || value < 0 || value > 1) {
       throw new CliError(`--activations.${name} must be a number in [0, 1]`);
     }

@@ -23,7 +23,7 @@ import { compose, type Transform } from '../math/transform.ts';
 import type { Vec3 } from '../math/vec3.ts';
 import { cross, normalize, scale, vec3 } from '../math/vec3.ts';
 import { fromModelBody, type MassProps } from '../ragdoll/massProps.ts';
-import type { Model } from '../schema.ts';
+import type { AnyModel } from '../schema.ts';
 
 export type MultibodyJointKind = 'fixed' | 'revolute' | 'prismatic' | 'spherical';
 
@@ -84,7 +84,7 @@ const SUPPORTED =
   'supported: no free coordinate (weld), one rotation axis (pin, hinge), one translation axis (slider), three ' +
   'rotation axes of three coordinates (ball), six axes of six coordinates at the root (free)';
 
-export function describeMultibody(model: Model, options: DescriptionOptions = {}): MultibodyDescription {
+export function describeMultibody(model: AnyModel, options: DescriptionOptions = {}): MultibodyDescription {
   const tree = kinematicTree(model);
   const nc = tree.coordinates.length;
   const held = new Uint8Array(nc);
@@ -192,7 +192,7 @@ function engineJointFor(
   free: FreeAxes,
   held: Uint8Array,
   q: Float64Array,
-  model: Model,
+  model: AnyModel,
 ): MultibodyJoint | null {
   const nFree = free.coordinates.length;
   const base = { name: j.name, parent, child, treeJoint: k };

@@ -7,7 +7,7 @@ import * as m3 from '../../../src/model/math/mat3.ts';
 import { compose, type Transform, transformPoint } from '../../../src/model/math/transform.ts';
 import { vec3 } from '../../../src/model/math/vec3.ts';
 import { describeMultibody, movingAnchors } from '../../../src/model/multibody/description.ts';
-import type { Model } from '../../../src/model/schema.ts';
+import type { AnyModel } from '../../../src/model/schema.ts';
 import { loadFixtureModel } from '../../helpers/model.ts';
 
 const PELVIS = ['pelvis_tilt', 'pelvis_list', 'pelvis_rotation', 'pelvis_tx', 'pelvis_ty', 'pelvis_tz'];
@@ -102,7 +102,7 @@ describe('multibody description', () => {
     expect(() => describeMultibody(model, { hold: [...PELVIS, 'hip_rotation_r'] })).toThrow(
       /joint hip_r: its free coordinates \(hip_flexion_r, hip_adduction_r\) move 2 rotation and 0 translation axes/,
     );
-    const light: Model = {
+    const light: AnyModel = {
       ...model,
       bodies: model.bodies.map((b) => (b.name === 'toes_r' ? { ...b, mass: 0 } : b)),
     };
