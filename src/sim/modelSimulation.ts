@@ -148,7 +148,13 @@ export class ModelSimulation {
       })),
       joints: tree.joints.map((j) => ({ child: tree.bodyIndex.get(j.child)! - 1 })),
     };
-    this.geometry = new MuscleGeometry(thelen, mounted);
+    // The compiled paths do not wrap: a wrapping muscle's compiled path is its points alone, whose lengths and
+    // forces the wrapping geometry replaces (updateLengths, stepOnce).
+    const unwrapped = {
+      ...thelen,
+      muscles: thelen.muscles.map((m) => ((m as AnyMuscle).wraps?.length ? { ...m, wraps: undefined } : m)),
+    } as Model;
+    this.geometry = new MuscleGeometry(unwrapped, mounted);
     const nc = tree.coordinates.length;
     this.pathQ = new Float64Array(nc);
     // The paths see a clamped coordinate within its range (Rapier's limits let it pass by a hair; a
