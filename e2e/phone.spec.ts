@@ -27,10 +27,11 @@ async function viewCoverage(page: Page) {
 }
 
 /**
- * The muscle lines' bounds on the screen (CSS px): the red pixels of a screenshot outside the panel (at rest every
- * muscle is the seed scale's red; the panel's colour key is red too), and how many are not on the 3D view.
+ * The body's bounds on the screen (CSS px): the pixels of a screenshot, outside the panel, that are muscle (at rest
+ * every muscle is the seed scale's red; the panel's colour key is red too) or bone (ivory, as e2e/bones.spec.ts
+ * sorts them), and how many of them are not on the 3D view.
  */
-async function muscleBounds(page: Page) {
+async function bodyBounds(page: Page) {
   const png = (await page.screenshot()).toString('base64');
   return page.evaluate(async (b64) => {
     const img = new Image();
@@ -46,28 +47,34 @@ async function muscleBounds(page: Page) {
     const panel = document.getElementById('panel')!;
     const scale = c.width / innerWidth;
     let red = 0;
+    let bone = 0;
     let outside = 0;
     let [x0, y0, x1, y1] = [Number.POSITIVE_INFINITY, Number.POSITIVE_INFINITY, -1, -1];
     for (let i = 0; i < d.length; i += 4) {
-      if (!(d[i]! > 150 && d[i + 1]! < 90 && d[i + 2]! < 90)) continue;
+      const [r, g, b] = [d[i]!, d[i + 1]!, d[i + 2]!];
+      const muscle = r > 150 && g < 90 && b < 90;
+      const ivory = r > 90 && g > 80 && r >= g && g >= b && r - b > 10 && r - g < 40;
+      if (!muscle && !ivory) continue;
       const p = i / 4;
       const x = (p % c.width) / scale;
       const y = Math.floor(p / c.width) / scale;
       const at = document.elementFromPoint(x, y);
       if (at && panel.contains(at)) continue;
-      red++;
+      if (muscle) red++;
+      else bone++;
       if (at !== scene) outside++;
       x0 = Math.min(x0, x);
       y0 = Math.min(y0, y);
       x1 = Math.max(x1, x);
       y1 = Math.max(y1, y);
     }
-    const r = scene!.getBoundingClientRect();
+    const v = scene!.getBoundingClientRect();
     return {
       red,
+      bone,
       outside,
       box: { x0, y0, x1, y1 },
-      canvas: { x0: r.left, y0: r.top, x1: r.right, y1: r.bottom },
+      canvas: { x0: v.left, y0: v.top, x1: v.right, y1: v.bottom },
     };
   }, png);
 }
@@ -103,7 +110,7 @@ async function touchDrag(
 test.describe('phone', () => {
   test.use({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true });
 
-  test('opens with the panel closed, the body in view on most of the screen, nothing scrolling sideways', async ({
+  test('opens with the panel closed, the whole body in view on most of the screen, nothing scrolling sideways', async ({
     page,
   }) => {
     await open(page, encodeHash(DEFAULT_STATE, MUSCLES));
@@ -117,13 +124,17 @@ test.describe('phone', () => {
     expect(Math.min(t.width, t.height)).toBeGreaterThanOrEqual(44);
 
     const cover = await viewCoverage(page);
-    // Measured: 0.675 (the view above the drawer's bar and the readouts); the issue asks for 0.4.
+    // Measured: 0.668 (the view above the drawer's bar and the readouts); the issue asks for 0.4.
     expect(cover.share).toBeGreaterThanOrEqual(0.6);
 
-    const m = await muscleBounds(page);
+    await expect(page.locator('body[data-bones="loaded"]')).toBeAttached();
+    const m = await bodyBounds(page);
     expect(m.red).toBeGreaterThan(500);
-    // Every muscle pixel is on the uncovered view, and the muscles are not cut at its edges.
+    expect(m.bone).toBeGreaterThan(2000);
+    // Every pixel of the body is on the uncovered view, none at its edges, and the body is most of the screen's
+    // height (measured: 0.60, 509 of 844 px).
     expect(m.outside).toBe(0);
+    expect((m.box.y1 - m.box.y0) / 844).toBeGreaterThan(0.5);
     expect(m.box.x0).toBeGreaterThan(m.canvas.x0 + 2);
     expect(m.box.y0).toBeGreaterThan(m.canvas.y0 + 2);
     expect(m.box.x1).toBeLessThan(m.canvas.x1 - 2);
@@ -155,9 +166,13 @@ test.describe('phone', () => {
     await expect(toggle).toHaveAttribute('aria-expanded', 'true');
     await expect(page.locator('#panel')).toBeVisible();
     // The view shrinks above the sheet and keeps the whole body.
-    const m = await muscleBounds(page);
+    await expect(page.locator('body[data-bones="loaded"]')).toBeAttached();
+    const m = await bodyBounds(page);
     expect(m.red).toBeGreaterThan(200);
+    expect(m.bone).toBeGreaterThan(500);
     expect(m.outside).toBe(0);
+    expect(m.box.y0).toBeGreaterThan(m.canvas.y0 + 2);
+    expect(m.box.y1).toBeLessThan(m.canvas.y1 - 2);
     expect((await viewCoverage(page)).share).toBeGreaterThan(0.3);
     await noSidewaysScroll(page);
 
