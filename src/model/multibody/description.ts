@@ -86,6 +86,16 @@ const SUPPORTED =
 
 export function describeMultibody(model: AnyModel, options: DescriptionOptions = {}): MultibodyDescription {
   const tree = kinematicTree(model);
+  // A coupler ties two joints' coordinates: Rapier's joints each hold their own two bodies, and a motor driving
+  // the dependent joint would not carry its load back to the independent coordinate (Rajagopal's quadriceps pull
+  // the knee through the patella's coupler), so couplers are refused rather than approximated.
+  const coupler = tree.couplers[0];
+  if (coupler !== undefined) {
+    throw new Error(
+      `CoordinateCouplerConstraint ${coupler.name}: a coordinate coupled to another is not simulated yet ` +
+        `(${tree.coordinates[coupler.dependent]} follows ${tree.coordinates[coupler.independent]})`,
+    );
+  }
   const nc = tree.coordinates.length;
   const held = new Uint8Array(nc);
   model.coordinates.forEach((c, i) => {

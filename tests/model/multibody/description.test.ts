@@ -110,5 +110,20 @@ describe('multibody description', () => {
       /body toes_r has no mass and moves \(joint mtp_r\)/,
     );
     expect(() => describeMultibody(model, { hold: ['nope'] })).toThrow(/hold: unknown coordinate nope/);
+    const coupled: AnyModel = {
+      ...model,
+      constraints: [
+        {
+          name: 'tied',
+          independent: 'knee_angle_r',
+          dependent: 'ankle_angle_r',
+          function: { type: 'linear', coefficients: [0.5, 0] },
+          scaleFactor: 1,
+        },
+      ],
+    };
+    expect(() => describeMultibody(coupled)).toThrow(
+      /CoordinateCouplerConstraint tied: a coordinate coupled to another is not simulated yet \(ankle_angle_r follows knee_angle_r\)/,
+    );
   });
 });
