@@ -1,10 +1,15 @@
 """Muscle path geometry of OpenSim's distributed models and a synthetic one, as OpenSim 4.6 computes it
 -> tests/fixtures/opensim/geometry_models.json (and the synthetic model, tests/fixtures/opensim/geometry_synthetic.osim).
 
-Usage: .venv-osim/bin/python scripts/reference/geometry_models.py [models-dir]   (default ../shared/opensim)
+Usage: .venv-osim/bin/python scripts/reference/geometry_models.py [models-dir] [opensim-core-dir]
+       (defaults ../shared/opensim and ../opensim-core, a checkout of github.com/opensim-org/opensim-core)
 
 Models: arm26, gait2354_simbody, Tug_of_War, Tug_of_War_Millard, gait2392_millard2012muscle (each licensed CC BY
-3.0 in its own <credits>), and geometry_synthetic.osim, written here: every joint type these files lack (Pin,
+3.0 in its own <credits>); from opensim-core (Apache License 2.0), squatToStand_3dof9musc (Rajagopal 2016 reduced
+to 3 degrees of freedom and 9 Millard muscles over 25 wrap cylinders, with a patellofemoral coupler) and the
+OpenSense Rajagopal_2015 (22 bodies, 39 coordinates, 2 couplers, no muscle: its body frames), Moco's
+subject_walk_scaled (Rajagopal 2016 scaled: 80 muscles, 44 wrap objects, 2 couplers, MultiplierFunction axes); and
+geometry_synthetic.osim, written here: every joint type these files lack (Pin,
 Slider, Universal, Gimbal, Ball, Planar, Free, Weld, a CustomJoint of Polynomial, Multiplier and PiecewiseLinear functions), two
 CoordinateCouplerConstraints (one chained on the other), ConditionalPathPoints, MovingPathPoints, and a cylinder,
 a sphere and an ellipsoid wrapped over on those joints.
@@ -31,6 +36,12 @@ MODELS = (
     ("Tug_of_War.osim", 8),
     ("Tug_of_War_Millard.osim", 8),
     ("gait2392_millard2012muscle.osim", 10),
+)
+# Paths inside an opensim-core checkout.
+CORE_MODELS = (
+    ("Bindings/Python/tutorials/resources/Tutorial 8/squatToStand_3dof9musc.osim", 20),
+    ("Bindings/Java/Matlab/OpenSenseExample/Rajagopal_2015.osim", 8),
+    ("OpenSim/Examples/Moco/example3DWalking/subject_walk_scaled.osim", 8),
 )
 SYNTHETIC = "geometry_synthetic.osim"
 N_SYNTHETIC = 30
@@ -554,6 +565,11 @@ def main():
         if len(sys.argv) > 1
         else os.path.abspath(os.path.join(REPO_ROOT, "..", "shared", "opensim"))
     )
+    core_dir = (
+        os.path.abspath(sys.argv[2])
+        if len(sys.argv) > 2
+        else os.path.abspath(os.path.join(REPO_ROOT, "..", "opensim-core"))
+    )
     synthetic_path = os.path.join(FIXTURE_DIR, SYNTHETIC)
     with open(synthetic_path, "w") as f:
         f.write(synthetic_model())
@@ -563,6 +579,9 @@ def main():
     for name, n in MODELS:
         log(f"{name}: {n} random poses")
         results.append(measure_model(os.path.join(models_dir, name), n, rng))
+    for rel, n in CORE_MODELS:
+        log(f"{rel}: {n} random poses")
+        results.append(measure_model(os.path.join(core_dir, rel), n, rng))
     log(f"{SYNTHETIC}: {N_SYNTHETIC} random poses")
     results.append(measure_model(synthetic_path, N_SYNTHETIC, rng))
     for r in results:

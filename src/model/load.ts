@@ -4,6 +4,7 @@ import * as v from 'valibot';
 import {
   type AnyModel,
   AnyModelSchema,
+  isConstantFunction,
   isCustomJoint,
   type Model,
   ModelSchema,
@@ -85,7 +86,7 @@ function crossReferenceIssues(model: AnyModel): string[] {
       a.coordinates.forEach((c, ci) => {
         if (!coordinates.has(c)) at(`${ap}.coordinates[${ci}]`, `unknown coordinate "${c}"`);
       });
-      if (a.function.type !== 'constant' && a.coordinates.length !== 1) {
+      if (!isConstantFunction(a.function) && a.coordinates.length !== 1) {
         at(
           `${ap}.coordinates`,
           `a ${a.function.type} axis needs exactly one coordinate, has ${a.coordinates.length}`,

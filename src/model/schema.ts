@@ -58,6 +58,14 @@ export type OsimFunction =
   | { type: 'polynomial'; coefficients: number[] }
   | { type: 'multiplier'; scale: number; function: OsimFunction };
 
+/**
+ * Whether a function has one value whatever its argument: a Constant, or a MultiplierFunction of one (OpenSim's
+ * scale tool wraps a joint's constant axes so). Such an axis needs no coordinate.
+ */
+export function isConstantFunction(f: OsimFunction): boolean {
+  return f.type === 'constant' || (f.type === 'multiplier' && isConstantFunction(f.function));
+}
+
 export const BodySchema = v.object({
   name,
   /** Zero for a massless body (arm26's base, welded to ground). */

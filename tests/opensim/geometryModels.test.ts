@@ -129,21 +129,24 @@ function compare(fm: FixtureModel) {
 
 const mm = (x: number) => `${(x * 1e3).toPrecision(2)} mm`;
 
-// The precision reached on every model (worst: lengths 1.7e-15 m, body origins 1e-15 m, rotations 1.4e-15, moment
-// arms 4e-14 m, the synthetic model's coupled CustomJoint), with a margin of about 10 (the issue asks for 0.5 mm
-// on length and 1 mm on moment arms).
-const TOLERANCE = { length: 1e-14, momentArm: 5e-13, frame: 1e-14 };
+// The precision reached on every model (worst: lengths 1.2e-14 m, body origins 7e-15 m, rotations 1.4e-15, moment
+// arms 5.8e-14 m, all on the scaled Rajagopal subject_walk_scaled), with a margin of about 5 (the issue asks for
+// 0.5 mm on length and 1 mm on moment arms).
+const TOLERANCE = { length: 5e-14, momentArm: 3e-13, frame: 5e-14 };
 const MODELS = [
   'arm26.osim',
   'gait2354_simbody.osim',
   'Tug_of_War.osim',
   'Tug_of_War_Millard.osim',
   'gait2392_millard2012muscle.osim',
+  'squatToStand_3dof9musc.osim',
+  'Rajagopal_2015.osim',
+  'subject_walk_scaled.osim',
   SYNTHETIC,
 ];
 
 describe('geometry of OpenSim models vs OpenSim 4.6', () => {
-  it('covers the five distributed models and the synthetic one', () => {
+  it('covers the five distributed models, three of opensim-core and the synthetic one', () => {
     expect(fixture.models.map((m) => m.model)).toEqual(MODELS);
   });
 
@@ -158,12 +161,15 @@ describe('geometry of OpenSim models vs OpenSim 4.6', () => {
         expect(worst.origin.error, worst.origin.where).toBeLessThanOrEqual(tol.frame);
         expect(worst.rotation.error, worst.rotation.where).toBeLessThanOrEqual(tol.frame);
       });
-      it(`MTU length: worst ${mm(worst.length.error)} (${worst.length.where})`, () => {
-        expect(worst.length.error, worst.length.where).toBeLessThanOrEqual(tol.length);
-      });
-      it(`moment arms (${arms} values): worst ${mm(worst.momentArm.error)} (${worst.momentArm.where})`, () => {
-        expect(worst.momentArm.error, worst.momentArm.where).toBeLessThanOrEqual(tol.momentArm);
-      });
+      // A model without muscles (the OpenSense Rajagopal_2015) is checked for its joints and couplers alone.
+      if (model.muscles.length > 0) {
+        it(`MTU length: worst ${mm(worst.length.error)} (${worst.length.where})`, () => {
+          expect(worst.length.error, worst.length.where).toBeLessThanOrEqual(tol.length);
+        });
+        it(`moment arms (${arms} values): worst ${mm(worst.momentArm.error)} (${worst.momentArm.where})`, () => {
+          expect(worst.momentArm.error, worst.momentArm.where).toBeLessThanOrEqual(tol.momentArm);
+        });
+      }
       if (fm.wrapped.length > 0) {
         it(`wrapped muscles with their wrap objects inactive: length worst ${mm(worst.bareLength.error)}, moment arm worst ${mm(worst.bareMomentArm.error)}`, () => {
           expect(worst.bareLength.error, worst.bareLength.where).toBeLessThanOrEqual(tol.length);

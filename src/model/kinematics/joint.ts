@@ -23,7 +23,13 @@ import * as m3 from '../math/mat3.ts';
 import { fromFrame, type Transform } from '../math/transform.ts';
 import type { Vec3 } from '../math/vec3.ts';
 import { addScaled, fromTuple, normalize, vec3, ZERO } from '../math/vec3.ts';
-import { type AnyJoint, isCustomJoint, type Joint, type MobilizerJoint } from '../schema.ts';
+import {
+  type AnyJoint,
+  isConstantFunction,
+  isCustomJoint,
+  type Joint,
+  type MobilizerJoint,
+} from '../schema.ts';
 
 export interface CompiledJoint {
   readonly name: string;
@@ -166,7 +172,7 @@ function compileCustomJoint(
     }
     const c = a.coordinates[0];
     if (c === undefined) {
-      if (a.function.type !== 'constant')
+      if (!isConstantFunction(a.function))
         throw new Error(`joint ${joint.name} ${a.name}: a function of nothing`);
       return -1;
     }

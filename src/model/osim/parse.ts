@@ -135,7 +135,8 @@ function modelFrames(model: XmlNode): Map<string, XmlNode> {
   if (set) {
     const objects = optChild(set, 'objects');
     for (const c of objects?.children ?? []) {
-      if (c.tag !== 'PhysicalOffsetFrame' && c.tag !== 'Marker' && c.tag !== 'Station')
+      // Frames serve joints; markers, stations and IMUs (sensors) do not change the motion.
+      if (!['PhysicalOffsetFrame', 'Marker', 'Station', 'IMU'].includes(c.tag))
         throw new OsimError(`${c.where}: <${c.tag}> '${c.attrs.name ?? ''}' is not supported`);
     }
     add(objects);
@@ -216,6 +217,14 @@ function readAxis(a: XmlNode, name: TransformAxis['name']): TransformAxis {
   };
 }
 
+/** OpenSim 4.6's Coordinate(): get_default_value() 0, get_range() -10..10, clamped and locked false. */
+const COORDINATE_DEFAULTS = {
+  defaultValue: 0,
+  range: [-10, 10] as [number, number],
+  clamped: false,
+  locked: false,
+};
+
 function readCoordinates(j: XmlNode): Coordinate[] {
   const joint = nameOf(j);
   const list = optChild(j, 'coordinates')?.children ?? [];
@@ -228,10 +237,13 @@ function readCoordinates(j: XmlNode): Coordinate[] {
       name,
       joint,
       motionType: motionType(j, c, index),
-      defaultValue: number(c, 'default_value'),
-      range: pair(c, 'range'),
-      clamped: bool(c, 'clamped'),
-      locked: bool(c, 'locked'),
+      // OpenSim 4.6's Coordinate() defaults where the file is silent (read with its Python package).
+      defaultValue: optChild(c, 'default_value')
+        ? number(c, 'default_value')
+        : COORDINATE_DEFAULTS.defaultValue,
+      range: optChild(c, 'range') ? pair(c, 'range') : COORDINATE_DEFAULTS.range,
+      clamped: optChild(c, 'clamped') ? bool(c, 'clamped') : COORDINATE_DEFAULTS.clamped,
+      locked: optChild(c, 'locked') ? bool(c, 'locked') : COORDINATE_DEFAULTS.locked,
     };
   });
 }

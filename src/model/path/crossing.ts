@@ -1,6 +1,6 @@
 // Which coordinates a muscle crosses: those whose change moves one of its path points relative to another.
-// A joint does that when the bodies beyond it hold some, but not all, of the muscle's points and wrap objects; a
-// moving or conditional point's own coordinate does it too.
+// A joint does that when the bodies beyond it hold some, but not all, of the muscle's points and wrap objects (for
+// a wrapped path, any of them); a moving or conditional point's own coordinate does it too.
 import { isInSubtree, kinematicTree } from '../kinematics/tree.ts';
 import type { AnyModel, AnyMuscle } from '../schema.ts';
 import { musclePoints } from './musclePoints.ts';
@@ -14,7 +14,9 @@ export function coordinatesCrossing(model: AnyModel, muscle: string | AnyMuscle)
   for (const j of tree.joints) {
     const child = tree.bodyIndex.get(j.child)!;
     const beyond = moving.map((b) => isInSubtree(tree, child, b));
-    if (beyond.some(Boolean) && !beyond.every(Boolean)) {
+    // A wrapped path's unit-tension forces need not balance on a joint that carries all of it (OpenSim's
+    // tangent points are read from where an earlier wrap pass put them): every joint above it gets its share.
+    if (beyond.some(Boolean) && (wrapBodies.length > 0 || !beyond.every(Boolean))) {
       for (const c of j.coordinates) if (c >= 0) crossing.add(c);
     }
   }
