@@ -1,5 +1,5 @@
 // Microseconds per wrapped-path update (WrappedPath.compute + forces) for each path of the OpenSim wrap fixture
-// (tests/fixtures/opensim/wrap.json): the small models' single wraps by kind, arm26's six muscles and Rajagopal's wrapped right-leg muscles, cycling
+// (tests/fixtures/opensim/wrap.json): the small models' single wraps by kind, arm26's six muscles, Rajagopal's wrapped right-leg muscles and the shoulder model's, cycling
 // through the fixture's poses. Prints, never asserts. Usage: npx tsx scripts/bench-wrap.ts [--rounds N]
 import { loadavg } from 'node:os';
 import { FixturePath, loadWrapFixture } from '../tests/opensim/wrapFixture.ts';
@@ -10,6 +10,7 @@ const paths = [
   ...fixture.cases.map((c) => new FixturePath(c, 'path')),
   ...Object.keys(fixture.arm26.paths).map((m) => new FixturePath(fixture.arm26, m)),
   ...Object.keys(fixture.rajagopal.paths).map((m) => new FixturePath(fixture.rajagopal, m)),
+  ...Object.keys(fixture.shoulder.paths).map((m) => new FixturePath(fixture.shoulder, m)),
 ];
 
 function time(fp: FixturePath, repeats: number): number {
@@ -33,10 +34,9 @@ for (const fp of paths) {
   const us: number[] = [];
   for (let r = 0; r < rounds; r++) us.push(time(fp, 10));
   us.sort((a, b) => a - b);
-  const label =
-    fp.fixture.name === 'arm26' || fp.fixture.name === 'rajagopal'
-      ? `${fp.fixture.name} ${fp.name}`
-      : fp.fixture.name;
+  const label = ['arm26', 'rajagopal', 'shoulder'].includes(fp.fixture.name)
+    ? `${fp.fixture.name} ${fp.name}`
+    : fp.fixture.name;
   process.stdout.write(
     `${label.padEnd(32)} min ${us[0]!.toFixed(1).padStart(8)} us  median ${us[rounds >> 1]!.toFixed(1).padStart(8)} us\n`,
   );

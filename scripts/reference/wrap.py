@@ -1,6 +1,7 @@
 """Muscle wrapping as OpenSim 4.6 computes it -> tests/fixtures/opensim/wrap.json.
 
-Usage: .venv-osim/bin/python scripts/reference/wrap.py arm26.osim model_Rajagopal2015_posed.osim
+Usage: .venv-osim/bin/python scripts/reference/wrap.py arm26.osim model_Rajagopal2015_posed.osim \
+    ThoracoscapularShoulderModel.osim
 
 Two parts:
 - `cases`: small models built here, one body on a PinJoint or SliderJoint to ground, a PathSpring whose 2-4
@@ -11,6 +12,8 @@ Two parts:
   BICshort over none) at seeded random shoulder and elbow angles.
 - `rajagopal`: the right leg's wrapped muscles of Rajagopal et al. (2016)'s model (opensim-core 4.6
   Applications/opensense/test/model_Rajagopal2015_posed.osim) at seeded random hip, knee and ankle angles.
+- `shoulder`: the thoracoscapular shoulder model's wrapped muscles (opensim-core 4.6
+  OpenSim/Tests/shared/ThoracoscapularShoulderModel.osim) near its default pose, its PointConstraint off.
 Each sample holds every body's pose in ground and its twist per unit speed of each coordinate (angular velocity,
 velocity of the body origin: the Jacobian of any station on it), and per path: OpenSim's length
 (GeometryPath.getLength), computeMomentArm about each coordinate, the central difference of getLength
@@ -426,16 +429,63 @@ def run_rajagopal(path):
     }
 
 
+# The thoracoscapular shoulder model of opensim-core 4.6's tests (OpenSim/Tests/shared/
+# ThoracoscapularShoulderModel.osim; Seth et al. 2019): cylinders, ellipsoids and spheres, seven paths over two
+# wraps. Its muscles without MovingPathPoints, at seeded poses within 0.3 rad of the default of every unlocked
+# rotation; its PointConstraint is switched off, so computeMomentArm couples no coordinates (the wrapping does not
+# depend on it).
+SHOULDER_COORDINATES = ("scapula_upward_rot", "plane_elv", "shoulder_elv", "axial_rot")
+N_SHOULDER = 6
+
+
+def run_shoulder(path):
+    model = osim.Model(path)
+    constraints = model.getConstraintSet()
+    for i in range(constraints.getSize()):
+        constraints.get(i).set_isEnforced(False)
+    state = model.initSystem()
+    cs = model.getCoordinateSet()
+    muscles = model.getMuscles()
+    paths = {}
+    for i in range(muscles.getSize()):
+        g = muscles.get(i).getGeometryPath()
+        pps = g.getPathPointSet()
+        plain = all(pps.get(k).getConcreteClassName() == "PathPoint" for k in range(pps.getSize()))
+        if plain and g.getWrapSet().getSize() > 0:
+            paths[muscles.get(i).getName()] = g
+    free = [
+        cs.get(i).getName()
+        for i in range(cs.getSize())
+        if not cs.get(i).get_locked() and cs.get(i).getMotionType() == 1
+    ]
+    rng = random.Random(SEED + 2019)
+    samples = []
+    for _ in range(N_SHOULDER):
+        pose = {c: cs.get(c).getDefaultValue() + rng.uniform(-0.3, 0.3) for c in free}
+        samples.append(sample(model, state, paths, list(SHOULDER_COORDINATES), pose))
+    two = sum(1 for p in paths.values() if p.getWrapSet().getSize() > 1)
+    log(f"shoulder: {len(paths)} wrapped muscles ({two} over two wraps)")
+    return {
+        "name": "shoulder",
+        "coordinates": list(SHOULDER_COORDINATES),
+        "wrapObjects": all_wrap_objects(model),
+        "paths": {m: path_record(p, state) for m, p in paths.items()},
+        "samples": samples,
+    }
+
+
 def main():
     import sys
 
     arm26 = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else DEFAULT_ARM26
-    if len(sys.argv) < 3:
+    if len(sys.argv) < 4:
         sys.exit(
-            "usage: wrap.py ARM26.osim RAJAGOPAL.osim (the second: opensim-core 4.6's "
-            "Applications/opensense/test/model_Rajagopal2015_posed.osim)"
+            "usage: wrap.py ARM26.osim RAJAGOPAL.osim SHOULDER.osim (from opensim-core 4.6: "
+            "Applications/opensense/test/model_Rajagopal2015_posed.osim, "
+            "OpenSim/Tests/shared/ThoracoscapularShoulderModel.osim)"
         )
     rajagopal = os.path.abspath(sys.argv[2])
+    shoulder = os.path.abspath(sys.argv[3])
     osim.Logger.setLevelString("error")
     cases = [run_case(c) for c in CASES]
     write_fixture(
@@ -447,6 +497,7 @@ def main():
             "cases": cases,
             "arm26": run_arm26(arm26),
             "rajagopal": run_rajagopal(rajagopal),
+            "shoulder": run_shoulder(shoulder),
         },
     )
 

@@ -1,12 +1,13 @@
 // Wrapping against OpenSim 4.6 (tests/fixtures/opensim/wrap.json, scripts/reference/wrap.py): small models with
 // one cylinder, sphere, ellipsoid or torus (quadrants, methods, ranges, two wraps), arm26's six muscles at 40
-// random poses and Rajagopal 2016's 21 wrapped right-leg muscles at 8. The length, OpenSim's computeMomentArm (= the generalized force of its unit-tension point
+// random poses, Rajagopal 2016's 21 wrapped right-leg muscles at 8 and the thoracoscapular shoulder model's 27
+// at 6 (cylinders, ellipsoids, spheres, seven paths over two wraps). The length, OpenSim's computeMomentArm (= the generalized force of its unit-tension point
 // forces), getLengtheningSpeed and the tangent points agree to rounding.
 import { describe, expect, it } from 'vitest';
 import { FixturePath, loadWrapFixture, type WrapCase } from './wrapFixture.ts';
 
 const fixture = loadWrapFixture();
-const groups: WrapCase[] = [...fixture.cases, fixture.arm26, fixture.rajagopal];
+const groups: WrapCase[] = [...fixture.cases, fixture.arm26, fixture.rajagopal, fixture.shoulder];
 
 function worst(c: WrapCase, name: string) {
   const fp = new FixturePath(c, name);
@@ -46,7 +47,7 @@ describe('wrapping as OpenSim 4.6 computes it', () => {
     for (const name of Object.keys(c.paths))
       it(`${c.name}: ${name}`, () => {
         const w = worst(c, name);
-        // measured worst: length 1.2e-15 m, moment arm 2.1e-15 m, speed 1.5e-15 m/s, tangent points 3.6e-15 m
+        // measured worst: length 3.0e-15 m, moment arm 5.6e-15 m, speed 5.6e-15 m/s, tangent points 3.6e-15 m
         expect(w.length).toBeLessThan(1e-13);
         expect(w.momentArm).toBeLessThan(1e-13);
         expect(w.tangent).toBeLessThan(1e-13);
@@ -55,10 +56,20 @@ describe('wrapping as OpenSim 4.6 computes it', () => {
         // several, OpenSim's cached tangent positions turn its same-body segments and the two part (7 mm/rad on
         // TRIlong)
         if (c.paths[name]!.wraps.length <= 1) expect(w.speedVsMomentArm).toBeLessThan(1e-13);
-        // BICshort has no wraps, the inactive cylinder is skipped, the swapped wraps never touch their path
-        if (!['BICshort', 'swapped wraps', 'cylinder inactive'].includes(c.name === 'arm26' ? name : c.name))
-          expect(w.wrapped).toBeGreaterThan(0);
+        // BICshort has no wraps, the inactive cylinder is skipped, the swapped wraps never touch their path; the
+        // shoulder's poses stay near its default, where 9 of its 27 paths do not reach their wrap objects
+        const idle = ['BICshort', 'swapped wraps', 'cylinder inactive'].includes(
+          c.name === 'arm26' ? name : c.name,
+        );
+        if (!idle && c.name !== 'shoulder') expect(w.wrapped).toBeGreaterThan(0);
       });
+
+  it("the shoulder's paths wrap in 18 of 27, all seven over two wraps among them", () => {
+    const c = fixture.shoulder;
+    const names = Object.keys(c.paths).filter((n) => worst(c, n).wrapped > 0);
+    expect(names.length).toBe(18);
+    expect(names.filter((n) => c.paths[n]!.wraps.length === 2).length).toBe(7);
+  });
 
   it('where OpenSim wraps exactly (sphere, torus, no wrap) the generalized force is -dL/dq', () => {
     // the central difference of OpenSim's length (step 1e-6): 1.6e-10 m at worst (BICshort)

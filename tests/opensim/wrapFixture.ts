@@ -45,6 +45,7 @@ export interface WrapFixture {
   cases: WrapCase[];
   arm26: WrapCase;
   rajagopal: WrapCase;
+  shoulder: WrapCase;
 }
 
 export function loadWrapFixture(): WrapFixture {
