@@ -249,3 +249,44 @@ test('in a wide, low window the whole body is framed by its height', async ({ pa
   expect(rows.top).toBeGreaterThan(0);
   expect(rows.bottom).toBeLessThan(rows.height - 1);
 });
+
+test("the camera follows a played motion's pelvis over the ground (OpenSim's walk, on the bench)", async ({
+  page,
+}) => {
+  await open(page, '#pelvis=fixed&preset=seed&motion=motion%2Fsubject01_walk1_ik.mot');
+  await expect(page.getByTestId('motion-message')).toContainText('subject01_walk1_ik.mot');
+  const target = async () => (await scene(page).getAttribute('data-camera-target'))!.split(',').map(Number);
+  const motionTime = async () =>
+    Number((await page.getByTestId('motion-time').getAttribute('data-value')) ?? Number.NaN);
+  const at = async (time: number) => {
+    await page.getByTestId('motion-scrub').evaluate((el: HTMLInputElement, t) => {
+      el.value = String(t);
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+    }, time);
+    await expect.poll(motionTime).toBe(time);
+    await page.waitForTimeout(300);
+    return target();
+  };
+  // Paused, so each scrubbed time stays on screen.
+  await expect.poll(motionTime, { timeout: 20_000 }).toBeGreaterThan(0.5);
+  await page.getByTestId('motion-play').click();
+  await expect(page.getByTestId('motion-play')).toHaveAttribute('data-playing', 'false');
+  const a = await at(1);
+  const b = await at(3);
+  // The trial's pelvis (a treadmill walk): x 0.593 -> 0.580, z 0.0453 -> -0.0131 m from 1 s to 3 s.
+  const walk = readFileSync('public/motion/subject01_walk1_ik.mot', 'utf8').split('\n');
+  const header = walk.findIndex((l) => l.trim() === 'endheader') + 1;
+  const columns = walk[header]!.trim().split(/\s+/);
+  const row = (t: number) =>
+    walk
+      .slice(header + 1)
+      .map((l) => l.trim().split(/\s+/).map(Number))
+      .find((r) => Math.abs(r[0]! - t) < 1e-9)!;
+  const col = (name: string) => columns.indexOf(name);
+  const dx = row(3)[col('pelvis_tx')]! - row(1)[col('pelvis_tx')]!;
+  const dz = row(3)[col('pelvis_tz')]! - row(1)[col('pelvis_tz')]!;
+  expect(Math.abs(dz)).toBeGreaterThan(0.05);
+  expect(Math.abs(b[0]! - a[0]! - dx)).toBeLessThan(0.002);
+  expect(Math.abs(b[2]! - a[2]! - dz)).toBeLessThan(0.002);
+  expect(b[1]).toBe(a[1]);
+});

@@ -550,7 +550,7 @@ export class App {
   private draw(now: number): void {
     const f = this.client.take();
     if (f && this.layout) {
-      this.view.update(f.frame);
+      this.view.update(f.frame, Boolean(f.playback));
       this.muscleValues.set(f.frame.muscles);
       const text = f.paused || now - this.lastText >= READOUT_TEXT_MS;
       if (text) this.lastText = now;

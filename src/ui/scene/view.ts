@@ -423,8 +423,11 @@ export class SceneView {
     return best;
   }
 
-  /** Shows a frame; its buffers are not kept (the page hands them back to the worker after rendering). */
-  update(frame: FrameBuffers): void {
+  /**
+   * Shows a frame; its buffers are not kept (the page hands them back to the worker after rendering).
+   * `playing`: the frame is a played motion's, whose pelvis the camera follows as it does the free pelvis.
+   */
+  update(frame: FrameBuffers, playing = false): void {
     if (!this.bodies || !this.muscles || !this.layout) return;
     this.bodies.update(frame.bodies);
     this.caster?.update(frame.bodies);
@@ -440,10 +443,11 @@ export class SceneView {
       this.placeFloor(this.layout, frame.bodies);
       this.floorPlaced = true;
     }
-    if (this.layout.groundHeight !== null) {
-      this.balance.update(frame.balance, this.shadow.floorY);
-      this.follow(frame.bodies);
-    } else this.balance.hide();
+    if (this.layout.groundHeight !== null) this.balance.update(frame.balance, this.shadow.floorY);
+    else this.balance.hide();
+    // Following starts afresh when it starts (a motion opened on the bench): no jump to where the body was.
+    if (this.layout.groundHeight !== null || playing) this.follow(frame.bodies);
+    else this.followed = null;
     this.needsRender = true;
   }
 
