@@ -1,12 +1,14 @@
 // Motion playback in the browser: OpenSim's walking trial opened by the file button plays on the body; paused,
 // the readouts show the file's coordinates at the shown motion time; a scrub, a drop, a link's motion=, and
-// bad files or URLs (a message, the simulation runs on).
+// bad files or URLs (a message, the simulation runs on), and our own exported .mot and .sto played back.
 
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { expect, type Page, test } from '@playwright/test';
+import { EXCITATION_PATTERNS } from '../src/ui/patterns.ts';
 import { READOUT_ROWS } from '../src/ui/readouts.ts';
-import { coordinate, open, simTime, value } from './helpers.ts';
+import { DEFAULT_STATE, encodeHash } from '../src/ui/urlState.ts';
+import { coordinate, MUSCLES, open, simStep, simTime, value } from './helpers.ts';
 
 const WALK = fileURLToPath(new URL('../public/motion/subject01_walk1_ik.mot', import.meta.url));
 
@@ -36,6 +38,23 @@ function fileAt(name: string, t: number): number {
     }
   }
   return r[r.length - 1]![k]!;
+}
+
+/** Clicks an Export button and returns the downloaded file's name and bytes. */
+async function download(page: Page, role: string): Promise<{ name: string; bytes: Buffer }> {
+  const [file] = await Promise.all([
+    page.waitForEvent('download'),
+    page.locator(`[data-role="${role}"] button`).click(),
+  ]);
+  return { name: file.suggestedFilename(), bytes: readFileSync(await file.path()) };
+}
+
+/** Moves the motion bar's scrub to time t, as a drag there would. */
+async function seek(page: Page, t: number): Promise<void> {
+  await page.getByTestId('motion-scrub').evaluate((el: HTMLInputElement, time) => {
+    el.value = String(time);
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+  }, t);
 }
 
 const LEG = READOUT_ROWS.flatMap(([, right, left]) => [right, left]);
@@ -186,4 +205,60 @@ test("a link's motion= opens the walk, and a file dropped on the page opens too"
   });
   await expect.poll(() => motionTime(page)).toBe(0.5);
   expect(await coordinate(page, 'knee_angle_r')).toBeCloseTo((-0.75 * 180) / Math.PI, 9);
+});
+
+test('our own exported .mot and .sto open by the file button and play the run back: the readouts are the run', async ({
+  page,
+}) => {
+  test.setTimeout(120_000);
+  const excitations = EXCITATION_PATTERNS.find((p) => p.id === 'knee-flexion')!.excitations;
+  await open(page, encodeHash({ ...DEFAULT_STATE, excitations, steps: 750 }, MUSCLES));
+  await expect.poll(() => simStep(page), { timeout: 30_000 }).toBe(750);
+  const end = await simTime(page);
+  const atEnd = Object.fromEntries(
+    await Promise.all(LEG.map(async (c) => [c, await coordinate(page, c)] as const)),
+  );
+  expect(atEnd.knee_angle_r).toBeLessThan(-20);
+  await page.locator('[data-folder="export"] > .lil-title').click();
+  const mot = await download(page, 'export-mot');
+  const sto = await download(page, 'export-sto');
+
+  // The .mot: every ragdoll coordinate (30: the neck's and arms' too), in degrees; at the run's end the readouts
+  // are the run's.
+  await page
+    .getByTestId('motion-file')
+    .setInputFiles({ name: mot.name, mimeType: 'text/plain', buffer: mot.bytes });
+  const message = page.getByTestId('motion-message');
+  await expect(message).toContainText(
+    `${mot.name}: 0.000–${end.toFixed(3)} s, 151 rows, 30 coordinates played`,
+  );
+  await expect(message).not.toContainText('not used');
+  await expect(message).not.toContainText('has no');
+  await page.getByTestId('motion-play').click();
+  await seek(page, end);
+  await expect.poll(() => motionTime(page)).toBe(end);
+  for (const c of LEG) expect(Math.abs((await coordinate(page, c)) - atEnd[c]!)).toBeLessThan(1e-9);
+  // Mid-run, on a row of the file: the file's value.
+  const rows = mot.bytes.toString('utf8').split('\n');
+  const labels = rows[rows.indexOf('endheader') + 1]!.split('\t');
+  const row = rows
+    .find((r) => r.startsWith('0.75\t'))!
+    .split('\t')
+    .map(Number);
+  await seek(page, 0.75);
+  await expect.poll(() => motionTime(page)).toBe(0.75);
+  for (const c of LEG)
+    expect(Math.abs((await coordinate(page, c)) - row[labels.indexOf(c)]!)).toBeLessThan(1e-9);
+
+  // The .sto: OpenSim 4 state names in radians, with the muscles' activations.
+  await page
+    .getByTestId('motion-file')
+    .setInputFiles({ name: sto.name, mimeType: 'text/plain', buffer: sto.bytes });
+  await expect(message).toContainText(`${sto.name}: 0.000–${end.toFixed(3)} s, 151 rows`);
+  await expect(message).toContainText('(rotations in radians)');
+  await expect(message).toContainText("Muscles: the file's activations");
+  await page.getByTestId('motion-play').click();
+  await seek(page, end);
+  await expect.poll(() => motionTime(page)).toBe(end);
+  for (const c of LEG) expect(Math.abs((await coordinate(page, c)) - atEnd[c]!)).toBeLessThan(1e-9);
 });

@@ -1,12 +1,11 @@
-// A motion's columns onto the model and the ragdoll: which column drives each ragdoll coordinate (and its unit
-// to SI: degrees become radians on rotational coordinates only, as OpenSim converts them), which of the
-// file's coordinates the ragdoll lacks (gait2392's subtalar and mtp joints: its foot is one body), which
-// columns are no coordinate at all (markers, forces, speeds), and the muscles' activations when the file
-// has them (`/forceset/<muscle>/activation`). Sampling at a time interpolates linearly between rows, as
-// OpenSim's Storage::getDataAtTime does.
-
-import type { RagdollSpec } from '../ragdoll/spec.ts';
-import { ragdollCoordinates } from '../ragdoll/spec.ts';
+// A motion's columns onto the model and the ragdoll: which column drives each ragdoll coordinate (gait2392's,
+// and the ragdoll's own neck and arm coordinates that this app's files hold) and its unit to SI (degrees become
+// radians on rotational coordinates only, as OpenSim converts them), which of the file's coordinates the
+// ragdoll lacks (gait2392's subtalar and mtp joints: its foot is one body), which columns are no coordinate at
+// all (markers, forces, speeds), and the muscles' activations when the file has them
+// (`/forceset/<muscle>/activation`). Sampling at a time interpolates linearly between rows, as OpenSim's
+// Storage::getDataAtTime does.
+import { type RagdollSpec, ragdollCoordinates } from '../ragdoll/spec.ts';
 import type { Model } from '../schema.ts';
 import { type Motion, MotionError } from './read.ts';
 
@@ -54,7 +53,7 @@ export function mapMotion(motion: Motion, model: Model, spec: RagdollSpec): Moti
   const lacking: string[] = [];
   motion.quantities.forEach((q, k) => {
     const label = motion.labels[k]!;
-    if (q.kind === 'value' && byName.has(q.coordinate)) {
+    if (q.kind === 'value' && (byName.has(q.coordinate) || inRagdoll.has(q.coordinate))) {
       if (column.has(q.coordinate)) {
         warnings.push(
           `${q.coordinate} is given twice (columns ${column.get(q.coordinate)! + 2} and ${k + 2}): the first is played`,
@@ -85,8 +84,9 @@ export function mapMotion(motion: Motion, model: Model, spec: RagdollSpec): Moti
     );
   }
   const source = Int32Array.from(ragdoll, (c) => column.get(c) ?? -1);
+  // The ragdoll's own coordinates (neck, shoulders, elbows: not gait2392's) are all rotations.
   const scale = Float64Array.from(ragdoll, (c) =>
-    motion.inDegrees && byName.get(c)?.motionType === 'rotational' ? DEG : 1,
+    motion.inDegrees && (byName.get(c)?.motionType ?? 'rotational') === 'rotational' ? DEG : 1,
   );
   const held = Float64Array.from(ragdoll, (c) => byName.get(c)?.defaultValue ?? 0);
   // Every value that is played must be a number: the file's NaN (a gap) cannot pose a body.
@@ -124,11 +124,14 @@ function listLabels(labels: readonly string[]): string {
   return labels.length > 5 ? `${shown} and ${labels.length - 5} more` : shown;
 }
 
-/** Row r and weight w such that the value at t is (1 - w) row[r] + w row[r + 1]; t clamped to the file's span. */
+/**
+ * Row r and weight w such that the value at t is (1 - w) row[r] + w row[r + 1] (row r alone when w is 0, so a
+ * time on a row gives that row exactly); t clamped to the file's span.
+ */
 export function rowAt(time: Float64Array, t: number): { row: number; weight: number } {
   const n = time.length;
   if (n === 1 || !(t > time[0]!)) return { row: 0, weight: 0 };
-  if (t >= time[n - 1]!) return { row: n - 2, weight: 1 };
+  if (t >= time[n - 1]!) return { row: n - 1, weight: 0 };
   // The last row whose time is <= t.
   let lo = 0;
   let hi = n - 1;

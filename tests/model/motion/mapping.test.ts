@@ -99,6 +99,20 @@ describe('mapMotion', () => {
     ]);
   });
 
+  it("plays the ragdoll's own coordinates (neck, arms) as rotations, as this app's own files hold them", () => {
+    const m = readMotion(
+      ['arms', 'version=1', 'inDegrees=yes', 'endheader', 'time\telbow_flex_r\tpelvis_ty', '0\t90\t0.9'].join(
+        '\n',
+      ),
+    );
+    const mapping = mapMotion(m, model, spec);
+    expect(mapping.played).toEqual(['pelvis_ty', 'elbow_flex_r']);
+    expect(mapping.unused).toEqual([]);
+    const q = coordinatesAt(m, mapping, 0, new Float64Array(mapping.coordinates.length));
+    expect(q[mapping.coordinates.indexOf('elbow_flex_r')]).toBe(90 * DEG);
+    expect(q[mapping.coordinates.indexOf('pelvis_ty')]).toBe(0.9);
+  });
+
   it('plays the first of a coordinate given twice, and says so', () => {
     const m = mapMotion(
       sto(['knee_angle_r', '/jointset/knee_r/knee_angle_r/value'], [[0, -1, -2]]),
