@@ -73,7 +73,8 @@ test('dragging a slider updates the URL and turns that muscle from red to green'
   await expect(page.locator('#tooltip')).toContainText(/\d+ N/);
 
   // Clicking empty space clears the selection; clicking the line selects the muscle in the panel and plots.
-  await page.mouse.click(canvas.x + 20, canvas.y + 20);
+  // (The bottom left corner: the motion bar's buttons sit in the top left one, the reset-view button top right.)
+  await page.mouse.click(canvas.x + 20, canvas.y + canvas.height - 20);
   await expect(row).not.toHaveClass(/selected/);
   await page.mouse.click(canvas.x + after.greenAt!.x, canvas.y + after.greenAt!.y);
   await expect(row).toHaveClass(/selected/);
