@@ -7,7 +7,7 @@ import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
 import { parseAnyModel } from '../src/model/load.ts';
-import { isThelenModel, type Model } from '../src/model/schema.ts';
+import type { AnyModel } from '../src/model/schema.ts';
 import { MODEL_SOLVER_ITERATIONS, ModelSimulation } from '../src/sim/modelSimulation.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
@@ -31,14 +31,14 @@ const substeps = flag('substeps', String(MODEL_SOLVER_ITERATIONS)).split(',').ma
 const DEG = 180 / Math.PI;
 const print = (line: string) => process.stdout.write(`${line}\n`);
 
-function load(file: string): Model | string {
+function load(file: string): AnyModel | string {
   try {
     const m = parseAnyModel(
       JSON.parse(
         readFileSync(here(`../tests/fixtures/opensim/models/${file.replace(/\.osim$/, '.json')}`), 'utf8'),
       ),
     );
-    return isThelenModel(m) ? m : 'not a Thelen model';
+    return m;
   } catch (e) {
     return e instanceof Error ? e.message.split('\n')[0]! : String(e);
   }

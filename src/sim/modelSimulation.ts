@@ -21,6 +21,7 @@ import {
   describeMultibody,
   type MultibodyDescription,
   movingAnchors,
+  universalFrames,
 } from '../model/multibody/description.ts';
 import { MuscleSet } from '../model/muscle/muscleSet.ts';
 import { geometryAt } from '../model/path/geometry.ts';
@@ -28,7 +29,7 @@ import { presetRules } from '../model/preset.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import { type AnyModel, type AnyMuscle, type Model, muscleClassOf } from '../model/schema.ts';
 import { BodyIO } from './bodyIO.ts';
-import { buildMultibodyWorld, type MultibodyWorld } from './multibodyWorld.ts';
+import { buildMultibodyWorld, type MultibodyWorld, setFrame } from './multibodyWorld.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
 import { DEFAULT_DT, DEFAULT_PGS_ITERATIONS } from './simulation.ts';
 import { setJointAnchors } from './world.ts';
@@ -90,6 +91,8 @@ export class ModelSimulation {
   /** Per coordinate: the tree joint whose axes it drives. */
   private readonly jointOf: Int32Array;
   private readonly movingJoints: readonly number[];
+  /** Universal joints (engine indices): their frames follow their angles (reframe). */
+  private readonly universalJoints: readonly number[];
   private readonly lastAnchors: Float64Array;
   private readonly anchors = new Float64Array(6);
   private readonly muscleIndex: ReadonlyMap<string, number>;
@@ -118,7 +121,7 @@ export class ModelSimulation {
   }
 
   private constructor(
-    R: Rapier,
+    private readonly R: Rapier,
     private readonly model: AnyModel,
     options: ModelSimulationOptions,
   ) {
@@ -180,6 +183,7 @@ export class ModelSimulation {
       tree.joints.findIndex((j) => j.coordinates.includes(c)),
     );
     this.movingJoints = description.joints.flatMap((j, i) => (j.moving ? [i] : []));
+    this.universalJoints = description.joints.flatMap((j, i) => (j.kind === 'universal' ? [i] : []));
     this.lastAnchors = new Float64Array(6 * description.joints.length).fill(Number.NaN);
 
     this.muscles =
@@ -312,6 +316,7 @@ export class ModelSimulation {
       if (tau !== 0) this.addGeneralizedForce(this.jointOf[a.coordinate]!, a.coordinate, tau, true);
     });
     this.moveAnchors();
+    this.reframe();
     io.holdWrenches(w);
     this.rw.step();
     this.fresh = false;
@@ -368,6 +373,22 @@ export class ModelSimulation {
     };
     torque(child, 1);
     if (parent >= 0) torque(parent, -1);
+  }
+
+  /** Universal joints' engine frames onto their two axes at the current angles (description.ts). */
+  private reframe(): void {
+    const raw = this.rw.world.impulseJoints.raw;
+    for (const i of this.universalJoints) {
+      const joint = this.description.joints[i]!;
+      const { frame1, frame2 } = universalFrames(
+        this.description.tree.joints[joint.treeJoint]!,
+        joint,
+        this.reader.q,
+      );
+      const h = this.rw.joints[i]!.handle;
+      setFrame(this.R, raw, h, 1, frame1);
+      setFrame(this.R, raw, h, 2, frame2);
+    }
   }
 
   /** Moving revolutes' anchors to their instantaneous centre at the current angle. */

@@ -71,10 +71,12 @@ export function buildMultibodyWorld(
           ? R.JointData.spherical(a1, a2)
           : j.kind === 'revolute'
             ? R.JointData.revolute(a1, a2, x)
-            : R.JointData.prismatic(a1, a2, x);
+            : j.kind === 'universal'
+              ? R.JointData.generic(a1, a2, x, UNIVERSAL_LOCKS(R))
+              : R.JointData.prismatic(a1, a2, x);
     const parent = j.parent < 0 ? ground! : bodies[j.parent]!;
     const joint = world.createImpulseJoint(data, parent, bodies[j.child]!, true);
-    if (j.kind === 'revolute' || j.kind === 'prismatic') {
+    if (j.kind === 'revolute' || j.kind === 'prismatic' || j.kind === 'universal') {
       setFrame(R, raw, joint.handle, 1, j.frame1);
       setFrame(R, raw, joint.handle, 2, j.frame2);
       if (j.limits !== null) {
@@ -94,7 +96,12 @@ export function buildMultibodyWorld(
   return { world, bodies, joints, step, scratch, free };
 }
 
-function setFrame(
+/** A universal joint's locked axes: every translation, and the turn about z (normal to its two axes). */
+const UNIVERSAL_LOCKS = (R: Rapier) =>
+  R.JointAxesMask.LinX | R.JointAxesMask.LinY | R.JointAxesMask.LinZ | R.JointAxesMask.AngZ;
+
+/** Sets an impulse joint's local frame on its first (1) or second (2) body. */
+export function setFrame(
   R: Rapier,
   raw: RAPIER.World['impulseJoints']['raw'],
   handle: number,

@@ -6,7 +6,7 @@ import { describe, expect, it } from 'vitest';
 import { solveTree } from '../../src/model/kinematics/forward.ts';
 import { kinematicTree } from '../../src/model/kinematics/tree.ts';
 import { transformPoint, transformVector } from '../../src/model/math/transform.ts';
-import { vec3 } from '../../src/model/math/vec3.ts';
+import { type Vec3, vec3 } from '../../src/model/math/vec3.ts';
 import type { AnyModel, Joint, Model, OsimFunction } from '../../src/model/schema.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
 import { loadFixtureModel } from '../helpers/model.ts';
@@ -56,6 +56,102 @@ function axes(driven: number, axis: [number, number, number], f: OsimFunction): 
       ? { name, axis, coordinates: ['q'], function: f }
       : { name, axis: unit[i]!, coordinates: [], function: constant(0) },
   );
+}
+
+/**
+ * A one-body model's motion from its own equations (Lagrange, every term from the model's forward kinematics by
+ * central differences): M(q) q'' = -dV/dq - C(q, q'), integrated by RK4 at 1 ms; q every 20 ms for 1 s.
+ */
+function lagrangeReference(model: Model, q0: number[]): number[][] {
+  const tree = kinematicTree(model);
+  const body = model.bodies[0]!;
+  const n = q0.length;
+  const h = 1e-5;
+  const [xx, yy, zz, xy, xz, yz] = body.inertia;
+  const at = (q: number[]) => {
+    const pose = solveTree(tree, q).bodies[1]!;
+    return { com: transformPoint(pose, vec3(...body.massCenter)), r: pose.rotation };
+  };
+  const shifted = (q: number[], k: number, d: number) => q.map((v, i) => (i === k ? v + d : v));
+  const mass = (q: number[]): number[][] => {
+    const here = at(q);
+    const jv: Vec3[] = [];
+    const jw: Vec3[] = [];
+    for (let k = 0; k < n; k++) {
+      const a = at(shifted(q, k, h));
+      const b = at(shifted(q, k, -h));
+      jv.push(
+        vec3((a.com.x - b.com.x) / (2 * h), (a.com.y - b.com.y) / (2 * h), (a.com.z - b.com.z) / (2 * h)),
+      );
+      const d = a.r.map((v, i) => (v - b.r[i]!) / (2 * h));
+      const r = here.r;
+      // W = dR R^T in ground; w = (W32, W13, W21), then in the body frame (R^T w).
+      const W = (i: number, m: number) =>
+        d[3 * i]! * r[3 * m]! + d[3 * i + 1]! * r[3 * m + 1]! + d[3 * i + 2]! * r[3 * m + 2]!;
+      const wg = vec3(W(2, 1), W(0, 2), W(1, 0));
+      jw.push(
+        vec3(
+          r[0]! * wg.x + r[3]! * wg.y + r[6]! * wg.z,
+          r[1]! * wg.x + r[4]! * wg.y + r[7]! * wg.z,
+          r[2]! * wg.x + r[5]! * wg.y + r[8]! * wg.z,
+        ),
+      );
+    }
+    const I = (w: Vec3) =>
+      vec3(xx * w.x + xy * w.y + xz * w.z, xy * w.x + yy * w.y + yz * w.z, xz * w.x + yz * w.y + zz * w.z);
+    return jv.map((vi, i) =>
+      jv.map((vk, k) => {
+        const Iw = I(jw[k]!);
+        return (
+          body.mass * (vi.x * vk.x + vi.y * vk.y + vi.z * vk.z) +
+          jw[i]!.x * Iw.x +
+          jw[i]!.y * Iw.y +
+          jw[i]!.z * Iw.z
+        );
+      }),
+    );
+  };
+  const accel = (q: number[], v: number[]): number[] => {
+    const M = mass(q);
+    const dM = q.map((_, k) => {
+      const a = mass(shifted(q, k, h));
+      const b = mass(shifted(q, k, -h));
+      return a.map((row, i) => row.map((x, m) => (x - b[i]![m]!) / (2 * h)));
+    });
+    const rhs = q.map((_, i) => {
+      const g = (-body.mass * G * (at(shifted(q, i, h)).com.y - at(shifted(q, i, -h)).com.y)) / (2 * h);
+      let c = 0;
+      for (let j = 0; j < n; j++)
+        for (let k = 0; k < n; k++) c += (dM[k]![i]![j]! - 0.5 * dM[i]![j]![k]!) * v[j]! * v[k]!;
+      return g - c;
+    });
+    // Solve M a = rhs (n <= 2 here: Cramer).
+    if (n === 1) return [rhs[0]! / M[0]![0]!];
+    const det = M[0]![0]! * M[1]![1]! - M[0]![1]! * M[1]![0]!;
+    return [
+      (rhs[0]! * M[1]![1]! - M[0]![1]! * rhs[1]!) / det,
+      (M[0]![0]! * rhs[1]! - M[1]![0]! * rhs[0]!) / det,
+    ];
+  };
+  let q = [...q0];
+  let v = q0.map(() => 0);
+  const out: number[][] = [];
+  const dt = 1e-3;
+  const add = (a: number[], b: number[], s: number) => a.map((x, i) => x + s * b[i]!);
+  for (let step = 1; step <= 1000; step++) {
+    const k1q = v;
+    const k1v = accel(q, v);
+    const k2q = add(v, k1v, dt / 2);
+    const k2v = accel(add(q, k1q, dt / 2), k2q);
+    const k3q = add(v, k2v, dt / 2);
+    const k3v = accel(add(q, k2q, dt / 2), k3q);
+    const k4q = add(v, k3v, dt);
+    const k4v = accel(add(q, k3q, dt), k4q);
+    q = q.map((x, i) => x + (dt / 6) * (k1q[i]! + 2 * k2q[i]! + 2 * k3q[i]! + k4q[i]!));
+    v = v.map((x, i) => x + (dt / 6) * (k1v[i]! + 2 * k2v[i]! + 2 * k3v[i]! + k4v[i]!));
+    if (step % 20 === 0) out.push([...q]);
+  }
+  return out;
 }
 
 describe('model simulation', () => {
@@ -155,6 +251,78 @@ describe('model simulation', () => {
     // Rapier's first-order step: measured 5.7e-3 rad worst over 1 s at 2 ms, 1.4e-3 at 0.5 ms (dt / 4, error / 4).
     expect(worst[0]).toBeLessThan(6.5e-3);
     expect(worst[1]).toBeLessThan(1.6e-3);
+  });
+
+  it('swings a body on a two-axis CustomJoint (a universal joint) as its equations of motion do', async () => {
+    const spatialTransform = axes(0, [1, 0, 0], { type: 'linear', coefficients: [1, 0] });
+    spatialTransform[1] = {
+      name: 'rotation2',
+      axis: [0.1, 1, 0.2],
+      coordinates: ['b'],
+      function: { type: 'linear', coefficients: [1, 0] },
+    };
+    const base = oneJointModel(
+      {
+        name: 'cross',
+        type: 'CustomJoint',
+        parent: 'ground',
+        child: 'rod',
+        parentFrame: { translation: [0, 1, 0], orientation: [0.2, 0.1, -0.3] },
+        childFrame: { translation: [0, 0.02, 0], orientation: [0, 0.3, 0] },
+        spatialTransform,
+      },
+      {
+        name: 'q',
+        joint: 'cross',
+        motionType: 'rotational',
+        defaultValue: 0.5,
+        range: [-3, 3],
+        clamped: false,
+        locked: false,
+      },
+      {
+        name: 'rod',
+        mass: 1.5,
+        massCenter: [0.04, -0.35, 0.05],
+        inertia: [0.02, 0.008, 0.018, 0.001, 0, 0.002],
+      },
+    );
+    const model: Model = {
+      ...base,
+      coordinates: [
+        ...base.coordinates,
+        {
+          name: 'b',
+          joint: 'cross',
+          motionType: 'rotational',
+          defaultValue: -0.4,
+          range: [-3, 3],
+          clamped: false,
+          locked: false,
+        },
+      ],
+    };
+    const reference = lagrangeReference(model, [0.5, -0.4]);
+    const worst = await Promise.all(
+      [0.002, 0.0005].map(async (dt) => {
+        const sim = await ModelSimulation.create(model, { dt });
+        expect(sim.description.joints.map((j) => j.kind)).toEqual(['universal']);
+        let w = 0;
+        for (const want of reference) {
+          sim.step(Math.round(0.02 / dt));
+          const got = sim.coordinates();
+          w = Math.max(w, Math.abs(got[0]! - want[0]!), Math.abs(got[1]! - want[1]!));
+        }
+        sim.free();
+        return w;
+      }),
+    );
+    expect(
+      Math.max(...reference.map((r) => r[1]!)) - Math.min(...reference.map((r) => r[1]!)),
+    ).toBeGreaterThan(0.5);
+    // First order in the step, as the hinge: measured 0.053 rad worst over 1 s at 2 ms, 0.013 at 0.5 ms.
+    expect(worst[0]).toBeLessThan(0.06);
+    expect(worst[1]).toBeLessThan(0.015);
   });
 
   it('slides a block down a CustomJoint slider on a slope until its clamped range stops it', async () => {

@@ -8,6 +8,10 @@
 //   any axis and function);
 // - one translation axis driven by one coordinate: 'prismatic' (a SliderJoint);
 // - three rotation axes driven by three coordinates, no translation: 'spherical' (BallJoint, a CustomJoint hip);
+// - two rotation axes driven by two coordinates, no translation: 'universal' (UniversalJoint, a hip with one of
+//   its coordinates locked): an engine joint free to turn about two axes of its frame and locked about the third,
+//   whose frames are put back every step on the two axes at their current angles (universalFrames), so the
+//   locked axis is the one normal to both (where the true joint allows no turn) at every step;
 // - a root whose six axes are driven by six coordinates (FreeJoint, a pelvis CustomJoint): no joint at all.
 // Each engine joint has a frame on either body whose x axis is the joint's free axis and which coincide at the
 // joint's zero angle, so the engine's angle about x (its limits too) is theta = f(q) of the model's function.
@@ -19,13 +23,13 @@ import { jointTransform } from '../kinematics/joint.ts';
 import { type KinematicTree, kinematicTree } from '../kinematics/tree.ts';
 import type { Mat3 } from '../math/mat3.ts';
 import * as m3 from '../math/mat3.ts';
-import { compose, type Transform } from '../math/transform.ts';
+import { compose, IDENTITY_TRANSFORM, type Transform } from '../math/transform.ts';
 import type { Vec3 } from '../math/vec3.ts';
 import { cross, normalize, scale, vec3 } from '../math/vec3.ts';
 import { fromModelBody, type MassProps } from '../ragdoll/massProps.ts';
 import type { AnyModel } from '../schema.ts';
 
-export type MultibodyJointKind = 'fixed' | 'revolute' | 'prismatic' | 'spherical';
+export type MultibodyJointKind = 'fixed' | 'revolute' | 'prismatic' | 'spherical' | 'universal';
 
 export interface MultibodyBody {
   readonly name: string;
@@ -50,6 +54,8 @@ export interface MultibodyJoint {
   /** Revolute and prismatic: the coordinate (tree index) and the axis index (0..5) it drives. */
   readonly coordinate: number;
   readonly axis: number;
+  /** Universal: the second free rotation axis's index (the first is `axis`); -1 otherwise. */
+  readonly axis2: number;
   /** Revolute and prismatic: theta's range when the coordinate is clamped ([f(lo), f(hi)] in order), or null. */
   readonly limits: readonly [number, number] | null;
   /** Revolute whose translations follow its coordinate: anchors move with it (movingAnchors). */
@@ -81,8 +87,8 @@ export interface DescriptionOptions {
 
 /** The joint kinds the construction makes, for messages. */
 const SUPPORTED =
-  'supported: no free coordinate (weld), one rotation axis (pin, hinge), one translation axis (slider), three ' +
-  'rotation axes of three coordinates (ball), six axes of six coordinates at the root (free)';
+  'supported: no free coordinate (weld), one rotation axis (pin, hinge), one translation axis (slider), two or ' +
+  'three rotation axes of as many coordinates (universal, ball), six axes of six coordinates at the root (free)';
 
 export function describeMultibody(model: AnyModel, options: DescriptionOptions = {}): MultibodyDescription {
   const tree = kinematicTree(model);
@@ -181,6 +187,16 @@ function rotations(j: CompiledJoint, from: number, to: number, q: ArrayLike<numb
   return r;
 }
 
+/** The joint's translation p_FM at q (in F). */
+function jointTranslation(j: CompiledJoint, q: ArrayLike<number>): Vec3 {
+  let p = vec3(0, 0, 0);
+  for (let i = 3; i < 6; i++) {
+    const v = axisValue(j, i, q);
+    p = vec3(p.x + v * j.axes[i]!.x, p.y + v * j.axes[i]!.y, p.z + v * j.axes[i]!.z);
+  }
+  return p;
+}
+
 /** A rotation whose first column is the unit vector u (so it takes x onto u). */
 export function alignX(u: Vec3): Mat3 {
   const x = normalize(u);
@@ -206,14 +222,7 @@ function engineJointFor(
 ): MultibodyJoint | null {
   const nFree = free.coordinates.length;
   const base = { name: j.name, parent, child, treeJoint: k };
-  const translation = (qq: ArrayLike<number>): Vec3 => {
-    let p = vec3(0, 0, 0);
-    for (let i = 3; i < 6; i++) {
-      const v = axisValue(j, i, qq);
-      p = vec3(p.x + v * j.axes[i]!.x, p.y + v * j.axes[i]!.y, p.z + v * j.axes[i]!.z);
-    }
-    return p;
-  };
+  const translation = (qq: ArrayLike<number>) => jointTranslation(j, qq);
   if (nFree === 0) {
     return {
       ...base,
@@ -222,6 +231,7 @@ function engineJointFor(
       frame2: j.childOffset,
       coordinate: -1,
       axis: -1,
+      axis2: -1,
       limits: null,
       moving: false,
     };
@@ -257,6 +267,7 @@ function engineJointFor(
       frame2,
       coordinate: c,
       axis,
+      axis2: -1,
       limits: limitsOf(c, axis),
       moving,
     };
@@ -277,6 +288,7 @@ function engineJointFor(
     });
     return {
       ...base,
+      axis2: -1,
       kind: 'prismatic',
       frame1,
       frame2,
@@ -294,9 +306,25 @@ function engineJointFor(
       frame2: j.childOffset,
       coordinate: -1,
       axis: -1,
+      axis2: -1,
       limits: null,
       moving: false,
     };
+  }
+  if (nFree === 2 && free.rotations.length === 2 && free.translations.length === 0) {
+    const made: MultibodyJoint = {
+      ...base,
+      kind: 'universal',
+      frame1: IDENTITY_TRANSFORM,
+      frame2: IDENTITY_TRANSFORM,
+      coordinate: -1,
+      axis: free.rotations[0]!,
+      axis2: free.rotations[1]!,
+      limits: null,
+      moving: false,
+    };
+    const frames = universalFrames(j, made, q);
+    return { ...made, frame1: frames.frame1, frame2: frames.frame2 };
   }
   const names = free.coordinates.map((c) => model.coordinates[c]!.name).join(', ');
   throw new Error(
@@ -304,6 +332,35 @@ function engineJointFor(
       `${free.translations.length} translation axes, which the Rapier construction cannot join (${SUPPORTED}); ` +
       `held: ${[...held].filter((h) => h).length} coordinates`,
   );
+}
+
+/**
+ * A universal joint's engine frames at q: x along its first free axis, z normal to both free axes at their current
+ * angles (the direction the joint cannot turn about), at the joint centre; frame1 in the parent body, frame2 the
+ * same frame in the child body (so the two coincide at q). Throws when the two axes line up.
+ */
+export function universalFrames(
+  j: CompiledJoint,
+  joint: MultibodyJoint,
+  q: ArrayLike<number>,
+): { frame1: Transform; frame2: Transform } {
+  const u = m3.apply(rotations(j, 0, joint.axis, q), j.axes[joint.axis]!);
+  const w = m3.apply(rotations(j, 0, joint.axis2, q), j.axes[joint.axis2]!);
+  const n = cross(u, w);
+  const size = Math.sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+  if (size < 1e-9)
+    throw new Error(`joint ${j.name}: its two rotation axes line up (a universal joint has none)`);
+  const z = scale(n, 1 / size);
+  const x = normalize(u);
+  const y = cross(z, x);
+  const inF: Mat3 = [x.x, y.x, z.x, x.y, y.y, z.y, x.z, y.z, z.z];
+  const frame1 = compose(j.parentOffset, { rotation: inF, translation: jointTranslation(j, q) });
+  const turned = jointTransform(j, q).rotation;
+  const frame2 = compose(j.childOffset, {
+    rotation: m3.multiply(m3.transpose(turned), inF),
+    translation: vec3(0, 0, 0),
+  });
+  return { frame1, frame2 };
 }
 
 /**

@@ -43,7 +43,9 @@ describe('multibody description', () => {
 
   it("puts each joint's two frames on one another at the initial pose, turned or not", () => {
     const initial = { hip_flexion_r: 0.4, knee_angle_r: -0.9, ankle_angle_l: 0.3, lumbar_bending: 0.2 };
-    const d = describeMultibody(model, { hold: [...PELVIS, 'subtalar_angle_r'], initial });
+    // hip_l with its rotation held turns about two axes: a universal joint.
+    const d = describeMultibody(model, { hold: [...PELVIS, 'subtalar_angle_r', 'hip_rotation_l'], initial });
+    expect(d.joints.find((j) => j.name === 'hip_l')!.kind).toBe('universal');
     const poses = solveTree(d.tree, d.initial).bodies;
     let worst = 0;
     for (const j of d.joints) {
@@ -99,8 +101,8 @@ describe('multibody description', () => {
   });
 
   it('refuses a joint it cannot join, naming it, and a massless moving body', () => {
-    expect(() => describeMultibody(model, { hold: [...PELVIS, 'hip_rotation_r'] })).toThrow(
-      /joint hip_r: its free coordinates \(hip_flexion_r, hip_adduction_r\) move 2 rotation and 0 translation axes/,
+    expect(() => describeMultibody(model, { hold: ['pelvis_tx'] })).toThrow(
+      /joint ground_pelvis: its free coordinates \(pelvis_tilt, pelvis_list, pelvis_rotation, pelvis_ty, pelvis_tz\) move 3 rotation and 2 translation axes/,
     );
     const light: AnyModel = {
       ...model,
