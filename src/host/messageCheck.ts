@@ -8,6 +8,7 @@ import { RAGDOLL_BODIES } from '../model/ragdoll/spec.ts';
 import type { AnyModel, Model } from '../model/schema.ts';
 import {
   type FrameBuffers,
+  MAX_MODEL_CHARS,
   MAX_MOTION_CHARS,
   MAX_PUSH_DURATION,
   MAX_PUSH_FORCE,
@@ -48,6 +49,8 @@ const TYPES = {
   motion: true,
   playback: true,
   closeMotion: true,
+  openModel: true,
+  closeModel: true,
 } as const satisfies Record<ToWorker['type'], true>;
 type MessageType = keyof typeof TYPES;
 const TYPE_LIST = Object.keys(TYPES).join(', ');
@@ -231,6 +234,41 @@ class Reader {
         return plain(out);
       }
       case 'closeMotion': {
+        this.fields('', raw, ['type']);
+        built();
+        return plain({ type });
+      }
+      case 'openModel': {
+        const o = this.fields('', raw, ['type', 'text', 'name', 'pelvis', 'excitations']);
+        const text = own(o, 'text');
+        if (typeof text !== 'string' || text.length > MAX_MODEL_CHARS) {
+          this.fail(
+            'text',
+            `must be an .osim file's text of at most ${MAX_MODEL_CHARS} characters, got ${show(text)}`,
+          );
+        }
+        const name = own(o, 'name');
+        if (typeof name !== 'string' || name.length > MAX_NAME_LENGTH) {
+          this.fail(
+            'name',
+            `must be a file name of at most ${MAX_NAME_LENGTH} characters, got ${show(name)}`,
+          );
+        }
+        const pelvis = this.choice('pelvis', own(o, 'pelvis'), PELVIS_MODES);
+        // The model's muscles are known only once it is read: the names are checked then (unknown ones said).
+        const excitations = this.record(
+          'excitations',
+          own(o, 'excitations'),
+          'muscle names to excitations in 0..1',
+        );
+        for (const [m, u] of Object.entries(excitations)) {
+          if (typeof u !== 'number' || !(u >= 0 && u <= 1))
+            this.fail(join('excitations', m), `${show(u)} is not an excitation in 0..1`);
+        }
+        built();
+        return plain({ type, text, name, pelvis, excitations: excitations as Record<string, number> });
+      }
+      case 'closeModel': {
         this.fields('', raw, ['type']);
         built();
         return plain({ type });

@@ -266,7 +266,24 @@ export type ToWorker =
       readonly loop?: boolean;
     }
   /** Close the motion: the simulation runs on from where it was held. */
-  | { readonly type: 'closeMotion' };
+  | { readonly type: 'closeMotion' }
+  /**
+   * Open an OpenSim model: its .osim text (at most MAX_MODEL_CHARS) and file name, simulated body for body
+   * (ModelSimulation) with these excitations from t = 0, its root held when `pelvis` is fixed and it floats. The
+   * worker answers `model` then `ready` with the model's layout; the ragdoll is held meanwhile. A model it cannot
+   * read or simulate is refused (`error`, request 'openModel', the reader's reason naming the element) and what
+   * ran runs on. While a model is open, setExcitations, restart, pause, step and speed act on it; pose control,
+   * pushes, recordings and motions are refused.
+   */
+  | {
+      readonly type: 'openModel';
+      readonly text: string;
+      readonly name: string;
+      readonly pelvis: PelvisMode;
+      readonly excitations: Readonly<Record<string, number>>;
+    }
+  /** Close the open model: the ragdoll runs on from where it was held (the worker answers `model` null, `ready`). */
+  | { readonly type: 'closeModel' };
 
 /** Worker -> page. */
 export type FromWorker =
@@ -290,6 +307,8 @@ export type FromWorker =
     }
   /** A motion was opened (the answer to `motion`): what is played from it and how. */
   | { readonly type: 'motion'; readonly motion: MotionInfo }
+  /** A model was opened (the answer to `openModel`, its `ready` follows), or closed (null). */
+  | { readonly type: 'model'; readonly model: ModelInfo | null }
   /** The worker stopped for good (the build failed, a step threw): nothing more comes from it. */
   | { readonly type: 'error'; readonly fatal: true; readonly message: string; readonly stack: string }
   /**
@@ -309,6 +328,44 @@ export type FromWorker =
 
 /** Longest motion file text a `motion` message may carry (characters; the walking trial is 1 MB). */
 export const MAX_MOTION_CHARS = 32_000_000;
+
+/** Longest .osim text an `openModel` message may carry (characters; gait2392 is 1.1 MB). */
+export const MAX_MODEL_CHARS = 64_000_000;
+
+/** A model opened in the worker, as the page shows it (src/host/modelMode.ts modelInfo). */
+export interface ModelInfo {
+  /** The file's name, as the page gave it. */
+  readonly name: string;
+  /** In frame order: OpenSim name, label, side (from its name or the joints it crosses; null: none) and joints. */
+  readonly muscles: readonly {
+    readonly name: string;
+    readonly label: string;
+    readonly side: 'r' | 'l' | null;
+    /** The joints with coordinates between the bodies of its path points, in the model's joint order. */
+    readonly joints: readonly string[];
+  }[];
+  readonly coordinates: readonly {
+    readonly name: string;
+    readonly joint: string;
+    readonly motionType: 'rotational' | 'translational';
+    /** rad or m. */
+    readonly range: readonly [number, number];
+    readonly locked: boolean;
+  }[];
+  /** Every body's mass properties (kg, m, kg m^2 about the centre of mass: Ixx, Iyy, Izz, Ixy, Ixz, Iyz). */
+  readonly bodies: readonly {
+    readonly name: string;
+    readonly mass: number;
+    readonly massCenter: readonly [number, number, number];
+    readonly inertia: readonly number[];
+  }[];
+  /** Whether its root joint lets it float (a FreeJoint, a CustomJoint with six coordinates). */
+  readonly floats: boolean;
+  /** The pelvis mode applied (null: the root does not float and is simulated as the file says). */
+  readonly pelvis: PelvisMode | null;
+  /** Things taken other than as asked, one line each. */
+  readonly warnings: readonly string[];
+}
 
 /** An opened motion as the page shows it. */
 export interface MotionInfo {

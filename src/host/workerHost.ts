@@ -16,6 +16,12 @@ import type { Simulation, SimulationOptions } from '../sim/simulation.ts';
 import { StepClock } from './clock.ts';
 import { checkMessage, type Known, Rejection } from './messageCheck.ts';
 import {
+  type CreateModelSimulation,
+  ModelRefusal,
+  ModelRun,
+  readModelText as readModel,
+} from './modelMode.ts';
+import {
   allocateFrame,
   B_COM,
   B_COP,
@@ -57,7 +63,20 @@ export interface HostEnv {
   /** Wall time, s (monotonic). Decides how many steps run, never what they compute. */
   now(): number;
   createSimulation(model: Model, options: SimulationOptions): Promise<Simulation>;
+  /** Builds a loaded model's simulation (absent: `openModel` is refused). */
+  createModelSimulation?: CreateModelSimulation;
 }
+
+/** What a loaded model does not take (the ragdoll's controller, pushes, recording and motions). */
+const NOT_WITH_A_MODEL: ReadonlySet<string> = new Set([
+  'setTargets',
+  'poseControl',
+  'push',
+  'recording',
+  'motion',
+  'playback',
+  'closeMotion',
+]);
 
 export class SimHost {
   private model: Model | null = null;
@@ -109,6 +128,15 @@ export class SimHost {
     fibers: Float32Array<ArrayBuffer>;
   } | null = null;
 
+  /**
+   * The open model (null: none, the ragdoll runs): while there is one the ragdoll is held (not stepped) and the
+   * frames, steps and excitations are the model's. `known` is then the model's names, `ragdollKnown` init's.
+   */
+  private modelRun: ModelRun | null = null;
+  private modelClock: StepClock | null = null;
+  private modelStopAt: number | null = null;
+  private ragdollKnown: Known | null = null;
+
   constructor(private readonly env: HostEnv) {}
 
   /**
@@ -159,6 +187,11 @@ export class SimHost {
   tick(): void {
     if (this.failed || this.busy > 0 || !this.sim || !this.clock || !this.run) return;
     try {
+      if (this.modelRun) {
+        this.tickModel(this.modelRun);
+        this.flush();
+        return;
+      }
       if (this.playback) {
         this.advancePlayback();
         this.flush();
@@ -186,6 +219,15 @@ export class SimHost {
 
   /** A checked message (messageCheck.ts); `known` is what an init's model brings. */
   private async handle(message: ToWorker, known: Known | null): Promise<void> {
+    if (this.modelRun) {
+      if (NOT_WITH_A_MODEL.has(message.type)) {
+        this.reject(
+          new Rejection(message.type, '', 'not available while a loaded model runs (close the model first)'),
+        );
+        return;
+      }
+      if (await this.handleModel(message)) return;
+    }
     switch (message.type) {
       case 'init':
         this.model = message.model;
@@ -278,6 +320,12 @@ export class SimHost {
         return;
       case 'playback':
         this.controlPlayback(message);
+        return;
+      case 'openModel':
+        await this.openModel(message);
+        return;
+      case 'closeModel':
+        this.reject(new Rejection('closeModel', '', 'no model is open'));
         return;
       case 'closeMotion':
         this.need();
@@ -439,6 +487,10 @@ export class SimHost {
 
   private flush(): void {
     if (!this.dirty || !this.sim || this.free.length === 0) return;
+    if (this.modelRun) {
+      this.flushModel(this.modelRun);
+      return;
+    }
     const now = this.env.now();
     if (!this.paused && !this.urgent && now - this.lastSent < MIN_FRAME_INTERVAL) return;
     this.urgent = false;
@@ -607,6 +659,157 @@ export class SimHost {
     player.centreOfMass(this.com);
     for (let i = 0; i < 3; i++) b[B_COM + i] = this.com[i]!;
     b.fill(Number.NaN, B_COP, B_COP + 3);
+  }
+
+  /** The messages a loaded model takes itself; returns false for those handled as without one (release, init). */
+  private async handleModel(message: ToWorker): Promise<boolean> {
+    const model = this.modelRun!;
+    switch (message.type) {
+      case 'setExcitations':
+        model.setExcitations(message.excitations);
+        this.dirty = true;
+        this.flush();
+        return true;
+      case 'restart': {
+        const run = message.run;
+        if (run.targets != null || (run.pushes?.length ?? 0) > 0) {
+          this.reject(new Rejection('restart', 'run', 'a loaded model takes no targets or pushes'));
+          return true;
+        }
+        if (run.stopAt !== null) this.setPaused(run.stopAt <= 0);
+        await this.buildModel(model.model, model.name, run.config.pelvis, run.excitations, run.stopAt);
+        return true;
+      }
+      case 'step':
+        this.setPaused(true);
+        model.sim.step(message.count);
+        this.dirty = true;
+        this.flush();
+        return true;
+      case 'openModel':
+        await this.openModel(message);
+        return true;
+      case 'closeModel': {
+        model.free();
+        this.modelRun = null;
+        this.modelClock = null;
+        this.known = this.ragdollKnown;
+        this.env.post({ type: 'model', model: null });
+        // The ragdoll was held, not paused: the time the model ran is not owed.
+        this.clock?.hold();
+        this.showLayout(layoutOf(this.sim!, this.run!));
+        return true;
+      }
+      default:
+        return false;
+    }
+  }
+
+  /** Reads and opens a model; one it cannot read or simulate is refused and what ran runs on. */
+  private async openModel(message: Extract<ToWorker, { type: 'openModel' }>): Promise<void> {
+    this.need();
+    const create = this.env.createModelSimulation;
+    if (!create) {
+      this.reject(new Rejection('openModel', '', 'this worker cannot simulate loaded models'));
+      return;
+    }
+    let any: ReturnType<typeof readModel>;
+    try {
+      any = readModel(message.text, message.name);
+    } catch (e) {
+      if (!(e instanceof ModelRefusal)) throw e;
+      this.reject(new Rejection('openModel', 'text', e.message));
+      return;
+    }
+    await this.buildModel(any, message.name, message.pelvis, message.excitations, null);
+  }
+
+  /** Builds a model's run from t = 0 and makes it the one that runs (the previous one kept if this fails). */
+  private async buildModel(
+    any: Parameters<typeof ModelRun.build>[0],
+    name: string,
+    pelvis: Parameters<typeof ModelRun.build>[2],
+    excitations: Readonly<Record<string, number>>,
+    stopAt: number | null,
+  ): Promise<void> {
+    let model: ModelRun;
+    try {
+      model = await ModelRun.build(any, name, pelvis, excitations, this.env.createModelSimulation!);
+    } catch (e) {
+      if (!(e instanceof ModelRefusal)) throw e;
+      this.reject(new Rejection('openModel', 'text', e.message));
+      return;
+    }
+    const unknown = Object.keys(excitations).filter((m) => !model.sim.muscleNames.includes(m));
+    const warnings =
+      unknown.length === 0
+        ? model.info.warnings
+        : [
+            ...model.info.warnings,
+            `excitations of muscles the model lacks were dropped: ${unknown.join(', ')}`,
+          ];
+    this.modelRun?.free();
+    if (!this.modelRun) this.ragdollKnown = this.known;
+    this.modelRun = model;
+    this.modelStopAt = stopAt;
+    this.modelClock = new StepClock(model.sim.dt, Math.max(model.sim.dt, MAX_CATCH_UP));
+    this.known = {
+      muscles: new Set(model.sim.muscleNames),
+      millard: false,
+      coordinates: new Map(),
+      bodies: [],
+    };
+    this.env.post({ type: 'model', model: { ...model.info, warnings } });
+    this.showLayout(model.layout);
+  }
+
+  /** Sends a (new) layout with buffers that fit it, then a frame. */
+  private showLayout(layout: SimLayout): void {
+    const previous = this.layout;
+    this.layout = layout;
+    if (!previous || !sameSizes(previous, layout)) {
+      this.free = Array.from({ length: FRAME_POOL }, () => allocateFrame(layout));
+    }
+    this.env.post({ type: 'ready', layout });
+    this.urgent = true;
+    this.dirty = true;
+    this.flush();
+  }
+
+  /** The model's steps due now (against its own clock, to its stop step). */
+  private tickModel(model: ModelRun): void {
+    const due = this.modelClock!.due(this.env.now(), this.speed);
+    if (this.paused) return;
+    const stopAt = this.modelStopAt;
+    const n = stopAt === null ? due : Math.min(due, Math.max(0, stopAt - model.sim.steps));
+    if (n > 0) {
+      model.sim.step(n);
+      this.dirty = true;
+    }
+    if (stopAt !== null && model.sim.steps >= stopAt) this.setPaused(true);
+  }
+
+  private flushModel(model: ModelRun): void {
+    const now = this.env.now();
+    if (!this.paused && !this.urgent && now - this.lastSent < MIN_FRAME_INTERVAL) return;
+    this.urgent = false;
+    this.lastSent = now;
+    const frame = this.free.pop()!;
+    model.fill(frame);
+    this.dirty = false;
+    this.env.post({
+      type: 'frame',
+      step: model.sim.steps,
+      time: model.sim.time,
+      paused: this.paused,
+      frame,
+      playback: null,
+    });
+  }
+
+  /** The open model's name (null: the ragdoll runs). */
+  get openModelName(): string | null {
+    return this.modelRun?.name ?? null;
   }
 
   /** Whether a motion is open (the frames show it, the simulation is held). */

@@ -4,6 +4,7 @@
 import {
   type FrameBuffers,
   type FromWorker,
+  type ModelInfo,
   type MotionInfo,
   type Push,
   postToWorker,
@@ -42,6 +43,10 @@ export interface ClientEvents {
   motion?(motion: MotionInfo): void;
   /** A motion or playback message was refused (a file the worker cannot read): its reason. */
   motionRefused?(message: string): void;
+  /** A model was opened (its layout follows), or closed (null: the ragdoll again). */
+  model?(model: ModelInfo | null): void;
+  /** An openModel was refused (a model the worker cannot read or simulate): its reason; what ran runs on. */
+  modelRefused?(message: string): void;
 }
 
 /** Refusals kept while nobody listens yet (a page that sends junk in a loop would otherwise pile them up). */
@@ -140,6 +145,8 @@ export class SimClient {
         if (m.fatal) this.failed(m.message, m.stack);
         else if ((m.request === 'motion' || m.request === 'playback') && this.events?.motionRefused) {
           this.events.motionRefused(m.message);
+        } else if (m.request === 'openModel' && this.events?.modelRefused) {
+          this.events.modelRefused(m.message);
         } else this.refused(m.message);
         return;
       case 'pushed':
@@ -154,6 +161,9 @@ export class SimClient {
         return;
       case 'motion':
         this.events?.motion?.(m.motion);
+        return;
+      case 'model':
+        this.events?.model?.(m.model);
         return;
       default:
         unhandled(m);

@@ -1,0 +1,335 @@
+// The worker's model mode: an OpenSim model the page sent as .osim text, read by src/model/osim and simulated
+// body for body by ModelSimulation, beside the gait2392 ragdoll (which is held meanwhile). What the page needs
+// to show it (ModelInfo: muscles with the joints they cross, coordinates, bodies' mass properties) and its
+// frames (poses, muscle lines, readouts) come from here; workerHost.ts routes the messages.
+import { kinematicTree } from '../model/kinematics/tree.ts';
+import { IDENTITY_TRANSFORM } from '../model/math/transform.ts';
+import { parseOsim } from '../model/osim/parse.ts';
+import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
+import { type AnyModel, jointCoordinateNames, type Model, muscleClassOf } from '../model/schema.ts';
+import type { ModelSimulation, ModelSimulationOptions } from '../sim/modelSimulation.ts';
+import {
+  B_COM,
+  B_COP,
+  type FrameBuffers,
+  M_ACTIVATION,
+  M_EXCITATION,
+  M_FIBER_LENGTH,
+  M_FORCE,
+  M_POINT_COUNT,
+  type ModelInfo,
+  MUSCLE_STRIDE,
+  type PelvisMode,
+  type SegmentShape,
+  type SimLayout,
+} from './protocol.ts';
+
+/** Builds a ModelSimulation (worker.ts: ModelSimulation.create; tests the same). */
+export type CreateModelSimulation = (
+  model: Model,
+  options: ModelSimulationOptions,
+) => Promise<ModelSimulation>;
+
+/** A model the page sent that cannot be read or simulated: the message names the element and what is wrong. */
+export class ModelRefusal extends Error {
+  override name = 'ModelRefusal';
+}
+
+/** Reads an .osim text; the reader's own error (naming the element) becomes a ModelRefusal. */
+export function readModelText(text: string, name: string): AnyModel {
+  try {
+    return parseOsim(text, name === '' ? 'model.osim' : name);
+  } catch (e) {
+    throw new ModelRefusal(`${name === '' ? 'the model' : name}: ${reasonOf(e)}`);
+  }
+}
+
+function reasonOf(e: unknown): string {
+  return (e instanceof Error ? e.message : String(e)).split('\n')[0]!;
+}
+
+/** The coordinates of the joints that hang from ground. */
+export function rootCoordinates(model: AnyModel): string[] {
+  return model.joints.filter((j) => j.parent === 'ground').flatMap((j) => jointCoordinateNames(j));
+}
+
+/** Whether a root joint lets the model float: six coordinates (a FreeJoint, a pelvis CustomJoint). */
+export function floats(model: AnyModel): boolean {
+  return model.joints.some((j) => j.parent === 'ground' && jointCoordinateNames(j).length === 6);
+}
+
+/**
+ * The joints a muscle crosses: every joint with a coordinate on the tree paths between the bodies its path
+ * points are on, in the model's joint order.
+ */
+export function crossedJoints(model: AnyModel, muscle: AnyModel['muscles'][number]): string[] {
+  const tree = kinematicTree(model);
+  const bodies = [...new Set(muscle.path.map((p) => tree.bodyIndex.get(p.body)!))];
+  const chain = (b: number): number[] => {
+    const out: number[] = [];
+    for (let k = b; k > 0; k = tree.parentOfBody[k]!) out.push(k);
+    return out;
+  };
+  const crossed = new Set<string>();
+  for (let i = 0; i < bodies.length; i++) {
+    for (let j = i + 1; j < bodies.length; j++) {
+      const a = chain(bodies[i]!);
+      const b = chain(bodies[j]!);
+      const common = new Set(a.filter((x) => b.includes(x)));
+      for (const k of [...a, ...b]) {
+        if (common.has(k)) continue;
+        const joint = tree.joints[tree.jointOfBody[k]!]!;
+        if (joint.coordinates.length > 0) crossed.add(joint.name);
+      }
+    }
+  }
+  return model.joints.map((j) => j.name).filter((n) => crossed.has(n));
+}
+
+/** The side a name says ("_r"/"_l" at the end, "r_"/"l_" at the start), or null. */
+export function sideOfName(name: string): 'r' | 'l' | null {
+  const m = /_([rl])$/i.exec(name) ?? /^([rl])_/i.exec(name);
+  return m ? (m[1]!.toLowerCase() as 'r' | 'l') : null;
+}
+
+/** What the page shows of a loaded model. */
+export function modelInfo(
+  model: AnyModel,
+  name: string,
+  pelvis: PelvisMode | null,
+  warnings: string[],
+): ModelInfo {
+  const jointsBy = new Map(model.joints.map((j) => [j.name, j]));
+  return {
+    name,
+    muscles: model.muscles.map((m) => {
+      const joints = crossedJoints(model, m);
+      const jointSide = joints
+        .map((j) => sideOfName(j) ?? sideOfName(jointsBy.get(j)!.child))
+        .find((s) => s !== null);
+      return {
+        name: m.name,
+        label: m.label,
+        side: m.side ?? sideOfName(m.name) ?? jointSide ?? null,
+        joints,
+      };
+    }),
+    coordinates: model.coordinates.map((c) => ({
+      name: c.name,
+      joint: c.joint,
+      motionType: c.motionType,
+      range: [c.range[0], c.range[1]],
+      locked: c.locked,
+    })),
+    bodies: model.bodies.map((b) => ({
+      name: b.name,
+      mass: b.mass,
+      massCenter: [b.massCenter[0], b.massCenter[1], b.massCenter[2]],
+      inertia: [...b.inertia],
+    })),
+    floats: floats(model),
+    pelvis,
+    warnings,
+  };
+}
+
+/** Density a body's drawn ball takes from its mass (kg/m^3: water, about the body's mean). */
+const BALL_DENSITY = 1000;
+
+/** The model's body shapes for the layout: a ball of its mass at its centre of mass (none for a massless body). */
+function bodyShapes(model: AnyModel, bodyNames: readonly string[]): SegmentShape[][] {
+  const byName = new Map(model.bodies.map((b) => [b.name, b]));
+  return bodyNames.map((n) => {
+    const b = byName.get(n);
+    if (!b || !(b.mass > 0)) return [];
+    const radius = Math.cbrt((3 * b.mass) / (4 * Math.PI * BALL_DENSITY));
+    return [{ kind: 'ball', center: [b.massCenter[0], b.massCenter[1], b.massCenter[2]], radius }];
+  });
+}
+
+/** A model simulated in the worker: its ModelSimulation, its muscle lines and its frames. */
+export class ModelRun {
+  readonly layout: SimLayout;
+  readonly info: ModelInfo;
+  /** Excitations as last set (muscle order): ModelSimulation holds them but does not give them back. */
+  private readonly excitations: Float64Array;
+  private readonly poses: Float64Array;
+  private readonly q: Float64Array;
+  private readonly activations: Float64Array;
+  private readonly forces: Float64Array;
+  private readonly lines: MuscleGeometry | null;
+  private readonly index: ReadonlyMap<string, number>;
+
+  private constructor(
+    readonly sim: ModelSimulation,
+    readonly model: Model,
+    readonly name: string,
+    readonly pelvis: PelvisMode,
+    info: ModelInfo,
+    layout: SimLayout,
+  ) {
+    this.info = info;
+    this.layout = layout;
+    const n = sim.muscleNames.length;
+    this.excitations = new Float64Array(n);
+    this.index = new Map(sim.muscleNames.map((m, i) => [m, i]));
+    this.poses = new Float64Array(7 * sim.bodyNames.length);
+    this.q = new Float64Array(sim.coordinateNames.length);
+    this.activations = new Float64Array(n);
+    this.forces = new Float64Array(n);
+    this.lines = n === 0 ? null : lineGeometry(sim, model);
+  }
+
+  /**
+   * Reads the model and builds its simulation, its root held when `pelvis` is fixed and it floats (a model
+   * that does not float is simulated as the file says). Anything wrong with the model is a ModelRefusal.
+   */
+  static async open(
+    text: string,
+    name: string,
+    pelvis: PelvisMode,
+    excitations: Readonly<Record<string, number>>,
+    create: CreateModelSimulation,
+  ): Promise<ModelRun> {
+    const any = readModelText(text, name);
+    return ModelRun.build(any, name, pelvis, excitations, create);
+  }
+
+  static async build(
+    any: AnyModel,
+    name: string,
+    pelvis: PelvisMode,
+    excitations: Readonly<Record<string, number>>,
+    create: CreateModelSimulation,
+  ): Promise<ModelRun> {
+    const label = name === '' ? 'the model' : name;
+    const other = any.muscles.find((m) => muscleClassOf(m) !== 'Thelen2003Muscle');
+    if (other) {
+      throw new ModelRefusal(
+        `${label}: ${muscleClassOf(other)} ${other.name}: the simulation takes Thelen2003Muscle muscles only for now`,
+      );
+    }
+    if ((any.constraints?.length ?? 0) > 0) {
+      throw new ModelRefusal(
+        `${label}: CoordinateCouplerConstraint ${any.constraints![0]!.name}: the simulation does not take couplers yet`,
+      );
+    }
+    // ModelSimulation takes the file's joints by what they let move and refuses the others by name (below).
+    const model = any as Model;
+    const floating = floats(any);
+    const warnings: string[] = [];
+    const wrapped = any.muscles.filter((m) => (m.wraps?.length ?? 0) > 0).map((m) => m.name);
+    if (wrapped.length > 0) {
+      warnings.push(
+        `the simulation does not wrap paths yet: ${wrapped.join(', ')} run straight between their points`,
+      );
+    }
+    let hold: string[] = [];
+    if (floating && pelvis === 'fixed') hold = rootCoordinates(any);
+    if (floating && pelvis === 'free') {
+      warnings.push(
+        'pelvis=free: a loaded model has no ground contact yet, so its root floats under gravity',
+      );
+    }
+    const known = new Set(any.muscles.map((m) => m.name));
+    const given = Object.fromEntries(Object.entries(excitations).filter(([m]) => known.has(m)));
+    let sim: ModelSimulation;
+    try {
+      sim = await create(model, { hold, excitations: given });
+    } catch (e) {
+      throw new ModelRefusal(`${label}: ${reasonOf(e)}`);
+    }
+    const info = modelInfo(any, name, floating ? pelvis : null, warnings);
+    const run = new ModelRun(sim, model, name, pelvis, info, layoutOf(sim, model, pelvis, floating));
+    for (const [m, u] of Object.entries(given)) run.excitations[run.index.get(m)!] = u;
+    return run;
+  }
+
+  /** Every muscle's excitation (unnamed ones 0). */
+  setExcitations(excitations: Readonly<Record<string, number>>): void {
+    this.excitations.fill(0);
+    for (const [m, u] of Object.entries(excitations)) {
+      const i = this.index.get(m);
+      if (i !== undefined) this.excitations[i] = u;
+    }
+    this.sim.muscleNames.forEach((m, i) => {
+      this.sim.setExcitation(m, this.excitations[i]!);
+    });
+  }
+
+  /** Excitations by name, non-zero ones (for a rebuild at t = 0). */
+  excitationRecord(): Record<string, number> {
+    const out: Record<string, number> = {};
+    this.sim.muscleNames.forEach((m, i) => {
+      if (this.excitations[i]! > 0) out[m] = this.excitations[i]!;
+    });
+    return out;
+  }
+
+  fill(frame: FrameBuffers): void {
+    const sim = this.sim;
+    sim.bodyTransforms(this.poses);
+    frame.bodies.set(this.poses);
+    sim.coordinates(this.q);
+    frame.coordinates.set(this.q);
+    sim.activations(this.activations);
+    sim.forces(this.forces);
+    const lines = this.lines;
+    if (lines) {
+      lines.update(this.poses, this.q);
+      frame.points.set(lines.paths.points);
+    }
+    const m = frame.muscles;
+    for (let i = 0; i < this.excitations.length; i++) {
+      const o = MUSCLE_STRIDE * i;
+      m[o + M_EXCITATION] = this.excitations[i]!;
+      m[o + M_ACTIVATION] = this.activations[i]!;
+      m[o + M_FORCE] = this.forces[i]!;
+      // ModelSimulation does not give its fibers' lengths out yet.
+      m[o + M_FIBER_LENGTH] = Number.NaN;
+      m[o + M_POINT_COUNT] = lines ? lines.paths.count[i]! : 0;
+    }
+    const b = frame.balance;
+    b.fill(0);
+    b.fill(Number.NaN, B_COM, B_COM + 3);
+    b.fill(Number.NaN, B_COP, B_COP + 3);
+  }
+
+  free(): void {
+    this.sim.free();
+  }
+}
+
+/** The paths on the simulation's bodies, for the muscle lines (each model body on its own engine body). */
+function lineGeometry(sim: ModelSimulation, model: Model): MuscleGeometry {
+  const tree = sim.description.tree;
+  return new MuscleGeometry(model, {
+    bodies: sim.description.bodies.map((b) => ({
+      parent: b.parent,
+      modelBodies: [{ name: b.name, offset: IDENTITY_TRANSFORM }],
+    })),
+    joints: tree.joints.map((j) => ({ child: tree.bodyIndex.get(j.child)! - 1 })),
+  });
+}
+
+function layoutOf(sim: ModelSimulation, model: Model, pelvis: PelvisMode, floating: boolean): SimLayout {
+  const shapes = bodyShapes(model, sim.bodyNames);
+  const lines = sim.muscleNames.length === 0 ? null : lineGeometry(sim, model);
+  const first = lines ? Array.from(lines.paths.first) : [];
+  const slots = lines ? lines.paths.points.length / 3 : 0;
+  return {
+    dt: sim.dt,
+    config: {
+      pelvis: floating ? pelvis : 'fixed',
+      preset: 'opensim',
+      activationDynamics: true,
+      muscleModel: 'thelen',
+    },
+    bodies: sim.bodyNames.map((name, i) => ({ name, shapes: shapes[i]! })),
+    muscles: sim.muscleNames,
+    pointFirst: first,
+    pointCapacity: first.map((f, m) => (m + 1 < first.length ? first[m + 1]! : slots) - f),
+    coordinates: sim.coordinateNames,
+    groundHeight: null,
+  };
+}

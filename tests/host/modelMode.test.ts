@@ -1,0 +1,82 @@
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import {
+  crossedJoints,
+  floats,
+  ModelRefusal,
+  ModelRun,
+  modelInfo,
+  readModelText,
+  rootCoordinates,
+  sideOfName,
+} from '../../src/host/modelMode.ts';
+import { allocateFrame, M_EXCITATION, M_POINT_COUNT, MUSCLE_STRIDE } from '../../src/host/protocol.ts';
+import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+
+const ARM26 = readFileSync(new URL('../../e2e/fixtures/arm26/arm26.osim', import.meta.url), 'utf8');
+const create = ModelSimulation.create;
+
+describe('reading a model the page sent', () => {
+  it('reads arm26 and names what its muscles cross and their side', () => {
+    const model = readModelText(ARM26, 'arm26.osim');
+    const byName = Object.fromEntries(model.muscles.map((m) => [m.name, crossedJoints(model, m)]));
+    expect(byName).toEqual({
+      TRIlong: ['r_shoulder', 'r_elbow'],
+      TRIlat: ['r_elbow'],
+      TRImed: ['r_elbow'],
+      BIClong: ['r_shoulder', 'r_elbow'],
+      BICshort: ['r_shoulder', 'r_elbow'],
+      BRA: ['r_elbow'],
+    });
+    const info = modelInfo(model, 'arm26.osim', null, []);
+    expect(info.muscles.map((m) => m.side)).toEqual(['r', 'r', 'r', 'r', 'r', 'r']);
+    expect(info.coordinates.map((c) => c.name)).toEqual(['r_shoulder_elev', 'r_elbow_flex']);
+    // arm26's root is a weld: it does not float, nothing to hold.
+    expect(floats(model)).toBe(false);
+    expect(rootCoordinates(model)).toEqual([]);
+  });
+
+  it('says which side a name is on', () => {
+    expect(sideOfName('r_elbow')).toBe('r');
+    expect(sideOfName('soleus_l')).toBe('l');
+    expect(sideOfName('BIClong')).toBeNull();
+    expect(sideOfName('bar_x')).toBeNull();
+  });
+
+  it('refuses a malformed file with the reader own reason, naming the file', () => {
+    expect(() => readModelText('<OpenSimDocument><Model>', 'broken.osim')).toThrow(ModelRefusal);
+    expect(() => readModelText('<OpenSimDocument><Model>', 'broken.osim')).toThrow(/^broken\.osim: /);
+  });
+
+  it('refuses an unsupported element by name', () => {
+    const text = ARM26.replace(
+      '<ForceSet name="forceset">\n\t\t\t<objects>',
+      '<ForceSet name="forceset">\n\t\t\t<objects>\n<ExpressionBasedCoordinateForce name="x"><coordinate>r_elbow_flex</coordinate></ExpressionBasedCoordinateForce>',
+    );
+    expect(text).not.toBe(ARM26);
+    expect(() => readModelText(text, 'x.osim')).toThrow(
+      "x.osim: OpenSimDocument/Model[arm26]/ForceSet[forceset]/objects/ExpressionBasedCoordinateForce[x]: ExpressionBasedCoordinateForce 'x' is not supported",
+    );
+  });
+});
+
+describe('a model run', () => {
+  it('runs arm26: the biceps flex the elbow, the frame carries its excitations and muscle lines', async () => {
+    const run = await ModelRun.build(readModelText(ARM26, 'arm26.osim'), 'arm26.osim', 'fixed', {}, create);
+    const frame = allocateFrame(run.layout);
+    run.fill(frame);
+    const elbow = run.layout.coordinates.indexOf('r_elbow_flex');
+    const start = frame.coordinates[elbow]!;
+    run.setExcitations({ BIClong: 1, BICshort: 1 });
+    run.sim.step(250);
+    run.fill(frame);
+    expect(frame.coordinates[elbow]! - start).toBeGreaterThan(0.5);
+    const bic = run.layout.muscles.indexOf('BIClong');
+    expect(frame.muscles[MUSCLE_STRIDE * bic + M_EXCITATION]).toBe(1);
+    expect(frame.muscles[MUSCLE_STRIDE * bic + M_POINT_COUNT]).toBeGreaterThanOrEqual(2);
+    expect(run.excitationRecord()).toEqual({ BIClong: 1, BICshort: 1 });
+    // Each massive body is drawn as a ball of its mass; the massless base as nothing.
+    expect(run.layout.bodies.map((b) => b.shapes.length)).toEqual([0, 1, 1]);
+    run.free();
+  });
+});

@@ -1,0 +1,90 @@
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import type { FromWorker, ToWorker } from '../../src/host/protocol.ts';
+import { SimHost } from '../../src/host/workerHost.ts';
+import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+import { Simulation } from '../../src/sim/simulation.ts';
+import { loadRepoModel } from '../helpers/model.ts';
+
+const ARM26 = readFileSync(new URL('../../e2e/fixtures/arm26/arm26.osim', import.meta.url), 'utf8');
+const model = loadRepoModel();
+const config = { pelvis: 'fixed', preset: 'seed', activationDynamics: true, muscleModel: 'thelen' } as const;
+
+function harness() {
+  const sent: FromWorker[] = [];
+  const host = new SimHost({
+    post: (m) => sent.push(m),
+    now: () => 0,
+    createSimulation: (mdl, options) => Simulation.create(mdl, options),
+    createModelSimulation: (mdl, options) => ModelSimulation.create(mdl, options),
+  });
+  const of = <T extends FromWorker['type']>(type: T) =>
+    sent.filter((m): m is Extract<FromWorker, { type: T }> => m.type === type);
+  /** Every frame posted goes back to the host, as the page gives its buffers back once drawn. */
+  let released = 0;
+  const send = async (m: ToWorker) => {
+    await host.receive(m);
+    const frames = of('frame');
+    for (const f of frames.slice(released)) void host.receive({ type: 'release', frame: f.frame });
+    released = frames.length;
+  };
+  return { host, sent, of, send };
+}
+
+const open = (text: string, name = 'arm26.osim'): ToWorker => ({
+  type: 'openModel',
+  text,
+  name,
+  pelvis: 'fixed',
+  excitations: { BIClong: 1 },
+});
+
+describe('the worker with a loaded model', () => {
+  it('opens arm26 beside the ragdoll, runs it, refuses a broken file and keeps it, and closes back', async () => {
+    const h = harness();
+    await h.send({
+      type: 'init',
+      model,
+      run: { config, excitations: {}, stopAt: null },
+      paused: false,
+      speed: 1,
+    });
+    await h.send(open(ARM26));
+    const info = h.of('model').at(-1)!.model!;
+    expect(info.name).toBe('arm26.osim');
+    expect(info.pelvis).toBeNull();
+    const layout = h.of('ready').at(-1)!.layout;
+    expect(layout.coordinates).toEqual(['r_shoulder_elev', 'r_elbow_flex']);
+    expect(h.host.openModelName).toBe('arm26.osim');
+
+    await h.send({ type: 'setExcitations', excitations: { BIClong: 1, BICshort: 1 } });
+    await h.host.receive({ type: 'step', count: 200 });
+    const after = h.sent.filter((m) => m.type === 'frame').at(-1)!;
+    expect(after).toMatchObject({ step: 200 });
+    // The biceps flex the elbow (r_elbow_flex, rad) from its default 0.
+    expect((after as Extract<FromWorker, { type: 'frame' }>).frame.coordinates[1]!).toBeGreaterThan(0.3);
+
+    // A muscle the model lacks, a ragdoll-only message: refused, the model runs on.
+    await h.send({ type: 'setExcitations', excitations: { soleus_r: 1 } });
+    expect(h.of('error').at(-1)).toMatchObject({ fatal: false, request: 'setExcitations' });
+    await h.send({ type: 'poseControl', enabled: true });
+    expect(h.of('error').at(-1)!.message).toBe(
+      'poseControl: not available while a loaded model runs (close the model first)',
+    );
+
+    await h.send(open('<OpenSimDocument', 'broken.osim'));
+    const refusal = h.of('error').at(-1)!;
+    expect(refusal).toMatchObject({ fatal: false, request: 'openModel', field: 'text' });
+    expect(refusal.message).toMatch(/^openModel\.text: broken\.osim: /);
+    expect(h.host.openModelName).toBe('arm26.osim');
+    await h.send({ type: 'step', count: 1 });
+    expect(h.sent.filter((m) => m.type === 'frame').at(-1)).toMatchObject({ step: 201 });
+
+    await h.send({ type: 'closeModel' });
+    expect(h.of('model').at(-1)!.model).toBeNull();
+    expect(h.of('ready').at(-1)!.layout.muscles).toHaveLength(92);
+    await h.send({ type: 'setExcitations', excitations: { soleus_r: 1 } });
+    expect(h.sent.at(-1)!.type).not.toBe('error');
+    expect(h.host.openModelName).toBeNull();
+  });
+});
