@@ -6,7 +6,7 @@ import { kinematicTree } from '../model/kinematics/tree.ts';
 import { IDENTITY_TRANSFORM } from '../model/math/transform.ts';
 import { parseOsim } from '../model/osim/parse.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
-import { type AnyModel, jointCoordinateNames, type Model, muscleClassOf } from '../model/schema.ts';
+import { type AnyModel, jointCoordinateNames, type Model } from '../model/schema.ts';
 import type { ModelSimulation, ModelSimulationOptions } from '../sim/modelSimulation.ts';
 import {
   B_COM,
@@ -26,7 +26,7 @@ import {
 
 /** Builds a ModelSimulation (worker.ts: ModelSimulation.create; tests the same). */
 export type CreateModelSimulation = (
-  model: Model,
+  model: AnyModel,
   options: ModelSimulationOptions,
 ) => Promise<ModelSimulation>;
 
@@ -162,7 +162,7 @@ export class ModelRun {
 
   private constructor(
     readonly sim: ModelSimulation,
-    readonly model: Model,
+    readonly model: AnyModel,
     readonly name: string,
     readonly pelvis: PelvisMode,
     info: ModelInfo,
@@ -203,27 +203,8 @@ export class ModelRun {
     create: CreateModelSimulation,
   ): Promise<ModelRun> {
     const label = name === '' ? 'the model' : name;
-    const other = any.muscles.find((m) => muscleClassOf(m) !== 'Thelen2003Muscle');
-    if (other) {
-      throw new ModelRefusal(
-        `${label}: ${muscleClassOf(other)} ${other.name}: the simulation takes Thelen2003Muscle muscles only for now`,
-      );
-    }
-    if ((any.constraints?.length ?? 0) > 0) {
-      throw new ModelRefusal(
-        `${label}: CoordinateCouplerConstraint ${any.constraints![0]!.name}: the simulation does not take couplers yet`,
-      );
-    }
-    // ModelSimulation takes the file's joints by what they let move and refuses the others by name (below).
-    const model = any as Model;
     const floating = floats(any);
     const warnings: string[] = [];
-    const wrapped = any.muscles.filter((m) => (m.wraps?.length ?? 0) > 0).map((m) => m.name);
-    if (wrapped.length > 0) {
-      warnings.push(
-        `the simulation does not wrap paths yet: ${wrapped.join(', ')} run straight between their points`,
-      );
-    }
     let hold: string[] = [];
     if (floating && pelvis === 'fixed') hold = rootCoordinates(any);
     if (floating && pelvis === 'free') {
@@ -235,12 +216,12 @@ export class ModelRun {
     const given = Object.fromEntries(Object.entries(excitations).filter(([m]) => known.has(m)));
     let sim: ModelSimulation;
     try {
-      sim = await create(model, { hold, excitations: given });
+      sim = await create(any, { hold, excitations: given });
     } catch (e) {
       throw new ModelRefusal(`${label}: ${reasonOf(e)}`);
     }
     const info = modelInfo(any, name, floating ? pelvis : null, warnings);
-    const run = new ModelRun(sim, model, name, pelvis, info, layoutOf(sim, model, pelvis, floating));
+    const run = new ModelRun(sim, any, name, pelvis, info, layoutOf(sim, any, pelvis, floating));
     for (const [m, u] of Object.entries(given)) run.excitations[run.index.get(m)!] = u;
     return run;
   }
@@ -300,10 +281,17 @@ export class ModelRun {
   }
 }
 
-/** The paths on the simulation's bodies, for the muscle lines (each model body on its own engine body). */
-function lineGeometry(sim: ModelSimulation, model: Model): MuscleGeometry {
+/**
+ * The paths on the simulation's bodies, for the muscle lines (each model body on its own engine body): the
+ * compiled paths, which do not wrap, so a wrapping muscle is drawn straight between its points.
+ */
+function lineGeometry(sim: ModelSimulation, model: AnyModel): MuscleGeometry {
   const tree = sim.description.tree;
-  return new MuscleGeometry(model, {
+  const unwrapped = {
+    ...model,
+    muscles: model.muscles.map((m) => ((m.wraps?.length ?? 0) > 0 ? { ...m, wraps: undefined } : m)),
+  } as Model;
+  return new MuscleGeometry(unwrapped, {
     bodies: sim.description.bodies.map((b) => ({
       parent: b.parent,
       modelBodies: [{ name: b.name, offset: IDENTITY_TRANSFORM }],
@@ -312,7 +300,7 @@ function lineGeometry(sim: ModelSimulation, model: Model): MuscleGeometry {
   });
 }
 
-function layoutOf(sim: ModelSimulation, model: Model, pelvis: PelvisMode, floating: boolean): SimLayout {
+function layoutOf(sim: ModelSimulation, model: AnyModel, pelvis: PelvisMode, floating: boolean): SimLayout {
   const shapes = bodyShapes(model, sim.bodyNames);
   const lines = sim.muscleNames.length === 0 ? null : lineGeometry(sim, model);
   const first = lines ? Array.from(lines.paths.first) : [];
