@@ -1,6 +1,7 @@
 // The three.js view: Y up, an orbit camera framing the body, a key light with (planar) shadows, a ground grid, the
-// bench the pelvis hangs on in the fixed mode, the bones and the muscle lines. Pointer picking of muscles in
-// screen space. Every listener and observer it adds is removed by dispose().
+// bench the pelvis hangs on in the fixed mode, the bodies (the bone meshes once loaded, or the capsules: the simple
+// view) and the muscle lines; the camera follows the pelvis over the ground when it moves there. Pointer picking of
+// muscles in screen space. Every listener and observer it adds is removed by dispose().
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { mergeGeometries } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
@@ -118,7 +119,7 @@ export class SceneView {
   private simple = false;
   /** The bench drawn with the bodies in the fixed mode (world space), kept for a rebuild of the bodies. */
   private bench: THREE.BufferGeometry | null = null;
-  /** The pelvis's last ground position (x, z) the camera followed (the free pelvis), or null before a frame. */
+  /** The pelvis's last ground position (x, z) the camera followed (free pelvis, played motion), or null. */
   private followed: { x: number; z: number } | null = null;
   private readonly disposers: (() => void)[] = [];
   private readonly tmp = new THREE.Vector3();
@@ -452,8 +453,9 @@ export class SceneView {
   }
 
   /**
-   * The free pelvis walks off: camera and target move with its ground position (x, z), so the view keeps its
-   * angle and distance and the body stays where it was on the screen; height is left alone (a fall stays a fall).
+   * The free pelvis (or a played motion's) walks off: camera and target move with its ground position (x, z), so
+   * the view keeps its angle and distance and the body stays where it was on the screen; height is left alone (a
+   * fall stays a fall). The target is on the canvas as data-camera-target (m, to the millimetre).
    */
   private follow(bodies: Float32Array): void {
     const x = bodies[0]!;
