@@ -246,6 +246,39 @@ test.describe('phone', () => {
   });
 });
 
+test.describe('phone, the motion bar', () => {
+  test.use({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true });
+
+  test('playing the walk sample, every control of the motion bar is on screen and on top', async ({
+    page,
+  }) => {
+    await open(page, encodeHash(DEFAULT_STATE, MUSCLES));
+    await page.getByTestId('motion-sample').tap();
+    await expect(page.getByTestId('motion-close')).toBeVisible();
+    const bad = await page.evaluate(() => {
+      const out: string[] = [];
+      for (const c of document.querySelectorAll<HTMLElement>(
+        '.timeline button, .timeline input, .timeline select',
+      )) {
+        // The file input is visually hidden inside its label (the label is the control).
+        const target = c.closest('label') ?? c;
+        const r = target.getBoundingClientRect();
+        const name = c.dataset.testid ?? target.textContent ?? c.tagName;
+        if (r.width === 0) continue;
+        if (r.left < 0 || r.right > innerWidth || r.top < 0 || r.bottom > innerHeight)
+          out.push(`${name}: off screen`);
+        const top = document.elementFromPoint(r.left + r.width / 2, r.top + r.height / 2);
+        if (!top || !target.contains(top)) out.push(`${name}: covered by ${top?.tagName}`);
+      }
+      return out;
+    });
+    expect(bad).toEqual([]);
+    await noSidewaysScroll(page);
+    await page.getByTestId('motion-close').tap();
+    await expect(page.getByTestId('motion-close')).toBeHidden();
+  });
+});
+
 test.describe('desktop 1280 x 800', () => {
   test('keeps the panel beside the view, the plots open and no drawer button', async ({ page }) => {
     await open(page, encodeHash(DEFAULT_STATE, MUSCLES));
