@@ -38,6 +38,9 @@ CASES = [
      "excitations": {"muscle1": 0.6, "muscle2": 0.1}},
     {"name": "tug_of_war_muscle2", "model": "Tug_of_War.osim", "locked": [],
      "excitations": {"muscle1": 0.05, "muscle2": 0.3}},
+    # The same block pulled by OpenSim's Millard2012EquilibriumMuscles (its own muscle names).
+    {"name": "tug_of_war_millard", "model": "Tug_of_War_Millard.osim", "locked": [],
+     "excitations": {"RightMuscle": 0.6, "LeftMuscle": 0.1}},
     {"name": "gait2354_hamstrings", "model": "gait2354_simbody.osim", "locked": GAIT2354_LOCKED,
      "excitations": {"bifemlh_r": 0.4, "bifemsh_r": 0.4}},
     {"name": "gait2354_iliopsoas_soleus", "model": "gait2354_simbody.osim", "locked": GAIT2354_LOCKED,

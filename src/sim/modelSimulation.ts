@@ -186,6 +186,17 @@ export class ModelSimulation {
     this.universalJoints = description.joints.flatMap((j, i) => (j.kind === 'universal' ? [i] : []));
     this.lastAnchors = new Float64Array(6 * description.joints.length).fill(Number.NaN);
 
+    // MuscleSet takes each muscle's Thelen properties for its tables whatever class runs (the ragdoll's Millard
+    // and De Groote muscles stand beside gait2392's Thelen ones), which a model of other classes lacks.
+    const other =
+      options.muscles === undefined
+        ? model.muscles.find((m) => muscleClassOf(m) !== 'Thelen2003Muscle')
+        : undefined;
+    if (other !== undefined) {
+      throw new Error(
+        `${muscleClassOf(other)} ${other.name}: the model simulation runs Thelen2003Muscle models only for now`,
+      );
+    }
     this.muscles =
       model.muscles.length === 0
         ? null
@@ -195,11 +206,7 @@ export class ModelSimulation {
             activationDynamics: true,
             substeps: 1,
             fiberInterval: Math.max(1, Math.floor(options.fiberInterval ?? MODEL_FIBER_INTERVAL)),
-            muscles:
-              options.muscles ??
-              (model.muscles.some((m) => muscleClassOf(m) !== 'Thelen2003Muscle')
-                ? model.muscles
-                : undefined),
+            muscles: options.muscles,
           });
     this.muscleNames = this.muscles?.names ?? [];
     this.wrapped = model.muscles.flatMap((m, i) => ((m.wraps?.length ?? 0) > 0 ? [i] : []));

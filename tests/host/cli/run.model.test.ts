@@ -1,4 +1,7 @@
 // `run --model PATH`: any model file simulated body for body, every model coordinate a column.
+import { mkdtempSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import type { RunResult } from '../../../src/host/cli/run.ts';
@@ -54,7 +57,98 @@ describe('sim CLI: run --model', () => {
       expect(r.stderr).toMatch(message);
       expect(r.stderr.trim().split('\n')).toHaveLength(1);
     }
+    const millard = await cli(
+      'run',
+      '--model',
+      fileURLToPath(new URL('../../fixtures/opensim/models/Tug_of_War_Millard.json', import.meta.url)),
+    );
+    expect(millard.stderr).toMatch(
+      /Millard2012EquilibriumMuscle RightMuscle: the model simulation runs Thelen2003Muscle models only for now/,
+    );
     const missing = await cli('run', '--model', '/nonexistent.osim');
     expect(missing.stderr).toMatch(/--model: cannot read '\/nonexistent.osim': ENOENT/);
+  });
+
+  it("takes a CoordinateActuator's control by name within its bounds", async () => {
+    const axes = ['rotation1', 'rotation2', 'rotation3', 'translation1', 'translation2', 'translation3'];
+    const unit = [
+      [1, 0, 0],
+      [0, 1, 0],
+      [0, 0, 1],
+      [1, 0, 0],
+      [0, 1, 0],
+      [0, 0, 1],
+    ];
+    const model = {
+      format: 'musclepose-model',
+      version: 1,
+      source: { file: 'lift.osim', modelName: 'lift' },
+      credits: 'test',
+      publications: '',
+      license: 'test',
+      gravity: [0, -9.80665, 0],
+      bodies: [{ name: 'block', mass: 2, massCenter: [0, 0, 0], inertia: [0.1, 0.1, 0.1, 0, 0, 0] }],
+      joints: [
+        {
+          name: 'rail',
+          type: 'CustomJoint',
+          parent: 'ground',
+          child: 'block',
+          parentFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+          childFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+          spatialTransform: axes.map((name, i) => ({
+            name,
+            axis: unit[i],
+            coordinates: i === 4 ? ['y'] : [],
+            function: i === 4 ? { type: 'linear', coefficients: [1, 0] } : { type: 'constant', value: 0 },
+          })),
+        },
+      ],
+      coordinates: [
+        {
+          name: 'y',
+          joint: 'rail',
+          motionType: 'translational',
+          defaultValue: 0,
+          range: [-1, 1],
+          clamped: false,
+          locked: false,
+        },
+      ],
+      muscles: [],
+      actuators: [{ name: 'lift', coordinate: 'y', optimalForce: 19.6133, minControl: -1, maxControl: 2 }],
+    };
+    const file = join(mkdtempSync(join(tmpdir(), 'musclepose-')), 'lift.json');
+    writeFileSync(file, JSON.stringify(model));
+    // 19.6133 N holds the 2 kg block up (2 g): it stays; at control 2 it rises at g.
+    const still = await cliJson<RunResult>(
+      'run',
+      '--model',
+      file,
+      '--activations',
+      '{"lift": 1}',
+      '--duration',
+      '0.5',
+      '--sample-dt',
+      '0.5',
+    );
+    expect(Math.abs(still.rows.at(-1)![1]!)).toBeLessThan(1e-9);
+    const up = await cliJson<RunResult>(
+      'run',
+      '--model',
+      file,
+      '--activations',
+      '{"lift": 2}',
+      '--duration',
+      '0.5',
+      '--sample-dt',
+      '0.5',
+    );
+    expect(up.rows.at(-1)![1]!).toBeCloseTo(0.5 * 9.80665 * 0.25, 2);
+    const bad = await cli('run', '--model', file, '--activations', '{"lift": 3}');
+    expect(bad.code).toBe(2);
+    expect(bad.stderr).toMatch(
+      /--activations.lift must be a number in \[-1, 2\] \(the CoordinateActuator's control bounds\)/,
+    );
   });
 });
