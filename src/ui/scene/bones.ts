@@ -21,6 +21,15 @@ export async function loadBones(base: string, software: boolean): Promise<BoneAs
   return decodeBoneAsset(new Uint8Array(await response.arrayBuffer()));
 }
 
+/**
+ * Whether the bones are for this layout's bodies: every body of it carries meshes of the file (the ragdoll's 13
+ * do). Another model's bodies may share a name (a torso) but not its frame: those get the capsules.
+ */
+export function bonesFit(asset: BoneAsset, layout: SimLayout): boolean {
+  const carried = new Set(asset.meshes.map((m) => m.body));
+  return layout.bodies.length > 0 && layout.bodies.every((b) => carried.has(b.name));
+}
+
 /** The meshes on the layout's bodies as one vertex list (bodies the layout lacks are left out). */
 export function boneGeometryOf(asset: BoneAsset, layout: SimLayout): BoneGeometry {
   const byBody = layout.bodies.map((b) => asset.meshes.filter((m) => m.body === b.name));

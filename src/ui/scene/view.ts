@@ -16,7 +16,7 @@ import type { BoneAsset } from '../../model/mesh/boneAsset.ts';
 import type { CameraState } from '../urlState.ts';
 import { BalanceMarkers } from './balanceMarkers.ts';
 import { BodyMeshes } from './bodies.ts';
-import { boneGeometryOf } from './bones.ts';
+import { boneGeometryOf, bonesFit } from './bones.ts';
 import { framingDistance } from './framing.ts';
 import { MUSCLE_WIDTH, MuscleLines } from './muscleLines.ts';
 import { nearestMuscle } from './picking.ts';
@@ -358,7 +358,8 @@ export class SceneView {
 
   /** The bodies as drawn: bone meshes when loaded and wanted, else the capsules. */
   private bodyMeshes(layout: SimLayout): BodyMeshes {
-    const bones = this.boneAsset && !this.simple ? boneGeometryOf(this.boneAsset, layout) : null;
+    const asset = this.boneAsset && !this.simple && bonesFit(this.boneAsset, layout) ? this.boneAsset : null;
+    const bones = asset ? boneGeometryOf(asset, layout) : null;
     const bodies = new BodyMeshes(layout, this.lights, bones ? null : this.shadow, false, bones);
     this.caster?.dispose();
     this.caster = null;

@@ -4,7 +4,7 @@ import { describe, expect, it } from 'vitest';
 import { BODY_STRIDE, type SimLayout } from '../../../src/host/protocol.ts';
 import type { BoneAsset } from '../../../src/model/mesh/boneAsset.ts';
 import { poseBones } from '../../../src/ui/scene/bodies.ts';
-import { boneGeometryOf } from '../../../src/ui/scene/bones.ts';
+import { boneGeometryOf, bonesFit } from '../../../src/ui/scene/bones.ts';
 
 const layout: SimLayout = {
   dt: 0.002,
@@ -72,5 +72,14 @@ describe('boneGeometryOf', () => {
     expect(positions[3 * 8]).toBe(5);
     expect(positions[3 * 8 + 1]).toBe(1);
     expect(positions[1]).toBe(0);
+  });
+});
+
+describe('bonesFit', () => {
+  it('fits a layout whose every body carries bones, not one with a body the file does not know', () => {
+    expect(bonesFit(asset, layout)).toBe(true);
+    const other = { ...layout, bodies: [...layout.bodies, { name: 'r_ulna_radius_hand', shapes: [] }] };
+    expect(bonesFit(asset, other)).toBe(false);
+    expect(bonesFit(asset, { ...layout, bodies: [] })).toBe(false);
   });
 });
