@@ -143,7 +143,7 @@ async function touch(
   });
 }
 
-test('orbit and zoom by touch, orbit by mouse, and the reset view frames the body again', async ({
+test('orbit and zoom by touch, orbit and pan by mouse, and the reset views frame the body again', async ({
   page,
 }) => {
   await page.setViewportSize({ width: 900, height: 1100 });
@@ -188,8 +188,20 @@ test('orbit and zoom by touch, orbit by mouse, and the reset view frames the bod
   await page.mouse.up();
   await expect.poll(async () => (await cameraInUrl(page))!.join()).not.toBe(beforeMouse.join());
 
-  // Reset: the framing from the start again, the whole body in view.
-  await page.getByTestId('reset-view').click();
+  // A right-button drag pans: camera and target move together, the distance kept.
+  const beforePan = (await cameraInUrl(page))!;
+  await page.mouse.move(cx, cy);
+  await page.mouse.down({ button: 'right' });
+  await page.mouse.move(cx + 80, cy + 60, { steps: 6 });
+  await page.mouse.up({ button: 'right' });
+  await expect
+    .poll(async () => (await cameraInUrl(page))!.slice(3).join())
+    .not.toBe(beforePan.slice(3).join());
+  const panned = (await cameraInUrl(page))!;
+  expect(Math.abs(distance(panned) - distance(beforePan))).toBeLessThan(0.005);
+
+  // Reset (the panel's button): the framing from the start again, the whole body in view.
+  await page.locator('[data-role="reset-view"] button').click();
   await expect.poll(async () => (await cameraInUrl(page))!.join()).toBe(framed.join());
   const rows = await boneRows(page);
   expect((rows.bottom - rows.top) / rows.height).toBeGreaterThan(0.5);
