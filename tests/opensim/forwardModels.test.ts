@@ -7,8 +7,9 @@
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
+import type { AnyModel } from '../../src/model/schema.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
-import { loadFixtureModel } from '../helpers/model.ts';
+import { loadFixtureModel, loadRepoModel } from '../helpers/model.ts';
 
 interface Case {
   name: string;
@@ -41,8 +42,8 @@ const DEG = 180 / Math.PI;
 /** Per unheld coordinate: our mean over the last 0.5 s minus OpenSim's, rad or m. */
 async function lastHalfSecondErrors(
   c: Case,
+  model: AnyModel = loadFixtureModel(c.model.replace(/\.osim$/, '')),
 ): Promise<{ name: string; error: number; translational: boolean }[]> {
-  const model = loadFixtureModel(c.model.replace(/\.osim$/, ''));
   const sim = await ModelSimulation.create(model, { hold: c.locked, excitations: c.excitations });
   const held = new Set([...c.locked, ...model.coordinates.filter((x) => x.locked).map((x) => x.name)]);
   const every = Math.round(0.01 / sim.dt);
@@ -88,6 +89,52 @@ describe('agreement with OpenSim forward dynamics, any model', () => {
         if (e.translational) expect(Math.abs(e.error) * 1000, e.name).toBeLessThan(bound.mm);
         else expect(Math.abs(e.error) * DEG, e.name).toBeLessThan(bound.deg);
       }
+    });
+  }
+});
+
+// gait2392 itself body for body (its 12 bodies, not the ragdoll) against forward.json's OpenSim runs (pelvis,
+// lumbar, subtalar, mtp locked). The seed experiment is left out: there OpenSim's knee hyperextends to 21 deg,
+// past its +10 deg range, where the project's quadriceps paths leave OpenSim's (vas_int_r at +17 deg: 0.1701
+// against 0.1660 m; the geometry fixtures stay within the ranges) and the model simulation's knee goes to 42 deg.
+const gait2392 = JSON.parse(
+  readFileSync(fileURLToPath(new URL('../fixtures/opensim/forward.json', import.meta.url)), 'utf8'),
+) as {
+  settings: { duration_s: number; locked_coordinates: string[]; free_coordinates: string[] };
+  patterns: {
+    name: string;
+    excitations: Record<string, number>;
+    last_half_second_mean: Record<string, number>;
+  }[];
+};
+/** Measured worst (deg): passive 0.20, hamstrings 1.87 and iliopsoas 1.65 (hip rotation R), sartorius-gracilis 0.17, soleus 0.21. */
+const GAIT2392_BOUNDS: Readonly<Record<string, number>> = {
+  passive: 0.3,
+  hamstrings: 2.0,
+  sartorius_gracilis: 0.3,
+  iliopsoas: 1.8,
+  soleus: 0.3,
+};
+
+describe('agreement with OpenSim forward dynamics, gait2392 body for body', () => {
+  for (const [name, bound] of Object.entries(GAIT2392_BOUNDS)) {
+    it(`${name}: last 0.5 s means of hips, knees and ankles within ${bound} deg`, async () => {
+      const p = gait2392.patterns.find((x) => x.name === name)!;
+      const errors = await lastHalfSecondErrors(
+        {
+          name,
+          model: 'gait2392',
+          locked: gait2392.settings.locked_coordinates,
+          excitations: p.excitations,
+          columns: [],
+          translational: [],
+          last_half_second_mean: p.last_half_second_mean,
+        },
+        loadRepoModel(),
+      );
+      const compared = errors.filter((e) => gait2392.settings.free_coordinates.includes(e.name));
+      expect(compared.map((e) => e.name).sort()).toEqual([...gait2392.settings.free_coordinates].sort());
+      for (const e of compared) expect(Math.abs(e.error) * DEG, e.name).toBeLessThan(bound);
     });
   }
 });
