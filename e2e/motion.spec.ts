@@ -205,6 +205,13 @@ test("a link's motion= opens the walk, and a file dropped on the page opens too"
   });
   await expect.poll(() => motionTime(page)).toBe(0.5);
   expect(await coordinate(page, 'knee_angle_r')).toBeCloseTo((-0.75 * 180) / Math.PI, 9);
+  // A new link without a motion gives the body back to the simulation.
+  await page.evaluate(() => {
+    window.location.hash = '#a=sar_r:0.5&pelvis=fixed&preset=seed';
+  });
+  await expect(message).toContainText('Motion closed');
+  await expect(page.getByTestId('motion-scrub')).toBeHidden();
+  await expect.poll(() => simTime(page), { timeout: 20_000 }).toBeGreaterThan(0.2);
 });
 
 test('our own exported .mot and .sto open by the file button and play the run back: the readouts are the run', async ({

@@ -459,6 +459,11 @@ export class App {
     this.client.send({ type: 'restart', run: this.run() });
     this.writeUrlNow();
     if (this.state.motion !== null) this.openMotionUrl(this.state.motion);
+    else if (this.timeline.isOpen) {
+      // A link without a motion: the body is the simulation's again.
+      this.client.send({ type: 'closeMotion' });
+      this.timeline.closed();
+    }
   }
 
   /** The state's colour scale on the muscle lines (redrawn now, paused or not), the panel and the page. */

@@ -160,6 +160,11 @@ export class Timeline {
     on(close, 'click', () => events.close());
   }
 
+  /** Whether a motion is open (its controls showing). */
+  get isOpen(): boolean {
+    return !this.controls.hidden;
+  }
+
   /** A motion opened: the controls for its span, and the line on what is played. */
   setMotion(info: MotionInfo): void {
     this.controls.hidden = false;
