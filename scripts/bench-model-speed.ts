@@ -1,0 +1,177 @@
+// Real-time factor of a model simulated headless (src/sim/modelSimulation.ts) and what one step costs: the
+// wrapped muscles' geometry (of it, WrappedPath's own wrapping), the straight paths, the muscles' dynamics and
+// Rapier's step. Defaults: arm26 and Moco's subject_walk_scaled (Rajagopal 2016 scaled: 22 bodies, 80 muscles,
+// 44 wrap objects), both as tests/fixtures/opensim/models/ ships them; any other model by path (.json as
+// shipped there, or .osim). A floating root is held (pelvis fixed), every muscle excited at 0.2.
+// Where ModelSimulation refuses the model, the refusal is printed; with --stand-in the bench then changes the
+// model as each refusal asks and times what runs (a model of the same size, not the model itself): couplers
+// dropped with their dependent coordinates held, a joint the construction refuses held, Thelen's default shape
+// (OpenSim 4.6 Thelen2003Muscle's defaults) given to muscles of other classes that lack it (their own class
+// still steps them). Prints, never asserts.
+// Usage: npx tsx scripts/bench-model-speed.ts [--seconds S] [--stand-in] [MODEL.json|MODEL.osim ...]
+import { readFileSync } from 'node:fs';
+import { loadavg } from 'node:os';
+import { fileURLToPath } from 'node:url';
+import { parseAnyModel } from '../src/model/load.ts';
+import { MuscleSet } from '../src/model/muscle/muscleSet.ts';
+import { parseOsim } from '../src/model/osim/parse.ts';
+import { WrappedPath } from '../src/model/path/wrap/wrappedPath.ts';
+import { MuscleGeometry } from '../src/model/ragdoll/muscleGeometry.ts';
+import { type AnyModel, jointCoordinateNames } from '../src/model/schema.ts';
+import { ModelSimulation } from '../src/sim/modelSimulation.ts';
+
+const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
+const args = process.argv.slice(2);
+const flag = (name: string, fallback: string) => {
+  const i = args.indexOf(`--${name}`);
+  return i >= 0 ? args[i + 1]! : fallback;
+};
+const seconds = Number(flag('seconds', '1'));
+if (!(seconds > 0)) throw new Error(`--seconds must be a positive number, got ${flag('seconds', '')}`);
+const standIn = args.includes('--stand-in');
+const files = args.filter((a, i) => !a.startsWith('--') && args[i - 1] !== '--seconds');
+const models = files.length
+  ? files
+  : ['arm26.json', 'subject_walk_scaled.json'].map((f) => here(`../tests/fixtures/opensim/models/${f}`));
+const print = (line: string) => process.stdout.write(`${line}\n`);
+
+function load(file: string): AnyModel {
+  const text = readFileSync(file, 'utf8');
+  return file.endsWith('.osim') ? parseOsim(text, file) : parseAnyModel(JSON.parse(text));
+}
+
+// Thelen2003Muscle's defaults as OpenSim 4.6 reports them (src/model/osim/muscles.ts THELEN_DEFAULTS).
+const THELEN_SHAPE = {
+  fmaxTendonStrain: 0.04,
+  fmaxMuscleStrain: 0.6,
+  kShapeActive: 0.45,
+  kShapePassive: 5,
+  af: 0.25,
+  flen: 1.4,
+  fvLinearExtrapThreshold: 0.95,
+};
+
+/** One change a refusal asks for, or null when the bench knows none. */
+function standInFor(
+  model: AnyModel,
+  message: string,
+  hold: string[],
+): { model: AnyModel; change: string } | null {
+  if (/^CoordinateCouplerConstraint /.test(message) && model.constraints?.length) {
+    hold.push(...model.constraints.map((c) => c.dependent));
+    return {
+      model: { ...model, constraints: [] },
+      change: `couplers dropped, held: ${model.constraints.map((c) => c.dependent).join(', ')}`,
+    };
+  }
+  const joint = /^joint (\S+): its free coordinates \(([^)]*)\)/.exec(message);
+  if (joint) {
+    const names = joint[2]!.split(',').map((s) => s.trim());
+    hold.push(...names);
+    return { model, change: `joint ${joint[1]} held (${names.join(', ')})` };
+  }
+  if (/: Flen must exceed 1$/.test(message)) {
+    return {
+      model: { ...model, muscles: model.muscles.map((m) => ({ ...THELEN_SHAPE, ...m })) } as AnyModel,
+      change: "Thelen's default shape given to the muscles lacking it",
+    };
+  }
+  return null;
+}
+
+/** Accumulated milliseconds per part, by wrapping methods of a class's prototype or an instance. */
+const spent: Record<string, number> = {};
+function timed(target: object, method: string, part: string): void {
+  const o = target as Record<string, (...a: unknown[]) => unknown>;
+  const original = o[method]!;
+  spent[part] = 0;
+  o[method] = function (this: unknown, ...a: unknown[]) {
+    const t0 = performance.now();
+    const r = original.apply(this, a);
+    spent[part] = spent[part]! + performance.now() - t0;
+    return r;
+  };
+}
+let instrumented = false;
+function instrument(sim: ModelSimulation): void {
+  if (!instrumented) {
+    timed(ModelSimulation.prototype, 'updateLengths', 'lengths');
+    timed(MuscleGeometry.prototype, 'updateLengths', 'straight');
+    timed(MuscleGeometry.prototype, 'applyTensions', 'straightForces');
+    timed(WrappedPath.prototype, 'compute', 'wrap');
+    timed(WrappedPath.prototype, 'forces', 'wrapForces');
+    timed(MuscleSet.prototype, 'step', 'muscles');
+    instrumented = true;
+  }
+  timed((sim as unknown as { rw: object }).rw, 'step', 'rapier');
+}
+
+async function create(file: string): Promise<{ sim: ModelSimulation; changes: string[] } | string> {
+  let model = load(file);
+  // A root joint of six coordinates floats: held, as the forward fixtures lock the pelvis.
+  const root = model.joints.find((j) => !model.joints.some((k) => k.child === j.parent));
+  const rootCoordinates = root ? jointCoordinateNames(root) : [];
+  const hold = rootCoordinates.length === 6 ? [...rootCoordinates] : [];
+  const changes: string[] = [];
+  for (let attempt = 0; attempt < 8; attempt++) {
+    try {
+      const sim = await ModelSimulation.create(model, { hold: [...new Set(hold)] });
+      return { sim, changes };
+    } catch (e) {
+      const message = e instanceof Error ? e.message.split('\n')[0]! : String(e);
+      print(`  ModelSimulation refuses${changes.length ? ' the stand-in' : ''}: ${message}`);
+      const next = standIn ? standInFor(model, message, hold) : null;
+      if (next === null)
+        return standIn ? 'no stand-in for that refusal' : 'run with --stand-in to time a stand-in';
+      model = next.model;
+      changes.push(next.change);
+    }
+  }
+  return 'too many refusals';
+}
+
+print(
+  `load average ${loadavg()
+    .map((x) => x.toFixed(2))
+    .join(' ')} (2 cores)`,
+);
+for (const file of models) {
+  print(file.replace(/.*\//, ''));
+  const made = await create(file);
+  if (typeof made === 'string') {
+    print(`  skipped (${made})`);
+    continue;
+  }
+  const { sim, changes } = made;
+  if (changes.length) print(`  stand-in, not the model: ${changes.join('; ')}`);
+  for (const m of sim.muscleNames) sim.setExcitation(m, 0.2);
+  const steps = Math.max(1, Math.round(seconds / sim.dt));
+  sim.step(Math.max(1, Math.round(0.1 / sim.dt))); // warm-up
+  const c0 = process.cpuUsage();
+  const t0 = performance.now();
+  sim.step(steps);
+  const wall = (performance.now() - t0) / 1000;
+  const cpu = process.cpuUsage(c0);
+  const cpuSeconds = (cpu.user + cpu.system) / 1e6;
+  const simulated = steps * sim.dt;
+  print(
+    `  rtf ${(simulated / wall).toFixed(2)} wall, ${(simulated / cpuSeconds).toFixed(2)} cpu ` +
+      `(${steps} steps of ${sim.dt * 1000} ms, ${((wall / steps) * 1e6).toFixed(0)} us/step wall)`,
+  );
+  // The split, timed apart: the timers' own cost stays out of the real-time factor above.
+  instrument(sim);
+  for (const k of Object.keys(spent)) spent[k] = 0;
+  const t1 = performance.now();
+  sim.step(steps);
+  const total = performance.now() - t1;
+  const us = (ms: number) => `${((ms / steps) * 1000).toFixed(0)} us`;
+  const s = spent as Record<string, number>;
+  const wrapped = s.lengths! - s.straight!;
+  print(
+    `  per step (instrumented, ${us(total)}): wrapped muscles' geometry ${us(wrapped)} ` +
+      `(WrappedPath compute ${us(s.wrap!)}, forces ${us(s.wrapForces!)}), straight paths ` +
+      `${us(s.straight! + s.straightForces!)}, muscles ${us(s.muscles!)}, Rapier ${us(s.rapier!)}, ` +
+      `rest ${us(total - s.lengths! - s.straightForces! - s.muscles! - s.rapier!)}`,
+  );
+  sim.free();
+}
