@@ -16,6 +16,7 @@ import {
 import { add, copy, cross, distSqr, dot, norm, set, sub, type V3, v3 } from './vec.ts';
 import {
   closestPointOnLine,
+  closestPointOnUnitLine,
   distanceSquaredPointToLine,
   dsign,
   intersectLineSegPlane,
@@ -78,7 +79,9 @@ export interface CylinderShape {
 /**
  * Wraps the segment p1-p2 (in the cylinder's frame) over it. Writes r1, r2, the surface length and points
  * into `result`; returns the WrapAction. `fine`: refine the tangent points (the path has several wraps, or
- * the cylinder is the torus's, which OpenSim builds without a model).
+ * the cylinder is the torus's, which OpenSim builds without a model). `surface`: with `fine`, keep OpenSim's
+ * surface points every 2 mm (the torus turns them into its own frame); without it the refined helix is kept
+ * for drawing (helixTurn, helixRise) with its first point, and the points no result reads are not computed.
  */
 export function wrapCylinder(
   shape: CylinderShape,
@@ -86,6 +89,7 @@ export function wrapCylinder(
   p2: V3,
   result: WrapResult,
   fine: boolean,
+  surface = true,
 ): { action: WrapAction; flag: boolean } {
   const radius = shape.radius;
   const rSquared = radius * radius;
@@ -120,8 +124,8 @@ export function wrapCylinder(
     }
   }
 
-  closestPointOnLine(p1, P0, DN, p11);
-  closestPointOnLine(p2, P0, DN, p22);
+  closestPointOnUnitLine(p1, P0, DN, p11);
+  closestPointOnUnitLine(p2, P0, DN, p22);
 
   // tangent point candidates r1a, r1b from p1
   sub(vv, p1, p11);
@@ -219,7 +223,7 @@ export function wrapCylinder(
   // the apex point, by the ratio of the p1-p11 and p2-p22 distances
   const t = p11Dist / (p11Dist + p22Dist);
   for (let i = 0; i < 3; i++) mpt[i] = p1[i]! + t * (p2[i]! - p1[i]!);
-  closestPointOnLine(mpt, P0, DN, axispt);
+  closestPointOnUnitLine(mpt, P0, DN, axispt);
 
   // normal of the plane through p1, p2, axispt
   sub(l1, p1, axispt);
@@ -274,7 +278,7 @@ export function wrapCylinder(
     return out;
   }
 
-  makeSpiralPath(radius, p1, p2, longWrap, result, fine);
+  makeSpiralPath(radius, p1, p2, longWrap, result, fine, surface);
   out.flag = true;
   out.action = returnCode;
   return out;
@@ -330,6 +334,7 @@ function makeSpiralPath(
   farSideWrap: boolean,
   result: WrapResult,
   fine: boolean,
+  surface: boolean,
 ): void {
   const sense = farSideWrap ? -1.0 : 1.0;
   let iterations = 0;
@@ -337,8 +342,8 @@ function makeSpiralPath(
   const r2 = result.r2;
   for (;;) {
     result.clearSurface();
-    closestPointOnLine(r1, P0, DN, s1a);
-    closestPointOnLine(r2, P0, DN, s2a);
+    closestPointOnUnitLine(r1, P0, DN, s1a);
+    closestPointOnUnitLine(r2, P0, DN, s2a);
     const axialDist = dot(sub(sc, s2a, s1a), DN);
     sub(su, r1, s1a);
     sub(sv, r2, s2a);
@@ -376,9 +381,17 @@ function makeSpiralPath(
           break;
         }
       }
+      // past the refinement the remaining points are drawing only: the helix stands for them
+      if (i === 1 && !surface) break;
       result.appendSurface(wrapPt[0]!, wrapPt[1]!, wrapPt[2]!);
     }
-    if (!restart) return;
+    if (!restart) {
+      if (!surface) {
+        result.helixTurn = sense * theta;
+        result.helixRise = axialDist;
+      }
+      return;
+    }
   }
 }
 
@@ -389,17 +402,26 @@ const w1a = v3();
 const p1w1Int = v3();
 const p1aw1aInt = v3();
 
+/**
+ * Whether |acos(a) - acos(b)| > TANGENCY_THRESHOLD is certain without evaluating acos: |d acos / dx| >= 1 on
+ * [-1, 1], so the angles lie at least |a - b| apart, and libm's acos (within an ulp, about 4e-16 near pi) cannot
+ * close a margin of 1e-12. Outside [-1, 1] acos is NaN and the comparison false, so those are left to it.
+ */
+function certainlyApart(a: number, b: number): boolean {
+  return Math.abs(a) <= 1 && Math.abs(b) <= 1 && Math.abs(a - b) > TANGENCY_THRESHOLD + 1e-12;
+}
+
 /** WrapCylinder::_adjust_tangent_point: slides r1 along the axis until p1-r1 is tangent to within 0.1 deg. */
 function adjustTangentPoint(pt1: V3, r1: V3, w1: V3): boolean {
   sub(prVec, r1, pt1);
   sub(rwVec, w1, r1);
   normalizeOrZero(prVec, prVec);
   normalizeOrZero(rwVec, rwVec);
-  const alpha = acos(dot(prVec, DN));
-  const omega = acos(dot(rwVec, DN));
-  if (Math.abs(alpha - omega) > TANGENCY_THRESHOLD) {
-    closestPointOnLine(pt1, r1, DN, p1a);
-    closestPointOnLine(w1, r1, DN, w1a);
+  const ca = dot(prVec, DN);
+  const cw = dot(rwVec, DN);
+  if (certainlyApart(ca, cw) || Math.abs(acos(ca) - acos(cw)) > TANGENCY_THRESHOLD) {
+    closestPointOnUnitLine(pt1, r1, DN, p1a);
+    closestPointOnUnitLine(w1, r1, DN, w1a);
     intersectLines(pt1, w1, p1a, w1a, p1w1Int, p1aw1aInt);
     for (let i = 0; i < 3; i++) r1[i] = r1[i]! + 1.5 * (p1aw1aInt[i]! - r1[i]!);
     return true;

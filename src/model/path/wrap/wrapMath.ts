@@ -64,6 +64,20 @@ export function closestPointOnLine(pt: V3, linePt: V3, line: V3, closest: V3): n
   return t / mag2;
 }
 
+/**
+ * closestPointOnLine for a line direction that normalizeOrZero leaves as it is, bit for bit (a unit axis such
+ * as (0, 0, 1)): the same doubles without normalizing the direction again (its magnitude 1 divides t exactly).
+ */
+export function closestPointOnUnitLine(pt: V3, linePt: V3, unitLine: V3, closest: V3): number {
+  const a = sub(t1, pt, linePt);
+  const mag = normalizeOrZero(a, a);
+  const t = dot(a, unitLine) * mag;
+  closest[0] = linePt[0]! + t * unitLine[0]!;
+  closest[1] = linePt[1]! + t * unitLine[1]!;
+  closest[2] = linePt[2]! + t * unitLine[2]!;
+  return t;
+}
+
 /** The parameters IntersectLines found (s along p1->p2, t along p3->p4, both in units of the segments). */
 export const lines = { s: 0, t: 0 };
 

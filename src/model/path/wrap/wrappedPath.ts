@@ -538,8 +538,9 @@ export class WrappedPath {
     let action: WrapAction;
     switch (ws.kind) {
       case KIND_CYLINDER:
-        // headless OpenSim draws no path, so a single wrap's helix is one chord, unrefined
-        action = wrapCylinder(ws, la, lb, wr, !wr.singleWrap).action;
+        // headless OpenSim draws no path, so a single wrap's helix is one chord, unrefined; the refined helix of
+        // several wraps is kept for drawing rather than as OpenSim's 2 mm surface points
+        action = wrapCylinder(ws, la, lb, wr, !wr.singleWrap, false).action;
         break;
       case KIND_SPHERE:
         action = wrapSphere(ws, la, lb, wr);

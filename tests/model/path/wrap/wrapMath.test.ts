@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import {
   closestPointOnLine,
+  closestPointOnUnitLine,
   distanceSquaredPointToLine,
   dsign,
   intersectLineSegPlane,
@@ -24,6 +25,23 @@ describe('WrapMath', () => {
     // parallel lines have no answer: NaN parameters
     expect(intersectLines(v(0, 0, 0), v(1, 0, 0), v(0, 1, 0), v(2, 1, 0), a, b)).toBe(false);
     expect(lines.s).toBeNaN();
+  });
+
+  it('projects on a unit axis as closestPointOnLine does, bit for bit', () => {
+    const axis = v(0, 0, 1);
+    const a = v(0, 0, 0);
+    const b = v(0, 0, 0);
+    let seed = 7;
+    const rnd = () => {
+      seed = (seed * 16807) % 2147483647;
+      return seed / 2147483647 - 0.5;
+    };
+    for (let k = 0; k < 200; k++) {
+      const pt = v(rnd(), rnd(), rnd());
+      const at = v(rnd(), rnd(), rnd());
+      expect(closestPointOnUnitLine(pt, at, axis, a)).toBe(closestPointOnLine(pt, at, axis, b));
+      expect(Array.from(a)).toEqual(Array.from(b));
+    }
   });
 
   it('projects a point on a line, with t in units of the line vector', () => {

@@ -124,9 +124,20 @@ describe('WrappedPath', () => {
     expect(net).toBeLessThan(1e-15);
   });
 
-  it('draws a headless cylinder wrap along the helix it measured, from r1 to r2 on the surface', () => {
+  it.each([
+    ['a headless cylinder wrap, unrefined', false],
+    ['a refined cylinder wrap of a path with two wraps', true],
+  ])('draws %s along the helix it measured, from r1 to r2 on the surface', (_, twoWraps) => {
     const lifted = new Float64Array([P1[0], P1[1], -0.02, P2[0], P2[1], 0.03]);
-    const wp = new WrappedPath([{ pathWrap: wrapOf('c'), object: cylinder(), body: 0 }], [0, 1]);
+    // a second cylinder far off the path: the first then refines its tangent points (several wraps)
+    const far = { ...cylinder(), name: 'd', translation: [1, 1, 1] };
+    const wp = new WrappedPath(
+      [
+        { pathWrap: wrapOf('c'), object: cylinder(), body: 0 },
+        ...(twoWraps ? [{ pathWrap: wrapOf('d'), object: far, body: 0 }] : []),
+      ],
+      [0, 1],
+    );
     wp.compute(lifted, null, IDENTITY_POSES);
     const out = new Float64Array(3 * 100);
     const n = wp.surfacePoints(0, out);
