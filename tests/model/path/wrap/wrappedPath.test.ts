@@ -130,7 +130,7 @@ describe('WrappedPath', () => {
   ])('draws %s along the helix it measured, from r1 to r2 on the surface', (_, twoWraps) => {
     const lifted = new Float64Array([P1[0], P1[1], -0.02, P2[0], P2[1], 0.03]);
     // a second cylinder far off the path: the first then refines its tangent points (several wraps)
-    const far = { ...cylinder(), name: 'd', translation: [1, 1, 1] };
+    const far: WrapObject = { ...cylinder(), name: 'd', translation: [1, 1, 1] };
     const wp = new WrappedPath(
       [
         { pathWrap: wrapOf('c'), object: cylinder(), body: 0 },
