@@ -2,12 +2,13 @@
 // engine (not from forward kinematics) into preallocated flat arrays. This file wires the parts together:
 // the lookup tables built once from the Model (tables.ts), the per-step state the passes write (state.ts),
 // and the passes: full (fullPass.ts: every point, as the readable API geometry.ts places them), lean
-// (leanPass.ts: the physics step's, no points placed inside one body, the points computed on first read),
+// (leanPass.ts: the physics step's, no points placed inside one body, the points computed on first read), the
+// wrapping muscles' (wrapPass.ts: their WrappedPaths, after either),
 // speeds (speeds.ts), and the force accumulations (wrenches.ts, generalizedForces.ts). Every pass places
 // points by placement.ts and measures segments by segment.ts.
 
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../kinematics/layout.ts';
-import type { Model } from '../schema.ts';
+import type { AnyModel } from '../schema.ts';
 import { fullPass } from './fullPass.ts';
 import { generalizedForceAccumulation } from './generalizedForces.ts';
 import { leanPass } from './leanPass.ts';
@@ -15,6 +16,7 @@ import { evaluateLocals } from './placement.ts';
 import { speedsPass } from './speeds.ts';
 import { pathState, takeInputs } from './state.ts';
 import { pathTables } from './tables.ts';
+import { wrapPass } from './wrapPass.ts';
 import { wrenchAccumulation } from './wrenches.ts';
 
 export { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE };
@@ -25,8 +27,9 @@ export interface CompiledPaths {
   readonly bodyOrder: readonly string[];
   readonly coordinateOrder: readonly string[];
   /**
-   * Point slots: muscle m owns slots first[m] .. first[m] + capacity[m] - 1 (capacity = its path points);
-   * after update() its active points fill the first count[m] of them, in path order.
+   * Point slots: muscle m owns slots first[m] .. first[m] + capacity[m] - 1 (capacity = its path points, and two
+   * tangent points per wrap); after update() its active points fill the first count[m] of them, in path order
+   * (a wrapping muscle's: its wrapped path, tangent points included, index -1).
    */
   readonly first: Int32Array;
   readonly capacity: Int32Array;
@@ -35,9 +38,12 @@ export interface CompiledPaths {
   readonly points: Float64Array;
   /** Per slot: index into bodyOrder of the point's body (-1: ground, which takes no force). */
   readonly pointBody: Int32Array;
-  /** Per slot: index of the point in the muscle's path (schema Muscle.path). */
+  /** Per slot: index of the point in the muscle's path (schema Muscle.path); -1 for a tangent point. */
   readonly pointIndex: Int32Array;
-  /** Per slot: the force on the point per newton of tension (xyz; each segment pulls its ends together). */
+  /**
+   * Per slot: the force on the point per newton of tension (xyz; each segment pulls its ends together; on a
+   * wrapped path OpenSim's produceForces, zero inside one body's run of points).
+   */
   readonly directions: Float64Array;
   /** Per muscle: MTU length (m). */
   readonly lengths: Float64Array;
@@ -76,7 +82,7 @@ export interface CompiledPaths {
  * coordinate a conditional or moving point reads, must be listed.
  */
 export function compilePaths(
-  model: Model,
+  model: AnyModel,
   bodyOrder: readonly string[],
   coordinateOrder: readonly string[],
 ): CompiledPaths {
@@ -89,10 +95,15 @@ export function compilePaths(
   const speeds = speedsPass(tables, state);
   const wrenches = wrenchAccumulation(state);
   const generalizedForces = generalizedForceAccumulation(tables, state);
+  const wraps = wrapPass(tables, state);
 
   /** The points of the last inputs, by a full pass that keeps the lean pass's lengths, if they are stale. */
   function freshPoints(): void {
-    if (!state.pointsFresh && state.updated) full(false);
+    if (!state.pointsFresh && state.updated) {
+      full(false);
+      // The full pass rewrote the crossings and moving points without the wrapping muscles': theirs again.
+      wraps.emit();
+    }
   }
 
   function requireUpdate(what: string): void {
@@ -131,11 +142,15 @@ export function compilePaths(
       takeInputs(state, bodyPoses, q);
       evaluateLocals(tables, state);
       full(true);
+      wraps.compute();
+      wraps.emit();
     },
     updateLengths(bodyPoses, q) {
       takeInputs(state, bodyPoses, q);
       evaluateLocals(tables, state);
       lean();
+      wraps.compute();
+      wraps.emit();
     },
     updateSpeeds(bodyVelocities, qdot) {
       requireUpdate('updateSpeeds');

@@ -19,12 +19,24 @@ import type { PathTables } from './tables.ts';
 export function fullPass(tables: PathTables, state: PathState): (fromInputs: boolean) => void {
   return function full(fromInputs: boolean): void {
     // Locals, not the closure's: V8 reloads those inside the loop.
-    const { nMuscles, first, capacity, kind, body, conditionCoordinate, conditionLo, conditionHi } = tables;
+    const {
+      nMuscles,
+      isWrapped,
+      first,
+      capacity,
+      kind,
+      body,
+      conditionCoordinate,
+      conditionLo,
+      conditionHi,
+    } = tables;
     const { rotations, poses, q, local, points, directions, pointBody, pointIndex } = state;
     const { count, lengths, movingDirection } = state;
     let nc = 0;
     let nm = 0;
     for (let m = 0; m < nMuscles; m++) {
+      // A wrapping muscle's slots are wrapPass.ts's.
+      if (isWrapped[m] === 1) continue;
       const start = first[m]!;
       let slot = start;
       let length = 0;

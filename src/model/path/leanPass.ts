@@ -20,12 +20,14 @@ import type { PathTables } from './tables.ts';
 export function leanPass(tables: PathTables, state: PathState): () => void {
   return function lean(): void {
     // Locals, not the closure's: V8 reloads those inside the loop.
-    const { nMuscles, first, capacity, kind, body, restFirst, restLength, placeable } = tables;
+    const { nMuscles, isWrapped, first, capacity, kind, body, restFirst, restLength, placeable } = tables;
     const { conditionCoordinate, conditionLo, conditionHi } = tables;
     const { rotations, poses, q, local, lengths, movingDirection } = state;
     let nc = 0;
     let nm = 0;
     for (let m = 0; m < nMuscles; m++) {
+      // A wrapping muscle's slots are wrapPass.ts's.
+      if (isWrapped[m] === 1) continue;
       const start = first[m]!;
       let length = 0;
       // The previous active point: source index (-1: none yet), kind, body; if placeable, its offset from its

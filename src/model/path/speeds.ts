@@ -35,8 +35,10 @@ export function speedsPass(
         let vx = bodyVelocities[w]! + wy * rz - wz * ry;
         let vy = bodyVelocities[w + 1]! + wz * rx - wx * rz;
         let vz = bodyVelocities[w + 2]! + wx * ry - wy * rx;
-        const s = start + pointIndex[slot]!;
-        if (kind[s] === MOVING) {
+        // A tangent point (index -1, a wrapped path's) moves with its wrap object's body only.
+        const index = pointIndex[slot]!;
+        const s = start + index;
+        if (index >= 0 && kind[s] === MOVING) {
           // d(location)/dt in the body: the slopes the last pass evaluated at these coordinates, times qdot
           // (CompiledPoint.localVelocity's product, with the same bits).
           const j = 3 * movingIndex[s]!;

@@ -56,6 +56,13 @@ export interface PathState {
 
   /** Scratch: one rotated vector. */
   readonly moved: Float64Array;
+  /**
+   * Wrapping: every body's pose as WrappedPath reads it (12 per body + 1, ground first); per wrapping muscle
+   * (tables.wrapped order) its path points in ground and which are active, which its WrappedPath keeps reading.
+   */
+  readonly wrapPoses: Float64Array;
+  readonly wrapPoints: readonly Float64Array[];
+  readonly wrapActive: readonly boolean[][];
 }
 
 export function pathState(tables: PathTables): PathState {
@@ -92,7 +99,19 @@ export function pathState(tables: PathTables): PathState {
     updated: false,
     pointsFresh: false,
     moved: new Float64Array(3),
+    wrapPoses: groundFirst(nBodies),
+    wrapPoints: tables.wrapped.map((w) => new Float64Array(3 * w.points)),
+    wrapActive: tables.wrapped.map((w) => new Array<boolean>(w.points).fill(false)),
   };
+}
+
+/** 12 per body and ground first (identity rotation, origin 0). */
+function groundFirst(nBodies: number): Float64Array {
+  const out = new Float64Array(12 * (nBodies + 1));
+  out[0] = 1;
+  out[4] = 1;
+  out[8] = 1;
+  return out;
 }
 
 /** Copies the inputs and makes the rotation matrices; the points are stale until a full pass. */

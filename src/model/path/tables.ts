@@ -4,9 +4,10 @@
 // A source point is one entry of a muscle's schema path; muscle m owns source points first[m] ..
 // first[m] + capacity[m] - 1, and the same indices are its point slots in the per-step state.
 import { FunctionBank } from '../function/functionBank.ts';
-import type { Model } from '../schema.ts';
+import type { AnyModel } from '../schema.ts';
 import { CONDITIONAL, CompiledPoint, MOVING } from './point.ts';
 import { segment } from './segment.ts';
+import { type WrapEntry, WrappedPath } from './wrap/wrappedPath.ts';
 
 export interface PathTables {
   readonly muscles: readonly string[];
@@ -53,6 +54,20 @@ export interface PathTables {
   readonly movingArgument: Int32Array;
   /** Per source point (3 each): the coordinates a moving point follows, each once (-1 padded). */
   readonly movingCoordinates: Int32Array;
+  /** Per muscle: whether it wraps (its slots then hold its wrapped path: wrapPass.ts, not the other passes). */
+  readonly isWrapped: Uint8Array;
+  /** The wrapping muscles, in muscle order. */
+  readonly wrapped: readonly WrappedMuscle[];
+}
+
+/**
+ * A muscle with path wraps: its WrappedPath (bodies numbered bodyOrder index + 1, 0 for ground) and how many path
+ * points it has; its capacity holds those and two tangent points per wrap (padded source points, never read).
+ */
+export interface WrappedMuscle {
+  readonly muscle: number;
+  readonly points: number;
+  readonly path: WrappedPath;
 }
 
 /**
@@ -61,7 +76,7 @@ export interface PathTables {
  * conditional or moving point reads, must be listed.
  */
 export function pathTables(
-  model: Model,
+  model: AnyModel,
   bodyOrder: readonly string[],
   coordinateOrder: readonly string[],
 ): PathTables {
@@ -84,18 +99,32 @@ export function pathTables(
   const capacity = new Int32Array(nMuscles);
   const compiled: CompiledPoint[] = [];
   const bodies: number[] = [];
+  const wrapped: WrappedMuscle[] = [];
+  // Stands for a tangent point's slot in the source arrays: a fixed point on ground that no pass reads.
+  const padding = CompiledPoint.of(
+    { type: 'fixed', name: 'tangent point', body: 'ground', location: [0, 0, 0] },
+    coordinateOf,
+  );
   model.muscles.forEach((m, k) => {
-    // A Model's muscles have no wraps (isThelenModel); one that came with some would be measured straight here.
-    const wraps = (m as { wraps?: readonly unknown[] }).wraps;
-    if (wraps && wraps.length > 0)
-      throw new Error(
-        `compilePaths: muscle ${m.name} wraps, and the compiled paths do not wrap (geometry.ts does)`,
-      );
     first[k] = compiled.length;
-    capacity[k] = m.path.length;
+    const wraps = m.wraps ?? [];
+    capacity[k] = m.path.length + 2 * wraps.length;
     for (const p of m.path) {
       compiled.push(CompiledPoint.of(p, coordinateOf));
       bodies.push(bodyOf(p.body));
+    }
+    if (wraps.length === 0) return;
+    const entries: WrapEntry[] = wraps.map((pathWrap) => {
+      const object = model.wrapObjects?.find((o) => o.name === pathWrap.wrapObject);
+      if (!object)
+        throw new Error(`compilePaths: muscle ${m.name}: unknown wrap object ${pathWrap.wrapObject}`);
+      return { pathWrap, object, body: bodyOf(object.body) + 1 };
+    });
+    const pointBodies = m.path.map((p) => bodyOf(p.body) + 1);
+    wrapped.push({ muscle: k, points: m.path.length, path: new WrappedPath(entries, pointBodies) });
+    for (let i = 0; i < 2 * wraps.length; i++) {
+      compiled.push(padding);
+      bodies.push(-1);
     }
   });
   const nSlots = compiled.length;
@@ -179,5 +208,7 @@ export function pathTables(
     movingFunctions,
     movingArgument,
     movingCoordinates,
+    isWrapped: Uint8Array.from(model.muscles, (_, k) => (wrapped.some((w) => w.muscle === k) ? 1 : 0)),
+    wrapped,
   };
 }
