@@ -24,6 +24,8 @@ export class BodyIO {
   private readonly dynamic: Uint8Array;
   private readonly readOnce: Uint8Array;
   private readonly buffer = new Float32Array(4);
+  /** A wrench at the centre of mass (atCentre): force, torque. */
+  private readonly centred = new Float64Array(6);
 
   constructor(
     world: RAPIER.World,
@@ -123,28 +125,41 @@ export class BodyIO {
   holdWrenches(wrenches: Float64Array): void {
     const v = this.vector;
     const raw = this.raw;
+    const c = this.centred;
     for (let i = 0; i < this.handles.length; i++) {
       if (!this.dynamic[i]) continue;
-      const w = WRENCH_STRIDE * i;
-      const fx = wrenches[w]!;
-      const fy = wrenches[w + 1]!;
-      const fz = wrenches[w + 2]!;
-      const p = POSE_STRIDE * i;
-      const rx = this.coms[3 * i]! - this.poses[p]!;
-      const ry = this.coms[3 * i + 1]! - this.poses[p + 1]!;
-      const rz = this.coms[3 * i + 2]! - this.poses[p + 2]!;
+      this.atCentre(wrenches, i);
       const h = this.handles[i]!;
       raw.rbResetForces(h, false);
       raw.rbResetTorques(h, false);
-      v.x = fx;
-      v.y = fy;
-      v.z = fz;
+      v.x = c[0]!;
+      v.y = c[1]!;
+      v.z = c[2]!;
       raw.rbAddForce(h, v, false);
-      v.x = wrenches[w + 3]! - (ry * fz - rz * fy);
-      v.y = wrenches[w + 4]! - (rz * fx - rx * fz);
-      v.z = wrenches[w + 5]! - (rx * fy - ry * fx);
+      v.x = c[3]!;
+      v.y = c[4]!;
+      v.z = c[5]!;
       raw.rbAddTorque(h, v, false);
     }
+  }
+
+  /** Body i's wrench as a force at its centre of mass and the torque about it (tau - r x F), into centred. */
+  private atCentre(wrenches: Float64Array, i: number): void {
+    const w = WRENCH_STRIDE * i;
+    const fx = wrenches[w]!;
+    const fy = wrenches[w + 1]!;
+    const fz = wrenches[w + 2]!;
+    const p = POSE_STRIDE * i;
+    const rx = this.coms[3 * i]! - this.poses[p]!;
+    const ry = this.coms[3 * i + 1]! - this.poses[p + 1]!;
+    const rz = this.coms[3 * i + 2]! - this.poses[p + 2]!;
+    const c = this.centred;
+    c[0] = fx;
+    c[1] = fy;
+    c[2] = fz;
+    c[3] = wrenches[w + 3]! - (ry * fz - rz * fy);
+    c[4] = wrenches[w + 4]! - (rz * fx - rx * fz);
+    c[5] = wrenches[w + 5]! - (rx * fy - ry * fx);
   }
 
   /**
@@ -156,30 +171,21 @@ export class BodyIO {
   applyWrenches(wrenches: Float64Array, dt: number): void {
     const v = this.vector;
     const raw = this.raw;
+    const c = this.centred;
     for (let i = 0; i < this.handles.length; i++) {
       if (!this.dynamic[i]) continue;
-      const w = WRENCH_STRIDE * i;
-      const fx = wrenches[w]!;
-      const fy = wrenches[w + 1]!;
-      const fz = wrenches[w + 2]!;
-      const p = POSE_STRIDE * i;
-      const rx = this.coms[3 * i]! - this.poses[p]!;
-      const ry = this.coms[3 * i + 1]! - this.poses[p + 1]!;
-      const rz = this.coms[3 * i + 2]! - this.poses[p + 2]!;
+      this.atCentre(wrenches, i);
       const h = this.handles[i]!;
-      if (fx !== 0 || fy !== 0 || fz !== 0) {
-        v.x = fx * dt;
-        v.y = fy * dt;
-        v.z = fz * dt;
+      if (c[0] !== 0 || c[1] !== 0 || c[2] !== 0) {
+        v.x = c[0]! * dt;
+        v.y = c[1]! * dt;
+        v.z = c[2]! * dt;
         raw.rbApplyImpulse(h, v, false);
       }
-      const tx = wrenches[w + 3]! - (ry * fz - rz * fy);
-      const ty = wrenches[w + 4]! - (rz * fx - rx * fz);
-      const tz = wrenches[w + 5]! - (rx * fy - ry * fx);
-      if (tx !== 0 || ty !== 0 || tz !== 0) {
-        v.x = tx * dt;
-        v.y = ty * dt;
-        v.z = tz * dt;
+      if (c[3] !== 0 || c[4] !== 0 || c[5] !== 0) {
+        v.x = c[3]! * dt;
+        v.y = c[4]! * dt;
+        v.z = c[5]! * dt;
         raw.rbApplyTorqueImpulse(h, v, false);
       }
     }
