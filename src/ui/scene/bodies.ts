@@ -1,5 +1,6 @@
-// The ragdoll's bodies as shaded bones (from the worker's layout), thinner than the contact shapes so the muscles
-// running along them stay visible. All bones are one mesh, one draw call: each frame the bodies' transforms move
+// The bodies drawn as one shaded mesh: the simple view's capsules (from the worker's layout, thinner than the
+// contact shapes so the muscles running along them stay visible) or the bones (bones.ts). One mesh, one draw
+// call: each frame the bodies' transforms move
 // the vertices here, on the CPU (under a thousand vertices, a small fraction of a millisecond). In SwiftShader a
 // mesh per shape (13 draws) measured about 8 ms a synchronised frame, one mesh with the same shapes about 4.
 import * as THREE from 'three';
@@ -7,8 +8,8 @@ import { BODY_STRIDE, type SegmentShape, type SimLayout } from '../../host/proto
 import type { PlanarShadow } from './planarShadow.ts';
 import { type SceneLights, vertexLitMaterial } from './vertexLit.ts';
 
-/** Drawn radius / contact radius for capsules and balls (a bone inside its contact envelope). */
-const BONE_SCALE = 0.45;
+/** Drawn radius / contact radius for capsules and balls (drawn inside the contact envelope). */
+const CAPSULE_SCALE = 0.45;
 /** Drawn box half-extents / contact half-extents, for the feet. */
 const FOOT_SCALE = 0.7;
 const BONE_COLOUR = 0xe6dccb;
@@ -32,7 +33,7 @@ function shapeGeometry(shape: SegmentShape): THREE.BufferGeometry {
       const axis = to.clone().sub(from);
       // The bone runs the contact capsule's whole axis, with caps of its own (thinner) radius.
       const g = new THREE.CapsuleGeometry(
-        shape.radius * BONE_SCALE,
+        shape.radius * CAPSULE_SCALE,
         axis.length(),
         CAPSULE_CAP_SEGMENTS,
         CAPSULE_RADIAL_SEGMENTS,
@@ -49,7 +50,7 @@ function shapeGeometry(shape: SegmentShape): THREE.BufferGeometry {
     }
     case 'ball':
       return new THREE.SphereGeometry(
-        shape.radius * BONE_SCALE,
+        shape.radius * CAPSULE_SCALE,
         SPHERE_WIDTH_SEGMENTS,
         SPHERE_HEIGHT_SEGMENTS,
       ).translate(...shape.center);
@@ -57,7 +58,7 @@ function shapeGeometry(shape: SegmentShape): THREE.BufferGeometry {
 }
 
 /** Every body's shapes in one vertex list: body-frame positions and normals, and each body's vertex range. */
-export interface BoneGeometry {
+export interface BodyGeometry {
   readonly positions: Float32Array;
   readonly normals: Float32Array;
   readonly index: Uint32Array;
@@ -65,7 +66,7 @@ export interface BoneGeometry {
   readonly first: Uint32Array;
 }
 
-export function boneGeometry(layout: SimLayout): BoneGeometry {
+export function capsuleGeometry(layout: SimLayout): BodyGeometry {
   const parts: { body: number; geometry: THREE.BufferGeometry }[] = [];
   layout.bodies.forEach((body, b) => {
     for (const shape of body.shapes) parts.push({ body: b, geometry: shapeGeometry(shape) });
@@ -96,18 +97,18 @@ export function boneGeometry(layout: SimLayout): BoneGeometry {
 }
 
 /**
- * World positions and normals of the bones for a frame's bodies (BODY_STRIDE floats a body: position, then
+ * World positions and normals of a body geometry for a frame's bodies (BODY_STRIDE floats a body: position, then
  * the unit quaternion x, y, z, w).
  */
-export function poseBones(
-  bones: BoneGeometry,
+export function poseBodyGeometry(
+  geometry: BodyGeometry,
   bodies: ArrayLike<number>,
   positions: Float32Array,
   normals: Float32Array,
 ): void {
-  const lp = bones.positions;
-  const ln = bones.normals;
-  for (let b = 0; b + 1 < bones.first.length; b++) {
+  const lp = geometry.positions;
+  const ln = geometry.normals;
+  for (let b = 0; b + 1 < geometry.first.length; b++) {
     const o = BODY_STRIDE * b;
     const tx = bodies[o]!;
     const ty = bodies[o + 1]!;
@@ -126,7 +127,7 @@ export function poseBones(
     const m20 = 2 * (x * z - y * w);
     const m21 = 2 * (y * z + x * w);
     const m22 = 1 - 2 * (x * x + y * y);
-    for (let k = 3 * bones.first[b]!; k < 3 * bones.first[b + 1]!; k += 3) {
+    for (let k = 3 * geometry.first[b]!; k < 3 * geometry.first[b + 1]!; k += 3) {
       const px = lp[k]!;
       const py = lp[k + 1]!;
       const pz = lp[k + 2]!;
@@ -146,7 +147,7 @@ export function poseBones(
 export class BodyMeshes {
   readonly root = new THREE.Group();
   readonly mesh: THREE.Mesh;
-  private readonly bones: BoneGeometry;
+  private readonly body: BodyGeometry;
   private position!: THREE.BufferAttribute;
   private normal!: THREE.BufferAttribute;
   private readonly material: THREE.Material;
@@ -165,7 +166,7 @@ export class BodyMeshes {
     lights: SceneLights | null,
     shadow: PlanarShadow | null,
     ghost = false,
-    geometry: BoneGeometry | null = null,
+    geometry: BodyGeometry | null = null,
   ) {
     this.material = ghost
       ? new THREE.MeshBasicMaterial({
@@ -177,40 +178,40 @@ export class BodyMeshes {
       : lights
         ? vertexLitMaterial(lights)
         : new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.75, metalness: 0 });
-    this.bones = geometry ?? boneGeometry(layout);
+    this.body = geometry ?? capsuleGeometry(layout);
     this.mesh = new THREE.Mesh(this.geometry(null, 0), this.material);
-    this.mesh.name = 'bones';
+    this.mesh.name = 'bodies';
     // The vertices move every frame: bounds computed once would cull the body wrongly.
     this.mesh.frustumCulled = false;
     this.root.add(this.mesh);
-    // The shadow shares the bones' vertices: posing them moves it too.
+    // The shadow shares the bodies' vertices: posing them moves it too.
     this.shadow = shadow ? shadow.caster(this.mesh.geometry) : null;
     if (this.shadow) this.root.add(this.shadow);
   }
 
-  /** The bones' vertices (posed later) and after them a fixture's (world space, drawn as they are). */
+  /** The bodies' vertices (posed later) and after them a fixture's (world space, drawn as they are). */
   private geometry(
     fixture: THREE.BufferGeometry | null,
     colour: THREE.ColorRepresentation,
   ): THREE.BufferGeometry {
-    const n = this.bones.positions.length / 3;
+    const n = this.body.positions.length / 3;
     const m = fixture ? fixture.getAttribute('position').count : 0;
     const positions = new Float32Array(3 * (n + m));
     const normals = new Float32Array(3 * (n + m));
     const colours = new Float32Array(3 * (n + m));
-    positions.set(this.bones.positions);
-    normals.set(this.bones.normals);
+    positions.set(this.body.positions);
+    normals.set(this.body.normals);
     const bone = new THREE.Color(BONE_COLOUR);
     const other = new THREE.Color(colour);
     for (let v = 0; v < n + m; v++) (v < n ? bone : other).toArray(colours, 3 * v);
-    let index: Uint32Array = this.bones.index;
+    let index: Uint32Array = this.body.index;
     if (fixture) {
       positions.set(fixture.getAttribute('position').array as Float32Array, 3 * n);
       normals.set(fixture.getAttribute('normal').array as Float32Array, 3 * n);
       const fi = fixture.getIndex()!;
-      index = new Uint32Array(this.bones.index.length + fi.count);
-      index.set(this.bones.index);
-      for (let k = 0; k < fi.count; k++) index[this.bones.index.length + k] = n + fi.getX(k);
+      index = new Uint32Array(this.body.index.length + fi.count);
+      index.set(this.body.index);
+      for (let k = 0; k < fi.count; k++) index[this.body.index.length + k] = n + fi.getX(k);
     }
     const geometry = new THREE.BufferGeometry();
     this.position = new THREE.BufferAttribute(positions, 3).setUsage(THREE.DynamicDrawUsage);
@@ -224,7 +225,7 @@ export class BodyMeshes {
   }
 
   /**
-   * A still fixture (the bench, world space) drawn in the same mesh as the bones, in its own colour, with its
+   * A still fixture (the bench, world space) drawn in the same mesh as the bodies, in its own colour, with its
    * shadow: one draw call for both (each draw call of its own measured about a millisecond in SwiftShader).
    * null removes it.
    */
@@ -234,16 +235,21 @@ export class BodyMeshes {
     const posedNormals = this.normal.array as Float32Array;
     this.mesh.geometry = this.geometry(fixture, colour);
     if (this.shadow) this.shadow.geometry = this.mesh.geometry;
-    // Keep the bones where the last update put them.
-    const n = this.bones.positions.length;
+    // Keep the bodies where the last update put them.
+    const n = this.body.positions.length;
     (this.position.array as Float32Array).set(posed.subarray(0, n));
     (this.normal.array as Float32Array).set(posedNormals.subarray(0, n));
     old.dispose();
   }
 
   update(bodies: Float32Array): void {
-    poseBones(this.bones, bodies, this.position.array as Float32Array, this.normal.array as Float32Array);
-    const n = this.bones.positions.length;
+    poseBodyGeometry(
+      this.body,
+      bodies,
+      this.position.array as Float32Array,
+      this.normal.array as Float32Array,
+    );
+    const n = this.body.positions.length;
     for (const a of this.posed) {
       a.clearUpdateRanges();
       a.addUpdateRange(0, n);
@@ -251,12 +257,12 @@ export class BodyMeshes {
     }
   }
 
-  /** World-space bounding box of the bones (at the last update), without the fixture. */
+  /** World-space bounding box of the bodies (at the last update), without the fixture. */
   bounds(out = new THREE.Box3()): THREE.Box3 {
     out.makeEmpty();
     const p = this.position.array as Float32Array;
     const v = new THREE.Vector3();
-    for (let k = 0; k < this.bones.positions.length; k += 3) out.expandByPoint(v.fromArray(p, k));
+    for (let k = 0; k < this.body.positions.length; k += 3) out.expandByPoint(v.fromArray(p, k));
     return out;
   }
 

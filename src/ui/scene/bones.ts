@@ -4,7 +4,7 @@
 import type { SimLayout } from '../../host/protocol.ts';
 import { type BoneAsset, decodeBoneAsset } from '../../model/mesh/boneAsset.ts';
 import { vertexNormals } from '../../model/mesh/ops.ts';
-import type { BoneGeometry } from './bodies.ts';
+import type { BodyGeometry } from './bodies.ts';
 
 /**
  * The bones files, relative to the page: simplified on a 4 mm grid where a GPU draws, on a 12 mm grid for a
@@ -31,7 +31,7 @@ export function bonesFit(asset: BoneAsset, layout: SimLayout): boolean {
 }
 
 /** The meshes on the layout's bodies as one vertex list (bodies the layout lacks are left out). */
-export function boneGeometryOf(asset: BoneAsset, layout: SimLayout): BoneGeometry {
+export function boneGeometryOf(asset: BoneAsset, layout: SimLayout): BodyGeometry {
   const byBody = layout.bodies.map((b) => asset.meshes.filter((m) => m.body === b.name));
   const vertices = byBody.flat().reduce((s, m) => s + m.positions.length / 3, 0);
   const indices = byBody.flat().reduce((s, m) => s + m.triangles.length, 0);

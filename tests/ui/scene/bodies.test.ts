@@ -1,7 +1,7 @@
 import * as THREE from 'three';
 import { describe, expect, it } from 'vitest';
 import { BODY_STRIDE, type SimLayout } from '../../../src/host/protocol.ts';
-import { boneGeometry, poseBones } from '../../../src/ui/scene/bodies.ts';
+import { capsuleGeometry, poseBodyGeometry } from '../../../src/ui/scene/bodies.ts';
 
 const layout: SimLayout = {
   dt: 0.002,
@@ -24,7 +24,7 @@ const layout: SimLayout = {
 };
 
 describe('bones in one mesh', () => {
-  const bones = boneGeometry(layout);
+  const bones = capsuleGeometry(layout);
 
   it('keeps each body a contiguous vertex range and indexes only its own vertices', () => {
     expect(bones.first[0]).toBe(0);
@@ -48,7 +48,7 @@ describe('bones in one mesh', () => {
     frame.set([-0.3, 0.2, 0.5, qb.x, qb.y, qb.z, qb.w], BODY_STRIDE);
     const positions = new Float32Array(bones.positions.length);
     const normals = new Float32Array(bones.normals.length);
-    poseBones(bones, frame, positions, normals);
+    poseBodyGeometry(bones, frame, positions, normals);
     const v = new THREE.Vector3();
     for (let k = 0; k < positions.length / 3; k++) {
       const b = k < bones.first[1]! ? 0 : 1;

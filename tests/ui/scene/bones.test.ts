@@ -3,7 +3,7 @@
 import { describe, expect, it } from 'vitest';
 import { BODY_STRIDE, type SimLayout } from '../../../src/host/protocol.ts';
 import type { BoneAsset } from '../../../src/model/mesh/boneAsset.ts';
-import { poseBones } from '../../../src/ui/scene/bodies.ts';
+import { poseBodyGeometry } from '../../../src/ui/scene/bodies.ts';
 import { boneGeometryOf, bonesFit } from '../../../src/ui/scene/bones.ts';
 
 const layout: SimLayout = {
@@ -68,7 +68,7 @@ describe('boneGeometryOf', () => {
     bodies[BODY_STRIDE + 6] = 1;
     const positions = new Float32Array(g.positions.length);
     const normals = new Float32Array(g.normals.length);
-    poseBones(g, bodies, positions, normals);
+    poseBodyGeometry(g, bodies, positions, normals);
     expect(positions[3 * 8]).toBe(5);
     expect(positions[3 * 8 + 1]).toBe(1);
     expect(positions[1]).toBe(0);
