@@ -56,11 +56,18 @@ for (const c of fixture.cases) {
     continue;
   }
   for (const n of substeps) {
-    const sim = await ModelSimulation.create(model, {
-      hold: c.locked,
-      excitations: c.excitations,
-      solverIterations: n,
-    });
+    let made: ModelSimulation;
+    try {
+      made = await ModelSimulation.create(model, {
+        hold: c.locked,
+        excitations: c.excitations,
+        solverIterations: n,
+      });
+    } catch (e) {
+      print(`${c.name}: skipped (${e instanceof Error ? e.message : String(e)})`);
+      break;
+    }
+    const sim = made;
     const names = sim.coordinateNames;
     const held = new Set([...c.locked, ...model.coordinates.filter((x) => x.locked).map((x) => x.name)]);
     const sums = new Float64Array(names.length);
