@@ -30,7 +30,6 @@ import { Plots } from './plots.ts';
 import { Readouts } from './readouts.ts';
 import { loadBones } from './scene/bones.ts';
 import { ghostPoses } from './scene/ghostPose.ts';
-import { MuscleLines } from './scene/muscleLines.ts';
 import { SceneView } from './scene/view.ts';
 import { DEFAULT_SPEED, SimClient } from './simClient.ts';
 import { SAMPLE_MOTION, Timeline } from './timeline.ts';
@@ -469,11 +468,9 @@ export class App {
   /** The state's colour scale on the muscle lines (redrawn now, paused or not), the panel and the page. */
   private showColourScale(): void {
     const scale: ColourScale = this.state.colourScale;
-    MuscleLines.scale = scale;
+    this.view.setColourScale(scale);
     this.panel.setColourScale(scale);
     this.el.viewport.dataset.colourScale = scale;
-    // setSelected recolours the lines from the last frame and asks for a redraw.
-    this.view.setSelected(this.selected);
   }
 
   /** The pose state on the panel and, as the ghost, in the scene. */

@@ -16,11 +16,8 @@ const SELECTED_HALO = 0xffffff;
 const HOVER_HALO = 0xffd54a;
 
 export class MuscleLines {
-  /**
-   * The page's colour scale, shared by every MuscleLines (the view makes them; the app sets this and asks the
-   * view to redraw, e.g. through setSelected). Read at each update.
-   */
-  static scale: ColourScale = 'seed';
+  /** The colour scale of the activations (the view sets it, SceneView.setColourScale). Read at each update. */
+  scale: ColourScale = 'seed';
   readonly root = new THREE.Group();
   private readonly main: FatSegments;
   private readonly halos: { segments: FatSegments; muscle: number }[];
@@ -65,7 +62,7 @@ export class MuscleLines {
   /** Redraws from a frame's point slots and per-muscle floats (FrameBuffers layout). */
   update(points: Float32Array, muscles: Float32Array): void {
     const c = this.colour;
-    const scale = MuscleLines.scale;
+    const scale = this.scale;
     let n = 0;
     for (let m = 0; m < this.layout.muscles.length; m++) {
       const count = muscles[MUSCLE_STRIDE * m + M_POINT_COUNT]!;

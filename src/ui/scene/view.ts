@@ -13,6 +13,7 @@ import {
   type SimLayout,
 } from '../../host/protocol.ts';
 import type { BoneAsset } from '../../model/mesh/boneAsset.ts';
+import type { ColourScale } from '../colour.ts';
 import type { CameraState } from '../urlState.ts';
 import { BalanceMarkers } from './balanceMarkers.ts';
 import { BodyMeshes } from './bodies.ts';
@@ -100,6 +101,7 @@ export class SceneView {
   /** The pose controller's target pose, drawn translucent (hidden while pose control is off). */
   private ghost: BodyMeshes | null = null;
   private muscles: MuscleLines | null = null;
+  private colourScale: ColourScale = 'seed';
   private layout: SimLayout | null = null;
   /** Copies of the last frame's points and muscle floats: its buffers go back to the worker after drawing. */
   private points = new Float32Array(0);
@@ -345,6 +347,7 @@ export class SceneView {
     this.ghost.root.visible = false;
     this.scene.add(this.ghost.root);
     this.muscles = new MuscleLines(layout, this.renderer.getPixelRatio(), this.quality.colourManaged);
+    this.muscles.scale = this.colourScale;
     this.scene.add(this.bodies.root, this.muscles.root);
     if (this.caster) this.scene.add(this.caster.root);
     const slots = layout.pointCapacity.reduce((s, c) => s + c, 0);
@@ -507,6 +510,13 @@ export class SceneView {
 
   setSelected(muscle: number): void {
     this.selected = muscle;
+    this.highlight();
+  }
+
+  /** The muscle lines' colour scale, recoloured from the last frame now (paused or not). */
+  setColourScale(scale: ColourScale): void {
+    this.colourScale = scale;
+    if (this.muscles) this.muscles.scale = scale;
     this.highlight();
   }
 

@@ -1,5 +1,5 @@
 import type * as THREE from 'three';
-import { afterEach, describe, expect, it } from 'vitest';
+import { describe, expect, it } from 'vitest';
 import { M_ACTIVATION, M_POINT_COUNT, MUSCLE_STRIDE, type SimLayout } from '../../../src/host/protocol.ts';
 import { scaleColour, srgbToLinear } from '../../../src/ui/colour.ts';
 import { MuscleLines } from '../../../src/ui/scene/muscleLines.ts';
@@ -29,17 +29,13 @@ function segmentColour(lines: MuscleLines, s: number): number[] {
 }
 
 describe('muscle lines', () => {
-  afterEach(() => {
-    MuscleLines.scale = 'seed';
-  });
-
   it('colour each segment by its muscle activation in the page scale, read at every update', () => {
     const lines = new MuscleLines(layout, 1, false);
     lines.update(points, muscles);
     expect(segmentColour(lines, 0)).toEqual([1, 0, 0]);
     expect(segmentColour(lines, 1)).toEqual([1, 0, 0]);
     expect(segmentColour(lines, 2)[1]).toBeCloseTo(0.8, 6);
-    MuscleLines.scale = 'cb';
+    lines.scale = 'cb';
     lines.update(points, muscles);
     const rest = scaleColour('cb', 0);
     const full = scaleColour('cb', 1);
@@ -51,8 +47,8 @@ describe('muscle lines', () => {
   });
 
   it('hand three.js linear colours when the renderer encodes to sRGB', () => {
-    MuscleLines.scale = 'cb';
     const lines = new MuscleLines(layout, 1, true);
+    lines.scale = 'cb';
     lines.update(points, muscles);
     const rest = scaleColour('cb', 0);
     for (let k = 0; k < 3; k++) expect(segmentColour(lines, 0)[k]).toBeCloseTo(srgbToLinear(rest[k]!), 6);
