@@ -64,6 +64,8 @@ export interface ModelSimulationOptions {
   readonly solverIterations?: number;
   readonly pgsIterations?: number;
   readonly fiberInterval?: number;
+  /** Limit clamped coordinates to their ranges (default true; OpenSim's forward dynamics does not: description.ts). */
+  readonly limitClamped?: boolean;
 }
 
 export class ModelSimulation {
@@ -127,7 +129,11 @@ export class ModelSimulation {
   ) {
     const thelen = model as Model;
     this.dt = options.dt ?? DEFAULT_DT;
-    const description = describeMultibody(model, { hold: options.hold, initial: options.initialPose });
+    const description = describeMultibody(model, {
+      hold: options.hold,
+      initial: options.initialPose,
+      limitClamped: options.limitClamped,
+    });
     this.description = description;
     const tree = description.tree;
     this.coordinateNames = tree.coordinates;

@@ -363,6 +363,12 @@ describe('model simulation', () => {
     sim.step(400);
     expect(Math.abs(sim.coordinates()[0]! + 0.2)).toBeLessThan(2e-4);
     sim.free();
+    // As OpenSim's forward dynamics, without the limit: the block slides on past -0.2 m.
+    const unlimited = await ModelSimulation.create(model, { limitClamped: false });
+    expect(unlimited.description.joints[0]!.limits).toBeNull();
+    unlimited.step(500);
+    expect(unlimited.coordinates()[0]!).toBeLessThan(-1);
+    unlimited.free();
   });
 
   it("holds the block on its slope with a CoordinateActuator's generalized force, and half of it half-slides", async () => {

@@ -83,6 +83,12 @@ export interface DescriptionOptions {
   readonly hold?: readonly string[];
   /** Initial coordinate values by name (defaults for the rest). */
   readonly initial?: Readonly<Record<string, number>>;
+  /**
+   * Limit clamped coordinates to their ranges (default true). OpenSim 4.6's forward dynamics does not: measured,
+   * the tug of war's block (block_tz clamped to +-0.3 m), muscles off, launched at 10 m/s from 0.25 m, is at
+   * 0.35 m after 10 ms and 0.75 m after 50 ms; false simulates it so.
+   */
+  readonly limitClamped?: boolean;
 }
 
 /** The joint kinds the construction makes, for messages. */
@@ -145,7 +151,17 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
       fixed: isFixed,
     };
     if (isFixed) return;
-    const made = engineJointFor(j, k, parent - 1, child - 1, free, held, initial, model);
+    const made = engineJointFor(
+      j,
+      k,
+      parent - 1,
+      child - 1,
+      free,
+      held,
+      initial,
+      model,
+      options.limitClamped ?? true,
+    );
     if (made === null) return;
     engineJoint[k] = joints.length;
     joints.push(made);
@@ -219,6 +235,7 @@ function engineJointFor(
   held: Uint8Array,
   q: Float64Array,
   model: AnyModel,
+  limitClamped: boolean,
 ): MultibodyJoint | null {
   const nFree = free.coordinates.length;
   const base = { name: j.name, parent, child, treeJoint: k };
@@ -239,7 +256,7 @@ function engineJointFor(
   if (parent < 0 && nFree === 6 && free.rotations.length === 3 && free.translations.length === 3) return null;
   const limitsOf = (c: number, axis: number): readonly [number, number] | null => {
     const coordinate = model.coordinates[c]!;
-    if (!coordinate.clamped) return null;
+    if (!coordinate.clamped || !limitClamped) return null;
     const f = j.functions[axis]!;
     const a = f.value(coordinate.range[0]);
     const b = f.value(coordinate.range[1]);
