@@ -7,7 +7,7 @@
 // model as each refusal asks and times what runs (a model of the same size, not the model itself): couplers
 // dropped with their dependent coordinates held, a joint the construction refuses held, Thelen's default shape
 // (OpenSim 4.6 Thelen2003Muscle's defaults) given to muscles of other classes that lack it (their own class
-// still steps them). Prints, never asserts.
+// still steps them), or every muscle made a Thelen2003Muscle where only those run. Prints, never asserts.
 // Usage: npx tsx scripts/bench-model-speed.ts [--seconds S] [--stand-in] [MODEL.json|MODEL.osim ...]
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
@@ -70,6 +70,15 @@ function standInFor(
     hold.push(...names);
     return { model, change: `joint ${joint[1]} held (${names.join(', ')})` };
   }
+  if (/runs Thelen2003Muscle models only/.test(message)) {
+    return {
+      model: {
+        ...model,
+        muscles: model.muscles.map((m) => ({ ...THELEN_SHAPE, ...m, model: 'Thelen2003Muscle' })),
+      } as AnyModel,
+      change: "every muscle a Thelen2003Muscle of its own MTU parameters (Thelen's default shape)",
+    };
+  }
   if (/: Flen must exceed 1$/.test(message)) {
     return {
       model: { ...model, muscles: model.muscles.map((m) => ({ ...THELEN_SHAPE, ...m })) } as AnyModel,
@@ -81,16 +90,26 @@ function standInFor(
 
 /** Accumulated milliseconds per part, by wrapping methods of a class's prototype or an instance. */
 const spent: Record<string, number> = {};
-function timed(target: object, method: string, part: string): void {
+// The parts called once a step are timed in CPU (process.cpuUsage, about 1.3 us of CPU a reading here); the
+// wrapped paths, called per muscle, by the wall clock, which a loaded machine inflates.
+function timed(target: object, method: string, part: string, wall = false): void {
   const o = target as Record<string, (...a: unknown[]) => unknown>;
   const original = o[method]!;
   spent[part] = 0;
-  o[method] = function (this: unknown, ...a: unknown[]) {
-    const t0 = performance.now();
-    const r = original.apply(this, a);
-    spent[part] = spent[part]! + performance.now() - t0;
-    return r;
-  };
+  o[method] = wall
+    ? function (this: unknown, ...a: unknown[]) {
+        const t0 = performance.now();
+        const r = original.apply(this, a);
+        spent[part] = spent[part]! + performance.now() - t0;
+        return r;
+      }
+    : function (this: unknown, ...a: unknown[]) {
+        const c0 = process.cpuUsage();
+        const r = original.apply(this, a);
+        const c = process.cpuUsage(c0);
+        spent[part] = spent[part]! + (c.user + c.system) / 1000;
+        return r;
+      };
 }
 let instrumented = false;
 function instrument(sim: ModelSimulation): void {
@@ -98,8 +117,8 @@ function instrument(sim: ModelSimulation): void {
     timed(ModelSimulation.prototype, 'updateLengths', 'lengths');
     timed(MuscleGeometry.prototype, 'updateLengths', 'straight');
     timed(MuscleGeometry.prototype, 'applyTensions', 'straightForces');
-    timed(WrappedPath.prototype, 'compute', 'wrap');
-    timed(WrappedPath.prototype, 'forces', 'wrapForces');
+    timed(WrappedPath.prototype, 'compute', 'wrap', true);
+    timed(WrappedPath.prototype, 'forces', 'wrapForces', true);
     timed(MuscleSet.prototype, 'step', 'muscles');
     instrumented = true;
   }
@@ -161,15 +180,16 @@ for (const file of models) {
   // The split, timed apart: the timers' own cost stays out of the real-time factor above.
   instrument(sim);
   for (const k of Object.keys(spent)) spent[k] = 0;
-  const t1 = performance.now();
+  const c1 = process.cpuUsage();
   sim.step(steps);
-  const total = performance.now() - t1;
+  const c2 = process.cpuUsage(c1);
+  const total = (c2.user + c2.system) / 1000;
   const us = (ms: number) => `${((ms / steps) * 1000).toFixed(0)} us`;
   const s = spent as Record<string, number>;
   const wrapped = s.lengths! - s.straight!;
   print(
-    `  per step (instrumented, ${us(total)}): wrapped muscles' geometry ${us(wrapped)} ` +
-      `(WrappedPath compute ${us(s.wrap!)}, forces ${us(s.wrapForces!)}), straight paths ` +
+    `  CPU per step (instrumented, ${us(total)}): wrapped muscles' geometry ${us(wrapped)} ` +
+      `(WrappedPath compute ${us(s.wrap!)}, forces ${us(s.wrapForces!)}, wall), straight paths ` +
       `${us(s.straight! + s.straightForces!)}, muscles ${us(s.muscles!)}, Rapier ${us(s.rapier!)}, ` +
       `rest ${us(total - s.lengths! - s.straightForces! - s.muscles! - s.rapier!)}`,
   );
