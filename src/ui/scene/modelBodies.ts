@@ -1,0 +1,129 @@
+// What a loaded model's bodies are drawn with: the meshes its <Mesh> elements name, where the user supplied the
+// files (.vtp, .obj, .stl), placed on their frames with their scale factors; every other body with mass gets the
+// ellipsoid of its inertia (the solid ellipsoid of the body's mass with the same principal moments). All of it
+// as a BoneAsset, so the scene draws it as it draws the ragdoll's bones (one mesh, posed on the CPU).
+import type { ModelInfo } from '../../host/protocol.ts';
+import { attachedMeshes } from '../../model/mesh/attached.ts';
+import type { BoneAsset, BoneMesh } from '../../model/mesh/boneAsset.ts';
+import { parseObj } from '../../model/mesh/obj.ts';
+import { placeMesh, type TriMesh } from '../../model/mesh/ops.ts';
+import { parseStl } from '../../model/mesh/stl.ts';
+import { parseVtp } from '../../model/mesh/vtp.ts';
+import { baseName } from '../modelFolders.ts';
+
+/** Smallest semi-axis an inertia ellipsoid is drawn with (m): a thin rod's ellipsoid stays visible. */
+const MIN_SEMI_AXIS = 0.005;
+const RINGS = 8;
+const SEGMENTS = 12;
+
+/**
+ * The semi-axes (m) of the solid ellipsoid of mass m whose moments about its axes are the body's Ixx, Iyy, Izz:
+ * I_xx = m (b^2 + c^2) / 5 and its cycles, so a^2 = 5 (Iyy + Izz - Ixx) / (2 m). The products of inertia are
+ * left out (the ellipsoid is drawn along the body's axes). Null for a massless body.
+ */
+export function inertiaSemiAxes(mass: number, inertia: readonly number[]): [number, number, number] | null {
+  if (!(mass > 0)) return null;
+  const [ixx, iyy, izz] = [inertia[0]!, inertia[1]!, inertia[2]!];
+  const axis = (a: number, b: number, c: number) =>
+    Math.max(MIN_SEMI_AXIS, Math.sqrt(Math.max(0, (5 * (b + c - a)) / (2 * mass))));
+  return [axis(ixx, iyy, izz), axis(iyy, izz, ixx), axis(izz, ixx, iyy)];
+}
+
+/** A UV ellipsoid with these semi-axes about `centre` (one vertex at each pole), triangles wound outward. */
+export function ellipsoidMesh(centre: readonly number[], axes: readonly number[]): TriMesh {
+  const at = (theta: number, phi: number) => [
+    centre[0]! + axes[0]! * Math.sin(theta) * Math.cos(phi),
+    centre[1]! + axes[1]! * Math.cos(theta),
+    centre[2]! - axes[2]! * Math.sin(theta) * Math.sin(phi),
+  ];
+  const positions: number[] = [...at(0, 0)];
+  for (let i = 1; i < RINGS; i++) {
+    for (let j = 0; j < SEGMENTS; j++)
+      positions.push(...at((Math.PI * i) / RINGS, (2 * Math.PI * j) / SEGMENTS));
+  }
+  positions.push(...at(Math.PI, 0));
+  const bottom = positions.length / 3 - 1;
+  /** Vertex j of ring i (1..RINGS-1). */
+  const v = (i: number, j: number) => 1 + (i - 1) * SEGMENTS + (j % SEGMENTS);
+  const triangles: number[] = [];
+  for (let j = 0; j < SEGMENTS; j++) {
+    triangles.push(0, v(1, j), v(1, j + 1));
+    for (let i = 1; i + 1 < RINGS; i++) {
+      triangles.push(v(i, j), v(i + 1, j), v(i, j + 1));
+      triangles.push(v(i, j + 1), v(i + 1, j), v(i + 1, j + 1));
+    }
+    triangles.push(v(RINGS - 1, j), bottom, v(RINGS - 1, j + 1));
+  }
+  return { positions: Float64Array.from(positions), triangles: Uint32Array.from(triangles) };
+}
+
+/** A mesh file's bytes read by its extension. */
+export async function readMeshFile(name: string, bytes: Uint8Array): Promise<TriMesh> {
+  const lower = name.toLowerCase();
+  if (lower.endsWith('.vtp')) return parseVtp(bytes, { name });
+  if (lower.endsWith('.obj')) return parseObj(new TextDecoder().decode(bytes), name);
+  if (lower.endsWith('.stl')) return parseStl(bytes, name);
+  throw new Error(`${name}: not a mesh file the app reads (.vtp, .obj, .stl)`);
+}
+
+export interface ModelBodiesResult {
+  readonly asset: BoneAsset;
+  /** Mesh files drawn, and the files the model names that were not supplied or could not be read (the reason). */
+  readonly drawn: readonly string[];
+  readonly missing: readonly string[];
+  readonly failed: readonly string[];
+}
+
+/**
+ * The drawn bodies of a model: its meshes from `files` (by base name, lower case) on their bodies, the inertia
+ * ellipsoid on every body with mass that has none drawn.
+ */
+export async function modelBodies(
+  osim: string,
+  info: ModelInfo,
+  files: ReadonlyMap<string, () => Promise<Uint8Array>>,
+): Promise<ModelBodiesResult> {
+  const meshes: BoneMesh[] = [];
+  const drawn: string[] = [];
+  const missing: string[] = [];
+  const failed: string[] = [];
+  let attached: ReturnType<typeof attachedMeshes> = [];
+  try {
+    attached = attachedMeshes(osim);
+  } catch (e) {
+    failed.push(`the model's meshes: ${e instanceof Error ? e.message : String(e)}`);
+  }
+  const parsed = new Map<string, Promise<TriMesh>>();
+  for (const m of attached) {
+    const key = baseName(m.file);
+    const read = files.get(key);
+    if (!read) {
+      missing.push(m.file);
+      continue;
+    }
+    let mesh: TriMesh;
+    try {
+      if (!parsed.has(key))
+        parsed.set(
+          key,
+          read().then((bytes) => readMeshFile(m.file, bytes)),
+        );
+      mesh = await parsed.get(key)!;
+    } catch (e) {
+      failed.push(e instanceof Error ? e.message : String(e));
+      continue;
+    }
+    const placed = placeMesh(mesh, m.scale, m.offset);
+    meshes.push({ name: m.file, body: m.body, positions: placed.positions, triangles: placed.triangles });
+    drawn.push(m.file);
+  }
+  const withMesh = new Set(meshes.map((m) => m.body));
+  for (const b of info.bodies) {
+    if (withMesh.has(b.name)) continue;
+    const axes = inertiaSemiAxes(b.mass, b.inertia);
+    if (!axes) continue;
+    const e = ellipsoidMesh(b.massCenter, axes);
+    meshes.push({ name: `${b.name} inertia ellipsoid`, body: b.name, ...e });
+  }
+  return { asset: { credit: '', license: '', meshes }, drawn, missing, failed };
+}

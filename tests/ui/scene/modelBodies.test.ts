@@ -1,0 +1,73 @@
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { modelInfo, readModelText } from '../../../src/host/modelMode.ts';
+import { ellipsoidMesh, inertiaSemiAxes, modelBodies } from '../../../src/ui/scene/modelBodies.ts';
+
+const fixture = (p: string) => new URL(`../../../e2e/fixtures/arm26/${p}`, import.meta.url);
+const ARM26 = readFileSync(fixture('arm26.osim'), 'utf8');
+
+describe('inertia ellipsoid', () => {
+  it('has the semi-axes whose solid ellipsoid has the body mass and moments', () => {
+    // A solid ellipsoid of semi-axes 0.1, 0.2, 0.3 m and 2 kg: Ixx = m (b^2 + c^2) / 5, ...
+    const m = 2;
+    const [a, b, c] = [0.1, 0.2, 0.3];
+    const axes = inertiaSemiAxes(m, [
+      (m * (b * b + c * c)) / 5,
+      (m * (a * a + c * c)) / 5,
+      (m * (a * a + b * b)) / 5,
+      0,
+      0,
+      0,
+    ]);
+    expect(axes![0]).toBeCloseTo(a, 14);
+    expect(axes![1]).toBeCloseTo(b, 14);
+    expect(axes![2]).toBeCloseTo(c, 14);
+    expect(inertiaSemiAxes(0, [0, 0, 0, 0, 0, 0])).toBeNull();
+  });
+
+  it('is a closed surface wound outward around its centre', () => {
+    const centre = [0.5, -1, 2];
+    const e = ellipsoidMesh(centre, [0.1, 0.2, 0.3]);
+    const p = e.positions;
+    for (let t = 0; t < e.triangles.length; t += 3) {
+      const [i, j, k] = [3 * e.triangles[t]!, 3 * e.triangles[t + 1]!, 3 * e.triangles[t + 2]!];
+      const u = [p[j]! - p[i]!, p[j + 1]! - p[i + 1]!, p[j + 2]! - p[i + 2]!];
+      const v = [p[k]! - p[i]!, p[k + 1]! - p[i + 1]!, p[k + 2]! - p[i + 2]!];
+      const n = [u[1]! * v[2]! - u[2]! * v[1]!, u[2]! * v[0]! - u[0]! * v[2]!, u[0]! * v[1]! - u[1]! * v[0]!];
+      const out = [0, 1, 2].map((a) => (p[i + a]! + p[j + a]! + p[k + a]!) / 3 - centre[a]!);
+      expect(n[0]! * out[0]! + n[1]! * out[1]! + n[2]! * out[2]!).toBeGreaterThan(0);
+    }
+    // Every edge is shared by exactly two triangles: no hole.
+    const edges = new Map<string, number>();
+    for (let t = 0; t < e.triangles.length; t += 3) {
+      for (let s = 0; s < 3; s++) {
+        const a = e.triangles[t + s]!;
+        const b = e.triangles[t + ((s + 1) % 3)]!;
+        const key = a < b ? `${a}-${b}` : `${b}-${a}`;
+        edges.set(key, (edges.get(key) ?? 0) + 1);
+      }
+    }
+    expect([...new Set(edges.values())]).toEqual([2]);
+  });
+});
+
+describe('modelBodies', () => {
+  it('draws the supplied meshes on their bodies and an ellipsoid on a body with mass and no mesh', async () => {
+    const info = modelInfo(readModelText(ARM26, 'arm26.osim'), 'arm26.osim', null, []);
+    const files = new Map([
+      ['arm_r_humerus.vtp', async () => new Uint8Array(readFileSync(fixture('Geometry/arm_r_humerus.vtp')))],
+      ['arm_r_ulna.vtp', async () => new TextEncoder().encode('not a vtp')],
+    ]);
+    const r = await modelBodies(ARM26, info, files);
+    expect(r.drawn).toEqual(['arm_r_humerus.vtp']);
+    expect(r.failed).toHaveLength(1);
+    expect(r.failed[0]).toMatch(/arm_r_ulna\.vtp/);
+    expect(r.missing).toContain('arm_r_radius.vtp');
+    expect(r.missing).toHaveLength(34);
+    const bodies = r.asset.meshes.map((m) => [m.body, m.name]);
+    expect(bodies).toEqual([
+      ['r_humerus', 'arm_r_humerus.vtp'],
+      ['r_ulna_radius_hand', 'r_ulna_radius_hand inertia ellipsoid'],
+    ]);
+  });
+});
