@@ -55,6 +55,11 @@ export interface UrlState {
   readonly colourScale: ColourScale;
   /** A motion to open and play (`motion=<url>`: same origin, or a server that allows CORS), or null. */
   readonly motion: string | null;
+  /**
+   * An OpenSim model to open and simulate instead of gait2392 (`model=<url>` of an .osim: same origin, or a
+   * server that allows CORS; its meshes fetched beside it), or null. A dropped local file is not in the link.
+   */
+  readonly model: string | null;
 }
 
 export const DEFAULT_STATE: UrlState = Object.freeze({
@@ -70,6 +75,7 @@ export const DEFAULT_STATE: UrlState = Object.freeze({
   pushes: Object.freeze([]) as readonly Push[],
   colourScale: 'seed',
   motion: null,
+  model: null,
 });
 
 export interface Decoded {
@@ -92,6 +98,7 @@ const KEYS = [
   'cam',
   'view',
   'motion',
+  'model',
 ] as const;
 type Key = (typeof KEYS)[number];
 
@@ -163,6 +170,7 @@ export function decodeHash(
   let pushes: Push[] = [];
   let colourScale: ColourScale = DEFAULT_STATE.colourScale;
   let motion: string | null = null;
+  let model: string | null = null;
 
   for (const raw of text.split('&')) {
     if (raw === '') continue;
@@ -224,6 +232,9 @@ export function decodeHash(
       case 'motion':
         motion = decodeMotionUrl(value, warnings);
         break;
+      case 'model':
+        model = decodeMotionUrl(value, warnings, 'model');
+        break;
       default: {
         const unreachable: never = k;
         throw new Error(`unhandled key ${unreachable}`);
@@ -248,6 +259,7 @@ export function decodeHash(
       pushes,
       colourScale,
       motion,
+      model,
     },
     warnings,
   };
@@ -328,14 +340,14 @@ function decodeCamera(value: string, warnings: string[]): CameraState | null {
  * A motion URL: relative (to the page) or http(s), at most MAX_MOTION_URL characters. Whether it can be fetched
  * is the page's to find out (and to say).
  */
-function decodeMotionUrl(value: string, warnings: string[]): string | null {
+function decodeMotionUrl(value: string, warnings: string[], key = 'motion'): string | null {
   if (value === '' || value.length > MAX_MOTION_URL) {
-    warnings.push(`motion: a URL of 1..${MAX_MOTION_URL} characters is needed, ignored`);
+    warnings.push(`${key}: a URL of 1..${MAX_MOTION_URL} characters is needed, ignored`);
     return null;
   }
   const scheme = /^([a-z][a-z0-9+.-]*):/i.exec(value)?.[1]?.toLowerCase();
   if (scheme !== undefined && scheme !== 'http' && scheme !== 'https') {
-    warnings.push(`motion: ${quote(value)} is not an http(s) or relative URL, ignored`);
+    warnings.push(`${key}: ${quote(value)} is not an http(s) or relative URL, ignored`);
     return null;
   }
   return value;
@@ -443,5 +455,6 @@ export function encodeHash(state: UrlState, order: readonly string[]): string {
   }
   if (state.view !== DEFAULT_STATE.view) parts.push(`view=${state.view}`);
   if (state.motion !== null) parts.push(`motion=${encodeURIComponent(state.motion)}`);
+  if (state.model !== null) parts.push(`model=${encodeURIComponent(state.model)}`);
   return `#${parts.join('&')}`;
 }

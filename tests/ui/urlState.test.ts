@@ -60,6 +60,12 @@ const baseArb = fc.record({
       .map(([base, path]) => `${base}${path.replace(/^[a-z][a-z0-9+.-]*:/i, 'x')}`),
     { nil: null },
   ),
+  model: fc.option(
+    fc
+      .tuple(fc.constantFrom('', 'https://example.org/models/'), fc.string({ minLength: 1, maxLength: 30 }))
+      .map(([base, path]) => `${base}${path.replace(/^[a-z][a-z0-9+.-]*:/i, 'x')}.osim`),
+    { nil: null },
+  ),
 });
 /** Pushes in step order (ties kept in order), any body but the pelvis when it is fixed. */
 const pushesArb = (pelvis: string) =>
@@ -240,6 +246,20 @@ describe('pose URL', () => {
     });
     expect(decodeHash('#motion=', muscles).warnings).toEqual([
       'motion: a URL of 1..2000 characters is needed, ignored',
+    ]);
+  });
+
+  it('reads a model URL like a motion URL, escaped in the link; drops other schemes with a warning', () => {
+    const state = { ...DEFAULT_STATE, model: 'models/arm 26.osim?v=1' };
+    const hash = encodeHash(state, muscles);
+    expect(hash).toBe('#pelvis=fixed&preset=seed&model=models%2Farm%2026.osim%3Fv%3D1');
+    expect(decodeHash(hash, muscles)).toEqual({ state, warnings: [] });
+    expect(decodeHash('#model=file:///etc/passwd', muscles)).toEqual({
+      state: DEFAULT_STATE,
+      warnings: ['model: "file:///etc/passwd" is not an http(s) or relative URL, ignored'],
+    });
+    expect(decodeHash('#model=', muscles).warnings).toEqual([
+      'model: a URL of 1..2000 characters is needed, ignored',
     ]);
   });
 
