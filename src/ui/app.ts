@@ -9,12 +9,17 @@ import {
   M_EXCITATION,
   M_FIBER_LENGTH,
   M_FORCE,
+  MAX_MODEL_CHARS,
   MAX_MOTION_CHARS,
+  type ModelInfo,
   MUSCLE_STRIDE,
+  type PelvisMode,
   type RunSpec,
   type SimConfig,
   type SimLayout,
 } from '../host/protocol.ts';
+import { attachedMeshes } from '../model/mesh/attached.ts';
+import type { BoneAsset } from '../model/mesh/boneAsset.ts';
 import { replaceMusclesWithDeGroote } from '../model/muscle/degroote/convert.ts';
 import { muscleParams } from '../model/muscle/params.ts';
 import { type PoseCoordinate, poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
@@ -25,11 +30,14 @@ import type { ColourScale } from './colour.ts';
 import { muscleCurves } from './curves.ts';
 import { Exporter } from './export.ts';
 import { DRAWER_QUERY, Drawer } from './layout.ts';
+import { baseName, MESH_EXTENSIONS, sortFiles } from './modelFolders.ts';
+import { ModelLoader, ModelPanel, ModelReadouts } from './modelPanel.ts';
 import { Panel, PUSH_DURATION } from './panel.ts';
 import { Plots } from './plots.ts';
 import { Readouts } from './readouts.ts';
 import { loadBones } from './scene/bones.ts';
 import { ghostPoses } from './scene/ghostPose.ts';
+import { modelBodies } from './scene/modelBodies.ts';
 import { SceneView } from './scene/view.ts';
 import { DEFAULT_SPEED, SimClient } from './simClient.ts';
 import { SAMPLE_MOTION, Timeline } from './timeline.ts';
@@ -80,8 +88,28 @@ export class App {
   private readonly drawer: Drawer;
   /** The motion bar: open, play, scrub a motion (the worker plays it). */
   private readonly timeline: Timeline;
-  private readonly names: readonly string[];
-  private readonly labels: ReadonlyMap<string, string>;
+  /** The running model's muscles (gait2392's, or a loaded model's) and their labels. */
+  private names: readonly string[];
+  private labels: ReadonlyMap<string, string>;
+  /** gait2392's muscles: what the link's excitations name. */
+  private readonly ragdollNames: readonly string[];
+  /** The file button and the loaded model's status line. */
+  private readonly loader: ModelLoader;
+  /** The files of the model the worker was last asked to open (its text, its meshes by base name). */
+  private pendingModel: {
+    readonly text: string;
+    readonly meshes: ReadonlyMap<string, () => Promise<Uint8Array>>;
+  } | null = null;
+  /** The loaded model while one runs (null: gait2392 on the ragdoll). */
+  private loaded: {
+    readonly info: ModelInfo;
+    readonly panel: ModelPanel;
+    readouts: ModelReadouts | null;
+    asset: BoneAsset | null;
+    pelvis: PelvisMode;
+  } | null = null;
+  /** gait2392's bones once loaded (kept while a model is drawn instead). */
+  private ragdollBones: BoneAsset | null = null;
   /** The pose controller's coordinates and ranges (the same list the worker's controller drives). */
   private readonly poseCoordinates: readonly PoseCoordinate[];
   private lastFollow = 0;
@@ -120,6 +148,7 @@ export class App {
     opened: Decoded,
   ) {
     this.names = model.muscles.map((m) => m.name);
+    this.ragdollNames = this.names;
     this.deGrooteMuscles = replaceMusclesWithDeGroote(model).muscles as DeGrooteMuscle[];
     this.labels = new Map(model.muscles.map((m) => [m.name, m.label]));
     this.spec = buildRagdollSpec(model);
@@ -284,14 +313,30 @@ export class App {
       },
     });
     el.viewport.append(this.timeline.element);
-    // A motion file dropped anywhere on the page opens like the file button's.
+    this.loader = new ModelLoader(doc, (files) =>
+      this.openModelFiles(files.map((f) => ({ file: f, path: f.name }))),
+    );
+    el.panel.prepend(this.loader.element);
+    // A motion file dropped anywhere on the page opens like the file button's; an .osim (or a folder holding one,
+    // or meshes) like the model file button's.
     const onDragOver = (e: DragEvent) => {
       if (e.dataTransfer?.types.includes('Files')) e.preventDefault();
     };
     const onDrop = (e: DragEvent) => {
-      const file = e.dataTransfer?.files[0];
-      if (!file) return;
+      const transfer = e.dataTransfer;
+      const file = transfer?.files[0];
+      if (!transfer || !file) return;
       e.preventDefault();
+      const entries = [...transfer.items].map((i) => i.webkitGetAsEntry?.() ?? null);
+      const isModel = (name: string) =>
+        [...MESH_EXTENSIONS, '.osim'].some((x) => name.toLowerCase().endsWith(x));
+      if (entries.some((en) => en?.isDirectory) || [...transfer.files].some((f) => isModel(f.name))) {
+        void droppedFiles(transfer, entries).then(
+          (files) => this.openModelFiles(files),
+          (err: unknown) => this.loader.say(`The dropped files could not be read: ${String(err)}`, 'error'),
+        );
+        return;
+      }
       this.openMotionFile(file);
     };
     doc.addEventListener('dragover', onDragOver);
@@ -321,6 +366,7 @@ export class App {
     this.client = this.attach(client);
     this.writeUrlNow();
     if (this.state.motion !== null) this.openMotionUrl(this.state.motion);
+    if (this.state.model !== null) this.openModelUrl(this.state.model);
     const loop = (now: number) => {
       this.raf = requestAnimationFrame(loop);
       this.draw(now);
@@ -361,6 +407,11 @@ export class App {
       },
       notice: (message) => this.panel.setNote(message ?? ''),
       motion: (info) => this.timeline.setMotion(info),
+      model: (info) => this.onModel(info),
+      modelRefused: (message) => {
+        this.pendingModel = null;
+        this.loader.say(`The model was not opened (what ran runs on): ${message}`, 'error');
+      },
       motionRefused: (message) =>
         this.timeline.setError(`The motion was not opened (the simulation runs on): ${message}`),
     });
@@ -446,8 +497,10 @@ export class App {
 
   /** A new hash typed or pasted into the address bar: open it like a fresh link. */
   private openHash(): void {
-    const decoded = decodeHash(this.doc.location.hash, this.names, this.poseCoordinates);
+    const decoded = decodeHash(this.doc.location.hash, this.ragdollNames, this.poseCoordinates);
     this.state = decoded.state;
+    // A new link runs gait2392 from t = 0, or opens the model it names.
+    if (this.loaded) this.client.send({ type: 'closeModel' });
     this.showWarnings(decoded.warnings);
     this.panel.setExcitations(this.state.excitations);
     this.panel.setConfig(this.config());
@@ -463,6 +516,7 @@ export class App {
       this.client.send({ type: 'closeMotion' });
       this.timeline.closed();
     }
+    if (this.state.model !== null) this.openModelUrl(this.state.model);
   }
 
   /** The state's colour scale on the muscle lines (redrawn now, paused or not), the panel and the page. */
@@ -518,7 +572,8 @@ export class App {
 
   private onReady(layout: SimLayout): void {
     performance.mark('musclepose:ready');
-    const sameMuscles = layout.muscles.length === this.names.length;
+    const sameMuscles =
+      layout.muscles.length === this.names.length && layout.muscles.every((m, i) => m === this.names[i]);
     if (!sameMuscles) throw new Error('the worker and the page disagree on the muscles');
     this.layout = layout;
     this.view.setLayout(layout);
@@ -526,14 +581,213 @@ export class App {
     this.plots.setCoordinates(layout.coordinates);
     this.readouts.setStep(layout.dt);
     this.muscleValues = new Float32Array(MUSCLE_STRIDE * layout.muscles.length);
+    if (this.loaded) this.showModelReadouts(this.loaded.info, layout);
+    this.view.setBones(this.loaded ? this.loaded.asset : this.ragdollBones);
     this.view.setSelected(this.selected);
     this.select(this.selected);
+  }
+
+  /** The loaded model's coordinate readouts in place of gait2392's table. */
+  private showModelReadouts(info: ModelInfo, layout: SimLayout): void {
+    const loaded = this.loaded!;
+    loaded.readouts?.element.remove();
+    const readouts = new ModelReadouts(this.doc, info, layout.coordinates);
+    const table = this.readouts.element.querySelector('table');
+    if (table) table.hidden = true;
+    this.readouts.element.prepend(readouts.element);
+    loaded.readouts = readouts;
+  }
+
+  /** The files the user picked or dropped: one .osim and its meshes (read here, simulated by the worker). */
+  private openModelFiles(files: readonly { file: File; path: string }[]): void {
+    const sorted = sortFiles(files, (f) => f.path);
+    const meshes = new Map(
+      [...sorted.meshes].map(([name, f]) => [name, async () => new Uint8Array(await f.file.arrayBuffer())]),
+    );
+    if (!sorted.model) {
+      this.loader.say(
+        sorted.problems.length > 0
+          ? sorted.problems.join('; ')
+          : 'No .osim file among the files: nothing opened',
+        'error',
+      );
+      return;
+    }
+    const file = sorted.model.file;
+    if (file.size > MAX_MODEL_CHARS) {
+      this.loader.say(
+        `${file.name}: ${file.size} bytes is more than a model file may be; not opened`,
+        'error',
+      );
+      return;
+    }
+    this.loader.say(
+      `Opening ${file.name}…${sorted.problems.length > 0 ? ` (${sorted.problems.join('; ')})` : ''}`,
+    );
+    // The link cannot hold a local file.
+    this.state = { ...this.state, model: null };
+    this.writeUrl();
+    file.text().then(
+      (text) => this.sendModel(text, file.name, meshes),
+      (e: unknown) => this.loader.say(`${file.name} could not be read: ${String(e)}`, 'error'),
+    );
+  }
+
+  /** A model by URL (the link's `model=`): fetched here (same origin, or CORS), its meshes beside it. */
+  private openModelUrl(url: string): void {
+    let base: URL;
+    try {
+      base = new URL(url, this.doc.baseURI);
+    } catch {
+      this.loader.say(`model=${url} is not a URL; nothing opened`, 'error');
+      return;
+    }
+    const name = baseName(base.pathname) || url;
+    this.loader.say(`Fetching ${url}…`);
+    const bytes = async (u: URL) => {
+      const r = await fetch(u);
+      if (!r.ok) throw new Error(`${u.href}: HTTP ${r.status}`);
+      return new Uint8Array(await r.arrayBuffer());
+    };
+    fetch(base)
+      .then(async (r) => {
+        if (!r.ok) throw new Error(`HTTP ${r.status} ${r.statusText}`.trim());
+        return r.text();
+      })
+      .then(
+        (text) => {
+          // Its meshes: in a Geometry folder beside it (OpenSim's layout), else beside it.
+          let named: string[] = [];
+          try {
+            named = attachedMeshes(text).map((m) => baseName(m.file));
+          } catch {
+            // The worker's reader names what is wrong with the file.
+          }
+          const meshes = new Map(
+            named.map((n) => [
+              n,
+              () => bytes(new URL(`Geometry/${n}`, base)).catch(() => bytes(new URL(n, base))),
+            ]),
+          );
+          this.sendModel(text, name, meshes);
+        },
+        (e: unknown) =>
+          this.loader.say(
+            `The model ${url} could not be fetched (the simulation runs on): ${e instanceof Error ? e.message : String(e)}`,
+            'error',
+          ),
+      );
+  }
+
+  private sendModel(
+    text: string,
+    name: string,
+    meshes: ReadonlyMap<string, () => Promise<Uint8Array>>,
+  ): void {
+    if (text.length > MAX_MODEL_CHARS) {
+      this.loader.say(
+        `${name}: ${text.length} characters is more than a model file may be; not opened`,
+        'error',
+      );
+      return;
+    }
+    this.pendingModel = { text, meshes };
+    this.client.send({ type: 'openModel', text, name, pelvis: this.state.pelvis, excitations: {} });
+  }
+
+  /** The worker opened a model (its layout follows) or closed it (null). */
+  private onModel(info: ModelInfo | null): void {
+    this.loaded?.panel.dispose();
+    this.loaded?.readouts?.element.remove();
+    this.loaded = null;
+    this.selected = -1;
+    if (!info) {
+      this.panel.setHidden(false);
+      const table = this.readouts.element.querySelector('table');
+      if (table) table.hidden = false;
+      this.names = this.ragdollNames;
+      this.labels = new Map(this.model.muscles.map((m) => [m.name, m.label]));
+      this.doc.body.dataset.model = '';
+      this.loader.say('');
+      return;
+    }
+    const pending = this.pendingModel;
+    this.pendingModel = null;
+    const panel = new ModelPanel(
+      this.el.panel,
+      info,
+      {},
+      {
+        excitations: (values) => this.client.send({ type: 'setExcitations', excitations: values }),
+        select: (name) => this.select(this.names.indexOf(name)),
+        pause: (paused) => this.client.send({ type: 'pause', paused }),
+        restart: () => this.restartModel(),
+        pelvis: (mode) => {
+          if (this.loaded) this.loaded.pelvis = mode;
+          this.restartModel();
+        },
+        close: () => {
+          this.client.send({ type: 'closeModel' });
+          if (this.state.model !== null) {
+            this.state = { ...this.state, model: null };
+            this.writeUrl();
+          }
+        },
+      },
+    );
+    this.panel.setHidden(true);
+    this.loaded = { info, panel, readouts: null, asset: null, pelvis: info.pelvis ?? 'fixed' };
+    this.names = info.muscles.map((m) => m.name);
+    this.labels = new Map(info.muscles.map((m) => [m.name, m.label]));
+    this.doc.body.dataset.model = info.name;
+    const summary = `${info.name}: ${info.bodies.length} bodies, ${info.muscles.length} muscles, ${info.coordinates.length} coordinates`;
+    this.loader.say([summary, ...info.warnings].join('. '));
+    if (!pending) return;
+    const loaded = this.loaded;
+    modelBodies(pending.text, info, pending.meshes).then(
+      (r) => {
+        if (this.loaded !== loaded) return;
+        loaded.asset = r.asset;
+        this.view.setBones(r.asset);
+        this.doc.body.dataset.modelMeshes = String(r.drawn.length);
+        const meshes = [
+          `meshes drawn: ${r.drawn.length}`,
+          r.missing.length > 0 ? `${r.missing.length} not supplied (inertia ellipsoids instead)` : '',
+          ...r.failed,
+        ].filter((t) => t !== '');
+        this.loader.say([summary, ...info.warnings, meshes.join(', ')].join('. '));
+      },
+      (e: unknown) => {
+        if (this.loaded === loaded)
+          this.loader.say(`${summary}. The meshes could not be drawn: ${String(e)}`, 'error');
+      },
+    );
+  }
+
+  /** The loaded model again from t = 0 with its sliders' excitations and root mode. */
+  private restartModel(): void {
+    const loaded = this.loaded;
+    if (!loaded) return;
+    this.client.send({
+      type: 'restart',
+      run: {
+        config: { ...this.config(), pelvis: loaded.pelvis, muscleModel: 'thelen' },
+        excitations: loaded.panel.excitations(),
+        stopAt: null,
+      },
+    });
   }
 
   private select(muscle: number): void {
     this.selected = muscle;
     this.view.setSelected(muscle);
     const name = muscle >= 0 ? this.names[muscle]! : null;
+    if (this.loaded) {
+      // A loaded model's muscle: its plots over time (no curves: those are gait2392's parameters).
+      this.loaded.panel.setSelected(name);
+      this.plots.selectMuscle(name ? `${this.labels.get(name) ?? name} · ${name}` : null, null);
+      return;
+    }
     this.panel.setSelected(name);
     const m = name ? this.model.muscles[muscle]! : null;
     this.plots.selectMuscle(
@@ -560,6 +814,8 @@ export class App {
       const com = floor === null ? Number.NaN : f.frame.balance[B_COM + 1]! - floor;
       this.readouts.update(this.layout.coordinates, f.frame.coordinates, f.time, f.step, text, com);
       this.panel.setPaused(f.paused);
+      this.loaded?.readouts?.update(f.frame.coordinates, text);
+      this.loaded?.panel.setPaused(f.paused);
       if (f.playback) this.timeline.update(f.playback, now);
       const m = this.selected;
       this.plots.push(
@@ -619,7 +875,8 @@ export class App {
     body.dataset.bones = 'loading';
     loadBones(this.doc.baseURI, this.view.quality.software).then(
       (asset) => {
-        this.view.setBones(asset);
+        this.ragdollBones = asset;
+        if (!this.loaded) this.view.setBones(asset);
         body.dataset.bones = 'loaded';
       },
       (e: unknown) => {
@@ -697,7 +954,7 @@ export class App {
   }
 
   private writeUrlNow(): void {
-    const hash = encodeHash(this.state, this.names);
+    const hash = encodeHash(this.state, this.ragdollNames);
     if (this.doc.location.hash !== hash) this.doc.defaultView?.history.replaceState(null, '', hash);
   }
 
@@ -722,4 +979,34 @@ export class App {
     this.timeline.dispose();
     this.readouts.element.remove();
   }
+}
+
+/** Every file of a drop, folders walked (their paths kept), or the drop's files when it holds no folder. */
+async function droppedFiles(
+  transfer: DataTransfer,
+  entries: readonly (FileSystemEntry | null)[],
+): Promise<{ file: File; path: string }[]> {
+  if (!entries.some((e) => e?.isDirectory))
+    return [...transfer.files].map((f) => ({ file: f, path: f.name }));
+  const out: { file: File; path: string }[] = [];
+  const walk = async (entry: FileSystemEntry): Promise<void> => {
+    if (entry.isFile) {
+      const file = await new Promise<File>((resolve, reject) =>
+        (entry as FileSystemFileEntry).file(resolve, reject),
+      );
+      out.push({ file, path: entry.fullPath });
+      return;
+    }
+    const reader = (entry as FileSystemDirectoryEntry).createReader();
+    // readEntries gives a batch at a time, an empty one at the end.
+    for (;;) {
+      const batch = await new Promise<FileSystemEntry[]>((resolve, reject) =>
+        reader.readEntries(resolve, reject),
+      );
+      if (batch.length === 0) break;
+      for (const e of batch) await walk(e);
+    }
+  };
+  for (const e of entries) if (e) await walk(e);
+  return out;
 }

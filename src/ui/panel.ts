@@ -353,6 +353,11 @@ export class Panel {
     if (bar) bar.style.background = scaleGradient(scale);
   }
 
+  /** Hides the panel (while a loaded model's own panel stands in for it) or shows it again. */
+  setHidden(hidden: boolean): void {
+    this.gui.domElement.hidden = hidden;
+  }
+
   setNote(text: string): void {
     this.note.textContent = text;
   }

@@ -1,0 +1,114 @@
+// Any OpenSim model in the browser: arm26 and three of its meshes picked with the model file button runs on
+// the page (its own panel, readouts and bodies), its biceps flex its elbow; a broken file dropped on the page
+// gets the reader's message and arm26 runs on; a link's model= opens it by URL, a URL that fails is said; back
+// to gait2392.
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { expect, type Page, test } from '@playwright/test';
+import { coordinate, open, simStep } from './helpers.ts';
+
+const fixture = (p: string) => fileURLToPath(new URL(`./fixtures/arm26/${p}`, import.meta.url));
+const ARM26 = fixture('arm26.osim');
+const MESHES = ['arm_r_humerus.vtp', 'arm_r_ulna.vtp', 'arm_r_radius.vtp'].map((m) =>
+  fixture(`Geometry/${m}`),
+);
+
+/** Sets a muscle of the model panel to full excitation in its number box, as a user can type it. */
+async function fullExcitation(page: Page, muscle: string): Promise<void> {
+  const input = page.locator(`[data-testid="model-panel"] [data-muscle="${muscle}"] input`);
+  await input.fill('1');
+  await input.press('Enter');
+  await expect(input).toHaveValue('1');
+}
+
+/** The step readout moves on: frames keep coming. */
+async function framesComing(page: Page): Promise<void> {
+  const before = await simStep(page);
+  await expect.poll(() => simStep(page), { timeout: 20_000 }).toBeGreaterThan(before);
+}
+
+test('arm26 with its meshes from the file button: the biceps flex the elbow; a broken drop is refused, arm26 runs on', async ({
+  page,
+}) => {
+  await open(page, '');
+  await page.getByTestId('model-file').setInputFiles([ARM26, ...MESHES]);
+  const status = page.getByTestId('model-status');
+  await expect(status).toContainText('arm26.osim: 3 bodies, 6 muscles, 2 coordinates');
+  await expect(page.getByTestId('model-panel')).toBeVisible();
+  await expect(page.locator('body')).toHaveAttribute('data-model', 'arm26.osim');
+  // Three meshes drawn on their bodies; the model's others were not supplied.
+  await expect(page.locator('body')).toHaveAttribute('data-model-meshes', '3');
+  await expect(status).toContainText('meshes drawn: 3, 33 not supplied (inertia ellipsoids instead)');
+  await expect(page).not.toHaveURL(/model=/);
+  // Its muscles filed by side and joints crossed, and its coordinates in the readouts.
+  await expect(
+    page.locator('[data-testid="model-panel"] .lil-title').filter({ hasText: 'Right: shoulder and elbow' }),
+  ).toBeVisible();
+  await expect(page.locator('[data-testid="model-readouts"] [data-coordinate]')).toHaveCount(2);
+  await framesComing(page);
+
+  const start = await coordinate(page, 'r_elbow_flex');
+  await fullExcitation(page, 'BIClong');
+  await fullExcitation(page, 'BICshort');
+  // r_elbow_flex (deg) increases: the elbow flexes.
+  await expect.poll(() => coordinate(page, 'r_elbow_flex'), { timeout: 30_000 }).toBeGreaterThan(start + 20);
+
+  // A broken file dropped on the page: the reader's message naming the element; arm26 keeps running.
+  const broken = readFileSync(ARM26, 'utf8').replace(
+    '<max_isometric_force>798.51999999999998<',
+    '<max_isometric_force>x<',
+  );
+  await page.evaluate((text) => {
+    const data = new DataTransfer();
+    data.items.add(new File([text], 'broken.osim', { type: 'text/xml' }));
+    document.body.dispatchEvent(
+      new DragEvent('drop', { dataTransfer: data, bubbles: true, cancelable: true }),
+    );
+  }, broken);
+  await expect(status).toHaveAttribute('data-state', 'error');
+  await expect(status).toContainText(
+    'The model was not opened (what ran runs on): openModel.text: broken.osim: ',
+  );
+  await expect(status).toContainText(
+    'broken.osim: OpenSimDocument/Model[arm26]/ForceSet[forceset]/objects/Thelen2003Muscle[TRIlong]/max_isometric_force: "x" is not a number',
+  );
+  await expect(page.locator('body')).toHaveAttribute('data-model', 'arm26.osim');
+  await framesComing(page);
+  await expect(page.getByTestId('failure')).toBeHidden();
+
+  // Back to gait2392: its panel and readouts again, the ragdoll running.
+  await page
+    .locator('[data-testid="model-panel"] .lil-controller')
+    .filter({ hasText: 'Back to gait2392' })
+    .locator('button')
+    .click();
+  await expect(page.getByTestId('model-panel')).toHaveCount(0);
+  await expect(page.locator('[data-coordinate="knee_angle_r"]')).toBeVisible();
+  await framesComing(page);
+});
+
+test('model=<url> opens a model by URL with its meshes beside it; a URL that fails is said, gait2392 runs on', async ({
+  page,
+}) => {
+  await page.route('**/models/arm26.osim', (route) =>
+    route.fulfill({ path: ARM26, contentType: 'text/xml' }),
+  );
+  await page.route('**/models/Geometry/*.vtp', (route) => {
+    const name = new URL(route.request().url()).pathname.split('/').at(-1)!;
+    const path = fixture(`Geometry/${name}`);
+    return MESHES.includes(path) ? route.fulfill({ path }) : route.fulfill({ status: 404 });
+  });
+  await page.route('**/models/missing.osim', (route) => route.fulfill({ status: 404 }));
+  await open(page, '#model=models%2Fmissing.osim');
+  const status = page.getByTestId('model-status');
+  await expect(status).toHaveText(
+    'The model models/missing.osim could not be fetched (the simulation runs on): HTTP 404 Not Found',
+  );
+  await framesComing(page);
+
+  await open(page, '#model=models%2Farm26.osim');
+  await expect(status).toContainText('arm26.osim: 3 bodies, 6 muscles, 2 coordinates');
+  await expect(page.locator('body')).toHaveAttribute('data-model-meshes', '3');
+  await expect(page).toHaveURL(/model=models%2Farm26\.osim/);
+  await framesComing(page);
+});
