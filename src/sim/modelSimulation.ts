@@ -16,7 +16,7 @@ import { jointRates, jointSpeedRates } from '../model/kinematics/joint.ts';
 import { POSE_STRIDE, type Readout, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import * as m3 from '../model/math/mat3.ts';
 import { compose, IDENTITY_TRANSFORM } from '../model/math/transform.ts';
-import { MultibodyCoordinates, poseOf } from '../model/multibody/coordinates.ts';
+import { MultibodyCoordinates, normalMatrix, poseOf, solveSquare } from '../model/multibody/coordinates.ts';
 import {
   describeMultibody,
   type MultibodyDescription,
@@ -90,8 +90,11 @@ export class ModelSimulation {
   private readonly generalizedForces: Float64Array;
   /** Coordinates moving path points follow (tree indices), with the tree joint that carries each. */
   private readonly moving: readonly { readonly coordinate: number }[];
-  /** Per coordinate: the tree joint whose axes it drives. */
-  private readonly jointOf: Int32Array;
+  /** Per tree joint: its free coordinates (tree indices). */
+  private readonly jointCoordinates: readonly (readonly number[])[];
+  /** The step's generalized forces per coordinate, per unit rate and per unit speed (applyGeneralizedForces). */
+  private readonly byRate: Float64Array;
+  private readonly bySpeed: Float64Array;
   private readonly movingJoints: readonly number[];
   /** Universal joints (engine indices): their frames follow their angles (reframe). */
   private readonly universalJoints: readonly number[];
@@ -185,9 +188,11 @@ export class ModelSimulation {
         ),
       ),
     ].map((name) => ({ coordinate: tree.coordinateIndex.get(name)! }));
-    this.jointOf = Int32Array.from(tree.coordinates, (_, c) =>
-      tree.joints.findIndex((j) => j.coordinates.includes(c)),
-    );
+    this.jointCoordinates = tree.joints.map((j) => [
+      ...new Set(j.coordinates.filter((c) => c >= 0 && !description.held[c])),
+    ]);
+    this.byRate = new Float64Array(nc);
+    this.bySpeed = new Float64Array(nc);
     this.movingJoints = description.joints.flatMap((j, i) => (j.moving ? [i] : []));
     this.universalJoints = description.joints.flatMap((j, i) => (j.kind === 'universal' ? [i] : []));
     this.lastAnchors = new Float64Array(6 * description.joints.length).fill(Number.NaN);
@@ -314,20 +319,21 @@ export class ModelSimulation {
       this.geometry.applyTensions(tensions, io.poses, w, this.generalizedForces);
       for (const m of this.moving) {
         const tau = this.generalizedForces[m.coordinate]!;
-        if (tau !== 0) this.addGeneralizedForce(this.jointOf[m.coordinate]!, m.coordinate, tau, false);
+        if (tau !== 0) this.byRate[m.coordinate] = this.byRate[m.coordinate]! + tau;
       }
       this.wrapped.forEach((m, k) => {
         const t = this.muscles!.tensions[m]!;
         if (t === 0) return;
         for (const { coordinate, arm } of this.wrappedArms[k]!) {
-          this.addGeneralizedForce(this.jointOf[coordinate]!, coordinate, t * arm, true);
+          this.bySpeed[coordinate] = this.bySpeed[coordinate]! + t * arm;
         }
       });
     }
     this.actuators.forEach((a, k) => {
       const tau = a.optimalForce * this.controls[k]!;
-      if (tau !== 0) this.addGeneralizedForce(this.jointOf[a.coordinate]!, a.coordinate, tau, true);
+      if (tau !== 0) this.bySpeed[a.coordinate] = this.bySpeed[a.coordinate]! + tau;
     });
+    this.applyGeneralizedForces();
     this.moveAnchors();
     this.reframe();
     io.holdWrenches(w);
@@ -337,38 +343,68 @@ export class ModelSimulation {
   }
 
   /**
-   * A generalized force tau on coordinate c of tree joint k, as a body wrench pair with the same virtual work
-   * along the joint's motion per unit rate (w, v in F): a torque tau w / |w|^2 on the child and its opposite on
-   * the parent when the coordinate turns the joint, a force tau v / |v|^2 at M's origin otherwise.
+   * The step's generalized forces (byRate: per unit coordinate rate, the moving points'; bySpeed: per unit
+   * speed, the wrapped muscles' moment arms and the actuators') as one wrench pair per joint: on the child, a
+   * torque T and a force F at M's origin (its opposite on the parent) with the joint's motions J (angular and
+   * linear per unit rate or speed of each of its coordinates, in F) doing the work asked, J^T W = tau, the
+   * least W that does (W = J (J^T J)^-1 tau), so a ball joint's three coordinates share one torque. Clears both.
    */
-  private addGeneralizedForce(k: number, c: number, tau: number, alongSpeed: boolean): void {
+  private applyGeneralizedForces(): void {
+    const { tree } = this.description;
+    const q = this.reader.q;
+    const poses = this.io.poses;
+    for (let k = 0; k < tree.joints.length; k++) {
+      const cs = this.jointCoordinates[k]!;
+      let any = false;
+      for (const c of cs) if (this.byRate[c] !== 0 || this.bySpeed[c] !== 0) any = true;
+      if (!any) continue;
+      const j = tree.joints[k]!;
+      // Rate-based and speed-based entries differ only for a Ball's or Free's rotations: solve each set apart.
+      for (const [tau, rates] of [
+        [this.byRate, jointRates],
+        [this.bySpeed, jointSpeedRates],
+      ] as const) {
+        const n = cs.length;
+        if (cs.every((c) => tau[c] === 0)) continue;
+        const jac = new Float64Array(6 * n);
+        cs.forEach((c, col) => {
+          const { angular, linear } = rates(j, q, c);
+          jac[col] = angular.x;
+          jac[n + col] = angular.y;
+          jac[2 * n + col] = angular.z;
+          jac[3 * n + col] = linear.x;
+          jac[4 * n + col] = linear.y;
+          jac[5 * n + col] = linear.z;
+        });
+        const x = solveSquare(
+          normalMatrix(jac, 6, n),
+          Float64Array.from(cs, (c) => tau[c]!),
+          n,
+        );
+        const wf = new Float64Array(6);
+        for (let r = 0; r < 6; r++)
+          for (let col = 0; col < n; col++) wf[r] = wf[r]! + jac[r * n + col]! * x[col]!;
+        this.addJointWrench(k, wf, poses);
+      }
+    }
+    // Held coordinates' entries (a moment arm about a locked coordinate) move nothing: dropped with the rest.
+    this.byRate.fill(0);
+    this.bySpeed.fill(0);
+  }
+
+  /** A wrench in joint k's F frame (torque, force at M's origin) on its child, and its opposite on its parent. */
+  private addJointWrench(k: number, wf: Float64Array, poses: Float64Array): void {
     const { tree } = this.description;
     const j = tree.joints[k]!;
     const parent = tree.bodyIndex.get(j.parent)! - 1;
     const child = tree.bodyIndex.get(j.child)! - 1;
-    const poses = this.io.poses;
     const frameF = compose(parent < 0 ? IDENTITY_TRANSFORM : poseOf(poses, parent), j.parentOffset);
-    // Along the coordinate's speed (a moment arm's; a Ball's or Free's rotation speed is w_FM) or its rate.
-    const { angular, linear } = (alongSpeed ? jointSpeedRates : jointRates)(j, this.reader.q, c);
-    const w = m3.apply(frameF.rotation, angular);
-    const ww = w.x * w.x + w.y * w.y + w.z * w.z;
-    const out = this.wrenches;
-    if (ww > 1e-12) {
-      const s = tau / ww;
-      addWrench(out, child, 0, 0, 0, s * w.x, s * w.y, s * w.z);
-      if (parent >= 0) addWrench(out, parent, 0, 0, 0, -s * w.x, -s * w.y, -s * w.z);
-      return;
-    }
-    const v = m3.apply(frameF.rotation, linear);
-    const vv = v.x * v.x + v.y * v.y + v.z * v.z;
-    if (vv <= 1e-12) return;
-    const s = tau / vv;
-    const fx = s * v.x;
-    const fy = s * v.y;
-    const fz = s * v.z;
-    // The force acts at M's origin; torques about each body's origin.
+    const t = m3.apply(frameF.rotation, { x: wf[0]!, y: wf[1]!, z: wf[2]! });
+    const f = m3.apply(frameF.rotation, { x: wf[3]!, y: wf[4]!, z: wf[5]! });
     const at = compose(poseOf(poses, child), j.childOffset).translation;
-    const torque = (b: number, sign: number) => {
+    const out = this.wrenches;
+    const apply = (b: number, sign: number) => {
+      // The force acts at M's origin: its torque about the body's origin adds to T.
       const o = POSE_STRIDE * b;
       const rx = at.x - poses[o]!;
       const ry = at.y - poses[o + 1]!;
@@ -376,16 +412,16 @@ export class ModelSimulation {
       addWrench(
         out,
         b,
-        sign * fx,
-        sign * fy,
-        sign * fz,
-        sign * (ry * fz - rz * fy),
-        sign * (rz * fx - rx * fz),
-        sign * (rx * fy - ry * fx),
+        sign * f.x,
+        sign * f.y,
+        sign * f.z,
+        sign * (t.x + ry * f.z - rz * f.y),
+        sign * (t.y + rz * f.x - rx * f.z),
+        sign * (t.z + rx * f.y - ry * f.x),
       );
     };
-    torque(child, 1);
-    if (parent >= 0) torque(parent, -1);
+    apply(child, 1);
+    if (parent >= 0) apply(parent, -1);
   }
 
   /** Universal joints' engine frames onto their two axes at the current angles (description.ts). */

@@ -7,6 +7,7 @@ import { solveTree } from '../../src/model/kinematics/forward.ts';
 import { kinematicTree } from '../../src/model/kinematics/tree.ts';
 import { transformPoint, transformVector } from '../../src/model/math/transform.ts';
 import { type Vec3, vec3 } from '../../src/model/math/vec3.ts';
+import { solveSquare } from '../../src/model/multibody/coordinates.ts';
 import type { AnyModel, Joint, Model, OsimFunction } from '../../src/model/schema.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
 import { loadFixtureModel } from '../helpers/model.ts';
@@ -125,13 +126,7 @@ function lagrangeReference(model: Model, q0: number[]): number[][] {
         for (let k = 0; k < n; k++) c += (dM[k]![i]![j]! - 0.5 * dM[i]![j]![k]!) * v[j]! * v[k]!;
       return g - c;
     });
-    // Solve M a = rhs (n <= 2 here: Cramer).
-    if (n === 1) return [rhs[0]! / M[0]![0]!];
-    const det = M[0]![0]! * M[1]![1]! - M[0]![1]! * M[1]![0]!;
-    return [
-      (rhs[0]! * M[1]![1]! - M[0]![1]! * rhs[1]!) / det,
-      (M[0]![0]! * rhs[1]! - M[1]![0]! * rhs[0]!) / det,
-    ];
+    return [...solveSquare(Float64Array.from(M.flat()), Float64Array.from(rhs), n)];
   };
   let q = [...q0];
   let v = q0.map(() => 0);

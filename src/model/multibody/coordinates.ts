@@ -228,17 +228,26 @@ export function rotationVector(r: Mat3, out: Float64Array): void {
 
 /** The least-squares solution of J x = r (J rows x n, row-major) through the normal equations. */
 function leastSquares(jac: Float64Array, r: Float64Array, rows: number, n: number): Float64Array {
-  const a = new Float64Array(n * n);
   const b = new Float64Array(n);
+  for (let i = 0; i < n; i++) for (let k = 0; k < rows; k++) b[i] = b[i]! + jac[k * n + i]! * r[k]!;
+  return solveSquare(normalMatrix(jac, rows, n), b, n);
+}
+
+/** J^T J of a rows x n Jacobian (row-major). */
+export function normalMatrix(jac: Float64Array, rows: number, n: number): Float64Array {
+  const a = new Float64Array(n * n);
   for (let i = 0; i < n; i++) {
-    for (let k = 0; k < rows; k++) b[i] = b[i]! + jac[k * n + i]! * r[k]!;
     for (let m = 0; m < n; m++) {
       let s = 0;
       for (let k = 0; k < rows; k++) s += jac[k * n + i]! * jac[k * n + m]!;
       a[i * n + m] = s;
     }
   }
-  // Gaussian elimination with partial pivoting (n <= 6).
+  return a;
+}
+
+/** x with a x = b (a n x n row-major, both overwritten): Gaussian elimination with partial pivoting, n <= 6. */
+export function solveSquare(a: Float64Array, b: Float64Array, n: number): Float64Array {
   for (let col = 0; col < n; col++) {
     let pivot = col;
     for (let row = col + 1; row < n; row++) {
