@@ -340,10 +340,13 @@ function makeSpiralPath(
   let iterations = 0;
   const r1 = result.r1;
   const r2 = result.r2;
+  // a tangent point the last refinement left where it was keeps its axis point
+  let moved1 = true;
+  let moved2 = true;
   for (;;) {
     result.clearSurface();
-    closestPointOnUnitLine(r1, P0, DN, s1a);
-    closestPointOnUnitLine(r2, P0, DN, s2a);
+    if (moved1) closestPointOnUnitLine(r1, P0, DN, s1a);
+    if (moved2) closestPointOnUnitLine(r2, P0, DN, s2a);
     const axialDist = dot(sub(sc, s2a, s1a), DN);
     sub(su, r1, s1a);
     sub(sv, r2, s2a);
@@ -370,12 +373,16 @@ function makeSpiralPath(
     let restart = false;
     for (let i = 0; i < numWrapSegments; i++) {
       const t = i / numWrapSegments;
-      spiralPoint(r1, sense, theta, axialDist, t, wrapPt);
+      // the first point is r1 turned by +-0 (drawing only); the others turn
+      if (i === 0 && !surface) copy(wrapPt, r1);
+      else spiralPoint(r1, sense, theta, axialDist, t, wrapPt);
       if (i === 1 && iterations < MAX_ITERATIONS && !result.singleWrap) {
         const adjusted1 = adjustTangentPoint(p1, r1, wrapPt);
         spiralPoint(r1, sense, theta, axialDist, 1.0 - t, tempPt);
         const adjusted2 = adjustTangentPoint(p2, r2, tempPt);
         if (adjusted1 || adjusted2) {
+          moved1 = adjusted1;
+          moved2 = adjusted2;
           iterations++;
           restart = true;
           break;
