@@ -8,7 +8,9 @@ function binaryStl(triangles: number[][]): Uint8Array {
   const view = new DataView(bytes.buffer);
   view.setUint32(80, triangles.length, true);
   triangles.forEach((t, i) => {
-    t.forEach((x, k) => view.setFloat32(84 + 50 * i + 12 + 4 * k, x, true));
+    t.forEach((x, k) => {
+      view.setFloat32(84 + 50 * i + 12 + 4 * k, x, true);
+    });
   });
   return bytes;
 }
