@@ -51,6 +51,7 @@ const TYPES = {
   closeMotion: true,
   openModel: true,
   closeModel: true,
+  setControls: true,
 } as const satisfies Record<ToWorker['type'], true>;
 type MessageType = keyof typeof TYPES;
 const TYPE_LIST = Object.keys(TYPES).join(', ');
@@ -76,6 +77,8 @@ export interface Known {
   readonly coordinates: ReadonlyMap<string, readonly [number, number]>;
   /** The ragdoll's bodies (what a push may push). */
   readonly bodies: readonly string[];
+  /** A loaded model's CoordinateActuators (absent: none, or gait2392 runs). */
+  readonly actuators?: ReadonlySet<string>;
 }
 
 export function knownOf(model: Model, millard = false): Known {
@@ -272,6 +275,24 @@ class Reader {
         this.fields('', raw, ['type']);
         built();
         return plain({ type });
+      }
+      case 'setControls': {
+        const o = this.fields('', raw, ['type', 'controls']);
+        const names = built().actuators ?? new Set<string>();
+        const controls = this.record('controls', own(o, 'controls'), 'CoordinateActuator names to controls');
+        for (const [a, u] of Object.entries(controls)) {
+          if (!names.has(a)) {
+            this.fail(
+              join('controls', a),
+              names.size === 0
+                ? 'no CoordinateActuator runs (only a loaded model has them)'
+                : `no CoordinateActuator of the model is called ${show(a)}`,
+            );
+          }
+          if (typeof u !== 'number' || !Number.isFinite(u))
+            this.fail(join('controls', a), `${show(u)} is not a finite control`);
+        }
+        return plain({ type, controls: controls as Record<string, number> });
       }
       default:
         return unhandled(type);

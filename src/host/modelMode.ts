@@ -127,6 +127,13 @@ export function modelInfo(
       massCenter: [b.massCenter[0], b.massCenter[1], b.massCenter[2]],
       inertia: [...b.inertia],
     })),
+    actuators: (model.actuators ?? []).map((a) => ({
+      name: a.name,
+      coordinate: a.coordinate,
+      optimalForce: a.optimalForce,
+      minControl: a.minControl ?? null,
+      maxControl: a.maxControl ?? null,
+    })),
     floats: floats(model),
     pelvis,
     warnings,
@@ -159,6 +166,7 @@ export class ModelRun {
   private readonly forces: Float64Array;
   private readonly lines: MuscleGeometry | null;
   private readonly index: ReadonlyMap<string, number>;
+  private readonly controls = new Map<string, number>();
 
   private constructor(
     readonly sim: ModelSimulation,
@@ -212,7 +220,7 @@ export class ModelRun {
         'pelvis=free: a loaded model has no ground contact yet, so its root floats under gravity',
       );
     }
-    const known = new Set(any.muscles.map((m) => m.name));
+    const known = new Set([...any.muscles.map((m) => m.name), ...(any.actuators ?? []).map((a) => a.name)]);
     const given = Object.fromEntries(Object.entries(excitations).filter(([m]) => known.has(m)));
     let sim: ModelSimulation;
     try {
@@ -222,7 +230,11 @@ export class ModelRun {
     }
     const info = modelInfo(any, name, floating ? pelvis : null, warnings);
     const run = new ModelRun(sim, any, name, pelvis, info, layoutOf(sim, any, pelvis, floating));
-    for (const [m, u] of Object.entries(given)) run.excitations[run.index.get(m)!] = u;
+    for (const [m, u] of Object.entries(given)) {
+      const i = run.index.get(m);
+      if (i !== undefined) run.excitations[i] = u;
+      else run.controls.set(m, u);
+    }
     return run;
   }
 
@@ -236,6 +248,21 @@ export class ModelRun {
     this.sim.muscleNames.forEach((m, i) => {
       this.sim.setExcitation(m, this.excitations[i]!);
     });
+  }
+
+  /** CoordinateActuators' controls (unnamed ones 0), as ModelSimulation holds them within their bounds. */
+  setControls(controls: Readonly<Record<string, number>>): void {
+    this.controls.clear();
+    for (const a of this.sim.actuatorNames) {
+      const u = controls[a] ?? 0;
+      this.sim.setExcitation(a, u);
+      if (u !== 0) this.controls.set(a, u);
+    }
+  }
+
+  /** The controls set, non-zero ones (for a rebuild at t = 0). */
+  controlRecord(): Record<string, number> {
+    return Object.fromEntries(this.controls);
   }
 
   /** Excitations by name, non-zero ones (for a rebuild at t = 0). */

@@ -282,6 +282,11 @@ export type ToWorker =
       readonly pelvis: PelvisMode;
       readonly excitations: Readonly<Record<string, number>>;
     }
+  /**
+   * A loaded model's CoordinateActuators' controls (multiples of each one's optimal force; unnamed ones 0), held
+   * within each one's control bounds; refused when no model is open.
+   */
+  | { readonly type: 'setControls'; readonly controls: Readonly<Record<string, number>> }
   /** Close the open model: the ragdoll runs on from where it was held (the worker answers `model` null, `ready`). */
   | { readonly type: 'closeModel' };
 
@@ -358,6 +363,15 @@ export interface ModelInfo {
     readonly mass: number;
     readonly massCenter: readonly [number, number, number];
     readonly inertia: readonly number[];
+  }[];
+  /** Its CoordinateActuators: each drives its coordinate with optimalForce * control (N m, or N on a slider). */
+  readonly actuators: readonly {
+    readonly name: string;
+    readonly coordinate: string;
+    readonly optimalForce: number;
+    /** Control bounds (null: unbounded). */
+    readonly minControl: number | null;
+    readonly maxControl: number | null;
   }[];
   /** Whether its root joint lets it float (a FreeJoint, a CustomJoint with six coordinates). */
   readonly floats: boolean;

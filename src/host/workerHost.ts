@@ -327,6 +327,9 @@ export class SimHost {
       case 'closeModel':
         this.reject(new Rejection('closeModel', '', 'no model is open'));
         return;
+      case 'setControls':
+        // messageCheck refuses every name while gait2392 runs (it has no CoordinateActuator).
+        return;
       case 'closeMotion':
         this.need();
         this.playback = null;
@@ -670,6 +673,9 @@ export class SimHost {
         this.dirty = true;
         this.flush();
         return true;
+      case 'setControls':
+        model.setControls(message.controls);
+        return true;
       case 'restart': {
         const run = message.run;
         if (run.targets != null || (run.pushes?.length ?? 0) > 0) {
@@ -677,7 +683,13 @@ export class SimHost {
           return true;
         }
         if (run.stopAt !== null) this.setPaused(run.stopAt <= 0);
-        await this.buildModel(model.model, model.name, run.config.pelvis, run.excitations, run.stopAt);
+        await this.buildModel(
+          model.model,
+          model.name,
+          run.config.pelvis,
+          { ...run.excitations, ...model.controlRecord() },
+          run.stopAt,
+        );
         return true;
       }
       case 'step':
@@ -740,7 +752,9 @@ export class SimHost {
       this.reject(new Rejection('openModel', 'text', e.message));
       return;
     }
-    const unknown = Object.keys(excitations).filter((m) => !model.sim.muscleNames.includes(m));
+    const unknown = Object.keys(excitations).filter(
+      (m) => !model.sim.muscleNames.includes(m) && !model.sim.actuatorNames.includes(m),
+    );
     const warnings =
       unknown.length === 0
         ? model.info.warnings
@@ -758,6 +772,7 @@ export class SimHost {
       millard: false,
       coordinates: new Map(),
       bodies: [],
+      actuators: new Set(model.sim.actuatorNames),
     };
     this.env.post({ type: 'model', model: { ...model.info, warnings } });
     this.showLayout(model.layout);

@@ -719,6 +719,7 @@ export class App {
       {},
       {
         excitations: (values) => this.client.send({ type: 'setExcitations', excitations: values }),
+        controls: (values) => this.client.send({ type: 'setControls', controls: values }),
         select: (name) => this.select(this.names.indexOf(name)),
         pause: (paused) => this.client.send({ type: 'pause', paused }),
         restart: () => this.restartModel(),

@@ -14,6 +14,8 @@ export interface ModelPanelActions {
   /** Every muscle's excitation (the ones not named at 0). */
   excitations(values: Readonly<Record<string, number>>): void;
   select(name: string): void;
+  /** Every CoordinateActuator's control (multiples of its optimal force; the ones not named at 0). */
+  controls(values: Readonly<Record<string, number>>): void;
   pause(paused: boolean): void;
   restart(): void;
   pelvis(mode: PelvisMode): void;
@@ -60,6 +62,8 @@ export class ModelPanel {
   private readonly gui: GUI;
   private readonly values: Record<string, number> = {};
   private readonly controllers = new Map<string, Controller>();
+  /** Actuator sliders' values in N m (N for a translation), by actuator. */
+  private readonly torques: Record<string, number> = {};
   private readonly sim = { pelvis: 'fixed' as PelvisMode };
   private readonly playButton: Controller;
   private paused = false;
@@ -94,6 +98,25 @@ export class ModelPanel {
         .name('Root')
         .onChange((v: PelvisMode) => actions.pelvis(v));
     }
+    if (info.actuators.length > 0) {
+      const folder = this.gui.addFolder('Coordinate actuators');
+      folder.domElement.dataset.folder = 'actuators';
+      const translational = new Set(
+        info.coordinates.filter((c) => c.motionType === 'translational').map((c) => c.name),
+      );
+      for (const a of info.actuators) {
+        // The slider spans the control bounds times the optimal force (unbounded: one optimal force each way).
+        const lo = (a.minControl ?? -1) * a.optimalForce;
+        const hi = (a.maxControl ?? 1) * a.optimalForce;
+        this.torques[a.name] = Math.min(hi, Math.max(lo, 0));
+        const unit = translational.has(a.coordinate) ? 'N' : 'N m';
+        const c = folder
+          .add(this.torques, a.name, lo, hi, (hi - lo) / 200)
+          .name(`${a.name} → ${a.coordinate} (${unit})`)
+          .onChange(() => actions.controls(this.controls()));
+        c.domElement.dataset.actuator = a.name;
+      }
+    }
     const labels = new Map(info.muscles.map((m) => [m.name, m.label]));
     for (const plan of modelFolderPlan(info)) {
       const folder = this.gui.addFolder(plan.title);
@@ -123,6 +146,16 @@ export class ModelPanel {
   /** The sliders' excitations, zeros left out. */
   excitations(): Record<string, number> {
     return Object.fromEntries(Object.entries(this.values).filter(([, v]) => v > 0));
+  }
+
+  /** The actuator sliders as controls (value / optimal force), zeros left out. */
+  controls(): Record<string, number> {
+    const out: Record<string, number> = {};
+    for (const a of this.info.actuators) {
+      const u = this.torques[a.name]! / a.optimalForce;
+      if (u !== 0) out[a.name] = u;
+    }
+    return out;
   }
 
   setPaused(paused: boolean): void {

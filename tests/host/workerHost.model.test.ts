@@ -87,4 +87,47 @@ describe('the worker with a loaded model', () => {
     expect(h.sent.at(-1)!.type).not.toBe('error');
     expect(h.host.openModelName).toBeNull();
   });
+
+  it("drives a model's CoordinateActuator by its control, kept over a restart; gait2392 has none", async () => {
+    const h = harness();
+    await h.send({
+      type: 'init',
+      model,
+      run: { config, excitations: {}, stopAt: null },
+      paused: true,
+      speed: 1,
+    });
+    await h.send({ type: 'setControls', controls: { elbow_motor: 1 } });
+    expect(h.of('error').at(-1)!.message).toBe(
+      'setControls.controls.elbow_motor: no CoordinateActuator runs (only a loaded model has them)',
+    );
+    const motor =
+      '<ForceSet name="forceset">\n\t\t\t<objects>\n<CoordinateActuator name="elbow_motor"><coordinate>r_elbow_flex</coordinate><optimal_force>20</optimal_force><min_control>-1</min_control><max_control>1</max_control></CoordinateActuator>';
+    const text = ARM26.replace('<ForceSet name="forceset">\n\t\t\t<objects>', motor);
+    expect(text).not.toBe(ARM26);
+    await h.send({ type: 'openModel', text, name: 'arm26 motor.osim', pelvis: 'fixed', excitations: {} });
+    expect(h.of('model').at(-1)!.model!.actuators).toEqual([
+      { name: 'elbow_motor', coordinate: 'r_elbow_flex', optimalForce: 20, minControl: -1, maxControl: 1 },
+    ]);
+    const elbow = () => h.sent.filter((m) => m.type === 'frame').at(-1)!.frame.coordinates[1]!;
+    await h.send({ type: 'step', count: 100 });
+    const passive = elbow();
+    await h.send({ type: 'setControls', controls: { elbow_motor: -1 } });
+    await h.send({ type: 'step', count: 100 });
+    const extended = elbow();
+    await h.send({ type: 'setControls', controls: { elbow_motor: 1 } });
+    await h.send({ type: 'step', count: 200 });
+    // 20 N m of flexion turns the elbow further than the muscles' passive forces alone did.
+    expect(elbow()).toBeGreaterThan(passive + 0.2);
+    expect(extended).toBeLessThan(passive);
+    await h.send({ type: 'setControls', controls: { nope: 1 } });
+    expect(h.of('error').at(-1)!.message).toBe(
+      'setControls.controls.nope: no CoordinateActuator of the model is called "nope"',
+    );
+    // Restarted, the control stays on.
+    await h.send({ type: 'restart', run: { config, excitations: {}, stopAt: null } });
+    expect(h.sent.filter((m) => m.type === 'frame').at(-1)).toMatchObject({ step: 0 });
+    await h.send({ type: 'step', count: 400 });
+    expect(elbow()).toBeGreaterThan(passive + 0.2);
+  });
 });

@@ -20,6 +20,7 @@ const info = (muscles: ModelInfo['muscles']): ModelInfo => ({
     coordinate('x', 'slider'),
   ],
   bodies: [],
+  actuators: [],
   floats: false,
   pelvis: null,
   warnings: [],
