@@ -373,7 +373,7 @@ describe('SimHost at its boundary', () => {
     [
       'an unknown type',
       { type: 'bogus' },
-      'message.type: unknown message type "bogus" (expected one of init, setExcitations, setTargets, poseControl, restart, pause, step, speed, release, push, recording, motion, playback, closeMotion, openModel, closeModel)',
+      'message.type: unknown message type "bogus" (expected one of init, setExcitations, setTargets, poseControl, restart, pause, step, speed, release, push, recording, motion, playback, closeMotion, openModel, closeModel, setControls)',
     ],
     [
       'an unknown target',
