@@ -23,6 +23,7 @@ import {
   type SegmentShape,
   type SimLayout,
 } from './protocol.ts';
+import { WrappedLines } from './wrappedLines.ts';
 
 /** Builds a ModelSimulation (worker.ts: ModelSimulation.create; tests the same). */
 export type CreateModelSimulation = (
@@ -165,6 +166,9 @@ export class ModelRun {
   private readonly activations: Float64Array;
   private readonly forces: Float64Array;
   private readonly lines: MuscleGeometry | null;
+  private readonly wrappedLines: WrappedLines;
+  /** Each muscle's first point slot in the frame, and one past the last. */
+  private readonly slots: readonly number[];
   private readonly index: ReadonlyMap<string, number>;
   private readonly controls = new Map<string, number>();
 
@@ -186,6 +190,11 @@ export class ModelRun {
     this.activations = new Float64Array(n);
     this.forces = new Float64Array(n);
     this.lines = n === 0 ? null : lineGeometry(sim, model);
+    this.wrappedLines = new WrappedLines(model);
+    this.slots = [
+      ...layout.pointFirst,
+      layout.pointFirst.reduce((s, _, i) => s + layout.pointCapacity[i]!, 0),
+    ];
   }
 
   /**
@@ -285,7 +294,12 @@ export class ModelRun {
     const lines = this.lines;
     if (lines) {
       lines.update(this.poses, this.q);
-      frame.points.set(lines.paths.points);
+      const paths = lines.paths;
+      for (let i = 0; i < this.excitations.length; i++) {
+        if (this.wrappedLines.muscles.has(i)) continue;
+        const from = 3 * paths.first[i]!;
+        frame.points.set(paths.points.subarray(from, from + 3 * paths.count[i]!), 3 * this.slots[i]!);
+      }
     }
     const m = frame.muscles;
     for (let i = 0; i < this.excitations.length; i++) {
@@ -297,6 +311,7 @@ export class ModelRun {
       m[o + M_FIBER_LENGTH] = Number.NaN;
       m[o + M_POINT_COUNT] = lines ? lines.paths.count[i]! : 0;
     }
+    this.wrappedLines.update(this.poses, this.q, this.slots, frame.points, m, MUSCLE_STRIDE, M_POINT_COUNT);
     const b = frame.balance;
     b.fill(0);
     b.fill(Number.NaN, B_COM, B_COM + 3);
@@ -309,8 +324,8 @@ export class ModelRun {
 }
 
 /**
- * The paths on the simulation's bodies, for the muscle lines (each model body on its own engine body): the
- * compiled paths, which do not wrap, so a wrapping muscle is drawn straight between its points.
+ * The paths on the simulation's bodies, for the muscle lines of the muscles that do not wrap (each model body on
+ * its own engine body); the wrapping ones are drawn by WrappedLines.
  */
 function lineGeometry(sim: ModelSimulation, model: AnyModel): MuscleGeometry {
   const tree = sim.description.tree;
@@ -329,9 +344,8 @@ function lineGeometry(sim: ModelSimulation, model: AnyModel): MuscleGeometry {
 
 function layoutOf(sim: ModelSimulation, model: AnyModel, pelvis: PelvisMode, floating: boolean): SimLayout {
   const shapes = bodyShapes(model, sim.bodyNames);
-  const lines = sim.muscleNames.length === 0 ? null : lineGeometry(sim, model);
-  const first = lines ? Array.from(lines.paths.first) : [];
-  const slots = lines ? lines.paths.points.length / 3 : 0;
+  const capacity = sim.muscleNames.map((_, m) => WrappedLines.capacity(model, m));
+  const first = capacity.map((_, m) => capacity.slice(0, m).reduce((s, c) => s + c, 0));
   return {
     dt: sim.dt,
     config: {
@@ -343,7 +357,7 @@ function layoutOf(sim: ModelSimulation, model: AnyModel, pelvis: PelvisMode, flo
     bodies: sim.bodyNames.map((name, i) => ({ name, shapes: shapes[i]! })),
     muscles: sim.muscleNames,
     pointFirst: first,
-    pointCapacity: first.map((f, m) => (m + 1 < first.length ? first[m + 1]! : slots) - f),
+    pointCapacity: capacity,
     coordinates: sim.coordinateNames,
     groundHeight: null,
   };

@@ -75,6 +75,22 @@ describe('a model run', () => {
     expect(frame.muscles[MUSCLE_STRIDE * bic + M_EXCITATION]).toBe(1);
     expect(frame.muscles[MUSCLE_STRIDE * bic + M_POINT_COUNT]).toBeGreaterThanOrEqual(2);
     expect(run.excitationRecord()).toEqual({ BIClong: 1, BICshort: 1 });
+    // The wrapping muscles are drawn over their wraps: more points than their path has, each on the line's slots.
+    const model = readModelText(ARM26, 'arm26.osim');
+    const counts = Object.fromEntries(
+      run.layout.muscles.map((m, i) => [m, frame.muscles[MUSCLE_STRIDE * i + M_POINT_COUNT]!]),
+    );
+    const pathPoints = Object.fromEntries(model.muscles.map((m) => [m.name, m.path.length]));
+    // At the flexed elbow the triceps wrap their cylinders and BIClong its ellipsoid; BRA has no wrap.
+    for (const m of ['TRIlong', 'TRIlat', 'TRImed', 'BIClong'])
+      expect(counts[m]).toBeGreaterThan(pathPoints[m]!);
+    expect(counts.BRA).toBe(2);
+    for (let i = 0; i < run.layout.muscles.length; i++) {
+      expect(counts[run.layout.muscles[i]!]).toBeLessThanOrEqual(run.layout.pointCapacity[i]!);
+    }
+    const slots = run.layout.pointCapacity.reduce((a, b) => a + b, 0);
+    expect(frame.points.length).toBe(3 * slots);
+    expect(frame.points.every(Number.isFinite)).toBe(true);
     // Each massive body is drawn as a ball of its mass; the massless base as nothing.
     expect(run.layout.bodies.map((b) => b.shapes.length)).toEqual([0, 1, 1]);
     run.free();
