@@ -5,9 +5,8 @@
 // shipped there, or .osim). A floating root is held (pelvis fixed), every muscle excited at 0.2.
 // Where ModelSimulation refuses the model, the refusal is printed; with --stand-in the bench then changes the
 // model as each refusal asks and times what runs (a model of the same size, not the model itself): couplers
-// dropped with their dependent coordinates held, a joint the construction refuses held, Thelen's default shape
-// (OpenSim 4.6 Thelen2003Muscle's defaults) given to muscles of other classes that lack it (their own class
-// still steps them), or every muscle made a Thelen2003Muscle where only those run. Prints, never asserts.
+// dropped with their dependent coordinates held, a joint the construction refuses held; the muscles run as the
+// file's classes. Prints, never asserts.
 // Usage: npx tsx scripts/bench-model-speed.ts [--seconds S] [--stand-in] [MODEL.json|MODEL.osim ...]
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
@@ -40,17 +39,6 @@ function load(file: string): AnyModel {
   return file.endsWith('.osim') ? parseOsim(text, file) : parseAnyModel(JSON.parse(text));
 }
 
-// Thelen2003Muscle's defaults as OpenSim 4.6 reports them (src/model/osim/muscles.ts THELEN_DEFAULTS).
-const THELEN_SHAPE = {
-  fmaxTendonStrain: 0.04,
-  fmaxMuscleStrain: 0.6,
-  kShapeActive: 0.45,
-  kShapePassive: 5,
-  af: 0.25,
-  flen: 1.4,
-  fvLinearExtrapThreshold: 0.95,
-};
-
 /** One change a refusal asks for, or null when the bench knows none. */
 function standInFor(
   model: AnyModel,
@@ -69,21 +57,6 @@ function standInFor(
     const names = joint[2]!.split(',').map((s) => s.trim());
     hold.push(...names);
     return { model, change: `joint ${joint[1]} held (${names.join(', ')})` };
-  }
-  if (/runs Thelen2003Muscle models only/.test(message)) {
-    return {
-      model: {
-        ...model,
-        muscles: model.muscles.map((m) => ({ ...THELEN_SHAPE, ...m, model: 'Thelen2003Muscle' })),
-      } as AnyModel,
-      change: "every muscle a Thelen2003Muscle of its own MTU parameters (Thelen's default shape)",
-    };
-  }
-  if (/: Flen must exceed 1$/.test(message)) {
-    return {
-      model: { ...model, muscles: model.muscles.map((m) => ({ ...THELEN_SHAPE, ...m })) } as AnyModel,
-      change: "Thelen's default shape given to the muscles lacking it",
-    };
   }
   return null;
 }

@@ -1,7 +1,9 @@
 // Any OpenSim model simulated body for body (beside the gait2392 ragdoll of simulation.ts): every model body a
 // Rapier body with the model's own mass properties, every joint as src/model/multibody/description.ts makes
 // it, the muscles of the model (the same MuscleSet and MuscleGeometry as the ragdoll's, each model body mounted
-// on its own engine body), the model's gravity, OpenSim's muscle rules (the opensim preset's). Coordinates
+// on its own engine body; each muscle its own class: Thelen2003Muscle, Millard2012EquilibriumMuscle or
+// DeGrooteFregly2016Muscle, as OpenSim 4.6 runs them), the model's gravity, OpenSim's muscle rules (the
+// opensim preset's). Coordinates
 // are read back from the body poses every step (multibody/coordinates.ts). No ground contact yet: a model
 // simulated here has its root held (its locked coordinates, or `hold`) or floats.
 // A muscle that wraps (PathWrapSet) takes its length and moment arms from the wrapping geometry
@@ -27,7 +29,7 @@ import { MuscleSet } from '../model/muscle/muscleSet.ts';
 import { geometryAt } from '../model/path/geometry.ts';
 import { presetRules } from '../model/preset.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
-import { type AnyModel, type AnyMuscle, type Model, muscleClassOf } from '../model/schema.ts';
+import type { AnyModel, AnyMuscle, Model } from '../model/schema.ts';
 import { BodyIO } from './bodyIO.ts';
 import { buildMultibodyWorld, type MultibodyWorld, setFrame } from './multibodyWorld.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
@@ -58,7 +60,7 @@ export interface ModelSimulationOptions {
    * controls by CoordinateActuator name (others 0).
    */
   readonly excitations?: Readonly<Record<string, number>>;
-  /** The muscles to run (musclesFor): default the model's Thelen muscles. */
+  /** The muscles to run in model.muscles' order (e.g. musclesFor's): default the model's own, of any class. */
   readonly muscles?: readonly AnyMuscle[];
   readonly dt?: number;
   readonly solverIterations?: number;
@@ -130,7 +132,6 @@ export class ModelSimulation {
     private readonly model: AnyModel,
     options: ModelSimulationOptions,
   ) {
-    const thelen = model as Model;
     this.dt = options.dt ?? DEFAULT_DT;
     const description = describeMultibody(model, {
       hold: options.hold,
@@ -162,9 +163,10 @@ export class ModelSimulation {
     };
     // The compiled paths do not wrap: a wrapping muscle's compiled path is its points alone, whose lengths and
     // forces the wrapping geometry replaces (updateLengths, stepOnce).
+    // MuscleGeometry reads the muscles' paths alone, which every class has.
     const unwrapped = {
-      ...thelen,
-      muscles: thelen.muscles.map((m) => ((m as AnyMuscle).wraps?.length ? { ...m, wraps: undefined } : m)),
+      ...model,
+      muscles: model.muscles.map((m) => (m.wraps?.length ? { ...m, wraps: undefined } : m)),
     } as Model;
     this.geometry = new MuscleGeometry(unwrapped, mounted);
     const nc = tree.coordinates.length;
@@ -197,21 +199,10 @@ export class ModelSimulation {
     this.universalJoints = description.joints.flatMap((j, i) => (j.kind === 'universal' ? [i] : []));
     this.lastAnchors = new Float64Array(6 * description.joints.length).fill(Number.NaN);
 
-    // MuscleSet takes each muscle's Thelen properties for its tables whatever class runs (the ragdoll's Millard
-    // and De Groote muscles stand beside gait2392's Thelen ones), which a model of other classes lacks.
-    const other =
-      options.muscles === undefined
-        ? model.muscles.find((m) => muscleClassOf(m) !== 'Thelen2003Muscle')
-        : undefined;
-    if (other !== undefined) {
-      throw new Error(
-        `${muscleClassOf(other)} ${other.name}: the model simulation runs Thelen2003Muscle models only for now`,
-      );
-    }
     this.muscles =
       model.muscles.length === 0
         ? null
-        : new MuscleSet(thelen, {
+        : new MuscleSet(model, {
             preset: 'opensim',
             rules: presetRules('opensim'),
             activationDynamics: true,

@@ -249,7 +249,8 @@ export class Simulation {
       muscles: options.muscles,
     });
     this.muscleNames = this.muscles.names;
-    this.muscleParams = this.muscles.params;
+    // A Model's muscles are Thelen2003Muscles: MuscleSet has their parameters whatever class runs.
+    this.muscleParams = this.muscles.params!;
     this.muscleModels = this.muscles.models;
     this.muscleIndex = new Map(this.muscleNames.map((n, i) => [n, i]));
     this.initialExcitations = new Float64Array(this.muscleNames.length);

@@ -1,7 +1,8 @@
 // Agreement with OpenSim 4.6 forward dynamics on models other than gait2392, simulated body for body
 // (src/sim/modelSimulation.ts; tests/fixtures/opensim/forward_models.json, scripts/reference/forward_models.py):
 // constant excitations from the default pose, 2 s, the file's own locks plus each case's (gait2354: pelvis,
-// lumbar, subtalar, mtp, as forward.py locks gait2392; the tug of war's block and arm26 as their files are). Every unheld coordinate's mean over the last 0.5 s,
+// lumbar, subtalar, mtp, as forward.py locks gait2392; the tug of war's blocks, Thelen and Millard, and arm26 as
+// their files are). Every unheld coordinate's mean over the last 0.5 s,
 // sampled every 0.01 s as OpenSim reported it, within the case's bound (deg; mm for translations): the worst
 // reached, measured, with a little room. The issue asks for 5 deg and 5 mm.
 import { readFileSync } from 'node:fs';
@@ -9,7 +10,7 @@ import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import type { AnyModel } from '../../src/model/schema.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
-import { loadFixtureModel, loadRepoModel } from '../helpers/model.ts';
+import { loadFixtureModel, loadRepoMillardModel, loadRepoModel } from '../helpers/model.ts';
 
 interface Case {
   name: string;
@@ -29,6 +30,8 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number }>> = {
   // The block on its clamped slider: 0.6 micrometres (muscle2 stronger), 0.05 (muscle1).
   tug_of_war_muscle1: { deg: 0, mm: 0.002 },
   tug_of_war_muscle2: { deg: 0, mm: 0.002 },
+  // The same block pulled by Millard2012EquilibriumMuscles (the file's own class): 2.2e-7 mm.
+  tug_of_war_millard: { deg: 0, mm: 1e-6 },
   // arm26 over its wrap cylinders and ellipsoids: shoulder 0.120 deg (biceps), 0.081 deg (triceps).
   arm26_biceps: { deg: 0.15, mm: 0 },
   arm26_triceps: { deg: 0.1, mm: 0 },
@@ -93,48 +96,78 @@ describe('agreement with OpenSim forward dynamics, any model', () => {
   }
 });
 
-// gait2392 itself body for body (its 12 bodies, not the ragdoll) against forward.json's OpenSim runs (pelvis,
-// lumbar, subtalar, mtp locked). The seed experiment is left out: there OpenSim's knee hyperextends to 21 deg,
-// past its +10 deg range, where the project's quadriceps paths leave OpenSim's (vas_int_r at +17 deg: 0.1701
-// against 0.1660 m; the geometry fixtures stay within the ranges) and the model simulation's knee goes to 42 deg.
-const gait2392 = JSON.parse(
-  readFileSync(fileURLToPath(new URL('../fixtures/opensim/forward.json', import.meta.url)), 'utf8'),
-) as {
+// gait2392 itself body for body (its 12 bodies, not the ragdoll) against the ragdoll's OpenSim runs (pelvis,
+// lumbar, subtalar, mtp locked): its Thelen file against forward.json, its Millard file (public/
+// muscles-millard.json, each muscle a Millard2012EquilibriumMuscle) against forward_millard.json. The Thelen
+// seed experiment is left out: there OpenSim's knee hyperextends to 21 deg, past its +10 deg range, where the
+// project's quadriceps paths leave OpenSim's (vas_int_r at +17 deg: 0.1701 against 0.1660 m; the geometry
+// fixtures stay within the ranges) and the model simulation's knee goes to 42 deg (OpenSim's Millard knee stays
+// at 1.5 deg).
+interface BodyForBody {
   settings: { duration_s: number; locked_coordinates: string[]; free_coordinates: string[] };
   patterns: {
     name: string;
     excitations: Record<string, number>;
     last_half_second_mean: Record<string, number>;
   }[];
-};
-/** Measured worst (deg): passive 0.20, hamstrings 1.87 and iliopsoas 1.65 (hip rotation R), sartorius-gracilis 0.17, soleus 0.21. */
-const GAIT2392_BOUNDS: Readonly<Record<string, number>> = {
-  passive: 0.3,
-  hamstrings: 2.0,
-  sartorius_gracilis: 0.3,
-  iliopsoas: 1.8,
-  soleus: 0.3,
-};
+}
+const readFixture = (file: string): BodyForBody =>
+  JSON.parse(readFileSync(fileURLToPath(new URL(`../fixtures/opensim/${file}`, import.meta.url)), 'utf8'));
 
-describe('agreement with OpenSim forward dynamics, gait2392 body for body', () => {
-  for (const [name, bound] of Object.entries(GAIT2392_BOUNDS)) {
-    it(`${name}: last 0.5 s means of hips, knees and ankles within ${bound} deg`, async () => {
-      const p = gait2392.patterns.find((x) => x.name === name)!;
-      const errors = await lastHalfSecondErrors(
-        {
-          name,
-          model: 'gait2392',
-          locked: gait2392.settings.locked_coordinates,
-          excitations: p.excitations,
-          columns: [],
-          translational: [],
-          last_half_second_mean: p.last_half_second_mean,
-        },
-        loadRepoModel(),
-      );
-      const compared = errors.filter((e) => gait2392.settings.free_coordinates.includes(e.name));
-      expect(compared.map((e) => e.name).sort()).toEqual([...gait2392.settings.free_coordinates].sort());
-      for (const e of compared) expect(Math.abs(e.error) * DEG, e.name).toBeLessThan(bound);
-    });
-  }
-});
+const BODY_FOR_BODY: readonly {
+  label: string;
+  fixture: string;
+  model: () => AnyModel;
+  /** deg, per pattern: the measured worst with a little room. */
+  bounds: Readonly<Record<string, number>>;
+}[] = [
+  {
+    label: 'gait2392 body for body',
+    fixture: 'forward.json',
+    model: loadRepoModel,
+    // Measured worst (deg): passive 0.20, hamstrings 1.87 and iliopsoas 1.65 (hip rotation R),
+    // sartorius-gracilis 0.17, soleus 0.21.
+    bounds: { passive: 0.3, hamstrings: 2.0, sartorius_gracilis: 0.3, iliopsoas: 1.8, soleus: 0.3 },
+  },
+  {
+    label: 'gait2392 Millard body for body',
+    fixture: 'forward_millard.json',
+    model: loadRepoMillardModel,
+    // Measured worst (deg; hip rotation R, L for iliopsoas and soleus): passive 0.207, hamstrings 0.216,
+    // sartorius-gracilis 0.212, iliopsoas 0.182, soleus 0.222, seed experiment 0.206.
+    bounds: {
+      passive: 0.25,
+      hamstrings: 0.25,
+      sartorius_gracilis: 0.25,
+      iliopsoas: 0.25,
+      soleus: 0.25,
+      seed_experiment: 0.25,
+    },
+  },
+];
+
+for (const { label, fixture: file, model, bounds } of BODY_FOR_BODY) {
+  const runs = readFixture(file);
+  describe(`agreement with OpenSim forward dynamics, ${label}`, () => {
+    for (const [name, bound] of Object.entries(bounds)) {
+      it(`${name}: last 0.5 s means of hips, knees and ankles within ${bound} deg`, async () => {
+        const p = runs.patterns.find((x) => x.name === name)!;
+        const errors = await lastHalfSecondErrors(
+          {
+            name,
+            model: 'gait2392',
+            locked: runs.settings.locked_coordinates,
+            excitations: p.excitations,
+            columns: [],
+            translational: [],
+            last_half_second_mean: p.last_half_second_mean,
+          },
+          model(),
+        );
+        const compared = errors.filter((e) => runs.settings.free_coordinates.includes(e.name));
+        expect(compared.map((e) => e.name).sort()).toEqual([...runs.settings.free_coordinates].sort());
+        for (const e of compared) expect(Math.abs(e.error) * DEG, e.name).toBeLessThan(bound);
+      });
+    }
+  });
+}

@@ -1,11 +1,18 @@
 // Every muscle of the model in the physics loop: activation and fiber advanced by the model core's implicit
 // step at the MTU lengths the paths give (src/model/ragdoll/muscleGeometry.ts), and the tendon tension that
-// the paths put back on the bodies. Thelen2003Muscles (the model's own) run the Thelen step under the preset's
-// constants and rules; Millard2012EquilibriumMuscles or DeGrooteFregly2016Muscles (options.muscles) run their
-// own MuscleModel (model.ts), as OpenSim 4.6 runs them, whatever the preset.
+// the paths put back on the bodies. Thelen2003Muscles alone run the Thelen step under the preset's constants
+// and rules; muscles of any other class (options.muscles, or a model file's own, each muscle its own class) run
+// their own MuscleModel (model.ts), as OpenSim 4.6 runs them, whatever the preset (a Thelen muscle among them
+// by ThelenModel, OpenSim's plain rules).
 
 import type { Preset } from '../preset.ts';
-import { type AnyMuscle, type Model, type MuscleClass, muscleClassOf } from '../schema.ts';
+import {
+  type AnyModel,
+  type AnyMuscle,
+  type MuscleClass,
+  muscleClassOf,
+  type ThelenMuscle,
+} from '../schema.ts';
 import { type MuscleModelName, muscleModelOf } from './choice.ts';
 import {
   createMuscleModel,
@@ -37,21 +44,22 @@ export interface MuscleSetOptions {
   readonly fiberInterval: number;
   /**
    * The muscles to run, by class and properties, in model.muscles' order (same names): e.g. the Millard model
-   * file's, or replaceMusclesWithDeGroote's (choice.ts musclesFor). Default: model.muscles. All of one class;
-   * Thelen2003Muscles run under the preset and `rules`, the others ignore both.
+   * file's, or replaceMusclesWithDeGroote's (choice.ts musclesFor). Default: model.muscles. Each muscle its
+   * own class; all Thelen2003Muscles run under the preset and `rules`, any other mix ignores both.
    */
   readonly muscles?: readonly AnyMuscle[];
 }
 
 export class MuscleSet {
   readonly names: readonly string[];
-  /** The muscle model that runs (the class of every muscle). */
-  readonly muscleModel: MuscleModelName;
+  /** The muscle model that runs (the class of every muscle), or null where the muscles' classes differ. */
+  readonly muscleModel: MuscleModelName | null;
   /**
    * Thelen2003Muscle parameters of model.muscles under the preset: what the Thelen step runs (and, whatever the
-   * muscle model, what the pose controller's statics assume today).
+   * muscle model, what the pose controller's statics assume today). Null where model.muscles are not all
+   * Thelen2003Muscles (a model file of other classes: only their own models run).
    */
-  readonly params: readonly MuscleParams[];
+  readonly params: readonly MuscleParams[] | null;
   readonly excitations: Float64Array;
   readonly activations: Float64Array;
   readonly fiberLengths: Float64Array;
@@ -62,7 +70,8 @@ export class MuscleSet {
   /** Per muscle: the physics step its fiber was last advanced to, and L_CE cos(pennation) there. */
   private readonly advancedAt: Int32Array;
   private readonly alongTendon: Float64Array;
-  private readonly tendons: TendonTable;
+  /** The held tendons of the Thelen step (null where the muscle models run). */
+  private readonly tendons: TendonTable | null;
   private stepIndex = 0;
   private readonly output: MuscleOutput = createMuscleOutput();
   private readonly stepOptions: StepOptions;
@@ -72,20 +81,17 @@ export class MuscleSet {
   private readonly modelOutput: MuscleModelOutput = createMuscleModelOutput();
 
   constructor(
-    model: Model,
+    model: AnyModel,
     private readonly options: MuscleSetOptions,
   ) {
     this.names = model.muscles.map((m) => m.name);
     const given = options.muscles ?? model.muscles;
     const muscleClass = classOfAll(given, this.names);
-    this.muscleModel = muscleModelOf(muscleClass);
-    this.models = muscleClass === 'Thelen2003Muscle' ? null : given.map((m) => createMuscleModel(m));
-    this.params = model.muscles.map((m, i) =>
-      muscleParams(
-        muscleClass === 'Thelen2003Muscle' ? (given[i] as Model['muscles'][number]) : m,
-        options.preset,
-      ),
-    );
+    this.muscleModel = muscleClass === null ? null : muscleModelOf(muscleClass);
+    const thelen = muscleClass === 'Thelen2003Muscle';
+    this.models = thelen ? null : given.map((m) => createMuscleModel(m));
+    const own = thelen ? given : model.muscles;
+    this.params = own.every(isThelen) ? own.map((m) => muscleParams(m, options.preset)) : null;
     const n = this.names.length;
     this.excitations = new Float64Array(n);
     this.activations = new Float64Array(n);
@@ -95,7 +101,7 @@ export class MuscleSet {
     this.states = [];
     this.advancedAt = new Int32Array(n);
     this.alongTendon = new Float64Array(n);
-    this.tendons = new TendonTable(this.params, options.rules);
+    this.tendons = thelen ? new TendonTable(this.params!, options.rules) : null;
     this.stepOptions = {
       rules: options.rules,
       activationDynamics: options.activationDynamics,
@@ -115,8 +121,9 @@ export class MuscleSet {
     this.states.length = 0;
     this.stepIndex = 0;
     this.advancedAt.fill(0);
+    const params = this.params!;
     for (let m = 0; m < this.names.length; m++) {
-      const p = this.params[m]!;
+      const p = params[m]!;
       const s = createMuscleState(p, this.excitations[m]!, lengths[m]!, 'equilibrium', this.options.rules);
       this.states.push(s);
       // A zero-length step evaluates the state without moving it.
@@ -130,7 +137,7 @@ export class MuscleSet {
     this.fiberLengths[m] = s.fiberLength;
     this.tensions[m] = this.output.tendonForce;
     this.stiffness[m] = this.output.stepStiffness;
-    this.alongTendon[m] = s.fiberLength * cosPennation(this.params[m]!, s.fiberLength);
+    this.alongTendon[m] = s.fiberLength * cosPennation(this.params![m]!, s.fiberLength);
   }
 
   /**
@@ -143,6 +150,7 @@ export class MuscleSet {
       return;
     }
     const out = this.output;
+    const params = this.params!;
     const k = this.options.fiberInterval;
     const now = ++this.stepIndex;
     // The fibers whose turn it is: (now + m) a multiple of k.
@@ -150,7 +158,7 @@ export class MuscleSet {
     for (let m = first; m < this.states.length; m += k) {
       const s = this.states[m]!;
       stepMuscle(
-        this.params[m]!,
+        params[m]!,
         s,
         this.excitations[m]!,
         lengths[m]!,
@@ -162,7 +170,7 @@ export class MuscleSet {
       this.record(m, s);
     }
     // The others' fibers held: their tendons take the MTU's length change.
-    this.tendons.held(lengths, this.alongTendon, this.tensions, first, k);
+    this.tendons!.held(lengths, this.alongTendon, this.tensions, first, k);
   }
 
   /** State for hashing: activation and fiber state (length, or De Groote's tendon force) of every muscle. */
@@ -240,17 +248,18 @@ export class MuscleSet {
   }
 }
 
-/** The one class of every muscle; throws naming the first muscle that is out of place or of another class. */
-function classOfAll(muscles: readonly AnyMuscle[], names: readonly string[]): MuscleClass {
+/** The one class of every muscle, or null where they differ; throws naming the first muscle out of place. */
+function classOfAll(muscles: readonly AnyMuscle[], names: readonly string[]): MuscleClass | null {
   if (muscles.length !== names.length) {
     throw new Error(`muscles: ${muscles.length} given for the model's ${names.length}`);
   }
-  const c = muscleClassOf(muscles[0]!);
   muscles.forEach((m, i) => {
     if (m.name !== names[i]) throw new Error(`muscles[${i}] (${m.name}): expected ${names[i]} in this place`);
-    if (muscleClassOf(m) !== c) {
-      throw new Error(`muscles[${i}] (${m.name}): a ${muscleClassOf(m)} among ${c}s (one class at a time)`);
-    }
   });
-  return c;
+  const c = muscleClassOf(muscles[0]!);
+  return muscles.every((m) => muscleClassOf(m) === c) ? c : null;
+}
+
+function isThelen(m: AnyMuscle): m is ThelenMuscle {
+  return muscleClassOf(m) === 'Thelen2003Muscle';
 }

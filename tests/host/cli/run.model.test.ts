@@ -11,6 +11,9 @@ const GAIT2354 = fileURLToPath(
   new URL('../../fixtures/opensim/models/gait2354_simbody.json', import.meta.url),
 );
 
+/** m: the Millard tug of war's block at 2 s against OpenSim's last-0.5 s mean (measured 2.2e-10). */
+const TUG_MILLARD_M = 1e-9;
+
 describe('sim CLI: run --model', () => {
   it('runs gait2354 with its root held, every coordinate of the file by name', async () => {
     const out = await cliJson<RunResult>(
@@ -57,16 +60,25 @@ describe('sim CLI: run --model', () => {
       expect(r.stderr).toMatch(message);
       expect(r.stderr.trim().split('\n')).toHaveLength(1);
     }
-    const millard = await cli(
+    const missing = await cli('run', '--model', '/nonexistent.osim');
+    expect(missing.stderr).toMatch(/--model: cannot read '\/nonexistent.osim': ENOENT/);
+  });
+
+  it("runs a model's Millard2012EquilibriumMuscles: the tug of war's block where OpenSim holds it", async () => {
+    const out = await cliJson<RunResult>(
       'run',
       '--model',
       fileURLToPath(new URL('../../fixtures/opensim/models/Tug_of_War_Millard.json', import.meta.url)),
+      '--activations',
+      '{"RightMuscle": 0.6, "LeftMuscle": 0.1}',
+      '--duration',
+      '2',
+      '--sample-dt',
+      '0.5',
     );
-    expect(millard.stderr).toMatch(
-      /Millard2012EquilibriumMuscle RightMuscle: the model simulation runs Thelen2003Muscle models only for now/,
-    );
-    const missing = await cli('run', '--model', '/nonexistent.osim');
-    expect(missing.stderr).toMatch(/--model: cannot read '\/nonexistent.osim': ENOENT/);
+    expect(out.columns).toEqual(['time', 'block_tz']);
+    // OpenSim 4.6's mean over the last 0.5 s (forward_models.json tug_of_war_millard): -0.0385318 m.
+    expect(Math.abs(out.rows.at(-1)![1]! - -0.03853178418398692)).toBeLessThan(TUG_MILLARD_M);
   });
 
   it("takes a CoordinateActuator's control by name within its bounds", async () => {

@@ -90,13 +90,38 @@ describe('MuscleSet muscle models', () => {
     expect([...new Set(set.activations)]).toEqual([0.6]);
   });
 
-  it('refuses muscles out of order or of two classes, naming the muscle', () => {
+  it('refuses muscles out of order, naming the muscle', () => {
     const d = musclesFor('degroote', model, null);
     expect(() => new MuscleSet(model, { ...options, muscles: [d[1]!, d[0]!, ...d.slice(2)] })).toThrow(
       `muscles[0] (${d[1]!.name}): expected ${d[0]!.name} in this place`,
     );
-    expect(() => new MuscleSet(model, { ...options, muscles: [model.muscles[0]!, ...d.slice(1)] })).toThrow(
-      `muscles[1] (${d[1]!.name}): a DeGrooteFregly2016Muscle among Thelen2003Muscles`,
+  });
+
+  it('runs each muscle its own class: a mix steps every muscle as its own class alone would', () => {
+    const d = musclesFor('degroote', model, null);
+    const mixed = new MuscleSet(model, { ...options, muscles: [model.muscles[0]!, ...d.slice(1)] });
+    expect(mixed.muscleModel).toBeNull();
+    expect(mixed.models!.map((x) => x.muscleClass).slice(0, 2)).toEqual([
+      'Thelen2003Muscle',
+      'DeGrooteFregly2016Muscle',
+    ]);
+    // The model's muscles are Thelen's: their parameters stay for the ragdoll's statics.
+    expect(mixed.params).toHaveLength(n);
+    const a = run(mixed);
+    const b = run(new MuscleSet(model, { ...options, muscles: d }));
+    for (let k = 0; k < a.length; k++) expect(a[k]!.slice(1)).toEqual(b[k]!.slice(1));
+    // The Thelen muscle among them runs as OpenSim's plain Thelen2003Muscle (ThelenModel), bit for bit the Thelen
+    // step under the opensim preset, not the seed preset the set was given.
+    const thelen = run(new MuscleSet(model, { ...options, preset: 'opensim', rules: OPENSIM_RULES }));
+    for (let k = 0; k < a.length; k++) expect(a[k]![0]).toBe(thelen[k]![0]);
+  });
+
+  it("runs a model file's own Millard muscles as the ragdoll runs them, with no Thelen parameters", () => {
+    const own = new MuscleSet(millard, options);
+    expect(own.muscleModel).toBe('millard');
+    expect(own.params).toBeNull();
+    expect(run(own)).toEqual(
+      run(new MuscleSet(model, { ...options, muscles: musclesFor('millard', model, millard) })),
     );
   });
 });
