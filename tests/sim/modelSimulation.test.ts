@@ -8,6 +8,7 @@ import { kinematicTree } from '../../src/model/kinematics/tree.ts';
 import { transformPoint, transformVector } from '../../src/model/math/transform.ts';
 import { type Vec3, vec3 } from '../../src/model/math/vec3.ts';
 import { solveSquare } from '../../src/model/multibody/coordinates.ts';
+import { replaceMusclesWithDeGroote } from '../../src/model/muscle/degroote/convert.ts';
 import type { AnyModel, Joint, Model, OsimFunction } from '../../src/model/schema.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
 import { loadFixtureModel } from '../helpers/model.ts';
@@ -431,5 +432,26 @@ describe('model simulation', () => {
     expect(q[sim.coordinateNames.indexOf('ankle_angle_r')]!).toBeLessThan(-0.05);
     expect(() => sim.setExcitation('nope', 1)).toThrow(/unknown muscle or actuator nope/);
     sim.free();
+  });
+
+  it("runs a model file's own muscles of another class as it runs them given (De Groote gait2354)", async () => {
+    const model = loadFixtureModel('gait2354_simbody');
+    const own = replaceMusclesWithDeGroote(model);
+    const root = ['pelvis_tilt', 'pelvis_list', 'pelvis_rotation', 'pelvis_tx', 'pelvis_ty', 'pelvis_tz'];
+    const trajectory = async (m: AnyModel, muscles?: AnyModel['muscles']): Promise<number[]> => {
+      const sim = await ModelSimulation.create(m, { hold: root, excitations: { soleus_r: 0.5 }, muscles });
+      // 50 ms: the foot hangs free, and the soleus swings it past its (unclamped) +-90 deg range within 0.2 s.
+      sim.step(25);
+      const out = [...sim.coordinates(), ...sim.activations(), ...sim.forces()];
+      sim.free();
+      return out;
+    };
+    const a = await trajectory(own);
+    expect(a).toEqual(await trajectory(model, own.muscles));
+    // Its own class, not Thelen's: the same excitation moves the ankle otherwise.
+    const thelen = await trajectory(model);
+    const ankle = model.coordinates.findIndex((c) => c.name === 'ankle_angle_r');
+    expect(a[ankle]!).toBeLessThan(-0.05);
+    expect(a[ankle]).not.toBe(thelen[ankle]);
   });
 });
