@@ -30,11 +30,15 @@ async function framesComing(page: Page): Promise<void> {
 test('arm26 with its meshes from the file button: the biceps flex the elbow; a broken drop is refused, arm26 runs on', async ({
   page,
 }) => {
-  await open(page, '');
+  await open(page, '#cam=0.5,0.6,0.9,0,0.45,0');
   await page.getByTestId('model-file').setInputFiles([ARM26, ...MESHES]);
   const status = page.getByTestId('model-status');
   await expect(status).toContainText('arm26.osim: 3 bodies, 6 muscles, 2 coordinates');
   await expect(page.getByTestId('model-panel')).toBeVisible();
+  // gait2392's panel gives way to the model's.
+  await expect(
+    page.locator('.lil-gui.lil-root').filter({ hasText: 'Colour-blind safe colours' }),
+  ).toBeHidden();
   await expect(page.locator('body')).toHaveAttribute('data-model', 'arm26.osim');
   // Three meshes drawn on their bodies; the model's others were not supplied.
   await expect(page.locator('body')).toHaveAttribute('data-model-meshes', '3');
@@ -83,6 +87,9 @@ test('arm26 with its meshes from the file button: the biceps flex the elbow; a b
     .locator('button')
     .click();
   await expect(page.getByTestId('model-panel')).toHaveCount(0);
+  await expect(
+    page.locator('.lil-gui.lil-root').filter({ hasText: 'Colour-blind safe colours' }),
+  ).toBeVisible();
   await expect(page.locator('[data-coordinate="knee_angle_r"]')).toBeVisible();
   await framesComing(page);
 });

@@ -355,7 +355,8 @@ export class Panel {
 
   /** Hides the panel (while a loaded model's own panel stands in for it) or shows it again. */
   setHidden(hidden: boolean): void {
-    this.gui.domElement.hidden = hidden;
+    // lil-gui's sheet sets display on .lil-gui, which the hidden attribute alone does not override.
+    this.gui.domElement.style.display = hidden ? 'none' : '';
   }
 
   setNote(text: string): void {

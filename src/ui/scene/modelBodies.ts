@@ -121,9 +121,16 @@ export async function modelBodies(
   for (const b of info.bodies) {
     if (withMesh.has(b.name)) continue;
     const axes = inertiaSemiAxes(b.mass, b.inertia);
-    if (!axes) continue;
-    const e = ellipsoidMesh(b.massCenter, axes);
-    meshes.push({ name: `${b.name} inertia ellipsoid`, body: b.name, ...e });
+    // A massless body without a mesh is drawn as nothing (an empty entry: the view draws an asset that names
+    // every body of the layout).
+    const e = axes
+      ? ellipsoidMesh(b.massCenter, axes)
+      : { positions: new Float64Array(0), triangles: new Uint32Array(0) };
+    meshes.push({
+      name: `${b.name} ${axes ? 'inertia ellipsoid' : 'massless, not drawn'}`,
+      body: b.name,
+      ...e,
+    });
   }
   return { asset: { credit: '', license: '', meshes }, drawn, missing, failed };
 }

@@ -67,6 +67,7 @@ describe('modelBodies', () => {
     const bodies = r.asset.meshes.map((m) => [m.body, m.name]);
     expect(bodies).toEqual([
       ['r_humerus', 'arm_r_humerus.vtp'],
+      ['base', 'base massless, not drawn'],
       ['r_ulna_radius_hand', 'r_ulna_radius_hand inertia ellipsoid'],
     ]);
   });
