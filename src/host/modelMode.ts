@@ -4,9 +4,16 @@
 // frames (poses, muscle lines, readouts) come from here; workerHost.ts routes the messages.
 import { kinematicTree } from '../model/kinematics/tree.ts';
 import { IDENTITY_TRANSFORM } from '../model/math/transform.ts';
+import type { MuscleModelName } from '../model/muscle/choice.ts';
 import { parseOsim } from '../model/osim/parse.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
-import { type AnyModel, jointCoordinateNames, type Model } from '../model/schema.ts';
+import {
+  type AnyModel,
+  jointCoordinateNames,
+  type Model,
+  type MuscleClass,
+  muscleClassOf,
+} from '../model/schema.ts';
 import type { ModelSimulation, ModelSimulationOptions } from '../sim/modelSimulation.ts';
 import {
   B_COM,
@@ -165,6 +172,7 @@ export class ModelRun {
   private readonly q: Float64Array;
   private readonly activations: Float64Array;
   private readonly forces: Float64Array;
+  private readonly fiberLengths: Float64Array;
   private readonly lines: MuscleGeometry | null;
   private readonly wrappedLines: WrappedLines;
   /** Each muscle's first point slot in the frame, and one past the last. */
@@ -189,6 +197,7 @@ export class ModelRun {
     this.q = new Float64Array(sim.coordinateNames.length);
     this.activations = new Float64Array(n);
     this.forces = new Float64Array(n);
+    this.fiberLengths = new Float64Array(n);
     this.lines = n === 0 ? null : lineGeometry(sim, model);
     this.wrappedLines = new WrappedLines(model);
     this.slots = [
@@ -291,6 +300,7 @@ export class ModelRun {
     frame.coordinates.set(this.q);
     sim.activations(this.activations);
     sim.forces(this.forces);
+    sim.fiberLengths(this.fiberLengths);
     const lines = this.lines;
     if (lines) {
       lines.update(this.poses, this.q);
@@ -307,8 +317,7 @@ export class ModelRun {
       m[o + M_EXCITATION] = this.excitations[i]!;
       m[o + M_ACTIVATION] = this.activations[i]!;
       m[o + M_FORCE] = this.forces[i]!;
-      // ModelSimulation does not give its fibers' lengths out yet.
-      m[o + M_FIBER_LENGTH] = Number.NaN;
+      m[o + M_FIBER_LENGTH] = this.fiberLengths[i]!;
       m[o + M_POINT_COUNT] = lines ? lines.paths.count[i]! : 0;
     }
     this.wrappedLines.update(this.poses, this.q, this.slots, frame.points, m, MUSCLE_STRIDE, M_POINT_COUNT);
@@ -342,6 +351,19 @@ function lineGeometry(sim: ModelSimulation, model: AnyModel): MuscleGeometry {
   });
 }
 
+const MODEL_OF_CLASS: Readonly<Record<MuscleClass, MuscleModelName>> = {
+  Thelen2003Muscle: 'thelen',
+  Millard2012EquilibriumMuscle: 'millard',
+  DeGrooteFregly2016Muscle: 'degroote',
+};
+
+/** The muscle model a loaded model's muscles share (labels and fiber states follow it); Thelen if they mix. */
+function muscleModelOf(model: AnyModel): MuscleModelName {
+  const classes = new Set(model.muscles.map(muscleClassOf));
+  const [only] = classes;
+  return classes.size === 1 && only !== undefined ? MODEL_OF_CLASS[only] : 'thelen';
+}
+
 function layoutOf(sim: ModelSimulation, model: AnyModel, pelvis: PelvisMode, floating: boolean): SimLayout {
   const shapes = bodyShapes(model, sim.bodyNames);
   const capacity = sim.muscleNames.map((_, m) => WrappedLines.capacity(model, m));
@@ -352,7 +374,7 @@ function layoutOf(sim: ModelSimulation, model: AnyModel, pelvis: PelvisMode, flo
       pelvis: floating ? pelvis : 'fixed',
       preset: 'opensim',
       activationDynamics: true,
-      muscleModel: 'thelen',
+      muscleModel: muscleModelOf(model),
     },
     bodies: sim.bodyNames.map((name, i) => ({ name, shapes: shapes[i]! })),
     muscles: sim.muscleNames,

@@ -475,6 +475,13 @@ export class ModelSimulation {
     return target;
   }
 
+  /** Fiber length per muscle, m, after the last step. */
+  fiberLengths<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(this.muscleNames.length) as T);
+    if (this.muscles !== null) target.set(this.muscles.fiberLengths);
+    return target;
+  }
+
   /** Releases the Rapier world. */
   free(): void {
     this.rw.free();

@@ -430,6 +430,12 @@ describe('model simulation', () => {
     for (let i = 0; i < 6; i++) expect(q[i]).toBe(q0[i]);
     // The soleus plantarflexes the right ankle (negative in OpenSim's sign).
     expect(q[sim.coordinateNames.indexOf('ankle_angle_r')]!).toBeLessThan(-0.05);
+    // Its fibers shorten from their start as it pulls; the others' stay within their MTU's reach.
+    const soleus = sim.muscleNames.indexOf('soleus_r');
+    const fibers = sim.fiberLengths();
+    const optimal = model.muscles.map((m) => m.optimalFiberLength);
+    expect(fibers[soleus]!).toBeLessThan(optimal[soleus]!);
+    for (let m = 0; m < fibers.length; m++) expect(fibers[m]!).toBeGreaterThan(0.2 * optimal[m]!);
     expect(() => sim.setExcitation('nope', 1)).toThrow(/unknown muscle or actuator nope/);
     sim.free();
   });
