@@ -54,7 +54,8 @@ test('the bones load after the first frame and are drawn, filling the view', asy
   await expect(page.locator('body[data-bones="loaded"]')).toBeAttached();
   await expect(scene(page)).toHaveAttribute('data-view', 'bones');
   await expect(scene(page)).toHaveAttribute('data-bone-triangles', String(BONE_TRIANGLES));
-  expect(BONE_TRIANGLES).toBeGreaterThan(10_000);
+  // The software file (22 mm grid): every bone of the legs, trunk, skull and arms, some 6 000 triangles.
+  expect(BONE_TRIANGLES).toBeGreaterThan(5_000);
   const rows = await boneRows(page);
   // The whole body, at least half the view's height, none of it cut off at the top or bottom.
   expect((rows.bottom - rows.top) / rows.height).toBeGreaterThan(0.5);

@@ -3,7 +3,7 @@
 // ragdoll's arms (mirrored for the left). Each placed mesh is simplified by vertex clustering on a grid of
 // --cell metres into public/bones.bin (drawn where a GPU draws), and of --software-cell metres into
 // public/bones-software.bin (drawn by a software rasteriser, SwiftShader, whose cost grows with the triangles).
-// Usage: npx tsx scripts/convert-bones.ts [--opensim ../shared/opensim] [--cell 0.004] [--software-cell 0.012]
+// Usage: npx tsx scripts/convert-bones.ts [--opensim ../shared/opensim] [--cell 0.004] [--software-cell 0.022]
 //   [--out public]
 import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -54,7 +54,7 @@ async function main(argv: string[]): Promise<void> {
   const out = flag(argv, '--out', 'public');
   const cells = {
     'bones.bin': Number(flag(argv, '--cell', '0.004')),
-    'bones-software.bin': Number(flag(argv, '--software-cell', '0.012')),
+    'bones-software.bin': Number(flag(argv, '--software-cell', '0.022')),
   };
   for (const [file, cell] of Object.entries(cells))
     if (!(cell > 0)) throw new Error(`the cell for ${file}, ${cell}: not a positive size in metres`);
