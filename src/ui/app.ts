@@ -127,6 +127,8 @@ export class App {
   private urlTimer: ReturnType<typeof setTimeout> | null = null;
   private lastPlot = 0;
   private lastText = 0;
+  /** A motion has opened: its first frame frames the body (resetView). */
+  private frameMotion = false;
   /** Frames drawn that showed a new simulation frame, since the page opened (the fps readout counts these). */
   private framesShown = 0;
   private rate = { wall: 0, frames: 0, step: -1 };
@@ -406,7 +408,10 @@ export class App {
         this.writeUrl();
       },
       notice: (message) => this.panel.setNote(message ?? ''),
-      motion: (info) => this.timeline.setMotion(info),
+      motion: (info) => {
+        this.timeline.setMotion(info);
+        this.frameMotion = true;
+      },
       model: (info) => this.onModel(info),
       modelRefused: (message) => {
         this.pendingModel = null;
@@ -808,6 +813,11 @@ export class App {
     const f = this.client.take();
     if (f && this.layout) {
       this.view.update(f.frame, Boolean(f.playback));
+      if (this.frameMotion && f.playback) {
+        // A motion starts where its file puts the pelvis (a walk is metres from the bench): frame the body there.
+        this.frameMotion = false;
+        this.view.resetView();
+      }
       this.muscleValues.set(f.frame.muscles);
       const text = f.paused || now - this.lastText >= READOUT_TEXT_MS;
       if (text) this.lastText = now;
