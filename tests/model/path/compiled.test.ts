@@ -3,10 +3,9 @@ import { describe, expect, it } from 'vitest';
 import { forwardKinematics } from '../../../src/model/kinematics/forward.ts';
 import { packBodyPoses, packCoordinates } from '../../../src/model/kinematics/packed.ts';
 import * as m3 from '../../../src/model/math/mat3.ts';
-import * as quat from '../../../src/model/math/quat.ts';
-import type { Transform } from '../../../src/model/math/transform.ts';
 import { compilePaths } from '../../../src/model/path/compiled.ts';
 import { lengtheningSpeed, mtuLength, musclePath } from '../../../src/model/path/geometry.ts';
+import { coordinatesArb as coordinatesOf, posesArb as posesOf, unit } from '../../helpers/arbitraries.ts';
 import { loadRepoModel } from '../../helpers/model.ts';
 
 const model = loadRepoModel();
@@ -14,25 +13,12 @@ const model = loadRepoModel();
 const bodies = model.bodies.map((b) => b.name).reverse();
 const coordinates = model.coordinates.map((c) => c.name).sort();
 
-const unit = fc.double({ min: -1, max: 1, noNaN: true });
-const rotationArb = fc
-  .tuple(unit, unit, unit, unit)
-  .filter((v) => Math.hypot(...v) > 0.1)
-  .map(([x, y, z, w]) => quat.normalize({ x, y, z, w }));
-const translationArb = fc.tuple(unit, unit, unit).map(([x, y, z]) => ({ x, y: y + 1, z }));
-/** Independent body poses, as a physics engine might report them (not from forward kinematics). */
-const posesArb = fc.tuple(...bodies.map(() => fc.tuple(rotationArb, translationArb))).map((list) => {
-  const poses: Record<string, Transform> = {};
-  list.forEach(([r, t], i) => {
-    poses[bodies[i]!] = { rotation: quat.toMat3(r), translation: t };
-  });
-  return poses;
-});
-const coordinatesArb = fc.record(
-  Object.fromEntries(
-    model.coordinates.map((c) => [c.name, fc.double({ min: c.range[0], max: c.range[1], noNaN: true })]),
-  ) as Record<string, fc.Arbitrary<number>>,
+/** Independent body poses, as a physics engine might report them (not from forward kinematics), a metre up. */
+const posesArb = posesOf(
+  bodies,
+  fc.tuple(unit, unit, unit).map(([x, y, z]) => ({ x, y: y + 1, z })),
 );
+const coordinatesArb = coordinatesOf(model);
 
 describe('compilePaths equals the readable path API', () => {
   const paths = compilePaths(model, bodies, coordinates);

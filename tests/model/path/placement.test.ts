@@ -9,14 +9,10 @@ import { musclePoints } from '../../../src/model/path/musclePoints.ts';
 import { evaluateLocals, isActive, place } from '../../../src/model/path/placement.ts';
 import { pathState } from '../../../src/model/path/state.ts';
 import { pathTables } from '../../../src/model/path/tables.ts';
+import { rotationArb, unit } from '../../helpers/arbitraries.ts';
 import { loadRepoModel } from '../../helpers/model.ts';
 
 const model = loadRepoModel();
-const unit = fc.double({ min: -1, max: 1, noNaN: true });
-const rotationArb = fc
-  .tuple(unit, unit, unit, unit)
-  .filter((v) => Math.hypot(...v) > 0.1)
-  .map(([x, y, z, w]) => quat.normalize({ x, y, z, w }));
 const vectorArb = fc.tuple(unit, unit, unit);
 
 describe('place', () => {
