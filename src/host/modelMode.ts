@@ -307,8 +307,10 @@ export class ModelRun {
       const paths = lines.paths;
       for (let i = 0; i < this.excitations.length; i++) {
         if (this.wrappedLines.muscles.has(i)) continue;
+        // Copied without a subarray view: nothing allocated per frame.
         const from = 3 * paths.first[i]!;
-        frame.points.set(paths.points.subarray(from, from + 3 * paths.count[i]!), 3 * this.slots[i]!);
+        const to = 3 * this.slots[i]!;
+        for (let k = 0; k < 3 * paths.count[i]!; k++) frame.points[to + k] = paths.points[from + k]!;
       }
     }
     const m = frame.muscles;
