@@ -6,7 +6,7 @@ import { readFileSync } from 'node:fs';
 import { type CDPSession, expect, type Page, test } from '@playwright/test';
 import { decodeBoneAsset } from '../src/model/mesh/boneAsset.ts';
 import { RAGDOLL_BODIES } from '../src/model/ragdoll/spec.ts';
-import { open, physicsStep, simStep } from './helpers.ts';
+import { installPngPixels, open, physicsStep, simStep } from './helpers.ts';
 
 // Chromium here renders with SwiftShader: the app takes the bones simplified for software rendering.
 const asset = decodeBoneAsset(new Uint8Array(readFileSync('public/bones-software.bin')));
@@ -21,16 +21,10 @@ async function boneRows(
   page: Page,
 ): Promise<{ top: number; bottom: number; height: number; pixels: number }> {
   const png = (await scene(page).screenshot()).toString('base64');
+  await installPngPixels(page);
   return page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    const c = document.createElement('canvas');
-    c.width = img.width;
-    c.height = img.height;
-    const ctx = c.getContext('2d')!;
-    ctx.drawImage(img, 0, 0);
-    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    const c = await window.pngPixels!(b64);
+    const d = c.data;
     let top = c.height;
     let bottom = -1;
     let pixels = 0;

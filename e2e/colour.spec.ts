@@ -3,22 +3,16 @@
 import { expect, type Page, test } from '@playwright/test';
 import { C_MI, CB_FULL, CB_REST, type Rgb } from '../src/ui/colour.ts';
 import { DEFAULT_STATE, encodeHash } from '../src/ui/urlState.ts';
-import { dragSliderToFull, MUSCLES, open } from './helpers.ts';
+import { dragSliderToFull, installPngPixels, MUSCLES, open } from './helpers.ts';
 
 /** Canvas pixels within `tolerance` (per channel, 0..255) of each display colour. */
 async function pixelsNear(page: Page, colours: Record<string, Rgb>, tolerance = 40) {
   const png = (await page.getByTestId('scene').screenshot()).toString('base64');
+  await installPngPixels(page);
   return page.evaluate(
     async ([b64, colours, tolerance]) => {
-      const img = new Image();
-      img.src = `data:image/png;base64,${b64}`;
-      await img.decode();
-      const c = document.createElement('canvas');
-      c.width = img.width;
-      c.height = img.height;
-      const ctx = c.getContext('2d')!;
-      ctx.drawImage(img, 0, 0);
-      const d = ctx.getImageData(0, 0, c.width, c.height).data;
+      const c = await window.pngPixels!(b64);
+      const d = c.data;
       const out: Record<string, number> = {};
       const targets = Object.entries(colours).map(([k, v]) => [k, v.map((x) => x * 255)] as const);
       for (const [k] of targets) out[k] = 0;

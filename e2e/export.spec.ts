@@ -5,7 +5,7 @@ import { readFileSync } from 'node:fs';
 import { expect, type Page, test } from '@playwright/test';
 import { EXCITATION_PATTERNS } from '../src/ui/patterns.ts';
 import { DEFAULT_STATE, encodeHash } from '../src/ui/urlState.ts';
-import { MUSCLES, open, physicsStep, simStep } from './helpers.ts';
+import { installPngPixels, MUSCLES, open, physicsStep, simStep } from './helpers.ts';
 
 const STEPS = 750;
 const excitations = EXCITATION_PATTERNS.find((p) => p.id === 'knee-flexion')!.excitations;
@@ -112,16 +112,10 @@ test('a PNG screenshot of the view and a WebM video of it', async ({ page }) => 
   // IHDR: width and height, big-endian, at bytes 16..23: the canvas's own pixels.
   expect([png.bytes.readUInt32BE(16), png.bytes.readUInt32BE(20)]).toEqual(size);
   // The body and its muscles are in it, not a blank frame: many colours.
+  await installPngPixels(page);
   const colours = await page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    const c = document.createElement('canvas');
-    c.width = img.width;
-    c.height = img.height;
-    const ctx = c.getContext('2d')!;
-    ctx.drawImage(img, 0, 0);
-    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    const c = await window.pngPixels!(b64);
+    const d = c.data;
     const seen = new Set<number>();
     for (let i = 0; i < d.length; i += 4) seen.add((d[i]! << 16) | (d[i + 1]! << 8) | d[i + 2]!);
     return seen.size;

@@ -116,19 +116,40 @@ export interface PixelCounts {
   readonly greenAt: { readonly x: number; readonly y: number } | null;
 }
 
+declare global {
+  interface Window {
+    /** A PNG (base64) decoded by the page into its RGBA pixels (installPngPixels). */
+    pngPixels?: (b64: string) => Promise<{ width: number; height: number; data: Uint8ClampedArray }>;
+  }
+}
+
+/**
+ * Gives the page `window.pngPixels`, so a test can read a screenshot's pixels in the page (next to the DOM it
+ * compares them with) with the browser's own PNG decoder; once per page.
+ */
+export async function installPngPixels(page: Page): Promise<void> {
+  await page.evaluate(() => {
+    window.pngPixels ??= async (b64) => {
+      const img = new Image();
+      img.src = `data:image/png;base64,${b64}`;
+      await img.decode();
+      const c = document.createElement('canvas');
+      c.width = img.width;
+      c.height = img.height;
+      const ctx = c.getContext('2d')!;
+      ctx.drawImage(img, 0, 0);
+      return { width: c.width, height: c.height, data: ctx.getImageData(0, 0, c.width, c.height).data };
+    };
+  });
+}
+
 export async function canvasPixels(page: Page): Promise<PixelCounts> {
   const canvas = page.getByTestId('scene');
   const png = (await canvas.screenshot()).toString('base64');
+  await installPngPixels(page);
   return page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    const c = document.createElement('canvas');
-    c.width = img.width;
-    c.height = img.height;
-    const ctx = c.getContext('2d')!;
-    ctx.drawImage(img, 0, 0);
-    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    const c = await window.pngPixels!(b64);
+    const d = c.data;
     const bg = [d[0]!, d[1]!, d[2]!];
     let red = 0;
     let drawn = 0;

@@ -2,7 +2,7 @@
 // scrolls sideways, sliders move by touch, every control can be reached; a desktop keeps the panel beside the view.
 import { type CDPSession, expect, type Page, test } from '@playwright/test';
 import { DEFAULT_STATE, encodeHash } from '../src/ui/urlState.ts';
-import { MUSCLES, open } from './helpers.ts';
+import { installPngPixels, MUSCLES, open } from './helpers.ts';
 
 /** Sampling step (CSS px) of the coverage grid. */
 const GRID = 5;
@@ -33,16 +33,10 @@ async function viewCoverage(page: Page) {
  */
 async function bodyBounds(page: Page) {
   const png = (await page.screenshot()).toString('base64');
+  await installPngPixels(page);
   return page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    const c = document.createElement('canvas');
-    c.width = img.width;
-    c.height = img.height;
-    const ctx = c.getContext('2d')!;
-    ctx.drawImage(img, 0, 0);
-    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    const c = await window.pngPixels!(b64);
+    const d = c.data;
     const scene = document.querySelector('[data-testid="scene"]');
     const panel = document.getElementById('panel')!;
     const scale = c.width / innerWidth;
