@@ -131,8 +131,8 @@ def run_pattern(model_path, name, excitations):
     }
 
 
-def main():
-    model_path = model_path_from_argv()
+def write_patterns(model_path, model_name, fixture_name, generator):
+    """Runs every pattern on the model and writes the fixture, rewritten after each pattern."""
     model, _ = load_model(model_path)
     settings = {
         "duration_s": DURATION,
@@ -149,8 +149,8 @@ def main():
         "integration": "Manager.integrate(k * 0.01) for k = 1..200, from one Manager.initialize",
         "gravity": [model.getGravity().get(i) for i in range(3)],
     }
-    out = {"opensim_version": osim.GetVersion(), "model": "gait2392_thelen2003muscle.osim",
-           "generator": "scripts/reference/forward.py", "settings": settings, "patterns": []}
+    out = {"opensim_version": osim.GetVersion(), "model": model_name, "generator": generator,
+           "settings": settings, "patterns": []}
     for name, excitations in PATTERNS:
         log(f"pattern {name}: {excitations}")
         result = run_pattern(model_path, name, excitations)
@@ -158,7 +158,12 @@ def main():
         log(f"pattern {name}: wall {result['wall_s']:.1f} s, mean knee_r {mean['knee_angle_r']:.4f} rad, "
             f"ankle_r {mean['ankle_angle_r']:.4f} rad, hip_flexion_r {mean['hip_flexion_r']:.4f} rad")
         out["patterns"].append(result)
-        write_fixture("forward.json", out)
+        write_fixture(fixture_name, out)
+
+
+def main():
+    write_patterns(model_path_from_argv(), "gait2392_thelen2003muscle.osim", "forward.json",
+                   "scripts/reference/forward.py")
 
 
 if __name__ == "__main__":
