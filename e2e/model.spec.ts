@@ -33,13 +33,15 @@ test('arm26 with its meshes from the file button: the biceps flex the elbow; a b
   await open(page, '#cam=0.5,0.6,0.9,0,0.45,0');
   await page.getByTestId('model-file').setInputFiles([ARM26, ...MESHES]);
   const status = page.getByTestId('model-status');
-  await expect(status).toContainText('arm26.osim: 3 bodies, 6 muscles, 2 coordinates');
+  await expect(status).toContainText('arm26.osim: 3 bodies, 6 muscles, 2 coordinates; Thelen2003Muscle');
   await expect(page.getByTestId('model-panel')).toBeVisible();
   // gait2392's panel gives way to the model's.
   await expect(
     page.locator('.lil-gui.lil-root').filter({ hasText: 'Colour-blind safe colours' }),
   ).toBeHidden();
   await expect(page.locator('body')).toHaveAttribute('data-model', 'arm26.osim');
+  // The bench is gait2392's: not drawn under a loaded model.
+  await expect(page.locator('#viewport canvas')).toHaveAttribute('data-bench', 'hidden');
   // Three meshes drawn on their bodies; the model's others were not supplied.
   await expect(page.locator('body')).toHaveAttribute('data-model-meshes', '3');
   await expect(status).toContainText('meshes drawn: 3, 33 not supplied (inertia ellipsoids instead)');
@@ -91,6 +93,7 @@ test('arm26 with its meshes from the file button: the biceps flex the elbow; a b
     page.locator('.lil-gui.lil-root').filter({ hasText: 'Colour-blind safe colours' }),
   ).toBeVisible();
   await expect(page.locator('[data-coordinate="knee_angle_r"]')).toBeVisible();
+  await expect(page.locator('#viewport canvas')).toHaveAttribute('data-bench', 'shown');
   await framesComing(page);
 });
 

@@ -142,10 +142,21 @@ export function modelInfo(
       minControl: a.minControl ?? null,
       maxControl: a.maxControl ?? null,
     })),
+    muscleClasses: muscleClassCounts(model),
     floats: floats(model),
     pelvis,
     warnings,
   };
+}
+
+/** The muscles' classes with their counts, in order of first use. */
+export function muscleClassCounts(model: AnyModel): { name: MuscleClass; count: number }[] {
+  const counts = new Map<MuscleClass, number>();
+  for (const m of model.muscles) {
+    const c = muscleClassOf(m);
+    counts.set(c, (counts.get(c) ?? 0) + 1);
+  }
+  return [...counts].map(([name, count]) => ({ name, count }));
 }
 
 /** Density a body's drawn ball takes from its mass (kg/m^3: water, about the body's mean). */
@@ -359,11 +370,13 @@ const MODEL_OF_CLASS: Readonly<Record<MuscleClass, MuscleModelName>> = {
   DeGrooteFregly2016Muscle: 'degroote',
 };
 
-/** The muscle model a loaded model's muscles share (labels and fiber states follow it); Thelen if they mix. */
+/**
+ * The muscle model of a loaded model's muscles for its layout: their class's when they share one; the first
+ * muscle's when they mix (ModelInfo.muscleClasses lists them all); Thelen, OpenSim's, for a model with none.
+ */
 function muscleModelOf(model: AnyModel): MuscleModelName {
-  const classes = new Set(model.muscles.map(muscleClassOf));
-  const [only] = classes;
-  return classes.size === 1 && only !== undefined ? MODEL_OF_CLASS[only] : 'thelen';
+  const first = model.muscles[0];
+  return first === undefined ? 'thelen' : MODEL_OF_CLASS[muscleClassOf(first)];
 }
 
 function layoutOf(sim: ModelSimulation, model: AnyModel, pelvis: PelvisMode, floating: boolean): SimLayout {

@@ -6,7 +6,7 @@
 
 import type { MotionSamples } from '../model/motion/samples.ts';
 import type { MuscleModelName } from '../model/muscle/choice.ts';
-import type { AnyModel, Model } from '../model/schema.ts';
+import type { AnyModel, Model, MuscleClass } from '../model/schema.ts';
 import type { PelvisMode } from '../sim/world.ts';
 
 // Type-only imports: importing the protocol pulls none of the simulation's code into the page.
@@ -25,7 +25,9 @@ export interface SimConfig {
   readonly activationDynamics: boolean;
   /**
    * The muscles' model: 'thelen' (the model's own), 'millard' (init.millardModel's muscles) or 'degroote' (the
-   * Thelen muscles converted as OpenSim's replaceMuscles converts them).
+   * Thelen muscles converted as OpenSim's replaceMuscles converts them). A loaded model's layout: the model its
+   * muscles' class is; a model that mixes classes has its first muscle's here and all of them in
+   * ModelInfo.muscleClasses, which the page shows.
    */
   readonly muscleModel: MuscleModelName;
 }
@@ -373,6 +375,11 @@ export interface ModelInfo {
     readonly minControl: number | null;
     readonly maxControl: number | null;
   }[];
+  /**
+   * The muscles' OpenSim classes with how many muscles of each, in order of first use (a model may mix them:
+   * each muscle runs as its own class).
+   */
+  readonly muscleClasses: readonly { readonly name: MuscleClass; readonly count: number }[];
   /** Whether its root joint lets it float (a FreeJoint, a CustomJoint with six coordinates). */
   readonly floats: boolean;
   /** The pelvis mode applied (null: the root does not float and is simulated as the file says). */

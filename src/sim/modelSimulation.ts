@@ -31,6 +31,7 @@ import { presetRules } from '../model/preset.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import type { AnyModel, AnyMuscle, Model } from '../model/schema.ts';
 import { BodyIO } from './bodyIO.ts';
+import { ModelLimits } from './modelLimits.ts';
 import { buildMultibodyWorld, type MultibodyWorld, setFrame } from './multibodyWorld.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
 import { DEFAULT_DT, DEFAULT_PGS_ITERATIONS } from './simulation.ts';
@@ -120,6 +121,8 @@ export class ModelSimulation {
   }[];
   /** Per actuator: its control now. */
   readonly controls: Float64Array;
+  /** Clamped ranges of universal and spherical joints (modelLimits.ts); null: none, or limitClamped false. */
+  private readonly limits: ModelLimits | null;
   private stepCount = 0;
   private fresh = false;
 
@@ -230,6 +233,7 @@ export class ModelSimulation {
       };
     });
     this.controls = new Float64Array(actuators.length);
+    this.limits = (options.limitClamped ?? true) ? ModelLimits.of(description, model, this.dt) : null;
     for (const [name, u] of Object.entries(options.excitations ?? {})) this.setExcitation(name, u);
     this.readState();
     this.moveAnchors();
@@ -324,6 +328,7 @@ export class ModelSimulation {
       const tau = a.optimalForce * this.controls[k]!;
       if (tau !== 0) this.bySpeed[a.coordinate] = this.bySpeed[a.coordinate]! + tau;
     });
+    this.limits?.add(this.reader.q, io.poses, io.velocities, this.byRate);
     this.applyGeneralizedForces();
     this.moveAnchors();
     this.reframe();

@@ -31,7 +31,7 @@ import { muscleCurves } from './curves.ts';
 import { Exporter } from './export.ts';
 import { DRAWER_QUERY, Drawer } from './layout.ts';
 import { baseName, MESH_EXTENSIONS, sortFiles } from './modelFolders.ts';
-import { ModelLoader, ModelPanel, ModelReadouts } from './modelPanel.ts';
+import { ModelLoader, ModelPanel, ModelReadouts, modelSummary } from './modelPanel.ts';
 import { Panel, PUSH_DURATION } from './panel.ts';
 import { Plots } from './plots.ts';
 import { Readouts } from './readouts.ts';
@@ -581,7 +581,8 @@ export class App {
       layout.muscles.length === this.names.length && layout.muscles.every((m, i) => m === this.names[i]);
     if (!sameMuscles) throw new Error('the worker and the page disagree on the muscles');
     this.layout = layout;
-    this.view.setLayout(layout);
+    // The bench holds gait2392's pelvis; a loaded model's held root has none.
+    this.view.setLayout(layout, { bench: !this.loaded });
     this.startPose = null;
     this.plots.setCoordinates(layout.coordinates);
     this.readouts.setStep(layout.dt);
@@ -746,7 +747,7 @@ export class App {
     this.names = info.muscles.map((m) => m.name);
     this.labels = new Map(info.muscles.map((m) => [m.name, m.label]));
     this.doc.body.dataset.model = info.name;
-    const summary = `${info.name}: ${info.bodies.length} bodies, ${info.muscles.length} muscles, ${info.coordinates.length} coordinates`;
+    const summary = modelSummary(info);
     this.loader.say([summary, ...info.warnings].join('. '));
     if (!pending) return;
     const loaded = this.loaded;

@@ -58,6 +58,18 @@ export class ModelLoader {
   }
 }
 
+/**
+ * The status line's account of a model: its name, bodies, muscles and coordinates, and its muscles' class (or,
+ * when it mixes them, each class with its count).
+ */
+export function modelSummary(info: ModelInfo): string {
+  const counts = `${info.name}: ${info.bodies.length} bodies, ${info.muscles.length} muscles, ${info.coordinates.length} coordinates`;
+  const classes = info.muscleClasses;
+  if (classes.length === 0) return counts;
+  if (classes.length === 1) return `${counts}; ${classes[0]!.name}`;
+  return `${counts}; mixed muscle classes: ${classes.map((c) => `${c.count} ${c.name}`).join(', ')}`;
+}
+
 export class ModelPanel {
   private readonly gui: GUI;
   private readonly values: Record<string, number> = {};

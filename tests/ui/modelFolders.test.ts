@@ -21,6 +21,7 @@ const info = (muscles: ModelInfo['muscles']): ModelInfo => ({
   ],
   bodies: [],
   actuators: [],
+  muscleClasses: [],
   floats: false,
   pelvis: null,
   warnings: [],

@@ -109,7 +109,7 @@ const ELBOW_PASSIVE: PassiveSpec = { stiffness: 3, damping: 0.5 };
 // was 4.4 deg in 600 runs, and the strongest muscle torques overshoot by about a degree. (Both on the old box
 // ground, world.ts; on the half-space the worst in 500 free runs was 2.9 deg.)
 const DEG = Math.PI / 180;
-const BALL_LIMIT: LimitParams = { stiffness: 1e6, dampingRatio: 1, transition: 2 * DEG };
+export const BALL_LIMIT: LimitParams = { stiffness: 1e6, dampingRatio: 1, transition: 2 * DEG };
 /**
  * Shoulders: no muscle, only the body's weight pushes them to their limits, but that weight is the torso's when
  * the body lands on an arm. 2000 N m/rad let it through by 5.5-8 deg (deep runs, free mode); with the free mode's

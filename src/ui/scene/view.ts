@@ -121,6 +121,8 @@ export class SceneView {
   private simple = false;
   /** The bench drawn with the bodies in the fixed mode (world space), kept for a rebuild of the bodies. */
   private bench: THREE.BufferGeometry | null = null;
+  /** Whether the layout's fixed pelvis sits on the bench (setLayout). */
+  private benchWanted = true;
   /** The pelvis's last ground position (x, z) the camera followed (free pelvis, played motion), or null. */
   private followed: { x: number; z: number } | null = null;
   private readonly disposers: (() => void)[] = [];
@@ -333,7 +335,12 @@ export class SceneView {
     return { position: [p.x, p.y, p.z], target: [t.x, t.y, t.z] };
   }
 
-  setLayout(layout: SimLayout): void {
+  /**
+   * A new layout to draw. `bench`: whether a fixed pelvis is drawn on its bench (gait2392's ragdoll; a loaded
+   * model's root is held without one).
+   */
+  setLayout(layout: SimLayout, options: { readonly bench?: boolean } = {}): void {
+    this.benchWanted = options.bench ?? true;
     this.bodies?.dispose();
     this.muscles?.dispose();
     this.ghost?.dispose();
@@ -556,7 +563,8 @@ export class SceneView {
     // The bench (post and seat) only holds the pelvis in the fixed mode; it is drawn with the bones.
     const bench = mergeGeometries([post, seat]);
     this.bench?.dispose();
-    this.bench = layout.config.pelvis === 'fixed' ? bench : null;
+    this.bench = layout.config.pelvis === 'fixed' && this.benchWanted ? bench : null;
+    this.renderer.domElement.dataset.bench = this.bench ? 'shown' : 'hidden';
     this.bodies!.setFixture(this.bench, BENCH_COLOUR);
     this.caster?.setFixture(this.bench, BENCH_COLOUR);
     for (const g of [post, seat]) g.dispose();

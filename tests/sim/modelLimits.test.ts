@@ -1,0 +1,132 @@
+// Clamped ranges of multi-coordinate joints hold in the model simulation: a rod (a thigh's proportions) swinging
+// down on a ball joint (three CustomJoint rotations, all clamped) and on a universal joint (two) stays within
+// its ranges to the ragdoll's limit law's overshoot; with limitClamped false (OpenSim 4.6's forward dynamics)
+// it swings through.
+import { describe, expect, it } from 'vitest';
+import type { Joint, Model } from '../../src/model/schema.ts';
+import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+
+const G = 9.80665;
+const NAMES = [
+  'rotation1',
+  'rotation2',
+  'rotation3',
+  'translation1',
+  'translation2',
+  'translation3',
+] as const;
+const UNIT: [number, number, number][] = [
+  [1, 0, 0],
+  [0, 1, 0],
+  [0, 0, 1],
+  [1, 0, 0],
+  [0, 1, 0],
+  [0, 0, 1],
+];
+
+/** A rod hanging from ground on a CustomJoint turning about x, y, z by `coordinates` (null: that axis held at 0). */
+function rod(
+  coordinates: readonly (string | null)[],
+  clamped: Readonly<Record<string, [number, number]>>,
+): Model {
+  const spatialTransform: Joint['spatialTransform'] = NAMES.map((name, i) => {
+    const c = i < 3 ? coordinates[i] : null;
+    return c
+      ? { name, axis: UNIT[i]!, coordinates: [c], function: { type: 'linear', coefficients: [1, 0] } }
+      : { name, axis: UNIT[i]!, coordinates: [], function: { type: 'constant', value: 0 } };
+  });
+  const names = coordinates.filter((c): c is string => c !== null);
+  return {
+    format: 'musclepose-model',
+    version: 1,
+    source: { file: 'synthetic.osim', modelName: 'synthetic' },
+    credits: 'test',
+    publications: '',
+    license: 'test',
+    gravity: [0, -G, 0],
+    bodies: [{ name: 'rod', mass: 2, massCenter: [0, -0.4, 0], inertia: [0.03, 0.008, 0.03, 0, 0, 0] }],
+    joints: [
+      {
+        name: 'hinge',
+        type: 'CustomJoint',
+        parent: 'ground',
+        child: 'rod',
+        parentFrame: { translation: [0, 1, 0], orientation: [0, 0, 0] },
+        childFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+        spatialTransform,
+      },
+    ],
+    coordinates: names.map((name) => ({
+      name,
+      joint: 'hinge',
+      motionType: 'rotational' as const,
+      // Starting near horizontal about z: gravity swings the rod down towards 0.
+      defaultValue: name === 'rz' ? 1.4 : 0.05,
+      range: clamped[name] ?? [-3, 3],
+      clamped: name in clamped,
+      locked: false,
+    })),
+    muscles: [],
+  };
+}
+
+/** Each coordinate's least and greatest value over 1.5 s (2 ms steps), by name. */
+async function swing(model: Model, limitClamped = true) {
+  const sim = await ModelSimulation.create(model, { limitClamped });
+  const n = sim.coordinateNames.length;
+  const lo = new Float64Array(n).fill(Number.POSITIVE_INFINITY);
+  const hi = new Float64Array(n).fill(Number.NEGATIVE_INFINITY);
+  const q = new Float64Array(n);
+  for (let s = 0; s < 750; s++) {
+    sim.step(1);
+    sim.coordinates(q);
+    expect(q.every(Number.isFinite)).toBe(true);
+    for (let i = 0; i < n; i++) {
+      lo[i] = Math.min(lo[i]!, q[i]!);
+      hi[i] = Math.max(hi[i]!, q[i]!);
+    }
+  }
+  sim.free();
+  return Object.fromEntries(sim.coordinateNames.map((c, i) => [c, [lo[i]!, hi[i]!] as const]));
+}
+
+/** How far each coordinate went past its range (rad, 0 inside). */
+function excess(model: Model, reached: Record<string, readonly [number, number]>): number {
+  return Math.max(
+    ...model.coordinates.map((c) =>
+      Math.max(0, c.range[0] - reached[c.name]![0], reached[c.name]![1] - c.range[1]),
+    ),
+  );
+}
+
+const DEG = Math.PI / 180;
+
+describe('clamped ranges of multi-coordinate joints', () => {
+  it('hold a rod on a ball joint within its ranges, and let it through when limitClamped is false', async () => {
+    const model = rod(['rx', 'ry', 'rz'], { rx: [-0.3, 0.3], ry: [-0.3, 0.3], rz: [0.8, 2] });
+    const sim = await ModelSimulation.create(model);
+    expect(sim.description.joints.map((j) => j.kind)).toEqual(['spherical']);
+    sim.free();
+    const held = await swing(model);
+    // It reaches the bounds (rz swings down onto 0.8, rx and ry are kicked out to theirs)...
+    expect(held.rz![0]).toBeLessThan(0.8);
+    expect(held.rx![1]).toBeGreaterThan(0.29);
+    // ...and passes them by at most 1.31 deg (measured: rx's upper bound; rz 0.62 deg), within the 2 deg ramp.
+    expect(excess(model, held)).toBeLessThan(1.4 * DEG);
+    const free = await swing(model, false);
+    expect(free.rz![0]).toBeLessThan(-1.3);
+  });
+
+  it('hold a rod on a universal joint within its ranges', async () => {
+    const model = rod(['rx', null, 'rz'], { rx: [-0.3, 0.3], rz: [0.8, 2] });
+    const sim = await ModelSimulation.create(model);
+    expect(sim.description.joints.map((j) => j.kind)).toEqual(['universal']);
+    sim.free();
+    const held = await swing(model);
+    expect(held.rz![0]).toBeLessThan(0.8);
+    // Measured: 0.64 deg past rz's lower bound.
+    expect(excess(model, held)).toBeLessThan(0.7 * DEG);
+    const free = await swing(model, false);
+    expect(free.rz![0]).toBeLessThan(-1.3);
+  });
+});
