@@ -1,6 +1,7 @@
-// Real-time factor of a model simulated headless (src/sim/modelSimulation.ts) and what one step costs: the
-// wrapped muscles' geometry (of it, WrappedPath's own wrapping), the straight paths, the muscles' dynamics and
-// Rapier's step. Defaults: arm26 and Moco's subject_walk_scaled (Rajagopal 2016 scaled: 22 bodies, 80 muscles,
+// Real-time factor of a model simulated headless (src/sim/modelSimulation.ts) and what one step costs: reading
+// the bodies and coordinates back, the paths (of them WrappedPath's own wrapping), the muscles' dynamics, the
+// tensions made forces (the wrapped muscles' generalized forces included), the joints' generalized forces as
+// wrenches, and Rapier's step. Defaults: arm26 and Moco's subject_walk_scaled (Rajagopal 2016 scaled: 22 bodies, 80 muscles,
 // 44 wrap objects), both as tests/fixtures/opensim/models/ ships them; any other model by path (.json as
 // shipped there, or .osim). A floating root is held (pelvis fixed), every muscle excited at 0.2.
 // Where ModelSimulation refuses the model, the refusal is printed; with --stand-in the bench then changes the
@@ -87,11 +88,13 @@ function timed(target: object, method: string, part: string, wall = false): void
 let instrumented = false;
 function instrument(sim: ModelSimulation): void {
   if (!instrumented) {
-    timed(ModelSimulation.prototype, 'updateLengths', 'lengths');
-    timed(MuscleGeometry.prototype, 'updateLengths', 'straight');
-    timed(MuscleGeometry.prototype, 'applyTensions', 'straightForces');
+    timed(ModelSimulation.prototype, 'readState', 'readBack');
+    timed(MuscleGeometry.prototype, 'updateLengths', 'paths');
     timed(WrappedPath.prototype, 'compute', 'wrap', true);
     timed(WrappedPath.prototype, 'forces', 'wrapForces', true);
+    timed(MuscleGeometry.prototype, 'applyTensions', 'tensions');
+    timed(ModelSimulation.prototype, 'applyWrappedForces', 'wrappedForces');
+    timed(ModelSimulation.prototype, 'applyGeneralizedForces', 'joints');
     timed(MuscleSet.prototype, 'step', 'muscles');
     instrumented = true;
   }
@@ -138,7 +141,9 @@ for (const file of models) {
   if (changes.length) print(`  stand-in, not the model: ${changes.join('; ')}`);
   for (const m of sim.muscleNames) sim.setExcitation(m, 0.2);
   const steps = Math.max(1, Math.round(seconds / sim.dt));
-  sim.step(Math.max(1, Math.round(0.1 / sim.dt))); // warm-up
+  // Warm-up: V8 optimizes the step's functions over the first few hundred steps (at 0.1 s the timed run still
+  // paid for it: its CPU per step was twice the instrumented run's).
+  sim.step(Math.max(1, Math.round(0.5 / sim.dt)));
   const c0 = process.cpuUsage();
   const t0 = performance.now();
   sim.step(steps);
@@ -159,12 +164,14 @@ for (const file of models) {
   const total = (c2.user + c2.system) / 1000;
   const us = (ms: number) => `${((ms / steps) * 1000).toFixed(0)} us`;
   const s = spent as Record<string, number>;
-  const wrapped = s.lengths! - s.straight!;
+  // applyWrappedForces calls applyTensions (when the model wraps), so the larger of the two is the forces' part.
+  const forces = Math.max(s.wrappedForces!, s.tensions!);
+  const parts = s.readBack! + s.paths! + forces + s.joints! + s.muscles! + s.rapier!;
   print(
-    `  CPU per step (instrumented, ${us(total)}): wrapped muscles' geometry ${us(wrapped)} ` +
-      `(WrappedPath compute ${us(s.wrap!)}, forces ${us(s.wrapForces!)}, wall), straight paths ` +
-      `${us(s.straight! + s.straightForces!)}, muscles ${us(s.muscles!)}, Rapier ${us(s.rapier!)}, ` +
-      `rest ${us(total - s.lengths! - s.straightForces! - s.muscles! - s.rapier!)}`,
+    `  CPU per step (instrumented, ${us(total)}): read back ${us(s.readBack!)}, paths ${us(s.paths!)} ` +
+      `(of it WrappedPath compute ${us(s.wrap!)}, forces ${us(s.wrapForces!)}, wall), muscles ${us(s.muscles!)}, ` +
+      `tensions to forces ${us(forces)}, joints' generalized forces ${us(s.joints!)}, Rapier ${us(s.rapier!)}, ` +
+      `rest ${us(total - parts)}`,
   );
   sim.free();
 }

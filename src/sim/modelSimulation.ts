@@ -6,11 +6,11 @@
 // opensim preset's). Coordinates
 // are read back from the body poses every step (multibody/coordinates.ts). No ground contact yet: a model
 // simulated here has its root held (its locked coordinates, or `hold`) or floats.
-// A muscle that wraps (PathWrapSet) takes its length and moment arms from the wrapping geometry
-// (src/model/path/geometry.ts: OpenSim's wrapped length, and moment arms that are the generalized forces of its
-// unit-tension point forces, tangent points included, as OpenSim's MomentArmSolver takes them), and its tension
-// acts as those generalized forces on its coordinates: the moment arm the body feels is OpenSim's
-// computeMomentArm (not -dL/dq, where the two differ across an engaged wrap).
+// A muscle that wraps (PathWrapSet) is wrapped in the compiled paths (src/model/path/wrapPass.ts: OpenSim's
+// wrapped length), and its tension acts as OpenSim's unit-tension point forces times the tension (tangent points
+// included, on their wrap objects' bodies; GeometryPath::produceForces) on the engine bodies, as a straight
+// muscle's does: the moment arm the body feels is OpenSim's computeMomentArm (not -dL/dq, where the two differ
+// across an engaged wrap).
 // A CoordinateActuator adds optimalForce * control as a generalized force on its coordinate (along its speed,
 // as OpenSim applies it: CoordinateActuator::computeForce -> applyGeneralizedForce); its control is set by name
 // like a muscle's excitation, held within its control bounds.
@@ -26,7 +26,6 @@ import {
   universalFrames,
 } from '../model/multibody/description.ts';
 import { MuscleSet } from '../model/muscle/muscleSet.ts';
-import { geometryAt } from '../model/path/geometry.ts';
 import { presetRules } from '../model/preset.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import type { AnyModel, AnyMuscle, Model } from '../model/schema.ts';
@@ -99,19 +98,23 @@ export class ModelSimulation {
   private readonly byRate: Float64Array;
   private readonly bySpeed: Float64Array;
   private readonly movingJoints: readonly number[];
+  /** Per tree joint: its child's and its parent's body index (-1: ground). */
+  private readonly jointChild: Int32Array;
+  private readonly jointParent: Int32Array;
   /** Universal joints (engine indices): their frames follow their angles (reframe). */
   private readonly universalJoints: readonly number[];
   private readonly lastAnchors: Float64Array;
   private readonly anchors = new Float64Array(6);
   private readonly muscleIndex: ReadonlyMap<string, number>;
-  /** Muscles that wrap (indices): their lengths and forces come from the wrapping geometry. */
-  private readonly wrapped: readonly number[];
-  /** Per wrapped muscle (wrapped order): its moment arms at the last length pass, by coordinate index. */
-  private wrappedArms: { readonly coordinate: number; readonly arm: number }[][] = [];
-  /** MTU lengths the muscles step with: the compiled paths', the wrapped muscles' replaced. */
-  private readonly lengths: Float64Array;
-  /** Tensions for the compiled (unwrapped) paths' point forces: the wrapped muscles' zeroed. */
+  /** Whether each muscle wraps (its tension acts as generalized forces: applyWrappedForces). */
+  private readonly isWrapped: Uint8Array;
+  private readonly anyWrapped: boolean;
+  /** Per muscle: its tension if it is straight (else 0), and if it wraps (else 0). */
   private readonly straightTensions: Float64Array;
+  private readonly wrappedTensions: Float64Array;
+  /** The wrapped muscles' point forces: per body, then summed over each body's subtree (force, torque about O). */
+  private readonly wrappedWrenches: Float64Array;
+  private readonly wrappedMoving: Float64Array;
   /** Per actuator: its coordinate (tree index), optimal force and control bounds. */
   private readonly actuators: readonly {
     readonly coordinate: number;
@@ -132,7 +135,7 @@ export class ModelSimulation {
 
   private constructor(
     private readonly R: Rapier,
-    private readonly model: AnyModel,
+    model: AnyModel,
     options: ModelSimulationOptions,
   ) {
     this.dt = options.dt ?? DEFAULT_DT;
@@ -164,14 +167,8 @@ export class ModelSimulation {
       })),
       joints: tree.joints.map((j) => ({ child: tree.bodyIndex.get(j.child)! - 1 })),
     };
-    // The compiled paths do not wrap: a wrapping muscle's compiled path is its points alone, whose lengths and
-    // forces the wrapping geometry replaces (updateLengths, stepOnce).
-    // MuscleGeometry reads the muscles' paths alone, which every class has.
-    const unwrapped = {
-      ...model,
-      muscles: model.muscles.map((m) => (m.wraps?.length ? { ...m, wraps: undefined } : m)),
-    } as Model;
-    this.geometry = new MuscleGeometry(unwrapped, mounted);
+    // MuscleGeometry reads the muscles' paths and wraps alone, which every class has.
+    this.geometry = new MuscleGeometry(model as Model, mounted);
     const nc = tree.coordinates.length;
     this.pathQ = new Float64Array(nc);
     // The paths see a clamped coordinate within its range (Rapier's limits let it pass by a hair; a
@@ -198,6 +195,8 @@ export class ModelSimulation {
     ]);
     this.byRate = new Float64Array(nc);
     this.bySpeed = new Float64Array(nc);
+    this.jointChild = Int32Array.from(tree.joints, (j) => tree.bodyIndex.get(j.child)! - 1);
+    this.jointParent = Int32Array.from(tree.joints, (j) => tree.bodyIndex.get(j.parent)! - 1);
     this.movingJoints = description.joints.flatMap((j, i) => (j.moving ? [i] : []));
     this.universalJoints = description.joints.flatMap((j, i) => (j.kind === 'universal' ? [i] : []));
     this.lastAnchors = new Float64Array(6 * description.joints.length).fill(Number.NaN);
@@ -214,9 +213,12 @@ export class ModelSimulation {
             muscles: options.muscles,
           });
     this.muscleNames = this.muscles?.names ?? [];
-    this.wrapped = model.muscles.flatMap((m, i) => ((m.wraps?.length ?? 0) > 0 ? [i] : []));
-    this.lengths = new Float64Array(this.muscleNames.length);
-    this.straightTensions = new Float64Array(this.muscleNames.length);
+    this.isWrapped = Uint8Array.from(model.muscles, (m) => ((m.wraps?.length ?? 0) > 0 ? 1 : 0));
+    this.anyWrapped = this.isWrapped.includes(1);
+    this.straightTensions = new Float64Array(model.muscles.length);
+    this.wrappedTensions = new Float64Array(model.muscles.length);
+    this.wrappedWrenches = new Float64Array(WRENCH_STRIDE * description.bodies.length);
+    this.wrappedMoving = new Float64Array(nc);
     this.muscleIndex = new Map(this.muscleNames.map((n, i) => [n, i]));
     const actuators = model.actuators ?? [];
     this.actuatorNames = actuators.map((a) => a.name);
@@ -239,24 +241,12 @@ export class ModelSimulation {
     this.moveAnchors();
     this.fillPathCoordinates();
     this.updateLengths();
-    this.muscles?.equilibrate(this.lengths);
+    this.muscles?.equilibrate(this.geometry.lengths);
   }
 
-  /** MTU lengths at the current state: the compiled paths', and the wrapping geometry's for wrapping muscles. */
+  /** MTU lengths at the current state (the compiled paths', wrapped where a muscle wraps). */
   private updateLengths(): void {
     this.geometry.updateLengths(this.io.poses, this.pathQ);
-    this.lengths.set(this.geometry.lengths);
-    if (this.wrapped.length === 0) return;
-    const names = this.coordinateNames;
-    const q: Record<string, number> = {};
-    for (let i = 0; i < names.length; i++) q[names[i]!] = this.pathQ[i]!;
-    const at = geometryAt(this.model, q);
-    const index = this.description.tree.coordinateIndex;
-    this.wrappedArms = this.wrapped.map((m) => {
-      const muscle = this.model.muscles[m]!;
-      this.lengths[m] = at.length(muscle);
-      return Object.entries(at.momentArms(muscle)).map(([c, arm]) => ({ coordinate: index.get(c)!, arm }));
-    });
   }
 
   get time(): number {
@@ -307,22 +297,13 @@ export class ModelSimulation {
     w.fill(0);
     if (this.muscles !== null) {
       this.updateLengths();
-      this.muscles.step(this.lengths, this.dt);
-      const tensions = this.straightTensions;
-      tensions.set(this.muscles.tensions);
-      for (const m of this.wrapped) tensions[m] = 0;
-      this.geometry.applyTensions(tensions, io.poses, w, this.generalizedForces);
+      this.muscles.step(this.geometry.lengths, this.dt);
+      if (this.anyWrapped) this.applyWrappedForces();
+      else this.geometry.applyTensions(this.muscles.tensions, io.poses, w, this.generalizedForces);
       for (const m of this.moving) {
         const tau = this.generalizedForces[m.coordinate]!;
         if (tau !== 0) this.byRate[m.coordinate] = this.byRate[m.coordinate]! + tau;
       }
-      this.wrapped.forEach((m, k) => {
-        const t = this.muscles!.tensions[m]!;
-        if (t === 0) return;
-        for (const { coordinate, arm } of this.wrappedArms[k]!) {
-          this.bySpeed[coordinate] = this.bySpeed[coordinate]! + t * arm;
-        }
-      });
     }
     this.actuators.forEach((a, k) => {
       const tau = a.optimalForce * this.controls[k]!;
@@ -336,6 +317,90 @@ export class ModelSimulation {
     this.rw.step();
     this.fresh = false;
     this.stepCount++;
+  }
+
+  /**
+   * The straight muscles' tensions as point forces on the bodies (into `wrenches`, their moving points' into
+   * `generalizedForces`), the wrapped muscles' as the generalized forces of their point forces (into bySpeed:
+   * per unit speed of each unheld coordinate, the work of the forces on the bodies its joint moves), which
+   * applyGeneralizedForces applies along the joints. Measured against OpenSim (forwardModels.test.ts, arm26):
+   * the wrapped muscles' point forces applied on the bodies as the straight ones' put the shoulder 0.30 deg off
+   * with the triceps (0.08 as generalized forces): at the wrap objects the forces press the joints, whose
+   * engine constraints give.
+   */
+  private applyWrappedForces(): void {
+    const tensions = this.muscles!.tensions;
+    for (let m = 0; m < tensions.length; m++) {
+      const wraps = this.isWrapped[m] === 1;
+      this.straightTensions[m] = wraps ? 0 : tensions[m]!;
+      this.wrappedTensions[m] = wraps ? tensions[m]! : 0;
+    }
+    const poses = this.io.poses;
+    this.geometry.applyTensions(this.straightTensions, poses, this.wrenches, this.generalizedForces);
+    const sub = this.wrappedWrenches;
+    sub.fill(0);
+    this.geometry.applyTensions(this.wrappedTensions, poses, sub, this.wrappedMoving);
+    for (const m of this.moving) {
+      const tau = this.wrappedMoving[m.coordinate]!;
+      if (tau !== 0) this.bySpeed[m.coordinate] = this.bySpeed[m.coordinate]! + tau;
+    }
+    // Each body's torque about ground's origin, then each body's subtree summed (joints come parent first).
+    const nb = sub.length / WRENCH_STRIDE;
+    for (let b = 0; b < nb; b++) {
+      const o = WRENCH_STRIDE * b;
+      const p = POSE_STRIDE * b;
+      const px = poses[p]!;
+      const py = poses[p + 1]!;
+      const pz = poses[p + 2]!;
+      const fx = sub[o]!;
+      const fy = sub[o + 1]!;
+      const fz = sub[o + 2]!;
+      sub[o + 3] = sub[o + 3]! + py * fz - pz * fy;
+      sub[o + 4] = sub[o + 4]! + pz * fx - px * fz;
+      sub[o + 5] = sub[o + 5]! + px * fy - py * fx;
+    }
+    const { tree } = this.description;
+    for (let k = tree.joints.length - 1; k >= 0; k--) {
+      const child = this.jointChild[k]!;
+      const parent = this.jointParent[k]!;
+      if (parent < 0) continue;
+      for (let i = 0; i < WRENCH_STRIDE; i++)
+        sub[WRENCH_STRIDE * parent + i] = sub[WRENCH_STRIDE * parent + i]! + sub[WRENCH_STRIDE * child + i]!;
+    }
+    const q = this.reader.q;
+    for (let k = 0; k < tree.joints.length; k++) {
+      const cs = this.jointCoordinates[k]!;
+      if (cs.length === 0) continue;
+      const child = this.jointChild[k]!;
+      const o = WRENCH_STRIDE * child;
+      const f = { x: sub[o]!, y: sub[o + 1]!, z: sub[o + 2]! };
+      if (f.x === 0 && f.y === 0 && f.z === 0 && sub[o + 3] === 0 && sub[o + 4] === 0 && sub[o + 5] === 0)
+        continue;
+      const j = tree.joints[k]!;
+      const parent = this.jointParent[k]!;
+      const frameF = compose(parent < 0 ? IDENTITY_TRANSFORM : poseOf(poses, parent), j.parentOffset);
+      const at = compose(poseOf(poses, child), j.childOffset).translation;
+      // The torque about M's origin, then both in F.
+      const t = {
+        x: sub[o + 3]! - (at.y * f.z - at.z * f.y),
+        y: sub[o + 4]! - (at.z * f.x - at.x * f.z),
+        z: sub[o + 5]! - (at.x * f.y - at.y * f.x),
+      };
+      const rt = m3.transpose(frameF.rotation);
+      const tF = m3.apply(rt, t);
+      const fF = m3.apply(rt, f);
+      for (const c of cs) {
+        const { angular, linear } = jointSpeedRates(j, q, c);
+        const tau =
+          angular.x * tF.x +
+          angular.y * tF.y +
+          angular.z * tF.z +
+          linear.x * fF.x +
+          linear.y * fF.y +
+          linear.z * fF.z;
+        this.bySpeed[c] = this.bySpeed[c]! + tau;
+      }
+    }
   }
 
   /**
