@@ -5,7 +5,9 @@ Usage: .venv-osim/bin/python scripts/reference/geometry.py [model.osim]
 For every pose: all coordinate values, and for all 92 muscles the MTU path length (GeometryPath.getLength), the
 moment arms (GeometryPath.computeMomentArm) about the leg coordinates of the muscle's own side (the lumbar ones
 for the 6 trunk muscles), and the active path points in ground (GeometryPath.getCurrentPath).
-Poses: default; each leg coordinate (both legs at once) and each lumbar coordinate at its min and at its max;
+Poses: default; each leg coordinate (both legs at once) and each lumbar coordinate at its min and at its max,
+and BEYOND seconds of a radian past each (OpenSim's forward dynamics has no joint limits, and its
+MovingPathPoints then read their coordinate clamped to its range);
 both knees, then both hips, 0.01 rad either side of every ConditionalPathPoint range bound; seeded random poses
 uniform in the coordinate ranges (all leg and lumbar coordinates). Pelvis coordinates stay at their defaults.
 """
@@ -32,8 +34,10 @@ SEED = 2392
 N_RANDOM = 12
 # Offset either side of a ConditionalPathPoint bound: far from the bound in floating point, close in geometry.
 STRADDLE = 0.01
-# Central-difference step for the moment-arm check (rad), done at every pose.
+# Central-difference step for the moment-arm check (rad), done at every pose within the ranges.
 FD_STEP = 1e-6
+# How far past a range bound the beyond-range poses go (rad).
+BEYOND = 0.2
 
 
 def conditional_bounds(model):
@@ -70,6 +74,11 @@ def build_poses(model):
             pose = dict(default)
             for n in names:
                 pose[n] = ranges[n][bound]
+            poses.append((f"{c}={label}", pose))
+        for label, bound, sign in (("below", 0, -1), ("above", 1, 1)):
+            pose = dict(default)
+            for n in names:
+                pose[n] = ranges[n][bound] + sign * BEYOND
             poses.append((f"{c}={label}", pose))
     # Conditional points switch on the knee (and hip flexion for iliacus/psoas): set both sides at once, since
     # each muscle only depends on its own side.
@@ -125,7 +134,8 @@ def check_moment_arms(model, state, poses, muscle_names, coords, results):
     worst = (0.0, None)
     n = 0
     skipped = 0
-    checked = range(len(poses))
+    # -dL/dq is taken inward at a bound, so the beyond-range poses are left out of this check.
+    checked = [i for i, (label, _) in enumerate(poses) if not label.endswith(("=below", "=above"))]
     for i in checked:
         label, pose = poses[i]
         all_coords = sorted({c for m in muscle_names for c in coords[m]})

@@ -2,7 +2,7 @@
 // frame's pose, its wraps' surface points in place of their tangent points, by a WrappedPath of its own (the
 // simulation's keeps what its last wrap found; a second instance for drawing leaves its doubles alone).
 import { bodyIndexOf, kinematicTree } from '../model/kinematics/tree.ts';
-import { CompiledPoint } from '../model/path/point.ts';
+import { CompiledPoint, coordinateRanges } from '../model/path/point.ts';
 import { type WrapEntry, WrappedPath } from '../model/path/wrap/wrappedPath.ts';
 import type { AnyModel } from '../model/schema.ts';
 
@@ -30,9 +30,10 @@ export class WrappedLines {
   constructor(model: AnyModel) {
     const tree = kinematicTree(model);
     const indexOf = (c: string) => tree.coordinateIndex.get(c)!;
+    const rangeOf = coordinateRanges(model.coordinates);
     this.wrapped = model.muscles.flatMap((m, muscle) => {
       if ((m.wraps?.length ?? 0) === 0) return [];
-      const points = m.path.map((p) => CompiledPoint.of(p, indexOf));
+      const points = m.path.map((p) => CompiledPoint.of(p, indexOf, rangeOf));
       const bodies = Int32Array.from(points, (p) => bodyIndexOf(tree, p.body));
       const entries: WrapEntry[] = m.wraps!.map((pathWrap) => {
         const object = model.wrapObjects!.find((o) => o.name === pathWrap.wrapObject)!;

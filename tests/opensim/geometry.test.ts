@@ -1,5 +1,7 @@
 // MTU lengths, moment arms and path points of all 86 leg muscles against OpenSim 4.6
-// (tests/fixtures/opensim/geometry.json, written by scripts/reference/geometry.py).
+// (tests/fixtures/opensim/geometry.json, written by scripts/reference/geometry.py), within the ranges and 0.2 rad
+// past them (where OpenSim's MovingPathPoints stop at their coordinate's range: point.ts). The issue asked for
+// 0.5 mm and 1 mm; the worst reached is under 1e-15 m, so the bounds are 1e-14 m.
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
@@ -26,8 +28,8 @@ const TRUNK = /^(ercspn|intobl|extobl)_/;
 const legMuscles = model.muscles.filter((m) => !TRUNK.test(m.name));
 const NAMED = ['hip_flexion', 'hip_adduction', 'hip_rotation', 'knee_angle', 'ankle_angle'];
 
-const LENGTH_TOLERANCE = 0.5e-3; // issue: max |length error| <= 0.5 mm
-const MOMENT_ARM_TOLERANCE = 1e-3; // issue: max |moment-arm error| <= 1 mm
+const LENGTH_TOLERANCE = 1e-14;
+const MOMENT_ARM_TOLERANCE = 1e-14;
 
 interface Worst {
   error: number;
@@ -103,11 +105,11 @@ describe(`gait2392 paths vs OpenSim 4.6: ${legMuscles.length} leg muscles x ${fi
     expect(fixture.poses.length).toBeGreaterThanOrEqual(30);
   });
 
-  it(`MTU length: worst ${mm(worst.length.error)} (${worst.length.where}) <= 0.5 mm`, () => {
+  it(`MTU length: worst ${mm(worst.length.error)} (${worst.length.where}) <= 1e-14 m`, () => {
     expect(worst.length.error, worst.length.where).toBeLessThanOrEqual(LENGTH_TOLERANCE);
   });
 
-  it(`moment arms (${worst.count} values, 5 coordinates per muscle): worst ${mm(worst.momentArm.error)} (${worst.momentArm.where}) <= 1 mm`, () => {
+  it(`moment arms (${worst.count} values, 5 coordinates per muscle): worst ${mm(worst.momentArm.error)} (${worst.momentArm.where}) <= 1e-14 m`, () => {
     expect(worst.momentArm.error, worst.momentArm.where).toBeLessThanOrEqual(MOMENT_ARM_TOLERANCE);
   });
 

@@ -2,7 +2,7 @@
 // src/model/path/wrap/) when it has path wraps, cached per Model; the readable path API builds on it.
 import { bodyIndexOf, type KinematicTree, kinematicTree } from '../kinematics/tree.ts';
 import type { AnyModel, AnyMuscle } from '../schema.ts';
-import { CompiledPoint } from './point.ts';
+import { CompiledPoint, coordinateRanges } from './point.ts';
 import { type WrapEntry, WrappedPath } from './wrap/wrappedPath.ts';
 
 export interface MusclePoints {
@@ -44,7 +44,8 @@ function compileMuscle(model: AnyModel, tree: KinematicTree, muscle: AnyMuscle):
     if (i === undefined) throw new Error(`muscle ${muscle.name}: unknown coordinate ${c}`);
     return i;
   };
-  const points = muscle.path.map((p) => CompiledPoint.of(p, indexOf));
+  const rangeOf = coordinateRanges(model.coordinates);
+  const points = muscle.path.map((p) => CompiledPoint.of(p, indexOf, rangeOf));
   const bodies = Int32Array.from(points, (p) => bodyIndexOf(tree, p.body));
   const entries: WrapEntry[] = (muscle.wraps ?? []).map((pathWrap) => {
     const object = model.wrapObjects?.find((o) => o.name === pathWrap.wrapObject);

@@ -2,10 +2,23 @@
 // API (musclePath, mtuLength, momentArms) and the compiled per-step path update.
 import { compileFunction } from '../function/compile.ts';
 import type { ScalarFunction } from '../function/scalarFunction.ts';
-import type { PathPoint } from '../schema.ts';
+import type { Coordinate, PathPoint } from '../schema.ts';
 
 // ConditionalPathPoint::isActive in OpenSim 4.6 widens the range by 1e-5 on both sides (inclusive ends).
 const CONDITIONAL_RANGE_TOLERANCE = 1e-5; // OpenSim 4.6 ConditionalPathPoint.cpp
+
+/** A coordinate's [min, max] range by name (MovingPathPoint reads its coordinates within their ranges). */
+export type CoordinateRange = (name: string) => readonly [number, number];
+
+/** The range resolver of a model's coordinates; throws on a name the model does not have. */
+export function coordinateRanges(coordinates: readonly Coordinate[]): CoordinateRange {
+  const byName = new Map(coordinates.map((c) => [c.name, c.range]));
+  return (name) => {
+    const r = byName.get(name);
+    if (r === undefined) throw new Error(`path point: unknown coordinate ${name}`);
+    return r;
+  };
+}
 
 /** Point kinds (CompiledPoint.kind, and the compiled paths' flat per-point kinds). */
 export const FIXED = 0;
@@ -30,12 +43,20 @@ export class CompiledPoint {
   readonly cx: number;
   readonly cy: number;
   readonly cz: number;
+  /**
+   * Moving: each component's coordinate range (x lo, x hi, y lo, ...). OpenSim 4.6's MovingPathPoint::getLocation
+   * evaluates its functions at the coordinate clamped to its range, while getVelocity and getdPointdQ take the
+   * coordinate as it is (OpenSim/Simulation/Model/MovingPathPoint.cpp): past its range the point stands still
+   * but its rates do not vanish. The location here clamps and the rates do not, as OpenSim's.
+   */
+  readonly ranges: Float64Array;
 
   constructor(
     readonly name: string,
     readonly body: string,
     point: PathPoint,
     coordinateIndex: (name: string) => number,
+    coordinateRange: CoordinateRange,
   ) {
     this.kind = point.type === 'fixed' ? FIXED : point.type === 'conditional' ? CONDITIONAL : MOVING;
     const location = point.type === 'moving' ? [0, 0, 0] : point.location;
@@ -52,10 +73,22 @@ export class CompiledPoint {
     this.cx = moving ? coordinateIndex(moving.x.coordinate) : -1;
     this.cy = moving ? coordinateIndex(moving.y.coordinate) : -1;
     this.cz = moving ? coordinateIndex(moving.z.coordinate) : -1;
+    this.ranges = new Float64Array(6);
+    if (moving) {
+      [moving.x, moving.y, moving.z].forEach((axis, i) => {
+        const [lo, hi] = coordinateRange(axis.coordinate);
+        this.ranges[2 * i] = lo;
+        this.ranges[2 * i + 1] = hi;
+      });
+    }
   }
 
-  static of(point: PathPoint, coordinateIndex: (name: string) => number): CompiledPoint {
-    return new CompiledPoint(point.name, point.body, point, coordinateIndex);
+  static of(
+    point: PathPoint,
+    coordinateIndex: (name: string) => number,
+    coordinateRange: CoordinateRange,
+  ): CompiledPoint {
+    return new CompiledPoint(point.name, point.body, point, coordinateIndex, coordinateRange);
   }
 
   /** Whether the point is part of the path now (conditional points only inside their range). */
@@ -68,9 +101,10 @@ export class CompiledPoint {
   /** Writes the location in the body frame into out[o..o+2]. */
   local(q: ArrayLike<number>, out: Float64Array, o: number): void {
     if (this.kind === MOVING) {
-      out[o] = this.fx!.value(q[this.cx]!);
-      out[o + 1] = this.fy!.value(q[this.cy]!);
-      out[o + 2] = this.fz!.value(q[this.cz]!);
+      const r = this.ranges;
+      out[o] = this.fx!.value(clamp(q[this.cx]!, r[0]!, r[1]!));
+      out[o + 1] = this.fy!.value(clamp(q[this.cy]!, r[2]!, r[3]!));
+      out[o + 2] = this.fz!.value(clamp(q[this.cz]!, r[4]!, r[5]!));
     } else {
       out[o] = this.lx;
       out[o + 1] = this.ly;
@@ -109,4 +143,9 @@ export class CompiledPoint {
     if (this.kind === MOVING) return [...new Set([this.cx, this.cy, this.cz])];
     return [];
   }
+}
+
+/** x within [lo, hi] (SimTK::clamp: NaN stays NaN). */
+export function clamp(x: number, lo: number, hi: number): number {
+  return Math.min(Math.max(x, lo), hi);
 }

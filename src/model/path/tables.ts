@@ -5,7 +5,7 @@
 // first[m] + capacity[m] - 1, and the same indices are its point slots in the per-step state.
 import { FunctionBank } from '../function/functionBank.ts';
 import type { AnyModel } from '../schema.ts';
-import { CONDITIONAL, CompiledPoint, MOVING } from './point.ts';
+import { CONDITIONAL, CompiledPoint, coordinateRanges, MOVING } from './point.ts';
 import { segment } from './segment.ts';
 import { type WrapEntry, WrappedPath } from './wrap/wrappedPath.ts';
 
@@ -87,6 +87,7 @@ export function pathTables(
     if (i === undefined) throw new Error(`compilePaths: coordinate ${name} is not in coordinateOrder`);
     return i;
   };
+  const rangeOf = coordinateRanges(model.coordinates);
   const bodyOf = (name: string) => {
     const i = bodyIndex.get(name);
     if (i !== undefined) return i;
@@ -104,13 +105,14 @@ export function pathTables(
   const padding = CompiledPoint.of(
     { type: 'fixed', name: 'tangent point', body: 'ground', location: [0, 0, 0] },
     coordinateOf,
+    rangeOf,
   );
   model.muscles.forEach((m, k) => {
     first[k] = compiled.length;
     const wraps = m.wraps ?? [];
     capacity[k] = m.path.length + 2 * wraps.length;
     for (const p of m.path) {
-      compiled.push(CompiledPoint.of(p, coordinateOf));
+      compiled.push(CompiledPoint.of(p, coordinateOf, rangeOf));
       bodies.push(bodyOf(p.body));
     }
     if (wraps.length === 0) return;
@@ -177,6 +179,7 @@ export function pathTables(
   const movingFunctions = new FunctionBank(
     movingPoints.flatMap((s) => [compiled[s]!.fx!, compiled[s]!.fy!, compiled[s]!.fz!]),
     Array.from(movingArgument),
+    movingPoints.flatMap((s) => Array.from(compiled[s]!.ranges)),
   );
   const movingCoordinates = new Int32Array(3 * nSlots).fill(-1);
   compiled.forEach((p, s) => {

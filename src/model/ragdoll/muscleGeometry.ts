@@ -14,7 +14,7 @@ import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../kinematics/layou
 import { kinematicTree } from '../kinematics/tree.ts';
 import { rotateInto } from '../math/quat.ts';
 import { type CompiledPaths, compilePaths } from '../path/compiled.ts';
-import { CompiledPoint } from '../path/point.ts';
+import { CompiledPoint, coordinateRanges } from '../path/point.ts';
 import type { Model } from '../schema.ts';
 import {
   addMountedWrenches,
@@ -71,9 +71,10 @@ export class MuscleGeometry {
     this.modelVelocities = new Float64Array(VELOCITY_STRIDE * modelBodies.length);
     this.modelWrenches = new Float64Array(WRENCH_STRIDE * modelBodies.length);
     const coordinateIndex = (c: string) => tree.coordinateIndex.get(c)!;
+    const rangeOf = coordinateRanges(model.coordinates);
     this.points = model.muscles.map((mu) =>
       mu.path.some((p) => p.type === 'moving')
-        ? mu.path.map((p) => (p.type === 'moving' ? CompiledPoint.of(p, coordinateIndex) : null))
+        ? mu.path.map((p) => (p.type === 'moving' ? CompiledPoint.of(p, coordinateIndex, rangeOf) : null))
         : null,
     );
   }

@@ -39,4 +39,24 @@ describe('FunctionBank', () => {
     expect(values[4]).toBe(5);
     expect(() => new FunctionBank(functions, [0])).toThrow(/one argument/);
   });
+
+  it('with ranges, takes each value at its argument clamped to the range and each slope as it is', () => {
+    const ranges = [-2, 0.1, 0.2, 0.8, -0.5, 0.5, 0, 0, -1, 1];
+    const clamped = new FunctionBank(functions, [3, 0, 1, 2, 4], ranges);
+    const values = new Float64Array(functions.length);
+    const slopes = new Float64Array(functions.length);
+    const q = new Float64Array(5);
+    for (const x of [-3, -2, -0.6, 0, 0.15, 0.5, 0.9, 2, Number.NaN]) {
+      q.fill(x);
+      clamped.evaluate(q, values, slopes);
+      functions.forEach((f, i) => {
+        const lo = ranges[2 * i]!;
+        const hi = ranges[2 * i + 1]!;
+        const at = Math.min(Math.max(x, lo), hi);
+        expect(Object.is(values[i], f.value(at)), `value ${i} at ${x}`).toBe(true);
+        expect(Object.is(slopes[i], f.derivative(x)), `slope ${i} at ${x}`).toBe(true);
+      });
+    }
+    expect(() => new FunctionBank(functions, [3, 0, 1, 2, 4], [0, 1])).toThrow(/one range/);
+  });
 });

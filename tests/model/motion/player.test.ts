@@ -91,7 +91,7 @@ describe('MotionPlayer', () => {
     ) as { poses: { coordinates: Record<string, number>; muscles: Record<string, { length: number }> }[] };
     const feet = ['subtalar_angle_r', 'subtalar_angle_l', 'mtp_angle_r', 'mtp_angle_l'];
     const poses = fixture.poses.filter((p) => feet.every((c) => (p.coordinates[c] ?? 0) === 0));
-    expect(poses.length).toBe(39);
+    expect(poses.length).toBe(55);
     const p = player(posesFile(poses.map((x) => x.coordinates)));
     let worst = 0;
     poses.forEach((pose, i) => {

@@ -88,9 +88,10 @@ describe('moving path points', () => {
 });
 
 describe('moment arms', () => {
-  it('equal -dL/dq by central difference away from conditional switches', () => {
+  it('equal -dL/dq by central difference away from conditional switches and range bounds', () => {
     const h = 1e-6;
     let compared = 0;
+    const ranges = new Map(model.coordinates.map((c) => [c.name, c.range]));
     fc.assert(
       fc.property(arbitraryPose(model), (q) => {
         for (const m of model.muscles) {
@@ -98,6 +99,9 @@ describe('moment arms', () => {
           for (const [c, r] of Object.entries(arms)) {
             const plus = { ...q, [c]: q[c]! + h };
             const minus = { ...q, [c]: q[c]! - h };
+            // Moving points stop at their coordinate's range bound (OpenSim's rule, point.ts): a kink there.
+            const [lo, hi] = ranges.get(c)!;
+            if (minus[c]! < lo || plus[c]! > hi) continue;
             const names = pointNames(m.name, q).join();
             if (pointNames(m.name, plus).join() !== names || pointNames(m.name, minus).join() !== names)
               continue;
