@@ -14,6 +14,7 @@
 // A CoordinateActuator adds optimalForce * control as a generalized force on its coordinate (along its speed,
 // as OpenSim applies it: CoordinateActuator::computeForce -> applyGeneralizedForce); its control is set by name
 // like a muscle's excitation, held within its control bounds.
+import type RAPIER from '@dimforge/rapier3d-compat';
 import { jointRates, jointSpeedRates } from '../model/kinematics/joint.ts';
 import { POSE_STRIDE, type Readout, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import * as m3 from '../model/math/mat3.ts';
@@ -23,6 +24,8 @@ import {
   describeMultibody,
   type MultibodyDescription,
   movingAnchors,
+  screwFrames,
+  screwLimits,
   universalFrames,
 } from '../model/multibody/description.ts';
 import { MuscleSet } from '../model/muscle/muscleSet.ts';
@@ -103,6 +106,8 @@ export class ModelSimulation {
   private readonly jointParent: Int32Array;
   /** Universal joints (engine indices): their frames follow their angles (reframe). */
   private readonly universalJoints: readonly number[];
+  /** Screw joints (engine indices): their frames follow their coordinate's screw axis, their limits it (reframe). */
+  private readonly screwJoints: readonly number[];
   private readonly lastAnchors: Float64Array;
   private readonly anchors = new Float64Array(6);
   private readonly muscleIndex: ReadonlyMap<string, number>;
@@ -199,6 +204,7 @@ export class ModelSimulation {
     this.jointParent = Int32Array.from(tree.joints, (j) => tree.bodyIndex.get(j.parent)! - 1);
     this.movingJoints = description.joints.flatMap((j, i) => (j.moving ? [i] : []));
     this.universalJoints = description.joints.flatMap((j, i) => (j.kind === 'universal' ? [i] : []));
+    this.screwJoints = description.joints.flatMap((j, i) => (j.kind === 'screw' ? [i] : []));
     this.lastAnchors = new Float64Array(6 * description.joints.length).fill(Number.NaN);
 
     this.muscles =
@@ -485,9 +491,22 @@ export class ModelSimulation {
     if (parent >= 0) apply(parent, -1);
   }
 
-  /** Universal joints' engine frames onto their two axes at the current angles (description.ts). */
+  /**
+   * Universal joints' engine frames onto their two axes at the current angles, screw joints' onto their screw
+   * axis at the current coordinate with their limits from there (description.ts).
+   */
   private reframe(): void {
     const raw = this.rw.world.impulseJoints.raw;
+    for (const i of this.screwJoints) {
+      const joint = this.description.joints[i]!;
+      const q = this.reader.q;
+      const screw = screwFrames(this.description.tree.joints[joint.treeJoint]!, joint, q);
+      const engine = this.rw.joints[i]!;
+      setFrame(this.R, raw, engine.handle, 1, screw.frame1);
+      setFrame(this.R, raw, engine.handle, 2, screw.frame2);
+      const limits = screwLimits(joint, q[joint.coordinate]!, screw.rate);
+      if (limits !== null) (engine as RAPIER.RevoluteImpulseJoint).setLimits(limits[0], limits[1]);
+    }
     for (const i of this.universalJoints) {
       const joint = this.description.joints[i]!;
       const { frame1, frame2 } = universalFrames(

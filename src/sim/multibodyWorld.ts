@@ -1,6 +1,7 @@
 // Any model's bodies and joints (src/model/multibody/description.ts) as a Rapier world: one rigid body per model
 // body with its mass properties (fixed bodies: Rapier fixed bodies), and one impulse joint per engine joint,
-// its two local frames those of the description (x the free axis), its limits the clamped range. Impulse joints
+// its two local frames those of the description (x the free axis; a screw joint is a revolute one whose frames
+// modelSimulation.ts moves every step), its limits the clamped range. Impulse joints
 // rather than Rapier's multibody (reduced-coordinate) joints: this build's multibody joint set can neither set
 // limits nor move anchors after creation (RawMultibodyJointSet has only getters), so it can hold neither a
 // clamped range nor the knees' instantaneous centre; the impulse joint set has both (jointSetLimits,
@@ -69,14 +70,14 @@ export function buildMultibodyWorld(
         ? R.JointData.fixed(a1, fromMat3(j.frame1.rotation), a2, fromMat3(j.frame2.rotation))
         : j.kind === 'spherical'
           ? R.JointData.spherical(a1, a2)
-          : j.kind === 'revolute'
+          : j.kind === 'revolute' || j.kind === 'screw'
             ? R.JointData.revolute(a1, a2, x)
             : j.kind === 'universal'
               ? R.JointData.generic(a1, a2, x, UNIVERSAL_LOCKS(R))
               : R.JointData.prismatic(a1, a2, x);
     const parent = j.parent < 0 ? ground! : bodies[j.parent]!;
     const joint = world.createImpulseJoint(data, parent, bodies[j.child]!, true);
-    if (j.kind === 'revolute' || j.kind === 'prismatic' || j.kind === 'universal') {
+    if (j.kind !== 'fixed' && j.kind !== 'spherical') {
       setFrame(R, raw, joint.handle, 1, j.frame1);
       setFrame(R, raw, joint.handle, 2, j.frame2);
       if (j.limits !== null) {

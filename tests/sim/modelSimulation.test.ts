@@ -1,10 +1,12 @@
 // A model simulated body for body in Rapier agrees with its own equations of motion in joint space: a
 // pendulum on a CustomJoint hinge with turned joint frames and a function theta = 2 q, against RK4 on
 // M(q) q'' = tau_gravity(q) from the model's own kinematics; a block on a clamped CustomJoint slider down a
-// slope, against s = g sin(slope) t^2 / 2 until it stops at its range.
+// slope, against s = g sin(slope) t^2 / 2 until it stops at its range; a tibia on Rajagopal's walker knee (a
+// screw joint: one coordinate, three rotations, three translations) against its RK4 reference.
 import { describe, expect, it } from 'vitest';
 import { solveTree } from '../../src/model/kinematics/forward.ts';
 import { kinematicTree } from '../../src/model/kinematics/tree.ts';
+import * as m3 from '../../src/model/math/mat3.ts';
 import { transformPoint, transformVector } from '../../src/model/math/transform.ts';
 import { type Vec3, vec3 } from '../../src/model/math/vec3.ts';
 import { solveSquare } from '../../src/model/multibody/coordinates.ts';
@@ -319,6 +321,72 @@ describe('model simulation', () => {
     // First order in the step, as the hinge: measured 0.053 rad worst over 1 s at 2 ms, 0.013 at 0.5 ms.
     expect(worst[0]).toBeLessThan(0.06);
     expect(worst[1]).toBeLessThan(0.015);
+  });
+
+  it("swings a tibia on Rajagopal's walker knee (one coordinate turning three axes, sliding along three) as its equations of motion do", async () => {
+    // subject_walk_scaled's right knee and tibia, the femur held: the knee's parent frame on ground, turned
+    // 1.2 rad back about the knee's first axis so the tibia hangs at knee_angle_r ~1.2 and swings within the
+    // range the knee's polynomials are made for (0..2.44 rad).
+    const walk = loadFixtureModel('subject_walk_scaled');
+    const knee = walk.joints.find((j) => j.name === 'walker_knee_r')! as Joint;
+    const [a, b, c] = knee.parentFrame.orientation;
+    const turned = m3.multiply(
+      m3.multiply(
+        m3.multiply(m3.fromAxisAngle(vec3(1, 0, 0), a), m3.fromAxisAngle(vec3(0, 1, 0), b)),
+        m3.fromAxisAngle(vec3(0, 0, 1), c),
+      ),
+      m3.fromAxisAngle(vec3(1, 0, 0), -1.2),
+    );
+    // Body-fixed x-y-z angles of the turned frame: R = Rx(a) Ry(b) Rz(c).
+    const orientation: [number, number, number] = [
+      Math.atan2(-turned[5]!, turned[8]!),
+      Math.asin(turned[2]!),
+      Math.atan2(-turned[1]!, turned[0]!),
+    ];
+    const tibia = walk.bodies.find((x) => x.name === 'tibia_r')!;
+    const model = oneJointModel(
+      { ...knee, parent: 'ground', parentFrame: { translation: [0, 1, 0], orientation } },
+      { ...walk.coordinates.find((x) => x.name === 'knee_angle_r')!, defaultValue: 0.5, clamped: false },
+      tibia,
+    );
+    const reference = lagrangeReference(model, [0.5]);
+    const tree = kinematicTree(model);
+    const results = await Promise.all(
+      [0.002, 0.0005].map(async (dt) => {
+        const sim = await ModelSimulation.create(model, { dt });
+        expect(sim.description.joints.map((j) => j.kind)).toEqual(['screw']);
+        let worst = 0;
+        let pose = 0;
+        const at = new Float64Array(7);
+        for (const want of reference) {
+          sim.step(Math.round(0.02 / dt));
+          const got = sim.coordinates()[0]!;
+          worst = Math.max(worst, Math.abs(got - want[0]!));
+          // The tibia where the knee's own transform puts it at the coordinate read back.
+          const expected = solveTree(tree, [got]).bodies[1]!;
+          sim.bodyTransforms(at);
+          pose = Math.max(
+            pose,
+            Math.hypot(
+              at[0]! - expected.translation.x,
+              at[1]! - expected.translation.y,
+              at[2]! - expected.translation.z,
+            ),
+          );
+        }
+        sim.free();
+        return { worst, pose };
+      }),
+    );
+    const qs = reference.map((r) => r[0]!);
+    expect(Math.min(...qs)).toBeGreaterThan(0);
+    expect(Math.max(...qs) - Math.min(...qs)).toBeGreaterThan(1);
+    // Measured over 1 s (swinging 0.51..2.03 rad): 1.88e-3 rad worst at 2 ms, 0.96e-3 at 0.5 ms; the tibia
+    // within 6.9 and 1.7 micrometres of where the knee's transform puts it at the angle read back.
+    expect(results[0]!.worst).toBeLessThan(2.2e-3);
+    expect(results[1]!.worst).toBeLessThan(1.1e-3);
+    expect(results[0]!.pose).toBeLessThan(8e-6);
+    expect(results[1]!.pose).toBeLessThan(2e-6);
   });
 
   it('slides a block down a CustomJoint slider on a slope until its clamped range stops it', async () => {

@@ -6,6 +6,14 @@
 //   when translations follow the same coordinate (gait2392's and gait2354's knees), its anchors move to the
 //   motion's instantaneous centre every step (ragdoll/knee.ts explains why; `movingAnchors` generalises it to
 //   any axis and function);
+// - several rotation axes (and any translations) all driven by one coordinate, as Rajagopal 2016's walker knee
+//   turns about three axes and slides along three by functions of knee_angle: 'screw', a revolute joint about
+//   the motion's instantaneous screw axis (screwFrames: the axis of w = dR/dq, through the point whose velocity
+//   is along it), both frames put back on that axis at the current coordinate every step. The motion along the
+//   axis (the screw's pitch, w.v / |w|^2: 1.72 mm/rad on the walker knee at 0, falling to
+//   0.16 at 2.4 rad) is not a velocity
+//   the revolute allows: each step's new frames ask the engine for it as a position correction, so it lags one
+//   step, as the axis's own turning does;
 // - one translation axis driven by one coordinate: 'prismatic' (a SliderJoint);
 // - three rotation axes driven by three coordinates, no translation: 'spherical' (BallJoint, a CustomJoint hip);
 // - two rotation axes driven by two coordinates, no translation: 'universal' (UniversalJoint, a hip with one of
@@ -19,17 +27,17 @@
 
 import { solveTree } from '../kinematics/forward.ts';
 import type { CompiledJoint } from '../kinematics/joint.ts';
-import { jointTransform } from '../kinematics/joint.ts';
+import { jointRates, jointTransform } from '../kinematics/joint.ts';
 import { type KinematicTree, kinematicTree } from '../kinematics/tree.ts';
 import type { Mat3 } from '../math/mat3.ts';
 import * as m3 from '../math/mat3.ts';
-import { compose, IDENTITY_TRANSFORM, type Transform } from '../math/transform.ts';
+import { compose, IDENTITY_TRANSFORM, inverse, type Transform } from '../math/transform.ts';
 import type { Vec3 } from '../math/vec3.ts';
 import { cross, normalize, scale, vec3 } from '../math/vec3.ts';
 import { fromModelBody, type MassProps } from '../ragdoll/massProps.ts';
 import type { AnyModel } from '../schema.ts';
 
-export type MultibodyJointKind = 'fixed' | 'revolute' | 'prismatic' | 'spherical' | 'universal';
+export type MultibodyJointKind = 'fixed' | 'revolute' | 'prismatic' | 'spherical' | 'universal' | 'screw';
 
 export interface MultibodyBody {
   readonly name: string;
@@ -51,12 +59,18 @@ export interface MultibodyJoint {
   /** The joint frames in the parent and the child body; they coincide at theta = 0 (x: the free axis). */
   readonly frame1: Transform;
   readonly frame2: Transform;
-  /** Revolute and prismatic: the coordinate (tree index) and the axis index (0..5) it drives. */
+  /**
+   * Revolute and prismatic: the coordinate (tree index) and the axis index (0..5) it drives; screw: its
+   * coordinate, and axis -1.
+   */
   readonly coordinate: number;
   readonly axis: number;
   /** Universal: the second free rotation axis's index (the first is `axis`); -1 otherwise. */
   readonly axis2: number;
-  /** Revolute and prismatic: theta's range when the coordinate is clamped ([f(lo), f(hi)] in order), or null. */
+  /**
+   * Revolute and prismatic: theta's range when the coordinate is clamped ([f(lo), f(hi)] in order), or null;
+   * screw: the coordinate's own range when clamped (the engine's limits follow it: screwLimits).
+   */
   readonly limits: readonly [number, number] | null;
   /** Revolute whose translations follow its coordinate: anchors move with it (movingAnchors). */
   readonly moving: boolean;
@@ -93,7 +107,8 @@ export interface DescriptionOptions {
 
 /** The joint kinds the construction makes, for messages. */
 const SUPPORTED =
-  'supported: no free coordinate (weld), one rotation axis (pin, hinge), one translation axis (slider), two or ' +
+  'supported: no free coordinate (weld), one rotation axis (pin, hinge), rotations and translations of one ' +
+  'coordinate (screw), one translation axis (slider), two or ' +
   'three rotation axes of as many coordinates (universal, ball), six axes of six coordinates at the root (free)';
 
 export function describeMultibody(model: AnyModel, options: DescriptionOptions = {}): MultibodyDescription {
@@ -289,6 +304,23 @@ function engineJointFor(
       moving,
     };
   }
+  if (nFree === 1 && free.rotations.length > 1) {
+    const c = free.coordinates[0]!;
+    const coordinate = model.coordinates[c]!;
+    const made: MultibodyJoint = {
+      ...base,
+      kind: 'screw',
+      frame1: IDENTITY_TRANSFORM,
+      frame2: IDENTITY_TRANSFORM,
+      coordinate: c,
+      axis: -1,
+      axis2: -1,
+      limits: coordinate.clamped && limitClamped ? [coordinate.range[0], coordinate.range[1]] : null,
+      moving: false,
+    };
+    const frames = screwFrames(j, made, q);
+    return { ...made, frame1: frames.frame1, frame2: frames.frame2 };
+  }
   if (nFree === 1 && free.rotations.length === 0 && free.translations.length === 1) {
     const axis = free.translations[0]!;
     const c = free.coordinates[0]!;
@@ -378,6 +410,54 @@ export function universalFrames(
     translation: vec3(0, 0, 0),
   });
   return { frame1, frame2 };
+}
+
+/** A screw joint's engine frames at q, its rotation rate |w| (rad per unit q) and its pitch (m per rad). */
+export interface ScrewFrames {
+  readonly frame1: Transform;
+  readonly frame2: Transform;
+  readonly rate: number;
+  readonly pitch: number;
+}
+
+/**
+ * A screw joint's engine frames at q: x along the instantaneous rotation axis w (M's angular velocity in F per
+ * unit rate of the joint's coordinate), the origin on that axis where it passes nearest M's origin,
+ * r = (w x v) / |w|^2 from it (v: M origin's velocity per unit rate; a point there moves along w only, by the
+ * pitch w.v / |w|^2); frame1 in the parent body, frame2 the same frame in the child body, so the two coincide
+ * at q and the engine's angle from there is |w| dq. Throws where the joint stops turning (w = 0).
+ */
+export function screwFrames(j: CompiledJoint, joint: MultibodyJoint, q: ArrayLike<number>): ScrewFrames {
+  const { angular: w, linear: v } = jointRates(j, q, joint.coordinate);
+  const w2 = w.x * w.x + w.y * w.y + w.z * w.z;
+  if (!(w2 > 1e-18)) {
+    throw new Error(`joint ${j.name}: it stops turning at ${q[joint.coordinate]} (a screw needs a rotation)`);
+  }
+  const r = scale(cross(w, v), 1 / w2);
+  const at = jointTransform(j, q);
+  const inF: Transform = {
+    rotation: alignX(w),
+    translation: vec3(at.translation.x + r.x, at.translation.y + r.y, at.translation.z + r.z),
+  };
+  return {
+    frame1: compose(j.parentOffset, inF),
+    frame2: compose(j.childOffset, compose(inverse(at), inF)),
+    rate: Math.sqrt(w2),
+    pitch: (w.x * v.x + w.y * v.y + w.z * v.z) / w2,
+  };
+}
+
+/**
+ * A screw joint's engine limits at q, where its frames coincide: its clamped range [lo, hi] as engine angles
+ * from there, (lo - q) |w| and (hi - q) |w| (to first order in the distance to the bound), or null.
+ */
+export function screwLimits(
+  joint: MultibodyJoint,
+  q: number,
+  rate: number,
+): readonly [number, number] | null {
+  if (joint.limits === null) return null;
+  return [(joint.limits[0] - q) * rate, (joint.limits[1] - q) * rate];
 }
 
 /**

@@ -6,7 +6,7 @@ import { solveTree } from '../../../src/model/kinematics/forward.ts';
 import * as m3 from '../../../src/model/math/mat3.ts';
 import { compose, type Transform, transformPoint } from '../../../src/model/math/transform.ts';
 import { vec3 } from '../../../src/model/math/vec3.ts';
-import { describeMultibody, movingAnchors } from '../../../src/model/multibody/description.ts';
+import { describeMultibody, movingAnchors, screwFrames } from '../../../src/model/multibody/description.ts';
 import type { AnyModel } from '../../../src/model/schema.ts';
 import { loadFixtureModel } from '../../helpers/model.ts';
 
@@ -97,6 +97,56 @@ describe('multibody description', () => {
       const behind = transformPoint(poseIn(at(q - h).poses, knee.child), local);
       const speed = Math.hypot(ahead.x - behind.x, ahead.y - behind.y, ahead.z - behind.z) / (2 * h);
       expect(speed).toBeLessThan(1e-7);
+    }
+  });
+
+  it("makes Rajagopal's walker knees screws whose frames sit on the instantaneous screw axis", () => {
+    // The couplers dropped: the patellae then turn on their own coordinates (moving-anchor revolutes).
+    const walk = loadFixtureModel('subject_walk_scaled');
+    const uncoupled: AnyModel = { ...walk, constraints: [] };
+    const d = describeMultibody(uncoupled, { hold: PELVIS });
+    const kinds = new Map(d.joints.map((j) => [j.name, `${j.kind}${j.moving ? '*' : ''}`]));
+    expect(kinds.get('walker_knee_r')).toBe('screw');
+    expect(kinds.get('walker_knee_l')).toBe('screw');
+    expect(kinds.get('patellofemoral_r')).toBe('revolute*');
+    const knee = d.joints.find((j) => j.name === 'walker_knee_r')!;
+    const tj = d.tree.joints[knee.treeJoint]!;
+    for (const angle of [0, 0.4, 1.1, 2.3]) {
+      const q = Float64Array.from(d.initial);
+      q[knee.coordinate] = angle;
+      const poses = solveTree(d.tree, q).bodies;
+      const s = screwFrames(tj, knee, q);
+      const a = compose(poseIn(poses, knee.parent), s.frame1);
+      const b = compose(poseIn(poses, knee.child), s.frame2);
+      let worst = Math.hypot(
+        a.translation.x - b.translation.x,
+        a.translation.y - b.translation.y,
+        a.translation.z - b.translation.z,
+      );
+      for (let i = 0; i < 9; i++) worst = Math.max(worst, Math.abs(a.rotation[i]! - b.rotation[i]!));
+      expect(worst).toBeLessThan(1e-14);
+      // The frame's origin, a point of the tibia, moves along the frame's x axis only (by the pitch), and the
+      // tibia turns about that axis.
+      const h = 1e-6;
+      const local = s.frame2.translation;
+      const at = (x: number) => {
+        const qq = Float64Array.from(q);
+        qq[knee.coordinate] = x;
+        return poseIn(solveTree(d.tree, qq).bodies, knee.child);
+      };
+      const ahead = transformPoint(at(angle + h), local);
+      const behind = transformPoint(at(angle - h), local);
+      const v = vec3(
+        (ahead.x - behind.x) / (2 * h),
+        (ahead.y - behind.y) / (2 * h),
+        (ahead.z - behind.z) / (2 * h),
+      );
+      const x = vec3(a.rotation[0], a.rotation[3], a.rotation[6]);
+      const along = v.x * x.x + v.y * x.y + v.z * x.z;
+      expect(Math.hypot(v.x - along * x.x, v.y - along * x.y, v.z - along * x.z)).toBeLessThan(1e-8);
+      expect(Math.abs(along / s.rate - s.pitch)).toBeLessThan(1e-8);
+      // The walker knee's pitch stays under 2 mm/rad over its range (measured 1.72 at 0, 0.16 at 2.4).
+      expect(Math.abs(s.pitch)).toBeLessThan(2e-3);
     }
   });
 
