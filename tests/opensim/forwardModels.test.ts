@@ -98,11 +98,9 @@ describe('agreement with OpenSim forward dynamics, any model', () => {
 
 // gait2392 itself body for body (its 12 bodies, not the ragdoll) against the ragdoll's OpenSim runs (pelvis,
 // lumbar, subtalar, mtp locked): its Thelen file against forward.json, its Millard file (public/
-// muscles-millard.json, each muscle a Millard2012EquilibriumMuscle) against forward_millard.json. The Thelen
-// seed experiment is left out: there OpenSim's knee hyperextends to 21 deg, past its +10 deg range, where the
-// project's quadriceps paths leave OpenSim's (vas_int_r at +17 deg: 0.1701 against 0.1660 m; the geometry
-// fixtures stay within the ranges) and the model simulation's knee goes to 42 deg (OpenSim's Millard knee stays
-// at 1.5 deg).
+// muscles-millard.json, each muscle a Millard2012EquilibriumMuscle) against forward_millard.json. In the Thelen
+// seed experiment OpenSim's knee hyperextends to 21 deg, past its +10 deg range, where its MovingPathPoints stop
+// at the range (point.ts); before the paths did so too, the model simulation's knee went to 42 deg there.
 interface BodyForBody {
   settings: { duration_s: number; locked_coordinates: string[]; free_coordinates: string[] };
   patterns: {
@@ -126,8 +124,15 @@ const BODY_FOR_BODY: readonly {
     fixture: 'forward.json',
     model: loadRepoModel,
     // Measured worst (deg): passive 0.20, hamstrings 1.87 and iliopsoas 1.65 (hip rotation R),
-    // sartorius-gracilis 0.17, soleus 0.21.
-    bounds: { passive: 0.3, hamstrings: 2.0, sartorius_gracilis: 0.3, iliopsoas: 1.8, soleus: 0.3 },
+    // sartorius-gracilis 0.17, soleus 0.21, seed experiment 0.55 (hip rotation R).
+    bounds: {
+      passive: 0.3,
+      hamstrings: 2.0,
+      sartorius_gracilis: 0.3,
+      iliopsoas: 1.8,
+      soleus: 0.3,
+      seed_experiment: 0.6,
+    },
   },
   {
     label: 'gait2392 Millard body for body',
