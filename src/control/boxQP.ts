@@ -2,7 +2,8 @@
 //
 //   minimise  1/2 sum_i w_i x_i^2 + 1/2 sum_j rho_j ((A x)_j - b_j)^2   subject to  lo_i <= x_i <= hi_i
 //
-// with A m x n (m << n: 13 coordinates, 92 muscles). It is strictly convex, so it has one minimiser, found by
+// with A m x n (m << n: 13 coordinates, 92 muscles). A bound may be infinite (a contact force's magnitude has
+// no upper bound): an unknown is never held there. It is strictly convex, so it has one minimiser, found by
 // the primal active-set method for bounds (Nocedal & Wright, Numerical Optimization, 2nd ed., Algorithm 16.3):
 // every unknown is either held at one of its bounds or free; the free ones' minimiser with the others held
 // (one m x m solve, below) is stepped to until a free unknown hits a bound, which then joins the held set;
@@ -124,6 +125,14 @@ export class BoxQPSolver {
       const lo = p.lower[i]!;
       const hi = p.upper[i]!;
       if (lo === hi) held[i] = LOWER;
+      // An infinite bound cannot hold an unknown: it is free there (from 0, or its last value, within bounds).
+      if (
+        (held[i] === LOWER && lo === Number.NEGATIVE_INFINITY) ||
+        (held[i] === UPPER && hi === Number.POSITIVE_INFINITY)
+      ) {
+        held[i] = FREE;
+        if (!Number.isFinite(x[i]!)) x[i] = 0;
+      }
       x[i] = held[i] === LOWER ? lo : held[i] === UPPER ? hi : Math.min(hi, Math.max(lo, x[i]!));
     }
     const maxIterations = options.maxIterations ?? 20 * n + 50;
@@ -161,7 +170,11 @@ export class BoxQPSolver {
           }
         }
       }
-      for (let i = 0; i < n; i++) if (held[i] === FREE) x[i] = x[i]! + alpha * (this.target[i]! - x[i]!);
+      // Clamped: a free unknown tied with the blocking one may round a hair past its bound.
+      for (let i = 0; i < n; i++) {
+        if (held[i] !== FREE) continue;
+        x[i] = Math.min(p.upper[i]!, Math.max(p.lower[i]!, x[i]! + alpha * (this.target[i]! - x[i]!)));
+      }
       if (block >= 0) {
         held[block] = side;
         this.rankOne(p, block, -1);

@@ -35,6 +35,13 @@ function bruteForce(p: BoxQPProblem): { x: number[]; f: number } {
   for (let code = 0; code < faces; code++) {
     const state: number[] = [];
     for (let i = 0, c = code; i < n; i++, c = Math.floor(c / 3)) state.push(c % 3); // 0 lo, 1 hi, 2 free
+    // An infinite bound holds no unknown: faces that would hold one there are no candidates.
+    if (
+      state.some(
+        (s, i) => (s === 0 && !Number.isFinite(p.lower[i]!)) || (s === 1 && !Number.isFinite(p.upper[i]!)),
+      )
+    )
+      continue;
     const x = state.map((s, i) => (s === 0 ? p.lower[i]! : s === 1 ? p.upper[i]! : 0));
     const free = state.flatMap((s, i) => (s === 2 ? [i] : []));
     if (free.length > 0) {
@@ -116,6 +123,50 @@ describe('BoxQPSolver', () => {
       }),
       { numRuns: 400, seed: 5 },
     );
+  });
+
+  it('finds the brute-force minimum with unbounded unknowns (upper bound +Infinity, as contact forces have)', () => {
+    // Uniform draws (fast-check's doubles favour tiny magnitudes, whose minimisers stay near 0).
+    let seed = 17;
+    const random = () => {
+      seed = (seed * 16807) % 2147483647;
+      return seed / 2147483647;
+    };
+    const uniform = (lo: number, hi: number) => lo + (hi - lo) * random();
+    const solver = new BoxQPSolver(5, 3);
+    const x = new Float64Array(5);
+    let opened = 0;
+    for (let run = 0; run < 400; run++) {
+      const n = 1 + Math.floor(5 * random());
+      const m = 1 + Math.floor(3 * random());
+      const lower = Float64Array.from({ length: n }, () => uniform(-1, 0.5));
+      const p: BoxQPProblem = {
+        n,
+        m,
+        A: Float64Array.from({ length: n * m }, () => uniform(-5, 5)),
+        b: Float64Array.from({ length: m }, () => uniform(-50, 50)),
+        lower,
+        upper: Float64Array.from(lower, (l) =>
+          random() < 0.5 ? Number.POSITIVE_INFINITY : l + uniform(0, 1.5),
+        ),
+        weights: Float64Array.from({ length: n }, () => uniform(0.1, 10)),
+        rho: Float64Array.from({ length: m }, () => 10 ** uniform(-3, 3)),
+      };
+      // Warm from the previous problem: its held set may hold an unknown at a bound that is now infinite.
+      const result = solver.solve(p, x);
+      expect(result.converged).toBe(true);
+      const ref = bruteForce(p);
+      expect(Math.abs(boxQPObjective(p, x) - ref.f)).toBeLessThanOrEqual(1e-9 * (1 + Math.abs(ref.f)));
+      for (let i = 0; i < n; i++) {
+        expect(x[i]!).toBeGreaterThanOrEqual(p.lower[i]!);
+        expect(x[i]!).toBeLessThanOrEqual(p.upper[i]!);
+        expect(Math.abs(x[i]! - ref.x[i]!)).toBeLessThan(1e-6 * (1 + Math.abs(ref.x[i]!)));
+        // Beyond any finite upper bound drawn here (<= 2).
+        if (!Number.isFinite(p.upper[i]!) && x[i]! > 2) opened++;
+      }
+    }
+    console.log('OPENED', opened);
+    expect(opened).toBeGreaterThan(20);
   });
 
   it("gives the same answer from any warm start (the previous problem's held set)", () => {
