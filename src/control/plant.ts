@@ -29,6 +29,8 @@ export interface Plant {
   readonly bodyNames: readonly string[];
   /** 'fixed': the pelvis held in the air; 'free': the body on the ground. */
   readonly pelvis: 'fixed' | 'free';
+  /** The physics step, s. */
+  readonly dt: number;
   /** Simulated time, s, and physics steps taken. */
   readonly time: number;
   readonly steps: number;

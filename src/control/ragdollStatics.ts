@@ -15,6 +15,7 @@ import { quatToMatrix } from '../model/math/quat.ts';
 import type { Vec3 } from '../model/math/vec3.ts';
 import { kneeAnchors } from '../model/ragdoll/knee.ts';
 import type { CoordinateAxes } from '../model/ragdoll/muscleGeometry.ts';
+import type { RagdollSpec } from '../model/ragdoll/spec.ts';
 import type { Plant } from './plant.ts';
 
 /** One controlled coordinate: which ragdoll joint and axis carries it. */
@@ -134,42 +135,22 @@ export class RagdollStatics {
   /** Axis, centre, value and speed of every controlled coordinate. */
   private updateAxes(): void {
     const spec = this.plant.spec;
-    const R = this.rotations;
-    const poses = this.bodyPoses;
     for (let k = 0; k < this.axes.length; k++) {
       const { joint, axis, simIndex } = this.axes[k]!;
-      const j = spec.joints[joint]!;
-      const p = j.parent;
-      const r = 9 * p;
-      // The joint centre: the parent frame's origin, or for the knee the instantaneous centre.
-      let cx = j.parentFrame.translation.x;
-      let cy = j.parentFrame.translation.y;
-      let cz = j.parentFrame.translation.z;
-      if (j.translating) {
-        kneeAnchors(j, this.simQ[this.axes[k]!.simIndex - axis]!, this.anchors);
-        cx = this.anchors[0]!;
-        cy = this.anchors[1]!;
-        cz = this.anchors[2]!;
-      }
-      const o = POSE_STRIDE * p;
-      this.centreGround[3 * k] = poses[o]! + R[r]! * cx + R[r + 1]! * cy + R[r + 2]! * cz;
-      this.centreGround[3 * k + 1] = poses[o + 1]! + R[r + 3]! * cx + R[r + 4]! * cy + R[r + 5]! * cz;
-      this.centreGround[3 * k + 2] = poses[o + 2]! + R[r + 6]! * cx + R[r + 7]! * cy + R[r + 8]! * cz;
-      // The axis in F (parallel to the parent body), carried by the rotations before it in the sequence.
-      const first = simIndex - axis;
-      const t = this.turned;
-      t[0] = j.axes[axis]!.x;
-      t[1] = j.axes[axis]!.y;
-      t[2] = j.axes[axis]!.z;
-      for (let before = axis - 1; before >= 0; before--)
-        rotateAbout(j.axes[before]!, this.simQ, first + before, t);
-      const ax = t[0]!;
-      const ay = t[1]!;
-      const az = t[2]!;
-      const n = Math.sqrt(ax * ax + ay * ay + az * az);
-      this.axisGround[3 * k] = (R[r]! * ax + R[r + 1]! * ay + R[r + 2]! * az) / n;
-      this.axisGround[3 * k + 1] = (R[r + 3]! * ax + R[r + 4]! * ay + R[r + 5]! * az) / n;
-      this.axisGround[3 * k + 2] = (R[r + 6]! * ax + R[r + 7]! * ay + R[r + 8]! * az) / n;
+      coordinateAxis(
+        spec,
+        joint,
+        axis,
+        simIndex,
+        this.simQ,
+        this.bodyPoses,
+        this.rotations,
+        this.anchors,
+        this.turned,
+        this.axisGround,
+        this.centreGround,
+        k,
+      );
       this.q[k] = this.simQ[simIndex]!;
       this.qdot[k] = this.simQdot[simIndex]!;
     }
@@ -218,6 +199,58 @@ export class RagdollStatics {
       this.inertias[k] = inertia;
     }
   }
+}
+
+/**
+ * The axis (unit, ground) and a point of it (the joint centre; the knee's instantaneous centre) of the ragdoll
+ * coordinate `axis` of joint `joint`, whose value is simQ[simIndex], into axisOut / centreOut at 3 * at, from the
+ * bodies' poses and rotation matrices (9 a body). `anchors` (6) and `turned` (3) are scratch.
+ */
+export function coordinateAxis(
+  spec: RagdollSpec,
+  joint: number,
+  axis: number,
+  simIndex: number,
+  simQ: Float64Array,
+  poses: Float64Array,
+  R: Float64Array,
+  anchors: Float64Array,
+  turned: Float64Array,
+  axisOut: Float64Array,
+  centreOut: Float64Array,
+  at: number,
+): void {
+  const j = spec.joints[joint]!;
+  const p = j.parent;
+  const r = 9 * p;
+  // The joint centre: the parent frame's origin, or for the knee the instantaneous centre.
+  let cx = j.parentFrame.translation.x;
+  let cy = j.parentFrame.translation.y;
+  let cz = j.parentFrame.translation.z;
+  if (j.translating) {
+    kneeAnchors(j, simQ[simIndex - axis]!, anchors);
+    cx = anchors[0]!;
+    cy = anchors[1]!;
+    cz = anchors[2]!;
+  }
+  const o = POSE_STRIDE * p;
+  centreOut[3 * at] = poses[o]! + R[r]! * cx + R[r + 1]! * cy + R[r + 2]! * cz;
+  centreOut[3 * at + 1] = poses[o + 1]! + R[r + 3]! * cx + R[r + 4]! * cy + R[r + 5]! * cz;
+  centreOut[3 * at + 2] = poses[o + 2]! + R[r + 6]! * cx + R[r + 7]! * cy + R[r + 8]! * cz;
+  // The axis in F (parallel to the parent body), carried by the rotations before it in the sequence.
+  const first = simIndex - axis;
+  const t = turned;
+  t[0] = j.axes[axis]!.x;
+  t[1] = j.axes[axis]!.y;
+  t[2] = j.axes[axis]!.z;
+  for (let before = axis - 1; before >= 0; before--) rotateAbout(j.axes[before]!, simQ, first + before, t);
+  const ax = t[0]!;
+  const ay = t[1]!;
+  const az = t[2]!;
+  const n = Math.sqrt(ax * ax + ay * ay + az * az);
+  axisOut[3 * at] = (R[r]! * ax + R[r + 1]! * ay + R[r + 2]! * az) / n;
+  axisOut[3 * at + 1] = (R[r + 3]! * ax + R[r + 4]! * ay + R[r + 5]! * az) / n;
+  axisOut[3 * at + 2] = (R[r + 6]! * ax + R[r + 7]! * ay + R[r + 8]! * az) / n;
 }
 
 /**

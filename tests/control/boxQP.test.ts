@@ -165,7 +165,6 @@ describe('BoxQPSolver', () => {
         if (!Number.isFinite(p.upper[i]!) && x[i]! > 2) opened++;
       }
     }
-    console.log('OPENED', opened);
     expect(opened).toBeGreaterThan(20);
   });
 
