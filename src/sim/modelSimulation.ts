@@ -15,11 +15,9 @@
 // as OpenSim applies it: CoordinateActuator::computeForce -> applyGeneralizedForce); its control is set by name
 // like a muscle's excitation, held within its control bounds.
 import type RAPIER from '@dimforge/rapier3d-compat';
-import { jointRates, jointSpeedRates } from '../model/kinematics/joint.ts';
 import { POSE_STRIDE, type Readout, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
-import * as m3 from '../model/math/mat3.ts';
-import { compose, IDENTITY_TRANSFORM } from '../model/math/transform.ts';
-import { MultibodyCoordinates, normalMatrix, poseOf, solveSquare } from '../model/multibody/coordinates.ts';
+import { IDENTITY_TRANSFORM } from '../model/math/transform.ts';
+import { MultibodyCoordinates } from '../model/multibody/coordinates.ts';
 import {
   describeMultibody,
   type MultibodyDescription,
@@ -29,6 +27,7 @@ import {
   universalFrames,
 } from '../model/multibody/description.ts';
 import { MuscleSet } from '../model/muscle/muscleSet.ts';
+import { JointForces } from '../model/path/jointForces.ts';
 import { presetRules } from '../model/preset.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import type { AnyModel, AnyMuscle, Model } from '../model/schema.ts';
@@ -95,15 +94,12 @@ export class ModelSimulation {
   private readonly generalizedForces: Float64Array;
   /** Coordinates moving path points follow (tree indices), with the tree joint that carries each. */
   private readonly moving: readonly { readonly coordinate: number }[];
-  /** Per tree joint: its free coordinates (tree indices). */
-  private readonly jointCoordinates: readonly (readonly number[])[];
+  /** The generalized forces' joint wrenches and the wrapped muscles' generalized forces (jointForces.ts). */
+  private readonly jointForces: JointForces;
   /** The step's generalized forces per coordinate, per unit rate and per unit speed (applyGeneralizedForces). */
   private readonly byRate: Float64Array;
   private readonly bySpeed: Float64Array;
   private readonly movingJoints: readonly number[];
-  /** Per tree joint: its child's and its parent's body index (-1: ground). */
-  private readonly jointChild: Int32Array;
-  private readonly jointParent: Int32Array;
   /** Universal joints (engine indices): their frames follow their angles (reframe). */
   private readonly universalJoints: readonly number[];
   /** Screw joints (engine indices): their frames follow their coordinate's screw axis, their limits it (reframe). */
@@ -195,13 +191,9 @@ export class ModelSimulation {
         ),
       ),
     ].map((name) => ({ coordinate: tree.coordinateIndex.get(name)! }));
-    this.jointCoordinates = tree.joints.map((j) => [
-      ...new Set(j.coordinates.filter((c) => c >= 0 && !description.held[c])),
-    ]);
+    this.jointForces = new JointForces(tree, description.held);
     this.byRate = new Float64Array(nc);
     this.bySpeed = new Float64Array(nc);
-    this.jointChild = Int32Array.from(tree.joints, (j) => tree.bodyIndex.get(j.child)! - 1);
-    this.jointParent = Int32Array.from(tree.joints, (j) => tree.bodyIndex.get(j.parent)! - 1);
     this.movingJoints = description.joints.flatMap((j, i) => (j.moving ? [i] : []));
     this.universalJoints = description.joints.flatMap((j, i) => (j.kind === 'universal' ? [i] : []));
     this.screwJoints = description.joints.flatMap((j, i) => (j.kind === 'screw' ? [i] : []));
@@ -350,145 +342,22 @@ export class ModelSimulation {
       const tau = this.wrappedMoving[m.coordinate]!;
       if (tau !== 0) this.bySpeed[m.coordinate] = this.bySpeed[m.coordinate]! + tau;
     }
-    // Each body's torque about ground's origin, then each body's subtree summed (joints come parent first).
-    const nb = sub.length / WRENCH_STRIDE;
-    for (let b = 0; b < nb; b++) {
-      const o = WRENCH_STRIDE * b;
-      const p = POSE_STRIDE * b;
-      const px = poses[p]!;
-      const py = poses[p + 1]!;
-      const pz = poses[p + 2]!;
-      const fx = sub[o]!;
-      const fy = sub[o + 1]!;
-      const fz = sub[o + 2]!;
-      sub[o + 3] = sub[o + 3]! + py * fz - pz * fy;
-      sub[o + 4] = sub[o + 4]! + pz * fx - px * fz;
-      sub[o + 5] = sub[o + 5]! + px * fy - py * fx;
-    }
-    const { tree } = this.description;
-    for (let k = tree.joints.length - 1; k >= 0; k--) {
-      const child = this.jointChild[k]!;
-      const parent = this.jointParent[k]!;
-      if (parent < 0) continue;
-      for (let i = 0; i < WRENCH_STRIDE; i++)
-        sub[WRENCH_STRIDE * parent + i] = sub[WRENCH_STRIDE * parent + i]! + sub[WRENCH_STRIDE * child + i]!;
-    }
-    const q = this.reader.q;
-    for (let k = 0; k < tree.joints.length; k++) {
-      const cs = this.jointCoordinates[k]!;
-      if (cs.length === 0) continue;
-      const child = this.jointChild[k]!;
-      const o = WRENCH_STRIDE * child;
-      const f = { x: sub[o]!, y: sub[o + 1]!, z: sub[o + 2]! };
-      if (f.x === 0 && f.y === 0 && f.z === 0 && sub[o + 3] === 0 && sub[o + 4] === 0 && sub[o + 5] === 0)
-        continue;
-      const j = tree.joints[k]!;
-      const parent = this.jointParent[k]!;
-      const frameF = compose(parent < 0 ? IDENTITY_TRANSFORM : poseOf(poses, parent), j.parentOffset);
-      const at = compose(poseOf(poses, child), j.childOffset).translation;
-      // The torque about M's origin, then both in F.
-      const t = {
-        x: sub[o + 3]! - (at.y * f.z - at.z * f.y),
-        y: sub[o + 4]! - (at.z * f.x - at.x * f.z),
-        z: sub[o + 5]! - (at.x * f.y - at.y * f.x),
-      };
-      const rt = m3.transpose(frameF.rotation);
-      const tF = m3.apply(rt, t);
-      const fF = m3.apply(rt, f);
-      for (const c of cs) {
-        const { angular, linear } = jointSpeedRates(j, q, c);
-        const tau =
-          angular.x * tF.x +
-          angular.y * tF.y +
-          angular.z * tF.z +
-          linear.x * fF.x +
-          linear.y * fF.y +
-          linear.z * fF.z;
-        this.bySpeed[c] = this.bySpeed[c]! + tau;
-      }
-    }
+    this.jointForces.addGeneralizedForces(poses, this.reader.q, sub, this.bySpeed);
   }
 
   /**
-   * The step's generalized forces (byRate: per unit coordinate rate, the moving points'; bySpeed: per unit
-   * speed, the wrapped muscles' moment arms and the actuators') as one wrench pair per joint: on the child, a
-   * torque T and a force F at M's origin (its opposite on the parent) with the joint's motions J (angular and
-   * linear per unit rate or speed of each of its coordinates, in F) doing the work asked, J^T W = tau, the
-   * least W that does (W = J (J^T J)^-1 tau), so a ball joint's three coordinates share one torque. Clears both.
+   * The step's generalized forces (byRate: per unit coordinate rate, the moving points' and the limits'; bySpeed:
+   * per unit speed, the wrapped muscles' and the actuators') as one wrench pair per joint (jointForces.ts), into
+   * the wrenches. Clears both.
    */
   private applyGeneralizedForces(): void {
-    const { tree } = this.description;
-    const q = this.reader.q;
-    const poses = this.io.poses;
-    for (let k = 0; k < tree.joints.length; k++) {
-      const cs = this.jointCoordinates[k]!;
-      let any = false;
-      for (const c of cs) if (this.byRate[c] !== 0 || this.bySpeed[c] !== 0) any = true;
-      if (!any) continue;
-      const j = tree.joints[k]!;
-      // Rate-based and speed-based entries differ only for a Ball's or Free's rotations: solve each set apart.
-      for (const [tau, rates] of [
-        [this.byRate, jointRates],
-        [this.bySpeed, jointSpeedRates],
-      ] as const) {
-        const n = cs.length;
-        if (cs.every((c) => tau[c] === 0)) continue;
-        const jac = new Float64Array(6 * n);
-        cs.forEach((c, col) => {
-          const { angular, linear } = rates(j, q, c);
-          jac[col] = angular.x;
-          jac[n + col] = angular.y;
-          jac[2 * n + col] = angular.z;
-          jac[3 * n + col] = linear.x;
-          jac[4 * n + col] = linear.y;
-          jac[5 * n + col] = linear.z;
-        });
-        const x = solveSquare(
-          normalMatrix(jac, 6, n),
-          Float64Array.from(cs, (c) => tau[c]!),
-          n,
-        );
-        const wf = new Float64Array(6);
-        for (let r = 0; r < 6; r++)
-          for (let col = 0; col < n; col++) wf[r] = wf[r]! + jac[r * n + col]! * x[col]!;
-        this.addJointWrench(k, wf, poses);
-      }
-    }
-    // Held coordinates' entries (a moment arm about a locked coordinate) move nothing: dropped with the rest.
-    this.byRate.fill(0);
-    this.bySpeed.fill(0);
-  }
-
-  /** A wrench in joint k's F frame (torque, force at M's origin) on its child, and its opposite on its parent. */
-  private addJointWrench(k: number, wf: Float64Array, poses: Float64Array): void {
-    const { tree } = this.description;
-    const j = tree.joints[k]!;
-    const parent = tree.bodyIndex.get(j.parent)! - 1;
-    const child = tree.bodyIndex.get(j.child)! - 1;
-    const frameF = compose(parent < 0 ? IDENTITY_TRANSFORM : poseOf(poses, parent), j.parentOffset);
-    const t = m3.apply(frameF.rotation, { x: wf[0]!, y: wf[1]!, z: wf[2]! });
-    const f = m3.apply(frameF.rotation, { x: wf[3]!, y: wf[4]!, z: wf[5]! });
-    const at = compose(poseOf(poses, child), j.childOffset).translation;
-    const out = this.wrenches;
-    const apply = (b: number, sign: number) => {
-      // The force acts at M's origin: its torque about the body's origin adds to T.
-      const o = POSE_STRIDE * b;
-      const rx = at.x - poses[o]!;
-      const ry = at.y - poses[o + 1]!;
-      const rz = at.z - poses[o + 2]!;
-      addWrench(
-        out,
-        b,
-        sign * f.x,
-        sign * f.y,
-        sign * f.z,
-        sign * (t.x + ry * f.z - rz * f.y),
-        sign * (t.y + rz * f.x - rx * f.z),
-        sign * (t.z + rx * f.y - ry * f.x),
-      );
-    };
-    apply(child, 1);
-    if (parent >= 0) apply(parent, -1);
+    this.jointForces.applyGeneralizedForces(
+      this.io.poses,
+      this.reader.q,
+      this.byRate,
+      this.bySpeed,
+      this.wrenches,
+    );
   }
 
   /**
@@ -575,23 +444,4 @@ export class ModelSimulation {
   free(): void {
     this.rw.free();
   }
-}
-
-function addWrench(
-  out: Float64Array,
-  b: number,
-  fx: number,
-  fy: number,
-  fz: number,
-  tx: number,
-  ty: number,
-  tz: number,
-): void {
-  const o = WRENCH_STRIDE * b;
-  out[o] = out[o]! + fx;
-  out[o + 1] = out[o + 1]! + fy;
-  out[o + 2] = out[o + 2]! + fz;
-  out[o + 3] = out[o + 3]! + tx;
-  out[o + 4] = out[o + 4]! + ty;
-  out[o + 5] = out[o + 5]! + tz;
 }
