@@ -244,16 +244,13 @@ export class ModelRun {
     const warnings: string[] = [];
     let hold: string[] = [];
     if (floating && pelvis === 'fixed') hold = rootCoordinates(any);
-    if (floating && pelvis === 'free') {
-      warnings.push(
-        'pelvis=free: a loaded model has no ground contact yet, so its root floats under gravity',
-      );
-    }
+    // Free: on the ground (its bodies' contact boxes), its lowest point touching it at the start.
+    const ground = floating && pelvis === 'free' ? {} : undefined;
     const known = new Set([...any.muscles.map((m) => m.name), ...(any.actuators ?? []).map((a) => a.name)]);
     const given = Object.fromEntries(Object.entries(excitations).filter(([m]) => known.has(m)));
     let sim: ModelSimulation;
     try {
-      sim = await create(any, { hold, excitations: given });
+      sim = await create(any, { hold, excitations: given, ground });
     } catch (e) {
       throw new ModelRefusal(`${label}: ${reasonOf(e)}`);
     }
@@ -396,6 +393,7 @@ function layoutOf(sim: ModelSimulation, model: AnyModel, pelvis: PelvisMode, flo
     pointFirst: first,
     pointCapacity: capacity,
     coordinates: sim.coordinateNames,
-    groundHeight: null,
+    // The page draws its floor at a height along y: a ground normal to another gravity is not drawn.
+    groundHeight: sim.ground !== null && sim.ground.up.y === 1 ? sim.ground.height : null,
   };
 }

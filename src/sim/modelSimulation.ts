@@ -4,8 +4,9 @@
 // on its own engine body; each muscle its own class: Thelen2003Muscle, Millard2012EquilibriumMuscle or
 // DeGrooteFregly2016Muscle, as OpenSim 4.6 runs them), the model's gravity, OpenSim's muscle rules (the
 // opensim preset's). Coordinates
-// are read back from the body poses every step (multibody/coordinates.ts). No ground contact yet: a model
-// simulated here has its root held (its locked coordinates, or `hold`) or floats.
+// are read back from the body poses every step (multibody/coordinates.ts). A floating root is held (`hold`) or
+// left free, then on the ground when asked (`ground`: contact boxes from the bodies' mass properties,
+// modelGround.ts).
 // A muscle that wraps (PathWrapSet) is wrapped in the compiled paths (src/model/path/wrapPass.ts: OpenSim's
 // wrapped length), and its tension acts as OpenSim's unit-tension point forces times the tension (tangent points
 // included, on their wrap objects' bodies; GeometryPath::produceForces) on the engine bodies, as a straight
@@ -32,6 +33,7 @@ import { presetRules } from '../model/preset.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import type { AnyModel, AnyMuscle, Model } from '../model/schema.ts';
 import { BodyIO } from './bodyIO.ts';
+import { addModelGround, type ModelGround, type ModelGroundOptions } from './modelGround.ts';
 import { ModelLimits } from './modelLimits.ts';
 import { buildMultibodyWorld, type MultibodyWorld, setFrame } from './multibodyWorld.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
@@ -70,6 +72,8 @@ export interface ModelSimulationOptions {
   readonly fiberInterval?: number;
   /** Limit clamped coordinates to their ranges (default true; OpenSim's forward dynamics does not: description.ts). */
   readonly limitClamped?: boolean;
+  /** Contact boxes on the bodies and a ground half-space under them (modelGround.ts); none when absent. */
+  readonly ground?: ModelGroundOptions;
 }
 
 export class ModelSimulation {
@@ -125,6 +129,8 @@ export class ModelSimulation {
   }[];
   /** Per actuator: its control now. */
   readonly controls: Float64Array;
+  /** The ground and the bodies' contact boxes (options.ground), or null. */
+  readonly ground: ModelGround | null;
   /** Clamped ranges of universal and spherical joints (modelLimits.ts); null: none, or limitClamped false. */
   private readonly limits: ModelLimits | null;
   private stepCount = 0;
@@ -154,6 +160,9 @@ export class ModelSimulation {
       solverIterations: options.solverIterations ?? MODEL_SOLVER_ITERATIONS,
       pgsIterations: options.pgsIterations ?? DEFAULT_PGS_ITERATIONS,
     });
+    this.ground = options.ground
+      ? addModelGround(R, this.rw, description, model.gravity, options.ground)
+      : null;
     this.io = new BodyIO(
       this.rw.world,
       this.rw.bodies,
@@ -417,6 +426,13 @@ export class ModelSimulation {
     this.readState();
     target.set(this.io.poses);
     return target;
+  }
+
+  /** The lowest point of the contact boxes along the up direction (m), at the current state; NaN without ground. */
+  lowestContactPoint(): number {
+    if (this.ground === null) return Number.NaN;
+    this.readState();
+    return this.ground.lowest(this.io.poses);
   }
 
   /** Activation per muscle (muscleNames order), after the last step. */

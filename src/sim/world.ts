@@ -53,7 +53,7 @@ const GROUP_OF: Record<ContactGroup, number> = {
 };
 const GROUND_GROUPS = groups(GROUND_BIT, LEG_R_BIT | LEG_L_BIT | UPPER_BIT);
 /** Shoe sole on a floor (no literature: a grippy contact, so standing is up to the muscles, not sliding). */
-const FOOT_FRICTION = 1.0;
+export const FOOT_FRICTION = 1.0;
 
 export interface RagdollWorld {
   readonly world: RAPIER.World;

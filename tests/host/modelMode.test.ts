@@ -12,6 +12,7 @@ import {
 } from '../../src/host/modelMode.ts';
 import { allocateFrame, M_EXCITATION, M_POINT_COUNT, MUSCLE_STRIDE } from '../../src/host/protocol.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+import { loadFixtureModel } from '../helpers/model.ts';
 
 const ARM26 = readFileSync(new URL('../../e2e/fixtures/arm26/arm26.osim', import.meta.url), 'utf8');
 const create = ModelSimulation.create;
@@ -94,5 +95,20 @@ describe('a model run', () => {
     // Each massive body is drawn as a ball of its mass; the massless base as nothing.
     expect(run.layout.bodies.map((b) => b.shapes.length)).toEqual([0, 1, 1]);
     run.free();
+  });
+
+  it('opens a floating model on the ground with pelvis free (its floor drawn there) and held without', async () => {
+    const gait2354 = loadFixtureModel('gait2354_simbody');
+    const free = await ModelRun.build(gait2354, 'gait2354.osim', 'free', {}, create);
+    expect(free.info.pelvis).toBe('free');
+    expect(free.info.warnings).toEqual([]);
+    expect(free.layout.config.pelvis).toBe('free');
+    // The ground touches the lowest contact box at the start.
+    expect(free.layout.groundHeight).toBeCloseTo(free.sim.lowestContactPoint(), 6);
+    free.free();
+    const fixed = await ModelRun.build(gait2354, 'gait2354.osim', 'fixed', {}, create);
+    expect(fixed.layout.groundHeight).toBeNull();
+    expect(fixed.sim.ground).toBeNull();
+    fixed.free();
   });
 });

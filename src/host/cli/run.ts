@@ -4,17 +4,19 @@
 // translations in metres), sampled every sample-dt; as JSON, or as an OpenSim coordinates file (.mot, degrees),
 // states file (.sto) or CSV, written by src/model/motion/. Runs whose rows or steps would not fit (limits.ts)
 // are refused before they start.
-// `run --model PATH.osim [--pelvis fixed]`: that model simulated body for body (src/sim/modelSimulation.ts),
-// its own locked coordinates held and, with --pelvis fixed, its root joint's; every model coordinate a column
-// (JSON only).
+// `run --model PATH.osim [--pelvis fixed|free]`: that model simulated body for body (src/sim/modelSimulation.ts),
+// its own locked coordinates held and, with --pelvis fixed, its root joint's; with --pelvis free a floating root
+// on the ground (src/sim/modelGround.ts); every model coordinate a column (JSON only).
 
 import { samplesCsv } from '../../model/motion/csv.ts';
 import { motColumns, writeMot } from '../../model/motion/mot.ts';
 import { fiberStateName, stateNames, writeSto } from '../../model/motion/sto.ts';
 import { PRESETS } from '../../model/preset.ts';
 import type { AnyModel } from '../../model/schema.ts';
+import type { ModelGroundOptions } from '../../sim/modelGround.ts';
 import { ModelSimulation } from '../../sim/modelSimulation.ts';
 import { Simulation } from '../../sim/simulation.ts';
+import { floats } from '../modelMode.ts';
 import { Recorder } from '../recorder.ts';
 import {
   CliError,
@@ -115,20 +117,26 @@ async function runModel(
   const duration = positiveNumber('duration', flags.duration!);
   const sampleDt = positiveNumber('sample-dt', flags['sample-dt']!);
   let hold: string[] = [];
+  let ground: ModelGroundOptions | undefined;
   if (argv.includes('--pelvis')) {
     const pelvis = choice('pelvis', flags.pelvis!, ['fixed', 'free'] as const);
     if (pelvis === 'free') {
-      throw new CliError(
-        '--pelvis free: a model run with --model has no ground contact yet (use --pelvis fixed)',
-      );
+      // Free: the floating root on the ground, its bodies' contact boxes touching it at the start.
+      if (!floats(file)) {
+        throw new CliError(
+          `--pelvis free: ${flags.model}'s root does not float (no root joint of six coordinates); it runs as the file says without --pelvis`,
+        );
+      }
+      ground = {};
+    } else {
+      hold = rootCoordinates(file);
+      if (hold.length === 0)
+        throw new CliError(`--pelvis fixed: ${flags.model}'s root joints have no coordinate`);
     }
-    hold = rootCoordinates(file);
-    if (hold.length === 0)
-      throw new CliError(`--pelvis fixed: ${flags.model}'s root joints have no coordinate`);
   }
   let sim: ModelSimulation;
   try {
-    sim = await ModelSimulation.create(file, { hold, excitations });
+    sim = await ModelSimulation.create(file, { hold, excitations, ground });
   } catch (e) {
     throw new CliError(`--model ${flags.model}: ${e instanceof Error ? e.message : String(e)}`);
   }

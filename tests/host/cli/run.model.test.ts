@@ -51,7 +51,6 @@ describe('sim CLI: run --model', () => {
     // Free fall: 0.95 - g t^2 / 2 at 0.1 s (0.049 m).
     expect(out.rows.at(-1)![ty]!).toBeCloseTo(0.95 - 0.5 * 9.80665 * 0.01, 2);
     for (const [args, message] of [
-      [['--pelvis', 'free'], /--pelvis free: a model run with --model has no ground contact yet/],
       [['--preset', 'seed'], /--preset is for the project's gait2392 ragdoll/],
       [['--activations', '{"nope": 1}'], /--activations: unknown muscle 'nope'/],
     ] as const) {
@@ -62,6 +61,29 @@ describe('sim CLI: run --model', () => {
     }
     const missing = await cli('run', '--model', '/nonexistent.osim');
     expect(missing.stderr).toMatch(/--model: cannot read '\/nonexistent.osim': ENOENT/);
+  });
+
+  it('--pelvis free puts a floating root on the ground; a root that does not float is refused', async () => {
+    const out = await cliJson<RunResult>(
+      'run',
+      '--model',
+      GAIT2354,
+      '--pelvis',
+      'free',
+      '--duration',
+      '0.6',
+      '--sample-dt',
+      '0.3',
+    );
+    const ty = out.columns.indexOf('pelvis_ty');
+    // Free fall would put the pelvis 1.77 m down at 0.6 s (-0.82 m); on the ground (at -0.064 m, under the
+    // feet at the start) the body collapses onto it instead.
+    expect(out.rows.at(-1)![ty]!).toBeGreaterThan(-0.064);
+    expect(out.rows.at(-1)![ty]!).toBeLessThan(0.9);
+    const tug = fileURLToPath(new URL('../../fixtures/opensim/models/Tug_of_War.json', import.meta.url));
+    const r = await cli('run', '--model', tug, '--pelvis', 'free');
+    expect(r.code).toBe(2);
+    expect(r.stderr).toMatch(/--pelvis free: .*Tug_of_War.json's root does not float/);
   });
 
   it("runs a model's Millard2012EquilibriumMuscles: the tug of war's block where OpenSim holds it", async () => {
