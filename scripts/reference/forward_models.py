@@ -1,11 +1,20 @@
 """Forward simulations of other OpenSim models under constant excitations -> tests/fixtures/opensim/forward_models.json.
 
-Usage: .venv-osim/bin/python scripts/reference/forward_models.py [model-dir] [case ...]
-       (model-dir: ../shared/opensim by default; cases by name, all by default; minutes for gait2354)
+Usage: .venv-osim/bin/python scripts/reference/forward_models.py [model-dir] [--core opensim-core-dir] [case ...]
+       (model-dir: ../shared/opensim by default; opensim-core-dir: ../opensim-core by default, a checkout of
+       github.com/opensim-org/opensim-core for the cases whose model it ships; cases by name, all by default;
+       minutes for gait2354, 4-6 minutes a subject_walk_scaled case)
+
+Models from opensim-core (Apache License 2.0; converted for the tests into tests/fixtures/opensim/models/):
+squatToStand_3dof9musc (Bindings/Python/tutorials/resources/Tutorial 8/: Rajagopal 2016 reduced to the right
+leg on a foot welded to ground, 9 Millard muscles, the patella on a CoordinateCouplerConstraint) and
+subject_walk_scaled (OpenSim/Examples/Moco/example3DWalking/: Moco's scaled Rajagopal 2016, 80 Millard muscles,
+walker knees whose one coordinate drives three rotations and three translations, patellae on couplers).
 
 Each case: a fresh model, the file's own locked coordinates plus the case's `locked` (gait2354: its pelvis, the
 root, and as forward.py for gait2392 its lumbar, subtalar and mtp joints), a PrescribedController giving every muscle a Constant excitation (named muscles their value, others 0),
-default pose, zero speeds, each muscle's activation set to its excitation, fibers equilibrated by
+default pose (a case's `initial` values set as the coordinates' defaults first, the range widened to hold
+them where it does not), zero speeds, each muscle's activation set to its excitation, fibers equilibrated by
 Model.equilibrateMuscles, then Manager.integrate to 2 s (OpenSim's default integrator and accuracy). Every
 coordinate is recorded every 0.01 s, with the mean of the last 0.5 s. Existing cases in the file are kept, so
 one case can be regenerated alone.
@@ -22,14 +31,23 @@ from osim_common import FIXTURE_DIR, REPO_ROOT, log, write_fixture
 DURATION = 2.0
 REPORT_DT = 0.01
 MEAN_WINDOW = 0.5
-WALL_LIMIT_S = 20 * 60
+WALL_LIMIT_S = 45 * 60
 FIXTURE = "forward_models.json"
 DEFAULT_DIR = os.path.abspath(os.path.join(REPO_ROOT, "..", "shared", "opensim"))
+DEFAULT_CORE = os.path.abspath(os.path.join(REPO_ROOT, "..", "opensim-core"))
+SQUAT = "Bindings/Python/tutorials/resources/Tutorial 8/squatToStand_3dof9musc.osim"
+WALK = "OpenSim/Examples/Moco/example3DWalking/subject_walk_scaled.osim"
 PELVIS = ["pelvis_tilt", "pelvis_list", "pelvis_rotation", "pelvis_tx", "pelvis_ty", "pelvis_tz"]
 # As forward.py locks gait2392: the root, and the joints no muscle holds up (the torso would fall over, the toes
 # swing without end), so that the steady state is the legs' under their muscles.
 GAIT2354_LOCKED = PELVIS + ["lumbar_extension", "lumbar_bending", "lumbar_rotation"] + [
     f"{c}_{s}" for c in ("subtalar_angle", "mtp_angle") for s in ("r", "l")
+]
+
+# subject_walk_scaled with its root held and what no muscle holds up (lumbar and arms: CoordinateActuators,
+# left at control 0; the toes), so the legs move under their muscles alone: hips, walker knees, ankles.
+WALK_LOCKED = PELVIS + ["lumbar_extension", "lumbar_bending", "lumbar_rotation", "mtp_angle_r", "mtp_angle_l"] + [
+    f"{c}_{s}" for c in ("arm_flex", "arm_add", "arm_rot", "elbow_flex", "pro_sup") for s in ("r", "l")
 ]
 
 CASES = [
@@ -49,6 +67,24 @@ CASES = [
      "excitations": {"BIClong": 0.5, "BICshort": 0.5, "BRA": 0.3}},
     {"name": "arm26_triceps", "model": "arm26.osim", "locked": [],
      "excitations": {"TRIlong": 0.4, "TRIlat": 0.4, "TRImed": 0.4}},
+    # The squat model hung from its welded foot (ankle held at pi: the tibia hangs down, the femur, pelvis and
+    # torso below the knee, a pendulum): the quadriceps, inserted on the patella (which the knee's coupler
+    # moves), swing the knee against the body's weight.
+    {"name": "squat_hung_quadriceps", "core": SQUAT, "model": "squatToStand_3dof9musc.osim",
+     "locked": ["hip_flexion_r", "ankle_angle_r"], "initial": {"ankle_angle_r": 3.141592653589793},
+     "excitations": {"vas_int_r": 0.5, "rect_fem_r": 0.5}},
+    # Rajagopal's legs, pelvis held. Seated: hips held at 90 deg of flexion, knees starting at 90 deg, shanks
+    # hanging; the right quadriceps (over the patella, which the knee's coupler moves) lift the right shank
+    # against its weight, the left hangs.
+    {"name": "walk_seated_quadriceps", "core": WALK, "model": "subject_walk_scaled.osim",
+     "locked": WALK_LOCKED + [f"hip_{c}_{s}" for c in ("flexion", "adduction", "rotation") for s in ("r", "l")],
+     "initial": {"hip_flexion_r": 1.5707963267948966, "hip_flexion_l": 1.5707963267948966,
+                 "knee_angle_r": 1.5707963267948966, "knee_angle_l": 1.5707963267948966},
+     "excitations": {"recfem_r": 0.2, "vasint_r": 0.2, "vaslat_r": 0.2, "vasmed_r": 0.2}},
+    # Standing legs: hamstrings and calf of the left leg, hip flexor and extensor of the right.
+    {"name": "walk_hamstrings_calf", "core": WALK, "model": "subject_walk_scaled.osim", "locked": WALK_LOCKED,
+     "excitations": {"bflh_l": 0.3, "semimem_l": 0.3, "semiten_l": 0.3, "gasmed_l": 0.3, "soleus_l": 0.3,
+                     "glmax2_r": 0.3, "iliacus_r": 0.3}},
 ]
 
 
@@ -59,6 +95,13 @@ def build(path, case):
     unknown = sorted(set(case["excitations"]) - known)
     assert not unknown, f"{case['name']}: no muscles {unknown} in {case['model']}"
     cs = model.getCoordinateSet()
+    for name, value in case.get("initial", {}).items():
+        c = cs.get(name)
+        if value > c.getRangeMax():
+            c.setRangeMax(value)
+        if value < c.getRangeMin():
+            c.setRangeMin(value)
+        c.set_default_value(value)
     for name in case["locked"]:
         cs.get(name).set_locked(True)
     muscles = model.getMuscles()
@@ -82,8 +125,9 @@ def build(path, case):
     return model, state
 
 
-def run_case(directory, case):
-    model, state = build(os.path.join(directory, case["model"]), case)
+def run_case(directory, core, case):
+    path = os.path.join(core, case["core"]) if "core" in case else os.path.join(directory, case["model"])
+    model, state = build(path, case)
     cs = model.getCoordinateSet()
     names = [cs.get(i).getName() for i in range(cs.getSize())]
     file_locked = [n for n in names if cs.get(n).get_locked() and n not in case["locked"]]
@@ -107,7 +151,9 @@ def run_case(directory, case):
     return {
         "name": case["name"],
         "model": case["model"],
+        "source": case.get("core", case["model"]),
         "locked": case["locked"],
+        "initial": case.get("initial", {}),
         "file_locked": file_locked,
         "excitations": case["excitations"],
         "columns": ["time", *names],
@@ -121,6 +167,11 @@ def run_case(directory, case):
 
 def main():
     args = sys.argv[1:]
+    core = DEFAULT_CORE
+    if "--core" in args:
+        k = args.index("--core")
+        core = os.path.abspath(args[k + 1])
+        del args[k : k + 2]
     directory = os.path.abspath(args[0]) if args and os.path.isdir(args[0]) else DEFAULT_DIR
     wanted = [a for a in args if not os.path.isdir(a)] or [c["name"] for c in CASES]
     path = os.path.join(FIXTURE_DIR, FIXTURE)
@@ -132,7 +183,7 @@ def main():
         "settings": {
             "duration_s": DURATION,
             "report_interval_s": REPORT_DT,
-            "initial_pose": "model defaults, zero speeds (Model.assemble)",
+            "initial_pose": "model defaults (a case's initial values made the defaults), zero speeds (Model.assemble)",
             "initial_activation": "set to the excitation (0 for unnamed muscles), as clamped by OpenSim",
             "initial_fibers": "Model.equilibrateMuscles",
             "controller": "PrescribedController, Constant excitation for every muscle (0 unless named)",
@@ -143,7 +194,7 @@ def main():
     for case in CASES:
         if case["name"] in wanted:
             log(f"case {case['name']}: {case['excitations']}")
-            kept[case["name"]] = run_case(directory, case)
+            kept[case["name"]] = run_case(directory, core, case)
             log(f"case {case['name']}: wall {kept[case['name']]['wall_s']:.1f} s")
         if case["name"] in kept:
             out["cases"].append(kept[case["name"]])

@@ -12,13 +12,19 @@
 // included, on their wrap objects' bodies; GeometryPath::produceForces) on the engine bodies, as a straight
 // muscle's does: the moment arm the body feels is OpenSim's computeMomentArm (not -dL/dq, where the two differ
 // across an engaged wrap).
+// A CoordinateCouplerConstraint's follower (description.ts) is a kinematic body posed from its coordinates each
+// step (poseFollowers); what acts on it is carried to its parent and, through the coupler, to the independent
+// coordinate (carryFollowers), as OpenSim's constraint carries it for a body without inertia of its own.
 // A CoordinateActuator adds optimalForce * control as a generalized force on its coordinate (along its speed,
 // as OpenSim applies it: CoordinateActuator::computeForce -> applyGeneralizedForce); its control is set by name
 // like a muscle's excitation, held within its control bounds.
 import type RAPIER from '@dimforge/rapier3d-compat';
+import { jointRates, jointTransform } from '../model/kinematics/joint.ts';
 import { POSE_STRIDE, type Readout, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
-import { IDENTITY_TRANSFORM } from '../model/math/transform.ts';
-import { MultibodyCoordinates } from '../model/multibody/coordinates.ts';
+import * as m3 from '../model/math/mat3.ts';
+import { fromMat3 } from '../model/math/quat.ts';
+import { compose, IDENTITY_TRANSFORM, inverse, transformPoint } from '../model/math/transform.ts';
+import { MultibodyCoordinates, poseOf } from '../model/multibody/coordinates.ts';
 import {
   describeMultibody,
   type MultibodyDescription,
@@ -133,6 +139,25 @@ export class ModelSimulation {
   readonly ground: ModelGround | null;
   /** Clamped ranges of universal and spherical joints (modelLimits.ts); null: none, or limitClamped false. */
   private readonly limits: ModelLimits | null;
+  /**
+   * The couplers' followers (description.ts), parents first: the body, its tree joint, its parent body (-1:
+   * ground), its joint's dependent coordinates (none when welded to a follower), its weight and local centre.
+   */
+  private readonly followers: readonly {
+    readonly body: number;
+    readonly treeJoint: number;
+    readonly parent: number;
+    readonly coordinates: readonly number[];
+    readonly mass: number;
+    readonly com: { readonly x: number; readonly y: number; readonly z: number };
+  }[];
+  /** Hosts carrying folded followers: the folded mass and its centre in the host's frame. */
+  private readonly folds: readonly {
+    readonly body: number;
+    readonly mass: number;
+    readonly com: { readonly x: number; readonly y: number; readonly z: number };
+  }[];
+  private readonly gravity: readonly [number, number, number];
   private stepCount = 0;
   private fresh = false;
 
@@ -243,6 +268,17 @@ export class ModelSimulation {
     });
     this.controls = new Float64Array(actuators.length);
     this.limits = (options.limitClamped ?? true) ? ModelLimits.of(description, model, this.dt) : null;
+    this.gravity = model.gravity;
+    this.followers = tree.joints.flatMap((j, k) => {
+      const body = tree.bodyIndex.get(j.child)! - 1;
+      const b = description.bodies[body]!;
+      if (b.follows < 0) return [];
+      const coordinates = [...new Set(j.coordinates.filter((c) => c >= 0 && tree.dependent[c] === 1))];
+      return [{ body, treeJoint: k, parent: b.parent, coordinates, mass: b.mass.mass, com: b.mass.com }];
+    });
+    this.folds = description.bodies.flatMap((b, body) =>
+      b.folded === null ? [] : [{ body, mass: b.folded.mass, com: b.folded.com }],
+    );
     for (const [name, u] of Object.entries(options.excitations ?? {})) this.setExcitation(name, u);
     this.readState();
     this.moveAnchors();
@@ -286,7 +322,41 @@ export class ModelSimulation {
     if (this.fresh) return;
     this.io.read();
     this.reader.update(this.io.poses);
+    this.poseFollowers();
     this.fresh = true;
+  }
+
+  /**
+   * The couplers' followers posed from their coordinates (the dependent ones just read) on their parents' poses,
+   * in the pose array and in Rapier (kinematic bodies, teleported).
+   */
+  private poseFollowers(): void {
+    const { tree } = this.description;
+    const poses = this.io.poses;
+    for (const f of this.followers) {
+      const j = tree.joints[f.treeJoint]!;
+      const parent = f.parent < 0 ? IDENTITY_TRANSFORM : poseOf(poses, f.parent);
+      const pose = compose(
+        compose(compose(parent, j.parentOffset), jointTransform(j, this.reader.q)),
+        inverse(j.childOffset),
+      );
+      const r = fromMat3(pose.rotation);
+      const o = POSE_STRIDE * f.body;
+      poses[o] = pose.translation.x;
+      poses[o + 1] = pose.translation.y;
+      poses[o + 2] = pose.translation.z;
+      poses[o + 3] = r.x;
+      poses[o + 4] = r.y;
+      poses[o + 5] = r.z;
+      poses[o + 6] = r.w;
+      const c = transformPoint(pose, f.com);
+      this.io.coms[3 * f.body] = c.x;
+      this.io.coms[3 * f.body + 1] = c.y;
+      this.io.coms[3 * f.body + 2] = c.z;
+      const engine = this.rw.bodies[f.body]!;
+      engine.setTranslation(pose.translation, false);
+      engine.setRotation(r, false);
+    }
   }
 
   private fillPathCoordinates(): void {
@@ -316,6 +386,7 @@ export class ModelSimulation {
       const tau = a.optimalForce * this.controls[k]!;
       if (tau !== 0) this.bySpeed[a.coordinate] = this.bySpeed[a.coordinate]! + tau;
     });
+    if (this.followers.length > 0) this.carryFollowers();
     this.limits?.add(this.reader.q, io.poses, io.velocities, this.byRate);
     this.applyGeneralizedForces();
     this.moveAnchors();
@@ -352,6 +423,101 @@ export class ModelSimulation {
       if (tau !== 0) this.bySpeed[m.coordinate] = this.bySpeed[m.coordinate]! + tau;
     }
     this.jointForces.addGeneralizedForces(poses, this.reader.q, sub, this.bySpeed);
+  }
+
+  /**
+   * Every force on a coupler's follower (the straight muscles' point forces in `wrenches`, and its weight: a
+   * kinematic body feels neither) where OpenSim's constraint carries it, followers' children first: on its
+   * parent as a rigid part of it (the same force, its torque moved to the parent's origin), and on its joint's
+   * dependent coordinates as the generalized force of the wrench along the joint's motion per unit rate; the
+   * wrapped muscles' share on it is already there (applyWrappedForces: the subtrees' wrenches). The folded
+   * masses' weight, which Rapier applies on the hosts at the initial pose, is taken back, and the dependent
+   * coordinates' generalized forces (byRate and bySpeed) pass to their independent coordinates times
+   * scale f'(q_indep), couplers last first so chains reach their first coordinate.
+   */
+  private carryFollowers(): void {
+    const { tree } = this.description;
+    const poses = this.io.poses;
+    const q = this.reader.q;
+    const w = this.wrenches;
+    const [gx, gy, gz] = this.gravity;
+    for (let i = this.followers.length - 1; i >= 0; i--) {
+      const f = this.followers[i]!;
+      const o = WRENCH_STRIDE * f.body;
+      const p = POSE_STRIDE * f.body;
+      const ox = poses[p]!;
+      const oy = poses[p + 1]!;
+      const oz = poses[p + 2]!;
+      // Its weight at its centre of mass, added to the wrench about its origin.
+      const rx = this.io.coms[3 * f.body]! - ox;
+      const ry = this.io.coms[3 * f.body + 1]! - oy;
+      const rz = this.io.coms[3 * f.body + 2]! - oz;
+      const fx = w[o]! + f.mass * gx;
+      const fy = w[o + 1]! + f.mass * gy;
+      const fz = w[o + 2]! + f.mass * gz;
+      const tx = w[o + 3]! + f.mass * (ry * gz - rz * gy);
+      const ty = w[o + 4]! + f.mass * (rz * gx - rx * gz);
+      const tz = w[o + 5]! + f.mass * (rx * gy - ry * gx);
+      if (f.coordinates.length > 0) {
+        const j = tree.joints[f.treeJoint]!;
+        const frameF = compose(f.parent < 0 ? IDENTITY_TRANSFORM : poseOf(poses, f.parent), j.parentOffset);
+        const m = compose(poseOf(poses, f.body), j.childOffset).translation;
+        // The torque about M's origin: tau_O + (O - M) x F.
+        const dx = ox - m.x;
+        const dy = oy - m.y;
+        const dz = oz - m.z;
+        const mx = tx + dy * fz - dz * fy;
+        const my = ty + dz * fx - dx * fz;
+        const mz = tz + dx * fy - dy * fx;
+        for (const c of f.coordinates) {
+          const rates = jointRates(j, q, c);
+          const a = m3.apply(frameF.rotation, rates.angular);
+          const v = m3.apply(frameF.rotation, rates.linear);
+          const tau = fx * v.x + fy * v.y + fz * v.z + mx * a.x + my * a.y + mz * a.z;
+          this.byRate[c] = this.byRate[c]! + tau;
+        }
+      }
+      if (f.parent >= 0) {
+        const pp = POSE_STRIDE * f.parent;
+        const ex = ox - poses[pp]!;
+        const ey = oy - poses[pp + 1]!;
+        const ez = oz - poses[pp + 2]!;
+        addWrench(
+          w,
+          f.parent,
+          fx,
+          fy,
+          fz,
+          tx + ey * fz - ez * fy,
+          ty + ez * fx - ex * fz,
+          tz + ex * fy - ey * fx,
+        );
+      }
+      for (let k = 0; k < WRENCH_STRIDE; k++) w[o + k] = 0;
+    }
+    for (const h of this.folds) {
+      const pose = poseOf(poses, h.body);
+      const r = m3.apply(pose.rotation, h.com);
+      addWrench(
+        w,
+        h.body,
+        -h.mass * gx,
+        -h.mass * gy,
+        -h.mass * gz,
+        -h.mass * (r.y * gz - r.z * gy),
+        -h.mass * (r.z * gx - r.x * gz),
+        -h.mass * (r.x * gy - r.y * gx),
+      );
+    }
+    const couplers = tree.couplers;
+    for (let k = couplers.length - 1; k >= 0; k--) {
+      const c = couplers[k]!;
+      const rate = c.scale * c.function.derivative(q[c.independent]!);
+      this.byRate[c.independent] = this.byRate[c.independent]! + rate * this.byRate[c.dependent]!;
+      this.bySpeed[c.independent] = this.bySpeed[c.independent]! + rate * this.bySpeed[c.dependent]!;
+      this.byRate[c.dependent] = 0;
+      this.bySpeed[c.dependent] = 0;
+    }
   }
 
   /**
@@ -460,4 +626,24 @@ export class ModelSimulation {
   free(): void {
     this.rw.free();
   }
+}
+
+/** Adds a wrench (force, torque about the body's origin, ground) to body b's entry of out (WRENCH_STRIDE). */
+function addWrench(
+  out: Float64Array,
+  b: number,
+  fx: number,
+  fy: number,
+  fz: number,
+  tx: number,
+  ty: number,
+  tz: number,
+): void {
+  const o = WRENCH_STRIDE * b;
+  out[o] = out[o]! + fx;
+  out[o + 1] = out[o + 1]! + fy;
+  out[o + 2] = out[o + 2]! + fz;
+  out[o + 3] = out[o + 3]! + tx;
+  out[o + 4] = out[o + 4]! + ty;
+  out[o + 5] = out[o + 5]! + tz;
 }

@@ -1,5 +1,6 @@
 // Any model's bodies and joints (src/model/multibody/description.ts) as a Rapier world: one rigid body per model
-// body with its mass properties (fixed bodies: Rapier fixed bodies), and one impulse joint per engine joint,
+// body with its mass properties (fixed bodies: Rapier fixed bodies; a coupler's follower a kinematic body, posed
+// by modelSimulation.ts), and one impulse joint per engine joint,
 // its two local frames those of the description (x the free axis; a screw joint is a revolute one whose frames
 // modelSimulation.ts moves every step), its limits the clamped range. Impulse joints
 // rather than Rapier's multibody (reduced-coordinate) joints: this build's multibody joint set can neither set
@@ -44,12 +45,19 @@ export function buildMultibodyWorld(
   world.numInternalPgsIterations = options.pgsIterations;
   const bodies = description.bodies.map((b) => {
     const t = b.pose.translation;
-    const desc = (b.fixed ? R.RigidBodyDesc.fixed() : R.RigidBodyDesc.dynamic())
+    // A follower (a coupler's dependent body) is posed by modelSimulation.ts: kinematic, its mass on its host.
+    const desc = (
+      b.fixed
+        ? R.RigidBodyDesc.fixed()
+        : b.follows >= 0
+          ? R.RigidBodyDesc.kinematicPositionBased()
+          : R.RigidBodyDesc.dynamic()
+    )
       .setTranslation(t.x, t.y, t.z)
       .setRotation(fromMat3(b.pose.rotation))
       // Muscle-driven bodies must never sleep: a sleeping body ignores the forces applied to it.
       .setCanSleep(false);
-    if (!b.fixed) {
+    if (!b.fixed && b.follows < 0) {
       const p = principal(b.mass.inertia);
       desc.setAdditionalMassProperties(b.mass.mass, b.mass.com, p.moments, p.frame);
     }

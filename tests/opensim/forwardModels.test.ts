@@ -1,8 +1,9 @@
 // Agreement with OpenSim 4.6 forward dynamics on models other than gait2392, simulated body for body
 // (src/sim/modelSimulation.ts; tests/fixtures/opensim/forward_models.json, scripts/reference/forward_models.py):
-// constant excitations from the default pose, 2 s, the file's own locks plus each case's (gait2354: pelvis,
-// lumbar, subtalar, mtp, as forward.py locks gait2392; the tug of war's blocks, Thelen and Millard, and arm26 as
-// their files are). Every unheld coordinate's mean over the last 0.5 s,
+// constant excitations from the default pose (or the case's), 2 s, the file's own locks plus each case's
+// (gait2354: pelvis, lumbar, subtalar, mtp, as forward.py locks gait2392; the tug of war's blocks, Thelen and
+// Millard, and arm26 as their files are; Rajagopal 2016's squat model and Moco's subject_walk_scaled, whose
+// knees are screw joints and whose patellae follow couplers). Every unheld coordinate's mean over the last 0.5 s,
 // sampled every 0.01 s as OpenSim reported it, within the case's bound (deg; mm for translations): the worst
 // reached, measured, with a little room. The issue asks for 5 deg and 5 mm.
 import { readFileSync } from 'node:fs';
@@ -16,6 +17,7 @@ interface Case {
   name: string;
   model: string;
   locked: string[];
+  initial?: Record<string, number>;
   excitations: Record<string, number>;
   columns: string[];
   translational: string[];
@@ -25,8 +27,12 @@ const fixture = JSON.parse(
   readFileSync(fileURLToPath(new URL('../fixtures/opensim/forward_models.json', import.meta.url)), 'utf8'),
 ) as { opensim_version: string; settings: { duration_s: number }; cases: Case[] };
 
-/** The cases run here and their bounds: degrees for rotations, millimetres for translations (measured worst). */
-const BOUNDS: Readonly<Record<string, { deg: number; mm: number }>> = {
+/**
+ * The cases run here and their bounds: degrees for rotations, millimetres for translations (measured worst);
+ * `unclamped`: run with limitClamped false, as OpenSim 4.6's forward dynamics runs (a knee of Rajagopal's goes
+ * past its range's bound at 0 under its hamstrings and its weight, to -0.17 rad).
+ */
+const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boolean }>> = {
   // The block on its clamped slider: 0.6 micrometres (muscle2 stronger), 0.05 (muscle1).
   tug_of_war_muscle1: { deg: 0, mm: 0.002 },
   tug_of_war_muscle2: { deg: 0, mm: 0.002 },
@@ -39,6 +45,15 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number }>> = {
   gait2354_hamstrings: { deg: 3.7, mm: 0 },
   // Worst: hip rotation R, 0.85 deg.
   gait2354_iliopsoas_soleus: { deg: 1.0, mm: 0 },
+  // squatToStand_3dof9musc hung from its foot, its quadriceps (inserted on the patella, which the knee's coupler
+  // moves) swinging the knee against the body's weight: knee 0.021 deg.
+  squat_hung_quadriceps: { deg: 0.03, mm: 0 },
+  // subject_walk_scaled (walker knees, patellae on couplers), pelvis held. Seated (hips held at 90 deg), the
+  // right quadriceps lifting the shank from 90 to 60 deg of knee flexion: worst knee L 0.112 deg (without the
+  // patella's load carried to the knee through the coupler the knees were 6.9 and 6.0 deg off, the squat 2.8).
+  walk_seated_quadriceps: { deg: 0.15, mm: 0, unclamped: true },
+  // Standing legs, hamstrings and calf L, hip muscles R: worst hip rotation L, 1.39 deg.
+  walk_hamstrings_calf: { deg: 1.5, mm: 0, unclamped: true },
 };
 const DEG = 180 / Math.PI;
 
@@ -46,8 +61,14 @@ const DEG = 180 / Math.PI;
 async function lastHalfSecondErrors(
   c: Case,
   model: AnyModel = loadFixtureModel(c.model.replace(/\.osim$/, '')),
+  limitClamped = true,
 ): Promise<{ name: string; error: number; translational: boolean }[]> {
-  const sim = await ModelSimulation.create(model, { hold: c.locked, excitations: c.excitations });
+  const sim = await ModelSimulation.create(model, {
+    hold: c.locked,
+    excitations: c.excitations,
+    initialPose: c.initial,
+    limitClamped,
+  });
   const held = new Set([...c.locked, ...model.coordinates.filter((x) => x.locked).map((x) => x.name)]);
   const every = Math.round(0.01 / sim.dt);
   const steps = Math.round(fixture.settings.duration_s / sim.dt);
@@ -86,7 +107,7 @@ describe('agreement with OpenSim forward dynamics, any model', () => {
     );
     it(`${name}: last 0.5 s means within ${within.join(', ')}`, async () => {
       const c = fixture.cases.find((x) => x.name === name)!;
-      const errors = await lastHalfSecondErrors(c);
+      const errors = await lastHalfSecondErrors(c, undefined, !bound.unclamped);
       expect(errors.length).toBeGreaterThan(0);
       for (const e of errors) {
         if (e.translational) expect(Math.abs(e.error) * 1000, e.name).toBeLessThan(bound.mm);

@@ -5,7 +5,7 @@
 // screw joint: one coordinate, three rotations, three translations) against its RK4 reference.
 import { describe, expect, it } from 'vitest';
 import { solveTree } from '../../src/model/kinematics/forward.ts';
-import { kinematicTree } from '../../src/model/kinematics/tree.ts';
+import { coordinateVector, kinematicTree } from '../../src/model/kinematics/tree.ts';
 import * as m3 from '../../src/model/math/mat3.ts';
 import { transformPoint, transformVector } from '../../src/model/math/transform.ts';
 import { type Vec3, vec3 } from '../../src/model/math/vec3.ts';
@@ -484,6 +484,122 @@ describe('model simulation', () => {
     const want = -0.25 * G * Math.sin(slope) * half.time * (half.time + half.dt / 4);
     expect(Math.abs(half.coordinates()[0]! - want)).toBeLessThan(3e-6);
     half.free();
+  });
+
+  it("holds a rod still under the torque that balances its weight and a coupler's follower's on it", async () => {
+    // A rod on a pin (q), and on it a cam turning and sliding by b, which a coupler ties to q: b = 2 (0.25 q).
+    // The cam is a follower: its weight reaches q on the rod (rigidly) and through the coupler (b' = 0.5).
+    const base = oneJointModel(
+      {
+        name: 'pin',
+        type: 'CustomJoint',
+        parent: 'ground',
+        child: 'rod',
+        parentFrame: { translation: [0, 1, 0], orientation: [0, 0, 0] },
+        childFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+        spatialTransform: axes(2, [0, 0, 1], { type: 'linear', coefficients: [1, 0] }),
+      },
+      {
+        name: 'q',
+        joint: 'pin',
+        motionType: 'rotational',
+        defaultValue: 0.3,
+        range: [-3, 3],
+        clamped: false,
+        locked: false,
+      },
+      { name: 'rod', mass: 2, massCenter: [0.3, 0, 0], inertia: [0.01, 0.01, 0.06, 0, 0, 0] },
+    );
+    const cam = axes(2, [0, 0, 1], { type: 'linear', coefficients: [1, 0] }).map((a) =>
+      a.name === 'rotation3' ? { ...a, coordinates: ['b'] } : a,
+    );
+    cam[4] = {
+      name: 'translation2',
+      axis: [0, 1, 0],
+      coordinates: ['b'],
+      function: { type: 'linear', coefficients: [0.1, 0] },
+    };
+    const model: AnyModel = {
+      ...base,
+      bodies: [
+        ...base.bodies,
+        { name: 'cam', mass: 1.5, massCenter: [0.15, 0.02, 0], inertia: [0.002, 0.002, 0.004, 0, 0, 0] },
+      ],
+      joints: [
+        ...base.joints,
+        {
+          name: 'cam_joint',
+          type: 'CustomJoint',
+          parent: 'rod',
+          child: 'cam',
+          parentFrame: { translation: [0.5, 0, 0], orientation: [0, 0, 0] },
+          childFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+          spatialTransform: cam,
+        },
+      ],
+      coordinates: [
+        ...base.coordinates,
+        {
+          name: 'b',
+          joint: 'cam_joint',
+          motionType: 'rotational',
+          defaultValue: 0,
+          range: [-3, 3],
+          clamped: false,
+          locked: false,
+        },
+      ],
+      constraints: [
+        {
+          name: 'gear',
+          independent: 'q',
+          dependent: 'b',
+          function: { type: 'linear', coefficients: [0.25, 0] },
+          scaleFactor: 2,
+        },
+      ],
+    };
+    // dV/dq at q0 = 0.3 from the model's own kinematics: both weights, the cam's where the coupler puts it.
+    const tree = kinematicTree(model);
+    const height = (q: number) => {
+      const poses = solveTree(tree, coordinateVector(tree, { q })).bodies;
+      return model.bodies.reduce(
+        (v, b, i) => v + b.mass * G * transformPoint(poses[i + 1]!, vec3(...b.massCenter)).y,
+        0,
+      );
+    };
+    const h = 1e-6;
+    const torque = (height(0.3 + h) - height(0.3 - h)) / (2 * h);
+    const rodOnly = (q: number) => {
+      const pose = solveTree(tree, coordinateVector(tree, { q })).bodies[1]!;
+      return 2 * G * transformPoint(pose, vec3(0.3, 0, 0)).y;
+    };
+    const rodTorque = (rodOnly(0.3 + h) - rodOnly(0.3 - h)) / (2 * h);
+    const drift = async (optimalForce: number) => {
+      const sim = await ModelSimulation.create(
+        {
+          ...model,
+          actuators: [{ name: 'hold', coordinate: 'q', optimalForce, minControl: 0, maxControl: 1 }],
+        },
+        { excitations: { hold: 1 } },
+      );
+      expect(sim.bodyNames.map((n, i) => `${n}:${sim.description.bodies[i]!.follows}`)).toEqual([
+        'rod:-1',
+        'cam:0',
+      ]);
+      sim.step(250);
+      const q = sim.coordinates();
+      sim.free();
+      // b follows q through the coupler.
+      expect(q[1]).toBe(2 * 0.25 * q[0]!);
+      return Math.abs(q[0]! - 0.3);
+    };
+    const held = await drift(torque);
+    const without = await drift(rodTorque);
+    // Measured over 0.5 s: 1.0e-8 rad with both weights balanced (16.07 N m); balancing the rod's alone
+    // (5.62 N m) lets the cam's weight turn it 1.51 rad.
+    expect(held).toBeLessThan(2e-8);
+    expect(without).toBeGreaterThan(1);
   });
 
   it("holds gait2354's locked coordinates and its root when asked, starting where the file says", async () => {

@@ -8,11 +8,12 @@
 // translation is where the engine's joint keeps it (the instantaneous-centre hinge), and its angle is the
 // rotation's. A joint the engine holds to one axis (revolute, prismatic) is read directly instead: theta is the
 // turn about (or the shift along) x between its two engine frames, and q solves f(q) = theta by Newton from the
-// last value (one division for a linear function). Held coordinates keep their initial values.
+// last value (one division for a linear function). Held coordinates keep their initial values; dependent ones
+// (CoordinateCouplerConstraint) follow their independent coordinates, read first.
 
 import { jointRates, jointTransform } from '../kinematics/joint.ts';
 import { POSE_STRIDE } from '../kinematics/layout.ts';
-import type { KinematicTree } from '../kinematics/tree.ts';
+import { applyCouplers, type KinematicTree } from '../kinematics/tree.ts';
 import { atan2 } from '../math/libm.ts';
 import type { Mat3 } from '../math/mat3.ts';
 import * as m3 from '../math/mat3.ts';
@@ -89,7 +90,8 @@ export class MultibodyCoordinates {
     const { tree, held } = description;
     this.q = Float64Array.from(description.initial);
     this.fits = tree.joints.flatMap((j, k) => {
-      const coordinates = [...new Set(j.coordinates.filter((c) => c >= 0 && !held[c]))];
+      // Dependent coordinates follow their couplers (update), not the poses.
+      const coordinates = [...new Set(j.coordinates.filter((c) => c >= 0 && !held[c] && !tree.dependent[c]))];
       if (coordinates.length === 0) return [];
       const turning = new Set(j.coordinates.slice(0, 3).filter((c) => c >= 0 && !held[c]));
       const translation = j.coordinates.slice(3).some((c) => c >= 0 && !held[c] && !turning.has(c));
@@ -121,6 +123,7 @@ export class MultibodyCoordinates {
       if (fit.axial !== null) this.readAxial(fit, fit.axial, poses);
       else this.fitJoint(fit, poses);
     }
+    applyCouplers(this.description.tree.couplers, this.q);
   }
 
   private readAxial(fit: JointFit, made: MultibodyJoint, poses: Float64Array): void {

@@ -20,7 +20,20 @@
 //   its coordinates locked): an engine joint free to turn about two axes of its frame and locked about the third,
 //   whose frames are put back every step on the two axes at their current angles (universalFrames), so the
 //   locked axis is the one normal to both (where the true joint allows no turn) at every step;
-// - a root whose six axes are driven by six coordinates (FreeJoint, a pelvis CustomJoint): no joint at all.
+// - a root whose six axes are driven by six coordinates (FreeJoint, a pelvis CustomJoint): no joint at all;
+// - a joint whose coordinates all follow CoordinateCouplerConstraints (Rajagopal's patellofemoral joints, whose
+//   knee_angle_beta follows knee_angle; OpenSim 4.6 CoordinateCouplerConstraint.cpp: q_dep = scale f(q_indep)):
+//   no joint either, its child a follower (`follows`), welded children of a follower too. A Rapier joint holds
+//   its own two bodies only: a motor driving the patella's joint to f(knee angle) would push on the femur and the
+//   patella and never on the knee, so the quadriceps pulling on the patella would not extend the knee. Instead
+//   a follower is posed kinematically from its coordinates each step (modelSimulation.ts), its mass folded into
+//   its host (the nearest ancestor that is no follower) at the initial pose, and every force on it (muscles,
+//   its weight) goes where OpenSim's constraint carries it: on the host as a rigid part of it, and on its own
+//   coordinate as a generalized force, which the coupler passes to the independent coordinate times
+//   scale f'(q_indep) (the constraint's reaction on a body without inertia of its own). What that leaves out is
+//   the follower's inertia in its motion relative to its host (Rajagopal's patella: 0.07 kg moving some
+//   centimetres on the femur). A joint mixing coupled and free coordinates, a free joint on a follower and a
+//   held (locked) dependent coordinate are refused by name.
 // Each engine joint has a frame on either body whose x axis is the joint's free axis and which coincide at the
 // joint's zero angle, so the engine's angle about x (its limits too) is theta = f(q) of the model's function.
 // Coordinates are read back from the body poses (coordinates.ts), never from the engine's joints.
@@ -28,13 +41,13 @@
 import { solveTree } from '../kinematics/forward.ts';
 import type { CompiledJoint } from '../kinematics/joint.ts';
 import { jointRates, jointTransform } from '../kinematics/joint.ts';
-import { type KinematicTree, kinematicTree } from '../kinematics/tree.ts';
+import { applyCouplers, type KinematicTree, kinematicTree } from '../kinematics/tree.ts';
 import type { Mat3 } from '../math/mat3.ts';
 import * as m3 from '../math/mat3.ts';
 import { compose, IDENTITY_TRANSFORM, inverse, type Transform } from '../math/transform.ts';
 import type { Vec3 } from '../math/vec3.ts';
 import { cross, normalize, scale, vec3 } from '../math/vec3.ts';
-import { fromModelBody, type MassProps } from '../ragdoll/massProps.ts';
+import { combine, expressIn, fromModelBody, type MassProps } from '../ragdoll/massProps.ts';
 import type { AnyModel } from '../schema.ts';
 
 export type MultibodyJointKind = 'fixed' | 'revolute' | 'prismatic' | 'spherical' | 'universal' | 'screw';
@@ -43,11 +56,22 @@ export interface MultibodyBody {
   readonly name: string;
   /** Index of the parent body in `bodies` (-1: ground). */
   readonly parent: number;
+  /** The engine body's mass properties: the body's own, and on a host those of its followers (`folded`). */
   readonly mass: MassProps;
   /** Pose of the body frame in ground at the initial coordinates. */
   readonly pose: Transform;
   /** Welded to ground (directly or through other fixed bodies): not simulated. */
   readonly fixed: boolean;
+  /**
+   * The coupler (index into tree.couplers) whose dependent coordinate poses this body (its joint's coordinates
+   * all follow couplers, or it is welded to a body that does), or -1. A follower is no free engine body: its
+   * pose is set from its coordinates every step and its mass is folded into its host's.
+   */
+  readonly follows: number;
+  /** The body (index) whose engine body carries this one: itself, or a follower's nearest ancestor that is none (-1: ground). */
+  readonly host: number;
+  /** A host's share of the followers folded into `mass` (in its frame, at the initial pose), or null. */
+  readonly folded: MassProps | null;
 }
 
 export interface MultibodyJoint {
@@ -113,16 +137,6 @@ const SUPPORTED =
 
 export function describeMultibody(model: AnyModel, options: DescriptionOptions = {}): MultibodyDescription {
   const tree = kinematicTree(model);
-  // A coupler ties two joints' coordinates: Rapier's joints each hold their own two bodies, and a motor driving
-  // the dependent joint would not carry its load back to the independent coordinate (Rajagopal's quadriceps pull
-  // the knee through the patella's coupler), so couplers are refused rather than approximated.
-  const coupler = tree.couplers[0];
-  if (coupler !== undefined) {
-    throw new Error(
-      `CoordinateCouplerConstraint ${coupler.name}: a coordinate coupled to another is not simulated yet ` +
-        `(${tree.coordinates[coupler.dependent]} follows ${tree.coordinates[coupler.independent]})`,
-    );
-  }
   const nc = tree.coordinates.length;
   const held = new Uint8Array(nc);
   model.coordinates.forEach((c, i) => {
@@ -133,12 +147,29 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
     if (i === undefined) throw new Error(`hold: unknown coordinate ${name}`);
     held[i] = 1;
   }
+  const couplerOf = (c: number) => tree.couplers.find((x) => x.dependent === c)!;
+  for (let c = 0; c < nc; c++) {
+    if (tree.dependent[c] && held[c]) {
+      const by = model.coordinates[c]!.locked ? 'is locked' : 'is held';
+      throw new Error(
+        `coordinate ${tree.coordinates[c]} ${by} but follows CoordinateCouplerConstraint ${couplerOf(c).name}: ` +
+          `hold ${tree.coordinates[couplerOf(c).independent]} instead`,
+      );
+    }
+  }
   const initial = Float64Array.from(tree.defaults);
   for (const [name, value] of Object.entries(options.initial ?? {})) {
     const i = tree.coordinateIndex.get(name);
     if (i === undefined) throw new Error(`initial pose: unknown coordinate ${name}`);
+    if (tree.dependent[i]) {
+      throw new Error(
+        `initial pose: ${name} follows CoordinateCouplerConstraint ${couplerOf(i).name} ` +
+          `(give ${tree.coordinates[couplerOf(i).independent]})`,
+      );
+    }
     initial[i] = value;
   }
+  applyCouplers(tree.couplers, initial);
   const poses = solveTree(tree, initial).bodies;
   const byName = new Map(model.bodies.map((b) => [b.name, b]));
   const fixed = new Uint8Array(tree.bodies.length);
@@ -148,14 +179,36 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
   const engineJoint = new Int32Array(tree.joints.length).fill(-1);
   // Bodies in tree order (index b + 1 in the tree); their joints come parent first, so walk the joints.
   const pending: (MultibodyBody | undefined)[] = new Array(tree.bodies.length - 1);
+  // Per tree body: the coupler its pose follows (its joint's coordinates all dependent, or welded to such a
+  // body), or -1; and the body whose engine body carries it (itself, or a follower's nearest other ancestor).
+  const follows = new Int32Array(tree.bodies.length).fill(-1);
+  const host = Int32Array.from(tree.bodies, (_, b) => b);
   tree.joints.forEach((j, k) => {
     const child = tree.bodyIndex.get(j.child)!;
     const parent = tree.bodyIndex.get(j.parent)!;
     const free = freeAxes(j, held);
     const body = byName.get(j.child)!;
+    const dependent = free.coordinates.filter((c) => tree.dependent[c]);
+    if (dependent.length > 0 && dependent.length < free.coordinates.length) {
+      const own = free.coordinates.find((c) => !tree.dependent[c])!;
+      throw new Error(
+        `joint ${j.name}: ${tree.coordinates[dependent[0]!]} follows CoordinateCouplerConstraint ` +
+          `${couplerOf(dependent[0]!).name} while ${tree.coordinates[own]} moves on its own in the same joint ` +
+          '(a joint is simulated either following its couplers or free)',
+      );
+    }
+    if (dependent.length > 0) follows[child] = tree.couplers.indexOf(couplerOf(dependent[0]!));
+    else if (free.coordinates.length === 0 && follows[parent]! >= 0) follows[child] = follows[parent]!;
+    else if (follows[parent]! >= 0) {
+      throw new Error(
+        `joint ${j.name}: its parent ${j.parent} follows CoordinateCouplerConstraint ` +
+          `${tree.couplers[follows[parent]!]!.name}, and a joint moving on its own on such a body is not simulated`,
+      );
+    }
+    if (follows[child]! >= 0) host[child] = host[parent]!;
     const isFixed = free.coordinates.length === 0 && fixed[parent] === 1;
     if (isFixed) fixed[child] = 1;
-    if (!isFixed && body.mass <= 0) {
+    if (!isFixed && follows[child]! < 0 && body.mass <= 0) {
       throw new Error(`body ${j.child} has no mass and moves (joint ${j.name}): a moving body needs a mass`);
     }
     pending[child - 1] = {
@@ -164,8 +217,11 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
       mass: fromModelBody(body),
       pose: poses[child]!,
       fixed: isFixed,
+      follows: follows[child]!,
+      host: host[child]! - 1,
+      folded: null,
     };
-    if (isFixed) return;
+    if (isFixed || follows[child]! >= 0) return;
     const made = engineJointFor(
       j,
       k,
@@ -181,7 +237,23 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
     engineJoint[k] = joints.length;
     joints.push(made);
   });
-  for (const b of pending) bodies.push(b!);
+  // A follower's mass rides on its host's engine body, folded there at the initial pose (its motion relative to
+  // the host is the coupler's: modelSimulation.ts); a fixed host needs none.
+  const folds = new Map<number, MassProps[]>();
+  for (const b of pending) {
+    if (b!.follows < 0 || b!.host < 0 || pending[b!.host]!.fixed || b!.mass.mass <= 0) continue;
+    const inHost = compose(inverse(pending[b!.host]!.pose), b!.pose);
+    folds.set(b!.host, [...(folds.get(b!.host) ?? []), expressIn(inHost, b!.mass)]);
+  }
+  pending.forEach((b, i) => {
+    const parts = folds.get(i);
+    if (parts === undefined) {
+      bodies.push(b!);
+      return;
+    }
+    const folded = combine(parts);
+    bodies.push({ ...b!, mass: combine([b!.mass, folded]), folded });
+  });
   return { tree, bodies, joints, initial, held, engineJoint };
 }
 

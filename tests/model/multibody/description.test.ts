@@ -150,6 +150,45 @@ describe('multibody description', () => {
     }
   });
 
+  it("makes Rajagopal's patellae followers of their knees, their mass folded into the femurs", () => {
+    const walk = loadFixtureModel('subject_walk_scaled');
+    const initial = { knee_angle_r: 0.9, knee_angle_l: 0.3 };
+    const d = describeMultibody(walk, { hold: PELVIS, initial });
+    expect(d.joints.map((j) => j.name)).not.toContain('patellofemoral_r');
+    const index = (name: string) => d.bodies.findIndex((b) => b.name === name);
+    const patella = d.bodies[index('patella_r')]!;
+    const femur = d.bodies[index('femur_r')]!;
+    expect(patella.follows).toBeGreaterThanOrEqual(0);
+    expect(d.tree.couplers[patella.follows]!.name).toBe('patellofemoral_knee_angle_r_con');
+    expect(patella.host).toBe(index('femur_r'));
+    expect(femur.follows).toBe(-1);
+    expect(femur.host).toBe(index('femur_r'));
+    // The dependent coordinate follows the independent one given; the patella sits where that puts it.
+    const beta = d.tree.coordinateIndex.get('knee_angle_r_beta')!;
+    expect(d.initial[beta]).toBe(0.9);
+    const own = walk.bodies.find((b) => b.name === 'femur_r')!;
+    const p = walk.bodies.find((b) => b.name === 'patella_r')!;
+    expect(femur.folded!.mass).toBe(p.mass);
+    expect(femur.mass.mass).toBeCloseTo(own.mass + p.mass, 12);
+    // The folded centre: the patella's centre of mass in the femur's frame at the initial pose.
+    const com = transformPoint(patella.pose, vec3(...p.massCenter));
+    const inFemur = transformPoint(
+      { rotation: m3.transpose(femur.pose.rotation), translation: vec3(0, 0, 0) },
+      vec3(
+        com.x - femur.pose.translation.x,
+        com.y - femur.pose.translation.y,
+        com.z - femur.pose.translation.z,
+      ),
+    );
+    expect(
+      Math.hypot(
+        inFemur.x - femur.folded!.com.x,
+        inFemur.y - femur.folded!.com.y,
+        inFemur.z - femur.folded!.com.z,
+      ),
+    ).toBeLessThan(1e-15);
+  });
+
   it('refuses a joint it cannot join, naming it, and a massless moving body', () => {
     expect(() => describeMultibody(model, { hold: ['pelvis_tx'] })).toThrow(
       /joint ground_pelvis: its free coordinates \(pelvis_tilt, pelvis_list, pelvis_rotation, pelvis_ty, pelvis_tz\) move 3 rotation and 2 translation axes/,
@@ -174,8 +213,26 @@ describe('multibody description', () => {
         },
       ],
     };
-    expect(() => describeMultibody(coupled)).toThrow(
-      /CoordinateCouplerConstraint tied: a coordinate coupled to another is not simulated yet \(ankle_angle_r follows knee_angle_r\)/,
+    // The talus follows the knee through the coupler; the subtalar joint would turn on its own on it.
+    expect(() => describeMultibody(coupled, { hold: PELVIS })).toThrow(
+      /joint subtalar_r: its parent talus_r follows CoordinateCouplerConstraint tied, and a joint moving on its own on such a body is not simulated/,
+    );
+    expect(() => describeMultibody(coupled, { hold: [...PELVIS, 'ankle_angle_r'] })).toThrow(
+      /coordinate ankle_angle_r is held but follows CoordinateCouplerConstraint tied: hold knee_angle_r instead/,
+    );
+    const walk = loadFixtureModel('subject_walk_scaled');
+    expect(() => describeMultibody(walk, { initial: { knee_angle_r_beta: 0.3 } })).toThrow(
+      /initial pose: knee_angle_r_beta follows CoordinateCouplerConstraint patellofemoral_knee_angle_r_con \(give knee_angle_r\)/,
+    );
+    // A joint whose one coordinate follows a coupler and whose other moves freely.
+    const mixed: AnyModel = {
+      ...model,
+      constraints: [
+        { ...coupled.constraints![0]!, independent: 'hip_flexion_r', dependent: 'hip_adduction_r' },
+      ],
+    };
+    expect(() => describeMultibody(mixed, { hold: PELVIS })).toThrow(
+      /joint hip_r: hip_adduction_r follows CoordinateCouplerConstraint tied while hip_flexion_r moves on its own in the same joint/,
     );
   });
 });
