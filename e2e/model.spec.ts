@@ -116,9 +116,19 @@ test('model=<url> opens a model by URL with its meshes beside it; a URL that fai
   );
   await framesComing(page);
 
-  await open(page, '#model=models%2Farm26.osim');
+  // The link's excitations are the model's muscles': on its sliders, the elbow flexing; one it lacks is said.
+  await open(page, '#a=BIClong:1,BICshort:1,nope:0.5&model=models%2Farm26.osim');
   await expect(status).toContainText('arm26.osim: 3 bodies, 6 muscles, 2 coordinates');
+  await expect(status).toContainText('excitations of muscles the model lacks were dropped: nope');
   await expect(page.locator('body')).toHaveAttribute('data-model-meshes', '3');
-  await expect(page).toHaveURL(/model=models%2Farm26\.osim/);
-  await framesComing(page);
+  const slider = (m: string) => page.locator(`[data-testid="model-panel"] [data-muscle="${m}"] input`);
+  await expect(slider('BIClong')).toHaveValue('1');
+  await expect(page).toHaveURL(
+    /#a=BIClong:1,BICshort:1&pelvis=fixed&preset=seed&model=models%2Farm26\.osim$/,
+  );
+  // The elbow (0 deg in the file) flexes from t = 0.
+  await expect.poll(() => coordinate(page, 'r_elbow_flex'), { timeout: 30_000 }).toBeGreaterThan(20);
+  // A slider moved is in the link, by muscle name, in the model's order.
+  await fullExcitation(page, 'TRIlat');
+  await expect(page).toHaveURL(/#a=TRIlat:1,BIClong:1,BICshort:1&/);
 });

@@ -107,6 +107,8 @@ export class App {
     readouts: ModelReadouts | null;
     asset: BoneAsset | null;
     pelvis: PelvisMode;
+    /** gait2392's pelvis mode while the model runs (the link's `pelvis` follows the model's root meanwhile). */
+    readonly ragdollPelvis: PelvisMode;
   } | null = null;
   /** gait2392's bones once loaded (kept while a model is drawn instead). */
   private ragdollBones: BoneAsset | null = null;
@@ -270,7 +272,7 @@ export class App {
       },
       this.poseCoordinates,
     );
-    this.panel.setExcitations(this.state.excitations);
+    this.panel.setExcitations(runOf(this.state).excitations);
     this.showColourScale();
     this.showPose();
     this.view.setSimple(this.state.view === 'simple');
@@ -507,7 +509,8 @@ export class App {
     // A new link runs gait2392 from t = 0, or opens the model it names.
     if (this.loaded) this.client.send({ type: 'closeModel' });
     this.showWarnings(decoded.warnings);
-    this.panel.setExcitations(this.state.excitations);
+    // gait2392's panel: its excitations (a model link's are the model's).
+    this.panel.setExcitations(runOf(this.state).excitations);
     this.panel.setConfig(this.config());
     this.showPose();
     this.view.setSimple(this.state.view === 'simple');
@@ -698,11 +701,17 @@ export class App {
       return;
     }
     this.pendingModel = { text, meshes };
-    this.client.send({ type: 'openModel', text, name, pelvis: this.state.pelvis, excitations: {} });
+    // A link's model starts with the link's excitations (the worker says which muscles it lacks).
+    const excitations = this.state.model !== null ? this.state.excitations : {};
+    this.client.send({ type: 'openModel', text, name, pelvis: this.state.pelvis, excitations });
   }
 
   /** The worker opened a model (its layout follows) or closed it (null). */
   private onModel(info: ModelInfo | null): void {
+    // A restart of the open model (no files pending) keeps its sliders.
+    const before = this.loaded
+      ? { excitations: this.loaded.panel.excitations(), ragdollPelvis: this.loaded.ragdollPelvis }
+      : null;
     this.loaded?.panel.dispose();
     this.loaded?.readouts?.element.remove();
     this.loaded = null;
@@ -719,31 +728,58 @@ export class App {
     }
     const pending = this.pendingModel;
     this.pendingModel = null;
-    const panel = new ModelPanel(
-      this.el.panel,
-      info,
-      {},
-      {
-        excitations: (values) => this.client.send({ type: 'setExcitations', excitations: values }),
-        controls: (values) => this.client.send({ type: 'setControls', controls: values }),
-        select: (name) => this.select(this.names.indexOf(name)),
-        pause: (paused) => this.client.send({ type: 'pause', paused }),
-        restart: () => this.restartModel(),
-        pelvis: (mode) => {
-          if (this.loaded) this.loaded.pelvis = mode;
-          this.restartModel();
-        },
-        close: () => {
-          this.client.send({ type: 'closeModel' });
-          if (this.state.model !== null) {
-            this.state = { ...this.state, model: null };
-            this.writeUrl();
-          }
-        },
+    // A link's model: the link holds its excitations and root mode (a dropped file is not in the link).
+    const linked = this.state.model !== null;
+    const known = new Set(info.muscles.map((m) => m.name));
+    const initial =
+      pending === null && before !== null
+        ? before.excitations
+        : linked
+          ? Object.fromEntries(Object.entries(this.state.excitations).filter(([m]) => known.has(m)))
+          : {};
+    if (linked && Object.keys(initial).length !== Object.keys(this.state.excitations).length) {
+      this.state = { ...this.state, excitations: initial };
+      this.writeUrl();
+    }
+    const panel = new ModelPanel(this.el.panel, info, initial, {
+      excitations: (values) => {
+        this.client.send({ type: 'setExcitations', excitations: values });
+        if (this.state.model !== null) {
+          this.state = { ...this.state, excitations: { ...values } };
+          this.writeUrl();
+        }
       },
-    );
+      controls: (values) => this.client.send({ type: 'setControls', controls: values }),
+      select: (name) => this.select(this.names.indexOf(name)),
+      pause: (paused) => this.client.send({ type: 'pause', paused }),
+      restart: () => this.restartModel(),
+      pelvis: (mode) => {
+        if (this.loaded) this.loaded.pelvis = mode;
+        if (this.state.model !== null) {
+          this.state = { ...this.state, pelvis: mode };
+          this.writeUrl();
+        }
+        this.restartModel();
+      },
+      close: () => {
+        this.client.send({ type: 'closeModel' });
+        if (this.state.model !== null) {
+          // gait2392 runs on as it was held: without excitations (a model link gave it none), its own pelvis.
+          const pelvis = this.loaded?.ragdollPelvis ?? this.state.pelvis;
+          this.state = { ...this.state, model: null, excitations: {}, pelvis };
+          this.writeUrl();
+        }
+      },
+    });
     this.panel.setHidden(true);
-    this.loaded = { info, panel, readouts: null, asset: null, pelvis: info.pelvis ?? 'fixed' };
+    this.loaded = {
+      info,
+      panel,
+      readouts: null,
+      asset: null,
+      pelvis: info.pelvis ?? 'fixed',
+      ragdollPelvis: before?.ragdollPelvis ?? this.state.pelvis,
+    };
     this.names = info.muscles.map((m) => m.name);
     this.labels = new Map(info.muscles.map((m) => [m.name, m.label]));
     this.doc.body.dataset.model = info.name;
@@ -966,7 +1002,11 @@ export class App {
   }
 
   private writeUrlNow(): void {
-    const hash = encodeHash(this.state, this.ragdollNames);
+    // Excitations in the running model's muscle order (a link's model's once it is open).
+    const hash = encodeHash(
+      this.state,
+      this.state.model !== null && this.loaded ? this.names : this.ragdollNames,
+    );
     if (this.doc.location.hash !== hash) this.doc.defaultView?.history.replaceState(null, '', hash);
   }
 

@@ -32,7 +32,10 @@ export const BODY_VIEWS = ['bones', 'simple'] as const;
 export type BodyView = (typeof BODY_VIEWS)[number];
 
 export interface UrlState {
-  /** Muscle id -> excitation in (0, 1]; muscles not listed are at 0. */
+  /**
+   * Muscle id -> excitation in (0, 1]; muscles not listed are at 0. gait2392's muscles, or with `model` that
+   * model's (named as its file names them; the worker says which it lacks once it has read the file).
+   */
   readonly excitations: Readonly<Record<string, number>>;
   readonly pelvis: PelvisMode;
   readonly preset: Preset;
@@ -151,10 +154,12 @@ export function decodeHash(
     warnings.push(`link longer than ${MAX_HASH_LENGTH} characters, the rest ignored`);
     text = text.slice(0, MAX_HASH_LENGTH);
   }
+  // With a model the excitations are its muscles', which are not known until its file is read: any name.
+  const forModel = text.split('&').some((part) => /^model(=|$)/.test(part));
   const excitationList: NamedValues = {
     noun: 'muscle',
     unit: '',
-    ranges: new Map(muscles.map((m) => [m, [0, 1] as const])),
+    ranges: forModel ? ANY_EXCITATION : new Map(muscles.map((m) => [m, [0, 1] as const])),
     dropZero: true,
   };
   const seen = new Set<Key>();
@@ -241,6 +246,15 @@ export function decodeHash(
       }
     }
   }
+  if (forModel && model === null) {
+    // The model key was there but no model is opened: the excitations are gait2392's after all.
+    const known = new Set(muscles);
+    for (const name of Object.keys(excitations)) {
+      if (known.has(name)) continue;
+      warnings.push(`unknown muscle ${quote(name)} ignored`);
+      delete excitations[name];
+    }
+  }
   if (pelvis === 'fixed' && pushes.some((p) => p.body === 'pelvis')) {
     warnings.push('push: the pelvis is fixed, its pushes ignored');
     pushes = pushes.filter((p) => p.body !== 'pelvis');
@@ -277,11 +291,19 @@ function pick<T extends string>(
   return fallback;
 }
 
+/** Longest muscle name a model link's `a=` takes (OpenSim names are short; a URL is no place for essays). */
+const MAX_NAME_LENGTH = 200;
+
+/** Every name (up to MAX_NAME_LENGTH characters) with the excitations' range: a model link's `a=`. */
+const ANY_EXCITATION: Pick<ReadonlyMap<string, readonly [number, number]>, 'get'> = {
+  get: (name: string) => (name.length <= MAX_NAME_LENGTH ? ([0, 1] as const) : undefined),
+};
+
 /** What a `name:number,...` list holds: its names with their ranges, for the warnings a noun and a unit. */
 interface NamedValues {
   readonly noun: string;
   readonly unit: string;
-  readonly ranges: ReadonlyMap<string, readonly [number, number]>;
+  readonly ranges: Pick<ReadonlyMap<string, readonly [number, number]>, 'get'>;
   /** A value of 0 means the name is left out (excitations: only non-zero ones are kept). */
   readonly dropZero: boolean;
 }
@@ -362,11 +384,14 @@ export function configOf(state: UrlState): SimConfig {
   };
 }
 
-/** The run a state describes: its config and excitations from t = 0, stopping at its step if it has one. */
+/**
+ * The run a state describes: its config and excitations from t = 0, stopping at its step if it has one. gait2392's
+ * run: with a model the excitations are the model's, and gait2392 runs without any while it waits.
+ */
 export function runOf(state: UrlState): RunSpec {
   return {
     config: configOf(state),
-    excitations: state.excitations,
+    excitations: state.model === null ? state.excitations : {},
     stopAt: state.steps,
     targets: state.targets,
     pushes: state.pushes,
@@ -420,18 +445,35 @@ export function quantiseTarget(q: number): number {
   return Math.round(q * 10_000) / 10_000 + 0;
 }
 
+/**
+ * A name as the hash writes it: escaped where it holds anything but letters, digits, `_`, `.` and `-` (`&`, `#`,
+ * `%`, spaces). A name holding `,` or `:` cannot be listed (the list is split after unescaping): it reads back
+ * as an unknown muscle, said when the model opens.
+ */
+function escapeName(name: string): string {
+  return /^[A-Za-z0-9_.-]*$/.test(name) ? name : encodeURIComponent(name);
+}
+
 /** Camera coordinates are written to the millimetre. */
 const round3 = (v: number) => Math.round(v * 1000) / 1000 + 0;
 
 /**
- * The hash for a state (with its '#'). Excitations in `order` (the model's muscle order), only non-zero ones,
- * each written exactly (String(number) reads back to the same double).
+ * The hash for a state (with its '#'). Excitations in `order` (the model's muscle order), then any others by name
+ * (a model's muscles before its file is read), only non-zero ones, each written exactly (String(number) reads back
+ * to the same double), a name escaped where it holds a character the list uses.
  */
 export function encodeHash(state: UrlState, order: readonly string[]): string {
   const parts: string[] = [];
-  const a = order
+  const known = new Set(order);
+  const names = [
+    ...order,
+    ...Object.keys(state.excitations)
+      .filter((n) => !known.has(n))
+      .sort(),
+  ];
+  const a = names
     .filter((name) => Object.hasOwn(state.excitations, name) && state.excitations[name]! > 0)
-    .map((name) => `${name}:${String(state.excitations[name])}`);
+    .map((name) => `${escapeName(name)}:${String(state.excitations[name])}`);
   if (a.length > 0) parts.push(`a=${a.join(',')}`);
   if (state.targets !== null) {
     // Sorted by name, so the same targets always make the same link; each value written exactly.

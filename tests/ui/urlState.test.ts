@@ -263,6 +263,33 @@ describe('pose URL', () => {
     ]);
   });
 
+  it("with a model, a= names the model's muscles (any name, clamped to 0..1) and gait2392 runs without them", () => {
+    const state: UrlState = {
+      ...DEFAULT_STATE,
+      excitations: { BIClong: 1, 'bic & long #2': 0.25, TRIlat: 0.5 },
+      pelvis: 'free',
+      model: 'models/arm26.osim',
+    };
+    // The order given first (the model's muscles, once known), then any others by name; odd names escaped.
+    const hash = encodeHash(state, ['TRIlat']);
+    expect(hash).toBe(
+      '#a=TRIlat:0.5,BIClong:1,bic%20%26%20long%20%232:0.25&pelvis=free&preset=seed&model=models%2Farm26.osim',
+    );
+    expect(decodeHash(hash, muscles)).toEqual({ state, warnings: [] });
+    expect(runOf(state).excitations).toEqual({});
+    expect(runOf({ ...state, model: null }).excitations).toEqual(state.excitations);
+    const clamped = decodeHash('#a=BIClong:2,BRA:0&model=arm26.osim', muscles);
+    expect(clamped.state.excitations).toEqual({ BIClong: 1 });
+    expect(clamped.warnings).toEqual(['BIClong: 2 is outside 0..1, clamped to 1']);
+    // A model key that opens nothing leaves gait2392's muscles only.
+    const none = decodeHash('#a=BIClong:1,sar_r:0.5&model=', muscles);
+    expect(none.state.excitations).toEqual({ sar_r: 0.5 });
+    expect(none.warnings).toEqual([
+      'model: a URL of 1..2000 characters is needed, ignored',
+      'unknown muscle "BIClong" ignored',
+    ]);
+  });
+
   it('quantises pose targets to 1e-4 rad', () => {
     expect(quantiseTarget((-60 * Math.PI) / 180)).toBe(-1.0472);
     expect(quantiseTarget(-0)).toBe(0);
@@ -315,7 +342,8 @@ describe('pose URL', () => {
       fc.property(fc.array(pieces, { maxLength: 30 }), (parts) => {
         const { state, warnings } = decodeHash(parts.join(''), muscles, coordinates);
         for (const [name, e] of Object.entries(state.excitations)) {
-          expect(muscles).toContain(name);
+          // With a model its muscles' names are not known here: any name.
+          if (state.model === null) expect(muscles).toContain(name);
           expect(e).toBeGreaterThan(0);
           expect(e).toBeLessThanOrEqual(1);
         }
