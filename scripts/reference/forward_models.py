@@ -13,7 +13,7 @@ walker knees whose one coordinate drives three rotations and three translations,
 
 Each case: a fresh model, the file's own locked coordinates plus the case's `locked` (gait2354: its pelvis, the
 root, and as forward.py for gait2392 its lumbar, subtalar and mtp joints), a PrescribedController giving every muscle a Constant excitation (named muscles their value, others 0),
-default pose (a case's `initial` values set as the coordinates' defaults first, the range widened to hold
+the case's `unwrapped` muscles' PathWrapSets emptied, default pose (a case's `initial` values set as the coordinates' defaults first, the range widened to hold
 them where it does not), zero speeds, each muscle's activation set to its excitation, fibers equilibrated by
 Model.equilibrateMuscles, then Manager.integrate to 2 s (OpenSim's default integrator and accuracy). Every
 coordinate is recorded every 0.01 s, with the mean of the last 0.5 s. Existing cases in the file are kept, so
@@ -73,6 +73,11 @@ CASES = [
     {"name": "squat_hung_quadriceps", "core": SQUAT, "model": "squatToStand_3dof9musc.osim",
      "locked": ["hip_flexion_r", "ankle_angle_r"], "initial": {"ankle_angle_r": 3.141592653589793},
      "excitations": {"vas_int_r": 0.5, "rect_fem_r": 0.5}},
+    # The same with the two muscles' PathWrapSets emptied: straight paths, whose point forces on the patella the
+    # coupler must carry to the knee (the wrapped ones reach it as generalized forces).
+    {"name": "squat_hung_quadriceps_unwrapped", "core": SQUAT, "model": "squatToStand_3dof9musc.osim",
+     "locked": ["hip_flexion_r", "ankle_angle_r"], "initial": {"ankle_angle_r": 3.141592653589793},
+     "unwrapped": ["vas_int_r", "rect_fem_r"], "excitations": {"vas_int_r": 0.5, "rect_fem_r": 0.5}},
     # Rajagopal's legs, pelvis held. Seated: hips held at 90 deg of flexion, knees starting at 90 deg, shanks
     # hanging; the right quadriceps (over the patella, which the knee's coupler moves) lift the right shank
     # against its weight, the left hangs.
@@ -104,6 +109,8 @@ def build(path, case):
         c.set_default_value(value)
     for name in case["locked"]:
         cs.get(name).set_locked(True)
+    for name in case.get("unwrapped", []):
+        model.getMuscles().get(name).updGeometryPath().updWrapSet().clearAndDestroy()
     muscles = model.getMuscles()
     controller = osim.PrescribedController()
     controller.setName("constant_excitations")
@@ -154,6 +161,7 @@ def run_case(directory, core, case):
         "source": case.get("core", case["model"]),
         "locked": case["locked"],
         "initial": case.get("initial", {}),
+        "unwrapped": case.get("unwrapped", []),
         "file_locked": file_locked,
         "excitations": case["excitations"],
         "columns": ["time", *names],

@@ -117,7 +117,10 @@ export class ModelSimulation {
   private readonly lastAnchors: Float64Array;
   private readonly anchors = new Float64Array(6);
   private readonly muscleIndex: ReadonlyMap<string, number>;
-  /** Whether each muscle wraps (its tension acts as generalized forces: applyWrappedForces). */
+  /**
+   * Whether each muscle's tension acts as generalized forces (applyWrappedForces): it wraps, or it has a point on
+   * a coupler's follower.
+   */
   private readonly isWrapped: Uint8Array;
   private readonly anyWrapped: boolean;
   /** Per muscle: its tension if it is straight (else 0), and if it wraps (else 0). */
@@ -245,7 +248,14 @@ export class ModelSimulation {
             muscles: options.muscles,
           });
     this.muscleNames = this.muscles?.names ?? [];
-    this.isWrapped = Uint8Array.from(model.muscles, (m) => ((m.wraps?.length ?? 0) > 0 ? 1 : 0));
+    // A muscle pulling on a follower (the quadriceps on the patella) acts as generalized forces too: as point
+    // forces its pull across the knee loads the engine's knee joint, whose constraint gives (measured on
+    // squatToStand hung from its foot with the quadriceps' wraps emptied: 0.171 deg off OpenSim as point forces,
+    // 0.021 as generalized forces, as with their wraps).
+    const onFollower = new Set(description.bodies.filter((b) => b.follows >= 0).map((b) => b.name));
+    this.isWrapped = Uint8Array.from(model.muscles, (m) =>
+      (m.wraps?.length ?? 0) > 0 || m.path.some((p) => onFollower.has(p.body)) ? 1 : 0,
+    );
     this.anyWrapped = this.isWrapped.includes(1);
     this.straightTensions = new Float64Array(model.muscles.length);
     this.wrappedTensions = new Float64Array(model.muscles.length);
@@ -426,8 +436,9 @@ export class ModelSimulation {
   }
 
   /**
-   * Every force on a coupler's follower (the straight muscles' point forces in `wrenches`, and its weight: a
-   * kinematic body feels neither) where OpenSim's constraint carries it, followers' children first: on its
+   * Every force on a coupler's follower (any point forces in `wrenches`, though a muscle with a point on it acts
+   * as generalized forces, and its weight: a kinematic body feels neither) where OpenSim's constraint carries it,
+   * followers' children first: on its
    * parent as a rigid part of it (the same force, its torque moved to the parent's origin), and on its joint's
    * dependent coordinates as the generalized force of the wrench along the joint's motion per unit rate; the
    * wrapped muscles' share on it is already there (applyWrappedForces: the subtrees' wrenches). The folded

@@ -18,6 +18,8 @@ interface Case {
   model: string;
   locked: string[];
   initial?: Record<string, number>;
+  /** Muscles whose PathWrapSet the generator emptied. */
+  unwrapped?: string[];
   excitations: Record<string, number>;
   columns: string[];
   translational: string[];
@@ -48,6 +50,9 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boo
   // squatToStand_3dof9musc hung from its foot, its quadriceps (inserted on the patella, which the knee's coupler
   // moves) swinging the knee against the body's weight: knee 0.021 deg.
   squat_hung_quadriceps: { deg: 0.03, mm: 0 },
+  // The same with the two muscles' wraps removed (in OpenSim and here), straight paths onto the patella: 0.021
+  // deg (0.171 while they acted as point forces: modelSimulation.ts).
+  squat_hung_quadriceps_unwrapped: { deg: 0.03, mm: 0 },
   // subject_walk_scaled (walker knees, patellae on couplers), pelvis held. Seated (hips held at 90 deg), the
   // right quadriceps lifting the shank from 90 to 60 deg of knee flexion: worst knee L 0.112 deg (without the
   // patella's load carried to the knee through the coupler the knees were 6.9 and 6.0 deg off, the squat 2.8).
@@ -63,7 +68,12 @@ async function lastHalfSecondErrors(
   model: AnyModel = loadFixtureModel(c.model.replace(/\.osim$/, '')),
   limitClamped = true,
 ): Promise<{ name: string; error: number; translational: boolean }[]> {
-  const sim = await ModelSimulation.create(model, {
+  const unwrapped = new Set(c.unwrapped ?? []);
+  const run: AnyModel =
+    unwrapped.size === 0
+      ? model
+      : { ...model, muscles: model.muscles.map((m) => (unwrapped.has(m.name) ? { ...m, wraps: [] } : m)) };
+  const sim = await ModelSimulation.create(run, {
     hold: c.locked,
     excitations: c.excitations,
     initialPose: c.initial,
