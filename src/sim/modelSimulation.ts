@@ -76,6 +76,14 @@ export interface ModelSimulationOptions {
   readonly solverIterations?: number;
   readonly pgsIterations?: number;
   readonly fiberInterval?: number;
+  /**
+   * Warm-start the wrap cylinders' tangency refinement from the step before (default true; wrappedPath.ts
+   * warmStart): along a run the tangent points stay within OpenSim's 0.1 deg of tangency but are not its
+   * doubles (measured on subject_walk_scaled's 42 wrapped paths: over 200 steps of its bench stand-in, lengths
+   * within 1.2e-5 m of OpenSim's cold start and unit force directions within 1.5e-3; over a walk-like swing,
+   * wrappedPath.warmStart.test.ts, 1.2e-4 m and 3.5e-3), for less than half the wrapping's cost.
+   */
+  readonly warmStart?: boolean;
   /** Limit clamped coordinates to their ranges (default true; OpenSim's forward dynamics does not: description.ts). */
   readonly limitClamped?: boolean;
   /** Contact boxes on the bodies and a ground half-space under them (modelGround.ts); none when absent. */
@@ -206,7 +214,7 @@ export class ModelSimulation {
       joints: tree.joints.map((j) => ({ child: tree.bodyIndex.get(j.child)! - 1 })),
     };
     // MuscleGeometry reads the muscles' paths and wraps alone, which every class has.
-    this.geometry = new MuscleGeometry(model as Model, mounted);
+    this.geometry = new MuscleGeometry(model as Model, mounted, { warmStart: options.warmStart ?? true });
     const nc = tree.coordinates.length;
     this.pathQ = new Float64Array(nc);
     // The paths see a clamped coordinate within its range (Rapier's limits let it pass by a hair; a

@@ -16,6 +16,7 @@ import { evaluateLocals } from './placement.ts';
 import { speedsPass } from './speeds.ts';
 import { pathState, takeInputs } from './state.ts';
 import { pathTables } from './tables.ts';
+import type { WrappedPathOptions } from './wrap/wrappedPath.ts';
 import { wrapPass } from './wrapPass.ts';
 import { wrenchAccumulation } from './wrenches.ts';
 
@@ -85,8 +86,10 @@ export function compilePaths(
   model: AnyModel,
   bodyOrder: readonly string[],
   coordinateOrder: readonly string[],
+  /** The wrapping muscles' WrappedPath options (warmStart: wrappedPath.ts). */
+  wrapOptions: WrappedPathOptions = {},
 ): CompiledPaths {
-  const tables = pathTables(model, bodyOrder, coordinateOrder);
+  const tables = pathTables(model, bodyOrder, coordinateOrder, wrapOptions);
   const state = pathState(tables);
   // Each pass is a closure over the tables and state, made once here as the passes were closures before: with
   // one compiled path set in a process (the simulation's), V8 compiles each pass for these very arrays.

@@ -7,7 +7,7 @@ import { FunctionBank } from '../function/functionBank.ts';
 import type { AnyModel } from '../schema.ts';
 import { CONDITIONAL, CompiledPoint, coordinateRanges, MOVING } from './point.ts';
 import { segment } from './segment.ts';
-import { type WrapEntry, WrappedPath } from './wrap/wrappedPath.ts';
+import { type WrapEntry, WrappedPath, type WrappedPathOptions } from './wrap/wrappedPath.ts';
 
 export interface PathTables {
   readonly muscles: readonly string[];
@@ -79,6 +79,7 @@ export function pathTables(
   model: AnyModel,
   bodyOrder: readonly string[],
   coordinateOrder: readonly string[],
+  wrapOptions: WrappedPathOptions = {},
 ): PathTables {
   const bodyIndex = new Map(bodyOrder.map((b, i) => [b, i]));
   const coordinateIndex = new Map(coordinateOrder.map((c, i) => [c, i]));
@@ -123,7 +124,11 @@ export function pathTables(
       return { pathWrap, object, body: bodyOf(object.body) + 1 };
     });
     const pointBodies = m.path.map((p) => bodyOf(p.body) + 1);
-    wrapped.push({ muscle: k, points: m.path.length, path: new WrappedPath(entries, pointBodies) });
+    wrapped.push({
+      muscle: k,
+      points: m.path.length,
+      path: new WrappedPath(entries, pointBodies, wrapOptions),
+    });
     for (let i = 0; i < 2 * wraps.length; i++) {
       compiled.push(padding);
       bodies.push(-1);

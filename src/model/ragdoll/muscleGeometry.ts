@@ -15,6 +15,7 @@ import { kinematicTree } from '../kinematics/tree.ts';
 import { rotateInto } from '../math/quat.ts';
 import { type CompiledPaths, compilePaths } from '../path/compiled.ts';
 import { CompiledPoint, coordinateRanges } from '../path/point.ts';
+import type { WrappedPathOptions } from '../path/wrap/wrappedPath.ts';
 import type { Model } from '../schema.ts';
 import {
   addMountedWrenches,
@@ -61,11 +62,13 @@ export class MuscleGeometry {
   constructor(
     private readonly model: Model,
     private readonly spec: MountedBodies,
+    /** The wrapping muscles' WrappedPath options (compilePaths). */
+    wrapOptions: WrappedPathOptions = {},
   ) {
     const tree = kinematicTree(model);
     const modelBodies = tree.bodies.slice(1);
     this.mounts = modelBodyMounts(model, spec);
-    this.paths = compilePaths(model, modelBodies, tree.coordinates);
+    this.paths = compilePaths(model, modelBodies, tree.coordinates, wrapOptions);
     this.modelPoses = new Float64Array(POSE_STRIDE * modelBodies.length);
     this.modelCoordinates = new Float64Array(tree.coordinates.length);
     this.modelVelocities = new Float64Array(VELOCITY_STRIDE * modelBodies.length);

@@ -67,6 +67,64 @@ const planeNormal = v3();
 const cylStart = v3();
 const cylEnd = v3();
 
+/**
+ * A warm start of the tangency refinement (opt-in, not OpenSim's): per segment and choice of tangent points, the
+ * axial positions where the last compute's refinement left r1 and r2 (its last pass's), the start of this one's
+ * (OpenSim starts from the apex plane's estimate each time). The refinement stops at the first pair within 0.1
+ * deg of tangency, so a warm start ends at another pair within it: not OpenSim's doubles, the same tolerance.
+ * The caller sets `segment` before each wrap (which two path entries the segment joins) and calls `turn` as a
+ * compute begins.
+ */
+export class CylinderWarmStart {
+  segment = 0;
+  /** Where the last compute's refinements ended (read) and this compute's (written). */
+  private lastKeys = new Float64Array(WARM_SLOTS).fill(Number.NaN);
+  private lastZ = new Float64Array(2 * WARM_SLOTS);
+  private keys = new Float64Array(WARM_SLOTS).fill(Number.NaN);
+  private z = new Float64Array(2 * WARM_SLOTS);
+  private next = 0;
+
+  /** A new compute: this compute's ends become the starts. */
+  turn(): void {
+    const keys = this.lastKeys;
+    const z = this.lastZ;
+    this.lastKeys = this.keys;
+    this.lastZ = this.z;
+    this.keys = keys;
+    this.z = z;
+    keys.fill(Number.NaN);
+    this.next = 0;
+  }
+
+  /** The last compute's slot of this key, or -1. */
+  find(key: number): number {
+    for (let k = 0; k < WARM_SLOTS; k++) if (this.lastKeys[k] === key) return k;
+    return -1;
+  }
+
+  r1z(k: number): number {
+    return this.lastZ[2 * k]!;
+  }
+
+  r2z(k: number): number {
+    return this.lastZ[2 * k + 1]!;
+  }
+
+  store(key: number, r1z: number, r2z: number): void {
+    let k = -1;
+    for (let i = 0; i < WARM_SLOTS; i++) if (this.keys[i] === key) k = i;
+    if (k < 0) {
+      k = this.next;
+      this.next = (k + 1) % WARM_SLOTS;
+      this.keys[k] = key;
+    }
+    this.z[2 * k] = r1z;
+    this.z[2 * k + 1] = r2z;
+  }
+}
+/** Segments remembered per wrap for the warm start (a wrap's passes try one or two segments each). */
+const WARM_SLOTS = 4;
+
 /** The cylinder's parameters as wrapLine reads them. */
 export interface CylinderShape {
   radius: number;
@@ -90,6 +148,7 @@ export function wrapCylinder(
   result: WrapResult,
   fine: boolean,
   surface = true,
+  warm: CylinderWarmStart | null = null,
 ): { action: WrapAction; flag: boolean } {
   const radius = shape.radius;
   const rSquared = radius * radius;
@@ -137,6 +196,8 @@ export function wrapCylinder(
 
   const r1 = result.r1;
   const r2 = result.r2;
+  // which candidates became r1 and r2 (0: a a, 1: a b, 2: b a, 3: b b), for the warm start's key
+  let choice: number;
   if (constrained) {
     const s1 = dsign(p1[wrapAxis]!);
     const s2 = dsign(p2[wrapAxis]!);
@@ -181,6 +242,7 @@ export function wrapCylinder(
     }
     copy(r1, ab ? r1a : r1b);
     copy(r2, ab ? r2b : r2a);
+    choice = ab ? 1 : 2;
     for (let i = 0; i < 3; i++) {
       sumMusc[i] = r1[i]! - p1[i]! + (r2[i]! - p2[i]!);
       sumR[i] = r1[i]! - p11[i]! + (r2[i]! - p22[i]!);
@@ -202,15 +264,19 @@ export function wrapCylinder(
     if (dot1 > dot2 && dot1 > dot3 && dot1 > dot4) {
       copy(r1, r1a);
       copy(r2, r2a);
+      choice = 0;
     } else if (dot2 > dot3 && dot2 > dot4) {
       copy(r1, r1a);
       copy(r2, r2b);
+      choice = 1;
     } else if (dot3 > dot4) {
       copy(r1, r1b);
       copy(r2, r2a);
+      choice = 2;
     } else {
       copy(r1, r1b);
       copy(r2, r2b);
+      choice = 3;
     }
   }
 
@@ -278,7 +344,18 @@ export function wrapCylinder(
     return out;
   }
 
+  // The warm start moves only where the refinement starts along the axis (the refinement moves nothing else).
+  const refines = fine && warm !== null && !result.singleWrap;
+  const key = refines ? 8 * warm.segment + 2 * choice + (longWrap ? 1 : 0) : 0;
+  if (refines) {
+    const k = warm.find(key);
+    if (k >= 0) {
+      r1[2] = warm.r1z(k);
+      r2[2] = warm.r2z(k);
+    }
+  }
   makeSpiralPath(radius, p1, p2, longWrap, result, fine, surface);
+  if (refines) warm.store(key, r1[2]!, r2[2]!);
   out.flag = true;
   out.action = returnCode;
   return out;

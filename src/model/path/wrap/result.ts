@@ -1,7 +1,7 @@
 // What one wrap of a path segment over a wrap object produced (OpenSim 4.6 WrapResult.h): the tangent points
 // r1 (nearest the segment's first point) and r2, the length over the surface between them and the surface
 // points, all in the wrap object's frame. Preallocated: a path's wrapping reuses its results every step.
-import { type V3, v3 } from './vec.ts';
+import { copy, set, type V3, v3 } from './vec.ts';
 
 /** WrapObject::WrapAction. */
 export const NO_WRAP = 0;
@@ -54,10 +54,11 @@ export class WrapResult {
   fresh(): void {
     this.startPoint = -1;
     this.endPoint = -1;
-    this.r1.fill(Number.NaN);
-    this.r2.fill(Number.NaN);
-    this.c1.fill(Number.NaN);
-    this.sv.fill(Number.NaN);
+    // element by element: TypedArray fill and set cost more than three stores on arrays this short
+    set(this.r1, Number.NaN, Number.NaN, Number.NaN);
+    set(this.r2, Number.NaN, Number.NaN, Number.NaN);
+    set(this.c1, Number.NaN, Number.NaN, Number.NaN);
+    set(this.sv, Number.NaN, Number.NaN, Number.NaN);
     this.factor = Number.NaN;
     this.wrapPathLength = Number.NaN;
     this.surfaceCount = 0;
@@ -74,10 +75,10 @@ export class WrapResult {
     this.singleWrap = o.singleWrap;
     this.startPoint = o.startPoint;
     this.endPoint = o.endPoint;
-    this.r1.set(o.r1);
-    this.r2.set(o.r2);
-    this.c1.set(o.c1);
-    this.sv.set(o.sv);
+    copy(this.r1, o.r1);
+    copy(this.r2, o.r2);
+    copy(this.c1, o.c1);
+    copy(this.sv, o.sv);
     this.wrapPathLength = o.wrapPathLength;
     this.helixTurn = o.helixTurn;
     this.helixRise = o.helixRise;
@@ -92,8 +93,9 @@ export class WrapResult {
     this.endPoint = -1;
     this.surfaceCount = 0;
     this.wrapPathLength = 0;
-    this.r1.fill(Number.NEGATIVE_INFINITY);
-    this.r2.fill(Number.NEGATIVE_INFINITY);
-    this.sv.fill(Number.NEGATIVE_INFINITY);
+    const inf = Number.NEGATIVE_INFINITY;
+    set(this.r1, inf, inf, inf);
+    set(this.r2, inf, inf, inf);
+    set(this.sv, inf, inf, inf);
   }
 }

@@ -16,7 +16,7 @@
 // body-fixed XYZ rotation. Nothing is allocated per call.
 import { cos, sin } from '../../math/libm.ts';
 import { fromBodyFixedXYZ } from '../../math/mat3.ts';
-import { wrapCylinder } from './cylinder.ts';
+import { CylinderWarmStart, wrapCylinder } from './cylinder.ts';
 import { AXIAL, HYBRID, MIDPOINT, wrapEllipsoid } from './ellipsoid.ts';
 import {
   INSIDE_RADIUS,
@@ -30,7 +30,7 @@ import {
 import { wrapSphere } from './sphere.ts';
 import { wrapTorus } from './torus.ts';
 import { type PathWrap, quadrantAxis, type WrapObject } from './types.ts';
-import { cross, type V3, v3 } from './vec.ts';
+import { copy, cross, type V3, v3 } from './vec.ts';
 
 /** One wrap of a path: the PathWrap entry, its wrap object and the index of that object's body. */
 export interface WrapEntry {
@@ -108,8 +108,10 @@ class CompiledWrap {
   memoNext = 0;
   /** Counts changes of `previous`. */
   previousVersion = 0;
+  /** A cylinder's warm-started refinement (WrappedPathOptions.warmStart), or null. */
+  readonly warm: CylinderWarmStart | null;
 
-  constructor(entry: WrapEntry, objectId: number) {
+  constructor(entry: WrapEntry, objectId: number, warmStart: boolean) {
     const o = entry.object;
     this.kind =
       o.kind === 'cylinder'
@@ -138,6 +140,7 @@ class CompiledWrap {
     this.rbw.set(fromBodyFixedXYZ(o.xyzBodyRotation[0], o.xyzBodyRotation[1], o.xyzBodyRotation[2]));
     this.tbw.set(o.translation);
     this.previous.reset();
+    this.warm = warmStart && o.kind === 'cylinder' ? new CylinderWarmStart() : null;
   }
 
   setPrevious(wr: WrapResult | null): void {
@@ -175,8 +178,14 @@ class CompiledWrap {
     const k = this.memoNext;
     this.memoNext = (k + 1) % MEMO;
     if (this.memoCount < MEMO) this.memoCount++;
-    this.memoIn.set(la, 6 * k);
-    this.memoIn.set(lb, 6 * k + 3);
+    const m = this.memoIn;
+    const o = 6 * k;
+    m[o] = la[0]!;
+    m[o + 1] = la[1]!;
+    m[o + 2] = la[2]!;
+    m[o + 3] = lb[0]!;
+    m[o + 4] = lb[1]!;
+    m[o + 5] = lb[2]!;
     this.memoVersion[k] = this.previousVersion;
     this.memoAction[k] = action;
     this.memoOut[k]!.copyFrom(wr);
@@ -229,6 +238,16 @@ const lb = v3();
 const ga = v3();
 const gb = v3();
 
+export interface WrappedPathOptions {
+  /**
+   * Start each cylinder's tangency refinement (paths of several wraps) where it ended for the same segment at the
+   * last compute, instead of at OpenSim's estimate: far fewer refinement steps along a trajectory, and tangent
+   * points within the same 0.1 deg of tangency but not OpenSim's doubles (cylinder.ts CylinderWarmStart). Off
+   * by default.
+   */
+  readonly warmStart?: boolean;
+}
+
 export class WrappedPath {
   readonly wraps: readonly CompiledWrap[];
   readonly pointCount: number;
@@ -250,12 +269,16 @@ export class WrappedPath {
   readonly forcePoint: Float64Array;
   readonly forceVector: Float64Array;
 
-  constructor(entries: readonly WrapEntry[], pointBodies: readonly number[]) {
+  constructor(
+    entries: readonly WrapEntry[],
+    pointBodies: readonly number[],
+    options: WrappedPathOptions = {},
+  ) {
     const names: string[] = [];
     this.wraps = entries.map((e) => {
       let id = names.indexOf(e.object.name);
       if (id < 0) id = names.push(e.object.name) - 1;
-      return new CompiledWrap(e, id);
+      return new CompiledWrap(e, id, options.warmStart === true);
     });
     this.pointCount = pointBodies.length;
     this.pointBodies = Int32Array.from(pointBodies);
@@ -285,6 +308,7 @@ export class WrappedPath {
       w.r1Cached = false;
       w.r2Cached = false;
       w.memoCount = 0;
+      w.warm?.turn();
       w.place(bodyPoses, 12 * w.body);
     }
     if (this.wraps.length > 0 && n > 0) this.applyWrapObjects(active);
@@ -300,7 +324,7 @@ export class WrappedPath {
       out[2] = this.points[3 * e + 2]!;
     } else {
       const k = -e - 1;
-      out.set((k & 1) === 0 ? this.wraps[k >> 1]!.r1g : this.wraps[k >> 1]!.r2g);
+      copy(out, (k & 1) === 0 ? this.wraps[k >> 1]!.r1g : this.wraps[k >> 1]!.r2g);
     }
     return out;
   }
@@ -316,16 +340,16 @@ export class WrappedPath {
     const w = this.wraps[k >> 1]!;
     if ((k & 1) === 0) {
       if (!w.r1Cached) {
-        w.r1c.set(w.r1g);
+        copy(w.r1c, w.r1g);
         w.r1Cached = true;
       }
-      out.set(w.r1c);
+      copy(out, w.r1c);
     } else {
       if (!w.r2Cached) {
-        w.r2c.set(w.r2g);
+        copy(w.r2c, w.r2g);
         w.r2Cached = true;
       }
-      out.set(w.r2c);
+      copy(out, w.r2c);
     }
     return out;
   }
@@ -540,7 +564,8 @@ export class WrappedPath {
       case KIND_CYLINDER:
         // headless OpenSim draws no path, so a single wrap's helix is one chord, unrefined; the refined helix of
         // several wraps is kept for drawing rather than as OpenSim's 2 mm surface points
-        action = wrapCylinder(ws, la, lb, wr, !wr.singleWrap, false).action;
+        if (ws.warm !== null) ws.warm.segment = segmentKey(this.current[pt1]!, this.current[pt2]!);
+        action = wrapCylinder(ws, la, lb, wr, !wr.singleWrap, false, ws.warm).action;
         break;
       case KIND_SPHERE:
         action = wrapSphere(ws, la, lb, wr);
@@ -583,7 +608,7 @@ export class WrappedPath {
         const k = -e2 - 1;
         if ((k & 1) === 1) length += this.wraps[k >> 1]!.wrapLength;
       } else length += distance(pa, pb);
-      pa.set(pb);
+      copy(pa, pb);
     }
     return length;
   }
@@ -704,7 +729,9 @@ export class WrappedPath {
         this.entryLocation(e, pa);
         this.forceEntry[n] = e;
         this.forceBody[n] = body;
-        this.forcePoint.set(pa, 3 * n);
+        this.forcePoint[3 * n] = pa[0]!;
+        this.forcePoint[3 * n + 1] = pa[1]!;
+        this.forcePoint[3 * n + 2] = pa[2]!;
         this.forceVector[3 * n] = fx;
         this.forceVector[3 * n + 1] = fy;
         this.forceVector[3 * n + 2] = fz;
@@ -719,6 +746,11 @@ export class WrappedPath {
 const va = v3();
 const axis = v3();
 const vb = v3();
+
+/** The two entries of `current` a segment joins, as one number (entries lie within -2048 .. 2047). */
+function segmentKey(e1: number, e2: number): number {
+  return 4096 * (e1 + 2048) + (e2 + 2048);
+}
 
 function distance(a: V3, b: V3): number {
   const x = a[0]! - b[0]!;
