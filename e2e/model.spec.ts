@@ -1,7 +1,7 @@
 // Any OpenSim model in the browser: arm26 and three of its meshes picked with the model file button runs on
 // the page (its own panel, readouts and bodies), its biceps flex its elbow; a broken file dropped on the page
 // gets the reader's message and arm26 runs on; a link's model= opens it by URL, a URL that fails is said; back
-// to gait2392.
+// to gait2392; on a phone the model file row is inset and 44 px tall.
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { expect, type Page, test } from '@playwright/test';
@@ -131,4 +131,18 @@ test('model=<url> opens a model by URL with its meshes beside it; a URL that fai
   // A slider moved is in the link, by muscle name, in the model's order.
   await fullExcitation(page, 'TRIlat');
   await expect(page).toHaveURL(/#a=TRIlat:1,BIClong:1,BICshort:1&/);
+});
+
+test.describe('phone', () => {
+  test.use({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true });
+
+  test('the model file row in the sheet: inset from the edge, its button 44 px tall', async ({ page }) => {
+    await open(page, '');
+    await page.getByTestId('panel-toggle').tap();
+    const input = page.getByTestId('model-file');
+    await expect(input).toBeVisible();
+    const box = (await input.boundingBox())!;
+    expect(box.x).toBeGreaterThanOrEqual(8);
+    expect(box.height).toBeGreaterThanOrEqual(44);
+  });
 });
