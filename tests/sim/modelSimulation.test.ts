@@ -152,6 +152,36 @@ function lagrangeReference(model: Model, q0: number[]): number[][] {
   return out;
 }
 
+/**
+ * subject_walk_scaled's right knee and tibia, the femur held: the knee's parent frame on ground, turned 1.2 rad
+ * back about the knee's first axis so the tibia hangs at knee_angle_r ~1.2, within the range the knee's
+ * polynomials are made for (0..2.44 rad).
+ */
+function walkerKneePendulum(coordinate: Partial<Model['coordinates'][number]>): Model {
+  const walk = loadFixtureModel('subject_walk_scaled');
+  const knee = walk.joints.find((j) => j.name === 'walker_knee_r')! as Joint;
+  const [a, b, c] = knee.parentFrame.orientation;
+  const turned = m3.multiply(
+    m3.multiply(
+      m3.multiply(m3.fromAxisAngle(vec3(1, 0, 0), a), m3.fromAxisAngle(vec3(0, 1, 0), b)),
+      m3.fromAxisAngle(vec3(0, 0, 1), c),
+    ),
+    m3.fromAxisAngle(vec3(1, 0, 0), -1.2),
+  );
+  // Body-fixed x-y-z angles of the turned frame: R = Rx(a) Ry(b) Rz(c).
+  const orientation: [number, number, number] = [
+    Math.atan2(-turned[5]!, turned[8]!),
+    Math.asin(turned[2]!),
+    Math.atan2(-turned[1]!, turned[0]!),
+  ];
+  const tibia = walk.bodies.find((x) => x.name === 'tibia_r')!;
+  return oneJointModel(
+    { ...knee, parent: 'ground', parentFrame: { translation: [0, 1, 0], orientation } },
+    { ...walk.coordinates.find((x) => x.name === 'knee_angle_r')!, ...coordinate },
+    tibia,
+  );
+}
+
 describe('model simulation', () => {
   it('swings a pendulum on a turned, geared CustomJoint hinge as its equations of motion do', async () => {
     const model = oneJointModel(
@@ -324,31 +354,7 @@ describe('model simulation', () => {
   });
 
   it("swings a tibia on Rajagopal's walker knee (one coordinate turning three axes, sliding along three) as its equations of motion do", async () => {
-    // subject_walk_scaled's right knee and tibia, the femur held: the knee's parent frame on ground, turned
-    // 1.2 rad back about the knee's first axis so the tibia hangs at knee_angle_r ~1.2 and swings within the
-    // range the knee's polynomials are made for (0..2.44 rad).
-    const walk = loadFixtureModel('subject_walk_scaled');
-    const knee = walk.joints.find((j) => j.name === 'walker_knee_r')! as Joint;
-    const [a, b, c] = knee.parentFrame.orientation;
-    const turned = m3.multiply(
-      m3.multiply(
-        m3.multiply(m3.fromAxisAngle(vec3(1, 0, 0), a), m3.fromAxisAngle(vec3(0, 1, 0), b)),
-        m3.fromAxisAngle(vec3(0, 0, 1), c),
-      ),
-      m3.fromAxisAngle(vec3(1, 0, 0), -1.2),
-    );
-    // Body-fixed x-y-z angles of the turned frame: R = Rx(a) Ry(b) Rz(c).
-    const orientation: [number, number, number] = [
-      Math.atan2(-turned[5]!, turned[8]!),
-      Math.asin(turned[2]!),
-      Math.atan2(-turned[1]!, turned[0]!),
-    ];
-    const tibia = walk.bodies.find((x) => x.name === 'tibia_r')!;
-    const model = oneJointModel(
-      { ...knee, parent: 'ground', parentFrame: { translation: [0, 1, 0], orientation } },
-      { ...walk.coordinates.find((x) => x.name === 'knee_angle_r')!, defaultValue: 0.5, clamped: false },
-      tibia,
-    );
+    const model = walkerKneePendulum({ defaultValue: 0.5, clamped: false });
     const reference = lagrangeReference(model, [0.5]);
     const tree = kinematicTree(model);
     const results = await Promise.all(
@@ -387,6 +393,29 @@ describe('model simulation', () => {
     expect(results[1]!.worst).toBeLessThan(1.1e-3);
     expect(results[0]!.pose).toBeLessThan(8e-6);
     expect(results[1]!.pose).toBeLessThan(2e-6);
+  });
+
+  it("stops the walker knee's swing at its clamped range's bound", async () => {
+    // From 1.8 rad the tibia swings down past 0.9 rad; clamped to 0.9..2.44 it stops there.
+    const lowest = async (clamped: boolean) => {
+      const sim = await ModelSimulation.create(
+        walkerKneePendulum({ defaultValue: 1.8, range: [0.9, 2.44], clamped }),
+      );
+      let low = Number.POSITIVE_INFINITY;
+      for (let s = 0; s < 500; s++) {
+        sim.step(1);
+        low = Math.min(low, sim.coordinates()[0]!);
+      }
+      sim.free();
+      return low;
+    };
+    const free = await lowest(false);
+    const held = await lowest(true);
+    // Measured over 1 s: 0.731 rad at its lowest unclamped, 0.9000032 clamped (the screw's limits, re-aimed with
+    // its axis every step, hold the bound).
+    expect(free).toBeLessThan(0.75);
+    expect(held).toBeGreaterThan(0.8999);
+    expect(held).toBeLessThan(0.901);
   });
 
   it('slides a block down a CustomJoint slider on a slope until its clamped range stops it', async () => {
