@@ -564,6 +564,8 @@ export class ModelSimulation {
       const joint = this.description.joints[i]!;
       const q = this.reader.q;
       const screw = screwFrames(this.description.tree.joints[joint.treeJoint]!, joint, q);
+      // Where the joint stops turning it has no axis: the last frames stay (the engine's angle runs on from them).
+      if (screw === null) continue;
       const engine = this.rw.joints[i]!;
       setFrame(this.R, raw, engine.handle, 1, screw.frame1);
       setFrame(this.R, raw, engine.handle, 2, screw.frame2);

@@ -391,6 +391,12 @@ function engineJointFor(
       moving: false,
     };
     const frames = screwFrames(j, made, q);
+    if (frames === null) {
+      throw new Error(
+        `joint ${j.name}: it does not turn at ${coordinate.name} = ${q[c]} (its rotations' rates are all 0 ` +
+          'there), so it has no screw axis to join it about',
+      );
+    }
     return { ...made, frame1: frames.frame1, frame2: frames.frame2 };
   }
   if (nFree === 1 && free.rotations.length === 0 && free.translations.length === 1) {
@@ -497,14 +503,12 @@ export interface ScrewFrames {
  * unit rate of the joint's coordinate), the origin on that axis where it passes nearest M's origin,
  * r = (w x v) / |w|^2 from it (v: M origin's velocity per unit rate; a point there moves along w only, by the
  * pitch w.v / |w|^2); frame1 in the parent body, frame2 the same frame in the child body, so the two coincide
- * at q and the engine's angle from there is |w| dq. Throws where the joint stops turning (w = 0).
+ * at q and the engine's angle from there is |w| dq. Null where the joint stops turning (w = 0): no axis.
  */
-export function screwFrames(j: CompiledJoint, joint: MultibodyJoint, q: ArrayLike<number>): ScrewFrames {
+export function screwFrames(j: CompiledJoint, joint: MultibodyJoint, q: ArrayLike<number>): ScrewFrames | null {
   const { angular: w, linear: v } = jointRates(j, q, joint.coordinate);
   const w2 = w.x * w.x + w.y * w.y + w.z * w.z;
-  if (!(w2 > 1e-18)) {
-    throw new Error(`joint ${j.name}: it stops turning at ${q[joint.coordinate]} (a screw needs a rotation)`);
-  }
+  if (!(w2 > 1e-18)) return null;
   const r = scale(cross(w, v), 1 / w2);
   const at = jointTransform(j, q);
   const inF: Transform = {

@@ -115,7 +115,7 @@ describe('multibody description', () => {
       const q = Float64Array.from(d.initial);
       q[knee.coordinate] = angle;
       const poses = solveTree(d.tree, q).bodies;
-      const s = screwFrames(tj, knee, q);
+      const s = screwFrames(tj, knee, q)!;
       const a = compose(poseIn(poses, knee.parent), s.frame1);
       const b = compose(poseIn(poses, knee.child), s.frame2);
       let worst = Math.hypot(
@@ -201,6 +201,24 @@ describe('multibody description', () => {
       /body toes_r has no mass and moves \(joint mtp_r\)/,
     );
     expect(() => describeMultibody(model, { hold: ['nope'] })).toThrow(/hold: unknown coordinate nope/);
+    // A knee whose rotations follow knee_angle_r squared: at 0 it does not turn, so it has no screw axis.
+    const square = { type: 'polynomial' as const, coefficients: [1, 0, 0] };
+    const flat: AnyModel = {
+      ...model,
+      joints: model.joints.map((j) =>
+        j.name === 'knee_r' && j.type === 'CustomJoint'
+          ? {
+              ...j,
+              spatialTransform: j.spatialTransform.map((a, i) =>
+                i < 2 ? { ...a, coordinates: ['knee_angle_r'], function: square } : a,
+              ),
+            }
+          : j,
+      ),
+    };
+    expect(() => describeMultibody(flat, { hold: PELVIS, initial: { knee_angle_r: 0 } })).toThrow(
+      /joint knee_r: it does not turn at knee_angle_r = 0 \(its rotations' rates are all 0 there\)/,
+    );
     const coupled: AnyModel = {
       ...model,
       constraints: [
