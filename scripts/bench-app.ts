@@ -2,12 +2,15 @@
 //   navigation start -> first simulation frame on screen (median of several loads),
 //   sustained frames per second with all 92 muscles drawn, and simulated time / wall time.
 // Usage: npx tsx scripts/bench-app.ts [--seconds 10] [--loads 5] [--hash '#target=&pelvis=free&preset=seed']
+//   [--model PATH.osim]   (a loaded model: the file is served beside the build and opened by `model=`, its root held
+//                         unless the hash says pelvis=free; the figures are counted once the model runs)
 // It builds the app into a folder of its own (never dist/, which the e2e suite rebuilds at the same time), starts
 // `vite preview` on it and stops that process (by its own pid) when done.
 
 import { type ChildProcess, spawn, spawnSync } from 'node:child_process';
-import { readdirSync, readFileSync } from 'node:fs';
+import { copyFileSync, existsSync, mkdirSync, readdirSync, readFileSync } from 'node:fs';
 import { cpus, loadavg } from 'node:os';
+import { basename } from 'node:path';
 import { chromium, type Page } from '@playwright/test';
 import { chromiumLaunchOptions } from '../e2e/chromium.ts';
 
@@ -26,9 +29,18 @@ const LOADS = flag('loads', 5);
  * The scene: a moving body (the knee-flexion pattern's right hamstrings, sartorius and gracilis), or `--hash` (e.g.
  * '#target=&pelvis=free&preset=seed': standing under the pose controller).
  */
-const HASH = args.includes('--hash')
+const MODEL = args.includes('--model') ? args[args.indexOf('--model') + 1]! : null;
+if (MODEL !== null && !(MODEL.endsWith('.osim') && existsSync(MODEL)))
+  throw new Error(`--model must name an existing .osim file, got ${MODEL}`);
+/** Where the model is served, relative to the page. */
+const MODEL_URL = MODEL === null ? null : `bench-model/${basename(MODEL)}`;
+const BASE_HASH = args.includes('--hash')
   ? args[args.indexOf('--hash') + 1]!
-  : '#a=semimem_r:0.3,semiten_r:0.3,bifemlh_r:0.3,bifemsh_r:0.3,sar_r:0.5,grac_r:0.5&pelvis=fixed&preset=seed';
+  : MODEL !== null
+    ? '#pelvis=fixed'
+    : '#a=semimem_r:0.3,semiten_r:0.3,bifemlh_r:0.3,bifemsh_r:0.3,sar_r:0.5,grac_r:0.5&pelvis=fixed&preset=seed';
+const HASH =
+  MODEL_URL === null ? BASE_HASH : `${BASE_HASH}${BASE_HASH.length > 1 ? '&' : ''}model=${MODEL_URL}`;
 
 const print = (line: string) => process.stdout.write(`${line}\n`);
 
@@ -109,6 +121,10 @@ async function main(): Promise<void> {
     stdio: 'ignore',
   });
   if (build.status !== 0) throw new Error(`vite build failed (status ${build.status})`);
+  if (MODEL !== null) {
+    mkdirSync(`${OUT_DIR}/bench-model`, { recursive: true });
+    copyFileSync(MODEL, `${OUT_DIR}/${MODEL_URL}`);
+  }
   const server: ChildProcess = spawn(
     'npx',
     ['vite', 'preview', '--outDir', OUT_DIR, '--port', String(PORT), '--bypass-lock'],
@@ -137,6 +153,12 @@ async function main(): Promise<void> {
     // the app drew a new simulation frame (the fps readout's data-frames), not every animation-frame callback.
     // The bone meshes come after the first frame: counted only once they are drawn (or have failed).
     await page.locator('body[data-bones="loaded"], body[data-bones="failed"]').waitFor({ state: 'attached' });
+    if (MODEL !== null) {
+      await page
+        .locator(`body[data-model="${basename(MODEL)}"]`)
+        .waitFor({ state: 'attached', timeout: 60_000 });
+      print(`model: ${basename(MODEL)} (hash ${HASH})`);
+    }
     await page.waitForTimeout(2000);
     const canvas = (await page.evaluate(`(() => {
       const c = document.querySelector('[data-testid="scene"]');

@@ -8,7 +8,7 @@
 // model as each refusal asks and times what runs (a model of the same size, not the model itself): couplers
 // dropped with their dependent coordinates held, a joint the construction refuses held; the muscles run as the
 // file's classes. Prints, never asserts.
-// Usage: npx tsx scripts/bench-model-speed.ts [--seconds S] [--stand-in] [MODEL.json|MODEL.osim ...]
+// Usage: npx tsx scripts/bench-model-speed.ts [--seconds S] [--rounds N] [--stand-in] [MODEL.json|MODEL.osim ...]
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
@@ -29,7 +29,12 @@ const flag = (name: string, fallback: string) => {
 const seconds = Number(flag('seconds', '1'));
 if (!(seconds > 0)) throw new Error(`--seconds must be a positive number, got ${flag('seconds', '')}`);
 const standIn = args.includes('--stand-in');
-const files = args.filter((a, i) => !a.startsWith('--') && args[i - 1] !== '--seconds');
+const rounds = Number(flag('rounds', '3'));
+if (!(Number.isInteger(rounds) && rounds > 0))
+  throw new Error(`--rounds must be a positive integer, got ${flag('rounds', '')}`);
+const files = args.filter(
+  (a, i) => !a.startsWith('--') && args[i - 1] !== '--seconds' && args[i - 1] !== '--rounds',
+);
 const models = files.length
   ? files
   : ['arm26.json', 'subject_walk_scaled.json'].map((f) => here(`../tests/fixtures/opensim/models/${f}`));
@@ -144,16 +149,23 @@ for (const file of models) {
   // Warm-up: V8 optimizes the step's functions over the first few hundred steps (at 0.1 s the timed run still
   // paid for it: its CPU per step was twice the instrumented run's).
   sim.step(Math.max(1, Math.round(0.5 / sim.dt)));
-  const c0 = process.cpuUsage();
-  const t0 = performance.now();
-  sim.step(steps);
-  const wall = (performance.now() - t0) / 1000;
-  const cpu = process.cpuUsage(c0);
-  const cpuSeconds = (cpu.user + cpu.system) / 1e6;
+  // Blocks of `seconds` each: their best and median (a loaded machine slows some blocks, not the code).
+  const blocks: { wall: number; cpu: number }[] = [];
+  for (let b = 0; b < rounds; b++) {
+    const c0 = process.cpuUsage();
+    const t0 = performance.now();
+    sim.step(steps);
+    const cpu = process.cpuUsage(c0);
+    blocks.push({ wall: (performance.now() - t0) / 1000, cpu: (cpu.user + cpu.system) / 1e6 });
+  }
   const simulated = steps * sim.dt;
+  const rtf = (key: 'wall' | 'cpu') => {
+    const r = blocks.map((x) => simulated / x[key]).sort((a, b) => b - a);
+    return `${r[0]!.toFixed(2)} best, ${r[r.length >> 1]!.toFixed(2)} median`;
+  };
   print(
-    `  rtf ${(simulated / wall).toFixed(2)} wall, ${(simulated / cpuSeconds).toFixed(2)} cpu ` +
-      `(${steps} steps of ${sim.dt * 1000} ms, ${((wall / steps) * 1e6).toFixed(0)} us/step wall)`,
+    `  rtf ${rtf('wall')} wall; ${rtf('cpu')} cpu (${rounds} blocks of ${steps} steps of ${sim.dt * 1000} ms; ` +
+      `this process's CPU, its GC and compiler threads included)`,
   );
   // The split, timed apart: the timers' own cost stays out of the real-time factor above.
   instrument(sim);
