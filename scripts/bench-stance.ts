@@ -6,11 +6,11 @@
 // - pushes at the pelvis for 0.1 s from quiet standing, per direction: the largest impulse survived in 2.5 N s
 //   steps (no fall, i.e. COM height above 0.8 of the start's, and the COM back within 5 cm 5 s later);
 // - cost: the control tick (median, p99, in Node) and the whole loop's real-time factor.
-// Run: npx tsx scripts/bench-stance.ts [--seconds 60] [--presets seed,opensim] [--pushes true]
+// Run: npx tsx scripts/bench-stance.ts [--seconds 60] [--presets seed,opensim] [--pushes true] [--balance stance|qp]
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
-import { PoseController } from '../src/control/poseController.ts';
+import { type Balance, PoseController } from '../src/control/poseController.ts';
 import { parseModel } from '../src/model/load.ts';
 import type { Preset } from '../src/model/preset.ts';
 import { Simulation } from '../src/sim/simulation.ts';
@@ -26,6 +26,8 @@ const flag = (name: string, fallback: string) => {
 const SECONDS = Number(flag('seconds', '60'));
 const PRESETS = flag('presets', 'seed,opensim').split(',') as Preset[];
 const PUSHES = flag('pushes', 'true') === 'true';
+const BALANCE = flag('balance', 'stance') as Balance;
+const ONLY = flag('only', 'quiet,free,squat,one,push').split(',');
 const DEG = Math.PI / 180;
 const print = (line: string) => process.stdout.write(`${line}\n`);
 
@@ -48,7 +50,7 @@ async function run(
   timeTicks = false,
 ): Promise<Outcome> {
   const sim = await Simulation.create(model, { preset, pelvis: 'free' });
-  const c = new PoseController(model, sim);
+  const c = new PoseController(model, sim, { balance: BALANCE });
   c.setTargets(targets);
   const com = new Float64Array(6);
   const start = Float64Array.from(sim.centreOfMass(com));
@@ -104,7 +106,7 @@ async function run(
 }
 
 const cm = (m: number) => (100 * m).toFixed(2);
-print(`load_avg_1m=${loadavg()[0]!.toFixed(2)}`);
+print(`load_avg_1m=${loadavg()[0]!.toFixed(2)} balance=${BALANCE}`);
 for (const preset of PRESETS) {
   // Untimed: V8 tiers the controller's and Rapier's code up first (a cold start puts JIT pauses in the p99).
   await run(preset, 5, {});

@@ -25,6 +25,7 @@ import type { Plant } from './plant.ts';
 import { RagdollStatics } from './ragdollStatics.ts';
 import { Stance } from './stance.ts';
 import { DEFAULT_RHO, type StaticOptimizationResult, StaticOptimizer } from './staticOptimization.ts';
+import { DEFAULT_WHOLE_BODY_GAINS, type WholeBodyGains, WholeBodyQP } from './wholeBody.ts';
 
 /** Physics steps per control tick in step(): 4 ms at the default 2 ms step (measured as good as every step). */
 export const DEFAULT_CONTROL_INTERVAL = 2;
@@ -51,13 +52,33 @@ export interface PoseControllerOptions {
   readonly interval?: number;
   /** Active-set iterations per tick (default DEFAULT_TICK_ITERATIONS; Infinity: until converged). */
   readonly tickIterations?: number;
+  /**
+   * With the pelvis free, how the body is balanced: 'stance' (the quasi-static ground forces added to the
+   * joints' hold torques, then static optimisation: stance.ts; the default) or 'qp' (the whole-body QP over
+   * activations and contact forces under the equations of motion: wholeBody.ts).
+   */
+  readonly balance?: Balance;
+  /** The whole-body QP's weights and gains (any subset; the rest from DEFAULT_WHOLE_BODY_GAINS). */
+  readonly wholeBodyGains?: Partial<WholeBodyGains>;
 }
+
+/** The free-pelvis balance: see PoseControllerOptions.balance. */
+export type Balance = 'stance' | 'qp';
+
+/** Active-set iterations one whole-body QP tick may spend (it has 124 unknowns and 33 rows; a warm tick takes a few). */
+export const QP_TICK_ITERATIONS = 60;
+
+/** rad/s: the joint feedback's frequency under the whole-body QP (DEFAULT_GAINS' 15 under the static optimisation). */
+export const QP_JOINT_FREQUENCY = 10;
 
 /** What the last tick did, for readouts and tests (one object per controller, updated by every tick). */
 export interface TickReport {
   /** Simulated time of the tick, s. */
   readonly time: number;
-  /** Static optimisation: iterations, convergence, sum of squared activations, largest torque residual. */
+  /**
+   * Static optimisation: iterations, convergence, sum of squared activations, largest torque residual (N m); under
+   * the whole-body QP the same, its largest residual that of the supporting feet's accelerations (m/s^2, rad/s^2).
+   */
   readonly optimisation: StaticOptimizationResult;
 }
 
@@ -81,6 +102,15 @@ export class PoseController {
   readonly statics: RagdollStatics;
   /** With the pelvis free: the ground forces that hold and steer the body (null with the pelvis fixed). */
   readonly stance: Stance | null;
+  /** With the pelvis free and balance 'qp': the whole-body QP (null otherwise). */
+  readonly wholeBody: WholeBodyQP | null;
+  private readonly accelerations: Float64Array;
+  private readonly unitInertias: Float64Array;
+  private readonly noHold: Float64Array;
+  /** The coordinates the stance leaves to the balance (the supporting ankles), for the QP's weights. */
+  private readonly balanceFree: Uint8Array;
+  private readonly tendonForces: Float64Array;
+  private readonly qpIterations: number;
   private readonly hold: Float64Array;
   /** The targets the joints follow this tick (the stance may hold a lifted leg's back). */
   private readonly effectiveTargets: Float64Array;
@@ -105,6 +135,13 @@ export class PoseController {
   private lastTime = Number.NaN;
   private started = false;
   private report: { time: number; optimisation: StaticOptimizationResult } | null = null;
+  private readonly qpResult: StaticOptimizationResult = {
+    iterations: 0,
+    converged: false,
+    free: 0,
+    maxResidual: 0,
+    sumSquares: 0,
+  };
 
   constructor(
     model: Model,
@@ -119,11 +156,22 @@ export class PoseController {
     this.coordinates = driven.map((c) => c.name);
     this.statics = new RagdollStatics(sim, this.coordinates);
     this.stance = sim.pelvis === 'free' ? new Stance(model, sim, this.statics) : null;
+    this.wholeBody =
+      sim.pelvis === 'free' && options.balance === 'qp'
+        ? new WholeBodyQP(sim, this.statics, { ...DEFAULT_WHOLE_BODY_GAINS, ...options.wholeBodyGains })
+        : null;
     this.effectiveTargets = new Float64Array(this.coordinates.length);
     this.hold = new Float64Array(this.coordinates.length);
     const n = model.muscles.length;
     const m = this.coordinates.length;
-    this.feedback = new JointFeedback(m, { ...DEFAULT_GAINS, ...options.gains });
+    // The whole-body QP follows its targets more gently (its tasks share the accelerations; measured: at 15
+    // rad/s quiet standing chattered, at 10 it stood).
+    const qp = sim.pelvis === 'free' && options.balance === 'qp';
+    this.feedback = new JointFeedback(m, {
+      ...DEFAULT_GAINS,
+      ...(qp ? { frequency: QP_JOINT_FREQUENCY } : {}),
+      ...options.gains,
+    });
     this.interval = Math.max(1, Math.round(options.interval ?? DEFAULT_CONTROL_INTERVAL));
     const iterations = options.tickIterations ?? DEFAULT_TICK_ITERATIONS;
     this.solveOptions = Number.isFinite(iterations)
@@ -151,6 +199,12 @@ export class PoseController {
     this.targetSet = new Uint8Array(m);
     this.gainInertias = new Float64Array(m);
     this.ranges = driven.map((c) => c.range);
+    this.accelerations = new Float64Array(m);
+    this.unitInertias = new Float64Array(m).fill(1);
+    this.noHold = new Float64Array(m);
+    this.balanceFree = new Uint8Array(m);
+    this.tendonForces = new Float64Array(n);
+    this.qpIterations = Number.isFinite(iterations) ? QP_TICK_ITERATIONS : Number.POSITIVE_INFINITY;
   }
 
   /**
@@ -247,12 +301,14 @@ export class PoseController {
       for (let k = 0; k < m; k++) if (this.targetSet[k] !== 1) this.targetValues[k] = st.q[k]!;
       this.feedback.start(st.q);
       this.stance?.start();
+      this.wholeBody?.start();
       this.started = true;
     }
     const now = sim.time;
     const dt = Number.isFinite(this.lastTime) ? Math.max(0, now - this.lastTime) : 0;
     this.lastTime = now;
     const opt = this.optimizer;
+    if (this.wholeBody) return this.tickWholeBody(dt, now);
     let hold = st.holdTorques;
     let targets: Float64Array = this.targetValues;
     if (this.stance) {
@@ -267,8 +323,20 @@ export class PoseController {
     // When the muscles cannot give every torque, the shortfall is shared as accelerations, not as N m: a newton
     // metre missing at the hip rotation (0.06 kg m^2) would spin it, at the hip flexion (3 kg m^2) not.
     for (let k = 0; k < m; k++) opt.rho[k] = DEFAULT_RHO / this.gainInertias[k]!;
-    sim.fiberLengths(this.fiberLengths);
-    sim.activations(this.activations);
+    this.linearForces();
+    opt.momentArms.set(st.momentArms);
+    const result = opt.solve(this.forces, this.excitations, this.solveOptions);
+    sim.setExcitationValues(this.excitations);
+    if (this.report === null) this.report = { time: now, optimisation: result };
+    else this.report.time = now;
+    return this.excitations;
+  }
+
+  /** Every muscle's force linear in activation at its state (this.forces) and its activation bounds. */
+  private linearForces(): void {
+    const opt = this.optimizer;
+    this.sim.fiberLengths(this.fiberLengths);
+    this.sim.activations(this.activations);
     const n = this.params.length;
     const models = this.sim.muscleModels;
     for (let i = 0; i < n; i++) {
@@ -276,9 +344,81 @@ export class PoseController {
       else heldFiberForceAt(this.params[i]!, this.muscleStates, i, this.rules, this.forces, i);
       opt.upper[i] = Math.max(opt.lower[i]!, this.forces.maxActivation[i]!);
     }
-    opt.momentArms.set(st.momentArms);
-    const result = opt.solve(this.forces, this.excitations, this.solveOptions);
-    sim.setExcitationValues(this.excitations);
+  }
+
+  /**
+   * A tick of the whole-body QP (wholeBody.ts): the stance plans the support and where the COM goes (a lifted
+   * leg waits until the COM is over the other foot, both feet loaded meanwhile), the joint feedback gives each
+   * controlled coordinate's wanted acceleration, and the QP the activations.
+   */
+  private tickWholeBody(dt: number, now: number): Float64Array {
+    const st = this.statics;
+    const stance = this.stance!;
+    const wb = this.wholeBody!;
+    if (!this.planned) stance.plan(this.targetValues, this.targetSet);
+    this.planned = true;
+    stance.track();
+    stance.effectiveTargets(this.targetValues, this.effectiveTargets, this.balanceFree);
+    // Unit inertias and no hold torque: the feedback's "torques" are then the wanted accelerations.
+    this.feedback.update(
+      dt,
+      this.effectiveTargets,
+      st.q,
+      st.qdot,
+      this.unitInertias,
+      this.noHold,
+      this.accelerations,
+      this.gainInertias,
+    );
+    this.linearForces();
+    const opt = this.optimizer;
+    const lifted = stance.support !== 'both' && stance.overSupport;
+    const support = !lifted ? 3 : stance.support === 'right' ? 1 : 2;
+    this.sim.forces(this.tendonForces);
+    const solved = wb.solve(
+      this.forces,
+      this.tendonForces,
+      opt.lower,
+      opt.upper,
+      support,
+      stance.comReference,
+      this.accelerations,
+      this.targetSet,
+      this.balanceFree,
+      this.excitations,
+      this.qpIterations,
+    );
+    // The chosen ground forces as the stance's readouts: per-foot shares and the centre of pressure.
+    let total = 0;
+    let cx = 0;
+    let cy = 0;
+    let cz = 0;
+    for (let f = 0; f < 2; f++) {
+      let fy = 0;
+      for (let c = 0; c < 4; c++) {
+        const o = 3 * (4 * f + c);
+        const n = wb.cornerForces[o + 1]!;
+        fy += n;
+        cx += n * stance.soles[12 * f + 3 * c]!;
+        cy += n * stance.soles[12 * f + 3 * c + 1]!;
+        cz += n * stance.soles[12 * f + 3 * c + 2]!;
+      }
+      stance.shares[f] = fy;
+      total += fy;
+    }
+    for (let f = 0; f < 2; f++) stance.shares[f] = total > 0 ? stance.shares[f]! / total : 0;
+    stance.centreOfPressure[0] = total > 0 ? cx / total : stance.com[0]!;
+    stance.centreOfPressure[1] = total > 0 ? cy / total : 0;
+    stance.centreOfPressure[2] = total > 0 ? cz / total : stance.com[2]!;
+    this.sim.setExcitationValues(this.excitations);
+    const result = this.qpResult;
+    result.iterations = solved.iterations;
+    result.converged = solved.converged;
+    result.free = solved.free;
+    let sum = 0;
+    for (let i = 0; i < this.excitations.length; i++) sum += this.excitations[i]! * this.excitations[i]!;
+    result.sumSquares = sum;
+    result.maxResidual = wb.footResidual;
     if (this.report === null) this.report = { time: now, optimisation: result };
     else this.report.time = now;
     return this.excitations;

@@ -227,24 +227,8 @@ export class Stance {
     const plant = this.plant;
     const st = this.statics;
     const g = this.gains;
-    plant.centreOfMass(this.com);
-    plant.bodyVelocities(this.velocities);
-    this.placeSoles();
+    this.track();
     const c = this.com;
-    if (!this.overSupport) {
-      const ex = c[0]! - this.comReference[0]!;
-      const ez = c[2]! - this.comReference[1]!;
-      this.overSupport = hypot2(ex, ez) < OVER_SUPPORT && hypot2(c[3]!, c[5]!) < OVER_SUPPORT_SPEED;
-      if (!this.overSupport && this.problem === null && plant.time - this.shiftStarted > SHIFT_TIMEOUT) {
-        // The ragdoll's feet cannot roll (its subtalar joints are held), so with both soles flat its legs
-        // cannot lean sideways far enough to bring the COM over one foot.
-        this.problem = `cannot bring the centre of mass over the ${this.support} foot to lift the other (${(
-          100 * hypot2(ex, ez)
-        ).toFixed(
-          1,
-        )} cm away after ${SHIFT_TIMEOUT} s): the ragdoll's feet cannot roll sideways (subtalar joints held), so the lifted leg's targets wait`;
-      }
-    }
     const gravity = plant.gravity;
     const mass = plant.spec.totalMass;
     const wc = g.comFrequency;
@@ -318,6 +302,32 @@ export class Stance {
   }
 
   /**
+   * Reads the COM, the bodies' velocities and the soles at this state (statics updated), and whether the COM
+   * has come over the support foot a lift waits for (saying so in `problem` when it does not come in time).
+   */
+  track(): void {
+    const plant = this.plant;
+    plant.centreOfMass(this.com);
+    plant.bodyVelocities(this.velocities);
+    this.placeSoles();
+    const c = this.com;
+    if (!this.overSupport) {
+      const ex = c[0]! - this.comReference[0]!;
+      const ez = c[2]! - this.comReference[1]!;
+      this.overSupport = hypot2(ex, ez) < OVER_SUPPORT && hypot2(c[3]!, c[5]!) < OVER_SUPPORT_SPEED;
+      if (!this.overSupport && this.problem === null && plant.time - this.shiftStarted > SHIFT_TIMEOUT) {
+        // The ragdoll's feet cannot roll (its subtalar joints are held), so with both soles flat its legs
+        // cannot lean sideways far enough to bring the COM over one foot.
+        this.problem = `cannot bring the centre of mass over the ${this.support} foot to lift the other (${(
+          100 * hypot2(ex, ez)
+        ).toFixed(
+          1,
+        )} cm away after ${SHIFT_TIMEOUT} s): the ragdoll's feet cannot roll sideways (subtalar joints held), so the lifted leg's targets wait`;
+      }
+    }
+  }
+
+  /**
    * The pelvis orientation feedback torque (about the COM), into pelvisTorque: roll only. Pitch is left to the
    * COM: with the legs' joints held (or targeted) the pelvis pitches with the ankles, which the COM task
    * positions, and a second pitch task through the same pressure centre fights it. Yaw is the hip rotators'
@@ -358,7 +368,7 @@ export class Stance {
   }
 
   /** The soles' corners and centres in ground from the feet's poses. */
-  private placeSoles(): void {
+  placeSoles(): void {
     const poses = this.statics.bodyPoses;
     const R = this.statics.rotations;
     for (let f = 0; f < 2; f++) {

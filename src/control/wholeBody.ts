@@ -1,0 +1,513 @@
+// The whole-body balance QP: one quadratic programme per control tick over the muscle activations a (92) and
+// the ground forces (a linearised friction cone at each sole corner of each supporting foot: 4 corners x 4
+// pyramid edges, rho >= 0), subject to the whole body's equations of motion with its six pelvis rows
+// (ragdollDynamics.ts):
+//
+//   M nu' + h = tau_passive + sum_i R_i (F_i^0 + a_i F_i^1) + sum_c J_c^T B_c rho_c
+//
+// (R_i: muscle i's moment arms on the controlled coordinates, zero on the pelvis's rows; F^0 + a F^1 its
+// force linear in activation at its fiber state, muscleForce.ts; tau_passive the arms' and neck's springs
+// and dampers). The accelerations are eliminated with the equality, nu' = M^-1 (...), which leaves a dense
+// least-squares problem in (a, rho) with bounds only (Lee, Park & Lee 2014, Locomotion control for
+// many-muscle humanoids, ACM TOG 33(6):218; de Lasa, Mordatch & Hertzmann 2010, Feature-based locomotion
+// controllers, ACM TOG 29(4):131, for the weighted task terms), solved by the project's active-set solver
+// (boxQP.ts, unbounded above for rho):
+//
+//   minimise  1/2 sum a_i^2 + 1/2 w_rho sum rho^2 + 1/2 sum_j W_j (c_j . nu' + beta_j - d_j)^2
+//
+// with the tasks j, each a row c_j of the accelerations, its velocity-product term beta_j and the wanted value
+// d_j: the supporting feet not accelerating (angular and the sole centre's linear, damped toward rest: heavily
+// weighted), the centre of mass's horizontal acceleration toward its reference over the support (a PD law),
+// pelvis and trunk orientation (PD toward their start), and every controlled coordinate's acceleration from
+// jointFeedback.ts (targets: their weight; coordinates without a target: held with a low weight, so the
+// balance chooses them). Row j of A is c_j^T M^-1 times each unknown's generalized force: the rows are
+// solved through M once (G = C M^-1) and dotted with the few coordinates each muscle crosses. Nothing is
+// allocated per tick.
+import { POSE_STRIDE } from '../model/kinematics/layout.ts';
+import { soleOf } from '../model/ragdoll/colliders.ts';
+import { type BoxQPProblem, type BoxQPResult, BoxQPSolver } from './boxQP.ts';
+import type { LinearForces } from './muscleForce.ts';
+import type { Plant } from './plant.ts';
+import { PELVIS_DOFS, RagdollDynamics } from './ragdollDynamics.ts';
+import type { RagdollStatics } from './ragdollStatics.ts';
+
+export interface WholeBodyGains {
+  /** Weights W_j of the tasks (per (m/s^2)^2 or (rad/s^2)^2; an activation squared costs 1). */
+  readonly footWeight: number;
+  readonly comWeight: number;
+  readonly pelvisWeight: number;
+  readonly trunkWeight: number;
+  readonly targetWeight: number;
+  readonly heldWeight: number;
+  /** The supporting ankles' (the COM task positions them, as the stance leaves them free). */
+  readonly freeWeight: number;
+  /** Weight of the ground forces (in units of the body's weight over the contact points), squared. */
+  readonly forceWeight: number;
+  /**
+   * How far a muscle's force goes from its tendon force now toward the activation's held-fiber force within one
+   * tick (1: all the way; the activation and fiber dynamics make it a fraction).
+   */
+  readonly forceResponse: number;
+  /** Weight of each activation's change from the last tick, squared (the muscles follow their excitations late). */
+  readonly smoothWeight: number;
+  /** COM feedback: natural frequency (rad/s) and damping ratio. */
+  readonly comFrequency: number;
+  readonly comDamping: number;
+  /** Pelvis and trunk orientation feedback: natural frequency (rad/s) and damping ratio. */
+  readonly orientationFrequency: number;
+  readonly orientationDamping: number;
+  /**
+   * The share of the pelvis and trunk weights on their pitch (about ground z): a squat or a lean pitches them
+   * (the COM task positions them through the ankles), so pitch is held only loosely.
+   */
+  readonly pitchShare: number;
+  /** 1/s: a supporting foot's velocity is damped toward rest at this rate. */
+  readonly footDamping: number;
+  /** Friction coefficient of the pyramid. */
+  readonly friction: number;
+}
+
+// Chosen by standing runs (scripts/bench-stance.ts --balance qp), not from literature. The friction stays below
+// the plant's 1.0 (src/sim/world.ts FOOT_FRICTION): the pyramid's edges reach mu only along its axes.
+export const DEFAULT_WHOLE_BODY_GAINS: WholeBodyGains = Object.freeze({
+  footWeight: 1e4,
+  comWeight: 1e3,
+  pelvisWeight: 30,
+  trunkWeight: 30,
+  targetWeight: 10,
+  heldWeight: 3,
+  // As held: with the supporting ankles nearly free (0.01) the body sank into a crouch in quiet standing.
+  freeWeight: 3,
+  forceWeight: 1e-3,
+  smoothWeight: 10,
+  forceResponse: 1,
+  comFrequency: 4,
+  comDamping: 1,
+  orientationFrequency: 8,
+  orientationDamping: 1,
+  pitchShare: 0.1,
+  footDamping: 0,
+  friction: 0.8,
+});
+
+/** Iterative refinement steps of the solver's face solves (boxQP.ts: these rows' condition number is ~1e13). */
+const REFINEMENT = 3;
+/** Contact points a foot: the sole's corners. */
+const CORNERS = 4;
+/** Friction pyramid edges a contact point. */
+const EDGES = 4;
+/** Task rows: 6 a supporting foot, 2 for the COM, 3 pelvis, 3 trunk, one a controlled coordinate. */
+const FIXED_ROWS = 12 + 2 + 3 + 3;
+
+export class WholeBodyQP {
+  readonly dynamics: RagdollDynamics;
+  /** Per foot (right, left) and corner: the ground force the last solve chose (3, N). */
+  readonly cornerForces = new Float64Array(2 * CORNERS * 3);
+  /** The generalized accelerations the last solve's activations and ground forces give (M^-1 (...), dof). */
+  readonly accelerations: Float64Array;
+  /** The largest acceleration residual of the supporting feet's rows in the last solve (m/s^2 or rad/s^2). */
+  footResidual = 0;
+  /** Per foot (right, left): whether it was a support (its contacts and no-acceleration rows in the QP). */
+  readonly supporting = new Uint8Array(2);
+  private readonly solver: BoxQPSolver;
+  /**
+   * The last solve's problem as the solver saw it: unknowns z = a - c (the muscles, shifted by the smoothness
+   * centre c: see solve) then the pyramid edges' forces, rows the tasks.
+   */
+  readonly problem: BoxQPProblem;
+  private readonly A: Float64Array;
+  private readonly b: Float64Array;
+  private readonly lower: Float64Array;
+  private readonly upper: Float64Array;
+  private readonly weights: Float64Array;
+  private readonly rho: Float64Array;
+  private readonly x: Float64Array;
+  private readonly centre: Float64Array;
+  private readonly muscles: number;
+  private readonly m: number;
+  /** Controlled coordinate k's generalized speed (dof index). */
+  private readonly controlledDof: Int32Array;
+  /** Per foot: its body and its sole (heel, toe, y, z centre, half width) in the body frame. */
+  private readonly feet: readonly {
+    body: number;
+    x0: number;
+    x1: number;
+    y: number;
+    zc: number;
+    halfWidth: number;
+  }[];
+  /** Task rows c_j (dof each), and G = C M^-1 (rows). */
+  private readonly C: Float64Array;
+  private readonly G: Float64Array;
+  private readonly beta: Float64Array;
+  private readonly desired: Float64Array;
+  private readonly rowWeight: Float64Array;
+  private readonly tau0: Float64Array;
+  private readonly tau: Float64Array;
+  /** Per contact point: its Jacobian (3 x dof), its bias (3) and its foot, corner. */
+  private readonly pointJ: Float64Array;
+  private readonly pointBias = new Float64Array(3);
+  private readonly corners = new Float64Array(3 * 2 * CORNERS);
+  private readonly solePoint = new Float64Array(3);
+  private readonly cornerFoot = new Int32Array(2 * CORNERS);
+  private readonly pelvisReference = new Float64Array(9);
+  private readonly trunkReference = new Float64Array(9);
+  private readonly comScratch = new Float64Array(6);
+  private readonly forceScale: number;
+  private readonly trunk: number;
+
+  constructor(
+    private readonly plant: Plant,
+    private readonly statics: RagdollStatics,
+    readonly gains: WholeBodyGains = DEFAULT_WHOLE_BODY_GAINS,
+  ) {
+    this.dynamics = new RagdollDynamics(plant, statics);
+    const dof = this.dynamics.dof;
+    this.muscles = plant.muscleNames.length;
+    const controlled = statics.coordinates;
+    this.controlledDof = Int32Array.from(controlled, (c) => plant.coordinateNames.indexOf(c));
+    this.m = FIXED_ROWS + controlled.length;
+    const nMax = this.muscles + 2 * CORNERS * EDGES;
+    this.solver = new BoxQPSolver(nMax, this.m);
+    this.solver.refinement = REFINEMENT;
+    this.A = new Float64Array(nMax * this.m);
+    this.b = new Float64Array(this.m);
+    this.lower = new Float64Array(nMax);
+    this.upper = new Float64Array(nMax);
+    this.weights = new Float64Array(nMax);
+    this.rho = new Float64Array(this.m);
+    this.x = new Float64Array(nMax);
+    this.centre = new Float64Array(nMax);
+    this.problem = {
+      n: nMax,
+      m: this.m,
+      A: this.A,
+      b: this.b,
+      lower: this.lower,
+      upper: this.upper,
+      weights: this.weights,
+      rho: this.rho,
+    };
+    this.C = new Float64Array(this.m * dof);
+    this.G = new Float64Array(this.m * dof);
+    this.beta = new Float64Array(this.m);
+    this.desired = new Float64Array(this.m);
+    this.rowWeight = new Float64Array(this.m);
+    this.tau0 = new Float64Array(dof);
+    this.pointJ = new Float64Array(3 * dof);
+    this.accelerations = new Float64Array(dof);
+    this.tau = new Float64Array(dof);
+    this.feet = (['r', 'l'] as const).map((side) => {
+      const s = soleOf(plant.spec, side);
+      return { body: s.body, x0: s.heel, x1: s.toe, y: s.y, zc: s.z, halfWidth: s.halfWidth };
+    });
+    this.forceScale = (plant.spec.totalMass * plant.gravity) / (2 * CORNERS);
+    this.trunk = plant.spec.bodies.findIndex((b) => b.name === 'torso');
+  }
+
+  /** The orientation references from the current state (statics updated): the pelvis and the trunk as they are. */
+  start(): void {
+    this.pelvisReference.set(this.statics.rotations.subarray(0, 9));
+    this.trunkReference.set(this.statics.rotations.subarray(9 * this.trunk, 9 * this.trunk + 9));
+    this.solver.reset();
+  }
+
+  /**
+   * One solve at the current state (statics updated): `support` says which feet bear the body (1 right, 2 left,
+   * 3 both), `comReference` (x, z) where the COM is steered, `accelerations` the wanted accelerations of the
+   * controlled coordinates (statics order), `targeted` which of them have a target (the others are held with
+   * the low weight) and `free` which of them the balance positions alone (the supporting ankles). Muscle bounds in `lower` / `upper`; activations into `out`.
+   */
+  solve(
+    forces: LinearForces,
+    tendonForces: Float64Array,
+    lower: Float64Array,
+    upper: Float64Array,
+    support: number,
+    comReference: Float64Array,
+    accelerations: Float64Array,
+    targeted: Uint8Array,
+    free: Uint8Array,
+    out: Float64Array,
+    maxIterations: number,
+  ): BoxQPResult {
+    const dyn = this.dynamics;
+    const st = this.statics;
+    const g = this.gains;
+    dyn.update();
+    dyn.factor();
+    const dof = dyn.dof;
+    const nm = this.muscles;
+    const C = this.C;
+    C.fill(0);
+    let row = 0;
+    const J = dyn.bodyJacobians;
+    // Supporting feet: angular acceleration and the sole centre's linear acceleration damped toward rest.
+    let contacts = 0;
+    for (let f = 0; f < 2; f++) {
+      this.supporting[f] = (support >> f) & 1;
+      if (this.supporting[f] === 0) continue;
+      const foot = this.feet[f]!;
+      const b = foot.body;
+      for (let a = 0; a < 3; a++) {
+        copyRow(J, 6 * dof * b + a * dof, C, row * dof, dof);
+        this.beta[row] = dyn.bias[6 * b + a]!;
+        this.desired[row] = -g.footDamping * dyn.omega[3 * b + a]!;
+        this.rowWeight[row] = g.footWeight;
+        row++;
+      }
+      this.footPoint(f, 0.5 * (foot.x0 + foot.x1), foot.zc);
+      for (let a = 0; a < 3; a++) {
+        copyRow(this.pointJ, a * dof, C, row * dof, dof);
+        let v = 0;
+        for (let k = 0; k < dof; k++) v += this.pointJ[a * dof + k]! * dyn.nu[k]!;
+        this.beta[row] = this.pointBias[a]!;
+        this.desired[row] = -g.footDamping * v;
+        this.rowWeight[row] = g.footWeight;
+        row++;
+      }
+      for (let i = 0; i < CORNERS; i++) {
+        const x = i === 0 || i === 3 ? foot.x0 : foot.x1;
+        const z = i < 2 ? foot.zc + foot.halfWidth : foot.zc - foot.halfWidth;
+        this.cornerInGround(f, x, z, 3 * contacts);
+        this.cornerFoot[contacts] = f * CORNERS + i;
+        contacts++;
+      }
+    }
+    // The centre of mass, horizontally.
+    const com = this.plant.centreOfMass(this.comScratch);
+    const mass = this.plant.spec.totalMass;
+    const wc = g.comFrequency;
+    for (let a = 0; a < 3; a += 2) {
+      let bias = 0;
+      for (let b = 0; b < this.plant.spec.bodies.length; b++) {
+        const mb = this.plant.spec.bodies[b]!.mass.mass / mass;
+        const o = 6 * dof * b + (3 + a) * dof;
+        const list = dyn.bodyDofs[b]!;
+        for (let t = 0; t < list.length; t++) {
+          const k = list[t]!;
+          C[row * dof + k] = C[row * dof + k]! + mb * J[o + k]!;
+        }
+        bias += mb * dyn.bias[6 * b + 3 + a]!;
+      }
+      const ref = comReference[a === 0 ? 0 : 1]!;
+      this.beta[row] = bias;
+      this.desired[row] = wc * wc * (ref - com[a]!) - 2 * g.comDamping * wc * com[3 + a]!;
+      this.rowWeight[row] = g.comWeight;
+      row++;
+    }
+    // Pelvis and trunk orientation.
+    const wo = g.orientationFrequency;
+    for (let which = 0; which < 2; which++) {
+      const body = which === 0 ? 0 : this.trunk;
+      const reference = which === 0 ? this.pelvisReference : this.trunkReference;
+      const weight = which === 0 ? g.pelvisWeight : g.trunkWeight;
+      const R = st.rotations;
+      const r = 9 * body;
+      for (let a = 0; a < 3; a++) {
+        copyRow(J, 6 * dof * body + a * dof, C, row * dof, dof);
+        // Orientation error: 1/2 sum over columns of R_i x Rref_i (small-angle rotation vector, ground).
+        const a1 = (a + 1) % 3;
+        const a2 = (a + 2) % 3;
+        let e = 0;
+        for (let col = 0; col < 3; col++) {
+          e +=
+            R[r + 3 * a1 + col]! * reference[3 * a2 + col]! - R[r + 3 * a2 + col]! * reference[3 * a1 + col]!;
+        }
+        this.beta[row] = dyn.bias[6 * body + a]!;
+        this.desired[row] = wo * wo * 0.5 * e - 2 * g.orientationDamping * wo * dyn.omega[3 * body + a]!;
+        this.rowWeight[row] = a === 2 ? g.pitchShare * weight : weight;
+        row++;
+      }
+    }
+    // The controlled coordinates.
+    for (let k = 0; k < this.controlledDof.length; k++) {
+      C[row * dof + this.controlledDof[k]!] = 1;
+      this.beta[row] = 0;
+      this.desired[row] = accelerations[k]!;
+      this.rowWeight[row] = free[k] === 1 ? g.freeWeight : targeted[k] === 1 ? g.targetWeight : g.heldWeight;
+      row++;
+    }
+    const m = row;
+    // G = C M^-1, row by row (M symmetric).
+    for (let j = 0; j < m; j++) dyn.solve(C, j * dof, this.G, j * dof);
+    // The known generalized forces: passive joints, the muscles' passive force, less h.
+    const tau0 = this.tau0;
+    const nc = st.coordinates.length;
+    for (let k = 0; k < dof; k++) tau0[k] = dyn.passive[k]! - dyn.h[k]!;
+    const arms = st.momentArms;
+    const kappa = g.forceResponse;
+    for (let i = 0; i < nm; i++) {
+      const p = (1 - kappa) * tendonForces[i]! + kappa * forces.passive[i]!;
+      if (p === 0) continue;
+      for (let k = 0; k < nc; k++) {
+        const r = arms[i * nc + k]!;
+        if (r !== 0) tau0[this.controlledDof[k]!] = tau0[this.controlledDof[k]!]! + r * p;
+      }
+    }
+    const G = this.G;
+    const A = this.A;
+    const b = this.b;
+    for (let j = 0; j < m; j++) {
+      let s = 0;
+      for (let k = 0; k < dof; k++) s += G[j * dof + k]! * tau0[k]!;
+      b[j] = this.desired[j]! - this.beta[j]! - s;
+      this.rho[j] = this.rowWeight[j]!;
+    }
+    // Muscles: column i = G R_i F_i^1.
+    for (let i = 0; i < nm; i++) {
+      const gain = kappa * forces.gain[i]!;
+      const col = i * m;
+      for (let j = 0; j < m; j++) A[col + j] = 0;
+      if (gain !== 0) {
+        for (let k = 0; k < nc; k++) {
+          const r = arms[i * nc + k]! * gain;
+          if (r === 0) continue;
+          const d = this.controlledDof[k]!;
+          for (let j = 0; j < m; j++) A[col + j] = A[col + j]! + G[j * dof + d]! * r;
+        }
+      }
+      this.lower[i] = lower[i]!;
+      this.upper[i] = upper[i]!;
+      this.weights[i] = 1;
+    }
+    // Contacts: column (point, edge) = G J_p^T (n + mu t_e) times the force scale.
+    const mu = g.friction;
+    for (let c = 0; c < contacts; c++) {
+      const f = (this.cornerFoot[c]! / CORNERS) | 0;
+      const body = this.feet[f]!.body;
+      this.pointJ.fill(0);
+      dyn.pointJacobian(
+        body,
+        this.corners[3 * c]!,
+        this.corners[3 * c + 1]!,
+        this.corners[3 * c + 2]!,
+        this.pointJ,
+        this.pointBias,
+        0,
+      );
+      for (let e = 0; e < EDGES; e++) {
+        const bx = e === 0 ? mu : e === 1 ? -mu : 0;
+        const bz = e === 2 ? mu : e === 3 ? -mu : 0;
+        const v = nm + EDGES * c + e;
+        const col = v * m;
+        for (let j = 0; j < m; j++) {
+          let s = 0;
+          const list = dyn.bodyDofs[body]!;
+          for (let q = 0; q < list.length; q++) {
+            const k = list[q]!;
+            const t = bx * this.pointJ[k]! + this.pointJ[dof + k]! + bz * this.pointJ[2 * dof + k]!;
+            s += G[j * dof + k]! * t;
+          }
+          A[col + j] = s * this.forceScale;
+        }
+        this.lower[v] = 0;
+        this.upper[v] = Number.POSITIVE_INFINITY;
+        this.weights[v] = g.forceWeight;
+      }
+    }
+    const n = nm + EDGES * contacts;
+    // Effort and smoothness, a^2 + w_s (a - a_last)^2 = (1 + w_s) (a - c)^2 + const with c = w_s a_last / (1 + w_s):
+    // the solver's form in z = a - c (b less A c, the bounds shifted by c).
+    const ws = g.smoothWeight;
+    const centre = this.centre;
+    for (let i = 0; i < nm; i++) {
+      const c = (ws * out[i]!) / (1 + ws);
+      centre[i] = c;
+      this.weights[i] = 1 + ws;
+      this.lower[i] = this.lower[i]! - c;
+      this.upper[i] = this.upper[i]! - c;
+      if (c === 0) continue;
+      for (let j = 0; j < m; j++) b[j] = b[j]! - A[i * m + j]! * c;
+    }
+    // A is stored by unknowns with stride m, the rows used this tick (fewer while one foot is lifted).
+    const problem = this.problem as { n: number; m: number };
+    problem.n = n;
+    problem.m = m;
+    const x = this.x;
+    const result = this.solver.solve(this.problem, x, { maxIterations });
+    // The feet's rows come first (6 a supporting foot); x still holds z = a - c here.
+    let footResidual = 0;
+    for (let j = 0; j < (6 * contacts) / CORNERS; j++) {
+      let r = -b[j]!;
+      for (let i = 0; i < n; i++) r += A[i * m + j]! * x[i]!;
+      footResidual = Math.max(footResidual, Math.abs(r));
+    }
+    this.footResidual = footResidual;
+    for (let i = 0; i < nm; i++) {
+      x[i] = x[i]! + centre[i]!;
+      out[i] = x[i]!;
+    }
+    // The ground forces chosen, per corner, and the accelerations: M^-1 (tau0 + sum_i R_i F_i^1 a_i + J^T f).
+    this.cornerForces.fill(0);
+    const tau = this.tau;
+    tau.set(tau0);
+    for (let i = 0; i < nm; i++) {
+      const t = kappa * forces.gain[i]! * x[i]!;
+      if (t === 0) continue;
+      for (let k = 0; k < nc; k++) {
+        const r = arms[i * nc + k]!;
+        if (r !== 0) tau[this.controlledDof[k]!] = tau[this.controlledDof[k]!]! + r * t;
+      }
+    }
+    for (let c = 0; c < contacts; c++) {
+      const o = 3 * this.cornerFoot[c]!;
+      for (let e = 0; e < EDGES; e++) {
+        const r = x[nm + EDGES * c + e]! * this.forceScale;
+        this.cornerForces[o] = this.cornerForces[o]! + r * (e === 0 ? mu : e === 1 ? -mu : 0);
+        this.cornerForces[o + 1] = this.cornerForces[o + 1]! + r;
+        this.cornerForces[o + 2] = this.cornerForces[o + 2]! + r * (e === 2 ? mu : e === 3 ? -mu : 0);
+      }
+      const cf = this.cornerForces;
+      const body = this.feet[(this.cornerFoot[c]! / CORNERS) | 0]!.body;
+      this.pointJ.fill(0);
+      dyn.pointJacobian(
+        body,
+        this.corners[3 * c]!,
+        this.corners[3 * c + 1]!,
+        this.corners[3 * c + 2]!,
+        this.pointJ,
+        this.pointBias,
+        0,
+      );
+      const list = dyn.bodyDofs[body]!;
+      for (let q = 0; q < list.length; q++) {
+        const k = list[q]!;
+        tau[k] =
+          tau[k]! +
+          this.pointJ[k]! * cf[o]! +
+          this.pointJ[dof + k]! * cf[o + 1]! +
+          this.pointJ[2 * dof + k]! * cf[o + 2]!;
+      }
+    }
+    dyn.solve(tau, 0, this.accelerations, 0);
+    return result;
+  }
+
+  /** The point (x, y_sole, z) of foot f's body frame in ground, with its Jacobian and bias (pointJ, pointBias). */
+  private footPoint(f: number, x: number, z: number): void {
+    const p = this.solePoint;
+    this.cornerInGround(f, x, z, 0, p);
+    this.pointJ.fill(0);
+    this.dynamics.pointJacobian(this.feet[f]!.body, p[0]!, p[1]!, p[2]!, this.pointJ, this.pointBias, 0);
+  }
+
+  /** The sole point (x, z) of foot f in ground into out[at..at+2] (default: the corners array). */
+  private cornerInGround(f: number, x: number, z: number, at: number, out = this.corners): void {
+    const foot = this.feet[f]!;
+    const poses = this.statics.bodyPoses;
+    const R = this.statics.rotations;
+    const k = POSE_STRIDE * foot.body;
+    const r = 9 * foot.body;
+    const y = foot.y;
+    out[at] = poses[k]! + R[r]! * x + R[r + 1]! * y + R[r + 2]! * z;
+    out[at + 1] = poses[k + 1]! + R[r + 3]! * x + R[r + 4]! * y + R[r + 5]! * z;
+    out[at + 2] = poses[k + 2]! + R[r + 6]! * x + R[r + 7]! * y + R[r + 8]! * z;
+  }
+}
+
+export { PELVIS_DOFS };
+
+function copyRow(src: Float64Array, from: number, dst: Float64Array, to: number, n: number): void {
+  for (let k = 0; k < n; k++) dst[to + k] = src[from + k]!;
+}
