@@ -7,6 +7,7 @@
 //   steps (no fall, i.e. COM height above 0.8 of the start's, and the COM back within 5 cm 5 s later);
 // - cost: the control tick (median, p99, in Node) and the whole loop's real-time factor.
 // Run: npx tsx scripts/bench-stance.ts [--seconds 60] [--presets seed,opensim] [--pushes true] [--balance stance|qp]
+//   [--only quiet,free,squat,one,push]
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
@@ -110,26 +111,34 @@ print(`load_avg_1m=${loadavg()[0]!.toFixed(2)} balance=${BALANCE}`);
 for (const preset of PRESETS) {
   // Untimed: V8 tiers the controller's and Rapier's code up first (a cold start puts JIT pauses in the p99).
   await run(preset, 5, {});
-  const quiet = await run(preset, SECONDS, {}, undefined, true);
-  print(
-    `${preset} quiet ${SECONDS} s: fell=${quiet.fell ?? 'no'} drift=${cm(quiet.drift)} cm sway_rms=${cm(quiet.sway)} cm tick_median=${quiet.tickMedianUs.toFixed(0)} us tick_p99=${quiet.tickP99Us.toFixed(0)} us rtf(with tick timing)=${quiet.rtf.toFixed(2)}`,
-  );
-  const free = await run(preset, 20, {});
-  print(`${preset} quiet 20 s, loop untimed: rtf=${free.rtf.toFixed(2)}`);
-  const squat = await run(preset, 10, {
-    hip_flexion_r: 45 * DEG,
-    hip_flexion_l: 45 * DEG,
-    knee_angle_r: -60 * DEG,
-    knee_angle_l: -60 * DEG,
-  });
-  print(
-    `${preset} squat 10 s: fell=${squat.fell ?? 'no'} worst_last_1s=${squat.worst.toFixed(2)} deg drift=${cm(squat.drift)} cm`,
-  );
-  const one = await run(preset, 10, { hip_flexion_r: 45 * DEG, knee_angle_r: -60 * DEG });
-  print(
-    `${preset} single leg 10 s: fell=${one.fell ?? 'no'} worst_last_1s=${one.worst.toFixed(2)} deg problem=${one.problem ?? 'none'}`,
-  );
-  if (!PUSHES) continue;
+  if (ONLY.includes('quiet')) {
+    const quiet = await run(preset, SECONDS, {}, undefined, true);
+    print(
+      `${preset} quiet ${SECONDS} s: fell=${quiet.fell ?? 'no'} drift=${cm(quiet.drift)} cm sway_rms=${cm(quiet.sway)} cm tick_median=${quiet.tickMedianUs.toFixed(0)} us tick_p99=${quiet.tickP99Us.toFixed(0)} us rtf(with tick timing)=${quiet.rtf.toFixed(2)}`,
+    );
+  }
+  if (ONLY.includes('free')) {
+    const free = await run(preset, 20, {});
+    print(`${preset} quiet 20 s, loop untimed: rtf=${free.rtf.toFixed(2)}`);
+  }
+  if (ONLY.includes('squat')) {
+    const squat = await run(preset, 10, {
+      hip_flexion_r: 45 * DEG,
+      hip_flexion_l: 45 * DEG,
+      knee_angle_r: -60 * DEG,
+      knee_angle_l: -60 * DEG,
+    });
+    print(
+      `${preset} squat 10 s: fell=${squat.fell ?? 'no'} worst_last_1s=${squat.worst.toFixed(2)} deg drift=${cm(squat.drift)} cm`,
+    );
+  }
+  if (ONLY.includes('one')) {
+    const one = await run(preset, 10, { hip_flexion_r: 45 * DEG, knee_angle_r: -60 * DEG });
+    print(
+      `${preset} single leg 10 s: fell=${one.fell ?? 'no'} worst_last_1s=${one.worst.toFixed(2)} deg problem=${one.problem ?? 'none'}`,
+    );
+  }
+  if (!PUSHES || !ONLY.includes('push')) continue;
   for (const [name, dir] of [
     ['forward', [1, 0, 0]],
     ['backward', [-1, 0, 0]],
