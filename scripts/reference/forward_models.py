@@ -86,6 +86,10 @@ CASES = [
      "initial": {"hip_flexion_r": 1.5707963267948966, "hip_flexion_l": 1.5707963267948966,
                  "knee_angle_r": 1.5707963267948966, "knee_angle_l": 1.5707963267948966},
      "excitations": {"recfem_r": 0.2, "vasint_r": 0.2, "vaslat_r": 0.2, "vasmed_r": 0.2}},
+    # Standing legs, the right quadriceps: the knee goes past its range's bound at 0 to -44 deg (OpenSim's forward
+    # dynamics does not hold `clamped`), where the walker knee's polynomials run on.
+    {"name": "walk_quadriceps", "core": WALK, "model": "subject_walk_scaled.osim", "locked": WALK_LOCKED,
+     "excitations": {"recfem_r": 0.3, "vasint_r": 0.3, "vaslat_r": 0.3, "vasmed_r": 0.3}},
     # Standing legs: hamstrings and calf of the left leg, hip flexor and extensor of the right.
     {"name": "walk_hamstrings_calf", "core": WALK, "model": "subject_walk_scaled.osim", "locked": WALK_LOCKED,
      "excitations": {"bflh_l": 0.3, "semimem_l": 0.3, "semiten_l": 0.3, "gasmed_l": 0.3, "soleus_l": 0.3,

@@ -57,6 +57,9 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boo
   // right quadriceps lifting the shank from 90 to 60 deg of knee flexion: worst knee L 0.112 deg (without the
   // patella's load carried to the knee through the coupler the knees were 6.9 and 6.0 deg off, the squat 2.8).
   walk_seated_quadriceps: { deg: 0.15, mm: 0, unclamped: true },
+  // Standing legs, the right quadriceps: the knee past its range to -44 deg, as OpenSim's goes (its polynomials
+  // run on there): worst hip rotation L, 0.32 deg.
+  walk_quadriceps: { deg: 0.4, mm: 0, unclamped: true },
   // Standing legs, hamstrings and calf L, hip muscles R: worst hip rotation L, 1.39 deg.
   walk_hamstrings_calf: { deg: 1.5, mm: 0, unclamped: true },
 };
