@@ -1,14 +1,16 @@
 // Any OpenSim model in the browser: arm26 and three of its meshes picked with the model file button runs on
 // the page (its own panel, readouts and bodies), its biceps flex its elbow; a broken file dropped on the page
 // gets the reader's message and arm26 runs on; a link's model= opens it by URL, a URL that fails is said; back
-// to gait2392; on a phone the model file row is inset and 44 px tall.
+// to gait2392; a link's excitations drive its model; gait2354 by link with pelvis=free lands on the ground and its
+// Root fixed goes into the link; on a phone the model file row is inset and 44 px tall.
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { expect, type Page, test } from '@playwright/test';
-import { coordinate, open, simStep } from './helpers.ts';
+import { coordinate, open, simStep, value } from './helpers.ts';
 
 const fixture = (p: string) => fileURLToPath(new URL(`./fixtures/arm26/${p}`, import.meta.url));
 const ARM26 = fixture('arm26.osim');
+const GAIT2354 = fileURLToPath(new URL('./fixtures/gait2354/gait2354_simbody.osim', import.meta.url));
 const MESHES = ['arm_r_humerus.vtp', 'arm_r_ulna.vtp', 'arm_r_radius.vtp'].map((m) =>
   fixture(`Geometry/${m}`),
 );
@@ -131,6 +133,35 @@ test('model=<url> opens a model by URL with its meshes beside it; a URL that fai
   // A slider moved is in the link, by muscle name, in the model's order.
   await fullExcitation(page, 'TRIlat');
   await expect(page).toHaveURL(/#a=TRIlat:1,BIClong:1,BICshort:1&/);
+});
+
+test('a floating model by link with pelvis=free lands on the ground; its Root fixed is in the link and holds it', async ({
+  page,
+}) => {
+  await page.route('**/models/gait2354_simbody.osim', (route) =>
+    route.fulfill({ path: GAIT2354, contentType: 'text/xml' }),
+  );
+  // No meshes: its bodies are drawn as their inertia ellipsoids.
+  await page.route(/\/models\/.*\.vtp$/, (route) => route.fulfill({ status: 404 }));
+  await open(page, '#pelvis=free&model=models%2Fgait2354_simbody.osim');
+  await expect(page.getByTestId('model-status')).toContainText(
+    'gait2354_simbody.osim: 12 bodies, 54 muscles',
+  );
+  // Meshes its server does not have (404) are not supplied, not failures.
+  await expect(page.getByTestId('model-status')).toContainText('meshes drawn: 0, 19 not supplied');
+  const ty = () => value(page, '[data-testid="model-readouts"] [data-coordinate="pelvis_ty"]');
+  // After 0.5 s a free fall would have taken the pelvis from 0.95 m to -0.28 m; the ground (under the feet, at
+  // -0.064 m) holds the body, which collapses onto it.
+  await expect.poll(() => simStep(page), { timeout: 30_000 }).toBeGreaterThan(250);
+  expect(await ty()).toBeGreaterThan(-0.064);
+  expect(await ty()).toBeLessThan(0.95);
+  await page
+    .locator('[data-testid="model-panel"] .lil-controller')
+    .filter({ hasText: 'Root' })
+    .locator('select')
+    .selectOption('fixed');
+  await expect(page).toHaveURL(/#pelvis=fixed&preset=seed&model=models%2Fgait2354_simbody\.osim$/);
+  await expect.poll(ty, { timeout: 20_000 }).toBe(0.95);
 });
 
 test.describe('phone', () => {

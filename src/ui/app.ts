@@ -98,7 +98,7 @@ export class App {
   /** The files of the model the worker was last asked to open (its text, its meshes by base name). */
   private pendingModel: {
     readonly text: string;
-    readonly meshes: ReadonlyMap<string, () => Promise<Uint8Array>>;
+    readonly meshes: ReadonlyMap<string, () => Promise<Uint8Array | null>>;
   } | null = null;
   /** The loaded model while one runs (null: gait2392 on the ragdoll). */
   private loaded: {
@@ -653,8 +653,10 @@ export class App {
     }
     const name = baseName(base.pathname) || url;
     this.loader.say(`Fetching ${url}…`);
+    // A mesh that is not there (404) is not supplied; any other failure is said.
     const bytes = async (u: URL) => {
       const r = await fetch(u);
+      if (r.status === 404) return null;
       if (!r.ok) throw new Error(`${u.href}: HTTP ${r.status}`);
       return new Uint8Array(await r.arrayBuffer());
     };
@@ -675,7 +677,8 @@ export class App {
           const meshes = new Map(
             named.map((n) => [
               n,
-              () => bytes(new URL(`Geometry/${n}`, base)).catch(() => bytes(new URL(n, base))),
+              async () =>
+                (await bytes(new URL(`Geometry/${n}`, base)).catch(() => null)) ?? bytes(new URL(n, base)),
             ]),
           );
           this.sendModel(text, name, meshes);
@@ -691,7 +694,7 @@ export class App {
   private sendModel(
     text: string,
     name: string,
-    meshes: ReadonlyMap<string, () => Promise<Uint8Array>>,
+    meshes: ReadonlyMap<string, () => Promise<Uint8Array | null>>,
   ): void {
     if (text.length > MAX_MODEL_CHARS) {
       this.loader.say(

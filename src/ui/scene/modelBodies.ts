@@ -81,7 +81,8 @@ export interface ModelBodiesResult {
 export async function modelBodies(
   osim: string,
   info: ModelInfo,
-  files: ReadonlyMap<string, () => Promise<Uint8Array>>,
+  /** A mesh file's bytes by base name; null: not there (a URL that answered 404), counted as not supplied. */
+  files: ReadonlyMap<string, () => Promise<Uint8Array | null>>,
 ): Promise<ModelBodiesResult> {
   const meshes: BoneMesh[] = [];
   const drawn: string[] = [];
@@ -93,7 +94,7 @@ export async function modelBodies(
   } catch (e) {
     failed.push(`the model's meshes: ${e instanceof Error ? e.message : String(e)}`);
   }
-  const parsed = new Map<string, Promise<TriMesh>>();
+  const parsed = new Map<string, Promise<TriMesh | null>>();
   for (const m of attached) {
     const key = baseName(m.file);
     const read = files.get(key);
@@ -101,16 +102,20 @@ export async function modelBodies(
       missing.push(m.file);
       continue;
     }
-    let mesh: TriMesh;
+    let mesh: TriMesh | null;
     try {
       if (!parsed.has(key))
         parsed.set(
           key,
-          read().then((bytes) => readMeshFile(m.file, bytes)),
+          read().then((bytes) => (bytes === null ? null : readMeshFile(m.file, bytes))),
         );
       mesh = await parsed.get(key)!;
     } catch (e) {
       failed.push(e instanceof Error ? e.message : String(e));
+      continue;
+    }
+    if (mesh === null) {
+      missing.push(m.file);
       continue;
     }
     const placed = placeMesh(mesh, m.scale, m.offset);

@@ -54,9 +54,11 @@ describe('inertia ellipsoid', () => {
 describe('modelBodies', () => {
   it('draws the supplied meshes on their bodies and an ellipsoid on a body with mass and no mesh', async () => {
     const info = modelInfo(readModelText(ARM26, 'arm26.osim'), 'arm26.osim', null, []);
-    const files = new Map([
+    const files = new Map<string, () => Promise<Uint8Array | null>>([
       ['arm_r_humerus.vtp', async () => new Uint8Array(readFileSync(fixture('Geometry/arm_r_humerus.vtp')))],
       ['arm_r_ulna.vtp', async () => new TextEncoder().encode('not a vtp')],
+      // A URL that answered 404: not supplied, not a failure.
+      ['arm_r_radius.vtp', async () => null],
     ]);
     const r = await modelBodies(ARM26, info, files);
     expect(r.drawn).toEqual(['arm_r_humerus.vtp']);
