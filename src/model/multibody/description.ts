@@ -505,7 +505,11 @@ export interface ScrewFrames {
  * pitch w.v / |w|^2); frame1 in the parent body, frame2 the same frame in the child body, so the two coincide
  * at q and the engine's angle from there is |w| dq. Null where the joint stops turning (w = 0): no axis.
  */
-export function screwFrames(j: CompiledJoint, joint: MultibodyJoint, q: ArrayLike<number>): ScrewFrames | null {
+export function screwFrames(
+  j: CompiledJoint,
+  joint: MultibodyJoint,
+  q: ArrayLike<number>,
+): ScrewFrames | null {
   const { angular: w, linear: v } = jointRates(j, q, joint.coordinate);
   const w2 = w.x * w.x + w.y * w.y + w.z * w.z;
   if (!(w2 > 1e-18)) return null;
