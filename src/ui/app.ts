@@ -634,7 +634,7 @@ export class App {
       `Opening ${file.name}…${sorted.problems.length > 0 ? ` (${sorted.problems.join('; ')})` : ''}`,
     );
     // The link cannot hold a local file.
-    this.state = { ...this.state, model: null };
+    this.state = { ...this.state, model: null, controls: {} };
     this.writeUrl();
     file.text().then(
       (text) => this.sendModel(text, file.name, meshes),
@@ -705,7 +705,8 @@ export class App {
     }
     this.pendingModel = { text, meshes };
     // A link's model starts with the link's excitations (the worker says which muscles it lacks).
-    const excitations = this.state.model !== null ? this.state.excitations : {};
+    const excitations =
+      this.state.model !== null ? { ...this.state.excitations, ...this.state.controls } : {};
     this.client.send({ type: 'openModel', text, name, pelvis: this.state.pelvis, excitations });
   }
 
@@ -713,7 +714,11 @@ export class App {
   private onModel(info: ModelInfo | null): void {
     // A restart of the open model (no files pending) keeps its sliders.
     const before = this.loaded
-      ? { excitations: this.loaded.panel.excitations(), ragdollPelvis: this.loaded.ragdollPelvis }
+      ? {
+          excitations: this.loaded.panel.excitations(),
+          controls: this.loaded.panel.controls(),
+          ragdollPelvis: this.loaded.ragdollPelvis,
+        }
       : null;
     this.loaded?.panel.dispose();
     this.loaded?.readouts?.element.remove();
@@ -740,40 +745,63 @@ export class App {
         : linked
           ? Object.fromEntries(Object.entries(this.state.excitations).filter(([m]) => known.has(m)))
           : {};
-    if (linked && Object.keys(initial).length !== Object.keys(this.state.excitations).length) {
-      this.state = { ...this.state, excitations: initial };
+    const actuators = new Set(info.actuators.map((a) => a.name));
+    const initialControls =
+      pending === null && before !== null
+        ? before.controls
+        : linked
+          ? Object.fromEntries(Object.entries(this.state.controls).filter(([a]) => actuators.has(a)))
+          : {};
+    if (
+      linked &&
+      (Object.keys(initial).length !== Object.keys(this.state.excitations).length ||
+        Object.keys(initialControls).length !== Object.keys(this.state.controls).length)
+    ) {
+      this.state = { ...this.state, excitations: initial, controls: initialControls };
       this.writeUrl();
     }
-    const panel = new ModelPanel(this.el.panel, info, initial, {
-      excitations: (values) => {
-        this.client.send({ type: 'setExcitations', excitations: values });
-        if (this.state.model !== null) {
-          this.state = { ...this.state, excitations: { ...values } };
-          this.writeUrl();
-        }
+    const panel = new ModelPanel(
+      this.el.panel,
+      info,
+      initial,
+      {
+        excitations: (values) => {
+          this.client.send({ type: 'setExcitations', excitations: values });
+          if (this.state.model !== null) {
+            this.state = { ...this.state, excitations: { ...values } };
+            this.writeUrl();
+          }
+        },
+        controls: (values) => {
+          this.client.send({ type: 'setControls', controls: values });
+          if (this.state.model !== null) {
+            this.state = { ...this.state, controls: { ...values } };
+            this.writeUrl();
+          }
+        },
+        select: (name) => this.select(this.names.indexOf(name)),
+        pause: (paused) => this.client.send({ type: 'pause', paused }),
+        restart: () => this.restartModel(),
+        pelvis: (mode) => {
+          if (this.loaded) this.loaded.pelvis = mode;
+          if (this.state.model !== null) {
+            this.state = { ...this.state, pelvis: mode };
+            this.writeUrl();
+          }
+          this.restartModel();
+        },
+        close: () => {
+          this.client.send({ type: 'closeModel' });
+          if (this.state.model !== null) {
+            // gait2392 runs on as it was held: without excitations (a model link gave it none), its own pelvis.
+            const pelvis = this.loaded?.ragdollPelvis ?? this.state.pelvis;
+            this.state = { ...this.state, model: null, excitations: {}, controls: {}, pelvis };
+            this.writeUrl();
+          }
+        },
       },
-      controls: (values) => this.client.send({ type: 'setControls', controls: values }),
-      select: (name) => this.select(this.names.indexOf(name)),
-      pause: (paused) => this.client.send({ type: 'pause', paused }),
-      restart: () => this.restartModel(),
-      pelvis: (mode) => {
-        if (this.loaded) this.loaded.pelvis = mode;
-        if (this.state.model !== null) {
-          this.state = { ...this.state, pelvis: mode };
-          this.writeUrl();
-        }
-        this.restartModel();
-      },
-      close: () => {
-        this.client.send({ type: 'closeModel' });
-        if (this.state.model !== null) {
-          // gait2392 runs on as it was held: without excitations (a model link gave it none), its own pelvis.
-          const pelvis = this.loaded?.ragdollPelvis ?? this.state.pelvis;
-          this.state = { ...this.state, model: null, excitations: {}, pelvis };
-          this.writeUrl();
-        }
-      },
-    });
+      initialControls,
+    );
     this.panel.setHidden(true);
     this.loaded = {
       info,

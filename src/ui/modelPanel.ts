@@ -86,6 +86,8 @@ export class ModelPanel {
     readonly info: ModelInfo,
     excitations: Readonly<Record<string, number>>,
     private readonly actions: ModelPanelActions,
+    /** The actuators' controls at the start (multiples of their optimal force; others 0). */
+    controls: Readonly<Record<string, number>> = {},
   ) {
     this.gui = new GUI({ container, title: `Model: ${info.name || 'unnamed'}`, injectStyles: false });
     this.gui.domElement.dataset.testid = 'model-panel';
@@ -120,7 +122,7 @@ export class ModelPanel {
         // The slider spans the control bounds times the optimal force (unbounded: one optimal force each way).
         const lo = (a.minControl ?? -1) * a.optimalForce;
         const hi = (a.maxControl ?? 1) * a.optimalForce;
-        this.torques[a.name] = Math.min(hi, Math.max(lo, 0));
+        this.torques[a.name] = Math.min(hi, Math.max(lo, (controls[a.name] ?? 0) * a.optimalForce));
         const unit = translational.has(a.coordinate) ? 'N' : 'N m';
         const c = folder
           .add(this.torques, a.name, lo, hi, (hi - lo) / 200)

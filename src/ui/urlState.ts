@@ -63,6 +63,11 @@ export interface UrlState {
    * server that allows CORS; its meshes fetched beside it), or null. A dropped local file is not in the link.
    */
   readonly model: string | null;
+  /**
+   * With `model`: its CoordinateActuators' controls by name (`u=name:control,...`, multiples of each one's optimal
+   * force; the worker holds them within their control bounds), non-zero ones. Without a model there are none.
+   */
+  readonly controls: Readonly<Record<string, number>>;
 }
 
 export const DEFAULT_STATE: UrlState = Object.freeze({
@@ -79,6 +84,7 @@ export const DEFAULT_STATE: UrlState = Object.freeze({
   colourScale: 'seed',
   motion: null,
   model: null,
+  controls: Object.freeze({}),
 });
 
 export interface Decoded {
@@ -102,6 +108,7 @@ const KEYS = [
   'view',
   'motion',
   'model',
+  'u',
 ] as const;
 type Key = (typeof KEYS)[number];
 
@@ -176,6 +183,7 @@ export function decodeHash(
   let colourScale: ColourScale = DEFAULT_STATE.colourScale;
   let motion: string | null = null;
   let model: string | null = null;
+  let controls: Record<string, number> = {};
 
   for (const raw of text.split('&')) {
     if (raw === '') continue;
@@ -240,6 +248,13 @@ export function decodeHash(
       case 'model':
         model = decodeMotionUrl(value, warnings, 'model');
         break;
+      case 'u':
+        controls = decodeNamedValues(
+          value,
+          { noun: 'actuator', unit: '', ranges: ANY_CONTROL, dropZero: true },
+          warnings,
+        );
+        break;
       default: {
         const unreachable: never = k;
         throw new Error(`unhandled key ${unreachable}`);
@@ -254,6 +269,10 @@ export function decodeHash(
       warnings.push(`unknown muscle ${quote(name)} ignored`);
       delete excitations[name];
     }
+  }
+  if (model === null && Object.keys(controls).length > 0) {
+    warnings.push("u: actuator controls are a loaded model's, and no model is opened: ignored");
+    controls = {};
   }
   if (pelvis === 'fixed' && pushes.some((p) => p.body === 'pelvis')) {
     warnings.push('push: the pelvis is fixed, its pushes ignored');
@@ -274,6 +293,7 @@ export function decodeHash(
       colourScale,
       motion,
       model,
+      controls,
     },
     warnings,
   };
@@ -297,6 +317,14 @@ const MAX_NAME_LENGTH = 200;
 /** Every name (up to MAX_NAME_LENGTH characters) with the excitations' range: a model link's `a=`. */
 const ANY_EXCITATION: Pick<ReadonlyMap<string, readonly [number, number]>, 'get'> = {
   get: (name: string) => (name.length <= MAX_NAME_LENGTH ? ([0, 1] as const) : undefined),
+};
+
+/** Every name (up to MAX_NAME_LENGTH characters), any finite control: the worker holds it within its bounds. */
+const ANY_CONTROL: Pick<ReadonlyMap<string, readonly [number, number]>, 'get'> = {
+  get: (name: string) =>
+    name.length <= MAX_NAME_LENGTH
+      ? ([Number.NEGATIVE_INFINITY, Number.POSITIVE_INFINITY] as const)
+      : undefined,
 };
 
 /** What a `name:number,...` list holds: its names with their ranges, for the warnings a noun and a unit. */
@@ -498,5 +526,10 @@ export function encodeHash(state: UrlState, order: readonly string[]): string {
   if (state.view !== DEFAULT_STATE.view) parts.push(`view=${state.view}`);
   if (state.motion !== null) parts.push(`motion=${encodeURIComponent(state.motion)}`);
   if (state.model !== null) parts.push(`model=${encodeURIComponent(state.model)}`);
+  const u = Object.keys(state.controls)
+    .filter((name) => state.controls[name] !== 0)
+    .sort()
+    .map((name) => `${escapeName(name)}:${String(state.controls[name])}`);
+  if (state.model !== null && u.length > 0) parts.push(`u=${u.join(',')}`);
   return `#${parts.join('&')}`;
 }

@@ -81,9 +81,15 @@ const pushesArb = (pelvis: string) =>
     )
     .map((p) => p.sort((a, b) => a.step - b.step));
 const stateArb: fc.Arbitrary<UrlState> = baseArb.chain((base) =>
-  fc
-    .tuple(fc.option(targetsArb, { nil: null }), pushesArb(base.pelvis))
-    .map(([targets, pushes]): UrlState => ({ ...base, targets, pushes })),
+  fc.tuple(fc.option(targetsArb, { nil: null }), pushesArb(base.pelvis)).map(
+    ([targets, pushes]): UrlState => ({
+      ...base,
+      targets,
+      pushes,
+      // A model's actuator controls, any finite value (a model's only).
+      controls: base.model === null ? {} : { elbow_motor: -2.5, 'r shoulder': 0.125 },
+    }),
+  ),
 );
 
 describe('pose URL', () => {
@@ -287,6 +293,20 @@ describe('pose URL', () => {
     expect(none.warnings).toEqual([
       'model: a URL of 1..2000 characters is needed, ignored',
       'unknown muscle "BIClong" ignored',
+    ]);
+  });
+
+  it("with a model, u= holds its actuators' controls by name; without one they are ignored and said", () => {
+    const state: UrlState = { ...DEFAULT_STATE, model: 'tug.osim', controls: { push: -0.5, pull: 2 } };
+    const hash = encodeHash(state, muscles);
+    expect(hash).toBe('#pelvis=fixed&preset=seed&model=tug.osim&u=pull:2,push:-0.5');
+    expect(decodeHash(hash, muscles)).toEqual({ state, warnings: [] });
+    expect(decodeHash('#u=push:1', muscles)).toEqual({
+      state: DEFAULT_STATE,
+      warnings: ["u: actuator controls are a loaded model's, and no model is opened: ignored"],
+    });
+    expect(decodeHash('#model=tug.osim&u=push:x,pull:0', muscles).warnings).toEqual([
+      'push: "x" is not a number, ignored',
     ]);
   });
 
