@@ -51,7 +51,7 @@ function standInFor(
   message: string,
   hold: string[],
 ): { model: AnyModel; change: string } | null {
-  if (/^CoordinateCouplerConstraint /.test(message) && model.constraints?.length) {
+  if (/CoordinateCouplerConstraint /.test(message) && model.constraints?.length) {
     hold.push(...model.constraints.map((c) => c.dependent));
     return {
       model: { ...model, constraints: [] },
