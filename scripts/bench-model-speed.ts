@@ -18,6 +18,7 @@ import { parseOsim } from '../src/model/osim/parse.ts';
 import { WrappedPath } from '../src/model/path/wrap/wrappedPath.ts';
 import { MuscleGeometry } from '../src/model/ragdoll/muscleGeometry.ts';
 import { type AnyModel, jointCoordinateNames } from '../src/model/schema.ts';
+import { ModelLimits } from '../src/sim/modelLimits.ts';
 import { ModelSimulation } from '../src/sim/modelSimulation.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
@@ -70,7 +71,8 @@ function standInFor(
 /** Accumulated milliseconds per part, by wrapping methods of a class's prototype or an instance. */
 const spent: Record<string, number> = {};
 // The parts called once a step are timed in CPU (process.cpuUsage, about 1.3 us of CPU a reading here); the
-// wrapped paths, called per muscle, by the wall clock, which a loaded machine inflates.
+// wrapped paths, called per muscle, by the wall clock, which a loaded machine inflates (scripts/bench-wrap.ts
+// --run times them in CPU over a recorded run).
 function timed(target: object, method: string, part: string, wall = false): void {
   const o = target as Record<string, (...a: unknown[]) => unknown>;
   const original = o[method]!;
@@ -101,6 +103,11 @@ function instrument(sim: ModelSimulation): void {
     timed(ModelSimulation.prototype, 'applyWrappedForces', 'wrappedForces');
     timed(ModelSimulation.prototype, 'applyGeneralizedForces', 'joints');
     timed(MuscleSet.prototype, 'step', 'muscles');
+    timed(ModelSimulation.prototype, 'poseFollowers', 'poseFollowers');
+    timed(ModelSimulation.prototype, 'carryFollowers', 'carryFollowers');
+    timed(ModelLimits.prototype, 'add', 'limits');
+    timed(ModelSimulation.prototype, 'reframe', 'reframe');
+    timed(ModelSimulation.prototype, 'moveAnchors', 'anchors');
     instrumented = true;
   }
   timed((sim as unknown as { rw: object }).rw, 'step', 'rapier');
@@ -178,12 +185,24 @@ for (const file of models) {
   const s = spent as Record<string, number>;
   // applyWrappedForces calls applyTensions (when the model wraps), so the larger of the two is the forces' part.
   const forces = Math.max(s.wrappedForces!, s.tensions!);
-  const parts = s.readBack! + s.paths! + forces + s.joints! + s.muscles! + s.rapier!;
+  const frames = s.reframe! + s.anchors!;
+  const parts =
+    s.readBack! +
+    s.paths! +
+    forces +
+    s.carryFollowers! +
+    s.limits! +
+    s.joints! +
+    frames +
+    s.muscles! +
+    s.rapier!;
   print(
-    `  CPU per step (instrumented, ${us(total)}): read back ${us(s.readBack!)}, paths ${us(s.paths!)} ` +
-      `(of it WrappedPath compute ${us(s.wrap!)}, forces ${us(s.wrapForces!)}, wall), muscles ${us(s.muscles!)}, ` +
-      `tensions to forces ${us(forces)}, joints' generalized forces ${us(s.joints!)}, Rapier ${us(s.rapier!)}, ` +
-      `rest ${us(total - parts)}`,
+    `  CPU per step (instrumented, ${us(total)}; each timer adds about 3 us a call): read back ` +
+      `${us(s.readBack!)} (of it the couplers' followers posed ${us(s.poseFollowers!)}), paths ${us(s.paths!)} ` +
+      `(of it WrappedPath compute ${us(s.wrap!)} and forces ${us(s.wrapForces!)}, wall clock), muscles ${us(s.muscles!)}, ` +
+      `tensions to forces ${us(forces)}, followers' forces carried ${us(s.carryFollowers!)}, limits ` +
+      `${us(s.limits!)}, joints' generalized forces ${us(s.joints!)}, universal and screw frames and moving ` +
+      `anchors ${us(frames)}, Rapier ${us(s.rapier!)}, rest ${us(total - parts)}`,
   );
   sim.free();
 }
