@@ -1,8 +1,10 @@
 // Coordinates read back from body poses: every free coordinate of gait2354 recovered from the poses its own
-// forward kinematics gives, from the previous values (the physics step's case) and from far off.
+// forward kinematics gives, from the previous values (the physics step's case) and from far off; Rajagopal's
+// walker knees (fitted on their rotation) and its patellae's dependent coordinates (set by their couplers).
 import { describe, expect, it } from 'vitest';
 import { solveTree } from '../../../src/model/kinematics/forward.ts';
 import { POSE_STRIDE } from '../../../src/model/kinematics/layout.ts';
+import { applyCouplers } from '../../../src/model/kinematics/tree.ts';
 import * as m3 from '../../../src/model/math/mat3.ts';
 import { fromMat3 } from '../../../src/model/math/quat.ts';
 import { vec3 } from '../../../src/model/math/vec3.ts';
@@ -64,6 +66,27 @@ describe('multibody coordinates', () => {
       for (let i = 0; i < 6; i++) expect(reader.q[i]).toBe(d.initial[i]);
     }
     expect(worst).toBeLessThan(1e-10);
+  });
+
+  it("reads subject_walk_scaled's walker knees from the poses and sets its patellae's coordinates by their couplers", () => {
+    const walk = loadFixtureModel('subject_walk_scaled');
+    const d = describeMultibody(walk);
+    const reader = new MultibodyCoordinates(d);
+    const next = random(2016);
+    const knees = ['knee_angle_r', 'knee_angle_l'].map((n) => d.tree.coordinateIndex.get(n)!);
+    let worst = 0;
+    const q = Float64Array.from(d.initial);
+    for (let k = 0; k < 30; k++) {
+      for (let i = 0; i < q.length; i++) if (!d.tree.dependent[i]) q[i] = q[i]! + 0.1 * (next() - 0.5);
+      // The knees within their range (0..2.44 rad), where their polynomials are made for.
+      for (const c of knees) q[c] = Math.min(2.4, Math.max(0.05, q[c]!));
+      applyCouplers(d.tree.couplers, q);
+      // The poses the couplers give, the patellae's coordinates scrambled in the reader: it recomputes them.
+      for (const c of d.tree.couplers) reader.q[c.dependent] = 5;
+      reader.update(posesAt(d, q));
+      for (let i = 0; i < q.length; i++) worst = Math.max(worst, Math.abs(reader.q[i]! - q[i]!));
+    }
+    expect(worst).toBeLessThan(1e-12);
   });
 
   it('takes the rotation vector of a rotation, through small angles and near a half turn', () => {
