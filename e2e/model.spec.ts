@@ -135,6 +135,22 @@ test('model=<url> opens a model by URL with its meshes beside it; a URL that fai
   await expect(page).toHaveURL(/#a=TRIlat:1,BIClong:1,BICshort:1&/);
 });
 
+test("a model's CoordinateActuator control in the link drives it from the start, on its slider", async ({
+  page,
+}) => {
+  const motor =
+    '<ForceSet name="forceset">\n\t\t\t<objects>\n<CoordinateActuator name="elbow_motor"><coordinate>r_elbow_flex</coordinate><optimal_force>20</optimal_force><min_control>-1</min_control><max_control>1</max_control></CoordinateActuator>';
+  const text = readFileSync(ARM26, 'utf8').replace('<ForceSet name="forceset">\n\t\t\t<objects>', motor);
+  expect(text).toContain('elbow_motor');
+  await page.route('**/models/motor.osim', (route) => route.fulfill({ body: text, contentType: 'text/xml' }));
+  await page.route(/\/models\/.*\.vtp$/, (route) => route.fulfill({ status: 404 }));
+  await open(page, '#model=models%2Fmotor.osim&u=elbow_motor:1');
+  await expect(page.locator('[data-actuator="elbow_motor"] input')).toHaveValue('20');
+  // 20 N m on the elbow, no muscle: it flexes (0 deg in the file).
+  await expect.poll(() => coordinate(page, 'r_elbow_flex'), { timeout: 30_000 }).toBeGreaterThan(20);
+  await expect(page).toHaveURL(/#pelvis=fixed&preset=seed&model=models%2Fmotor\.osim&u=elbow_motor:1$/);
+});
+
 test('a floating model by link with pelvis=free lands on the ground; its Root fixed is in the link and holds it', async ({
   page,
 }) => {

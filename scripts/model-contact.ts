@@ -1,9 +1,9 @@
 // Ground contact and clamped ranges of models simulated body for body (src/sim/modelGround.ts,
-// src/sim/modelLimits.ts), muscles off, for S simulated seconds: with the root free on the ground (dropped
+// src/sim/modelLimits.ts), every muscle at --excitation U (default 0: off), for S simulated seconds: with the root free on the ground (dropped
 // --drop m), how far the contact boxes went into the ground at worst and at the end; and, root free on the
 // ground and root held, how far past its clamped range each rotational coordinate went (the worst four, deg),
 // with the limits on and off (limitClamped false, as OpenSim 4.6's forward dynamics). Prints, never asserts.
-// Run: npx tsx scripts/model-contact.ts [--seconds S] [--drop M] [--models gait2354_simbody,subject_walk_scaled]
+// Run: npx tsx scripts/model-contact.ts [--seconds S] [--drop M] [--excitation U] [--models gait2354_simbody,...]
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
@@ -20,6 +20,7 @@ const flag = (name: string, fallback: string) => {
 };
 const seconds = Number(flag('seconds', '2'));
 const drop = Number(flag('drop', '0.03'));
+const excitation = Number(flag('excitation', '0'));
 const names = flag('models', 'gait2354_simbody,gait2392,subject_walk_scaled').split(',');
 const DEG = 180 / Math.PI;
 const print = (line: string) => process.stdout.write(`${line}\n`);
@@ -32,7 +33,8 @@ function load(name: string): AnyModel {
 }
 
 async function measure(model: AnyModel, options: ModelSimulationOptions) {
-  const sim = await ModelSimulation.create(model, options);
+  const excitations = Object.fromEntries(model.muscles.map((m) => [m.name, excitation]));
+  const sim = await ModelSimulation.create(model, { ...options, excitations });
   const steps = Math.round(seconds / sim.dt);
   const q = new Float64Array(sim.coordinateNames.length);
   const excess = new Map<string, number>();

@@ -705,8 +705,7 @@ export class App {
     }
     this.pendingModel = { text, meshes };
     // A link's model starts with the link's excitations (the worker says which muscles it lacks).
-    const excitations =
-      this.state.model !== null ? { ...this.state.excitations, ...this.state.controls } : {};
+    const excitations = this.state.model !== null ? this.state.excitations : {};
     this.client.send({ type: 'openModel', text, name, pelvis: this.state.pelvis, excitations });
   }
 
@@ -802,6 +801,11 @@ export class App {
       },
       initialControls,
     );
+    // A link's actuator controls (not sent as excitations: they may lie outside 0..1), as the sliders hold them,
+    // once the worker knows the actuators.
+    if (pending !== null && linked && Object.keys(initialControls).length > 0) {
+      this.client.send({ type: 'setControls', controls: panel.controls() });
+    }
     this.panel.setHidden(true);
     this.loaded = {
       info,
