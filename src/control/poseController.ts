@@ -68,6 +68,9 @@ export type Balance = 'stance' | 'qp';
 /** Active-set iterations one whole-body QP tick may spend (it has 124 unknowns and 33 rows; a warm tick takes a few). */
 export const QP_TICK_ITERATIONS = 60;
 
+/** m: under the whole-body QP a lift starts once the COM is this far inside the support sole (stance.ts liftMargin). */
+export const QP_LIFT_MARGIN = 0.015;
+
 /** rad/s: the joint feedback's frequency under the whole-body QP (DEFAULT_GAINS' 15 under the static optimisation). */
 export const QP_JOINT_FREQUENCY = 10;
 
@@ -156,6 +159,7 @@ export class PoseController {
     this.coordinates = driven.map((c) => c.name);
     this.statics = new RagdollStatics(sim, this.coordinates);
     this.stance = sim.pelvis === 'free' ? new Stance(model, sim, this.statics) : null;
+    if (this.stance && options.balance === 'qp') this.stance.liftMargin = QP_LIFT_MARGIN;
     this.wholeBody =
       sim.pelvis === 'free' && options.balance === 'qp'
         ? new WholeBodyQP(sim, this.statics, { ...DEFAULT_WHOLE_BODY_GAINS, ...options.wholeBodyGains })

@@ -98,6 +98,12 @@ export class Stance {
   overSupport = true;
   /** Why the targets are not all being followed, or null: a lift that waits for a shift of the COM that fails. */
   problem: string | null = null;
+  /**
+   * When a lift may start: null, the COM within OVER_SUPPORT of its reference (the stance's ground forces need it
+   * there); or a margin (m), the COM inside the support sole by that much (the whole-body QP holds it anywhere
+   * over the sole). Both with the COM slower than OVER_SUPPORT_SPEED.
+   */
+  liftMargin: number | null = null;
   private shiftStarted = Number.NaN;
   private readonly velocities: Float64Array;
   private readonly pelvisReference = new Float64Array(3);
@@ -314,7 +320,9 @@ export class Stance {
     if (!this.overSupport) {
       const ex = c[0]! - this.comReference[0]!;
       const ez = c[2]! - this.comReference[1]!;
-      this.overSupport = hypot2(ex, ez) < OVER_SUPPORT && hypot2(c[3]!, c[5]!) < OVER_SUPPORT_SPEED;
+      const over =
+        this.liftMargin === null ? hypot2(ex, ez) < OVER_SUPPORT : this.insideSupportSole(this.liftMargin);
+      this.overSupport = over && hypot2(c[3]!, c[5]!) < OVER_SUPPORT_SPEED;
       if (!this.overSupport && this.problem === null && plant.time - this.shiftStarted > SHIFT_TIMEOUT) {
         // The ragdoll's feet cannot roll (its subtalar joints are held), so with both soles flat its legs
         // cannot lean sideways far enough to bring the COM over one foot.
@@ -393,6 +401,27 @@ export class Stance {
             this.soles[12 * f + 9 + a]!);
       }
     }
+  }
+
+  /** Whether the COM (x, z) lies inside the support foot's sole less `margin` (m), in the foot's frame. */
+  private insideSupportSole(margin: number): boolean {
+    const f = this.support === 'right' ? 0 : 1;
+    const foot = this.feet[f]!;
+    const poses = this.statics.bodyPoses;
+    const R = this.statics.rotations;
+    const k = POSE_STRIDE * foot.body;
+    const r = 9 * foot.body;
+    const dx = this.com[0]! - poses[k]!;
+    const dz = this.com[2]! - poses[k + 2]!;
+    const dy = this.centres[3 * f + 1]! - poses[k + 1]!;
+    const lx = R[r]! * dx + R[r + 3]! * dy + R[r + 6]! * dz;
+    const lz = R[r + 2]! * dx + R[r + 5]! * dy + R[r + 8]! * dz;
+    return (
+      lx > foot.x0 + margin &&
+      lx < foot.x1 - margin &&
+      lz > foot.zc - foot.halfWidth + margin &&
+      lz < foot.zc + foot.halfWidth - margin
+    );
   }
 
   /** Foot f's centre of pressure: (x, z) in ground clamped into its sole (less the margin), on the sole. */

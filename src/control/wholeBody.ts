@@ -71,11 +71,12 @@ export interface WholeBodyGains {
 // the plant's 1.0 (src/sim/world.ts FOOT_FRICTION): the pyramid's edges reach mu only along its axes.
 export const DEFAULT_WHOLE_BODY_GAINS: WholeBodyGains = Object.freeze({
   footWeight: 1e4,
-  comWeight: 1e3,
+  // Above the joints' (measured: at 1e3 a squat's hips and knees, followed fast, carried the COM behind the heels).
+  comWeight: 1e4,
   pelvisWeight: 30,
   trunkWeight: 30,
   targetWeight: 10,
-  heldWeight: 3,
+  heldWeight: 10,
   // As held: with the supporting ankles nearly free (0.01) the body sank into a crouch in quiet standing.
   freeWeight: 3,
   forceWeight: 1e-3,
