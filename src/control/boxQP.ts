@@ -78,22 +78,10 @@ export class BoxQPSolver {
   private readonly result: BoxQPResult = { iterations: 0, converged: false, free: 0 };
   private warmN = -1;
 
-  /**
-   * Iterative refinement steps of each face solve (0 by default): with rows whose penalties span many decades
-   * and depend on one another (the whole-body QP's tasks on 30 accelerations in 33 rows), the m x m system's
-   * condition number reaches 1e13 and its Cholesky solve alone leaves the face minimiser, and so the optimality
-   * test, percent-level wrong; each step solves again for the residual computed with the unfactored matrix.
-   */
-  refinement = 0;
-  private readonly residual: Float64Array;
-  private readonly correction: Float64Array;
-
   constructor(
     readonly maxN: number,
     readonly maxM: number,
   ) {
-    this.residual = new Float64Array(maxM);
-    this.correction = new Float64Array(maxM);
     this.multipliers = new Float64Array(maxM);
     this.held = new Int8Array(maxN);
     this.x = new Float64Array(maxN);
@@ -280,19 +268,6 @@ export class BoxQPSolver {
     this.h.set(this.hBase.subarray(0, m * m));
     const y = this.multipliers;
     choleskySolve(this.h, m, r, y);
-    for (let step = 0; step < this.refinement; step++) {
-      // residual = heldRhs - hBase y (hBase: the lower triangle of the symmetric matrix).
-      const hb = this.hBase;
-      const res = this.residual;
-      for (let a = 0; a < m; a++) {
-        let t = this.heldRhs[a]!;
-        for (let c = 0; c <= a; c++) t -= hb[a * m + c]! * y[c]!;
-        for (let c = a + 1; c < m; c++) t -= hb[c * m + a]! * y[c]!;
-        res[a] = t;
-      }
-      choleskySubstitute(this.h, m, res, this.correction);
-      for (let a = 0; a < m; a++) y[a] = y[a]! + this.correction[a]!;
-    }
     for (let i = 0; i < n; i++) {
       if (held[i] !== FREE) {
         this.target[i] = this.x[i]!;
@@ -322,11 +297,6 @@ export function choleskySolve(h: Float64Array, m: number, g: Float64Array, d: Fl
       h[i * m + j] = t / l;
     }
   }
-  choleskySubstitute(h, m, g, d);
-}
-
-/** Solves L L^T d = g with the Cholesky factor L that choleskySolve left in h's lower triangle. */
-export function choleskySubstitute(h: Float64Array, m: number, g: Float64Array, d: Float64Array): void {
   for (let i = 0; i < m; i++) {
     let s = g[i]!;
     for (let k = 0; k < i; k++) s -= h[i * m + k]! * d[k]!;

@@ -69,7 +69,7 @@ export type Balance = 'stance' | 'qp';
 export const QP_TICK_ITERATIONS = 60;
 
 /** m: under the whole-body QP a lift starts once the COM is this far inside the support sole (stance.ts liftMargin). */
-export const QP_LIFT_MARGIN = 0.015;
+export const QP_LIFT_MARGIN = 0.025;
 
 /** rad/s: the joint feedback's frequency under the whole-body QP (DEFAULT_GAINS' 15 under the static optimisation). */
 export const QP_JOINT_FREQUENCY = 10;

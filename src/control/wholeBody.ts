@@ -91,8 +91,6 @@ export const DEFAULT_WHOLE_BODY_GAINS: WholeBodyGains = Object.freeze({
   friction: 0.8,
 });
 
-/** Iterative refinement steps of the solver's face solves (boxQP.ts: these rows' condition number is ~1e13). */
-const REFINEMENT = 3;
 /** Contact points a foot: the sole's corners. */
 const CORNERS = 4;
 /** Friction pyramid edges a contact point. */
@@ -170,7 +168,6 @@ export class WholeBodyQP {
     this.m = FIXED_ROWS + controlled.length;
     const nMax = this.muscles + 2 * CORNERS * EDGES;
     this.solver = new BoxQPSolver(nMax, this.m);
-    this.solver.refinement = REFINEMENT;
     this.A = new Float64Array(nMax * this.m);
     this.b = new Float64Array(this.m);
     this.lower = new Float64Array(nMax);

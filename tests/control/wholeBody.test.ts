@@ -1,8 +1,8 @@
-// The whole-body balance QP: the problem it builds at a standing state solved to its KKT conditions (by the
-// explicit gradient, not the solver's own multipliers), the ground forces it plans carrying the body's weight,
+// The whole-body balance QP: the problem it builds at a standing state solved to its KKT conditions (checked
+// on the objective itself), the ground forces it plans carrying the body's weight,
 // short standing runs under it, and the same doubles from two runs.
 import { describe, expect, it } from 'vitest';
-import { BoxQPSolver } from '../../src/control/boxQP.ts';
+import { BoxQPSolver, boxQPObjective } from '../../src/control/boxQP.ts';
 import { PoseController } from '../../src/control/poseController.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
 import { loadRepoModel } from '../helpers/model.ts';
@@ -26,7 +26,7 @@ async function standing(seconds: number, preset: 'seed' | 'opensim' = 'seed') {
 }
 
 describe('WholeBodyQP', () => {
-  it('builds a problem whose minimiser meets the KKT conditions, the ground forces carrying the weight', async () => {
+  it('builds a problem whose solution meets the KKT conditions, the ground forces carrying the weight', async () => {
     const { sim, c } = await standing(0.3);
     try {
       const wb = c.wholeBody!;
@@ -38,32 +38,32 @@ describe('WholeBodyQP', () => {
       expect(m).toBe(12 + 2 + 3 + 3 + 13);
       expect(Array.from(p.upper.subarray(92, n)).every((u) => u === Number.POSITIVE_INFINITY)).toBe(true);
       const solver = new BoxQPSolver(n, m);
-      solver.refinement = 3;
       const z = new Float64Array(n);
       const result = solver.solve(p, z, { maxIterations: 10000 });
       expect(result.converged).toBe(true);
-      // Gradient w z - A^T y with y = rho (b - A z): zero where free, outward at a bound, relative to its terms.
-      const y = new Float64Array(m);
-      for (let j = 0; j < m; j++) {
-        let r = p.b[j]!;
-        for (let i = 0; i < n; i++) r -= p.A[i * m + j]! * z[i]!;
-        y[j] = p.rho[j]! * r;
-      }
-      let worst = 0;
+      // The KKT conditions with the gradient and curvature taken from the objective itself, by central
+      // differences along each unknown (exact for a quadratic but for rounding), not from the solver's
+      // multipliers: with penalties up to 1e4 and curvatures up to 1e9 an explicit gradient rho (b - A z) loses
+      // its digits. Measured as the Newton step g_i / H_ii each unknown is from its optimum with the others held:
+      // zero where free, outward at a bound.
+      const delta = 1e-3;
+      const f0 = boxQPObjective(p, z);
+      const moved = Float64Array.from(z);
+      let worstStep = 0;
       for (let i = 0; i < n; i++) {
-        let g = p.weights[i]! * z[i]!;
-        let size = Math.abs(g);
-        for (let j = 0; j < m; j++) {
-          g -= p.A[i * m + j]! * y[j]!;
-          size += Math.abs(p.A[i * m + j]! * y[j]!);
-        }
-        const violation = z[i] === p.lower[i] ? -g : z[i] === p.upper[i] ? g : Math.abs(g);
-        worst = Math.max(worst, violation / size);
+        moved[i] = z[i]! + delta;
+        const up = boxQPObjective(p, moved);
+        moved[i] = z[i]! - delta;
+        const down = boxQPObjective(p, moved);
+        moved[i] = z[i]!;
+        const g = (up - down) / (2 * delta);
+        const h = (up - 2 * f0 + down) / (delta * delta);
+        const step = g / h;
+        const violation = z[i] === p.lower[i] ? -step : z[i] === p.upper[i] ? step : Math.abs(step);
+        worstStep = Math.max(worstStep, violation);
       }
-      // Measured: 1.6e-2 of the gradient's terms. The rows are dependent (33 task rows on 30 accelerations) with
-      // penalties over eight decades, so the m x m system's condition number is ~1e13 and its refined solve is
-      // that accurate, not more.
-      expect(worst).toBeLessThan(0.025);
+      // Measured: 4.8e-6 (an activation, or a pyramid edge's force in units of an eighth of the weight).
+      expect(worstStep).toBeLessThan(2e-5);
       // The planned ground forces carry the body's weight (it stands nearly still).
       let fy = 0;
       for (let k = 0; k < 8; k++) fy += wb.cornerForces[3 * k + 1]!;
