@@ -71,6 +71,9 @@ export const QP_TICK_ITERATIONS = 60;
 /** m: under the whole-body QP a lift starts once the COM is this far inside the support sole (stance.ts liftMargin). */
 export const QP_LIFT_MARGIN = 0.025;
 
+/** s: under the whole-body QP a foot about to lift is unloaded over this long first. */
+export const UNLOAD_TIME = 0.3;
+
 /** rad/s: the joint feedback's frequency under the whole-body QP (DEFAULT_GAINS' 15 under the static optimisation). */
 export const QP_JOINT_FREQUENCY = 10;
 
@@ -113,6 +116,8 @@ export class PoseController {
   /** The coordinates the stance leaves to the balance (the supporting ankles), for the QP's weights. */
   private readonly balanceFree: Uint8Array;
   private readonly tendonForces: Float64Array;
+  /** Simulated time at which the foot to lift began to be unloaded (NaN: not unloading). */
+  private unloadStarted = Number.NaN;
   private readonly qpIterations: number;
   private readonly hold: Float64Array;
   /** The targets the joints follow this tick (the stance may hold a lifted leg's back). */
@@ -363,6 +368,23 @@ export class PoseController {
     this.planned = true;
     stance.track();
     stance.effectiveTargets(this.targetValues, this.effectiveTargets, this.balanceFree);
+    // A lift: once the COM is over the support, the other foot is unloaded over UNLOAD_TIME (its leg still
+    // waiting), then its contacts and rows go and its leg follows its targets.
+    const over = stance.support !== 'both' && stance.overSupport;
+    if (!over) this.unloadStarted = Number.NaN;
+    else if (Number.isNaN(this.unloadStarted)) this.unloadStarted = now;
+    const unloading = over && now - this.unloadStarted < UNLOAD_TIME;
+    const liftedFoot = stance.support === 'right' ? 1 : 0;
+    wb.loadLimit.fill(Number.POSITIVE_INFINITY);
+    if (unloading) {
+      const weight = this.sim.spec.totalMass * this.sim.gravity;
+      wb.loadLimit[liftedFoot] = weight * (1 - (now - this.unloadStarted) / UNLOAD_TIME);
+      const side = liftedFoot === 0 ? '_r' : '_l';
+      for (let k = 0; k < this.coordinates.length; k++) {
+        const c = this.coordinates[k]!;
+        if (!c.startsWith('lumbar') && c.endsWith(side)) this.effectiveTargets[k] = st.q[k]!;
+      }
+    }
     // Unit inertias and no hold torque: the feedback's "torques" are then the wanted accelerations.
     this.feedback.update(
       dt,
@@ -376,7 +398,7 @@ export class PoseController {
     );
     this.linearForces();
     const opt = this.optimizer;
-    const lifted = stance.support !== 'both' && stance.overSupport;
+    const lifted = over && !unloading;
     const support = !lifted ? 3 : stance.support === 'right' ? 1 : 2;
     this.sim.forces(this.tendonForces);
     const solved = wb.solve(

@@ -106,6 +106,11 @@ export class WholeBodyQP {
   readonly accelerations: Float64Array;
   /** The largest acceleration residual of the supporting feet's rows in the last solve (m/s^2 or rad/s^2). */
   footResidual = 0;
+  /**
+   * Per foot (right, left): the largest normal force its corners may take together, N (Infinity: none); a foot
+   * about to lift is unloaded through it before its contacts go.
+   */
+  readonly loadLimit = new Float64Array(2).fill(Number.POSITIVE_INFINITY);
   /** Per foot (right, left): whether it was a support (its contacts and no-acceleration rows in the QP). */
   readonly supporting = new Uint8Array(2);
   private readonly solver: BoxQPSolver;
@@ -400,7 +405,8 @@ export class WholeBodyQP {
           A[col + j] = s * this.forceScale;
         }
         this.lower[v] = 0;
-        this.upper[v] = Number.POSITIVE_INFINITY;
+        // Each edge carries its share of the foot's limit (the edges' normal components add up to the load).
+        this.upper[v] = this.loadLimit[f]! / (CORNERS * EDGES * this.forceScale);
         this.weights[v] = g.forceWeight;
       }
     }
