@@ -133,6 +133,18 @@ test('model=<url> opens a model by URL with its meshes beside it; a URL that fai
   // A slider moved is in the link, by muscle name, in the model's order.
   await fullExcitation(page, 'TRIlat');
   await expect(page).toHaveURL(/#a=TRIlat:1,BIClong:1,BICshort:1&/);
+  // Restarted from t = 0, the sliders keep their excitations. (The list has scrolled under the panel's sticky
+  // title: the button is clicked as an event, not at its place on the screen.)
+  const before = await simStep(page);
+  await page
+    .locator('[data-testid="model-panel"] .lil-controller')
+    .filter({ hasText: 'Restart (t = 0)' })
+    .locator('button')
+    .dispatchEvent('click');
+  await expect.poll(() => simStep(page), { timeout: 20_000 }).toBeLessThan(before);
+  await expect(slider('TRIlat')).toHaveValue('1');
+  await expect(slider('BIClong')).toHaveValue('1');
+  await expect(page).toHaveURL(/#a=TRIlat:1,BIClong:1,BICshort:1&/);
 });
 
 test("a model's CoordinateActuator control in the link drives it from the start, on its slider", async ({
