@@ -52,11 +52,15 @@ const MIN_HALF_EXTENT = 0.005;
  */
 const MIN_DENSITY = 1000;
 
-/** The inertia-equivalent box of every moving body with mass (description order). */
+/**
+ * The inertia-equivalent box of every moving body with mass (description order). A coupler's follower (the
+ * patella) gets none: it is posed kinematically, so a box on it would push whatever it touches as if infinitely
+ * heavy; its mass is its host's, whose box carries it.
+ */
 export function contactBoxes(description: MultibodyDescription): ContactBox[] {
   const out: ContactBox[] = [];
   description.bodies.forEach((b, i) => {
-    if (b.fixed || !(b.mass.mass > 0)) return;
+    if (b.fixed || b.follows >= 0 || !(b.mass.mass > 0)) return;
     const p = principal(b.mass.inertia);
     const { x: i1, y: i2, z: i3 } = p.moments;
     const k = 3 / (2 * b.mass.mass);

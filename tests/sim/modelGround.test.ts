@@ -34,6 +34,15 @@ describe('contact boxes', () => {
     }
   });
 
+  it("leave out a coupler's followers (subject_walk_scaled's patellae): kinematic bodies push as if infinitely heavy", () => {
+    const d = describeMultibody(loadFixtureModel('subject_walk_scaled'));
+    const named = contactBoxes(d).map((b) => d.bodies[b.body]!.name);
+    const followers = d.bodies.filter((b) => b.follows >= 0).map((b) => b.name);
+    expect(followers.sort()).toEqual(['patella_l', 'patella_r']);
+    expect(named.filter((n) => followers.includes(n))).toEqual([]);
+    expect(named).toContain('tibia_r');
+  });
+
   it('group the bodies by the subtrees of the root: a leg does not touch itself, the root only the ground', () => {
     const d = describeMultibody(gait2354);
     const group = contactGroups(d);
