@@ -14,7 +14,7 @@
 // axis u fixed in a frame turning at w carries du/dt = w x u (Featherstone, Rigid Body Dynamics Algorithms,
 // 2008, ch. 2-3; the composite form of the joint-space inertia matrix, ch. 6). The knee's centre moving along
 // the parent as the knee turns is left out of alpha0 and a0 (a centimetre per radian times the rate squared).
-// Nothing is allocated per update.
+// No array is allocated per update; points travel in arrays, not arguments (V8 boxes doubles passed to calls).
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
 import type { Plant } from './plant.ts';
 import { coordinateAxis, type RagdollStatics } from './ragdollStatics.ts';
@@ -271,7 +271,19 @@ export class RagdollDynamics {
       const cx = this.centre[3 * first]!;
       const cy = this.centre[3 * first + 1]!;
       const cz = this.centre[3 * first + 2]!;
-      pointAcceleration(ab, 3 * p, bias, 6 * p, om, 3 * p, poses, POSE_STRIDE * p, cx, cy, cz, acc);
+      pointAcceleration(
+        ab,
+        3 * p,
+        bias,
+        6 * p,
+        om,
+        3 * p,
+        poses,
+        POSE_STRIDE * p,
+        this.centre,
+        3 * first,
+        acc,
+      );
       const ox = poses[POSE_STRIDE * c]!;
       const oy = poses[POSE_STRIDE * c + 1]!;
       const oz = poses[POSE_STRIDE * c + 2]!;
@@ -292,20 +304,7 @@ export class RagdollDynamics {
       ab[3 * c + 2] = acc[2]! + (al[ao]! * ry - al[ao + 1]! * rx) + (wx * vy - wy * vx);
     }
     for (let b = 0; b < spec.bodies.length; b++) {
-      pointAcceleration(
-        ab,
-        3 * b,
-        bias,
-        6 * b,
-        om,
-        3 * b,
-        poses,
-        POSE_STRIDE * b,
-        coms[3 * b]!,
-        coms[3 * b + 1]!,
-        coms[3 * b + 2]!,
-        acc,
-      );
+      pointAcceleration(ab, 3 * b, bias, 6 * b, om, 3 * b, poses, POSE_STRIDE * b, coms, 3 * b, acc);
       bias[6 * b + 3] = acc[0]!;
       bias[6 * b + 4] = acc[1]!;
       bias[6 * b + 5] = acc[2]!;
@@ -398,20 +397,22 @@ export class RagdollDynamics {
 
   /**
    * The linear velocity Jacobian (3 rows x dof, row-major, into out; only the columns of the speeds that move
-   * the body are written, the caller zeroes the rest once) of the point (x, y, z) of body b, and its
+   * the body are written, the caller zeroes the rest once) of the point point[pointAt..+2] (ground) of body b, and its
    * acceleration at nu' = 0 into bias[at..at+2].
    */
   pointJacobian(
     b: number,
-    x: number,
-    y: number,
-    z: number,
+    point: Float64Array,
+    pointAt: number,
     out: Float64Array,
     bias: Float64Array,
     at: number,
   ): void {
     const dof = this.dof;
     const poses = this.statics.bodyPoses;
+    const x = point[pointAt]!;
+    const y = point[pointAt + 1]!;
+    const z = point[pointAt + 2]!;
     const rx = x - poses[0]!;
     const ry = y - poses[1]!;
     const rz = z - poses[2]!;
@@ -451,9 +452,8 @@ export class RagdollDynamics {
       3 * b,
       poses,
       POSE_STRIDE * b,
-      x,
-      y,
-      z,
+      point,
+      pointAt,
       this.a,
     );
     bias[at] = this.a[0]!;
@@ -498,7 +498,7 @@ export class RagdollDynamics {
 }
 
 /**
- * The acceleration at nu' = 0 of the point (x, y, z) of a body with origin-bias ab[ai..], angular bias
+ * The acceleration at nu' = 0 of the point point[at..at+2] of a body with origin-bias ab[ai..], angular bias
  * al[li..], angular velocity om[oi..] and origin poses[pi..]: a_o + alpha x r + w x (w x r), into out.
  */
 function pointAcceleration(
@@ -510,14 +510,13 @@ function pointAcceleration(
   oi: number,
   poses: Float64Array,
   pi: number,
-  x: number,
-  y: number,
-  z: number,
+  point: Float64Array,
+  at: number,
   out: Float64Array,
 ): void {
-  const rx = x - poses[pi]!;
-  const ry = y - poses[pi + 1]!;
-  const rz = z - poses[pi + 2]!;
+  const rx = point[at]! - poses[pi]!;
+  const ry = point[at + 1]! - poses[pi + 1]!;
+  const rz = point[at + 2]! - poses[pi + 2]!;
   const wx = om[oi]!;
   const wy = om[oi + 1]!;
   const wz = om[oi + 2]!;

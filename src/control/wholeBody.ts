@@ -16,13 +16,14 @@
 //   minimise  1/2 sum a_i^2 + 1/2 w_rho sum rho^2 + 1/2 sum_j W_j (c_j . nu' + beta_j - d_j)^2
 //
 // with the tasks j, each a row c_j of the accelerations, its velocity-product term beta_j and the wanted value
-// d_j: the supporting feet not accelerating (angular and the sole centre's linear, damped toward rest: heavily
+// d_j: the supporting feet not accelerating (angular and the sole centre's linear, damped by footDamping: heavily
 // weighted), the centre of mass's horizontal acceleration toward its reference over the support (a PD law),
 // pelvis and trunk orientation (PD toward their start), and every controlled coordinate's acceleration from
 // jointFeedback.ts (targets: their weight; coordinates without a target: held with a low weight, so the
 // balance chooses them). Row j of A is c_j^T M^-1 times each unknown's generalized force: the rows are
-// solved through M once (G = C M^-1) and dotted with the few coordinates each muscle crosses. Nothing is
-// allocated per tick.
+// solved through M once (G = C M^-1) and dotted with the few coordinates each muscle crosses. No array is
+// allocated per tick (V8 still boxes some doubles: about 1.9 kB a tick with the statics and dynamics, measured by
+// heapUsed over 2000 ticks; the stance's tick 6.4 kB the same way).
 import { POSE_STRIDE } from '../model/kinematics/layout.ts';
 import { soleOf } from '../model/ragdoll/colliders.ts';
 import { type BoxQPProblem, type BoxQPResult, BoxQPSolver } from './boxQP.ts';
@@ -61,7 +62,7 @@ export interface WholeBodyGains {
    * (the COM task positions them through the ankles), so pitch is held only loosely.
    */
   readonly pitchShare: number;
-  /** 1/s: a supporting foot's velocity is damped toward rest at this rate. */
+  /** 1/s: a supporting foot's velocity is damped toward rest at this rate (0: measured, 20 chattered). */
   readonly footDamping: number;
   /** Friction coefficient of the pyramid. */
   readonly friction: number;
@@ -380,15 +381,7 @@ export class WholeBodyQP {
       const f = (this.cornerFoot[c]! / CORNERS) | 0;
       const body = this.feet[f]!.body;
       this.pointJ.fill(0);
-      dyn.pointJacobian(
-        body,
-        this.corners[3 * c]!,
-        this.corners[3 * c + 1]!,
-        this.corners[3 * c + 2]!,
-        this.pointJ,
-        this.pointBias,
-        0,
-      );
+      dyn.pointJacobian(body, this.corners, 3 * c, this.pointJ, this.pointBias, 0);
       for (let e = 0; e < EDGES; e++) {
         const bx = e === 0 ? mu : e === 1 ? -mu : 0;
         const bz = e === 2 ? mu : e === 3 ? -mu : 0;
@@ -465,15 +458,7 @@ export class WholeBodyQP {
       const cf = this.cornerForces;
       const body = this.feet[(this.cornerFoot[c]! / CORNERS) | 0]!.body;
       this.pointJ.fill(0);
-      dyn.pointJacobian(
-        body,
-        this.corners[3 * c]!,
-        this.corners[3 * c + 1]!,
-        this.corners[3 * c + 2]!,
-        this.pointJ,
-        this.pointBias,
-        0,
-      );
+      dyn.pointJacobian(body, this.corners, 3 * c, this.pointJ, this.pointBias, 0);
       const list = dyn.bodyDofs[body]!;
       for (let q = 0; q < list.length; q++) {
         const k = list[q]!;
@@ -493,7 +478,7 @@ export class WholeBodyQP {
     const p = this.solePoint;
     this.cornerInGround(f, x, z, 0, p);
     this.pointJ.fill(0);
-    this.dynamics.pointJacobian(this.feet[f]!.body, p[0]!, p[1]!, p[2]!, this.pointJ, this.pointBias, 0);
+    this.dynamics.pointJacobian(this.feet[f]!.body, p, 0, this.pointJ, this.pointBias, 0);
   }
 
   /** The sole point (x, z) of foot f in ground into out[at..at+2] (default: the corners array). */
