@@ -65,7 +65,7 @@ export interface PoseControllerOptions {
 /** The free-pelvis balance: see PoseControllerOptions.balance. */
 export type Balance = 'stance' | 'qp';
 
-/** Active-set iterations one whole-body QP tick may spend (it has 124 unknowns and 33 rows; a warm tick takes a few). */
+/** Active-set iterations one whole-body QP tick may spend (124 unknowns, 33 rows; a warm tick takes a few). */
 export const QP_TICK_ITERATIONS = 60;
 
 /** m: under the whole-body QP a lift starts once the COM is this far inside the support sole (stance.ts liftMargin). */

@@ -220,7 +220,8 @@ export class WholeBodyQP {
    * One solve at the current state (statics updated): `support` says which feet bear the body (1 right, 2 left,
    * 3 both), `comReference` (x, z) where the COM is steered, `accelerations` the wanted accelerations of the
    * controlled coordinates (statics order), `targeted` which of them have a target (the others are held with
-   * the low weight) and `free` which of them the balance positions alone (the supporting ankles). Muscle bounds in `lower` / `upper`; activations into `out`.
+   * the low weight) and `free` which of them the balance positions alone (the supporting ankles). Muscle bounds
+   * in `lower` / `upper`; activations into `out`.
    */
   solve(
     forces: LinearForces,
