@@ -19,6 +19,7 @@ import {
   closestPointOnUnitLine,
   distanceSquaredPointToLine,
   dsign,
+  EPS,
   intersectLineSegPlane,
   intersectLines,
   lines,
@@ -479,8 +480,6 @@ function makeSpiralPath(
   }
 }
 
-const prVec = v3();
-const rwVec = v3();
 const p1a = v3();
 const w1a = v3();
 const p1w1Int = v3();
@@ -497,12 +496,37 @@ function certainlyApart(a: number, b: number): boolean {
 
 /** WrapCylinder::_adjust_tangent_point: slides r1 along the axis until p1-r1 is tangent to within 0.1 deg. */
 function adjustTangentPoint(pt1: V3, r1: V3, w1: V3): boolean {
-  sub(prVec, r1, pt1);
-  sub(rwVec, w1, r1);
-  normalizeOrZero(prVec, prVec);
-  normalizeOrZero(rwVec, rwVec);
-  const ca = dot(prVec, DN);
-  const cw = dot(rwVec, DN);
+  // sub, normalizeOrZero and dot written out on scalars: the same operations in the same order
+  let px = r1[0]! - pt1[0]!;
+  let py = r1[1]! - pt1[1]!;
+  let pz = r1[2]! - pt1[2]!;
+  const pm = Math.sqrt(px * px + py * py + pz * pz);
+  if (pm >= EPS) {
+    const k = 1.0 / pm;
+    px *= k;
+    py *= k;
+    pz *= k;
+  } else {
+    px = 0;
+    py = 0;
+    pz = 0;
+  }
+  let wx = w1[0]! - r1[0]!;
+  let wy = w1[1]! - r1[1]!;
+  let wz = w1[2]! - r1[2]!;
+  const wm = Math.sqrt(wx * wx + wy * wy + wz * wz);
+  if (wm >= EPS) {
+    const k = 1.0 / wm;
+    wx *= k;
+    wy *= k;
+    wz *= k;
+  } else {
+    wx = 0;
+    wy = 0;
+    wz = 0;
+  }
+  const ca = px * DN[0]! + py * DN[1]! + pz * DN[2]!;
+  const cw = wx * DN[0]! + wy * DN[1]! + wz * DN[2]!;
   if (certainlyApart(ca, cw) || Math.abs(acos(ca) - acos(cw)) > TANGENCY_THRESHOLD) {
     closestPointOnUnitLine(pt1, r1, DN, p1a);
     closestPointOnUnitLine(w1, r1, DN, w1a);

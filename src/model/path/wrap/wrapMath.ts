@@ -1,7 +1,7 @@
 // Geometry helpers of OpenSim 4.6's wrapping code, ported from OpenSim/Simulation/Wrap/WrapMath.cpp and
 // WrapMath.h (opensim-core), with its constants from OpenSim/Common/SimmMacros.h. Same operations in the
 // same order, so the doubles follow OpenSim's closely.
-import { cross, dot, norm, scale, sub, type V3, v3 } from './vec.ts';
+import { dot, norm, scale, sub, type V3, v3 } from './vec.ts';
 
 /** SimTK::Eps (double machine epsilon). */
 export const EPS = 2.220446049250313e-16;
@@ -69,51 +69,97 @@ export function closestPointOnLine(pt: V3, linePt: V3, line: V3, closest: V3): n
  * as (0, 0, 1)): the same doubles without normalizing the direction again (its magnitude 1 divides t exactly).
  */
 export function closestPointOnUnitLine(pt: V3, linePt: V3, unitLine: V3, closest: V3): number {
-  const a = sub(t1, pt, linePt);
-  const mag = normalizeOrZero(a, a);
-  const t = dot(a, unitLine) * mag;
-  closest[0] = linePt[0]! + t * unitLine[0]!;
-  closest[1] = linePt[1]! + t * unitLine[1]!;
-  closest[2] = linePt[2]! + t * unitLine[2]!;
+  // sub, normalizeOrZero and dot written out on scalars: the same operations in the same order
+  let ax = pt[0]! - linePt[0]!;
+  let ay = pt[1]! - linePt[1]!;
+  let az = pt[2]! - linePt[2]!;
+  const mag = Math.sqrt(ax * ax + ay * ay + az * az);
+  if (mag >= EPS) {
+    const s = 1.0 / mag;
+    ax *= s;
+    ay *= s;
+    az *= s;
+  } else {
+    ax = 0;
+    ay = 0;
+    az = 0;
+  }
+  const ux = unitLine[0]!;
+  const uy = unitLine[1]!;
+  const uz = unitLine[2]!;
+  const t = (ax * ux + ay * uy + az * uz) * mag;
+  const lx = linePt[0]!;
+  const ly = linePt[1]!;
+  const lz = linePt[2]!;
+  closest[0] = lx + t * ux;
+  closest[1] = ly + t * uy;
+  closest[2] = lz + t * uz;
   return t;
 }
 
 /** The parameters IntersectLines found (s along p1->p2, t along p3->p4, both in units of the segments). */
 export const lines = { s: 0, t: 0 };
 
-const vec1 = v3();
-const vec2 = v3();
-const crossProd = v3();
-
-function det3(a0: number, a1: number, a2: number, b0: number, b1: number, b2: number, c: V3): number {
-  return a0 * (b1 * c[2]! - b2 * c[1]!) - a1 * (b0 * c[2]! - b2 * c[0]!) + a2 * (b0 * c[1]! - b1 * c[0]!);
-}
-
 /**
  * WrapMath::IntersectLines: the closest points of the lines p1->p2 (into pInt1) and p3->p4 (into pInt2);
  * their parameters in `lines`. Returns false (parameters NaN) for parallel lines.
  */
 export function intersectLines(p1: V3, p2: V3, p3: V3, p4: V3, pInt1: V3, pInt2: V3): boolean {
-  const mag1 = normalizeOrZero(vec1, sub(vec1, p2, p1));
-  const mag2 = normalizeOrZero(vec2, sub(vec2, p4, p3));
-  cross(crossProd, vec1, vec2);
-  const denom = dot(crossProd, crossProd);
+  // sub, normalizeOrZero, cross, dot and det3 written out on scalars: the same operations in the same order
+  const p1x = p1[0]!;
+  const p1y = p1[1]!;
+  const p1z = p1[2]!;
+  const p3x = p3[0]!;
+  const p3y = p3[1]!;
+  const p3z = p3[2]!;
+  let v1x = p2[0]! - p1x;
+  let v1y = p2[1]! - p1y;
+  let v1z = p2[2]! - p1z;
+  const mag1 = Math.sqrt(v1x * v1x + v1y * v1y + v1z * v1z);
+  if (mag1 >= EPS) {
+    const k = 1.0 / mag1;
+    v1x *= k;
+    v1y *= k;
+    v1z *= k;
+  } else {
+    v1x = 0;
+    v1y = 0;
+    v1z = 0;
+  }
+  let v2x = p4[0]! - p3x;
+  let v2y = p4[1]! - p3y;
+  let v2z = p4[2]! - p3z;
+  const mag2 = Math.sqrt(v2x * v2x + v2y * v2y + v2z * v2z);
+  if (mag2 >= EPS) {
+    const k = 1.0 / mag2;
+    v2x *= k;
+    v2y *= k;
+    v2z *= k;
+  } else {
+    v2x = 0;
+    v2y = 0;
+    v2z = 0;
+  }
+  const cx = v1y * v2z - v1z * v2y;
+  const cy = v1z * v2x - v1x * v2z;
+  const cz = v1x * v2y - v1y * v2x;
+  const denom = cx * cx + cy * cy + cz * cz;
   if (equalWithinError(denom, 0.0)) {
     lines.s = Number.NaN;
     lines.t = Number.NaN;
     return false;
   }
-  const m0 = p3[0]! - p1[0]!;
-  const m1 = p3[1]! - p1[1]!;
-  const m2 = p3[2]! - p1[2]!;
-  let t = det3(m0, m1, m2, vec1[0]!, vec1[1]!, vec1[2]!, crossProd) / denom;
-  pInt2[0] = p3[0]! + t * vec2[0]!;
-  pInt2[1] = p3[1]! + t * vec2[1]!;
-  pInt2[2] = p3[2]! + t * vec2[2]!;
-  let s = det3(m0, m1, m2, vec2[0]!, vec2[1]!, vec2[2]!, crossProd) / denom;
-  pInt1[0] = p1[0]! + s * vec1[0]!;
-  pInt1[1] = p1[1]! + s * vec1[1]!;
-  pInt1[2] = p1[2]! + s * vec1[2]!;
+  const m0 = p3x - p1x;
+  const m1 = p3y - p1y;
+  const m2 = p3z - p1z;
+  let t = (m0 * (v1y * cz - v1z * cy) - m1 * (v1x * cz - v1z * cx) + m2 * (v1x * cy - v1y * cx)) / denom;
+  pInt2[0] = p3x + t * v2x;
+  pInt2[1] = p3y + t * v2y;
+  pInt2[2] = p3z + t * v2z;
+  let s = (m0 * (v2y * cz - v2z * cy) - m1 * (v2x * cz - v2z * cx) + m2 * (v2x * cy - v2y * cx)) / denom;
+  pInt1[0] = p1x + s * v1x;
+  pInt1[1] = p1y + s * v1y;
+  pInt1[2] = p1z + s * v1z;
   s /= mag1;
   t /= mag2;
   lines.s = s;
