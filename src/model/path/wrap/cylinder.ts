@@ -388,9 +388,6 @@ function tangentCandidates(radius: number, rSquared: number, pAxis: V3, pDist: n
 
 const s1a = v3();
 const s2a = v3();
-const su = v3();
-const sv = v3();
-const sc = v3();
 const wrapPt = v3();
 const tempPt = v3();
 
@@ -425,10 +422,19 @@ function makeSpiralPath(
     result.clearSurface();
     if (moved1) closestPointOnUnitLine(r1, P0, DN, s1a);
     if (moved2) closestPointOnUnitLine(r2, P0, DN, s2a);
-    const axialDist = dot(sub(sc, s2a, s1a), DN);
-    sub(su, r1, s1a);
-    sub(sv, r2, s2a);
-    let theta = atan2(dot(cross(sc, su, sv), DN), dot(su, sv));
+    // sub, dot and cross written out on scalars: the same operations in the same order
+    const n0 = DN[0]!;
+    const n1 = DN[1]!;
+    const n2 = DN[2]!;
+    const axialDist = (s2a[0]! - s1a[0]!) * n0 + (s2a[1]! - s1a[1]!) * n1 + (s2a[2]! - s1a[2]!) * n2;
+    const ux = r1[0]! - s1a[0]!;
+    const uy = r1[1]! - s1a[1]!;
+    const uz = r1[2]! - s1a[2]!;
+    const vx = r2[0]! - s2a[0]!;
+    const vy = r2[1]! - s2a[1]!;
+    const vz = r2[2]! - s2a[2]!;
+    const turn = (uy * vz - uz * vy) * n0 + (uz * vx - ux * vz) * n1 + (ux * vy - uy * vx) * n2;
+    let theta = atan2(turn, ux * vx + uy * vy + uz * vz);
     if (farSideWrap) theta = 2.0 * Math.PI - theta;
     const x = radius * theta;
     const y = axialDist;
