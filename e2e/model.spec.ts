@@ -169,14 +169,22 @@ test('a floating model by link with pelvis=free lands on the ground; its Root fi
   await page.route('**/models/gait2354_simbody.osim', (route) =>
     route.fulfill({ path: GAIT2354, contentType: 'text/xml' }),
   );
-  // No meshes: its bodies are drawn as their inertia ellipsoids.
-  await page.route(/\/models\/.*\.vtp$/, (route) => route.fulfill({ status: 404 }));
+  // No meshes: its bodies are drawn as their inertia ellipsoids. Some answer 404, the others with an HTML page
+  // and 200, as a single-page host (vite preview) answers any path it lacks.
+  await page.route(/\/models\/.*\.vtp$/, (route) =>
+    /_r\.vtp$/.test(route.request().url())
+      ? route.fulfill({ status: 200, contentType: 'text/html', body: '<!doctype html><html></html>' })
+      : route.fulfill({ status: 404 }),
+  );
   await open(page, '#pelvis=free&model=models%2Fgait2354_simbody.osim');
   await expect(page.getByTestId('model-status')).toContainText(
     'gait2354_simbody.osim: 12 bodies, 54 muscles',
   );
   // Meshes its server does not have (404) are not supplied, not failures.
   await expect(page.getByTestId('model-status')).toContainText('meshes drawn: 0, 19 not supplied');
+  // Its 23 coordinates' readouts scroll in their column: the view keeps more than 45% of the 800 px height.
+  const view = await page.locator('#viewport').boundingBox();
+  expect(view!.height).toBeGreaterThan(360);
   const ty = () => value(page, '[data-testid="model-readouts"] [data-coordinate="pelvis_ty"]');
   // After 0.5 s a free fall would have taken the pelvis from 0.95 m to -0.28 m; the ground (under the feet, at
   // -0.064 m) holds the body, which collapses onto it.

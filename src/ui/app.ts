@@ -53,6 +53,8 @@ import {
 
 /** Most URL warnings listed; the rest are counted. */
 const MAX_WARNINGS_SHOWN = 12;
+/** Mesh files that could not be read named in the model's status line; the rest are counted. */
+const MESH_FAILURES_SAID = 3;
 /** The URL is rewritten at most this often while the user drags (ms). */
 const URL_THROTTLE_MS = 250;
 /**
@@ -653,10 +655,11 @@ export class App {
     }
     const name = baseName(base.pathname) || url;
     this.loader.say(`Fetching ${url}…`);
-    // A mesh that is not there (404) is not supplied; any other failure is said.
+    // A mesh that is not there is not supplied: a 404, or the HTML page a single-page host answers any path with
+    // (vite preview and many static hosts send their index.html with 200); any other failure is said.
     const bytes = async (u: URL) => {
       const r = await fetch(u);
-      if (r.status === 404) return null;
+      if (r.status === 404 || (r.headers.get('content-type') ?? '').startsWith('text/html')) return null;
       if (!r.ok) throw new Error(`${u.href}: HTTP ${r.status}`);
       return new Uint8Array(await r.arrayBuffer());
     };
@@ -831,7 +834,10 @@ export class App {
         const meshes = [
           `meshes drawn: ${r.drawn.length}`,
           r.missing.length > 0 ? `${r.missing.length} not supplied (inertia ellipsoids instead)` : '',
-          ...r.failed,
+          ...r.failed.slice(0, MESH_FAILURES_SAID),
+          r.failed.length > MESH_FAILURES_SAID
+            ? `${r.failed.length - MESH_FAILURES_SAID} more could not be read`
+            : '',
         ].filter((t) => t !== '');
         this.loader.say([summary, ...info.warnings, meshes.join(', ')].join('. '));
       },
