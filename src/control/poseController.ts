@@ -62,8 +62,9 @@ export interface PoseControllerOptions {
   readonly wholeBodyGains?: Partial<WholeBodyGains>;
 }
 
-/** The free-pelvis balance: see PoseControllerOptions.balance. */
-export type Balance = 'stance' | 'qp';
+/** The free-pelvis balances: see PoseControllerOptions.balance. */
+export const BALANCES = ['stance', 'qp'] as const;
+export type Balance = (typeof BALANCES)[number];
 
 /** Active-set iterations one whole-body QP tick may spend (124 unknowns, 33 rows; a warm tick takes a few). */
 export const QP_TICK_ITERATIONS = 60;

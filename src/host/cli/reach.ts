@@ -1,5 +1,5 @@
 // `reach --target FILE|JSON --duration S --preset seed|opensim --pelvis fixed|free --sample-dt S
-// [--push FILE|JSON] [--muscle-model thelen|millard|degroote]`: the pose controller (src/control) takes the
+// [--push FILE|JSON] [--muscle-model thelen|millard|degroote] [--balance stance|qp]`: the pose controller (src/control) takes the
 // ragdoll to target joint angles
 // {coordinate: rad} with its muscles alone, on the fixed pelvis or standing on its feet (`--target '{}'`:
 // stand); prints the same JSON as `run` (every coordinate by OpenSim name, sampled every sample-dt) plus the
@@ -7,8 +7,14 @@
 // muscle-driven coordinate at its start) and the final excitations. Pushes: [{"t": s, "duration": s, "body":
 // "pelvis", "force": [fx, fy, fz]}], newtons in ground (x forward, y up, z to the body's right at t = 0). A
 // target outside its coordinate's range is held at the range's end (the controller clamps), and a warning on
-// stderr says so.
-import { DEFAULT_CONTROL_INTERVAL, PoseController, TargetError } from '../../control/poseController.ts';
+// stderr says so. `--balance` picks the free pelvis's balance (PoseControllerOptions.balance: the quasi-static
+// stance, the default, or the whole-body QP).
+import {
+  BALANCES,
+  DEFAULT_CONTROL_INTERVAL,
+  PoseController,
+  TargetError,
+} from '../../control/poseController.ts';
 import { PRESETS } from '../../model/preset.ts';
 import { poseCoordinates } from '../../model/ragdoll/poseCoordinates.ts';
 import { Simulation } from '../../sim/simulation.ts';
@@ -41,6 +47,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     'sample-dt': { default: '0.01' },
     push: { default: '[]' },
     'muscle-model': { default: 'thelen' },
+    balance: { default: 'stance' },
   });
   const model = loadModel();
   const { muscles } = muscleModelFlag(flags['muscle-model'], model);
@@ -50,13 +57,17 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
   const preset = choice('preset', flags.preset, PRESETS);
   const pelvis = choice('pelvis', flags.pelvis, ['fixed', 'free'] as const);
   const pushes = readPushes(readJsonArg('push', flags.push), duration);
+  const balance = choice('balance', flags.balance, BALANCES);
+  if (balance !== 'stance' && pelvis === 'fixed') {
+    throw new CliError('--balance: the pelvis is fixed (balance applies with --pelvis free)');
+  }
   if (pelvis === 'fixed' && pushes.some((p) => p.body === 'pelvis')) {
     throw new CliError('--push: the pelvis is fixed (push it with --pelvis free)');
   }
   const sim = await Simulation.create(model, { preset, pelvis, muscles });
   try {
     const plan = planRun(sim, duration, sampleDt, { duration: flags.duration, sampleDt: flags['sample-dt'] });
-    const controller = new PoseController(model, sim, { interval: DEFAULT_CONTROL_INTERVAL });
+    const controller = new PoseController(model, sim, { interval: DEFAULT_CONTROL_INTERVAL, balance });
     setTargets(controller, targets);
     for (const note of plan.notes) warn(note);
     const ranges = new Map(poseCoordinates(model, sim.spec).map((c) => [c.name, c.range]));

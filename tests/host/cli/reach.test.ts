@@ -62,7 +62,27 @@ describe('sim CLI: reach', () => {
     expect(Math.abs(out.rows.at(-1)![x]! - first[x]!)).toBeLessThan(0.01);
   });
 
+  it('balances with the whole-body QP under --balance qp: it stands, by other excitations than the stance', async () => {
+    const args = ['reach', '--target', '{}', '--pelvis', 'free', '--duration', '1', '--sample-dt', '0.5'];
+    const qp = await cliJson<ReachResult>(...args, '--balance', 'qp');
+    const stance = await cliJson<ReachResult>(...args);
+    const y = qp.columns.indexOf('com_y');
+    for (const row of qp.rows) expect(row[y]!).toBeGreaterThan(0.98 * qp.rows[0]![y]!);
+    const differ = Object.keys(qp.final_excitations).filter(
+      (m) => Math.abs(qp.final_excitations[m]! - stance.final_excitations[m]!) > 1e-3,
+    );
+    expect(differ.length).toBeGreaterThan(10);
+  });
+
   it.each([
+    [
+      ['--target', '{}', '--pelvis', 'free', '--balance', 'lean'],
+      "error: --balance must be one of stance|qp, got 'lean'\n",
+    ],
+    [
+      ['--target', '{}', '--balance', 'qp'],
+      'error: --balance: the pelvis is fixed (balance applies with --pelvis free)\n',
+    ],
     [
       ['--target', '{"elbow_flex_r": 1}'],
       "error: --target: 'elbow_flex_r' is not a muscle-driven coordinate",
