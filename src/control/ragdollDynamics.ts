@@ -176,49 +176,62 @@ export class RagdollDynamics {
     const spec = this.plant.spec;
     const dof = this.dof;
     const coms = this.statics.coms;
-    const poses = this.statics.bodyPoses;
     const J = this.bodyJacobians;
     for (let b = 0; b < spec.bodies.length; b++) {
       const base = 6 * dof * b;
-      const px = coms[3 * b]!;
-      const py = coms[3 * b + 1]!;
-      const pz = coms[3 * b + 2]!;
-      // Pelvis angular velocity: e_i, and e_i x (p - o_pelvis).
-      const rx = px - poses[0]!;
-      const ry = py - poses[1]!;
-      const rz = pz - poses[2]!;
+      // Pelvis angular velocity: e_i; every speed that turns the body: its joint axis u_k.
       J[base] = 1;
       J[base + dof + 1] = 1;
       J[base + 2 * dof + 2] = 1;
-      // e_x x r = (0, -rz, ry); e_y x r = (rz, 0, -rx); e_z x r = (-ry, rx, 0).
-      J[base + 3 * dof] = 0;
-      J[base + 4 * dof] = -rz;
-      J[base + 5 * dof] = ry;
-      J[base + 3 * dof + 1] = rz;
-      J[base + 4 * dof + 1] = 0;
-      J[base + 5 * dof + 1] = -rx;
-      J[base + 3 * dof + 2] = -ry;
-      J[base + 4 * dof + 2] = rx;
-      J[base + 5 * dof + 2] = 0;
-      J[base + 3 * dof + 3] = 1;
-      J[base + 4 * dof + 4] = 1;
-      J[base + 5 * dof + 5] = 1;
       const list = this.bodyDofs[b]!;
       for (let t = PELVIS_DOFS; t < list.length; t++) {
         const k = list[t]!;
-        const ux = this.axis[3 * k]!;
-        const uy = this.axis[3 * k + 1]!;
-        const uz = this.axis[3 * k + 2]!;
-        const dx = px - this.centre[3 * k]!;
-        const dy = py - this.centre[3 * k + 1]!;
-        const dz = pz - this.centre[3 * k + 2]!;
-        J[base + k] = ux;
-        J[base + dof + k] = uy;
-        J[base + 2 * dof + k] = uz;
-        J[base + 3 * dof + k] = uy * dz - uz * dy;
-        J[base + 4 * dof + k] = uz * dx - ux * dz;
-        J[base + 5 * dof + k] = ux * dy - uy * dx;
+        J[base + k] = this.axis[3 * k]!;
+        J[base + dof + k] = this.axis[3 * k + 1]!;
+        J[base + 2 * dof + k] = this.axis[3 * k + 2]!;
       }
+      this.linearRows(b, coms[3 * b]!, coms[3 * b + 1]!, coms[3 * b + 2]!, J, base + 3 * dof);
+    }
+  }
+
+  /**
+   * The linear velocity Jacobian rows (3 x dof, row stride dof, from out[o]) of the point (x, y, z) in ground
+   * carried by body b: e_i x (p - o_pelvis) and e_i for the pelvis's speeds, u_k x (p - c_k) for every joint
+   * speed that moves the body; the other columns are left as they are.
+   */
+  private linearRows(b: number, x: number, y: number, z: number, out: Float64Array, o: number): void {
+    const dof = this.dof;
+    const poses = this.statics.bodyPoses;
+    const rx = x - poses[0]!;
+    const ry = y - poses[1]!;
+    const rz = z - poses[2]!;
+    // e_x x r = (0, -rz, ry); e_y x r = (rz, 0, -rx); e_z x r = (-ry, rx, 0).
+    out[o] = 0;
+    out[o + dof] = -rz;
+    out[o + 2 * dof] = ry;
+    out[o + 1] = rz;
+    out[o + dof + 1] = 0;
+    out[o + 2 * dof + 1] = -rx;
+    out[o + 2] = -ry;
+    out[o + dof + 2] = rx;
+    out[o + 2 * dof + 2] = 0;
+    for (let i = 3; i < 6; i++) {
+      out[o + i] = i === 3 ? 1 : 0;
+      out[o + dof + i] = i === 4 ? 1 : 0;
+      out[o + 2 * dof + i] = i === 5 ? 1 : 0;
+    }
+    const list = this.bodyDofs[b]!;
+    for (let t = PELVIS_DOFS; t < list.length; t++) {
+      const k = list[t]!;
+      const ux = this.axis[3 * k]!;
+      const uy = this.axis[3 * k + 1]!;
+      const uz = this.axis[3 * k + 2]!;
+      const dx = x - this.centre[3 * k]!;
+      const dy = y - this.centre[3 * k + 1]!;
+      const dz = z - this.centre[3 * k + 2]!;
+      out[o + k] = uy * dz - uz * dy;
+      out[o + dof + k] = uz * dx - ux * dz;
+      out[o + 2 * dof + k] = ux * dy - uy * dx;
     }
   }
 
@@ -408,41 +421,8 @@ export class RagdollDynamics {
     bias: Float64Array,
     at: number,
   ): void {
-    const dof = this.dof;
     const poses = this.statics.bodyPoses;
-    const x = point[pointAt]!;
-    const y = point[pointAt + 1]!;
-    const z = point[pointAt + 2]!;
-    const rx = x - poses[0]!;
-    const ry = y - poses[1]!;
-    const rz = z - poses[2]!;
-    out[0] = 0;
-    out[dof] = -rz;
-    out[2 * dof] = ry;
-    out[1] = rz;
-    out[dof + 1] = 0;
-    out[2 * dof + 1] = -rx;
-    out[2] = -ry;
-    out[dof + 2] = rx;
-    out[2 * dof + 2] = 0;
-    for (let i = 3; i < 6; i++) {
-      out[i] = i === 3 ? 1 : 0;
-      out[dof + i] = i === 4 ? 1 : 0;
-      out[2 * dof + i] = i === 5 ? 1 : 0;
-    }
-    const list = this.bodyDofs[b]!;
-    for (let t = PELVIS_DOFS; t < list.length; t++) {
-      const k = list[t]!;
-      const ux = this.axis[3 * k]!;
-      const uy = this.axis[3 * k + 1]!;
-      const uz = this.axis[3 * k + 2]!;
-      const dx = x - this.centre[3 * k]!;
-      const dy = y - this.centre[3 * k + 1]!;
-      const dz = z - this.centre[3 * k + 2]!;
-      out[k] = uy * dz - uz * dy;
-      out[dof + k] = uz * dx - ux * dz;
-      out[2 * dof + k] = ux * dy - uy * dx;
-    }
+    this.linearRows(b, point[pointAt]!, point[pointAt + 1]!, point[pointAt + 2]!, out, 0);
     pointAcceleration(
       this.originBias,
       3 * b,
