@@ -2,11 +2,14 @@
 // the page (its own panel, readouts and bodies), its biceps flex its elbow; a broken file dropped on the page
 // gets the reader's message and arm26 runs on; a link's model= opens it by URL, a URL that fails is said; back
 // to gait2392; a link's excitations drive its model; gait2354 by link with pelvis=free lands on the ground and its
-// Root fixed goes into the link; on a phone the model file row is inset and 44 px tall.
+// Root fixed goes into the link; a model link with steps=N pauses at N with every readout the CLI's double
+// (arm26 held, gait2354 on the ground); on a phone the model file row is inset and 44 px tall.
+import { execFileSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { expect, type Page, test } from '@playwright/test';
-import { coordinate, open, simStep, value } from './helpers.ts';
+import { parseOsim } from '../src/model/osim/parse.ts';
+import { coordinate, open, physicsStep, simStep, value } from './helpers.ts';
 
 const fixture = (p: string) => fileURLToPath(new URL(`./fixtures/arm26/${p}`, import.meta.url));
 const ARM26 = fixture('arm26.osim');
@@ -198,6 +201,110 @@ test('a floating model by link with pelvis=free lands on the ground; its Root fi
     .selectOption('fixed');
   await expect(page).toHaveURL(/#pelvis=fixed&preset=seed&model=models%2Fgait2354_simbody\.osim$/);
   await expect.poll(ty, { timeout: 20_000 }).toBe(0.95);
+});
+
+/** The model panel's Run button (named Pause while it runs). */
+const runButton = (page: Page) =>
+  page.locator('[data-testid="model-panel"] .lil-controller').filter({ hasText: /^Run$/ }).locator('button');
+
+/**
+ * Opens a model by a link with `steps`, waits until it has paused there, and expects every model readout to be the
+ * same double as the last row of the CLI's `run --model` of the same file, excitations and root: the page shows
+ * rad * (180 / pi) for a rotation (computed the same way here) and metres as they are.
+ */
+async function expectCliReplay(
+  page: Page,
+  hash: string,
+  file: string,
+  steps: number,
+  excitations: Readonly<Record<string, number>>,
+  pelvis: readonly string[],
+): Promise<void> {
+  await open(page, hash);
+  await expect(page.locator('body')).toHaveAttribute('data-model', file.split('/').at(-1)!);
+  await expect.poll(() => simStep(page), { timeout: 60_000 }).toBe(steps);
+  await expect(runButton(page)).toBeAttached();
+  const duration = steps * (await physicsStep(page));
+  const out = execFileSync(
+    'npm',
+    [
+      'run',
+      '-s',
+      'sim',
+      '--',
+      'run',
+      '--model',
+      file,
+      '--activations',
+      JSON.stringify(excitations),
+      '--duration',
+      String(duration),
+      '--sample-dt',
+      String(duration),
+      ...pelvis,
+    ],
+    { encoding: 'utf8' },
+  );
+  const cli = JSON.parse(out) as { columns: string[]; rows: number[][] };
+  const last = cli.rows.at(-1)!;
+  expect(last[0]).toBe(duration);
+  const translational = new Set(
+    parseOsim(readFileSync(file, 'utf8'), file)
+      .coordinates.filter((c) => c.motionType === 'translational')
+      .map((c) => c.name),
+  );
+  const cells = page.locator('[data-testid="model-readouts"] [data-coordinate]');
+  const names = await cells.evaluateAll((els) => els.map((e) => e.getAttribute('data-coordinate')!));
+  expect(names).toEqual(cli.columns.slice(1));
+  for (const [i, name] of names.entries()) {
+    const q = last[i + 1]!;
+    const shown = await value(page, `[data-testid="model-readouts"] [data-coordinate="${name}"]`);
+    expect(shown, name).toBe(translational.has(name) ? q : q * (180 / Math.PI));
+  }
+}
+
+test('a model link with steps=N pauses at N, every readout the same double as the CLI run of the same file', async ({
+  page,
+}) => {
+  await page.route('**/models/arm26.osim', (route) =>
+    route.fulfill({ path: ARM26, contentType: 'text/xml' }),
+  );
+  await page.route(/\/models\/.*\.vtp$/, (route) => route.fulfill({ status: 404 }));
+  const excitations = { BIClong: 0.8, TRIlong: 0.35 };
+  const steps = 300;
+  await expectCliReplay(
+    page,
+    `#a=BIClong:0.8,TRIlong:0.35&steps=${steps}&model=models%2Farm26.osim`,
+    ARM26,
+    steps,
+    excitations,
+    [],
+  );
+  // The muscles moved the elbow from its default 0 deg (the triceps' long head extends it past 0 by 300 steps).
+  expect(Math.abs(await coordinate(page, 'r_elbow_flex'))).toBeGreaterThan(5);
+  await expect(page).toHaveURL(/steps=300/);
+  // Run on past it: the link no longer says where the motion ends.
+  await runButton(page).dispatchEvent('click');
+  await expect.poll(() => simStep(page), { timeout: 20_000 }).toBeGreaterThan(steps);
+  await expect(page).not.toHaveURL(/steps=/);
+});
+
+test('a floating model by link with pelvis=free and steps=N: the same doubles as the CLI run on the ground', async ({
+  page,
+}) => {
+  await page.route('**/models/gait2354_simbody.osim', (route) =>
+    route.fulfill({ path: GAIT2354, contentType: 'text/xml' }),
+  );
+  await page.route(/\/models\/.*\.vtp$/, (route) => route.fulfill({ status: 404 }));
+  const steps = 200;
+  await expectCliReplay(
+    page,
+    `#a=soleus_r:0.6,vas_int_l:0.4&pelvis=free&steps=${steps}&model=models%2Fgait2354_simbody.osim`,
+    GAIT2354,
+    steps,
+    { soleus_r: 0.6, vas_int_l: 0.4 },
+    ['--pelvis', 'free'],
+  );
 });
 
 test.describe('phone', () => {

@@ -242,7 +242,7 @@ class Reader {
         return plain({ type });
       }
       case 'openModel': {
-        const o = this.fields('', raw, ['type', 'text', 'name', 'pelvis', 'excitations']);
+        const o = this.fields('', raw, ['type', 'text', 'name', 'pelvis', 'excitations', 'stopAt']);
         const text = own(o, 'text');
         if (typeof text !== 'string' || text.length > MAX_MODEL_CHARS) {
           this.fail(
@@ -268,8 +268,18 @@ class Reader {
           if (typeof u !== 'number' || !(u >= 0 && u <= 1))
             this.fail(join('excitations', m), `${show(u)} is not an excitation in 0..1`);
         }
+        const rawStop = own(o, 'stopAt');
+        const stopAt =
+          rawStop === null ? null : this.whole('stopAt', rawStop, Number.MAX_SAFE_INTEGER, 'steps');
         built();
-        return plain({ type, text, name, pelvis, excitations: excitations as Record<string, number> });
+        return plain({
+          type,
+          text,
+          name,
+          pelvis,
+          excitations: excitations as Record<string, number>,
+          stopAt,
+        });
       }
       case 'closeModel': {
         this.fields('', raw, ['type']);

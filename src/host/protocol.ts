@@ -283,6 +283,8 @@ export type ToWorker =
       readonly name: string;
       readonly pelvis: PelvisMode;
       readonly excitations: Readonly<Record<string, number>>;
+      /** Pause once this many of the model's steps have run from t = 0, running until then (null: never). */
+      readonly stopAt: number | null;
     }
   /**
    * A loaded model's CoordinateActuators' controls (multiples of each one's optimal force; unnamed ones 0), held

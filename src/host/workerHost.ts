@@ -271,7 +271,9 @@ export class SimHost {
         return;
       }
       case 'pause':
+        // Running on past the stop step: it no longer stops (the model's, when one is open, or the ragdoll's).
         if (!message.paused && this.run) this.run = { ...this.run, stopAt: null };
+        if (!message.paused) this.modelStopAt = null;
         this.setPaused(message.paused);
         this.flush();
         return;
@@ -432,6 +434,7 @@ export class SimHost {
     this.paused = paused;
     // Time spent paused is not owed when running again.
     this.clock?.hold();
+    this.modelClock?.hold();
   }
 
   private async rebuild(run: RunSpec): Promise<void> {
@@ -682,7 +685,6 @@ export class SimHost {
           this.reject(new Rejection('restart', 'run', 'a loaded model takes no targets or pushes'));
           return true;
         }
-        if (run.stopAt !== null) this.setPaused(run.stopAt <= 0);
         await this.buildModel(
           model.model,
           model.name,
@@ -733,7 +735,7 @@ export class SimHost {
       this.reject(new Rejection('openModel', 'text', e.message));
       return;
     }
-    await this.buildModel(any, message.name, message.pelvis, message.excitations, null);
+    await this.buildModel(any, message.name, message.pelvis, message.excitations, message.stopAt);
   }
 
   /** Builds a model's run from t = 0 and makes it the one that runs (the previous one kept if this fails). */
@@ -766,6 +768,8 @@ export class SimHost {
     if (!this.modelRun) this.ragdollKnown = this.known;
     this.modelRun = model;
     this.modelStopAt = stopAt;
+    // A run with a stop step replays to it from t = 0, paused or not before (a link's `steps=`), as the ragdoll's.
+    if (stopAt !== null) this.setPaused(stopAt <= 0);
     this.modelClock = new StepClock(model.sim.dt, Math.max(model.sim.dt, MAX_CATCH_UP));
     this.known = {
       muscles: new Set(model.sim.muscleNames),

@@ -707,9 +707,12 @@ export class App {
       return;
     }
     this.pendingModel = { text, meshes };
-    // A link's model starts with the link's excitations (the worker says which muscles it lacks).
-    const excitations = this.state.model !== null ? this.state.excitations : {};
-    this.client.send({ type: 'openModel', text, name, pelvis: this.state.pelvis, excitations });
+    // A link's model starts with the link's excitations (the worker says which muscles it lacks) and stops at
+    // its `steps=`, as gait2392's run does.
+    const linked = this.state.model !== null;
+    const excitations = linked ? this.state.excitations : {};
+    const stopAt = linked ? this.state.steps : null;
+    this.client.send({ type: 'openModel', text, name, pelvis: this.state.pelvis, excitations, stopAt });
   }
 
   /** The worker opened a model (its layout follows) or closed it (null). */
@@ -782,7 +785,14 @@ export class App {
           }
         },
         select: (name) => this.select(this.names.indexOf(name)),
-        pause: (paused) => this.client.send({ type: 'pause', paused }),
+        pause: (paused) => {
+          if (!paused && this.state.model !== null && this.state.steps !== null) {
+            // Running on past the link's stop step: the link no longer describes the motion's end.
+            this.state = { ...this.state, steps: null };
+            this.writeUrl();
+          }
+          this.client.send({ type: 'pause', paused });
+        },
         restart: () => this.restartModel(),
         pelvis: (mode) => {
           if (this.loaded) this.loaded.pelvis = mode;
@@ -848,7 +858,7 @@ export class App {
     );
   }
 
-  /** The loaded model again from t = 0 with its sliders' excitations and root mode. */
+  /** The loaded model again from t = 0 with its sliders' excitations and root mode (to a link's stop step). */
   private restartModel(): void {
     const loaded = this.loaded;
     if (!loaded) return;
@@ -857,7 +867,7 @@ export class App {
       run: {
         config: { ...this.config(), pelvis: loaded.pelvis, muscleModel: 'thelen' },
         excitations: loaded.panel.excitations(),
-        stopAt: null,
+        stopAt: this.state.model !== null ? this.state.steps : null,
       },
     });
   }

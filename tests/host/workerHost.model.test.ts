@@ -1,5 +1,7 @@
 import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
+import { runCli } from '../../src/host/cli/cli.ts';
 import type { FromWorker, ToWorker } from '../../src/host/protocol.ts';
 import { SimHost } from '../../src/host/workerHost.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
@@ -12,9 +14,11 @@ const config = { pelvis: 'fixed', preset: 'seed', activationDynamics: true, musc
 
 function harness() {
   const sent: FromWorker[] = [];
+  /** The wall clock (s), moved by hand. */
+  const clock = { now: 0 };
   const host = new SimHost({
     post: (m) => sent.push(m),
-    now: () => 0,
+    now: () => clock.now,
     createSimulation: (mdl, options) => Simulation.create(mdl, options),
     createModelSimulation: (mdl, options) => ModelSimulation.create(mdl, options),
   });
@@ -22,21 +26,34 @@ function harness() {
     sent.filter((m): m is Extract<FromWorker, { type: T }> => m.type === type);
   /** Every frame posted goes back to the host, as the page gives its buffers back once drawn. */
   let released = 0;
+  const giveBack = async () => {
+    const frames = of('frame');
+    const fresh = frames.slice(released);
+    released = frames.length;
+    for (const f of fresh) await host.receive({ type: 'release', frame: f.frame });
+  };
   const send = async (m: ToWorker) => {
     await host.receive(m);
-    const frames = of('frame');
-    for (const f of frames.slice(released)) void host.receive({ type: 'release', frame: f.frame });
-    released = frames.length;
+    await giveBack();
   };
-  return { host, sent, of, send };
+  /** Ticks the host `ticks` times, 20 ms of wall time apart (10 steps due a tick), giving frames back. */
+  const run = async (ticks: number) => {
+    for (let k = 0; k < ticks; k++) {
+      clock.now += 0.02;
+      host.tick();
+      await giveBack();
+    }
+  };
+  return { host, sent, of, send, clock, run };
 }
 
-const open = (text: string, name = 'arm26.osim'): ToWorker => ({
+const open = (text: string, name = 'arm26.osim'): Extract<ToWorker, { type: 'openModel' }> => ({
   type: 'openModel',
   text,
   name,
   pelvis: 'fixed',
   excitations: { BIClong: 1 },
+  stopAt: null,
 });
 
 describe('the worker with a loaded model', () => {
@@ -105,7 +122,14 @@ describe('the worker with a loaded model', () => {
       '<ForceSet name="forceset">\n\t\t\t<objects>\n<CoordinateActuator name="elbow_motor"><coordinate>r_elbow_flex</coordinate><optimal_force>20</optimal_force><min_control>-1</min_control><max_control>1</max_control></CoordinateActuator>';
     const text = ARM26.replace('<ForceSet name="forceset">\n\t\t\t<objects>', motor);
     expect(text).not.toBe(ARM26);
-    await h.send({ type: 'openModel', text, name: 'arm26 motor.osim', pelvis: 'fixed', excitations: {} });
+    await h.send({
+      type: 'openModel',
+      text,
+      name: 'arm26 motor.osim',
+      pelvis: 'fixed',
+      excitations: {},
+      stopAt: null,
+    });
     expect(h.of('model').at(-1)!.model!.actuators).toEqual([
       { name: 'elbow_motor', coordinate: 'r_elbow_flex', optimalForce: 20, minControl: -1, maxControl: 1 },
     ]);
@@ -129,5 +153,73 @@ describe('the worker with a loaded model', () => {
     expect(h.sent.filter((m) => m.type === 'frame').at(-1)).toMatchObject({ step: 0 });
     await h.send({ type: 'step', count: 400 });
     expect(elbow()).toBeGreaterThan(passive + 0.2);
+  });
+
+  it("stops at a link's step count from t = 0, as the ragdoll does, with the CLI's doubles there", async () => {
+    const h = harness();
+    const excitations = { BIClong: 0.7, TRIlong: 0.3 };
+    const steps = 137;
+    // The ragdoll's run stopped at its own stop step before the model came: the model still runs to its own.
+    await h.send({
+      type: 'init',
+      model,
+      run: { config, excitations: {}, stopAt: 0 },
+      paused: false,
+      speed: 1,
+    });
+    await h.send({ ...open(ARM26), excitations, stopAt: steps });
+    const frame = () => h.of('frame').at(-1)!;
+    expect(frame()).toMatchObject({ step: 0, paused: false });
+    // 10 steps a tick: 14 ticks would run 140, the stop step holds it at 137.
+    await h.run(20);
+    expect(frame()).toMatchObject({ step: steps, paused: true });
+    const dt = h.of('ready').at(-1)!.layout.dt;
+    const out: string[] = [];
+    const code = await runCli(
+      [
+        'run',
+        '--model',
+        fileURLToPath(new URL('../../e2e/fixtures/arm26/arm26.osim', import.meta.url)),
+        '--activations',
+        JSON.stringify(excitations),
+        '--duration',
+        String(steps * dt),
+        '--sample-dt',
+        String(dt),
+      ],
+      { out: (t) => out.push(t), err: (t) => out.push(t) },
+    );
+    expect(code).toBe(0);
+    const cli = JSON.parse(out.join('')) as { columns: string[]; rows: number[][] };
+    const last = cli.rows.at(-1)!;
+    expect(last[0]).toBe(frame().time);
+    expect(cli.columns.slice(1)).toEqual(h.of('ready').at(-1)!.layout.coordinates);
+    // The same doubles, every coordinate.
+    expect([...frame().frame.coordinates]).toEqual(last.slice(1));
+
+    // Run on: past the stop step, it no longer stops.
+    await h.send({ type: 'pause', paused: false });
+    await h.run(3);
+    expect(frame().step).toBeGreaterThan(steps);
+    expect(frame().paused).toBe(false);
+    // A restart with the stop step replays to it from t = 0, to the same doubles.
+    await h.send({ type: 'restart', run: { config, excitations, stopAt: steps } });
+    expect(frame()).toMatchObject({ step: 0, paused: false });
+    await h.run(20);
+    expect(frame()).toMatchObject({ step: steps, paused: true });
+    expect([...frame().frame.coordinates]).toEqual(last.slice(1));
+    // A stop step at 0: opened paused at t = 0.
+    await h.send({ ...open(ARM26), stopAt: 0 });
+    await h.run(3);
+    expect(frame()).toMatchObject({ step: 0, paused: true });
+    // A stop step that is not a whole number of steps: refused, what ran runs on.
+    await h.send({ ...open(ARM26), stopAt: 1.5 });
+    expect(h.of('error').at(-1)).toMatchObject({
+      fatal: false,
+      request: 'openModel',
+      field: 'stopAt',
+      message: 'openModel.stopAt: 1.5 is not a whole number of steps in 0..9007199254740991',
+    });
+    expect(h.host.openModelName).toBe('arm26.osim');
   });
 });
