@@ -5,7 +5,9 @@
 // Root fixed goes into the link; a model link with steps=N pauses at N with every readout the CLI's double
 // (arm26 held, gait2354 on the ground); on a phone the model file row is inset and 44 px tall.
 import { execFileSync } from 'node:child_process';
-import { readFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { expect, type Page, test } from '@playwright/test';
 import { parseOsim } from '../src/model/osim/parse.ts';
@@ -164,6 +166,23 @@ test("a model's CoordinateActuator control in the link drives it from the start,
   // 20 N m on the elbow, no muscle: it flexes (0 deg in the file).
   await expect.poll(() => coordinate(page, 'r_elbow_flex'), { timeout: 30_000 }).toBeGreaterThan(20);
   await expect(page).toHaveURL(/#pelvis=fixed&preset=seed&model=models%2Fmotor\.osim&u=elbow_motor:1$/);
+
+  // With steps=, the link's control and excitation replay the CLI's run of the same file to the same doubles.
+  const dir = mkdtempSync(join(tmpdir(), 'musclepose-e2e-'));
+  try {
+    const file = join(dir, 'motor.osim');
+    writeFileSync(file, text);
+    await expectCliReplay(
+      page,
+      '#a=TRIlong:0.5&steps=250&model=models%2Fmotor.osim&u=elbow_motor:0.75',
+      file,
+      250,
+      { TRIlong: 0.5, elbow_motor: 0.75 },
+      [],
+    );
+  } finally {
+    rmSync(dir, { recursive: true });
+  }
 });
 
 test('a floating model by link with pelvis=free lands on the ground; its Root fixed is in the link and holds it', async ({

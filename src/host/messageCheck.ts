@@ -242,7 +242,15 @@ class Reader {
         return plain({ type });
       }
       case 'openModel': {
-        const o = this.fields('', raw, ['type', 'text', 'name', 'pelvis', 'excitations', 'stopAt']);
+        const o = this.fields('', raw, [
+          'type',
+          'text',
+          'name',
+          'pelvis',
+          'excitations',
+          'controls',
+          'stopAt',
+        ]);
         const text = own(o, 'text');
         if (typeof text !== 'string' || text.length > MAX_MODEL_CHARS) {
           this.fail(
@@ -268,6 +276,11 @@ class Reader {
           if (typeof u !== 'number' || !(u >= 0 && u <= 1))
             this.fail(join('excitations', m), `${show(u)} is not an excitation in 0..1`);
         }
+        const controls = this.record('controls', own(o, 'controls'), 'CoordinateActuator names to controls');
+        for (const [a, u] of Object.entries(controls)) {
+          if (typeof u !== 'number' || !Number.isFinite(u))
+            this.fail(join('controls', a), `${show(u)} is not a finite control`);
+        }
         const rawStop = own(o, 'stopAt');
         const stopAt =
           rawStop === null ? null : this.whole('stopAt', rawStop, Number.MAX_SAFE_INTEGER, 'steps');
@@ -278,6 +291,7 @@ class Reader {
           name,
           pelvis,
           excitations: excitations as Record<string, number>,
+          controls: controls as Record<string, number>,
           stopAt,
         });
       }

@@ -271,7 +271,7 @@ export type ToWorker =
   | { readonly type: 'closeMotion' }
   /**
    * Open an OpenSim model: its .osim text (at most MAX_MODEL_CHARS) and file name, simulated body for body
-   * (ModelSimulation) with these excitations from t = 0, its root held when `pelvis` is fixed and it floats. The
+   * (ModelSimulation) with these excitations and controls from t = 0, its root held when `pelvis` is fixed and it floats. The
    * worker answers `model` then `ready` with the model's layout; the ragdoll is held meanwhile. A model it cannot
    * read or simulate is refused (`error`, request 'openModel', the reader's reason naming the element) and what
    * ran runs on. While a model is open, setExcitations, restart, pause, step and speed act on it; pose control,
@@ -283,6 +283,11 @@ export type ToWorker =
       readonly name: string;
       readonly pelvis: PelvisMode;
       readonly excitations: Readonly<Record<string, number>>;
+      /**
+       * Its CoordinateActuators' controls from t = 0 (multiples of each one's optimal force, held within its
+       * control bounds), as setControls sets them; names the model lacks are said when it opens and dropped.
+       */
+      readonly controls: Readonly<Record<string, number>>;
       /** Pause once this many of the model's steps have run from t = 0, running until then (null: never). */
       readonly stopAt: number | null;
     }

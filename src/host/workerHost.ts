@@ -735,7 +735,14 @@ export class SimHost {
       this.reject(new Rejection('openModel', 'text', e.message));
       return;
     }
-    await this.buildModel(any, message.name, message.pelvis, message.excitations, message.stopAt);
+    // Controls with the excitations from t = 0, as the CLI's --activations gives both (a link replays with its u=).
+    await this.buildModel(
+      any,
+      message.name,
+      message.pelvis,
+      { ...message.excitations, ...message.controls },
+      message.stopAt,
+    );
   }
 
   /** Builds a model's run from t = 0 and makes it the one that runs (the previous one kept if this fails). */

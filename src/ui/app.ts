@@ -711,8 +711,17 @@ export class App {
     // its `steps=`, as gait2392's run does.
     const linked = this.state.model !== null;
     const excitations = linked ? this.state.excitations : {};
+    const controls = linked ? this.state.controls : {};
     const stopAt = linked ? this.state.steps : null;
-    this.client.send({ type: 'openModel', text, name, pelvis: this.state.pelvis, excitations, stopAt });
+    this.client.send({
+      type: 'openModel',
+      text,
+      name,
+      pelvis: this.state.pelvis,
+      excitations,
+      controls,
+      stopAt,
+    });
   }
 
   /** The worker opened a model (its layout follows) or closed it (null). */
@@ -814,11 +823,6 @@ export class App {
       },
       initialControls,
     );
-    // A link's actuator controls (not sent as excitations: they may lie outside 0..1), as the sliders hold them,
-    // once the worker knows the actuators.
-    if (pending !== null && linked && Object.keys(initialControls).length > 0) {
-      this.client.send({ type: 'setControls', controls: panel.controls() });
-    }
     this.panel.setHidden(true);
     this.loaded = {
       info,

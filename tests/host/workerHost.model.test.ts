@@ -1,4 +1,6 @@
-import { readFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { runCli } from '../../src/host/cli/cli.ts';
@@ -8,7 +10,31 @@ import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
-const ARM26 = readFileSync(new URL('../../e2e/fixtures/arm26/arm26.osim', import.meta.url), 'utf8');
+const ARM26_PATH = fileURLToPath(new URL('../../e2e/fixtures/arm26/arm26.osim', import.meta.url));
+const ARM26 = readFileSync(ARM26_PATH, 'utf8');
+/** arm26 with a CoordinateActuator on the elbow (20 N m per unit control, controls in -1..1). */
+const MOTOR = ARM26.replace(
+  '<ForceSet name="forceset">\n\t\t\t<objects>',
+  '<ForceSet name="forceset">\n\t\t\t<objects>\n<CoordinateActuator name="elbow_motor"><coordinate>r_elbow_flex</coordinate><optimal_force>20</optimal_force><min_control>-1</min_control><max_control>1</max_control></CoordinateActuator>',
+);
+
+/** The CLI's `run --model` of a file, one row at t = 0 and one at the end. */
+async function cliRun(
+  path: string,
+  activations: Readonly<Record<string, number>>,
+  duration: number,
+): Promise<{ columns: string[]; rows: number[][] }> {
+  const out: string[] = [];
+  const err: string[] = [];
+  const args = ['--activations', JSON.stringify(activations), '--duration', String(duration)];
+  const code = await runCli(['run', '--model', path, ...args, '--sample-dt', String(duration)], {
+    out: (t) => out.push(t),
+    err: (t) => err.push(t),
+  });
+  expect(err.join('')).toBe('');
+  expect(code).toBe(0);
+  return JSON.parse(out.join('')) as { columns: string[]; rows: number[][] };
+}
 const model = loadRepoModel();
 const config = { pelvis: 'fixed', preset: 'seed', activationDynamics: true, muscleModel: 'thelen' } as const;
 
@@ -53,6 +79,7 @@ const open = (text: string, name = 'arm26.osim'): Extract<ToWorker, { type: 'ope
   name,
   pelvis: 'fixed',
   excitations: { BIClong: 1 },
+  controls: {},
   stopAt: null,
 });
 
@@ -128,6 +155,7 @@ describe('the worker with a loaded model', () => {
       name: 'arm26 motor.osim',
       pelvis: 'fixed',
       excitations: {},
+      controls: {},
       stopAt: null,
     });
     expect(h.of('model').at(-1)!.model!.actuators).toEqual([
@@ -174,23 +202,7 @@ describe('the worker with a loaded model', () => {
     await h.run(20);
     expect(frame()).toMatchObject({ step: steps, paused: true });
     const dt = h.of('ready').at(-1)!.layout.dt;
-    const out: string[] = [];
-    const code = await runCli(
-      [
-        'run',
-        '--model',
-        fileURLToPath(new URL('../../e2e/fixtures/arm26/arm26.osim', import.meta.url)),
-        '--activations',
-        JSON.stringify(excitations),
-        '--duration',
-        String(steps * dt),
-        '--sample-dt',
-        String(dt),
-      ],
-      { out: (t) => out.push(t), err: (t) => out.push(t) },
-    );
-    expect(code).toBe(0);
-    const cli = JSON.parse(out.join('')) as { columns: string[]; rows: number[][] };
+    const cli = await cliRun(ARM26_PATH, excitations, steps * dt);
     const last = cli.rows.at(-1)!;
     expect(last[0]).toBe(frame().time);
     expect(cli.columns.slice(1)).toEqual(h.of('ready').at(-1)!.layout.coordinates);
@@ -221,5 +233,42 @@ describe('the worker with a loaded model', () => {
       message: 'openModel.stopAt: 1.5 is not a whole number of steps in 0..9007199254740991',
     });
     expect(h.host.openModelName).toBe('arm26.osim');
+  });
+
+  it("opens a model with a link's actuator controls from t = 0: the CLI's doubles at the stop step", async () => {
+    const h = harness();
+    await h.send({
+      type: 'init',
+      model,
+      run: { config, excitations: {}, stopAt: null },
+      paused: false,
+      speed: 1,
+    });
+    const steps = 90;
+    await h.send({
+      ...open(MOTOR, 'motor.osim'),
+      excitations: { TRIlong: 0.5 },
+      controls: { elbow_motor: 0.75 },
+      stopAt: steps,
+    });
+    await h.run(12);
+    const frame = h.of('frame').at(-1)!;
+    expect(frame).toMatchObject({ step: steps, paused: true });
+    const dir = mkdtempSync(join(tmpdir(), 'musclepose-motor-'));
+    try {
+      const path = join(dir, 'motor.osim');
+      writeFileSync(path, MOTOR);
+      const dt = h.of('ready').at(-1)!.layout.dt;
+      const last = (await cliRun(path, { TRIlong: 0.5, elbow_motor: 0.75 }, steps * dt)).rows.at(-1)!;
+      expect([...frame.frame.coordinates]).toEqual(last.slice(1));
+      // The motor (15 N m) won over the triceps' half excitation: the elbow flexed.
+      expect(last[2]!).toBeGreaterThan(0.1);
+    } finally {
+      rmSync(dir, { recursive: true });
+    }
+    // A control that is not a number: refused, what ran runs on.
+    await h.send({ ...open(MOTOR), controls: { elbow_motor: Number.NaN } });
+    expect(h.of('error').at(-1)!.message).toBe('openModel.controls.elbow_motor: NaN is not a finite control');
+    expect(h.host.openModelName).toBe('motor.osim');
   });
 });
