@@ -8,9 +8,9 @@
 
 import { POSE_STRIDE, WRENCH_STRIDE } from '../kinematics/layout.ts';
 import type { KinematicTree } from '../kinematics/tree.ts';
-import { cos, sin } from '../math/libm.ts';
 import { quatToMatrix } from '../math/quat.ts';
 import { normalize } from '../math/vec3.ts';
+import { axisAngleInto, solveSquare } from '../multibody/coordinates.ts';
 
 /** The most coordinates one joint takes (its six axes). */
 const MAX_JOINT_COORDINATES = 6;
@@ -208,7 +208,7 @@ export class JointForces {
     }
     const b = this.rhs;
     for (let col = 0; col < n; col++) b[col] = tau[this.coordinates[start + col]!]!;
-    const x = solveInPlace(a, b, n, this.solution);
+    const x = solveSquare(a, b, n, this.solution);
     const wf = this.wrench;
     for (let r = 0; r < 6; r++) {
       let s = 0;
@@ -291,7 +291,7 @@ export class JointForces {
     for (let i = 0; i < 2; i++) {
       const c = j.coordinates[i]!;
       const angle = j.functions[i]!.value(c < 0 ? 0 : q[c]!);
-      axisAngle(ta[9 * k + 3 * i]!, ta[9 * k + 3 * i + 1]!, ta[9 * k + 3 * i + 2]!, angle, turn);
+      axisAngleInto(ta[9 * k + 3 * i]!, ta[9 * k + 3 * i + 1]!, ta[9 * k + 3 * i + 2]!, angle, turn, 0);
       const o = 9 * i;
       for (let row = 0; row < 3; row++)
         for (let col = 0; col < 3; col++)
@@ -347,58 +347,4 @@ export class JointForces {
       jac[5 * n + col] = vz;
     }
   }
-}
-
-/** mat3.fromAxisAngle of a unit axis (x, y, z), into out: Rodrigues' formula, the same operations. */
-function axisAngle(x: number, y: number, z: number, angle: number, out: Float64Array): void {
-  const c = cos(angle);
-  const s = sin(angle);
-  const t = 1 - c;
-  out[0] = t * x * x + c;
-  out[1] = t * x * y - s * z;
-  out[2] = t * x * z + s * y;
-  out[3] = t * x * y + s * z;
-  out[4] = t * y * y + c;
-  out[5] = t * y * z - s * x;
-  out[6] = t * x * z - s * y;
-  out[7] = t * y * z + s * x;
-  out[8] = t * z * z + c;
-}
-
-/**
- * x with a x = b (a n x n row-major, both overwritten) into out: multibody/coordinates.ts solveSquare's Gaussian
- * elimination with partial pivoting, the same operations, without allocating.
- */
-function solveInPlace(a: Float64Array, b: Float64Array, n: number, x: Float64Array): Float64Array {
-  for (let col = 0; col < n; col++) {
-    let pivot = col;
-    for (let row = col + 1; row < n; row++) {
-      if (Math.abs(a[row * n + col]!) > Math.abs(a[pivot * n + col]!)) pivot = row;
-    }
-    if (pivot !== col) {
-      for (let m = 0; m < n; m++) {
-        const t = a[col * n + m]!;
-        a[col * n + m] = a[pivot * n + m]!;
-        a[pivot * n + m] = t;
-      }
-      const t = b[col]!;
-      b[col] = b[pivot]!;
-      b[pivot] = t;
-    }
-    const d = a[col * n + col]!;
-    if (Math.abs(d) < 1e-300) continue;
-    for (let row = col + 1; row < n; row++) {
-      const f = a[row * n + col]! / d;
-      if (f === 0) continue;
-      for (let m = col; m < n; m++) a[row * n + m] = a[row * n + m]! - f * a[col * n + m]!;
-      b[row] = b[row]! - f * b[col]!;
-    }
-  }
-  for (let row = n - 1; row >= 0; row--) {
-    let s = b[row]!;
-    for (let m = row + 1; m < n; m++) s -= a[row * n + m]! * x[m]!;
-    const d = a[row * n + row]!;
-    x[row] = Math.abs(d) < 1e-300 ? 0 : s / d;
-  }
-  return x;
 }

@@ -99,4 +99,38 @@ describe('multibody coordinates', () => {
       expect(Math.abs(out[2]! - 0.64 * angle)).toBeLessThan(1e-14);
     }
   });
+
+  it('reads the coordinates back without allocating (heap growth per read near zero)', () => {
+    // gait2354 floating (its free pelvis fitted on six coordinates) and subject_walk_scaled (axial joints read
+    // directly, walker knees fitted on their rotation, couplers), each between two poses a step apart, so every
+    // read takes Gauss-Newton iterations.
+    const readers = [model, loadFixtureModel('subject_walk_scaled')].map((m) => {
+      const d = describeMultibody(m);
+      const next = random(11);
+      const q = Float64Array.from(d.initial);
+      const a = posesAt(d, q);
+      for (let i = 0; i < q.length; i++) if (!d.tree.dependent[i]) q[i] = q[i]! + 0.01 * (next() - 0.5);
+      applyCouplers(d.tree.couplers, q);
+      return { reader: new MultibodyCoordinates(d), a, b: posesAt(d, q) };
+    });
+    const round = () => {
+      for (const { reader, a, b } of readers) {
+        reader.update(a);
+        reader.update(b);
+      }
+    };
+    for (let i = 0; i < 3000; i++) round(); // optimized before measuring
+    // Heap growth over a burst of rounds in which no collection ran (one that shrank the heap is taken again).
+    let bytes = Number.NaN;
+    for (let attempt = 0; attempt < 20 && !(bytes >= 0); attempt++) {
+      const h0 = process.memoryUsage().heapUsed;
+      for (let i = 0; i < 1000; i++) round();
+      bytes = (process.memoryUsage().heapUsed - h0) / 1000;
+    }
+    expect(bytes).toBeGreaterThanOrEqual(0);
+    // Before (poseOf, compose, jointTransform, jointRates per fit and iteration) a read of subject_walk_scaled
+    // in a ModelSimulation step took about 170 kB; what is left (about 6 kB a round here) is doubles boxed
+    // across calls V8 does not inline (libm's cos, sin and atan2, the joints' ScalarFunctions).
+    expect(bytes).toBeLessThan(12 * 1024);
+  });
 });
