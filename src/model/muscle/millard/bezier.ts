@@ -146,6 +146,8 @@ export class SmoothSegmentedCurve {
   private readonly table: Float64Array;
   /** du/dx at each table point. */
   private readonly tableSlope: Float64Array;
+  /** solveU's answer. */
+  private readonly u = new Float64Array(1);
 
   constructor(
     corners: readonly CornerControlPoints[],
@@ -216,7 +218,8 @@ export class SmoothSegmentedCurve {
       return Number.NaN;
     }
     const s = this.sectionOf(x);
-    const u = this.solveU(s, x);
+    this.solveU(s, x);
+    const u = this.u[0]!;
     const o = 6 * s;
     this.slope = bezierSlope(u, this.py, o) / bezierSlope(u, this.px, o);
     return bezierValue(u, this.py, o);
@@ -238,8 +241,11 @@ export class SmoothSegmentedCurve {
     return n - 1;
   }
 
-  /** u in [0, 1] with x(u) = x within section s: Newton inside the start table's bracket. */
-  private solveU(s: number, x: number): number {
+  /**
+   * u in [0, 1] with x(u) = x within section s, into u[0] (a double returned from a call V8 does not inline is
+   * a new heap object): Newton inside the start table's bracket.
+   */
+  private solveU(s: number, x: number): void {
     const o = 6 * s;
     const px = this.px;
     const h = this.step[s]!;
@@ -263,16 +269,16 @@ export class SmoothSegmentedCurve {
     } else u = 0.5 * (lo + hi);
     for (let i = 0; i < MAX_NEWTON; i++) {
       const f = bezierValue(u, px, o) - x;
-      if (f === 0) return u;
+      if (f === 0) break;
       if (f < 0) lo = u;
       else hi = u;
       let next = u - f / bezierSlope(u, px, o);
       if (!(next >= lo && next <= hi)) next = 0.5 * (lo + hi);
       const du = Math.abs(next - u);
       u = next;
-      if (du <= DONE_STEP || hi - lo <= EPS) return u;
+      if (du <= DONE_STEP || hi - lo <= EPS) break;
     }
-    return u;
+    this.u[0] = u;
   }
 
   /** The root of x(u) = x in section s by bisection (only when building the table). */
