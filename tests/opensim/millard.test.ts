@@ -135,7 +135,8 @@ describe('Millard2012EquilibriumMuscle against OpenSim 4.6', () => {
     for (const [key, curve] of Object.entries(curves)) {
       const s = fixture.curves[key]!;
       s.x.forEach((x, i) => {
-        const y = curve.evaluate(x);
+        curve.evaluate(x);
+        const y = curve.y;
         expect(Math.abs(y - s.value[i]!), `${key}(${x})`).toBeLessThan(1e-12);
         expect(
           Math.abs(curve.slope - s.slope[i]!) / Math.max(1, Math.abs(s.slope[i]!)),

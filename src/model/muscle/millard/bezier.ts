@@ -125,7 +125,7 @@ export function sectionPoint(
 
 /**
  * OpenSim's SmoothSegmentedFunction: corner sections joined end to end, linear beyond [x0, x1] with the given end
- * values and slopes. evaluate() returns y and leaves dy/dx in `slope` (no allocation; one curve may serve many
+ * values and slopes. evaluate() leaves y in `y` and dy/dx in `slope` (no allocation; one curve may serve many
  * muscles, single-threaded).
  */
 export class SmoothSegmentedCurve {
@@ -136,7 +136,8 @@ export class SmoothSegmentedCurve {
   readonly dydx0: number;
   readonly dydx1: number;
   readonly sections: number;
-  /** dy/dx at the last evaluate(). */
+  /** y and dy/dx at the last evaluate(). */
+  y = 0;
   slope = 0;
   private readonly px: Float64Array;
   private readonly py: Float64Array;
@@ -203,33 +204,38 @@ export class SmoothSegmentedCurve {
     };
   }
 
-  /** y(x); dy/dx goes to `slope`. */
-  evaluate(x: number): number {
+  /**
+   * y(x) into `y`, dy/dx into `slope` (not returned: a double returned from a call V8 does not inline is a new
+   * heap number, and the muscles evaluate their curves thousands of times a step).
+   */
+  evaluate(x: number): void {
     if (x < this.x0) {
       this.slope = this.dydx0;
-      return this.y0 + this.dydx0 * (x - this.x0);
-    }
-    if (x > this.x1) {
+      this.y = this.y0 + this.dydx0 * (x - this.x0);
+    } else if (x > this.x1) {
       this.slope = this.dydx1;
-      return this.y1 + this.dydx1 * (x - this.x1);
-    }
-    if (!(x <= this.x1)) {
+      this.y = this.y1 + this.dydx1 * (x - this.x1);
+    } else if (!(x <= this.x1)) {
       this.slope = Number.NaN;
-      return Number.NaN;
+      this.y = Number.NaN;
+    } else {
+      const s = this.sectionOf(x);
+      this.solveU(s, x);
+      const u = this.u[0]!;
+      const o = 6 * s;
+      this.slope = bezierSlope(u, this.py, o) / bezierSlope(u, this.px, o);
+      this.y = bezierValue(u, this.py, o);
     }
-    const s = this.sectionOf(x);
-    this.solveU(s, x);
-    const u = this.u[0]!;
-    const o = 6 * s;
-    this.slope = bezierSlope(u, this.py, o) / bezierSlope(u, this.px, o);
-    return bezierValue(u, this.py, o);
   }
 
-  /** y(x) alone (same value as evaluate; `slope` is left as it was). */
+  /** y(x) alone (the value evaluate gives; `slope` and `y` are left as they were). */
   value(x: number): number {
-    const keep = this.slope;
-    const y = this.evaluate(x);
-    this.slope = keep;
+    const keepSlope = this.slope;
+    const keepY = this.y;
+    this.evaluate(x);
+    const y = this.y;
+    this.slope = keepSlope;
+    this.y = keepY;
     return y;
   }
 

@@ -100,14 +100,17 @@ export function evaluateMillard(
   const tlN = tl / tsl;
   const fpeC = p.fiberForceLength;
   const falC = p.activeForceLength;
-  const fpe = fpeC.evaluate(lceN);
+  fpeC.evaluate(lceN);
+  const fpe = fpeC.y;
   const dfpe = fpeC.slope;
-  const fal = falC.evaluate(lceN);
+  falC.evaluate(lceN);
+  const fal = falC.y;
   const dfal = falC.slope;
   let fse = 0;
   let dfse = 0;
   if (!rigid) {
-    fse = p.tendonForceLength.evaluate(tlN);
+    p.tendonForceLength.evaluate(tlN);
+    fse = p.tendonForceLength.y;
     dfse = p.tendonForceLength.slope;
   }
   // calcFiberVelocityInfo.
@@ -122,12 +125,14 @@ export function evaluateMillard(
       fv = 1;
     } else {
       dlceN = (mtuSpeed * cosPhi) / p.maxFiberVelocity;
-      fv = p.forceVelocity.evaluate(dlceN);
+      p.forceVelocity.evaluate(dlceN);
+      fv = p.forceVelocity.y;
       dfv = p.forceVelocity.slope;
     }
   } else if (!p.useFiberDamping) {
     fv = (fse / cosPhi - fpe) / (a * fal);
-    dlceN = p.forceVelocityInverse.evaluate(fv);
+    p.forceVelocityInverse.evaluate(fv);
+    dlceN = p.forceVelocityInverse.y;
     dfv = 1 / p.forceVelocityInverse.slope;
   } else {
     const tol = Math.max(1e-10 * fiso, SIGNIFICANT_REAL * 100);
@@ -143,7 +148,8 @@ export function evaluateMillard(
     let err = 1e10;
     fv = 0;
     for (let iter = 0; Math.abs(err) > tol && iter < DAMPED_MAX_ITER; iter++) {
-      fv = fvC.evaluate(v);
+      fvC.evaluate(v);
+      fv = fvC.y;
       dfv = fvC.slope;
       const force = fiso * (a * fal * fv) + (fiso * fpe + fiso * beta * v);
       err = force * cosPhi - fse * fiso;
@@ -153,7 +159,8 @@ export function evaluateMillard(
     converged = Math.abs(err) <= tol;
     if (!converged) {
       v = solveDampedBracketed(p, a, fal, fpe, fse, cosPhi, v);
-      fv = fvC.evaluate(v);
+      fvC.evaluate(v);
+      fv = fvC.y;
       dfv = fvC.slope;
     }
     dlceN = v;
