@@ -8,14 +8,11 @@
 // OpenSim 4.6's forward dynamics holds no clamped range (description.ts); ModelSimulationOptions.limitClamped:
 // false leaves these out too.
 
-import { jointRates } from '../model/kinematics/joint.ts';
-import { VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
+import { jointRatesInto } from '../model/kinematics/joint.ts';
+import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
 import { cos } from '../model/math/libm.ts';
-import type { Mat3 } from '../model/math/mat3.ts';
-import * as m3 from '../model/math/mat3.ts';
-import { compose, IDENTITY_TRANSFORM, type Transform, transformPoint } from '../model/math/transform.ts';
-import type { Vec3 } from '../model/math/vec3.ts';
-import { normalMatrix, poseOf, solveSquare } from '../model/multibody/coordinates.ts';
+import { quatToMatrix } from '../model/math/quat.ts';
+import { normalMatrix, offsetInGround, solveSquare } from '../model/multibody/coordinates.ts';
 import type { MultibodyDescription } from '../model/multibody/description.ts';
 import {
   gimbalWeight,
@@ -51,6 +48,18 @@ export class ModelLimits {
   private readonly g = new Float64Array(9);
   private readonly past = new Float64Array(3);
   private readonly tau = new Float64Array(3);
+  // Scratch (no objects a step): the joint's frames and rates, the Jacobian, the least-squares rates.
+  private readonly x = new Float64Array(X_SIZE);
+  private readonly jac = new Float64Array(9);
+  private readonly rel = new Float64Array(3);
+  private readonly rhs = new Float64Array(3);
+  private readonly normal = new Float64Array(9);
+  private readonly rates = new Float64Array(3);
+  private readonly rotation = new Float64Array(9);
+  private readonly rotated = new Float64Array(9);
+  private readonly inertia = new Float64Array(9);
+  private readonly w = new Float64Array(9);
+  private readonly wp = new Float64Array(9);
 
   private constructor(
     private readonly description: MultibodyDescription,
@@ -96,7 +105,7 @@ export class ModelLimits {
    * q (tree order), the body poses and their angular velocities (POSE_STRIDE, VELOCITY_STRIDE a body, ground).
    */
   add(q: Float64Array, poses: Float64Array, velocities: Float64Array, byRate: Float64Array): void {
-    const { k, c, f, v, g, past, tau } = this;
+    const { k, c, f, v, g, past, tau, x, jac, rel, rhs, w, wp } = this;
     const p = this.params;
     for (const lj of this.joints) {
       const n = lj.coordinates.length;
@@ -107,32 +116,39 @@ export class ModelLimits {
       }
       if (!any) continue;
       const j = this.description.tree.joints[lj.treeJoint]!;
-      const frameF = compose(lj.parent < 0 ? IDENTITY_TRANSFORM : poseOf(poses, lj.parent), j.parentOffset);
-      const childPose = poseOf(poses, lj.child);
-      const centre = compose(childPose, j.childOffset).translation;
+      // The frames as compose(poseOf(...), offset) makes them (offsetInGround: the same operations).
+      offsetInGround(poses, lj.parent, j.parentOffset, x, X_F);
+      offsetInGround(poses, lj.child, j.childOffset, x, X_C);
       // The joint's angular motion per unit rate of each coordinate, in ground (3 x n, row-major).
-      const jac = new Float64Array(3 * n);
       for (let a = 0; a < n; a++) {
-        const w = m3.apply(frameF.rotation, jointRates(j, q, lj.coordinates[a]!).angular);
-        jac[a] = w.x;
-        jac[n + a] = w.y;
-        jac[2 * n + a] = w.z;
+        jointRatesInto(j, q, lj.coordinates[a]!, x, X_RATES);
+        const ax = x[X_RATES]!;
+        const ay = x[X_RATES + 1]!;
+        const az = x[X_RATES + 2]!;
+        // m3.apply(frameF.rotation, angular).
+        jac[a] = x[X_F]! * ax + x[X_F + 1]! * ay + x[X_F + 2]! * az;
+        jac[n + a] = x[X_F + 3]! * ax + x[X_F + 4]! * ay + x[X_F + 5]! * az;
+        jac[2 * n + a] = x[X_F + 6]! * ax + x[X_F + 7]! * ay + x[X_F + 8]! * az;
       }
       // The coordinates' rates from the bodies' relative angular velocity (least squares: J qdot = w).
       const vc = VELOCITY_STRIDE * lj.child;
       const vp = VELOCITY_STRIDE * lj.parent;
-      const rel = new Float64Array(3);
       for (let r = 0; r < 3; r++) {
         rel[r] = velocities[vc + 3 + r]! - (lj.parent < 0 ? 0 : velocities[vp + 3 + r]!);
       }
-      const rhs = new Float64Array(n);
+      rhs.fill(0);
       for (let a = 0; a < n; a++) for (let r = 0; r < 3; r++) rhs[a] = rhs[a]! + jac[r * n + a]! * rel[r]!;
-      const rates = solveSquare(normalMatrix(jac, 3, n), rhs, n);
+      const rates = solveSquare(normalMatrix(jac, 3, n, this.normal), rhs, n, this.rates);
       // W: inverse inertia about the joint centre, in ground, of the child (and a moving parent).
-      let w = inverse3(this.inertiaAbout(lj.child, childPose, centre));
+      const cx = x[X_C + 9]!;
+      const cy = x[X_C + 10]!;
+      const cz = x[X_C + 11]!;
+      this.inertiaAbout(lj.child, poses, cx, cy, cz);
+      inverse3(this.inertia, w);
       if (lj.parentMoves) {
-        const wp = inverse3(this.inertiaAbout(lj.parent, poseOf(poses, lj.parent), centre));
-        w = w.map((x, i) => x + wp[i]!) as unknown as Mat3;
+        this.inertiaAbout(lj.parent, poses, cx, cy, cz);
+        inverse3(this.inertia, wp);
+        for (let i = 0; i < 9; i++) w[i] = w[i]! + wp[i]!;
       }
       g.fill(0);
       for (let a = 0; a < n; a++) {
@@ -177,49 +193,88 @@ export class ModelLimits {
     }
   }
 
-  /** Body b's inertia tensor about point p (ground), in ground axes. */
-  private inertiaAbout(b: number, pose: Transform, p: Vec3): Mat3 {
+  /**
+   * Body b's inertia tensor about point (px, py, pz) (ground), in ground axes, into this.inertia: R I R^T
+   * (m3.multiply, m3.transpose) plus the parallel-axis shift, with the operations of mat3.ts and transform.ts.
+   */
+  private inertiaAbout(b: number, poses: Float64Array, px: number, py: number, pz: number): void {
     const mass = this.description.bodies[b]!.mass;
-    const r = pose.rotation;
-    const inGround = m3.multiply(m3.multiply(r, mass.inertia), m3.transpose(r));
-    const com = transformPoint(pose, mass.com);
-    const dx = com.x - p.x;
-    const dy = com.y - p.y;
-    const dz = com.z - p.z;
+    const r = this.rotation;
+    const k = POSE_STRIDE * b;
+    quatToMatrix(poses, k + 3, r, 0);
+    const rotated = this.rotated;
+    const inertia = this.inertia;
+    for (let row = 0; row < 3; row++) {
+      for (let col = 0; col < 3; col++) {
+        rotated[3 * row + col] =
+          r[3 * row]! * mass.inertia[col]! +
+          r[3 * row + 1]! * mass.inertia[3 + col]! +
+          r[3 * row + 2]! * mass.inertia[6 + col]!;
+      }
+    }
+    // (R I) R^T: row `row` of R I against row `col` of R.
+    for (let row = 0; row < 3; row++) {
+      for (let col = 0; col < 3; col++) {
+        inertia[3 * row + col] =
+          rotated[3 * row]! * r[3 * col]! +
+          rotated[3 * row + 1]! * r[3 * col + 1]! +
+          rotated[3 * row + 2]! * r[3 * col + 2]!;
+      }
+    }
+    // transformPoint(pose, com): R com + origin.
+    const com = mass.com;
+    const comX = r[0]! * com.x + r[1]! * com.y + r[2]! * com.z + poses[k]!;
+    const comY = r[3]! * com.x + r[4]! * com.y + r[5]! * com.z + poses[k + 1]!;
+    const comZ = r[6]! * com.x + r[7]! * com.y + r[8]! * com.z + poses[k + 2]!;
+    const dx = comX - px;
+    const dy = comY - py;
+    const dz = comZ - pz;
     const d2 = dx * dx + dy * dy + dz * dz;
     const m = mass.mass;
-    const shift = [
-      m * (d2 - dx * dx),
-      -m * dx * dy,
-      -m * dx * dz,
-      -m * dy * dx,
-      m * (d2 - dy * dy),
-      -m * dy * dz,
-      -m * dz * dx,
-      -m * dz * dy,
-      m * (d2 - dz * dz),
-    ];
-    return inGround.map((x, i) => x + shift[i]!) as unknown as Mat3;
+    inertia[0] = inertia[0]! + m * (d2 - dx * dx);
+    inertia[1] = inertia[1]! + -m * dx * dy;
+    inertia[2] = inertia[2]! + -m * dx * dz;
+    inertia[3] = inertia[3]! + -m * dy * dx;
+    inertia[4] = inertia[4]! + m * (d2 - dy * dy);
+    inertia[5] = inertia[5]! + -m * dy * dz;
+    inertia[6] = inertia[6]! + -m * dz * dx;
+    inertia[7] = inertia[7]! + -m * dz * dy;
+    inertia[8] = inertia[8]! + m * (d2 - dz * dz);
   }
 }
 
-/** The inverse of a symmetric 3x3 tensor; zeros for a singular one (a point mass at the joint centre). */
-function inverse3(m: Mat3): Mat3 {
-  const [a, b, c, d, e, f, g, h, i] = m;
+/** The inverse of a symmetric 3x3 tensor into out; zeros for a singular one (a point mass at the joint centre). */
+function inverse3(m: Float64Array, out: Float64Array): void {
+  const a = m[0]!;
+  const b = m[1]!;
+  const c = m[2]!;
+  const d = m[3]!;
+  const e = m[4]!;
+  const f = m[5]!;
+  const g = m[6]!;
+  const h = m[7]!;
+  const i = m[8]!;
   const A = e * i - f * h;
   const B = -(d * i - f * g);
   const C = d * h - e * g;
   const det = a * A + b * B + c * C;
-  if (!(det > 0)) return [0, 0, 0, 0, 0, 0, 0, 0, 0];
-  return [
-    A / det,
-    -(b * i - c * h) / det,
-    (b * f - c * e) / det,
-    B / det,
-    (a * i - c * g) / det,
-    -(a * f - c * d) / det,
-    C / det,
-    -(a * h - b * g) / det,
-    (a * e - b * d) / det,
-  ];
+  if (!(det > 0)) {
+    out.fill(0);
+    return;
+  }
+  out[0] = A / det;
+  out[1] = -(b * i - c * h) / det;
+  out[2] = (b * f - c * e) / det;
+  out[3] = B / det;
+  out[4] = (a * i - c * g) / det;
+  out[5] = -(a * f - c * d) / det;
+  out[6] = C / det;
+  out[7] = -(a * h - b * g) / det;
+  out[8] = (a * e - b * d) / det;
 }
+
+/** Offsets into ModelLimits' scratch x: the parent's and child's offset frames (rotation, translation), rates. */
+const X_F = 0;
+const X_C = 12;
+const X_RATES = 24;
+const X_SIZE = 30;

@@ -19,12 +19,12 @@
 // as OpenSim applies it: CoordinateActuator::computeForce -> applyGeneralizedForce); its control is set by name
 // like a muscle's excitation, held within its control bounds.
 import type RAPIER from '@dimforge/rapier3d-compat';
-import { jointRates, jointTransform } from '../model/kinematics/joint.ts';
+import { jointRatesInto, jointTransformInto } from '../model/kinematics/joint.ts';
 import { POSE_STRIDE, type Readout, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import * as m3 from '../model/math/mat3.ts';
-import { fromMat3 } from '../model/math/quat.ts';
-import { compose, IDENTITY_TRANSFORM, inverse, transformPoint } from '../model/math/transform.ts';
-import { MultibodyCoordinates, poseOf } from '../model/multibody/coordinates.ts';
+import { fromMat3Into, quatToMatrix } from '../model/math/quat.ts';
+import { IDENTITY_TRANSFORM, inverse, type Transform } from '../model/math/transform.ts';
+import { MultibodyCoordinates, offsetInGround } from '../model/multibody/coordinates.ts';
 import {
   describeMultibody,
   type MultibodyDescription,
@@ -161,7 +161,14 @@ export class ModelSimulation {
     readonly coordinates: readonly number[];
     readonly mass: number;
     readonly com: { readonly x: number; readonly y: number; readonly z: number };
+    /** inverse(childOffset) of its joint, made once. */
+    readonly childInverse: Transform;
+    /** Its pose as poseFollowers hands it to Rapier (reused: no objects a step). */
+    readonly translation: { x: number; y: number; z: number };
+    readonly rotation: { x: number; y: number; z: number; w: number };
   }[];
+  /** The followers' frames, rates and poses (poseFollowers, carryFollowers; S_ offsets). */
+  private readonly followerScratch = new Float64Array(S_SIZE);
   /** Hosts carrying folded followers: the folded mass and its centre in the host's frame. */
   private readonly folds: readonly {
     readonly body: number;
@@ -292,7 +299,19 @@ export class ModelSimulation {
       const b = description.bodies[body]!;
       if (b.follows < 0) return [];
       const coordinates = [...new Set(j.coordinates.filter((c) => c >= 0 && tree.dependent[c] === 1))];
-      return [{ body, treeJoint: k, parent: b.parent, coordinates, mass: b.mass.mass, com: b.mass.com }];
+      return [
+        {
+          body,
+          treeJoint: k,
+          parent: b.parent,
+          coordinates,
+          mass: b.mass.mass,
+          com: b.mass.com,
+          childInverse: inverse(j.childOffset),
+          translation: { x: 0, y: 0, z: 0 },
+          rotation: { x: 0, y: 0, z: 0, w: 1 },
+        },
+      ];
     });
     this.folds = description.bodies.flatMap((b, body) =>
       b.folded === null ? [] : [{ body, mass: b.folded.mass, com: b.folded.com }],
@@ -351,28 +370,42 @@ export class ModelSimulation {
   private poseFollowers(): void {
     const { tree } = this.description;
     const poses = this.io.poses;
+    const x = this.followerScratch;
     for (const f of this.followers) {
       const j = tree.joints[f.treeJoint]!;
-      const parent = f.parent < 0 ? IDENTITY_TRANSFORM : poseOf(poses, f.parent);
-      const pose = compose(
-        compose(compose(parent, j.parentOffset), jointTransform(j, this.reader.q)),
-        inverse(j.childOffset),
-      );
-      const r = fromMat3(pose.rotation);
+      // compose(compose(compose(parent, parentOffset), jointTransform), inverse(childOffset)), written out on
+      // scratch arrays with transform.ts's operations in its order: A = parent frame F, B = A X_FM, P = B X_M^-1.
+      offsetInGround(poses, f.parent, j.parentOffset, x, S_A);
+      jointTransformInto(j, this.reader.q, x, S_X);
+      m3.multiplyInto(x, S_A, x, S_X, x, S_B);
+      composeTranslation(x, S_A, x[S_X + 9]!, x[S_X + 10]!, x[S_X + 11]!, x, S_B + 9);
+      const inv = f.childInverse;
+      for (let i = 0; i < 9; i++) x[S_M + i] = inv.rotation[i]!;
+      m3.multiplyInto(x, S_B, x, S_M, x, S_P);
+      const t = inv.translation;
+      composeTranslation(x, S_B, t.x, t.y, t.z, x, S_P + 9);
+      fromMat3Into(x, S_P, x, S_Q);
       const o = POSE_STRIDE * f.body;
-      poses[o] = pose.translation.x;
-      poses[o + 1] = pose.translation.y;
-      poses[o + 2] = pose.translation.z;
+      const tr = f.translation;
+      tr.x = x[S_P + 9]!;
+      tr.y = x[S_P + 10]!;
+      tr.z = x[S_P + 11]!;
+      const r = f.rotation;
+      r.x = x[S_Q]!;
+      r.y = x[S_Q + 1]!;
+      r.z = x[S_Q + 2]!;
+      r.w = x[S_Q + 3]!;
+      poses[o] = tr.x;
+      poses[o + 1] = tr.y;
+      poses[o + 2] = tr.z;
       poses[o + 3] = r.x;
       poses[o + 4] = r.y;
       poses[o + 5] = r.z;
       poses[o + 6] = r.w;
-      const c = transformPoint(pose, f.com);
-      this.io.coms[3 * f.body] = c.x;
-      this.io.coms[3 * f.body + 1] = c.y;
-      this.io.coms[3 * f.body + 2] = c.z;
+      // transformPoint(pose, com).
+      composeTranslation(x, S_P, f.com.x, f.com.y, f.com.z, this.io.coms, 3 * f.body);
       const engine = this.rw.bodies[f.body]!;
-      engine.setTranslation(pose.translation, false);
+      engine.setTranslation(tr, false);
       engine.setRotation(r, false);
     }
   }
@@ -459,7 +492,11 @@ export class ModelSimulation {
     const poses = this.io.poses;
     const q = this.reader.q;
     const w = this.wrenches;
-    const [gx, gy, gz] = this.gravity;
+    const x = this.followerScratch;
+    const g = this.gravity;
+    const gx = g[0];
+    const gy = g[1];
+    const gz = g[2];
     for (let i = this.followers.length - 1; i >= 0; i--) {
       const f = this.followers[i]!;
       const o = WRENCH_STRIDE * f.body;
@@ -479,20 +516,32 @@ export class ModelSimulation {
       const tz = w[o + 5]! + f.mass * (rx * gy - ry * gx);
       if (f.coordinates.length > 0) {
         const j = tree.joints[f.treeJoint]!;
-        const frameF = compose(f.parent < 0 ? IDENTITY_TRANSFORM : poseOf(poses, f.parent), j.parentOffset);
-        const m = compose(poseOf(poses, f.body), j.childOffset).translation;
+        // compose(parent or IDENTITY_TRANSFORM, parentOffset) and compose(poseOf(body), childOffset).
+        offsetInGround(poses, f.parent, j.parentOffset, x, S_A);
+        offsetInGround(poses, f.body, j.childOffset, x, S_B);
         // The torque about M's origin: tau_O + (O - M) x F.
-        const dx = ox - m.x;
-        const dy = oy - m.y;
-        const dz = oz - m.z;
+        const dx = ox - x[S_B + 9]!;
+        const dy = oy - x[S_B + 10]!;
+        const dz = oz - x[S_B + 11]!;
         const mx = tx + dy * fz - dz * fy;
         const my = ty + dz * fx - dx * fz;
         const mz = tz + dx * fy - dy * fx;
         for (const c of f.coordinates) {
-          const rates = jointRates(j, q, c);
-          const a = m3.apply(frameF.rotation, rates.angular);
-          const v = m3.apply(frameF.rotation, rates.linear);
-          const tau = fx * v.x + fy * v.y + fz * v.z + mx * a.x + my * a.y + mz * a.z;
+          jointRatesInto(j, q, c, x, S_X);
+          // m3.apply(frameF.rotation, angular) and (..., linear).
+          const ax = x[S_X]!;
+          const ay = x[S_X + 1]!;
+          const az = x[S_X + 2]!;
+          const lx = x[S_X + 3]!;
+          const ly = x[S_X + 4]!;
+          const lz = x[S_X + 5]!;
+          const awx = x[S_A]! * ax + x[S_A + 1]! * ay + x[S_A + 2]! * az;
+          const awy = x[S_A + 3]! * ax + x[S_A + 4]! * ay + x[S_A + 5]! * az;
+          const awz = x[S_A + 6]! * ax + x[S_A + 7]! * ay + x[S_A + 8]! * az;
+          const vx = x[S_A]! * lx + x[S_A + 1]! * ly + x[S_A + 2]! * lz;
+          const vy = x[S_A + 3]! * lx + x[S_A + 4]! * ly + x[S_A + 5]! * lz;
+          const vz = x[S_A + 6]! * lx + x[S_A + 7]! * ly + x[S_A + 8]! * lz;
+          const tau = fx * vx + fy * vy + fz * vz + mx * awx + my * awy + mz * awz;
           this.byRate[c] = this.byRate[c]! + tau;
         }
       }
@@ -515,17 +564,21 @@ export class ModelSimulation {
       for (let k = 0; k < WRENCH_STRIDE; k++) w[o + k] = 0;
     }
     for (const h of this.folds) {
-      const pose = poseOf(poses, h.body);
-      const r = m3.apply(pose.rotation, h.com);
+      // m3.apply(poseOf(poses, body).rotation, com).
+      quatToMatrix(poses, POSE_STRIDE * h.body + 3, x, S_A);
+      const c = h.com;
+      const rx = x[S_A]! * c.x + x[S_A + 1]! * c.y + x[S_A + 2]! * c.z;
+      const ry = x[S_A + 3]! * c.x + x[S_A + 4]! * c.y + x[S_A + 5]! * c.z;
+      const rz = x[S_A + 6]! * c.x + x[S_A + 7]! * c.y + x[S_A + 8]! * c.z;
       addWrench(
         w,
         h.body,
         -h.mass * gx,
         -h.mass * gy,
         -h.mass * gz,
-        -h.mass * (r.y * gz - r.z * gy),
-        -h.mass * (r.z * gx - r.x * gz),
-        -h.mass * (r.x * gy - r.y * gx),
+        -h.mass * (ry * gz - rz * gy),
+        -h.mass * (rz * gx - rx * gz),
+        -h.mass * (rx * gy - ry * gx),
       );
     }
     const couplers = tree.couplers;
@@ -667,4 +720,31 @@ function addWrench(
   out[o + 3] = out[o + 3]! + tx;
   out[o + 4] = out[o + 4]! + ty;
   out[o + 5] = out[o + 5]! + tz;
+}
+
+/** Offsets into the followers' scratch: transforms as rotation (9, row-major) then translation (3). */
+const S_A = 0;
+const S_X = 12;
+const S_B = 24;
+const S_M = 36;
+const S_P = 48;
+const S_Q = 60;
+const S_SIZE = 64;
+
+/**
+ * compose's translation of a (m[mo..mo+8], m[mo+9..mo+11]) with a translation (x, y, z): m3.apply then add,
+ * into out[o..o+2].
+ */
+function composeTranslation(
+  m: Float64Array,
+  mo: number,
+  x: number,
+  y: number,
+  z: number,
+  out: Float64Array,
+  o: number,
+): void {
+  out[o] = m[mo]! * x + m[mo + 1]! * y + m[mo + 2]! * z + m[mo + 9]!;
+  out[o + 1] = m[mo + 3]! * x + m[mo + 4]! * y + m[mo + 5]! * z + m[mo + 10]!;
+  out[o + 2] = m[mo + 6]! * x + m[mo + 7]! * y + m[mo + 8]! * z + m[mo + 11]!;
 }

@@ -3,8 +3,14 @@
 // its ranges to the ragdoll's limit law's overshoot; with limitClamped false (OpenSim 4.6's forward dynamics)
 // it swings through.
 import { describe, expect, it } from 'vitest';
+import { solveTree } from '../../src/model/kinematics/forward.ts';
+import { POSE_STRIDE, VELOCITY_STRIDE } from '../../src/model/kinematics/layout.ts';
+import { fromMat3 } from '../../src/model/math/quat.ts';
+import { describeMultibody } from '../../src/model/multibody/description.ts';
 import type { Joint, Model } from '../../src/model/schema.ts';
+import { ModelLimits } from '../../src/sim/modelLimits.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+import { loadFixtureModel } from '../helpers/model.ts';
 
 const G = 9.80665;
 const NAMES = [
@@ -128,5 +134,49 @@ describe('clamped ranges of multi-coordinate joints', () => {
     expect(excess(model, held)).toBeLessThan(0.7 * DEG);
     const free = await swing(model, false);
     expect(free.rz![0]).toBeLessThan(-1.3);
+  });
+
+  it('add their torques without heap objects (subject_walk_scaled, both hips past a bound)', () => {
+    const model = loadFixtureModel('subject_walk_scaled');
+    const d = describeMultibody(model);
+    const limits = ModelLimits.of(d, model, 0.001)!;
+    const q = Float64Array.from(d.initial);
+    const index = (name: string) => model.coordinates.findIndex((c) => c.name === name);
+    for (const [name, side] of [
+      ['hip_flexion_r', 1],
+      ['hip_adduction_l', 0],
+      ['hip_rotation_r', 0],
+    ] as const) {
+      const i = index(name);
+      q[i] = model.coordinates[i]!.range[side] + (side === 1 ? 0.05 : -0.05);
+    }
+    const poses = new Float64Array(POSE_STRIDE * d.bodies.length);
+    solveTree(d.tree, q)
+      .bodies.slice(1)
+      .forEach((p, i) => {
+        const r = fromMat3(p.rotation);
+        poses.set([p.translation.x, p.translation.y, p.translation.z, r.x, r.y, r.z, r.w], POSE_STRIDE * i);
+      });
+    const velocities = new Float64Array(VELOCITY_STRIDE * d.bodies.length).map((_, i) => 0.3 * Math.sin(i));
+    const byRate = new Float64Array(q.length);
+    const round = () => {
+      byRate.fill(0);
+      limits.add(q, poses, velocities, byRate);
+    };
+    round();
+    expect(Array.from(byRate).filter((t) => t !== 0)).toHaveLength(3);
+    for (let i = 0; i < 5000; i++) round(); // optimized before measuring
+    // Heap growth over a burst of rounds in which no collection ran (one that shrank the heap is taken again).
+    let bytes = Number.NaN;
+    for (let attempt = 0; attempt < 20 && !(bytes >= 0); attempt++) {
+      const h0 = process.memoryUsage().heapUsed;
+      for (let i = 0; i < 200; i++) round();
+      bytes = (process.memoryUsage().heapUsed - h0) / 200;
+    }
+    expect(bytes).toBeGreaterThanOrEqual(0);
+    // With poseOf, compose, jointRates and inverse3's arrays a call grew the heap by about 25 kB here (3.5 kB
+    // under tsx); what is left (0.6 to 1.3 kB) is doubles boxed across calls V8 does not inline (the joints'
+    // functions, libm, the ragdoll's implicitTorques).
+    expect(bytes).toBeLessThan(2 * 1024);
   });
 });

@@ -233,6 +233,93 @@ export function jointRates(
   return { angular, linear };
 }
 
+// jointRatesInto's and jointTransformInto's rotations: the one so far, the next axis's, their product.
+const before = new Float64Array(9);
+const turn = new Float64Array(9);
+const product = new Float64Array(9);
+
+/** before = before * fromAxisAngle(axis i, f_i(q)): m3.multiply and m3.fromAxisAngle's operations, no objects. */
+function turnBefore(j: CompiledJoint, i: number, q: ArrayLike<number>): void {
+  const a = j.axes[i]!;
+  // vec3.normalize: scale by 1 / norm.
+  const k = 1 / Math.sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
+  m3.axisAngleInto(a.x * k, a.y * k, a.z * k, axisValue(j, i, q), turn, 0);
+  m3.multiplyInto(before, 0, turn, 0, product, 0);
+  before.set(product);
+}
+
+/**
+ * jointRates(j, q, c) into out[o..o+5] (angular, then linear): the same operations in the same order (so the
+ * same doubles), without its objects.
+ */
+export function jointRatesInto(
+  j: CompiledJoint,
+  q: ArrayLike<number>,
+  c: number,
+  out: Float64Array,
+  o: number,
+): void {
+  let wx = 0;
+  let wy = 0;
+  let wz = 0;
+  before.set(m3.IDENTITY);
+  for (let i = 0; i < 3; i++) {
+    const rate = axisRate(j, i, q, c);
+    if (rate !== 0) {
+      const a = j.axes[i]!;
+      wx = wx + (before[0]! * a.x + before[1]! * a.y + before[2]! * a.z) * rate;
+      wy = wy + (before[3]! * a.x + before[4]! * a.y + before[5]! * a.z) * rate;
+      wz = wz + (before[6]! * a.x + before[7]! * a.y + before[8]! * a.z) * rate;
+    }
+    // The rotation after the last axis is not needed.
+    if (i < 2) turnBefore(j, i, q);
+  }
+  let vx = 0;
+  let vy = 0;
+  let vz = 0;
+  for (let i = 3; i < 6; i++) {
+    const a = j.axes[i]!;
+    const rate = axisRate(j, i, q, c);
+    vx = vx + a.x * rate;
+    vy = vy + a.y * rate;
+    vz = vz + a.z * rate;
+  }
+  out[o] = wx;
+  out[o + 1] = wy;
+  out[o + 2] = wz;
+  out[o + 3] = vx;
+  out[o + 4] = vy;
+  out[o + 5] = vz;
+}
+
+/**
+ * jointTransform(j, q) into out[o..o+11] (rotation row-major, then translation): the same operations in the
+ * same order, without its objects.
+ */
+export function jointTransformInto(
+  j: CompiledJoint,
+  q: ArrayLike<number>,
+  out: Float64Array,
+  o: number,
+): void {
+  before.set(m3.IDENTITY);
+  for (let i = 0; i < 3; i++) turnBefore(j, i, q);
+  out.set(before, o);
+  let tx = 0;
+  let ty = 0;
+  let tz = 0;
+  for (let i = 3; i < 6; i++) {
+    const a = j.axes[i]!;
+    const v = axisValue(j, i, q);
+    tx = tx + a.x * v;
+    ty = ty + a.y * v;
+    tz = tz + a.z * v;
+  }
+  out[o + 9] = tx;
+  out[o + 10] = ty;
+  out[o + 11] = tz;
+}
+
 /**
  * M's motion in F per unit generalized speed of coordinate c (OpenSim's Coordinate speed): jointRates, except
  * for a Ball's or Free's rotation coordinates, whose speed is w_FM along F's axis (M's origin stays put).

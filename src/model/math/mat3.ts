@@ -58,3 +58,45 @@ export function fromBodyFixedXYZ(a: number, b: number, c: number): Mat3 {
     fromAxisAngle({ x: 0, y: 0, z: 1 }, c),
   );
 }
+
+/** multiply of a[ao..ao+8] and b[bo..bo+8] into out[o..o+8] (out apart from both). */
+export function multiplyInto(
+  a: Float64Array,
+  ao: number,
+  b: Float64Array,
+  bo: number,
+  out: Float64Array,
+  o: number,
+): void {
+  for (let r = 0; r < 3; r++) {
+    for (let c = 0; c < 3; c++) {
+      out[o + 3 * r + c] =
+        a[ao + 3 * r]! * b[bo + c]! +
+        a[ao + 3 * r + 1]! * b[bo + 3 + c]! +
+        a[ao + 3 * r + 2]! * b[bo + 6 + c]!;
+    }
+  }
+}
+
+/** fromAxisAngle of a unit axis (x, y, z) into out[o..o+8]: Rodrigues' formula, the same operations. */
+export function axisAngleInto(
+  x: number,
+  y: number,
+  z: number,
+  angle: number,
+  out: Float64Array,
+  o: number,
+): void {
+  const c = cos(angle);
+  const s = sin(angle);
+  const t = 1 - c;
+  out[o] = t * x * x + c;
+  out[o + 1] = t * x * y - s * z;
+  out[o + 2] = t * x * z + s * y;
+  out[o + 3] = t * x * y + s * z;
+  out[o + 4] = t * y * y + c;
+  out[o + 5] = t * y * z - s * x;
+  out[o + 6] = t * x * z - s * y;
+  out[o + 7] = t * y * z + s * x;
+  out[o + 8] = t * z * z + c;
+}

@@ -85,23 +85,63 @@ export function quatToMatrix(q: Float64Array, o: number, out: Float64Array, r: n
 
 /** The unit quaternion of a rotation matrix (Shepperd's method: branch on the largest diagonal term). */
 export function fromMat3(m: Mat3): Quat {
-  const [m00, m01, m02, m10, m11, m12, m20, m21, m22] = m;
+  const q = shepperd;
+  fromMat3Into(m, 0, q, 0);
+  return { x: q[0]!, y: q[1]!, z: q[2]!, w: q[3]! };
+}
+
+const shepperd = new Float64Array(4);
+
+/**
+ * fromMat3 of the row-major m[mo..mo+8] into out[o..o+3] (x, y, z, w), without objects: Shepperd's method,
+ * then normalize's operations.
+ */
+export function fromMat3Into(m: ArrayLike<number>, mo: number, out: Float64Array, o: number): void {
+  const m00 = m[mo]!;
+  const m01 = m[mo + 1]!;
+  const m02 = m[mo + 2]!;
+  const m10 = m[mo + 3]!;
+  const m11 = m[mo + 4]!;
+  const m12 = m[mo + 5]!;
+  const m20 = m[mo + 6]!;
+  const m21 = m[mo + 7]!;
+  const m22 = m[mo + 8]!;
   const trace = m00 + m11 + m22;
-  let q: Quat;
+  let x: number;
+  let y: number;
+  let z: number;
+  let w: number;
   if (trace > 0) {
     const s = 2 * Math.sqrt(1 + trace);
-    q = { w: s / 4, x: (m21 - m12) / s, y: (m02 - m20) / s, z: (m10 - m01) / s };
+    w = s / 4;
+    x = (m21 - m12) / s;
+    y = (m02 - m20) / s;
+    z = (m10 - m01) / s;
   } else if (m00 > m11 && m00 > m22) {
     const s = 2 * Math.sqrt(1 + m00 - m11 - m22);
-    q = { w: (m21 - m12) / s, x: s / 4, y: (m01 + m10) / s, z: (m02 + m20) / s };
+    w = (m21 - m12) / s;
+    x = s / 4;
+    y = (m01 + m10) / s;
+    z = (m02 + m20) / s;
   } else if (m11 > m22) {
     const s = 2 * Math.sqrt(1 + m11 - m00 - m22);
-    q = { w: (m02 - m20) / s, x: (m01 + m10) / s, y: s / 4, z: (m12 + m21) / s };
+    w = (m02 - m20) / s;
+    x = (m01 + m10) / s;
+    y = s / 4;
+    z = (m12 + m21) / s;
   } else {
     const s = 2 * Math.sqrt(1 + m22 - m00 - m11);
-    q = { w: (m10 - m01) / s, x: (m02 + m20) / s, y: (m12 + m21) / s, z: s / 4 };
+    w = (m10 - m01) / s;
+    x = (m02 + m20) / s;
+    y = (m12 + m21) / s;
+    z = s / 4;
   }
-  return normalize(q);
+  const n = hypot4(x, y, z, w);
+  if (!(n > 0)) throw new Error('cannot normalize a zero quaternion');
+  out[o] = x / n;
+  out[o + 1] = y / n;
+  out[o + 2] = z / n;
+  out[o + 3] = w / n;
 }
 
 export function normalize(q: Quat): Quat {

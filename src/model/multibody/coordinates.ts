@@ -13,8 +13,8 @@
 
 import { POSE_STRIDE } from '../kinematics/layout.ts';
 import { applyCouplers, type KinematicTree } from '../kinematics/tree.ts';
-import { atan2, cos, sin } from '../math/libm.ts';
-import type { Mat3 } from '../math/mat3.ts';
+import { atan2 } from '../math/libm.ts';
+import { axisAngleInto, type Mat3, multiplyInto } from '../math/mat3.ts';
 import { fromMat3, quatToMatrix, rotateInto, toMat3 } from '../math/quat.ts';
 import { IDENTITY_TRANSFORM, type Transform } from '../math/transform.ts';
 import { normalize } from '../math/vec3.ts';
@@ -310,7 +310,7 @@ const W_SIZE = 93;
  * compose(poseOf(poses, b) or IDENTITY_TRANSFORM for b < 0, offset) into out[o..o+11]: the same operations as
  * transform.ts's compose of quat.ts's toMat3, without allocating.
  */
-function offsetInGround(
+export function offsetInGround(
   poses: Float64Array,
   b: number,
   offset: Transform,
@@ -361,25 +361,6 @@ function offsetInGround(
   out[o + 11] = p6 * t.x + p7 * t.y + p8 * t.z + pz;
 }
 
-/** mat3.multiply of a[ao..ao+8] and b[bo..bo+8] into out[o..o+8] (out apart from both). */
-function multiplyInto(
-  a: Float64Array,
-  ao: number,
-  b: Float64Array,
-  bo: number,
-  out: Float64Array,
-  o: number,
-): void {
-  for (let r = 0; r < 3; r++) {
-    for (let c = 0; c < 3; c++) {
-      out[o + 3 * r + c] =
-        a[ao + 3 * r]! * b[bo + c]! +
-        a[ao + 3 * r + 1]! * b[bo + 3 + c]! +
-        a[ao + 3 * r + 2]! * b[bo + 6 + c]!;
-    }
-  }
-}
-
 /** mat3.apply of m[mo..mo+8] to (x, y, z) into out[o..o+2]. */
 function applyInto(
   m: Float64Array,
@@ -393,29 +374,6 @@ function applyInto(
   out[o] = m[mo]! * x + m[mo + 1]! * y + m[mo + 2]! * z;
   out[o + 1] = m[mo + 3]! * x + m[mo + 4]! * y + m[mo + 5]! * z;
   out[o + 2] = m[mo + 6]! * x + m[mo + 7]! * y + m[mo + 8]! * z;
-}
-
-/** mat3.fromAxisAngle of a unit axis (x, y, z) into out[o..o+8]: Rodrigues' formula, the same operations. */
-export function axisAngleInto(
-  x: number,
-  y: number,
-  z: number,
-  angle: number,
-  out: Float64Array,
-  o: number,
-): void {
-  const c = cos(angle);
-  const s = sin(angle);
-  const t = 1 - c;
-  out[o] = t * x * x + c;
-  out[o + 1] = t * x * y - s * z;
-  out[o + 2] = t * x * z + s * y;
-  out[o + 3] = t * x * y + s * z;
-  out[o + 4] = t * y * y + c;
-  out[o + 5] = t * y * z - s * x;
-  out[o + 6] = t * x * z - s * y;
-  out[o + 7] = t * y * z + s * x;
-  out[o + 8] = t * z * z + c;
 }
 
 /** Body b's frame in ground from a pose array (POSE_STRIDE a body). */

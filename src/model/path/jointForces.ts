@@ -8,9 +8,10 @@
 
 import { POSE_STRIDE, WRENCH_STRIDE } from '../kinematics/layout.ts';
 import type { KinematicTree } from '../kinematics/tree.ts';
+import { axisAngleInto } from '../math/mat3.ts';
 import { quatToMatrix } from '../math/quat.ts';
 import { normalize } from '../math/vec3.ts';
-import { axisAngleInto, solveSquare } from '../multibody/coordinates.ts';
+import { solveSquare } from '../multibody/coordinates.ts';
 
 /** The most coordinates one joint takes (its six axes). */
 const MAX_JOINT_COORDINATES = 6;

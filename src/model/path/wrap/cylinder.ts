@@ -13,7 +13,7 @@ import {
   type WrapAction,
   type WrapResult,
 } from './result.ts';
-import { add, copy, cross, distSqr, dot, norm, set, sub, type V3, v3 } from './vec.ts';
+import { add, copy, cross, nearer, norm, set, sub, type V3, v3, within } from './vec.ts';
 import {
   closestPointOnLine,
   closestPointOnUnitLine,
@@ -24,6 +24,7 @@ import {
   intersectLines,
   lines,
   normalizeOrZero,
+  unitOrZero,
 } from './wrapMath.ts';
 
 /** WrapCylinder.cpp MAX_ITERATIONS of the tangency refinement. */
@@ -177,7 +178,7 @@ export function wrapCylinder(
   const t12 = lines.s;
 
   if (!constrained) {
-    if (distSqr(near12, near00) < rSquared && t12 > 0.0 && t12 < 1.0) returnCode = MANDATORY_WRAP;
+    if (within(near12, near00, rSquared) && t12 > 0.0 && t12 < 1.0) returnCode = MANDATORY_WRAP;
     else {
       out.action = NO_WRAP;
       return out;
@@ -203,7 +204,7 @@ export function wrapCylinder(
     const s1 = dsign(p1[wrapAxis]!);
     const s2 = dsign(p2[wrapAxis]!);
     if (s1 === wrapSign || s2 === wrapSign) {
-      if (distSqr(near12, near00) < rSquared && t12 > 0.0 && t12 < 1.0) returnCode = MANDATORY_WRAP;
+      if (within(near12, near00, rSquared) && t12 > 0.0 && t12 < 1.0) returnCode = MANDATORY_WRAP;
       else if (s1 !== s2 && dsign(near12[wrapAxis]!) !== wrapSign) returnCode = WRAPPED;
       else {
         out.action = NO_WRAP;
@@ -214,8 +215,17 @@ export function wrapCylinder(
     sub(r1bm, r1b, p11);
     sub(r2am, r2a, p22);
     sub(r2bm, r2b, p22);
-    const alpha = acos(dot(r1am, r2bm) / (norm(r1am) * norm(r2bm)));
-    const beta = acos(dot(r1bm, r2am) / (norm(r1bm) * norm(r2am)));
+    // dot and norm written out on scalars (no doubles returned to box): the same operations in the same order
+    const alpha = acos(
+      (r1am[0]! * r2bm[0]! + r1am[1]! * r2bm[1]! + r1am[2]! * r2bm[2]!) /
+        (Math.sqrt(r1am[0]! * r1am[0]! + r1am[1]! * r1am[1]! + r1am[2]! * r1am[2]!) *
+          Math.sqrt(r2bm[0]! * r2bm[0]! + r2bm[1]! * r2bm[1]! + r2bm[2]! * r2bm[2]!)),
+    );
+    const beta = acos(
+      (r1bm[0]! * r2am[0]! + r1bm[1]! * r2am[1]! + r1bm[2]! * r2am[2]!) /
+        (Math.sqrt(r1bm[0]! * r1bm[0]! + r1bm[1]! * r1bm[1]! + r1bm[2]! * r1bm[2]!) *
+          Math.sqrt(r2am[0]! * r2am[0]! + r2am[1]! * r2am[1]! + r2am[2]! * r2am[2]!)),
+    );
     const a1On = dsign(r1a[wrapAxis]!) === wrapSign;
     const b1On = dsign(r1b[wrapAxis]!) === wrapSign;
     const a2On = dsign(r2a[wrapAxis]!) === wrapSign;
@@ -248,20 +258,21 @@ export function wrapCylinder(
       sumMusc[i] = r1[i]! - p1[i]! + (r2[i]! - p2[i]!);
       sumR[i] = r1[i]! - p11[i]! + (r2[i]! - p22[i]!);
     }
-    if (dot(sumR, sumMusc) < 0.0) longWrap = true;
+    if (sumR[0]! * sumMusc[0]! + sumR[1]! * sumMusc[1]! + sumR[2]! * sumMusc[2]! < 0.0) longWrap = true;
   } else {
     sub(r1am, r1a, p11);
     sub(r1bm, r1b, p11);
     sub(r2am, r2a, p22);
     sub(r2bm, r2b, p22);
-    normalizeOrZero(r1am, r1am);
-    normalizeOrZero(r1bm, r1bm);
-    normalizeOrZero(r2am, r2am);
-    normalizeOrZero(r2bm, r2bm);
-    const dot1 = dot(r1am, r2am);
-    const dot2 = dot(r1am, r2bm);
-    const dot3 = dot(r1bm, r2am);
-    const dot4 = dot(r1bm, r2bm);
+    unitOrZero(r1am, r1am);
+    unitOrZero(r1bm, r1bm);
+    unitOrZero(r2am, r2am);
+    unitOrZero(r2bm, r2bm);
+    // dot written out on scalars: the same operations in the same order
+    const dot1 = r1am[0]! * r2am[0]! + r1am[1]! * r2am[1]! + r1am[2]! * r2am[2]!;
+    const dot2 = r1am[0]! * r2bm[0]! + r1am[1]! * r2bm[1]! + r1am[2]! * r2bm[2]!;
+    const dot3 = r1bm[0]! * r2am[0]! + r1bm[1]! * r2am[1]! + r1bm[2]! * r2am[2]!;
+    const dot4 = r1bm[0]! * r2bm[0]! + r1bm[1]! * r2bm[1]! + r1bm[2]! * r2bm[2]!;
     if (dot1 > dot2 && dot1 > dot3 && dot1 > dot4) {
       copy(r1, r1a);
       copy(r2, r2a);
@@ -285,7 +296,7 @@ export function wrapCylinder(
   sub(uu, r1, p11);
   sub(vv, r2, p22);
   add(vv, uu, vv);
-  normalizeOrZero(vv, vv);
+  unitOrZero(vv, vv);
 
   // the apex point, by the ratio of the p1-p11 and p2-p22 distances
   const t = p11Dist / (p11Dist + p22Dist);
@@ -295,29 +306,28 @@ export function wrapCylinder(
   // normal of the plane through p1, p2, axispt
   sub(l1, p1, axispt);
   sub(l2, p2, axispt);
-  normalizeOrZero(l1, l1);
-  normalizeOrZero(l2, l2);
+  unitOrZero(l1, l1);
+  unitOrZero(l2, l2);
   unit(cross(planeNormal, l1, l2));
-  normalizeOrZero(planeNormal, planeNormal);
+  unitOrZero(planeNormal, planeNormal);
 
   cross(vert1, DN, planeNormal);
-  normalizeOrZero(vert1, vert1);
+  unitOrZero(vert1, vert1);
   cross(vert2, planeNormal, DN);
-  normalizeOrZero(vert2, vert2);
+  unitOrZero(vert2, vert2);
   for (let i = 0; i < 3; i++) {
     apex1[i] = axispt[i]! + radius * vert1[i]!;
     apex2[i] = axispt[i]! + radius * vert2[i]!;
   }
-  const dist1 = distSqr(mpt, apex1);
-  const dist2 = distSqr(mpt, apex2);
-  if (farSideWrap) copy(apex, dist1 < dist2 ? apex2 : apex1);
-  else copy(apex, dist1 < dist2 ? apex1 : apex2);
+  const oneNearer = nearer(mpt, apex1, mpt, apex2);
+  if (farSideWrap) copy(apex, oneNearer ? apex2 : apex1);
+  else copy(apex, oneNearer ? apex1 : apex2);
 
   // slide r1, r2 along their lines of tangency to the plane through p1, p2 and the apex
   sub(uu, p1, apex);
   sub(vv, p2, apex);
-  normalizeOrZero(uu, uu);
-  normalizeOrZero(vv, vv);
+  unitOrZero(uu, uu);
+  unitOrZero(vv, vv);
   unit(cross(planeNormal, uu, vv));
   const d = -p1[0]! * planeNormal[0]! - p1[1]! * planeNormal[1]! - p1[2]! * planeNormal[2]!;
   for (let i = 0; i < 3; i++) {
@@ -331,11 +341,11 @@ export function wrapCylinder(
   if (r1Inter) {
     // OpenSim passes p22 as the line's direction here; kept, it is the axis (or zero) either way.
     closestPointOnLine(r1p, p11, p22, r1a);
-    if (distSqr(r1a, p22) < distSqr(p11, p22)) copy(r1, r1p);
+    if (nearer(r1a, p22, p11, p22)) copy(r1, r1p);
   }
   if (r2Inter) {
     closestPointOnLine(r2p, p11, p22, r2a);
-    if (distSqr(r2a, p11) < distSqr(p22, p11)) copy(r2, r2p);
+    if (nearer(r2a, p11, p22, p11)) copy(r2, r2p);
   }
 
   // no wrap if both tangent points lie beyond the cylinder's ends

@@ -70,3 +70,13 @@ export function distSqr(a: V3, b: V3): number {
   const z = a[2]! - b[2]!;
   return x * x + y * y + z * z;
 }
+
+/** distSqr(a, b) < distSqr(c, d), as a boolean (no double returned to box where the caller is not inlined into). */
+export function nearer(a: V3, b: V3, c: V3, d: V3): boolean {
+  return distSqr(a, b) < distSqr(c, d);
+}
+
+/** distSqr(a, b) < limit, as a boolean. */
+export function within(a: V3, b: V3, limit: number): boolean {
+  return distSqr(a, b) < limit;
+}

@@ -31,6 +31,21 @@ export function normalizeOrZero(out: V3, a: V3): number {
   return mag;
 }
 
+/**
+ * normalizeOrZero without the magnitude: the same doubles in out, and a call that returns nothing boxes no
+ * double (wrapCylinder is too large for V8 to inline its helpers into, and a double returned from a call it
+ * does not inline is a new heap number).
+ */
+export function unitOrZero(out: V3, a: V3): void {
+  const mag = norm(a);
+  if (mag >= EPS) scale(out, a, 1.0 / mag);
+  else {
+    out[0] = 0;
+    out[1] = 0;
+    out[2] = 0;
+  }
+}
+
 const t1 = v3();
 const t2 = v3();
 const t3 = v3();
