@@ -40,7 +40,7 @@
 
 import { solveTree } from '../kinematics/forward.ts';
 import type { CompiledJoint } from '../kinematics/joint.ts';
-import { jointRates, jointTransform } from '../kinematics/joint.ts';
+import { jointRatesInto, jointTransform, jointTransformInto } from '../kinematics/joint.ts';
 import { applyCouplers, type KinematicTree, kinematicTree } from '../kinematics/tree.ts';
 import type { Mat3 } from '../math/mat3.ts';
 import * as m3 from '../math/mat3.ts';
@@ -498,6 +498,9 @@ export interface ScrewFrames {
   readonly pitch: number;
 }
 
+/** screwFrames' joint rates and transform (jointRatesInto, jointTransformInto). */
+const screwScratch = new Float64Array(18);
+
 /**
  * A screw joint's engine frames at q: x along the instantaneous rotation axis w (M's angular velocity in F per
  * unit rate of the joint's coordinate), the origin on that axis where it passes nearest M's origin,
@@ -510,11 +513,19 @@ export function screwFrames(
   joint: MultibodyJoint,
   q: ArrayLike<number>,
 ): ScrewFrames | null {
-  const { angular: w, linear: v } = jointRates(j, q, joint.coordinate);
+  // jointRates and jointTransform through their writers (the same doubles, fewer objects: this runs every step).
+  const x = screwScratch;
+  jointRatesInto(j, q, joint.coordinate, x, 0);
+  const w = vec3(x[0]!, x[1]!, x[2]!);
+  const v = vec3(x[3]!, x[4]!, x[5]!);
   const w2 = w.x * w.x + w.y * w.y + w.z * w.z;
   if (!(w2 > 1e-18)) return null;
   const r = scale(cross(w, v), 1 / w2);
-  const at = jointTransform(j, q);
+  jointTransformInto(j, q, x, 6);
+  const at: Transform = {
+    rotation: [x[6]!, x[7]!, x[8]!, x[9]!, x[10]!, x[11]!, x[12]!, x[13]!, x[14]!],
+    translation: vec3(x[15]!, x[16]!, x[17]!),
+  };
   const inF: Transform = {
     rotation: alignX(w),
     translation: vec3(at.translation.x + r.x, at.translation.y + r.y, at.translation.z + r.z),
