@@ -1,4 +1,3 @@
-import { execFileSync } from 'node:child_process';
 import { expect, test } from '@playwright/test';
 import { EXCITATION_PATTERNS } from '../src/ui/patterns.ts';
 import { DEFAULT_STATE, encodeHash } from '../src/ui/urlState.ts';
@@ -11,6 +10,7 @@ import {
   open,
   physicsStep,
   presetHash,
+  simCli,
   simStep,
   simTime,
   track,
@@ -180,29 +180,21 @@ for (const run of DETERMINISM_RUNS) {
     await expect.poll(() => simStep(page), { timeout: 30_000 }).toBe(steps);
     // The CLI runs the same number of steps of the same physics step.
     const duration = steps * (await physicsStep(page));
-    const out = execFileSync(
-      'npm',
-      [
-        'run',
-        '-s',
-        'sim',
-        '--',
-        'run',
-        '--activations',
-        JSON.stringify(excitations),
-        '--duration',
-        String(duration),
-        '--preset',
-        preset,
-        '--pelvis',
-        pelvis,
-        '--muscle-model',
-        muscleModel,
-        '--sample-dt',
-        String(duration),
-      ],
-      { encoding: 'utf8' },
-    );
+    const out = simCli([
+      'run',
+      '--activations',
+      JSON.stringify(excitations),
+      '--duration',
+      String(duration),
+      '--preset',
+      preset,
+      '--pelvis',
+      pelvis,
+      '--muscle-model',
+      muscleModel,
+      '--sample-dt',
+      String(duration),
+    ]);
     const cli = JSON.parse(out) as { columns: string[]; rows: number[][] };
     const last = cli.rows[cli.rows.length - 1]!;
     expect(last[0]).toBeCloseTo(duration, 12);

@@ -1,12 +1,11 @@
 // The bones and the view in the browser: the bone meshes load after the first frame and are drawn (as many
 // triangles as the file holds for the ragdoll's bodies), the simple view brings the capsules back (panel and
 // link), the camera frames the whole body, follows the free pelvis, orbits and zooms by touch, and resets.
-import { execFileSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import { type CDPSession, expect, type Page, test } from '@playwright/test';
 import { decodeBoneAsset } from '../src/model/mesh/boneAsset.ts';
 import { RAGDOLL_BODIES } from '../src/model/ragdoll/spec.ts';
-import { installPngPixels, open, physicsStep, simStep } from './helpers.ts';
+import { installPngPixels, open, physicsStep, simCli, simStep } from './helpers.ts';
 
 // Chromium here renders with SwiftShader: the app takes the bones simplified for software rendering.
 const asset = decodeBoneAsset(new Uint8Array(readFileSync('public/bones-software.bin')));
@@ -212,15 +211,11 @@ test('the camera follows the free pelvis over the ground', async ({ page }) => {
   );
   await expect.poll(() => simStep(page), { timeout: 40_000 }).toBe(steps);
   const dt = await physicsStep(page);
-  const out = execFileSync(
-    'npm',
-    [
-      ...['run', '-s', 'sim', '--', 'reach', '--target', '{}', '--pelvis', 'free', '--preset', 'seed'],
-      ...['--duration', String(steps * dt), '--sample-dt', String(steps * dt)],
-      ...['--push', JSON.stringify([{ t: 0, duration: 0.1, body: 'pelvis', force: [600, 0, 0] }])],
-    ],
-    { encoding: 'utf8' },
-  );
+  const out = simCli([
+    ...['reach', '--target', '{}', '--pelvis', 'free', '--preset', 'seed'],
+    ...['--duration', String(steps * dt), '--sample-dt', String(steps * dt)],
+    ...['--push', JSON.stringify([{ t: 0, duration: 0.1, body: 'pelvis', force: [600, 0, 0] }])],
+  ]);
   const cli = JSON.parse(out) as { columns: string[]; rows: number[][] };
   const at = (row: number, name: string) => cli.rows[row]![cli.columns.indexOf(name)]!;
   const last = cli.rows.length - 1;

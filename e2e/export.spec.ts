@@ -1,11 +1,10 @@
 // Export: the run so far as OpenSim files and CSV from the worker's recording (each equal, byte for byte, to the
 // CLI's file of the same link), a PNG screenshot of the view and a WebM video of it.
-import { execFileSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import { expect, type Page, test } from '@playwright/test';
 import { EXCITATION_PATTERNS } from '../src/ui/patterns.ts';
 import { DEFAULT_STATE, encodeHash } from '../src/ui/urlState.ts';
-import { installPngPixels, MUSCLES, open, physicsStep, simStep } from './helpers.ts';
+import { installPngPixels, MUSCLES, open, physicsStep, simCli, simStep } from './helpers.ts';
 
 const STEPS = 750;
 const excitations = EXCITATION_PATTERNS.find((p) => p.id === 'knee-flexion')!.excitations;
@@ -21,29 +20,21 @@ async function download(page: Page, role: string): Promise<{ name: string; bytes
 }
 
 function cliFile(format: string, duration: number): string {
-  return execFileSync(
-    'npm',
-    [
-      'run',
-      '-s',
-      'sim',
-      '--',
-      'run',
-      '--activations',
-      JSON.stringify(excitations),
-      '--duration',
-      String(duration),
-      '--preset',
-      'seed',
-      '--pelvis',
-      'fixed',
-      '--sample-dt',
-      '0.01',
-      '--format',
-      format,
-    ],
-    { encoding: 'utf8', maxBuffer: 1 << 28 },
-  );
+  return simCli([
+    'run',
+    '--activations',
+    JSON.stringify(excitations),
+    '--duration',
+    String(duration),
+    '--preset',
+    'seed',
+    '--pelvis',
+    'fixed',
+    '--sample-dt',
+    '0.01',
+    '--format',
+    format,
+  ]);
 }
 
 /** Header lines (up to endheader), the labels and the rows of a tab-separated OpenSim file. */

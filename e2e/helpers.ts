@@ -1,4 +1,5 @@
 // Shared steps of the e2e specs: open a pose URL, read the readouts, run to a step, count canvas pixels.
+import { execFileSync } from 'node:child_process';
 import { expect, type Locator, type Page } from '@playwright/test';
 import { EXCITATION_PATTERNS } from '../src/ui/patterns.ts';
 import { DEFAULT_STATE, encodeHash } from '../src/ui/urlState.ts';
@@ -216,4 +217,9 @@ export async function expectReadoutsEqual(
     expect(column, name).toBeGreaterThan(0);
     expect(await coordinate(page, name), name).toBe(last[column]! * (180 / Math.PI));
   }
+}
+
+/** The sim CLI's stdout for these arguments, run as a user runs it (`npm run -s sim -- ...`). */
+export function simCli(args: readonly string[]): string {
+  return execFileSync('npm', ['run', '-s', 'sim', '--', ...args], { encoding: 'utf8', maxBuffer: 1 << 28 });
 }

@@ -4,14 +4,13 @@
 // to gait2392; a link's excitations drive its model; gait2354 by link with pelvis=free lands on the ground and its
 // Root fixed goes into the link; a model link with steps=N pauses at N with every readout the CLI's double
 // (arm26 held, gait2354 on the ground); on a phone the model file row is inset and 44 px tall.
-import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { expect, type Page, test } from '@playwright/test';
 import { parseOsim } from '../src/model/osim/parse.ts';
-import { coordinate, open, physicsStep, simStep, value } from './helpers.ts';
+import { coordinate, open, physicsStep, simCli, simStep, value } from './helpers.ts';
 
 const fixture = (p: string) => fileURLToPath(new URL(`./fixtures/arm26/${p}`, import.meta.url));
 const ARM26 = fixture('arm26.osim');
@@ -244,26 +243,18 @@ async function expectCliReplay(
   await expect.poll(() => simStep(page), { timeout: 60_000 }).toBe(steps);
   await expect(runButton(page)).toBeAttached();
   const duration = steps * (await physicsStep(page));
-  const out = execFileSync(
-    'npm',
-    [
-      'run',
-      '-s',
-      'sim',
-      '--',
-      'run',
-      '--model',
-      file,
-      '--activations',
-      JSON.stringify(excitations),
-      '--duration',
-      String(duration),
-      '--sample-dt',
-      String(duration),
-      ...pelvis,
-    ],
-    { encoding: 'utf8' },
-  );
+  const out = simCli([
+    'run',
+    '--model',
+    file,
+    '--activations',
+    JSON.stringify(excitations),
+    '--duration',
+    String(duration),
+    '--sample-dt',
+    String(duration),
+    ...pelvis,
+  ]);
   const cli = JSON.parse(out) as { columns: string[]; rows: number[][] };
   const last = cli.rows.at(-1)!;
   expect(last[0]).toBe(duration);

@@ -1,10 +1,9 @@
 // Standing with the pelvis free in the browser: the muscles alone hold the body up, a push from the panel is
 // survived, a named pose is taken standing, and the link holds the push.
 
-import { execFileSync } from 'node:child_process';
 import { expect, type Page, test } from '@playwright/test';
 import { NAMED_POSES } from '../src/ui/poses.ts';
-import { expectReadoutsEqual, open, physicsStep, simStep, simTime, track, value } from './helpers.ts';
+import { expectReadoutsEqual, open, physicsStep, simCli, simStep, simTime, track, value } from './helpers.ts';
 
 const comHeight = (page: Page) => value(page, '[data-testid="com-height"]');
 
@@ -81,31 +80,23 @@ test('determinism: a standing run with a push, in the browser and in the Node CL
   await open(page, `#target=&pelvis=free&preset=opensim&steps=${steps}&push=250:pelvis:150:0:0:0.1`);
   await expect.poll(() => simStep(page), { timeout: 40_000 }).toBe(steps);
   const duration = steps * (await physicsStep(page));
-  const out = execFileSync(
-    'npm',
-    [
-      'run',
-      '-s',
-      'sim',
-      '--',
-      'reach',
-      '--target',
-      '{}',
-      '--pelvis',
-      'free',
-      '--preset',
-      'opensim',
-      '--duration',
-      String(duration),
-      '--sample-dt',
-      String(duration),
-      '--push',
-      JSON.stringify([
-        { t: 250 * (await physicsStep(page)), duration: 0.1, body: 'pelvis', force: [150, 0, 0] },
-      ]),
-    ],
-    { encoding: 'utf8' },
-  );
+  const out = simCli([
+    'reach',
+    '--target',
+    '{}',
+    '--pelvis',
+    'free',
+    '--preset',
+    'opensim',
+    '--duration',
+    String(duration),
+    '--sample-dt',
+    String(duration),
+    '--push',
+    JSON.stringify([
+      { t: 250 * (await physicsStep(page)), duration: 0.1, body: 'pelvis', force: [150, 0, 0] },
+    ]),
+  ]);
   const cli = JSON.parse(out) as { columns: string[]; rows: number[][] };
   const last = cli.rows[cli.rows.length - 1]!;
   await expectReadoutsEqual(page, cli);
