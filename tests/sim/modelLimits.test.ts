@@ -7,49 +7,24 @@ import { solveTree } from '../../src/model/kinematics/forward.ts';
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../../src/model/kinematics/layout.ts';
 import { fromMat3 } from '../../src/model/math/quat.ts';
 import { describeMultibody } from '../../src/model/multibody/description.ts';
-import type { Joint, Model } from '../../src/model/schema.ts';
+import type { Model } from '../../src/model/schema.ts';
 import { ModelLimits } from '../../src/sim/modelLimits.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
 import { loadFixtureModel } from '../helpers/model.ts';
-
-const G = 9.80665;
-const NAMES = [
-  'rotation1',
-  'rotation2',
-  'rotation3',
-  'translation1',
-  'translation2',
-  'translation3',
-] as const;
-const UNIT: [number, number, number][] = [
-  [1, 0, 0],
-  [0, 1, 0],
-  [0, 0, 1],
-  [1, 0, 0],
-  [0, 1, 0],
-  [0, 0, 1],
-];
+import { customAxes, syntheticModel } from '../helpers/syntheticModel.ts';
 
 /** A rod hanging from ground on a CustomJoint turning about x, y, z by `coordinates` (null: that axis held at 0). */
 function rod(
   coordinates: readonly (string | null)[],
   clamped: Readonly<Record<string, [number, number]>>,
 ): Model {
-  const spatialTransform: Joint['spatialTransform'] = NAMES.map((name, i) => {
-    const c = i < 3 ? coordinates[i] : null;
-    return c
-      ? { name, axis: UNIT[i]!, coordinates: [c], function: { type: 'linear', coefficients: [1, 0] } }
-      : { name, axis: UNIT[i]!, coordinates: [], function: { type: 'constant', value: 0 } };
-  });
+  const spatialTransform = customAxes(
+    coordinates.map((c) =>
+      c ? { coordinate: c, function: { type: 'linear', coefficients: [1, 0] } } : null,
+    ),
+  );
   const names = coordinates.filter((c): c is string => c !== null);
-  return {
-    format: 'musclepose-model',
-    version: 1,
-    source: { file: 'synthetic.osim', modelName: 'synthetic' },
-    credits: 'test',
-    publications: '',
-    license: 'test',
-    gravity: [0, -G, 0],
+  return syntheticModel({
     bodies: [{ name: 'rod', mass: 2, massCenter: [0, -0.4, 0], inertia: [0.03, 0.008, 0.03, 0, 0, 0] }],
     joints: [
       {
@@ -72,8 +47,7 @@ function rod(
       clamped: name in clamped,
       locked: false,
     })),
-    muscles: [],
-  };
+  });
 }
 
 /** Each coordinate's least and greatest value over 1.5 s (2 ms steps), by name. */

@@ -14,52 +14,21 @@ import { replaceMusclesWithDeGroote } from '../../src/model/muscle/degroote/conv
 import type { AnyModel, Joint, Model, OsimFunction } from '../../src/model/schema.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
 import { loadFixtureModel } from '../helpers/model.ts';
-
-const G = 9.80665;
-const constant = (value: number): OsimFunction => ({ type: 'constant', value });
+import { customAxes, type DrivenAxis, G, syntheticModel } from '../helpers/syntheticModel.ts';
 
 function oneJointModel(
   joint: Joint,
   coordinate: Model['coordinates'][number],
   body: Model['bodies'][number],
 ): Model {
-  return {
-    format: 'musclepose-model',
-    version: 1,
-    source: { file: 'synthetic.osim', modelName: 'synthetic' },
-    credits: 'test',
-    publications: '',
-    license: 'test',
-    gravity: [0, -G, 0],
-    bodies: [body],
-    joints: [joint],
-    coordinates: [coordinate],
-    muscles: [],
-  };
+  return syntheticModel({ bodies: [body], joints: [joint], coordinates: [coordinate] });
 }
 
+/** A CustomJoint's axes with axis `driven` along `axis` by f of coordinate q, the others held at 0. */
 function axes(driven: number, axis: [number, number, number], f: OsimFunction): Joint['spatialTransform'] {
-  const names = [
-    'rotation1',
-    'rotation2',
-    'rotation3',
-    'translation1',
-    'translation2',
-    'translation3',
-  ] as const;
-  const unit: [number, number, number][] = [
-    [1, 0, 0],
-    [0, 1, 0],
-    [0, 0, 1],
-    [1, 0, 0],
-    [0, 1, 0],
-    [0, 0, 1],
-  ];
-  return names.map((name, i) =>
-    i === driven
-      ? { name, axis, coordinates: ['q'], function: f }
-      : { name, axis: unit[i]!, coordinates: [], function: constant(0) },
-  );
+  const entries: (DrivenAxis | null)[] = [null, null, null, null, null, null];
+  entries[driven] = { coordinate: 'q', function: f, axis };
+  return customAxes(entries);
 }
 
 /**

@@ -6,6 +6,7 @@ import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import type { RunResult } from '../../../src/host/cli/run.ts';
 import { cli, cliJson } from '../../helpers/cli.ts';
+import { customAxes, syntheticModel } from '../../helpers/syntheticModel.ts';
 
 const GAIT2354 = fileURLToPath(
   new URL('../../fixtures/opensim/models/gait2354_simbody.json', import.meta.url),
@@ -104,52 +105,39 @@ describe('sim CLI: run --model', () => {
   });
 
   it("takes a CoordinateActuator's control by name within its bounds", async () => {
-    const axes = ['rotation1', 'rotation2', 'rotation3', 'translation1', 'translation2', 'translation3'];
-    const unit = [
-      [1, 0, 0],
-      [0, 1, 0],
-      [0, 0, 1],
-      [1, 0, 0],
-      [0, 1, 0],
-      [0, 0, 1],
-    ];
     const model = {
-      format: 'musclepose-model',
-      version: 1,
+      ...syntheticModel({
+        bodies: [{ name: 'block', mass: 2, massCenter: [0, 0, 0], inertia: [0.1, 0.1, 0.1, 0, 0, 0] }],
+        joints: [
+          {
+            name: 'rail',
+            type: 'CustomJoint',
+            parent: 'ground',
+            child: 'block',
+            parentFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+            childFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+            spatialTransform: customAxes([
+              null,
+              null,
+              null,
+              null,
+              { coordinate: 'y', function: { type: 'linear', coefficients: [1, 0] } },
+            ]),
+          },
+        ],
+        coordinates: [
+          {
+            name: 'y',
+            joint: 'rail',
+            motionType: 'translational',
+            defaultValue: 0,
+            range: [-1, 1],
+            clamped: false,
+            locked: false,
+          },
+        ],
+      }),
       source: { file: 'lift.osim', modelName: 'lift' },
-      credits: 'test',
-      publications: '',
-      license: 'test',
-      gravity: [0, -9.80665, 0],
-      bodies: [{ name: 'block', mass: 2, massCenter: [0, 0, 0], inertia: [0.1, 0.1, 0.1, 0, 0, 0] }],
-      joints: [
-        {
-          name: 'rail',
-          type: 'CustomJoint',
-          parent: 'ground',
-          child: 'block',
-          parentFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
-          childFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
-          spatialTransform: axes.map((name, i) => ({
-            name,
-            axis: unit[i],
-            coordinates: i === 4 ? ['y'] : [],
-            function: i === 4 ? { type: 'linear', coefficients: [1, 0] } : { type: 'constant', value: 0 },
-          })),
-        },
-      ],
-      coordinates: [
-        {
-          name: 'y',
-          joint: 'rail',
-          motionType: 'translational',
-          defaultValue: 0,
-          range: [-1, 1],
-          clamped: false,
-          locked: false,
-        },
-      ],
-      muscles: [],
       actuators: [{ name: 'lift', coordinate: 'y', optimalForce: 19.6133, minControl: -1, maxControl: 2 }],
     };
     const file = join(mkdtempSync(join(tmpdir(), 'musclepose-')), 'lift.json');
