@@ -2,6 +2,7 @@
 // frame's pose, its wraps' surface points in place of their tangent points, by a WrappedPath of its own (the
 // simulation's keeps what its last wrap found; a second instance for drawing leaves its doubles alone).
 import { bodyIndexOf, kinematicTree } from '../model/kinematics/tree.ts';
+import { quatToMatrix } from '../model/math/quat.ts';
 import { CompiledPoint, coordinateRanges } from '../model/path/point.ts';
 import { type WrapEntry, WrappedPath } from '../model/path/wrap/wrappedPath.ts';
 import type { AnyModel } from '../model/schema.ts';
@@ -77,17 +78,8 @@ export class WrappedLines {
     const wp = this.wrapPoses;
     for (let b = 0; 7 * b < poses.length; b++) {
       const o = 7 * b;
-      const [x, y, z, w] = [poses[o + 3]!, poses[o + 4]!, poses[o + 5]!, poses[o + 6]!];
       const r = 12 * (b + 1);
-      wp[r] = 1 - 2 * (y * y + z * z);
-      wp[r + 1] = 2 * (x * y - w * z);
-      wp[r + 2] = 2 * (x * z + w * y);
-      wp[r + 3] = 2 * (x * y + w * z);
-      wp[r + 4] = 1 - 2 * (x * x + z * z);
-      wp[r + 5] = 2 * (y * z - w * x);
-      wp[r + 6] = 2 * (x * z - w * y);
-      wp[r + 7] = 2 * (y * z + w * x);
-      wp[r + 8] = 1 - 2 * (x * x + y * y);
+      quatToMatrix(poses, o + 3, wp, r);
       wp[r + 9] = poses[o]!;
       wp[r + 10] = poses[o + 1]!;
       wp[r + 11] = poses[o + 2]!;
