@@ -5,9 +5,7 @@ import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { runCli } from '../../src/host/cli/cli.ts';
 import type { FromWorker, ToWorker } from '../../src/host/protocol.ts';
-import { SimHost } from '../../src/host/workerHost.ts';
-import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
-import { Simulation } from '../../src/sim/simulation.ts';
+import { testHost } from '../helpers/host.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
 const ARM26_PATH = fileURLToPath(new URL('../../e2e/fixtures/arm26/arm26.osim', import.meta.url));
@@ -39,17 +37,7 @@ const model = loadRepoModel();
 const config = { pelvis: 'fixed', preset: 'seed', activationDynamics: true, muscleModel: 'thelen' } as const;
 
 function harness() {
-  const sent: FromWorker[] = [];
-  /** The wall clock (s), moved by hand. */
-  const clock = { now: 0 };
-  const host = new SimHost({
-    post: (m) => sent.push(m),
-    now: () => clock.now,
-    createSimulation: (mdl, options) => Simulation.create(mdl, options),
-    createModelSimulation: (mdl, options) => ModelSimulation.create(mdl, options),
-  });
-  const of = <T extends FromWorker['type']>(type: T) =>
-    sent.filter((m): m is Extract<FromWorker, { type: T }> => m.type === type);
+  const { host, sent, clock, of } = testHost();
   /** Every frame posted goes back to the host, as the page gives its buffers back once drawn. */
   let released = 0;
   const giveBack = async () => {

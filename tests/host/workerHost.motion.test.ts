@@ -12,11 +12,11 @@ import {
   type RunSpec,
   type ToWorker,
 } from '../../src/host/protocol.ts';
-import { MAX_CATCH_UP, SimHost } from '../../src/host/workerHost.ts';
+import { MAX_CATCH_UP } from '../../src/host/workerHost.ts';
 import { mapMotion, valueAt } from '../../src/model/motion/mapping.ts';
 import { readMotion } from '../../src/model/motion/read.ts';
 import { buildRagdollSpec } from '../../src/model/ragdoll/spec.ts';
-import { Simulation } from '../../src/sim/simulation.ts';
+import { testHost } from '../helpers/host.ts';
 import { loadRepoMillardModel, loadRepoModel } from '../helpers/model.ts';
 
 const model = loadRepoModel();
@@ -32,13 +32,7 @@ type Frame = Extract<FromWorker, { type: 'frame' }>;
 
 /** A host with a hand-driven wall clock whose frames the test gives back (settle) after reading them. */
 async function opened(paused = false) {
-  const sent: FromWorker[] = [];
-  const clock = { now: 0 };
-  const host = new SimHost({
-    post: (m) => sent.push(m),
-    now: () => clock.now,
-    createSimulation: (mdl, options) => Simulation.create(mdl, options),
-  });
+  const { host, sent, clock } = testHost();
   let given = 0;
   const frames = () => sent.filter((m): m is Frame => m.type === 'frame');
   /** Gives every frame sent so far back to the host. */

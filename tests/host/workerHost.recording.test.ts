@@ -2,15 +2,14 @@
 // `recording` request (with the state at the request last), restarted with the run, and the request checked.
 import { describe, expect, it } from 'vitest';
 import {
-  type FromWorker,
   postToPage,
   RECORDING_INTERVAL,
   type Recording,
   type RunSpec,
   transferablesOf,
 } from '../../src/host/protocol.ts';
-import { SimHost } from '../../src/host/workerHost.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
+import { testHost } from '../helpers/host.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
 const model = loadRepoModel();
@@ -18,15 +17,9 @@ const config = { pelvis: 'fixed', preset: 'seed', activationDynamics: true, musc
 const run: RunSpec = { config, excitations: { semimem_r: 0.5, bifemsh_r: 0.5 }, stopAt: null };
 
 function harness() {
-  const sent: FromWorker[] = [];
-  const host = new SimHost({
-    post: (m) => sent.push(m),
-    now: () => 0,
-    createSimulation: (mdl, options) => Simulation.create(mdl, options),
-  });
-  const recordings = () =>
-    sent.filter((m): m is Extract<FromWorker, { type: 'recording' }> => m.type === 'recording');
-  const errors = () => sent.filter((m): m is Extract<FromWorker, { type: 'error' }> => m.type === 'error');
+  const { host, sent, of } = testHost();
+  const recordings = () => of('recording');
+  const errors = () => of('error');
   return { host, sent, recordings, errors };
 }
 

@@ -23,6 +23,7 @@ import {
 } from '../../src/host/protocol.ts';
 import { FRAME_POOL, MAX_CATCH_UP, SimHost } from '../../src/host/workerHost.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
+import { testHost } from '../helpers/host.ts';
 import { loadRepoMillardModel, loadRepoModel } from '../helpers/model.ts';
 
 const model = loadRepoModel();
@@ -31,13 +32,7 @@ const config = { pelvis: 'fixed', preset: 'seed', activationDynamics: true, musc
 
 /** A host with a hand-driven wall clock and every message it posted. */
 function harness() {
-  const sent: FromWorker[] = [];
-  const clock = { now: 0 };
-  const host = new SimHost({
-    post: (m) => sent.push(m),
-    now: () => clock.now,
-    createSimulation: (mdl, options) => Simulation.create(mdl, options),
-  });
+  const { host, sent, clock } = testHost();
   const frames = () => sent.filter((m): m is Extract<FromWorker, { type: 'frame' }> => m.type === 'frame');
   const layout = () => {
     const ready = sent.filter((m): m is Extract<FromWorker, { type: 'ready' }> => m.type === 'ready');
