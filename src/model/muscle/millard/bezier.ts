@@ -147,8 +147,6 @@ export class SmoothSegmentedCurve {
   private readonly table: Float64Array;
   /** du/dx at each table point. */
   private readonly tableSlope: Float64Array;
-  /** solveU's answer. */
-  private readonly u = new Float64Array(1);
 
   constructor(
     corners: readonly CornerControlPoints[],
@@ -220,11 +218,61 @@ export class SmoothSegmentedCurve {
       this.y = Number.NaN;
     } else {
       const s = this.sectionOf(x);
-      this.solveU(s, x);
-      const u = this.u[0]!;
+      const u = this.solveU(s, x);
       const o = 6 * s;
-      this.slope = bezierSlope(u, this.py, o) / bezierSlope(u, this.px, o);
-      this.y = bezierValue(u, this.py, o);
+      const px = this.px;
+      const py = this.py;
+      // bezierSlope's and bezierValue's expressions written out (a double passed to or returned from a call V8
+      // does not inline is a new heap number), the slope's basis shared by x and y: the same operations
+      const t1 = u * u;
+      const t2 = t1 * t1;
+      const t4 = t1 * u;
+      const t5 = t4 * 20;
+      const t6 = t1 * 30;
+      const t7 = u * 20;
+      const t10 = t2 * 25;
+      const t11 = t4 * 80;
+      const t12 = t1 * 90;
+      const t16 = t2 * 50;
+      const d0 = t2 * -5 + t5 - t6 + t7 - 5;
+      const d1 = t10 - t11 + t12 + u * -40 + 5;
+      const d2 = -t16 + t4 * 120 - t12 + t7;
+      const d3 = t16 - t11 + t6;
+      const d4 = -t10 + t5;
+      const dydu =
+        py[o]! * d0 +
+        py[o + 1]! * d1 +
+        py[o + 2]! * d2 +
+        py[o + 3]! * d3 +
+        py[o + 4]! * d4 +
+        py[o + 5]! * t2 * 5;
+      const dxdu =
+        px[o]! * d0 +
+        px[o + 1]! * d1 +
+        px[o + 2]! * d2 +
+        px[o + 3]! * d3 +
+        px[o + 4]! * d4 +
+        px[o + 5]! * t2 * 5;
+      this.slope = dydu / dxdu;
+      const u3 = u * u;
+      const u2 = u3 * u;
+      const u1 = u2 * u;
+      const u0 = u1 * u;
+      const v2 = u1 * 5;
+      const v3 = u2 * 10;
+      const v4 = u3 * 10;
+      const v5 = u * 5;
+      const v9 = u0 * 5;
+      const v10 = u1 * 20;
+      const v11 = u2 * 30;
+      const v15 = u0 * 10;
+      this.y =
+        py[o]! * (u0 * -1 + v2 - v3 + v4 - v5 + 1 * 1) +
+        py[o + 1]! * (v9 - v10 + v11 + u3 * -20 + v5) +
+        py[o + 2]! * (-v15 + u1 * 30 - v11 + v4) +
+        py[o + 3]! * (v15 - v10 + v3) +
+        py[o + 4]! * (-v9 + v2) +
+        py[o + 5]! * u0 * 1;
     }
   }
 
@@ -251,7 +299,7 @@ export class SmoothSegmentedCurve {
    * u in [0, 1] with x(u) = x within section s, into u[0] (a double returned from a call V8 does not inline is
    * a new heap object): Newton inside the start table's bracket.
    */
-  private solveU(s: number, x: number): void {
+  private solveU(s: number, x: number): number {
     const o = 6 * s;
     const px = this.px;
     const h = this.step[s]!;
@@ -273,18 +321,61 @@ export class SmoothSegmentedCurve {
           : lo + (hi - lo) * r;
       if (!(u >= lo && u <= hi)) u = lo + (hi - lo) * r;
     } else u = 0.5 * (lo + hi);
+    const p0 = px[o]!;
+    const p1 = px[o + 1]!;
+    const p2 = px[o + 2]!;
+    const p3 = px[o + 3]!;
+    const p4 = px[o + 4]!;
+    const p5 = px[o + 5]!;
     for (let i = 0; i < MAX_NEWTON; i++) {
-      const f = bezierValue(u, px, o) - x;
+      // bezierValue(u, px, o) - x and bezierSlope(u, px, o) written out: the same operations
+      const u3 = u * u;
+      const u2 = u3 * u;
+      const u1 = u2 * u;
+      const u0 = u1 * u;
+      const v2 = u1 * 5;
+      const v3 = u2 * 10;
+      const v4 = u3 * 10;
+      const v5 = u * 5;
+      const v9 = u0 * 5;
+      const v10 = u1 * 20;
+      const v11 = u2 * 30;
+      const v15 = u0 * 10;
+      const f =
+        p0 * (u0 * -1 + v2 - v3 + v4 - v5 + 1 * 1) +
+        p1 * (v9 - v10 + v11 + u3 * -20 + v5) +
+        p2 * (-v15 + u1 * 30 - v11 + v4) +
+        p3 * (v15 - v10 + v3) +
+        p4 * (-v9 + v2) +
+        p5 * u0 * 1 -
+        x;
       if (f === 0) break;
       if (f < 0) lo = u;
       else hi = u;
-      let next = u - f / bezierSlope(u, px, o);
+      const t1 = u * u;
+      const t2 = t1 * t1;
+      const t4 = t1 * u;
+      const t5 = t4 * 20;
+      const t6 = t1 * 30;
+      const t7 = u * 20;
+      const t10 = t2 * 25;
+      const t11 = t4 * 80;
+      const t12 = t1 * 90;
+      const t16 = t2 * 50;
+      const dxdu =
+        p0 * (t2 * -5 + t5 - t6 + t7 - 5) +
+        p1 * (t10 - t11 + t12 + u * -40 + 5) +
+        p2 * (-t16 + t4 * 120 - t12 + t7) +
+        p3 * (t16 - t11 + t6) +
+        p4 * (-t10 + t5) +
+        p5 * t2 * 5;
+      let next = u - f / dxdu;
       if (!(next >= lo && next <= hi)) next = 0.5 * (lo + hi);
       const du = Math.abs(next - u);
       u = next;
       if (du <= DONE_STEP || hi - lo <= EPS) break;
     }
-    this.u[0] = u;
+    return u;
   }
 
   /** The root of x(u) = x in section s by bisection (only when building the table). */
