@@ -46,6 +46,21 @@ export class MillardEval {
   passiveDamping = 0;
   fiberForce = 0;
   tendonForce = 0;
+  /**
+   * The curves' last inputs and values, for the muscle they were computed for: an implicit step starts at the
+   * fiber length the last one ended on, where f_PE and f_L are what they were, and each damped solve starts at
+   * the velocity the last one ended on, where f_V was evaluated last (the same doubles, about a third fewer
+   * curve evaluations).
+   */
+  memoParams: MillardParams | null = null;
+  memoLceN = Number.NaN;
+  memoFpe = 0;
+  memoDfpe = 0;
+  memoFal = 0;
+  memoDfal = 0;
+  memoV = Number.NaN;
+  memoFv = 0;
+  memoDfv = 0;
 }
 
 function clampActivation(p: MillardParams, a: number): number {
@@ -98,14 +113,26 @@ export function evaluateMillard(
   const tl = mtuLength - lce * cosPhi;
   const lceN = lce / ofl;
   const tlN = tl / tsl;
-  const fpeC = p.fiberForceLength;
-  const falC = p.activeForceLength;
-  fpeC.evaluate(lceN);
-  const fpe = fpeC.y;
-  const dfpe = fpeC.slope;
-  falC.evaluate(lceN);
-  const fal = falC.y;
-  const dfal = falC.slope;
+  if (p !== e.memoParams) {
+    e.memoParams = p;
+    e.memoLceN = Number.NaN;
+    e.memoV = Number.NaN;
+  }
+  if (!Object.is(lceN, e.memoLceN)) {
+    const fpeC = p.fiberForceLength;
+    const falC = p.activeForceLength;
+    fpeC.evaluate(lceN);
+    e.memoFpe = fpeC.y;
+    e.memoDfpe = fpeC.slope;
+    falC.evaluate(lceN);
+    e.memoFal = falC.y;
+    e.memoDfal = falC.slope;
+    e.memoLceN = lceN;
+  }
+  const fpe = e.memoFpe;
+  const dfpe = e.memoDfpe;
+  const fal = e.memoFal;
+  const dfal = e.memoDfal;
   let fse = 0;
   let dfse = 0;
   if (!rigid) {
@@ -148,9 +175,14 @@ export function evaluateMillard(
     let err = 1e10;
     fv = 0;
     for (let iter = 0; Math.abs(err) > tol && iter < DAMPED_MAX_ITER; iter++) {
-      fvC.evaluate(v);
-      fv = fvC.y;
-      dfv = fvC.slope;
+      if (!Object.is(v, e.memoV)) {
+        fvC.evaluate(v);
+        e.memoV = v;
+        e.memoFv = fvC.y;
+        e.memoDfv = fvC.slope;
+      }
+      fv = e.memoFv;
+      dfv = e.memoDfv;
       const force = fiso * (a * fal * fv) + (fiso * fpe + fiso * beta * v);
       err = force * cosPhi - fse * fiso;
       const derr = fiso * (a * fal * dfv + beta) * cosPhi;
