@@ -257,6 +257,8 @@ export class WrappedPath {
   currentLength = 0;
   /** The path's length after the last compute. */
   length = 0;
+  /** The last wrap pass's length while nothing has changed the path since (NaN otherwise). */
+  private passLength = Number.NaN;
   private readonly order: Int32Array;
   private readonly results: Int32Array;
   private readonly wr = new WrapResult();
@@ -311,8 +313,10 @@ export class WrappedPath {
       w.warm?.turn();
       w.place(bodyPoses, 12 * w.body);
     }
+    this.passLength = Number.NaN;
     if (this.wraps.length > 0 && n > 0) this.applyWrapObjects(active);
-    this.length = n > 0 ? this.calcLength() : 0;
+    // the last pass's length is calcLength's now (nothing moved since; its cached tangent points are read)
+    this.length = n > 0 ? (Number.isNaN(this.passLength) ? this.calcLength() : this.passLength) : 0;
     return this.length;
   }
 
@@ -475,6 +479,7 @@ export class WrappedPath {
     let lastLength = Number.POSITIVE_INFINITY;
     const wr = this.wr;
     for (let kk = 0; kk < maxPasses; kk++) {
+      this.passLength = Number.NaN;
       for (let i = 0; i < count; i++) {
         results[i] = NO_WRAP;
         const wi = order[i]!;
@@ -539,6 +544,7 @@ export class WrappedPath {
       }
 
       const length = this.calcLength();
+      this.passLength = length;
       if (Math.abs(length - lastLength) < PASS_TOLERANCE) break;
       lastLength = length;
 
@@ -546,6 +552,7 @@ export class WrappedPath {
         order[0] = 1;
         order[1] = 0;
         this.removeWrapPoints(0);
+        this.passLength = Number.NaN;
       }
     }
   }
@@ -557,8 +564,13 @@ export class WrappedPath {
     this.entryLocation(this.current[pt2]!, gb);
     ws.toLocal(ga, la);
     ws.toLocal(gb, lb);
-    const recalled = ws.recall(la, lb, wr);
-    if (recalled >= 0) return recalled as WrapAction;
+    // A single wrap runs one pass, each segment once: nothing to recall (two segments with the same ends would
+    // get the same answer anew, wrapLine being a function of the ends and the previous result).
+    const memo = !wr.singleWrap;
+    if (memo) {
+      const recalled = ws.recall(la, lb, wr);
+      if (recalled >= 0) return recalled as WrapAction;
+    }
     let action: WrapAction;
     switch (ws.kind) {
       case KIND_CYLINDER:
@@ -576,7 +588,7 @@ export class WrappedPath {
       default:
         action = wrapTorus(ws, la, lb, wr);
     }
-    ws.remember(la, lb, action, wr);
+    if (memo) ws.remember(la, lb, action, wr);
     return action;
   }
 
