@@ -108,6 +108,7 @@ export function modelInfo(
   warnings: string[],
 ): ModelInfo {
   const jointsBy = new Map(model.joints.map((j) => [j.name, j]));
+  const dependents = new Set((model.constraints ?? []).map((c) => c.dependent));
   return {
     name,
     muscles: model.muscles.map((m) => {
@@ -128,6 +129,7 @@ export function modelInfo(
       motionType: c.motionType,
       range: [c.range[0], c.range[1]],
       locked: c.locked,
+      dependent: dependents.has(c.name),
     })),
     bodies: model.bodies.map((b) => ({
       name: b.name,

@@ -365,6 +365,8 @@ export interface ModelInfo {
     /** rad or m. */
     readonly range: readonly [number, number];
     readonly locked: boolean;
+    /** A CoordinateCouplerConstraint's dependent coordinate: it follows its independent one. */
+    readonly dependent: boolean;
   }[];
   /** Every body's mass properties (kg, m, kg m^2 about the centre of mass: Ixx, Iyy, Izz, Ixy, Ixz, Iyz). */
   readonly bodies: readonly {

@@ -37,6 +37,19 @@ describe('reading a model the page sent', () => {
     expect(rootCoordinates(model)).toEqual([]);
   });
 
+  it("marks a coupler's dependent coordinates: subject_walk_scaled's patellae follow the knees", () => {
+    const info = modelInfo(loadFixtureModel('subject_walk_scaled'), 'subject_walk_scaled.osim', 'fixed', []);
+    expect(info.coordinates.filter((c) => c.dependent).map((c) => c.name)).toEqual([
+      'knee_angle_r_beta',
+      'knee_angle_l_beta',
+    ]);
+    expect(
+      modelInfo(readModelText(ARM26, 'arm26.osim'), 'arm26.osim', null, []).coordinates.some(
+        (c) => c.dependent,
+      ),
+    ).toBe(false);
+  });
+
   it('says which side a name is on', () => {
     expect(sideOfName('r_elbow')).toBe('r');
     expect(sideOfName('soleus_l')).toBe('l');

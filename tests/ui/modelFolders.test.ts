@@ -8,6 +8,7 @@ const coordinate = (name: string, joint: string) => ({
   motionType: 'rotational' as const,
   range: [-1, 1] as const,
   locked: false,
+  dependent: false,
 });
 
 const info = (muscles: ModelInfo['muscles']): ModelInfo => ({
