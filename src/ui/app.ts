@@ -589,7 +589,7 @@ export class App {
     // The bench holds gait2392's pelvis; a loaded model's held root has none.
     this.view.setLayout(layout, { bench: !this.loaded });
     this.startPose = null;
-    this.plots.setCoordinates(layout.coordinates);
+    this.plots.setCoordinates(layout.coordinates, this.loaded?.info ?? null);
     this.readouts.setStep(layout.dt);
     this.muscleValues = new Float32Array(MUSCLE_STRIDE * layout.muscles.length);
     if (this.loaded) this.showModelReadouts(this.loaded.info, layout);

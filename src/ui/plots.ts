@@ -4,6 +4,7 @@
 // that shows the values under the pointer, and the charts fold away.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
+import type { ModelInfo } from '../host/protocol.ts';
 import {
   LENGTH_RANGE,
   lengthCurves,
@@ -13,7 +14,18 @@ import {
   VELOCITY_RANGE,
   velocityCurves,
 } from './curves.ts';
+import {
+  coordinateLabel,
+  defaultPlotted,
+  LEFT_DASH,
+  MAX_PLOTTED,
+  OKABE_ITO,
+  type PlotSeries,
+  plotSeries,
+} from './plotCoordinates.ts';
 import { toDegrees } from './readouts.ts';
+
+export { OKABE_ITO };
 
 /** Simulated seconds a strip chart shows. */
 export const STRIP_SECONDS = 8;
@@ -22,32 +34,19 @@ const MAX_SAMPLES = 1200;
 /** Shortest simulated time between two strip samples (s): 30 a second, 240 over the strip. */
 const SAMPLE_SPACING = 1 / 30;
 
-/**
- * Okabe M., Ito K. (2008), Color Universal Design, https://jfly.uni-koeln.de/color/: the colours stay apart for
- * protanopes, deuteranopes and tritanopes (their black is left out: the charts are dark).
- */
-export const OKABE_ITO = {
-  orange: '#e69f00',
-  skyBlue: '#56b4e9',
-  bluishGreen: '#009e73',
-  yellow: '#f0e442',
-  blue: '#0072b2',
-  vermillion: '#d55e00',
-  reddishPurple: '#cc79a7',
-} as const;
-
 /** Dashed lines (the left legs, the fiber length) tell series apart without telling colours apart. */
-const DASH = [5, 3];
+const DASH = LEFT_DASH;
 
-/** Coordinate, label, colour (one a joint), dash (left side). */
-const ANGLE_SERIES: readonly (readonly [string, string, string, number[] | undefined])[] = [
-  ['hip_flexion_r', 'Hip R', OKABE_ITO.orange, undefined],
-  ['hip_flexion_l', 'Hip L', OKABE_ITO.orange, DASH],
-  ['knee_angle_r', 'Knee R', OKABE_ITO.skyBlue, undefined],
-  ['knee_angle_l', 'Knee L', OKABE_ITO.skyBlue, DASH],
-  ['ankle_angle_r', 'Ankle R', OKABE_ITO.reddishPurple, undefined],
-  ['ankle_angle_l', 'Ankle L', OKABE_ITO.reddishPurple, DASH],
+/** gait2392's strip: hip flexion, knee, ankle, a colour a joint, the left leg dashed. */
+const RAGDOLL_SERIES: readonly PlotSeries[] = [
+  { name: 'hip_flexion_r', label: 'Hip R', colour: OKABE_ITO.orange, dash: undefined, unit: 'deg' },
+  { name: 'hip_flexion_l', label: 'Hip L', colour: OKABE_ITO.orange, dash: DASH, unit: 'deg' },
+  { name: 'knee_angle_r', label: 'Knee R', colour: OKABE_ITO.skyBlue, dash: undefined, unit: 'deg' },
+  { name: 'knee_angle_l', label: 'Knee L', colour: OKABE_ITO.skyBlue, dash: DASH, unit: 'deg' },
+  { name: 'ankle_angle_r', label: 'Ankle R', colour: OKABE_ITO.reddishPurple, dash: undefined, unit: 'deg' },
+  { name: 'ankle_angle_l', label: 'Ankle L', colour: OKABE_ITO.reddishPurple, dash: DASH, unit: 'deg' },
 ];
+const RAGDOLL_TITLE = 'Joint angles: hip flexion, knee, ankle';
 
 /** Chart size, CSS px (two columns of two under the view; narrower on a narrow screen). */
 export const PLOT_WIDTH = 350;
@@ -128,9 +127,46 @@ class Strip {
     this.time.length = 0;
     for (const s of this.series) s.length = 0;
   }
-  data(): uPlot.AlignedData {
-    return [this.time, ...this.series];
+  /** The time and the series at `columns` (-1: a series of gaps). */
+  data(columns?: readonly number[]): uPlot.AlignedData {
+    if (!columns) return [this.time, ...this.series];
+    return [this.time, ...columns.map((c) => (c < 0 ? this.time.map(() => null) : this.series[c]!))];
   }
+}
+
+/** The angle strip's chart options for these lines: degrees on the left, metres (translations) on the right. */
+function angleOptions(series: readonly PlotSeries[], title: string, width: number): uPlot.Options {
+  const deg = series.some((s) => s.unit === 'deg') || series.length === 0;
+  const m = series.some((s) => s.unit === 'm');
+  return {
+    width,
+    height: PLOT_HEIGHT,
+    title,
+    scales: { x: { time: false, range: stripRange }, ...(m ? { m: {} } : {}) },
+    axes: [
+      { ...X_AXIS, label: 't (s)' },
+      ...(deg ? [{ ...AXIS, label: 'angle (deg)' }] : []),
+      ...(m
+        ? [
+            deg
+              ? { ...AXIS, scale: 'm', side: 1, grid: { show: false }, label: 'translation (m)' }
+              : { ...AXIS, scale: 'm', label: 'translation (m)' },
+          ]
+        : []),
+    ],
+    series: [
+      { label: 't', value: valueIn(2, 's') },
+      ...series.map(({ label, colour, dash, unit }) => ({
+        label,
+        stroke: colour,
+        ...LINE,
+        ...(dash ? { dash: [...dash] } : {}),
+        ...(unit === 'm' ? { scale: 'm', value: valueIn(3, 'm') } : { value: valueIn(1, '°') }),
+      })),
+    ],
+    cursor: CURSOR,
+    legend: { show: true, live: true },
+  };
 }
 
 export class Plots {
@@ -139,13 +175,24 @@ export class Plots {
   /** The charts' grid inside the fold. */
   private readonly grid: HTMLElement;
   private readonly resize: ResizeObserver;
-  private readonly angles: uPlot;
+  private angles: uPlot;
+  /** The angle strip's cell: its chart (rebuilt when the lines change) and, for a loaded model, the chooser. */
+  private readonly angleCell: HTMLElement;
+  /** The lines drawn and the title, as the chart was built (a rebuild only when they change). */
+  private angleSeries: readonly PlotSeries[] = RAGDOLL_SERIES;
+  private angleTitle = RAGDOLL_TITLE;
+  /** The layout's coordinates, how each is shown (deg for rotations, m for translations) and the drawn columns. */
+  private coordinateNames: readonly string[] = [];
+  private translational: boolean[] = [];
+  private readonly sample: number[] = [];
+  /** A loaded model's coordinates the strip plots (kept over its restarts), and the chooser; null: gait2392. */
+  private chosen: { key: string; info: ModelInfo; names: string[] } | null = null;
+  private chooser: HTMLDetailsElement | null = null;
   private readonly muscle: uPlot;
   private readonly length: uPlot;
   private readonly velocity: uPlot;
-  private readonly angleStrip = new Strip(ANGLE_SERIES.length);
+  private angleStrip = new Strip(0);
   private readonly muscleStrip = new Strip(3);
-  private angleIndex: number[] = [];
   private params: MuscleCurves | null = null;
   private curveActivation = Number.NaN;
   private lastFiber: { time: number; length: number } | null = null;
@@ -175,31 +222,13 @@ export class Plots {
       return d;
     };
     const size = { width: PLOT_WIDTH, height: PLOT_HEIGHT };
+    this.angleCell = box();
     this.angles = new uPlot(
-      {
-        ...size,
-        title: 'Joint angles: hip flexion, knee, ankle',
-        scales: { x: { time: false, range: stripRange } },
-        axes: [
-          { ...X_AXIS, label: 't (s)' },
-          { ...AXIS, label: 'angle (deg)' },
-        ],
-        series: [
-          { label: 't', value: valueIn(2, 's') },
-          ...ANGLE_SERIES.map(([, label, stroke, dash]) => ({
-            label,
-            stroke,
-            ...LINE,
-            ...(dash ? { dash } : {}),
-            value: valueIn(1, '°'),
-          })),
-        ],
-        cursor: CURSOR,
-        legend: { show: true, live: true },
-      },
-      this.angleStrip.data(),
-      box(),
+      angleOptions(RAGDOLL_SERIES, RAGDOLL_TITLE, PLOT_WIDTH),
+      this.angleStrip.data(RAGDOLL_SERIES.map(() => -1)),
+      this.angleCell,
     );
+    this.angles.root.dataset.testid = 'angle-plot';
     this.muscle = new uPlot(
       {
         ...size,
@@ -319,9 +348,138 @@ export class Plots {
     return [this.angles, this.muscle, this.length, this.velocity];
   }
 
-  setCoordinates(names: readonly string[]): void {
-    this.angleIndex = ANGLE_SERIES.map(([name]) => names.indexOf(name));
-    this.angleStrip.clear();
+  /**
+   * The layout's coordinates (frame order). `model`: a loaded model's, whose strip plots the coordinates chosen
+   * for it (at first defaultPlotted's, kept over its restarts) with a chooser; null: gait2392's hip, knee, ankle.
+   */
+  setCoordinates(names: readonly string[], model: ModelInfo | null = null): void {
+    this.coordinateNames = names;
+    const motion = new Map(model?.coordinates.map((c) => [c.name, c.motionType]) ?? []);
+    this.translational = names.map((n) => motion.get(n) === 'translational');
+    this.angleStrip = new Strip(names.length);
+    if (!model) {
+      this.chooser?.remove();
+      this.chooser = null;
+      this.showAngles(RAGDOLL_SERIES, RAGDOLL_TITLE);
+      return;
+    }
+    const key = `${model.name}\n${model.coordinates.map((c) => c.name).join(',')}`;
+    if (this.chosen?.key !== key) this.chosen = { key, info: model, names: defaultPlotted(model) };
+    this.chosen.info = model;
+    this.showChosen();
+    this.showChooser();
+  }
+
+  /** Plots these of the loaded model's coordinates (at most MAX_PLOTTED; names it lacks left out). */
+  choose(names: readonly string[]): void {
+    const chosen = this.chosen;
+    if (!chosen || !this.chooser) return;
+    const known = new Set(chosen.info.coordinates.map((c) => c.name));
+    chosen.names = plotSeries(
+      chosen.info.coordinates,
+      names.filter((n) => known.has(n)),
+    )
+      .slice(0, MAX_PLOTTED)
+      .map((c) => c.name);
+    this.showChosen();
+    this.showChooser();
+  }
+
+  private showChosen(): void {
+    const chosen = this.chosen!;
+    const series = plotSeries(chosen.info.coordinates, chosen.names);
+    const units = [...new Set(series.map((c) => c.unit))].join(', ');
+    this.showAngles(series, `Coordinates${units ? ` (${units})` : ''}`);
+  }
+
+  /** The angle chart for these lines: rebuilt (the old one destroyed) when they changed, then filled. */
+  private showAngles(series: readonly PlotSeries[], title: string): void {
+    const same =
+      title === this.angleTitle &&
+      series.length === this.angleSeries.length &&
+      series.every((c, i) => JSON.stringify(c) === JSON.stringify(this.angleSeries[i]));
+    if (!same) {
+      const width = this.angles.width;
+      this.angles.destroy();
+      this.angleSeries = series;
+      this.angleTitle = title;
+      this.angles = new uPlot(
+        angleOptions(series, title, width),
+        this.angleStrip.data(this.angleColumns()),
+        this.angleCell,
+      );
+      this.angleCell.prepend(this.angles.root);
+      this.angles.root.dataset.testid = 'angle-plot';
+    } else {
+      this.angles.setData(this.angleStrip.data(this.angleColumns()));
+    }
+    // Each line's legend row names its coordinate (OpenSim's name, also as its tooltip).
+    const rows = this.angles.root.querySelectorAll<HTMLElement>('.u-legend .u-series');
+    series.forEach((c, i) => {
+      const row = rows[i + 1];
+      if (!row) return;
+      row.dataset.plotCoordinate = c.name;
+      row.title = c.name;
+    });
+  }
+
+  /** The strip's columns of the drawn lines (-1: a coordinate the layout lacks). */
+  private angleColumns(): number[] {
+    return this.angleSeries.map((c) => this.coordinateNames.indexOf(c.name));
+  }
+
+  /** The loaded model's chooser under the angle strip: a box per coordinate, at most MAX_PLOTTED ticked. */
+  private showChooser(): void {
+    const chosen = this.chosen!;
+    if (this.chooser?.dataset.key !== chosen.key) {
+      this.chooser?.remove();
+      this.chooser = this.buildChooser(chosen.info, chosen.key);
+      this.angleCell.append(this.chooser);
+    }
+    const ticked = new Set(chosen.names);
+    const summary = this.chooser.querySelector('summary')!;
+    summary.textContent = `Coordinates plotted: ${ticked.size} of ${chosen.info.coordinates.length}`;
+    for (const box of this.chooser.querySelectorAll<HTMLInputElement>('input[data-plot-coordinate]')) {
+      box.checked = ticked.has(box.dataset.plotCoordinate!);
+      box.disabled = !box.checked && ticked.size >= MAX_PLOTTED;
+    }
+  }
+
+  private buildChooser(info: ModelInfo, key: string): HTMLDetailsElement {
+    const doc = this.angleCell.ownerDocument;
+    const details = doc.createElement('details');
+    details.className = 'plot-chooser';
+    details.dataset.testid = 'plot-chooser';
+    details.dataset.key = key;
+    const summary = doc.createElement('summary');
+    summary.className = 'plot-chooser-summary';
+    const list = doc.createElement('div');
+    list.className = 'plot-chooser-list';
+    const reset = doc.createElement('button');
+    reset.type = 'button';
+    reset.textContent = 'Default';
+    reset.title = "The model's default lines: each joint its muscles cross, both sides";
+    reset.addEventListener('click', () => this.choose(defaultPlotted(info)));
+    const note = doc.createElement('span');
+    note.className = 'plot-chooser-note';
+    note.textContent = `at most ${MAX_PLOTTED}`;
+    list.append(reset, note);
+    for (const c of info.coordinates) {
+      const label = doc.createElement('label');
+      const box = doc.createElement('input');
+      box.type = 'checkbox';
+      box.dataset.plotCoordinate = c.name;
+      box.addEventListener('change', () => {
+        const names = this.chosen?.names ?? [];
+        this.choose(box.checked ? [...names, c.name] : names.filter((n) => n !== c.name));
+      });
+      const unit = c.motionType === 'translational' ? 'm' : 'deg';
+      const extra = [unit, c.locked ? 'locked' : '', c.dependent ? 'coupled' : ''].filter((t) => t !== '');
+      label.append(box, ` ${coordinateLabel(c.name)} · ${c.name} (${extra.join(', ')})`);
+      list.append(label);
+    }
+    details.append(summary, list);
+    return details;
   }
 
   /** The muscle whose strip and curves are shown (null: none), in the three models and which one runs. */
@@ -345,10 +503,11 @@ export class Plots {
 
   /** Adds a frame's values to the strips (time in s, coordinates in rad). */
   push(time: number, coordinates: Float64Array, muscle: MuscleSample | null): void {
-    this.angleStrip.push(
-      time,
-      this.angleIndex.map((i) => (i < 0 ? Number.NaN : toDegrees(coordinates[i]!))),
-    );
+    const sample = this.sample;
+    sample.length = this.coordinateNames.length;
+    for (let i = 0; i < sample.length; i++)
+      sample[i] = this.translational[i] ? coordinates[i]! : toDegrees(coordinates[i]!);
+    this.angleStrip.push(time, sample);
     if (!muscle || !this.params) return;
     // Fiber velocity from successive frames (the frames carry lengths, not velocities).
     if (this.lastFiber && time > this.lastFiber.time) {
@@ -381,7 +540,8 @@ export class Plots {
 
   private drawChart(i: number): void {
     if (i === 0) {
-      this.angles.setData(this.angleStrip.data());
+      this.angles.setData(this.angleStrip.data(this.angleColumns()));
+      this.markLast();
       return;
     }
     if (!this.params) return;
@@ -412,6 +572,17 @@ export class Plots {
       const vc = this.velocityCurve!;
       this.velocity.setData(withPoint(vc.vN, [vc.thelen, vc.millard, vc.degroote], op.vN, op.fv));
     }
+  }
+
+  /** For tests and scripts: the strip's sample count and each line's newest value on its legend row (data-last). */
+  private markLast(): void {
+    const strip = this.angleStrip;
+    this.angles.root.dataset.samples = String(strip.time.length);
+    const rows = this.angles.root.querySelectorAll<HTMLElement>('.u-legend .u-series');
+    this.angleColumns().forEach((c, i) => {
+      const row = rows[i + 1];
+      if (row) row.dataset.last = String(c < 0 ? Number.NaN : (strip.series[c]!.at(-1) ?? Number.NaN));
+    });
   }
 
   dispose(): void {
