@@ -42,6 +42,7 @@ import { SceneView } from './scene/view.ts';
 import { DEFAULT_SPEED, SimClient } from './simClient.ts';
 import { SAMPLE_MOTION, Timeline } from './timeline.ts';
 import {
+  type CameraState,
   configOf,
   type Decoded,
   decodeHash,
@@ -112,6 +113,13 @@ export class App {
     /** gait2392's pelvis mode while the model runs (the link's `pelvis` follows the model's root meanwhile). */
     readonly ragdollPelvis: PelvisMode;
   } | null = null;
+  /** gait2392's camera (as viewed and as the link had it) while a model is open: given back when it closes. */
+  private beforeModel: { readonly view: CameraState; readonly link: CameraState | null } | null = null;
+  /**
+   * The page was opened by a link with a camera (`cam=`): a model the link names keeps that camera (a shared
+   * link's view of the model) instead of being framed.
+   */
+  private linkCamera: boolean;
   /** gait2392's bones once loaded (kept while a model is drawn instead). */
   private ragdollBones: BoneAsset | null = null;
   /** The pose controller's coordinates and ranges (the same list the worker's controller drives). */
@@ -160,6 +168,7 @@ export class App {
     this.spec = buildRagdollSpec(model);
     this.poseCoordinates = poseCoordinates(model, this.spec);
     this.state = opened.state;
+    this.linkCamera = opened.state.camera !== null;
     this.showWarnings(opened.warnings);
 
     this.readouts = new Readouts(doc);
@@ -508,6 +517,8 @@ export class App {
   private openHash(): void {
     const decoded = decodeHash(this.doc.location.hash, this.ragdollNames, this.poseCoordinates);
     this.state = decoded.state;
+    // The view keeps its camera over a link typed in: a model it names is framed.
+    this.linkCamera = false;
     // A new link runs gait2392 from t = 0, or opens the model it names.
     if (this.loaded) this.client.send({ type: 'closeModel' });
     this.showWarnings(decoded.warnings);
@@ -587,7 +598,7 @@ export class App {
     if (!sameMuscles) throw new Error('the worker and the page disagree on the muscles');
     this.layout = layout;
     // The bench holds gait2392's pelvis; a loaded model's held root has none.
-    this.view.setLayout(layout, { bench: !this.loaded });
+    this.view.setLayout(layout, { bench: !this.loaded, frameMuscles: Boolean(this.loaded) });
     this.startPose = null;
     this.plots.setCoordinates(layout.coordinates, this.loaded?.info ?? null);
     this.readouts.setStep(layout.dt);
@@ -746,12 +757,33 @@ export class App {
       this.labels = new Map(this.model.muscles.map((m) => [m.name, m.label]));
       this.doc.body.dataset.model = '';
       this.loader.say('');
+      if (this.beforeModel) {
+        // gait2392's view again, as it was before the model opened.
+        this.view.setCamera(this.beforeModel.view);
+        this.state = { ...this.state, camera: this.beforeModel.link };
+        this.beforeModel = null;
+        this.writeUrl();
+      }
       return;
     }
     const pending = this.pendingModel;
     this.pendingModel = null;
     // A link's model: the link holds its excitations and root mode (a dropped file is not in the link).
     const linked = this.state.model !== null;
+    if (pending) {
+      // A model opened: the camera frames its bodies (gait2392's is kept for its return), unless the link that
+      // named it gave its camera. A restart of the model keeps the camera where the user left it.
+      this.beforeModel ??= { view: this.view.cameraState(), link: this.state.camera };
+      if (!(linked && this.linkCamera)) {
+        this.view.frameNextLayout();
+        // The link's camera was gait2392's: the model's is the framing until the user moves it.
+        if (this.state.camera !== null) {
+          this.state = { ...this.state, camera: null };
+          this.writeUrl();
+        }
+      }
+      this.linkCamera = false;
+    }
     const known = new Set(info.muscles.map((m) => m.name));
     const initial =
       pending === null && before !== null

@@ -58,6 +58,11 @@ const GRID_CELLS = 30;
 const GRID_CENTRE = 0x8a93a3;
 const GRID_LINE = 0x4a515d;
 
+/** From the start view's target towards its camera. */
+function startDirection(): THREE.Vector3 {
+  return new THREE.Vector3(...START_POSITION).sub(new THREE.Vector3(...START_TARGET));
+}
+
 export interface ViewEvents {
   /** Pointer over a muscle (index) or off all of them (-1); client coordinates for the tooltip. */
   hover(muscle: number, clientX: number, clientY: number): void;
@@ -116,11 +121,23 @@ export class SceneView {
   private selected = -1;
   private hovered = -1;
   private framed = false;
+  /**
+   * A loaded model's framing (frameNextLayout) holds until the user moves the camera: the bodies drawn again (its
+   * meshes arriving in place of the inertia ellipsoids) are framed again.
+   */
+  private autoFrame = false;
+  /** The direction frameNextLayout frames from (null: the camera's own). */
+  private frameFrom: THREE.Vector3 | null = null;
   /** The bone meshes once loaded (drawn unless the view is simple), and whether the capsules are drawn instead. */
   private boneAsset: BoneAsset | null = null;
   private simple = false;
   /** The bench drawn with the bodies in the fixed mode (world space), kept for a rebuild of the bodies. */
   private bench: THREE.BufferGeometry | null = null;
+  /**
+   * Whether framing takes in the muscles' path points too (a loaded model's muscles may start on a body drawn
+   * with nothing, as arm26's do on its massless base; gait2392's lie on its bodies).
+   */
+  private frameMuscles = false;
   /** Whether the layout's fixed pelvis sits on the bench (setLayout). */
   private benchWanted = true;
   /** The pelvis's last ground position (x, z) the camera followed (free pelvis, played motion), or null. */
@@ -189,9 +206,14 @@ export class SceneView {
     const onChange = () => {
       this.needsRender = true;
     };
+    const onStart = () => {
+      this.autoFrame = false;
+    };
+    this.controls.addEventListener('start', onStart);
     this.controls.addEventListener('end', onEnd);
     this.controls.addEventListener('change', onChange);
     this.disposers.push(() => {
+      this.controls.removeEventListener('start', onStart);
       this.controls.removeEventListener('end', onEnd);
       this.controls.removeEventListener('change', onChange);
     });
@@ -339,8 +361,12 @@ export class SceneView {
    * A new layout to draw. `bench`: whether a fixed pelvis is drawn on its bench (gait2392's ragdoll; a loaded
    * model's root is held without one).
    */
-  setLayout(layout: SimLayout, options: { readonly bench?: boolean } = {}): void {
+  setLayout(
+    layout: SimLayout,
+    options: { readonly bench?: boolean; readonly frameMuscles?: boolean } = {},
+  ): void {
     this.benchWanted = options.bench ?? true;
+    this.frameMuscles = options.frameMuscles ?? false;
     this.bodies?.dispose();
     this.muscles?.dispose();
     this.ghost?.dispose();
@@ -412,6 +438,7 @@ export class SceneView {
       if (this.bench) b.setFixture(this.bench, BENCH_COLOUR);
       if (this.lastBodies.length > 0) b.update(this.lastBodies);
     }
+    if (this.autoFrame && this.framed && this.lastBodies.length > 0) this.frameBody(startDirection());
     this.needsRender = true;
   }
 
@@ -505,6 +532,12 @@ export class SceneView {
   render(): boolean {
     if (!this.needsRender) return false;
     this.needsRender = false;
+    // The camera drawn from, for tests: position then target (m, to the millimetre).
+    const p = this.camera.position;
+    const t = this.controls.target;
+    this.renderer.domElement.dataset.camera = [p.x, p.y, p.z, t.x, t.y, t.z]
+      .map((v) => v.toFixed(3))
+      .join(',');
     this.renderer.render(this.scene, this.camera);
     if (this.warm && this.bodies) {
       // The real objects now hold the compiled programs; the placeholders can go.
@@ -571,7 +604,8 @@ export class SceneView {
     if (!this.bench) bench.dispose();
     this.shadow.floorY = floor;
     if (!this.framed) {
-      this.frameBody(this.camera.position.clone().sub(this.controls.target));
+      this.frameBody(this.frameFrom ?? this.camera.position.clone().sub(this.controls.target));
+      this.frameFrom = null;
       this.framed = true;
     }
   }
@@ -583,6 +617,13 @@ export class SceneView {
   private frameBody(direction: THREE.Vector3): void {
     if (!this.bodies) return;
     const box = this.bodies.bounds();
+    if (this.frameMuscles && this.layout) {
+      const p = this.points;
+      const v = this.tmp;
+      this.layout.pointFirst.forEach((first, m) => {
+        for (let s = first; s < first + this.counts[m]!; s++) box.expandByPoint(v.fromArray(p, 3 * s));
+      });
+    }
     if (box.isEmpty()) return;
     const centre = box.getCenter(new THREE.Vector3());
     const back = direction.clone().normalize();
@@ -596,9 +637,29 @@ export class SceneView {
 
   /** The start view again: the body framed from the front right; the link takes the new camera. */
   resetView(): void {
-    const start = new THREE.Vector3(...START_POSITION).sub(new THREE.Vector3(...START_TARGET));
-    this.frameBody(start);
+    this.autoFrame = false;
+    this.frameBody(startDirection());
     this.events.camera(this.cameraState());
+  }
+
+  /**
+   * Frames the next layout's bodies from the front right at its first frame (a model opened: its bodies where
+   * they start), and again when they are drawn anew (its meshes came), until the user moves the camera.
+   */
+  frameNextLayout(): void {
+    this.framed = false;
+    this.frameFrom = startDirection();
+    this.autoFrame = true;
+  }
+
+  /** Puts the camera where `state` says (a view given back: the one before a model opened). */
+  setCamera(state: CameraState): void {
+    this.autoFrame = false;
+    this.framed = true;
+    this.camera.position.set(...state.position);
+    this.controls.target.set(...state.target);
+    this.controls.update();
+    this.needsRender = true;
   }
 
   /** Screen positions (CSS px, relative to the canvas) and depth of every point slot of the last frame. */
