@@ -2,7 +2,8 @@
 // scale_factors) and the frame it hangs on (socket_frame: ".." is the body itself; otherwise a
 // PhysicalOffsetFrame, resolved down to its body), and the joint frames the arm fitting reads.
 import { compose, fromFrame, IDENTITY_TRANSFORM, type Transform } from '../math/transform.ts';
-import { lastSegment, OsimError, optChild, readXml, vec3, type XmlNode } from '../osim/xml.ts';
+import { readOsimXml } from '../osim/upgrade.ts';
+import { lastSegment, OsimError, optChild, vec3, type XmlNode } from '../osim/xml.ts';
 
 export interface AttachedMesh {
   /** The Mesh element's name, e.g. "femur_r_geom_1". */
@@ -21,10 +22,24 @@ function walk(node: XmlNode, visit: (n: XmlNode) => void): void {
   for (const c of node.children) walk(c, visit);
 }
 
-/** Every PhysicalOffsetFrame of the model by name: its parent's path and its offset in the parent. */
-function offsetFrames(root: XmlNode): Map<string, { parent: string; offset: Transform }> {
-  const frames = new Map<string, { parent: string; offset: Transform }>();
-  walk(root, (n) => {
+/** Like walk, with the name of the Body (or 'ground' for the Ground) each element sits in, '' outside any. */
+function walkOwned(node: XmlNode, visit: (n: XmlNode, owner: string) => void, owner = ''): void {
+  visit(node, owner);
+  const inner = node.tag === 'Body' || node.tag === 'Ground' ? (node.attrs.name ?? owner) : owner;
+  for (const c of node.children) walkOwned(c, visit, inner);
+}
+
+interface OffsetFrame {
+  /** Its socket_parent's path; '..' is the body that owns it. */
+  readonly parent: string;
+  readonly owner: string;
+  readonly offset: Transform;
+}
+
+/** Every PhysicalOffsetFrame of the model by name: its parent's path, its owner and its offset in the parent. */
+function offsetFrames(root: XmlNode): Map<string, OffsetFrame> {
+  const frames = new Map<string, OffsetFrame>();
+  walkOwned(root, (n, owner) => {
     if (n.tag !== 'PhysicalOffsetFrame' || n.attrs.name === undefined) return;
     const parent = optChild(n, 'socket_parent')?.text;
     if (parent === undefined) throw new OsimError(`${n.where}: missing <socket_parent>`);
@@ -32,15 +47,20 @@ function offsetFrames(root: XmlNode): Map<string, { parent: string; offset: Tran
     const orientation = optChild(n, 'orientation') ? vec3(n, 'orientation') : ([0, 0, 0] as const);
     frames.set(n.attrs.name, {
       parent,
+      owner,
       offset: fromFrame({ translation: [...translation], orientation: [...orientation] }),
     });
   });
   return frames;
 }
 
-/** The meshes of every Body of the model (bodies without meshes are left out), in file order. */
+/**
+ * The meshes of every Body of the model (bodies without meshes are left out), in file order: those in a Body's
+ * attached_geometry and those in the attached_geometry of a PhysicalOffsetFrame it owns (where OpenSim puts a
+ * converted 3.x mesh with a transform). Meshes on the ground do not move and are left out.
+ */
 export function attachedMeshes(osim: string): AttachedMesh[] {
-  const root = readXml(osim);
+  const root = readOsimXml(osim);
   const frames = offsetFrames(root);
   const bodies = new Set<string>();
   walk(root, (n) => {
@@ -59,19 +79,25 @@ export function attachedMeshes(osim: string): AttachedMesh[] {
     const frame = frames.get(name);
     if (!frame || depth > 16)
       throw new OsimError(`${where}: socket_frame ${path} is no body or PhysicalOffsetFrame`);
-    const up = resolve(body, frame.parent, where, depth + 1);
+    const up = resolve(frame.owner, frame.parent, where, depth + 1);
     return { body: up.body, offset: compose(up.offset, frame.offset) };
   };
   const out: AttachedMesh[] = [];
-  walk(root, (n) => {
-    if (n.tag !== 'Body' || n.attrs.name === undefined) return;
-    const body = n.attrs.name;
+  walkOwned(root, (n, owner) => {
+    if (n.attrs.name === undefined) return;
+    if (!(n.tag === 'Body' || (n.tag === 'PhysicalOffsetFrame' && owner !== '' && owner !== 'ground')))
+      return;
+    // A mesh's '..' is the element that holds it: the body, or the frame (resolved down to its body).
+    const holder =
+      n.tag === 'Body' ? { body: n.attrs.name, path: '..' } : { body: owner, path: n.attrs.name };
     const geometry = optChild(n, 'attached_geometry');
     for (const mesh of geometry?.children.filter((c) => c.tag === 'Mesh') ?? []) {
       const file = optChild(mesh, 'mesh_file')?.text;
       if (!file) throw new OsimError(`${mesh.where}: missing <mesh_file>`);
       const scale = optChild(mesh, 'scale_factors') ? vec3(mesh, 'scale_factors') : ([1, 1, 1] as const);
-      const at = resolve(body, optChild(mesh, 'socket_frame')?.text ?? '..', mesh.where);
+      const socket = optChild(mesh, 'socket_frame')?.text ?? '..';
+      const at = resolve(holder.body, socket === '..' ? holder.path : socket, mesh.where);
+      if (!bodies.has(at.body)) continue;
       out.push({ name: mesh.attrs.name ?? file, file, scale: [...scale], body: at.body, offset: at.offset });
     }
   });
@@ -80,7 +106,7 @@ export function attachedMeshes(osim: string): AttachedMesh[] {
 
 /** A joint's parent frame: the body it is on and X_body_frame (where the joint's centre sits on its parent). */
 export function jointParentFrame(osim: string, joint: string): { body: string; offset: Transform } {
-  const root = readXml(osim);
+  const root = readOsimXml(osim);
   let found: XmlNode | null = null;
   walk(root, (n) => {
     if (n.attrs.name === joint && /Joint$/.test(n.tag)) found = n;

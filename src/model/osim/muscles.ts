@@ -72,7 +72,7 @@ const READERS: Record<string, (m: XmlNode, groups: MuscleGroup[]) => AnyMuscle> 
 
 /**
  * Every muscle and CoordinateActuator in the ForceSet, in file order; `groups` maps muscle name -> model groups.
- * Any other force is an error naming it (one whose appliesForce is false is read past).
+ * Any other force is an error naming it; a force whose appliesForce is false, of any kind, is read past.
  */
 export function readForces(
   forceSet: XmlNode,
@@ -82,10 +82,11 @@ export function readForces(
   const muscles: AnyMuscle[] = [];
   const actuators: CoordinateActuator[] = [];
   for (const f of objects) {
+    // A force whose appliesForce is false (a muscle too) adds nothing to the dynamics.
+    if (optChild(f, 'appliesForce') && !bool(f, 'appliesForce')) continue;
     if (Object.hasOwn(READERS, f.tag)) muscles.push(READERS[f.tag]!(f, groups.get(nameOf(f)) ?? []));
     else if (f.tag === 'CoordinateActuator') actuators.push(readCoordinateActuator(f));
-    else if (!(optChild(f, 'appliesForce') && !bool(f, 'appliesForce')))
-      throw new OsimError(`${f.where}: ${f.tag} '${f.attrs.name ?? ''}' is not supported`);
+    else throw new OsimError(`${f.where}: ${f.tag} '${f.attrs.name ?? ''}' is not supported`);
   }
   return { muscles, actuators };
 }

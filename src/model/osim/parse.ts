@@ -16,6 +16,7 @@ import { readConstraints } from './constraints.ts';
 import { readFunctionIn } from './functions.ts';
 import { groupOfObjectGroup } from './labels.ts';
 import { readForces } from './muscles.ts';
+import { readOsimXml } from './upgrade.ts';
 import { readWrapObjects } from './wrap.ts';
 import {
   bool,
@@ -28,7 +29,6 @@ import {
   optChild,
   pair,
   path,
-  readXml,
   text,
   vec3,
   type XmlNode,
@@ -46,7 +46,8 @@ const AXIS_NAMES = [
 ] as const;
 
 /**
- * Parses an OpenSim 4 model file; `sourceFile` (a path or file name) is recorded by its base name.
+ * Parses an OpenSim model file (4.x as it is; 2.x and 3.x brought to 4.6's shape first, upgrade.ts); `sourceFile`
+ * (a path or file name) is recorded by its base name.
  * Reads every Body; CustomJoint, PinJoint, SliderJoint, UniversalJoint, GimbalJoint, BallJoint, PlanarJoint,
  * FreeJoint and WeldJoint with their offset frames; CoordinateCouplerConstraints; Thelen2003Muscle,
  * Millard2012EquilibriumMuscle and DeGrooteFregly2016Muscle with their paths and path wraps; CoordinateActuators;
@@ -58,19 +59,19 @@ const AXIS_NAMES = [
  * app and the CLI give the excitations).
  */
 export function parseOsim(xml: string, sourceFile: string): AnyModel {
-  const doc = readXml(xml);
+  const doc = readOsimXml(xml);
   if (doc.tag !== 'OpenSimDocument')
     throw new OsimError(`root element is <${doc.tag}>, not <OpenSimDocument>`);
   const model = child(doc, 'Model');
-  const credits = optChild(model, 'credits')?.text ?? '';
+  // OpenSim reads a string property with its runs of whitespace (line breaks of an old file) as one space.
+  const words = (tag: string) => (optChild(model, tag)?.text ?? '').replace(/\s+/g, ' ');
+  const credits = words('credits');
   const bodySet = path(model, 'BodySet', 'objects');
-  for (const b of bodySet.children) {
-    if (optChild(b, 'Joint'))
-      throw new OsimError(
-        `${b.where}: an OpenSim 3 model (joints inside bodies) is not supported; open and save it in OpenSim 4 first`,
-      );
-  }
   const jointSet = path(model, 'JointSet', 'objects');
+  if (bodySet.children.length === 0)
+    throw new OsimError(`${bodySet.where}: the model has no Body besides the ground, so nothing can move`);
+  if (!jointSet.children.some((j) => (optChild(j, 'coordinates')?.children.length ?? 0) > 0))
+    throw new OsimError(`${jointSet.where}: no joint of the model has a coordinate, so nothing can move`);
   const forceSet = optChild(model, 'ForceSet');
   const frames = modelFrames(model);
   const forces = forceSet ? readForces(forceSet, readGroups(forceSet)) : { muscles: [], actuators: [] };
@@ -85,7 +86,7 @@ export function parseOsim(xml: string, sourceFile: string): AnyModel {
     version: 1,
     source: { file: baseName(sourceFile), modelName: nameOf(model) },
     credits: credits === '' ? 'not stated in the model' : credits,
-    publications: optChild(model, 'publications')?.text ?? '',
+    publications: words('publications'),
     license: licenseOf(credits),
     gravity: optChild(model, 'gravity') ? vec3(model, 'gravity') : [0, -9.80665, 0],
     bodies: bodySet.children.map(readBody),
@@ -249,14 +250,11 @@ function readCoordinates(j: XmlNode): Coordinate[] {
 }
 
 /**
- * `<motion_type>` when the file has it (OpenSim 3); a mobilizer joint's from its kind (Slider's, Planar's last
- * two and Free's last three translate); a CustomJoint's as OpenSim 4 infers it: rotational if any rotation axis
- * uses the coordinate, translational if only translation axes do.
+ * A mobilizer joint's from its kind (Slider's, Planar's last two and Free's last three translate); a CustomJoint's
+ * as OpenSim 4 infers it: rotational if any rotation axis uses the coordinate, translational if only translation
+ * axes do. (OpenSim 4 reads past an old file's <motion_type>; upgrade.ts removes it.)
  */
 function motionType(j: XmlNode, c: XmlNode, index: number): Coordinate['motionType'] {
-  const stated = optChild(c, 'motion_type')?.text.toLowerCase();
-  if (stated === 'rotational' || stated === 'translational') return stated;
-  if (stated !== undefined) throw new OsimError(`${c.where}/motion_type: unsupported "${stated}"`);
   if (j.tag === 'SliderJoint') return 'translational';
   if (j.tag === 'PlanarJoint') return index === 0 ? 'rotational' : 'translational';
   if (j.tag === 'FreeJoint') return index < 3 ? 'rotational' : 'translational';

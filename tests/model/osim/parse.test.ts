@@ -298,12 +298,12 @@ describe('parseOsim', () => {
     ]);
   });
 
-  it('prefers an explicit <motion_type>', () => {
+  it('reads past a <motion_type>, as OpenSim 4 does (the joint decides)', () => {
     const xml = OSIM.replace(
       '<default_value>0.1</default_value>',
       '<motion_type>translational</motion_type><default_value>0.1</default_value>',
     );
-    expect(parseOsim(xml, 'x.osim').coordinates[0]!.motionType).toBe('translational');
+    expect(parseOsim(xml, 'x.osim').coordinates[0]!.motionType).toBe(model.coordinates[0]!.motionType);
   });
 
   it('reads the muscle properties, with OpenSim 4.6 defaults for those the file leaves out', () => {
