@@ -689,7 +689,8 @@ export class SimHost {
           model.model,
           model.name,
           run.config.pelvis,
-          { ...run.excitations, ...model.controlRecord() },
+          run.excitations,
+          model.controlRecord(),
           run.stopAt,
         );
         return true;
@@ -735,12 +736,12 @@ export class SimHost {
       this.reject(new Rejection('openModel', 'text', e.message));
       return;
     }
-    // Controls with the excitations from t = 0, as the CLI's --activations gives both (a link replays with its u=).
     await this.buildModel(
       any,
       message.name,
       message.pelvis,
-      { ...message.excitations, ...message.controls },
+      message.excitations,
+      message.controls,
       message.stopAt,
     );
   }
@@ -751,11 +752,19 @@ export class SimHost {
     name: string,
     pelvis: Parameters<typeof ModelRun.build>[2],
     excitations: Readonly<Record<string, number>>,
+    /** Its CoordinateActuators' controls (a link's `u=`), from t = 0 with the excitations, as `--activations`. */
+    controls: Readonly<Record<string, number>>,
     stopAt: number | null,
   ): Promise<void> {
     let model: ModelRun;
     try {
-      model = await ModelRun.build(any, name, pelvis, excitations, this.env.createModelSimulation!);
+      model = await ModelRun.build(
+        any,
+        name,
+        pelvis,
+        { ...excitations, ...controls },
+        this.env.createModelSimulation!,
+      );
     } catch (e) {
       if (!(e instanceof ModelRefusal)) throw e;
       this.reject(new Rejection('openModel', 'text', e.message));
@@ -764,13 +773,17 @@ export class SimHost {
     const unknown = Object.keys(excitations).filter(
       (m) => !model.sim.muscleNames.includes(m) && !model.sim.actuatorNames.includes(m),
     );
-    const warnings =
-      unknown.length === 0
-        ? model.info.warnings
-        : [
-            ...model.info.warnings,
-            `excitations of muscles the model lacks were dropped: ${unknown.join(', ')}`,
-          ];
+    // A control names a CoordinateActuator: one the model lacks is said as such, not as a muscle.
+    const unknownControls = Object.keys(controls).filter((a) => !model.sim.actuatorNames.includes(a));
+    const warnings = [
+      ...model.info.warnings,
+      ...(unknown.length === 0
+        ? []
+        : [`excitations of muscles the model lacks were dropped: ${unknown.join(', ')}`]),
+      ...(unknownControls.length === 0
+        ? []
+        : [`controls of CoordinateActuators the model lacks were dropped: ${unknownControls.join(', ')}`]),
+    ];
     this.modelRun?.free();
     if (!this.modelRun) this.ragdollKnown = this.known;
     this.modelRun = model;

@@ -254,6 +254,12 @@ describe('the worker with a loaded model', () => {
     } finally {
       rmSync(dir, { recursive: true });
     }
+    // Names the model lacks, each said as what it was given as: a muscle's excitation, an actuator's control.
+    await h.send({ ...open(MOTOR, 'motor.osim'), excitations: { nope: 1 }, controls: { hip_motor: 0.5 } });
+    expect(h.of('model').at(-1)!.model!.warnings).toEqual([
+      'excitations of muscles the model lacks were dropped: nope',
+      'controls of CoordinateActuators the model lacks were dropped: hip_motor',
+    ]);
     // A control that is not a number: refused, what ran runs on.
     await h.send({ ...open(MOTOR), controls: { elbow_motor: Number.NaN } });
     expect(h.of('error').at(-1)!.message).toBe('openModel.controls.elbow_motor: NaN is not a finite control');
