@@ -370,12 +370,13 @@ const MODEL_OF_CLASS: Readonly<Record<MuscleClass, MuscleModelName>> = {
 };
 
 /**
- * The muscle model of a loaded model's muscles for its layout: their class's when they share one; the first
- * muscle's when they mix (ModelInfo.muscleClasses lists them all); Thelen, OpenSim's, for a model with none.
+ * The muscle model of a loaded model's muscles for its layout: their class's when they share one, 'mixed' when
+ * they mix (ModelInfo.muscleClasses lists them all); Thelen, OpenSim's, for a model with none.
  */
-function muscleModelOf(model: AnyModel): MuscleModelName {
-  const first = model.muscles[0];
-  return first === undefined ? 'thelen' : MODEL_OF_CLASS[muscleClassOf(first)];
+export function muscleModelOf(model: AnyModel): MuscleModelName | 'mixed' {
+  const classes = muscleClassCounts(model);
+  if (classes.length > 1) return 'mixed';
+  return classes.length === 0 ? 'thelen' : MODEL_OF_CLASS[classes[0]!.name];
 }
 
 function layoutOf(sim: ModelSimulation, model: AnyModel, pelvis: PelvisMode, floating: boolean): SimLayout {

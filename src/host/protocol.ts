@@ -25,11 +25,17 @@ export interface SimConfig {
   readonly activationDynamics: boolean;
   /**
    * The muscles' model: 'thelen' (the model's own), 'millard' (init.millardModel's muscles) or 'degroote' (the
-   * Thelen muscles converted as OpenSim's replaceMuscles converts them). A loaded model's layout: the model its
-   * muscles' class is; a model that mixes classes has its first muscle's here and all of them in
-   * ModelInfo.muscleClasses, which the page shows.
+   * Thelen muscles converted as OpenSim's replaceMuscles converts them).
    */
   readonly muscleModel: MuscleModelName;
+}
+
+/**
+ * A layout's config: the run's, or a loaded model's, whose muscleModel is its muscles' one class, or 'mixed' when
+ * they mix classes (each muscle runs as its own; ModelInfo.muscleClasses lists them, as the page's status line).
+ */
+export interface LayoutConfig extends Omit<SimConfig, 'muscleModel'> {
+  readonly muscleModel: MuscleModelName | 'mixed';
 }
 
 /** Everything a run needs: config, excitations at t = 0, and where to stop (null: run on). */
@@ -87,7 +93,7 @@ export type SegmentShape =
 export interface SimLayout {
   /** Physics step, s. */
   readonly dt: number;
-  readonly config: SimConfig;
+  readonly config: LayoutConfig;
   /** Bodies in frame order, with the shapes that draw them. */
   readonly bodies: readonly { readonly name: string; readonly shapes: readonly SegmentShape[] }[];
   /** Muscles in frame order (the model's). */

@@ -35,3 +35,19 @@ export function loadFixtureModel(name: string): AnyModel {
   }
   return m;
 }
+
+/**
+ * An .osim text with these Thelen2003Muscles made Millard2012EquilibriumMuscles (the Thelen-only properties
+ * dropped, the reader's defaults fill the rest): a model that mixes muscle classes.
+ */
+export function withMillardMuscles(text: string, muscles: readonly string[]): string {
+  let out = text;
+  for (const m of muscles) {
+    out = out.replace(
+      new RegExp(`<Thelen2003Muscle name="${m}">([\\s\\S]*?)</Thelen2003Muscle>`),
+      (_, body: string) =>
+        `<Millard2012EquilibriumMuscle name="${m}">${body.replace(/<(activation_time_constant|deactivation_time_constant|FmaxTendonStrain|FmaxMuscleStrain|KshapeActive|KshapePassive|Af|Flen|fv_linear_extrap_threshold|maximum_pennation_angle|activation1|activation2)>[^<]*<\/\1>/g, '')}</Millard2012EquilibriumMuscle>`,
+    );
+  }
+  return out;
+}

@@ -6,13 +6,14 @@ import {
   ModelRefusal,
   ModelRun,
   modelInfo,
+  muscleModelOf,
   readModelText,
   rootCoordinates,
   sideOfName,
 } from '../../src/host/modelMode.ts';
 import { allocateFrame, M_EXCITATION, M_POINT_COUNT, MUSCLE_STRIDE } from '../../src/host/protocol.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
-import { loadFixtureModel } from '../helpers/model.ts';
+import { loadFixtureModel, withMillardMuscles } from '../helpers/model.ts';
 
 const ARM26 = readFileSync(new URL('../../e2e/fixtures/arm26/arm26.osim', import.meta.url), 'utf8');
 const create = ModelSimulation.create;
@@ -48,6 +49,16 @@ describe('reading a model the page sent', () => {
         (c) => c.dependent,
       ),
     ).toBe(false);
+  });
+
+  it("gives the layout its muscles' one class, or 'mixed' when they mix, as the status line lists them", () => {
+    expect(muscleModelOf(readModelText(ARM26, 'arm26.osim'))).toBe('thelen');
+    expect(muscleModelOf(loadFixtureModel('Tug_of_War_Millard'))).toBe('millard');
+    // Two of arm26's Thelen muscles made Millard2012EquilibriumMuscles.
+    const text = withMillardMuscles(ARM26, ['BIClong', 'BICshort']);
+    const mixed = readModelText(text, 'mixed.osim');
+    expect(modelInfo(mixed, 'mixed.osim', null, []).muscleClasses).toHaveLength(2);
+    expect(muscleModelOf(mixed)).toBe('mixed');
   });
 
   it('says which side a name is on', () => {

@@ -2,6 +2,7 @@ import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { modelInfo, readModelText } from '../../src/host/modelMode.ts';
 import { modelSummary } from '../../src/ui/modelPanel.ts';
+import { withMillardMuscles } from '../helpers/model.ts';
 
 const ARM26 = readFileSync(new URL('../../e2e/fixtures/arm26/arm26.osim', import.meta.url), 'utf8');
 
@@ -12,15 +13,8 @@ describe('modelSummary', () => {
   });
 
   it('says when a model mixes muscle classes, with each class counted', () => {
-    // Two of arm26's Thelen muscles made Millard2012EquilibriumMuscles (the reader's defaults fill the rest).
-    let text = ARM26;
-    for (const m of ['BIClong', 'BICshort']) {
-      text = text.replace(
-        new RegExp(`<Thelen2003Muscle name="${m}">([\\s\\S]*?)</Thelen2003Muscle>`),
-        (_, body: string) =>
-          `<Millard2012EquilibriumMuscle name="${m}">${body.replace(/<(activation_time_constant|deactivation_time_constant|FmaxTendonStrain|FmaxMuscleStrain|KshapeActive|KshapePassive|Af|Flen|fv_linear_extrap_threshold|maximum_pennation_angle|activation1|activation2)>[^<]*<\/\1>/g, '')}</Millard2012EquilibriumMuscle>`,
-      );
-    }
+    // Two of arm26's Thelen muscles made Millard2012EquilibriumMuscles.
+    const text = withMillardMuscles(ARM26, ['BIClong', 'BICshort']);
     const info = modelInfo(readModelText(text, 'mixed.osim'), 'mixed.osim', null, []);
     expect(info.muscleClasses).toEqual([
       { name: 'Thelen2003Muscle', count: 4 },
