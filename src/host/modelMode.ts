@@ -61,9 +61,19 @@ export function rootCoordinates(model: AnyModel): string[] {
   return model.joints.filter((j) => j.parent === 'ground').flatMap((j) => jointCoordinateNames(j));
 }
 
-/** Whether a root joint lets the model float: six coordinates (a FreeJoint, a pelvis CustomJoint). */
+/**
+ * Whether a root joint lets the model float: six coordinates (a FreeJoint, a pelvis CustomJoint), or three that
+ * move it in a plane, one rotation and two translations (a PlanarJoint, the pelvis of OpenSim's 2D models).
+ */
 export function floats(model: AnyModel): boolean {
-  return model.joints.some((j) => j.parent === 'ground' && jointCoordinateNames(j).length === 6);
+  const translates = new Set(
+    model.coordinates.filter((c) => c.motionType === 'translational').map((c) => c.name),
+  );
+  return model.joints.some((j) => {
+    if (j.parent !== 'ground') return false;
+    const names = jointCoordinateNames(j);
+    return names.length === 6 || (names.length === 3 && names.filter((n) => translates.has(n)).length === 2);
+  });
 }
 
 /**

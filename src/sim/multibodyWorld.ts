@@ -82,7 +82,9 @@ export function buildMultibodyWorld(
             ? R.JointData.revolute(a1, a2, x)
             : j.kind === 'universal'
               ? R.JointData.generic(a1, a2, x, UNIVERSAL_LOCKS(R))
-              : R.JointData.prismatic(a1, a2, x);
+              : j.kind === 'planar'
+                ? R.JointData.generic(a1, a2, x, PLANAR_LOCKS(R))
+                : R.JointData.prismatic(a1, a2, x);
     const parent = j.parent < 0 ? ground! : bodies[j.parent]!;
     const joint = world.createImpulseJoint(data, parent, bodies[j.child]!, true);
     if (j.kind !== 'fixed' && j.kind !== 'spherical') {
@@ -108,6 +110,9 @@ export function buildMultibodyWorld(
 /** A universal joint's locked axes: every translation, and the turn about z (normal to its two axes). */
 const UNIVERSAL_LOCKS = (R: Rapier) =>
   R.JointAxesMask.LinX | R.JointAxesMask.LinY | R.JointAxesMask.LinZ | R.JointAxesMask.AngZ;
+
+/** A planar joint's locked axes: the translation along z (normal to its plane) and the turns about x and y. */
+const PLANAR_LOCKS = (R: Rapier) => R.JointAxesMask.LinZ | R.JointAxesMask.AngX | R.JointAxesMask.AngY;
 
 /** Sets an impulse joint's local frame on its first (1) or second (2) body. */
 export function setFrame(

@@ -36,6 +36,13 @@ describe('reading a model the page sent', () => {
     // arm26's root is a weld: it does not float, nothing to hold.
     expect(floats(model)).toBe(false);
     expect(rootCoordinates(model)).toEqual([]);
+    // A 2D model's planar pelvis (one rotation, two translations) floats in its plane.
+    const leg = readModelText(
+      readFileSync(new URL('../fixtures/opensim/legacy/leg6dof9musc.osim', import.meta.url), 'utf8'),
+      'leg6dof9musc.osim',
+    );
+    expect(floats(leg)).toBe(true);
+    expect(rootCoordinates(leg)).toEqual(['pelvis_tilt', 'pelvis_tx', 'pelvis_ty']);
   });
 
   it("marks a coupler's dependent coordinates: subject_walk_scaled's patellae follow the knees", () => {

@@ -322,6 +322,69 @@ describe('model simulation', () => {
     expect(worst[1]).toBeLessThan(0.015);
   });
 
+  it('moves a body on a tilted planar CustomJoint (one rotation, two translations) as its equations of motion do', async () => {
+    const linear = (k: number): OsimFunction => ({ type: 'linear', coefficients: [k, 0] });
+    // Translations along x and a skew in-plane axis (normal to the rotation axis z), one geared 2:1; the plane
+    // tilted so gravity has a part normal to it, which the engine joint's locked axes must carry.
+    const spatialTransform = customAxes([
+      null,
+      null,
+      { coordinate: 'q', function: linear(1) },
+      { coordinate: 'x', function: linear(2) },
+      { coordinate: 'y', function: linear(1), axis: [0.6, 0.8, 0] },
+      null,
+    ]);
+    const coordinate = (name: string, motionType: 'rotational' | 'translational', defaultValue: number) => ({
+      name,
+      joint: 'plane',
+      motionType,
+      defaultValue,
+      range: [-10, 10] as [number, number],
+      clamped: false,
+      locked: false,
+    });
+    const model: Model = syntheticModel({
+      bodies: [
+        {
+          name: 'plate',
+          mass: 2,
+          massCenter: [0.1, -0.05, 0.03],
+          inertia: [0.03, 0.02, 0.04, 0.002, 0, 0.001],
+        },
+      ],
+      joints: [
+        {
+          name: 'plane',
+          type: 'CustomJoint',
+          parent: 'ground',
+          child: 'plate',
+          parentFrame: { translation: [0, 1, 0], orientation: [0.5, 0.2, 0.1] },
+          childFrame: { translation: [0.02, 0, 0], orientation: [0, 0, 0.3] },
+          spatialTransform,
+        },
+      ],
+      coordinates: [
+        coordinate('q', 'rotational', 0.3),
+        coordinate('x', 'translational', 0.1),
+        coordinate('y', 'translational', -0.2),
+      ],
+    });
+    const reference = lagrangeReference(model, [0.3, 0.1, -0.2]);
+    const sim = await ModelSimulation.create(model, { dt: 0.0005 });
+    expect(sim.description.joints.map((j) => j.kind)).toEqual(['planar']);
+    let worst = 0;
+    for (const want of reference) {
+      sim.step(40);
+      const got = sim.coordinates();
+      for (let i = 0; i < 3; i++) worst = Math.max(worst, Math.abs(got[i]! - want[i]!));
+    }
+    sim.free();
+    // It falls along the plane (gravity's in-plane part): y goes from -0.2 to -5.49 in 1 s, q stays at 0.3.
+    expect(Math.abs(reference.at(-1)![2]! - -0.2)).toBeGreaterThan(1);
+    // Measured 9.1e-4 (m; rad for q) worst over 1 s at 0.5 ms (first order in the step).
+    expect(worst).toBeLessThan(1e-3);
+  });
+
   it("swings a tibia on Rajagopal's walker knee (one coordinate turning three axes, sliding along three) as its equations of motion do", async () => {
     const model = walkerKneePendulum({ defaultValue: 0.5, clamped: false });
     const reference = lagrangeReference(model, [0.5]);

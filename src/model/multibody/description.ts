@@ -20,6 +20,9 @@
 //   its coordinates locked): an engine joint free to turn about two axes of its frame and locked about the third,
 //   whose frames are put back every step on the two axes at their current angles (universalFrames), so the
 //   locked axis is the one normal to both (where the true joint allows no turn) at every step;
+// - one rotation axis and two translation axes normal to it, each driven by a coordinate of its own (a PlanarJoint,
+//   the pelvis of OpenSim's 2D models): 'planar', an engine joint free along x and y of its frame and about z
+//   (the rotation axis), locked in the rest; its frames are fixed (the plane and the axis do not move in F);
 // - a root whose six axes are driven by six coordinates (FreeJoint, a pelvis CustomJoint): no joint at all;
 // - a joint whose coordinates all follow CoordinateCouplerConstraints (Rajagopal's patellofemoral joints, whose
 //   knee_angle_beta follows knee_angle; OpenSim 4.6 CoordinateCouplerConstraint.cpp: q_dep = scale f(q_indep)):
@@ -50,7 +53,14 @@ import { cross, normalize, scale, vec3 } from '../math/vec3.ts';
 import { combine, expressIn, fromModelBody, type MassProps } from '../ragdoll/massProps.ts';
 import type { AnyModel } from '../schema.ts';
 
-export type MultibodyJointKind = 'fixed' | 'revolute' | 'prismatic' | 'spherical' | 'universal' | 'screw';
+export type MultibodyJointKind =
+  | 'fixed'
+  | 'revolute'
+  | 'prismatic'
+  | 'spherical'
+  | 'universal'
+  | 'screw'
+  | 'planar';
 
 export interface MultibodyBody {
   readonly name: string;
@@ -133,7 +143,8 @@ export interface DescriptionOptions {
 const SUPPORTED =
   'supported: no free coordinate (weld), one rotation axis (pin, hinge), rotations and translations of one ' +
   'coordinate (screw), one translation axis (slider), two or ' +
-  'three rotation axes of as many coordinates (universal, ball), six axes of six coordinates at the root (free)';
+  'three rotation axes of as many coordinates (universal, ball), one rotation and two translations normal to it ' +
+  'of three coordinates (planar), six axes of six coordinates at the root (free)';
 
 export function describeMultibody(model: AnyModel, options: DescriptionOptions = {}): MultibodyDescription {
   const tree = kinematicTree(model);
@@ -453,12 +464,57 @@ function engineJointFor(
     const frames = universalFrames(j, made, q);
     return { ...made, frame1: frames.frame1, frame2: frames.frame2 };
   }
+  if (nFree === 3 && free.rotations.length === 1 && free.translations.length === 2) {
+    const made = planarJoint(j, free, q);
+    if (made !== null)
+      return { ...base, ...made, coordinate: -1, axis: -1, axis2: -1, limits: null, moving: false };
+  }
   const names = free.coordinates.map((c) => model.coordinates[c]!.name).join(', ');
   throw new Error(
     `joint ${j.name}: its free coordinates (${names}) move ${free.rotations.length} rotation and ` +
       `${free.translations.length} translation axes, which the Rapier construction cannot join (${SUPPORTED}); ` +
       `held: ${[...held].filter((h) => h).length} coordinates`,
   );
+}
+
+/** rad: how far from normal to the rotation axis a planar joint's translation axes may be (their cosine). */
+const PLANAR_TOLERANCE = 1e-9;
+
+/**
+ * A planar joint's engine frames at q, or null when its two translation axes are not normal to its rotation axis
+ * (then the motion is no plane's). frame1: on the parent at the joint's translation with the free axes' part
+ * taken out, x along the first translation axis, z along the rotation axis (both in F, where the held rotations
+ * before it put it); frame2: the same orientation in the child, at its joint frame's origin. The engine leaves
+ * x, y and the turn about z free, so frame2's origin moves in frame1's x-y plane and its z stays frame1's.
+ */
+function planarJoint(
+  j: CompiledJoint,
+  free: FreeAxes,
+  q: ArrayLike<number>,
+): { kind: 'planar'; frame1: Transform; frame2: Transform } | null {
+  const axis = free.rotations[0]!;
+  const r = normalize(m3.apply(rotations(j, 0, axis, q), j.axes[axis]!));
+  const [t1, t2] = free.translations.map((i) => normalize(j.axes[i]!)) as [Vec3, Vec3];
+  const dot = (a: Vec3, b: Vec3) => a.x * b.x + a.y * b.y + a.z * b.z;
+  if (Math.abs(dot(r, t1)) > PLANAR_TOLERANCE || Math.abs(dot(r, t2)) > PLANAR_TOLERANCE) return null;
+  const y = cross(r, t1);
+  const inF: Mat3 = [t1.x, y.x, r.x, t1.y, y.y, r.y, t1.z, y.z, r.z];
+  const p = jointTranslation(j, q);
+  let p0 = p;
+  for (const i of free.translations) p0 = vec3(...minusAxis(p0, j, i, q));
+  const frame1 = compose(j.parentOffset, { rotation: inF, translation: p0 });
+  const turned = jointTransform(j, q).rotation;
+  const frame2 = compose(j.childOffset, {
+    rotation: m3.multiply(m3.transpose(turned), inF),
+    translation: vec3(0, 0, 0),
+  });
+  return { kind: 'planar', frame1, frame2 };
+}
+
+/** p less translation axis i's part at q. */
+function minusAxis(p: Vec3, j: CompiledJoint, i: number, q: ArrayLike<number>): [number, number, number] {
+  const v = axisValue(j, i, q);
+  return [p.x - v * j.axes[i]!.x, p.y - v * j.axes[i]!.y, p.z - v * j.axes[i]!.z];
 }
 
 /**

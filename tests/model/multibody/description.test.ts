@@ -1,12 +1,15 @@
 // The general construction's joints: each engine joint's two frames coincide at the initial pose (so the
 // engine's angle is theta = f(q) from there), moving anchors are one point with no velocity along the
 // motion, and what the construction cannot join is refused by name.
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { solveTree } from '../../../src/model/kinematics/forward.ts';
 import * as m3 from '../../../src/model/math/mat3.ts';
 import { compose, type Transform, transformPoint } from '../../../src/model/math/transform.ts';
 import { vec3 } from '../../../src/model/math/vec3.ts';
 import { describeMultibody, movingAnchors, screwFrames } from '../../../src/model/multibody/description.ts';
+import { parseOsim } from '../../../src/model/osim/parse.ts';
 import type { AnyModel } from '../../../src/model/schema.ts';
 import { loadFixtureModel } from '../../helpers/model.ts';
 
@@ -187,6 +190,59 @@ describe('multibody description', () => {
         inFemur.z - femur.folded!.com.z,
       ),
     ).toBeLessThan(1e-15);
+  });
+
+  it("makes a 2D model's root planar (leg6dof9musc, an OpenSim 2 file), its frames in one plane with the turn axis normal", () => {
+    const file = fileURLToPath(new URL('../../fixtures/opensim/legacy/leg6dof9musc.osim', import.meta.url));
+    const leg = parseOsim(readFileSync(file, 'utf8'), 'leg6dof9musc.osim');
+    const d = describeMultibody(leg, { initial: { pelvis_tilt: 0.3, pelvis_tx: 0.2 } });
+    const root = d.joints.find((j) => j.name === 'ground_pelvis')!;
+    expect(root.kind).toBe('planar');
+    // Both frames turn z onto the joint's rotation axis (z of the ground here) and their origins differ in x-y.
+    const r1 = root.frame1.rotation;
+    expect([r1[2], r1[5], r1[8]]).toEqual([0, 0, 1]);
+    const pelvis = poseIn(solveTree(d.tree, d.initial).bodies, 0);
+    const inGround = compose(pelvis, root.frame2);
+    expect(inGround.rotation[8]).toBeCloseTo(1, 15);
+    expect(inGround.translation.z - root.frame1.translation.z).toBeCloseTo(0, 15);
+    // Held, the root has no engine joint (fixed); a PlanarJoint of the same plane is planar too.
+    expect(
+      describeMultibody(leg, { hold: ['pelvis_tilt', 'pelvis_tx', 'pelvis_ty'] }).joints[0]!.kind,
+    ).not.toBe('planar');
+    const mobilizer: AnyModel = {
+      ...leg,
+      joints: leg.joints.map((j) =>
+        j.name === 'ground_pelvis'
+          ? {
+              name: j.name,
+              type: 'PlanarJoint',
+              parent: j.parent,
+              child: j.child,
+              parentFrame: j.parentFrame,
+              childFrame: j.childFrame,
+              coordinates: ['pelvis_tilt', 'pelvis_tx', 'pelvis_ty'],
+            }
+          : j,
+      ),
+    };
+    expect(describeMultibody(mobilizer).joints.find((j) => j.name === 'ground_pelvis')!.kind).toBe('planar');
+    // Translations not normal to the turn: no plane, refused by name.
+    const skew: AnyModel = {
+      ...leg,
+      joints: leg.joints.map((j) =>
+        j.name === 'ground_pelvis' && j.type === 'CustomJoint'
+          ? {
+              ...j,
+              spatialTransform: j.spatialTransform.map((a) =>
+                a.name === 'translation2' ? { ...a, axis: [0, 1, 0.1] as [number, number, number] } : a,
+              ),
+            }
+          : j,
+      ),
+    };
+    expect(() => describeMultibody(skew)).toThrow(
+      /joint ground_pelvis: its free coordinates \(pelvis_tilt, pelvis_tx, pelvis_ty\) move 1 rotation and 2 translation axes/,
+    );
   });
 
   it('refuses a joint it cannot join, naming it, and a massless moving body', () => {
