@@ -7,6 +7,7 @@ import { installPngPixels, open, simStep } from './helpers.ts';
 
 const fixture = (p: string) => fileURLToPath(new URL(`./fixtures/arm26/${p}`, import.meta.url));
 const ARM26 = fixture('arm26.osim');
+const GAIT2354 = fileURLToPath(new URL('./fixtures/gait2354/gait2354_simbody.osim', import.meta.url));
 const MESHES = ['arm_r_humerus.vtp', 'arm_r_ulna.vtp', 'arm_r_radius.vtp'].map((m) =>
   fixture(`Geometry/${m}`),
 );
@@ -143,6 +144,66 @@ test("arm26's strip plots its shoulder and elbow, the chooser changes it, the ca
   ]);
   await expect(page).not.toHaveURL(/cam=/);
   await expect.poll(() => camera(page)).toBe(gaitCamera);
+});
+
+test("gait2354's strip: hip flexion, knee and ankle of both sides; a translation ticked is plotted in metres", async ({
+  page,
+}) => {
+  await page.route('**/models/gait2354_simbody.osim', (route) =>
+    route.fulfill({ path: GAIT2354, contentType: 'text/xml' }),
+  );
+  await page.route(/\/models\/.*\.vtp$/, (route) => route.fulfill({ status: 404 }));
+  await open(page, '#model=models%2Fgait2354_simbody.osim');
+  await expect(page.locator('body')).toHaveAttribute('data-model', 'gait2354_simbody.osim');
+  await expect.poll(() => samples(page), { timeout: 30_000 }).toBeGreaterThan(5);
+  expect((await strip(page)).map((l) => l.label)).toEqual([
+    'Hip flexion R',
+    'Hip flexion L',
+    'Knee angle R',
+    'Knee angle L',
+    'Ankle angle R',
+    'Ankle angle L',
+  ]);
+  const chooser = page.getByTestId('plot-chooser');
+  await expect(chooser.locator('summary')).toHaveText('Coordinates plotted: 6 of 23');
+  await chooser.locator('summary').click();
+  await chooser.locator('input[data-plot-coordinate="pelvis_ty"]').check();
+  // The held pelvis's height, in metres on its own axis, first (the pelvis comes first in the model).
+  await expect(page.getByTestId('angle-plot').locator('.u-title')).toHaveText('Coordinates (m, deg)');
+  // The list lies over the strip: closed, the strip is under the pointer.
+  await chooser.locator('summary').click();
+  await expect(chooser.locator('.plot-chooser-list')).toBeHidden();
+  const over = (await page.getByTestId('angle-plot').locator('.u-over').boundingBox())!;
+  await page.mouse.move(over.x + over.width * 0.8, over.y + over.height / 2);
+  await expect(
+    page.getByTestId('angle-plot').locator('.u-legend .u-series').nth(1).locator('.u-value'),
+  ).toHaveText('0.950 m');
+  await expect
+    .poll(async () => (await strip(page))[0])
+    .toEqual({
+      label: 'Pelvis ty',
+      coordinate: 'pelvis_ty',
+      last: 0.95,
+    });
+  // Eight at most: with the eighth ticked the other boxes wait.
+  await chooser.locator('summary').click();
+  await chooser.locator('input[data-plot-coordinate="lumbar_extension"]').check();
+  expect(await strip(page)).toHaveLength(8);
+  await expect(chooser.locator('input:not(:checked)').first()).toBeDisabled();
+  await expect(chooser.locator('input:disabled')).toHaveCount(23 - 8);
+  // Default gives the six lines back.
+  await chooser.getByRole('button', { name: 'Default' }).click();
+  expect((await strip(page)).map((l) => l.coordinate)).toEqual([
+    'hip_flexion_r',
+    'hip_flexion_l',
+    'knee_angle_r',
+    'knee_angle_l',
+    'ankle_angle_r',
+    'ankle_angle_l',
+  ]);
+  // A press elsewhere closes the list, as a menu's.
+  await page.getByTestId('scene').click({ position: { x: 5, y: 5 } });
+  await expect(chooser.locator('.plot-chooser-list')).toBeHidden();
 });
 
 test.describe('phone', () => {

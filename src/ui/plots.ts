@@ -188,6 +188,7 @@ export class Plots {
   /** A loaded model's coordinates the strip plots (kept over its restarts), and the chooser; null: gait2392. */
   private chosen: { key: string; info: ModelInfo; names: string[] } | null = null;
   private chooser: HTMLDetailsElement | null = null;
+  private chooserDisposer: (() => void) | null = null;
   private readonly muscle: uPlot;
   private readonly length: uPlot;
   private readonly velocity: uPlot;
@@ -358,8 +359,7 @@ export class Plots {
     this.translational = names.map((n) => motion.get(n) === 'translational');
     this.angleStrip = new Strip(names.length);
     if (!model) {
-      this.chooser?.remove();
-      this.chooser = null;
+      this.removeChooser();
       this.showAngles(RAGDOLL_SERIES, RAGDOLL_TITLE);
       return;
     }
@@ -432,7 +432,7 @@ export class Plots {
   private showChooser(): void {
     const chosen = this.chosen!;
     if (this.chooser?.dataset.key !== chosen.key) {
-      this.chooser?.remove();
+      this.removeChooser();
       this.chooser = this.buildChooser(chosen.info, chosen.key);
       this.angleCell.append(this.chooser);
     }
@@ -462,8 +462,11 @@ export class Plots {
     reset.addEventListener('click', () => this.choose(defaultPlotted(info)));
     const note = doc.createElement('span');
     note.className = 'plot-chooser-note';
-    note.textContent = `at most ${MAX_PLOTTED}`;
-    list.append(reset, note);
+    note.textContent = `at most ${MAX_PLOTTED} lines`;
+    const head = doc.createElement('div');
+    head.className = 'plot-chooser-head';
+    head.append(reset, note);
+    list.append(head);
     for (const c of info.coordinates) {
       const label = doc.createElement('label');
       const box = doc.createElement('input');
@@ -479,7 +482,20 @@ export class Plots {
       list.append(label);
     }
     details.append(summary, list);
+    // Its list lies over the strip like a menu: a press anywhere else closes it.
+    const outside = (e: PointerEvent) => {
+      if (details.open && !details.contains(e.target as Node)) details.open = false;
+    };
+    doc.addEventListener('pointerdown', outside);
+    this.chooserDisposer = () => doc.removeEventListener('pointerdown', outside);
     return details;
+  }
+
+  private removeChooser(): void {
+    this.chooserDisposer?.();
+    this.chooserDisposer = null;
+    this.chooser?.remove();
+    this.chooser = null;
   }
 
   /** The muscle whose strip and curves are shown (null: none), in the three models and which one runs. */
@@ -586,6 +602,7 @@ export class Plots {
   }
 
   dispose(): void {
+    this.removeChooser();
     this.resize.disconnect();
     for (const p of this.charts()) p.destroy();
     this.element.remove();
