@@ -15,6 +15,10 @@ import { coordinate, open, physicsStep, simCli, simStep, value } from './helpers
 const fixture = (p: string) => fileURLToPath(new URL(`./fixtures/arm26/${p}`, import.meta.url));
 const ARM26 = fixture('arm26.osim');
 const GAIT2354 = fileURLToPath(new URL('./fixtures/gait2354/gait2354_simbody.osim', import.meta.url));
+// leg6dof9musc, an OpenSim 2 file (Version 20303) of opensim-core's tests: its root is planar.
+const LEG6DOF9MUSC = fileURLToPath(
+  new URL('../tests/fixtures/opensim/legacy/leg6dof9musc.osim', import.meta.url),
+);
 const MESHES = ['arm_r_humerus.vtp', 'arm_r_ulna.vtp', 'arm_r_radius.vtp'].map((m) =>
   fixture(`Geometry/${m}`),
 );
@@ -314,6 +318,27 @@ test('a floating model by link with pelvis=free and steps=N: the same doubles as
     steps,
     { soleus_r: 0.6, vas_int_l: 0.4 },
     ['--pelvis', 'free'],
+  );
+});
+
+test('an OpenSim 2 file of a 2D model (planar root) by link with pelvis=free and steps=N: the same doubles as the CLI', async ({
+  page,
+}) => {
+  await page.route('**/models/leg6dof9musc.osim', (route) =>
+    route.fulfill({ path: LEG6DOF9MUSC, contentType: 'text/xml' }),
+  );
+  await page.route(/\/models\/.*\.vtp$/, (route) => route.fulfill({ status: 404 }));
+  const steps = 200;
+  await expectCliReplay(
+    page,
+    `#a=vas_int_r:0.5,bifemlh_r:0.3&pelvis=free&steps=${steps}&model=models%2Fleg6dof9musc.osim`,
+    LEG6DOF9MUSC,
+    steps,
+    { vas_int_r: 0.5, bifemlh_r: 0.3 },
+    ['--pelvis', 'free'],
+  );
+  await expect(page.getByTestId('model-status')).toContainText(
+    'leg6dof9musc.osim: 7 bodies, 9 muscles, 7 coordinates; Thelen2003Muscle',
   );
 });
 
