@@ -1,6 +1,7 @@
-// A loaded model's view: the angle strip plots its own coordinates (arm26's shoulder and elevation, with finite
-// values), a chooser changes which; the camera frames its bodies when it opens (on a desktop and on a phone), does
-// not frame them again once the user has moved it, and gait2392's strip and camera come back with it.
+// A loaded model's view: the angle strip plots its own coordinates (arm26's shoulder and elbow, with finite
+// values; gait2354's hip flexion, knee and ankle, a translation in metres), a chooser changes which; the camera
+// frames its bodies when it opens (on a desktop and on a phone), not again once the user has moved it, keeps a
+// model link's cam=, and gait2392's strip and camera come back with gait2392.
 import { fileURLToPath } from 'node:url';
 import { expect, type Page, test } from '@playwright/test';
 import { installPngPixels, open, simStep } from './helpers.ts';
@@ -144,6 +145,18 @@ test("arm26's strip plots its shoulder and elbow, the chooser changes it, the ca
   ]);
   await expect(page).not.toHaveURL(/cam=/);
   await expect.poll(() => camera(page)).toBe(gaitCamera);
+});
+
+test("a model link with cam= keeps the link's camera: a shared view of the model", async ({ page }) => {
+  await page.route('**/models/arm26.osim', (route) =>
+    route.fulfill({ path: ARM26, contentType: 'text/xml' }),
+  );
+  await page.route('**/models/Geometry/*.vtp', (route) => route.fulfill({ status: 404 }));
+  await open(page, '#cam=0.5,0.6,0.9,0,0.45,0&model=models%2Farm26.osim');
+  await expect(page.locator('body')).toHaveAttribute('data-model-meshes', '0');
+  await expect.poll(() => simStep(page), { timeout: 30_000 }).toBeGreaterThan(100);
+  expect(await camera(page)).toBe('0.500,0.600,0.900,0.000,0.450,0.000');
+  await expect(page).toHaveURL(/cam=0\.5,0\.6,0\.9,0,0\.45,0/);
 });
 
 test("gait2354's strip: hip flexion, knee and ankle of both sides; a translation ticked is plotted in metres", async ({
