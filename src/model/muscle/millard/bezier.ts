@@ -139,6 +139,10 @@ export class SmoothSegmentedCurve {
   /** y and dy/dx at the last evaluate(). */
   y = 0;
   slope = 0;
+  /** evaluate()'s x, for inside(). */
+  private at = 0;
+  /** solveU's answer (a double returned from a call V8 does not inline is a new heap number). */
+  private readonly u = new Float64Array(1);
   private readonly px: Float64Array;
   private readonly py: Float64Array;
   /** Per section: x at its start and the table step; then TABLE_INTERVALS + 1 u values. */
@@ -217,63 +221,72 @@ export class SmoothSegmentedCurve {
       this.slope = Number.NaN;
       this.y = Number.NaN;
     } else {
-      const s = this.sectionOf(x);
-      const u = this.solveU(s, x);
-      const o = 6 * s;
-      const px = this.px;
-      const py = this.py;
-      // bezierSlope's and bezierValue's expressions written out (a double passed to or returned from a call V8
-      // does not inline is a new heap number), the slope's basis shared by x and y: the same operations
-      const t1 = u * u;
-      const t2 = t1 * t1;
-      const t4 = t1 * u;
-      const t5 = t4 * 20;
-      const t6 = t1 * 30;
-      const t7 = u * 20;
-      const t10 = t2 * 25;
-      const t11 = t4 * 80;
-      const t12 = t1 * 90;
-      const t16 = t2 * 50;
-      const d0 = t2 * -5 + t5 - t6 + t7 - 5;
-      const d1 = t10 - t11 + t12 + u * -40 + 5;
-      const d2 = -t16 + t4 * 120 - t12 + t7;
-      const d3 = t16 - t11 + t6;
-      const d4 = -t10 + t5;
-      const dydu =
-        py[o]! * d0 +
-        py[o + 1]! * d1 +
-        py[o + 2]! * d2 +
-        py[o + 3]! * d3 +
-        py[o + 4]! * d4 +
-        py[o + 5]! * t2 * 5;
-      const dxdu =
-        px[o]! * d0 +
-        px[o + 1]! * d1 +
-        px[o + 2]! * d2 +
-        px[o + 3]! * d3 +
-        px[o + 4]! * d4 +
-        px[o + 5]! * t2 * 5;
-      this.slope = dydu / dxdu;
-      const u3 = u * u;
-      const u2 = u3 * u;
-      const u1 = u2 * u;
-      const u0 = u1 * u;
-      const v2 = u1 * 5;
-      const v3 = u2 * 10;
-      const v4 = u3 * 10;
-      const v5 = u * 5;
-      const v9 = u0 * 5;
-      const v10 = u1 * 20;
-      const v11 = u2 * 30;
-      const v15 = u0 * 10;
-      this.y =
-        py[o]! * (u0 * -1 + v2 - v3 + v4 - v5 + 1 * 1) +
-        py[o + 1]! * (v9 - v10 + v11 + u3 * -20 + v5) +
-        py[o + 2]! * (-v15 + u1 * 30 - v11 + v4) +
-        py[o + 3]! * (v15 - v10 + v3) +
-        py[o + 4]! * (-v9 + v2) +
-        py[o + 5]! * u0 * 1;
+      // x handed over in a field: this stays small enough for V8 to inline into its callers, and the call
+      // below passes no double (one passed to or returned from a call V8 does not inline is a new heap number)
+      this.at = x;
+      this.inside();
     }
+  }
+
+  /** evaluate() within [x0, x1], at `at`. */
+  private inside(): void {
+    const s = this.sectionOf();
+    this.solveU(s);
+    const u = this.u[0]!;
+    const o = 6 * s;
+    const px = this.px;
+    const py = this.py;
+    // bezierSlope's and bezierValue's expressions written out (a double passed to or returned from a call V8
+    // does not inline is a new heap number), the slope's basis shared by x and y: the same operations
+    const t1 = u * u;
+    const t2 = t1 * t1;
+    const t4 = t1 * u;
+    const t5 = t4 * 20;
+    const t6 = t1 * 30;
+    const t7 = u * 20;
+    const t10 = t2 * 25;
+    const t11 = t4 * 80;
+    const t12 = t1 * 90;
+    const t16 = t2 * 50;
+    const d0 = t2 * -5 + t5 - t6 + t7 - 5;
+    const d1 = t10 - t11 + t12 + u * -40 + 5;
+    const d2 = -t16 + t4 * 120 - t12 + t7;
+    const d3 = t16 - t11 + t6;
+    const d4 = -t10 + t5;
+    const dydu =
+      py[o]! * d0 +
+      py[o + 1]! * d1 +
+      py[o + 2]! * d2 +
+      py[o + 3]! * d3 +
+      py[o + 4]! * d4 +
+      py[o + 5]! * t2 * 5;
+    const dxdu =
+      px[o]! * d0 +
+      px[o + 1]! * d1 +
+      px[o + 2]! * d2 +
+      px[o + 3]! * d3 +
+      px[o + 4]! * d4 +
+      px[o + 5]! * t2 * 5;
+    this.slope = dydu / dxdu;
+    const u3 = u * u;
+    const u2 = u3 * u;
+    const u1 = u2 * u;
+    const u0 = u1 * u;
+    const v2 = u1 * 5;
+    const v3 = u2 * 10;
+    const v4 = u3 * 10;
+    const v5 = u * 5;
+    const v9 = u0 * 5;
+    const v10 = u1 * 20;
+    const v11 = u2 * 30;
+    const v15 = u0 * 10;
+    this.y =
+      py[o]! * (u0 * -1 + v2 - v3 + v4 - v5 + 1 * 1) +
+      py[o + 1]! * (v9 - v10 + v11 + u3 * -20 + v5) +
+      py[o + 2]! * (-v15 + u1 * 30 - v11 + v4) +
+      py[o + 3]! * (v15 - v10 + v3) +
+      py[o + 4]! * (-v9 + v2) +
+      py[o + 5]! * u0 * 1;
   }
 
   /** y(x) alone (the value evaluate gives; `slope` and `y` are left as they were). */
@@ -288,7 +301,8 @@ export class SmoothSegmentedCurve {
   }
 
   /** SegmentedQuinticBezierToolkit::calcIndex: the first section with start <= x < end (the last at its end). */
-  private sectionOf(x: number): number {
+  private sectionOf(): number {
+    const x = this.at;
     const px = this.px;
     const n = this.sections;
     for (let s = 0; s < n; s++) if (x >= px[6 * s]! && x < px[6 * s + 5]!) return s;
@@ -299,7 +313,8 @@ export class SmoothSegmentedCurve {
    * u in [0, 1] with x(u) = x within section s, into u[0] (a double returned from a call V8 does not inline is
    * a new heap object): Newton inside the start table's bracket.
    */
-  private solveU(s: number, x: number): number {
+  private solveU(s: number): void {
+    const x = this.at;
     const o = 6 * s;
     const px = this.px;
     const h = this.step[s]!;
@@ -375,7 +390,7 @@ export class SmoothSegmentedCurve {
       u = next;
       if (du <= DONE_STEP || hi - lo <= EPS) break;
     }
-    return u;
+    this.u[0] = u;
   }
 
   /** The root of x(u) = x in section s by bisection (only when building the table). */
