@@ -8,7 +8,8 @@
 // model as each refusal asks and times what runs (a model of the same size, not the model itself): couplers
 // dropped with their dependent coordinates held, a joint the construction refuses held; the muscles run as the
 // file's classes. Prints, never asserts.
-// Usage: npx tsx scripts/bench-model-speed.ts [--seconds S] [--rounds N] [--stand-in] [MODEL.json|MODEL.osim ...]
+// Usage: npx tsx scripts/bench-model-speed.ts [--seconds S] [--rounds N] [--warm-up S] [--stand-in]
+//   [MODEL.json|MODEL.osim ...]
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
@@ -30,11 +31,17 @@ const flag = (name: string, fallback: string) => {
 const seconds = Number(flag('seconds', '1'));
 if (!(seconds > 0)) throw new Error(`--seconds must be a positive number, got ${flag('seconds', '')}`);
 const standIn = args.includes('--stand-in');
+const warmUp = Number(flag('warm-up', '3'));
+if (!(warmUp >= 0)) throw new Error(`--warm-up must be a number of seconds >= 0, got ${flag('warm-up', '')}`);
 const rounds = Number(flag('rounds', '3'));
 if (!(Number.isInteger(rounds) && rounds > 0))
   throw new Error(`--rounds must be a positive integer, got ${flag('rounds', '')}`);
 const files = args.filter(
-  (a, i) => !a.startsWith('--') && args[i - 1] !== '--seconds' && args[i - 1] !== '--rounds',
+  (a, i) =>
+    !a.startsWith('--') &&
+    args[i - 1] !== '--seconds' &&
+    args[i - 1] !== '--rounds' &&
+    args[i - 1] !== '--warm-up',
 );
 const models = files.length
   ? files
@@ -153,9 +160,20 @@ for (const file of models) {
   if (changes.length) print(`  stand-in, not the model: ${changes.join('; ')}`);
   for (const m of sim.muscleNames) sim.setExcitation(m, 0.2);
   const steps = Math.max(1, Math.round(seconds / sim.dt));
-  // Warm-up: V8 optimizes the step's functions over the first few hundred steps (at 0.1 s the timed run still
-  // paid for it: its CPU per step was twice the instrumented run's).
-  sim.step(Math.max(1, Math.round(0.5 / sim.dt)));
+  // Warm-up, timed on its own: V8 optimizes the step's functions over the first 1000-1500 steps of
+  // subject_walk_scaled (its optimizing compiler's background jobs for wrapCylinder and the coordinate fit take
+  // hundreds of ms each on these 2 shared cores; CPU a step falls from about 2 ms to 0.45 ms by then), so blocks
+  // timed after 0.5 s still paid for it.
+  const warmSteps = Math.max(1, Math.round(warmUp / sim.dt));
+  const wc0 = process.cpuUsage();
+  const wt0 = performance.now();
+  sim.step(warmSteps);
+  const wc = process.cpuUsage(wc0);
+  const warmWall = (performance.now() - wt0) / 1000;
+  print(
+    `  warm-up: rtf ${((warmSteps * sim.dt) / warmWall).toFixed(2)} wall, ` +
+      `${((warmSteps * sim.dt * 1e6) / (wc.user + wc.system)).toFixed(2)} cpu (the first ${warmSteps} steps)`,
+  );
   // Blocks of `seconds` each: their best and median (a loaded machine slows some blocks, not the code).
   const blocks: { wall: number; cpu: number }[] = [];
   for (let b = 0; b < rounds; b++) {
