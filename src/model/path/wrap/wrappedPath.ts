@@ -193,19 +193,32 @@ class CompiledWrap {
 
   /** The wrap frame in ground from its body's pose (rotation row-major at pose[o..o+8], origin at o+9..o+11). */
   place(pose: ArrayLike<number>, o: number): void {
+    // the loops over i and j written out on scalars: the same products and sums in the same order
     const r = this.rgw;
     const b = this.rbw;
-    for (let i = 0; i < 3; i++)
-      for (let j = 0; j < 3; j++)
-        r[3 * i + j] =
-          pose[o + 3 * i]! * b[j]! + pose[o + 3 * i + 1]! * b[3 + j]! + pose[o + 3 * i + 2]! * b[6 + j]!;
     const t = this.tbw;
-    for (let i = 0; i < 3; i++)
-      this.pgw[i] =
-        pose[o + 9 + i]! +
-        pose[o + 3 * i]! * t[0]! +
-        pose[o + 3 * i + 1]! * t[1]! +
-        pose[o + 3 * i + 2]! * t[2]!;
+    const b0 = b[0]!;
+    const b1 = b[1]!;
+    const b2 = b[2]!;
+    const b3 = b[3]!;
+    const b4 = b[4]!;
+    const b5 = b[5]!;
+    const b6 = b[6]!;
+    const b7 = b[7]!;
+    const b8 = b[8]!;
+    const t0 = t[0]!;
+    const t1 = t[1]!;
+    const t2 = t[2]!;
+    const p = this.pgw;
+    for (let i = 0; i < 3; i++) {
+      const a0 = pose[o + 3 * i]!;
+      const a1 = pose[o + 3 * i + 1]!;
+      const a2 = pose[o + 3 * i + 2]!;
+      r[3 * i] = a0 * b0 + a1 * b3 + a2 * b6;
+      r[3 * i + 1] = a0 * b1 + a1 * b4 + a2 * b7;
+      r[3 * i + 2] = a0 * b2 + a1 * b5 + a2 * b8;
+      p[i] = pose[o + 9 + i]! + a0 * t0 + a1 * t1 + a2 * t2;
+    }
   }
 
   /** Ground point g into the wrap frame. */
