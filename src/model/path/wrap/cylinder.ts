@@ -164,6 +164,21 @@ export function wrapCylinder(
   result.wrapPathLength = 0.0;
   result.clearSurface();
 
+  if (!constrained) {
+    // A segment wholly beyond the radius along x or along y (both linear along it) is farther than r from the
+    // axis everywhere: neither end is inside and no point of it comes within r, so the tests below end in
+    // NO_WRAP; the margin covers their rounding. Most segments of a path's range are these.
+    const m = radius * (1 + 1e-9);
+    const x1 = p1[0]!;
+    const x2 = p2[0]!;
+    const y1 = p1[1]!;
+    const y2 = p2[1]!;
+    if ((x1 > m && x2 > m) || (x1 < -m && x2 < -m) || (y1 > m && y2 > m) || (y1 < -m && y2 < -m)) {
+      out.action = NO_WRAP;
+      return out;
+    }
+  }
+
   if (
     distanceSquaredPointToLine(p1, P0, DN) < rSquared ||
     distanceSquaredPointToLine(p2, P0, DN) < rSquared
