@@ -200,6 +200,21 @@ export function wrapCylinder(
     }
   }
 
+  // the quadrant's verdict first (it reads only the ends and the lines' closest points): a miss skips the
+  // tangent points, which it would not read
+  if (constrained) {
+    const s1 = dsign(p1[wrapAxis]!);
+    const s2 = dsign(p2[wrapAxis]!);
+    if (s1 === wrapSign || s2 === wrapSign) {
+      if (within(near12, near00, rSquared) && t12 > 0.0 && t12 < 1.0) returnCode = MANDATORY_WRAP;
+      else if (s1 !== s2 && dsign(near12[wrapAxis]!) !== wrapSign) returnCode = WRAPPED;
+      else {
+        out.action = NO_WRAP;
+        return out;
+      }
+    }
+  }
+
   closestPointOnUnitLine(p1, P0, DN, p11);
   closestPointOnUnitLine(p2, P0, DN, p22);
 
@@ -216,16 +231,6 @@ export function wrapCylinder(
   // which candidates became r1 and r2 (0: a a, 1: a b, 2: b a, 3: b b), for the warm start's key
   let choice: number;
   if (constrained) {
-    const s1 = dsign(p1[wrapAxis]!);
-    const s2 = dsign(p2[wrapAxis]!);
-    if (s1 === wrapSign || s2 === wrapSign) {
-      if (within(near12, near00, rSquared) && t12 > 0.0 && t12 < 1.0) returnCode = MANDATORY_WRAP;
-      else if (s1 !== s2 && dsign(near12[wrapAxis]!) !== wrapSign) returnCode = WRAPPED;
-      else {
-        out.action = NO_WRAP;
-        return out;
-      }
-    }
     sub(r1am, r1a, p11);
     sub(r1bm, r1b, p11);
     sub(r2am, r2a, p22);
