@@ -116,6 +116,33 @@ test("arm26's strip plots its shoulder and elbow, the chooser changes it, the ca
   await chooser.locator('input[data-plot-coordinate="r_shoulder_elev"]').check();
   expect((await strip(page)).map((l) => l.coordinate)).toEqual(['r_shoulder_elev', 'r_elbow_flex']);
 
+  // A muscle selected: its activation, fiber length in optimal fiber lengths and force over time (no curves).
+  await page.locator('[data-testid="model-panel"] [data-muscle="BIClong"] .lil-name').click();
+  const muscleChart = page.locator('.plot').nth(1);
+  await expect(muscleChart.locator('.u-title')).toHaveText('BIClong');
+  await expect
+    .poll(async () => Number(await muscleChart.locator('.uplot').getAttribute('data-force')))
+    .toBeGreaterThanOrEqual(0);
+  const muscleOver = (await muscleChart.locator('.u-over').boundingBox())!;
+  // The legend follows the pointer once the strip has samples there: moved until it shows them.
+  let jiggle = 0;
+  await expect
+    .poll(async () => {
+      jiggle = 1 - jiggle;
+      await page.mouse.move(
+        muscleOver.x + muscleOver.width * 0.8 + jiggle,
+        muscleOver.y + muscleOver.height / 2,
+      );
+      // L/Lopt and force, read together (a redraw between two reads may clear them).
+      return muscleChart.locator('.u-series .u-value').evaluateAll((cells) =>
+        cells
+          .slice(2)
+          .map((c) => c.textContent)
+          .join(' | '),
+      );
+    })
+    .toMatch(/^\d\.\d{3} \| \d+ N$/);
+
   // The user zooms out: a restart of the model keeps that camera (it is not framed again).
   const scene = (await page.getByTestId('scene').boundingBox())!;
   await page.mouse.move(scene.x + scene.width / 2, scene.y + scene.height / 2);

@@ -131,6 +131,7 @@ export function modelInfo(
         label: m.label,
         side: m.side ?? sideOfName(m.name) ?? jointSide ?? null,
         joints,
+        optimalFiberLength: m.optimalFiberLength,
       };
     }),
     coordinates: model.coordinates.map((c) => ({

@@ -363,6 +363,8 @@ export interface ModelInfo {
     readonly side: 'r' | 'l' | null;
     /** The joints with coordinates between the bodies of its path points, in the model's joint order. */
     readonly joints: readonly string[];
+    /** m: the plots give its fiber length in optimal fiber lengths. */
+    readonly optimalFiberLength: number;
   }[];
   readonly coordinates: readonly {
     readonly name: string;

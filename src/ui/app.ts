@@ -915,7 +915,12 @@ export class App {
     if (this.loaded) {
       // A loaded model's muscle: its plots over time (no curves: those are gait2392's parameters).
       this.loaded.panel.setSelected(name);
-      this.plots.selectMuscle(name ? `${this.labels.get(name) ?? name} · ${name}` : null, null);
+      const label = name ? this.labels.get(name) : undefined;
+      this.plots.selectMuscle(
+        name ? (label && label !== name ? `${label} · ${name}` : name) : null,
+        null,
+        this.loaded.info.muscles[muscle]?.optimalFiberLength ?? null,
+      );
       return;
     }
     this.panel.setSelected(name);

@@ -195,6 +195,8 @@ export class Plots {
   private angleStrip = new Strip(0);
   private readonly muscleStrip = new Strip(3);
   private params: MuscleCurves | null = null;
+  /** The selected muscle's optimal fiber length (m; NaN: not known), or null: no muscle selected. */
+  private selectedLopt: number | null = null;
   private curveActivation = Number.NaN;
   private lastFiber: { time: number; length: number } | null = null;
   private fiberVelocity = 0;
@@ -498,20 +500,33 @@ export class Plots {
     this.chooser = null;
   }
 
-  /** The muscle whose strip and curves are shown (null: none), in the three models and which one runs. */
-  selectMuscle(label: string | null, params: MuscleCurves | null): void {
-    this.params = params;
+  /**
+   * The muscle whose strip and curves are shown (null: none), in the three models and which one runs. A loaded
+   * model's muscle has no curves (params null: those are gait2392's) and gives its optimal fiber length (m) for
+   * the strip's L/Lopt.
+   */
+  selectMuscle(
+    label: string | null,
+    params: MuscleCurves | null,
+    optimalFiberLength: number | null = params?.thelen.optimalFiberLength ?? null,
+  ): void {
+    this.params = label ? params : null;
+    this.selectedLopt = label ? (optimalFiberLength ?? Number.NaN) : null;
     this.curveActivation = Number.NaN;
     this.lastFiber = null;
     this.fiberVelocity = 0;
     this.muscleStrip.clear();
+    this.muscle.setData(this.muscleStrip.data());
     const title = this.muscle.root.querySelector('.u-title');
     if (title)
-      title.textContent =
-        label && params ? `${label} · ${MODEL_LABEL[params.current]}` : 'Selected muscle (click one)';
-    this.muscle.root.dataset.muscleModel = params?.current ?? '';
+      title.textContent = label
+        ? params
+          ? `${label} · ${MODEL_LABEL[params.current]}`
+          : label
+        : 'Selected muscle (click one)';
+    this.muscle.root.dataset.muscleModel = this.params?.current ?? '';
     delete this.muscle.root.dataset.force;
-    if (!params) {
+    if (!this.params) {
       this.length.setData([[], [], [], [], [], [], []]);
       this.velocity.setData([[], [], [], [], []]);
     }
@@ -524,7 +539,12 @@ export class Plots {
     for (let i = 0; i < sample.length; i++)
       sample[i] = this.translational[i] ? coordinates[i]! : toDegrees(coordinates[i]!);
     this.angleStrip.push(time, sample);
-    if (!muscle || !this.params) return;
+    const lopt = this.selectedLopt;
+    if (!muscle || lopt === null) return;
+    // The selected muscle's force now (N), for tests: the strip's last value.
+    this.muscle.root.dataset.force = String(muscle.force);
+    this.muscleStrip.push(time, [muscle.activation, muscle.fiberLength / lopt, muscle.force]);
+    if (!this.params) return;
     // Fiber velocity from successive frames (the frames carry lengths, not velocities).
     if (this.lastFiber && time > this.lastFiber.time) {
       this.fiberVelocity = (muscle.fiberLength - this.lastFiber.length) / (time - this.lastFiber.time);
@@ -532,13 +552,6 @@ export class Plots {
       this.fiberVelocity = 0;
     }
     this.lastFiber = { time, length: muscle.fiberLength };
-    // The selected muscle's force now (N), for tests: the strip's last value.
-    this.muscle.root.dataset.force = String(muscle.force);
-    this.muscleStrip.push(time, [
-      muscle.activation,
-      muscle.fiberLength / this.params.thelen.optimalFiberLength,
-      muscle.force,
-    ]);
     this.operating = operatingPoint(this.params, muscle.activation, muscle.fiberLength, this.fiberVelocity);
     this.operatingActivation = muscle.activation;
   }
@@ -560,11 +573,11 @@ export class Plots {
       this.markLast();
       return;
     }
-    if (!this.params) return;
     if (i === 1) {
-      this.muscle.setData(this.muscleStrip.data());
+      if (this.selectedLopt !== null) this.muscle.setData(this.muscleStrip.data());
       return;
     }
+    if (!this.params) return;
     const op = this.operating;
     if (!op) return;
     // The curves depend on activation: resample only when it moved visibly.

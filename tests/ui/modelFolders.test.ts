@@ -32,12 +32,24 @@ describe('modelFolderPlan', () => {
   it("files arm26's muscles by side and the joints they cross, in the model's joint order", () => {
     const plan = modelFolderPlan(
       info([
-        { name: 'TRIlong', label: 'TRIlong', side: 'r', joints: ['r_shoulder', 'r_elbow'] },
-        { name: 'TRIlat', label: 'TRIlat', side: 'r', joints: ['r_elbow'] },
-        { name: 'BIClong', label: 'BIClong', side: 'r', joints: ['r_shoulder', 'r_elbow'] },
-        { name: 'glut_l', label: 'glut_l', side: 'l', joints: ['hip_l'] },
-        { name: 'pull', label: 'pull', side: null, joints: ['slider'] },
-        { name: 'idle', label: 'idle', side: null, joints: [] },
+        {
+          name: 'TRIlong',
+          label: 'TRIlong',
+          side: 'r',
+          joints: ['r_shoulder', 'r_elbow'],
+          optimalFiberLength: 0.1,
+        },
+        { name: 'TRIlat', label: 'TRIlat', side: 'r', joints: ['r_elbow'], optimalFiberLength: 0.1 },
+        {
+          name: 'BIClong',
+          label: 'BIClong',
+          side: 'r',
+          joints: ['r_shoulder', 'r_elbow'],
+          optimalFiberLength: 0.1,
+        },
+        { name: 'glut_l', label: 'glut_l', side: 'l', joints: ['hip_l'], optimalFiberLength: 0.1 },
+        { name: 'pull', label: 'pull', side: null, joints: ['slider'], optimalFiberLength: 0.1 },
+        { name: 'idle', label: 'idle', side: null, joints: [], optimalFiberLength: 0.1 },
       ]),
     );
     expect(plan.map((f) => [f.title, f.muscles])).toEqual([
