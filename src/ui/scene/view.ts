@@ -367,6 +367,8 @@ export class SceneView {
   ): void {
     this.benchWanted = options.bench ?? true;
     this.frameMuscles = options.frameMuscles ?? false;
+    // A model's framing holds for its first layout only: a restart keeps the camera where it is.
+    if (this.framed) this.autoFrame = false;
     this.bodies?.dispose();
     this.muscles?.dispose();
     this.ghost?.dispose();
