@@ -1,5 +1,5 @@
 // 3x3 rotation matrices, row-major in a 9-tuple: m[3 * row + col].
-import { cos, sin } from './libm.ts';
+import { asin, atan2, cos, sin } from './libm.ts';
 import type { Vec3 } from './vec3.ts';
 import { normalize } from './vec3.ts';
 
@@ -57,6 +57,18 @@ export function fromBodyFixedXYZ(a: number, b: number, c: number): Mat3 {
     multiply(fromAxisAngle({ x: 1, y: 0, z: 0 }, a), fromAxisAngle({ x: 0, y: 1, z: 0 }, b)),
     fromAxisAngle({ x: 0, y: 0, z: 1 }, c),
   );
+}
+
+/**
+ * The body-fixed X-Y-Z angles (a, b, c) of a rotation, fromBodyFixedXYZ's inverse: b in [-pi/2, pi/2]; at
+ * b = +-pi/2 (gimbal lock) a takes the whole turn about x and c is 0.
+ */
+export function toBodyFixedXYZ(r: Mat3): [number, number, number] {
+  // R = Rx(a) Ry(b) Rz(c): R02 = sin b, R12 = -sin a cos b, R22 = cos a cos b, R01 = -cos b sin c, R00 = cos b cos c.
+  const sb = Math.max(-1, Math.min(1, r[2]!));
+  const b = asin(sb);
+  if (Math.abs(sb) > 1 - 1e-12) return [atan2(r[7]!, r[4]!), b, 0];
+  return [atan2(-r[5]!, r[8]!), b, atan2(-r[1]!, r[0]!)];
 }
 
 /** multiply of a[ao..ao+8] and b[bo..bo+8] into out[o..o+8] (out apart from both). */

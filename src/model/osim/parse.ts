@@ -1,5 +1,7 @@
 // OpenSim 4 .osim (XML) -> the project's model. Pure TypeScript: runs in Node and in the browser.
 import { parseAnyModel } from '../load.ts';
+import * as m3 from '../math/mat3.ts';
+import { compose, fromFrame, IDENTITY_TRANSFORM } from '../math/transform.ts';
 import {
   type AnyJoint,
   type AnyModel,
@@ -124,14 +126,25 @@ function readBody(b: XmlNode): Body {
   };
 }
 
+/** A PhysicalOffsetFrame outside the joints and the body that owns it ('' for the model's own). */
+interface ModelFrame {
+  readonly node: XmlNode;
+  readonly owner: string;
+}
+
 /** The PhysicalOffsetFrames outside joints, by name: those in bodies' <components> and the model's ComponentSet. */
-function modelFrames(model: XmlNode): Map<string, XmlNode> {
-  const out = new Map<string, XmlNode>();
-  const add = (list: XmlNode | undefined) => {
-    for (const c of list?.children ?? []) if (c.tag === 'PhysicalOffsetFrame') out.set(nameOf(c), c);
+function modelFrames(model: XmlNode): Map<string, ModelFrame> {
+  const out = new Map<string, ModelFrame>();
+  const add = (list: XmlNode | undefined, owner: string) => {
+    for (const c of list?.children ?? []) {
+      if (c.tag === 'PhysicalOffsetFrame') out.set(nameOf(c), { node: c, owner });
+      // A frame placed by stations would place the joints on it: not computed here.
+      else if (c.tag === 'StationDefinedFrame')
+        throw new OsimError(`${c.where}: StationDefinedFrame '${c.attrs.name ?? ''}' is not supported`);
+    }
   };
-  for (const b of path(model, 'BodySet', 'objects').children) add(optChild(b, 'components'));
-  add(optChild(model, 'components'));
+  for (const b of path(model, 'BodySet', 'objects').children) add(optChild(b, 'components'), nameOf(b));
+  add(optChild(model, 'components'), '');
   const set = optChild(model, 'ComponentSet');
   if (set) {
     const objects = optChild(set, 'objects');
@@ -140,12 +153,12 @@ function modelFrames(model: XmlNode): Map<string, XmlNode> {
       if (!['PhysicalOffsetFrame', 'Marker', 'Station', 'IMU'].includes(c.tag))
         throw new OsimError(`${c.where}: <${c.tag}> '${c.attrs.name ?? ''}' is not supported`);
     }
-    add(objects);
+    add(objects, '');
   }
   return out;
 }
 
-function readJoint(j: XmlNode, modelFrames: ReadonlyMap<string, XmlNode>): AnyJoint {
+function readJoint(j: XmlNode, modelFrames: ReadonlyMap<string, ModelFrame>): AnyJoint {
   const parent = socketFrame(j, 'socket_parent_frame', modelFrames);
   const child_ = socketFrame(j, 'socket_child_frame', modelFrames);
   const common = {
@@ -179,31 +192,50 @@ function readJoint(j: XmlNode, modelFrames: ReadonlyMap<string, XmlNode>): AnyJo
   };
 }
 
+/** How many PhysicalOffsetFrames may stand on one another under a joint (a loop in the file otherwise). */
+const MAX_FRAME_CHAIN = 16;
+
 /**
  * Resolves a joint's socket frame: a PhysicalOffsetFrame in the joint's <frames> (named by the socket's last
- * segment) or elsewhere in the model, whose socket_parent names the body; or, if no such frame, the body itself
- * with an identity offset.
+ * segment) or elsewhere in the model, on its socket_parent: a body, the ground, or another such frame (a chain is
+ * composed down to the body and its rotation written back as OpenSim's body-fixed XYZ angles; one frame keeps the
+ * file's numbers); a frame in a body's components whose socket_parent is ".." stands on that body. Without such a
+ * frame, the body itself with an identity offset.
  */
 function socketFrame(
   j: XmlNode,
   socket: string,
-  modelFrames: ReadonlyMap<string, XmlNode>,
+  modelFrames: ReadonlyMap<string, ModelFrame>,
 ): { body: string; frame: Frame } {
-  const target = lastSegment(text(j, socket));
   const own = (optChild(j, 'frames')?.children ?? []).filter((fr) => fr.tag === 'PhysicalOffsetFrame');
-  const f = own.find((fr) => fr.attrs.name === target) ?? modelFrames.get(target);
-  if (!f) return { body: target, frame: { translation: [0, 0, 0], orientation: [0, 0, 0] } };
-  const body = lastSegment(text(f, 'socket_parent'));
-  if (own.some((fr) => fr.attrs.name === body) || modelFrames.has(body)) {
-    throw new OsimError(
-      `${f.where}: a PhysicalOffsetFrame on another offset frame ('${body}') is not supported`,
-    );
+  const lookup = (name: string): ModelFrame | undefined => {
+    const mine = own.find((fr) => fr.attrs.name === name);
+    return mine ? { node: mine, owner: '' } : modelFrames.get(name);
+  };
+  // The socket's frame first, then the frame it stands on, down to a body.
+  const chain: Frame[] = [];
+  let target = lastSegment(text(j, socket));
+  for (let f = lookup(target); f; f = lookup(target)) {
+    if (chain.length >= MAX_FRAME_CHAIN)
+      throw new OsimError(`${f.node.where}: more than ${MAX_FRAME_CHAIN} offset frames stand on one another`);
+    chain.push({
+      translation: optChild(f.node, 'translation') ? vec3(f.node, 'translation') : [0, 0, 0],
+      orientation: optChild(f.node, 'orientation') ? vec3(f.node, 'orientation') : [0, 0, 0],
+    });
+    const parent = text(f.node, 'socket_parent');
+    target = parent === '..' && f.owner !== '' ? f.owner : lastSegment(parent);
+    if (target === '..' || target === '')
+      throw new OsimError(`${f.node.where}/socket_parent: "${parent}" names no body or frame`);
   }
+  if (chain.length === 0) return { body: target, frame: { translation: [0, 0, 0], orientation: [0, 0, 0] } };
+  if (chain.length === 1) return { body: target, frame: chain[0]! };
+  // X_body_socket = X_body_fn ... X_f2_f1, its rotation written back as body-fixed XYZ angles.
+  const t = chain.reduce((inner, f) => compose(fromFrame(f), inner), IDENTITY_TRANSFORM);
   return {
-    body,
+    body: target,
     frame: {
-      translation: optChild(f, 'translation') ? vec3(f, 'translation') : [0, 0, 0],
-      orientation: optChild(f, 'orientation') ? vec3(f, 'orientation') : [0, 0, 0],
+      translation: [t.translation.x, t.translation.y, t.translation.z],
+      orientation: m3.toBodyFixedXYZ(t.rotation),
     },
   };
 }
