@@ -479,7 +479,7 @@ export class Plots {
         this.choose(box.checked ? [...names, c.name] : names.filter((n) => n !== c.name));
       });
       const unit = c.motionType === 'translational' ? 'm' : 'deg';
-      const extra = [unit, c.locked ? 'locked' : '', c.dependent ? 'coupled' : ''].filter((t) => t !== '');
+      const extra = [unit, c.locked ? 'locked' : '', c.dependent ? 'dependent' : ''].filter((t) => t !== '');
       label.append(box, ` ${coordinateLabel(c.name)} · ${c.name} (${extra.join(', ')})`);
       list.append(label);
     }
