@@ -7,7 +7,7 @@
 //   steps (no fall, i.e. COM height above 0.8 of the start's, and the COM back within 5 cm 5 s later);
 // - cost: the control tick (median, p99, in Node) and the whole loop's real-time factor.
 // Run: npx tsx scripts/bench-stance.ts [--seconds 60] [--presets seed,opensim] [--pushes true] [--balance stance|qp]
-//   [--only quiet,free,squat,one,push]
+//   [--only quiet,free,squat,one,push] [--subtalar true] (feet on the ankle and subtalar joints)
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
@@ -28,6 +28,7 @@ const SECONDS = Number(flag('seconds', '60'));
 const PRESETS = flag('presets', 'seed,opensim').split(',') as Preset[];
 const PUSHES = flag('pushes', 'true') === 'true';
 const BALANCE = flag('balance', 'stance') as Balance;
+const SUBTALAR = flag('subtalar', 'false') === 'true';
 const ONLY = flag('only', 'quiet,free,squat,one,push').split(',');
 const DEG = Math.PI / 180;
 const print = (line: string) => process.stdout.write(`${line}\n`);
@@ -50,7 +51,7 @@ async function run(
   push?: { at: number; force: [number, number, number] },
   timeTicks = false,
 ): Promise<Outcome> {
-  const sim = await Simulation.create(model, { preset, pelvis: 'free' });
+  const sim = await Simulation.create(model, { preset, pelvis: 'free', subtalar: SUBTALAR });
   const c = new PoseController(model, sim, { balance: BALANCE });
   c.setTargets(targets);
   const com = new Float64Array(6);

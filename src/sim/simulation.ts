@@ -57,6 +57,13 @@ export const DEFAULT_SOLVER_ITERATIONS = 2;
 export const DEFAULT_PGS_ITERATIONS = 4;
 /** Rapier solver iterations (substeps) per step in the free mode, where bodies land on the ground. */
 export const FREE_SOLVER_ITERATIONS = 3;
+/**
+ * PGS iterations in each substep on subtalar feet (SimulationOptions.subtalar), whose 0.1 kg talus between two
+ * hinges Rapier's impulse joints do not resolve in 4: one step's accelerations against RagdollDynamics were 66
+ * rad/s^2 off (of 570) at 3 x 4, 8.9 at 3 x 16, 3.4 at 3 x 32 (tests/control/ragdollDynamics.test.ts). More
+ * substeps instead (12 x 4: 3.3) let the soles creep on the ground (quiet standing on them fell at 6.5 s).
+ */
+export const SUBTALAR_PGS_ITERATIONS = 16;
 
 export interface SimulationOptions {
   /**
@@ -68,6 +75,12 @@ export interface SimulationOptions {
   readonly pelvis?: PelvisMode;
   /** Hold the lumbar joint at 0 (the OpenSim reference runs lock it). Default false. */
   readonly lockLumbar?: boolean;
+  /**
+   * Feet on gait2392's ankle and subtalar joints (the talus a body of its own between two hinges: spec.ts
+   * SpecOptions.subtalar); subtalar_angle_r/l then are ragdoll coordinates the muscles drive, and the pose
+   * controller can stand on one leg (stance.ts). Rapier then takes SUBTALAR_PGS_ITERATIONS. Default false.
+   */
+  readonly subtalar?: boolean;
   /**
    * Initial values of model coordinates by name (rad, m); the model's defaults for the rest, except that with
    * the pelvis free the body starts standing (src/model/ragdoll/standing.ts: leaned over its feet) unless the
@@ -185,7 +198,7 @@ export class Simulation {
     this.pelvis = options.pelvis ?? 'fixed';
     this.dt = options.dt ?? DEFAULT_DT;
     this.rules = options.rules ?? presetRules(preset);
-    this.spec = buildRagdollSpec(model, { totalMass: values.totalMass });
+    this.spec = buildRagdollSpec(model, { totalMass: values.totalMass, subtalar: options.subtalar ?? false });
     const given = options.initialPose ?? {};
     const leaned = ['pelvis_tilt', 'ankle_angle_r', 'ankle_angle_l'].some((c) => c in given);
     this.initialPose =
@@ -273,7 +286,9 @@ export class Simulation {
       solverIterations:
         this.options.solverIterations ??
         ((this.options.pelvis ?? 'fixed') === 'free' ? FREE_SOLVER_ITERATIONS : DEFAULT_SOLVER_ITERATIONS),
-      pgsIterations: this.options.pgsIterations ?? DEFAULT_PGS_ITERATIONS,
+      pgsIterations:
+        this.options.pgsIterations ??
+        (this.options.subtalar ? SUBTALAR_PGS_ITERATIONS : DEFAULT_PGS_ITERATIONS),
       poses: posesAt(this.model, this.spec, this.initialPose),
     });
     this.lastAnchors = new Float64Array(6 * this.spec.joints.length).fill(Number.NaN);

@@ -14,7 +14,9 @@ import { loadRepoModel } from '../helpers/model.ts';
 
 const model = loadRepoModel();
 
-async function setup(options: { muscleForces?: boolean; initialPose?: Record<string, number> } = {}) {
+async function setup(
+  options: { muscleForces?: boolean; subtalar?: boolean; initialPose?: Record<string, number> } = {},
+) {
   const sim = await Simulation.create(model, { pelvis: 'free', ...options });
   const controlled = poseCoordinates(model, sim.spec).map((c) => c.name);
   const statics = new RagdollStatics(sim, controlled);
@@ -53,81 +55,90 @@ describe('RagdollDynamics', () => {
     }
   });
 
-  it('predicts the accelerations one Rapier step gives the free ragdoll in the air under known forces', async () => {
-    const { sim, dynamics, update } = await setup({
-      muscleForces: false,
-      initialPose: {
-        hip_flexion_r: 0.4,
-        knee_angle_r: -0.7,
-        knee_angle_l: -0.2,
-        lumbar_extension: -0.15,
-      },
-    });
-    try {
-      // Thrown up and spun: every body lifted at 12 m/s^2 for 0.1 s, the torso and a shank pushed sideways.
-      const g = sim.gravity;
-      for (const b of sim.spec.bodies) sim.push(b.name, [0, b.mass.mass * (g + 12), 0], 0.1);
-      sim.push('torso', [60, 0, 80], 0.1);
-      sim.push('tibia_l', [0, 0, -40], 0.1);
-      // The elbows off their 0 deg limits (a limit's reaction is a force the equations do not know).
-      sim.push('forearm_r', [12, 0, 0], 0.1);
-      sim.push('forearm_l', [10, 0, 3], 0.1);
-      sim.step(75);
-      const n = dynamics.dof;
-      const before = new Float64Array(n);
-      const predicted = new Float64Array(n);
-      const tau = new Float64Array(n);
-      const coms = new Float64Array(3 * sim.spec.bodies.length);
-      let worst = 0;
-      let scale = 0;
-      let fastest = 0;
-      for (let trial = 0; trial < 4; trial++) {
-        update();
-        fastest = Math.max(fastest, Math.hypot(dynamics.nu[0]!, dynamics.nu[1]!, dynamics.nu[2]!));
-        before.set(dynamics.nu);
-        // Known forces at four bodies' centres of mass, for one step: tau = sum J_b^T f + passive - h.
-        const forces: [string, [number, number, number]][] = [
-          ['torso', [150 * (trial - 1.5), 100, -150]],
-          ['foot_r', [0, -60, 40 * trial]],
-          ['forearm_l', [30, 0, -30]],
-          ['femur_l', [-90, 60, 75]],
-        ];
-        tau.set(dynamics.passive);
-        for (let k = 0; k < n; k++) tau[k] = tau[k]! - dynamics.h[k]!;
-        for (const [body, f] of forces) {
-          sim.push(body, f, sim.dt);
-          const b = sim.bodyNames.indexOf(body);
-          const J = dynamics.bodyJacobians;
+  // Subtalar feet: the 0.1 kg talus between two hinges, resolved by 16 PGS iterations a substep (4 left 66 rad/s^2).
+  it.each([
+    { feet: 'one-body feet', subtalar: false, tolerance: 0.02 },
+    { feet: 'subtalar feet', subtalar: true, tolerance: 0.02 },
+  ])(
+    'predicts the accelerations one Rapier step gives the free ragdoll in the air under known forces ($feet)',
+    async ({ subtalar, tolerance }) => {
+      const { sim, dynamics, update } = await setup({
+        muscleForces: false,
+        subtalar,
+        initialPose: {
+          hip_flexion_r: 0.4,
+          knee_angle_r: -0.7,
+          knee_angle_l: -0.2,
+          lumbar_extension: -0.15,
+        },
+      });
+      try {
+        // Thrown up and spun: every body lifted at 12 m/s^2 for 0.1 s, the torso and a shank pushed sideways.
+        const g = sim.gravity;
+        for (const b of sim.spec.bodies) sim.push(b.name, [0, b.mass.mass * (g + 12), 0], 0.1);
+        sim.push('torso', [60, 0, 80], 0.1);
+        sim.push('tibia_l', [0, 0, -40], 0.1);
+        // The elbows off their 0 deg limits (a limit's reaction is a force the equations do not know).
+        sim.push('forearm_r', [12, 0, 0], 0.1);
+        sim.push('forearm_l', [10, 0, 3], 0.1);
+        sim.step(75);
+        const n = dynamics.dof;
+        const before = new Float64Array(n);
+        const predicted = new Float64Array(n);
+        const tau = new Float64Array(n);
+        const coms = new Float64Array(3 * sim.spec.bodies.length);
+        let worst = 0;
+        let scale = 0;
+        let fastest = 0;
+        for (let trial = 0; trial < 4; trial++) {
+          update();
+          fastest = Math.max(fastest, Math.hypot(dynamics.nu[0]!, dynamics.nu[1]!, dynamics.nu[2]!));
+          before.set(dynamics.nu);
+          // Known forces at four bodies' centres of mass, for one step: tau = sum J_b^T f + passive - h.
+          const forces: [string, [number, number, number]][] = [
+            ['torso', [150 * (trial - 1.5), 100, -150]],
+            ['foot_r', [0, -60, 40 * trial]],
+            ['forearm_l', [30, 0, -30]],
+            ['femur_l', [-90, 60, 75]],
+          ];
+          tau.set(dynamics.passive);
+          for (let k = 0; k < n; k++) tau[k] = tau[k]! - dynamics.h[k]!;
+          for (const [body, f] of forces) {
+            sim.push(body, f, sim.dt);
+            const b = sim.bodyNames.indexOf(body);
+            const J = dynamics.bodyJacobians;
+            for (let k = 0; k < n; k++) {
+              tau[k] =
+                tau[k]! +
+                J[6 * n * b + 3 * n + k]! * f[0] +
+                J[6 * n * b + 4 * n + k]! * f[1] +
+                J[6 * n * b + 5 * n + k]! * f[2];
+            }
+          }
+          dynamics.factor();
+          dynamics.solve(tau, 0, predicted, 0);
+          sim.step(1);
+          update();
+          sim.centreOfMass(coms);
           for (let k = 0; k < n; k++) {
-            tau[k] =
-              tau[k]! +
-              J[6 * n * b + 3 * n + k]! * f[0] +
-              J[6 * n * b + 4 * n + k]! * f[1] +
-              J[6 * n * b + 5 * n + k]! * f[2];
+            const measured = (dynamics.nu[k]! - before[k]!) / sim.dt;
+            worst = Math.max(worst, Math.abs(measured - predicted[k]!));
+            scale = Math.max(scale, Math.abs(predicted[k]!));
           }
         }
-        dynamics.factor();
-        dynamics.solve(tau, 0, predicted, 0);
-        sim.step(1);
-        update();
-        sim.centreOfMass(coms);
-        for (let k = 0; k < n; k++) {
-          const measured = (dynamics.nu[k]! - before[k]!) / sim.dt;
-          worst = Math.max(worst, Math.abs(measured - predicted[k]!));
-          scale = Math.max(scale, Math.abs(predicted[k]!));
-        }
+        // Still in the air (no contact force in the step), and turning.
+        expect(coms[1]).toBeGreaterThan(1.0);
+        expect(fastest).toBeGreaterThan(0.5);
+        expect(scale).toBeGreaterThan(50);
+        // Measured: 3.3 rad/s^2 (an arm's rotation about its long axis, whose damper Rapier's step and the
+        // equations treat a little differently) against 236; the rest within 1.5 rad/s^2. Subtalar feet: 8.9
+        // (ankle_angle_r) against 570.
+        expect(worst).toBeLessThan(tolerance * scale);
+      } finally {
+        sim.free();
       }
-      // Still in the air (no contact force in the step), and turning.
-      expect(coms[1]).toBeGreaterThan(1.0);
-      expect(fastest).toBeGreaterThan(0.5);
-      expect(scale).toBeGreaterThan(50);
-      // Measured: 3.3 rad/s^2 (an arm's rotation about its long axis, whose damper Rapier's step and the
-      // equations treat a little differently) against 236; the rest within 1.5 rad/s^2.
-      expect(worst).toBeLessThan(0.02 * scale);
-    } finally {
-      sim.free();
-    }
-  });
+    },
+  );
 
   it("maps a muscle's tension onto zero pelvis rows and its moment arms, through the body Jacobians", async () => {
     const { sim, statics, dynamics, controlled, update } = await setup({

@@ -71,6 +71,40 @@ describe('RagdollStatics', () => {
     });
   }
 
+  it('on subtalar feet: moment arms about the ankles and subtalars, and gravity torques, of the model', async () => {
+    const controlled = [...CONTROLLED, 'subtalar_angle_r', 'subtalar_angle_l'];
+    const pose = { ...POSE, subtalar_angle_r: 0.15, subtalar_angle_l: -0.1 };
+    const sim = await Simulation.create(model, { initialPose: pose, subtalar: true });
+    try {
+      const st = new RagdollStatics(sim, controlled);
+      st.update();
+      const q = Object.fromEntries(controlled.map((c, k) => [c, st.q[k]!]));
+      expect(Math.abs(q.subtalar_angle_r! - 0.15)).toBeLessThan(1e-5);
+      expect(Math.abs(q.subtalar_angle_l! + 0.1)).toBeLessThan(1e-5);
+      const geometry = geometryAt(model, q);
+      const m = controlled.length;
+      let worst = 0;
+      model.muscles.forEach((muscle, i) => {
+        const arms = geometry.momentArms(muscle);
+        controlled.forEach((c, k) => {
+          worst = Math.max(worst, Math.abs(st.momentArms[i * m + k]! - (arms[c] ?? 0)));
+        });
+      });
+      // Measured: 2.5e-8 m over every muscle and coordinate (the pose read back from the bodies, then the
+      // model's exact moment arms there).
+      expect(worst).toBeLessThan(5e-8);
+      const values = presetValues(model, 'seed');
+      const modelMass = model.bodies.reduce((s, b) => s + b.mass, 0);
+      const scale = (values.totalMass / modelMass) * (values.gravity / Math.hypot(...model.gravity));
+      const hold = holdTorques(model, q, controlled);
+      controlled.forEach((_, k) => {
+        expect(Math.abs(st.holdTorques[k]! - scale * hold[k]!)).toBeLessThan(1e-3 * (1 + Math.abs(hold[k]!)));
+      });
+    } finally {
+      sim.free();
+    }
+  });
+
   it('reads the speeds of the coordinates (central differences over a free fall)', async () => {
     const sim = await Simulation.create(model, { preset: 'seed', initialPose: POSE });
     try {

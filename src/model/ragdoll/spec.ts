@@ -72,6 +72,12 @@ export interface RagdollSpec {
 export interface SpecOptions {
   /** Total mass the bodies are scaled to (masses and inertias alike); the model's own if omitted. */
   readonly totalMass?: number;
+  /**
+   * Give each foot gait2392's subtalar joint: the talus becomes a body of its own between the ankle hinge
+   * (tibia -> talus) and the subtalar hinge (talus -> calcaneus, gait2392's oblique axis), and the foot body is
+   * the calcaneus frame holding calcaneus + toes. Off by default (the foot hangs on the ankle alone).
+   */
+  readonly subtalar?: boolean;
 }
 
 /** Body order of the ragdoll; index = position in RagdollSpec.bodies and in every per-body array. */
@@ -90,9 +96,32 @@ export const RAGDOLL_BODIES = [
   'humerus_l',
   'forearm_l',
 ] as const;
-export type RagdollBodyName = (typeof RAGDOLL_BODIES)[number];
+export type RagdollBodyName = (typeof RAGDOLL_BODIES)[number] | 'talus_r' | 'talus_l';
 
-const bodyIndex = (name: RagdollBodyName) => RAGDOLL_BODIES.indexOf(name);
+/** Body order with SpecOptions.subtalar: each talus between its tibia and its foot. */
+export const SUBTALAR_BODIES = [
+  'pelvis',
+  'femur_r',
+  'tibia_r',
+  'talus_r',
+  'foot_r',
+  'femur_l',
+  'tibia_l',
+  'talus_l',
+  'foot_l',
+  'torso',
+  'head',
+  'humerus_r',
+  'forearm_r',
+  'humerus_l',
+  'forearm_l',
+] as const;
+
+/**
+ * The ragdoll's subtalar range (gait2392's own is +-90 deg, unclamped): +-0.34906585 rad (20 deg), clamped, as
+ * Rajagopal et al. 2016's model as opensim-core ships it (tests/fixtures/opensim/models/Rajagopal_2015.json).
+ */
+export const SUBTALAR_RANGE: Range = [-0.34906585, 0.34906585];
 
 // Passive joints (no muscle crosses them). The head is an inverted pendulum (about 6 kg, centre of mass
 // 0.12 m above the neck: m g h = 7 N m/rad), so the neck needs more than that to stay up; the arms hang and
@@ -182,6 +211,8 @@ export function buildRagdollSpec(model: Model, options: SpecOptions = {}): Ragdo
   const moveCom = (m: MassProps, origin: Vec3): MassProps => ({ ...m, com: sub(m.com, origin) });
 
   const bodies: RagdollBodySpec[] = [];
+  const order: readonly string[] = options.subtalar ? SUBTALAR_BODIES : RAGDOLL_BODIES;
+  const bodyIndex = (name: RagdollBodyName) => order.indexOf(name);
   const addModelBody = (name: RagdollBodyName, parent: number, parts: readonly string[]) => {
     const root = parts[0]!;
     const modelBodies = parts.map((p) => ({ name: p, offset: relative(root, p) }));
@@ -192,11 +223,16 @@ export function buildRagdollSpec(model: Model, options: SpecOptions = {}): Ragdo
   for (const side of ['r', 'l'] as const) {
     addModelBody(`femur_${side}`, bodyIndex('pelvis'), [`femur_${side}`]);
     addModelBody(`tibia_${side}`, bodyIndex(`femur_${side}`), [`tibia_${side}`]);
-    addModelBody(`foot_${side}`, bodyIndex(`tibia_${side}`), [
-      `talus_${side}`,
-      `calcn_${side}`,
-      `toes_${side}`,
-    ]);
+    if (options.subtalar) {
+      addModelBody(`talus_${side}`, bodyIndex(`tibia_${side}`), [`talus_${side}`]);
+      addModelBody(`foot_${side}`, bodyIndex(`talus_${side}`), [`calcn_${side}`, `toes_${side}`]);
+    } else {
+      addModelBody(`foot_${side}`, bodyIndex(`tibia_${side}`), [
+        `talus_${side}`,
+        `calcn_${side}`,
+        `toes_${side}`,
+      ]);
+    }
   }
   bodies.push({
     name: 'torso',
@@ -220,7 +256,7 @@ export function buildRagdollSpec(model: Model, options: SpecOptions = {}): Ragdo
     addPart(`forearm_${side}`, `humerus_${side}`, split.elbow[side], split.forearm[side]);
   }
   bodies.forEach((b, i) => {
-    if (b.name !== RAGDOLL_BODIES[i]) throw new Error(`ragdoll: body order broken at ${b.name}`);
+    if (b.name !== order[i]) throw new Error(`ragdoll: body order broken at ${b.name}`);
   });
 
   const joints: RagdollJointSpec[] = [];
@@ -289,7 +325,14 @@ export function buildRagdollSpec(model: Model, options: SpecOptions = {}): Ragdo
   for (const side of ['r', 'l'] as const) {
     addModelJoint(`hip_${side}`, 'ball', `femur_${side}`, `femur_${side}`);
     addModelJoint(`knee_${side}`, 'hinge', `tibia_${side}`, `tibia_${side}`);
-    addModelJoint(`ankle_${side}`, 'hinge', `foot_${side}`, `talus_${side}`);
+    if (options.subtalar) {
+      addModelJoint(`ankle_${side}`, 'hinge', `talus_${side}`, `talus_${side}`);
+      addModelJoint(`subtalar_${side}`, 'hinge', `foot_${side}`, `calcn_${side}`, {
+        [`subtalar_angle_${side}`]: SUBTALAR_RANGE,
+      });
+    } else {
+      addModelJoint(`ankle_${side}`, 'hinge', `foot_${side}`, `talus_${side}`);
+    }
   }
   addModelJoint('back', 'ball', 'torso', 'torso', LUMBAR);
   addNewJoint(
