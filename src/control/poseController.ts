@@ -325,7 +325,12 @@ export class PoseController {
       if (!this.planned) this.stance.plan(this.targetValues, this.targetSet);
       this.planned = true;
       this.stance.update(this.hold);
-      this.stance.effectiveTargets(this.targetValues, this.effectiveTargets, this.feedback.free);
+      this.stance.effectiveTargets(
+        this.targetValues,
+        this.effectiveTargets,
+        this.feedback.free,
+        this.feedback.integral,
+      );
       hold = this.hold;
       targets = this.effectiveTargets;
     }

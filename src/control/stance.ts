@@ -16,10 +16,15 @@
 // Pelvis roll: tau_p = J (w_p^2 e - 2 zeta_p w_p omega) about the COM (e: the pelvis's list error, J the body's
 // inertia about its COM about ground x), given by moving p by tau_p / (M g) sideways, so that the ground force's
 // moment about the COM is tau_p.
+//
+// On subtalar feet (SimulationOptions.subtalar) a supporting foot's subtalar is free as its ankle is: the feet
+// roll, so the COM can come over one foot. There the reference lies on that foot's subtalar axis's vertical
+// plane (comAlongFoot of the sole from the heel), where the body's weight asks no subtalar torque, and follows
+// the foot as it rolls or slides.
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
 import { hypot2 } from '../model/math/libm.ts';
 import { soleOf } from '../model/ragdoll/colliders.ts';
-import { posesAt } from '../model/ragdoll/spec.ts';
+import { posesAt, type RagdollSpec } from '../model/ragdoll/spec.ts';
 import type { Model } from '../model/schema.ts';
 import type { Plant } from './plant.ts';
 import type { RagdollStatics } from './ragdollStatics.ts';
@@ -63,6 +68,29 @@ interface Foot {
   /** The hip, knee and ankle coordinates of this foot's leg (statics order), and its ankle's. */
   readonly leg: Int32Array;
   readonly ankle: number;
+  /** Its subtalar coordinate (statics order), -1 where the ragdoll has none. */
+  readonly subtalar: number;
+  /**
+   * Where the subtalar axis's vertical plane crosses the sole, in the foot frame: z = z0 + slope x (null without
+   * a subtalar joint). Over one foot the COM is held in that plane, where the body's weight asks no subtalar
+   * torque of the muscles.
+   */
+  readonly axisPlane: { readonly z0: number; readonly slope: number } | null;
+}
+
+/**
+ * The vertical plane through the subtalar axis of the joint that carries `body` (a hinge named subtalar_*), as
+ * z = z0 + slope x in the body frame (y up from the sole); null where the foot has no subtalar joint.
+ */
+function subtalarPlane(spec: RagdollSpec, body: number): { z0: number; slope: number } | null {
+  const j = spec.joints.find((x) => x.child === body && x.name.startsWith('subtalar_'));
+  if (!j) return null;
+  const R = j.childFrame.rotation;
+  const a = j.axes[0]!;
+  const ux = R[0]! * a.x + R[1]! * a.y + R[2]! * a.z;
+  const uz = R[6]! * a.x + R[7]! * a.y + R[8]! * a.z;
+  const o = j.childFrame.translation;
+  return { z0: o.z - (uz / ux) * o.x, slope: uz / ux };
 }
 
 /** Which feet bear the body: both, or one while the other is lifted. */
@@ -75,6 +103,8 @@ const OVER_SUPPORT = 0.015;
 const OVER_SUPPORT_SPEED = 0.05;
 /** s: a shift of the COM over one foot that has not arrived in this long is reported as not feasible. */
 const SHIFT_TIMEOUT = 3;
+/** s: the same on subtalar feet, whose sideways roll takes longer (measured: 5.6 s in both presets). */
+const SUBTALAR_SHIFT_TIMEOUT = 8;
 
 export class Stance {
   /** COM position (3) and velocity (3), m and m/s, at the last update. */
@@ -105,9 +135,13 @@ export class Stance {
    */
   liftMargin: number | null = null;
   private shiftStarted = Number.NaN;
+  /** The lift began at the last update: the lifted leg's integral is cleared at the next effectiveTargets. */
+  private lifting = false;
   private readonly velocities: Float64Array;
   private readonly pelvisReference = new Float64Array(3);
   private readonly centres = new Float64Array(6);
+  /** The controlled coordinates' values when the support last changed: a lifted leg waits at these. */
+  private readonly waitAngles: Float64Array;
   private readonly inertia = new Float64Array(3);
 
   constructor(
@@ -125,7 +159,9 @@ export class Stance {
         statics.coordinates.flatMap((c, k) => (!c.startsWith('lumbar') && c.endsWith(`_${side}`) ? [k] : [])),
       );
       const ankle = statics.coordinates.indexOf(`ankle_angle_${side}`);
+      const subtalar = statics.coordinates.indexOf(`subtalar_angle_${side}`);
       return {
+        axisPlane: subtalarPlane(spec, body),
         body,
         x0: sole.heel,
         x1: sole.toe,
@@ -135,9 +171,11 @@ export class Stance {
         coordinates: moves,
         leg,
         ankle,
+        subtalar,
       };
     });
     this.velocities = new Float64Array(VELOCITY_STRIDE * spec.bodies.length);
+    this.waitAngles = new Float64Array(statics.coordinates.length);
   }
 
   /**
@@ -166,6 +204,20 @@ export class Stance {
       const toeX = 0.5 * (this.soles[o + 3]! + this.soles[o + 6]!);
       x += share * (heelX + a * (toeX - heelX));
       z += share * this.centres[3 * f + 2]!;
+    }
+    const f = this.support === 'right' ? 0 : 1;
+    const foot = this.feet[f]!;
+    const plane = foot.axisPlane;
+    if (this.support !== 'both' && plane !== null) {
+      // On the subtalar axis's vertical plane at comAlongFoot of the sole (in the foot frame, then in ground).
+      const lx = foot.x0 + a * (foot.x1 - foot.x0);
+      const lz = plane.z0 + plane.slope * lx;
+      const poses = this.statics.bodyPoses;
+      const R = this.statics.rotations;
+      const k = POSE_STRIDE * foot.body;
+      const r = 9 * foot.body;
+      x = poses[k]! + R[r]! * lx + R[r + 1]! * foot.y + R[r + 2]! * lz;
+      z = poses[k + 2]! + R[r + 6]! * lx + R[r + 7]! * foot.y + R[r + 8]! * lz;
     }
     this.comReference[0] = x;
     this.comReference[1] = z;
@@ -206,21 +258,38 @@ export class Stance {
       this.problem = null;
       this.placeSoles();
       this.placeReference();
+      this.waitAngles.set(st.q);
     }
   }
 
   /**
-   * The targets the joints follow now (into out): a lifted leg's wait at its current angles until the COM is
-   * over the support foot. Marks in `free` the coordinates the ground forces position: the supporting ankles.
+   * The targets the joints follow now (into out): a lifted leg's wait until the COM is over the support foot.
+   * Marks in `free` the coordinates the ground forces position: the supporting ankles (and subtalars). With
+   * `integral` (the feedback's), clears the lifted leg's at the lift.
    */
-  effectiveTargets(targets: ArrayLike<number>, out: Float64Array, free: Uint8Array): void {
+  effectiveTargets(
+    targets: ArrayLike<number>,
+    out: Float64Array,
+    free: Uint8Array,
+    integral: Float64Array | null = null,
+  ): void {
     for (let k = 0; k < out.length; k++) out[k] = targets[k]!;
+    if (this.lifting && integral !== null) {
+      // What the waiting leg integrated against the ground does not belong to it in the air: cleared, or a
+      // frozen integral (the error beyond its band) holds the leg off its targets.
+      const lifted = this.feet[this.support === 'right' ? 1 : 0]!;
+      for (const k of lifted.leg) integral[k] = 0;
+    }
+    this.lifting = false;
     for (let f = 0; f < 2; f++) {
       const foot = this.feet[f]!;
       const lifted = this.support !== 'both' && (this.support === 'right') !== (f === 0);
       if (foot.ankle >= 0) free[foot.ankle] = lifted ? 0 : 1;
+      if (foot.subtalar >= 0) free[foot.subtalar] = lifted ? 0 : 1;
       if (lifted && !this.overSupport) {
-        for (const k of foot.leg) out[k] = this.statics.q[k]!;
+        // On subtalar feet the waiting leg is held where the support changed (followed as it drifts, the waiting
+        // foot slid away); on one-body feet where it is now.
+        for (const k of foot.leg) out[k] = foot.subtalar >= 0 ? this.waitAngles[k]! : this.statics.q[k]!;
       }
     }
   }
@@ -316,6 +385,8 @@ export class Stance {
     plant.centreOfMass(this.com);
     plant.bodyVelocities(this.velocities);
     this.placeSoles();
+    // A supporting foot that rolls or slides (it can, on the subtalar joint) takes the reference with it.
+    if (this.support !== 'both' && this.feet[0]!.subtalar >= 0) this.placeReference();
     const c = this.com;
     if (!this.overSupport) {
       const ex = c[0]! - this.comReference[0]!;
@@ -323,14 +394,18 @@ export class Stance {
       const over =
         this.liftMargin === null ? hypot2(ex, ez) < OVER_SUPPORT : this.insideSupportSole(this.liftMargin);
       this.overSupport = over && hypot2(c[3]!, c[5]!) < OVER_SUPPORT_SPEED;
-      if (!this.overSupport && this.problem === null && plant.time - this.shiftStarted > SHIFT_TIMEOUT) {
+      this.lifting = this.overSupport;
+      const timeout = this.feet[0]!.subtalar >= 0 ? SUBTALAR_SHIFT_TIMEOUT : SHIFT_TIMEOUT;
+      if (!this.overSupport && this.problem === null && plant.time - this.shiftStarted > timeout) {
         // The ragdoll's feet cannot roll (its subtalar joints are held), so with both soles flat its legs
         // cannot lean sideways far enough to bring the COM over one foot.
         this.problem = `cannot bring the centre of mass over the ${this.support} foot to lift the other (${(
           100 * hypot2(ex, ez)
-        ).toFixed(
-          1,
-        )} cm away after ${SHIFT_TIMEOUT} s): the ragdoll's feet cannot roll sideways (subtalar joints held), so the lifted leg's targets wait`;
+        ).toFixed(1)} cm away after ${timeout} s): ${
+          this.feet[0]!.subtalar >= 0
+            ? 'the sideways shift on the subtalar joints has not arrived'
+            : "the ragdoll's feet cannot roll sideways (subtalar joints held)"
+        }, so the lifted leg's targets wait`;
       }
     }
   }

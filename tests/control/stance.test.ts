@@ -1,5 +1,6 @@
 // Standing with the pelvis free, muscles only: the pose controller's stance keeps the body on its feet, takes
-// a squat, survives pushes at the pelvis, and says when a lift cannot be had.
+// a squat, survives pushes at the pelvis, says when a lift cannot be had, and on subtalar feet (which can roll
+// the body over one foot) stands on one leg.
 import { describe, expect, it } from 'vitest';
 import { PoseController } from '../../src/control/poseController.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
@@ -22,8 +23,9 @@ async function stand(
   seconds: number,
   setup: (c: PoseController, sim: Simulation) => void,
   each?: (c: PoseController, sim: Simulation) => void,
+  subtalar = false,
 ): Promise<Trace> {
-  const sim = await Simulation.create(model, { preset, pelvis: 'free' });
+  const sim = await Simulation.create(model, { preset, pelvis: 'free', subtalar });
   try {
     const c = new PoseController(model, sim);
     setup(c, sim);
@@ -112,4 +114,33 @@ describe('PoseController standing (pelvis free)', () => {
     expect(waited).toBe(true);
     expect(problem).toMatch(/cannot bring the centre of mass over the left foot/);
   });
+
+  for (const preset of ['seed', 'opensim'] as const) {
+    it(`stands on the left leg on subtalar feet (${preset}): right hip 45 deg, knee -60 deg, 10 s, no fall`, async () => {
+      const targets = { hip_flexion_r: 45 * DEG, knee_angle_r: -60 * DEG };
+      let lifted = Number.NaN;
+      let worst = 0;
+      let problem: string | null = 'not run';
+      const t = await stand(
+        preset,
+        10,
+        (c) => c.setTargets(targets),
+        (c, sim) => {
+          if (Number.isNaN(lifted) && c.stance!.overSupport) lifted = sim.time;
+          if (sim.time > 9) {
+            for (const [name, want] of Object.entries(targets))
+              worst = Math.max(worst, Math.abs(sim.coordinate(name) - want));
+          }
+          problem = c.stance!.problem;
+        },
+        true,
+      );
+      // Measured: the lift at 5.56 s (seed) and 5.58 s (opensim), the targets within 0.31 and 1.08 deg.
+      expect(lifted).toBeGreaterThan(4);
+      expect(lifted).toBeLessThan(7);
+      expect(t.lowest).toBeGreaterThan(0.8);
+      expect(worst).toBeLessThan(2 * DEG);
+      expect(problem).toBeNull();
+    });
+  }
 });
