@@ -19,6 +19,8 @@ const GAIT2354 = fileURLToPath(new URL('./fixtures/gait2354/gait2354_simbody.osi
 const LEG6DOF9MUSC = fileURLToPath(
   new URL('../tests/fixtures/opensim/legacy/leg6dof9musc.osim', import.meta.url),
 );
+// arm26 as an OpenSim 2 file (Version 20303) of opensim-core's tests.
+const LEGACY_ARM26 = fileURLToPath(new URL('../tests/fixtures/opensim/legacy/arm26.osim', import.meta.url));
 const MESHES = ['arm_r_humerus.vtp', 'arm_r_ulna.vtp', 'arm_r_radius.vtp'].map((m) =>
   fixture(`Geometry/${m}`),
 );
@@ -105,6 +107,24 @@ test('arm26 with its meshes from the file button: the biceps flex the elbow; a b
   await expect(page.locator('[data-coordinate="knee_angle_r"]')).toBeVisible();
   await expect(page.locator('#viewport canvas')).toHaveAttribute('data-bench', 'shown');
   await framesComing(page);
+});
+
+test('an OpenSim 2 arm26 (joints inside bodies, VisibleObject meshes) from the file button: its meshes drawn, the biceps flex the elbow', async ({
+  page,
+}) => {
+  await open(page, '#cam=0.5,0.6,0.9,0,0.45,0');
+  await page.getByTestId('model-file').setInputFiles([LEGACY_ARM26, ...MESHES]);
+  const status = page.getByTestId('model-status');
+  // Its ground body became the Ground (the 4.x arm26 has a third body, its base, welded there).
+  await expect(status).toContainText('arm26.osim: 2 bodies, 6 muscles, 2 coordinates; Thelen2003Muscle');
+  // Its 30 body meshes named under VisibleObject, three of them supplied and drawn.
+  await expect(page.locator('body')).toHaveAttribute('data-model-meshes', '3');
+  await expect(status).toContainText('meshes drawn: 3, 27 not supplied (inertia ellipsoids instead)');
+  await framesComing(page);
+  const start = await coordinate(page, 'r_elbow_flex');
+  await fullExcitation(page, 'BIClong');
+  await fullExcitation(page, 'BICshort');
+  await expect.poll(() => coordinate(page, 'r_elbow_flex'), { timeout: 30_000 }).toBeGreaterThan(start + 20);
 });
 
 test('model=<url> opens a model by URL with its meshes beside it; a URL that fails is said, gait2392 runs on', async ({
