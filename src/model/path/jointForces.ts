@@ -44,6 +44,18 @@ export class JointForces {
   private readonly at = new Float64Array(3);
   /** Per body: the wrenches summed over its subtree, torque about ground's origin. */
   private readonly subtree: Float64Array;
+  /**
+   * What addGeneralizedForces placed and moved per joint (F's rotation, M's origin, the motions per unit speed),
+   * kept with the inputs it saw: applyGeneralizedForces at the same q and poses (the next thing a step does)
+   * takes them instead of computing them again, the same doubles.
+   */
+  private readonly keptFrame: Float64Array;
+  private readonly keptAt: Float64Array;
+  private readonly keptSpeedJac: Float64Array;
+  private readonly keptStamp: Int32Array;
+  private stamp = 0;
+  private readonly keptQ: Float64Array;
+  private keptPoses = new Float64Array(0);
 
   /** `held[c]`: coordinate c is held, so no generalized force acts along it. */
   constructor(tree: KinematicTree, held: ArrayLike<number | boolean>) {
@@ -70,6 +82,11 @@ export class JointForces {
       }
     });
     this.subtree = new Float64Array(WRENCH_STRIDE * (tree.bodies.length - 1));
+    this.keptFrame = new Float64Array(9 * joints.length);
+    this.keptAt = new Float64Array(3 * joints.length);
+    this.keptSpeedJac = new Float64Array(6 * MAX_JOINT_COORDINATES * joints.length);
+    this.keptStamp = new Int32Array(joints.length);
+    this.keptQ = new Float64Array(tree.coordinates.length).fill(Number.NaN);
   }
 
   /** The unheld coordinates joint k moves (tree indices), as a view. */
@@ -91,6 +108,8 @@ export class JointForces {
   ): void {
     const sub = this.subtree;
     const nb = sub.length / WRENCH_STRIDE;
+    this.keep(poses, q);
+    const stamp = this.stamp;
     for (let b = 0; b < nb; b++) {
       const o = WRENCH_STRIDE * b;
       const p = POSE_STRIDE * b;
@@ -137,6 +156,11 @@ export class JointForces {
       const ffy = r[1]! * fx + r[4]! * fy + r[7]! * fz;
       const ffz = r[2]! * fx + r[5]! * fy + r[8]! * fz;
       this.motions(k, q, jac, true);
+      for (let i = 0; i < 9; i++) this.keptFrame[9 * k + i] = r[i]!;
+      for (let i = 0; i < 3; i++) this.keptAt[3 * k + i] = at[i]!;
+      const kj = 6 * MAX_JOINT_COORDINATES * k;
+      for (let i = 0; i < 6 * n; i++) this.keptSpeedJac[kj + i] = jac[i]!;
+      this.keptStamp[k] = stamp;
       const cs = this.coordinateStart[k]!;
       for (let col = 0; col < n; col++) {
         const c = this.coordinates[cs + col]!;
@@ -167,6 +191,8 @@ export class JointForces {
     wrenches: Float64Array,
   ): void {
     const nj = this.child.length;
+    // this stamp's joints were placed and moved at these very inputs
+    const kept = this.stillKept(poses, q) ? this.stamp : -1;
     for (let k = 0; k < nj; k++) {
       const start = this.coordinateStart[k]!;
       const n = this.coordinateStart[k + 1]! - start;
@@ -178,10 +204,16 @@ export class JointForces {
         if (bySpeed[c] !== 0) speed = true;
       }
       if (!rate && !speed) continue;
-      this.placeJoint(k, poses);
+      const reuse = this.keptStamp[k] === kept;
+      if (reuse) {
+        for (let i = 0; i < 9; i++) this.frameF[i] = this.keptFrame[9 * k + i]!;
+        for (let i = 0; i < 3; i++) this.at[i] = this.keptAt[3 * k + i]!;
+      } else this.placeJoint(k, poses);
       // Rate-based and speed-based entries differ only for a Ball's or Free's rotations: solve each set apart.
-      if (rate) this.solveWrench(k, q, byRate, this.rateJac, false, poses, wrenches);
-      if (speed) this.solveWrench(k, q, bySpeed, this.speedJac, true, poses, wrenches);
+      // per unit rate the motions are the per-speed ones but for a Ball's or Free's rotations
+      const rateKept = reuse && !this.tree.joints[k]!.angularVelocitySpeeds;
+      if (rate) this.solveWrench(k, q, byRate, this.rateJac, false, poses, wrenches, rateKept);
+      if (speed) this.solveWrench(k, q, bySpeed, this.speedJac, true, poses, wrenches, reuse);
     }
     byRate.fill(0);
     bySpeed.fill(0);
@@ -195,10 +227,14 @@ export class JointForces {
     perSpeed: boolean,
     poses: Float64Array,
     wrenches: Float64Array,
+    kept: boolean,
   ): void {
     const start = this.coordinateStart[k]!;
     const n = this.coordinateStart[k + 1]! - start;
-    this.motions(k, q, jac, perSpeed);
+    if (kept) {
+      const kj = 6 * MAX_JOINT_COORDINATES * k;
+      for (let i = 0; i < 6 * n; i++) jac[i] = this.keptSpeedJac[kj + i]!;
+    } else this.motions(k, q, jac, perSpeed);
     const a = this.normal;
     for (let i = 0; i < n; i++) {
       for (let m = 0; m < n; m++) {
@@ -217,6 +253,25 @@ export class JointForces {
       wf[r] = s;
     }
     this.addJointWrench(k, wf, poses, wrenches);
+  }
+
+  /** A new stamp for what addGeneralizedForces keeps, with the inputs it is kept for. */
+  private keep(poses: Float64Array, q: ArrayLike<number>): void {
+    this.stamp = (this.stamp + 1) | 0;
+    if (this.keptPoses.length !== poses.length) this.keptPoses = new Float64Array(poses.length);
+    this.keptPoses.set(poses);
+    const kq = this.keptQ;
+    for (let i = 0; i < kq.length; i++) kq[i] = q[i]!;
+  }
+
+  /** Whether q and poses are the kept ones, bit for bit. */
+  private stillKept(poses: Float64Array, q: ArrayLike<number>): boolean {
+    const kp = this.keptPoses;
+    if (kp.length !== poses.length) return false;
+    for (let i = 0; i < kp.length; i++) if (!Object.is(kp[i], poses[i])) return false;
+    const kq = this.keptQ;
+    for (let i = 0; i < kq.length; i++) if (!Object.is(kq[i], q[i])) return false;
+    return true;
   }
 
   /** Joint k's F rotation in ground (frameF) and M's origin in ground (at), from the bodies' poses. */

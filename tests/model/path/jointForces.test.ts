@@ -1,7 +1,8 @@
 // JointForces (src/model/path/jointForces.ts): the joints' motions equal kinematics/joint.ts's, bit for bit, on
 // every joint type (the synthetic model's, Rajagopal's, arm26's); a wrapped muscle's wrenches give its moment arms
 // as the readable geometry gives them (OpenSim's computeMomentArm, tests/opensim/geometryModels.test.ts) at the
-// fixture's poses; generalized forces put on the joints as wrenches do that work again; and no object is allocated.
+// fixture's poses; generalized forces put on the joints as wrenches do that work again, the same doubles whether
+// or not an addGeneralizedForces at the same inputs kept its joints' motions; and no object is allocated.
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
@@ -152,6 +153,39 @@ describe('JointForces', () => {
           const expected = held[c] || !tree.joints.some((j) => j.coordinates.includes(c)) ? 0 : tau[c]!;
           expect(Math.abs(back[c]! - expected), `${name} ${tree.coordinates[c]}`).toBeLessThan(1e-11);
         }
+      }
+    }
+  });
+
+  it('puts the same wrenches after addGeneralizedForces at the same inputs (what it kept) as without, bit for bit', () => {
+    for (const name of ['geometry_synthetic', 'subject_walk_scaled']) {
+      const model = load(name);
+      const tree = kinematicTree(model);
+      const nc = tree.coordinates.length;
+      const nb = tree.bodies.length - 1;
+      const wrenches = new Float64Array(WRENCH_STRIDE * nb).map((_, i) => ((i * 7) % 11) - 5);
+      for (const { q, packed } of poses(model, name)) {
+        const bySpeed = new Float64Array(nc);
+        new JointForces(tree, new Uint8Array(nc)).addGeneralizedForces(packed, q, wrenches, bySpeed);
+        // apply after an add at `at` (or none), at the fixture's pose
+        const apply = (at: Float64Array | null) => {
+          const jf = new JointForces(tree, new Uint8Array(nc));
+          if (at !== null) jf.addGeneralizedForces(at, q, wrenches, new Float64Array(nc));
+          const out = new Float64Array(WRENCH_STRIDE * nb);
+          jf.applyGeneralizedForces(
+            packed,
+            q,
+            new Float64Array(nc).map((_, c) => (c % 3) - 1),
+            bySpeed.slice(),
+            out,
+          );
+          return Array.from(out);
+        };
+        const fresh = apply(null);
+        expect(fresh.some((x) => x !== 0)).toBe(true);
+        expect(apply(packed)).toEqual(fresh);
+        // what was kept for other poses is not taken
+        expect(apply(packed.map((x, i) => (i % POSE_STRIDE < 3 ? x + 0.01 : x)))).toEqual(fresh);
       }
     }
   });
