@@ -530,6 +530,18 @@ function certainlyApart(a: number, b: number): boolean {
   return Math.abs(a) <= 1 && Math.abs(b) <= 1 && Math.abs(a - b) > TANGENCY_THRESHOLD + 1e-12;
 }
 
+/**
+ * Whether |acos(a) - acos(b)| <= TANGENCY_THRESHOLD is certain without evaluating acos: by the mean value
+ * theorem the angles lie |a - b| / sqrt(1 - x^2) apart for some x between a and b, so at most
+ * |a - b| / sqrt(1 - m^2) with m = max(|a|, |b|). Kept away from m = 1 (where 1 - m^2 loses its digits) and
+ * with margins that libm's acos (within an ulp) and this sqrt's rounding cannot close.
+ */
+function certainlyClose(a: number, b: number): boolean {
+  const m = Math.max(Math.abs(a), Math.abs(b));
+  const room = 1 - m * m;
+  return room > 1e-6 && Math.abs(a - b) < (TANGENCY_THRESHOLD - 1e-12) * Math.sqrt(room) * (1 - 1e-9);
+}
+
 /** WrapCylinder::_adjust_tangent_point: slides r1 along the axis until p1-r1 is tangent to within 0.1 deg. */
 function adjustTangentPoint(pt1: V3, r1: V3, w1: V3): boolean {
   // sub, normalizeOrZero and dot written out on scalars: the same operations in the same order
@@ -563,7 +575,10 @@ function adjustTangentPoint(pt1: V3, r1: V3, w1: V3): boolean {
   }
   const ca = px * DN[0]! + py * DN[1]! + pz * DN[2]!;
   const cw = wx * DN[0]! + wy * DN[1]! + wz * DN[2]!;
-  if (certainlyApart(ca, cw) || Math.abs(acos(ca) - acos(cw)) > TANGENCY_THRESHOLD) {
+  if (
+    certainlyApart(ca, cw) ||
+    (!certainlyClose(ca, cw) && Math.abs(acos(ca) - acos(cw)) > TANGENCY_THRESHOLD)
+  ) {
     closestPointOnUnitLine(pt1, r1, DN, p1a);
     closestPointOnUnitLine(w1, r1, DN, w1a);
     intersectLines(pt1, w1, p1a, w1a, p1w1Int, p1aw1aInt);
