@@ -80,9 +80,13 @@ const spent: Record<string, number> = {};
 // The parts called once a step are timed in CPU (process.cpuUsage, about 1.3 us of CPU a reading here); the
 // wrapped paths, called per muscle, by the wall clock, which a loaded machine inflates (scripts/bench-wrap.ts
 // --run times them in CPU over a recorded run).
+
+/** The methods the timers replaced, to put back once a model's split is printed. */
+const replaced: { target: Record<string, unknown>; method: string; original: unknown }[] = [];
 function timed(target: object, method: string, part: string, wall = false): void {
   const o = target as Record<string, (...a: unknown[]) => unknown>;
   const original = o[method]!;
+  replaced.push({ target: o, method, original });
   spent[part] = 0;
   o[method] = wall
     ? function (this: unknown, ...a: unknown[]) {
@@ -99,25 +103,29 @@ function timed(target: object, method: string, part: string, wall = false): void
         return r;
       };
 }
-let instrumented = false;
 function instrument(sim: ModelSimulation): void {
-  if (!instrumented) {
-    timed(ModelSimulation.prototype, 'readState', 'readBack');
-    timed(MuscleGeometry.prototype, 'updateLengths', 'paths');
-    timed(WrappedPath.prototype, 'compute', 'wrap', true);
-    timed(WrappedPath.prototype, 'forces', 'wrapForces', true);
-    timed(MuscleGeometry.prototype, 'applyTensions', 'tensions');
-    timed(ModelSimulation.prototype, 'applyWrappedForces', 'wrappedForces');
-    timed(ModelSimulation.prototype, 'applyGeneralizedForces', 'joints');
-    timed(MuscleSet.prototype, 'step', 'muscles');
-    timed(ModelSimulation.prototype, 'poseFollowers', 'poseFollowers');
-    timed(ModelSimulation.prototype, 'carryFollowers', 'carryFollowers');
-    timed(ModelLimits.prototype, 'add', 'limits');
-    timed(ModelSimulation.prototype, 'reframe', 'reframe');
-    timed(ModelSimulation.prototype, 'moveAnchors', 'anchors');
-    instrumented = true;
-  }
+  timed(ModelSimulation.prototype, 'readState', 'readBack');
+  timed(MuscleGeometry.prototype, 'updateLengths', 'paths');
+  timed(WrappedPath.prototype, 'compute', 'wrap', true);
+  timed(WrappedPath.prototype, 'forces', 'wrapForces', true);
+  timed(MuscleGeometry.prototype, 'applyTensions', 'tensions');
+  timed(ModelSimulation.prototype, 'applyWrappedForces', 'wrappedForces');
+  timed(ModelSimulation.prototype, 'applyGeneralizedForces', 'joints');
+  timed(MuscleSet.prototype, 'step', 'muscles');
+  timed(ModelSimulation.prototype, 'poseFollowers', 'poseFollowers');
+  timed(ModelSimulation.prototype, 'carryFollowers', 'carryFollowers');
+  timed(ModelLimits.prototype, 'add', 'limits');
+  timed(ModelSimulation.prototype, 'reframe', 'reframe');
+  timed(ModelSimulation.prototype, 'moveAnchors', 'anchors');
   timed((sim as unknown as { rw: object }).rw, 'step', 'rapier');
+}
+
+/**
+ * The timers taken out again: left in, they timed the next model's real-time blocks too (about 10% of
+ * subject_walk_scaled's step after arm26).
+ */
+function uninstrument(): void {
+  for (const r of replaced.splice(0).reverse()) r.target[r.method] = r.original;
 }
 
 async function create(file: string): Promise<{ sim: ModelSimulation; changes: string[] } | string> {
@@ -222,5 +230,6 @@ for (const file of models) {
       `${us(s.limits!)}, joints' generalized forces ${us(s.joints!)}, universal and screw frames and moving ` +
       `anchors ${us(frames)}, Rapier ${us(s.rapier!)}, rest ${us(total - parts)}`,
   );
+  uninstrument();
   sim.free();
 }
