@@ -126,6 +126,13 @@ function crossReferenceIssues(model: AnyModel): string[] {
     if (!coordinates.has(a.coordinate))
       at(`actuators[${ai}] (${a.name}).coordinate`, `unknown coordinate "${a.coordinate}"`);
   });
+  uniqueNames('limitForces', model.limitForces ?? [], at);
+  (model.limitForces ?? []).forEach((f, fi) => {
+    if (!coordinates.has(f.coordinate))
+      at(`limitForces[${fi}] (${f.name}).coordinate`, `unknown coordinate "${f.coordinate}"`);
+    if (!(f.lowerLimit <= f.upperLimit))
+      at(`limitForces[${fi}] (${f.name}).lowerLimit`, `${f.lowerLimit} is above upperLimit ${f.upperLimit}`);
+  });
 
   model.muscles.forEach((m, mi) => {
     (m.wraps ?? []).forEach((w, wi) => {

@@ -191,6 +191,22 @@ export const CoordinateActuatorSchema = v.object({
 });
 export type CoordinateActuator = v.InferOutput<typeof CoordinateActuatorSchema>;
 
+/**
+ * OpenSim's CoordinateLimitForce, as the file gives it: a rotational coordinate's limits and transition in deg,
+ * its stiffnesses in N m/deg and its damping in N m s/deg (a translational one's in m, N/m, N s/m).
+ */
+export const CoordinateLimitForceSchema = v.object({
+  name,
+  coordinate: name,
+  upperStiffness: positive,
+  upperLimit: finite,
+  lowerStiffness: positive,
+  lowerLimit: finite,
+  damping: v.pipe(finite, v.minValue(0)),
+  transition: positive,
+});
+export type CoordinateLimitForce = v.InferOutput<typeof CoordinateLimitForceSchema>;
+
 /** Wrap objects and path wraps: the wrapping's own types (src/model/path/wrap/types.ts). */
 export { type PathWrap, PathWrapSchema, type WrapObject, WrapObjectSchema } from './path/wrap/types.ts';
 
@@ -426,6 +442,7 @@ export const AnyModelSchema = v.object({
   muscles: v.array(AnyMuscleSchema),
   constraints: v.optional(v.array(CouplerSchema)),
   actuators: v.optional(v.array(CoordinateActuatorSchema)),
+  limitForces: v.optional(v.array(CoordinateLimitForceSchema)),
   wrapObjects: v.optional(v.array(WrapObjectSchema)),
 });
 export type AnyModel = v.InferOutput<typeof AnyModelSchema>;
@@ -447,6 +464,7 @@ export function isThelenModel(m: AnyModel): m is Model {
     m.joints.every(isCustomJoint) &&
     !m.constraints?.length &&
     !m.actuators?.length &&
+    !m.limitForces?.length &&
     !m.wrapObjects?.length
   );
 }

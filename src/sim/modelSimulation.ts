@@ -15,10 +15,15 @@
 // A CoordinateCouplerConstraint's follower (description.ts) is a kinematic body posed from its coordinates each
 // step (poseFollowers); what acts on it is carried to its parent and, through the coupler, to the independent
 // coordinate (carryFollowers), as OpenSim's constraint carries it for a body without inertia of its own.
+// A CoordinateLimitForce adds its spring and damper past its coordinate's limits (src/model/force/coordinateLimit.ts)
+// as a generalized force along the coordinate's speed, as OpenSim applies it (consumeGeneralizedForce), the speed
+// taken as the coordinate's change over the last step.
 // A CoordinateActuator adds optimalForce * control as a generalized force on its coordinate (along its speed,
 // as OpenSim applies it: CoordinateActuator::computeForce -> applyGeneralizedForce); its control is set by name
 // like a muscle's excitation, held within its control bounds.
+
 import type RAPIER from '@dimforge/rapier3d-compat';
+import { type LimitForceSI, limitForce, limitForceSI } from '../model/force/coordinateLimit.ts';
 import { jointRatesInto, jointTransformInto } from '../model/kinematics/joint.ts';
 import { POSE_STRIDE, type Readout, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import * as m3 from '../model/math/mat3.ts';
@@ -146,6 +151,10 @@ export class ModelSimulation {
   }[];
   /** Per actuator: its control now. */
   readonly controls: Float64Array;
+  /** Per CoordinateLimitForce on an unheld coordinate: the coordinate (tree index) and its law in SI units. */
+  private readonly limitForces: readonly { readonly coordinate: number; readonly law: LimitForceSI }[];
+  /** The limited coordinates' values at the last step (their speed is the step's change over dt). */
+  private readonly limitLast: Float64Array;
   /** The ground and the bodies' contact boxes (options.ground), or null. */
   readonly ground: ModelGround | null;
   /** Clamped ranges of universal and spherical joints (modelLimits.ts); null: none, or limitClamped false. */
@@ -292,6 +301,16 @@ export class ModelSimulation {
       };
     });
     this.controls = new Float64Array(actuators.length);
+    this.limitForces = (model.limitForces ?? []).flatMap((f) => {
+      const coordinate = tree.coordinateIndex.get(f.coordinate);
+      if (coordinate === undefined) {
+        throw new Error(`CoordinateLimitForce ${f.name}: unknown coordinate ${f.coordinate}`);
+      }
+      if (description.held[coordinate]) return [];
+      const rotational = model.coordinates.find((c) => c.name === f.coordinate)!.motionType === 'rotational';
+      return [{ coordinate, law: limitForceSI(f, rotational) }];
+    });
+    this.limitLast = Float64Array.from(this.limitForces, (f) => description.initial[f.coordinate]!);
     this.limits = (options.limitClamped ?? true) ? ModelLimits.of(description, model, this.dt) : null;
     this.gravity = model.gravity;
     this.followers = tree.joints.flatMap((j, k) => {
@@ -437,6 +456,15 @@ export class ModelSimulation {
       const tau = a.optimalForce * this.controls[k]!;
       if (tau !== 0) this.bySpeed[a.coordinate] = this.bySpeed[a.coordinate]! + tau;
     });
+    for (let k = 0; k < this.limitForces.length; k++) {
+      const { coordinate, law } = this.limitForces[k]!;
+      const q = this.reader.q[coordinate]!;
+      // The speed over the last step: the engine moves each body by its new velocity times dt (symplectic Euler).
+      const qdot = (q - this.limitLast[k]!) / this.dt;
+      this.limitLast[k] = q;
+      const tau = limitForce(law, q, qdot);
+      if (tau !== 0) this.bySpeed[coordinate] = this.bySpeed[coordinate]! + tau;
+    }
     if (this.followers.length > 0) this.carryFollowers();
     this.limits?.add(this.reader.q, io.poses, io.velocities, this.byRate);
     this.applyGeneralizedForces();

@@ -1,5 +1,5 @@
 // The ForceSet: muscle elements (Thelen2003Muscle, Millard2012EquilibriumMuscle, DeGrooteFregly2016Muscle) with
-// their GeometryPath points and wraps, and CoordinateActuators. Any other force changes the dynamics and is
+// their GeometryPath points and wraps, CoordinateActuators and CoordinateLimitForces. Any other force changes the dynamics and is
 // refused by name, unless its appliesForce is false.
 import { DEGROOTE_DEFAULTS } from '../muscle/degroote/params.ts';
 import {
@@ -13,6 +13,7 @@ import { OPENSIM_DEFAULTS } from '../muscle/params.ts';
 import type {
   AnyMuscle,
   CoordinateActuator,
+  CoordinateLimitForce,
   DeGrooteMuscle,
   MillardMuscle,
   MuscleGroup,
@@ -77,18 +78,40 @@ const READERS: Record<string, (m: XmlNode, groups: MuscleGroup[]) => AnyMuscle> 
 export function readForces(
   forceSet: XmlNode,
   groups: Map<string, MuscleGroup[]>,
-): { muscles: AnyMuscle[]; actuators: CoordinateActuator[] } {
+): { muscles: AnyMuscle[]; actuators: CoordinateActuator[]; limitForces: CoordinateLimitForce[] } {
   const objects = optChild(forceSet, 'objects')?.children ?? [];
   const muscles: AnyMuscle[] = [];
   const actuators: CoordinateActuator[] = [];
+  const limitForces: CoordinateLimitForce[] = [];
   for (const f of objects) {
     // A force whose appliesForce is false (a muscle too) adds nothing to the dynamics.
     if (optChild(f, 'appliesForce') && !bool(f, 'appliesForce')) continue;
     if (Object.hasOwn(READERS, f.tag)) muscles.push(READERS[f.tag]!(f, groups.get(nameOf(f)) ?? []));
     else if (f.tag === 'CoordinateActuator') actuators.push(readCoordinateActuator(f));
+    else if (f.tag === 'CoordinateLimitForce') limitForces.push(readCoordinateLimitForce(f));
     else throw new OsimError(`${f.where}: ${f.tag} '${f.attrs.name ?? ''}' is not supported`);
   }
-  return { muscles, actuators };
+  return { muscles, actuators, limitForces };
+}
+
+/**
+ * CoordinateLimitForce: its coordinate and the file's limits, stiffnesses, damping and transition (deg for a
+ * rotational coordinate: src/model/force/coordinateLimit.ts converts), OpenSim 4.6's defaults for those it leaves
+ * out (CoordinateLimitForce::constructProperties).
+ */
+function readCoordinateLimitForce(f: XmlNode): CoordinateLimitForce {
+  const coordinate = optChild(f, 'coordinate')?.text ?? '';
+  if (coordinate === '') throw new OsimError(`${f.where}: missing <coordinate>`);
+  return {
+    name: nameOf(f),
+    coordinate: lastSegment(coordinate),
+    upperStiffness: optNumber(f, 'upper_stiffness') ?? 1,
+    upperLimit: optNumber(f, 'upper_limit') ?? 0,
+    lowerStiffness: optNumber(f, 'lower_stiffness') ?? 1,
+    lowerLimit: optNumber(f, 'lower_limit') ?? 0,
+    damping: optNumber(f, 'damping') ?? 0.001,
+    transition: optNumber(f, 'transition') ?? 0.1,
+  };
 }
 
 /** CoordinateActuator: optimal_force (OpenSim 4.6 default 1) and its coordinate; its control bounds. */

@@ -76,7 +76,9 @@ export function parseOsim(xml: string, sourceFile: string): AnyModel {
     throw new OsimError(`${jointSet.where}: no joint of the model has a coordinate, so nothing can move`);
   const forceSet = optChild(model, 'ForceSet');
   const frames = modelFrames(model);
-  const forces = forceSet ? readForces(forceSet, readGroups(forceSet)) : { muscles: [], actuators: [] };
+  const forces = forceSet
+    ? readForces(forceSet, readGroups(forceSet))
+    : { muscles: [], actuators: [], limitForces: [] };
   const ground = optChild(model, 'Ground');
   const constraints = readConstraints(optChild(model, 'ConstraintSet'));
   const wrapObjects = [
@@ -97,6 +99,7 @@ export function parseOsim(xml: string, sourceFile: string): AnyModel {
     muscles: forces.muscles,
     ...(constraints.length > 0 ? { constraints } : {}),
     ...(forces.actuators.length > 0 ? { actuators: forces.actuators } : {}),
+    ...(forces.limitForces.length > 0 ? { limitForces: forces.limitForces } : {}),
     ...(wrapObjects.length > 0 ? { wrapObjects } : {}),
   });
 }
