@@ -236,16 +236,20 @@ export function wrapCylinder(
     sub(r2am, r2a, p22);
     sub(r2bm, r2b, p22);
     // dot and norm written out on scalars (no doubles returned to box): the same operations in the same order
-    const alpha = acos(
+    const cosAlpha =
       (r1am[0]! * r2bm[0]! + r1am[1]! * r2bm[1]! + r1am[2]! * r2bm[2]!) /
-        (Math.sqrt(r1am[0]! * r1am[0]! + r1am[1]! * r1am[1]! + r1am[2]! * r1am[2]!) *
-          Math.sqrt(r2bm[0]! * r2bm[0]! + r2bm[1]! * r2bm[1]! + r2bm[2]! * r2bm[2]!)),
-    );
-    const beta = acos(
+      (Math.sqrt(r1am[0]! * r1am[0]! + r1am[1]! * r1am[1]! + r1am[2]! * r1am[2]!) *
+        Math.sqrt(r2bm[0]! * r2bm[0]! + r2bm[1]! * r2bm[1]! + r2bm[2]! * r2bm[2]!));
+    const cosBeta =
       (r1bm[0]! * r2am[0]! + r1bm[1]! * r2am[1]! + r1bm[2]! * r2am[2]!) /
-        (Math.sqrt(r1bm[0]! * r1bm[0]! + r1bm[1]! * r1bm[1]! + r1bm[2]! * r1bm[2]!) *
-          Math.sqrt(r2am[0]! * r2am[0]! + r2am[1]! * r2am[1]! + r2am[2]! * r2am[2]!)),
-    );
+      (Math.sqrt(r1bm[0]! * r1bm[0]! + r1bm[1]! * r1bm[1]! + r1bm[2]! * r1bm[2]!) *
+        Math.sqrt(r2am[0]! * r2am[0]! + r2am[1]! * r2am[1]! + r2am[2]! * r2am[2]!));
+    // alpha > beta, alpha = acos(cosAlpha), beta = acos(cosBeta): acos falls with a slope of at least 1 on
+    // [-1, 1], so cosines more than 1e-12 apart order the angles beyond acos's ulp without evaluating it
+    const alphaBeyond =
+      Math.abs(cosAlpha) <= 1 && Math.abs(cosBeta) <= 1 && Math.abs(cosAlpha - cosBeta) > 1e-12
+        ? cosAlpha < cosBeta
+        : acos(cosAlpha) > acos(cosBeta);
     const a1On = dsign(r1a[wrapAxis]!) === wrapSign;
     const b1On = dsign(r1b[wrapAxis]!) === wrapSign;
     const a2On = dsign(r2a[wrapAxis]!) === wrapSign;
@@ -254,21 +258,21 @@ export function wrapCylinder(
     let ab: boolean;
     if (a1On && b1On) {
       ab = !a2On;
-      farSideWrap = ab ? alpha > beta : !(alpha > beta);
+      farSideWrap = ab ? alphaBeyond : !alphaBeyond;
     } else if (a1On && !b1On) {
       ab = true;
-      farSideWrap = alpha > beta;
+      farSideWrap = alphaBeyond;
     } else if (!a1On && b1On) {
       ab = false;
-      farSideWrap = !(alpha > beta);
+      farSideWrap = !alphaBeyond;
     } else if (a2On) {
       ab = false;
-      farSideWrap = !(alpha > beta);
+      farSideWrap = !alphaBeyond;
     } else if (b2On) {
       ab = true;
-      farSideWrap = alpha > beta;
+      farSideWrap = alphaBeyond;
     } else {
-      ab = alpha > beta;
+      ab = alphaBeyond;
       farSideWrap = true;
     }
     copy(r1, ab ? r1a : r1b);
@@ -424,8 +428,9 @@ const tempPt = v3();
 /** CalcSpiralWrapPoint: r1 turned about the axis by sense t theta, moved t axialDist along it. */
 function spiralPoint(r1: V3, sense: number, theta: number, axialDist: number, t: number, outPt: V3): void {
   const a = sense * t * theta;
-  const c = cos(a);
-  const s = sin(a);
+  // cos(+-0) is 1 and sin(+-0) that zero (fdlibm's kernels): the point at t = 0 without calling them
+  const c = a === 0 ? 1 : cos(a);
+  const s = a === 0 ? a : sin(a);
   outPt[0] = c * r1[0]! - s * r1[1]!;
   outPt[1] = s * r1[0]! + c * r1[1]!;
   outPt[2] = r1[2]! + t * axialDist;
