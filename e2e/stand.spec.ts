@@ -103,3 +103,46 @@ test('determinism: a standing run with a push, in the browser and in the Node CL
   // Standing all along: the CLI's COM height at the end.
   expect(last[cli.columns.indexOf('com_y')]!).toBeGreaterThan(0.8);
 });
+
+test('subtalar feet: a one-leg link pauses at its step with every readout the same double as `reach --feet subtalar`; the Feet control switches, goes into the link, and "One leg" says it starts from t = 0', async ({
+  page,
+}) => {
+  const oneLeg = NAMED_POSES.find((p) => p.id === 'one-leg')!;
+  const steps = 500;
+  const target = Object.entries(oneLeg.targets)
+    .map(([name, q]) => `${name}:${q}`)
+    .join(',');
+  await open(page, `#target=${target}&pelvis=free&preset=seed&feet=subtalar&steps=${steps}`);
+  const feet = page.locator('[data-role="feet"] select');
+  await expect(feet).toHaveValue('ankle + subtalar');
+  await expect.poll(() => simStep(page), { timeout: 60_000 }).toBe(steps);
+  const duration = String(steps * (await physicsStep(page)));
+  const cli = JSON.parse(
+    simCli([
+      'reach',
+      '--target',
+      JSON.stringify(oneLeg.targets),
+      '--pelvis',
+      'free',
+      '--feet',
+      'subtalar',
+      '--duration',
+      duration,
+      '--sample-dt',
+      duration,
+    ]),
+  ) as { columns: string[]; rows: number[][] };
+  expect(cli.columns).toContain('subtalar_angle_l');
+  await expectReadoutsEqual(page, cli);
+  // The control: hinge feet leave the link, subtalar feet come back into it.
+  await feet.selectOption('one-axis ankle');
+  await expect(page).not.toHaveURL(/feet=/);
+  await feet.selectOption('ankle + subtalar');
+  await expect(page).toHaveURL(/&feet=subtalar/);
+  await page.locator('[data-folder="pose"] > .lil-title').click();
+  await page.locator(`[data-pose="${oneLeg.id}"] button`).click();
+  await expect(page.locator('[data-role="note"]')).toContainText('Started from t = 0 with this target');
+  await expect(page).toHaveURL(
+    /#target=hip_flexion_r:0\.7854,knee_angle_r:-1\.0472&pelvis=free&preset=seed&feet=subtalar$/,
+  );
+});

@@ -7,6 +7,7 @@ import { poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
 import { RAGDOLL_BODIES } from '../model/ragdoll/spec.ts';
 import type { AnyModel, Model } from '../model/schema.ts';
 import {
+  FEET,
   type FrameBuffers,
   MAX_MODEL_CHARS,
   MAX_MOTION_CHARS,
@@ -402,7 +403,7 @@ class Reader {
   }
 
   private config(at: string, value: unknown, known: Known): SimConfig {
-    const o = this.fields(at, value, ['pelvis', 'preset', 'activationDynamics', 'muscleModel']);
+    const o = this.fields(at, value, ['pelvis', 'preset', 'activationDynamics', 'muscleModel', 'feet']);
     const muscleModel = this.choice(join(at, 'muscleModel'), own(o, 'muscleModel'), MUSCLE_MODELS);
     if (muscleModel === 'millard' && !known.millard) {
       this.fail(join(at, 'muscleModel'), '"millard" needs the Millard model, which init did not bring');
@@ -412,6 +413,7 @@ class Reader {
       preset: this.choice(join(at, 'preset'), own(o, 'preset'), PRESETS),
       activationDynamics: this.boolean(join(at, 'activationDynamics'), own(o, 'activationDynamics')),
       muscleModel,
+      feet: this.choice(join(at, 'feet'), own(o, 'feet'), FEET),
     };
   }
 

@@ -17,6 +17,13 @@ import type { Preset } from '../model/preset.ts';
 export { MUSCLE_MODELS, type MuscleModelName } from '../model/muscle/choice.ts';
 export { PRESETS, type Preset } from '../model/preset.ts';
 export const PELVIS_MODES: readonly PelvisMode[] = ['fixed', 'free'];
+/**
+ * The ragdoll's feet: 'hinge' (the foot one body on the ankle alone, gait2392's subtalar and mtp held at 0; the
+ * default) or 'subtalar' (each talus a body between the ankle and gait2392's subtalar hinge:
+ * SimulationOptions.subtalar), on which the COM can roll over one foot (single-leg stance).
+ */
+export const FEET = ['hinge', 'subtalar'] as const;
+export type Feet = (typeof FEET)[number];
 
 /** What decides the motion besides the excitations (changing it rebuilds the simulation at t = 0). */
 export interface SimConfig {
@@ -28,14 +35,18 @@ export interface SimConfig {
    * Thelen muscles converted as OpenSim's replaceMuscles converts them).
    */
   readonly muscleModel: MuscleModelName;
+  /** The ragdoll's feet (FEET); subtalar_angle_r/l are coordinates of the run on 'subtalar' feet. */
+  readonly feet: Feet;
 }
 
 /**
  * A layout's config: the run's, or a loaded model's, whose muscleModel is its muscles' one class, or 'mixed' when
  * they mix classes (each muscle runs as its own; ModelInfo.muscleClasses lists them, as the page's status line).
  */
-export interface LayoutConfig extends Omit<SimConfig, 'muscleModel'> {
+export interface LayoutConfig extends Omit<SimConfig, 'muscleModel' | 'feet'> {
   readonly muscleModel: MuscleModelName | 'mixed';
+  /** The ragdoll's feet; a loaded model has its own feet, so none. */
+  readonly feet?: Feet;
 }
 
 /** Everything a run needs: config, excitations at t = 0, and where to stop (null: run on). */

@@ -449,6 +449,7 @@ export class SimHost {
       activationDynamics: run.config.activationDynamics,
       excitations: run.excitations,
       muscles: musclesFor(run.config.muscleModel, model, this.millardModel),
+      subtalar: run.config.feet === 'subtalar',
     });
     this.sim = sim;
     this.run = run;

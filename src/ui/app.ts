@@ -5,6 +5,7 @@ import '../../node_modules/lil-gui/dist/lil-gui.css';
 import './style.css';
 import {
   B_COM,
+  type Feet,
   M_ACTIVATION,
   M_EXCITATION,
   M_FIBER_LENGTH,
@@ -29,11 +30,13 @@ import { ABOUT } from './about.ts';
 import type { ColourScale } from './colour.ts';
 import { muscleCurves } from './curves.ts';
 import { Exporter } from './export.ts';
+import { onSubtalarFeet, subtalarBones } from './feet.ts';
 import { DRAWER_QUERY, Drawer } from './layout.ts';
 import { baseName, MESH_EXTENSIONS, sortFiles } from './modelFolders.ts';
 import { ModelLoader, ModelPanel, ModelReadouts, modelSummary } from './modelPanel.ts';
 import { Panel, PUSH_DURATION } from './panel.ts';
 import { Plots } from './plots.ts';
+import { namedPoseOf, poseNote } from './poses.ts';
 import { Readouts } from './readouts.ts';
 import { loadBones } from './scene/bones.ts';
 import { ghostPoses } from './scene/ghostPose.ts';
@@ -122,11 +125,16 @@ export class App {
   private linkCamera: boolean;
   /** gait2392's bones once loaded (kept while a model is drawn instead). */
   private ragdollBones: BoneAsset | null = null;
+  /** The same bones on subtalar feet (feet.ts), made when first drawn there. */
+  private subtalarBones: BoneAsset | null = null;
   /** The pose controller's coordinates and ranges (the same list the worker's controller drives). */
   private readonly poseCoordinates: readonly PoseCoordinate[];
   private lastFollow = 0;
-  /** The ragdoll's bodies, for the ghost's forward kinematics (no Rapier: the spec is plain data). */
-  private readonly spec: RagdollSpec;
+  /**
+   * The ragdoll's bodies on either feet, for the ghost's forward kinematics (no Rapier: the spec is plain data);
+   * the ghost takes the one of the layout drawn.
+   */
+  private readonly specs: Readonly<Record<Feet, RagdollSpec>>;
   /** The coordinates of the run's first frame: the ghost's pose where no target is set. */
   private startPose: Record<string, number> | null = null;
   private layout: SimLayout | null = null;
@@ -165,8 +173,12 @@ export class App {
     this.ragdollNames = this.names;
     this.deGrooteMuscles = replaceMusclesWithDeGroote(model).muscles as DeGrooteMuscle[];
     this.labels = new Map(model.muscles.map((m) => [m.name, m.label]));
-    this.spec = buildRagdollSpec(model);
-    this.poseCoordinates = poseCoordinates(model, this.spec);
+    this.specs = {
+      hinge: buildRagdollSpec(model),
+      subtalar: buildRagdollSpec(model, { subtalar: true }),
+    };
+    // The targets the page offers: the same on either feet (the subtalars are the balance's).
+    this.poseCoordinates = poseCoordinates(model, this.specs.hinge);
     this.state = opened.state;
     this.linkCamera = opened.state.camera !== null;
     this.showWarnings(opened.warnings);
@@ -240,6 +252,9 @@ export class App {
         config: (config) => {
           // A new run: its pushes were the old run's (and the pelvis may be fixed now).
           this.state = { ...this.state, ...config, pushes: [] };
+          // A named pose's note follows the feet and the pelvis it now runs on.
+          const named = namedPoseOf(this.state.targets);
+          if (named) this.panel.setNote(poseNote(named, this.state.feet, this.state.pelvis));
           this.showPose();
           this.writeUrl();
           this.client.send({ type: 'restart', run: this.run() });
@@ -267,11 +282,12 @@ export class App {
         },
         push: (impulse, direction) => this.push(0, direction, impulse),
         pose: (p) => {
-          // A named pose replays from t = 0, as measured (reach from the start pose) and as its link replays.
+          // A named pose replays from t = 0, as measured (reach from the start pose) and as its link replays:
+          // single-leg stance on subtalar feet holds only so (its note says it).
           this.state = { ...this.state, targets: { ...p.targets }, excitations: {}, steps: null, pushes: [] };
           this.showPose();
           this.panel.setExcitations({});
-          this.panel.setNote(p.note);
+          this.panel.setNote(poseNote(p, this.state.feet, this.state.pelvis));
           this.client.send({ type: 'restart', run: this.run() });
           this.writeUrl();
         },
@@ -552,9 +568,10 @@ export class App {
   private showPose(): void {
     this.panel.setPose(this.state.targets, this.state.pelvis);
     const targets = this.state.targets;
+    const spec = this.specs[this.layout && onSubtalarFeet(this.layout.bodies) ? 'subtalar' : 'hinge'];
     this.view.setGhost(
       targets !== null && this.startPose !== null
-        ? ghostPoses(this.model, this.spec, this.startPose, targets, undefined, this.state.pelvis === 'free')
+        ? ghostPoses(this.model, spec, this.startPose, targets, undefined, this.state.pelvis === 'free')
         : null,
     );
   }
@@ -604,7 +621,7 @@ export class App {
     this.readouts.setStep(layout.dt);
     this.muscleValues = new Float32Array(MUSCLE_STRIDE * layout.muscles.length);
     if (this.loaded) this.showModelReadouts(this.loaded.info, layout);
-    this.view.setBones(this.loaded ? this.loaded.asset : this.ragdollBones);
+    this.view.setBones(this.loaded ? this.loaded.asset : this.ragdollBonesFor(layout));
     this.view.setSelected(this.selected);
     this.select(this.selected);
   }
@@ -1006,6 +1023,14 @@ export class App {
     }
   }
 
+  /** gait2392's bones for a ragdoll layout: on subtalar feet, each talus a body of its own. */
+  private ragdollBonesFor(layout: SimLayout): BoneAsset | null {
+    const asset = this.ragdollBones;
+    if (!asset || !onSubtalarFeet(layout.bodies)) return asset;
+    this.subtalarBones ??= subtalarBones(asset, this.model);
+    return this.subtalarBones;
+  }
+
   /**
    * The bone meshes, fetched only once the first frame is on screen (the capsules stand in until they come).
    * body[data-bones] says how it went: loading, loaded or failed (the panel's note says why; capsules stay).
@@ -1016,7 +1041,7 @@ export class App {
     loadBones(this.doc.baseURI, this.view.quality.software).then(
       (asset) => {
         this.ragdollBones = asset;
-        if (!this.loaded) this.view.setBones(asset);
+        if (!this.loaded) this.view.setBones(this.layout ? this.ragdollBonesFor(this.layout) : asset);
         body.dataset.bones = 'loaded';
       },
       (e: unknown) => {

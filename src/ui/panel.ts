@@ -3,7 +3,7 @@
 // 0..1 slider with its number box per muscle, filed in folders by side and function. It only reports what
 // the user did (PanelActions); the app decides what follows.
 import GUI, { type Controller } from 'lil-gui';
-import { MUSCLE_MODELS, PELVIS_MODES, PRESETS, type SimConfig } from '../host/protocol.ts';
+import { FEET, type Feet, MUSCLE_MODELS, PELVIS_MODES, PRESETS, type SimConfig } from '../host/protocol.ts';
 import type { PoseCoordinate } from '../model/ragdoll/poseCoordinates.ts';
 import type { Model } from '../model/schema.ts';
 import { type ColourScale, scaleGradient } from './colour.ts';
@@ -65,6 +65,7 @@ export class Panel {
     preset: string;
     activationDynamics: boolean;
     muscleModel: string;
+    feet: string;
   };
   private readonly presetNote: HTMLElement;
   private readonly simControllers: Controller[] = [];
@@ -140,6 +141,7 @@ export class Panel {
     }
     this.note = container.ownerDocument.createElement('p');
     this.note.className = 'pattern-note';
+    this.note.dataset.role = 'note';
     patterns.$children.append(this.note);
 
     const sim = this.gui.addFolder('Simulation');
@@ -163,12 +165,17 @@ export class Panel {
         preset: this.sim.preset as SimConfig['preset'],
         activationDynamics: this.sim.activationDynamics,
         muscleModel: this.sim.muscleModel as SimConfig['muscleModel'],
+        feet: this.sim.feet as Feet,
       });
     };
     this.simControllers.push(
       sim
         .add(this.sim, 'pelvis', [...PELVIS_MODES])
         .name('Pelvis')
+        .onChange(emitConfig),
+      sim
+        .add(this.sim, 'feet', Object.fromEntries(FEET.map((f) => [FEET_LABELS[f], f])))
+        .name('Feet')
         .onChange(emitConfig),
       sim
         .add(this.sim, 'preset', [...PRESETS])
@@ -181,6 +188,7 @@ export class Panel {
         .onChange(emitConfig),
     );
     this.simControllers.at(-1)!.domElement.dataset.role = 'muscle-model';
+    this.simControllers[1]!.domElement.dataset.role = 'feet';
     // The seed preset's Table 1 constants and section 4.1 rules are Thelen's: say what they reach.
     this.presetNote = container.ownerDocument.createElement('p');
     this.presetNote.className = 'pattern-note';
@@ -454,6 +462,12 @@ export class Panel {
     this.gui.destroy();
   }
 }
+
+/** The Feet control's choices as people read them. */
+export const FEET_LABELS: Readonly<Record<Feet, string>> = {
+  hinge: 'one-axis ankle',
+  subtalar: 'ankle + subtalar',
+};
 
 const MUSCLE_MODEL_LABELS: Readonly<Record<SimConfig['muscleModel'], string>> = {
   thelen: 'Thelen 2003',

@@ -1,10 +1,14 @@
 // Named poses for the Pose folder: target joint angles the pose controller takes the body to.
 
+import type { Feet, PelvisMode } from '../host/protocol.ts';
+
 /** A pose for the pose controller: targets in rad (OpenSim names and signs); the rest held where they start. */
 export interface NamedPose {
   readonly id: string;
   readonly label: string;
   readonly note: string;
+  /** Where what the pose does standing depends on the feet: the note standing (pelvis free) on each. */
+  readonly standingOn?: Readonly<Record<Feet, string>>;
   readonly targets: Readonly<Record<string, number>>;
 }
 
@@ -39,7 +43,15 @@ export const NAMED_POSES: readonly NamedPose[] = [
   {
     id: 'one-leg',
     label: 'One leg (right up)',
-    note: 'The right hip flexed 45 deg and the knee 60 deg. Standing, the left foot must carry the body first; the ragdoll cannot roll its feet (no subtalar joint), so it says so and the right leg waits.',
+    note: 'The right hip flexed 45 deg and the knee 60 deg (on the bench: a plain target).',
+    // Measured by scripts/bench-stance.ts --subtalar true (README, "Using the app"): the lift at 5.56 / 5.58 s,
+    // the targets within 0.31 / 1.08 deg over the last second of 10 s (seed / opensim); from the standing start only.
+    standingOn: {
+      hinge:
+        'The right hip flexed 45 deg and the knee 60 deg, standing on the left foot: these feet cannot carry it. The left foot must take the body first, and a one-axis ankle cannot roll the COM over it (no subtalar joint), so the right leg waits and the panel says so. Single-leg stance needs Simulation > Feet "ankle + subtalar" (feet=subtalar in the link), then One leg again.',
+      subtalar:
+        'The right hip flexed 45 deg and the knee 60 deg, standing on the left foot. Started from t = 0 with this target: on subtalar feet single-leg stance holds from the standing start only (set after a few seconds of standing, the body falls). The COM rolls over the left foot and the right foot lifts at about 5.6 s.',
+    },
     targets: { hip_flexion_r: 0.7854, knee_angle_r: -1.0472 },
   },
   {
@@ -49,3 +61,21 @@ export const NAMED_POSES: readonly NamedPose[] = [
     targets: { hip_flexion_r: 0.7854, knee_angle_r: -0.1745 },
   },
 ];
+
+/** What the panel says of a named pose on these feet, with the pelvis fixed (the bench) or free (standing). */
+export function poseNote(pose: NamedPose, feet: Feet, pelvis: PelvisMode): string {
+  return pelvis === 'free' && pose.standingOn ? pose.standingOn[feet] : pose.note;
+}
+
+/** The named pose whose targets these are (the same names and values), or null. */
+export function namedPoseOf(targets: Readonly<Record<string, number>> | null): NamedPose | null {
+  if (targets === null) return null;
+  const names = Object.keys(targets);
+  return (
+    NAMED_POSES.find(
+      (p) =>
+        Object.keys(p.targets).length === names.length &&
+        names.every((n) => Object.hasOwn(p.targets, n) && p.targets[n] === targets[n]),
+    ) ?? null
+  );
+}

@@ -1,10 +1,12 @@
 // The pose URL: everything that decides the motion lives in the hash, so the same link replays the same motion
 // from t = 0 (and how it is shown: `cam`, `view`, `colour`). `#a=sar_r:0.8,grac_r:0.6&pelvis=fixed&preset=seed` plus
-// optional keys (see KEYS: `muscle=millard`, `dynamics=off`, `colour=cb`, ...); pose control
+// optional keys (see KEYS: `muscle=millard`, `feet=subtalar`, `dynamics=off`, `colour=cb`, ...); pose control
 // is `target=knee_angle_r:-1.05,...` (rad; `target=` alone: on, every coordinate held where it starts). Decoding never
 // throws: whatever is wrong is dropped or clamped and named in `warnings` (plain text, shown via textContent).
 
 import {
+  FEET,
+  type Feet,
   MAX_PUSH_DURATION,
   MAX_PUSH_FORCE,
   MAX_PUSHES,
@@ -42,6 +44,8 @@ export interface UrlState {
   readonly activationDynamics: boolean;
   /** The muscles' model (`muscle=`; thelen, the default, is not written). */
   readonly muscleModel: MuscleModelName;
+  /** The ragdoll's feet (`feet=subtalar`; hinge, the default, is not written). */
+  readonly feet: Feet;
   /** Run exactly this many physics steps from t = 0, then pause (null: run on). */
   readonly steps: number | null;
   readonly camera: CameraState | null;
@@ -76,6 +80,7 @@ export const DEFAULT_STATE: UrlState = Object.freeze({
   preset: 'seed',
   activationDynamics: true,
   muscleModel: 'thelen',
+  feet: 'hinge',
   steps: null,
   camera: null,
   view: 'bones',
@@ -100,6 +105,7 @@ const KEYS = [
   'pelvis',
   'preset',
   'muscle',
+  'feet',
   'dynamics',
   'steps',
   'push',
@@ -175,6 +181,7 @@ export function decodeHash(
   let preset: Preset = DEFAULT_STATE.preset;
   let activationDynamics = DEFAULT_STATE.activationDynamics;
   let muscleModel: MuscleModelName = DEFAULT_STATE.muscleModel;
+  let feet: Feet = DEFAULT_STATE.feet;
   let steps: number | null = null;
   let camera: CameraState | null = null;
   let view: BodyView = DEFAULT_STATE.view;
@@ -223,6 +230,9 @@ export function decodeHash(
         break;
       case 'muscle':
         muscleModel = pick(k, value, MUSCLE_MODELS, DEFAULT_STATE.muscleModel, warnings);
+        break;
+      case 'feet':
+        feet = pick(k, value, FEET, DEFAULT_STATE.feet, warnings);
         break;
       case 'dynamics':
         activationDynamics = pick(k, value, ['on', 'off'] as const, 'on', warnings) === 'on';
@@ -285,6 +295,7 @@ export function decodeHash(
       preset,
       activationDynamics,
       muscleModel,
+      feet,
       steps,
       camera,
       view,
@@ -409,6 +420,7 @@ export function configOf(state: UrlState): SimConfig {
     preset: state.preset,
     activationDynamics: state.activationDynamics,
     muscleModel: state.muscleModel,
+    feet: state.feet,
   };
 }
 
@@ -512,6 +524,7 @@ export function encodeHash(state: UrlState, order: readonly string[]): string {
   }
   parts.push(`pelvis=${state.pelvis}`, `preset=${state.preset}`);
   if (state.muscleModel !== DEFAULT_STATE.muscleModel) parts.push(`muscle=${state.muscleModel}`);
+  if (state.feet !== DEFAULT_STATE.feet) parts.push(`feet=${state.feet}`);
   if (!state.activationDynamics) parts.push('dynamics=off');
   if (state.steps !== null) parts.push(`steps=${state.steps}`);
   if (state.pushes.length > 0) {

@@ -34,7 +34,13 @@ async function cliRun(
   return JSON.parse(out.join('')) as { columns: string[]; rows: number[][] };
 }
 const model = loadRepoModel();
-const config = { pelvis: 'fixed', preset: 'seed', activationDynamics: true, muscleModel: 'thelen' } as const;
+const config = {
+  pelvis: 'fixed',
+  preset: 'seed',
+  activationDynamics: true,
+  muscleModel: 'thelen',
+  feet: 'hinge',
+} as const;
 
 function harness() {
   const { host, sent, clock, of } = testHost();

@@ -24,7 +24,13 @@ const millard = loadRepoMillardModel();
 const WALK_FILE = fileURLToPath(new URL('../../public/motion/subject01_walk1_ik.mot', import.meta.url));
 const WALK = readFileSync(WALK_FILE, 'utf8');
 const walk = readMotion(WALK, { fileName: 'subject01_walk1_ik.mot' });
-const config = { pelvis: 'fixed', preset: 'seed', activationDynamics: true, muscleModel: 'thelen' } as const;
+const config = {
+  pelvis: 'fixed',
+  preset: 'seed',
+  activationDynamics: true,
+  muscleModel: 'thelen',
+  feet: 'hinge',
+} as const;
 const run: RunSpec = { config, excitations: { vas_int_r: 0.5 }, stopAt: null };
 const DEG = Math.PI / 180;
 

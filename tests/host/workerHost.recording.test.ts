@@ -13,7 +13,13 @@ import { testHost } from '../helpers/host.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
 const model = loadRepoModel();
-const config = { pelvis: 'fixed', preset: 'seed', activationDynamics: true, muscleModel: 'thelen' } as const;
+const config = {
+  pelvis: 'fixed',
+  preset: 'seed',
+  activationDynamics: true,
+  muscleModel: 'thelen',
+  feet: 'hinge',
+} as const;
 const run: RunSpec = { config, excitations: { semimem_r: 0.5, bifemsh_r: 0.5 }, stopAt: null };
 
 function harness() {

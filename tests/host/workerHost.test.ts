@@ -1,5 +1,6 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
+import type { ReachResult } from '../../src/host/cli/reach.ts';
 import { knownOf, MAX_STEP_COUNT, SPEED_RANGE, TARGET_RANGE_SLACK } from '../../src/host/messageCheck.ts';
 import {
   allocateFrame,
@@ -23,12 +24,19 @@ import {
 } from '../../src/host/protocol.ts';
 import { FRAME_POOL, MAX_CATCH_UP, SimHost } from '../../src/host/workerHost.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
+import { cliJson } from '../helpers/cli.ts';
 import { testHost } from '../helpers/host.ts';
 import { loadRepoMillardModel, loadRepoModel } from '../helpers/model.ts';
 
 const model = loadRepoModel();
 const millard = loadRepoMillardModel();
-const config = { pelvis: 'fixed', preset: 'seed', activationDynamics: true, muscleModel: 'thelen' } as const;
+const config = {
+  pelvis: 'fixed',
+  preset: 'seed',
+  activationDynamics: true,
+  muscleModel: 'thelen',
+  feet: 'hinge',
+} as const;
 
 /** A host with a hand-driven wall clock and every message it posted. */
 function harness() {
@@ -307,6 +315,49 @@ describe('SimHost', () => {
   });
 });
 
+describe('SimHost feet', () => {
+  it('builds the ragdoll on the feet the run asks for: subtalar feet add the talus bodies and subtalar coordinates, a restart on hinge feet takes them away', async () => {
+    const h = harness();
+    const subtalar = { ...config, pelvis: 'free' as const, feet: 'subtalar' as const };
+    const oneLeg = { hip_flexion_r: 0.7854, knee_angle_r: -1.0472 };
+    await h.host.receive(init({ config: subtalar, excitations: {}, stopAt: null, targets: oneLeg }, true));
+    expect(h.layout().config.feet).toBe('subtalar');
+    expect(h.layout().bodies.map((b) => b.name)).toEqual(expect.arrayContaining(['talus_r', 'talus_l']));
+    expect(h.layout().coordinates).toEqual(expect.arrayContaining(['subtalar_angle_r', 'subtalar_angle_l']));
+    await h.host.receive({ type: 'release', frame: h.frames()[0]!.frame });
+    await h.host.receive({ type: 'step', count: 100 });
+    const frame = h.frames().at(-1)!.frame;
+    expect(frame.coordinates.length).toBe(h.layout().coordinates.length);
+    expect(frame.bodies.length).toBe(BODY_STRIDE * h.layout().bodies.length);
+    // The same doubles as the CLI's `reach --feet subtalar` at that step, every coordinate.
+    const cli = await cliJson<ReachResult>(
+      'reach',
+      '--target',
+      JSON.stringify(oneLeg),
+      '--pelvis',
+      'free',
+      '--feet',
+      'subtalar',
+      '--duration',
+      '0.2',
+      '--sample-dt',
+      '0.2',
+    );
+    const last = cli.rows.at(-1)!;
+    expect(h.layout().coordinates.map((c, i) => [c, frame.coordinates[i]])).toEqual(
+      h.layout().coordinates.map((c) => [c, last[cli.columns.indexOf(c)]]),
+    );
+    await h.host.receive({
+      type: 'restart',
+      run: { config: { ...subtalar, feet: 'hinge' }, excitations: {}, stopAt: null, targets: {} },
+    });
+    expect(h.layout().config.feet).toBe('hinge');
+    expect(h.layout().bodies.map((b) => b.name)).not.toContain('talus_r');
+    expect(h.layout().coordinates).not.toContain('subtalar_angle_r');
+    expect(h.sent.some((m) => m.type === 'error')).toBe(false);
+  });
+});
+
 describe('SimHost pushes', () => {
   const free = { config: { ...config, pelvis: 'free' as const }, excitations: {}, stopAt: null, targets: {} };
 
@@ -459,10 +510,29 @@ describe('SimHost at its boundary', () => {
       'restart.run.config.muscleModel: "millard" needs the Millard model, which init did not bring',
     ],
     [
+      'unknown feet',
+      { type: 'restart', run: { ...good, config: { ...config, feet: 'flat' } } },
+      'restart.run.config.feet: "flat" is not one of hinge|subtalar',
+    ],
+    [
+      'a config without feet',
+      {
+        type: 'restart',
+        run: {
+          ...good,
+          config: { pelvis: 'fixed', preset: 'seed', activationDynamics: true, muscleModel: 'thelen' },
+        },
+      },
+      'restart.run.config.feet: missing',
+    ],
+    [
       'a config without a muscle model',
       {
         type: 'restart',
-        run: { ...good, config: { pelvis: 'fixed', preset: 'seed', activationDynamics: true } },
+        run: {
+          ...good,
+          config: { pelvis: 'fixed', preset: 'seed', activationDynamics: true, feet: 'hinge' },
+        },
       },
       'restart.run.config.muscleModel: missing',
     ],

@@ -1,6 +1,6 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { MUSCLE_MODELS, PELVIS_MODES, PRESETS } from '../../src/host/protocol.ts';
+import { FEET, MUSCLE_MODELS, PELVIS_MODES, PRESETS } from '../../src/host/protocol.ts';
 import { poseCoordinates } from '../../src/model/ragdoll/poseCoordinates.ts';
 import { RAGDOLL_BODIES } from '../../src/model/ragdoll/spec.ts';
 import { COLOUR_SCALES } from '../../src/ui/colour.ts';
@@ -44,6 +44,7 @@ const baseArb = fc.record({
   preset: fc.constantFrom(...PRESETS),
   activationDynamics: fc.boolean(),
   muscleModel: fc.constantFrom(...MUSCLE_MODELS),
+  feet: fc.constantFrom(...FEET),
   colourScale: fc.constantFrom(...COLOUR_SCALES),
   steps: fc.option(fc.integer({ min: 0, max: 1_000_000 }), { nil: null }),
   camera: fc.option(fc.record({ position: fc.tuple(mm, mm, mm), target: fc.tuple(mm, mm, mm) }), {
@@ -155,6 +156,23 @@ describe('pose URL', () => {
     const bad = decodeHash('#muscle=hill', muscles);
     expect(bad.state.muscleModel).toBe('thelen');
     expect(bad.warnings).toEqual(['muscle: "hill" is not thelen or millard or degroote, using thelen']);
+  });
+
+  it('reads the feet, writes them only when subtalar, drops a bad value with a warning', () => {
+    const link =
+      '#target=hip_flexion_r:0.7854,knee_angle_r:-1.0472&pelvis=free&preset=seed&feet=subtalar&steps=5';
+    const subtalar = decodeHash(link, muscles, coordinates);
+    expect(subtalar.warnings).toEqual([]);
+    expect(subtalar.state.feet).toBe('subtalar');
+    expect(encodeHash(subtalar.state, muscles)).toBe(link);
+    expect(runOf(subtalar.state).config.feet).toBe('subtalar');
+    const hinge = decodeHash('#pelvis=free&preset=seed&feet=hinge', muscles).state;
+    expect(hinge.feet).toBe('hinge');
+    expect(encodeHash(hinge, muscles)).toBe('#pelvis=free&preset=seed');
+    expect(decodeHash('#pelvis=free', muscles).state.feet).toBe('hinge');
+    const bad = decodeHash('#pelvis=free&feet=flat', muscles);
+    expect(bad.state.feet).toBe('hinge');
+    expect(bad.warnings).toEqual(['feet: "flat" is not hinge or subtalar, using hinge']);
   });
 
   it('drops or clamps bad input and names each problem', () => {
@@ -352,6 +370,8 @@ describe('pose URL', () => {
         'target=',
         'knee_angle_r:',
         'pelvis=free',
+        'feet=',
+        'subtalar',
         '0.5',
         '1e3',
         '-1',
@@ -370,6 +390,7 @@ describe('pose URL', () => {
         expect(PELVIS_MODES).toContain(state.pelvis);
         expect(PRESETS).toContain(state.preset);
         expect(MUSCLE_MODELS).toContain(state.muscleModel);
+        expect(FEET).toContain(state.feet);
         for (const w of warnings) expect(typeof w).toBe('string');
         // Re-encoding what was kept reads back to the same state with nothing to warn about.
         for (const [name, q] of Object.entries(state.targets ?? {})) {

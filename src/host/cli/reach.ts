@@ -1,6 +1,6 @@
 // `reach --target FILE|JSON --duration S --preset seed|opensim --pelvis fixed|free --sample-dt S
-// [--push FILE|JSON] [--muscle-model thelen|millard|degroote] [--balance stance|qp]`: the pose controller (src/control) takes the
-// ragdoll to target joint angles
+// [--push FILE|JSON] [--muscle-model thelen|millard|degroote] [--balance stance|qp] [--feet hinge|subtalar]`: the
+// pose controller (src/control) takes the ragdoll (on subtalar feet with `--feet subtalar`) to target joint angles
 // {coordinate: rad} with its muscles alone, on the fixed pelvis or standing on its feet (`--target '{}'`:
 // stand); prints the same JSON as `run` (every coordinate by OpenSim name, sampled every sample-dt) plus the
 // whole-body centre of mass (com_x, com_y, com_z, m), the targets it held (the set ones and every other
@@ -18,7 +18,7 @@ import {
 import { PRESETS } from '../../model/preset.ts';
 import { poseCoordinates } from '../../model/ragdoll/poseCoordinates.ts';
 import { Simulation } from '../../sim/simulation.ts';
-import { MAX_PUSH_DURATION, MAX_PUSH_FORCE, MAX_PUSHES } from '../protocol.ts';
+import { FEET, MAX_PUSH_DURATION, MAX_PUSH_FORCE, MAX_PUSHES } from '../protocol.ts';
 import {
   CliError,
   choice,
@@ -48,6 +48,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     push: { default: '[]' },
     'muscle-model': { default: 'thelen' },
     balance: { default: 'stance' },
+    feet: { default: 'hinge' },
   });
   const model = loadModel();
   const { muscles } = muscleModelFlag(flags['muscle-model'], model);
@@ -58,13 +59,14 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
   const pelvis = choice('pelvis', flags.pelvis, ['fixed', 'free'] as const);
   const pushes = readPushes(readJsonArg('push', flags.push), duration);
   const balance = choice('balance', flags.balance, BALANCES);
+  const feet = choice('feet', flags.feet, FEET);
   if (balance !== 'stance' && pelvis === 'fixed') {
     throw new CliError('--balance: the pelvis is fixed (balance applies with --pelvis free)');
   }
   if (pelvis === 'fixed' && pushes.some((p) => p.body === 'pelvis')) {
     throw new CliError('--push: the pelvis is fixed (push it with --pelvis free)');
   }
-  const sim = await Simulation.create(model, { preset, pelvis, muscles });
+  const sim = await Simulation.create(model, { preset, pelvis, muscles, subtalar: feet === 'subtalar' });
   try {
     const plan = planRun(sim, duration, sampleDt, { duration: flags.duration, sampleDt: flags['sample-dt'] });
     const controller = new PoseController(model, sim, { interval: DEFAULT_CONTROL_INTERVAL, balance });

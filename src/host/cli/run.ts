@@ -1,6 +1,6 @@
 // `run --activations FILE|JSON --duration S --preset seed|opensim --pelvis fixed|free --sample-dt S
-//  [--lock-lumbar true|false] [--muscle-model thelen|millard|degroote] [--format json|mot|sto|csv]`: the ragdoll
-// under constant excitations by muscle name (others 0), every coordinate by its OpenSim name in radians (pelvis
+//  [--lock-lumbar true|false] [--muscle-model thelen|millard|degroote] [--feet hinge|subtalar]
+//  [--format json|mot|sto|csv]`: the ragdoll (on subtalar feet with `--feet subtalar`) under constant excitations by muscle name (others 0), every coordinate by its OpenSim name in radians (pelvis
 // translations in metres), sampled every sample-dt; as JSON, or as an OpenSim coordinates file (.mot, degrees),
 // states file (.sto) or CSV, written by src/model/motion/. Runs whose rows or steps would not fit (limits.ts)
 // are refused before they start.
@@ -17,6 +17,7 @@ import type { ModelGroundOptions } from '../../sim/modelGround.ts';
 import { ModelSimulation } from '../../sim/modelSimulation.ts';
 import { Simulation } from '../../sim/simulation.ts';
 import { floats } from '../modelMode.ts';
+import { FEET } from '../protocol.ts';
 import { Recorder } from '../recorder.ts';
 import {
   CliError,
@@ -53,6 +54,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     'sample-dt': { default: '0.01' },
     'lock-lumbar': { default: 'false' },
     'muscle-model': { default: 'thelen' },
+    feet: { default: 'hinge' },
     format: { default: 'json' },
     model: { default: '' },
   });
@@ -66,7 +68,9 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
   const excitations = readExcitations(model, readJsonArg('activations', flags.activations));
   const duration = positiveNumber('duration', flags.duration);
   const sampleDt = positiveNumber('sample-dt', flags['sample-dt']);
+  const feet = choice('feet', flags.feet, FEET);
   const sim = await Simulation.create(model, {
+    subtalar: feet === 'subtalar',
     preset: choice('preset', flags.preset, PRESETS),
     pelvis: choice('pelvis', flags.pelvis, ['fixed', 'free'] as const),
     lockLumbar: choice('lock-lumbar', flags['lock-lumbar'], ['true', 'false'] as const) === 'true',
@@ -107,7 +111,7 @@ async function runModel(
   flags: Readonly<Record<string, string>>,
   warn: Warn,
 ): Promise<RunResult> {
-  for (const flag of ['preset', 'lock-lumbar', 'muscle-model']) {
+  for (const flag of ['preset', 'lock-lumbar', 'muscle-model', 'feet']) {
     if (argv.includes(`--${flag}`)) {
       throw new CliError(`--${flag} is for the project's gait2392 ragdoll; --model runs the file as it is`);
     }

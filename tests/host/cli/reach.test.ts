@@ -74,7 +74,33 @@ describe('sim CLI: reach', () => {
     expect(differ.length).toBeGreaterThan(10);
   });
 
+  it('stands on subtalar feet under --feet subtalar: the subtalar coordinates are columns and targets, and roll', async () => {
+    const oneLeg = '{"hip_flexion_r": 0.7854, "knee_angle_r": -1.0472}';
+    const args = ['reach', '--target', oneLeg, '--pelvis', 'free', '--duration', '1', '--sample-dt', '0.5'];
+    const subtalar = await cliJson<ReachResult>(...args, '--feet', 'subtalar');
+    const hinge = await cliJson<ReachResult>(...args, '--feet', 'hinge');
+    for (const name of ['subtalar_angle_r', 'subtalar_angle_l']) {
+      expect(subtalar.columns).toContain(name);
+      expect(hinge.columns).not.toContain(name);
+      expect(Object.keys(subtalar.targets)).toContain(name);
+    }
+    // The shift onto the left foot has begun on the subtalar joints (measured at 1 s: the left one -1.6 deg, the
+    // COM 2.4 cm to the left, z being to the right).
+    const left = subtalar.columns.indexOf('subtalar_angle_l');
+    expect(subtalar.rows.at(-1)![left]! - subtalar.rows[0]![left]!).toBeLessThan(-0.01);
+    const z = subtalar.columns.indexOf('com_z');
+    expect(subtalar.rows.at(-1)![z]! - subtalar.rows[0]![z]!).toBeLessThan(-0.01);
+    const y = subtalar.columns.indexOf('com_y');
+    for (const row of subtalar.rows) expect(row[y]!).toBeGreaterThan(0.95 * subtalar.rows[0]![y]!);
+    // Without --feet the feet are the hinge ones, the same doubles.
+    expect(await cliJson<ReachResult>(...args)).toMatchObject({ columns: hinge.columns, rows: hinge.rows });
+  });
+
   it.each([
+    [
+      ['--target', '{}', '--pelvis', 'free', '--feet', 'flat'],
+      "error: --feet must be one of hinge|subtalar, got 'flat'\n",
+    ],
     [
       ['--target', '{}', '--pelvis', 'free', '--balance', 'lean'],
       "error: --balance must be one of stance|qp, got 'lean'\n",

@@ -53,6 +53,7 @@ describe('sim CLI: run --model', () => {
     expect(out.rows.at(-1)![ty]!).toBeCloseTo(0.95 - 0.5 * 9.80665 * 0.01, 2);
     for (const [args, message] of [
       [['--preset', 'seed'], /--preset is for the project's gait2392 ragdoll/],
+      [['--feet', 'subtalar'], /--feet is for the project's gait2392 ragdoll/],
       [['--activations', '{"nope": 1}'], /--activations: unknown muscle 'nope'/],
     ] as const) {
       const r = await cli('run', '--model', GAIT2354, ...args);

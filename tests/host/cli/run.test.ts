@@ -44,6 +44,7 @@ describe('sim CLI: run', () => {
     [['--activations', '{"no_such_muscle": 1}'], "error: --activations: unknown muscle 'no_such_muscle'\n"],
     [['--activations', '{"sar_r": 2}'], 'error: --activations.sar_r must be a number in [0, 1]\n'],
     [['--pelvis', 'floating'], "error: --pelvis must be one of fixed|free, got 'floating'\n"],
+    [['--feet', 'flat'], "error: --feet must be one of hinge|subtalar, got 'flat'\n"],
     [
       ['--sample-dt', '0.003'],
       'error: --sample-dt must be a whole multiple of the physics step 0.002 s, got 0.003\n',
@@ -75,6 +76,22 @@ describe('sim CLI: run', () => {
     expect(r.code).toBe(2);
     expect(r.stdout).toBe('');
     expect(r.stderr).toBe(message);
+  });
+
+  it('runs on subtalar feet under --feet subtalar: the subtalar coordinates are columns, and the .sto holds them', async () => {
+    const args = ['run', '--activations', '{"per_long_r": 1}', '--duration', '0.2', '--sample-dt', '0.1'];
+    const out = await cliJson<RunResult>(...args, '--feet', 'subtalar');
+    const hinge = await cliJson<RunResult>(...args);
+    expect(hinge.columns).not.toContain('subtalar_angle_r');
+    const right = out.columns.indexOf('subtalar_angle_r');
+    expect(right).toBeGreaterThan(0);
+    const last = out.rows.at(-1)![right]!;
+    // Peroneus longus everts the hanging foot (subtalar angle negative, OpenSim's sign) to its -20 deg limit.
+    expect(last).toBeLessThan(-0.34);
+    const sto = (await cli(...args, '--feet', 'subtalar', '--format', 'sto')).stdout.trim().split('\n');
+    const labels = sto[sto.indexOf('endheader') + 1]!.split('\t');
+    const value = labels.indexOf('/jointset/subtalar_r/subtalar_angle_r/value');
+    expect(Number(sto.at(-1)!.split('\t')[value])).toBe(last);
   });
 
   it('says on stderr when it rounds the duration to whole steps, stdout staying clean JSON', async () => {
