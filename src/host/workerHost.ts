@@ -473,11 +473,16 @@ export class SimHost {
     this.clock = new StepClock(sim.dt, Math.max(sim.dt, MAX_CATCH_UP));
     if (run.stopAt !== null && run.stopAt <= 0) this.paused = true;
     if (this.playback) {
-      // The open motion plays on, its muscles now the new run's.
+      // The open motion plays on, its muscles now the new run's, mapped onto this ragdoll's coordinates (other
+      // feet have other ones: the subtalars played or lacking); the page hears when what is played changed.
       const old = this.playback.player;
-      const player = new MotionPlayer(model, sim.spec, old.motion, old.mapping, this.motionMuscles(sim, run));
+      const mapping = mapMotion(old.motion, model, sim.spec);
+      const player = new MotionPlayer(model, sim.spec, old.motion, mapping, this.motionMuscles(sim, run));
       player.seek(old.time, sim.excitations);
       this.playback = { ...this.playback, player, wall: this.env.now() };
+      if (mapping.lacking.join() !== old.mapping.lacking.join()) {
+        this.env.post({ type: 'motion', motion: motionInfo(player, this.playback.name) });
+      }
       this.urgent = true;
     }
     this.env.post({ type: 'ready', layout: this.layout });

@@ -218,6 +218,28 @@ describe('SimHost playback', () => {
     expect(Math.abs(force() - thelen) / thelen).toBeLessThan(0.5);
   });
 
+  it('plays on through a restart on subtalar feet, the subtalar angles then played, and says so', async () => {
+    const h = await opened();
+    await h.send({ type: 'motion', text: WALK, name: 'walk.mot' });
+    await h.send({ type: 'playback', playing: false, time: 1.5 });
+    await h.send({
+      type: 'restart',
+      run: { config: { ...config, feet: 'subtalar' }, excitations: {}, stopAt: null },
+    });
+    const infos = h.sent.filter((m): m is Extract<FromWorker, { type: 'motion' }> => m.type === 'motion');
+    expect(infos).toHaveLength(2);
+    expect(infos[1]!.motion.lacking).toEqual(['mtp_angle_r', 'mtp_angle_l']);
+    expect(infos[1]!.motion.played).toHaveLength(21);
+    expect(h.last().playback).toEqual({ time: 1.5, playing: false });
+    const layout = h.sent
+      .filter((m): m is Extract<FromWorker, { type: 'ready' }> => m.type === 'ready')
+      .at(-1)!.layout;
+    expect(h.last().frame.coordinates.length).toBe(layout.coordinates.length);
+    const subtalar = h.last().frame.coordinates[layout.coordinates.indexOf('subtalar_angle_r')]!;
+    expect(subtalar).toBeCloseTo(file('subtalar_angle_r', 1.5), 12);
+    expect(h.refusals()).toEqual([]);
+  });
+
   it('plays a states file with activations: the muscles take them', async () => {
     const h = await opened();
     const text = [
