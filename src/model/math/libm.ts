@@ -11,4 +11,4 @@ export { atan, atan2 } from './libm/atan.ts';
 export { exp } from './libm/exp.ts';
 export { hypot2, hypot3, hypot4 } from './libm/hypot.ts';
 export { log } from './libm/log.ts';
-export { cos, sin } from './libm/sincos.ts';
+export { cos, sin, sincosInto } from './libm/sincos.ts';

@@ -158,3 +158,24 @@ describe('libm against Math.* on seeded sweeps', () => {
     });
   }
 });
+
+describe('sincosInto', () => {
+  it('gives cos and sin bit for bit on every range of their sweeps, and at the special values', () => {
+    const out = new Float64Array(2);
+    let seed = 31337;
+    for (const gen of Object.values(trigRanges)) {
+      const g = new Doubles(seed++);
+      for (let i = 0; i < N; i++) {
+        const x = gen(g);
+        libm.sincosInto(x, out, 0);
+        if (!sameValue(out[0]!, libm.cos(x)) || !sameValue(out[1]!, libm.sin(x))) {
+          expect.fail(`sincosInto(${x}) = ${out[0]}, ${out[1]}; cos, sin = ${libm.cos(x)}, ${libm.sin(x)}`);
+        }
+      }
+    }
+    for (const x of [0, -0, Math.PI / 4, -Math.PI / 4, Math.PI, 1e300, -1e300, Infinity, -Infinity, NaN]) {
+      libm.sincosInto(x, out, 0);
+      expect(sameValue(out[0]!, libm.cos(x)) && sameValue(out[1]!, libm.sin(x)), `x = ${x}`).toBe(true);
+    }
+  });
+});

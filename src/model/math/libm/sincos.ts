@@ -51,3 +51,41 @@ export function cos(x: number): number {
       return kernelSin(y[0]!, y[1]!, 1);
   }
 }
+
+/**
+ * cos(x) into out[o] and sin(x) into out[o + 1], the very doubles cos and sin return, with one argument
+ * reduction and no double returned (a call that returns one V8 does not inline makes a new heap number).
+ */
+export function sincosInto(x: number, out: Float64Array, o: number): void {
+  const ix = highWord(x) & 0x7fffffff;
+  if (ix <= 0x3fe921fb) {
+    out[o] = kernelCos(x, 0);
+    out[o + 1] = kernelSin(x, 0, 0);
+    return;
+  }
+  if (ix >= 0x7ff00000) {
+    out[o] = x - x;
+    out[o + 1] = x - x;
+    return;
+  }
+  const n = remPio2(x, y);
+  const y0 = y[0]!;
+  const y1 = y[1]!;
+  switch (n & 3) {
+    case 0:
+      out[o] = kernelCos(y0, y1);
+      out[o + 1] = kernelSin(y0, y1, 1);
+      break;
+    case 1:
+      out[o] = -kernelSin(y0, y1, 1);
+      out[o + 1] = kernelCos(y0, y1);
+      break;
+    case 2:
+      out[o] = -kernelCos(y0, y1);
+      out[o + 1] = -kernelSin(y0, y1, 1);
+      break;
+    default:
+      out[o] = kernelSin(y0, y1, 1);
+      out[o + 1] = -kernelCos(y0, y1);
+  }
+}

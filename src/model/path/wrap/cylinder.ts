@@ -4,7 +4,7 @@
 // apex plane that slides the tangent points along the axis, and _make_spiral_path (the helix between them,
 // whose tangent points are refined to within 0.1 degree only when the path has more than one wrap or
 // OpenSim draws it; headless OpenSim with one wrap keeps the first estimate, and so does this).
-import { acos, atan2, cos, sin } from '../../math/libm.ts';
+import { acos, atan2, sincosInto } from '../../math/libm.ts';
 import {
   INSIDE_RADIUS,
   MANDATORY_WRAP,
@@ -420,6 +420,8 @@ function tangentCandidates(radius: number, rSquared: number, pAxis: V3, pDist: n
   }
 }
 
+/** sincosInto's cos and sin. */
+const cs = new Float64Array(2);
 const s1a = v3();
 const s2a = v3();
 const wrapPt = v3();
@@ -429,8 +431,13 @@ const tempPt = v3();
 function spiralPoint(r1: V3, sense: number, theta: number, axialDist: number, t: number, outPt: V3): void {
   const a = sense * t * theta;
   // cos(+-0) is 1 and sin(+-0) that zero (fdlibm's kernels): the point at t = 0 without calling them
-  const c = a === 0 ? 1 : cos(a);
-  const s = a === 0 ? a : sin(a);
+  let c = 1;
+  let s = a;
+  if (a !== 0) {
+    sincosInto(a, cs, 0);
+    c = cs[0]!;
+    s = cs[1]!;
+  }
   outPt[0] = c * r1[0]! - s * r1[1]!;
   outPt[1] = s * r1[0]! + c * r1[1]!;
   outPt[2] = r1[2]! + t * axialDist;
