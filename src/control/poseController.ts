@@ -78,6 +78,11 @@ export const UNLOAD_TIME = 0.3;
 /** rad/s: the joint feedback's frequency under the whole-body QP (DEFAULT_GAINS' 15 under the static optimisation). */
 export const QP_JOINT_FREQUENCY = 10;
 
+/** rad: a set target farther off than this, standing on both feet, is not reached (the 5 deg a pose is held to). */
+const REACH_TOLERANCE = (5 * Math.PI) / 180;
+/** s: how long a set target stays off, both feet down, before the stance says it cannot be reached. */
+const REACH_TIME = 4;
+
 /** What the last tick did, for readouts and tests (one object per controller, updated by every tick). */
 export interface TickReport {
   /** Simulated time of the tick, s. */
@@ -143,6 +148,10 @@ export class PoseController {
   private readonly ranges: readonly (readonly [number, number])[];
   private lastTime = Number.NaN;
   private started = false;
+  /** Simulated time since which a set target has been off by more than REACH_TOLERANCE on both feet (NaN: none). */
+  private offSince = Number.NaN;
+  /** Whether the stance's problem is this controller's "not reached" (cleared with it). */
+  private saysNotReached = false;
   private report: { time: number; optimisation: StaticOptimizationResult } | null = null;
   private readonly qpResult: StaticOptimizationResult = {
     iterations: 0,
@@ -243,6 +252,7 @@ export class PoseController {
       this.targetSet[k] = 1;
       this.planned = false;
     }
+    this.clearNotReached();
   }
 
   /** Every target to the current pose, the reference there at rest (e.g. to let go of the set targets). */
@@ -262,6 +272,8 @@ export class PoseController {
     this.started = false;
     this.planned = false;
     this.lastTime = Number.NaN;
+    this.offSince = Number.NaN;
+    this.clearNotReached();
     this.optimizer.reset();
     this.report = null;
   }
@@ -334,6 +346,7 @@ export class PoseController {
       hold = this.hold;
       targets = this.effectiveTargets;
     }
+    if (this.stance) this.checkReached(now, st.q);
     this.feedback.update(dt, targets, st.q, st.qdot, st.inertias, hold, opt.torques, this.gainInertias);
     // When the muscles cannot give every torque, the shortfall is shared as accelerations, not as N m: a newton
     // metre missing at the hip rotation (0.06 kg m^2) would spin it, at the hip flexion (3 kg m^2) not.
@@ -345,6 +358,42 @@ export class PoseController {
     if (this.report === null) this.report = { time: now, optimisation: result };
     else this.report.time = now;
     return this.excitations;
+  }
+
+  /**
+   * Standing on both feet, legs, pelvis and ground are one closed loop: set targets that would move a foot (legs
+   * drawn together, one foot ahead of the other) cannot all be met without a step. When a set target has stayed more than
+   * REACH_TOLERANCE off for REACH_TIME, the stance says which and why (its problem, which the page shows); it
+   * clears once they are met or the targets change.
+   */
+  private checkReached(now: number, q: Float64Array): void {
+    const stance = this.stance!;
+    let worst = 0;
+    for (let k = 0; k < this.coordinates.length; k++) {
+      if (this.targetSet[k] === 1) worst = Math.max(worst, Math.abs(q[k]! - this.targetValues[k]!));
+    }
+    if (stance.support !== 'both' || worst <= REACH_TOLERANCE) {
+      this.offSince = Number.NaN;
+      this.clearNotReached();
+      return;
+    }
+    if (Number.isNaN(this.offSince)) this.offSince = now;
+    if (now - this.offSince < REACH_TIME || stance.problem !== null) return;
+    const off = this.coordinates.filter(
+      (_, k) => this.targetSet[k] === 1 && Math.abs(q[k]! - this.targetValues[k]!) > REACH_TOLERANCE,
+    );
+    stance.problem =
+      `standing on both feet, ${off.join(', ')} cannot reach ${off.length > 1 ? 'their targets' : 'its target'} ` +
+      `(${((worst * 180) / Math.PI).toFixed(1)} deg off after ${REACH_TIME} s): with both soles where they are, ` +
+      'legs, pelvis and ground make one closed loop that cannot take every set of angles (a pose with one foot ' +
+      'ahead of the other, a lunge, needs a step, which standing in place cannot make)';
+    this.saysNotReached = true;
+  }
+
+  private clearNotReached(): void {
+    if (!this.saysNotReached) return;
+    if (this.stance) this.stance.problem = null;
+    this.saysNotReached = false;
   }
 
   /** Every muscle's force linear in activation at its state (this.forces) and its activation bounds. */
@@ -373,6 +422,7 @@ export class PoseController {
     if (!this.planned) stance.plan(this.targetValues, this.targetSet);
     this.planned = true;
     stance.track();
+    this.checkReached(now, st.q);
     stance.effectiveTargets(this.targetValues, this.effectiveTargets, this.balanceFree);
     // A lift: once the COM is over the support, the other foot is unloaded over UNLOAD_TIME (its leg still
     // waiting), then its contacts and rows go and its leg follows its targets.

@@ -98,6 +98,41 @@ describe('PoseController standing (pelvis free)', () => {
     });
   }
 
+  it('says when targets on both feet cannot be reached (both hips adducted), and not while a squat settles', async () => {
+    // Both legs drawn in by 12 deg: with the soles where they stand, the loop through the pelvis cannot close.
+    const inward = { hip_adduction_r: 12 * DEG, hip_adduction_l: 12 * DEG };
+    const seen: (string | null)[] = [];
+    const t = await stand(
+      'seed',
+      5,
+      (c) => c.setTargets(inward),
+      (c) => {
+        if (seen.at(-1) !== c.stance!.problem) seen.push(c.stance!.problem);
+      },
+    );
+    // Measured: 11.9 deg off after 4 s, standing (the COM 0.3% lower at most).
+    expect(seen.at(-1)).toMatch(
+      /^standing on both feet, hip_adduction_r, hip_adduction_l cannot reach their targets \(11\.\d deg off after 4 s\): .* needs a step/,
+    );
+    expect(t.lowest).toBeGreaterThan(0.99);
+    const squat = {
+      hip_flexion_r: 45 * DEG,
+      hip_flexion_l: 45 * DEG,
+      knee_angle_r: -60 * DEG,
+      knee_angle_l: -60 * DEG,
+    };
+    let said: string | null = null;
+    await stand(
+      'seed',
+      5,
+      (c) => c.setTargets(squat),
+      (c) => {
+        said ??= c.stance!.problem;
+      },
+    );
+    expect(said).toBeNull();
+  });
+
   it('plans a lift: the right leg waits while the COM goes over the left foot, and says so when it cannot', async () => {
     let waited = true;
     let problem: string | null = null;
