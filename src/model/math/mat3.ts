@@ -1,5 +1,5 @@
 // 3x3 rotation matrices, row-major in a 9-tuple: m[3 * row + col].
-import { asin, atan2, cos, sin } from './libm.ts';
+import { asin, atan2, cos, sin, sincosInto } from './libm.ts';
 import type { Vec3 } from './vec3.ts';
 import { normalize } from './vec3.ts';
 
@@ -90,6 +90,9 @@ export function multiplyInto(
   }
 }
 
+/** axisAngleInto's cos and sin. */
+const cosSin = new Float64Array(2);
+
 /** fromAxisAngle of a unit axis (x, y, z) into out[o..o+8]: Rodrigues' formula, the same operations. */
 export function axisAngleInto(
   x: number,
@@ -99,8 +102,10 @@ export function axisAngleInto(
   out: Float64Array,
   o: number,
 ): void {
-  const c = cos(angle);
-  const s = sin(angle);
+  // cos and sin of the angle from one libm call (the same doubles; no double returned)
+  sincosInto(angle, cosSin, 0);
+  const c = cosSin[0]!;
+  const s = cosSin[1]!;
   const t = 1 - c;
   out[o] = t * x * x + c;
   out[o + 1] = t * x * y - s * z;
