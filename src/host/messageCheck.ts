@@ -4,7 +4,7 @@
 import { ModelError, parseAnyModel, parseModel } from '../model/load.ts';
 import { checkMuscleModel, MuscleModelError } from '../model/muscle/choice.ts';
 import { poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
-import { RAGDOLL_BODIES } from '../model/ragdoll/spec.ts';
+import { SUBTALAR_BODIES } from '../model/ragdoll/spec.ts';
 import type { AnyModel, Model } from '../model/schema.ts';
 import {
   FEET,
@@ -76,7 +76,7 @@ export interface Known {
   readonly millard: boolean;
   /** Pose-controlled coordinates and their ranges (rad), as the controller and the page's sliders have them. */
   readonly coordinates: ReadonlyMap<string, readonly [number, number]>;
-  /** The ragdoll's bodies (what a push may push). */
+  /** The ragdoll's bodies on either feet (what a push may push; a talus only on subtalar feet). */
   readonly bodies: readonly string[];
   /** A loaded model's CoordinateActuators (absent: none, or gait2392 runs). */
   readonly actuators?: ReadonlySet<string>;
@@ -87,7 +87,7 @@ export function knownOf(model: Model, millard = false): Known {
     muscles: new Set(model.muscles.map((m) => m.name)),
     millard,
     coordinates: new Map(poseCoordinates(model).map((c) => [c.name, c.range])),
-    bodies: [...RAGDOLL_BODIES],
+    bodies: [...SUBTALAR_BODIES],
   };
 }
 
@@ -445,6 +445,10 @@ class Reader {
     });
     if (pushes.some((p) => p.body === 'pelvis') && config.pelvis === 'fixed') {
       this.fail(pushesAt, 'the pelvis is fixed: only a free pelvis can be pushed');
+    }
+    const talus = pushes.find((p) => p.body.startsWith('talus_'));
+    if (talus && config.feet !== 'subtalar') {
+      this.fail(pushesAt, `${talus.body} is a body of subtalar feet only, and these feet are ${config.feet}`);
     }
     return { ...run, pushes };
   }

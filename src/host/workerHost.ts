@@ -295,6 +295,13 @@ export class SimHost {
           this.reject(new Rejection('push', 'body', 'the pelvis is fixed: only a free pelvis can be pushed'));
           return;
         }
+        if (!sim.bodyNames.includes(message.body)) {
+          const feet = run.config.feet;
+          this.reject(
+            new Rejection('push', 'body', `${message.body} is not a body of the ragdoll on ${feet} feet`),
+          );
+          return;
+        }
         const push = {
           step: sim.steps,
           body: message.body,

@@ -21,7 +21,7 @@ import {
   type SimConfig,
 } from '../host/protocol.ts';
 import type { PoseCoordinate } from '../model/ragdoll/poseCoordinates.ts';
-import { RAGDOLL_BODIES } from '../model/ragdoll/spec.ts';
+import { SUBTALAR_BODIES } from '../model/ragdoll/spec.ts';
 import { COLOUR_SCALES, type ColourScale } from './colour.ts';
 
 /** Camera position and orbit target in ground (m). */
@@ -288,6 +288,10 @@ export function decodeHash(
     warnings.push('push: the pelvis is fixed, its pushes ignored');
     pushes = pushes.filter((p) => p.body !== 'pelvis');
   }
+  if (feet !== 'subtalar' && pushes.some((p) => p.body.startsWith('talus_'))) {
+    warnings.push('push: a talus is a body of subtalar feet only (feet=subtalar), its pushes ignored');
+    pushes = pushes.filter((p) => !p.body.startsWith('talus_'));
+  }
   return {
     state: {
       excitations,
@@ -453,7 +457,7 @@ function decodePushes(value: string, warnings: string[]): Push[] {
       parts.length !== 6 ||
       !Number.isSafeInteger(step) ||
       step < 0 ||
-      !(RAGDOLL_BODIES as readonly string[]).includes(body) ||
+      !(SUBTALAR_BODIES as readonly string[]).includes(body) ||
       ![fx, fy, fz].every((f) => Number.isFinite(f) && Math.abs(f) <= MAX_PUSH_FORCE) ||
       !(duration > 0 && duration <= MAX_PUSH_DURATION)
     ) {

@@ -355,6 +355,30 @@ describe('SimHost feet', () => {
     expect(h.layout().bodies.map((b) => b.name)).not.toContain('talus_r');
     expect(h.layout().coordinates).not.toContain('subtalar_angle_r');
     expect(h.sent.some((m) => m.type === 'error')).toBe(false);
+    // A talus is pushed on subtalar feet only: the page's push refused on these, a run's too.
+    const before = h.host.stateHash();
+    await h.host.receive({ type: 'push', body: 'talus_r', force: [0, 0, 100], duration: 0.1 });
+    const talusPush = { step: 0, body: 'talus_r', force: [0, 0, 100], duration: 0.1 };
+    const hinge = { ...subtalar, feet: 'hinge' as const };
+    await h.host.receive({
+      type: 'restart',
+      run: { config: hinge, excitations: {}, stopAt: null, targets: {}, pushes: [talusPush] },
+    });
+    expect(h.sent.filter((m) => m.type === 'error').map((m) => m.message)).toEqual([
+      'push.body: talus_r is not a body of the ragdoll on hinge feet',
+      'restart.run.pushes: talus_r is a body of subtalar feet only, and these feet are hinge',
+    ]);
+    expect(h.host.stateHash()).toBe(before);
+    await h.host.receive({
+      type: 'restart',
+      run: { config: subtalar, excitations: {}, stopAt: null, targets: {}, pushes: [talusPush] },
+    });
+    await h.host.receive({ type: 'push', body: 'talus_l', force: [0, 0, 100], duration: 0.1 });
+    expect(h.sent.filter((m) => m.type === 'error')).toHaveLength(2);
+    expect(h.sent.at(-1)).toEqual({
+      type: 'pushed',
+      push: { step: 0, body: 'talus_l', force: [0, 0, 100], duration: 0.1 },
+    });
   });
 });
 

@@ -2,7 +2,7 @@ import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { FEET, MUSCLE_MODELS, PELVIS_MODES, PRESETS } from '../../src/host/protocol.ts';
 import { poseCoordinates } from '../../src/model/ragdoll/poseCoordinates.ts';
-import { RAGDOLL_BODIES } from '../../src/model/ragdoll/spec.ts';
+import { RAGDOLL_BODIES, SUBTALAR_BODIES } from '../../src/model/ragdoll/spec.ts';
 import { COLOUR_SCALES } from '../../src/ui/colour.ts';
 import {
   BODY_VIEWS,
@@ -68,13 +68,17 @@ const baseArb = fc.record({
     { nil: null },
   ),
 });
-/** Pushes in step order (ties kept in order), any body but the pelvis when it is fixed. */
-const pushesArb = (pelvis: string) =>
+/** Pushes in step order (ties kept in order), any body of the feet's ragdoll but the pelvis when it is fixed. */
+const pushesArb = (pelvis: string, feet: string) =>
   fc
     .array(
       fc.record({
         step: fc.integer({ min: 0, max: 1_000_000 }),
-        body: fc.constantFrom(...RAGDOLL_BODIES.filter((b) => pelvis === 'free' || b !== 'pelvis')),
+        body: fc.constantFrom(
+          ...(feet === 'subtalar' ? SUBTALAR_BODIES : RAGDOLL_BODIES).filter(
+            (b) => pelvis === 'free' || b !== 'pelvis',
+          ),
+        ),
         force: fc.tuple(mm, mm, mm),
         duration: fc.integer({ min: 1, max: 1000 }).map((ms) => ms / 1000),
       }),
@@ -82,7 +86,7 @@ const pushesArb = (pelvis: string) =>
     )
     .map((p) => p.sort((a, b) => a.step - b.step));
 const stateArb: fc.Arbitrary<UrlState> = baseArb.chain((base) =>
-  fc.tuple(fc.option(targetsArb, { nil: null }), pushesArb(base.pelvis)).map(
+  fc.tuple(fc.option(targetsArb, { nil: null }), pushesArb(base.pelvis, base.feet)).map(
     ([targets, pushes]): UrlState => ({
       ...base,
       targets,
@@ -173,6 +177,16 @@ describe('pose URL', () => {
     const bad = decodeHash('#pelvis=free&feet=flat', muscles);
     expect(bad.state.feet).toBe('hinge');
     expect(bad.warnings).toEqual(['feet: "flat" is not hinge or subtalar, using hinge']);
+    // A talus is a body of subtalar feet: pushed there, and dropped with a warning on hinge feet.
+    const push = 'push=10:talus_l:0:0:30:0.1,20:foot_l:0:0:30:0.1';
+    const talus = decodeHash(`#pelvis=free&preset=seed&feet=subtalar&${push}`, muscles);
+    expect(talus.warnings).toEqual([]);
+    expect(talus.state.pushes.map((p) => p.body)).toEqual(['talus_l', 'foot_l']);
+    const dropped = decodeHash(`#pelvis=free&preset=seed&${push}`, muscles);
+    expect(dropped.warnings).toEqual([
+      'push: a talus is a body of subtalar feet only (feet=subtalar), its pushes ignored',
+    ]);
+    expect(dropped.state.pushes.map((p) => p.body)).toEqual(['foot_l']);
   });
 
   it('drops or clamps bad input and names each problem', () => {
