@@ -1,13 +1,14 @@
-// `bench [--seconds S] [--warmup S] [--muscle-model thelen|millard|degroote] [--stand true|false]`: the default
-// simulation (seed preset, pelvis fixed, all 92 muscles at 0.3, Thelen muscles unless asked otherwise), or with
-// `--stand true` the body standing on its feet under the pose controller (pelvis free, the controller's ticks
-// timed in the loop), after an untimed warm-up (default 20 simulated seconds), timed over S simulated seconds
+// `bench [--seconds S] [--warmup S] [--muscle-model thelen|millard|degroote] [--stand true|false]
+// [--feet hinge|subtalar]`: the default simulation (seed preset, pelvis fixed, all 92 muscles at 0.3, Thelen
+// muscles unless asked otherwise), or with `--stand true` the body standing on its feet under the pose controller
+// (pelvis free, the controller's ticks timed in the loop), on subtalar feet with `--feet subtalar`, after an untimed warm-up (default 20 simulated seconds), timed over S simulated seconds
 // (default 20). Prints steps per second, microseconds per
 // step split into physics (Rapier, body I/O, joint torques) and muscles (paths, fibers, forces), and a last
 // line rtf=<real-time factor>. A benchmark, not a test: wall-clock numbers depend on the machine's load.
 import { loadavg } from 'node:os';
 import { PoseController } from '../../control/poseController.ts';
 import { DEFAULT_DT, Simulation } from '../../sim/simulation.ts';
+import { FEET } from '../protocol.ts';
 import {
   choice,
   loadModel,
@@ -30,8 +31,10 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     warmup: { default: String(WARMUP_S) },
     'muscle-model': { default: 'thelen' },
     stand: { default: 'false' },
+    feet: { default: 'hinge' },
   });
   const stand = choice('stand', flags.stand, ['true', 'false'] as const) === 'true';
+  const feet = choice('feet', flags.feet, FEET);
   const seconds = positiveNumber('seconds', flags.seconds);
   const warmup = positiveNumber('warmup', flags.warmup);
   // The Simulation's step, known before building one: refused flags cost no Rapier world.
@@ -51,6 +54,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     pelvis: stand ? 'free' : 'fixed',
     excitations: stand ? {} : excitations,
     muscles: muscleModel.muscles,
+    subtalar: feet === 'subtalar',
     clock: () => performance.now(),
   });
   try {
@@ -73,8 +77,8 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     const muscles = perStep(sim.timings.muscleSeconds);
     const lines = [
       stand
-        ? `simulation: seed preset, standing (pelvis free) under the pose controller, ${model.muscles.length} ${muscleModel.name} muscles, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up; the controller's ticks are in us_per_step, not in physics or muscles`
-        : `simulation: seed preset, pelvis fixed, ${model.muscles.length} ${muscleModel.name} muscles at ${EXCITATION}, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up`,
+        ? `simulation: seed preset, standing (pelvis free, ${feet} feet) under the pose controller, ${model.muscles.length} ${muscleModel.name} muscles, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up; the controller's ticks are in us_per_step, not in physics or muscles`
+        : `simulation: seed preset, pelvis fixed, ${feet} feet, ${model.muscles.length} ${muscleModel.name} muscles at ${EXCITATION}, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up`,
       `steps_per_s=${(steps / wall).toFixed(0)}`,
       `us_per_step=${perStep(wall).toFixed(1)} physics=${physics.toFixed(1)} muscles=${muscles.toFixed(1)} muscle_share=${((100 * muscles) / (physics + muscles)).toFixed(1)}%`,
       // Other processes slow a 2-core machine down: the load average and this process's CPU time tell how much.

@@ -146,11 +146,21 @@ describe('sim CLI: bench', () => {
   it('--stand true times the standing controller with the pelvis free; another value is refused', async () => {
     const r = await cli('bench', '--seconds', '0.1', '--warmup', '0.1', '--stand', 'true');
     expect(r.code).toBe(0);
-    expect(r.stdout).toContain('standing (pelvis free) under the pose controller');
+    expect(r.stdout).toContain('standing (pelvis free, hinge feet) under the pose controller');
     expect(r.stdout.trim().split('\n').at(-1)).toMatch(/^rtf=[\d.]+$/);
     const bad = await cli('bench', '--stand', 'yes');
     expect(bad.code).toBe(2);
     expect(bad.stderr).toBe("error: --stand must be one of true|false, got 'yes'\n");
+  });
+
+  it('--feet subtalar stands it on subtalar feet; another value is refused', async () => {
+    const args = ['bench', '--seconds', '0.1', '--warmup', '0.1', '--stand', 'true', '--feet'];
+    const r = await cli(...args, 'subtalar');
+    expect(r.code).toBe(0);
+    expect(r.stdout).toContain('standing (pelvis free, subtalar feet) under the pose controller');
+    const bad = await cli(...args, 'flat');
+    expect(bad.code).toBe(2);
+    expect(bad.stderr).toBe("error: --feet must be one of hinge|subtalar, got 'flat'\n");
   });
 
   it('prints steps per second, the physics/muscle split, and rtf= last', async () => {
