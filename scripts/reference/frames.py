@@ -9,32 +9,14 @@ bodies without frames; a BallJoint whose parent frame is a frame of the model's 
 components whose socket_parent is ".." (its body). Per pose (the default and seeded random ones): every body's origin and rotation in ground.
 """
 
-import os
 import random
 
 import opensim as osim
-from osim_common import FIXTURE_DIR, log, write_fixture
+from osim_common import coordinate, frame, log, write_fixture, write_model
 
 SEED = 4601
 N_POSES = 6
 MODEL = "frames_chained.osim"
-
-
-def frame(name, parent, translation, orientation):
-    return f"""
-            <PhysicalOffsetFrame name="{name}">
-              <socket_parent>{parent}</socket_parent>
-              <translation>{translation}</translation>
-              <orientation>{orientation}</orientation>
-            </PhysicalOffsetFrame>"""
-
-
-def coordinate(name, default, lo, hi):
-    return f"""
-            <Coordinate name="{name}">
-              <default_value>{default}</default_value>
-              <range>{lo} {hi}</range>
-            </Coordinate>"""
 
 
 def body(name, components=""):
@@ -105,12 +87,7 @@ def model_xml():
 
 
 def main():
-    path = os.path.join(FIXTURE_DIR, MODEL)
-    with open(path, "w", encoding="utf-8") as f:
-        f.write(model_xml())
-    osim.Logger.setLevelString("error")
-    model = osim.Model(path)
-    state = model.initSystem()
+    model, state = write_model(MODEL, model_xml())
     cs = model.getCoordinateSet()
     names = [cs.get(i).getName() for i in range(cs.getSize())]
     rng = random.Random(SEED)

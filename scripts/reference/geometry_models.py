@@ -27,7 +27,7 @@ import random
 import sys
 
 import opensim as osim
-from osim_common import FIXTURE_DIR, REPO_ROOT, log, write_fixture
+from osim_common import FIXTURE_DIR, REPO_ROOT, coordinate, frame, log, write_fixture
 
 SEED = 4600
 MODELS = (
@@ -47,25 +47,6 @@ SYNTHETIC = "geometry_synthetic.osim"
 N_SYNTHETIC = 30
 # A moment arm below this (m) is recorded as zero (left out): the fixture stays small.
 ZERO_ARM = 1e-12
-
-
-def frame(name, parent, translation, orientation):
-    return f"""
-            <PhysicalOffsetFrame name="{name}">
-              <socket_parent>{parent}</socket_parent>
-              <translation>{translation}</translation>
-              <orientation>{orientation}</orientation>
-            </PhysicalOffsetFrame>"""
-
-
-def coordinate(name, default, lo, hi):
-    return f"""
-            <Coordinate name="{name}">
-              <default_value>{default}</default_value>
-              <range>{lo} {hi}</range>
-              <clamped>false</clamped>
-              <locked>false</locked>
-            </Coordinate>"""
 
 
 def joint(kind, name, parent, child, coords, parent_offset, child_offset, extra=""):

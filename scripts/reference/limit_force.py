@@ -9,10 +9,8 @@ Usage: .venv-osim/bin/python scripts/reference/limit_force.py   (~5 s)
    limit force's lower limit; the pin angle every 0.01 s for 2 s (OpenSim's default integrator and accuracy).
 """
 
-import os
-
 import opensim as osim
-from osim_common import FIXTURE_DIR, log, write_fixture
+from osim_common import log, write_fixture, write_model
 
 PENDULUM = "limit_force_pendulum.osim"
 LIMITS = {
@@ -90,12 +88,7 @@ def model_xml():
 
 
 def main():
-    path = os.path.join(FIXTURE_DIR, PENDULUM)
-    with open(path, "w", encoding="utf-8") as f:
-        f.write(model_xml())
-    osim.Logger.setLevelString("error")
-    model = osim.Model(path)
-    state = model.initSystem()
+    model, state = write_model(PENDULUM, model_xml())
     cs = model.getCoordinateSet()
     forces = {}
     for name, coordinate, values, speeds in (

@@ -127,3 +127,35 @@ def fiber_for_along_tendon(along, height):
 def finite_or_none(x):
     """JSON has no infinity: OpenSim's unbounded controls become null."""
     return x if math.isfinite(x) else None
+
+
+def frame(name, parent, translation, orientation):
+    """A PhysicalOffsetFrame element (translation and orientation as strings of three numbers)."""
+    return f"""
+            <PhysicalOffsetFrame name="{name}">
+              <socket_parent>{parent}</socket_parent>
+              <translation>{translation}</translation>
+              <orientation>{orientation}</orientation>
+            </PhysicalOffsetFrame>"""
+
+
+def coordinate(name, default, lo, hi):
+    """A Coordinate element: its default value and range, neither clamped nor locked."""
+    return f"""
+            <Coordinate name="{name}">
+              <default_value>{default}</default_value>
+              <range>{lo} {hi}</range>
+              <clamped>false</clamped>
+              <locked>false</locked>
+            </Coordinate>"""
+
+
+def write_model(filename, xml):
+    """Writes a model the script made into the fixture folder and loads it (quietly) with its system built."""
+    path = os.path.join(FIXTURE_DIR, filename)
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(xml)
+    osim.Logger.setLevelString("error")
+    model = osim.Model(path)
+    return model, model.initSystem()
+
