@@ -36,7 +36,7 @@ import { baseName, MESH_EXTENSIONS, sortFiles } from './modelFolders.ts';
 import { ModelLoader, ModelPanel, ModelReadouts, modelSummary } from './modelPanel.ts';
 import { Panel, PUSH_DURATION } from './panel.ts';
 import { Plots } from './plots.ts';
-import { namedPoseOf, poseNote } from './poses.ts';
+import { namedPoseOf, noticeOnFeet, poseNote } from './poses.ts';
 import { Readouts } from './readouts.ts';
 import { loadBones } from './scene/bones.ts';
 import { ghostPoses } from './scene/ghostPose.ts';
@@ -436,7 +436,7 @@ export class App {
         this.state = { ...this.state, pushes: [...this.state.pushes, push] };
         this.writeUrl();
       },
-      notice: (message) => this.panel.setNote(message ?? ''),
+      notice: (message) => this.panel.setNote(noticeOnFeet(message ?? '', this.state.feet)),
       motion: (info) => {
         this.timeline.setMotion(info);
         this.frameMotion = true;

@@ -62,6 +62,20 @@ export const NAMED_POSES: readonly NamedPose[] = [
   },
 ];
 
+/** How to get feet that can carry the body on one leg, in the panel's and the link's words. */
+export const SUBTALAR_HINT =
+  'Single-leg stance needs Simulation > Feet "ankle + subtalar" (feet=subtalar in the link).';
+
+/**
+ * The stance's notice as the panel shows it: on hinge feet, where it says the feet cannot roll the COM over one
+ * foot (stance.ts: "subtalar joints held"), with how to get feet that can.
+ */
+export function noticeOnFeet(message: string, feet: Feet): string {
+  return feet === 'hinge' && message.includes('subtalar joints held')
+    ? `${message}. ${SUBTALAR_HINT}`
+    : message;
+}
+
 /** What the panel says of a named pose on these feet, with the pelvis fixed (the bench) or free (standing). */
 export function poseNote(pose: NamedPose, feet: Feet, pelvis: PelvisMode): string {
   return pelvis === 'free' && pose.standingOn ? pose.standingOn[feet] : pose.note;

@@ -1,6 +1,9 @@
 import { describe, expect, it } from 'vitest';
+import { PoseController } from '../../src/control/poseController.ts';
 import { FEET } from '../../src/host/protocol.ts';
-import { NAMED_POSES, namedPoseOf, poseNote } from '../../src/ui/poses.ts';
+import { Simulation } from '../../src/sim/simulation.ts';
+import { NAMED_POSES, namedPoseOf, noticeOnFeet, poseNote, SUBTALAR_HINT } from '../../src/ui/poses.ts';
+import { loadRepoModel } from '../helpers/model.ts';
 
 describe('named poses', () => {
   const oneLeg = NAMED_POSES.find((p) => p.id === 'one-leg')!;
@@ -16,6 +19,23 @@ describe('named poses', () => {
   it('keeps the other poses as they were, on either feet', () => {
     for (const p of NAMED_POSES.filter((x) => x !== oneLeg)) {
       for (const feet of FEET) expect(poseNote(p, feet, 'free')).toBe(p.note);
+    }
+  });
+
+  it("adds how to get subtalar feet to the stance's notice that hinge feet cannot roll over one foot", async () => {
+    const model = loadRepoModel();
+    const sim = await Simulation.create(model, { preset: 'seed', pelvis: 'free' });
+    try {
+      const controller = new PoseController(model, sim);
+      controller.setTargets(oneLeg.targets);
+      controller.step(1600);
+      const problem = controller.stance!.problem!;
+      expect(problem).toMatch(/^cannot bring the centre of mass over the left foot/);
+      expect(noticeOnFeet(problem, 'hinge')).toBe(`${problem}. ${SUBTALAR_HINT}`);
+      expect(noticeOnFeet(problem, 'subtalar')).toBe(problem);
+      expect(noticeOnFeet('', 'hinge')).toBe('');
+    } finally {
+      sim.free();
     }
   });
 
