@@ -3,7 +3,10 @@
 //   sustained frames per second with all 92 muscles drawn, and simulated time / wall time.
 // Usage: npx tsx scripts/bench-app.ts [--seconds 10] [--loads 5] [--hash '#target=&pelvis=free&preset=seed']
 //   [--model PATH.osim]   (a loaded model: the file is served beside the build and opened by `model=`, its root held
-//                         unless the hash says pelvis=free; the figures are counted once the model runs)
+//                         unless the hash says pelvis=free; the figures are counted once the model runs and its
+//                         bodies are drawn)
+//   [--dist DIR]          (serve this build instead of building one: interleaved A/B runs of two builds)
+//   [--port N]            (the preview server's port, 4174 unless given: two benchmarks at once need two)
 // It builds the app into a folder of its own (never dist/, which the e2e suite rebuilds at the same time), starts
 // `vite preview` on it and stops that process (by its own pid) when done.
 
@@ -14,15 +17,21 @@ import { basename } from 'node:path';
 import { chromium, type Page } from '@playwright/test';
 import { chromiumLaunchOptions } from '../e2e/chromium.ts';
 
-const PORT = 4174;
-/** The benchmark's own build. */
-const OUT_DIR = 'node_modules/.cache/bench-app/dist';
-const BASE = `http://127.0.0.1:${PORT}/`;
 const args = process.argv.slice(2);
 const flag = (name: string, fallback: number) => {
   const i = args.indexOf(`--${name}`);
   return i >= 0 ? Number(args[i + 1]) : fallback;
 };
+const PORT = flag('port', 4174);
+if (!(Number.isInteger(PORT) && PORT > 0 && PORT < 65536))
+  throw new Error(`--port must be a TCP port number, got ${args[args.indexOf('--port') + 1]}`);
+/** A build given by --dist, or null: the benchmark builds its own. */
+const DIST = args.includes('--dist') ? args[args.indexOf('--dist') + 1]! : null;
+if (DIST !== null && !existsSync(`${DIST}/index.html`))
+  throw new Error(`--dist must name a vite build folder (with index.html), got ${DIST}`);
+/** The build served: the benchmark's own, or --dist's. */
+const OUT_DIR = DIST ?? 'node_modules/.cache/bench-app/dist';
+const BASE = `http://127.0.0.1:${PORT}/`;
 const SECONDS = flag('seconds', 10);
 const LOADS = flag('loads', 5);
 /**
@@ -117,17 +126,30 @@ async function firstFrame(page: Page): Promise<Record<(typeof MARKS)[number], nu
 }
 
 async function main(): Promise<void> {
-  const build = spawnSync('npx', ['vite', 'build', '--outDir', OUT_DIR, '--emptyOutDir'], {
-    stdio: 'ignore',
-  });
-  if (build.status !== 0) throw new Error(`vite build failed (status ${build.status})`);
+  if (DIST === null) {
+    const build = spawnSync('npx', ['vite', 'build', '--outDir', OUT_DIR, '--emptyOutDir'], {
+      stdio: 'ignore',
+    });
+    if (build.status !== 0) throw new Error(`vite build failed (status ${build.status})`);
+  }
   if (MODEL !== null) {
     mkdirSync(`${OUT_DIR}/bench-model`, { recursive: true });
     copyFileSync(MODEL, `${OUT_DIR}/${MODEL_URL}`);
   }
   const server: ChildProcess = spawn(
     'npx',
-    ['vite', 'preview', '--outDir', OUT_DIR, '--port', String(PORT), '--bypass-lock'],
+    [
+      'vite',
+      'preview',
+      '--outDir',
+      OUT_DIR,
+      '--port',
+      String(PORT),
+      '--strictPort',
+      '--host',
+      '127.0.0.1',
+      '--bypass-lock',
+    ],
     { stdio: 'ignore', detached: true },
   );
   try {
@@ -157,6 +179,8 @@ async function main(): Promise<void> {
       await page
         .locator(`body[data-model="${basename(MODEL)}"]`)
         .waitFor({ state: 'attached', timeout: 60_000 });
+      // Its bodies (meshes or inertia ellipsoids) are drawn in place of the capsules a moment later.
+      await page.locator('body[data-model-meshes]').waitFor({ state: 'attached', timeout: 60_000 });
       print(`model: ${basename(MODEL)} (hash ${HASH})`);
     }
     await page.waitForTimeout(2000);
@@ -164,7 +188,7 @@ async function main(): Promise<void> {
       const c = document.querySelector('[data-testid="scene"]');
       return { width: c.width, height: c.height, cssWidth: c.clientWidth, cssHeight: c.clientHeight,
         devicePixelRatio: window.devicePixelRatio, view: c.dataset.view, triangles: c.dataset.boneTriangles,
-        bones: document.body.dataset.bones };
+        bones: document.body.dataset.bones, segments: c.dataset.muscleSegments };
     })()`)) as {
       width: number;
       height: number;
@@ -174,8 +198,12 @@ async function main(): Promise<void> {
       view: string;
       triangles: string;
       bones: string;
+      segments: string;
     };
-    print(`bodies drawn as: ${canvas.view} (bones ${canvas.bones}, ${canvas.triangles} bone triangles)`);
+    print(
+      `bodies drawn as: ${canvas.view} (bones ${canvas.bones}, ${canvas.triangles} bone triangles); ` +
+        `${canvas.segments} muscle segments`,
+    );
     print(
       `canvas: ${canvas.width} x ${canvas.height} drawing-buffer px for ${canvas.cssWidth} x ${canvas.cssHeight} CSS px ` +
         `(pixel ratio ${(canvas.width / canvas.cssWidth).toFixed(2)}, devicePixelRatio ${canvas.devicePixelRatio})`,
