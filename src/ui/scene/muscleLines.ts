@@ -12,6 +12,13 @@ const MIN_DEVICE_WIDTH = 3;
 const deviceWidth = (css: number, pixelRatio: number) =>
   Math.max(MIN_DEVICE_WIDTH, Math.round(css * pixelRatio));
 const HALO_WIDTH = 9;
+/**
+ * Shortest segment drawn (m): a wrapped path's surface points (every 2 mm over a wrap) are drawn as chords of at
+ * least this length, its last point kept. On a 2 cm cylinder a 1 cm chord lies within 0.63 mm of the arc, under a
+ * pixel until the camera comes within a body's width; the segments a frame of Rajagopal's model drew went from 560
+ * to 272. Paths between via points (gait2392's) have no points this close.
+ */
+const MIN_SEGMENT = 0.01;
 const SELECTED_HALO = 0xffffff;
 const HOVER_HALO = 0xffd54a;
 
@@ -22,6 +29,8 @@ export class MuscleLines {
   private readonly main: FatSegments;
   private readonly halos: { segments: FatSegments; muscle: number }[];
   private readonly colour = [0, 0, 0];
+  /** Segments the last update drew (all muscles, halos left out). */
+  segments = 0;
 
   /**
    * @param linear the renderer encodes its output to sRGB (colour management on): vertex colours must be linear.
@@ -72,14 +81,24 @@ export class MuscleLines {
       const g = this.linear ? srgbToLinear(c[1]!) : c[1]!;
       const b = this.linear ? srgbToLinear(c[2]!) : c[2]!;
       const first = this.layout.pointFirst[m]!;
-      for (let k = 0; k + 1 < count; k++) {
-        const s = 3 * (first + k);
-        this.main.set(n, points, s, s + 3);
+      let from = 3 * first;
+      for (let k = 1; k < count; k++) {
+        const to = 3 * (first + k);
+        // An interior point nearer than MIN_SEGMENT to the last one drawn is left out.
+        if (k + 1 < count) {
+          const dx = points[to]! - points[from]!;
+          const dy = points[to + 1]! - points[from + 1]!;
+          const dz = points[to + 2]! - points[from + 2]!;
+          if (dx * dx + dy * dy + dz * dz < MIN_SEGMENT * MIN_SEGMENT) continue;
+        }
+        this.main.set(n, points, from, to);
         this.main.setColour(n, r, g, b);
         n++;
+        from = to;
       }
     }
     this.main.commit(n);
+    this.segments = n;
     for (const h of this.halos) {
       let k = 0;
       if (h.muscle >= 0) {

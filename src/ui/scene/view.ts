@@ -478,6 +478,10 @@ export class SceneView {
     this.points.set(frame.points);
     this.muscleFloats.set(frame.muscles);
     this.muscles.update(this.points, this.muscleFloats);
+    const segments = String(this.muscles.segments);
+    // For the benchmark and tests: the muscle segments drawn (set when it changes: no attribute write a frame).
+    const canvas = this.renderer.domElement;
+    if (canvas.dataset.muscleSegments !== segments) canvas.dataset.muscleSegments = segments;
     for (let m = 0; m < this.counts.length; m++)
       this.counts[m] = frame.muscles[MUSCLE_STRIDE * m + M_POINT_COUNT]!;
     if (!this.floorPlaced) {

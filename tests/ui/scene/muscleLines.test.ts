@@ -55,3 +55,48 @@ describe('muscle lines', () => {
     lines.dispose();
   });
 });
+
+describe('muscle lines over a wrap', () => {
+  // One muscle: a point, a 2 cm cylinder's arc of 2 mm steps (half a turn), a point.
+  const r = 0.02;
+  const arc = Array.from({ length: 32 }, (_, k) => {
+    const a = (Math.PI * k) / 31;
+    return [r * Math.cos(a), r * Math.sin(a), 0];
+  });
+  const path = [[0.05, -0.1, 0], ...arc, [-0.05, -0.1, 0]];
+  const wrapLayout: SimLayout = { ...layout, muscles: ['w'], pointFirst: [0], pointCapacity: [path.length] };
+  const wrapPoints = Float32Array.from(path.flat());
+  const wrapMuscles = new Float32Array(MUSCLE_STRIDE);
+  wrapMuscles[M_POINT_COUNT] = path.length;
+
+  /** The drawn segments' ends. */
+  function ends(lines: MuscleLines): [number[], number[]][] {
+    const mesh = lines.root.children.find((c) => c.renderOrder === 2) as THREE.Mesh;
+    const p = mesh.geometry.getAttribute('position');
+    const at = (v: number) => [p.getX(v), p.getY(v), p.getZ(v)];
+    return Array.from({ length: lines.segments }, (_, s) => [at(4 * s), at(4 * s + 2)]);
+  }
+
+  it('draw chords of at least 1 cm through its points, joined end to end from its first point to its last', () => {
+    const lines = new MuscleLines(wrapLayout, 1, false);
+    lines.update(wrapPoints, wrapMuscles);
+    const e = ends(lines);
+    // 33 segments between the given points; drawn: one to the arc, 6 chords of 5 steps on it, one to the end.
+    expect(e.length).toBe(8);
+    expect(e[0]![0]).toEqual(path[0]!.map(Math.fround));
+    expect(e.at(-1)![1]).toEqual(path.at(-1)!.map(Math.fround));
+    for (let s = 0; s < e.length; s++) {
+      const [a, b] = e[s]!;
+      if (s > 0) expect(a).toEqual(e[s - 1]![1]);
+      // The last may be shorter: the path's end is always drawn.
+      if (s + 1 < e.length)
+        expect(Math.hypot(b[0]! - a[0]!, b[1]! - a[1]!, b[2]! - a[2]!)).toBeGreaterThan(0.01);
+      // Every chord on the arc stays within 0.65 mm of it (its middle is nearest the axis).
+      if (Math.hypot(a[0]!, a[1]!) < r + 1e-6 && Math.hypot(b[0]!, b[1]!) < r + 1e-6) {
+        const mid = Math.hypot((a[0]! + b[0]!) / 2, (a[1]! + b[1]!) / 2);
+        expect(r - mid).toBeLessThan(6.5e-4);
+      }
+    }
+    lines.dispose();
+  });
+});
