@@ -13,8 +13,38 @@ import { baseName } from '../modelFolders.ts';
 
 /** Smallest semi-axis an inertia ellipsoid is drawn with (m): a thin rod's ellipsoid stays visible. */
 const MIN_SEMI_AXIS = 0.005;
-const RINGS = 8;
-const SEGMENTS = 12;
+/**
+ * How far inside its surface an ellipsoid's ring and meridian edges may lie (m): about 1.3 px at the start view
+ * of a body's height. Each ellipsoid is cut as finely as that needs (a small one coarser, a large one finer), not
+ * all at 12 segments by 8 rings (the torso's edges then lay 9 mm in): SwiftShader's cost follows the triangles
+ * (Rajagopal's 22 ellipsoids cost the GPU process 3.0 ms of CPU a frame at 12 x 8, 2.3 at 10 x 6, 1.0 at 8 x 4;
+ * in-page A/B, load 7).
+ */
+const FACET_DEVIATION = 0.007;
+/** Fewest and most segments around (about y) and rings from pole to pole. */
+const MIN_SEGMENTS = 6;
+const MAX_SEGMENTS = 16;
+const MIN_RINGS = 4;
+const MAX_RINGS = 12;
+
+/** Sides of a polygon inscribed in a circle of radius r whose edges lie within `deviation` of it. */
+function sidesFor(r: number, deviation: number): number {
+  return Math.ceil(Math.PI / Math.acos(Math.max(-1, 1 - deviation / r)));
+}
+
+/**
+ * Segments around y and rings from pole to pole for an ellipsoid of these semi-axes: the segments by the larger
+ * equatorial semi-axis, the rings by the largest (a meridian is a polygon of twice the rings' sides).
+ */
+export function ellipsoidDivisions(axes: readonly number[]): { segments: number; rings: number } {
+  const clamp = (n: number, lo: number, hi: number) => Math.min(hi, Math.max(lo, n));
+  const equator = Math.max(axes[0]!, axes[2]!);
+  const largest = Math.max(equator, axes[1]!);
+  return {
+    segments: clamp(sidesFor(equator, FACET_DEVIATION), MIN_SEGMENTS, MAX_SEGMENTS),
+    rings: clamp(Math.ceil(sidesFor(largest, FACET_DEVIATION) / 2), MIN_RINGS, MAX_RINGS),
+  };
+}
 
 /**
  * The semi-axes (m) of the solid ellipsoid of mass m whose moments about its axes are the body's Ixx, Iyy, Izz:
@@ -29,30 +59,34 @@ export function inertiaSemiAxes(mass: number, inertia: readonly number[]): [numb
   return [axis(ixx, iyy, izz), axis(iyy, izz, ixx), axis(izz, ixx, iyy)];
 }
 
-/** A UV ellipsoid with these semi-axes about `centre` (one vertex at each pole), triangles wound outward. */
+/**
+ * A UV ellipsoid with these semi-axes about `centre` (one vertex at each pole), triangles wound outward, cut as
+ * ellipsoidDivisions says.
+ */
 export function ellipsoidMesh(centre: readonly number[], axes: readonly number[]): TriMesh {
+  const { segments, rings } = ellipsoidDivisions(axes);
   const at = (theta: number, phi: number) => [
     centre[0]! + axes[0]! * Math.sin(theta) * Math.cos(phi),
     centre[1]! + axes[1]! * Math.cos(theta),
     centre[2]! - axes[2]! * Math.sin(theta) * Math.sin(phi),
   ];
   const positions: number[] = [...at(0, 0)];
-  for (let i = 1; i < RINGS; i++) {
-    for (let j = 0; j < SEGMENTS; j++)
-      positions.push(...at((Math.PI * i) / RINGS, (2 * Math.PI * j) / SEGMENTS));
+  for (let i = 1; i < rings; i++) {
+    for (let j = 0; j < segments; j++)
+      positions.push(...at((Math.PI * i) / rings, (2 * Math.PI * j) / segments));
   }
   positions.push(...at(Math.PI, 0));
   const bottom = positions.length / 3 - 1;
-  /** Vertex j of ring i (1..RINGS-1). */
-  const v = (i: number, j: number) => 1 + (i - 1) * SEGMENTS + (j % SEGMENTS);
+  /** Vertex j of ring i (1..rings-1). */
+  const v = (i: number, j: number) => 1 + (i - 1) * segments + (j % segments);
   const triangles: number[] = [];
-  for (let j = 0; j < SEGMENTS; j++) {
+  for (let j = 0; j < segments; j++) {
     triangles.push(0, v(1, j), v(1, j + 1));
-    for (let i = 1; i + 1 < RINGS; i++) {
+    for (let i = 1; i + 1 < rings; i++) {
       triangles.push(v(i, j), v(i + 1, j), v(i, j + 1));
       triangles.push(v(i, j + 1), v(i + 1, j), v(i + 1, j + 1));
     }
-    triangles.push(v(RINGS - 1, j), bottom, v(RINGS - 1, j + 1));
+    triangles.push(v(rings - 1, j), bottom, v(rings - 1, j + 1));
   }
   return { positions: Float64Array.from(positions), triangles: Uint32Array.from(triangles) };
 }

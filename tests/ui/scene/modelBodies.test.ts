@@ -1,7 +1,12 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { modelInfo, readModelText } from '../../../src/host/modelMode.ts';
-import { ellipsoidMesh, inertiaSemiAxes, modelBodies } from '../../../src/ui/scene/modelBodies.ts';
+import {
+  ellipsoidDivisions,
+  ellipsoidMesh,
+  inertiaSemiAxes,
+  modelBodies,
+} from '../../../src/ui/scene/modelBodies.ts';
 
 const fixture = (p: string) => new URL(`../../../e2e/fixtures/arm26/${p}`, import.meta.url);
 const ARM26 = readFileSync(fixture('arm26.osim'), 'utf8');
@@ -48,6 +53,45 @@ describe('inertia ellipsoid', () => {
       }
     }
     expect([...new Set(edges.values())]).toEqual([2]);
+  });
+});
+
+describe('inertia ellipsoid tessellation', () => {
+  /** How far inside the sphere of radius r about the origin each ring and meridian edge's middle lies (m). */
+  function edgeDepths(r: number): number[] {
+    const e = ellipsoidMesh([0, 0, 0], [r, r, r]);
+    const p = e.positions;
+    const depths: number[] = [];
+    for (let t = 0; t < e.triangles.length; t += 3) {
+      for (let s = 0; s < 3; s++) {
+        const a = 3 * e.triangles[t + s]!;
+        const b = 3 * e.triangles[t + ((s + 1) % 3)]!;
+        // Ring edges (one height) and meridian edges (one longitude, or from a pole); the quads' diagonals
+        // are left out.
+        const ring = Math.abs(p[a + 1]! - p[b + 1]!) < 1e-12;
+        const pole = (k: number) => Math.abs(Math.abs(p[k + 1]!) - r) < 1e-12;
+        const meridian =
+          pole(a) || pole(b) || Math.abs(Math.atan2(p[a + 2]!, p[a]!) - Math.atan2(p[b + 2]!, p[b]!)) < 1e-9;
+        if (!ring && !meridian) continue;
+        depths.push(
+          r - Math.hypot((p[a]! + p[b]!) / 2, (p[a + 1]! + p[b + 1]!) / 2, (p[a + 2]! + p[b + 2]!) / 2),
+        );
+      }
+    }
+    return depths;
+  }
+
+  it('cuts each ellipsoid as finely as its size needs: ring and meridian edges within 7 mm of it, no finer', () => {
+    // 10 cm: 9 segments (an 8-gon's edges would lie 7.6 mm in, a 9-gon's 6.0), 5 rings (a 10-gon meridian).
+    expect(ellipsoidDivisions([0.1, 0.1, 0.1])).toEqual({ segments: 9, rings: 5 });
+    const depths = edgeDepths(0.1);
+    expect(Math.max(...depths)).toBeLessThan(0.007);
+    expect(Math.max(...depths)).toBeGreaterThan(0.005);
+    // Clamped: a patella is still an ellipsoid, a large body no finer than 16 x 12.
+    expect(ellipsoidDivisions([0.01, 0.005, 0.005])).toEqual({ segments: 6, rings: 4 });
+    expect(ellipsoidDivisions([2, 2, 2])).toEqual({ segments: 16, rings: 12 });
+    // The segments follow the larger equatorial semi-axis, the rings the largest of all.
+    expect(ellipsoidDivisions([0.05, 0.3, 0.1])).toEqual(ellipsoidDivisions([0.1, 0.3, 0.02]));
   });
 });
 
