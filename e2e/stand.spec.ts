@@ -134,14 +134,19 @@ test('subtalar feet: a one-leg link pauses at its step with every readout the sa
   ) as { columns: string[]; rows: number[][] };
   expect(cli.columns).toContain('subtalar_angle_l');
   await expectReadoutsEqual(page, cli);
-  // The control: hinge feet leave the link, subtalar feet come back into it.
+  // The control: hinge feet leave the link (One leg's note then says what it needs), subtalar feet come back.
+  const note = page.locator('[data-role="note"]');
   await feet.selectOption('one-axis ankle');
   await expect(page).not.toHaveURL(/feet=/);
+  await expect(note).toContainText('Single-leg stance needs Simulation > Feet "ankle + subtalar"');
   await feet.selectOption('ankle + subtalar');
   await expect(page).toHaveURL(/&feet=subtalar/);
+  await expect.poll(() => simStep(page), { timeout: 60_000 }).toBe(steps);
+  // "One leg" starts the run again from t = 0, its target set there.
   await page.locator('[data-folder="pose"] > .lil-title').click();
   await page.locator(`[data-pose="${oneLeg.id}"] button`).click();
-  await expect(page.locator('[data-role="note"]')).toContainText('Started from t = 0 with this target');
+  await expect(note).toContainText('Started from t = 0 with this target');
+  await expect.poll(() => simStep(page), { intervals: [20] }).toBeLessThan(steps);
   await expect(page).toHaveURL(
     /#target=hip_flexion_r:0\.7854,knee_angle_r:-1\.0472&pelvis=free&preset=seed&feet=subtalar$/,
   );
