@@ -145,9 +145,13 @@ test('subtalar feet: a one-leg link pauses at its step with every readout the sa
   // "One leg" starts the run again from t = 0, its target set there.
   await page.locator('[data-folder="pose"] > .lil-title').click();
   await page.locator(`[data-pose="${oneLeg.id}"] button`).click();
-  await expect(note).toContainText('Started from t = 0 with this target');
   await expect.poll(() => simStep(page), { intervals: [20] }).toBeLessThan(steps);
+  await expect(note).toContainText('Started from t = 0 with this target');
   await expect(page).toHaveURL(
     /#target=hip_flexion_r:0\.7854,knee_angle_r:-1\.0472&pelvis=free&preset=seed&feet=subtalar$/,
   );
+  // A target set from a slider during the run is told how it holds.
+  await page.locator('[data-target="hip_flexion_l"] input').fill('5');
+  await expect(note).toContainText('holds from the standing start only');
+  await expect(page).toHaveURL(/hip_flexion_l:0\.0873/);
 });

@@ -36,7 +36,7 @@ import { baseName, MESH_EXTENSIONS, sortFiles } from './modelFolders.ts';
 import { ModelLoader, ModelPanel, ModelReadouts, modelSummary } from './modelPanel.ts';
 import { Panel, PUSH_DURATION } from './panel.ts';
 import { Plots } from './plots.ts';
-import { namedPoseOf, noticeOnFeet, poseNote } from './poses.ts';
+import { LIFT_FROM_START, namedPoseOf, noticeOnFeet, poseNote } from './poses.ts';
 import { Readouts } from './readouts.ts';
 import { loadBones } from './scene/bones.ts';
 import { ghostPoses } from './scene/ghostPose.ts';
@@ -279,6 +279,9 @@ export class App {
           this.client.send({ type: 'setTargets', targets: { [name]: value } });
           this.showPose();
           this.writeUrl();
+          // Set during a run, a target that lifts a foot may not hold on subtalar feet: say how it does.
+          if (this.state.feet === 'subtalar' && this.state.pelvis === 'free')
+            this.panel.setNote(LIFT_FROM_START);
         },
         push: (impulse, direction) => this.push(0, direction, impulse),
         pose: (p) => {

@@ -62,6 +62,10 @@ export const NAMED_POSES: readonly NamedPose[] = [
   },
 ];
 
+/** What a target set during a run on subtalar feet should know (README: single-leg stance from t = 0 only). */
+export const LIFT_FROM_START =
+  'On subtalar feet a target that lifts a foot holds from the standing start only (set after a few seconds of standing, the body falls): "Restart (t = 0)" runs these targets from there.';
+
 /** How to get feet that can carry the body on one leg, in the panel's and the link's words. */
 export const SUBTALAR_HINT =
   'Single-leg stance needs Simulation > Feet "ankle + subtalar" (feet=subtalar in the link).';
