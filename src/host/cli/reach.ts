@@ -4,7 +4,8 @@
 // {coordinate: rad} with its muscles alone, on the fixed pelvis or standing on its feet (`--target '{}'`:
 // stand); prints the same JSON as `run` (every coordinate by OpenSim name, sampled every sample-dt) plus the
 // whole-body centre of mass (com_x, com_y, com_z, m), the targets it held (the set ones and every other
-// muscle-driven coordinate at its start) and the final excitations. Pushes: [{"t": s, "duration": s, "body":
+// muscle-driven coordinate at its start), the final excitations and the standing controller's notices (the
+// messages the page shows, with their times). Pushes: [{"t": s, "duration": s, "body":
 // "pelvis", "force": [fx, fy, fz]}], newtons in ground (x forward, y up, z to the body's right at t = 0). A
 // target outside its coordinate's range is held at the range's end (the controller clamps), and a warning on
 // stderr says so. `--balance` picks the free pelvis's balance (PoseControllerOptions.balance: the quasi-static
@@ -36,6 +37,11 @@ export interface ReachResult extends RunResult {
   targets: Record<string, number>;
   /** Excitation per muscle after the last step. */
   final_excitations: Record<string, number>;
+  /**
+   * The standing controller's messages as the page shows them (why a lifted leg waits, targets both feet cannot
+   * reach), each from the simulated time it began; message null: cleared. Empty on the fixed pelvis.
+   */
+  notices: { t: number; message: string | null }[];
 }
 
 export async function run(argv: readonly string[], warn: Warn = () => {}): Promise<ReachResult> {
@@ -84,12 +90,19 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
       }
     }
     const starts = pushes.map((p) => Math.round(p.t / sim.dt));
+    const notices: ReachResult['notices'] = [];
+    let said: string | null = null;
     const advance = (n: number) => {
       for (let i = 0; i < n; i++) {
         pushes.forEach((p, k) => {
           if (starts[k] === sim.steps) sim.push(p.body, p.force, p.duration);
         });
         controller.step(1);
+        const problem = controller.stance?.problem ?? null;
+        if (problem !== said) {
+          notices.push({ t: sim.time, message: problem });
+          said = problem;
+        }
       }
     };
     const com = new Float64Array(6);
@@ -101,6 +114,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
       ...sampleRun(sim, plan, advance, columns),
       targets: controller.targets,
       final_excitations: Object.fromEntries(sim.muscleNames.map((name, i) => [name, sim.excitations[i]!])),
+      notices,
     };
   } finally {
     sim.free();

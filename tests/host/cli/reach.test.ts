@@ -31,10 +31,32 @@ describe('sim CLI: reach', () => {
     expect(out.targets.knee_angle_r).toBe(-1.05);
     expect(out.targets.hip_flexion_r).toBeCloseTo(0, 6);
     expect(Object.keys(out.final_excitations)).toHaveLength(92);
+    // On the fixed pelvis the standing controller says nothing.
+    expect(out.notices).toEqual([]);
     // The hamstrings hold the flexed knee.
     expect(out.final_excitations.bifemsh_r!).toBeGreaterThan(0.05);
     const knee = out.columns.indexOf('knee_angle_r');
     expect(Math.abs(out.rows.at(-1)![knee]! - -1.05)).toBeLessThan((3 * Math.PI) / 180);
+  });
+
+  it("prints the standing controller's notices with their times: one leg on hinge feet waits and says why", async () => {
+    const out = await cliJson<ReachResult>(
+      'reach',
+      '--target',
+      '{"hip_flexion_r": 0.7854, "knee_angle_r": -1.0472}',
+      '--duration',
+      '3.5',
+      '--pelvis',
+      'free',
+      '--sample-dt',
+      '3.5',
+    );
+    expect(out.notices).toHaveLength(1);
+    // Said after the shift's 3 s timeout.
+    expect(out.notices[0]!.t).toBeGreaterThan(3);
+    expect(out.notices[0]!.message).toMatch(
+      /^cannot bring the centre of mass over the left foot to lift the other \(8\.4 cm away after 3 s\): .*\(subtalar joints held\)/,
+    );
   });
 
   it('stands on its feet with the pelvis free, a push at the pelvis survived, the COM in three columns', async () => {
