@@ -14,13 +14,14 @@ import { baseName } from '../modelFolders.ts';
 /** Smallest semi-axis an inertia ellipsoid is drawn with (m): a thin rod's ellipsoid stays visible. */
 const MIN_SEMI_AXIS = 0.005;
 /**
- * How far inside its surface an ellipsoid's ring and meridian edges may lie (m): about 1.3 px at the start view
- * of a body's height. Each ellipsoid is cut as finely as that needs (a small one coarser, a large one finer), not
- * all at 12 segments by 8 rings (the torso's edges then lay 9 mm in): SwiftShader's cost follows the triangles
+ * How far inside its surface an ellipsoid's ring and meridian edges may lie (m): about a pixel at the start view of
+ * a body's height. Each ellipsoid is cut as finely as that needs (a small one coarser, a large one finer), not all
+ * at 12 segments by 8 rings (the torso's edges then lay 9 mm in): SwiftShader's cost follows the triangles
  * (Rajagopal's 22 ellipsoids cost the GPU process 3.0 ms of CPU a frame at 12 x 8, 2.3 at 10 x 6, 1.0 at 8 x 4;
- * in-page A/B, load 7).
+ * in-page A/B, load 7). 7 mm (1866 triangles against 3696) measured 1.2 ms a frame cheaper but made the talus's
+ * 16 cm ball angular where a lying body is framed; 5 mm gives 2600.
  */
-const FACET_DEVIATION = 0.007;
+const FACET_DEVIATION = 0.005;
 /** Fewest and most segments around (about y) and rings from pole to pole. */
 const MIN_SEGMENTS = 6;
 const MAX_SEGMENTS = 16;

@@ -81,12 +81,12 @@ describe('inertia ellipsoid tessellation', () => {
     return depths;
   }
 
-  it('cuts each ellipsoid as finely as its size needs: ring and meridian edges within 7 mm of it, no finer', () => {
-    // 10 cm: 9 segments (an 8-gon's edges would lie 7.6 mm in, a 9-gon's 6.0), 5 rings (a 10-gon meridian).
-    expect(ellipsoidDivisions([0.1, 0.1, 0.1])).toEqual({ segments: 9, rings: 5 });
+  it('cuts each ellipsoid as finely as its size needs: ring and meridian edges within 5 mm of it, no finer', () => {
+    // 10 cm: 10 segments (a 9-gon's edges would lie 6.0 mm in, a 10-gon's 4.9), 5 rings (a 10-gon meridian).
+    expect(ellipsoidDivisions([0.1, 0.1, 0.1])).toEqual({ segments: 10, rings: 5 });
     const depths = edgeDepths(0.1);
-    expect(Math.max(...depths)).toBeLessThan(0.007);
-    expect(Math.max(...depths)).toBeGreaterThan(0.005);
+    expect(Math.max(...depths)).toBeLessThan(0.005);
+    expect(Math.max(...depths)).toBeGreaterThan(0.0045);
     // Clamped: a patella is still an ellipsoid, a large body no finer than 16 x 12.
     expect(ellipsoidDivisions([0.01, 0.005, 0.005])).toEqual({ segments: 6, rings: 4 });
     expect(ellipsoidDivisions([2, 2, 2])).toEqual({ segments: 16, rings: 12 });
