@@ -21,11 +21,18 @@ const CAPSULE_CAP_SEGMENTS = 2;
 const CAPSULE_RADIAL_SEGMENTS = 8;
 const SPHERE_WIDTH_SEGMENTS = 10;
 const SPHERE_HEIGHT_SEGMENTS = 6;
+/**
+ * A ball that only casts the shadow under the bones (a loaded model's, one a body): 8 x 4, 48 triangles against
+ * 100. SwiftShader's cost follows the triangles: Rajagopal's 22 balls' shadow took 1.3 ms of the GPU process's CPU
+ * a frame; its outline on the floor, a few pixels across, stays round.
+ */
+const CASTER_SPHERE_WIDTH_SEGMENTS = 8;
+const CASTER_SPHERE_HEIGHT_SEGMENTS = 4;
 
 const Y = new THREE.Vector3(0, 1, 0);
 
-/** A shape's geometry in its body's frame. */
-function shapeGeometry(shape: SegmentShape): THREE.BufferGeometry {
+/** A shape's geometry in its body's frame; `caster`: for a shadow only (coarser balls). */
+function shapeGeometry(shape: SegmentShape, caster: boolean): THREE.BufferGeometry {
   switch (shape.kind) {
     case 'capsule': {
       const from = new THREE.Vector3(...shape.from);
@@ -51,8 +58,8 @@ function shapeGeometry(shape: SegmentShape): THREE.BufferGeometry {
     case 'ball':
       return new THREE.SphereGeometry(
         shape.radius * CAPSULE_SCALE,
-        SPHERE_WIDTH_SEGMENTS,
-        SPHERE_HEIGHT_SEGMENTS,
+        caster ? CASTER_SPHERE_WIDTH_SEGMENTS : SPHERE_WIDTH_SEGMENTS,
+        caster ? CASTER_SPHERE_HEIGHT_SEGMENTS : SPHERE_HEIGHT_SEGMENTS,
       ).translate(...shape.center);
   }
 }
@@ -66,10 +73,11 @@ export interface BodyGeometry {
   readonly first: Uint32Array;
 }
 
-export function capsuleGeometry(layout: SimLayout): BodyGeometry {
+/** The layout's shapes as drawn; `caster`: as a shadow caster that is not drawn itself (coarser balls). */
+export function capsuleGeometry(layout: SimLayout, caster = false): BodyGeometry {
   const parts: { body: number; geometry: THREE.BufferGeometry }[] = [];
   layout.bodies.forEach((body, b) => {
-    for (const shape of body.shapes) parts.push({ body: b, geometry: shapeGeometry(shape) });
+    for (const shape of body.shapes) parts.push({ body: b, geometry: shapeGeometry(shape, caster) });
   });
   const vertices = parts.reduce((n, p) => n + p.geometry.getAttribute('position').count, 0);
   const indices = parts.reduce((n, p) => n + (p.geometry.getIndex()?.count ?? 0), 0);

@@ -16,7 +16,7 @@ import type { BoneAsset } from '../../model/mesh/boneAsset.ts';
 import type { ColourScale } from '../colour.ts';
 import type { CameraState } from '../urlState.ts';
 import { BalanceMarkers } from './balanceMarkers.ts';
-import { BodyMeshes } from './bodies.ts';
+import { BodyMeshes, capsuleGeometry } from './bodies.ts';
 import { boneGeometryOf, bonesFit } from './bones.ts';
 import { framingDistance } from './framing.ts';
 import { MUSCLE_WIDTH, MuscleLines } from './muscleLines.ts';
@@ -402,7 +402,7 @@ export class SceneView {
     this.caster?.dispose();
     this.caster = null;
     if (bones) {
-      this.caster = new BodyMeshes(layout, this.lights, this.shadow);
+      this.caster = new BodyMeshes(layout, this.lights, this.shadow, false, capsuleGeometry(layout, true));
       this.caster.mesh.visible = false;
       const material = bodies.mesh.material as THREE.Material;
       material.polygonOffset = true;

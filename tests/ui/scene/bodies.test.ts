@@ -85,3 +85,22 @@ describe('bones in one mesh', () => {
     expect(maxR).toBeGreaterThan(0.01);
   });
 });
+
+describe('shadow casters', () => {
+  it('cut balls 8 x 4 (48 triangles, 100 drawn), the other shapes as drawn, every vertex on its surface', () => {
+    const ball: SimLayout = {
+      ...layout,
+      bodies: [{ name: 'b', shapes: [{ kind: 'ball', center: [0, 0.1, 0], radius: 0.08 }] }],
+    };
+    expect(capsuleGeometry(ball).index.length / 3).toBe(100);
+    const caster = capsuleGeometry(ball, true);
+    expect(caster.index.length / 3).toBe(48);
+    const p = caster.positions;
+    // Drawn at 0.45 of the contact radius.
+    for (let k = 0; k < p.length; k += 3)
+      expect(Math.hypot(p[k]!, p[k + 1]! - 0.1, p[k + 2]!)).toBeCloseTo(0.45 * 0.08, 6);
+    expect(capsuleGeometry(layout, true).index.length - capsuleGeometry(layout).index.length).toBe(
+      3 * (48 - 100),
+    );
+  });
+});
