@@ -16,9 +16,12 @@ const HALO_WIDTH = 9;
  * Shortest segment drawn (m): a wrapped path's surface points (every 2 mm over a wrap) are drawn as chords of at
  * least this length, its last point kept. On a 2 cm cylinder a 1 cm chord lies within 0.63 mm of the arc, under a
  * pixel until the camera comes within a body's width; the segments a frame of Rajagopal's model drew went from 560
- * to 272. Paths between via points (gait2392's) have no points this close.
+ * to 278-280. A point is left out only where the path runs on nearly straight through it (CORNER): a via point
+ * within 1 cm of the one before still turns the line.
  */
 const MIN_SEGMENT = 0.01;
+/** A point left out lies within this (m) of the line from the last point drawn to the next point. */
+const CORNER = 0.001;
 const SELECTED_HALO = 0xffffff;
 const HOVER_HALO = 0xffd54a;
 
@@ -84,12 +87,21 @@ export class MuscleLines {
       let from = 3 * first;
       for (let k = 1; k < count; k++) {
         const to = 3 * (first + k);
-        // An interior point nearer than MIN_SEGMENT to the last one drawn is left out.
+        // An interior point nearer than MIN_SEGMENT to the last one drawn, on the way to the next, is left out.
         if (k + 1 < count) {
           const dx = points[to]! - points[from]!;
           const dy = points[to + 1]! - points[from + 1]!;
           const dz = points[to + 2]! - points[from + 2]!;
-          if (dx * dx + dy * dy + dz * dz < MIN_SEGMENT * MIN_SEGMENT) continue;
+          if (dx * dx + dy * dy + dz * dz < MIN_SEGMENT * MIN_SEGMENT) {
+            const ex = points[to + 3]! - points[from]!;
+            const ey = points[to + 4]! - points[from + 1]!;
+            const ez = points[to + 5]! - points[from + 2]!;
+            // |d x e| / |e|: the point's distance from the line to the next point.
+            const cx = dy * ez - dz * ey;
+            const cy = dz * ex - dx * ez;
+            const cz = dx * ey - dy * ex;
+            if (cx * cx + cy * cy + cz * cz < CORNER * CORNER * (ex * ex + ey * ey + ez * ez)) continue;
+          }
         }
         this.main.set(n, points, from, to);
         this.main.setColour(n, r, g, b);

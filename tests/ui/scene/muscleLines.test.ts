@@ -99,4 +99,16 @@ describe('muscle lines over a wrap', () => {
     }
     lines.dispose();
   });
+
+  it('keep a via point within 1 cm of the one before where the path turns there', () => {
+    // Two points 5 mm apart, the path turning 90 degrees at the second.
+    const turn: SimLayout = { ...layout, muscles: ['t'], pointFirst: [0], pointCapacity: [4] };
+    const q = Float32Array.of(0, 0, 0, 0, -0.1, 0, 0.005, -0.1, 0, 0.005, -0.2, 0);
+    const m = new Float32Array(MUSCLE_STRIDE);
+    m[M_POINT_COUNT] = 4;
+    const lines = new MuscleLines(turn, 1, false);
+    lines.update(q, m);
+    expect(lines.segments).toBe(3);
+    lines.dispose();
+  });
 });
