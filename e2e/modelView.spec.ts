@@ -124,23 +124,27 @@ test("arm26's strip plots its shoulder and elbow, the chooser changes it, the ca
     .poll(async () => Number(await muscleChart.locator('.uplot').getAttribute('data-force')))
     .toBeGreaterThanOrEqual(0);
   const muscleOver = (await muscleChart.locator('.u-over').boundingBox())!;
-  // The legend follows the pointer once the strip has samples there: moved until it shows them.
-  let jiggle = 0;
+  // The legend follows the pointer where the strip has samples: moved across it until it shows them (under load
+  // the run's samples may not reach far along the time axis yet).
+  let at = 0;
   await expect
-    .poll(async () => {
-      jiggle = 1 - jiggle;
-      await page.mouse.move(
-        muscleOver.x + muscleOver.width * 0.8 + jiggle,
-        muscleOver.y + muscleOver.height / 2,
-      );
-      // L/Lopt and force, read together (a redraw between two reads may clear them).
-      return muscleChart.locator('.u-series .u-value').evaluateAll((cells) =>
-        cells
-          .slice(2)
-          .map((c) => c.textContent)
-          .join(' | '),
-      );
-    })
+    .poll(
+      async () => {
+        at = (at + 1) % 4;
+        await page.mouse.move(
+          muscleOver.x + muscleOver.width * (0.15 + 0.2 * at),
+          muscleOver.y + muscleOver.height / 2,
+        );
+        // L/Lopt and force, read together (a redraw between two reads may clear them).
+        return muscleChart.locator('.u-series .u-value').evaluateAll((cells) =>
+          cells
+            .slice(2)
+            .map((c) => c.textContent)
+            .join(' | '),
+        );
+      },
+      { timeout: 30_000 },
+    )
     .toMatch(/^\d\.\d{3} \| \d+ N$/);
 
   // The user zooms out: a restart of the model keeps that camera (it is not framed again).
