@@ -5,6 +5,15 @@ import { SimHost } from '../../src/host/workerHost.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
 
+/** The default run's config (SimConfig: the app's defaults), for the worker-host tests. */
+export const CONFIG = {
+  pelvis: 'fixed',
+  preset: 'seed',
+  activationDynamics: true,
+  muscleModel: 'thelen',
+  feet: 'hinge',
+} as const;
+
 export function testHost() {
   const sent: FromWorker[] = [];
   /** The wall clock (s), moved by hand. */

@@ -5,7 +5,7 @@ import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { runCli } from '../../src/host/cli/cli.ts';
 import type { FromWorker, ToWorker } from '../../src/host/protocol.ts';
-import { testHost } from '../helpers/host.ts';
+import { CONFIG, testHost } from '../helpers/host.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
 const ARM26_PATH = fileURLToPath(new URL('../../e2e/fixtures/arm26/arm26.osim', import.meta.url));
@@ -34,13 +34,7 @@ async function cliRun(
   return JSON.parse(out.join('')) as { columns: string[]; rows: number[][] };
 }
 const model = loadRepoModel();
-const config = {
-  pelvis: 'fixed',
-  preset: 'seed',
-  activationDynamics: true,
-  muscleModel: 'thelen',
-  feet: 'hinge',
-} as const;
+const config = CONFIG;
 
 function harness() {
   const { host, sent, clock, of } = testHost();

@@ -16,7 +16,7 @@ import { MAX_CATCH_UP } from '../../src/host/workerHost.ts';
 import { mapMotion, valueAt } from '../../src/model/motion/mapping.ts';
 import { readMotion } from '../../src/model/motion/read.ts';
 import { buildRagdollSpec } from '../../src/model/ragdoll/spec.ts';
-import { testHost } from '../helpers/host.ts';
+import { CONFIG, testHost } from '../helpers/host.ts';
 import { loadRepoMillardModel, loadRepoModel } from '../helpers/model.ts';
 
 const model = loadRepoModel();
@@ -24,13 +24,7 @@ const millard = loadRepoMillardModel();
 const WALK_FILE = fileURLToPath(new URL('../../public/motion/subject01_walk1_ik.mot', import.meta.url));
 const WALK = readFileSync(WALK_FILE, 'utf8');
 const walk = readMotion(WALK, { fileName: 'subject01_walk1_ik.mot' });
-const config = {
-  pelvis: 'fixed',
-  preset: 'seed',
-  activationDynamics: true,
-  muscleModel: 'thelen',
-  feet: 'hinge',
-} as const;
+const config = CONFIG;
 const run: RunSpec = { config, excitations: { vas_int_r: 0.5 }, stopAt: null };
 const DEG = Math.PI / 180;
 

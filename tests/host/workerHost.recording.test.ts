@@ -9,17 +9,11 @@ import {
   transferablesOf,
 } from '../../src/host/protocol.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
-import { testHost } from '../helpers/host.ts';
+import { CONFIG, testHost } from '../helpers/host.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
 const model = loadRepoModel();
-const config = {
-  pelvis: 'fixed',
-  preset: 'seed',
-  activationDynamics: true,
-  muscleModel: 'thelen',
-  feet: 'hinge',
-} as const;
+const config = CONFIG;
 const run: RunSpec = { config, excitations: { semimem_r: 0.5, bifemsh_r: 0.5 }, stopAt: null };
 
 function harness() {

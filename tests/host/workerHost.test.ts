@@ -25,18 +25,12 @@ import {
 import { FRAME_POOL, MAX_CATCH_UP, SimHost } from '../../src/host/workerHost.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
 import { cliJson } from '../helpers/cli.ts';
-import { testHost } from '../helpers/host.ts';
+import { CONFIG, testHost } from '../helpers/host.ts';
 import { loadRepoMillardModel, loadRepoModel } from '../helpers/model.ts';
 
 const model = loadRepoModel();
 const millard = loadRepoMillardModel();
-const config = {
-  pelvis: 'fixed',
-  preset: 'seed',
-  activationDynamics: true,
-  muscleModel: 'thelen',
-  feet: 'hinge',
-} as const;
+const config = CONFIG;
 
 /** A host with a hand-driven wall clock and every message it posted. */
 function harness() {
