@@ -20,10 +20,14 @@ export async function open(page: Page, hash: string): Promise<void> {
   await expect(page.locator('body[data-first-frame="true"]')).toBeAttached();
 }
 
+/**
+ * A readout's value (its data-value), waiting for the readout to have one: a loaded model's readouts are built
+ * when its layout arrives, which may come after the first frame.
+ */
 export async function value(page: Page, selector: string): Promise<number> {
-  const v = await page.locator(selector).getAttribute('data-value');
-  if (v === null) throw new Error(`${selector} has no data-value`);
-  return Number(v);
+  const cell = page.locator(selector);
+  await expect(cell, `${selector} has no data-value`).toHaveAttribute('data-value', /./);
+  return Number(await cell.getAttribute('data-value'));
 }
 
 export const coordinate = (page: Page, name: string) => value(page, `[data-coordinate="${name}"]`);
