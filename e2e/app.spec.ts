@@ -233,8 +233,18 @@ test("switching the muscle model changes the selected muscle's force and keeps t
     expect(step).toBe(250);
     return Number(force);
   };
+  /**
+   * Restarts the link's run once it has paused at 250 and waits for the new run's first steps: a restart clicked
+   * while the old run still went on could land after its step 250 had been read.
+   */
+  const restart = async () => {
+    const step = async () => Number(await page.getByTestId('sim-step').getAttribute('data-value'));
+    await expect.poll(step, { timeout: 30_000 }).toBe(250);
+    await page.getByText('Restart (t = 0)', { exact: true }).click();
+    await expect.poll(step, { timeout: 30_000 }).toBeLessThan(250);
+  };
   // The plots take the muscle's values from the frames that follow: replay the link's 250 steps.
-  await page.getByText('Restart (t = 0)', { exact: true }).click();
+  await restart();
   const thelen = await forceAt250('thelen');
   expect(thelen).toBeGreaterThan(10);
   const forces: Record<string, number> = { thelen };
@@ -254,7 +264,7 @@ test("switching the muscle model changes the selected muscle's force and keeps t
   await expect(page.locator('[data-role="muscle-model"] select')).toHaveValue('degroote');
   await page.locator('.lil-controller.lil-string input').fill('vas_int_r');
   await page.locator('[data-muscle="vas_int_r"] .lil-name').click();
-  await page.getByText('Restart (t = 0)', { exact: true }).click();
+  await restart();
   expect(await forceAt250('degroote')).toBe(forces.degroote);
   // A bad value is dropped with a visible warning, Thelen runs.
   await open(page, `${hash}&muscle=hill`);
