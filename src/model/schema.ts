@@ -84,9 +84,18 @@ export const FrameSchema = v.object({
 });
 export type Frame = v.InferOutput<typeof FrameSchema>;
 
+/** A SpatialTransform's six axes in OpenSim's order: the three rotations, then the three translations. */
+export const AXIS_NAMES = [
+  'rotation1',
+  'rotation2',
+  'rotation3',
+  'translation1',
+  'translation2',
+  'translation3',
+] as const;
+
 export const TransformAxisSchema = v.object({
-  /** rotation1..3, translation1..3 */
-  name: v.picklist(['rotation1', 'rotation2', 'rotation3', 'translation1', 'translation2', 'translation3']),
+  name: v.picklist(AXIS_NAMES),
   axis: Vec3Schema,
   /** Coordinates the function takes (none for a constant axis; gait2392 never has more than one). */
   coordinates: v.array(name),

@@ -1,18 +1,10 @@
 // Synthetic models for the model-simulation tests: a CustomJoint's six axes (each held at 0 unless it is given a
 // coordinate and a function) and a model's boilerplate around its bodies, joints and coordinates.
-import type { Joint, Model, OsimFunction } from '../../src/model/schema.ts';
+import { AXIS_NAMES, type Joint, type Model, type OsimFunction } from '../../src/model/schema.ts';
 
 /** Standard gravity, m/s^2 (the models' gravity: OpenSim's default). */
 export const G = 9.80665;
 
-const AXIS_NAMES = [
-  'rotation1',
-  'rotation2',
-  'rotation3',
-  'translation1',
-  'translation2',
-  'translation3',
-] as const;
 const UNIT_AXES: [number, number, number][] = [
   [1, 0, 0],
   [0, 1, 0],

@@ -25,6 +25,7 @@ import type { Vec3 } from '../math/vec3.ts';
 import { addScaled, fromTuple, normalize, vec3, ZERO } from '../math/vec3.ts';
 import {
   type AnyJoint,
+  AXIS_NAMES,
   isConstantFunction,
   isCustomJoint,
   type Joint,
@@ -133,14 +134,6 @@ const MOBILIZER_AXES: Readonly<Record<MobilizerJoint['type'], readonly [Vec3Tupl
   ],
 };
 type Vec3Tuple = [number, number, number];
-const AXIS_NAMES = [
-  'rotation1',
-  'rotation2',
-  'rotation3',
-  'translation1',
-  'translation2',
-  'translation3',
-] as const;
 
 function asSpatialTransform(joint: MobilizerJoint): Joint {
   return {

@@ -5,6 +5,7 @@ import { compose, fromFrame, IDENTITY_TRANSFORM } from '../math/transform.ts';
 import {
   type AnyJoint,
   type AnyModel,
+  AXIS_NAMES,
   type Body,
   type Coordinate,
   type Frame,
@@ -37,15 +38,6 @@ import {
 } from './xml.ts';
 
 export { OsimError } from './xml.ts';
-
-const AXIS_NAMES = [
-  'rotation1',
-  'rotation2',
-  'rotation3',
-  'translation1',
-  'translation2',
-  'translation3',
-] as const;
 
 /**
  * Parses an OpenSim model file (4.x as it is; 2.x and 3.x brought to 4.6's shape first, upgrade.ts); `sourceFile`
