@@ -85,8 +85,8 @@ export interface ModelSimulationOptions {
    * Warm-start the wrap cylinders' tangency refinement from the step before (default true; wrappedPath.ts
    * warmStart): along a run the tangent points stay within OpenSim's 0.1 deg of tangency but are not its
    * doubles (measured on subject_walk_scaled's 42 wrapped paths: over 200 steps of a run, scripts/bench-wrap.ts
-   * --run, lengths within 6.8e-6 m of OpenSim's cold start and unit forces within 2.5e-3; over a walk-like swing,
-   * wrappedPath.warmStart.test.ts, 1.2e-4 m and 3.5e-3), for about a third of the wrapping's cost.
+   * --run, lengths within 7.5e-6 m of OpenSim's cold start and unit forces within 2.8e-3; over a walk-like swing,
+   * wrappedPath.warmStart.test.ts, 1.1e-4 m and 3.5e-3), for about a third of the wrapping's cost.
    */
   readonly warmStart?: boolean;
   /** Limit clamped coordinates to their ranges (default true; OpenSim's forward dynamics does not: description.ts). */

@@ -74,8 +74,8 @@ const cylEnd = v3();
  * axial positions where the last compute's refinement left r1 and r2 (its last pass's), the start of this one's
  * (OpenSim starts from the apex plane's estimate each time). The refinement stops at the first pair within 0.1
  * deg of tangency, so a warm start ends at another pair within it: not OpenSim's doubles, the same tolerance.
- * The caller sets `segment` before each wrap (which two path entries the segment joins) and calls `turn` as a
- * compute begins.
+ * The caller sets `segment` before each wrap (which two path entries the segment joins, and in which pass) and
+ * calls `turn` as a compute begins.
  */
 export class CylinderWarmStart {
   segment = 0;
@@ -124,8 +124,11 @@ export class CylinderWarmStart {
     this.z[2 * k + 1] = r2z;
   }
 }
-/** Segments remembered per wrap for the warm start (a wrap's passes try one or two segments each). */
-const WARM_SLOTS = 4;
+/**
+ * Segments remembered per wrap for the warm start: a wrap's passes (up to 8, wrappedPath.ts) try one or two
+ * segments each, keyed by segment and pass.
+ */
+const WARM_SLOTS = 16;
 
 /** The cylinder's parameters as wrapLine reads them. */
 export interface CylinderShape {

@@ -253,10 +253,10 @@ const gb = v3();
 
 export interface WrappedPathOptions {
   /**
-   * Start each cylinder's tangency refinement (paths of several wraps) where it ended for the same segment at the
-   * last compute, instead of at OpenSim's estimate: far fewer refinement steps along a trajectory, and tangent
-   * points within the same 0.1 deg of tangency but not OpenSim's doubles (cylinder.ts CylinderWarmStart). Off
-   * by default.
+   * Start each cylinder's tangency refinement (paths of several wraps) where it ended for the same segment in the
+   * same pass at the last compute, instead of at OpenSim's estimate: far fewer refinement steps along a
+   * trajectory, and tangent points within the same 0.1 deg of tangency but not OpenSim's doubles (cylinder.ts
+   * CylinderWarmStart). Off by default.
    */
   readonly warmStart?: boolean;
 }
@@ -272,6 +272,8 @@ export class WrappedPath {
   length = 0;
   /** The last wrap pass's length while nothing has changed the path since (NaN otherwise). */
   private passLength = Number.NaN;
+  /** The wrap pass under way (applyWrapObjects), for the warm start's keys. */
+  private pass = 0;
   private readonly order: Int32Array;
   private readonly results: Int32Array;
   private readonly wr = new WrapResult();
@@ -492,6 +494,7 @@ export class WrappedPath {
     let lastLength = Number.POSITIVE_INFINITY;
     const wr = this.wr;
     for (let kk = 0; kk < maxPasses; kk++) {
+      this.pass = kk;
       this.passLength = Number.NaN;
       for (let i = 0; i < count; i++) {
         results[i] = NO_WRAP;
@@ -589,7 +592,11 @@ export class WrappedPath {
       case KIND_CYLINDER:
         // headless OpenSim draws no path, so a single wrap's helix is one chord, unrefined; the refined helix of
         // several wraps is kept for drawing rather than as OpenSim's 2 mm surface points
-        if (ws.warm !== null) ws.warm.segment = segmentKey(this.current[pt1]!, this.current[pt2]!);
+        // keyed by the pass too: a path's passes wrap the same segment over different geometry (the other
+        // wraps' tangent points in the path or not), and each pass starts best where the same pass ended
+        if (ws.warm !== null) {
+          ws.warm.segment = segmentKey(this.current[pt1]!, this.current[pt2]!) + SEGMENT_KEYS * this.pass;
+        }
         action = wrapCylinder(ws, la, lb, wr, !wr.singleWrap, false, ws.warm).action;
         break;
       case KIND_SPHERE:
@@ -776,6 +783,8 @@ const vb = v3();
 function segmentKey(e1: number, e2: number): number {
   return 4096 * (e1 + 2048) + (e2 + 2048);
 }
+/** segmentKey's count of keys. */
+const SEGMENT_KEYS = 4096 * 4096;
 
 function distance(a: V3, b: V3): number {
   const x = a[0]! - b[0]!;

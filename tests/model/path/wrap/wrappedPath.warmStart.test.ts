@@ -2,7 +2,7 @@
 // start, which tests/opensim/wrap.test.ts matches to 6e-15: Rajagopal 2016 (Moco's subject_walk_scaled) swung
 // through a step-like motion of both legs in 2 ms steps, every wrapping muscle compiled twice. The first pose
 // has nothing to start from, so it is the cold start's; afterwards the lengths and the unit-tension forces stay
-// within the refinement's tolerance of the cold start's (measured worst: 1.19e-4 m, unit force components
+// within the refinement's tolerance of the cold start's (measured worst: 1.11e-4 m, unit force components
 // 3.5e-3), the same wraps engaged.
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
