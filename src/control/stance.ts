@@ -23,6 +23,8 @@
 // the foot as it rolls or slides.
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
 import { hypot2 } from '../model/math/libm.ts';
+import { transformPoint } from '../model/math/transform.ts';
+import type { Vec3 } from '../model/math/vec3.ts';
 import { soleOf } from '../model/ragdoll/colliders.ts';
 import { posesAt, type RagdollSpec } from '../model/ragdoll/spec.ts';
 import type { Model } from '../model/schema.ts';
@@ -70,6 +72,9 @@ interface Foot {
   readonly ankle: number;
   /** Its subtalar coordinate (statics order), -1 where the ragdoll has none. */
   readonly subtalar: number;
+  /** The ankle's centre: the shank body (spec index) and the point in its frame (the ankle joint's parent frame). */
+  readonly shank: number;
+  readonly ankleCentre: Vec3;
   /**
    * Where the subtalar axis's vertical plane crosses the sole, in the foot frame: z = z0 + slope x (null without
    * a subtalar joint). Over one foot the COM is held in that plane, where the body's weight asks no subtalar
@@ -98,6 +103,8 @@ export type Support = 'both' | 'right' | 'left';
 
 /** m: a target pose whose soles differ in height by more than this lifts the higher foot. */
 const LIFT_HEIGHT = 0.02;
+/** The plant's first coordinates: the pelvis's three rotations (tilt, list, rotation), then its translations. */
+const PELVIS_ROTATIONS = 3;
 /** m and m/s: the COM is over the support foot (a lift may start) within these of its reference. */
 const OVER_SUPPORT = 0.015;
 const OVER_SUPPORT_SPEED = 0.05;
@@ -160,6 +167,8 @@ export class Stance {
       );
       const ankle = statics.coordinates.indexOf(`ankle_angle_${side}`);
       const subtalar = statics.coordinates.indexOf(`subtalar_angle_${side}`);
+      const ankleJoint = spec.joints.find((j) => j.coordinates.includes(`ankle_angle_${side}`));
+      if (!ankleJoint) throw new Error(`stance: the ragdoll has no ankle_angle_${side}`);
       return {
         axisPlane: subtalarPlane(spec, body),
         body,
@@ -172,6 +181,8 @@ export class Stance {
         leg,
         ankle,
         subtalar,
+        shank: ankleJoint.parent,
+        ankleCentre: ankleJoint.parentFrame.translation,
       };
     });
     this.velocities = new Float64Array(VELOCITY_STRIDE * spec.bodies.length);
@@ -225,30 +236,23 @@ export class Stance {
 
   /**
    * Which feet the targets stand on (statics updated): the body posed at the targets (the rest where it is, the
-   * pelvis level) lifts a foot whose sole ends more than LIFT_HEIGHT above the other's; the other is the support.
+   * pelvis turned as it is, at the origin) lifts a foot whose ankle centre ends more than LIFT_HEIGHT above the
+   * other's; the other is the support. Ankle centres, not soles: how a sole pitches is the ankle's, which a
+   * supporting foot leaves to the ground; and with one foot ahead of the other the pelvis's tilt moves one
+   * above the other (a level pelvis would lift a foot the targets keep down).
    * A change of support moves the COM reference over it; a lifted foot's targets wait until the COM is there.
    */
   plan(targets: ArrayLike<number>, targetSet: ArrayLike<number>): void {
     const st = this.statics;
     const q: Record<string, number> = {};
     this.plant.coordinateNames.forEach((c, i) => {
-      q[c] = i < 6 ? 0 : st.simQ[i]!;
+      q[c] = i >= PELVIS_ROTATIONS && i < 6 ? 0 : st.simQ[i]!;
     });
     st.coordinates.forEach((c, k) => {
       if (targetSet[k] === 1) q[c] = targets[k]!;
     });
     const poses = posesAt(this.model, this.plant.spec, q);
-    const low = this.feet.map((foot) => {
-      const t = poses[foot.body]!;
-      let y = Number.POSITIVE_INFINITY;
-      for (const x of [foot.x0, foot.x1]) {
-        for (const z of [foot.zc - foot.halfWidth, foot.zc + foot.halfWidth]) {
-          const r = t.rotation;
-          y = Math.min(y, t.translation.y + r[3] * x + r[4] * foot.y + r[5] * z);
-        }
-      }
-      return y;
-    });
+    const low = this.feet.map((foot) => transformPoint(poses[foot.shank]!, foot.ankleCentre).y);
     const support: Support =
       low[0]! - low[1]! > LIFT_HEIGHT ? 'left' : low[1]! - low[0]! > LIFT_HEIGHT ? 'right' : 'both';
     if (support !== this.support) {
