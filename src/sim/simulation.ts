@@ -16,7 +16,7 @@ import { JointTorques } from '../model/ragdoll/jointTorques.ts';
 import { kneeAnchors, splineChildOrigin } from '../model/ragdoll/knee.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import { buildRagdollSpec, posesAt, type RagdollSpec, ragdollCoordinates } from '../model/ragdoll/spec.ts';
-import { standingPose } from '../model/ragdoll/standing.ts';
+import { splitStance, standingPose } from '../model/ragdoll/standing.ts';
 import type { Model } from '../model/schema.ts';
 import { BodyIO } from './bodyIO.ts';
 import { stateHash } from './hash.ts';
@@ -87,6 +87,12 @@ export interface SimulationOptions {
    * pose sets pelvis_tilt or an ankle.
    */
   readonly initialPose?: Readonly<Record<string, number>>;
+  /**
+   * With the pelvis free, the right foot starts this far ahead of the left (m, heel to heel along x; negative: the
+   * left ahead; within MAX_STRIDE): src/model/ragdoll/standing.ts splitStance, over the given pose. Default 0
+   * (side by side, standingPose).
+   */
+  readonly stride?: number;
   /** Apply muscle forces to the bodies (default true; false leaves a passive ragdoll, for diagnostics). */
   readonly muscleForces?: boolean;
   /** Initial excitations by muscle name (others 0); activations start equal to them, fibers at equilibrium. */
@@ -201,8 +207,13 @@ export class Simulation {
     this.spec = buildRagdollSpec(model, { totalMass: values.totalMass, subtalar: options.subtalar ?? false });
     const given = options.initialPose ?? {};
     const leaned = ['pelvis_tilt', 'ankle_angle_r', 'ankle_angle_l'].some((c) => c in given);
+    const stride = options.stride ?? 0;
     this.initialPose =
-      this.pelvis === 'free' && !leaned ? standingPose(model, this.spec, undefined, given) : given;
+      this.pelvis === 'free' && stride !== 0
+        ? { ...given, ...splitStance(model, this.spec, stride) }
+        : this.pelvis === 'free' && !leaned
+          ? standingPose(model, this.spec, undefined, given)
+          : given;
     this.bodyNames = this.spec.bodies.map((b) => b.name);
     const coordinates = ragdollCoordinates(model, this.spec);
     const pelvisFixed = (options.pelvis ?? 'fixed') === 'fixed';

@@ -2,6 +2,8 @@
 // rather than behind the ankles (where gait2392's default pose puts it). The pelvis tilts forward by the lean and
 // each ankle takes what keeps its sole flat (gait2392's pelvis tilt, hip flexion, knee and ankle angles turn about
 // nearly parallel axes: the sole's pitch is their sum); nothing else moves.
+import { atan2 } from '../math/libm.ts';
+import { solveSquare } from '../multibody/coordinates.ts';
 import type { Model } from '../schema.ts';
 import { soleOf } from './colliders.ts';
 import { posesAt, type RagdollSpec } from './spec.ts';
@@ -61,4 +63,176 @@ export function standingPose(
     fb = offset(b);
   }
   return pose(b);
+}
+
+/** m: the longest stride a split stance is built for (legs about 0.9 m long: thighs 16 deg off vertical). */
+export const MAX_STRIDE = 0.5;
+
+/** Where the soles stand at a pose: per foot (right, left) the heel's x and y in ground and the sole's pitch. */
+interface SolePlace {
+  heelX: number;
+  heelY: number;
+  toeX: number;
+  pitch: number;
+}
+
+function solesAt(model: Model, spec: RagdollSpec, q: Readonly<Record<string, number>>): SolePlace[] {
+  const poses = posesAt(model, spec, q);
+  return (['r', 'l'] as const).map((side) => {
+    const s = soleOf(spec, side);
+    const t = poses[s.body]!;
+    const r = t.rotation;
+    const heelX = t.translation.x + r[0] * s.heel + r[1] * s.y + r[2] * s.z;
+    const heelY = t.translation.y + r[3] * s.heel + r[4] * s.y + r[5] * s.z;
+    const toeX = t.translation.x + r[0] * s.toe + r[1] * s.y + r[2] * s.z;
+    const toeY = t.translation.y + r[3] * s.toe + r[4] * s.y + r[5] * s.z;
+    return { heelX, heelY, toeX, pitch: atan2(toeY - heelY, toeX - heelX) };
+  });
+}
+
+function comX(model: Model, spec: RagdollSpec, q: Readonly<Record<string, number>>): number {
+  const poses = posesAt(model, spec, q);
+  let m = 0;
+  let x = 0;
+  spec.bodies.forEach((b, i) => {
+    const t = poses[i]!;
+    const c = b.mass.com;
+    const r = t.rotation;
+    m += b.mass.mass;
+    x += b.mass.mass * (t.translation.x + r[0] * c.x + r[1] * c.y + r[2] * c.z);
+  });
+  return x / m;
+}
+
+/** The point between the soles the COM stands over: `along` of each from heel to toe, halfway between them. */
+function between(soles: readonly SolePlace[], along: number): number {
+  return 0.5 * soles.reduce((x, s) => x + s.heelX + along * (s.toeX - s.heelX), 0);
+}
+
+/**
+ * Newton's method on `unknowns` (coordinate names, rad) until every residual is below 1e-11 (m, rad), the Jacobian
+ * by forward differences, steps limited to 0.1 rad; throws `failure` when it does not get there.
+ */
+function solvePose(
+  start: Record<string, number>,
+  unknowns: readonly string[],
+  residuals: (q: Readonly<Record<string, number>>) => number[],
+  failure: string,
+): Record<string, number> {
+  const q = { ...start };
+  const n = unknowns.length;
+  const h = 1e-7;
+  for (let iteration = 0; iteration < 40; iteration++) {
+    const r = residuals(q);
+    if (r.every((v) => Math.abs(v) < 1e-11)) return q;
+    const a = new Float64Array(n * n);
+    unknowns.forEach((u, j) => {
+      const moved = residuals({ ...q, [u]: q[u]! + h });
+      for (let i = 0; i < n; i++) a[i * n + j] = (moved[i]! - r[i]!) / h;
+    });
+    const dx = solveSquare(
+      a,
+      Float64Array.from(r, (v) => -v),
+      n,
+    );
+    let big = 0;
+    for (const d of dx) big = Math.max(big, Math.abs(d));
+    const f = big > 0.1 ? 0.1 / big : 1;
+    unknowns.forEach((u, j) => {
+      q[u] = q[u]! + f * dx[j]!;
+    });
+  }
+  throw new Error(failure);
+}
+
+/**
+ * Standing with the right foot `stride` m ahead of the left (heel to heel along x; negative: the left ahead), soles
+ * flat and level, the pelvis tilted as in standingPose, the COM over `along` of the soles between them: the hips
+ * and the ankles take the stride, the front knee bends what brings the pelvis over that point (legs of one length
+ * would put it over the ankles' midpoint, behind it). stride 0 is standingPose.
+ */
+export function splitStance(
+  model: Model,
+  spec: RagdollSpec,
+  stride: number,
+  along = STANDING_COM_ALONG_FOOT,
+): Record<string, number> {
+  const standing = standingPose(model, spec, along);
+  if (stride === 0) return standing;
+  if (!(Math.abs(stride) <= MAX_STRIDE)) {
+    throw new Error(`stride ${stride} m: a split stance is built for strides within ${MAX_STRIDE} m`);
+  }
+  const lean = -standing.pelvis_tilt!;
+  const front = stride > 0 ? 'r' : 'l';
+  // The legs' first guess: each thigh half the stride's angle off vertical (legs about 0.9 m long).
+  const half = 0.5 * stride;
+  const guess: Record<string, number> = {
+    pelvis_tilt: -lean,
+    hip_flexion_r: lean + half,
+    hip_flexion_l: lean - half,
+    [`knee_angle_${front}`]: -0.05,
+  };
+  guess.ankle_angle_r = lean - guess.hip_flexion_r! - (guess.knee_angle_r ?? 0);
+  guess.ankle_angle_l = lean - guess.hip_flexion_l! - (guess.knee_angle_l ?? 0);
+  return solvePose(
+    guess,
+    ['hip_flexion_r', 'hip_flexion_l', `knee_angle_${front}`, 'ankle_angle_r', 'ankle_angle_l'],
+    (q) => {
+      const [r, l] = solesAt(model, spec, q);
+      return [
+        r!.heelY - l!.heelY,
+        r!.pitch,
+        l!.pitch,
+        r!.heelX - l!.heelX - stride,
+        comX(model, spec, q) - between([r!, l!], along),
+      ];
+    },
+    `stride ${stride} m: no split stance with flat soles found`,
+  );
+}
+
+/**
+ * A lunge from a split stance (`start`: splitStance's): the front knee bent to `frontKnee` (rad, OpenSim sign),
+ * the soles where they stood and flat, the pelvis tilted as it was and the COM over the same point. Returns the
+ * pose: the hips and the back knee are what the legs' closed loop asks, the ankles what keeps the soles flat.
+ */
+export function lungePose(
+  model: Model,
+  spec: RagdollSpec,
+  start: Readonly<Record<string, number>>,
+  frontKnee: number,
+  along = STANDING_COM_ALONG_FOOT,
+): Record<string, number> {
+  const placed = solesAt(model, spec, start);
+  const front = placed[0]!.heelX >= placed[1]!.heelX ? 'r' : 'l';
+  const back = front === 'r' ? 'l' : 'r';
+  const over = between(placed, along);
+  const ty = model.coordinates.find((c) => c.name === 'pelvis_ty')?.defaultValue ?? 0;
+  return solvePose(
+    // The back knee a little bent to begin with: straight, the leg's length has no derivative.
+    {
+      pelvis_tx: 0,
+      pelvis_ty: ty,
+      ...start,
+      [`knee_angle_${front}`]: frontKnee,
+      [`knee_angle_${back}`]: -0.1,
+    },
+    [
+      'pelvis_tx',
+      'pelvis_ty',
+      'hip_flexion_r',
+      'hip_flexion_l',
+      `knee_angle_${back}`,
+      'ankle_angle_r',
+      'ankle_angle_l',
+    ],
+    (q) => {
+      const soles = solesAt(model, spec, q);
+      return [
+        ...soles.flatMap((s, f) => [s.heelX - placed[f]!.heelX, s.heelY - placed[f]!.heelY, s.pitch]),
+        comX(model, spec, q) - over,
+      ];
+    },
+    `front knee ${frontKnee} rad: no lunge with the soles where they stand found`,
+  );
 }
