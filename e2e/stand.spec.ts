@@ -155,3 +155,61 @@ test('subtalar feet: a one-leg link pauses at its step with every readout the sa
   await expect(note).toContainText('holds from the standing start only');
   await expect(page).toHaveURL(/hip_flexion_l:0\.0873/);
 });
+
+test('"Lunge" standing starts from its stride and settles the knees within 5 deg (t = 2-3 s); "Squat" puts the feet side by side again', async ({
+  page,
+}) => {
+  const lunge = NAMED_POSES.find((p) => p.id === 'lunge')!;
+  await open(page, '#pelvis=free&preset=seed');
+  await page.locator('[data-folder="pose"] > .lil-title').click();
+  await page.locator(`[data-pose="${lunge.id}"] button`).click();
+  await expect(page).toHaveURL(/target=.*knee_angle_l:-0\.3345.*&pelvis=free&preset=seed&stride=0\.3$/);
+  await expect(page.locator('[data-role="stride"] input').first()).toHaveValue('0.3');
+  await expect(page.locator('[data-role="note"]')).toContainText('the right foot 0.3 m ahead of the left');
+  await track(page, ['knee_angle_r'], 2, 50_000);
+  const k = await track(page, ['knee_angle_r', 'knee_angle_l'], 3, 50_000);
+  for (const name of ['knee_angle_r', 'knee_angle_l']) {
+    const deg = (lunge.targets[name]! * 180) / Math.PI;
+    expect(k[name]!.min).toBeGreaterThan(deg - 5);
+    expect(k[name]!.max).toBeLessThan(deg + 5);
+  }
+  expect(await comHeight(page)).toBeGreaterThan(0.9);
+  // Squat stands side by side: the stride leaves the link and the slider.
+  await page.locator('[data-pose="squat"] button').click();
+  await expect(page).toHaveURL(/knee_angle_r:-1\.0472&pelvis=free&preset=seed$/);
+  await expect(page.locator('[data-role="stride"] input').first()).toHaveValue('0');
+  // The slider: a new run from t = 0 with the left foot ahead.
+  await page.locator('[data-role="stride"] input').first().fill('-0.2');
+  await page.locator('[data-role="stride"] input').first().press('Enter');
+  await expect(page).toHaveURL(/&stride=-0\.2$/);
+  expect(await comHeight(page)).toBeGreaterThan(0.9);
+});
+
+test('a lunge link (stride=0.3) pauses at its step with every readout the same double as `reach --stride 0.3`', async ({
+  page,
+}) => {
+  const lunge = NAMED_POSES.find((p) => p.id === 'lunge')!;
+  const steps = 400;
+  const target = Object.entries(lunge.targets)
+    .map(([name, q]) => `${name}:${q}`)
+    .join(',');
+  await open(page, `#target=${target}&pelvis=free&preset=seed&stride=0.3&steps=${steps}`);
+  await expect.poll(() => simStep(page), { timeout: 60_000 }).toBe(steps);
+  const duration = String(steps * (await physicsStep(page)));
+  const cli = JSON.parse(
+    simCli([
+      'reach',
+      '--target',
+      JSON.stringify(lunge.targets),
+      '--pelvis',
+      'free',
+      '--stride',
+      '0.3',
+      '--duration',
+      duration,
+      '--sample-dt',
+      duration,
+    ]),
+  ) as { columns: string[]; rows: number[][] };
+  await expectReadoutsEqual(page, cli);
+});

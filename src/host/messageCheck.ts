@@ -14,6 +14,7 @@ import {
   MAX_PUSH_DURATION,
   MAX_PUSH_FORCE,
   MAX_PUSHES,
+  MAX_STRIDE,
   MUSCLE_MODELS,
   PELVIS_MODES,
   PRESETS,
@@ -403,7 +404,12 @@ class Reader {
   }
 
   private config(at: string, value: unknown, known: Known): SimConfig {
-    const o = this.fields(at, value, ['pelvis', 'preset', 'activationDynamics', 'muscleModel', 'feet']);
+    const o = this.fields(
+      at,
+      value,
+      ['pelvis', 'preset', 'activationDynamics', 'muscleModel', 'feet'],
+      ['stride'],
+    );
     const muscleModel = this.choice(join(at, 'muscleModel'), own(o, 'muscleModel'), MUSCLE_MODELS);
     if (muscleModel === 'millard' && !known.millard) {
       this.fail(join(at, 'muscleModel'), '"millard" needs the Millard model, which init did not bring');
@@ -414,7 +420,17 @@ class Reader {
       activationDynamics: this.boolean(join(at, 'activationDynamics'), own(o, 'activationDynamics')),
       muscleModel,
       feet: this.choice(join(at, 'feet'), own(o, 'feet'), FEET),
+      ...(own(o, 'stride') === undefined
+        ? {}
+        : { stride: this.stride(join(at, 'stride'), own(o, 'stride')) }),
     };
+  }
+
+  private stride(at: string, value: unknown): number {
+    if (typeof value !== 'number' || !(Math.abs(value) <= MAX_STRIDE)) {
+      this.fail(at, `${show(value)} is not a stride in -${MAX_STRIDE}..${MAX_STRIDE} m`);
+    }
+    return value;
   }
 
   private run(at: string, value: unknown, known: Known): RunSpec {

@@ -23,6 +23,7 @@ export const PELVIS_MODES: readonly PelvisMode[] = ['fixed', 'free'];
  * SimulationOptions.subtalar), on which the COM can roll over one foot (single-leg stance).
  */
 export const FEET = ['hinge', 'subtalar'] as const;
+export { MAX_STRIDE } from '../model/ragdoll/standing.ts';
 export type Feet = (typeof FEET)[number];
 
 /** What decides the motion besides the excitations (changing it rebuilds the simulation at t = 0). */
@@ -37,16 +38,22 @@ export interface SimConfig {
   readonly muscleModel: MuscleModelName;
   /** The ragdoll's feet (FEET); subtalar_angle_r/l are coordinates of the run on 'subtalar' feet. */
   readonly feet: Feet;
+  /**
+   * With the pelvis free, how far the right foot starts ahead of the left (m, heel to heel; negative: the left
+   * ahead; within MAX_STRIDE): SimulationOptions.stride. Absent: 0, side by side.
+   */
+  readonly stride?: number;
 }
 
 /**
  * A layout's config: the run's, or a loaded model's, whose muscleModel is its muscles' one class, or 'mixed' when
  * they mix classes (each muscle runs as its own; ModelInfo.muscleClasses lists them, as the page's status line).
  */
-export interface LayoutConfig extends Omit<SimConfig, 'muscleModel' | 'feet'> {
+export interface LayoutConfig extends Omit<SimConfig, 'muscleModel' | 'feet' | 'stride'> {
   readonly muscleModel: MuscleModelName | 'mixed';
-  /** The ragdoll's feet; a loaded model has its own feet, so none. */
+  /** The ragdoll's feet and its stride; a loaded model has its own feet, so none. */
   readonly feet?: Feet;
+  readonly stride?: number;
 }
 
 /** Everything a run needs: config, excitations at t = 0, and where to stop (null: run on). */

@@ -457,6 +457,7 @@ export class SimHost {
       excitations: run.excitations,
       muscles: musclesFor(run.config.muscleModel, model, this.millardModel),
       subtalar: run.config.feet === 'subtalar',
+      stride: run.config.stride ?? 0,
     });
     this.sim = sim;
     this.run = run;

@@ -250,8 +250,10 @@ export class App {
           this.client.send({ type: 'speed', speed });
         },
         config: (config) => {
-          // A new run: its pushes were the old run's (and the pelvis may be fixed now).
-          this.state = { ...this.state, ...config, pushes: [] };
+          // A new run: its pushes were the old run's (and the pelvis may be fixed now, where no stride is).
+          const stride = config.pelvis === 'free' ? (config.stride ?? 0) : 0;
+          this.state = { ...this.state, ...config, stride, pushes: [] };
+          this.panel.setConfig(this.config());
           // A named pose's note follows the feet and the pelvis it now runs on.
           const named = namedPoseOf(this.state.targets);
           if (named) this.panel.setNote(poseNote(named, this.state.feet, this.state.pelvis));
@@ -287,7 +289,17 @@ export class App {
         pose: (p) => {
           // A named pose replays from t = 0, as measured (reach from the start pose) and as its link replays:
           // single-leg stance on subtalar feet holds only so (its note says it).
-          this.state = { ...this.state, targets: { ...p.targets }, excitations: {}, steps: null, pushes: [] };
+          // Standing, a named pose starts from its stride (feet side by side unless it names one).
+          const stride = this.state.pelvis === 'free' ? (p.stride ?? 0) : 0;
+          this.state = {
+            ...this.state,
+            targets: { ...p.targets },
+            excitations: {},
+            steps: null,
+            pushes: [],
+            stride,
+          };
+          this.panel.setConfig(this.config());
           this.showPose();
           this.panel.setExcitations({});
           this.panel.setNote(poseNote(p, this.state.feet, this.state.pelvis));

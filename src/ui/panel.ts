@@ -3,7 +3,15 @@
 // 0..1 slider with its number box per muscle, filed in folders by side and function. It only reports what
 // the user did (PanelActions); the app decides what follows.
 import GUI, { type Controller } from 'lil-gui';
-import { FEET, type Feet, MUSCLE_MODELS, PELVIS_MODES, PRESETS, type SimConfig } from '../host/protocol.ts';
+import {
+  FEET,
+  type Feet,
+  MAX_STRIDE,
+  MUSCLE_MODELS,
+  PELVIS_MODES,
+  PRESETS,
+  type SimConfig,
+} from '../host/protocol.ts';
 import type { PoseCoordinate } from '../model/ragdoll/poseCoordinates.ts';
 import type { Model } from '../model/schema.ts';
 import { type ColourScale, scaleGradient } from './colour.ts';
@@ -17,6 +25,8 @@ import { quantiseExcitation, quantiseTarget } from './urlState.ts';
 const SLIDER_STEP = 0.01;
 /** Target sliders' granularity, deg. */
 const TARGET_STEP_DEG = 0.5;
+/** m: the Stride slider's step. */
+const STRIDE_STEP = 0.05;
 
 /** The push size at start (N s: SCONE's standing-balance example, 150 N x 0.1 s) and each push's duration (s). */
 const DEFAULT_PUSH_IMPULSE = 15;
@@ -66,9 +76,11 @@ export class Panel {
     activationDynamics: boolean;
     muscleModel: string;
     feet: string;
+    stride: number;
   };
   private readonly presetNote: HTMLElement;
   private readonly simControllers: Controller[] = [];
+  private readonly strideController: Controller;
   private readonly playButton: Controller;
   private readonly note: HTMLElement;
   private readonly options = { filter: '', mirror: false };
@@ -145,7 +157,7 @@ export class Panel {
     patterns.$children.append(this.note);
 
     const sim = this.gui.addFolder('Simulation');
-    this.sim = { speed, ...config };
+    this.sim = { speed, ...config, stride: config.stride ?? 0 };
     const controls = {
       play: () => actions.pause(!this.paused),
       step: () => actions.step(),
@@ -166,6 +178,7 @@ export class Panel {
         activationDynamics: this.sim.activationDynamics,
         muscleModel: this.sim.muscleModel as SimConfig['muscleModel'],
         feet: this.sim.feet as Feet,
+        ...(this.sim.stride === 0 ? {} : { stride: this.sim.stride }),
       });
     };
     this.simControllers.push(
@@ -189,6 +202,14 @@ export class Panel {
     );
     this.simControllers.at(-1)!.domElement.dataset.role = 'muscle-model';
     this.simControllers[1]!.domElement.dataset.role = 'feet';
+    // Standing, the right foot this far ahead of the left (m; negative: the left ahead): a new run when let go.
+    this.strideController = sim
+      .add(this.sim, 'stride', -MAX_STRIDE, MAX_STRIDE, STRIDE_STEP)
+      .name('Stride (m, right ahead)')
+      .onFinishChange(emitConfig);
+    this.strideController.domElement.dataset.role = 'stride';
+    this.strideController.enable(config.pelvis === 'free');
+    this.simControllers.push(this.strideController);
     // The seed preset's Table 1 constants and section 4.1 rules are Thelen's: say what they reach.
     this.presetNote = container.ownerDocument.createElement('p');
     this.presetNote.className = 'pattern-note';
@@ -310,6 +331,8 @@ export class Panel {
 
   setConfig(config: SimConfig): void {
     Object.assign(this.sim, config);
+    this.sim.stride = config.stride ?? 0;
+    this.strideController.enable(config.pelvis === 'free');
     for (const c of this.simControllers) c.updateDisplay();
     this.showPresetNote();
   }

@@ -10,7 +10,13 @@ export interface NamedPose {
   /** Where what the pose does standing depends on the feet: the note standing (pelvis free) on each. */
   readonly standingOn?: Readonly<Record<Feet, string>>;
   readonly targets: Readonly<Record<string, number>>;
+  /** Standing, the stride it starts from (m, the right foot ahead: SimConfig.stride); absent, side by side. */
+  readonly stride?: number;
 }
+
+/** The lunge standing: what it is, and why it goes no deeper. */
+const LUNGE_STANDING =
+  "A split-stance lunge: the run starts with the right foot 0.3 m ahead of the left (Simulation > Stride), then the front knee bends to 32 deg and the back knee to 19 deg, both soles flat on the ground, the COM between them. It goes no deeper: each foot is one rigid body, so the back heel cannot rise, and a flat back foot ends at gait2392's 30 deg of ankle dorsiflexion (the back ankle stands at 24 deg here). From feet side by side a lunge needs a step, which standing in place cannot make.";
 
 // Targets of the poses the pose controller was built for. Measured with `npm run -s sim -- reach --target JSON --duration 3
 // --pelvis fixed --sample-dt 0.1`, seed and opensim constants: the last second's mean is within 0.04 deg of
@@ -53,6 +59,21 @@ export const NAMED_POSES: readonly NamedPose[] = [
         'The right hip flexed 45 deg and the knee 60 deg, standing on the left foot. Started from t = 0 with this target: on subtalar feet single-leg stance holds from the standing start only (set after a few seconds of standing, the body falls). The COM rolls over the left foot and the right foot lifts at about 5.6 s.',
     },
     targets: { hip_flexion_r: 0.7854, knee_angle_r: -1.0472 },
+  },
+  {
+    id: 'lunge',
+    label: 'Lunge (right foot ahead)',
+    note: 'The right hip flexed 28 deg and the knee 32 deg, the left hip at 0 and the knee 19 deg (on the bench: a plain target).',
+    // src/model/ragdoll/standing.ts lungePose(splitStance(0.3), front knee -0.55 rad), rounded to 1e-4 rad (a
+    // test checks it).
+    // Measured by `reach --stride 0.3`: on hinge feet 0.22 / 0.27 deg over the last second of 10 s, 0.89 / 0.51
+    // of 20 s (seed / opensim); on subtalar feet 4.55 / 0.84 of 10 s, and seed's back knee says it at 15 s.
+    standingOn: {
+      hinge: LUNGE_STANDING,
+      subtalar: `${LUNGE_STANDING} On subtalar feet the split stance turns slowly about the vertical (the subtalars let the feet roll, which lets the pelvis yaw against the hip rotators), and the back knee drifts: 4.6 deg off its target after 10 s with the seed constants (0.8 with opensim's), past 5 deg after 15 s, when the panel says so.`,
+    },
+    stride: 0.3,
+    targets: { hip_flexion_r: 0.486, knee_angle_r: -0.55, hip_flexion_l: 0.0042, knee_angle_l: -0.3345 },
   },
   {
     id: 'kick',

@@ -1,6 +1,6 @@
 // The pose URL: everything that decides the motion lives in the hash, so the same link replays the same motion
 // from t = 0 (and how it is shown: `cam`, `view`, `colour`). `#a=sar_r:0.8,grac_r:0.6&pelvis=fixed&preset=seed` plus
-// optional keys (see KEYS: `muscle=millard`, `feet=subtalar`, `dynamics=off`, `colour=cb`, ...); pose control
+// optional keys (see KEYS: `muscle=millard`, `feet=subtalar`, `stride=0.35`, `dynamics=off`, `colour=cb`, ...); pose control
 // is `target=knee_angle_r:-1.05,...` (rad; `target=` alone: on, every coordinate held where it starts). Decoding never
 // throws: whatever is wrong is dropped or clamped and named in `warnings` (plain text, shown via textContent).
 
@@ -10,6 +10,7 @@ import {
   MAX_PUSH_DURATION,
   MAX_PUSH_FORCE,
   MAX_PUSHES,
+  MAX_STRIDE,
   MUSCLE_MODELS,
   type MuscleModelName,
   PELVIS_MODES,
@@ -46,6 +47,11 @@ export interface UrlState {
   readonly muscleModel: MuscleModelName;
   /** The ragdoll's feet (`feet=subtalar`; hinge, the default, is not written). */
   readonly feet: Feet;
+  /**
+   * Standing (pelvis free), how far the right foot starts ahead of the left (`stride=0.35`, m; negative: the left
+   * ahead; 0, the default, and any stride on the fixed pelvis are not written).
+   */
+  readonly stride: number;
   /** Run exactly this many physics steps from t = 0, then pause (null: run on). */
   readonly steps: number | null;
   readonly camera: CameraState | null;
@@ -81,6 +87,7 @@ export const DEFAULT_STATE: UrlState = Object.freeze({
   activationDynamics: true,
   muscleModel: 'thelen',
   feet: 'hinge',
+  stride: 0,
   steps: null,
   camera: null,
   view: 'bones',
@@ -106,6 +113,7 @@ const KEYS = [
   'preset',
   'muscle',
   'feet',
+  'stride',
   'dynamics',
   'steps',
   'push',
@@ -182,6 +190,7 @@ export function decodeHash(
   let activationDynamics = DEFAULT_STATE.activationDynamics;
   let muscleModel: MuscleModelName = DEFAULT_STATE.muscleModel;
   let feet: Feet = DEFAULT_STATE.feet;
+  let stride = DEFAULT_STATE.stride;
   let steps: number | null = null;
   let camera: CameraState | null = null;
   let view: BodyView = DEFAULT_STATE.view;
@@ -233,6 +242,9 @@ export function decodeHash(
         break;
       case 'feet':
         feet = pick(k, value, FEET, DEFAULT_STATE.feet, warnings);
+        break;
+      case 'stride':
+        stride = decodeStride(value, warnings);
         break;
       case 'dynamics':
         activationDynamics = pick(k, value, ['on', 'off'] as const, 'on', warnings) === 'on';
@@ -288,6 +300,12 @@ export function decodeHash(
     warnings.push('push: the pelvis is fixed, its pushes ignored');
     pushes = pushes.filter((p) => p.body !== 'pelvis');
   }
+  if (pelvis === 'fixed' && stride !== 0) {
+    warnings.push(
+      'stride: the pelvis is fixed (the stride is where the feet stand, with pelvis=free), ignored',
+    );
+    stride = 0;
+  }
   if (feet !== 'subtalar' && pushes.some((p) => p.body.startsWith('talus_'))) {
     warnings.push('push: a talus is a body of subtalar feet only (feet=subtalar), its pushes ignored');
     pushes = pushes.filter((p) => !p.body.startsWith('talus_'));
@@ -300,6 +318,7 @@ export function decodeHash(
       activationDynamics,
       muscleModel,
       feet,
+      stride,
       steps,
       camera,
       view,
@@ -312,6 +331,14 @@ export function decodeHash(
     },
     warnings,
   };
+}
+
+/** `stride=M`: a number of metres within MAX_STRIDE, else 0 with a warning. */
+function decodeStride(value: string, warnings: string[]): number {
+  const stride = value.trim() === '' ? Number.NaN : Number(value);
+  if (Math.abs(stride) <= MAX_STRIDE) return stride === 0 ? 0 : stride;
+  warnings.push(`stride: ${quote(value)} is not a stride in -${MAX_STRIDE}..${MAX_STRIDE} m, using 0`);
+  return 0;
 }
 
 function pick<T extends string>(
@@ -425,6 +452,7 @@ export function configOf(state: UrlState): SimConfig {
     activationDynamics: state.activationDynamics,
     muscleModel: state.muscleModel,
     feet: state.feet,
+    ...(state.pelvis === 'free' && state.stride !== 0 ? { stride: state.stride } : {}),
   };
 }
 
@@ -529,6 +557,7 @@ export function encodeHash(state: UrlState, order: readonly string[]): string {
   parts.push(`pelvis=${state.pelvis}`, `preset=${state.preset}`);
   if (state.muscleModel !== DEFAULT_STATE.muscleModel) parts.push(`muscle=${state.muscleModel}`);
   if (state.feet !== DEFAULT_STATE.feet) parts.push(`feet=${state.feet}`);
+  if (state.pelvis === 'free' && state.stride !== 0) parts.push(`stride=${String(state.stride)}`);
   if (!state.activationDynamics) parts.push('dynamics=off');
   if (state.steps !== null) parts.push(`steps=${state.steps}`);
   if (state.pushes.length > 0) {

@@ -533,6 +533,16 @@ describe('SimHost at its boundary', () => {
       'restart.run.config.feet: "flat" is not one of hinge|subtalar',
     ],
     [
+      'a stride beyond MAX_STRIDE',
+      { type: 'restart', run: { ...good, config: { ...config, pelvis: 'free', stride: 0.7 } } },
+      'restart.run.config.stride: 0.7 is not a stride in -0.5..0.5 m',
+    ],
+    [
+      'a stride that is not a number',
+      { type: 'restart', run: { ...good, config: { ...config, pelvis: 'free', stride: '0.3' } } },
+      'restart.run.config.stride: "0.3" is not a stride in -0.5..0.5 m',
+    ],
+    [
       'a config without feet',
       {
         type: 'restart',

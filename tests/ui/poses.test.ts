@@ -1,6 +1,8 @@
 import { describe, expect, it } from 'vitest';
 import { PoseController } from '../../src/control/poseController.ts';
 import { FEET } from '../../src/host/protocol.ts';
+import { buildRagdollSpec } from '../../src/model/ragdoll/spec.ts';
+import { lungePose, splitStance } from '../../src/model/ragdoll/standing.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
 import { NAMED_POSES, namedPoseOf, noticeOnFeet, poseNote, SUBTALAR_HINT } from '../../src/ui/poses.ts';
 import { loadRepoModel } from '../helpers/model.ts';
@@ -17,9 +19,29 @@ describe('named poses', () => {
   });
 
   it('keeps the other poses as they were, on either feet', () => {
-    for (const p of NAMED_POSES.filter((x) => x !== oneLeg)) {
+    for (const p of NAMED_POSES.filter((x) => x.standingOn === undefined)) {
       for (const feet of FEET) expect(poseNote(p, feet, 'free')).toBe(p.note);
     }
+  });
+
+  it('lunges from its split stance: its targets are lungePose of its stride, rounded to 1e-4 rad', () => {
+    const lunge = NAMED_POSES.find((p) => p.id === 'lunge')!;
+    const model = loadRepoModel();
+    const spec = buildRagdollSpec(model);
+    const pose = lungePose(model, spec, splitStance(model, spec, lunge.stride!), lunge.targets.knee_angle_r!);
+    for (const [name, value] of Object.entries(lunge.targets)) {
+      expect(Math.abs(value - pose[name]!)).toBeLessThanOrEqual(0.5e-4);
+    }
+    expect(Object.keys(lunge.targets).sort()).toEqual([
+      'hip_flexion_l',
+      'hip_flexion_r',
+      'knee_angle_l',
+      'knee_angle_r',
+    ]);
+    // Only the lunge starts from a stride; its note says what the stride is and why it goes no deeper.
+    expect(NAMED_POSES.filter((p) => p.stride !== undefined)).toEqual([lunge]);
+    for (const feet of FEET) expect(poseNote(lunge, feet, 'free')).toMatch(/right foot 0\.3 m ahead/);
+    expect(poseNote(lunge, 'hinge', 'fixed')).toBe(lunge.note);
   });
 
   it("adds how to get subtalar feet to the stance's notice that hinge feet cannot roll over one foot", async () => {

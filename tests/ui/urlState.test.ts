@@ -1,6 +1,6 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { FEET, MUSCLE_MODELS, PELVIS_MODES, PRESETS } from '../../src/host/protocol.ts';
+import { FEET, MAX_STRIDE, MUSCLE_MODELS, PELVIS_MODES, PRESETS } from '../../src/host/protocol.ts';
 import { poseCoordinates } from '../../src/model/ragdoll/poseCoordinates.ts';
 import { RAGDOLL_BODIES, SUBTALAR_BODIES } from '../../src/model/ragdoll/spec.ts';
 import { COLOUR_SCALES } from '../../src/ui/colour.ts';
@@ -86,15 +86,23 @@ const pushesArb = (pelvis: string, feet: string) =>
     )
     .map((p) => p.sort((a, b) => a.step - b.step));
 const stateArb: fc.Arbitrary<UrlState> = baseArb.chain((base) =>
-  fc.tuple(fc.option(targetsArb, { nil: null }), pushesArb(base.pelvis, base.feet)).map(
-    ([targets, pushes]): UrlState => ({
-      ...base,
-      targets,
-      pushes,
-      // A model's actuator controls, any finite value (a model's only).
-      controls: base.model === null ? {} : { elbow_motor: -2.5, 'r shoulder': 0.125 },
-    }),
-  ),
+  fc
+    .tuple(
+      fc.option(targetsArb, { nil: null }),
+      pushesArb(base.pelvis, base.feet),
+      // A stride is the free pelvis's (any double within MAX_STRIDE), none on the fixed pelvis.
+      base.pelvis === 'free' ? fc.double({ min: -MAX_STRIDE, max: MAX_STRIDE, noNaN: true }) : fc.constant(0),
+    )
+    .map(
+      ([targets, pushes, stride]): UrlState => ({
+        ...base,
+        stride: stride === 0 ? 0 : stride,
+        targets,
+        pushes,
+        // A model's actuator controls, any finite value (a model's only).
+        controls: base.model === null ? {} : { elbow_motor: -2.5, 'r shoulder': 0.125 },
+      }),
+    ),
 );
 
 describe('pose URL', () => {
@@ -160,6 +168,36 @@ describe('pose URL', () => {
     const bad = decodeHash('#muscle=hill', muscles);
     expect(bad.state.muscleModel).toBe('thelen');
     expect(bad.warnings).toEqual(['muscle: "hill" is not thelen or millard or degroote, using thelen']);
+  });
+
+  it('reads the stride standing, writes it only when not 0 with the pelvis free, drops a bad one with a warning', () => {
+    const link = '#target=&pelvis=free&preset=seed&stride=0.35';
+    const split = decodeHash(link, muscles, coordinates);
+    expect(split.warnings).toEqual([]);
+    expect(split.state.stride).toBe(0.35);
+    expect(encodeHash(split.state, muscles)).toBe(link);
+    expect(runOf(split.state).config.stride).toBe(0.35);
+    expect(decodeHash('#pelvis=free&stride=-0.2', muscles).state.stride).toBe(-0.2);
+    const side = decodeHash('#pelvis=free&preset=seed&stride=0', muscles).state;
+    expect(side.stride).toBe(0);
+    expect(encodeHash(side, muscles)).toBe('#pelvis=free&preset=seed');
+    expect(runOf(side).config).not.toHaveProperty('stride');
+    for (const [value, shown] of [
+      ['0.6', '"0.6"'],
+      ['-0.51', '"-0.51"'],
+      ['far', '"far"'],
+      ['', '""'],
+      ['Infinity', '"Infinity"'],
+    ]) {
+      const bad = decodeHash(`#pelvis=free&stride=${value}`, muscles);
+      expect(bad.state.stride).toBe(0);
+      expect(bad.warnings).toEqual([`stride: ${shown} is not a stride in -0.5..0.5 m, using 0`]);
+    }
+    const fixed = decodeHash('#pelvis=fixed&stride=0.35', muscles);
+    expect(fixed.state.stride).toBe(0);
+    expect(fixed.warnings).toEqual([
+      'stride: the pelvis is fixed (the stride is where the feet stand, with pelvis=free), ignored',
+    ]);
   });
 
   it('reads the feet, writes them only when subtalar, drops a bad value with a warning', () => {

@@ -4,6 +4,7 @@ import { fileURLToPath } from 'node:url';
 import { ModelError, parseAnyModel, parseModel } from '../../model/load.ts';
 import { MUSCLE_MODELS, type MuscleModelName, musclesFor } from '../../model/muscle/choice.ts';
 import { parseOsim } from '../../model/osim/parse.ts';
+import { MAX_STRIDE } from '../../model/ragdoll/standing.ts';
 import type { AnyModel, AnyMuscle, Model } from '../../model/schema.ts';
 
 /** Bad input from the user: the CLI prints its message on one line and exits with status 2. */
@@ -62,6 +63,25 @@ export function positiveNumber(flag: string, value: string): number {
   if (!Number.isFinite(n) || n <= 0)
     throw new CliError(`--${flag} must be a finite positive number, got '${value}'`);
   return n;
+}
+
+/**
+ * `--stride M`: how far the right foot starts ahead of the left standing (m, negative: the left ahead), a decimal
+ * within MAX_STRIDE; only with the pelvis free (where the feet stand on the ground), else a CliError.
+ */
+export function strideFlag(value: string, pelvis: 'fixed' | 'free'): number {
+  const n = DECIMAL.test(value) ? Number(value) : Number.NaN;
+  if (!(Math.abs(n) <= MAX_STRIDE)) {
+    throw new CliError(
+      `--stride must be a number of metres in -${MAX_STRIDE}..${MAX_STRIDE}, got '${value}'`,
+    );
+  }
+  if (n !== 0 && pelvis === 'fixed') {
+    throw new CliError(
+      '--stride: the pelvis is fixed (a stride is where the feet stand, with --pelvis free)',
+    );
+  }
+  return n === 0 ? 0 : n;
 }
 
 /**

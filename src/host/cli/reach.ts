@@ -1,6 +1,7 @@
 // `reach --target FILE|JSON --duration S --preset seed|opensim --pelvis fixed|free --sample-dt S
-// [--push FILE|JSON] [--muscle-model thelen|millard|degroote] [--balance stance|qp] [--feet hinge|subtalar]`: the
-// pose controller (src/control) takes the ragdoll (on subtalar feet with `--feet subtalar`) to target joint angles
+// [--push FILE|JSON] [--muscle-model thelen|millard|degroote] [--balance stance|qp] [--feet hinge|subtalar]
+// [--stride M]`: the pose controller (src/control) takes the ragdoll (on subtalar feet with `--feet subtalar`; the
+// right foot M metres ahead of the left with `--stride M`, pelvis free) to target joint angles
 // {coordinate: rad} with its muscles alone, on the fixed pelvis or standing on its feet (`--target '{}'`:
 // stand); prints the same JSON as `run` (every coordinate by OpenSim name, sampled every sample-dt) plus the
 // whole-body centre of mass (com_x, com_y, com_z, m), the targets it held (the set ones and every other
@@ -28,6 +29,7 @@ import {
   parseFlags,
   positiveNumber,
   readJsonArg,
+  strideFlag,
   type Warn,
 } from './io.ts';
 import { planRun, type RunResult, sampleRun } from './run.ts';
@@ -55,6 +57,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     'muscle-model': { default: 'thelen' },
     balance: { default: 'stance' },
     feet: { default: 'hinge' },
+    stride: { default: '0' },
   });
   const model = loadModel();
   const { muscles } = muscleModelFlag(flags['muscle-model'], model);
@@ -66,13 +69,20 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
   const pushes = readPushes(readJsonArg('push', flags.push), duration);
   const balance = choice('balance', flags.balance, BALANCES);
   const feet = choice('feet', flags.feet, FEET);
+  const stride = strideFlag(flags.stride, pelvis);
   if (balance !== 'stance' && pelvis === 'fixed') {
     throw new CliError('--balance: the pelvis is fixed (balance applies with --pelvis free)');
   }
   if (pelvis === 'fixed' && pushes.some((p) => p.body === 'pelvis')) {
     throw new CliError('--push: the pelvis is fixed (push it with --pelvis free)');
   }
-  const sim = await Simulation.create(model, { preset, pelvis, muscles, subtalar: feet === 'subtalar' });
+  const sim = await Simulation.create(model, {
+    preset,
+    pelvis,
+    muscles,
+    subtalar: feet === 'subtalar',
+    stride,
+  });
   try {
     const plan = planRun(sim, duration, sampleDt, { duration: flags.duration, sampleDt: flags['sample-dt'] });
     const controller = new PoseController(model, sim, { interval: DEFAULT_CONTROL_INTERVAL, balance });

@@ -1,6 +1,7 @@
 // `run --activations FILE|JSON --duration S --preset seed|opensim --pelvis fixed|free --sample-dt S
-//  [--lock-lumbar true|false] [--muscle-model thelen|millard|degroote] [--feet hinge|subtalar]
-//  [--format json|mot|sto|csv]`: the ragdoll (on subtalar feet with `--feet subtalar`) under constant excitations by muscle name (others 0), every coordinate by its OpenSim name in radians (pelvis
+//  [--lock-lumbar true|false] [--muscle-model thelen|millard|degroote] [--feet hinge|subtalar] [--stride M]
+//  [--format json|mot|sto|csv]`: the ragdoll (on subtalar feet with `--feet subtalar`; standing with the right
+//  foot M metres ahead of the left with `--stride M`, pelvis free) under constant excitations by muscle name (others 0), every coordinate by its OpenSim name in radians (pelvis
 // translations in metres), sampled every sample-dt; as JSON, or as an OpenSim coordinates file (.mot, degrees),
 // states file (.sto) or CSV, written by src/model/motion/. Runs whose rows or steps would not fit (limits.ts)
 // are refused before they start.
@@ -28,6 +29,7 @@ import {
   positiveNumber,
   readJsonArg,
   readModelFile,
+  strideFlag,
   type Warn,
   wholeSteps,
 } from './io.ts';
@@ -55,6 +57,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     'lock-lumbar': { default: 'false' },
     'muscle-model': { default: 'thelen' },
     feet: { default: 'hinge' },
+    stride: { default: '0' },
     format: { default: 'json' },
     model: { default: '' },
   });
@@ -69,10 +72,12 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
   const duration = positiveNumber('duration', flags.duration);
   const sampleDt = positiveNumber('sample-dt', flags['sample-dt']);
   const feet = choice('feet', flags.feet, FEET);
+  const pelvis = choice('pelvis', flags.pelvis, ['fixed', 'free'] as const);
   const sim = await Simulation.create(model, {
     subtalar: feet === 'subtalar',
+    stride: strideFlag(flags.stride, pelvis),
     preset: choice('preset', flags.preset, PRESETS),
-    pelvis: choice('pelvis', flags.pelvis, ['fixed', 'free'] as const),
+    pelvis,
     lockLumbar: choice('lock-lumbar', flags['lock-lumbar'], ['true', 'false'] as const) === 'true',
     excitations,
     muscles,
@@ -111,7 +116,7 @@ async function runModel(
   flags: Readonly<Record<string, string>>,
   warn: Warn,
 ): Promise<RunResult> {
-  for (const flag of ['preset', 'lock-lumbar', 'muscle-model', 'feet']) {
+  for (const flag of ['preset', 'lock-lumbar', 'muscle-model', 'feet', 'stride']) {
     if (argv.includes(`--${flag}`)) {
       throw new CliError(`--${flag} is for the project's gait2392 ragdoll; --model runs the file as it is`);
     }

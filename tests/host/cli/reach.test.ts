@@ -5,6 +5,8 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import type { ReachResult } from '../../../src/host/cli/reach.ts';
 import { poseCoordinates } from '../../../src/model/ragdoll/poseCoordinates.ts';
+import { buildRagdollSpec } from '../../../src/model/ragdoll/spec.ts';
+import { splitStance } from '../../../src/model/ragdoll/standing.ts';
 import { cli, cliJson } from '../../helpers/cli.ts';
 import { loadRepoModel } from '../../helpers/model.ts';
 
@@ -118,7 +120,41 @@ describe('sim CLI: reach', () => {
     expect(await cliJson<ReachResult>(...args)).toMatchObject({ columns: hinge.columns, rows: hinge.rows });
   });
 
+  it('starts with the right foot --stride metres ahead: the split stance of standing.ts', async () => {
+    const stride = await cliJson<ReachResult>(
+      'reach',
+      '--target',
+      '{}',
+      '--pelvis',
+      'free',
+      '--stride',
+      '0.3',
+      '--duration',
+      '0.01',
+      '--sample-dt',
+      '0.01',
+    );
+    const model = loadRepoModel();
+    const split = splitStance(model, buildRagdollSpec(model), 0.3);
+    for (const name of ['hip_flexion_r', 'hip_flexion_l', 'knee_angle_r', 'ankle_angle_r', 'ankle_angle_l']) {
+      // Rapier holds the bodies' poses in single precision (measured: 2e-8 rad off).
+      expect(stride.rows[0]![stride.columns.indexOf(name)]).toBeCloseTo(split[name]!, 7);
+    }
+  });
+
   it.each([
+    [
+      ['--target', '{}', '--pelvis', 'free', '--stride', '0.7'],
+      "error: --stride must be a number of metres in -0.5..0.5, got '0.7'\n",
+    ],
+    [
+      ['--target', '{}', '--pelvis', 'free', '--stride', 'long'],
+      "error: --stride must be a number of metres in -0.5..0.5, got 'long'\n",
+    ],
+    [
+      ['--target', '{}', '--stride', '0.3'],
+      'error: --stride: the pelvis is fixed (a stride is where the feet stand, with --pelvis free)\n',
+    ],
     [
       ['--target', '{}', '--pelvis', 'free', '--feet', 'flat'],
       "error: --feet must be one of hinge|subtalar, got 'flat'\n",
