@@ -34,7 +34,11 @@ import {
   describeMultibody,
   type MultibodyDescription,
   movingAnchors,
-  screwFrames,
+  SCREW_FRAME1,
+  SCREW_FRAME2,
+  SCREW_RATE,
+  SCREW_SIZE,
+  screwFramesInto,
   screwLimits,
   universalFrames,
 } from '../model/multibody/description.ts';
@@ -46,7 +50,7 @@ import type { AnyModel, AnyMuscle, Model } from '../model/schema.ts';
 import { BodyIO } from './bodyIO.ts';
 import { addModelGround, type ModelGround, type ModelGroundOptions } from './modelGround.ts';
 import { ModelLimits } from './modelLimits.ts';
-import { buildMultibodyWorld, type MultibodyWorld, setFrame } from './multibodyWorld.ts';
+import { buildMultibodyWorld, type MultibodyWorld, setFrame, setFrameFrom } from './multibodyWorld.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
 import { DEFAULT_DT, DEFAULT_PGS_ITERATIONS } from './simulation.ts';
 import { setJointAnchors } from './world.ts';
@@ -128,6 +132,8 @@ export class ModelSimulation {
   /** Screw joints (engine indices): their frames follow their coordinate's screw axis, their limits it (reframe). */
   private readonly screwJoints: readonly number[];
   private readonly lastAnchors: Float64Array;
+  /** A screw joint's frames, rate and pitch (screwFramesInto), reused by reframe. */
+  private readonly screw = new Float64Array(SCREW_SIZE);
   private readonly anchors = new Float64Array(6);
   private readonly muscleIndex: ReadonlyMap<string, number>;
   /**
@@ -644,13 +650,13 @@ export class ModelSimulation {
     for (const i of this.screwJoints) {
       const joint = this.description.joints[i]!;
       const q = this.reader.q;
-      const screw = screwFrames(this.description.tree.joints[joint.treeJoint]!, joint, q);
+      const screw = this.screw;
       // Where the joint stops turning it has no axis: the last frames stay (the engine's angle runs on from them).
-      if (screw === null) continue;
+      if (!screwFramesInto(this.description.tree.joints[joint.treeJoint]!, joint, q, screw)) continue;
       const engine = this.rw.joints[i]!;
-      setFrame(this.R, raw, engine.handle, 1, screw.frame1);
-      setFrame(this.R, raw, engine.handle, 2, screw.frame2);
-      const limits = screwLimits(joint, q[joint.coordinate]!, screw.rate);
+      setFrameFrom(this.R, raw, engine.handle, 1, screw, SCREW_FRAME1, this.rw.scratch);
+      setFrameFrom(this.R, raw, engine.handle, 2, screw, SCREW_FRAME2, this.rw.scratch);
+      const limits = screwLimits(joint, q[joint.coordinate]!, screw[SCREW_RATE]!);
       if (limits !== null) (engine as RAPIER.RevoluteImpulseJoint).setLimits(limits[0], limits[1]);
     }
     for (const i of this.universalJoints) {

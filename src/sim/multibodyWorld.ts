@@ -8,7 +8,7 @@
 // clamped range nor the knees' instantaneous centre; the impulse joint set has both (jointSetLimits,
 // jointSetLocalFrame1/2, jointSetAnchor1/2).
 import type RAPIER from '@dimforge/rapier3d-compat';
-import { fromMat3 } from '../model/math/quat.ts';
+import { fromMat3, fromMat3Into } from '../model/math/quat.ts';
 import type { Transform } from '../model/math/transform.ts';
 import type { MultibodyDescription } from '../model/multibody/description.ts';
 import { principal } from '../model/ragdoll/massProps.ts';
@@ -113,6 +113,37 @@ const UNIVERSAL_LOCKS = (R: Rapier) =>
 
 /** A planar joint's locked axes: the translation along z (normal to its plane) and the turns about x and y. */
 const PLANAR_LOCKS = (R: Rapier) => R.JointAxesMask.LinZ | R.JointAxesMask.AngX | R.JointAxesMask.AngY;
+
+/** fromMat3Into's quaternion and the object RotationOps.intoRaw reads it from (setFrameFrom). */
+const frameQuat = new Float64Array(4);
+const frameRotation = { x: 0, y: 0, z: 0, w: 1 };
+
+/**
+ * setFrame of a frame at m[o..o+11] (rotation row-major, then translation), its anchor through a WASM vector the
+ * caller owns (the same values as setFrame's: fromMat3 is fromMat3Into's), one WASM rotation made and freed.
+ */
+export function setFrameFrom(
+  R: Rapier,
+  raw: RAPIER.World['impulseJoints']['raw'],
+  handle: number,
+  which: 1 | 2,
+  m: Float64Array,
+  o: number,
+  anchor: RawVector,
+): void {
+  fromMat3Into(m, o, frameQuat, 0);
+  frameRotation.x = frameQuat[0]!;
+  frameRotation.y = frameQuat[1]!;
+  frameRotation.z = frameQuat[2]!;
+  frameRotation.w = frameQuat[3]!;
+  anchor.x = m[o + 9]!;
+  anchor.y = m[o + 10]!;
+  anchor.z = m[o + 11]!;
+  const rotation = R.RotationOps.intoRaw(frameRotation);
+  if (which === 1) raw.jointSetLocalFrame1(handle, anchor, rotation);
+  else raw.jointSetLocalFrame2(handle, anchor, rotation);
+  rotation.free();
+}
 
 /** Sets an impulse joint's local frame on its first (1) or second (2) body. */
 export function setFrame(

@@ -554,8 +554,19 @@ export interface ScrewFrames {
   readonly pitch: number;
 }
 
-/** screwFrames' joint rates and transform (jointRatesInto, jointTransformInto). */
-const screwScratch = new Float64Array(18);
+/** screwFramesInto's layout: frame1 and frame2 (rotation row-major, then translation), rate and pitch. */
+export const SCREW_FRAME1 = 0;
+export const SCREW_FRAME2 = 12;
+export const SCREW_RATE = 24;
+export const SCREW_PITCH = 25;
+export const SCREW_SIZE = 26;
+
+/** screwFramesInto's joint rates and transform (jointRatesInto, jointTransformInto), then its frames' parts. */
+const screwScratch = new Float64Array(18 + 4 * 12);
+const S_IN_F = 18;
+const S_INV = 30;
+const S_INNER = 42;
+const S_OFFSET = 54;
 
 /**
  * A screw joint's engine frames at q: x along the instantaneous rotation axis w (M's angular velocity in F per
@@ -569,29 +580,136 @@ export function screwFrames(
   joint: MultibodyJoint,
   q: ArrayLike<number>,
 ): ScrewFrames | null {
-  // jointRates and jointTransform through their writers (the same doubles, fewer objects: this runs every step).
+  const x = new Float64Array(SCREW_SIZE);
+  if (!screwFramesInto(j, joint, q, x)) return null;
+  const frame = (o: number): Transform => ({
+    rotation: [x[o]!, x[o + 1]!, x[o + 2]!, x[o + 3]!, x[o + 4]!, x[o + 5]!, x[o + 6]!, x[o + 7]!, x[o + 8]!],
+    translation: vec3(x[o + 9]!, x[o + 10]!, x[o + 11]!),
+  });
+  return {
+    frame1: frame(SCREW_FRAME1),
+    frame2: frame(SCREW_FRAME2),
+    rate: x[SCREW_RATE]!,
+    pitch: x[SCREW_PITCH]!,
+  };
+}
+
+/**
+ * screwFrames into out (SCREW_SIZE numbers at SCREW_FRAME1 ...), without objects: the operations of
+ * alignX, compose and inverse (transform.ts) in their order. False, and out untouched, where the joint stops
+ * turning. The model simulation reframes its screw joints with it every step.
+ */
+export function screwFramesInto(
+  j: CompiledJoint,
+  joint: MultibodyJoint,
+  q: ArrayLike<number>,
+  out: Float64Array,
+): boolean {
   const x = screwScratch;
   jointRatesInto(j, q, joint.coordinate, x, 0);
-  const w = vec3(x[0]!, x[1]!, x[2]!);
-  const v = vec3(x[3]!, x[4]!, x[5]!);
-  const w2 = w.x * w.x + w.y * w.y + w.z * w.z;
-  if (!(w2 > 1e-18)) return null;
-  const r = scale(cross(w, v), 1 / w2);
+  const wx = x[0]!;
+  const wy = x[1]!;
+  const wz = x[2]!;
+  const vx = x[3]!;
+  const vy = x[4]!;
+  const vz = x[5]!;
+  const w2 = wx * wx + wy * wy + wz * wz;
+  if (!(w2 > 1e-18)) return false;
+  // r = scale(cross(w, v), 1 / w2).
+  const k = 1 / w2;
+  const rx = (wy * vz - wz * vy) * k;
+  const ry = (wz * vx - wx * vz) * k;
+  const rz = (wx * vy - wy * vx) * k;
+  // at = jointTransform: rotation x[6..14], translation x[15..17].
   jointTransformInto(j, q, x, 6);
-  const at: Transform = {
-    rotation: [x[6]!, x[7]!, x[8]!, x[9]!, x[10]!, x[11]!, x[12]!, x[13]!, x[14]!],
-    translation: vec3(x[15]!, x[16]!, x[17]!),
-  };
-  const inF: Transform = {
-    rotation: alignX(w),
-    translation: vec3(at.translation.x + r.x, at.translation.y + r.y, at.translation.z + r.z),
-  };
-  return {
-    frame1: compose(j.parentOffset, inF),
-    frame2: compose(j.childOffset, compose(inverse(at), inF)),
-    rate: Math.sqrt(w2),
-    pitch: (w.x * v.x + w.y * v.y + w.z * v.z) / w2,
-  };
+  // inF = { rotation: alignX(w), translation: at.translation + r }.
+  alignXInto(wx, wy, wz, x, S_IN_F);
+  x[S_IN_F + 9] = x[15]! + rx;
+  x[S_IN_F + 10] = x[16]! + ry;
+  x[S_IN_F + 11] = x[17]! + rz;
+  // frame1 = compose(parentOffset, inF).
+  offsetInto(j.parentOffset, x, S_OFFSET);
+  composeInto(x, S_OFFSET, x, S_IN_F, out, SCREW_FRAME1);
+  // inverse(at): rt = transpose, t = scale(apply(rt, at.translation), -1).
+  for (let r = 0; r < 3; r++) for (let c = 0; c < 3; c++) x[S_INV + 3 * r + c] = x[6 + 3 * c + r]!;
+  const tx = x[15]!;
+  const ty = x[16]!;
+  const tz = x[17]!;
+  for (let r = 0; r < 3; r++) {
+    const o = S_INV + 3 * r;
+    x[S_INV + 9 + r] = (x[o]! * tx + x[o + 1]! * ty + x[o + 2]! * tz) * -1;
+  }
+  // frame2 = compose(childOffset, compose(inverse(at), inF)).
+  composeInto(x, S_INV, x, S_IN_F, x, S_INNER);
+  offsetInto(j.childOffset, x, S_OFFSET);
+  composeInto(x, S_OFFSET, x, S_INNER, out, SCREW_FRAME2);
+  out[SCREW_RATE] = Math.sqrt(w2);
+  out[SCREW_PITCH] = (wx * vx + wy * vy + wz * vz) / w2;
+  return true;
+}
+
+/** A Transform's rotation and translation into out[o..o+11]. */
+function offsetInto(t: Transform, out: Float64Array, o: number): void {
+  for (let i = 0; i < 9; i++) out[o + i] = t.rotation[i]!;
+  out[o + 9] = t.translation.x;
+  out[o + 10] = t.translation.y;
+  out[o + 11] = t.translation.z;
+}
+
+/** compose(a, b) of transforms at a[ao..ao+11] and b[bo..bo+11] into out[o..o+11] (out apart from both). */
+function composeInto(
+  a: Float64Array,
+  ao: number,
+  b: Float64Array,
+  bo: number,
+  out: Float64Array,
+  o: number,
+): void {
+  m3.multiplyInto(a, ao, b, bo, out, o);
+  // add(m3.apply(a.rotation, b.translation), a.translation).
+  const bx = b[bo + 9]!;
+  const by = b[bo + 10]!;
+  const bz = b[bo + 11]!;
+  for (let r = 0; r < 3; r++) {
+    const k = ao + 3 * r;
+    out[o + 9 + r] = a[k]! * bx + a[k + 1]! * by + a[k + 2]! * bz + a[ao + 9 + r]!;
+  }
+}
+
+/** alignX((ux, uy, uz)) into out[o..o+8]: the same operations. */
+function alignXInto(ux: number, uy: number, uz: number, out: Float64Array, o: number): void {
+  // normalize(u): scale(u, 1 / norm(u)).
+  const n = Math.sqrt(ux * ux + uy * uy + uz * uz);
+  if (!(n > 0)) throw new Error('cannot normalize a zero-length vector');
+  const s = 1 / n;
+  const xx = ux * s;
+  const xy = uy * s;
+  const xz = uz * s;
+  const ax = Math.abs(xx);
+  const ay = Math.abs(xy);
+  const az = Math.abs(xz);
+  const px = ax <= ay && ax <= az ? 1 : 0;
+  const py = px === 1 ? 0 : ay <= az ? 1 : 0;
+  const pz = px === 1 || py === 1 ? 0 : 1;
+  // y = normalize(cross(pick, x)), z = cross(x, y).
+  const cx = py * xz - pz * xy;
+  const cy = pz * xx - px * xz;
+  const cz = px * xy - py * xx;
+  const cn = Math.sqrt(cx * cx + cy * cy + cz * cz);
+  if (!(cn > 0)) throw new Error('cannot normalize a zero-length vector');
+  const t = 1 / cn;
+  const yx = cx * t;
+  const yy = cy * t;
+  const yz = cz * t;
+  out[o] = xx;
+  out[o + 1] = yx;
+  out[o + 2] = xy * yz - xz * yy;
+  out[o + 3] = xy;
+  out[o + 4] = yy;
+  out[o + 5] = xz * yx - xx * yz;
+  out[o + 6] = xz;
+  out[o + 7] = yz;
+  out[o + 8] = xx * yy - xy * yx;
 }
 
 /**

@@ -79,7 +79,10 @@ class CompiledWrap {
   /** The wrap frame in ground this step. */
   readonly rgw = new Float64Array(9);
   readonly pgw = v3();
-  /** The best wrap this pass and the previous one OpenSim keeps (its c1, sv carry over; see WrapResult). */
+  /**
+   * The best wrap this pass and the previous one OpenSim keeps (its c1, sv carry over; see WrapResult), kept for
+   * an ellipsoid only, the one kind whose wrapLine reads it.
+   */
   readonly best = new WrapResult();
   readonly previous = new WrapResult();
   /** Whether its tangent points are in the current path; where they are in ground and the surface length. */
@@ -144,8 +147,11 @@ class CompiledWrap {
   }
 
   setPrevious(wr: WrapResult | null): void {
-    if (wr === null) this.previous.reset();
-    else this.previous.copyFrom(wr);
+    // only the ellipsoid reads its previous result (its c1 and sv): the others' copy would go unread
+    if (this.kind === KIND_ELLIPSOID) {
+      if (wr === null) this.previous.reset();
+      else this.previous.copyFrom(wr);
+    }
     this.previousVersion++;
   }
 
