@@ -20,7 +20,14 @@
 // On subtalar feet (SimulationOptions.subtalar) a supporting foot's subtalar is free as its ankle is: the feet
 // roll, so the COM can come over one foot. There the reference lies on that foot's subtalar axis's vertical
 // plane (comAlongFoot of the sole from the heel), where the body's weight asks no subtalar torque, and follows
-// the foot as it rolls or slides.
+// the foot as it rolls or slides. The shift there: while the COM goes over the support foot, both hip
+// adductions and the waiting foot's subtalar are free (the pelvis, the legs and the ground make one loop in the
+// frontal plane, which these held would lock), and the COM feedback gains an integral,
+//   a += w_c^2 z / T_z,   dz/dt = c_ref - c   (x, z; clamped)
+// which takes out what the muscles' torques miss of the ground forces asked (measured: up to 3.7 cm of COM error)
+// and stays on through the lift, so the wanted acceleration does not step there. The lift waits for the COM
+// closer and slower than on one-body feet, and the supporting hip then holds the adduction the shift gave it
+// (not the start pose's, which would take the pelvis back off the foot).
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../model/kinematics/layout.ts';
 import { hypot2 } from '../model/math/libm.ts';
 import { transformPoint } from '../model/math/transform.ts';
@@ -75,6 +82,8 @@ interface Foot {
   /** The ankle's centre: the shank body (spec index) and the point in its frame (the ankle joint's parent frame). */
   readonly shank: number;
   readonly ankleCentre: Vec3;
+  /** Its hip adduction coordinate (statics order). */
+  readonly hipAdduction: number;
   /**
    * Where the subtalar axis's vertical plane crosses the sole, in the foot frame: z = z0 + slope x (null without
    * a subtalar joint). Over one foot the COM is held in that plane, where the body's weight asks no subtalar
@@ -108,6 +117,16 @@ const PELVIS_ROTATIONS = 3;
 /** m and m/s: the COM is over the support foot (a lift may start) within these of its reference. */
 const OVER_SUPPORT = 0.015;
 const OVER_SUPPORT_SPEED = 0.05;
+/**
+ * m and m/s: the same on subtalar feet (lifted from 1.5 cm and 5 cm/s, 3 of 8 runs fell 2-4 s later, the
+ * COM past the sole's inner edge: scripts/bench-stance.ts --subtalar true).
+ */
+const SUBTALAR_OVER_SUPPORT = 0.005;
+const SUBTALAR_OVER_SUPPORT_SPEED = 0.02;
+/** s: the COM integral's time T_z on one support on subtalar feet (chosen by the runs of bench-stance.ts). */
+const COM_INTEGRAL_TIME = 1;
+/** m: the COM integral's term at most the feedback of this COM error (anti-windup; measured up to 3.7 cm). */
+const COM_INTEGRAL_LIMIT = 0.05;
 /** s: a shift of the COM over one foot that has not arrived in this long is reported as not feasible. */
 const SHIFT_TIMEOUT = 3;
 /** s: the same on subtalar feet, whose sideways roll takes longer (measured: 5.6 s in both presets). */
@@ -150,6 +169,13 @@ export class Stance {
   /** The controlled coordinates' values when the support last changed: a lifted leg waits at these. */
   private readonly waitAngles: Float64Array;
   private readonly inertia = new Float64Array(3);
+  /** The COM integral z (x, z; m s) and the time of the update that last advanced it (s; NaN: none yet). */
+  private readonly comIntegral = new Float64Array(2);
+  private lastUpdate = Number.NaN;
+  /** The supporting hip's adduction when the lift began (rad): held there on one leg, unless it has a target. */
+  private supportAdduction = 0;
+  /** Which coordinates have a target set (the last plan's): those keep theirs. */
+  private targetSet: ArrayLike<number> | null = null;
 
   constructor(
     private readonly model: Model,
@@ -183,6 +209,7 @@ export class Stance {
         subtalar,
         shank: ankleJoint.parent,
         ankleCentre: ankleJoint.parentFrame.translation,
+        hipAdduction: statics.coordinates.indexOf(`hip_adduction_${side}`),
       };
     });
     this.velocities = new Float64Array(VELOCITY_STRIDE * spec.bodies.length);
@@ -201,6 +228,16 @@ export class Stance {
     this.problem = null;
     this.placeReference();
     for (let i = 0; i < 3; i++) this.pelvisReference[i] = this.statics.simQ[i]!;
+    this.comIntegral.fill(0);
+    this.lastUpdate = Number.NaN;
+  }
+
+  /**
+   * Whether the feet roll over (subtalar feet) under the stance's own ground forces (not the whole-body QP's,
+   * which holds the COM anywhere over the sole: liftMargin): the shift of the file header applies.
+   */
+  private get rolls(): boolean {
+    return this.feet[0]!.subtalar >= 0 && this.liftMargin === null;
   }
 
   /** The COM reference over the support: comAlongFoot of the soles from the heels, between the feet or on one. */
@@ -244,6 +281,7 @@ export class Stance {
    */
   plan(targets: ArrayLike<number>, targetSet: ArrayLike<number>): void {
     const st = this.statics;
+    this.targetSet = targetSet;
     const q: Record<string, number> = {};
     this.plant.coordinateNames.forEach((c, i) => {
       q[c] = i >= PELVIS_ROTATIONS && i < 6 ? 0 : st.simQ[i]!;
@@ -263,13 +301,15 @@ export class Stance {
       this.placeSoles();
       this.placeReference();
       this.waitAngles.set(st.q);
+      this.comIntegral.fill(0);
     }
   }
 
   /**
    * The targets the joints follow now (into out): a lifted leg's wait until the COM is over the support foot.
-   * Marks in `free` the coordinates the ground forces position: the supporting ankles (and subtalars). With
-   * `integral` (the feedback's), clears the lifted leg's at the lift.
+   * Marks in `free` the coordinates the ground forces position: the supporting ankles (and subtalars; on subtalar
+   * feet during a shift also both hip adductions and the waiting subtalar). With `integral` (the feedback's),
+   * clears the lifted leg's at the lift.
    */
   effectiveTargets(
     targets: ArrayLike<number>,
@@ -290,6 +330,19 @@ export class Stance {
       const lifted = this.support !== 'both' && (this.support === 'right') !== (f === 0);
       if (foot.ankle >= 0) free[foot.ankle] = lifted ? 0 : 1;
       if (foot.subtalar >= 0) free[foot.subtalar] = lifted ? 0 : 1;
+      if (this.rolls) {
+        // The shift: the frontal loop through pelvis, legs and ground free to move as the ground forces push it.
+        const shifting = this.support !== 'both' && !this.overSupport;
+        free[foot.hipAdduction] = shifting ? 1 : 0;
+        if (shifting && foot.subtalar >= 0) free[foot.subtalar] = 1;
+        if (
+          this.support !== 'both' &&
+          this.overSupport &&
+          !lifted &&
+          this.targetSet?.[foot.hipAdduction] !== 1
+        )
+          out[foot.hipAdduction] = this.supportAdduction;
+      }
       if (lifted && !this.overSupport) {
         // On subtalar feet the waiting leg is held where the support changed (followed as it drifts, the waiting
         // foot slid away); on one-body feet where it is now.
@@ -311,8 +364,20 @@ export class Stance {
     const gravity = plant.gravity;
     const mass = plant.spec.totalMass;
     const wc = g.comFrequency;
-    const ax = wc * wc * (this.comReference[0]! - c[0]!) - 2 * g.comDamping * wc * c[3]!;
-    const az = wc * wc * (this.comReference[1]! - c[2]!) - 2 * g.comDamping * wc * c[5]!;
+    let ax = wc * wc * (this.comReference[0]! - c[0]!) - 2 * g.comDamping * wc * c[3]!;
+    let az = wc * wc * (this.comReference[1]! - c[2]!) - 2 * g.comDamping * wc * c[5]!;
+    const dt = Number.isFinite(this.lastUpdate) ? Math.max(0, plant.time - this.lastUpdate) : 0;
+    this.lastUpdate = plant.time;
+    const zi = this.comIntegral;
+    if (this.rolls && this.support !== 'both') {
+      const limit = COM_INTEGRAL_LIMIT * COM_INTEGRAL_TIME;
+      zi[0] = Math.min(limit, Math.max(-limit, zi[0]! + (this.comReference[0]! - c[0]!) * dt));
+      zi[1] = Math.min(limit, Math.max(-limit, zi[1]! + (this.comReference[1]! - c[2]!) * dt));
+      ax += (wc * wc * zi[0]!) / COM_INTEGRAL_TIME;
+      az += (wc * wc * zi[1]!) / COM_INTEGRAL_TIME;
+    } else {
+      zi.fill(0);
+    }
     const soleY = 0.5 * (this.soles[1]! + this.soles[13]!);
     const h = Math.max(0.1, c[1]! - soleY);
     // The zero-moment point of the wanted acceleration, moved so that the ground force's moment about the COM
@@ -395,10 +460,16 @@ export class Stance {
     if (!this.overSupport) {
       const ex = c[0]! - this.comReference[0]!;
       const ez = c[2]! - this.comReference[1]!;
+      const rolls = this.rolls;
       const over =
-        this.liftMargin === null ? hypot2(ex, ez) < OVER_SUPPORT : this.insideSupportSole(this.liftMargin);
-      this.overSupport = over && hypot2(c[3]!, c[5]!) < OVER_SUPPORT_SPEED;
+        this.liftMargin === null
+          ? hypot2(ex, ez) < (rolls ? SUBTALAR_OVER_SUPPORT : OVER_SUPPORT)
+          : this.insideSupportSole(this.liftMargin);
+      this.overSupport =
+        over && hypot2(c[3]!, c[5]!) < (rolls ? SUBTALAR_OVER_SUPPORT_SPEED : OVER_SUPPORT_SPEED);
       this.lifting = this.overSupport;
+      const support = this.feet[this.support === 'right' ? 0 : 1]!;
+      if (this.lifting) this.supportAdduction = this.statics.q[support.hipAdduction]!;
       const timeout = this.feet[0]!.subtalar >= 0 ? SUBTALAR_SHIFT_TIMEOUT : SHIFT_TIMEOUT;
       if (!this.overSupport && this.problem === null && plant.time - this.shiftStarted > timeout) {
         // The ragdoll's feet cannot roll (its subtalar joints are held), so with both soles flat its legs

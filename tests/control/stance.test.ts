@@ -170,12 +170,40 @@ describe('PoseController standing (pelvis free)', () => {
         },
         true,
       );
-      // Measured: the lift at 5.56 s (seed) and 5.58 s (opensim), the targets within 0.31 and 1.08 deg.
-      expect(lifted).toBeGreaterThan(4);
-      expect(lifted).toBeLessThan(7);
+      // Measured: the lift at 3.94 s (seed) and 3.53 s (opensim), the targets within 0.31 and 0.22 deg.
+      expect(lifted).toBeGreaterThan(3);
+      expect(lifted).toBeLessThan(5);
       expect(t.lowest).toBeGreaterThan(0.8);
-      expect(worst).toBeLessThan(2 * DEG);
+      expect(worst).toBeLessThan(1 * DEG);
       expect(problem).toBeNull();
     });
   }
+
+  it('stands on the left leg on subtalar feet with the targets set after 1 s of quiet standing (seed)', async () => {
+    const targets = { hip_flexion_r: 45 * DEG, knee_angle_r: -60 * DEG };
+    let lifted = Number.NaN;
+    let worst = 0;
+    let problem: string | null = 'not run';
+    const t = await stand(
+      'seed',
+      8,
+      () => {},
+      (c, sim) => {
+        if (sim.steps === 500) c.setTargets(targets);
+        if (Number.isNaN(lifted) && c.stance!.support === 'left' && c.stance!.overSupport) lifted = sim.time;
+        if (sim.time > 7) {
+          for (const [name, want] of Object.entries(targets))
+            worst = Math.max(worst, Math.abs(sim.coordinate(name) - want));
+        }
+        problem = c.stance!.problem;
+      },
+      true,
+    );
+    // Measured: the lift at 4.51 s (3.51 s after the targets), the targets within 0.5 deg over the last second.
+    expect(lifted).toBeGreaterThan(4);
+    expect(lifted).toBeLessThan(5.5);
+    expect(t.lowest).toBeGreaterThan(0.8);
+    expect(worst).toBeLessThan(1 * DEG);
+    expect(problem).toBeNull();
+  });
 });
