@@ -2,12 +2,14 @@
 // - quiet standing per preset: fall or not, COM drift (horizontal distance from the start at the end) and sway
 //   (RMS of the horizontal COM about its mean after the first 10 s);
 // - squat (hips 45 deg, knees -60 deg) and single-leg stance (right hip 45, right knee -60): the worst target
-//   error over the last second, and the controller's report;
+//   error over the last second, and the controller's report; single-leg stance from t = 0 and with its targets
+//   set after 1, 2, 5 and 10 s of quiet standing (right leg up, and its mirror from t = 0 and 2 s): when the lift
+//   came, fall or not and the worst target error over the last second of the 10 s after the targets;
 // - pushes at the pelvis for 0.1 s from quiet standing, per direction: the largest impulse survived in 2.5 N s
 //   steps (no fall, i.e. COM height above 0.8 of the start's, and the COM back within 5 cm 5 s later);
 // - cost: the control tick (median, p99, in Node) and the whole loop's real-time factor.
 // Run: npx tsx scripts/bench-stance.ts [--seconds 60] [--presets seed,opensim] [--pushes true] [--balance stance|qp]
-//   [--only quiet,free,squat,one,push] [--subtalar true] (feet on the ankle and subtalar joints)
+//   [--only quiet,free,squat,one,mid,push] [--subtalar true] (feet on the ankle and subtalar joints)
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
@@ -29,12 +31,14 @@ const PRESETS = flag('presets', 'seed,opensim').split(',') as Preset[];
 const PUSHES = flag('pushes', 'true') === 'true';
 const BALANCE = flag('balance', 'stance') as Balance;
 const SUBTALAR = flag('subtalar', 'false') === 'true';
-const ONLY = flag('only', 'quiet,free,squat,one,push').split(',');
+const ONLY = flag('only', 'quiet,free,squat,one,mid,push').split(',');
 const DEG = Math.PI / 180;
 const print = (line: string) => process.stdout.write(`${line}\n`);
 
 interface Outcome {
   fell: number | null;
+  /** When the lift began (the COM over the support foot, s), null: never. */
+  lift: number | null;
   drift: number;
   sway: number;
   worst: number;
@@ -50,20 +54,23 @@ async function run(
   targets: Record<string, number>,
   push?: { at: number; force: [number, number, number] },
   timeTicks = false,
+  targetsAt = 0,
 ): Promise<Outcome> {
   const sim = await Simulation.create(model, { preset, pelvis: 'free', subtalar: SUBTALAR });
   const c = new PoseController(model, sim, { balance: BALANCE });
-  c.setTargets(targets);
+  if (targetsAt === 0) c.setTargets(targets);
   const com = new Float64Array(6);
   const start = Float64Array.from(sim.centreOfMass(com));
   const ticks: number[] = [];
   const xs: number[] = [];
   const zs: number[] = [];
   let fell: number | null = null;
+  let lift: number | null = null;
   let worst = 0;
   const t0 = performance.now();
   const steps = Math.round(seconds / sim.dt);
   for (let i = 0; i < steps; i++) {
+    if (targetsAt > 0 && sim.steps === Math.round(targetsAt / sim.dt)) c.setTargets(targets);
     if (push && sim.steps === Math.round(push.at / sim.dt)) sim.push('pelvis', push.force, 0.1);
     if (timeTicks && sim.steps % c.interval === 0 && sim.steps > 0) {
       const a = performance.now();
@@ -73,6 +80,7 @@ async function run(
     } else {
       c.step(1);
     }
+    if (lift === null && c.stance && c.stance.support !== 'both' && c.stance.overSupport) lift = sim.time;
     sim.centreOfMass(com);
     if (fell === null && com[1]! < 0.8 * start[1]!) {
       fell = sim.time;
@@ -95,6 +103,7 @@ async function run(
   ticks.sort((a, b) => a - b);
   const out: Outcome = {
     fell,
+    lift,
     drift: Math.hypot(com[0]! - start[0]!, com[2]! - start[2]!),
     sway,
     worst: worst / DEG,
@@ -138,6 +147,28 @@ for (const preset of PRESETS) {
     print(
       `${preset} single leg 10 s: fell=${one.fell ?? 'no'} worst_last_1s=${one.worst.toFixed(2)} deg problem=${one.problem ?? 'none'}`,
     );
+  }
+  if (ONLY.includes('mid')) {
+    for (const [side, times] of [
+      ['r', [0, 1, 2, 5, 10]],
+      ['l', [0, 2]],
+    ] as const) {
+      for (const at of times) {
+        const o = await run(
+          preset,
+          at + 10,
+          { [`hip_flexion_${side}`]: 45 * DEG, [`knee_angle_${side}`]: -60 * DEG },
+          undefined,
+          false,
+          at,
+        );
+        const lift =
+          o.lift === null ? 'none' : `${o.lift.toFixed(2)} s (${(o.lift - at).toFixed(2)} s after)`;
+        print(
+          `${preset} single leg (${side === 'r' ? 'right' : 'left'} up) set at ${at} s: lift=${lift} fell=${o.fell ?? 'no'} worst_last_1s=${o.worst.toFixed(2)} deg problem=${o.problem ?? 'none'}`,
+        );
+      }
+    }
   }
   if (!PUSHES || !ONLY.includes('push')) continue;
   for (const [name, dir] of [
