@@ -118,8 +118,8 @@ const PELVIS_ROTATIONS = 3;
 const OVER_SUPPORT = 0.015;
 const OVER_SUPPORT_SPEED = 0.05;
 /**
- * m and m/s: the same on subtalar feet (lifted from 1.5 cm and 5 cm/s, 3 of 8 runs fell 2-4 s later, the
- * COM past the sole's inner edge: scripts/bench-stance.ts --subtalar true).
+ * m and m/s: the same on subtalar feet (lifted from 1.5 cm and 5 cm/s, 2 of 4 runs fell 2-4 s later, the
+ * COM past the sole's edge: scripts/bench-stance.ts --subtalar true --only mid).
  */
 const SUBTALAR_OVER_SUPPORT = 0.005;
 const SUBTALAR_OVER_SUPPORT_SPEED = 0.02;
