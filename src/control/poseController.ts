@@ -82,6 +82,11 @@ export const QP_JOINT_FREQUENCY = 10;
 const REACH_TOLERANCE = (5 * Math.PI) / 180;
 /** s: how long a set target stays off, both feet down, before the stance says it cannot be reached. */
 const REACH_TIME = 4;
+/** N m and s: a wanted torque the muscles miss by more than this, this long, is said (checkShortfall). */
+const SHORTFALL = 10;
+const SHORT_TIME = 0.5;
+/** A fall: the COM below this fraction of its height at the start (the line the standing benchmarks use). */
+const FALLEN = 0.8;
 
 /** What the last tick did, for readouts and tests (one object per controller, updated by every tick). */
 export interface TickReport {
@@ -152,6 +157,12 @@ export class PoseController {
   private offSince = Number.NaN;
   /** Whether the stance's problem is this controller's "not reached" (cleared with it). */
   private saysNotReached = false;
+  /** When the muscles began to fall short of the wanted torques by SHORTFALL (NaN: they are not). */
+  private shortSince = Number.NaN;
+  /** The stance's problem is this controller's: muscles short of the torques (checkShortfall). */
+  private saysShort = false;
+  /** The COM's height above the soles at the first tick, m. */
+  private standHeight = 0;
   private report: { time: number; optimisation: StaticOptimizationResult } | null = null;
   private readonly qpResult: StaticOptimizationResult = {
     iterations: 0,
@@ -253,6 +264,8 @@ export class PoseController {
       this.planned = false;
     }
     this.clearNotReached();
+    this.shortSince = Number.NaN;
+    this.clearShort();
   }
 
   /** Every target to the current pose, the reference there at rest (e.g. to let go of the set targets). */
@@ -274,6 +287,8 @@ export class PoseController {
     this.lastTime = Number.NaN;
     this.offSince = Number.NaN;
     this.clearNotReached();
+    this.shortSince = Number.NaN;
+    this.clearShort();
     this.optimizer.reset();
     this.report = null;
   }
@@ -323,6 +338,7 @@ export class PoseController {
       for (let k = 0; k < m; k++) if (this.targetSet[k] !== 1) this.targetValues[k] = st.q[k]!;
       this.feedback.start(st.q);
       this.stance?.start();
+      if (this.stance) this.standHeight = this.stance.com[1]! - this.stance.soles[1]!;
       this.wholeBody?.start();
       this.started = true;
     }
@@ -354,6 +370,7 @@ export class PoseController {
     this.linearForces();
     opt.momentArms.set(st.momentArms);
     const result = opt.solve(this.forces, this.excitations, this.solveOptions);
+    if (this.stance) this.checkShortfall(now);
     sim.setExcitationValues(this.excitations);
     if (this.report === null) this.report = { time: now, optimisation: result };
     else this.report.time = now;
@@ -388,6 +405,47 @@ export class PoseController {
       'legs, pelvis and ground make one closed loop that cannot take every set of angles (a pose with one foot ' +
       'ahead of the other, a lunge, needs a step, which standing in place cannot make)';
     this.saysNotReached = true;
+  }
+
+  /**
+   * Standing, muscles that cannot give the torques the targets and the balance want (the optimisation's bounds
+   * bind: every muscle crossing the coordinate at its most) let the body sink, and a pose at the edge of their
+   * strength gives way. When a coordinate has lacked more than SHORTFALL for SHORT_TIME, the stance says which,
+   * by how much and that the body may give way; it clears below half of that, or when the targets change.
+   */
+  private checkShortfall(now: number): void {
+    const opt = this.optimizer;
+    let worst = 0;
+    let at = -1;
+    for (let k = 0; k < this.coordinates.length; k++) {
+      const short = Math.abs(opt.torques[k]! - opt.achieved[k]!);
+      if (short > worst) {
+        worst = short;
+        at = k;
+      }
+    }
+    if (worst < 0.5 * SHORTFALL) {
+      this.shortSince = Number.NaN;
+      // Once the body has given way (COM below FALLEN of its start height), what made it stays said.
+      const stance = this.stance!;
+      if (stance.com[1]! - stance.soles[1]! >= FALLEN * this.standHeight) this.clearShort();
+      return;
+    }
+    if (worst < SHORTFALL) return;
+    if (Number.isNaN(this.shortSince)) this.shortSince = now;
+    const stance = this.stance!;
+    if (now - this.shortSince < SHORT_TIME || stance.problem !== null) return;
+    stance.problem =
+      `the muscles fall short of what standing at these targets needs: ${this.coordinates[at]} gets ` +
+      `${worst.toFixed(0)} N m less than the ${Math.abs(opt.torques[at]!).toFixed(0)} N m wanted, its muscles at the ` +
+      `most they can give (for ${SHORT_TIME} s): the body sinks and may give way`;
+    this.saysShort = true;
+  }
+
+  private clearShort(): void {
+    if (!this.saysShort) return;
+    if (this.stance) this.stance.problem = null;
+    this.saysShort = false;
   }
 
   private clearNotReached(): void {
