@@ -14,9 +14,13 @@ export interface NamedPose {
   readonly stride?: number;
 }
 
+/** The sitting pose standing: without a chair, a squat as deep as the knee extensors can carry. */
+const SITTING_STANDING =
+  'Both hips flexed 70 deg and both knees 90 deg, standing: with no chair, the knee extensors carry the body in the deepest of squats, at the edge of their strength. With the opensim constants it holds (the COM at 0.80 of its standing height); with the seed constants the knees give way after about 7 s, and the panel says when the muscles fall short.';
+
 /** The lunge standing: what it is, and why it goes no deeper. */
 const LUNGE_STANDING =
-  "A split-stance lunge: the run starts with the right foot 0.3 m ahead of the left (Simulation > Stride), then the front knee bends to 32 deg and the back knee to 19 deg, both soles flat on the ground, the COM between them. It goes no deeper: each foot is one rigid body, so the back heel cannot rise, and a flat back foot ends at gait2392's 30 deg of ankle dorsiflexion (the back ankle stands at 24 deg here). From feet side by side a lunge needs a step, which standing in place cannot make.";
+  'A split-stance lunge: the run starts with the right foot 0.3 m ahead of the left (Simulation > Stride), then the front knee bends to 32 deg and the back knee to 19 deg, both soles flat on the ground, the COM between them. It goes no deeper: each foot is one rigid body, so the back heel stays down and the back ankle dorsiflexes as far as the back knee bends (24 deg here); a deeper one (0.35 m apart, the front knee at 34 deg, the back ankle at 27) drifted 3 deg off its targets within 20 s. From feet side by side a lunge needs a step, which standing in place cannot make.';
 
 // Targets of the poses the pose controller was built for. Measured with `npm run -s sim -- reach --target JSON --duration 3
 // --pelvis fixed --sample-dt 0.1`, seed and opensim constants: the last second's mean is within 0.04 deg of
@@ -38,6 +42,12 @@ export const NAMED_POSES: readonly NamedPose[] = [
     id: 'sitting',
     label: 'Sitting',
     note: 'Both hips flexed 70 deg and both knees 90 deg.',
+    // Measured by `reach --pelvis free --duration 10`: opensim holds it within 1.4 deg, the COM at 0.80 of its start
+    // height; seed's left knee falls 38 N m short at 7.2 s (said) and the body gives way at about 8 s.
+    standingOn: {
+      hinge: SITTING_STANDING,
+      subtalar: SITTING_STANDING,
+    },
     targets: { hip_flexion_r: 1.2217, knee_angle_r: -1.5708, hip_flexion_l: 1.2217, knee_angle_l: -1.5708 },
   },
   {
