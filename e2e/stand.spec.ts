@@ -133,11 +133,14 @@ test('subtalar feet: a one-leg link pauses at its step with every readout the sa
     ]),
   ) as { columns: string[]; rows: number[][] };
   expect(cli.columns).toContain('subtalar_angle_l');
+  // The readouts have a Subtalar row on these feet (its cells compared with the CLI's too).
+  await expect(page.locator('[data-coordinate="subtalar_angle_l"]')).toHaveCount(1);
   await expectReadoutsEqual(page, cli);
   // The control: hinge feet leave the link (One leg's note then says what it needs), subtalar feet come back.
   const note = page.locator('[data-role="note"]');
   await feet.selectOption('one-axis ankle');
   await expect(page).not.toHaveURL(/feet=/);
+  await expect(page.locator('[data-coordinate="subtalar_angle_l"]')).toHaveCount(0);
   await expect(note).toContainText('Single-leg stance needs Simulation > Feet "ankle + subtalar"');
   await feet.selectOption('ankle + subtalar');
   await expect(page).toHaveURL(/&feet=subtalar/);

@@ -37,7 +37,7 @@ import { ModelLoader, ModelPanel, ModelReadouts, modelSummary } from './modelPan
 import { Panel, PUSH_DURATION } from './panel.ts';
 import { Plots } from './plots.ts';
 import { LIFT_FROM_START, namedPoseOf, noticeOnFeet, poseNote } from './poses.ts';
-import { Readouts } from './readouts.ts';
+import { Readouts, SUBTALAR_ROW } from './readouts.ts';
 import { loadBones } from './scene/bones.ts';
 import { ghostPoses } from './scene/ghostPose.ts';
 import { modelBodies } from './scene/modelBodies.ts';
@@ -634,6 +634,7 @@ export class App {
     this.startPose = null;
     this.plots.setCoordinates(layout.coordinates, this.loaded?.info ?? null);
     this.readouts.setStep(layout.dt);
+    this.readouts.showSubtalar(!this.loaded && layout.coordinates.includes(SUBTALAR_ROW[1]));
     this.muscleValues = new Float32Array(MUSCLE_STRIDE * layout.muscles.length);
     if (this.loaded) this.showModelReadouts(this.loaded.info, layout);
     this.view.setBones(this.loaded ? this.loaded.asset : this.ragdollBonesFor(layout));

@@ -10,6 +10,9 @@ export const READOUT_ROWS: readonly (readonly [string, string, string])[] = [
   ['Ankle', 'ankle_angle_r', 'ankle_angle_l'],
 ];
 
+/** The row the ragdoll has on subtalar feet only (its cells exist only while it is shown). */
+export const SUBTALAR_ROW = ['Subtalar', 'subtalar_angle_r', 'subtalar_angle_l'] as const;
+
 export const DEG_PER_RAD = 180 / Math.PI;
 
 /** Degrees for display and data-value: the conversion happens here, at the UI edge, and nowhere else. */
@@ -25,6 +28,8 @@ export class Readouts {
   private readonly fps: HTMLElement;
   private readonly step: HTMLElement;
   private readonly com: HTMLElement;
+  private readonly body: HTMLTableSectionElement;
+  private subtalarRow: HTMLTableRowElement | null = null;
 
   constructor(doc: Document) {
     const el = (tag: string, text = '') => {
@@ -37,17 +42,8 @@ export class Readouts {
     const table = el('table') as HTMLTableElement;
     const head = table.createTHead().insertRow();
     for (const t of ['deg', 'R', 'L']) head.append(el('th', t));
-    const body = table.createTBody();
-    for (const [label, right, left] of READOUT_ROWS) {
-      const row = body.insertRow();
-      row.append(el('th', label));
-      for (const name of [right, left]) {
-        const cell = row.insertCell();
-        cell.dataset.coordinate = name;
-        cell.textContent = '–';
-        this.cells.set(name, cell);
-      }
-    }
+    this.body = table.createTBody();
+    for (const row of READOUT_ROWS) this.addRow(row);
     const stats = el('dl');
     const stat = (label: string, testid: string) => {
       const dd = el('dd', '–');
@@ -61,6 +57,34 @@ export class Readouts {
     this.stepsPerSecond = stat('steps/s', 'steps-per-second');
     this.fps = stat('fps', 'fps');
     this.element.append(table, stats);
+  }
+
+  private addRow([label, right, left]: readonly [string, string, string]): HTMLTableRowElement {
+    const doc = this.element.ownerDocument;
+    const row = this.body.insertRow();
+    const th = doc.createElement('th');
+    th.textContent = label;
+    row.append(th);
+    for (const name of [right, left]) {
+      const cell = row.insertCell();
+      cell.dataset.coordinate = name;
+      cell.textContent = '–';
+      this.cells.set(name, cell);
+    }
+    return row;
+  }
+
+  /** Shows the subtalar angles' row (on subtalar feet) or takes it away, cells and all. */
+  showSubtalar(on: boolean): void {
+    if (on === (this.subtalarRow !== null)) return;
+    if (on) {
+      this.subtalarRow = this.addRow(SUBTALAR_ROW);
+      return;
+    }
+    this.subtalarRow!.remove();
+    this.subtalarRow = null;
+    this.cells.delete(SUBTALAR_ROW[1]);
+    this.cells.delete(SUBTALAR_ROW[2]);
   }
 
   /** The physics step (s), shown on the time readout as data-dt. */
