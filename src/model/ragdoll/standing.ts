@@ -3,6 +3,7 @@
 // each ankle takes what keeps its sole flat (gait2392's pelvis tilt, hip flexion, knee and ankle angles turn about
 // nearly parallel axes: the sole's pitch is their sum); nothing else moves.
 import { atan2 } from '../math/libm.ts';
+import type { Transform } from '../math/transform.ts';
 import { solveSquare } from '../multibody/coordinates.ts';
 import type { Model } from '../schema.ts';
 import { soleOf } from './colliders.ts';
@@ -34,22 +35,13 @@ export function standingPose(
   // x of the COM less x of the wanted point over the feet, at a lean: the lean's root by the secant method.
   const offset = (lean: number): number => {
     const poses = posesAt(model, spec, pose(lean));
-    let m = 0;
-    let x = 0;
-    spec.bodies.forEach((b, i) => {
-      const t = poses[i]!;
-      const c = b.mass.com;
-      const r = t.rotation;
-      m += b.mass.mass;
-      x += b.mass.mass * (t.translation.x + r[0] * c.x + r[1] * c.y + r[2] * c.z);
-    });
     let want = 0;
     for (const s of soles) {
       const t = poses[s.body]!;
       const local = s.heel + along * (s.toe - s.heel);
       want += 0.5 * (t.translation.x + t.rotation[0] * local + t.rotation[1] * s.y + t.rotation[2] * s.z);
     }
-    return x / m - want;
+    return comX(spec, poses) - want;
   };
   let a = 0;
   let b = 0.05;
@@ -76,8 +68,7 @@ interface SolePlace {
   pitch: number;
 }
 
-function solesAt(model: Model, spec: RagdollSpec, q: Readonly<Record<string, number>>): SolePlace[] {
-  const poses = posesAt(model, spec, q);
+function solesAt(spec: RagdollSpec, poses: readonly Transform[]): SolePlace[] {
   return (['r', 'l'] as const).map((side) => {
     const s = soleOf(spec, side);
     const t = poses[s.body]!;
@@ -90,8 +81,8 @@ function solesAt(model: Model, spec: RagdollSpec, q: Readonly<Record<string, num
   });
 }
 
-function comX(model: Model, spec: RagdollSpec, q: Readonly<Record<string, number>>): number {
-  const poses = posesAt(model, spec, q);
+/** x of the whole body's COM in ground at these body poses (spec order). */
+function comX(spec: RagdollSpec, poses: readonly Transform[]): number {
   let m = 0;
   let x = 0;
   spec.bodies.forEach((b, i) => {
@@ -178,13 +169,14 @@ export function splitStance(
     guess,
     ['hip_flexion_r', 'hip_flexion_l', `knee_angle_${front}`, 'ankle_angle_r', 'ankle_angle_l'],
     (q) => {
-      const [r, l] = solesAt(model, spec, q);
+      const poses = posesAt(model, spec, q);
+      const [r, l] = solesAt(spec, poses);
       return [
         r!.heelY - l!.heelY,
         r!.pitch,
         l!.pitch,
         r!.heelX - l!.heelX - stride,
-        comX(model, spec, q) - between([r!, l!], along),
+        comX(spec, poses) - between([r!, l!], along),
       ];
     },
     `stride ${stride} m: no split stance with flat soles found`,
@@ -203,7 +195,7 @@ export function lungePose(
   frontKnee: number,
   along = STANDING_COM_ALONG_FOOT,
 ): Record<string, number> {
-  const placed = solesAt(model, spec, start);
+  const placed = solesAt(spec, posesAt(model, spec, start));
   const front = placed[0]!.heelX >= placed[1]!.heelX ? 'r' : 'l';
   const back = front === 'r' ? 'l' : 'r';
   const over = between(placed, along);
@@ -227,10 +219,14 @@ export function lungePose(
       'ankle_angle_l',
     ],
     (q) => {
-      const soles = solesAt(model, spec, q);
+      const poses = posesAt(model, spec, q);
       return [
-        ...soles.flatMap((s, f) => [s.heelX - placed[f]!.heelX, s.heelY - placed[f]!.heelY, s.pitch]),
-        comX(model, spec, q) - over,
+        ...solesAt(spec, poses).flatMap((s, f) => [
+          s.heelX - placed[f]!.heelX,
+          s.heelY - placed[f]!.heelY,
+          s.pitch,
+        ]),
+        comX(spec, poses) - over,
       ];
     },
     `front knee ${frontKnee} rad: no lunge with the soles where they stand found`,
