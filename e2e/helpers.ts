@@ -223,6 +223,31 @@ export async function expectReadoutsEqual(
   }
 }
 
+/** A link's `target=` value for these targets (name:rad pairs, as the page writes them but unsorted). */
+export function targetLink(targets: Readonly<Record<string, number>>): string {
+  return Object.entries(targets)
+    .map(([name, q]) => `${name}:${q}`)
+    .join(',');
+}
+
+/**
+ * `reach --pelvis free` with these targets and flags over the `steps` physics steps of the page's run, sampled
+ * once at the end: what the page's readouts show when a link with `steps=` has paused.
+ */
+export async function standingReach(
+  page: Page,
+  targets: Readonly<Record<string, number>>,
+  steps: number,
+  flags: readonly string[],
+): Promise<{ columns: string[]; rows: number[][] }> {
+  const duration = String(steps * (await physicsStep(page)));
+  const args = ['reach', '--target', JSON.stringify(targets), '--pelvis', 'free', ...flags];
+  return JSON.parse(simCli([...args, '--duration', duration, '--sample-dt', duration])) as {
+    columns: string[];
+    rows: number[][];
+  };
+}
+
 /** The sim CLI's stdout for these arguments, run as a user runs it (`npm run -s sim -- ...`). */
 export function simCli(args: readonly string[]): string {
   return execFileSync('npm', ['run', '-s', 'sim', '--', ...args], { encoding: 'utf8', maxBuffer: 1 << 28 });

@@ -3,7 +3,18 @@
 
 import { expect, type Page, test } from '@playwright/test';
 import { NAMED_POSES } from '../src/ui/poses.ts';
-import { expectReadoutsEqual, open, physicsStep, simCli, simStep, simTime, track, value } from './helpers.ts';
+import {
+  expectReadoutsEqual,
+  open,
+  physicsStep,
+  simCli,
+  simStep,
+  simTime,
+  standingReach,
+  targetLink,
+  track,
+  value,
+} from './helpers.ts';
 
 const comHeight = (page: Page) => value(page, '[data-testid="com-height"]');
 
@@ -109,29 +120,14 @@ test('subtalar feet: a one-leg link pauses at its step with every readout the sa
 }) => {
   const oneLeg = NAMED_POSES.find((p) => p.id === 'one-leg')!;
   const steps = 500;
-  const target = Object.entries(oneLeg.targets)
-    .map(([name, q]) => `${name}:${q}`)
-    .join(',');
-  await open(page, `#target=${target}&pelvis=free&preset=seed&feet=subtalar&steps=${steps}`);
+  await open(
+    page,
+    `#target=${targetLink(oneLeg.targets)}&pelvis=free&preset=seed&feet=subtalar&steps=${steps}`,
+  );
   const feet = page.locator('[data-role="feet"] select');
   await expect(feet).toHaveValue('ankle + subtalar');
   await expect.poll(() => simStep(page), { timeout: 60_000 }).toBe(steps);
-  const duration = String(steps * (await physicsStep(page)));
-  const cli = JSON.parse(
-    simCli([
-      'reach',
-      '--target',
-      JSON.stringify(oneLeg.targets),
-      '--pelvis',
-      'free',
-      '--feet',
-      'subtalar',
-      '--duration',
-      duration,
-      '--sample-dt',
-      duration,
-    ]),
-  ) as { columns: string[]; rows: number[][] };
+  const cli = await standingReach(page, oneLeg.targets, steps, ['--feet', 'subtalar']);
   expect(cli.columns).toContain('subtalar_angle_l');
   // The readouts have a Subtalar row on these feet (its cells compared with the CLI's too).
   await expect(page.locator('[data-coordinate="subtalar_angle_l"]')).toHaveCount(1);
@@ -193,26 +189,7 @@ test('a lunge link (stride=0.3) pauses at its step with every readout the same d
 }) => {
   const lunge = NAMED_POSES.find((p) => p.id === 'lunge')!;
   const steps = 400;
-  const target = Object.entries(lunge.targets)
-    .map(([name, q]) => `${name}:${q}`)
-    .join(',');
-  await open(page, `#target=${target}&pelvis=free&preset=seed&stride=0.3&steps=${steps}`);
+  await open(page, `#target=${targetLink(lunge.targets)}&pelvis=free&preset=seed&stride=0.3&steps=${steps}`);
   await expect.poll(() => simStep(page), { timeout: 60_000 }).toBe(steps);
-  const duration = String(steps * (await physicsStep(page)));
-  const cli = JSON.parse(
-    simCli([
-      'reach',
-      '--target',
-      JSON.stringify(lunge.targets),
-      '--pelvis',
-      'free',
-      '--stride',
-      '0.3',
-      '--duration',
-      duration,
-      '--sample-dt',
-      duration,
-    ]),
-  ) as { columns: string[]; rows: number[][] };
-  await expectReadoutsEqual(page, cli);
+  await expectReadoutsEqual(page, await standingReach(page, lunge.targets, steps, ['--stride', '0.3']));
 });
