@@ -301,7 +301,8 @@ export class WrappedPath {
     this.wraps = entries.map((e) => {
       let id = names.indexOf(e.object.name);
       if (id < 0) id = names.push(e.object.name) - 1;
-      return new CompiledWrap(e, id, options.warmStart === true);
+      // a single wrap skips the refinement (result.singleWrap), so it has nothing to start warm
+      return new CompiledWrap(e, id, options.warmStart === true && entries.length > 1);
     });
     this.pointCount = pointBodies.length;
     this.pointBodies = Int32Array.from(pointBodies);
