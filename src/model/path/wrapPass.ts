@@ -73,9 +73,10 @@ export function wrapPass(tables: PathTables, state: PathState): { compute(): voi
           directions[3 * slot + 2] = 0;
         }
         count[m] = n;
+        // forces() gives them in the current path's order, each entry once: each one's slot lies past the last's
+        let k = 0;
         for (let f = 0; f < wp.forceCount; f++) {
           const e = wp.forceEntry[f]!;
-          let k = 0;
           while (wp.current[k] !== e) k++;
           const slot = start + k;
           const fx = wp.forceVector[3 * f]!;
