@@ -134,6 +134,24 @@ function crossReferenceIssues(model: AnyModel): string[] {
       at(`limitForces[${fi}] (${f.name}).lowerLimit`, `${f.lowerLimit} is above upperLimit ${f.upperLimit}`);
   });
 
+  uniqueNames('contactGeometry', model.contactGeometry ?? [], at);
+  const geometry = new Set((model.contactGeometry ?? []).map((g) => g.name));
+  (model.contactGeometry ?? []).forEach((g, gi) => {
+    if (!frames.has(g.body)) at(`contactGeometry[${gi}] (${g.name}).body`, `unknown body "${g.body}"`);
+  });
+  uniqueNames('contactForces', model.contactForces ?? [], at);
+  (model.contactForces ?? []).forEach((f, fi) => {
+    f.parameters.forEach((p, pi) => {
+      p.geometry.forEach((g, gi) => {
+        if (!geometry.has(g))
+          at(
+            `contactForces[${fi}] (${f.name}).parameters[${pi}].geometry[${gi}]`,
+            `unknown contact geometry "${g}"`,
+          );
+      });
+    });
+  });
+
   model.muscles.forEach((m, mi) => {
     (m.wraps ?? []).forEach((w, wi) => {
       if (!wrapObjects.has(w.wrapObject))

@@ -216,6 +216,46 @@ export const CoordinateLimitForceSchema = v.object({
 });
 export type CoordinateLimitForce = v.InferOutput<typeof CoordinateLimitForceSchema>;
 
+/**
+ * A ContactGeometry of the model's ContactGeometrySet on a body (or the ground): its frame in the body
+ * (`location`, then the body-fixed X-Y-Z `orientation`, as OpenSim's getTransform), a ContactSphere's radius; a
+ * ContactHalfSpace is the half x > 0 of its frame (Simbody's ContactGeometry::HalfSpace: its face's outward
+ * normal -x).
+ */
+export const ContactGeometrySchema = v.variant('kind', [
+  v.object({
+    kind: v.literal('sphere'),
+    name,
+    body: name,
+    location: Vec3Schema,
+    orientation: Vec3Schema,
+    radius: positive,
+  }),
+  v.object({ kind: v.literal('halfSpace'), name, body: name, location: Vec3Schema, orientation: Vec3Schema }),
+]);
+export type ContactGeometry = v.InferOutput<typeof ContactGeometrySchema>;
+
+/**
+ * OpenSim's HuntCrossleyForce, as the file gives it: its contact parameters (the geometry each applies to, the
+ * stiffness in N/m^2, a Young's modulus as Simbody's Hertz law takes it, the dissipation in s/m, the friction
+ * coefficients, the viscous one in s/m) and the transition velocity (m/s).
+ */
+export const HuntCrossleyForceSchema = v.object({
+  name,
+  transitionVelocity: positive,
+  parameters: v.array(
+    v.object({
+      geometry: v.array(name),
+      stiffness: nonNegative,
+      dissipation: nonNegative,
+      staticFriction: nonNegative,
+      dynamicFriction: nonNegative,
+      viscousFriction: nonNegative,
+    }),
+  ),
+});
+export type HuntCrossleyForce = v.InferOutput<typeof HuntCrossleyForceSchema>;
+
 /** Wrap objects and path wraps: the wrapping's own types (src/model/path/wrap/types.ts). */
 export { type PathWrap, PathWrapSchema, type WrapObject, WrapObjectSchema } from './path/wrap/types.ts';
 
@@ -452,6 +492,8 @@ export const AnyModelSchema = v.object({
   constraints: v.optional(v.array(CouplerSchema)),
   actuators: v.optional(v.array(CoordinateActuatorSchema)),
   limitForces: v.optional(v.array(CoordinateLimitForceSchema)),
+  contactGeometry: v.optional(v.array(ContactGeometrySchema)),
+  contactForces: v.optional(v.array(HuntCrossleyForceSchema)),
   wrapObjects: v.optional(v.array(WrapObjectSchema)),
 });
 export type AnyModel = v.InferOutput<typeof AnyModelSchema>;
@@ -474,6 +516,7 @@ export function isThelenModel(m: AnyModel): m is Model {
     !m.constraints?.length &&
     !m.actuators?.length &&
     !m.limitForces?.length &&
+    !m.contactForces?.length &&
     !m.wrapObjects?.length
   );
 }

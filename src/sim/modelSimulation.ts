@@ -18,12 +18,15 @@
 // A CoordinateLimitForce adds its spring and damper past its coordinate's limits (src/model/force/coordinateLimit.ts)
 // as a generalized force along the coordinate's speed, as OpenSim applies it (consumeGeneralizedForce), the speed
 // taken as the coordinate's change over the last step.
+// A HuntCrossleyForce adds its contact forces between its ContactSpheres and ContactHalfSpaces
+// (src/model/force/huntCrossley.ts, Simbody's law) at the bodies' poses and velocities read back each step.
 // A CoordinateActuator adds optimalForce * control as a generalized force on its coordinate (along its speed,
 // as OpenSim applies it: CoordinateActuator::computeForce -> applyGeneralizedForce); its control is set by name
 // like a muscle's excitation, held within its control bounds.
 
 import type RAPIER from '@dimforge/rapier3d-compat';
 import { type LimitForceSI, limitForce, limitForceSI } from '../model/force/coordinateLimit.ts';
+import { ContactForces, contactSets } from '../model/force/huntCrossley.ts';
 import { jointRatesInto, jointTransformInto } from '../model/kinematics/joint.ts';
 import { POSE_STRIDE, type Readout, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import * as m3 from '../model/math/mat3.ts';
@@ -66,6 +69,16 @@ import { setJointAnchors } from './world.ts';
 export const MODEL_SOLVER_ITERATIONS = 4;
 /** Physics steps per fiber step. */
 export const MODEL_FIBER_INTERVAL = 1;
+// With HuntCrossleyForces (stiff: the dynamic walker's 1e6 N/m^2 spheres on 0.1 kg shanks) the contact forces
+// are evaluated before each of several engine steps a step, each of one solver substep. Measured against
+// OpenSim's forward dynamics (tests/opensim/contact.test.ts, the walker dropped onto its platform, worst
+// coordinate error over 2 s): 8 engine steps of 4 solver substeps 0.27 rad, 8 of 1 0.22, 16 of 1 0.034, 16 of 2
+// 0.026, 32 of 1 0.017 (the error in the collapse at 1.6 s; over the last 0.2 s 2.0e-3, 1.8e-3 at 32); the same
+// force once a 2 ms step shook the walker apart at its first touch (knee 1.3 rad off within 10 ms).
+/** Engine steps a step where a model has contact forces. */
+export const MODEL_CONTACT_SUBSTEPS = 16;
+/** Solver substeps of each of those engine steps. */
+export const MODEL_CONTACT_SOLVER_ITERATIONS = 1;
 /** m: moving-anchor changes smaller than this are not sent to Rapier (as the ragdoll's knees). */
 const ANCHOR_TOLERANCE = 1e-6;
 
@@ -95,6 +108,11 @@ export interface ModelSimulationOptions {
   readonly warmStart?: boolean;
   /** Limit clamped coordinates to their ranges (default true; OpenSim's forward dynamics does not: description.ts). */
   readonly limitClamped?: boolean;
+  /**
+   * With HuntCrossleyForces: engine steps a step, the contact forces evaluated before each (default
+   * MODEL_CONTACT_SUBSTEPS); the other forces stay the step's.
+   */
+  readonly contactSubsteps?: number;
   /** Contact boxes on the bodies and a ground half-space under them (modelGround.ts); none when absent. */
   readonly ground?: ModelGroundOptions;
 }
@@ -161,6 +179,11 @@ export class ModelSimulation {
   private readonly limitForces: readonly { readonly coordinate: number; readonly law: LimitForceSI }[];
   /** The limited coordinates' values at the last step (their speed is the step's change over dt). */
   private readonly limitLast: Float64Array;
+  /** The HuntCrossleyForces' contact sets, or null without any. */
+  private readonly contact: ContactForces | null;
+  /** Engine steps a step with contact (options.contactSubsteps), and the wrenches with the contact forces. */
+  private readonly contactSubsteps: number;
+  private readonly contactWrenches: Float64Array;
   /** The ground and the bodies' contact boxes (options.ground), or null. */
   readonly ground: ModelGround | null;
   /** Clamped ranges of universal and spherical joints (modelLimits.ts); null: none, or limitClamped false. */
@@ -215,7 +238,9 @@ export class ModelSimulation {
     this.bodyNames = description.bodies.map((b) => b.name);
     this.rw = buildMultibodyWorld(R, description, model.gravity, {
       dt: this.dt,
-      solverIterations: options.solverIterations ?? MODEL_SOLVER_ITERATIONS,
+      solverIterations:
+        options.solverIterations ??
+        (model.contactForces?.length ? MODEL_CONTACT_SOLVER_ITERATIONS : MODEL_SOLVER_ITERATIONS),
       pgsIterations: options.pgsIterations ?? DEFAULT_PGS_ITERATIONS,
     });
     this.ground = options.ground
@@ -317,6 +342,15 @@ export class ModelSimulation {
       return [{ coordinate, law: limitForceSI(f, rotational) }];
     });
     this.limitLast = Float64Array.from(this.limitForces, (f) => description.initial[f.coordinate]!);
+    this.contact = model.contactForces?.length
+      ? new ContactForces(contactSets(model, contactBody(description), weldHost(description)))
+      : null;
+    this.contactSubsteps =
+      this.contact === null ? 1 : Math.max(1, Math.floor(options.contactSubsteps ?? MODEL_CONTACT_SUBSTEPS));
+    this.contactWrenches = new Float64Array(
+      this.contact === null ? 0 : WRENCH_STRIDE * description.bodies.length,
+    );
+    if (this.contactSubsteps > 1) this.rw.world.timestep = this.dt / this.contactSubsteps;
     this.limits = (options.limitClamped ?? true) ? ModelLimits.of(description, model, this.dt) : null;
     this.gravity = model.gravity;
     this.followers = tree.joints.flatMap((j, k) => {
@@ -476,10 +510,29 @@ export class ModelSimulation {
     this.applyGeneralizedForces();
     this.moveAnchors();
     this.reframe();
-    io.holdWrenches(w);
-    this.rw.step();
+    if (this.contact === null) {
+      io.holdWrenches(w);
+      this.rw.step();
+    } else this.stepContact(w);
     this.fresh = false;
     this.stepCount++;
+  }
+
+  /**
+   * The engine's step in contactSubsteps steps of dt / contactSubsteps, the contact forces evaluated at the
+   * bodies' poses and velocities read back before each, the step's other wrenches `w` held through all.
+   */
+  private stepContact(w: Float64Array): void {
+    const io = this.io;
+    const cw = this.contactWrenches;
+    for (let k = 0; k < this.contactSubsteps; k++) {
+      if (k === 0) io.readLinear();
+      else io.read(true);
+      cw.set(w);
+      this.contact!.add(io.poses, io.velocities, cw);
+      io.holdWrenches(cw);
+      this.rw.step();
+    }
   }
 
   /**
@@ -734,6 +787,37 @@ export class ModelSimulation {
   free(): void {
     this.rw.free();
   }
+}
+
+/**
+ * A contact geometry's body as an index of the description's bodies (a fixed body too); a coupler's follower,
+ * whose engine velocity is not its motion's, is refused.
+ */
+function contactBody(description: MultibodyDescription): (body: string) => number | undefined {
+  const index = new Map(description.bodies.map((b, i) => [b.name, i]));
+  return (body) => {
+    const i = index.get(body);
+    if (i !== undefined && description.bodies[i]!.follows >= 0)
+      throw new Error(`contact geometry on ${body}, which a coupler poses, is not supported`);
+    return i;
+  };
+}
+
+/**
+ * The body a body's contact forces act on: up its chain of engine-fixed joints (a WeldJoint, a joint whose
+ * coordinates are all held) to the first body that moves of itself. Applied on a light welded body (the dynamic
+ * walker's 0.2 g feet on their 0.1 kg shanks) a stiff contact force shook the weld's engine constraint apart;
+ * on the host, which carries it rigidly, it is the same force.
+ */
+function weldHost(description: MultibodyDescription): (body: number) => number {
+  const jointOf = new Map(description.joints.map((j) => [j.child, j]));
+  return (body) => {
+    let b = body;
+    for (let j = jointOf.get(b); j !== undefined && j.kind === 'fixed' && j.parent >= 0; j = jointOf.get(b)) {
+      b = j.parent;
+    }
+    return b;
+  };
 }
 
 /** Adds a wrench (force, torque about the body's origin, ground) to body b's entry of out (WRENCH_STRIDE). */

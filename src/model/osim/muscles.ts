@@ -1,6 +1,7 @@
 // The ForceSet: muscle elements (Thelen2003Muscle, Millard2012EquilibriumMuscle, DeGrooteFregly2016Muscle) with
-// their GeometryPath points and wraps, CoordinateActuators and CoordinateLimitForces. Any other force changes the dynamics and is
+// their GeometryPath points and wraps, CoordinateActuators, CoordinateLimitForces and HuntCrossleyForces (contact.ts). Any other force changes the dynamics and is
 // refused by name, unless its appliesForce is false.
+
 import { DEGROOTE_DEFAULTS } from '../muscle/degroote/params.ts';
 import {
   ACTIVE_FORCE_LENGTH_DEFAULTS,
@@ -15,6 +16,7 @@ import type {
   CoordinateActuator,
   CoordinateLimitForce,
   DeGrooteMuscle,
+  HuntCrossleyForce,
   MillardMuscle,
   MuscleGroup,
   OsimFunction,
@@ -22,6 +24,7 @@ import type {
   PathWrap,
   ThelenMuscle,
 } from '../schema.ts';
+import { readHuntCrossleyForce } from './contact.ts';
 import { readFunctionIn } from './functions.ts';
 import { describeMuscle } from './labels.ts';
 import { readPathWraps } from './wrap.ts';
@@ -78,20 +81,29 @@ const READERS: Record<string, (m: XmlNode, groups: MuscleGroup[]) => AnyMuscle> 
 export function readForces(
   forceSet: XmlNode,
   groups: Map<string, MuscleGroup[]>,
-): { muscles: AnyMuscle[]; actuators: CoordinateActuator[]; limitForces: CoordinateLimitForce[] } {
+  /** The ContactGeometrySet's geometry of kinds not simulated, by name (contact.ts). */
+  unsupportedGeometry: ReadonlyMap<string, string> = new Map(),
+): {
+  muscles: AnyMuscle[];
+  actuators: CoordinateActuator[];
+  limitForces: CoordinateLimitForce[];
+  contactForces: HuntCrossleyForce[];
+} {
   const objects = optChild(forceSet, 'objects')?.children ?? [];
   const muscles: AnyMuscle[] = [];
   const actuators: CoordinateActuator[] = [];
   const limitForces: CoordinateLimitForce[] = [];
+  const contactForces: HuntCrossleyForce[] = [];
   for (const f of objects) {
     // A force whose appliesForce is false (a muscle too) adds nothing to the dynamics.
     if (optChild(f, 'appliesForce') && !bool(f, 'appliesForce')) continue;
     if (Object.hasOwn(READERS, f.tag)) muscles.push(READERS[f.tag]!(f, groups.get(nameOf(f)) ?? []));
     else if (f.tag === 'CoordinateActuator') actuators.push(readCoordinateActuator(f));
     else if (f.tag === 'CoordinateLimitForce') limitForces.push(readCoordinateLimitForce(f));
+    else if (f.tag === 'HuntCrossleyForce') contactForces.push(readHuntCrossleyForce(f, unsupportedGeometry));
     else throw new OsimError(`${f.where}: ${f.tag} '${f.attrs.name ?? ''}' is not supported`);
   }
-  return { muscles, actuators, limitForces };
+  return { muscles, actuators, limitForces, contactForces };
 }
 
 /**

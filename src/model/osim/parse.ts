@@ -16,6 +16,7 @@ import {
   type TransformAxis,
 } from '../schema.ts';
 import { readConstraints } from './constraints.ts';
+import { readContactGeometry } from './contact.ts';
 import { readFunctionIn } from './functions.ts';
 import { groupOfObjectGroup } from './labels.ts';
 import { readForces } from './muscles.ts';
@@ -48,9 +49,9 @@ export { OsimError } from './xml.ts';
  * WrapCylinder, WrapSphere, WrapEllipsoid and WrapTorus (a model of Thelen muscles on CustomJoints only is a
  * Model, as the app loads it: isThelenModel). Throws OsimError for what it cannot read or does not support
  * (naming the element), ModelError (from parseAnyModel, which checks the result) for bad values.
- * Read past, as they do not change the dynamics computed here: markers, display geometry and appearance,
- * ContactGeometrySet (no force uses it: contact forces are refused), probes (measurements) and controllers (the
- * app and the CLI give the excitations).
+ * HuntCrossleyForces on the ContactGeometrySet's ContactSpheres and ContactHalfSpaces (contact.ts; the set is
+ * kept only when a force uses it). Read past, as they do not change the dynamics computed here: markers, display
+ * geometry and appearance, probes (measurements) and controllers (the app and the CLI give the excitations).
  */
 export function parseOsim(xml: string, sourceFile: string): AnyModel {
   const doc = readOsimXml(xml);
@@ -68,9 +69,10 @@ export function parseOsim(xml: string, sourceFile: string): AnyModel {
     throw new OsimError(`${jointSet.where}: no joint of the model has a coordinate, so nothing can move`);
   const forceSet = optChild(model, 'ForceSet');
   const frames = modelFrames(model);
+  const contact = readContactGeometry(model);
   const forces = forceSet
-    ? readForces(forceSet, readGroups(forceSet))
-    : { muscles: [], actuators: [], limitForces: [] };
+    ? readForces(forceSet, readGroups(forceSet), contact.unsupported)
+    : { muscles: [], actuators: [], limitForces: [], contactForces: [] };
   const ground = optChild(model, 'Ground');
   const constraints = readConstraints(optChild(model, 'ConstraintSet'));
   const wrapObjects = [
@@ -92,6 +94,9 @@ export function parseOsim(xml: string, sourceFile: string): AnyModel {
     ...(constraints.length > 0 ? { constraints } : {}),
     ...(forces.actuators.length > 0 ? { actuators: forces.actuators } : {}),
     ...(forces.limitForces.length > 0 ? { limitForces: forces.limitForces } : {}),
+    ...(forces.contactForces.length > 0
+      ? { contactGeometry: contact.geometry, contactForces: forces.contactForces }
+      : {}),
     ...(wrapObjects.length > 0 ? { wrapObjects } : {}),
   });
 }
@@ -111,12 +116,13 @@ function licenseOf(credits: string): string {
 function readBody(b: XmlNode): Body {
   if (b.tag !== 'Body')
     throw new OsimError(`${b.where}: <${b.tag}> '${b.attrs.name ?? ''}' is not supported`);
-  const i = numbers(b, 'inertia');
+  // OpenSim 4.6's Body::constructProperties: mass_center 0 and inertia 0 where the file leaves them out.
+  const i = optChild(b, 'inertia') ? numbers(b, 'inertia') : [0, 0, 0, 0, 0, 0];
   if (i.length !== 6) throw new OsimError(`${b.where}/inertia: expected 6 numbers, found ${i.length}`);
   return {
     name: nameOf(b),
     mass: number(b, 'mass'),
-    massCenter: vec3(b, 'mass_center'),
+    massCenter: optChild(b, 'mass_center') ? vec3(b, 'mass_center') : [0, 0, 0],
     inertia: [i[0]!, i[1]!, i[2]!, i[3]!, i[4]!, i[5]!],
   };
 }

@@ -1,0 +1,152 @@
+"""HuntCrossleyForce contact as OpenSim 4.6 computes it, on two models of opensim-core (Apache License 2.0, copied
+into tests/fixtures/opensim/contact/): the bouncing ball of its tests (OpenSim/Simulation/Test/
+BouncingBall_HuntCrossley.osim, a Version 20001 document: a ContactSphere on a ContactHalfSpace floor) and the
+Python example's dynamic walker (Bindings/Python/examples/dynamic_walker_example_model.osim: six sphere contacts on
+a tilted platform half-space, CoordinateLimitForces at the knees and hips).
+
+(a) forces: every HuntCrossleyForce's getRecordValues (force and torque about each body's origin, in ground) at
+states penetrating and not, approaching and separating, sliding below and above the transition velocity, with
+each body's pose and velocity in ground, so the force law is compared alone.
+(b) forward: the ball dropped 0.5 m, and the walker from its default pose lifted clear of
+the platform, both at rest otherwise (speeds 0: the project's model simulation starts at rest), integrated by
+OpenSim's Manager (Runge-Kutta-Merson) at accuracy 1e-9, every coordinate every 0.01 s.
+
+Run: .venv-osim/bin/python scripts/reference/contact.py   # ~1 min -> tests/fixtures/opensim/contact.json
+"""
+
+import os
+import random
+
+import opensim as osim
+
+from osim_common import FIXTURE_DIR, log, write_fixture
+
+SEED = 20261218
+BALL = os.path.join(FIXTURE_DIR, "contact", "BouncingBall_HuntCrossley.osim")
+WALKER = os.path.join(FIXTURE_DIR, "contact", "dynamic_walker_example_model.osim")
+ACCURACY = 1e-9
+
+
+def load(path):
+    osim.Logger.setLevelString("error")
+    model = osim.Model(path)
+    state = model.initSystem()
+    return model, state
+
+
+def coordinates(model):
+    cs = model.getCoordinateSet()
+    return [cs.get(i) for i in range(cs.getSize())]
+
+
+def bodies_at(model, state):
+    """Every body's pose (origin, rotation row-major) and velocity (origin's, angular) in ground."""
+    out = {}
+    bs = model.getBodySet()
+    for i in range(bs.getSize()):
+        b = bs.get(i)
+        x = b.getTransformInGround(state)
+        r = x.R()
+        p = x.p()
+        v = b.getVelocityInGround(state)
+        out[b.getName()] = {
+            "p": [p.get(k) for k in range(3)],
+            "R": [r.get(a, c) for a in range(3) for c in range(3)],
+            "w": [v.get(0).get(k) for k in range(3)],
+            "v": [v.get(1).get(k) for k in range(3)],
+        }
+    return out
+
+
+def contact_records(model, state):
+    out = {}
+    fs = model.getForceSet()
+    for i in range(fs.getSize()):
+        f = fs.get(i)
+        if f.getConcreteClassName() != "HuntCrossleyForce":
+            continue
+        labels = f.getRecordLabels()
+        values = f.getRecordValues(state)
+        out[f.getName()] = {labels.get(k): values.get(k) for k in range(labels.getSize())}
+    return out
+
+
+def state_at(model, state, q, u):
+    for c in coordinates(model):
+        c.setValue(state, q[c.getName()], False)
+    for c in coordinates(model):
+        c.setSpeedValue(state, u[c.getName()])
+    model.realizeDynamics(state)
+    return {"q": q, "u": u, "bodies": bodies_at(model, state), "forces": contact_records(model, state)}
+
+
+def ball_states(model, state):
+    names = [c.getName() for c in coordinates(model)]
+    rows = []
+    for ty in (0.6, 0.499, 0.49, 0.47, 0.42):
+        for uty in (-1.0, 0.0, 0.5, 2.0):
+            for utx in (0.0, 0.04, 0.3):
+                for urz in (0.0, 3.0):
+                    q = {n: 0.0 for n in names}
+                    u = {n: 0.0 for n in names}
+                    q.update({"ball_ty": ty, "ball_tx": 0.2, "ball_rz": 0.3, "ball_rx": -0.1})
+                    u.update({"ball_ty": uty, "ball_tx": utx, "ball_rz": urz, "ball_tz": -0.02})
+                    rows.append(state_at(model, state, q, u))
+    return rows
+
+
+def walker_states(model, state, rng):
+    ranges = {
+        "Pelvis_rz": (-0.2, 0.2), "Pelvis_tx": (0.0, 1.0), "Pelvis_ty": (0.86, 1.02),
+        "LHip_rz": (-0.7, 0.7), "RHip_rz": (-0.7, 0.7), "LKnee_rz": (-1.2, 0.1), "RKnee_rz": (-1.2, 0.1),
+    }
+    rows = []
+    for _ in range(60):
+        q = {n: rng.uniform(*r) for n, r in ranges.items()}
+        u = {n: rng.uniform(-2.0, 2.0) for n in ranges}
+        rows.append(state_at(model, state, q, u))
+    return rows
+
+
+def forward(model, q, duration):
+    state = model.initSystem()
+    for c in coordinates(model):
+        if c.getName() in q:
+            c.setValue(state, q[c.getName()], False)
+    for c in coordinates(model):
+        c.setSpeedValue(state, 0.0)
+    model.assemble(state)
+    manager = osim.Manager(model)
+    manager.setIntegratorAccuracy(ACCURACY)
+    state.setTime(0.0)
+    manager.initialize(state)
+    names = [c.getName() for c in coordinates(model)]
+    rows = [[0.0] + [c.getValue(state) for c in coordinates(model)]]
+    steps = int(round(duration / 0.01))
+    for k in range(1, steps + 1):
+        state = manager.integrate(k * 0.01)
+        rows.append([state.getTime()] + [c.getValue(state) for c in coordinates(model)])
+    return {"initial": q, "columns": ["time"] + names, "rows": rows}
+
+
+def main():
+    rng = random.Random(SEED)
+    ball, ball_state = load(BALL)
+    walker, walker_state = load(WALKER)
+    forces = {"ball": ball_states(ball, ball_state), "walker": walker_states(walker, walker_state, rng)}
+    log(f"{len(forces['ball'])} ball states, {len(forces['walker'])} walker states")
+    ball_run = forward(ball, {"ball_ty": 1.0, "ball_tx": 0.0}, 1.5)
+    log(f"ball at 1.5 s: {ball_run['rows'][-1]}")
+    walker_q = {c.getName(): c.getDefaultValue() for c in coordinates(walker)}
+    walker_q["Pelvis_ty"] = 1.04
+    walker_run = forward(walker, walker_q, 2.0)
+    log(f"walker at 2 s: {walker_run['rows'][-1]}")
+    write_fixture(
+        "contact.json",
+        {"opensim_version": osim.GetVersion(), "generator": "scripts/reference/contact.py", "seed": SEED,
+         "accuracy": ACCURACY, "forces": forces, "forward": {"ball": ball_run, "walker": walker_run}},
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,75 @@
+// The ContactGeometrySet and HuntCrossleyForce, as OpenSim 4.6 reads them (opensim-core
+// OpenSim/Simulation/Model/ContactGeometry.cpp, ContactSphere.cpp, ContactHalfSpace.cpp, HuntCrossleyForce.cpp):
+// a geometry's frame is its socket_frame (an older document's body_name, ContactGeometry::updateFromXMLNode),
+// its location and orientation default to 0; a ContactParameters' stiffness, dissipation and friction default to
+// 0 and the force's transition_velocity to 0.01 m/s. Only ContactSphere and ContactHalfSpace are simulated
+// (src/model/force/huntCrossley.ts); a force on any other geometry is refused by name.
+import type { ContactGeometry, HuntCrossleyForce } from '../schema.ts';
+import { lastSegment, nameOf, number, OsimError, optChild, optNumber, vec3, type XmlNode } from './xml.ts';
+
+/** What the model's ContactGeometrySet holds: the geometry simulated, and the kind of every other by name. */
+export interface ContactGeometryRead {
+  readonly geometry: ContactGeometry[];
+  readonly unsupported: ReadonlyMap<string, string>;
+}
+
+/** The ContactSpheres and ContactHalfSpaces of the model's ContactGeometrySet (others by name, unsupported). */
+export function readContactGeometry(model: XmlNode): ContactGeometryRead {
+  const geometry: ContactGeometry[] = [];
+  const unsupported = new Map<string, string>();
+  const set = optChild(model, 'ContactGeometrySet');
+  const objects = set ? (optChild(set, 'objects')?.children ?? []) : [];
+  for (const g of objects) {
+    if (g.tag !== 'ContactSphere' && g.tag !== 'ContactHalfSpace') {
+      unsupported.set(nameOf(g), g.tag);
+      continue;
+    }
+    const frame = optChild(g, 'socket_frame')?.text ?? optChild(g, 'body_name')?.text ?? '';
+    if (frame === '') throw new OsimError(`${g.where}: missing <socket_frame>`);
+    const common = {
+      name: nameOf(g),
+      body: lastSegment(frame),
+      location: optChild(g, 'location') ? vec3(g, 'location') : ([0, 0, 0] as [number, number, number]),
+      orientation: optChild(g, 'orientation')
+        ? vec3(g, 'orientation')
+        : ([0, 0, 0] as [number, number, number]),
+    };
+    geometry.push(
+      g.tag === 'ContactSphere'
+        ? { kind: 'sphere', ...common, radius: number(g, 'radius') }
+        : { kind: 'halfSpace', ...common },
+    );
+  }
+  return { geometry, unsupported };
+}
+
+/** A HuntCrossleyForce's contact parameters and transition velocity; geometry of another kind is refused. */
+export function readHuntCrossleyForce(
+  f: XmlNode,
+  unsupported: ReadonlyMap<string, string>,
+): HuntCrossleyForce {
+  const name = nameOf(f);
+  const set = optChild(f, 'HuntCrossleyForce::ContactParametersSet');
+  const list = set ? (optChild(set, 'objects')?.children ?? []) : [];
+  const parameters = list.map((p) => {
+    const text = optChild(p, 'geometry')?.text ?? '';
+    const geometry = text === '' ? [] : text.split(/\s+/);
+    for (const g of geometry) {
+      const kind = unsupported.get(g);
+      if (kind !== undefined) {
+        throw new OsimError(
+          `${p.where}/geometry: ${kind} '${g}' is not supported (HuntCrossleyForce '${name}' is simulated on ContactSphere and ContactHalfSpace)`,
+        );
+      }
+    }
+    return {
+      geometry,
+      stiffness: optNumber(p, 'stiffness') ?? 0,
+      dissipation: optNumber(p, 'dissipation') ?? 0,
+      staticFriction: optNumber(p, 'static_friction') ?? 0,
+      dynamicFriction: optNumber(p, 'dynamic_friction') ?? 0,
+      viscousFriction: optNumber(p, 'viscous_friction') ?? 0,
+    };
+  });
+  return { name, transitionVelocity: optNumber(f, 'transition_velocity') ?? 0.01, parameters };
+}

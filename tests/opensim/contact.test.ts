@@ -1,0 +1,58 @@
+// HuntCrossleyForce contact simulated body for body against OpenSim 4.6's forward dynamics of the same files
+// (tests/fixtures/opensim/contact.json, scripts/reference/contact.py; OpenSim's Runge-Kutta-Merson at accuracy
+// 1e-9): opensim-core's bouncing ball dropped 0.5 m onto its floor, bouncing and coming to rest 2 cm deep, and
+// the Python example's dynamic walker dropped 1.4 cm onto its tilted platform, stepping on it and collapsing at
+// about 1.6 s (its hips to 87 deg), both from rest.
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { describe, expect, it } from 'vitest';
+import { parseOsim } from '../../src/model/osim/parse.ts';
+import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+
+const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
+interface Run {
+  initial: Record<string, number>;
+  columns: string[];
+  rows: number[][];
+}
+const fixture = JSON.parse(readFileSync(here('../fixtures/opensim/contact.json'), 'utf8')) as {
+  forward: { ball: Run; walker: Run };
+};
+
+/** Every coordinate's worst error over the run and over its last `tail` s (rad, m), sampled as OpenSim's. */
+async function compare(file: string, run: Run, tail: number): Promise<{ worst: number; late: number }> {
+  const model = parseOsim(readFileSync(here(`../fixtures/opensim/contact/${file}`), 'utf8'), file);
+  const sim = await ModelSimulation.create(model, { initialPose: run.initial });
+  const index = run.columns.slice(1).map((n) => sim.coordinateNames.indexOf(n));
+  const steps = Math.round(0.01 / sim.dt);
+  const end = run.rows.at(-1)![0]!;
+  let worst = 0;
+  let late = 0;
+  for (const row of run.rows.slice(1)) {
+    sim.step(steps);
+    const q = sim.coordinates();
+    index.forEach((i, k) => {
+      const e = Math.abs(q[i]! - row[k + 1]!);
+      worst = Math.max(worst, e);
+      if (row[0]! > end - tail - 1e-9) late = Math.max(late, e);
+    });
+  }
+  sim.free();
+  return { worst, late };
+}
+
+describe('HuntCrossleyForce against OpenSim 4.6', () => {
+  it('bounces the ball and rests it on its floor as OpenSim does', async () => {
+    const { worst, late } = await compare('BouncingBall_HuntCrossley.osim', fixture.forward.ball, 0.5);
+    // Measured: worst 0.19 mm (in the first bounces), 1.1e-5 m over the last 0.5 s as it settles.
+    expect(worst).toBeLessThan(2.5e-4);
+    expect(late).toBeLessThan(1.5e-5);
+  });
+
+  it('walks the dynamic walker onto its platform and lets it fall as OpenSim does', async () => {
+    const { worst, late } = await compare('dynamic_walker_example_model.osim', fixture.forward.walker, 0.2);
+    // Measured: worst 0.034 rad (the right hip as the walker collapses at 1.6 s), 2.0e-3 over the last 0.2 s.
+    expect(worst).toBeLessThan(0.04);
+    expect(late).toBeLessThan(2.5e-3);
+  });
+});
