@@ -11,6 +11,12 @@ each body's pose and velocity in ground, so the force law is compared alone.
 the platform, both at rest otherwise (speeds 0: the project's model simulation starts at rest), integrated by
 OpenSim's Manager (Runge-Kutta-Merson) at accuracy 1e-9, every coordinate every 0.01 s.
 
+(c) spheres: a model of the script's own (contact/contact_spheres.osim): three free balls and a tilted floor in
+one HuntCrossleyForce of two ContactParameters of different stiffness, dissipation and friction (a sphere on the
+floor, two spheres on each other and on a third), at random states where they overlap: sphere-sphere pairs,
+unequal materials (the contact point moved toward the softer surface, the harmonic friction), the set's sweep
+order and Simbody's stop at the first contact whose normal force is not positive.
+
 Run: .venv-osim/bin/python scripts/reference/contact.py   # ~1 min -> tests/fixtures/opensim/contact.json
 """
 
@@ -19,7 +25,7 @@ import random
 
 import opensim as osim
 
-from osim_common import FIXTURE_DIR, log, write_fixture
+from osim_common import FIXTURE_DIR, log, write_fixture, write_model
 
 SEED = 20261218
 BALL = os.path.join(FIXTURE_DIR, "contact", "BouncingBall_HuntCrossley.osim")
@@ -129,12 +135,83 @@ def forward(model, q, duration):
     return {"initial": q, "columns": ["time"] + names, "rows": rows}
 
 
+SPHERES = os.path.join("contact", "contact_spheres.osim")
+
+
+def spheres_xml():
+    def ball(name, mass, com):
+        return f"""<Body name="{name}"><mass>{mass}</mass><mass_center>{com}</mass_center>
+          <inertia>0.02 0.03 0.025 0.001 -0.002 0.0015</inertia></Body>"""
+
+    def free(name):
+        coords = "".join(
+            f'<Coordinate name="{name}_{a}"><default_value>0</default_value><range>-10 10</range></Coordinate>'
+            for a in ("rx", "ry", "rz", "tx", "ty", "tz"))
+        return f"""<FreeJoint name="{name}_free"><socket_parent_frame>/ground</socket_parent_frame>
+          <socket_child_frame>/bodyset/{name}</socket_child_frame><coordinates>{coords}</coordinates></FreeJoint>"""
+
+    def sphere(name, frame, location, radius):
+        return f"""<ContactSphere name="{name}"><socket_frame>{frame}</socket_frame><location>{location}</location>
+          <orientation>0.3 -0.2 0.1</orientation><radius>{radius}</radius></ContactSphere>"""
+
+    return f"""<?xml version="1.0" encoding="UTF-8" ?>
+<OpenSimDocument Version="40600">
+  <Model name="contact_spheres">
+    <gravity>0 -9.80665 0</gravity>
+    <BodySet><objects>{ball("a", 1.5, "0.01 0 0")}{ball("b", 0.8, "0 0.02 0")}{ball("c", 2.0, "0 0 -0.01")}</objects></BodySet>
+    <JointSet><objects>{free("a")}{free("b")}{free("c")}</objects></JointSet>
+    <ForceSet><objects>
+      <HuntCrossleyForce name="contact">
+        <HuntCrossleyForce::ContactParametersSet name="contact_parameters"><objects>
+          <HuntCrossleyForce::ContactParameters>
+            <geometry>floor sa</geometry><stiffness>200000</stiffness><dissipation>1.5</dissipation>
+            <static_friction>0.9</static_friction><dynamic_friction>0.5</dynamic_friction><viscous_friction>0.2</viscous_friction>
+          </HuntCrossleyForce::ContactParameters>
+          <HuntCrossleyForce::ContactParameters>
+            <geometry>sb sc</geometry><stiffness>30000</stiffness><dissipation>0.4</dissipation>
+            <static_friction>0.6</static_friction><dynamic_friction>0</dynamic_friction><viscous_friction>0.05</viscous_friction>
+          </HuntCrossleyForce::ContactParameters>
+        </objects></HuntCrossleyForce::ContactParametersSet>
+        <transition_velocity>0.05</transition_velocity>
+      </HuntCrossleyForce>
+    </objects></ForceSet>
+    <ContactGeometrySet><objects>
+      <ContactHalfSpace name="floor"><socket_frame>/ground</socket_frame><location>0 0.01 0</location>
+        <orientation>0.05 0 -1.45</orientation></ContactHalfSpace>
+      {sphere("sa", "/bodyset/a", "0.02 -0.01 0", 0.1)}{sphere("sb", "/bodyset/b", "0 0 0.03", 0.07)}{sphere("sc", "/bodyset/c", "-0.01 0.02 0", 0.12)}
+    </objects></ContactGeometrySet>
+  </Model>
+</OpenSimDocument>
+"""
+
+
+def spheres_states(model, state, rng):
+    """Random states with the balls near one another and the floor: most pairs overlapping by up to 2 cm."""
+    rows = []
+    names = [c.getName() for c in coordinates(model)]
+    while len(rows) < 120:
+        q = {n: rng.uniform(-3.0, 3.0) if n.endswith(("rx", "ry", "rz")) else 0.0 for n in names}
+        u = {n: rng.uniform(-1.5, 1.5) for n in names}
+        ax, az = rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)
+        q.update({"a_tx": ax, "a_ty": rng.uniform(0.06, 0.13), "a_tz": az})
+        bx, by, bz = ax + rng.uniform(-0.2, 0.2), rng.uniform(0.15, 0.45), az + rng.uniform(-0.2, 0.2)
+        q.update({"b_tx": bx, "b_ty": by, "b_tz": bz})
+        d = [rng.gauss(0, 1) for _ in range(3)]
+        n = sum(x * x for x in d) ** 0.5
+        reach = 0.19 - rng.uniform(0.0, 0.03)
+        q.update({"c_tx": bx + reach * d[0] / n, "c_ty": by + reach * d[1] / n, "c_tz": bz + reach * d[2] / n})
+        rows.append(state_at(model, state, q, u))
+    return rows
+
+
 def main():
     rng = random.Random(SEED)
     ball, ball_state = load(BALL)
     walker, walker_state = load(WALKER)
-    forces = {"ball": ball_states(ball, ball_state), "walker": walker_states(walker, walker_state, rng)}
-    log(f"{len(forces['ball'])} ball states, {len(forces['walker'])} walker states")
+    spheres, spheres_state = write_model(SPHERES, spheres_xml())
+    forces = {"ball": ball_states(ball, ball_state), "walker": walker_states(walker, walker_state, rng),
+              "spheres": spheres_states(spheres, spheres_state, rng)}
+    log(f"{len(forces['ball'])} ball states, {len(forces['walker'])} walker states, {len(forces['spheres'])} spheres")
     ball_run = forward(ball, {"ball_ty": 1.0, "ball_tx": 0.0}, 1.5)
     log(f"ball at 1.5 s: {ball_run['rows'][-1]}")
     walker_q = {c.getName(): c.getDefaultValue() for c in coordinates(walker)}

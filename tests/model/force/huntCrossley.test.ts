@@ -3,7 +3,7 @@
 // torque about each body's origin that each HuntCrossleyForce reports there (getRecordValues). The bouncing ball
 // (a sphere on a floor) above and in the floor, approaching, at rest and separating (its normal force then <= 0),
 // sliding below and above the transition velocity and spinning; the dynamic walker's six spheres on its tilted
-// platform at random states.
+// platform at random states; three balls of two materials on one another and a tilted floor, in one set.
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
@@ -25,7 +25,7 @@ interface StateRow {
   forces: Record<string, Record<string, number>>;
 }
 const fixture = JSON.parse(readFileSync(here('../../fixtures/opensim/contact.json'), 'utf8')) as {
-  forces: { ball: StateRow[]; walker: StateRow[] };
+  forces: { ball: StateRow[]; walker: StateRow[]; spheres: StateRow[] };
 };
 const read = (file: string) =>
   parseOsim(readFileSync(here(`../../fixtures/opensim/contact/${file}`), 'utf8'), file);
@@ -97,5 +97,13 @@ describe('HuntCrossleyForce', () => {
     expect(silent).toBeGreaterThan(50);
     // Measured 8.8e-15 of the largest component.
     expect(worst).toBeLessThan(2e-14);
+  });
+
+  it('gives three spheres on one another and a tilted floor, of two materials, the forces OpenSim 4.6 gives', () => {
+    const { worst, acting, silent } = compare(read('contact_spheres.osim'), fixture.forces.spheres);
+    expect(acting).toBeGreaterThan(200);
+    // Measured 2.4e-13 of the largest component. The sweep's order and Simbody's stop at a contact pulling apart
+    // both matter here: the surfaces in the file's order, or every contact applied, fail this.
+    expect(worst).toBeLessThan(5e-13);
   });
 });
