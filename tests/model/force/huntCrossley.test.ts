@@ -100,7 +100,7 @@ describe('HuntCrossleyForce', () => {
   });
 
   it('gives three spheres on one another and a tilted floor, of two materials, the forces OpenSim 4.6 gives', () => {
-    const { worst, acting, silent } = compare(read('contact_spheres.osim'), fixture.forces.spheres);
+    const { worst, acting } = compare(read('contact_spheres.osim'), fixture.forces.spheres);
     expect(acting).toBeGreaterThan(200);
     // Measured 2.4e-13 of the largest component. The sweep's order and Simbody's stop at a contact pulling apart
     // both matter here: the surfaces in the file's order, or every contact applied, fail this.
