@@ -23,7 +23,7 @@
 // the foot as it rolls or slides. The shift there: while the COM goes over the support foot, both hip
 // adductions and the waiting foot's subtalar are free (the pelvis, the legs and the ground make one loop in the
 // frontal plane, which these held would lock), and the COM feedback gains an integral,
-//   a += w_c^2 z / T_z,   dz/dt = c_ref - c   (x, z; clamped)
+//   a += w_c^2 z / T_z,   dz/dt = c_ref - c   (x, z; clamped; on one leg only within COM_INTEGRAL_BAND)
 // which takes out what the muscles' torques miss of the ground forces asked (measured: up to 3.7 cm of COM error)
 // and stays on through the lift, so the wanted acceleration does not step there. The lift waits for the COM
 // closer and slower than on one-body feet, and the supporting hip then holds the adduction the shift gave it
@@ -127,9 +127,15 @@ const SUBTALAR_OVER_SUPPORT_SPEED = 0.02;
 const COM_INTEGRAL_TIME = 1;
 /** m: the COM integral's term at most the feedback of this COM error (anti-windup; measured up to 3.7 cm). */
 const COM_INTEGRAL_LIMIT = 0.05;
+/**
+ * m: on one leg the COM integral runs only while the COM is within this of its reference, held otherwise
+ * (integrated always, opensim set at 5 and 10 s fell at 15.2 and 21.1 s, the supporting foot sliding; held
+ * from the lift on, seed's mirror set at 2 s fell at 9.3 s: bench-stance.ts --subtalar true --only mid).
+ */
+const COM_INTEGRAL_BAND = 0.01;
 /** s: a shift of the COM over one foot that has not arrived in this long is reported as not feasible. */
 const SHIFT_TIMEOUT = 3;
-/** s: the same on subtalar feet, whose sideways roll takes longer (measured: 5.6 s in both presets). */
+/** s: the same on subtalar feet, whose sideways roll takes longer (measured: 3.2-5.1 s after the targets). */
 const SUBTALAR_SHIFT_TIMEOUT = 8;
 
 export class Stance {
@@ -371,8 +377,14 @@ export class Stance {
     const zi = this.comIntegral;
     if (this.rolls && this.support !== 'both') {
       const limit = COM_INTEGRAL_LIMIT * COM_INTEGRAL_TIME;
-      zi[0] = Math.min(limit, Math.max(-limit, zi[0]! + (this.comReference[0]! - c[0]!) * dt));
-      zi[1] = Math.min(limit, Math.max(-limit, zi[1]! + (this.comReference[1]! - c[2]!) * dt));
+      const ex = this.comReference[0]! - c[0]!;
+      const ez = this.comReference[1]! - c[2]!;
+      // On one leg only near the reference: a supporting foot that slides takes the reference with it, and the
+      // integral of the COM's lag wound up and drove the COM (and the foot) after it.
+      if (!this.overSupport || hypot2(ex, ez) < COM_INTEGRAL_BAND) {
+        zi[0] = Math.min(limit, Math.max(-limit, zi[0]! + ex * dt));
+        zi[1] = Math.min(limit, Math.max(-limit, zi[1]! + ez * dt));
+      }
       ax += (wc * wc * zi[0]!) / COM_INTEGRAL_TIME;
       az += (wc * wc * zi[1]!) / COM_INTEGRAL_TIME;
     } else {

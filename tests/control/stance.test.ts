@@ -170,7 +170,7 @@ describe('PoseController standing (pelvis free)', () => {
         },
         true,
       );
-      // Measured: the lift at 3.94 s (seed) and 3.53 s (opensim), the targets within 0.31 and 0.22 deg.
+      // Measured: the lift at 3.94 s (seed) and 3.53 s (opensim), the targets within 0.49 and 0.34 deg.
       expect(lifted).toBeGreaterThan(3);
       expect(lifted).toBeLessThan(5);
       expect(t.lowest).toBeGreaterThan(0.8);
@@ -199,7 +199,7 @@ describe('PoseController standing (pelvis free)', () => {
       },
       true,
     );
-    // Measured: the lift at 4.51 s (3.51 s after the targets), the targets within 0.5 deg over the last second.
+    // Measured: the lift at 4.51 s (3.51 s after the targets), the targets within 0.72 deg over the last second.
     expect(lifted).toBeGreaterThan(4);
     expect(lifted).toBeLessThan(5.5);
     expect(t.lowest).toBeGreaterThan(0.8);
