@@ -115,7 +115,7 @@ test('determinism: a standing run with a push, in the browser and in the Node CL
   expect(last[cli.columns.indexOf('com_y')]!).toBeGreaterThan(0.8);
 });
 
-test('subtalar feet: a one-leg link pauses at its step with every readout the same double as `reach --feet subtalar`; the Feet control switches, goes into the link, and "One leg" says it starts from t = 0', async ({
+test('subtalar feet: a one-leg link pauses at its step with every readout the same double as `reach --feet subtalar`; the Feet control switches and goes into the link, and "One leg" says how the foot lifts', async ({
   page,
 }) => {
   const oneLeg = NAMED_POSES.find((p) => p.id === 'one-leg')!;
@@ -145,14 +145,31 @@ test('subtalar feet: a one-leg link pauses at its step with every readout the sa
   await page.locator('[data-folder="pose"] > .lil-title').click();
   await page.locator(`[data-pose="${oneLeg.id}"] button`).click();
   await expect.poll(() => simStep(page), { intervals: [20] }).toBeLessThan(steps);
-  await expect(note).toContainText('Started from t = 0 with this target');
+  await expect(note).toContainText('the right foot lifts about 3.5-4 s after the target is set');
   await expect(page).toHaveURL(
     /#target=hip_flexion_r:0\.7854,knee_angle_r:-1\.0472&pelvis=free&preset=seed&feet=subtalar$/,
   );
-  // A target set from a slider during the run is told how it holds.
-  await page.locator('[data-target="hip_flexion_l"] input').fill('5');
-  await expect(note).toContainText('holds from the standing start only');
-  await expect(page).toHaveURL(/hip_flexion_l:0\.0873/);
+});
+
+test('subtalar feet: one-leg targets set from the sliders after 1 s of quiet standing lift the right foot and are held (t = 8-9 s, within 5 deg), the body standing', async ({
+  page,
+}) => {
+  await open(page, '#target=&pelvis=free&preset=seed&feet=subtalar');
+  await track(page, ['hip_flexion_r'], 1, 30_000);
+  await page.locator('[data-folder="pose"] > .lil-title').click();
+  await page.locator('[data-target="hip_flexion_r"] input').fill('45');
+  await page.locator('[data-target="knee_angle_r"] input').fill('-60');
+  await expect(page).toHaveURL(/hip_flexion_r:0\.7854,knee_angle_r:-1\.0472/);
+  await track(page, ['hip_flexion_r'], 8, 60_000);
+  const held = await track(page, ['hip_flexion_r', 'knee_angle_r'], 9, 30_000);
+  for (const [name, deg] of [
+    ['hip_flexion_r', 45],
+    ['knee_angle_r', -60],
+  ] as const) {
+    expect(held[name]!.min).toBeGreaterThan(deg - 5);
+    expect(held[name]!.max).toBeLessThan(deg + 5);
+  }
+  expect(await comHeight(page)).toBeGreaterThan(0.9);
 });
 
 test('"Lunge" standing starts from its stride and settles the knees within 5 deg (t = 2-3 s); "Squat" puts the feet side by side again', async ({

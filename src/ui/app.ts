@@ -36,7 +36,7 @@ import { baseName, MESH_EXTENSIONS, sortFiles } from './modelFolders.ts';
 import { ModelLoader, ModelPanel, ModelReadouts, modelSummary } from './modelPanel.ts';
 import { Panel, PUSH_DURATION } from './panel.ts';
 import { Plots } from './plots.ts';
-import { LIFT_FROM_START, namedPoseOf, noticeOnFeet, poseNote } from './poses.ts';
+import { namedPoseOf, noticeOnFeet, poseNote } from './poses.ts';
 import { Readouts, SUBTALAR_ROW } from './readouts.ts';
 import { loadBones } from './scene/bones.ts';
 import { ghostPoses } from './scene/ghostPose.ts';
@@ -281,14 +281,10 @@ export class App {
           this.client.send({ type: 'setTargets', targets: { [name]: value } });
           this.showPose();
           this.writeUrl();
-          // Set during a run, a target that lifts a foot may not hold on subtalar feet: say how it does.
-          if (this.state.feet === 'subtalar' && this.state.pelvis === 'free')
-            this.panel.setNote(LIFT_FROM_START);
         },
         push: (impulse, direction) => this.push(0, direction, impulse),
         pose: (p) => {
-          // A named pose replays from t = 0, as measured (reach from the start pose) and as its link replays:
-          // single-leg stance on subtalar feet holds only so (its note says it).
+          // A named pose replays from t = 0, as measured (reach from the start pose) and as its link replays.
           // Standing, a named pose starts from its stride (feet side by side unless it names one).
           const stride = this.state.pelvis === 'free' ? (p.stride ?? 0) : 0;
           this.state = {

@@ -60,13 +60,13 @@ export const NAMED_POSES: readonly NamedPose[] = [
     id: 'one-leg',
     label: 'One leg (right up)',
     note: 'The right hip flexed 45 deg and the knee 60 deg (on the bench: a plain target).',
-    // Measured by scripts/bench-stance.ts --subtalar true (README, "Using the app"): the lift at 5.56 / 5.58 s,
-    // the targets within 0.31 / 1.08 deg over the last second of 10 s (seed / opensim); from the standing start only.
+    // Measured by scripts/bench-stance.ts --subtalar true --only mid (README, "Using the app"): set at t = 0, 1, 2,
+    // 5 or 10 s of quiet standing, the lift 3.2-4.5 s later and the targets held, no fall.
     standingOn: {
       hinge:
         'The right hip flexed 45 deg and the knee 60 deg, standing on the left foot: these feet cannot carry it. The left foot must take the body first, and a one-axis ankle cannot roll the COM over it (no subtalar joint), so the right leg waits and the panel says so. Single-leg stance needs Simulation > Feet "ankle + subtalar" (feet=subtalar in the link), then One leg again.',
       subtalar:
-        'The right hip flexed 45 deg and the knee 60 deg, standing on the left foot. Started from t = 0 with this target: on subtalar feet single-leg stance holds from the standing start only (set after a few seconds of standing, the body falls). The COM rolls over the left foot and the right foot lifts at about 5.6 s.',
+        'The right hip flexed 45 deg and the knee 60 deg, standing on the left foot: the COM rolls over the left foot and the right foot lifts about 3.5-4 s after the target is set, at the start or during quiet standing (a slider moved during a run lifts the same way).',
     },
     targets: { hip_flexion_r: 0.7854, knee_angle_r: -1.0472 },
   },
@@ -92,10 +92,6 @@ export const NAMED_POSES: readonly NamedPose[] = [
     targets: { hip_flexion_r: 0.7854, knee_angle_r: -0.1745 },
   },
 ];
-
-/** What a target set during a run on subtalar feet should know (README: single-leg stance from t = 0 only). */
-export const LIFT_FROM_START =
-  'On subtalar feet a target that lifts a foot holds from the standing start only (set after a few seconds of standing, the body falls): "Restart (t = 0)" runs these targets from there.';
 
 /** How to get feet that can carry the body on one leg, in the panel's and the link's words. */
 export const SUBTALAR_HINT =

@@ -10,10 +10,10 @@ import { loadRepoModel } from '../helpers/model.ts';
 describe('named poses', () => {
   const oneLeg = NAMED_POSES.find((p) => p.id === 'one-leg')!;
 
-  it('says what single-leg stance needs on hinge feet and that it starts from t = 0 on subtalar feet', () => {
+  it('says what single-leg stance needs on hinge feet and how the foot lifts on subtalar feet', () => {
     const hinge = poseNote(oneLeg, 'hinge', 'free');
     expect(hinge).toMatch(/Feet "ankle \+ subtalar" \(feet=subtalar in the link\)/);
-    expect(poseNote(oneLeg, 'subtalar', 'free')).toMatch(/Started from t = 0 with this target/);
+    expect(poseNote(oneLeg, 'subtalar', 'free')).toMatch(/lifts about 3\.5-4 s after the target is set/);
     // On the bench the feet carry nothing: the plain note on either.
     for (const feet of FEET) expect(poseNote(oneLeg, feet, 'fixed')).toBe(oneLeg.note);
   });
