@@ -7,9 +7,11 @@ a tilted platform half-space, CoordinateLimitForces at the knees and hips).
 (a) forces: every HuntCrossleyForce's getRecordValues (force and torque about each body's origin, in ground) at
 states penetrating and not, approaching and separating, sliding below and above the transition velocity, with
 each body's pose and velocity in ground, so the force law is compared alone.
-(b) forward: the ball dropped 0.5 m, and the walker from its default pose lifted clear of
-the platform, both at rest otherwise (speeds 0: the project's model simulation starts at rest), integrated by
-OpenSim's Manager (Runge-Kutta-Merson) at accuracy 1e-9, every coordinate every 0.01 s.
+(b) forward: the ball dropped 0.5 m from rest, the ball sliding and spinning on its floor (initial speeds), and
+the walker from its default pose lifted clear of the platform at rest, integrated by OpenSim's Manager
+(Runge-Kutta-Merson) at accuracy 1e-9, every coordinate every 0.01 s. (The walker's own default state starts its
+right foot 6.6 cm into the platform at 2 m/s, a 17 kN force on a 0.1 kg shank: the project's fixed steps do not
+follow OpenSim's there.)
 
 (c) spheres: a model of the script's own (contact/contact_spheres.osim): three free balls and a tilted floor in
 one HuntCrossleyForce of two ContactParameters of different stiffness, dissipation and friction (a sphere on the
@@ -114,13 +116,15 @@ def walker_states(model, state, rng):
     return rows
 
 
-def forward(model, q, duration):
+def forward(model, q, duration, u=None):
+    """From the model's default state with coordinates q and speeds u (None: the model's default speeds)."""
     state = model.initSystem()
     for c in coordinates(model):
         if c.getName() in q:
             c.setValue(state, q[c.getName()], False)
-    for c in coordinates(model):
-        c.setSpeedValue(state, 0.0)
+    if u is not None:
+        for c in coordinates(model):
+            c.setSpeedValue(state, u.get(c.getName(), 0.0))
     model.assemble(state)
     manager = osim.Manager(model)
     manager.setIntegratorAccuracy(ACCURACY)
@@ -132,7 +136,8 @@ def forward(model, q, duration):
     for k in range(1, steps + 1):
         state = manager.integrate(k * 0.01)
         rows.append([state.getTime()] + [c.getValue(state) for c in coordinates(model)])
-    return {"initial": q, "columns": ["time"] + names, "rows": rows}
+    speeds = {c.getName(): c.getSpeedValue(state) for c in coordinates(model)} if u is None else u
+    return {"initial": q, "speeds": speeds, "columns": ["time"] + names, "rows": rows}
 
 
 SPHERES = os.path.join("contact", "contact_spheres.osim")
@@ -212,16 +217,18 @@ def main():
     forces = {"ball": ball_states(ball, ball_state), "walker": walker_states(walker, walker_state, rng),
               "spheres": spheres_states(spheres, spheres_state, rng)}
     log(f"{len(forces['ball'])} ball states, {len(forces['walker'])} walker states, {len(forces['spheres'])} spheres")
-    ball_run = forward(ball, {"ball_ty": 1.0, "ball_tx": 0.0}, 1.5)
+    ball_run = forward(ball, {"ball_ty": 1.0, "ball_tx": 0.0}, 1.5, {})
+    sliding = forward(ball, {"ball_ty": 0.6}, 1.5, {"ball_tx": 1.0, "ball_tz": -0.4, "ball_ry": 2.0})
+    log(f"sliding ball at 1.5 s: {sliding['rows'][-1]}")
     log(f"ball at 1.5 s: {ball_run['rows'][-1]}")
     walker_q = {c.getName(): c.getDefaultValue() for c in coordinates(walker)}
     walker_q["Pelvis_ty"] = 1.04
-    walker_run = forward(walker, walker_q, 2.0)
+    walker_run = forward(walker, walker_q, 2.0, {})
     log(f"walker at 2 s: {walker_run['rows'][-1]}")
     write_fixture(
         "contact.json",
         {"opensim_version": osim.GetVersion(), "generator": "scripts/reference/contact.py", "seed": SEED,
-         "accuracy": ACCURACY, "forces": forces, "forward": {"ball": ball_run, "walker": walker_run}},
+         "accuracy": ACCURACY, "forces": forces, "forward": {"ball": ball_run, "sliding_ball": sliding, "walker": walker_run}},
     )
 
 

@@ -27,6 +27,7 @@
 import type RAPIER from '@dimforge/rapier3d-compat';
 import { type LimitForceSI, limitForce, limitForceSI } from '../model/force/coordinateLimit.ts';
 import { ContactForces, contactSets } from '../model/force/huntCrossley.ts';
+import { bodyVelocities } from '../model/kinematics/jacobian.ts';
 import { jointRatesInto, jointTransformInto } from '../model/kinematics/joint.ts';
 import { POSE_STRIDE, type Readout, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import * as m3 from '../model/math/mat3.ts';
@@ -87,6 +88,11 @@ export interface ModelSimulationOptions {
   readonly hold?: readonly string[];
   /** Initial coordinate values by name (rad, m); the model's defaults for the rest. */
   readonly initialPose?: Readonly<Record<string, number>>;
+  /**
+   * Initial speeds by coordinate name (rad/s, m/s; OpenSim's generalized speeds), in place of the model's
+   * default_speed_values (0 where it gives none); a held or dependent coordinate's is 0.
+   */
+  readonly initialSpeeds?: Readonly<Record<string, number>>;
   /**
    * Initial excitations by muscle name (others 0; activations start equal to them, fibers at equilibrium) and
    * controls by CoordinateActuator name (others 0).
@@ -243,6 +249,7 @@ export class ModelSimulation {
         (model.contactForces?.length ? MODEL_CONTACT_SOLVER_ITERATIONS : MODEL_SOLVER_ITERATIONS),
       pgsIterations: options.pgsIterations ?? DEFAULT_PGS_ITERATIONS,
     });
+    setInitialSpeeds(this.rw, description, options.initialSpeeds ?? defaultSpeeds(model));
     this.ground = options.ground
       ? addModelGround(R, this.rw, description, model.gravity, options.ground)
       : null;
@@ -787,6 +794,54 @@ export class ModelSimulation {
   free(): void {
     this.rw.free();
   }
+}
+
+/** The model's default_speed_values by coordinate, where not 0. */
+function defaultSpeeds(model: AnyModel): Record<string, number> {
+  return Object.fromEntries(
+    model.coordinates.flatMap((c) => (c.defaultSpeed ? [[c.name, c.defaultSpeed]] : [])),
+  );
+}
+
+/**
+ * Every moving engine body's velocity at the initial coordinates for the given speeds (bodyVelocities: the
+ * joints' motions per unit speed), its centre of mass's linear velocity as Rapier takes it.
+ */
+function setInitialSpeeds(
+  rw: MultibodyWorld,
+  description: MultibodyDescription,
+  speeds: Readonly<Record<string, number>>,
+): void {
+  const tree = description.tree;
+  const u = new Float64Array(tree.coordinates.length);
+  let any = false;
+  for (const [name, speed] of Object.entries(speeds)) {
+    const c = tree.coordinateIndex.get(name);
+    if (c === undefined) throw new Error(`initial speeds: unknown coordinate ${name}`);
+    if (!Number.isFinite(speed))
+      throw new Error(`initial speeds: ${name} must be a finite number, got ${speed}`);
+    if (description.held[c] || tree.dependent[c] === 1) continue;
+    u[c] = speed;
+    any ||= speed !== 0;
+  }
+  if (!any) return;
+  const velocities = bodyVelocities(tree, description.initial, u);
+  description.bodies.forEach((b, i) => {
+    if (b.fixed || b.follows >= 0) return;
+    const { angular: w, linear: v } = velocities[i + 1]!;
+    // v_com = v_origin + w x (R com).
+    const r = m3.apply(b.pose.rotation, b.mass.com);
+    const body = rw.bodies[i]!;
+    body.setAngvel({ x: w.x, y: w.y, z: w.z }, true);
+    body.setLinvel(
+      {
+        x: v.x + (w.y * r.z - w.z * r.y),
+        y: v.y + (w.z * r.x - w.x * r.z),
+        z: v.z + (w.x * r.y - w.y * r.x),
+      },
+      true,
+    );
+  });
 }
 
 /**

@@ -1,8 +1,9 @@
 // HuntCrossleyForce contact simulated body for body against OpenSim 4.6's forward dynamics of the same files
 // (tests/fixtures/opensim/contact.json, scripts/reference/contact.py; OpenSim's Runge-Kutta-Merson at accuracy
-// 1e-9): opensim-core's bouncing ball dropped 0.5 m onto its floor, bouncing and coming to rest 2 cm deep, and
-// the Python example's dynamic walker dropped 1.4 cm onto its tilted platform, stepping on it and collapsing at
-// about 1.6 s (its hips to 87 deg), both from rest.
+// 1e-9): opensim-core's bouncing ball dropped 0.5 m onto its floor, bouncing and coming to rest 2 cm deep, the
+// same ball launched sliding and spinning on its floor (initial speeds: friction), and the Python example's
+// dynamic walker dropped 1.4 cm onto its tilted platform from rest, stepping on it and collapsing at about 1.6 s
+// (its hips to 87 deg).
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
@@ -12,17 +13,21 @@ import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 interface Run {
   initial: Record<string, number>;
+  speeds: Record<string, number>;
   columns: string[];
   rows: number[][];
 }
 const fixture = JSON.parse(readFileSync(here('../fixtures/opensim/contact.json'), 'utf8')) as {
-  forward: { ball: Run; walker: Run };
+  forward: { ball: Run; sliding_ball: Run; walker: Run };
 };
 
 /** Every coordinate's worst error over the run and over its last `tail` s (rad, m), sampled as OpenSim's. */
 async function compare(file: string, run: Run, tail: number): Promise<{ worst: number; late: number }> {
   const model = parseOsim(readFileSync(here(`../fixtures/opensim/contact/${file}`), 'utf8'), file);
-  const sim = await ModelSimulation.create(model, { initialPose: run.initial });
+  const sim = await ModelSimulation.create(model, {
+    initialPose: run.initial,
+    initialSpeeds: run.speeds,
+  });
   const index = run.columns.slice(1).map((n) => sim.coordinateNames.indexOf(n));
   const steps = Math.round(0.01 / sim.dt);
   const end = run.rows.at(-1)![0]!;
@@ -54,5 +59,16 @@ describe('HuntCrossleyForce against OpenSim 4.6', () => {
     // Measured: worst 0.034 rad (the right hip as the walker collapses at 1.6 s), 2.0e-3 over the last 0.2 s.
     expect(worst).toBeLessThan(0.04);
     expect(late).toBeLessThan(2.5e-3);
+  });
+
+  it('slides and spins the ball on its floor as OpenSim does', async () => {
+    const { worst, late } = await compare(
+      'BouncingBall_HuntCrossley.osim',
+      fixture.forward.sliding_ball,
+      0.5,
+    );
+    // Measured: 1.25e-3 rad (ball_ry, the angle it has rolled through, at the end), 1.1e-3 before 1.4 s.
+    expect(worst).toBeLessThan(1.5e-3);
+    expect(late).toBeLessThan(1.5e-3);
   });
 });

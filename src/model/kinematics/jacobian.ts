@@ -1,10 +1,11 @@
 // How points move per unit rate of one coordinate: the column of a point's Jacobian, analytically.
 import { transformPoint, transformVector } from '../math/transform.ts';
 import type { Vec3 } from '../math/vec3.ts';
-import { add, cross, sub, ZERO } from '../math/vec3.ts';
+import { add, cross, scale, sub, ZERO } from '../math/vec3.ts';
 import type { TreePoses } from './forward.ts';
+import { solveTree } from './forward.ts';
 import { jointRates, jointSpeedRates, jointTransform, jointUses } from './joint.ts';
-import { isInSubtree, type KinematicTree } from './tree.ts';
+import { couplingVector, isInSubtree, type KinematicTree } from './tree.ts';
 
 /** One joint's share of a coordinate's motion, in ground: everything beyond `child` turns and slides. */
 export interface CoordinateMotion {
@@ -54,4 +55,39 @@ export function pointRate(
     if (isInSubtree(tree, m.child, body)) v = add(v, add(cross(m.angular, sub(p, m.origin)), m.linear));
   }
   return v;
+}
+
+/**
+ * Every body's velocity in ground (tree order, ground first) at coordinates q for generalized speeds u (tree
+ * order; a dependent coordinate's own is ignored: it follows its coupler): the angular velocity and the velocity
+ * of the body frame's origin, summed over the coordinates' motions per unit speed (OpenSim's speeds: a Ball's or
+ * Free's rotation as angular velocity).
+ */
+export function bodyVelocities(
+  tree: KinematicTree,
+  q: ArrayLike<number>,
+  u: ArrayLike<number>,
+): { angular: Vec3; linear: Vec3 }[] {
+  const poses = solveTree(tree, q);
+  const out = poses.bodies.map(() => ({ angular: ZERO, linear: ZERO }));
+  for (let c = 0; c < tree.coordinates.length; c++) {
+    if (u[c] === 0 || tree.dependent[c] === 1) continue;
+    const coupled = couplingVector(tree, q, c);
+    coupled.forEach((rate, k) => {
+      if (rate === 0) return;
+      const speed = u[c]! * rate;
+      for (const m of coordinateMotions(tree, poses, q, k, true)) {
+        for (let b = 1; b < out.length; b++) {
+          if (!isInSubtree(tree, m.child, b)) continue;
+          const o = poses.bodies[b]!.translation;
+          const v = add(cross(m.angular, sub(o, m.origin)), m.linear);
+          out[b] = {
+            angular: add(out[b]!.angular, scale(m.angular, speed)),
+            linear: add(out[b]!.linear, scale(v, speed)),
+          };
+        }
+      }
+    });
+  }
+  return out;
 }
