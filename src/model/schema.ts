@@ -267,8 +267,6 @@ export const CoordinateSchema = v.object({
   range: RangeSchema,
   clamped: v.boolean(),
   locked: v.boolean(),
-  /** OpenSim's default_speed_value (rad/s or m/s; a Ball or Free rotation's generalized speed), where not 0. */
-  defaultSpeed: v.optional(finite),
 });
 export type Coordinate = v.InferOutput<typeof CoordinateSchema>;
 

@@ -89,8 +89,10 @@ export interface ModelSimulationOptions {
   /** Initial coordinate values by name (rad, m); the model's defaults for the rest. */
   readonly initialPose?: Readonly<Record<string, number>>;
   /**
-   * Initial speeds by coordinate name (rad/s, m/s; OpenSim's generalized speeds), in place of the model's
-   * default_speed_values (0 where it gives none); a held or dependent coordinate's is 0.
+   * Initial speeds by coordinate name (rad/s, m/s; OpenSim's generalized speeds), others 0; a held or dependent
+   * coordinate's is 0. The model's default_speed_values are not applied: the Python dynamic walker's default
+   * state (its right foot 6.6 cm into its platform at 2 m/s, 17 kN on a 0.1 kg shank) flies apart on these
+   * steps (README, "Other OpenSim models"), where its default pose at rest does not.
    */
   readonly initialSpeeds?: Readonly<Record<string, number>>;
   /**
@@ -249,7 +251,7 @@ export class ModelSimulation {
         (model.contactForces?.length ? MODEL_CONTACT_SOLVER_ITERATIONS : MODEL_SOLVER_ITERATIONS),
       pgsIterations: options.pgsIterations ?? DEFAULT_PGS_ITERATIONS,
     });
-    setInitialSpeeds(this.rw, description, options.initialSpeeds ?? defaultSpeeds(model));
+    if (options.initialSpeeds) setInitialSpeeds(this.rw, description, options.initialSpeeds);
     this.ground = options.ground
       ? addModelGround(R, this.rw, description, model.gravity, options.ground)
       : null;
@@ -794,13 +796,6 @@ export class ModelSimulation {
   free(): void {
     this.rw.free();
   }
-}
-
-/** The model's default_speed_values by coordinate, where not 0. */
-function defaultSpeeds(model: AnyModel): Record<string, number> {
-  return Object.fromEntries(
-    model.coordinates.flatMap((c) => (c.defaultSpeed ? [[c.name, c.defaultSpeed]] : [])),
-  );
 }
 
 /**

@@ -31,7 +31,6 @@ import {
   numbers,
   OsimError,
   optChild,
-  optNumber,
   pair,
   path,
   text,
@@ -268,7 +267,6 @@ function readCoordinates(j: XmlNode): Coordinate[] {
     const prescribed = optChild(c, 'prescribed');
     if (prescribed && bool(c, 'prescribed'))
       throw new OsimError(`${c.where}: a prescribed Coordinate '${name}' is not supported`);
-    const speed = optNumber(c, 'default_speed_value') ?? 0;
     return {
       name,
       joint,
@@ -280,7 +278,6 @@ function readCoordinates(j: XmlNode): Coordinate[] {
       range: optChild(c, 'range') ? pair(c, 'range') : COORDINATE_DEFAULTS.range,
       clamped: optChild(c, 'clamped') ? bool(c, 'clamped') : COORDINATE_DEFAULTS.clamped,
       locked: optChild(c, 'locked') ? bool(c, 'locked') : COORDINATE_DEFAULTS.locked,
-      ...(speed !== 0 ? { defaultSpeed: speed } : {}),
     };
   });
 }

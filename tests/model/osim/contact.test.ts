@@ -71,16 +71,6 @@ describe('contact reader', () => {
     ]);
     // The walker's bodies give no mass_center: OpenSim's default 0.
     expect(walker.bodies[0]!.massCenter).toEqual([0, 0, 0]);
-    // Its default speeds (default_speed_value), kept where not 0.
-    expect(walker.coordinates.map((c) => [c.name, c.defaultSpeed])).toEqual([
-      ['Pelvis_rz', undefined],
-      ['Pelvis_tx', 1.5],
-      ['Pelvis_ty', -2],
-      ['LHip_rz', -0.245407488],
-      ['RHip_rz', -0.6],
-      ['LKnee_rz', -0.5],
-      ['RKnee_rz', 0.02],
-    ]);
   });
 
   it("takes OpenSim's defaults for what a ContactParameters and its force leave out", () => {
