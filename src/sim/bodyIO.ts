@@ -50,68 +50,81 @@ export class BodyIO {
    * velocities only with `linear` (readLinear). A fixed body is read once: it never moves.
    */
   read(linear = false): void {
+    for (let i = 0; i < this.handles.length; i++) this.readBody(i);
+    if (linear) this.readLinear();
+  }
+
+  /** read() and readLinear() of the listed bodies only (body indices). */
+  readBodies(bodies: Int32Array): void {
+    for (let k = 0; k < bodies.length; k++) {
+      this.readBody(bodies[k]!);
+      this.readLinearOf(bodies[k]!);
+    }
+  }
+
+  /** Body i's pose, centre of mass and angular velocity (a fixed body's once). */
+  private readBody(i: number): void {
     const b = this.buffer;
     const raw = this.raw;
-    for (let i = 0; i < this.handles.length; i++) {
-      if (!this.dynamic[i] && this.readOnce[i]) continue;
-      this.readOnce[i] = 1;
-      const h = this.handles[i]!;
-      const p = POSE_STRIDE * i;
-      const v = VELOCITY_STRIDE * i;
-      raw.rbTranslation(h, b);
-      const ox = b[0]!;
-      const oy = b[1]!;
-      const oz = b[2]!;
-      raw.rbRotation(h, b);
-      const qx = b[0]!;
-      const qy = b[1]!;
-      const qz = b[2]!;
-      const qw = b[3]!;
-      this.poses[p] = ox;
-      this.poses[p + 1] = oy;
-      this.poses[p + 2] = oz;
-      this.poses[p + 3] = qx;
-      this.poses[p + 4] = qy;
-      this.poses[p + 5] = qz;
-      this.poses[p + 6] = qw;
-      // r = R * localCom: the centre of mass relative to the origin, in ground.
-      const lx = this.localComs[3 * i]!;
-      const ly = this.localComs[3 * i + 1]!;
-      const lz = this.localComs[3 * i + 2]!;
-      const tx = 2 * (qy * lz - qz * ly);
-      const ty = 2 * (qz * lx - qx * lz);
-      const tz = 2 * (qx * ly - qy * lx);
-      const rx = lx + qw * tx + (qy * tz - qz * ty);
-      const ry = ly + qw * ty + (qz * tx - qx * tz);
-      const rz = lz + qw * tz + (qx * ty - qy * tx);
-      this.coms[3 * i] = ox + rx;
-      this.coms[3 * i + 1] = oy + ry;
-      this.coms[3 * i + 2] = oz + rz;
-      raw.rbAngvel(h, b);
-      this.velocities[v + 3] = b[0]!;
-      this.velocities[v + 4] = b[1]!;
-      this.velocities[v + 5] = b[2]!;
-    }
-    if (linear) this.readLinear();
+    if (!this.dynamic[i] && this.readOnce[i]) return;
+    this.readOnce[i] = 1;
+    const h = this.handles[i]!;
+    const p = POSE_STRIDE * i;
+    const v = VELOCITY_STRIDE * i;
+    raw.rbTranslation(h, b);
+    const ox = b[0]!;
+    const oy = b[1]!;
+    const oz = b[2]!;
+    raw.rbRotation(h, b);
+    const qx = b[0]!;
+    const qy = b[1]!;
+    const qz = b[2]!;
+    const qw = b[3]!;
+    this.poses[p] = ox;
+    this.poses[p + 1] = oy;
+    this.poses[p + 2] = oz;
+    this.poses[p + 3] = qx;
+    this.poses[p + 4] = qy;
+    this.poses[p + 5] = qz;
+    this.poses[p + 6] = qw;
+    // r = R * localCom: the centre of mass relative to the origin, in ground.
+    const lx = this.localComs[3 * i]!;
+    const ly = this.localComs[3 * i + 1]!;
+    const lz = this.localComs[3 * i + 2]!;
+    const tx = 2 * (qy * lz - qz * ly);
+    const ty = 2 * (qz * lx - qx * lz);
+    const tz = 2 * (qx * ly - qy * lx);
+    const rx = lx + qw * tx + (qy * tz - qz * ty);
+    const ry = ly + qw * ty + (qz * tx - qx * tz);
+    const rz = lz + qw * tz + (qx * ty - qy * tx);
+    this.coms[3 * i] = ox + rx;
+    this.coms[3 * i + 1] = oy + ry;
+    this.coms[3 * i + 2] = oz + rz;
+    raw.rbAngvel(h, b);
+    this.velocities[v + 3] = b[0]!;
+    this.velocities[v + 4] = b[1]!;
+    this.velocities[v + 5] = b[2]!;
   }
 
   /** Linear velocities of the body origins, after read(): v_origin = v_com + w x (origin - com). */
   readLinear(): void {
+    for (let i = 0; i < this.handles.length; i++) this.readLinearOf(i);
+  }
+
+  private readLinearOf(i: number): void {
     const b = this.buffer;
-    for (let i = 0; i < this.handles.length; i++) {
-      const v = VELOCITY_STRIDE * i;
-      const p = POSE_STRIDE * i;
-      this.raw.rbLinvel(this.handles[i]!, b);
-      const rx = this.coms[3 * i]! - this.poses[p]!;
-      const ry = this.coms[3 * i + 1]! - this.poses[p + 1]!;
-      const rz = this.coms[3 * i + 2]! - this.poses[p + 2]!;
-      const wx = this.velocities[v + 3]!;
-      const wy = this.velocities[v + 4]!;
-      const wz = this.velocities[v + 5]!;
-      this.velocities[v] = b[0]! - (wy * rz - wz * ry);
-      this.velocities[v + 1] = b[1]! - (wz * rx - wx * rz);
-      this.velocities[v + 2] = b[2]! - (wx * ry - wy * rx);
-    }
+    const v = VELOCITY_STRIDE * i;
+    const p = POSE_STRIDE * i;
+    this.raw.rbLinvel(this.handles[i]!, b);
+    const rx = this.coms[3 * i]! - this.poses[p]!;
+    const ry = this.coms[3 * i + 1]! - this.poses[p + 1]!;
+    const rz = this.coms[3 * i + 2]! - this.poses[p + 2]!;
+    const wx = this.velocities[v + 3]!;
+    const wy = this.velocities[v + 4]!;
+    const wz = this.velocities[v + 5]!;
+    this.velocities[v] = b[0]! - (wy * rz - wz * ry);
+    this.velocities[v + 1] = b[1]! - (wz * rx - wx * rz);
+    this.velocities[v + 2] = b[2]! - (wx * ry - wy * rx);
   }
 
   /**
@@ -123,24 +136,31 @@ export class BodyIO {
    * calls a body instead of two.
    */
   holdWrenches(wrenches: Float64Array): void {
+    for (let i = 0; i < this.handles.length; i++) this.holdWrench(wrenches, i);
+  }
+
+  /** holdWrenches of the listed bodies only (body indices): the others keep the forces they hold. */
+  holdBodies(wrenches: Float64Array, bodies: Int32Array): void {
+    for (let k = 0; k < bodies.length; k++) this.holdWrench(wrenches, bodies[k]!);
+  }
+
+  private holdWrench(wrenches: Float64Array, i: number): void {
+    if (!this.dynamic[i]) return;
     const v = this.vector;
     const raw = this.raw;
     const c = this.centred;
-    for (let i = 0; i < this.handles.length; i++) {
-      if (!this.dynamic[i]) continue;
-      this.atCentre(wrenches, i);
-      const h = this.handles[i]!;
-      raw.rbResetForces(h, false);
-      raw.rbResetTorques(h, false);
-      v.x = c[0]!;
-      v.y = c[1]!;
-      v.z = c[2]!;
-      raw.rbAddForce(h, v, false);
-      v.x = c[3]!;
-      v.y = c[4]!;
-      v.z = c[5]!;
-      raw.rbAddTorque(h, v, false);
-    }
+    this.atCentre(wrenches, i);
+    const h = this.handles[i]!;
+    raw.rbResetForces(h, false);
+    raw.rbResetTorques(h, false);
+    v.x = c[0]!;
+    v.y = c[1]!;
+    v.z = c[2]!;
+    raw.rbAddForce(h, v, false);
+    v.x = c[3]!;
+    v.y = c[4]!;
+    v.z = c[5]!;
+    raw.rbAddTorque(h, v, false);
   }
 
   /** Body i's wrench as a force at its centre of mass and the torque about it (tau - r x F), into centred. */

@@ -192,6 +192,9 @@ export class ModelSimulation {
   /** Engine steps a step with contact (options.contactSubsteps), and the wrenches with the contact forces. */
   private readonly contactSubsteps: number;
   private readonly contactWrenches: Float64Array;
+  /** The bodies the contact reads (its surfaces' and their hosts') and those its forces act on. */
+  private readonly contactRead: Int32Array;
+  private readonly contactHeld: Int32Array;
   /** The ground and the bodies' contact boxes (options.ground), or null. */
   readonly ground: ModelGround | null;
   /** Clamped ranges of universal and spherical joints (modelLimits.ts); null: none, or limitClamped false. */
@@ -359,6 +362,11 @@ export class ModelSimulation {
     this.contactWrenches = new Float64Array(
       this.contact === null ? 0 : WRENCH_STRIDE * description.bodies.length,
     );
+    const surfaces = this.contact?.sets.flatMap((set) => set.surfaces) ?? [];
+    const ordered = (xs: number[]) =>
+      Int32Array.from([...new Set(xs.filter((b) => b >= 0))].sort((a, b) => a - b));
+    this.contactRead = ordered(surfaces.flatMap((f) => [f.body, f.host]));
+    this.contactHeld = ordered(surfaces.map((f) => f.host));
     if (this.contactSubsteps > 1) this.rw.world.timestep = this.dt / this.contactSubsteps;
     this.limits = (options.limitClamped ?? true) ? ModelLimits.of(description, model, this.dt) : null;
     this.gravity = model.gravity;
@@ -536,10 +544,12 @@ export class ModelSimulation {
     const cw = this.contactWrenches;
     for (let k = 0; k < this.contactSubsteps; k++) {
       if (k === 0) io.readLinear();
-      else io.read(true);
+      else io.readBodies(this.contactRead);
       cw.set(w);
       this.contact!.add(io.poses, io.velocities, cw);
-      io.holdWrenches(cw);
+      // After the first, only the contact forces' bodies' wrenches change: the others keep what they hold.
+      if (k === 0) io.holdWrenches(cw);
+      else io.holdBodies(cw, this.contactHeld);
       this.rw.step();
     }
   }
