@@ -122,6 +122,8 @@ export class ContactForces {
   private readonly starts: Float64Array;
   private readonly ends: Float64Array;
   private readonly rotation = new Float64Array(9);
+  /** One body's velocity at the contact point (velocityAt's out). */
+  private readonly pointVelocity = new Float64Array(3);
   /** Contacts of the set being computed: per contact surface 1, surface 2, point (3), normal (3), radius, depth. */
   private readonly contacts: Float64Array;
   private readonly offsets: readonly number[];
@@ -330,31 +332,18 @@ export class ContactForces {
     let ux = 0;
     let uy = 0;
     let uz = 0;
+    const u = this.pointVelocity;
     if (p1.body >= 0) {
-      const v = VELOCITY_STRIDE * p1.body;
-      const p = POSE_STRIDE * p1.body;
-      const rx = lx - poses[p]!;
-      const ry = ly - poses[p + 1]!;
-      const rz = lz - poses[p + 2]!;
-      const wx = velocities[v + 3]!;
-      const wy = velocities[v + 4]!;
-      const wz = velocities[v + 5]!;
-      ux += velocities[v]! + (wy * rz - wz * ry);
-      uy += velocities[v + 1]! + (wz * rx - wx * rz);
-      uz += velocities[v + 2]! + (wx * ry - wy * rx);
+      velocityAt(poses, velocities, p1.body, lx, ly, lz, u);
+      ux += u[0]!;
+      uy += u[1]!;
+      uz += u[2]!;
     }
     if (p2.body >= 0) {
-      const v = VELOCITY_STRIDE * p2.body;
-      const p = POSE_STRIDE * p2.body;
-      const rx = lx - poses[p]!;
-      const ry = ly - poses[p + 1]!;
-      const rz = lz - poses[p + 2]!;
-      const wx = velocities[v + 3]!;
-      const wy = velocities[v + 4]!;
-      const wz = velocities[v + 5]!;
-      ux -= velocities[v]! + (wy * rz - wz * ry);
-      uy -= velocities[v + 1]! + (wz * rx - wx * rz);
-      uz -= velocities[v + 2]! + (wx * ry - wy * rx);
+      velocityAt(poses, velocities, p2.body, lx, ly, lz, u);
+      ux -= u[0]!;
+      uy -= u[1]!;
+      uz -= u[2]!;
     }
     const vn = ux * nx + uy * ny + uz * nz;
     const tx = ux - vn * nx;
@@ -386,6 +375,29 @@ export class ContactForces {
 const CONTACT_SIZE = 10;
 
 /** Simbody's combined friction coefficient: 2 a b / (a + b), 0 when both are 0. */
+/** Body b's velocity (ground) at the point (px, py, pz) into out: v + w x (p - origin). */
+function velocityAt(
+  poses: Float64Array,
+  velocities: Float64Array,
+  b: number,
+  px: number,
+  py: number,
+  pz: number,
+  out: Float64Array,
+): void {
+  const v = VELOCITY_STRIDE * b;
+  const p = POSE_STRIDE * b;
+  const rx = px - poses[p]!;
+  const ry = py - poses[p + 1]!;
+  const rz = pz - poses[p + 2]!;
+  const wx = velocities[v + 3]!;
+  const wy = velocities[v + 4]!;
+  const wz = velocities[v + 5]!;
+  out[0] = velocities[v]! + (wy * rz - wz * ry);
+  out[1] = velocities[v + 1]! + (wz * rx - wx * rz);
+  out[2] = velocities[v + 2]! + (wx * ry - wy * rx);
+}
+
 function harmonic(a: number, b: number): number {
   return a !== 0 || b !== 0 ? (2 * a * b) / (a + b) : 0;
 }
