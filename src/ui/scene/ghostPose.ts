@@ -7,6 +7,9 @@ import { posesAt, type RagdollSpec } from '../../model/ragdoll/spec.ts';
 import { standingPose } from '../../model/ragdoll/standing.ts';
 import type { Model } from '../../model/schema.ts';
 
+/** m: a foot this much above the other at the targets is lifted (the stance's own threshold). */
+const LIFT_HEIGHT = 0.02;
+
 /**
  * Body poses (px, py, pz, qx, qy, qz, qw per body, in the ragdoll's body order, which is the frame's) of
  * `start` with `targets` over it (coordinate -> rad or m, OpenSim names). Head and arms ride on the torso. With
@@ -28,8 +31,12 @@ export function ghostPoses(
   let dy = 0;
   let dz = 0;
   if (planted) {
+    // Standing where the start's feet stood: both feet's average, or the support foot's alone where the targets
+    // lift the other (its sole more than LIFT_HEIGHT higher), as the stance plans it.
     const before = posesAt(model, spec, start);
-    const feet = spec.bodies.flatMap((b, i) => (b.name.startsWith('foot_') ? [i] : []));
+    const all = spec.bodies.flatMap((b, i) => (b.name.startsWith('foot_') ? [i] : []));
+    const lowest = Math.min(...all.map((f) => poses[f]!.translation.y));
+    const feet = all.filter((f) => poses[f]!.translation.y - lowest <= LIFT_HEIGHT);
     for (const f of feet) {
       dx += (before[f]!.translation.x - poses[f]!.translation.x) / feet.length;
       dy += (before[f]!.translation.y - poses[f]!.translation.y) / feet.length;

@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { BODY_STRIDE } from '../../../src/host/protocol.ts';
-import { buildRagdollSpec } from '../../../src/model/ragdoll/spec.ts';
+import { buildRagdollSpec, posesAt } from '../../../src/model/ragdoll/spec.ts';
+import { standingPose } from '../../../src/model/ragdoll/standing.ts';
 import { Simulation } from '../../../src/sim/simulation.ts';
 import { ghostPoses } from '../../../src/ui/scene/ghostPose.ts';
 import { loadRepoModel } from '../../helpers/model.ts';
@@ -36,5 +37,36 @@ describe('ghost of the target pose', () => {
       expect(Math.abs(dot)).toBeGreaterThan(1 - 1e-5);
     }
     sim.free();
+  });
+
+  it('standing, plants the support foot where it stood when the targets lift the other, both feet otherwise', () => {
+    const spec = buildRagdollSpec(model);
+    const start = standingPose(model, spec);
+    const before = posesAt(model, spec, start);
+    const foot = (side: 'r' | 'l') => spec.bodies.findIndex((b) => b.name === `foot_${side}`);
+    const at = (ghost: Float32Array, i: number) => [0, 1, 2].map((k) => ghost[BODY_STRIDE * i + k]!);
+    const oneLeg = ghostPoses(
+      model,
+      spec,
+      start,
+      { hip_flexion_r: 0.7854, knee_angle_r: -1.0472 },
+      undefined,
+      true,
+    );
+    const left = before[foot('l')]!.translation;
+    // Float32 frames: the left foot where it stood to single precision, the right one lifted (measured: 9.8 cm).
+    at(oneLeg, foot('l')).forEach((v, k) => expect(v).toBeCloseTo([left.x, left.y, left.z][k]!, 5));
+    expect(at(oneLeg, foot('r'))[1]! - left.y).toBeGreaterThan(0.09);
+    const squat = {
+      hip_flexion_r: 0.7854,
+      knee_angle_r: -1.0472,
+      hip_flexion_l: 0.7854,
+      knee_angle_l: -1.0472,
+    };
+    const both = ghostPoses(model, spec, start, squat, undefined, true);
+    for (const side of ['r', 'l'] as const) {
+      const was = before[foot(side)]!.translation;
+      at(both, foot(side)).forEach((v, k) => expect(v).toBeCloseTo([was.x, was.y, was.z][k]!, 2));
+    }
   });
 });
