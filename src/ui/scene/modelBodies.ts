@@ -14,6 +14,12 @@ import { baseName } from '../modelFolders.ts';
 /** Smallest semi-axis an inertia ellipsoid is drawn with (m): a thin rod's ellipsoid stays visible. */
 const MIN_SEMI_AXIS = 0.005;
 /**
+ * kg/m^3: an ellipsoid lighter than this (cork is about 200, a body segment about 1000) is drawn shrunk to it, its
+ * shape kept. Made-up inertias imply huge ones: the dynamic walker tutorial's 0.2 g feet with moments of 2 kg m^2
+ * gave a 223 m semi-axis, and the camera framed that.
+ */
+const MIN_DENSITY = 100;
+/**
  * How far inside its surface an ellipsoid's ring and meridian edges may lie (m): about a pixel at the start view of
  * a body's height. Each ellipsoid is cut as finely as that needs (a small one coarser, a large one finer), not all
  * at 12 segments by 8 rings (the torso's edges then lay 9 mm in): SwiftShader's cost follows the triangles
@@ -50,14 +56,18 @@ export function ellipsoidDivisions(axes: readonly number[]): { segments: number;
 /**
  * The semi-axes (m) of the solid ellipsoid of mass m whose moments about its axes are the body's Ixx, Iyy, Izz:
  * I_xx = m (b^2 + c^2) / 5 and its cycles, so a^2 = 5 (Iyy + Izz - Ixx) / (2 m). The products of inertia are
- * left out (the ellipsoid is drawn along the body's axes). Null for a massless body.
+ * left out (the ellipsoid is drawn along the body's axes). Null for a massless body. One lighter than MIN_DENSITY
+ * is shrunk to it.
  */
 export function inertiaSemiAxes(mass: number, inertia: readonly number[]): [number, number, number] | null {
   if (!(mass > 0)) return null;
   const [ixx, iyy, izz] = [inertia[0]!, inertia[1]!, inertia[2]!];
-  const axis = (a: number, b: number, c: number) =>
-    Math.max(MIN_SEMI_AXIS, Math.sqrt(Math.max(0, (5 * (b + c - a)) / (2 * mass))));
-  return [axis(ixx, iyy, izz), axis(iyy, izz, ixx), axis(izz, ixx, iyy)];
+  const axis = (a: number, b: number, c: number) => Math.sqrt(Math.max(0, (5 * (b + c - a)) / (2 * mass)));
+  const axes = [axis(ixx, iyy, izz), axis(iyy, izz, ixx), axis(izz, ixx, iyy)];
+  const volume = ((4 * Math.PI) / 3) * axes[0]! * axes[1]! * axes[2]!;
+  const shrink = volume * MIN_DENSITY > mass ? Math.cbrt(mass / (MIN_DENSITY * volume)) : 1;
+  const drawn = (a: number) => Math.max(MIN_SEMI_AXIS, shrink * a);
+  return [drawn(axes[0]!), drawn(axes[1]!), drawn(axes[2]!)];
 }
 
 /**

@@ -13,8 +13,9 @@ const ARM26 = readFileSync(fixture('arm26.osim'), 'utf8');
 
 describe('inertia ellipsoid', () => {
   it('has the semi-axes whose solid ellipsoid has the body mass and moments', () => {
-    // A solid ellipsoid of semi-axes 0.1, 0.2, 0.3 m and 2 kg: Ixx = m (b^2 + c^2) / 5, ...
-    const m = 2;
+    // A solid ellipsoid of semi-axes 0.1, 0.2, 0.3 m and 30 kg (a body segment's 1000 kg/m^3 or so): Ixx =
+    // m (b^2 + c^2) / 5, ...
+    const m = 30;
     const [a, b, c] = [0.1, 0.2, 0.3];
     const axes = inertiaSemiAxes(m, [
       (m * (b * b + c * c)) / 5,
@@ -28,6 +29,19 @@ describe('inertia ellipsoid', () => {
     expect(axes![1]).toBeCloseTo(b, 14);
     expect(axes![2]).toBeCloseTo(c, 14);
     expect(inertiaSemiAxes(0, [0, 0, 0, 0, 0, 0])).toBeNull();
+  });
+
+  it('shrinks an ellipsoid lighter than 100 kg/m^3 to that density, its shape kept (made-up inertias)', () => {
+    // The dynamic walker tutorial's foot: 0.2 g with moments of 2, 2 and 0.0002 kg m^2 (a 223 m semi-axis as a
+    // solid); drawn at 100 kg/m^3, its long axis 0.21 m and the others at the 5 mm floor.
+    const foot = inertiaSemiAxes(0.0002, [2, 2, 0.0002, 0, 0, 0])!;
+    expect(foot[2]).toBeCloseTo(0.2122, 4);
+    expect(foot[0]).toBe(0.005);
+    expect(foot[1]).toBe(0.005);
+    // Its thigh (1 kg; 2, 2, 0.02): 100 kg/m^3 exactly, the axes in their ratio 0.224 : 0.224 : 3.15.
+    const thigh = inertiaSemiAxes(1, [2, 2, 0.02, 0, 0, 0])!;
+    expect(((4 * Math.PI) / 3) * thigh[0] * thigh[1] * thigh[2] * 100).toBeCloseTo(1, 12);
+    expect(thigh[2] / thigh[0]).toBeCloseTo(Math.sqrt(3.98 / 0.02), 10);
   });
 
   it('is a closed surface wound outward around its centre', () => {
