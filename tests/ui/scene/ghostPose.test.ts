@@ -55,7 +55,9 @@ describe('ghost of the target pose', () => {
     );
     const left = before[foot('l')]!.translation;
     // Float32 frames: the left foot where it stood to single precision, the right one lifted (measured: 9.8 cm).
-    at(oneLeg, foot('l')).forEach((v, k) => expect(v).toBeCloseTo([left.x, left.y, left.z][k]!, 5));
+    at(oneLeg, foot('l')).forEach((v, k) => {
+      expect(v).toBeCloseTo([left.x, left.y, left.z][k]!, 5);
+    });
     expect(at(oneLeg, foot('r'))[1]! - left.y).toBeGreaterThan(0.09);
     const squat = {
       hip_flexion_r: 0.7854,
@@ -66,7 +68,9 @@ describe('ghost of the target pose', () => {
     const both = ghostPoses(model, spec, start, squat, undefined, true);
     for (const side of ['r', 'l'] as const) {
       const was = before[foot(side)]!.translation;
-      at(both, foot(side)).forEach((v, k) => expect(v).toBeCloseTo([was.x, was.y, was.z][k]!, 2));
+      at(both, foot(side)).forEach((v, k) => {
+        expect(v).toBeCloseTo([was.x, was.y, was.z][k]!, 2);
+      });
     }
   });
 });
