@@ -34,6 +34,7 @@ import { transformPoint } from '../model/math/transform.ts';
 import type { Vec3 } from '../model/math/vec3.ts';
 import { soleOf } from '../model/ragdoll/colliders.ts';
 import { posesAt, type RagdollSpec } from '../model/ragdoll/spec.ts';
+import { LIFT_HEIGHT } from '../model/ragdoll/standing.ts';
 import type { Model } from '../model/schema.ts';
 import type { Plant } from './plant.ts';
 import type { RagdollStatics } from './ragdollStatics.ts';
@@ -110,8 +111,6 @@ function subtalarPlane(spec: RagdollSpec, body: number): { z0: number; slope: nu
 /** Which feet bear the body: both, or one while the other is lifted. */
 export type Support = 'both' | 'right' | 'left';
 
-/** m: a target pose whose soles differ in height by more than this lifts the higher foot. */
-const LIFT_HEIGHT = 0.02;
 /** The plant's first coordinates: the pelvis's three rotations (tilt, list, rotation), then its translations. */
 const PELVIS_ROTATIONS = 3;
 /** m and m/s: the COM is over the support foot (a lift may start) within these of its reference. */

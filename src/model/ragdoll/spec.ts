@@ -99,23 +99,9 @@ export const RAGDOLL_BODIES = [
 export type RagdollBodyName = (typeof RAGDOLL_BODIES)[number] | 'talus_r' | 'talus_l';
 
 /** Body order with SpecOptions.subtalar: each talus between its tibia and its foot. */
-export const SUBTALAR_BODIES = [
-  'pelvis',
-  'femur_r',
-  'tibia_r',
-  'talus_r',
-  'foot_r',
-  'femur_l',
-  'tibia_l',
-  'talus_l',
-  'foot_l',
-  'torso',
-  'head',
-  'humerus_r',
-  'forearm_r',
-  'humerus_l',
-  'forearm_l',
-] as const;
+export const SUBTALAR_BODIES: readonly RagdollBodyName[] = RAGDOLL_BODIES.flatMap((b): RagdollBodyName[] =>
+  b === 'tibia_r' ? [b, 'talus_r'] : b === 'tibia_l' ? [b, 'talus_l'] : [b],
+);
 
 /**
  * The ragdoll's subtalar range (gait2392's own is +-90 deg, unclamped): +-0.34906585 rad (20 deg), clamped, as

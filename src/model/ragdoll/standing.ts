@@ -9,6 +9,9 @@ import type { Model } from '../schema.ts';
 import { soleOf } from './colliders.ts';
 import { posesAt, type RagdollSpec } from './spec.ts';
 
+/** m: a pose whose one foot stands more than this above the other lifts it (the stance's plan, the ghost). */
+export const LIFT_HEIGHT = 0.02;
+
 /** Quiet standing puts the COM a few centimetres ahead of the ankles (Winter 1995, Gait Posture 3:193). */
 export const STANDING_COM_ALONG_FOOT = 0.4;
 

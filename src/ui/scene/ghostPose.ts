@@ -4,11 +4,8 @@
 import { BODY_STRIDE } from '../../host/protocol.ts';
 import { fromMat3 } from '../../model/math/quat.ts';
 import { posesAt, type RagdollSpec } from '../../model/ragdoll/spec.ts';
-import { standingPose } from '../../model/ragdoll/standing.ts';
+import { LIFT_HEIGHT, standingPose } from '../../model/ragdoll/standing.ts';
 import type { Model } from '../../model/schema.ts';
-
-/** m: a foot this much above the other at the targets is lifted (the stance's own threshold). */
-const LIFT_HEIGHT = 0.02;
 
 /**
  * Body poses (px, py, pz, qx, qy, qz, qw per body, in the ragdoll's body order, which is the frame's) of
@@ -32,7 +29,7 @@ export function ghostPoses(
   let dz = 0;
   if (planted) {
     // Standing where the start's feet stood: both feet's average, or the support foot's alone where the targets
-    // lift the other (its sole more than LIFT_HEIGHT higher), as the stance plans it.
+    // lift the other (it ends more than LIFT_HEIGHT higher), as the stance plans it.
     const before = posesAt(model, spec, start);
     const all = spec.bodies.flatMap((b, i) => (b.name.startsWith('foot_') ? [i] : []));
     const lowest = Math.min(...all.map((f) => poses[f]!.translation.y));

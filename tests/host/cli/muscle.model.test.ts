@@ -7,6 +7,7 @@ import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { replaceMusclesWithDeGroote } from '../../../src/model/muscle/degroote/convert.ts';
+import { AXIS_NAMES } from '../../../src/model/schema.ts';
 import { cli } from '../../helpers/cli.ts';
 import { loadRepoMillardModel, loadRepoModel } from '../../helpers/model.ts';
 import { deGrooteFixture } from '../../opensim/degrooteFixture.ts';
@@ -127,19 +128,10 @@ describe('sim CLI: muscle --model', () => {
     <coordinates><Coordinate name="pelvis_tilt"><default_value>0</default_value><range>-1 1</range><clamped>false</clamped><locked>false</locked></Coordinate></coordinates>
     <frames><PhysicalOffsetFrame name="ground_offset"><socket_parent>/ground</socket_parent><translation>0 0 0</translation><orientation>0 0 0</orientation></PhysicalOffsetFrame>
       <PhysicalOffsetFrame name="pelvis_offset"><socket_parent>/bodyset/pelvis</socket_parent><translation>0 0 0</translation><orientation>0 0 0</orientation></PhysicalOffsetFrame></frames>
-    <SpatialTransform>${[
-      'rotation1',
-      'rotation2',
-      'rotation3',
-      'translation1',
-      'translation2',
-      'translation3',
-    ]
-      .map(
-        (n, i) =>
-          `<TransformAxis name="${n}"><coordinates>${i === 0 ? 'pelvis_tilt' : ''}</coordinates><axis>0 0 1</axis>${i === 0 ? '<LinearFunction><coefficients>1 0</coefficients></LinearFunction>' : '<Constant><value>0</value></Constant>'}</TransformAxis>`,
-      )
-      .join('')}</SpatialTransform>
+    <SpatialTransform>${AXIS_NAMES.map(
+      (n, i) =>
+        `<TransformAxis name="${n}"><coordinates>${i === 0 ? 'pelvis_tilt' : ''}</coordinates><axis>0 0 1</axis>${i === 0 ? '<LinearFunction><coefficients>1 0</coefficients></LinearFunction>' : '<Constant><value>0</value></Constant>'}</TransformAxis>`,
+    ).join('')}</SpatialTransform>
   </CustomJoint></objects></JointSet>
   <ForceSet><objects>${muscle}</objects></ForceSet>
 </Model></OpenSimDocument>`;
