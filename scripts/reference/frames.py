@@ -12,7 +12,7 @@ components whose socket_parent is ".." (its body). Per pose (the default and see
 import random
 
 import opensim as osim
-from osim_common import coordinate, frame, log, write_fixture, write_model
+from osim_common import CONST0, LINEAR, axis, coordinate, frame, log, write_fixture, write_model
 
 SEED = 4601
 N_POSES = 6
@@ -26,19 +26,6 @@ def body(name, components=""):
           <mass_center>0 -0.1 0</mass_center>
           <inertia>0.01 0.01 0.01 0 0 0</inertia>{components}
         </Body>"""
-
-
-LINEAR = '<LinearFunction name="function"><coefficients>1 0</coefficients></LinearFunction>'
-CONST0 = '<Constant name="function"><value>0</value></Constant>'
-
-
-def axis(name, coords, direction, function):
-    return f"""
-              <TransformAxis name="{name}">
-                <coordinates>{coords}</coordinates>
-                <axis>{direction}</axis>
-                {function}
-              </TransformAxis>"""
 
 
 def model_xml():

@@ -27,7 +27,7 @@ import random
 import sys
 
 import opensim as osim
-from osim_common import FIXTURE_DIR, REPO_ROOT, coordinate, frame, log, write_fixture
+from osim_common import CONST0, FIXTURE_DIR, LINEAR, REPO_ROOT, axis, coordinate, frame, log, write_fixture
 
 SEED = 4600
 MODELS = (
@@ -92,19 +92,6 @@ def path_wraps(*wraps):
     return f"""
             <PathWrapSet><objects>{entries}
             </objects></PathWrapSet>"""
-
-
-def axis(name, coords, direction, function):
-    return f"""
-            <TransformAxis name="{name}">
-              <coordinates>{coords}</coordinates>
-              <axis>{direction}</axis>
-              {function}
-            </TransformAxis>"""
-
-
-CONST0 = '<Constant name="function"><value>0</value></Constant>'
-LINEAR = '<LinearFunction name="function"><coefficients>1 0</coefficients></LinearFunction>'
 
 
 def custom_transform():

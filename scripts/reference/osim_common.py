@@ -150,6 +150,20 @@ def coordinate(name, default, lo, hi):
             </Coordinate>"""
 
 
+LINEAR = '<LinearFunction name="function"><coefficients>1 0</coefficients></LinearFunction>'
+CONST0 = '<Constant name="function"><value>0</value></Constant>'
+
+
+def axis(name, coords, direction, function):
+    """A TransformAxis element of a SpatialTransform: its coordinates, direction and function."""
+    return f"""
+            <TransformAxis name="{name}">
+              <coordinates>{coords}</coordinates>
+              <axis>{direction}</axis>
+              {function}
+            </TransformAxis>"""
+
+
 def write_model(filename, xml):
     """Writes a model the script made into the fixture folder and loads it (quietly) with its system built."""
     path = os.path.join(FIXTURE_DIR, filename)
