@@ -5,7 +5,7 @@
 import { describe, expect, it } from 'vitest';
 import { solveTree } from '../../src/model/kinematics/forward.ts';
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../../src/model/kinematics/layout.ts';
-import { fromMat3 } from '../../src/model/math/quat.ts';
+import { packPoses } from '../../src/model/kinematics/packed.ts';
 import { describeMultibody } from '../../src/model/multibody/description.ts';
 import type { Model } from '../../src/model/schema.ts';
 import { ModelLimits } from '../../src/sim/modelLimits.ts';
@@ -124,13 +124,10 @@ describe('clamped ranges of multi-coordinate joints', () => {
       const i = index(name);
       q[i] = model.coordinates[i]!.range[side] + (side === 1 ? 0.05 : -0.05);
     }
-    const poses = new Float64Array(POSE_STRIDE * d.bodies.length);
-    solveTree(d.tree, q)
-      .bodies.slice(1)
-      .forEach((p, i) => {
-        const r = fromMat3(p.rotation);
-        poses.set([p.translation.x, p.translation.y, p.translation.z, r.x, r.y, r.z, r.w], POSE_STRIDE * i);
-      });
+    const poses = packPoses(
+      solveTree(d.tree, q).bodies.slice(1),
+      new Float64Array(POSE_STRIDE * d.bodies.length),
+    );
     const velocities = new Float64Array(VELOCITY_STRIDE * d.bodies.length).map((_, i) => 0.3 * Math.sin(i));
     const byRate = new Float64Array(q.length);
     const round = () => {

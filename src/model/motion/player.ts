@@ -5,8 +5,8 @@
 // else the excitations given (as the simulation equilibrates its muscles at the start of a run). No physics:
 // the motion is what moves the body, the muscles only show their lengths and forces along it.
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../kinematics/layout.ts';
+import { packPoses } from '../kinematics/packed.ts';
 import { kinematicTree } from '../kinematics/tree.ts';
-import { fromMat3 } from '../math/quat.ts';
 import type { MuscleSet } from '../muscle/muscleSet.ts';
 import { JointState } from '../ragdoll/jointState.ts';
 import { MuscleGeometry } from '../ragdoll/muscleGeometry.ts';
@@ -78,18 +78,7 @@ export class MotionPlayer {
     this.mapping.coordinates.forEach((c, i) => {
       named[c] = q[i]!;
     });
-    const poses = posesAt(this.model, this.spec, named);
-    poses.forEach((p, b) => {
-      const o = POSE_STRIDE * b;
-      const r = fromMat3(p.rotation);
-      this.poses[o] = p.translation.x;
-      this.poses[o + 1] = p.translation.y;
-      this.poses[o + 2] = p.translation.z;
-      this.poses[o + 3] = r.x;
-      this.poses[o + 4] = r.y;
-      this.poses[o + 5] = r.z;
-      this.poses[o + 6] = r.w;
-    });
+    packPoses(posesAt(this.model, this.spec, named), this.poses);
     this.joints.update(this.poses, this.zeroVelocities);
     // The paths see the model's coordinates: the ragdoll's from the file, 0 for those it lacks (as in the
     // simulation: subtalar and mtp).

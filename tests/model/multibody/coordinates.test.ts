@@ -3,23 +3,16 @@
 // walker knees (fitted on their rotation) and its patellae's dependent coordinates (set by their couplers).
 import { describe, expect, it } from 'vitest';
 import { solveTree } from '../../../src/model/kinematics/forward.ts';
-import { POSE_STRIDE } from '../../../src/model/kinematics/layout.ts';
+import { packPoses } from '../../../src/model/kinematics/packed.ts';
 import { applyCouplers } from '../../../src/model/kinematics/tree.ts';
 import * as m3 from '../../../src/model/math/mat3.ts';
-import { fromMat3 } from '../../../src/model/math/quat.ts';
 import { vec3 } from '../../../src/model/math/vec3.ts';
 import { MultibodyCoordinates, rotationVector } from '../../../src/model/multibody/coordinates.ts';
 import { describeMultibody } from '../../../src/model/multibody/description.ts';
 import { loadFixtureModel } from '../../helpers/model.ts';
 
 function posesAt(d: ReturnType<typeof describeMultibody>, q: Float64Array): Float64Array {
-  const poses = solveTree(d.tree, q).bodies.slice(1);
-  const out = new Float64Array(POSE_STRIDE * poses.length);
-  poses.forEach((p, i) => {
-    const r = fromMat3(p.rotation);
-    out.set([p.translation.x, p.translation.y, p.translation.z, r.x, r.y, r.z, r.w], POSE_STRIDE * i);
-  });
-  return out;
+  return packPoses(solveTree(d.tree, q).bodies.slice(1));
 }
 
 /** A seeded generator (mulberry32), so the poses are the same every run. */

@@ -2,7 +2,7 @@
 // follows OpenSim's CustomJoint convention (body-fixed sequence of the model's axes, left side mirrored).
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { fromMat3 } from '../../../src/model/math/quat.ts';
+import { packPoses } from '../../../src/model/kinematics/packed.ts';
 import { JointState } from '../../../src/model/ragdoll/jointState.ts';
 import { buildRagdollSpec, posesAt, ragdollCoordinates } from '../../../src/model/ragdoll/spec.ts';
 import { loadRepoModel } from '../../helpers/model.ts';
@@ -38,12 +38,7 @@ describe('coordinate read-back', () => {
             q[c.name] = lo + (hi - lo) * u[i]!;
           });
           const poses = posesAt(model, spec, q);
-          const flat = new Float64Array(7 * poses.length);
-          poses.forEach((p, i) => {
-            const r = fromMat3(p.rotation);
-            flat.set([p.translation.x, p.translation.y, p.translation.z, r.x, r.y, r.z, r.w], 7 * i);
-          });
-          state.update(flat, new Float64Array(6 * poses.length));
+          state.update(packPoses(poses), new Float64Array(6 * poses.length));
           state.coordinates.forEach((name, i) => {
             const expected = modelNames.has(name) ? q[name]! : 0;
             expect(state.q[i]).toBeCloseTo(expected, 9);

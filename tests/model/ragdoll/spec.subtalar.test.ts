@@ -5,8 +5,8 @@ import { readFileSync } from 'node:fs';
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { forwardKinematics } from '../../../src/model/kinematics/forward.ts';
+import { packPoses } from '../../../src/model/kinematics/packed.ts';
 import * as m3 from '../../../src/model/math/mat3.ts';
-import { fromMat3 } from '../../../src/model/math/quat.ts';
 import { compose, inverse, type Transform } from '../../../src/model/math/transform.ts';
 import { JointState } from '../../../src/model/ragdoll/jointState.ts';
 import {
@@ -127,12 +127,7 @@ describe('subtalar option', () => {
     const state = new JointState(spec, names.slice(0, 6));
     const q = { subtalar_angle_r: 0.31, subtalar_angle_l: -0.27, ankle_angle_r: -0.2, ankle_angle_l: 0.15 };
     const poses = posesAt(model, spec, q);
-    const flat = new Float64Array(7 * poses.length);
-    poses.forEach((p, i) => {
-      const r = fromMat3(p.rotation);
-      flat.set([p.translation.x, p.translation.y, p.translation.z, r.x, r.y, r.z, r.w], 7 * i);
-    });
-    state.update(flat, new Float64Array(6 * poses.length));
+    state.update(packPoses(poses), new Float64Array(6 * poses.length));
     for (const [name, value] of Object.entries(q)) {
       expect(state.q[state.coordinates.indexOf(name)]).toBeCloseTo(value, 12);
     }
