@@ -152,13 +152,32 @@ function crossReferenceIssues(model: AnyModel): string[] {
     });
   });
 
-  model.muscles.forEach((m, mi) => {
+  uniqueNames('springs', model.springs ?? [], at);
+  (model.springs ?? []).forEach((f, fi) => {
+    for (const k of ['body1', 'body2'] as const)
+      if (!frames.has(f[k])) at(`springs[${fi}] (${f.name}).${k}`, `unknown body "${f[k]}"`);
+  });
+  uniqueNames('bushings', model.bushings ?? [], at);
+  (model.bushings ?? []).forEach((f, fi) => {
+    for (const k of ['body1', 'body2'] as const)
+      if (!frames.has(f[k])) at(`bushings[${fi}] (${f.name}).${k}`, `unknown body "${f[k]}"`);
+  });
+  uniqueNames('pathForces', model.pathForces ?? [], at);
+  (model.pathForces ?? []).forEach((f, fi) => {
+    if (f.kind === 'Ligament')
+      splineLengths(`pathForces[${fi}] (${f.name}).forceLengthCurve`, f.forceLengthCurve, at);
+  });
+  const paths = [
+    ...model.muscles.map((m, mi) => ({ m, where: `muscles[${mi}]` })),
+    ...(model.pathForces ?? []).map((m, mi) => ({ m, where: `pathForces[${mi}]` })),
+  ];
+  paths.forEach(({ m, where }) => {
     (m.wraps ?? []).forEach((w, wi) => {
       if (!wrapObjects.has(w.wrapObject))
-        at(`muscles[${mi}] (${m.name}).wraps[${wi}].wrapObject`, `unknown wrap object "${w.wrapObject}"`);
+        at(`${where} (${m.name}).wraps[${wi}].wrapObject`, `unknown wrap object "${w.wrapObject}"`);
     });
     m.path.forEach((p, pi) => {
-      const pp = `muscles[${mi}] (${m.name}).path[${pi}] (${p.name})`;
+      const pp = `${where} (${m.name}).path[${pi}] (${p.name})`;
       if (!frames.has(p.body)) at(`${pp}.body`, `unknown body "${p.body}"`);
       if (p.type === 'conditional' && !coordinates.has(p.coordinate)) {
         at(`${pp}.coordinate`, `unknown coordinate "${p.coordinate}"`);

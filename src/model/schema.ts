@@ -460,6 +460,75 @@ export const AnyMuscleSchema = v.variant('model', [
 export type AnyMuscle = v.InferOutput<typeof AnyMuscleSchema>;
 export type MuscleClass = 'Thelen2003Muscle' | 'Millard2012EquilibriumMuscle' | 'DeGrooteFregly2016Muscle';
 
+/**
+ * OpenSim's PointToPointSpring (Simbody's Force::TwoPointLinearSpring): a linear spring between a point on each of
+ * two bodies (or the ground), its force stiffness * (distance - restLength) along the line between them.
+ */
+export const PointToPointSpringSchema = v.object({
+  name,
+  body1: name,
+  body2: name,
+  /** The points in their bodies' frames. */
+  point1: Vec3Schema,
+  point2: Vec3Schema,
+  /** N/m. */
+  stiffness: finite,
+  /** m. */
+  restLength: finite,
+});
+export type PointToPointSpring = v.InferOutput<typeof PointToPointSpringSchema>;
+
+/**
+ * OpenSim's BushingForce (Simbody's Force::LinearBushing): six linear springs and dampers between a frame on each
+ * of two bodies, on the second frame's body-fixed X-Y-Z angles and translation in the first. Stiffness in N m/rad
+ * and N/m, damping in N m s/rad and N s/m, as [x, y, z].
+ */
+export const BushingForceSchema = v.object({
+  name,
+  body1: name,
+  frame1: FrameSchema,
+  body2: name,
+  frame2: FrameSchema,
+  rotationalStiffness: v.tuple([nonNegative, nonNegative, nonNegative]),
+  translationalStiffness: v.tuple([nonNegative, nonNegative, nonNegative]),
+  rotationalDamping: v.tuple([nonNegative, nonNegative, nonNegative]),
+  translationalDamping: v.tuple([nonNegative, nonNegative, nonNegative]),
+});
+export type BushingForce = v.InferOutput<typeof BushingForceSchema>;
+
+/**
+ * A path force: a force along a GeometryPath (its points and wraps, as a muscle's) that is no muscle. OpenSim's
+ * Ligament (tension pcsaForce * forceLengthCurve(length / restingLength) when longer than restingLength) or
+ * PathSpring (tension stiffness * stretch * (1 + dissipation * lengthening speed), stretch = length -
+ * restingLength when positive).
+ */
+export const PathForceSchema = v.variant('kind', [
+  v.object({
+    kind: v.literal('Ligament'),
+    name,
+    path: v.pipe(v.array(PathPointSchema), v.minLength(2)),
+    wraps: v.optional(v.array(PathWrapSchema)),
+    /** m. */
+    restingLength: positive,
+    /** N. */
+    pcsaForce: finite,
+    forceLengthCurve: FunctionSchema,
+  }),
+  v.object({
+    kind: v.literal('PathSpring'),
+    name,
+    path: v.pipe(v.array(PathPointSchema), v.minLength(2)),
+    wraps: v.optional(v.array(PathWrapSchema)),
+    /** m. */
+    restingLength: nonNegative,
+    /** N/m. */
+    stiffness: nonNegative,
+    /** s/m. */
+    dissipation: nonNegative,
+  }),
+]);
+export type PathForce = v.InferOutput<typeof PathForceSchema>;
+
 /** The OpenSim class of a muscle. */
 export function muscleClassOf(m: AnyMuscle): MuscleClass {
   return m.model ?? 'Thelen2003Muscle';
@@ -494,6 +563,9 @@ export const AnyModelSchema = v.object({
   limitForces: v.optional(v.array(CoordinateLimitForceSchema)),
   contactGeometry: v.optional(v.array(ContactGeometrySchema)),
   contactForces: v.optional(v.array(HuntCrossleyForceSchema)),
+  springs: v.optional(v.array(PointToPointSpringSchema)),
+  bushings: v.optional(v.array(BushingForceSchema)),
+  pathForces: v.optional(v.array(PathForceSchema)),
   wrapObjects: v.optional(v.array(WrapObjectSchema)),
 });
 export type AnyModel = v.InferOutput<typeof AnyModelSchema>;
@@ -517,6 +589,9 @@ export function isThelenModel(m: AnyModel): m is Model {
     !m.actuators?.length &&
     !m.limitForces?.length &&
     !m.contactForces?.length &&
+    !m.springs?.length &&
+    !m.bushings?.length &&
+    !m.pathForces?.length &&
     !m.wrapObjects?.length
   );
 }

@@ -20,13 +20,22 @@
 // taken as the coordinate's change over the last step.
 // A HuntCrossleyForce adds its contact forces between its ContactSpheres and ContactHalfSpaces
 // (src/model/force/huntCrossley.ts, Simbody's law) at the bodies' poses and velocities read back each step.
+// A PointToPointSpring and a BushingForce add their forces on their two bodies (src/model/force/pointToPointSpring.ts,
+// bushing.ts: Simbody's TwoPointLinearSpring and LinearBushing) at the bodies' poses and velocities read back each
+// step. A Ligament or PathSpring (a path force) is a path like a muscle's (its points and wraps compiled the same
+// way, in a MuscleGeometry of its own) with its tension law (src/model/force/pathForce.ts); its tension acts as
+// the generalized forces of its unit-tension point forces, as a wrapped muscle's (its lengthening speed the path's
+// change over the last step).
 // A CoordinateActuator adds optimalForce * control as a generalized force on its coordinate (along its speed,
 // as OpenSim applies it: CoordinateActuator::computeForce -> applyGeneralizedForce); its control is set by name
 // like a muscle's excitation, held within its control bounds.
 
 import type RAPIER from '@dimforge/rapier3d-compat';
+import { addBushingWrenches, type BushingOnBodies, bushingOnBodies } from '../model/force/bushing.ts';
 import { type LimitForceSI, limitForce, limitForceSI } from '../model/force/coordinateLimit.ts';
 import { ContactForces, contactSets } from '../model/force/huntCrossley.ts';
+import { type PathForceLaw, pathForceLaw, pathForceTension } from '../model/force/pathForce.ts';
+import { addSpringWrenches, type SpringOnBodies, springOnBodies } from '../model/force/pointToPointSpring.ts';
 import { bodyVelocities } from '../model/kinematics/jacobian.ts';
 import { jointRatesInto, jointTransformInto } from '../model/kinematics/joint.ts';
 import { POSE_STRIDE, type Readout, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
@@ -187,6 +196,17 @@ export class ModelSimulation {
   private readonly limitForces: readonly { readonly coordinate: number; readonly law: LimitForceSI }[];
   /** The limited coordinates' values at the last step (their speed is the step's change over dt). */
   private readonly limitLast: Float64Array;
+  /** The PointToPointSprings and BushingForces on the bodies (indices of description.bodies, -1 the ground). */
+  private readonly springs: readonly SpringOnBodies[];
+  private readonly bushings: readonly BushingOnBodies[];
+  /** The path forces' paths (null without any), their laws, tensions and lengths at the last step. */
+  private readonly pathGeometry: MuscleGeometry | null;
+  private readonly pathLaws: readonly PathForceLaw[];
+  private readonly pathTensions: Float64Array;
+  private readonly pathLast: Float64Array;
+  /** The path forces' point forces per body, and their moving points' generalized forces. */
+  private readonly pathWrenches: Float64Array;
+  private readonly pathMoving: Float64Array;
   /** The HuntCrossleyForces' contact sets, or null without any. */
   private readonly contact: ContactForces | null;
   /** Engine steps a step with contact (options.contactSubsteps), and the wrenches with the contact forces. */
@@ -354,6 +374,28 @@ export class ModelSimulation {
       return [{ coordinate, law: limitForceSI(f, rotational) }];
     });
     this.limitLast = Float64Array.from(this.limitForces, (f) => description.initial[f.coordinate]!);
+    const bodyIndex = forceBody(description);
+    this.springs = (model.springs ?? []).map((f) =>
+      springOnBodies(f, bodyIndex(`PointToPointSpring ${f.name}`)),
+    );
+    this.bushings = (model.bushings ?? []).map((f) =>
+      bushingOnBodies(f, bodyIndex(`BushingForce ${f.name}`)),
+    );
+    const pathForces = model.pathForces ?? [];
+    // MuscleGeometry reads its muscles' names, paths and wraps alone, which a path force has.
+    this.pathGeometry =
+      pathForces.length === 0
+        ? null
+        : new MuscleGeometry({ ...model, muscles: pathForces } as unknown as Model, mounted, {
+            warmStart: options.warmStart ?? true,
+          });
+    this.pathLaws = pathForces.map(pathForceLaw);
+    this.pathTensions = new Float64Array(pathForces.length);
+    this.pathLast = new Float64Array(pathForces.length);
+    this.pathWrenches = new Float64Array(
+      this.pathGeometry === null ? 0 : WRENCH_STRIDE * description.bodies.length,
+    );
+    this.pathMoving = new Float64Array(this.pathGeometry === null ? 0 : nc);
     this.contact = model.contactForces?.length
       ? new ContactForces(contactSets(model, contactBody(description), weldHost(description)))
       : null;
@@ -398,6 +440,10 @@ export class ModelSimulation {
     this.fillPathCoordinates();
     this.updateLengths();
     this.muscles?.equilibrate(this.geometry.lengths);
+    if (this.pathGeometry !== null) {
+      this.pathGeometry.updateLengths(this.io.poses, this.pathQ);
+      this.pathLast.set(this.pathGeometry.lengths);
+    }
   }
 
   /** MTU lengths at the current state (the compiled paths', wrapped where a muscle wraps). */
@@ -522,6 +568,7 @@ export class ModelSimulation {
       const tau = limitForce(law, q, qdot);
       if (tau !== 0) this.bySpeed[coordinate] = this.bySpeed[coordinate]! + tau;
     }
+    this.addBodyForces();
     if (this.followers.length > 0) this.carryFollowers();
     this.limits?.add(this.reader.q, io.poses, io.velocities, this.byRate);
     this.applyGeneralizedForces();
@@ -533,6 +580,39 @@ export class ModelSimulation {
     } else this.stepContact(w);
     this.fresh = false;
     this.stepCount++;
+  }
+
+  /**
+   * The springs' and bushings' forces on their bodies (into the wrenches) at the poses and velocities read back,
+   * and the path forces' tensions as the generalized forces of their point forces (into bySpeed).
+   */
+  private addBodyForces(): void {
+    const io = this.io;
+    for (const s of this.springs) addSpringWrenches(s, io.poses, this.wrenches);
+    if (this.bushings.length > 0) {
+      io.readLinear();
+      for (const b of this.bushings) addBushingWrenches(b, io.poses, io.velocities, this.wrenches);
+    }
+    const g = this.pathGeometry;
+    if (g === null) return;
+    g.updateLengths(io.poses, this.pathQ);
+    const lengths = g.lengths;
+    for (let k = 0; k < this.pathLaws.length; k++) {
+      // The lengthening speed over the last step, as the limit forces' speed.
+      const speed = (lengths[k]! - this.pathLast[k]!) / this.dt;
+      this.pathLast[k] = lengths[k]!;
+      this.pathTensions[k] = pathForceTension(this.pathLaws[k]!, lengths[k]!, speed);
+    }
+    const sub = this.pathWrenches;
+    sub.fill(0);
+    this.pathMoving.fill(0);
+    g.applyTensions(this.pathTensions, io.poses, sub, this.pathMoving);
+    // Their moving points' share (zero on the coordinates no moving point of theirs follows).
+    for (let c = 0; c < this.pathMoving.length; c++) {
+      const tau = this.pathMoving[c]!;
+      if (tau !== 0) this.bySpeed[c] = this.bySpeed[c]! + tau;
+    }
+    this.jointForces.addGeneralizedForces(io.poses, this.reader.q, sub, this.bySpeed);
   }
 
   /**
@@ -847,6 +927,22 @@ function setInitialSpeeds(
       true,
     );
   });
+}
+
+/**
+ * A spring's or bushing's body as an index of the description's bodies (-1: the ground); a coupler's follower,
+ * whose engine velocity is not its motion's, is refused.
+ */
+function forceBody(description: MultibodyDescription): (force: string) => (body: string) => number {
+  const index = new Map(description.bodies.map((b, i) => [b.name, i]));
+  return (force) => (body) => {
+    if (body === 'ground') return -1;
+    const i = index.get(body);
+    if (i === undefined) throw new Error(`${force}: unknown body ${body}`);
+    if (description.bodies[i]!.follows >= 0)
+      throw new Error(`${force} on ${body}, which a coupler poses, is not supported`);
+    return i;
+  };
 }
 
 /**

@@ -3,7 +3,7 @@
 import type { OsimFunction } from '../schema.ts';
 import { child, number, numbers, OsimError, type XmlNode } from './xml.ts';
 
-const FUNCTION_TAGS = [
+export const FUNCTION_TAGS = [
   'Constant',
   'LinearFunction',
   'SimmSpline',

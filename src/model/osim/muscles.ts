@@ -1,6 +1,7 @@
 // The ForceSet: muscle elements (Thelen2003Muscle, Millard2012EquilibriumMuscle, DeGrooteFregly2016Muscle) with
-// their GeometryPath points and wraps, CoordinateActuators, CoordinateLimitForces and HuntCrossleyForces (contact.ts). Any other force changes the dynamics and is
-// refused by name, unless its appliesForce is false.
+// their GeometryPath points and wraps, CoordinateActuators, CoordinateLimitForces and HuntCrossleyForces (contact.ts),
+// Ligaments and PathSprings on their GeometryPaths, PointToPointSprings and BushingForces (forces.ts). Any other
+// force changes the dynamics and is refused by name, unless its appliesForce is false.
 
 import { DEGROOTE_DEFAULTS } from '../muscle/degroote/params.ts';
 import {
@@ -13,6 +14,7 @@ import { MILLARD_DEFAULTS, MUSCLE_DEFAULTS } from '../muscle/millard/params.ts';
 import { OPENSIM_DEFAULTS } from '../muscle/params.ts';
 import type {
   AnyMuscle,
+  BushingForce,
   CoordinateActuator,
   CoordinateLimitForce,
   DeGrooteMuscle,
@@ -20,12 +22,15 @@ import type {
   MillardMuscle,
   MuscleGroup,
   OsimFunction,
+  PathForce,
   PathPoint,
   PathWrap,
+  PointToPointSpring,
   ThelenMuscle,
 } from '../schema.ts';
 import { readHuntCrossleyForce } from './contact.ts';
-import { readFunctionIn } from './functions.ts';
+import { type FrameOf, readBushingForce, readPointToPointSpring } from './forces.ts';
+import { FUNCTION_TAGS, readFunction, readFunctionIn } from './functions.ts';
 import { describeMuscle } from './labels.ts';
 import { readPathWraps } from './wrap.ts';
 import {
@@ -83,17 +88,28 @@ export function readForces(
   groups: Map<string, MuscleGroup[]>,
   /** The ContactGeometrySet's geometry of kinds not simulated, by name (contact.ts). */
   unsupportedGeometry: ReadonlyMap<string, string> = new Map(),
+  /** Resolves a force's frame socket to its body and offset (parse.ts socketFrame); bodies only by default. */
+  frameOf: FrameOf = (n, socket) => ({
+    body: lastSegment(text(n, socket)),
+    frame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+  }),
 ): {
   muscles: AnyMuscle[];
   actuators: CoordinateActuator[];
   limitForces: CoordinateLimitForce[];
   contactForces: HuntCrossleyForce[];
+  springs: PointToPointSpring[];
+  bushings: BushingForce[];
+  pathForces: PathForce[];
 } {
   const objects = optChild(forceSet, 'objects')?.children ?? [];
   const muscles: AnyMuscle[] = [];
   const actuators: CoordinateActuator[] = [];
   const limitForces: CoordinateLimitForce[] = [];
   const contactForces: HuntCrossleyForce[] = [];
+  const springs: PointToPointSpring[] = [];
+  const bushings: BushingForce[] = [];
+  const pathForces: PathForce[] = [];
   for (const f of objects) {
     // A force whose appliesForce is false (a muscle too) adds nothing to the dynamics.
     if (optChild(f, 'appliesForce') && !bool(f, 'appliesForce')) continue;
@@ -101,9 +117,13 @@ export function readForces(
     else if (f.tag === 'CoordinateActuator') actuators.push(readCoordinateActuator(f));
     else if (f.tag === 'CoordinateLimitForce') limitForces.push(readCoordinateLimitForce(f));
     else if (f.tag === 'HuntCrossleyForce') contactForces.push(readHuntCrossleyForce(f, unsupportedGeometry));
+    else if (f.tag === 'PointToPointSpring') springs.push(readPointToPointSpring(f, frameOf));
+    else if (f.tag === 'BushingForce') bushings.push(readBushingForce(f, frameOf));
+    else if (f.tag === 'Ligament') pathForces.push(readLigament(f));
+    else if (f.tag === 'PathSpring') pathForces.push(readPathSpring(f));
     else throw new OsimError(`${f.where}: ${f.tag} '${f.attrs.name ?? ''}' is not supported`);
   }
-  return { muscles, actuators, limitForces, contactForces };
+  return { muscles, actuators, limitForces, contactForces, springs, bushings, pathForces };
 }
 
 /**
@@ -123,6 +143,59 @@ function readCoordinateLimitForce(f: XmlNode): CoordinateLimitForce {
     lowerLimit: optNumber(f, 'lower_limit') ?? 0,
     damping: optNumber(f, 'damping') ?? 0.001,
     transition: optNumber(f, 'transition') ?? 0.1,
+  };
+}
+
+/**
+ * OpenSim 4.6's default Ligament force-length curve (Ligament::constructProperties): a SimmSpline of the force
+ * in pcsa_force over the length in resting lengths.
+ */
+const LIGAMENT_CURVE: OsimFunction = {
+  type: 'simmSpline',
+  x: [-5, 0.998, 0.999, 1, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.601, 1.602, 5],
+  y: [0, 0, 0, 0, 0.035, 0.12, 0.26, 0.55, 1.17, 2, 2, 2, 2],
+};
+
+/**
+ * Ligament (OpenSim Ligament.cpp): its GeometryPath, resting_length (must be > 0), pcsa_force (default 0) and
+ * force_length_curve (the function element named so, or inside <force_length_curve>; OpenSim's default curve when
+ * absent). A curve of a kind not computed here is refused naming the ligament.
+ */
+function readLigament(f: XmlNode): PathForce {
+  const wrapped = optChild(f, 'force_length_curve');
+  const curve = wrapped
+    ? wrapped.children[0]
+    : f.children.find((c) => c.attrs.name === 'force_length_curve' && c.tag !== 'GeometryPath');
+  if (wrapped && !curve) throw new OsimError(`${wrapped.where}: Ligament '${nameOf(f)}' has an empty curve`);
+  if (curve && !FUNCTION_TAGS.includes(curve.tag)) {
+    throw new OsimError(
+      `${curve.where}: Ligament '${nameOf(f)}': force_length_curve <${curve.tag}> is not supported`,
+    );
+  }
+  return {
+    kind: 'Ligament',
+    name: nameOf(f),
+    path: readPath(f),
+    ...wrapsOf(f),
+    restingLength: optNumber(f, 'resting_length') ?? 0,
+    pcsaForce: optNumber(f, 'pcsa_force') ?? 0,
+    forceLengthCurve: curve ? readFunction(curve) : LIGAMENT_CURVE,
+  };
+}
+
+/**
+ * PathSpring (OpenSim PathSpring.cpp): its GeometryPath, resting_length, stiffness and dissipation, all required
+ * (OpenSim's defaults are NaN, which it refuses).
+ */
+function readPathSpring(f: XmlNode): PathForce {
+  return {
+    kind: 'PathSpring',
+    name: nameOf(f),
+    path: readPath(f),
+    ...wrapsOf(f),
+    restingLength: number(f, 'resting_length'),
+    stiffness: number(f, 'stiffness'),
+    dissipation: number(f, 'dissipation'),
   };
 }
 

@@ -71,8 +71,18 @@ export function parseOsim(xml: string, sourceFile: string): AnyModel {
   const frames = modelFrames(model);
   const contact = readContactGeometry(model);
   const forces = forceSet
-    ? readForces(forceSet, readGroups(forceSet), contact.unsupported)
-    : { muscles: [], actuators: [], limitForces: [], contactForces: [] };
+    ? readForces(forceSet, readGroups(forceSet), contact.unsupported, (n, socket) =>
+        socketFrame(n, socket, frames),
+      )
+    : {
+        muscles: [],
+        actuators: [],
+        limitForces: [],
+        contactForces: [],
+        springs: [],
+        bushings: [],
+        pathForces: [],
+      };
   const ground = optChild(model, 'Ground');
   const constraints = readConstraints(optChild(model, 'ConstraintSet'));
   const wrapObjects = [
@@ -97,6 +107,9 @@ export function parseOsim(xml: string, sourceFile: string): AnyModel {
     ...(forces.contactForces.length > 0
       ? { contactGeometry: contact.geometry, contactForces: forces.contactForces }
       : {}),
+    ...(forces.springs.length > 0 ? { springs: forces.springs } : {}),
+    ...(forces.bushings.length > 0 ? { bushings: forces.bushings } : {}),
+    ...(forces.pathForces.length > 0 ? { pathForces: forces.pathForces } : {}),
     ...(wrapObjects.length > 0 ? { wrapObjects } : {}),
   });
 }
@@ -197,7 +210,7 @@ function readJoint(j: XmlNode, modelFrames: ReadonlyMap<string, ModelFrame>): An
 const MAX_FRAME_CHAIN = 16;
 
 /**
- * Resolves a joint's socket frame: a PhysicalOffsetFrame in the joint's <frames> (named by the socket's last
+ * Resolves a joint's (or a BushingForce's) socket frame: a PhysicalOffsetFrame in its <frames> (named by the socket's last
  * segment) or elsewhere in the model, on its socket_parent: a body, the ground, or another such frame (a chain is
  * composed down to the body and its rotation written back as OpenSim's body-fixed XYZ angles; one frame keeps the
  * file's numbers); a frame in a body's components whose socket_parent is ".." stands on that body. Without such a

@@ -8,6 +8,7 @@
 // - Body.cpp (inertia), PhysicalFrame.cpp (VisibleObject -> attached_geometry Mesh), Coordinate.cpp (motion_type);
 // - AbstractPathPoint.cpp, ConditionalPathPoint.cpp, MovingPathPoint.cpp (bodies and coordinates as sockets),
 //   Muscle.cpp (GeometryPath, pennation_angle, control bounds), Force.cpp and Constraint.cpp (isDisabled);
+//   PointToPointSpring.cpp and TwoFrameLinker.h (a spring's bodies, a BushingForce's frames);
 // - Component.cpp (connectors -> sockets, names), RegisterTypes_osimSimulation.cpp and _osimCommon.cpp (renamed
 //   types), Object.cpp (a file's <defaults> fill what its objects leave out).
 import { lastSegment, OsimError, optChild, readXml, vec3, type XmlNode } from './xml.ts';
@@ -412,6 +413,14 @@ function upgradePathPoint(p: XmlNode, version: number): void {
 /** Force.cpp and Muscle.cpp: isDisabled (< 30509), a muscle's GeometryPath and pennation (<= 20301), controls (< 30513). */
 function upgradeForce(f: XmlNode, version: number): void {
   if (version < 30509) renameNegated(f, 'isDisabled', 'appliesForce');
+  if (f.tag === 'PointToPointSpring' && version < 30500) {
+    // PointToPointSpring::updateFromXMLNode: body1 and body2 become sockets (updateConnecteePath30517).
+    for (const n of ['1', '2']) {
+      const b = removeChild(f, `body${n}`);
+      if (b) f.children.push(element(`socket_body${n}`, b.where, bodyPath(b.text)));
+    }
+  }
+  if (f.tag === 'BushingForce' && version < 30505) linkerFrames(f);
   if (version <= 20301) {
     if (!optChild(f, 'GeometryPath') && optChild(f, 'PathPointSet')) {
       const sets = ['PathPointSet', 'PathWrapSet'].flatMap((t) => removeChild(f, t) ?? []);
@@ -423,6 +432,51 @@ function upgradeForce(f: XmlNode, version: number): void {
     // A muscle's control bounds of 0 and 1 were written by mistake; the muscle's own defaults apply.
     if (Number(optChild(f, 'min_control')?.text) === 0) removeChild(f, 'min_control');
     if (Number(optChild(f, 'max_control')?.text) === 1) removeChild(f, 'max_control');
+  }
+}
+
+/** XMLDocument::updateConnecteePath30517 for a body of the BodySet (or the ground). */
+function bodyPath(body: string): string {
+  return body === 'ground' ? '/ground' : `/bodyset/${body}`;
+}
+
+/**
+ * TwoFrameLinker::updateFromXMLNode (Version < 30505): body_1 / body_2 become sockets frame1 / frame2, on a new
+ * PhysicalOffsetFrame "<body>_offset" of the force's <frames> where location_body_N or orientation_body_N is
+ * not zero (XMLDocument::addPhysicalOffsetFrame30505_30517, streamed at 6 digits), else on the body itself.
+ */
+function linkerFrames(f: XmlNode): void {
+  const frames: XmlNode[] = [];
+  for (const n of ['1', '2']) {
+    const body = removeChild(f, `body_${n}`)?.text ?? '';
+    const p = optChild(f, `location_body_${n}`) ? vec3(f, `location_body_${n}`) : [0, 0, 0];
+    const o = optChild(f, `orientation_body_${n}`) ? vec3(f, `orientation_body_${n}`) : [0, 0, 0];
+    removeChild(f, `location_body_${n}`);
+    removeChild(f, `orientation_body_${n}`);
+    let socket = bodyPath(body);
+    if ([...p, ...o].some((x) => x !== 0)) {
+      socket = `${body}_offset`;
+      const parent = body === 'ground' ? '../../../ground' : `../../../bodyset/${body}`;
+      frames.push(
+        element(
+          'PhysicalOffsetFrame',
+          f.where,
+          '',
+          [
+            element('socket_parent', f.where, parent),
+            element('translation', f.where, p.map(streamed).join(' ')),
+            element('orientation', f.where, o.map(streamed).join(' ')),
+          ],
+          { name: socket },
+        ),
+      );
+    }
+    f.children.push(element(`socket_frame${n}`, f.where, socket));
+  }
+  if (frames.length > 0) {
+    const own = optChild(f, 'frames');
+    if (own) own.children.push(...frames);
+    else f.children.unshift(element('frames', f.where, '', frames));
   }
 }
 

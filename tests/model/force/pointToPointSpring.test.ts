@@ -1,0 +1,90 @@
+// PointToPointSpring's forces against OpenSim 4.6's (tests/fixtures/opensim/forces.json, written by
+// scripts/reference/forces.py): at each state the bodies' poses OpenSim had, and the force on each body and its
+// point in ground that the spring reports there (getRecordValues); the torque about each body's origin follows from
+// them. opensim-core's bouncing_block_30000 (block to shank, rest length 0.8 m) and the generator's pendulum spring
+// (ground to arm, both points off the origins).
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { describe, expect, it } from 'vitest';
+import { addSpringWrenches, springOnBodies } from '../../../src/model/force/pointToPointSpring.ts';
+import { POSE_STRIDE, WRENCH_STRIDE } from '../../../src/model/kinematics/layout.ts';
+import { fromMat3Into } from '../../../src/model/math/quat.ts';
+import { parseOsim } from '../../../src/model/osim/parse.ts';
+
+const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
+interface StateRow {
+  bodies: Record<string, { p: number[]; R: number[] }>;
+  forces: Record<string, Record<string, number>>;
+}
+const fixture = JSON.parse(readFileSync(here('../../fixtures/opensim/forces.json'), 'utf8')) as {
+  states: Record<string, StateRow[]>;
+};
+
+/**
+ * A model of the fixture folder; bouncing_block_30000's PointOnLineConstraints, which the reader refuses and the
+ * forces do not read (the states are OpenSim's), taken out.
+ */
+function read(file: string) {
+  const xml = readFileSync(here(`../../fixtures/opensim/forces/${file}`), 'utf8');
+  return parseOsim(xml.replace(/<PointOnLineConstraint[\s\S]*?<\/PointOnLineConstraint>/g, ''), file);
+}
+
+/** The worst force and torque error over the states, relative to the largest force (torque) of each record. */
+function compare(file: string): { worst: number; states: number } {
+  const model = read(file);
+  const names = model.bodies.map((b) => b.name);
+  const index = (b: string) => (b === 'ground' ? -1 : names.indexOf(b));
+  const poses = new Float64Array(POSE_STRIDE * names.length);
+  let worst = 0;
+  const rows = fixture.states[file]!;
+  for (const row of rows) {
+    names.forEach((n, i) => {
+      poses.set(row.bodies[n]!.p, POSE_STRIDE * i);
+      fromMat3Into(row.bodies[n]!.R, 0, poses, POSE_STRIDE * i + 3);
+    });
+    for (const s of model.springs!) {
+      const w = new Float64Array(WRENCH_STRIDE * names.length);
+      addSpringWrenches(springOnBodies(s, index), poses, w);
+      const want = row.forces[s.name]!;
+      for (const body of [s.body1, s.body2]) {
+        const i = index(body);
+        if (i < 0) continue;
+        const f = ['X', 'Y', 'Z'].map((a) => want[`${s.name}.${body}.force.${a}`]!);
+        const p = ['X', 'Y', 'Z'].map((a) => want[`${s.name}.${body}.point.${a}`]!);
+        const o = row.bodies[body]!.p;
+        const r = [p[0]! - o[0]!, p[1]! - o[1]!, p[2]! - o[2]!];
+        const t = [
+          r[1]! * f[2]! - r[2]! * f[1]!,
+          r[2]! * f[0]! - r[0]! * f[2]!,
+          r[0]! * f[1]! - r[1]! * f[0]!,
+        ];
+        const fScale = Math.max(1e-300, ...f.map(Math.abs));
+        const tScale = Math.max(1e-300, ...t.map(Math.abs));
+        for (let k = 0; k < 3; k++) {
+          const at = WRENCH_STRIDE * i;
+          worst = Math.max(
+            worst,
+            Math.abs(w[at + k]! - f[k]!) / fScale,
+            Math.abs(w[at + 3 + k]! - t[k]!) / tScale,
+          );
+        }
+      }
+    }
+  }
+  return { worst, states: rows.length };
+}
+
+describe('PointToPointSpring against OpenSim 4.6', () => {
+  // Measured: 0 (both points at the bodies' origins) and 5.8e-15 of the largest component.
+  it("gives bouncing_block_30000's spring force as Simbody's TwoPointLinearSpring", () => {
+    const { worst, states } = compare('bouncing_block_30000.osim');
+    expect(states).toBe(30);
+    expect(worst).toBeLessThan(2e-14);
+  });
+
+  it("gives the synthetic pendulum's spring force (points off both origins, one on the ground)", () => {
+    const { worst, states } = compare('forces_synthetic.osim');
+    expect(states).toBe(60);
+    expect(worst).toBeLessThan(2e-14);
+  });
+});

@@ -1,0 +1,68 @@
+// PointToPointSpring, BushingForce and Ligament simulated body for body against OpenSim 4.6's forward dynamics
+// of the same files (tests/fixtures/opensim/forces.json, scripts/reference/forces.py; OpenSim's Runge-Kutta-Merson
+// at accuracy 1e-9, 1 s from rest): opensim-core's two bushing test models (a ball on a slider held by a bushing,
+// its frames offset and turned in the second), its two toy ligament models (two blocks on a pin, the free block's
+// coordinates locked, the pin started at 0.6 rad) and the generator's own model (a pendulum on a spring, a hand on
+// a ball joint held by a bushing, a PathSpring over a wrap cylinder, a Ligament of OpenSim's default curve).
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { describe, expect, it } from 'vitest';
+import { parseOsim } from '../../src/model/osim/parse.ts';
+import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+
+const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
+interface Run {
+  initial: Record<string, number>;
+  locked: string[];
+  columns: string[];
+  rows: number[][];
+}
+const fixture = JSON.parse(readFileSync(here('../fixtures/opensim/forces.json'), 'utf8')) as {
+  forward: Record<string, Run>;
+};
+
+/** Every coordinate's worst error over the run (rad, m), sampled as OpenSim's, and where. */
+async function compare(file: string): Promise<{ worst: number; at: string }> {
+  const run = fixture.forward[file]!;
+  const model = parseOsim(readFileSync(here(`../fixtures/opensim/forces/${file}`), 'utf8'), file);
+  const sim = await ModelSimulation.create(model, { initialPose: run.initial, hold: run.locked });
+  const index = run.columns.slice(1).map((n) => sim.coordinateNames.indexOf(n));
+  const steps = Math.round(0.01 / sim.dt);
+  let worst = 0;
+  let at = '';
+  for (const row of run.rows.slice(1)) {
+    sim.step(steps);
+    const q = sim.coordinates();
+    index.forEach((i, k) => {
+      const e = Math.abs(q[i]! - row[k + 1]!);
+      if (e > worst) {
+        worst = e;
+        at = `${run.columns[k + 1]} at ${row[0]!.toFixed(2)} s`;
+      }
+    });
+  }
+  sim.free();
+  return { worst, at };
+}
+
+// Measured worst errors over 1 s. The bushing balls oscillate 1.96 m and 7.4 m at up to 3.1 and 23 m/s: the
+// fixed step's positions run about half a step (1 ms) ahead of OpenSim's (the error is |v| dt / 2 at its largest
+// and a quarter of it at dt = 0.5 ms: symplectic Euler's first step lands dt^2 a from rest where the motion is at
+// dt^2 a / 2). The toy ligaments' pin swings as a pendulum (its ligaments slack); the synthetic model's worst is
+// the hand's bushing (3000 N/m on 0.5 kg) in its first 0.03 s.
+const MEASURED: Record<string, number> = {
+  'BushingForceModel_30000.osim': 3.75e-3,
+  'BushingForceOffsetModel_30000.osim': 1.37e-2,
+  'toyLigamentModel.osim': 1.06e-4,
+  'std_toyLigamentModelScaled.osim': 5.36e-5,
+  'forces_synthetic.osim': 2.47e-3,
+};
+
+describe('PointToPointSpring, BushingForce, Ligament and PathSpring against OpenSim 4.6', () => {
+  for (const file of Object.keys(fixture.forward)) {
+    it(`runs ${file} as OpenSim does (measured ${MEASURED[file]} m or rad)`, async () => {
+      const { worst, at } = await compare(file);
+      expect(worst, at).toBeLessThan(1.1 * MEASURED[file]!);
+    });
+  }
+});
