@@ -128,6 +128,20 @@ describe('a model run', () => {
     run.free();
   });
 
+  it("runs a model of passive forces alone (opensim-core's bushing ball: no muscle, no actuator)", async () => {
+    const file = 'BushingForceOffsetModel_30000.osim';
+    const text = readFileSync(new URL(`../fixtures/opensim/forces/${file}`, import.meta.url), 'utf8');
+    const run = await ModelRun.build(readModelText(text, file), file, 'fixed', {}, create);
+    expect(run.layout.muscles).toEqual([]);
+    const frame = allocateFrame(run.layout);
+    run.sim.step(100);
+    run.fill(frame);
+    // Its bushing and gravity pull the ball down its slider: OpenSim 4.6 has it at -0.7546 m at 0.2 s (forces.json).
+    const h = frame.coordinates[run.layout.coordinates.indexOf('ball_h')]!;
+    expect(Math.abs(h + 0.7546)).toBeLessThan(0.01);
+    run.free();
+  });
+
   it('opens a floating model on the ground with pelvis free (its floor drawn there) and held without', async () => {
     const gait2354 = loadFixtureModel('gait2354_simbody');
     const free = await ModelRun.build(gait2354, 'gait2354.osim', 'free', {}, create);

@@ -45,9 +45,9 @@ async function compare(file: string): Promise<{ worst: number; at: string }> {
   return { worst, at };
 }
 
-// Measured worst errors over 1 s. The bushing balls oscillate 1.96 m and 7.4 m at up to 3.1 and 23 m/s: the
-// fixed step's positions run about half a step (1 ms) ahead of OpenSim's (the error is |v| dt / 2 at its largest
-// and a quarter of it at dt = 0.5 ms: symplectic Euler's first step lands dt^2 a from rest where the motion is at
+// Measured worst errors over 1 s. The bushing balls swing 1.96 m and 7.4 m at up to 3.1 and 11.7 m/s: the
+// fixed step's positions run about half a step (1 ms) ahead of OpenSim's (3.7 mm where |v| dt / 2 is 3.1, and a
+// quarter of it at dt = 0.5 ms: symplectic Euler's first step lands dt^2 a from rest where the motion is at
 // dt^2 a / 2). The toy ligaments' pin swings as a pendulum (its ligaments slack); the synthetic model's worst is
 // the hand's bushing (3000 N/m on 0.5 kg) in its first 0.03 s.
 const MEASURED: Record<string, number> = {

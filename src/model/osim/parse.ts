@@ -50,7 +50,8 @@ export { OsimError } from './xml.ts';
  * Model, as the app loads it: isThelenModel). Throws OsimError for what it cannot read or does not support
  * (naming the element), ModelError (from parseAnyModel, which checks the result) for bad values.
  * HuntCrossleyForces on the ContactGeometrySet's ContactSpheres and ContactHalfSpaces (contact.ts; the set is
- * kept only when a force uses it). Read past, as they do not change the dynamics computed here: markers, display
+ * kept only when a force uses it). PointToPointSprings and BushingForces (forces.ts), Ligaments and PathSprings on their
+ * GeometryPaths (muscles.ts). Read past, as they do not change the dynamics computed here: markers, display
  * geometry and appearance, probes (measurements) and controllers (the app and the CLI give the excitations).
  */
 export function parseOsim(xml: string, sourceFile: string): AnyModel {
