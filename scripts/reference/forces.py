@@ -14,14 +14,18 @@ point in ground, a bushing's force and torque about each body's origin, in groun
 length, lengthening speed, tension and computeMomentArm about every coordinate.
 (b) forward: 1 s from rest, every coordinate every 0.01 s (OpenSim's Manager, Runge-Kutta-Merson, accuracy 1e-9):
 both bushing models from their default state; the toy ligament models with the free block's six coordinates
-locked and the pin started at 0.6 rad; the synthetic model from its default state. (bouncing_block_30000 has a
-PointOnLineConstraint the project does not compute: its forces are compared at states only.)
+locked and the pin started at 0.6 rad; the synthetic model from its default state; bouncing_block_30000 without its
+two PointOnLineConstraints (which the project does not compute) and its HuntCrossleyForce (a 1e8 stiffness beyond
+the project's fixed steps): the block and its two-link leg falling from their default state, the spring (2000 N/m)
+swinging the knee, the hip bushing acting (the knee stays inside its CoordinateLimitForce's range).
 
 Run: .venv-osim/bin/python scripts/reference/forces.py   # ~1 min -> tests/fixtures/opensim/forces.json
 """
 
 import os
 import random
+import re
+import tempfile
 
 import opensim as osim
 
@@ -207,6 +211,12 @@ TOY_ROOT = ["grd_block_xRotation", "grd_block_yRotation", "grd_block_zRotation",
             "grd_block_xTranslation", "grd_block_yTranslation", "grd_block_zTranslation"]
 
 
+def strip_block(xml):
+    """bouncing_block_30000 without its PointOnLineConstraints and HuntCrossleyForce (tests strip them alike)."""
+    xml = re.sub(r"<PointOnLineConstraint[\s\S]*?</PointOnLineConstraint>", "", xml)
+    return re.sub(r"<HuntCrossleyForce[\s\S]*?</HuntCrossleyForce>", "", xml)
+
+
 def main():
     rng = random.Random(SEED)
     write_model(SYNTHETIC, synthetic_xml())
@@ -232,6 +242,14 @@ def main():
             os.path.join(DIR, "std_toyLigamentModelScaled.osim"), {"jnt1_coord_0": 0.6}, TOY_ROOT, 1.0),
         "forces_synthetic.osim": forward(os.path.join(FIXTURE_DIR, SYNTHETIC), {}, [], 1.0),
     }
+    with open(os.path.join(DIR, "bouncing_block_30000.osim"), encoding="utf-8") as f:
+        block = strip_block(f.read())
+    with tempfile.NamedTemporaryFile("w", suffix=".osim", delete=False) as f:
+        f.write(block)
+    try:
+        runs["bouncing_block_30000.osim"] = forward(f.name, {}, [], 1.0)
+    finally:
+        os.unlink(f.name)
     for name, run in runs.items():
         log(f"{name} at 1 s: {run['rows'][-1]}")
     write_fixture(

@@ -3,7 +3,9 @@
 // at accuracy 1e-9, 1 s from rest): opensim-core's two bushing test models (a ball on a slider held by a bushing,
 // its frames offset and turned in the second), its two toy ligament models (two blocks on a pin, the free block's
 // coordinates locked, the pin started at 0.6 rad) and the generator's own model (a pendulum on a spring, a hand on
-// a ball joint held by a bushing, a PathSpring over a wrap cylinder, a Ligament of OpenSim's default curve).
+// a ball joint held by a bushing, a PathSpring over a wrap cylinder, a Ligament of OpenSim's default curve), and
+// opensim-core's bouncing_block_30000 without its PointOnLineConstraints and contact (a free block and a two-link
+// leg falling, its PointToPointSpring and hip BushingForce acting).
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
@@ -21,10 +23,21 @@ const fixture = JSON.parse(readFileSync(here('../fixtures/opensim/forces.json'),
   forward: Record<string, Run>;
 };
 
+/**
+ * bouncing_block_30000 as the generator ran it: without its PointOnLineConstraints (not computed here) and its
+ * HuntCrossleyForce (a 1e8 stiffness beyond the fixed steps).
+ */
+function stripBlock(xml: string): string {
+  return xml
+    .replace(/<PointOnLineConstraint[\s\S]*?<\/PointOnLineConstraint>/g, '')
+    .replace(/<HuntCrossleyForce[\s\S]*?<\/HuntCrossleyForce>/g, '');
+}
+
 /** Every coordinate's worst error over the run (rad, m), sampled as OpenSim's, and where. */
 async function compare(file: string): Promise<{ worst: number; at: string }> {
   const run = fixture.forward[file]!;
-  const model = parseOsim(readFileSync(here(`../fixtures/opensim/forces/${file}`), 'utf8'), file);
+  const xml = readFileSync(here(`../fixtures/opensim/forces/${file}`), 'utf8');
+  const model = parseOsim(file === 'bouncing_block_30000.osim' ? stripBlock(xml) : xml, file);
   const sim = await ModelSimulation.create(model, { initialPose: run.initial, hold: run.locked });
   const index = run.columns.slice(1).map((n) => sim.coordinateNames.indexOf(n));
   const steps = Math.round(0.01 / sim.dt);
@@ -49,13 +62,16 @@ async function compare(file: string): Promise<{ worst: number; at: string }> {
 // fixed step's positions run about half a step (1 ms) ahead of OpenSim's (3.7 mm where |v| dt / 2 is 3.1, and a
 // quarter of it at dt = 0.5 ms: symplectic Euler's first step lands dt^2 a from rest where the motion is at
 // dt^2 a / 2). The toy ligaments' pin swings as a pendulum (its ligaments slack); the synthetic model's worst is
-// the hand's bushing (3000 N/m on 0.5 kg) in its first 0.03 s.
+// the hand's bushing (3000 N/m on 0.5 kg) in its first 0.03 s, while its PathSpring stays wrapped and taut (70-76 N)
+// and its Ligament taut (32-35 N); bouncing_block's is its knee, which the spring swings 0.2 rad every 0.2 s (a
+// quarter of it at dt = 0.5 ms, the fixed step's as the bushing balls').
 const MEASURED: Record<string, number> = {
   'BushingForceModel_30000.osim': 3.75e-3,
   'BushingForceOffsetModel_30000.osim': 1.37e-2,
   'toyLigamentModel.osim': 1.06e-4,
   'std_toyLigamentModelScaled.osim': 5.36e-5,
   'forces_synthetic.osim': 2.47e-3,
+  'bouncing_block_30000.osim': 4.86e-2,
 };
 
 describe('PointToPointSpring, BushingForce, Ligament and PathSpring against OpenSim 4.6', () => {
