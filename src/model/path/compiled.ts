@@ -104,8 +104,9 @@ export function compilePaths(
   function freshPoints(): void {
     if (!state.pointsFresh && state.updated) {
       full(false);
-      // The full pass rewrote the crossings and moving points without the wrapping muscles': theirs again.
-      wraps.emit();
+      // The full pass rewrote the crossings and moving points without the wrapping muscles': theirs again, with
+      // their slots, which the lean update left.
+      wraps.emit(true);
     }
   }
 
@@ -146,14 +147,14 @@ export function compilePaths(
       evaluateLocals(tables, state);
       full(true);
       wraps.compute();
-      wraps.emit();
+      wraps.emit(true);
     },
     updateLengths(bodyPoses, q) {
       takeInputs(state, bodyPoses, q);
       evaluateLocals(tables, state);
       lean();
       wraps.compute();
-      wraps.emit();
+      wraps.emit(false);
     },
     updateSpeeds(bodyVelocities, qdot) {
       requireUpdate('updateSpeeds');

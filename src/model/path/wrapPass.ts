@@ -14,7 +14,10 @@ import type { PathTables } from './tables.ts';
 
 const at = new Float64Array(3);
 
-export function wrapPass(tables: PathTables, state: PathState): { compute(): void; emit(): void } {
+export function wrapPass(
+  tables: PathTables,
+  state: PathState,
+): { compute(): void; emit(slots: boolean): void } {
   const { wrapped, first, body, conditionCoordinate, conditionLo, conditionHi, kind } = tables;
   return {
     compute(): void {
@@ -47,7 +50,12 @@ export function wrapPass(tables: PathTables, state: PathState): { compute(): voi
       }
     },
 
-    emit(): void {
+    /**
+     * `slots`: also the slots' points, bodies, indices, count and directions, which only readers take (the
+     * physics step's lean update leaves them to the first read, as it leaves the straight muscles' points);
+     * the crossings and moving entries, which the forces take, always.
+     */
+    emit(slots: boolean): void {
       if (wrapped.length === 0) return;
       const { points, directions, pointBody, pointIndex, count, poses } = state;
       const { crossMuscle, crossA, crossB, crossOffsetA, crossOffsetB, crossUnitA, crossUnitB } = state;
@@ -59,32 +67,36 @@ export function wrapPass(tables: PathTables, state: PathState): { compute(): voi
         const start = first[m]!;
         const wp = w.path;
         const n = wp.currentLength;
-        for (let k = 0; k < n; k++) {
-          const e = wp.current[k]!;
-          const slot = start + k;
-          wp.entryLocation(e, at);
-          points[3 * slot] = at[0]!;
-          points[3 * slot + 1] = at[1]!;
-          points[3 * slot + 2] = at[2]!;
-          pointBody[slot] = wp.entryBody(e) - 1;
-          pointIndex[slot] = e >= 0 ? e : -1;
-          directions[3 * slot] = 0;
-          directions[3 * slot + 1] = 0;
-          directions[3 * slot + 2] = 0;
+        if (slots) {
+          for (let k = 0; k < n; k++) {
+            const e = wp.current[k]!;
+            const slot = start + k;
+            wp.entryLocation(e, at);
+            points[3 * slot] = at[0]!;
+            points[3 * slot + 1] = at[1]!;
+            points[3 * slot + 2] = at[2]!;
+            pointBody[slot] = wp.entryBody(e) - 1;
+            pointIndex[slot] = e >= 0 ? e : -1;
+            directions[3 * slot] = 0;
+            directions[3 * slot + 1] = 0;
+            directions[3 * slot + 2] = 0;
+          }
+          count[m] = n;
         }
-        count[m] = n;
         // forces() gives them in the current path's order, each entry once: each one's slot lies past the last's
         let k = 0;
         for (let f = 0; f < wp.forceCount; f++) {
           const e = wp.forceEntry[f]!;
-          while (wp.current[k] !== e) k++;
-          const slot = start + k;
           const fx = wp.forceVector[3 * f]!;
           const fy = wp.forceVector[3 * f + 1]!;
           const fz = wp.forceVector[3 * f + 2]!;
-          directions[3 * slot] = fx;
-          directions[3 * slot + 1] = fy;
-          directions[3 * slot + 2] = fz;
+          if (slots) {
+            while (wp.current[k] !== e) k++;
+            const slot = start + k;
+            directions[3 * slot] = fx;
+            directions[3 * slot + 1] = fy;
+            directions[3 * slot + 2] = fz;
+          }
           const b = wp.forceBody[f]! - 1;
           if (b >= 0) {
             // A crossing with one end: the force on b at the point, B = -1 (nothing there).
