@@ -376,10 +376,10 @@ export class ModelSimulation {
     this.limitLast = Float64Array.from(this.limitForces, (f) => description.initial[f.coordinate]!);
     const bodyIndex = forceBody(description);
     this.springs = (model.springs ?? []).map((f) =>
-      springOnBodies(f, bodyIndex(`PointToPointSpring ${f.name}`)),
+      springOnBodies(f, bodyIndex(`PointToPointSpring ${f.name}`, false)),
     );
     this.bushings = (model.bushings ?? []).map((f) =>
-      bushingOnBodies(f, bodyIndex(`BushingForce ${f.name}`)),
+      bushingOnBodies(f, bodyIndex(`BushingForce ${f.name}`, true)),
     );
     const pathForces = model.pathForces ?? [];
     // MuscleGeometry reads its muscles' names, paths and wraps alone, which a path force has.
@@ -930,16 +930,19 @@ function setInitialSpeeds(
 }
 
 /**
- * A spring's or bushing's body as an index of the description's bodies (-1: the ground); a coupler's follower,
- * whose engine velocity is not its motion's, is refused.
+ * A spring's or bushing's body as an index of the description's bodies (-1: the ground); a coupler's follower is
+ * posed (a spring on it acts, carried as any force on it: carryFollowers) but its engine velocity is not its
+ * motion's, so a force that reads velocities (`velocities`) refuses it.
  */
-function forceBody(description: MultibodyDescription): (force: string) => (body: string) => number {
+function forceBody(
+  description: MultibodyDescription,
+): (force: string, velocities: boolean) => (body: string) => number {
   const index = new Map(description.bodies.map((b, i) => [b.name, i]));
-  return (force) => (body) => {
+  return (force, velocities) => (body) => {
     if (body === 'ground') return -1;
     const i = index.get(body);
     if (i === undefined) throw new Error(`${force}: unknown body ${body}`);
-    if (description.bodies[i]!.follows >= 0)
+    if (velocities && description.bodies[i]!.follows >= 0)
       throw new Error(`${force} on ${body}, which a coupler poses, is not supported`);
     return i;
   };

@@ -705,4 +705,37 @@ describe('model simulation', () => {
     expect(a[ankle]!).toBeLessThan(-0.05);
     expect(a[ankle]).not.toBe(thelen[ankle]);
   });
+
+  it("refuses a bushing on a coupler's follower (its engine velocity is not its motion), takes a spring there", async () => {
+    const squat = loadFixtureModel('squatToStand_3dof9musc');
+    const zero: [number, number, number] = [0, 0, 0];
+    const frame = { translation: zero, orientation: zero };
+    const bushing = {
+      name: 'b',
+      body1: 'tibia_r',
+      frame1: frame,
+      body2: 'patella_r',
+      frame2: frame,
+      rotationalStiffness: zero,
+      translationalStiffness: [10, 10, 10] as [number, number, number],
+      rotationalDamping: zero,
+      translationalDamping: zero,
+    };
+    await expect(ModelSimulation.create({ ...squat, bushings: [bushing] })).rejects.toThrow(
+      'BushingForce b on patella_r, which a coupler poses, is not supported',
+    );
+    const spring = {
+      name: 's',
+      body1: 'ground',
+      body2: 'patella_r',
+      point1: zero,
+      point2: zero,
+      stiffness: 1,
+      restLength: 0,
+    };
+    const sim = await ModelSimulation.create({ ...squat, springs: [spring] });
+    sim.step(10);
+    expect(sim.coordinates().every(Number.isFinite)).toBe(true);
+    sim.free();
+  });
 });
