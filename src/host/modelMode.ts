@@ -4,7 +4,6 @@
 // frames (poses, muscle lines, readouts) come from here; workerHost.ts routes the messages.
 import { kinematicTree } from '../model/kinematics/tree.ts';
 import { IDENTITY_TRANSFORM } from '../model/math/transform.ts';
-import type { MuscleModelName } from '../model/muscle/choice.ts';
 import { parseOsim } from '../model/osim/parse.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import {
@@ -19,6 +18,7 @@ import {
   B_COM,
   B_COP,
   type FrameBuffers,
+  type LayoutConfig,
   M_ACTIVATION,
   M_EXCITATION,
   M_FIBER_LENGTH,
@@ -374,17 +374,18 @@ function lineGeometry(sim: ModelSimulation, model: AnyModel): MuscleGeometry {
   });
 }
 
-const MODEL_OF_CLASS: Readonly<Record<MuscleClass, MuscleModelName>> = {
+const MODEL_OF_CLASS: Readonly<Record<MuscleClass, LayoutConfig['muscleModel']>> = {
   Thelen2003Muscle: 'thelen',
   Millard2012EquilibriumMuscle: 'millard',
   DeGrooteFregly2016Muscle: 'degroote',
+  Schutte1993Muscle_Deprecated: 'schutte',
 };
 
 /**
  * The muscle model of a loaded model's muscles for its layout: their class's when they share one, 'mixed' when
  * they mix (ModelInfo.muscleClasses lists them all); Thelen, OpenSim's, for a model with none.
  */
-export function muscleModelOf(model: AnyModel): MuscleModelName | 'mixed' {
+export function muscleModelOf(model: AnyModel): LayoutConfig['muscleModel'] {
   const classes = muscleClassCounts(model);
   if (classes.length > 1) return 'mixed';
   return classes.length === 0 ? 'thelen' : MODEL_OF_CLASS[classes[0]!.name];

@@ -451,14 +451,45 @@ export const DeGrooteMuscleSchema = v.object({
 });
 export type DeGrooteMuscle = v.InferOutput<typeof DeGrooteMuscleSchema>;
 
+/**
+ * A Schutte1993Muscle_Deprecated (a file's Schutte1993Muscle too, as OpenSim 4.x reads it), every property as in the
+ * .osim and OpenSim 4.6's defaults where the file is silent; its curves are the file's functions.
+ */
+export const SchutteMuscleSchema = v.object({
+  model: v.literal('Schutte1993Muscle_Deprecated'),
+  ...muscleCommon,
+  /** s: the model's equations run in time over time_scale. */
+  timeScale: positive,
+  activation1: finite,
+  activation2: positive,
+  damping: positive,
+  /** Normalized tendon force over tendon strain. */
+  tendonForceLengthCurve: FunctionSchema,
+  /** Over L_CE / L_opt. */
+  activeForceLengthCurve: FunctionSchema,
+  /** Over L_CE / L_opt; absent where the file leaves it at its default: OpenSim then uses its exponential. */
+  passiveForceLengthCurve: v.optional(FunctionSchema),
+  /** The excitation bounds (min_control/max_control, Muscle's defaults 0 and 1); absent means unbounded. */
+  minControl: v.optional(finite),
+  maxControl: v.optional(finite),
+  path: v.pipe(v.array(PathPointSchema), v.minLength(2)),
+  wraps: v.optional(v.array(PathWrapSchema)),
+});
+export type SchutteMuscle = v.InferOutput<typeof SchutteMuscleSchema>;
+
 /** A muscle of any class the reader knows, told apart by `model` (absent: Thelen2003Muscle). */
 export const AnyMuscleSchema = v.variant('model', [
   ThelenMuscleSchema,
   MillardMuscleSchema,
   DeGrooteMuscleSchema,
+  SchutteMuscleSchema,
 ]);
 export type AnyMuscle = v.InferOutput<typeof AnyMuscleSchema>;
-export type MuscleClass = 'Thelen2003Muscle' | 'Millard2012EquilibriumMuscle' | 'DeGrooteFregly2016Muscle';
+export type MuscleClass =
+  | 'Thelen2003Muscle'
+  | 'Millard2012EquilibriumMuscle'
+  | 'DeGrooteFregly2016Muscle'
+  | 'Schutte1993Muscle_Deprecated';
 
 /**
  * OpenSim's PointToPointSpring (Simbody's Force::TwoPointLinearSpring): a linear spring between a point on each of

@@ -18,13 +18,21 @@ export const MUSCLE_CLASS: Readonly<Record<MuscleModelName, MuscleClass>> = {
   degroote: 'DeGrooteFregly2016Muscle',
 };
 
-/** The muscle model a class belongs to. */
-export function muscleModelOf(c: MuscleClass): MuscleModelName {
-  return c === 'Millard2012EquilibriumMuscle'
-    ? 'millard'
-    : c === 'DeGrooteFregly2016Muscle'
-      ? 'degroote'
-      : 'thelen';
+/**
+ * The muscle model a class belongs to; null for a class only a model file brings (Schutte1993Muscle_Deprecated),
+ * which runs as its own but is no choice for gait2392.
+ */
+export function muscleModelOf(c: MuscleClass): MuscleModelName | null {
+  switch (c) {
+    case 'Thelen2003Muscle':
+      return 'thelen';
+    case 'Millard2012EquilibriumMuscle':
+      return 'millard';
+    case 'DeGrooteFregly2016Muscle':
+      return 'degroote';
+    case 'Schutte1993Muscle_Deprecated':
+      return null;
+  }
 }
 
 /** A second model file that does not fit the Thelen model it stands beside. */

@@ -1,9 +1,9 @@
-// One interface for the three muscle models (Thelen 2003, Millard 2012, De Groote-Fregly 2016), as OpenSim 4.6
-// computes them: evaluate a state (activation, the fiber state variable, MTU length and speed) into OpenSim's
+// One interface for the muscle models (Thelen 2003, Millard 2012, De Groote-Fregly 2016, and a model file's Schutte
+// 1993), as OpenSim 4.6 computes them: evaluate a state (activation, the fiber state variable, MTU length and speed) into OpenSim's
 // getters, find the static equilibrium, and advance the state by a time step (implicit, stable at the simulation's
 // 8 ms fiber step). Every method is allocation-free: callers pass the output object, which is reused.
 //
-// The fiber state variable is the fiber length (m) for Thelen and Millard and the normalized tendon force for
+// The fiber state variable is the fiber length (m) for Thelen, Millard and Schutte and the normalized tendon force for
 // De Groote (its OpenSim state, `normalized_tendon_force`). The Thelen adapter at the end of this file wraps the
 // existing Thelen functions (thelen.ts, equilibrium.ts, step.ts) unchanged.
 import type { AnyMuscle, MuscleClass } from '../schema.ts';
@@ -13,6 +13,7 @@ import { staticEquilibriumFiberLength } from './equilibrium.ts';
 import { MillardModel } from './millard/model.ts';
 import { type MuscleParams, muscleParams } from './params.ts';
 import { OPENSIM_RULES } from './rules.ts';
+import { SchutteModel } from './schutte/model.ts';
 import { type MuscleState, type StepOptions, stepMuscle } from './step.ts';
 import { computeMuscleState, createMuscleOutput, type MuscleOutput } from './thelen.ts';
 
@@ -162,6 +163,8 @@ export function createMuscleModel(m: AnyMuscle): MuscleModel {
       return new MillardModel(m);
     case 'DeGrooteFregly2016Muscle':
       return new DeGrooteModel(m);
+    case 'Schutte1993Muscle_Deprecated':
+      return new SchutteModel(m);
     default:
       return new ThelenModel(muscleParams(m, 'opensim'));
   }

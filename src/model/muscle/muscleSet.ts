@@ -52,7 +52,10 @@ export interface MuscleSetOptions {
 
 export class MuscleSet {
   readonly names: readonly string[];
-  /** The muscle model that runs (the class of every muscle), or null where the muscles' classes differ. */
+  /**
+   * The muscle model that runs (the class of every muscle), or null where the muscles' classes differ or their
+   * one class is no muscle model of the choice (a model file's Schutte1993Muscle_Deprecated).
+   */
   readonly muscleModel: MuscleModelName | null;
   /**
    * Thelen2003Muscle parameters of model.muscles under the preset: what the Thelen step runs (and, whatever the

@@ -12,6 +12,7 @@ import {
 } from '../muscle/millard/curves.ts';
 import { MILLARD_DEFAULTS, MUSCLE_DEFAULTS } from '../muscle/millard/params.ts';
 import { OPENSIM_DEFAULTS } from '../muscle/params.ts';
+import { SCHUTTE_ACTIVE_CURVE, SCHUTTE_DEFAULTS, SCHUTTE_TENDON_CURVE } from '../muscle/schutte/params.ts';
 import type {
   AnyMuscle,
   BushingForce,
@@ -26,6 +27,7 @@ import type {
   PathPoint,
   PathWrap,
   PointToPointSpring,
+  SchutteMuscle,
   ThelenMuscle,
 } from '../schema.ts';
 import { readHuntCrossleyForce } from './contact.ts';
@@ -77,6 +79,9 @@ const READERS: Record<string, (m: XmlNode, groups: MuscleGroup[]) => AnyMuscle> 
   Thelen2003Muscle: readMuscle,
   Millard2012EquilibriumMuscle: readMillard,
   DeGrooteFregly2016Muscle: readDeGroote,
+  Schutte1993Muscle_Deprecated: readSchutte,
+  // OpenSim 4.x reads a file's Schutte1993Muscle as Schutte1993Muscle_Deprecated (RegisterTypes_osimActuators.cpp).
+  Schutte1993Muscle: readSchutte,
 };
 
 /**
@@ -385,6 +390,35 @@ function readDeGroote(m: XmlNode, modelGroups: MuscleGroup[]): DeGrooteMuscle {
     ignoreTendonCompliance: optBool(m, 'ignore_tendon_compliance') ?? MUSCLE_DEFAULTS.ignoreTendonCompliance,
     ignoreActivationDynamics:
       optBool(m, 'ignore_activation_dynamics') ?? MUSCLE_DEFAULTS.ignoreActivationDynamics,
+    ...definedOnly({ minControl, maxControl }),
+    path: readPath(m),
+    ...wrapsOf(m),
+  };
+}
+
+/**
+ * Schutte1993Muscle_Deprecated: OpenSim 4.6 defaults (Schutte1993Muscle_Deprecated.cpp constructProperties) for the
+ * rest. A passive_force_length_curve the file leaves out stays absent: OpenSim then computes its exponential.
+ */
+function readSchutte(m: XmlNode, modelGroups: MuscleGroup[]): SchutteMuscle {
+  const d = SCHUTTE_DEFAULTS;
+  const curve = (tag: string): OsimFunction | undefined => {
+    const c = optChild(m, tag);
+    return c ? readFunctionIn(c) : undefined;
+  };
+  const passive = curve('passive_force_length_curve');
+  const minControl = optControl(m, 'min_control', MUSCLE_DEFAULTS.minControl);
+  const maxControl = optControl(m, 'max_control', MUSCLE_DEFAULTS.maxControl);
+  return {
+    model: 'Schutte1993Muscle_Deprecated',
+    ...readCommon(m, modelGroups),
+    timeScale: optNumber(m, 'time_scale') ?? d.timeScale,
+    activation1: optNumber(m, 'activation1') ?? d.activation1,
+    activation2: optNumber(m, 'activation2') ?? d.activation2,
+    damping: optNumber(m, 'damping') ?? d.damping,
+    tendonForceLengthCurve: curve('tendon_force_length_curve') ?? SCHUTTE_TENDON_CURVE,
+    activeForceLengthCurve: curve('active_force_length_curve') ?? SCHUTTE_ACTIVE_CURVE,
+    ...(passive ? { passiveForceLengthCurve: passive } : {}),
     ...definedOnly({ minControl, maxControl }),
     path: readPath(m),
     ...wrapsOf(m),

@@ -143,8 +143,8 @@ describe('sim CLI: muscle --model', () => {
   it.each([
     [
       'an unknown muscle class',
-      `<Schutte1993Muscle_Deprecated name="vas_r">${path}</Schutte1993Muscle_Deprecated>`,
-      /^error: --model .*bad\.osim: .*Schutte1993Muscle_Deprecated\[vas_r\]: Schutte1993Muscle_Deprecated 'vas_r' is not supported\n$/,
+      `<Delp1990Muscle_Deprecated name="vas_r">${path}</Delp1990Muscle_Deprecated>`,
+      /^error: --model .*bad\.osim: .*Delp1990Muscle_Deprecated\[vas_r\]: Delp1990Muscle_Deprecated 'vas_r' is not supported\n$/,
     ],
     [
       'a missing property',

@@ -1,4 +1,4 @@
-// The .osim reader on the two newer muscle classes: the properties a file sets, OpenSim 4.6's defaults for the
+// The .osim reader on the muscle classes beside Thelen's (Millard, De Groote, Schutte): the properties a file sets, OpenSim 4.6's defaults for the
 // rest, and errors that name the muscle and the property.
 import { describe, expect, it } from 'vitest';
 import { createMuscleModel } from '../../../src/model/muscle/model.ts';
@@ -83,9 +83,58 @@ describe('reading Millard2012EquilibriumMuscle and DeGrooteFregly2016Muscle', ()
     for (const x of m.muscles) expect(createMuscleModel(x).equilibrium(0.5, 0.62)).toBeGreaterThan(0);
   });
 
+  it('reads Schutte1993Muscle (as Schutte1993Muscle_Deprecated) with its curves, and the defaults without them', () => {
+    const given = `<Schutte1993Muscle name="vas_r">${path('vas_r')}
+      <min_control>0.02</min_control><max_isometric_force>1000</max_isometric_force>
+      <optimal_fiber_length>0.09</optimal_fiber_length><tendon_slack_length>0.2</tendon_slack_length>
+      <pennation_angle_at_optimal>0.05</pennation_angle_at_optimal><time_scale>0.2</time_scale>
+      <activation1>7</activation1><activation2>1.5</activation2><damping>0.05</damping>
+      <tendon_force_length_curve><SimmSpline><x>0 0.01 0.02</x><y>0 0.1 0.3</y></SimmSpline></tendon_force_length_curve>
+      <active_force_length_curve><SimmSpline><x>0.5 1 1.5</x><y>0 1 0</y></SimmSpline></active_force_length_curve>
+      <passive_force_length_curve><SimmSpline><x>1 1.5 2</x><y>0 1 2</y></SimmSpline></passive_force_length_curve>
+    </Schutte1993Muscle>`;
+    const silent = `<Schutte1993Muscle_Deprecated name="rf_r">${path('rf_r')}
+      <max_isometric_force>800</max_isometric_force><optimal_fiber_length>0.1</optimal_fiber_length>
+      <tendon_slack_length>0.3</tendon_slack_length></Schutte1993Muscle_Deprecated>`;
+    const m = parseOsim(model(given + silent), 'x.osim');
+    expect(isThelenModel(m)).toBe(false);
+    const [vas, rf] = m.muscles;
+    expect(vas).toMatchObject({
+      model: 'Schutte1993Muscle_Deprecated',
+      timeScale: 0.2,
+      activation1: 7,
+      activation2: 1.5,
+      damping: 0.05,
+      pennationAngleAtOptimal: 0.05,
+      minControl: 0.02,
+      maxControl: 1,
+      tendonForceLengthCurve: { type: 'simmSpline', x: [0, 0.01, 0.02], y: [0, 0.1, 0.3] },
+      activeForceLengthCurve: { type: 'simmSpline', x: [0.5, 1, 1.5], y: [0, 1, 0] },
+      passiveForceLengthCurve: { type: 'simmSpline', x: [1, 1.5, 2], y: [0, 1, 2] },
+    });
+    // Schutte1993Muscle_Deprecated::constructProperties' defaults, Muscle's control bounds; no passive curve: the
+    // class's exponential.
+    expect(rf).toMatchObject({
+      model: 'Schutte1993Muscle_Deprecated',
+      timeScale: 0.1,
+      activation1: 7.667,
+      activation2: 1.459854,
+      damping: 0.1,
+      pennationAngleAtOptimal: 0,
+      minControl: 0,
+      maxControl: 1,
+    });
+    expect(rf).not.toHaveProperty('passiveForceLengthCurve');
+    expect(rf?.model === 'Schutte1993Muscle_Deprecated' && rf.tendonForceLengthCurve).toMatchObject({
+      type: 'simmSpline',
+      y: expect.arrayContaining([0.227, 345]),
+    });
+    for (const x of m.muscles) expect(createMuscleModel(x).equilibrium(0.5, 0.35)).toBeGreaterThan(0);
+  });
+
   it('names the muscle for an unknown class and for a missing required property', () => {
-    expect(() => parseOsim(model('<Schutte1993Muscle_Deprecated name="vas_r"/>'), 'x.osim')).toThrow(
-      /Schutte1993Muscle_Deprecated\[vas_r\]: Schutte1993Muscle_Deprecated 'vas_r' is not supported/,
+    expect(() => parseOsim(model('<Delp1990Muscle_Deprecated name="vas_r"/>'), 'x.osim')).toThrow(
+      /Delp1990Muscle_Deprecated\[vas_r\]: Delp1990Muscle_Deprecated 'vas_r' is not supported/,
     );
     const missing = MILLARD.replace('<tendon_slack_length>0.1</tendon_slack_length>', '');
     expect(() => parseOsim(model(missing), 'x.osim')).toThrow(OsimError);
