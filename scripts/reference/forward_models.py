@@ -37,6 +37,9 @@ DEFAULT_DIR = os.path.abspath(os.path.join(REPO_ROOT, "..", "shared", "opensim")
 DEFAULT_CORE = os.path.abspath(os.path.join(REPO_ROOT, "..", "opensim-core"))
 SQUAT = "Bindings/Python/tutorials/resources/Tutorial 8/squatToStand_3dof9musc.osim"
 WALK = "OpenSim/Examples/Moco/example3DWalking/subject_walk_scaled.osim"
+TASK_SPACE = "OpenSim/Sandbox/TaskSpace/futureTaskSpace.osim"
+TASK_SPACE_SHOULDER = ["arm_flex_r", "arm_add_r", "arm_rot_r", "pro_sup_r"]
+TASK_SPACE_REST = {m: 0.02 for m in ("BIClong", "TRIlong", "PT", "BRD", "DELT1", "DELT2", "DELT3")}
 PELVIS = ["pelvis_tilt", "pelvis_list", "pelvis_rotation", "pelvis_tx", "pelvis_ty", "pelvis_tz"]
 # As forward.py locks gait2392: the root, and the joints no muscle holds up (the torso would fall over, the toes
 # swing without end), so that the steady state is the legs' under their muscles.
@@ -94,6 +97,16 @@ CASES = [
     {"name": "walk_hamstrings_calf", "core": WALK, "model": "subject_walk_scaled.osim", "locked": WALK_LOCKED,
      "excitations": {"bflh_l": 0.3, "semimem_l": 0.3, "semiten_l": 0.3, "gasmed_l": 0.3, "soleus_l": 0.3,
                      "glmax2_r": 0.3, "iliacus_r": 0.3}},
+    # futureTaskSpace's two arms on a torso its file locks (opensim-core's TaskSpace sandbox, 3.x): the right arm's
+    # seven Schutte1993Muscle_Deprecated (their curves at the class's defaults). The shoulder's three coordinates
+    # free, its muscles swing the arm without a rest (OpenSim's integrator fails at 1.28 s, the arm rotated 7 rad),
+    # so the elbow case holds the shoulder and the shoulder case its adduction and rotation. Every muscle is given
+    # at least its min_control of 0.02 (OpenSim does not hold controls within their bounds, the project does).
+    {"name": "task_space_elbow", "core": TASK_SPACE, "model": "futureTaskSpace.osim", "locked": TASK_SPACE_SHOULDER,
+     "excitations": {**TASK_SPACE_REST, "BIClong": 0.5, "BRD": 0.4, "PT": 0.2, "TRIlong": 0.2}},
+    {"name": "task_space_shoulder", "core": TASK_SPACE, "model": "futureTaskSpace.osim",
+     "locked": ["arm_add_r", "arm_rot_r", "pro_sup_r"],
+     "excitations": {**TASK_SPACE_REST, "DELT1": 0.5, "DELT3": 0.3, "BIClong": 0.5, "BRD": 0.4, "TRIlong": 0.2}},
 ]
 
 

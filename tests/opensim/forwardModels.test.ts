@@ -3,7 +3,7 @@
 // constant excitations from the default pose (or the case's), 2 s, the file's own locks plus each case's
 // (gait2354: pelvis, lumbar, subtalar, mtp, as forward.py locks gait2392; the tug of war's blocks, Thelen and
 // Millard, and arm26 as their files are; Rajagopal 2016's squat model and Moco's subject_walk_scaled, whose
-// knees are screw joints and whose patellae follow couplers). Every unheld coordinate's mean over the last 0.5 s,
+// knees are screw joints and whose patellae follow couplers; futureTaskSpace's arm of Schutte muscles). Every unheld coordinate's mean over the last 0.5 s,
 // sampled every 0.01 s as OpenSim reported it, within the case's bound (deg; mm for translations): the worst
 // reached, measured, with a little room. The issue asks for 5 deg and 5 mm.
 import { readFileSync } from 'node:fs';
@@ -62,6 +62,11 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boo
   walk_quadriceps: { deg: 0.4, mm: 0, unclamped: true },
   // Standing legs, hamstrings and calf L, hip muscles R: worst hip rotation L, 1.39 deg.
   walk_hamstrings_calf: { deg: 1.5, mm: 0, unclamped: true },
+  // futureTaskSpace's right arm on its locked torso, seven Schutte1993Muscle_Deprecated (src/model/muscle/schutte/)
+  // over its wraps: elbow flexors against the triceps, the shoulder held: 0.155 deg; anterior and posterior
+  // deltoids with the elbow's muscles, the shoulder's flexion free: 0.159 deg (shoulder), elbow 0.085.
+  task_space_elbow: { deg: 0.2, mm: 0 },
+  task_space_shoulder: { deg: 0.2, mm: 0 },
 };
 const DEG = 180 / Math.PI;
 
