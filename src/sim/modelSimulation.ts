@@ -1,8 +1,8 @@
 // Any OpenSim model simulated body for body (beside the gait2392 ragdoll of simulation.ts): every model body a
 // Rapier body with the model's own mass properties, every joint as src/model/multibody/description.ts makes
 // it, the muscles of the model (the same MuscleSet and MuscleGeometry as the ragdoll's, each model body mounted
-// on its own engine body; each muscle its own class: Thelen2003Muscle, Millard2012EquilibriumMuscle or
-// DeGrooteFregly2016Muscle, as OpenSim 4.6 runs them), the model's gravity, OpenSim's muscle rules (the
+// on its own engine body; each muscle its own class: Thelen2003Muscle, Millard2012EquilibriumMuscle,
+// DeGrooteFregly2016Muscle or Schutte1993Muscle_Deprecated, as OpenSim 4.6 runs them), the model's gravity, OpenSim's muscle rules (the
 // opensim preset's). Coordinates
 // are read back from the body poses every step (multibody/coordinates.ts). A floating root is held (`hold`) or
 // left free, then on the ground when asked (`ground`: contact boxes from the bodies' mass properties,

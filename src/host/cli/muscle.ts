@@ -4,8 +4,8 @@
 // to [minimum activation, 1] and its fiber no shorter than its minimum; a state beyond either is computed at
 // the bound, and a warning on stderr says so.
 // `muscle --model PATH.osim|PATH.json --states FILE|JSON`: the same outputs with the class and properties that
-// model file gives each muscle (Thelen2003Muscle, Millard2012EquilibriumMuscle, DeGrooteFregly2016Muscle), as
-// OpenSim 4.6 computes them (no section 4.1 rule; MTU speed 0). De Groote's state is its normalized tendon
+// model file gives each muscle (Thelen2003Muscle, Millard2012EquilibriumMuscle, DeGrooteFregly2016Muscle,
+// Schutte1993Muscle_Deprecated), as OpenSim 4.6 computes them (no section 4.1 rule; MTU speed 0). De Groote's state is its normalized tendon
 // force: the tendon beside the given fiber gives it (a slack tendon is computed at f_T = 0, its bound, and said).
 
 import {

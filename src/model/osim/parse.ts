@@ -45,7 +45,8 @@ export { OsimError } from './xml.ts';
  * (a path or file name) is recorded by its base name.
  * Reads every Body; CustomJoint, PinJoint, SliderJoint, UniversalJoint, GimbalJoint, BallJoint, PlanarJoint,
  * FreeJoint and WeldJoint with their offset frames; CoordinateCouplerConstraints; Thelen2003Muscle,
- * Millard2012EquilibriumMuscle and DeGrooteFregly2016Muscle with their paths and path wraps; CoordinateActuators;
+ * Millard2012EquilibriumMuscle, DeGrooteFregly2016Muscle and Schutte1993Muscle_Deprecated with their paths and path
+ * wraps; CoordinateActuators;
  * WrapCylinder, WrapSphere, WrapEllipsoid and WrapTorus (a model of Thelen muscles on CustomJoints only is a
  * Model, as the app loads it: isThelenModel). Throws OsimError for what it cannot read or does not support
  * (naming the element), ModelError (from parseAnyModel, which checks the result) for bad values.
