@@ -127,6 +127,8 @@ export interface SimulationOptions {
 export interface StepTimings {
   steps: number;
   physicsSeconds: number;
+  /** Of physicsSeconds, the time in Rapier's own step (the rest: body I/O, joint torques, pushes, anchors). */
+  rapierSeconds: number;
   muscleSeconds: number;
 }
 
@@ -152,7 +154,7 @@ export class Simulation {
   readonly muscleModels: readonly MuscleModel[] | null;
   /** How the pelvis is held: 'fixed' in the air, or 'free' on the ground. */
   readonly pelvis: PelvisMode;
-  readonly timings: StepTimings = { steps: 0, physicsSeconds: 0, muscleSeconds: 0 };
+  readonly timings: StepTimings = { steps: 0, physicsSeconds: 0, rapierSeconds: 0, muscleSeconds: 0 };
   private rw: RagdollWorld;
   private io: BodyIO;
   private readonly joints: JointState;
@@ -407,13 +409,15 @@ export class Simulation {
     if (this.pushes.length > 0) this.addPushes();
     this.moveKneeAnchors();
     io.applyWrenches(w, this.dt);
+    const t3 = clock ? clock() : 0;
     this.rw.step();
     this.fresh = false;
     this.stepCount++;
-    const t3 = clock ? clock() : 0;
+    const t4 = clock ? clock() : 0;
     this.timings.steps++;
     this.timings.muscleSeconds += (t2 - t1) / 1000;
-    this.timings.physicsSeconds += (t1 - t0 + (t3 - t2)) / 1000;
+    this.timings.physicsSeconds += (t1 - t0 + (t4 - t2)) / 1000;
+    this.timings.rapierSeconds += (t4 - t3) / 1000;
   }
 
   /**
@@ -765,6 +769,7 @@ export class Simulation {
   resetTimings(): void {
     this.timings.steps = 0;
     this.timings.physicsSeconds = 0;
+    this.timings.rapierSeconds = 0;
     this.timings.muscleSeconds = 0;
   }
 

@@ -56,7 +56,7 @@ describe('determinism', () => {
   it('reads no clock unless given one; a given clock times the two halves of each step', async () => {
     const model = loadRepoModel();
     // Rapier's WASM reads performance.now for its own profiling counters (36 reads a step here; they do not feed
-    // its state). Ours would add 4 a step: the count without a clock equals the count with a clock of our own.
+    // its state). Ours would add 5 a step: the count without a clock equals the count with a clock of our own.
     const now = vi.spyOn(performance, 'now');
     const date = vi.spyOn(Date, 'now');
     try {
@@ -65,19 +65,21 @@ describe('determinism', () => {
       plain.step(20);
       const rapierReads = now.mock.calls.length;
       expect(date).not.toHaveBeenCalled();
-      expect(plain.timings).toEqual({ steps: 20, physicsSeconds: 0, muscleSeconds: 0 });
+      expect(plain.timings).toEqual({ steps: 20, physicsSeconds: 0, rapierSeconds: 0, muscleSeconds: 0 });
       const hash = plain.stateHash();
       plain.free();
-      // A clock that advances 1 ms a read: 4 reads a step, the muscles' half between the 2nd and 3rd.
+      // A clock that advances 1 ms a read: 5 reads a step, the muscles' half between the 2nd and 3rd, Rapier's
+      // step between the 4th and 5th.
       let ms = 0;
       const timed = await Simulation.create(model, { excitations: { sar_r: 0.5 }, clock: () => ms++ });
       now.mockClear();
       timed.step(20);
       expect(now.mock.calls.length).toBe(rapierReads);
-      expect(ms).toBe(80);
+      expect(ms).toBe(100);
       expect(timed.timings.steps).toBe(20);
       expect(timed.timings.muscleSeconds).toBeCloseTo(0.02, 12);
-      expect(timed.timings.physicsSeconds).toBeCloseTo(0.04, 12);
+      expect(timed.timings.physicsSeconds).toBeCloseTo(0.06, 12);
+      expect(timed.timings.rapierSeconds).toBeCloseTo(0.02, 12);
       // Timing does not touch the state.
       expect(timed.stateHash()).toBe(hash);
       timed.free();

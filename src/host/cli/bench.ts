@@ -3,8 +3,9 @@
 // muscles unless asked otherwise), or with `--stand true` the body standing on its feet under the pose controller
 // (pelvis free, the controller's ticks timed in the loop), on subtalar feet with `--feet subtalar`, after an untimed warm-up (default 20 simulated seconds), timed over S simulated seconds
 // (default 20). Prints steps per second, microseconds per
-// step split into physics (Rapier, body I/O, joint torques) and muscles (paths, fibers, forces), and a last
-// line rtf=<real-time factor>. A benchmark, not a test: wall-clock numbers depend on the machine's load.
+// step split into physics (body I/O, joint torques and Rapier's step, also given alone), muscles (paths, fibers,
+// forces) and, standing, the controller's ticks (per step), and a last line rtf=<real-time factor>. A benchmark,
+// not a test: wall-clock numbers depend on the machine's load.
 import { loadavg } from 'node:os';
 import { PoseController } from '../../control/poseController.ts';
 import { DEFAULT_DT, Simulation } from '../../sim/simulation.ts';
@@ -63,24 +64,39 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     const advance = (n: number) => (controller ? controller.step(n) : sim.step(n));
     advance(warm.steps);
     sim.resetTimings();
+    // Timed, the controller's ticks: what controller.step does once it has started (every interval-th step).
+    let controlMs = 0;
+    const timedControl = (c: PoseController, n: number) => {
+      for (let i = 0; i < n; i++) {
+        if (sim.steps % c.interval === 0) {
+          const a = performance.now();
+          c.tick();
+          controlMs += performance.now() - a;
+        }
+        sim.step(1);
+      }
+    };
     const steps = timed.steps;
     // What ran, which the rounding to whole steps may have moved from the flags (then warned about).
     const simulated = Number((steps * sim.dt).toPrecision(12));
     const warmed = Number((warm.steps * sim.dt).toPrecision(12));
     const cpu0 = process.cpuUsage();
     const t0 = performance.now();
-    advance(steps);
+    if (controller) timedControl(controller, steps);
+    else sim.step(steps);
     const wall = (performance.now() - t0) / 1000;
     const cpu = process.cpuUsage(cpu0);
     const perStep = (s: number) => (s / steps) * 1e6;
     const physics = perStep(sim.timings.physicsSeconds);
     const muscles = perStep(sim.timings.muscleSeconds);
+    const rapier = perStep(sim.timings.rapierSeconds);
+    const control = controller ? ` control=${perStep(controlMs / 1000).toFixed(1)}` : '';
     const lines = [
       stand
-        ? `simulation: seed preset, standing (pelvis free, ${feet} feet) under the pose controller, ${model.muscles.length} ${muscleModel.name} muscles, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up; the controller's ticks are in us_per_step, not in physics or muscles`
+        ? `simulation: seed preset, standing (pelvis free, ${feet} feet) under the pose controller, ${model.muscles.length} ${muscleModel.name} muscles, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up; the controller's ticks are in us_per_step and control, not in physics or muscles`
         : `simulation: seed preset, pelvis fixed, ${feet} feet, ${model.muscles.length} ${muscleModel.name} muscles at ${EXCITATION}, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up`,
       `steps_per_s=${(steps / wall).toFixed(0)}`,
-      `us_per_step=${perStep(wall).toFixed(1)} physics=${physics.toFixed(1)} muscles=${muscles.toFixed(1)} muscle_share=${((100 * muscles) / (physics + muscles)).toFixed(1)}%`,
+      `us_per_step=${perStep(wall).toFixed(1)} physics=${physics.toFixed(1)} rapier=${rapier.toFixed(1)} muscles=${muscles.toFixed(1)}${control} muscle_share=${((100 * muscles) / (physics + muscles)).toFixed(1)}%`,
       // Other processes slow a 2-core machine down: the load average and this process's CPU time tell how much.
       `cpu_s=${((cpu.user + cpu.system) / 1e6).toFixed(2)} wall_s=${wall.toFixed(2)} load_avg_1m=${loadavg()[0]!.toFixed(2)}`,
       `rtf=${(simulated / wall).toFixed(2)}`,

@@ -147,6 +147,10 @@ describe('sim CLI: bench', () => {
     const r = await cli('bench', '--seconds', '0.1', '--warmup', '0.1', '--stand', 'true');
     expect(r.code).toBe(0);
     expect(r.stdout).toContain('standing (pelvis free, hinge feet) under the pose controller');
+    // Standing, the controller's ticks get their own figure in the split.
+    expect(r.stdout).toMatch(
+      /^us_per_step=[\d.]+ physics=[\d.]+ rapier=[\d.]+ muscles=[\d.]+ control=[\d.]+ muscle_share/m,
+    );
     expect(r.stdout.trim().split('\n').at(-1)).toMatch(/^rtf=[\d.]+$/);
     const bad = await cli('bench', '--stand', 'yes');
     expect(bad.code).toBe(2);
@@ -169,7 +173,9 @@ describe('sim CLI: bench', () => {
     const lines = r.stdout.trim().split('\n');
     expect(lines.some((l) => /^steps_per_s=\d+$/.test(l))).toBe(true);
     expect(
-      lines.some((l) => /^us_per_step=[\d.]+ physics=[\d.]+ muscles=[\d.]+ muscle_share=[\d.]+%$/.test(l)),
+      lines.some((l) =>
+        /^us_per_step=[\d.]+ physics=[\d.]+ rapier=[\d.]+ muscles=[\d.]+ muscle_share=[\d.]+%$/.test(l),
+      ),
     ).toBe(true);
     expect(lines.at(-1)).toMatch(/^rtf=[\d.]+$/);
   });
