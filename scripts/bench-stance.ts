@@ -10,6 +10,7 @@
 // - cost: the control tick (median, p99, in Node) and the whole loop's real-time factor.
 // Run: npx tsx scripts/bench-stance.ts [--seconds 60] [--presets seed,opensim] [--pushes true] [--balance stance|qp]
 //   [--only quiet,free,squat,one,mid,push] [--subtalar true] (feet on the ankle and subtalar joints)
+//   [--solver SxP] (Rapier's solver substeps and PGS iterations in each, e.g. 3x16; default the Simulation's)
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
@@ -32,6 +33,13 @@ const PUSHES = flag('pushes', 'true') === 'true';
 const BALANCE = flag('balance', 'stance') as Balance;
 const SUBTALAR = flag('subtalar', 'false') === 'true';
 const ONLY = flag('only', 'quiet,free,squat,one,mid,push').split(',');
+const SOLVER = flag('solver', '');
+const solverMatch = /^(\d+)x(\d+)$/.exec(SOLVER);
+if (SOLVER !== '' && !solverMatch)
+  throw new Error(`--solver must be SxP (substeps x PGS iterations), got '${SOLVER}'`);
+const solver = solverMatch
+  ? { solverIterations: Number(solverMatch[1]), pgsIterations: Number(solverMatch[2]) }
+  : {};
 const DEG = Math.PI / 180;
 const print = (line: string) => process.stdout.write(`${line}\n`);
 
@@ -56,7 +64,7 @@ async function run(
   timeTicks = false,
   targetsAt = 0,
 ): Promise<Outcome> {
-  const sim = await Simulation.create(model, { preset, pelvis: 'free', subtalar: SUBTALAR });
+  const sim = await Simulation.create(model, { preset, pelvis: 'free', subtalar: SUBTALAR, ...solver });
   const c = new PoseController(model, sim, { balance: BALANCE });
   if (targetsAt === 0) c.setTargets(targets);
   const com = new Float64Array(6);
@@ -117,7 +125,9 @@ async function run(
 }
 
 const cm = (m: number) => (100 * m).toFixed(2);
-print(`load_avg_1m=${loadavg()[0]!.toFixed(2)} balance=${BALANCE}`);
+print(
+  `load_avg_1m=${loadavg()[0]!.toFixed(2)} balance=${BALANCE}${SOLVER === '' ? '' : ` solver=${SOLVER}`}`,
+);
 for (const preset of PRESETS) {
   // Untimed: V8 tiers the controller's and Rapier's code up first (a cold start puts JIT pauses in the p99).
   await run(preset, 5, {});
