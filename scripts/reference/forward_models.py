@@ -37,6 +37,7 @@ DEFAULT_DIR = os.path.abspath(os.path.join(REPO_ROOT, "..", "shared", "opensim")
 DEFAULT_CORE = os.path.abspath(os.path.join(REPO_ROOT, "..", "opensim-core"))
 SQUAT = "Bindings/Python/tutorials/resources/Tutorial 8/squatToStand_3dof9musc.osim"
 WALK = "OpenSim/Examples/Moco/example3DWalking/subject_walk_scaled.osim"
+BLOCK = "Applications/CMC/tests/resources/block_hanging_RigidTendonMuscle.osim"
 TASK_SPACE = "OpenSim/Sandbox/TaskSpace/futureTaskSpace.osim"
 TASK_SPACE_SHOULDER = ["arm_flex_r", "arm_add_r", "arm_rot_r", "pro_sup_r"]
 TASK_SPACE_REST = {m: 0.02 for m in ("BIClong", "TRIlong", "PT", "BRD", "DELT1", "DELT2", "DELT3")}
@@ -107,6 +108,10 @@ CASES = [
     {"name": "task_space_shoulder", "core": TASK_SPACE, "model": "futureTaskSpace.osim",
      "locked": ["arm_add_r", "arm_rot_r", "pro_sup_r"],
      "excitations": {**TASK_SPACE_REST, "DELT1": 0.5, "DELT3": 0.3, "BIClong": 0.5, "BRD": 0.4, "TRIlong": 0.2}},
+    # opensim-core's 1 kg block hung from the ground by one RigidTendonMuscle (CMC's test model): the muscle lifts
+    # it against its weight to where its force holds it.
+    {"name": "block_rigid_tendon", "core": BLOCK, "model": "block_hanging_RigidTendonMuscle.osim", "locked": [],
+     "excitations": {"muscle": 0.3}},
 ]
 
 

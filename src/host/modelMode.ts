@@ -379,6 +379,7 @@ const MODEL_OF_CLASS: Readonly<Record<MuscleClass, LayoutConfig['muscleModel']>>
   Millard2012EquilibriumMuscle: 'millard',
   DeGrooteFregly2016Muscle: 'degroote',
   Schutte1993Muscle_Deprecated: 'schutte',
+  RigidTendonMuscle: 'rigidTendon',
 };
 
 /**

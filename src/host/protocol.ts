@@ -46,12 +46,13 @@ export interface SimConfig {
 }
 
 /**
- * A layout's config: the run's, or a loaded model's, whose muscleModel is its muscles' one class (`schutte`: a
- * model file's Schutte1993Muscle_Deprecated, no choice for gait2392), or 'mixed' when they mix classes (each
+ * A layout's config: the run's, or a loaded model's, whose muscleModel is its muscles' one class (`schutte`,
+ * `rigidTendon`: a model file's Schutte1993Muscle_Deprecated or RigidTendonMuscle, no choice for gait2392), or
+ * 'mixed' when they mix classes (each
  * muscle runs as its own; ModelInfo.muscleClasses lists them, as the page's status line).
  */
 export interface LayoutConfig extends Omit<SimConfig, 'muscleModel' | 'feet' | 'stride'> {
-  readonly muscleModel: MuscleModelName | 'schutte' | 'mixed';
+  readonly muscleModel: MuscleModelName | 'schutte' | 'rigidTendon' | 'mixed';
   /** The ragdoll's feet and its stride; a loaded model has its own feet, so none. */
   readonly feet?: Feet;
   readonly stride?: number;

@@ -477,19 +477,38 @@ export const SchutteMuscleSchema = v.object({
 });
 export type SchutteMuscle = v.InferOutput<typeof SchutteMuscleSchema>;
 
+/** A RigidTendonMuscle, its curves as in the .osim or OpenSim 4.6's defaults (RigidTendonMuscle.cpp). */
+export const RigidTendonMuscleSchema = v.object({
+  model: v.literal('RigidTendonMuscle'),
+  ...muscleCommon,
+  /** Over L_CE / L_opt. */
+  activeForceLengthCurve: FunctionSchema,
+  passiveForceLengthCurve: FunctionSchema,
+  /** Over the MTU's lengthening speed / (v_max L_opt). */
+  forceVelocityCurve: FunctionSchema,
+  /** The excitation bounds (min_control/max_control, Muscle's defaults 0 and 1); absent means unbounded. */
+  minControl: v.optional(finite),
+  maxControl: v.optional(finite),
+  path: v.pipe(v.array(PathPointSchema), v.minLength(2)),
+  wraps: v.optional(v.array(PathWrapSchema)),
+});
+export type RigidTendonMuscle = v.InferOutput<typeof RigidTendonMuscleSchema>;
+
 /** A muscle of any class the reader knows, told apart by `model` (absent: Thelen2003Muscle). */
 export const AnyMuscleSchema = v.variant('model', [
   ThelenMuscleSchema,
   MillardMuscleSchema,
   DeGrooteMuscleSchema,
   SchutteMuscleSchema,
+  RigidTendonMuscleSchema,
 ]);
 export type AnyMuscle = v.InferOutput<typeof AnyMuscleSchema>;
 export type MuscleClass =
   | 'Thelen2003Muscle'
   | 'Millard2012EquilibriumMuscle'
   | 'DeGrooteFregly2016Muscle'
-  | 'Schutte1993Muscle_Deprecated';
+  | 'Schutte1993Muscle_Deprecated'
+  | 'RigidTendonMuscle';
 
 /**
  * OpenSim's PointToPointSpring (Simbody's Force::TwoPointLinearSpring): a linear spring between a point on each of

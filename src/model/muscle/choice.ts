@@ -19,7 +19,8 @@ export const MUSCLE_CLASS: Readonly<Record<MuscleModelName, MuscleClass>> = {
 };
 
 /**
- * The muscle model a class belongs to; null for a class only a model file brings (Schutte1993Muscle_Deprecated),
+ * The muscle model a class belongs to; null for a class only a model file brings (Schutte1993Muscle_Deprecated,
+ * RigidTendonMuscle),
  * which runs as its own but is no choice for gait2392.
  */
 export function muscleModelOf(c: MuscleClass): MuscleModelName | null {
@@ -31,6 +32,7 @@ export function muscleModelOf(c: MuscleClass): MuscleModelName | null {
     case 'DeGrooteFregly2016Muscle':
       return 'degroote';
     case 'Schutte1993Muscle_Deprecated':
+    case 'RigidTendonMuscle':
       return null;
   }
 }

@@ -1,5 +1,5 @@
 // One interface for the muscle models (Thelen 2003, Millard 2012, De Groote-Fregly 2016, and a model file's Schutte
-// 1993), as OpenSim 4.6 computes them: evaluate a state (activation, the fiber state variable, MTU length and speed) into OpenSim's
+// 1993 or RigidTendonMuscle), as OpenSim 4.6 computes them: evaluate a state (activation, the fiber state variable, MTU length and speed) into OpenSim's
 // getters, find the static equilibrium, and advance the state by a time step (implicit, stable at the simulation's
 // 8 ms fiber step). Every method is allocation-free: callers pass the output object, which is reused.
 //
@@ -12,6 +12,7 @@ import { DeGrooteModel } from './degroote/model.ts';
 import { staticEquilibriumFiberLength } from './equilibrium.ts';
 import { MillardModel } from './millard/model.ts';
 import { type MuscleParams, muscleParams } from './params.ts';
+import { RigidTendonModel } from './rigidTendon/model.ts';
 import { OPENSIM_RULES } from './rules.ts';
 import { SchutteModel } from './schutte/model.ts';
 import { type MuscleState, type StepOptions, stepMuscle } from './step.ts';
@@ -165,6 +166,8 @@ export function createMuscleModel(m: AnyMuscle): MuscleModel {
       return new DeGrooteModel(m);
     case 'Schutte1993Muscle_Deprecated':
       return new SchutteModel(m);
+    case 'RigidTendonMuscle':
+      return new RigidTendonModel(m);
     default:
       return new ThelenModel(muscleParams(m, 'opensim'));
   }

@@ -12,6 +12,11 @@ import {
 } from '../muscle/millard/curves.ts';
 import { MILLARD_DEFAULTS, MUSCLE_DEFAULTS } from '../muscle/millard/params.ts';
 import { OPENSIM_DEFAULTS } from '../muscle/params.ts';
+import {
+  RIGID_TENDON_ACTIVE_CURVE,
+  RIGID_TENDON_FORCE_VELOCITY_CURVE,
+  RIGID_TENDON_PASSIVE_CURVE,
+} from '../muscle/rigidTendon/params.ts';
 import { SCHUTTE_ACTIVE_CURVE, SCHUTTE_DEFAULTS, SCHUTTE_TENDON_CURVE } from '../muscle/schutte/params.ts';
 import type {
   AnyMuscle,
@@ -27,6 +32,7 @@ import type {
   PathPoint,
   PathWrap,
   PointToPointSpring,
+  RigidTendonMuscle,
   SchutteMuscle,
   ThelenMuscle,
 } from '../schema.ts';
@@ -82,6 +88,7 @@ const READERS: Record<string, (m: XmlNode, groups: MuscleGroup[]) => AnyMuscle> 
   Schutte1993Muscle_Deprecated: readSchutte,
   // OpenSim 4.x reads a file's Schutte1993Muscle as Schutte1993Muscle_Deprecated (RegisterTypes_osimActuators.cpp).
   Schutte1993Muscle: readSchutte,
+  RigidTendonMuscle: readRigidTendon,
 };
 
 /**
@@ -419,6 +426,26 @@ function readSchutte(m: XmlNode, modelGroups: MuscleGroup[]): SchutteMuscle {
     tendonForceLengthCurve: curve('tendon_force_length_curve') ?? SCHUTTE_TENDON_CURVE,
     activeForceLengthCurve: curve('active_force_length_curve') ?? SCHUTTE_ACTIVE_CURVE,
     ...(passive ? { passiveForceLengthCurve: passive } : {}),
+    ...definedOnly({ minControl, maxControl }),
+    path: readPath(m),
+    ...wrapsOf(m),
+  };
+}
+
+/** RigidTendonMuscle: OpenSim 4.6's default curves (RigidTendonMuscle.cpp constructProperties) where the file has none. */
+function readRigidTendon(m: XmlNode, modelGroups: MuscleGroup[]): RigidTendonMuscle {
+  const curve = (tag: string, fallback: OsimFunction): OsimFunction => {
+    const c = optChild(m, tag);
+    return c ? readFunctionIn(c) : fallback;
+  };
+  const minControl = optControl(m, 'min_control', MUSCLE_DEFAULTS.minControl);
+  const maxControl = optControl(m, 'max_control', MUSCLE_DEFAULTS.maxControl);
+  return {
+    model: 'RigidTendonMuscle',
+    ...readCommon(m, modelGroups),
+    activeForceLengthCurve: curve('active_force_length_curve', RIGID_TENDON_ACTIVE_CURVE),
+    passiveForceLengthCurve: curve('passive_force_length_curve', RIGID_TENDON_PASSIVE_CURVE),
+    forceVelocityCurve: curve('force_velocity_curve', RIGID_TENDON_FORCE_VELOCITY_CURVE),
     ...definedOnly({ minControl, maxControl }),
     path: readPath(m),
     ...wrapsOf(m),

@@ -1,4 +1,4 @@
-// The .osim reader on the muscle classes beside Thelen's (Millard, De Groote, Schutte): the properties a file sets, OpenSim 4.6's defaults for the
+// The .osim reader on the muscle classes beside Thelen's (Millard, De Groote, Schutte, RigidTendonMuscle): the properties a file sets, OpenSim 4.6's defaults for the
 // rest, and errors that name the muscle and the property.
 import { describe, expect, it } from 'vitest';
 import { createMuscleModel } from '../../../src/model/muscle/model.ts';
@@ -130,6 +130,24 @@ describe('reading Millard2012EquilibriumMuscle and DeGrooteFregly2016Muscle', ()
       y: expect.arrayContaining([0.227, 345]),
     });
     for (const x of m.muscles) expect(createMuscleModel(x).equilibrium(0.5, 0.35)).toBeGreaterThan(0);
+  });
+
+  it('reads RigidTendonMuscle, its curves the defaults where the file has none', () => {
+    const rigid = `<RigidTendonMuscle name="muscle">${path('muscle')}
+      <max_isometric_force>100</max_isometric_force><optimal_fiber_length>0.2</optimal_fiber_length>
+      <tendon_slack_length>0.1</tendon_slack_length>
+      <force_velocity_curve><SimmSpline><x>-1 0 1</x><y>0 1 1.5</y></SimmSpline></force_velocity_curve>
+    </RigidTendonMuscle>`;
+    const [m] = parseOsim(model(rigid), 'x.osim').muscles;
+    expect(m).toMatchObject({
+      model: 'RigidTendonMuscle',
+      maxIsometricForce: 100,
+      minControl: 0,
+      maxControl: 1,
+      forceVelocityCurve: { type: 'simmSpline', x: [-1, 0, 1], y: [0, 1, 1.5] },
+      passiveForceLengthCurve: { type: 'simmSpline', y: expect.arrayContaining([0.035, 1.17]) },
+      activeForceLengthCurve: { type: 'simmSpline', y: expect.arrayContaining([0.993333]) },
+    });
   });
 
   it('names the muscle for an unknown class and for a missing required property', () => {
