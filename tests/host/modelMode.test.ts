@@ -61,6 +61,13 @@ describe('reading a model the page sent', () => {
   it("gives the layout its muscles' one class, or 'mixed' when they mix, as the status line lists them", () => {
     expect(muscleModelOf(readModelText(ARM26, 'arm26.osim'))).toBe('thelen');
     expect(muscleModelOf(loadFixtureModel('Tug_of_War_Millard'))).toBe('millard');
+    // A model file's own classes, no choice for gait2392: Schutte's arm, the block's rigid-tendon muscle.
+    const arm = loadFixtureModel('futureTaskSpace');
+    expect(muscleModelOf(arm)).toBe('schutte');
+    expect(modelInfo(arm, 'futureTaskSpace.osim', null, []).muscleClasses).toEqual([
+      { name: 'Schutte1993Muscle_Deprecated', count: 7 },
+    ]);
+    expect(muscleModelOf(loadFixtureModel('block_hanging_RigidTendonMuscle'))).toBe('rigidTendon');
     // Two of arm26's Thelen muscles made Millard2012EquilibriumMuscles.
     const text = withMillardMuscles(ARM26, ['BIClong', 'BICshort']);
     const mixed = readModelText(text, 'mixed.osim');
