@@ -139,6 +139,17 @@ function crossReferenceIssues(model: AnyModel): string[] {
   (model.contactGeometry ?? []).forEach((g, gi) => {
     if (!frames.has(g.body)) at(`contactGeometry[${gi}] (${g.name}).body`, `unknown body "${g.body}"`);
   });
+  uniqueNames('smoothContacts', model.smoothContacts ?? [], at);
+  const kindOf = new Map((model.contactGeometry ?? []).map((g) => [g.name, g.kind]));
+  (model.smoothContacts ?? []).forEach((f, fi) => {
+    for (const [k, kind] of [
+      ['sphere', 'sphere'],
+      ['halfSpace', 'halfSpace'],
+    ] as const) {
+      if (kindOf.get(f[k]) !== kind)
+        at(`smoothContacts[${fi}] (${f.name}).${k}`, `"${f[k]}" is no contact ${kind} of the model`);
+    }
+  });
   uniqueNames('contactForces', model.contactForces ?? [], at);
   (model.contactForces ?? []).forEach((f, fi) => {
     f.parameters.forEach((p, pi) => {

@@ -256,6 +256,28 @@ export const HuntCrossleyForceSchema = v.object({
 });
 export type HuntCrossleyForce = v.InferOutput<typeof HuntCrossleyForceSchema>;
 
+/**
+ * OpenSim's SmoothSphereHalfSpaceForce (Simbody's SmoothSphereHalfSpaceForce): a ContactSphere on a
+ * ContactHalfSpace of the ContactGeometrySet (by name), Hertz and Hunt-Crossley forces and friction made smooth:
+ * stiffness (N/m^2), dissipation (s/m), the friction coefficients (viscous in s/m), the transition velocity (m/s),
+ * the constant contact force (N) and the Hertz and Hunt-Crossley smoothing (1/m, s/m).
+ */
+export const SmoothSphereHalfSpaceForceSchema = v.object({
+  name,
+  sphere: name,
+  halfSpace: name,
+  stiffness: nonNegative,
+  dissipation: nonNegative,
+  staticFriction: nonNegative,
+  dynamicFriction: nonNegative,
+  viscousFriction: nonNegative,
+  transitionVelocity: positive,
+  constantContactForce: positive,
+  hertzSmoothing: positive,
+  huntCrossleySmoothing: positive,
+});
+export type SmoothSphereHalfSpaceForce = v.InferOutput<typeof SmoothSphereHalfSpaceForceSchema>;
+
 /** Wrap objects and path wraps: the wrapping's own types (src/model/path/wrap/types.ts). */
 export { type PathWrap, PathWrapSchema, type WrapObject, WrapObjectSchema } from './path/wrap/types.ts';
 
@@ -613,6 +635,7 @@ export const AnyModelSchema = v.object({
   limitForces: v.optional(v.array(CoordinateLimitForceSchema)),
   contactGeometry: v.optional(v.array(ContactGeometrySchema)),
   contactForces: v.optional(v.array(HuntCrossleyForceSchema)),
+  smoothContacts: v.optional(v.array(SmoothSphereHalfSpaceForceSchema)),
   springs: v.optional(v.array(PointToPointSpringSchema)),
   bushings: v.optional(v.array(BushingForceSchema)),
   pathForces: v.optional(v.array(PathForceSchema)),
@@ -639,6 +662,7 @@ export function isThelenModel(m: AnyModel): m is Model {
     !m.actuators?.length &&
     !m.limitForces?.length &&
     !m.contactForces?.length &&
+    !m.smoothContacts?.length &&
     !m.springs?.length &&
     !m.bushings?.length &&
     !m.pathForces?.length &&

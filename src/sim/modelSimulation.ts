@@ -19,7 +19,8 @@
 // as a generalized force along the coordinate's speed, as OpenSim applies it (consumeGeneralizedForce), the speed
 // taken as the coordinate's change over the last step.
 // A HuntCrossleyForce adds its contact forces between its ContactSpheres and ContactHalfSpaces
-// (src/model/force/huntCrossley.ts, Simbody's law) at the bodies' poses and velocities read back each step.
+// (src/model/force/huntCrossley.ts, Simbody's law) at the bodies' poses and velocities read back each step, and a
+// SmoothSphereHalfSpaceForce its sphere's on its half-space (src/model/force/smoothSphereHalfSpace.ts) the same way.
 // A PointToPointSpring and a BushingForce add their forces on their two bodies (src/model/force/pointToPointSpring.ts,
 // bushing.ts: Simbody's TwoPointLinearSpring and LinearBushing) at the bodies' poses and velocities read back each
 // step. A Ligament or PathSpring (a path force) is a path like a muscle's (its points and wraps compiled the same
@@ -36,6 +37,11 @@ import { type LimitForceSI, limitForce, limitForceSI } from '../model/force/coor
 import { ContactForces, contactSets } from '../model/force/huntCrossley.ts';
 import { type PathForceLaw, pathForceLaw, pathForceTension } from '../model/force/pathForce.ts';
 import { addSpringWrenches, type SpringOnBodies, springOnBodies } from '../model/force/pointToPointSpring.ts';
+import {
+  addSmoothContactWrenches,
+  type SmoothContact,
+  smoothContacts,
+} from '../model/force/smoothSphereHalfSpace.ts';
 import { bodyVelocities } from '../model/kinematics/jacobian.ts';
 import { jointRatesInto, jointTransformInto } from '../model/kinematics/joint.ts';
 import { POSE_STRIDE, type Readout, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
@@ -209,6 +215,9 @@ export class ModelSimulation {
   private readonly pathMoving: Float64Array;
   /** The HuntCrossleyForces' contact sets, or null without any. */
   private readonly contact: ContactForces | null;
+  /** The SmoothSphereHalfSpaceForces; whether the model has contact forces of either kind. */
+  private readonly smooth: readonly SmoothContact[];
+  private readonly anyContact: boolean;
   /** Engine steps a step with contact (options.contactSubsteps), and the wrenches with the contact forces. */
   private readonly contactSubsteps: number;
   private readonly contactWrenches: Float64Array;
@@ -271,7 +280,7 @@ export class ModelSimulation {
       dt: this.dt,
       solverIterations:
         options.solverIterations ??
-        (model.contactForces?.length ? MODEL_CONTACT_SOLVER_ITERATIONS : MODEL_SOLVER_ITERATIONS),
+        (hasContact(model) ? MODEL_CONTACT_SOLVER_ITERATIONS : MODEL_SOLVER_ITERATIONS),
       pgsIterations: options.pgsIterations ?? DEFAULT_PGS_ITERATIONS,
     });
     if (options.initialSpeeds) setInitialSpeeds(this.rw, description, options.initialSpeeds);
@@ -399,16 +408,28 @@ export class ModelSimulation {
     this.contact = model.contactForces?.length
       ? new ContactForces(contactSets(model, contactBody(description), weldHost(description)))
       : null;
-    this.contactSubsteps =
-      this.contact === null ? 1 : Math.max(1, Math.floor(options.contactSubsteps ?? MODEL_CONTACT_SUBSTEPS));
-    this.contactWrenches = new Float64Array(
-      this.contact === null ? 0 : WRENCH_STRIDE * description.bodies.length,
+    this.smooth = smoothContacts(
+      model.smoothContacts ?? [],
+      model.contactGeometry ?? [],
+      contactBody(description),
+      weldHost(description),
     );
+    this.anyContact = hasContact(model);
+    this.contactSubsteps = !this.anyContact
+      ? 1
+      : Math.max(1, Math.floor(options.contactSubsteps ?? MODEL_CONTACT_SUBSTEPS));
+    this.contactWrenches = new Float64Array(!this.anyContact ? 0 : WRENCH_STRIDE * description.bodies.length);
     const surfaces = this.contact?.sets.flatMap((set) => set.surfaces) ?? [];
     const ordered = (xs: number[]) =>
       Int32Array.from([...new Set(xs.filter((b) => b >= 0))].sort((a, b) => a - b));
-    this.contactRead = ordered(surfaces.flatMap((f) => [f.body, f.host]));
-    this.contactHeld = ordered(surfaces.map((f) => f.host));
+    this.contactRead = ordered([
+      ...surfaces.flatMap((f) => [f.body, f.host]),
+      ...this.smooth.flatMap((c) => [c.sphereBody, c.sphereHost, c.planeBody, c.planeHost]),
+    ]);
+    this.contactHeld = ordered([
+      ...surfaces.map((f) => f.host),
+      ...this.smooth.flatMap((c) => [c.sphereHost, c.planeHost]),
+    ]);
     if (this.contactSubsteps > 1) this.rw.world.timestep = this.dt / this.contactSubsteps;
     this.limits = (options.limitClamped ?? true) ? ModelLimits.of(description, model, this.dt) : null;
     this.gravity = model.gravity;
@@ -574,7 +595,7 @@ export class ModelSimulation {
     this.applyGeneralizedForces();
     this.moveAnchors();
     this.reframe();
-    if (this.contact === null) {
+    if (!this.anyContact) {
       io.holdWrenches(w);
       this.rw.step();
     } else this.stepContact(w);
@@ -626,7 +647,8 @@ export class ModelSimulation {
       if (k === 0) io.readLinear();
       else io.readBodies(this.contactRead);
       cw.set(w);
-      this.contact!.add(io.poses, io.velocities, cw);
+      this.contact?.add(io.poses, io.velocities, cw);
+      for (const c of this.smooth) addSmoothContactWrenches(c, io.poses, io.velocities, cw);
       // After the first, only the contact forces' bodies' wrenches change: the others keep what they hold.
       if (k === 0) io.holdWrenches(cw);
       else io.holdBodies(cw, this.contactHeld);
@@ -946,6 +968,11 @@ function forceBody(
       throw new Error(`${force} on ${body}, which a coupler poses, is not supported`);
     return i;
   };
+}
+
+/** Whether the model has contact forces (HuntCrossleyForces or SmoothSphereHalfSpaceForces): the contact steps. */
+function hasContact(model: AnyModel): boolean {
+  return (model.contactForces?.length ?? 0) > 0 || (model.smoothContacts?.length ?? 0) > 0;
 }
 
 /**

@@ -4,8 +4,18 @@
 // its location and orientation default to 0; a ContactParameters' stiffness, dissipation and friction default to
 // 0 and the force's transition_velocity to 0.01 m/s. Only ContactSphere and ContactHalfSpace are simulated
 // (src/model/force/huntCrossley.ts); a force on any other geometry is refused by name.
-import type { ContactGeometry, HuntCrossleyForce } from '../schema.ts';
-import { lastSegment, nameOf, number, OsimError, optChild, optNumber, vec3, type XmlNode } from './xml.ts';
+import type { ContactGeometry, HuntCrossleyForce, SmoothSphereHalfSpaceForce } from '../schema.ts';
+import {
+  lastSegment,
+  nameOf,
+  number,
+  OsimError,
+  optChild,
+  optNumber,
+  text,
+  vec3,
+  type XmlNode,
+} from './xml.ts';
 
 /** What the model's ContactGeometrySet holds: the geometry simulated, and the kind of every other by name. */
 export interface ContactGeometryRead {
@@ -72,4 +82,41 @@ export function readHuntCrossleyForce(
     };
   });
   return { name, transitionVelocity: optNumber(f, 'transition_velocity') ?? 0.01, parameters };
+}
+
+/**
+ * A SmoothSphereHalfSpaceForce (OpenSim SmoothSphereHalfSpaceForce.cpp): its socket_sphere and socket_half_space
+ * (geometry of the ContactGeometrySet, by name; a geometry of another kind is refused) and OpenSim 4.6's defaults
+ * (constructProperties): stiffness 1, dissipation and friction 0, transition_velocity 0.01, constant_contact_force
+ * 1e-5, hertz_smoothing 300, hunt_crossley_smoothing 50.
+ */
+export function readSmoothSphereHalfSpaceForce(
+  f: XmlNode,
+  unsupported: ReadonlyMap<string, string>,
+): SmoothSphereHalfSpaceForce {
+  const name = nameOf(f);
+  const socket = (tag: string) => {
+    const g = lastSegment(text(f, tag));
+    const kind = unsupported.get(g);
+    if (kind !== undefined) {
+      throw new OsimError(
+        `${f.where}/${tag}: ${kind} '${g}' is not supported (SmoothSphereHalfSpaceForce '${name}' takes a ContactSphere and a ContactHalfSpace)`,
+      );
+    }
+    return g;
+  };
+  return {
+    name,
+    sphere: socket('socket_sphere'),
+    halfSpace: socket('socket_half_space'),
+    stiffness: optNumber(f, 'stiffness') ?? 1,
+    dissipation: optNumber(f, 'dissipation') ?? 0,
+    staticFriction: optNumber(f, 'static_friction') ?? 0,
+    dynamicFriction: optNumber(f, 'dynamic_friction') ?? 0,
+    viscousFriction: optNumber(f, 'viscous_friction') ?? 0,
+    transitionVelocity: optNumber(f, 'transition_velocity') ?? 0.01,
+    constantContactForce: optNumber(f, 'constant_contact_force') ?? 1e-5,
+    hertzSmoothing: optNumber(f, 'hertz_smoothing') ?? 300,
+    huntCrossleySmoothing: optNumber(f, 'hunt_crossley_smoothing') ?? 50,
+  };
 }

@@ -1,5 +1,6 @@
 // The ForceSet: muscle elements (Thelen2003Muscle, Millard2012EquilibriumMuscle, DeGrooteFregly2016Muscle) with
-// their GeometryPath points and wraps, CoordinateActuators, CoordinateLimitForces and HuntCrossleyForces (contact.ts),
+// their GeometryPath points and wraps, CoordinateActuators, CoordinateLimitForces, HuntCrossleyForces and
+// SmoothSphereHalfSpaceForces (contact.ts),
 // Ligaments and PathSprings on their GeometryPaths, PointToPointSprings and BushingForces (forces.ts). Any other
 // force changes the dynamics and is refused by name, unless its appliesForce is false.
 
@@ -34,9 +35,10 @@ import type {
   PointToPointSpring,
   RigidTendonMuscle,
   SchutteMuscle,
+  SmoothSphereHalfSpaceForce,
   ThelenMuscle,
 } from '../schema.ts';
-import { readHuntCrossleyForce } from './contact.ts';
+import { readHuntCrossleyForce, readSmoothSphereHalfSpaceForce } from './contact.ts';
 import { type FrameOf, readBushingForce, readPointToPointSpring } from './forces.ts';
 import { FUNCTION_TAGS, readFunction, readFunctionIn } from './functions.ts';
 import { describeMuscle } from './labels.ts';
@@ -110,6 +112,7 @@ export function readForces(
   actuators: CoordinateActuator[];
   limitForces: CoordinateLimitForce[];
   contactForces: HuntCrossleyForce[];
+  smoothContacts: SmoothSphereHalfSpaceForce[];
   springs: PointToPointSpring[];
   bushings: BushingForce[];
   pathForces: PathForce[];
@@ -119,6 +122,7 @@ export function readForces(
   const actuators: CoordinateActuator[] = [];
   const limitForces: CoordinateLimitForce[] = [];
   const contactForces: HuntCrossleyForce[] = [];
+  const smoothContacts: SmoothSphereHalfSpaceForce[] = [];
   const springs: PointToPointSpring[] = [];
   const bushings: BushingForce[] = [];
   const pathForces: PathForce[] = [];
@@ -129,13 +133,15 @@ export function readForces(
     else if (f.tag === 'CoordinateActuator') actuators.push(readCoordinateActuator(f));
     else if (f.tag === 'CoordinateLimitForce') limitForces.push(readCoordinateLimitForce(f));
     else if (f.tag === 'HuntCrossleyForce') contactForces.push(readHuntCrossleyForce(f, unsupportedGeometry));
+    else if (f.tag === 'SmoothSphereHalfSpaceForce')
+      smoothContacts.push(readSmoothSphereHalfSpaceForce(f, unsupportedGeometry));
     else if (f.tag === 'PointToPointSpring') springs.push(readPointToPointSpring(f, frameOf));
     else if (f.tag === 'BushingForce') bushings.push(readBushingForce(f, frameOf));
     else if (f.tag === 'Ligament') pathForces.push(readLigament(f));
     else if (f.tag === 'PathSpring') pathForces.push(readPathSpring(f));
     else throw new OsimError(`${f.where}: ${f.tag} '${f.attrs.name ?? ''}' is not supported`);
   }
-  return { muscles, actuators, limitForces, contactForces, springs, bushings, pathForces };
+  return { muscles, actuators, limitForces, contactForces, smoothContacts, springs, bushings, pathForces };
 }
 
 /**

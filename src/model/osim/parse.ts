@@ -51,7 +51,8 @@ export { OsimError } from './xml.ts';
  * Model, as the app loads it: isThelenModel). Throws OsimError for what it cannot read or does not support
  * (naming the element), ModelError (from parseAnyModel, which checks the result) for bad values.
  * HuntCrossleyForces on the ContactGeometrySet's ContactSpheres and ContactHalfSpaces (contact.ts; the set is
- * kept only when a force uses it). PointToPointSprings and BushingForces (forces.ts), Ligaments and PathSprings on their
+ * kept only when a force uses it). SmoothSphereHalfSpaceForces on a ContactSphere and a
+ * ContactHalfSpace (contact.ts), PointToPointSprings and BushingForces (forces.ts), Ligaments and PathSprings on their
  * GeometryPaths (muscles.ts). Read past, as they do not change the dynamics computed here: markers, display
  * geometry and appearance, probes (measurements) and controllers (the app and the CLI give the excitations).
  */
@@ -69,22 +70,12 @@ export function parseOsim(xml: string, sourceFile: string): AnyModel {
     throw new OsimError(`${bodySet.where}: the model has no Body besides the ground, so nothing can move`);
   if (!jointSet.children.some((j) => (optChild(j, 'coordinates')?.children.length ?? 0) > 0))
     throw new OsimError(`${jointSet.where}: no joint of the model has a coordinate, so nothing can move`);
-  const forceSet = optChild(model, 'ForceSet');
+  const forceSet = forcesOf(model);
   const frames = modelFrames(model);
   const contact = readContactGeometry(model);
-  const forces = forceSet
-    ? readForces(forceSet, readGroups(forceSet), contact.unsupported, (n, socket) =>
-        socketFrame(n, socket, frames),
-      )
-    : {
-        muscles: [],
-        actuators: [],
-        limitForces: [],
-        contactForces: [],
-        springs: [],
-        bushings: [],
-        pathForces: [],
-      };
+  const forces = readForces(forceSet, readGroups(forceSet), contact.unsupported, (n, socket) =>
+    socketFrame(n, socket, frames),
+  );
   const ground = optChild(model, 'Ground');
   const constraints = readConstraints(optChild(model, 'ConstraintSet'));
   const wrapObjects = [
@@ -106,14 +97,54 @@ export function parseOsim(xml: string, sourceFile: string): AnyModel {
     ...(constraints.length > 0 ? { constraints } : {}),
     ...(forces.actuators.length > 0 ? { actuators: forces.actuators } : {}),
     ...(forces.limitForces.length > 0 ? { limitForces: forces.limitForces } : {}),
-    ...(forces.contactForces.length > 0
-      ? { contactGeometry: contact.geometry, contactForces: forces.contactForces }
+    ...(forces.contactForces.length > 0 || forces.smoothContacts.length > 0
+      ? { contactGeometry: contact.geometry }
       : {}),
+    ...(forces.contactForces.length > 0 ? { contactForces: forces.contactForces } : {}),
+    ...(forces.smoothContacts.length > 0 ? { smoothContacts: forces.smoothContacts } : {}),
     ...(forces.springs.length > 0 ? { springs: forces.springs } : {}),
     ...(forces.bushings.length > 0 ? { bushings: forces.bushings } : {}),
     ...(forces.pathForces.length > 0 ? { pathForces: forces.pathForces } : {}),
     ...(wrapObjects.length > 0 ? { wrapObjects } : {}),
   });
+}
+
+/**
+ * What a model's own <components> may hold besides forces: frames (modelFrames), and what does not move it
+ * (markers, stations, IMUs, Moco's metabolics, which only report). Anything else there is read as a force.
+ */
+const NOT_FORCES = new Set([
+  'PhysicalOffsetFrame',
+  'StationDefinedFrame',
+  'Marker',
+  'Station',
+  'IMU',
+  'Bhargava2004SmoothedMuscleMetabolics',
+]);
+
+/**
+ * The ForceSet with the forces the model lists in its own <components> after its objects (Moco's 2D_gait keeps
+ * its SmoothSphereHalfSpaceForces and a CoordinateActuator there; OpenSim adds every Force component to the
+ * system), so none is read past.
+ */
+function forcesOf(model: XmlNode): XmlNode {
+  const set = optChild(model, 'ForceSet');
+  const own = (optChild(model, 'components')?.children ?? []).filter((c) => !NOT_FORCES.has(c.tag));
+  const objects = [...((set && optChild(set, 'objects')?.children) ?? []), ...own];
+  const base = set ?? {
+    tag: 'ForceSet',
+    attrs: {},
+    children: [],
+    text: '',
+    where: `${model.where}/ForceSet`,
+  };
+  return {
+    ...base,
+    children: [
+      ...base.children.filter((c) => c.tag !== 'objects'),
+      { tag: 'objects', attrs: {}, children: objects, text: '', where: `${base.where}/objects` },
+    ],
+  };
 }
 
 function baseName(file: string): string {

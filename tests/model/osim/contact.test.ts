@@ -1,6 +1,7 @@
 // The ContactGeometrySet and HuntCrossleyForce reader: the bouncing ball (a Version 20001 document: body_name,
 // an unnamed parameter set) and the dynamic walker as OpenSim 4.6 reads them, OpenSim's defaults, and geometry
-// the force is not simulated on refused by name.
+// the force is not simulated on refused by name; SmoothSphereHalfSpaceForce (its test's bouncing ball, Moco's
+// 2D_gait, whose forces stand in the model's own components) with OpenSim 4.6's defaults.
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
@@ -106,6 +107,55 @@ describe('contact reader', () => {
     );
     expect(() => parseOsim(xml, WALKER)).toThrow(
       /contactForces\[0\] \(LFootForce\)\.parameters\[0\]\.geometry\[1\]: unknown contact geometry "Nowhere"/,
+    );
+  });
+
+  it("reads SmoothSphereHalfSpaceForces, in the ForceSet or the model's own components, with OpenSim's defaults", () => {
+    const ball = parseOsim(text('BouncingBall_SmoothSphereHalfSpace.osim'), 'ball.osim');
+    expect(ball.smoothContacts).toEqual([
+      {
+        name: 'contact',
+        sphere: 'sphere',
+        halfSpace: 'floor',
+        stiffness: 10000,
+        dissipation: 0.75,
+        staticFriction: 0.3,
+        dynamicFriction: 0.3,
+        viscousFriction: 0.3,
+        transitionVelocity: 0.1,
+        // SmoothSphereHalfSpaceForce::constructProperties.
+        constantContactForce: 1e-5,
+        hertzSmoothing: 300,
+        huntCrossleySmoothing: 50,
+      },
+    ]);
+    expect(ball.contactForces).toBeUndefined();
+    const gait = parseOsim(text('2D_gait.osim'), '2D_gait.osim');
+    expect(gait.smoothContacts!.map((f) => [f.name, f.sphere, f.halfSpace])).toEqual([
+      ['contactHeel_r', 'heel_r', 'floor'],
+      ['contactHeel_l', 'heel_l', 'floor'],
+      ['contactFront_r', 'front_r', 'floor'],
+      ['contactFront_l', 'front_l', 'floor'],
+    ]);
+    // Its components' CoordinateActuator too, after the ForceSet's 18 muscles.
+    expect(gait.muscles).toHaveLength(18);
+    expect(gait.actuators!.map((a) => a.coordinate)).toEqual(['lumbar']);
+  });
+
+  it('refuses a SmoothSphereHalfSpaceForce on geometry of another kind, and one whose sphere is a half-space', () => {
+    const xml = text('BouncingBall_SmoothSphereHalfSpace.osim');
+    const mesh = xml
+      .replace('<ContactSphere name="sphere">', '<ContactMesh name="sphere">')
+      .replace('</ContactSphere>', '</ContactMesh>');
+    expect(() => parseOsim(mesh, 'x.osim')).toThrow(
+      /socket_sphere: ContactMesh 'sphere' is not supported \(SmoothSphereHalfSpaceForce 'contact' takes a ContactSphere and a ContactHalfSpace\)/,
+    );
+    const swapped = xml.replace(
+      '<socket_sphere>/contactgeometryset/sphere</socket_sphere>',
+      '<socket_sphere>/contactgeometryset/floor</socket_sphere>',
+    );
+    expect(() => parseOsim(swapped, 'x.osim')).toThrow(
+      /smoothContacts\[0\] \(contact\)\.sphere: "floor" is no contact sphere/,
     );
   });
 });
