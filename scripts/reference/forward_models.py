@@ -37,6 +37,7 @@ DEFAULT_DIR = os.path.abspath(os.path.join(REPO_ROOT, "..", "shared", "opensim")
 DEFAULT_CORE = os.path.abspath(os.path.join(REPO_ROOT, "..", "opensim-core"))
 SQUAT = "Bindings/Python/tutorials/resources/Tutorial 8/squatToStand_3dof9musc.osim"
 WALK = "OpenSim/Examples/Moco/example3DWalking/subject_walk_scaled.osim"
+ORIENTATION_IK = "OpenSim/Sandbox/futureOrientationInverseKinematics.osim"
 BLOCK = "Applications/CMC/tests/resources/block_hanging_RigidTendonMuscle.osim"
 TASK_SPACE = "OpenSim/Sandbox/TaskSpace/futureTaskSpace.osim"
 TASK_SPACE_SHOULDER = ["arm_flex_r", "arm_add_r", "arm_rot_r", "pro_sup_r"]
@@ -108,6 +109,10 @@ CASES = [
     {"name": "task_space_shoulder", "core": TASK_SPACE, "model": "futureTaskSpace.osim",
      "locked": ["arm_add_r", "arm_rot_r", "pro_sup_r"],
      "excitations": {**TASK_SPACE_REST, "DELT1": 0.5, "DELT3": 0.3, "BIClong": 0.5, "BRD": 0.4, "TRIlong": 0.2}},
+    # The same arm in opensim-core's orientation-IK sandbox, its muscles mixed: BIClong and TRIlong
+    # Thelen2003Muscles, PT and BRD Schutte1993Muscle_Deprecated; shoulder and forearm held, the elbow from 0.
+    {"name": "orientation_ik_elbow_mixed", "core": ORIENTATION_IK, "model": "futureOrientationInverseKinematics.osim",
+     "locked": TASK_SPACE_SHOULDER, "excitations": {"BIClong": 0.6, "BRD": 0.5, "PT": 0.25, "TRIlong": 0.1}},
     # opensim-core's 1 kg block hung from the ground by one RigidTendonMuscle (CMC's test model): the muscle lifts
     # it against its weight to where its force holds it.
     {"name": "block_rigid_tendon", "core": BLOCK, "model": "block_hanging_RigidTendonMuscle.osim", "locked": [],

@@ -67,6 +67,9 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boo
   // deltoids with the elbow's muscles, the shoulder's flexion free: 0.159 deg (shoulder), elbow 0.085.
   task_space_elbow: { deg: 0.2, mm: 0 },
   task_space_shoulder: { deg: 0.2, mm: 0 },
+  // The same arm of the orientation-IK sandbox, Thelen and Schutte muscles mixed, shoulder and forearm held: the
+  // elbow flexors against the weight, held at 5 deg: 0.065 deg.
+  orientation_ik_elbow_mixed: { deg: 0.1, mm: 0 },
   // opensim-core's block hung from one RigidTendonMuscle, lifted to where the muscle holds its weight: 1.4e-5 mm.
   block_rigid_tendon: { deg: 0, mm: 3e-5 },
 };
