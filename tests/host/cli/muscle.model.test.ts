@@ -1,7 +1,7 @@
 // `muscle --model PATH --states FILE`: every state computed with the class and properties the model file gives its
-// muscle; against OpenSim 4.6's Millard and De Groote fixtures through the command line, and bad files refused in
+// muscle; against OpenSim 4.6's Millard, De Groote and Schutte fixtures through the command line, and bad files refused in
 // one line naming the muscle and the property.
-import { mkdtempSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -9,9 +9,22 @@ import { describe, expect, it } from 'vitest';
 import { replaceMusclesWithDeGroote } from '../../../src/model/muscle/degroote/convert.ts';
 import { AXIS_NAMES } from '../../../src/model/schema.ts';
 import { cli } from '../../helpers/cli.ts';
-import { loadRepoMillardModel, loadRepoModel } from '../../helpers/model.ts';
+import { loadFixtureModel, loadRepoMillardModel, loadRepoModel } from '../../helpers/model.ts';
 import { deGrooteFixture } from '../../opensim/degrooteFixture.ts';
 import { millardFixture } from '../../opensim/millardFixture.ts';
+
+const schutteFixture = JSON.parse(
+  readFileSync(fileURLToPath(new URL('../../fixtures/opensim/schutte.json', import.meta.url)), 'utf8'),
+) as {
+  states: (Out & {
+    model: string;
+    group: string;
+    muscle: string;
+    activation: number;
+    fiber_length: number;
+    mtu_length: number;
+  })[];
+};
 
 const MILLARD_FILE = fileURLToPath(new URL('../../../public/muscles-millard.json', import.meta.url));
 const dir = mkdtempSync(join(tmpdir(), 'musclepose-cli-'));
@@ -104,6 +117,40 @@ describe('sim CLI: muscle --model', () => {
     // the velocity through the sinh amplifies that round trip (reached 1.2e-10 of the scale; forces 8e-14 F_max).
     expect(w.v).toBeLessThan(1e-9);
     expect(w.f).toBeLessThan(1e-12);
+  });
+
+  it('Schutte1993Muscle_Deprecated (BothLegs, futureTaskSpace) reproduces OpenSim 4.6 at its fixture states', async () => {
+    // The CLI's MTU speed is 0, which only the fibers at 90 deg pennation read (at_width): those are left out, and
+    // so are the unpennated fibers computeIsometricForce left at length 0 (an MTU shorter than the slack tendon),
+    // which the CLI refuses.
+    for (const model of ['BothLegs', 'futureTaskSpace']) {
+      const picked = schutteFixture.states.filter(
+        (s) => s.model === model && s.group !== 'at_width' && s.fiber_length > 0,
+      );
+      expect(picked.length).toBeGreaterThan(100);
+      const states = picked.map(({ muscle, activation, fiber_length, mtu_length }) => ({
+        muscle,
+        activation,
+        fiber_length,
+        mtu_length,
+      }));
+      const file = fileURLToPath(new URL(`../../fixtures/opensim/models/${model}.json`, import.meta.url));
+      const r = await cli('muscle', '--model', file, '--states', JSON.stringify(states));
+      expect(r.code, r.stderr).toBe(0);
+      expect(r.stderr).toBe('');
+      const out = JSON.parse(r.stdout) as Out[];
+      expect(out).toHaveLength(states.length);
+      const w = worst(
+        out,
+        picked,
+        loadFixtureModel(model).muscles,
+        states.map((s) => s.muscle),
+      );
+      // As tests/opensim/schutte.test.ts: 1.6e-15 (velocity), 1.2e-14 F_max, 2.2e-16 rad.
+      expect(w.v).toBeLessThan(1e-14);
+      expect(w.f).toBeLessThan(5e-14);
+      expect(w.phi).toBeLessThan(1e-15);
+    }
   });
 
   it('the Thelen model file computes as --params opensim does', async () => {
