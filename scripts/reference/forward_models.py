@@ -9,7 +9,8 @@ Models from opensim-core (Apache License 2.0; converted for the tests into tests
 squatToStand_3dof9musc (Bindings/Python/tutorials/resources/Tutorial 8/: Rajagopal 2016 reduced to the right
 leg on a foot welded to ground, 9 Millard muscles, the patella on a CoordinateCouplerConstraint) and
 subject_walk_scaled (OpenSim/Examples/Moco/example3DWalking/: Moco's scaled Rajagopal 2016, 80 Millard muscles,
-walker knees whose one coordinate drives three rotations and three translations, patellae on couplers).
+walker knees whose one coordinate drives three rotations and three translations, patellae on couplers) and
+leg6dof9musc (Applications/CMC/tests/resources/: one leg of 9 Thelen muscles, an OpenSim 2.x document).
 
 Each case: a fresh model, the file's own locked coordinates plus the case's `locked` (gait2354: its pelvis, the
 root, and as forward.py for gait2392 its lumbar, subtalar and mtp joints), a PrescribedController giving every muscle a Constant excitation (named muscles their value, others 0),
@@ -42,6 +43,7 @@ BLOCK = "Applications/CMC/tests/resources/block_hanging_RigidTendonMuscle.osim"
 TASK_SPACE = "OpenSim/Sandbox/TaskSpace/futureTaskSpace.osim"
 TASK_SPACE_SHOULDER = ["arm_flex_r", "arm_add_r", "arm_rot_r", "pro_sup_r"]
 TASK_SPACE_REST = {m: 0.02 for m in ("BIClong", "TRIlong", "PT", "BRD", "DELT1", "DELT2", "DELT3")}
+LEG6 = "Applications/CMC/tests/resources/leg6dof9musc.osim"
 PELVIS = ["pelvis_tilt", "pelvis_list", "pelvis_rotation", "pelvis_tx", "pelvis_ty", "pelvis_tz"]
 # As forward.py locks gait2392: the root, and the joints no muscle holds up (the torso would fall over, the toes
 # swing without end), so that the steady state is the legs' under their muscles.
@@ -117,6 +119,13 @@ CASES = [
     # it against its weight to where its force holds it.
     {"name": "block_rigid_tendon", "core": BLOCK, "model": "block_hanging_RigidTendonMuscle.osim", "locked": [],
      "excitations": {"muscle": 0.3}},
+    # leg6dof9musc (an OpenSim 2.x document), pelvis, hip and knee held: every muscle at 0.3, the foot turns down
+    # on its ankle under the calf to -77 deg. Its toes, welded to the calcaneus, have principal moments of inertia
+    # 0, 0 and 9.0e-4 kg m^2 (the file's), which Simbody takes as they are.
+    {"name": "leg6_ankle_cocontraction", "core": LEG6, "model": "leg6dof9musc.osim",
+     "locked": ["pelvis_tilt", "pelvis_tx", "pelvis_ty", "hip_flexion_r", "knee_angle_r"],
+     "excitations": {m: 0.3 for m in ("bifemlh_r", "bifemsh_r", "glut_max2_r", "psoas_r", "rect_fem_r",
+                                        "vas_int_r", "med_gas_r", "soleus_r", "tib_ant_r")}},
 ]
 
 

@@ -1,5 +1,5 @@
 // Any model's bodies and joints (src/model/multibody/description.ts) as a Rapier world: one rigid body per model
-// body with its mass properties (fixed bodies: Rapier fixed bodies; a coupler's follower a kinematic body, posed
+// body with its mass properties (principal moments of zero raised to a point mass's: engineInertia.ts; fixed bodies: Rapier fixed bodies; a coupler's follower a kinematic body, posed
 // by modelSimulation.ts), and one impulse joint per engine joint,
 // its two local frames those of the description (x the free axis; a screw joint is a revolute one whose frames
 // modelSimulation.ts moves every step), its limits the clamped range. Impulse joints
@@ -11,6 +11,7 @@ import type RAPIER from '@dimforge/rapier3d-compat';
 import { fromMat3, fromMat3Into } from '../model/math/quat.ts';
 import type { Transform } from '../model/math/transform.ts';
 import type { MultibodyDescription } from '../model/multibody/description.ts';
+import { engineMoments } from '../model/multibody/engineInertia.ts';
 import { principal } from '../model/ragdoll/massProps.ts';
 import type { Rapier } from './rapier.ts';
 import { type RawVector, stepper } from './world.ts';
@@ -59,7 +60,12 @@ export function buildMultibodyWorld(
       .setCanSleep(false);
     if (!b.fixed && b.follows < 0) {
       const p = principal(b.mass.inertia);
-      desc.setAdditionalMassProperties(b.mass.mass, b.mass.com, p.moments, p.frame);
+      desc.setAdditionalMassProperties(
+        b.mass.mass,
+        b.mass.com,
+        engineMoments(b.mass.mass, p.moments),
+        p.frame,
+      );
     }
     return world.createRigidBody(desc);
   });

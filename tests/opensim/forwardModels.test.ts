@@ -72,6 +72,10 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boo
   orientation_ik_elbow_mixed: { deg: 0.1, mm: 0 },
   // opensim-core's block hung from one RigidTendonMuscle, lifted to where the muscle holds its weight: 1.4e-5 mm.
   block_rigid_tendon: { deg: 0, mm: 3e-5 },
+  // leg6dof9musc (an OpenSim 2.x document), only its ankle free, every muscle at 0.3: the foot turns down to
+  // -77 deg. Its toes' principal moments 0, 0, 9.0e-4 kg m^2 had locked the foot in the engine (it stayed at
+  // -0.9 deg, 76 off: engineInertia.ts): ankle 0.48 deg.
+  leg6_ankle_cocontraction: { deg: 0.55, mm: 0 },
 };
 const DEG = 180 / Math.PI;
 

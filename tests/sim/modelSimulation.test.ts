@@ -322,6 +322,41 @@ describe('model simulation', () => {
     expect(worst[1]).toBeLessThan(0.015);
   });
 
+  it("swings a point mass (inertia 0, as OpenSim's pendulum models have) on a hinge as its equations of motion do", async () => {
+    const model = oneJointModel(
+      {
+        name: 'hinge',
+        type: 'CustomJoint',
+        parent: 'ground',
+        child: 'bob',
+        parentFrame: { translation: [0, 1, 0], orientation: [0, 0, 0] },
+        childFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+        spatialTransform: axes(0, [0, 0, 1], { type: 'linear', coefficients: [1, 0] }),
+      },
+      {
+        name: 'q',
+        joint: 'hinge',
+        motionType: 'rotational',
+        defaultValue: 0.6,
+        range: [-3, 3],
+        clamped: false,
+        locked: false,
+      },
+      { name: 'bob', mass: 1, massCenter: [0, -0.5, 0], inertia: [0, 0, 0, 0, 0, 0] },
+    );
+    const reference = lagrangeReference(model, [0.6]);
+    const sim = await ModelSimulation.create(model, { dt: 0.002 });
+    let worst = 0;
+    for (const want of reference) {
+      sim.step(10);
+      worst = Math.max(worst, Math.abs(sim.coordinates()[0]! - want[0]!));
+    }
+    sim.free();
+    expect(Math.min(...reference.map((r) => r[0]!))).toBeLessThan(-0.5);
+    // Measured 7.2e-4 rad worst over 1 s; before engineInertia.ts the moments of zero locked the bob at 0.6 rad.
+    expect(worst).toBeLessThan(1e-3);
+  });
+
   it('moves a body on a tilted planar CustomJoint (one rotation, two translations) as its equations of motion do', async () => {
     const linear = (k: number): OsimFunction => ({ type: 'linear', coefficients: [k, 0] });
     // Translations along x and a skew in-plane axis (normal to the rotation axis z), one geared 2:1; the plane

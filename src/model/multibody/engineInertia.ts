@@ -1,0 +1,17 @@
+// The principal moments a body is given in the engine. Rapier takes a principal moment of exactly zero as an
+// infinite one (the body cannot turn about that axis: measured, a torque impulse on a body of moments 0 leaves
+// it at rest, one of 1e-12 kg m^2 turns it), where OpenSim's bodies may be point masses (the double pendulum
+// tutorial's rods, inertia 0) or have moments of zero about some axes (leg6dof9musc's toes: 0, 0, 9.0e-4
+// kg m^2), which Simbody takes as they are. Each moment is therefore raised to that of a radius of gyration of
+// MIN_GYRATION, so such a body turns with the joint that carries it; a moment at or above it is kept.
+
+import type { Vec3 } from '../math/vec3.ts';
+
+/** m: the smallest radius of gyration the engine is given about any principal axis (a point mass's). */
+export const MIN_GYRATION = 1e-3;
+
+/** The principal moments (kg m^2) of a body of `mass` (kg) as the engine gets them. */
+export function engineMoments(mass: number, moments: Vec3): Vec3 {
+  const floor = mass * MIN_GYRATION * MIN_GYRATION;
+  return { x: Math.max(moments.x, floor), y: Math.max(moments.y, floor), z: Math.max(moments.z, floor) };
+}
