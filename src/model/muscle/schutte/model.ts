@@ -279,8 +279,7 @@ export class SchutteModel implements MuscleModel {
     const lmin = this.minFiberLength;
     const l0 = Math.max(l0In, lmin);
     const tol = TOLERANCE * this.optimalFiberLength;
-    const g = (l: number) => l - l0 - h * this.velocityAt(a, l, mtu, speed);
-    const g0 = g(l0);
+    const g0 = this.residual(l0, l0, a, mtu, speed, h);
     if (g0 === 0) return l0;
     let lo: number;
     let hi: number;
@@ -289,28 +288,33 @@ export class SchutteModel implements MuscleModel {
       lo = l0;
       const along = mtu - this.tendonSlackLength;
       hi = Math.max(Math.sqrt(along * along + this.width * this.width), l0 + tol);
-      for (let i = 0; i < 60 && g(hi) < 0; i++) hi = l0 + 2 * (hi - l0);
+      for (let i = 0; i < 60 && this.residual(hi, l0, a, mtu, speed, h) < 0; i++) hi = l0 + 2 * (hi - l0);
     } else {
       hi = l0;
       lo = lmin;
-      if (g(lo) >= 0) return lo;
+      if (this.residual(lo, l0, a, mtu, speed, h) >= 0) return lo;
     }
     let x = g0 < 0 ? lo : hi;
     let gx = g0;
+    const dl = DIFF * this.optimalFiberLength;
     for (let i = 0; i < MAX_ITERATIONS; i++) {
-      const dl = DIFF * this.optimalFiberLength;
-      const slope = (g(x + dl) - gx) / dl;
+      const slope = (this.residual(x + dl, l0, a, mtu, speed, h) - gx) / dl;
       let next = slope > 0 && Number.isFinite(slope) ? x - gx / slope : Number.NaN;
       if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
       if (Math.abs(next - x) <= tol) return next;
       x = next;
-      gx = g(x);
+      gx = this.residual(x, l0, a, mtu, speed, h);
       if (gx === 0) return x;
       if (gx < 0) lo = x;
       else hi = x;
       if (hi - lo <= tol) return x;
     }
     return x;
+  }
+
+  /** Backward Euler's residual L - L0 - h v(a, L, M), m. */
+  private residual(l: number, l0: number, a: number, mtu: number, speed: number, h: number): number {
+    return l - l0 - h * this.velocityAt(a, l, mtu, speed);
   }
 
   /**
