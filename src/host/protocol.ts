@@ -349,6 +349,12 @@ export type FromWorker =
   | { readonly type: 'motion'; readonly motion: MotionInfo }
   /** A model was opened (the answer to `openModel`, its `ready` follows), or closed (null). */
   | { readonly type: 'model'; readonly model: ModelInfo | null }
+  /**
+   * The open model's simulation cannot go on from its state (it diverged: a body's pose or velocity not finite,
+   * or a body turning faster than any body's motion; ModelSimulation's SimulationDiverged): the worker has paused
+   * it where it was, and it stays open; `message` says when and which body.
+   */
+  | { readonly type: 'diverged'; readonly message: string }
   /** The worker stopped for good (the build failed, a step threw): nothing more comes from it. */
   | { readonly type: 'error'; readonly fatal: true; readonly message: string; readonly stack: string }
   /**

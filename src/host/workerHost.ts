@@ -12,6 +12,7 @@ import { musclesFor } from '../model/muscle/choice.ts';
 import { MuscleSet } from '../model/muscle/muscleSet.ts';
 import { ragdollColliders } from '../model/ragdoll/colliders.ts';
 import type { AnyModel, Model } from '../model/schema.ts';
+import { SimulationDiverged } from '../sim/modelSimulation.ts';
 import type { Simulation, SimulationOptions } from '../sim/simulation.ts';
 import { StepClock } from './clock.ts';
 import { checkMessage, type Known, Rejection } from './messageCheck.ts';
@@ -711,8 +712,7 @@ export class SimHost {
       }
       case 'step':
         this.setPaused(true);
-        model.sim.step(message.count);
-        this.dirty = true;
+        this.stepModel(model, message.count);
         this.flush();
         return true;
       case 'openModel':
@@ -835,11 +835,23 @@ export class SimHost {
     if (this.paused) return;
     const stopAt = this.modelStopAt;
     const n = stopAt === null ? due : Math.min(due, Math.max(0, stopAt - model.sim.steps));
-    if (n > 0) {
-      model.sim.step(n);
-      this.dirty = true;
-    }
+    if (n > 0) this.stepModel(model, n);
     if (stopAt !== null && model.sim.steps >= stopAt) this.setPaused(true);
+  }
+
+  /**
+   * n steps of the open model. One that diverges (SimulationDiverged) pauses it where it was and says why; the
+   * model stays open (closing it goes back to the ragdoll), and a step asked of it again says so again.
+   */
+  private stepModel(model: ModelRun, n: number): void {
+    try {
+      model.sim.step(n);
+    } catch (e) {
+      if (!(e instanceof SimulationDiverged)) throw e;
+      this.setPaused(true);
+      this.env.post({ type: 'diverged', message: e.message });
+    }
+    this.dirty = true;
   }
 
   private flushModel(model: ModelRun): void {

@@ -44,7 +44,7 @@ import {
 } from '../model/force/smoothSphereHalfSpace.ts';
 import { bodyVelocities } from '../model/kinematics/jacobian.ts';
 import { jointRatesInto, jointTransformInto } from '../model/kinematics/joint.ts';
-import { POSE_STRIDE, type Readout, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
+import { POSE_STRIDE, type Readout, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import * as m3 from '../model/math/mat3.ts';
 import { fromMat3Into, quatToMatrix } from '../model/math/quat.ts';
 import { IDENTITY_TRANSFORM, inverse, type Transform } from '../model/math/transform.ts';
@@ -97,6 +97,17 @@ export const MODEL_CONTACT_SUBSTEPS = 16;
 export const MODEL_CONTACT_SOLVER_ITERATIONS = 1;
 /** m: moving-anchor changes smaller than this are not sent to Rapier (as the ragdoll's knees). */
 const ANCHOR_TOLERANCE = 1e-6;
+/**
+ * rad/s: a body turning faster has diverged (no musculoskeletal motion comes near: a pitcher's shoulder turns at
+ * about 150 rad/s). Measured: Moco's 2D_gait from its file's default pose, its feet 0.9 m into the floor, turns
+ * its pelvis at 6300 rad/s after one step, and after the next the engine leaves every body at rest.
+ */
+export const DIVERGED_TURN_RATE = 1000;
+
+/** The simulation has left what its fixed step can follow (a body's state not finite, or turning beyond DIVERGED_TURN_RATE). */
+export class SimulationDiverged extends Error {
+  override name = 'SimulationDiverged';
+}
 
 export interface ModelSimulationOptions {
   /** Coordinates held at their initial values besides those the file locks (e.g. the root's). */
@@ -498,6 +509,33 @@ export class ModelSimulation {
     for (let i = 0; i < n; i++) this.stepOnce();
   }
 
+  /**
+   * Throws SimulationDiverged when a moving body's pose or angular velocity is not finite or it turns faster than
+   * DIVERGED_TURN_RATE (the state is left as it is: its readouts still read it), so a run stops with a reason
+   * rather than going on from a state the engine has given up on.
+   */
+  private checkDiverged(): void {
+    const { poses, velocities } = this.io;
+    const limit = DIVERGED_TURN_RATE * DIVERGED_TURN_RATE;
+    for (let b = 0; b < this.bodyNames.length; b++) {
+      const p = POSE_STRIDE * b;
+      const v = VELOCITY_STRIDE * b;
+      const wx = velocities[v + 3]!;
+      const wy = velocities[v + 4]!;
+      const wz = velocities[v + 5]!;
+      const w2 = wx * wx + wy * wy + wz * wz;
+      let finite = Number.isFinite(w2);
+      for (let k = 0; k < POSE_STRIDE; k++) finite = finite && Number.isFinite(poses[p + k]!);
+      if (finite && w2 <= limit) continue;
+      const at = `the simulation diverged at t = ${this.time.toFixed(3)} s: body ${this.bodyNames[b]}`;
+      throw new SimulationDiverged(
+        finite
+          ? `${at} turns at ${Math.sqrt(w2).toFixed(0)} rad/s (beyond ${DIVERGED_TURN_RATE}, which no body's motion reaches): the ${this.dt * 1000} ms fixed step cannot follow this model from this state`
+          : `${at} has a pose or velocity that is not a number`,
+      );
+    }
+  }
+
   private readState(): void {
     if (this.fresh) return;
     this.io.read();
@@ -562,6 +600,7 @@ export class ModelSimulation {
 
   private stepOnce(): void {
     this.readState();
+    this.checkDiverged();
     this.fillPathCoordinates();
     const io = this.io;
     const w = this.wrenches;

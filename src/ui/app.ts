@@ -457,6 +457,11 @@ export class App {
         this.pendingModel = null;
         this.loader.say(`The model was not opened (what ran runs on): ${message}`, 'error');
       },
+      diverged: (message) =>
+        this.loader.say(
+          `The model's simulation stopped, paused where it was (close the model to go back): ${message}`,
+          'error',
+        ),
       motionRefused: (message) =>
         this.timeline.setError(`The motion was not opened (the simulation runs on): ${message}`),
     });

@@ -47,6 +47,8 @@ export interface ClientEvents {
   model?(model: ModelInfo | null): void;
   /** An openModel was refused (a model the worker cannot read or simulate): its reason; what ran runs on. */
   modelRefused?(message: string): void;
+  /** The open model's simulation diverged: the worker paused it where it was; the reason (when, which body). */
+  diverged?(message: string): void;
 }
 
 /** Refusals kept while nobody listens yet (a page that sends junk in a loop would otherwise pile them up). */
@@ -148,6 +150,9 @@ export class SimClient {
         } else if (m.request === 'openModel' && this.events?.modelRefused) {
           this.events.modelRefused(m.message);
         } else this.refused(m.message);
+        return;
+      case 'diverged':
+        this.events?.diverged?.(m.message);
         return;
       case 'pushed':
         this.events?.pushed?.(m.push);

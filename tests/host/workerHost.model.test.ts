@@ -120,6 +120,40 @@ describe('the worker with a loaded model', () => {
     expect(h.host.openModelName).toBeNull();
   });
 
+  it('pauses a model whose simulation diverges, says when and which body, and keeps it open to close', async () => {
+    const h = harness();
+    await h.send({
+      type: 'init',
+      model,
+      run: { config, excitations: {}, stopAt: null },
+      paused: false,
+      speed: 1,
+    });
+    // An elbow motor of 1e6 N m at full control spins the arm (the humerus by its reaction) past any body's motion.
+    const spinner = MOTOR.replace(
+      '<optimal_force>20</optimal_force>',
+      '<optimal_force>1000000</optimal_force>',
+    );
+    await h.send({ ...open(spinner, 'spinner.osim'), controls: { elbow_motor: 1 } });
+    expect(h.host.openModelName).toBe('spinner.osim');
+    await h.run(3);
+    const diverged = h.of('diverged');
+    expect(diverged).toHaveLength(1);
+    expect(diverged[0]!.message).toMatch(
+      /^the simulation diverged at t = 0\.004 s: body r_humerus turns at \d+ rad\/s \(beyond 1000/,
+    );
+    const frame = h.of('frame').at(-1)!;
+    expect(frame).toMatchObject({ paused: true, step: 2 });
+    expect(h.of('error').filter((e) => e.fatal)).toHaveLength(0);
+    // A step asked of it again says so again; the page can still close it and the ragdoll runs on.
+    await h.send({ type: 'step', count: 1 });
+    expect(h.of('diverged')).toHaveLength(2);
+    await h.send({ type: 'closeModel' });
+    expect(h.of('model').at(-1)!.model).toBeNull();
+    await h.send({ type: 'step', count: 5 });
+    expect(h.of('frame').at(-1)).toMatchObject({ step: 5 });
+  });
+
   it("drives a model's CoordinateActuator by its control, kept over a restart; gait2392 has none", async () => {
     const h = harness();
     await h.send({

@@ -1,5 +1,5 @@
 // `run --model PATH`: any model file simulated body for body, every model coordinate a column.
-import { mkdtempSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -63,6 +63,37 @@ describe('sim CLI: run --model', () => {
     }
     const missing = await cli('run', '--model', '/nonexistent.osim');
     expect(missing.stderr).toMatch(/--model: cannot read '\/nonexistent.osim': ENOENT/);
+  });
+
+  it('stops a run that diverges with when and which body, in one line', async () => {
+    // arm26 with a 1e6 N m elbow motor at full control: the arm turns past any body's motion within two steps.
+    const arm26 = readFileSync(
+      fileURLToPath(new URL('../../../e2e/fixtures/arm26/arm26.osim', import.meta.url)),
+      'utf8',
+    );
+    const spinner = arm26.replace(
+      '<ForceSet name="forceset">\n\t\t\t<objects>',
+      '<ForceSet name="forceset">\n\t\t\t<objects>\n<CoordinateActuator name="elbow_motor"><coordinate>r_elbow_flex</coordinate><optimal_force>1000000</optimal_force></CoordinateActuator>',
+    );
+    expect(spinner).not.toBe(arm26);
+    const file = join(mkdtempSync(join(tmpdir(), 'musclepose-')), 'spinner.osim');
+    writeFileSync(file, spinner);
+    const r = await cli(
+      'run',
+      '--model',
+      file,
+      '--activations',
+      '{"elbow_motor": 1}',
+      '--duration',
+      '0.1',
+      '--sample-dt',
+      '0.1',
+    );
+    expect(r.code).toBe(1);
+    expect(r.stderr).toMatch(
+      /^error: the simulation diverged at t = 0\.004 s: body r_humerus turns at \d+ rad\/s/,
+    );
+    expect(r.stderr.trim().split('\n')).toHaveLength(1);
   });
 
   it('--pelvis free puts a floating root on the ground; a root that does not float is refused', async () => {
