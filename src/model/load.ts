@@ -121,6 +121,13 @@ function crossReferenceIssues(model: AnyModel): string[] {
     dependents.add(c.dependent);
     splineLengths(`${cp}.function`, c.function, at);
   });
+  uniqueNames('bodyConstraints', model.bodyConstraints ?? [], at);
+  (model.bodyConstraints ?? []).forEach((c, ci) => {
+    for (const k of ['body1', 'body2'] as const) {
+      if (!frames.has(c[k])) at(`bodyConstraints[${ci}] (${c.name}).${k}`, `unknown body "${c[k]}"`);
+    }
+    if (c.body1 === c.body2) at(`bodyConstraints[${ci}] (${c.name}).body2`, 'a body constrained to itself');
+  });
   uniqueNames('actuators', model.actuators ?? [], at);
   (model.actuators ?? []).forEach((a, ai) => {
     if (!coordinates.has(a.coordinate))

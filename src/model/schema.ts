@@ -189,6 +189,31 @@ export const CouplerSchema = v.object({
 });
 export type Coupler = v.InferOutput<typeof CouplerSchema>;
 
+/**
+ * A body constraint: OpenSim's PointConstraint (a point of body1 and one of body2 kept together, Simbody's
+ * Constraint::Ball; the points in the bodies' own frames, PointConstraint.cpp) or WeldConstraint (frame1 on
+ * body1 and frame2 on body2 kept one, Simbody's Constraint::Weld; WeldConstraint.cpp). Either may close a loop.
+ */
+export const BodyConstraintSchema = v.variant('kind', [
+  v.object({
+    kind: v.literal('point'),
+    name,
+    body1: name,
+    point1: Vec3Schema,
+    body2: name,
+    point2: Vec3Schema,
+  }),
+  v.object({
+    kind: v.literal('weld'),
+    name,
+    body1: name,
+    frame1: FrameSchema,
+    body2: name,
+    frame2: FrameSchema,
+  }),
+]);
+export type BodyConstraint = v.InferOutput<typeof BodyConstraintSchema>;
+
 /** OpenSim's CoordinateActuator: a generalized force optimalForce * control on its coordinate (N m or N). */
 export const CoordinateActuatorSchema = v.object({
   name,
@@ -631,6 +656,7 @@ export const AnyModelSchema = v.object({
   /** A model of CoordinateActuators alone has no muscle. */
   muscles: v.array(AnyMuscleSchema),
   constraints: v.optional(v.array(CouplerSchema)),
+  bodyConstraints: v.optional(v.array(BodyConstraintSchema)),
   actuators: v.optional(v.array(CoordinateActuatorSchema)),
   limitForces: v.optional(v.array(CoordinateLimitForceSchema)),
   contactGeometry: v.optional(v.array(ContactGeometrySchema)),
@@ -659,6 +685,7 @@ export function isThelenModel(m: AnyModel): m is Model {
     ) &&
     m.joints.every(isCustomJoint) &&
     !m.constraints?.length &&
+    !m.bodyConstraints?.length &&
     !m.actuators?.length &&
     !m.limitForces?.length &&
     !m.contactForces?.length &&

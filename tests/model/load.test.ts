@@ -1,6 +1,6 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { ModelError, parseModel } from '../../src/model/load.ts';
+import { ModelError, parseAnyModel, parseModel } from '../../src/model/load.ts';
 import { MuscleGroups } from '../../src/model/schema.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
@@ -182,6 +182,20 @@ describe('parseModel on bad input', () => {
     expect(rejects(bad).message).toMatch(
       new RegExp(`muscles\\[${sarAt}\\] \\(sar_r\\)\\.tendonSlackLength: `),
     );
+  });
+
+  it("names a body constraint's unknown body", () => {
+    const bad = copy();
+    bad.bodyConstraints = [
+      { kind: 'point', name: 'toe', body1: 'toes_x', point1: [0, 0, 0], body2: 'ground', point2: [0, 0, 0] },
+    ];
+    let message = '';
+    try {
+      parseAnyModel(bad);
+    } catch (e) {
+      message = (e as Error).message;
+    }
+    expect(message).toContain('bodyConstraints[0] (toe).body1: unknown body "toes_x"');
   });
 
   it('names a path point on an unknown body', () => {

@@ -147,6 +147,13 @@ const SUPPORTED =
   'of three coordinates (planar), six axes of six coordinates at the root (free)';
 
 export function describeMultibody(model: AnyModel, options: DescriptionOptions = {}): MultibodyDescription {
+  const loop = model.bodyConstraints?.[0];
+  if (loop !== undefined) {
+    throw new Error(
+      `${loop.kind === 'point' ? 'PointConstraint' : 'WeldConstraint'} '${loop.name}' (${loop.body1} to ${loop.body2}) ` +
+        'is not simulated',
+    );
+  }
   const tree = kinematicTree(model);
   const nc = tree.coordinates.length;
   const held = new Uint8Array(nc);

@@ -1,22 +1,79 @@
-// The ConstraintSet: CoordinateCouplerConstraints (a dependent coordinate as a function of one independent one).
-// Any other enforced constraint changes the motion and is refused; one with isEnforced false is read past.
-import type { Coupler } from '../schema.ts';
+// The ConstraintSet: CoordinateCouplerConstraints (a dependent coordinate as a function of one independent one),
+// PointConstraints and WeldConstraints (body constraints). Any other enforced constraint changes the motion and
+// is refused; one with isEnforced false is read past. Older documents' body_1 / location_body_1 ... are brought
+// to 4.6's sockets and frames first (upgrade.ts).
+import type { BodyConstraint, Coupler } from '../schema.ts';
+import type { FrameOf } from './forces.ts';
 import { readFunctionIn } from './functions.ts';
-import { bool, child, lastSegment, nameOf, number, OsimError, optChild, type XmlNode } from './xml.ts';
+import { bool, child, lastSegment, nameOf, number, OsimError, optChild, vec3, type XmlNode } from './xml.ts';
 
-export function readConstraints(set: XmlNode | undefined): Coupler[] {
-  const out: Coupler[] = [];
+export interface Constraints {
+  readonly couplers: Coupler[];
+  readonly bodyConstraints: BodyConstraint[];
+}
+
+export function readConstraints(set: XmlNode | undefined, frameOf: FrameOf): Constraints {
+  const couplers: Coupler[] = [];
+  const bodyConstraints: BodyConstraint[] = [];
   for (const c of optChild(set ?? emptyNode, 'objects')?.children ?? []) {
     // OpenSim 4's isEnforced (OpenSim 3's isDisabled is its negation).
     const enforced = optChild(c, 'isEnforced')
       ? bool(c, 'isEnforced')
       : !(optChild(c, 'isDisabled') && bool(c, 'isDisabled'));
     if (!enforced) continue;
-    if (c.tag !== 'CoordinateCouplerConstraint')
-      throw new OsimError(`${c.where}: ${c.tag} '${c.attrs.name ?? ''}' is not supported`);
-    out.push(readCoupler(c));
+    if (c.tag === 'CoordinateCouplerConstraint') couplers.push(readCoupler(c));
+    else if (c.tag === 'PointConstraint') bodyConstraints.push(readPoint(c, frameOf));
+    else if (c.tag === 'WeldConstraint') bodyConstraints.push(readWeld(c, frameOf));
+    else throw new OsimError(`${c.where}: ${c.tag} '${c.attrs.name ?? ''}' is not supported`);
   }
-  return out;
+  return { couplers, bodyConstraints };
+}
+
+/** An unnamed constraint's name: its class in lower case, as OpenSim 4.6 names it (measured: "pointconstraint"). */
+function constraintName(c: XmlNode): string {
+  return c.attrs.name ? c.attrs.name : c.tag.toLowerCase();
+}
+
+function socketOf(c: XmlNode, socket: string, frameOf: FrameOf): ReturnType<FrameOf> {
+  if (!optChild(c, socket) || child(c, socket).text.trim() === '')
+    throw new OsimError(`${c.where}: ${c.tag} '${constraintName(c)}': missing <${socket}>`);
+  return frameOf(c, socket);
+}
+
+/**
+ * PointConstraint: socket_body_1 / socket_body_2 and location_body_1 / location_body_2 (default the origins).
+ * Simbody's Ball takes the points in the sockets' mobilized bodies (PointConstraint::extendAddToSystem), so on a
+ * socket naming an offset frame the location stays in its body's frame, as OpenSim 4.6 reads it.
+ */
+function readPoint(c: XmlNode, frameOf: FrameOf): BodyConstraint {
+  const at = (n: string): [number, number, number] =>
+    optChild(c, `location_body_${n}`) ? vec3(c, `location_body_${n}`) : [0, 0, 0];
+  return {
+    kind: 'point',
+    name: constraintName(c),
+    body1: socketOf(c, 'socket_body_1', frameOf).body,
+    point1: at('1'),
+    body2: socketOf(c, 'socket_body_2', frameOf).body,
+    point2: at('2'),
+  };
+}
+
+/**
+ * WeldConstraint (a TwoFrameLinker): socket_frame1 / socket_frame2, a body, the ground or a PhysicalOffsetFrame of
+ * the constraint's <frames> or of the model; Simbody's Weld takes each frame in its base body
+ * (findTransformInBaseFrame).
+ */
+function readWeld(c: XmlNode, frameOf: FrameOf): BodyConstraint {
+  const one = socketOf(c, 'socket_frame1', frameOf);
+  const two = socketOf(c, 'socket_frame2', frameOf);
+  return {
+    kind: 'weld',
+    name: constraintName(c),
+    body1: one.body,
+    frame1: one.frame,
+    body2: two.body,
+    frame2: two.frame,
+  };
 }
 
 const emptyNode: XmlNode = { tag: '', attrs: {}, children: [], text: '', where: '' };

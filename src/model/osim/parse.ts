@@ -77,7 +77,10 @@ export function parseOsim(xml: string, sourceFile: string): AnyModel {
     socketFrame(n, socket, frames),
   );
   const ground = optChild(model, 'Ground');
-  const constraints = readConstraints(optChild(model, 'ConstraintSet'));
+  const { couplers: constraints, bodyConstraints } = readConstraints(
+    optChild(model, 'ConstraintSet'),
+    (n, socket) => socketFrame(n, socket, frames),
+  );
   const wrapObjects = [
     ...(ground ? readWrapObjects(ground, 'ground') : []),
     ...bodySet.children.flatMap((b) => readWrapObjects(b, nameOf(b))),
@@ -95,6 +98,7 @@ export function parseOsim(xml: string, sourceFile: string): AnyModel {
     coordinates: jointSet.children.flatMap(readCoordinates),
     muscles: forces.muscles,
     ...(constraints.length > 0 ? { constraints } : {}),
+    ...(bodyConstraints.length > 0 ? { bodyConstraints } : {}),
     ...(forces.actuators.length > 0 ? { actuators: forces.actuators } : {}),
     ...(forces.limitForces.length > 0 ? { limitForces: forces.limitForces } : {}),
     ...(forces.contactForces.length > 0 || forces.smoothContacts.length > 0

@@ -1,6 +1,16 @@
 import { describe, expect, it } from 'vitest';
 import { readConstraints } from '../../../src/model/osim/constraints.ts';
-import { OsimError, readXml } from '../../../src/model/osim/xml.ts';
+import { lastSegment, OsimError, readXml, type XmlNode } from '../../../src/model/osim/xml.ts';
+
+// Sockets as parse.ts resolves them: a frame named "*_offset" stands 1 m along x on its body.
+const frameOf = (n: XmlNode, socket: string) => {
+  const target = lastSegment(n.children.find((c) => c.tag === socket)!.text);
+  return target.endsWith('_offset')
+    ? { body: target.slice(0, -7), frame: { translation: [1, 0, 0], orientation: [0, 0, 0.5] } }
+    : { body: target, frame: { translation: [0, 0, 0], orientation: [0, 0, 0] } };
+};
+const read = (set: XmlNode | undefined) => readConstraints(set, frameOf as never);
+const couplers = (set: XmlNode | undefined) => read(set).couplers;
 
 const set = (objects: string) =>
   readXml(`<ConstraintSet name="constraintset"><objects>${objects}</objects></ConstraintSet>`);
@@ -17,7 +27,7 @@ const COUPLER = `<CoordinateCouplerConstraint name="knee_beta">
 
 describe('readConstraints', () => {
   it('reads a CoordinateCouplerConstraint with its function and scale factor (1 when absent)', () => {
-    expect(readConstraints(set(COUPLER))).toEqual([
+    expect(couplers(set(COUPLER))).toEqual([
       {
         name: 'knee_beta',
         independent: 'knee_angle_r',
@@ -26,25 +36,53 @@ describe('readConstraints', () => {
         scaleFactor: 1.5,
       },
     ]);
-    expect(
-      readConstraints(set(COUPLER.replace('<scale_factor>1.5</scale_factor>', '')))[0]!.scaleFactor,
-    ).toBe(1);
-    expect(readConstraints(undefined)).toEqual([]);
+    expect(couplers(set(COUPLER.replace('<scale_factor>1.5</scale_factor>', '')))[0]!.scaleFactor).toBe(1);
+    expect(read(undefined)).toEqual({ couplers: [], bodyConstraints: [] });
   });
 
   it('reads past constraints that are not enforced, and refuses other enforced ones by name', () => {
-    expect(readConstraints(set(COUPLER.replace('<isEnforced>true', '<isEnforced>false')))).toEqual([]);
+    expect(couplers(set(COUPLER.replace('<isEnforced>true', '<isEnforced>false')))).toEqual([]);
     expect(
-      readConstraints(set('<WeldConstraint name="w"><isEnforced>false</isEnforced></WeldConstraint>')),
+      read(set('<WeldConstraint name="w"><isEnforced>false</isEnforced></WeldConstraint>')).bodyConstraints,
     ).toEqual([]);
     expect(() =>
-      readConstraints(set('<WeldConstraint name="w"><isEnforced>true</isEnforced></WeldConstraint>')),
-    ).toThrow("WeldConstraint 'w' is not supported");
-    expect(() => readConstraints(set('<PointConstraint name="p"/>'))).toThrow(OsimError);
+      read(set('<PointOnLineConstraint name="l"><isEnforced>true</isEnforced></PointOnLineConstraint>')),
+    ).toThrow("PointOnLineConstraint 'l' is not supported");
+    expect(() => read(set('<PointConstraint name="p"/>'))).toThrow(
+      "PointConstraint 'p': missing <socket_body_1>",
+    );
+    expect(() =>
+      read(set('<WeldConstraint><socket_frame1>/ground</socket_frame1></WeldConstraint>')),
+    ).toThrow("WeldConstraint 'weldconstraint': missing <socket_frame2>");
+  });
+
+  it('reads a PointConstraint in its bodies (an offset socket keeps the point in the body) and a WeldConstraint on its frames', () => {
+    const point = `<PointConstraint name="toe"><socket_body_1>/bodyset/toes</socket_body_1>
+      <socket_body_2>ground_offset</socket_body_2><location_body_2>0.1 0 0.2</location_body_2></PointConstraint>`;
+    const weld = `<WeldConstraint><socket_frame1>/bodyset/foot</socket_frame1>
+      <socket_frame2>tibia_offset</socket_frame2></WeldConstraint>`;
+    expect(read(set(point + weld)).bodyConstraints).toEqual([
+      {
+        kind: 'point',
+        name: 'toe',
+        body1: 'toes',
+        point1: [0, 0, 0],
+        body2: 'ground',
+        point2: [0.1, 0, 0.2],
+      },
+      {
+        kind: 'weld',
+        name: 'weldconstraint',
+        body1: 'foot',
+        frame1: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+        body2: 'tibia',
+        frame2: { translation: [1, 0, 0], orientation: [0, 0, 0.5] },
+      },
+    ]);
   });
 
   it('refuses a coupler of several independent coordinates', () => {
     const two = COUPLER.replace('>knee_angle_r<', '>knee_angle_r hip_flexion_r<');
-    expect(() => readConstraints(set(two))).toThrow('of 2 independent coordinates is not supported');
+    expect(() => read(set(two))).toThrow('of 2 independent coordinates is not supported');
   });
 });

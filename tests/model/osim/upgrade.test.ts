@@ -177,6 +177,39 @@ describe('upgradeOsim on small documents', () => {
     ).toThrow('Version "x" is not a version number');
   });
 
+  it("brings an old PointConstraint's bodies and a WeldConstraint's located bodies to sockets and frames", () => {
+    const bodies = `${GROUND}${BODY('a', PIN('j', 'ground'))}${BODY('b', PIN('k', 'a'))}`;
+    const constraints = `<ConstraintSet><objects>
+      <PointConstraint name="p"><isDisabled>false</isDisabled><body_1>ground</body_1>
+        <location_body_1>-0.06365 0.88207 0</location_body_1><body_2>b</body_2></PointConstraint>
+      <WeldConstraint><body_1> b </body_1><body_2>a</body_2><location_body_1>0 0 0</location_body_1>
+        <orientation_body_1>0 0 0</orientation_body_1><location_body_2>0 -0.4832031 0</location_body_2>
+        <orientation_body_2>0.1 0 0</orientation_body_2></WeldConstraint>
+      <PointConstraint name="off"><isDisabled>true</isDisabled></PointConstraint></objects></ConstraintSet>`;
+    const model = parseOsim(
+      doc(30000, `<BodySet><objects>${bodies}</objects></BodySet>${constraints}`),
+      'm.osim',
+    );
+    expect(model.bodyConstraints).toEqual([
+      {
+        kind: 'point',
+        name: 'p',
+        body1: 'ground',
+        point1: [-0.06365, 0.88207, 0],
+        body2: 'b',
+        point2: [0, 0, 0],
+      },
+      {
+        kind: 'weld',
+        name: 'weldconstraint',
+        body1: 'b',
+        frame1: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+        body2: 'a',
+        frame2: { translation: [0, -0.483203, 0], orientation: [0.1, 0, 0] },
+      },
+    ]);
+  });
+
   it('leaves a 4.6 document as it is', () => {
     const xml = legacy('arm26.opensim46.osim');
     expect(upgradeOsim(readXml(xml))).toEqual(readXml(xml));
