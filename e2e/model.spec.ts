@@ -175,6 +175,38 @@ test('model=<url> opens a model by URL with its meshes beside it; a URL that fai
   await expect(page).toHaveURL(/#a=TRIlat:1,BIClong:1,BICshort:1&/);
 });
 
+test('a model whose simulation diverges is paused with when and which body; the page runs on and closes it', async ({
+  page,
+}) => {
+  // arm26 with a 1e6 N m elbow motor at full control: the arm turns past any body's motion within two steps.
+  const motor =
+    '<ForceSet name="forceset">\n\t\t\t<objects>\n<CoordinateActuator name="elbow_motor"><coordinate>r_elbow_flex</coordinate><optimal_force>1000000</optimal_force><min_control>-1</min_control><max_control>1</max_control></CoordinateActuator>';
+  const text = readFileSync(ARM26, 'utf8').replace('<ForceSet name="forceset">\n\t\t\t<objects>', motor);
+  expect(text).toContain('elbow_motor');
+  await page.route('**/models/spinner.osim', (route) =>
+    route.fulfill({ body: text, contentType: 'text/xml' }),
+  );
+  await page.route(/\/models\/.*\.vtp$/, (route) => route.fulfill({ status: 404 }));
+  await open(page, '#model=models%2Fspinner.osim&u=elbow_motor:1');
+  const status = page.getByTestId('model-status');
+  await expect(status).toHaveAttribute('data-state', 'error');
+  await expect(status).toContainText(
+    "The model's simulation stopped, paused where it was (close the model to go back): the simulation diverged at t = 0.004 s: body r_humerus turns at",
+  );
+  await expect(page.locator('body')).toHaveAttribute('data-model', 'spinner.osim');
+  await expect(page.getByTestId('failure')).toBeHidden();
+  await page
+    .locator('[data-testid="model-panel"] .lil-controller')
+    .filter({ hasText: 'Back to gait2392' })
+    .locator('button')
+    .click();
+  await expect(page.getByTestId('model-panel')).toHaveCount(0);
+  await expect(page.locator('[data-coordinate="knee_angle_r"]')).toBeVisible();
+  // The pause the divergence made holds for the ragdoll too, until Play.
+  await page.getByText('Play', { exact: true }).click();
+  await framesComing(page);
+});
+
 test("a model's CoordinateActuator control in the link drives it from the start, on its slider", async ({
   page,
 }) => {
