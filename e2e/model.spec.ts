@@ -1,6 +1,7 @@
 // Any OpenSim model in the browser: arm26 and three of its meshes picked with the model file button runs on
 // the page (its own panel, readouts and bodies), its biceps flex its elbow; a broken file dropped on the page
-// gets the reader's message and arm26 runs on; a link's model= opens it by URL, a URL that fails is said; back
+// gets the reader's message and arm26 runs on; a model whose simulation diverges is paused with its reason; a
+// link's model= opens it by URL, a URL that fails is said; back
 // to gait2392; a link's excitations drive its model; gait2354 by link with pelvis=free lands on the ground and its
 // Root fixed goes into the link; a model link with steps=N pauses at N with every readout the CLI's double
 // (arm26 held, gait2354 on the ground); on a phone the model file row is inset and 44 px tall.
