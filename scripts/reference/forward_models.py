@@ -126,6 +126,13 @@ CASES = [
      "locked": ["pelvis_tilt", "pelvis_tx", "pelvis_ty", "hip_flexion_r", "knee_angle_r"],
      "excitations": {m: 0.3 for m in ("bifemlh_r", "bifemsh_r", "glut_max2_r", "psoas_r", "rect_fem_r",
                                         "vas_int_r", "med_gas_r", "soleus_r", "tib_ant_r")}},
+    # The same leg with only its knee free, every muscle at 0.05: the knee hyperextends past its range's bound at
+    # 10 deg (clamped in the file, which OpenSim's forward dynamics does not hold) to 14 deg, where the
+    # ConditionalPathPoints read the knee where it is.
+    {"name": "leg6_knee_past_range", "core": LEG6, "model": "leg6dof9musc.osim",
+     "locked": ["pelvis_tilt", "pelvis_tx", "pelvis_ty", "hip_flexion_r", "ankle_angle_r"],
+     "excitations": {m: 0.05 for m in ("bifemlh_r", "bifemsh_r", "glut_max2_r", "psoas_r", "rect_fem_r",
+                                         "vas_int_r", "med_gas_r", "soleus_r", "tib_ant_r")}},
 ]
 
 

@@ -316,13 +316,16 @@ export class ModelSimulation {
     this.geometry = new MuscleGeometry(model as Model, mounted, { warmStart: options.warmStart ?? true });
     const nc = tree.coordinates.length;
     this.pathQ = new Float64Array(nc);
-    // The paths see a clamped coordinate within its range (Rapier's limits let it pass by a hair; a
-    // conditional point whose range ends there would flicker: simulation.ts fillModelCoordinates).
+    // Where the clamped ranges are held, the paths see a clamped coordinate within its range (Rapier's limits let
+    // it pass by a hair; a conditional point whose range ends there would flicker: simulation.ts
+    // fillModelCoordinates). Where they are not (limitClamped false, as OpenSim's forward dynamics), the paths see
+    // the coordinate where it is, as OpenSim's ConditionalPathPoints do (a MovingPathPoint clamps its own: point.ts).
+    const held = options.limitClamped ?? true;
     this.clampLo = Float64Array.from(model.coordinates, (c) =>
-      c.clamped ? c.range[0] : Number.NEGATIVE_INFINITY,
+      held && c.clamped ? c.range[0] : Number.NEGATIVE_INFINITY,
     );
     this.clampHi = Float64Array.from(model.coordinates, (c) =>
-      c.clamped ? c.range[1] : Number.POSITIVE_INFINITY,
+      held && c.clamped ? c.range[1] : Number.POSITIVE_INFINITY,
     );
     this.wrenches = new Float64Array(WRENCH_STRIDE * description.bodies.length);
     this.generalizedForces = new Float64Array(nc);

@@ -76,6 +76,10 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boo
   // -77 deg. Its toes' principal moments 0, 0, 9.0e-4 kg m^2 had locked the foot in the engine (it stayed at
   // -0.9 deg, 76 off: engineInertia.ts): ankle 0.48 deg.
   leg6_ankle_cocontraction: { deg: 0.55, mm: 0 },
+  // The same leg, only its knee free, every muscle at 0.05: the knee past its clamped range (as OpenSim's forward
+  // dynamics lets it) to 14 deg, where the ConditionalPathPoints read it where it is: worst 0.019 deg (3.3 while
+  // the paths saw it clamped to its range).
+  leg6_knee_past_range: { deg: 0.025, mm: 0, unclamped: true },
 };
 const DEG = 180 / Math.PI;
 
