@@ -21,7 +21,8 @@
 // - the force F = f n + f_f v_t / |v_t| acts on surface 2's body at the point and -F on surface 1's.
 // Wrenches are a body's force and torque about its frame's origin, in ground (WRENCH_STRIDE), as OpenSim's
 // HuntCrossleyForce reports them (getRecordValues).
-import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../kinematics/layout.ts';
+import { addForceAt, pointVelocityInto } from '../kinematics/bodyPoint.ts';
+import { POSE_STRIDE } from '../kinematics/layout.ts';
 import { exp, log } from '../math/libm.ts';
 import * as m3 from '../math/mat3.ts';
 import { quatToMatrix } from '../math/quat.ts';
@@ -122,7 +123,7 @@ export class ContactForces {
   private readonly starts: Float64Array;
   private readonly ends: Float64Array;
   private readonly rotation = new Float64Array(9);
-  /** One body's velocity at the contact point (velocityAt's out). */
+  /** One body's velocity at the contact point (pointVelocityInto's out). */
   private readonly pointVelocity = new Float64Array(3);
   /** Contacts of the set being computed: per contact surface 1, surface 2, point (3), normal (3), radius, depth. */
   private readonly contacts: Float64Array;
@@ -334,13 +335,13 @@ export class ContactForces {
     let uz = 0;
     const u = this.pointVelocity;
     if (p1.body >= 0) {
-      velocityAt(poses, velocities, p1.body, lx, ly, lz, u);
+      pointVelocityInto(poses, velocities, p1.body, lx, ly, lz, u, 0);
       ux += u[0]!;
       uy += u[1]!;
       uz += u[2]!;
     }
     if (p2.body >= 0) {
-      velocityAt(poses, velocities, p2.body, lx, ly, lz, u);
+      pointVelocityInto(poses, velocities, p2.body, lx, ly, lz, u, 0);
       ux -= u[0]!;
       uy -= u[1]!;
       uz -= u[2]!;
@@ -365,8 +366,8 @@ export class ContactForces {
       fy += (ff * ty) / slip;
       fz += (ff * tz) / slip;
     }
-    if (p1.host >= 0) addForceAt(wrenches, poses, p1.host, lx, ly, lz, -fx, -fy, -fz);
-    if (p2.host >= 0) addForceAt(wrenches, poses, p2.host, lx, ly, lz, fx, fy, fz);
+    addForceAt(wrenches, poses, p1.host, lx, ly, lz, -fx, -fy, -fz);
+    addForceAt(wrenches, poses, p2.host, lx, ly, lz, fx, fy, fz);
     return true;
   }
 }
@@ -375,54 +376,6 @@ export class ContactForces {
 const CONTACT_SIZE = 10;
 
 /** Simbody's combined friction coefficient: 2 a b / (a + b), 0 when both are 0. */
-/** Body b's velocity (ground) at the point (px, py, pz) into out: v + w x (p - origin). */
-function velocityAt(
-  poses: Float64Array,
-  velocities: Float64Array,
-  b: number,
-  px: number,
-  py: number,
-  pz: number,
-  out: Float64Array,
-): void {
-  const v = VELOCITY_STRIDE * b;
-  const p = POSE_STRIDE * b;
-  const rx = px - poses[p]!;
-  const ry = py - poses[p + 1]!;
-  const rz = pz - poses[p + 2]!;
-  const wx = velocities[v + 3]!;
-  const wy = velocities[v + 4]!;
-  const wz = velocities[v + 5]!;
-  out[0] = velocities[v]! + (wy * rz - wz * ry);
-  out[1] = velocities[v + 1]! + (wz * rx - wx * rz);
-  out[2] = velocities[v + 2]! + (wx * ry - wy * rx);
-}
-
 function harmonic(a: number, b: number): number {
   return a !== 0 || b !== 0 ? (2 * a * b) / (a + b) : 0;
-}
-
-/** A force at a point (ground) on body b: into its wrench, the torque about its origin. */
-function addForceAt(
-  w: Float64Array,
-  poses: Float64Array,
-  b: number,
-  px: number,
-  py: number,
-  pz: number,
-  fx: number,
-  fy: number,
-  fz: number,
-): void {
-  const p = POSE_STRIDE * b;
-  const rx = px - poses[p]!;
-  const ry = py - poses[p + 1]!;
-  const rz = pz - poses[p + 2]!;
-  const o = WRENCH_STRIDE * b;
-  w[o] = w[o]! + fx;
-  w[o + 1] = w[o + 1]! + fy;
-  w[o + 2] = w[o + 2]! + fz;
-  w[o + 3] = w[o + 3]! + (ry * fz - rz * fy);
-  w[o + 4] = w[o + 4]! + (rz * fx - rx * fz);
-  w[o + 5] = w[o + 5]! + (rx * fy - ry * fx);
 }

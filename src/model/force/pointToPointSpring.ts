@@ -3,7 +3,8 @@
 // stations s1 = R_GB1 point1, s2 = R_GB2 point2 in ground and r = (o2 + s2) - (o1 + s1), d = |r|,
 //   f1 = k (d - restLength) / d * r      on body 1 at its station, -f1 on body 2 at its own,
 // as force and torque about each body's origin (s x f). Like Simbody's, it has no direction at d = 0 (NaN there).
-import { POSE_STRIDE, WRENCH_STRIDE } from '../kinematics/layout.ts';
+import { addForceWithArm } from '../kinematics/bodyPoint.ts';
+import { POSE_STRIDE } from '../kinematics/layout.ts';
 import { rotateInto } from '../math/quat.ts';
 import type { PointToPointSpring } from '../schema.ts';
 
@@ -76,31 +77,8 @@ export function addSpringWrenches(s: SpringOnBodies, poses: Float64Array, wrench
   const fx = c * rx;
   const fy = c * ry;
   const fz = c * rz;
-  addAt(wrenches, s.body1, st, 0, fx, fy, fz, 1);
-  addAt(wrenches, s.body2, st, 3, fx, fy, fz, -1);
+  // Body 2 takes -f at its station (negation is exact, so -(s x f) = s x -f).
+  addForceWithArm(wrenches, s.body1, st[0]!, st[1]!, st[2]!, fx, fy, fz);
+  addForceWithArm(wrenches, s.body2, st[3]!, st[4]!, st[5]!, -fx, -fy, -fz);
   return tension;
-}
-
-/** sign * (f, s x f) onto body b's wrench (s at st[o..o+2]); nothing for the ground. */
-function addAt(
-  w: Float64Array,
-  b: number,
-  st: Float64Array,
-  o: number,
-  fx: number,
-  fy: number,
-  fz: number,
-  sign: number,
-): void {
-  if (b < 0) return;
-  const sx = st[o]!;
-  const sy = st[o + 1]!;
-  const sz = st[o + 2]!;
-  const k = WRENCH_STRIDE * b;
-  w[k] = w[k]! + sign * fx;
-  w[k + 1] = w[k + 1]! + sign * fy;
-  w[k + 2] = w[k + 2]! + sign * fz;
-  w[k + 3] = w[k + 3]! + sign * (sy * fz - sz * fy);
-  w[k + 4] = w[k + 4]! + sign * (sz * fx - sx * fz);
-  w[k + 5] = w[k + 5]! + sign * (sx * fy - sy * fx);
 }

@@ -11,7 +11,8 @@
 // - F = f n + f_f v_t / v_s acts on the half-space's body at P and -F on the sphere's.
 // Unlike the HuntCrossleyForce it acts at every distance (the smoothing's tails). std::pow and std::tanh are taken
 // as exp and log of libm.
-import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../kinematics/layout.ts';
+import { addForceAt, pointVelocityInto } from '../kinematics/bodyPoint.ts';
+import { POSE_STRIDE } from '../kinematics/layout.ts';
 import { exp, log } from '../math/libm.ts';
 import * as m3 from '../math/mat3.ts';
 import { quatToMatrix } from '../math/quat.ts';
@@ -89,60 +90,6 @@ function origin(poses: Float64Array, body: number, k: number): number {
   return body < 0 ? 0 : poses[POSE_STRIDE * body + k]!;
 }
 
-/** The velocity (into out[o..o+2]) of the point at P (px, py, pz) moving with body b. */
-function pointVelocity(
-  poses: Float64Array,
-  velocities: Float64Array,
-  b: number,
-  px: number,
-  py: number,
-  pz: number,
-  out: Float64Array,
-  o: number,
-): void {
-  if (b < 0) {
-    out[o] = 0;
-    out[o + 1] = 0;
-    out[o + 2] = 0;
-    return;
-  }
-  const v = VELOCITY_STRIDE * b;
-  const rx = px - origin(poses, b, 0);
-  const ry = py - origin(poses, b, 1);
-  const rz = pz - origin(poses, b, 2);
-  const wx = velocities[v + 3]!;
-  const wy = velocities[v + 4]!;
-  const wz = velocities[v + 5]!;
-  out[o] = velocities[v]! + (wy * rz - wz * ry);
-  out[o + 1] = velocities[v + 1]! + (wz * rx - wx * rz);
-  out[o + 2] = velocities[v + 2]! + (wx * ry - wy * rx);
-}
-
-/** sign * F at P onto body b's wrench (torque about its origin); nothing for the ground. */
-function addAt(
-  wrenches: Float64Array,
-  poses: Float64Array,
-  b: number,
-  px: number,
-  py: number,
-  pz: number,
-  fx: number,
-  fy: number,
-  fz: number,
-): void {
-  if (b < 0) return;
-  const rx = px - origin(poses, b, 0);
-  const ry = py - origin(poses, b, 1);
-  const rz = pz - origin(poses, b, 2);
-  const k = WRENCH_STRIDE * b;
-  wrenches[k] = wrenches[k]! + fx;
-  wrenches[k + 1] = wrenches[k + 1]! + fy;
-  wrenches[k + 2] = wrenches[k + 2]! + fz;
-  wrenches[k + 3] = wrenches[k + 3]! + (ry * fz - rz * fy);
-  wrenches[k + 4] = wrenches[k + 4]! + (rz * fx - rx * fz);
-  wrenches[k + 5] = wrenches[k + 5]! + (rx * fy - ry * fx);
-}
-
 /**
  * Adds the contact's force to the bodies' wrenches (WRENCH_STRIDE: force, torque about the body's origin, in
  * ground) at the poses (POSE_STRIDE) and velocities (VELOCITY_STRIDE: the origin's, then the angular velocity, in
@@ -178,8 +125,8 @@ export function addSmoothContactWrenches(
   const px = cx + r * nx - 0.5 * d * nx;
   const py = cy + r * ny - 0.5 * d * ny;
   const pz = cz + r * nz - 0.5 * d * nz;
-  pointVelocity(poses, velocities, c.sphereBody, px, py, pz, w, 0);
-  pointVelocity(poses, velocities, c.planeBody, px, py, pz, w, 3);
+  pointVelocityInto(poses, velocities, c.sphereBody, px, py, pz, w, 0);
+  pointVelocityInto(poses, velocities, c.planeBody, px, py, pz, w, 3);
   const vx = w[0]! - w[3]!;
   const vy = w[1]! - w[4]!;
   const vz = w[2]! - w[5]!;
@@ -203,7 +150,7 @@ export function addSmoothContactWrenches(
   const Fx = f * nx + (ff * tx) / vslip;
   const Fy = f * ny + (ff * ty) / vslip;
   const Fz = f * nz + (ff * tz) / vslip;
-  addAt(wrenches, poses, c.sphereHost, px, py, pz, -Fx, -Fy, -Fz);
-  addAt(wrenches, poses, c.planeHost, px, py, pz, Fx, Fy, Fz);
+  addForceAt(wrenches, poses, c.sphereHost, px, py, pz, -Fx, -Fy, -Fz);
+  addForceAt(wrenches, poses, c.planeHost, px, py, pz, Fx, Fy, Fz);
   return f;
 }

@@ -1,7 +1,7 @@
 // The wrench accumulation (CompiledPaths.accumulateWrenches): the muscles' pulls summed into one force and
 // one torque per body, from the crossings only (a segment within one body pulls it equally and oppositely
 // along one line, so it adds nothing), after a full or a lean pass alike.
-import { WRENCH_STRIDE } from '../kinematics/layout.ts';
+import { addForceWithArm } from '../kinematics/bodyPoint.ts';
 import type { PathState } from './state.ts';
 
 /**
@@ -18,38 +18,27 @@ export function wrenchAccumulation(state: PathState): (tensions: Float64Array, o
       const t = tensions[crossMuscle[i]!]!;
       if (t === 0) continue;
       const o = 3 * i;
-      const a = crossA[i]!;
-      if (a >= 0) {
-        const fx = t * crossUnitA[o]!;
-        const fy = t * crossUnitA[o + 1]!;
-        const fz = t * crossUnitA[o + 2]!;
-        const f = WRENCH_STRIDE * a;
-        const rx = crossOffsetA[o]!;
-        const ry = crossOffsetA[o + 1]!;
-        const rz = crossOffsetA[o + 2]!;
-        out[f] = out[f]! + fx;
-        out[f + 1] = out[f + 1]! + fy;
-        out[f + 2] = out[f + 2]! + fz;
-        out[f + 3] = out[f + 3]! + (ry * fz - rz * fy);
-        out[f + 4] = out[f + 4]! + (rz * fx - rx * fz);
-        out[f + 5] = out[f + 5]! + (rx * fy - ry * fx);
-      }
-      const b = crossB[i]!;
-      if (b >= 0) {
-        const fx = t * crossUnitB[o]!;
-        const fy = t * crossUnitB[o + 1]!;
-        const fz = t * crossUnitB[o + 2]!;
-        const f = WRENCH_STRIDE * b;
-        const rx = crossOffsetB[o]!;
-        const ry = crossOffsetB[o + 1]!;
-        const rz = crossOffsetB[o + 2]!;
-        out[f] = out[f]! - fx;
-        out[f + 1] = out[f + 1]! - fy;
-        out[f + 2] = out[f + 2]! - fz;
-        out[f + 3] = out[f + 3]! - (ry * fz - rz * fy);
-        out[f + 4] = out[f + 4]! - (rz * fx - rx * fz);
-        out[f + 5] = out[f + 5]! - (rx * fy - ry * fx);
-      }
+      addForceWithArm(
+        out,
+        crossA[i]!,
+        crossOffsetA[o]!,
+        crossOffsetA[o + 1]!,
+        crossOffsetA[o + 2]!,
+        t * crossUnitA[o]!,
+        t * crossUnitA[o + 1]!,
+        t * crossUnitA[o + 2]!,
+      );
+      // B is pulled back along its unit: the negated force (negation is exact, so -(r x F) = r x -F).
+      addForceWithArm(
+        out,
+        crossB[i]!,
+        crossOffsetB[o]!,
+        crossOffsetB[o + 1]!,
+        crossOffsetB[o + 2]!,
+        -(t * crossUnitB[o]!),
+        -(t * crossUnitB[o + 1]!),
+        -(t * crossUnitB[o + 2]!),
+      );
     }
   };
 }
