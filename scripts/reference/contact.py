@@ -27,43 +27,23 @@ import random
 
 import opensim as osim
 
-from osim_common import FIXTURE_DIR, log, write_fixture, write_model
+from osim_common import (
+    FIXTURE_DIR,
+    bodies_at,
+    coordinates,
+    integrate_coordinates,
+    load_model,
+    log,
+    record_values,
+    set_state,
+    write_fixture,
+    write_model,
+)
 
 SEED = 20261218
 BALL = os.path.join(FIXTURE_DIR, "contact", "BouncingBall_HuntCrossley.osim")
 WALKER = os.path.join(FIXTURE_DIR, "contact", "dynamic_walker_example_model.osim")
 ACCURACY = 1e-9
-
-
-def load(path):
-    osim.Logger.setLevelString("error")
-    model = osim.Model(path)
-    state = model.initSystem()
-    return model, state
-
-
-def coordinates(model):
-    cs = model.getCoordinateSet()
-    return [cs.get(i) for i in range(cs.getSize())]
-
-
-def bodies_at(model, state):
-    """Every body's pose (origin, rotation row-major) and velocity (origin's, angular) in ground."""
-    out = {}
-    bs = model.getBodySet()
-    for i in range(bs.getSize()):
-        b = bs.get(i)
-        x = b.getTransformInGround(state)
-        r = x.R()
-        p = x.p()
-        v = b.getVelocityInGround(state)
-        out[b.getName()] = {
-            "p": [p.get(k) for k in range(3)],
-            "R": [r.get(a, c) for a in range(3) for c in range(3)],
-            "w": [v.get(0).get(k) for k in range(3)],
-            "v": [v.get(1).get(k) for k in range(3)],
-        }
-    return out
 
 
 def contact_records(model, state):
@@ -73,18 +53,12 @@ def contact_records(model, state):
         f = fs.get(i)
         if f.getConcreteClassName() != "HuntCrossleyForce":
             continue
-        labels = f.getRecordLabels()
-        values = f.getRecordValues(state)
-        out[f.getName()] = {labels.get(k): values.get(k) for k in range(labels.getSize())}
+        out[f.getName()] = record_values(f, state)
     return out
 
 
 def state_at(model, state, q, u):
-    for c in coordinates(model):
-        c.setValue(state, q[c.getName()], False)
-    for c in coordinates(model):
-        c.setSpeedValue(state, u[c.getName()])
-    model.realizeDynamics(state)
+    set_state(model, state, q, u)
     return {"q": q, "u": u, "bodies": bodies_at(model, state), "forces": contact_records(model, state)}
 
 
@@ -125,19 +99,9 @@ def forward(model, q, duration, u=None):
     if u is not None:
         for c in coordinates(model):
             c.setSpeedValue(state, u.get(c.getName(), 0.0))
-    model.assemble(state)
-    manager = osim.Manager(model)
-    manager.setIntegratorAccuracy(ACCURACY)
-    state.setTime(0.0)
-    manager.initialize(state)
-    names = [c.getName() for c in coordinates(model)]
-    rows = [[0.0] + [c.getValue(state) for c in coordinates(model)]]
-    steps = int(round(duration / 0.01))
-    for k in range(1, steps + 1):
-        state = manager.integrate(k * 0.01)
-        rows.append([state.getTime()] + [c.getValue(state) for c in coordinates(model)])
+    columns, rows, state = integrate_coordinates(model, state, duration, ACCURACY)
     speeds = {c.getName(): c.getSpeedValue(state) for c in coordinates(model)} if u is None else u
-    return {"initial": q, "speeds": speeds, "columns": ["time"] + names, "rows": rows}
+    return {"initial": q, "speeds": speeds, "columns": columns, "rows": rows}
 
 
 SPHERES = os.path.join("contact", "contact_spheres.osim")
@@ -211,8 +175,8 @@ def spheres_states(model, state, rng):
 
 def main():
     rng = random.Random(SEED)
-    ball, ball_state = load(BALL)
-    walker, walker_state = load(WALKER)
+    ball, ball_state = load_model(BALL)
+    walker, walker_state = load_model(WALKER)
     spheres, spheres_state = write_model(SPHERES, spheres_xml())
     forces = {"ball": ball_states(ball, ball_state), "walker": walker_states(walker, walker_state, rng),
               "spheres": spheres_states(spheres, spheres_state, rng)}

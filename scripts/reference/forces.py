@@ -30,7 +30,19 @@ import tempfile
 import opensim as osim
 
 from geometry_models import body, joint, path_point, path_wraps, wrap_object
-from osim_common import FIXTURE_DIR, frame, log, write_fixture, write_model
+from osim_common import (
+    FIXTURE_DIR,
+    bodies_at,
+    coordinates,
+    frame,
+    integrate_coordinates,
+    load_model,
+    log,
+    record_values,
+    set_state,
+    write_fixture,
+    write_model,
+)
 
 SEED = 20261219
 ACCURACY = 1e-9
@@ -114,35 +126,6 @@ def synthetic_xml():
 """
 
 
-def load(path):
-    osim.Logger.setLevelString("error")
-    model = osim.Model(path)
-    return model, model.initSystem()
-
-
-def coordinates(model):
-    cs = model.getCoordinateSet()
-    return [cs.get(i) for i in range(cs.getSize())]
-
-
-def bodies_at(model, state):
-    out = {}
-    bs = model.getBodySet()
-    for i in range(bs.getSize()):
-        b = bs.get(i)
-        x = b.getTransformInGround(state)
-        r = x.R()
-        p = x.p()
-        v = b.getVelocityInGround(state)
-        out[b.getName()] = {
-            "p": [p.get(k) for k in range(3)],
-            "R": [r.get(a, c) for a in range(3) for c in range(3)],
-            "w": [v.get(0).get(k) for k in range(3)],
-            "v": [v.get(1).get(k) for k in range(3)],
-        }
-    return out
-
-
 def force_values(model, state):
     out = {}
     fs = model.getForceSet()
@@ -150,9 +133,7 @@ def force_values(model, state):
         f = fs.get(i)
         kind = f.getConcreteClassName()
         if kind in ("PointToPointSpring", "BushingForce"):
-            labels = f.getRecordLabels()
-            values = f.getRecordValues(state)
-            out[f.getName()] = {labels.get(k): values.get(k) for k in range(labels.getSize())}
+            out[f.getName()] = record_values(f, state)
         elif kind in ("Ligament", "PathSpring"):
             g = osim.Ligament.safeDownCast(f) if kind == "Ligament" else osim.PathSpring.safeDownCast(f)
             path = g.getPath()
@@ -175,11 +156,7 @@ def states(model, state, rng, n, ranges, speed):
     for _ in range(n):
         q = {c.getName(): rng.uniform(*ranges.get(c.getName(), (-0.5, 0.5))) for c in coordinates(model)}
         u = {c.getName(): rng.uniform(-speed, speed) for c in coordinates(model)}
-        for c in coordinates(model):
-            c.setValue(state, q[c.getName()], False)
-        for c in coordinates(model):
-            c.setSpeedValue(state, u[c.getName()])
-        model.realizeDynamics(state)
+        set_state(model, state, q, u)
         rows.append({"q": q, "u": u, "bodies": bodies_at(model, state), "forces": force_values(model, state)})
     return rows
 
@@ -194,17 +171,8 @@ def forward(path, q, locked, duration):
     for c in coordinates(model):
         if c.getName() in q:
             c.setValue(state, q[c.getName()], False)
-    model.assemble(state)
-    manager = osim.Manager(model)
-    manager.setIntegratorAccuracy(ACCURACY)
-    state.setTime(0.0)
-    manager.initialize(state)
-    names = [c.getName() for c in coordinates(model)]
-    rows = [[0.0] + [c.getValue(state) for c in coordinates(model)]]
-    for k in range(1, int(round(duration / 0.01)) + 1):
-        state = manager.integrate(k * 0.01)
-        rows.append([state.getTime()] + [c.getValue(state) for c in coordinates(model)])
-    return {"initial": q, "locked": sorted(locked), "columns": ["time"] + names, "rows": rows}
+    columns, rows, _ = integrate_coordinates(model, state, duration, ACCURACY)
+    return {"initial": q, "locked": sorted(locked), "columns": columns, "rows": rows}
 
 
 TOY_ROOT = ["grd_block_xRotation", "grd_block_yRotation", "grd_block_zRotation",
@@ -231,7 +199,7 @@ def main():
     }
     out_states = {}
     for name, (ranges, speed, n) in models.items():
-        model, state = load(os.path.join(DIR, name))
+        model, state = load_model(os.path.join(DIR, name))
         out_states[name] = states(model, state, rng, n, ranges, speed)
         log(f"{name}: {n} states")
     runs = {

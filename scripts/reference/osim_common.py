@@ -173,3 +173,68 @@ def write_model(filename, xml):
     model = osim.Model(path)
     return model, model.initSystem()
 
+
+
+def coordinates(model):
+    """The model's coordinates in its CoordinateSet's order."""
+    cs = model.getCoordinateSet()
+    return [cs.get(i) for i in range(cs.getSize())]
+
+
+def bodies_at(model, state):
+    """Every body's pose (origin, rotation row-major) and velocity (origin's, angular) in ground."""
+    out = {}
+    bs = model.getBodySet()
+    for i in range(bs.getSize()):
+        b = bs.get(i)
+        x = b.getTransformInGround(state)
+        r = x.R()
+        p = x.p()
+        v = b.getVelocityInGround(state)
+        out[b.getName()] = {
+            "p": [p.get(k) for k in range(3)],
+            "R": [r.get(a, c) for a in range(3) for c in range(3)],
+            "w": [v.get(0).get(k) for k in range(3)],
+            "v": [v.get(1).get(k) for k in range(3)],
+        }
+    return out
+
+
+def record_values(force, state):
+    """A force's getRecordValues by its getRecordLabels."""
+    labels = force.getRecordLabels()
+    values = force.getRecordValues(state)
+    return {labels.get(k): values.get(k) for k in range(labels.getSize())}
+
+
+def set_state(model, state, q, u):
+    """Every coordinate's value (no assembly) and speed from q and u by name, then realized to dynamics."""
+    for c in coordinates(model):
+        c.setValue(state, q[c.getName()], False)
+    for c in coordinates(model):
+        c.setSpeedValue(state, u[c.getName()])
+    model.realizeDynamics(state)
+
+
+def integrate_coordinates(model, state, duration, accuracy):
+    """Assembles the state and integrates it with OpenSim's Manager (Runge-Kutta-Merson) at the accuracy from t = 0,
+    every coordinate every 0.01 s: the columns (time, then the coordinates), the rows and the final state."""
+    model.assemble(state)
+    manager = osim.Manager(model)
+    manager.setIntegratorAccuracy(accuracy)
+    state.setTime(0.0)
+    manager.initialize(state)
+    names = [c.getName() for c in coordinates(model)]
+    rows = [[0.0] + [c.getValue(state) for c in coordinates(model)]]
+    for k in range(1, int(round(duration / 0.01)) + 1):
+        state = manager.integrate(k * 0.01)
+        rows.append([state.getTime()] + [c.getValue(state) for c in coordinates(model)])
+    return ["time"] + names, rows, state
+
+
+def set_muscle_control(model, muscle, state, control):
+    """A muscle's one control (its excitation) into the model's controls, realized to velocity first."""
+    model.realizeVelocity(state)
+    controls = model.updControls(state)
+    muscle.setControls(osim.Vector(1, control), controls)
+    model.setControls(state, controls)

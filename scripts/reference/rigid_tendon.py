@@ -15,7 +15,7 @@ import random
 import sys
 
 import opensim as osim
-from osim_common import log, write_fixture
+from osim_common import log, set_muscle_control, write_fixture
 
 SEED = 2012
 MODEL = "Applications/CMC/tests/resources/block_hanging_RigidTendonMuscle.osim"
@@ -41,10 +41,7 @@ def main():
             c.setValue(s, rng.uniform(-0.5, -0.15), False)
             c.setSpeedValue(s, rng.uniform(-2.5, 2.5))
             control = rng.uniform(0.0, 1.0)
-            model.realizeVelocity(s)
-            controls = model.updControls(s)
-            m.setControls(osim.Vector(1, control), controls)
-            model.setControls(s, controls)
+            set_muscle_control(model, m, s, control)
             model.realizeDynamics(s)
             states.append({
                 "variant": variant,

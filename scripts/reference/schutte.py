@@ -24,7 +24,7 @@ import random
 import sys
 
 import opensim as osim
-from osim_common import log, write_fixture
+from osim_common import log, set_muscle_control, write_fixture
 
 SEED = 1993
 MODELS = {
@@ -69,10 +69,7 @@ class Sampler:
         s = self.state
         m.setActivation(s, activation)
         m.setStateVariableValue(s, "fiber_length", fiber)
-        self.model.realizeVelocity(s)
-        controls = self.model.updControls(s)
-        m.setControls(osim.Vector(1, excitation), controls)
-        self.model.setControls(s, controls)
+        set_muscle_control(self.model, m, s, excitation)
         # computeActuation runs in realizeDynamics (the forces), leaving the fiber velocity; the state
         # derivatives need realizeAcceleration, which BothLegs cannot reach (its mass matrix is singular at every
         # pose, its default included: it has no forward dynamics in OpenSim).

@@ -18,8 +18,8 @@ import random
 
 import opensim as osim
 
-from contact import bodies_at, coordinates, forward, load
-from osim_common import FIXTURE_DIR, log, write_fixture
+from contact import forward
+from osim_common import FIXTURE_DIR, bodies_at, coordinates, load_model, log, set_state, write_fixture
 
 SEED = 20261220
 BALL = os.path.join(FIXTURE_DIR, "contact", "BouncingBall_SmoothSphereHalfSpace.osim")
@@ -41,11 +41,7 @@ def records(model, state):
 
 
 def state_at(model, state, q, u):
-    for c in coordinates(model):
-        c.setValue(state, q[c.getName()], False)
-    for c in coordinates(model):
-        c.setSpeedValue(state, u[c.getName()])
-    model.realizeDynamics(state)
+    set_state(model, state, q, u)
     return {"q": q, "u": u, "bodies": bodies_at(model, state), "forces": records(model, state)}
 
 
@@ -78,8 +74,8 @@ def gait_states(model, state, rng):
 
 def main():
     rng = random.Random(SEED)
-    ball, ball_state = load(BALL)
-    gait, gait_state = load(GAIT)
+    ball, ball_state = load_model(BALL)
+    gait, gait_state = load_model(GAIT)
     forces = {"ball": ball_states(ball, ball_state, rng), "gait": gait_states(gait, gait_state, rng)}
     for key, rows in forces.items():
         acting = sum(1 for r in rows for v in r["forces"].values() if abs(v[1]) > 1.0)
