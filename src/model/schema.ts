@@ -314,6 +314,8 @@ export const CoordinateSchema = v.object({
   range: RangeSchema,
   clamped: v.boolean(),
   locked: v.boolean(),
+  /** is_free_to_satisfy_constraints: no goal when the model is assembled (absent: false). */
+  freeToSatisfyConstraints: v.optional(v.literal(true)),
 });
 export type Coordinate = v.InferOutput<typeof CoordinateSchema>;
 

@@ -1,6 +1,6 @@
 // Any model's bodies and joints (src/model/multibody/description.ts) as a Rapier world: one rigid body per model
 // body with its mass properties (principal moments of zero raised to a point mass's: engineInertia.ts; fixed bodies: Rapier fixed bodies; a coupler's follower a kinematic body, posed
-// by modelSimulation.ts), and one impulse joint per engine joint,
+// by modelSimulation.ts), one impulse joint per engine joint and one per body constraint (a loop's),
 // its two local frames those of the description (x the free axis; a screw joint is a revolute one whose frames
 // modelSimulation.ts moves every step), its limits the clamped range. Impulse joints
 // rather than Rapier's multibody (reduced-coordinate) joints: this build's multibody joint set can neither set
@@ -28,6 +28,8 @@ export interface MultibodyWorld {
   readonly bodies: readonly RAPIER.RigidBody[];
   /** One per description joint, in its order. */
   readonly joints: readonly RAPIER.ImpulseJoint[];
+  /** One per description loop (body constraint), in its order. */
+  readonly loops: readonly RAPIER.ImpulseJoint[];
   readonly step: () => void;
   /** A WASM vector this world owns, for raw calls. Valid until free(). */
   readonly scratch: RawVector;
@@ -71,9 +73,10 @@ export function buildMultibodyWorld(
   });
   for (const b of bodies) b.recomputeMassPropertiesFromColliders();
   // Ground, for joints whose parent is ground: a fixed body at the origin.
-  const ground = description.joints.some((j) => j.parent < 0)
-    ? world.createRigidBody(R.RigidBodyDesc.fixed())
-    : null;
+  const ground =
+    description.joints.some((j) => j.parent < 0) || description.loops.some((l) => l.body1 < 0 || l.body2 < 0)
+      ? world.createRigidBody(R.RigidBodyDesc.fixed())
+      : null;
   const raw = world.impulseJoints.raw;
   const joints = description.joints.map((j) => {
     const x = { x: 1, y: 0, z: 0 };
@@ -102,6 +105,17 @@ export function buildMultibodyWorld(
     }
     return joint;
   });
+  // The body constraints: one more impulse joint each (spherical for a point, fixed for a weld), closing loops.
+  const loops = description.loops.map((l) => {
+    const a1 = l.frame1.translation;
+    const a2 = l.frame2.translation;
+    const data =
+      l.kind === 'fixed'
+        ? R.JointData.fixed(a1, fromMat3(l.frame1.rotation), a2, fromMat3(l.frame2.rotation))
+        : R.JointData.spherical(a1, a2);
+    const on = (b: number) => (b < 0 ? ground! : bodies[b]!);
+    return world.createImpulseJoint(data, on(l.body1), on(l.body2), true);
+  });
   const g = R.VectorOps.intoRaw(world.gravity);
   const step = stepper(world, g);
   const scratch = R.VectorOps.intoRaw({ x: 0, y: 0, z: 0 });
@@ -110,7 +124,7 @@ export function buildMultibodyWorld(
     scratch.free();
     world.free();
   };
-  return { world, bodies, joints, step, scratch, free };
+  return { world, bodies, joints, loops, step, scratch, free };
 }
 
 /** A universal joint's locked axes: every translation, and the turn about z (normal to its two axes). */

@@ -52,6 +52,7 @@ import type { Vec3 } from '../math/vec3.ts';
 import { cross, normalize, scale, vec3 } from '../math/vec3.ts';
 import { combine, expressIn, fromModelBody, type MassProps } from '../ragdoll/massProps.ts';
 import type { AnyModel } from '../schema.ts';
+import { assemble, type CompiledLoop, compileLoops } from './loops.ts';
 
 export type MultibodyJointKind =
   | 'fixed'
@@ -112,12 +113,26 @@ export interface MultibodyJoint {
   readonly treeJoint: number;
 }
 
+/** A body constraint's engine joint (PointConstraint: spherical, WeldConstraint: fixed); it may close a loop. */
+export interface MultibodyLoop {
+  readonly name: string;
+  readonly kind: 'spherical' | 'fixed';
+  /** Body indices (-1: ground, which a fixed body stands for, its frame then in ground). */
+  readonly body1: number;
+  readonly body2: number;
+  /** The constraint's frames in the two bodies (a point's: its location). */
+  readonly frame1: Transform;
+  readonly frame2: Transform;
+}
+
 export interface MultibodyDescription {
   readonly tree: KinematicTree;
   /** Model bodies in tree order (tree.bodies without ground). */
   readonly bodies: readonly MultibodyBody[];
   /** Engine joints (joints to fixed bodies and free roots have none). */
   readonly joints: readonly MultibodyJoint[];
+  /** The body constraints' engine joints. */
+  readonly loops: readonly MultibodyLoop[];
   /** Initial coordinates (tree order): defaults, overridden by options.initial. */
   readonly initial: Float64Array;
   /** Per coordinate: held at its initial value (locked in the file, or by options.hold). */
@@ -147,13 +162,6 @@ const SUPPORTED =
   'of three coordinates (planar), six axes of six coordinates at the root (free)';
 
 export function describeMultibody(model: AnyModel, options: DescriptionOptions = {}): MultibodyDescription {
-  const loop = model.bodyConstraints?.[0];
-  if (loop !== undefined) {
-    throw new Error(
-      `${loop.kind === 'point' ? 'PointConstraint' : 'WeldConstraint'} '${loop.name}' (${loop.body1} to ${loop.body2}) ` +
-        'is not simulated',
-    );
-  }
   const tree = kinematicTree(model);
   const nc = tree.coordinates.length;
   const held = new Uint8Array(nc);
@@ -188,6 +196,18 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
     initial[i] = value;
   }
   applyCouplers(tree.couplers, initial);
+  // OpenSim assembles the model before it runs (Model::assemble): the loops then hold from the start.
+  const loops = compileLoops(tree, model.bodyConstraints ?? []);
+  if (loops.length > 0) {
+    const weight = Float64Array.from(model.coordinates, (c) => (c.freeToSatisfyConstraints ? 0 : 1));
+    assemble(
+      tree,
+      loops,
+      initial,
+      Uint8Array.from(held, (h) => 1 - h),
+      weight,
+    );
+  }
   const poses = solveTree(tree, initial).bodies;
   const byName = new Map(model.bodies.map((b) => [b.name, b]));
   const fixed = new Uint8Array(tree.bodies.length);
@@ -272,7 +292,31 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
     const folded = combine(parts);
     bodies.push({ ...b!, mass: combine([b!.mass, folded]), folded });
   });
-  return { tree, bodies, joints, initial, held, engineJoint };
+  return { tree, bodies, joints, loops: loops.map((l) => engineLoop(l, bodies)), initial, held, engineJoint };
+}
+
+/** A body constraint as an engine joint between the two bodies' engine bodies (a follower's is refused). */
+function engineLoop(l: CompiledLoop, bodies: readonly MultibodyBody[]): MultibodyLoop {
+  const moves = [l.body1, l.body2].map((b) => {
+    const d = bodies[b - 1];
+    if (d !== undefined && d.follows >= 0) {
+      throw new Error(
+        `${l.type} '${l.name}': body ${d.name} follows a CoordinateCouplerConstraint (a kinematic body), ` +
+          'so the constraint cannot act on it',
+      );
+    }
+    return d !== undefined && !d.fixed;
+  });
+  if (!moves[0] && !moves[1])
+    throw new Error(`${l.type} '${l.name}': neither of its bodies moves, so it holds nothing`);
+  return {
+    name: l.name,
+    kind: l.kind === 'point' ? 'spherical' : 'fixed',
+    body1: l.body1 - 1,
+    body2: l.body2 - 1,
+    frame1: l.frame1,
+    frame2: l.frame2,
+  };
 }
 
 interface FreeAxes {

@@ -328,6 +328,9 @@ function readCoordinates(j: XmlNode): Coordinate[] {
       range: optChild(c, 'range') ? pair(c, 'range') : COORDINATE_DEFAULTS.range,
       clamped: optChild(c, 'clamped') ? bool(c, 'clamped') : COORDINATE_DEFAULTS.clamped,
       locked: optChild(c, 'locked') ? bool(c, 'locked') : COORDINATE_DEFAULTS.locked,
+      ...(optChild(c, 'is_free_to_satisfy_constraints') && bool(c, 'is_free_to_satisfy_constraints')
+        ? { freeToSatisfyConstraints: true as const }
+        : {}),
     };
   });
 }

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { readConstraints } from '../../../src/model/osim/constraints.ts';
-import { lastSegment, OsimError, readXml, type XmlNode } from '../../../src/model/osim/xml.ts';
+import { lastSegment, readXml, type XmlNode } from '../../../src/model/osim/xml.ts';
 
 // Sockets as parse.ts resolves them: a frame named "*_offset" stands 1 m along x on its body.
 const frameOf = (n: XmlNode, socket: string) => {

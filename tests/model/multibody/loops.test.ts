@@ -1,0 +1,152 @@
+// Body constraints on the tree and the assembly OpenSim runs before a simulation (Model::assemble), against
+// OpenSim 4.6's assembled coordinates (tests/fixtures/opensim/loops.json, scripts/reference/loops.py).
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { describe, expect, it } from 'vitest';
+import { solveTree } from '../../../src/model/kinematics/forward.ts';
+import { kinematicTree } from '../../../src/model/kinematics/tree.ts';
+import { describeMultibody } from '../../../src/model/multibody/description.ts';
+import { assemble, compileLoops, loopErrors, loopRows } from '../../../src/model/multibody/loops.ts';
+import { parseOsim } from '../../../src/model/osim/parse.ts';
+import type { AnyModel } from '../../../src/model/schema.ts';
+
+const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
+const fixture = JSON.parse(readFileSync(here('../../fixtures/opensim/loops.json'), 'utf8')) as {
+  four_bar: { assembled: Record<string, number> };
+  distribution: Record<string, Record<string, number>>;
+};
+const read = (name: string) =>
+  parseOsim(readFileSync(here(`../../fixtures/opensim/loops/${name}`), 'utf8'), name);
+
+function assembled(model: AnyModel) {
+  const tree = kinematicTree(model);
+  const loops = compileLoops(tree, model.bodyConstraints ?? []);
+  const q = Float64Array.from(tree.defaults);
+  const result = assemble(
+    tree,
+    loops,
+    q,
+    Uint8Array.from(model.coordinates, (c) => (c.locked ? 0 : 1)),
+    Float64Array.from(model.coordinates, (c) => (c.freeToSatisfyConstraints ? 0 : 1)),
+  );
+  const e = new Float64Array(loopRows(loops));
+  loopErrors(solveTree(tree, q).bodies, loops, e);
+  const objective = (x: ArrayLike<number>) =>
+    model.coordinates.reduce(
+      (s, c, i) => s + (c.freeToSatisfyConstraints ? 0 : (x[i]! - tree.defaults[i]!) ** 2),
+      0,
+    );
+  return { tree, loops, q, result, violation: Math.max(...e.map(Math.abs)), objective };
+}
+
+function worstAgainst(tree: ReturnType<typeof kinematicTree>, q: Float64Array, want: Record<string, number>) {
+  return Math.max(...tree.coordinates.map((c, i) => Math.abs(q[i]! - want[c]!)));
+}
+
+describe('loopErrors', () => {
+  it('is zero where the frames agree and the rotation vector where a weld turns', () => {
+    const model = read('four_bar.osim');
+    const tree = kinematicTree(model);
+    const poses = solveTree(tree, tree.defaults).bodies;
+    const rocker = tree.bodyIndex.get('rocker')!;
+    const tip = { x: 0.3, y: 0, z: 0 };
+    const tipInGround = {
+      x: poses[rocker]!.translation.x + poses[rocker]!.rotation[0] * tip.x,
+      y: poses[rocker]!.translation.y + poses[rocker]!.rotation[3] * tip.x,
+      z: poses[rocker]!.translation.z + poses[rocker]!.rotation[6] * tip.x,
+    };
+    const e = new Float64Array(6);
+    const identity = {
+      translation: [0, 0, 0] as [number, number, number],
+      orientation: [0, 0, 0] as [number, number, number],
+    };
+    const weld = compileLoops(tree, [
+      {
+        kind: 'weld',
+        name: 'w',
+        body1: 'ground',
+        frame1: { ...identity, orientation: [0, 0, 0.3] },
+        body2: 'ground',
+        frame2: identity,
+      },
+    ]);
+    loopErrors(poses, weld, e);
+    expect([...e].map((x) => Number(x.toFixed(15)))).toEqual([
+      0,
+      0,
+      0,
+      0,
+      0,
+      Number((-Math.sin(0.3)).toFixed(15)),
+    ]);
+    loopErrors(poses, compileLoops(tree, model.bodyConstraints!), e);
+    expect(e[0]).toBeCloseTo(0.35 - tipInGround.x, 15);
+    expect(e[1]).toBeCloseTo(-tipInGround.y, 15);
+  });
+});
+
+describe('assemble against OpenSim 4.6', () => {
+  it('closes the four-bar where OpenSim does (its z row redundant)', () => {
+    const { tree, q, result, violation } = assembled(read('four_bar.osim'));
+    expect(result.relaxed).toBe(false);
+    expect(violation).toBeLessThan(1e-12);
+    // Measured: 5.0e-7 rad from OpenSim's (its optimizer stops there; the constraint holds to 5.6e-10 in it).
+    expect(worstAgainst(tree, q, fixture.four_bar.assembled)).toBeLessThan(1e-6);
+  });
+
+  it("puts PushUpToesOnGround's hands and toes on their ground points, the pelvis free to satisfy them", () => {
+    const name = 'PushUpToesOnGroundExactConstraints.osim';
+    const model = read(name);
+    expect(model.coordinates.filter((c) => c.freeToSatisfyConstraints).map((c) => c.name)).toEqual([
+      'pelvis_tx',
+      'pelvis_ty',
+    ]);
+    const { tree, q, result, violation, objective } = assembled(model);
+    const want = fixture.distribution[name]!;
+    expect(result.relaxed).toBe(false);
+    expect(violation).toBeLessThan(1e-12);
+    // Measured: within 4.8e-5 rad of OpenSim's (pro_sup_l); both hold the constraints (OpenSim's to 5.0e-12 m),
+    // and this one changes the goals less (sum of squares 7.6457e-6 against OpenSim's 7.6557e-6).
+    expect(worstAgainst(tree, q, want)).toBeLessThan(5e-5);
+    expect(objective(q)).toBeLessThan(objective(Float64Array.from(tree.coordinates, (c) => want[c]!)));
+  });
+
+  it('refuses a loop out of reach, naming it, once relaxed as OpenSim relaxes it', () => {
+    const model = read('four_bar.osim');
+    const far: AnyModel = {
+      ...model,
+      bodyConstraints: model.bodyConstraints!.map((c) =>
+        c.kind === 'point' ? { ...c, point2: [1.5, 0, 0] as [number, number, number] } : c,
+      ),
+    };
+    expect(() => assembled(far)).toThrow(
+      "cannot assemble the model: PointConstraint 'close' stays 1.04e+0 apart",
+    );
+  });
+});
+
+describe('describeMultibody with body constraints', () => {
+  it('starts assembled and makes one engine joint per constraint', () => {
+    const d = describeMultibody(read('four_bar.osim'));
+    expect(d.loops).toEqual([
+      expect.objectContaining({ name: 'close', kind: 'spherical', body1: 2, body2: -1 }),
+    ]);
+    expect(worstAgainst(d.tree, d.initial, fixture.four_bar.assembled)).toBeLessThan(1e-6);
+  });
+
+  it("refuses a constraint on a coupler's follower, and one between bodies that do not move", () => {
+    expect(() => describeMultibody(read('CoupledCoordinatesMPPsMomentArmTest.osim'))).toThrow(
+      "WeldConstraint 'weldconstraint': body tibia_2 follows a CoordinateCouplerConstraint (a kinematic body)",
+    );
+    const model = read('four_bar.osim');
+    const held = {
+      ...model,
+      bodyConstraints: model.bodyConstraints!.map((c) => ({
+        ...c,
+        body1: 'ground',
+        point1: [0.35, 0, 0] as [number, number, number],
+      })),
+    };
+    expect(() => describeMultibody(held)).toThrow("PointConstraint 'close': neither of its bodies moves");
+  });
+});

@@ -1,0 +1,57 @@
+// A four-bar linkage (three pinned links, a PointConstraint holding the third's end on the ground) falling under
+// gravity from its assembled pose, simulated body for body (the constraint an extra Rapier spherical joint closing
+// the loop), against OpenSim 4.6's forward dynamics of the same file (tests/fixtures/opensim/loops.json,
+// loops/four_bar.osim; scripts/reference/loops.py, integrator accuracy 1e-8).
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { describe, expect, it } from 'vitest';
+import { solveTree } from '../../src/model/kinematics/forward.ts';
+import { compileLoops, loopErrors } from '../../src/model/multibody/loops.ts';
+import { parseOsim } from '../../src/model/osim/parse.ts';
+import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+
+const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
+const fixture = JSON.parse(readFileSync(here('../fixtures/opensim/loops.json'), 'utf8')) as {
+  four_bar: { forward: { columns: string[]; rows: number[][] } };
+};
+const DEG = 180 / Math.PI;
+
+describe('a four-bar linkage closed by a PointConstraint against OpenSim 4.6', () => {
+  it('swings as OpenSim swings it, the loop held shut', async () => {
+    const model = parseOsim(
+      readFileSync(here('../fixtures/opensim/loops/four_bar.osim'), 'utf8'),
+      'four_bar.osim',
+    );
+    const sim = await ModelSimulation.create(model);
+    const tree = sim.description.tree;
+    const { columns, rows } = fixture.four_bar.forward;
+    const index = columns.slice(1, 4).map((c) => tree.coordinateIndex.get(c)!);
+    const loops = compileLoops(tree, model.bodyConstraints!);
+    const e = new Float64Array(3);
+    const steps = Math.round(0.01 / sim.dt);
+    let worst = 0;
+    let late = 0;
+    let gap = 0;
+    let range = 0;
+    for (const row of rows.slice(1)) {
+      sim.step(steps);
+      const q = sim.coordinates();
+      index.forEach((c, k) => {
+        const d = Math.abs(q[c]! - row[k + 1]!);
+        worst = Math.max(worst, d);
+        if (row[0]! > 1.5 - 1e-9) late = Math.max(late, d);
+        range = Math.max(range, Math.abs(row[k + 1]! - rows[0]![k + 1]!));
+      });
+      loopErrors(solveTree(tree, q).bodies, loops, e);
+      gap = Math.max(gap, Math.hypot(e[0]!, e[1]!, e[2]!));
+    }
+    sim.free();
+    // OpenSim's crank swings through 2.5 rad and back twice.
+    expect(range).toBeGreaterThan(2.4);
+    // Measured: 3.39 deg at worst (in the last 0.5 s, the phase of the second swing: 0.82 at a 0.5 ms step), the
+    // loop open by at most 5.8e-6 m (Rapier's f32 positions and its impulse joints' drift; OpenSim's 7e-10).
+    expect(worst * DEG).toBeLessThan(3.5);
+    expect(late * DEG).toBeLessThan(3.5);
+    expect(gap).toBeLessThan(7e-6);
+  });
+});
