@@ -39,6 +39,7 @@ for (const [name, entry] of Object.entries(reference.models)) {
     continue;
   }
   let report: ReturnType<typeof geometryReport>;
+  let loops = false;
   try {
     const model = parseOsim(readFileSync(join(directory, name), 'utf8'), name);
     const dependent = new Set((model.constraints ?? []).map((c) => c.dependent));
@@ -46,11 +47,13 @@ for (const [name, entry] of Object.entries(reference.models)) {
       Object.fromEntries(Object.entries(p.coordinates).filter(([c]) => !dependent.has(c))),
     );
     report = geometryReport(model, poses);
+    loops = (model.bodyConstraints?.length ?? 0) > 0;
   } catch (e) {
     print(`${name} | refused: ${(e as Error).message}`);
     continue;
   }
   let muscles = 0;
+  let heldStill = 0;
   let dl = 0;
   let dr = 0;
   let whereLength = '';
@@ -67,6 +70,11 @@ for (const [name, entry] of Object.entries(reference.models)) {
       const d = Math.abs(ours.length - ref.length);
       if (d > dl) [dl, whereLength] = [d, `${muscle}, pose ${i}`];
       for (const c of new Set([...Object.keys(ref.moment_arms), ...Object.keys(ours.moment_arms)])) {
+        // A coordinate a body constraint holds still gets no moment arm here (OpenSim's is round-off over round-off).
+        if (loops && !(c in ours.moment_arms)) {
+          heldStill++;
+          continue;
+        }
         const e = Math.abs((ours.moment_arms[c] ?? 0) - (ref.moment_arms[c] ?? 0));
         if (e > dr) [dr, whereArm] = [e, `${muscle} about ${c}, pose ${i}`];
       }
@@ -76,7 +84,8 @@ for (const [name, entry] of Object.entries(reference.models)) {
   worstLength = Math.max(worstLength, dl);
   worstArm = Math.max(worstArm, dr);
   const mm = (x: number) => (x * 1000).toExponential(1);
-  print(`${name} (${muscles} muscles) | ${mm(dl)} (${whereLength}) | ${mm(dr)} (${whereArm})`);
+  const still = heldStill > 0 ? ` | ${heldStill} moment arms about coordinates held still left out` : '';
+  print(`${name} (${muscles} muscles) | ${mm(dl)} (${whereLength}) | ${mm(dr)} (${whereArm})${still}`);
 }
 print(
   `${compared} models compared: worst length ${(worstLength * 1000).toExponential(1)} mm, worst moment arm ${(worstArm * 1000).toExponential(1)} mm`,

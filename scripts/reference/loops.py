@@ -9,6 +9,9 @@ Usage: .venv-osim/bin/python scripts/reference/loops.py [opensim-core-dir]   (~2
    assembles it at initSystem (Model::assemble: the coordinates' defaults as goals of weight 1, the constraint
    exact); the assembled coordinates, then the linkage falling under gravity from rest for 2 s, every 0.01 s
    (integrator accuracy 1e-8), with the constraint's violation (the two points' distance).
+   A five-bar linkage (loops/five_bar.osim, written here: two degrees of freedom, one pin tilted, three muscles):
+   at seeded assembled poses, each muscle's length and computeMomentArm about every coordinate (which projects
+   the coordinate's unit speed onto the constraint, MomentArmSolver::computeCouplingVector).
 2. opensim-core's PushUpToesOnGroundExactConstraints (four PointConstraints of the hands and toes on the ground,
    its pelvis translations free to satisfy them): the coordinates OpenSim assembles at initSystem.
    CoupledCoordinatesMPPsMomentArmTest (a WeldConstraint on a coupler's follower) is copied for its refusal.
@@ -16,6 +19,7 @@ Usage: .venv-osim/bin/python scripts/reference/loops.py [opensim-core-dir]   (~2
 
 import math
 import os
+import random
 import re
 import sys
 
@@ -23,6 +27,9 @@ import opensim as osim
 from osim_common import FIXTURE_DIR, log, write_fixture, write_model
 
 FOUR_BAR = "loops/four_bar.osim"
+FIVE_BAR = "loops/five_bar.osim"
+SEED = 12
+GEOMETRY_POSES = 6
 DISTRIBUTION = (
     ("OpenSim/Simulation/Test/PushUpToesOnGroundExactConstraints.osim", True),
     ("OpenSim/Simulation/Test/CoupledCoordinatesMPPsMomentArmTest.osim", False),
@@ -86,6 +93,80 @@ def four_bar_xml():
 """
 
 
+def muscle(name, points):
+    pts = "".join(f"""
+              <PathPoint name="{name}_{i}"><socket_parent_frame>{body}</socket_parent_frame>
+                <location>{x} {y} {z}</location></PathPoint>""" for i, (body, x, y, z) in enumerate(points))
+    return f"""
+        <Thelen2003Muscle name="{name}">
+          <GeometryPath name="path"><PathPointSet><objects>{pts}
+          </objects></PathPointSet></GeometryPath>
+          <max_isometric_force>500</max_isometric_force>
+          <optimal_fiber_length>0.1</optimal_fiber_length>
+          <tendon_slack_length>0.1</tendon_slack_length>
+        </Thelen2003Muscle>"""
+
+
+def five_bar_xml():
+    # Four links pinned in a chain, the last one's end on a ground point: two degrees of freedom, so the moment
+    # arms depend on how projectU weighs the speeds. The third pin is tilted, so the loop is not planar.
+    return f"""<?xml version="1.0" encoding="UTF-8" ?>
+<OpenSimDocument Version="40600">
+  <Model name="loops_five_bar">
+    <gravity>0 -9.80665 0</gravity>
+    <BodySet>
+      <objects>{link("crank", 0.2, 1.0)}{link("second", 0.3, 1.2)}{link("third", 0.3, 1.2)}{link("rocker", 0.25, 1.0)}
+      </objects>
+    </BodySet>
+    <JointSet>
+      <objects>{pin("ground_crank", "/ground", "/bodyset/crank", 0, "q1", 1.2)}{pin("crank_second", "/bodyset/crank", "/bodyset/second", 0.2, "q2", -0.8)}{pin("second_third", "/bodyset/second", "/bodyset/third", 0.3, "q3", -0.9).replace("<orientation>0 0 0</orientation>", "<orientation>0.3 0 0</orientation>")}{pin("third_rocker", "/bodyset/third", "/bodyset/rocker", 0.3, "q4", -1.0)}
+      </objects>
+    </JointSet>
+    <ConstraintSet>
+      <objects>
+        <PointConstraint name="close">
+          <socket_body_1>/ground</socket_body_1>
+          <location_body_1>0.45 -0.05 0</location_body_1>
+          <socket_body_2>/bodyset/rocker</socket_body_2>
+          <location_body_2>0.25 0 0</location_body_2>
+        </PointConstraint>
+      </objects>
+    </ConstraintSet>
+    <ForceSet>
+      <objects>{muscle("across_crank", [("/ground", 0.2, 0.3, 0.02), ("/bodyset/second", 0.15, 0.02, 0)])}{muscle("crank_third", [("/bodyset/crank", 0.1, 0.02, 0.01), ("/bodyset/third", 0.2, 0, 0)])}{muscle("on_rocker", [("/ground", 0.5, 0.2, 0), ("/bodyset/third", 0.1, 0.03, 0), ("/bodyset/rocker", 0.1, 0, 0.02)])}
+      </objects>
+    </ForceSet>
+  </Model>
+</OpenSimDocument>
+"""
+
+
+def geometry(model, state):
+    """Seeded poses (every coordinate uniform within +-0.3 of its default, then the model assembled as
+    OpenSim assembles it), each with the coordinates, and per muscle its length and computeMomentArm about
+    every coordinate."""
+    rng = random.Random(SEED)
+    cs = model.getCoordinateSet()
+    muscles = model.getMuscles()
+    poses = []
+    for k in range(GEOMETRY_POSES):
+        for i in range(cs.getSize()):
+            c = cs.get(i)
+            c.setValue(state, c.getDefaultValue() + (rng.uniform(-0.3, 0.3) if k > 0 else 0), False)
+        model.assemble(state)
+        model.realizePosition(state)
+        entry = {"coordinates": coordinates(model, state), "muscles": {}}
+        for j in range(muscles.getSize()):
+            path = muscles.get(j).getGeometryPath()
+            entry["muscles"][muscles.get(j).getName()] = {
+                "length": path.getLength(state),
+                "moment_arms": {cs.get(i).getName(): path.computeMomentArm(state, cs.get(i))
+                                for i in range(cs.getSize())},
+            }
+        poses.append(entry)
+    return poses
+
+
 def coordinates(model, state):
     cs = model.getCoordinateSet()
     return {cs.get(i).getName(): cs.get(i).getValue(state) for i in range(cs.getSize())}
@@ -120,6 +201,9 @@ def main():
         "distribution": {},
     }
     log(f"four-bar assembled {assembled}, at 2 s {rows[-1]}")
+    five, five_state = write_model(FIVE_BAR, five_bar_xml())
+    out["five_bar"] = {"model": FIVE_BAR, "assembled": coordinates(five, five_state),
+                       "geometry": geometry(five, five_state)}
     core = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "..", "..",
                                                               "opensim-core")
     for source, assemble in DISTRIBUTION:

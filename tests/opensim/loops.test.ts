@@ -8,11 +8,17 @@ import { describe, expect, it } from 'vitest';
 import { solveTree } from '../../src/model/kinematics/forward.ts';
 import { compileLoops, loopErrors } from '../../src/model/multibody/loops.ts';
 import { parseOsim } from '../../src/model/osim/parse.ts';
+import { geometryReport } from '../../src/model/path/report.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
+interface GeometryPose {
+  coordinates: Record<string, number>;
+  muscles: Record<string, { length: number; moment_arms: Record<string, number> }>;
+}
 const fixture = JSON.parse(readFileSync(here('../fixtures/opensim/loops.json'), 'utf8')) as {
   four_bar: { forward: { columns: string[]; rows: number[][] } };
+  five_bar: { geometry: GeometryPose[] };
 };
 const DEG = 180 / Math.PI;
 
@@ -53,5 +59,37 @@ describe('a four-bar linkage closed by a PointConstraint against OpenSim 4.6', (
     expect(worst * DEG).toBeLessThan(3.5);
     expect(late * DEG).toBeLessThan(3.5);
     expect(gap).toBeLessThan(7e-6);
+  });
+});
+
+describe('moment arms on a five-bar linkage against OpenSim 4.6', () => {
+  it("are computeMomentArm's: the unit speed projected onto the PointConstraint", () => {
+    const model = parseOsim(
+      readFileSync(here('../fixtures/opensim/loops/five_bar.osim'), 'utf8'),
+      'five_bar.osim',
+    );
+    const worst = (m: typeof model) => {
+      let length = 0;
+      let arm = 0;
+      let count = 0;
+      for (const pose of fixture.five_bar.geometry) {
+        const ours = geometryReport(m, [pose.coordinates])[0]!.muscles;
+        for (const [name, ref] of Object.entries(pose.muscles)) {
+          length = Math.max(length, Math.abs(ours[name]!.length - ref.length));
+          for (const [c, want] of Object.entries(ref.moment_arms)) {
+            count++;
+            arm = Math.max(arm, Math.abs((ours[name]!.moment_arms[c] ?? 0) - want));
+          }
+        }
+      }
+      return { length, arm, count };
+    };
+    // Measured: 2.2e-16 m and 3.3e-14 m at 6 poses, 3 muscles, 4 coordinates (two degrees of freedom, so the
+    // projection's unit weights matter); without the projection the moment arms are up to 1.13 m off.
+    const got = worst(model);
+    expect(got.count).toBe(72);
+    expect(got.length).toBeLessThan(1e-15);
+    expect(got.arm).toBeLessThan(1e-13);
+    expect(worst({ ...model, bodyConstraints: [] }).arm).toBeGreaterThan(1);
   });
 });

@@ -5,10 +5,11 @@
 // coordinates do not move; the constraints hold exactly. Solved here by sequential quadratic programming on the
 // movable independent coordinates (Gauss-Newton on the constraints, redundant rows dropped at their pivots).
 import { solveTree } from '../kinematics/forward.ts';
-import { applyCouplers, type KinematicTree } from '../kinematics/tree.ts';
+import { coordinateMotions, pointRate } from '../kinematics/jacobian.ts';
+import { applyCouplers, isInSubtree, type KinematicTree } from '../kinematics/tree.ts';
 import * as m3 from '../math/mat3.ts';
-import { compose, fromFrame, IDENTITY_TRANSFORM, type Transform } from '../math/transform.ts';
-import { vec3 } from '../math/vec3.ts';
+import { compose, fromFrame, IDENTITY_TRANSFORM, type Transform, transformPoint } from '../math/transform.ts';
+import { add, sub, vec3, ZERO } from '../math/vec3.ts';
 import type { BodyConstraint } from '../schema.ts';
 
 /** A body constraint on the tree: frame1 on body1 (tree indices, 0 ground) kept on frame2 on body2. */
@@ -278,4 +279,90 @@ function solveSemidefinite(a: Float64Array, b0: Float64Array, n: number): Float6
   }
   for (let i = 0; i < n; i++) x[i] = x[i]! * scale[i]!;
   return x;
+}
+
+/** A projected unit speed below this is a coordinate the constraints hold still (measured: 1e-14 on Neck3dof's pitch). */
+const HELD_STILL = 1e-9;
+
+/**
+ * OpenSim's MomentArmSolver::computeCouplingVector on a model with body constraints: every speed after Simbody's
+ * projectU of a unit speed of coordinate c (the others 0) onto the velocity constraints, over c's own. projectU
+ * takes the least change in the speeds with unit weights (SimbodyMatterSubsystemRep::calcUUnitWeightsImpl sets
+ * every u weight to 1; enforceVelocityConstraints solves the weighted least squares by a pseudoinverse, dropping
+ * redundant rows), so the result is e_c's orthogonal projection onto the constraints' null space. The speeds are
+ * every coordinate's (a dependent one's too, its coupler a row u_dep = scale f' u_ind; a Ball's or Free's rotation
+ * its angular velocity), the locked coordinates but c held (a row each: OpenSim unlocks c alone), and each loop's
+ * relative velocity of its two frames (and for a weld their relative angular velocity) a row each. Null where the
+ * constraints hold c still (its projected speed below HELD_STILL: OpenSim divides round-off by round-off there).
+ */
+export function constrainedCouplingVector(
+  tree: KinematicTree,
+  loops: readonly CompiledLoop[],
+  locked: Uint8Array,
+  q: ArrayLike<number>,
+  c: number,
+): Float64Array | null {
+  const n = tree.coordinates.length;
+  const rows: Float64Array[] = [];
+  for (const k of tree.couplers) {
+    const row = new Float64Array(n);
+    row[k.dependent] = 1;
+    row[k.independent] = row[k.independent]! - k.scale * k.function.derivative(q[k.independent]!);
+    rows.push(row);
+  }
+  for (let k = 0; k < n; k++) {
+    if (!locked[k] || k === c) continue;
+    const row = new Float64Array(n);
+    row[k] = 1;
+    rows.push(row);
+  }
+  const poses = solveTree(tree, q);
+  const motions = tree.coordinates.map((_, k) => coordinateMotions(tree, poses, q, k, true));
+  for (const l of loops) {
+    const p1 = transformPoint(poses.bodies[l.body1]!, l.frame1.translation);
+    const p2 = transformPoint(poses.bodies[l.body2]!, l.frame2.translation);
+    const size = l.kind === 'point' ? 3 : 6;
+    const block = Array.from({ length: size }, () => new Float64Array(n));
+    for (let k = 0; k < n; k++) {
+      const v = sub(pointRate(tree, motions[k]!, l.body2, p2), pointRate(tree, motions[k]!, l.body1, p1));
+      block[0]![k] = v.x;
+      block[1]![k] = v.y;
+      block[2]![k] = v.z;
+      if (size === 6) {
+        let w = ZERO;
+        for (const m of motions[k]!) {
+          const on2 = isInSubtree(tree, m.child, l.body2);
+          const on1 = isInSubtree(tree, m.child, l.body1);
+          if (on2 && !on1) w = add(w, m.angular);
+          else if (on1 && !on2) w = sub(w, m.angular);
+        }
+        block[3]![k] = w.x;
+        block[4]![k] = w.y;
+        block[5]![k] = w.z;
+      }
+    }
+    rows.push(...block);
+  }
+  const m = rows.length;
+  const u = new Float64Array(n);
+  u[c] = 1;
+  if (m === 0) return u;
+  // du = A^T y with (A A^T) y = A e_c: the least change that meets A u = 0.
+  const a = new Float64Array(m * m);
+  const b = new Float64Array(m);
+  for (let i = 0; i < m; i++) {
+    b[i] = rows[i]![c]!;
+    for (let j = 0; j <= i; j++) {
+      let s = 0;
+      for (let k = 0; k < n; k++) s += rows[i]![k]! * rows[j]![k]!;
+      a[i * m + j] = s;
+      a[j * m + i] = s;
+    }
+  }
+  const y = solveSemidefinite(a, b, m);
+  for (let i = 0; i < m; i++) for (let k = 0; k < n; k++) u[k] = u[k]! - rows[i]![k]! * y[i]!;
+  const own = u[c]!;
+  if (!(Math.abs(own) > HELD_STILL)) return null;
+  for (let k = 0; k < n; k++) u[k] = u[k]! / own;
+  return u;
 }

@@ -10,6 +10,7 @@ import { coordinateVector, couplingVector, kinematicTree } from '../kinematics/t
 import { type Transform, transformVector } from '../math/transform.ts';
 import type { Vec3 } from '../math/vec3.ts';
 import { add, vec3 } from '../math/vec3.ts';
+import { compileLoops, constrainedCouplingVector } from '../multibody/loops.ts';
 import type { AnyModel, AnyMuscle } from '../schema.ts';
 import { coordinatesCrossing, momentArmCoordinates } from './crossing.ts';
 import { type MusclePoints, musclePoints } from './musclePoints.ts';
@@ -124,6 +125,9 @@ export function geometryAt(model: AnyModel, q: Coordinates): PoseGeometry {
   const tree = kinematicTree(model);
   const qv = coordinateVector(tree, q);
   const poses = solveTree(tree, qv);
+  // With body constraints, OpenSim projects the unit speed onto them too (constrainedCouplingVector).
+  const loops = model.bodyConstraints?.length ? compileLoops(tree, model.bodyConstraints) : null;
+  const locked = Uint8Array.from(model.coordinates, (c) => (c.locked ? 1 : 0));
   const local = new Float64Array(3);
   /** Every body's pose as WrappedPath reads it (12 per tree body: rotation row-major, origin), made on first use. */
   let wrapPoses: Float64Array | null = null;
@@ -241,15 +245,31 @@ export function geometryAt(model: AnyModel, q: Coordinates): PoseGeometry {
       const crossing = coordinatesCrossing(model, muscle).map(indexOf);
       const g = gradient(muscle, crossing, true);
       const at = new Map(crossing.map((c, i) => [c, g[i]!]));
+      const arm = (coupling: Float64Array) => {
+        let r = 0;
+        coupling.forEach((k, c) => {
+          if (k !== 0) r -= k * (at.get(c) ?? 0);
+        });
+        return r;
+      };
+      if (loops) {
+        // A body constraint couples coordinates beyond the muscle to those crossing it; one it holds still has no
+        // moment arm (OpenSim's would be round-off over round-off), and one free to satisfy the constraints is
+        // no independent coordinate (OpenSim's Coordinate::isDependent).
+        const out: [string, number][] = [];
+        tree.coordinates.forEach((name, c) => {
+          if (tree.dependent[c] || model.coordinates[c]!.freeToSatisfyConstraints) return;
+          const coupling = constrainedCouplingVector(tree, loops, locked, qv, c);
+          if (coupling === null || !crossing.some((k) => coupling[k] !== 0)) return;
+          out.push([name, arm(coupling)]);
+        });
+        return Object.fromEntries(out);
+      }
       return Object.fromEntries(
-        momentArmCoordinates(model, muscle).map((name) => {
-          const coupling = couplingVector(tree, qv, indexOf(name));
-          let r = 0;
-          coupling.forEach((k, c) => {
-            if (k !== 0) r -= k * (at.get(c) ?? 0);
-          });
-          return [name, r];
-        }),
+        momentArmCoordinates(model, muscle).map((name) => [
+          name,
+          arm(couplingVector(tree, qv, indexOf(name))),
+        ]),
       );
     },
     lengtheningSpeed(muscle, qdot) {

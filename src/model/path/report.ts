@@ -14,19 +14,8 @@ export interface PoseReport {
   muscles: Record<string, MuscleGeometry>;
 }
 
-/**
- * One entry of the CLI's output array; coordinates missing from q take the model default. A model with a
- * PointConstraint or WeldConstraint is refused: OpenSim's computeMomentArm projects the coordinate's unit speed
- * onto every constraint (MomentArmSolver.cpp, projectU), which the coupling vector here does not (couplers only).
- */
+/** One entry of the CLI's output array; coordinates missing from q take the model default. */
 export function poseReport(model: AnyModel, q: Coordinates): PoseReport {
-  const loop = model.bodyConstraints?.[0];
-  if (loop !== undefined) {
-    throw new Error(
-      `moment arms of a model with ${loop.kind === 'point' ? 'PointConstraint' : 'WeldConstraint'} '${loop.name}' ` +
-        'are not computed (OpenSim projects the unit speed onto that constraint; only couplers are projected here)',
-    );
-  }
   const geometry = geometryAt(model, q);
   const muscles: Record<string, MuscleGeometry> = {};
   for (const m of model.muscles)

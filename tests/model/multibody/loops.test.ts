@@ -6,7 +6,13 @@ import { describe, expect, it } from 'vitest';
 import { solveTree } from '../../../src/model/kinematics/forward.ts';
 import { kinematicTree } from '../../../src/model/kinematics/tree.ts';
 import { describeMultibody } from '../../../src/model/multibody/description.ts';
-import { assemble, compileLoops, loopErrors, loopRows } from '../../../src/model/multibody/loops.ts';
+import {
+  assemble,
+  compileLoops,
+  constrainedCouplingVector,
+  loopErrors,
+  loopRows,
+} from '../../../src/model/multibody/loops.ts';
 import { parseOsim } from '../../../src/model/osim/parse.ts';
 import type { AnyModel } from '../../../src/model/schema.ts';
 
@@ -148,5 +154,35 @@ describe('describeMultibody with body constraints', () => {
       })),
     };
     expect(() => describeMultibody(held)).toThrow("PointConstraint 'close': neither of its bodies moves");
+  });
+});
+
+describe('constrainedCouplingVector', () => {
+  it('keeps the loop shut at unit speed, chooses the least speeds, and gives null for a coordinate it holds still', () => {
+    const model = read('four_bar.osim');
+    const { tree, loops, q } = assembled(model);
+    const none = new Uint8Array(q.length);
+    const u = constrainedCouplingVector(tree, loops, none, q, 0)!;
+    expect(u[0]).toBe(1);
+    // The loop's closing point does not move: the relative velocity along the speeds is zero.
+    const h = 1e-6;
+    const e0 = new Float64Array(3);
+    const e1 = new Float64Array(3);
+    loopErrors(solveTree(tree, q).bodies, loops, e0);
+    loopErrors(
+      solveTree(
+        tree,
+        q.map((x, i) => x + h * u[i]!),
+      ).bodies,
+      loops,
+      e1,
+    );
+    for (let i = 0; i < 3; i++) expect(Math.abs(e1[i]! - e0[i]!) / h).toBeLessThan(1e-6);
+    // One degree of freedom: the same direction from any coordinate, scaled to its own unit speed.
+    const v = constrainedCouplingVector(tree, loops, none, q, 1)!;
+    for (let i = 0; i < 3; i++) expect(v[i]! * u[1]!).toBeCloseTo(u[i]!, 12);
+    // Locking the crank holds the linkage still.
+    const locked = Uint8Array.from([1, 0, 0]);
+    expect(constrainedCouplingVector(tree, loops, locked, q, 1)).toBeNull();
   });
 });

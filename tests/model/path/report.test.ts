@@ -32,19 +32,3 @@ describe('geometryReport (the geometry CLI output)', () => {
     expect(report[1]!.muscles.vas_lat_l!.length).toBeCloseTo(report[0]!.muscles.vas_lat_l!.length, 14);
   });
 });
-
-describe('geometryReport on a model with a body constraint', () => {
-  it('refuses its moment arms, naming the constraint', () => {
-    const point = {
-      kind: 'point' as const,
-      name: 'heel',
-      body1: 'calcn_r',
-      point1: [0, 0, 0] as [number, number, number],
-      body2: 'ground',
-      point2: [0, 0, 0] as [number, number, number],
-    };
-    expect(() => geometryReport({ ...model, bodyConstraints: [point] }, [{}])).toThrow(
-      "moment arms of a model with PointConstraint 'heel' are not computed",
-    );
-  });
-});
