@@ -1,20 +1,22 @@
 // Contact in the browser: OpenSim's dynamic walker (HuntCrossleyForce spheres on a tilted platform) picked with the
 // model file button runs on the page, no error, its pelvis held up by its feet on the platform; by a link with
 // steps=N it pauses at N with every readout the same double as the CLI's run of the same file.
-import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
-import { expect, type Page, test } from '@playwright/test';
-import { parseOsim } from '../src/model/osim/parse.ts';
-import { coordinate, open, physicsStep, simCli, simStep, value } from './helpers.ts';
+import { expect, test } from '@playwright/test';
+import {
+  coordinate,
+  expectModelReadoutsEqual,
+  modelCliRun,
+  modelRunButton,
+  open,
+  physicsStep,
+  simStep,
+} from './helpers.ts';
 
 const WALKER = fileURLToPath(
   new URL('../tests/fixtures/opensim/contact/dynamic_walker_example_model.osim', import.meta.url),
 );
 const NAME = 'dynamic_walker_example_model.osim';
-
-/** The model panel's Run button (named Pause while it runs). */
-const runButton = (page: Page) =>
-  page.locator('[data-testid="model-panel"] .lil-controller').filter({ hasText: /^Run$/ }).locator('button');
 
 test('the dynamic walker from the file button runs on its contact spheres, no error', async ({ page }) => {
   const errors: string[] = [];
@@ -42,24 +44,6 @@ test('the dynamic walker by link with steps=N pauses at N, every readout the CLI
   await open(page, `#steps=${steps}&model=models%2F${NAME}`);
   await expect(page.locator('body')).toHaveAttribute('data-model', NAME);
   await expect.poll(() => simStep(page), { timeout: 60_000 }).toBe(steps);
-  await expect(runButton(page)).toBeAttached();
-  const duration = steps * (await physicsStep(page));
-  const cli = JSON.parse(
-    simCli(['run', '--model', WALKER, '--duration', String(duration), '--sample-dt', String(duration)]),
-  ) as { columns: string[]; rows: number[][] };
-  const last = cli.rows.at(-1)!;
-  const translational = new Set(
-    parseOsim(readFileSync(WALKER, 'utf8'), NAME)
-      .coordinates.filter((c) => c.motionType === 'translational')
-      .map((c) => c.name),
-  );
-  const names = await page
-    .locator('[data-testid="model-readouts"] [data-coordinate]')
-    .evaluateAll((els) => els.map((e) => e.getAttribute('data-coordinate')!));
-  expect(names).toEqual(cli.columns.slice(1));
-  for (const [i, name] of names.entries()) {
-    const q = last[i + 1]!;
-    const shown = await value(page, `[data-testid="model-readouts"] [data-coordinate="${name}"]`);
-    expect(shown, name).toBe(translational.has(name) ? q : q * (180 / Math.PI));
-  }
+  await expect(modelRunButton(page)).toBeAttached();
+  await expectModelReadoutsEqual(page, WALKER, modelCliRun(WALKER, steps * (await physicsStep(page))));
 });

@@ -2,11 +2,9 @@
 // picked with the model file button runs on the page, no error, the ball pulled down its slider; the generator's
 // model of all four (a PointToPointSpring, a BushingForce, a wrapped PathSpring and a Ligament) by a link with
 // steps=N pauses at N with every readout the same double as the CLI's run of the same file.
-import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { expect, test } from '@playwright/test';
-import { parseOsim } from '../src/model/osim/parse.ts';
-import { coordinate, open, physicsStep, simCli, simStep, value } from './helpers.ts';
+import { coordinate, expectModelReadoutsEqual, modelCliRun, open, physicsStep, simStep } from './helpers.ts';
 
 const fixture = (file: string) =>
   fileURLToPath(new URL(`../tests/fixtures/opensim/forces/${file}`, import.meta.url));
@@ -40,23 +38,5 @@ test('a model of a spring, a bushing, a PathSpring and a Ligament by link with s
   await open(page, `#steps=${steps}&model=models%2F${SYNTHETIC}`);
   await expect(page.locator('body')).toHaveAttribute('data-model', SYNTHETIC);
   await expect.poll(() => simStep(page), { timeout: 60_000 }).toBe(steps);
-  const duration = steps * (await physicsStep(page));
-  const cli = JSON.parse(
-    simCli(['run', '--model', file, '--duration', String(duration), '--sample-dt', String(duration)]),
-  ) as { columns: string[]; rows: number[][] };
-  const last = cli.rows.at(-1)!;
-  const translational = new Set(
-    parseOsim(readFileSync(file, 'utf8'), SYNTHETIC)
-      .coordinates.filter((c) => c.motionType === 'translational')
-      .map((c) => c.name),
-  );
-  const names = await page
-    .locator('[data-testid="model-readouts"] [data-coordinate]')
-    .evaluateAll((els) => els.map((e) => e.getAttribute('data-coordinate')!));
-  expect(names).toEqual(cli.columns.slice(1));
-  for (const [i, name] of names.entries()) {
-    const q = last[i + 1]!;
-    const shown = await value(page, `[data-testid="model-readouts"] [data-coordinate="${name}"]`);
-    expect(shown, name).toBe(translational.has(name) ? q : q * (180 / Math.PI));
-  }
+  await expectModelReadoutsEqual(page, file, modelCliRun(file, steps * (await physicsStep(page))));
 });

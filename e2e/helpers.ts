@@ -1,6 +1,9 @@
 // Shared steps of the e2e specs: open a pose URL, read the readouts, run to a step, count canvas pixels.
 import { execFileSync } from 'node:child_process';
+import { readFileSync } from 'node:fs';
+import { basename } from 'node:path';
 import { expect, type Locator, type Page } from '@playwright/test';
+import { parseOsim } from '../src/model/osim/parse.ts';
 import { EXCITATION_PATTERNS } from '../src/ui/patterns.ts';
 import { DEFAULT_STATE, encodeHash } from '../src/ui/urlState.ts';
 import { loadRepoModel } from '../tests/helpers/model.ts';
@@ -251,4 +254,52 @@ export async function standingReach(
 /** The sim CLI's stdout for these arguments, run as a user runs it (`npm run -s sim -- ...`). */
 export function simCli(args: readonly string[]): string {
   return execFileSync('npm', ['run', '-s', 'sim', '--', ...args], { encoding: 'utf8', maxBuffer: 1 << 28 });
+}
+
+/** A CLI run's JSON (`--format json`, the default): the columns, time first, and one row a sample. */
+export interface CliRun {
+  columns: string[];
+  rows: number[][];
+}
+
+/** The model panel's Run button (named Pause while it runs). */
+export const modelRunButton = (page: Page) =>
+  page.locator('[data-testid="model-panel"] .lil-controller').filter({ hasText: /^Run$/ }).locator('button');
+
+/** `run --model FILE` with these flags for `duration` seconds, sampled once at the end. */
+export function modelCliRun(file: string, duration: number, flags: readonly string[] = []): CliRun {
+  return JSON.parse(
+    simCli([
+      'run',
+      '--model',
+      file,
+      ...flags,
+      '--duration',
+      String(duration),
+      '--sample-dt',
+      String(duration),
+    ]),
+  ) as CliRun;
+}
+
+/**
+ * Every model readout is the same double as the CLI run's last row, the same coordinates in the same order: the
+ * page shows rad * (180 / pi) for a rotation (computed the same way here) and metres as they are.
+ */
+export async function expectModelReadoutsEqual(page: Page, file: string, cli: CliRun): Promise<void> {
+  const last = cli.rows.at(-1)!;
+  const translational = new Set(
+    parseOsim(readFileSync(file, 'utf8'), basename(file))
+      .coordinates.filter((c) => c.motionType === 'translational')
+      .map((c) => c.name),
+  );
+  const names = await page
+    .locator('[data-testid="model-readouts"] [data-coordinate]')
+    .evaluateAll((els) => els.map((e) => e.getAttribute('data-coordinate')!));
+  expect(names).toEqual(cli.columns.slice(1));
+  for (const [i, name] of names.entries()) {
+    const q = last[i + 1]!;
+    const shown = await value(page, `[data-testid="model-readouts"] [data-coordinate="${name}"]`);
+    expect(shown, name).toBe(translational.has(name) ? q : q * (180 / Math.PI));
+  }
 }

@@ -10,8 +10,16 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { expect, type Page, test } from '@playwright/test';
-import { parseOsim } from '../src/model/osim/parse.ts';
-import { coordinate, open, physicsStep, simCli, simStep, value } from './helpers.ts';
+import {
+  coordinate,
+  expectModelReadoutsEqual,
+  modelCliRun,
+  modelRunButton,
+  open,
+  physicsStep,
+  simStep,
+  value,
+} from './helpers.ts';
 
 const fixture = (p: string) => fileURLToPath(new URL(`./fixtures/arm26/${p}`, import.meta.url));
 const ARM26 = fixture('arm26.osim');
@@ -278,10 +286,6 @@ test('a floating model by link with pelvis=free lands on the ground; its Root fi
   await expect.poll(ty, { timeout: 20_000 }).toBe(0.95);
 });
 
-/** The model panel's Run button (named Pause while it runs). */
-const runButton = (page: Page) =>
-  page.locator('[data-testid="model-panel"] .lil-controller').filter({ hasText: /^Run$/ }).locator('button');
-
 /**
  * Opens a model by a link with `steps`, waits until it has paused there, and expects every model readout to be the
  * same double as the last row of the CLI's `run --model` of the same file, excitations and root: the page shows
@@ -298,36 +302,11 @@ async function expectCliReplay(
   await open(page, hash);
   await expect(page.locator('body')).toHaveAttribute('data-model', file.split('/').at(-1)!);
   await expect.poll(() => simStep(page), { timeout: 60_000 }).toBe(steps);
-  await expect(runButton(page)).toBeAttached();
+  await expect(modelRunButton(page)).toBeAttached();
   const duration = steps * (await physicsStep(page));
-  const out = simCli([
-    'run',
-    '--model',
-    file,
-    '--activations',
-    JSON.stringify(excitations),
-    '--duration',
-    String(duration),
-    '--sample-dt',
-    String(duration),
-    ...pelvis,
-  ]);
-  const cli = JSON.parse(out) as { columns: string[]; rows: number[][] };
-  const last = cli.rows.at(-1)!;
-  expect(last[0]).toBe(duration);
-  const translational = new Set(
-    parseOsim(readFileSync(file, 'utf8'), file)
-      .coordinates.filter((c) => c.motionType === 'translational')
-      .map((c) => c.name),
-  );
-  const cells = page.locator('[data-testid="model-readouts"] [data-coordinate]');
-  const names = await cells.evaluateAll((els) => els.map((e) => e.getAttribute('data-coordinate')!));
-  expect(names).toEqual(cli.columns.slice(1));
-  for (const [i, name] of names.entries()) {
-    const q = last[i + 1]!;
-    const shown = await value(page, `[data-testid="model-readouts"] [data-coordinate="${name}"]`);
-    expect(shown, name).toBe(translational.has(name) ? q : q * (180 / Math.PI));
-  }
+  const cli = modelCliRun(file, duration, ['--activations', JSON.stringify(excitations), ...pelvis]);
+  expect(cli.rows.at(-1)![0]).toBe(duration);
+  await expectModelReadoutsEqual(page, file, cli);
 }
 
 test('a model link with steps=N pauses at N, every readout the same double as the CLI run of the same file', async ({
@@ -351,7 +330,7 @@ test('a model link with steps=N pauses at N, every readout the same double as th
   expect(Math.abs(await coordinate(page, 'r_elbow_flex'))).toBeGreaterThan(5);
   await expect(page).toHaveURL(/steps=300/);
   // Run on past it: the link no longer says where the motion ends.
-  await runButton(page).dispatchEvent('click');
+  await modelRunButton(page).dispatchEvent('click');
   await expect.poll(() => simStep(page), { timeout: 20_000 }).toBeGreaterThan(steps);
   await expect(page).not.toHaveURL(/steps=/);
 });
