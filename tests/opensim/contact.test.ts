@@ -8,42 +8,17 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { parseOsim } from '../../src/model/osim/parse.ts';
-import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+import { type ForwardErrors, type ForwardRun, forwardErrors } from '../helpers/opensimForward.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
-interface Run {
-  initial: Record<string, number>;
-  speeds: Record<string, number>;
-  columns: string[];
-  rows: number[][];
-}
 const fixture = JSON.parse(readFileSync(here('../fixtures/opensim/contact.json'), 'utf8')) as {
-  forward: { ball: Run; sliding_ball: Run; walker: Run };
+  forward: { ball: ForwardRun; sliding_ball: ForwardRun; walker: ForwardRun };
 };
 
 /** Every coordinate's worst error over the run and over its last `tail` s (rad, m), sampled as OpenSim's. */
-async function compare(file: string, run: Run, tail: number): Promise<{ worst: number; late: number }> {
+function compare(file: string, run: ForwardRun, tail: number): Promise<ForwardErrors> {
   const model = parseOsim(readFileSync(here(`../fixtures/opensim/contact/${file}`), 'utf8'), file);
-  const sim = await ModelSimulation.create(model, {
-    initialPose: run.initial,
-    initialSpeeds: run.speeds,
-  });
-  const index = run.columns.slice(1).map((n) => sim.coordinateNames.indexOf(n));
-  const steps = Math.round(0.01 / sim.dt);
-  const end = run.rows.at(-1)![0]!;
-  let worst = 0;
-  let late = 0;
-  for (const row of run.rows.slice(1)) {
-    sim.step(steps);
-    const q = sim.coordinates();
-    index.forEach((i, k) => {
-      const e = Math.abs(q[i]! - row[k + 1]!);
-      worst = Math.max(worst, e);
-      if (row[0]! > end - tail - 1e-9) late = Math.max(late, e);
-    });
-  }
-  sim.free();
-  return { worst, late };
+  return forwardErrors(model, run, { initialPose: run.initial, initialSpeeds: run.speeds }, tail);
 }
 
 describe('HuntCrossleyForce against OpenSim 4.6', () => {

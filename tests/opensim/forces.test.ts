@@ -9,53 +9,17 @@
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
-import { parseOsim } from '../../src/model/osim/parse.ts';
-import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+import { readForcesModel } from '../helpers/forcesModels.ts';
+import { type ForwardErrors, type ForwardRun, forwardErrors } from '../helpers/opensimForward.ts';
 
-const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
-interface Run {
-  initial: Record<string, number>;
-  locked: string[];
-  columns: string[];
-  rows: number[][];
-}
-const fixture = JSON.parse(readFileSync(here('../fixtures/opensim/forces.json'), 'utf8')) as {
-  forward: Record<string, Run>;
-};
-
-/**
- * bouncing_block_30000 as the generator ran it: without its PointOnLineConstraints (not computed here) and its
- * HuntCrossleyForce (a 1e8 stiffness beyond the fixed steps).
- */
-function stripBlock(xml: string): string {
-  return xml
-    .replace(/<PointOnLineConstraint[\s\S]*?<\/PointOnLineConstraint>/g, '')
-    .replace(/<HuntCrossleyForce[\s\S]*?<\/HuntCrossleyForce>/g, '');
-}
+const fixture = JSON.parse(
+  readFileSync(fileURLToPath(new URL('../fixtures/opensim/forces.json', import.meta.url)), 'utf8'),
+) as { forward: Record<string, ForwardRun> };
 
 /** Every coordinate's worst error over the run (rad, m), sampled as OpenSim's, and where. */
-async function compare(file: string): Promise<{ worst: number; at: string }> {
+function compare(file: string): Promise<ForwardErrors> {
   const run = fixture.forward[file]!;
-  const xml = readFileSync(here(`../fixtures/opensim/forces/${file}`), 'utf8');
-  const model = parseOsim(file === 'bouncing_block_30000.osim' ? stripBlock(xml) : xml, file);
-  const sim = await ModelSimulation.create(model, { initialPose: run.initial, hold: run.locked });
-  const index = run.columns.slice(1).map((n) => sim.coordinateNames.indexOf(n));
-  const steps = Math.round(0.01 / sim.dt);
-  let worst = 0;
-  let at = '';
-  for (const row of run.rows.slice(1)) {
-    sim.step(steps);
-    const q = sim.coordinates();
-    index.forEach((i, k) => {
-      const e = Math.abs(q[i]! - row[k + 1]!);
-      if (e > worst) {
-        worst = e;
-        at = `${run.columns[k + 1]} at ${row[0]!.toFixed(2)} s`;
-      }
-    });
-  }
-  sim.free();
-  return { worst, at };
+  return forwardErrors(readForcesModel(file), run, { initialPose: run.initial, hold: run.locked });
 }
 
 // Measured worst errors over 1 s. The bushing balls swing 1.96 m and 7.4 m at up to 3.1 and 11.7 m/s: the

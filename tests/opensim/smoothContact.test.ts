@@ -6,41 +6,18 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { parseOsim } from '../../src/model/osim/parse.ts';
-import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+import { type ForwardErrors, type ForwardRun, forwardErrors } from '../helpers/opensimForward.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
-interface Run {
-  initial: Record<string, number>;
-  speeds: Record<string, number>;
-  columns: string[];
-  rows: number[][];
-}
 const fixture = JSON.parse(readFileSync(here('../fixtures/opensim/smooth_contact.json'), 'utf8')) as {
-  forward: { ball: Run; sliding_ball: Run };
+  forward: { ball: ForwardRun; sliding_ball: ForwardRun };
 };
 const FILE = 'BouncingBall_SmoothSphereHalfSpace.osim';
 
 /** Every coordinate's worst error over the run (rad, m), sampled as OpenSim's, and where. */
-async function compare(run: Run): Promise<{ worst: number; at: string }> {
+function compare(run: ForwardRun): Promise<ForwardErrors> {
   const model = parseOsim(readFileSync(here(`../fixtures/opensim/contact/${FILE}`), 'utf8'), FILE);
-  const sim = await ModelSimulation.create(model, { initialPose: run.initial, initialSpeeds: run.speeds });
-  const index = run.columns.slice(1).map((n) => sim.coordinateNames.indexOf(n));
-  const steps = Math.round(0.01 / sim.dt);
-  let worst = 0;
-  let at = '';
-  for (const row of run.rows.slice(1)) {
-    sim.step(steps);
-    const q = sim.coordinates();
-    index.forEach((i, k) => {
-      const e = Math.abs(q[i]! - row[k + 1]!);
-      if (e > worst) {
-        worst = e;
-        at = `${run.columns[k + 1]} at ${row[0]!.toFixed(2)} s`;
-      }
-    });
-  }
-  sim.free();
-  return { worst, at };
+  return forwardErrors(model, run, { initialPose: run.initial, initialSpeeds: run.speeds });
 }
 
 describe('SmoothSphereHalfSpaceForce against OpenSim 4.6', () => {

@@ -11,27 +11,21 @@ import { describe, expect, it } from 'vitest';
 import { addBushingWrenches, bodyFixedXYZInto, bushingOnBodies } from '../../../src/model/force/bushing.ts';
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../../../src/model/kinematics/layout.ts';
 import * as m3 from '../../../src/model/math/mat3.ts';
-import { fromMat3Into } from '../../../src/model/math/quat.ts';
-import { parseOsim } from '../../../src/model/osim/parse.ts';
+import { readForcesModel } from '../../helpers/forcesModels.ts';
+import { type BodyAt, bodyStatesInto } from '../../helpers/opensimStates.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 interface StateRow {
-  bodies: Record<string, { p: number[]; R: number[]; w: number[]; v: number[] }>;
+  bodies: Record<string, BodyAt>;
   forces: Record<string, Record<string, number>>;
 }
 const fixture = JSON.parse(readFileSync(here('../../fixtures/opensim/forces.json'), 'utf8')) as {
   states: Record<string, StateRow[]>;
 };
 
-/** A model of the fixture folder; bouncing_block_30000's PointOnLineConstraints (refused, not read here) out. */
-function read(file: string) {
-  const xml = readFileSync(here(`../../fixtures/opensim/forces/${file}`), 'utf8');
-  return parseOsim(xml.replace(/<PointOnLineConstraint[\s\S]*?<\/PointOnLineConstraint>/g, ''), file);
-}
-
 /** The worst force and torque error over the states, relative to the largest force (torque) of each body's record. */
 function compare(file: string): { worst: number; states: number } {
-  const model = read(file);
+  const model = readForcesModel(file);
   const names = model.bodies.map((b) => b.name);
   const index = (b: string) => (b === 'ground' ? -1 : names.indexOf(b));
   const poses = new Float64Array(POSE_STRIDE * names.length);
@@ -39,13 +33,7 @@ function compare(file: string): { worst: number; states: number } {
   let worst = 0;
   const rows = fixture.states[file]!;
   for (const row of rows) {
-    names.forEach((n, i) => {
-      const b = row.bodies[n]!;
-      poses.set(b.p, POSE_STRIDE * i);
-      fromMat3Into(b.R, 0, poses, POSE_STRIDE * i + 3);
-      velocities.set(b.v, VELOCITY_STRIDE * i);
-      velocities.set(b.w, VELOCITY_STRIDE * i + 3);
-    });
+    bodyStatesInto(names, row.bodies, poses, velocities);
     for (const f of model.bushings!) {
       const w = new Float64Array(WRENCH_STRIDE * names.length);
       addBushingWrenches(bushingOnBodies(f, index), poses, velocities, w);

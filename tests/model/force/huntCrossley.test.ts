@@ -9,17 +9,11 @@ import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { ContactForces, contactSets } from '../../../src/model/force/huntCrossley.ts';
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../../../src/model/kinematics/layout.ts';
-import { fromMat3Into } from '../../../src/model/math/quat.ts';
 import { parseOsim } from '../../../src/model/osim/parse.ts';
 import type { AnyModel } from '../../../src/model/schema.ts';
+import { type BodyAt, bodyStatesInto } from '../../helpers/opensimStates.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
-interface BodyAt {
-  p: number[];
-  R: number[];
-  w: number[];
-  v: number[];
-}
 interface StateRow {
   bodies: Record<string, BodyAt>;
   forces: Record<string, Record<string, number>>;
@@ -41,13 +35,7 @@ function compare(model: AnyModel, rows: StateRow[]): { worst: number; acting: nu
   let acting = 0;
   let silent = 0;
   for (const row of rows) {
-    names.forEach((n, i) => {
-      const b = row.bodies[n]!;
-      poses.set(b.p, POSE_STRIDE * i);
-      fromMat3Into(b.R, 0, poses, POSE_STRIDE * i + 3);
-      velocities.set(b.v, VELOCITY_STRIDE * i);
-      velocities.set(b.w, VELOCITY_STRIDE * i + 3);
-    });
+    bodyStatesInto(names, row.bodies, poses, velocities);
     for (const set of contact.sets) {
       const one = new ContactForces([set]);
       const w = new Float64Array(WRENCH_STRIDE * names.length);

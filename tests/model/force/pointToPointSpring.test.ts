@@ -8,40 +8,28 @@ import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { addSpringWrenches, springOnBodies } from '../../../src/model/force/pointToPointSpring.ts';
 import { POSE_STRIDE, WRENCH_STRIDE } from '../../../src/model/kinematics/layout.ts';
-import { fromMat3Into } from '../../../src/model/math/quat.ts';
-import { parseOsim } from '../../../src/model/osim/parse.ts';
+import { readForcesModel } from '../../helpers/forcesModels.ts';
+import { type BodyAt, bodyStatesInto } from '../../helpers/opensimStates.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 interface StateRow {
-  bodies: Record<string, { p: number[]; R: number[] }>;
+  bodies: Record<string, BodyAt>;
   forces: Record<string, Record<string, number>>;
 }
 const fixture = JSON.parse(readFileSync(here('../../fixtures/opensim/forces.json'), 'utf8')) as {
   states: Record<string, StateRow[]>;
 };
 
-/**
- * A model of the fixture folder; bouncing_block_30000's PointOnLineConstraints, which the reader refuses and the
- * forces do not read (the states are OpenSim's), taken out.
- */
-function read(file: string) {
-  const xml = readFileSync(here(`../../fixtures/opensim/forces/${file}`), 'utf8');
-  return parseOsim(xml.replace(/<PointOnLineConstraint[\s\S]*?<\/PointOnLineConstraint>/g, ''), file);
-}
-
 /** The worst force and torque error over the states, relative to the largest force (torque) of each record. */
 function compare(file: string): { worst: number; states: number } {
-  const model = read(file);
+  const model = readForcesModel(file);
   const names = model.bodies.map((b) => b.name);
   const index = (b: string) => (b === 'ground' ? -1 : names.indexOf(b));
   const poses = new Float64Array(POSE_STRIDE * names.length);
   let worst = 0;
   const rows = fixture.states[file]!;
   for (const row of rows) {
-    names.forEach((n, i) => {
-      poses.set(row.bodies[n]!.p, POSE_STRIDE * i);
-      fromMat3Into(row.bodies[n]!.R, 0, poses, POSE_STRIDE * i + 3);
-    });
+    bodyStatesInto(names, row.bodies, poses);
     for (const s of model.springs!) {
       const w = new Float64Array(WRENCH_STRIDE * names.length);
       addSpringWrenches(springOnBodies(s, index), poses, w);

@@ -9,12 +9,12 @@ import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { addSmoothContactWrenches, smoothContacts } from '../../../src/model/force/smoothSphereHalfSpace.ts';
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../../../src/model/kinematics/layout.ts';
-import { fromMat3Into } from '../../../src/model/math/quat.ts';
 import { parseOsim } from '../../../src/model/osim/parse.ts';
+import { type BodyAt, bodyStatesInto } from '../../helpers/opensimStates.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 interface StateRow {
-  bodies: Record<string, { p: number[]; R: number[]; w: number[]; v: number[] }>;
+  bodies: Record<string, BodyAt>;
   forces: Record<string, number[]>;
 }
 const fixture = JSON.parse(readFileSync(here('../../fixtures/opensim/smooth_contact.json'), 'utf8')) as {
@@ -38,13 +38,7 @@ function compare(file: string, rows: StateRow[]): { worst: number; tail: number;
   let tail = 0;
   let acting = 0;
   for (const row of rows) {
-    names.forEach((n, i) => {
-      const b = row.bodies[n]!;
-      poses.set(b.p, POSE_STRIDE * i);
-      fromMat3Into(b.R, 0, poses, POSE_STRIDE * i + 3);
-      velocities.set(b.v, VELOCITY_STRIDE * i);
-      velocities.set(b.w, VELOCITY_STRIDE * i + 3);
-    });
+    bodyStatesInto(names, row.bodies, poses, velocities);
     for (const c of contacts) {
       const w = new Float64Array(WRENCH_STRIDE * names.length);
       const f = addSmoothContactWrenches(c, poses, velocities, w);
