@@ -13,6 +13,7 @@ import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../../../src/model/
 import * as m3 from '../../../src/model/math/mat3.ts';
 import { readForcesModel } from '../../helpers/forcesModels.ts';
 import { type BodyAt, bodyStatesInto } from '../../helpers/opensimStates.ts';
+import { wrenchError } from '../../helpers/wrenchError.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 interface StateRow {
@@ -43,16 +44,7 @@ function compare(file: string): { worst: number; states: number } {
         if (i < 0) return;
         const force = want.slice(6 * side, 6 * side + 3);
         const torque = want.slice(6 * side + 3, 6 * side + 6);
-        const fScale = Math.max(1e-300, ...force.map(Math.abs));
-        const tScale = Math.max(1e-300, ...torque.map(Math.abs));
-        for (let k = 0; k < 3; k++) {
-          const at = WRENCH_STRIDE * i;
-          worst = Math.max(
-            worst,
-            Math.abs(w[at + k]! - force[k]!) / fScale,
-            Math.abs(w[at + 3 + k]! - torque[k]!) / tScale,
-          );
-        }
+        worst = Math.max(worst, wrenchError(w, i, force, torque));
       });
     }
   }

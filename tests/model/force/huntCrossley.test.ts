@@ -12,6 +12,7 @@ import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../../../src/model/
 import { parseOsim } from '../../../src/model/osim/parse.ts';
 import type { AnyModel } from '../../../src/model/schema.ts';
 import { type BodyAt, bodyStatesInto } from '../../helpers/opensimStates.ts';
+import { wrenchError } from '../../helpers/wrenchError.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 interface StateRow {
@@ -46,21 +47,10 @@ function compare(model: AnyModel, rows: StateRow[]): { worst: number; acting: nu
         const i = index.get(body);
         const f = ['X', 'Y', 'Z'].map((a) => want[`${set.name}.${body}.force.${a}`]!);
         const t = ['X', 'Y', 'Z'].map((a) => want[`${set.name}.${body}.torque.${a}`]!);
-        const fScale = Math.max(1e-300, ...f.map(Math.abs));
-        const tScale = Math.max(1e-300, ...t.map(Math.abs));
         if (f.every((x) => x === 0)) silent++;
         else acting++;
         if (i === undefined) continue;
-        for (let k = 0; k < 3; k++) {
-          const o = WRENCH_STRIDE * i;
-          const df = Math.abs(w[o + k]! - f[k]!);
-          const dt = Math.abs(w[o + 3 + k]! - t[k]!);
-          worst = Math.max(
-            worst,
-            f[k] === 0 && w[o + k] === 0 ? 0 : df / fScale,
-            t[k] === 0 && w[o + 3 + k] === 0 ? 0 : dt / tScale,
-          );
-        }
+        worst = Math.max(worst, wrenchError(w, i, f, t));
       }
     }
   }

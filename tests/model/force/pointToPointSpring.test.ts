@@ -10,6 +10,7 @@ import { addSpringWrenches, springOnBodies } from '../../../src/model/force/poin
 import { POSE_STRIDE, WRENCH_STRIDE } from '../../../src/model/kinematics/layout.ts';
 import { readForcesModel } from '../../helpers/forcesModels.ts';
 import { type BodyAt, bodyStatesInto } from '../../helpers/opensimStates.ts';
+import { wrenchError } from '../../helpers/wrenchError.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 interface StateRow {
@@ -46,16 +47,7 @@ function compare(file: string): { worst: number; states: number } {
           r[2]! * f[0]! - r[0]! * f[2]!,
           r[0]! * f[1]! - r[1]! * f[0]!,
         ];
-        const fScale = Math.max(1e-300, ...f.map(Math.abs));
-        const tScale = Math.max(1e-300, ...t.map(Math.abs));
-        for (let k = 0; k < 3; k++) {
-          const at = WRENCH_STRIDE * i;
-          worst = Math.max(
-            worst,
-            Math.abs(w[at + k]! - f[k]!) / fScale,
-            Math.abs(w[at + 3 + k]! - t[k]!) / tScale,
-          );
-        }
+        worst = Math.max(worst, wrenchError(w, i, f, t));
       }
     }
   }
