@@ -7,6 +7,7 @@ import { DeGrooteModel } from '../../src/model/muscle/degroote/model.ts';
 import { createMuscleModelOutput } from '../../src/model/muscle/model.ts';
 import type { DeGrooteMuscle } from '../../src/model/schema.ts';
 import { loadRepoModel } from '../helpers/model.ts';
+import { worstErrors } from '../helpers/worstErrors.ts';
 import { deGrooteMuscleOf, deGrooteFixture as fixture } from './degrooteFixture.ts';
 
 const thelen = loadRepoModel();
@@ -47,12 +48,9 @@ describe('DeGrooteFregly2016Muscle against OpenSim 4.6', () => {
   // F_max (forces), so these bounds sit just above what is reached.
   it('every output, the state derivatives and the implicit residual match at every state', () => {
     const out = createMuscleModelOutput();
-    const worst: Record<string, { error: number; at: string }> = {};
-    const note = (key: string, error: number, i: number) => {
-      const w = worst[key];
-      if (!w || error > w.error || Number.isNaN(error))
-        worst[key] = { error, at: `${i} ${fixture.states[i]!.muscle} ${fixture.groups[i]}` };
-    };
+    const { worst, note: keep } = worstErrors();
+    const note = (key: string, error: number, i: number) =>
+      keep(key, error, `${i} ${fixture.states[i]!.muscle} ${fixture.groups[i]}`);
     fixture.states.forEach((s, i) => {
       const implicit = fixture.groups[i] === 'implicit';
       const m = new DeGrooteModel(deGrooteMuscleOf(s.muscle, implicit ? 'implicit' : 'explicit'));

@@ -4,6 +4,7 @@
 import { describe, expect, it } from 'vitest';
 import { MillardModel } from '../../src/model/muscle/millard/model.ts';
 import { createMuscleModelOutput } from '../../src/model/muscle/model.ts';
+import { type Worst, worstErrors } from '../helpers/worstErrors.ts';
 import { millardFixture as fixture, millardMuscleOf } from './millardFixture.ts';
 
 const models = new Map<string, MillardModel>();
@@ -16,19 +17,11 @@ function modelOf(name: string): MillardModel {
   return m;
 }
 
-interface Worst {
-  error: number;
-  at: string;
-}
-
 /** Worst error per output over all states: each force relative to F_max, velocity to max(v_max L_opt, |v|). */
 function compare(): Record<string, Worst> {
-  const worst: Record<string, Worst> = {};
-  const note = (key: string, error: number, i: number) => {
-    const w = worst[key];
-    if (!w || error > w.error || Number.isNaN(error))
-      worst[key] = { error, at: `${i} ${fixture.states[i]!.muscle} ${fixture.groups[i]}` };
-  };
+  const { worst, note: keep } = worstErrors();
+  const note = (key: string, error: number, i: number) =>
+    keep(key, error, `${i} ${fixture.states[i]!.muscle} ${fixture.groups[i]}`);
   const out = createMuscleModelOutput();
   fixture.states.forEach((s, i) => {
     const m = modelOf(s.muscle);

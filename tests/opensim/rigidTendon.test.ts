@@ -9,6 +9,7 @@ import { createMuscleModelOutput } from '../../src/model/muscle/model.ts';
 import { RigidTendonModel } from '../../src/model/muscle/rigidTendon/model.ts';
 import type { RigidTendonMuscle } from '../../src/model/schema.ts';
 import { loadFixtureModel } from '../helpers/model.ts';
+import { itEachWithin, type Worst, worstErrors } from '../helpers/worstErrors.ts';
 
 interface State {
   variant: string;
@@ -33,12 +34,10 @@ const fixture = JSON.parse(
 
 const base = loadFixtureModel('block_hanging_RigidTendonMuscle').muscles[0]!;
 
-function worst(): Record<string, { error: number; at: number }> {
+function worst(): Record<string, Worst> {
   const out = createMuscleModelOutput();
-  const w: Record<string, { error: number; at: number }> = {};
-  const note = (k: string, e: number, i: number) => {
-    if (!w[k] || e > w[k].error || Number.isNaN(e)) w[k] = { error: e, at: i };
-  };
+  const { worst: w, note: keep } = worstErrors();
+  const note = (k: string, e: number, i: number) => keep(k, e, String(i));
   fixture.states.forEach((s, i) => {
     if (base.model !== 'RigidTendonMuscle') throw new Error('not a RigidTendonMuscle');
     const p: RigidTendonMuscle = { ...base, pennationAngleAtOptimal: s.pennation_angle_at_optimal };
@@ -78,11 +77,5 @@ describe('RigidTendonMuscle against OpenSim 4.6', () => {
     forceVelocity: 1e-15,
     activation: 1e-15,
   };
-  const w = worst();
-  for (const [key, bound] of Object.entries(BOUNDS)) {
-    it(`${key} within ${bound}`, () => {
-      expect(w[key], key).toBeDefined();
-      expect(w[key]!.error, `state ${w[key]!.at}`).toBeLessThan(bound);
-    });
-  }
+  itEachWithin(worst(), BOUNDS);
 });

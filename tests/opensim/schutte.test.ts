@@ -10,6 +10,7 @@ import { createMuscleModelOutput } from '../../src/model/muscle/model.ts';
 import { SchutteModel } from '../../src/model/muscle/schutte/model.ts';
 import type { SchutteMuscle } from '../../src/model/schema.ts';
 import { loadFixtureModel } from '../helpers/model.ts';
+import { itEachWithin, type Worst, worstErrors } from '../helpers/worstErrors.ts';
 
 interface State {
   model: string;
@@ -79,19 +80,11 @@ function modelOf(model: string, name: string): SchutteModel {
   return m;
 }
 
-interface Worst {
-  error: number;
-  at: string;
-}
-
 /** Worst error per output over all states: forces relative to F_max, velocities to max(v_max L_opt, |v|). */
 function compare(): Record<string, Worst> {
-  const worst: Record<string, Worst> = {};
-  const note = (key: string, error: number, s: State, i: number) => {
-    const w = worst[key];
-    if (!w || error > w.error || Number.isNaN(error))
-      worst[key] = { error, at: `${i} ${s.model}/${s.muscle} ${s.group}` };
-  };
+  const { worst, note: keep } = worstErrors();
+  const note = (key: string, error: number, s: State, i: number) =>
+    keep(key, error, `${i} ${s.model}/${s.muscle} ${s.group}`);
   const out = createMuscleModelOutput();
   fixture.states.forEach((s, i) => {
     const p = muscleOf(s.model, s.muscle);
@@ -203,11 +196,5 @@ describe('Schutte1993Muscle_Deprecated against OpenSim 4.6', () => {
     activationDerivative: 1e-15,
     equilibriumFiberLength: 1e-15,
   };
-  const worst = compare();
-  for (const [key, bound] of Object.entries(BOUNDS)) {
-    it(`${key} within ${bound}`, () => {
-      expect(worst[key], key).toBeDefined();
-      expect(worst[key]!.error, worst[key]!.at).toBeLessThan(bound);
-    });
-  }
+  itEachWithin(compare(), BOUNDS);
 });
