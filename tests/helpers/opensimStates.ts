@@ -11,6 +11,12 @@ export interface BodyAt {
   v: number[];
 }
 
+/** A state OpenSim recorded: its bodies, and each force's getRecordValues by getRecordLabels. */
+export interface RecordedState {
+  bodies: Record<string, BodyAt>;
+  forces: Record<string, Record<string, number>>;
+}
+
 /**
  * The named bodies' poses (POSE_STRIDE, in `names` order) and, given a velocity array, velocities
  * (VELOCITY_STRIDE: the origin's, then the angular velocity) from OpenSim's record of them.

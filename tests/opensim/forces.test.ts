@@ -6,15 +6,11 @@
 // a ball joint held by a bushing, a PathSpring over a wrap cylinder, a Ligament of OpenSim's default curve), and
 // opensim-core's bouncing_block_30000 without its PointOnLineConstraints and contact (a free block and a two-link
 // leg falling, its PointToPointSpring and hip BushingForce acting).
-import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
-import { readForcesModel } from '../helpers/forcesModels.ts';
-import { type ForwardErrors, type ForwardRun, forwardErrors } from '../helpers/opensimForward.ts';
+import { readForcesFixture, readForcesModel } from '../helpers/forcesFixture.ts';
+import { type ForwardErrors, forwardErrors } from '../helpers/opensimForward.ts';
 
-const fixture = JSON.parse(
-  readFileSync(fileURLToPath(new URL('../fixtures/opensim/forces.json', import.meta.url)), 'utf8'),
-) as { forward: Record<string, ForwardRun> };
+const fixture = readForcesFixture();
 
 /** Every coordinate's worst error over the run (rad, m), sampled as OpenSim's, and where. */
 function compare(file: string): Promise<ForwardErrors> {

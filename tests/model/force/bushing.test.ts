@@ -5,24 +5,15 @@
 // offset and turned, every stiffness and damping set, on the ground and a slider), bouncing_block_30000's hip
 // bushing (rotational, one frame offset) and the generator's wrist bushing (two turned, offset frames on two moving
 // bodies, a ball joint between them).
-import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { addBushingWrenches, bodyFixedXYZInto, bushingOnBodies } from '../../../src/model/force/bushing.ts';
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../../../src/model/kinematics/layout.ts';
 import * as m3 from '../../../src/model/math/mat3.ts';
-import { readForcesModel } from '../../helpers/forcesModels.ts';
-import { type BodyAt, bodyStatesInto } from '../../helpers/opensimStates.ts';
+import { readForcesFixture, readForcesModel } from '../../helpers/forcesFixture.ts';
+import { bodyStatesInto } from '../../helpers/opensimStates.ts';
 import { wrenchError } from '../../helpers/wrenchError.ts';
 
-const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
-interface StateRow {
-  bodies: Record<string, BodyAt>;
-  forces: Record<string, Record<string, number>>;
-}
-const fixture = JSON.parse(readFileSync(here('../../fixtures/opensim/forces.json'), 'utf8')) as {
-  states: Record<string, StateRow[]>;
-};
+const fixture = readForcesFixture();
 
 /** The worst force and torque error over the states, relative to the largest force (torque) of each body's record. */
 function compare(file: string): { worst: number; states: number } {

@@ -11,22 +11,18 @@ import { ContactForces, contactSets } from '../../../src/model/force/huntCrossle
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../../../src/model/kinematics/layout.ts';
 import { parseOsim } from '../../../src/model/osim/parse.ts';
 import type { AnyModel } from '../../../src/model/schema.ts';
-import { type BodyAt, bodyStatesInto } from '../../helpers/opensimStates.ts';
+import { bodyStatesInto, type RecordedState } from '../../helpers/opensimStates.ts';
 import { wrenchError } from '../../helpers/wrenchError.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
-interface StateRow {
-  bodies: Record<string, BodyAt>;
-  forces: Record<string, Record<string, number>>;
-}
 const fixture = JSON.parse(readFileSync(here('../../fixtures/opensim/contact.json'), 'utf8')) as {
-  forces: { ball: StateRow[]; walker: StateRow[]; spheres: StateRow[] };
+  forces: { ball: RecordedState[]; walker: RecordedState[]; spheres: RecordedState[] };
 };
 const read = (file: string) =>
   parseOsim(readFileSync(here(`../../fixtures/opensim/contact/${file}`), 'utf8'), file);
 
 /** The worst force and torque error over the states, relative to the largest force (torque) of each record. */
-function compare(model: AnyModel, rows: StateRow[]): { worst: number; acting: number; silent: number } {
+function compare(model: AnyModel, rows: RecordedState[]): { worst: number; acting: number; silent: number } {
   const names = model.bodies.map((b) => b.name);
   const index = new Map(names.map((n, i) => [n, i]));
   const contact = new ContactForces(contactSets(model, (b) => index.get(b)));

@@ -3,23 +3,14 @@
 // point in ground that the spring reports there (getRecordValues); the torque about each body's origin follows from
 // them. opensim-core's bouncing_block_30000 (block to shank, rest length 0.8 m) and the generator's pendulum spring
 // (ground to arm, both points off the origins).
-import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { addSpringWrenches, springOnBodies } from '../../../src/model/force/pointToPointSpring.ts';
 import { POSE_STRIDE, WRENCH_STRIDE } from '../../../src/model/kinematics/layout.ts';
-import { readForcesModel } from '../../helpers/forcesModels.ts';
-import { type BodyAt, bodyStatesInto } from '../../helpers/opensimStates.ts';
+import { readForcesFixture, readForcesModel } from '../../helpers/forcesFixture.ts';
+import { bodyStatesInto } from '../../helpers/opensimStates.ts';
 import { wrenchError } from '../../helpers/wrenchError.ts';
 
-const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
-interface StateRow {
-  bodies: Record<string, BodyAt>;
-  forces: Record<string, Record<string, number>>;
-}
-const fixture = JSON.parse(readFileSync(here('../../fixtures/opensim/forces.json'), 'utf8')) as {
-  states: Record<string, StateRow[]>;
-};
+const fixture = readForcesFixture();
 
 /** The worst force and torque error over the states, relative to the largest force (torque) of each record. */
 function compare(file: string): { worst: number; states: number } {
