@@ -353,8 +353,8 @@ describe('model simulation', () => {
     }
     sim.free();
     expect(Math.min(...reference.map((r) => r[0]!))).toBeLessThan(-0.5);
-    // Measured 7.2e-4 rad worst over 1 s; before engineInertia.ts the moments of zero locked the bob at 0.6 rad.
-    expect(worst).toBeLessThan(1e-3);
+    // Measured 4.5e-4 rad worst over 1 s; before engineInertia.ts the moments of zero locked the bob at 0.6 rad.
+    expect(worst).toBeLessThan(6e-4);
   });
 
   it('moves a body on a tilted planar CustomJoint (one rotation, two translations) as its equations of motion do', async () => {

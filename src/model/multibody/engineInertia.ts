@@ -3,12 +3,16 @@
 // it at rest, one of 1e-12 kg m^2 turns it), where OpenSim's bodies may be point masses (the double pendulum
 // tutorial's rods, inertia 0) or have moments of zero about some axes (leg6dof9musc's toes: 0, 0, 9.0e-4
 // kg m^2), which Simbody takes as they are. Each moment is therefore raised to that of a radius of gyration of
-// MIN_GYRATION, so such a body turns with the joint that carries it; a moment at or above it is kept.
+// MIN_GYRATION, so such a body turns with the joint that carries it; a moment at or above it is kept. A smaller
+// floor leaves a light body too light to turn against its joints in the engine's solver: measured on
+// leg6dof9musc with its pelvis free on the ground, its toes welded to the calcaneus turned at 77 600 rad/s within
+// 16 ms at 1 mm, 841 at 3 mm, 102 at 5 mm and 216 at 1 cm (at most, over 1 s; no body of the fixtures' models has
+// a radius of gyration under 1 cm about any axis but these and Rajagopal 2015's patellae, 7 mm).
 
 import type { Vec3 } from '../math/vec3.ts';
 
-/** m: the smallest radius of gyration the engine is given about any principal axis (a point mass's). */
-export const MIN_GYRATION = 1e-3;
+/** m: the smallest radius of gyration the engine is given about any principal axis. */
+export const MIN_GYRATION = 1e-2;
 
 /** The principal moments (kg m^2) of a body of `mass` (kg) as the engine gets them. */
 export function engineMoments(mass: number, moments: Vec3): Vec3 {
