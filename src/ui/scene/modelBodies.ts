@@ -20,6 +20,15 @@ const MIN_SEMI_AXIS = 0.005;
  */
 const MIN_DENSITY = 100;
 /**
+ * kg/m^3: an ellipsoid denser than this (lead is 11 300) has its short semi-axes raised to the radius of a ball of
+ * its mass at 1000 kg/m^3 (water, about a body segment's). Point masses (OpenSim's pendulum tutorials' rods,
+ * inertia 0) gave no volume at all and were drawn as 5 mm dots; leg6dof9musc's toes (0, 0, 9.0e-4 kg m^2) a
+ * disc of no thickness.
+ */
+const MAX_DENSITY = 10_000;
+/** kg/m^3: the density of the ball a too-dense ellipsoid's short axes are raised to. */
+const BALL_DENSITY = 1000;
+/**
  * How far inside its surface an ellipsoid's ring and meridian edges may lie (m): about a pixel at the start view of
  * a body's height. Each ellipsoid is cut as finely as that needs (a small one coarser, a large one finer), not all
  * at 12 segments by 8 rings (the torso's edges then lay 9 mm in): SwiftShader's cost follows the triangles
@@ -57,13 +66,17 @@ export function ellipsoidDivisions(axes: readonly number[]): { segments: number;
  * The semi-axes (m) of the solid ellipsoid of mass m whose moments about its axes are the body's Ixx, Iyy, Izz:
  * I_xx = m (b^2 + c^2) / 5 and its cycles, so a^2 = 5 (Iyy + Izz - Ixx) / (2 m). The products of inertia are
  * left out (the ellipsoid is drawn along the body's axes). Null for a massless body. One lighter than MIN_DENSITY
- * is shrunk to it.
+ * is shrunk to it; one denser than MAX_DENSITY (a point mass) has its short axes raised to a ball of its mass.
  */
 export function inertiaSemiAxes(mass: number, inertia: readonly number[]): [number, number, number] | null {
   if (!(mass > 0)) return null;
   const [ixx, iyy, izz] = [inertia[0]!, inertia[1]!, inertia[2]!];
   const axis = (a: number, b: number, c: number) => Math.sqrt(Math.max(0, (5 * (b + c - a)) / (2 * mass)));
-  const axes = [axis(ixx, iyy, izz), axis(iyy, izz, ixx), axis(izz, ixx, iyy)];
+  let axes = [axis(ixx, iyy, izz), axis(iyy, izz, ixx), axis(izz, ixx, iyy)];
+  if (((4 * Math.PI) / 3) * axes[0]! * axes[1]! * axes[2]! * MAX_DENSITY < mass) {
+    const ball = Math.cbrt((3 * mass) / (4 * Math.PI * BALL_DENSITY));
+    axes = axes.map((a) => Math.max(a, ball));
+  }
   const volume = ((4 * Math.PI) / 3) * axes[0]! * axes[1]! * axes[2]!;
   const shrink = volume * MIN_DENSITY > mass ? Math.cbrt(mass / (MIN_DENSITY * volume)) : 1;
   const drawn = (a: number) => Math.max(MIN_SEMI_AXIS, shrink * a);

@@ -44,6 +44,20 @@ describe('inertia ellipsoid', () => {
     expect(thigh[2] / thigh[0]).toBeCloseTo(Math.sqrt(3.98 / 0.02), 10);
   });
 
+  it('draws a point mass as a ball of water, and a disc of no thickness with that thickness (denser than 10 000 kg/m^3)', () => {
+    // OpenSim's pendulum tutorials' rods: 1 kg, inertia 0 (a point): a ball of 1 kg at 1000 kg/m^3, 6.2 cm.
+    const r = Math.cbrt(3 / (4 * Math.PI * 1000));
+    expect(inertiaSemiAxes(1, [0, 0, 0, 0, 0, 0])).toEqual([r, r, r]);
+    // leg6dof9musc's toes: 0.186 kg, moments 0, 0, 9.0e-4: semi-axes 0.11, 0.11 and the ball's 3.5 cm.
+    const toes = inertiaSemiAxes(0.18614228, [0, 0, 0.00090462, 0, 0, 0])!;
+    expect(toes[0]).toBeCloseTo(Math.sqrt((5 * 0.00090462) / (2 * 0.18614228)), 12);
+    expect(toes[2]).toBeCloseTo(Math.cbrt((3 * 0.18614228) / (4 * Math.PI * 1000)), 12);
+    // A ball of 5 cm at 5000 kg/m^3 (denser than tissue, lighter than the cap) keeps its axes.
+    const m = 5000 * ((4 * Math.PI) / 3) * 0.05 ** 3;
+    const I = (m * 2 * 0.05 ** 2) / 5;
+    for (const a of inertiaSemiAxes(m, [I, I, I, 0, 0, 0])!) expect(a).toBeCloseTo(0.05, 12);
+  });
+
   it('is a closed surface wound outward around its centre', () => {
     const centre = [0.5, -1, 2];
     const e = ellipsoidMesh(centre, [0.1, 0.2, 0.3]);
