@@ -42,6 +42,14 @@ async function fullExcitation(page: Page, muscle: string): Promise<void> {
   await expect(input).toHaveValue('1');
 }
 
+/** arm26 with a CoordinateActuator `elbow_motor` on r_elbow_flex of this optimal force (N m), controls in -1..1. */
+function withElbowMotor(optimalForce: number): string {
+  const motor = `<ForceSet name="forceset">\n\t\t\t<objects>\n<CoordinateActuator name="elbow_motor"><coordinate>r_elbow_flex</coordinate><optimal_force>${optimalForce}</optimal_force><min_control>-1</min_control><max_control>1</max_control></CoordinateActuator>`;
+  const text = readFileSync(ARM26, 'utf8').replace('<ForceSet name="forceset">\n\t\t\t<objects>', motor);
+  expect(text).toContain('elbow_motor');
+  return text;
+}
+
 /** The step readout moves on: frames keep coming. */
 async function framesComing(page: Page): Promise<void> {
   const before = await simStep(page);
@@ -188,10 +196,7 @@ test('a model whose simulation diverges is paused with when and which body; the 
   page,
 }) => {
   // arm26 with a 1e6 N m elbow motor at full control: the arm turns past any body's motion within two steps.
-  const motor =
-    '<ForceSet name="forceset">\n\t\t\t<objects>\n<CoordinateActuator name="elbow_motor"><coordinate>r_elbow_flex</coordinate><optimal_force>1000000</optimal_force><min_control>-1</min_control><max_control>1</max_control></CoordinateActuator>';
-  const text = readFileSync(ARM26, 'utf8').replace('<ForceSet name="forceset">\n\t\t\t<objects>', motor);
-  expect(text).toContain('elbow_motor');
+  const text = withElbowMotor(1_000_000);
   await page.route('**/models/spinner.osim', (route) =>
     route.fulfill({ body: text, contentType: 'text/xml' }),
   );
@@ -219,10 +224,7 @@ test('a model whose simulation diverges is paused with when and which body; the 
 test("a model's CoordinateActuator control in the link drives it from the start, on its slider", async ({
   page,
 }) => {
-  const motor =
-    '<ForceSet name="forceset">\n\t\t\t<objects>\n<CoordinateActuator name="elbow_motor"><coordinate>r_elbow_flex</coordinate><optimal_force>20</optimal_force><min_control>-1</min_control><max_control>1</max_control></CoordinateActuator>';
-  const text = readFileSync(ARM26, 'utf8').replace('<ForceSet name="forceset">\n\t\t\t<objects>', motor);
-  expect(text).toContain('elbow_motor');
+  const text = withElbowMotor(20);
   await page.route('**/models/motor.osim', (route) => route.fulfill({ body: text, contentType: 'text/xml' }));
   await page.route(/\/models\/.*\.vtp$/, (route) => route.fulfill({ status: 404 }));
   await open(page, '#model=models%2Fmotor.osim&u=elbow_motor:1');

@@ -61,6 +61,21 @@ function harness() {
   return { host, sent, of, send, clock, run };
 }
 
+/** The ragdoll's init (gait2392, no excitation), running unless `paused`, with its run's stop step. */
+const init = ({
+  paused = false,
+  stopAt = null,
+}: {
+  paused?: boolean;
+  stopAt?: number | null;
+} = {}): Extract<ToWorker, { type: 'init' }> => ({
+  type: 'init',
+  model,
+  run: { config, excitations: {}, stopAt },
+  paused,
+  speed: 1,
+});
+
 const open = (text: string, name = 'arm26.osim'): Extract<ToWorker, { type: 'openModel' }> => ({
   type: 'openModel',
   text,
@@ -74,13 +89,7 @@ const open = (text: string, name = 'arm26.osim'): Extract<ToWorker, { type: 'ope
 describe('the worker with a loaded model', () => {
   it('opens arm26 beside the ragdoll, runs it, refuses a broken file and keeps it, and closes back', async () => {
     const h = harness();
-    await h.send({
-      type: 'init',
-      model,
-      run: { config, excitations: {}, stopAt: null },
-      paused: false,
-      speed: 1,
-    });
+    await h.send(init());
     await h.send(open(ARM26));
     const info = h.of('model').at(-1)!.model!;
     expect(info.name).toBe('arm26.osim');
@@ -122,13 +131,7 @@ describe('the worker with a loaded model', () => {
 
   it('pauses a model whose simulation diverges, says when and which body, and keeps it open to close', async () => {
     const h = harness();
-    await h.send({
-      type: 'init',
-      model,
-      run: { config, excitations: {}, stopAt: null },
-      paused: false,
-      speed: 1,
-    });
+    await h.send(init());
     // An elbow motor of 1e6 N m at full control spins the arm (the humerus by its reaction) past any body's motion.
     const spinner = MOTOR.replace(
       '<optimal_force>20</optimal_force>',
@@ -156,13 +159,7 @@ describe('the worker with a loaded model', () => {
 
   it("drives a model's CoordinateActuator by its control, kept over a restart; gait2392 has none", async () => {
     const h = harness();
-    await h.send({
-      type: 'init',
-      model,
-      run: { config, excitations: {}, stopAt: null },
-      paused: true,
-      speed: 1,
-    });
+    await h.send(init({ paused: true }));
     await h.send({ type: 'setControls', controls: { elbow_motor: 1 } });
     expect(h.of('error').at(-1)!.message).toBe(
       'setControls.controls.elbow_motor: no CoordinateActuator runs (only a loaded model has them)',
@@ -210,13 +207,7 @@ describe('the worker with a loaded model', () => {
     const excitations = { BIClong: 0.7, TRIlong: 0.3 };
     const steps = 137;
     // The ragdoll's run stopped at its own stop step before the model came: the model still runs to its own.
-    await h.send({
-      type: 'init',
-      model,
-      run: { config, excitations: {}, stopAt: 0 },
-      paused: false,
-      speed: 1,
-    });
+    await h.send(init({ stopAt: 0 }));
     await h.send({ ...open(ARM26), excitations, stopAt: steps });
     const frame = () => h.of('frame').at(-1)!;
     expect(frame()).toMatchObject({ step: 0, paused: false });
@@ -259,13 +250,7 @@ describe('the worker with a loaded model', () => {
 
   it("opens a model with a link's actuator controls from t = 0: the CLI's doubles at the stop step", async () => {
     const h = harness();
-    await h.send({
-      type: 'init',
-      model,
-      run: { config, excitations: {}, stopAt: null },
-      paused: false,
-      speed: 1,
-    });
+    await h.send(init());
     const steps = 90;
     await h.send({
       ...open(MOTOR, 'motor.osim'),
