@@ -12,13 +12,11 @@ muscle the excitation, its activation set to it, fibers equilibrated by Model.eq
 error.
 """
 
-import json
-import os
 import sys
 import time
 
 import opensim as osim
-from osim_common import log
+from osim_common import sweep_models
 
 DURATION = 2.0
 REPORT_DT = 0.01
@@ -85,21 +83,8 @@ def main():
         sys.exit("usage: forward_sweep.py OUT.json EXCITATION MODEL.osim ...")
     osim.Logger.setLevelString("error")
     excitation = float(sys.argv[2])
-    out = {"opensim_version": osim.GetVersion(), "excitation": excitation, "duration_s": DURATION, "models": {}}
-    for path in sys.argv[3:]:
-        name = os.path.basename(path)
-        try:
-            result = sweep(path, excitation)
-        except Exception as e:  # OpenSim's own refusal, recorded
-            out["models"][name] = {"error": str(e).splitlines()[0][:300]}
-            log(f"{name}: OpenSim error")
-            continue
-        if result is None:
-            continue
-        out["models"][name] = result
-        log(f"{name}: {result['wall_s']:.1f} s")
-    with open(sys.argv[1], "w") as f:
-        json.dump(out, f)
+    header = {"opensim_version": osim.GetVersion(), "excitation": excitation, "duration_s": DURATION}
+    sweep_models(sys.argv[1], header, sys.argv[3:], lambda p: sweep(p, excitation), lambda r: f"{r['wall_s']:.1f} s")
 
 
 if __name__ == "__main__":

@@ -12,14 +12,12 @@ for it) about every independent coordinate where it is not zero. A model OpenSim
 its error.
 """
 
-import json
 import math
-import os
 import random
 import sys
 
 import opensim as osim
-from osim_common import log
+from osim_common import sweep_models
 
 SEED = 46
 POSES = 5
@@ -71,21 +69,8 @@ def main():
     if len(sys.argv) < 3:
         sys.exit("usage: geometry_sweep.py OUT.json MODEL.osim ...")
     osim.Logger.setLevelString("error")
-    out = {"opensim_version": osim.GetVersion(), "seed": SEED, "models": {}}
-    for path in sys.argv[2:]:
-        name = os.path.basename(path)
-        try:
-            result = sweep(path)
-        except Exception as e:  # OpenSim's own refusal, recorded
-            out["models"][name] = {"error": str(e).splitlines()[0][:300]}
-            log(f"{name}: OpenSim error")
-            continue
-        if result is None:
-            continue
-        out["models"][name] = result
-        log(f"{name}: {result['muscles']} muscles")
-    with open(sys.argv[1], "w") as f:
-        json.dump(out, f)
+    header = {"opensim_version": osim.GetVersion(), "seed": SEED}
+    sweep_models(sys.argv[1], header, sys.argv[2:], sweep, lambda r: f"{r['muscles']} muscles")
 
 
 if __name__ == "__main__":

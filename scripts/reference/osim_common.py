@@ -238,3 +238,24 @@ def set_muscle_control(model, muscle, state, control):
     controls = model.updControls(state)
     muscle.setControls(osim.Vector(1, control), controls)
     model.setControls(state, controls)
+
+
+def sweep_models(out_path, header, paths, sweep, summary):
+    """A sweep over model files (geometry_sweep.py, forward_sweep.py): `sweep(path)` per file, its result (or None to
+    leave the model out) under the file's name in header["models"], OpenSim's own refusal recorded as its error;
+    `summary(result)` is logged per model; the whole written as JSON to out_path."""
+    models = header.setdefault("models", {})
+    for path in paths:
+        name = os.path.basename(path)
+        try:
+            result = sweep(path)
+        except Exception as e:  # OpenSim's own refusal, recorded
+            models[name] = {"error": str(e).splitlines()[0][:300]}
+            log(f"{name}: OpenSim error")
+            continue
+        if result is None:
+            continue
+        models[name] = result
+        log(f"{name}: {summary(result)}")
+    with open(out_path, "w") as f:
+        json.dump(header, f)
