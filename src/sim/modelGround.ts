@@ -7,12 +7,15 @@
 // Contact groups follow the ragdoll's legs: each subtree hanging from the root body (a leg, the trunk) is one
 // group whose bodies do not touch one another (a leg's segments overlap at their joints), but touch the ground
 // and the other subtrees; the root body touches the ground only (its children's boxes start inside it).
-// No mesh is used: the colliders follow what the model file always has, its mass properties.
+// No mesh is used: the colliders follow what the model file always has, its mass properties. A welded body's box
+// is a collider of its weld host (weldHost), which carries it rigidly: on a light welded body (leg6dof9musc's
+// toes) the contact's impulses shook the weld's engine constraint apart.
 
 import { exp, log } from '../model/math/libm.ts';
 import type { Mat3 } from '../model/math/mat3.ts';
 import * as m3 from '../model/math/mat3.ts';
 import { fromMat3, toMat3 } from '../model/math/quat.ts';
+import { compose, inverse, transformPoint } from '../model/math/transform.ts';
 import type { Vec3 } from '../model/math/vec3.ts';
 import { poseOf } from '../model/multibody/coordinates.ts';
 import type { MultibodyDescription } from '../model/multibody/description.ts';
@@ -147,17 +150,22 @@ export function addModelGround(
   if (boxes.length === 0) throw new Error('ground contact: no moving body has mass');
   const group = contactGroups(description);
   rw.world.integrationParameters.contact_natural_frequency = CONTACT_FREQUENCY;
+  const hostOf = weldHost(description);
   for (const box of boxes) {
     const h = box.halfExtents;
+    const host = hostOf(box.body);
+    // The box in its host's frame, where the weld holds the body at its initial pose.
+    const inHost = compose(inverse(description.bodies[host]!.pose), description.bodies[box.body]!.pose);
+    const center = transformPoint(inHost, box.center);
     const desc = R.ColliderDesc.cuboid(h.x, h.y, h.z)
-      .setTranslation(box.center.x, box.center.y, box.center.z)
-      .setRotation(fromMat3(box.rotation))
+      .setTranslation(center.x, center.y, center.z)
+      .setRotation(fromMat3(m3.multiply(inHost.rotation, box.rotation)))
       // Massless: the body's mass properties are the model's (setAdditionalMassProperties).
       .setDensity(0)
       .setCollisionGroups(group[box.body]!)
       .setSolverGroups(group[box.body]!)
       .setFriction(FOOT_FRICTION);
-    const body = rw.bodies[box.body]!;
+    const body = rw.bodies[host]!;
     rw.world.createCollider(desc, body);
     body.recomputeMassPropertiesFromColliders();
   }
@@ -184,6 +192,21 @@ export function addModelGround(
     ground,
   );
   return { height, up, boxes, lowest };
+}
+
+/**
+ * The body a body's contact acts on: up its chain of engine-fixed joints (a WeldJoint, a joint whose coordinates
+ * are all held) to the first body that moves of itself, which carries it rigidly.
+ */
+export function weldHost(description: MultibodyDescription): (body: number) => number {
+  const jointOf = new Map(description.joints.map((j) => [j.child, j]));
+  return (body) => {
+    let b = body;
+    for (let j = jointOf.get(b); j !== undefined && j.kind === 'fixed' && j.parent >= 0; j = jointOf.get(b)) {
+      b = j.parent;
+    }
+    return b;
+  };
 }
 
 /** The lowest corner of the boxes along `up` (m) at the given body poses (POSE_STRIDE a body). */

@@ -67,7 +67,7 @@ import { presetRules } from '../model/preset.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import type { AnyModel, AnyMuscle, Model } from '../model/schema.ts';
 import { BodyIO } from './bodyIO.ts';
-import { addModelGround, type ModelGround, type ModelGroundOptions } from './modelGround.ts';
+import { addModelGround, type ModelGround, type ModelGroundOptions, weldHost } from './modelGround.ts';
 import { ModelLimits } from './modelLimits.ts';
 import { buildMultibodyWorld, type MultibodyWorld, setFrame, setFrameFrom } from './multibodyWorld.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
@@ -1028,23 +1028,6 @@ function contactBody(description: MultibodyDescription): (body: string) => numbe
     if (i !== undefined && description.bodies[i]!.follows >= 0)
       throw new Error(`contact geometry on ${body}, which a coupler poses, is not supported`);
     return i;
-  };
-}
-
-/**
- * The body a body's contact forces act on: up its chain of engine-fixed joints (a WeldJoint, a joint whose
- * coordinates are all held) to the first body that moves of itself. Applied on a light welded body (the dynamic
- * walker's 0.2 g feet on their 0.1 kg shanks) a stiff contact force shook the weld's engine constraint apart;
- * on the host, which carries it rigidly, it is the same force.
- */
-function weldHost(description: MultibodyDescription): (body: number) => number {
-  const jointOf = new Map(description.joints.map((j) => [j.child, j]));
-  return (body) => {
-    let b = body;
-    for (let j = jointOf.get(b); j !== undefined && j.kind === 'fixed' && j.parent >= 0; j = jointOf.get(b)) {
-      b = j.parent;
-    }
-    return b;
   };
 }
 

@@ -4,8 +4,10 @@
 import { describe, expect, it } from 'vitest';
 import { describeMultibody } from '../../src/model/multibody/description.ts';
 import { principal } from '../../src/model/ragdoll/massProps.ts';
-import { contactBoxes, contactGroups } from '../../src/sim/modelGround.ts';
+import { addModelGround, contactBoxes, contactGroups, weldHost } from '../../src/sim/modelGround.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+import { buildMultibodyWorld } from '../../src/sim/multibodyWorld.ts';
+import { loadRapier } from '../../src/sim/rapier.ts';
 import { loadFixtureModel } from '../helpers/model.ts';
 
 const gait2354 = loadFixtureModel('gait2354_simbody');
@@ -57,6 +59,50 @@ describe('contact boxes', () => {
     expect(touches('pelvis', 'torso')).toBe(false);
     // Every body touches the ground (bit 0).
     for (const g of group) expect(g & 1).toBe(1);
+  });
+});
+
+describe("a welded body's box", () => {
+  it("is a collider of its weld host (leg6dof9musc's toes and calcaneus on the talus), where the body's own would be", async () => {
+    const R = await loadRapier();
+    const d = describeMultibody(loadFixtureModel('leg6dof9musc'));
+    const toes = d.bodies.findIndex((b) => b.name === 'toes_r');
+    const calcn = d.bodies.findIndex((b) => b.name === 'calcn_r');
+    const talus = d.bodies.findIndex((b) => b.name === 'talus_r');
+    // mtp_r is a WeldJoint, subtalar_r's coordinate locked.
+    expect(weldHost(d)(toes)).toBe(talus);
+    expect(weldHost(d)(calcn)).toBe(talus);
+    const rw = buildMultibodyWorld(R, d, [0, -9.80665, 0], {
+      dt: 0.002,
+      solverIterations: 4,
+      pgsIterations: 1,
+    });
+    const ground = addModelGround(R, rw, d, [0, -9.80665, 0]);
+    expect(rw.bodies[toes]!.numColliders()).toBe(0);
+    expect(rw.bodies[calcn]!.numColliders()).toBe(0);
+    expect(rw.bodies[talus]!.numColliders()).toBe(3);
+    // The toes' box centre in ground, from the collider on the talus and from the toes' own pose.
+    const box = ground.boxes.find((b) => b.body === toes)!;
+    const collider = [0, 1, 2]
+      .map((k) => rw.bodies[talus]!.collider(k))
+      .find((c) => {
+        const h = c.halfExtents()!;
+        return Math.abs(h.x - box.halfExtents.x) < 1e-7 && Math.abs(h.z - box.halfExtents.z) < 1e-7;
+      })!;
+    const at = collider.translation();
+    const pose = d.bodies[toes]!.pose;
+    const c = box.center;
+    const r = pose.rotation;
+    const own = [0, 1, 2].map(
+      (i) =>
+        pose.translation[(['x', 'y', 'z'] as const)[i]!] +
+        r[3 * i]! * c.x +
+        r[3 * i + 1]! * c.y +
+        r[3 * i + 2]! * c.z,
+    );
+    // Rapier keeps poses in single precision.
+    expect(Math.hypot(at.x - own[0]!, at.y - own[1]!, at.z - own[2]!)).toBeLessThan(1e-6);
+    rw.free();
   });
 });
 
