@@ -11,6 +11,7 @@
 // Run: npx tsx scripts/bench-stance.ts [--seconds 60] [--presets seed,opensim] [--pushes true] [--balance stance|qp]
 //   [--only quiet,free,squat,one,mid,push] [--subtalar true] (feet on the ankle and subtalar joints)
 //   [--solver SxP] (Rapier's solver substeps and PGS iterations in each, e.g. 3x16; default the Simulation's)
+//   [--interval N] (steps a control tick; default the controller's)
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
@@ -34,6 +35,9 @@ const BALANCE = flag('balance', 'stance') as Balance;
 const SUBTALAR = flag('subtalar', 'false') === 'true';
 const ONLY = flag('only', 'quiet,free,squat,one,mid,push').split(',');
 const SOLVER = flag('solver', '');
+const INTERVAL = flag('interval', '');
+if (INTERVAL !== '' && !(Number.isInteger(Number(INTERVAL)) && Number(INTERVAL) >= 1))
+  throw new Error(`--interval must be a whole number of steps >= 1, got '${INTERVAL}'`);
 const solverMatch = /^(\d+)x(\d+)$/.exec(SOLVER);
 if (SOLVER !== '' && !solverMatch)
   throw new Error(`--solver must be SxP (substeps x PGS iterations), got '${SOLVER}'`);
@@ -65,7 +69,10 @@ async function run(
   targetsAt = 0,
 ): Promise<Outcome> {
   const sim = await Simulation.create(model, { preset, pelvis: 'free', subtalar: SUBTALAR, ...solver });
-  const c = new PoseController(model, sim, { balance: BALANCE });
+  const c = new PoseController(model, sim, {
+    balance: BALANCE,
+    ...(INTERVAL === '' ? {} : { interval: Number(INTERVAL) }),
+  });
   if (targetsAt === 0) c.setTargets(targets);
   const com = new Float64Array(6);
   const start = Float64Array.from(sim.centreOfMass(com));
@@ -126,7 +133,7 @@ async function run(
 
 const cm = (m: number) => (100 * m).toFixed(2);
 print(
-  `load_avg_1m=${loadavg()[0]!.toFixed(2)} balance=${BALANCE}${SOLVER === '' ? '' : ` solver=${SOLVER}`}`,
+  `load_avg_1m=${loadavg()[0]!.toFixed(2)} balance=${BALANCE}${INTERVAL === '' ? '' : ` interval=${INTERVAL}`}${SOLVER === '' ? '' : ` solver=${SOLVER}`}`,
 );
 for (const preset of PRESETS) {
   // Untimed: V8 tiers the controller's and Rapier's code up first (a cold start puts JIT pauses in the p99).

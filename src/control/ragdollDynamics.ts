@@ -460,13 +460,17 @@ export class RagdollDynamics {
     }
   }
 
-  /** x = M^-1 v (after factor()), x and v of length dof at offsets xo and vo (may be the same array). */
-  solve(v: Float64Array, vo: number, x: Float64Array, xo: number): void {
+  /**
+   * x = M^-1 v (after factor()), x and v of length dof at offsets xo and vo (may be the same array); v's entries
+   * before `first` must be zero (the forward substitution starts there: L is lower triangular).
+   */
+  solve(v: Float64Array, vo: number, x: Float64Array, xo: number, first = 0): void {
     const n = this.dof;
     const L = this.L;
-    for (let i = 0; i < n; i++) {
+    for (let i = 0; i < first; i++) x[xo + i] = 0;
+    for (let i = first; i < n; i++) {
       let s = v[vo + i]!;
-      for (let k = 0; k < i; k++) s -= L[i * n + k]! * x[xo + k]!;
+      for (let k = first; k < i; k++) s -= L[i * n + k]! * x[xo + k]!;
       x[xo + i] = s / L[i * n + i]!;
     }
     for (let i = n - 1; i >= 0; i--) {

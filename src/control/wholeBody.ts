@@ -144,6 +144,12 @@ export class WholeBodyQP {
   /** Task rows c_j (dof each), and G = C M^-1 (rows). */
   private readonly C: Float64Array;
   private readonly G: Float64Array;
+  /** G by speeds (dof x m), G J_b^T of each supporting foot (6 columns of m), a row's first non-zero speed. */
+  private readonly Gt: Float64Array;
+  private readonly footGJ: Float64Array;
+  private readonly firstNonZero: Int32Array;
+  /** One pyramid edge's (or a foot's) wrench at the foot's centre of mass: moment (3), force (3). */
+  private readonly edgeForce = new Float64Array(6);
   private readonly beta: Float64Array;
   private readonly desired: Float64Array;
   private readonly rowWeight: Float64Array;
@@ -194,6 +200,9 @@ export class WholeBodyQP {
     };
     this.C = new Float64Array(this.m * dof);
     this.G = new Float64Array(this.m * dof);
+    this.Gt = new Float64Array(this.m * dof);
+    this.footGJ = new Float64Array(2 * 6 * this.m);
+    this.firstNonZero = new Int32Array(this.m);
     this.beta = new Float64Array(this.m);
     this.desired = new Float64Array(this.m);
     this.rowWeight = new Float64Array(this.m);
@@ -326,16 +335,24 @@ export class WholeBodyQP {
       }
     }
     // The controlled coordinates.
+    this.firstNonZero.fill(0, 0, row);
     for (let k = 0; k < this.controlledDof.length; k++) {
       C[row * dof + this.controlledDof[k]!] = 1;
+      this.firstNonZero[row] = this.controlledDof[k]!;
       this.beta[row] = 0;
       this.desired[row] = accelerations[k]!;
       this.rowWeight[row] = free[k] === 1 ? g.freeWeight : targeted[k] === 1 ? g.targetWeight : g.heldWeight;
       row++;
     }
     const m = row;
-    // G = C M^-1, row by row (M symmetric).
-    for (let j = 0; j < m; j++) dyn.solve(C, j * dof, this.G, j * dof);
+    // G = C M^-1, row by row (M symmetric); a coordinate's row is a unit vector, whose forward substitution
+    // starts at its speed. Gt holds it by speeds (Gt[k m + j] = G[j dof + k]): a generalized force's column of A
+    // is then a sum of contiguous columns.
+    const G = this.G;
+    const Gt = this.Gt;
+    const first = this.firstNonZero;
+    for (let j = 0; j < m; j++) dyn.solve(C, j * dof, G, j * dof, first[j]!);
+    for (let j = 0; j < m; j++) for (let k = 0; k < dof; k++) Gt[k * m + j] = G[j * dof + k]!;
     // The known generalized forces: passive joints, the muscles' passive force, less h.
     const tau0 = this.tau0;
     const nc = st.coordinates.length;
@@ -350,7 +367,6 @@ export class WholeBodyQP {
         if (r !== 0) tau0[this.controlledDof[k]!] = tau0[this.controlledDof[k]!]! + r * p;
       }
     }
-    const G = this.G;
     const A = this.A;
     const b = this.b;
     for (let j = 0; j < m; j++) {
@@ -368,35 +384,67 @@ export class WholeBodyQP {
         for (let k = 0; k < nc; k++) {
           const r = arms[i * nc + k]! * gain;
           if (r === 0) continue;
-          const d = this.controlledDof[k]!;
-          for (let j = 0; j < m; j++) A[col + j] = A[col + j]! + G[j * dof + d]! * r;
+          const d = this.controlledDof[k]! * m;
+          for (let j = 0; j < m; j++) A[col + j] = A[col + j]! + Gt[d + j]! * r;
         }
       }
       this.lower[i] = lower[i]!;
       this.upper[i] = upper[i]!;
       this.weights[i] = 1;
     }
-    // Contacts: column (point, edge) = G J_p^T (n + mu t_e) times the force scale.
+    // Contacts: column (point, edge) = G J_p^T (n + mu t_e) times the force scale. A force f at a point P of
+    // body b is the wrench (f, r x f) at its centre of mass (r = P - c_b), so J_P^T f = J_lin^T f + J_ang^T (r x f)
+    // with b's rows: G J_b^T (m x 6) once a supporting foot, then each column a sum of six of its columns.
     const mu = g.friction;
+    const GJ = this.footGJ;
+    for (let f = 0; f < 2; f++) {
+      if (this.supporting[f] === 0) continue;
+      const body = this.feet[f]!.body;
+      const list = dyn.bodyDofs[body]!;
+      const o = 6 * m * f;
+      GJ.fill(0, o, o + 6 * m);
+      for (let a = 0; a < 6; a++) {
+        const jr = 6 * dof * body + a * dof;
+        const go = o + a * m;
+        for (let q = 0; q < list.length; q++) {
+          const k = list[q]!;
+          const jk = J[jr + k]!;
+          if (jk === 0) continue;
+          const gk = k * m;
+          for (let j = 0; j < m; j++) GJ[go + j] = GJ[go + j]! + jk * Gt[gk + j]!;
+        }
+      }
+    }
+    const coms = st.coms;
+    const fe = this.edgeForce;
     for (let c = 0; c < contacts; c++) {
       const f = (this.cornerFoot[c]! / CORNERS) | 0;
       const body = this.feet[f]!.body;
-      this.pointJ.fill(0);
-      dyn.pointJacobian(body, this.corners, 3 * c, this.pointJ, this.pointBias, 0);
+      const rx = this.corners[3 * c]! - coms[3 * body]!;
+      const ry = this.corners[3 * c + 1]! - coms[3 * body + 1]!;
+      const rz = this.corners[3 * c + 2]! - coms[3 * body + 2]!;
+      const o = 6 * m * f;
       for (let e = 0; e < EDGES; e++) {
         const bx = e === 0 ? mu : e === 1 ? -mu : 0;
         const bz = e === 2 ? mu : e === 3 ? -mu : 0;
+        // (moment r x f, force f) in the order of J_b's rows (angular, then linear), times the force scale.
+        const sc = this.forceScale;
+        fe[0] = sc * (ry * bz - rz);
+        fe[1] = sc * (rz * bx - rx * bz);
+        fe[2] = sc * (rx - ry * bx);
+        fe[3] = sc * bx;
+        fe[4] = sc;
+        fe[5] = sc * bz;
         const v = nm + EDGES * c + e;
         const col = v * m;
         for (let j = 0; j < m; j++) {
-          let s = 0;
-          const list = dyn.bodyDofs[body]!;
-          for (let q = 0; q < list.length; q++) {
-            const k = list[q]!;
-            const t = bx * this.pointJ[k]! + this.pointJ[dof + k]! + bz * this.pointJ[2 * dof + k]!;
-            s += G[j * dof + k]! * t;
-          }
-          A[col + j] = s * this.forceScale;
+          A[col + j] =
+            fe[0]! * GJ[o + j]! +
+            fe[1]! * GJ[o + m + j]! +
+            fe[2]! * GJ[o + 2 * m + j]! +
+            fe[3]! * GJ[o + 3 * m + j]! +
+            fe[4]! * GJ[o + 4 * m + j]! +
+            fe[5]! * GJ[o + 5 * m + j]!;
         }
         this.lower[v] = 0;
         // Each edge carries its share of the foot's limit (the edges' normal components add up to the load).
@@ -456,18 +504,32 @@ export class WholeBodyQP {
         this.cornerForces[o + 1] = this.cornerForces[o + 1]! + r;
         this.cornerForces[o + 2] = this.cornerForces[o + 2]! + r * (e === 2 ? mu : e === 3 ? -mu : 0);
       }
-      const cf = this.cornerForces;
-      const body = this.feet[(this.cornerFoot[c]! / CORNERS) | 0]!.body;
-      this.pointJ.fill(0);
-      dyn.pointJacobian(body, this.corners, 3 * c, this.pointJ, this.pointBias, 0);
+    }
+    // Each supporting foot's corner forces as one wrench at its centre of mass (moment, force), through J_b^T.
+    const cf = this.cornerForces;
+    for (let f = 0; f < 2; f++) {
+      if (this.supporting[f] === 0) continue;
+      const body = this.feet[f]!.body;
+      fe.fill(0);
+      for (let c = 0; c < contacts; c++) {
+        if (((this.cornerFoot[c]! / CORNERS) | 0) !== f) continue;
+        const o = 3 * this.cornerFoot[c]!;
+        const rx = this.corners[3 * c]! - coms[3 * body]!;
+        const ry = this.corners[3 * c + 1]! - coms[3 * body + 1]!;
+        const rz = this.corners[3 * c + 2]! - coms[3 * body + 2]!;
+        fe[0] = fe[0]! + ry * cf[o + 2]! - rz * cf[o + 1]!;
+        fe[1] = fe[1]! + rz * cf[o]! - rx * cf[o + 2]!;
+        fe[2] = fe[2]! + rx * cf[o + 1]! - ry * cf[o]!;
+        fe[3] = fe[3]! + cf[o]!;
+        fe[4] = fe[4]! + cf[o + 1]!;
+        fe[5] = fe[5]! + cf[o + 2]!;
+      }
       const list = dyn.bodyDofs[body]!;
       for (let q = 0; q < list.length; q++) {
         const k = list[q]!;
-        tau[k] =
-          tau[k]! +
-          this.pointJ[k]! * cf[o]! +
-          this.pointJ[dof + k]! * cf[o + 1]! +
-          this.pointJ[2 * dof + k]! * cf[o + 2]!;
+        let s = 0;
+        for (let a = 0; a < 6; a++) s += J[6 * dof * body + a * dof + k]! * fe[a]!;
+        tau[k] = tau[k]! + s;
       }
     }
     dyn.solve(tau, 0, this.accelerations, 0);

@@ -55,6 +55,36 @@ describe('RagdollDynamics', () => {
     }
   });
 
+  it('solves M x = v, and from a first non-zero entry on gives the same doubles', async () => {
+    const { sim, dynamics, update } = await setup({
+      initialPose: { hip_flexion_r: 0.6, knee_angle_r: -0.9 },
+    });
+    try {
+      sim.step(20);
+      update();
+      dynamics.factor();
+      const n = dynamics.dof;
+      const v = new Float64Array(n);
+      const x = new Float64Array(n).fill(7);
+      const full = new Float64Array(n);
+      for (const first of [0, 6, 10, n - 1]) {
+        v.fill(0);
+        for (let i = first; i < n; i++) v[i] = Math.cos(3 * i + 1);
+        dynamics.solve(v, 0, full, 0);
+        dynamics.solve(v, 0, x, 0, first);
+        expect(Array.from(x)).toEqual(Array.from(full));
+        // M x = v.
+        for (let i = 0; i < n; i++) {
+          let s = 0;
+          for (let k = 0; k < n; k++) s += dynamics.M[i * n + k]! * x[k]!;
+          expect(Math.abs(s - v[i]!)).toBeLessThan(1e-9);
+        }
+      }
+    } finally {
+      sim.free();
+    }
+  });
+
   // Subtalar feet: the 0.1 kg talus between two hinges, resolved by 16 PGS iterations a substep (4 left 66 rad/s^2).
   it.each([
     { feet: 'one-body feet', subtalar: false, tolerance: 0.02 },

@@ -4,6 +4,8 @@
 import { describe, expect, it } from 'vitest';
 import { BoxQPSolver, boxQPObjective } from '../../src/control/boxQP.ts';
 import { PoseController } from '../../src/control/poseController.ts';
+import { POSE_STRIDE } from '../../src/model/kinematics/layout.ts';
+import { soleOf } from '../../src/model/ragdoll/colliders.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
 import { loadRepoModel } from '../helpers/model.ts';
 
@@ -69,6 +71,61 @@ describe('WholeBodyQP', () => {
       for (let k = 0; k < 8; k++) fy += wb.cornerForces[3 * k + 1]!;
       const weight = sim.spec.totalMass * sim.gravity;
       expect(Math.abs(fy - weight)).toBeLessThan(0.1 * weight);
+    } finally {
+      sim.free();
+    }
+  });
+
+  it("builds the ground forces' columns as M^-1 J_P^T (n + mu t) at each sole corner (the coordinates' rows)", async () => {
+    const { sim, c } = await standing(0.3);
+    try {
+      const wb = c.wholeBody!;
+      const p = wb.problem;
+      const { m } = p;
+      const dyn = wb.dynamics;
+      const st = c.statics;
+      const dof = dyn.dof;
+      const weightShare = (sim.spec.totalMass * sim.gravity) / 8;
+      const J = new Float64Array(3 * dof);
+      const bias = new Float64Array(3);
+      const point = new Float64Array(3);
+      const force = new Float64Array(dof);
+      const acc = new Float64Array(dof);
+      const mu = wb.gains.friction;
+      let worst = 0;
+      let largest = 0;
+      let column = 92;
+      // Both feet support (right, then left), corners in the solver's order, edges +x, -x, +z, -z.
+      for (const side of ['r', 'l'] as const) {
+        const sole = soleOf(sim.spec, side);
+        const k0 = POSE_STRIDE * sole.body;
+        const R = st.rotations.subarray(9 * sole.body, 9 * sole.body + 9);
+        for (let corner = 0; corner < 4; corner++) {
+          const x = corner === 0 || corner === 3 ? sole.heel : sole.toe;
+          const z = corner < 2 ? sole.z + sole.halfWidth : sole.z - sole.halfWidth;
+          for (let a = 0; a < 3; a++) {
+            point[a] = st.bodyPoses[k0 + a]! + R[3 * a]! * x + R[3 * a + 1]! * sole.y + R[3 * a + 2]! * z;
+          }
+          J.fill(0);
+          dyn.pointJacobian(sole.body, point, 0, J, bias, 0);
+          for (let e = 0; e < 4; e++) {
+            const f = [e === 0 ? mu : e === 1 ? -mu : 0, 1, e === 2 ? mu : e === 3 ? -mu : 0];
+            for (let k = 0; k < dof; k++)
+              force[k] = weightShare * (J[k]! * f[0]! + J[dof + k]! * f[1]! + J[2 * dof + k]! * f[2]!);
+            dyn.solve(force, 0, acc, 0);
+            // Rows 20.. are the controlled coordinates' accelerations (12 feet, 2 COM, 3 pelvis, 3 trunk).
+            for (let k = 0; k < st.coordinates.length; k++) {
+              const want = acc[sim.coordinateNames.indexOf(st.coordinates[k]!)]!;
+              worst = Math.max(worst, Math.abs(p.A[column * m + 20 + k]! - want));
+              largest = Math.max(largest, Math.abs(want));
+            }
+            column++;
+          }
+        }
+      }
+      expect(largest).toBeGreaterThan(1);
+      // Measured: 9.1e-13 of 1405 (the same terms summed in another order).
+      expect(worst).toBeLessThan(1e-14 * largest);
     } finally {
       sim.free();
     }

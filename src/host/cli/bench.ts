@@ -1,16 +1,17 @@
 // `bench [--seconds S] [--warmup S] [--muscle-model thelen|millard|degroote] [--stand true|false]
-// [--feet hinge|subtalar]`: the default simulation (seed preset, pelvis fixed, all 92 muscles at 0.3, Thelen
+// [--feet hinge|subtalar] [--balance stance|qp]`: the default simulation (seed preset, pelvis fixed, all 92 muscles at 0.3, Thelen
 // muscles unless asked otherwise), or with `--stand true` the body standing on its feet under the pose controller
-// (pelvis free, the controller's ticks timed in the loop), on subtalar feet with `--feet subtalar`, after an untimed warm-up (default 20 simulated seconds), timed over S simulated seconds
+// (pelvis free, the controller's ticks timed in the loop; `--balance qp`: under the whole-body QP), on subtalar feet with `--feet subtalar`, after an untimed warm-up (default 20 simulated seconds), timed over S simulated seconds
 // (default 20). Prints steps per second, microseconds per
 // step split into physics (body I/O, joint torques and Rapier's step, also given alone), muscles (paths, fibers,
 // forces) and, standing, the controller's ticks (per step), and a last line rtf=<real-time factor>. A benchmark,
 // not a test: wall-clock numbers depend on the machine's load.
 import { loadavg } from 'node:os';
-import { PoseController } from '../../control/poseController.ts';
+import { BALANCES, PoseController } from '../../control/poseController.ts';
 import { DEFAULT_DT, Simulation } from '../../sim/simulation.ts';
 import { FEET } from '../protocol.ts';
 import {
+  CliError,
   choice,
   loadModel,
   muscleModelFlag,
@@ -33,9 +34,12 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     'muscle-model': { default: 'thelen' },
     stand: { default: 'false' },
     feet: { default: 'hinge' },
+    balance: { default: 'stance' },
   });
   const stand = choice('stand', flags.stand, ['true', 'false'] as const) === 'true';
   const feet = choice('feet', flags.feet, FEET);
+  const balance = choice('balance', flags.balance, BALANCES);
+  if (balance !== 'stance' && !stand) throw new CliError('--balance: applies standing (--stand true)');
   const seconds = positiveNumber('seconds', flags.seconds);
   const warmup = positiveNumber('warmup', flags.warmup);
   // The Simulation's step, known before building one: refused flags cost no Rapier world.
@@ -59,7 +63,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     clock: () => performance.now(),
   });
   try {
-    const controller = stand ? new PoseController(model, sim) : null;
+    const controller = stand ? new PoseController(model, sim, { balance }) : null;
     controller?.setTargets({});
     const advance = (n: number) => (controller ? controller.step(n) : sim.step(n));
     advance(warm.steps);
@@ -93,7 +97,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     const control = controller ? ` control=${perStep(controlMs / 1000).toFixed(1)}` : '';
     const lines = [
       stand
-        ? `simulation: seed preset, standing (pelvis free, ${feet} feet) under the pose controller, ${model.muscles.length} ${muscleModel.name} muscles, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up; the controller's ticks are in us_per_step and control, not in physics or muscles`
+        ? `simulation: seed preset, standing (pelvis free, ${feet} feet) under the pose controller (${balance === 'qp' ? 'the whole-body QP' : 'the stance'}, a tick every ${controller?.interval} steps), ${model.muscles.length} ${muscleModel.name} muscles, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up; the controller's ticks are in us_per_step and control, not in physics or muscles`
         : `simulation: seed preset, pelvis fixed, ${feet} feet, ${model.muscles.length} ${muscleModel.name} muscles at ${EXCITATION}, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up`,
       `steps_per_s=${(steps / wall).toFixed(0)}`,
       `us_per_step=${perStep(wall).toFixed(1)} physics=${physics.toFixed(1)} rapier=${rapier.toFixed(1)} muscles=${muscles.toFixed(1)}${control} muscle_share=${((100 * muscles) / (physics + muscles)).toFixed(1)}%`,

@@ -167,6 +167,19 @@ describe('sim CLI: bench', () => {
     expect(bad.stderr).toBe("error: --feet must be one of hinge|subtalar, got 'flat'\n");
   });
 
+  it('--balance qp times the whole-body QP standing; without --stand true, or another value, it is refused', async () => {
+    const args = ['bench', '--seconds', '0.1', '--warmup', '0.1', '--balance'];
+    const r = await cli(...args, 'qp', '--stand', 'true');
+    expect(r.code).toBe(0);
+    expect(r.stdout).toContain('under the pose controller (the whole-body QP, a tick every');
+    const fixed = await cli(...args, 'qp');
+    expect(fixed.code).toBe(2);
+    expect(fixed.stderr).toBe('error: --balance: applies standing (--stand true)\n');
+    const bad = await cli(...args, 'pid', '--stand', 'true');
+    expect(bad.code).toBe(2);
+    expect(bad.stderr).toBe("error: --balance must be one of stance|qp, got 'pid'\n");
+  });
+
   it('prints steps per second, the physics/muscle split, and rtf= last', async () => {
     const r = await cli('bench', '--seconds', '0.2', '--warmup', '0.1');
     expect(r.code).toBe(0);
