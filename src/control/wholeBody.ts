@@ -179,7 +179,7 @@ export class WholeBodyQP {
     this.controlledDof = Int32Array.from(controlled, (c) => plant.coordinateNames.indexOf(c));
     this.m = FIXED_ROWS + controlled.length;
     const nMax = this.muscles + 2 * CORNERS * EDGES;
-    this.solver = new BoxQPSolver(nMax, this.m);
+    this.solver = new BoxQPSolver(nMax, this.m, true);
     this.A = new Float64Array(nMax * this.m);
     this.b = new Float64Array(this.m);
     this.lower = new Float64Array(nMax);
