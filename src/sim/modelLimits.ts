@@ -97,7 +97,39 @@ export class ModelLimits {
         gimbal: coordinates.length === 3 && [0, 1, 2].every((i) => j.coordinates[i] === coordinates[i]),
       });
     }
-    return joints.length === 0 ? null : new ModelLimits(description, joints, dt, BALL_LIMIT);
+    if (joints.length === 0) return null;
+    const limits = new ModelLimits(description, joints, dt, BALL_LIMIT);
+    limits.prime();
+    return limits;
+  }
+
+  /**
+   * Runs add with every limit acting, on a scratch state past each bound (both sides, both ways of moving), and
+   * drops what it adds (add keeps nothing between calls): so V8's type feedback covers the code that runs only
+   * where a limit acts before the step's calls, none of which reach it until a limit first acts, get add
+   * optimized. Optimized without that feedback, add deoptimized the first time a limit acted (subject_walk_scaled
+   * near 5.8 s, then slower until optimized again, about 45 ms of compiling on these cores).
+   */
+  private prime(): void {
+    const d = this.description;
+    const n = d.bodies.length;
+    const q = Float64Array.from(d.initial);
+    const poses = new Float64Array(POSE_STRIDE * n);
+    for (let b = 0; b < n; b++) poses[POSE_STRIDE * b + 6] = 1;
+    const velocities = new Float64Array(VELOCITY_STRIDE * n);
+    const byRate = new Float64Array(q.length);
+    for (let call = 0; call < PRIME_CALLS; call++) {
+      const side = call % 2;
+      for (const lj of this.joints) {
+        lj.coordinates.forEach((c, a) => {
+          const bound = side === 0 ? lj.lo[a]! : lj.hi[a]!;
+          if (Number.isFinite(bound)) q[c] = bound + (side === 0 ? -0.1 : 0.1);
+        });
+      }
+      const w = (call & 2) === 0 ? 0.3 : -0.3;
+      for (let b = 0; b < n; b++) for (let k = 3; k < 6; k++) velocities[VELOCITY_STRIDE * b + k] = w * (k - 2);
+      this.add(q, poses, velocities, byRate);
+    }
   }
 
   /**
@@ -272,6 +304,9 @@ function inverse3(m: Float64Array, out: Float64Array): void {
   out[7] = -(a * h - b * g) / det;
   out[8] = (a * e - b * d) / det;
 }
+
+/** prime's calls of add: past V8's count of calls before it keeps a function's type feedback (8). */
+const PRIME_CALLS = 16;
 
 /** Offsets into ModelLimits' scratch x: the parent's and child's offset frames (rotation, translation), rates. */
 const X_F = 0;
