@@ -8,7 +8,7 @@
 // model as each refusal asks and times what runs (a model of the same size, not the model itself): couplers
 // dropped with their dependent coordinates held, a joint the construction refuses held; the muscles run as the
 // file's classes. Prints, never asserts.
-// Usage: npx tsx scripts/bench-model-speed.ts [--seconds S] [--rounds N] [--warm-up S] [--stand-in]
+// Usage: npx tsx scripts/bench-model-speed.ts [--seconds S (1)] [--rounds N (5)] [--warm-up S (6)] [--stand-in]
 //   [MODEL.json|MODEL.osim ...]
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
@@ -31,9 +31,9 @@ const flag = (name: string, fallback: string) => {
 const seconds = Number(flag('seconds', '1'));
 if (!(seconds > 0)) throw new Error(`--seconds must be a positive number, got ${flag('seconds', '')}`);
 const standIn = args.includes('--stand-in');
-const warmUp = Number(flag('warm-up', '3'));
+const warmUp = Number(flag('warm-up', '6'));
 if (!(warmUp >= 0)) throw new Error(`--warm-up must be a number of seconds >= 0, got ${flag('warm-up', '')}`);
-const rounds = Number(flag('rounds', '3'));
+const rounds = Number(flag('rounds', '5'));
 if (!(Number.isInteger(rounds) && rounds > 0))
   throw new Error(`--rounds must be a positive integer, got ${flag('rounds', '')}`);
 const files = args.filter(
@@ -168,10 +168,10 @@ for (const file of models) {
   if (changes.length) print(`  stand-in, not the model: ${changes.join('; ')}`);
   for (const m of sim.muscleNames) sim.setExcitation(m, 0.2);
   const steps = Math.max(1, Math.round(seconds / sim.dt));
-  // Warm-up, timed on its own: V8 optimizes the step's functions over the first 1000-1500 steps of
+  // Warm-up, timed on its own: V8 optimizes the step's functions over the first 1000-2000 steps of
   // subject_walk_scaled (its optimizing compiler's background jobs for wrapCylinder and the coordinate fit take
-  // hundreds of ms each on these 2 shared cores; CPU a step falls from about 2 ms to 0.45 ms by then), so blocks
-  // timed after 0.5 s still paid for it.
+  // hundreds of ms each on these 2 shared cores; CPU a step falls from about 2 ms to 0.4 ms by then, and was
+  // still 1.1 ms at 3.5 s in a run at load 5), so blocks timed after 0.5 s, and some after 3 s, still paid for it.
   const warmSteps = Math.max(1, Math.round(warmUp / sim.dt));
   const wc0 = process.cpuUsage();
   const wt0 = performance.now();
@@ -199,6 +199,14 @@ for (const file of models) {
   print(
     `  rtf ${rtf('wall')} wall; ${rtf('cpu')} cpu (${rounds} blocks of ${steps} steps of ${sim.dt * 1000} ms; ` +
       `this process's CPU, its GC and compiler threads included)`,
+  );
+  // Every block in order (wall / cpu): a slow block beside fast ones is the machine or the compiler, a trend the
+  // motion.
+  print(
+    `  blocks: ${blocks.map((x) => `${(simulated / x.wall).toFixed(2)}/${(simulated / x.cpu).toFixed(2)}`).join(' ')}; ` +
+      `load average now ${loadavg()
+        .map((x) => x.toFixed(2))
+        .join(' ')}`,
   );
   // The split, timed apart: the timers' own cost stays out of the real-time factor above.
   instrument(sim);
