@@ -13,7 +13,7 @@ import {
   type WrapAction,
   type WrapResult,
 } from './result.ts';
-import { add, copy, cross, nearer, norm, set, sub, type V3, v3, within } from './vec.ts';
+import { copy, nearer, set, type V3, v3, within } from './vec.ts';
 import {
   closestPointOnLine,
   closestPointOnUnitLine,
@@ -23,8 +23,6 @@ import {
   intersectLineSegPlane,
   intersectLines,
   lines,
-  normalizeOrZero,
-  unitOrZero,
 } from './wrapMath.ts';
 
 /** WrapCylinder.cpp MAX_ITERATIONS of the tangency refinement. */
@@ -37,20 +35,10 @@ const SURFACE_STEP = 0.002;
 const P0 = new Float64Array([0, 0, -1]);
 const DN = new Float64Array([0, 0, 1]);
 
-const pp = v3();
-const vv = v3();
-const uu = v3();
 const r1a = v3();
 const r1b = v3();
 const r2a = v3();
 const r2b = v3();
-const apex = v3();
-const sumMusc = v3();
-const sumR = v3();
-const r1am = v3();
-const r1bm = v3();
-const r2am = v3();
-const r2bm = v3();
 const p11 = v3();
 const p22 = v3();
 const r1p = v3();
@@ -58,13 +46,7 @@ const r2p = v3();
 const axispt = v3();
 const near12 = v3();
 const near00 = v3();
-const vert1 = v3();
-const vert2 = v3();
 const mpt = v3();
-const apex1 = v3();
-const apex2 = v3();
-const l1 = v3();
-const l2 = v3();
 const planeNormal = v3();
 const cylStart = v3();
 const cylEnd = v3();
@@ -221,42 +203,122 @@ export function wrapCylinder(
   closestPointOnUnitLine(p1, P0, DN, p11);
   closestPointOnUnitLine(p2, P0, DN, p22);
 
-  // tangent point candidates r1a, r1b from p1
-  sub(vv, p1, p11);
-  const p11Dist = normalizeOrZero(vv, vv);
-  tangentCandidates(radius, rSquared, p11, p11Dist, r1a, r1b);
-  sub(vv, p2, p22);
-  const p22Dist = normalizeOrZero(vv, vv);
-  tangentCandidates(radius, rSquared, p22, p22Dist, r2a, r2b);
+  // From here to the tangent points' slide along the axis, OpenSim's vector operations (WrapMath's
+  // NormalizeOrZero, UnitVec3's division by the norm, cross and dot products, differences, squared distances)
+  // are written out on scalars: the same operations in the same order, without the stores and loads of scratch
+  // vectors between them (bit for bit on 400 000 random segments over every quadrant and on subject_walk_scaled's
+  // run; about 14% of its wrapped paths' time).
+  const n0 = DN[0]!;
+  const n1 = DN[1]!;
+  const n2 = DN[2]!;
+  const p1x = p1[0]!;
+  const p1y = p1[1]!;
+  const p1z = p1[2]!;
+  const p2x = p2[0]!;
+  const p2y = p2[1]!;
+  const p2z = p2[2]!;
+  const c1x = p11[0]!;
+  const c1y = p11[1]!;
+  const c1z = p11[2]!;
+  const c2x = p22[0]!;
+  const c2y = p22[1]!;
+  const c2z = p22[2]!;
+
+  // tangent point candidates r1a, r1b from p1: vv = p1 - p11 normalized (or zero), its norm p11Dist
+  let v1x = p1x - c1x;
+  let v1y = p1y - c1y;
+  let v1z = p1z - c1z;
+  const p11Dist = Math.sqrt(v1x * v1x + v1y * v1y + v1z * v1z);
+  if (p11Dist >= EPS) {
+    const k = 1.0 / p11Dist;
+    v1x = v1x * k;
+    v1y = v1y * k;
+    v1z = v1z * k;
+  } else {
+    v1x = 0;
+    v1y = 0;
+    v1z = 0;
+  }
+  let d1 = radius * (radius / p11Dist);
+  const q1x = c1x + d1 * v1x;
+  const q1y = c1y + d1 * v1y;
+  const q1z = c1z + d1 * v1z;
+  d1 = Math.sqrt(rSquared - d1 * d1);
+  // uu = DN x vv
+  const u1x = n1 * v1z - n2 * v1y;
+  const u1y = n2 * v1x - n0 * v1z;
+  const u1z = n0 * v1y - n1 * v1x;
+  const r1ax = q1x + d1 * u1x;
+  const r1ay = q1y + d1 * u1y;
+  const r1az = q1z + d1 * u1z;
+  const r1bx = q1x - d1 * u1x;
+  const r1by = q1y - d1 * u1y;
+  const r1bz = q1z - d1 * u1z;
+  // and r2a, r2b from p2
+  let v2x = p2x - c2x;
+  let v2y = p2y - c2y;
+  let v2z = p2z - c2z;
+  const p22Dist = Math.sqrt(v2x * v2x + v2y * v2y + v2z * v2z);
+  if (p22Dist >= EPS) {
+    const k = 1.0 / p22Dist;
+    v2x = v2x * k;
+    v2y = v2y * k;
+    v2z = v2z * k;
+  } else {
+    v2x = 0;
+    v2y = 0;
+    v2z = 0;
+  }
+  let d2 = radius * (radius / p22Dist);
+  const q2x = c2x + d2 * v2x;
+  const q2y = c2y + d2 * v2y;
+  const q2z = c2z + d2 * v2z;
+  d2 = Math.sqrt(rSquared - d2 * d2);
+  const u2x = n1 * v2z - n2 * v2y;
+  const u2y = n2 * v2x - n0 * v2z;
+  const u2z = n0 * v2y - n1 * v2x;
+  const r2ax = q2x + d2 * u2x;
+  const r2ay = q2y + d2 * u2y;
+  const r2az = q2z + d2 * u2z;
+  const r2bx = q2x - d2 * u2x;
+  const r2by = q2y - d2 * u2y;
+  const r2bz = q2z - d2 * u2z;
 
   const r1 = result.r1;
   const r2 = result.r2;
-  // which candidates became r1 and r2 (0: a a, 1: a b, 2: b a, 3: b b), for the warm start's key
+  // which candidates become r1 and r2 (0: a a, 1: a b, 2: b a, 3: b b), for the warm start's key
   let choice: number;
   if (constrained) {
-    sub(r1am, r1a, p11);
-    sub(r1bm, r1b, p11);
-    sub(r2am, r2a, p22);
-    sub(r2bm, r2b, p22);
-    // dot and norm written out on scalars (no doubles returned to box): the same operations in the same order
+    const am1x = r1ax - c1x;
+    const am1y = r1ay - c1y;
+    const am1z = r1az - c1z;
+    const bm1x = r1bx - c1x;
+    const bm1y = r1by - c1y;
+    const bm1z = r1bz - c1z;
+    const am2x = r2ax - c2x;
+    const am2y = r2ay - c2y;
+    const am2z = r2az - c2z;
+    const bm2x = r2bx - c2x;
+    const bm2y = r2by - c2y;
+    const bm2z = r2bz - c2z;
     const cosAlpha =
-      (r1am[0]! * r2bm[0]! + r1am[1]! * r2bm[1]! + r1am[2]! * r2bm[2]!) /
-      (Math.sqrt(r1am[0]! * r1am[0]! + r1am[1]! * r1am[1]! + r1am[2]! * r1am[2]!) *
-        Math.sqrt(r2bm[0]! * r2bm[0]! + r2bm[1]! * r2bm[1]! + r2bm[2]! * r2bm[2]!));
+      (am1x * bm2x + am1y * bm2y + am1z * bm2z) /
+      (Math.sqrt(am1x * am1x + am1y * am1y + am1z * am1z) *
+        Math.sqrt(bm2x * bm2x + bm2y * bm2y + bm2z * bm2z));
     const cosBeta =
-      (r1bm[0]! * r2am[0]! + r1bm[1]! * r2am[1]! + r1bm[2]! * r2am[2]!) /
-      (Math.sqrt(r1bm[0]! * r1bm[0]! + r1bm[1]! * r1bm[1]! + r1bm[2]! * r1bm[2]!) *
-        Math.sqrt(r2am[0]! * r2am[0]! + r2am[1]! * r2am[1]! + r2am[2]! * r2am[2]!));
+      (bm1x * am2x + bm1y * am2y + bm1z * am2z) /
+      (Math.sqrt(bm1x * bm1x + bm1y * bm1y + bm1z * bm1z) *
+        Math.sqrt(am2x * am2x + am2y * am2y + am2z * am2z));
     // alpha > beta, alpha = acos(cosAlpha), beta = acos(cosBeta): acos falls with a slope of at least 1 on
     // [-1, 1], so cosines more than 1e-12 apart order the angles beyond acos's ulp without evaluating it
     const alphaBeyond =
       Math.abs(cosAlpha) <= 1 && Math.abs(cosBeta) <= 1 && Math.abs(cosAlpha - cosBeta) > 1e-12
         ? cosAlpha < cosBeta
         : acos(cosAlpha) > acos(cosBeta);
-    const a1On = dsign(r1a[wrapAxis]!) === wrapSign;
-    const b1On = dsign(r1b[wrapAxis]!) === wrapSign;
-    const a2On = dsign(r2a[wrapAxis]!) === wrapSign;
-    const b2On = dsign(r2b[wrapAxis]!) === wrapSign;
+    const a1On = dsign(wrapAxis === 0 ? r1ax : wrapAxis === 1 ? r1ay : r1az) === wrapSign;
+    const b1On = dsign(wrapAxis === 0 ? r1bx : wrapAxis === 1 ? r1by : r1bz) === wrapSign;
+    const a2On = dsign(wrapAxis === 0 ? r2ax : wrapAxis === 1 ? r2ay : r2az) === wrapSign;
+    const b2On = dsign(wrapAxis === 0 ? r2bx : wrapAxis === 1 ? r2by : r2bz) === wrapSign;
     // 'ab': r1 = r1a, r2 = r2b; 'ba': r1 = r1b, r2 = r2a (WrapCylinder.cpp's four cases)
     let ab: boolean;
     if (a1On && b1On) {
@@ -278,91 +340,259 @@ export function wrapCylinder(
       ab = alphaBeyond;
       farSideWrap = true;
     }
-    copy(r1, ab ? r1a : r1b);
-    copy(r2, ab ? r2b : r2a);
-    choice = ab ? 1 : 2;
-    for (let i = 0; i < 3; i++) {
-      sumMusc[i] = r1[i]! - p1[i]! + (r2[i]! - p2[i]!);
-      sumR[i] = r1[i]! - p11[i]! + (r2[i]! - p22[i]!);
+    if (ab) {
+      set(r1, r1ax, r1ay, r1az);
+      set(r2, r2bx, r2by, r2bz);
+    } else {
+      set(r1, r1bx, r1by, r1bz);
+      set(r2, r2ax, r2ay, r2az);
     }
-    if (sumR[0]! * sumMusc[0]! + sumR[1]! * sumMusc[1]! + sumR[2]! * sumMusc[2]! < 0.0) longWrap = true;
+    choice = ab ? 1 : 2;
+    const s0 = r1[0]! - c1x + (r2[0]! - c2x);
+    const s1 = r1[1]! - c1y + (r2[1]! - c2y);
+    const s2 = r1[2]! - c1z + (r2[2]! - c2z);
+    const m0 = r1[0]! - p1x + (r2[0]! - p2x);
+    const m1 = r1[1]! - p1y + (r2[1]! - p2y);
+    const m2 = r1[2]! - p1z + (r2[2]! - p2z);
+    if (s0 * m0 + s1 * m1 + s2 * m2 < 0.0) longWrap = true;
   } else {
-    sub(r1am, r1a, p11);
-    sub(r1bm, r1b, p11);
-    sub(r2am, r2a, p22);
-    sub(r2bm, r2b, p22);
-    unitOrZero(r1am, r1am);
-    unitOrZero(r1bm, r1bm);
-    unitOrZero(r2am, r2am);
-    unitOrZero(r2bm, r2bm);
-    // dot written out on scalars: the same operations in the same order
-    const dot1 = r1am[0]! * r2am[0]! + r1am[1]! * r2am[1]! + r1am[2]! * r2am[2]!;
-    const dot2 = r1am[0]! * r2bm[0]! + r1am[1]! * r2bm[1]! + r1am[2]! * r2bm[2]!;
-    const dot3 = r1bm[0]! * r2am[0]! + r1bm[1]! * r2am[1]! + r1bm[2]! * r2am[2]!;
-    const dot4 = r1bm[0]! * r2bm[0]! + r1bm[1]! * r2bm[1]! + r1bm[2]! * r2bm[2]!;
+    // the four candidates' directions from their axis points, unitOrZero
+    let am1x = r1ax - c1x;
+    let am1y = r1ay - c1y;
+    let am1z = r1az - c1z;
+    let bm1x = r1bx - c1x;
+    let bm1y = r1by - c1y;
+    let bm1z = r1bz - c1z;
+    let am2x = r2ax - c2x;
+    let am2y = r2ay - c2y;
+    let am2z = r2az - c2z;
+    let bm2x = r2bx - c2x;
+    let bm2y = r2by - c2y;
+    let bm2z = r2bz - c2z;
+    let m = Math.sqrt(am1x * am1x + am1y * am1y + am1z * am1z);
+    if (m >= EPS) {
+      const k = 1.0 / m;
+      am1x = am1x * k;
+      am1y = am1y * k;
+      am1z = am1z * k;
+    } else {
+      am1x = 0;
+      am1y = 0;
+      am1z = 0;
+    }
+    m = Math.sqrt(bm1x * bm1x + bm1y * bm1y + bm1z * bm1z);
+    if (m >= EPS) {
+      const k = 1.0 / m;
+      bm1x = bm1x * k;
+      bm1y = bm1y * k;
+      bm1z = bm1z * k;
+    } else {
+      bm1x = 0;
+      bm1y = 0;
+      bm1z = 0;
+    }
+    m = Math.sqrt(am2x * am2x + am2y * am2y + am2z * am2z);
+    if (m >= EPS) {
+      const k = 1.0 / m;
+      am2x = am2x * k;
+      am2y = am2y * k;
+      am2z = am2z * k;
+    } else {
+      am2x = 0;
+      am2y = 0;
+      am2z = 0;
+    }
+    m = Math.sqrt(bm2x * bm2x + bm2y * bm2y + bm2z * bm2z);
+    if (m >= EPS) {
+      const k = 1.0 / m;
+      bm2x = bm2x * k;
+      bm2y = bm2y * k;
+      bm2z = bm2z * k;
+    } else {
+      bm2x = 0;
+      bm2y = 0;
+      bm2z = 0;
+    }
+    const dot1 = am1x * am2x + am1y * am2y + am1z * am2z;
+    const dot2 = am1x * bm2x + am1y * bm2y + am1z * bm2z;
+    const dot3 = bm1x * am2x + bm1y * am2y + bm1z * am2z;
+    const dot4 = bm1x * bm2x + bm1y * bm2y + bm1z * bm2z;
     if (dot1 > dot2 && dot1 > dot3 && dot1 > dot4) {
-      copy(r1, r1a);
-      copy(r2, r2a);
+      set(r1, r1ax, r1ay, r1az);
+      set(r2, r2ax, r2ay, r2az);
       choice = 0;
     } else if (dot2 > dot3 && dot2 > dot4) {
-      copy(r1, r1a);
-      copy(r2, r2b);
+      set(r1, r1ax, r1ay, r1az);
+      set(r2, r2bx, r2by, r2bz);
       choice = 1;
     } else if (dot3 > dot4) {
-      copy(r1, r1b);
-      copy(r2, r2a);
+      set(r1, r1bx, r1by, r1bz);
+      set(r2, r2ax, r2ay, r2az);
       choice = 2;
     } else {
-      copy(r1, r1b);
-      copy(r2, r2b);
+      set(r1, r1bx, r1by, r1bz);
+      set(r2, r2bx, r2by, r2bz);
       choice = 3;
     }
   }
-
-  // bisect the angle between r1 and r2 for the apex edge of the cylinder
-  sub(uu, r1, p11);
-  sub(vv, r2, p22);
-  add(vv, uu, vv);
-  unitOrZero(vv, vv);
+  // (OpenSim then bisects the angle between r1 - p11 and r2 - p22 into a vector nothing reads: left out.)
 
   // the apex point, by the ratio of the p1-p11 and p2-p22 distances
   const t = p11Dist / (p11Dist + p22Dist);
-  for (let i = 0; i < 3; i++) mpt[i] = p1[i]! + t * (p2[i]! - p1[i]!);
+  mpt[0] = p1x + t * (p2x - p1x);
+  mpt[1] = p1y + t * (p2y - p1y);
+  mpt[2] = p1z + t * (p2z - p1z);
   closestPointOnUnitLine(mpt, P0, DN, axispt);
+  const mx = mpt[0]!;
+  const my = mpt[1]!;
+  const mz = mpt[2]!;
+  const xx = axispt[0]!;
+  const xy = axispt[1]!;
+  const xz = axispt[2]!;
 
-  // normal of the plane through p1, p2, axispt
-  sub(l1, p1, axispt);
-  sub(l2, p2, axispt);
-  unitOrZero(l1, l1);
-  unitOrZero(l2, l2);
-  unit(cross(planeNormal, l1, l2));
-  unitOrZero(planeNormal, planeNormal);
-
-  cross(vert1, DN, planeNormal);
-  unitOrZero(vert1, vert1);
-  cross(vert2, planeNormal, DN);
-  unitOrZero(vert2, vert2);
-  for (let i = 0; i < 3; i++) {
-    apex1[i] = axispt[i]! + radius * vert1[i]!;
-    apex2[i] = axispt[i]! + radius * vert2[i]!;
+  // normal of the plane through p1, p2, axispt: unit(l1 x l2), then unitOrZero
+  let l1x = p1x - xx;
+  let l1y = p1y - xy;
+  let l1z = p1z - xz;
+  let m = Math.sqrt(l1x * l1x + l1y * l1y + l1z * l1z);
+  if (m >= EPS) {
+    const k = 1.0 / m;
+    l1x = l1x * k;
+    l1y = l1y * k;
+    l1z = l1z * k;
+  } else {
+    l1x = 0;
+    l1y = 0;
+    l1z = 0;
   }
-  const oneNearer = nearer(mpt, apex1, mpt, apex2);
-  if (farSideWrap) copy(apex, oneNearer ? apex2 : apex1);
-  else copy(apex, oneNearer ? apex1 : apex2);
+  let l2x = p2x - xx;
+  let l2y = p2y - xy;
+  let l2z = p2z - xz;
+  m = Math.sqrt(l2x * l2x + l2y * l2y + l2z * l2z);
+  if (m >= EPS) {
+    const k = 1.0 / m;
+    l2x = l2x * k;
+    l2y = l2y * k;
+    l2z = l2z * k;
+  } else {
+    l2x = 0;
+    l2y = 0;
+    l2z = 0;
+  }
+  let nx = l1y * l2z - l1z * l2y;
+  let ny = l1z * l2x - l1x * l2z;
+  let nz = l1x * l2y - l1y * l2x;
+  m = Math.sqrt(nx * nx + ny * ny + nz * nz);
+  nx = nx / m;
+  ny = ny / m;
+  nz = nz / m;
+  m = Math.sqrt(nx * nx + ny * ny + nz * nz);
+  if (m >= EPS) {
+    const k = 1.0 / m;
+    nx = nx * k;
+    ny = ny * k;
+    nz = nz * k;
+  } else {
+    nx = 0;
+    ny = 0;
+    nz = 0;
+  }
+
+  // vert1 = unitOrZero(DN x normal), vert2 = unitOrZero(normal x DN); the two apexes at the radius
+  let w1x = n1 * nz - n2 * ny;
+  let w1y = n2 * nx - n0 * nz;
+  let w1z = n0 * ny - n1 * nx;
+  m = Math.sqrt(w1x * w1x + w1y * w1y + w1z * w1z);
+  if (m >= EPS) {
+    const k = 1.0 / m;
+    w1x = w1x * k;
+    w1y = w1y * k;
+    w1z = w1z * k;
+  } else {
+    w1x = 0;
+    w1y = 0;
+    w1z = 0;
+  }
+  let w2x = ny * n2 - nz * n1;
+  let w2y = nz * n0 - nx * n2;
+  let w2z = nx * n1 - ny * n0;
+  m = Math.sqrt(w2x * w2x + w2y * w2y + w2z * w2z);
+  if (m >= EPS) {
+    const k = 1.0 / m;
+    w2x = w2x * k;
+    w2y = w2y * k;
+    w2z = w2z * k;
+  } else {
+    w2x = 0;
+    w2y = 0;
+    w2z = 0;
+  }
+  const e1x = xx + radius * w1x;
+  const e1y = xy + radius * w1y;
+  const e1z = xz + radius * w1z;
+  const e2x = xx + radius * w2x;
+  const e2y = xy + radius * w2y;
+  const e2z = xz + radius * w2z;
+  const f1x = mx - e1x;
+  const f1y = my - e1y;
+  const f1z = mz - e1z;
+  const f2x = mx - e2x;
+  const f2y = my - e2y;
+  const f2z = mz - e2z;
+  const oneNearer = f1x * f1x + f1y * f1y + f1z * f1z < f2x * f2x + f2y * f2y + f2z * f2z;
+  const firstApex = farSideWrap ? !oneNearer : oneNearer;
+  const ax = firstApex ? e1x : e2x;
+  const ay = firstApex ? e1y : e2y;
+  const az = firstApex ? e1z : e2z;
 
   // slide r1, r2 along their lines of tangency to the plane through p1, p2 and the apex
-  sub(uu, p1, apex);
-  sub(vv, p2, apex);
-  unitOrZero(uu, uu);
-  unitOrZero(vv, vv);
-  unit(cross(planeNormal, uu, vv));
-  const d = -p1[0]! * planeNormal[0]! - p1[1]! * planeNormal[1]! - p1[2]! * planeNormal[2]!;
-  for (let i = 0; i < 3; i++) {
-    r1a[i] = r1[i]! - 10.0 * DN[i]!;
-    r2a[i] = r2[i]! - 10.0 * DN[i]!;
-    r1b[i] = r1[i]! + 10.0 * DN[i]!;
-    r2b[i] = r2[i]! + 10.0 * DN[i]!;
+  let ux = p1x - ax;
+  let uy = p1y - ay;
+  let uz = p1z - az;
+  m = Math.sqrt(ux * ux + uy * uy + uz * uz);
+  if (m >= EPS) {
+    const k = 1.0 / m;
+    ux = ux * k;
+    uy = uy * k;
+    uz = uz * k;
+  } else {
+    ux = 0;
+    uy = 0;
+    uz = 0;
   }
+  let vx = p2x - ax;
+  let vy = p2y - ay;
+  let vz = p2z - az;
+  m = Math.sqrt(vx * vx + vy * vy + vz * vz);
+  if (m >= EPS) {
+    const k = 1.0 / m;
+    vx = vx * k;
+    vy = vy * k;
+    vz = vz * k;
+  } else {
+    vx = 0;
+    vy = 0;
+    vz = 0;
+  }
+  let px = uy * vz - uz * vy;
+  let py = uz * vx - ux * vz;
+  let pz = ux * vy - uy * vx;
+  m = Math.sqrt(px * px + py * py + pz * pz);
+  px = px / m;
+  py = py / m;
+  pz = pz / m;
+  set(planeNormal, px, py, pz);
+  const d = -p1x * px - p1y * py - p1z * pz;
+  const r1x = r1[0]!;
+  const r1y = r1[1]!;
+  const r1z = r1[2]!;
+  const r2x = r2[0]!;
+  const r2y = r2[1]!;
+  const r2z = r2[2]!;
+  set(r1a, r1x - 10.0 * n0, r1y - 10.0 * n1, r1z - 10.0 * n2);
+  set(r2a, r2x - 10.0 * n0, r2y - 10.0 * n1, r2z - 10.0 * n2);
+  set(r1b, r1x + 10.0 * n0, r1y + 10.0 * n1, r1z + 10.0 * n2);
+  set(r2b, r2x + 10.0 * n0, r2y + 10.0 * n1, r2z + 10.0 * n2);
   const r1Inter = intersectLineSegPlane(r1a, r1b, planeNormal, d, r1p);
   const r2Inter = intersectLineSegPlane(r2a, r2b, planeNormal, d, r2p);
   if (r1Inter) {
@@ -400,28 +630,6 @@ export function wrapCylinder(
 }
 
 const out: { action: WrapAction; flag: boolean } = { action: NO_WRAP, flag: false };
-
-/** UnitVec3's constructor: divides by the norm. */
-function unit(a: V3): V3 {
-  const n = norm(a);
-  a[0] = a[0]! / n;
-  a[1] = a[1]! / n;
-  a[2] = a[2]! / n;
-  return a;
-}
-
-/** The two preliminary tangent points from a point at distance pDist from its axis point, direction vv. */
-function tangentCandidates(radius: number, rSquared: number, pAxis: V3, pDist: number, ra: V3, rb: V3): void {
-  const sinTheta = radius / pDist;
-  let dist = radius * sinTheta;
-  for (let i = 0; i < 3; i++) pp[i] = pAxis[i]! + dist * vv[i]!;
-  dist = Math.sqrt(rSquared - dist * dist);
-  cross(uu, DN, vv);
-  for (let i = 0; i < 3; i++) {
-    ra[i] = pp[i]! + dist * uu[i]!;
-    rb[i] = pp[i]! - dist * uu[i]!;
-  }
-}
 
 /** sincosInto's cos and sin. */
 const cs = new Float64Array(2);
