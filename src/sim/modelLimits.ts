@@ -127,7 +127,8 @@ export class ModelLimits {
         });
       }
       const w = (call & 2) === 0 ? 0.3 : -0.3;
-      for (let b = 0; b < n; b++) for (let k = 3; k < 6; k++) velocities[VELOCITY_STRIDE * b + k] = w * (k - 2);
+      for (let b = 0; b < n; b++)
+        for (let k = 3; k < 6; k++) velocities[VELOCITY_STRIDE * b + k] = w * (k - 2);
       this.add(q, poses, velocities, byRate);
     }
   }
