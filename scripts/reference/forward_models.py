@@ -9,8 +9,10 @@ Models from opensim-core (Apache License 2.0; converted for the tests into tests
 squatToStand_3dof9musc (Bindings/Python/tutorials/resources/Tutorial 8/: Rajagopal 2016 reduced to the right
 leg on a foot welded to ground, 9 Millard muscles, the patella on a CoordinateCouplerConstraint) and
 subject_walk_scaled (OpenSim/Examples/Moco/example3DWalking/: Moco's scaled Rajagopal 2016, 80 Millard muscles,
-walker knees whose one coordinate drives three rotations and three translations, patellae on couplers) and
-leg6dof9musc (Applications/CMC/tests/resources/: one leg of 9 Thelen muscles, an OpenSim 2.x document).
+walker knees whose one coordinate drives three rotations and three translations, patellae on couplers),
+leg6dof9musc (Applications/CMC/tests/resources/: one leg of 9 Thelen muscles, an OpenSim 2.x document) and
+Rajagopal2015_right_leg_9musc (OpenSim/Sandbox/Moco/sandboxOneLegCouplerKnee/: Rajagopal 2015's right leg, 9
+Millard muscles with rigid tendons).
 
 Each case: a fresh model, the file's own locked coordinates plus the case's `locked` (gait2354: its pelvis, the
 root, and as forward.py for gait2392 its lumbar, subtalar and mtp joints), a PrescribedController giving every muscle a Constant excitation (named muscles their value, others 0),
@@ -44,6 +46,9 @@ TASK_SPACE = "OpenSim/Sandbox/TaskSpace/futureTaskSpace.osim"
 TASK_SPACE_SHOULDER = ["arm_flex_r", "arm_add_r", "arm_rot_r", "pro_sup_r"]
 TASK_SPACE_REST = {m: 0.02 for m in ("BIClong", "TRIlong", "PT", "BRD", "DELT1", "DELT2", "DELT3")}
 LEG6 = "Applications/CMC/tests/resources/leg6dof9musc.osim"
+ONE_LEG = "OpenSim/Sandbox/Moco/sandboxOneLegCouplerKnee/Rajagopal2015_right_leg_9musc.osim"
+ONE_LEG_MUSCLES = ("bifemsh_r", "med_gas_r", "glut_max2_r", "psoas_r", "rect_fem_r", "semimem_r", "soleus_r",
+                   "tib_ant_r", "vas_int_r")
 PELVIS = ["pelvis_tilt", "pelvis_list", "pelvis_rotation", "pelvis_tx", "pelvis_ty", "pelvis_tz"]
 # As forward.py locks gait2392: the root, and the joints no muscle holds up (the torso would fall over, the toes
 # swing without end), so that the steady state is the legs' under their muscles.
@@ -126,6 +131,14 @@ CASES = [
      "locked": ["pelvis_tilt", "pelvis_tx", "pelvis_ty", "hip_flexion_r", "knee_angle_r"],
      "excitations": {m: 0.3 for m in ("bifemlh_r", "bifemsh_r", "glut_max2_r", "psoas_r", "rect_fem_r",
                                         "vas_int_r", "med_gas_r", "soleus_r", "tib_ant_r")}},
+    # opensim-core's one-leg Rajagopal 2015 (Moco sandbox: 9 Millard muscles with rigid tendons, a walker knee, the
+    # patella on a coupler, its calcaneus 1.25 kg welded to a 0.1 kg talus), pelvis held: the soleus alone at 0.5
+    # turns the foot down at about the muscle's largest shortening speed (-0.19 rad in 20 ms), and every muscle
+    # at 0.05.
+    {"name": "one_leg_soleus", "core": ONE_LEG, "model": "Rajagopal2015_right_leg_9musc.osim", "locked": PELVIS,
+     "excitations": {"soleus_r": 0.5}},
+    {"name": "one_leg_all", "core": ONE_LEG, "model": "Rajagopal2015_right_leg_9musc.osim", "locked": PELVIS,
+     "excitations": {m: 0.05 for m in ONE_LEG_MUSCLES}},
     # The same leg with only its knee free, every muscle at 0.05: the knee hyperextends past its range's bound at
     # 10 deg (clamped in the file, which OpenSim's forward dynamics does not hold) to 14 deg, where the
     # ConditionalPathPoints read the knee where it is.

@@ -169,7 +169,7 @@ export function addModelGround(
     rw.world.createCollider(desc, body);
     body.recomputeMassPropertiesFromColliders();
   }
-  for (const j of rw.joints) j.setContactsEnabled(false);
+  for (const j of rw.joints) j?.setContactsEnabled(false);
   const initial = new Float64Array(7 * description.bodies.length);
   description.bodies.forEach((b, i) => {
     const q = fromMat3(b.pose.rotation);

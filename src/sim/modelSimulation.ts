@@ -46,7 +46,7 @@ import { bodyVelocities } from '../model/kinematics/jacobian.ts';
 import { jointRatesInto, jointTransformInto } from '../model/kinematics/joint.ts';
 import { POSE_STRIDE, type Readout, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import * as m3 from '../model/math/mat3.ts';
-import { fromMat3Into, quatToMatrix } from '../model/math/quat.ts';
+import { fromMat3Into, quatToMatrix, rotateInto } from '../model/math/quat.ts';
 import { IDENTITY_TRANSFORM, inverse, type Transform } from '../model/math/transform.ts';
 import { MultibodyCoordinates, offsetInGround } from '../model/multibody/coordinates.ts';
 import {
@@ -70,6 +70,7 @@ import { BodyIO } from './bodyIO.ts';
 import { addModelGround, type ModelGround, type ModelGroundOptions, weldHost } from './modelGround.ts';
 import { ModelLimits } from './modelLimits.ts';
 import { buildMultibodyWorld, type MultibodyWorld, setFrame, setFrameFrom } from './multibodyWorld.ts';
+import { MuscleDamping } from './muscleDamping.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
 import { DEFAULT_DT, DEFAULT_PGS_ITERATIONS } from './simulation.ts';
 import { setJointAnchors } from './world.ts';
@@ -147,6 +148,16 @@ export interface ModelSimulationOptions {
    * MODEL_CONTACT_SUBSTEPS); the other forces stay the step's.
    */
   readonly contactSubsteps?: number;
+  /**
+   * Take the rigid tendons' force-velocity damping implicitly over the step as joint motors (default true;
+   * muscleDamping.ts); false applies every muscle's tension explicitly, as before.
+   */
+  readonly implicitDamping?: boolean;
+  /**
+   * Fold welded bodies into the bodies they are welded to, one engine body each (default true where nothing
+   * reads a welded body's own engine body: no ground, contact forces or bushings; multibodyWorld.ts weldHosts).
+   */
+  readonly foldWelds?: boolean;
   /** Contact boxes on the bodies and a ground half-space under them (modelGround.ts); none when absent. */
   readonly ground?: ModelGroundOptions;
 }
@@ -265,6 +276,11 @@ export class ModelSimulation {
     readonly com: { readonly x: number; readonly y: number; readonly z: number };
   }[];
   private readonly gravity: readonly [number, number, number];
+  /** The rigid tendons' force-velocity damping as implicit joint motors (muscleDamping.ts), or null. */
+  private readonly damping: MuscleDamping | null;
+  /** The folded welds' hosts' poses times their fixed offsets, as quaternions and translations (poseWelds). */
+  private readonly weldOffsets: Float64Array;
+  private readonly weldScratch = new Float64Array(3);
   private stepCount = 0;
   private fresh = false;
 
@@ -293,17 +309,24 @@ export class ModelSimulation {
         options.solverIterations ??
         (hasContact(model) ? MODEL_CONTACT_SOLVER_ITERATIONS : MODEL_SOLVER_ITERATIONS),
       pgsIterations: options.pgsIterations ?? DEFAULT_PGS_ITERATIONS,
+      // A welded body's engine collider (the ground's boxes) and linear velocity (contact, bushings) are read
+      // on its own engine body: there it stays apart.
+      foldWelds:
+        options.foldWelds !== false &&
+        options.ground === undefined &&
+        !hasContact(model) &&
+        (model.bushings?.length ?? 0) === 0,
+    });
+    this.weldOffsets = new Float64Array(7 * this.rw.welds.length);
+    this.rw.welds.forEach((w, k) => {
+      fromMat3Into(w.inHost, 0, this.weldOffsets, 7 * k + 3);
+      this.weldOffsets.set(w.inHost.subarray(9, 12), 7 * k);
     });
     if (options.initialSpeeds) setInitialSpeeds(this.rw, description, options.initialSpeeds);
     this.ground = options.ground
       ? addModelGround(R, this.rw, description, model.gravity, options.ground)
       : null;
-    this.io = new BodyIO(
-      this.rw.world,
-      this.rw.bodies,
-      description.bodies.map((b) => b.mass.com),
-      this.rw.scratch,
-    );
+    this.io = new BodyIO(this.rw.world, this.rw.bodies, this.rw.centres, this.rw.scratch);
     this.reader = new MultibodyCoordinates(description);
     const mounted = {
       bodies: description.bodies.map((b) => ({
@@ -475,6 +498,18 @@ export class ModelSimulation {
     this.fillPathCoordinates();
     this.updateLengths();
     this.muscles?.equilibrate(this.geometry.lengths);
+    const damping =
+      this.muscles === null || options.implicitDamping === false
+        ? null
+        : new MuscleDamping(
+            R,
+            this.rw.joints,
+            description,
+            (this.muscles.models ?? []).map((m) => m.rigidTendon),
+            this.reader.q,
+            this.geometry.lengths,
+          );
+    this.damping = damping?.active ? damping : null;
     if (this.pathGeometry !== null) {
       this.pathGeometry.updateLengths(this.io.poses, this.pathQ);
       this.pathLast.set(this.pathGeometry.lengths);
@@ -542,9 +577,66 @@ export class ModelSimulation {
   private readState(): void {
     if (this.fresh) return;
     this.io.read();
+    if (this.rw.welds.length > 0) this.poseWelds();
     this.reader.update(this.io.poses);
     this.poseFollowers();
     this.fresh = true;
+  }
+
+  /**
+   * The folded welds posed on their hosts (pose_host times the fixed offset), parents first, in the pose array
+   * with their centres of mass, and their velocities the hosts' (angular; linear at their origins).
+   */
+  private poseWelds(): void {
+    const { poses, velocities, coms } = this.io;
+    const x = this.weldOffsets;
+    const bodies = this.description.bodies;
+    for (let k = 0; k < this.rw.welds.length; k++) {
+      const { body: b, host: h } = this.rw.welds[k]!;
+      const ph = POSE_STRIDE * h;
+      const pb = POSE_STRIDE * b;
+      const o = 7 * k;
+      const hx = poses[ph + 3]!;
+      const hy = poses[ph + 4]!;
+      const hz = poses[ph + 5]!;
+      const hw = poses[ph + 6]!;
+      rotateInto(hx, hy, hz, hw, x[o]!, x[o + 1]!, x[o + 2]!, this.weldScratch, 0);
+      const ex = this.weldScratch[0]!;
+      const ey = this.weldScratch[1]!;
+      const ez = this.weldScratch[2]!;
+      poses[pb] = poses[ph]! + ex;
+      poses[pb + 1] = poses[ph + 1]! + ey;
+      poses[pb + 2] = poses[ph + 2]! + ez;
+      // q_host * q_offset.
+      const ox = x[o + 3]!;
+      const oy = x[o + 4]!;
+      const oz = x[o + 5]!;
+      const ow = x[o + 6]!;
+      const qx = hw * ox + hx * ow + hy * oz - hz * oy;
+      const qy = hw * oy - hx * oz + hy * ow + hz * ox;
+      const qz = hw * oz + hx * oy - hy * ox + hz * ow;
+      const qw = hw * ow - hx * ox - hy * oy - hz * oz;
+      poses[pb + 3] = qx;
+      poses[pb + 4] = qy;
+      poses[pb + 5] = qz;
+      poses[pb + 6] = qw;
+      const c = bodies[b]!.mass.com;
+      rotateInto(qx, qy, qz, qw, c.x, c.y, c.z, this.weldScratch, 0);
+      coms[3 * b] = poses[pb]! + this.weldScratch[0]!;
+      coms[3 * b + 1] = poses[pb + 1]! + this.weldScratch[1]!;
+      coms[3 * b + 2] = poses[pb + 2]! + this.weldScratch[2]!;
+      const vh = VELOCITY_STRIDE * h;
+      const vb = VELOCITY_STRIDE * b;
+      const wx = velocities[vh + 3]!;
+      const wy = velocities[vh + 4]!;
+      const wz = velocities[vh + 5]!;
+      velocities[vb] = velocities[vh]! + wy * ez - wz * ey;
+      velocities[vb + 1] = velocities[vh + 1]! + wz * ex - wx * ez;
+      velocities[vb + 2] = velocities[vh + 2]! + wx * ey - wy * ex;
+      velocities[vb + 3] = wx;
+      velocities[vb + 4] = wy;
+      velocities[vb + 5] = wz;
+    }
   }
 
   /**
@@ -617,6 +709,20 @@ export class ModelSimulation {
         const tau = this.generalizedForces[m.coordinate]!;
         if (tau !== 0) this.byRate[m.coordinate] = this.byRate[m.coordinate]! + tau;
       }
+      if (this.damping !== null) {
+        const set = this.muscles;
+        if (this.damping.readsLinear) io.readLinear();
+        this.damping.apply(
+          (l, v, out) => set.speedSlopes(l, v, out),
+          this.geometry,
+          this.jointForces,
+          io.poses,
+          io.velocities,
+          this.reader.q,
+          this.geometry.lengths,
+          this.dt,
+        );
+      }
     }
     this.actuators.forEach((a, k) => {
       const tau = a.optimalForce * this.controls[k]!;
@@ -637,12 +743,44 @@ export class ModelSimulation {
     this.applyGeneralizedForces();
     this.moveAnchors();
     this.reframe();
+    if (this.rw.welds.length > 0) this.moveWeldedWrenches();
     if (!this.anyContact) {
       io.holdWrenches(w);
       this.rw.step();
     } else this.stepContact(w);
     this.fresh = false;
     this.stepCount++;
+  }
+
+  /**
+   * Every folded weld's wrench onto its host (the same force, its torque moved to the host's origin), which
+   * carries it rigidly (multibodyWorld.ts weldHosts).
+   */
+  private moveWeldedWrenches(): void {
+    const w = this.wrenches;
+    const poses = this.io.poses;
+    // Children first, so a chain's wrenches reach its host.
+    for (let k = this.rw.welds.length - 1; k >= 0; k--) {
+      const { body: b, host: h } = this.rw.welds[k]!;
+      const o = WRENCH_STRIDE * b;
+      const fx = w[o]!;
+      const fy = w[o + 1]!;
+      const fz = w[o + 2]!;
+      const ex = poses[POSE_STRIDE * b]! - poses[POSE_STRIDE * h]!;
+      const ey = poses[POSE_STRIDE * b + 1]! - poses[POSE_STRIDE * h + 1]!;
+      const ez = poses[POSE_STRIDE * b + 2]! - poses[POSE_STRIDE * h + 2]!;
+      addWrench(
+        w,
+        h,
+        fx,
+        fy,
+        fz,
+        w[o + 3]! + ey * fz - ez * fy,
+        w[o + 4]! + ez * fx - ex * fz,
+        w[o + 5]! + ex * fy - ey * fx,
+      );
+      for (let i = 0; i < WRENCH_STRIDE; i++) w[o + i] = 0;
+    }
   }
 
   /**
@@ -975,11 +1113,12 @@ function setInitialSpeeds(
   }
   if (!any) return;
   const velocities = bodyVelocities(tree, description.initial, u);
+  const folded = new Set(rw.welds.map((w) => w.body));
   description.bodies.forEach((b, i) => {
-    if (b.fixed || b.follows >= 0) return;
+    if (b.fixed || b.follows >= 0 || folded.has(i)) return;
     const { angular: w, linear: v } = velocities[i + 1]!;
-    // v_com = v_origin + w x (R com).
-    const r = m3.apply(b.pose.rotation, b.mass.com);
+    // v_com = v_origin + w x (R com), the engine body's centre.
+    const r = m3.apply(b.pose.rotation, rw.centres[i]!);
     const body = rw.bodies[i]!;
     body.setAngvel({ x: w.x, y: w.y, z: w.z }, true);
     body.setLinvel(

@@ -23,6 +23,10 @@ interface Case {
   excitations: Record<string, number>;
   columns: string[];
   translational: string[];
+  /** The file's own locked coordinates. */
+  file_locked?: string[];
+  /** time, then every coordinate (columns), every 0.01 s. */
+  rows?: number[][];
   last_half_second_mean: Record<string, number>;
 }
 const fixture = JSON.parse(
@@ -80,6 +84,10 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boo
   // dynamics lets it) to 14 deg, where the ConditionalPathPoints read it where it is: worst 0.019 deg (3.3 while
   // the paths saw it clamped to its range).
   leg6_knee_past_range: { deg: 0.025, mm: 0, unclamped: true },
+  // opensim-core's one-leg Rajagopal 2015 (9 Millard muscles with rigid tendons), pelvis held, every muscle at
+  // 0.05: worst hip flexion 0.098 deg (the ankle 1.18 deg off with the rigid tendons' damping explicit and the
+  // calcaneus on its own engine body: muscleDamping.ts, multibodyWorld.ts).
+  one_leg_all: { deg: 0.12, mm: 0 },
 };
 const DEG = 180 / Math.PI;
 
@@ -146,6 +154,32 @@ describe('agreement with OpenSim forward dynamics, any model', () => {
       }
     });
   }
+});
+
+// The soleus alone at 0.5 on the one-leg model turns the foot down at about the muscle's largest shortening speed
+// (OpenSim's ankle -0.19 rad at 20 ms): the first 20 ms, sampled every 0.01 s, within 0.020 rad of OpenSim's
+// (0.41 with the damping explicit and the calcaneus welded apart, the ankle at -1.52 by 20 ms). Its last 0.5 s
+// is 10 deg off OpenSim's (the foot past its range), not bounded here.
+describe('a light segment pulled by a strong rigid-tendon muscle', () => {
+  it('one_leg_soleus: the first 20 ms within 0.025 rad of OpenSim', async () => {
+    const c = fixture.cases.find((x) => x.name === 'one_leg_soleus')!;
+    const sim = await ModelSimulation.create(loadFixtureModel(c.model.replace(/\.osim$/, '')), {
+      hold: c.locked,
+      excitations: c.excitations,
+    });
+    const held = new Set([...c.locked, ...c.file_locked!]);
+    const q = new Float64Array(sim.coordinateNames.length);
+    let worst = 0;
+    for (const row of c.rows!.slice(1, 3)) {
+      sim.step(Math.round(row[0]! / sim.dt) - sim.steps);
+      sim.coordinates(q);
+      sim.coordinateNames.forEach((name, i) => {
+        if (!held.has(name)) worst = Math.max(worst, Math.abs(q[i]! - row[c.columns.indexOf(name)]!));
+      });
+    }
+    sim.free();
+    expect(worst).toBeLessThan(0.025);
+  });
 });
 
 // gait2392 itself body for body (its 12 bodies, not the ragdoll) against the ragdoll's OpenSim runs (pelvis,

@@ -28,6 +28,12 @@ import { createMuscleState, type MuscleState, type StepOptions, stepMuscle } fro
 import { TendonTable } from './tendonTable.ts';
 import { createMuscleOutput, type MuscleOutput } from './thelen.ts';
 
+/**
+ * m/s: speedSlopes' central-difference step (about 2e-4 of gait models' v_max L_opt, 10 L_opt/s; the curves are
+ * smooth there).
+ */
+const SLOPE_STEP = 1e-4;
+
 export interface MuscleSetOptions {
   readonly preset: Preset;
   readonly rules: MuscleRules;
@@ -82,6 +88,8 @@ export class MuscleSet {
   readonly models: readonly MuscleModel[] | null;
   private readonly modelStates: MuscleModelState[] = [];
   private readonly modelOutput: MuscleModelOutput = createMuscleModelOutput();
+  /** speedSlopes' evaluations (not modelOutput, which holds the step's). */
+  private readonly scratchOutput: MuscleModelOutput = createMuscleModelOutput();
 
   constructor(
     model: AnyModel,
@@ -174,6 +182,29 @@ export class MuscleSet {
     }
     // The others' fibers held: their tendons take the MTU's length change.
     this.tendons!.held(lengths, this.alongTendon, this.tensions, first, k);
+  }
+
+  /**
+   * Per muscle whose tension reads its MTU's lengthening speed (a rigid tendon's: Millard, De Groote,
+   * RigidTendonMuscle), d(tension)/d(speed) at its last step's state, activation and length, about `speeds`
+   * (m/s: the speed that step read), by a central difference of evaluate (N s/m); 0 for the others (a compliant
+   * tendon's tension follows its fiber state and length only). For the model simulation's implicit damping.
+   */
+  speedSlopes(lengths: Float64Array, speeds: Float64Array, out: Float64Array): void {
+    out.fill(0);
+    const models = this.models;
+    if (models === null) return;
+    const o = this.scratchOutput;
+    for (let m = 0; m < models.length; m++) {
+      const model = models[m]!;
+      if (!model.rigidTendon) continue;
+      const s = this.modelStates[m]!;
+      const v = speeds[m]!;
+      const h = SLOPE_STEP;
+      const up = model.evaluate(s.activation, s.fiber, lengths[m]!, v + h, o).tendonForce;
+      const down = model.evaluate(s.activation, s.fiber, lengths[m]!, v - h, o).tendonForce;
+      out[m] = (up - down) / (2 * h);
+    }
   }
 
   /** State for hashing: activation and fiber state (length, or De Groote's tendon force) of every muscle. */
