@@ -47,28 +47,29 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boo
   // arm26 over its wrap cylinders and ellipsoids: shoulder 0.120 deg (biceps), 0.081 deg (triceps).
   arm26_biceps: { deg: 0.15, mm: 0 },
   arm26_triceps: { deg: 0.1, mm: 0 },
-  // Worst: hip rotation R, 3.50 deg (a slow swing OpenSim's hip also makes over the window, -44 to -110 deg).
+  // Worst: hip rotation R, 3.49 deg (a slow swing OpenSim's hip also makes over the window, -44 to -110 deg).
   gait2354_hamstrings: { deg: 3.7, mm: 0 },
   // Worst: hip rotation R, 0.85 deg.
   gait2354_iliopsoas_soleus: { deg: 1.0, mm: 0 },
   // squatToStand_3dof9musc hung from its foot, its quadriceps (inserted on the patella, which the knee's coupler
-  // moves) swinging the knee against the body's weight: knee 0.021 deg.
+  // moves) swinging the knee against the body's weight: knee 0.024 deg (0.021 before the
+  // welds were folded: multibodyWorld.ts).
   squat_hung_quadriceps: { deg: 0.03, mm: 0 },
   // The same with the two muscles' wraps removed (in OpenSim and here), straight paths onto the patella: 0.021
   // deg (0.171 while they acted as point forces: modelSimulation.ts).
   squat_hung_quadriceps_unwrapped: { deg: 0.03, mm: 0 },
   // subject_walk_scaled (walker knees, patellae on couplers), pelvis held. Seated (hips held at 90 deg), the
-  // right quadriceps lifting the shank from 90 to 60 deg of knee flexion: worst knee L 0.112 deg (without the
+  // right quadriceps lifting the shank from 90 to 60 deg of knee flexion: worst knee L 0.118 deg (without the
   // patella's load carried to the knee through the coupler the knees were 6.9 and 6.0 deg off, the squat 2.8).
   walk_seated_quadriceps: { deg: 0.15, mm: 0, unclamped: true },
   // Standing legs, the right quadriceps: the knee past its range to -44 deg, as OpenSim's goes (its polynomials
-  // run on there): worst hip rotation L, 0.32 deg.
+  // run on there): worst hip rotation L, 0.34 deg.
   walk_quadriceps: { deg: 0.4, mm: 0, unclamped: true },
-  // Standing legs, hamstrings and calf L, hip muscles R: worst hip rotation L, 1.39 deg.
+  // Standing legs, hamstrings and calf L, hip muscles R: worst hip rotation L, 1.41 deg.
   walk_hamstrings_calf: { deg: 1.5, mm: 0, unclamped: true },
   // futureTaskSpace's right arm on its locked torso, seven Schutte1993Muscle_Deprecated (src/model/muscle/schutte/)
-  // over its wraps: elbow flexors against the triceps, the shoulder held: 0.155 deg; anterior and posterior
-  // deltoids with the elbow's muscles, the shoulder's flexion free: 0.159 deg (shoulder), elbow 0.085.
+  // over its wraps: elbow flexors against the triceps, the shoulder held: 0.156 deg; anterior and posterior
+  // deltoids with the elbow's muscles, the shoulder's flexion free: 0.163 deg (shoulder), elbow 0.085.
   task_space_elbow: { deg: 0.2, mm: 0 },
   task_space_shoulder: { deg: 0.2, mm: 0 },
   // The same arm of the orientation-IK sandbox, Thelen and Schutte muscles mixed, shoulder and forearm held: the
@@ -78,12 +79,13 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boo
   block_rigid_tendon: { deg: 0, mm: 3e-5 },
   // leg6dof9musc (an OpenSim 2.x document), only its ankle free, every muscle at 0.3: the foot turns down to
   // -77 deg. Its toes' principal moments 0, 0, 9.0e-4 kg m^2 had locked the foot in the engine (it stayed at
-  // -0.9 deg, 76 off: engineInertia.ts): ankle 0.48 deg.
-  leg6_ankle_cocontraction: { deg: 0.55, mm: 0 },
+  // -0.9 deg, 76 off: engineInertia.ts): ankle 0.48 deg; with the toes and calcaneus folded into the talus's
+  // engine body (multibodyWorld.ts), 2.3e-5 deg.
+  leg6_ankle_cocontraction: { deg: 5e-5, mm: 0 },
   // The same leg, only its knee free, every muscle at 0.05: the knee past its clamped range (as OpenSim's forward
-  // dynamics lets it) to 14 deg, where the ConditionalPathPoints read it where it is: worst 0.019 deg (3.3 while
-  // the paths saw it clamped to its range).
-  leg6_knee_past_range: { deg: 0.025, mm: 0, unclamped: true },
+  // dynamics lets it) to 14 deg, where the ConditionalPathPoints read it where it is: worst 0.0041 deg (0.019 with the
+  // welds apart, 3.3 while the paths saw it clamped to its range).
+  leg6_knee_past_range: { deg: 0.006, mm: 0, unclamped: true },
   // opensim-core's one-leg Rajagopal 2015 (9 Millard muscles with rigid tendons), pelvis held, every muscle at
   // 0.05: worst hip flexion 0.098 deg (the ankle 1.18 deg off with the rigid tendons' damping explicit and the
   // calcaneus on its own engine body: muscleDamping.ts, multibodyWorld.ts).
