@@ -505,7 +505,7 @@ export class ModelSimulation {
             R,
             this.rw.joints,
             description,
-            (this.muscles.models ?? []).map((m) => m.rigidTendon),
+            this.muscles.models?.map((m) => m.rigidTendon) ?? this.muscles.names.map(() => false),
             this.reader.q,
             this.geometry.lengths,
           );
