@@ -9,6 +9,15 @@ import type { RawVector } from './world.ts';
 
 type RawBodies = RAPIER.World['bodies']['raw'];
 
+/** A body carried rigidly by another (a welded body on its host): its frame in the host's, as a unit quaternion and translation. */
+export interface CarriedBody {
+  readonly body: number;
+  /** The carrying body, itself carried by none. */
+  readonly host: number;
+  readonly rotation: { readonly x: number; readonly y: number; readonly z: number; readonly w: number };
+  readonly translation: { readonly x: number; readonly y: number; readonly z: number };
+}
+
 export class BodyIO {
   /** Body frame poses in ground: px, py, pz, qx, qy, qz, qw (POSE_STRIDE). */
   readonly poses: Float64Array;
@@ -26,6 +35,12 @@ export class BodyIO {
   private readonly buffer = new Float32Array(4);
   /** A wrench at the centre of mass (atCentre): force, torque. */
   private readonly centred = new Float64Array(6);
+  /** Per body: the body carrying it (CarriedBody.host), or -1 (read from the engine). */
+  private readonly hostOf: Int32Array;
+  /** Per body: its frame in its host's, quaternion (4) then translation (3); unused where not carried. */
+  private readonly inHost: Float64Array;
+  /** The carried bodies (indices), read after every other. */
+  private readonly carried: Int32Array;
 
   constructor(
     world: RAPIER.World,
@@ -33,6 +48,11 @@ export class BodyIO {
     localComs: readonly { x: number; y: number; z: number }[],
     /** A WASM vector the impulses are written into (the world's scratch vector). */
     private readonly vector: RawVector,
+    /**
+     * Bodies whose pose and velocity are their hosts' rigid motion, never the engine's (a kinematic body no
+     * joint holds); holdWrenches leaves them out, so their forces must be moved onto the hosts first.
+     */
+    carried: readonly CarriedBody[] = [],
   ) {
     // Rapier's public getters allocate a Vector per call; the raw set writes into a buffer we own.
     this.raw = world.bodies.raw;
@@ -43,6 +63,17 @@ export class BodyIO {
     this.poses = new Float64Array(POSE_STRIDE * bodies.length);
     this.velocities = new Float64Array(VELOCITY_STRIDE * bodies.length);
     this.coms = new Float64Array(3 * bodies.length);
+    this.hostOf = new Int32Array(bodies.length).fill(-1);
+    this.inHost = new Float64Array(7 * bodies.length);
+    this.carried = Int32Array.from(carried, (c) => c.body);
+    for (const c of carried) this.hostOf[c.body] = c.host;
+    for (const c of carried) {
+      if (!(c.host >= 0 && c.host < bodies.length) || this.hostOf[c.host]! >= 0)
+        throw new Error(`carried body ${c.body}: its host ${c.host} must be a body carried by none`);
+      const r = c.rotation;
+      const t = c.translation;
+      this.inHost.set([r.x, r.y, r.z, r.w, t.x, t.y, t.z], 7 * c.body);
+    }
   }
 
   /**
@@ -50,36 +81,94 @@ export class BodyIO {
    * velocities only with `linear` (readLinear). A fixed body is read once: it never moves.
    */
   read(linear = false): void {
-    for (let i = 0; i < this.handles.length; i++) this.readBody(i);
+    for (let i = 0; i < this.handles.length; i++) if (this.hostOf[i]! < 0) this.readBody(i);
+    for (let k = 0; k < this.carried.length; k++) this.carry(this.carried[k]!);
     if (linear) this.readLinear();
   }
 
-  /** read() and readLinear() of the listed bodies only (body indices). */
+  /** read() and readLinear() of the listed bodies only (body indices; a carried body's host among them). */
   readBodies(bodies: Int32Array): void {
-    for (let k = 0; k < bodies.length; k++) {
-      this.readBody(bodies[k]!);
-      this.readLinearOf(bodies[k]!);
+    for (let pass = 0; pass < 2; pass++) {
+      for (let k = 0; k < bodies.length; k++) {
+        const i = bodies[k]!;
+        if ((this.hostOf[i]! >= 0 ? 1 : 0) !== pass) continue;
+        if (pass === 0) this.readBody(i);
+        else this.carry(i);
+        this.readLinearOf(i);
+      }
     }
   }
 
-  /** Body i's pose, centre of mass and angular velocity (a fixed body's once). */
+  /** Body i's pose, centre of mass and angular velocity from the engine (a fixed body's once). */
   private readBody(i: number): void {
     const b = this.buffer;
     const raw = this.raw;
     if (!this.dynamic[i] && this.readOnce[i]) return;
     this.readOnce[i] = 1;
     const h = this.handles[i]!;
-    const p = POSE_STRIDE * i;
     const v = VELOCITY_STRIDE * i;
     raw.rbTranslation(h, b);
     const ox = b[0]!;
     const oy = b[1]!;
     const oz = b[2]!;
     raw.rbRotation(h, b);
-    const qx = b[0]!;
-    const qy = b[1]!;
-    const qz = b[2]!;
-    const qw = b[3]!;
+    this.setPose(i, ox, oy, oz, b[0]!, b[1]!, b[2]!, b[3]!);
+    raw.rbAngvel(h, b);
+    this.velocities[v + 3] = b[0]!;
+    this.velocities[v + 4] = b[1]!;
+    this.velocities[v + 5] = b[2]!;
+  }
+
+  /** A carried body's pose (its host's composed with its frame in the host) and angular velocity (its host's). */
+  private carry(i: number): void {
+    const k = this.hostOf[i]!;
+    const hp = POSE_STRIDE * k;
+    const ax = this.poses[hp + 3]!;
+    const ay = this.poses[hp + 4]!;
+    const az = this.poses[hp + 5]!;
+    const aw = this.poses[hp + 6]!;
+    const r = this.inHost;
+    const o = 7 * i;
+    const bx = r[o]!;
+    const by = r[o + 1]!;
+    const bz = r[o + 2]!;
+    const bw = r[o + 3]!;
+    // t = t_host + R_host t_in (the quaternion rotation as below), q = q_host q_in.
+    const lx = r[o + 4]!;
+    const ly = r[o + 5]!;
+    const lz = r[o + 6]!;
+    const tx = 2 * (ay * lz - az * ly);
+    const ty = 2 * (az * lx - ax * lz);
+    const tz = 2 * (ax * ly - ay * lx);
+    this.setPose(
+      i,
+      this.poses[hp]! + lx + aw * tx + (ay * tz - az * ty),
+      this.poses[hp + 1]! + ly + aw * ty + (az * tx - ax * tz),
+      this.poses[hp + 2]! + lz + aw * tz + (ax * ty - ay * tx),
+      aw * bx + ax * bw + ay * bz - az * by,
+      aw * by - ax * bz + ay * bw + az * bx,
+      aw * bz + ax * by - ay * bx + az * bw,
+      aw * bw - ax * bx - ay * by - az * bz,
+    );
+    const v = VELOCITY_STRIDE * i;
+    const hv = VELOCITY_STRIDE * k;
+    this.velocities[v + 3] = this.velocities[hv + 3]!;
+    this.velocities[v + 4] = this.velocities[hv + 4]!;
+    this.velocities[v + 5] = this.velocities[hv + 5]!;
+  }
+
+  /** Body i's pose and its centre of mass in ground (R localCom added to the origin). */
+  private setPose(
+    i: number,
+    ox: number,
+    oy: number,
+    oz: number,
+    qx: number,
+    qy: number,
+    qz: number,
+    qw: number,
+  ): void {
+    const p = POSE_STRIDE * i;
     this.poses[p] = ox;
     this.poses[p + 1] = oy;
     this.poses[p + 2] = oz;
@@ -100,21 +189,34 @@ export class BodyIO {
     this.coms[3 * i] = ox + rx;
     this.coms[3 * i + 1] = oy + ry;
     this.coms[3 * i + 2] = oz + rz;
-    raw.rbAngvel(h, b);
-    this.velocities[v + 3] = b[0]!;
-    this.velocities[v + 4] = b[1]!;
-    this.velocities[v + 5] = b[2]!;
   }
 
   /** Linear velocities of the body origins, after read(): v_origin = v_com + w x (origin - com). */
   readLinear(): void {
-    for (let i = 0; i < this.handles.length; i++) this.readLinearOf(i);
+    for (let i = 0; i < this.handles.length; i++) if (this.hostOf[i]! < 0) this.readLinearOf(i);
+    for (let k = 0; k < this.carried.length; k++) this.readLinearOf(this.carried[k]!);
   }
 
   private readLinearOf(i: number): void {
-    const b = this.buffer;
     const v = VELOCITY_STRIDE * i;
     const p = POSE_STRIDE * i;
+    const k = this.hostOf[i]!;
+    if (k >= 0) {
+      // Its host's rigid motion: v_origin = v_host origin + w x (origin - host origin).
+      const hv = VELOCITY_STRIDE * k;
+      const hp = POSE_STRIDE * k;
+      const rx = this.poses[p]! - this.poses[hp]!;
+      const ry = this.poses[p + 1]! - this.poses[hp + 1]!;
+      const rz = this.poses[p + 2]! - this.poses[hp + 2]!;
+      const wx = this.velocities[hv + 3]!;
+      const wy = this.velocities[hv + 4]!;
+      const wz = this.velocities[hv + 5]!;
+      this.velocities[v] = this.velocities[hv]! + (wy * rz - wz * ry);
+      this.velocities[v + 1] = this.velocities[hv + 1]! + (wz * rx - wx * rz);
+      this.velocities[v + 2] = this.velocities[hv + 2]! + (wx * ry - wy * rx);
+      return;
+    }
+    const b = this.buffer;
     this.raw.rbLinvel(this.handles[i]!, b);
     const rx = this.coms[3 * i]! - this.poses[p]!;
     const ry = this.coms[3 * i + 1]! - this.poses[p + 1]!;

@@ -169,7 +169,7 @@ export function addModelGround(
     rw.world.createCollider(desc, body);
     body.recomputeMassPropertiesFromColliders();
   }
-  for (const j of rw.joints) j?.setContactsEnabled(false);
+  for (const j of rw.joints) j.setContactsEnabled(false);
   const initial = new Float64Array(7 * description.bodies.length);
   description.bodies.forEach((b, i) => {
     const q = fromMat3(b.pose.rotation);
@@ -195,17 +195,23 @@ export function addModelGround(
 }
 
 /**
- * The body a body's contact acts on: up its chain of engine-fixed joints (a WeldJoint, a joint whose coordinates
- * are all held) to the first body that moves of itself, which carries it rigidly.
+ * The body a body's contact acts on: a welded body's host, and up a chain of engine-fixed joints (a weld with a
+ * moving body below it) to the first body that moves of itself, which carries it rigidly.
  */
 export function weldHost(description: MultibodyDescription): (body: number) => number {
   const jointOf = new Map(description.joints.map((j) => [j.child, j]));
   return (body) => {
     let b = body;
-    for (let j = jointOf.get(b); j !== undefined && j.kind === 'fixed' && j.parent >= 0; j = jointOf.get(b)) {
+    for (;;) {
+      const d = description.bodies[b]!;
+      if (d.welded) {
+        b = d.host;
+        continue;
+      }
+      const j = jointOf.get(b);
+      if (j === undefined || j.kind !== 'fixed' || j.parent < 0) return b;
       b = j.parent;
     }
-    return b;
   };
 }
 

@@ -46,10 +46,11 @@ import { bodyVelocities } from '../model/kinematics/jacobian.ts';
 import { jointRatesInto, jointTransformInto } from '../model/kinematics/joint.ts';
 import { POSE_STRIDE, type Readout, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import * as m3 from '../model/math/mat3.ts';
-import { fromMat3Into, quatToMatrix, rotateInto } from '../model/math/quat.ts';
-import { IDENTITY_TRANSFORM, inverse, type Transform } from '../model/math/transform.ts';
+import { fromMat3, fromMat3Into, quatToMatrix, rotateInto } from '../model/math/quat.ts';
+import { compose, IDENTITY_TRANSFORM, inverse, type Transform } from '../model/math/transform.ts';
 import { MultibodyCoordinates, offsetInGround } from '../model/multibody/coordinates.ts';
 import {
+  carried,
   describeMultibody,
   type MultibodyDescription,
   movingAnchors,
@@ -66,7 +67,7 @@ import { JointForces } from '../model/path/jointForces.ts';
 import { presetRules } from '../model/preset.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import type { AnyModel, AnyMuscle, Model } from '../model/schema.ts';
-import { BodyIO } from './bodyIO.ts';
+import { BodyIO, type CarriedBody } from './bodyIO.ts';
 import { addModelGround, type ModelGround, type ModelGroundOptions, weldHost } from './modelGround.ts';
 import { ModelLimits } from './modelLimits.ts';
 import { buildMultibodyWorld, type MultibodyWorld, setFrame, setFrameFrom } from './multibodyWorld.ts';
@@ -153,11 +154,6 @@ export interface ModelSimulationOptions {
    * muscleDamping.ts); false applies every muscle's tension explicitly, as before.
    */
   readonly implicitDamping?: boolean;
-  /**
-   * Fold welded bodies into the bodies they are welded to, one engine body each (default true where nothing
-   * reads a welded body's own engine body: no ground, contact forces or bushings; multibodyWorld.ts weldHosts).
-   */
-  readonly foldWelds?: boolean;
   /** Contact boxes on the bodies and a ground half-space under them (modelGround.ts); none when absent. */
   readonly ground?: ModelGroundOptions;
 }
@@ -251,11 +247,13 @@ export class ModelSimulation {
   /** Clamped ranges of universal and spherical joints (modelLimits.ts); null: none, or limitClamped false. */
   private readonly limits: ModelLimits | null;
   /**
-   * The couplers' followers (description.ts), parents first: the body, its tree joint, its parent body (-1:
-   * ground), its joint's dependent coordinates (none when welded to a follower), its weight and local centre.
+   * The couplers' followers and the welded bodies (description.ts), parents first: the body, its tree joint, its
+   * parent body (-1: ground), its joint's dependent coordinates (none when welded), its weight and local centre.
    */
   private readonly followers: readonly {
     readonly body: number;
+    /** A welded body: BodyIO poses it (carried), carryFollowers moves its forces. */
+    readonly welded: boolean;
     readonly treeJoint: number;
     readonly parent: number;
     readonly coordinates: readonly number[];
@@ -278,9 +276,6 @@ export class ModelSimulation {
   private readonly gravity: readonly [number, number, number];
   /** The rigid tendons' force-velocity damping as implicit joint motors (muscleDamping.ts), or null. */
   private readonly damping: MuscleDamping | null;
-  /** The folded welds' hosts' poses times their fixed offsets, as quaternions and translations (poseWelds). */
-  private readonly weldOffsets: Float64Array;
-  private readonly weldScratch = new Float64Array(3);
   private stepCount = 0;
   private fresh = false;
 
@@ -309,24 +304,18 @@ export class ModelSimulation {
         options.solverIterations ??
         (hasContact(model) ? MODEL_CONTACT_SOLVER_ITERATIONS : MODEL_SOLVER_ITERATIONS),
       pgsIterations: options.pgsIterations ?? DEFAULT_PGS_ITERATIONS,
-      // A welded body's engine collider (the ground's boxes) and linear velocity (contact, bushings) are read
-      // on its own engine body: there it stays apart.
-      foldWelds:
-        options.foldWelds !== false &&
-        options.ground === undefined &&
-        !hasContact(model) &&
-        (model.bushings?.length ?? 0) === 0,
-    });
-    this.weldOffsets = new Float64Array(7 * this.rw.welds.length);
-    this.rw.welds.forEach((w, k) => {
-      fromMat3Into(w.inHost, 0, this.weldOffsets, 7 * k + 3);
-      this.weldOffsets.set(w.inHost.subarray(9, 12), 7 * k);
     });
     if (options.initialSpeeds) setInitialSpeeds(this.rw, description, options.initialSpeeds);
     this.ground = options.ground
       ? addModelGround(R, this.rw, description, model.gravity, options.ground)
       : null;
-    this.io = new BodyIO(this.rw.world, this.rw.bodies, this.rw.centres, this.rw.scratch);
+    this.io = new BodyIO(
+      this.rw.world,
+      this.rw.bodies,
+      description.bodies.map((b) => b.mass.com),
+      this.rw.scratch,
+      weldedBodies(description),
+    );
     this.reader = new MultibodyCoordinates(description);
     const mounted = {
       bodies: description.bodies.map((b) => ({
@@ -473,11 +462,12 @@ export class ModelSimulation {
     this.followers = tree.joints.flatMap((j, k) => {
       const body = tree.bodyIndex.get(j.child)! - 1;
       const b = description.bodies[body]!;
-      if (b.follows < 0) return [];
+      if (!carried(b)) return [];
       const coordinates = [...new Set(j.coordinates.filter((c) => c >= 0 && tree.dependent[c] === 1))];
       return [
         {
           body,
+          welded: b.welded,
           treeJoint: k,
           parent: b.parent,
           coordinates,
@@ -577,66 +567,9 @@ export class ModelSimulation {
   private readState(): void {
     if (this.fresh) return;
     this.io.read();
-    if (this.rw.welds.length > 0) this.poseWelds();
     this.reader.update(this.io.poses);
     this.poseFollowers();
     this.fresh = true;
-  }
-
-  /**
-   * The folded welds posed on their hosts (pose_host times the fixed offset), parents first, in the pose array
-   * with their centres of mass, and their velocities the hosts' (angular; linear at their origins).
-   */
-  private poseWelds(): void {
-    const { poses, velocities, coms } = this.io;
-    const x = this.weldOffsets;
-    const bodies = this.description.bodies;
-    for (let k = 0; k < this.rw.welds.length; k++) {
-      const { body: b, host: h } = this.rw.welds[k]!;
-      const ph = POSE_STRIDE * h;
-      const pb = POSE_STRIDE * b;
-      const o = 7 * k;
-      const hx = poses[ph + 3]!;
-      const hy = poses[ph + 4]!;
-      const hz = poses[ph + 5]!;
-      const hw = poses[ph + 6]!;
-      rotateInto(hx, hy, hz, hw, x[o]!, x[o + 1]!, x[o + 2]!, this.weldScratch, 0);
-      const ex = this.weldScratch[0]!;
-      const ey = this.weldScratch[1]!;
-      const ez = this.weldScratch[2]!;
-      poses[pb] = poses[ph]! + ex;
-      poses[pb + 1] = poses[ph + 1]! + ey;
-      poses[pb + 2] = poses[ph + 2]! + ez;
-      // q_host * q_offset.
-      const ox = x[o + 3]!;
-      const oy = x[o + 4]!;
-      const oz = x[o + 5]!;
-      const ow = x[o + 6]!;
-      const qx = hw * ox + hx * ow + hy * oz - hz * oy;
-      const qy = hw * oy - hx * oz + hy * ow + hz * ox;
-      const qz = hw * oz + hx * oy - hy * ox + hz * ow;
-      const qw = hw * ow - hx * ox - hy * oy - hz * oz;
-      poses[pb + 3] = qx;
-      poses[pb + 4] = qy;
-      poses[pb + 5] = qz;
-      poses[pb + 6] = qw;
-      const c = bodies[b]!.mass.com;
-      rotateInto(qx, qy, qz, qw, c.x, c.y, c.z, this.weldScratch, 0);
-      coms[3 * b] = poses[pb]! + this.weldScratch[0]!;
-      coms[3 * b + 1] = poses[pb + 1]! + this.weldScratch[1]!;
-      coms[3 * b + 2] = poses[pb + 2]! + this.weldScratch[2]!;
-      const vh = VELOCITY_STRIDE * h;
-      const vb = VELOCITY_STRIDE * b;
-      const wx = velocities[vh + 3]!;
-      const wy = velocities[vh + 4]!;
-      const wz = velocities[vh + 5]!;
-      velocities[vb] = velocities[vh]! + wy * ez - wz * ey;
-      velocities[vb + 1] = velocities[vh + 1]! + wz * ex - wx * ez;
-      velocities[vb + 2] = velocities[vh + 2]! + wx * ey - wy * ex;
-      velocities[vb + 3] = wx;
-      velocities[vb + 4] = wy;
-      velocities[vb + 5] = wz;
-    }
   }
 
   /**
@@ -648,6 +581,7 @@ export class ModelSimulation {
     const poses = this.io.poses;
     const x = this.followerScratch;
     for (const f of this.followers) {
+      if (f.welded) continue;
       const j = tree.joints[f.treeJoint]!;
       // compose(compose(compose(parent, parentOffset), jointTransform), inverse(childOffset)), written out on
       // scratch arrays with transform.ts's operations in its order: A = parent frame F, B = A X_FM, P = B X_M^-1.
@@ -743,44 +677,12 @@ export class ModelSimulation {
     this.applyGeneralizedForces();
     this.moveAnchors();
     this.reframe();
-    if (this.rw.welds.length > 0) this.moveWeldedWrenches();
     if (!this.anyContact) {
       io.holdWrenches(w);
       this.rw.step();
     } else this.stepContact(w);
     this.fresh = false;
     this.stepCount++;
-  }
-
-  /**
-   * Every folded weld's wrench onto its host (the same force, its torque moved to the host's origin), which
-   * carries it rigidly (multibodyWorld.ts weldHosts).
-   */
-  private moveWeldedWrenches(): void {
-    const w = this.wrenches;
-    const poses = this.io.poses;
-    // Children first, so a chain's wrenches reach its host.
-    for (let k = this.rw.welds.length - 1; k >= 0; k--) {
-      const { body: b, host: h } = this.rw.welds[k]!;
-      const o = WRENCH_STRIDE * b;
-      const fx = w[o]!;
-      const fy = w[o + 1]!;
-      const fz = w[o + 2]!;
-      const ex = poses[POSE_STRIDE * b]! - poses[POSE_STRIDE * h]!;
-      const ey = poses[POSE_STRIDE * b + 1]! - poses[POSE_STRIDE * h + 1]!;
-      const ez = poses[POSE_STRIDE * b + 2]! - poses[POSE_STRIDE * h + 2]!;
-      addWrench(
-        w,
-        h,
-        fx,
-        fy,
-        fz,
-        w[o + 3]! + ey * fz - ez * fy,
-        w[o + 4]! + ez * fx - ex * fz,
-        w[o + 5]! + ex * fy - ey * fx,
-      );
-      for (let i = 0; i < WRENCH_STRIDE; i++) w[o + i] = 0;
-    }
   }
 
   /**
@@ -1113,12 +1015,11 @@ function setInitialSpeeds(
   }
   if (!any) return;
   const velocities = bodyVelocities(tree, description.initial, u);
-  const folded = new Set(rw.welds.map((w) => w.body));
   description.bodies.forEach((b, i) => {
-    if (b.fixed || b.follows >= 0 || folded.has(i)) return;
+    if (b.fixed || carried(b)) return;
     const { angular: w, linear: v } = velocities[i + 1]!;
-    // v_com = v_origin + w x (R com), the engine body's centre.
-    const r = m3.apply(b.pose.rotation, rw.centres[i]!);
+    // v_com = v_origin + w x (R com), the engine body's centre (a host's with what it carries).
+    const r = m3.apply(b.pose.rotation, b.mass.com);
     const body = rw.bodies[i]!;
     body.setAngvel({ x: w.x, y: w.y, z: w.z }, true);
     body.setLinvel(
@@ -1135,7 +1036,8 @@ function setInitialSpeeds(
 /**
  * A spring's or bushing's body as an index of the description's bodies (-1: the ground); a coupler's follower is
  * posed (a spring on it acts, carried as any force on it: carryFollowers) but its engine velocity is not its
- * motion's, so a force that reads velocities (`velocities`) refuses it.
+ * motion's, so a force that reads velocities (`velocities`) refuses it. A welded body's velocity is its host's
+ * rigid motion (BodyIO's carried bodies).
  */
 function forceBody(
   description: MultibodyDescription,
@@ -1158,7 +1060,7 @@ function hasContact(model: AnyModel): boolean {
 
 /**
  * A contact geometry's body as an index of the description's bodies (a fixed body too); a coupler's follower,
- * whose engine velocity is not its motion's, is refused.
+ * whose engine velocity is not its motion's, is refused (a welded body's is its host's rigid motion).
  */
 function contactBody(description: MultibodyDescription): (body: string) => number | undefined {
   const index = new Map(description.bodies.map((b, i) => [b.name, i]));
@@ -1168,6 +1070,15 @@ function contactBody(description: MultibodyDescription): (body: string) => numbe
       throw new Error(`contact geometry on ${body}, which a coupler poses, is not supported`);
     return i;
   };
+}
+
+/** The welded bodies as BodyIO carries them: each on its host, its frame there at the initial pose. */
+function weldedBodies(description: MultibodyDescription): CarriedBody[] {
+  return description.bodies.flatMap((b, body) => {
+    if (!b.welded) return [];
+    const inHost = compose(inverse(description.bodies[b.host]!.pose), b.pose);
+    return [{ body, host: b.host, rotation: fromMat3(inHost.rotation), translation: inHost.translation }];
+  });
 }
 
 /** Adds a wrench (force, torque about the body's origin, ground) to body b's entry of out (WRENCH_STRIDE). */

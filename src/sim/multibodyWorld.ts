@@ -1,5 +1,5 @@
 // Any model's bodies and joints (src/model/multibody/description.ts) as a Rapier world: one rigid body per model
-// body with its mass properties (principal moments of zero raised to a point mass's: engineInertia.ts; fixed bodies: Rapier fixed bodies; a coupler's follower a kinematic body, posed
+// body with its mass properties (principal moments of zero raised to a point mass's: engineInertia.ts; fixed bodies: Rapier fixed bodies; a coupler's follower and a welded body a kinematic body, posed
 // by modelSimulation.ts), one impulse joint per engine joint and one per body constraint (a loop's),
 // its two local frames those of the description (x the free axis; a screw joint is a revolute one whose frames
 // modelSimulation.ts moves every step), its limits the clamped range. Impulse joints
@@ -9,11 +9,10 @@
 // jointSetLocalFrame1/2, jointSetAnchor1/2).
 import type RAPIER from '@dimforge/rapier3d-compat';
 import { fromMat3, fromMat3Into } from '../model/math/quat.ts';
-import { compose, inverse, type Transform } from '../model/math/transform.ts';
-import type { Vec3 } from '../model/math/vec3.ts';
-import type { MultibodyDescription } from '../model/multibody/description.ts';
+import type { Transform } from '../model/math/transform.ts';
+import { carried, type MultibodyDescription } from '../model/multibody/description.ts';
 import { engineMoments } from '../model/multibody/engineInertia.ts';
-import { combine, expressIn, type MassProps, principal } from '../model/ragdoll/massProps.ts';
+import { principal } from '../model/ragdoll/massProps.ts';
 import type { Rapier } from './rapier.ts';
 import { type RawVector, stepper } from './world.ts';
 
@@ -21,34 +20,14 @@ export interface MultibodyWorldOptions {
   readonly dt: number;
   readonly solverIterations: number;
   readonly pgsIterations: number;
-  /**
-   * Fold welded bodies into the body they are welded to (default false): see `welds`. Only where nothing reads
-   * a welded body's engine collider or linear velocity (no ground, contact or bushing on it: the caller's part).
-   */
-  readonly foldWelds?: boolean;
-}
-
-/**
- * A body folded into its weld host: a kinematic engine body without mass or joint, its mass on the host's engine
- * body (exact: the two move as one), posed from the host each step (X_host,body fixed, 12 numbers: rotation
- * row-major, translation).
- */
-export interface FoldedWeld {
-  readonly body: number;
-  readonly host: number;
-  readonly inHost: Float64Array;
 }
 
 export interface MultibodyWorld {
   readonly world: RAPIER.World;
   /** One per description body, in its order. */
   readonly bodies: readonly RAPIER.RigidBody[];
-  /** One per description joint, in its order; null for a folded weld's (welds). */
-  readonly joints: readonly (RAPIER.ImpulseJoint | null)[];
-  /** The folded welds, parents first (foldWelds). */
-  readonly welds: readonly FoldedWeld[];
-  /** Per body: its engine body's centre of mass in its own frame (a host's with its folded welds'). */
-  readonly centres: readonly Vec3[];
+  /** One per description joint, in its order. */
+  readonly joints: readonly RAPIER.ImpulseJoint[];
   /** One per description loop (body constraint), in its order. */
   readonly loops: readonly RAPIER.ImpulseJoint[];
   readonly step: () => void;
@@ -67,31 +46,14 @@ export function buildMultibodyWorld(
   world.timestep = options.dt;
   world.numSolverIterations = options.solverIterations;
   world.numInternalPgsIterations = options.pgsIterations;
-  const host = options.foldWelds ? weldHosts(description) : description.bodies.map((_, i) => i);
-  // Each host's mass with its folded welds' (in the host's frame, from the initial poses: the weld holds them).
-  const masses: MassProps[] = description.bodies.map((b) => b.mass);
-  const welds: FoldedWeld[] = [];
-  description.bodies.forEach((b, i) => {
-    const h = host[i]!;
-    if (h === i) return;
-    const inHost = compose(inverse(description.bodies[h]!.pose), b.pose);
-    if (b.mass.mass > 0) masses[h] = combine([masses[h]!, expressIn(inHost, b.mass)]);
-    const x = new Float64Array(12);
-    x.set(inHost.rotation);
-    x[9] = inHost.translation.x;
-    x[10] = inHost.translation.y;
-    x[11] = inHost.translation.z;
-    welds.push({ body: i, host: h, inHost: x });
-  });
-  const bodies = description.bodies.map((b, i) => {
+  const bodies = description.bodies.map((b) => {
     const t = b.pose.translation;
-    const folded = host[i] !== i;
-    // A follower (a coupler's dependent body) is posed by modelSimulation.ts: kinematic, its mass on its host;
-    // so is a folded weld.
+    // A follower (a coupler's dependent body) or a welded body is posed by modelSimulation.ts: kinematic, its
+    // mass on its host.
     const desc = (
       b.fixed
         ? R.RigidBodyDesc.fixed()
-        : b.follows >= 0 || folded
+        : carried(b)
           ? R.RigidBodyDesc.kinematicPositionBased()
           : R.RigidBodyDesc.dynamic()
     )
@@ -99,14 +61,17 @@ export function buildMultibodyWorld(
       .setRotation(fromMat3(b.pose.rotation))
       // Muscle-driven bodies must never sleep: a sleeping body ignores the forces applied to it.
       .setCanSleep(false);
-    if (!b.fixed && b.follows < 0 && !folded) {
-      const m = masses[i]!;
-      const p = principal(m.inertia);
-      desc.setAdditionalMassProperties(m.mass, m.com, engineMoments(m.mass, p.moments), p.frame);
+    if (!b.fixed && !carried(b)) {
+      const p = principal(b.mass.inertia);
+      desc.setAdditionalMassProperties(
+        b.mass.mass,
+        b.mass.com,
+        engineMoments(b.mass.mass, p.moments),
+        p.frame,
+      );
     }
     return world.createRigidBody(desc);
   });
-  const centres = masses.map((m) => m.com);
   for (const b of bodies) b.recomputeMassPropertiesFromColliders();
   // Ground, for joints whose parent is ground: a fixed body at the origin.
   const ground =
@@ -115,7 +80,6 @@ export function buildMultibodyWorld(
       : null;
   const raw = world.impulseJoints.raw;
   const joints = description.joints.map((j) => {
-    if (host[j.child] !== j.child) return null;
     const x = { x: 1, y: 0, z: 0 };
     const a1 = j.frame1.translation;
     const a2 = j.frame2.translation;
@@ -161,44 +125,7 @@ export function buildMultibodyWorld(
     scratch.free();
     world.free();
   };
-  return { world, bodies, joints, welds, centres, step, scratch, free, loops };
-}
-
-/**
- * Per body, the body it folds into (itself where it does not): a body on a fixed engine joint (a WeldJoint, or a
- * joint whose coordinates are all held) under a moving body, neither a follower nor on a body constraint, all of
- * whose own child joints fold too, goes up its chain of welds to the first body that moves of itself. Welded
- * apart, the engine's weld constraint gives under a muscle's pull on a light parent (the one-leg Rajagopal
- * model's 1.25 kg calcaneus welded to its 0.1 kg talus: the calcaneus 3 mm off the talus from one step to the
- * next, the soleus's length with it).
- */
-function weldHosts(description: MultibodyDescription): number[] {
-  const { bodies, joints, loops } = description;
-  const onLoop = new Set(loops.flatMap((l) => [l.body1, l.body2]));
-  const fixedJoint = new Map(joints.filter((j) => j.kind === 'fixed').map((j) => [j.child, j]));
-  const folds = bodies.map(
-    (b, i) => !b.fixed && b.follows < 0 && !onLoop.has(i) && (fixedJoint.get(i)?.parent ?? -1) >= 0,
-  );
-  // A body folds only if every joint below it is a weld that folds (a moving joint on a kinematic parent
-  // would lag its host by a step).
-  for (let changed = true; changed; ) {
-    changed = false;
-    for (const j of joints) {
-      if (j.parent >= 0 && folds[j.parent] && !(j.kind === 'fixed' && folds[j.child])) {
-        folds[j.parent] = false;
-        changed = true;
-      }
-    }
-  }
-  const host = bodies.map((_, i) => i);
-  // Parents come first: a body's parent already points at its host.
-  bodies.forEach((b, i) => {
-    if (!folds[i]) return;
-    const h = host[b.parent]!;
-    const hb = bodies[h]!;
-    if (!hb.fixed && hb.follows < 0) host[i] = h;
-  });
-  return host;
+  return { world, bodies, joints, loops, step, scratch, free };
 }
 
 /** A universal joint's locked axes: every translation, and the turn about z (normal to its two axes). */

@@ -36,7 +36,13 @@
 //   scale f'(q_indep) (the constraint's reaction on a body without inertia of its own). What that leaves out is
 //   the follower's inertia in its motion relative to its host (Rajagopal's patella: 0.07 kg moving some
 //   centimetres on the femur). A joint mixing coupled and free coordinates, a free joint on a follower and a
-//   held (locked) dependent coordinate are refused by name.
+//   held (locked) dependent coordinate are refused by name;
+// - a weld (no free coordinate) on a moving body with nothing moving of itself below it (leg6dof9musc's calcaneus
+//   and toes on its talus, Rajagopal's hands): no joint either, the child a welded body (`welded`), carried
+//   by its host as a follower is (its mass folded there, its pose and velocity its host's rigid motion, every
+//   force on it carried there), so no engine constraint holds a light body to a heavy one (the impulses of a
+//   contact on leg6dof9musc's 0.19 kg toes shook their weld apart). A weld with a moving body below it stays an
+//   engine joint ('fixed'): that body's own joint hangs from it.
 // Each engine joint has a frame on either body whose x axis is the joint's free axis and which coincide at the
 // joint's zero angle, so the engine's angle about x (its limits too) is theta = f(q) of the model's function.
 // Coordinates are read back from the body poses (coordinates.ts), never from the engine's joints.
@@ -79,9 +85,17 @@ export interface MultibodyBody {
    * pose is set from its coordinates every step and its mass is folded into its host's.
    */
   readonly follows: number;
-  /** The body (index) whose engine body carries this one: itself, or a follower's nearest ancestor that is none (-1: ground). */
+  /**
+   * Welded to a moving body with nothing moving of itself below it: no free engine body, its mass folded into
+   * its host's, its pose and velocity its host's rigid motion (BodyIO's carried bodies).
+   */
+  readonly welded: boolean;
+  /**
+   * The body (index) whose engine body carries this one: itself, or a follower's or welded body's nearest
+   * ancestor that is neither (-1: ground).
+   */
   readonly host: number;
-  /** A host's share of the followers folded into `mass` (in its frame, at the initial pose), or null. */
+  /** A host's share of the followers and welded bodies folded into `mass` (in its frame, at the initial pose), or null. */
   readonly folded: MassProps | null;
 }
 
@@ -221,6 +235,15 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
   // body), or -1; and the body whose engine body carries it (itself, or a follower's nearest other ancestor).
   const follows = new Int32Array(tree.bodies.length).fill(-1);
   const host = Int32Array.from(tree.bodies, (_, b) => b);
+  // Per tree body: a body below it moves of itself (its joint has a free coordinate no coupler drives).
+  const movingBelow = new Uint8Array(tree.bodies.length);
+  for (let k = tree.joints.length - 1; k >= 0; k--) {
+    const j = tree.joints[k]!;
+    const child = tree.bodyIndex.get(j.child)!;
+    const own = freeAxes(j, held).coordinates.some((c) => !tree.dependent[c]);
+    if (own || movingBelow[child]) movingBelow[tree.bodyIndex.get(j.parent)!] = 1;
+  }
+  const welded = new Uint8Array(tree.bodies.length);
   tree.joints.forEach((j, k) => {
     const child = tree.bodyIndex.get(j.child)!;
     const parent = tree.bodyIndex.get(j.parent)!;
@@ -243,10 +266,12 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
           `${tree.couplers[follows[parent]!]!.name}, and a joint moving on its own on such a body is not simulated`,
       );
     }
-    if (follows[child]! >= 0) host[child] = host[parent]!;
     const isFixed = free.coordinates.length === 0 && fixed[parent] === 1;
     if (isFixed) fixed[child] = 1;
-    if (!isFixed && follows[child]! < 0 && body.mass <= 0) {
+    if (!isFixed && free.coordinates.length === 0 && follows[child]! < 0 && movingBelow[child] === 0)
+      welded[child] = 1;
+    if (follows[child]! >= 0 || welded[child]) host[child] = host[parent]!;
+    if (!isFixed && follows[child]! < 0 && !welded[child] && body.mass <= 0) {
       throw new Error(`body ${j.child} has no mass and moves (joint ${j.name}): a moving body needs a mass`);
     }
     pending[child - 1] = {
@@ -256,10 +281,11 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
       pose: poses[child]!,
       fixed: isFixed,
       follows: follows[child]!,
+      welded: welded[child] === 1,
       host: host[child]! - 1,
       folded: null,
     };
-    if (isFixed || follows[child]! >= 0) return;
+    if (isFixed || follows[child]! >= 0 || welded[child]) return;
     const made = engineJointFor(
       j,
       k,
@@ -275,11 +301,11 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
     engineJoint[k] = joints.length;
     joints.push(made);
   });
-  // A follower's mass rides on its host's engine body, folded there at the initial pose (its motion relative to
-  // the host is the coupler's: modelSimulation.ts); a fixed host needs none.
+  // A follower's or welded body's mass rides on its host's engine body, folded there at the initial pose (a
+  // follower's motion relative to the host is the coupler's: modelSimulation.ts); a fixed host needs none.
   const folds = new Map<number, MassProps[]>();
   for (const b of pending) {
-    if (b!.follows < 0 || b!.host < 0 || pending[b!.host]!.fixed || b!.mass.mass <= 0) continue;
+    if (!carried(b!) || b!.host < 0 || pending[b!.host]!.fixed || b!.mass.mass <= 0) continue;
     const inHost = compose(inverse(pending[b!.host]!.pose), b!.pose);
     folds.set(b!.host, [...(folds.get(b!.host) ?? []), expressIn(inHost, b!.mass)]);
   }
@@ -295,9 +321,25 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
   return { tree, bodies, joints, loops: loops.map((l) => engineLoop(l, bodies)), initial, held, engineJoint };
 }
 
-/** A body constraint as an engine joint between the two bodies' engine bodies (a follower's is refused). */
+/** Whether a body is carried by another's engine body (a coupler's follower or a welded body). */
+export function carried(b: MultibodyBody): boolean {
+  return b.follows >= 0 || b.welded;
+}
+
+/**
+ * A body constraint as an engine joint between the two bodies' engine bodies (a follower's is refused; a welded
+ * body's frame goes on its host, which carries it rigidly).
+ */
 function engineLoop(l: CompiledLoop, bodies: readonly MultibodyBody[]): MultibodyLoop {
-  const moves = [l.body1, l.body2].map((b) => {
+  const onHost = (b: number, frame: Transform): [number, Transform] => {
+    const d = bodies[b - 1];
+    if (d === undefined || !d.welded) return [b, frame];
+    const h = bodies[d.host]!;
+    return [d.host + 1, compose(compose(inverse(h.pose), d.pose), frame)];
+  };
+  const [body1, frame1] = onHost(l.body1, l.frame1);
+  const [body2, frame2] = onHost(l.body2, l.frame2);
+  const moves = [body1, body2].map((b) => {
     const d = bodies[b - 1];
     if (d !== undefined && d.follows >= 0) {
       throw new Error(
@@ -312,10 +354,10 @@ function engineLoop(l: CompiledLoop, bodies: readonly MultibodyBody[]): Multibod
   return {
     name: l.name,
     kind: l.kind === 'point' ? 'spherical' : 'fixed',
-    body1: l.body1 - 1,
-    body2: l.body2 - 1,
-    frame1: l.frame1,
-    frame2: l.frame2,
+    body1: body1 - 1,
+    body2: body2 - 1,
+    frame1,
+    frame2,
   };
 }
 

@@ -4,10 +4,13 @@
 // tutorial's rods, inertia 0) or have moments of zero about some axes (leg6dof9musc's toes: 0, 0, 9.0e-4
 // kg m^2), which Simbody takes as they are. Each moment is therefore raised to that of a radius of gyration of
 // MIN_GYRATION, so such a body turns with the joint that carries it; a moment at or above it is kept. A smaller
-// floor leaves a light body too light to turn against its joints in the engine's solver: measured on
-// leg6dof9musc with its pelvis free on the ground, its toes welded to the calcaneus turned at 77 600 rad/s within
-// 16 ms at 1 mm, 841 at 3 mm, 102 at 5 mm and 216 at 1 cm (at most, over 1 s; no body of the fixtures' models has
-// a radius of gyration under 1 cm about any axis but these and Rajagopal 2015's patellae, 7 mm).
+// floor leaves a light body too light to turn against its joints in the engine's solver: measured on a point
+// mass swung on a hinge (tests/sim/modelSimulation.test.ts), 4.5e-4 rad off its equations of motion over 1 s at
+// 1 cm, 7.2e-4 at 1 mm; and on leg6dof9musc with its pelvis free on the ground, while its toes were an engine
+// body welded to the calcaneus (they are carried by the talus now: description.ts), the toes turned at
+// 77 600 rad/s within 16 ms at 1 mm, 841 at 3 mm, 102 at 5 mm and 216 at 1 cm (at most, over 1 s). No body of the
+// fixtures' models has a radius of gyration under 1 cm about any axis but the pendulums', leg6dof9musc's toes
+// and Rajagopal 2015's patellae (7 mm; carried by the femurs).
 
 import type { Vec3 } from '../math/vec3.ts';
 

@@ -192,6 +192,40 @@ describe('multibody description', () => {
     ).toBeLessThan(1e-15);
   });
 
+  it("carries welded bodies with nothing moving below them on their hosts (Rajagopal's feet and hands), mass folded", () => {
+    const raj = loadFixtureModel('Rajagopal_2015');
+    const d = describeMultibody(raj, { hold: PELVIS });
+    const index = (name: string) => d.bodies.findIndex((b) => b.name === name);
+    const welded = d.bodies.filter((b) => b.welded).map((b) => `${b.name}@${d.bodies[b.host]!.name}`);
+    // subtalar and mtp locked, the wrists welds.
+    expect(welded).toEqual([
+      'calcn_r@talus_r',
+      'toes_r@talus_r',
+      'calcn_l@talus_l',
+      'toes_l@talus_l',
+      'hand_r@radius_r',
+      'hand_l@radius_l',
+    ]);
+    expect(d.joints.map((j) => j.name)).not.toContain('subtalar_r');
+    expect(d.joints.map((j) => j.name)).not.toContain('mtp_r');
+    expect(d.joints.map((j) => j.name)).not.toContain('radius_hand_r');
+    const mass = (name: string) => raj.bodies.find((b) => b.name === name)!.mass;
+    const talus = d.bodies[index('talus_r')]!;
+    expect(talus.mass.mass).toBeCloseTo(mass('talus_r') + mass('calcn_r') + mass('toes_r'), 12);
+    expect(talus.folded!.mass).toBeCloseTo(mass('calcn_r') + mass('toes_r'), 12);
+    // Moving toes (subject_walk_scaled's mtp is free): the subtalar weld stays an engine joint they hang from.
+    const walk = describeMultibody(loadFixtureModel('subject_walk_scaled'), { hold: PELVIS });
+    expect(walk.bodies.find((b) => b.name === 'calcn_r')!.welded).toBe(false);
+    expect(walk.joints.find((j) => j.name === 'subtalar_r')!.kind).toBe('fixed');
+    // A welded body may be massless: it adds nothing to its host.
+    const light: AnyModel = {
+      ...raj,
+      bodies: raj.bodies.map((b) => (b.name === 'toes_r' ? { ...b, mass: 0 } : b)),
+    };
+    const dl = describeMultibody(light, { hold: PELVIS });
+    expect(dl.bodies[index('talus_r')]!.mass.mass).toBeCloseTo(mass('talus_r') + mass('calcn_r'), 12);
+  });
+
   it("makes a 2D model's root planar (leg6dof9musc, an OpenSim 2 file), its frames in one plane with the turn axis normal", () => {
     const file = fileURLToPath(new URL('../../fixtures/opensim/legacy/leg6dof9musc.osim', import.meta.url));
     const leg = parseOsim(readFileSync(file, 'utf8'), 'leg6dof9musc.osim');
