@@ -90,6 +90,10 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boo
   // 0.05: worst hip flexion 0.098 deg (the ankle 1.18 deg off with the rigid tendons' damping explicit and the
   // calcaneus on its own engine body: muscleDamping.ts, multibodyWorld.ts).
   one_leg_all: { deg: 0.12, mm: 0 },
+  // The soleus alone at 0.5, the foot down past its clamped range to -50 deg (OpenSim's forward dynamics does not
+  // hold it; held, the engine stops the foot at -40 deg, 10 deg off): worst hip rotation 0.50 deg (1.19 with the
+  // damping explicit and the welds apart, 109 with the damping implicit and the welds apart).
+  one_leg_soleus: { deg: 0.6, mm: 0, unclamped: true },
 };
 const DEG = 180 / Math.PI;
 
@@ -160,14 +164,14 @@ describe('agreement with OpenSim forward dynamics, any model', () => {
 
 // The soleus alone at 0.5 on the one-leg model turns the foot down at about the muscle's largest shortening speed
 // (OpenSim's ankle -0.19 rad at 20 ms): the first 20 ms, sampled every 0.01 s, within 0.020 rad of OpenSim's
-// (0.41 with the damping explicit and the calcaneus welded apart, the ankle at -1.52 by 20 ms). Its last 0.5 s
-// is 10 deg off OpenSim's (the foot past its range), not bounded here.
+// (1.33 with the damping explicit and the calcaneus welded apart, the ankle at -1.52 by 20 ms).
 describe('a light segment pulled by a strong rigid-tendon muscle', () => {
   it('one_leg_soleus: the first 20 ms within 0.025 rad of OpenSim', async () => {
     const c = fixture.cases.find((x) => x.name === 'one_leg_soleus')!;
     const sim = await ModelSimulation.create(loadFixtureModel(c.model.replace(/\.osim$/, '')), {
       hold: c.locked,
       excitations: c.excitations,
+      limitClamped: false,
     });
     const held = new Set([...c.locked, ...c.file_locked!]);
     const q = new Float64Array(sim.coordinateNames.length);
