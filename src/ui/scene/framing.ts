@@ -35,3 +35,23 @@ export function framingDistance(
   }
   return distance;
 }
+
+/**
+ * Grows `framed` (the box a view frames) to take in `seen` (what is drawn now) where `seen` reaches past it by more
+ * than `slack` times framed's size along an axis (so a body swinging back and forth within the framing, or a
+ * rounding's worth past it, moves no camera). Returns whether it grew; an empty `seen` grows nothing.
+ */
+export function growFraming(framed: THREE.Box3, seen: THREE.Box3, slack: number): boolean {
+  if (seen.isEmpty()) return false;
+  if (framed.isEmpty()) {
+    framed.copy(seen);
+    return true;
+  }
+  const axes = ['x', 'y', 'z'] as const;
+  const past = axes.some((a) => {
+    const room = slack * (framed.max[a] - framed.min[a]);
+    return seen.min[a] < framed.min[a] - room || seen.max[a] > framed.max[a] + room;
+  });
+  if (past) framed.union(seen);
+  return past;
+}

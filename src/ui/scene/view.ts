@@ -18,7 +18,7 @@ import type { CameraState } from '../urlState.ts';
 import { BalanceMarkers } from './balanceMarkers.ts';
 import { BodyMeshes, capsuleGeometry } from './bodies.ts';
 import { boneGeometryOf, bonesFit } from './bones.ts';
-import { framingDistance } from './framing.ts';
+import { framingDistance, growFraming } from './framing.ts';
 import { MUSCLE_WIDTH, MuscleLines } from './muscleLines.ts';
 import { nearestMuscle } from './picking.ts';
 import { PlanarShadow } from './planarShadow.ts';
@@ -42,6 +42,10 @@ const POST_BEHIND = 0.22;
 const SEAT_BEHIND = 0.14;
 /** Where the grid goes in the fixed mode: this far below the lowest point of the body at the start (m). */
 const FLOOR_GAP = 0.15;
+/** Frames between two checks of a loaded model's extent against its framing (growFrame; about 4 a second). */
+const GROWTH_EVERY = 15;
+/** The share of the framed box's size a body may reach past it before the framing grows (growFraming). */
+const GROWTH_SLACK = 0.05;
 /** View height (or width) / the body's when the camera frames the body. */
 const FRAME_MARGIN = 1.15;
 /**
@@ -128,6 +132,10 @@ export class SceneView {
   private autoFrame = false;
   /** The direction frameNextLayout frames from (null: the camera's own). */
   private frameFrom: THREE.Vector3 | null = null;
+  /** What the camera last framed (frameBody), grown while autoFrame holds as a model's bodies swing out of it. */
+  private readonly framedBox = new THREE.Box3();
+  /** Frames since the drawn bodies' extent was last held against framedBox. */
+  private sinceGrowth = 0;
   /** The bone meshes once loaded (drawn unless the view is simple), and whether the capsules are drawn instead. */
   private boneAsset: BoneAsset | null = null;
   private simple = false;
@@ -492,8 +500,23 @@ export class SceneView {
     else this.balance.hide();
     // Following starts afresh when it starts (a motion opened on the bench): no jump to where the body was.
     if (this.layout.groundHeight !== null || playing) this.follow(frame.bodies);
-    else this.followed = null;
+    else {
+      this.followed = null;
+      if (this.autoFrame && this.framed && ++this.sinceGrowth >= GROWTH_EVERY) {
+        this.sinceGrowth = 0;
+        this.growFrame();
+      }
+    }
     this.needsRender = true;
+  }
+
+  /**
+   * A loaded model framed at its first frame may swing out of view (a pendulum released): until the user moves
+   * the camera, the framing grows to take in where its bodies have been, looking from where the camera looks.
+   */
+  private growFrame(): void {
+    if (!growFraming(this.framedBox, this.drawnBox(), GROWTH_SLACK)) return;
+    this.frameBox(this.framedBox.clone(), this.camera.position.clone().sub(this.controls.target));
   }
 
   /**
@@ -622,7 +645,12 @@ export class SceneView {
    */
   private frameBody(direction: THREE.Vector3): void {
     if (!this.bodies) return;
-    const box = this.bodies.bounds();
+    this.frameBox(this.drawnBox(), direction);
+  }
+
+  /** The drawn bodies' bounding box, with the muscles' path points where frameMuscles says so. */
+  private drawnBox(): THREE.Box3 {
+    const box = this.bodies?.bounds() ?? new THREE.Box3();
     if (this.frameMuscles && this.layout) {
       const p = this.points;
       const v = this.tmp;
@@ -630,7 +658,13 @@ export class SceneView {
         for (let s = first; s < first + this.counts[m]!; s++) box.expandByPoint(v.fromArray(p, 3 * s));
       });
     }
+    return box;
+  }
+
+  /** frameBody's view of a given box (kept as framedBox). */
+  private frameBox(box: THREE.Box3, direction: THREE.Vector3): void {
     if (box.isEmpty()) return;
+    this.framedBox.copy(box);
     const centre = box.getCenter(new THREE.Vector3());
     const back = direction.clone().normalize();
     const c = this.camera;

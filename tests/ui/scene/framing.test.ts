@@ -2,7 +2,7 @@
 import fc from 'fast-check';
 import * as THREE from 'three';
 import { describe, expect, it } from 'vitest';
-import { framingDistance } from '../../../src/ui/scene/framing.ts';
+import { framingDistance, growFraming } from '../../../src/ui/scene/framing.ts';
 
 const MARGIN = 1.15;
 
@@ -71,5 +71,31 @@ describe('framingDistance', () => {
         },
       ),
     );
+  });
+});
+
+describe('growFraming', () => {
+  const box = (min: [number, number, number], max: [number, number, number]) =>
+    new THREE.Box3(new THREE.Vector3(...min), new THREE.Vector3(...max));
+
+  it('keeps the framing while the drawn bodies stay within it, or within the slack past it', () => {
+    const framed = box([0, 0, 0], [1, 2, 1]);
+    expect(growFraming(framed, box([0.2, 0.5, 0.1], [0.9, 1.9, 0.8]), 0.05)).toBe(false);
+    // 4 cm past x's 1 m: within 5% of it.
+    expect(growFraming(framed, box([0.2, 0.5, 0.1], [1.04, 1.9, 0.8]), 0.05)).toBe(false);
+    expect(framed.equals(box([0, 0, 0], [1, 2, 1]))).toBe(true);
+    expect(growFraming(framed, new THREE.Box3(), 0.05)).toBe(false);
+  });
+
+  it('grows to the union once a body swings out past the slack (a pendulum released), and an empty framing to what is seen', () => {
+    const framed = box([0, 0, 0], [1, 2, 1]);
+    expect(growFraming(framed, box([-0.3, 0.5, 0.1], [0.5, 1.9, 0.8]), 0.05)).toBe(true);
+    expect(framed.equals(box([-0.3, 0, 0], [1, 2, 1]))).toBe(true);
+    // Below, on the other axis.
+    expect(growFraming(framed, box([0, -0.2, 0], [1, 1, 1]), 0.05)).toBe(true);
+    expect(framed.min.y).toBe(-0.2);
+    const empty = new THREE.Box3();
+    expect(growFraming(empty, box([1, 1, 1], [2, 2, 2]), 0.05)).toBe(true);
+    expect(empty.equals(box([1, 1, 1], [2, 2, 2]))).toBe(true);
   });
 });
