@@ -31,6 +31,14 @@ import { DEFAULT_WHOLE_BODY_GAINS, type WholeBodyGains, WholeBodyQP } from './wh
 export const DEFAULT_CONTROL_INTERVAL = 2;
 
 /**
+ * Physics steps per tick under the whole-body QP: 8 ms, within the muscles' activation lag (gait2392's
+ * activation and deactivation time constants, 10 and 40 ms), measured as steady as a tick every 2 steps
+ * (scripts/bench-stance.ts --balance qp --interval N: opensim's quiet drift 1.78 cm against 6.37) at half the
+ * cost a second.
+ */
+export const QP_CONTROL_INTERVAL = 4;
+
+/**
  * Active-set iterations one tick may spend (scripts/bench-control.ts: a warm tick takes 1-2, p99 12-20, a
  * working-set change up to ~50 at 10-35 us each). A tick that runs out sends its last iterate (within the
  * bounds, better than the last tick's) and the next tick goes on from it, so no tick's optimiser costs more
@@ -48,7 +56,7 @@ export interface PoseControllerOptions {
   readonly gains?: Partial<FeedbackGains>;
   /** Muscle force at the MTU's current speed (force-velocity, default) or isometric. */
   readonly forceVelocity?: boolean;
-  /** Physics steps per tick in step() (default DEFAULT_CONTROL_INTERVAL). */
+  /** Physics steps per tick in step() (default DEFAULT_CONTROL_INTERVAL; QP_CONTROL_INTERVAL under balance 'qp'). */
   readonly interval?: number;
   /** Active-set iterations per tick (default DEFAULT_TICK_ITERATIONS; Infinity: until converged). */
   readonly tickIterations?: number;
@@ -127,6 +135,11 @@ export class PoseController {
   /** The coordinates the stance leaves to the balance (the supporting ankles), for the QP's weights. */
   private readonly balanceFree: Uint8Array;
   private readonly tendonForces: Float64Array;
+  /** Under the whole-body QP: the COM integral on one support (x, z; m s) and the reference it gives (m). */
+  private readonly comIntegral = new Float64Array(2);
+  /** The ragdoll stands on subtalar feet (the QP's COM integral is theirs). */
+  private readonly subtalarFeet: boolean;
+  private readonly comReference = new Float64Array(2);
   /** Simulated time at which the foot to lift began to be unloaded (NaN: not unloading). */
   private unloadStarted = Number.NaN;
   private readonly qpIterations: number;
@@ -202,7 +215,10 @@ export class PoseController {
       ...(qp ? { frequency: QP_JOINT_FREQUENCY } : {}),
       ...options.gains,
     });
-    this.interval = Math.max(1, Math.round(options.interval ?? DEFAULT_CONTROL_INTERVAL));
+    this.interval = Math.max(
+      1,
+      Math.round(options.interval ?? (qp ? QP_CONTROL_INTERVAL : DEFAULT_CONTROL_INTERVAL)),
+    );
     const iterations = options.tickIterations ?? DEFAULT_TICK_ITERATIONS;
     this.solveOptions = Number.isFinite(iterations)
       ? { maxIterations: Math.max(1, Math.round(iterations)) }
@@ -234,6 +250,7 @@ export class PoseController {
     this.noHold = new Float64Array(m);
     this.balanceFree = new Uint8Array(m);
     this.tendonForces = new Float64Array(n);
+    this.subtalarFeet = sim.coordinateNames.includes('subtalar_angle_r');
     this.qpIterations = Number.isFinite(iterations) ? QP_TICK_ITERATIONS : Number.POSITIVE_INFINITY;
   }
 
@@ -340,6 +357,7 @@ export class PoseController {
       this.stance?.start();
       if (this.stance) this.standHeight = this.stance.com[1]! - this.stance.soles[1]!;
       this.wholeBody?.start();
+      this.comIntegral.fill(0);
       this.started = true;
     }
     const now = sim.time;
@@ -482,6 +500,21 @@ export class PoseController {
     stance.track();
     this.checkReached(now, st.q);
     stance.effectiveTargets(this.targetValues, this.effectiveTargets, this.balanceFree);
+    // On one support, the COM steered to its reference plus the integral of its error (the QP's COM task,
+    // sharing the accelerations with the others, stops short: a centimetre on subtalar feet, where the lift
+    // waits for it).
+    const zi = this.comIntegral;
+    const gains = wb.gains;
+    const T = gains.comIntegralTime;
+    if (stance.support === 'both' || !(T > 0) || !this.subtalarFeet) zi.fill(0);
+    else {
+      const limit = gains.comIntegralLimit * T;
+      for (let a = 0; a < 2; a++) {
+        const e = stance.comReference[a]! - stance.com[2 * a]!;
+        zi[a] = Math.min(limit, Math.max(-limit, zi[a]! + e * dt));
+      }
+    }
+    for (let a = 0; a < 2; a++) this.comReference[a] = stance.comReference[a]! + (T > 0 ? zi[a]! / T : 0);
     // A lift: once the COM is over the support, the other foot is unloaded over UNLOAD_TIME (its leg still
     // waiting), then its contacts and rows go and its leg follows its targets.
     const over = stance.support !== 'both' && stance.overSupport;
@@ -521,7 +554,7 @@ export class PoseController {
       opt.lower,
       opt.upper,
       support,
-      stance.comReference,
+      this.comReference,
       this.accelerations,
       this.targetSet,
       this.balanceFree,

@@ -51,6 +51,12 @@ export interface WholeBodyGains {
   readonly forceResponse: number;
   /** Weight of each activation's change from the last tick, squared (the muscles follow their excitations late). */
   readonly smoothWeight: number;
+  /**
+   * s: on one support the COM's reference moves by the integral of its error over this (0: no integral; the
+   * pose controller's), at most comIntegralLimit (m).
+   */
+  readonly comIntegralTime: number;
+  readonly comIntegralLimit: number;
   /** COM feedback: natural frequency (rad/s) and damping ratio. */
   readonly comFrequency: number;
   readonly comDamping: number;
@@ -83,6 +89,8 @@ export const DEFAULT_WHOLE_BODY_GAINS: WholeBodyGains = Object.freeze({
   forceWeight: 1e-3,
   smoothWeight: 10,
   forceResponse: 1,
+  comIntegralTime: 1,
+  comIntegralLimit: 0.05,
   comFrequency: 4,
   comDamping: 1,
   orientationFrequency: 8,

@@ -64,8 +64,9 @@ describe('WholeBodyQP', () => {
         const violation = z[i] === p.lower[i] ? -step : z[i] === p.upper[i] ? step : Math.abs(step);
         worstStep = Math.max(worstStep, violation);
       }
-      // Measured: 4.8e-6 (an activation, or a pyramid edge's force in units of an eighth of the weight).
-      expect(worstStep).toBeLessThan(2e-5);
+      // Measured: 2.4e-5 (an activation, or a pyramid edge's force in units of an eighth of the weight; 4.8e-6
+      // at the state a tick every 2 steps reached).
+      expect(worstStep).toBeLessThan(5e-5);
       // The planned ground forces carry the body's weight (it stands nearly still).
       let fy = 0;
       for (let k = 0; k < 8; k++) fy += wb.cornerForces[3 * k + 1]!;
@@ -138,6 +139,29 @@ describe('WholeBodyQP', () => {
       // Measured: 1.2 and 1.7 cm farthest, 0.7% and 0.6% lower (seed, opensim).
       expect(farthest).toBeLessThan(0.025);
       expect(lowest).toBeGreaterThan(0.985);
+    }
+  });
+
+  it('ticks every 4 steps (the stance every 2) and, on subtalar feet, lifts a foot on one leg within 1.5 s', async () => {
+    const sim = await Simulation.create(model, { pelvis: 'free', subtalar: true });
+    try {
+      const c = new PoseController(model, sim, { balance: 'qp' });
+      expect(c.interval).toBe(4);
+      expect(new PoseController(model, sim).interval).toBe(2);
+      c.setTargets({ hip_flexion_r: Math.PI / 4, knee_angle_r: -Math.PI / 3 });
+      const com = new Float64Array(6);
+      const start = sim.centreOfMass(com)[1]!;
+      let lift = Number.NaN;
+      for (let i = 0; i < 750 && Number.isNaN(lift); i++) {
+        c.step(1);
+        if (c.stance!.support === 'left' && c.stance!.overSupport) lift = sim.time;
+      }
+      // Measured: 0.86 s (the COM integral on one support brings it over the foot; without it the COM stopped
+      // about a centimetre short and the lift never came).
+      expect(lift).toBeLessThan(1.5);
+      expect(sim.centreOfMass(com)[1]!).toBeGreaterThan(0.98 * start);
+    } finally {
+      sim.free();
     }
   });
 

@@ -13,7 +13,6 @@
 // stance, the default, or the whole-body QP).
 import {
   BALANCES,
-  DEFAULT_CONTROL_INTERVAL,
   PoseController,
   TargetError,
 } from '../../control/poseController.ts';
@@ -85,7 +84,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
   });
   try {
     const plan = planRun(sim, duration, sampleDt, { duration: flags.duration, sampleDt: flags['sample-dt'] });
-    const controller = new PoseController(model, sim, { interval: DEFAULT_CONTROL_INTERVAL, balance });
+    const controller = new PoseController(model, sim, { balance });
     setTargets(controller, targets);
     for (const note of plan.notes) warn(note);
     const ranges = new Map(poseCoordinates(model, sim.spec).map((c) => [c.name, c.range]));
