@@ -11,11 +11,7 @@
 // target outside its coordinate's range is held at the range's end (the controller clamps), and a warning on
 // stderr says so. `--balance` picks the free pelvis's balance (PoseControllerOptions.balance: the quasi-static
 // stance, the default, or the whole-body QP).
-import {
-  BALANCES,
-  PoseController,
-  TargetError,
-} from '../../control/poseController.ts';
+import { BALANCES, PoseController, TargetError } from '../../control/poseController.ts';
 import { PRESETS } from '../../model/preset.ts';
 import { poseCoordinates } from '../../model/ragdoll/poseCoordinates.ts';
 import { Simulation } from '../../sim/simulation.ts';
