@@ -499,7 +499,14 @@ export class PoseController {
     this.planned = true;
     stance.track();
     this.checkReached(now, st.q);
-    stance.effectiveTargets(this.targetValues, this.effectiveTargets, this.balanceFree);
+    // The lifted leg's feedback integral cleared at the lift, as under the stance (what the waiting leg
+    // integrated against the ground held the lifted hip 20-25 deg off its target: the integral's limit).
+    stance.effectiveTargets(
+      this.targetValues,
+      this.effectiveTargets,
+      this.balanceFree,
+      this.feedback.integral,
+    );
     // On one support, the COM steered to its reference plus the integral of its error (the QP's COM task,
     // sharing the accelerations with the others, stops short: a centimetre on subtalar feet, where the lift
     // waits for it).
