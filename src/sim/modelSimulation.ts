@@ -46,7 +46,7 @@ import { bodyVelocities } from '../model/kinematics/jacobian.ts';
 import { jointRatesInto, jointTransformInto } from '../model/kinematics/joint.ts';
 import { POSE_STRIDE, type Readout, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import * as m3 from '../model/math/mat3.ts';
-import { fromMat3, fromMat3Into, quatToMatrix, rotateInto } from '../model/math/quat.ts';
+import { fromMat3, fromMat3Into, quatToMatrix } from '../model/math/quat.ts';
 import { compose, IDENTITY_TRANSFORM, inverse, type Transform } from '../model/math/transform.ts';
 import { MultibodyCoordinates, offsetInGround } from '../model/multibody/coordinates.ts';
 import {
