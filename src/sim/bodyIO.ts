@@ -5,6 +5,7 @@
 // which cost ~12 us a step for 24 impulses, profiled in the bench setup).
 import type RAPIER from '@dimforge/rapier3d-compat';
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
+import { rotateInto } from '../model/math/quat.ts';
 import type { RawVector } from './world.ts';
 
 type RawBodies = RAPIER.World['bodies']['raw'];
@@ -39,6 +40,8 @@ export class BodyIO {
   private readonly hostOf: Int32Array;
   /** Per body: its frame in its host's, quaternion (4) then translation (3); unused where not carried. */
   private readonly inHost: Float64Array;
+  /** A carried body's offset from its host, in ground (carry). */
+  private readonly rotated = new Float64Array(3);
   /** The carried bodies (indices), read after every other. */
   private readonly carried: Int32Array;
 
@@ -133,18 +136,14 @@ export class BodyIO {
     const by = r[o + 1]!;
     const bz = r[o + 2]!;
     const bw = r[o + 3]!;
-    // t = t_host + R_host t_in (the quaternion rotation as below), q = q_host q_in.
-    const lx = r[o + 4]!;
-    const ly = r[o + 5]!;
-    const lz = r[o + 6]!;
-    const tx = 2 * (ay * lz - az * ly);
-    const ty = 2 * (az * lx - ax * lz);
-    const tz = 2 * (ax * ly - ay * lx);
+    // t = t_host + R_host t_in, q = q_host q_in.
+    const t = this.rotated;
+    rotateInto(ax, ay, az, aw, r[o + 4]!, r[o + 5]!, r[o + 6]!, t, 0);
     this.setPose(
       i,
-      this.poses[hp]! + lx + aw * tx + (ay * tz - az * ty),
-      this.poses[hp + 1]! + ly + aw * ty + (az * tx - ax * tz),
-      this.poses[hp + 2]! + lz + aw * tz + (ax * ty - ay * tx),
+      this.poses[hp]! + t[0]!,
+      this.poses[hp + 1]! + t[1]!,
+      this.poses[hp + 2]! + t[2]!,
       aw * bx + ax * bw + ay * bz - az * by,
       aw * by - ax * bz + ay * bw + az * bx,
       aw * bz + ax * by - ay * bx + az * bw,
@@ -176,19 +175,22 @@ export class BodyIO {
     this.poses[p + 4] = qy;
     this.poses[p + 5] = qz;
     this.poses[p + 6] = qw;
-    // r = R * localCom: the centre of mass relative to the origin, in ground.
-    const lx = this.localComs[3 * i]!;
-    const ly = this.localComs[3 * i + 1]!;
-    const lz = this.localComs[3 * i + 2]!;
-    const tx = 2 * (qy * lz - qz * ly);
-    const ty = 2 * (qz * lx - qx * lz);
-    const tz = 2 * (qx * ly - qy * lx);
-    const rx = lx + qw * tx + (qy * tz - qz * ty);
-    const ry = ly + qw * ty + (qz * tx - qx * tz);
-    const rz = lz + qw * tz + (qx * ty - qy * tx);
-    this.coms[3 * i] = ox + rx;
-    this.coms[3 * i + 1] = oy + ry;
-    this.coms[3 * i + 2] = oz + rz;
+    // R * localCom: the centre of mass relative to the origin, in ground.
+    const c = this.coms;
+    rotateInto(
+      qx,
+      qy,
+      qz,
+      qw,
+      this.localComs[3 * i]!,
+      this.localComs[3 * i + 1]!,
+      this.localComs[3 * i + 2]!,
+      c,
+      3 * i,
+    );
+    c[3 * i] = ox + c[3 * i]!;
+    c[3 * i + 1] = oy + c[3 * i + 1]!;
+    c[3 * i + 2] = oz + c[3 * i + 2]!;
   }
 
   /** Linear velocities of the body origins, after read(): v_origin = v_com + w x (origin - com). */
