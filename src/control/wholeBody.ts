@@ -68,6 +68,12 @@ export interface WholeBodyGains {
    * (the COM task positions them through the ankles), so pitch is held only loosely.
    */
   readonly pitchShare: number;
+  /**
+   * On one foot, the share of the pelvis and trunk orientation weights (measured, subtalar feet: at 1 the pelvis
+   * dropped on the lifted side and opensim fell in 4 of 7 single-leg cases; at 0.3, 1 fell and 4 held within 5
+   * deg; 0.1, 0.2, 0.5 and 10 worse).
+   */
+  readonly oneSupportOrientationShare: number;
   /** 1/s: a supporting foot's velocity is damped toward rest at this rate (0: measured, 20 chattered). */
   readonly footDamping: number;
   /** Friction coefficient of the pyramid. */
@@ -96,6 +102,7 @@ export const DEFAULT_WHOLE_BODY_GAINS: WholeBodyGains = Object.freeze({
   orientationFrequency: 8,
   orientationDamping: 1,
   pitchShare: 0.1,
+  oneSupportOrientationShare: 0.3,
   footDamping: 0,
   friction: 0.8,
 });
@@ -323,7 +330,8 @@ export class WholeBodyQP {
     for (let which = 0; which < 2; which++) {
       const body = which === 0 ? 0 : this.trunk;
       const reference = which === 0 ? this.pelvisReference : this.trunkReference;
-      const weight = which === 0 ? g.pelvisWeight : g.trunkWeight;
+      const one = support !== 3 ? g.oneSupportOrientationShare : 1;
+      const weight = (which === 0 ? g.pelvisWeight : g.trunkWeight) * one;
       const R = st.rotations;
       const r = 9 * body;
       for (let a = 0; a < 3; a++) {
