@@ -151,15 +151,19 @@ test('subtalar feet: a one-leg link pauses at its step with every readout the sa
   );
 });
 
-test('subtalar feet: one-leg targets set from the sliders after 1 s of quiet standing lift the right foot and are held (t = 8-9 s, within 5 deg), the body standing', async ({
+test('subtalar feet: one-leg targets set from the sliders at 1 s of quiet standing lift the right foot and are held (t = 8-9 s, within 5 deg), the body standing', async ({
   page,
 }) => {
-  await open(page, '#target=&pelvis=free&preset=seed&feet=subtalar');
-  await track(page, ['hip_flexion_r'], 1, 30_000);
+  // Paused at 1 s (steps=500) while the sliders are set, so the targets start at the same step however busy the
+  // machine: set as the run goes, a slower page set them later (the single-leg shift is sensitive to when).
+  await open(page, '#target=&pelvis=free&preset=seed&feet=subtalar&steps=500');
+  await expect.poll(() => simStep(page), { timeout: 60_000 }).toBe(500);
   await page.locator('[data-folder="pose"] > .lil-title').click();
   await page.locator('[data-target="hip_flexion_r"] input').fill('45');
   await page.locator('[data-target="knee_angle_r"] input').fill('-60');
   await expect(page).toHaveURL(/hip_flexion_r:0\.7854,knee_angle_r:-1\.0472/);
+  expect(await simStep(page)).toBe(500);
+  await page.getByText('Play', { exact: true }).click();
   await track(page, ['hip_flexion_r'], 8, 60_000);
   const held = await track(page, ['hip_flexion_r', 'knee_angle_r'], 9, 30_000);
   for (const [name, deg] of [
