@@ -13,11 +13,12 @@ import {
   type MobilizerJointType,
   MobilizerJointTypes,
   type MuscleGroup,
+  type OsimFunction,
   type TransformAxis,
 } from '../schema.ts';
 import { readConstraints } from './constraints.ts';
 import { readContactGeometry } from './contact.ts';
-import { readFunctionIn } from './functions.ts';
+import { FUNCTION_TAGS, readFunctionIn } from './functions.ts';
 import { groupOfObjectGroup } from './labels.ts';
 import { readForces } from './muscles.ts';
 import { readOsimXml } from './upgrade.ts';
@@ -293,12 +294,23 @@ function socketFrame(
 
 function readAxis(a: XmlNode, name: TransformAxis['name']): TransformAxis {
   const coords = optChild(a, 'coordinates')?.text ?? '';
-  return {
-    name,
-    axis: vec3(a, 'axis'),
-    coordinates: coords === '' ? [] : coords.split(/\s+/),
-    function: readFunctionIn(a),
-  };
+  const coordinates = coords === '' ? [] : coords.split(/\s+/);
+  return { name, axis: vec3(a, 'axis'), coordinates, function: axisFunction(a, coordinates) };
+}
+
+/**
+ * A TransformAxis's function; one the file leaves out is OpenSim 4.6's default (SpatialTransform::connectToJoint,
+ * opensim-core SpatialTransform.cpp): LinearFunction (slope 1, intercept 0) of its one coordinate, Constant 0 with
+ * none, an error with several.
+ */
+function axisFunction(a: XmlNode, coordinates: readonly string[]): OsimFunction {
+  if (a.children.some((c) => FUNCTION_TAGS.includes(c.tag) || /Function$|Spline$/.test(c.tag)))
+    return readFunctionIn(a);
+  if (coordinates.length === 0) return { type: 'constant', value: 0 };
+  if (coordinates.length === 1) return { type: 'linear', coefficients: [1, 0] };
+  throw new OsimError(
+    `${a.where}: TransformAxis of ${coordinates.length} coordinates (${coordinates.join(', ')}) and no function (several need one)`,
+  );
 }
 
 /** OpenSim 4.6's Coordinate(): get_default_value() 0, get_range() -10..10, clamped and locked false. */

@@ -266,6 +266,32 @@ describe('parseOsim', () => {
     expect(customJoint(0).spatialTransform[5]!.function).toEqual({ type: 'constant', value: 0.25 });
   });
 
+  it("gives a TransformAxis without a function OpenSim 4.6's default: linear of its one coordinate, else 0", () => {
+    const knee =
+      '<coordinates>knee_angle_r</coordinates><axis>0 0 1</axis>\n' +
+      '              <LinearFunction name="function"><coefficients> 1 0</coefficients></LinearFunction>';
+    const pelvisZ =
+      '<axis>0 0 1</axis>\n              <Constant name="function"><value>0.25</value></Constant>';
+    const xml = OSIM.replace(knee, '<coordinates>knee_angle_r</coordinates><axis>0 0 1</axis>').replace(
+      pelvisZ,
+      '<axis>0 0 1</axis>',
+    );
+    expect(xml.length).toBeLessThan(OSIM.length - 150);
+    const bare = parseOsim(xml, 'x.osim');
+    const [pelvis, kneeJoint] = [bare.joints[0]!, bare.joints[1]!];
+    if (!isCustomJoint(pelvis) || !isCustomJoint(kneeJoint)) throw new Error('not CustomJoints');
+    expect(kneeJoint.spatialTransform[0]!.function).toEqual({ type: 'linear', coefficients: [1, 0] });
+    expect(pelvis.spatialTransform[5]!.function).toEqual({ type: 'constant', value: 0 });
+    // Several coordinates need a function of several arguments: OpenSim throws too.
+    const several = OSIM.replace(
+      knee,
+      '<coordinates>knee_angle_r pelvis_tilt</coordinates><axis>0 0 1</axis>',
+    );
+    expect(() => parseOsim(several, 'x.osim')).toThrow(
+      /TransformAxis\[rotation1\]: TransformAxis of 2 coordinates \(knee_angle_r, pelvis_tilt\) and no function/,
+    );
+  });
+
   it('reads coordinates and infers the motion type from the axes that use them', () => {
     expect(model.coordinates).toEqual([
       {
