@@ -94,7 +94,9 @@ export function buildMultibodyWorld(
               ? R.JointData.generic(a1, a2, x, UNIVERSAL_LOCKS(R))
               : j.kind === 'planar'
                 ? R.JointData.generic(a1, a2, x, PLANAR_LOCKS(R))
-                : R.JointData.prismatic(a1, a2, x);
+                : j.kind === 'ballInPlane'
+                  ? R.JointData.generic(a1, a2, x, R.JointAxesMask.LinZ)
+                  : R.JointData.prismatic(a1, a2, x);
     const parent = j.parent < 0 ? ground! : bodies[j.parent]!;
     const joint = world.createImpulseJoint(data, parent, bodies[j.child]!, true);
     if (j.kind !== 'fixed' && j.kind !== 'spherical') {

@@ -420,6 +420,72 @@ describe('model simulation', () => {
     expect(worst).toBeLessThan(1e-3);
   });
 
+  it('moves a body on a CustomJoint of three rotations and two translations (a ball in a tilted plane) as its equations of motion do', async () => {
+    const linear = (k: number): OsimFunction => ({ type: 'linear', coefficients: [k, 0] });
+    // The plane's normal force acts at the joint's origin, off the centre of mass: gravity turns the body about
+    // all three axes as it slides down the tilted plane.
+    const spatialTransform = customAxes([
+      { coordinate: 'a', function: linear(1) },
+      { coordinate: 'b', function: linear(1) },
+      { coordinate: 'c', function: linear(1) },
+      { coordinate: 'x', function: linear(2) },
+      { coordinate: 'y', function: linear(1), axis: [0.6, 0.8, 0] },
+      null,
+    ]);
+    const coordinate = (name: string, motionType: 'rotational' | 'translational', defaultValue: number) => ({
+      name,
+      joint: 'plane',
+      motionType,
+      defaultValue,
+      range: [-10, 10] as [number, number],
+      clamped: false,
+      locked: false,
+    });
+    const model: Model = syntheticModel({
+      bodies: [
+        {
+          name: 'plate',
+          mass: 2,
+          massCenter: [0.1, -0.05, 0.03],
+          inertia: [0.03, 0.02, 0.04, 0.002, 0, 0.001],
+        },
+      ],
+      joints: [
+        {
+          name: 'plane',
+          type: 'CustomJoint',
+          parent: 'ground',
+          child: 'plate',
+          parentFrame: { translation: [0, 1, 0], orientation: [0.5, 0.2, 0.1] },
+          childFrame: { translation: [0.02, 0, 0], orientation: [0, 0, 0.3] },
+          spatialTransform,
+        },
+      ],
+      coordinates: [
+        coordinate('a', 'rotational', 0.3),
+        coordinate('b', 'rotational', -0.2),
+        coordinate('c', 'rotational', 0.1),
+        coordinate('x', 'translational', 0.1),
+        coordinate('y', 'translational', -0.2),
+      ],
+    });
+    const start = [0.3, -0.2, 0.1, 0.1, -0.2];
+    const reference = lagrangeReference(model, start);
+    const sim = await ModelSimulation.create(model, { dt: 0.0005 });
+    expect(sim.description.joints.map((j) => j.kind)).toEqual(['ballInPlane']);
+    let worst = 0;
+    for (const want of reference) {
+      sim.step(40);
+      const got = sim.coordinates();
+      for (let i = 0; i < 5; i++) worst = Math.max(worst, Math.abs(got[i]! - want[i]!));
+    }
+    sim.free();
+    // It turns and slides: every coordinate moves.
+    for (let i = 0; i < 5; i++) expect(Math.abs(reference.at(-1)![i]! - start[i]!)).toBeGreaterThan(0.05);
+    // Measured 2.0e-3 (rad) worst over 1 s at 0.5 ms (1.4e-3 at 0.25 ms), a turning through 5.8 rad.
+    expect(worst).toBeLessThan(2.5e-3);
+  });
+
   it("swings a tibia on Rajagopal's walker knee (one coordinate turning three axes, sliding along three) as its equations of motion do", async () => {
     const model = walkerKneePendulum({ defaultValue: 0.5, clamped: false });
     const reference = lagrangeReference(model, [0.5]);

@@ -23,6 +23,9 @@
 // - one rotation axis and two translation axes normal to it, each driven by a coordinate of its own (a PlanarJoint,
 //   the pelvis of OpenSim's 2D models): 'planar', an engine joint free along x and y of its frame and about z
 //   (the rotation axis), locked in the rest; its frames are fixed (the plane and the axis do not move in F);
+// - three rotation axes and two translation axes, each driven by a coordinate of its own (a pelvis CustomJoint
+//   with its third translation left without a coordinate, as Moco's running model's): 'ballInPlane', an engine
+//   joint free to turn and to move in the plane of the two translation axes (in F), locked along its normal;
 // - a root whose six axes are driven by six coordinates (FreeJoint, a pelvis CustomJoint): no joint at all;
 // - a joint whose coordinates all follow CoordinateCouplerConstraints (Rajagopal's patellofemoral joints, whose
 //   knee_angle_beta follows knee_angle; OpenSim 4.6 CoordinateCouplerConstraint.cpp: q_dep = scale f(q_indep)):
@@ -67,7 +70,8 @@ export type MultibodyJointKind =
   | 'spherical'
   | 'universal'
   | 'screw'
-  | 'planar';
+  | 'planar'
+  | 'ballInPlane';
 
 export interface MultibodyBody {
   readonly name: string;
@@ -173,7 +177,8 @@ const SUPPORTED =
   'supported: no free coordinate (weld), one rotation axis (pin, hinge), rotations and translations of one ' +
   'coordinate (screw), one translation axis (slider), two or ' +
   'three rotation axes of as many coordinates (universal, ball), one rotation and two translations normal to it ' +
-  'of three coordinates (planar), six axes of six coordinates at the root (free)';
+  'of three coordinates (planar), three rotations and two translations of five coordinates (ball in a plane), ' +
+  'six axes of six coordinates at the root (free)';
 
 export function describeMultibody(model: AnyModel, options: DescriptionOptions = {}): MultibodyDescription {
   const tree = kinematicTree(model);
@@ -562,6 +567,11 @@ function engineJointFor(
     if (made !== null)
       return { ...base, ...made, coordinate: -1, axis: -1, axis2: -1, limits: null, moving: false };
   }
+  if (nFree === 5 && free.rotations.length === 3 && free.translations.length === 2) {
+    const made = ballInPlane(j, free, q);
+    if (made !== null)
+      return { ...base, ...made, coordinate: -1, axis: -1, axis2: -1, limits: null, moving: false };
+  }
   const names = free.coordinates.map((c) => model.coordinates[c]!.name).join(', ');
   throw new Error(
     `joint ${j.name}: its free coordinates (${names}) move ${free.rotations.length} rotation and ` +
@@ -602,6 +612,35 @@ function planarJoint(
     translation: vec3(0, 0, 0),
   });
   return { kind: 'planar', frame1, frame2 };
+}
+
+/**
+ * A ball-in-a-plane joint's engine frames at q, or null when its two translation axes are parallel. frame1: on the
+ * parent at the joint's translation with the free axes' part taken out, x along the first translation axis, z
+ * along their normal (in F: a CustomJoint's translations are along F's axes whatever its rotations); frame2: the
+ * same orientation in the child, at its joint frame's origin. The engine leaves every turn and x, y free, so
+ * frame2's origin moves in frame1's x-y plane.
+ */
+function ballInPlane(
+  j: CompiledJoint,
+  free: FreeAxes,
+  q: ArrayLike<number>,
+): { kind: 'ballInPlane'; frame1: Transform; frame2: Transform } | null {
+  const [t1, t2] = free.translations.map((i) => normalize(j.axes[i]!)) as [Vec3, Vec3];
+  const n = cross(t1, t2);
+  if (Math.hypot(n.x, n.y, n.z) < PLANAR_TOLERANCE) return null;
+  const z = normalize(n);
+  const y = cross(z, t1);
+  const inF: Mat3 = [t1.x, y.x, z.x, t1.y, y.y, z.y, t1.z, y.z, z.z];
+  let p0 = jointTranslation(j, q);
+  for (const i of free.translations) p0 = vec3(...minusAxis(p0, j, i, q));
+  const frame1 = compose(j.parentOffset, { rotation: inF, translation: p0 });
+  const turned = jointTransform(j, q).rotation;
+  const frame2 = compose(j.childOffset, {
+    rotation: m3.multiply(m3.transpose(turned), inF),
+    translation: vec3(0, 0, 0),
+  });
+  return { kind: 'ballInPlane', frame1, frame2 };
 }
 
 /** p less translation axis i's part at q. */
