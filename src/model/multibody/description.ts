@@ -628,7 +628,7 @@ function ballInPlane(
 ): { kind: 'ballInPlane'; frame1: Transform; frame2: Transform } | null {
   const [t1, t2] = free.translations.map((i) => normalize(j.axes[i]!)) as [Vec3, Vec3];
   const n = cross(t1, t2);
-  if (Math.hypot(n.x, n.y, n.z) < PLANAR_TOLERANCE) return null;
+  if (Math.sqrt(n.x * n.x + n.y * n.y + n.z * n.z) < PLANAR_TOLERANCE) return null;
   const z = normalize(n);
   const y = cross(z, t1);
   const inF: Mat3 = [t1.x, y.x, z.x, t1.y, y.y, z.y, t1.z, y.z, z.z];
