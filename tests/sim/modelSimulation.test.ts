@@ -122,6 +122,46 @@ function lagrangeReference(model: Model, q0: number[]): number[][] {
 }
 
 /**
+ * A 2 kg plate (its centre of mass off its origin, a full inertia) on one CustomJoint from ground, its frames
+ * turned, the joint's coordinates given as (name, motion type, default value), unclamped.
+ */
+function plateOnCustomJoint(
+  spatialTransform: Joint['spatialTransform'],
+  coordinates: readonly [string, 'rotational' | 'translational', number][],
+): Model {
+  return syntheticModel({
+    bodies: [
+      {
+        name: 'plate',
+        mass: 2,
+        massCenter: [0.1, -0.05, 0.03],
+        inertia: [0.03, 0.02, 0.04, 0.002, 0, 0.001],
+      },
+    ],
+    joints: [
+      {
+        name: 'plane',
+        type: 'CustomJoint',
+        parent: 'ground',
+        child: 'plate',
+        parentFrame: { translation: [0, 1, 0], orientation: [0.5, 0.2, 0.1] },
+        childFrame: { translation: [0.02, 0, 0], orientation: [0, 0, 0.3] },
+        spatialTransform,
+      },
+    ],
+    coordinates: coordinates.map(([name, motionType, defaultValue]) => ({
+      name,
+      joint: 'plane',
+      motionType,
+      defaultValue,
+      range: [-10, 10] as [number, number],
+      clamped: false,
+      locked: false,
+    })),
+  });
+}
+
+/**
  * subject_walk_scaled's right knee and tibia, the femur held: the knee's parent frame on ground, turned 1.2 rad
  * back about the knee's first axis so the tibia hangs at knee_angle_r ~1.2, within the range the knee's
  * polynomials are made for (0..2.44 rad).
@@ -369,41 +409,11 @@ describe('model simulation', () => {
       { coordinate: 'y', function: linear(1), axis: [0.6, 0.8, 0] },
       null,
     ]);
-    const coordinate = (name: string, motionType: 'rotational' | 'translational', defaultValue: number) => ({
-      name,
-      joint: 'plane',
-      motionType,
-      defaultValue,
-      range: [-10, 10] as [number, number],
-      clamped: false,
-      locked: false,
-    });
-    const model: Model = syntheticModel({
-      bodies: [
-        {
-          name: 'plate',
-          mass: 2,
-          massCenter: [0.1, -0.05, 0.03],
-          inertia: [0.03, 0.02, 0.04, 0.002, 0, 0.001],
-        },
-      ],
-      joints: [
-        {
-          name: 'plane',
-          type: 'CustomJoint',
-          parent: 'ground',
-          child: 'plate',
-          parentFrame: { translation: [0, 1, 0], orientation: [0.5, 0.2, 0.1] },
-          childFrame: { translation: [0.02, 0, 0], orientation: [0, 0, 0.3] },
-          spatialTransform,
-        },
-      ],
-      coordinates: [
-        coordinate('q', 'rotational', 0.3),
-        coordinate('x', 'translational', 0.1),
-        coordinate('y', 'translational', -0.2),
-      ],
-    });
+    const model = plateOnCustomJoint(spatialTransform, [
+      ['q', 'rotational', 0.3],
+      ['x', 'translational', 0.1],
+      ['y', 'translational', -0.2],
+    ]);
     const reference = lagrangeReference(model, [0.3, 0.1, -0.2]);
     const sim = await ModelSimulation.create(model, { dt: 0.0005 });
     expect(sim.description.joints.map((j) => j.kind)).toEqual(['planar']);
@@ -432,43 +442,13 @@ describe('model simulation', () => {
       { coordinate: 'y', function: linear(1), axis: [0.6, 0.8, 0] },
       null,
     ]);
-    const coordinate = (name: string, motionType: 'rotational' | 'translational', defaultValue: number) => ({
-      name,
-      joint: 'plane',
-      motionType,
-      defaultValue,
-      range: [-10, 10] as [number, number],
-      clamped: false,
-      locked: false,
-    });
-    const model: Model = syntheticModel({
-      bodies: [
-        {
-          name: 'plate',
-          mass: 2,
-          massCenter: [0.1, -0.05, 0.03],
-          inertia: [0.03, 0.02, 0.04, 0.002, 0, 0.001],
-        },
-      ],
-      joints: [
-        {
-          name: 'plane',
-          type: 'CustomJoint',
-          parent: 'ground',
-          child: 'plate',
-          parentFrame: { translation: [0, 1, 0], orientation: [0.5, 0.2, 0.1] },
-          childFrame: { translation: [0.02, 0, 0], orientation: [0, 0, 0.3] },
-          spatialTransform,
-        },
-      ],
-      coordinates: [
-        coordinate('a', 'rotational', 0.3),
-        coordinate('b', 'rotational', -0.2),
-        coordinate('c', 'rotational', 0.1),
-        coordinate('x', 'translational', 0.1),
-        coordinate('y', 'translational', -0.2),
-      ],
-    });
+    const model = plateOnCustomJoint(spatialTransform, [
+      ['a', 'rotational', 0.3],
+      ['b', 'rotational', -0.2],
+      ['c', 'rotational', 0.1],
+      ['x', 'translational', 0.1],
+      ['y', 'translational', -0.2],
+    ]);
     const start = [0.3, -0.2, 0.1, 0.1, -0.2];
     const reference = lagrangeReference(model, start);
     const sim = await ModelSimulation.create(model, { dt: 0.0005 });

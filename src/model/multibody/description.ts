@@ -601,9 +601,22 @@ function planarJoint(
   const dot = (a: Vec3, b: Vec3) => a.x * b.x + a.y * b.y + a.z * b.z;
   if (Math.abs(dot(r, t1)) > PLANAR_TOLERANCE || Math.abs(dot(r, t2)) > PLANAR_TOLERANCE) return null;
   const y = cross(r, t1);
-  const inF: Mat3 = [t1.x, y.x, r.x, t1.y, y.y, r.y, t1.z, y.z, r.z];
-  const p = jointTranslation(j, q);
-  let p0 = p;
+  return { kind: 'planar', ...planeFrames(j, free, q, [t1.x, y.x, r.x, t1.y, y.y, r.y, t1.z, y.z, r.z]) };
+}
+
+/**
+ * The frames of a joint whose origin moves in the plane of its two translation axes (planar, ballInPlane), for
+ * the plane's axes `inF` in F (x the first translation axis, z the plane's normal): frame1 on the parent at the
+ * joint's translation with the free axes' part taken out, frame2 the same orientation in the child at its joint
+ * frame's origin.
+ */
+function planeFrames(
+  j: CompiledJoint,
+  free: FreeAxes,
+  q: ArrayLike<number>,
+  inF: Mat3,
+): { frame1: Transform; frame2: Transform } {
+  let p0 = jointTranslation(j, q);
   for (const i of free.translations) p0 = vec3(...minusAxis(p0, j, i, q));
   const frame1 = compose(j.parentOffset, { rotation: inF, translation: p0 });
   const turned = jointTransform(j, q).rotation;
@@ -611,15 +624,13 @@ function planarJoint(
     rotation: m3.multiply(m3.transpose(turned), inF),
     translation: vec3(0, 0, 0),
   });
-  return { kind: 'planar', frame1, frame2 };
+  return { frame1, frame2 };
 }
 
 /**
- * A ball-in-a-plane joint's engine frames at q, or null when its two translation axes are parallel. frame1: on the
- * parent at the joint's translation with the free axes' part taken out, x along the first translation axis, z
- * along their normal (in F: a CustomJoint's translations are along F's axes whatever its rotations); frame2: the
- * same orientation in the child, at its joint frame's origin. The engine leaves every turn and x, y free, so
- * frame2's origin moves in frame1's x-y plane.
+ * A ball-in-a-plane joint's engine frames at q (planeFrames: x along the first translation axis, z along their
+ * normal, in F, where a CustomJoint's translations are whatever its rotations), or null when its two translation
+ * axes are parallel. The engine leaves every turn and x, y free, so frame2's origin moves in frame1's x-y plane.
  */
 function ballInPlane(
   j: CompiledJoint,
@@ -631,16 +642,10 @@ function ballInPlane(
   if (Math.sqrt(n.x * n.x + n.y * n.y + n.z * n.z) < PLANAR_TOLERANCE) return null;
   const z = normalize(n);
   const y = cross(z, t1);
-  const inF: Mat3 = [t1.x, y.x, z.x, t1.y, y.y, z.y, t1.z, y.z, z.z];
-  let p0 = jointTranslation(j, q);
-  for (const i of free.translations) p0 = vec3(...minusAxis(p0, j, i, q));
-  const frame1 = compose(j.parentOffset, { rotation: inF, translation: p0 });
-  const turned = jointTransform(j, q).rotation;
-  const frame2 = compose(j.childOffset, {
-    rotation: m3.multiply(m3.transpose(turned), inF),
-    translation: vec3(0, 0, 0),
-  });
-  return { kind: 'ballInPlane', frame1, frame2 };
+  return {
+    kind: 'ballInPlane',
+    ...planeFrames(j, free, q, [t1.x, y.x, z.x, t1.y, y.y, z.y, t1.z, y.z, z.z]),
+  };
 }
 
 /** p less translation axis i's part at q. */
