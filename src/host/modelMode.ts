@@ -62,8 +62,9 @@ export function rootCoordinates(model: AnyModel): string[] {
 }
 
 /**
- * Whether a root joint lets the model float: six coordinates (a FreeJoint, a pelvis CustomJoint), or three that
- * move it in a plane, one rotation and two translations (a PlanarJoint, the pelvis of OpenSim's 2D models).
+ * Whether a root joint lets the model float: six coordinates (a FreeJoint, a pelvis CustomJoint), three that
+ * move it in a plane, one rotation and two translations (a PlanarJoint, the pelvis of OpenSim's 2D models), or
+ * five, three rotations and two translations (a pelvis CustomJoint whose third translation has no coordinate).
  */
 export function floats(model: AnyModel): boolean {
   const translates = new Set(
@@ -72,7 +73,8 @@ export function floats(model: AnyModel): boolean {
   return model.joints.some((j) => {
     if (j.parent !== 'ground') return false;
     const names = jointCoordinateNames(j);
-    return names.length === 6 || (names.length === 3 && names.filter((n) => translates.has(n)).length === 2);
+    const translations = names.filter((n) => translates.has(n)).length;
+    return names.length === 6 || ((names.length === 3 || names.length === 5) && translations === 2);
   });
 }
 

@@ -43,6 +43,28 @@ describe('reading a model the page sent', () => {
     );
     expect(floats(leg)).toBe(true);
     expect(rootCoordinates(leg)).toEqual(['pelvis_tilt', 'pelvis_tx', 'pelvis_ty']);
+    // A pelvis of three rotations and two translations (its third translation without a coordinate) floats too.
+    const gait = loadFixtureModel('gait2354_simbody');
+    const noZ = {
+      ...gait,
+      joints: gait.joints.map((j) =>
+        j.name === 'ground_pelvis' && j.type === 'CustomJoint'
+          ? {
+              ...j,
+              spatialTransform: j.spatialTransform.map((a) =>
+                a.name === 'translation3'
+                  ? { ...a, coordinates: [], function: { type: 'constant' as const, value: 0 } }
+                  : a,
+              ),
+            }
+          : j,
+      ),
+      coordinates: gait.coordinates.filter((c) => c.name !== 'pelvis_tz'),
+    };
+    expect(floats(noZ)).toBe(true);
+    expect(floats({ ...noZ, coordinates: noZ.coordinates.filter((c) => c.name !== 'pelvis_ty') })).toBe(
+      false,
+    );
   });
 
   it("marks a coupler's dependent coordinates: subject_walk_scaled's patellae follow the knees", () => {

@@ -133,7 +133,7 @@ async function runModel(
       // Free: the floating root on the ground, its bodies' contact boxes touching it at the start.
       if (!floats(file)) {
         throw new CliError(
-          `--pelvis free: ${flags.model}'s root does not float (no root joint of six coordinates, or of a plane's three); it runs as the file says without --pelvis`,
+          `--pelvis free: ${flags.model}'s root does not float (no root joint of six coordinates, or of a plane's three or five); it runs as the file says without --pelvis`,
         );
       }
       ground = {};
