@@ -211,6 +211,17 @@ export const BodyConstraintSchema = v.variant('kind', [
     body2: name,
     frame2: FrameSchema,
   }),
+  v.object({
+    kind: v.literal('pointOnLine'),
+    name,
+    /** The line body, the line through point1 along direction (in its frame; not zero). */
+    body1: name,
+    point1: Vec3Schema,
+    direction: Vec3Schema,
+    /** The follower, whose point2 stays on the line. */
+    body2: name,
+    point2: Vec3Schema,
+  }),
 ]);
 export type BodyConstraint = v.InferOutput<typeof BodyConstraintSchema>;
 

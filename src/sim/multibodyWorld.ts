@@ -108,16 +108,24 @@ export function buildMultibodyWorld(
     }
     return joint;
   });
-  // The body constraints: one more impulse joint each (spherical for a point, fixed for a weld), closing loops.
+  // The body constraints: one more impulse joint each (spherical for a point, fixed for a weld, generic with
+  // the translations across frame1's x locked for a line), closing loops.
   const loops = description.loops.map((l) => {
     const a1 = l.frame1.translation;
     const a2 = l.frame2.translation;
     const data =
       l.kind === 'fixed'
         ? R.JointData.fixed(a1, fromMat3(l.frame1.rotation), a2, fromMat3(l.frame2.rotation))
-        : R.JointData.spherical(a1, a2);
+        : l.kind === 'line'
+          ? R.JointData.generic(a1, a2, { x: 1, y: 0, z: 0 }, LINE_LOCKS(R))
+          : R.JointData.spherical(a1, a2);
     const on = (b: number) => (b < 0 ? ground! : bodies[b]!);
-    return world.createImpulseJoint(data, on(l.body1), on(l.body2), true);
+    const joint = world.createImpulseJoint(data, on(l.body1), on(l.body2), true);
+    if (l.kind === 'line') {
+      setFrame(R, raw, joint.handle, 1, l.frame1);
+      setFrame(R, raw, joint.handle, 2, l.frame2);
+    }
+    return joint;
   });
   const g = R.VectorOps.intoRaw(world.gravity);
   const step = stepper(world, g);
@@ -136,6 +144,9 @@ const UNIVERSAL_LOCKS = (R: Rapier) =>
 
 /** A planar joint's locked axes: the translation along z (normal to its plane) and the turns about x and y. */
 const PLANAR_LOCKS = (R: Rapier) => R.JointAxesMask.LinZ | R.JointAxesMask.AngX | R.JointAxesMask.AngY;
+
+/** A point on a line's locked axes: the translations along y and z (normal to the line, frame1's x). */
+const LINE_LOCKS = (R: Rapier) => R.JointAxesMask.LinY | R.JointAxesMask.LinZ;
 
 /** fromMat3Into's quaternion and the object RotationOps.intoRaw reads it from (setFrameFrom). */
 const frameQuat = new Float64Array(4);

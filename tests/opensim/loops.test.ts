@@ -93,3 +93,56 @@ describe('moment arms on a five-bar linkage against OpenSim 4.6', () => {
     expect(worst({ ...model, bodyConstraints: [] }).arm).toBeGreaterThan(1);
   });
 });
+
+describe('a bead held on a tilted line by a PointOnLineConstraint against OpenSim 4.6', () => {
+  it('slides and tumbles as OpenSim moves it, the point kept on the line', async () => {
+    // tests/fixtures/opensim/point_on_line.json, loops/bead_on_line.osim (scripts/reference/point_on_line.py).
+    const reference = JSON.parse(readFileSync(here('../fixtures/opensim/point_on_line.json'), 'utf8')) as {
+      forward: { columns: string[]; rows: number[][]; off_line_m: number };
+    };
+    const model = parseOsim(
+      readFileSync(here('../fixtures/opensim/loops/bead_on_line.osim'), 'utf8'),
+      'bead_on_line.osim',
+    );
+    const sim = await ModelSimulation.create(model);
+    const tree = sim.description.tree;
+    const { columns, rows } = reference.forward;
+    const index = columns.slice(1).map((c) => tree.coordinateIndex.get(c)!);
+    const loops = compileLoops(tree, model.bodyConstraints!);
+    const e = new Float64Array(2);
+    const steps = Math.round(0.01 / sim.dt);
+    let rotation = 0;
+    let translation = 0;
+    let slid = 0;
+    let off = 0;
+    const first = sim.coordinates();
+    // The assembled pose: OpenSim's to Rapier's f32.
+    let assembled = 0;
+    index.forEach((c, k) => {
+      assembled = Math.max(assembled, Math.abs(first[c]! - rows[0]![k + 1]!));
+    });
+    for (const row of rows.slice(1)) {
+      sim.step(steps);
+      const q = sim.coordinates();
+      index.forEach((c, k) => {
+        const d = Math.abs(q[c]! - row[k + 1]!);
+        if (k < 3) rotation = Math.max(rotation, d);
+        else translation = Math.max(translation, d);
+        if (k >= 3) slid = Math.max(slid, Math.abs(row[k + 1]! - rows[0]![k + 1]!));
+      });
+      loopErrors(solveTree(tree, q).bodies, loops, e);
+      off = Math.max(off, Math.hypot(e[0]!, e[1]!));
+    }
+    sim.free();
+    // The bead slides 2.03 m along the line in the second.
+    expect(slid).toBeGreaterThan(2);
+    // Measured: assembled within 1.7e-9 (rad, m) of OpenSim's, then at most 0.21 deg and 1.0 mm from it, the
+    // point off the line by at most 4.5e-7 m (Rapier's f32 positions and its impulse joint's drift; OpenSim's
+    // 5.3e-10).
+    expect(assembled).toBeLessThan(3e-9);
+    expect(rotation * DEG).toBeLessThan(0.25);
+    expect(translation).toBeLessThan(1.2e-3);
+    expect(off).toBeLessThan(6e-7);
+    expect(reference.forward.off_line_m).toBeLessThan(1e-9);
+  });
+});

@@ -131,10 +131,13 @@ export interface MultibodyJoint {
   readonly treeJoint: number;
 }
 
-/** A body constraint's engine joint (PointConstraint: spherical, WeldConstraint: fixed); it may close a loop. */
+/**
+ * A body constraint's engine joint (PointConstraint: spherical, WeldConstraint: fixed, PointOnLineConstraint:
+ * line, frame2's origin kept on frame1's x axis, every turn free); it may close a loop.
+ */
 export interface MultibodyLoop {
   readonly name: string;
-  readonly kind: 'spherical' | 'fixed';
+  readonly kind: 'spherical' | 'fixed' | 'line';
   /** Body indices (-1: ground, which a fixed body stands for, its frame then in ground). */
   readonly body1: number;
   readonly body2: number;
@@ -358,7 +361,7 @@ function engineLoop(l: CompiledLoop, bodies: readonly MultibodyBody[]): Multibod
     throw new Error(`${l.type} '${l.name}': neither of its bodies moves, so it holds nothing`);
   return {
     name: l.name,
-    kind: l.kind === 'point' ? 'spherical' : 'fixed',
+    kind: l.kind === 'point' ? 'spherical' : l.kind === 'weld' ? 'fixed' : 'line',
     body1: body1 - 1,
     body2: body2 - 1,
     frame1,

@@ -1,4 +1,4 @@
-// Body constraints (PointConstraint, WeldConstraint) on the kinematic tree: their errors at a pose, and the
+// Body constraints (PointConstraint, WeldConstraint, PointOnLineConstraint) on the kinematic tree: their errors at a pose, and the
 // assembly that OpenSim runs before a simulation starts (Model::assemble, Model::createAssemblySolver in
 // OpenSim 4.6 Model.cpp): every coordinate that no coupler sets is a goal of weight 1 at its value (its default
 // or the pose given), except those with is_free_to_satisfy_constraints, which have none; locked and held
@@ -9,19 +9,22 @@ import { coordinateMotions, pointRate } from '../kinematics/jacobian.ts';
 import { applyCouplers, isInSubtree, type KinematicTree } from '../kinematics/tree.ts';
 import * as m3 from '../math/mat3.ts';
 import { compose, fromFrame, IDENTITY_TRANSFORM, type Transform, transformPoint } from '../math/transform.ts';
-import { add, sub, vec3, ZERO } from '../math/vec3.ts';
+import { add, cross, dot, fromTuple, normalize, sub, type Vec3, vec3, ZERO } from '../math/vec3.ts';
 import type { BodyConstraint } from '../schema.ts';
 
 /** A body constraint on the tree: frame1 on body1 (tree indices, 0 ground) kept on frame2 on body2. */
 export interface CompiledLoop {
   readonly name: string;
   /** OpenSim's class, for messages. */
-  readonly type: 'PointConstraint' | 'WeldConstraint';
-  /** A point keeps the frames' origins together (3 rows), a weld the whole frames (6 rows). */
-  readonly kind: 'point' | 'weld';
+  readonly type: 'PointConstraint' | 'WeldConstraint' | 'PointOnLineConstraint';
+  /**
+   * A point keeps the frames' origins together (3 rows), a weld the whole frames (6 rows), a point on a line
+   * frame2's origin on frame1's x axis (2 rows: along frame1's y and z).
+   */
+  readonly kind: 'point' | 'weld' | 'pointOnLine';
   readonly body1: number;
   readonly body2: number;
-  /** In the bodies' frames (a point's: its location, no rotation). */
+  /** In the bodies' frames (a point's: its location, no rotation; a line's: its point, x along it). */
   readonly frame1: Transform;
   readonly frame2: Transform;
 }
@@ -37,26 +40,71 @@ export function compileLoops(tree: KinematicTree, constraints: readonly BodyCons
       rotation: IDENTITY_TRANSFORM.rotation,
       translation: vec3(p[0], p[1], p[2]),
     });
+    const body1 = index(c.body1);
+    const body2 = index(c.body2);
+    if (c.kind === 'point')
+      return {
+        name: c.name,
+        type: 'PointConstraint',
+        kind: c.kind,
+        body1,
+        body2,
+        frame1: at(c.point1),
+        frame2: at(c.point2),
+      };
+    if (c.kind === 'weld') {
+      const frame1 = fromFrame(c.frame1);
+      return {
+        name: c.name,
+        type: 'WeldConstraint',
+        kind: c.kind,
+        body1,
+        body2,
+        frame1,
+        frame2: fromFrame(c.frame2),
+      };
+    }
     return {
       name: c.name,
-      type: c.kind === 'point' ? 'PointConstraint' : 'WeldConstraint',
+      type: 'PointOnLineConstraint',
       kind: c.kind,
-      body1: index(c.body1),
-      body2: index(c.body2),
-      frame1: c.kind === 'point' ? at(c.point1) : fromFrame(c.frame1),
-      frame2: c.kind === 'point' ? at(c.point2) : fromFrame(c.frame2),
+      body1,
+      body2,
+      frame1: { rotation: lineFrame(fromTuple(c.direction)), translation: fromTuple(c.point1) },
+      frame2: at(c.point2),
     };
   });
 }
 
-/** Rows of a loop's error: 3 for a point, 6 for a weld. */
+/**
+ * A rotation whose x is the unit direction d, y and z two unit normals of it: y the unit cross of d with the
+ * axis of d's smallest component, z = x cross y.
+ */
+function lineFrame(direction: Vec3): m3.Mat3 {
+  const d = normalize(direction);
+  const ax = Math.abs(d.x);
+  const ay = Math.abs(d.y);
+  const az = Math.abs(d.z);
+  const axis = ax <= ay && ax <= az ? vec3(1, 0, 0) : ay <= az ? vec3(0, 1, 0) : vec3(0, 0, 1);
+  const y = normalize(cross(d, axis));
+  const z = cross(d, y);
+  return [d.x, y.x, z.x, d.y, y.y, z.y, d.z, y.z, z.z];
+}
+
+/** Rows of one loop's error: 3 for a point, 6 for a weld, 2 for a point on a line. */
+export function rowsOf(l: CompiledLoop): number {
+  return l.kind === 'point' ? 3 : l.kind === 'weld' ? 6 : 2;
+}
+
+/** Rows of the loops' errors. */
 export function loopRows(loops: readonly CompiledLoop[]): number {
-  return loops.reduce((n, l) => n + (l.kind === 'point' ? 3 : 6), 0);
+  return loops.reduce((n, l) => n + rowsOf(l), 0);
 }
 
 /**
  * The loops' errors at the body poses, in ground: frame2's origin minus frame1's (m), and for a weld the
- * rotation vector of R1^T R2's antisymmetric part (sin of the angle along the axis, in frame1; 0 when they agree).
+ * rotation vector of R1^T R2's antisymmetric part (sin of the angle along the axis, in frame1; 0 when they agree);
+ * for a point on a line that difference along frame1's y and z (the line's normals, in ground).
  */
 export function loopErrors(
   poses: readonly Transform[],
@@ -67,6 +115,13 @@ export function loopErrors(
   for (const l of loops) {
     const f1 = compose(poses[l.body1]!, l.frame1);
     const f2 = compose(poses[l.body2]!, l.frame2);
+    if (l.kind === 'pointOnLine') {
+      const d = sub(f2.translation, f1.translation);
+      const n = f1.rotation;
+      out[r++] = n[1] * d.x + n[4] * d.y + n[7] * d.z;
+      out[r++] = n[2] * d.x + n[5] * d.y + n[8] * d.z;
+      continue;
+    }
     out[r++] = f2.translation.x - f1.translation.x;
     out[r++] = f2.translation.y - f1.translation.y;
     out[r++] = f2.translation.z - f1.translation.z;
@@ -209,7 +264,7 @@ export function assemble(
     let loop = loops[0]!;
     for (let i = 0, row = 0; i < loops.length && row <= at; i++) {
       loop = loops[i]!;
-      row += loop.kind === 'point' ? 3 : 6;
+      row += rowsOf(loop);
     }
     throw new Error(
       `cannot assemble the model: ${loop.type} '${loop.name}' stays ${violation.toExponential(2)} apart ` +
@@ -321,10 +376,22 @@ export function constrainedCouplingVector(
   for (const l of loops) {
     const p1 = transformPoint(poses.bodies[l.body1]!, l.frame1.translation);
     const p2 = transformPoint(poses.bodies[l.body2]!, l.frame2.translation);
-    const size = l.kind === 'point' ? 3 : 6;
+    const size = rowsOf(l);
     const block = Array.from({ length: size }, () => new Float64Array(n));
     for (let k = 0; k < n; k++) {
       const v = sub(pointRate(tree, motions[k]!, l.body2, p2), pointRate(tree, motions[k]!, l.body1, p1));
+      if (l.kind === 'pointOnLine') {
+        // d/dt of n . (p2 - p1) with n turning with body1: n . (v2 - v1) + (w1 x n) . (p2 - p1).
+        let w1 = ZERO;
+        for (const m of motions[k]!) if (isInSubtree(tree, m.child, l.body1)) w1 = add(w1, m.angular);
+        const r1 = m3.multiply(poses.bodies[l.body1]!.rotation, l.frame1.rotation);
+        const d = sub(p2, p1);
+        for (let i = 0; i < 2; i++) {
+          const normal = vec3(r1[1 + i]!, r1[4 + i]!, r1[7 + i]!);
+          block[i]![k] = dot(normal, v) + dot(cross(w1, normal), d);
+        }
+        continue;
+      }
       block[0]![k] = v.x;
       block[1]![k] = v.y;
       block[2]![k] = v.z;

@@ -1,5 +1,5 @@
 // The ConstraintSet: CoordinateCouplerConstraints (a dependent coordinate as a function of one independent one),
-// PointConstraints and WeldConstraints (body constraints). Any other enforced constraint changes the motion and
+// PointConstraints, WeldConstraints and PointOnLineConstraints (body constraints). Any other enforced constraint changes the motion and
 // is refused; one with isEnforced false is read past. Older documents' body_1 / location_body_1 ... are brought
 // to 4.6's sockets and frames first (upgrade.ts).
 import type { BodyConstraint, Coupler } from '../schema.ts';
@@ -24,6 +24,7 @@ export function readConstraints(set: XmlNode | undefined, frameOf: FrameOf): Con
     if (c.tag === 'CoordinateCouplerConstraint') couplers.push(readCoupler(c));
     else if (c.tag === 'PointConstraint') bodyConstraints.push(readPoint(c, frameOf));
     else if (c.tag === 'WeldConstraint') bodyConstraints.push(readWeld(c, frameOf));
+    else if (c.tag === 'PointOnLineConstraint') bodyConstraints.push(readPointOnLine(c, frameOf));
     else throw new OsimError(`${c.where}: ${c.tag} '${c.attrs.name ?? ''}' is not supported`);
   }
   return { couplers, bodyConstraints };
@@ -73,6 +74,29 @@ function readWeld(c: XmlNode, frameOf: FrameOf): BodyConstraint {
     frame1: one.frame,
     body2: two.body,
     frame2: two.frame,
+  };
+}
+
+/**
+ * PointOnLineConstraint: socket_line_body / socket_follower_body, line_direction_vec and point_on_line in the line
+ * body's frame, point_on_follower in the follower's (each required here); Simbody's PointOnLine takes them in the
+ * sockets' mobilized bodies, the direction made a unit vector.
+ */
+function readPointOnLine(c: XmlNode, frameOf: FrameOf): BodyConstraint {
+  const at = (tag: string): [number, number, number] => vec3(c, tag);
+  const direction = at('line_direction_vec');
+  if (!direction.some((x) => x !== 0))
+    throw new OsimError(
+      `${c.where}: PointOnLineConstraint '${constraintName(c)}': a zero line_direction_vec`,
+    );
+  return {
+    kind: 'pointOnLine',
+    name: constraintName(c),
+    body1: socketOf(c, 'socket_line_body', frameOf).body,
+    point1: at('point_on_line'),
+    direction,
+    body2: socketOf(c, 'socket_follower_body', frameOf).body,
+    point2: at('point_on_follower'),
   };
 }
 

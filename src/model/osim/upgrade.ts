@@ -91,6 +91,14 @@ export function upgradeOsim(doc: XmlNode): XmlNode {
       }
     }
     if (c.tag === 'WeldConstraint' && version < 30505) linkerFrames(c);
+    if (c.tag === 'PointOnLineConstraint') {
+      // PointOnLineConstraint: the older line_body and follower_body properties are 4.6's sockets.
+      for (const n of ['line_body', 'follower_body']) {
+        if (optChild(c, `socket_${n}`)) continue;
+        const b = removeChild(c, n);
+        if (b) c.children.push(element(`socket_${n}`, b.where, bodyPath(b.text)));
+      }
+    }
   }
   return doc;
 }

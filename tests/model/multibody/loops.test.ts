@@ -186,3 +186,53 @@ describe('constrainedCouplingVector', () => {
     expect(constrainedCouplingVector(tree, loops, locked, q, 1)).toBeNull();
   });
 });
+
+describe('a point on a line', () => {
+  it('assembles onto the line, and its unit speeds keep it there, the line on the ground or on the moving body', () => {
+    const model = read('bead_on_line.osim');
+    const line = model.bodyConstraints![0]!;
+    if (line.kind !== 'pointOnLine') throw new Error('expected a point on a line');
+    // The same bodies the other way round: a ground point on a line fixed in the bead, which turns with it.
+    const onBead = {
+      ...line,
+      name: 'on_bead',
+      body1: line.body2,
+      body2: line.body1,
+      direction: [0.2, 1, -0.7],
+    };
+    // Poses with the point on the line and the bead unturned (where the FreeJoint's angular speeds are its
+    // coordinates' rates, so q + h u moves along the speeds): the bead's origin at point_on_line minus
+    // point_on_follower, or at the ground point minus the bead's line point.
+    const poses = [
+      [0, 0, 0, 0.05 - 0.1, 0.1 - 0.05, 0 + 0.04],
+      [0, 0, 0, 0.1 - 0.05, 0.05 - 0.1, -0.04 - 0],
+    ];
+    [[line], [onBead]].forEach((constraints, which) => {
+      const m: AnyModel = { ...model, bodyConstraints: constraints as AnyModel['bodyConstraints'] };
+      const { tree, loops, result, violation } = assembled(m);
+      expect(result.relaxed).toBe(false);
+      expect(violation).toBeLessThan(1e-9);
+      const q = Float64Array.from(poses[which]!);
+      const none = new Uint8Array(q.length);
+      const h = 1e-7;
+      const e0 = new Float64Array(2);
+      const e1 = new Float64Array(2);
+      loopErrors(solveTree(tree, q).bodies, loops, e0);
+      expect(Math.max(...e0.map(Math.abs))).toBeLessThan(1e-15);
+      for (let c = 0; c < q.length; c++) {
+        const u = constrainedCouplingVector(tree, loops, none, q, c)!;
+        expect(u[c]).toBe(1);
+        loopErrors(
+          solveTree(
+            tree,
+            q.map((x, i) => x + h * u[i]!),
+          ).bodies,
+          loops,
+          e1,
+        );
+        // Measured: at most 1.04e-6 of a unit speed, the finite difference's own (1.04e-5 at h = 1e-6).
+        for (let i = 0; i < 2; i++) expect(Math.abs(e1[i]! - e0[i]!) / h).toBeLessThan(2e-6);
+      }
+    });
+  });
+});

@@ -46,8 +46,12 @@ describe('readConstraints', () => {
       read(set('<WeldConstraint name="w"><isEnforced>false</isEnforced></WeldConstraint>')).bodyConstraints,
     ).toEqual([]);
     expect(() =>
-      read(set('<PointOnLineConstraint name="l"><isEnforced>true</isEnforced></PointOnLineConstraint>')),
-    ).toThrow("PointOnLineConstraint 'l' is not supported");
+      read(
+        set(
+          '<RollingOnSurfaceConstraint name="r"><isEnforced>true</isEnforced></RollingOnSurfaceConstraint>',
+        ),
+      ),
+    ).toThrow("RollingOnSurfaceConstraint 'r' is not supported");
     expect(() => read(set('<PointConstraint name="p"/>'))).toThrow(
       "PointConstraint 'p': missing <socket_body_1>",
     );
@@ -79,6 +83,28 @@ describe('readConstraints', () => {
         frame2: { translation: [1, 0, 0], orientation: [0, 0, 0.5] },
       },
     ]);
+  });
+
+  it('reads a PointOnLineConstraint in its bodies, and refuses a zero direction', () => {
+    const line = (direction: string) => `<PointOnLineConstraint name="l">
+      <socket_line_body>/ground</socket_line_body><line_direction_vec>${direction}</line_direction_vec>
+      <point_on_line>0.1 0 0</point_on_line><socket_follower_body>block_offset</socket_follower_body>
+      <point_on_follower>0 0.2 0</point_on_follower></PointOnLineConstraint>`;
+    expect(read(set(line('0 2 0'))).bodyConstraints).toEqual([
+      {
+        kind: 'pointOnLine',
+        name: 'l',
+        body1: 'ground',
+        point1: [0.1, 0, 0],
+        direction: [0, 2, 0],
+        body2: 'block',
+        point2: [0, 0.2, 0],
+      },
+    ]);
+    expect(() => read(set(line('0 0 0')))).toThrow("PointOnLineConstraint 'l': a zero line_direction_vec");
+    expect(() => read(set(line('0 1 0').replace(/<point_on_line>.*<\/point_on_line>/, '')))).toThrow(
+      'point_on_line',
+    );
   });
 
   it('refuses a coupler of several independent coordinates', () => {

@@ -177,7 +177,7 @@ describe('upgradeOsim on small documents', () => {
     ).toThrow('Version "x" is not a version number');
   });
 
-  it("brings an old PointConstraint's bodies and a WeldConstraint's located bodies to sockets and frames", () => {
+  it("brings an old PointConstraint's and PointOnLineConstraint's bodies and a WeldConstraint's located bodies to sockets and frames", () => {
     const bodies = `${GROUND}${BODY('a', PIN('j', 'ground'))}${BODY('b', PIN('k', 'a'))}`;
     const constraints = `<ConstraintSet><objects>
       <PointConstraint name="p"><isDisabled>false</isDisabled><body_1>ground</body_1>
@@ -185,6 +185,9 @@ describe('upgradeOsim on small documents', () => {
       <WeldConstraint><body_1> b </body_1><body_2>a</body_2><location_body_1>0 0 0</location_body_1>
         <orientation_body_1>0 0 0</orientation_body_1><location_body_2>0 -0.4832031 0</location_body_2>
         <orientation_body_2>0.1 0 0</orientation_body_2></WeldConstraint>
+      <PointOnLineConstraint name="l"><isDisabled>false</isDisabled><line_body>ground</line_body>
+        <line_direction_vec>0 1 0</line_direction_vec><point_on_line>0 0 0</point_on_line>
+        <follower_body>a</follower_body><point_on_follower>0 0.1 0</point_on_follower></PointOnLineConstraint>
       <PointConstraint name="off"><isDisabled>true</isDisabled></PointConstraint></objects></ConstraintSet>`;
     const model = parseOsim(
       doc(30000, `<BodySet><objects>${bodies}</objects></BodySet>${constraints}`),
@@ -206,6 +209,15 @@ describe('upgradeOsim on small documents', () => {
         frame1: { translation: [0, 0, 0], orientation: [0, 0, 0] },
         body2: 'a',
         frame2: { translation: [0, -0.483203, 0], orientation: [0.1, 0, 0] },
+      },
+      {
+        kind: 'pointOnLine',
+        name: 'l',
+        body1: 'ground',
+        point1: [0, 0, 0],
+        direction: [0, 1, 0],
+        body2: 'a',
+        point2: [0, 0.1, 0],
       },
     ]);
   });
