@@ -1,6 +1,6 @@
 // What scripts/reference/forces.py wrote and read: tests/fixtures/opensim/forces.json (OpenSim's states and
 // forward runs) and the models of tests/fixtures/opensim/forces/ as it ran them forward: bouncing_block_30000
-// without its PointOnLineConstraints (which the reader refuses) and its HuntCrossleyForce (a 1e8 stiffness beyond
+// without its PointOnLineConstraints (as forces.py ran it: its reference is of the free block) and its HuntCrossleyForce (a 1e8 stiffness beyond
 // the fixed steps); the other files have neither.
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
