@@ -1,7 +1,7 @@
 // 3x3 rotation matrices, row-major in a 9-tuple: m[3 * row + col].
 import { asin, atan2, cos, sin, sincosInto } from './libm.ts';
 import type { Vec3 } from './vec3.ts';
-import { normalize } from './vec3.ts';
+import { cross, normalize, vec3 } from './vec3.ts';
 
 export type Mat3 = readonly [number, number, number, number, number, number, number, number, number];
 
@@ -116,4 +116,17 @@ export function axisAngleInto(
   out[o + 6] = t * x * z - s * y;
   out[o + 7] = t * y * z + s * x;
   out[o + 8] = t * z * z + c;
+}
+
+/** A rotation whose first column is the unit vector u (so it takes x onto u). */
+export function alignX(u: Vec3): Mat3 {
+  const x = normalize(u);
+  // The coordinate axis least aligned with u completes the basis.
+  const ax = Math.abs(x.x);
+  const ay = Math.abs(x.y);
+  const az = Math.abs(x.z);
+  const pick = ax <= ay && ax <= az ? vec3(1, 0, 0) : ay <= az ? vec3(0, 1, 0) : vec3(0, 0, 1);
+  const y = normalize(cross(pick, x));
+  const z = cross(x, y);
+  return [x.x, y.x, z.x, x.y, y.y, z.y, x.z, y.z, z.z];
 }

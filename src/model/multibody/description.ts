@@ -412,19 +412,6 @@ function jointTranslation(j: CompiledJoint, q: ArrayLike<number>): Vec3 {
   return p;
 }
 
-/** A rotation whose first column is the unit vector u (so it takes x onto u). */
-export function alignX(u: Vec3): Mat3 {
-  const x = normalize(u);
-  // The coordinate axis least aligned with u completes the basis.
-  const ax = Math.abs(x.x);
-  const ay = Math.abs(x.y);
-  const az = Math.abs(x.z);
-  const pick = ax <= ay && ax <= az ? vec3(1, 0, 0) : ay <= az ? vec3(0, 1, 0) : vec3(0, 0, 1);
-  const y = normalize(cross(pick, x));
-  const z = cross(x, y);
-  return [x.x, y.x, z.x, x.y, y.y, z.y, x.z, y.z, z.z];
-}
-
 function engineJointFor(
   j: CompiledJoint,
   k: number,
@@ -466,7 +453,7 @@ function engineJointFor(
     const c = free.coordinates[0]!;
     const before = rotations(j, 0, axis, q);
     const after = rotations(j, axis + 1, 3, q);
-    const align = alignX(j.axes[axis]!);
+    const align = m3.alignX(j.axes[axis]!);
     const moving = free.translations.length > 0;
     const frame1 = compose(j.parentOffset, {
       rotation: m3.multiply(before, align),
@@ -519,7 +506,7 @@ function engineJointFor(
     const v = axisValue(j, axis, q);
     const p0 = vec3(p.x - v * j.axes[axis]!.x, p.y - v * j.axes[axis]!.y, p.z - v * j.axes[axis]!.z);
     const rc = rotations(j, 0, 3, q);
-    const align = alignX(j.axes[axis]!);
+    const align = m3.alignX(j.axes[axis]!);
     const frame1 = compose(j.parentOffset, { rotation: align, translation: p0 });
     const frame2 = compose(j.childOffset, {
       rotation: m3.multiply(m3.transpose(rc), align),

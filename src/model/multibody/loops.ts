@@ -70,25 +70,10 @@ export function compileLoops(tree: KinematicTree, constraints: readonly BodyCons
       kind: c.kind,
       body1,
       body2,
-      frame1: { rotation: lineFrame(fromTuple(c.direction)), translation: fromTuple(c.point1) },
+      frame1: { rotation: m3.alignX(fromTuple(c.direction)), translation: fromTuple(c.point1) },
       frame2: at(c.point2),
     };
   });
-}
-
-/**
- * A rotation whose x is the unit direction d, y and z two unit normals of it: y the unit cross of d with the
- * axis of d's smallest component, z = x cross y.
- */
-function lineFrame(direction: Vec3): m3.Mat3 {
-  const d = normalize(direction);
-  const ax = Math.abs(d.x);
-  const ay = Math.abs(d.y);
-  const az = Math.abs(d.z);
-  const axis = ax <= ay && ax <= az ? vec3(1, 0, 0) : ay <= az ? vec3(0, 1, 0) : vec3(0, 0, 1);
-  const y = normalize(cross(d, axis));
-  const z = cross(d, y);
-  return [d.x, y.x, z.x, d.y, y.y, z.y, d.z, y.z, z.z];
 }
 
 /** Rows of one loop's error: 3 for a point, 6 for a weld, 2 for a point on a line. */

@@ -1,6 +1,13 @@
-// Body-fixed X-Y-Z angles out of a rotation and back (OpenSim's orientation convention).
+// Body-fixed X-Y-Z angles out of a rotation and back (OpenSim's orientation convention); a rotation taking x onto
+// a direction.
 import { describe, expect, it } from 'vitest';
-import { fromBodyFixedXYZ, toBodyFixedXYZ } from '../../../src/model/math/mat3.ts';
+import {
+  alignX,
+  fromBodyFixedXYZ,
+  multiply,
+  toBodyFixedXYZ,
+  transpose,
+} from '../../../src/model/math/mat3.ts';
 
 describe('body-fixed XYZ angles', () => {
   it('gives back the angles of a rotation made from them, and the rotation at gimbal lock', () => {
@@ -25,5 +32,31 @@ describe('body-fixed XYZ angles', () => {
     fromBodyFixedXYZ(a, b, c).forEach((x, i) => {
       expect(x).toBeCloseTo(locked[i]!, 14);
     });
+  });
+});
+
+describe('alignX', () => {
+  it('is a proper rotation whose first column is the unit direction, for directions near every axis', () => {
+    const directions: [number, number, number][] = [
+      [1, 0, 0],
+      [0, -2, 0],
+      [0, 0, 3],
+      [0.3, -0.2, 0.9],
+      [-1, 1e-9, 0],
+    ];
+    for (const [x, y, z] of directions) {
+      const r = alignX({ x, y, z });
+      const n = Math.sqrt(x * x + y * y + z * z);
+      expect([r[0], r[3], r[6]].map((v, i) => v - [x, y, z][i]! / n).every((d) => Math.abs(d) < 1e-15)).toBe(
+        true,
+      );
+      const rtr = multiply(transpose(r), r);
+      for (let i = 0; i < 9; i++) expect(Math.abs(rtr[i]! - (i % 4 === 0 ? 1 : 0))).toBeLessThan(1e-15);
+      const det =
+        r[0] * (r[4] * r[8] - r[5] * r[7]) -
+        r[1] * (r[3] * r[8] - r[5] * r[6]) +
+        r[2] * (r[3] * r[7] - r[4] * r[6]);
+      expect(Math.abs(det - 1)).toBeLessThan(1e-15);
+    }
   });
 });
