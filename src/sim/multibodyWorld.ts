@@ -10,7 +10,12 @@
 import type RAPIER from '@dimforge/rapier3d-compat';
 import { fromMat3, fromMat3Into } from '../model/math/quat.ts';
 import type { Transform } from '../model/math/transform.ts';
-import { carried, type MultibodyDescription } from '../model/multibody/description.ts';
+import {
+  carried,
+  type MultibodyDescription,
+  type MultibodyJointKind,
+  type MultibodyLoop,
+} from '../model/multibody/description.ts';
 import { engineMoments } from '../model/multibody/engineInertia.ts';
 import { principal } from '../model/ragdoll/massProps.ts';
 import type { Rapier } from './rapier.ts';
@@ -78,55 +83,18 @@ export function buildMultibodyWorld(
     description.joints.some((j) => j.parent < 0) || description.loops.some((l) => l.body1 < 0 || l.body2 < 0)
       ? world.createRigidBody(R.RigidBodyDesc.fixed())
       : null;
-  const raw = world.impulseJoints.raw;
   const joints = description.joints.map((j) => {
-    const x = { x: 1, y: 0, z: 0 };
-    const a1 = j.frame1.translation;
-    const a2 = j.frame2.translation;
-    const data =
-      j.kind === 'fixed'
-        ? R.JointData.fixed(a1, fromMat3(j.frame1.rotation), a2, fromMat3(j.frame2.rotation))
-        : j.kind === 'spherical'
-          ? R.JointData.spherical(a1, a2)
-          : j.kind === 'revolute' || j.kind === 'screw'
-            ? R.JointData.revolute(a1, a2, x)
-            : j.kind === 'universal'
-              ? R.JointData.generic(a1, a2, x, UNIVERSAL_LOCKS(R))
-              : j.kind === 'planar'
-                ? R.JointData.generic(a1, a2, x, PLANAR_LOCKS(R))
-                : j.kind === 'ballInPlane'
-                  ? R.JointData.generic(a1, a2, x, R.JointAxesMask.LinZ)
-                  : R.JointData.prismatic(a1, a2, x);
     const parent = j.parent < 0 ? ground! : bodies[j.parent]!;
-    const joint = world.createImpulseJoint(data, parent, bodies[j.child]!, true);
-    if (j.kind !== 'fixed' && j.kind !== 'spherical') {
-      setFrame(R, raw, joint.handle, 1, j.frame1);
-      setFrame(R, raw, joint.handle, 2, j.frame2);
-      if (j.limits !== null) {
-        (joint as RAPIER.RevoluteImpulseJoint).setLimits(j.limits[0], j.limits[1]);
-      }
-    }
+    const joint = createJoint(R, world, j.kind, j.frame1, j.frame2, parent, bodies[j.child]!);
+    if (j.limits !== null) (joint as RAPIER.RevoluteImpulseJoint).setLimits(j.limits[0], j.limits[1]);
     return joint;
   });
   // The body constraints: one more impulse joint each (spherical for a point, fixed for a weld, generic with
   // the translations across frame1's x locked for a line), closing loops.
-  const loops = description.loops.map((l) => {
-    const a1 = l.frame1.translation;
-    const a2 = l.frame2.translation;
-    const data =
-      l.kind === 'fixed'
-        ? R.JointData.fixed(a1, fromMat3(l.frame1.rotation), a2, fromMat3(l.frame2.rotation))
-        : l.kind === 'line'
-          ? R.JointData.generic(a1, a2, { x: 1, y: 0, z: 0 }, LINE_LOCKS(R))
-          : R.JointData.spherical(a1, a2);
-    const on = (b: number) => (b < 0 ? ground! : bodies[b]!);
-    const joint = world.createImpulseJoint(data, on(l.body1), on(l.body2), true);
-    if (l.kind === 'line') {
-      setFrame(R, raw, joint.handle, 1, l.frame1);
-      setFrame(R, raw, joint.handle, 2, l.frame2);
-    }
-    return joint;
-  });
+  const on = (b: number) => (b < 0 ? ground! : bodies[b]!);
+  const loops = description.loops.map((l) =>
+    createJoint(R, world, l.kind, l.frame1, l.frame2, on(l.body1), on(l.body2)),
+  );
   const g = R.VectorOps.intoRaw(world.gravity);
   const step = stepper(world, g);
   const scratch = R.VectorOps.intoRaw({ x: 0, y: 0, z: 0 });
@@ -136,6 +104,50 @@ export function buildMultibodyWorld(
     world.free();
   };
   return { world, bodies, joints, loops, step, scratch, free };
+}
+
+/**
+ * One impulse joint of a kind between two bodies, on their frames: fixed and spherical from the anchors (and a
+ * fixed joint's rotations), the others x their free axis, their two frames set whole after creation.
+ */
+function createJoint(
+  R: Rapier,
+  world: RAPIER.World,
+  kind: MultibodyJointKind | MultibodyLoop['kind'],
+  frame1: Transform,
+  frame2: Transform,
+  body1: RAPIER.RigidBody,
+  body2: RAPIER.RigidBody,
+): RAPIER.ImpulseJoint {
+  const x = { x: 1, y: 0, z: 0 };
+  const a1 = frame1.translation;
+  const a2 = frame2.translation;
+  const generic = (locks: number) => R.JointData.generic(a1, a2, x, locks);
+  const data =
+    kind === 'fixed'
+      ? R.JointData.fixed(a1, fromMat3(frame1.rotation), a2, fromMat3(frame2.rotation))
+      : kind === 'spherical'
+        ? R.JointData.spherical(a1, a2)
+        : kind === 'revolute' || kind === 'screw'
+          ? R.JointData.revolute(a1, a2, x)
+          : kind === 'prismatic'
+            ? R.JointData.prismatic(a1, a2, x)
+            : generic(
+                kind === 'universal'
+                  ? UNIVERSAL_LOCKS(R)
+                  : kind === 'planar'
+                    ? PLANAR_LOCKS(R)
+                    : kind === 'ballInPlane'
+                      ? R.JointAxesMask.LinZ
+                      : LINE_LOCKS(R),
+              );
+  const joint = world.createImpulseJoint(data, body1, body2, true);
+  if (kind !== 'fixed' && kind !== 'spherical') {
+    const raw = world.impulseJoints.raw;
+    setFrame(R, raw, joint.handle, 1, frame1);
+    setFrame(R, raw, joint.handle, 2, frame2);
+  }
+  return joint;
 }
 
 /** A universal joint's locked axes: every translation, and the turn about z (normal to its two axes). */
