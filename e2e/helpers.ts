@@ -266,6 +266,13 @@ export interface CliRun {
 export const modelRunButton = (page: Page) =>
   page.locator('[data-testid="model-panel"] .lil-controller').filter({ hasText: /^Run$/ }).locator('button');
 
+/** The model panel's "Back to gait2392" button (closes the model). */
+export const backToGait2392Button = (page: Page) =>
+  page
+    .locator('[data-testid="model-panel"] .lil-controller')
+    .filter({ hasText: 'Back to gait2392' })
+    .locator('button');
+
 /** `run --model FILE` with these flags for `duration` seconds, sampled once at the end. */
 export function modelCliRun(file: string, duration: number, flags: readonly string[] = []): CliRun {
   return JSON.parse(

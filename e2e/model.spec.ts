@@ -11,6 +11,7 @@ import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { expect, type Page, test } from '@playwright/test';
 import {
+  backToGait2392Button,
   coordinate,
   expectModelReadoutsEqual,
   modelCliRun,
@@ -112,11 +113,7 @@ test('arm26 with its meshes from the file button: the biceps flex the elbow; a b
   await expect(page.getByTestId('failure')).toBeHidden();
 
   // Back to gait2392: its panel and readouts again, the ragdoll running.
-  await page
-    .locator('[data-testid="model-panel"] .lil-controller')
-    .filter({ hasText: 'Back to gait2392' })
-    .locator('button')
-    .click();
+  await backToGait2392Button(page).click();
   await expect(page.getByTestId('model-panel')).toHaveCount(0);
   await expect(
     page.locator('.lil-gui.lil-root').filter({ hasText: 'Colour-blind safe colours' }),
@@ -209,11 +206,7 @@ test('a model whose simulation diverges is paused with when and which body; the 
   );
   await expect(page.locator('body')).toHaveAttribute('data-model', 'spinner.osim');
   await expect(page.getByTestId('failure')).toBeHidden();
-  await page
-    .locator('[data-testid="model-panel"] .lil-controller')
-    .filter({ hasText: 'Back to gait2392' })
-    .locator('button')
-    .click();
+  await backToGait2392Button(page).click();
   await expect(page.getByTestId('model-panel')).toHaveCount(0);
   await expect(page.locator('[data-coordinate="knee_angle_r"]')).toBeVisible();
   // The pause the divergence made holds for the ragdoll too, until Play.
