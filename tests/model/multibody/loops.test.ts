@@ -4,10 +4,11 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { solveTree } from '../../../src/model/kinematics/forward.ts';
-import { kinematicTree } from '../../../src/model/kinematics/tree.ts';
+import { type KinematicTree, kinematicTree } from '../../../src/model/kinematics/tree.ts';
 import { describeMultibody } from '../../../src/model/multibody/description.ts';
 import {
   assemble,
+  type CompiledLoop,
   compileLoops,
   constrainedCouplingVector,
   loopErrors,
@@ -157,6 +158,29 @@ describe('describeMultibody with body constraints', () => {
   });
 });
 
+/** The loops' error rows' rates along the speeds u at q: (e(q + h u) - e(q)) / h. */
+function errorRates(
+  tree: KinematicTree,
+  loops: readonly CompiledLoop[],
+  q: Float64Array,
+  u: ArrayLike<number>,
+  h: number,
+): number[] {
+  const rows = loopRows(loops);
+  const e0 = new Float64Array(rows);
+  const e1 = new Float64Array(rows);
+  loopErrors(solveTree(tree, q).bodies, loops, e0);
+  loopErrors(
+    solveTree(
+      tree,
+      q.map((x, i) => x + h * u[i]!),
+    ).bodies,
+    loops,
+    e1,
+  );
+  return Array.from(e1, (e, i) => (e - e0[i]!) / h);
+}
+
 describe('constrainedCouplingVector', () => {
   it('keeps the loop shut at unit speed, chooses the least speeds, and gives null for a coordinate it holds still', () => {
     const model = read('four_bar.osim');
@@ -165,19 +189,7 @@ describe('constrainedCouplingVector', () => {
     const u = constrainedCouplingVector(tree, loops, none, q, 0)!;
     expect(u[0]).toBe(1);
     // The loop's closing point does not move: the relative velocity along the speeds is zero.
-    const h = 1e-6;
-    const e0 = new Float64Array(3);
-    const e1 = new Float64Array(3);
-    loopErrors(solveTree(tree, q).bodies, loops, e0);
-    loopErrors(
-      solveTree(
-        tree,
-        q.map((x, i) => x + h * u[i]!),
-      ).bodies,
-      loops,
-      e1,
-    );
-    for (let i = 0; i < 3; i++) expect(Math.abs(e1[i]! - e0[i]!) / h).toBeLessThan(1e-6);
+    for (const rate of errorRates(tree, loops, q, u, 1e-6)) expect(Math.abs(rate)).toBeLessThan(1e-6);
     // One degree of freedom: the same direction from any coordinate, scaled to its own unit speed.
     const v = constrainedCouplingVector(tree, loops, none, q, 1)!;
     for (let i = 0; i < 3; i++) expect(v[i]! * u[1]!).toBeCloseTo(u[i]!, 12);
@@ -214,24 +226,16 @@ describe('a point on a line', () => {
       expect(violation).toBeLessThan(1e-9);
       const q = Float64Array.from(poses[which]!);
       const none = new Uint8Array(q.length);
-      const h = 1e-7;
       const e0 = new Float64Array(2);
-      const e1 = new Float64Array(2);
       loopErrors(solveTree(tree, q).bodies, loops, e0);
       expect(Math.max(...e0.map(Math.abs))).toBeLessThan(1e-15);
       for (let c = 0; c < q.length; c++) {
         const u = constrainedCouplingVector(tree, loops, none, q, c)!;
         expect(u[c]).toBe(1);
-        loopErrors(
-          solveTree(
-            tree,
-            q.map((x, i) => x + h * u[i]!),
-          ).bodies,
-          loops,
-          e1,
-        );
         // Measured: at most 1.04e-6 of a unit speed, the finite difference's own (1.04e-5 at h = 1e-6).
-        for (let i = 0; i < 2; i++) expect(Math.abs(e1[i]! - e0[i]!) / h).toBeLessThan(2e-6);
+        const rates = errorRates(tree, loops, q, u, 1e-7);
+        expect(rates.length).toBe(2);
+        for (const rate of rates) expect(Math.abs(rate)).toBeLessThan(2e-6);
       }
     });
   });
