@@ -65,6 +65,7 @@ import {
 import { MuscleSet } from '../model/muscle/muscleSet.ts';
 import { JointForces } from '../model/path/jointForces.ts';
 import { presetRules } from '../model/preset.ts';
+import { combine, expressIn, type MassProps } from '../model/ragdoll/massProps.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import type { AnyModel, AnyMuscle, Model } from '../model/schema.ts';
 import { BodyIO, type CarriedBody } from './bodyIO.ts';
@@ -267,7 +268,7 @@ export class ModelSimulation {
   }[];
   /** The followers' frames, rates and poses (poseFollowers, carryFollowers; S_ offsets). */
   private readonly followerScratch = new Float64Array(S_SIZE);
-  /** Hosts carrying folded followers: the folded mass and its centre in the host's frame. */
+  /** Hosts carrying folded coupler followers: their folded mass and its centre in the host's frame. */
   private readonly folds: readonly {
     readonly body: number;
     readonly mass: number;
@@ -471,7 +472,8 @@ export class ModelSimulation {
           treeJoint: k,
           parent: b.parent,
           coordinates,
-          mass: b.mass.mass,
+          // A welded body's weight: Rapier's gravity on its host's folded mass, at its place (the weld holds it).
+          mass: b.welded ? 0 : b.mass.mass,
           com: b.mass.com,
           childInverse: inverse(j.childOffset),
           translation: { x: 0, y: 0, z: 0 },
@@ -479,9 +481,7 @@ export class ModelSimulation {
         },
       ];
     });
-    this.folds = description.bodies.flatMap((b, body) =>
-      b.folded === null ? [] : [{ body, mass: b.folded.mass, com: b.folded.com }],
-    );
+    this.folds = followerFolds(description);
     for (const [name, u] of Object.entries(options.excitations ?? {})) this.setExcitation(name, u);
     this.readState();
     this.moveAnchors();
@@ -772,8 +772,9 @@ export class ModelSimulation {
    * followers' children first: on its
    * parent as a rigid part of it (the same force, its torque moved to the parent's origin), and on its joint's
    * dependent coordinates as the generalized force of the wrench along the joint's motion per unit rate; the
-   * wrapped muscles' share on it is already there (applyWrappedForces: the subtrees' wrenches). The folded
-   * masses' weight, which Rapier applies on the hosts at the initial pose, is taken back, and the dependent
+   * wrapped muscles' share on it is already there (applyWrappedForces: the subtrees' wrenches). The followers'
+   * folded weight, which Rapier applies on the hosts at the initial pose, is taken back (a welded body's is
+   * left there: the weld holds it where it was, so Rapier's is its own, and its entry carries no weight), and the dependent
    * coordinates' generalized forces (byRate and bySpeed) pass to their independent coordinates times
    * scale f'(q_indep), couplers last first so chains reach their first coordinate.
    */
@@ -1070,6 +1071,25 @@ function contactBody(description: MultibodyDescription): (body: string) => numbe
       throw new Error(`contact geometry on ${body}, which a coupler poses, is not supported`);
     return i;
   };
+}
+
+/**
+ * Each host's share of its couplers' followers (their mass and centre in its frame at the initial pose), whose
+ * weight carryFollowers moves from there to where the followers are; a welded body's share stays put, as it does.
+ */
+function followerFolds(
+  description: MultibodyDescription,
+): { body: number; mass: number; com: { x: number; y: number; z: number } }[] {
+  const parts = new Map<number, MassProps[]>();
+  for (const b of description.bodies) {
+    if (b.follows < 0 || b.host < 0 || description.bodies[b.host]!.fixed || !(b.mass.mass > 0)) continue;
+    const inHost = compose(inverse(description.bodies[b.host]!.pose), b.pose);
+    parts.set(b.host, [...(parts.get(b.host) ?? []), expressIn(inHost, b.mass)]);
+  }
+  return [...parts].map(([body, masses]) => {
+    const folded = combine(masses);
+    return { body, mass: folded.mass, com: folded.com };
+  });
 }
 
 /** The welded bodies as BodyIO carries them: each on its host, its frame there at the initial pose. */
