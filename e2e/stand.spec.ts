@@ -115,6 +115,28 @@ test('determinism: a standing run with a push, in the browser and in the Node CL
   expect(last[cli.columns.indexOf('com_y')]!).toBeGreaterThan(0.8);
 });
 
+test('the whole-body QP: the Balance control switches and goes into the link; a QP link with a push pauses at its step with every readout the same double as `reach --balance qp --push`', async ({
+  page,
+}) => {
+  await open(page, '#target=&pelvis=free&preset=seed');
+  const balance = page.locator('[data-role="balance"] select');
+  await expect(balance).toHaveValue('quasi-static stance');
+  await balance.selectOption('whole-body QP');
+  await expect(page).toHaveURL(/#target=&pelvis=free&preset=seed&balance=qp$/);
+  // On the fixed pelvis there is no balance to choose.
+  await page.locator('[data-role="pelvis"] select').selectOption('fixed');
+  await expect(balance).toBeDisabled();
+  await expect(page).not.toHaveURL(/balance=/);
+  const steps = 1000;
+  await open(page, `#target=&pelvis=free&preset=seed&balance=qp&steps=${steps}&push=250:pelvis:0:0:150:0.1`);
+  await expect(balance).toHaveValue('whole-body QP');
+  await expect.poll(() => simStep(page), { timeout: 60_000 }).toBe(steps);
+  const push = { t: 250 * (await physicsStep(page)), duration: 0.1, body: 'pelvis', force: [0, 0, 150] };
+  const cli = await standingReach(page, {}, steps, ['--balance', 'qp', '--push', JSON.stringify([push])]);
+  await expectReadoutsEqual(page, cli);
+  expect(cli.rows.at(-1)![cli.columns.indexOf('com_y')]!).toBeGreaterThan(0.8);
+});
+
 test('subtalar feet: a one-leg link pauses at its step with every readout the same double as `reach --feet subtalar`; the Feet control switches and goes into the link, and "One leg" says how the foot lifts', async ({
   page,
 }) => {

@@ -13,6 +13,7 @@ import type { MuscleParams } from '../model/muscle/params.ts';
 import type { MuscleRules } from '../model/muscle/rules.ts';
 import { poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
 import type { Model } from '../model/schema.ts';
+import { type Balance, DEFAULT_BALANCE } from './balance.ts';
 import { DEFAULT_GAINS, type FeedbackGains, JointFeedback } from './jointFeedback.ts';
 import {
   createLinearForces,
@@ -60,19 +61,13 @@ export interface PoseControllerOptions {
   readonly interval?: number;
   /** Active-set iterations per tick (default DEFAULT_TICK_ITERATIONS; Infinity: until converged). */
   readonly tickIterations?: number;
-  /**
-   * With the pelvis free, how the body is balanced: 'stance' (the quasi-static ground forces added to the
-   * joints' hold torques, then static optimisation: stance.ts; the default) or 'qp' (the whole-body QP over
-   * activations and contact forces under the equations of motion: wholeBody.ts).
-   */
+  /** With the pelvis free, how the body is balanced (balance.ts BALANCES; default DEFAULT_BALANCE). */
   readonly balance?: Balance;
   /** The whole-body QP's weights and gains (any subset; the rest from DEFAULT_WHOLE_BODY_GAINS). */
   readonly wholeBodyGains?: Partial<WholeBodyGains>;
 }
 
-/** The free-pelvis balances: see PoseControllerOptions.balance. */
-export const BALANCES = ['stance', 'qp'] as const;
-export type Balance = (typeof BALANCES)[number];
+export { BALANCES, type Balance } from './balance.ts';
 
 /** Active-set iterations one whole-body QP tick may spend (124 unknowns, 33 rows; a warm tick takes a few). */
 export const QP_TICK_ITERATIONS = 60;
@@ -198,18 +193,17 @@ export class PoseController {
     this.coordinates = driven.map((c) => c.name);
     this.statics = new RagdollStatics(sim, this.coordinates);
     this.stance = sim.pelvis === 'free' ? new Stance(model, sim, this.statics) : null;
-    if (this.stance && options.balance === 'qp') this.stance.liftMargin = QP_LIFT_MARGIN;
-    this.wholeBody =
-      sim.pelvis === 'free' && options.balance === 'qp'
-        ? new WholeBodyQP(sim, this.statics, { ...DEFAULT_WHOLE_BODY_GAINS, ...options.wholeBodyGains })
-        : null;
+    const qp = sim.pelvis === 'free' && (options.balance ?? DEFAULT_BALANCE) === 'qp';
+    if (this.stance && qp) this.stance.liftMargin = QP_LIFT_MARGIN;
+    this.wholeBody = qp
+      ? new WholeBodyQP(sim, this.statics, { ...DEFAULT_WHOLE_BODY_GAINS, ...options.wholeBodyGains })
+      : null;
     this.effectiveTargets = new Float64Array(this.coordinates.length);
     this.hold = new Float64Array(this.coordinates.length);
     const n = model.muscles.length;
     const m = this.coordinates.length;
     // The whole-body QP follows its targets more gently (its tasks share the accelerations; measured: at 15
     // rad/s quiet standing chattered, at 10 it stood).
-    const qp = sim.pelvis === 'free' && options.balance === 'qp';
     this.feedback = new JointFeedback(m, {
       ...DEFAULT_GAINS,
       ...(qp ? { frequency: QP_JOINT_FREQUENCY } : {}),

@@ -7,6 +7,7 @@ import { poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
 import { SUBTALAR_BODIES } from '../model/ragdoll/spec.ts';
 import type { AnyModel, Model } from '../model/schema.ts';
 import {
+  BALANCES,
   FEET,
   type FrameBuffers,
   MAX_MODEL_CHARS,
@@ -408,7 +409,7 @@ class Reader {
       at,
       value,
       ['pelvis', 'preset', 'activationDynamics', 'muscleModel', 'feet'],
-      ['stride'],
+      ['stride', 'balance'],
     );
     const muscleModel = this.choice(join(at, 'muscleModel'), own(o, 'muscleModel'), MUSCLE_MODELS);
     if (muscleModel === 'millard' && !known.millard) {
@@ -423,6 +424,9 @@ class Reader {
       ...(own(o, 'stride') === undefined
         ? {}
         : { stride: this.stride(join(at, 'stride'), own(o, 'stride')) }),
+      ...(own(o, 'balance') === undefined
+        ? {}
+        : { balance: this.choice(join(at, 'balance'), own(o, 'balance'), BALANCES) }),
     };
   }
 

@@ -4,6 +4,7 @@
 // page message: it checks every field (src/host/messageCheck.ts) before acting, and answers a bad one with a
 // non-fatal `error` naming the message type and the field, its state as it was.
 
+import type { Balance } from '../control/balance.ts';
 import type { MotionSamples } from '../model/motion/samples.ts';
 import type { MuscleModelName } from '../model/muscle/choice.ts';
 import type { AnyModel, Model, MuscleClass } from '../model/schema.ts';
@@ -14,6 +15,7 @@ export type { PelvisMode };
 
 import type { Preset } from '../model/preset.ts';
 
+export { BALANCES, type Balance, DEFAULT_BALANCE } from '../control/balance.ts';
 export { MUSCLE_MODELS, type MuscleModelName } from '../model/muscle/choice.ts';
 export { PRESETS, type Preset } from '../model/preset.ts';
 export const PELVIS_MODES: readonly PelvisMode[] = ['fixed', 'free'];
@@ -43,6 +45,8 @@ export interface SimConfig {
    * ahead; within MAX_STRIDE): SimulationOptions.stride. Absent: 0, side by side.
    */
   readonly stride?: number;
+  /** With the pelvis free, the standing controller (BALANCES). Absent: DEFAULT_BALANCE. */
+  readonly balance?: Balance;
 }
 
 /**
@@ -51,7 +55,7 @@ export interface SimConfig {
  * 'mixed' when they mix classes (each
  * muscle runs as its own; ModelInfo.muscleClasses lists them, as the page's status line).
  */
-export interface LayoutConfig extends Omit<SimConfig, 'muscleModel' | 'feet' | 'stride'> {
+export interface LayoutConfig extends Omit<SimConfig, 'muscleModel' | 'feet' | 'stride' | 'balance'> {
   readonly muscleModel: MuscleModelName | 'schutte' | 'rigidTendon' | 'mixed';
   /** The ragdoll's feet and its stride; a loaded model has its own feet, so none. */
   readonly feet?: Feet;

@@ -4,6 +4,7 @@
 // (messageCheck.ts): a bad one is answered with a non-fatal error and changes nothing; only a failure of the
 // simulation itself (a build or a step that throws) stops the worker. worker.ts binds it to the worker's
 // global scope; tests drive it directly in Node.
+import { DEFAULT_BALANCE } from '../control/balance.ts';
 import { PoseController } from '../control/index.ts';
 import { mapMotion } from '../model/motion/mapping.ts';
 import { MotionPlayer } from '../model/motion/player.ts';
@@ -387,7 +388,9 @@ export class SimHost {
     }
     if (this.controller) return;
     // The controller takes masses, gravity and muscle parameters from the simulation it drives.
-    const controller = new PoseController(this.model, sim);
+    const controller = new PoseController(this.model, sim, {
+      balance: run.config.balance ?? DEFAULT_BALANCE,
+    });
     controller.setTargets(run.targets ?? {});
     this.controller = controller;
   }

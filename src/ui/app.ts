@@ -5,6 +5,7 @@ import '../../node_modules/lil-gui/dist/lil-gui.css';
 import './style.css';
 import {
   B_COM,
+  DEFAULT_BALANCE,
   type Feet,
   M_ACTIVATION,
   M_EXCITATION,
@@ -252,7 +253,8 @@ export class App {
         config: (config) => {
           // A new run: its pushes were the old run's (and the pelvis may be fixed now, where no stride is).
           const stride = config.pelvis === 'free' ? (config.stride ?? 0) : 0;
-          this.state = { ...this.state, ...config, stride, pushes: [] };
+          const balance = config.pelvis === 'free' ? (config.balance ?? DEFAULT_BALANCE) : DEFAULT_BALANCE;
+          this.state = { ...this.state, ...config, stride, balance, pushes: [] };
           this.panel.setConfig(this.config());
           // A named pose's note follows the feet and the pelvis it now runs on.
           const named = namedPoseOf(this.state.targets);

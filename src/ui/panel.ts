@@ -4,6 +4,9 @@
 // the user did (PanelActions); the app decides what follows.
 import GUI, { type Controller } from 'lil-gui';
 import {
+  BALANCES,
+  type Balance,
+  DEFAULT_BALANCE,
   FEET,
   type Feet,
   MAX_STRIDE,
@@ -77,10 +80,12 @@ export class Panel {
     muscleModel: string;
     feet: string;
     stride: number;
+    balance: string;
   };
   private readonly presetNote: HTMLElement;
   private readonly simControllers: Controller[] = [];
   private readonly strideController: Controller;
+  private readonly balanceController: Controller;
   private readonly playButton: Controller;
   private readonly note: HTMLElement;
   private readonly options = { filter: '', mirror: false };
@@ -157,7 +162,7 @@ export class Panel {
     patterns.$children.append(this.note);
 
     const sim = this.gui.addFolder('Simulation');
-    this.sim = { speed, ...config, stride: config.stride ?? 0 };
+    this.sim = { speed, ...config, stride: config.stride ?? 0, balance: config.balance ?? DEFAULT_BALANCE };
     const controls = {
       play: () => actions.pause(!this.paused),
       step: () => actions.step(),
@@ -179,6 +184,7 @@ export class Panel {
         muscleModel: this.sim.muscleModel as SimConfig['muscleModel'],
         feet: this.sim.feet as Feet,
         ...(this.sim.stride === 0 ? {} : { stride: this.sim.stride }),
+        ...(this.sim.balance === DEFAULT_BALANCE ? {} : { balance: this.sim.balance as Balance }),
       });
     };
     this.simControllers.push(
@@ -201,6 +207,7 @@ export class Panel {
         .onChange(emitConfig),
     );
     this.simControllers.at(-1)!.domElement.dataset.role = 'muscle-model';
+    this.simControllers[0]!.domElement.dataset.role = 'pelvis';
     this.simControllers[1]!.domElement.dataset.role = 'feet';
     // Standing, the right foot this far ahead of the left (m; negative: the left ahead): a new run when let go.
     this.strideController = sim
@@ -210,6 +217,14 @@ export class Panel {
     this.strideController.domElement.dataset.role = 'stride';
     this.strideController.enable(config.pelvis === 'free');
     this.simControllers.push(this.strideController);
+    // Standing, which controller balances the body (a new run when changed).
+    this.balanceController = sim
+      .add(this.sim, 'balance', Object.fromEntries(BALANCES.map((b) => [BALANCE_LABELS[b], b])))
+      .name('Balance')
+      .onChange(emitConfig);
+    this.balanceController.domElement.dataset.role = 'balance';
+    this.balanceController.enable(config.pelvis === 'free');
+    this.simControllers.push(this.balanceController);
     // The seed preset's Table 1 constants and section 4.1 rules are Thelen's: say what they reach.
     this.presetNote = container.ownerDocument.createElement('p');
     this.presetNote.className = 'pattern-note';
@@ -332,7 +347,9 @@ export class Panel {
   setConfig(config: SimConfig): void {
     Object.assign(this.sim, config);
     this.sim.stride = config.stride ?? 0;
+    this.sim.balance = config.balance ?? DEFAULT_BALANCE;
     this.strideController.enable(config.pelvis === 'free');
+    this.balanceController.enable(config.pelvis === 'free');
     for (const c of this.simControllers) c.updateDisplay();
     this.showPresetNote();
   }
@@ -485,6 +502,12 @@ export class Panel {
     this.gui.destroy();
   }
 }
+
+/** The Balance control's choices as people read them. */
+export const BALANCE_LABELS: Readonly<Record<Balance, string>> = {
+  stance: 'quasi-static stance',
+  qp: 'whole-body QP',
+};
 
 /** The Feet control's choices as people read them. */
 export const FEET_LABELS: Readonly<Record<Feet, string>> = {

@@ -5,6 +5,9 @@
 // throws: whatever is wrong is dropped or clamped and named in `warnings` (plain text, shown via textContent).
 
 import {
+  BALANCES,
+  type Balance,
+  DEFAULT_BALANCE,
   FEET,
   type Feet,
   MAX_PUSH_DURATION,
@@ -52,6 +55,11 @@ export interface UrlState {
    * ahead; 0, the default, and any stride on the fixed pelvis are not written).
    */
   readonly stride: number;
+  /**
+   * Standing (pelvis free), the standing controller (`balance=qp`; the default, DEFAULT_BALANCE, and any balance on
+   * the fixed pelvis are not written).
+   */
+  readonly balance: Balance;
   /** Run exactly this many physics steps from t = 0, then pause (null: run on). */
   readonly steps: number | null;
   readonly camera: CameraState | null;
@@ -88,6 +96,7 @@ export const DEFAULT_STATE: UrlState = Object.freeze({
   muscleModel: 'thelen',
   feet: 'hinge',
   stride: 0,
+  balance: DEFAULT_BALANCE,
   steps: null,
   camera: null,
   view: 'bones',
@@ -114,6 +123,7 @@ const KEYS = [
   'muscle',
   'feet',
   'stride',
+  'balance',
   'dynamics',
   'steps',
   'push',
@@ -191,6 +201,7 @@ export function decodeHash(
   let muscleModel: MuscleModelName = DEFAULT_STATE.muscleModel;
   let feet: Feet = DEFAULT_STATE.feet;
   let stride = DEFAULT_STATE.stride;
+  let balance: Balance = DEFAULT_STATE.balance;
   let steps: number | null = null;
   let camera: CameraState | null = null;
   let view: BodyView = DEFAULT_STATE.view;
@@ -245,6 +256,9 @@ export function decodeHash(
         break;
       case 'stride':
         stride = decodeStride(value, warnings);
+        break;
+      case 'balance':
+        balance = pick(k, value, BALANCES, DEFAULT_STATE.balance, warnings);
         break;
       case 'dynamics':
         activationDynamics = pick(k, value, ['on', 'off'] as const, 'on', warnings) === 'on';
@@ -306,6 +320,10 @@ export function decodeHash(
     );
     stride = 0;
   }
+  if (pelvis === 'fixed' && balance !== DEFAULT_STATE.balance) {
+    warnings.push('balance: the pelvis is fixed (the balance stands the body, with pelvis=free), ignored');
+    balance = DEFAULT_STATE.balance;
+  }
   if (feet !== 'subtalar' && pushes.some((p) => p.body.startsWith('talus_'))) {
     warnings.push('push: a talus is a body of subtalar feet only (feet=subtalar), its pushes ignored');
     pushes = pushes.filter((p) => !p.body.startsWith('talus_'));
@@ -319,6 +337,7 @@ export function decodeHash(
       muscleModel,
       feet,
       stride,
+      balance,
       steps,
       camera,
       view,
@@ -453,6 +472,7 @@ export function configOf(state: UrlState): SimConfig {
     muscleModel: state.muscleModel,
     feet: state.feet,
     ...(state.pelvis === 'free' && state.stride !== 0 ? { stride: state.stride } : {}),
+    ...(state.pelvis === 'free' && state.balance !== DEFAULT_STATE.balance ? { balance: state.balance } : {}),
   };
 }
 
@@ -558,6 +578,8 @@ export function encodeHash(state: UrlState, order: readonly string[]): string {
   if (state.muscleModel !== DEFAULT_STATE.muscleModel) parts.push(`muscle=${state.muscleModel}`);
   if (state.feet !== DEFAULT_STATE.feet) parts.push(`feet=${state.feet}`);
   if (state.pelvis === 'free' && state.stride !== 0) parts.push(`stride=${String(state.stride)}`);
+  if (state.pelvis === 'free' && state.balance !== DEFAULT_STATE.balance)
+    parts.push(`balance=${state.balance}`);
   if (!state.activationDynamics) parts.push('dynamics=off');
   if (state.steps !== null) parts.push(`steps=${state.steps}`);
   if (state.pushes.length > 0) {

@@ -7,6 +7,7 @@ import {
   B_COM,
   B_COP,
   B_SHARES,
+  BALANCES,
   BODY_STRIDE,
   type FromWorker,
   fitsLayout,
@@ -309,6 +310,37 @@ describe('SimHost', () => {
   });
 });
 
+describe('SimHost balance', () => {
+  it('stands the body under the balance its run names: the CLI reach --balance doubles at the same step, either balance', async () => {
+    for (const balance of BALANCES) {
+      const h = harness();
+      const standing = { ...config, pelvis: 'free' as const, balance };
+      await h.host.receive(init({ config: standing, excitations: {}, stopAt: null, targets: {} }, true));
+      await h.host.receive({ type: 'release', frame: h.frames()[0]!.frame });
+      await h.host.receive({ type: 'step', count: 100 });
+      const frame = h.frames().at(-1)!.frame;
+      const cli = await cliJson<ReachResult>(
+        'reach',
+        '--target',
+        '{}',
+        '--pelvis',
+        'free',
+        '--balance',
+        balance,
+        '--duration',
+        '0.2',
+        '--sample-dt',
+        '0.2',
+      );
+      const last = cli.rows.at(-1)!;
+      expect(h.layout().coordinates.map((c, i) => [c, frame.coordinates[i]])).toEqual(
+        h.layout().coordinates.map((c) => [c, last[cli.columns.indexOf(c)]]),
+      );
+      expect(h.sent.some((m) => m.type === 'error')).toBe(false);
+    }
+  });
+});
+
 describe('SimHost feet', () => {
   it('builds the ragdoll on the feet the run asks for: subtalar feet add the talus bodies and subtalar coordinates, a restart on hinge feet takes them away', async () => {
     const h = harness();
@@ -531,6 +563,11 @@ describe('SimHost at its boundary', () => {
       'unknown feet',
       { type: 'restart', run: { ...good, config: { ...config, feet: 'flat' } } },
       'restart.run.config.feet: "flat" is not one of hinge|subtalar',
+    ],
+    [
+      'an unknown balance',
+      { type: 'restart', run: { ...good, config: { ...config, pelvis: 'free', balance: 'pid' } } },
+      'restart.run.config.balance: "pid" is not one of stance|qp',
     ],
     [
       'a stride beyond MAX_STRIDE',

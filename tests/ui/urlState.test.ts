@@ -1,6 +1,14 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { FEET, MAX_STRIDE, MUSCLE_MODELS, PELVIS_MODES, PRESETS } from '../../src/host/protocol.ts';
+import {
+  BALANCES,
+  DEFAULT_BALANCE,
+  FEET,
+  MAX_STRIDE,
+  MUSCLE_MODELS,
+  PELVIS_MODES,
+  PRESETS,
+} from '../../src/host/protocol.ts';
 import { poseCoordinates } from '../../src/model/ragdoll/poseCoordinates.ts';
 import { RAGDOLL_BODIES, SUBTALAR_BODIES } from '../../src/model/ragdoll/spec.ts';
 import { COLOUR_SCALES } from '../../src/ui/colour.ts';
@@ -92,11 +100,14 @@ const stateArb: fc.Arbitrary<UrlState> = baseArb.chain((base) =>
       pushesArb(base.pelvis, base.feet),
       // A stride is the free pelvis's (any double within MAX_STRIDE), none on the fixed pelvis.
       base.pelvis === 'free' ? fc.double({ min: -MAX_STRIDE, max: MAX_STRIDE, noNaN: true }) : fc.constant(0),
+      // A balance is the free pelvis's; on the fixed pelvis the default.
+      base.pelvis === 'free' ? fc.constantFrom(...BALANCES) : fc.constant(DEFAULT_BALANCE),
     )
     .map(
-      ([targets, pushes, stride]): UrlState => ({
+      ([targets, pushes, stride, balance]): UrlState => ({
         ...base,
         stride: stride === 0 ? 0 : stride,
+        balance,
         targets,
         pushes,
         // A model's actuator controls, any finite value (a model's only).
@@ -198,6 +209,33 @@ describe('pose URL', () => {
     expect(fixed.warnings).toEqual([
       'stride: the pelvis is fixed (the stride is where the feet stand, with pelvis=free), ignored',
     ]);
+  });
+
+  it('reads the balance standing, writes it only when not the default with the pelvis free, names a bad one', () => {
+    const other = BALANCES.find((b) => b !== DEFAULT_BALANCE)!;
+    const link = `#target=&pelvis=free&preset=seed&balance=${other}`;
+    const qp = decodeHash(link, muscles, coordinates);
+    expect(qp.warnings).toEqual([]);
+    expect(qp.state.balance).toBe(other);
+    expect(encodeHash(qp.state, muscles)).toBe(link);
+    expect(runOf(qp.state).config.balance).toBe(other);
+    const named = decodeHash(
+      `#target=&pelvis=free&preset=seed&balance=${DEFAULT_BALANCE}`,
+      muscles,
+      coordinates,
+    );
+    expect(named.warnings).toEqual([]);
+    expect(encodeHash(named.state, muscles)).toBe('#target=&pelvis=free&preset=seed');
+    expect(runOf(named.state).config).not.toHaveProperty('balance');
+    const bad = decodeHash('#pelvis=free&balance=pid', muscles);
+    expect(bad.state.balance).toBe(DEFAULT_BALANCE);
+    expect(bad.warnings).toEqual([`balance: "pid" is not stance or qp, using ${DEFAULT_BALANCE}`]);
+    const fixed = decodeHash(`#pelvis=fixed&balance=${other}`, muscles);
+    expect(fixed.state.balance).toBe(DEFAULT_BALANCE);
+    expect(fixed.warnings).toEqual([
+      'balance: the pelvis is fixed (the balance stands the body, with pelvis=free), ignored',
+    ]);
+    expect(runOf(fixed.state).config).not.toHaveProperty('balance');
   });
 
   it('reads the feet, writes them only when subtalar, drops a bad value with a warning', () => {

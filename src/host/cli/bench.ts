@@ -7,7 +7,8 @@
 // forces) and, standing, the controller's ticks (per step), and a last line rtf=<real-time factor>. A benchmark,
 // not a test: wall-clock numbers depend on the machine's load.
 import { loadavg } from 'node:os';
-import { BALANCES, PoseController } from '../../control/poseController.ts';
+import { BALANCES, DEFAULT_BALANCE } from '../../control/balance.ts';
+import { PoseController } from '../../control/poseController.ts';
 import { DEFAULT_DT, Simulation } from '../../sim/simulation.ts';
 import { FEET } from '../protocol.ts';
 import {
@@ -34,12 +35,13 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     'muscle-model': { default: 'thelen' },
     stand: { default: 'false' },
     feet: { default: 'hinge' },
-    balance: { default: 'stance' },
+    balance: {},
   });
   const stand = choice('stand', flags.stand, ['true', 'false'] as const) === 'true';
   const feet = choice('feet', flags.feet, FEET);
-  const balance = choice('balance', flags.balance, BALANCES);
-  if (balance !== 'stance' && !stand) throw new CliError('--balance: applies standing (--stand true)');
+  const named = flags.balance as string | undefined;
+  const balance = named === undefined ? DEFAULT_BALANCE : choice('balance', named, BALANCES);
+  if (named !== undefined && !stand) throw new CliError('--balance: applies standing (--stand true)');
   const seconds = positiveNumber('seconds', flags.seconds);
   const warmup = positiveNumber('warmup', flags.warmup);
   // The Simulation's step, known before building one: refused flags cost no Rapier world.

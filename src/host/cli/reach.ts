@@ -11,7 +11,8 @@
 // target outside its coordinate's range is held at the range's end (the controller clamps), and a warning on
 // stderr says so. `--balance` picks the free pelvis's balance (PoseControllerOptions.balance: the quasi-static
 // stance, the default, or the whole-body QP).
-import { BALANCES, PoseController, TargetError } from '../../control/poseController.ts';
+import { BALANCES, DEFAULT_BALANCE } from '../../control/balance.ts';
+import { PoseController, TargetError } from '../../control/poseController.ts';
 import { PRESETS } from '../../model/preset.ts';
 import { poseCoordinates } from '../../model/ragdoll/poseCoordinates.ts';
 import { Simulation } from '../../sim/simulation.ts';
@@ -50,7 +51,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     'sample-dt': { default: '0.01' },
     push: { default: '[]' },
     'muscle-model': { default: 'thelen' },
-    balance: { default: 'stance' },
+    balance: {},
     feet: { default: 'hinge' },
     stride: { default: '0' },
   });
@@ -62,10 +63,11 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
   const preset = choice('preset', flags.preset, PRESETS);
   const pelvis = choice('pelvis', flags.pelvis, ['fixed', 'free'] as const);
   const pushes = readPushes(readJsonArg('push', flags.push), duration);
-  const balance = choice('balance', flags.balance, BALANCES);
+  const named = flags.balance as string | undefined;
+  const balance = named === undefined ? DEFAULT_BALANCE : choice('balance', named, BALANCES);
   const feet = choice('feet', flags.feet, FEET);
   const stride = strideFlag(flags.stride, pelvis);
-  if (balance !== 'stance' && pelvis === 'fixed') {
+  if (named !== undefined && pelvis === 'fixed') {
     throw new CliError('--balance: the pelvis is fixed (balance applies with --pelvis free)');
   }
   if (pelvis === 'fixed' && pushes.some((p) => p.body === 'pelvis')) {

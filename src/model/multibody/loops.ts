@@ -9,7 +9,7 @@ import { coordinateMotions, pointRate } from '../kinematics/jacobian.ts';
 import { applyCouplers, isInSubtree, type KinematicTree } from '../kinematics/tree.ts';
 import * as m3 from '../math/mat3.ts';
 import { compose, fromFrame, IDENTITY_TRANSFORM, type Transform, transformPoint } from '../math/transform.ts';
-import { add, cross, dot, fromTuple, normalize, sub, type Vec3, vec3, ZERO } from '../math/vec3.ts';
+import { add, cross, dot, fromTuple, sub, vec3, ZERO } from '../math/vec3.ts';
 import type { BodyConstraint } from '../schema.ts';
 
 /** A body constraint on the tree: frame1 on body1 (tree indices, 0 ground) kept on frame2 on body2. */
