@@ -137,7 +137,7 @@ test('the whole-body QP: the Balance control switches and goes into the link; a 
   expect(cli.rows.at(-1)![cli.columns.indexOf('com_y')]!).toBeGreaterThan(0.8);
 });
 
-test('subtalar feet: a one-leg link pauses at its step with every readout the same double as `reach --feet subtalar`; the Feet control switches and goes into the link, and "One leg" says how the foot lifts', async ({
+test('subtalar feet: a one-leg link pauses at its step with every readout the same double as `reach --feet subtalar`; the Feet control switches and goes into the link, and "One leg" stands the body on subtalar feet and says how the foot lifts', async ({
   page,
 }) => {
   const oneLeg = NAMED_POSES.find((p) => p.id === 'one-leg')!;
@@ -163,10 +163,13 @@ test('subtalar feet: a one-leg link pauses at its step with every readout the sa
   await feet.selectOption('ankle + subtalar');
   await expect(page).toHaveURL(/&feet=subtalar/);
   await expect.poll(() => simStep(page), { timeout: 60_000 }).toBe(steps);
-  // "One leg" starts the run again from t = 0, its target set there.
+  await feet.selectOption('one-axis ankle');
+  await expect(page).not.toHaveURL(/feet=/);
+  // "One leg" starts the run again from t = 0, its target set there, on the subtalar feet it needs.
   await page.locator('[data-folder="pose"] > .lil-title').click();
   await page.locator(`[data-pose="${oneLeg.id}"] button`).click();
-  await expect.poll(() => simStep(page), { intervals: [20] }).toBeLessThan(steps);
+  await expect(feet).toHaveValue('ankle + subtalar');
+  await expect(page.locator('[data-coordinate="subtalar_angle_l"]')).toHaveCount(1);
   await expect(note).toContainText('the right foot lifts about 3.5-4 s after the target is set');
   await expect(page).toHaveURL(
     /#target=hip_flexion_r:0\.7854,knee_angle_r:-1\.0472&pelvis=free&preset=seed&feet=subtalar$/,

@@ -289,8 +289,11 @@ export class App {
           // A named pose replays from t = 0, as measured (reach from the start pose) and as its link replays.
           // Standing, a named pose starts from its stride (feet side by side unless it names one).
           const stride = this.state.pelvis === 'free' ? (p.stride ?? 0) : 0;
+          // Standing, a pose that needs other feet (One leg: subtalar) runs on them.
+          const feet = this.state.pelvis === 'free' ? (p.feet ?? this.state.feet) : this.state.feet;
           this.state = {
             ...this.state,
+            feet,
             targets: { ...p.targets },
             excitations: {},
             steps: null,

@@ -12,6 +12,8 @@ export interface NamedPose {
   readonly targets: Readonly<Record<string, number>>;
   /** Standing, the stride it starts from (m, the right foot ahead: SimConfig.stride); absent, side by side. */
   readonly stride?: number;
+  /** Standing, the feet it needs (chosen with it: SimConfig.feet); absent, the feet the run has. */
+  readonly feet?: Feet;
 }
 
 /** The sitting pose standing: without a chair, a squat as deep as the knee extensors can carry. */
@@ -66,8 +68,9 @@ export const NAMED_POSES: readonly NamedPose[] = [
       hinge:
         'The right hip flexed 45 deg and the knee 60 deg, standing on the left foot: these feet cannot carry it. The left foot must take the body first, and a one-axis ankle cannot roll the COM over it (no subtalar joint), so the right leg waits and the panel says so. Single-leg stance needs Simulation > Feet "ankle + subtalar" (feet=subtalar in the link), then One leg again.',
       subtalar:
-        'The right hip flexed 45 deg and the knee 60 deg, standing on the left foot: the COM rolls over the left foot and the right foot lifts about 3.5-4 s after the target is set, at the start or during quiet standing (a slider moved during a run lifts the same way).',
+        'The right hip flexed 45 deg and the knee 60 deg, standing on the left foot (One leg stands the body on subtalar feet, Simulation > Feet "ankle + subtalar"): the COM rolls over the left foot and the right foot lifts about 3.5-4 s after the target is set, at the start or during quiet standing (a slider moved during a run lifts the same way).',
     },
+    feet: 'subtalar',
     targets: { hip_flexion_r: 0.7854, knee_angle_r: -1.0472 },
   },
   {
