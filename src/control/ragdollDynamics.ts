@@ -25,7 +25,7 @@ export const PELVIS_DOFS = 6;
 export class RagdollDynamics {
   /** Generalized speeds: PELVIS_DOFS, then one per joint coordinate (the plant's coordinateNames from 6 on). */
   readonly dof: number;
-  /** Mass matrix, dof x dof row-major, and its Cholesky factor (lower triangle) after factor(). */
+  /** Mass matrix, dof x dof row-major, and its factor M = L^T L (lower triangle, factor()). */
   readonly M: Float64Array;
   readonly L: Float64Array;
   /** Velocity-product and gravity terms (dof). */
@@ -43,6 +43,12 @@ export class RagdollDynamics {
   readonly centre: Float64Array;
   /** Per body: the generalized speeds that move it (the pelvis's six, and the coordinates of joints above it). */
   readonly bodyDofs: readonly Int32Array[];
+  /**
+   * Per generalized speed: the speed next above it in the tree (the pelvis's a chain 0..5, a joint's first
+   * coordinate below the last speed of its parent body, the others below the joint's previous one; -1 at the
+   * root). M's entry (k, l), l < k, is zero unless l is on k's chain up.
+   */
+  readonly parentDof: Int32Array;
   /** The passive joints' springs and dampers at this state (dof; explicit), N m. */
   readonly passive: Float64Array;
   /** The bodies' inertia tensors about their centres of mass in ground (9 a body). */
@@ -104,6 +110,15 @@ export class RagdollDynamics {
     });
     spec.joints.forEach((j) => {
       if (j.child <= j.parent) throw new Error('dynamics: a child body comes before its parent');
+    });
+    this.parentDof = new Int32Array(dof);
+    for (let d = 0; d < PELVIS_DOFS; d++) this.parentDof[d] = d - 1;
+    spec.joints.forEach((j, ji) => {
+      const chain = this.bodyDofs[j.parent]!;
+      const last = chain[chain.length - 1]!;
+      j.coordinates.forEach((_, a) => {
+        this.parentDof[jointFirst[ji]! + a] = a === 0 ? last : jointFirst[ji]! + a - 1;
+      });
     });
   }
 
@@ -441,41 +456,52 @@ export class RagdollDynamics {
     bias[at + 2] = this.a[2]!;
   }
 
-  /** The Cholesky factor of M into L (M is symmetric positive definite: the bodies all have mass). */
+  /**
+   * The factor M = L^T L into L (lower triangle; M is symmetric positive definite: the bodies all have mass), by
+   * Featherstone's LTL factorisation for branched trees (Featherstone 2005, Efficient factorization of the
+   * joint-space inertia matrix for branched kinematic trees, IJRR 24(6):487-500): eliminated from the leaves up,
+   * L keeps M's sparsity (entry (k, l) only for l a speed above k: `parentDof`), so no fill-in; the pelvis's six
+   * speeds are a chain at the root.
+   */
   factor(): void {
     const n = this.dof;
     const L = this.L;
     const M = this.M;
-    for (let j = 0; j < n; j++) {
-      let s = M[j * n + j]!;
-      for (let k = 0; k < j; k++) s -= L[j * n + k]! * L[j * n + k]!;
+    const up = this.parentDof;
+    for (let k = 0; k < n; k++) for (let l = up[k]!; l >= 0; l = up[l]!) L[k * n + l] = M[k * n + l]!;
+    for (let k = 0; k < n; k++) L[k * n + k] = M[k * n + k]!;
+    for (let k = n - 1; k >= 0; k--) {
+      const s = L[k * n + k]!;
       if (!(s > 0)) throw new Error('dynamics: the mass matrix is not positive definite');
       const d = Math.sqrt(s);
-      L[j * n + j] = d;
-      for (let i = j + 1; i < n; i++) {
-        let t = M[i * n + j]!;
-        for (let k = 0; k < j; k++) t -= L[i * n + k]! * L[j * n + k]!;
-        L[i * n + j] = t / d;
+      L[k * n + k] = d;
+      for (let i = up[k]!; i >= 0; i = up[i]!) L[k * n + i] = L[k * n + i]! / d;
+      for (let i = up[k]!; i >= 0; i = up[i]!) {
+        const lki = L[k * n + i]!;
+        for (let j = i; j >= 0; j = up[j]!) L[i * n + j] = L[i * n + j]! - lki * L[k * n + j]!;
       }
     }
   }
 
   /**
-   * x = M^-1 v (after factor()), x and v of length dof at offsets xo and vo (may be the same array); v's entries
-   * before `first` must be zero (the forward substitution starts there: L is lower triangular).
+   * x = M^-1 v (after factor()), x and v of length dof at offsets xo and vo (may be the same array): L^T y = v
+   * from the leaves up (a zero entry of v below every non-zero one costs nothing), then L x = y from the root.
    */
-  solve(v: Float64Array, vo: number, x: Float64Array, xo: number, first = 0): void {
+  solve(v: Float64Array, vo: number, x: Float64Array, xo: number): void {
     const n = this.dof;
     const L = this.L;
-    for (let i = 0; i < first; i++) x[xo + i] = 0;
-    for (let i = first; i < n; i++) {
-      let s = v[vo + i]!;
-      for (let k = first; k < i; k++) s -= L[i * n + k]! * x[xo + k]!;
-      x[xo + i] = s / L[i * n + i]!;
-    }
+    const up = this.parentDof;
+    if (x !== v || xo !== vo) for (let i = 0; i < n; i++) x[xo + i] = v[vo + i]!;
     for (let i = n - 1; i >= 0; i--) {
+      const xi = x[xo + i]!;
+      if (xi === 0) continue;
+      const yi = xi / L[i * n + i]!;
+      x[xo + i] = yi;
+      for (let j = up[i]!; j >= 0; j = up[j]!) x[xo + j] = x[xo + j]! - L[i * n + j]! * yi;
+    }
+    for (let i = 0; i < n; i++) {
       let s = x[xo + i]!;
-      for (let k = i + 1; k < n; k++) s -= L[k * n + i]! * x[xo + k]!;
+      for (let j = up[i]!; j >= 0; j = up[j]!) s -= L[i * n + j]! * x[xo + j]!;
       x[xo + i] = s / L[i * n + i]!;
     }
   }

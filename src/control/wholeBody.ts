@@ -156,13 +156,17 @@ export class WholeBodyQP {
     zc: number;
     halfWidth: number;
   }[];
-  /** Task rows c_j (dof each), and G = C M^-1 (rows). */
+  /** Task rows c_j (dof each) and each row's non-zero speeds (rowNonZero from rowNonZeroStart[j]). */
   private readonly C: Float64Array;
-  private readonly G: Float64Array;
-  /** G by speeds (dof x m), G J_b^T of each supporting foot (6 columns of m), a row's first non-zero speed. */
+  private readonly rowNonZero: Int32Array;
+  private readonly rowNonZeroStart: Int32Array;
+  /** G = C M^-1 by speeds (dof x m; the usedDofs' rows), G J_b^T of each supporting foot (6 columns of m). */
   private readonly Gt: Float64Array;
   private readonly footGJ: Float64Array;
-  private readonly firstNonZero: Int32Array;
+  /** The speeds whose columns of G the columns of A use: the controlled coordinates' and the feet's. */
+  private readonly usedDofs: Int32Array;
+  /** A row of M^-1, or M^-1 tau0 (dof). */
+  private readonly minvRow: Float64Array;
   /** One pyramid edge's (or a foot's) wrench at the foot's centre of mass: moment (3), force (3). */
   private readonly edgeForce = new Float64Array(6);
   private readonly beta: Float64Array;
@@ -214,10 +218,11 @@ export class WholeBodyQP {
       rho: this.rho,
     };
     this.C = new Float64Array(this.m * dof);
-    this.G = new Float64Array(this.m * dof);
+    this.rowNonZero = new Int32Array(this.m * dof);
+    this.rowNonZeroStart = new Int32Array(this.m + 1);
     this.Gt = new Float64Array(this.m * dof);
     this.footGJ = new Float64Array(2 * 6 * this.m);
-    this.firstNonZero = new Int32Array(this.m);
+    this.minvRow = new Float64Array(dof);
     this.beta = new Float64Array(this.m);
     this.desired = new Float64Array(this.m);
     this.rowWeight = new Float64Array(this.m);
@@ -229,6 +234,9 @@ export class WholeBodyQP {
       const s = soleOf(plant.spec, side);
       return { body: s.body, x0: s.heel, x1: s.toe, y: s.y, zc: s.z, halfWidth: s.halfWidth };
     });
+    const used = new Set<number>(this.controlledDof);
+    for (const foot of this.feet) for (const k of this.dynamics.bodyDofs[foot.body]!) used.add(k);
+    this.usedDofs = Int32Array.from([...used].sort((x, y) => x - y));
     this.forceScale = (plant.spec.totalMass * plant.gravity) / (2 * CORNERS);
     this.trunk = plant.spec.bodies.findIndex((b) => b.name === 'torso');
   }
@@ -351,24 +359,39 @@ export class WholeBodyQP {
       }
     }
     // The controlled coordinates.
-    this.firstNonZero.fill(0, 0, row);
     for (let k = 0; k < this.controlledDof.length; k++) {
       C[row * dof + this.controlledDof[k]!] = 1;
-      this.firstNonZero[row] = this.controlledDof[k]!;
       this.beta[row] = 0;
       this.desired[row] = accelerations[k]!;
       this.rowWeight[row] = free[k] === 1 ? g.freeWeight : targeted[k] === 1 ? g.targetWeight : g.heldWeight;
       row++;
     }
     const m = row;
-    // G = C M^-1, row by row (M symmetric); a coordinate's row is a unit vector, whose forward substitution
-    // starts at its speed. Gt holds it by speeds (Gt[k m + j] = G[j dof + k]): a generalized force's column of A
-    // is then a sum of contiguous columns.
-    const G = this.G;
+    // G = C M^-1 by speeds (Gt[k m + j] = G[j dof + k]), on the speeds the columns use (the controlled
+    // coordinates' and the feet's): row k of M^-1 (M symmetric, one solve of e_k) dotted with each task row's
+    // non-zero entries. A generalized force's column of A is then a sum of contiguous columns of Gt.
     const Gt = this.Gt;
-    const first = this.firstNonZero;
-    for (let j = 0; j < m; j++) dyn.solve(C, j * dof, G, j * dof, first[j]!);
-    for (let j = 0; j < m; j++) for (let k = 0; k < dof; k++) Gt[k * m + j] = G[j * dof + k]!;
+    const nz = this.rowNonZero;
+    const nzStart = this.rowNonZeroStart;
+    let count = 0;
+    for (let j = 0; j < m; j++) {
+      nzStart[j] = count;
+      for (let k = 0; k < dof; k++) if (C[j * dof + k] !== 0) nz[count++] = k;
+    }
+    nzStart[m] = count;
+    const minv = this.minvRow;
+    const used = this.usedDofs;
+    for (let t = 0; t < used.length; t++) {
+      const k = used[t]!;
+      minv.fill(0);
+      minv[k] = 1;
+      dyn.solve(minv, 0, minv, 0);
+      for (let j = 0; j < m; j++) {
+        let s = 0;
+        for (let q = nzStart[j]!; q < nzStart[j + 1]!; q++) s += C[j * dof + nz[q]!]! * minv[nz[q]!]!;
+        Gt[k * m + j] = s;
+      }
+    }
     // The known generalized forces: passive joints, the muscles' passive force, less h.
     const tau0 = this.tau0;
     const nc = st.coordinates.length;
@@ -383,11 +406,13 @@ export class WholeBodyQP {
         if (r !== 0) tau0[this.controlledDof[k]!] = tau0[this.controlledDof[k]!]! + r * p;
       }
     }
+    // b = d - beta - C M^-1 tau0.
     const A = this.A;
     const b = this.b;
+    dyn.solve(tau0, 0, minv, 0);
     for (let j = 0; j < m; j++) {
       let s = 0;
-      for (let k = 0; k < dof; k++) s += G[j * dof + k]! * tau0[k]!;
+      for (let q = nzStart[j]!; q < nzStart[j + 1]!; q++) s += C[j * dof + nz[q]!]! * minv[nz[q]!]!;
       b[j] = this.desired[j]! - this.beta[j]! - s;
       this.rho[j] = this.rowWeight[j]!;
     }

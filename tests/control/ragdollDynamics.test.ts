@@ -55,24 +55,47 @@ describe('RagdollDynamics', () => {
     }
   });
 
-  it('solves M x = v, and from a first non-zero entry on gives the same doubles', async () => {
+  it.each([
+    { feet: 'one-body feet', subtalar: false },
+    { feet: 'subtalar feet', subtalar: true },
+  ])('factors M = L^T L without fill-in and solves M x = v, in place too ($feet)', async ({ subtalar }) => {
     const { sim, dynamics, update } = await setup({
-      initialPose: { hip_flexion_r: 0.6, knee_angle_r: -0.9 },
+      subtalar,
+      initialPose: { hip_flexion_r: 0.6, knee_angle_r: -0.9, arm_flex_l: 0.4 },
     });
     try {
       sim.step(20);
       update();
       dynamics.factor();
       const n = dynamics.dof;
+      const L = dynamics.L;
+      const up = dynamics.parentDof;
+      // L lower triangular, non-zero only on each speed's chain up (the tree's sparsity: no fill-in).
+      const onChain = (k: number, l: number) => {
+        for (let c = k; c >= 0; c = up[c]!) if (c === l) return true;
+        return false;
+      };
+      let scale = 0;
+      for (let i = 0; i < n * n; i++) scale = Math.max(scale, Math.abs(dynamics.M[i]!));
+      for (let i = 0; i < n; i++) {
+        for (let j = 0; j < n; j++) {
+          if (!onChain(i, j)) expect(L[i * n + j]).toBe(0);
+          // (L^T L)_ij = sum_k L_ki L_kj.
+          let s = 0;
+          for (let k = 0; k < n; k++) s += L[k * n + i]! * L[k * n + j]!;
+          expect(Math.abs(s - dynamics.M[i * n + j]!)).toBeLessThan(1e-13 * scale);
+        }
+      }
       const v = new Float64Array(n);
       const x = new Float64Array(n).fill(7);
-      const full = new Float64Array(n);
+      const inPlace = new Float64Array(n);
       for (const first of [0, 6, 10, n - 1]) {
         v.fill(0);
         for (let i = first; i < n; i++) v[i] = Math.cos(3 * i + 1);
-        dynamics.solve(v, 0, full, 0);
-        dynamics.solve(v, 0, x, 0, first);
-        expect(Array.from(x)).toEqual(Array.from(full));
+        dynamics.solve(v, 0, x, 0);
+        inPlace.set(v);
+        dynamics.solve(inPlace, 0, inPlace, 0);
+        expect(Array.from(inPlace)).toEqual(Array.from(x));
         // M x = v.
         for (let i = 0; i < n; i++) {
           let s = 0;
