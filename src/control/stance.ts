@@ -245,13 +245,26 @@ export class Stance {
     return this.feet[0]!.subtalar >= 0 && this.liftMargin === null;
   }
 
-  /** The COM reference over the support: comAlongFoot of the soles from the heels, between the feet or on one. */
+  /**
+   * Whether a change of support moves the COM over the new support foot: not under the whole-body QP on feet that
+   * cannot roll, where it brought the COM inside the sole by leaning and fell (one foot lifted, 2.9-3.6 s after
+   * the lift; the lift held back, at 7.5 s, seed; `reach --balance qp --pelvis free` with the One leg targets).
+   */
+  private get shifts(): boolean {
+    return this.liftMargin === null || this.feet[0]!.subtalar >= 0;
+  }
+
+  /**
+   * The COM reference over the support: comAlongFoot of the soles from the heels, between the feet or on one
+   * (between them while a support it cannot shift to waits).
+   */
   private placeReference(): void {
     const a = this.gains.comAlongFoot;
+    const both = this.support === 'both' || !this.shifts;
     let x = 0;
     let z = 0;
     for (let f = 0; f < 2; f++) {
-      const share = this.support === 'both' ? 0.5 : (this.support === 'right') === (f === 0) ? 1 : 0;
+      const share = both ? 0.5 : (this.support === 'right') === (f === 0) ? 1 : 0;
       const o = 12 * f;
       const heelX = 0.5 * (this.soles[o]! + this.soles[o + 9]!);
       const toeX = 0.5 * (this.soles[o + 3]! + this.soles[o + 6]!);
@@ -261,7 +274,7 @@ export class Stance {
     const f = this.support === 'right' ? 0 : 1;
     const foot = this.feet[f]!;
     const plane = foot.axisPlane;
-    if (this.support !== 'both' && plane !== null) {
+    if (!both && plane !== null) {
       // On the subtalar axis's vertical plane at comAlongFoot of the sole (in the foot frame, then in ground).
       const lx = foot.x0 + a * (foot.x1 - foot.x0);
       const lz = plane.z0 + plane.slope * lx;
@@ -307,6 +320,9 @@ export class Stance {
       this.placeReference();
       this.waitAngles.set(st.q);
       this.comIntegral.fill(0);
+      if (support !== 'both' && !this.shifts) {
+        this.problem = `cannot bring the centre of mass over the ${support} foot to lift the other: the ragdoll's feet cannot roll sideways (subtalar joints held), and the whole-body QP keeps the COM between them, so the lifted leg's targets wait`;
+      }
     }
   }
 
@@ -330,9 +346,12 @@ export class Stance {
       for (const k of lifted.leg) integral[k] = 0;
     }
     this.lifting = false;
+    const shifts = this.shifts;
     for (let f = 0; f < 2; f++) {
       const foot = this.feet[f]!;
-      const lifted = this.support !== 'both' && (this.support === 'right') !== (f === 0);
+      const other = this.support !== 'both' && (this.support === 'right') !== (f === 0);
+      // A support the COM is not shifted to leaves both feet supporting (the other one's leg waits).
+      const lifted = other && shifts;
       if (foot.ankle >= 0) free[foot.ankle] = lifted ? 0 : 1;
       if (foot.subtalar >= 0) free[foot.subtalar] = lifted ? 0 : 1;
       if (this.rolls) {
@@ -348,10 +367,13 @@ export class Stance {
         )
           out[foot.hipAdduction] = this.supportAdduction;
       }
-      if (lifted && !this.overSupport) {
+      if (other && !this.overSupport) {
         // On subtalar feet the waiting leg is held where the support changed (followed as it drifts, the waiting
-        // foot slid away); on one-body feet where it is now.
-        for (const k of foot.leg) out[k] = foot.subtalar >= 0 ? this.waitAngles[k]! : this.statics.q[k]!;
+        // foot slid away), and so it is where the COM is not shifted (held where it is now, under the whole-body
+        // QP the knees sank 30 deg in 10 s); on one-body feet where it is now.
+        for (const k of foot.leg) {
+          out[k] = foot.subtalar >= 0 || !shifts ? this.waitAngles[k]! : this.statics.q[k]!;
+        }
       }
     }
   }
@@ -475,7 +497,7 @@ export class Stance {
       const over =
         this.liftMargin === null
           ? hypot2(ex, ez) < (rolls ? SUBTALAR_OVER_SUPPORT : OVER_SUPPORT)
-          : this.insideSupportSole(this.liftMargin);
+          : this.shifts && this.insideSupportSole(this.liftMargin);
       this.overSupport =
         over && hypot2(c[3]!, c[5]!) < (rolls ? SUBTALAR_OVER_SUPPORT_SPEED : OVER_SUPPORT_SPEED);
       this.lifting = this.overSupport;

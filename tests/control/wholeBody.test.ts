@@ -165,6 +165,33 @@ describe('WholeBodyQP', () => {
     }
   });
 
+  it('on hinge feet shifts nothing for a one-leg target: both soles support, the right leg waits, and it says why at once', async () => {
+    const sim = await Simulation.create(model, { pelvis: 'free' });
+    try {
+      const c = new PoseController(model, sim, { balance: 'qp' });
+      c.setTargets({ hip_flexion_r: Math.PI / 4, knee_angle_r: -Math.PI / 3 });
+      const com = new Float64Array(6);
+      const start = Float64Array.from(sim.centreOfMass(com));
+      let highestHip = 0;
+      for (let i = 0; i < 1000; i++) {
+        c.step(1);
+        expect(c.stance!.overSupport).toBe(false);
+        highestHip = Math.max(highestHip, sim.coordinate('hip_flexion_r'));
+      }
+      expect(c.stance!.support).toBe('left');
+      expect(c.stance!.problem).toMatch(
+        /feet cannot roll sideways \(subtalar joints held\), and the whole-body QP keeps the COM between them/,
+      );
+      // Measured (seed, 2 s): the right hip at most 2.3 deg, the COM 0.39 cm from its start (with the COM sent
+      // over the left foot it leaned and fell at 7.5 s).
+      expect(highestHip).toBeLessThan(0.045);
+      sim.centreOfMass(com);
+      expect(Math.hypot(com[0]! - start[0]!, com[2]! - start[2]!)).toBeLessThan(0.006);
+    } finally {
+      sim.free();
+    }
+  });
+
   it('gives the same doubles in two runs', async () => {
     const a = await standing(0.4);
     const b = await standing(0.4);
