@@ -139,7 +139,9 @@ function createJoint(
                     ? PLANAR_LOCKS(R)
                     : kind === 'ballInPlane'
                       ? R.JointAxesMask.LinZ
-                      : LINE_LOCKS(R),
+                      : kind === 'floatingHinge'
+                        ? R.JointAxesMask.AngX | R.JointAxesMask.AngY
+                        : LINE_LOCKS(R),
               );
   const joint = world.createImpulseJoint(data, body1, body2, true);
   if (kind !== 'fixed' && kind !== 'spherical') {

@@ -466,6 +466,42 @@ describe('model simulation', () => {
     expect(worst).toBeLessThan(2.5e-3);
   });
 
+  it('moves a body on a CustomJoint of one rotation and three translations (a floating hinge) as its equations of motion do', async () => {
+    const linear = (k: number): OsimFunction => ({ type: 'linear', coefficients: [k, 0] });
+    // Skewed translation axes, one geared 2:1, the rotation axis tilted: the body falls with its joint origin off
+    // its centre of mass.
+    const spatialTransform = customAxes([
+      { coordinate: 'q', function: linear(1), axis: [0.2, 0.3, 0.9] },
+      null,
+      null,
+      { coordinate: 'x', function: linear(2) },
+      { coordinate: 'y', function: linear(1), axis: [0.6, 0.8, 0] },
+      { coordinate: 'z', function: linear(1), axis: [0, 0.3, 0.95] },
+    ]);
+    const model = plateOnCustomJoint(spatialTransform, [
+      ['q', 'rotational', 0.3],
+      ['x', 'translational', 0.1],
+      ['y', 'translational', -0.2],
+      ['z', 'translational', 0.05],
+    ]);
+    const start = [0.3, 0.1, -0.2, 0.05];
+    const reference = lagrangeReference(model, start);
+    const sim = await ModelSimulation.create(model, { dt: 0.0005 });
+    expect(sim.description.joints.map((j) => j.kind)).toEqual(['floatingHinge']);
+    let worst = 0;
+    for (const want of reference) {
+      sim.step(40);
+      const got = sim.coordinates();
+      for (let i = 0; i < 4; i++) worst = Math.max(worst, Math.abs(got[i]! - want[i]!));
+    }
+    sim.free();
+    // It falls: every translation moves by more than 0.5 m in 1 s; the turn stays (gravity has no moment about
+    // the centre of mass: the reference's q moves 1.5e-11 rad), which the engine's locked turns must keep.
+    for (let i = 1; i < 4; i++) expect(Math.abs(reference.at(-1)![i]! - start[i]!)).toBeGreaterThan(0.5);
+    // Measured 1.09e-3 (m; rad for q) worst over 1 s at 0.5 ms (first order in the step).
+    expect(worst).toBeLessThan(1.3e-3);
+  });
+
   it("swings a tibia on Rajagopal's walker knee (one coordinate turning three axes, sliding along three) as its equations of motion do", async () => {
     const model = walkerKneePendulum({ defaultValue: 0.5, clamped: false });
     const reference = lagrangeReference(model, [0.5]);

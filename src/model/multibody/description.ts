@@ -26,6 +26,9 @@
 // - three rotation axes and two translation axes, each driven by a coordinate of its own (a pelvis CustomJoint
 //   with its third translation left without a coordinate, as Moco's running model's): 'ballInPlane', an engine
 //   joint free to turn and to move in the plane of the two translation axes (in F), locked along its normal;
+// - one rotation axis and three translation axes, each driven by a coordinate of its own (gait2392-era patellae
+//   free to slide and turn on the femur): 'floatingHinge', an engine joint free along every translation and
+//   about z (the rotation axis), locked about x and y;
 // - a root whose six axes are driven by six coordinates (FreeJoint, a pelvis CustomJoint): no joint at all;
 // - a joint whose coordinates all follow CoordinateCouplerConstraints (Rajagopal's patellofemoral joints, whose
 //   knee_angle_beta follows knee_angle; OpenSim 4.6 CoordinateCouplerConstraint.cpp: q_dep = scale f(q_indep)):
@@ -71,7 +74,8 @@ export type MultibodyJointKind =
   | 'universal'
   | 'screw'
   | 'planar'
-  | 'ballInPlane';
+  | 'ballInPlane'
+  | 'floatingHinge';
 
 export interface MultibodyBody {
   readonly name: string;
@@ -181,6 +185,7 @@ const SUPPORTED =
   'coordinate (screw), one translation axis (slider), two or ' +
   'three rotation axes of as many coordinates (universal, ball), one rotation and two translations normal to it ' +
   'of three coordinates (planar), three rotations and two translations of five coordinates (ball in a plane), ' +
+  'one rotation and three translations of four coordinates (floating hinge), ' +
   'six axes of six coordinates at the root (free)';
 
 export function describeMultibody(model: AnyModel, options: DescriptionOptions = {}): MultibodyDescription {
@@ -557,6 +562,11 @@ function engineJointFor(
     if (made !== null)
       return { ...base, ...made, coordinate: -1, axis: -1, axis2: -1, limits: null, moving: false };
   }
+  if (nFree === 4 && free.rotations.length === 1 && free.translations.length === 3) {
+    const made = floatingHinge(j, free, q);
+    if (made !== null)
+      return { ...base, ...made, coordinate: -1, axis: -1, axis2: -1, limits: null, moving: false };
+  }
   if (nFree === 5 && free.rotations.length === 3 && free.translations.length === 2) {
     const made = ballInPlane(j, free, q);
     if (made !== null)
@@ -636,6 +646,34 @@ function ballInPlane(
     kind: 'ballInPlane',
     ...planeFrames(j, free, q, [t1.x, y.x, z.x, t1.y, y.y, z.y, t1.z, y.z, z.z]),
   };
+}
+
+/**
+ * A floating hinge's engine frames at q (planeFrames: z along the rotation axis in F, x normal to it), or null when
+ * its three translation axes do not span space (then its origin cannot reach every point). The engine leaves the
+ * turn about z and every translation free; its frames are fixed, as a planar joint's.
+ */
+function floatingHinge(
+  j: CompiledJoint,
+  free: FreeAxes,
+  q: ArrayLike<number>,
+): { kind: 'floatingHinge'; frame1: Transform; frame2: Transform } | null {
+  const [t1, t2, t3] = free.translations.map((i) => normalize(j.axes[i]!)) as [Vec3, Vec3, Vec3];
+  const n = cross(t1, t2);
+  if (Math.abs(n.x * t3.x + n.y * t3.y + n.z * t3.z) < PLANAR_TOLERANCE) return null;
+  const axis = free.rotations[0]!;
+  const z = normalize(m3.apply(rotations(j, 0, axis, q), j.axes[axis]!));
+  // Any direction normal to z: the unit axis least along it, its part along z taken out.
+  const e =
+    Math.abs(z.x) <= Math.abs(z.y) && Math.abs(z.x) <= Math.abs(z.z)
+      ? vec3(1, 0, 0)
+      : Math.abs(z.y) <= Math.abs(z.z)
+        ? vec3(0, 1, 0)
+        : vec3(0, 0, 1);
+  const along = e.x * z.x + e.y * z.y + e.z * z.z;
+  const x = normalize(vec3(e.x - along * z.x, e.y - along * z.y, e.z - along * z.z));
+  const y = cross(z, x);
+  return { kind: 'floatingHinge', ...planeFrames(j, free, q, [x.x, y.x, z.x, x.y, y.y, z.y, x.z, y.z, z.z]) };
 }
 
 /** p less translation axis i's part at q. */

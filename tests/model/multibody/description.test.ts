@@ -280,9 +280,13 @@ describe('multibody description', () => {
   });
 
   it('refuses a joint it cannot join, naming it, and a massless moving body', () => {
-    expect(() => describeMultibody(model, { hold: ['pelvis_tilt', 'pelvis_list'] })).toThrow(
-      /joint ground_pelvis: its free coordinates \(pelvis_rotation, pelvis_tx, pelvis_ty, pelvis_tz\) move 1 rotation and 3 translation axes/,
+    // One rotation (about y) and two translations, one of them along the rotation axis: no plane's motion.
+    expect(() => describeMultibody(model, { hold: ['pelvis_tilt', 'pelvis_list', 'pelvis_tx'] })).toThrow(
+      /joint ground_pelvis: its free coordinates \(pelvis_rotation, pelvis_ty, pelvis_tz\) move 1 rotation and 2 translation axes/,
     );
+    // One rotation and three translations: a floating hinge.
+    const hinged = describeMultibody(model, { hold: ['pelvis_tilt', 'pelvis_list'] });
+    expect(hinged.joints.find((j) => j.name === 'ground_pelvis')!.kind).toBe('floatingHinge');
     // Three rotations and two translations: a ball in the plane of the translations.
     const inPlane = describeMultibody(model, { hold: ['pelvis_tx'] });
     expect(inPlane.joints.find((j) => j.name === 'ground_pelvis')!.kind).toBe('ballInPlane');
