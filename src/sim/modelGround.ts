@@ -63,7 +63,7 @@ const MIN_DENSITY = 1000;
 export function contactBoxes(description: MultibodyDescription): ContactBox[] {
   const out: ContactBox[] = [];
   description.bodies.forEach((b, i) => {
-    if (b.fixed || b.follows >= 0 || !(b.mass.mass > 0)) return;
+    if (b.fixed || b.follows >= 0 || b.floor > 0 || !(b.mass.mass > 0)) return;
     const p = principal(b.mass.inertia);
     const { x: i1, y: i2, z: i3 } = p.moments;
     const k = 3 / (2 * b.mass.mass);

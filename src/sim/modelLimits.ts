@@ -34,6 +34,8 @@ interface LimitedJoint {
   readonly hi: Float64Array;
   /** Body indices (-1: ground); the parent's inertia is left out when it is ground or fixed. */
   readonly parent: number;
+  /** The body whose engine body the joint hangs from (a welded parent's host), whose inertia the limit feels. */
+  readonly engineParent: number;
   readonly parentMoves: boolean;
   readonly child: number;
   /** Three rotations, one coordinate each in axis order: the first and third lose meaning near gimbal lock. */
@@ -92,7 +94,8 @@ export class ModelLimits {
         lo: Float64Array.from(coordinates, (c) => range(c, 0)),
         hi: Float64Array.from(coordinates, (c) => range(c, 1)),
         parent: e.parent,
-        parentMoves: e.parent >= 0 && !description.bodies[e.parent]!.fixed,
+        engineParent: e.engineParent,
+        parentMoves: e.engineParent >= 0 && !description.bodies[e.engineParent]!.fixed,
         child: e.child,
         gimbal: coordinates.length === 3 && [0, 1, 2].every((i) => j.coordinates[i] === coordinates[i]),
       });
@@ -179,7 +182,7 @@ export class ModelLimits {
       this.inertiaAbout(lj.child, poses, cx, cy, cz);
       inverse3(this.inertia, w);
       if (lj.parentMoves) {
-        this.inertiaAbout(lj.parent, poses, cx, cy, cz);
+        this.inertiaAbout(lj.engineParent, poses, cx, cy, cz);
         inverse3(this.inertia, wp);
         for (let i = 0; i < 9; i++) w[i] = w[i]! + wp[i]!;
       }

@@ -47,7 +47,13 @@ import { jointRatesInto, jointTransformInto } from '../model/kinematics/joint.ts
 import { POSE_STRIDE, type Readout, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import * as m3 from '../model/math/mat3.ts';
 import { fromMat3, fromMat3Into, quatToMatrix } from '../model/math/quat.ts';
-import { compose, IDENTITY_TRANSFORM, inverse, type Transform } from '../model/math/transform.ts';
+import {
+  compose,
+  IDENTITY_TRANSFORM,
+  inverse,
+  type Transform,
+  transformPoint,
+} from '../model/math/transform.ts';
 import { MultibodyCoordinates, offsetInGround } from '../model/multibody/coordinates.ts';
 import {
   carried,
@@ -86,6 +92,12 @@ import { setJointAnchors } from './world.ts';
 // DEFAULT_FIBER_INTERVAL) put the hamstrings case 7.31 deg off, every 2nd 2.95 (both with impulses).
 /** Solver substeps per step. */
 export const MODEL_SOLVER_ITERATIONS = 4;
+// A model with a mass floor (a massless moving body: description.ts floorMasses) has a light engine body between
+// heavier ones, which the solver's substeps converge on slowly. Measured against OpenSim (tests/opensim/
+// massless.test.ts, worst coordinate error over 2 s, floor 1e-3): a massless cart under a pendulum 0.32 rad at 4
+// substeps, 0.038 at 16, 0.034 at 32; a gimbal of two pins 5.0e-3, 3.5e-4, 3.1e-4.
+/** Solver substeps per step where a body has a mass floor. */
+export const MODEL_FLOOR_SOLVER_ITERATIONS = 16;
 /** Physics steps per fiber step. */
 export const MODEL_FIBER_INTERVAL = 1;
 // With HuntCrossleyForces (stiff: the dynamic walker's 1e6 N/m^2 spheres on 0.1 kg shanks) the contact forces
@@ -303,7 +315,11 @@ export class ModelSimulation {
       dt: this.dt,
       solverIterations:
         options.solverIterations ??
-        (hasContact(model) ? MODEL_CONTACT_SOLVER_ITERATIONS : MODEL_SOLVER_ITERATIONS),
+        (hasContact(model)
+          ? MODEL_CONTACT_SOLVER_ITERATIONS
+          : description.bodies.some((b) => b.floor > 0)
+            ? MODEL_FLOOR_SOLVER_ITERATIONS
+            : MODEL_SOLVER_ITERATIONS),
       pgsIterations: options.pgsIterations ?? DEFAULT_PGS_ITERATIONS,
     });
     if (options.initialSpeeds) setInitialSpeeds(this.rw, description, options.initialSpeeds);
@@ -481,7 +497,13 @@ export class ModelSimulation {
         },
       ];
     });
-    this.folds = followerFolds(description);
+    // The mass floors' weight is taken back as the folds' is: a body of no mass weighs nothing in OpenSim.
+    this.folds = [
+      ...followerFolds(description),
+      ...description.bodies.flatMap((b, body) =>
+        b.floor > 0 ? [{ body, mass: b.floor, com: b.mass.com }] : [],
+      ),
+    ];
     for (const [name, u] of Object.entries(options.excitations ?? {})) this.setExcitation(name, u);
     this.readState();
     this.moveAnchors();
@@ -910,6 +932,7 @@ export class ModelSimulation {
       const screw = this.screw;
       // Where the joint stops turning it has no axis: the last frames stay (the engine's angle runs on from them).
       if (!screwFramesInto(this.description.tree.joints[joint.treeJoint]!, joint, q, screw)) continue;
+      if (joint.parentInHost !== null) frameOnHost(joint.parentInHost, screw, SCREW_FRAME1);
       const engine = this.rw.joints[i]!;
       setFrameFrom(this.R, raw, engine.handle, 1, screw, SCREW_FRAME1, this.rw.scratch);
       setFrameFrom(this.R, raw, engine.handle, 2, screw, SCREW_FRAME2, this.rw.scratch);
@@ -924,7 +947,7 @@ export class ModelSimulation {
         this.reader.q,
       );
       const h = this.rw.joints[i]!.handle;
-      setFrame(this.R, raw, h, 1, frame1);
+      setFrame(this.R, raw, h, 1, joint.parentInHost === null ? frame1 : compose(joint.parentInHost, frame1));
       setFrame(this.R, raw, h, 2, frame2);
     }
   }
@@ -933,7 +956,14 @@ export class ModelSimulation {
   private moveAnchors(): void {
     const a = this.anchors;
     for (const i of this.movingJoints) {
-      movingAnchors(this.description.tree, this.description.joints[i]!, this.reader.q, a);
+      const joint = this.description.joints[i]!;
+      movingAnchors(this.description.tree, joint, this.reader.q, a);
+      if (joint.parentInHost !== null) {
+        const p = transformPoint(joint.parentInHost, { x: a[0]!, y: a[1]!, z: a[2]! });
+        a[0] = p.x;
+        a[1] = p.y;
+        a[2] = p.z;
+      }
       // NaN (never set) compares false: the first call always sets them.
       let moved = 0;
       for (let k = 0; k < 6; k++) moved = Math.max(moved, Math.abs(a[k]! - this.lastAnchors[6 * i + k]!));
@@ -1090,6 +1120,22 @@ function followerFolds(
     const folded = combine(masses);
     return { body, mass: folded.mass, com: folded.com };
   });
+}
+
+/**
+ * A frame at m[o..o+11] (rotation row-major, then translation) in a welded parent's frame, put into its host's
+ * by the weld's transform (the parent's frame in the host's), in place.
+ */
+function frameOnHost(parentInHost: Transform, m: Float64Array, o: number): void {
+  const frame: Transform = {
+    rotation: [m[o]!, m[o + 1]!, m[o + 2]!, m[o + 3]!, m[o + 4]!, m[o + 5]!, m[o + 6]!, m[o + 7]!, m[o + 8]!],
+    translation: { x: m[o + 9]!, y: m[o + 10]!, z: m[o + 11]! },
+  };
+  const on = compose(parentInHost, frame);
+  for (let k = 0; k < 9; k++) m[o + k] = on.rotation[k]!;
+  m[o + 9] = on.translation.x;
+  m[o + 10] = on.translation.y;
+  m[o + 11] = on.translation.z;
 }
 
 /** The welded bodies as BodyIO carries them: each on its host, its frame there at the initial pose. */

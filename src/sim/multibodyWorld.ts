@@ -9,7 +9,7 @@
 // jointSetLocalFrame1/2, jointSetAnchor1/2).
 import type RAPIER from '@dimforge/rapier3d-compat';
 import { fromMat3, fromMat3Into } from '../model/math/quat.ts';
-import type { Transform } from '../model/math/transform.ts';
+import { compose, type Transform } from '../model/math/transform.ts';
 import {
   carried,
   type MultibodyDescription,
@@ -80,12 +80,15 @@ export function buildMultibodyWorld(
   for (const b of bodies) b.recomputeMassPropertiesFromColliders();
   // Ground, for joints whose parent is ground: a fixed body at the origin.
   const ground =
-    description.joints.some((j) => j.parent < 0) || description.loops.some((l) => l.body1 < 0 || l.body2 < 0)
+    description.joints.some((j) => j.engineParent < 0) ||
+    description.loops.some((l) => l.body1 < 0 || l.body2 < 0)
       ? world.createRigidBody(R.RigidBodyDesc.fixed())
       : null;
   const joints = description.joints.map((j) => {
-    const parent = j.parent < 0 ? ground! : bodies[j.parent]!;
-    const joint = createJoint(R, world, j.kind, j.frame1, j.frame2, parent, bodies[j.child]!);
+    // A welded parent's joints hang from the host carrying it, frame1 put on the host by the weld.
+    const parent = j.engineParent < 0 ? ground! : bodies[j.engineParent]!;
+    const frame1 = j.parentInHost === null ? j.frame1 : compose(j.parentInHost, j.frame1);
+    const joint = createJoint(R, world, j.kind, frame1, j.frame2, parent, bodies[j.child]!);
     if (j.limits !== null) (joint as RAPIER.RevoluteImpulseJoint).setLimits(j.limits[0], j.limits[1]);
     return joint;
   });

@@ -64,6 +64,7 @@ import type { Vec3 } from '../math/vec3.ts';
 import { cross, normalize, scale, vec3 } from '../math/vec3.ts';
 import { combine, expressIn, fromModelBody, type MassProps } from '../ragdoll/massProps.ts';
 import type { AnyModel } from '../schema.ts';
+import { MASS_FLOOR } from './engineInertia.ts';
 import { assemble, type CompiledLoop, compileLoops } from './loops.ts';
 
 export type MultibodyJointKind =
@@ -94,8 +95,9 @@ export interface MultibodyBody {
    */
   readonly follows: number;
   /**
-   * Welded to a moving body with nothing moving of itself below it: no free engine body, its mass folded into
-   * its host's, its pose and velocity its host's rigid motion (BodyIO's carried bodies).
+   * Welded to a moving body with nothing moving of itself below it, or where the weld joins a body without mass
+   * (on either side): no free engine body, its mass folded into its host's, its pose and velocity its host's
+   * rigid motion (BodyIO's carried bodies).
    */
   readonly welded: boolean;
   /**
@@ -105,6 +107,11 @@ export interface MultibodyBody {
   readonly host: number;
   /** A host's share of the followers and welded bodies folded into `mass` (in its frame, at the initial pose), or null. */
   readonly folded: MassProps | null;
+  /**
+   * kg: the mass floor of a moving engine body with no mass of its own that carries bodies with mass (massFloor;
+   * at its origin, included in `mass`; its weight is taken back each step), 0 otherwise.
+   */
+  readonly floor: number;
 }
 
 export interface MultibodyJoint {
@@ -113,6 +120,12 @@ export interface MultibodyJoint {
   /** Body indices (-1: ground). */
   readonly parent: number;
   readonly child: number;
+  /**
+   * The body whose engine body the joint hangs from: `parent`, or the host carrying a welded parent (-1: ground).
+   */
+  readonly engineParent: number;
+  /** The parent's frame in engineParent's (a welded parent's on its host), or null where the two are one. */
+  readonly parentInHost: Transform | null;
   /** The joint frames in the parent and the child body; they coincide at theta = 0 (x: the free axis). */
   readonly frame1: Transform;
   readonly frame2: Transform;
@@ -257,6 +270,8 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
     if (own || movingBelow[child]) movingBelow[tree.bodyIndex.get(j.parent)!] = 1;
   }
   const welded = new Uint8Array(tree.bodies.length);
+  // Per tree body: the mass on its engine body so far (its own and what is folded there), parents first.
+  const engineMass = new Float64Array(tree.bodies.length);
   tree.joints.forEach((j, k) => {
     const child = tree.bodyIndex.get(j.child)!;
     const parent = tree.bodyIndex.get(j.parent)!;
@@ -281,12 +296,15 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
     }
     const isFixed = free.coordinates.length === 0 && fixed[parent] === 1;
     if (isFixed) fixed[child] = 1;
-    if (!isFixed && free.coordinates.length === 0 && follows[child]! < 0 && movingBelow[child] === 0)
+    // A weld is folded into its parent's engine body where nothing below it moves of itself, and where it joins
+    // a body without mass to a moving one (the push-up model's massless clavicles between the thorax and the
+    // moving shoulders; Neck3dof's vertebrae welded below their massless auxiliary ball joints): an engine weld
+    // would join an engine body of no mass, which Rapier's dynamic bodies cannot be, and the fold is exact.
+    const weld = !isFixed && free.coordinates.length === 0 && follows[child]! < 0;
+    if (weld && (movingBelow[child] === 0 || !(body.mass > 0) || !(engineMass[host[parent]!]! > 0)))
       welded[child] = 1;
     if (follows[child]! >= 0 || welded[child]) host[child] = host[parent]!;
-    if (!isFixed && follows[child]! < 0 && !welded[child] && body.mass <= 0) {
-      throw new Error(`body ${j.child} has no mass and moves (joint ${j.name}): a moving body needs a mass`);
-    }
+    engineMass[host[child]!] = engineMass[host[child]!]! + Math.max(0, body.mass);
     pending[child - 1] = {
       name: j.child,
       parent: parent - 1,
@@ -297,6 +315,7 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
       welded: welded[child] === 1,
       host: host[child]! - 1,
       folded: null,
+      floor: 0,
     };
     if (isFixed || follows[child]! >= 0 || welded[child]) return;
     const made = engineJointFor(
@@ -312,7 +331,8 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
     );
     if (made === null) return;
     engineJoint[k] = joints.length;
-    joints.push(made);
+    const parentInHost = welded[parent] ? compose(inverse(poses[host[parent]!]!), poses[parent]!) : null;
+    joints.push({ ...made, engineParent: host[parent]! - 1, parentInHost });
   });
   // A follower's or welded body's mass rides on its host's engine body, folded there at the initial pose (a
   // follower's motion relative to the host is the coupler's: modelSimulation.ts); a fixed host needs none.
@@ -331,7 +351,47 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
     const folded = combine(parts);
     bodies.push({ ...b!, mass: combine([b!.mass, folded]), folded });
   });
+  floorMasses(tree, bodies);
   return { tree, bodies, joints, loops: loops.map((l) => engineLoop(l, bodies)), initial, held, engineJoint };
+}
+
+/**
+ * Gives every moving engine body without mass (its own and folded: WalkerModel's Pelvis_massless between its two
+ * sliders) a mass floor, MASS_FLOOR of the mass of the engine bodies below it (engineInertia.ts), at its origin
+ * (its moments then the inertia floor's); Simbody takes such a body as it is wherever the bodies it carries keep
+ * its mass matrix regular. A moving body with no mass on it or anywhere below keeps the matrix singular: it is
+ * refused, as OpenSim 4.6 refuses a massless body at the end of a moving joint (Model::finalizeConnections) and
+ * fails on one whose bodies below have no mass either (BothLegs' massless bodies, constraintTest_ikOnly's load
+ * cells: realizeAcceleration's "Matrix is singular so can't be inverted"). A massless body on a joint whose
+ * motion its children do not feel (a ball joint with one child on a ball joint at the same centre) keeps the
+ * matrix singular too; its floor is then what moves it (not detected).
+ */
+function floorMasses(tree: KinematicTree, bodies: MultibodyBody[]): void {
+  const below = new Float64Array(bodies.length);
+  for (let b = bodies.length - 1; b >= 0; b--) {
+    const d = bodies[b]!;
+    if (d.parent < 0) continue;
+    const own = d.fixed || carried(d) ? 0 : Math.max(0, d.mass.mass);
+    below[d.parent] = below[d.parent]! + below[b]! + own;
+  }
+  bodies.forEach((d, b) => {
+    if (d.fixed || carried(d) || d.mass.mass > 0) return;
+    const joint = tree.joints.find((j) => j.child === d.name)!;
+    if (!(below[b]! > 0)) {
+      const why = bodies.some((c) => c.parent === b) ? 'no body below it has any' : 'it carries no body';
+      throw new Error(
+        `body ${d.name} has no mass and moves (joint ${joint.name}), and ${why}: its mass matrix is singular ` +
+          '(OpenSim 4.6 refuses such a body too: "massless but not internal and not welded to a massful body" ' +
+          'when it builds the model, or "Matrix is singular so can\'t be inverted" at realizeAcceleration)',
+      );
+    }
+    const floor = MASS_FLOOR * below[b]!;
+    bodies[b] = {
+      ...d,
+      mass: { mass: floor, com: vec3(0, 0, 0), inertia: [0, 0, 0, 0, 0, 0, 0, 0, 0] },
+      floor,
+    };
+  });
 }
 
 /** Whether a body is carried by another's engine body (a coupler's follower or a welded body). */
@@ -429,7 +489,7 @@ function engineJointFor(
   limitClamped: boolean,
 ): MultibodyJoint | null {
   const nFree = free.coordinates.length;
-  const base = { name: j.name, parent, child, treeJoint: k };
+  const base = { name: j.name, parent, child, treeJoint: k, engineParent: parent, parentInHost: null };
   const translation = (qq: ArrayLike<number>) => jointTranslation(j, qq);
   if (nFree === 0) {
     return {

@@ -22,3 +22,14 @@ export function engineMoments(mass: number, moments: Vec3): Vec3 {
   const floor = mass * MIN_GYRATION * MIN_GYRATION;
   return { x: Math.max(moments.x, floor), y: Math.max(moments.y, floor), z: Math.max(moments.z, floor) };
 }
+
+/**
+ * The mass a moving body of no mass is given in the engine, as a share of the mass of the engine bodies below it
+ * (description.ts floorMasses): Rapier's dynamic bodies need a mass, Simbody's need not where their children
+ * carry it. Measured against OpenSim 4.6 (tests/opensim/massless.test.ts, worst coordinate over 2 s, at 16
+ * solver substeps: modelSimulation.ts MODEL_FLOOR_SOLVER_ITERATIONS): a pendulum on a massless cart 0.245 rad at
+ * 1e-2 (the floor's own inertia), 0.038 at 1e-3, 0.041 at 3e-4 (the solver's; 0.022 at 32 substeps); a rod on a
+ * massless gimbal of two pins 2.1e-4, 3.5e-4, 1.1e-3 rad. WalkerModel, its massless body between two sliders and
+ * contacts, runs through its fall only at 1e-1 (at 1e-2 and 1e-3 its impact on the platform diverges at 0.70 s).
+ */
+export const MASS_FLOOR = 1e-3;

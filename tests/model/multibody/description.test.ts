@@ -226,6 +226,39 @@ describe('multibody description', () => {
     expect(dl.bodies[index('talus_r')]!.mass.mass).toBeCloseTo(mass('talus_r') + mass('calcn_r'), 12);
   });
 
+  it('folds a massless weld with moving bodies below into its host, the joints below hung from the host', () => {
+    // opensim-core's PushUpToesOnGroundExactConstraints: massless clavicles and scapulae welded between the thorax
+    // and the shoulders' universal joints; a massless radius on its pin carrying the lunate (a locked wrist).
+    const file = fileURLToPath(
+      new URL('../../fixtures/opensim/loops/PushUpToesOnGroundExactConstraints.osim', import.meta.url),
+    );
+    const push = parseOsim(readFileSync(file, 'utf8'), 'PushUpToesOnGroundExactConstraints.osim');
+    const d = describeMultibody(push);
+    const index = (name: string) => d.bodies.findIndex((b) => b.name === name);
+    for (const name of ['clavicle_r', 'scapula_r', 'clavicle_l', 'scapula_l']) {
+      expect(d.bodies[index(name)]!.welded).toBe(true);
+      expect(d.bodies[index(name)]!.host).toBe(index('thorax'));
+    }
+    const shoulder = d.joints.find((j) => j.name === 'shoulder_r')!;
+    expect(shoulder.kind).toBe('universal');
+    expect(shoulder.parent).toBe(index('scapula_r'));
+    expect(shoulder.engineParent).toBe(index('thorax'));
+    // frame1 put on the thorax by the welds coincides with frame2 on the humerus at the initial pose.
+    const poses = solveTree(d.tree, d.initial).bodies;
+    const a = compose(compose(poseIn(poses, index('thorax')), shoulder.parentInHost!), shoulder.frame1);
+    const b = compose(poseIn(poses, index('humerus_r')), shoulder.frame2);
+    for (let k = 0; k < 9; k++) expect(a.rotation[k]!).toBeCloseTo(b.rotation[k]!, 12);
+    expect(a.translation.x).toBeCloseTo(b.translation.x, 12);
+    expect(a.translation.y).toBeCloseTo(b.translation.y, 12);
+    expect(a.translation.z).toBeCloseTo(b.translation.z, 12);
+    const lunate = push.bodies.find((x) => x.name === 'lunate_r')!.mass;
+    expect(d.bodies[index('radius_r')]!.mass.mass).toBeCloseTo(lunate, 12);
+    expect(d.bodies.every((x) => x.floor === 0)).toBe(true);
+    // A joint whose parent is its own engine body hangs from it.
+    const knee = d.joints.find((j) => j.name === 'knee_r')!;
+    expect([knee.engineParent, knee.parentInHost]).toEqual([knee.parent, null]);
+  });
+
   it("makes a 2D model's root planar (leg6dof9musc, an OpenSim 2 file), its frames in one plane with the turn axis normal", () => {
     const file = fileURLToPath(new URL('../../fixtures/opensim/legacy/leg6dof9musc.osim', import.meta.url));
     const leg = parseOsim(readFileSync(file, 'utf8'), 'leg6dof9musc.osim');
@@ -295,7 +328,7 @@ describe('multibody description', () => {
       bodies: model.bodies.map((b) => (b.name === 'toes_r' ? { ...b, mass: 0 } : b)),
     };
     expect(() => describeMultibody(light, { hold: PELVIS })).toThrow(
-      /body toes_r has no mass and moves \(joint mtp_r\)/,
+      /body toes_r has no mass and moves \(joint mtp_r\), and it carries no body: its mass matrix is singular/,
     );
     expect(() => describeMultibody(model, { hold: ['nope'] })).toThrow(/hold: unknown coordinate nope/);
     // A knee whose rotations follow knee_angle_r squared: at 0 it does not turn, so it has no screw axis.
