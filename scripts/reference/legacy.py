@@ -12,7 +12,9 @@ Models, each for what its old document holds:
 - arm26 (20303): wrap cylinders and an ellipsoid on bodies and the ground, PathWraps with ranges;
 - double_pendulum (30501): OpenSim 4.0 development connectors, location_in_child, mesh transforms;
 - MovingPathPointMomentArmTest (30000): a joint without a name, moving points on a CustomJoint;
-- subject_walk_armless_18musc (30000): a <defaults> section of Millard muscles the muscles take values from.
+- subject_walk_armless_18musc (30000): a <defaults> section of Millard muscles the muscles take values from;
+- arm26_10901 (10901, the oldest Version OpenSim 4.6 reads): OpenSim 1.9's SimbodyEngine layout, 2.x's;
+- Pendulum (10905): a 1.9 pin joint of a CustomJoint's TransformAxis layout.
 """
 
 import os
@@ -28,6 +30,8 @@ MODELS = (
     ("OpenSim/Simulation/Test/double_pendulum.osim", "double_pendulum"),
     ("OpenSim/Simulation/Test/MovingPathPointMomentArmTest.osim", "MovingPathPointMomentArmTest"),
     ("OpenSim/Moco/Test/subject_walk_armless_18musc.osim", "subject_walk_armless_18musc"),
+    ("OpenSim/Simulation/Test/arm26.osim", "arm26_10901"),
+    ("OpenSim/Tools/Test/Pendulum.osim", "Pendulum"),
 )
 OUT = os.path.join(FIXTURE_DIR, "legacy")
 

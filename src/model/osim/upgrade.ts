@@ -13,6 +13,12 @@
 //   types), Object.cpp (a file's <defaults> fill what its objects leave out).
 import { lastSegment, OsimError, optChild, readXml, vec3, type XmlNode } from './xml.ts';
 
+/**
+ * The oldest document OpenSim 4.6 reads (Model.cpp: "unsupported file format" before it): 1.9.1, whose
+ * SimbodyEngine layout (a BodySet of bodies with their joints) is 2.x's.
+ */
+export const OLDEST_VERSION = 10901;
+
 /** OpenSim 4.6's XMLDocument::LatestVersion. */
 export const LATEST_VERSION = 40600;
 
@@ -54,9 +60,9 @@ export function documentVersion(doc: XmlNode): number {
 export function upgradeOsim(doc: XmlNode): XmlNode {
   if (doc.tag !== 'OpenSimDocument') return doc;
   const version = documentVersion(doc);
-  if (version < 20000) {
+  if (version < OLDEST_VERSION) {
     throw new OsimError(
-      `${doc.where}: an OpenSim 1.x file (Version ${version}) is not supported; open and save it in OpenSim 4 first`,
+      `${doc.where}: an OpenSim file of Version ${version} is not supported (OpenSim 4.6 reads ${OLDEST_VERSION} and later); open and save it in OpenSim 3.3 first`,
     );
   }
   const model = optChild(doc, 'Model');
@@ -437,6 +443,19 @@ function upgradeForce(f: XmlNode, version: number): void {
     }
   }
   if (f.tag === 'BushingForce' && version < 30505) linkerFrames(f);
+  if (f.tag === 'PointActuator' && version < 10905) {
+    // PointActuator.cpp (before 10905, a "Force"): its properties renamed, its force in ground, the other way.
+    renameChild(f, 'body_B', 'body');
+    renameChild(f, 'point_B', 'point');
+    renameChild(f, 'direction_A', 'direction');
+    removeChild(f, 'force_is_global');
+    f.children.push(element('force_is_global', f.where, 'true'));
+    const d = optChild(f, 'direction');
+    if (d)
+      d.text = vec(f, 'direction', 3, 0)
+        .map((x) => String(-x))
+        .join(' ');
+  }
   if (version <= 20301) {
     if (!optChild(f, 'GeometryPath') && optChild(f, 'PathPointSet')) {
       const sets = ['PathPointSet', 'PathWrapSet'].flatMap((t) => removeChild(f, t) ?? []);

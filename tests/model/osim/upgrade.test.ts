@@ -1,5 +1,5 @@
-// Older .osim documents against OpenSim 4.6's own conversion of them: each legacy model (2.x, 3.x, 4.0 development
-// versions; tests/fixtures/opensim/legacy/, written by scripts/reference/legacy.py) must parse to the same model and
+// Older .osim documents against OpenSim 4.6's own conversion of them: each legacy model (1.9, 2.x, 3.x, 4.0
+// development versions; tests/fixtures/opensim/legacy/, written by scripts/reference/legacy.py) must parse to the same model and
 // the same meshes as the document OpenSim 4.6 writes after reading it. Plus the upgrade's rules on small documents.
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
@@ -18,6 +18,8 @@ const MODELS = [
   { name: 'double_pendulum', version: 30501 },
   { name: 'MovingPathPointMomentArmTest', version: 20001 },
   { name: 'subject_walk_armless_18musc', version: 30000 },
+  { name: 'arm26_10901', version: 10901 },
+  { name: 'Pendulum', version: 10905 },
 ];
 
 /**
@@ -156,10 +158,29 @@ describe('upgradeOsim on small documents', () => {
     expect(muscles[0]!.path.map((p) => p.body)).toEqual(['ground', 'a']);
   });
 
+  it('converts a 1.9 PointActuator (before 10905) as PointActuator.cpp does: renamed, in ground, the other way', () => {
+    const tree = upgradeOsim(
+      readXml(
+        `<OpenSimDocument Version="10901"><Model name="m"><ForceSet><objects><PointActuator name="p">
+           <body_B>a</body_B><point_B>0 1 0</point_B><direction_A>1 0 -0.5</direction_A>
+           <force_is_global>false</force_is_global></PointActuator></objects></ForceSet></Model></OpenSimDocument>`,
+      ),
+    );
+    const p = tree.children[0]!.children[0]!.children[0]!.children[0]!;
+    const text = (tag: string) => p.children.filter((c) => c.tag === tag).map((c) => c.text);
+    expect(text('body')).toEqual(['a']);
+    expect(text('point')).toEqual(['0 1 0']);
+    expect(text('direction')).toEqual(['-1 0 0.5']);
+    expect(text('force_is_global')).toEqual(['true']);
+    expect(p.children.map((c) => c.tag)).not.toContain('body_B');
+  });
+
   it('refuses what it cannot convert, naming it', () => {
     expect(() =>
-      upgradeOsim(readXml('<OpenSimDocument Version="10905"><Model name="m"/></OpenSimDocument>')),
-    ).toThrow('OpenSimDocument: an OpenSim 1.x file (Version 10905) is not supported');
+      upgradeOsim(readXml('<OpenSimDocument Version="10900"><Model name="m"/></OpenSimDocument>')),
+    ).toThrow(
+      'OpenSimDocument: an OpenSim file of Version 10900 is not supported (OpenSim 4.6 reads 10901 and later); open and save it in OpenSim 3.3 first',
+    );
     const reversed = doc(
       30000,
       `<BodySet><objects>${GROUND}${BODY('a', PIN('j', 'ground', '<reverse>true</reverse>'))}</objects></BodySet>`,
