@@ -8,6 +8,7 @@ import { parseOsim } from '../model/osim/parse.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import {
   type AnyModel,
+  bodyActuatorClass,
   jointCoordinateNames,
   type Model,
   type MuscleClass,
@@ -150,13 +151,27 @@ export function modelInfo(
       massCenter: [b.massCenter[0], b.massCenter[1], b.massCenter[2]],
       inertia: [...b.inertia],
     })),
-    actuators: (model.actuators ?? []).map((a) => ({
-      name: a.name,
-      coordinate: a.coordinate,
-      optimalForce: a.optimalForce,
-      minControl: a.minControl ?? null,
-      maxControl: a.maxControl ?? null,
-    })),
+    actuators: [
+      ...(model.actuators ?? []).map((a) => ({
+        name: a.name,
+        coordinate: a.coordinate,
+        optimalForce: a.optimalForce,
+        minControl: a.minControl ?? null,
+        maxControl: a.maxControl ?? null,
+      })),
+      ...(model.bodyActuators ?? []).map((a) => ({
+        name: a.name,
+        coordinate: '',
+        onBodies: {
+          className: bodyActuatorClass(a),
+          bodies: a.kind === 'point' ? [a.body] : [a.bodyA, a.bodyB],
+          unit: a.kind === 'torque' ? ('N m' as const) : ('N' as const),
+        },
+        optimalForce: a.optimalForce,
+        minControl: a.minControl ?? null,
+        maxControl: a.maxControl ?? null,
+      })),
+    ],
     muscleClasses: muscleClassCounts(model),
     floats: floats(model),
     pelvis,
@@ -261,7 +276,9 @@ export class ModelRun {
     if (floating && pelvis === 'fixed') hold = rootCoordinates(any);
     // Free: on the ground (its bodies' contact boxes), its lowest point touching it at the start.
     const ground = floating && pelvis === 'free' ? {} : undefined;
-    const known = new Set([...any.muscles.map((m) => m.name), ...(any.actuators ?? []).map((a) => a.name)]);
+    const known = new Set(
+      [...any.muscles, ...(any.actuators ?? []), ...(any.bodyActuators ?? [])].map((a) => a.name),
+    );
     const given = Object.fromEntries(Object.entries(excitations).filter(([m]) => known.has(m)));
     let sim: ModelSimulation;
     try {
@@ -291,7 +308,7 @@ export class ModelRun {
     });
   }
 
-  /** CoordinateActuators' controls (unnamed ones 0), as ModelSimulation holds them within their bounds. */
+  /** CoordinateActuators' and body actuators' controls (unnamed ones 0), held within their bounds by ModelSimulation. */
   setControls(controls: Readonly<Record<string, number>>): void {
     this.controls.clear();
     for (const a of this.sim.actuatorNames) {

@@ -413,10 +413,20 @@ export interface ModelInfo {
     readonly massCenter: readonly [number, number, number];
     readonly inertia: readonly number[];
   }[];
-  /** Its CoordinateActuators: each drives its coordinate with optimalForce * control (N m, or N on a slider). */
+  /**
+   * Its CoordinateActuators, each driving its coordinate with optimalForce * control (N m, or N on a slider), then
+   * its body actuators (PointActuator, PointToPointActuator, PistonActuator: N on their bodies; TorqueActuator: N m).
+   */
   readonly actuators: readonly {
     readonly name: string;
+    /** A CoordinateActuator's coordinate ('' for a body actuator). */
     readonly coordinate: string;
+    /** A body actuator's OpenSim class, bodies and unit (absent for a CoordinateActuator). */
+    readonly onBodies?: {
+      readonly className: string;
+      readonly bodies: readonly string[];
+      readonly unit: 'N' | 'N m';
+    };
     readonly optimalForce: number;
     /** Control bounds (null: unbounded). */
     readonly minControl: number | null;

@@ -185,6 +185,27 @@ function crossReferenceIssues(model: AnyModel): string[] {
     if (f.kind === 'Ligament')
       splineLengths(`pathForces[${fi}] (${f.name}).forceLengthCurve`, f.forceLengthCurve, at);
   });
+  uniqueNames('prescribedForces', model.prescribedForces ?? [], at);
+  (model.prescribedForces ?? []).forEach((f, fi) => {
+    const fp = `prescribedForces[${fi}] (${f.name})`;
+    if (!frames.has(f.body)) at(`${fp}.body`, `unknown body "${f.body}"`);
+    for (const k of ['force', 'point', 'torque'] as const) {
+      f[k]?.forEach((fn, i) => {
+        splineLengths(`${fp}.${k}[${i}]`, fn, at);
+      });
+    }
+  });
+  // Controls are set by name: a body actuator's may not be a CoordinateActuator's.
+  uniqueNames(
+    'actuators and bodyActuators',
+    [...(model.actuators ?? []), ...(model.bodyActuators ?? [])],
+    at,
+  );
+  (model.bodyActuators ?? []).forEach((a, ai) => {
+    const bodies = a.kind === 'point' ? { body: a.body } : { bodyA: a.bodyA, bodyB: a.bodyB };
+    for (const [k, b] of Object.entries(bodies))
+      if (!frames.has(b)) at(`bodyActuators[${ai}] (${a.name}).${k}`, `unknown body "${b}"`);
+  });
   const paths = [
     ...model.muscles.map((m, mi) => ({ m, where: `muscles[${mi}]` })),
     ...(model.pathForces ?? []).map((m, mi) => ({ m, where: `pathForces[${mi}]` })),

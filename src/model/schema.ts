@@ -606,6 +606,89 @@ export const BushingForceSchema = v.object({
 });
 export type BushingForce = v.InferOutput<typeof BushingForceSchema>;
 
+/** Three functions of time, the x, y and z measure numbers of a vector (an OpenSim FunctionSet of three). */
+export const TimeVectorSchema = v.tuple([FunctionSchema, FunctionSchema, FunctionSchema]);
+export type TimeVector = v.InferOutput<typeof TimeVectorSchema>;
+
+/**
+ * OpenSim's PrescribedForce: a force (at a point) and a torque, each three functions of time, on one frame of a
+ * body (its offset `frame` there). The force and torque are in ground (`forceIsGlobal`, OpenSim's default) or in
+ * the frame; the point in the frame (the default) or in ground (`pointIsGlobal`), the frame's origin without point
+ * functions. Without force functions it applies no force, without torque functions no torque.
+ */
+export const PrescribedForceSchema = v.object({
+  name,
+  body: name,
+  frame: FrameSchema,
+  force: v.optional(TimeVectorSchema),
+  point: v.optional(TimeVectorSchema),
+  torque: v.optional(TimeVectorSchema),
+  forceIsGlobal: v.boolean(),
+  pointIsGlobal: v.boolean(),
+});
+export type PrescribedForce = v.InferOutput<typeof PrescribedForceSchema>;
+
+/** Control bounds of an actuator (absent: unbounded, inf in the file). */
+const controlBounds = { minControl: v.optional(finite), maxControl: v.optional(finite) };
+
+/**
+ * A body actuator: an actuator whose force, optimalForce * control (N), acts on bodies rather than on a
+ * coordinate. OpenSim's PointActuator (`point`: along `direction`, made unit, at `point` of `body`; each in the
+ * body's frame or, `forceIsGlobal` / `pointIsGlobal`, in ground) and PointToPointActuator or PistonActuator
+ * (`twoPoints`: along the line from pointB on bodyB to pointA on bodyA, pulling A away from B for a positive
+ * control, -force on B; the points in their bodies' frames or, `pointsAreGlobal`, in ground); and TorqueActuator
+ * (`torque`: a torque optimalForce * control (N m) about `axis`, made unit, on bodyA and its negative on bodyB,
+ * the axis in ground or, `torqueIsGlobal` false, in bodyA's frame).
+ */
+export const BodyActuatorSchema = v.variant('kind', [
+  v.object({
+    kind: v.literal('point'),
+    name,
+    body: name,
+    point: Vec3Schema,
+    pointIsGlobal: v.boolean(),
+    direction: v.pipe(
+      Vec3Schema,
+      v.check((d) => d.some((x) => x !== 0), 'a zero direction has no unit vector'),
+    ),
+    forceIsGlobal: v.boolean(),
+    optimalForce: positive,
+    ...controlBounds,
+  }),
+  v.object({
+    kind: v.literal('twoPoints'),
+    /** The OpenSim class, for messages and labels. */
+    className: v.picklist(['PointToPointActuator', 'PistonActuator']),
+    name,
+    bodyA: name,
+    pointA: Vec3Schema,
+    bodyB: name,
+    pointB: Vec3Schema,
+    pointsAreGlobal: v.boolean(),
+    optimalForce: positive,
+    ...controlBounds,
+  }),
+  v.object({
+    kind: v.literal('torque'),
+    name,
+    bodyA: name,
+    bodyB: name,
+    axis: v.pipe(
+      Vec3Schema,
+      v.check((d) => d.some((x) => x !== 0), 'a zero axis has no unit vector'),
+    ),
+    torqueIsGlobal: v.boolean(),
+    optimalForce: positive,
+    ...controlBounds,
+  }),
+]);
+export type BodyActuator = v.InferOutput<typeof BodyActuatorSchema>;
+
+/** A body actuator's OpenSim class. */
+export function bodyActuatorClass(a: BodyActuator): string {
+  return a.kind === 'point' ? 'PointActuator' : a.kind === 'torque' ? 'TorqueActuator' : a.className;
+}
+
 /**
  * A path force: a force along a GeometryPath (its points and wraps, as a muscle's) that is no muscle. OpenSim's
  * Ligament (tension pcsaForce * forceLengthCurve(length / restingLength) when longer than restingLength) or
@@ -678,6 +761,8 @@ export const AnyModelSchema = v.object({
   springs: v.optional(v.array(PointToPointSpringSchema)),
   bushings: v.optional(v.array(BushingForceSchema)),
   pathForces: v.optional(v.array(PathForceSchema)),
+  prescribedForces: v.optional(v.array(PrescribedForceSchema)),
+  bodyActuators: v.optional(v.array(BodyActuatorSchema)),
   wrapObjects: v.optional(v.array(WrapObjectSchema)),
 });
 export type AnyModel = v.InferOutput<typeof AnyModelSchema>;
@@ -706,6 +791,8 @@ export function isThelenModel(m: AnyModel): m is Model {
     !m.springs?.length &&
     !m.bushings?.length &&
     !m.pathForces?.length &&
+    !m.prescribedForces?.length &&
+    !m.bodyActuators?.length &&
     !m.wrapObjects?.length
   );
 }

@@ -29,14 +29,27 @@
 // change over the last step).
 // A CoordinateActuator adds optimalForce * control as a generalized force on its coordinate (along its speed,
 // as OpenSim applies it: CoordinateActuator::computeForce -> applyGeneralizedForce); its control is set by name
-// like a muscle's excitation, held within its control bounds.
+// like a muscle's excitation, held within its control bounds. A body actuator (PointActuator, PointToPointActuator,
+// PistonActuator, TorqueActuator: src/model/force/bodyActuator.ts) adds optimalForce * control on its bodies at the poses read
+// back, its control set by name the same way; a PrescribedForce (src/model/force/prescribedForce.ts) its
+// functions of time at the step's start time.
 
 import type RAPIER from '@dimforge/rapier3d-compat';
+import {
+  addBodyActuatorWrenches,
+  type BodyActuatorOnBodies,
+  bodyActuatorOnBodies,
+} from '../model/force/bodyActuator.ts';
 import { addBushingWrenches, type BushingOnBodies, bushingOnBodies } from '../model/force/bushing.ts';
 import { type LimitForceSI, limitForce, limitForceSI } from '../model/force/coordinateLimit.ts';
 import { ContactForces, contactSets } from '../model/force/huntCrossley.ts';
 import { type PathForceLaw, pathForceLaw, pathForceTension } from '../model/force/pathForce.ts';
 import { addSpringWrenches, type SpringOnBodies, springOnBodies } from '../model/force/pointToPointSpring.ts';
+import {
+  addPrescribedWrenches,
+  type PrescribedForceOnBody,
+  prescribedForceOnBody,
+} from '../model/force/prescribedForce.ts';
 import {
   addSmoothContactWrenches,
   type SmoothContact,
@@ -73,7 +86,7 @@ import { JointForces } from '../model/path/jointForces.ts';
 import { presetRules } from '../model/preset.ts';
 import { combine, expressIn, type MassProps } from '../model/ragdoll/massProps.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
-import type { AnyModel, AnyMuscle, Model } from '../model/schema.ts';
+import { type AnyModel, type AnyMuscle, bodyActuatorClass, type Model } from '../model/schema.ts';
 import { BodyIO, type CarriedBody } from './bodyIO.ts';
 import { addModelGround, type ModelGround, type ModelGroundOptions, weldHost } from './modelGround.ts';
 import { ModelLimits } from './modelLimits.ts';
@@ -138,7 +151,7 @@ export interface ModelSimulationOptions {
   readonly initialSpeeds?: Readonly<Record<string, number>>;
   /**
    * Initial excitations by muscle name (others 0; activations start equal to them, fibers at equilibrium) and
-   * controls by CoordinateActuator name (others 0).
+   * controls by CoordinateActuator or body actuator name (others 0).
    */
   readonly excitations?: Readonly<Record<string, number>>;
   /** The muscles to run in model.muscles' order (e.g. musclesFor's): default the model's own, of any class. */
@@ -173,7 +186,7 @@ export interface ModelSimulationOptions {
 
 export class ModelSimulation {
   readonly muscleNames: readonly string[];
-  /** The model's CoordinateActuators, in its order. */
+  /** The model's CoordinateActuators, then its body actuators, each in its order. */
   readonly actuatorNames: readonly string[];
   /** Every model coordinate, in the model's order. */
   readonly coordinateNames: readonly string[];
@@ -220,15 +233,16 @@ export class ModelSimulation {
   /** The wrapped muscles' point forces: per body, then summed over each body's subtree (force, torque about O). */
   private readonly wrappedWrenches: Float64Array;
   private readonly wrappedMoving: Float64Array;
-  /** Per actuator: its coordinate (tree index), optimal force and control bounds. */
-  private readonly actuators: readonly {
-    readonly coordinate: number;
-    readonly optimalForce: number;
-    readonly lo: number;
-    readonly hi: number;
-  }[];
-  /** Per actuator: its control now. */
+  /** Per CoordinateActuator: its coordinate (tree index) and optimal force. */
+  private readonly actuators: readonly { readonly coordinate: number; readonly optimalForce: number }[];
+  /** Per actuator of actuatorNames: its control bounds. */
+  private readonly controlBounds: readonly { readonly lo: number; readonly hi: number }[];
+  /** Per actuator of actuatorNames: its control now. */
   readonly controls: Float64Array;
+  /** The body actuators on the bodies (their controls after the CoordinateActuators'). */
+  private readonly bodyActuators: readonly BodyActuatorOnBodies[];
+  /** The PrescribedForces on their bodies. */
+  private readonly prescribed: readonly PrescribedForceOnBody[];
   /** Per CoordinateLimitForce on an unheld coordinate: the coordinate (tree index) and its law in SI units. */
   private readonly limitForces: readonly { readonly coordinate: number; readonly law: LimitForceSI }[];
   /** The limited coordinates' values at the last step (their speed is the step's change over dt). */
@@ -402,20 +416,20 @@ export class ModelSimulation {
     this.wrappedMoving = new Float64Array(nc);
     this.muscleIndex = new Map(this.muscleNames.map((n, i) => [n, i]));
     const actuators = model.actuators ?? [];
-    this.actuatorNames = actuators.map((a) => a.name);
+    const bodyActuators = model.bodyActuators ?? [];
+    this.actuatorNames = [...actuators, ...bodyActuators].map((a) => a.name);
     this.actuators = actuators.map((a) => {
       const coordinate = tree.coordinateIndex.get(a.coordinate);
       if (coordinate === undefined) {
         throw new Error(`CoordinateActuator ${a.name}: unknown coordinate ${a.coordinate}`);
       }
-      return {
-        coordinate,
-        optimalForce: a.optimalForce,
-        lo: a.minControl ?? Number.NEGATIVE_INFINITY,
-        hi: a.maxControl ?? Number.POSITIVE_INFINITY,
-      };
+      return { coordinate, optimalForce: a.optimalForce };
     });
-    this.controls = new Float64Array(actuators.length);
+    this.controlBounds = [...actuators, ...bodyActuators].map((a) => ({
+      lo: a.minControl ?? Number.NEGATIVE_INFINITY,
+      hi: a.maxControl ?? Number.POSITIVE_INFINITY,
+    }));
+    this.controls = new Float64Array(this.actuatorNames.length);
     this.limitForces = (model.limitForces ?? []).flatMap((f) => {
       const coordinate = tree.coordinateIndex.get(f.coordinate);
       if (coordinate === undefined) {
@@ -432,6 +446,12 @@ export class ModelSimulation {
     );
     this.bushings = (model.bushings ?? []).map((f) =>
       bushingOnBodies(f, bodyIndex(`BushingForce ${f.name}`, true)),
+    );
+    this.bodyActuators = bodyActuators.map((a) =>
+      bodyActuatorOnBodies(a, bodyIndex(`${bodyActuatorClass(a)} ${a.name}`, false)),
+    );
+    this.prescribed = (model.prescribedForces ?? []).map((f) =>
+      prescribedForceOnBody(f, bodyIndex(`PrescribedForce ${f.name}`, false)),
     );
     const pathForces = model.pathForces ?? [];
     // MuscleGeometry reads its muscles' names, paths and wraps alone, which a path force has.
@@ -551,7 +571,7 @@ export class ModelSimulation {
     }
     const a = this.actuatorNames.indexOf(name);
     if (a < 0) throw new Error(`unknown muscle or actuator ${name}`);
-    const { lo, hi } = this.actuators[a]!;
+    const { lo, hi } = this.controlBounds[a]!;
     this.controls[a] = Math.min(hi, Math.max(lo, value));
   }
 
@@ -708,12 +728,17 @@ export class ModelSimulation {
   }
 
   /**
-   * The springs' and bushings' forces on their bodies (into the wrenches) at the poses and velocities read back,
-   * and the path forces' tensions as the generalized forces of their point forces (into bySpeed).
+   * The springs', bushings', body actuators' and PrescribedForces' forces on their bodies (into the wrenches) at
+   * the poses and velocities read back (the PrescribedForces' at the step's start time), and the path forces'
+   * tensions as the generalized forces of their point forces (into bySpeed).
    */
   private addBodyForces(): void {
     const io = this.io;
     for (const s of this.springs) addSpringWrenches(s, io.poses, this.wrenches);
+    const first = this.actuators.length;
+    for (let k = 0; k < this.bodyActuators.length; k++)
+      addBodyActuatorWrenches(this.bodyActuators[k]!, this.controls[first + k]!, io.poses, this.wrenches);
+    for (const f of this.prescribed) addPrescribedWrenches(f, this.time, io.poses, this.wrenches);
     if (this.bushings.length > 0) {
       io.readLinear();
       for (const b of this.bushings) addBushingWrenches(b, io.poses, io.velocities, this.wrenches);

@@ -113,7 +113,9 @@ export class ModelPanel {
         .onChange((v: PelvisMode) => actions.pelvis(v));
     }
     if (info.actuators.length > 0) {
-      const folder = this.gui.addFolder('Coordinate actuators');
+      const folder = this.gui.addFolder(
+        info.actuators.some((a) => a.onBodies) ? 'Actuators' : 'Coordinate actuators',
+      );
       folder.domElement.dataset.folder = 'actuators';
       const translational = new Set(
         info.coordinates.filter((c) => c.motionType === 'translational').map((c) => c.name),
@@ -123,10 +125,12 @@ export class ModelPanel {
         const lo = (a.minControl ?? -1) * a.optimalForce;
         const hi = (a.maxControl ?? 1) * a.optimalForce;
         this.torques[a.name] = Math.min(hi, Math.max(lo, (controls[a.name] ?? 0) * a.optimalForce));
-        const unit = translational.has(a.coordinate) ? 'N' : 'N m';
+        // A body actuator: its bodies and its own unit.
+        const unit = a.onBodies?.unit ?? (translational.has(a.coordinate) ? 'N' : 'N m');
+        const drives = a.onBodies?.bodies.join(' / ') ?? a.coordinate;
         const c = folder
           .add(this.torques, a.name, lo, hi, (hi - lo) / 200)
-          .name(`${a.name} → ${a.coordinate} (${unit})`)
+          .name(`${a.name} → ${drives} (${unit})`)
           .onChange(() => actions.controls(this.controls()));
         c.domElement.dataset.actuator = a.name;
       }

@@ -13,7 +13,7 @@ import { samplesCsv } from '../../model/motion/csv.ts';
 import { motColumns, writeMot } from '../../model/motion/mot.ts';
 import { fiberStateName, stateNames, writeSto } from '../../model/motion/sto.ts';
 import { PRESETS } from '../../model/preset.ts';
-import type { AnyModel } from '../../model/schema.ts';
+import { type AnyModel, bodyActuatorClass } from '../../model/schema.ts';
 import type { ModelGroundOptions } from '../../sim/modelGround.ts';
 import { ModelSimulation } from '../../sim/modelSimulation.ts';
 import { Simulation } from '../../sim/simulation.ts';
@@ -248,18 +248,21 @@ export function sampleRun<S extends Sampled>(
 }
 
 /**
- * {muscle name: excitation in [0, 1], CoordinateActuator name: control within its bounds}; unknown names and
+ * {muscle name: excitation in [0, 1], CoordinateActuator or body actuator name: control within its bounds}; unknown names and
  * values out of range are CliErrors.
  */
 export function readExcitations(
-  model: Pick<AnyModel, 'muscles' | 'actuators'>,
+  model: Pick<AnyModel, 'muscles' | 'actuators' | 'bodyActuators'>,
   input: unknown,
 ): Record<string, number> {
   if (input === null || typeof input !== 'object' || Array.isArray(input)) {
     throw new CliError('--activations must be a JSON object mapping muscle names to excitations in [0, 1]');
   }
   const known = new Set(model.muscles.map((m) => m.name));
-  const actuators = new Map((model.actuators ?? []).map((a) => [a.name, a]));
+  const actuators = new Map<string, { minControl?: number; maxControl?: number; className: string }>([
+    ...(model.actuators ?? []).map((a) => [a.name, { ...a, className: 'CoordinateActuator' }] as const),
+    ...(model.bodyActuators ?? []).map((a) => [a.name, { ...a, className: bodyActuatorClass(a) }] as const),
+  ]);
   for (const [name, value] of Object.entries(input)) {
     const actuator = actuators.get(name);
     if (actuator !== undefined) {
@@ -267,14 +270,14 @@ export function readExcitations(
       const hi = actuator.maxControl ?? Number.POSITIVE_INFINITY;
       if (typeof value !== 'number' || !Number.isFinite(value) || value < lo || value > hi) {
         throw new CliError(
-          `--activations.${name} must be a number in [${lo}, ${hi}] (the CoordinateActuator's control bounds)`,
+          `--activations.${name} must be a number in [${lo}, ${hi}] (the ${actuator.className}'s control bounds)`,
         );
       }
       continue;
     }
     if (!known.has(name)) {
       throw new CliError(
-        `--activations: unknown muscle '${name}'${actuators.size > 0 ? ' (nor CoordinateActuator)' : ''}`,
+        `--activations: unknown muscle '${name}'${actuators.size > 0 ? ' (nor actuator)' : ''}`,
       );
     }
     if (typeof value !== 'number' || !Number.isFinite(value) || value < 0 || value > 1) {

@@ -1,9 +1,10 @@
 // The ForceSet's forces between two bodies: PointToPointSpring (OpenSim PointToPointSpring.cpp) and BushingForce
-// (OpenSim BushingForce.cpp, a TwoFrameLinker of two PhysicalFrames), with OpenSim 4.6's defaults for what the
-// file leaves out. Older documents' body_1 / location_body_1 ... are brought to 4.6's sockets and frames first
+// (OpenSim BushingForce.cpp, a TwoFrameLinker of two PhysicalFrames), and PrescribedForce (PrescribedForce.cpp:
+// functions of time on one frame), with OpenSim 4.6's defaults for what the file leaves out. Older documents' body_1 / location_body_1 ... are brought to 4.6's sockets and frames first
 // (upgrade.ts).
-import type { BushingForce, Frame, PointToPointSpring } from '../schema.ts';
-import { nameOf, OsimError, optChild, optNumber, vec3, type XmlNode } from './xml.ts';
+import type { BushingForce, Frame, OsimFunction, PointToPointSpring, PrescribedForce } from '../schema.ts';
+import { FUNCTION_TAGS, readFunction } from './functions.ts';
+import { bool, nameOf, OsimError, optChild, optNumber, text, vec3, type XmlNode } from './xml.ts';
 
 /** A force's frame socket resolved to the body it stands on and its offset there (parse.ts socketFrame). */
 export type FrameOf = (node: XmlNode, socket: string) => { body: string; frame: Frame };
@@ -76,5 +77,57 @@ export function readBushingForce(f: XmlNode, frameOf: FrameOf): BushingForce {
     translationalStiffness: nonNegative('translational_stiffness'),
     rotationalDamping: nonNegative('rotational_damping'),
     translationalDamping: nonNegative('translational_damping'),
+  };
+}
+
+/**
+ * PrescribedForce (OpenSim PrescribedForce.cpp): socket_frame (a body, the ground or an offset frame; an older
+ * file's <body> is brought to it, upgrade.ts), the FunctionSets forceFunctions, pointFunctions and
+ * torqueFunctions (three functions of time each, or none: PrescribedForce::updateFromXMLNode refuses another
+ * count), forceIsGlobal (default true) and pointIsGlobal (default false).
+ */
+export function readPrescribedForce(
+  f: XmlNode,
+  frameOf: FrameOf,
+  bodies: ReadonlySet<string>,
+): PrescribedForce {
+  const what = `PrescribedForce '${nameOf(f)}'`;
+  if (!optChild(f, 'socket_frame')) throw new OsimError(`${f.where}: ${what}: missing <socket_frame>`);
+  const on = frameOf(f, 'socket_frame');
+  if (!bodies.has(on.body)) {
+    throw new OsimError(
+      `${f.where}/socket_frame: ${what} is on "${text(f, 'socket_frame')}", which names no body or frame of the model`,
+    );
+  }
+  const set = (name: 'forceFunctions' | 'pointFunctions' | 'torqueFunctions') => {
+    const node =
+      f.children.find((c) => c.tag === 'FunctionSet' && c.attrs.name === name) ??
+      optChild(f, name)?.children.find((c) => c.tag === 'FunctionSet');
+    const fns = (node && optChild(node, 'objects')?.children) ?? [];
+    if (fns.length === 0) return undefined;
+    if (fns.length !== 3) {
+      throw new OsimError(
+        `${node!.where}: ${what}: ${name} has ${fns.length} functions; three (x, y, z) or none are needed`,
+      );
+    }
+    return fns.map((fn) => {
+      if (!FUNCTION_TAGS.includes(fn.tag))
+        throw new OsimError(`${fn.where}: ${what}: ${name} <${fn.tag}> is not supported`);
+      return readFunction(fn);
+    }) as [OsimFunction, OsimFunction, OsimFunction];
+  };
+  const force = set('forceFunctions');
+  const point = set('pointFunctions');
+  const torque = set('torqueFunctions');
+  return {
+    name: nameOf(f),
+    body: on.body,
+    frame: on.frame,
+    ...(force ? { force } : {}),
+    ...(point ? { point } : {}),
+    ...(torque ? { torque } : {}),
+    // PrescribedForce::constructProperties.
+    forceIsGlobal: optChild(f, 'forceIsGlobal') ? bool(f, 'forceIsGlobal') : true,
+    pointIsGlobal: optChild(f, 'pointIsGlobal') ? bool(f, 'pointIsGlobal') : false,
   };
 }

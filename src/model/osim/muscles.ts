@@ -1,7 +1,8 @@
 // The ForceSet: muscle elements (Thelen2003Muscle, Millard2012EquilibriumMuscle, DeGrooteFregly2016Muscle) with
 // their GeometryPath points and wraps, CoordinateActuators, CoordinateLimitForces, HuntCrossleyForces and
 // SmoothSphereHalfSpaceForces (contact.ts),
-// Ligaments and PathSprings on their GeometryPaths, PointToPointSprings and BushingForces (forces.ts). Any other
+// Ligaments and PathSprings on their GeometryPaths, PointToPointSprings, BushingForces and PrescribedForces
+// (forces.ts), PointActuators, PointToPointActuators and PistonActuators (actuators.ts). Any other
 // force changes the dynamics and is refused by name, unless its appliesForce is false.
 
 import { DEGROOTE_DEFAULTS } from '../muscle/degroote/params.ts';
@@ -21,6 +22,7 @@ import {
 import { SCHUTTE_ACTIVE_CURVE, SCHUTTE_DEFAULTS, SCHUTTE_TENDON_CURVE } from '../muscle/schutte/params.ts';
 import type {
   AnyMuscle,
+  BodyActuator,
   BushingForce,
   CoordinateActuator,
   CoordinateLimitForce,
@@ -33,24 +35,28 @@ import type {
   PathPoint,
   PathWrap,
   PointToPointSpring,
+  PrescribedForce,
   RigidTendonMuscle,
   SchutteMuscle,
   SmoothSphereHalfSpaceForce,
   ThelenMuscle,
 } from '../schema.ts';
+import { BODY_ACTUATOR_TAGS, readBodyActuator } from './actuators.ts';
 import { readHuntCrossleyForce, readSmoothSphereHalfSpaceForce } from './contact.ts';
-import { type FrameOf, readBushingForce, readPointToPointSpring } from './forces.ts';
+import { type FrameOf, readBushingForce, readPointToPointSpring, readPrescribedForce } from './forces.ts';
 import { FUNCTION_TAGS, readFunction, readFunctionIn } from './functions.ts';
 import { describeMuscle } from './labels.ts';
 import { readPathWraps } from './wrap.ts';
 import {
   bool,
   child,
+  definedOnly,
   lastSegment,
   nameOf,
   number,
   OsimError,
   optChild,
+  optControl,
   optNumber,
   pair,
   path,
@@ -107,6 +113,8 @@ export function readForces(
     body: lastSegment(text(n, socket)),
     frame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
   }),
+  /** The model's bodies (BodySet), which PrescribedForces and body actuators must name; any name by default. */
+  bodies?: ReadonlySet<string>,
 ): {
   muscles: AnyMuscle[];
   actuators: CoordinateActuator[];
@@ -116,6 +124,8 @@ export function readForces(
   springs: PointToPointSpring[];
   bushings: BushingForce[];
   pathForces: PathForce[];
+  prescribedForces: PrescribedForce[];
+  bodyActuators: BodyActuator[];
 } {
   const objects = optChild(forceSet, 'objects')?.children ?? [];
   const muscles: AnyMuscle[] = [];
@@ -126,6 +136,11 @@ export function readForces(
   const springs: PointToPointSpring[] = [];
   const bushings: BushingForce[] = [];
   const pathForces: PathForce[] = [];
+  const prescribedForces: PrescribedForce[] = [];
+  const bodyActuators: BodyActuator[] = [];
+  const anyBody = { has: (b: string) => b !== 'ground' } as ReadonlySet<string>;
+  const inBodySet = bodies ?? anyBody;
+  const orGround = { has: (b: string) => b === 'ground' || inBodySet.has(b) } as ReadonlySet<string>;
   for (const f of objects) {
     // A force whose appliesForce is false (a muscle too) adds nothing to the dynamics.
     if (optChild(f, 'appliesForce') && !bool(f, 'appliesForce')) continue;
@@ -139,9 +154,22 @@ export function readForces(
     else if (f.tag === 'BushingForce') bushings.push(readBushingForce(f, frameOf));
     else if (f.tag === 'Ligament') pathForces.push(readLigament(f));
     else if (f.tag === 'PathSpring') pathForces.push(readPathSpring(f));
+    else if (f.tag === 'PrescribedForce') prescribedForces.push(readPrescribedForce(f, frameOf, orGround));
+    else if (BODY_ACTUATOR_TAGS.includes(f.tag)) bodyActuators.push(readBodyActuator(f, frameOf, inBodySet));
     else throw new OsimError(`${f.where}: ${f.tag} '${f.attrs.name ?? ''}' is not supported`);
   }
-  return { muscles, actuators, limitForces, contactForces, smoothContacts, springs, bushings, pathForces };
+  return {
+    muscles,
+    actuators,
+    limitForces,
+    contactForces,
+    smoothContacts,
+    springs,
+    bushings,
+    pathForces,
+    prescribedForces,
+    bodyActuators,
+  };
 }
 
 /**
@@ -456,21 +484,6 @@ function readRigidTendon(m: XmlNode, modelGroups: MuscleGroup[]): RigidTendonMus
     path: readPath(m),
     ...wrapsOf(m),
   };
-}
-
-/** An Actuator control bound, `fallback` when absent; an infinite one ("-Inf", "inf", ...) becomes undefined. */
-function optControl(m: XmlNode, tag: string, fallback: number): number | undefined {
-  const c = optChild(m, tag);
-  if (!c) return fallback;
-  if (/^[+-]?inf(inity)?$/i.test(c.text)) return undefined;
-  return number(m, tag);
-}
-
-/** The object without its undefined entries (so the JSON carries only what is set). */
-function definedOnly<T extends Record<string, number | undefined>>(o: T): { [K in keyof T]?: number } {
-  const out: { [K in keyof T]?: number } = {};
-  for (const k of Object.keys(o) as (keyof T)[]) if (o[k] !== undefined) out[k] = o[k];
-  return out;
 }
 
 /** The path's wraps, as a `wraps` entry only when it has some (gait2392's JSON stays as it was). */

@@ -53,8 +53,9 @@ export { OsimError } from './xml.ts';
  * (naming the element), ModelError (from parseAnyModel, which checks the result) for bad values.
  * HuntCrossleyForces on the ContactGeometrySet's ContactSpheres and ContactHalfSpaces (contact.ts; the set is
  * kept only when a force uses it). SmoothSphereHalfSpaceForces on a ContactSphere and a
- * ContactHalfSpace (contact.ts), PointToPointSprings and BushingForces (forces.ts), Ligaments and PathSprings on their
- * GeometryPaths (muscles.ts). Read past, as they do not change the dynamics computed here: markers, display
+ * ContactHalfSpace (contact.ts), PointToPointSprings, BushingForces and PrescribedForces (forces.ts), Ligaments and
+ * PathSprings on their GeometryPaths (muscles.ts), PointActuators, PointToPointActuators and PistonActuators
+ * (actuators.ts). Read past, as they do not change the dynamics computed here: markers, display
  * geometry and appearance, probes (measurements) and controllers (the app and the CLI give the excitations).
  */
 export function parseOsim(xml: string, sourceFile: string): AnyModel {
@@ -74,8 +75,12 @@ export function parseOsim(xml: string, sourceFile: string): AnyModel {
   const forceSet = forcesOf(model);
   const frames = modelFrames(model);
   const contact = readContactGeometry(model);
-  const forces = readForces(forceSet, readGroups(forceSet), contact.unsupported, (n, socket) =>
-    socketFrame(n, socket, frames),
+  const forces = readForces(
+    forceSet,
+    readGroups(forceSet),
+    contact.unsupported,
+    (n, socket) => socketFrame(n, socket, frames),
+    new Set(bodySet.children.map((b) => b.attrs.name ?? '')),
   );
   const ground = optChild(model, 'Ground');
   const { couplers: constraints, bodyConstraints } = readConstraints(
@@ -110,6 +115,8 @@ export function parseOsim(xml: string, sourceFile: string): AnyModel {
     ...(forces.springs.length > 0 ? { springs: forces.springs } : {}),
     ...(forces.bushings.length > 0 ? { bushings: forces.bushings } : {}),
     ...(forces.pathForces.length > 0 ? { pathForces: forces.pathForces } : {}),
+    ...(forces.prescribedForces.length > 0 ? { prescribedForces: forces.prescribedForces } : {}),
+    ...(forces.bodyActuators.length > 0 ? { bodyActuators: forces.bodyActuators } : {}),
     ...(wrapObjects.length > 0 ? { wrapObjects } : {}),
   });
 }

@@ -8,7 +8,8 @@
 // - Body.cpp (inertia), PhysicalFrame.cpp (VisibleObject -> attached_geometry Mesh), Coordinate.cpp (motion_type);
 // - AbstractPathPoint.cpp, ConditionalPathPoint.cpp, MovingPathPoint.cpp (bodies and coordinates as sockets),
 //   Muscle.cpp (GeometryPath, pennation_angle, control bounds), Force.cpp and Constraint.cpp (isDisabled);
-//   PointToPointSpring.cpp and TwoFrameLinker.h (a spring's bodies, a BushingForce's frames);
+//   PointToPointSpring.cpp, TwoFrameLinker.h and PrescribedForce.cpp (a spring's bodies, a BushingForce's frames,
+//   a PrescribedForce's body);
 // - Component.cpp (connectors -> sockets, names), RegisterTypes_osimSimulation.cpp and _osimCommon.cpp (renamed
 //   types), Object.cpp (a file's <defaults> fill what its objects leave out).
 import { lastSegment, OsimError, optChild, readXml, vec3, type XmlNode } from './xml.ts';
@@ -455,6 +456,11 @@ function upgradeForce(f: XmlNode, version: number): void {
       d.text = vec(f, 'direction', 3, 0)
         .map((x) => String(-x))
         .join(' ');
+  }
+  if (f.tag === 'PrescribedForce' && version < 30506) {
+    // PrescribedForce::updateFromXMLNode: its body becomes the socket frame (updateConnecteePath30517).
+    const b = removeChild(f, 'body');
+    if (b) f.children.push(element('socket_frame', b.where, bodyPath(b.text)));
   }
   if (version <= 20301) {
     if (!optChild(f, 'GeometryPath') && optChild(f, 'PathPointSet')) {

@@ -132,3 +132,18 @@ export function lastSegment(componentPath: string): string {
   const parts = componentPath.split('/').filter((p) => p !== '');
   return parts[parts.length - 1] ?? '';
 }
+
+/** An Actuator control bound, `fallback` when absent; an infinite one ("-Inf", "inf", ...) becomes undefined. */
+export function optControl(m: XmlNode, tag: string, fallback: number | undefined): number | undefined {
+  const c = optChild(m, tag);
+  if (!c) return fallback;
+  if (/^[+-]?inf(inity)?$/i.test(c.text)) return undefined;
+  return number(m, tag);
+}
+
+/** The object without its undefined entries (so the JSON carries only what is set). */
+export function definedOnly<T extends Record<string, number | undefined>>(o: T): { [K in keyof T]?: number } {
+  const out: { [K in keyof T]?: number } = {};
+  for (const k of Object.keys(o) as (keyof T)[]) if (o[k] !== undefined) out[k] = o[k];
+  return out;
+}

@@ -205,4 +205,30 @@ describe('sim CLI: run --model', () => {
       /--activations.lift must be a number in \[-1, 2\] \(the CoordinateActuator's control bounds\)/,
     );
   });
+
+  it("takes body actuators' controls by name, within their bounds", async () => {
+    const file = fileURLToPath(new URL('../../fixtures/opensim/forces/body_actuators.osim', import.meta.url));
+    const run = (activations: string) =>
+      cliJson<RunResult>(
+        'run',
+        '--model',
+        file,
+        '--activations',
+        activations,
+        '--duration',
+        '0.1',
+        '--sample-dt',
+        '0.1',
+      );
+    const still = await run('{}');
+    const pushed = await run('{"hip_torque": 1, "push_global": 0.5}');
+    expect(pushed.columns).toEqual(['time', 'thigh_q', 'shank_q', 'sled_x']);
+    // 8 N m about the hip and 10 N on the thigh turn it off the path it falls alone.
+    expect(Math.abs(pushed.rows[1]![1]! - still.rows[1]![1]!)).toBeGreaterThan(0.01);
+    const bad = await cli('run', '--model', file, '--activations', '{"push_global": 0.6}');
+    expect(bad.code).toBe(2);
+    expect(bad.stderr).toMatch(
+      /--activations.push_global must be a number in \[-0.5, 0.5\] \(the PointActuator's control bounds\)/,
+    );
+  });
 });

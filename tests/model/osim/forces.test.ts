@@ -169,3 +169,85 @@ describe('reading PointToPointSpring, BushingForce, Ligament and PathSpring', ()
     );
   });
 });
+
+const fns = (name: string, ...xs: string[]) =>
+  `<FunctionSet name="${name}"><objects>${xs.join('')}</objects></FunctionSet>`;
+const c = (x: number) => `<Constant><value>${x}</value></Constant>`;
+
+describe('reading PrescribedForce', () => {
+  it("takes OpenSim 4.6's defaults and reads the functions of time on a body's offset frame", () => {
+    const m =
+      parse(`<PrescribedForce name="push"><socket_frame>/bodyset/arm</socket_frame>${fns('forceFunctions', c(1), '<LinearFunction><coefficients>2 -1</coefficients></LinearFunction>', '<PiecewiseLinearFunction><x>0 1</x><y>0 3</y></PiecewiseLinearFunction>')}
+      <FunctionSet name="pointFunctions"><objects /></FunctionSet></PrescribedForce>`);
+    expect(isThelenModel(m)).toBe(false);
+    expect(m.prescribedForces).toEqual([
+      {
+        name: 'push',
+        body: 'arm',
+        frame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+        force: [
+          { type: 'constant', value: 1 },
+          { type: 'linear', coefficients: [2, -1] },
+          { type: 'piecewiseLinear', x: [0, 1], y: [0, 3] },
+        ],
+        // PrescribedForce::constructProperties: forceIsGlobal true, pointIsGlobal false.
+        forceIsGlobal: true,
+        pointIsGlobal: false,
+      },
+    ]);
+    const onFrame = parseOsim(
+      model(`<PrescribedForce name="turn"><socket_frame>/bodyset/arm/arm_off</socket_frame>
+        <forceIsGlobal>false</forceIsGlobal><pointIsGlobal>true</pointIsGlobal>${fns('torqueFunctions', c(0), c(0), '<PolynomialFunction><coefficients>1 0 2</coefficients></PolynomialFunction>')}</PrescribedForce>`).replace(
+        '<Body name="arm">',
+        '<Body name="arm"><components><PhysicalOffsetFrame name="arm_off"><socket_parent>..</socket_parent><translation>0 -0.1 0</translation><orientation>0 0 0.3</orientation></PhysicalOffsetFrame></components>',
+      ),
+      'tiny.osim',
+    );
+    expect(onFrame.prescribedForces![0]).toMatchObject({
+      body: 'arm',
+      frame: { translation: [0, -0.1, 0], orientation: [0, 0, 0.3] },
+      torque: [{ value: 0 }, { value: 0 }, { type: 'polynomial', coefficients: [1, 0, 2] }],
+      forceIsGlobal: false,
+      pointIsGlobal: true,
+    });
+    expect(onFrame.prescribedForces![0]!.force).toBeUndefined();
+  });
+
+  it("brings an older document's body to the socket frame (PrescribedForce::updateFromXMLNode)", () => {
+    const old =
+      model(`<PrescribedForce name="push"><isDisabled>false</isDisabled><body>arm</body>${fns('forceFunctions', c(1), c(2), c(3))}</PrescribedForce>
+      <PrescribedForce name="off"><isDisabled>true</isDisabled><body>arm</body></PrescribedForce>`)
+        .replace('Version="40600"', 'Version="30000"')
+        .replace(/<PinJoint[\s\S]*<\/PinJoint>/, '')
+        .replace(
+          '<mass>1</mass>',
+          `<mass>1</mass><Joint><PinJoint name="pin"><parent_body>ground</parent_body><location_in_parent>0 0 0</location_in_parent><orientation_in_parent>0 0 0</orientation_in_parent><location>0 0 0</location><orientation>0 0 0</orientation>
+          <CoordinateSet><objects><Coordinate name="q"><default_value>0</default_value><range>-3 3</range></Coordinate></objects></CoordinateSet></PinJoint></Joint>`,
+        );
+    const m = parseOsim(old, 'old.osim');
+    expect(m.prescribedForces).toMatchObject([
+      { name: 'push', body: 'arm', force: [{ value: 1 }, { value: 2 }, { value: 3 }] },
+    ]);
+  });
+
+  it('refuses a missing or unknown frame, a FunctionSet not of three and a function it does not compute, naming the force', () => {
+    expect(
+      refusal(`<PrescribedForce name="p">${fns('forceFunctions', c(1), c(2), c(3))}</PrescribedForce>`),
+    ).toMatch(/PrescribedForce 'p': missing <socket_frame>/);
+    expect(
+      refusal(
+        `<PrescribedForce name="p"><socket_frame>/bodyset/leg</socket_frame>${fns('forceFunctions', c(1), c(2), c(3))}</PrescribedForce>`,
+      ),
+    ).toMatch(/PrescribedForce 'p' is on "\/bodyset\/leg", which names no body or frame of the model/);
+    expect(
+      refusal(
+        `<PrescribedForce name="p"><socket_frame>/bodyset/arm</socket_frame>${fns('pointFunctions', c(1), c(2))}</PrescribedForce>`,
+      ),
+    ).toMatch(/PrescribedForce 'p': pointFunctions has 2 functions; three \(x, y, z\) or none are needed/);
+    expect(
+      refusal(
+        `<PrescribedForce name="p"><socket_frame>/bodyset/arm</socket_frame>${fns('torqueFunctions', c(1), '<Sine><amplitude>1</amplitude></Sine>', c(3))}</PrescribedForce>`,
+      ),
+    ).toMatch(/PrescribedForce\[p\].*Sine: PrescribedForce 'p': torqueFunctions <Sine> is not supported/);
+  });
+});
