@@ -15,7 +15,7 @@
 import { lastSegment, OsimError, optChild, readXml, vec3, type XmlNode } from './xml.ts';
 
 /**
- * The oldest document OpenSim 4.6 reads (Model.cpp: "unsupported file format" before it): 1.9.1, whose
+ * The oldest file OpenSim 4.6 reads (Model.cpp: "unsupported file format" before it): 1.9.1, whose
  * SimbodyEngine layout (a BodySet of bodies with their joints) is 2.x's.
  */
 export const OLDEST_VERSION = 10901;
