@@ -25,13 +25,12 @@
 // (tests/control/boxQP.test.ts) are easier to trust than a general-purpose QP package's dense n x n path and
 // its pinned dependency tree.
 
-export interface BoxQPProblem {
+/** What every form of the problem has: its sizes, b, the bounds, the weights and the penalties. */
+export interface BoxQPBase {
   /** Unknowns. */
   readonly n: number;
   /** Rows of A. */
   readonly m: number;
-  /** A stored by columns: unknown i's coefficient in row j at A[i * m + j] (each unknown's m entries together). */
-  readonly A: Float64Array;
   readonly b: Float64Array;
   readonly lower: Float64Array;
   readonly upper: Float64Array;
@@ -39,6 +38,28 @@ export interface BoxQPProblem {
   readonly weights: Float64Array;
   /** Penalty of each row's residual (> 0). */
   readonly rho: Float64Array;
+}
+
+export interface BoxQPProblem extends BoxQPBase {
+  /** A stored by columns: unknown i's coefficient in row j at A[i * m + j] (each unknown's m entries together). */
+  readonly A: Float64Array;
+}
+
+/**
+ * A = H B with H dense, m x p (p < m: few factors), and B sparse, p x n, a few entries an unknown: the
+ * whole-body QP's columns are G = C M^-1 on the 13-15 controlled coordinates (a muscle's column its moment arms
+ * times its force's gain) and on each supporting foot's six wrench components (a pyramid edge's column its
+ * wrench at the foot's centre of mass).
+ */
+export interface FactoredBoxQPProblem extends BoxQPBase {
+  /** Columns of H. */
+  readonly p: number;
+  /** H stored by columns: factor c's coefficient in row j at H[c * m + j]. */
+  readonly H: Float64Array;
+  /** Unknown i's entries of B: factors bIndex[q] and values bValue[q] for q from bStart[i] to bStart[i + 1]. */
+  readonly bStart: Int32Array;
+  readonly bIndex: Int32Array;
+  readonly bValue: Float64Array;
 }
 
 export interface BoxQPResult {
@@ -61,41 +82,38 @@ const LOWER = -1;
 const FREE = 0;
 const UPPER = 1;
 
-export class BoxQPSolver {
+/**
+ * The active-set method (see the header), with the problem's columns reached only through the methods below:
+ * BoxQPSolver for A stored whole, FactoredBoxQPSolver for A = H B.
+ */
+abstract class ActiveSetBoxQP<P extends BoxQPBase> {
   /** The last face solve's row multipliers y = rho (b - A x) (m). */
   readonly multipliers: Float64Array;
   /** Per unknown: -1 held at its lower bound, 0 free, +1 held at its upper bound; kept as the next warm start. */
   readonly held: Int8Array;
-  private readonly x: Float64Array;
-  private readonly target: Float64Array;
-  private readonly rhs: Float64Array;
-  /** b - sum over held i of A_i x_i, kept up to date as unknowns are held and released (O(m) each). */
-  private readonly heldRhs: Float64Array;
-  private readonly h: Float64Array;
-  private readonly hBase: Float64Array;
+  protected readonly x: Float64Array;
+  protected readonly target: Float64Array;
+  protected readonly rhs: Float64Array;
+  protected readonly h: Float64Array;
+  protected readonly hBase: Float64Array;
   /** Held unknowns not to release again until the point moves (see solve). */
   private readonly settled: Uint8Array;
   /** The free unknowns' indices (buildNormalMatrix). */
-  private readonly freeList: Int32Array;
+  protected readonly freeList: Int32Array;
   private readonly result: BoxQPResult = { iterations: 0, converged: false, free: 0 };
   private warmN = -1;
+  /** The sum of |terms| of the last gradient (its rounding's scale). */
+  protected gradientSize = 0;
 
-  /**
-   * `grouped`: the normal matrix built four free unknowns a pass (buildNormalMatrix; the same sum in another
-   * order, so other roundings: the static optimisation keeps the one-at-a-time build its figures were taken
-   * with).
-   */
   constructor(
     readonly maxN: number,
     readonly maxM: number,
-    readonly grouped = false,
   ) {
     this.multipliers = new Float64Array(maxM);
     this.held = new Int8Array(maxN);
     this.x = new Float64Array(maxN);
     this.target = new Float64Array(maxN);
     this.rhs = new Float64Array(maxM);
-    this.heldRhs = new Float64Array(maxM);
     this.h = new Float64Array(maxM * maxM);
     this.hBase = new Float64Array(maxM * maxM);
     this.settled = new Uint8Array(maxN);
@@ -107,11 +125,24 @@ export class BoxQPSolver {
     this.warmN = -1;
   }
 
+  /** hBase = diag(1/rho) + sum over free i of a_i a_i^T / w_i (lower triangle), from scratch. */
+  protected abstract buildNormalMatrix(p: P): void;
+  /** The held sum b - sum over held i of A_i x_i starts at b. */
+  protected abstract startHeld(p: P): void;
+  /** The held sum gains s A_i: unknown i held at x_i joins (s = -x_i) or leaves (s = +x_i) it. */
+  protected abstract moveHeld(p: P, i: number, s: number): void;
+  /** hBase += sign a_i a_i^T / w_i: unknown i joins (+1) or leaves (-1) the free set. */
+  protected abstract rankOne(p: P, i: number, sign: number): void;
+  /** The free unknowns' minimiser with the held ones at their bounds, into this.target (see the header). */
+  protected abstract faceMinimiser(p: P): void;
+  /** w_i x_i - A_i^T y with the last face solve's y; its terms' size into gradientSize. */
+  protected abstract gradient(p: P, i: number): number;
+
   /**
    * Solves the problem into out (length >= n), starting from the previous solve's held set and point. The
    * returned object is this solver's, overwritten by the next solve (no garbage per control tick).
    */
-  solve(p: BoxQPProblem, out: Float64Array, options: BoxQPOptions = {}): BoxQPResult {
+  solve(p: P, out: Float64Array, options: BoxQPOptions = {}): BoxQPResult {
     const { n, m } = p;
     if (n > this.maxN || m > this.maxM) {
       throw new Error(`BoxQPSolver: problem ${m}x${n} exceeds ${this.maxM}x${this.maxN}`);
@@ -150,8 +181,7 @@ export class BoxQPSolver {
     let released = -1;
     this.settled.fill(0, 0, n);
     this.buildNormalMatrix(p);
-    const hr = this.heldRhs;
-    for (let j = 0; j < m; j++) hr[j] = p.b[j]!;
+    this.startHeld(p);
     for (let i = 0; i < n; i++) if (held[i] !== FREE) this.moveHeld(p, i, -x[i]!);
     while (iterations < maxIterations) {
       iterations++;
@@ -197,21 +227,14 @@ export class BoxQPSolver {
       }
       // At the face's minimiser: release the held unknown whose multiplier most wants it inside. The gradient
       // there is w x - A^T y with the face solve's y (not rho (A x - b): the residual is tiny and cancels).
-      const y = this.multipliers;
       let worst = 0;
       let release = -1;
       for (let i = 0; i < n; i++) {
         const h = held[i]!;
         if (h === FREE || p.lower[i] === p.upper[i] || this.settled[i] === 1) continue;
-        let g = p.weights[i]! * x[i]!;
-        let size = Math.abs(g);
-        for (let j = 0; j < m; j++) {
-          const t = p.A[i * m + j]! * y[j]!;
-          g -= t;
-          size += Math.abs(t);
-        }
+        const g = this.gradient(p, i);
         // Held at lower: optimal while the gradient points outward (g >= 0); at upper while g <= 0.
-        const violation = (h === LOWER ? -g : g) - MULTIPLIER_TOLERANCE * size;
+        const violation = (h === LOWER ? -g : g) - MULTIPLIER_TOLERANCE * this.gradientSize;
         if (violation > worst) {
           worst = violation;
           release = i;
@@ -238,13 +261,33 @@ export class BoxQPSolver {
     result.free = free;
     return result;
   }
+}
+
+/** The problem's A stored whole (the static optimisation's, 92 x 13). */
+export class BoxQPSolver extends ActiveSetBoxQP<BoxQPProblem> {
+  /** b - sum over held i of A_i x_i, kept up to date as unknowns are held and released (O(m) each). */
+  private readonly heldRhs: Float64Array;
+
+  /**
+   * `grouped`: the normal matrix built four free unknowns a pass (buildNormalMatrix; the same sum in another
+   * order, so other roundings: the static optimisation keeps the one-at-a-time build its figures were taken
+   * with).
+   */
+  constructor(
+    maxN: number,
+    maxM: number,
+    readonly grouped = false,
+  ) {
+    super(maxN, maxM);
+    this.heldRhs = new Float64Array(maxM);
+  }
 
   /**
    * hBase = diag(1/rho) + sum over free i of a_i a_i^T / w_i (lower triangle), from scratch; grouped, four free
    * unknowns a pass over it (the build is most of a warm solve's time: a warm one-iteration solve of the
    * whole-body QP's 124 x 33 took 80 us against 144 one at a time, measured by the same problem solved 3000 times).
    */
-  private buildNormalMatrix(p: BoxQPProblem): void {
+  protected buildNormalMatrix(p: BoxQPProblem): void {
     const { n, m, A } = p;
     const hb = this.hBase;
     hb.fill(0, 0, m * m);
@@ -276,15 +319,19 @@ export class BoxQPSolver {
     for (; t < count; t++) this.rankOne(p, list[t]!, 1);
   }
 
+  protected startHeld(p: BoxQPProblem): void {
+    for (let j = 0; j < p.m; j++) this.heldRhs[j] = p.b[j]!;
+  }
+
   /** heldRhs += s A_i: unknown i held at x_i joins (s = -x_i) or leaves (s = +x_i) the held sum. */
-  private moveHeld(p: BoxQPProblem, i: number, s: number): void {
+  protected moveHeld(p: BoxQPProblem, i: number, s: number): void {
     const { m, A } = p;
     const hr = this.heldRhs;
     for (let j = 0; j < m; j++) hr[j] = hr[j]! + s * A[i * m + j]!;
   }
 
   /** hBase += sign a_i a_i^T / w_i: unknown i joins (+1) or leaves (-1) the free set. */
-  private rankOne(p: BoxQPProblem, i: number, sign: number): void {
+  protected rankOne(p: BoxQPProblem, i: number, sign: number): void {
     const { m, A } = p;
     const hb = this.hBase;
     const s = sign / p.weights[i]!;
@@ -296,8 +343,21 @@ export class BoxQPSolver {
     }
   }
 
-  /** The free unknowns' minimiser with the held ones at their bounds, into this.target (see the header). */
-  private faceMinimiser(p: BoxQPProblem): void {
+  protected gradient(p: BoxQPProblem, i: number): number {
+    const { m, A } = p;
+    const y = this.multipliers;
+    let g = p.weights[i]! * this.x[i]!;
+    let size = Math.abs(g);
+    for (let j = 0; j < m; j++) {
+      const t = A[i * m + j]! * y[j]!;
+      g -= t;
+      size += Math.abs(t);
+    }
+    this.gradientSize = size;
+    return g;
+  }
+
+  protected faceMinimiser(p: BoxQPProblem): void {
     const { n, m, A } = p;
     const held = this.held;
     const r = this.rhs;
@@ -315,6 +375,207 @@ export class BoxQPSolver {
       this.target[i] = s / p.weights[i]!;
     }
   }
+}
+
+/**
+ * A = H B (FactoredBoxQPProblem): no column of A is stored. The normal matrix is diag(1/rho) + H S H^T with S
+ * = sum over free i of b_i b_i^T / w_i (p x p, from B's few entries), H S built on S's non-zero entries and
+ * its product with H^T four factors a pass: for the whole-body QP's 35 rows, 27 factors and about 60 free
+ * unknowns, some 28 000 multiply-adds against 38 000 a column at a time, and the 124 columns (m each) never
+ * formed. A_i^T y = b_i^T (H^T y), H^T y once a face; the held sum is kept as B x_held (p) and taken through H
+ * once a face. The same optimum as BoxQPSolver on A = H B, in other roundings (tests/control/boxQP.test.ts).
+ */
+export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
+  /** sum over held i of b_i x_i (p): the held sum is b - H heldFactors. */
+  private readonly heldFactors: Float64Array;
+  /** S (p x p, full), H S (by columns, m each), H^T y (p), a column a_i = H b_i (m). */
+  private readonly S: Float64Array;
+  private readonly HS: Float64Array;
+  private readonly Hy: Float64Array;
+  private readonly column: Float64Array;
+  /** The factors whose column of H S is non-zero (buildNormalMatrix). */
+  private readonly factorList: Int32Array;
+
+  constructor(
+    maxN: number,
+    maxM: number,
+    readonly maxP: number,
+  ) {
+    super(maxN, maxM);
+    this.heldFactors = new Float64Array(maxP);
+    this.S = new Float64Array(maxP * maxP);
+    this.HS = new Float64Array(maxP * maxM);
+    this.Hy = new Float64Array(maxP);
+    this.column = new Float64Array(maxM);
+    this.factorList = new Int32Array(maxP);
+  }
+
+  override solve(p: FactoredBoxQPProblem, out: Float64Array, options: BoxQPOptions = {}): BoxQPResult {
+    if (p.p > this.maxP) throw new Error(`BoxQPSolver: ${p.p} factors exceed ${this.maxP}`);
+    return super.solve(p, out, options);
+  }
+
+  protected buildNormalMatrix(p: FactoredBoxQPProblem): void {
+    const { n, m, H, bStart, bIndex, bValue } = p;
+    const np = p.p;
+    const S = this.S;
+    S.fill(0, 0, np * np);
+    for (let i = 0; i < n; i++) {
+      if (this.held[i] !== FREE) continue;
+      const w = 1 / p.weights[i]!;
+      const q1 = bStart[i + 1]!;
+      for (let q = bStart[i]!; q < q1; q++) {
+        const f = w * bValue[q]!;
+        const row = bIndex[q]! * np;
+        for (let r = bStart[i]!; r < q1; r++) S[row + bIndex[r]!] = S[row + bIndex[r]!]! + f * bValue[r]!;
+      }
+    }
+    // H S by columns, over S's non-zero entries.
+    const HS = this.HS;
+    const list = this.factorList;
+    let count = 0;
+    for (let c = 0; c < np; c++) {
+      const o = c * m;
+      let any = false;
+      for (let d = 0; d < np; d++) {
+        const s = S[d * np + c]!;
+        if (s === 0) continue;
+        const hd = d * m;
+        if (!any) {
+          for (let a = 0; a < m; a++) HS[o + a] = s * H[hd + a]!;
+          any = true;
+        } else for (let a = 0; a < m; a++) HS[o + a] = HS[o + a]! + s * H[hd + a]!;
+      }
+      if (any) list[count++] = c;
+    }
+    // hBase = diag(1/rho) + (H S) H^T, lower triangle, four factors a pass.
+    const hb = this.hBase;
+    hb.fill(0, 0, m * m);
+    for (let j = 0; j < m; j++) hb[j * m + j] = 1 / p.rho[j]!;
+    let t = 0;
+    for (; t + 4 <= count; t += 4) {
+      const c0 = list[t]! * m;
+      const c1 = list[t + 1]! * m;
+      const c2 = list[t + 2]! * m;
+      const c3 = list[t + 3]! * m;
+      for (let a = 0; a < m; a++) {
+        const f0 = HS[c0 + a]!;
+        const f1 = HS[c1 + a]!;
+        const f2 = HS[c2 + a]!;
+        const f3 = HS[c3 + a]!;
+        const row = a * m;
+        for (let c = 0; c <= a; c++) {
+          hb[row + c] = hb[row + c]! + f0 * H[c0 + c]! + f1 * H[c1 + c]! + f2 * H[c2 + c]! + f3 * H[c3 + c]!;
+        }
+      }
+    }
+    for (; t < count; t++) {
+      const c0 = list[t]! * m;
+      for (let a = 0; a < m; a++) {
+        const f0 = HS[c0 + a]!;
+        const row = a * m;
+        for (let c = 0; c <= a; c++) hb[row + c] = hb[row + c]! + f0 * H[c0 + c]!;
+      }
+    }
+  }
+
+  protected startHeld(p: FactoredBoxQPProblem): void {
+    this.heldFactors.fill(0, 0, p.p);
+  }
+
+  protected moveHeld(p: FactoredBoxQPProblem, i: number, s: number): void {
+    const u = this.heldFactors;
+    for (let q = p.bStart[i]!; q < p.bStart[i + 1]!; q++) {
+      u[p.bIndex[q]!] = u[p.bIndex[q]!]! - s * p.bValue[q]!;
+    }
+  }
+
+  protected rankOne(p: FactoredBoxQPProblem, i: number, sign: number): void {
+    const { m, H } = p;
+    const a = this.column;
+    a.fill(0, 0, m);
+    for (let q = p.bStart[i]!; q < p.bStart[i + 1]!; q++) {
+      const v = p.bValue[q]!;
+      const o = p.bIndex[q]! * m;
+      for (let j = 0; j < m; j++) a[j] = a[j]! + v * H[o + j]!;
+    }
+    const hb = this.hBase;
+    const s = sign / p.weights[i]!;
+    for (let r = 0; r < m; r++) {
+      const va = a[r]!;
+      if (va === 0) continue;
+      const f = s * va;
+      for (let c = 0; c <= r; c++) hb[r * m + c] = hb[r * m + c]! + f * a[c]!;
+    }
+  }
+
+  protected gradient(p: FactoredBoxQPProblem, i: number): number {
+    const Hy = this.Hy;
+    let g = p.weights[i]! * this.x[i]!;
+    let size = Math.abs(g);
+    for (let q = p.bStart[i]!; q < p.bStart[i + 1]!; q++) {
+      const t = p.bValue[q]! * Hy[p.bIndex[q]!]!;
+      g -= t;
+      size += Math.abs(t);
+    }
+    this.gradientSize = size;
+    return g;
+  }
+
+  protected faceMinimiser(p: FactoredBoxQPProblem): void {
+    const { n, m, H } = p;
+    const np = p.p;
+    const held = this.held;
+    const r = this.rhs;
+    const u = this.heldFactors;
+    for (let j = 0; j < m; j++) r[j] = p.b[j]!;
+    for (let c = 0; c < np; c++) {
+      const uc = u[c]!;
+      if (uc === 0) continue;
+      for (let j = 0; j < m; j++) r[j] = r[j]! - uc * H[c * m + j]!;
+    }
+    this.h.set(this.hBase.subarray(0, m * m));
+    const y = this.multipliers;
+    choleskySolve(this.h, m, r, y);
+    const Hy = this.Hy;
+    for (let c = 0; c < np; c++) {
+      let s = 0;
+      for (let j = 0; j < m; j++) s += H[c * m + j]! * y[j]!;
+      Hy[c] = s;
+    }
+    for (let i = 0; i < n; i++) {
+      if (held[i] !== FREE) {
+        this.target[i] = this.x[i]!;
+        continue;
+      }
+      let s = 0;
+      for (let q = p.bStart[i]!; q < p.bStart[i + 1]!; q++) s += p.bValue[q]! * Hy[p.bIndex[q]!]!;
+      this.target[i] = s / p.weights[i]!;
+    }
+  }
+}
+
+/** A = H B of a factored problem, stored by columns as BoxQPProblem's (for tests and reports). */
+export function expandFactored(p: FactoredBoxQPProblem): BoxQPProblem {
+  const { n, m, H } = p;
+  const A = new Float64Array(n * m);
+  for (let i = 0; i < n; i++) {
+    for (let q = p.bStart[i]!; q < p.bStart[i + 1]!; q++) {
+      const v = p.bValue[q]!;
+      const o = p.bIndex[q]! * m;
+      for (let j = 0; j < m; j++) A[i * m + j] = A[i * m + j]! + v * H[o + j]!;
+    }
+  }
+  return {
+    n,
+    m,
+    A,
+    b: p.b.slice(0, m),
+    lower: p.lower.slice(0, n),
+    upper: p.upper.slice(0, n),
+    weights: p.weights.slice(0, n),
+    rho: p.rho.slice(0, m),
+  };
 }
 
 /**

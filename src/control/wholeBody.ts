@@ -26,7 +26,7 @@
 // heapUsed over 2000 ticks; the stance's tick 6.4 kB the same way).
 import { POSE_STRIDE } from '../model/kinematics/layout.ts';
 import { soleOf } from '../model/ragdoll/colliders.ts';
-import { type BoxQPProblem, type BoxQPResult, BoxQPSolver } from './boxQP.ts';
+import { type BoxQPResult, type FactoredBoxQPProblem, FactoredBoxQPSolver } from './boxQP.ts';
 import type { LinearForces } from './muscleForce.ts';
 import type { Plant } from './plant.ts';
 import { PELVIS_DOFS, RagdollDynamics } from './ragdollDynamics.ts';
@@ -129,13 +129,20 @@ export class WholeBodyQP {
   readonly loadLimit = new Float64Array(2).fill(Number.POSITIVE_INFINITY);
   /** Per foot (right, left): whether it was a support (its contacts and no-acceleration rows in the QP). */
   readonly supporting = new Uint8Array(2);
-  private readonly solver: BoxQPSolver;
+  private readonly solver: FactoredBoxQPSolver;
   /**
    * The last solve's problem as the solver saw it: unknowns z = a - c (the muscles, shifted by the smoothness
    * centre c: see solve) then the pyramid edges' forces, rows the tasks.
    */
-  readonly problem: BoxQPProblem;
-  private readonly A: Float64Array;
+  readonly problem: FactoredBoxQPProblem;
+  private readonly H: Float64Array;
+  private readonly bStart: Int32Array;
+  private readonly bIndex: Int32Array;
+  private readonly bValue: Float64Array;
+  /** Per foot: its first column of H this tick (a supporting foot's six). */
+  private readonly footFactor = new Int32Array(2);
+  /** A vector of the factors (B c, B z). */
+  private readonly factorScratch: Float64Array;
   private readonly b: Float64Array;
   private readonly lower: Float64Array;
   private readonly upper: Float64Array;
@@ -160,9 +167,8 @@ export class WholeBodyQP {
   private readonly C: Float64Array;
   private readonly rowNonZero: Int32Array;
   private readonly rowNonZeroStart: Int32Array;
-  /** G = C M^-1 by speeds (dof x m; the usedDofs' rows), G J_b^T of each supporting foot (6 columns of m). */
+  /** G = C M^-1 by speeds (dof x m; the usedDofs' rows). */
   private readonly Gt: Float64Array;
-  private readonly footGJ: Float64Array;
   /** The speeds whose columns of G the columns of A use: the controlled coordinates' and the feet's. */
   private readonly usedDofs: Int32Array;
   /** A row of M^-1, or M^-1 tau0 (dof). */
@@ -198,8 +204,13 @@ export class WholeBodyQP {
     this.controlledDof = Int32Array.from(controlled, (c) => plant.coordinateNames.indexOf(c));
     this.m = FIXED_ROWS + controlled.length;
     const nMax = this.muscles + 2 * CORNERS * EDGES;
-    this.solver = new BoxQPSolver(nMax, this.m, true);
-    this.A = new Float64Array(nMax * this.m);
+    const pMax = controlled.length + 2 * 6;
+    this.solver = new FactoredBoxQPSolver(nMax, this.m, pMax);
+    this.H = new Float64Array(pMax * this.m);
+    this.bStart = new Int32Array(nMax + 1);
+    this.bIndex = new Int32Array(this.muscles * controlled.length + 2 * CORNERS * EDGES * 6);
+    this.bValue = new Float64Array(this.bIndex.length);
+    this.factorScratch = new Float64Array(pMax);
     this.b = new Float64Array(this.m);
     this.lower = new Float64Array(nMax);
     this.upper = new Float64Array(nMax);
@@ -210,7 +221,11 @@ export class WholeBodyQP {
     this.problem = {
       n: nMax,
       m: this.m,
-      A: this.A,
+      p: pMax,
+      H: this.H,
+      bStart: this.bStart,
+      bIndex: this.bIndex,
+      bValue: this.bValue,
       b: this.b,
       lower: this.lower,
       upper: this.upper,
@@ -221,7 +236,6 @@ export class WholeBodyQP {
     this.rowNonZero = new Int32Array(this.m * dof);
     this.rowNonZeroStart = new Int32Array(this.m + 1);
     this.Gt = new Float64Array(this.m * dof);
-    this.footGJ = new Float64Array(2 * 6 * this.m);
     this.minvRow = new Float64Array(dof);
     this.beta = new Float64Array(this.m);
     this.desired = new Float64Array(this.m);
@@ -407,7 +421,6 @@ export class WholeBodyQP {
       }
     }
     // b = d - beta - C M^-1 tau0.
-    const A = this.A;
     const b = this.b;
     dyn.solve(tau0, 0, minv, 0);
     for (let j = 0; j < m; j++) {
@@ -416,17 +429,27 @@ export class WholeBodyQP {
       b[j] = this.desired[j]! - this.beta[j]! - s;
       this.rho[j] = this.rowWeight[j]!;
     }
-    // Muscles: column i = G R_i F_i^1.
+    // A = H B (boxQP.ts FactoredBoxQPProblem): H's first nc columns are G's on the controlled coordinates, then
+    // six a supporting foot (G J_b^T); a muscle's column of B is its moment arms times its force's gain, F_i^1.
+    const H = this.H;
+    for (let k = 0; k < nc; k++) {
+      const d = this.controlledDof[k]! * m;
+      for (let j = 0; j < m; j++) H[k * m + j] = Gt[d + j]!;
+    }
+    const bStart = this.bStart;
+    const bIndex = this.bIndex;
+    const bValue = this.bValue;
+    let entries = 0;
     for (let i = 0; i < nm; i++) {
+      bStart[i] = entries;
       const gain = kappa * forces.gain[i]!;
-      const col = i * m;
-      for (let j = 0; j < m; j++) A[col + j] = 0;
       if (gain !== 0) {
         for (let k = 0; k < nc; k++) {
           const r = arms[i * nc + k]! * gain;
           if (r === 0) continue;
-          const d = this.controlledDof[k]! * m;
-          for (let j = 0; j < m; j++) A[col + j] = A[col + j]! + Gt[d + j]! * r;
+          bIndex[entries] = k;
+          bValue[entries] = r;
+          entries++;
         }
       }
       this.lower[i] = lower[i]!;
@@ -435,15 +458,16 @@ export class WholeBodyQP {
     }
     // Contacts: column (point, edge) = G J_p^T (n + mu t_e) times the force scale. A force f at a point P of
     // body b is the wrench (f, r x f) at its centre of mass (r = P - c_b), so J_P^T f = J_lin^T f + J_ang^T (r x f)
-    // with b's rows: G J_b^T (m x 6) once a supporting foot, then each column a sum of six of its columns.
+    // with b's rows: G J_b^T (m x 6), H's columns, once a supporting foot, and each edge's column of B that wrench.
     const mu = g.friction;
-    const GJ = this.footGJ;
+    let factors = nc;
     for (let f = 0; f < 2; f++) {
       if (this.supporting[f] === 0) continue;
       const body = this.feet[f]!.body;
       const list = dyn.bodyDofs[body]!;
-      const o = 6 * m * f;
-      GJ.fill(0, o, o + 6 * m);
+      this.footFactor[f] = factors;
+      const o = factors * m;
+      H.fill(0, o, o + 6 * m);
       for (let a = 0; a < 6; a++) {
         const jr = 6 * dof * body + a * dof;
         const go = o + a * m;
@@ -452,9 +476,10 @@ export class WholeBodyQP {
           const jk = J[jr + k]!;
           if (jk === 0) continue;
           const gk = k * m;
-          for (let j = 0; j < m; j++) GJ[go + j] = GJ[go + j]! + jk * Gt[gk + j]!;
+          for (let j = 0; j < m; j++) H[go + j] = H[go + j]! + jk * Gt[gk + j]!;
         }
       }
+      factors += 6;
     }
     const coms = st.coms;
     const fe = this.edgeForce;
@@ -464,7 +489,7 @@ export class WholeBodyQP {
       const rx = this.corners[3 * c]! - coms[3 * body]!;
       const ry = this.corners[3 * c + 1]! - coms[3 * body + 1]!;
       const rz = this.corners[3 * c + 2]! - coms[3 * body + 2]!;
-      const o = 6 * m * f;
+      const o = this.footFactor[f]!;
       for (let e = 0; e < EDGES; e++) {
         const bx = e === 0 ? mu : e === 1 ? -mu : 0;
         const bz = e === 2 ? mu : e === 3 ? -mu : 0;
@@ -477,15 +502,11 @@ export class WholeBodyQP {
         fe[4] = sc;
         fe[5] = sc * bz;
         const v = nm + EDGES * c + e;
-        const col = v * m;
-        for (let j = 0; j < m; j++) {
-          A[col + j] =
-            fe[0]! * GJ[o + j]! +
-            fe[1]! * GJ[o + m + j]! +
-            fe[2]! * GJ[o + 2 * m + j]! +
-            fe[3]! * GJ[o + 3 * m + j]! +
-            fe[4]! * GJ[o + 4 * m + j]! +
-            fe[5]! * GJ[o + 5 * m + j]!;
+        bStart[v] = entries;
+        for (let a = 0; a < 6; a++) {
+          bIndex[entries] = o + a;
+          bValue[entries] = fe[a]!;
+          entries++;
         }
         this.lower[v] = 0;
         // Each edge carries its share of the foot's limit (the edges' normal components add up to the load).
@@ -494,10 +515,13 @@ export class WholeBodyQP {
       }
     }
     const n = nm + EDGES * contacts;
+    bStart[n] = entries;
     // Effort and smoothness, a^2 + w_s (a - a_last)^2 = (1 + w_s) (a - c)^2 + const with c = w_s a_last / (1 + w_s):
-    // the solver's form in z = a - c (b less A c, the bounds shifted by c).
+    // the solver's form in z = a - c (b less A c = H (B c), the bounds shifted by c).
     const ws = g.smoothWeight;
     const centre = this.centre;
+    const u = this.factorScratch;
+    u.fill(0, 0, factors);
     for (let i = 0; i < nm; i++) {
       const c = (ws * out[i]!) / (1 + ws);
       centre[i] = c;
@@ -505,19 +529,30 @@ export class WholeBodyQP {
       this.lower[i] = this.lower[i]! - c;
       this.upper[i] = this.upper[i]! - c;
       if (c === 0) continue;
-      for (let j = 0; j < m; j++) b[j] = b[j]! - A[i * m + j]! * c;
+      for (let q = bStart[i]!; q < bStart[i + 1]!; q++) u[bIndex[q]!] = u[bIndex[q]!]! + bValue[q]! * c;
     }
-    // A is stored by unknowns with stride m, the rows used this tick (fewer while one foot is lifted).
-    const problem = this.problem as { n: number; m: number };
+    for (let k = 0; k < factors; k++) {
+      const uk = u[k]!;
+      if (uk === 0) continue;
+      for (let j = 0; j < m; j++) b[j] = b[j]! - H[k * m + j]! * uk;
+    }
+    // H is stored by factors with stride m, the rows used this tick (fewer while one foot is lifted).
+    const problem = this.problem as { n: number; m: number; p: number };
     problem.n = n;
     problem.m = m;
+    problem.p = factors;
     const x = this.x;
     const result = this.solver.solve(this.problem, x, { maxIterations });
-    // The feet's rows come first (6 a supporting foot); x still holds z = a - c here.
+    // The feet's rows come first (6 a supporting foot); x still holds z = a - c here: A z = H (B z).
+    u.fill(0, 0, factors);
+    for (let i = 0; i < n; i++) {
+      const xi = x[i]!;
+      for (let q = bStart[i]!; q < bStart[i + 1]!; q++) u[bIndex[q]!] = u[bIndex[q]!]! + bValue[q]! * xi;
+    }
     let footResidual = 0;
     for (let j = 0; j < (6 * contacts) / CORNERS; j++) {
       let r = -b[j]!;
-      for (let i = 0; i < n; i++) r += A[i * m + j]! * x[i]!;
+      for (let k = 0; k < factors; k++) r += H[k * m + j]! * u[k]!;
       footResidual = Math.max(footResidual, Math.abs(r));
     }
     this.footResidual = footResidual;

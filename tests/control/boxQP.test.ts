@@ -1,10 +1,18 @@
 // The bounded least-squares solver against brute force: on small problems every unknown is at its lower bound,
 // at its upper bound or free (3^n faces); on each face the free unknowns' unconstrained minimiser is a linear
 // solve, and the best feasible one is the global minimum (the problem is strictly convex). Larger problems
-// are checked by the KKT conditions.
+// are checked by the KKT conditions. The factored form (A = H B, B sparse) against brute force and against the
+// stored form on the same A.
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { type BoxQPProblem, BoxQPSolver, boxQPObjective } from '../../src/control/boxQP.ts';
+import {
+  type BoxQPProblem,
+  BoxQPSolver,
+  boxQPObjective,
+  expandFactored,
+  type FactoredBoxQPProblem,
+  FactoredBoxQPSolver,
+} from '../../src/control/boxQP.ts';
 
 /** Gaussian elimination with partial pivoting (test-only reference). */
 function solveDense(a: number[][], y: number[]): number[] {
@@ -226,6 +234,153 @@ describe('BoxQPSolver', () => {
       }),
       { numRuns: 20, seed: 13, endOnFailure: true },
     );
+  });
+
+  it('factored (A = H B): finds the brute-force minimum of small problems, some unknowns unbounded above', () => {
+    let seed = 29;
+    const random = () => {
+      seed = (seed * 16807) % 2147483647;
+      return seed / 2147483647;
+    };
+    const uniform = (lo: number, hi: number) => lo + (hi - lo) * random();
+    const solver = new FactoredBoxQPSolver(5, 4, 3);
+    const x = new Float64Array(5);
+    let opened = 0;
+    for (let run = 0; run < 400; run++) {
+      const n = 1 + Math.floor(5 * random());
+      const m = 1 + Math.floor(4 * random());
+      const np = 1 + Math.floor(3 * random());
+      const start = [0];
+      const index: number[] = [];
+      const value: number[] = [];
+      for (let i = 0; i < n; i++) {
+        // One to all of the factors, each once.
+        for (let c = 0; c < np; c++) {
+          if (c === 0 || random() < 0.5) {
+            index.push((c + i) % np);
+            value.push(uniform(-5, 5));
+          }
+        }
+        start.push(index.length);
+      }
+      const lower = Float64Array.from({ length: n }, () => uniform(-1, 0.5));
+      const p: FactoredBoxQPProblem = {
+        n,
+        m,
+        p: np,
+        H: Float64Array.from({ length: np * m }, () => uniform(-3, 3)),
+        bStart: Int32Array.from(start),
+        bIndex: Int32Array.from(index),
+        bValue: Float64Array.from(value),
+        b: Float64Array.from({ length: m }, () => uniform(-50, 50)),
+        lower,
+        upper: Float64Array.from(lower, (l) =>
+          random() < 0.3 ? Number.POSITIVE_INFINITY : l + uniform(0, 1.5),
+        ),
+        weights: Float64Array.from({ length: n }, () => uniform(0.1, 10)),
+        rho: Float64Array.from({ length: m }, () => 10 ** uniform(-3, 3)),
+      };
+      const result = solver.solve(p, x);
+      expect(result.converged).toBe(true);
+      const dense = expandFactored(p);
+      const ref = bruteForce(dense);
+      expect(Math.abs(boxQPObjective(dense, x) - ref.f)).toBeLessThanOrEqual(1e-9 * (1 + Math.abs(ref.f)));
+      for (let i = 0; i < n; i++) {
+        expect(x[i]!).toBeGreaterThanOrEqual(p.lower[i]!);
+        expect(x[i]!).toBeLessThanOrEqual(p.upper[i]!);
+        expect(Math.abs(x[i]! - ref.x[i]!)).toBeLessThan(1e-6 * (1 + Math.abs(ref.x[i]!)));
+        if (!Number.isFinite(p.upper[i]!) && x[i]! > 2) opened++;
+      }
+    }
+    expect(opened).toBeGreaterThan(10);
+  });
+
+  it('factored gives the optimum of the stored form on the same A, whole-body-QP-sized, cold and warm', () => {
+    // 92 muscle-like unknowns on 1-4 of 15 factors, 32 contact-like ones (unbounded above) on 6 of 12; 35 rows.
+    const n = 124;
+    const m = 35;
+    const np = 27;
+    const stored = new BoxQPSolver(n, m, true);
+    const factored = new FactoredBoxQPSolver(n, m, np);
+    const x = new Float64Array(n);
+    const y = new Float64Array(n);
+    const start = [0];
+    const index: number[] = [];
+    for (let i = 0; i < n; i++) {
+      if (i < 92) for (let c = 0; c < 1 + (i % 4); c++) index.push((3 * i + 5 * c) % 15);
+      else for (let c = 0; c < 6; c++) index.push(15 + 6 * ((i - 92) >> 4) + c);
+      start.push(index.length);
+    }
+    const problems = fc.record({
+      H: fc.array(fc.double({ min: -3, max: 3, noNaN: true }), { minLength: np * m, maxLength: np * m }),
+      B: fc.array(fc.double({ min: -20, max: 20, noNaN: true }), {
+        minLength: index.length,
+        maxLength: index.length,
+      }),
+      b: fc.array(fc.double({ min: -300, max: 300, noNaN: true }), { minLength: m, maxLength: m }),
+      shift: fc.array(fc.double({ min: -1, max: 1, noNaN: true }), { minLength: m, maxLength: m }),
+    });
+    let worstResidual = 0;
+    let worstGradient = 0;
+    fc.assert(
+      fc.property(problems, (r) => {
+        const p: FactoredBoxQPProblem = {
+          n,
+          m,
+          p: np,
+          H: Float64Array.from(r.H),
+          bStart: Int32Array.from(start),
+          bIndex: Int32Array.from(index),
+          bValue: Float64Array.from(r.B),
+          b: Float64Array.from(r.b),
+          lower: Float64Array.from({ length: n }, (_, i) => (i < 92 ? 0.01 : 0)),
+          upper: Float64Array.from({ length: n }, (_, i) => (i < 92 ? 1 : Number.POSITIVE_INFINITY)),
+          weights: Float64Array.from({ length: n }, (_, i) => (i < 92 ? 11 : 1e-3)),
+          rho: Float64Array.from({ length: m }, (_, j) => (j < 12 ? 1e4 : 10)),
+        };
+        for (const warm of [false, true]) {
+          if (warm) for (let j = 0; j < m; j++) p.b[j] = p.b[j]! + 10 * r.shift[j]!;
+          else {
+            stored.reset();
+            factored.reset();
+          }
+          const dense = expandFactored(p);
+          expect(stored.solve(dense, x, { maxIterations: 10000 }).converged).toBe(true);
+          expect(factored.solve(p, y, { maxIterations: 10000 }).converged).toBe(true);
+          // The same objective (the contact-like unknowns, 16 a foot on its 6 factors at a weight of 1e-3, are
+          // nearly free along 10 directions, so they differ in the roundings: measured up to 1.3 apart, the
+          // objectives within 3e-9, either lower), and the KKT conditions on the factored solver's multipliers.
+          const fx = boxQPObjective(dense, x);
+          expect(Math.abs(boxQPObjective(dense, y) - fx)).toBeLessThan(1e-8 * fx);
+          const A = dense.A;
+          const mult = factored.multipliers;
+          for (let j = 0; j < m; j++) {
+            let res = -p.b[j]!;
+            let size = Math.abs(p.b[j]!);
+            for (let i = 0; i < n; i++) {
+              res += A[i * m + j]! * y[i]!;
+              size += Math.abs(A[i * m + j]! * y[i]!);
+            }
+            worstResidual = Math.max(worstResidual, Math.abs(res + mult[j]! / p.rho[j]!) / size);
+          }
+          for (let i = 0; i < n; i++) {
+            let g = p.weights[i]! * y[i]!;
+            let size = Math.abs(g);
+            for (let j = 0; j < m; j++) {
+              g -= A[i * m + j]! * mult[j]!;
+              size += Math.abs(A[i * m + j]! * mult[j]!);
+            }
+            const v = y[i]! > p.lower[i]! && y[i]! < p.upper[i]! ? Math.abs(g) : y[i] === p.lower[i] ? -g : g;
+            worstGradient = Math.max(worstGradient, v / (1 + size));
+          }
+        }
+      }),
+      { numRuns: 20, seed: 19, endOnFailure: true },
+    );
+    // Measured: the rows' residual b - A x against y / rho within 6.8e-5 of its terms' size (the stored form's
+    // multipliers 9.5e-5: at rho 1e4 the residual is the cancelled remainder), the gradient within 9.8e-16.
+    expect(worstResidual).toBeLessThan(3e-4);
+    expect(worstGradient).toBeLessThan(1e-13);
   });
 
   it('meets the KKT conditions on static-optimisation-sized problems (92 x 13)', () => {

@@ -2,7 +2,7 @@
 // on the objective itself), the ground forces it plans carrying the body's weight,
 // short standing runs under it, and the same doubles from two runs.
 import { describe, expect, it } from 'vitest';
-import { BoxQPSolver, boxQPObjective } from '../../src/control/boxQP.ts';
+import { BoxQPSolver, boxQPObjective, expandFactored, FactoredBoxQPSolver } from '../../src/control/boxQP.ts';
 import { PoseController } from '../../src/control/poseController.ts';
 import { POSE_STRIDE } from '../../src/model/kinematics/layout.ts';
 import { soleOf } from '../../src/model/ragdoll/colliders.ts';
@@ -32,41 +32,47 @@ describe('WholeBodyQP', () => {
     const { sim, c } = await standing(0.3);
     try {
       const wb = c.wholeBody!;
-      const p = wb.problem;
+      const p = expandFactored(wb.problem);
       const { n, m } = p;
       // 92 activations and 4 corners x 4 pyramid edges on each foot; 6 rows a foot, COM 2, pelvis 3, trunk 3, 13
       // coordinates.
       expect(n).toBe(92 + 32);
       expect(m).toBe(12 + 2 + 3 + 3 + 13);
       expect(Array.from(p.upper.subarray(92, n)).every((u) => u === Number.POSITIVE_INFINITY)).toBe(true);
-      const solver = new BoxQPSolver(n, m);
-      const z = new Float64Array(n);
-      const result = solver.solve(p, z, { maxIterations: 10000 });
-      expect(result.converged).toBe(true);
+      // Solved as the controller solves it (A = H B) and stored whole.
+      const factored = new FactoredBoxQPSolver(n, m, wb.problem.p);
+      const stored = new BoxQPSolver(n, m);
+      const zs = [new Float64Array(n), new Float64Array(n)];
+      expect(factored.solve(wb.problem, zs[0]!, { maxIterations: 10000 }).converged).toBe(true);
+      expect(stored.solve(p, zs[1]!, { maxIterations: 10000 }).converged).toBe(true);
       // The KKT conditions with the gradient and curvature taken from the objective itself, by central
       // differences along each unknown (exact for a quadratic but for rounding), not from the solver's
       // multipliers: with penalties up to 1e4 and curvatures up to 1e9 an explicit gradient rho (b - A z) loses
       // its digits. Measured as the Newton step g_i / H_ii each unknown is from its optimum with the others held:
       // zero where free, outward at a bound.
       const delta = 1e-3;
-      const f0 = boxQPObjective(p, z);
-      const moved = Float64Array.from(z);
-      let worstStep = 0;
-      for (let i = 0; i < n; i++) {
-        moved[i] = z[i]! + delta;
-        const up = boxQPObjective(p, moved);
-        moved[i] = z[i]! - delta;
-        const down = boxQPObjective(p, moved);
-        moved[i] = z[i]!;
-        const g = (up - down) / (2 * delta);
-        const h = (up - 2 * f0 + down) / (delta * delta);
-        const step = g / h;
-        const violation = z[i] === p.lower[i] ? -step : z[i] === p.upper[i] ? step : Math.abs(step);
-        worstStep = Math.max(worstStep, violation);
+      const worst: number[] = [];
+      for (const z of zs) {
+        const f0 = boxQPObjective(p, z);
+        const moved = Float64Array.from(z);
+        let worstStep = 0;
+        for (let i = 0; i < n; i++) {
+          moved[i] = z[i]! + delta;
+          const up = boxQPObjective(p, moved);
+          moved[i] = z[i]! - delta;
+          const down = boxQPObjective(p, moved);
+          moved[i] = z[i]!;
+          const g = (up - down) / (2 * delta);
+          const h = (up - 2 * f0 + down) / (delta * delta);
+          const step = g / h;
+          const violation = z[i] === p.lower[i] ? -step : z[i] === p.upper[i] ? step : Math.abs(step);
+          worstStep = Math.max(worstStep, violation);
+        }
+        worst.push(worstStep);
       }
-      // Measured: 2.4e-5 (an activation, or a pyramid edge's force in units of an eighth of the weight; 4.8e-6
-      // at the state a tick every 2 steps reached).
-      expect(worstStep).toBeLessThan(5e-5);
+      // Measured: 1.0e-5 factored, 4.3e-5 stored (an activation, or a pyramid edge's force in units of an eighth
+      // of the weight).
+      for (const w of worst) expect(w).toBeLessThan(5e-5);
       // The planned ground forces carry the body's weight (it stands nearly still).
       let fy = 0;
       for (let k = 0; k < 8; k++) fy += wb.cornerForces[3 * k + 1]!;
@@ -81,7 +87,7 @@ describe('WholeBodyQP', () => {
     const { sim, c } = await standing(0.3);
     try {
       const wb = c.wholeBody!;
-      const p = wb.problem;
+      const p = expandFactored(wb.problem);
       const { m } = p;
       const dyn = wb.dynamics;
       const st = c.statics;
@@ -125,7 +131,7 @@ describe('WholeBodyQP', () => {
         }
       }
       expect(largest).toBeGreaterThan(1);
-      // Measured: 9.1e-13 of 1405 (the same terms summed in another order).
+      // Measured: 1.6e-12 of 1407 (the same terms summed in another order, M factored otherwise).
       expect(worst).toBeLessThan(1e-14 * largest);
     } finally {
       sim.free();
