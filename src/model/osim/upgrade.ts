@@ -271,10 +271,55 @@ function upgradeJoint(j: XmlNode, version: number): void {
   }
   if (version < 30514) {
     const reverse = removeChild(j, 'reverse');
-    if (reverse && reverse.text.toLowerCase() === 'true') {
-      throw new OsimError(`${reverse.where}: a reversed joint (<reverse>true</reverse>) is not supported`);
-    }
+    if (reverse && reverse.text.toLowerCase() === 'true') reverseJoint(j, reverse);
   }
+}
+
+/**
+ * A reversible mobilizer as a CustomJoint's six axes (kinematics/joint.ts MOBILIZER_AXES), its one moving axis
+ * turned over: PinJoint's z (a rotation), SliderJoint's x (a translation).
+ */
+const REVERSED: Readonly<Record<string, { moving: string; axes: readonly string[] }>> = {
+  PinJoint: { moving: 'rotation1', axes: ['0 0 -1', '1 0 0', '0 1 0', '1 0 0', '0 1 0', '0 0 1'] },
+  SliderJoint: { moving: 'translation1', axes: ['1 0 0', '0 1 0', '0 0 1', '-1 0 0', '0 1 0', '0 0 1'] },
+};
+const AXIS_ORDER = ['rotation1', 'rotation2', 'rotation3', 'translation1', 'translation2', 'translation3'];
+
+/**
+ * Joint.cpp (Version < 30514) swaps a reversed joint's parent and child frames: the frame on the child moves, by
+ * the joint's transform X_FM(q), to the one on the parent. For one axis that is the joint the other way round with
+ * its axis turned over (X_FM(q)^-1 = X_FM(-q)), which the readers take: the frames as the file gives them and a
+ * CustomJoint of that axis reversed, the same coordinate, the same poses. A weld reversed is the same weld.
+ */
+function reverseJoint(j: XmlNode, reverse: XmlNode): void {
+  if (j.tag === 'WeldJoint') return;
+  const one = REVERSED[j.tag];
+  if (!one) {
+    throw new OsimError(
+      `${reverse.where}: a reversed ${j.tag} (<reverse>true</reverse>) is not supported (a reversed PinJoint, SliderJoint or WeldJoint is)`,
+    );
+  }
+  const coordinate = optChild(optChild(j, 'coordinates') ?? EMPTY, 'Coordinate')?.attrs.name ?? '';
+  const axes = AXIS_ORDER.map((name, i) => {
+    const moves = name === one.moving;
+    return element(
+      'TransformAxis',
+      j.where,
+      '',
+      [
+        element('coordinates', j.where, moves ? coordinate : ''),
+        element('axis', j.where, one.axes[i]!),
+        moves
+          ? element('LinearFunction', j.where, '', [element('coefficients', j.where, '1 0')], {
+              name: 'function',
+            })
+          : element('Constant', j.where, '', [element('value', j.where, '0')], { name: 'function' }),
+      ],
+      { name },
+    );
+  });
+  j.tag = 'CustomJoint';
+  j.children.push(element('SpatialTransform', j.where, '', axes));
 }
 
 /**

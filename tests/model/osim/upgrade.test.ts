@@ -175,6 +175,25 @@ describe('upgradeOsim on small documents', () => {
     expect(p.children.map((c) => c.tag)).not.toContain('body_B');
   });
 
+  it('takes a reversed PinJoint the other way round, its axis turned over, as Joint.cpp swaps its frames', () => {
+    const xml = doc(
+      30000,
+      `<BodySet><objects>${GROUND}${BODY('a', PIN('j', 'ground', '<reverse>true</reverse>'))}</objects></BodySet>`,
+    );
+    const joint = parseOsim(xml, 'm.osim').joints[0]!;
+    expect(joint.type).toBe('CustomJoint');
+    if (joint.type !== 'CustomJoint') return;
+    expect([joint.parent, joint.child]).toEqual(['ground', 'a']);
+    expect(joint.parentFrame.translation).toEqual([0.123457, 0, 0]);
+    expect(joint.spatialTransform[0]).toEqual({
+      name: 'rotation1',
+      axis: [0, 0, -1],
+      coordinates: ['j_q'],
+      function: { type: 'linear', coefficients: [1, 0] },
+    });
+    expect(joint.spatialTransform.slice(1).every((a) => a.coordinates.length === 0)).toBe(true);
+  });
+
   it('refuses what it cannot convert, naming it', () => {
     expect(() =>
       upgradeOsim(readXml('<OpenSimDocument Version="10900"><Model name="m"/></OpenSimDocument>')),
@@ -183,10 +202,10 @@ describe('upgradeOsim on small documents', () => {
     );
     const reversed = doc(
       30000,
-      `<BodySet><objects>${GROUND}${BODY('a', PIN('j', 'ground', '<reverse>true</reverse>'))}</objects></BodySet>`,
+      `<BodySet><objects>${GROUND}${BODY('a', '<BallJoint name="j"><parent_body>ground</parent_body><reverse>true</reverse></BallJoint>')}</objects></BodySet>`,
     );
     expect(() => parseOsim(reversed, 'm.osim')).toThrow(
-      'Body[a]/Joint/PinJoint[j]/reverse: a reversed joint (<reverse>true</reverse>) is not supported',
+      'Body[a]/Joint/BallJoint[j]/reverse: a reversed BallJoint (<reverse>true</reverse>) is not supported (a reversed PinJoint, SliderJoint or WeldJoint is)',
     );
     const noParent = doc(30000, `<BodySet><objects>${BODY('a', '<PinJoint name="j"/>')}</objects></BodySet>`);
     expect(() => parseOsim(noParent, 'm.osim')).toThrow('Body[a]/Joint/PinJoint[j]: missing <parent_body>');
