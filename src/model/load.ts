@@ -157,18 +157,20 @@ function crossReferenceIssues(model: AnyModel): string[] {
         at(`smoothContacts[${fi}] (${f.name}).${k}`, `"${f[k]}" is no contact ${kind} of the model`);
     }
   });
-  uniqueNames('contactForces', model.contactForces ?? [], at);
-  (model.contactForces ?? []).forEach((f, fi) => {
-    f.parameters.forEach((p, pi) => {
-      p.geometry.forEach((g, gi) => {
-        if (!geometry.has(g))
-          at(
-            `contactForces[${fi}] (${f.name}).parameters[${pi}].geometry[${gi}]`,
-            `unknown contact geometry "${g}"`,
-          );
+  for (const key of ['contactForces', 'elasticForces'] as const) {
+    uniqueNames(key, model[key] ?? [], at);
+    (model[key] ?? []).forEach((f, fi) => {
+      f.parameters.forEach((p, pi) => {
+        p.geometry.forEach((g, gi) => {
+          const where = `${key}[${fi}] (${f.name}).parameters[${pi}].geometry[${gi}]`;
+          if (!geometry.has(g)) at(where, `unknown contact geometry "${g}"`);
+          // A HuntCrossleyForce acts on spheres and half-spaces only (an ElasticFoundationForce on meshes too).
+          else if (key === 'contactForces' && kindOf.get(g) === 'mesh')
+            at(where, `"${g}" is a contact mesh, which a HuntCrossleyForce does not take`);
+        });
       });
     });
-  });
+  }
 
   uniqueNames('springs', model.springs ?? [], at);
   (model.springs ?? []).forEach((f, fi) => {

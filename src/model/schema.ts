@@ -256,7 +256,7 @@ export type CoordinateLimitForce = v.InferOutput<typeof CoordinateLimitForceSche
  * A ContactGeometry of the model's ContactGeometrySet on a body (or the ground): its frame in the body
  * (`location`, then the body-fixed X-Y-Z `orientation`, as OpenSim's getTransform), a ContactSphere's radius; a
  * ContactHalfSpace is the half x > 0 of its frame (Simbody's ContactGeometry::HalfSpace: its face's outward
- * normal -x).
+ * normal -x); a ContactMesh a closed triangle mesh read from its file (src/model/mesh/contactMesh.ts).
  */
 export const ContactGeometrySchema = v.variant('kind', [
   v.object({
@@ -268,6 +268,15 @@ export const ContactGeometrySchema = v.variant('kind', [
     radius: positive,
   }),
   v.object({ kind: v.literal('halfSpace'), name, body: name, location: Vec3Schema, orientation: Vec3Schema }),
+  /** A ContactMesh: its mesh file as the model names it (found beside the model file, as OpenSim finds it). */
+  v.object({
+    kind: v.literal('mesh'),
+    name,
+    body: name,
+    location: Vec3Schema,
+    orientation: Vec3Schema,
+    file: name,
+  }),
 ]);
 export type ContactGeometry = v.InferOutput<typeof ContactGeometrySchema>;
 
@@ -291,6 +300,15 @@ export const HuntCrossleyForceSchema = v.object({
   ),
 });
 export type HuntCrossleyForce = v.InferOutput<typeof HuntCrossleyForceSchema>;
+
+/**
+ * OpenSim's ElasticFoundationForce, as the file gives it (the same layout as a HuntCrossleyForce's): its contact
+ * parameters (the geometry each applies to; on a ContactMesh the stiffness in N/m^3, a spring per unit area and
+ * depth, the dissipation in s/m, the friction coefficients, the viscous one in s/m) and the transition velocity
+ * (m/s).
+ */
+export const ElasticFoundationForceSchema = HuntCrossleyForceSchema;
+export type ElasticFoundationForce = v.InferOutput<typeof ElasticFoundationForceSchema>;
 
 /**
  * OpenSim's SmoothSphereHalfSpaceForce (Simbody's SmoothSphereHalfSpaceForce): a ContactSphere on a
@@ -758,6 +776,7 @@ export const AnyModelSchema = v.object({
   contactGeometry: v.optional(v.array(ContactGeometrySchema)),
   contactForces: v.optional(v.array(HuntCrossleyForceSchema)),
   smoothContacts: v.optional(v.array(SmoothSphereHalfSpaceForceSchema)),
+  elasticForces: v.optional(v.array(ElasticFoundationForceSchema)),
   springs: v.optional(v.array(PointToPointSpringSchema)),
   bushings: v.optional(v.array(BushingForceSchema)),
   pathForces: v.optional(v.array(PathForceSchema)),
@@ -788,6 +807,7 @@ export function isThelenModel(m: AnyModel): m is Model {
     !m.limitForces?.length &&
     !m.contactForces?.length &&
     !m.smoothContacts?.length &&
+    !m.elasticForces?.length &&
     !m.springs?.length &&
     !m.bushings?.length &&
     !m.pathForces?.length &&

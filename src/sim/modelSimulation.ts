@@ -20,7 +20,9 @@
 // taken as the coordinate's change over the last step.
 // A HuntCrossleyForce adds its contact forces between its ContactSpheres and ContactHalfSpaces
 // (src/model/force/huntCrossley.ts, Simbody's law) at the bodies' poses and velocities read back each step, and a
-// SmoothSphereHalfSpaceForce its sphere's on its half-space (src/model/force/smoothSphereHalfSpace.ts) the same way.
+// SmoothSphereHalfSpaceForce its sphere's on its half-space (src/model/force/smoothSphereHalfSpace.ts) the same way,
+// and an ElasticFoundationForce its meshes' springs on the half-spaces and spheres they touch
+// (src/model/force/elasticFoundation.ts; the meshes given as options.contactMeshes).
 // A PointToPointSpring and a BushingForce add their forces on their two bodies (src/model/force/pointToPointSpring.ts,
 // bushing.ts: Simbody's TwoPointLinearSpring and LinearBushing) at the bodies' poses and velocities read back each
 // step. A Ligament or PathSpring (a path force) is a path like a muscle's (its points and wraps compiled the same
@@ -42,6 +44,7 @@ import {
 } from '../model/force/bodyActuator.ts';
 import { addBushingWrenches, type BushingOnBodies, bushingOnBodies } from '../model/force/bushing.ts';
 import { type LimitForceSI, limitForce, limitForceSI } from '../model/force/coordinateLimit.ts';
+import { ElasticFoundationForces, elasticSets } from '../model/force/elasticFoundation.ts';
 import { ContactForces, contactSets } from '../model/force/huntCrossley.ts';
 import { type PathForceLaw, pathForceLaw, pathForceTension } from '../model/force/pathForce.ts';
 import { addSpringWrenches, type SpringOnBodies, springOnBodies } from '../model/force/pointToPointSpring.ts';
@@ -67,6 +70,7 @@ import {
   type Transform,
   transformPoint,
 } from '../model/math/transform.ts';
+import type { ContactTriangleMesh } from '../model/mesh/contactMesh.ts';
 import { MultibodyCoordinates, offsetInGround } from '../model/multibody/coordinates.ts';
 import {
   carried,
@@ -176,6 +180,12 @@ export interface ModelSimulationOptions {
    */
   readonly contactSubsteps?: number;
   /**
+   * The ContactMeshes' triangle meshes by geometry name (src/model/mesh/contactMesh.ts: the CLI reads their files
+   * beside the model, the worker those the page sent); an ElasticFoundationForce's mesh missing here is an error
+   * naming it and its file.
+   */
+  readonly contactMeshes?: ReadonlyMap<string, ContactTriangleMesh>;
+  /**
    * Take the rigid tendons' force-velocity damping implicitly over the step as joint motors (default true;
    * muscleDamping.ts); false applies every muscle's tension explicitly, as before.
    */
@@ -260,6 +270,8 @@ export class ModelSimulation {
   private readonly pathMoving: Float64Array;
   /** The HuntCrossleyForces' contact sets, or null without any. */
   private readonly contact: ContactForces | null;
+  /** The ElasticFoundationForces' mesh springs, or null without any. */
+  private readonly elastic: ElasticFoundationForces | null;
   /** The SmoothSphereHalfSpaceForces; whether the model has contact forces of either kind. */
   private readonly smooth: readonly SmoothContact[];
   private readonly anyContact: boolean;
@@ -477,12 +489,25 @@ export class ModelSimulation {
       contactBody(description),
       weldHost(description),
     );
+    this.elastic = model.elasticForces?.length
+      ? new ElasticFoundationForces(
+          elasticSets(
+            model,
+            options.contactMeshes ?? new Map(),
+            contactBody(description),
+            weldHost(description),
+          ),
+        )
+      : null;
     this.anyContact = hasContact(model);
     this.contactSubsteps = !this.anyContact
       ? 1
       : Math.max(1, Math.floor(options.contactSubsteps ?? MODEL_CONTACT_SUBSTEPS));
     this.contactWrenches = new Float64Array(!this.anyContact ? 0 : WRENCH_STRIDE * description.bodies.length);
-    const surfaces = this.contact?.sets.flatMap((set) => set.surfaces) ?? [];
+    const surfaces = [
+      ...(this.contact?.sets.flatMap((set) => set.surfaces) ?? []),
+      ...(this.elastic?.sets.flatMap((set) => set.pairs.flatMap((p) => [p.mesh, p.other])) ?? []),
+    ];
     const ordered = (xs: number[]) =>
       Int32Array.from([...new Set(xs.filter((b) => b >= 0))].sort((a, b) => a - b));
     this.contactRead = ordered([
@@ -777,6 +802,7 @@ export class ModelSimulation {
       else io.readBodies(this.contactRead);
       cw.set(w);
       this.contact?.add(io.poses, io.velocities, cw);
+      this.elastic?.add(io.poses, io.velocities, cw);
       for (const c of this.smooth) addSmoothContactWrenches(c, io.poses, io.velocities, cw);
       // After the first, only the contact forces' bodies' wrenches change: the others keep what they hold.
       if (k === 0) io.holdWrenches(cw);
@@ -1014,6 +1040,15 @@ export class ModelSimulation {
     return target;
   }
 
+  /** Body frame velocities (VELOCITY_STRIDE a body: its origin's, then its angular velocity, in ground) now. */
+  bodyVelocities<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(VELOCITY_STRIDE * this.bodyNames.length) as T);
+    this.readState();
+    this.io.readLinear();
+    target.set(this.io.velocities);
+    return target;
+  }
+
   /** The lowest point of the contact boxes along the up direction (m), at the current state; NaN without ground. */
   lowestContactPoint(): number {
     if (this.ground === null) return Number.NaN;
@@ -1109,9 +1144,13 @@ function forceBody(
   };
 }
 
-/** Whether the model has contact forces (HuntCrossleyForces or SmoothSphereHalfSpaceForces): the contact steps. */
+/** Whether the model has contact forces (HuntCrossley, SmoothSphereHalfSpace or ElasticFoundation): the contact steps. */
 function hasContact(model: AnyModel): boolean {
-  return (model.contactForces?.length ?? 0) > 0 || (model.smoothContacts?.length ?? 0) > 0;
+  return (
+    (model.contactForces?.length ?? 0) > 0 ||
+    (model.smoothContacts?.length ?? 0) > 0 ||
+    (model.elasticForces?.length ?? 0) > 0
+  );
 }
 
 /**

@@ -1,7 +1,9 @@
 // Command-line plumbing shared by the CLI commands: flags, JSON inputs, the model file, one-line errors.
-import { readFileSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
+import { basename, dirname, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { ModelError, parseAnyModel, parseModel } from '../../model/load.ts';
+import { type ContactTriangleMesh, contactMeshesOf } from '../../model/mesh/contactMesh.ts';
 import { MUSCLE_MODELS, type MuscleModelName, musclesFor } from '../../model/muscle/choice.ts';
 import { parseOsim } from '../../model/osim/parse.ts';
 import { MAX_STRIDE } from '../../model/ragdoll/standing.ts';
@@ -150,6 +152,26 @@ export function muscleModelFlag(
 ): { readonly name: MuscleModelName; readonly muscles: readonly AnyMuscle[] } {
   const name = choice('muscle-model', value, MUSCLE_MODELS);
   return { name, muscles: musclesFor(name, model, name === 'millard' ? loadMillardModel() : null) };
+}
+
+/**
+ * The ContactMeshes' triangle meshes of a model read from `path` (contactMeshesOf): each file where OpenSim finds it,
+ * relative to the model file's folder (ContactMesh::loadMesh), else in the Geometry folder beside it (as the
+ * display meshes are); a missing or unreadable file as a one-line CliError.
+ */
+export function readContactMeshes(model: AnyModel, path: string): Map<string, ContactTriangleMesh> {
+  const folder = dirname(path);
+  const bytesOf = (file: string): Uint8Array | null => {
+    for (const p of [resolve(folder, file), resolve(folder, 'Geometry', basename(file))]) {
+      if (existsSync(p)) return new Uint8Array(readFileSync(p));
+    }
+    return null;
+  };
+  try {
+    return contactMeshesOf(model, bytesOf, `is neither in ${folder} nor in its Geometry folder`);
+  } catch (e) {
+    throw new CliError(`--model ${path}: ${e instanceof Error ? e.message : String(e)}`);
+  }
 }
 
 /** An .osim (OpenSim's XML, read as OpenSim 4.6 reads it) or a model JSON; bad files as one-line CliErrors. */

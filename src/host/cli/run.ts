@@ -27,6 +27,7 @@ import {
   muscleModelFlag,
   parseFlags,
   positiveNumber,
+  readContactMeshes,
   readJsonArg,
   readModelFile,
   strideFlag,
@@ -122,6 +123,7 @@ async function runModel(
     }
   }
   const file = readModelFile(flags.model!);
+  const contactMeshes = readContactMeshes(file, flags.model!);
   const excitations = readExcitations(file, readJsonArg('activations', flags.activations!));
   const duration = positiveNumber('duration', flags.duration!);
   const sampleDt = positiveNumber('sample-dt', flags['sample-dt']!);
@@ -145,7 +147,7 @@ async function runModel(
   }
   let sim: ModelSimulation;
   try {
-    sim = await ModelSimulation.create(file, { hold, excitations, ground });
+    sim = await ModelSimulation.create(file, { hold, excitations, ground, contactMeshes });
   } catch (e) {
     throw new CliError(`--model ${flags.model}: ${e instanceof Error ? e.message : String(e)}`);
   }

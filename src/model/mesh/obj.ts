@@ -10,9 +10,29 @@ export class ObjError extends Error {
   override name = 'ObjError';
 }
 
+/** A polygon surface: every vertex, and each face's corners (face f: corners[starts[f]] .. corners[starts[f + 1] - 1]). */
+export interface PolygonMesh {
+  readonly positions: Float64Array;
+  readonly starts: Uint32Array;
+  readonly corners: Uint32Array;
+}
+
 export function parseObj(text: string, name = 'mesh.obj'): TriMesh {
-  const positions: number[] = [];
+  const { positions, starts, corners } = parseObjPolygons(text, name);
   const triangles: number[] = [];
+  for (let f = 0; f + 1 < starts.length; f++) {
+    const first = starts[f]!;
+    for (let k = first + 1; k + 1 < starts[f + 1]!; k++)
+      triangles.push(corners[first]!, corners[k]!, corners[k + 1]!);
+  }
+  return { positions, triangles: Uint32Array.from(triangles) };
+}
+
+/** The file's vertices and faces as it gives them (each face's corners in order, not triangulated). */
+export function parseObjPolygons(text: string, name = 'mesh.obj'): PolygonMesh {
+  const positions: number[] = [];
+  const starts: number[] = [0];
+  const all: number[] = [];
   const lines = text.split(/\r?\n/);
   for (let l = 0; l < lines.length; l++) {
     const line = lines[l]!.trim();
@@ -39,9 +59,14 @@ export function parseObj(text: string, name = 'mesh.obj'): TriMesh {
         }
         return index;
       });
-      for (let k = 1; k + 1 < corners.length; k++) triangles.push(corners[0]!, corners[k]!, corners[k + 1]!);
+      all.push(...corners);
+      starts.push(all.length);
     }
   }
-  if (triangles.length === 0) throw new ObjError(`${name}: no faces`);
-  return { positions: Float64Array.from(positions), triangles: Uint32Array.from(triangles) };
+  if (starts.length === 1) throw new ObjError(`${name}: no faces`);
+  return {
+    positions: Float64Array.from(positions),
+    starts: Uint32Array.from(starts),
+    corners: Uint32Array.from(all),
+  };
 }

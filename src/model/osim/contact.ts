@@ -2,9 +2,17 @@
 // OpenSim/Simulation/Model/ContactGeometry.cpp, ContactSphere.cpp, ContactHalfSpace.cpp, HuntCrossleyForce.cpp):
 // a geometry's frame is its socket_frame (an older document's body_name, ContactGeometry::updateFromXMLNode),
 // its location and orientation default to 0; a ContactParameters' stiffness, dissipation and friction default to
-// 0 and the force's transition_velocity to 0.01 m/s. Only ContactSphere and ContactHalfSpace are simulated
-// (src/model/force/huntCrossley.ts); a force on any other geometry is refused by name.
-import type { ContactGeometry, HuntCrossleyForce, SmoothSphereHalfSpaceForce } from '../schema.ts';
+// 0 and the force's transition_velocity to 0.01 m/s. ContactSphere and ContactHalfSpace are simulated
+// (src/model/force/huntCrossley.ts), and ContactMesh (ContactMesh.cpp: its `filename`, read relative to the model
+// file) under an ElasticFoundationForce (ElasticFoundationForce.cpp: the same ContactParametersSet, each mesh's
+// stiffness, dissipation and friction as the file gives them; src/model/force/elasticFoundation.ts); a force on
+// any other geometry is refused by name.
+import type {
+  ContactGeometry,
+  ElasticFoundationForce,
+  HuntCrossleyForce,
+  SmoothSphereHalfSpaceForce,
+} from '../schema.ts';
 import {
   lastSegment,
   nameOf,
@@ -17,23 +25,24 @@ import {
   type XmlNode,
 } from './xml.ts';
 
-/** What the model's ContactGeometrySet holds: the geometry simulated, and the kind of every other by name. */
+/**
+ * What the model's ContactGeometrySet holds: the geometry simulated, and the kind of every geometry that is no
+ * sphere or half-space by name (a ContactMesh is both: only an ElasticFoundationForce takes it).
+ */
 export interface ContactGeometryRead {
   readonly geometry: ContactGeometry[];
   readonly unsupported: ReadonlyMap<string, string>;
 }
 
-/** The ContactSpheres and ContactHalfSpaces of the model's ContactGeometrySet (others by name, unsupported). */
+/** The ContactSpheres, ContactHalfSpaces and ContactMeshes of the ContactGeometrySet (others by name, unsupported). */
 export function readContactGeometry(model: XmlNode): ContactGeometryRead {
   const geometry: ContactGeometry[] = [];
   const unsupported = new Map<string, string>();
   const set = optChild(model, 'ContactGeometrySet');
   const objects = set ? (optChild(set, 'objects')?.children ?? []) : [];
   for (const g of objects) {
-    if (g.tag !== 'ContactSphere' && g.tag !== 'ContactHalfSpace') {
-      unsupported.set(nameOf(g), g.tag);
-      continue;
-    }
+    if (g.tag !== 'ContactSphere' && g.tag !== 'ContactHalfSpace') unsupported.set(nameOf(g), g.tag);
+    if (g.tag !== 'ContactSphere' && g.tag !== 'ContactHalfSpace' && g.tag !== 'ContactMesh') continue;
     const frame = optChild(g, 'socket_frame')?.text ?? optChild(g, 'body_name')?.text ?? '';
     if (frame === '') throw new OsimError(`${g.where}: missing <socket_frame>`);
     const common = {
@@ -44,11 +53,17 @@ export function readContactGeometry(model: XmlNode): ContactGeometryRead {
         ? vec3(g, 'orientation')
         : ([0, 0, 0] as [number, number, number]),
     };
-    geometry.push(
-      g.tag === 'ContactSphere'
-        ? { kind: 'sphere', ...common, radius: number(g, 'radius') }
-        : { kind: 'halfSpace', ...common },
-    );
+    if (g.tag === 'ContactMesh') {
+      const file = (optChild(g, 'filename')?.text ?? '').trim();
+      // OpenSim reads the file only when a force uses the mesh: one without a file is refused there.
+      if (file === '') unsupported.set(common.name, 'ContactMesh without a <filename>');
+      else geometry.push({ kind: 'mesh', ...common, file });
+    } else
+      geometry.push(
+        g.tag === 'ContactSphere'
+          ? { kind: 'sphere', ...common, radius: number(g, 'radius') }
+          : { kind: 'halfSpace', ...common },
+      );
   }
   return { geometry, unsupported };
 }
@@ -58,17 +73,55 @@ export function readHuntCrossleyForce(
   f: XmlNode,
   unsupported: ReadonlyMap<string, string>,
 ): HuntCrossleyForce {
+  return readContactParameters(f, 'HuntCrossleyForce', (g) => unsupported.get(g));
+}
+
+/**
+ * An ElasticFoundationForce's contact parameters and transition velocity (the 3.x and 4.x files' layout is one:
+ * ElasticFoundationForce::ContactParametersSet). Geometry other than ContactMesh, ContactSphere and
+ * ContactHalfSpace is refused, and so are two meshes in one force (Simbody's mesh-on-mesh contact is not
+ * simulated here).
+ */
+export function readElasticFoundationForce(
+  f: XmlNode,
+  unsupported: ReadonlyMap<string, string>,
+): ElasticFoundationForce {
+  const force = readContactParameters(f, 'ElasticFoundationForce', (g) => {
+    const kind = unsupported.get(g);
+    return kind === 'ContactMesh' ? undefined : kind;
+  });
+  const meshes = force.parameters
+    .flatMap((p) => p.geometry)
+    .filter((g) => unsupported.get(g) === 'ContactMesh');
+  if (meshes.length > 1) {
+    throw new OsimError(
+      `${f.where}: ElasticFoundationForce '${force.name}' on ContactMesh '${meshes[0]}' and ContactMesh '${meshes[1]}': mesh-on-mesh contact is not supported (a mesh on a ContactHalfSpace or ContactSphere is)`,
+    );
+  }
+  return force;
+}
+
+/** A contact force's ContactParametersSet and transition velocity; `refused` gives the kind of a geometry it cannot take. */
+function readContactParameters(
+  f: XmlNode,
+  kind: 'HuntCrossleyForce' | 'ElasticFoundationForce',
+  refused: (geometry: string) => string | undefined,
+): HuntCrossleyForce {
   const name = nameOf(f);
-  const set = optChild(f, 'HuntCrossleyForce::ContactParametersSet');
+  const set = optChild(f, `${kind}::ContactParametersSet`);
   const list = set ? (optChild(set, 'objects')?.children ?? []) : [];
+  const takes =
+    kind === 'HuntCrossleyForce'
+      ? 'ContactSphere and ContactHalfSpace'
+      : 'ContactMesh, ContactSphere and ContactHalfSpace';
   const parameters = list.map((p) => {
-    const text = optChild(p, 'geometry')?.text ?? '';
+    const text = (optChild(p, 'geometry')?.text ?? '').trim();
     const geometry = text === '' ? [] : text.split(/\s+/);
     for (const g of geometry) {
-      const kind = unsupported.get(g);
-      if (kind !== undefined) {
+      const other = refused(g);
+      if (other !== undefined) {
         throw new OsimError(
-          `${p.where}/geometry: ${kind} '${g}' is not supported (HuntCrossleyForce '${name}' is simulated on ContactSphere and ContactHalfSpace)`,
+          `${p.where}/geometry: ${other} '${g}' is not supported (${kind} '${name}' is simulated on ${takes})`,
         );
       }
     }

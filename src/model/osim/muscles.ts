@@ -27,6 +27,7 @@ import type {
   CoordinateActuator,
   CoordinateLimitForce,
   DeGrooteMuscle,
+  ElasticFoundationForce,
   HuntCrossleyForce,
   MillardMuscle,
   MuscleGroup,
@@ -42,7 +43,11 @@ import type {
   ThelenMuscle,
 } from '../schema.ts';
 import { BODY_ACTUATOR_TAGS, readBodyActuator } from './actuators.ts';
-import { readHuntCrossleyForce, readSmoothSphereHalfSpaceForce } from './contact.ts';
+import {
+  readElasticFoundationForce,
+  readHuntCrossleyForce,
+  readSmoothSphereHalfSpaceForce,
+} from './contact.ts';
 import { type FrameOf, readBushingForce, readPointToPointSpring, readPrescribedForce } from './forces.ts';
 import { FUNCTION_TAGS, readFunction, readFunctionIn } from './functions.ts';
 import { describeMuscle } from './labels.ts';
@@ -120,6 +125,7 @@ export function readForces(
   actuators: CoordinateActuator[];
   limitForces: CoordinateLimitForce[];
   contactForces: HuntCrossleyForce[];
+  elasticForces: ElasticFoundationForce[];
   smoothContacts: SmoothSphereHalfSpaceForce[];
   springs: PointToPointSpring[];
   bushings: BushingForce[];
@@ -132,6 +138,7 @@ export function readForces(
   const actuators: CoordinateActuator[] = [];
   const limitForces: CoordinateLimitForce[] = [];
   const contactForces: HuntCrossleyForce[] = [];
+  const elasticForces: ElasticFoundationForce[] = [];
   const smoothContacts: SmoothSphereHalfSpaceForce[] = [];
   const springs: PointToPointSpring[] = [];
   const bushings: BushingForce[] = [];
@@ -148,6 +155,8 @@ export function readForces(
     else if (f.tag === 'CoordinateActuator') actuators.push(readCoordinateActuator(f));
     else if (f.tag === 'CoordinateLimitForce') limitForces.push(readCoordinateLimitForce(f));
     else if (f.tag === 'HuntCrossleyForce') contactForces.push(readHuntCrossleyForce(f, unsupportedGeometry));
+    else if (f.tag === 'ElasticFoundationForce')
+      elasticForces.push(readElasticFoundationForce(f, unsupportedGeometry));
     else if (f.tag === 'SmoothSphereHalfSpaceForce')
       smoothContacts.push(readSmoothSphereHalfSpaceForce(f, unsupportedGeometry));
     else if (f.tag === 'PointToPointSpring') springs.push(readPointToPointSpring(f, frameOf));
@@ -163,6 +172,7 @@ export function readForces(
     actuators,
     limitForces,
     contactForces,
+    elasticForces,
     smoothContacts,
     springs,
     bushings,

@@ -53,9 +53,11 @@ export { OsimError } from './xml.ts';
  * (naming the element), ModelError (from parseAnyModel, which checks the result) for bad values.
  * HuntCrossleyForces on the ContactGeometrySet's ContactSpheres and ContactHalfSpaces (contact.ts; the set is
  * kept only when a force uses it). SmoothSphereHalfSpaceForces on a ContactSphere and a
- * ContactHalfSpace (contact.ts), PointToPointSprings, BushingForces and PrescribedForces (forces.ts), Ligaments and
- * PathSprings on their GeometryPaths (muscles.ts), PointActuators, PointToPointActuators and PistonActuators
- * (actuators.ts). Read past, as they do not change the dynamics computed here: markers, display
+ * ContactHalfSpace (contact.ts), ElasticFoundationForces on ContactMeshes (their files named, read by the caller:
+ * src/model/mesh/contactMesh.ts) and the spheres and half-spaces they touch (contact.ts), PointToPointSprings,
+ * BushingForces and PrescribedForces (forces.ts), Ligaments and PathSprings on their GeometryPaths (muscles.ts),
+ * PointActuators, PointToPointActuators and PistonActuators (actuators.ts). Read past, as they do not change the
+ * dynamics computed here: markers, display
  * geometry and appearance, probes (measurements) and controllers (the app and the CLI give the excitations).
  */
 export function parseOsim(xml: string, sourceFile: string): AnyModel {
@@ -107,10 +109,11 @@ export function parseOsim(xml: string, sourceFile: string): AnyModel {
     ...(bodyConstraints.length > 0 ? { bodyConstraints } : {}),
     ...(forces.actuators.length > 0 ? { actuators: forces.actuators } : {}),
     ...(forces.limitForces.length > 0 ? { limitForces: forces.limitForces } : {}),
-    ...(forces.contactForces.length > 0 || forces.smoothContacts.length > 0
+    ...(forces.contactForces.length > 0 || forces.smoothContacts.length > 0 || forces.elasticForces.length > 0
       ? { contactGeometry: contact.geometry }
       : {}),
     ...(forces.contactForces.length > 0 ? { contactForces: forces.contactForces } : {}),
+    ...(forces.elasticForces.length > 0 ? { elasticForces: forces.elasticForces } : {}),
     ...(forces.smoothContacts.length > 0 ? { smoothContacts: forces.smoothContacts } : {}),
     ...(forces.springs.length > 0 ? { springs: forces.springs } : {}),
     ...(forces.bushings.length > 0 ? { bushings: forces.bushings } : {}),

@@ -1,5 +1,5 @@
 // `run --model PATH`: any model file simulated body for body, every model coordinate a column.
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -230,5 +230,27 @@ describe('sim CLI: run --model', () => {
     expect(bad.stderr).toMatch(
       /--activations.push_global must be a number in \[-0.5, 0.5\] \(the PointActuator's control bounds\)/,
     );
+  });
+
+  it("reads an ElasticFoundationForce's mesh beside the model or in its Geometry folder, and names one missing", async () => {
+    const contact = (f: string) =>
+      fileURLToPath(new URL(`../../fixtures/opensim/contact/${f}`, import.meta.url));
+    const dir = mkdtempSync(join(tmpdir(), 'musclepose-ef-'));
+    const model = join(dir, 'BouncingBallModelEF.osim');
+    writeFileSync(model, readFileSync(contact('BouncingBallModelEF.osim')));
+    const args = ['run', '--model', model, '--duration', '0.02', '--sample-dt', '0.01'] as const;
+    const missing = await cli(...args);
+    expect(missing.code).toBe(2);
+    expect(missing.stderr.trim()).toBe(
+      `error: --model ${model}: ContactMesh 'sphere': its mesh file 'sphere.obj' is neither in ${dir} nor in its Geometry folder`,
+    );
+    mkdirSync(join(dir, 'Geometry'));
+    writeFileSync(join(dir, 'Geometry', 'sphere.obj'), readFileSync(contact('sphere.obj')));
+    const inGeometry = await cliJson<RunResult>(...args);
+    writeFileSync(join(dir, 'sphere.obj'), readFileSync(contact('sphere.obj')));
+    const beside = await cliJson<RunResult>(...args);
+    expect(beside.rows).toEqual(inGeometry.rows);
+    // The ball starts half in its floor: the springs push it up.
+    expect(beside.rows.at(-1)![beside.columns.indexOf('ball_ty')]!).toBeGreaterThan(1e-3);
   });
 });

@@ -1,7 +1,9 @@
 // The ContactGeometrySet and HuntCrossleyForce reader: the bouncing ball (a Version 20001 document: body_name,
 // an unnamed parameter set) and the dynamic walker as OpenSim 4.6 reads them, OpenSim's defaults, and geometry
 // the force is not simulated on refused by name; SmoothSphereHalfSpaceForce (its test's bouncing ball, Moco's
-// 2D_gait, whose forces stand in the model's own components) with OpenSim 4.6's defaults.
+// 2D_gait, whose forces stand in the model's own components) with OpenSim 4.6's defaults; ElasticFoundationForce
+// on ContactMeshes in a 2.x document (the EF bouncing ball), a 3.0 one (the tug of war) and 4.6's layout, its
+// mesh-on-mesh pairs and its meshes without a file refused by name.
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
@@ -97,7 +99,8 @@ describe('contact reader', () => {
       '<ContactSphere name="LFootContact">',
       `${mesh.replace('PlatformContact', 'spare')}<ContactSphere name="LFootContact">`,
     );
-    expect(parseOsim(unused, WALKER).contactGeometry).toHaveLength(7);
+    // Read as the eighth geometry (an ElasticFoundationForce could use it).
+    expect(parseOsim(unused, WALKER).contactGeometry).toHaveLength(8);
   });
 
   it('names a force whose geometry is not in the set', () => {
@@ -146,7 +149,7 @@ describe('contact reader', () => {
     const xml = text('BouncingBall_SmoothSphereHalfSpace.osim');
     const mesh = xml
       .replace('<ContactSphere name="sphere">', '<ContactMesh name="sphere">')
-      .replace('</ContactSphere>', '</ContactMesh>');
+      .replace('</ContactSphere>', '<filename>ball.obj</filename></ContactMesh>');
     expect(() => parseOsim(mesh, 'x.osim')).toThrow(
       /socket_sphere: ContactMesh 'sphere' is not supported \(SmoothSphereHalfSpaceForce 'contact' takes a ContactSphere and a ContactHalfSpace\)/,
     );
@@ -156,6 +159,80 @@ describe('contact reader', () => {
     );
     expect(() => parseOsim(swapped, 'x.osim')).toThrow(
       /smoothContacts\[0\] \(contact\)\.sphere: "floor" is no contact sphere/,
+    );
+  });
+
+  it('reads ElasticFoundationForces on ContactMeshes in 2.x, 3.0 and 4.6 documents as OpenSim does', () => {
+    const ball = parseOsim(text('BouncingBallModelEF.osim'), 'BouncingBallModelEF.osim');
+    expect(ball.contactGeometry!.find((g) => g.name === 'sphere')).toEqual({
+      kind: 'mesh',
+      name: 'sphere',
+      body: 'ball',
+      location: [0, 0, 0],
+      orientation: [0, 0, 0],
+      file: 'sphere.obj',
+    });
+    expect(ball.elasticForces).toEqual([
+      {
+        name: 'contact',
+        transitionVelocity: 0.1,
+        parameters: [
+          {
+            geometry: ['sphere', 'floor'],
+            stiffness: 10000,
+            dissipation: 0.75,
+            staticFriction: 0.3,
+            dynamicFriction: 0.3,
+            viscousFriction: 0.3,
+          },
+        ],
+      },
+    ]);
+    expect(ball.contactForces).toBeUndefined();
+    for (const file of ['tugOfWar_model_ThelenOnly.osim', 'tug_of_war_block_EF.osim']) {
+      const tug = parseOsim(text(file), file);
+      expect(tug.elasticForces).toEqual([
+        {
+          name: 'elasticfoundationforce',
+          transitionVelocity: 0.01,
+          parameters: [
+            {
+              geometry: ['cube', 'floor'],
+              stiffness: 1e8,
+              dissipation: 0.01,
+              staticFriction: 0,
+              dynamicFriction: 0.25,
+              viscousFriction: 0,
+            },
+          ],
+        },
+      ]);
+      expect(tug.contactGeometry!.map((g) => [g.name, g.kind, g.body])).toEqual([
+        ['floor', 'halfSpace', 'ground'],
+        ['cube', 'mesh', 'block'],
+      ]);
+    }
+  });
+
+  it('refuses an ElasticFoundationForce on two meshes, or on a mesh without a file, by name', () => {
+    const xml = text('block_on_sphere_EF.osim');
+    const twice = xml.replace(
+      '<ContactSphere name="dome">',
+      '<ContactMesh name="lid"><socket_frame>/ground</socket_frame><filename>blockRemesh192.obj</filename></ContactMesh><ContactSphere name="dome">',
+    );
+    expect(() =>
+      parseOsim(
+        twice.replace('<geometry>cube dome</geometry>', '<geometry>cube dome lid</geometry>'),
+        'x.osim',
+      ),
+    ).toThrow(
+      "ElasticFoundationForce 'contact' on ContactMesh 'cube' and ContactMesh 'lid': mesh-on-mesh contact is not supported (a mesh on a ContactHalfSpace or ContactSphere is)",
+    );
+    // A mesh no force uses is read past whatever it holds.
+    expect(parseOsim(twice, 'x.osim').contactGeometry).toHaveLength(3);
+    const unnamed = xml.replace('<filename>blockRemesh192.obj</filename>', '');
+    expect(() => parseOsim(unnamed, 'x.osim')).toThrow(
+      /geometry: ContactMesh without a <filename> 'cube' is not supported \(ElasticFoundationForce 'contact' is simulated on ContactMesh, ContactSphere and ContactHalfSpace\)/,
     );
   });
 });

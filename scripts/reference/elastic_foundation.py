@@ -1,0 +1,186 @@
+"""ElasticFoundationForce (mesh contact) as OpenSim 4.6 computes it, on models of opensim-core (Apache License 2.0,
+copied into tests/fixtures/opensim/contact/ with their mesh files): the bouncing ball of its tests
+(OpenSim/Simulation/Test/BouncingBallModelEF.osim, a Version 20200 document: ContactMesh sphere.obj, radius 0.5 m, on
+a ContactHalfSpace floor) and the controller example's tug of war (OpenSim/Examples/ControllerExample/
+tugOfWar_model_ThelenOnly.osim, Version 30000: the block's ContactMesh blockRemesh192.obj on the floor), written
+here with its two muscles' appliesForce false (contact/tug_of_war_block_EF.osim, OpenSim 4.6's layout); and a model
+of the script's own (contact/block_on_sphere_EF.osim): the same block mesh on a ContactSphere fixed to the ground.
+
+(a) forces: the ElasticFoundationForce's getRecordValues (force and torque about each body's origin, in ground) at
+states in and out of contact, approaching and separating, sliding below and above the transition velocity, with
+each body's pose and velocity in ground, so the force law is compared alone.
+(b) forward: the ball dropped 0.1 m onto its floor, the block dropped 1 cm while sliding and turning on its floor,
+and the block dropped onto the sphere off its top, integrated by OpenSim's Manager (Runge-Kutta-Merson) at
+accuracy 1e-9, every coordinate and the force's record every 0.01 s.
+
+Run: .venv-osim/bin/python scripts/reference/elastic_foundation.py   # ~1 min -> tests/fixtures/opensim/elastic_foundation.json
+"""
+
+import math
+import os
+import random
+
+import opensim as osim
+
+from osim_common import (
+    FIXTURE_DIR,
+    bodies_at,
+    coordinates,
+    load_model,
+    log,
+    record_values,
+    set_state,
+    write_fixture,
+    write_model,
+)
+
+SEED = 20261218
+BALL = os.path.join(FIXTURE_DIR, "contact", "BouncingBallModelEF.osim")
+TUG = os.path.join(FIXTURE_DIR, "contact", "tugOfWar_model_ThelenOnly.osim")
+BLOCK = os.path.join("contact", "tug_of_war_block_EF.osim")
+ON_SPHERE = os.path.join("contact", "block_on_sphere_EF.osim")
+ACCURACY = 1e-9
+
+
+def elastic_records(model, state):
+    out = {}
+    fs = model.getForceSet()
+    for i in range(fs.getSize()):
+        f = fs.get(i)
+        if f.getConcreteClassName() == "ElasticFoundationForce":
+            out[f.getName()] = record_values(f, state)
+    return out
+
+
+def state_at(model, state, q, u):
+    set_state(model, state, q, u)
+    return {"q": q, "u": u, "bodies": bodies_at(model, state), "forces": elastic_records(model, state)}
+
+
+def random_states(model, state, rng, count, heights, tilt, speed):
+    """Random poses of the free body (its height in `heights`, turned up to `tilt` rad) and speeds up to `speed`."""
+    names = [c.getName() for c in coordinates(model)]
+    rows = []
+    for _ in range(count):
+        q = {n: 0.0 for n in names}
+        u = {n: rng.uniform(-speed, speed) for n in names}
+        for n in names:
+            if n.endswith(("rx", "ry", "rz", "Rotation")):
+                q[n] = rng.uniform(-tilt, tilt)
+            elif n.endswith(("ty", "yTranslation")):
+                q[n] = rng.uniform(*heights)
+            else:
+                q[n] = rng.uniform(-0.05, 0.05)
+        # Slow slips, below the transition velocity, in a third of them.
+        if rng.random() < 0.35:
+            for n in names:
+                u[n] *= 0.002
+        rows.append(state_at(model, state, q, u))
+    return rows
+
+
+def block_model():
+    """The tug of war with its muscles' appliesForce false, written in OpenSim 4.6's layout beside its mesh."""
+    osim.Logger.setLevelString("error")
+    tug = osim.Model(TUG)
+    for i in range(tug.getMuscles().getSize()):
+        tug.getMuscles().get(i).set_appliesForce(False)
+    tug.setName("tug_of_war_block_EF")
+    path = os.path.join(FIXTURE_DIR, BLOCK)
+    tug.printToXML(path)
+    model = osim.Model(path)
+    return model, model.initSystem()
+
+
+def on_sphere_xml():
+    coords = "".join(
+        f'<Coordinate name="block_{a}"><default_value>0</default_value><range>-10 10</range></Coordinate>'
+        for a in ("rx", "ry", "rz", "tx", "ty", "tz"))
+    return f"""<?xml version="1.0" encoding="UTF-8" ?>
+<OpenSimDocument Version="40600">
+  <Model name="block_on_sphere_EF">
+    <gravity>0 -9.80665 0</gravity>
+    <BodySet><objects><Body name="block"><mass>20</mass><mass_center>0 0 0</mass_center>
+      <inertia>0.0333 0.0333 0.0333 0 0 0</inertia></Body></objects></BodySet>
+    <JointSet><objects><FreeJoint name="free"><socket_parent_frame>/ground</socket_parent_frame>
+      <socket_child_frame>/bodyset/block</socket_child_frame><coordinates>{coords}</coordinates></FreeJoint></objects></JointSet>
+    <ForceSet><objects>
+      <ElasticFoundationForce name="contact">
+        <ElasticFoundationForce::ContactParametersSet name="contact_parameters"><objects>
+          <ElasticFoundationForce::ContactParameters>
+            <geometry>cube dome</geometry><stiffness>20000000</stiffness><dissipation>0.5</dissipation>
+            <static_friction>0.6</static_friction><dynamic_friction>0.4</dynamic_friction><viscous_friction>0.05</viscous_friction>
+          </ElasticFoundationForce::ContactParameters>
+        </objects></ElasticFoundationForce::ContactParametersSet>
+        <transition_velocity>0.05</transition_velocity>
+      </ElasticFoundationForce>
+    </objects></ForceSet>
+    <ContactGeometrySet><objects>
+      <ContactSphere name="dome"><socket_frame>/ground</socket_frame><location>0.02 -0.5 0.01</location>
+        <orientation>0.3 0 0.2</orientation><radius>0.5</radius></ContactSphere>
+      <ContactMesh name="cube"><socket_frame>/bodyset/block</socket_frame><location>0.001 -0.002 0</location>
+        <orientation>0.05 -0.1 0.02</orientation><filename>blockRemesh192.obj</filename></ContactMesh>
+    </objects></ContactGeometrySet>
+  </Model>
+</OpenSimDocument>
+"""
+
+
+def forward(model, q, u, duration):
+    """From the model's default state with coordinates q and speeds u: every coordinate and the force's record
+    every 0.01 s."""
+    state = model.initSystem()
+    for c in coordinates(model):
+        if c.getName() in q:
+            c.setValue(state, q[c.getName()], False)
+    for c in coordinates(model):
+        c.setSpeedValue(state, u.get(c.getName(), 0.0))
+    model.assemble(state)
+    manager = osim.Manager(model)
+    manager.setIntegratorAccuracy(ACCURACY)
+    state.setTime(0.0)
+    manager.initialize(state)
+    rows = []
+    forces = []
+    for k in range(0, int(round(duration / 0.01)) + 1):
+        if k > 0:
+            state = manager.integrate(k * 0.01)
+        model.realizeDynamics(state)
+        rows.append([state.getTime()] + [c.getValue(state) for c in coordinates(model)])
+        forces.append(elastic_records(model, state))
+    columns = ["time"] + [c.getName() for c in coordinates(model)]
+    return {"initial": q, "speeds": u, "columns": columns, "rows": rows, "forces": forces}
+
+
+def main():
+    rng = random.Random(SEED)
+    ball, ball_state = load_model(BALL)
+    block, block_state = block_model()
+    dome, dome_state = write_model(ON_SPHERE, on_sphere_xml())
+    forces = {
+        "ball": random_states(ball, ball_state, rng, 80, (0.42, 0.52), math.pi, 2.0),
+        "block": random_states(block, block_state, rng, 80, (-0.012, 0.004), 0.15, 1.0),
+        "dome": random_states(dome, dome_state, rng, 80, (0.03, 0.06), 0.6, 1.0),
+    }
+    acting = {k: sum(1 for r in v if any(x != 0 for rec in r["forces"].values() for x in rec.values()))
+              for k, v in forces.items()}
+    log(f"states with a force: {acting}")
+    ball_run = forward(ball, {"ball_ty": 0.6}, {}, 1.5)
+    log(f"ball at 1.5 s: {ball_run['rows'][-1]}")
+    block_run = forward(block, {"blockToGround_yTranslation": 0.01},
+                        {"blockToGround_xTranslation": 0.6, "blockToGround_zTranslation": -0.2,
+                         "blockToGround_yRotation": 1.5}, 1.0)
+    log(f"block at 1 s: {block_run['rows'][-1]}")
+    dome_run = forward(dome, {"block_ty": 0.06, "block_tx": 0.03, "block_rz": 0.1},
+                       {"block_tz": 0.1}, 1.0)
+    log(f"block on the dome at 1 s: {dome_run['rows'][-1]}")
+    write_fixture(
+        "elastic_foundation.json",
+        {"opensim_version": osim.GetVersion(), "generator": "scripts/reference/elastic_foundation.py", "seed": SEED,
+         "accuracy": ACCURACY, "forces": forces,
+         "forward": {"ball": ball_run, "block": block_run, "dome": dome_run}},
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,264 @@
+// OpenSim's ElasticFoundationForce (opensim-core OpenSim/Simulation/Model/ElasticFoundationForce.cpp), which wraps
+// Simbody's SimTK::ElasticFoundationForce (simbody Simbody/src/ElasticFoundationForce.cpp) over a
+// GeneralContactSubsystem contact set of the force's geometry. Each ContactMesh carries a spring at every face's
+// centroid with the face's area (src/model/mesh/contactMesh.ts); per step, for each mesh and each other surface of
+// its set (a ContactHalfSpace or ContactSphere; two meshes in one force are refused by the reader):
+// - the faces the contact tracker reports inside the other surface (SimTKmath/Geometry/src/
+//   CollisionDetectionAlgorithm.cpp: HalfSpaceTriangleMesh, a face with a corner in the half-space;
+//   SphereTriangleMesh, a face nearer the centre than the radius), in face order (a std::set);
+// - of those, each face whose centroid is inside the other surface (its findNearestPoint: a half-space's x >= 0,
+//   ContactGeometry_HalfSpace.cpp; a sphere's |p| <= r, ContactGeometry_Sphere.cpp; the tracker's faces hold
+//   every such face, so the centroid test alone decides), not on its surface, gets a spring from the centroid to
+//   the nearest surface point (the half-space's face under it; the sphere's surface along the radius): depth d =
+//   that distance, direction n from the centroid to the point;
+// - v = v_other - v_mesh of the two bodies' points at the surface point, v_n = v . n, v_t = v - v_n n;
+//   f = stiffness * area * d * (1 + dissipation * v_n); a spring with f <= 0 pulls nothing (no stop, unlike
+//   HuntCrossley's set); friction (the Stribeck-like law, the mesh's own coefficients) f (min(v_t / v_tr, 1)
+//   (u_d + 2 (u_s - u_d) / (1 + (v_t / v_tr)^2)) + u_v v_t) along v_t;
+// - F = f n + friction acts on the mesh's body at the surface point and -F on the other's.
+// Mesh-on-mesh contact halves each mesh's areas there (areaScale 0.5); it is not simulated here.
+// Wrenches are a body's force and torque about its frame's origin, in ground (WRENCH_STRIDE), as the contact
+// forces' (huntCrossley.ts).
+import { addForceAt, pointVelocityInto } from '../kinematics/bodyPoint.ts';
+import { POSE_STRIDE } from '../kinematics/layout.ts';
+import * as m3 from '../math/mat3.ts';
+import { quatToMatrix } from '../math/quat.ts';
+import type { ContactTriangleMesh } from '../mesh/contactMesh.ts';
+import type { AnyModel, ContactGeometry } from '../schema.ts';
+
+/** A mesh's springs and material in one ElasticFoundationForce (Simbody's Parameters of setBodyParameters). */
+export interface ElasticMesh {
+  readonly name: string;
+  /** Index of its body in the poses (-1: the ground); `host` the body its force acts on (itself or its weld's). */
+  readonly body: number;
+  readonly host: number;
+  /** Its frame in its body: rotation (row-major) then translation (12). */
+  readonly frame: Float64Array;
+  readonly mesh: ContactTriangleMesh;
+  /** N/m^3 (per unit area and depth), s/m, and the friction coefficients (the viscous one s/m). */
+  readonly stiffness: number;
+  readonly dissipation: number;
+  readonly staticFriction: number;
+  readonly dynamicFriction: number;
+  readonly viscousFriction: number;
+}
+
+/** A ContactHalfSpace (the half x > 0 of its frame) or ContactSphere (radius about its frame's origin) of the set. */
+export interface ElasticOther {
+  readonly name: string;
+  readonly kind: 'halfSpace' | 'sphere';
+  readonly body: number;
+  readonly host: number;
+  readonly frame: Float64Array;
+  /** m; Infinity for a half-space. */
+  readonly radius: number;
+}
+
+/** One ElasticFoundationForce: each mesh with each other surface of its set, and its transition velocity. */
+export interface ElasticSet {
+  readonly name: string;
+  readonly pairs: readonly { readonly mesh: ElasticMesh; readonly other: ElasticOther }[];
+  readonly transitionVelocity: number;
+}
+
+/**
+ * The model's ElasticFoundationForces as contact sets: their meshes from `meshes` (by geometry name), their
+ * geometry on the bodies `bodyIndex` numbers (-1 for the ground, undefined for a body not simulated: an error).
+ */
+export function elasticSets(
+  model: AnyModel,
+  meshes: ReadonlyMap<string, ContactTriangleMesh>,
+  bodyIndex: (body: string) => number | undefined,
+  hostOf: (body: number) => number = (body) => body,
+): ElasticSet[] {
+  const geometry = new Map((model.contactGeometry ?? []).map((g) => [g.name, g]));
+  return (model.elasticForces ?? []).map((f) => {
+    const place = (name: string) => {
+      const g = geometry.get(name);
+      if (g === undefined)
+        throw new Error(`ElasticFoundationForce ${f.name}: unknown contact geometry ${name}`);
+      const body = g.body === 'ground' ? -1 : bodyIndex(g.body);
+      if (body === undefined)
+        throw new Error(`ElasticFoundationForce ${f.name}: ${name} is on unknown body ${g.body}`);
+      return { g, body, host: body < 0 ? body : hostOf(body), frame: geometryFrame(g) };
+    };
+    const surfaces = f.parameters.flatMap((p) => p.geometry.map((name) => ({ p, ...place(name) })));
+    const elastic: ElasticMesh[] = [];
+    const others: ElasticOther[] = [];
+    for (const { p, g, body, host, frame } of surfaces) {
+      if (g.kind === 'mesh') {
+        const mesh = meshes.get(g.name);
+        if (mesh === undefined)
+          throw new Error(`ContactMesh '${g.name}': its mesh file '${g.file}' was not given`);
+        elastic.push({
+          name: g.name,
+          body,
+          host,
+          frame,
+          mesh,
+          stiffness: p.stiffness,
+          dissipation: p.dissipation,
+          staticFriction: p.staticFriction,
+          dynamicFriction: p.dynamicFriction,
+          viscousFriction: p.viscousFriction,
+        });
+      } else {
+        others.push({
+          name: g.name,
+          kind: g.kind,
+          body,
+          host,
+          frame,
+          radius: g.kind === 'sphere' ? g.radius : Number.POSITIVE_INFINITY,
+        });
+      }
+    }
+    return {
+      name: f.name,
+      transitionVelocity: f.transitionVelocity,
+      pairs: elastic.flatMap((mesh) => others.map((other) => ({ mesh, other }))),
+    };
+  });
+}
+
+/** ContactGeometry::getTransform: the body-fixed X-Y-Z rotation of `orientation`, then `location`. */
+function geometryFrame(g: ContactGeometry): Float64Array {
+  const r = m3.fromBodyFixedXYZ(g.orientation[0], g.orientation[1], g.orientation[2]);
+  return Float64Array.of(...r, g.location[0], g.location[1], g.location[2]);
+}
+
+/**
+ * Every ElasticFoundationForce's spring forces at a state: the bodies' poses (POSE_STRIDE) and velocities
+ * (VELOCITY_STRIDE), added into the wrenches (WRENCH_STRIDE). Allocates nothing a call.
+ */
+export class ElasticFoundationForces {
+  private readonly rotation = new Float64Array(9);
+  /** The mesh's and the other surface's frames in ground (rotation 9, origin 3 each). */
+  private readonly meshFrame = new Float64Array(12);
+  private readonly otherFrame = new Float64Array(12);
+  private readonly v1 = new Float64Array(3);
+  private readonly v2 = new Float64Array(3);
+
+  constructor(readonly sets: readonly ElasticSet[]) {}
+
+  /** Adds every set's spring forces at (poses, velocities) into wrenches. */
+  add(poses: Float64Array, velocities: Float64Array, wrenches: Float64Array): void {
+    for (const set of this.sets) {
+      for (const pair of set.pairs) this.addPair(set, pair.mesh, pair.other, poses, velocities, wrenches);
+    }
+  }
+
+  private frameInGround(body: number, frame: Float64Array, poses: Float64Array, out: Float64Array): void {
+    if (body < 0) {
+      out.set(frame);
+      return;
+    }
+    const p = POSE_STRIDE * body;
+    const r = this.rotation;
+    quatToMatrix(poses, p + 3, r, 0);
+    m3.multiplyInto(r, 0, frame, 0, out, 0);
+    out[9] = r[0]! * frame[9]! + r[1]! * frame[10]! + r[2]! * frame[11]! + poses[p]!;
+    out[10] = r[3]! * frame[9]! + r[4]! * frame[10]! + r[5]! * frame[11]! + poses[p + 1]!;
+    out[11] = r[6]! * frame[9]! + r[7]! * frame[10]! + r[8]! * frame[11]! + poses[p + 2]!;
+  }
+
+  /** ElasticFoundationForceImpl::processContact for one mesh and one other surface. */
+  private addPair(
+    set: ElasticSet,
+    mesh: ElasticMesh,
+    other: ElasticOther,
+    poses: Float64Array,
+    velocities: Float64Array,
+    wrenches: Float64Array,
+  ): void {
+    const a = this.meshFrame;
+    const b = this.otherFrame;
+    this.frameInGround(mesh.body, mesh.frame, poses, a);
+    this.frameInGround(other.body, other.frame, poses, b);
+    const m = mesh.mesh;
+    const sphere = other.kind === 'sphere';
+    const r = other.radius;
+    if (sphere) {
+      // The bounding spheres apart: no face can be inside (GeneralContactSubsystem's sweep skips the pair).
+      const cx = a[0]! * m.centre[0] + a[1]! * m.centre[1] + a[2]! * m.centre[2] + a[9]! - b[9]!;
+      const cy = a[3]! * m.centre[0] + a[4]! * m.centre[1] + a[5]! * m.centre[2] + a[10]! - b[10]!;
+      const cz = a[6]! * m.centre[0] + a[7]! * m.centre[1] + a[8]! * m.centre[2] + a[11]! - b[11]!;
+      const reach = m.radius + r;
+      if (cx * cx + cy * cy + cz * cz > reach * reach) return;
+    }
+    const c = m.centroids;
+    const faces = m.areas.length;
+    for (let face = 0; face < faces; face++) {
+      const x = c[3 * face]!;
+      const y = c[3 * face + 1]!;
+      const z = c[3 * face + 2]!;
+      // The spring's position in ground, then in the other surface's frame: R_b^T (s - o_b).
+      const sx = a[0]! * x + a[1]! * y + a[2]! * z + a[9]!;
+      const sy = a[3]! * x + a[4]! * y + a[5]! * z + a[10]!;
+      const sz = a[6]! * x + a[7]! * y + a[8]! * z + a[11]!;
+      const dx = sx - b[9]!;
+      const dy = sy - b[10]!;
+      const dz = sz - b[11]!;
+      const lx = b[0]! * dx + b[3]! * dy + b[6]! * dz;
+      const ly = b[1]! * dx + b[4]! * dy + b[7]! * dz;
+      const lz = b[2]! * dx + b[5]! * dy + b[8]! * dz;
+      // The nearest point of the other surface, in its frame.
+      let nx: number;
+      let ny: number;
+      let nz: number;
+      if (sphere) {
+        const l2 = lx * lx + ly * ly + lz * lz;
+        if (!(l2 <= r * r)) continue;
+        const l = Math.sqrt(l2);
+        nx = (lx / l) * r;
+        ny = (ly / l) * r;
+        nz = (lz / l) * r;
+      } else {
+        if (!(lx >= 0)) continue;
+        nx = 0;
+        ny = ly;
+        nz = lz;
+      }
+      // In ground: the spring's displacement to it.
+      const px = b[0]! * nx + b[1]! * ny + b[2]! * nz + b[9]!;
+      const py = b[3]! * nx + b[4]! * ny + b[5]! * nz + b[10]!;
+      const pz = b[6]! * nx + b[7]! * ny + b[8]! * nz + b[11]!;
+      const ex = px - sx;
+      const ey = py - sy;
+      const ez = pz - sz;
+      const distance = Math.sqrt(ex * ex + ey * ey + ez * ez);
+      if (distance === 0 || Number.isNaN(distance)) continue;
+      const fx0 = ex / distance;
+      const fy0 = ey / distance;
+      const fz0 = ez / distance;
+      pointVelocityInto(poses, velocities, mesh.body, px, py, pz, this.v1, 0);
+      pointVelocityInto(poses, velocities, other.body, px, py, pz, this.v2, 0);
+      const vx = this.v2[0]! - this.v1[0]!;
+      const vy = this.v2[1]! - this.v1[1]!;
+      const vz = this.v2[2]! - this.v1[2]!;
+      const vn = vx * fx0 + vy * fy0 + vz * fz0;
+      const f = mesh.stiffness * m.areas[face]! * distance * (1 + mesh.dissipation * vn);
+      if (!(f > 0)) continue;
+      let fx = f * fx0;
+      let fy = f * fy0;
+      let fz = f * fz0;
+      const tx = vx - vn * fx0;
+      const ty = vy - vn * fy0;
+      const tz = vz - vn * fz0;
+      const slip = Math.sqrt(tx * tx + ty * ty + tz * tz);
+      if (slip !== 0) {
+        const vrel = slip / set.transitionVelocity;
+        const ff =
+          f *
+          (Math.min(vrel, 1) *
+            (mesh.dynamicFriction + (2 * (mesh.staticFriction - mesh.dynamicFriction)) / (1 + vrel * vrel)) +
+            mesh.viscousFriction * slip);
+        fx += (ff * tx) / slip;
+        fy += (ff * ty) / slip;
+        fz += (ff * tz) / slip;
+      }
+      addForceAt(wrenches, poses, mesh.host, px, py, pz, fx, fy, fz);
+      addForceAt(wrenches, poses, other.host, px, py, pz, -fx, -fy, -fz);
+    }
+  }
+}
