@@ -16,12 +16,11 @@ import sys
 
 import opensim as osim
 from legacy import without_comments
-from osim_common import FIXTURE_DIR, log, write_fixture
+from osim_common import FIXTURE_DIR, integrate_coordinates, log, write_fixture
 
 SOURCE = "OpenSim/Simulation/SimbodyEngine/Test/double_pendulum_testReverse.osim"
 MODEL = os.path.join("legacy", "double_pendulum_testReverse.osim")
 DURATION = 2.0
-REPORT_DT = 0.01
 
 
 def main():
@@ -34,24 +33,14 @@ def main():
     osim.Logger.setLevelString("error")
     model = osim.Model(path)
     state = model.initSystem()
-    cs = model.getCoordinateSet()
-    names = [cs.get(i).getName() for i in range(cs.getSize())]
-    manager = osim.Manager(model)
-    manager.setIntegratorAccuracy(1e-8)
-    manager.initialize(state)
-    rows = []
-    for k in range(round(DURATION / REPORT_DT) + 1):
-        t = k * REPORT_DT
-        if k > 0:
-            state = manager.integrate(t)
-        rows.append([t] + [cs.get(i).getValue(state) for i in range(cs.getSize())])
+    columns, rows, _ = integrate_coordinates(model, state, DURATION, 1e-8)
     log(f"{SOURCE} -> {MODEL}, reversed_joint.json ({osim.GetVersion()})")
     write_fixture(
         "reversed_joint.json",
         {
             "opensim_version": osim.GetVersionAndDate(),
             "model": MODEL,
-            "forward": {"columns": ["time"] + names, "rows": rows},
+            "forward": {"columns": columns, "rows": rows},
         },
     )
 

@@ -310,6 +310,24 @@ describe('SimHost', () => {
   });
 });
 
+/**
+ * A standing frame after 100 steps (0.2 s) against the CLI's `reach` of these targets and flags, pelvis free, at
+ * the same step: every coordinate of the layout the same double.
+ */
+async function expectStandingReach(
+  h: ReturnType<typeof harness>,
+  frame: { coordinates: Float64Array },
+  targets: Readonly<Record<string, number>>,
+  flags: readonly string[],
+): Promise<void> {
+  const args = ['--target', JSON.stringify(targets), '--pelvis', 'free', ...flags];
+  const cli = await cliJson<ReachResult>('reach', ...args, '--duration', '0.2', '--sample-dt', '0.2');
+  const last = cli.rows.at(-1)!;
+  expect(h.layout().coordinates.map((c, i) => [c, frame.coordinates[i]])).toEqual(
+    h.layout().coordinates.map((c) => [c, last[cli.columns.indexOf(c)]]),
+  );
+}
+
 describe('SimHost balance', () => {
   it('stands the body under the balance its run names: the CLI reach --balance doubles at the same step, either balance', async () => {
     for (const balance of BALANCES) {
@@ -319,23 +337,7 @@ describe('SimHost balance', () => {
       await h.host.receive({ type: 'release', frame: h.frames()[0]!.frame });
       await h.host.receive({ type: 'step', count: 100 });
       const frame = h.frames().at(-1)!.frame;
-      const cli = await cliJson<ReachResult>(
-        'reach',
-        '--target',
-        '{}',
-        '--pelvis',
-        'free',
-        '--balance',
-        balance,
-        '--duration',
-        '0.2',
-        '--sample-dt',
-        '0.2',
-      );
-      const last = cli.rows.at(-1)!;
-      expect(h.layout().coordinates.map((c, i) => [c, frame.coordinates[i]])).toEqual(
-        h.layout().coordinates.map((c) => [c, last[cli.columns.indexOf(c)]]),
-      );
+      await expectStandingReach(h, frame, {}, ['--balance', balance]);
       expect(h.sent.some((m) => m.type === 'error')).toBe(false);
     }
   });
@@ -356,23 +358,7 @@ describe('SimHost feet', () => {
     expect(frame.coordinates.length).toBe(h.layout().coordinates.length);
     expect(frame.bodies.length).toBe(BODY_STRIDE * h.layout().bodies.length);
     // The same doubles as the CLI's `reach --feet subtalar` at that step, every coordinate.
-    const cli = await cliJson<ReachResult>(
-      'reach',
-      '--target',
-      JSON.stringify(oneLeg),
-      '--pelvis',
-      'free',
-      '--feet',
-      'subtalar',
-      '--duration',
-      '0.2',
-      '--sample-dt',
-      '0.2',
-    );
-    const last = cli.rows.at(-1)!;
-    expect(h.layout().coordinates.map((c, i) => [c, frame.coordinates[i]])).toEqual(
-      h.layout().coordinates.map((c) => [c, last[cli.columns.indexOf(c)]]),
-    );
+    await expectStandingReach(h, frame, oneLeg, ['--feet', 'subtalar']);
     await h.host.receive({
       type: 'restart',
       run: { config: { ...subtalar, feet: 'hinge' }, excitations: {}, stopAt: null, targets: {} },
