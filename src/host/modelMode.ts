@@ -165,7 +165,12 @@ export function modelInfo(
         onBodies: {
           className: bodyActuatorClass(a),
           bodies: a.kind === 'point' ? [a.body] : [a.bodyA, a.bodyB],
-          unit: a.kind === 'torque' ? ('N m' as const) : ('N' as const),
+          unit:
+            a.kind === 'torque'
+              ? ('N m' as const)
+              : a.kind === 'twoPoints' && a.restLength !== undefined
+                ? ('N/m' as const)
+                : ('N' as const),
         },
         optimalForce: a.optimalForce,
         minControl: a.minControl ?? null,

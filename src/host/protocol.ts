@@ -425,7 +425,8 @@ export interface ModelInfo {
     readonly onBodies?: {
       readonly className: string;
       readonly bodies: readonly string[];
-      readonly unit: 'N' | 'N m';
+      /** N m for a TorqueActuator, N/m for a ControllableSpring (its control is a stiffness). */
+      readonly unit: 'N' | 'N m' | 'N/m';
     };
     readonly optimalForce: number;
     /** Control bounds (null: unbounded). */

@@ -654,7 +654,8 @@ const controlBounds = { minControl: v.optional(finite), maxControl: v.optional(f
  * coordinate. OpenSim's PointActuator (`point`: along `direction`, made unit, at `point` of `body`; each in the
  * body's frame or, `forceIsGlobal` / `pointIsGlobal`, in ground) and PointToPointActuator or PistonActuator
  * (`twoPoints`: along the line from pointB on bodyB to pointA on bodyA, pulling A away from B for a positive
- * control, -force on B; the points in their bodies' frames or, `pointsAreGlobal`, in ground); and TorqueActuator
+ * control, -force on B; the points in their bodies' frames or, `pointsAreGlobal`, in ground; a ControllableSpring
+ * likewise, its control a stiffness of its `restLength`); and TorqueActuator
  * (`torque`: a torque optimalForce * control (N m) about `axis`, made unit, on bodyA and its negative on bodyB,
  * the axis in ground or, `torqueIsGlobal` false, in bodyA's frame).
  */
@@ -676,7 +677,12 @@ export const BodyActuatorSchema = v.variant('kind', [
   v.object({
     kind: v.literal('twoPoints'),
     /** The OpenSim class, for messages and labels. */
-    className: v.picklist(['PointToPointActuator', 'PistonActuator']),
+    className: v.picklist(['PointToPointActuator', 'PistonActuator', 'ControllableSpring']),
+    /**
+     * A ControllableSpring's rest length (m): its tension is then optimalForce * control (a stiffness, N/m) times
+     * restLength - the points' distance.
+     */
+    restLength: v.optional(finite),
     name,
     bodyA: name,
     pointA: Vec3Schema,

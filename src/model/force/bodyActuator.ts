@@ -5,7 +5,8 @@
 // - PointToPointActuator and PistonActuator (OpenSim/Actuators/PointToPointActuator.cpp,
 //   OpenSim/Examples/CustomActuatorExample/PistonActuator.cpp): with the points in ground pA, pB (the bodies'
 //   stations, or ground points as given when points_are_global), tension along UnitVec3(pA - pB) on body A at pA
-//   and its negative on body B at pB;
+//   and its negative on body B at pB; a ControllableSpring (OpenSim/Examples/CustomActuatorExample/
+//   ControllableSpring.h) the same with the tension (restLength - |pA - pB|) times optimalForce * control;
 // - TorqueActuator (OpenSim/Actuators/TorqueActuator.cpp): tension (N m) about UnitVec3(axis), in ground or in body
 //   A's frame (torque_is_global false), on body A and its negative on body B.
 // Each as force and torque about the body's origin, in ground; the ground's share is dropped.
@@ -34,6 +35,8 @@ export type BodyActuatorOnBodies =
       readonly pointB: readonly [number, number, number];
       readonly pointsAreGlobal: boolean;
       readonly optimalForce: number;
+      /** A ControllableSpring's rest length (m), else null. */
+      readonly restLength: number | null;
     }
   | {
       readonly kind: 'torque';
@@ -64,6 +67,7 @@ export function bodyActuatorOnBodies(
       pointB: a.pointB,
       pointsAreGlobal: a.pointsAreGlobal,
       optimalForce: a.optimalForce,
+      restLength: a.restLength ?? null,
     };
   }
   if (a.kind === 'torque') {
@@ -104,7 +108,8 @@ function toGround(poses: Float64Array, b: number, v: readonly number[], o: numbe
 
 /**
  * Adds the actuator's forces at this control to the bodies' wrenches (WRENCH_STRIDE: force, torque about each
- * body's origin, in ground) at the poses (POSE_STRIDE). Returns its tension, optimalForce * control (N).
+ * body's origin, in ground) at the poses (POSE_STRIDE). Returns its tension, optimalForce * control (N; a
+ * ControllableSpring's times its rest length less its length).
  */
 export function addBodyActuatorWrenches(
   a: BodyActuatorOnBodies,
@@ -112,7 +117,7 @@ export function addBodyActuatorWrenches(
   poses: Float64Array,
   wrenches: Float64Array,
 ): number {
-  const tension = a.optimalForce * control;
+  let tension = a.optimalForce * control;
   if (a.kind === 'point') {
     if (a.body < 0) return tension;
     const q = POSE_STRIDE * a.body;
@@ -174,6 +179,8 @@ export function addBodyActuatorWrenches(
   const rz = az - bz;
   // UnitVec3(pA - pB): NaN where the points meet, as Simbody's.
   const n = Math.sqrt(rx * rx + ry * ry + rz * rz);
+  // ControllableSpring: (rest_length - length) * stiffness, its stiffness computeActuation's.
+  if (a.restLength !== null) tension = (a.restLength - n) * tension;
   const fx = tension * (rx / n);
   const fy = tension * (ry / n);
   const fz = tension * (rz / n);

@@ -1,7 +1,8 @@
 // The ForceSet's body actuators: actuators of one control whose force acts on bodies, not on a coordinate.
 // PointActuator (opensim-core OpenSim/Actuators/PointActuator.cpp), PointToPointActuator
 // (OpenSim/Actuators/PointToPointActuator.cpp) and PistonActuator (OpenSim/Examples/CustomActuatorExample/
-// PistonActuator.cpp: the same law as PointToPointActuator, its two bodies PhysicalFrame sockets) and
+// PistonActuator.cpp: the same law as PointToPointActuator, its two bodies PhysicalFrame sockets; and its
+// ControllableSpring.h, a PistonActuator whose control is a stiffness, of a rest_length, default 1) and
 // TorqueActuator (OpenSim/Actuators/TorqueActuator.cpp), with OpenSim 4.6's defaults for what the file leaves out.
 import { fromFrame, transformPoint } from '../math/transform.ts';
 import type { BodyActuator } from '../schema.ts';
@@ -27,6 +28,7 @@ export const BODY_ACTUATOR_TAGS = [
   'PointActuator',
   'PointToPointActuator',
   'PistonActuator',
+  'ControllableSpring',
   'TorqueActuator',
 ];
 
@@ -47,7 +49,7 @@ function optBool(n: XmlNode, tag: string, fallback: boolean): boolean {
 }
 
 /**
- * PointActuator, PointToPointActuator, PistonActuator or TorqueActuator; `bodies` are the model's bodies (not the ground: the
+ * PointActuator, PointToPointActuator, PistonActuator, ControllableSpring or TorqueActuator; `bodies` are the model's bodies (not the ground: the
  * first two name a body of the BodySet, as their extendConnectToModel looks it up).
  */
 export function readBodyActuator(a: XmlNode, frameOf: FrameOf, bodies: ReadonlySet<string>): BodyActuator {
@@ -123,7 +125,8 @@ export function readBodyActuator(a: XmlNode, frameOf: FrameOf, bodies: ReadonlyS
   const B = end('B');
   return {
     kind: 'twoPoints',
-    className: a.tag === 'PistonActuator' ? 'PistonActuator' : 'PointToPointActuator',
+    className: a.tag === 'PointToPointActuator' ? 'PointToPointActuator' : (a.tag as 'PistonActuator'),
+    ...(a.tag === 'ControllableSpring' ? { restLength: optNumber(a, 'rest_length') ?? 1 } : {}),
     name: nameOf(a),
     bodyA: A.body,
     pointA: A.point,

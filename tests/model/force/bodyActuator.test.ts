@@ -4,17 +4,23 @@
 // actuation; the bodies' poses OpenSim had. Two PointActuators (direction and point in the body; both in ground),
 // two PointToPointActuators (points in the bodies; in ground), two TorqueActuators (axis in body A against body
 // B; in ground against the ground); and the PointToPointActuators read as PistonActuators (OpenSim 4.6 has none:
-// opensim-core's CustomActuatorExample defines it with the same law), on their bodies' sockets.
+// opensim-core's CustomActuatorExample defines it with the same law), on their bodies' sockets; and the example's
+// ControllableSpring (neither in OpenSim 4.6: its law is a PointToPointSpring's of stiffness optimalForce *
+// control) against OpenSim's records of the PointToPointSprings of forces.json (scripts/reference/forces.py).
 import { describe, expect, it } from 'vitest';
 import { addBodyActuatorWrenches, bodyActuatorOnBodies } from '../../../src/model/force/bodyActuator.ts';
+import { POSE_STRIDE, WRENCH_STRIDE } from '../../../src/model/kinematics/layout.ts';
 import { parseOsim } from '../../../src/model/osim/parse.ts';
-import type { AnyModel } from '../../../src/model/schema.ts';
+import type { AnyModel, BodyActuator } from '../../../src/model/schema.ts';
 import {
   GeneralizedForcesAt,
   readBodyForcesFixture,
   readBodyForcesModel,
   readBodyForcesXml,
 } from '../../helpers/bodyForcesFixture.ts';
+import { readForcesFixture, readForcesModel } from '../../helpers/forcesFixture.ts';
+import { bodyStatesInto } from '../../helpers/opensimStates.ts';
+import { wrenchError } from '../../helpers/wrenchError.ts';
 
 const FILE = 'body_actuators.osim';
 const fixture = readBodyForcesFixture();
@@ -69,5 +75,57 @@ describe('body actuators against OpenSim 4.6', () => {
       expect(piston).toEqual({ ...a, className: 'PistonActuator' });
       expect(compare(pistons, a.name)).toEqual(compare(model, a.name));
     }
+  });
+
+  it("gives a ControllableSpring the force of OpenSim's PointToPointSpring of its stiffness at every state", () => {
+    const springs = readForcesFixture();
+    let worst = 0;
+    let compared = 0;
+    for (const file of ['bouncing_block_30000.osim', 'forces_synthetic.osim']) {
+      const m = readForcesModel(file);
+      const names = m.bodies.map((b) => b.name);
+      const index = (b: string) => (b === 'ground' ? -1 : names.indexOf(b));
+      const poses = new Float64Array(POSE_STRIDE * names.length);
+      for (const sp of m.springs!) {
+        // Half the stiffness as the control of an optimal force twice it.
+        const a: BodyActuator = {
+          kind: 'twoPoints',
+          className: 'ControllableSpring',
+          name: sp.name,
+          bodyA: sp.body1,
+          pointA: sp.point1,
+          bodyB: sp.body2,
+          pointB: sp.point2,
+          pointsAreGlobal: false,
+          restLength: sp.restLength,
+          optimalForce: 2 * sp.stiffness,
+        };
+        const on = bodyActuatorOnBodies(a, index);
+        for (const row of springs.states[file]!) {
+          bodyStatesInto(names, row.bodies, poses);
+          const w = new Float64Array(WRENCH_STRIDE * names.length);
+          addBodyActuatorWrenches(on, 0.5, poses, w);
+          const want = row.forces[sp.name]!;
+          for (const body of [sp.body1, sp.body2]) {
+            const i = index(body);
+            if (i < 0) continue;
+            const f = ['X', 'Y', 'Z'].map((k) => want[`${sp.name}.${body}.force.${k}`]!);
+            const p = ['X', 'Y', 'Z'].map((k) => want[`${sp.name}.${body}.point.${k}`]!);
+            const o = row.bodies[body]!.p;
+            const r = [p[0]! - o[0]!, p[1]! - o[1]!, p[2]! - o[2]!];
+            const t = [
+              r[1]! * f[2]! - r[2]! * f[1]!,
+              r[2]! * f[0]! - r[0]! * f[2]!,
+              r[0]! * f[1]! - r[1]! * f[0]!,
+            ];
+            worst = Math.max(worst, wrenchError(w, i, f, t));
+            compared++;
+          }
+        }
+      }
+    }
+    expect(compared).toBe(120);
+    // Measured: 5.8e-15 of the largest component, as our PointToPointSpring's (pointToPointSpring.test.ts).
+    expect(worst).toBeLessThan(2e-14);
   });
 });

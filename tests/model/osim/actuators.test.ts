@@ -1,6 +1,6 @@
 // The .osim reader on the body actuators: PointActuator, PointToPointActuator, PistonActuator (its 4.x frame
 // sockets, on an offset frame too, and an older document's bodyA / bodyB, as opensim-core's CustomActuatorExample
-// toyLeg.osim has them) and TorqueActuator; OpenSim 4.6's defaults for what a file leaves out, and errors that
+// toyLeg.osim has them), the example's ControllableSpring and TorqueActuator; OpenSim 4.6's defaults for what a file leaves out, and errors that
 // name the actuator.
 import { describe, expect, it } from 'vitest';
 import { ModelError } from '../../../src/model/load.ts';
@@ -118,6 +118,14 @@ describe('reading the body actuators', () => {
       bodyB: 'hand',
       optimalForce: 200,
     });
+    // ControllableSpring.h: a PistonActuator with a rest_length (default 1).
+    const spring =
+      parse(`<ControllableSpring name="spring"><bodyA>arm</bodyA><bodyB>hand</bodyB><optimal_force>2000</optimal_force></ControllableSpring>
+      <ControllableSpring name="short"><socket_frameA>/ground</socket_frameA><socket_frameB>/bodyset/hand</socket_frameB><rest_length>0.4</rest_length></ControllableSpring>`);
+    expect(spring.bodyActuators).toMatchObject([
+      { className: 'ControllableSpring', bodyA: 'arm', bodyB: 'hand', restLength: 1, optimalForce: 2000 },
+      { className: 'ControllableSpring', bodyA: 'ground', bodyB: 'hand', restLength: 0.4, optimalForce: 1 },
+    ]);
   });
 
   it('refuses a missing or unknown body, a zero direction or axis and a control name taken, naming the actuator', () => {
