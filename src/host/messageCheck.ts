@@ -80,7 +80,7 @@ export interface Known {
   readonly coordinates: ReadonlyMap<string, readonly [number, number]>;
   /** The ragdoll's bodies on either feet (what a push may push; a talus only on subtalar feet). */
   readonly bodies: readonly string[];
-  /** A loaded model's CoordinateActuators (absent: none, or gait2392 runs). */
+  /** A loaded model's actuators, CoordinateActuators and body actuators (absent: none, or gait2392 runs). */
   readonly actuators?: ReadonlySet<string>;
 }
 
@@ -279,7 +279,7 @@ class Reader {
           if (typeof u !== 'number' || !(u >= 0 && u <= 1))
             this.fail(join('excitations', m), `${show(u)} is not an excitation in 0..1`);
         }
-        const controls = this.record('controls', own(o, 'controls'), 'CoordinateActuator names to controls');
+        const controls = this.record('controls', own(o, 'controls'), 'actuator names to controls');
         for (const [a, u] of Object.entries(controls)) {
           if (typeof u !== 'number' || !Number.isFinite(u))
             this.fail(join('controls', a), `${show(u)} is not a finite control`);
@@ -306,14 +306,14 @@ class Reader {
       case 'setControls': {
         const o = this.fields('', raw, ['type', 'controls']);
         const names = built().actuators ?? new Set<string>();
-        const controls = this.record('controls', own(o, 'controls'), 'CoordinateActuator names to controls');
+        const controls = this.record('controls', own(o, 'controls'), 'actuator names to controls');
         for (const [a, u] of Object.entries(controls)) {
           if (!names.has(a)) {
             this.fail(
               join('controls', a),
               names.size === 0
-                ? 'no CoordinateActuator runs (only a loaded model has them)'
-                : `no CoordinateActuator of the model is called ${show(a)}`,
+                ? 'no actuator runs (only a loaded model has them)'
+                : `no actuator of the model is called ${show(a)}`,
             );
           }
           if (typeof u !== 'number' || !Number.isFinite(u))

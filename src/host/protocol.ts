@@ -314,7 +314,7 @@ export type ToWorker =
       readonly pelvis: PelvisMode;
       readonly excitations: Readonly<Record<string, number>>;
       /**
-       * Its CoordinateActuators' controls from t = 0 (multiples of each one's optimal force, held within its
+       * Its actuators' controls (CoordinateActuators' and body actuators') from t = 0 (multiples of each one's optimal force, held within its
        * control bounds), as setControls sets them; names the model lacks are said when it opens and dropped.
        */
       readonly controls: Readonly<Record<string, number>>;
@@ -322,7 +322,7 @@ export type ToWorker =
       readonly stopAt: number | null;
     }
   /**
-   * A loaded model's CoordinateActuators' controls (multiples of each one's optimal force; unnamed ones 0), held
+   * A loaded model's actuators' controls (CoordinateActuators' and body actuators'; multiples of each one's optimal force; unnamed ones 0), held
    * within each one's control bounds; refused when no model is open.
    */
   | { readonly type: 'setControls'; readonly controls: Readonly<Record<string, number>> }

@@ -790,7 +790,7 @@ export class SimHost {
     const unknown = Object.keys(excitations).filter(
       (m) => !model.sim.muscleNames.includes(m) && !model.sim.actuatorNames.includes(m),
     );
-    // A control names a CoordinateActuator: one the model lacks is said as such, not as a muscle.
+    // A control names an actuator (a CoordinateActuator or a body actuator): one the model lacks is said as such, not as a muscle.
     const unknownControls = Object.keys(controls).filter((a) => !model.sim.actuatorNames.includes(a));
     const warnings = [
       ...model.info.warnings,
@@ -799,7 +799,7 @@ export class SimHost {
         : [`excitations of muscles the model lacks were dropped: ${unknown.join(', ')}`]),
       ...(unknownControls.length === 0
         ? []
-        : [`controls of CoordinateActuators the model lacks were dropped: ${unknownControls.join(', ')}`]),
+        : [`controls of actuators the model lacks were dropped: ${unknownControls.join(', ')}`]),
     ];
     this.modelRun?.free();
     if (!this.modelRun) this.ragdollKnown = this.known;

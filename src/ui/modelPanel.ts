@@ -14,7 +14,7 @@ export interface ModelPanelActions {
   /** Every muscle's excitation (the ones not named at 0). */
   excitations(values: Readonly<Record<string, number>>): void;
   select(name: string): void;
-  /** Every CoordinateActuator's control (multiples of its optimal force; the ones not named at 0). */
+  /** Every actuator's control, CoordinateActuators' and body actuators' (multiples of its optimal force; unnamed: 0). */
   controls(values: Readonly<Record<string, number>>): void;
   pause(paused: boolean): void;
   restart(): void;

@@ -82,8 +82,9 @@ export interface UrlState {
    */
   readonly model: string | null;
   /**
-   * With `model`: its CoordinateActuators' controls by name (`u=name:control,...`, multiples of each one's optimal
-   * force; the worker holds them within their control bounds), non-zero ones. Without a model there are none.
+   * With `model`: its actuators' controls by name, CoordinateActuators' and body actuators' (`u=name:control,...`,
+   * multiples of each one's optimal force; the worker holds them within their control bounds), non-zero ones.
+   * Without a model there are none.
    */
   readonly controls: Readonly<Record<string, number>>;
 }

@@ -162,7 +162,7 @@ describe('the worker with a loaded model', () => {
     await h.send(init({ paused: true }));
     await h.send({ type: 'setControls', controls: { elbow_motor: 1 } });
     expect(h.of('error').at(-1)!.message).toBe(
-      'setControls.controls.elbow_motor: no CoordinateActuator runs (only a loaded model has them)',
+      'setControls.controls.elbow_motor: no actuator runs (only a loaded model has them)',
     );
     const motor =
       '<ForceSet name="forceset">\n\t\t\t<objects>\n<CoordinateActuator name="elbow_motor"><coordinate>r_elbow_flex</coordinate><optimal_force>20</optimal_force><min_control>-1</min_control><max_control>1</max_control></CoordinateActuator>';
@@ -193,7 +193,7 @@ describe('the worker with a loaded model', () => {
     expect(extended).toBeLessThan(passive);
     await h.send({ type: 'setControls', controls: { nope: 1 } });
     expect(h.of('error').at(-1)!.message).toBe(
-      'setControls.controls.nope: no CoordinateActuator of the model is called "nope"',
+      'setControls.controls.nope: no actuator of the model is called "nope"',
     );
     // Restarted, the control stays on.
     await h.send({ type: 'restart', run: { config, excitations: {}, stopAt: null } });
@@ -277,7 +277,7 @@ describe('the worker with a loaded model', () => {
     await h.send({ ...open(MOTOR, 'motor.osim'), excitations: { nope: 1 }, controls: { hip_motor: 0.5 } });
     expect(h.of('model').at(-1)!.model!.warnings).toEqual([
       'excitations of muscles the model lacks were dropped: nope',
-      'controls of CoordinateActuators the model lacks were dropped: hip_motor',
+      'controls of actuators the model lacks were dropped: hip_motor',
     ]);
     // A control that is not a number: refused, what ran runs on.
     await h.send({ ...open(MOTOR), controls: { elbow_motor: Number.NaN } });
