@@ -121,12 +121,16 @@ test('the whole-body QP: the Balance control switches and goes into the link; a 
   await open(page, '#target=&pelvis=free&preset=seed');
   const balance = page.locator('[data-role="balance"] select');
   await expect(balance).toHaveValue('quasi-static stance');
+  const note = page.locator('[data-role="balance-note"]');
+  await expect(note).toContainText('Quasi-static stance');
   await balance.selectOption('whole-body QP');
   await expect(page).toHaveURL(/#target=&pelvis=free&preset=seed&balance=qp$/);
+  await expect(note).toContainText('On one-axis ankles its knees sink slowly');
   // On the fixed pelvis there is no balance to choose.
   await page.locator('[data-role="pelvis"] select').selectOption('fixed');
   await expect(balance).toBeDisabled();
   await expect(page).not.toHaveURL(/balance=/);
+  await expect(note).toHaveText('');
   const steps = 1000;
   await open(page, `#target=&pelvis=free&preset=seed&balance=qp&steps=${steps}&push=250:pelvis:0:0:150:0.1`);
   await expect(balance).toHaveValue('whole-body QP');

@@ -17,6 +17,7 @@ import {
 } from '../host/protocol.ts';
 import type { PoseCoordinate } from '../model/ragdoll/poseCoordinates.ts';
 import type { Model } from '../model/schema.ts';
+import { balanceNote } from './balanceNote.ts';
 import { type ColourScale, scaleGradient } from './colour.ts';
 import { folderPlan, mirrorOf } from './folders.ts';
 import { EXCITATION_PATTERNS, type ExcitationPattern } from './patterns.ts';
@@ -86,6 +87,7 @@ export class Panel {
   private readonly simControllers: Controller[] = [];
   private readonly strideController: Controller;
   private readonly balanceController: Controller;
+  private readonly balanceNote: HTMLElement;
   private readonly playButton: Controller;
   private readonly note: HTMLElement;
   private readonly options = { filter: '', mirror: false };
@@ -177,6 +179,7 @@ export class Panel {
       .onChange((v: number) => actions.speed(v));
     const emitConfig = () => {
       this.showPresetNote();
+      this.showBalanceNote();
       actions.config({
         pelvis: this.sim.pelvis as SimConfig['pelvis'],
         preset: this.sim.preset as SimConfig['preset'],
@@ -225,12 +228,17 @@ export class Panel {
     this.balanceController.domElement.dataset.role = 'balance';
     this.balanceController.enable(config.pelvis === 'free');
     this.simControllers.push(this.balanceController);
+    this.balanceNote = container.ownerDocument.createElement('p');
+    this.balanceNote.className = 'pattern-note';
+    this.balanceNote.dataset.role = 'balance-note';
+    sim.$children.append(this.balanceNote);
     // The seed preset's Table 1 constants and section 4.1 rules are Thelen's: say what they reach.
     this.presetNote = container.ownerDocument.createElement('p');
     this.presetNote.className = 'pattern-note';
     this.presetNote.dataset.role = 'preset-note';
     sim.$children.append(this.presetNote);
     this.showPresetNote();
+    this.showBalanceNote();
 
     const pose = this.gui.addFolder('Pose');
     pose.domElement.dataset.folder = 'pose';
@@ -337,6 +345,14 @@ export class Panel {
     this.playButton.name(paused ? 'Play' : 'Pause');
   }
 
+  private showBalanceNote(): void {
+    this.balanceNote.textContent = balanceNote(
+      this.sim.balance as Balance,
+      this.sim.feet as Feet,
+      this.sim.pelvis as SimConfig['pelvis'],
+    );
+  }
+
   private showPresetNote(): void {
     this.presetNote.textContent = presetNote(
       this.sim.preset as SimConfig['preset'],
@@ -352,6 +368,7 @@ export class Panel {
     this.balanceController.enable(config.pelvis === 'free');
     for (const c of this.simControllers) c.updateDisplay();
     this.showPresetNote();
+    this.showBalanceNote();
   }
 
   /**
