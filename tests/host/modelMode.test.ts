@@ -97,6 +97,30 @@ describe('reading a model the page sent', () => {
     expect(muscleModelOf(mixed)).toBe('mixed');
   });
 
+  it('lists its body actuators after its CoordinateActuators, with their class, bodies and unit', () => {
+    const text = readFileSync(
+      new URL('../fixtures/opensim/forces/body_actuators.osim', import.meta.url),
+      'utf8',
+    );
+    const info = modelInfo(readModelText(text, 'body_actuators.osim'), 'body_actuators.osim', null, []);
+    expect(
+      info.actuators.map((a) => [a.name, a.onBodies?.className, a.onBodies?.bodies, a.onBodies?.unit]),
+    ).toEqual([
+      ['push_local', 'PointActuator', ['shank'], 'N'],
+      ['push_global', 'PointActuator', ['thigh'], 'N'],
+      ['p2p_local', 'PointToPointActuator', ['sled', 'shank'], 'N'],
+      ['p2p_global', 'PointToPointActuator', ['thigh', 'sled'], 'N'],
+      ['knee_torque', 'TorqueActuator', ['shank', 'thigh'], 'N m'],
+      ['hip_torque', 'TorqueActuator', ['thigh', 'ground'], 'N m'],
+    ]);
+    expect(info.actuators[1]).toMatchObject({
+      coordinate: '',
+      optimalForce: 20,
+      minControl: -0.5,
+      maxControl: 0.5,
+    });
+  });
+
   it('says which side a name is on', () => {
     expect(sideOfName('r_elbow')).toBe('r');
     expect(sideOfName('soleus_l')).toBe('l');
