@@ -222,6 +222,16 @@ export const BodyConstraintSchema = v.variant('kind', [
     body2: name,
     point2: Vec3Schema,
   }),
+  v.object({
+    kind: v.literal('distance'),
+    name,
+    /** point1 on body1 and point2 on body2 kept `distance` apart (m). */
+    body1: name,
+    point1: Vec3Schema,
+    body2: name,
+    point2: Vec3Schema,
+    distance: positive,
+  }),
 ]);
 export type BodyConstraint = v.InferOutput<typeof BodyConstraintSchema>;
 

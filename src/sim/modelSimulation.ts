@@ -75,6 +75,7 @@ import { MultibodyCoordinates, offsetInGround } from '../model/multibody/coordin
 import {
   carried,
   describeMultibody,
+  distanceFrames,
   type MultibodyDescription,
   movingAnchors,
   SCREW_FRAME1,
@@ -226,6 +227,8 @@ export class ModelSimulation {
   private readonly universalJoints: readonly number[];
   /** Screw joints (engine indices): their frames follow their coordinate's screw axis, their limits it (reframe). */
   private readonly screwJoints: readonly number[];
+  /** The body constraints of kind distance (indices into description.loops), aimed every step (reframe). */
+  private readonly distanceLoops: readonly number[];
   private readonly lastAnchors: Float64Array;
   /** A screw joint's frames, rate and pitch (screwFramesInto), reused by reframe. */
   private readonly screw = new Float64Array(SCREW_SIZE);
@@ -399,6 +402,7 @@ export class ModelSimulation {
     this.movingJoints = description.joints.flatMap((j, i) => (j.moving ? [i] : []));
     this.universalJoints = description.joints.flatMap((j, i) => (j.kind === 'universal' ? [i] : []));
     this.screwJoints = description.joints.flatMap((j, i) => (j.kind === 'screw' ? [i] : []));
+    this.distanceLoops = description.loops.flatMap((l, i) => (l.kind === 'distance' ? [i] : []));
     this.lastAnchors = new Float64Array(6 * description.joints.length).fill(Number.NaN);
 
     this.muscles =
@@ -973,7 +977,8 @@ export class ModelSimulation {
 
   /**
    * Universal joints' engine frames onto their two axes at the current angles, screw joints' onto their screw
-   * axis at the current coordinate with their limits from there (description.ts).
+   * axis at the current coordinate with their limits from there, distance loops' along the line between their
+   * points (description.ts).
    */
   private reframe(): void {
     const raw = this.rw.world.impulseJoints.raw;
@@ -1000,6 +1005,15 @@ export class ModelSimulation {
       const h = this.rw.joints[i]!.handle;
       setFrame(this.R, raw, h, 1, joint.parentInHost === null ? frame1 : compose(joint.parentInHost, frame1));
       setFrame(this.R, raw, h, 2, frame2);
+    }
+    if (this.distanceLoops.length > 0) this.io.readLinear();
+    for (const i of this.distanceLoops) {
+      // Where the two points coincide the last frames stay.
+      const frames = distanceFrames(this.description.loops[i]!, this.io.poses, this.io.velocities, this.dt);
+      if (frames === null) continue;
+      const h = this.rw.loops[i]!.handle;
+      setFrame(this.R, raw, h, 1, frames.frame1);
+      setFrame(this.R, raw, h, 2, frames.frame2);
     }
   }
 

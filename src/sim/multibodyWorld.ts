@@ -93,7 +93,8 @@ export function buildMultibodyWorld(
     return joint;
   });
   // The body constraints: one more impulse joint each (spherical for a point, fixed for a weld, generic with
-  // the translations across frame1's x locked for a line), closing loops.
+  // the translations across frame1's x locked for a line, and along it for a distance, whose frames
+  // modelSimulation.ts aims along the line between its points every step), closing loops.
   const on = (b: number) => (b < 0 ? ground! : bodies[b]!);
   const loops = description.loops.map((l) =>
     createJoint(R, world, l.kind, l.frame1, l.frame2, on(l.body1), on(l.body2)),
@@ -144,7 +145,9 @@ function createJoint(
                       ? R.JointAxesMask.LinZ
                       : kind === 'floatingHinge'
                         ? R.JointAxesMask.AngX | R.JointAxesMask.AngY
-                        : LINE_LOCKS(R),
+                        : kind === 'distance'
+                          ? R.JointAxesMask.LinX
+                          : LINE_LOCKS(R),
               );
   const joint = world.createImpulseJoint(data, body1, body2, true);
   if (kind !== 'fixed' && kind !== 'spherical') {

@@ -1,7 +1,8 @@
 // A four-bar linkage (three pinned links, a PointConstraint holding the third's end on the ground) falling under
 // gravity from its assembled pose, simulated body for body (the constraint an extra Rapier spherical joint closing
 // the loop), against OpenSim 4.6's forward dynamics of the same file (tests/fixtures/opensim/loops.json,
-// loops/four_bar.osim; scripts/reference/loops.py, integrator accuracy 1e-8).
+// loops/four_bar.osim; scripts/reference/loops.py, integrator accuracy 1e-8); and the other body constraints the
+// same way (point_on_line.json, distance.json: scripts/reference/point_on_line.py, distance.py).
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
@@ -144,5 +145,106 @@ describe('a bead held on a tilted line by a PointOnLineConstraint against OpenSi
     expect(translation).toBeLessThan(1.2e-3);
     expect(off).toBeLessThan(6e-7);
     expect(reference.forward.off_line_m).toBeLessThan(1e-9);
+  });
+});
+
+const distance = JSON.parse(readFileSync(here('../fixtures/opensim/distance.json'), 'utf8')) as {
+  rod_four_bar: {
+    assembled: Record<string, number>;
+    geometry: GeometryPose[];
+    forward: { columns: string[]; rows: number[][]; rod_error_m: number };
+  };
+  knee_patella_ligament: {
+    assembled: Record<string, number>;
+    forward: { columns: string[]; rows: number[][]; rod_error_m: number };
+  };
+};
+
+/** A model's fall against OpenSim's every 0.01 s: the worst coordinate distance, its range, the worst rod error. */
+async function fall(file: string, reference: { columns: string[]; rows: number[][] }) {
+  // Without muscles, as the fixture's falls are.
+  const model = {
+    ...parseOsim(readFileSync(here(`../fixtures/opensim/loops/${file}`), 'utf8'), file),
+    muscles: [],
+  };
+  const sim = await ModelSimulation.create(model, { limitClamped: false });
+  const tree = sim.description.tree;
+  const { columns, rows } = reference;
+  const index = columns.slice(1).map((c) => tree.coordinateIndex.get(c)!);
+  const loops = compileLoops(tree, model.bodyConstraints!);
+  const e = new Float64Array(1);
+  const steps = Math.round(0.01 / sim.dt);
+  const first = sim.coordinates();
+  let assembled = 0;
+  index.forEach((c, k) => {
+    assembled = Math.max(assembled, Math.abs(first[c]! - rows[0]![k + 1]!));
+  });
+  let worst = 0;
+  let range = 0;
+  let rod = 0;
+  for (const row of rows.slice(1)) {
+    sim.step(steps);
+    const q = sim.coordinates();
+    index.forEach((c, k) => {
+      worst = Math.max(worst, Math.abs(q[c]! - row[k + 1]!));
+      range = Math.max(range, Math.abs(row[k + 1]! - rows[0]![k + 1]!));
+    });
+    loopErrors(solveTree(tree, q).bodies, loops, e);
+    rod = Math.max(rod, Math.abs(e[0]!));
+  }
+  sim.free();
+  return { assembled, worst, range, rod };
+}
+
+describe('a ConstantDistanceConstraint (a rod between two points) against OpenSim 4.6', () => {
+  it('holds a four-bar shut by a massless rod as OpenSim swings it, pulling and pushing', async () => {
+    const got = await fall('rod_four_bar.osim', distance.rod_four_bar.forward);
+    // OpenSim's crank swings from 0.8 rad through 4.29 rad and back, the rod held within 1e-9 m.
+    expect(got.range).toBeGreaterThan(4.2);
+    expect(distance.rod_four_bar.forward.rod_error_m).toBeLessThan(2e-9);
+    // Measured: assembled within 1.2e-8 rad of OpenSim's, then within 0.049 rad over the 2 s, the rod's length
+    // within 1.1e-5 m (the engine frames aimed along the rod where each step ends: description.ts distanceFrames).
+    expect(got.assembled).toBeLessThan(2e-8);
+    expect(got.worst).toBeLessThan(0.055);
+    expect(got.rod).toBeLessThan(1.3e-5);
+  });
+
+  it("swings opensim-core's knee_patella_ligament (a 3.0 file: the patella held to the tibia by its ligament)", async () => {
+    const got = await fall('knee_patella_ligament.osim', distance.knee_patella_ligament.forward);
+    // The knee swings 0.06 rad; measured: assembled within 1.7e-8 rad of OpenSim's, then within 5.1e-5 rad over
+    // 1 s, the ligament's length within 1.6e-7 m.
+    expect(got.range).toBeGreaterThan(0.06);
+    expect(got.assembled).toBeLessThan(2e-8);
+    expect(got.worst).toBeLessThan(6e-5);
+    expect(got.rod).toBeLessThan(2e-7);
+  });
+
+  it("takes computeMomentArm's moment arms about the rod's coupled coordinates", () => {
+    const model = parseOsim(
+      readFileSync(here('../fixtures/opensim/loops/rod_four_bar.osim'), 'utf8'),
+      'rod_four_bar.osim',
+    );
+    let length = 0;
+    let arm = 0;
+    let count = 0;
+    let unprojected = 0;
+    for (const pose of distance.rod_four_bar.geometry) {
+      const ours = geometryReport(model, [pose.coordinates])[0]!.muscles;
+      const free = geometryReport({ ...model, bodyConstraints: [] }, [pose.coordinates])[0]!.muscles;
+      for (const [name, ref] of Object.entries(pose.muscles)) {
+        length = Math.max(length, Math.abs(ours[name]!.length - ref.length));
+        for (const [c, want] of Object.entries(ref.moment_arms)) {
+          count++;
+          arm = Math.max(arm, Math.abs((ours[name]!.moment_arms[c] ?? 0) - want));
+          unprojected = Math.max(unprojected, Math.abs((free[name]!.moment_arms[c] ?? 0) - want));
+        }
+      }
+    }
+    // Measured: lengths exact and moment arms within 2.2e-16 m at 6 poses, 2 muscles, 2 coordinates; without
+    // the projection onto the rod up to 0.18 m off.
+    expect(count).toBe(24);
+    expect(length).toBeLessThan(1e-15);
+    expect(arm).toBeLessThan(1e-15);
+    expect(unprojected).toBeGreaterThan(0.1);
   });
 });

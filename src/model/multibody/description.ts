@@ -56,12 +56,14 @@
 import { solveTree } from '../kinematics/forward.ts';
 import type { CompiledJoint } from '../kinematics/joint.ts';
 import { jointRatesInto, jointTransform, jointTransformInto } from '../kinematics/joint.ts';
+import { POSE_STRIDE, VELOCITY_STRIDE } from '../kinematics/layout.ts';
 import { applyCouplers, type KinematicTree, kinematicTree } from '../kinematics/tree.ts';
 import type { Mat3 } from '../math/mat3.ts';
 import * as m3 from '../math/mat3.ts';
+import { quatToMatrix } from '../math/quat.ts';
 import { compose, IDENTITY_TRANSFORM, inverse, type Transform } from '../math/transform.ts';
 import type { Vec3 } from '../math/vec3.ts';
-import { cross, normalize, scale, vec3 } from '../math/vec3.ts';
+import { add, cross, normalize, scale, vec3 } from '../math/vec3.ts';
 import { combine, expressIn, fromModelBody, type MassProps } from '../ragdoll/massProps.ts';
 import type { AnyModel } from '../schema.ts';
 import { MASS_FLOOR } from './engineInertia.ts';
@@ -150,17 +152,21 @@ export interface MultibodyJoint {
 
 /**
  * A body constraint's engine joint (PointConstraint: spherical, WeldConstraint: fixed, PointOnLineConstraint:
- * line, frame2's origin kept on frame1's x axis, every turn free); it may close a loop.
+ * line, frame2's origin kept on frame1's x axis, every turn free; ConstantDistanceConstraint: distance, the two
+ * points kept `distance` apart: its engine frames aimed along the line between them every step, distanceFrames);
+ * it may close a loop.
  */
 export interface MultibodyLoop {
   readonly name: string;
-  readonly kind: 'spherical' | 'fixed' | 'line';
+  readonly kind: 'spherical' | 'fixed' | 'line' | 'distance';
   /** Body indices (-1: ground, which a fixed body stands for, its frame then in ground). */
   readonly body1: number;
   readonly body2: number;
   /** The constraint's frames in the two bodies (a point's: its location). */
   readonly frame1: Transform;
   readonly frame2: Transform;
+  /** A distance's length (m); 0 for the others. */
+  readonly distance: number;
 }
 
 export interface MultibodyDescription {
@@ -426,13 +432,81 @@ function engineLoop(l: CompiledLoop, bodies: readonly MultibodyBody[]): Multibod
     throw new Error(`${l.type} '${l.name}': neither of its bodies moves, so it holds nothing`);
   return {
     name: l.name,
-    kind: l.kind === 'point' ? 'spherical' : l.kind === 'weld' ? 'fixed' : 'line',
+    kind: LOOP_KIND[l.kind],
     body1: body1 - 1,
     body2: body2 - 1,
     frame1,
     frame2,
+    distance: l.distance,
   };
 }
+
+/**
+ * A distance loop's engine frames at the bodies' poses and velocities (POSE_STRIDE and VELOCITY_STRIDE each,
+ * ground for -1) for a step of dt: the engine holds frame2's origin on frame1's y-z plane (only the translation
+ * along frame1's x locked), so frame1 is put on body1 at its point moved `distance` along the line between the
+ * two points, x along that line, and frame2 at body2's point in the same orientation: the locked translation is
+ * then the points' distance along the line less `distance` (Simbody's Rod to first order). Frame1 turns with
+ * body1 over the step while the line turns as the points move, so the line is taken where the step will end (the
+ * points moved on by their velocities, body1 turned on by its own): aimed along the line at the step's start, a
+ * rod four-bar swinging down from rest was 0.015 rad off OpenSim after 0.1 s and 0.46 after 0.4 s, aimed at its
+ * end 0.001 and 0.16 (half way 0.009 and 0.35; the same motion at 0.1 ms steps 0.04 off at 0.4 s). The frames
+ * are aimed again each step. Null where the two points coincide (no line to aim along).
+ */
+export function distanceFrames(
+  loop: MultibodyLoop,
+  poses: Float64Array,
+  velocities: Float64Array,
+  dt: number,
+): { frame1: Transform; frame2: Transform } | null {
+  const rotation = (b: number): Mat3 => {
+    if (b < 0) return m3.IDENTITY;
+    const r = new Float64Array(9);
+    quatToMatrix(poses, POSE_STRIDE * b + 3, r, 0);
+    return [r[0]!, r[1]!, r[2]!, r[3]!, r[4]!, r[5]!, r[6]!, r[7]!, r[8]!];
+  };
+  const at = (array: Float64Array, stride: number, b: number, o: number): Vec3 =>
+    b < 0
+      ? vec3(0, 0, 0)
+      : vec3(array[stride * b + o]!, array[stride * b + o + 1]!, array[stride * b + o + 2]!);
+  const r1 = rotation(loop.body1);
+  const r2 = rotation(loop.body2);
+  const a = loop.frame1.translation;
+  const b = loop.frame2.translation;
+  // The points from their bodies' origins (in ground) and their velocities, v_o + w x r.
+  const p1 = m3.apply(r1, a);
+  const p2 = m3.apply(r2, b);
+  const o1 = at(poses, POSE_STRIDE, loop.body1, 0);
+  const o2 = at(poses, POSE_STRIDE, loop.body2, 0);
+  const v1 = add(
+    at(velocities, VELOCITY_STRIDE, loop.body1, 0),
+    cross(at(velocities, VELOCITY_STRIDE, loop.body1, 3), p1),
+  );
+  const v2 = add(
+    at(velocities, VELOCITY_STRIDE, loop.body2, 0),
+    cross(at(velocities, VELOCITY_STRIDE, loop.body2, 3), p2),
+  );
+  const d = vec3(p2.x + o2.x - p1.x - o1.x, p2.y + o2.y - p1.y - o1.y, p2.z + o2.z - p1.z - o1.z);
+  const size = Math.sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+  if (!(size > 1e-12)) return null;
+  const v = vec3(v2.x - v1.x, v2.y - v1.y, v2.z - v1.z);
+  // The line and body1's turn at the step's end, predicted from the velocities at its start.
+  const end = vec3(d.x + dt * v.x, d.y + dt * v.y, d.z + dt * v.z);
+  const line = scale(end, 1 / Math.sqrt(end.x * end.x + end.y * end.y + end.z * end.z));
+  const w1 = at(velocities, VELOCITY_STRIDE, loop.body1, 3);
+  const turn = Math.sqrt(w1.x * w1.x + w1.y * w1.y + w1.z * w1.z);
+  const r1End = turn > 0 ? m3.multiply(m3.fromAxisAngle(scale(w1, 1 / turn), turn * dt), r1) : r1;
+  const u = m3.apply(m3.transpose(r1End), line);
+  const x = loop.distance;
+  const inBody1 = m3.alignX(u);
+  return {
+    frame1: { rotation: inBody1, translation: vec3(a.x + x * u.x, a.y + x * u.y, a.z + x * u.z) },
+    frame2: { rotation: m3.multiply(m3.multiply(m3.transpose(r2), r1), inBody1), translation: b },
+  };
+}
+
+/** The engine joint of each body constraint's kind. */
+const LOOP_KIND = { point: 'spherical', weld: 'fixed', pointOnLine: 'line', distance: 'distance' } as const;
 
 interface FreeAxes {
   /** The joint's free coordinates (tree indices), in axis order of first use. */

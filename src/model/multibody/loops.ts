@@ -1,4 +1,4 @@
-// Body constraints (PointConstraint, WeldConstraint, PointOnLineConstraint) on the kinematic tree: their errors at a pose, and the
+// Body constraints (PointConstraint, WeldConstraint, PointOnLineConstraint, ConstantDistanceConstraint) on the kinematic tree: their errors at a pose, and the
 // assembly that OpenSim runs before a simulation starts (Model::assemble, Model::createAssemblySolver in
 // OpenSim 4.6 Model.cpp): every coordinate that no coupler sets is a goal of weight 1 at its value (its default
 // or the pose given), except those with is_free_to_satisfy_constraints, which have none; locked and held
@@ -16,17 +16,24 @@ import type { BodyConstraint } from '../schema.ts';
 export interface CompiledLoop {
   readonly name: string;
   /** OpenSim's class, for messages. */
-  readonly type: 'PointConstraint' | 'WeldConstraint' | 'PointOnLineConstraint';
+  readonly type:
+    | 'PointConstraint'
+    | 'WeldConstraint'
+    | 'PointOnLineConstraint'
+    | 'ConstantDistanceConstraint';
   /**
    * A point keeps the frames' origins together (3 rows), a weld the whole frames (6 rows), a point on a line
-   * frame2's origin on frame1's x axis (2 rows: along frame1's y and z).
+   * frame2's origin on frame1's x axis (2 rows: along frame1's y and z), a distance the origins `distance` apart
+   * (1 row: their distance less it, Simbody's Rod).
    */
-  readonly kind: 'point' | 'weld' | 'pointOnLine';
+  readonly kind: 'point' | 'weld' | 'pointOnLine' | 'distance';
   readonly body1: number;
   readonly body2: number;
   /** In the bodies' frames (a point's: its location, no rotation; a line's: its point, x along it). */
   readonly frame1: Transform;
   readonly frame2: Transform;
+  /** A distance's length (m); 0 for the others. */
+  readonly distance: number;
 }
 
 export function compileLoops(tree: KinematicTree, constraints: readonly BodyConstraint[]): CompiledLoop[] {
@@ -51,6 +58,18 @@ export function compileLoops(tree: KinematicTree, constraints: readonly BodyCons
         body2,
         frame1: at(c.point1),
         frame2: at(c.point2),
+        distance: 0,
+      };
+    if (c.kind === 'distance')
+      return {
+        name: c.name,
+        type: 'ConstantDistanceConstraint',
+        kind: c.kind,
+        body1,
+        body2,
+        frame1: at(c.point1),
+        frame2: at(c.point2),
+        distance: c.distance,
       };
     if (c.kind === 'weld') {
       const frame1 = fromFrame(c.frame1);
@@ -62,6 +81,7 @@ export function compileLoops(tree: KinematicTree, constraints: readonly BodyCons
         body2,
         frame1,
         frame2: fromFrame(c.frame2),
+        distance: 0,
       };
     }
     return {
@@ -72,13 +92,14 @@ export function compileLoops(tree: KinematicTree, constraints: readonly BodyCons
       body2,
       frame1: { rotation: m3.alignX(fromTuple(c.direction)), translation: fromTuple(c.point1) },
       frame2: at(c.point2),
+      distance: 0,
     };
   });
 }
 
-/** Rows of one loop's error: 3 for a point, 6 for a weld, 2 for a point on a line. */
+/** Rows of one loop's error: 3 for a point, 6 for a weld, 2 for a point on a line, 1 for a distance. */
 export function rowsOf(l: CompiledLoop): number {
-  return l.kind === 'point' ? 3 : l.kind === 'weld' ? 6 : 2;
+  return l.kind === 'point' ? 3 : l.kind === 'weld' ? 6 : l.kind === 'pointOnLine' ? 2 : 1;
 }
 
 /** Rows of the loops' errors. */
@@ -89,7 +110,8 @@ export function loopRows(loops: readonly CompiledLoop[]): number {
 /**
  * The loops' errors at the body poses, in ground: frame2's origin minus frame1's (m), and for a weld the
  * rotation vector of R1^T R2's antisymmetric part (sin of the angle along the axis, in frame1; 0 when they agree);
- * for a point on a line that difference along frame1's y and z (the line's normals, in ground).
+ * for a point on a line that difference along frame1's y and z (the line's normals, in ground); for a distance
+ * the length of that difference less the distance.
  */
 export function loopErrors(
   poses: readonly Transform[],
@@ -105,6 +127,11 @@ export function loopErrors(
       const n = f1.rotation;
       out[r++] = n[1] * d.x + n[4] * d.y + n[7] * d.z;
       out[r++] = n[2] * d.x + n[5] * d.y + n[8] * d.z;
+      continue;
+    }
+    if (l.kind === 'distance') {
+      const d = sub(f2.translation, f1.translation);
+      out[r++] = Math.sqrt(d.x * d.x + d.y * d.y + d.z * d.z) - l.distance;
       continue;
     }
     out[r++] = f2.translation.x - f1.translation.x;
@@ -375,6 +402,12 @@ export function constrainedCouplingVector(
           const normal = vec3(r1[1 + i]!, r1[4 + i]!, r1[7 + i]!);
           block[i]![k] = dot(normal, v) + dot(cross(w1, normal), d);
         }
+        continue;
+      }
+      if (l.kind === 'distance') {
+        // d/dt |p2 - p1| = u . (v2 - v1), u the unit direction from p1 to p2.
+        const d = sub(p2, p1);
+        block[0]![k] = dot(v, d) / Math.sqrt(dot(d, d));
         continue;
       }
       block[0]![k] = v.x;

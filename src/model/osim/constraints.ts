@@ -1,5 +1,5 @@
 // The ConstraintSet: CoordinateCouplerConstraints (a dependent coordinate as a function of one independent one),
-// PointConstraints, WeldConstraints and PointOnLineConstraints (body constraints). Any other enforced constraint changes the motion and
+// PointConstraints, WeldConstraints, PointOnLineConstraints and ConstantDistanceConstraints (body constraints). Any other enforced constraint changes the motion and
 // is refused; one with isEnforced false is read past. Older documents' body_1 / location_body_1 ... are brought
 // to 4.6's sockets and frames first (upgrade.ts).
 import type { BodyConstraint, Coupler } from '../schema.ts';
@@ -25,6 +25,7 @@ export function readConstraints(set: XmlNode | undefined, frameOf: FrameOf): Con
     else if (c.tag === 'PointConstraint') bodyConstraints.push(readPoint(c, frameOf));
     else if (c.tag === 'WeldConstraint') bodyConstraints.push(readWeld(c, frameOf));
     else if (c.tag === 'PointOnLineConstraint') bodyConstraints.push(readPointOnLine(c, frameOf));
+    else if (c.tag === 'ConstantDistanceConstraint') bodyConstraints.push(readDistance(c, frameOf));
     else throw new OsimError(`${c.where}: ${c.tag} '${c.attrs.name ?? ''}' is not supported`);
   }
   return { couplers, bodyConstraints };
@@ -97,6 +98,34 @@ function readPointOnLine(c: XmlNode, frameOf: FrameOf): BodyConstraint {
     direction,
     body2: socketOf(c, 'socket_follower_body', frameOf).body,
     point2: at('point_on_follower'),
+  };
+}
+
+/**
+ * ConstantDistanceConstraint: socket_body_1 / socket_body_2, location_body_1 / location_body_2 (default the
+ * origins) in the sockets' bodies and constant_distance (no default: OpenSim's is NaN); Simbody's Rod, as
+ * ConstantDistanceConstraint::extendAddToSystem makes it, takes the points in the sockets' mobilized bodies.
+ */
+function readDistance(c: XmlNode, frameOf: FrameOf): BodyConstraint {
+  const at = (n: string): [number, number, number] =>
+    optChild(c, `location_body_${n}`) ? vec3(c, `location_body_${n}`) : [0, 0, 0];
+  if (!optChild(c, 'constant_distance'))
+    throw new OsimError(
+      `${c.where}: ConstantDistanceConstraint '${constraintName(c)}': missing <constant_distance>`,
+    );
+  const distance = number(c, 'constant_distance');
+  if (!(distance > 0))
+    throw new OsimError(
+      `${c.where}: ConstantDistanceConstraint '${constraintName(c)}': constant_distance ${distance} is not a positive length`,
+    );
+  return {
+    kind: 'distance',
+    name: constraintName(c),
+    body1: socketOf(c, 'socket_body_1', frameOf).body,
+    point1: at('1'),
+    body2: socketOf(c, 'socket_body_2', frameOf).body,
+    point2: at('2'),
+    distance,
   };
 }
 

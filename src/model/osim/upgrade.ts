@@ -90,8 +90,9 @@ export function upgradeOsim(doc: XmlNode): XmlNode {
     upgradeForce(f, version);
   for (const c of optChild(optChild(model, 'ConstraintSet') ?? EMPTY, 'objects')?.children ?? []) {
     if (version < 30509) renameNegated(c, 'isDisabled', 'isEnforced');
-    if (c.tag === 'PointConstraint' && version < 30500) {
-      // PointConstraint::updateFromXMLNode: body_1 and body_2 become sockets (updateConnecteePath30517).
+    if ((c.tag === 'PointConstraint' || c.tag === 'ConstantDistanceConstraint') && version < 30500) {
+      // PointConstraint's and ConstantDistanceConstraint's updateFromXMLNode: body_1 and body_2 become sockets
+      // (updateConnecteePath30517).
       for (const n of ['1', '2']) {
         const b = removeChild(c, `body_${n}`);
         if (b) c.children.push(element(`socket_body_${n}`, b.where, bodyPath(b.text)));

@@ -107,6 +107,29 @@ describe('readConstraints', () => {
     );
   });
 
+  it('reads a ConstantDistanceConstraint in its bodies (the points default to the origins), and refuses a bad length', () => {
+    const rod = (distance: string) => `<ConstantDistanceConstraint name="ligament">
+      <socket_body_1>/bodyset/patella_offset</socket_body_1><socket_body_2>/bodyset/tibia</socket_body_2>
+      <location_body_1>0.002 0.0015 0.0001</location_body_1>${distance}</ConstantDistanceConstraint>`;
+    expect(read(set(rod('<constant_distance>0.0635</constant_distance>'))).bodyConstraints).toEqual([
+      {
+        kind: 'distance',
+        name: 'ligament',
+        body1: 'patella',
+        point1: [0.002, 0.0015, 0.0001],
+        body2: 'tibia',
+        point2: [0, 0, 0],
+        distance: 0.0635,
+      },
+    ]);
+    expect(() => read(set(rod('')))).toThrow(
+      "ConstantDistanceConstraint 'ligament': missing <constant_distance>",
+    );
+    expect(() => read(set(rod('<constant_distance>0</constant_distance>')))).toThrow(
+      "ConstantDistanceConstraint 'ligament': constant_distance 0 is not a positive length",
+    );
+  });
+
   it('refuses a coupler of several independent coordinates', () => {
     const two = COUPLER.replace('>knee_angle_r<', '>knee_angle_r hip_flexion_r<');
     expect(() => read(set(two))).toThrow('of 2 independent coordinates is not supported');

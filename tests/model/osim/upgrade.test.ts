@@ -217,7 +217,7 @@ describe('upgradeOsim on small documents', () => {
     ).toThrow('Version "x" is not a version number');
   });
 
-  it("brings an old PointConstraint's and PointOnLineConstraint's bodies and a WeldConstraint's located bodies to sockets and frames", () => {
+  it("brings an old PointConstraint's, PointOnLineConstraint's and ConstantDistanceConstraint's bodies and a WeldConstraint's located bodies to sockets and frames", () => {
     const bodies = `${GROUND}${BODY('a', PIN('j', 'ground'))}${BODY('b', PIN('k', 'a'))}`;
     const constraints = `<ConstraintSet><objects>
       <PointConstraint name="p"><isDisabled>false</isDisabled><body_1>ground</body_1>
@@ -228,6 +228,9 @@ describe('upgradeOsim on small documents', () => {
       <PointOnLineConstraint name="l"><isDisabled>false</isDisabled><line_body>ground</line_body>
         <line_direction_vec>0 1 0</line_direction_vec><point_on_line>0 0 0</point_on_line>
         <follower_body>a</follower_body><point_on_follower>0 0.1 0</point_on_follower></PointOnLineConstraint>
+      <ConstantDistanceConstraint name="rod"><body_1>a</body_1><body_2>b</body_2>
+        <location_body_1>0.0021 0.0015 0.0001</location_body_1><location_body_2>0.039 -0.0822 0</location_body_2>
+        <constant_distance>0.0635</constant_distance></ConstantDistanceConstraint>
       <PointConstraint name="off"><isDisabled>true</isDisabled></PointConstraint></objects></ConstraintSet>`;
     const model = parseOsim(
       doc(30000, `<BodySet><objects>${bodies}</objects></BodySet>${constraints}`),
@@ -258,6 +261,15 @@ describe('upgradeOsim on small documents', () => {
         direction: [0, 1, 0],
         body2: 'a',
         point2: [0, 0.1, 0],
+      },
+      {
+        kind: 'distance',
+        name: 'rod',
+        body1: 'a',
+        point1: [0.0021, 0.0015, 0.0001],
+        body2: 'b',
+        point2: [0.039, -0.0822, 0],
+        distance: 0.0635,
       },
     ]);
   });
