@@ -664,6 +664,60 @@ describe('model simulation', () => {
     half.free();
   });
 
+  it('holds the block on its slope with a PointActuator along it, its control held within its bounds', async () => {
+    const slope = 0.3;
+    const mass = 3;
+    const model: AnyModel = {
+      ...oneJointModel(
+        {
+          name: 'slider',
+          type: 'CustomJoint',
+          parent: 'ground',
+          child: 'block',
+          parentFrame: { translation: [0, 0.5, 0], orientation: [0, 0, slope] },
+          childFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+          spatialTransform: axes(3, [1, 0, 0], { type: 'linear', coefficients: [1, 0] }),
+        },
+        {
+          name: 'q',
+          joint: 'slider',
+          motionType: 'translational',
+          defaultValue: 0,
+          range: [-1, 1],
+          clamped: false,
+          locked: false,
+        },
+        { name: 'block', mass, massCenter: [0, 0, 0], inertia: [0.1, 0.1, 0.1, 0, 0, 0] },
+      ),
+      // Up the slope in the block's frame (its x: the slider's axis), at its centre of mass.
+      bodyActuators: [
+        {
+          kind: 'point',
+          name: 'lift',
+          body: 'block',
+          point: [0, 0, 0],
+          pointIsGlobal: false,
+          direction: [2, 0, 0],
+          forceIsGlobal: false,
+          optimalForce: mass * G * Math.sin(slope),
+          minControl: 0,
+          maxControl: 1,
+        },
+      ],
+    };
+    const held = await ModelSimulation.create(model, { excitations: { lift: 1 } });
+    expect(held.actuatorNames).toEqual(['lift']);
+    held.step(500);
+    // The actuator's force (along the block's x, read back from its pose) and gravity along the slope cancel:
+    // measured 1.3e-12 m after 1 s.
+    expect(Math.abs(held.coordinates()[0]!)).toBeLessThan(1e-10);
+    held.setExcitation('lift', 7);
+    expect(held.controls[0]).toBe(1);
+    held.setExcitation('lift', -1);
+    expect(held.controls[0]).toBe(0);
+    held.free();
+  });
+
   it("holds a rod still under the torque that balances its weight and a coupler's follower's on it", async () => {
     // A rod on a pin (q), and on it a cam turning and sliding by b, which a coupler ties to q: b = 2 (0.25 q).
     // The cam is a follower: its weight reaches q on the rod (rigidly) and through the coupler (b' = 0.5).
