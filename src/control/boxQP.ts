@@ -395,6 +395,9 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
   private readonly column: Float64Array;
   /** The factors whose column of H S is non-zero (buildNormalMatrix). */
   private readonly factorList: Int32Array;
+  /** H S and H by rows, the listed factors' entries of each row together (m x count). */
+  private readonly rowsHS: Float64Array;
+  private readonly rowsH: Float64Array;
 
   constructor(
     maxN: number,
@@ -408,6 +411,8 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
     this.Hy = new Float64Array(maxP);
     this.column = new Float64Array(maxM);
     this.factorList = new Int32Array(maxP);
+    this.rowsHS = new Float64Array(maxM * maxP);
+    this.rowsH = new Float64Array(maxM * maxP);
   }
 
   override solve(p: FactoredBoxQPProblem, out: Float64Array, options: BoxQPOptions = {}): BoxQPResult {
@@ -448,34 +453,67 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
       }
       if (any) list[count++] = c;
     }
-    // hBase = diag(1/rho) + (H S) H^T, lower triangle, four factors a pass.
-    const hb = this.hBase;
-    hb.fill(0, 0, m * m);
-    for (let j = 0; j < m; j++) hb[j * m + j] = 1 / p.rho[j]!;
-    let t = 0;
-    for (; t + 4 <= count; t += 4) {
-      const c0 = list[t]! * m;
-      const c1 = list[t + 1]! * m;
-      const c2 = list[t + 2]! * m;
-      const c3 = list[t + 3]! * m;
-      for (let a = 0; a < m; a++) {
-        const f0 = HS[c0 + a]!;
-        const f1 = HS[c1 + a]!;
-        const f2 = HS[c2 + a]!;
-        const f3 = HS[c3 + a]!;
-        const row = a * m;
-        for (let c = 0; c <= a; c++) {
-          hb[row + c] = hb[row + c]! + f0 * H[c0 + c]! + f1 * H[c1 + c]! + f2 * H[c2 + c]! + f3 * H[c3 + c]!;
-        }
+    // hBase = diag(1/rho) + (H S) H^T, lower triangle: each entry its terms added factor by factor in list order,
+    // two rows by two columns at a time over rows of HS and H laid out by factor (each pair of entries loads
+    // what two others use: a quarter fewer loads than a column at a time, the same doubles).
+    const RS = this.rowsHS;
+    const RH = this.rowsH;
+    for (let a = 0; a < m; a++) {
+      for (let t = 0; t < count; t++) {
+        RS[a * count + t] = HS[list[t]! * m + a]!;
+        RH[a * count + t] = H[list[t]! * m + a]!;
       }
     }
-    for (; t < count; t++) {
-      const c0 = list[t]! * m;
-      for (let a = 0; a < m; a++) {
-        const f0 = HS[c0 + a]!;
-        const row = a * m;
-        for (let c = 0; c <= a; c++) hb[row + c] = hb[row + c]! + f0 * H[c0 + c]!;
+    const hb = this.hBase;
+    for (let a = 0; a < m; a += 2) {
+      const a0 = a * count;
+      if (a + 1 === m) {
+        // The last row alone.
+        for (let c = 0; c <= a; c++) {
+          const c0 = c * count;
+          let s = c === a ? 1 / p.rho[a]! : 0;
+          for (let t = 0; t < count; t++) s += RS[a0 + t]! * RH[c0 + t]!;
+          hb[a * m + c] = s;
+        }
+        break;
       }
+      const a1 = a0 + count;
+      for (let c = 0; c < a; c += 2) {
+        const c0 = c * count;
+        const c1 = c0 + count;
+        let s00 = 0;
+        let s01 = 0;
+        let s10 = 0;
+        let s11 = 0;
+        for (let t = 0; t < count; t++) {
+          const x0 = RS[a0 + t]!;
+          const x1 = RS[a1 + t]!;
+          const y0 = RH[c0 + t]!;
+          const y1 = RH[c1 + t]!;
+          s00 += x0 * y0;
+          s01 += x0 * y1;
+          s10 += x1 * y0;
+          s11 += x1 * y1;
+        }
+        hb[a * m + c] = s00;
+        hb[a * m + c + 1] = s01;
+        hb[(a + 1) * m + c] = s10;
+        hb[(a + 1) * m + c + 1] = s11;
+      }
+      // The 2 x 2 block on the diagonal: (a, a), (a + 1, a), (a + 1, a + 1).
+      let d0 = 1 / p.rho[a]!;
+      let e = 0;
+      let d1 = 1 / p.rho[a + 1]!;
+      for (let t = 0; t < count; t++) {
+        const x0 = RS[a0 + t]!;
+        const x1 = RS[a1 + t]!;
+        d0 += x0 * RH[a0 + t]!;
+        e += x1 * RH[a0 + t]!;
+        d1 += x1 * RH[a1 + t]!;
+      }
+      hb[a * m + a] = d0;
+      hb[(a + 1) * m + a] = e;
+      hb[(a + 1) * m + a + 1] = d1;
     }
   }
 
@@ -583,18 +621,7 @@ export function expandFactored(p: FactoredBoxQPProblem): BoxQPProblem {
  * overwrites that lower triangle with the Cholesky factor.
  */
 export function choleskySolve(h: Float64Array, m: number, g: Float64Array, d: Float64Array): void {
-  for (let j = 0; j < m; j++) {
-    let s = h[j * m + j]!;
-    for (let k = 0; k < j; k++) s -= h[j * m + k]! * h[j * m + k]!;
-    // Positive definite by construction (>= 1/rho on the diagonal); guard round-off all the same.
-    const l = Math.sqrt(Math.max(s, Number.MIN_VALUE));
-    h[j * m + j] = l;
-    for (let i = j + 1; i < m; i++) {
-      let t = h[i * m + j]!;
-      for (let k = 0; k < j; k++) t -= h[i * m + k]! * h[j * m + k]!;
-      h[i * m + j] = t / l;
-    }
-  }
+  choleskyFactor(h, m);
   for (let i = 0; i < m; i++) {
     let s = g[i]!;
     for (let k = 0; k < i; k++) s -= h[i * m + k]! * d[k]!;
@@ -604,6 +631,80 @@ export function choleskySolve(h: Float64Array, m: number, g: Float64Array, d: Fl
     let s = d[i]!;
     for (let k = i + 1; k < m; k++) s -= h[k * m + i]! * d[k]!;
     d[i] = s / h[i * m + i]!;
+  }
+}
+
+/**
+ * The Cholesky factor L (H = L L^T) of the lower triangle in h, in place, column by column: L_ij = (H_ij - sum
+ * over k < j of L_ik L_jk) / L_jj, each sum taken in increasing k. Two columns and two rows at a time (four
+ * sums share their loads), each entry's terms in the same order as one at a time: the same doubles.
+ */
+function choleskyFactor(h: Float64Array, m: number): void {
+  let j = 0;
+  for (; j + 1 < m; j += 2) {
+    const rj = j * m;
+    const rk = rj + m;
+    let s = h[rj + j]!;
+    for (let k = 0; k < j; k++) s -= h[rj + k]! * h[rj + k]!;
+    // Positive definite by construction (>= 1/rho on the diagonal); guard round-off all the same.
+    const l0 = Math.sqrt(Math.max(s, Number.MIN_VALUE));
+    h[rj + j] = l0;
+    let t = h[rk + j]!;
+    for (let k = 0; k < j; k++) t -= h[rk + k]! * h[rj + k]!;
+    const below = t / l0;
+    h[rk + j] = below;
+    let s1 = h[rk + j + 1]!;
+    for (let k = 0; k <= j; k++) s1 -= h[rk + k]! * h[rk + k]!;
+    const l1 = Math.sqrt(Math.max(s1, Number.MIN_VALUE));
+    h[rk + j + 1] = l1;
+    let i = j + 2;
+    for (; i + 1 < m; i += 2) {
+      const ri = i * m;
+      const rn = ri + m;
+      let t00 = h[ri + j]!;
+      let t01 = h[ri + j + 1]!;
+      let t10 = h[rn + j]!;
+      let t11 = h[rn + j + 1]!;
+      for (let k = 0; k < j; k++) {
+        const a0 = h[ri + k]!;
+        const a1 = h[rn + k]!;
+        const b0 = h[rj + k]!;
+        const b1 = h[rk + k]!;
+        t00 -= a0 * b0;
+        t01 -= a0 * b1;
+        t10 -= a1 * b0;
+        t11 -= a1 * b1;
+      }
+      const x0 = t00 / l0;
+      h[ri + j] = x0;
+      t01 -= x0 * below;
+      h[ri + j + 1] = t01 / l1;
+      const x1 = t10 / l0;
+      h[rn + j] = x1;
+      t11 -= x1 * below;
+      h[rn + j + 1] = t11 / l1;
+    }
+    if (i < m) {
+      const ri = i * m;
+      let t0 = h[ri + j]!;
+      let t1 = h[ri + j + 1]!;
+      for (let k = 0; k < j; k++) {
+        const a0 = h[ri + k]!;
+        t0 -= a0 * h[rj + k]!;
+        t1 -= a0 * h[rk + k]!;
+      }
+      const x0 = t0 / l0;
+      h[ri + j] = x0;
+      t1 -= x0 * below;
+      h[ri + j + 1] = t1 / l1;
+    }
+  }
+  if (j < m) {
+    // The last column alone (m odd): its diagonal only.
+    const rj = j * m;
+    let s = h[rj + j]!;
+    for (let k = 0; k < j; k++) s -= h[rj + k]! * h[rj + k]!;
+    h[rj + j] = Math.sqrt(Math.max(s, Number.MIN_VALUE));
   }
 }
 

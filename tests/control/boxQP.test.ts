@@ -9,6 +9,7 @@ import {
   type BoxQPProblem,
   BoxQPSolver,
   boxQPObjective,
+  choleskySolve,
   expandFactored,
   type FactoredBoxQPProblem,
   FactoredBoxQPSolver,
@@ -381,6 +382,57 @@ describe('BoxQPSolver', () => {
     // multipliers 9.5e-5: at rho 1e4 the residual is the cancelled remainder), the gradient within 9.8e-16.
     expect(worstResidual).toBeLessThan(3e-4);
     expect(worstGradient).toBeLessThan(1e-13);
+  });
+
+  it('choleskySolve gives the doubles of the one-column-at-a-time factor (odd and even sizes)', () => {
+    // The reference: L_ij = (H_ij - sum over k < j of L_ik L_jk) / L_jj, one entry at a time.
+    const reference = (h: Float64Array, m: number, g: Float64Array, d: Float64Array) => {
+      for (let j = 0; j < m; j++) {
+        let s = h[j * m + j]!;
+        for (let k = 0; k < j; k++) s -= h[j * m + k]! * h[j * m + k]!;
+        const l = Math.sqrt(Math.max(s, Number.MIN_VALUE));
+        h[j * m + j] = l;
+        for (let i = j + 1; i < m; i++) {
+          let t = h[i * m + j]!;
+          for (let k = 0; k < j; k++) t -= h[i * m + k]! * h[j * m + k]!;
+          h[i * m + j] = t / l;
+        }
+      }
+      for (let i = 0; i < m; i++) {
+        let s = g[i]!;
+        for (let k = 0; k < i; k++) s -= h[i * m + k]! * d[k]!;
+        d[i] = s / h[i * m + i]!;
+      }
+      for (let i = m - 1; i >= 0; i--) {
+        let s = d[i]!;
+        for (let k = i + 1; k < m; k++) s -= h[k * m + i]! * d[k]!;
+        d[i] = s / h[i * m + i]!;
+      }
+    };
+    let seed = 41;
+    const random = () => {
+      seed = (seed * 16807) % 2147483647;
+      return seed / 2147483647 - 0.5;
+    };
+    for (let m = 1; m <= 12; m++) {
+      const x = Array.from({ length: m * (m + 3) }, random);
+      const h = new Float64Array(m * m);
+      for (let i = 0; i < m; i++) {
+        for (let j = 0; j <= i; j++) {
+          let s = i === j ? 1e-3 : 0;
+          for (let k = 0; k < m + 3; k++) s += x[i * (m + 3) + k]! * x[j * (m + 3) + k]!;
+          h[i * m + j] = s;
+        }
+      }
+      const g = Float64Array.from({ length: m }, random);
+      const h2 = Float64Array.from(h);
+      const d = new Float64Array(m);
+      const d2 = new Float64Array(m);
+      choleskySolve(h, m, g, d);
+      reference(h2, m, g, d2);
+      expect(Array.from(h)).toEqual(Array.from(h2));
+      expect(Array.from(d)).toEqual(Array.from(d2));
+    }
   });
 
   it('meets the KKT conditions on static-optimisation-sized problems (92 x 13)', () => {
