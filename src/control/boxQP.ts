@@ -98,8 +98,6 @@ abstract class ActiveSetBoxQP<P extends BoxQPBase> {
   protected readonly hBase: Float64Array;
   /** Held unknowns not to release again until the point moves (see solve). */
   private readonly settled: Uint8Array;
-  /** The free unknowns' indices (buildNormalMatrix). */
-  protected readonly freeList: Int32Array;
   private readonly result: BoxQPResult = { iterations: 0, converged: false, free: 0 };
   private warmN = -1;
   /** The sum of |terms| of the last gradient (its rounding's scale). */
@@ -117,7 +115,6 @@ abstract class ActiveSetBoxQP<P extends BoxQPBase> {
     this.h = new Float64Array(maxM * maxM);
     this.hBase = new Float64Array(maxM * maxM);
     this.settled = new Uint8Array(maxN);
-    this.freeList = new Int32Array(maxN);
   }
 
   /** Forgets the warm start: the next solve starts with every unknown held at its lower bound. */
@@ -268,55 +265,18 @@ export class BoxQPSolver extends ActiveSetBoxQP<BoxQPProblem> {
   /** b - sum over held i of A_i x_i, kept up to date as unknowns are held and released (O(m) each). */
   private readonly heldRhs: Float64Array;
 
-  /**
-   * `grouped`: the normal matrix built four free unknowns a pass (buildNormalMatrix; the same sum in another
-   * order, so other roundings: the static optimisation keeps the one-at-a-time build its figures were taken
-   * with).
-   */
-  constructor(
-    maxN: number,
-    maxM: number,
-    readonly grouped = false,
-  ) {
+  constructor(maxN: number, maxM: number) {
     super(maxN, maxM);
     this.heldRhs = new Float64Array(maxM);
   }
 
-  /**
-   * hBase = diag(1/rho) + sum over free i of a_i a_i^T / w_i (lower triangle), from scratch; grouped, four free
-   * unknowns a pass over it (the build is most of a warm solve's time: a warm one-iteration solve of the
-   * whole-body QP's 124 x 33 took 80 us against 144 one at a time, measured by the same problem solved 3000 times).
-   */
+  /** hBase = diag(1/rho) + sum over free i of a_i a_i^T / w_i (lower triangle), from scratch, one unknown at a time. */
   protected buildNormalMatrix(p: BoxQPProblem): void {
-    const { n, m, A } = p;
+    const { n, m } = p;
     const hb = this.hBase;
     hb.fill(0, 0, m * m);
     for (let j = 0; j < m; j++) hb[j * m + j] = 1 / p.rho[j]!;
-    const list = this.freeList;
-    let count = 0;
-    for (let i = 0; i < n; i++) if (this.held[i] === FREE) list[count++] = i;
-    let t = 0;
-    for (; this.grouped && t + 4 <= count; t += 4) {
-      const i0 = list[t]! * m;
-      const i1 = list[t + 1]! * m;
-      const i2 = list[t + 2]! * m;
-      const i3 = list[t + 3]! * m;
-      const w0 = 1 / p.weights[list[t]!]!;
-      const w1 = 1 / p.weights[list[t + 1]!]!;
-      const w2 = 1 / p.weights[list[t + 2]!]!;
-      const w3 = 1 / p.weights[list[t + 3]!]!;
-      for (let a = 0; a < m; a++) {
-        const f0 = w0 * A[i0 + a]!;
-        const f1 = w1 * A[i1 + a]!;
-        const f2 = w2 * A[i2 + a]!;
-        const f3 = w3 * A[i3 + a]!;
-        const row = a * m;
-        for (let c = 0; c <= a; c++) {
-          hb[row + c] = hb[row + c]! + f0 * A[i0 + c]! + f1 * A[i1 + c]! + f2 * A[i2 + c]! + f3 * A[i3 + c]!;
-        }
-      }
-    }
-    for (; t < count; t++) this.rankOne(p, list[t]!, 1);
+    for (let i = 0; i < n; i++) if (this.held[i] === FREE) this.rankOne(p, i, 1);
   }
 
   protected startHeld(p: BoxQPProblem): void {

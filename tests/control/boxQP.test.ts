@@ -196,47 +196,6 @@ describe('BoxQPSolver', () => {
     );
   });
 
-  it('grouped (four unknowns a pass over the normal matrix) gives the same optimum, cold and warm', () => {
-    // Whole-body-QP-sized: 124 unknowns (some unbounded above, as contact forces), 33 dense rows.
-    const n = 124;
-    const m = 33;
-    const one = new BoxQPSolver(n, m);
-    const grouped = new BoxQPSolver(n, m, true);
-    const x = new Float64Array(n);
-    const y = new Float64Array(n);
-    const problems = fc.record({
-      A: fc.array(fc.double({ min: -60, max: 60, noNaN: true }), { minLength: m * n, maxLength: m * n }),
-      b: fc.array(fc.double({ min: -300, max: 300, noNaN: true }), { minLength: m, maxLength: m }),
-      shift: fc.array(fc.double({ min: -1, max: 1, noNaN: true }), { minLength: m, maxLength: m }),
-    });
-    fc.assert(
-      fc.property(problems, (r) => {
-        const p: BoxQPProblem = {
-          n,
-          m,
-          A: Float64Array.from(r.A),
-          b: Float64Array.from(r.b),
-          lower: Float64Array.from({ length: n }, (_, i) => (i < 92 ? 0.01 : 0)),
-          upper: Float64Array.from({ length: n }, (_, i) => (i < 92 ? 1 : Number.POSITIVE_INFINITY)),
-          weights: Float64Array.from({ length: n }, (_, i) => (i < 92 ? 11 : 1e-3)),
-          rho: Float64Array.from({ length: m }, (_, j) => (j < 12 ? 1e4 : 10)),
-        };
-        for (const warm of [false, true]) {
-          if (warm) for (let j = 0; j < m; j++) p.b[j] = p.b[j]! + 10 * r.shift[j]!;
-          else {
-            one.reset();
-            grouped.reset();
-          }
-          expect(one.solve(p, x, { maxIterations: 10000 }).converged).toBe(true);
-          expect(grouped.solve(p, y, { maxIterations: 10000 }).converged).toBe(true);
-          for (let i = 0; i < n; i++)
-            expect(Math.abs(x[i]! - y[i]!)).toBeLessThan(1e-9 * (1 + Math.abs(x[i]!)));
-        }
-      }),
-      { numRuns: 20, seed: 13, endOnFailure: true },
-    );
-  });
-
   it('factored (A = H B): finds the brute-force minimum of small problems, some unknowns unbounded above', () => {
     let seed = 29;
     const random = () => {
@@ -301,7 +260,7 @@ describe('BoxQPSolver', () => {
     const n = 124;
     const m = 35;
     const np = 27;
-    const stored = new BoxQPSolver(n, m, true);
+    const stored = new BoxQPSolver(n, m);
     const factored = new FactoredBoxQPSolver(n, m, np);
     const x = new Float64Array(n);
     const y = new Float64Array(n);
