@@ -505,6 +505,59 @@ export class RagdollDynamics {
       x[xo + i] = s / L[i * n + i]!;
     }
   }
+
+  /**
+   * x = M^-1 v in place for `count` (1 to 4) vectors at x[xo + r dof], r < count: the same doubles as solve each,
+   * the second half for the four together (its sums run along the chains one after another; four at once keep
+   * the arithmetic units busy).
+   */
+  solveFour(x: Float64Array, xo: number, count: number): void {
+    const n = this.dof;
+    const L = this.L;
+    const up = this.parentDof;
+    for (let r = 0; r < count; r++) {
+      const o = xo + r * n;
+      for (let i = n - 1; i >= 0; i--) {
+        const xi = x[o + i]!;
+        if (xi === 0) continue;
+        const yi = xi / L[i * n + i]!;
+        x[o + i] = yi;
+        for (let j = up[i]!; j >= 0; j = up[j]!) x[o + j] = x[o + j]! - L[i * n + j]! * yi;
+      }
+    }
+    if (count < 4) {
+      for (let r = 0; r < count; r++) {
+        const o = xo + r * n;
+        for (let i = 0; i < n; i++) {
+          let s = x[o + i]!;
+          for (let j = up[i]!; j >= 0; j = up[j]!) s -= L[i * n + j]! * x[o + j]!;
+          x[o + i] = s / L[i * n + i]!;
+        }
+      }
+      return;
+    }
+    const o1 = xo + n;
+    const o2 = xo + 2 * n;
+    const o3 = xo + 3 * n;
+    for (let i = 0; i < n; i++) {
+      let s0 = x[xo + i]!;
+      let s1 = x[o1 + i]!;
+      let s2 = x[o2 + i]!;
+      let s3 = x[o3 + i]!;
+      for (let j = up[i]!; j >= 0; j = up[j]!) {
+        const l = L[i * n + j]!;
+        s0 -= l * x[xo + j]!;
+        s1 -= l * x[o1 + j]!;
+        s2 -= l * x[o2 + j]!;
+        s3 -= l * x[o3 + j]!;
+      }
+      const d = L[i * n + i]!;
+      x[xo + i] = s0 / d;
+      x[o1 + i] = s1 / d;
+      x[o2 + i] = s2 / d;
+      x[o3 + i] = s3 / d;
+    }
+  }
 }
 
 /**

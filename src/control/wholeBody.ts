@@ -171,7 +171,7 @@ export class WholeBodyQP {
   private readonly Gt: Float64Array;
   /** The speeds whose columns of G the columns of A use: the controlled coordinates' and the feet's. */
   private readonly usedDofs: Int32Array;
-  /** A row of M^-1, or M^-1 tau0 (dof). */
+  /** Four rows of M^-1 (4 dof), or M^-1 tau0 (the first dof). */
   private readonly minvRow: Float64Array;
   /** One pyramid edge's (or a foot's) wrench at the foot's centre of mass: moment (3), force (3). */
   private readonly edgeForce = new Float64Array(6);
@@ -236,7 +236,7 @@ export class WholeBodyQP {
     this.rowNonZero = new Int32Array(this.m * dof);
     this.rowNonZeroStart = new Int32Array(this.m + 1);
     this.Gt = new Float64Array(this.m * dof);
-    this.minvRow = new Float64Array(dof);
+    this.minvRow = new Float64Array(4 * dof);
     this.beta = new Float64Array(this.m);
     this.desired = new Float64Array(this.m);
     this.rowWeight = new Float64Array(this.m);
@@ -395,15 +395,45 @@ export class WholeBodyQP {
     nzStart[m] = count;
     const minv = this.minvRow;
     const used = this.usedDofs;
-    for (let t = 0; t < used.length; t++) {
-      const k = used[t]!;
+    // Four rows of M^-1 at a time (RagdollDynamics.solveFour; each the doubles of its own solve).
+    for (let t = 0; t < used.length; t += 4) {
+      const count = Math.min(4, used.length - t);
       minv.fill(0);
-      minv[k] = 1;
-      dyn.solve(minv, 0, minv, 0);
+      for (let r = 0; r < count; r++) minv[r * dof + used[t + r]!] = 1;
+      dyn.solveFour(minv, 0, count);
+      if (count < 4) {
+        for (let r = 0; r < count; r++) {
+          const k = used[t + r]!;
+          const o = r * dof;
+          for (let j = 0; j < m; j++) {
+            let s = 0;
+            for (let q = nzStart[j]!; q < nzStart[j + 1]!; q++) s += C[j * dof + nz[q]!]! * minv[o + nz[q]!]!;
+            Gt[k * m + j] = s;
+          }
+        }
+        continue;
+      }
+      const k0 = used[t]! * m;
+      const k1 = used[t + 1]! * m;
+      const k2 = used[t + 2]! * m;
+      const k3 = used[t + 3]! * m;
       for (let j = 0; j < m; j++) {
-        let s = 0;
-        for (let q = nzStart[j]!; q < nzStart[j + 1]!; q++) s += C[j * dof + nz[q]!]! * minv[nz[q]!]!;
-        Gt[k * m + j] = s;
+        let s0 = 0;
+        let s1 = 0;
+        let s2 = 0;
+        let s3 = 0;
+        for (let q = nzStart[j]!; q < nzStart[j + 1]!; q++) {
+          const k = nz[q]!;
+          const c = C[j * dof + k]!;
+          s0 += c * minv[k]!;
+          s1 += c * minv[dof + k]!;
+          s2 += c * minv[2 * dof + k]!;
+          s3 += c * minv[3 * dof + k]!;
+        }
+        Gt[k0 + j] = s0;
+        Gt[k1 + j] = s1;
+        Gt[k2 + j] = s2;
+        Gt[k3 + j] = s3;
       }
     }
     // The known generalized forces: passive joints, the muscles' passive force, less h.

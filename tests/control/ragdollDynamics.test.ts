@@ -58,55 +58,71 @@ describe('RagdollDynamics', () => {
   it.each([
     { feet: 'one-body feet', subtalar: false },
     { feet: 'subtalar feet', subtalar: true },
-  ])('factors M = L^T L without fill-in and solves M x = v, in place too ($feet)', async ({ subtalar }) => {
-    const { sim, dynamics, update } = await setup({
-      subtalar,
-      initialPose: { hip_flexion_r: 0.6, knee_angle_r: -0.9, arm_flex_l: 0.4 },
-    });
-    try {
-      sim.step(20);
-      update();
-      dynamics.factor();
-      const n = dynamics.dof;
-      const L = dynamics.L;
-      const up = dynamics.parentDof;
-      // L lower triangular, non-zero only on each speed's chain up (the tree's sparsity: no fill-in).
-      const onChain = (k: number, l: number) => {
-        for (let c = k; c >= 0; c = up[c]!) if (c === l) return true;
-        return false;
-      };
-      let scale = 0;
-      for (let i = 0; i < n * n; i++) scale = Math.max(scale, Math.abs(dynamics.M[i]!));
-      for (let i = 0; i < n; i++) {
-        for (let j = 0; j < n; j++) {
-          if (!onChain(i, j)) expect(L[i * n + j]).toBe(0);
-          // (L^T L)_ij = sum_k L_ki L_kj.
-          let s = 0;
-          for (let k = 0; k < n; k++) s += L[k * n + i]! * L[k * n + j]!;
-          expect(Math.abs(s - dynamics.M[i * n + j]!)).toBeLessThan(1e-13 * scale);
-        }
-      }
-      const v = new Float64Array(n);
-      const x = new Float64Array(n).fill(7);
-      const inPlace = new Float64Array(n);
-      for (const first of [0, 6, 10, n - 1]) {
-        v.fill(0);
-        for (let i = first; i < n; i++) v[i] = Math.cos(3 * i + 1);
-        dynamics.solve(v, 0, x, 0);
-        inPlace.set(v);
-        dynamics.solve(inPlace, 0, inPlace, 0);
-        expect(Array.from(inPlace)).toEqual(Array.from(x));
-        // M x = v.
+  ])(
+    'factors M = L^T L without fill-in and solves M x = v, in place and four at a time too ($feet)',
+    async ({ subtalar }) => {
+      const { sim, dynamics, update } = await setup({
+        subtalar,
+        initialPose: { hip_flexion_r: 0.6, knee_angle_r: -0.9, arm_flex_l: 0.4 },
+      });
+      try {
+        sim.step(20);
+        update();
+        dynamics.factor();
+        const n = dynamics.dof;
+        const L = dynamics.L;
+        const up = dynamics.parentDof;
+        // L lower triangular, non-zero only on each speed's chain up (the tree's sparsity: no fill-in).
+        const onChain = (k: number, l: number) => {
+          for (let c = k; c >= 0; c = up[c]!) if (c === l) return true;
+          return false;
+        };
+        let scale = 0;
+        for (let i = 0; i < n * n; i++) scale = Math.max(scale, Math.abs(dynamics.M[i]!));
         for (let i = 0; i < n; i++) {
-          let s = 0;
-          for (let k = 0; k < n; k++) s += dynamics.M[i * n + k]! * x[k]!;
-          expect(Math.abs(s - v[i]!)).toBeLessThan(1e-9);
+          for (let j = 0; j < n; j++) {
+            if (!onChain(i, j)) expect(L[i * n + j]).toBe(0);
+            // (L^T L)_ij = sum_k L_ki L_kj.
+            let s = 0;
+            for (let k = 0; k < n; k++) s += L[k * n + i]! * L[k * n + j]!;
+            expect(Math.abs(s - dynamics.M[i * n + j]!)).toBeLessThan(1e-13 * scale);
+          }
         }
+        const v = new Float64Array(n);
+        const x = new Float64Array(n).fill(7);
+        const inPlace = new Float64Array(n);
+        for (const first of [0, 6, 10, n - 1]) {
+          v.fill(0);
+          for (let i = first; i < n; i++) v[i] = Math.cos(3 * i + 1);
+          dynamics.solve(v, 0, x, 0);
+          inPlace.set(v);
+          dynamics.solve(inPlace, 0, inPlace, 0);
+          expect(Array.from(inPlace)).toEqual(Array.from(x));
+          // M x = v.
+          for (let i = 0; i < n; i++) {
+            let s = 0;
+            for (let k = 0; k < n; k++) s += dynamics.M[i * n + k]! * x[k]!;
+            expect(Math.abs(s - v[i]!)).toBeLessThan(1e-9);
+          }
+        }
+        // Four (or fewer) at once: each the doubles of its own solve.
+        for (const count of [4, 3, 1]) {
+          const four = new Float64Array(4 * n);
+          const one = new Float64Array(n);
+          for (let r = 0; r < count; r++)
+            for (let i = 0; i < n; i++) four[r * n + i] = i % (r + 2) === 0 ? 0 : Math.sin(i + 5 * r);
+          const given = Float64Array.from(four);
+          dynamics.solveFour(four, 0, count);
+          for (let r = 0; r < count; r++) {
+            dynamics.solve(given, r * n, one, 0);
+            expect(Array.from(four.subarray(r * n, r * n + n))).toEqual(Array.from(one));
+          }
+        }
+      } finally {
+        sim.free();
       }
-    } finally {
-      sim.free();
-    }
-  });
+    },
+  );
 
   // Subtalar feet: the 0.1 kg talus between two hinges, resolved by 16 PGS iterations a substep (4 left 66 rad/s^2).
   it.each([
