@@ -11,8 +11,8 @@ import { forwardErrors } from '../helpers/opensimForward.ts';
 const fixture = readBodyForcesFixture();
 
 // Measured worst errors over 1 s: the forearm (swung 2.1 rad by its frame's force and torque) 8.7e-3 rad at
-// 0.96 s, the shank (swung through 2.7 rad by its actuators) 0.025 rad at 0.88 s; both about a quarter of that at
-// a 0.5 ms step (the fixed step's error, as the bushing balls' in forces.test.ts: the forces themselves match
+// 0.96 s, the shank (swung through 2.7 rad by its actuators) 0.025 rad at 0.88 s; a fifth and a quarter of that
+// at a 0.5 ms step (the fixed step's error, as the bushing balls' in forces.test.ts: the forces themselves match
 // OpenSim's to 1e-14, tests/model/force/prescribedForce.test.ts and bodyActuator.test.ts). After about 1 s both
 // double pendulums tumble, where any difference grows (at 2 s 0.5 rad and 37 rad apart).
 const MEASURED: Record<string, number> = {
