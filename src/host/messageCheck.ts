@@ -10,6 +10,7 @@ import {
   BALANCES,
   FEET,
   type FrameBuffers,
+  MAX_CONTACT_MESH_BYTES,
   MAX_MODEL_CHARS,
   MAX_MOTION_CHARS,
   MAX_PUSH_DURATION,
@@ -245,15 +246,12 @@ class Reader {
         return plain({ type });
       }
       case 'openModel': {
-        const o = this.fields('', raw, [
-          'type',
-          'text',
-          'name',
-          'pelvis',
-          'excitations',
-          'controls',
-          'stopAt',
-        ]);
+        const o = this.fields(
+          '',
+          raw,
+          ['type', 'text', 'name', 'pelvis', 'excitations', 'controls', 'stopAt'],
+          ['contactMeshes'],
+        );
         const text = own(o, 'text');
         if (typeof text !== 'string' || text.length > MAX_MODEL_CHARS) {
           this.fail(
@@ -287,6 +285,17 @@ class Reader {
         const rawStop = own(o, 'stopAt');
         const stopAt =
           rawStop === null ? null : this.whole('stopAt', rawStop, Number.MAX_SAFE_INTEGER, 'steps');
+        const meshes = Object.hasOwn(o, 'contactMeshes')
+          ? this.record('contactMeshes', own(o, 'contactMeshes'), 'mesh file names to their bytes')
+          : null;
+        let bytes = 0;
+        for (const [file, b] of Object.entries(meshes ?? {})) {
+          if (file.length > MAX_NAME_LENGTH || !(b instanceof Uint8Array))
+            this.fail(join('contactMeshes', file), `must be a file's bytes (a Uint8Array), got ${show(b)}`);
+          bytes += b.byteLength;
+        }
+        if (bytes > MAX_CONTACT_MESH_BYTES)
+          this.fail('contactMeshes', `${bytes} bytes is more than ${MAX_CONTACT_MESH_BYTES} in all`);
         built();
         return plain({
           type,
@@ -296,6 +305,7 @@ class Reader {
           excitations: excitations as Record<string, number>,
           controls: controls as Record<string, number>,
           stopAt,
+          ...(meshes === null ? {} : { contactMeshes: meshes as Record<string, Uint8Array> }),
         });
       }
       case 'closeModel': {

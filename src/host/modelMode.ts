@@ -4,6 +4,7 @@
 // frames (poses, muscle lines, readouts) come from here; workerHost.ts routes the messages.
 import { kinematicTree } from '../model/kinematics/tree.ts';
 import { IDENTITY_TRANSFORM } from '../model/math/transform.ts';
+import { type ContactTriangleMesh, contactMeshesOf } from '../model/mesh/contactMesh.ts';
 import { parseOsim } from '../model/osim/parse.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import {
@@ -53,6 +54,27 @@ export function readModelText(text: string, name: string): AnyModel {
   }
 }
 
+/**
+ * The model's ContactMeshes from the files the page sent (by base name, lower case, as the page sorts the
+ * dropped files); one missing or unreadable is a ModelRefusal naming the ContactMesh and its file.
+ */
+export function contactMeshesFrom(
+  model: AnyModel,
+  files: Readonly<Record<string, Uint8Array>>,
+  name: string,
+): Map<string, ContactTriangleMesh> {
+  const key = (file: string) => (file.split(/[\\/]/).at(-1) ?? file).toLowerCase();
+  try {
+    return contactMeshesOf(
+      model,
+      (file) => (Object.hasOwn(files, key(file)) ? files[key(file)]! : null),
+      'was not among the files given with the model (drop or pick it with the .osim)',
+    );
+  } catch (e) {
+    throw new ModelRefusal(`${name === '' ? 'the model' : name}: ${reasonOf(e)}`);
+  }
+}
+
 function reasonOf(e: unknown): string {
   return (e instanceof Error ? e.message : String(e)).split('\n')[0]!;
 }
@@ -60,6 +82,18 @@ function reasonOf(e: unknown): string {
 /** The coordinates of the joints that hang from ground. */
 export function rootCoordinates(model: AnyModel): string[] {
   return model.joints.filter((j) => j.parent === 'ground').flatMap((j) => jointCoordinateNames(j));
+}
+
+/**
+ * Whether the model has contact forces of its own (HuntCrossley, SmoothSphereHalfSpace, ElasticFoundation): free,
+ * its root stands on them, as the file says, without the contact boxes and ground a model without any is given.
+ */
+export function ownContact(model: AnyModel): boolean {
+  return (
+    (model.contactForces?.length ?? 0) > 0 ||
+    (model.smoothContacts?.length ?? 0) > 0 ||
+    (model.elasticForces?.length ?? 0) > 0
+  );
 }
 
 /**
@@ -231,6 +265,8 @@ export class ModelRun {
     readonly model: AnyModel,
     readonly name: string,
     readonly pelvis: PelvisMode,
+    /** Its ContactMeshes' triangle meshes (a restart builds with them again). */
+    readonly contactMeshes: ReadonlyMap<string, ContactTriangleMesh>,
     info: ModelInfo,
     layout: SimLayout,
   ) {
@@ -273,26 +309,36 @@ export class ModelRun {
     pelvis: PelvisMode,
     excitations: Readonly<Record<string, number>>,
     create: CreateModelSimulation,
+    contactMeshes: ReadonlyMap<string, ContactTriangleMesh> = new Map(),
   ): Promise<ModelRun> {
     const label = name === '' ? 'the model' : name;
     const floating = floats(any);
     const warnings: string[] = [];
     let hold: string[] = [];
     if (floating && pelvis === 'fixed') hold = rootCoordinates(any);
-    // Free: on the ground (its bodies' contact boxes), its lowest point touching it at the start.
-    const ground = floating && pelvis === 'free' ? {} : undefined;
+    // Free: on the ground (its bodies' contact boxes), its lowest point touching it at the start; on its own
+    // contact forces where it has them.
+    const ground = floating && pelvis === 'free' && !ownContact(any) ? {} : undefined;
     const known = new Set(
       [...any.muscles, ...(any.actuators ?? []), ...(any.bodyActuators ?? [])].map((a) => a.name),
     );
     const given = Object.fromEntries(Object.entries(excitations).filter(([m]) => known.has(m)));
     let sim: ModelSimulation;
     try {
-      sim = await create(any, { hold, excitations: given, ground });
+      sim = await create(any, { hold, excitations: given, ground, contactMeshes });
     } catch (e) {
       throw new ModelRefusal(`${label}: ${reasonOf(e)}`);
     }
     const info = modelInfo(any, name, floating ? pelvis : null, warnings);
-    const run = new ModelRun(sim, any, name, pelvis, info, layoutOf(sim, any, pelvis, floating));
+    const run = new ModelRun(
+      sim,
+      any,
+      name,
+      pelvis,
+      contactMeshes,
+      info,
+      layoutOf(sim, any, pelvis, floating),
+    );
     for (const [m, u] of Object.entries(given)) {
       const i = run.index.get(m);
       if (i !== undefined) run.excitations[i] = u;

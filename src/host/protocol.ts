@@ -320,6 +320,12 @@ export type ToWorker =
       readonly controls: Readonly<Record<string, number>>;
       /** Pause once this many of the model's steps have run from t = 0, running until then (null: never). */
       readonly stopAt: number | null;
+      /**
+       * The files of its ContactMeshes the page has (src/model/mesh/contactMesh.ts contactMeshFiles), by base name
+       * in lower case, at most MAX_CONTACT_MESH_BYTES in all; absent: none. A mesh an ElasticFoundationForce uses
+       * and not given here refuses the model, naming the ContactMesh and its file.
+       */
+      readonly contactMeshes?: Readonly<Record<string, Uint8Array>>;
     }
   /**
    * A loaded model's actuators' controls (CoordinateActuators' and body actuators'; multiples of each one's optimal force; unnamed ones 0), held
@@ -381,6 +387,9 @@ export const MAX_MOTION_CHARS = 32_000_000;
 
 /** Longest .osim text an `openModel` message may carry (characters; gait2392 is 1.1 MB). */
 export const MAX_MODEL_CHARS = 64_000_000;
+
+/** Most bytes of contact mesh files an `openModel` message may carry (opensim-core's sphere.obj is 42 kB). */
+export const MAX_CONTACT_MESH_BYTES = 64_000_000;
 
 /** A model opened in the worker, as the page shows it (src/host/modelMode.ts modelInfo). */
 export interface ModelInfo {

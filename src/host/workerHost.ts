@@ -19,6 +19,7 @@ import { StepClock } from './clock.ts';
 import { checkMessage, type Known, Rejection } from './messageCheck.ts';
 import {
   type CreateModelSimulation,
+  contactMeshesFrom,
   ModelRefusal,
   ModelRun,
   readModelText as readModel,
@@ -710,6 +711,7 @@ export class SimHost {
           run.excitations,
           model.controlRecord(),
           run.stopAt,
+          model.contactMeshes,
         );
         return true;
       }
@@ -753,6 +755,14 @@ export class SimHost {
       this.reject(new Rejection('openModel', 'text', e.message));
       return;
     }
+    let meshes: ReturnType<typeof contactMeshesFrom>;
+    try {
+      meshes = contactMeshesFrom(any, message.contactMeshes ?? {}, message.name);
+    } catch (e) {
+      if (!(e instanceof ModelRefusal)) throw e;
+      this.reject(new Rejection('openModel', 'contactMeshes', e.message));
+      return;
+    }
     await this.buildModel(
       any,
       message.name,
@@ -760,6 +770,7 @@ export class SimHost {
       message.excitations,
       message.controls,
       message.stopAt,
+      meshes,
     );
   }
 
@@ -772,6 +783,7 @@ export class SimHost {
     /** Its CoordinateActuators' controls (a link's `u=`), from t = 0 with the excitations, as `--activations`. */
     controls: Readonly<Record<string, number>>,
     stopAt: number | null,
+    contactMeshes: Parameters<typeof ModelRun.build>[5],
   ): Promise<void> {
     let model: ModelRun;
     try {
@@ -781,6 +793,7 @@ export class SimHost {
         pelvis,
         { ...excitations, ...controls },
         this.env.createModelSimulation!,
+        contactMeshes,
       );
     } catch (e) {
       if (!(e instanceof ModelRefusal)) throw e;

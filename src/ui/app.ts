@@ -22,6 +22,7 @@ import {
 } from '../host/protocol.ts';
 import { attachedMeshes } from '../model/mesh/attached.ts';
 import type { BoneAsset } from '../model/mesh/boneAsset.ts';
+import { contactMeshFiles } from '../model/mesh/contactMesh.ts';
 import { replaceMusclesWithDeGroote } from '../model/muscle/degroote/convert.ts';
 import { muscleParams } from '../model/muscle/params.ts';
 import { type PoseCoordinate, poseCoordinates } from '../model/ragdoll/poseCoordinates.ts';
@@ -721,9 +722,9 @@ export class App {
       .then(
         (text) => {
           // Its meshes: in a Geometry folder beside it (OpenSim's layout), else beside it.
-          let named: string[] = [];
+          let named: string[] = contactMeshFiles(text).map(baseName);
           try {
-            named = attachedMeshes(text).map((m) => baseName(m.file));
+            named = [...new Set([...named, ...attachedMeshes(text).map((m) => baseName(m.file))])];
           } catch {
             // The worker's reader names what is wrong with the file.
           }
@@ -757,20 +758,41 @@ export class App {
       return;
     }
     this.pendingModel = { text, meshes };
+    const pending = this.pendingModel;
     // A link's model starts with the link's excitations (the worker says which muscles it lacks) and stops at
     // its `steps=`, as gait2392's run does.
     const linked = this.state.model !== null;
     const excitations = linked ? this.state.excitations : {};
     const controls = linked ? this.state.controls : {};
     const stopAt = linked ? this.state.steps : null;
-    this.client.send({
-      type: 'openModel',
-      text,
-      name,
-      pelvis: this.state.pelvis,
-      excitations,
-      controls,
-      stopAt,
+    // Its ContactMeshes' files go with it (the worker reads them; one missing is its refusal's reason).
+    const files = contactMeshFiles(text).map(baseName);
+    void Promise.all(
+      files.map(
+        async (f) =>
+          [
+            f,
+            (await meshes
+              .get(f)?.()
+              .catch(() => null)) ?? null,
+          ] as const,
+      ),
+    ).then((loaded) => {
+      // Another model was sent meanwhile.
+      if (this.pendingModel !== pending) return;
+      const contactMeshes = Object.fromEntries(
+        loaded.filter((e): e is [string, Uint8Array] => e[1] !== null),
+      );
+      this.client.send({
+        type: 'openModel',
+        text,
+        name,
+        pelvis: this.state.pelvis,
+        excitations,
+        controls,
+        stopAt,
+        ...(files.length > 0 ? { contactMeshes } : {}),
+      });
     });
   }
 

@@ -21,10 +21,11 @@ async function cliRun(
   path: string,
   activations: Readonly<Record<string, number>>,
   duration: number,
+  flags: readonly string[] = [],
 ): Promise<{ columns: string[]; rows: number[][] }> {
   const out: string[] = [];
   const err: string[] = [];
-  const args = ['--activations', JSON.stringify(activations), '--duration', String(duration)];
+  const args = [...flags, '--activations', JSON.stringify(activations), '--duration', String(duration)];
   const code = await runCli(['run', '--model', path, ...args, '--sample-dt', String(duration)], {
     out: (t) => out.push(t),
     err: (t) => err.push(t),
@@ -196,7 +197,10 @@ describe('the worker with a loaded model', () => {
       'setControls.controls.nope: no actuator of the model is called "nope"',
     );
     // Restarted, the control stays on.
-    await h.send({ type: 'restart', run: { config, excitations: {}, stopAt: null } });
+    await h.send({
+      type: 'restart',
+      run: { config: { ...config, pelvis: 'free' }, excitations: {}, stopAt: null },
+    });
     expect(h.sent.filter((m) => m.type === 'frame').at(-1)).toMatchObject({ step: 0 });
     await h.send({ type: 'step', count: 400 });
     expect(elbow()).toBeGreaterThan(passive + 0.2);
@@ -283,5 +287,63 @@ describe('the worker with a loaded model', () => {
     await h.send({ ...open(MOTOR), controls: { elbow_motor: Number.NaN } });
     expect(h.of('error').at(-1)!.message).toBe('openModel.controls.elbow_motor: NaN is not a finite control');
     expect(h.host.openModelName).toBe('motor.osim');
+  });
+
+  it('opens a model with the ContactMesh file the page sent, as the CLI runs it, and refuses it without', async () => {
+    const contact = (f: string) =>
+      fileURLToPath(new URL(`../fixtures/opensim/contact/${f}`, import.meta.url));
+    const path = contact('BouncingBallModelEF.osim');
+    // Root free: on its own floor (its ElasticFoundationForce), no contact boxes.
+    const ball = {
+      ...open(readFileSync(path, 'utf8'), 'BouncingBallModelEF.osim'),
+      pelvis: 'free' as const,
+      excitations: {},
+    };
+    const h = harness();
+    await h.send(init());
+    await h.send(open(ARM26));
+    // No mesh sent: refused naming the ContactMesh and its file, arm26 runs on.
+    await h.send(ball);
+    expect(h.of('error').at(-1)).toMatchObject({
+      fatal: false,
+      request: 'openModel',
+      field: 'contactMeshes',
+    });
+    expect(h.of('error').at(-1)!.message).toBe(
+      "openModel.contactMeshes: BouncingBallModelEF.osim: ContactMesh 'sphere': its mesh file 'sphere.obj' was not among the files given with the model (drop or pick it with the .osim)",
+    );
+    expect(h.host.openModelName).toBe('arm26.osim');
+    // Not bytes: refused as a bad field before anything is read.
+    await h.send({ ...ball, contactMeshes: { 'sphere.obj': 'v 0 0 0' as unknown as Uint8Array } });
+    expect(h.of('error').at(-1)!.message).toBe(
+      'openModel.contactMeshes["sphere.obj"]: must be a file\'s bytes (a Uint8Array), got "v 0 0 0"',
+    );
+    // A mesh that is no contact mesh (open): refused with the file's reason.
+    const open1 = new TextEncoder().encode('v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n');
+    await h.send({ ...ball, contactMeshes: { 'sphere.obj': open1 } });
+    expect(h.of('error').at(-1)!.message).toMatch(
+      /ContactMesh 'sphere': sphere\.obj: the edge from vertex \d to \d has one face only/,
+    );
+    expect(h.host.openModelName).toBe('arm26.osim');
+    // Sent by its base name: opened, and 25 steps are the CLI's doubles; a restart keeps the mesh.
+    await h.send({
+      ...ball,
+      contactMeshes: { 'sphere.obj': new Uint8Array(readFileSync(contact('sphere.obj'))) },
+    });
+    expect(h.host.openModelName).toBe('BouncingBallModelEF.osim');
+    await h.host.receive({ type: 'step', count: 25 });
+    const frame = () =>
+      h.sent.filter((m) => m.type === 'frame').at(-1) as Extract<FromWorker, { type: 'frame' }>;
+    const dt = h.of('ready').at(-1)!.layout.dt;
+    const last = (await cliRun(path, {}, 25 * dt, ['--pelvis', 'free'])).rows.at(-1)!;
+    // The springs push the half-sunk ball up.
+    expect(last[5]).toBeGreaterThan(1e-3);
+    expect([...frame().frame.coordinates]).toEqual(last.slice(1));
+    await h.send({
+      type: 'restart',
+      run: { config: { ...config, pelvis: 'free' }, excitations: {}, stopAt: null },
+    });
+    await h.host.receive({ type: 'step', count: 25 });
+    expect([...frame().frame.coordinates]).toEqual(last.slice(1));
   });
 });

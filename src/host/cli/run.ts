@@ -17,7 +17,7 @@ import { type AnyModel, bodyActuatorClass } from '../../model/schema.ts';
 import type { ModelGroundOptions } from '../../sim/modelGround.ts';
 import { ModelSimulation } from '../../sim/modelSimulation.ts';
 import { Simulation } from '../../sim/simulation.ts';
-import { floats } from '../modelMode.ts';
+import { floats, ownContact } from '../modelMode.ts';
 import { FEET } from '../protocol.ts';
 import { Recorder } from '../recorder.ts';
 import {
@@ -138,7 +138,8 @@ async function runModel(
           `--pelvis free: ${flags.model}'s root does not float (no root joint of six coordinates, or of a plane's three or five); it runs as the file says without --pelvis`,
         );
       }
-      ground = {};
+      // A model with contact forces of its own stands on them (as it runs without --pelvis).
+      if (!ownContact(file)) ground = {};
     } else {
       hold = rootCoordinates(file);
       if (hold.length === 0)

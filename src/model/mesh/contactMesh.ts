@@ -7,6 +7,8 @@
 // faces, once each way round), no face degenerate, every vertex on a face, or Simbody refuses it. An
 // ElasticFoundationForce puts a spring at each face's centroid (p0 + p1 + p2) / 3 with the face's area
 // (Simbody/src/ElasticFoundationForce.cpp setBodyParameters). Pure: no DOM, no Node API.
+import { readOsimXml } from '../osim/upgrade.ts';
+import { optChild, type XmlNode } from '../osim/xml.ts';
 import type { AnyModel } from '../schema.ts';
 import { type PolygonMesh, parseObjPolygons } from './obj.ts';
 import { parseStl } from './stl.ts';
@@ -280,4 +282,27 @@ export function contactMeshesOf(
     out.set(g.name, mesh);
   }
   return out;
+}
+
+/**
+ * The files an .osim text's ContactMeshes name (their `filename`, as written, each once), so the page can send
+ * them with the model; a text that cannot be read names none (the reader says what is wrong with it).
+ */
+export function contactMeshFiles(xml: string): string[] {
+  let root: XmlNode;
+  try {
+    root = readOsimXml(xml);
+  } catch {
+    return [];
+  }
+  const files = new Set<string>();
+  const visit = (n: XmlNode) => {
+    if (n.tag === 'ContactMesh') {
+      const file = (optChild(n, 'filename')?.text ?? '').trim();
+      if (file !== '') files.add(file);
+    }
+    for (const c of n.children) visit(c);
+  };
+  visit(root);
+  return [...files];
 }

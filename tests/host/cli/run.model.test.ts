@@ -250,6 +250,8 @@ describe('sim CLI: run --model', () => {
     writeFileSync(join(dir, 'sphere.obj'), readFileSync(contact('sphere.obj')));
     const beside = await cliJson<RunResult>(...args);
     expect(beside.rows).toEqual(inGeometry.rows);
+    // --pelvis free: a model with contact forces of its own stands on them, no contact boxes added.
+    expect((await cliJson<RunResult>(...args, '--pelvis', 'free')).rows).toEqual(beside.rows);
     // The ball starts half in its floor: the springs push it up.
     expect(beside.rows.at(-1)![beside.columns.indexOf('ball_ty')]!).toBeGreaterThan(1e-3);
   });

@@ -8,6 +8,7 @@ import { describe, expect, it } from 'vitest';
 import {
   ContactMeshError,
   contactMeshesOf,
+  contactMeshFiles,
   readContactMesh,
   readMeshPolygons,
 } from '../../../src/model/mesh/contactMesh.ts';
@@ -140,5 +141,16 @@ describe('contact meshes', () => {
         "ContactMesh 'sphere': its mesh file 'sphere.obj' was not among the files dropped with the model",
       ),
     );
+  });
+
+  it("names the files of an .osim text's ContactMeshes, each once, for the page to send", () => {
+    const xml = readFileSync(here('../../fixtures/opensim/contact/block_on_sphere_EF.osim'), 'utf8');
+    expect(contactMeshFiles(xml)).toEqual(['blockRemesh192.obj']);
+    const twice = xml.replace(
+      '<ContactSphere name="dome">',
+      '<ContactMesh name="b"><filename> Geometry/blockRemesh192.obj </filename></ContactMesh><ContactMesh name="c"><filename>blockRemesh192.obj</filename></ContactMesh><ContactSphere name="dome">',
+    );
+    expect(contactMeshFiles(twice)).toEqual(['Geometry/blockRemesh192.obj', 'blockRemesh192.obj']);
+    expect(contactMeshFiles('<OpenSimDocument')).toEqual([]);
   });
 });
