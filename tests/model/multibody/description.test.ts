@@ -8,7 +8,13 @@ import { solveTree } from '../../../src/model/kinematics/forward.ts';
 import * as m3 from '../../../src/model/math/mat3.ts';
 import { compose, type Transform, transformPoint } from '../../../src/model/math/transform.ts';
 import { vec3 } from '../../../src/model/math/vec3.ts';
-import { describeMultibody, movingAnchors, screwFrames } from '../../../src/model/multibody/description.ts';
+import {
+  describeMultibody,
+  distanceFrames,
+  type MultibodyLoop,
+  movingAnchors,
+  screwFrames,
+} from '../../../src/model/multibody/description.ts';
 import { parseOsim } from '../../../src/model/osim/parse.ts';
 import type { AnyModel } from '../../../src/model/schema.ts';
 import { loadFixtureModel } from '../../helpers/model.ts';
@@ -224,6 +230,59 @@ describe('multibody description', () => {
     };
     const dl = describeMultibody(light, { hold: PELVIS });
     expect(dl.bodies[index('talus_r')]!.mass.mass).toBeCloseTo(mass('talus_r') + mass('calcn_r'), 12);
+  });
+
+  it("aims a distance loop's frames along the line between its points, where the step will end", () => {
+    const loop: MultibodyLoop = {
+      name: 'rod',
+      kind: 'distance',
+      body1: 0,
+      body2: -1,
+      frame1: { rotation: m3.IDENTITY, translation: vec3(0.1, 0.02, 0) },
+      frame2: { rotation: m3.IDENTITY, translation: vec3(0.5, 0.3, 0.1) },
+      distance: 0.4,
+    };
+    // Body 0 at (0.2, 0, 0), turned 0.5 rad about z; ground holds the other point.
+    const c = Math.cos(0.25);
+    const sn = Math.sin(0.25);
+    const poses = Float64Array.of(0.2, 0, 0, 0, 0, sn, c);
+    const body: Transform = { rotation: m3.fromAxisAngle(vec3(0, 0, 1), 0.5), translation: vec3(0.2, 0, 0) };
+    const inGround = (f: { frame1: Transform; frame2: Transform }) => ({
+      one: compose(body, f.frame1),
+      two: f.frame2,
+    });
+    const p1 = transformPoint(body, loop.frame1.translation);
+    const p2 = loop.frame2.translation;
+    const gap = Math.hypot(p2.x - p1.x, p2.y - p1.y, p2.z - p1.z);
+    // At rest: frame1's x along p2 - p1, its origin 0.4 m from p1, so the locked translation (frame2's origin
+    // along frame1's x) is the points' distance less 0.4, and none across.
+    const rest = inGround(distanceFrames(loop, poses, new Float64Array(6), 0.002)!);
+    const x = vec3(rest.one.rotation[0]!, rest.one.rotation[3]!, rest.one.rotation[6]!);
+    const d = vec3(
+      rest.two.translation.x - rest.one.translation.x,
+      rest.two.translation.y - rest.one.translation.y,
+      rest.two.translation.z - rest.one.translation.z,
+    );
+    expect(x.x * d.x + x.y * d.y + x.z * d.z).toBeCloseTo(gap - 0.4, 15);
+    expect(Math.hypot(d.x, d.y, d.z)).toBeCloseTo(Math.abs(gap - 0.4), 15);
+    // frame2 in the same orientation as frame1.
+    for (let k = 0; k < 9; k++) expect(rest.two.rotation[k]!).toBeCloseTo(rest.one.rotation[k]!, 15);
+    // Moving (body 0 at 1 m/s along y, turning at 2 rad/s about z), x is the line at the step's end in body 0
+    // turned on by its turn: in ground, along p2 - (p1 + v1 dt), v1 = v + w x (p1 - origin).
+    const dt = 0.01;
+    const v = Float64Array.of(0, 1, 0, 0, 0, 2);
+    const moving = distanceFrames(loop, poses, v, dt)!;
+    const turned: Transform = { ...body, rotation: m3.fromAxisAngle(vec3(0, 0, 1), 0.5 + 2 * dt) };
+    const r = vec3(p1.x - 0.2, p1.y, p1.z);
+    const v1 = vec3(-2 * r.y, 1 + 2 * r.x, 0);
+    const e = vec3(p2.x - p1.x - v1.x * dt, p2.y - p1.y - v1.y * dt, p2.z - p1.z);
+    const n = Math.hypot(e.x, e.y, e.z);
+    const axis = compose(turned, moving.frame1).rotation;
+    expect(axis[0]!).toBeCloseTo(e.x / n, 14);
+    expect(axis[3]!).toBeCloseTo(e.y / n, 14);
+    expect(axis[6]!).toBeCloseTo(e.z / n, 14);
+    // Where the points coincide there is no line.
+    expect(distanceFrames({ ...loop, frame2: { ...loop.frame2, translation: p1 } }, poses, v, dt)).toBeNull();
   });
 
   it('folds a massless weld with moving bodies below into its host, the joints below hung from the host', () => {
