@@ -495,13 +495,19 @@ function upgradeForce(f: XmlNode, version: number): void {
     renameChild(f, 'body_B', 'body');
     renameChild(f, 'point_B', 'point');
     renameChild(f, 'direction_A', 'direction');
-    removeChild(f, 'force_is_global');
-    f.children.push(element('force_is_global', f.where, 'true'));
+    // set_force_is_global(true) before the properties are read: a value in the file still wins.
+    if (!optChild(f, 'force_is_global')) f.children.push(element('force_is_global', f.where, 'true'));
     const d = optChild(f, 'direction');
-    if (d)
-      d.text = vec(f, 'direction', 3, 0)
-        .map((x) => String(-x))
-        .join(' ');
+    if (d) d.text = negated(vec(f, 'direction', 3, 0));
+  }
+  if (f.tag === 'TorqueActuator' && version < 10905) {
+    // TorqueActuator.cpp (before 10905, a "Force"): body_A is bodyB and body_B bodyA, its axis the other way.
+    renameChild(f, 'body_A', 'bodyB_');
+    renameChild(f, 'body_B', 'bodyA');
+    renameChild(f, 'bodyB_', 'bodyB');
+    renameChild(f, 'direction_A', 'axis');
+    const axis = optChild(f, 'axis');
+    if (axis) axis.text = negated(vec(f, 'axis', 3, 0));
   }
   if (f.tag === 'PrescribedForce' && version < 30506) {
     // PrescribedForce::updateFromXMLNode: its body becomes the socket frame (updateConnecteePath30517).
@@ -520,6 +526,11 @@ function upgradeForce(f: XmlNode, version: number): void {
     if (Number(optChild(f, 'min_control')?.text) === 0) removeChild(f, 'min_control');
     if (Number(optChild(f, 'max_control')?.text) === 1) removeChild(f, 'max_control');
   }
+}
+
+/** A vector's numbers the other way, as text (each the exact negative). */
+function negated(v: readonly number[]): string {
+  return v.map((x) => String(-x)).join(' ');
 }
 
 /** XMLDocument::updateConnecteePath30517 for a body of the BodySet (or the ground). */

@@ -163,7 +163,8 @@ describe('upgradeOsim on small documents', () => {
       readXml(
         `<OpenSimDocument Version="10901"><Model name="m"><ForceSet><objects><PointActuator name="p">
            <body_B>a</body_B><point_B>0 1 0</point_B><direction_A>1 0 -0.5</direction_A>
-           <force_is_global>false</force_is_global></PointActuator></objects></ForceSet></Model></OpenSimDocument>`,
+           </PointActuator><PointActuator name="q"><body_B>a</body_B><force_is_global>false</force_is_global>
+           </PointActuator></objects></ForceSet></Model></OpenSimDocument>`,
       ),
     );
     const p = tree.children[0]!.children[0]!.children[0]!.children[0]!;
@@ -173,6 +174,22 @@ describe('upgradeOsim on small documents', () => {
     expect(text('direction')).toEqual(['-1 0 0.5']);
     expect(text('force_is_global')).toEqual(['true']);
     expect(p.children.map((c) => c.tag)).not.toContain('body_B');
+    // A force_is_global the file gives is read after the conversion's true, so it stands.
+    const q = tree.children[0]!.children[0]!.children[0]!.children[1]!;
+    expect(q.children.filter((c) => c.tag === 'force_is_global').map((c) => c.text)).toEqual(['false']);
+  });
+
+  it('converts a 1.9 TorqueActuator (before 10905) as TorqueActuator.cpp does: its bodies swapped, its axis the other way', () => {
+    const tree = upgradeOsim(
+      readXml(
+        `<OpenSimDocument Version="10904"><Model name="m"><ForceSet><objects><TorqueActuator name="t">
+           <body_A>a</body_A><body_B>b</body_B><direction_A>0 0.6 -0.8</direction_A>
+           </TorqueActuator></objects></ForceSet></Model></OpenSimDocument>`,
+      ),
+    );
+    const t = tree.children[0]!.children[0]!.children[0]!.children[0]!;
+    const text = (tag: string) => t.children.filter((c) => c.tag === tag).map((c) => c.text);
+    expect([text('bodyA'), text('bodyB'), text('axis')]).toEqual([['b'], ['a'], ['0 -0.6 0.8']]);
   });
 
   it('takes a reversed PinJoint the other way round, its axis turned over, as Joint.cpp swaps its frames', () => {
