@@ -12,10 +12,16 @@
 //   [--only quiet,free,squat,one,mid,push] [--subtalar true] (feet on the ankle and subtalar joints)
 //   [--solver SxP] (Rapier's solver substeps and PGS iterations in each, e.g. 3x16; default the Simulation's)
 //   [--interval N] (steps a control tick; default the controller's)
+//   [--nudges 0,0.001,-0.001,0.01,-0.01] (the single-leg cases of mid again under each pelvis nudge: N s over 0.1
+//   s from 0.5 s, positive forward, 0 none; a count of the cases standing within 5 deg per nudge and in all)
+//   [--gains JSON] (the whole-body QP's gains, any subset of WholeBodyGains, e.g. '{"momentumWeight":10}')
+//   [--options JSON] (more of the controller's options: forceVelocity, gains (the joint feedback's), ...)
+//   [--cases r0,r1,r2,r5,r10,l0,l2] (which of mid's cases: the side up and when its targets are set, s)
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
-import { type Balance, PoseController } from '../src/control/poseController.ts';
+import { type Balance, PoseController, type PoseControllerOptions } from '../src/control/poseController.ts';
+import { DEFAULT_WHOLE_BODY_GAINS, type WholeBodyGains } from '../src/control/wholeBody.ts';
 import { parseModel } from '../src/model/load.ts';
 import type { Preset } from '../src/model/preset.ts';
 import { Simulation } from '../src/sim/simulation.ts';
@@ -38,6 +44,38 @@ const SOLVER = flag('solver', '');
 const INTERVAL = flag('interval', '');
 if (INTERVAL !== '' && !(Number.isInteger(Number(INTERVAL)) && Number(INTERVAL) >= 1))
   throw new Error(`--interval must be a whole number of steps >= 1, got '${INTERVAL}'`);
+const GAINS = JSON.parse(flag('gains', '{}')) as Record<string, unknown>;
+const unknownGain = Object.keys(GAINS).find(
+  (k) => !(k in DEFAULT_WHOLE_BODY_GAINS) || typeof GAINS[k] !== 'number',
+);
+if (unknownGain !== undefined)
+  throw new Error(
+    `--gains takes numbers for ${Object.keys(DEFAULT_WHOLE_BODY_GAINS).join(', ')}, got '${unknownGain}'`,
+  );
+const OPTIONS = JSON.parse(flag('options', '{}')) as PoseControllerOptions;
+const NUDGES = flag('nudges', '0').split(',').map(Number);
+if (NUDGES.some((v) => !Number.isFinite(v)))
+  throw new Error(`--nudges must be impulses in N s separated by commas, got '${flag('nudges', '')}'`);
+const MID_CASES = [
+  ['r', 0],
+  ['r', 1],
+  ['r', 2],
+  ['r', 5],
+  ['r', 10],
+  ['l', 0],
+  ['l', 2],
+] as const;
+const CASES = flag('cases', MID_CASES.map(([s, t]) => `${s}${t}`).join(',')).split(',');
+const unknownCase = CASES.find((c) => !MID_CASES.some(([s, t]) => `${s}${t}` === c));
+if (unknownCase !== undefined)
+  throw new Error(
+    `--cases takes ${MID_CASES.map(([s, t]) => `${s}${t}`).join(', ')} (the side up, when set), got '${unknownCase}'`,
+  );
+/** s and s: a nudge's start and duration. */
+const NUDGE_AT = 0.5;
+const NUDGE_DURATION = 0.1;
+/** rad: a single-leg case stands when its targets are within this over the last second, no fall. */
+const STANDS_WITHIN = (5 * Math.PI) / 180;
 const solverMatch = /^(\d+)x(\d+)$/.exec(SOLVER);
 if (SOLVER !== '' && !solverMatch)
   throw new Error(`--solver must be SxP (substeps x PGS iterations), got '${SOLVER}'`);
@@ -64,13 +102,15 @@ async function run(
   preset: Preset,
   seconds: number,
   targets: Record<string, number>,
-  push?: { at: number; force: [number, number, number] },
+  push?: { at: number; force: [number, number, number]; duration?: number },
   timeTicks = false,
   targetsAt = 0,
 ): Promise<Outcome> {
   const sim = await Simulation.create(model, { preset, pelvis: 'free', subtalar: SUBTALAR, ...solver });
   const c = new PoseController(model, sim, {
     balance: BALANCE,
+    ...OPTIONS,
+    wholeBodyGains: GAINS as Partial<WholeBodyGains>,
     ...(INTERVAL === '' ? {} : { interval: Number(INTERVAL) }),
   });
   if (targetsAt === 0) c.setTargets(targets);
@@ -86,7 +126,8 @@ async function run(
   const steps = Math.round(seconds / sim.dt);
   for (let i = 0; i < steps; i++) {
     if (targetsAt > 0 && sim.steps === Math.round(targetsAt / sim.dt)) c.setTargets(targets);
-    if (push && sim.steps === Math.round(push.at / sim.dt)) sim.push('pelvis', push.force, 0.1);
+    if (push && sim.steps === Math.round(push.at / sim.dt))
+      sim.push('pelvis', push.force, push.duration ?? 0.1);
     if (timeTicks && sim.steps % c.interval === 0 && sim.steps > 0) {
       const a = performance.now();
       c.tick();
@@ -133,7 +174,7 @@ async function run(
 
 const cm = (m: number) => (100 * m).toFixed(2);
 print(
-  `load_avg_1m=${loadavg()[0]!.toFixed(2)} balance=${BALANCE}${INTERVAL === '' ? '' : ` interval=${INTERVAL}`}${SOLVER === '' ? '' : ` solver=${SOLVER}`}`,
+  `load_avg_1m=${loadavg()[0]!.toFixed(2)} balance=${BALANCE}${Object.keys(GAINS).length > 0 ? ` gains=${JSON.stringify(GAINS)}` : ''}${Object.keys(OPTIONS).length > 0 ? ` options=${JSON.stringify(OPTIONS)}` : ''}${INTERVAL === '' ? '' : ` interval=${INTERVAL}`}${SOLVER === '' ? '' : ` solver=${SOLVER}`}`,
 );
 for (const preset of PRESETS) {
   // Untimed: V8 tiers the controller's and Rapier's code up first (a cold start puts JIT pauses in the p99).
@@ -166,26 +207,42 @@ for (const preset of PRESETS) {
     );
   }
   if (ONLY.includes('mid')) {
-    for (const [side, times] of [
-      ['r', [0, 1, 2, 5, 10]],
-      ['l', [0, 2]],
-    ] as const) {
-      for (const at of times) {
+    let stoodAll = 0;
+    let casesAll = 0;
+    for (const nudge of NUDGES) {
+      let stood = 0;
+      let cases = 0;
+      const f = nudge / NUDGE_DURATION;
+      const push =
+        nudge === 0
+          ? undefined
+          : { at: NUDGE_AT, force: [f, 0, 0] as [number, number, number], duration: NUDGE_DURATION };
+      for (const [side, at] of MID_CASES) {
+        if (!CASES.includes(`${side}${at}`)) continue;
         const o = await run(
           preset,
           at + 10,
           { [`hip_flexion_${side}`]: 45 * DEG, [`knee_angle_${side}`]: -60 * DEG },
-          undefined,
+          push,
           false,
           at,
         );
         const lift =
           o.lift === null ? 'none' : `${o.lift.toFixed(2)} s (${(o.lift - at).toFixed(2)} s after)`;
+        cases++;
+        if (o.fell === null && o.worst * DEG <= STANDS_WITHIN) stood++;
         print(
-          `${preset} single leg (${side === 'r' ? 'right' : 'left'} up) set at ${at} s: lift=${lift} fell=${o.fell ?? 'no'} worst_last_1s=${o.worst.toFixed(2)} deg problem=${o.problem ?? 'none'}`,
+          `${preset} single leg (${side === 'r' ? 'right' : 'left'} up) set at ${at} s${nudge === 0 ? '' : ` nudge ${nudge} N s`}: lift=${lift} fell=${o.fell ?? 'no'} worst_last_1s=${o.worst.toFixed(2)} deg problem=${o.problem ?? 'none'}`,
         );
       }
+      print(
+        `${preset} single leg${nudge === 0 ? '' : ` nudge ${nudge} N s`}: ${stood} of ${cases} stand within 5 deg`,
+      );
+      stoodAll += stood;
+      casesAll += cases;
     }
+    if (NUDGES.length > 1)
+      print(`${preset} single leg, every nudge: ${stoodAll} of ${casesAll} stand within 5 deg`);
   }
   if (!PUSHES || !ONLY.includes('push')) continue;
   for (const [name, dir] of [
