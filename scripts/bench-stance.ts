@@ -15,12 +15,18 @@
 //   [--nudges 0,0.001,-0.001,0.01,-0.01] (the single-leg cases of mid again under each pelvis nudge: N s over 0.1
 //   s from 0.5 s, positive forward, 0 none; a count of the cases standing within 5 deg per nudge and in all)
 //   [--gains JSON] (the whole-body QP's gains, any subset of WholeBodyGains, e.g. '{"momentumWeight":10}')
-//   [--options JSON] (more of the controller's options: forceVelocity, gains (the joint feedback's), ...)
+//   [--options JSON|robust] (more of the controller's options: forceVelocity, gains (the joint feedback's), ...;
+//   robust: QP_ROBUST_OPTIONS)
 //   [--cases r0,r1,r2,r5,r10,l0,l2] (which of mid's cases: the side up and when its targets are set, s)
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
-import { type Balance, PoseController, type PoseControllerOptions } from '../src/control/poseController.ts';
+import {
+  type Balance,
+  PoseController,
+  type PoseControllerOptions,
+  QP_ROBUST_OPTIONS,
+} from '../src/control/poseController.ts';
 import { DEFAULT_WHOLE_BODY_GAINS, type WholeBodyGains } from '../src/control/wholeBody.ts';
 import { parseModel } from '../src/model/load.ts';
 import type { Preset } from '../src/model/preset.ts';
@@ -52,7 +58,8 @@ if (unknownGain !== undefined)
   throw new Error(
     `--gains takes numbers for ${Object.keys(DEFAULT_WHOLE_BODY_GAINS).join(', ')}, got '${unknownGain}'`,
   );
-const OPTIONS = JSON.parse(flag('options', '{}')) as PoseControllerOptions;
+const OPTIONS: PoseControllerOptions =
+  flag('options', '{}') === 'robust' ? QP_ROBUST_OPTIONS : JSON.parse(flag('options', '{}'));
 const NUDGES = flag('nudges', '0').split(',').map(Number);
 if (NUDGES.some((v) => !Number.isFinite(v)))
   throw new Error(`--nudges must be impulses in N s separated by commas, got '${flag('nudges', '')}'`);

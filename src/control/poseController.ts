@@ -81,6 +81,21 @@ export const UNLOAD_TIME = 0.3;
 /** rad/s: the joint feedback's frequency under the whole-body QP (DEFAULT_GAINS' 15 under the static optimisation). */
 export const QP_JOINT_FREQUENCY = 10;
 
+/**
+ * Options with which the whole-body QP holds every single-leg case of scripts/bench-stance.ts on subtalar feet,
+ * under tiny pelvis nudges too (not the default; `--options` there). Isometric muscle forces: the MTU speeds read
+ * from the engine's body velocities were biased on one leg (the supporting medial gastrocnemius read 0.09-0.13
+ * m/s lengthening while its length changed by 1e-4 m in 0.1 s, and its force-velocity factor put its planned
+ * force at 1.47 times its tendon's), a steady model error the tasks settled on (the lifted hip 25 deg off, the
+ * QP planning 57 rad/s^2 back to its target that never came). The joint feedback's integral then runs within
+ * 0.6 rad of the reference rather than 5 deg (isometric alone: the lifted hip 8-16 deg off in all 7 cases;
+ * measured, bench-stance.ts --balance qp --subtalar true --only mid).
+ */
+export const QP_ROBUST_OPTIONS: PoseControllerOptions = Object.freeze({
+  forceVelocity: false,
+  gains: Object.freeze({ integralBand: 0.6 }),
+});
+
 /** rad: a set target farther off than this, standing on both feet, is not reached (the 5 deg a pose is held to). */
 const REACH_TOLERANCE = (5 * Math.PI) / 180;
 /** s: how long a set target stays off, both feet down, before the stance says it cannot be reached. */
