@@ -3,14 +3,18 @@ copied into tests/fixtures/opensim/contact/ with their mesh files): the bouncing
 (OpenSim/Simulation/Test/BouncingBallModelEF.osim, a Version 20200 document: ContactMesh sphere.obj, radius 0.5 m, on
 a ContactHalfSpace floor) and the controller example's tug of war (OpenSim/Examples/ControllerExample/
 tugOfWar_model_ThelenOnly.osim, Version 30000: the block's ContactMesh blockRemesh192.obj on the floor), written
-here with its two muscles' appliesForce false (contact/tug_of_war_block_EF.osim, OpenSim 4.6's layout); and a model
-of the script's own (contact/block_on_sphere_EF.osim): the same block mesh on a ContactSphere fixed to the ground.
+here with its two muscles' appliesForce false (contact/tug_of_war_block_EF.osim, OpenSim 4.6's layout); its tools'
+test of mesh-on-mesh contact (OpenSim/Tools/Test/visualize_contacts.osim, Version 30517: sphere.vtp on the ground
+and on a free ball); and two models of the script's own: the block mesh on a ContactSphere fixed to the ground
+(contact/block_on_sphere_EF.osim) and sphere.vtp on a free ball dropped onto sphere.vtp on the ground
+(contact/mesh_on_mesh_EF.osim).
 
 (a) forces: the ElasticFoundationForce's getRecordValues (force and torque about each body's origin, in ground) at
 states in and out of contact, approaching and separating, sliding below and above the transition velocity, with
 each body's pose and velocity in ground, so the force law is compared alone.
 (b) forward: the ball dropped 0.1 m onto its floor, the block dropped 1 cm while sliding and turning on its floor,
-and the block dropped onto the sphere off its top, integrated by OpenSim's Manager (Runge-Kutta-Merson) at
+the block dropped onto the sphere off its top, and the ball mesh dropped onto the ground's mesh off its top,
+integrated by OpenSim's Manager (Runge-Kutta-Merson) at
 accuracy 1e-9, every coordinate and the force's record every 0.01 s.
 
 Run: .venv-osim/bin/python scripts/reference/elastic_foundation.py   # ~1 min -> tests/fixtures/opensim/elastic_foundation.json
@@ -39,6 +43,8 @@ BALL = os.path.join(FIXTURE_DIR, "contact", "BouncingBallModelEF.osim")
 TUG = os.path.join(FIXTURE_DIR, "contact", "tugOfWar_model_ThelenOnly.osim")
 BLOCK = os.path.join("contact", "tug_of_war_block_EF.osim")
 ON_SPHERE = os.path.join("contact", "block_on_sphere_EF.osim")
+VISUALIZE = os.path.join(FIXTURE_DIR, "contact", "visualize_contacts.osim")
+ON_MESH = os.path.join("contact", "mesh_on_mesh_EF.osim")
 ACCURACY = 1e-9
 
 
@@ -126,6 +132,72 @@ def on_sphere_xml():
 """
 
 
+def mesh_on_mesh_xml():
+    coords = "".join(
+        f'<Coordinate name="ball_{a}"><default_value>0</default_value><range>-10 10</range></Coordinate>'
+        for a in ("rx", "ry", "rz", "tx", "ty", "tz"))
+    return f"""<?xml version="1.0" encoding="UTF-8" ?>
+<OpenSimDocument Version="40600">
+  <Model name="mesh_on_mesh_EF">
+    <gravity>0 -9.80665 0</gravity>
+    <BodySet><objects><Body name="ball"><mass>1</mass><mass_center>0 0 0</mass_center>
+      <inertia>0.1 0.1 0.1 0 0 0</inertia></Body></objects></BodySet>
+    <JointSet><objects><FreeJoint name="free"><socket_parent_frame>/ground</socket_parent_frame>
+      <socket_child_frame>/bodyset/ball</socket_child_frame><coordinates>{coords}</coordinates></FreeJoint></objects></JointSet>
+    <ForceSet><objects>
+      <ElasticFoundationForce name="contact">
+        <ElasticFoundationForce::ContactParametersSet name="contact_parameters"><objects>
+          <ElasticFoundationForce::ContactParameters>
+            <geometry>dome</geometry><stiffness>2000000</stiffness><dissipation>0.5</dissipation>
+            <static_friction>0.5</static_friction><dynamic_friction>0.3</dynamic_friction><viscous_friction>0</viscous_friction>
+          </ElasticFoundationForce::ContactParameters>
+          <ElasticFoundationForce::ContactParameters>
+            <geometry>shell</geometry><stiffness>1000000</stiffness><dissipation>0.2</dissipation>
+            <static_friction>0.4</static_friction><dynamic_friction>0.2</dynamic_friction><viscous_friction>0.05</viscous_friction>
+          </ElasticFoundationForce::ContactParameters>
+        </objects></ElasticFoundationForce::ContactParametersSet>
+        <transition_velocity>0.05</transition_velocity>
+      </ElasticFoundationForce>
+    </objects></ForceSet>
+    <ContactGeometrySet><objects>
+      <ContactMesh name="dome"><socket_frame>/ground</socket_frame><location>0 -0.5 0</location>
+        <orientation>0.2 0.1 0</orientation><filename>sphere.vtp</filename></ContactMesh>
+      <ContactMesh name="shell"><socket_frame>/bodyset/ball</socket_frame><location>0.01 0 -0.005</location>
+        <orientation>0 0.3 0.1</orientation><filename>sphere.vtp</filename></ContactMesh>
+    </objects></ContactGeometrySet>
+  </Model>
+</OpenSimDocument>
+"""
+
+
+def overlapping_states(model, state, rng, count, fixed, moving, offset):
+    """Random states with the ball's mesh (centre `offset` in its body) `fixed`'s radius sum minus up to 6 cm from
+    the ground mesh's centre `fixed` (both radius 0.5; some 2 cm apart)."""
+    names = [c.getName() for c in coordinates(model)]
+    ball = model.getBodySet().get(moving)
+    rows = []
+    for _ in range(count):
+        q = {n: 0.0 for n in names}
+        u = {n: rng.uniform(-1.0, 1.0) for n in names}
+        if rng.random() < 0.35:
+            for n in names:
+                u[n] *= 0.002
+        for n in names[:3]:
+            q[n] = rng.uniform(-math.pi, math.pi)
+        set_state(model, state, q, {n: 0.0 for n in names})
+        x = ball.getTransformInGround(state)
+        g0 = x.xformFrameVecToBase(osim.Vec3(*offset))
+        g0 = [g0.get(k) + x.p().get(k) for k in range(3)]
+        d = [rng.gauss(0, 1) for _ in range(3)]
+        n = sum(v * v for v in d) ** 0.5
+        gap = 1.0 - rng.uniform(-0.02, 0.06)
+        target = [fixed[k] + gap * d[k] / n for k in range(3)]
+        for k, name in enumerate(names[3:6]):
+            q[name] = target[k] - g0[k]
+        rows.append(state_at(model, state, q, u))
+    return rows
+
+
 def forward(model, q, u, duration):
     """From the model's default state with coordinates q and speeds u: every coordinate and the force's record
     every 0.01 s."""
@@ -157,10 +229,13 @@ def main():
     ball, ball_state = load_model(BALL)
     block, block_state = block_model()
     dome, dome_state = write_model(ON_SPHERE, on_sphere_xml())
+    visualize, visualize_state = load_model(VISUALIZE)
+    shells, shells_state = write_model(ON_MESH, mesh_on_mesh_xml())
     forces = {
         "ball": random_states(ball, ball_state, rng, 80, (0.42, 0.52), math.pi, 2.0),
         "block": random_states(block, block_state, rng, 80, (-0.012, 0.004), 0.15, 1.0),
         "dome": random_states(dome, dome_state, rng, 80, (0.03, 0.06), 0.6, 1.0),
+        "visualize": overlapping_states(visualize, visualize_state, rng, 60, (1.0, 2.0, 0.0), "ball", (1, 1, 0)),
     }
     acting = {k: sum(1 for r in v if any(x != 0 for rec in r["forces"].values() for x in rec.values()))
               for k, v in forces.items()}
@@ -174,11 +249,13 @@ def main():
     dome_run = forward(dome, {"block_ty": 0.06, "block_tx": 0.03, "block_rz": 0.1},
                        {"block_tz": 0.1}, 1.0)
     log(f"block on the dome at 1 s: {dome_run['rows'][-1]}")
+    shells_run = forward(shells, {"ball_ty": 0.52, "ball_tx": 0.08}, {"ball_tz": 0.2}, 1.0)
+    log(f"ball on the mesh dome at 1 s: {shells_run['rows'][-1]}")
     write_fixture(
         "elastic_foundation.json",
         {"opensim_version": osim.GetVersion(), "generator": "scripts/reference/elastic_foundation.py", "seed": SEED,
          "accuracy": ACCURACY, "forces": forces,
-         "forward": {"ball": ball_run, "block": block_run, "dome": dome_run}},
+         "forward": {"ball": ball_run, "block": block_run, "dome": dome_run, "shells": shells_run}},
     )
 
 

@@ -510,7 +510,10 @@ export class ModelSimulation {
     this.contactWrenches = new Float64Array(!this.anyContact ? 0 : WRENCH_STRIDE * description.bodies.length);
     const surfaces = [
       ...(this.contact?.sets.flatMap((set) => set.surfaces) ?? []),
-      ...(this.elastic?.sets.flatMap((set) => set.pairs.flatMap((p) => [p.mesh, p.other])) ?? []),
+      ...(this.elastic?.sets.flatMap((set) => [
+        ...set.pairs.flatMap((p) => [p.mesh, p.other]),
+        ...set.meshPairs.flatMap((p) => [p.a, p.b]),
+      ]) ?? []),
     ];
     const ordered = (xs: number[]) =>
       Int32Array.from([...new Set(xs.filter((b) => b >= 0))].sort((a, b) => a - b));

@@ -2,8 +2,9 @@
 // files (tests/fixtures/opensim/elastic_foundation.json, scripts/reference/elastic_foundation.py; OpenSim's
 // Runge-Kutta-Merson at accuracy 1e-9): opensim-core's bouncing ball (its sphere.obj mesh) dropped 0.1 m onto its
 // floor, the tug of war's block (blockRemesh192.obj, muscles off) dropped 1 cm while sliding and turning on its
-// floor, and the block dropped onto a ContactSphere off its top; every coordinate every 0.01 s, and the contact
-// force on the moving body at three instants of each run (ours from our state there, OpenSim's from its).
+// floor, the block dropped onto a ContactSphere off its top, and a ball's sphere mesh dropped onto a sphere mesh on
+// the ground (mesh on mesh), rolling off it; every coordinate every 0.01 s, and the contact force on the moving
+// body at every sample where OpenSim's has been in contact since the one before (ours from our state there).
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
@@ -17,7 +18,7 @@ import type { ForwardRun } from '../helpers/opensimForward.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 const fixture = JSON.parse(readFileSync(here('../fixtures/opensim/elastic_foundation.json'), 'utf8')) as {
-  forward: Record<'ball' | 'block' | 'dome', ElasticRun>;
+  forward: Record<'ball' | 'block' | 'dome' | 'shells', ElasticRun>;
 };
 
 /** A forward run with the force's record at each sample. */
@@ -129,5 +130,15 @@ describe('ElasticFoundationForce against OpenSim 4.6', () => {
     expect(r.force.samples).toBeGreaterThan(80);
     expect(r.force.median).toBeLessThan(2.5e-3);
     expect(r.force.worst).toBeLessThan(0.06);
+  });
+
+  it('drops a ball mesh onto a mesh dome, to roll off it, as OpenSim does', async () => {
+    const r = await simulate('mesh_on_mesh_EF.osim', fixture.forward.shells, 'ball', 0.5);
+    // Measured: worst 5.2e-4 rad (ball_ry at 1 s, rolled off and falling); the force at the 24 samples it rolls on
+    // the dome within 1.7e-2 of OpenSim's (median), 0.13 at worst.
+    expect(r.worst).toBeLessThan(7e-4);
+    expect(r.force.samples).toBeGreaterThan(20);
+    expect(r.force.median).toBeLessThan(2.5e-2);
+    expect(r.force.worst).toBeLessThan(0.2);
   });
 });

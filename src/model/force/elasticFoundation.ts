@@ -2,7 +2,7 @@
 // Simbody's SimTK::ElasticFoundationForce (simbody Simbody/src/ElasticFoundationForce.cpp) over a
 // GeneralContactSubsystem contact set of the force's geometry. Each ContactMesh carries a spring at every face's
 // centroid with the face's area (src/model/mesh/contactMesh.ts); per step, for each mesh and each other surface of
-// its set (a ContactHalfSpace or ContactSphere; two meshes in one force are refused by the reader):
+// its set (a ContactHalfSpace or ContactSphere; two meshes: addMeshPair):
 // - the faces the contact tracker reports inside the other surface (SimTKmath/Geometry/src/
 //   CollisionDetectionAlgorithm.cpp: HalfSpaceTriangleMesh, a face with a corner in the half-space;
 //   SphereTriangleMesh, a face nearer the centre than the radius), in face order (a std::set);
@@ -16,7 +16,8 @@
 //   HuntCrossley's set); friction (the Stribeck-like law, the mesh's own coefficients) f (min(v_t / v_tr, 1)
 //   (u_d + 2 (u_s - u_d) / (1 + (v_t / v_tr)^2)) + u_v v_t) along v_t;
 // - F = f n + friction acts on the mesh's body at the surface point and -F on the other's.
-// Mesh-on-mesh contact halves each mesh's areas there (areaScale 0.5); it is not simulated here.
+// Two meshes: each one's faces whose centroid is inside the other (TriangleMesh::findNearestPoint), their areas
+// halved (areaScale 0.5), when the two surfaces cross.
 // Wrenches are a body's force and torque about its frame's origin, in ground (WRENCH_STRIDE), as the contact
 // forces' (huntCrossley.ts).
 import { addForceAt, pointVelocityInto } from '../kinematics/bodyPoint.ts';
@@ -58,6 +59,8 @@ export interface ElasticOther {
 export interface ElasticSet {
   readonly name: string;
   readonly pairs: readonly { readonly mesh: ElasticMesh; readonly other: ElasticOther }[];
+  /** Each two meshes of the set (the file's order). */
+  readonly meshPairs: readonly { readonly a: ElasticMesh; readonly b: ElasticMesh }[];
   readonly transitionVelocity: number;
 }
 
@@ -117,6 +120,7 @@ export function elasticSets(
       name: f.name,
       transitionVelocity: f.transitionVelocity,
       pairs: elastic.flatMap((mesh) => others.map((other) => ({ mesh, other }))),
+      meshPairs: elastic.flatMap((a, i) => elastic.slice(i + 1).map((b) => ({ a, b }))),
     };
   });
 }
@@ -138,13 +142,30 @@ export class ElasticFoundationForces {
   private readonly otherFrame = new Float64Array(12);
   private readonly v1 = new Float64Array(3);
   private readonly v2 = new Float64Array(3);
+  /** A nearest point (nearestOnMesh's out, in the other mesh's frame). */
+  private readonly near = new Float64Array(3);
+  /** Per mesh pair: each side's faces inside the other and their nearest points there, in that mesh's frame. */
+  private readonly insideA: Int32Array;
+  private readonly insideB: Int32Array;
+  private readonly nearA: Float64Array;
+  private readonly nearB: Float64Array;
 
-  constructor(readonly sets: readonly ElasticSet[]) {}
+  constructor(readonly sets: readonly ElasticSet[]) {
+    const most = Math.max(
+      0,
+      ...sets.flatMap((s) => s.meshPairs.flatMap((p) => [p.a.mesh.areas.length, p.b.mesh.areas.length])),
+    );
+    this.insideA = new Int32Array(most);
+    this.insideB = new Int32Array(most);
+    this.nearA = new Float64Array(3 * most);
+    this.nearB = new Float64Array(3 * most);
+  }
 
   /** Adds every set's spring forces at (poses, velocities) into wrenches. */
   add(poses: Float64Array, velocities: Float64Array, wrenches: Float64Array): void {
     for (const set of this.sets) {
       for (const pair of set.pairs) this.addPair(set, pair.mesh, pair.other, poses, velocities, wrenches);
+      for (const pair of set.meshPairs) this.addMeshPair(set, pair.a, pair.b, poses, velocities, wrenches);
     }
   }
 
@@ -219,46 +240,307 @@ export class ElasticFoundationForces {
         ny = ly;
         nz = lz;
       }
-      // In ground: the spring's displacement to it.
-      const px = b[0]! * nx + b[1]! * ny + b[2]! * nz + b[9]!;
-      const py = b[3]! * nx + b[4]! * ny + b[5]! * nz + b[10]!;
-      const pz = b[6]! * nx + b[7]! * ny + b[8]! * nz + b[11]!;
-      const ex = px - sx;
-      const ey = py - sy;
-      const ez = pz - sz;
-      const distance = Math.sqrt(ex * ex + ey * ey + ez * ez);
-      if (distance === 0 || Number.isNaN(distance)) continue;
-      const fx0 = ex / distance;
-      const fy0 = ey / distance;
-      const fz0 = ez / distance;
-      pointVelocityInto(poses, velocities, mesh.body, px, py, pz, this.v1, 0);
-      pointVelocityInto(poses, velocities, other.body, px, py, pz, this.v2, 0);
-      const vx = this.v2[0]! - this.v1[0]!;
-      const vy = this.v2[1]! - this.v1[1]!;
-      const vz = this.v2[2]! - this.v1[2]!;
-      const vn = vx * fx0 + vy * fy0 + vz * fz0;
-      const f = mesh.stiffness * m.areas[face]! * distance * (1 + mesh.dissipation * vn);
-      if (!(f > 0)) continue;
-      let fx = f * fx0;
-      let fy = f * fy0;
-      let fz = f * fz0;
-      const tx = vx - vn * fx0;
-      const ty = vy - vn * fy0;
-      const tz = vz - vn * fz0;
-      const slip = Math.sqrt(tx * tx + ty * ty + tz * tz);
-      if (slip !== 0) {
-        const vrel = slip / set.transitionVelocity;
-        const ff =
-          f *
-          (Math.min(vrel, 1) *
-            (mesh.dynamicFriction + (2 * (mesh.staticFriction - mesh.dynamicFriction)) / (1 + vrel * vrel)) +
-            mesh.viscousFriction * slip);
-        fx += (ff * tx) / slip;
-        fy += (ff * ty) / slip;
-        fz += (ff * tz) / slip;
-      }
-      addForceAt(wrenches, poses, mesh.host, px, py, pz, fx, fy, fz);
-      addForceAt(wrenches, poses, other.host, px, py, pz, -fx, -fy, -fz);
+      this.spring(set, mesh, other, b, nx, ny, nz, sx, sy, sz, m.areas[face]!, poses, velocities, wrenches);
     }
   }
+
+  /**
+   * One spring of `mesh` at ground point s with its nearest point of the other surface n (in the other's frame
+   * `b`, in ground): ElasticFoundationForceImpl::processContact's force on both bodies, of the spring's area.
+   */
+  private spring(
+    set: ElasticSet,
+    mesh: ElasticMesh,
+    other: { readonly body: number; readonly host: number },
+    b: Float64Array,
+    nx: number,
+    ny: number,
+    nz: number,
+    sx: number,
+    sy: number,
+    sz: number,
+    area: number,
+    poses: Float64Array,
+    velocities: Float64Array,
+    wrenches: Float64Array,
+  ): void {
+    // In ground: the spring's displacement to it.
+    const px = b[0]! * nx + b[1]! * ny + b[2]! * nz + b[9]!;
+    const py = b[3]! * nx + b[4]! * ny + b[5]! * nz + b[10]!;
+    const pz = b[6]! * nx + b[7]! * ny + b[8]! * nz + b[11]!;
+    const ex = px - sx;
+    const ey = py - sy;
+    const ez = pz - sz;
+    const distance = Math.sqrt(ex * ex + ey * ey + ez * ez);
+    if (distance === 0 || Number.isNaN(distance)) return;
+    const fx0 = ex / distance;
+    const fy0 = ey / distance;
+    const fz0 = ez / distance;
+    pointVelocityInto(poses, velocities, mesh.body, px, py, pz, this.v1, 0);
+    pointVelocityInto(poses, velocities, other.body, px, py, pz, this.v2, 0);
+    const vx = this.v2[0]! - this.v1[0]!;
+    const vy = this.v2[1]! - this.v1[1]!;
+    const vz = this.v2[2]! - this.v1[2]!;
+    const vn = vx * fx0 + vy * fy0 + vz * fz0;
+    const f = mesh.stiffness * area * distance * (1 + mesh.dissipation * vn);
+    if (!(f > 0)) return;
+    let fx = f * fx0;
+    let fy = f * fy0;
+    let fz = f * fz0;
+    const tx = vx - vn * fx0;
+    const ty = vy - vn * fy0;
+    const tz = vz - vn * fz0;
+    const slip = Math.sqrt(tx * tx + ty * ty + tz * tz);
+    if (slip !== 0) {
+      const vrel = slip / set.transitionVelocity;
+      const ff =
+        f *
+        (Math.min(vrel, 1) *
+          (mesh.dynamicFriction + (2 * (mesh.staticFriction - mesh.dynamicFriction)) / (1 + vrel * vrel)) +
+          mesh.viscousFriction * slip);
+      fx += (ff * tx) / slip;
+      fy += (ff * ty) / slip;
+      fz += (ff * tz) / slip;
+    }
+    addForceAt(wrenches, poses, mesh.host, px, py, pz, fx, fy, fz);
+    addForceAt(wrenches, poses, other.host, px, py, pz, -fx, -fy, -fz);
+  }
+
+  /**
+   * Two meshes (CollisionDetectionAlgorithm::TriangleMeshTriangleMesh, then processContact for each with its
+   * areas halved): each face whose centroid is inside the other mesh (its nearest point there on a face whose
+   * outward normal points away from the centroid, TriangleMesh::findNearestPoint), when the two surfaces cross
+   * (a side has faces inside and faces out: the tracker reports nothing without a pair of crossing triangles, so
+   * nothing for a mesh wholly inside the other). The tracker's faces (the crossing ones and those a ray or its
+   * flood fill finds inside) hold every face the centroid test keeps, so the test alone decides.
+   */
+  private addMeshPair(
+    set: ElasticSet,
+    a: ElasticMesh,
+    b: ElasticMesh,
+    poses: Float64Array,
+    velocities: Float64Array,
+    wrenches: Float64Array,
+  ): void {
+    const fa = this.meshFrame;
+    const fb = this.otherFrame;
+    this.frameInGround(a.body, a.frame, poses, fa);
+    this.frameInGround(b.body, b.frame, poses, fb);
+    const na = this.inside(a.mesh, fa, b.mesh, fb, this.insideA, this.nearA);
+    const nb = this.inside(b.mesh, fb, a.mesh, fa, this.insideB, this.nearB);
+    const crossing = (na > 0 && na < a.mesh.areas.length) || (nb > 0 && nb < b.mesh.areas.length);
+    if (!crossing) return;
+    this.springsOf(set, a, fa, b, fb, na, this.insideA, this.nearA, poses, velocities, wrenches);
+    this.springsOf(set, b, fb, a, fa, nb, this.insideB, this.nearB, poses, velocities, wrenches);
+  }
+
+  /** Mesh m's springs inside the other mesh, at half their areas (processContact's areaScale for two meshes). */
+  private springsOf(
+    set: ElasticSet,
+    m: ElasticMesh,
+    fm: Float64Array,
+    other: ElasticMesh,
+    fo: Float64Array,
+    count: number,
+    faces: Int32Array,
+    near: Float64Array,
+    poses: Float64Array,
+    velocities: Float64Array,
+    wrenches: Float64Array,
+  ): void {
+    const c = m.mesh.centroids;
+    for (let k = 0; k < count; k++) {
+      const face = faces[k]!;
+      const x = c[3 * face]!;
+      const y = c[3 * face + 1]!;
+      const z = c[3 * face + 2]!;
+      const sx = fm[0]! * x + fm[1]! * y + fm[2]! * z + fm[9]!;
+      const sy = fm[3]! * x + fm[4]! * y + fm[5]! * z + fm[10]!;
+      const sz = fm[6]! * x + fm[7]! * y + fm[8]! * z + fm[11]!;
+      this.spring(
+        set,
+        m,
+        other,
+        fo,
+        near[3 * k]!,
+        near[3 * k + 1]!,
+        near[3 * k + 2]!,
+        sx,
+        sy,
+        sz,
+        0.5 * m.mesh.areas[face]!,
+        poses,
+        velocities,
+        wrenches,
+      );
+    }
+  }
+
+  /**
+   * The faces of mesh m (frame fm in ground) whose centroid is inside mesh o (frame fo), in face order, into
+   * `faces`, their nearest points of o (in o's frame) into `near`; returns how many.
+   */
+  private inside(
+    m: ContactTriangleMesh,
+    fm: Float64Array,
+    o: ContactTriangleMesh,
+    fo: Float64Array,
+    faces: Int32Array,
+    near: Float64Array,
+  ): number {
+    let count = 0;
+    const c = m.centroids;
+    const reach = o.radius;
+    for (let face = 0; face < m.areas.length; face++) {
+      const x = c[3 * face]!;
+      const y = c[3 * face + 1]!;
+      const z = c[3 * face + 2]!;
+      const dx = fm[0]! * x + fm[1]! * y + fm[2]! * z + fm[9]! - fo[9]!;
+      const dy = fm[3]! * x + fm[4]! * y + fm[5]! * z + fm[10]! - fo[10]!;
+      const dz = fm[6]! * x + fm[7]! * y + fm[8]! * z + fm[11]! - fo[11]!;
+      const lx = fo[0]! * dx + fo[3]! * dy + fo[6]! * dz;
+      const ly = fo[1]! * dx + fo[4]! * dy + fo[7]! * dz;
+      const lz = fo[2]! * dx + fo[5]! * dy + fo[8]! * dz;
+      // Beyond the other's bounding sphere: outside.
+      const ox = lx - o.centre[0];
+      const oy = ly - o.centre[1];
+      const oz = lz - o.centre[2];
+      if (ox * ox + oy * oy + oz * oz > reach * reach) continue;
+      if (!nearestOnMesh(o, lx, ly, lz, this.near)) continue;
+      faces[count] = face;
+      near[3 * count] = this.near[0]!;
+      near[3 * count + 1] = this.near[1]!;
+      near[3 * count + 2] = this.near[2]!;
+      count++;
+    }
+    return count;
+  }
+}
+
+/** Simbody's 100 * Eps: distances this close are ties (OBBTreeNodeImpl::findNearestPoint). */
+const TIE = 100 * Number.EPSILON;
+
+/**
+ * TriangleMesh::findNearestPoint: the mesh's nearest point to (x, y, z) (its frame) into out, and whether the
+ * point is inside (its offset from the nearest point against that face's outward normal). Every face is tried
+ * (a face farther than the best by its bounding sphere skipped); of two as near within TIE, the one the offset
+ * is more normal to, as Simbody's leaf search keeps.
+ */
+function nearestOnMesh(m: ContactTriangleMesh, x: number, y: number, z: number, out: Float64Array): boolean {
+  let best = Number.POSITIVE_INFINITY;
+  let bestFace = -1;
+  let bx = 0;
+  let by = 0;
+  let bz = 0;
+  const c = m.centroids;
+  const n = m.normals;
+  const p = m.positions;
+  const t = m.triangles;
+  for (let f = 0; f < m.areas.length; f++) {
+    const cx = c[3 * f]! - x;
+    const cy = c[3 * f + 1]! - y;
+    const cz = c[3 * f + 2]! - z;
+    const lower = Math.sqrt(cx * cx + cy * cy + cz * cz) - m.faceRadii[f]!;
+    if (lower > 0 && lower * lower > best * (1 + TIE)) continue;
+    // Eberly's distance from a point to a triangle (ContactGeometry_TriangleMesh.cpp findNearestPointToFace).
+    const v1 = 3 * t[3 * f]!;
+    const v2 = 3 * t[3 * f + 1]!;
+    const v3 = 3 * t[3 * f + 2]!;
+    const e0x = p[v2]! - p[v1]!;
+    const e0y = p[v2 + 1]! - p[v1 + 1]!;
+    const e0z = p[v2 + 2]! - p[v1 + 2]!;
+    const e1x = p[v3]! - p[v1]!;
+    const e1y = p[v3 + 1]! - p[v1 + 1]!;
+    const e1z = p[v3 + 2]! - p[v1 + 2]!;
+    const qx = p[v1]! - x;
+    const qy = p[v1 + 1]! - y;
+    const qz = p[v1 + 2]! - z;
+    const a = e0x * e0x + e0y * e0y + e0z * e0z;
+    const b = e0x * e1x + e0y * e1y + e0z * e1z;
+    const cc = e1x * e1x + e1y * e1y + e1z * e1z;
+    const d = e0x * qx + e0y * qy + e0z * qz;
+    const e = e1x * qx + e1y * qy + e1z * qz;
+    const det = a * cc - b * b;
+    let s = b * e - cc * d;
+    let u = b * d - a * e;
+    if (s + u <= det) {
+      if (s < 0) {
+        if (u < 0) {
+          if (d < 0) {
+            s = -d >= a ? 1 : -d / a;
+            u = 0;
+          } else {
+            s = 0;
+            u = e >= 0 ? 0 : -e >= cc ? 1 : -e / cc;
+          }
+        } else {
+          s = 0;
+          u = e >= 0 ? 0 : -e >= cc ? 1 : -e / cc;
+        }
+      } else if (u < 0) {
+        s = d >= 0 ? 0 : -d >= a ? 1 : -d / a;
+        u = 0;
+      } else {
+        const inv = 1 / det;
+        s *= inv;
+        u *= inv;
+      }
+    } else if (s < 0) {
+      const t0 = b + d;
+      const t1 = cc + e;
+      if (t1 > t0) {
+        const numer = t1 - t0;
+        const denom = a - 2 * b + cc;
+        s = numer >= denom ? 1 : numer / denom;
+        u = 1 - s;
+      } else {
+        s = 0;
+        u = t1 <= 0 ? 1 : e >= 0 ? 0 : -e / cc;
+      }
+    } else if (u < 0) {
+      const t0 = b + e;
+      const t1 = a + d;
+      if (t1 > t0) {
+        const numer = t1 - t0;
+        const denom = a - 2 * b + cc;
+        u = numer >= denom ? 1 : numer / denom;
+        s = 1 - u;
+      } else {
+        s = t1 <= 0 ? 1 : e >= 0 ? 0 : -d / a;
+        u = 0;
+      }
+    } else {
+      const numer = cc + e - b - d;
+      if (numer <= 0) s = 0;
+      else {
+        const denom = a - 2 * b + cc;
+        s = numer >= denom ? 1 : numer / denom;
+      }
+      u = 1 - s;
+    }
+    const px = p[v1]! + s * e0x + u * e1x;
+    const py = p[v1 + 1]! + s * e0y + u * e1y;
+    const pz = p[v1 + 2]! + s * e0z + u * e1z;
+    const ox = px - x;
+    const oy = py - y;
+    const oz = pz - z;
+    const d2 = ox * ox + oy * oy + oz * oz;
+    const tie =
+      bestFace >= 0 &&
+      d2 < best * (1 + TIE) &&
+      Math.abs(ox * n[3 * f]! + oy * n[3 * f + 1]! + oz * n[3 * f + 2]!) >
+        Math.abs(ox * n[3 * bestFace]! + oy * n[3 * bestFace + 1]! + oz * n[3 * bestFace + 2]!);
+    if (d2 < best || tie) {
+      best = d2;
+      bestFace = f;
+      bx = px;
+      by = py;
+      bz = pz;
+    }
+  }
+  out[0] = bx;
+  out[1] = by;
+  out[2] = bz;
+  // inside = (position - nearest) . normal < 0.
+  return (x - bx) * n[3 * bestFace]! + (y - by) * n[3 * bestFace + 1]! + (z - bz) * n[3 * bestFace + 2]! < 0;
 }

@@ -26,6 +26,10 @@ export interface ContactTriangleMesh {
   /** x, y, z of each face's centroid. */
   readonly centroids: Float64Array;
   readonly areas: Float64Array;
+  /** Each face's unit normal, outward (the mesh turned inside out where the file winds it inward). */
+  readonly normals: Float64Array;
+  /** Each face's farthest corner from its centroid (m: bounds a nearest-point search). */
+  readonly faceRadii: Float64Array;
   /** A sphere holding every vertex (not the smallest: it only skips pairs that cannot touch). */
   readonly centre: readonly [number, number, number];
   readonly radius: number;
@@ -85,6 +89,10 @@ export function contactTriangleMesh(mesh: PolygonMesh, file: string): ContactTri
   if (faces === 0) throw new ContactMeshError(`${file}: no face of three or more corners`);
   const centroids = new Float64Array(3 * faces);
   const areas = new Float64Array(faces);
+  const normals = new Float64Array(3 * faces);
+  const faceRadii = new Float64Array(faces);
+  // Six times the enclosed volume: positive when the faces are wound outward.
+  let volume = 0;
   // Each directed edge once (a closed, consistently wound mesh has each edge once each way round).
   const edges = new Map<number, number>();
   const used = new Uint8Array(vertices);
@@ -110,7 +118,19 @@ export function contactTriangleMesh(mesh: PolygonMesh, file: string): ContactTri
     const norm = Math.sqrt(cx * cx + cy * cy + cz * cz);
     if (!(norm > 0)) throw new ContactMeshError(`${file}: face ${f} is degenerate (no area)`);
     areas[f] = norm / 2;
+    normals[3 * f] = cx * (1 / norm);
+    normals[3 * f + 1] = cy * (1 / norm);
+    normals[3 * f + 2] = cz * (1 / norm);
+    volume += p(a, 0) * cx + p(a, 1) * cy + p(a, 2) * cz;
     for (let k = 0; k < 3; k++) centroids[3 * f + k] = (p(a, k) + p(b, k) + p(d, k)) / 3;
+    let r2 = 0;
+    for (const v of [a, b, d]) {
+      const ex = p(v, 0) - centroids[3 * f]!;
+      const ey = p(v, 1) - centroids[3 * f + 1]!;
+      const ez = p(v, 2) - centroids[3 * f + 2]!;
+      r2 = Math.max(r2, ex * ex + ey * ey + ez * ez);
+    }
+    faceRadii[f] = Math.sqrt(r2);
     for (const [from, to] of [
       [a, b],
       [b, d],
@@ -137,11 +157,23 @@ export function contactTriangleMesh(mesh: PolygonMesh, file: string): ContactTri
   }
   const unused = used.indexOf(0);
   if (unused >= 0) throw new ContactMeshError(`${file}: vertex ${unused + 1} is on no face`);
+  // Wound inward: Simbody turns every face round (its first two corners swapped, its normal negated), as its
+  // ray from outside onto face 0's side finds (here by the sign of the enclosed volume).
+  if (volume < 0) {
+    for (let f = 0; f < faces; f++) {
+      const t = triangles[3 * f]!;
+      triangles[3 * f] = triangles[3 * f + 1]!;
+      triangles[3 * f + 1] = t;
+      for (let k = 0; k < 3; k++) normals[3 * f + k] = -normals[3 * f + k]!;
+    }
+  }
   return {
     positions: Float64Array.from(positions),
     triangles: Uint32Array.from(triangles),
     centroids,
     areas,
+    normals,
+    faceRadii,
     ...bounds(positions),
   };
 }

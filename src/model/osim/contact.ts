@@ -79,26 +79,16 @@ export function readHuntCrossleyForce(
 /**
  * An ElasticFoundationForce's contact parameters and transition velocity (the 3.x and 4.x files' layout is one:
  * ElasticFoundationForce::ContactParametersSet). Geometry other than ContactMesh, ContactSphere and
- * ContactHalfSpace is refused, and so are two meshes in one force (Simbody's mesh-on-mesh contact is not
- * simulated here).
+ * ContactHalfSpace is refused.
  */
 export function readElasticFoundationForce(
   f: XmlNode,
   unsupported: ReadonlyMap<string, string>,
 ): ElasticFoundationForce {
-  const force = readContactParameters(f, 'ElasticFoundationForce', (g) => {
+  return readContactParameters(f, 'ElasticFoundationForce', (g) => {
     const kind = unsupported.get(g);
     return kind === 'ContactMesh' ? undefined : kind;
   });
-  const meshes = force.parameters
-    .flatMap((p) => p.geometry)
-    .filter((g) => unsupported.get(g) === 'ContactMesh');
-  if (meshes.length > 1) {
-    throw new OsimError(
-      `${f.where}: ElasticFoundationForce '${force.name}' on ContactMesh '${meshes[0]}' and ContactMesh '${meshes[1]}': mesh-on-mesh contact is not supported (a mesh on a ContactHalfSpace or ContactSphere is)`,
-    );
-  }
-  return force;
 }
 
 /** A contact force's ContactParametersSet and transition velocity; `refused` gives the kind of a geometry it cannot take. */

@@ -22,7 +22,12 @@ import { wrenchError } from '../../helpers/wrenchError.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 const fixture = JSON.parse(readFileSync(here('../../fixtures/opensim/elastic_foundation.json'), 'utf8')) as {
-  forces: { ball: RecordedState[]; block: RecordedState[]; dome: RecordedState[] };
+  forces: {
+    ball: RecordedState[];
+    block: RecordedState[];
+    dome: RecordedState[];
+    visualize: RecordedState[];
+  };
 };
 const contact = (file: string) => here(`../../fixtures/opensim/contact/${file}`);
 const read = (file: string) => parseOsim(readFileSync(contact(file), 'utf8'), file);
@@ -80,6 +85,15 @@ describe('ElasticFoundationForce', () => {
     expect(worst).toBeLessThan(4e-13);
   });
 
+  it("gives opensim-core's two sphere meshes on each other (visualize_contacts) the force OpenSim 4.6 gives", () => {
+    const { worst, acting, silent } = compare(read('visualize_contacts.osim'), fixture.forces.visualize);
+    expect(acting).toBeGreaterThan(40);
+    expect(silent).toBeGreaterThan(10);
+    // Measured 1.8e-13 (the nearest points by Eberly's distance to each face, as Simbody's; both meshes' springs at
+    // half their areas).
+    expect(worst).toBeLessThan(4e-13);
+  });
+
   it('gives one face its spring, damping and friction as worked by hand', () => {
     // The body at (0.3, 0.05, 0.1), unturned; the floor the half-space y < 0 (x > 0 of a frame turned -90 deg about
     // z). Face 0's centroid (0, -0.054, 0) is 4 mm deep; face 1's is above the floor; face 2's is face 0's 1 cm
@@ -101,6 +115,8 @@ describe('ElasticFoundationForce', () => {
         triangles: new Uint32Array(0),
         centroids,
         areas: Float64Array.of(0.002, 0.002, face2),
+        normals: new Float64Array(9),
+        faceRadii: new Float64Array(3),
         centre: [0, 0, 0],
         radius: 1,
       };
@@ -116,7 +132,12 @@ describe('ElasticFoundationForce', () => {
         dynamicFriction: 0.5,
         viscousFriction: 0.1,
       };
-      const set: ElasticSet = { name: 'ef', transitionVelocity: 0.1, pairs: [{ mesh: one, other: floor }] };
+      const set: ElasticSet = {
+        name: 'ef',
+        transitionVelocity: 0.1,
+        pairs: [{ mesh: one, other: floor }],
+        meshPairs: [],
+      };
       const b = { p: [0.3, 0.05, 0.1], R: [1, 0, 0, 0, 1, 0, 0, 0, 1], v: [0.2, vy, 0], w: [0, 0, 0] };
       bodyStatesInto(['b'], { b }, poses, velocities);
       const w = new Float64Array(WRENCH_STRIDE);

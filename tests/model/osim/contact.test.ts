@@ -3,7 +3,7 @@
 // the force is not simulated on refused by name; SmoothSphereHalfSpaceForce (its test's bouncing ball, Moco's
 // 2D_gait, whose forces stand in the model's own components) with OpenSim 4.6's defaults; ElasticFoundationForce
 // on ContactMeshes in a 2.x document (the EF bouncing ball), a 3.0 one (the tug of war) and 4.6's layout, its
-// mesh-on-mesh pairs and its meshes without a file refused by name.
+// two meshes in one force, and its meshes without a file refused by name.
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
@@ -214,25 +214,25 @@ describe('contact reader', () => {
     }
   });
 
-  it('refuses an ElasticFoundationForce on two meshes, or on a mesh without a file, by name', () => {
+  it('reads an ElasticFoundationForce on two meshes, and refuses one on a mesh without a file by name', () => {
     const xml = text('block_on_sphere_EF.osim');
-    const twice = xml.replace(
-      '<ContactSphere name="dome">',
-      '<ContactMesh name="lid"><socket_frame>/ground</socket_frame><filename>blockRemesh192.obj</filename></ContactMesh><ContactSphere name="dome">',
-    );
-    expect(() =>
-      parseOsim(
-        twice.replace('<geometry>cube dome</geometry>', '<geometry>cube dome lid</geometry>'),
-        'x.osim',
-      ),
-    ).toThrow(
-      "ElasticFoundationForce 'contact' on ContactMesh 'cube' and ContactMesh 'lid': mesh-on-mesh contact is not supported (a mesh on a ContactHalfSpace or ContactSphere is)",
-    );
-    // A mesh no force uses is read past whatever it holds.
-    expect(parseOsim(twice, 'x.osim').contactGeometry).toHaveLength(3);
+    const twice = xml
+      .replace(
+        '<ContactSphere name="dome">',
+        '<ContactMesh name="lid"><socket_frame>/ground</socket_frame><filename>blockRemesh192.obj</filename></ContactMesh><ContactSphere name="dome">',
+      )
+      .replace('<geometry>cube dome</geometry>', '<geometry>cube dome lid</geometry>');
+    const model = parseOsim(twice, 'x.osim');
+    expect(model.elasticForces![0]!.parameters[0]!.geometry).toEqual(['cube', 'dome', 'lid']);
+    expect(model.contactGeometry!.map((g) => g.kind)).toEqual(['mesh', 'sphere', 'mesh']);
     const unnamed = xml.replace('<filename>blockRemesh192.obj</filename>', '');
     expect(() => parseOsim(unnamed, 'x.osim')).toThrow(
       /geometry: ContactMesh without a <filename> 'cube' is not supported \(ElasticFoundationForce 'contact' is simulated on ContactMesh, ContactSphere and ContactHalfSpace\)/,
     );
+    // A mesh without a file that no force uses is read past.
+    expect(
+      parseOsim(unnamed.replace('<geometry>cube dome</geometry>', '<geometry>dome</geometry>'), 'x.osim')
+        .contactGeometry,
+    ).toHaveLength(1);
   });
 });
