@@ -321,6 +321,8 @@ export function contactMeshesOf(
  * them with the model; a text that cannot be read names none (the reader says what is wrong with it).
  */
 export function contactMeshFiles(xml: string): string[] {
+  // Most models have none: not parsed on the page's thread for nothing.
+  if (!xml.includes('<ContactMesh')) return [];
   let root: XmlNode;
   try {
     root = readOsimXml(xml);
