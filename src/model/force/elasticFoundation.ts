@@ -199,14 +199,17 @@ export class ElasticFoundationForces {
     const m = mesh.mesh;
     const sphere = other.kind === 'sphere';
     const r = other.radius;
+    // The mesh's bounding sphere clear of the other surface: no face can be inside (GeneralContactSubsystem's
+    // sweep skips a sphere's pair; a half-space's it tests, finding no face). Its centroids lie in the vertices'
+    // hull, so within the sphere, up to rounding (the margin).
+    const cx = a[0]! * m.centre[0] + a[1]! * m.centre[1] + a[2]! * m.centre[2] + a[9]! - b[9]!;
+    const cy = a[3]! * m.centre[0] + a[4]! * m.centre[1] + a[5]! * m.centre[2] + a[10]! - b[10]!;
+    const cz = a[6]! * m.centre[0] + a[7]! * m.centre[1] + a[8]! * m.centre[2] + a[11]! - b[11]!;
+    const bound = m.radius * (1 + BOUND_MARGIN);
     if (sphere) {
-      // The bounding spheres apart: no face can be inside (GeneralContactSubsystem's sweep skips the pair).
-      const cx = a[0]! * m.centre[0] + a[1]! * m.centre[1] + a[2]! * m.centre[2] + a[9]! - b[9]!;
-      const cy = a[3]! * m.centre[0] + a[4]! * m.centre[1] + a[5]! * m.centre[2] + a[10]! - b[10]!;
-      const cz = a[6]! * m.centre[0] + a[7]! * m.centre[1] + a[8]! * m.centre[2] + a[11]! - b[11]!;
-      const reach = m.radius + r;
+      const reach = bound + r;
       if (cx * cx + cy * cy + cz * cz > reach * reach) return;
-    }
+    } else if (b[0]! * cx + b[3]! * cy + b[6]! * cz + bound < 0) return;
     const c = m.centroids;
     const faces = m.areas.length;
     for (let face = 0; face < faces; face++) {
@@ -326,6 +329,29 @@ export class ElasticFoundationForces {
     const fb = this.otherFrame;
     this.frameInGround(a.body, a.frame, poses, fa);
     this.frameInGround(b.body, b.frame, poses, fb);
+    // The bounding spheres apart: no face of either inside the other.
+    const ca = a.mesh.centre;
+    const cb = b.mesh.centre;
+    const dx =
+      fa[0]! * ca[0] +
+      fa[1]! * ca[1] +
+      fa[2]! * ca[2] +
+      fa[9]! -
+      (fb[0]! * cb[0] + fb[1]! * cb[1] + fb[2]! * cb[2] + fb[9]!);
+    const dy =
+      fa[3]! * ca[0] +
+      fa[4]! * ca[1] +
+      fa[5]! * ca[2] +
+      fa[10]! -
+      (fb[3]! * cb[0] + fb[4]! * cb[1] + fb[5]! * cb[2] + fb[10]!);
+    const dz =
+      fa[6]! * ca[0] +
+      fa[7]! * ca[1] +
+      fa[8]! * ca[2] +
+      fa[11]! -
+      (fb[6]! * cb[0] + fb[7]! * cb[1] + fb[8]! * cb[2] + fb[11]!);
+    const reach = (a.mesh.radius + b.mesh.radius) * (1 + BOUND_MARGIN);
+    if (dx * dx + dy * dy + dz * dz > reach * reach) return;
     const na = this.inside(a.mesh, fa, b.mesh, fb, this.insideA, this.nearA);
     const nb = this.inside(b.mesh, fb, a.mesh, fa, this.insideB, this.nearB);
     const crossing = (na > 0 && na < a.mesh.areas.length) || (nb > 0 && nb < b.mesh.areas.length);
@@ -416,6 +442,9 @@ export class ElasticFoundationForces {
     return count;
   }
 }
+
+/** Relative slack on a mesh's bounding sphere (its centroids are within it up to rounding). */
+const BOUND_MARGIN = 1e-9;
 
 /** Simbody's 100 * Eps: distances this close are ties (OBBTreeNodeImpl::findNearestPoint). */
 const TIE = 100 * Number.EPSILON;
