@@ -11,7 +11,7 @@ describe('muscles short of what standing needs', () => {
   it('a full knee bend standing (seed constants) is said to fall short, and stays said after the fall', async () => {
     const sim = await Simulation.create(model, { preset: 'seed', pelvis: 'free' });
     try {
-      const c = new PoseController(model, sim);
+      const c = new PoseController(model, sim, { balance: 'stance' });
       c.setTargets({ knee_angle_r: -2.0944, knee_angle_l: -2.0944 });
       const said: { t: number; message: string | null }[] = [];
       const com = new Float64Array(6);
@@ -40,7 +40,7 @@ describe('muscles short of what standing needs', () => {
   it('the squat never falls short', async () => {
     const sim = await Simulation.create(model, { preset: 'seed', pelvis: 'free' });
     try {
-      const c = new PoseController(model, sim);
+      const c = new PoseController(model, sim, { balance: 'stance' });
       c.setTargets({
         hip_flexion_r: 0.7854,
         knee_angle_r: -1.0472,

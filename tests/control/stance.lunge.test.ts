@@ -15,7 +15,7 @@ describe('a split stance', () => {
   it.each(['seed', 'opensim'] as const)('takes the lunge on both feet (%s constants)', async (preset) => {
     const sim = await Simulation.create(model, { preset, pelvis: 'free', stride: lunge.stride! });
     try {
-      const c = new PoseController(model, sim);
+      const c = new PoseController(model, sim, { balance: 'stance' });
       c.setTargets(lunge.targets);
       const com = new Float64Array(6);
       const start = sim.centreOfMass(new Float64Array(6));

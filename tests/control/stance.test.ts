@@ -27,7 +27,7 @@ async function stand(
 ): Promise<Trace> {
   const sim = await Simulation.create(model, { preset, pelvis: 'free', subtalar });
   try {
-    const c = new PoseController(model, sim);
+    const c = new PoseController(model, sim, { balance: 'stance' });
     setup(c, sim);
     const com = new Float64Array(6);
     const start = Float64Array.from(sim.centreOfMass(com));

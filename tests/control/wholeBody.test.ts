@@ -153,7 +153,7 @@ describe('WholeBodyQP', () => {
     try {
       const c = new PoseController(model, sim, { balance: 'qp' });
       expect(c.interval).toBe(4);
-      expect(new PoseController(model, sim).interval).toBe(2);
+      expect(new PoseController(model, sim, { balance: 'stance' }).interval).toBe(2);
       c.setTargets({ hip_flexion_r: Math.PI / 4, knee_angle_r: -Math.PI / 3 });
       const com = new Float64Array(6);
       const start = sim.centreOfMass(com)[1]!;

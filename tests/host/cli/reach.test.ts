@@ -50,6 +50,8 @@ describe('sim CLI: reach', () => {
       '3.5',
       '--pelvis',
       'free',
+      '--balance',
+      'stance',
       '--sample-dt',
       '3.5',
     );
@@ -89,7 +91,7 @@ describe('sim CLI: reach', () => {
   it('balances with the whole-body QP under --balance qp: it stands, by other excitations than the stance', async () => {
     const args = ['reach', '--target', '{}', '--pelvis', 'free', '--duration', '1', '--sample-dt', '0.5'];
     const qp = await cliJson<ReachResult>(...args, '--balance', 'qp');
-    const stance = await cliJson<ReachResult>(...args);
+    const stance = await cliJson<ReachResult>(...args, '--balance', 'stance');
     const y = qp.columns.indexOf('com_y');
     for (const row of qp.rows) expect(row[y]!).toBeGreaterThan(0.98 * qp.rows[0]![y]!);
     const differ = Object.keys(qp.final_excitations).filter(
