@@ -535,8 +535,31 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
     this.h.set(this.hBase.subarray(0, m * m));
     const y = this.multipliers;
     choleskySolve(this.h, m, r, y);
+    // H^T y, four factors at a time (each sum in the same order).
     const Hy = this.Hy;
-    for (let c = 0; c < np; c++) {
+    let c = 0;
+    for (; c + 4 <= np; c += 4) {
+      const h0 = c * m;
+      const h1 = h0 + m;
+      const h2 = h1 + m;
+      const h3 = h2 + m;
+      let s0 = 0;
+      let s1 = 0;
+      let s2 = 0;
+      let s3 = 0;
+      for (let j = 0; j < m; j++) {
+        const yj = y[j]!;
+        s0 += H[h0 + j]! * yj;
+        s1 += H[h1 + j]! * yj;
+        s2 += H[h2 + j]! * yj;
+        s3 += H[h3 + j]! * yj;
+      }
+      Hy[c] = s0;
+      Hy[c + 1] = s1;
+      Hy[c + 2] = s2;
+      Hy[c + 3] = s3;
+    }
+    for (; c < np; c++) {
       let s = 0;
       for (let j = 0; j < m; j++) s += H[c * m + j]! * y[j]!;
       Hy[c] = s;
