@@ -50,7 +50,19 @@ const SOLVER = flag('solver', '');
 const INTERVAL = flag('interval', '');
 if (INTERVAL !== '' && !(Number.isInteger(Number(INTERVAL)) && Number(INTERVAL) >= 1))
   throw new Error(`--interval must be a whole number of steps >= 1, got '${INTERVAL}'`);
-const GAINS = JSON.parse(flag('gains', '{}')) as Record<string, unknown>;
+const jsonFlag = (name: string): Record<string, unknown> => {
+  const text = flag(name, '{}');
+  let value: unknown;
+  try {
+    value = JSON.parse(text);
+  } catch {
+    throw new Error(`--${name} must be a JSON object, got '${text}'`);
+  }
+  if (typeof value !== 'object' || value === null || Array.isArray(value))
+    throw new Error(`--${name} must be a JSON object, got '${text}'`);
+  return value as Record<string, unknown>;
+};
+const GAINS = jsonFlag('gains');
 const unknownGain = Object.keys(GAINS).find(
   (k) => !(k in DEFAULT_WHOLE_BODY_GAINS) || typeof GAINS[k] !== 'number',
 );
@@ -59,7 +71,7 @@ if (unknownGain !== undefined)
     `--gains takes numbers for ${Object.keys(DEFAULT_WHOLE_BODY_GAINS).join(', ')}, got '${unknownGain}'`,
   );
 const OPTIONS: PoseControllerOptions =
-  flag('options', '{}') === 'robust' ? QP_ROBUST_OPTIONS : JSON.parse(flag('options', '{}'));
+  flag('options', '{}') === 'robust' ? QP_ROBUST_OPTIONS : jsonFlag('options');
 const NUDGES = flag('nudges', '0').split(',').map(Number);
 if (NUDGES.some((v) => !Number.isFinite(v)))
   throw new Error(`--nudges must be impulses in N s separated by commas, got '${flag('nudges', '')}'`);
