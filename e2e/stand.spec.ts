@@ -67,7 +67,7 @@ test('shift-dragging a body pushes it (the link holds the push); the body stands
   expect(await comHeight(page)).toBeGreaterThan(0.95 * standing);
 });
 
-test('choosing "Squat" standing settles both knees within 5 deg of -60 (t = 2-3 s), the body on its feet', async ({
+test('choosing "Squat" standing settles both knees within 5 deg of -60 (t = 5-6 s), the body on its feet', async ({
   page,
 }) => {
   const squat = NAMED_POSES.find((p) => p.id === 'squat')!;
@@ -75,8 +75,10 @@ test('choosing "Squat" standing settles both knees within 5 deg of -60 (t = 2-3 
   await page.locator('[data-folder="pose"] > .lil-title').click();
   await page.locator(`[data-pose="${squat.id}"] button`).click();
   await expect(page).toHaveURL(/target=.*knee_angle_r:-1\.0472.*&pelvis=free/);
-  await track(page, ['knee_angle_r'], 2, 50_000);
-  const k = await track(page, ['knee_angle_r', 'knee_angle_l'], 3, 50_000);
+  // The whole-body QP takes the squat within 5 deg from about 4 s (measured: worst 3.3 / 2.2 deg over 5-6 s, seed /
+  // opensim; the stance by 2 s).
+  await track(page, ['knee_angle_r'], 5, 80_000);
+  const k = await track(page, ['knee_angle_r', 'knee_angle_l'], 6, 80_000);
   for (const name of ['knee_angle_r', 'knee_angle_l']) {
     expect(k[name]!.min).toBeGreaterThan(-65);
     expect(k[name]!.max).toBeLessThan(-55);
@@ -115,28 +117,32 @@ test('determinism: a standing run with a push, in the browser and in the Node CL
   expect(last[cli.columns.indexOf('com_y')]!).toBeGreaterThan(0.8);
 });
 
-test('the whole-body QP: the Balance control switches and goes into the link; a QP link with a push pauses at its step with every readout the same double as `reach --balance qp --push`', async ({
+test('the Balance control: the whole-body QP by default, the quasi-static stance chosen goes into the link; a stance link with a push pauses at its step with every readout the same double as `reach --balance stance --push`', async ({
   page,
 }) => {
   await open(page, '#target=&pelvis=free&preset=seed');
   const balance = page.locator('[data-role="balance"] select');
-  await expect(balance).toHaveValue('quasi-static stance');
+  await expect(balance).toHaveValue('whole-body QP');
   const note = page.locator('[data-role="balance-note"]');
+  await expect(note).toContainText('Whole-body QP');
+  await expect(note).toContainText('a lifted leg waits');
+  await balance.selectOption('quasi-static stance');
+  await expect(page).toHaveURL(/#target=&pelvis=free&preset=seed&balance=stance$/);
   await expect(note).toContainText('Quasi-static stance');
-  await balance.selectOption('whole-body QP');
-  await expect(page).toHaveURL(/#target=&pelvis=free&preset=seed&balance=qp$/);
-  await expect(note).toContainText('On one-axis ankles its knees sink slowly');
   // On the fixed pelvis there is no balance to choose.
   await page.locator('[data-role="pelvis"] select').selectOption('fixed');
   await expect(balance).toBeDisabled();
   await expect(page).not.toHaveURL(/balance=/);
   await expect(note).toHaveText('');
   const steps = 1000;
-  await open(page, `#target=&pelvis=free&preset=seed&balance=qp&steps=${steps}&push=250:pelvis:0:0:150:0.1`);
-  await expect(balance).toHaveValue('whole-body QP');
+  await open(
+    page,
+    `#target=&pelvis=free&preset=seed&balance=stance&steps=${steps}&push=250:pelvis:0:0:150:0.1`,
+  );
+  await expect(balance).toHaveValue('quasi-static stance');
   await expect.poll(() => simStep(page), { timeout: 60_000 }).toBe(steps);
   const push = { t: 250 * (await physicsStep(page)), duration: 0.1, body: 'pelvis', force: [0, 0, 150] };
-  const cli = await standingReach(page, {}, steps, ['--balance', 'qp', '--push', JSON.stringify([push])]);
+  const cli = await standingReach(page, {}, steps, ['--balance', 'stance', '--push', JSON.stringify([push])]);
   await expectReadoutsEqual(page, cli);
   expect(cli.rows.at(-1)![cli.columns.indexOf('com_y')]!).toBeGreaterThan(0.8);
 });
@@ -174,7 +180,7 @@ test('subtalar feet: a one-leg link pauses at its step with every readout the sa
   await page.locator(`[data-pose="${oneLeg.id}"] button`).click();
   await expect(feet).toHaveValue('ankle + subtalar');
   await expect(page.locator('[data-coordinate="subtalar_angle_l"]')).toHaveCount(1);
-  await expect(note).toContainText('the right foot lifts about 3.5-4 s after the target is set');
+  await expect(note).toContainText('the right foot lifts about 1 s after the target is set');
   await expect(page).toHaveURL(
     /#target=hip_flexion_r:0\.7854,knee_angle_r:-1\.0472&pelvis=free&preset=seed&feet=subtalar$/,
   );

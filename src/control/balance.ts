@@ -8,5 +8,8 @@
 export const BALANCES = ['stance', 'qp'] as const;
 export type Balance = (typeof BALANCES)[number];
 
-/** The balance where none is named (controller, CLI, link, worker). */
-export const DEFAULT_BALANCE: Balance = 'stance';
+/**
+ * The balance where none is named (controller, CLI, link, worker): the whole-body QP, the formulation of
+ * Lee et al. 2014 (measured against the stance in README "Standing").
+ */
+export const DEFAULT_BALANCE: Balance = 'qp';

@@ -55,7 +55,7 @@ export interface PoseControllerOptions {
   readonly rules?: MuscleRules;
   /** Feedback gains (any subset; the rest from DEFAULT_GAINS). */
   readonly gains?: Partial<FeedbackGains>;
-  /** Muscle force at the MTU's current speed (force-velocity, default) or isometric. */
+  /** Muscle force at the MTU's current speed (force-velocity; the default but under the whole-body QP) or isometric. */
   readonly forceVelocity?: boolean;
   /** Physics steps per tick in step() (default DEFAULT_CONTROL_INTERVAL; QP_CONTROL_INTERVAL under balance 'qp'). */
   readonly interval?: number;
@@ -82,8 +82,11 @@ export const UNLOAD_TIME = 0.3;
 export const QP_JOINT_FREQUENCY = 10;
 
 /**
- * Options with which the whole-body QP holds every single-leg case of scripts/bench-stance.ts on subtalar feet,
- * under tiny pelvis nudges too (not the default; `--options` there). Isometric muscle forces: the MTU speeds read
+ * The whole-body QP's own defaults (under balance 'qp', beneath the options the caller gives), with which it holds
+ * every single-leg case of scripts/bench-stance.ts on subtalar feet, under tiny pelvis nudges too, and on one-axis
+ * ankles its knees no longer sink in quiet standing (25-29 deg within 10-30 s with the force-velocity speeds;
+ * 0.13-3.3 deg over the last second of 10 s without) and its lunge holds (22.6 / 26.3 deg off -> 0.77 / 1.10,
+ * seed / opensim). Isometric muscle forces: the MTU speeds read
  * from the engine's body velocities were biased on one leg (the supporting medial gastrocnemius read 0.09-0.13
  * m/s lengthening while its length changed by 1e-4 m in 0.1 s, and its force-velocity factor put its planned
  * force at 1.47 times its tendon's), a steady model error the tasks settled on (the lifted hip 25 deg off, the
@@ -209,6 +212,7 @@ export class PoseController {
     this.statics = new RagdollStatics(sim, this.coordinates);
     this.stance = sim.pelvis === 'free' ? new Stance(model, sim, this.statics) : null;
     const qp = sim.pelvis === 'free' && (options.balance ?? DEFAULT_BALANCE) === 'qp';
+    const own: PoseControllerOptions = qp ? QP_ROBUST_OPTIONS : {};
     if (this.stance && qp) this.stance.liftMargin = QP_LIFT_MARGIN;
     this.wholeBody = qp
       ? new WholeBodyQP(sim, this.statics, { ...DEFAULT_WHOLE_BODY_GAINS, ...options.wholeBodyGains })
@@ -222,6 +226,7 @@ export class PoseController {
     this.feedback = new JointFeedback(m, {
       ...DEFAULT_GAINS,
       ...(qp ? { frequency: QP_JOINT_FREQUENCY } : {}),
+      ...own.gains,
       ...options.gains,
     });
     this.interval = Math.max(
@@ -247,7 +252,7 @@ export class PoseController {
     this.muscleStates = {
       fiberLengths: this.fiberLengths,
       mtuLengths: this.statics.mtuLengths,
-      mtuSpeeds: (options.forceVelocity ?? true) ? this.statics.mtuSpeeds : null,
+      mtuSpeeds: (options.forceVelocity ?? own.forceVelocity ?? true) ? this.statics.mtuSpeeds : null,
       activations: this.activations,
     };
     this.targetValues = new Float64Array(m);

@@ -10,8 +10,7 @@ export function balanceNote(balance: Balance, feet: Feet, pelvis: PelvisMode): s
   }
   const qp =
     "Whole-body QP: each tick one quadratic programme over the muscle activations and the ground forces under the body's equations of motion, pelvis rows included.";
-  // Measured by `reach --balance qp --target '{}' --pelvis free --duration 30` (README "Standing").
   return feet === 'hinge'
-    ? `${qp} On one-axis ankles its knees sink slowly in quiet standing (25-29 deg within 10-30 s) and a lifted leg waits: it stands best on Feet "ankle + subtalar".`
+    ? `${qp} On one-axis ankles a lifted leg waits (the feet cannot roll the COM over one of them): single-leg stance needs Feet "ankle + subtalar".`
     : qp;
 }

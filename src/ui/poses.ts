@@ -18,7 +18,7 @@ export interface NamedPose {
 
 /** The sitting pose standing: without a chair, a squat as deep as the knee extensors can carry. */
 const SITTING_STANDING =
-  'Both hips flexed 70 deg and both knees 90 deg, standing: with no chair, the knee extensors carry the body in the deepest of squats, at the edge of their strength. With the opensim constants it holds (the COM at 0.80 of its standing height); with the seed constants the knees give way after about 7 s, and the panel says when the muscles fall short.';
+  'Both hips flexed 70 deg and both knees 90 deg, standing: with no chair, the knee extensors carry the body in the deepest of squats, at the edge of their strength. The whole-body QP holds it within 2.7 deg with either constants (the COM at 0.77 of its standing height); under Balance "quasi-static stance" the opensim constants hold it and the seed constants\' knees give way after about 7 s, and the panel says when the muscles fall short.';
 
 /** The lunge standing: what it is, and why it goes no deeper. */
 const LUNGE_STANDING =
@@ -44,8 +44,9 @@ export const NAMED_POSES: readonly NamedPose[] = [
     id: 'sitting',
     label: 'Sitting',
     note: 'Both hips flexed 70 deg and both knees 90 deg.',
-    // Measured by `reach --pelvis free --duration 10`: opensim holds it within 1.4 deg, the COM at 0.80 of its start
-    // height; seed's left knee falls 38 N m short at 7.2 s (said) and the body gives way at about 8 s.
+    // Measured by `reach --pelvis free --duration 10`: the whole-body QP within 2.66 / 2.00 deg over the last
+    // second (seed / opensim), the COM at 0.766 of its start height; the stance (--balance stance): opensim within
+    // 1.4 deg, the COM at 0.80; seed's left knee falls 38 N m short at 7.2 s (said) and gives way at about 8 s.
     standingOn: {
       hinge: SITTING_STANDING,
       subtalar: SITTING_STANDING,
@@ -63,12 +64,13 @@ export const NAMED_POSES: readonly NamedPose[] = [
     label: 'One leg (right up)',
     note: 'The right hip flexed 45 deg and the knee 60 deg (on the bench: a plain target).',
     // Measured by scripts/bench-stance.ts --subtalar true --only mid (README, "Using the app"): set at t = 0, 1, 2,
-    // 5 or 10 s of quiet standing, the lift 3.2-4.5 s later and the targets held, no fall.
+    // 5 or 10 s of quiet standing, the lift 0.8-0.9 s later under the whole-body QP (3.2-4.5 s under the stance)
+    // and the targets held, no fall.
     standingOn: {
       hinge:
         'The right hip flexed 45 deg and the knee 60 deg, standing on the left foot: these feet cannot carry it. The left foot must take the body first, and a one-axis ankle cannot roll the COM over it (no subtalar joint), so the right leg waits and the panel says so. Single-leg stance needs Simulation > Feet "ankle + subtalar" (feet=subtalar in the link), then One leg again.',
       subtalar:
-        'The right hip flexed 45 deg and the knee 60 deg, standing on the left foot (One leg stands the body on subtalar feet, Simulation > Feet "ankle + subtalar"): the COM rolls over the left foot and the right foot lifts about 3.5-4 s after the target is set, at the start or during quiet standing (a slider moved during a run lifts the same way).',
+        'The right hip flexed 45 deg and the knee 60 deg, standing on the left foot (One leg stands the body on subtalar feet, Simulation > Feet "ankle + subtalar"): the COM rolls over the left foot and the right foot lifts about 1 s after the target is set (3.5-4 s under Balance "quasi-static stance"), at the start or during quiet standing (a slider moved during a run lifts the same way).',
     },
     feet: 'subtalar',
     targets: { hip_flexion_r: 0.7854, knee_angle_r: -1.0472 },
@@ -79,11 +81,12 @@ export const NAMED_POSES: readonly NamedPose[] = [
     note: 'The right hip flexed 28 deg and the knee 32 deg, the left hip at 0 and the knee 19 deg (on the bench: a plain target).',
     // src/model/ragdoll/standing.ts lungePose(splitStance(0.3), front knee -0.55 rad), rounded to 1e-4 rad (a
     // test checks it).
-    // Measured by `reach --stride 0.3`: on hinge feet 0.22 / 0.27 deg over the last second of 10 s, 0.89 / 0.51
-    // of 20 s (seed / opensim); on subtalar feet 4.55 / 0.84 of 10 s, and seed's back knee says it at 15 s.
+    // Measured by `reach --stride 0.3`, seed / opensim, over the last second of 10 s: the whole-body QP 0.77 / 1.10
+    // deg on hinge feet, 3.10 / 3.57 on subtalar feet; the stance 0.22 / 0.27 (0.89 / 0.51 of 20 s) and 4.55 / 0.84
+    // (seed's back knee says it at 15 s).
     standingOn: {
       hinge: LUNGE_STANDING,
-      subtalar: `${LUNGE_STANDING} On subtalar feet the split stance turns slowly about the vertical (the subtalars let the feet roll, which lets the pelvis yaw against the hip rotators), and the back knee drifts: 4.6 deg off its target after 10 s with the seed constants (0.8 with opensim's), past 5 deg after 15 s, when the panel says so.`,
+      subtalar: `${LUNGE_STANDING} On subtalar feet the split stance turns slowly about the vertical (the subtalars let the feet roll, which lets the pelvis yaw against the hip rotators): the whole-body QP holds the knees within 3.6 deg after 10 s; under Balance "quasi-static stance" the back knee drifts, 4.6 deg off its target after 10 s with the seed constants (0.8 with opensim's), past 5 deg after 15 s, when the panel says so.`,
     },
     stride: 0.3,
     targets: { hip_flexion_r: 0.486, knee_angle_r: -0.55, hip_flexion_l: 0.0042, knee_angle_l: -0.3345 },

@@ -13,7 +13,7 @@ describe('named poses', () => {
   it('says what single-leg stance needs on hinge feet and how the foot lifts on subtalar feet', () => {
     const hinge = poseNote(oneLeg, 'hinge', 'free');
     expect(hinge).toMatch(/Feet "ankle \+ subtalar" \(feet=subtalar in the link\)/);
-    expect(poseNote(oneLeg, 'subtalar', 'free')).toMatch(/lifts about 3\.5-4 s after the target is set/);
+    expect(poseNote(oneLeg, 'subtalar', 'free')).toMatch(/lifts about 1 s after the target is set/);
     // On the bench the feet carry nothing: the plain note on either.
     for (const feet of FEET) expect(poseNote(oneLeg, feet, 'fixed')).toBe(oneLeg.note);
   });

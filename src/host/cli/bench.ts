@@ -1,7 +1,7 @@
 // `bench [--seconds S] [--warmup S] [--muscle-model thelen|millard|degroote] [--stand true|false]
 // [--feet hinge|subtalar] [--balance stance|qp]`: the default simulation (seed preset, pelvis fixed, all 92 muscles at 0.3, Thelen
 // muscles unless asked otherwise), or with `--stand true` the body standing on its feet under the pose controller
-// (pelvis free, the controller's ticks timed in the loop; `--balance qp`: under the whole-body QP), on subtalar feet with `--feet subtalar`, after an untimed warm-up (default 20 simulated seconds), timed over S simulated seconds
+// (pelvis free, the controller's ticks timed in the loop; under the whole-body QP, `--balance stance` the quasi-static stance), on subtalar feet with `--feet subtalar`, after an untimed warm-up (default 20 simulated seconds), timed over S simulated seconds
 // (default 20). Prints steps per second, microseconds per
 // step split into physics (body I/O, joint torques and Rapier's step, also given alone), muscles (paths, fibers,
 // forces) and, standing, the controller's ticks (per step), and a last line rtf=<real-time factor>. A benchmark,

@@ -9,8 +9,8 @@
 // messages the page shows, with their times). Pushes: [{"t": s, "duration": s, "body":
 // "pelvis", "force": [fx, fy, fz]}], newtons in ground (x forward, y up, z to the body's right at t = 0). A
 // target outside its coordinate's range is held at the range's end (the controller clamps), and a warning on
-// stderr says so. `--balance` picks the free pelvis's balance (PoseControllerOptions.balance: the quasi-static
-// stance, the default, or the whole-body QP).
+// stderr says so. `--balance` picks the free pelvis's balance (PoseControllerOptions.balance: the whole-body QP,
+// the default, or the quasi-static stance).
 import { BALANCES, DEFAULT_BALANCE } from '../../control/balance.ts';
 import { PoseController, TargetError } from '../../control/poseController.ts';
 import { PRESETS } from '../../model/preset.ts';
