@@ -19,12 +19,16 @@ export interface ForwardErrors {
   late: number;
 }
 
-/** Simulates the model from the run's start with these options, stepping to each sample, and measures the errors. */
+/**
+ * Simulates the model from the run's start with these options, stepping to each sample, and measures the errors;
+ * `each` sees the simulation at every sample after the first (k: the row's index), before it is freed.
+ */
 export async function forwardErrors(
   model: AnyModel,
-  run: ForwardRun,
+  run: Pick<ForwardRun, 'columns' | 'rows'>,
   options: ModelSimulationOptions,
   tail = 0,
+  each?: (sim: ModelSimulation, k: number) => void,
 ): Promise<ForwardErrors> {
   const sim = await ModelSimulation.create(model, options);
   const index = run.columns.slice(1).map((n) => sim.coordinateNames.indexOf(n));
@@ -33,7 +37,8 @@ export async function forwardErrors(
   let worst = 0;
   let at = '';
   let late = 0;
-  for (const row of run.rows.slice(1)) {
+  for (let k = 1; k < run.rows.length; k++) {
+    const row = run.rows[k]!;
     sim.step(steps);
     const q = sim.coordinates();
     index.forEach((i, k) => {
@@ -45,6 +50,7 @@ export async function forwardErrors(
       }
       if (row[0]! > end - tail - 1e-9) late = Math.max(late, e);
     });
+    each?.(sim, k);
   }
   sim.free();
   return { worst, at, late };

@@ -13,8 +13,7 @@ import { WRENCH_STRIDE } from '../../src/model/kinematics/layout.ts';
 import { contactMeshesOf } from '../../src/model/mesh/contactMesh.ts';
 import { parseOsim } from '../../src/model/osim/parse.ts';
 import type { AnyModel } from '../../src/model/schema.ts';
-import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
-import type { ForwardRun } from '../helpers/opensimForward.ts';
+import { type ForwardRun, forwardErrors } from '../helpers/opensimForward.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 const fixture = JSON.parse(readFileSync(here('../fixtures/opensim/elastic_foundation.json'), 'utf8')) as {
@@ -58,44 +57,26 @@ async function simulate(
   force: { worst: number; median: number; samples: number };
 }> {
   const { model, meshes } = read(file);
-  const sim = await ModelSimulation.create(model, {
-    initialPose: run.initial,
-    initialSpeeds: run.speeds,
-    contactMeshes: meshes,
-  });
-  const names = new Map(sim.bodyNames.map((n, i) => [n, i]));
-  const forces = new ElasticFoundationForces(elasticSets(model, meshes, (n) => names.get(n)));
-  const b = names.get(body)!;
-  const index = run.columns.slice(1).map((n) => sim.coordinateNames.indexOf(n));
-  const steps = Math.round(0.01 / sim.dt);
-  const end = run.rows.at(-1)![0]!;
-  let worst = 0;
-  let at = '';
-  let late = 0;
+  let forces: ElasticFoundationForces | null = null;
+  let b = -1;
   const errors: number[] = [];
-  for (let k = 1; k < run.rows.length; k++) {
-    const row = run.rows[k]!;
-    sim.step(steps);
-    const q = sim.coordinates();
-    index.forEach((i, c) => {
-      const e = Math.abs(q[i]! - row[c + 1]!);
-      if (e > worst || Number.isNaN(e)) {
-        worst = e;
-        at = `${run.columns[c + 1]} at ${row[0]!.toFixed(2)} s`;
-      }
-      if (row[0]! > end - tail - 1e-9) late = Math.max(late, e);
-    });
+  const options = { initialPose: run.initial, initialSpeeds: run.speeds, contactMeshes: meshes };
+  const coordinates = await forwardErrors(model, run, options, tail, (sim, k) => {
+    if (forces === null) {
+      const names = new Map(sim.bodyNames.map((n, i) => [n, i]));
+      forces = new ElasticFoundationForces(elasticSets(model, meshes, (n) => names.get(n)));
+      b = names.get(body)!;
+    }
     const want = recorded(run, k, body);
     const size = Math.hypot(...want);
-    if (size === 0 || Math.hypot(...recorded(run, k - 1, body)) === 0) continue;
+    if (size === 0 || Math.hypot(...recorded(run, k - 1, body)) === 0) return;
     const w = new Float64Array(WRENCH_STRIDE * sim.bodyNames.length);
     forces.add(sim.bodyTransforms(), sim.bodyVelocities(), w);
     errors.push(Math.hypot(...want.map((x, i) => w[WRENCH_STRIDE * b + i]! - x)) / size);
-  }
-  sim.free();
+  });
   errors.sort((x, y) => x - y);
   const force = { worst: errors.at(-1)!, median: errors[errors.length >> 1]!, samples: errors.length };
-  return { worst, at, late, force };
+  return { ...coordinates, force };
 }
 
 describe('ElasticFoundationForce against OpenSim 4.6', () => {

@@ -6,6 +6,7 @@ import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { parseOsim } from '../../src/model/osim/parse.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+import { forwardErrors } from '../helpers/opensimForward.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 const fixture = JSON.parse(readFileSync(here('../fixtures/opensim/reversed_joint.json'), 'utf8')) as {
@@ -17,23 +18,15 @@ describe('a reversed joint against OpenSim 4.6', () => {
   it("swings opensim-core's double pendulum of a reversed second pin as OpenSim does", async () => {
     const file = fixture.model;
     const model = parseOsim(readFileSync(here(`../fixtures/opensim/${file}`), 'utf8'), file);
-    const sim = await ModelSimulation.create(model, { limitClamped: false });
     const { columns, rows } = fixture.forward;
-    const index = columns.slice(1).map((n) => sim.description.tree.coordinateIndex.get(n)!);
     // The start: the file's default pose (read back from the engine's single-precision poses).
-    index.forEach((i, k) => {
-      expect(Math.abs(sim.coordinates()[i]! - rows[0]![k + 1]!)).toBeLessThan(3e-8);
+    const sim = await ModelSimulation.create(model, { limitClamped: false });
+    columns.slice(1).forEach((n, k) => {
+      const q = sim.coordinates()[sim.description.tree.coordinateIndex.get(n)!]!;
+      expect(Math.abs(q - rows[0]![k + 1]!)).toBeLessThan(3e-8);
     });
-    const steps = Math.round(0.01 / sim.dt);
-    let worst = 0;
-    for (const row of rows.slice(1)) {
-      sim.step(steps);
-      const q = sim.coordinates();
-      index.forEach((i, k) => {
-        worst = Math.max(worst, Math.abs(q[i]! - row[k + 1]!));
-      });
-    }
     sim.free();
+    const { worst } = await forwardErrors(model, fixture.forward, { limitClamped: false });
     // It swings: the second pin through more than 2 rad.
     const q2 = rows.map((r) => r[2]!);
     expect(Math.max(...q2) - Math.min(...q2)).toBeGreaterThan(2);

@@ -122,6 +122,23 @@ function lagrangeReference(model: Model, q0: number[]): number[][] {
 }
 
 /**
+ * The model (one joint from ground, of this engine kind) simulated at 0.5 ms steps against its equations of motion
+ * (lagrangeReference, a sample every 20 ms): the worst coordinate error (rad, m).
+ */
+async function worstOnOneJoint(model: Model, reference: number[][], kind: string): Promise<number> {
+  const sim = await ModelSimulation.create(model, { dt: 0.0005 });
+  expect(sim.description.joints.map((j) => j.kind)).toEqual([kind]);
+  let worst = 0;
+  for (const want of reference) {
+    sim.step(40);
+    const got = sim.coordinates();
+    for (let i = 0; i < want.length; i++) worst = Math.max(worst, Math.abs(got[i]! - want[i]!));
+  }
+  sim.free();
+  return worst;
+}
+
+/**
  * A 2 kg plate (its centre of mass off its origin, a full inertia) on one CustomJoint from ground, its frames
  * turned, the joint's coordinates given as (name, motion type, default value), unclamped.
  */
@@ -415,15 +432,7 @@ describe('model simulation', () => {
       ['y', 'translational', -0.2],
     ]);
     const reference = lagrangeReference(model, [0.3, 0.1, -0.2]);
-    const sim = await ModelSimulation.create(model, { dt: 0.0005 });
-    expect(sim.description.joints.map((j) => j.kind)).toEqual(['planar']);
-    let worst = 0;
-    for (const want of reference) {
-      sim.step(40);
-      const got = sim.coordinates();
-      for (let i = 0; i < 3; i++) worst = Math.max(worst, Math.abs(got[i]! - want[i]!));
-    }
-    sim.free();
+    const worst = await worstOnOneJoint(model, reference, 'planar');
     // It falls along the plane (gravity's in-plane part): y goes from -0.2 to -5.49 in 1 s, q stays at 0.3.
     expect(Math.abs(reference.at(-1)![2]! - -0.2)).toBeGreaterThan(1);
     // Measured 9.1e-4 (m; rad for q) worst over 1 s at 0.5 ms (first order in the step).
@@ -451,15 +460,7 @@ describe('model simulation', () => {
     ]);
     const start = [0.3, -0.2, 0.1, 0.1, -0.2];
     const reference = lagrangeReference(model, start);
-    const sim = await ModelSimulation.create(model, { dt: 0.0005 });
-    expect(sim.description.joints.map((j) => j.kind)).toEqual(['ballInPlane']);
-    let worst = 0;
-    for (const want of reference) {
-      sim.step(40);
-      const got = sim.coordinates();
-      for (let i = 0; i < 5; i++) worst = Math.max(worst, Math.abs(got[i]! - want[i]!));
-    }
-    sim.free();
+    const worst = await worstOnOneJoint(model, reference, 'ballInPlane');
     // It turns and slides: every coordinate moves.
     for (let i = 0; i < 5; i++) expect(Math.abs(reference.at(-1)![i]! - start[i]!)).toBeGreaterThan(0.05);
     // Measured 2.0e-3 (rad) worst over 1 s at 0.5 ms (1.4e-3 at 0.25 ms), a turning through 5.8 rad.
@@ -486,15 +487,7 @@ describe('model simulation', () => {
     ]);
     const start = [0.3, 0.1, -0.2, 0.05];
     const reference = lagrangeReference(model, start);
-    const sim = await ModelSimulation.create(model, { dt: 0.0005 });
-    expect(sim.description.joints.map((j) => j.kind)).toEqual(['floatingHinge']);
-    let worst = 0;
-    for (const want of reference) {
-      sim.step(40);
-      const got = sim.coordinates();
-      for (let i = 0; i < 4; i++) worst = Math.max(worst, Math.abs(got[i]! - want[i]!));
-    }
-    sim.free();
+    const worst = await worstOnOneJoint(model, reference, 'floatingHinge');
     // It falls: every translation moves by more than 0.5 m in 1 s; the turn stays (gravity has no moment about
     // the centre of mass: the reference's q moves 1.5e-11 rad), which the engine's locked turns must keep.
     for (let i = 1; i < 4; i++) expect(Math.abs(reference.at(-1)![i]! - start[i]!)).toBeGreaterThan(0.5);
