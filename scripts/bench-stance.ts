@@ -21,6 +21,7 @@
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
+import { DEFAULT_BALANCE } from '../src/control/balance.ts';
 import {
   type Balance,
   PoseController,
@@ -43,7 +44,7 @@ const flag = (name: string, fallback: string) => {
 const SECONDS = Number(flag('seconds', '60'));
 const PRESETS = flag('presets', 'seed,opensim').split(',') as Preset[];
 const PUSHES = flag('pushes', 'true') === 'true';
-const BALANCE = flag('balance', 'stance') as Balance;
+const BALANCE = flag('balance', DEFAULT_BALANCE) as Balance;
 const SUBTALAR = flag('subtalar', 'false') === 'true';
 const ONLY = flag('only', 'quiet,free,squat,one,mid,push').split(',');
 const SOLVER = flag('solver', '');
