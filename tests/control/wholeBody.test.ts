@@ -198,6 +198,68 @@ describe('WholeBodyQP', () => {
     }
   });
 
+  it('squats by default (hips 45 deg, knees -60 deg) in both presets, the targets within 5 deg over 5-6 s', async () => {
+    const squat = {
+      hip_flexion_r: 0.7854,
+      knee_angle_r: -1.0472,
+      hip_flexion_l: 0.7854,
+      knee_angle_l: -1.0472,
+    };
+    for (const preset of ['seed', 'opensim'] as const) {
+      const sim = await Simulation.create(model, { preset, pelvis: 'free' });
+      try {
+        const c = new PoseController(model, sim);
+        c.setTargets(squat);
+        let worst = 0;
+        for (let i = 0; i < 3000; i++) {
+          c.step(1);
+          if (i < 2500) continue;
+          for (const [k, v] of Object.entries(squat))
+            worst = Math.max(worst, Math.abs(sim.coordinate(k) - v));
+        }
+        // Measured 3.3 / 2.2 deg (seed / opensim); within 5 deg from about 4 s.
+        expect(worst).toBeLessThan((4 * Math.PI) / 180);
+      } finally {
+        sim.free();
+      }
+    }
+  });
+
+  for (const preset of ['seed', 'opensim'] as const) {
+    it(`survives 150 N x 0.1 s pelvis pushes each way by default (${preset}), the COM back within 2.2 cm 5 s later`, async () => {
+      for (const force of [
+        [150, 0, 0],
+        [-150, 0, 0],
+        [0, 0, -150],
+        [0, 0, 150],
+      ] as const) {
+        const sim = await Simulation.create(model, { preset, pelvis: 'free' });
+        try {
+          const c = new PoseController(model, sim);
+          c.setTargets({});
+          const com = new Float64Array(6);
+          const start = Float64Array.from(sim.centreOfMass(com));
+          let lowest = 1;
+          let farthest = 0;
+          for (let i = 0; i < 2750; i++) {
+            if (sim.steps === 250) sim.push('pelvis', [...force], 0.1);
+            c.step(1);
+            sim.centreOfMass(com);
+            lowest = Math.min(lowest, com[1]! / start[1]!);
+            farthest = Math.max(farthest, Math.hypot(com[0]! - start[0]!, com[2]! - start[2]!));
+          }
+          // Measured (seed / opensim, forward, backward, left, right): the COM 2.2-3.6 / 2.5-4.3 cm away at most,
+          // 0.02-1.65 / 1.33-1.80 cm at 5 s after the push, never below 0.993 of its height.
+          expect(farthest).toBeGreaterThan(0.02);
+          expect(Math.hypot(com[0]! - start[0]!, com[2]! - start[2]!)).toBeLessThan(0.022);
+          expect(lowest).toBeGreaterThan(0.99);
+        } finally {
+          sim.free();
+        }
+      }
+    });
+  }
+
   it('gives the same doubles in two runs', async () => {
     const a = await standing(0.4);
     const b = await standing(0.4);
