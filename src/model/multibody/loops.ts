@@ -131,7 +131,12 @@ export function loopErrors(
     }
     if (l.kind === 'distance') {
       const d = sub(f2.translation, f1.translation);
-      out[r++] = Math.sqrt(d.x * d.x + d.y * d.y + d.z * d.z) - l.distance;
+      const r2 = Math.sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+      // Where the points (nearly) coincide the distance has no direction; Simbody's Rod takes body 1's z axis
+      // there (Constraint_RodImpl.h: Cz = Fz_A at r = 0), so the error is signed along it and assembly can move.
+      out[r++] =
+        (r2 > COINCIDENT ? r2 : f1.rotation[2]! * d.x + f1.rotation[5]! * d.y + f1.rotation[8]! * d.z) -
+        l.distance;
       continue;
     }
     out[r++] = f2.translation.x - f1.translation.x;
@@ -165,6 +170,8 @@ const MAX_ITERATIONS = 60;
 const STEP_TOLERANCE = 1e-11;
 /** Central-difference step for the constraint Jacobian (rad or m). */
 const JACOBIAN_STEP = 1e-7;
+/** m: a distance loop's points this close have no direction of their own (ten Jacobian steps). */
+const COINCIDENT = 10 * JACOBIAN_STEP;
 /** A pivot below this fraction of the largest is a redundant row, dropped. */
 const REDUNDANT_PIVOT = 1e-10;
 

@@ -16,6 +16,7 @@ import {
 } from '../../../src/model/multibody/loops.ts';
 import { parseOsim } from '../../../src/model/osim/parse.ts';
 import type { AnyModel } from '../../../src/model/schema.ts';
+import { customAxes, syntheticModel } from '../../helpers/syntheticModel.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 const fixture = JSON.parse(readFileSync(here('../../fixtures/opensim/loops.json'), 'utf8')) as {
@@ -46,9 +47,65 @@ function assembled(model: AnyModel) {
   return { tree, loops, q, result, violation: Math.max(...e.map(Math.abs)), objective };
 }
 
+/** A 1 kg block on a FreeJoint from the ground (six coordinates at 0), for loops of the ground and the block. */
+function freeBlock(bodyConstraints: AnyModel['bodyConstraints']): AnyModel {
+  const names = ['rx', 'ry', 'rz', 'tx', 'ty', 'tz'];
+  return {
+    ...syntheticModel({
+      bodies: [{ name: 'block', mass: 1, massCenter: [0, 0, 0], inertia: [0.01, 0.01, 0.01, 0, 0, 0] }],
+      joints: [
+        {
+          name: 'free',
+          type: 'CustomJoint',
+          parent: 'ground',
+          child: 'block',
+          parentFrame: { translation: [0, 0.05, 0], orientation: [0, 0, 0] },
+          childFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+          spatialTransform: customAxes(
+            names.map((n) => ({ coordinate: n, function: { type: 'linear', coefficients: [1, 0] } })),
+          ),
+        },
+      ],
+      coordinates: names.map((name, i) => ({
+        name,
+        joint: 'free',
+        motionType: i < 3 ? ('rotational' as const) : ('translational' as const),
+        defaultValue: 0,
+        range: [-10, 10] as [number, number],
+        clamped: false,
+        locked: false,
+      })),
+    }),
+    bodyConstraints,
+  };
+}
+
 function worstAgainst(tree: ReturnType<typeof kinematicTree>, q: Float64Array, want: Record<string, number>) {
   return Math.max(...tree.coordinates.map((c, i) => Math.abs(q[i]! - want[c]!)));
 }
+
+describe('a distance between coincident points', () => {
+  it("assembles along body 1's z axis, as Simbody's Rod takes it where the points meet", () => {
+    // opensim-core's tug of war of 3.0: the block's origin on the ground point at its defaults, 0.2 m wanted.
+    const model = freeBlock([
+      {
+        kind: 'distance',
+        name: 'rod',
+        body1: 'ground',
+        point1: [0, 0.05, 0],
+        body2: 'block',
+        point2: [0, 0, 0],
+        distance: 0.2,
+      },
+    ]);
+    const { tree, q, violation } = assembled(model);
+    // OpenSim 4.6 assembles it at tz 0.2, the rest 0 (measured on that file).
+    expect(violation).toBeLessThan(1e-12);
+    const at = (n: string) => q[tree.coordinateIndex.get(n)!]!;
+    expect(at('tz')).toBeCloseTo(0.2, 12);
+    for (const n of ['rx', 'ry', 'rz', 'tx', 'ty']) expect(Math.abs(at(n))).toBeLessThan(1e-12);
+  });
+});
 
 describe('loopErrors', () => {
   it('is zero where the frames agree and the rotation vector where a weld turns', () => {
