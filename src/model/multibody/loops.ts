@@ -49,27 +49,16 @@ export function compileLoops(tree: KinematicTree, constraints: readonly BodyCons
     });
     const body1 = index(c.body1);
     const body2 = index(c.body2);
-    if (c.kind === 'point')
+    if (c.kind === 'point' || c.kind === 'distance')
       return {
         name: c.name,
-        type: 'PointConstraint',
+        type: c.kind === 'point' ? 'PointConstraint' : 'ConstantDistanceConstraint',
         kind: c.kind,
         body1,
         body2,
         frame1: at(c.point1),
         frame2: at(c.point2),
-        distance: 0,
-      };
-    if (c.kind === 'distance')
-      return {
-        name: c.name,
-        type: 'ConstantDistanceConstraint',
-        kind: c.kind,
-        body1,
-        body2,
-        frame1: at(c.point1),
-        frame2: at(c.point2),
-        distance: c.distance,
+        distance: c.kind === 'distance' ? c.distance : 0,
       };
     if (c.kind === 'weld') {
       const frame1 = fromFrame(c.frame1);
