@@ -138,6 +138,31 @@ async function worstOnOneJoint(model: Model, reference: number[][], kind: string
   return worst;
 }
 
+/** A block of this mass on a slider (coordinate q, range +-1 m) along a slope of this angle, 0.5 m above ground. */
+function blockOnSlope(slope: number, mass: number): Model {
+  return oneJointModel(
+    {
+      name: 'slider',
+      type: 'CustomJoint',
+      parent: 'ground',
+      child: 'block',
+      parentFrame: { translation: [0, 0.5, 0], orientation: [0, 0, slope] },
+      childFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
+      spatialTransform: axes(3, [1, 0, 0], { type: 'linear', coefficients: [1, 0] }),
+    },
+    {
+      name: 'q',
+      joint: 'slider',
+      motionType: 'translational',
+      defaultValue: 0,
+      range: [-1, 1],
+      clamped: false,
+      locked: false,
+    },
+    { name: 'block', mass, massCenter: [0, 0, 0], inertia: [0.1, 0.1, 0.1, 0, 0, 0] },
+  );
+}
+
 /**
  * A 2 kg plate (its centre of mass off its origin, a full inertia) on one CustomJoint from ground, its frames
  * turned, the joint's coordinates given as (name, motion type, default value), unclamped.
@@ -609,27 +634,7 @@ describe('model simulation', () => {
   it("holds the block on its slope with a CoordinateActuator's generalized force, and half of it half-slides", async () => {
     const slope = 0.3;
     const mass = 3;
-    const base = oneJointModel(
-      {
-        name: 'slider',
-        type: 'CustomJoint',
-        parent: 'ground',
-        child: 'block',
-        parentFrame: { translation: [0, 0.5, 0], orientation: [0, 0, slope] },
-        childFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
-        spatialTransform: axes(3, [1, 0, 0], { type: 'linear', coefficients: [1, 0] }),
-      },
-      {
-        name: 'q',
-        joint: 'slider',
-        motionType: 'translational',
-        defaultValue: 0,
-        range: [-1, 1],
-        clamped: false,
-        locked: false,
-      },
-      { name: 'block', mass, massCenter: [0, 0, 0], inertia: [0.1, 0.1, 0.1, 0, 0, 0] },
-    );
+    const base = blockOnSlope(slope, mass);
     const model: AnyModel = {
       ...base,
       actuators: [
@@ -661,27 +666,7 @@ describe('model simulation', () => {
     const slope = 0.3;
     const mass = 3;
     const model: AnyModel = {
-      ...oneJointModel(
-        {
-          name: 'slider',
-          type: 'CustomJoint',
-          parent: 'ground',
-          child: 'block',
-          parentFrame: { translation: [0, 0.5, 0], orientation: [0, 0, slope] },
-          childFrame: { translation: [0, 0, 0], orientation: [0, 0, 0] },
-          spatialTransform: axes(3, [1, 0, 0], { type: 'linear', coefficients: [1, 0] }),
-        },
-        {
-          name: 'q',
-          joint: 'slider',
-          motionType: 'translational',
-          defaultValue: 0,
-          range: [-1, 1],
-          clamped: false,
-          locked: false,
-        },
-        { name: 'block', mass, massCenter: [0, 0, 0], inertia: [0.1, 0.1, 0.1, 0, 0, 0] },
-      ),
+      ...blockOnSlope(slope, mass),
       // Up the slope in the block's frame (its x: the slider's axis), at its centre of mass.
       bodyActuators: [
         {
