@@ -20,10 +20,8 @@
 // halved (areaScale 0.5), when the two surfaces cross.
 // Wrenches are a body's force and torque about its frame's origin, in ground (WRENCH_STRIDE), as the contact
 // forces' (huntCrossley.ts).
-import { addForceAt, pointVelocityInto } from '../kinematics/bodyPoint.ts';
-import { POSE_STRIDE } from '../kinematics/layout.ts';
+import { addForceAt, bodyFrameInGround, pointVelocityInto } from '../kinematics/bodyPoint.ts';
 import * as m3 from '../math/mat3.ts';
-import { quatToMatrix } from '../math/quat.ts';
 import type { ContactTriangleMesh } from '../mesh/contactMesh.ts';
 import type { AnyModel, ContactGeometry } from '../schema.ts';
 
@@ -170,17 +168,7 @@ export class ElasticFoundationForces {
   }
 
   private frameInGround(body: number, frame: Float64Array, poses: Float64Array, out: Float64Array): void {
-    if (body < 0) {
-      out.set(frame);
-      return;
-    }
-    const p = POSE_STRIDE * body;
-    const r = this.rotation;
-    quatToMatrix(poses, p + 3, r, 0);
-    m3.multiplyInto(r, 0, frame, 0, out, 0);
-    out[9] = r[0]! * frame[9]! + r[1]! * frame[10]! + r[2]! * frame[11]! + poses[p]!;
-    out[10] = r[3]! * frame[9]! + r[4]! * frame[10]! + r[5]! * frame[11]! + poses[p + 1]!;
-    out[11] = r[6]! * frame[9]! + r[7]! * frame[10]! + r[8]! * frame[11]! + poses[p + 2]!;
+    bodyFrameInGround(poses, body, frame, this.rotation, out, 0);
   }
 
   /** ElasticFoundationForceImpl::processContact for one mesh and one other surface. */

@@ -21,11 +21,9 @@
 // - the force F = f n + f_f v_t / |v_t| acts on surface 2's body at the point and -F on surface 1's.
 // Wrenches are a body's force and torque about its frame's origin, in ground (WRENCH_STRIDE), as OpenSim's
 // HuntCrossleyForce reports them (getRecordValues).
-import { addForceAt, pointVelocityInto } from '../kinematics/bodyPoint.ts';
-import { POSE_STRIDE } from '../kinematics/layout.ts';
+import { addForceAt, bodyFrameInGround, pointVelocityInto } from '../kinematics/bodyPoint.ts';
 import { exp, log } from '../math/libm.ts';
 import * as m3 from '../math/mat3.ts';
-import { quatToMatrix } from '../math/quat.ts';
 import type { AnyModel, ContactGeometry } from '../schema.ts';
 
 const SPHERE = 0;
@@ -161,18 +159,7 @@ export class ContactForces {
     for (let i = 0; i < n; i++) {
       const s = set.surfaces[i]!;
       const o = G * (base + i);
-      const f = s.frame;
-      if (s.body < 0) {
-        for (let j = 0; j < G; j++) g[o + j] = f[j]!;
-      } else {
-        const p = POSE_STRIDE * s.body;
-        quatToMatrix(poses, p + 3, this.rotation, 0);
-        m3.multiplyInto(this.rotation, 0, f, 0, g, o);
-        const r = this.rotation;
-        g[o + 9] = r[0]! * f[9]! + r[1]! * f[10]! + r[2]! * f[11]! + poses[p]!;
-        g[o + 10] = r[3]! * f[9]! + r[4]! * f[10]! + r[5]! * f[11]! + poses[p + 1]!;
-        g[o + 11] = r[6]! * f[9]! + r[7]! * f[10]! + r[8]! * f[11]! + poses[p + 2]!;
-      }
+      bodyFrameInGround(poses, s.body, s.frame, this.rotation, g, o);
       c[3 * (base + i)] = g[o + 9]!;
       c[3 * (base + i) + 1] = g[o + 10]!;
       c[3 * (base + i) + 2] = g[o + 11]!;

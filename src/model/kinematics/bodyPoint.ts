@@ -1,7 +1,34 @@
 // A point moving with a body, given in ground: its velocity, and a force applied there onto the body's wrench
 // (force, then the torque about the body frame's origin). Body -1 is the ground: it does not move and takes no
 // wrench.
+import * as m3 from '../math/mat3.ts';
+import { quatToMatrix } from '../math/quat.ts';
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from './layout.ts';
+
+/**
+ * A frame fixed in body b (rotation row-major then origin, 12 numbers) in ground, into out[o..o+11]: the body's
+ * pose times it (the ground's: the frame itself). `rotation` is 9 numbers of scratch the caller owns.
+ */
+export function bodyFrameInGround(
+  poses: Float64Array,
+  body: number,
+  frame: Float64Array,
+  rotation: Float64Array,
+  out: Float64Array,
+  o: number,
+): void {
+  if (body < 0) {
+    for (let j = 0; j < 12; j++) out[o + j] = frame[j]!;
+    return;
+  }
+  const p = POSE_STRIDE * body;
+  const r = rotation;
+  quatToMatrix(poses, p + 3, r, 0);
+  m3.multiplyInto(r, 0, frame, 0, out, o);
+  out[o + 9] = r[0]! * frame[9]! + r[1]! * frame[10]! + r[2]! * frame[11]! + poses[p]!;
+  out[o + 10] = r[3]! * frame[9]! + r[4]! * frame[10]! + r[5]! * frame[11]! + poses[p + 1]!;
+  out[o + 11] = r[6]! * frame[9]! + r[7]! * frame[10]! + r[8]! * frame[11]! + poses[p + 2]!;
+}
 
 /** Body b's velocity (ground) at the point P (px, py, pz) into out[o..o+2]: v + w x (P - origin); 0 for the ground. */
 export function pointVelocityInto(
