@@ -546,6 +546,11 @@ export type DeGrooteMuscle = v.InferOutput<typeof DeGrooteMuscleSchema>;
 export const SchutteMuscleSchema = v.object({
   model: v.literal('Schutte1993Muscle_Deprecated'),
   ...muscleCommon,
+  /**
+   * In optimal fiber lengths per second; Schutte's equations do not use it, so OpenSim 4.6 loads a 0 too
+   * (opensim-core's PushUpToesOnGroundWithMuscles.osim has it): only the reported normalized fiber velocity needs it.
+   */
+  maxContractionVelocity: nonNegative,
   /** s: the model's equations run in time over time_scale. */
   timeScale: positive,
   activation1: finite,

@@ -203,7 +203,11 @@ export class SchutteModel implements MuscleModel {
     const fmax = this.maxIsometricForce;
     const v = (e.velocity * this.optimalFiberLength) / this.timeScale;
     out.fiberVelocity = v;
-    out.normFiberVelocity = e.velocity / this.timeScale / this.maxContractionVelocity;
+    // OpenSim divides by v_max too (ActivationFiberLengthMuscle_Deprecated.cpp); a file's 0 reports NaN, not infinity.
+    out.normFiberVelocity =
+      this.maxContractionVelocity > 0
+        ? e.velocity / this.timeScale / this.maxContractionVelocity
+        : Number.NaN;
     out.tendonForce = e.tendonForce * fmax;
     out.passiveFiberForce = e.passive * fmax;
     out.passiveFiberElasticForce = e.passive * fmax;

@@ -1,10 +1,11 @@
 // The Schutte 1993 muscle's step (src/model/muscle/schutte/model.ts): its activation exact at a constant
 // excitation, its fiber's backward-Euler step settling at OpenSim's static equilibrium, and the step stiffness the
 // bodies are coupled through. Its agreement with OpenSim state by state is tests/opensim/schutte.test.ts.
+import * as v from 'valibot';
 import { describe, expect, it } from 'vitest';
 import { createMuscleModelOutput } from '../../../../src/model/muscle/model.ts';
 import { SchutteModel } from '../../../../src/model/muscle/schutte/model.ts';
-import type { SchutteMuscle } from '../../../../src/model/schema.ts';
+import { type SchutteMuscle, SchutteMuscleSchema } from '../../../../src/model/schema.ts';
 import { loadFixtureModel } from '../../../helpers/model.ts';
 
 function muscle(model: string, name: string): SchutteMuscle {
@@ -85,6 +86,28 @@ describe('SchutteModel', () => {
       }
     },
   );
+
+  it('takes a max_contraction_velocity of 0, which its equations do not use, as OpenSim 4.6 does', () => {
+    // opensim-core's PushUpToesOnGroundWithMuscles.osim has such muscles; OpenSim loads and runs them.
+    const p = muscle('futureTaskSpace', 'DELT1');
+    const zero = v.parse(SchutteMuscleSchema, { ...p, maxContractionVelocity: 0 });
+    expect(() => v.parse(SchutteMuscleSchema, { ...p, maxContractionVelocity: -1 })).toThrow();
+    const [a, b] = [new SchutteModel(p), new SchutteModel(zero)];
+    const [oa, ob] = [createMuscleModelOutput(), createMuscleModelOutput()];
+    const mtu = p.optimalFiberLength + p.tendonSlackLength * 1.02;
+    const start = { activation: 0.5, fiber: a.equilibrium(0.5, mtu) * 0.97, mtuLength: mtu };
+    const [sa, sb] = [{ ...start }, { ...start }];
+    a.step(sa, 0.7, mtu + 1e-3, 0.008, oa);
+    b.step(sb, 0.7, mtu + 1e-3, 0.008, ob);
+    expect(sb).toEqual(sa);
+    expect(ob.tendonForce).toBe(oa.tendonForce);
+    expect(ob.fiberVelocity).toBe(oa.fiberVelocity);
+    expect(oa.normFiberVelocity).toBeCloseTo(
+      oa.fiberVelocity / (p.maxContractionVelocity * p.optimalFiberLength),
+      12,
+    );
+    expect(ob.normFiberVelocity).toBeNaN();
+  });
 
   it('holds the tendon slack (no force) where the MTU is shorter than the fiber and slack length', () => {
     const p = muscle('futureTaskSpace', 'BIClong');
