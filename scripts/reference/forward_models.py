@@ -12,7 +12,8 @@ subject_walk_scaled (OpenSim/Examples/Moco/example3DWalking/: Moco's scaled Raja
 walker knees whose one coordinate drives three rotations and three translations, patellae on couplers),
 leg6dof9musc (Applications/CMC/tests/resources/: one leg of 9 Thelen muscles, an OpenSim 2.x document) and
 Rajagopal2015_right_leg_9musc (OpenSim/Sandbox/Moco/sandboxOneLegCouplerKnee/: Rajagopal 2015's right leg, 9
-Millard muscles with rigid tendons).
+Millard muscles with rigid tendons) and PathOnConstrainedBodyMomentArmTest (OpenSim/Simulation/Test/: a leg whose
+knee translations and patella follow CoordinateCouplerConstraints of the knee angle, one Thelen vastus).
 
 Each case: a fresh model, the file's own locked coordinates plus the case's `locked` (gait2354: its pelvis, the
 root, and as forward.py for gait2392 its lumbar, subtalar and mtp joints), a PrescribedController giving every muscle a Constant excitation (named muscles their value, others 0),
@@ -47,6 +48,7 @@ TASK_SPACE_SHOULDER = ["arm_flex_r", "arm_add_r", "arm_rot_r", "pro_sup_r"]
 TASK_SPACE_REST = {m: 0.02 for m in ("BIClong", "TRIlong", "PT", "BRD", "DELT1", "DELT2", "DELT3")}
 LEG6 = "Applications/CMC/tests/resources/leg6dof9musc.osim"
 ONE_LEG = "OpenSim/Sandbox/Moco/sandboxOneLegCouplerKnee/Rajagopal2015_right_leg_9musc.osim"
+CONSTRAINED_KNEE = "OpenSim/Simulation/Test/PathOnConstrainedBodyMomentArmTest.osim"
 ONE_LEG_MUSCLES = ("bifemsh_r", "med_gas_r", "glut_max2_r", "psoas_r", "rect_fem_r", "semimem_r", "soleus_r",
                    "tib_ant_r", "vas_int_r")
 PELVIS = ["pelvis_tilt", "pelvis_list", "pelvis_rotation", "pelvis_tx", "pelvis_ty", "pelvis_tz"]
@@ -146,6 +148,16 @@ CASES = [
      "locked": ["pelvis_tilt", "pelvis_tx", "pelvis_ty", "hip_flexion_r", "ankle_angle_r"],
      "excitations": {m: 0.05 for m in ("bifemlh_r", "bifemsh_r", "glut_max2_r", "psoas_r", "rect_fem_r",
                                          "vas_int_r", "med_gas_r", "soleus_r", "tib_ant_r")}},
+    # opensim-core's moment-arm test leg: a femur welded to ground, a knee whose two translations are coordinates
+    # of their own that CoordinateCouplerConstraints tie to knee_angle_r, the patella on couplers of it too, one
+    # Thelen vastus. From 69 deg of flexion the shank swings under its weight (the vastus at its floor), and the
+    # vastus at 0.2 lifts it. At the default accuracy (1e-3) OpenSim's integrator loses the swing's energy as the
+    # vastus lengthens at its floor (the knee 5.5 deg short of its 1e-5 and 1e-7 runs at 1.1 s, which agree within
+    # 0.1 deg), so these run at 1e-7.
+    {"name": "constrained_knee_swing", "core": CONSTRAINED_KNEE, "model": "PathOnConstrainedBodyMomentArmTest.osim",
+     "locked": [], "initial": {"knee_angle_r": -1.2}, "excitations": {"vas_int_r": 0.0}, "accuracy": 1e-7},
+    {"name": "constrained_knee_vastus", "core": CONSTRAINED_KNEE, "model": "PathOnConstrainedBodyMomentArmTest.osim",
+     "locked": [], "initial": {"knee_angle_r": -1.2}, "excitations": {"vas_int_r": 0.2}, "accuracy": 1e-7},
 ]
 
 
@@ -195,6 +207,8 @@ def run_case(directory, core, case):
     names = [cs.get(i).getName() for i in range(cs.getSize())]
     file_locked = [n for n in names if cs.get(n).get_locked() and n not in case["locked"]]
     manager = osim.Manager(model)
+    if "accuracy" in case:
+        manager.setIntegratorAccuracy(case["accuracy"])
     state.setTime(0.0)
     manager.initialize(state)
     rows = [[0.0] + [cs.get(c).getValue(state) for c in names]]
@@ -220,6 +234,7 @@ def run_case(directory, core, case):
         "unwrapped": case.get("unwrapped", []),
         "file_locked": file_locked,
         "excitations": case["excitations"],
+        "accuracy": case.get("accuracy", 1e-3),
         "columns": ["time", *names],
         "translational": [c for c in names if motion[c] == 2],
         "rows": rows,
@@ -251,7 +266,7 @@ def main():
             "initial_activation": "set to the excitation (0 for unnamed muscles), as clamped by OpenSim",
             "initial_fibers": "Model.equilibrateMuscles",
             "controller": "PrescribedController, Constant excitation for every muscle (0 unless named)",
-            "integrator": "OpenSim 4.6 Manager default (RungeKuttaMerson, accuracy 1e-3)",
+            "integrator": "OpenSim 4.6 Manager default (RungeKuttaMerson, accuracy 1e-3; a case's `accuracy` where given)",
         },
         "cases": [],
     }

@@ -990,7 +990,7 @@ export class ModelSimulation {
       const q = this.reader.q;
       const screw = this.screw;
       // Where the joint stops turning it has no axis: the last frames stay (the engine's angle runs on from them).
-      if (!screwFramesInto(this.description.tree.joints[joint.treeJoint]!, joint, q, screw)) continue;
+      if (!screwFramesInto(joint.motion, joint, q, screw)) continue;
       if (joint.parentInHost !== null) frameOnHost(joint.parentInHost, screw, SCREW_FRAME1);
       const engine = this.rw.joints[i]!;
       setFrameFrom(this.R, raw, engine.handle, 1, screw, SCREW_FRAME1, this.rw.scratch);
@@ -1000,11 +1000,7 @@ export class ModelSimulation {
     }
     for (const i of this.universalJoints) {
       const joint = this.description.joints[i]!;
-      const { frame1, frame2 } = universalFrames(
-        this.description.tree.joints[joint.treeJoint]!,
-        joint,
-        this.reader.q,
-      );
+      const { frame1, frame2 } = universalFrames(joint.motion, joint, this.reader.q);
       const h = this.rw.joints[i]!.handle;
       setFrame(this.R, raw, h, 1, joint.parentInHost === null ? frame1 : compose(joint.parentInHost, frame1));
       setFrame(this.R, raw, h, 2, frame2);
@@ -1025,7 +1021,7 @@ export class ModelSimulation {
     const a = this.anchors;
     for (const i of this.movingJoints) {
       const joint = this.description.joints[i]!;
-      movingAnchors(this.description.tree, joint, this.reader.q, a);
+      movingAnchors(joint, this.reader.q, a);
       if (joint.parentInHost !== null) {
         const p = transformPoint(joint.parentInHost, { x: a[0]!, y: a[1]!, z: a[2]! });
         a[0] = p.x;

@@ -149,7 +149,6 @@ export class MuscleDamping {
    * times the damping).
    */
   private setMotors(q: Float64Array, poses: Float64Array, velocities: Float64Array): void {
-    const tree = this.description.tree;
     const r = this.rates;
     const f = this.frame;
     for (const m of this.motored) {
@@ -160,7 +159,7 @@ export class MuscleDamping {
         continue;
       }
       const joint = this.description.joints[m.engineJoint]!;
-      const tj = tree.joints[joint.treeJoint]!;
+      const tj = joint.motion;
       // The joint's motion per unit rate of its coordinate, in F (the parent's offset frame).
       jointRatesInto(tj, q, m.coordinate, r, 0);
       const o = m.kind === 'prismatic' ? 3 : 0;

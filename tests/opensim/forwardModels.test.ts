@@ -94,6 +94,14 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boo
   // hold it; held, the engine stops the foot at -40 deg, 10 deg off): worst hip rotation 0.50 deg (1.19 with the
   // damping explicit and the welds apart, 109 with the damping implicit and the welds apart).
   one_leg_soleus: { deg: 0.6, mm: 0, unclamped: true },
+  // opensim-core's moment-arm test leg, its knee's two translations coordinates of their own tied to its angle by
+  // CoordinateCouplerConstraints (joined as the written-out knee: description.ts ownCouplersFolded), the patella a
+  // follower; OpenSim at accuracy 1e-7 (at 1e-3 its swing lost 5.5 deg of amplitude in 1.1 s). The shank swinging
+  // from 69 deg of flexion to 63 of extension and back (past the knee's clamped range, as OpenSim's forward dynamics
+  // lets it): worst pat_angle_r 0.36 deg, knee 0.20, tib_tx_r 7.2e-3 mm; the vastus at 0.2: pat_angle_r 0.024 deg,
+  // tib_ty_r 2.8e-4 mm.
+  constrained_knee_swing: { deg: 0.4, mm: 0.01, unclamped: true },
+  constrained_knee_vastus: { deg: 0.03, mm: 4e-4, unclamped: true },
 };
 const DEG = 180 / Math.PI;
 

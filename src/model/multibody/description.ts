@@ -41,8 +41,10 @@
 //   coordinate as a generalized force, which the coupler passes to the independent coordinate times
 //   scale f'(q_indep) (the constraint's reaction on a body without inertia of its own). What that leaves out is
 //   the follower's inertia in its motion relative to its host (Rajagopal's patella: 0.07 kg moving some
-//   centimetres on the femur). A joint mixing coupled and free coordinates, a free joint on a follower and a
-//   held (locked) dependent coordinate are refused by name;
+//   centimetres on the femur). A joint whose coupled coordinates follow its own free ones (a knee's translations
+//   as coordinates tied to its angle) is joined as the joint written out with them (ownCouplersFolded); one
+//   mixing free coordinates with couplers of another joint's, a free joint on a follower and a held (locked)
+//   dependent coordinate are refused by name;
 // - a weld (no free coordinate) on a moving body with nothing moving of itself below it (leg6dof9musc's calcaneus
 //   and toes on its talus, Rajagopal's hands): no joint either, the child a welded body (`welded`), carried
 //   by its host as a follower is (its mass folded there, its pose and velocity its host's rigid motion, every
@@ -53,6 +55,7 @@
 // joint's zero angle, so the engine's angle about x (its limits too) is theta = f(q) of the model's function.
 // Coordinates are read back from the body poses (coordinates.ts), never from the engine's joints.
 
+import type { ScalarFunction } from '../function/scalarFunction.ts';
 import { solveTree } from '../kinematics/forward.ts';
 import type { CompiledJoint } from '../kinematics/joint.ts';
 import { jointRatesInto, jointTransform, jointTransformInto } from '../kinematics/joint.ts';
@@ -148,6 +151,12 @@ export interface MultibodyJoint {
   readonly moving: boolean;
   /** The model joint (tree.joints[treeJoint]). */
   readonly treeJoint: number;
+  /**
+   * The joint's motion as the engine follows it: tree.joints[treeJoint], or where some of its coordinates follow
+   * couplers of its own free ones, that joint with those axes' functions composed with their couplers
+   * (ownCouplersFolded).
+   */
+  readonly motion: CompiledJoint;
 }
 
 /**
@@ -281,17 +290,26 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
   tree.joints.forEach((j, k) => {
     const child = tree.bodyIndex.get(j.child)!;
     const parent = tree.bodyIndex.get(j.parent)!;
-    const free = freeAxes(j, held);
+    const listed = freeAxes(tree.joints[k]!, held);
     const body = byName.get(j.child)!;
-    const dependent = free.coordinates.filter((c) => tree.dependent[c]);
-    if (dependent.length > 0 && dependent.length < free.coordinates.length) {
-      const own = free.coordinates.find((c) => !tree.dependent[c])!;
-      throw new Error(
-        `joint ${j.name}: ${tree.coordinates[dependent[0]!]} follows CoordinateCouplerConstraint ` +
-          `${couplerOf(dependent[0]!).name} while ${tree.coordinates[own]} moves on its own in the same joint ` +
-          '(a joint is simulated either following its couplers or free)',
-      );
+    const mixed = listed.coordinates.filter((c) => tree.dependent[c]);
+    let motion = tree.joints[k]!;
+    if (mixed.length > 0 && mixed.length < listed.coordinates.length) {
+      const own = listed.coordinates.filter((c) => !tree.dependent[c]);
+      const folded = ownCouplersFolded(tree, motion, own);
+      if (folded === null) {
+        const outside = mixed.find((c) => !own.includes(rootIndependent(tree, c)))!;
+        throw new Error(
+          `joint ${j.name}: ${tree.coordinates[outside]} follows CoordinateCouplerConstraint ` +
+            `${couplerOf(outside).name} of ${tree.coordinates[rootIndependent(tree, outside)]}, a coordinate of ` +
+            `another joint, while ${tree.coordinates[own[0]!]} moves on its own in this one (a joint is simulated ` +
+            'following its couplers, free, or with couplers of its own free coordinates only)',
+        );
+      }
+      motion = folded;
     }
+    const free = freeAxes(motion, held);
+    const dependent = free.coordinates.filter((c) => tree.dependent[c]);
     if (dependent.length > 0) follows[child] = tree.couplers.indexOf(couplerOf(dependent[0]!));
     else if (free.coordinates.length === 0 && follows[parent]! >= 0) follows[child] = follows[parent]!;
     else if (follows[parent]! >= 0) {
@@ -325,7 +343,7 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
     };
     if (isFixed || follows[child]! >= 0 || welded[child]) return;
     const made = engineJointFor(
-      j,
+      motion,
       k,
       parent - 1,
       child - 1,
@@ -516,6 +534,53 @@ interface FreeAxes {
   readonly translations: readonly number[];
 }
 
+/** The coordinate a coupled coordinate follows in the end (through couplers of couplers); itself if none. */
+function rootIndependent(tree: KinematicTree, c: number): number {
+  for (let k = 0; k < tree.couplers.length && tree.dependent[c]; k++)
+    c = tree.couplers.find((x) => x.dependent === c)!.independent;
+  return c;
+}
+
+/**
+ * A joint some of whose coordinates follow CoordinateCouplerConstraints of its own free coordinates (a knee
+ * written as knee_angle with tib_tx and tib_ty coupled to it, as opensim-core's PathOnConstrainedBody test
+ * model writes it): the same motion with each such axis a function of the free coordinate, f(s g(q)) for the
+ * axis's f and the coupler's q_dep = s g(q_indep) (OpenSim 4.6 CoordinateCouplerConstraint.cpp), chained
+ * through couplers of couplers. The constraint leaves the joint that one coordinate's motion, so the engine
+ * joins it as the written-out joint (gait2392's knee); the model's own joint keeps its coordinates for the
+ * kinematics. Null where a coupler's independent coordinate is not one of `own`.
+ */
+function ownCouplersFolded(
+  tree: KinematicTree,
+  j: CompiledJoint,
+  own: readonly number[],
+): CompiledJoint | null {
+  const functions = [...j.functions];
+  const coordinates = [...j.coordinates];
+  for (let i = 0; i < 6; i++) {
+    let c = coordinates[i]!;
+    if (c < 0 || !tree.dependent[c]) continue;
+    let f = functions[i]!;
+    while (tree.dependent[c]) {
+      const coupler = tree.couplers.find((x) => x.dependent === c)!;
+      f = composed(f, coupler.scale, coupler.function);
+      c = coupler.independent;
+    }
+    if (!own.includes(c)) return null;
+    functions[i] = f;
+    coordinates[i] = c;
+  }
+  return { ...j, functions, coordinates };
+}
+
+/** x -> outer(s inner(x)), its derivative by the chain rule. */
+function composed(outer: ScalarFunction, s: number, inner: ScalarFunction): ScalarFunction {
+  return {
+    value: (x) => outer.value(s * inner.value(x)),
+    derivative: (x) => outer.derivative(s * inner.value(x)) * s * inner.derivative(x),
+  };
+}
+
 function freeAxes(j: CompiledJoint, held: Uint8Array): FreeAxes {
   const coordinates: number[] = [];
   const rotations: number[] = [];
@@ -563,7 +628,15 @@ function engineJointFor(
   limitClamped: boolean,
 ): MultibodyJoint | null {
   const nFree = free.coordinates.length;
-  const base = { name: j.name, parent, child, treeJoint: k, engineParent: parent, parentInHost: null };
+  const base = {
+    name: j.name,
+    parent,
+    child,
+    treeJoint: k,
+    motion: j,
+    engineParent: parent,
+    parentInHost: null,
+  };
   const translation = (qq: ArrayLike<number>) => jointTranslation(j, qq);
   if (nFree === 0) {
     return {
@@ -1029,13 +1102,8 @@ export function screwLimits(
  * instantaneous centre of the joint's motion, r = (w x p'(q)) / theta'(q) from M's origin (w the rotation
  * axis in F, p the translation), as a point in the parent body (out[0..2]) and in the child body (out[3..5]).
  */
-export function movingAnchors(
-  tree: KinematicTree,
-  joint: MultibodyJoint,
-  q: ArrayLike<number>,
-  out: Float64Array,
-): void {
-  const j = tree.joints[joint.treeJoint]!;
+export function movingAnchors(joint: MultibodyJoint, q: ArrayLike<number>, out: Float64Array): void {
+  const j = joint.motion;
   const c = joint.coordinate;
   const axis = joint.axis;
   const before = rotations(j, 0, axis, q);

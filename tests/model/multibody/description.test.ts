@@ -5,6 +5,8 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { solveTree } from '../../../src/model/kinematics/forward.ts';
+import { jointTransform } from '../../../src/model/kinematics/joint.ts';
+import { applyCouplers } from '../../../src/model/kinematics/tree.ts';
 import * as m3 from '../../../src/model/math/mat3.ts';
 import { compose, type Transform, transformPoint } from '../../../src/model/math/transform.ts';
 import { vec3 } from '../../../src/model/math/vec3.ts';
@@ -89,7 +91,7 @@ describe('multibody description', () => {
       const q = Float64Array.from(d.initial);
       q[knee.coordinate] = knee_angle_r;
       const poses = solveTree(d.tree, q).bodies;
-      movingAnchors(d.tree, knee, q, a);
+      movingAnchors(knee, q, a);
       return {
         p1: transformPoint(poseIn(poses, knee.parent), vec3(a[0]!, a[1]!, a[2]!)),
         p2: transformPoint(poseIn(poses, knee.child), vec3(a[3]!, a[4]!, a[5]!)),
@@ -431,15 +433,68 @@ describe('multibody description', () => {
     expect(() => describeMultibody(walk, { initial: { knee_angle_r_beta: 0.3 } })).toThrow(
       /initial pose: knee_angle_r_beta follows CoordinateCouplerConstraint patellofemoral_knee_angle_r_con \(give knee_angle_r\)/,
     );
-    // A joint whose one coordinate follows a coupler and whose other moves freely.
+    // A joint whose one coordinate follows a coupler of another joint's coordinate while its others move freely.
     const mixed: AnyModel = {
+      ...model,
+      constraints: [
+        { ...coupled.constraints![0]!, independent: 'knee_angle_r', dependent: 'hip_adduction_r' },
+      ],
+    };
+    expect(() => describeMultibody(mixed, { hold: PELVIS })).toThrow(
+      /joint hip_r: hip_adduction_r follows CoordinateCouplerConstraint tied of knee_angle_r, a coordinate of another joint, while hip_flexion_r moves on its own in this one/,
+    );
+    // Coupled to the joint's own coordinate, the hip is that coordinate's and rotation's motion: three rotation
+    // axes of two coordinates, which no engine joint makes.
+    const own: AnyModel = {
       ...model,
       constraints: [
         { ...coupled.constraints![0]!, independent: 'hip_flexion_r', dependent: 'hip_adduction_r' },
       ],
     };
-    expect(() => describeMultibody(mixed, { hold: PELVIS })).toThrow(
-      /joint hip_r: hip_adduction_r follows CoordinateCouplerConstraint tied while hip_flexion_r moves on its own in the same joint/,
+    expect(() => describeMultibody(own, { hold: PELVIS })).toThrow(
+      /joint hip_r: its free coordinates \(hip_flexion_r, hip_rotation_r\) move 3 rotation and 0 translation axes/,
     );
+  });
+
+  it('joins a knee whose translations follow couplers of its angle as the written-out knee', () => {
+    // opensim-core's PathOnConstrainedBodyMomentArmTest: tib_tx_r and tib_ty_r are coordinates of knee_r tied to
+    // knee_angle_r by CoordinateCouplerConstraints; the patella follows couplers of knee_angle_r too.
+    const model = loadFixtureModel('PathOnConstrainedBodyMomentArmTest');
+    const d = describeMultibody(model);
+    const knee = d.joints.find((j) => j.name === 'knee_r')!;
+    expect(knee.kind).toBe('revolute');
+    expect(knee.moving).toBe(true);
+    expect(d.tree.coordinates[knee.coordinate]).toBe('knee_angle_r');
+    // The engine's motion: the translations as functions of the knee angle, the coupler's spline through the
+    // axis's function, equal to the model's own joint once the couplers set tib_tx_r and tib_ty_r.
+    const tree = d.tree;
+    const j = tree.joints[knee.treeJoint]!;
+    const q = Float64Array.from(tree.defaults);
+    for (const angle of [-1.9, -1.2, -0.4, 0, 0.15]) {
+      q[knee.coordinate] = angle;
+      applyCouplers(tree.couplers, q);
+      const a = jointTransform(j, q);
+      const b = jointTransform(knee.motion, q);
+      expect(b.translation.x).toBe(a.translation.x);
+      expect(b.translation.y).toBe(a.translation.y);
+      expect(b.rotation).toEqual(a.rotation);
+      // d/dq of the folded translation against a central difference of the model's own.
+      const h = 1e-6;
+      const at = (x: number) => {
+        const r = Float64Array.from(q);
+        r[knee.coordinate] = x;
+        applyCouplers(tree.couplers, r);
+        return jointTransform(j, r).translation.y;
+      };
+      const ty = knee.motion.coordinates.indexOf(knee.coordinate, 3);
+      expect(ty).toBeGreaterThanOrEqual(3);
+      const slope = (at(angle + h) - at(angle - h)) / (2 * h);
+      const rates = knee.motion.functions.map((f, i) =>
+        knee.motion.coordinates[i] === knee.coordinate ? f.derivative(angle) : 0,
+      );
+      const dy = rates.reduce((sum, r, i) => sum + (i >= 3 ? r * knee.motion.axes[i]!.y : 0), 0);
+      expect(Math.abs(dy - slope)).toBeLessThan(1e-8);
+    }
+    expect(d.bodies.find((b) => b.name === 'patella_r')!.follows).toBeGreaterThanOrEqual(0);
   });
 });
