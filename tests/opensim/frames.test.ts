@@ -43,14 +43,105 @@ describe('joints on chained offset frames against OpenSim 4.6', () => {
     expect(rotation).toBeLessThan(1e-15);
   });
 
-  it('refuses a StationDefinedFrame and a loop of frames, naming them', () => {
+  it('refuses a loop of frames, naming it', () => {
     const xml = readFileSync(here('../fixtures/opensim/frames_chained.osim'), 'utf8');
-    const stations = xml.replace('<components>', '<components><StationDefinedFrame name="sdf"/>');
-    expect(() => parseOsim(stations, 'x.osim')).toThrow("StationDefinedFrame 'sdf' is not supported");
     const loop = xml.replace(
       '<socket_parent>/ground</socket_parent>',
       '<socket_parent>../pin_parent</socket_parent>',
     );
-    expect(() => parseOsim(loop, 'x.osim')).toThrow('more than 16 offset frames stand on one another');
+    expect(() => parseOsim(loop, 'x.osim')).toThrow('more than 16 frames stand on one another');
+  });
+});
+
+// StationDefinedFrames (src/model/osim/stationFrame.ts) and coordinate names repeated across joints
+// (coordinateNames.ts), against OpenSim 4.6 (tests/fixtures/opensim/station_frames.json, written with
+// frames_stations.osim by scripts/reference/station_frames.py): the project's model and opensim-core's
+// StationDefinedFrames_Advanced.osim (two FreeJoints of rx, rz, tx, ty, tz each). Every body in ground at the
+// default pose and at random ones, coordinates given by their paths.
+const stations = JSON.parse(readFileSync(here('../fixtures/opensim/station_frames.json'), 'utf8')) as {
+  models: Record<
+    string,
+    {
+      poses: {
+        coordinates: Record<string, number>;
+        bodies: Record<string, { origin: number[]; rotation: number[] }>;
+      }[];
+      station_frames: Record<string, { base: string; origin: number[]; rotation: number[] }>;
+    }
+  >;
+};
+
+describe('StationDefinedFrames and repeated coordinate names against OpenSim 4.6', () => {
+  for (const [file, ref] of Object.entries(stations.models)) {
+    it(`${file}: places every body where OpenSim does`, () => {
+      const model = parseOsim(readFileSync(here(`../fixtures/opensim/${file}`), 'utf8'), file);
+      const names = new Set(model.coordinates.map((c) => c.name));
+      let origin = 0;
+      let rotation = 0;
+      for (const pose of ref.poses) {
+        // "/jointset/<joint>/<name>": ours is <name>, or <joint>/<name> where the name repeats.
+        const q = Object.fromEntries(
+          Object.entries(pose.coordinates).map(([p, v]) => {
+            const [, , joint, name] = p.split('/');
+            return [names.has(name!) ? name! : `${joint}/${name}`, v];
+          }),
+        );
+        expect(Object.keys(q).every((n) => names.has(n))).toBe(true);
+        const frames = forwardKinematics(model, q);
+        for (const [name, b] of Object.entries(pose.bodies)) {
+          const t = frames[name]!.translation;
+          origin = Math.max(origin, Math.hypot(t.x - b.origin[0]!, t.y - b.origin[1]!, t.z - b.origin[2]!));
+          frames[name]!.rotation.forEach((r, k) => {
+            rotation = Math.max(rotation, Math.abs(r - b.rotation[k]!));
+          });
+        }
+      }
+      expect(ref.poses.length).toBe(7);
+      // Measured: origins 2.5e-16 / 9.2e-16 m, rotation entries 8.6e-16 / 4.4e-16 (the frames' angles written back).
+      expect(origin).toBeLessThan(2e-15);
+      expect(rotation).toBeLessThan(2e-15);
+    });
+  }
+
+  it("names a repeated coordinate by its joint, and a bare reference the first joint's, as OpenSim does", () => {
+    const model = parseOsim(readFileSync(here('../fixtures/opensim/frames_stations.osim'), 'utf8'), 'x.osim');
+    expect(model.coordinates.map((c) => c.name)).toEqual(['pin/q', 'b1', 'b2', 'b3', 'pin2/q']);
+    expect(model.actuators?.map((a) => a.coordinate)).toEqual(['pin/q']);
+    const advanced = parseOsim(
+      readFileSync(here('../fixtures/opensim/StationDefinedFrames_Advanced.osim'), 'utf8'),
+      'x.osim',
+    );
+    expect(advanced.coordinates.map((c) => c.name)).toEqual([
+      'freejoint/rx',
+      'ry1',
+      'freejoint/rz',
+      'freejoint/tx',
+      'freejoint/ty',
+      'freejoint/tz',
+      'freejoint_2/rx',
+      'ry2',
+      'freejoint_2/rz',
+      'freejoint_2/tx',
+      'freejoint_2/ty',
+      'freejoint_2/tz',
+    ]);
+  });
+
+  it('refuses stations on different bodies and three points on a line, naming the frame', () => {
+    const xml = readFileSync(here('../fixtures/opensim/frames_stations.osim'), 'utf8');
+    const apart = xml.replace(
+      '<socket_parent_frame>/bodyset/b</socket_parent_frame>',
+      '<socket_parent_frame>/bodyset/c</socket_parent_frame>',
+    );
+    expect(() => parseOsim(apart, 'x.osim')).toThrow(
+      /StationDefinedFrame\[b_sdf\]\/socket_point_b: station b2 stands on b, the others on c/,
+    );
+    const line = xml.replace('<location>-0.05 -0.18 0.04</location>', '<location>0.06 -0.34 0.02</location>');
+    expect(() => parseOsim(line, 'x.osim')).toThrow(/b_sdf\]: point_a, point_b and point_c lie on one line/);
+    const missing = xml.replace(
+      '<socket_point_c>/g3</socket_point_c>',
+      '<socket_point_c>/g9</socket_point_c>',
+    );
+    expect(() => parseOsim(missing, 'x.osim')).toThrow(/g_sdf\]\/socket_point_c: "\/g9" names no Station/);
   });
 });

@@ -3,9 +3,10 @@
 // is refused; one with isEnforced false is read past. Older documents' body_1 / location_body_1 ... are brought
 // to 4.6's sockets and frames first (upgrade.ts).
 import type { BodyConstraint, Coupler } from '../schema.ts';
+import { coordinateName } from './coordinateNames.ts';
 import type { FrameOf } from './forces.ts';
 import { readFunctionIn } from './functions.ts';
-import { bool, child, lastSegment, nameOf, number, OsimError, optChild, vec3, type XmlNode } from './xml.ts';
+import { bool, child, nameOf, number, OsimError, optChild, vec3, type XmlNode } from './xml.ts';
 
 export interface Constraints {
   readonly couplers: Coupler[];
@@ -142,8 +143,8 @@ function readCoupler(c: XmlNode): Coupler {
   }
   return {
     name: nameOf(c),
-    independent: lastSegment(independent[0]!),
-    dependent: lastSegment(child(c, 'dependent_coordinate_name').text),
+    independent: coordinateName(independent[0]!),
+    dependent: coordinateName(child(c, 'dependent_coordinate_name').text),
     function: readFunctionIn(child(c, 'coupled_coordinates_function')),
     scaleFactor: optChild(c, 'scale_factor') ? number(c, 'scale_factor') : 1,
   };

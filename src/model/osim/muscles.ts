@@ -48,6 +48,7 @@ import {
   readHuntCrossleyForce,
   readSmoothSphereHalfSpaceForce,
 } from './contact.ts';
+import { coordinateName } from './coordinateNames.ts';
 import { type FrameOf, readBushingForce, readPointToPointSpring, readPrescribedForce } from './forces.ts';
 import { FUNCTION_TAGS, readFunction, readFunctionIn } from './functions.ts';
 import { describeMuscle } from './labels.ts';
@@ -192,7 +193,7 @@ function readCoordinateLimitForce(f: XmlNode): CoordinateLimitForce {
   if (coordinate === '') throw new OsimError(`${f.where}: missing <coordinate>`);
   return {
     name: nameOf(f),
-    coordinate: lastSegment(coordinate),
+    coordinate: coordinateName(coordinate),
     upperStiffness: optNumber(f, 'upper_stiffness') ?? 1,
     upperLimit: optNumber(f, 'upper_limit') ?? 0,
     lowerStiffness: optNumber(f, 'lower_stiffness') ?? 1,
@@ -264,7 +265,7 @@ function readCoordinateActuator(a: XmlNode): CoordinateActuator {
   const maxControl = optChild(a, 'max_control') ? optControl(a, 'max_control', 0) : undefined;
   return {
     name: nameOf(a),
-    coordinate: lastSegment(coordinate),
+    coordinate: coordinateName(coordinate),
     optimalForce: optNumber(a, 'optimal_force') ?? 1,
     ...definedOnly({ minControl, maxControl }),
   };
@@ -519,7 +520,7 @@ function readPathPoint(p: XmlNode): PathPoint {
         name,
         body,
         location: vec3(p, 'location'),
-        coordinate: lastSegment(text(p, 'socket_coordinate')),
+        coordinate: coordinateName(text(p, 'socket_coordinate')),
         range: [lo, hi],
       };
     }
@@ -541,7 +542,7 @@ function readPathPoint(p: XmlNode): PathPoint {
 
 function movingAxis(p: XmlNode, axis: 'x' | 'y' | 'z'): { coordinate: string; function: OsimFunction } {
   return {
-    coordinate: lastSegment(text(p, `socket_${axis}_coordinate`)),
+    coordinate: coordinateName(text(p, `socket_${axis}_coordinate`)),
     function: readFunctionIn(child(p, `${axis}_location`)),
   };
 }

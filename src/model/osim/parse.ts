@@ -1,7 +1,8 @@
 // OpenSim 4 .osim (XML) -> the project's model. Pure TypeScript: runs in Node and in the browser.
 import { parseAnyModel } from '../load.ts';
 import * as m3 from '../math/mat3.ts';
-import { compose, fromFrame, IDENTITY_TRANSFORM } from '../math/transform.ts';
+import { compose, fromFrame, IDENTITY_TRANSFORM, type Transform, transformPoint } from '../math/transform.ts';
+import { fromTuple, type Vec3 } from '../math/vec3.ts';
 import {
   type AnyJoint,
   type AnyModel,
@@ -18,9 +19,11 @@ import {
 } from '../schema.ts';
 import { readConstraints } from './constraints.ts';
 import { readContactGeometry } from './contact.ts';
+import { qualifyCoordinates } from './coordinateNames.ts';
 import { FUNCTION_TAGS, readFunctionIn } from './functions.ts';
 import { groupOfObjectGroup } from './labels.ts';
 import { readForces } from './muscles.ts';
+import { stationDefinedFrame } from './stationFrame.ts';
 import { readOsimXml } from './upgrade.ts';
 import { readWrapObjects } from './wrap.ts';
 import {
@@ -45,7 +48,8 @@ export { OsimError } from './xml.ts';
  * Parses an OpenSim model file (4.x as it is; 2.x and 3.x brought to 4.6's shape first, upgrade.ts); `sourceFile`
  * (a path or file name) is recorded by its base name.
  * Reads every Body; CustomJoint, PinJoint, SliderJoint, UniversalJoint, GimbalJoint, BallJoint, PlanarJoint,
- * FreeJoint and WeldJoint with their offset frames; CoordinateCouplerConstraints; Thelen2003Muscle,
+ * FreeJoint and WeldJoint with their offset frames (PhysicalOffsetFrames, StationDefinedFrames); coordinate names
+ * repeated across joints, named "<joint>/<coordinate>" (coordinateNames.ts); CoordinateCouplerConstraints; Thelen2003Muscle,
  * Millard2012EquilibriumMuscle, DeGrooteFregly2016Muscle and Schutte1993Muscle_Deprecated with their paths and path
  * wraps; CoordinateActuators;
  * WrapCylinder, WrapSphere, WrapEllipsoid and WrapTorus (a model of Thelen muscles on CustomJoints only is a
@@ -64,7 +68,7 @@ export function parseOsim(xml: string, sourceFile: string): AnyModel {
   const doc = readOsimXml(xml);
   if (doc.tag !== 'OpenSimDocument')
     throw new OsimError(`root element is <${doc.tag}>, not <OpenSimDocument>`);
-  const model = child(doc, 'Model');
+  const model = qualifyCoordinates(child(doc, 'Model'));
   // OpenSim reads a string property with its runs of whitespace (line breaks of an old file) as one space.
   const words = (tag: string) => (optChild(model, tag)?.text ?? '').replace(/\s+/g, ' ');
   const credits = words('credits');
@@ -188,21 +192,34 @@ function readBody(b: XmlNode): Body {
   };
 }
 
-/** A PhysicalOffsetFrame outside the joints and the body that owns it ('' for the model's own). */
+/**
+ * A PhysicalOffsetFrame or StationDefinedFrame outside the joints, or a Station, and the body that owns it ('' for
+ * the model's own).
+ */
 interface ModelFrame {
   readonly node: XmlNode;
   readonly owner: string;
 }
 
-/** The PhysicalOffsetFrames outside joints, by name: those in bodies' <components> and the model's ComponentSet. */
-function modelFrames(model: XmlNode): Map<string, ModelFrame> {
-  const out = new Map<string, ModelFrame>();
+/**
+ * The frames outside joints (PhysicalOffsetFrames and StationDefinedFrames in bodies' <components> and the model's
+ * own and ComponentSet), by name, and the Stations there, which place StationDefinedFrames.
+ */
+interface ModelFrames {
+  readonly frames: ReadonlyMap<string, ModelFrame>;
+  readonly stations: ReadonlyMap<string, ModelFrame>;
+  /** The joints' own <frames> by "<joint>/<frame>", for a path through the JointSet (/jointset/<joint>/<frame>). */
+  readonly jointFrames: ReadonlyMap<string, ModelFrame>;
+}
+
+function modelFrames(model: XmlNode): ModelFrames {
+  const frames = new Map<string, ModelFrame>();
+  const stations = new Map<string, ModelFrame>();
   const add = (list: XmlNode | undefined, owner: string) => {
     for (const c of list?.children ?? []) {
-      if (c.tag === 'PhysicalOffsetFrame') out.set(nameOf(c), { node: c, owner });
-      // A frame placed by stations would place the joints on it: not computed here.
-      else if (c.tag === 'StationDefinedFrame')
-        throw new OsimError(`${c.where}: StationDefinedFrame '${c.attrs.name ?? ''}' is not supported`);
+      if (c.tag === 'PhysicalOffsetFrame' || c.tag === 'StationDefinedFrame')
+        frames.set(nameOf(c), { node: c, owner });
+      else if (c.tag === 'Station') stations.set(nameOf(c), { node: c, owner });
     }
   };
   for (const b of path(model, 'BodySet', 'objects').children) add(optChild(b, 'components'), nameOf(b));
@@ -212,15 +229,27 @@ function modelFrames(model: XmlNode): Map<string, ModelFrame> {
     const objects = optChild(set, 'objects');
     for (const c of objects?.children ?? []) {
       // Frames serve joints; markers, stations and IMUs (sensors) do not change the motion.
-      if (!['PhysicalOffsetFrame', 'Marker', 'Station', 'IMU'].includes(c.tag))
+      if (!['PhysicalOffsetFrame', 'StationDefinedFrame', 'Marker', 'Station', 'IMU'].includes(c.tag))
         throw new OsimError(`${c.where}: <${c.tag}> '${c.attrs.name ?? ''}' is not supported`);
     }
     add(objects, '');
   }
-  return out;
+  const jointFrames = new Map<string, ModelFrame>();
+  for (const j of path(model, 'JointSet', 'objects').children)
+    for (const f of optChild(j, 'frames')?.children ?? [])
+      if (f.tag === 'PhysicalOffsetFrame')
+        jointFrames.set(`${nameOf(j)}/${nameOf(f)}`, { node: f, owner: '' });
+  return { frames, stations, jointFrames };
 }
 
-function readJoint(j: XmlNode, modelFrames: ReadonlyMap<string, ModelFrame>): AnyJoint {
+/** A frame reference through the JointSet ("/jointset/<joint>/<frame>", or relative to it): "<joint>/<frame>". */
+function jointFrameKey(reference: string): string | null {
+  const segments = reference.split('/').filter((x) => x !== '');
+  const k = segments.lastIndexOf('jointset');
+  return k >= 0 && k === segments.length - 3 ? `${segments[k + 1]}/${segments[k + 2]}` : null;
+}
+
+function readJoint(j: XmlNode, modelFrames: ModelFrames): AnyJoint {
   const parent = socketFrame(j, 'socket_parent_frame', modelFrames);
   const child_ = socketFrame(j, 'socket_child_frame', modelFrames);
   const common = {
@@ -254,51 +283,129 @@ function readJoint(j: XmlNode, modelFrames: ReadonlyMap<string, ModelFrame>): An
   };
 }
 
-/** How many PhysicalOffsetFrames may stand on one another under a joint (a loop in the file otherwise). */
+/** How many frames may stand on one another under a joint (a loop in the file otherwise). */
 const MAX_FRAME_CHAIN = 16;
 
 /**
  * Resolves a joint's (or a BushingForce's) socket frame: a PhysicalOffsetFrame in its <frames> (named by the socket's last
  * segment) or elsewhere in the model, on its socket_parent: a body, the ground, or another such frame (a chain is
  * composed down to the body and its rotation written back as OpenSim's body-fixed XYZ angles; one frame keeps the
- * file's numbers); a frame in a body's components whose socket_parent is ".." stands on that body. Without such a
- * frame, the body itself with an identity offset.
+ * file's numbers); a frame in a body's components whose socket_parent is ".." stands on that body; a
+ * StationDefinedFrame stands on the body its stations do (stationFrame.ts). Without such a frame, the body itself
+ * with an identity offset.
  */
-function socketFrame(
-  j: XmlNode,
-  socket: string,
-  modelFrames: ReadonlyMap<string, ModelFrame>,
-): { body: string; frame: Frame } {
+function socketFrame(j: XmlNode, socket: string, model: ModelFrames): { body: string; frame: Frame } {
   const own = (optChild(j, 'frames')?.children ?? []).filter((fr) => fr.tag === 'PhysicalOffsetFrame');
-  const lookup = (name: string): ModelFrame | undefined => {
+  const lookup = (reference: string): ModelFrame | undefined => {
+    const name = lastSegment(reference);
     const mine = own.find((fr) => fr.attrs.name === name);
-    return mine ? { node: mine, owner: '' } : modelFrames.get(name);
+    return mine ? { node: mine, owner: '' } : modelFrame(reference, model);
   };
-  // The socket's frame first, then the frame it stands on, down to a body.
+  const { body, chain } = frameChain(text(j, socket), lookup, model, 0);
+  if (chain.length === 0) return { body, frame: { translation: [0, 0, 0], orientation: [0, 0, 0] } };
+  if (chain.length === 1) return { body, frame: chain[0]! };
+  const t = composedChain(chain);
+  return {
+    body,
+    frame: {
+      translation: [t.translation.x, t.translation.y, t.translation.z],
+      orientation: m3.toBodyFixedXYZ(t.rotation),
+    },
+  };
+}
+
+/** X_body_socket = X_body_fn ... X_f2_f1 of a chain listed from the socket's frame down. */
+function composedChain(chain: readonly Frame[]): Transform {
+  return chain.reduce((inner, f) => compose(fromFrame(f), inner), IDENTITY_TRANSFORM);
+}
+
+/** A frame outside the joint at hand: in the JointSet by its path, else in the model's frames by its name. */
+function modelFrame(reference: string, model: ModelFrames): ModelFrame | undefined {
+  const key = jointFrameKey(reference);
+  return key === null ? model.frames.get(lastSegment(reference)) : model.jointFrames.get(key);
+}
+
+/**
+ * The frame `reference` names (a body, or a frame `lookup` finds) as the body it stands on and the frames
+ * between, the named one first; `depth` counts the frames already followed (stations' frames included).
+ */
+function frameChain(
+  reference: string,
+  lookup: (reference: string) => ModelFrame | undefined,
+  model: ModelFrames,
+  depth: number,
+): { body: string; chain: Frame[] } {
   const chain: Frame[] = [];
-  let target = lastSegment(text(j, socket));
+  let target = reference;
   for (let f = lookup(target); f; f = lookup(target)) {
-    if (chain.length >= MAX_FRAME_CHAIN)
-      throw new OsimError(`${f.node.where}: more than ${MAX_FRAME_CHAIN} offset frames stand on one another`);
+    if (depth + chain.length >= MAX_FRAME_CHAIN)
+      throw new OsimError(`${f.node.where}: more than ${MAX_FRAME_CHAIN} frames stand on one another`);
+    if (f.node.tag === 'StationDefinedFrame') {
+      const placed = stationFrameIn(f.node, model, depth + chain.length + 1);
+      chain.push({
+        translation: [
+          placed.transform.translation.x,
+          placed.transform.translation.y,
+          placed.transform.translation.z,
+        ],
+        orientation: m3.toBodyFixedXYZ(placed.transform.rotation),
+      });
+      target = placed.body;
+      break;
+    }
     chain.push({
       translation: optChild(f.node, 'translation') ? vec3(f.node, 'translation') : [0, 0, 0],
       orientation: optChild(f.node, 'orientation') ? vec3(f.node, 'orientation') : [0, 0, 0],
     });
     const parent = text(f.node, 'socket_parent');
-    target = parent === '..' && f.owner !== '' ? f.owner : lastSegment(parent);
-    if (target === '..' || target === '')
+    target = parent === '..' && f.owner !== '' ? f.owner : parent;
+    if (lastSegment(target) === '..' || lastSegment(target) === '')
       throw new OsimError(`${f.node.where}/socket_parent: "${parent}" names no body or frame`);
   }
-  if (chain.length === 0) return { body: target, frame: { translation: [0, 0, 0], orientation: [0, 0, 0] } };
-  if (chain.length === 1) return { body: target, frame: chain[0]! };
-  // X_body_socket = X_body_fn ... X_f2_f1, its rotation written back as body-fixed XYZ angles.
-  const t = chain.reduce((inner, f) => compose(fromFrame(f), inner), IDENTITY_TRANSFORM);
+  return { body: lastSegment(target), chain };
+}
+
+/** A StationDefinedFrame's body and its transform there, from its four stations. */
+function stationFrameIn(
+  sdf: XmlNode,
+  model: ModelFrames,
+  depth: number,
+): { body: string; transform: Transform } {
+  let body: string | null = null;
+  const point = (socket: string): Vec3 => {
+    const name = lastSegment(text(sdf, socket));
+    const station = model.stations.get(name);
+    if (station === undefined)
+      throw new OsimError(`${sdf.where}/${socket}: "${text(sdf, socket)}" names no Station of the model`);
+    const parent = text(station.node, 'socket_parent_frame');
+    const on = parent === '..' && station.owner !== '' ? station.owner : parent;
+    const placed = frameChain(on, (r) => modelFrame(r, model), model, depth);
+    if (body !== null && placed.body !== body) {
+      throw new OsimError(
+        `${sdf.where}/${socket}: station ${name} stands on ${placed.body}, the others on ${body} ` +
+          "(a StationDefinedFrame's stations must share one base frame)",
+      );
+    }
+    body = placed.body;
+    const location = optChild(station.node, 'location') ? vec3(station.node, 'location') : [0, 0, 0];
+    return transformPoint(composedChain(placed.chain), fromTuple(location as [number, number, number]));
+  };
+  const a = point('socket_point_a');
+  const b = point('socket_point_b');
+  const c = point('socket_point_c');
+  const origin = point('socket_origin_point');
+  const axis = (tag: string, fallback: string) => optChild(sdf, tag)?.text ?? fallback;
   return {
-    body: target,
-    frame: {
-      translation: [t.translation.x, t.translation.y, t.translation.z],
-      orientation: m3.toBodyFixedXYZ(t.rotation),
-    },
+    body: body!,
+    transform: stationDefinedFrame(
+      sdf.where,
+      a,
+      b,
+      c,
+      origin,
+      axis('ab_axis', '+x'),
+      axis('ab_x_ac_axis', '+y'),
+    ),
   };
 }
 
