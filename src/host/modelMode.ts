@@ -2,7 +2,7 @@
 // body for body by ModelSimulation, beside the gait2392 ragdoll (which is held meanwhile). What the page needs
 // to show it (ModelInfo: muscles with the joints they cross, coordinates, bodies' mass properties) and its
 // frames (poses, muscle lines, readouts) come from here; workerHost.ts routes the messages.
-import { kinematicTree } from '../model/kinematics/tree.ts';
+import { GROUND, kinematicTree } from '../model/kinematics/tree.ts';
 import { IDENTITY_TRANSFORM } from '../model/math/transform.ts';
 import { type ContactTriangleMesh, contactMeshesOf } from '../model/mesh/contactMesh.ts';
 import { parseOsim } from '../model/osim/parse.ts';
@@ -19,6 +19,7 @@ import type { ModelSimulation, ModelSimulationOptions } from '../sim/modelSimula
 import {
   B_COM,
   B_COP,
+  type ContactShape,
   type FrameBuffers,
   type LayoutConfig,
   M_ACTIVATION,
@@ -212,6 +213,20 @@ export function modelInfo(
       })),
     ],
     muscleClasses: muscleClassCounts(model),
+    contactShapes: (model.contactGeometry ?? []).flatMap((g): ContactShape[] => {
+      if (g.kind === 'halfSpace' || g.body === GROUND) return [];
+      const frame = {
+        name: g.name,
+        body: g.body,
+        location: [g.location[0], g.location[1], g.location[2]] as const,
+        orientation: [g.orientation[0], g.orientation[1], g.orientation[2]] as const,
+      };
+      return [
+        g.kind === 'sphere'
+          ? { ...frame, kind: 'sphere', radius: g.radius }
+          : { ...frame, kind: 'mesh', file: g.file },
+      ];
+    }),
     floats: floats(model),
     pelvis,
     warnings,

@@ -447,6 +447,11 @@ export interface ModelInfo {
    * each muscle runs as its own class).
    */
   readonly muscleClasses: readonly { readonly name: MuscleClass; readonly count: number }[];
+  /**
+   * The contact geometry its forces use that a body carries (ContactSpheres, and ContactMeshes by their files;
+   * half-spaces and what stands on ground are left out: the floor is drawn), drawn with its bodies.
+   */
+  readonly contactShapes: readonly ContactShape[];
   /** Whether its root joint lets it float (a FreeJoint, a CustomJoint with six coordinates). */
   readonly floats: boolean;
   /** The pelvis mode applied (null: the root does not float and is simulated as the file says). */
@@ -454,6 +459,14 @@ export interface ModelInfo {
   /** Things taken other than as asked, one line each. */
   readonly warnings: readonly string[];
 }
+
+/** A ContactSphere or ContactMesh on a body, on its frame (location m, body-fixed XYZ orientation rad). */
+export type ContactShape = {
+  readonly name: string;
+  readonly body: string;
+  readonly location: readonly [number, number, number];
+  readonly orientation: readonly [number, number, number];
+} & ({ readonly kind: 'sphere'; readonly radius: number } | { readonly kind: 'mesh'; readonly file: string });
 
 /** An opened motion as the page shows it. */
 export interface MotionInfo {

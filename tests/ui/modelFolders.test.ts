@@ -23,6 +23,7 @@ const info = (muscles: ModelInfo['muscles']): ModelInfo => ({
   bodies: [],
   actuators: [],
   muscleClasses: [],
+  contactShapes: [],
   floats: false,
   pelvis: null,
   warnings: [],

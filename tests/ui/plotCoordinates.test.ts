@@ -88,6 +88,7 @@ describe('defaultPlotted', () => {
       bodies: [],
       actuators: [],
       muscleClasses: [],
+      contactShapes: [],
       floats: false,
       pelvis: null,
       warnings: [],

@@ -1,8 +1,10 @@
 // What a loaded model's bodies are drawn with: the meshes its <Mesh> elements name, where the user supplied the
 // files (.vtp, .obj, .stl), placed on their frames with their scale factors; every other body with mass gets the
-// ellipsoid of its inertia (the solid ellipsoid of the body's mass with the same principal moments). All of it
+// ellipsoid of its inertia (the solid ellipsoid of the body's mass with the same principal moments); its
+// ContactSpheres and ContactMeshes on their frames. All of it
 // as a BoneAsset, so the scene draws it as it draws the ragdoll's bones (one mesh, posed on the CPU).
 import type { ModelInfo } from '../../host/protocol.ts';
+import { fromFrame } from '../../model/math/transform.ts';
 import { attachedMeshes } from '../../model/mesh/attached.ts';
 import type { BoneAsset, BoneMesh } from '../../model/mesh/boneAsset.ts';
 import { parseObj } from '../../model/mesh/obj.ts';
@@ -193,6 +195,33 @@ export async function modelBodies(
       name: `${b.name} ${axes ? 'inertia ellipsoid' : 'massless, not drawn'}`,
       body: b.name,
       ...e,
+    });
+  }
+  // Its contact geometry too, as OpenSim's viewers draw it: a ContactSphere as its ball, a ContactMesh as its
+  // file's mesh (the worker opened the model with that file, so it is there), each on its frame.
+  for (const g of info.contactShapes) {
+    const offset = fromFrame({
+      translation: [g.location[0], g.location[1], g.location[2]],
+      orientation: [g.orientation[0], g.orientation[1], g.orientation[2]],
+    });
+    let shape: TriMesh | null;
+    if (g.kind === 'sphere') shape = ellipsoidMesh([0, 0, 0], [g.radius, g.radius, g.radius]);
+    else {
+      try {
+        const bytes = (await files.get(baseName(g.file))?.()) ?? null;
+        shape = bytes === null ? null : await readMeshFile(g.file, bytes);
+      } catch (e) {
+        failed.push(e instanceof Error ? e.message : String(e));
+        shape = null;
+      }
+    }
+    if (shape === null) continue;
+    const placed = placeMesh(shape, [1, 1, 1], offset);
+    meshes.push({
+      name: `${g.name} contact ${g.kind}`,
+      body: g.body,
+      positions: placed.positions,
+      triangles: placed.triangles,
     });
   }
   return { asset: { credit: '', license: '', meshes }, drawn, missing, failed };

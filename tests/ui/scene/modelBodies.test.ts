@@ -144,5 +144,32 @@ describe('modelBodies', () => {
       ['base', 'base massless, not drawn'],
       ['r_ulna_radius_hand', 'r_ulna_radius_hand inertia ellipsoid'],
     ]);
+    expect(info.contactShapes).toEqual([]);
+  });
+
+  it("draws a model's ContactSpheres and ContactMeshes on their bodies, half-spaces left to the floor", async () => {
+    const contact = (p: string) => new URL(`../../fixtures/opensim/contact/${p}`, import.meta.url);
+    // opensim-core's bouncing balls: a ContactSphere of 0.5 m (HuntCrossley), sphere.obj's mesh (EF), on the ball.
+    const sphereOsim = readFileSync(contact('BouncingBall_HuntCrossley.osim'), 'utf8');
+    const spheres = modelInfo(readModelText(sphereOsim, 'b.osim'), 'b.osim', null, []);
+    expect(spheres.contactShapes.map((g) => [g.kind, g.body])).toEqual([['sphere', 'ball']]);
+    const r = await modelBodies(sphereOsim, spheres, new Map());
+    const ball = r.asset.meshes.find((m) => m.name.endsWith('contact sphere'))!;
+    expect(ball.body).toBe('ball');
+    const radius = spheres.contactShapes[0]!.kind === 'sphere' ? spheres.contactShapes[0]!.radius : 0;
+    for (let k = 0; k < ball.positions.length; k += 3) {
+      const d = Math.hypot(ball.positions[k]!, ball.positions[k + 1]!, ball.positions[k + 2]!);
+      expect(Math.abs(d - radius)).toBeLessThan(1e-12);
+    }
+    const meshOsim = readFileSync(contact('BouncingBallModelEF.osim'), 'utf8');
+    const obj = new Uint8Array(readFileSync(contact('sphere.obj')));
+    const info = modelInfo(readModelText(meshOsim, 'ef.osim'), 'ef.osim', null, []);
+    expect(info.contactShapes.map((g) => [g.kind, g.body, g.kind === 'mesh' ? g.file : ''])).toEqual([
+      ['mesh', 'ball', 'sphere.obj'],
+    ]);
+    const drawn = await modelBodies(meshOsim, info, new Map([['sphere.obj', async () => obj]]));
+    const mesh = drawn.asset.meshes.find((m) => m.name === 'sphere contact mesh')!;
+    expect(mesh.body).toBe('ball');
+    expect(mesh.positions.length).toBeGreaterThan(100);
   });
 });
