@@ -73,9 +73,10 @@ CASES = [
     # The same block pulled by OpenSim's Millard2012EquilibriumMuscles (its own muscle names).
     {"name": "tug_of_war_millard", "model": "Tug_of_War_Millard.osim", "locked": [],
      "excitations": {"RightMuscle": 0.6, "LeftMuscle": 0.1}},
-    {"name": "gait2354_hamstrings", "model": "gait2354_simbody.osim", "locked": GAIT2354_LOCKED,
+    # At 1e-6: at the default 1e-3 OpenSim's own hip rotation R ends 2.1 deg from its 1e-6 run's (hamstrings).
+    {"name": "gait2354_hamstrings", "model": "gait2354_simbody.osim", "locked": GAIT2354_LOCKED, "accuracy": 1e-6,
      "excitations": {"bifemlh_r": 0.4, "bifemsh_r": 0.4}},
-    {"name": "gait2354_iliopsoas_soleus", "model": "gait2354_simbody.osim", "locked": GAIT2354_LOCKED,
+    {"name": "gait2354_iliopsoas_soleus", "model": "gait2354_simbody.osim", "locked": GAIT2354_LOCKED, "accuracy": 1e-6,
      "excitations": {"iliacus_r": 0.5, "psoas_r": 0.5, "soleus_l": 0.5}},
     {"name": "arm26_biceps", "model": "arm26.osim", "locked": [],
      "excitations": {"BIClong": 0.5, "BICshort": 0.5, "BRA": 0.3}},

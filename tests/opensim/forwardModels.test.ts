@@ -47,10 +47,12 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boo
   // arm26 over its wrap cylinders and ellipsoids: shoulder 0.120 deg (biceps), 0.081 deg (triceps).
   arm26_biceps: { deg: 0.15, mm: 0 },
   arm26_triceps: { deg: 0.1, mm: 0 },
-  // Worst: hip rotation R, 3.49 deg (a slow swing OpenSim's hip also makes over the window, -44 to -110 deg).
-  gait2354_hamstrings: { deg: 3.7, mm: 0 },
-  // Worst: hip rotation R, 0.85 deg.
-  gait2354_iliopsoas_soleus: { deg: 1.0, mm: 0 },
+  // OpenSim at accuracy 1e-6 (its default 1e-3 ended 2.1 deg of hip rotation R away from its own 1e-6 run). Worst:
+  // hip rotation R, 1.40 deg (a slow swing OpenSim's hip also makes over the window, -44 to -110 deg; 3.49 against
+  // the 1e-3 run).
+  gait2354_hamstrings: { deg: 1.5, mm: 0 },
+  // Worst: knee R, 0.094 deg (hip rotation R 0.85 against the 1e-3 run).
+  gait2354_iliopsoas_soleus: { deg: 0.12, mm: 0 },
   // squatToStand_3dof9musc hung from its foot, its quadriceps (inserted on the patella, which the knee's coupler
   // moves) swinging the knee against the body's weight: knee 0.024 deg (0.021 before the
   // welds were folded: multibodyWorld.ts).
