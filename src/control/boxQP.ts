@@ -348,9 +348,8 @@ export class BoxQPSolver extends ActiveSetBoxQP<BoxQPProblem> {
 export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
   /** sum over held i of b_i x_i (p): the held sum is b - H heldFactors. */
   private readonly heldFactors: Float64Array;
-  /** S (p x p, full), H S (by columns, m each), H^T y (p), a column a_i = H b_i (m). */
+  /** S (p x p, full), H^T y (p), a column a_i = H b_i (m). */
   private readonly S: Float64Array;
-  private readonly HS: Float64Array;
   private readonly Hy: Float64Array;
   private readonly column: Float64Array;
   /** The factors whose column of H S is non-zero (buildNormalMatrix). */
@@ -367,7 +366,6 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
     super(maxN, maxM);
     this.heldFactors = new Float64Array(maxP);
     this.S = new Float64Array(maxP * maxP);
-    this.HS = new Float64Array(maxP * maxM);
     this.Hy = new Float64Array(maxP);
     this.column = new Float64Array(maxM);
     this.factorList = new Int32Array(maxP);
@@ -395,49 +393,47 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
         for (let r = bStart[i]!; r < q1; r++) S[row + bIndex[r]!] = S[row + bIndex[r]!]! + f * bValue[r]!;
       }
     }
-    // H S by columns, over S's non-zero entries.
-    const HS = this.HS;
+    // The factors whose column of S (so of H S) has a non-zero entry, in order.
     const list = this.factorList;
     let count = 0;
     for (let c = 0; c < np; c++) {
-      const o = c * m;
+      for (let d = 0; d < np; d++) {
+        if (S[d * np + c] !== 0) {
+          list[count++] = c;
+          break;
+        }
+      }
+    }
+    // hBase = diag(1/rho) + (H S) H^T, lower triangle: each entry its terms added factor by factor in list order,
+    // over rows of H S and H laid out by factor (row a's entry t at a count + t; H S's listed columns summed over
+    // S's non-zero entries straight into that layout), several entries at a time sharing their loads: the same
+    // doubles as one entry at a time.
+    const RS = this.rowsHS;
+    const RH = this.rowsH;
+    for (let t = 0; t < count; t++) {
+      const c = list[t]!;
       let any = false;
       for (let d = 0; d < np; d++) {
         const s = S[d * np + c]!;
         if (s === 0) continue;
         const hd = d * m;
         if (!any) {
-          for (let a = 0; a < m; a++) HS[o + a] = s * H[hd + a]!;
+          for (let a = 0; a < m; a++) RS[a * count + t] = s * H[hd + a]!;
           any = true;
-        } else for (let a = 0; a < m; a++) HS[o + a] = HS[o + a]! + s * H[hd + a]!;
+        } else for (let a = 0; a < m; a++) RS[a * count + t] = RS[a * count + t]! + s * H[hd + a]!;
       }
-      if (any) list[count++] = c;
+      const hc = c * m;
+      for (let a = 0; a < m; a++) RH[a * count + t] = H[hc + a]!;
     }
-    // hBase = diag(1/rho) + (H S) H^T, lower triangle: each entry its terms added factor by factor in list order,
-    // two rows by two columns at a time over rows of HS and H laid out by factor (each pair of entries loads
-    // what two others use: a quarter fewer loads than a column at a time, the same doubles).
-    const RS = this.rowsHS;
-    const RH = this.rowsH;
-    for (let a = 0; a < m; a++) {
-      for (let t = 0; t < count; t++) {
-        RS[a * count + t] = HS[list[t]! * m + a]!;
-        RH[a * count + t] = H[list[t]! * m + a]!;
-      }
-    }
+    // Four rows by two columns at a time below the diagonal blocks (six loads for eight products), then each
+    // 4 x 4 diagonal block's lower triangle, and the rows past the last block one entry at a time.
     const hb = this.hBase;
-    for (let a = 0; a < m; a += 2) {
+    let a = 0;
+    for (; a + 4 <= m; a += 4) {
       const a0 = a * count;
-      if (a + 1 === m) {
-        // The last row alone.
-        for (let c = 0; c <= a; c++) {
-          const c0 = c * count;
-          let s = c === a ? 1 / p.rho[a]! : 0;
-          for (let t = 0; t < count; t++) s += RS[a0 + t]! * RH[c0 + t]!;
-          hb[a * m + c] = s;
-        }
-        break;
-      }
       const a1 = a0 + count;
+      const a2 = a1 + count;
+      const a3 = a2 + count;
       for (let c = 0; c < a; c += 2) {
         const c0 = c * count;
         const c1 = c0 + count;
@@ -445,35 +441,85 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
         let s01 = 0;
         let s10 = 0;
         let s11 = 0;
+        let s20 = 0;
+        let s21 = 0;
+        let s30 = 0;
+        let s31 = 0;
         for (let t = 0; t < count; t++) {
-          const x0 = RS[a0 + t]!;
-          const x1 = RS[a1 + t]!;
           const y0 = RH[c0 + t]!;
           const y1 = RH[c1 + t]!;
+          const x0 = RS[a0 + t]!;
+          const x1 = RS[a1 + t]!;
+          const x2 = RS[a2 + t]!;
+          const x3 = RS[a3 + t]!;
           s00 += x0 * y0;
           s01 += x0 * y1;
           s10 += x1 * y0;
           s11 += x1 * y1;
+          s20 += x2 * y0;
+          s21 += x2 * y1;
+          s30 += x3 * y0;
+          s31 += x3 * y1;
         }
         hb[a * m + c] = s00;
         hb[a * m + c + 1] = s01;
         hb[(a + 1) * m + c] = s10;
         hb[(a + 1) * m + c + 1] = s11;
+        hb[(a + 2) * m + c] = s20;
+        hb[(a + 2) * m + c + 1] = s21;
+        hb[(a + 3) * m + c] = s30;
+        hb[(a + 3) * m + c + 1] = s31;
       }
-      // The 2 x 2 block on the diagonal: (a, a), (a + 1, a), (a + 1, a + 1).
-      let d0 = 1 / p.rho[a]!;
-      let e = 0;
-      let d1 = 1 / p.rho[a + 1]!;
+      // The diagonal block: (a + i, a + j) for j <= i, the diagonal starting at 1/rho.
+      let d00 = 1 / p.rho[a]!;
+      let d10 = 0;
+      let d11 = 1 / p.rho[a + 1]!;
+      let d20 = 0;
+      let d21 = 0;
+      let d22 = 1 / p.rho[a + 2]!;
+      let d30 = 0;
+      let d31 = 0;
+      let d32 = 0;
+      let d33 = 1 / p.rho[a + 3]!;
       for (let t = 0; t < count; t++) {
         const x0 = RS[a0 + t]!;
         const x1 = RS[a1 + t]!;
-        d0 += x0 * RH[a0 + t]!;
-        e += x1 * RH[a0 + t]!;
-        d1 += x1 * RH[a1 + t]!;
+        const x2 = RS[a2 + t]!;
+        const x3 = RS[a3 + t]!;
+        const y0 = RH[a0 + t]!;
+        const y1 = RH[a1 + t]!;
+        d00 += x0 * y0;
+        d10 += x1 * y0;
+        d11 += x1 * y1;
+        d20 += x2 * y0;
+        d21 += x2 * y1;
+        d30 += x3 * y0;
+        d31 += x3 * y1;
+        const y2 = RH[a2 + t]!;
+        const y3 = RH[a3 + t]!;
+        d22 += x2 * y2;
+        d32 += x3 * y2;
+        d33 += x3 * y3;
       }
-      hb[a * m + a] = d0;
-      hb[(a + 1) * m + a] = e;
-      hb[(a + 1) * m + a + 1] = d1;
+      hb[a * m + a] = d00;
+      hb[(a + 1) * m + a] = d10;
+      hb[(a + 1) * m + a + 1] = d11;
+      hb[(a + 2) * m + a] = d20;
+      hb[(a + 2) * m + a + 1] = d21;
+      hb[(a + 2) * m + a + 2] = d22;
+      hb[(a + 3) * m + a] = d30;
+      hb[(a + 3) * m + a + 1] = d31;
+      hb[(a + 3) * m + a + 2] = d32;
+      hb[(a + 3) * m + a + 3] = d33;
+    }
+    for (; a < m; a++) {
+      const a0 = a * count;
+      for (let c = 0; c <= a; c++) {
+        const c0 = c * count;
+        let s = c === a ? 1 / p.rho[a]! : 0;
+        for (let t = 0; t < count; t++) s += RS[a0 + t]! * RH[c0 + t]!;
+        hb[a * m + c] = s;
+      }
     }
   }
 
@@ -641,6 +687,53 @@ function choleskyFactor(h: Float64Array, m: number): void {
     const l1 = Math.sqrt(Math.max(s1, Number.MIN_VALUE));
     h[rk + j + 1] = l1;
     let i = j + 2;
+    // Four rows at a time (six loads for eight products), then two.
+    for (; i + 3 < m; i += 4) {
+      const r0 = i * m;
+      const r1 = r0 + m;
+      const r2 = r1 + m;
+      const r3 = r2 + m;
+      let t00 = h[r0 + j]!;
+      let t01 = h[r0 + j + 1]!;
+      let t10 = h[r1 + j]!;
+      let t11 = h[r1 + j + 1]!;
+      let t20 = h[r2 + j]!;
+      let t21 = h[r2 + j + 1]!;
+      let t30 = h[r3 + j]!;
+      let t31 = h[r3 + j + 1]!;
+      for (let k = 0; k < j; k++) {
+        const b0 = h[rj + k]!;
+        const b1 = h[rk + k]!;
+        const a0 = h[r0 + k]!;
+        const a1 = h[r1 + k]!;
+        const a2 = h[r2 + k]!;
+        const a3 = h[r3 + k]!;
+        t00 -= a0 * b0;
+        t01 -= a0 * b1;
+        t10 -= a1 * b0;
+        t11 -= a1 * b1;
+        t20 -= a2 * b0;
+        t21 -= a2 * b1;
+        t30 -= a3 * b0;
+        t31 -= a3 * b1;
+      }
+      const x0 = t00 / l0;
+      h[r0 + j] = x0;
+      t01 -= x0 * below;
+      h[r0 + j + 1] = t01 / l1;
+      const x1 = t10 / l0;
+      h[r1 + j] = x1;
+      t11 -= x1 * below;
+      h[r1 + j + 1] = t11 / l1;
+      const x2 = t20 / l0;
+      h[r2 + j] = x2;
+      t21 -= x2 * below;
+      h[r2 + j + 1] = t21 / l1;
+      const x3 = t30 / l0;
+      h[r3 + j] = x3;
+      t31 -= x3 * below;
+      h[r3 + j + 1] = t31 / l1;
+    }
     for (; i + 1 < m; i += 2) {
       const ri = i * m;
       const rn = ri + m;
