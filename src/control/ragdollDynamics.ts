@@ -55,6 +55,8 @@ export class RagdollDynamics {
   readonly inertiaGround: Float64Array;
   private readonly dofJoint: Int32Array;
   private readonly dofAxis: Int32Array;
+  /** Per generalized speed: its index among the statics' controlled coordinates, or -1 (their axes are reused). */
+  private readonly controlled: Int32Array;
   /** Per body: acceleration of its frame origin at nu' = 0 (3). */
   private readonly originBias: Float64Array;
   private readonly velocities: Float64Array;
@@ -98,6 +100,7 @@ export class RagdollDynamics {
       });
     });
     if (k !== dof) throw new Error('dynamics: the joints do not give every coordinate');
+    this.controlled = Int32Array.from(plant.coordinateNames, (name) => statics.coordinates.indexOf(name));
     this.bodyDofs = spec.bodies.map((_, b) => {
       const list = [0, 1, 2, 3, 4, 5];
       const above: number[] = [];
@@ -140,8 +143,19 @@ export class RagdollDynamics {
     nu[3] = vel[0]!;
     nu[4] = vel[1]!;
     nu[5] = vel[2]!;
+    const sa = st.frames.axis;
+    const sc = st.frames.centre;
     for (let k = PELVIS_DOFS; k < dof; k++) {
       nu[k] = qd[k]!;
+      // A controlled coordinate's axis and centre: the statics' own, from the same function at the same state.
+      const c = this.controlled[k]!;
+      if (c >= 0) {
+        for (let i = 0; i < 3; i++) {
+          this.axis[3 * k + i] = sa[3 * c + i]!;
+          this.centre[3 * k + i] = sc[3 * c + i]!;
+        }
+        continue;
+      }
       coordinateAxis(
         spec,
         this.dofJoint[k]!,

@@ -180,6 +180,9 @@ export class WholeBodyQP {
   private readonly rowWeight: Float64Array;
   private readonly tau0: Float64Array;
   private readonly tau: Float64Array;
+  /** Per muscle this tick: its non-zero moment arms' coordinates (armIndex from armStart[i]), statics order. */
+  private readonly armStart: Int32Array;
+  private readonly armIndex: Int32Array;
   /** Per contact point: its Jacobian (3 x dof), its bias (3) and its foot, corner. */
   private readonly pointJ: Float64Array;
   private readonly pointBias = new Float64Array(3);
@@ -244,6 +247,8 @@ export class WholeBodyQP {
     this.pointJ = new Float64Array(3 * dof);
     this.accelerations = new Float64Array(dof);
     this.tau = new Float64Array(dof);
+    this.armStart = new Int32Array(this.muscles + 1);
+    this.armIndex = new Int32Array(this.muscles * controlled.length);
     this.feet = (['r', 'l'] as const).map((side) => {
       const s = soleOf(plant.spec, side);
       return { body: s.body, x0: s.heel, x1: s.toe, y: s.y, zc: s.z, halfWidth: s.halfWidth };
@@ -395,28 +400,17 @@ export class WholeBodyQP {
     nzStart[m] = count;
     const minv = this.minvRow;
     const used = this.usedDofs;
-    // Four rows of M^-1 at a time (RagdollDynamics.solveFour; each the doubles of its own solve).
+    // Four rows of M^-1 at a time (RagdollDynamics.solveFour; each the doubles of its own solve), the last group
+    // padded with zero rows (their lanes cost a few operations and are not stored).
     for (let t = 0; t < used.length; t += 4) {
       const count = Math.min(4, used.length - t);
       minv.fill(0);
       for (let r = 0; r < count; r++) minv[r * dof + used[t + r]!] = 1;
-      dyn.solveFour(minv, 0, count);
-      if (count < 4) {
-        for (let r = 0; r < count; r++) {
-          const k = used[t + r]!;
-          const o = r * dof;
-          for (let j = 0; j < m; j++) {
-            let s = 0;
-            for (let q = nzStart[j]!; q < nzStart[j + 1]!; q++) s += C[j * dof + nz[q]!]! * minv[o + nz[q]!]!;
-            Gt[k * m + j] = s;
-          }
-        }
-        continue;
-      }
+      dyn.solveFour(minv, 0, 4);
       const k0 = used[t]! * m;
-      const k1 = used[t + 1]! * m;
-      const k2 = used[t + 2]! * m;
-      const k3 = used[t + 3]! * m;
+      const k1 = count > 1 ? used[t + 1]! * m : -1;
+      const k2 = count > 2 ? used[t + 2]! * m : -1;
+      const k3 = count > 3 ? used[t + 3]! * m : -1;
       for (let j = 0; j < m; j++) {
         let s0 = 0;
         let s1 = 0;
@@ -431,9 +425,9 @@ export class WholeBodyQP {
           s3 += c * minv[3 * dof + k]!;
         }
         Gt[k0 + j] = s0;
-        Gt[k1 + j] = s1;
-        Gt[k2 + j] = s2;
-        Gt[k3 + j] = s3;
+        if (k1 >= 0) Gt[k1 + j] = s1;
+        if (k2 >= 0) Gt[k2 + j] = s2;
+        if (k3 >= 0) Gt[k3 + j] = s3;
       }
     }
     // The known generalized forces: passive joints, the muscles' passive force, less h.
@@ -442,12 +436,22 @@ export class WholeBodyQP {
     for (let k = 0; k < dof; k++) tau0[k] = dyn.passive[k]! - dyn.h[k]!;
     const arms = st.momentArms;
     const kappa = g.forceResponse;
+    // Each muscle's non-zero moment arms, listed once for the three passes over them below.
+    const armStart = this.armStart;
+    const armIndex = this.armIndex;
+    const cdof = this.controlledDof;
+    let listed = 0;
+    for (let i = 0; i < nm; i++) {
+      armStart[i] = listed;
+      for (let k = 0; k < nc; k++) if (arms[i * nc + k] !== 0) armIndex[listed++] = k;
+    }
+    armStart[nm] = listed;
     for (let i = 0; i < nm; i++) {
       const p = (1 - kappa) * tendonForces[i]! + kappa * forces.passive[i]!;
       if (p === 0) continue;
-      for (let k = 0; k < nc; k++) {
-        const r = arms[i * nc + k]!;
-        if (r !== 0) tau0[this.controlledDof[k]!] = tau0[this.controlledDof[k]!]! + r * p;
+      for (let q = armStart[i]!; q < armStart[i + 1]!; q++) {
+        const k = armIndex[q]!;
+        tau0[cdof[k]!] = tau0[cdof[k]!]! + arms[i * nc + k]! * p;
       }
     }
     // b = d - beta - C M^-1 tau0.
@@ -474,7 +478,8 @@ export class WholeBodyQP {
       bStart[i] = entries;
       const gain = kappa * forces.gain[i]!;
       if (gain !== 0) {
-        for (let k = 0; k < nc; k++) {
+        for (let q = armStart[i]!; q < armStart[i + 1]!; q++) {
+          const k = armIndex[q]!;
           const r = arms[i * nc + k]! * gain;
           if (r === 0) continue;
           bIndex[entries] = k;
@@ -498,14 +503,33 @@ export class WholeBodyQP {
       this.footFactor[f] = factors;
       const o = factors * m;
       H.fill(0, o, o + 6 * m);
-      for (let a = 0; a < 6; a++) {
-        const jr = 6 * dof * body + a * dof;
-        const go = o + a * m;
-        for (let q = 0; q < list.length; q++) {
-          const k = list[q]!;
-          const jk = J[jr + k]!;
+      // Each entry's terms in the list's order, zero rows of J_b skipped; one load of G's column for the six.
+      const jb = 6 * dof * body;
+      for (let q = 0; q < list.length; q++) {
+        const k = list[q]!;
+        const gk = k * m;
+        const j0 = J[jb + k]!;
+        const j1 = J[jb + dof + k]!;
+        const j2 = J[jb + 2 * dof + k]!;
+        const j3 = J[jb + 3 * dof + k]!;
+        const j4 = J[jb + 4 * dof + k]!;
+        const j5 = J[jb + 5 * dof + k]!;
+        if (j0 !== 0 && j1 !== 0 && j2 !== 0 && j3 !== 0 && j4 !== 0 && j5 !== 0) {
+          for (let j = 0; j < m; j++) {
+            const gj = Gt[gk + j]!;
+            H[o + j] = H[o + j]! + j0 * gj;
+            H[o + m + j] = H[o + m + j]! + j1 * gj;
+            H[o + 2 * m + j] = H[o + 2 * m + j]! + j2 * gj;
+            H[o + 3 * m + j] = H[o + 3 * m + j]! + j3 * gj;
+            H[o + 4 * m + j] = H[o + 4 * m + j]! + j4 * gj;
+            H[o + 5 * m + j] = H[o + 5 * m + j]! + j5 * gj;
+          }
+          continue;
+        }
+        for (let a = 0; a < 6; a++) {
+          const jk = J[jb + a * dof + k]!;
           if (jk === 0) continue;
-          const gk = k * m;
+          const go = o + a * m;
           for (let j = 0; j < m; j++) H[go + j] = H[go + j]! + jk * Gt[gk + j]!;
         }
       }
@@ -597,9 +621,9 @@ export class WholeBodyQP {
     for (let i = 0; i < nm; i++) {
       const t = kappa * forces.gain[i]! * x[i]!;
       if (t === 0) continue;
-      for (let k = 0; k < nc; k++) {
-        const r = arms[i * nc + k]!;
-        if (r !== 0) tau[this.controlledDof[k]!] = tau[this.controlledDof[k]!]! + r * t;
+      for (let q = armStart[i]!; q < armStart[i + 1]!; q++) {
+        const k = armIndex[q]!;
+        tau[cdof[k]!] = tau[cdof[k]!]! + arms[i * nc + k]! * t;
       }
     }
     for (let c = 0; c < contacts; c++) {
