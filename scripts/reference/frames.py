@@ -12,20 +12,11 @@ components whose socket_parent is ".." (its body). Per pose (the default and see
 import random
 
 import opensim as osim
-from osim_common import CONST0, LINEAR, axis, coordinate, frame, log, write_fixture, write_model
+from osim_common import CONST0, LINEAR, axis, body_frames, coordinate, frame, log, unit_body, write_fixture, write_model
 
 SEED = 4601
 N_POSES = 6
 MODEL = "frames_chained.osim"
-
-
-def body(name, components=""):
-    return f"""
-        <Body name="{name}">
-          <mass>1</mass>
-          <mass_center>0 -0.1 0</mass_center>
-          <inertia>0.01 0.01 0.01 0 0 0</inertia>{components}
-        </Body>"""
 
 
 def model_xml():
@@ -37,7 +28,7 @@ def model_xml():
   <Model name="frames_chained">
     <gravity>0 -9.80665 0</gravity>
     <BodySet>
-      <objects>{body("a")}{body("b", b_components)}{body("c")}
+      <objects>{unit_body("a")}{unit_body("b", b_components)}{unit_body("c")}
       </objects>
     </BodySet>
     <components>{frame("b_ball_parent", "/bodyset/b/b_mount", "0.01 0.02 -0.03", "-0.3 0.25 0.1")}
@@ -86,17 +77,8 @@ def main():
         for n, v in values.items():
             cs.get(n).setValue(state, v, False)
         model.realizePosition(state)
-        bodies = {}
-        for i in range(model.getBodySet().getSize()):
-            b = model.getBodySet().get(i)
-            t = b.getTransformInGround(state)
-            p = t.p()
-            r = t.R()
-            bodies[b.getName()] = {
-                "origin": [p.get(0), p.get(1), p.get(2)],
-                "rotation": [r.get(i, j) for i in range(3) for j in range(3)],
-            }
-        poses.append({"label": "default" if k == 0 else f"random {k}", "coordinates": values, "bodies": bodies})
+        poses.append({"label": "default" if k == 0 else f"random {k}", "coordinates": values,
+                      "bodies": body_frames(model, state)})
     write_fixture(
         "frames.json",
         {"opensim_version": osim.GetVersion(), "generator": "scripts/reference/frames.py", "seed": SEED,

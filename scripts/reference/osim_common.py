@@ -164,6 +164,30 @@ def axis(name, coords, direction, function):
             </TransformAxis>"""
 
 
+def unit_body(name, components="", inertia="0.01 0.01 0.01 0 0 0"):
+    """A 1 kg Body element, its centre of mass 0.1 m below its origin, with the given inertia and <components>."""
+    return f"""
+        <Body name="{name}">
+          <mass>1</mass>
+          <mass_center>0 -0.1 0</mass_center>
+          <inertia>{inertia}</inertia>{components}
+        </Body>"""
+
+
+def body_frames(model, state):
+    """Every body's origin and rotation (row-major) in ground at a state realized to position."""
+    out = {}
+    for i in range(model.getBodySet().getSize()):
+        b = model.getBodySet().get(i)
+        t = b.getTransformInGround(state)
+        p, r = t.p(), t.R()
+        out[b.getName()] = {
+            "origin": [p.get(j) for j in range(3)],
+            "rotation": [r.get(a, c) for a in range(3) for c in range(3)],
+        }
+    return out
+
+
 def write_model(filename, xml):
     """Writes a model the script made into the fixture folder and loads it (quietly) with its system built."""
     path = os.path.join(FIXTURE_DIR, filename)

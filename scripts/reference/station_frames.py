@@ -23,7 +23,7 @@ import shutil
 import sys
 
 import opensim as osim
-from osim_common import FIXTURE_DIR, REPO_ROOT, coordinate, frame, log, write_fixture, write_model
+from osim_common import FIXTURE_DIR, REPO_ROOT, body_frames, coordinate, frame, log, unit_body, write_fixture, write_model
 
 SEED = 4602
 N_POSES = 6
@@ -33,12 +33,7 @@ DEFAULT_CORE = os.path.abspath(os.path.join(REPO_ROOT, "..", "opensim-core"))
 
 
 def body(name, components=""):
-    return f"""
-        <Body name="{name}">
-          <mass>1</mass>
-          <mass_center>0 -0.1 0</mass_center>
-          <inertia>0.01 0.012 0.009 0 0 0</inertia>{components}
-        </Body>"""
+    return unit_body(name, components, "0.01 0.012 0.009 0 0 0")
 
 
 def station(name, parent, location):
@@ -129,16 +124,8 @@ def record(model, state, rng):
             c.setLocked(state, False)
             c.setValue(state, values[c.getAbsolutePathString()], False)
         model.realizePosition(state)
-        bodies = {}
-        for i in range(model.getBodySet().getSize()):
-            b = model.getBodySet().get(i)
-            t = b.getTransformInGround(state)
-            p, r = t.p(), t.R()
-            bodies[b.getName()] = {
-                "origin": [p.get(j) for j in range(3)],
-                "rotation": [r.get(i2, j) for i2 in range(3) for j in range(3)],
-            }
-        poses.append({"label": "default" if k == 0 else f"random {k}", "coordinates": values, "bodies": bodies})
+        poses.append({"label": "default" if k == 0 else f"random {k}", "coordinates": values,
+                      "bodies": body_frames(model, state)})
     frames = {}
     for f in model.getComponentsList():
         if f.getConcreteClassName() != "StationDefinedFrame":

@@ -6,6 +6,7 @@ import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { forwardKinematics } from '../../src/model/kinematics/forward.ts';
 import { parseOsim } from '../../src/model/osim/parse.ts';
+import type { AnyModel } from '../../src/model/schema.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 const fixture = JSON.parse(readFileSync(here('../fixtures/opensim/frames.json'), 'utf8')) as {
@@ -16,27 +17,38 @@ const fixture = JSON.parse(readFileSync(here('../fixtures/opensim/frames.json'),
   }[];
 };
 
+interface BodyFramesPose {
+  coordinates: Record<string, number>;
+  bodies: Record<string, { origin: number[]; rotation: number[] }>;
+}
+
+/** Over the poses, the largest distance of a body's origin from OpenSim's (m) and of a rotation entry from its. */
+function worstBodyFrames(
+  model: AnyModel,
+  poses: readonly BodyFramesPose[],
+): { origin: number; rotation: number } {
+  let origin = 0;
+  let rotation = 0;
+  for (const pose of poses) {
+    const frames = forwardKinematics(model, pose.coordinates);
+    for (const [name, ref] of Object.entries(pose.bodies)) {
+      const t = frames[name]!.translation;
+      origin = Math.max(origin, Math.hypot(t.x - ref.origin[0]!, t.y - ref.origin[1]!, t.z - ref.origin[2]!));
+      frames[name]!.rotation.forEach((r, k) => {
+        rotation = Math.max(rotation, Math.abs(r - ref.rotation[k]!));
+      });
+    }
+  }
+  return { origin, rotation };
+}
+
 describe('joints on chained offset frames against OpenSim 4.6', () => {
   it("places every body where OpenSim does: a joint's frame on its own frame, a model frame on a body's", () => {
     const model = parseOsim(
       readFileSync(here('../fixtures/opensim/frames_chained.osim'), 'utf8'),
       'frames.osim',
     );
-    let origin = 0;
-    let rotation = 0;
-    for (const pose of fixture.poses) {
-      const frames = forwardKinematics(model, pose.coordinates);
-      for (const [name, ref] of Object.entries(pose.bodies)) {
-        const t = frames[name]!.translation;
-        origin = Math.max(
-          origin,
-          Math.hypot(t.x - ref.origin[0]!, t.y - ref.origin[1]!, t.z - ref.origin[2]!),
-        );
-        frames[name]!.rotation.forEach((r, k) => {
-          rotation = Math.max(rotation, Math.abs(r - ref.rotation[k]!));
-        });
-      }
-    }
+    const { origin, rotation } = worstBodyFrames(model, fixture.poses);
     expect(fixture.poses.length).toBe(7);
     // Measured: origins 2.8e-16 m, rotation entries 5.6e-16 (the chain composed, its angles written back).
     expect(origin).toBeLessThan(1e-15);
@@ -76,26 +88,18 @@ describe('StationDefinedFrames and repeated coordinate names against OpenSim 4.6
     it(`${file}: places every body where OpenSim does`, () => {
       const model = parseOsim(readFileSync(here(`../fixtures/opensim/${file}`), 'utf8'), file);
       const names = new Set(model.coordinates.map((c) => c.name));
-      let origin = 0;
-      let rotation = 0;
-      for (const pose of ref.poses) {
-        // "/jointset/<joint>/<name>": ours is <name>, or <joint>/<name> where the name repeats.
-        const q = Object.fromEntries(
+      // "/jointset/<joint>/<name>": ours is <name>, or <joint>/<name> where the name repeats.
+      const poses = ref.poses.map((pose) => ({
+        ...pose,
+        coordinates: Object.fromEntries(
           Object.entries(pose.coordinates).map(([p, v]) => {
             const [, , joint, name] = p.split('/');
             return [names.has(name!) ? name! : `${joint}/${name}`, v];
           }),
-        );
-        expect(Object.keys(q).every((n) => names.has(n))).toBe(true);
-        const frames = forwardKinematics(model, q);
-        for (const [name, b] of Object.entries(pose.bodies)) {
-          const t = frames[name]!.translation;
-          origin = Math.max(origin, Math.hypot(t.x - b.origin[0]!, t.y - b.origin[1]!, t.z - b.origin[2]!));
-          frames[name]!.rotation.forEach((r, k) => {
-            rotation = Math.max(rotation, Math.abs(r - b.rotation[k]!));
-          });
-        }
-      }
+        ),
+      }));
+      for (const pose of poses) expect(Object.keys(pose.coordinates).every((n) => names.has(n))).toBe(true);
+      const { origin, rotation } = worstBodyFrames(model, poses);
       expect(ref.poses.length).toBe(7);
       // Measured: origins 2.5e-16 / 9.2e-16 m, rotation entries 8.6e-16 / 4.4e-16 (the frames' angles written back).
       expect(origin).toBeLessThan(2e-15);
