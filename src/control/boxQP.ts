@@ -386,11 +386,40 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
     for (let i = 0; i < n; i++) {
       if (this.held[i] !== FREE) continue;
       const w = 1 / p.weights[i]!;
+      const q0 = bStart[i]!;
       const q1 = bStart[i + 1]!;
-      for (let q = bStart[i]!; q < q1; q++) {
+      const o = bIndex[q0]!;
+      if (
+        q1 - q0 === 6 &&
+        bIndex[q0 + 1] === o + 1 &&
+        bIndex[q0 + 2] === o + 2 &&
+        bIndex[q0 + 3] === o + 3 &&
+        bIndex[q0 + 4] === o + 4 &&
+        bIndex[q0 + 5] === o + 5
+      ) {
+        // Six consecutive factors (a contact edge's wrench): the 6 x 6 block written out.
+        const b0 = bValue[q0]!;
+        const b1 = bValue[q0 + 1]!;
+        const b2 = bValue[q0 + 2]!;
+        const b3 = bValue[q0 + 3]!;
+        const b4 = bValue[q0 + 4]!;
+        const b5 = bValue[q0 + 5]!;
+        for (let r = 0; r < 6; r++) {
+          const f = w * bValue[q0 + r]!;
+          const at = (o + r) * np + o;
+          S[at] = S[at]! + f * b0;
+          S[at + 1] = S[at + 1]! + f * b1;
+          S[at + 2] = S[at + 2]! + f * b2;
+          S[at + 3] = S[at + 3]! + f * b3;
+          S[at + 4] = S[at + 4]! + f * b4;
+          S[at + 5] = S[at + 5]! + f * b5;
+        }
+        continue;
+      }
+      for (let q = q0; q < q1; q++) {
         const f = w * bValue[q]!;
         const row = bIndex[q]! * np;
-        for (let r = bStart[i]!; r < q1; r++) S[row + bIndex[r]!] = S[row + bIndex[r]!]! + f * bValue[r]!;
+        for (let r = q0; r < q1; r++) S[row + bIndex[r]!] = S[row + bIndex[r]!]! + f * bValue[r]!;
       }
     }
     // The factors whose column of S (so of H S) has a non-zero entry, in order.
@@ -410,6 +439,7 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
     // doubles as one entry at a time.
     const RS = this.rowsHS;
     const RH = this.rowsH;
+    const col = this.column;
     for (let t = 0; t < count; t++) {
       const c = list[t]!;
       let any = false;
@@ -418,12 +448,15 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
         if (s === 0) continue;
         const hd = d * m;
         if (!any) {
-          for (let a = 0; a < m; a++) RS[a * count + t] = s * H[hd + a]!;
+          for (let a = 0; a < m; a++) col[a] = s * H[hd + a]!;
           any = true;
-        } else for (let a = 0; a < m; a++) RS[a * count + t] = RS[a * count + t]! + s * H[hd + a]!;
+        } else for (let a = 0; a < m; a++) col[a] = col[a]! + s * H[hd + a]!;
       }
       const hc = c * m;
-      for (let a = 0; a < m; a++) RH[a * count + t] = H[hc + a]!;
+      for (let a = 0; a < m; a++) {
+        RS[a * count + t] = col[a]!;
+        RH[a * count + t] = H[hc + a]!;
+      }
     }
     // Four rows by two columns at a time below the diagonal blocks (six loads for eight products), then each
     // 4 x 4 diagonal block's lower triangle, and the rows past the last block one entry at a time.
@@ -514,7 +547,21 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
     }
     for (; a < m; a++) {
       const a0 = a * count;
-      for (let c = 0; c <= a; c++) {
+      let c = 0;
+      for (; c + 1 < a; c += 2) {
+        const c0 = c * count;
+        const c1 = c0 + count;
+        let s0 = 0;
+        let s1 = 0;
+        for (let t = 0; t < count; t++) {
+          const x = RS[a0 + t]!;
+          s0 += x * RH[c0 + t]!;
+          s1 += x * RH[c1 + t]!;
+        }
+        hb[a * m + c] = s0;
+        hb[a * m + c + 1] = s1;
+      }
+      for (; c <= a; c++) {
         const c0 = c * count;
         let s = c === a ? 1 / p.rho[a]! : 0;
         for (let t = 0; t < count; t++) s += RS[a0 + t]! * RH[c0 + t]!;
