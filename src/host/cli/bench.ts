@@ -4,8 +4,9 @@
 // (pelvis free, the controller's ticks timed in the loop; under the whole-body QP, `--balance stance` the quasi-static stance), on subtalar feet with `--feet subtalar`, after an untimed warm-up (default 20 simulated seconds), timed over S simulated seconds
 // (default 20). Prints steps per second, microseconds per
 // step split into physics (body I/O, joint torques and Rapier's step, also given alone), muscles (paths, fibers,
-// forces) and, standing, the controller's ticks (per step), and a last line rtf=<real-time factor>. A benchmark,
-// not a test: wall-clock numbers depend on the machine's load.
+// forces) and, standing, the controller's ticks (per step), the real-time factors of the timed run's ten
+// consecutive blocks (blocks_rtf=min/median/max), and a last line rtf=<real-time factor> of the whole timed run. A
+// benchmark, not a test: wall-clock numbers depend on the machine's load.
 import { loadavg } from 'node:os';
 import { BALANCES, DEFAULT_BALANCE } from '../../control/balance.ts';
 import { PoseController } from '../../control/poseController.ts';
@@ -27,6 +28,8 @@ import { checkSteps } from './limits.ts';
 // background. Measured idle: timed 20 s after only 2 s of warm-up read rtf 9.9-10.3 while 60 s read 11.2-11.4.
 const WARMUP_S = 20;
 const EXCITATION = 0.3;
+/** The timed steps in this many blocks, each's real-time factor reported (blocks_rtf). */
+const BLOCKS = 10;
 
 export async function run(argv: readonly string[], warn: Warn = () => {}): Promise<string> {
   const flags = parseFlags(argv, {
@@ -86,11 +89,21 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     // What ran, which the rounding to whole steps may have moved from the flags (then warned about).
     const simulated = Number((steps * sim.dt).toPrecision(12));
     const warmed = Number((warm.steps * sim.dt).toPrecision(12));
+    // Timed in BLOCKS consecutive blocks (one clock read between two), so a slow run tells whether all of it
+    // was slow (the machine's speed) or a few blocks (something else ran then).
+    const blockRtf: number[] = [];
     const cpu0 = process.cpuUsage();
     const t0 = performance.now();
-    if (controller) timedControl(controller, steps);
-    else sim.step(steps);
-    const wall = (performance.now() - t0) / 1000;
+    let last = t0;
+    for (let b = 0; b < BLOCKS; b++) {
+      const n = Math.floor((steps * (b + 1)) / BLOCKS) - Math.floor((steps * b) / BLOCKS);
+      if (controller) timedControl(controller, n);
+      else sim.step(n);
+      const now = performance.now();
+      if (n > 0) blockRtf.push((n * sim.dt) / ((now - last) / 1000));
+      last = now;
+    }
+    const wall = (last - t0) / 1000;
     const cpu = process.cpuUsage(cpu0);
     const perStep = (s: number) => (s / steps) * 1e6;
     const physics = perStep(sim.timings.physicsSeconds);
@@ -103,6 +116,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
         : `simulation: seed preset, pelvis fixed, ${feet} feet, ${model.muscles.length} ${muscleModel.name} muscles at ${EXCITATION}, dt ${sim.dt} s, ${steps} steps (${simulated} s simulated) after ${warmed} s of warm-up`,
       `steps_per_s=${(steps / wall).toFixed(0)}`,
       `us_per_step=${perStep(wall).toFixed(1)} physics=${physics.toFixed(1)} rapier=${rapier.toFixed(1)} muscles=${muscles.toFixed(1)}${control} muscle_share=${((100 * muscles) / (physics + muscles)).toFixed(1)}%`,
+      `blocks_rtf=${blockFigures(blockRtf)} (${blockRtf.length} blocks of ${Number(((steps / BLOCKS) * sim.dt).toPrecision(6))} s: min/median/max)`,
       // Other processes slow a 2-core machine down: the load average and this process's CPU time tell how much.
       `cpu_s=${((cpu.user + cpu.system) / 1e6).toFixed(2)} wall_s=${wall.toFixed(2)} load_avg_1m=${loadavg()[0]!.toFixed(2)}`,
       `rtf=${(simulated / wall).toFixed(2)}`,
@@ -111,4 +125,13 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
   } finally {
     sim.free();
   }
+}
+
+/** min/median/max of the blocks' real-time factors (2 decimals). */
+function blockFigures(rtf: readonly number[]): string {
+  if (rtf.length === 0) return 'none';
+  const sorted = [...rtf].sort((a, b) => a - b);
+  const mid = sorted.length >> 1;
+  const median = sorted.length % 2 === 1 ? sorted[mid]! : (sorted[mid - 1]! + sorted[mid]!) / 2;
+  return [sorted[0]!, median, sorted[sorted.length - 1]!].map((x) => x.toFixed(2)).join('/');
 }

@@ -151,6 +151,9 @@ describe('sim CLI: bench', () => {
     expect(r.stdout).toMatch(
       /^us_per_step=[\d.]+ physics=[\d.]+ rapier=[\d.]+ muscles=[\d.]+ control=[\d.]+ muscle_share/m,
     );
+    expect(r.stdout).toMatch(
+      /^blocks_rtf=[\d.]+\/[\d.]+\/[\d.]+ \(10 blocks of 0\.01 s: min\/median\/max\)$/m,
+    );
     expect(r.stdout.trim().split('\n').at(-1)).toMatch(/^rtf=[\d.]+$/);
     const bad = await cli('bench', '--stand', 'yes');
     expect(bad.code).toBe(2);
