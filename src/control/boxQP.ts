@@ -625,7 +625,8 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
       if (uc === 0) continue;
       for (let j = 0; j < m; j++) r[j] = r[j]! - uc * H[c * m + j]!;
     }
-    this.h.set(this.hBase.subarray(0, m * m));
+    // Whole: the same length, no view allocated a face (the entries past m x m are never read).
+    this.h.set(this.hBase);
     const y = this.multipliers;
     choleskySolve(this.h, m, r, y);
     // H^T y, four factors at a time (each sum in the same order).
