@@ -43,6 +43,7 @@ import {
   bodyActuatorOnBodies,
 } from '../model/force/bodyActuator.ts';
 import { addBushingWrenches, type BushingOnBodies, bushingOnBodies } from '../model/force/bushing.ts';
+import { ContactRates } from '../model/force/contactRate.ts';
 import { type LimitForceSI, limitForce, limitForceSI } from '../model/force/coordinateLimit.ts';
 import { ElasticFoundationForces, elasticSets } from '../model/force/elasticFoundation.ts';
 import { ContactForces, contactSets } from '../model/force/huntCrossley.ts';
@@ -124,8 +125,20 @@ export const MODEL_FIBER_INTERVAL = 1;
 // coordinate error over 2 s): 8 engine steps of 4 solver substeps 0.27 rad, 8 of 1 0.22, 16 of 1 0.034, 16 of 2
 // 0.026, 32 of 1 0.017 (the error in the collapse at 1.6 s; over the last 0.2 s 2.0e-3, 1.8e-3 at 32); the same
 // force once a 2 ms step shook the walker apart at its first touch (knee 1.3 rad off within 10 ms).
-/** Engine steps a step where a model has contact forces. */
+/** Engine steps a step where a model has contact forces (at the least: contactSubstepsFor). */
 export const MODEL_CONTACT_SUBSTEPS = 16;
+// Applied explicitly, the contact forces must not change faster than the engine steps follow: each step the
+// engine steps are at least as many as keep the contacts' fastest rate (ContactRates: max(sqrt(k/m), c/m) of
+// any body) times an engine step within CONTACT_RATE_STEP. Moco's running model from its default pose (its feet
+// deep in the ground: friction's slope of thousands of N s/m on a 1 kg foot) diverged within a step at 16, 32 and
+// 48 engine steps and ran at 64, its pelvis within 6e-3 rad of OpenSim's over 20 ms; by the rule it takes 1024 at
+// first, 116 after 0.1 s and 16 by 0.5 s. The dynamic walker on its platform (tests/opensim/contact.test.ts) takes up
+// to 41 in its impacts, and its worst coordinate error fell from 0.038 to 0.021 rad (at 2 times the rate: 0.029);
+// every other contact case never goes past 16 (the same doubles).
+/** The largest rate * engine step the contact forces are applied with. */
+export const CONTACT_RATE_STEP = 1;
+/** Engine steps a step at the most (a 2 ms step of 1024 costs about 1024 empty engine steps, 50 ms). */
+export const MAX_CONTACT_SUBSTEPS = 1024;
 /** Solver substeps of each of those engine steps. */
 export const MODEL_CONTACT_SOLVER_ITERATIONS = 1;
 /** m: moving-anchor changes smaller than this are not sent to Rapier (as the ragdoll's knees). */
@@ -138,6 +151,18 @@ const ANCHOR_TOLERANCE = 1e-6;
 export const DIVERGED_TURN_RATE = 1000;
 
 /** The simulation has left what its fixed step can follow (a body's state not finite, or turning beyond DIVERGED_TURN_RATE). */
+/**
+ * Engine steps for a step of dt with contacts of this rate (1/s): at least `least`, as many as keep rate times an
+ * engine step within CONTACT_RATE_STEP, at most MAX_CONTACT_SUBSTEPS.
+ */
+export function contactSubstepsFor(rate: number, dt: number, least: number): number {
+  const wanted = Math.ceil((rate * dt) / CONTACT_RATE_STEP);
+  return Math.min(
+    MAX_CONTACT_SUBSTEPS,
+    Math.max(least, Number.isFinite(wanted) ? wanted : MAX_CONTACT_SUBSTEPS),
+  );
+}
+
 export class SimulationDiverged extends Error {
   override name = 'SimulationDiverged';
 }
@@ -278,8 +303,12 @@ export class ModelSimulation {
   /** The SmoothSphereHalfSpaceForces; whether the model has contact forces of either kind. */
   private readonly smooth: readonly SmoothContact[];
   private readonly anyContact: boolean;
-  /** Engine steps a step with contact (options.contactSubsteps), and the wrenches with the contact forces. */
+  /** Engine steps a step with contact at the least (options.contactSubsteps), and the wrenches with the contact forces. */
   private readonly contactSubsteps: number;
+  /** The engine steps of the step being taken (the world's timestep is dt over them). */
+  private engineSteps: number;
+  /** The contacts' rates, noted at each step's start (null without contact). */
+  private readonly contactRates: ContactRates | null;
   private readonly contactWrenches: Float64Array;
   /** The bodies the contact reads (its surfaces' and their hosts') and those its forces act on. */
   private readonly contactRead: Int32Array;
@@ -526,6 +555,11 @@ export class ModelSimulation {
       ...this.smooth.flatMap((c) => [c.sphereHost, c.planeHost]),
     ]);
     if (this.contactSubsteps > 1) this.rw.world.timestep = this.dt / this.contactSubsteps;
+    this.engineSteps = this.contactSubsteps;
+    // A fixed body moves under no force: its contacts set no rate.
+    this.contactRates = this.anyContact
+      ? new ContactRates(Float64Array.from(description.bodies, (b) => (b.fixed ? 0 : b.mass.mass)))
+      : null;
     this.limits = (options.limitClamped ?? true) ? ModelLimits.of(description, model, this.dt) : null;
     this.gravity = model.gravity;
     this.followers = tree.joints.flatMap((j, k) => {
@@ -804,13 +838,23 @@ export class ModelSimulation {
   private stepContact(w: Float64Array): void {
     const io = this.io;
     const cw = this.contactWrenches;
-    for (let k = 0; k < this.contactSubsteps; k++) {
+    for (let k = 0; k < this.engineSteps; k++) {
       if (k === 0) io.readLinear();
       else io.readBodies(this.contactRead);
       cw.set(w);
-      this.contact?.add(io.poses, io.velocities, cw);
-      this.elastic?.add(io.poses, io.velocities, cw);
-      for (const c of this.smooth) addSmoothContactWrenches(c, io.poses, io.velocities, cw);
+      // The step's engine steps follow the contacts' rates at its start.
+      const rates = k === 0 ? this.contactRates : null;
+      rates?.reset();
+      this.contact?.add(io.poses, io.velocities, cw, rates);
+      this.elastic?.add(io.poses, io.velocities, cw, rates);
+      for (const c of this.smooth) addSmoothContactWrenches(c, io.poses, io.velocities, cw, rates);
+      if (rates !== null) {
+        const n = contactSubstepsFor(rates.rate, this.dt, this.contactSubsteps);
+        if (n !== this.engineSteps) {
+          this.engineSteps = n;
+          this.rw.world.timestep = this.dt / n;
+        }
+      }
       // After the first, only the contact forces' bodies' wrenches change: the others keep what they hold.
       if (k === 0) io.holdWrenches(cw);
       else io.holdBodies(cw, this.contactHeld);

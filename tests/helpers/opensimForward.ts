@@ -32,7 +32,8 @@ export async function forwardErrors(
 ): Promise<ForwardErrors> {
   const sim = await ModelSimulation.create(model, options);
   const index = run.columns.slice(1).map((n) => sim.coordinateNames.indexOf(n));
-  const steps = Math.round(0.01 / sim.dt);
+  // The fixture's sampling interval (0.01 s in most).
+  const steps = Math.round((run.rows[1]![0]! - run.rows[0]![0]!) / sim.dt);
   const end = run.rows.at(-1)![0]!;
   let worst = 0;
   let at = '';

@@ -31,10 +31,11 @@ describe('HuntCrossleyForce against OpenSim 4.6', () => {
 
   it('walks the dynamic walker onto its platform and lets it fall as OpenSim does', async () => {
     const { worst, late } = await compare('dynamic_walker_example_model.osim', fixture.forward.walker, 0.2);
-    // Measured: worst 0.038 rad (the right hip as the walker collapses at 1.6 s), 2.1e-3 over the last 0.2 s
-    // (0.034 and 2.0e-3 while its feet were engine bodies welded to the shanks; carried by them since).
-    expect(worst).toBeLessThan(0.04);
-    expect(late).toBeLessThan(2.5e-3);
+    // Measured: worst 0.0215 rad (the right hip as the walker collapses at 1.6 s), 1.75e-3 over the last 0.2 s
+    // (0.038 and 2.1e-3 at 16 engine steps a step throughout, before they followed the contacts' rates:
+    // modelSimulation.ts contactSubstepsFor).
+    expect(worst).toBeLessThan(0.025);
+    expect(late).toBeLessThan(2e-3);
   });
 
   it('slides and spins the ball on its floor as OpenSim does', async () => {

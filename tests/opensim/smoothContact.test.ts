@@ -27,6 +27,22 @@ describe('SmoothSphereHalfSpaceForce against OpenSim 4.6', () => {
     expect(worst, at).toBeLessThan(2.2e-4);
   });
 
+  it("springs Moco's running model up from its default pose, its feet deep in the floor, as OpenSim does", async () => {
+    // tests/fixtures/opensim/deep_contact.json (scripts/reference/deep_contact.py): OpenSim at accuracy 1e-7, 20 ms.
+    const deep = JSON.parse(
+      readFileSync(here('../fixtures/opensim/deep_contact.json'), 'utf8'),
+    ) as ForwardRun & {
+      model: string;
+    };
+    const file = here(`../fixtures/opensim/contact/${deep.model}`);
+    const model = parseOsim(readFileSync(file, 'utf8'), deep.model);
+    // Its knees' clamped ranges not held, as OpenSim's forward dynamics does not (held, the knees 0.024 rad off).
+    const { worst, at } = await forwardErrors(model, deep, { limitClamped: false });
+    // Measured: 6.0e-3 rad (mtp_angle_l at 16 ms): the engine steps follow the contacts' rates (1024 a step
+    // here); at 16, 32 or 48 a step it diverged within the first step.
+    expect(worst, at).toBeLessThan(7e-3);
+  });
+
   it('slides and spins the ball on its floor as OpenSim does', async () => {
     const { worst, at } = await compare(fixture.forward.sliding_ball);
     // Measured: 1.25e-3 rad (ball_ry, the angle it has rolled through, at the end).

@@ -12,7 +12,12 @@ import { type Vec3, vec3 } from '../../src/model/math/vec3.ts';
 import { solveSquare } from '../../src/model/multibody/coordinates.ts';
 import { replaceMusclesWithDeGroote } from '../../src/model/muscle/degroote/convert.ts';
 import type { AnyModel, Joint, Model, OsimFunction } from '../../src/model/schema.ts';
-import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+import {
+  CONTACT_RATE_STEP,
+  contactSubstepsFor,
+  MAX_CONTACT_SUBSTEPS,
+  ModelSimulation,
+} from '../../src/sim/modelSimulation.ts';
 import { loadFixtureModel } from '../helpers/model.ts';
 import { customAxes, type DrivenAxis, G, syntheticModel } from '../helpers/syntheticModel.ts';
 
@@ -886,5 +891,19 @@ describe('model simulation', () => {
     sim.step(10);
     expect(sim.coordinates().every(Number.isFinite)).toBe(true);
     sim.free();
+  });
+});
+
+describe('contactSubstepsFor', () => {
+  it('keeps the contacts rate times an engine step within CONTACT_RATE_STEP, 16 at the least, 1024 at the most', () => {
+    expect(contactSubstepsFor(0, 0.002, 16)).toBe(16);
+    expect(contactSubstepsFor(8000 * CONTACT_RATE_STEP, 0.002, 16)).toBe(16);
+    // 10 000 /s over 2 ms: 20 engine steps of 0.1 ms.
+    const n = contactSubstepsFor(10_000 * CONTACT_RATE_STEP, 0.002, 16);
+    expect(n).toBe(20);
+    expect((10_000 * CONTACT_RATE_STEP * 0.002) / n).toBeLessThanOrEqual(CONTACT_RATE_STEP);
+    expect(contactSubstepsFor(1e12, 0.002, 16)).toBe(MAX_CONTACT_SUBSTEPS);
+    expect(contactSubstepsFor(Number.NaN, 0.002, 16)).toBe(MAX_CONTACT_SUBSTEPS);
+    expect(contactSubstepsFor(Number.POSITIVE_INFINITY, 0.002, 16)).toBe(MAX_CONTACT_SUBSTEPS);
   });
 });

@@ -24,6 +24,7 @@ import { addForceAt, bodyFrameInGround, pointVelocityInto } from '../kinematics/
 import * as m3 from '../math/mat3.ts';
 import type { ContactTriangleMesh } from '../mesh/contactMesh.ts';
 import type { AnyModel, ContactGeometry } from '../schema.ts';
+import type { ContactRates } from './contactRate.ts';
 
 /** A mesh's springs and material in one ElasticFoundationForce (Simbody's Parameters of setBodyParameters). */
 export interface ElasticMesh {
@@ -139,6 +140,8 @@ export class ElasticFoundationForces {
   private readonly meshFrame = new Float64Array(12);
   private readonly otherFrame = new Float64Array(12);
   private readonly v1 = new Float64Array(3);
+  /** The rates a step notes its springs in (add), or null. */
+  private rates: ContactRates | null = null;
   private readonly v2 = new Float64Array(3);
   /** A nearest point (nearestOnMesh's out, in the other mesh's frame). */
   private readonly near = new Float64Array(3);
@@ -159,8 +162,14 @@ export class ElasticFoundationForces {
     this.nearB = new Float64Array(3 * most);
   }
 
-  /** Adds every set's spring forces at (poses, velocities) into wrenches. */
-  add(poses: Float64Array, velocities: Float64Array, wrenches: Float64Array): void {
+  /** Adds every set's spring forces at (poses, velocities) into wrenches, and notes them in `rates`. */
+  add(
+    poses: Float64Array,
+    velocities: Float64Array,
+    wrenches: Float64Array,
+    rates: ContactRates | null = null,
+  ): void {
+    this.rates = rates;
     for (const set of this.sets) {
       for (const pair of set.pairs) this.addPair(set, pair.mesh, pair.other, poses, velocities, wrenches);
       for (const pair of set.meshPairs) this.addMeshPair(set, pair.a, pair.b, poses, velocities, wrenches);
@@ -295,6 +304,17 @@ export class ElasticFoundationForces {
     }
     addForceAt(wrenches, poses, mesh.host, px, py, pz, fx, fy, fz);
     addForceAt(wrenches, poses, other.host, px, py, pz, -fx, -fy, -fz);
+    // A linear spring's slope k A; damping k A d c, and friction's slope at small slip.
+    this.rates?.note(
+      mesh.host,
+      other.host,
+      mesh.stiffness * area,
+      mesh.stiffness * area * distance * mesh.dissipation +
+        f *
+          ((mesh.dynamicFriction + 2 * (mesh.staticFriction - mesh.dynamicFriction)) /
+            set.transitionVelocity +
+            mesh.viscousFriction),
+    );
   }
 
   /**

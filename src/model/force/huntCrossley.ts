@@ -25,6 +25,7 @@ import { addForceAt, bodyFrameInGround, pointVelocityInto } from '../kinematics/
 import { exp, log } from '../math/libm.ts';
 import * as m3 from '../math/mat3.ts';
 import type { AnyModel, ContactGeometry } from '../schema.ts';
+import type { ContactRates } from './contactRate.ts';
 
 const SPHERE = 0;
 const HALF_SPACE = 1;
@@ -123,6 +124,8 @@ export class ContactForces {
   private readonly rotation = new Float64Array(9);
   /** One body's velocity at the contact point (pointVelocityInto's out). */
   private readonly pointVelocity = new Float64Array(3);
+  /** The rates a step notes its contacts in (add), or null. */
+  private rates: ContactRates | null = null;
   /** Contacts of the set being computed: per contact surface 1, surface 2, point (3), normal (3), radius, depth. */
   private readonly contacts: Float64Array;
   private readonly offsets: readonly number[];
@@ -144,8 +147,14 @@ export class ContactForces {
     });
   }
 
-  /** Adds every set's contact forces at (poses, velocities) into wrenches. */
-  add(poses: Float64Array, velocities: Float64Array, wrenches: Float64Array): void {
+  /** Adds every set's contact forces at (poses, velocities) into wrenches, and notes them in `rates`. */
+  add(
+    poses: Float64Array,
+    velocities: Float64Array,
+    wrenches: Float64Array,
+    rates: ContactRates | null = null,
+  ): void {
+    this.rates = rates;
     for (let k = 0; k < this.sets.length; k++) this.addSet(k, poses, velocities, wrenches);
   }
 
@@ -355,6 +364,18 @@ export class ContactForces {
     }
     addForceAt(wrenches, poses, p1.host, lx, ly, lz, -fx, -fy, -fz);
     addForceAt(wrenches, poses, p2.host, lx, ly, lz, fx, fy, fz);
+    if (this.rates !== null) {
+      // Hertz's slope 1.5 f_H / depth; damping 1.5 c f_H, and friction's slope at small slip.
+      const us = harmonic(p1.staticFriction, p2.staticFriction);
+      const ud = harmonic(p1.dynamicFriction, p2.dynamicFriction);
+      const uv = harmonic(p1.viscousFriction, p2.viscousFriction);
+      this.rates.note(
+        p1.host,
+        p2.host,
+        (1.5 * fH) / depth,
+        1.5 * cc * fH + f * ((ud + 2 * (us - ud)) / set.transitionVelocity + uv),
+      );
+    }
     return true;
   }
 }

@@ -17,6 +17,7 @@ import { exp, log } from '../math/libm.ts';
 import * as m3 from '../math/mat3.ts';
 import { quatToMatrix } from '../math/quat.ts';
 import type { ContactGeometry, SmoothSphereHalfSpaceForce } from '../schema.ts';
+import type { ContactRates } from './contactRate.ts';
 
 /** A SmoothSphereHalfSpaceForce on the bodies of a pose array (indices; -1: the ground). */
 export interface SmoothContact {
@@ -100,6 +101,7 @@ export function addSmoothContactWrenches(
   poses: Float64Array,
   velocities: Float64Array,
   wrenches: Float64Array,
+  rates: ContactRates | null = null,
 ): number {
   const p = c.force;
   // The sphere's centre in ground.
@@ -152,5 +154,13 @@ export function addSmoothContactWrenches(
   const Fz = f * nz + (ff * tz) / vslip;
   addForceAt(wrenches, poses, c.sphereHost, px, py, pz, -Fx, -Fy, -Fz);
   addForceAt(wrenches, poses, c.planeHost, px, py, pz, Fx, Fy, Fz);
+  // Hertz's slope 1.5 f_H / d; damping 1.5 c f_H, and friction's slope at small slip.
+  rates?.note(
+    c.sphereHost,
+    c.planeHost,
+    d > 0 ? (1.5 * fh) / d : 0,
+    1.5 * p.dissipation * fh +
+      f * ((ud + 2 * (p.staticFriction - ud)) / p.transitionVelocity + p.viscousFriction),
+  );
   return f;
 }
