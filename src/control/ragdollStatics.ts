@@ -10,7 +10,7 @@
 //   muscle geometry (src/model/ragdoll/muscleGeometry.ts), so these are the generalized forces its tensions
 //   actually exert.
 import { POSE_STRIDE } from '../model/kinematics/layout.ts';
-import { cos, sin } from '../model/math/libm.ts';
+import { sincosInto } from '../model/math/libm.ts';
 import { quatToMatrix } from '../model/math/quat.ts';
 import type { Vec3 } from '../model/math/vec3.ts';
 import { kneeAnchors } from '../model/ragdoll/knee.ts';
@@ -262,9 +262,9 @@ function rotateAbout(a: Vec3, angles: Float64Array, at: number, v: Float64Array)
   const kx = a.x / n;
   const ky = a.y / n;
   const kz = a.z / n;
-  const angle = angles[at]!;
-  const c = cos(angle);
-  const s = sin(angle);
+  sincosInto(angles[at]!, trig, 0);
+  const c = trig[0]!;
+  const s = trig[1]!;
   const vx = v[0]!;
   const vy = v[1]!;
   const vz = v[2]!;
@@ -273,3 +273,6 @@ function rotateAbout(a: Vec3, angles: Float64Array, at: number, v: Float64Array)
   v[1] = vy * c + (kz * vx - kx * vz) * s + ky * dot * (1 - c);
   v[2] = vz * c + (kx * vy - ky * vx) * s + kz * dot * (1 - c);
 }
+
+/** cos and sin of rotateAbout's angle (sincosInto). */
+const trig = new Float64Array(2);

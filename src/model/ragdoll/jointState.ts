@@ -7,7 +7,7 @@
 // bodies (checked in world.ts), so R_FM = R_parent^T R_child.
 
 import { POSE_STRIDE, VELOCITY_STRIDE, WRENCH_STRIDE } from '../kinematics/layout.ts';
-import { asin, atan2, cos, hypot3, sin } from '../math/libm.ts';
+import { asin, atan2, hypot3, sincosInto } from '../math/libm.ts';
 import { rotateInto } from '../math/quat.ts';
 import type { Vec3 } from '../math/vec3.ts';
 import { jointTensors, type RagdollJointSpec, type RagdollSpec } from './spec.ts';
@@ -241,10 +241,11 @@ export class JointState {
     this.qdot[o + 1] = rates[1]!;
     this.qdot[o + 2] = layout.flip3 * rates[2]!;
     const t = 4 * j;
-    const sa = sin(angles[0]!);
-    const ca = cos(angles[0]!);
-    const sb = sin(angles[1]!);
-    const cb = cos(angles[1]!);
+    // The sines and cosines ratesXYZ took of these angles.
+    const ca = sincos[0]!;
+    const sa = sincos[1]!;
+    const cb = sincos[2]!;
+    const sb = sincos[3]!;
     this.trig[t] = sa;
     this.trig[t + 1] = ca;
     this.trig[t + 2] = sb;
@@ -413,6 +414,8 @@ const mat = new Float64Array(9);
 const permutedMat = new Float64Array(9);
 const angles = new Float64Array(3);
 const rates = new Float64Array(3);
+/** cos a, sin a, cos b, sin b of the last ratesXYZ call's angles. */
+const sincos = new Float64Array(4);
 
 /** Row-major rotation matrix of a unit quaternion. */
 function rotationMatrix(x: number, y: number, z: number, w: number, out: Float64Array): void {
@@ -445,12 +448,17 @@ function decomposeXYZ(r: Float64Array, out: Float64Array): void {
   out[2] = atan2(-r[1]!, r[0]!);
 }
 
-/** Rates of an X-Y-Z sequence from the angular velocity (wx, wy, wz) in its parent frame. */
+/**
+ * Rates of an X-Y-Z sequence from the angular velocity (wx, wy, wz) in its parent frame; leaves cos and sin of
+ * the first two angles in `sincos` (cos a, sin a, cos b, sin b: the very doubles of libm's cos and sin).
+ */
 function ratesXYZ(ang: Float64Array, wx: number, wy: number, wz: number, out: Float64Array): void {
-  const sa = sin(ang[0]!);
-  const ca = cos(ang[0]!);
-  const sb = sin(ang[1]!);
-  let cb = cos(ang[1]!);
+  sincosInto(ang[0]!, sincos, 0);
+  sincosInto(ang[1]!, sincos, 2);
+  const ca = sincos[0]!;
+  const sa = sincos[1]!;
+  let cb = sincos[2]!;
+  const sb = sincos[3]!;
   if (Math.abs(cb) < MIN_COS) cb = cb < 0 ? -MIN_COS : MIN_COS;
   const c = (wz * ca - wy * sa) / cb;
   out[2] = c;

@@ -8,8 +8,11 @@
 // against OpenSim; one fixed hinge fitted to the splines misses their slope.) Positions between steps drift
 // by O(f'' dq^2), which Rapier's joint correction removes as the anchors are re-placed on the splines.
 
-import { cos, sin } from '../math/libm.ts';
+import { sincosInto } from '../math/libm.ts';
 import type { RagdollJointSpec } from './spec.ts';
+
+/** cos and sin of kneeAnchors' angle (sincosInto). */
+const trig = new Float64Array(2);
 
 /**
  * Instantaneous-centre anchors of a translating joint at angle q: anchor 1 in the parent body, anchor 2 in
@@ -31,8 +34,9 @@ export function kneeAnchors(j: RagdollJointSpec, q: number, out: Float64Array): 
   out[1] = f.y + py + ry;
   out[2] = f.z;
   // The same point in M: Rz(q)^T r.
-  const c = cos(q);
-  const s = sin(q);
+  sincosInto(q, trig, 0);
+  const c = trig[0]!;
+  const s = trig[1]!;
   out[3] = m.x + c * rx + s * ry;
   out[4] = m.y - s * rx + c * ry;
   out[5] = m.z;
