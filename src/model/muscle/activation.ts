@@ -45,9 +45,10 @@ export function stepActivation(p: MuscleParams, activation: number, excitation: 
   }
   const x0 = u - a;
   const k = 1.5 / cu;
-  const c = log(x0) - k * x0 - dt / (p.activationTimeConstant * cu);
+  const lx = log(x0);
+  const c = lx - k * x0 - dt / (p.activationTimeConstant * cu);
   // G(y) = y - k e^y - c is increasing and concave for k e^y < 1 (always: x <= u - a_min and k x < 1).
-  let y = log(x0) - dt / (p.activationTimeConstant * (0.5 + 1.5 * a));
+  let y = lx - dt / (p.activationTimeConstant * (0.5 + 1.5 * a));
   for (let i = 0; i < 20; i++) {
     const ey = exp(y);
     const step = (y - k * ey - c) / (1 - k * ey);
