@@ -249,6 +249,8 @@ export class Stance {
    * Whether a change of support moves the COM over the new support foot: not under the whole-body QP on feet that
    * cannot roll, where it brought the COM inside the sole by leaning and fell (one foot lifted, 2.9-3.6 s after
    * the lift; the lift held back, at 7.5 s, seed; `reach --balance qp --pelvis free` with the One leg targets).
+   * With the soles flat only the trunk's lean and the pelvis's list move the COM over one foot, and a planned lean
+   * held one leg 2-5 s at best (DEVELOPERS.md, "Single-leg stance on one-axis ankles").
    */
   private get shifts(): boolean {
     return this.liftMargin === null || this.feet[0]!.subtalar >= 0;
