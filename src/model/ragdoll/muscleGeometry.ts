@@ -202,14 +202,19 @@ export class MuscleGeometry {
     out.fill(0);
     const P = paths.points;
     const D = paths.directions;
+    // Read once: each of these getters checks that the points are fresh (P's read made them so).
+    const first = paths.first;
+    const count = paths.count;
+    const pointBody = paths.pointBody;
+    const pointIndex = paths.pointIndex;
     const u = axes.axis;
     const c = axes.centre;
     const mp = this.modelPoses;
     const g = this.turned;
     for (let i = 0; i < this.points.length; i++) {
       const sliding = axes.sliding[i];
-      for (let s = paths.first[i]!, end = s + paths.count[i]!; s < end; s++) {
-        const mb = paths.pointBody[s]!;
+      for (let s = first[i]!, end = s + count[i]!; s < end; s++) {
+        const mb = pointBody[s]!;
         if (mb < 0) continue;
         const o = 3 * s;
         const dx = D[o]!;
@@ -228,9 +233,9 @@ export class MuscleGeometry {
             u[3 * k + 1]! * (rz * dx - rx * dz) +
             u[3 * k + 2]! * (rx * dy - ry * dx);
         }
-        const along = sliding?.[paths.pointIndex[s]!];
+        const along = sliding?.[pointIndex[s]!];
         if (!along) continue;
-        const point = this.points[i]![paths.pointIndex[s]!]!;
+        const point = this.points[i]![pointIndex[s]!]!;
         // A moving point slides in its body with its coordinate: d . (R_body d(local)/dq).
         for (let t = 0; t < along.length; t++) {
           const k = along[t]!;
