@@ -576,7 +576,7 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
 
   protected moveHeld(p: FactoredBoxQPProblem, i: number, s: number): void {
     const u = this.heldFactors;
-    for (let q = p.bStart[i]!; q < p.bStart[i + 1]!; q++) {
+    for (let q = p.bStart[i]!, qe = p.bStart[i + 1]!; q < qe; q++) {
       u[p.bIndex[q]!] = u[p.bIndex[q]!]! - s * p.bValue[q]!;
     }
   }
@@ -585,7 +585,7 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
     const { m, H } = p;
     const a = this.column;
     a.fill(0, 0, m);
-    for (let q = p.bStart[i]!; q < p.bStart[i + 1]!; q++) {
+    for (let q = p.bStart[i]!, qe = p.bStart[i + 1]!; q < qe; q++) {
       const v = p.bValue[q]!;
       const o = p.bIndex[q]! * m;
       for (let j = 0; j < m; j++) a[j] = a[j]! + v * H[o + j]!;
@@ -604,7 +604,7 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
     const Hy = this.Hy;
     let g = p.weights[i]! * this.x[i]!;
     let size = Math.abs(g);
-    for (let q = p.bStart[i]!; q < p.bStart[i + 1]!; q++) {
+    for (let q = p.bStart[i]!, qe = p.bStart[i + 1]!; q < qe; q++) {
       const t = p.bValue[q]! * Hy[p.bIndex[q]!]!;
       g -= t;
       size += Math.abs(t);
@@ -664,7 +664,7 @@ export class FactoredBoxQPSolver extends ActiveSetBoxQP<FactoredBoxQPProblem> {
         continue;
       }
       let s = 0;
-      for (let q = p.bStart[i]!; q < p.bStart[i + 1]!; q++) s += p.bValue[q]! * Hy[p.bIndex[q]!]!;
+      for (let q = p.bStart[i]!, qe = p.bStart[i + 1]!; q < qe; q++) s += p.bValue[q]! * Hy[p.bIndex[q]!]!;
       this.target[i] = s / p.weights[i]!;
     }
   }
@@ -675,7 +675,7 @@ export function expandFactored(p: FactoredBoxQPProblem): BoxQPProblem {
   const { n, m, H } = p;
   const A = new Float64Array(n * m);
   for (let i = 0; i < n; i++) {
-    for (let q = p.bStart[i]!; q < p.bStart[i + 1]!; q++) {
+    for (let q = p.bStart[i]!, qe = p.bStart[i + 1]!; q < qe; q++) {
       const v = p.bValue[q]!;
       const o = p.bIndex[q]! * m;
       for (let j = 0; j < m; j++) A[i * m + j] = A[i * m + j]! + v * H[o + j]!;

@@ -416,7 +416,7 @@ export class WholeBodyQP {
         let s1 = 0;
         let s2 = 0;
         let s3 = 0;
-        for (let q = nzStart[j]!; q < nzStart[j + 1]!; q++) {
+        for (let q = nzStart[j]!, qe = nzStart[j + 1]!; q < qe; q++) {
           const k = nz[q]!;
           const c = C[j * dof + k]!;
           s0 += c * minv[k]!;
@@ -449,7 +449,7 @@ export class WholeBodyQP {
     for (let i = 0; i < nm; i++) {
       const p = (1 - kappa) * tendonForces[i]! + kappa * forces.passive[i]!;
       if (p === 0) continue;
-      for (let q = armStart[i]!; q < armStart[i + 1]!; q++) {
+      for (let q = armStart[i]!, qe = armStart[i + 1]!; q < qe; q++) {
         const k = armIndex[q]!;
         tau0[cdof[k]!] = tau0[cdof[k]!]! + arms[i * nc + k]! * p;
       }
@@ -459,7 +459,7 @@ export class WholeBodyQP {
     dyn.solve(tau0, 0, minv, 0);
     for (let j = 0; j < m; j++) {
       let s = 0;
-      for (let q = nzStart[j]!; q < nzStart[j + 1]!; q++) s += C[j * dof + nz[q]!]! * minv[nz[q]!]!;
+      for (let q = nzStart[j]!, qe = nzStart[j + 1]!; q < qe; q++) s += C[j * dof + nz[q]!]! * minv[nz[q]!]!;
       b[j] = this.desired[j]! - this.beta[j]! - s;
       this.rho[j] = this.rowWeight[j]!;
     }
@@ -478,7 +478,7 @@ export class WholeBodyQP {
       bStart[i] = entries;
       const gain = kappa * forces.gain[i]!;
       if (gain !== 0) {
-        for (let q = armStart[i]!; q < armStart[i + 1]!; q++) {
+        for (let q = armStart[i]!, qe = armStart[i + 1]!; q < qe; q++) {
           const k = armIndex[q]!;
           const r = arms[i * nc + k]! * gain;
           if (r === 0) continue;
@@ -583,7 +583,10 @@ export class WholeBodyQP {
       this.lower[i] = this.lower[i]! - c;
       this.upper[i] = this.upper[i]! - c;
       if (c === 0) continue;
-      for (let q = bStart[i]!; q < bStart[i + 1]!; q++) u[bIndex[q]!] = u[bIndex[q]!]! + bValue[q]! * c;
+      for (let q = bStart[i]!, qe = bStart[i + 1]!; q < qe; q++) {
+        const k = bIndex[q]!;
+        u[k] = u[k]! + bValue[q]! * c;
+      }
     }
     for (let k = 0; k < factors; k++) {
       const uk = u[k]!;
@@ -601,7 +604,10 @@ export class WholeBodyQP {
     u.fill(0, 0, factors);
     for (let i = 0; i < n; i++) {
       const xi = x[i]!;
-      for (let q = bStart[i]!; q < bStart[i + 1]!; q++) u[bIndex[q]!] = u[bIndex[q]!]! + bValue[q]! * xi;
+      for (let q = bStart[i]!, qe = bStart[i + 1]!; q < qe; q++) {
+        const k = bIndex[q]!;
+        u[k] = u[k]! + bValue[q]! * xi;
+      }
     }
     let footResidual = 0;
     for (let j = 0; j < (6 * contacts) / CORNERS; j++) {
@@ -621,7 +627,7 @@ export class WholeBodyQP {
     for (let i = 0; i < nm; i++) {
       const t = kappa * forces.gain[i]! * x[i]!;
       if (t === 0) continue;
-      for (let q = armStart[i]!; q < armStart[i + 1]!; q++) {
+      for (let q = armStart[i]!, qe = armStart[i + 1]!; q < qe; q++) {
         const k = armIndex[q]!;
         tau[cdof[k]!] = tau[cdof[k]!]! + arms[i * nc + k]! * t;
       }
