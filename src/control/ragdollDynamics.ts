@@ -64,6 +64,8 @@ export class RagdollDynamics {
   private readonly turned = new Float64Array(3);
   private readonly w = new Float64Array(3);
   private readonly a = new Float64Array(3);
+  /** One body's Jacobian columns of its speeds, six entries a speed together (updateMassMatrix). */
+  private readonly columns: Float64Array;
 
   constructor(
     private readonly plant: Plant,
@@ -86,6 +88,7 @@ export class RagdollDynamics {
     this.axis = new Float64Array(3 * dof);
     this.centre = new Float64Array(3 * dof);
     this.velocities = new Float64Array(VELOCITY_STRIDE * nb);
+    this.columns = new Float64Array(6 * dof);
     this.dofJoint = new Int32Array(dof).fill(-1);
     this.dofAxis = new Int32Array(dof).fill(-1);
     const jointFirst: number[] = [];
@@ -387,27 +390,35 @@ export class RagdollDynamics {
       const fx = m * bias[6 * b + 3]!;
       const fy = m * (bias[6 * b + 4]! + g);
       const fz = m * bias[6 * b + 5]!;
+      // The body's columns gathered, speed by speed (the same values, read from one place each).
+      const cols = this.columns;
       for (let s = 0; s < list.length; s++) {
         const k = list[s]!;
-        const akx = J[base + k]!;
-        const aky = J[base + dof + k]!;
-        const akz = J[base + 2 * dof + k]!;
-        const lkx = J[base + 3 * dof + k]!;
-        const lky = J[base + 4 * dof + k]!;
-        const lkz = J[base + 5 * dof + k]!;
+        for (let a = 0; a < 6; a++) cols[6 * s + a] = J[base + a * dof + k]!;
+      }
+      for (let s = 0; s < list.length; s++) {
+        const k = list[s]!;
+        const akx = cols[6 * s]!;
+        const aky = cols[6 * s + 1]!;
+        const akz = cols[6 * s + 2]!;
+        const lkx = cols[6 * s + 3]!;
+        const lky = cols[6 * s + 4]!;
+        const lkz = cols[6 * s + 5]!;
         h[k] = h[k]! + akx * nx + aky * ny + akz * nz + lkx * fx + lky * fy + lkz * fz;
         // I a_k, then the row k entries against every l <= k of the body's list.
         const tx = ig[r]! * akx + ig[r + 1]! * aky + ig[r + 2]! * akz;
         const ty = ig[r + 3]! * akx + ig[r + 4]! * aky + ig[r + 5]! * akz;
         const tz = ig[r + 6]! * akx + ig[r + 7]! * aky + ig[r + 8]! * akz;
+        const row = k * dof;
         for (let t = 0; t <= s; t++) {
-          const l = list[t]!;
+          const c = 6 * t;
           const v =
-            tx * J[base + l]! +
-            ty * J[base + dof + l]! +
-            tz * J[base + 2 * dof + l]! +
-            m * (lkx * J[base + 3 * dof + l]! + lky * J[base + 4 * dof + l]! + lkz * J[base + 5 * dof + l]!);
-          M[k * dof + l] = M[k * dof + l]! + v;
+            tx * cols[c]! +
+            ty * cols[c + 1]! +
+            tz * cols[c + 2]! +
+            m * (lkx * cols[c + 3]! + lky * cols[c + 4]! + lkz * cols[c + 5]!);
+          const at = row + list[t]!;
+          M[at] = M[at]! + v;
         }
       }
     }
