@@ -14,7 +14,7 @@ import shutil
 import sys
 
 import opensim as osim
-from osim_common import FIXTURE_DIR, REPO_ROOT, coordinates, log, write_fixture
+from osim_common import FIXTURE_DIR, REPO_ROOT, integrate_coordinates, log, write_fixture
 
 SOURCE = "OpenSim/Moco/Test/subject_20dof18musc_running.osim"
 MODEL = os.path.join(FIXTURE_DIR, "contact", "subject_20dof18musc_running.osim")
@@ -39,19 +39,13 @@ def main():
     for i in range(muscles.getSize()):
         muscles.get(i).setActivation(state, 0.0)
     model.equilibrateMuscles(state)
-    manager = osim.Manager(model)
-    manager.setIntegratorAccuracy(ACCURACY)
-    state.setTime(0.0)
-    manager.initialize(state)
-    names = [c.getName() for c in coordinates(model)]
-    rows = [[0.0] + [c.getValue(state) for c in coordinates(model)]]
-    for k in range(1, round(DURATION / REPORT_DT) + 1):
-        state = manager.integrate(k * REPORT_DT)
-        rows.append([state.getTime()] + [c.getValue(state) for c in coordinates(model)])
+    # The default state as it is (its couplers hold there): no assembly.
+    columns, rows, _ = integrate_coordinates(model, state, DURATION, ACCURACY, REPORT_DT, assemble=False)
+    names = columns[1:]
     write_fixture("deep_contact.json", {
         "opensim_version": osim.GetVersion(), "generator": "scripts/reference/deep_contact.py",
         "model": os.path.basename(MODEL), "source": SOURCE, "accuracy": ACCURACY,
-        "columns": ["time", *names], "rows": rows,
+        "columns": columns, "rows": rows,
     })
     log(f"{os.path.basename(MODEL)}: {len(rows)} rows, pelvis_ty {rows[0][names.index('pelvis_ty') + 1]:.4f} -> "
         f"{rows[-1][names.index('pelvis_ty') + 1]:.4f} m")

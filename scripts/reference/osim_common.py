@@ -240,18 +240,20 @@ def set_state(model, state, q, u):
     model.realizeDynamics(state)
 
 
-def integrate_coordinates(model, state, duration, accuracy):
-    """Assembles the state and integrates it with OpenSim's Manager (Runge-Kutta-Merson) at the accuracy from t = 0,
-    every coordinate every 0.01 s: the columns (time, then the coordinates), the rows and the final state."""
-    model.assemble(state)
+def integrate_coordinates(model, state, duration, accuracy, report_dt=0.01, assemble=True):
+    """Assembles the state (unless told not to) and integrates it with OpenSim's Manager (Runge-Kutta-Merson) at the
+    accuracy from t = 0, every coordinate every report_dt s: the columns (time, then the coordinates), the rows and
+    the final state."""
+    if assemble:
+        model.assemble(state)
     manager = osim.Manager(model)
     manager.setIntegratorAccuracy(accuracy)
     state.setTime(0.0)
     manager.initialize(state)
     names = [c.getName() for c in coordinates(model)]
     rows = [[0.0] + [c.getValue(state) for c in coordinates(model)]]
-    for k in range(1, int(round(duration / 0.01)) + 1):
-        state = manager.integrate(k * 0.01)
+    for k in range(1, int(round(duration / report_dt)) + 1):
+        state = manager.integrate(k * report_dt)
         rows.append([state.getTime()] + [c.getValue(state) for c in coordinates(model)])
     return ["time"] + names, rows, state
 

@@ -392,12 +392,7 @@ export class WholeBodyQP {
     const Gt = this.Gt;
     const nz = this.rowNonZero;
     const nzStart = this.rowNonZeroStart;
-    let count = 0;
-    for (let j = 0; j < m; j++) {
-      nzStart[j] = count;
-      for (let k = 0; k < dof; k++) if (C[j * dof + k] !== 0) nz[count++] = k;
-    }
-    nzStart[m] = count;
+    listNonZero(C, m, dof, nzStart, nz);
     const minv = this.minvRow;
     const used = this.usedDofs;
     // Four rows of M^-1 at a time (RagdollDynamics.solveFour; each the doubles of its own solve), the last group
@@ -440,12 +435,7 @@ export class WholeBodyQP {
     const armStart = this.armStart;
     const armIndex = this.armIndex;
     const cdof = this.controlledDof;
-    let listed = 0;
-    for (let i = 0; i < nm; i++) {
-      armStart[i] = listed;
-      for (let k = 0; k < nc; k++) if (arms[i * nc + k] !== 0) armIndex[listed++] = k;
-    }
-    armStart[nm] = listed;
+    listNonZero(arms, nm, nc, armStart, armIndex);
     for (let i = 0; i < nm; i++) {
       const p = (1 - kappa) * tendonForces[i]! + kappa * forces.passive[i]!;
       if (p === 0) continue;
@@ -698,4 +688,23 @@ export { PELVIS_DOFS };
 
 function copyRow(src: Float64Array, from: number, dst: Float64Array, to: number, n: number): void {
   for (let k = 0; k < n; k++) dst[to + k] = src[from + k]!;
+}
+
+/**
+ * Per row r of the row-major rows x cols matrix a, the columns of its non-zero entries, in order:
+ * index[start[r] .. start[r + 1]).
+ */
+function listNonZero(
+  a: ArrayLike<number>,
+  rows: number,
+  cols: number,
+  start: Int32Array,
+  index: Int32Array,
+): void {
+  let count = 0;
+  for (let r = 0; r < rows; r++) {
+    start[r] = count;
+    for (let k = 0; k < cols; k++) if (a[r * cols + k] !== 0) index[count++] = k;
+  }
+  start[rows] = count;
 }
