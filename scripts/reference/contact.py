@@ -30,7 +30,9 @@ import opensim as osim
 from osim_common import (
     FIXTURE_DIR,
     bodies_at,
+    contact_parameters,
     coordinates,
+    free_coordinates,
     integrate_coordinates,
     load_model,
     log,
@@ -113,9 +115,7 @@ def spheres_xml():
           <inertia>0.02 0.03 0.025 0.001 -0.002 0.0015</inertia></Body>"""
 
     def free(name):
-        coords = "".join(
-            f'<Coordinate name="{name}_{a}"><default_value>0</default_value><range>-10 10</range></Coordinate>'
-            for a in ("rx", "ry", "rz", "tx", "ty", "tz"))
+        coords = free_coordinates(name)
         return f"""<FreeJoint name="{name}_free"><socket_parent_frame>/ground</socket_parent_frame>
           <socket_child_frame>/bodyset/{name}</socket_child_frame><coordinates>{coords}</coordinates></FreeJoint>"""
 
@@ -123,6 +123,10 @@ def spheres_xml():
         return f"""<ContactSphere name="{name}"><socket_frame>{frame}</socket_frame><location>{location}</location>
           <orientation>0.3 -0.2 0.1</orientation><radius>{radius}</radius></ContactSphere>"""
 
+    parameters = (
+        contact_parameters("HuntCrossleyForce", "floor sa", "200000", "1.5", "0.9", "0.5", "0.2")
+        + contact_parameters("HuntCrossleyForce", "sb sc", "30000", "0.4", "0.6", "0", "0.05")
+    )
     return f"""<?xml version="1.0" encoding="UTF-8" ?>
 <OpenSimDocument Version="40600">
   <Model name="contact_spheres">
@@ -131,15 +135,7 @@ def spheres_xml():
     <JointSet><objects>{free("a")}{free("b")}{free("c")}</objects></JointSet>
     <ForceSet><objects>
       <HuntCrossleyForce name="contact">
-        <HuntCrossleyForce::ContactParametersSet name="contact_parameters"><objects>
-          <HuntCrossleyForce::ContactParameters>
-            <geometry>floor sa</geometry><stiffness>200000</stiffness><dissipation>1.5</dissipation>
-            <static_friction>0.9</static_friction><dynamic_friction>0.5</dynamic_friction><viscous_friction>0.2</viscous_friction>
-          </HuntCrossleyForce::ContactParameters>
-          <HuntCrossleyForce::ContactParameters>
-            <geometry>sb sc</geometry><stiffness>30000</stiffness><dissipation>0.4</dissipation>
-            <static_friction>0.6</static_friction><dynamic_friction>0</dynamic_friction><viscous_friction>0.05</viscous_friction>
-          </HuntCrossleyForce::ContactParameters>
+        <HuntCrossleyForce::ContactParametersSet name="contact_parameters"><objects>{parameters}
         </objects></HuntCrossleyForce::ContactParametersSet>
         <transition_velocity>0.05</transition_velocity>
       </HuntCrossleyForce>

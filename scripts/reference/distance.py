@@ -18,7 +18,7 @@ import math
 
 import opensim as osim
 from loops import coordinates, geometry, link, muscle, pin
-from osim_common import FIXTURE_DIR, log, write_fixture, write_model
+from osim_common import FIXTURE_DIR, integrate_coordinates, log, write_fixture, write_model
 
 ROD = "loops/rod_four_bar.osim"
 KNEE = "loops/knee_patella_ligament.osim"
@@ -69,20 +69,11 @@ def rod_error(model, state):
 
 
 def forward(model, state, duration):
-    cs = model.getCoordinateSet()
-    names = [cs.get(i).getName() for i in range(cs.getSize())]
-    manager = osim.Manager(model)
-    manager.setIntegratorAccuracy(1e-8)
-    manager.initialize(state)
-    rows = []
-    worst = 0.0
-    for k in range(round(duration / REPORT_DT) + 1):
-        t = k * REPORT_DT
-        if k > 0:
-            state = manager.integrate(t)
-        rows.append([t] + [cs.get(i).getValue(state) for i in range(cs.getSize())])
-        worst = max(worst, abs(rod_error(model, state)))
-    return {"columns": ["time"] + names, "rows": rows, "rod_error_m": worst}
+    errors = []
+    columns, rows, _ = integrate_coordinates(
+        model, state, duration, 1e-8, REPORT_DT, assemble=False, each=lambda s: errors.append(abs(rod_error(model, s)))
+    )
+    return {"columns": columns, "rows": rows, "rod_error_m": max(errors)}
 
 
 def main():

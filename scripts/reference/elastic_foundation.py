@@ -29,7 +29,9 @@ import opensim as osim
 from osim_common import (
     FIXTURE_DIR,
     bodies_at,
+    contact_parameters,
     coordinates,
+    free_coordinates,
     load_model,
     log,
     record_values,
@@ -99,9 +101,10 @@ def block_model():
 
 
 def on_sphere_xml():
-    coords = "".join(
-        f'<Coordinate name="block_{a}"><default_value>0</default_value><range>-10 10</range></Coordinate>'
-        for a in ("rx", "ry", "rz", "tx", "ty", "tz"))
+    coords = free_coordinates("block")
+    parameters = (
+        contact_parameters("ElasticFoundationForce", "cube dome", "20000000", "0.5", "0.6", "0.4", "0.05")
+    )
     return f"""<?xml version="1.0" encoding="UTF-8" ?>
 <OpenSimDocument Version="40600">
   <Model name="block_on_sphere_EF">
@@ -112,11 +115,7 @@ def on_sphere_xml():
       <socket_child_frame>/bodyset/block</socket_child_frame><coordinates>{coords}</coordinates></FreeJoint></objects></JointSet>
     <ForceSet><objects>
       <ElasticFoundationForce name="contact">
-        <ElasticFoundationForce::ContactParametersSet name="contact_parameters"><objects>
-          <ElasticFoundationForce::ContactParameters>
-            <geometry>cube dome</geometry><stiffness>20000000</stiffness><dissipation>0.5</dissipation>
-            <static_friction>0.6</static_friction><dynamic_friction>0.4</dynamic_friction><viscous_friction>0.05</viscous_friction>
-          </ElasticFoundationForce::ContactParameters>
+        <ElasticFoundationForce::ContactParametersSet name="contact_parameters"><objects>{parameters}
         </objects></ElasticFoundationForce::ContactParametersSet>
         <transition_velocity>0.05</transition_velocity>
       </ElasticFoundationForce>
@@ -133,9 +132,11 @@ def on_sphere_xml():
 
 
 def mesh_on_mesh_xml():
-    coords = "".join(
-        f'<Coordinate name="ball_{a}"><default_value>0</default_value><range>-10 10</range></Coordinate>'
-        for a in ("rx", "ry", "rz", "tx", "ty", "tz"))
+    coords = free_coordinates("ball")
+    parameters = (
+        contact_parameters("ElasticFoundationForce", "dome", "2000000", "0.5", "0.5", "0.3", "0")
+        + contact_parameters("ElasticFoundationForce", "shell", "1000000", "0.2", "0.4", "0.2", "0.05")
+    )
     return f"""<?xml version="1.0" encoding="UTF-8" ?>
 <OpenSimDocument Version="40600">
   <Model name="mesh_on_mesh_EF">
@@ -146,15 +147,7 @@ def mesh_on_mesh_xml():
       <socket_child_frame>/bodyset/ball</socket_child_frame><coordinates>{coords}</coordinates></FreeJoint></objects></JointSet>
     <ForceSet><objects>
       <ElasticFoundationForce name="contact">
-        <ElasticFoundationForce::ContactParametersSet name="contact_parameters"><objects>
-          <ElasticFoundationForce::ContactParameters>
-            <geometry>dome</geometry><stiffness>2000000</stiffness><dissipation>0.5</dissipation>
-            <static_friction>0.5</static_friction><dynamic_friction>0.3</dynamic_friction><viscous_friction>0</viscous_friction>
-          </ElasticFoundationForce::ContactParameters>
-          <ElasticFoundationForce::ContactParameters>
-            <geometry>shell</geometry><stiffness>1000000</stiffness><dissipation>0.2</dissipation>
-            <static_friction>0.4</static_friction><dynamic_friction>0.2</dynamic_friction><viscous_friction>0.05</viscous_friction>
-          </ElasticFoundationForce::ContactParameters>
+        <ElasticFoundationForce::ContactParametersSet name="contact_parameters"><objects>{parameters}
         </objects></ElasticFoundationForce::ContactParametersSet>
         <transition_velocity>0.05</transition_velocity>
       </ElasticFoundationForce>

@@ -188,6 +188,22 @@ def body_frames(model, state):
     return out
 
 
+def free_coordinates(prefix):
+    """A FreeJoint's six Coordinate elements, <prefix>_rx ... <prefix>_tz, at 0 within -10..10."""
+    return "".join(
+        f'<Coordinate name="{prefix}_{a}"><default_value>0</default_value><range>-10 10</range></Coordinate>'
+        for a in ("rx", "ry", "rz", "tx", "ty", "tz"))
+
+
+def contact_parameters(force, geometry, stiffness, dissipation, static, dynamic, viscous):
+    """One <force>::ContactParameters element of a contact force (its values as written), on its own lines."""
+    return f"""
+          <{force}::ContactParameters>
+            <geometry>{geometry}</geometry><stiffness>{stiffness}</stiffness><dissipation>{dissipation}</dissipation>
+            <static_friction>{static}</static_friction><dynamic_friction>{dynamic}</dynamic_friction><viscous_friction>{viscous}</viscous_friction>
+          </{force}::ContactParameters>"""
+
+
 def write_model(filename, xml):
     """Writes a model the script made into the fixture folder and loads it (quietly) with its system built."""
     path = os.path.join(FIXTURE_DIR, filename)
@@ -240,10 +256,10 @@ def set_state(model, state, q, u):
     model.realizeDynamics(state)
 
 
-def integrate_coordinates(model, state, duration, accuracy, report_dt=0.01, assemble=True):
+def integrate_coordinates(model, state, duration, accuracy, report_dt=0.01, assemble=True, each=None):
     """Assembles the state (unless told not to) and integrates it with OpenSim's Manager (Runge-Kutta-Merson) at the
-    accuracy from t = 0, every coordinate every report_dt s: the columns (time, then the coordinates), the rows and
-    the final state."""
+    accuracy from t = 0, every coordinate every report_dt s (each(state) called at every sample, the first too):
+    the columns (time, then the coordinates), the rows and the final state."""
     if assemble:
         model.assemble(state)
     manager = osim.Manager(model)
@@ -252,9 +268,13 @@ def integrate_coordinates(model, state, duration, accuracy, report_dt=0.01, asse
     manager.initialize(state)
     names = [c.getName() for c in coordinates(model)]
     rows = [[0.0] + [c.getValue(state) for c in coordinates(model)]]
+    if each is not None:
+        each(state)
     for k in range(1, int(round(duration / report_dt)) + 1):
         state = manager.integrate(k * report_dt)
         rows.append([state.getTime()] + [c.getValue(state) for c in coordinates(model)])
+        if each is not None:
+            each(state)
     return ["time"] + names, rows, state
 
 

@@ -13,7 +13,7 @@ the follower point's distance from the line.
 import os
 
 import opensim as osim
-from osim_common import FIXTURE_DIR, log, write_fixture, write_model
+from osim_common import FIXTURE_DIR, integrate_coordinates, log, write_fixture, write_model
 
 MODEL = "loops/bead_on_line.osim"
 DIRECTION = (1.0, -0.6, 0.3)
@@ -55,26 +55,17 @@ def off_line(model, state):
 
 def main():
     model, state = build()
-    cs = model.getCoordinateSet()
-    names = [cs.get(i).getName() for i in range(cs.getSize())]
-    manager = osim.Manager(model)
-    manager.setIntegratorAccuracy(1e-8)
-    manager.initialize(state)
-    rows = []
-    worst = 0.0
-    steps = round(DURATION / REPORT_DT)
-    for k in range(steps + 1):
-        t = k * REPORT_DT
-        if k > 0:
-            state = manager.integrate(t)
-        rows.append([t] + [cs.get(i).getValue(state) for i in range(cs.getSize())])
-        worst = max(worst, off_line(model, state))
+    errors = []
+    columns, rows, _ = integrate_coordinates(
+        model, state, DURATION, 1e-8, REPORT_DT, assemble=False, each=lambda s: errors.append(off_line(model, s))
+    )
+    worst = max(errors)
     log(f"follower point off the line by at most {worst:.3e} m")
     write_fixture(
         "point_on_line.json",
         {
             "opensim_version": osim.GetVersionAndDate(),
-            "forward": {"columns": ["time"] + names, "rows": rows, "off_line_m": worst},
+            "forward": {"columns": columns, "rows": rows, "off_line_m": worst},
         },
     )
 

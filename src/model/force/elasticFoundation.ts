@@ -140,9 +140,9 @@ export class ElasticFoundationForces {
   private readonly meshFrame = new Float64Array(12);
   private readonly otherFrame = new Float64Array(12);
   private readonly v1 = new Float64Array(3);
+  private readonly v2 = new Float64Array(3);
   /** The rates a step notes its springs in (add), or null. */
   private rates: ContactRates | null = null;
-  private readonly v2 = new Float64Array(3);
   /** A nearest point (nearestOnMesh's out, in the other mesh's frame). */
   private readonly near = new Float64Array(3);
   /** Per mesh pair: each side's faces inside the other and their nearest points there, in that mesh's frame. */

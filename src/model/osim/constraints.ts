@@ -49,11 +49,17 @@ function socketOf(c: XmlNode, socket: string, frameOf: FrameOf): ReturnType<Fram
  * socket naming an offset frame the location stays in its body's frame, as OpenSim 4.6 reads it.
  */
 function readPoint(c: XmlNode, frameOf: FrameOf): BodyConstraint {
+  return { kind: 'point', name: constraintName(c), ...bodiesAndLocations(c, frameOf) };
+}
+
+/** socket_body_1 / socket_body_2 and location_body_1 / location_body_2 in them (default the origins). */
+function bodiesAndLocations(
+  c: XmlNode,
+  frameOf: FrameOf,
+): { body1: string; point1: [number, number, number]; body2: string; point2: [number, number, number] } {
   const at = (n: string): [number, number, number] =>
     optChild(c, `location_body_${n}`) ? vec3(c, `location_body_${n}`) : [0, 0, 0];
   return {
-    kind: 'point',
-    name: constraintName(c),
     body1: socketOf(c, 'socket_body_1', frameOf).body,
     point1: at('1'),
     body2: socketOf(c, 'socket_body_2', frameOf).body,
@@ -108,8 +114,6 @@ function readPointOnLine(c: XmlNode, frameOf: FrameOf): BodyConstraint {
  * ConstantDistanceConstraint::extendAddToSystem makes it, takes the points in the sockets' mobilized bodies.
  */
 function readDistance(c: XmlNode, frameOf: FrameOf): BodyConstraint {
-  const at = (n: string): [number, number, number] =>
-    optChild(c, `location_body_${n}`) ? vec3(c, `location_body_${n}`) : [0, 0, 0];
   if (!optChild(c, 'constant_distance'))
     throw new OsimError(
       `${c.where}: ConstantDistanceConstraint '${constraintName(c)}': missing <constant_distance>`,
@@ -122,10 +126,7 @@ function readDistance(c: XmlNode, frameOf: FrameOf): BodyConstraint {
   return {
     kind: 'distance',
     name: constraintName(c),
-    body1: socketOf(c, 'socket_body_1', frameOf).body,
-    point1: at('1'),
-    body2: socketOf(c, 'socket_body_2', frameOf).body,
-    point2: at('2'),
+    ...bodiesAndLocations(c, frameOf),
     distance,
   };
 }
