@@ -25,3 +25,21 @@ export function wrenchError(
   }
   return worst;
 }
+
+/**
+ * wrenchError against a point force OpenSim recorded on body b (`<name>.<body>.force.X` ... and `.point.X` ..., in
+ * ground, as a PointToPointSpring or a body actuator records it): its torque about the body's origin `origin`.
+ */
+export function pointForceError(
+  w: Float64Array,
+  b: number,
+  record: Readonly<Record<string, number>>,
+  prefix: string,
+  origin: readonly number[],
+): number {
+  const f = ['X', 'Y', 'Z'].map((a) => record[`${prefix}.force.${a}`]!);
+  const p = ['X', 'Y', 'Z'].map((a) => record[`${prefix}.point.${a}`]!);
+  const r = [p[0]! - origin[0]!, p[1]! - origin[1]!, p[2]! - origin[2]!];
+  const t = [r[1]! * f[2]! - r[2]! * f[1]!, r[2]! * f[0]! - r[0]! * f[2]!, r[0]! * f[1]! - r[1]! * f[0]!];
+  return wrenchError(w, b, f, t);
+}

@@ -20,7 +20,7 @@ import {
 } from '../../helpers/bodyForcesFixture.ts';
 import { readForcesFixture, readForcesModel } from '../../helpers/forcesFixture.ts';
 import { bodyStatesInto } from '../../helpers/opensimStates.ts';
-import { wrenchError } from '../../helpers/wrenchError.ts';
+import { pointForceError } from '../../helpers/wrenchError.ts';
 
 const FILE = 'body_actuators.osim';
 const fixture = readBodyForcesFixture();
@@ -109,16 +109,7 @@ describe('body actuators against OpenSim 4.6', () => {
           for (const body of [sp.body1, sp.body2]) {
             const i = index(body);
             if (i < 0) continue;
-            const f = ['X', 'Y', 'Z'].map((k) => want[`${sp.name}.${body}.force.${k}`]!);
-            const p = ['X', 'Y', 'Z'].map((k) => want[`${sp.name}.${body}.point.${k}`]!);
-            const o = row.bodies[body]!.p;
-            const r = [p[0]! - o[0]!, p[1]! - o[1]!, p[2]! - o[2]!];
-            const t = [
-              r[1]! * f[2]! - r[2]! * f[1]!,
-              r[2]! * f[0]! - r[0]! * f[2]!,
-              r[0]! * f[1]! - r[1]! * f[0]!,
-            ];
-            worst = Math.max(worst, wrenchError(w, i, f, t));
+            worst = Math.max(worst, pointForceError(w, i, want, `${sp.name}.${body}`, row.bodies[body]!.p));
             compared++;
           }
         }

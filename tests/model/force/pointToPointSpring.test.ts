@@ -8,7 +8,7 @@ import { addSpringWrenches, springOnBodies } from '../../../src/model/force/poin
 import { POSE_STRIDE, WRENCH_STRIDE } from '../../../src/model/kinematics/layout.ts';
 import { readForcesFixture, readForcesModel } from '../../helpers/forcesFixture.ts';
 import { bodyStatesInto } from '../../helpers/opensimStates.ts';
-import { wrenchError } from '../../helpers/wrenchError.ts';
+import { pointForceError } from '../../helpers/wrenchError.ts';
 
 const fixture = readForcesFixture();
 
@@ -29,16 +29,7 @@ function compare(file: string): { worst: number; states: number } {
       for (const body of [s.body1, s.body2]) {
         const i = index(body);
         if (i < 0) continue;
-        const f = ['X', 'Y', 'Z'].map((a) => want[`${s.name}.${body}.force.${a}`]!);
-        const p = ['X', 'Y', 'Z'].map((a) => want[`${s.name}.${body}.point.${a}`]!);
-        const o = row.bodies[body]!.p;
-        const r = [p[0]! - o[0]!, p[1]! - o[1]!, p[2]! - o[2]!];
-        const t = [
-          r[1]! * f[2]! - r[2]! * f[1]!,
-          r[2]! * f[0]! - r[0]! * f[2]!,
-          r[0]! * f[1]! - r[1]! * f[0]!,
-        ];
-        worst = Math.max(worst, wrenchError(w, i, f, t));
+        worst = Math.max(worst, pointForceError(w, i, want, `${s.name}.${body}`, row.bodies[body]!.p));
       }
     }
   }
