@@ -49,6 +49,9 @@ TASK_SPACE_REST = {m: 0.02 for m in ("BIClong", "TRIlong", "PT", "BRD", "DELT1",
 LEG6 = "Applications/CMC/tests/resources/leg6dof9musc.osim"
 ONE_LEG = "OpenSim/Sandbox/Moco/sandboxOneLegCouplerKnee/Rajagopal2015_right_leg_9musc.osim"
 CONSTRAINED_KNEE = "OpenSim/Simulation/Test/PathOnConstrainedBodyMomentArmTest.osim"
+WRIST = "OpenSim/Simulation/Test/wrist_mass.osim"
+NECK = "OpenSim/Tools/Test/Neck3dof_point_constraint.osim"
+WRIST_FINGERS = ["MCP2_lateral", "MCP2_flex", "PIP_flex", "DIP_flex", "thumb_abd", "thumb_flex"]
 ONE_LEG_MUSCLES = ("bifemsh_r", "med_gas_r", "glut_max2_r", "psoas_r", "rect_fem_r", "semimem_r", "soleus_r",
                    "tib_ant_r", "vas_int_r")
 PELVIS = ["pelvis_tilt", "pelvis_list", "pelvis_rotation", "pelvis_tx", "pelvis_ty", "pelvis_tz"]
@@ -159,6 +162,21 @@ CASES = [
      "locked": [], "initial": {"knee_angle_r": -1.2}, "excitations": {"vas_int_r": 0.0}, "accuracy": 1e-7},
     {"name": "constrained_knee_vastus", "core": CONSTRAINED_KNEE, "model": "PathOnConstrainedBodyMomentArmTest.osim",
      "locked": [], "initial": {"knee_angle_r": -1.2}, "excitations": {"vas_int_r": 0.2}, "accuracy": 1e-7},
+    # opensim-core's wrist (MoBL-ARMS's carpal chain, every body 1 kg: wrist_mass.osim), forearm held: flexion's
+    # couplers move the proximal and distal rows, deviation's joint moves on its own below the proximal row's
+    # follower (which the Rapier construction cannot join: these run in the model's own coordinates). The flexors
+    # and the ulnar extensor with the fingers held; then the finger flexors with the index finger free.
+    {"name": "wrist_flexors", "core": WRIST, "model": "wrist_mass.osim",
+     "locked": ["elbow_flexion", "pro_sup", *WRIST_FINGERS], "excitations": {"FCR": 0.3, "FCU": 0.3, "ECU": 0.1},
+     "accuracy": 1e-6},
+    {"name": "wrist_fingers", "core": WRIST, "model": "wrist_mass.osim",
+     "locked": ["elbow_flexion", "pro_sup", "MCP2_lateral", "thumb_abd", "thumb_flex"],
+     "excitations": {"FDSI": 0.2, "FDPI": 0.2, "EDCI": 0.1, "ECRL": 0.2}, "accuracy": 1e-6},
+    # opensim-core's neck (Neck3dof: seven vertebrae on couplers of the head's pitch, roll and yaw, the skull's
+    # load cell held to the ground by a PointConstraint, the spine free to turn on the ground): two muscles turn
+    # the head about the held point.
+    {"name": "neck_point_constraint", "core": NECK, "model": "Neck3dof_point_constraint.osim", "locked": [],
+     "excitations": {"stern_mast_L": 0.3, "splen_cap_sklc6_R": 0.2}, "accuracy": 1e-6},
 ]
 
 

@@ -15,7 +15,8 @@ import {
   type MuscleClass,
   muscleClassOf,
 } from '../model/schema.ts';
-import type { ModelSimulation, ModelSimulationOptions } from '../sim/modelSimulation.ts';
+import type { ModelPlant } from '../sim/modelPlant.ts';
+import type { ModelSimulationOptions } from '../sim/modelSimulation.ts';
 import {
   B_COM,
   B_COP,
@@ -35,11 +36,8 @@ import {
 } from './protocol.ts';
 import { WrappedLines } from './wrappedLines.ts';
 
-/** Builds a ModelSimulation (worker.ts: ModelSimulation.create; tests the same). */
-export type CreateModelSimulation = (
-  model: AnyModel,
-  options: ModelSimulationOptions,
-) => Promise<ModelSimulation>;
+/** Builds a model's plant (worker.ts: createModelPlant; tests the same). */
+export type CreateModelSimulation = (model: AnyModel, options: ModelSimulationOptions) => Promise<ModelPlant>;
 
 /** A model the page sent that cannot be read or simulated: the message names the element and what is wrong. */
 export class ModelRefusal extends Error {
@@ -276,7 +274,7 @@ export class ModelRun {
   private readonly controls = new Map<string, number>();
 
   private constructor(
-    readonly sim: ModelSimulation,
+    readonly sim: ModelPlant,
     readonly model: AnyModel,
     readonly name: string,
     readonly pelvis: PelvisMode,
@@ -338,7 +336,7 @@ export class ModelRun {
       [...any.muscles, ...(any.actuators ?? []), ...(any.bodyActuators ?? [])].map((a) => a.name),
     );
     const given = Object.fromEntries(Object.entries(excitations).filter(([m]) => known.has(m)));
-    let sim: ModelSimulation;
+    let sim: ModelPlant;
     try {
       sim = await create(any, { hold, excitations: given, ground, contactMeshes });
     } catch (e) {
@@ -444,16 +442,16 @@ export class ModelRun {
  * The paths on the simulation's bodies, for the muscle lines of the muscles that do not wrap (each model body on
  * its own engine body); the wrapping ones are drawn by WrappedLines.
  */
-function lineGeometry(sim: ModelSimulation, model: AnyModel): MuscleGeometry {
-  const tree = sim.description.tree;
+function lineGeometry(sim: ModelPlant, model: AnyModel): MuscleGeometry {
+  const tree = sim.tree;
   const unwrapped = {
     ...model,
     muscles: model.muscles.map((m) => ((m.wraps?.length ?? 0) > 0 ? { ...m, wraps: undefined } : m)),
   } as Model;
   return new MuscleGeometry(unwrapped, {
-    bodies: sim.description.bodies.map((b) => ({
-      parent: b.parent,
-      modelBodies: [{ name: b.name, offset: IDENTITY_TRANSFORM }],
+    bodies: sim.bodyNames.map((name, b) => ({
+      parent: sim.bodyParents[b]!,
+      modelBodies: [{ name, offset: IDENTITY_TRANSFORM }],
     })),
     joints: tree.joints.map((j) => ({ child: tree.bodyIndex.get(j.child)! - 1 })),
   });
@@ -477,7 +475,7 @@ export function muscleModelOf(model: AnyModel): LayoutConfig['muscleModel'] {
   return classes.length === 0 ? 'thelen' : MODEL_OF_CLASS[classes[0]!.name];
 }
 
-function layoutOf(sim: ModelSimulation, model: AnyModel, pelvis: PelvisMode, floating: boolean): SimLayout {
+function layoutOf(sim: ModelPlant, model: AnyModel, pelvis: PelvisMode, floating: boolean): SimLayout {
   const shapes = bodyShapes(model, sim.bodyNames);
   const capacity = sim.muscleNames.map((_, m) => WrappedLines.capacity(model, m));
   const first = capacity.map((_, m) => capacity.slice(0, m).reduce((s, c) => s + c, 0));

@@ -3,7 +3,7 @@
 // as a fatal `error` (the page offers a restart).
 /// <reference lib="webworker" />
 
-import { ModelSimulation } from '../sim/modelSimulation.ts';
+import { createModelPlant } from '../sim/modelPlant.ts';
 import { loadRapier } from '../sim/rapier.ts';
 import { Simulation } from '../sim/simulation.ts';
 import { type FromWorker, postToPage } from './protocol.ts';
@@ -21,7 +21,7 @@ const host = new SimHost({
   post: (message: FromWorker) => postToPage(self, message),
   now: () => performance.now() / 1000,
   createSimulation: (model, options) => Simulation.create(model, options),
-  createModelSimulation: (model, options) => ModelSimulation.create(model, options),
+  createModelSimulation: (model, options) => createModelPlant(model, options),
 });
 
 // The data is whatever the page sent: SimHost checks it before acting on it.

@@ -62,6 +62,7 @@ import {
 import { bodyVelocities } from '../model/kinematics/jacobian.ts';
 import { jointRatesInto, jointTransformInto } from '../model/kinematics/joint.ts';
 import { POSE_STRIDE, type Readout, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
+import type { KinematicTree } from '../model/kinematics/tree.ts';
 import * as m3 from '../model/math/mat3.ts';
 import { fromMat3, fromMat3Into, quatToMatrix } from '../model/math/quat.ts';
 import {
@@ -96,6 +97,7 @@ import { type AnyModel, type AnyMuscle, bodyActuatorClass, type Model } from '..
 import { BodyIO, type CarriedBody } from './bodyIO.ts';
 import { addModelGround, type ModelGround, type ModelGroundOptions, weldHost } from './modelGround.ts';
 import { ModelLimits } from './modelLimits.ts';
+import type { ModelPlant } from './modelPlant.ts';
 import { buildMultibodyWorld, type MultibodyWorld, setFrame, setFrameFrom } from './multibodyWorld.ts';
 import { MuscleDamping } from './muscleDamping.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
@@ -220,13 +222,16 @@ export interface ModelSimulationOptions {
   readonly ground?: ModelGroundOptions;
 }
 
-export class ModelSimulation {
+export class ModelSimulation implements ModelPlant {
   readonly muscleNames: readonly string[];
   /** The model's CoordinateActuators, then its body actuators, each in its order. */
   readonly actuatorNames: readonly string[];
   /** Every model coordinate, in the model's order. */
   readonly coordinateNames: readonly string[];
   readonly bodyNames: readonly string[];
+  /** Per body: its parent's index in bodyNames (-1: ground). */
+  readonly bodyParents: readonly number[];
+  readonly tree: KinematicTree;
   readonly dt: number;
   readonly description: MultibodyDescription;
   private readonly rw: MultibodyWorld;
@@ -369,6 +374,8 @@ export class ModelSimulation {
     const tree = description.tree;
     this.coordinateNames = tree.coordinates;
     this.bodyNames = description.bodies.map((b) => b.name);
+    this.bodyParents = description.bodies.map((b) => b.parent);
+    this.tree = tree;
     this.rw = buildMultibodyWorld(R, description, model.gravity, {
       dt: this.dt,
       solverIterations:

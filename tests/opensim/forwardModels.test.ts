@@ -10,7 +10,9 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import type { AnyModel } from '../../src/model/schema.ts';
+import { createModelPlant } from '../../src/sim/modelPlant.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+import { ReducedSimulation } from '../../src/sim/reducedSimulation.ts';
 import { loadFixtureModel, loadRepoMillardModel, loadRepoModel } from '../helpers/model.ts';
 
 interface Case {
@@ -104,6 +106,15 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boo
   // tib_ty_r 2.8e-4 mm.
   constrained_knee_swing: { deg: 0.4, mm: 0.01, unclamped: true },
   constrained_knee_vastus: { deg: 0.03, mm: 4e-4, unclamped: true },
+  // opensim-core's wrist (wrist_mass.osim: MoBL-ARMS's carpal chain, every body 1 kg), forearm held: flexion's
+  // couplers move the carpal rows, deviation's joint moves on its own below a follower, which the Rapier
+  // construction cannot join, so it runs in its own coordinates (reducedSimulation.ts). Flexors with the fingers
+  // held: worst deviation 0.0080 deg; the index finger free below the distal row: DIP 0.0135 deg.
+  wrist_flexors: { deg: 0.0096, mm: 0, unclamped: true },
+  wrist_fingers: { deg: 0.016, mm: 0, unclamped: true },
+  // Neck3dof: seven vertebrae on couplers of the head's three angles, the skull held to the ground by a
+  // PointConstraint (on a follower: in its own coordinates too): worst yaw 0.056 deg.
+  neck_point_constraint: { deg: 0.067, mm: 0, unclamped: true },
 };
 const DEG = 180 / Math.PI;
 
@@ -112,18 +123,15 @@ async function lastHalfSecondErrors(
   c: Case,
   model: AnyModel = loadFixtureModel(c.model.replace(/\.osim$/, '')),
   limitClamped = true,
+  reduced = false,
 ): Promise<{ name: string; error: number; translational: boolean }[]> {
   const unwrapped = new Set(c.unwrapped ?? []);
   const run: AnyModel =
     unwrapped.size === 0
       ? model
       : { ...model, muscles: model.muscles.map((m) => (unwrapped.has(m.name) ? { ...m, wraps: [] } : m)) };
-  const sim = await ModelSimulation.create(run, {
-    hold: c.locked,
-    excitations: c.excitations,
-    initialPose: c.initial,
-    limitClamped,
-  });
+  const options = { hold: c.locked, excitations: c.excitations, initialPose: c.initial, limitClamped };
+  const sim = reduced ? new ReducedSimulation(run, options) : await createModelPlant(run, options);
   const held = new Set([...c.locked, ...model.coordinates.filter((x) => x.locked).map((x) => x.name)]);
   const every = Math.round(0.01 / sim.dt);
   const steps = Math.round(fixture.settings.duration_s / sim.dt);
@@ -163,6 +171,59 @@ describe('agreement with OpenSim forward dynamics, any model', () => {
     it(`${name}: last 0.5 s means within ${within.join(', ')}`, async () => {
       const c = fixture.cases.find((x) => x.name === name)!;
       const errors = await lastHalfSecondErrors(c, undefined, !bound.unclamped);
+      expect(errors.length).toBeGreaterThan(0);
+      for (const e of errors) {
+        if (e.translational) expect(Math.abs(e.error) * 1000, e.name).toBeLessThan(bound.mm);
+        else expect(Math.abs(e.error) * DEG, e.name).toBeLessThan(bound.deg);
+      }
+    });
+  }
+});
+
+/**
+ * Every case in the model's own coordinates (reducedSimulation.ts, which the models the Rapier construction joins
+ * run too), OpenSim's ranges not held, as OpenSim's forward dynamics does not hold them: the worst coordinate
+ * (deg; mm for translations), measured, with a little room. Closer to OpenSim than the Rapier construction on
+ * most: gait2354's hamstrings 0.242 deg (1.40 in Rapier), subject_walk_scaled's 0.42 (1.41), the one-leg soleus
+ * 0.046 (0.50), the constrained knee's swing 0.051 (0.36); leg6dof9musc's ankle 0.0047 (2.3e-5).
+ */
+const REDUCED_BOUNDS: Readonly<Record<string, { deg: number; mm: number }>> = {
+  tug_of_war_muscle1: { deg: 0, mm: 6e-5 },
+  tug_of_war_muscle2: { deg: 0, mm: 7e-4 },
+  tug_of_war_millard: { deg: 0, mm: 2e-6 },
+  gait2354_hamstrings: { deg: 0.29, mm: 0 },
+  gait2354_iliopsoas_soleus: { deg: 0.047, mm: 0 },
+  arm26_biceps: { deg: 0.16, mm: 0 },
+  arm26_triceps: { deg: 0.095, mm: 0 },
+  squat_hung_quadriceps: { deg: 0.0021, mm: 0 },
+  squat_hung_quadriceps_unwrapped: { deg: 0.0021, mm: 0 },
+  walk_seated_quadriceps: { deg: 0.09, mm: 0 },
+  walk_quadriceps: { deg: 0.4, mm: 0 },
+  walk_hamstrings_calf: { deg: 0.51, mm: 0 },
+  task_space_elbow: { deg: 0.145, mm: 0 },
+  task_space_shoulder: { deg: 0.2, mm: 0 },
+  orientation_ik_elbow_mixed: { deg: 0.08, mm: 0 },
+  block_rigid_tendon: { deg: 0, mm: 1e-11 },
+  leg6_ankle_cocontraction: { deg: 0.0056, mm: 0 },
+  one_leg_soleus: { deg: 0.055, mm: 0 },
+  one_leg_all: { deg: 0.068, mm: 0 },
+  leg6_knee_past_range: { deg: 0.013, mm: 0 },
+  constrained_knee_swing: { deg: 0.061, mm: 0.009 },
+  constrained_knee_vastus: { deg: 0.025, mm: 0.0016 },
+  wrist_flexors: { deg: 0.0096, mm: 0 },
+  wrist_fingers: { deg: 0.016, mm: 0 },
+  neck_point_constraint: { deg: 0.067, mm: 0 },
+};
+
+describe('agreement with OpenSim forward dynamics, any model, in its own coordinates', () => {
+  it('bounds every case of the fixture', () => {
+    expect(Object.keys(REDUCED_BOUNDS).sort()).toEqual(fixture.cases.map((c) => c.name).sort());
+  });
+
+  for (const [name, bound] of Object.entries(REDUCED_BOUNDS)) {
+    it(`${name}: last 0.5 s means within ${bound.deg} deg, ${bound.mm} mm`, async () => {
+      const c = fixture.cases.find((x) => x.name === name)!;
+      const errors = await lastHalfSecondErrors(c, undefined, false, true);
       expect(errors.length).toBeGreaterThan(0);
       for (const e of errors) {
         if (e.translational) expect(Math.abs(e.error) * 1000, e.name).toBeLessThan(bound.mm);

@@ -7,10 +7,11 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { solveTree } from '../../src/model/kinematics/forward.ts';
-import { compileLoops, loopErrors } from '../../src/model/multibody/loops.ts';
+import { compileLoops, loopErrors, loopRows } from '../../src/model/multibody/loops.ts';
 import { parseOsim } from '../../src/model/osim/parse.ts';
 import { geometryReport } from '../../src/model/path/report.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
+import { ReducedSimulation } from '../../src/sim/reducedSimulation.ts';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 interface GeometryPose {
@@ -246,5 +247,69 @@ describe('a ConstantDistanceConstraint (a rod between two points) against OpenSi
     expect(length).toBeLessThan(1e-15);
     expect(arm).toBeLessThan(1e-15);
     expect(unprojected).toBeGreaterThan(0.1);
+  });
+});
+
+describe("the same body constraints in the model's own coordinates (reducedSimulation.ts)", () => {
+  /** The model's motion against OpenSim's every 0.01 s: the worst coordinate, the assembly's, the worst loop error. */
+  function reducedFall(file: string, reference: { columns: string[]; rows: number[][] }, muscles: boolean) {
+    const parsed = parseOsim(readFileSync(here(`../fixtures/opensim/loops/${file}`), 'utf8'), file);
+    const model = muscles ? parsed : { ...parsed, muscles: [] };
+    const sim = new ReducedSimulation(model, { limitClamped: false });
+    const tree = sim.tree;
+    const index = reference.columns.flatMap((c) => {
+      const i = tree.coordinateIndex.get(c);
+      return i === undefined ? [] : [i];
+    });
+    const loops = compileLoops(tree, model.bodyConstraints!);
+    const e = new Float64Array(loopRows(loops));
+    const steps = Math.round(0.01 / sim.dt);
+    const first = sim.coordinates();
+    let assembled = 0;
+    index.forEach((c, k) => {
+      assembled = Math.max(assembled, Math.abs(first[c]! - reference.rows[0]![k + 1]!));
+    });
+    let worst = 0;
+    let gap = 0;
+    for (const row of reference.rows.slice(1)) {
+      sim.step(steps);
+      const q = sim.coordinates();
+      index.forEach((c, k) => {
+        worst = Math.max(worst, Math.abs(q[c]! - row[k + 1]!));
+      });
+      loopErrors(solveTree(tree, q).bodies, loops, e);
+      for (const x of e) gap = Math.max(gap, Math.abs(x));
+    }
+    return { assembled, worst, gap };
+  }
+
+  // Measured against OpenSim 4.6 (rad or m, the worst coordinate every 0.01 s; the loop's worst error): the four-bar
+  // 3.5e-6 (3.39 deg in the Rapier construction), open by 1.1e-8 m; the bead on its line 7.5e-9, off it by
+  // 1.5e-9 m; the rod four-bar 1.7e-6, the rod 2.7e-8 m off its length; the knee's patellar ligament 2.3e-8,
+  // 8.6e-13 m. The constraints hold by Baumgarte's stabilization (treeDynamics.ts), not by projection.
+  it('swings the four-bar as OpenSim swings it', () => {
+    const got = reducedFall('four_bar.osim', fixture.four_bar.forward, true);
+    expect(got.assembled).toBeLessThan(4e-7);
+    expect(got.worst).toBeLessThan(4.2e-6);
+    expect(got.gap).toBeLessThan(1.3e-8);
+  });
+
+  it('slides the bead on its line as OpenSim slides it', () => {
+    const reference = JSON.parse(readFileSync(here('../fixtures/opensim/point_on_line.json'), 'utf8')) as {
+      forward: { columns: string[]; rows: number[][] };
+    };
+    const got = reducedFall('bead_on_line.osim', reference.forward, true);
+    expect(got.assembled).toBeLessThan(1e-10);
+    expect(got.worst).toBeLessThan(9e-9);
+    expect(got.gap).toBeLessThan(1.8e-9);
+  });
+
+  it('holds the rod four-bar and the patellar ligament as OpenSim does', () => {
+    const rod = reducedFall('rod_four_bar.osim', distance.rod_four_bar.forward, false);
+    expect(rod.worst).toBeLessThan(2.1e-6);
+    expect(rod.gap).toBeLessThan(3.3e-8);
+    const knee = reducedFall('knee_patella_ligament.osim', distance.knee_patella_ligament.forward, false);
+    expect(knee.worst).toBeLessThan(2.8e-8);
+    expect(knee.gap).toBeLessThan(1e-12);
   });
 });

@@ -15,7 +15,7 @@ import { fiberStateName, stateNames, writeSto } from '../../model/motion/sto.ts'
 import { PRESETS } from '../../model/preset.ts';
 import { type AnyModel, bodyActuatorClass } from '../../model/schema.ts';
 import type { ModelGroundOptions } from '../../sim/modelGround.ts';
-import { ModelSimulation } from '../../sim/modelSimulation.ts';
+import { createModelPlant, type ModelPlant } from '../../sim/modelPlant.ts';
 import { Simulation } from '../../sim/simulation.ts';
 import { floats, ownContact } from '../modelMode.ts';
 import { FEET } from '../protocol.ts';
@@ -111,7 +111,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
   }
 }
 
-/** `run --model PATH`: the model file's own body, joints and muscles (ModelSimulation). */
+/** `run --model PATH`: the model file's own body, joints and muscles (ModelSimulation, or ReducedSimulation: modelPlant.ts). */
 async function runModel(
   argv: readonly string[],
   flags: Readonly<Record<string, string>>,
@@ -146,9 +146,9 @@ async function runModel(
         throw new CliError(`--pelvis fixed: ${flags.model}'s root joints have no coordinate`);
     }
   }
-  let sim: ModelSimulation;
+  let sim: ModelPlant;
   try {
-    sim = await ModelSimulation.create(file, { hold, excitations, ground, contactMeshes });
+    sim = await createModelPlant(file, { hold, excitations, ground, contactMeshes });
   } catch (e) {
     throw new CliError(`--model ${flags.model}: ${e instanceof Error ? e.message : String(e)}`);
   }

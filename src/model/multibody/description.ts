@@ -72,6 +72,15 @@ import type { AnyModel } from '../schema.ts';
 import { MASS_FLOOR } from './engineInertia.ts';
 import { assemble, type CompiledLoop, compileLoops } from './loops.ts';
 
+/**
+ * A model the Rapier construction cannot join (a joint moving on its own below a coupler's follower, a body
+ * constraint on a follower, a joint of axes no engine joint reproduces): the model itself is sound, and can be
+ * simulated in its own coordinates (src/sim/reducedSimulation.ts).
+ */
+export class ConstructionError extends Error {
+  override name = 'ConstructionError';
+}
+
 export type MultibodyJointKind =
   | 'fixed'
   | 'revolute'
@@ -299,7 +308,7 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
       const folded = ownCouplersFolded(tree, motion, own);
       if (folded === null) {
         const outside = mixed.find((c) => !own.includes(rootIndependent(tree, c)))!;
-        throw new Error(
+        throw new ConstructionError(
           `joint ${j.name}: ${tree.coordinates[outside]} follows CoordinateCouplerConstraint ` +
             `${couplerOf(outside).name} of ${tree.coordinates[rootIndependent(tree, outside)]}, a coordinate of ` +
             `another joint, while ${tree.coordinates[own[0]!]} moves on its own in this one (a joint is simulated ` +
@@ -313,7 +322,7 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
     if (dependent.length > 0) follows[child] = tree.couplers.indexOf(couplerOf(dependent[0]!));
     else if (free.coordinates.length === 0 && follows[parent]! >= 0) follows[child] = follows[parent]!;
     else if (follows[parent]! >= 0) {
-      throw new Error(
+      throw new ConstructionError(
         `joint ${j.name}: its parent ${j.parent} follows CoordinateCouplerConstraint ` +
           `${tree.couplers[follows[parent]!]!.name}, and a joint moving on its own on such a body is not simulated`,
       );
@@ -439,7 +448,7 @@ function engineLoop(l: CompiledLoop, bodies: readonly MultibodyBody[]): Multibod
   const moves = [body1, body2].map((b) => {
     const d = bodies[b - 1];
     if (d !== undefined && d.follows >= 0) {
-      throw new Error(
+      throw new ConstructionError(
         `${l.type} '${l.name}': body ${d.name} follows a CoordinateCouplerConstraint (a kinematic body), ` +
           'so the constraint cannot act on it',
       );
@@ -780,7 +789,7 @@ function engineJointFor(
       return { ...base, ...made, coordinate: -1, axis: -1, axis2: -1, limits: null, moving: false };
   }
   const names = free.coordinates.map((c) => model.coordinates[c]!.name).join(', ');
-  throw new Error(
+  throw new ConstructionError(
     `joint ${j.name}: its free coordinates (${names}) move ${free.rotations.length} rotation and ` +
       `${free.translations.length} translation axes, which the Rapier construction cannot join (${SUPPORTED}); ` +
       `held: ${[...held].filter((h) => h).length} coordinates`,

@@ -286,7 +286,7 @@ export function assemble(
  * Solves A x = b for a symmetric positive semidefinite A by Cholesky with diagonal pivoting; a pivot below
  * REDUNDANT_PIVOT of the largest diagonal is a redundant row (its x 0).
  */
-function solveSemidefinite(a: Float64Array, b0: Float64Array, n: number): Float64Array {
+export function solveSemidefinite(a: Float64Array, b0: Float64Array, n: number): Float64Array {
   // Scaled to a unit diagonal first, so a redundant row is told by its own scale (rows of a weight-0
   // coordinate are 1e6 times the others').
   const scale = new Float64Array(n);

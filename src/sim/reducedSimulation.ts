@@ -1,0 +1,481 @@
+// A model the Rapier construction cannot join (description.ts refuses it with a ConstructionError: a joint moving
+// on its own below a coupler's follower, as MoBL-ARMS's carpal chain; a body constraint on a follower, as
+// Neck3dof's), simulated in its own coordinates instead: the equations of motion of the kinematic tree
+// (src/model/multibody/treeDynamics.ts, as Simbody forms them), integrated by fixed steps of the classical
+// fourth-order Runge-Kutta method over the positions and speeds, the step's applied generalized forces held
+// through it (the muscles' tensions, as ModelSimulation holds their wrenches through the engine's step; gravity
+// and the inertial forces at every stage). The muscles, path forces, actuators and spring forces are the same
+// as ModelSimulation's (src/model), each body's wrench taken to the generalized coordinates by the bodies'
+// Jacobians. Contact forces and the ground's contact boxes are ModelSimulation's alone (they ask for the engine's
+// small steps), and so refused here.
+import { addBodyActuatorWrenches, bodyActuatorOnBodies } from '../model/force/bodyActuator.ts';
+import { addBushingWrenches, bushingOnBodies } from '../model/force/bushing.ts';
+import { type LimitForceSI, limitForce, limitForceSI } from '../model/force/coordinateLimit.ts';
+import { type PathForceLaw, pathForceLaw, pathForceTension } from '../model/force/pathForce.ts';
+import { addSpringWrenches, springOnBodies } from '../model/force/pointToPointSpring.ts';
+import { addPrescribedWrenches, prescribedForceOnBody } from '../model/force/prescribedForce.ts';
+import { POSE_STRIDE, type Readout, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
+import type { KinematicTree } from '../model/kinematics/tree.ts';
+import { applyCouplers, kinematicTree } from '../model/kinematics/tree.ts';
+import { fromMat3Into } from '../model/math/quat.ts';
+import { IDENTITY_TRANSFORM } from '../model/math/transform.ts';
+import { assemble, compileLoops } from '../model/multibody/loops.ts';
+import { TreeDynamics } from '../model/multibody/treeDynamics.ts';
+import { MuscleSet } from '../model/muscle/muscleSet.ts';
+import { presetRules } from '../model/preset.ts';
+import { fromModelBody } from '../model/ragdoll/massProps.ts';
+import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
+import { type AnyModel, bodyActuatorClass, type Model } from '../model/schema.ts';
+import type { ModelPlant } from './modelPlant.ts';
+import { DIVERGED_TURN_RATE, type ModelSimulationOptions, SimulationDiverged } from './modelSimulation.ts';
+import { DEFAULT_DT } from './simulation.ts';
+
+/** 1/s per 1/dt: Baumgarte's rate of the constraints' drift as a share of the step rate (0.1: ten steps). */
+const STABILIZATION = 0.1;
+
+export class ReducedSimulation implements ModelPlant {
+  readonly muscleNames: readonly string[];
+  readonly actuatorNames: readonly string[];
+  readonly coordinateNames: readonly string[];
+  readonly bodyNames: readonly string[];
+  readonly bodyParents: readonly number[];
+  readonly tree: KinematicTree;
+  readonly dt: number;
+  readonly controls: Float64Array;
+  readonly ground = null;
+  private readonly dynamics: TreeDynamics;
+  private readonly q: Float64Array;
+  private readonly u: Float64Array;
+  private readonly muscles: MuscleSet | null;
+  private readonly muscleIndex: ReadonlyMap<string, number>;
+  private readonly geometry: MuscleGeometry;
+  private readonly pathGeometry: MuscleGeometry | null;
+  private readonly pathLaws: readonly PathForceLaw[];
+  private readonly pathTensions: Float64Array;
+  private readonly pathLast: Float64Array;
+  private readonly actuators: readonly { readonly coordinate: number; readonly optimalForce: number }[];
+  private readonly controlBounds: readonly { readonly lo: number; readonly hi: number }[];
+  private readonly bodyActuators: ReturnType<typeof bodyActuatorOnBodies>[];
+  private readonly springs: ReturnType<typeof springOnBodies>[];
+  private readonly bushings: ReturnType<typeof bushingOnBodies>[];
+  private readonly prescribed: ReturnType<typeof prescribedForceOnBody>[];
+  private readonly limitForces: readonly { readonly coordinate: number; readonly law: LimitForceSI }[];
+  /** Per generalized coordinate: its clamped range (infinite where it is not clamped or limits are off). */
+  private readonly lo: Float64Array;
+  private readonly hi: Float64Array;
+  private readonly pathQ: Float64Array;
+  private readonly clampLo: Float64Array;
+  private readonly clampHi: Float64Array;
+  private readonly poses: Float64Array;
+  private readonly velocities: Float64Array;
+  private readonly wrenches: Float64Array;
+  private readonly coordinateForces: Float64Array;
+  private readonly rates: Float64Array;
+  private readonly tau: Float64Array;
+  private readonly stage: Float64Array[];
+  private stepCount = 0;
+  /** Whether poses and velocities are those of the current state. */
+  private fresh = false;
+
+  constructor(model: AnyModel, options: ModelSimulationOptions = {}) {
+    if (options.ground) throw new Error('the ground and its contact boxes need the Rapier construction');
+    const contact =
+      (model.contactForces?.length ?? 0) +
+      (model.smoothContacts?.length ?? 0) +
+      (model.elasticForces?.length ?? 0);
+    if (contact > 0) throw new Error('contact forces need the Rapier construction');
+    this.dt = options.dt ?? DEFAULT_DT;
+    const tree = kinematicTree(model);
+    this.tree = tree;
+    const nc = tree.coordinates.length;
+    this.coordinateNames = tree.coordinates;
+    this.bodyNames = tree.bodies.slice(1);
+    this.bodyParents = Array.from(tree.parentOfBody.slice(1), (p) => p - 1);
+    const held = Uint8Array.from(model.coordinates, (c) => (c.locked ? 1 : 0));
+    for (const name of options.hold ?? []) {
+      const i = tree.coordinateIndex.get(name);
+      if (i === undefined) throw new Error(`hold: unknown coordinate ${name}`);
+      held[i] = 1;
+    }
+    for (const k of tree.couplers) {
+      if (held[k.dependent])
+        throw new Error(
+          `coordinate ${tree.coordinates[k.dependent]} is held but follows CoordinateCouplerConstraint ${k.name}: ` +
+            `hold ${tree.coordinates[k.independent]} instead`,
+        );
+    }
+    const initial = Float64Array.from(tree.defaults);
+    for (const [name, value] of Object.entries(options.initialPose ?? {})) {
+      const i = tree.coordinateIndex.get(name);
+      if (i === undefined) throw new Error(`initial pose: unknown coordinate ${name}`);
+      if (tree.dependent[i]) throw new Error(`initial pose: ${name} follows a CoordinateCouplerConstraint`);
+      initial[i] = value;
+    }
+    const free = Array.from({ length: nc }, (_, c) => c).filter((c) => !held[c] && !tree.dependent[c]);
+    const loops = compileLoops(tree, model.bodyConstraints ?? []);
+    // OpenSim assembles the model before it runs (Model::assemble), as description.ts does.
+    applyCouplers(tree.couplers, initial);
+    if (loops.length > 0) {
+      const weight = Float64Array.from(model.coordinates, (c) => (c.freeToSatisfyConstraints ? 0 : 1));
+      assemble(
+        tree,
+        loops,
+        initial,
+        Uint8Array.from(held, (h) => 1 - h),
+        weight,
+      );
+    }
+    const masses = model.bodies.map((b) => fromModelBody(b));
+    // Bodies in tree order are the model's in file order (kinematicTree).
+    this.dynamics = new TreeDynamics(
+      tree,
+      masses,
+      free,
+      initial,
+      model.gravity,
+      loops,
+      STABILIZATION / this.dt,
+    );
+    const n = free.length;
+    this.q = Float64Array.from(free, (c) => initial[c]!);
+    this.u = new Float64Array(n);
+    for (const [name, speed] of Object.entries(options.initialSpeeds ?? {})) {
+      const c = tree.coordinateIndex.get(name);
+      if (c === undefined) throw new Error(`initial speeds: unknown coordinate ${name}`);
+      if (!Number.isFinite(speed))
+        throw new Error(`initial speeds: ${name} must be a finite number, got ${speed}`);
+      const k = free.indexOf(c);
+      if (k >= 0) this.u[k] = speed;
+    }
+    const limited = options.limitClamped ?? true;
+    this.lo = Float64Array.from(free, (c) =>
+      limited && model.coordinates[c]!.clamped ? model.coordinates[c]!.range[0] : Number.NEGATIVE_INFINITY,
+    );
+    this.hi = Float64Array.from(free, (c) =>
+      limited && model.coordinates[c]!.clamped ? model.coordinates[c]!.range[1] : Number.POSITIVE_INFINITY,
+    );
+    this.clampLo = Float64Array.from(model.coordinates, (c) =>
+      limited && c.clamped ? c.range[0] : Number.NEGATIVE_INFINITY,
+    );
+    this.clampHi = Float64Array.from(model.coordinates, (c) =>
+      limited && c.clamped ? c.range[1] : Number.POSITIVE_INFINITY,
+    );
+    const nb = this.bodyNames.length;
+    this.poses = new Float64Array(POSE_STRIDE * nb);
+    this.velocities = new Float64Array(VELOCITY_STRIDE * nb);
+    this.wrenches = new Float64Array(WRENCH_STRIDE * nb);
+    this.coordinateForces = new Float64Array(nc);
+    this.rates = new Float64Array(nc);
+    this.pathQ = new Float64Array(nc);
+    this.tau = new Float64Array(n);
+    this.stage = Array.from({ length: 6 }, () => new Float64Array(n));
+    const mounted = {
+      bodies: this.bodyNames.map((name, b) => ({
+        parent: this.bodyParents[b]!,
+        modelBodies: [{ name, offset: IDENTITY_TRANSFORM }],
+      })),
+      joints: tree.joints.map((j) => ({ child: tree.bodyIndex.get(j.child)! - 1 })),
+    };
+    this.geometry = new MuscleGeometry(model as Model, mounted, { warmStart: options.warmStart ?? true });
+    this.muscles =
+      model.muscles.length === 0
+        ? null
+        : new MuscleSet(model, {
+            preset: 'opensim',
+            rules: presetRules('opensim'),
+            activationDynamics: true,
+            substeps: 1,
+            fiberInterval: Math.max(1, Math.floor(options.fiberInterval ?? 1)),
+            muscles: options.muscles,
+          });
+    this.muscleNames = this.muscles?.names ?? [];
+    this.muscleIndex = new Map(this.muscleNames.map((name, i) => [name, i]));
+    const actuators = model.actuators ?? [];
+    const bodyActuators = model.bodyActuators ?? [];
+    this.actuatorNames = [...actuators, ...bodyActuators].map((a) => a.name);
+    this.actuators = actuators.map((a) => {
+      const coordinate = tree.coordinateIndex.get(a.coordinate);
+      if (coordinate === undefined)
+        throw new Error(`CoordinateActuator ${a.name}: unknown coordinate ${a.coordinate}`);
+      const joint = tree.joints.find((j) => j.coordinates.includes(coordinate))!;
+      // The speeds here are the coordinates' rates; a Ball's or Free's rotation speed is its angular velocity.
+      if (joint.angularVelocitySpeeds && joint.coordinates.indexOf(coordinate) < 3)
+        throw new Error(
+          `CoordinateActuator ${a.name} on the rotation of ${joint.name} needs the Rapier construction`,
+        );
+      return { coordinate, optimalForce: a.optimalForce };
+    });
+    this.controlBounds = [...actuators, ...bodyActuators].map((a) => ({
+      lo: a.minControl ?? Number.NEGATIVE_INFINITY,
+      hi: a.maxControl ?? Number.POSITIVE_INFINITY,
+    }));
+    this.controls = new Float64Array(this.actuatorNames.length);
+    this.limitForces = (model.limitForces ?? []).flatMap((f) => {
+      const coordinate = tree.coordinateIndex.get(f.coordinate);
+      if (coordinate === undefined)
+        throw new Error(`CoordinateLimitForce ${f.name}: unknown coordinate ${f.coordinate}`);
+      if (held[coordinate]) return [];
+      const rotational = model.coordinates[coordinate]!.motionType === 'rotational';
+      return [{ coordinate, law: limitForceSI(f, rotational) }];
+    });
+    const bodyIndex = (force: string) => (body: string) => {
+      if (body === 'ground') return -1;
+      const i = tree.bodyIndex.get(body);
+      if (i === undefined) throw new Error(`${force}: unknown body ${body}`);
+      return i - 1;
+    };
+    this.springs = (model.springs ?? []).map((f) =>
+      springOnBodies(f, bodyIndex(`PointToPointSpring ${f.name}`)),
+    );
+    this.bushings = (model.bushings ?? []).map((f) =>
+      bushingOnBodies(f, bodyIndex(`BushingForce ${f.name}`)),
+    );
+    this.bodyActuators = bodyActuators.map((a) =>
+      bodyActuatorOnBodies(a, bodyIndex(`${bodyActuatorClass(a)} ${a.name}`)),
+    );
+    this.prescribed = (model.prescribedForces ?? []).map((f) =>
+      prescribedForceOnBody(f, bodyIndex(`PrescribedForce ${f.name}`)),
+    );
+    const pathForces = model.pathForces ?? [];
+    this.pathGeometry =
+      pathForces.length === 0
+        ? null
+        : new MuscleGeometry({ ...model, muscles: pathForces } as unknown as Model, mounted, {
+            warmStart: options.warmStart ?? true,
+          });
+    this.pathLaws = pathForces.map(pathForceLaw);
+    this.pathTensions = new Float64Array(pathForces.length);
+    this.pathLast = new Float64Array(pathForces.length);
+    for (const [name, value] of Object.entries(options.excitations ?? {})) this.setExcitation(name, value);
+    this.refresh();
+    // A singular mass matrix (bodies of no mass) is refused here, naming the coordinate, not at the first step.
+    this.dynamics.accelerations(this.q, this.u, this.tau, this.stage[2]!);
+    this.geometry.updateLengths(this.poses, this.pathQ);
+    this.muscles?.equilibrate(this.geometry.lengths);
+    if (this.pathGeometry !== null) {
+      this.pathGeometry.updateLengths(this.poses, this.pathQ);
+      this.pathLast.set(this.pathGeometry.lengths);
+    }
+  }
+
+  get time(): number {
+    return this.stepCount * this.dt;
+  }
+
+  get steps(): number {
+    return this.stepCount;
+  }
+
+  /** A muscle's excitation (held in [0, 1]) or an actuator's control (held in its bounds), by name. */
+  setExcitation(name: string, value: number): void {
+    if (!Number.isFinite(value)) throw new Error(`excitation must be a finite number, got ${value}`);
+    const i = this.muscleIndex.get(name);
+    if (i !== undefined) {
+      this.muscles!.excitations[i] = Math.min(1, Math.max(0, value));
+      return;
+    }
+    const a = this.actuatorNames.indexOf(name);
+    if (a < 0) throw new Error(`unknown muscle or actuator ${name}`);
+    const { lo, hi } = this.controlBounds[a]!;
+    this.controls[a] = Math.min(hi, Math.max(lo, value));
+  }
+
+  step(n = 1): void {
+    for (let i = 0; i < n; i++) this.stepOnce();
+  }
+
+  /** Poses, Jacobian, body poses and velocities and the paths' coordinates at the current state. */
+  private refresh(): void {
+    if (this.fresh) return;
+    const d = this.dynamics;
+    d.pose(this.q);
+    d.jacobian();
+    const nb = this.bodyNames.length;
+    const poses = d.poses.bodies;
+    for (let b = 0; b < nb; b++) {
+      const X = poses[b + 1]!;
+      const o = POSE_STRIDE * b;
+      this.poses[o] = X.translation.x;
+      this.poses[o + 1] = X.translation.y;
+      this.poses[o + 2] = X.translation.z;
+      fromMat3Into(X.rotation, 0, this.poses, o + 3);
+    }
+    const v = this.velocities;
+    v.fill(0);
+    const J = d.J;
+    for (let k = 0; k < d.n; k++) {
+      const uk = this.u[k]!;
+      if (uk === 0) continue;
+      for (let b = 0; b < nb; b++) {
+        const i = (k * nb + b) * 6;
+        const o = VELOCITY_STRIDE * b;
+        v[o] = v[o]! + J[i + 3]! * uk;
+        v[o + 1] = v[o + 1]! + J[i + 4]! * uk;
+        v[o + 2] = v[o + 2]! + J[i + 5]! * uk;
+        v[o + 3] = v[o + 3]! + J[i]! * uk;
+        v[o + 4] = v[o + 4]! + J[i + 1]! * uk;
+        v[o + 5] = v[o + 5]! + J[i + 2]! * uk;
+      }
+    }
+    d.coordinateRates(this.u, this.rates);
+    for (let c = 0; c < this.pathQ.length; c++)
+      this.pathQ[c] = Math.min(this.clampHi[c]!, Math.max(this.clampLo[c]!, d.q[c]!));
+    this.fresh = true;
+  }
+
+  private stepOnce(): void {
+    this.refresh();
+    this.checkDiverged();
+    const w = this.wrenches;
+    const f = this.coordinateForces;
+    w.fill(0);
+    f.fill(0);
+    const q = this.dynamics.q;
+    if (this.muscles !== null) {
+      this.geometry.updateLengths(this.poses, this.pathQ);
+      this.muscles.step(this.geometry.lengths, this.dt);
+      this.geometry.applyTensions(this.muscles.tensions, this.poses, w, f);
+    }
+    this.actuators.forEach((a, k) => {
+      f[a.coordinate] = f[a.coordinate]! + a.optimalForce * this.controls[k]!;
+    });
+    for (const { coordinate, law } of this.limitForces)
+      f[coordinate] = f[coordinate]! + limitForce(law, q[coordinate]!, this.rates[coordinate]!);
+    for (const s of this.springs) addSpringWrenches(s, this.poses, w);
+    const first = this.actuators.length;
+    for (let k = 0; k < this.bodyActuators.length; k++)
+      addBodyActuatorWrenches(this.bodyActuators[k]!, this.controls[first + k]!, this.poses, w);
+    for (const p of this.prescribed) addPrescribedWrenches(p, this.time, this.poses, w);
+    for (const b of this.bushings) addBushingWrenches(b, this.poses, this.velocities, w);
+    const g = this.pathGeometry;
+    if (g !== null) {
+      g.updateLengths(this.poses, this.pathQ);
+      for (let k = 0; k < this.pathLaws.length; k++) {
+        const length = g.lengths[k]!;
+        const speed = (length - this.pathLast[k]!) / this.dt;
+        this.pathLast[k] = length;
+        this.pathTensions[k] = pathForceTension(this.pathLaws[k]!, length, speed);
+      }
+      g.applyTensions(this.pathTensions, this.poses, w, f);
+    }
+    this.tau.fill(0);
+    this.dynamics.addGeneralizedForces(w, f, this.tau);
+    this.integrate();
+    this.stepCount++;
+    this.fresh = false;
+  }
+
+  /** One classical Runge-Kutta step of (q, u) under the held generalized forces, then the clamped ranges held. */
+  private integrate(): void {
+    const { dynamics: d, q, u, tau, dt } = this;
+    const n = d.n;
+    const [qs, us, a1, a2, a3, a4] = this.stage as [
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+    ];
+    d.accelerations(q, u, tau, a1);
+    for (let k = 0; k < n; k++) {
+      qs[k] = q[k]! + 0.5 * dt * u[k]!;
+      us[k] = u[k]! + 0.5 * dt * a1[k]!;
+    }
+    const u2 = Float64Array.from(us);
+    d.accelerations(qs, us, tau, a2);
+    for (let k = 0; k < n; k++) {
+      qs[k] = q[k]! + 0.5 * dt * u2[k]!;
+      us[k] = u[k]! + 0.5 * dt * a2[k]!;
+    }
+    const u3 = Float64Array.from(us);
+    d.accelerations(qs, us, tau, a3);
+    for (let k = 0; k < n; k++) {
+      qs[k] = q[k]! + dt * u3[k]!;
+      us[k] = u[k]! + dt * a3[k]!;
+    }
+    const u4 = Float64Array.from(us);
+    d.accelerations(qs, us, tau, a4);
+    for (let k = 0; k < n; k++) {
+      q[k] = q[k]! + (dt / 6) * (u[k]! + 2 * u2[k]! + 2 * u3[k]! + u4[k]!);
+      u[k] = u[k]! + (dt / 6) * (a1[k]! + 2 * a2[k]! + 2 * a3[k]! + a4[k]!);
+      // A clamped coordinate stops at its range's bound (an inelastic stop, as the engine's limits).
+      if (q[k]! < this.lo[k]!) {
+        q[k] = this.lo[k]!;
+        if (u[k]! < 0) u[k] = 0;
+      } else if (q[k]! > this.hi[k]!) {
+        q[k] = this.hi[k]!;
+        if (u[k]! > 0) u[k] = 0;
+      }
+    }
+  }
+
+  /** SimulationDiverged where a coordinate or speed is not finite or a body turns faster than any body's motion. */
+  private checkDiverged(): void {
+    const v = this.velocities;
+    const limit = DIVERGED_TURN_RATE * DIVERGED_TURN_RATE;
+    for (let k = 0; k < this.q.length; k++) {
+      if (!Number.isFinite(this.q[k]!) || !Number.isFinite(this.u[k]!)) {
+        throw new SimulationDiverged(
+          `the simulation diverged at t = ${this.time.toFixed(3)} s: ${this.coordinateNames[this.dynamics.free[k]!]} is not finite`,
+        );
+      }
+    }
+    for (let b = 0; b < this.bodyNames.length; b++) {
+      const o = VELOCITY_STRIDE * b;
+      const w2 = v[o + 3]! * v[o + 3]! + v[o + 4]! * v[o + 4]! + v[o + 5]! * v[o + 5]!;
+      if (!(w2 <= limit)) {
+        throw new SimulationDiverged(
+          `the simulation diverged at t = ${this.time.toFixed(3)} s: body ${this.bodyNames[b]} turns at ` +
+            `${Math.sqrt(w2).toFixed(0)} rad/s`,
+        );
+      }
+    }
+  }
+
+  coordinates<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(this.coordinateNames.length) as T);
+    this.refresh();
+    target.set(this.dynamics.q);
+    return target;
+  }
+
+  bodyTransforms<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(POSE_STRIDE * this.bodyNames.length) as T);
+    this.refresh();
+    target.set(this.poses);
+    return target;
+  }
+
+  bodyVelocities<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(VELOCITY_STRIDE * this.bodyNames.length) as T);
+    this.refresh();
+    target.set(this.velocities);
+    return target;
+  }
+
+  lowestContactPoint(): number {
+    return Number.NaN;
+  }
+
+  activations<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(this.muscleNames.length) as T);
+    if (this.muscles !== null) target.set(this.muscles.activations);
+    return target;
+  }
+
+  forces<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(this.muscleNames.length) as T);
+    if (this.muscles !== null) target.set(this.muscles.tensions);
+    return target;
+  }
+
+  fiberLengths<T extends Readout = Float64Array>(out?: T): T {
+    const target = out ?? (new Float64Array(this.muscleNames.length) as T);
+    if (this.muscles !== null) target.set(this.muscles.fiberLengths);
+    return target;
+  }
+
+  /** Nothing to release (no engine). */
+  free(): void {}
+}
