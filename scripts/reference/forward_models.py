@@ -51,6 +51,8 @@ ONE_LEG = "OpenSim/Sandbox/Moco/sandboxOneLegCouplerKnee/Rajagopal2015_right_leg
 CONSTRAINED_KNEE = "OpenSim/Simulation/Test/PathOnConstrainedBodyMomentArmTest.osim"
 WRIST = "OpenSim/Simulation/Test/wrist_mass.osim"
 NECK = "OpenSim/Tools/Test/Neck3dof_point_constraint.osim"
+SHOULDER = "OpenSim/Tests/shared/ThoracoscapularShoulderModel.osim"
+SHOULDER_THORAX = ["ground_thorax_rot_x", "ground_thorax_rot_y", "ground_thorax_rot_z"]
 WRIST_FINGERS = ["MCP2_lateral", "MCP2_flex", "PIP_flex", "DIP_flex", "thumb_abd", "thumb_flex"]
 ONE_LEG_MUSCLES = ("bifemsh_r", "med_gas_r", "glut_max2_r", "psoas_r", "rect_fem_r", "semimem_r", "soleus_r",
                    "tib_ant_r", "vas_int_r")
@@ -177,6 +179,13 @@ CASES = [
     # the head about the held point.
     {"name": "neck_point_constraint", "core": NECK, "model": "Neck3dof_point_constraint.osim", "locked": [],
      "excitations": {"stern_mast_L": 0.3, "splen_cap_sklc6_R": 0.2}, "accuracy": 1e-6},
+    # opensim-core's thoracoscapular shoulder (33 Millard muscles; the scapula on a ScapulothoracicJoint, sliding on
+    # the thorax's ellipsoid as it turns, and held to the clavicle by the AC PointConstraint), thorax and arm held:
+    # the serratus and the middle trapezius turn the scapula up and the clavicle back. (With the arm free OpenSim's
+    # Millard rhomboid fails within 0.25 s: "Fiber velocity Newton method did not converge".)
+    {"name": "shoulder_scapula", "core": SHOULDER, "model": "ThoracoscapularShoulderModel.osim",
+     "locked": SHOULDER_THORAX + ["plane_elv", "shoulder_elv", "axial_rot"], "accuracy": 1e-6,
+     "excitations": {"SerratusAnterior_I": 0.2, "SerratusAnterior_M": 0.2, "TrapeziusScapula_M": 0.2}},
 ]
 
 

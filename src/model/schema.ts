@@ -129,6 +129,8 @@ export const MobilizerJointTypes = [
   'BallJoint',
   'PlanarJoint',
   'FreeJoint',
+  'EllipsoidJoint',
+  'ScapulothoracicJoint',
 ] as const;
 export type MobilizerJointType = (typeof MobilizerJointTypes)[number];
 
@@ -142,6 +144,8 @@ export const MOBILITIES: Readonly<Record<MobilizerJointType, number>> = {
   BallJoint: 3,
   PlanarJoint: 3,
   FreeJoint: 6,
+  EllipsoidJoint: 3,
+  ScapulothoracicJoint: 4,
 };
 
 export const MobilizerJointSchema = v.pipe(
@@ -154,10 +158,22 @@ export const MobilizerJointSchema = v.pipe(
     childFrame: FrameSchema,
     /** The joint's coordinates, in the mobilizer's order (BallJoint: rotations about x, y, z). */
     coordinates: v.array(name),
+    /**
+     * EllipsoidJoint: radii_x_y_z; ScapulothoracicJoint: thoracic_ellipsoid_radii_x_y_z (m, in the parent frame;
+     * src/model/kinematics/surfaceJoint.ts).
+     */
+    radii: v.optional(v.tuple([positive, positive, positive])),
+    /** ScapulothoracicJoint: scapula_winging_axis_origin (m) and scapula_winging_axis_direction (rad). */
+    wingingOrigin: v.optional(v.tuple([finite, finite])),
+    wingingDirection: v.optional(finite),
   }),
   v.check(
     (j) => j.coordinates.length === MOBILITIES[j.type],
     (issue) => `a ${issue.input.type} has ${MOBILITIES[issue.input.type]} coordinates`,
+  ),
+  v.check(
+    (j) => (j.type !== 'EllipsoidJoint' && j.type !== 'ScapulothoracicJoint') || j.radii !== undefined,
+    (issue) => `a ${issue.input.type} needs its ellipsoid's radii`,
   ),
 );
 export type MobilizerJoint = v.InferOutput<typeof MobilizerJointSchema>;
@@ -471,6 +487,11 @@ export type ThelenMuscle = v.InferOutput<typeof ThelenMuscleSchema>;
 export const MillardMuscleSchema = v.object({
   model: v.literal('Millard2012EquilibriumMuscle'),
   ...muscleCommon,
+  /**
+   * 0 is taken where the tendon is rigid (ignore_tendon_compliance: the fiber is the path, as OpenSim 4.6 runs
+   * the thoracoscapular shoulder's SerratusAnterior_I); a compliant tendon needs a length (millardTendonCheck).
+   */
+  tendonSlackLength: nonNegative,
   activationTimeConstant: positive,
   deactivationTimeConstant: positive,
   minimumActivation: unitInterval,

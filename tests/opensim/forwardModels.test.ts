@@ -115,6 +115,11 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boo
   // Neck3dof: seven vertebrae on couplers of the head's three angles, the skull held to the ground by a
   // PointConstraint (on a follower: in its own coordinates too): worst yaw 0.056 deg.
   neck_point_constraint: { deg: 0.067, mm: 0, unclamped: true },
+  // opensim-core's thoracoscapular shoulder, thorax and arm held: the scapula on its ScapulothoracicJoint (sliding
+  // on the thorax's ellipsoid as it turns: no engine joint) held to the clavicle by the AC PointConstraint, turned
+  // by the serratus and the middle trapezius (33 Millard muscles, one with a rigid tendon of slack length 0):
+  // worst scapula_upward_rot 0.0042 deg.
+  shoulder_scapula: { deg: 0.005, mm: 0, unclamped: true },
 };
 const DEG = 180 / Math.PI;
 
@@ -213,6 +218,7 @@ const REDUCED_BOUNDS: Readonly<Record<string, { deg: number; mm: number }>> = {
   wrist_flexors: { deg: 0.0096, mm: 0 },
   wrist_fingers: { deg: 0.016, mm: 0 },
   neck_point_constraint: { deg: 0.067, mm: 0 },
+  shoulder_scapula: { deg: 0.005, mm: 0 },
 };
 
 describe('agreement with OpenSim forward dynamics, any model, in its own coordinates', () => {

@@ -31,6 +31,13 @@ import {
   type Joint,
   type MobilizerJoint,
 } from '../schema.ts';
+import {
+  ellipsoidJoint,
+  type SurfaceJoint,
+  scapulothoracicJoint,
+  surfaceRates,
+  surfaceTransform,
+} from './surfaceJoint.ts';
 
 export interface CompiledJoint {
   readonly name: string;
@@ -47,13 +54,39 @@ export interface CompiledJoint {
   readonly coordinates: readonly number[];
   /** Ball and Free: the rotation coordinates' speeds are w_FM in F, not the angles' rates. */
   readonly angularVelocitySpeeds: boolean;
+  /**
+   * EllipsoidJoint and ScapulothoracicJoint (surfaceJoint.ts): X_FM is the surface joint's of the coordinates
+   * listed first in `coordinates` (axes and functions unused), or null for every other joint.
+   */
+  readonly surface: SurfaceJoint | null;
 }
 
 export function compileJoint(joint: AnyJoint, coordinateIndex: (name: string) => number): CompiledJoint {
+  if (!isCustomJoint(joint) && (joint.type === 'EllipsoidJoint' || joint.type === 'ScapulothoracicJoint')) {
+    const r = fromTuple(joint.radii!);
+    const surface =
+      joint.type === 'EllipsoidJoint'
+        ? ellipsoidJoint(r)
+        : scapulothoracicJoint(r, joint.wingingOrigin ?? [0, 0], joint.wingingDirection ?? 0);
+    const own = joint.coordinates.map(coordinateIndex);
+    const unit = [vec3(1, 0, 0), vec3(0, 1, 0), vec3(0, 0, 1)];
+    return {
+      name: joint.name,
+      parent: joint.parent,
+      child: joint.child,
+      parentOffset: fromFrame(joint.parentFrame),
+      childOffset: fromFrame(joint.childFrame),
+      axes: [0, 1, 2, 0, 1, 2].map((i) => unit[i]!),
+      functions: [0, 1, 2, 3, 4, 5].map(() => compileFunction({ type: 'linear', coefficients: [1, 0] })),
+      coordinates: [0, 1, 2, 3, 4, 5].map((i) => own[i] ?? -1),
+      angularVelocitySpeeds: true,
+      surface,
+    };
+  }
   return isCustomJoint(joint)
     ? compileCustomJoint(joint, coordinateIndex)
     : compileCustomJoint(
-        asSpatialTransform(joint),
+        asSpatialTransform(joint as MobilizerJoint & { type: AxisMobilizer }),
         coordinateIndex,
         joint.type === 'BallJoint' || joint.type === 'FreeJoint',
       );
@@ -67,7 +100,10 @@ const Z: [number, number, number] = [0, 0, 1];
  * The mobilizer joint as a SpatialTransform: per axis (rotation1..3, translation1..3) its direction and the index
  * of the joint's coordinate it takes (identity function), or none (constant 0).
  */
-const MOBILIZER_AXES: Readonly<Record<MobilizerJoint['type'], readonly [Vec3Tuple, number][]>> = {
+/** The mobilizer joints a SpatialTransform expresses (the surface joints move by surfaceJoint.ts). */
+type AxisMobilizer = Exclude<MobilizerJoint['type'], 'EllipsoidJoint' | 'ScapulothoracicJoint'>;
+
+const MOBILIZER_AXES: Readonly<Record<AxisMobilizer, readonly [Vec3Tuple, number][]>> = {
   WeldJoint: [
     [X, -1],
     [Y, -1],
@@ -135,7 +171,7 @@ const MOBILIZER_AXES: Readonly<Record<MobilizerJoint['type'], readonly [Vec3Tupl
 };
 type Vec3Tuple = [number, number, number];
 
-function asSpatialTransform(joint: MobilizerJoint): Joint {
+function asSpatialTransform(joint: MobilizerJoint & { type: AxisMobilizer }): Joint {
   return {
     name: joint.name,
     type: 'CustomJoint',
@@ -181,7 +217,15 @@ function compileCustomJoint(
     functions,
     coordinates,
     angularVelocitySpeeds,
+    surface: null,
   };
+}
+
+/** A surface joint's coordinates' values (three, or four with the winging). */
+function surfaceAngles(j: CompiledJoint, q: ArrayLike<number>): number[] {
+  const out: number[] = [];
+  for (const c of j.coordinates) if (c >= 0) out.push(q[c]!);
+  return out;
 }
 
 function axisValue(j: CompiledJoint, i: number, q: ArrayLike<number>): number {
@@ -196,6 +240,7 @@ function axisRate(j: CompiledJoint, i: number, q: ArrayLike<number>, c: number):
 
 /** X_FM: the child offset frame M in the parent offset frame F. */
 export function jointTransform(j: CompiledJoint, q: ArrayLike<number>): Transform {
+  if (j.surface !== null) return surfaceTransform(j.surface, surfaceAngles(j, q));
   let rotation: Mat3 = m3.IDENTITY;
   for (let i = 0; i < 3; i++) {
     rotation = m3.multiply(rotation, m3.fromAxisAngle(j.axes[i]!, axisValue(j, i, q)));
@@ -214,6 +259,7 @@ export function jointRates(
   q: ArrayLike<number>,
   c: number,
 ): { angular: Vec3; linear: Vec3 } {
+  if (j.surface !== null) return surfaceMotion(j, q, c, false);
   let angular: Vec3 = ZERO;
   let before: Mat3 = m3.IDENTITY;
   for (let i = 0; i < 3; i++) {
@@ -252,6 +298,16 @@ export function jointRatesInto(
   out: Float64Array,
   o: number,
 ): void {
+  if (j.surface !== null) {
+    const m = surfaceMotion(j, q, c, false);
+    out[o] = m.angular.x;
+    out[o + 1] = m.angular.y;
+    out[o + 2] = m.angular.z;
+    out[o + 3] = m.linear.x;
+    out[o + 4] = m.linear.y;
+    out[o + 5] = m.linear.z;
+    return;
+  }
   let wx = 0;
   let wy = 0;
   let wz = 0;
@@ -295,6 +351,14 @@ export function jointTransformInto(
   out: Float64Array,
   o: number,
 ): void {
+  if (j.surface !== null) {
+    const t = jointTransform(j, q);
+    out.set(t.rotation, o);
+    out[o + 9] = t.translation.x;
+    out[o + 10] = t.translation.y;
+    out[o + 11] = t.translation.z;
+    return;
+  }
   before.set(m3.IDENTITY);
   for (let i = 0; i < 3; i++) turnBefore(j, i, q);
   out.set(before, o);
@@ -322,11 +386,24 @@ export function jointSpeedRates(
   q: ArrayLike<number>,
   c: number,
 ): { angular: Vec3; linear: Vec3 } {
+  if (j.surface !== null) return surfaceMotion(j, q, c, true);
   if (j.angularVelocitySpeeds) {
     for (let i = 0; i < 3; i++)
       if (j.coordinates[i] === c) return { angular: j.axes[i]!, linear: vec3(0, 0, 0) };
   }
   return jointRates(j, q, c);
+}
+
+/** A surface joint's motion per unit rate (or speed) of coordinate c; none where the joint does not use c. */
+function surfaceMotion(
+  j: CompiledJoint,
+  q: ArrayLike<number>,
+  c: number,
+  perSpeed: boolean,
+): { angular: Vec3; linear: Vec3 } {
+  const k = j.coordinates.indexOf(c);
+  if (k < 0) return { angular: ZERO, linear: ZERO };
+  return surfaceRates(j.surface!, surfaceAngles(j, q), k, perSpeed);
 }
 
 /** Whether coordinate c drives any axis of the joint. */

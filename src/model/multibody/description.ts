@@ -227,6 +227,13 @@ const SUPPORTED =
 
 export function describeMultibody(model: AnyModel, options: DescriptionOptions = {}): MultibodyDescription {
   const tree = kinematicTree(model);
+  const surface = tree.joints.find((j) => j.surface !== null);
+  if (surface !== undefined) {
+    const type = model.joints.find((j) => j.name === surface.name)!.type;
+    throw new ConstructionError(
+      `joint ${surface.name}: a ${type} slides its child on an ellipsoid as it turns, a motion no engine joint makes`,
+    );
+  }
   const nc = tree.coordinates.length;
   const held = new Uint8Array(nc);
   model.coordinates.forEach((c, i) => {

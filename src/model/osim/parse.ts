@@ -35,6 +35,7 @@ import {
   numbers,
   OsimError,
   optChild,
+  optNumber,
   pair,
   path,
   text,
@@ -267,6 +268,8 @@ function readJoint(j: XmlNode, modelFrames: ModelFrames): AnyJoint {
         `${j.where}: a ${type} has ${MOBILITIES[type]} coordinates, the file lists ${coordinates.length}`,
       );
     }
+    if (type === 'EllipsoidJoint' || type === 'ScapulothoracicJoint')
+      return { ...common, type, coordinates, ...surfaceOf(j) };
     return { ...common, type, coordinates };
   }
   if (j.tag !== 'CustomJoint')
@@ -280,6 +283,29 @@ function readJoint(j: XmlNode, modelFrames: ModelFrames): AnyJoint {
       if (!axis) throw new OsimError(`${j.where}/SpatialTransform: missing TransformAxis ${axisName}`);
       return readAxis(axis, axisName);
     }),
+  };
+}
+
+/** An EllipsoidJoint's radii, or a ScapulothoracicJoint's thoracic radii and winging axis (surfaceJoint.ts). */
+function surfaceOf(j: XmlNode): {
+  radii: [number, number, number];
+  wingingOrigin?: [number, number];
+  wingingDirection?: number;
+} {
+  const tag = j.tag === 'EllipsoidJoint' ? 'radii_x_y_z' : 'thoracic_ellipsoid_radii_x_y_z';
+  if (!optChild(j, tag)) throw new OsimError(`${j.where}: ${j.tag} '${nameOf(j)}' has no <${tag}>`);
+  const radii = vec3(j, tag);
+  if (!radii.every((r) => r > 0)) {
+    throw new OsimError(`${j.where}/${tag}: the ellipsoid's radii must be positive, got ${radii.join(' ')}`);
+  }
+  if (j.tag === 'EllipsoidJoint') return { radii };
+  // OpenSim's defaults (ScapulothoracicJoint::constructProperties): the axis through the origin along y.
+  return {
+    radii,
+    wingingOrigin: optChild(j, 'scapula_winging_axis_origin')
+      ? pair(j, 'scapula_winging_axis_origin')
+      : [0, 0],
+    wingingDirection: optNumber(j, 'scapula_winging_axis_direction') ?? 0,
   };
 }
 

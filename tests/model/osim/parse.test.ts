@@ -469,12 +469,60 @@ describe('parseOsim', () => {
       child: 'tibia_r',
       coordinates: ['knee_angle_r'],
     });
+    expect(() => parseOsim(as('ConstantCurvatureJoint'), 'x.osim')).toThrow(
+      /ConstantCurvatureJoint\[knee_r\]: ConstantCurvatureJoint 'knee_r' is not supported/,
+    );
     expect(() => parseOsim(as('EllipsoidJoint'), 'x.osim')).toThrow(
-      /EllipsoidJoint\[knee_r\]: EllipsoidJoint 'knee_r' is not supported/,
+      /EllipsoidJoint\[knee_r\]: a EllipsoidJoint has 3 coordinates, the file lists 1/,
     );
     expect(() => parseOsim(as('BallJoint'), 'x.osim')).toThrow(
       /a BallJoint has 3 coordinates, the file lists 1/,
     );
     expect(() => parseOsim(OSIM.replace('</BodySet>', '</BodySett>'), 'x.osim')).toThrow(OsimError);
+  });
+
+  it("reads an EllipsoidJoint's and a ScapulothoracicJoint's ellipsoid, refusing one without it", () => {
+    const coordinate = (n: string) =>
+      `<Coordinate name="${n}"><default_value>0</default_value><range>-1 1</range></Coordinate>`;
+    const model = (joint: string) => `<?xml version="1.0" encoding="UTF-8" ?>
+<OpenSimDocument Version="40000"><Model name="m"><ground name="ground" /><gravity>0 -9.80665 0</gravity>
+  <BodySet><objects><Body name="b"><mass>1</mass><mass_center>0 0 0</mass_center><inertia>0.01 0.01 0.01 0 0 0</inertia></Body></objects></BodySet>
+  <JointSet><objects>${joint}</objects></JointSet></Model></OpenSimDocument>`;
+    const sockets =
+      '<socket_parent_frame>/ground</socket_parent_frame><socket_child_frame>/bodyset/b</socket_child_frame>';
+    const ellipsoid = (extra: string) =>
+      model(
+        `<EllipsoidJoint name="e">${sockets}<coordinates>${['x', 'y', 'z'].map(coordinate).join('')}</coordinates>${extra}</EllipsoidJoint>`,
+      );
+    expect(parseOsim(ellipsoid('<radii_x_y_z>0.1 0.2 0.3</radii_x_y_z>'), 'e.osim').joints[0]).toMatchObject({
+      type: 'EllipsoidJoint',
+      coordinates: ['x', 'y', 'z'],
+      radii: [0.1, 0.2, 0.3],
+    });
+    expect(() => parseOsim(ellipsoid(''), 'e.osim')).toThrow(
+      /EllipsoidJoint\[e\]: EllipsoidJoint 'e' has no <radii_x_y_z>/,
+    );
+    const scapula = (extra: string) =>
+      model(
+        `<ScapulothoracicJoint name="s">${sockets}<coordinates>${['a', 'e', 'u', 'w'].map(coordinate).join('')}</coordinates>${extra}</ScapulothoracicJoint>`,
+      );
+    // OpenSim's defaults where the winging axis is not given: through the origin along y.
+    expect(
+      parseOsim(
+        scapula('<thoracic_ellipsoid_radii_x_y_z>0.08 0.2 0.09</thoracic_ellipsoid_radii_x_y_z>'),
+        's.osim',
+      ).joints[0],
+    ).toMatchObject({
+      type: 'ScapulothoracicJoint',
+      radii: [0.08, 0.2, 0.09],
+      wingingOrigin: [0, 0],
+      wingingDirection: 0,
+    });
+    expect(() =>
+      parseOsim(
+        scapula('<thoracic_ellipsoid_radii_x_y_z>0.1 0 0.1</thoracic_ellipsoid_radii_x_y_z>'),
+        's.osim',
+      ),
+    ).toThrow(/thoracic_ellipsoid_radii_x_y_z: the ellipsoid's radii must be positive, got 0.1 0 0.1/);
   });
 });

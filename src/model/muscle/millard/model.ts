@@ -151,7 +151,8 @@ function fill(p: MillardParams, e: MillardEval, out: MuscleModelOutput): void {
   out.activeForceLength = e.fal;
   out.passiveForceLength = e.fpe;
   out.forceVelocity = e.fv;
-  out.tendonStiffness = (e.dfse * p.maxIsometricForce) / p.tendonSlackLength;
+  // A rigid tendon's slope is 0, and its slack length may be too.
+  out.tendonStiffness = e.dfse === 0 ? 0 : (e.dfse * p.maxIsometricForce) / p.tendonSlackLength;
   out.stepStiffness = out.tendonStiffness;
   out.fiberStateDerivative = e.velocity;
   out.fiberClamped = e.clamped;

@@ -106,6 +106,11 @@ function cached(kind: string, props: object, build: () => SmoothSegmentedCurve):
 
 /** The constants of one muscle. Throws (naming the muscle) on values OpenSim rejects. */
 export function millardParams(m: MillardMuscle): MillardParams {
+  if (!(m.tendonSlackLength > 0) && !m.ignoreTendonCompliance) {
+    throw new Error(
+      `Millard2012EquilibriumMuscle ${m.name}: tendon_slack_length ${m.tendonSlackLength} with a compliant tendon (a rigid one, ignore_tendon_compliance, may be 0)`,
+    );
+  }
   try {
     return build(m);
   } catch (e) {
