@@ -62,3 +62,21 @@ describe('MillardModel.step', () => {
     expect(k).toBeLessThan(out.tendonStiffness);
   });
 });
+
+describe('a rigid Millard tendon of slack length 0', () => {
+  it("runs as OpenSim 4.6 runs the thoracoscapular shoulder's SerratusAnterior_I; a compliant one is refused", () => {
+    const base = millardMuscleOf(names[0]!);
+    const rigid = new MillardModel({ ...base, tendonSlackLength: 0, ignoreTendonCompliance: true });
+    const out = createMuscleModelOutput();
+    const mtu = rigid.params.optimalFiberLength * 1.1;
+    const state = rigid.createState(0.3, mtu);
+    rigid.step(state, 0.3, mtu, 0.002, out);
+    // The fiber is the path (its pennation aside), and its force is finite: the tendon's stiffness reads 0.
+    expect(out.tendonForce).toBeGreaterThan(0);
+    expect(Number.isFinite(out.tendonForce)).toBe(true);
+    expect(out.tendonStiffness).toBe(0);
+    expect(() => new MillardModel({ ...base, tendonSlackLength: 0, ignoreTendonCompliance: false })).toThrow(
+      /tendon_slack_length 0 with a compliant tendon/,
+    );
+  });
+});
