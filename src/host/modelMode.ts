@@ -114,10 +114,20 @@ export function floats(model: AnyModel): boolean {
 
 /**
  * The joints a muscle crosses: every joint with a coordinate on the tree paths between the bodies its path
- * points are on, in the model's joint order.
+ * points are on, in the model's joint order; a joint whose coordinates all follow couplers counts as the joints
+ * of their independent coordinates (the wrist's carpal rows: flexion's and deviation's joints), a weld as none.
  */
 export function crossedJoints(model: AnyModel, muscle: AnyModel['muscles'][number]): string[] {
   const tree = kinematicTree(model);
+  // A coupler's dependent coordinate -> the coordinate its chain of couplers starts from.
+  const independent = (c: number): number => {
+    for (let k = c; ; ) {
+      const coupler = tree.couplers.find((x) => x.dependent === k);
+      if (coupler === undefined) return k;
+      k = coupler.independent;
+    }
+  };
+  const jointOf = (c: number) => tree.joints.find((j) => j.coordinates.includes(c))!.name;
   const bodies = [...new Set(muscle.path.map((p) => tree.bodyIndex.get(p.body)!))];
   const chain = (b: number): number[] => {
     const out: number[] = [];
@@ -133,7 +143,9 @@ export function crossedJoints(model: AnyModel, muscle: AnyModel['muscles'][numbe
       for (const k of [...a, ...b]) {
         if (common.has(k)) continue;
         const joint = tree.joints[tree.jointOfBody[k]!]!;
-        if (joint.coordinates.length > 0) crossed.add(joint.name);
+        const own = joint.coordinates.filter((c) => c >= 0);
+        if (own.some((c) => tree.dependent[c] === 0)) crossed.add(joint.name);
+        else for (const c of own) crossed.add(jointOf(independent(c)));
       }
     }
   }

@@ -30,6 +30,21 @@ describe('reading a model the page sent', () => {
       BICshort: ['r_shoulder', 'r_elbow'],
       BRA: ['r_elbow'],
     });
+    // The wrist's carpal rows follow couplers of flexion and deviation: a wrist muscle crosses their joints (the
+    // couplers' joints named by their independent coordinates' joints), not the welds between the carpals.
+    const wrist = loadFixtureModel('wrist_mass');
+    const fcr = wrist.muscles.find((m) => m.name === 'FCR')!;
+    expect(crossedJoints(wrist, fcr)).toEqual(['elbow', 'radioulnar', 'updown', 'auxprfem-auxprrud']);
+    const fdsi = wrist.muscles.find((m) => m.name === 'FDSI')!;
+    expect(crossedJoints(wrist, fdsi)).toEqual([
+      'elbow',
+      'radioulnar',
+      'updown',
+      'auxprfem-auxprrud',
+      'MCP2',
+      'PIP',
+      'DIP',
+    ]);
     const info = modelInfo(model, 'arm26.osim', null, []);
     expect(info.muscles.map((m) => m.side)).toEqual(['r', 'r', 'r', 'r', 'r', 'r']);
     expect(info.coordinates.map((c) => c.name)).toEqual(['r_shoulder_elev', 'r_elbow_flex']);
