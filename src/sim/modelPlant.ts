@@ -1,6 +1,7 @@
 // What runs a loaded model, whichever way it is simulated: ModelSimulation (each body a Rapier body, each joint
 // an engine joint: description.ts) where the construction can join the model, ReducedSimulation (the model in its
-// own coordinates: treeDynamics.ts) where it cannot (a ConstructionError names why).
+// own coordinates: treeDynamics.ts) where it cannot (a ConstructionError names why) and where body constraints
+// close loops (held exactly there, drifting in the engine).
 import type { Readout } from '../model/kinematics/layout.ts';
 import type { KinematicTree } from '../model/kinematics/tree.ts';
 import { ConstructionError } from '../model/multibody/description.ts';
@@ -41,6 +42,20 @@ export interface ModelPlant {
 }
 
 /**
+ * Whether the model's body constraints close loops and nothing asks for the engine (contact forces, the ground's
+ * boxes): such a model runs in its own coordinates, its loops held by multipliers. Measured against OpenSim 4.6
+ * (tests/opensim/loops.test.ts): the four-bar within 3.5e-6 rad there, 3.39 deg in the engine (its impulse joints
+ * drift, and a loop of two degrees of freedom, the five-bar, opens by 6 cm within 20 ms there).
+ */
+function closesLoops(model: AnyModel, options: ModelSimulationOptions): boolean {
+  const contact =
+    (model.contactForces?.length ?? 0) +
+    (model.smoothContacts?.length ?? 0) +
+    (model.elasticForces?.length ?? 0);
+  return (model.bodyConstraints?.length ?? 0) > 0 && contact === 0 && !options.ground;
+}
+
+/**
  * The model's plant: ModelSimulation, or where the Rapier construction cannot join the model (ConstructionError)
  * ReducedSimulation; where that cannot run it either (contact, the ground), the construction's reason and its.
  */
@@ -48,6 +63,7 @@ export async function createModelPlant(
   model: AnyModel,
   options: ModelSimulationOptions = {},
 ): Promise<ModelPlant> {
+  if (closesLoops(model, options)) return new ReducedSimulation(model, options);
   try {
     return await ModelSimulation.create(model, options);
   } catch (e) {

@@ -20,7 +20,7 @@ import { applyCouplers, kinematicTree } from '../model/kinematics/tree.ts';
 import { fromMat3Into } from '../model/math/quat.ts';
 import { IDENTITY_TRANSFORM } from '../model/math/transform.ts';
 import { assemble, compileLoops } from '../model/multibody/loops.ts';
-import { TreeDynamics } from '../model/multibody/treeDynamics.ts';
+import { SingularMassError, TreeDynamics } from '../model/multibody/treeDynamics.ts';
 import { MuscleSet } from '../model/muscle/muscleSet.ts';
 import { presetRules } from '../model/preset.ts';
 import { fromModelBody } from '../model/ragdoll/massProps.ts';
@@ -73,6 +73,10 @@ export class ReducedSimulation implements ModelPlant {
   private readonly rates: Float64Array;
   private readonly tau: Float64Array;
   private readonly stage: Float64Array[];
+  private readonly forced: Float64Array;
+  /** The state at the step's start (kept where a step fails). */
+  private readonly before: Float64Array;
+  private readonly beforeSpeeds: Float64Array;
   private stepCount = 0;
   /** Whether poses and velocities are those of the current state. */
   private fresh = false;
@@ -169,6 +173,9 @@ export class ReducedSimulation implements ModelPlant {
     this.pathQ = new Float64Array(nc);
     this.tau = new Float64Array(n);
     this.stage = Array.from({ length: 6 }, () => new Float64Array(n));
+    this.forced = new Float64Array(n);
+    this.before = new Float64Array(n);
+    this.beforeSpeeds = new Float64Array(n);
     const mounted = {
       bodies: this.bodyNames.map((name, b) => ({
         parent: this.bodyParents[b]!,
@@ -360,7 +367,18 @@ export class ReducedSimulation implements ModelPlant {
     }
     this.tau.fill(0);
     this.dynamics.addGeneralizedForces(w, f, this.tau);
-    this.integrate();
+    try {
+      this.integrate();
+    } catch (e) {
+      // A mass matrix turned singular within a step is a state left behind (not finite, or at a pose where the
+      // coordinates lose a degree of freedom); the state before the step stays.
+      if (!(e instanceof SingularMassError)) throw e;
+      this.q.set(this.before);
+      this.u.set(this.beforeSpeeds);
+      throw new SimulationDiverged(
+        `the simulation diverged at t = ${this.time.toFixed(3)} s: within the step ${e.message.replace(/; .*/, '')}`,
+      );
+    }
     this.stepCount++;
     this.fresh = false;
   }
@@ -368,6 +386,8 @@ export class ReducedSimulation implements ModelPlant {
   /** One classical Runge-Kutta step of (q, u) under the held generalized forces, then the clamped ranges held. */
   private integrate(): void {
     const { dynamics: d, q, u, tau, dt } = this;
+    this.before.set(q);
+    this.beforeSpeeds.set(u);
     const n = d.n;
     const [qs, us, a1, a2, a3, a4] = this.stage as [
       Float64Array,
@@ -378,6 +398,9 @@ export class ReducedSimulation implements ModelPlant {
       Float64Array,
     ];
     d.accelerations(q, u, tau, a1);
+    // The held forces' own accelerations at q, for their symplectic share below.
+    const forced = this.forced;
+    d.forcedAccelerations(tau, forced);
     for (let k = 0; k < n; k++) {
       qs[k] = q[k]! + 0.5 * dt * u[k]!;
       us[k] = u[k]! + 0.5 * dt * a1[k]!;
@@ -397,17 +420,26 @@ export class ReducedSimulation implements ModelPlant {
     const u4 = Float64Array.from(us);
     d.accelerations(qs, us, tau, a4);
     for (let k = 0; k < n; k++) {
-      q[k] = q[k]! + (dt / 6) * (u[k]! + 2 * u2[k]! + 2 * u3[k]! + u4[k]!);
+      // Runge-Kutta's positions take a force held through the step at half its symplectic Euler share (dt^2 / 2
+      // against dt^2): on a muscle's stiffness alone that grows an oscillation by (w dt)^2 / 4 a step (the rod
+      // four-bar's Thelen muscles diverged within 14 ms). The other half makes the held forces' part symplectic
+      // Euler, as the engine steps them; gravity and the inertial forces stay Runge-Kutta's.
+      q[k] = q[k]! + (dt / 6) * (u[k]! + 2 * u2[k]! + 2 * u3[k]! + u4[k]!) + 0.5 * dt * dt * forced[k]!;
       u[k] = u[k]! + (dt / 6) * (a1[k]! + 2 * a2[k]! + 2 * a3[k]! + a4[k]!);
-      // A clamped coordinate stops at its range's bound (an inelastic stop, as the engine's limits).
+    }
+    // A clamped coordinate stops at its range's bound: put back on it, and where it moves on out the speeds
+    // projected onto those that hold it there and keep the loops (TreeDynamics.stop).
+    const stops: number[] = [];
+    for (let k = 0; k < n; k++) {
       if (q[k]! < this.lo[k]!) {
         q[k] = this.lo[k]!;
-        if (u[k]! < 0) u[k] = 0;
+        if (u[k]! < 0) stops.push(k);
       } else if (q[k]! > this.hi[k]!) {
         q[k] = this.hi[k]!;
-        if (u[k]! > 0) u[k] = 0;
+        if (u[k]! > 0) stops.push(k);
       }
     }
+    if (stops.length > 0) d.stop(q, u, stops);
   }
 
   /** SimulationDiverged where a coordinate or speed is not finite or a body turns faster than any body's motion. */

@@ -109,17 +109,17 @@ const BOUNDS: Readonly<Record<string, { deg: number; mm: number; unclamped?: boo
   // opensim-core's wrist (wrist_mass.osim: MoBL-ARMS's carpal chain, every body 1 kg), forearm held: flexion's
   // couplers move the carpal rows, deviation's joint moves on its own below a follower, which the Rapier
   // construction cannot join, so it runs in its own coordinates (reducedSimulation.ts). Flexors with the fingers
-  // held: worst deviation 0.0080 deg; the index finger free below the distal row: DIP 0.0135 deg.
-  wrist_flexors: { deg: 0.0096, mm: 0, unclamped: true },
-  wrist_fingers: { deg: 0.016, mm: 0, unclamped: true },
+  // held: worst deviation 0.0020 deg; the index finger free below the distal row: DIP 0.077 deg.
+  wrist_flexors: { deg: 0.0024, mm: 0, unclamped: true },
+  wrist_fingers: { deg: 0.093, mm: 0, unclamped: true },
   // Neck3dof: seven vertebrae on couplers of the head's three angles, the skull held to the ground by a
-  // PointConstraint (on a follower: in its own coordinates too): worst yaw 0.056 deg.
-  neck_point_constraint: { deg: 0.067, mm: 0, unclamped: true },
+  // PointConstraint (on a follower: in its own coordinates too): worst yaw 0.129 deg.
+  neck_point_constraint: { deg: 0.155, mm: 0, unclamped: true },
   // opensim-core's thoracoscapular shoulder, thorax and arm held: the scapula on its ScapulothoracicJoint (sliding
   // on the thorax's ellipsoid as it turns: no engine joint) held to the clavicle by the AC PointConstraint, turned
   // by the serratus and the middle trapezius (33 Millard muscles, one with a rigid tendon of slack length 0):
-  // worst scapula_upward_rot 0.0042 deg.
-  shoulder_scapula: { deg: 0.005, mm: 0, unclamped: true },
+  // worst scapula_upward_rot 0.0032 deg.
+  shoulder_scapula: { deg: 0.0038, mm: 0, unclamped: true },
 };
 const DEG = 180 / Math.PI;
 
@@ -189,36 +189,39 @@ describe('agreement with OpenSim forward dynamics, any model', () => {
  * Every case in the model's own coordinates (reducedSimulation.ts, which the models the Rapier construction joins
  * run too), OpenSim's ranges not held, as OpenSim's forward dynamics does not hold them: the worst coordinate
  * (deg; mm for translations), measured, with a little room. Closer to OpenSim than the Rapier construction on
- * most: gait2354's hamstrings 0.242 deg (1.40 in Rapier), subject_walk_scaled's 0.42 (1.41), the one-leg soleus
- * 0.046 (0.50), the constrained knee's swing 0.051 (0.36); leg6dof9musc's ankle 0.0047 (2.3e-5).
+ * most: gait2354's hamstrings 0.190 deg (1.40 in Rapier), subject_walk_scaled's 0.445 (1.41), the one-leg soleus
+ * 0.126 (0.50), the constrained knee's swing 0.054 (0.36); not on leg6dof9musc's ankle, 0.0046 (2.3e-5), the squat
+ * model's knee, 0.069 (0.024), or futureTaskSpace's elbow, 0.279 (0.156). The held forces' positions are
+ * symplectic Euler's (reducedSimulation.ts): with Runge-Kutta's alone the squat's knee was 0.0017 deg off and the
+ * neck 0.056, but a muscle's stiffness grew oscillations.
  */
 const REDUCED_BOUNDS: Readonly<Record<string, { deg: number; mm: number }>> = {
-  tug_of_war_muscle1: { deg: 0, mm: 6e-5 },
-  tug_of_war_muscle2: { deg: 0, mm: 7e-4 },
-  tug_of_war_millard: { deg: 0, mm: 2e-6 },
-  gait2354_hamstrings: { deg: 0.29, mm: 0 },
-  gait2354_iliopsoas_soleus: { deg: 0.047, mm: 0 },
-  arm26_biceps: { deg: 0.16, mm: 0 },
-  arm26_triceps: { deg: 0.095, mm: 0 },
-  squat_hung_quadriceps: { deg: 0.0021, mm: 0 },
-  squat_hung_quadriceps_unwrapped: { deg: 0.0021, mm: 0 },
-  walk_seated_quadriceps: { deg: 0.09, mm: 0 },
-  walk_quadriceps: { deg: 0.4, mm: 0 },
-  walk_hamstrings_calf: { deg: 0.51, mm: 0 },
-  task_space_elbow: { deg: 0.145, mm: 0 },
+  tug_of_war_muscle1: { deg: 0, mm: 5e-5 },
+  tug_of_war_muscle2: { deg: 0, mm: 0.0007 },
+  tug_of_war_millard: { deg: 0, mm: 1.8e-6 },
+  gait2354_hamstrings: { deg: 0.23, mm: 0 },
+  gait2354_iliopsoas_soleus: { deg: 0.073, mm: 0 },
+  arm26_biceps: { deg: 0.14, mm: 0 },
+  arm26_triceps: { deg: 0.066, mm: 0 },
+  squat_hung_quadriceps: { deg: 0.083, mm: 0 },
+  squat_hung_quadriceps_unwrapped: { deg: 0.083, mm: 0 },
+  walk_seated_quadriceps: { deg: 0.018, mm: 0 },
+  walk_quadriceps: { deg: 0.37, mm: 0 },
+  walk_hamstrings_calf: { deg: 0.53, mm: 0 },
+  task_space_elbow: { deg: 0.33, mm: 0 },
   task_space_shoulder: { deg: 0.2, mm: 0 },
   orientation_ik_elbow_mixed: { deg: 0.08, mm: 0 },
   block_rigid_tendon: { deg: 0, mm: 1e-11 },
   leg6_ankle_cocontraction: { deg: 0.0056, mm: 0 },
-  one_leg_soleus: { deg: 0.055, mm: 0 },
-  one_leg_all: { deg: 0.068, mm: 0 },
-  leg6_knee_past_range: { deg: 0.013, mm: 0 },
-  constrained_knee_swing: { deg: 0.061, mm: 0.009 },
-  constrained_knee_vastus: { deg: 0.025, mm: 0.0016 },
-  wrist_flexors: { deg: 0.0096, mm: 0 },
-  wrist_fingers: { deg: 0.016, mm: 0 },
-  neck_point_constraint: { deg: 0.067, mm: 0 },
-  shoulder_scapula: { deg: 0.005, mm: 0 },
+  one_leg_soleus: { deg: 0.15, mm: 0 },
+  one_leg_all: { deg: 0.1, mm: 0 },
+  leg6_knee_past_range: { deg: 0.0115, mm: 0 },
+  constrained_knee_swing: { deg: 0.065, mm: 0.0066 },
+  constrained_knee_vastus: { deg: 0.079, mm: 0.0011 },
+  wrist_flexors: { deg: 0.0024, mm: 0 },
+  wrist_fingers: { deg: 0.093, mm: 0 },
+  neck_point_constraint: { deg: 0.155, mm: 0 },
+  shoulder_scapula: { deg: 0.0038, mm: 0 },
 };
 
 describe('agreement with OpenSim forward dynamics, any model, in its own coordinates', () => {

@@ -96,6 +96,36 @@ describe('ellipsoid surface joints against OpenSim 4.6', () => {
     expect(got.rotation).toBeLessThan(1.2e-15);
   });
 
+  it("pulls through a wrap's tangent point that sits on the insertion, where OpenSim's direction is NaN", () => {
+    // The thoracoscapular shoulder at 1 s of a run (thorax free, muscles at rest): PectoralisMinor's second
+    // tangent point on the thorax's wrap ellipsoid lies on its insertion on the scapula; OpenSim 4.6's
+    // computeMomentArm there is NaN (checked at this pose), which as forces had stopped the run.
+    const pose: Record<string, number> = {
+      ground_thorax_rot_x: 0.27156119594094147,
+      ground_thorax_rot_y: 0.03401266013279386,
+      ground_thorax_rot_z: 0.4524705804223897,
+      ground_thorax_tx: -0.004231306990633807,
+      ground_thorax_ty: 0.004030359770342678,
+      ground_thorax_tz: -0.000783518460750703,
+      clav_prot: -0.41617033277792614,
+      clav_elev: -0.2861290055783077,
+      scapula_abduction: -0.5181937395954835,
+      scapula_elevation: -0.19358143389316906,
+      scapula_upward_rot: 0.10440900926334495,
+      scapula_winging: 0.3940513360904851,
+      plane_elv: -0.5487968554262522,
+      shoulder_elv: 0.6916350204530947,
+      axial_rot: 0.19944527002555984,
+      elbow_flexion: 5.1934881151822426e-24,
+      pro_sup: 0.5989969992844539,
+    };
+    const model = loadFixtureModel('ThoracoscapularShoulderModel');
+    const only = { ...model, muscles: model.muscles.filter((m) => m.name === 'PectoralisMinor') } as Model;
+    const report = geometryReport(only, [pose])[0]!.muscles.PectoralisMinor!;
+    expect(report.length).toBeCloseTo(0.1121096075287202, 15);
+    for (const arm of Object.values(report.moment_arms)) expect(Number.isFinite(arm)).toBe(true);
+  });
+
   it('is refused by the Rapier construction by name and runs in its own coordinates', async () => {
     const model = loadFixtureModel('ThoracoscapularShoulderModel');
     expect(() => describeMultibody(model)).toThrow(ConstructionError);

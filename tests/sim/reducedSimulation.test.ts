@@ -3,11 +3,14 @@
 // createModelPlant and run; its accelerations those of the Lagrange equation on a one-joint model; its energy
 // kept without forces that do work but gravity (the classical Runge-Kutta step's own loss, measured); bad
 // requests refused by name.
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { solveTree } from '../../src/model/kinematics/forward.ts';
 import { kinematicTree } from '../../src/model/kinematics/tree.ts';
 import { ConstructionError, describeMultibody } from '../../src/model/multibody/description.ts';
 import { TreeDynamics } from '../../src/model/multibody/treeDynamics.ts';
+import { parseOsim } from '../../src/model/osim/parse.ts';
 import { fromModelBody } from '../../src/model/ragdoll/massProps.ts';
 import type { AnyModel, Model } from '../../src/model/schema.ts';
 import { createModelPlant, type ModelPlant } from '../../src/sim/modelPlant.ts';
@@ -173,6 +176,22 @@ describe('a model in its own coordinates', () => {
     // (the velocity terms' central differences: 3.7e-7 at ten times their step, 1.4e-5 at a tenth).
     expect(range).toBeGreaterThan(1);
     expect(drift).toBeLessThan(1.8e-7);
+  });
+
+  it("runs a loop in its own coordinates, its muscles' stiffness stepped stably", async () => {
+    // The rod four-bar (a ConstantDistanceConstraint closing it) with its two Thelen muscles at rest, 500 N each on
+    // 1 kg links: createModelPlant takes a loop without contact to the model's own coordinates. With the held
+    // tensions' positions Runge-Kutta's alone (dt^2 / 2 of their acceleration) it diverged within 14 ms.
+    const file = fileURLToPath(new URL('../fixtures/opensim/loops/rod_four_bar.osim', import.meta.url));
+    const model = parseOsim(readFileSync(file, 'utf8'), 'rod_four_bar.osim');
+    const plant = await createModelPlant(model);
+    expect(plant).toBeInstanceOf(ReducedSimulation);
+    plant.step(500);
+    const settled = plant.coordinates();
+    plant.step(500);
+    const later = plant.coordinates();
+    // Measured: at rest by 1 s, within 1e-9 rad over the next second.
+    for (let i = 0; i < later.length; i++) expect(Math.abs(later[i]! - settled[i]!)).toBeLessThan(1e-8);
   });
 
   it('chooses the Rapier construction where it joins the model', async () => {

@@ -320,6 +320,87 @@ export class TreeDynamics {
   }
 
   /**
+   * The accelerations that applied generalized forces tau alone give (into out), the loops held: M^-1 tau less
+   * its part along the loops' rows, at the last accelerations()'s q (its factor and rows).
+   */
+  forcedAccelerations(tau: ArrayLike<number>, out: Float64Array): void {
+    const { n, rows, G } = this;
+    solveCholesky(this.lower, n, tau, out);
+    if (rows === 0) return;
+    const Y = new Float64Array(n * rows);
+    const col = new Float64Array(n);
+    const y = new Float64Array(n);
+    for (let r = 0; r < rows; r++) {
+      for (let k = 0; k < n; k++) col[k] = G[r * n + k]!;
+      solveCholesky(this.lower, n, col, y);
+      for (let k = 0; k < n; k++) Y[k * rows + r] = y[k]!;
+    }
+    const A = new Float64Array(rows * rows);
+    const g = new Float64Array(rows);
+    for (let r = 0; r < rows; r++) {
+      let s = 0;
+      for (let k = 0; k < n; k++) s += G[r * n + k]! * out[k]!;
+      g[r] = s;
+      for (let c = 0; c < rows; c++) {
+        let t = 0;
+        for (let k = 0; k < n; k++) t += G[r * n + k]! * Y[k * rows + c]!;
+        A[r * rows + c] = t;
+      }
+    }
+    const lambda = solveSemidefinite(A, g, rows);
+    for (let k = 0; k < n; k++) {
+      let s = 0;
+      for (let r = 0; r < rows; r++) s += Y[k * rows + r]! * lambda[r]!;
+      out[k] = out[k]! - s;
+    }
+  }
+
+  /**
+   * An inelastic stop (into u): the speeds projected, in the mass matrix's metric, onto those that keep the loops
+   * and hold each generalized coordinate of `stops` still, u -= M^-1 C^T (C M^-1 C^T)^-1 C u with C the loops'
+   * rows and a unit row per stop (the least change in kinetic energy: a plastic impact on the stops, Moreau's
+   * sweeping process, Moreau 1988, "Unilateral contact and dry friction in finite freedom dynamics"), M and the
+   * loops' rows at q.
+   */
+  stop(q: ArrayLike<number>, u: Float64Array, stops: readonly number[]): void {
+    const { n } = this;
+    const scratch = new Float64Array(n);
+    this.accelerations(q, u, scratch, scratch);
+    const rows = this.rows + stops.length;
+    const C = new Float64Array(rows * n);
+    C.set(this.G.subarray(0, this.rows * n));
+    stops.forEach((k, i) => {
+      C[(this.rows + i) * n + k] = 1;
+    });
+    const Y = new Float64Array(n * rows);
+    const col = new Float64Array(n);
+    const out = new Float64Array(n);
+    for (let r = 0; r < rows; r++) {
+      for (let k = 0; k < n; k++) col[k] = C[r * n + k]!;
+      solveCholesky(this.lower, n, col, out);
+      for (let k = 0; k < n; k++) Y[k * rows + r] = out[k]!;
+    }
+    const A = new Float64Array(rows * rows);
+    const g = new Float64Array(rows);
+    for (let r = 0; r < rows; r++) {
+      let s = 0;
+      for (let k = 0; k < n; k++) s += C[r * n + k]! * u[k]!;
+      g[r] = s;
+      for (let c = 0; c < rows; c++) {
+        let t = 0;
+        for (let k = 0; k < n; k++) t += C[r * n + k]! * Y[k * rows + c]!;
+        A[r * rows + c] = t;
+      }
+    }
+    const lambda = solveSemidefinite(A, g, rows);
+    for (let k = 0; k < n; k++) {
+      let s = 0;
+      for (let r = 0; r < rows; r++) s += Y[k * rows + r]! * lambda[r]!;
+      u[k] = u[k]! - s;
+    }
+  }
+
+  /**
    * The point and weld loops' rows of G from the bodies' Jacobian: frame2's origin's velocity less frame1's, and
    * for a weld R1^T (w2 - w1), the rate of its rotation error's axial vector where the frames agree (loopErrors).
    */

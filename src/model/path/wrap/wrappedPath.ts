@@ -742,9 +742,13 @@ export class WrappedPath {
         let dz = pb[2]! - pa[2]!;
         const d = Math.sqrt(dx * dx + dy * dy + dz * dz);
         if (d < SIGNIFICANT_REAL) {
-          dx = Number.NaN;
-          dy = Number.NaN;
-          dz = Number.NaN;
+          // Two points on two bodies in one place (a wrap's tangent point on the insertion, where it dips into
+          // the wrap object: the thoracoscapular shoulder's PectoralisMinor on the thorax): OpenSim's direction
+          // is NaN there (its moment arms too, and a run's forces), here the segment pulls neither body, the
+          // tension reaching both along their other segments.
+          dx = 0;
+          dy = 0;
+          dz = 0;
         } else {
           dx /= d;
           dy /= d;
