@@ -44,7 +44,7 @@ import {
 } from '../model/force/bodyActuator.ts';
 import { addBushingWrenches, type BushingOnBodies, bushingOnBodies } from '../model/force/bushing.ts';
 import { ContactRates } from '../model/force/contactRate.ts';
-import { type LimitForceSI, limitForce, limitForceSI } from '../model/force/coordinateLimit.ts';
+import { type LimitForceSI, limitForce } from '../model/force/coordinateLimit.ts';
 import { ElasticFoundationForces, elasticSets } from '../model/force/elasticFoundation.ts';
 import { ContactForces, contactSets } from '../model/force/huntCrossley.ts';
 import { type PathForceLaw, pathForceLaw, pathForceTension } from '../model/force/pathForce.ts';
@@ -96,6 +96,7 @@ import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import { type AnyModel, type AnyMuscle, bodyActuatorClass, type Model } from '../model/schema.ts';
 import { BodyIO, type CarriedBody } from './bodyIO.ts';
 import { addModelGround, type ModelGround, type ModelGroundOptions, weldHost } from './modelGround.ts';
+import { limitForcesOf, ModelInputs } from './modelInputs.ts';
 import { ModelLimits } from './modelLimits.ts';
 import type { ModelPlant } from './modelPlant.ts';
 import { buildMultibodyWorld, type MultibodyWorld, setFrame, setFrameFrom } from './multibodyWorld.ts';
@@ -263,7 +264,8 @@ export class ModelSimulation implements ModelPlant {
   /** A screw joint's frames, rate and pitch (screwFramesInto), reused by reframe. */
   private readonly screw = new Float64Array(SCREW_SIZE);
   private readonly anchors = new Float64Array(6);
-  private readonly muscleIndex: ReadonlyMap<string, number>;
+  /** The excitations and controls set by name (modelInputs.ts). */
+  private readonly inputs: ModelInputs;
   /**
    * Whether each muscle's tension acts as generalized forces (applyWrappedForces): it wraps, or it has a point on
    * a coupler's follower.
@@ -278,8 +280,6 @@ export class ModelSimulation implements ModelPlant {
   private readonly wrappedMoving: Float64Array;
   /** Per CoordinateActuator: its coordinate (tree index) and optimal force. */
   private readonly actuators: readonly { readonly coordinate: number; readonly optimalForce: number }[];
-  /** Per actuator of actuatorNames: its control bounds. */
-  private readonly controlBounds: readonly { readonly lo: number; readonly hi: number }[];
   /** Per actuator of actuatorNames: its control now. */
   readonly controls: Float64Array;
   /** The body actuators on the bodies (their controls after the CoordinateActuators'). */
@@ -466,10 +466,10 @@ export class ModelSimulation implements ModelPlant {
     this.wrappedTensions = new Float64Array(model.muscles.length);
     this.wrappedWrenches = new Float64Array(WRENCH_STRIDE * description.bodies.length);
     this.wrappedMoving = new Float64Array(nc);
-    this.muscleIndex = new Map(this.muscleNames.map((n, i) => [n, i]));
+    this.inputs = new ModelInputs(model, this.muscles);
     const actuators = model.actuators ?? [];
     const bodyActuators = model.bodyActuators ?? [];
-    this.actuatorNames = [...actuators, ...bodyActuators].map((a) => a.name);
+    this.actuatorNames = this.inputs.actuatorNames;
     this.actuators = actuators.map((a) => {
       const coordinate = tree.coordinateIndex.get(a.coordinate);
       if (coordinate === undefined) {
@@ -477,20 +477,8 @@ export class ModelSimulation implements ModelPlant {
       }
       return { coordinate, optimalForce: a.optimalForce };
     });
-    this.controlBounds = [...actuators, ...bodyActuators].map((a) => ({
-      lo: a.minControl ?? Number.NEGATIVE_INFINITY,
-      hi: a.maxControl ?? Number.POSITIVE_INFINITY,
-    }));
-    this.controls = new Float64Array(this.actuatorNames.length);
-    this.limitForces = (model.limitForces ?? []).flatMap((f) => {
-      const coordinate = tree.coordinateIndex.get(f.coordinate);
-      if (coordinate === undefined) {
-        throw new Error(`CoordinateLimitForce ${f.name}: unknown coordinate ${f.coordinate}`);
-      }
-      if (description.held[coordinate]) return [];
-      const rotational = model.coordinates.find((c) => c.name === f.coordinate)!.motionType === 'rotational';
-      return [{ coordinate, law: limitForceSI(f, rotational) }];
-    });
+    this.controls = this.inputs.controls;
+    this.limitForces = limitForcesOf(model, tree, description.held);
     this.limitLast = Float64Array.from(this.limitForces, (f) => description.initial[f.coordinate]!);
     const bodyIndex = forceBody(description);
     this.springs = (model.springs ?? []).map((f) =>
@@ -636,16 +624,7 @@ export class ModelSimulation implements ModelPlant {
 
   /** A muscle's excitation (held in [0, 1]) or a CoordinateActuator's control (held in its bounds), by name. */
   setExcitation(name: string, value: number): void {
-    if (!Number.isFinite(value)) throw new Error(`excitation must be a finite number, got ${value}`);
-    const i = this.muscleIndex.get(name);
-    if (i !== undefined) {
-      this.muscles!.excitations[i] = Math.min(1, Math.max(0, value));
-      return;
-    }
-    const a = this.actuatorNames.indexOf(name);
-    if (a < 0) throw new Error(`unknown muscle or actuator ${name}`);
-    const { lo, hi } = this.controlBounds[a]!;
-    this.controls[a] = Math.min(hi, Math.max(lo, value));
+    this.inputs.set(name, value);
   }
 
   step(n = 1): void {

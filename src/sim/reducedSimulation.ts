@@ -10,22 +10,24 @@
 // small steps), and so refused here.
 import { addBodyActuatorWrenches, bodyActuatorOnBodies } from '../model/force/bodyActuator.ts';
 import { addBushingWrenches, bushingOnBodies } from '../model/force/bushing.ts';
-import { type LimitForceSI, limitForce, limitForceSI } from '../model/force/coordinateLimit.ts';
+import { type LimitForceSI, limitForce } from '../model/force/coordinateLimit.ts';
 import { type PathForceLaw, pathForceLaw, pathForceTension } from '../model/force/pathForce.ts';
 import { addSpringWrenches, springOnBodies } from '../model/force/pointToPointSpring.ts';
 import { addPrescribedWrenches, prescribedForceOnBody } from '../model/force/prescribedForce.ts';
 import { POSE_STRIDE, type Readout, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import type { KinematicTree } from '../model/kinematics/tree.ts';
-import { applyCouplers, kinematicTree } from '../model/kinematics/tree.ts';
+import { kinematicTree } from '../model/kinematics/tree.ts';
 import { fromMat3Into } from '../model/math/quat.ts';
 import { IDENTITY_TRANSFORM } from '../model/math/transform.ts';
-import { assemble, compileLoops } from '../model/multibody/loops.ts';
+import { compileLoops } from '../model/multibody/loops.ts';
+import { startingCoordinates } from '../model/multibody/startingCoordinates.ts';
 import { SingularMassError, TreeDynamics } from '../model/multibody/treeDynamics.ts';
 import { MuscleSet } from '../model/muscle/muscleSet.ts';
 import { presetRules } from '../model/preset.ts';
 import { fromModelBody } from '../model/ragdoll/massProps.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import { type AnyModel, bodyActuatorClass, type Model } from '../model/schema.ts';
+import { limitForcesOf, ModelInputs } from './modelInputs.ts';
 import type { ModelPlant } from './modelPlant.ts';
 import { DIVERGED_TURN_RATE, type ModelSimulationOptions, SimulationDiverged } from './modelSimulation.ts';
 import { DEFAULT_DT } from './simulation.ts';
@@ -47,14 +49,14 @@ export class ReducedSimulation implements ModelPlant {
   private readonly q: Float64Array;
   private readonly u: Float64Array;
   private readonly muscles: MuscleSet | null;
-  private readonly muscleIndex: ReadonlyMap<string, number>;
+  /** The excitations and controls set by name (modelInputs.ts). */
+  private readonly inputs: ModelInputs;
   private readonly geometry: MuscleGeometry;
   private readonly pathGeometry: MuscleGeometry | null;
   private readonly pathLaws: readonly PathForceLaw[];
   private readonly pathTensions: Float64Array;
   private readonly pathLast: Float64Array;
   private readonly actuators: readonly { readonly coordinate: number; readonly optimalForce: number }[];
-  private readonly controlBounds: readonly { readonly lo: number; readonly hi: number }[];
   private readonly bodyActuators: ReturnType<typeof bodyActuatorOnBodies>[];
   private readonly springs: ReturnType<typeof springOnBodies>[];
   private readonly bushings: ReturnType<typeof bushingOnBodies>[];
@@ -95,40 +97,12 @@ export class ReducedSimulation implements ModelPlant {
     this.coordinateNames = tree.coordinates;
     this.bodyNames = tree.bodies.slice(1);
     this.bodyParents = Array.from(tree.parentOfBody.slice(1), (p) => p - 1);
-    const held = Uint8Array.from(model.coordinates, (c) => (c.locked ? 1 : 0));
-    for (const name of options.hold ?? []) {
-      const i = tree.coordinateIndex.get(name);
-      if (i === undefined) throw new Error(`hold: unknown coordinate ${name}`);
-      held[i] = 1;
-    }
-    for (const k of tree.couplers) {
-      if (held[k.dependent])
-        throw new Error(
-          `coordinate ${tree.coordinates[k.dependent]} is held but follows CoordinateCouplerConstraint ${k.name}: ` +
-            `hold ${tree.coordinates[k.independent]} instead`,
-        );
-    }
-    const initial = Float64Array.from(tree.defaults);
-    for (const [name, value] of Object.entries(options.initialPose ?? {})) {
-      const i = tree.coordinateIndex.get(name);
-      if (i === undefined) throw new Error(`initial pose: unknown coordinate ${name}`);
-      if (tree.dependent[i]) throw new Error(`initial pose: ${name} follows a CoordinateCouplerConstraint`);
-      initial[i] = value;
-    }
+    const { held, initial } = startingCoordinates(model, tree, {
+      hold: options.hold,
+      initial: options.initialPose,
+    });
     const free = Array.from({ length: nc }, (_, c) => c).filter((c) => !held[c] && !tree.dependent[c]);
     const loops = compileLoops(tree, model.bodyConstraints ?? []);
-    // OpenSim assembles the model before it runs (Model::assemble), as description.ts does.
-    applyCouplers(tree.couplers, initial);
-    if (loops.length > 0) {
-      const weight = Float64Array.from(model.coordinates, (c) => (c.freeToSatisfyConstraints ? 0 : 1));
-      assemble(
-        tree,
-        loops,
-        initial,
-        Uint8Array.from(held, (h) => 1 - h),
-        weight,
-      );
-    }
     const masses = model.bodies.map((b) => fromModelBody(b));
     // Bodies in tree order are the model's in file order (kinematicTree).
     this.dynamics = new TreeDynamics(
@@ -196,10 +170,10 @@ export class ReducedSimulation implements ModelPlant {
             muscles: options.muscles,
           });
     this.muscleNames = this.muscles?.names ?? [];
-    this.muscleIndex = new Map(this.muscleNames.map((name, i) => [name, i]));
+    this.inputs = new ModelInputs(model, this.muscles);
     const actuators = model.actuators ?? [];
     const bodyActuators = model.bodyActuators ?? [];
-    this.actuatorNames = [...actuators, ...bodyActuators].map((a) => a.name);
+    this.actuatorNames = this.inputs.actuatorNames;
     this.actuators = actuators.map((a) => {
       const coordinate = tree.coordinateIndex.get(a.coordinate);
       if (coordinate === undefined)
@@ -212,19 +186,8 @@ export class ReducedSimulation implements ModelPlant {
         );
       return { coordinate, optimalForce: a.optimalForce };
     });
-    this.controlBounds = [...actuators, ...bodyActuators].map((a) => ({
-      lo: a.minControl ?? Number.NEGATIVE_INFINITY,
-      hi: a.maxControl ?? Number.POSITIVE_INFINITY,
-    }));
-    this.controls = new Float64Array(this.actuatorNames.length);
-    this.limitForces = (model.limitForces ?? []).flatMap((f) => {
-      const coordinate = tree.coordinateIndex.get(f.coordinate);
-      if (coordinate === undefined)
-        throw new Error(`CoordinateLimitForce ${f.name}: unknown coordinate ${f.coordinate}`);
-      if (held[coordinate]) return [];
-      const rotational = model.coordinates[coordinate]!.motionType === 'rotational';
-      return [{ coordinate, law: limitForceSI(f, rotational) }];
-    });
+    this.controls = this.inputs.controls;
+    this.limitForces = limitForcesOf(model, tree, held);
     const bodyIndex = (force: string) => (body: string) => {
       if (body === 'ground') return -1;
       const i = tree.bodyIndex.get(body);
@@ -275,16 +238,7 @@ export class ReducedSimulation implements ModelPlant {
 
   /** A muscle's excitation (held in [0, 1]) or an actuator's control (held in its bounds), by name. */
   setExcitation(name: string, value: number): void {
-    if (!Number.isFinite(value)) throw new Error(`excitation must be a finite number, got ${value}`);
-    const i = this.muscleIndex.get(name);
-    if (i !== undefined) {
-      this.muscles!.excitations[i] = Math.min(1, Math.max(0, value));
-      return;
-    }
-    const a = this.actuatorNames.indexOf(name);
-    if (a < 0) throw new Error(`unknown muscle or actuator ${name}`);
-    const { lo, hi } = this.controlBounds[a]!;
-    this.controls[a] = Math.min(hi, Math.max(lo, value));
+    this.inputs.set(name, value);
   }
 
   step(n = 1): void {

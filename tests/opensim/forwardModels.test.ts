@@ -169,21 +169,29 @@ describe('agreement with OpenSim forward dynamics, any model', () => {
     for (const name of Object.keys(BOUNDS)) expect(names).toContain(name);
   });
 
-  for (const [name, bound] of Object.entries(BOUNDS)) {
-    const within = [bound.deg > 0 ? `${bound.deg} deg` : '', bound.mm > 0 ? `${bound.mm} mm` : ''].filter(
-      Boolean,
-    );
-    it(`${name}: last 0.5 s means within ${within.join(', ')}`, async () => {
-      const c = fixture.cases.find((x) => x.name === name)!;
-      const errors = await lastHalfSecondErrors(c, undefined, !bound.unclamped);
-      expect(errors.length).toBeGreaterThan(0);
-      for (const e of errors) {
-        if (e.translational) expect(Math.abs(e.error) * 1000, e.name).toBeLessThan(bound.mm);
-        else expect(Math.abs(e.error) * DEG, e.name).toBeLessThan(bound.deg);
-      }
-    });
-  }
+  for (const [name, bound] of Object.entries(BOUNDS)) boundCase(name, bound, !bound.unclamped, false);
 });
+
+/** A case's test: every unheld coordinate's last 0.5 s mean within the bound (deg, or mm for translations). */
+function boundCase(
+  name: string,
+  bound: { deg: number; mm: number },
+  limitClamped: boolean,
+  reduced: boolean,
+): void {
+  const within = [bound.deg > 0 ? `${bound.deg} deg` : '', bound.mm > 0 ? `${bound.mm} mm` : ''].filter(
+    Boolean,
+  );
+  it(`${name}: last 0.5 s means within ${within.join(', ')}`, async () => {
+    const c = fixture.cases.find((x) => x.name === name)!;
+    const errors = await lastHalfSecondErrors(c, undefined, limitClamped, reduced);
+    expect(errors.length).toBeGreaterThan(0);
+    for (const e of errors) {
+      if (e.translational) expect(Math.abs(e.error) * 1000, e.name).toBeLessThan(bound.mm);
+      else expect(Math.abs(e.error) * DEG, e.name).toBeLessThan(bound.deg);
+    }
+  });
+}
 
 /**
  * Every case in the model's own coordinates (reducedSimulation.ts, which the models the Rapier construction joins
@@ -229,17 +237,7 @@ describe('agreement with OpenSim forward dynamics, any model, in its own coordin
     expect(Object.keys(REDUCED_BOUNDS).sort()).toEqual(fixture.cases.map((c) => c.name).sort());
   });
 
-  for (const [name, bound] of Object.entries(REDUCED_BOUNDS)) {
-    it(`${name}: last 0.5 s means within ${bound.deg} deg, ${bound.mm} mm`, async () => {
-      const c = fixture.cases.find((x) => x.name === name)!;
-      const errors = await lastHalfSecondErrors(c, undefined, false, true);
-      expect(errors.length).toBeGreaterThan(0);
-      for (const e of errors) {
-        if (e.translational) expect(Math.abs(e.error) * 1000, e.name).toBeLessThan(bound.mm);
-        else expect(Math.abs(e.error) * DEG, e.name).toBeLessThan(bound.deg);
-      }
-    });
-  }
+  for (const [name, bound] of Object.entries(REDUCED_BOUNDS)) boundCase(name, bound, false, true);
 });
 
 // The soleus alone at 0.5 on the one-leg model turns the foot down at about the muscle's largest shortening speed

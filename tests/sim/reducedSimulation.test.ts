@@ -8,10 +8,11 @@ import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { solveTree } from '../../src/model/kinematics/forward.ts';
 import { kinematicTree } from '../../src/model/kinematics/tree.ts';
+import { quatToMatrix } from '../../src/model/math/quat.ts';
 import { ConstructionError, describeMultibody } from '../../src/model/multibody/description.ts';
 import { TreeDynamics } from '../../src/model/multibody/treeDynamics.ts';
 import { parseOsim } from '../../src/model/osim/parse.ts';
-import { fromModelBody } from '../../src/model/ragdoll/massProps.ts';
+import { fromModelBody, type MassProps } from '../../src/model/ragdoll/massProps.ts';
 import type { AnyModel, Model } from '../../src/model/schema.ts';
 import { createModelPlant, type ModelPlant } from '../../src/sim/modelPlant.ts';
 import { ModelSimulation } from '../../src/sim/modelSimulation.ts';
@@ -114,27 +115,35 @@ function followerChain(): AnyModel {
   };
 }
 
+/**
+ * A body's kinetic energy (J): its rotation R (row-major), its centre of mass's velocity vc and its angular
+ * velocity w (ground), its mass properties.
+ */
+function kineticEnergy(
+  R: ArrayLike<number>,
+  vc: readonly number[],
+  w: readonly number[],
+  mp: MassProps,
+): number {
+  // w in the body frame: R^T w.
+  const wb = [0, 1, 2].map((i) => R[i]! * w[0]! + R[3 + i]! * w[1]! + R[6 + i]! * w[2]!);
+  const I = mp.inertia;
+  const Iw = [0, 1, 2].map((i) => I[3 * i]! * wb[0]! + I[3 * i + 1]! * wb[1]! + I[3 * i + 2]! * wb[2]!);
+  return (
+    0.5 * mp.mass * (vc[0]! ** 2 + vc[1]! ** 2 + vc[2]! ** 2) +
+    0.5 * (wb[0]! * Iw[0]! + wb[1]! * Iw[1]! + wb[2]! * Iw[2]!)
+  );
+}
+
 /** Kinetic plus potential energy of the plant's bodies now (J). */
 function energy(plant: ModelPlant, model: AnyModel): number {
   const poses = plant.bodyTransforms();
   const v = plant.bodyVelocities();
+  const R = new Float64Array(9);
   let e = 0;
   plant.bodyNames.forEach((name, b) => {
-    const body = model.bodies.find((x) => x.name === name)!;
-    const mp = fromModelBody(body);
-    const [qx, qy, qz, qw] = [poses[7 * b + 3]!, poses[7 * b + 4]!, poses[7 * b + 5]!, poses[7 * b + 6]!];
-    // R from the unit quaternion, row-major.
-    const R = [
-      1 - 2 * (qy * qy + qz * qz),
-      2 * (qx * qy - qz * qw),
-      2 * (qx * qz + qy * qw),
-      2 * (qx * qy + qz * qw),
-      1 - 2 * (qx * qx + qz * qz),
-      2 * (qy * qz - qx * qw),
-      2 * (qx * qz - qy * qw),
-      2 * (qy * qz + qx * qw),
-      1 - 2 * (qx * qx + qy * qy),
-    ];
+    const mp = fromModelBody(model.bodies.find((x) => x.name === name)!);
+    quatToMatrix(poses, 7 * b + 3, R, 0);
     const c = mp.com;
     const r = [0, 1, 2].map((i) => R[3 * i]! * c.x + R[3 * i + 1]! * c.y + R[3 * i + 2]! * c.z);
     const w = [v[6 * b + 3]!, v[6 * b + 4]!, v[6 * b + 5]!];
@@ -143,13 +152,7 @@ function energy(plant: ModelPlant, model: AnyModel): number {
       v[6 * b + 1]! + w[2]! * r[0]! - w[0]! * r[2]!,
       v[6 * b + 2]! + w[0]! * r[1]! - w[1]! * r[0]!,
     ];
-    // w in the body frame: R^T w.
-    const wb = [0, 1, 2].map((i) => R[i]! * w[0]! + R[3 + i]! * w[1]! + R[6 + i]! * w[2]!);
-    const I = mp.inertia;
-    const Iw = [0, 1, 2].map((i) => I[3 * i]! * wb[0]! + I[3 * i + 1]! * wb[1]! + I[3 * i + 2]! * wb[2]!);
-    e += 0.5 * mp.mass * (vc[0]! ** 2 + vc[1]! ** 2 + vc[2]! ** 2);
-    e += 0.5 * (wb[0]! * Iw[0]! + wb[1]! * Iw[1]! + wb[2]! * Iw[2]!);
-    e += mp.mass * G * (poses[7 * b + 1]! + r[1]!);
+    e += kineticEnergy(R, vc, w, mp) + mp.mass * G * (poses[7 * b + 1]! + r[1]!);
   });
   return e;
 }
@@ -260,14 +263,7 @@ describe('a model in its own coordinates', () => {
           (s, j) => s + ((a.rotation[3 * i + j]! - b.rotation[3 * i + j]!) / (2 * h)) * R[3 * k + j]!,
           0,
         );
-      const w = [D(2, 1), D(0, 2), D(1, 0)];
-      const wb = [0, 1, 2].map((i) => R[i]! * w[0]! + R[3 + i]! * w[1]! + R[6 + i]! * w[2]!);
-      const I = mp.inertia;
-      const Iw = [0, 1, 2].map((i) => I[3 * i]! * wb[0]! + I[3 * i + 1]! * wb[1]! + I[3 * i + 2]! * wb[2]!);
-      return (
-        0.5 * mp.mass * (vc[0]! ** 2 + vc[1]! ** 2 + vc[2]! ** 2) +
-        0.5 * (wb[0]! * Iw[0]! + wb[1]! * Iw[1]! + wb[2]! * Iw[2]!)
-      );
+      return kineticEnergy(R, vc, [D(2, 1), D(0, 2), D(1, 0)], mp);
     };
     const M = (q: number) => 2 * kinetic(q, 1);
     const h = 1e-4;

@@ -60,7 +60,7 @@ import { solveTree } from '../kinematics/forward.ts';
 import type { CompiledJoint } from '../kinematics/joint.ts';
 import { jointRatesInto, jointTransform, jointTransformInto } from '../kinematics/joint.ts';
 import { POSE_STRIDE, VELOCITY_STRIDE } from '../kinematics/layout.ts';
-import { applyCouplers, type KinematicTree, kinematicTree } from '../kinematics/tree.ts';
+import { type KinematicTree, kinematicTree } from '../kinematics/tree.ts';
 import type { Mat3 } from '../math/mat3.ts';
 import * as m3 from '../math/mat3.ts';
 import { quatToMatrix } from '../math/quat.ts';
@@ -70,7 +70,8 @@ import { add, cross, normalize, scale, vec3 } from '../math/vec3.ts';
 import { combine, expressIn, fromModelBody, type MassProps } from '../ragdoll/massProps.ts';
 import type { AnyModel } from '../schema.ts';
 import { MASS_FLOOR } from './engineInertia.ts';
-import { assemble, type CompiledLoop, compileLoops } from './loops.ts';
+import { type CompiledLoop, compileLoops } from './loops.ts';
+import { startingCoordinates } from './startingCoordinates.ts';
 
 /**
  * A model the Rapier construction cannot join (a joint moving on its own below a coupler's follower, a body
@@ -234,51 +235,11 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
       `joint ${surface.name}: a ${type} slides its child on an ellipsoid as it turns, a motion no engine joint makes`,
     );
   }
-  const nc = tree.coordinates.length;
-  const held = new Uint8Array(nc);
-  model.coordinates.forEach((c, i) => {
-    if (c.locked) held[i] = 1;
+  const { held, initial } = startingCoordinates(model, tree, {
+    hold: options.hold,
+    initial: options.initial,
   });
-  for (const name of options.hold ?? []) {
-    const i = tree.coordinateIndex.get(name);
-    if (i === undefined) throw new Error(`hold: unknown coordinate ${name}`);
-    held[i] = 1;
-  }
   const couplerOf = (c: number) => tree.couplers.find((x) => x.dependent === c)!;
-  for (let c = 0; c < nc; c++) {
-    if (tree.dependent[c] && held[c]) {
-      const by = model.coordinates[c]!.locked ? 'is locked' : 'is held';
-      throw new Error(
-        `coordinate ${tree.coordinates[c]} ${by} but follows CoordinateCouplerConstraint ${couplerOf(c).name}: ` +
-          `hold ${tree.coordinates[couplerOf(c).independent]} instead`,
-      );
-    }
-  }
-  const initial = Float64Array.from(tree.defaults);
-  for (const [name, value] of Object.entries(options.initial ?? {})) {
-    const i = tree.coordinateIndex.get(name);
-    if (i === undefined) throw new Error(`initial pose: unknown coordinate ${name}`);
-    if (tree.dependent[i]) {
-      throw new Error(
-        `initial pose: ${name} follows CoordinateCouplerConstraint ${couplerOf(i).name} ` +
-          `(give ${tree.coordinates[couplerOf(i).independent]})`,
-      );
-    }
-    initial[i] = value;
-  }
-  applyCouplers(tree.couplers, initial);
-  // OpenSim assembles the model before it runs (Model::assemble): the loops then hold from the start.
-  const loops = compileLoops(tree, model.bodyConstraints ?? []);
-  if (loops.length > 0) {
-    const weight = Float64Array.from(model.coordinates, (c) => (c.freeToSatisfyConstraints ? 0 : 1));
-    assemble(
-      tree,
-      loops,
-      initial,
-      Uint8Array.from(held, (h) => 1 - h),
-      weight,
-    );
-  }
   const poses = solveTree(tree, initial).bodies;
   const byName = new Map(model.bodies.map((b) => [b.name, b]));
   const fixed = new Uint8Array(tree.bodies.length);
@@ -392,6 +353,7 @@ export function describeMultibody(model: AnyModel, options: DescriptionOptions =
     bodies.push({ ...b!, mass: combine([b!.mass, folded]), folded });
   });
   floorMasses(tree, bodies);
+  const loops = compileLoops(tree, model.bodyConstraints ?? []);
   return { tree, bodies, joints, loops: loops.map((l) => engineLoop(l, bodies)), initial, held, engineJoint };
 }
 

@@ -324,35 +324,8 @@ export class TreeDynamics {
    * its part along the loops' rows, at the last accelerations()'s q (its factor and rows).
    */
   forcedAccelerations(tau: ArrayLike<number>, out: Float64Array): void {
-    const { n, rows, G } = this;
-    solveCholesky(this.lower, n, tau, out);
-    if (rows === 0) return;
-    const Y = new Float64Array(n * rows);
-    const col = new Float64Array(n);
-    const y = new Float64Array(n);
-    for (let r = 0; r < rows; r++) {
-      for (let k = 0; k < n; k++) col[k] = G[r * n + k]!;
-      solveCholesky(this.lower, n, col, y);
-      for (let k = 0; k < n; k++) Y[k * rows + r] = y[k]!;
-    }
-    const A = new Float64Array(rows * rows);
-    const g = new Float64Array(rows);
-    for (let r = 0; r < rows; r++) {
-      let s = 0;
-      for (let k = 0; k < n; k++) s += G[r * n + k]! * out[k]!;
-      g[r] = s;
-      for (let c = 0; c < rows; c++) {
-        let t = 0;
-        for (let k = 0; k < n; k++) t += G[r * n + k]! * Y[k * rows + c]!;
-        A[r * rows + c] = t;
-      }
-    }
-    const lambda = solveSemidefinite(A, g, rows);
-    for (let k = 0; k < n; k++) {
-      let s = 0;
-      for (let r = 0; r < rows; r++) s += Y[k * rows + r]! * lambda[r]!;
-      out[k] = out[k]! - s;
-    }
+    solveCholesky(this.lower, this.n, tau, out);
+    if (this.rows > 0) this.removeAlong(this.G, this.rows, null, out);
   }
 
   /**
@@ -372,20 +345,29 @@ export class TreeDynamics {
     stops.forEach((k, i) => {
       C[(this.rows + i) * n + k] = 1;
     });
+    this.removeAlong(C, rows, null, u);
+  }
+
+  /**
+   * x -= M^-1 C^T lambda with (C M^-1 C^T) lambda = C x - b (b null: 0), so that C x = b after, in the metric of
+   * M (the last accelerations()'s factor); C is rows x n, row-major; redundant rows dropped at their pivots.
+   */
+  private removeAlong(C: Float64Array, rows: number, b: Float64Array | null, x: Float64Array): void {
+    const { n } = this;
     const Y = new Float64Array(n * rows);
     const col = new Float64Array(n);
-    const out = new Float64Array(n);
+    const y = new Float64Array(n);
     for (let r = 0; r < rows; r++) {
       for (let k = 0; k < n; k++) col[k] = C[r * n + k]!;
-      solveCholesky(this.lower, n, col, out);
-      for (let k = 0; k < n; k++) Y[k * rows + r] = out[k]!;
+      solveCholesky(this.lower, n, col, y);
+      for (let k = 0; k < n; k++) Y[k * rows + r] = y[k]!;
     }
     const A = new Float64Array(rows * rows);
     const g = new Float64Array(rows);
     for (let r = 0; r < rows; r++) {
       let s = 0;
-      for (let k = 0; k < n; k++) s += C[r * n + k]! * u[k]!;
-      g[r] = s;
+      for (let k = 0; k < n; k++) s += C[r * n + k]! * x[k]!;
+      g[r] = b === null ? s : s - b[r]!;
       for (let c = 0; c < rows; c++) {
         let t = 0;
         for (let k = 0; k < n; k++) t += C[r * n + k]! * Y[k * rows + c]!;
@@ -396,7 +378,7 @@ export class TreeDynamics {
     for (let k = 0; k < n; k++) {
       let s = 0;
       for (let r = 0; r < rows; r++) s += Y[k * rows + r]! * lambda[r]!;
-      u[k] = u[k]! - s;
+      x[k] = x[k]! - s;
     }
   }
 
@@ -496,33 +478,7 @@ export class TreeDynamics {
         ahead !== null ? (this.errorsA[r]! - 2 * this.errors[r]! + this.errorsB[r]!) / (h * h) : 0;
       b[r] = -along - 2 * beta * gu - beta * beta * this.errors[r]!;
     }
-    // Y = M^-1 G^T (n x rows), A = G Y, lambda = A^-1 (G a0 - b).
-    const Y = new Float64Array(n * rows);
-    const col = new Float64Array(n);
-    const out = new Float64Array(n);
-    for (let r = 0; r < rows; r++) {
-      for (let k = 0; k < n; k++) col[k] = G[r * n + k]!;
-      solveCholesky(this.lower, n, col, out);
-      for (let k = 0; k < n; k++) Y[k * rows + r] = out[k]!;
-    }
-    const A = new Float64Array(rows * rows);
-    const g = new Float64Array(rows);
-    for (let r = 0; r < rows; r++) {
-      let s = 0;
-      for (let k = 0; k < n; k++) s += G[r * n + k]! * qdd[k]!;
-      g[r] = s - b[r]!;
-      for (let c = 0; c < rows; c++) {
-        let t = 0;
-        for (let k = 0; k < n; k++) t += G[r * n + k]! * Y[k * rows + c]!;
-        A[r * rows + c] = t;
-      }
-    }
-    const lambda = solveSemidefinite(A, g, rows);
-    for (let k = 0; k < n; k++) {
-      let s = 0;
-      for (let r = 0; r < rows; r++) s += Y[k * rows + r]! * lambda[r]!;
-      qdd[k] = qdd[k]! - s;
-    }
+    this.removeAlong(G, rows, b, qdd);
   }
 }
 
