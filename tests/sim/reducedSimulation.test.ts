@@ -193,8 +193,8 @@ describe('a model in its own coordinates', () => {
     const settled = plant.coordinates();
     plant.step(500);
     const later = plant.coordinates();
-    // Measured: at rest by 1 s, within 1e-9 rad over the next second.
-    for (let i = 0; i < later.length; i++) expect(Math.abs(later[i]! - settled[i]!)).toBeLessThan(1e-8);
+    // Measured: at rest by 1 s, within 8.8e-11 rad over the next second.
+    for (let i = 0; i < later.length; i++) expect(Math.abs(later[i]! - settled[i]!)).toBeLessThan(1.1e-10);
   });
 
   it('chooses the Rapier construction where it joins the model', async () => {
