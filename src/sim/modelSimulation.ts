@@ -88,19 +88,18 @@ import {
   screwLimits,
   universalFrames,
 } from '../model/multibody/description.ts';
-import { MuscleSet } from '../model/muscle/muscleSet.ts';
 import { JointForces } from '../model/path/jointForces.ts';
-import { presetRules } from '../model/preset.ts';
 import { combine, expressIn, type MassProps } from '../model/ragdoll/massProps.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import { type AnyModel, type AnyMuscle, bodyActuatorClass, type Model } from '../model/schema.ts';
 import { BodyIO, type CarriedBody } from './bodyIO.ts';
 import { addModelGround, type ModelGround, type ModelGroundOptions, weldHost } from './modelGround.ts';
-import { limitForcesOf, ModelInputs } from './modelInputs.ts';
+import { limitForcesOf } from './modelInputs.ts';
 import { ModelLimits } from './modelLimits.ts';
 import type { ModelPlant } from './modelPlant.ts';
 import { buildMultibodyWorld, type MultibodyWorld, setFrame, setFrameFrom } from './multibodyWorld.ts';
 import { MuscleDamping } from './muscleDamping.ts';
+import { PlantBase } from './plantBase.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
 import { DEFAULT_DT, DEFAULT_PGS_ITERATIONS } from './simulation.ts';
 import { setJointAnchors } from './world.ts';
@@ -223,10 +222,7 @@ export interface ModelSimulationOptions {
   readonly ground?: ModelGroundOptions;
 }
 
-export class ModelSimulation implements ModelPlant {
-  readonly muscleNames: readonly string[];
-  /** The model's CoordinateActuators, then its body actuators, each in its order. */
-  readonly actuatorNames: readonly string[];
+export class ModelSimulation extends PlantBase implements ModelPlant {
   /** Every model coordinate, in the model's order. */
   readonly coordinateNames: readonly string[];
   readonly bodyNames: readonly string[];
@@ -238,8 +234,6 @@ export class ModelSimulation implements ModelPlant {
   private readonly rw: MultibodyWorld;
   private readonly io: BodyIO;
   private readonly reader: MultibodyCoordinates;
-  /** The muscles (null for a model without any: MuscleSet needs one). */
-  private readonly muscles: MuscleSet | null;
   private readonly geometry: MuscleGeometry;
   private readonly pathQ: Float64Array;
   private readonly clampLo: Float64Array;
@@ -264,8 +258,6 @@ export class ModelSimulation implements ModelPlant {
   /** A screw joint's frames, rate and pitch (screwFramesInto), reused by reframe. */
   private readonly screw = new Float64Array(SCREW_SIZE);
   private readonly anchors = new Float64Array(6);
-  /** The excitations and controls set by name (modelInputs.ts). */
-  private readonly inputs: ModelInputs;
   /**
    * Whether each muscle's tension acts as generalized forces (applyWrappedForces): it wraps, or it has a point on
    * a coupler's follower.
@@ -280,8 +272,6 @@ export class ModelSimulation implements ModelPlant {
   private readonly wrappedMoving: Float64Array;
   /** Per CoordinateActuator: its coordinate (tree index) and optimal force. */
   private readonly actuators: readonly { readonly coordinate: number; readonly optimalForce: number }[];
-  /** Per actuator of actuatorNames: its control now. */
-  readonly controls: Float64Array;
   /** The body actuators on the bodies (their controls after the CoordinateActuators'). */
   private readonly bodyActuators: readonly BodyActuatorOnBodies[];
   /** The PrescribedForces on their bodies. */
@@ -352,7 +342,6 @@ export class ModelSimulation implements ModelPlant {
   private readonly gravity: readonly [number, number, number];
   /** The rigid tendons' force-velocity damping as implicit joint motors (muscleDamping.ts), or null. */
   private readonly damping: MuscleDamping | null;
-  private stepCount = 0;
   private fresh = false;
 
   static async create(model: AnyModel, options: ModelSimulationOptions = {}): Promise<ModelSimulation> {
@@ -364,6 +353,7 @@ export class ModelSimulation implements ModelPlant {
     model: AnyModel,
     options: ModelSimulationOptions,
   ) {
+    super(model, { muscles: options.muscles, fiberInterval: options.fiberInterval ?? MODEL_FIBER_INTERVAL });
     this.dt = options.dt ?? DEFAULT_DT;
     const description = describeMultibody(model, {
       hold: options.hold,
@@ -441,18 +431,6 @@ export class ModelSimulation implements ModelPlant {
     this.distanceLoops = description.loops.flatMap((l, i) => (l.kind === 'distance' ? [i] : []));
     this.lastAnchors = new Float64Array(6 * description.joints.length).fill(Number.NaN);
 
-    this.muscles =
-      model.muscles.length === 0
-        ? null
-        : new MuscleSet(model, {
-            preset: 'opensim',
-            rules: presetRules('opensim'),
-            activationDynamics: true,
-            substeps: 1,
-            fiberInterval: Math.max(1, Math.floor(options.fiberInterval ?? MODEL_FIBER_INTERVAL)),
-            muscles: options.muscles,
-          });
-    this.muscleNames = this.muscles?.names ?? [];
     // A muscle pulling on a follower (the quadriceps on the patella) acts as generalized forces too: as point
     // forces its pull across the knee loads the engine's knee joint, whose constraint gives (measured on
     // squatToStand hung from its foot with the quadriceps' wraps emptied: 0.171 deg off OpenSim as point forces,
@@ -466,10 +444,8 @@ export class ModelSimulation implements ModelPlant {
     this.wrappedTensions = new Float64Array(model.muscles.length);
     this.wrappedWrenches = new Float64Array(WRENCH_STRIDE * description.bodies.length);
     this.wrappedMoving = new Float64Array(nc);
-    this.inputs = new ModelInputs(model, this.muscles);
     const actuators = model.actuators ?? [];
     const bodyActuators = model.bodyActuators ?? [];
-    this.actuatorNames = this.inputs.actuatorNames;
     this.actuators = actuators.map((a) => {
       const coordinate = tree.coordinateIndex.get(a.coordinate);
       if (coordinate === undefined) {
@@ -477,7 +453,6 @@ export class ModelSimulation implements ModelPlant {
       }
       return { coordinate, optimalForce: a.optimalForce };
     });
-    this.controls = this.inputs.controls;
     this.limitForces = limitForcesOf(model, tree, description.held);
     this.limitLast = Float64Array.from(this.limitForces, (f) => description.initial[f.coordinate]!);
     const bodyIndex = forceBody(description);
@@ -614,23 +589,6 @@ export class ModelSimulation implements ModelPlant {
     this.geometry.updateLengths(this.io.poses, this.pathQ);
   }
 
-  get time(): number {
-    return this.stepCount * this.dt;
-  }
-
-  get steps(): number {
-    return this.stepCount;
-  }
-
-  /** A muscle's excitation (held in [0, 1]) or a CoordinateActuator's control (held in its bounds), by name. */
-  setExcitation(name: string, value: number): void {
-    this.inputs.set(name, value);
-  }
-
-  step(n = 1): void {
-    for (let i = 0; i < n; i++) this.stepOnce();
-  }
-
   /**
    * Throws SimulationDiverged when a moving body's pose or angular velocity is not finite or it turns faster than
    * DIVERGED_TURN_RATE (the state is left as it is: its readouts still read it), so a run stops with a reason
@@ -721,7 +679,7 @@ export class ModelSimulation implements ModelPlant {
     }
   }
 
-  private stepOnce(): void {
+  protected override stepOnce(): void {
     this.readState();
     this.checkDiverged();
     this.fillPathCoordinates();
@@ -1097,27 +1055,6 @@ export class ModelSimulation implements ModelPlant {
     if (this.ground === null) return Number.NaN;
     this.readState();
     return this.ground.lowest(this.io.poses);
-  }
-
-  /** Activation per muscle (muscleNames order), after the last step. */
-  activations<T extends Readout = Float64Array>(out?: T): T {
-    const target = out ?? (new Float64Array(this.muscleNames.length) as T);
-    if (this.muscles !== null) target.set(this.muscles.activations);
-    return target;
-  }
-
-  /** Tendon force per muscle, N, after the last step. */
-  forces<T extends Readout = Float64Array>(out?: T): T {
-    const target = out ?? (new Float64Array(this.muscleNames.length) as T);
-    if (this.muscles !== null) target.set(this.muscles.tensions);
-    return target;
-  }
-
-  /** Fiber length per muscle, m, after the last step. */
-  fiberLengths<T extends Readout = Float64Array>(out?: T): T {
-    const target = out ?? (new Float64Array(this.muscleNames.length) as T);
-    if (this.muscles !== null) target.set(this.muscles.fiberLengths);
-    return target;
   }
 
   /** Releases the Rapier world. */

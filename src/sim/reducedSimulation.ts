@@ -22,35 +22,28 @@ import { IDENTITY_TRANSFORM } from '../model/math/transform.ts';
 import { compileLoops } from '../model/multibody/loops.ts';
 import { startingCoordinates } from '../model/multibody/startingCoordinates.ts';
 import { SingularMassError, TreeDynamics } from '../model/multibody/treeDynamics.ts';
-import { MuscleSet } from '../model/muscle/muscleSet.ts';
-import { presetRules } from '../model/preset.ts';
 import { fromModelBody } from '../model/ragdoll/massProps.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
 import { type AnyModel, bodyActuatorClass, type Model } from '../model/schema.ts';
-import { limitForcesOf, ModelInputs } from './modelInputs.ts';
+import { limitForcesOf } from './modelInputs.ts';
 import type { ModelPlant } from './modelPlant.ts';
 import { DIVERGED_TURN_RATE, type ModelSimulationOptions, SimulationDiverged } from './modelSimulation.ts';
+import { PlantBase } from './plantBase.ts';
 import { DEFAULT_DT } from './simulation.ts';
 
 /** 1/s per 1/dt: Baumgarte's rate of the constraints' drift as a share of the step rate (0.1: ten steps). */
 const STABILIZATION = 0.1;
 
-export class ReducedSimulation implements ModelPlant {
-  readonly muscleNames: readonly string[];
-  readonly actuatorNames: readonly string[];
+export class ReducedSimulation extends PlantBase implements ModelPlant {
   readonly coordinateNames: readonly string[];
   readonly bodyNames: readonly string[];
   readonly bodyParents: readonly number[];
   readonly tree: KinematicTree;
   readonly dt: number;
-  readonly controls: Float64Array;
   readonly ground = null;
   private readonly dynamics: TreeDynamics;
   private readonly q: Float64Array;
   private readonly u: Float64Array;
-  private readonly muscles: MuscleSet | null;
-  /** The excitations and controls set by name (modelInputs.ts). */
-  private readonly inputs: ModelInputs;
   private readonly geometry: MuscleGeometry;
   private readonly pathGeometry: MuscleGeometry | null;
   private readonly pathLaws: readonly PathForceLaw[];
@@ -79,11 +72,11 @@ export class ReducedSimulation implements ModelPlant {
   /** The state at the step's start (kept where a step fails). */
   private readonly before: Float64Array;
   private readonly beforeSpeeds: Float64Array;
-  private stepCount = 0;
   /** Whether poses and velocities are those of the current state. */
   private fresh = false;
 
   constructor(model: AnyModel, options: ModelSimulationOptions = {}) {
+    super(model, options);
     if (options.ground) throw new Error('the ground and its contact boxes need the Rapier construction');
     const contact =
       (model.contactForces?.length ?? 0) +
@@ -158,22 +151,8 @@ export class ReducedSimulation implements ModelPlant {
       joints: tree.joints.map((j) => ({ child: tree.bodyIndex.get(j.child)! - 1 })),
     };
     this.geometry = new MuscleGeometry(model as Model, mounted, { warmStart: options.warmStart ?? true });
-    this.muscles =
-      model.muscles.length === 0
-        ? null
-        : new MuscleSet(model, {
-            preset: 'opensim',
-            rules: presetRules('opensim'),
-            activationDynamics: true,
-            substeps: 1,
-            fiberInterval: Math.max(1, Math.floor(options.fiberInterval ?? 1)),
-            muscles: options.muscles,
-          });
-    this.muscleNames = this.muscles?.names ?? [];
-    this.inputs = new ModelInputs(model, this.muscles);
     const actuators = model.actuators ?? [];
     const bodyActuators = model.bodyActuators ?? [];
-    this.actuatorNames = this.inputs.actuatorNames;
     this.actuators = actuators.map((a) => {
       const coordinate = tree.coordinateIndex.get(a.coordinate);
       if (coordinate === undefined)
@@ -186,7 +165,6 @@ export class ReducedSimulation implements ModelPlant {
         );
       return { coordinate, optimalForce: a.optimalForce };
     });
-    this.controls = this.inputs.controls;
     this.limitForces = limitForcesOf(model, tree, held);
     const bodyIndex = (force: string) => (body: string) => {
       if (body === 'ground') return -1;
@@ -228,23 +206,6 @@ export class ReducedSimulation implements ModelPlant {
     }
   }
 
-  get time(): number {
-    return this.stepCount * this.dt;
-  }
-
-  get steps(): number {
-    return this.stepCount;
-  }
-
-  /** A muscle's excitation (held in [0, 1]) or an actuator's control (held in its bounds), by name. */
-  setExcitation(name: string, value: number): void {
-    this.inputs.set(name, value);
-  }
-
-  step(n = 1): void {
-    for (let i = 0; i < n; i++) this.stepOnce();
-  }
-
   /** Poses, Jacobian, body poses and velocities and the paths' coordinates at the current state. */
   private refresh(): void {
     if (this.fresh) return;
@@ -284,7 +245,7 @@ export class ReducedSimulation implements ModelPlant {
     this.fresh = true;
   }
 
-  private stepOnce(): void {
+  protected override stepOnce(): void {
     this.refresh();
     this.checkDiverged();
     const w = this.wrenches;
@@ -442,24 +403,6 @@ export class ReducedSimulation implements ModelPlant {
 
   lowestContactPoint(): number {
     return Number.NaN;
-  }
-
-  activations<T extends Readout = Float64Array>(out?: T): T {
-    const target = out ?? (new Float64Array(this.muscleNames.length) as T);
-    if (this.muscles !== null) target.set(this.muscles.activations);
-    return target;
-  }
-
-  forces<T extends Readout = Float64Array>(out?: T): T {
-    const target = out ?? (new Float64Array(this.muscleNames.length) as T);
-    if (this.muscles !== null) target.set(this.muscles.tensions);
-    return target;
-  }
-
-  fiberLengths<T extends Readout = Float64Array>(out?: T): T {
-    const target = out ?? (new Float64Array(this.muscleNames.length) as T);
-    if (this.muscles !== null) target.set(this.muscles.fiberLengths);
-    return target;
   }
 
   /** Nothing to release (no engine). */
