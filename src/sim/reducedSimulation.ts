@@ -139,7 +139,7 @@ export class ReducedSimulation extends PlantBase implements ModelPlant {
     this.rates = new Float64Array(nc);
     this.pathQ = new Float64Array(nc);
     this.tau = new Float64Array(n);
-    this.stage = Array.from({ length: 6 }, () => new Float64Array(n));
+    this.stage = Array.from({ length: 9 }, () => new Float64Array(n));
     this.forced = new Float64Array(n);
     this.before = new Float64Array(n);
     this.beforeSpeeds = new Float64Array(n);
@@ -304,7 +304,10 @@ export class ReducedSimulation extends PlantBase implements ModelPlant {
     this.before.set(q);
     this.beforeSpeeds.set(u);
     const n = d.n;
-    const [qs, us, a1, a2, a3, a4] = this.stage as [
+    const [qs, us, a1, a2, a3, a4, u2, u3, u4] = this.stage as [
+      Float64Array,
+      Float64Array,
+      Float64Array,
       Float64Array,
       Float64Array,
       Float64Array,
@@ -312,7 +315,8 @@ export class ReducedSimulation extends PlantBase implements ModelPlant {
       Float64Array,
       Float64Array,
     ];
-    d.accelerations(q, u, tau, a1);
+    // The step's start is posed already (refresh, in stepOnce).
+    d.accelerations(q, u, tau, a1, true);
     // The held forces' own accelerations at q, for their symplectic share below.
     const forced = this.forced;
     d.forcedAccelerations(tau, forced);
@@ -320,19 +324,19 @@ export class ReducedSimulation extends PlantBase implements ModelPlant {
       qs[k] = q[k]! + 0.5 * dt * u[k]!;
       us[k] = u[k]! + 0.5 * dt * a1[k]!;
     }
-    const u2 = Float64Array.from(us);
+    u2.set(us);
     d.accelerations(qs, us, tau, a2);
     for (let k = 0; k < n; k++) {
       qs[k] = q[k]! + 0.5 * dt * u2[k]!;
       us[k] = u[k]! + 0.5 * dt * a2[k]!;
     }
-    const u3 = Float64Array.from(us);
+    u3.set(us);
     d.accelerations(qs, us, tau, a3);
     for (let k = 0; k < n; k++) {
       qs[k] = q[k]! + dt * u3[k]!;
       us[k] = u[k]! + dt * a3[k]!;
     }
-    const u4 = Float64Array.from(us);
+    u4.set(us);
     d.accelerations(qs, us, tau, a4);
     for (let k = 0; k < n; k++) {
       // Runge-Kutta's positions take a force held through the step at half its symplectic Euler share (dt^2 / 2

@@ -61,6 +61,15 @@ export class TreeDynamics {
   private readonly errorsA: Float64Array;
   private readonly errorsB: Float64Array;
   private readonly G: Float64Array;
+  /** Scratch reused by every call: per coordinate, per constraint row, per projection (removeAlong). */
+  private readonly vc: Float64Array;
+  private readonly shifted: Float64Array;
+  private readonly bias: Float64Array;
+  private readonly column: Float64Array;
+  private readonly solved: Float64Array;
+  private along = { Y: new Float64Array(0), A: new Float64Array(0), g: new Float64Array(0) };
+  /** Whether `along` holds M^-1 G^T and G M^-1 G^T at the current pose (constrain's, for forcedAccelerations). */
+  private alongG = false;
 
   constructor(
     private readonly tree: KinematicTree,
@@ -100,6 +109,11 @@ export class TreeDynamics {
     this.errorsA = new Float64Array(this.rows);
     this.errorsB = new Float64Array(this.rows);
     this.G = new Float64Array(this.rows * this.n);
+    this.vc = new Float64Array(3 * this.n);
+    this.shifted = new Float64Array(this.n);
+    this.bias = new Float64Array(this.rows);
+    this.column = new Float64Array(this.n);
+    this.solved = new Float64Array(this.n);
     this.poses = solveTree(tree, this.q);
   }
 
@@ -113,6 +127,7 @@ export class TreeDynamics {
   pose(q: ArrayLike<number>): void {
     this.expand(q, this.q);
     this.poses = solveTree(this.tree, this.q);
+    this.alongG = false;
   }
 
   /** The bodies' velocities per unit speed at the last pose (this.J), through the couplers' chain rule. */
@@ -201,12 +216,21 @@ export class TreeDynamics {
 
   /**
    * The generalized accelerations (into qdd) at coordinates q and speeds u under the applied generalized forces
-   * tau (n; gravity is added here): the tree posed at q and its Jacobian formed on the way.
+   * tau (n; gravity is added here): the tree posed at q and its Jacobian formed on the way (`posed`: the caller
+   * has posed it at q and formed the Jacobian already).
    */
-  accelerations(q: ArrayLike<number>, u: ArrayLike<number>, tau: ArrayLike<number>, qdd: Float64Array): void {
+  accelerations(
+    q: ArrayLike<number>,
+    u: ArrayLike<number>,
+    tau: ArrayLike<number>,
+    qdd: Float64Array,
+    posed = false,
+  ): void {
     const { n, bodies, J, M } = this;
-    this.pose(q);
-    this.jacobian();
+    if (!posed) {
+      this.pose(q);
+      this.jacobian();
+    }
     const poses = this.poses.bodies;
     // Along the motion (q +- h u, qdd = 0): the bodies' accelerations by central differences.
     let top = 0;
@@ -226,7 +250,7 @@ export class TreeDynamics {
     const rhs = this.rhs;
     for (let k = 0; k < n; k++) rhs[k] = tau[k]!;
     const [gx, gy, gz] = this.gravity;
-    const vc = new Float64Array(3 * n);
+    const vc = this.vc;
     for (let b = 0; b < bodies; b++) {
       const mp = this.masses[b]!;
       const m = mp.mass;
@@ -325,7 +349,7 @@ export class TreeDynamics {
    */
   forcedAccelerations(tau: ArrayLike<number>, out: Float64Array): void {
     solveCholesky(this.lower, this.n, tau, out);
-    if (this.rows > 0) this.removeAlong(this.G, this.rows, null, out);
+    if (this.rows > 0) this.removeAlong(this.G, this.rows, null, out, this.alongG);
   }
 
   /**
@@ -352,27 +376,43 @@ export class TreeDynamics {
    * x -= M^-1 C^T lambda with (C M^-1 C^T) lambda = C x - b (b null: 0), so that C x = b after, in the metric of
    * M (the last accelerations()'s factor); C is rows x n, row-major; redundant rows dropped at their pivots.
    */
-  private removeAlong(C: Float64Array, rows: number, b: Float64Array | null, x: Float64Array): void {
+  private removeAlong(
+    C: Float64Array,
+    rows: number,
+    b: Float64Array | null,
+    x: Float64Array,
+    reuse = false,
+  ): void {
     const { n } = this;
-    const Y = new Float64Array(n * rows);
-    const col = new Float64Array(n);
-    const y = new Float64Array(n);
-    for (let r = 0; r < rows; r++) {
-      for (let k = 0; k < n; k++) col[k] = C[r * n + k]!;
-      solveCholesky(this.lower, n, col, y);
-      for (let k = 0; k < n; k++) Y[k * rows + r] = y[k]!;
+    if (this.along.g.length !== rows) {
+      this.along = {
+        Y: new Float64Array(n * rows),
+        A: new Float64Array(rows * rows),
+        g: new Float64Array(rows),
+      };
     }
-    const A = new Float64Array(rows * rows);
-    const g = new Float64Array(rows);
+    const { Y, A, g } = this.along;
+    if (!reuse) {
+      const col = this.column;
+      const y = this.solved;
+      for (let r = 0; r < rows; r++) {
+        for (let k = 0; k < n; k++) col[k] = C[r * n + k]!;
+        solveCholesky(this.lower, n, col, y);
+        for (let k = 0; k < n; k++) Y[k * rows + r] = y[k]!;
+      }
+      for (let r = 0; r < rows; r++) {
+        for (let c = 0; c < rows; c++) {
+          let t = 0;
+          for (let k = 0; k < n; k++) t += C[r * n + k]! * Y[k * rows + c]!;
+          A[r * rows + c] = t;
+        }
+      }
+    }
+    this.alongG = C === this.G;
     for (let r = 0; r < rows; r++) {
       let s = 0;
       for (let k = 0; k < n; k++) s += C[r * n + k]! * x[k]!;
       g[r] = b === null ? s : s - b[r]!;
-      for (let c = 0; c < rows; c++) {
-        let t = 0;
-        for (let k = 0; k < n; k++) t += C[r * n + k]! * Y[k * rows + c]!;
-        A[r * rows + c] = t;
-      }
     }
     const lambda = solveSemidefinite(A, g, rows);
     for (let k = 0; k < n; k++) {
@@ -452,7 +492,7 @@ export class TreeDynamics {
     if (loops.every((l) => l.kind === 'point' || l.kind === 'weld')) this.pointJacobian();
     else {
       // A line's or a distance's rows turn with the line: their Jacobian by central differences.
-      const shifted = new Float64Array(n);
+      const shifted = this.shifted;
       for (let k = 0; k < n; k++) {
         for (let i = 0; i < n; i++) shifted[i] = q[i]!;
         shifted[k] = q[k]! + CONSTRAINT_STEP;
@@ -465,7 +505,7 @@ export class TreeDynamics {
           G[r * n + k] = (this.errorsA[r]! - this.errorsB[r]!) / (2 * CONSTRAINT_STEP);
       }
     }
-    const b = new Float64Array(rows);
+    const b = this.bias;
     if (ahead !== null && behind !== null) {
       loopErrors(ahead.bodies, loops, this.errorsA);
       loopErrors(behind.bodies, loops, this.errorsB);
