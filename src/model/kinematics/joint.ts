@@ -71,11 +71,7 @@ export function compileJoint(joint: AnyJoint, coordinateIndex: (name: string) =>
     const own = joint.coordinates.map(coordinateIndex);
     const unit = [vec3(1, 0, 0), vec3(0, 1, 0), vec3(0, 0, 1)];
     return {
-      name: joint.name,
-      parent: joint.parent,
-      child: joint.child,
-      parentOffset: fromFrame(joint.parentFrame),
-      childOffset: fromFrame(joint.childFrame),
+      ...placement(joint),
       axes: [0, 1, 2, 0, 1, 2].map((i) => unit[i]!),
       functions: [0, 1, 2, 3, 4, 5].map(() => compileFunction({ type: 'linear', coefficients: [1, 0] })),
       coordinates: [0, 1, 2, 3, 4, 5].map((i) => own[i] ?? -1),
@@ -188,6 +184,19 @@ function asSpatialTransform(joint: MobilizerJoint & { type: AxisMobilizer }): Jo
   };
 }
 
+/** A joint's name, bodies and offset frames, as every compiled joint carries them. */
+function placement(
+  joint: AnyJoint,
+): Pick<CompiledJoint, 'name' | 'parent' | 'child' | 'parentOffset' | 'childOffset'> {
+  return {
+    name: joint.name,
+    parent: joint.parent,
+    child: joint.child,
+    parentOffset: fromFrame(joint.parentFrame),
+    childOffset: fromFrame(joint.childFrame),
+  };
+}
+
 function compileCustomJoint(
   joint: Joint,
   coordinateIndex: (name: string) => number,
@@ -208,11 +217,7 @@ function compileCustomJoint(
     return coordinateIndex(c);
   });
   return {
-    name: joint.name,
-    parent: joint.parent,
-    child: joint.child,
-    parentOffset: fromFrame(joint.parentFrame),
-    childOffset: fromFrame(joint.childFrame),
+    ...placement(joint),
     axes,
     functions,
     coordinates,
