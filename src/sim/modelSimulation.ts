@@ -37,23 +37,15 @@
 // functions of time at the step's start time.
 
 import type RAPIER from '@dimforge/rapier3d-compat';
-import {
-  addBodyActuatorWrenches,
-  type BodyActuatorOnBodies,
-  bodyActuatorOnBodies,
-} from '../model/force/bodyActuator.ts';
-import { addBushingWrenches, type BushingOnBodies, bushingOnBodies } from '../model/force/bushing.ts';
+import { addBodyActuatorWrenches, type BodyActuatorOnBodies } from '../model/force/bodyActuator.ts';
+import { addBushingWrenches, type BushingOnBodies } from '../model/force/bushing.ts';
 import { ContactRates } from '../model/force/contactRate.ts';
 import { type LimitForceSI, limitForce } from '../model/force/coordinateLimit.ts';
 import { ElasticFoundationForces, elasticSets } from '../model/force/elasticFoundation.ts';
 import { ContactForces, contactSets } from '../model/force/huntCrossley.ts';
-import { type PathForceLaw, pathForceLaw, pathForceTension } from '../model/force/pathForce.ts';
-import { addSpringWrenches, type SpringOnBodies, springOnBodies } from '../model/force/pointToPointSpring.ts';
-import {
-  addPrescribedWrenches,
-  type PrescribedForceOnBody,
-  prescribedForceOnBody,
-} from '../model/force/prescribedForce.ts';
+import { type PathForceLaw, pathForceTension } from '../model/force/pathForce.ts';
+import { addSpringWrenches, type SpringOnBodies } from '../model/force/pointToPointSpring.ts';
+import { addPrescribedWrenches, type PrescribedForceOnBody } from '../model/force/prescribedForce.ts';
 import {
   addSmoothContactWrenches,
   type SmoothContact,
@@ -91,7 +83,7 @@ import {
 import { JointForces } from '../model/path/jointForces.ts';
 import { combine, expressIn, type MassProps } from '../model/ragdoll/massProps.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
-import { type AnyModel, type AnyMuscle, bodyActuatorClass, type Model } from '../model/schema.ts';
+import type { AnyModel, AnyMuscle, Model } from '../model/schema.ts';
 import { BodyIO, type CarriedBody } from './bodyIO.ts';
 import { addModelGround, type ModelGround, type ModelGroundOptions, weldHost } from './modelGround.ts';
 import { limitForcesOf } from './modelInputs.ts';
@@ -99,7 +91,7 @@ import { ModelLimits } from './modelLimits.ts';
 import type { ModelPlant } from './modelPlant.ts';
 import { buildMultibodyWorld, type MultibodyWorld, setFrame, setFrameFrom } from './multibodyWorld.ts';
 import { MuscleDamping } from './muscleDamping.ts';
-import { PlantBase } from './plantBase.ts';
+import { bodyForcesOf, PlantBase } from './plantBase.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
 import { DEFAULT_DT, DEFAULT_PGS_ITERATIONS } from './simulation.ts';
 import { setJointAnchors } from './world.ts';
@@ -445,7 +437,6 @@ export class ModelSimulation extends PlantBase implements ModelPlant {
     this.wrappedWrenches = new Float64Array(WRENCH_STRIDE * description.bodies.length);
     this.wrappedMoving = new Float64Array(nc);
     const actuators = model.actuators ?? [];
-    const bodyActuators = model.bodyActuators ?? [];
     this.actuators = actuators.map((a) => {
       const coordinate = tree.coordinateIndex.get(a.coordinate);
       if (coordinate === undefined) {
@@ -455,28 +446,14 @@ export class ModelSimulation extends PlantBase implements ModelPlant {
     });
     this.limitForces = limitForcesOf(model, tree, description.held);
     this.limitLast = Float64Array.from(this.limitForces, (f) => description.initial[f.coordinate]!);
-    const bodyIndex = forceBody(description);
-    this.springs = (model.springs ?? []).map((f) =>
-      springOnBodies(f, bodyIndex(`PointToPointSpring ${f.name}`, false)),
-    );
-    this.bushings = (model.bushings ?? []).map((f) =>
-      bushingOnBodies(f, bodyIndex(`BushingForce ${f.name}`, true)),
-    );
-    this.bodyActuators = bodyActuators.map((a) =>
-      bodyActuatorOnBodies(a, bodyIndex(`${bodyActuatorClass(a)} ${a.name}`, false)),
-    );
-    this.prescribed = (model.prescribedForces ?? []).map((f) =>
-      prescribedForceOnBody(f, bodyIndex(`PrescribedForce ${f.name}`, false)),
-    );
+    const forces = bodyForcesOf(model, forceBody(description), mounted, options.warmStart ?? true);
+    this.springs = forces.springs;
+    this.bushings = forces.bushings;
+    this.bodyActuators = forces.bodyActuators;
+    this.prescribed = forces.prescribed;
+    this.pathGeometry = forces.pathGeometry;
+    this.pathLaws = forces.pathLaws;
     const pathForces = model.pathForces ?? [];
-    // MuscleGeometry reads its muscles' names, paths and wraps alone, which a path force has.
-    this.pathGeometry =
-      pathForces.length === 0
-        ? null
-        : new MuscleGeometry({ ...model, muscles: pathForces } as unknown as Model, mounted, {
-            warmStart: options.warmStart ?? true,
-          });
-    this.pathLaws = pathForces.map(pathForceLaw);
     this.pathTensions = new Float64Array(pathForces.length);
     this.pathLast = new Float64Array(pathForces.length);
     this.pathWrenches = new Float64Array(

@@ -8,12 +8,12 @@
 // as ModelSimulation's (src/model), each body's wrench taken to the generalized coordinates by the bodies'
 // Jacobians. Contact forces and the ground's contact boxes are ModelSimulation's alone (they ask for the engine's
 // small steps), and so refused here.
-import { addBodyActuatorWrenches, bodyActuatorOnBodies } from '../model/force/bodyActuator.ts';
-import { addBushingWrenches, bushingOnBodies } from '../model/force/bushing.ts';
+import { addBodyActuatorWrenches } from '../model/force/bodyActuator.ts';
+import { addBushingWrenches } from '../model/force/bushing.ts';
 import { type LimitForceSI, limitForce } from '../model/force/coordinateLimit.ts';
-import { type PathForceLaw, pathForceLaw, pathForceTension } from '../model/force/pathForce.ts';
-import { addSpringWrenches, springOnBodies } from '../model/force/pointToPointSpring.ts';
-import { addPrescribedWrenches, prescribedForceOnBody } from '../model/force/prescribedForce.ts';
+import { type PathForceLaw, pathForceTension } from '../model/force/pathForce.ts';
+import { addSpringWrenches } from '../model/force/pointToPointSpring.ts';
+import { addPrescribedWrenches } from '../model/force/prescribedForce.ts';
 import { POSE_STRIDE, type Readout, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import type { KinematicTree } from '../model/kinematics/tree.ts';
 import { kinematicTree } from '../model/kinematics/tree.ts';
@@ -24,11 +24,11 @@ import { startingCoordinates } from '../model/multibody/startingCoordinates.ts';
 import { SingularMassError, TreeDynamics } from '../model/multibody/treeDynamics.ts';
 import { fromModelBody } from '../model/ragdoll/massProps.ts';
 import { MuscleGeometry } from '../model/ragdoll/muscleGeometry.ts';
-import { type AnyModel, bodyActuatorClass, type Model } from '../model/schema.ts';
+import type { AnyModel, Model } from '../model/schema.ts';
 import { limitForcesOf } from './modelInputs.ts';
 import type { ModelPlant } from './modelPlant.ts';
 import { DIVERGED_TURN_RATE, type ModelSimulationOptions, SimulationDiverged } from './modelSimulation.ts';
-import { PlantBase } from './plantBase.ts';
+import { type BodyForces, bodyForcesOf, PlantBase } from './plantBase.ts';
 import { DEFAULT_DT } from './simulation.ts';
 
 /** 1/s per 1/dt: Baumgarte's rate of the constraints' drift as a share of the step rate (0.1: ten steps). */
@@ -50,10 +50,10 @@ export class ReducedSimulation extends PlantBase implements ModelPlant {
   private readonly pathTensions: Float64Array;
   private readonly pathLast: Float64Array;
   private readonly actuators: readonly { readonly coordinate: number; readonly optimalForce: number }[];
-  private readonly bodyActuators: ReturnType<typeof bodyActuatorOnBodies>[];
-  private readonly springs: ReturnType<typeof springOnBodies>[];
-  private readonly bushings: ReturnType<typeof bushingOnBodies>[];
-  private readonly prescribed: ReturnType<typeof prescribedForceOnBody>[];
+  private readonly bodyActuators: BodyForces['bodyActuators'];
+  private readonly springs: BodyForces['springs'];
+  private readonly bushings: BodyForces['bushings'];
+  private readonly prescribed: BodyForces['prescribed'];
   private readonly limitForces: readonly { readonly coordinate: number; readonly law: LimitForceSI }[];
   /** Per generalized coordinate: its clamped range (infinite where it is not clamped or limits are off). */
   private readonly lo: Float64Array;
@@ -152,7 +152,6 @@ export class ReducedSimulation extends PlantBase implements ModelPlant {
     };
     this.geometry = new MuscleGeometry(model as Model, mounted, { warmStart: options.warmStart ?? true });
     const actuators = model.actuators ?? [];
-    const bodyActuators = model.bodyActuators ?? [];
     this.actuators = actuators.map((a) => {
       const coordinate = tree.coordinateIndex.get(a.coordinate);
       if (coordinate === undefined)
@@ -166,32 +165,21 @@ export class ReducedSimulation extends PlantBase implements ModelPlant {
       return { coordinate, optimalForce: a.optimalForce };
     });
     this.limitForces = limitForcesOf(model, tree, held);
+    // Every body's velocity is the tree's here: any force may read it.
     const bodyIndex = (force: string) => (body: string) => {
       if (body === 'ground') return -1;
       const i = tree.bodyIndex.get(body);
       if (i === undefined) throw new Error(`${force}: unknown body ${body}`);
       return i - 1;
     };
-    this.springs = (model.springs ?? []).map((f) =>
-      springOnBodies(f, bodyIndex(`PointToPointSpring ${f.name}`)),
-    );
-    this.bushings = (model.bushings ?? []).map((f) =>
-      bushingOnBodies(f, bodyIndex(`BushingForce ${f.name}`)),
-    );
-    this.bodyActuators = bodyActuators.map((a) =>
-      bodyActuatorOnBodies(a, bodyIndex(`${bodyActuatorClass(a)} ${a.name}`)),
-    );
-    this.prescribed = (model.prescribedForces ?? []).map((f) =>
-      prescribedForceOnBody(f, bodyIndex(`PrescribedForce ${f.name}`)),
-    );
+    const forces = bodyForcesOf(model, bodyIndex, mounted, options.warmStart ?? true);
+    this.springs = forces.springs;
+    this.bushings = forces.bushings;
+    this.bodyActuators = forces.bodyActuators;
+    this.prescribed = forces.prescribed;
+    this.pathGeometry = forces.pathGeometry;
+    this.pathLaws = forces.pathLaws;
     const pathForces = model.pathForces ?? [];
-    this.pathGeometry =
-      pathForces.length === 0
-        ? null
-        : new MuscleGeometry({ ...model, muscles: pathForces } as unknown as Model, mounted, {
-            warmStart: options.warmStart ?? true,
-          });
-    this.pathLaws = pathForces.map(pathForceLaw);
     this.pathTensions = new Float64Array(pathForces.length);
     this.pathLast = new Float64Array(pathForces.length);
     for (const [name, value] of Object.entries(options.excitations ?? {})) this.setExcitation(name, value);
