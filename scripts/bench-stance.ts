@@ -10,7 +10,8 @@
 // - cost: the control tick (median, p99, in Node) and the whole loop's real-time factor.
 // Run: npx tsx scripts/bench-stance.ts [--seconds 60] [--presets seed,opensim] [--pushes true] [--balance stance|qp]
 //   [--only quiet,free,squat,one,mid,push] [--subtalar true] (feet on the ankle and subtalar joints)
-//   [--solver SxP] (Rapier's solver substeps and PGS iterations in each, e.g. 3x16; default the Simulation's)
+//   [--solver SxP] (Rapier's solver substeps and PGS iterations in each, e.g. 3x16; default the Simulation's, or what
+//   the balance needs: balance.ts solverIterationsFor)
 //   [--interval N] (steps a control tick; default the controller's)
 //   [--nudges 0,0.001,-0.001,0.01,-0.01] (the single-leg cases of mid again under each pelvis nudge: N s over 0.1
 //   s from 0.5 s, positive forward, 0 none; a count of the cases standing within 5 deg per nudge and in all)
@@ -21,7 +22,7 @@
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
-import { DEFAULT_BALANCE } from '../src/control/balance.ts';
+import { DEFAULT_BALANCE, solverIterationsFor } from '../src/control/balance.ts';
 import {
   type Balance,
   PoseController,
@@ -101,7 +102,7 @@ if (SOLVER !== '' && !solverMatch)
   throw new Error(`--solver must be SxP (substeps x PGS iterations), got '${SOLVER}'`);
 const solver = solverMatch
   ? { solverIterations: Number(solverMatch[1]), pgsIterations: Number(solverMatch[2]) }
-  : {};
+  : { solverIterations: solverIterationsFor(BALANCE, SUBTALAR) };
 const DEG = Math.PI / 180;
 const print = (line: string) => process.stdout.write(`${line}\n`);
 

@@ -13,3 +13,13 @@ export type Balance = (typeof BALANCES)[number];
  * Lee et al. 2014 (measured against the stance in README "Standing").
  */
 export const DEFAULT_BALANCE: Balance = 'qp';
+
+/**
+ * Rapier's solver substeps (SimulationOptions.solverIterations) a balance needs where the Simulation's own do not
+ * do, or undefined: on subtalar feet the quasi-static stance needs 3 of 16 PGS iterations (on the Simulation's
+ * 2 x 16 it held 4 and 1 of the 7 single-leg cases of `bench-stance.ts --balance stance --subtalar true --only mid`,
+ * seed and opensim, and 7 and 7 on 3 x 16); the whole-body QP holds them all on 2 x 16.
+ */
+export function solverIterationsFor(balance: Balance, subtalar: boolean): number | undefined {
+  return balance === 'stance' && subtalar ? 3 : undefined;
+}

@@ -4,7 +4,7 @@
 // (messageCheck.ts): a bad one is answered with a non-fatal error and changes nothing; only a failure of the
 // simulation itself (a build or a step that throws) stops the worker. worker.ts binds it to the worker's
 // global scope; tests drive it directly in Node.
-import { DEFAULT_BALANCE } from '../control/balance.ts';
+import { DEFAULT_BALANCE, solverIterationsFor } from '../control/balance.ts';
 import { PoseController } from '../control/index.ts';
 import { mapMotion } from '../model/motion/mapping.ts';
 import { MotionPlayer } from '../model/motion/player.ts';
@@ -463,6 +463,10 @@ export class SimHost {
       muscles: musclesFor(run.config.muscleModel, model, this.millardModel),
       subtalar: run.config.feet === 'subtalar',
       stride: run.config.stride ?? 0,
+      solverIterations:
+        run.config.pelvis === 'free'
+          ? solverIterationsFor(run.config.balance ?? DEFAULT_BALANCE, run.config.feet === 'subtalar')
+          : undefined,
     });
     this.sim = sim;
     this.run = run;

@@ -60,10 +60,18 @@ export const FREE_SOLVER_ITERATIONS = 3;
 /**
  * PGS iterations in each substep on subtalar feet (SimulationOptions.subtalar), whose 0.1 kg talus between two
  * hinges Rapier's impulse joints do not resolve in 4: one step's accelerations against RagdollDynamics were 66
- * rad/s^2 off (of 570) at 3 x 4, 8.9 at 3 x 16, 3.4 at 3 x 32 (tests/control/ragdollDynamics.test.ts). More
+ * rad/s^2 off (of 570) at 3 x 4, 21.9 at 2 x 16, 8.9 at 3 x 16, 3.4 at 3 x 32 (tests/control/ragdollDynamics.test.ts). More
  * substeps instead (12 x 4: 3.3) let the soles creep on the ground (quiet standing on them fell at 6.5 s).
  */
 export const SUBTALAR_PGS_ITERATIONS = 16;
+/**
+ * Rapier solver iterations (substeps) per step on subtalar feet with the pelvis free, of SUBTALAR_PGS_ITERATIONS
+ * each. The PGS iterations are what the talus needs, not the substeps: under the whole-body QP 2 x 16 held all
+ * 14 single-leg cases of `bench-stance.ts --subtalar true --only mid` as 3 x 16 did, at 0.79 of the step's cost
+ * (`bench --stand true --feet subtalar`: 207 against 262 us), where 3 x 12 (226 us) held 2. The quasi-static
+ * stance held 5 of them on 2 x 16 and needs 3 (balance.ts solverIterationsFor).
+ */
+export const SUBTALAR_SOLVER_ITERATIONS = 2;
 
 export interface SimulationOptions {
   /**
@@ -78,7 +86,8 @@ export interface SimulationOptions {
   /**
    * Feet on gait2392's ankle and subtalar joints (the talus a body of its own between two hinges: spec.ts
    * SpecOptions.subtalar); subtalar_angle_r/l then are ragdoll coordinates the muscles drive, and the pose
-   * controller can stand on one leg (stance.ts). Rapier then takes SUBTALAR_PGS_ITERATIONS. Default false.
+   * controller can stand on one leg (stance.ts). Rapier then takes SUBTALAR_PGS_ITERATIONS (and, the pelvis
+   * free, SUBTALAR_SOLVER_ITERATIONS). Default false.
    */
   readonly subtalar?: boolean;
   /**
@@ -100,7 +109,10 @@ export interface SimulationOptions {
   readonly dt?: number;
   readonly muscleSubsteps?: number;
   readonly fiberInterval?: number;
-  /** Default: DEFAULT_SOLVER_ITERATIONS (fixed), FREE_SOLVER_ITERATIONS (free). */
+  /**
+   * Default: DEFAULT_SOLVER_ITERATIONS (fixed), FREE_SOLVER_ITERATIONS (free), SUBTALAR_SOLVER_ITERATIONS (free
+   * on subtalar feet).
+   */
   readonly solverIterations?: number;
   readonly pgsIterations?: number;
   /**
@@ -298,7 +310,11 @@ export class Simulation {
       lockLumbar: this.options.lockLumbar ?? false,
       solverIterations:
         this.options.solverIterations ??
-        ((this.options.pelvis ?? 'fixed') === 'free' ? FREE_SOLVER_ITERATIONS : DEFAULT_SOLVER_ITERATIONS),
+        ((this.options.pelvis ?? 'fixed') === 'fixed'
+          ? DEFAULT_SOLVER_ITERATIONS
+          : this.options.subtalar
+            ? SUBTALAR_SOLVER_ITERATIONS
+            : FREE_SOLVER_ITERATIONS),
       pgsIterations:
         this.options.pgsIterations ??
         (this.options.subtalar ? SUBTALAR_PGS_ITERATIONS : DEFAULT_PGS_ITERATIONS),

@@ -82,11 +82,11 @@ export const NAMED_POSES: readonly NamedPose[] = [
     // src/model/ragdoll/standing.ts lungePose(splitStance(0.3), front knee -0.55 rad), rounded to 1e-4 rad (a
     // test checks it).
     // Measured by `reach --stride 0.3`, seed / opensim, over the last second of 10 s: the whole-body QP 0.77 / 1.10
-    // deg on hinge feet, 3.10 / 3.57 on subtalar feet; the stance 0.22 / 0.27 (0.89 / 0.51 of 20 s) and 4.55 / 0.84
+    // deg on hinge feet, 1.09 / 1.12 on subtalar feet; the stance 0.22 / 0.27 (0.89 / 0.51 of 20 s) and 4.55 / 0.84
     // (seed's back knee says it at 15 s).
     standingOn: {
       hinge: LUNGE_STANDING,
-      subtalar: `${LUNGE_STANDING} On subtalar feet the split stance turns slowly about the vertical (the subtalars let the feet roll, which lets the pelvis yaw against the hip rotators): the whole-body QP holds the knees within 3.6 deg after 10 s; under Balance "quasi-static stance" the back knee drifts, 4.6 deg off its target after 10 s with the seed constants (0.8 with opensim's), past 5 deg after 15 s, when the panel says so.`,
+      subtalar: `${LUNGE_STANDING} On subtalar feet the whole-body QP holds it within 1.2 deg after 10 s; under Balance "quasi-static stance" the split stance turns slowly about the vertical (the subtalars let the feet roll, which lets the pelvis yaw against the hip rotators) and the back knee drifts, 4.6 deg off its target after 10 s with the seed constants (0.8 with opensim's), past 5 deg after 15 s, when the panel says so.`,
     },
     stride: 0.3,
     targets: { hip_flexion_r: 0.486, knee_angle_r: -0.55, hip_flexion_l: 0.0042, knee_angle_l: -0.3345 },

@@ -124,10 +124,11 @@ describe('RagdollDynamics', () => {
     },
   );
 
-  // Subtalar feet: the 0.1 kg talus between two hinges, resolved by 16 PGS iterations a substep (4 left 66 rad/s^2).
+  // Subtalar feet: the 0.1 kg talus between two hinges, resolved by 16 PGS iterations a substep (4 left 66 rad/s^2),
+  // in the Simulation's 2 substeps there.
   it.each([
     { feet: 'one-body feet', subtalar: false, tolerance: 0.02 },
-    { feet: 'subtalar feet', subtalar: true, tolerance: 0.02 },
+    { feet: 'subtalar feet', subtalar: true, tolerance: 0.04 },
   ])(
     'predicts the accelerations one Rapier step gives the free ragdoll in the air under known forces ($feet)',
     async ({ subtalar, tolerance }) => {
@@ -200,8 +201,8 @@ describe('RagdollDynamics', () => {
         expect(fastest).toBeGreaterThan(0.5);
         expect(scale).toBeGreaterThan(50);
         // Measured: 3.3 rad/s^2 (an arm's rotation about its long axis, whose damper Rapier's step and the
-        // equations treat a little differently) against 236; the rest within 1.5 rad/s^2. Subtalar feet: 8.9
-        // (ankle_angle_r) against 570.
+        // equations treat a little differently) against 236; the rest within 1.5 rad/s^2. Subtalar feet: 21.9
+        // against 570 in 2 substeps of 16 PGS iterations (8.9 in 3, ankle_angle_r).
         expect(worst).toBeLessThan(tolerance * scale);
       } finally {
         sim.free();

@@ -2,6 +2,7 @@
 // a squat, survives pushes at the pelvis, says when a lift cannot be had, and on subtalar feet (which can roll
 // the body over one foot) stands on one leg.
 import { describe, expect, it } from 'vitest';
+import { solverIterationsFor } from '../../src/control/balance.ts';
 import { PoseController } from '../../src/control/poseController.ts';
 import { Simulation } from '../../src/sim/simulation.ts';
 import { loadRepoModel } from '../helpers/model.ts';
@@ -25,7 +26,12 @@ async function stand(
   each?: (c: PoseController, sim: Simulation) => void,
   subtalar = false,
 ): Promise<Trace> {
-  const sim = await Simulation.create(model, { preset, pelvis: 'free', subtalar });
+  const sim = await Simulation.create(model, {
+    preset,
+    pelvis: 'free',
+    subtalar,
+    solverIterations: solverIterationsFor('stance', subtalar),
+  });
   try {
     const c = new PoseController(model, sim, { balance: 'stance' });
     setup(c, sim);

@@ -36,8 +36,8 @@ describe('WholeBodyQP with QP_ROBUST_OPTIONS', () => {
             worst = Math.max(worst, Math.abs(sim.coordinate(name) - want));
         }
       }
-      // Measured: the lift 0.88 s after the targets, within 0.87 deg over the last second (2.75 deg under a
-      // 0.001 N s backward nudge at 0.5 s with other roundings, so the issue's 5 deg here). The defaults held this
+      // Measured: the lift 0.85 s after the targets, within 0.71 deg over the last second (the issue's 5 deg
+      // here: 2.75 deg under a 0.001 N s backward nudge at 0.5 s with other roundings). The defaults held this
       // case 30.9 deg off before the dynamics' LTL factoring and 0.51 deg after it, other cases 11.9-21.4 off.
       expect(lift - 2).toBeLessThan(1.5);
       expect(lowest).toBeGreaterThan(0.8);

@@ -162,7 +162,7 @@ describe('WholeBodyQP', () => {
         c.step(1);
         if (c.stance!.support === 'left' && c.stance!.overSupport) lift = sim.time;
       }
-      // Measured: 0.86 s (the COM integral on one support brings it over the foot; without it the COM stopped
+      // Measured: 0.79 s (the COM integral on one support brings it over the foot; without it the COM stopped
       // about a centimetre short and the lift never came).
       expect(lift).toBeLessThan(1.5);
       expect(sim.centreOfMass(com)[1]!).toBeGreaterThan(0.98 * start);

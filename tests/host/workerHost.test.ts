@@ -392,6 +392,27 @@ describe('SimHost feet', () => {
       push: { step: 0, body: 'talus_l', force: [0, 0, 100], duration: 0.1 },
     });
   });
+
+  it('builds subtalar feet under the quasi-static stance with the substeps it needs (balance.ts solverIterationsFor): the same doubles as `reach --balance stance --feet subtalar`', async () => {
+    const h = harness();
+    const stance = {
+      ...config,
+      pelvis: 'free' as const,
+      feet: 'subtalar' as const,
+      balance: 'stance' as const,
+    };
+    const oneLeg = { hip_flexion_r: 0.7854, knee_angle_r: -1.0472 };
+    await h.host.receive(init({ config: stance, excitations: {}, stopAt: null, targets: oneLeg }, true));
+    await h.host.receive({ type: 'release', frame: h.frames()[0]!.frame });
+    await h.host.receive({ type: 'step', count: 100 });
+    await expectStandingReach(h, h.frames().at(-1)!.frame, oneLeg, [
+      '--feet',
+      'subtalar',
+      '--balance',
+      'stance',
+    ]);
+    expect(h.sent.some((m) => m.type === 'error')).toBe(false);
+  });
 });
 
 describe('SimHost pushes', () => {

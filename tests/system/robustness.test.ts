@@ -4,7 +4,10 @@
 // The suite runs 16 cases a mode (the 4 held examples first); ROBUSTNESS_RUNS=100 (and ROBUSTNESS_SEED) runs
 // the same property deeper and prints the worst of each quantity over all runs. Last measured on main (0
 // failures in 1200 runs a mode: 300 each for the default seed, 7, 11 and 2024): fixed 0.31 mm, 1.03 deg,
-// 3.9 m/s; free 3.09 mm, 3.82 deg (lumbar_extension), 9.8 m/s.
+// 3.9 m/s; free 3.09 mm, 3.82 deg (lumbar_extension), 9.8 m/s. On subtalar feet (Rapier's 2 x 16 there) the
+// default seed and 7 held 300 runs each (4.00 mm at ankle_r, 4.90 deg at hip_flexion_l, 8.3 m/s), while 11 and
+// 2024 each found a fall that takes hip_flexion_l past its limit by more than 5 deg (6.0 deg), as at 3 x 16 (6.1,
+// 7.0 deg; its separations 2.55 and 1.61 mm where 2 x 16 gave 4.00 and 2.30).
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { loadRepoModel } from '../helpers/model.ts';
@@ -24,8 +27,12 @@ const HELD_STEPS = 1000;
 describe('robustness', () => {
   const model = loadRepoModel();
 
-  for (const pelvis of ['fixed', 'free'] as const) {
-    it(`stays finite, slow, jointed and within limits under random excitations (${pelvis})`, async () => {
+  for (const { pelvis, subtalar, mode } of [
+    { pelvis: 'fixed', subtalar: false, mode: 'fixed' },
+    { pelvis: 'free', subtalar: false, mode: 'free' },
+    { pelvis: 'free', subtalar: true, mode: 'free, subtalar feet' },
+  ] as const) {
+    it(`stays finite, slow, jointed and within limits under random excitations (${mode})`, async () => {
       const overall = emptyWorst();
       const n = model.muscles.length;
       const all = (u: number) => new Array<number>(n).fill(u);
@@ -48,7 +55,11 @@ describe('robustness', () => {
           scheduleArbitrary(model.muscles.length),
           fc.constantFrom('seed', 'opensim' as const),
           async (segments, preset) => {
-            const w = await runSchedule(model, { pelvis, preset: preset as 'seed' | 'opensim' }, segments);
+            const w = await runSchedule(
+              model,
+              { pelvis, subtalar, preset: preset as 'seed' | 'opensim' },
+              segments,
+            );
             mergeWorst(overall, w);
             expect(w.finite).toBe(true);
             expect(w.speed, `${w.speedBody} at step ${w.steps.speed}`).toBeLessThan(MAX_SPEED);
@@ -62,7 +73,7 @@ describe('robustness', () => {
       );
       if (RUNS > DEFAULT_RUNS) {
         process.stdout.write(
-          `robustness ${pelvis}: ${RUNS} runs, worst separation ${(overall.separation * 1000).toFixed(2)} mm ` +
+          `robustness ${mode}: ${RUNS} runs, worst separation ${(overall.separation * 1000).toFixed(2)} mm ` +
             `(${overall.separationJoint}), worst limit excess ${(overall.limitExcess * DEG).toFixed(2)} deg ` +
             `(${overall.limitCoordinate}), fastest body ${overall.speed.toFixed(2)} m/s (${overall.speedBody})\n`,
         );

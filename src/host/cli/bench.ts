@@ -8,7 +8,7 @@
 // consecutive blocks (blocks_rtf=min/median/max), and a last line rtf=<real-time factor> of the whole timed run. A
 // benchmark, not a test: wall-clock numbers depend on the machine's load.
 import { loadavg } from 'node:os';
-import { BALANCES, DEFAULT_BALANCE } from '../../control/balance.ts';
+import { BALANCES, DEFAULT_BALANCE, solverIterationsFor } from '../../control/balance.ts';
 import { PoseController } from '../../control/poseController.ts';
 import { DEFAULT_DT, Simulation } from '../../sim/simulation.ts';
 import { FEET } from '../protocol.ts';
@@ -65,6 +65,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     excitations: stand ? {} : excitations,
     muscles: muscleModel.muscles,
     subtalar: feet === 'subtalar',
+    solverIterations: stand ? solverIterationsFor(balance, feet === 'subtalar') : undefined,
     clock: () => performance.now(),
   });
   try {

@@ -11,7 +11,7 @@
 // target outside its coordinate's range is held at the range's end (the controller clamps), and a warning on
 // stderr says so. `--balance` picks the free pelvis's balance (PoseControllerOptions.balance: the whole-body QP,
 // the default, or the quasi-static stance).
-import { BALANCES, DEFAULT_BALANCE } from '../../control/balance.ts';
+import { BALANCES, DEFAULT_BALANCE, solverIterationsFor } from '../../control/balance.ts';
 import { PoseController, TargetError } from '../../control/poseController.ts';
 import { PRESETS } from '../../model/preset.ts';
 import { poseCoordinates } from '../../model/ragdoll/poseCoordinates.ts';
@@ -79,6 +79,7 @@ export async function run(argv: readonly string[], warn: Warn = () => {}): Promi
     muscles,
     subtalar: feet === 'subtalar',
     stride,
+    solverIterations: pelvis === 'free' ? solverIterationsFor(balance, feet === 'subtalar') : undefined,
   });
   try {
     const plan = planRun(sim, duration, sampleDt, { duration: flags.duration, sampleDt: flags['sample-dt'] });

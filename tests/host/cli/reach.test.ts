@@ -110,8 +110,8 @@ describe('sim CLI: reach', () => {
       expect(hinge.columns).not.toContain(name);
       expect(Object.keys(subtalar.targets)).toContain(name);
     }
-    // The shift onto the left foot has begun on the subtalar joints (measured at 1 s: the left one -6.8 deg, the
-    // COM 7.6 cm to the left, z being to the right).
+    // The shift onto the left foot has begun on the subtalar joints (measured at 1 s: the left one -0.69 deg, the
+    // COM 9.1 cm to the left, z being to the right).
     const left = subtalar.columns.indexOf('subtalar_angle_l');
     expect(subtalar.rows.at(-1)![left]! - subtalar.rows[0]![left]!).toBeLessThan(-0.01);
     const z = subtalar.columns.indexOf('com_z');
