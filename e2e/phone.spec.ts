@@ -2,7 +2,7 @@
 // scrolls sideways, sliders move by touch, every control can be reached; a desktop keeps the panel beside the view.
 import { type CDPSession, expect, type Page, test } from '@playwright/test';
 import { DEFAULT_STATE, encodeHash } from '../src/ui/urlState.ts';
-import { installPngPixels, MUSCLES, open } from './helpers.ts';
+import { installPngPixels, MUSCLES, open, simStep } from './helpers.ts';
 
 /** Sampling step (CSS px) of the coverage grid. */
 const GRID = 5;
@@ -126,7 +126,7 @@ test.describe('phone', () => {
     expect(m.red).toBeGreaterThan(500);
     expect(m.bone).toBeGreaterThan(2000);
     // Every pixel of the body is on the uncovered view, none at its edges, and the body is most of the screen's
-    // height (measured: 0.60, 509 of 844 px).
+    // height (measured: 0.56, 470 of 844 px, framed below the view's top buttons; 0.60 before).
     expect(m.outside).toBe(0);
     expect((m.box.y1 - m.box.y0) / 844).toBeGreaterThan(0.5);
     expect(m.box.x0).toBeGreaterThan(m.canvas.x0 + 2);
@@ -149,6 +149,32 @@ test.describe('phone', () => {
     await noSidewaysScroll(page);
     await page.getByTestId('plots-toggle').tap();
     await expect(plots).toBeHidden();
+  });
+
+  test('a standing link (the pelvis free, the body upright) frames the whole body below the buttons on the view', async ({
+    page,
+  }) => {
+    await open(page, '#target=&pelvis=free&preset=seed&steps=500');
+    await expect.poll(() => simStep(page), { timeout: 30_000 }).toBe(500);
+    await expect(page.locator('body[data-bones="loaded"]')).toBeAttached();
+    // The buttons on the view's top edge, then hidden, so that what they covered is seen.
+    const overlays = [page.locator('.timeline'), page.getByTestId('reset-view')];
+    let below = 0;
+    for (const o of overlays) {
+      const b = (await o.boundingBox())!;
+      below = Math.max(below, b.y + b.height);
+      await o.evaluate((e) => {
+        (e as HTMLElement).style.visibility = 'hidden';
+      });
+    }
+    const m = await bodyBounds(page);
+    expect(m.bone).toBeGreaterThan(2000);
+    expect(m.outside).toBe(0);
+    // Measured: the skull's top at 64 px, the buttons' bottom at 43, the body 0.56 of the screen's height; the
+    // skull's top was at 23, under the motion bar's "Walk sample", before the framing kept the buttons' rows clear.
+    expect(m.box.y0).toBeGreaterThan(below);
+    expect(m.box.y1).toBeLessThan(m.canvas.y1 - 2);
+    expect((m.box.y1 - m.box.y0) / 844).toBeGreaterThan(0.5);
   });
 
   test('the sheet opens with the body still in view, a slider moves by touch, a swipe scrolls, and it closes', async ({

@@ -18,7 +18,7 @@ import type { CameraState } from '../urlState.ts';
 import { BalanceMarkers } from './balanceMarkers.ts';
 import { BodyMeshes, capsuleGeometry } from './bodies.ts';
 import { boneGeometryOf, bonesFit } from './bones.ts';
-import { framingDistance, growFraming } from './framing.ts';
+import { framing, growFraming } from './framing.ts';
 import { MUSCLE_WIDTH, MuscleLines } from './muscleLines.ts';
 import { nearestMuscle } from './picking.ts';
 import { PlanarShadow } from './planarShadow.ts';
@@ -665,14 +665,45 @@ export class SceneView {
   private frameBox(box: THREE.Box3, direction: THREE.Vector3): void {
     if (box.isEmpty()) return;
     this.framedBox.copy(box);
-    const centre = box.getCenter(new THREE.Vector3());
     const back = direction.clone().normalize();
     const c = this.camera;
-    const distance = framingDistance(box, back, c.up, c.fov, c.aspect, FRAME_MARGIN, c.near);
-    this.controls.target.copy(centre);
-    this.camera.position.copy(centre).addScaledVector(back, distance);
+    const h = Math.max(1, this.container.clientHeight);
+    const covered = this.coveredEdges();
+    const { distance, target } = framing(
+      box,
+      back,
+      c.up,
+      c.fov,
+      c.aspect,
+      FRAME_MARGIN,
+      c.near,
+      covered.top / h,
+      covered.bottom / h,
+    );
+    this.controls.target.copy(target);
+    this.camera.position.copy(target).addScaledVector(back, distance);
     this.controls.update();
     this.needsRender = true;
+  }
+
+  /**
+   * How far (CSS px) the elements over the view (its Reset view button, the motion bar) reach in from its top and
+   * bottom edges: those in its top quarter cover the top, those in its bottom quarter the bottom, each at most a
+   * quarter of the view, so that the framing keeps the body out from under them.
+   */
+  private coveredEdges(): { top: number; bottom: number } {
+    const view = this.container.getBoundingClientRect();
+    const quarter = view.height / 4;
+    let top = 0;
+    let bottom = 0;
+    for (const e of this.container.children) {
+      if (e === this.renderer.domElement) continue;
+      const r = e.getBoundingClientRect();
+      if (r.width === 0 || r.height === 0 || r.right <= view.left || r.left >= view.right) continue;
+      if (r.top - view.top < quarter) top = Math.max(top, r.bottom - view.top);
+      else if (view.bottom - r.bottom < quarter) bottom = Math.max(bottom, view.bottom - r.top);
+    }
+    return { top: Math.min(Math.max(top, 0), quarter), bottom: Math.min(Math.max(bottom, 0), quarter) };
   }
 
   /** The start view again: the body framed from the front right; the link takes the new camera. */
