@@ -194,6 +194,10 @@ test('subtalar feet: one-leg targets set from the sliders at 1 s of quiet standi
   await open(page, '#target=&pelvis=free&preset=seed&feet=subtalar&steps=500');
   await expect.poll(() => simStep(page), { timeout: 60_000 }).toBe(500);
   await page.locator('[data-folder="pose"] > .lil-title').click();
+  // Readable labels, the OpenSim name (the link's) on hover.
+  const hip = page.locator('[data-target="hip_flexion_r"]');
+  await expect(hip.locator('.lil-name')).toHaveText('Hip flexion R (deg)');
+  await expect(hip).toHaveAttribute('title', 'hip_flexion_r');
   await page.locator('[data-target="hip_flexion_r"] input').fill('45');
   await page.locator('[data-target="knee_angle_r"] input').fill('-60');
   await expect(page).toHaveURL(/hip_flexion_r:0\.7854,knee_angle_r:-1\.0472/);

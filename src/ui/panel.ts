@@ -21,6 +21,7 @@ import { balanceNote } from './balanceNote.ts';
 import { type ColourScale, scaleGradient } from './colour.ts';
 import { folderPlan, mirrorOf } from './folders.ts';
 import { EXCITATION_PATTERNS, type ExcitationPattern } from './patterns.ts';
+import { coordinateLabel } from './plotCoordinates.ts';
 import { NAMED_POSES, type NamedPose } from './poses.ts';
 import { DEG_PER_RAD, toDegrees } from './readouts.ts';
 import { quantiseExcitation, quantiseTarget } from './urlState.ts';
@@ -256,9 +257,11 @@ export class Panel {
       this.targetValues[c.name] = 0;
       const slider = pose
         .add(this.targetValues, c.name, toDegrees(c.range[0]), toDegrees(c.range[1]), TARGET_STEP_DEG)
-        .name(`${c.name} (deg)`)
+        .name(`${coordinateLabel(c.name)} (deg)`)
         .onChange((deg: number) => actions.target(c.name, quantiseTarget(deg / DEG_PER_RAD)));
       slider.domElement.dataset.target = c.name;
+      // The OpenSim name, which the link and the CLI's targets use.
+      slider.domElement.title = c.name;
       this.targetControllers.set(c.name, slider);
     }
     pose.close();
