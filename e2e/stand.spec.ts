@@ -181,6 +181,8 @@ test('subtalar feet: a one-leg link pauses at its step with every readout the sa
   await expect(feet).toHaveValue('ankle + subtalar');
   await expect(page.locator('[data-coordinate="subtalar_angle_l"]')).toHaveCount(1);
   await expect(note).toContainText('the right foot lifts about 1 s after the target is set');
+  // Under the named poses' buttons, where it was asked for (the patterns' folder is above, maybe out of view).
+  await expect(page.locator('[data-folder="pose"] [data-role="note"]')).toHaveCount(1);
   await expect(page).toHaveURL(
     /#target=hip_flexion_r:0\.7854,knee_angle_r:-1\.0472&pelvis=free&preset=seed&feet=subtalar$/,
   );

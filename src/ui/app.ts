@@ -235,7 +235,7 @@ export class App {
         pattern: (p) => {
           if (this.state.targets !== null) this.stopPoseControl();
           this.setAllExcitations(p.excitations);
-          this.panel.setNote(p.note);
+          this.panel.setNote(p.note, 'patterns');
         },
         pause: (paused) => {
           if (!paused && this.state.steps !== null) {
@@ -259,7 +259,7 @@ export class App {
           this.panel.setConfig(this.config());
           // A named pose's note follows the feet and the pelvis it now runs on.
           const named = namedPoseOf(this.state.targets);
-          if (named) this.panel.setNote(poseNote(named, this.state.feet, this.state.pelvis));
+          if (named) this.panel.setNote(poseNote(named, this.state.feet, this.state.pelvis), 'pose');
           this.showPose();
           this.writeUrl();
           this.client.send({ type: 'restart', run: this.run() });
@@ -304,7 +304,7 @@ export class App {
           this.panel.setConfig(this.config());
           this.showPose();
           this.panel.setExcitations({});
-          this.panel.setNote(poseNote(p, this.state.feet, this.state.pelvis));
+          this.panel.setNote(poseNote(p, this.state.feet, this.state.pelvis), 'pose');
           this.client.send({ type: 'restart', run: this.run() });
           this.writeUrl();
         },
@@ -1175,8 +1175,8 @@ export class App {
     this.writeUrlNow();
     const href = this.doc.location.href;
     void navigator.clipboard?.writeText(href).then(
-      () => this.panel.setNote('Link copied.'),
-      () => this.panel.setNote(`Copy this link: ${href}`),
+      () => this.panel.setNote('Link copied.', 'top'),
+      () => this.panel.setNote(`Copy this link: ${href}`, 'top'),
     );
   }
 

@@ -67,6 +67,9 @@ export interface PanelActions {
   colourScale(scale: ColourScale): void;
 }
 
+/** Where a note shows: under Copy link and Reset all, the patterns' buttons, or the named poses' buttons. */
+export type NoteSite = 'top' | 'patterns' | 'pose';
+
 export class Panel {
   private readonly gui: GUI;
   private readonly values: Record<string, number> = {};
@@ -91,6 +94,8 @@ export class Panel {
   private readonly balanceNote: HTMLElement;
   private readonly playButton: Controller;
   private readonly note: HTMLElement;
+  /** The element each NoteSite's note goes after (set as the folders are built). */
+  private readonly noteSites: Record<NoteSite, Element | null>;
   private readonly options = { filter: '', mirror: false };
   private paused = false;
   private selected: string | null = null;
@@ -128,7 +133,7 @@ export class Panel {
       resetAll: () => actions.resetAll(),
     };
     this.gui.add(top, 'copyLink').name('Copy link');
-    this.gui.add(top, 'resetAll').name('Reset all');
+    const resetAll = this.gui.add(top, 'resetAll').name('Reset all');
     // One click from the seed's red-to-green to a scale red-green colour-blind users can read.
     this.colourToggle = this.gui
       .add(this.colour, 'colourBlind')
@@ -162,7 +167,9 @@ export class Panel {
     this.note = container.ownerDocument.createElement('p');
     this.note.className = 'pattern-note';
     this.note.dataset.role = 'note';
+    const lastPattern = patterns.$children.lastElementChild;
     patterns.$children.append(this.note);
+    this.noteSites = { top: resetAll.domElement, patterns: lastPattern, pose: null };
 
     const sim = this.gui.addFolder('Simulation');
     this.sim = { speed, ...config, stride: config.stride ?? 0, balance: config.balance ?? DEFAULT_BALANCE };
@@ -253,6 +260,7 @@ export class Panel {
       c.domElement.dataset.pose = p.id;
       this.poseControllers.push(c);
     }
+    this.noteSites.pose = this.poseControllers.at(-1)?.domElement ?? null;
     for (const c of poseCoordinates) {
       this.targetValues[c.name] = 0;
       const slider = pose
@@ -427,8 +435,14 @@ export class Panel {
     this.gui.domElement.style.display = hidden ? 'none' : '';
   }
 
-  setNote(text: string): void {
+  /**
+   * Shows a note: by the control that made it when `site` is given (the top's Copy link, a pattern, a named pose or
+   * target), where the last one was when not (a notice of the controller's, a load that failed).
+   */
+  setNote(text: string, site?: NoteSite): void {
     this.note.textContent = text;
+    const after = site === undefined ? null : this.noteSites[site];
+    if (after && after.nextElementSibling !== this.note) after.after(this.note);
   }
 
   /** Marks the selected muscle's row, opening its folders and scrolling it into view. */
