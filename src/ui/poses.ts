@@ -20,6 +20,11 @@ export interface NamedPose {
 const SITTING_STANDING =
   'Both hips flexed 70 deg and both knees 90 deg, standing: with no chair, the knee extensors carry the body in the deepest of squats, at the edge of their strength. The whole-body QP holds it within 2.7 deg with either constants (the COM at 0.77 of its standing height); under Balance "quasi-static stance" the opensim constants hold it and the seed constants\' knees give way after about 7 s, and the panel says when the muscles fall short.';
 
+/** A pose that lifts the right foot, standing on one-axis ankles: why the leg waits, and what it needs. */
+function liftOnHinge(what: string, label: string): string {
+  return `${what}, standing on the left foot: these feet cannot carry it. The left foot must take the body first, and a one-axis ankle cannot roll the COM over it (no subtalar joint), so the right leg waits and the panel says so. Single-leg stance needs Simulation > Feet "ankle + subtalar" (feet=subtalar in the link), then ${label} again.`;
+}
+
 /** The lunge standing: what it is, and why it goes no deeper. */
 const LUNGE_STANDING =
   'A split-stance lunge: the run starts with the right foot 0.3 m ahead of the left (Simulation > Stride), then the front knee bends to 32 deg and the back knee to 19 deg, both soles flat on the ground, the COM between them. It goes no deeper: each foot is one rigid body, so the back heel stays down and the back ankle dorsiflexes as far as the back knee bends (24 deg here); a deeper one (0.35 m apart, the front knee at 34 deg, the back ankle at 27) drifted 3 deg off its targets within 20 s. From feet side by side a lunge needs a step, which standing in place cannot make.';
@@ -38,6 +43,15 @@ export const NAMED_POSES: readonly NamedPose[] = [
     id: 'knee-60',
     label: 'Knee 60 deg',
     note: 'The right knee bent to 60 deg; the rest held straight.',
+    // Measured by `reach --pelvis free --feet subtalar --duration 10` (and --balance stance), seed / opensim: the
+    // lift 0.79 / 0.78 s after the target (3.94 / 3.53 s under the stance), the knee within 0.45 / 0.33 deg over
+    // the last second (the stance 0.61 / 0.03), no fall.
+    standingOn: {
+      hinge: liftOnHinge('The right knee bent to 60 deg', 'Knee 60 deg'),
+      subtalar:
+        'The right knee bent to 60 deg, standing on the left foot (Knee 60 deg stands the body on subtalar feet, Simulation > Feet "ankle + subtalar"): the COM rolls over the left foot and the right foot lifts about 0.8 s after the target is set (3.5-4 s under Balance "quasi-static stance"); the knee within 0.5 deg of it after 10 s.',
+    },
+    feet: 'subtalar',
     targets: { knee_angle_r: -1.0472 },
   },
   {
@@ -67,8 +81,7 @@ export const NAMED_POSES: readonly NamedPose[] = [
     // 5 or 10 s of quiet standing, the lift 0.8-0.9 s later under the whole-body QP (3.2-4.5 s under the stance)
     // and the targets held, no fall.
     standingOn: {
-      hinge:
-        'The right hip flexed 45 deg and the knee 60 deg, standing on the left foot: these feet cannot carry it. The left foot must take the body first, and a one-axis ankle cannot roll the COM over it (no subtalar joint), so the right leg waits and the panel says so. Single-leg stance needs Simulation > Feet "ankle + subtalar" (feet=subtalar in the link), then One leg again.',
+      hinge: liftOnHinge('The right hip flexed 45 deg and the knee 60 deg', 'One leg'),
       subtalar:
         'The right hip flexed 45 deg and the knee 60 deg, standing on the left foot (One leg stands the body on subtalar feet, Simulation > Feet "ankle + subtalar"): the COM rolls over the left foot and the right foot lifts about 1 s after the target is set (3.5-4 s under Balance "quasi-static stance"), at the start or during quiet standing (a slider moved during a run lifts the same way).',
     },
@@ -95,6 +108,15 @@ export const NAMED_POSES: readonly NamedPose[] = [
     id: 'kick',
     label: 'Kick',
     note: 'The right hip flexed 45 deg with the knee nearly straight (10 deg).',
+    // Measured as Knee 60 deg's: the lift 0.79 / 0.78 s after the target (3.94 / 3.53 s under the stance), the leg
+    // within 0.77 / 4.82 deg over the last second of 10 s (opensim 2.25 of 20 s); the stance seed 0.39, opensim
+    // fell after the lift.
+    standingOn: {
+      hinge: liftOnHinge('The right hip flexed 45 deg with the knee nearly straight', 'Kick'),
+      subtalar:
+        'The right hip flexed 45 deg with the knee nearly straight, standing on the left foot (Kick stands the body on subtalar feet, Simulation > Feet "ankle + subtalar"): the COM rolls over the left foot and the right foot lifts about 0.8 s after the target is set. The whole-body QP holds the leg within 0.8 deg after 10 s with the seed constants, within 5 deg with opensim\'s (2.3 after 20 s); under Balance "quasi-static stance" the seed constants hold it and opensim\'s fall after the lift.',
+    },
+    feet: 'subtalar',
     targets: { hip_flexion_r: 0.7854, knee_angle_r: -0.1745 },
   },
 ];

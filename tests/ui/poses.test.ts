@@ -18,6 +18,28 @@ describe('named poses', () => {
     for (const feet of FEET) expect(poseNote(oneLeg, feet, 'fixed')).toBe(oneLeg.note);
   });
 
+  it('stands on subtalar feet every pose that lifts a foot standing (its stance plans one support), and only those', async () => {
+    const model = loadRepoModel();
+    for (const p of NAMED_POSES) {
+      const sim = await Simulation.create(model, { pelvis: 'free', stride: p.stride ?? 0 });
+      try {
+        const c = new PoseController(model, sim, { balance: 'qp' });
+        c.setTargets(p.targets);
+        c.step(1);
+        const lifts = c.stance!.support !== 'both';
+        expect(p.feet === 'subtalar', p.id).toBe(lifts);
+        if (lifts) {
+          expect(poseNote(p, 'hinge', 'free'), p.id).toMatch(
+            /Feet "ankle \+ subtalar" \(feet=subtalar in the link\), then /,
+          );
+          expect(poseNote(p, 'subtalar', 'free'), p.id).toMatch(/stands the body on subtalar feet/);
+        }
+      } finally {
+        sim.free();
+      }
+    }
+  });
+
   it('keeps the other poses as they were, on either feet', () => {
     for (const p of NAMED_POSES.filter((x) => x.standingOn === undefined)) {
       for (const feet of FEET) expect(poseNote(p, feet, 'free')).toBe(p.note);
