@@ -50,41 +50,13 @@ describe('framing', () => {
       expect((top - bottom) / 2).toBeGreaterThan(0.5);
     }
   });
-
-  it('any box from any direction at any aspect: all corners in view, one on the margin', () => {
-    const v = fc.double({ min: -1, max: 1, noNaN: true });
-    fc.assert(
-      fc.property(
-        fc.tuple(v, v, v),
-        fc.tuple(
-          fc.double({ min: 0.05, max: 2, noNaN: true }),
-          fc.double({ min: 0.05, max: 2, noNaN: true }),
-          fc.double({ min: 0.05, max: 2, noNaN: true }),
-        ),
-        fc.tuple(v, fc.double({ min: -0.9, max: 0.9, noNaN: true }), v),
-        fc.double({ min: 0.3, max: 4, noNaN: true }),
-        (min, size, dir, aspect) => {
-          const back = new THREE.Vector3(dir[0], dir[1], dir[2]);
-          fc.pre(Math.hypot(back.x, back.z) > 0.2);
-          back.normalize();
-          const box = new THREE.Box3(
-            new THREE.Vector3(...min),
-            new THREE.Vector3(min[0] + size[0], min[1] + size[1], min[2] + size[2]),
-          );
-          const ndc = cornersOnScreen(box, back, 35, aspect);
-          const edge = Math.max(...ndc.map((p) => Math.max(Math.abs(p.x), Math.abs(p.y))));
-          expect(edge).toBeLessThanOrEqual(1 / MARGIN + 1e-9);
-          expect(edge).toBeGreaterThan(1 / MARGIN - 1e-9);
-        },
-      ),
-    );
-  });
 });
 
 describe('framing below and above buttons over the view', () => {
-  it('any box from any direction at any aspect, the view covered at its edges: every corner in the free part with the margin, one on it', () => {
+  it('any box from any direction at any aspect, the whole view or one covered at its edges: every corner in the free part with the margin, one on it', () => {
     const v = fc.double({ min: -1, max: 1, noNaN: true });
-    const share = fc.double({ min: 0, max: 0.25, noNaN: true });
+    // 0 (the whole view) as often as a covered edge.
+    const share = fc.oneof(fc.constant(0), fc.double({ min: 0, max: 0.25, noNaN: true }));
     fc.assert(
       fc.property(
         fc.tuple(v, v, v),
