@@ -37,15 +37,10 @@
 // functions of time at the step's start time.
 
 import type RAPIER from '@dimforge/rapier3d-compat';
-import { addBodyActuatorWrenches, type BodyActuatorOnBodies } from '../model/force/bodyActuator.ts';
-import { addBushingWrenches, type BushingOnBodies } from '../model/force/bushing.ts';
 import { ContactRates } from '../model/force/contactRate.ts';
 import { type LimitForceSI, limitForce } from '../model/force/coordinateLimit.ts';
 import { ElasticFoundationForces, elasticSets } from '../model/force/elasticFoundation.ts';
 import { ContactForces, contactSets } from '../model/force/huntCrossley.ts';
-import { type PathForceLaw, pathForceTension } from '../model/force/pathForce.ts';
-import { addSpringWrenches, type SpringOnBodies } from '../model/force/pointToPointSpring.ts';
-import { addPrescribedWrenches, type PrescribedForceOnBody } from '../model/force/prescribedForce.ts';
 import {
   addSmoothContactWrenches,
   type SmoothContact,
@@ -91,7 +86,7 @@ import { ModelLimits } from './modelLimits.ts';
 import type { ModelPlant } from './modelPlant.ts';
 import { buildMultibodyWorld, type MultibodyWorld, setFrame, setFrameFrom } from './multibodyWorld.ts';
 import { MuscleDamping } from './muscleDamping.ts';
-import { bodyForcesOf, PlantBase } from './plantBase.ts';
+import { PlantBase, PlantForces } from './plantBase.ts';
 import { loadRapier, type Rapier } from './rapier.ts';
 import { DEFAULT_DT, DEFAULT_PGS_ITERATIONS } from './simulation.ts';
 import { setJointAnchors } from './world.ts';
@@ -264,22 +259,15 @@ export class ModelSimulation extends PlantBase implements ModelPlant {
   private readonly wrappedMoving: Float64Array;
   /** Per CoordinateActuator: its coordinate (tree index) and optimal force. */
   private readonly actuators: readonly { readonly coordinate: number; readonly optimalForce: number }[];
-  /** The body actuators on the bodies (their controls after the CoordinateActuators'). */
-  private readonly bodyActuators: readonly BodyActuatorOnBodies[];
-  /** The PrescribedForces on their bodies. */
-  private readonly prescribed: readonly PrescribedForceOnBody[];
   /** Per CoordinateLimitForce on an unheld coordinate: the coordinate (tree index) and its law in SI units. */
   private readonly limitForces: readonly { readonly coordinate: number; readonly law: LimitForceSI }[];
   /** The limited coordinates' values at the last step (their speed is the step's change over dt). */
   private readonly limitLast: Float64Array;
-  /** The PointToPointSprings and BushingForces on the bodies (indices of description.bodies, -1 the ground). */
-  private readonly springs: readonly SpringOnBodies[];
-  private readonly bushings: readonly BushingOnBodies[];
-  /** The path forces' paths (null without any), their laws, tensions and lengths at the last step. */
-  private readonly pathGeometry: MuscleGeometry | null;
-  private readonly pathLaws: readonly PathForceLaw[];
-  private readonly pathTensions: Float64Array;
-  private readonly pathLast: Float64Array;
+  /**
+   * The PointToPointSprings, BushingForces, body actuators (their controls after the CoordinateActuators'),
+   * PrescribedForces and path forces on the bodies (indices of description.bodies, -1 the ground).
+   */
+  private readonly elements: PlantForces;
   /** The path forces' point forces per body, and their moving points' generalized forces. */
   private readonly pathWrenches: Float64Array;
   private readonly pathMoving: Float64Array;
@@ -446,20 +434,10 @@ export class ModelSimulation extends PlantBase implements ModelPlant {
     });
     this.limitForces = limitForcesOf(model, tree, description.held);
     this.limitLast = Float64Array.from(this.limitForces, (f) => description.initial[f.coordinate]!);
-    const forces = bodyForcesOf(model, forceBody(description), mounted, options.warmStart ?? true);
-    this.springs = forces.springs;
-    this.bushings = forces.bushings;
-    this.bodyActuators = forces.bodyActuators;
-    this.prescribed = forces.prescribed;
-    this.pathGeometry = forces.pathGeometry;
-    this.pathLaws = forces.pathLaws;
-    const pathForces = model.pathForces ?? [];
-    this.pathTensions = new Float64Array(pathForces.length);
-    this.pathLast = new Float64Array(pathForces.length);
-    this.pathWrenches = new Float64Array(
-      this.pathGeometry === null ? 0 : WRENCH_STRIDE * description.bodies.length,
-    );
-    this.pathMoving = new Float64Array(this.pathGeometry === null ? 0 : nc);
+    this.elements = new PlantForces(model, forceBody(description), mounted, options.warmStart ?? true);
+    const paths = this.elements.pathGeometry !== null;
+    this.pathWrenches = new Float64Array(paths ? WRENCH_STRIDE * description.bodies.length : 0);
+    this.pathMoving = new Float64Array(paths ? nc : 0);
     this.contact = model.contactForces?.length
       ? new ContactForces(contactSets(model, contactBody(description), weldHost(description)))
       : null;
@@ -555,10 +533,7 @@ export class ModelSimulation extends PlantBase implements ModelPlant {
             this.geometry.lengths,
           );
     this.damping = damping?.active ? damping : null;
-    if (this.pathGeometry !== null) {
-      this.pathGeometry.updateLengths(this.io.poses, this.pathQ);
-      this.pathLast.set(this.pathGeometry.lengths);
-    }
+    this.elements.startPaths(this.io.poses, this.pathQ);
   }
 
   /** MTU lengths at the current state (the compiled paths', wrapped where a muscle wraps). */
@@ -721,29 +696,15 @@ export class ModelSimulation extends PlantBase implements ModelPlant {
    */
   private addBodyForces(): void {
     const io = this.io;
-    for (const s of this.springs) addSpringWrenches(s, io.poses, this.wrenches);
-    const first = this.actuators.length;
-    for (let k = 0; k < this.bodyActuators.length; k++)
-      addBodyActuatorWrenches(this.bodyActuators[k]!, this.controls[first + k]!, io.poses, this.wrenches);
-    for (const f of this.prescribed) addPrescribedWrenches(f, this.time, io.poses, this.wrenches);
-    if (this.bushings.length > 0) {
-      io.readLinear();
-      for (const b of this.bushings) addBushingWrenches(b, io.poses, io.velocities, this.wrenches);
-    }
-    const g = this.pathGeometry;
+    const e = this.elements;
+    if (e.readsVelocities) io.readLinear();
+    e.addWrenches(this.time, this.controls, this.actuators.length, io.poses, io.velocities, this.wrenches);
+    const g = e.updateTensions(io.poses, this.pathQ, this.dt);
     if (g === null) return;
-    g.updateLengths(io.poses, this.pathQ);
-    const lengths = g.lengths;
-    for (let k = 0; k < this.pathLaws.length; k++) {
-      // The lengthening speed over the last step, as the limit forces' speed.
-      const speed = (lengths[k]! - this.pathLast[k]!) / this.dt;
-      this.pathLast[k] = lengths[k]!;
-      this.pathTensions[k] = pathForceTension(this.pathLaws[k]!, lengths[k]!, speed);
-    }
     const sub = this.pathWrenches;
     sub.fill(0);
     this.pathMoving.fill(0);
-    g.applyTensions(this.pathTensions, io.poses, sub, this.pathMoving);
+    g.applyTensions(e.pathTensions, io.poses, sub, this.pathMoving);
     // Their moving points' share (zero on the coordinates no moving point of theirs follows).
     for (let c = 0; c < this.pathMoving.length; c++) {
       const tau = this.pathMoving[c]!;

@@ -1,19 +1,4 @@
-// A model the Rapier construction cannot join (description.ts refuses it with a ConstructionError: a joint moving
-// on its own below a coupler's follower, as MoBL-ARMS's carpal chain; a body constraint on a follower, as
-// Neck3dof's), simulated in its own coordinates instead: the equations of motion of the kinematic tree
-// (src/model/multibody/treeDynamics.ts, as Simbody forms them), integrated by fixed steps of the classical
-// fourth-order Runge-Kutta method over the positions and speeds, the step's applied generalized forces held
-// through it (the muscles' tensions, as ModelSimulation holds their wrenches through the engine's step; gravity
-// and the inertial forces at every stage). The muscles, path forces, actuators and spring forces are the same
-// as ModelSimulation's (src/model), each body's wrench taken to the generalized coordinates by the bodies'
-// Jacobians. Contact forces and the ground's contact boxes are ModelSimulation's alone (they ask for the engine's
-// small steps), and so refused here.
-import { addBodyActuatorWrenches } from '../model/force/bodyActuator.ts';
-import { addBushingWrenches } from '../model/force/bushing.ts';
 import { type LimitForceSI, limitForce } from '../model/force/coordinateLimit.ts';
-import { type PathForceLaw, pathForceTension } from '../model/force/pathForce.ts';
-import { addSpringWrenches } from '../model/force/pointToPointSpring.ts';
-import { addPrescribedWrenches } from '../model/force/prescribedForce.ts';
 import { POSE_STRIDE, type Readout, VELOCITY_STRIDE, WRENCH_STRIDE } from '../model/kinematics/layout.ts';
 import type { KinematicTree } from '../model/kinematics/tree.ts';
 import { kinematicTree } from '../model/kinematics/tree.ts';
@@ -28,7 +13,7 @@ import type { AnyModel, Model } from '../model/schema.ts';
 import { limitForcesOf } from './modelInputs.ts';
 import type { ModelPlant } from './modelPlant.ts';
 import { DIVERGED_TURN_RATE, type ModelSimulationOptions, SimulationDiverged } from './modelSimulation.ts';
-import { type BodyForces, bodyForcesOf, PlantBase } from './plantBase.ts';
+import { PlantBase, PlantForces } from './plantBase.ts';
 import { DEFAULT_DT } from './simulation.ts';
 
 /** 1/s per 1/dt: Baumgarte's rate of the constraints' drift as a share of the step rate (0.1: ten steps). */
@@ -45,15 +30,9 @@ export class ReducedSimulation extends PlantBase implements ModelPlant {
   private readonly q: Float64Array;
   private readonly u: Float64Array;
   private readonly geometry: MuscleGeometry;
-  private readonly pathGeometry: MuscleGeometry | null;
-  private readonly pathLaws: readonly PathForceLaw[];
-  private readonly pathTensions: Float64Array;
-  private readonly pathLast: Float64Array;
   private readonly actuators: readonly { readonly coordinate: number; readonly optimalForce: number }[];
-  private readonly bodyActuators: BodyForces['bodyActuators'];
-  private readonly springs: BodyForces['springs'];
-  private readonly bushings: BodyForces['bushings'];
-  private readonly prescribed: BodyForces['prescribed'];
+  /** The force elements on the bodies (springs, bushings, body actuators, PrescribedForces, path forces). */
+  private readonly elements: PlantForces;
   private readonly limitForces: readonly { readonly coordinate: number; readonly law: LimitForceSI }[];
   /** Per generalized coordinate: its clamped range (infinite where it is not clamped or limits are off). */
   private readonly lo: Float64Array;
@@ -172,26 +151,14 @@ export class ReducedSimulation extends PlantBase implements ModelPlant {
       if (i === undefined) throw new Error(`${force}: unknown body ${body}`);
       return i - 1;
     };
-    const forces = bodyForcesOf(model, bodyIndex, mounted, options.warmStart ?? true);
-    this.springs = forces.springs;
-    this.bushings = forces.bushings;
-    this.bodyActuators = forces.bodyActuators;
-    this.prescribed = forces.prescribed;
-    this.pathGeometry = forces.pathGeometry;
-    this.pathLaws = forces.pathLaws;
-    const pathForces = model.pathForces ?? [];
-    this.pathTensions = new Float64Array(pathForces.length);
-    this.pathLast = new Float64Array(pathForces.length);
+    this.elements = new PlantForces(model, bodyIndex, mounted, options.warmStart ?? true);
     for (const [name, value] of Object.entries(options.excitations ?? {})) this.setExcitation(name, value);
     this.refresh();
     // A singular mass matrix (bodies of no mass) is refused here, naming the coordinate, not at the first step.
     this.dynamics.accelerations(this.q, this.u, this.tau, this.stage[2]!);
     this.geometry.updateLengths(this.poses, this.pathQ);
     this.muscles?.equilibrate(this.geometry.lengths);
-    if (this.pathGeometry !== null) {
-      this.pathGeometry.updateLengths(this.poses, this.pathQ);
-      this.pathLast.set(this.pathGeometry.lengths);
-    }
+    this.elements.startPaths(this.poses, this.pathQ);
   }
 
   /** Poses, Jacobian, body poses and velocities and the paths' coordinates at the current state. */
@@ -251,23 +218,17 @@ export class ReducedSimulation extends PlantBase implements ModelPlant {
     });
     for (const { coordinate, law } of this.limitForces)
       f[coordinate] = f[coordinate]! + limitForce(law, q[coordinate]!, this.rates[coordinate]!);
-    for (const s of this.springs) addSpringWrenches(s, this.poses, w);
-    const first = this.actuators.length;
-    for (let k = 0; k < this.bodyActuators.length; k++)
-      addBodyActuatorWrenches(this.bodyActuators[k]!, this.controls[first + k]!, this.poses, w);
-    for (const p of this.prescribed) addPrescribedWrenches(p, this.time, this.poses, w);
-    for (const b of this.bushings) addBushingWrenches(b, this.poses, this.velocities, w);
-    const g = this.pathGeometry;
-    if (g !== null) {
-      g.updateLengths(this.poses, this.pathQ);
-      for (let k = 0; k < this.pathLaws.length; k++) {
-        const length = g.lengths[k]!;
-        const speed = (length - this.pathLast[k]!) / this.dt;
-        this.pathLast[k] = length;
-        this.pathTensions[k] = pathForceTension(this.pathLaws[k]!, length, speed);
-      }
-      g.applyTensions(this.pathTensions, this.poses, w, f);
-    }
+    this.elements.addWrenches(
+      this.time,
+      this.controls,
+      this.actuators.length,
+      this.poses,
+      this.velocities,
+      w,
+    );
+    this.elements
+      .updateTensions(this.poses, this.pathQ, this.dt)
+      ?.applyTensions(this.elements.pathTensions, this.poses, w, f);
     this.tau.fill(0);
     this.dynamics.addGeneralizedForces(w, f, this.tau);
     try {
